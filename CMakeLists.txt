@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(hugbench VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(HUG_WERROR "Treat compiler warnings as errors" OFF)
+option(HUG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings and options for every hugbench target (not for imported ones).
+add_library(hug_warnings INTERFACE)
+target_compile_options(hug_warnings INTERFACE
+  -Wall -Wextra -pedantic -Wconversion -Wshadow -Wdouble-promotion
+  -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef
+  $<$<BOOL:${HUG_WERROR}>:-Werror>)
+target_compile_definitions(hug_warnings INTERFACE _POSIX_C_SOURCE=200809L)
+if(HUG_SANITIZE)
+  target_compile_options(hug_warnings INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(hug_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CYAML REQUIRED IMPORTED_TARGET libcyaml yaml-0.1)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+enable_testing()
+
+add_subdirectory(plant)
+add_subdirectory(can_io)
+add_subdirectory(dds)
+add_subdirectory(reports)
+add_subdirectory(fixtures)
+add_subdirectory(bench)
+add_subdirectory(tests)
+
+# The README's main job: `cmake --build build --target main`.
+add_custom_target(main
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/run
+  COMMAND $<TARGET_FILE:hugbench> glide --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
+  COMMAND $<TARGET_FILE:hugbench> sim --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
+          --script ${CMAKE_SOURCE_DIR}/fixtures/scripts/dive35.csv
+          --out ${CMAKE_BINARY_DIR}/run/dive35.csv --summary
+  DEPENDS hugbench
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  USES_TERMINAL
+  COMMENT "hugbench: steady-glide analysis and an open-loop 35 deg dive")

@@ -1,0 +1,1 @@
+# can_io: see the issues that build this module.

@@ -1,0 +1,1 @@
+# dds: see the issues that build this module.

@@ -1,0 +1,338 @@
+/*
+ * hug/plant.h - 6-DOF model of a (hybrid) underwater glider.
+ *
+ * Pure C11 + libm.  No I/O, no clock, no allocation: every object is a
+ * caller-owned, fixed-size struct.  All quantities are SI (m, s, rad, kg, N,
+ * m^3) unless a name says otherwise (rpm is the only exception: thruster
+ * speed is kept in revolutions per minute, as on the bus and in the paper).
+ *
+ * Frames (Fossen 2011): earth-fixed NED (x north, y east, z down, depth
+ * positive); body x forward, y starboard, z down.  The body origin is the
+ * centre of buoyancy of the fixed displacement (the hull) at zero ballast.
+ * Euler angles are roll phi, pitch theta (nose up positive), yaw psi.
+ *
+ * Sign conventions of the actuators:
+ *   ballast  b   > 0: more buoyant (pumped out, the vehicle rises), m^3
+ *   shifter  x_m > 0: moving mass forward (nose down), m
+ *   rudder   d_r > 0: turns the bow to starboard (yaw rate r > 0), rad
+ *   thruster n   > 0: thrust forward, rpm
+ *
+ * Every function is deterministic: the same inputs give the same outputs,
+ * bit for bit, on the same build.
+ */
+#ifndef HUG_PLANT_H
+#define HUG_PLANT_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- errors ------------------------------------------------------------ */
+enum {
+  PLANT_OK = 0,
+  PLANT_EINVAL = -1,   /* a parameter is out of its physical range */
+  PLANT_ENOCONV = -2,  /* a solver did not converge */
+  PLANT_ERANGE = -3,   /* the requested condition cannot be reached */
+  PLANT_ENUMERIC = -4, /* the state became non-finite */
+};
+/* Returns a static string for a PLANT_* code; never NULL. */
+const char *plant_strerror(int err);
+
+#define PLANT_G 9.80665 /* standard gravity, m/s^2 (kgf definition) */
+#define PLANT_MAX_CURRENT_POINTS 16
+#define PLANT_HULL_STRIPS 64
+
+/* ---- parameters (what a vehicle file holds) ---------------------------- */
+
+/* Myring hull profile (Myring 1976; paper eq. 1-2).  Nose over
+ * [0, a - a_offset], cylinder of diameter d over b, tail over c - c_offset
+ * ending with a cone of half-angle theta.  Overall length
+ * l = a + b + c - a_offset - c_offset. */
+typedef struct {
+  double a, b, c;             /* nose, mid-body, tail lengths, m */
+  double n;                   /* nose shape exponent (2 = ellipse) */
+  double theta;               /* tail half-angle at the end, rad */
+  double d;                   /* maximum diameter, m */
+  double a_offset, c_offset;  /* truncated nose / tail lengths, m */
+} plant_myring_t;
+
+/* Derived geometric properties of a Myring hull. */
+typedef struct {
+  double length;        /* m */
+  double volume;        /* displaced volume of the envelope, m^3 */
+  double wetted_area;   /* m^2 */
+  double frontal_area;  /* pi d^2 / 4, m^2 */
+  double planform_area; /* projected area, integral of 2 r dx, m^2 */
+  double x_cb;          /* centre of buoyancy, m from the nose */
+} plant_hull_props_t;
+
+/* A rigid mass element: mass, position of its own centre of gravity in body
+ * axes, and principal inertia about that centre (body-aligned). */
+typedef struct {
+  double mass;       /* kg */
+  double r[3];       /* m */
+  double inertia[3]; /* kg m^2, Ixx Iyy Izz */
+} plant_mass_elem_t;
+
+typedef enum {
+  PLANT_BALLAST_BLADDER = 0, /* oil bladder: displaced volume changes (eq. 27) */
+  PLANT_BALLAST_WATER = 1,   /* sea-water ballast: mass changes (Graver) */
+} plant_ballast_kind_t;
+
+typedef enum {
+  PLANT_ADDED_MASS_STRIP = 0,    /* strip theory over the hull + wing plates */
+  PLANT_ADDED_MASS_EXPLICIT = 1, /* the six diagonal terms given */
+} plant_added_mass_method_t;
+
+typedef struct {
+  /* environment the vehicle is trimmed for */
+  double trim_density; /* kg/m^3 */
+
+  /* hull */
+  plant_myring_t hull;
+  double displaced_volume; /* m^3 at zero ballast; 0 = envelope of the hull */
+
+  /* masses */
+  plant_mass_elem_t fixed;  /* hull, structure, fixed equipment */
+  plant_mass_elem_t moving; /* battery on the shifter, at x_m = 0 */
+  double shifter_min, shifter_max; /* travel along body x, m */
+  double shifter_rate;             /* m/s */
+
+  /* buoyancy engine */
+  plant_ballast_kind_t ballast_kind;
+  double ballast_min, ballast_max; /* m^3 (e.g. -450 cc .. +450 cc) */
+  double ballast_rate;             /* m^3/s at the surface */
+  double ballast_r[3];             /* bladder / tank centre, m */
+  double ballast_water_mass0;      /* water ballast at b = 0, kg (WATER only) */
+
+  /* added mass */
+  plant_added_mass_method_t added_mass_method;
+  double added_mass[6]; /* EXPLICIT: X_udot..N_rdot magnitudes, kg, kg m^2 */
+
+  /* hull hydrodynamics */
+  double cd_axial;     /* axial drag coefficient on the frontal area (eq. 15-16) */
+  double cd_crossflow; /* cross-flow drag coefficient of the hull sections */
+  double c_body_lift;  /* Hoerner body-lift coefficient c_yd (eq. 21-22) */
+  double x_body_lift;  /* x of the body-lift centre, m (eq. 23, x_c) */
+  /* explicit quadratic damping overrides; 0 = computed from the hull */
+  double d_quad[6];    /* |X_uu| unused; Y_vv Z_ww K_pp M_qq N_rr, SI */
+  double d_lin[6];     /* linear damping magnitudes, N s/m, N m s/rad */
+
+  /* wing pair: polar C_L = cl1 a + cl2 a|a|, C_D = cd0 + cd2 a^2,
+   * C_M = cm0 + cm1 a (about r, on area x mean chord) */
+  double wing_area;  /* total planform, m^2 (polar reference area) */
+  double wing_span;  /* tip to tip, m */
+  double wing_sweep; /* rad */
+  double wing_r[3];  /* aerodynamic centre, m */
+  double wing_cl1;   /* per rad; 0 = Helmbold lift slope from span, area, sweep */
+  double wing_cl2;   /* per rad^2 */
+  double wing_cd0, wing_cd2;
+  double wing_cm0, wing_cm1;
+  double wing_stall; /* rad; |alpha| is limited to this in the polar */
+
+  /* rudder */
+  double rudder_area, rudder_span; /* m^2, m */
+  double rudder_r[3];              /* m */
+  double rudder_cl1;               /* per rad; 0 = Helmbold */
+  double rudder_max;               /* rad */
+  double rudder_rate;              /* rad/s */
+  double rudder_stall;             /* rad */
+
+  /* thruster: T = kt n|n|, Q = kq n|n|, first-order rpm lag */
+  double thruster_kt;  /* N / rpm^2 */
+  double thruster_kq;  /* N m / rpm^2 (reaction torque on the hull, roll) */
+  double thruster_tau; /* s */
+  double thruster_max; /* rpm */
+  double thruster_r[3];
+
+  /* seabed contact */
+  double contact_stiffness; /* N/m; 0 = default */
+} plant_params_t;
+
+/* Fills p with neutral defaults (zeros, trim_density 1025, stall 20 deg,
+ * rudder stall 25 deg, cd_crossflow 0.6).  A vehicle file overrides it. */
+void plant_params_default(plant_params_t *p);
+
+/* ---- environment ------------------------------------------------------- */
+typedef struct {
+  double depth;       /* m */
+  double north, east; /* current velocity, m/s */
+} plant_current_point_t;
+
+typedef struct {
+  double density;     /* kg/m^3 */
+  double gravity;     /* m/s^2 */
+  double seabed;      /* seabed depth, m; <= 0 means none */
+  size_t n_current;   /* 0 = still water; else a profile, linear in depth */
+  plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
+} plant_env_t;
+
+/* Still water of the given density, standard gravity, no seabed. */
+void plant_env_default(plant_env_t *e, double density);
+/* Current at a depth, earth frame (north, east), m/s. */
+void plant_env_current(const plant_env_t *e, double depth, double *north, double *east);
+
+/* ---- model (parameters + everything derived from them) ----------------- */
+
+/* Model switches, for analysis and invariants tests. */
+enum {
+  PLANT_OPT_NO_DAMPING = 1u << 0, /* no drag, lift, damping, rudder/wing forces */
+  PLANT_OPT_NO_SURFACE = 1u << 1, /* never leaves the water (no free surface) */
+};
+
+typedef struct {
+  plant_params_t p;
+  plant_env_t env;
+  unsigned options;
+  plant_hull_props_t hull;
+  double V_fix;      /* fixed displaced volume, m^3 */
+  double M_A[6][6];  /* added-mass matrix, positive-definite */
+  /* quadratic damping magnitudes: Y_vv Z_ww K_pp M_qq N_rr (indices 1..5),
+   * plus the coupled cross-flow terms */
+  double d_quad[6];
+  double Y_rr, Z_qq, M_ww, N_vv; /* from the hull cross-flow strip integral */
+  double X_uu;       /* axial drag, N s^2/m^2 (negative) */
+  double body_lift;  /* 1/2 rho d^2 c_yd, N s^2/m^2 */
+  double wing_cl1;   /* resolved lift slope */
+  double rudder_cl1;
+  /* hull strips, for partial submergence at the free surface */
+  double strip_x[PLANT_HULL_STRIPS];  /* body x of the strip centre, m */
+  double strip_r[PLANT_HULL_STRIPS];  /* radius, m */
+  double strip_dx;                    /* m */
+  double r_max;                       /* m */
+} plant_model_t;
+
+/* Derives the model from parameters and environment.  Returns PLANT_OK or
+ * PLANT_EINVAL (m is then unspecified).  No allocation. */
+int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
+               unsigned options);
+
+/* ---- hull -------------------------------------------------------------- */
+/* Radius at xi metres from the nose; 0 outside [0, length]. */
+double plant_hull_radius(const plant_myring_t *h, double xi);
+/* Integrates the profile.  Returns PLANT_EINVAL for a non-physical hull. */
+int plant_hull_properties(const plant_myring_t *h, plant_hull_props_t *out);
+
+/* ---- mass properties (eq. 25-27) ---------------------------------------- */
+typedef struct {
+  double mass;         /* total rigid mass incl. water ballast, kg */
+  double r_G[3];       /* centre of gravity, m */
+  double I_O[3][3];    /* inertia tensor about the body origin, kg m^2 */
+  double volume;       /* displaced volume, m^3 */
+  double r_B[3];       /* centre of buoyancy, m */
+  double weight;       /* N */
+  double buoyancy;     /* N (fully submerged) */
+} plant_mass_props_t;
+
+void plant_mass_properties(const plant_model_t *m, double ballast, double shifter,
+                           plant_mass_props_t *out);
+
+/* ---- state, commands, stepping ----------------------------------------- */
+typedef struct {
+  double t;          /* s */
+  double pos[3];     /* NED position of the body origin, m */
+  double quat[4];    /* body-to-NED attitude, unit quaternion (w, x, y, z) */
+  double nu[6];      /* u v w p q r, body frame, over ground */
+  double ballast;    /* m^3 */
+  double shifter;    /* m */
+  double rudder;     /* rad */
+  double rpm;        /* rpm */
+} plant_state_t;
+
+typedef struct {
+  double ballast; /* m^3 target */
+  double shifter; /* m target */
+  double rudder;  /* rad target */
+  double rpm;     /* rpm target */
+} plant_cmd_t;
+
+/* Sets s to rest at the given depth and attitude with the given actuator
+ * positions (clamped to their ranges). */
+void plant_state_init(const plant_model_t *m, plant_state_t *s, double depth, double roll,
+                      double pitch, double yaw, double ballast, double shifter);
+
+/* Advances s by dt seconds (fixed-step RK4; actuators move at their rates
+ * toward cmd over the step).  Returns PLANT_OK, PLANT_EINVAL for dt <= 0, or
+ * PLANT_ENUMERIC when the result is not finite (s is then unchanged).
+ * No allocation, no I/O. */
+int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt);
+
+/* Generalised forces, body frame, about the origin. */
+typedef struct {
+  double hydrostatic[6];
+  double hydrodynamic[6]; /* drag, lift, damping, wing, rudder */
+  double thruster[6];
+  double contact[6];
+  double total[6];        /* sum of the above (excludes inertial terms) */
+} plant_forces_t;
+
+/* Outputs derived from a state (for sensors, telemetry, analysis). */
+typedef struct {
+  double roll, pitch, yaw;  /* rad, yaw in [0, 2 pi) */
+  double depth;             /* m, of the body origin */
+  double altitude;          /* m above the seabed; < 0 when no seabed */
+  double vel_ned[3];        /* over ground, m/s */
+  double nu_r[6];           /* relative to the water */
+  double speed;             /* |v_r|, m/s */
+  double alpha, beta;       /* angle of attack, sideslip, rad */
+  double path_angle;        /* flight path angle (over ground), rad, < 0 diving */
+  double horizontal_speed;  /* over ground, m/s */
+  double vertical_speed;    /* down positive, m/s */
+  double submerged;         /* submerged fraction of the hull volume, 0..1 */
+  double nu_dot[6];         /* body acceleration over ground */
+  plant_mass_props_t mp;
+  plant_forces_t forces;
+} plant_outputs_t;
+
+void plant_outputs(const plant_model_t *m, const plant_state_t *s, plant_outputs_t *out);
+
+/* Kinetic (rigid body + added mass) plus potential energy, J; potential is 0
+ * with the origin at depth 0. */
+double plant_energy(const plant_model_t *m, const plant_state_t *s);
+
+/* Quaternion <-> Euler (ZYX). */
+void plant_quat_from_euler(double roll, double pitch, double yaw, double q[4]);
+void plant_euler_from_quat(const double q[4], double *roll, double *pitch, double *yaw);
+
+/* ---- steady glide (eq. 3-7) -------------------------------------------- */
+typedef struct {
+  double path_angle;    /* rad, < 0 dive */
+  double alpha;         /* rad */
+  double pitch;         /* rad */
+  double speed;         /* along the path, m/s */
+  double horizontal;    /* m/s */
+  double vertical;      /* down positive, m/s */
+  double net_buoyancy;  /* (W - B)/g, kg; > 0 heavy (dive) */
+  double ballast;       /* m^3 that gives that net buoyancy */
+  double shifter;       /* m that trims the pitch moment */
+  double lift, drag;    /* N */
+  int shifter_in_range; /* 1 when the trim is inside the travel */
+} plant_glide_t;
+
+/* Equilibrium glide at path angle zeta for a given ballast volume (the net
+ * buoyancy follows from the mass properties).  Uses the same force functions
+ * as plant_step.  Returns PLANT_OK, PLANT_EINVAL (zeta of the wrong sign for
+ * the ballast, or |zeta| not in (0, 90 deg)), PLANT_ERANGE (no angle of
+ * attack gives that path angle) or PLANT_ENOCONV. */
+int plant_glide_at_ballast(const plant_model_t *m, double zeta, double ballast,
+                           plant_glide_t *out);
+/* Equilibrium glide at path angle zeta and speed V: solves alpha and the net
+ * buoyancy (and the ballast) needed. */
+int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed,
+                         plant_glide_t *out);
+/* Unit-speed lift, drag (N per (m/s)^2) and pitch moment (N m per (m/s)^2,
+ * about the origin, Munk moment included) at angle of attack alpha in the
+ * vertical plane, rates zero: the model's own force functions, so that the
+ * analysis and the simulation agree. */
+void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
+                              double *moment);
+/* Horizontal distance of one dive from the surface to depth and back, m. */
+double plant_glide_cycle_distance(const plant_glide_t *dive, const plant_glide_t *climb,
+                                  double depth);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,225 @@
+/* Equations of motion (paper eq. 24 in Fossen's matrix form):
+ *   M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r = tau(eta, nu_r)
+ * with M_RB, r_G, r_B from the current actuator positions (eq. 25-27),
+ * quaternion kinematics in NED, fixed-step RK4. */
+#include <math.h>
+#include <string.h>
+
+#include "plant_internal.h"
+
+typedef struct {
+  double pos[3], quat[4], nu[6];
+} xs_t;
+
+typedef struct {
+  const plant_model_t *m;
+  plant_mass_props_t mp;
+  double M_RB[6][6];
+  double L[6][6]; /* Cholesky factor of M_RB + M_A */
+  double rudder, rpm;
+} ctx_t;
+
+static void current_body(const plant_model_t *m, const double R[3][3], double depth,
+                         double vcb[3], double dvcb_dz[3]) {
+  double cn, ce, cn2, ce2;
+  plant_env_current(&m->env, depth, &cn, &ce);
+  plant_env_current(&m->env, depth + 0.01, &cn2, &ce2);
+  double dn = (cn2 - cn) / 0.01, de = (ce2 - ce) / 0.01;
+  for (int i = 0; i < 3; i++) {
+    vcb[i] = R[0][i] * cn + R[1][i] * ce;
+    dvcb_dz[i] = R[0][i] * dn + R[1][i] * de;
+  }
+}
+
+/* Evaluates the state derivative; fills forces and the evaluation record
+ * when asked (outputs). */
+static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *forces,
+                  plant_eval_t *ev_out, double *frac_out) {
+  const plant_model_t *m = c->m;
+  plant_eval_t e;
+  double qn[4], qq = 0.0;
+  for (int i = 0; i < 4; i++) qq += x->quat[i] * x->quat[i];
+  qq = 1.0 / sqrt(qq);
+  for (int i = 0; i < 4; i++) qn[i] = x->quat[i] * qq;
+  la_quat_to_R(qn, e.R);
+  e.depth = x->pos[2];
+  e.mp = &c->mp;
+  e.rudder = c->rudder;
+  e.rpm = c->rpm;
+  double vcb[3], dvcb[3];
+  current_body(m, e.R, e.depth, vcb, dvcb);
+  for (int i = 0; i < 6; i++) {
+    e.nu[i] = x->nu[i];
+    e.nu_r[i] = x->nu[i] - (i < 3 ? vcb[i] : 0.0);
+  }
+  for (int i = 0; i < 3; i++)
+    e.vel_ned[i] = e.R[i][0] * x->nu[0] + e.R[i][1] * x->nu[1] + e.R[i][2] * x->nu[2];
+
+  plant_forces_t f;
+  double frac = plant_force_hydrostatic(m, &e, f.hydrostatic);
+  plant_force_hydrodynamic(m, e.nu_r, c->rudder, f.hydrodynamic);
+  plant_force_thruster(m, c->rpm, f.thruster);
+  plant_force_contact(m, &e, f.contact);
+  for (int i = 0; i < 6; i++)
+    f.total[i] = f.hydrostatic[i] + f.hydrodynamic[i] + f.thruster[i] + f.contact[i];
+
+  double crb[6], ca[6];
+  plant_coriolis(c->M_RB, e.nu, crb);
+  plant_coriolis(m->M_A, e.nu_r, ca);
+  /* nu_c_dot for a current fixed in NED: -w x v_cb + R^T dv_c/dz * z_dot */
+  double ncd[6] = {0, 0, 0, 0, 0, 0}, wxv[3];
+  la_cross(&x->nu[3], vcb, wxv);
+  for (int i = 0; i < 3; i++) ncd[i] = -wxv[i] + dvcb[i] * e.vel_ned[2];
+  double rhs[6];
+  for (int i = 0; i < 6; i++) {
+    double mac = 0.0;
+    for (int j = 0; j < 6; j++) mac += m->M_A[i][j] * ncd[j];
+    rhs[i] = f.total[i] - crb[i] - ca[i] + mac;
+  }
+  la_chol6_solve(c->L, rhs, dx->nu);
+  for (int i = 0; i < 3; i++) dx->pos[i] = e.vel_ned[i];
+  const double *q = x->quat, *w = &x->nu[3];
+  dx->quat[0] = 0.5 * (-q[1] * w[0] - q[2] * w[1] - q[3] * w[2]);
+  dx->quat[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
+  dx->quat[2] = 0.5 * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
+  dx->quat[3] = 0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+  if (forces) *forces = f;
+  if (ev_out) *ev_out = e;
+  if (frac_out) *frac_out = frac;
+}
+
+static int ctx_init(ctx_t *c, const plant_model_t *m, const plant_state_t *s) {
+  c->m = m;
+  c->rudder = s->rudder;
+  c->rpm = s->rpm;
+  plant_mass_properties(m, s->ballast, s->shifter, &c->mp);
+  plant_mrb(&c->mp, c->M_RB);
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) c->L[i][j] = c->M_RB[i][j] + m->M_A[i][j];
+  return la_chol6(c->L);
+}
+
+static double clampd(double x, double lo, double hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* Moves x toward target at rate (0 = at once), within [lo, hi]. */
+static double slew(double x, double target, double rate, double dt, double lo, double hi) {
+  target = clampd(target, lo, hi);
+  if (!(rate > 0.0)) return target;
+  double step = rate * dt, d = target - x;
+  if (d > step) d = step;
+  if (d < -step) d = -step;
+  return clampd(x + d, lo, hi);
+}
+
+static void axpy(xs_t *out, const xs_t *x, double h, const xs_t *d) {
+  for (int i = 0; i < 3; i++) out->pos[i] = x->pos[i] + h * d->pos[i];
+  for (int i = 0; i < 4; i++) out->quat[i] = x->quat[i] + h * d->quat[i];
+  for (int i = 0; i < 6; i++) out->nu[i] = x->nu[i] + h * d->nu[i];
+}
+
+int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt) {
+  if (!(dt > 0.0) || !isfinite(dt)) return PLANT_EINVAL;
+  const plant_params_t *p = &m->p;
+  plant_state_t n = *s;
+  n.ballast = slew(s->ballast, cmd->ballast, p->ballast_rate, dt, p->ballast_min, p->ballast_max);
+  n.shifter = slew(s->shifter, cmd->shifter, p->shifter_rate, dt, p->shifter_min, p->shifter_max);
+  n.rudder = slew(s->rudder, cmd->rudder, p->rudder_rate, dt, -p->rudder_max, p->rudder_max);
+  double rpm_t = clampd(cmd->rpm, -p->thruster_max, p->thruster_max);
+  n.rpm = rpm_t + (s->rpm - rpm_t) * exp(-dt / p->thruster_tau);
+
+  ctx_t c;
+  if (ctx_init(&c, m, &n) != 0) return PLANT_ENUMERIC;
+  xs_t x, k1, k2, k3, k4, t;
+  memcpy(x.pos, s->pos, sizeof x.pos);
+  memcpy(x.quat, s->quat, sizeof x.quat);
+  memcpy(x.nu, s->nu, sizeof x.nu);
+  deriv(&c, &x, &k1, NULL, NULL, NULL);
+  axpy(&t, &x, 0.5 * dt, &k1);
+  deriv(&c, &t, &k2, NULL, NULL, NULL);
+  axpy(&t, &x, 0.5 * dt, &k2);
+  deriv(&c, &t, &k3, NULL, NULL, NULL);
+  axpy(&t, &x, dt, &k3);
+  deriv(&c, &t, &k4, NULL, NULL, NULL);
+  double h6 = dt / 6.0;
+  for (int i = 0; i < 3; i++)
+    n.pos[i] = x.pos[i] + h6 * (k1.pos[i] + 2 * k2.pos[i] + 2 * k3.pos[i] + k4.pos[i]);
+  double qq = 0.0;
+  for (int i = 0; i < 4; i++) {
+    n.quat[i] = x.quat[i] + h6 * (k1.quat[i] + 2 * k2.quat[i] + 2 * k3.quat[i] + k4.quat[i]);
+    qq += n.quat[i] * n.quat[i];
+  }
+  qq = 1.0 / sqrt(qq);
+  for (int i = 0; i < 4; i++) n.quat[i] *= qq;
+  for (int i = 0; i < 6; i++)
+    n.nu[i] = x.nu[i] + h6 * (k1.nu[i] + 2 * k2.nu[i] + 2 * k3.nu[i] + k4.nu[i]);
+  for (int i = 0; i < 3; i++)
+    if (!isfinite(n.pos[i])) return PLANT_ENUMERIC;
+  for (int i = 0; i < 6; i++)
+    if (!isfinite(n.nu[i])) return PLANT_ENUMERIC;
+  if (!isfinite(qq)) return PLANT_ENUMERIC;
+  n.t = s->t + dt;
+  *s = n;
+  return PLANT_OK;
+}
+
+void plant_state_init(const plant_model_t *m, plant_state_t *s, double depth, double roll,
+                      double pitch, double yaw, double ballast, double shifter) {
+  memset(s, 0, sizeof *s);
+  s->pos[2] = depth;
+  plant_quat_from_euler(roll, pitch, yaw, s->quat);
+  s->ballast = clampd(ballast, m->p.ballast_min, m->p.ballast_max);
+  s->shifter = clampd(shifter, m->p.shifter_min, m->p.shifter_max);
+}
+
+void plant_outputs(const plant_model_t *m, const plant_state_t *s, plant_outputs_t *o) {
+  memset(o, 0, sizeof *o);
+  ctx_t c;
+  xs_t x, d;
+  memcpy(x.pos, s->pos, sizeof x.pos);
+  memcpy(x.quat, s->quat, sizeof x.quat);
+  memcpy(x.nu, s->nu, sizeof x.nu);
+  plant_eval_t e;
+  double frac = 1.0;
+  if (ctx_init(&c, m, s) == 0) {
+    deriv(&c, &x, &d, &o->forces, &e, &frac);
+    memcpy(o->nu_dot, d.nu, sizeof o->nu_dot);
+  } else {
+    la_quat_to_R(s->quat, e.R);
+    memcpy(e.nu_r, s->nu, sizeof e.nu_r);
+    for (int i = 0; i < 3; i++)
+      e.vel_ned[i] = e.R[i][0] * s->nu[0] + e.R[i][1] * s->nu[1] + e.R[i][2] * s->nu[2];
+  }
+  o->mp = c.mp;
+  o->submerged = frac;
+  plant_euler_from_quat(s->quat, &o->roll, &o->pitch, &o->yaw);
+  o->depth = s->pos[2];
+  o->altitude = m->env.seabed > 0.0 ? m->env.seabed - s->pos[2] : -1.0;
+  memcpy(o->vel_ned, e.vel_ned, sizeof o->vel_ned);
+  memcpy(o->nu_r, e.nu_r, sizeof o->nu_r);
+  const double *v = e.nu_r;
+  o->speed = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  o->alpha = atan2(v[2], v[0]);
+  o->beta = o->speed > 1e-9 ? asin(v[1] / o->speed) : 0.0;
+  o->horizontal_speed = hypot(e.vel_ned[0], e.vel_ned[1]);
+  o->vertical_speed = e.vel_ned[2];
+  o->path_angle = atan2(-e.vel_ned[2], o->horizontal_speed);
+}
+
+double plant_energy(const plant_model_t *m, const plant_state_t *s) {
+  plant_mass_props_t mp;
+  double M[6][6], R[3][3];
+  plant_mass_properties(m, s->ballast, s->shifter, &mp);
+  plant_mrb(&mp, M);
+  la_quat_to_R(s->quat, R);
+  double vcb[3], dv[3], nur[6];
+  current_body(m, R, s->pos[2], vcb, dv);
+  for (int i = 0; i < 6; i++) nur[i] = s->nu[i] - (i < 3 ? vcb[i] : 0.0);
+  double ke = 0.0;
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) ke += 0.5 * (s->nu[i] * M[i][j] * s->nu[j] + nur[i] * m->M_A[i][j] * nur[j]);
+  double zg = s->pos[2] + R[2][0] * mp.r_G[0] + R[2][1] * mp.r_G[1] + R[2][2] * mp.r_G[2];
+  double zb = s->pos[2] + R[2][0] * mp.r_B[0] + R[2][1] * mp.r_B[1] + R[2][2] * mp.r_B[2];
+  return ke - mp.weight * zg + mp.buoyancy * zb;
+}

@@ -1,0 +1,198 @@
+/* External forces: hydrostatics (eq. 11-14), hull drag and damping
+ * (eq. 15-16), body lift (eq. 21-23), wing polar, rudder, thruster (eq. 19),
+ * seabed contact.  All in body axes about the body origin. */
+#include <math.h>
+#include <string.h>
+
+#include "plant_internal.h"
+
+double plant_helmbold(double ar, double sweep) {
+  /* a = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 L) + 4)) */
+  double t = tan(sweep);
+  return 2.0 * PLANT_PI * ar / (2.0 + sqrt(ar * ar * (1.0 + t * t) + 4.0));
+}
+
+static void add_force_at(double tau[6], const double r[3], const double f[3]) {
+  double mo[3];
+  la_cross(r, f, mo);
+  for (int i = 0; i < 3; i++) {
+    tau[i] += f[i];
+    tau[3 + i] += mo[i];
+  }
+}
+
+double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, double tau[6]) {
+  const plant_mass_props_t *mp = e->mp;
+  /* gravity direction in body axes: R^T e_z */
+  double gb[3] = {e->R[2][0], e->R[2][1], e->R[2][2]};
+  double B = mp->buoyancy, rB[3] = {mp->r_B[0], mp->r_B[1], mp->r_B[2]};
+  double frac = 1.0;
+  double half = 0.5 * m->hull.length;
+  double top = e->depth - fabs(e->R[2][0]) * half - m->r_max;
+  if (!(m->options & PLANT_OPT_NO_SURFACE) && top < 0.0) {
+    /* Partial submergence: integrate circular sections of the hull below
+     * the free surface (roll's effect on the section is neglected). */
+    double vs = 0.0, ms[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
+      double r = m->strip_r[i], x = m->strip_x[i];
+      double h = e->depth + e->R[2][0] * x; /* depth of the section centre */
+      double area, dz;
+      if (h >= r) {
+        area = PLANT_PI * r * r;
+        dz = 0.0;
+      } else if (h <= -r) {
+        continue;
+      } else {
+        double k = r * r - h * h;
+        double cap = r * r * acos(h / r) - h * sqrt(k);
+        area = PLANT_PI * r * r - cap;
+        if (area <= 1e-12) continue;
+        dz = (2.0 / 3.0) * k * sqrt(k) / area; /* centroid below the centre */
+      }
+      double v = area * m->strip_dx;
+      vs += v;
+      ms[0] += v * (x + gb[0] * dz);
+      ms[1] += v * (gb[1] * dz);
+      ms[2] += v * (gb[2] * dz);
+    }
+    frac = vs / m->hull.volume;
+    if (frac > 1.0) frac = 1.0;
+    double rho_g = m->env.density * m->env.gravity;
+    double Bfix = rho_g * m->V_fix * frac;
+    double Bvar = (m->p.ballast_kind == PLANT_BALLAST_BLADDER) ? rho_g * e->mp->volume * frac - Bfix
+                                                              : 0.0;
+    B = Bfix + Bvar;
+    for (int i = 0; i < 3; i++) {
+      double rfix = vs > 0.0 ? ms[i] / vs : 0.0;
+      rB[i] = B > 0.0 ? (Bfix * rfix + Bvar * m->p.ballast_r[i]) / B : 0.0;
+    }
+  }
+  double fG[3], fB[3];
+  for (int i = 0; i < 3; i++) {
+    fG[i] = mp->weight * gb[i];
+    fB[i] = -B * gb[i];
+  }
+  memset(tau, 0, sizeof(double) * 6);
+  add_force_at(tau, mp->r_G, fG);
+  add_force_at(tau, rB, fB);
+  return frac;
+}
+
+/* Lift, drag and moment coefficients of a lifting surface at angle alpha
+ * (any value in (-pi, pi]): the polar up to the stall angle, a flat plate
+ * beyond it, continuous at the stall angle. */
+static void polar(double alpha, double cl1, double cl2, double cd0, double cd2, double cm0,
+                  double cm1, double stall, double *cl, double *cd, double *cm) {
+  double a = fabs(alpha), sg = alpha < 0.0 ? -1.0 : 1.0;
+  if (a <= stall) {
+    *cl = cl1 * alpha + cl2 * alpha * a;
+    *cd = cd0 + cd2 * alpha * alpha;
+    *cm = cm0 + cm1 * alpha;
+    return;
+  }
+  double cls = cl1 * stall + cl2 * stall * stall, cds = cd0 + cd2 * stall * stall;
+  double ss = sin(stall), s = sin(a);
+  *cl = sg * cls * sin(2.0 * a) / sin(2.0 * stall);
+  double f = (s * s - ss * ss) / (1.0 - ss * ss);
+  if (f < 0.0) f = 0.0;
+  *cd = cds + (1.2 - cds) * f;
+  *cm = (cm0 + sg * cm1 * stall) * cos(a) / cos(stall);
+}
+
+static void wing_forces(const plant_model_t *m, const double nu_r[6], double tau[6]) {
+  const plant_params_t *p = &m->p;
+  if (!(p->wing_area > 0.0)) return;
+  double chord = p->wing_area / p->wing_span;
+  double yc = 0.25 * p->wing_span;
+  for (int side = -1; side <= 1; side += 2) {
+    double rp[3] = {p->wing_r[0], p->wing_r[1] + side * yc, p->wing_r[2]};
+    double wr[3];
+    la_cross(&nu_r[3], rp, wr);
+    double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2];
+    double V2 = ul * ul + wl * wl;
+    if (V2 < 1e-12) continue;
+    double V = sqrt(V2), alpha = atan2(wl, ul), cl, cd, cm;
+    polar(alpha, m->wing_cl1, p->wing_cl2, p->wing_cd0, p->wing_cd2, p->wing_cm0, p->wing_cm1,
+          p->wing_stall, &cl, &cd, &cm);
+    double qs = 0.5 * m->env.density * 0.5 * p->wing_area * V2;
+    double L = qs * cl, D = qs * cd, sa = wl / V, ca = ul / V;
+    double f[3] = {L * sa - D * ca, 0.0, -L * ca - D * sa};
+    add_force_at(tau, rp, f);
+    tau[4] += qs * chord * cm;
+  }
+}
+
+static void rudder_forces(const plant_model_t *m, const double nu_r[6], double delta,
+                          double tau[6]) {
+  const plant_params_t *p = &m->p;
+  if (!(p->rudder_area > 0.0)) return;
+  double wr[3];
+  la_cross(&nu_r[3], p->rudder_r, wr);
+  double ul = nu_r[0] + wr[0], vl = nu_r[1] + wr[1];
+  double V2 = ul * ul + vl * vl;
+  if (V2 < 1e-12) return;
+  double V = sqrt(V2), beta = atan2(vl, ul);
+  double a = beta + delta;
+  if (a > PLANT_PI) a -= 2.0 * PLANT_PI;
+  if (a < -PLANT_PI) a += 2.0 * PLANT_PI;
+  /* induced drag with the hull as reflection plane (effective AR doubled) */
+  double ar = 2.0 * p->rudder_span * p->rudder_span / p->rudder_area;
+  double cl, cd, cm;
+  polar(a, m->rudder_cl1, 0.0, 0.0, m->rudder_cl1 * m->rudder_cl1 / (PLANT_PI * 0.9 * ar), 0.0,
+        0.0, p->rudder_stall, &cl, &cd, &cm);
+  double qs = 0.5 * m->env.density * p->rudder_area * V2;
+  double L = qs * cl, D = qs * cd, sb = vl / V, cb = ul / V;
+  /* positive attack angle pushes the fin to port (-y) */
+  double f[3] = {L * sb - D * cb, -L * cb - D * sb, 0.0};
+  add_force_at(tau, p->rudder_r, f);
+}
+
+void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], double rudder,
+                              double tau[6]) {
+  memset(tau, 0, sizeof(double) * 6);
+  if (m->options & PLANT_OPT_NO_DAMPING) return;
+  const plant_params_t *p = &m->p;
+  double u = nu_r[0], v = nu_r[1], w = nu_r[2], pp = nu_r[3], q = nu_r[4], r = nu_r[5];
+  const double *dq = m->d_quad;
+  /* axial drag (eq. 15-16) */
+  tau[0] += m->X_uu * u * fabs(u);
+  /* hull cross-flow drag, strip integrals (quadratic damping) */
+  tau[1] += -dq[1] * v * fabs(v) + m->Y_rr * r * fabs(r);
+  tau[2] += -dq[2] * w * fabs(w) + m->Z_qq * q * fabs(q);
+  tau[3] += -dq[3] * pp * fabs(pp);
+  tau[4] += -dq[4] * q * fabs(q) + m->M_ww * w * fabs(w);
+  tau[5] += -dq[5] * r * fabs(r) + m->N_vv * v * fabs(v);
+  for (int i = 0; i < 6; i++) tau[i] -= p->d_lin[i] * nu_r[i];
+  /* body lift (eq. 21-23): Y_uvl = Z_uwl = -1/2 rho d^2 c_yd, acting at x_c */
+  double Yb = -m->body_lift * u * v, Zb = -m->body_lift * u * w;
+  tau[1] += Yb;
+  tau[2] += Zb;
+  tau[4] += -p->x_body_lift * Zb;
+  tau[5] += p->x_body_lift * Yb;
+  wing_forces(m, nu_r, tau);
+  rudder_forces(m, nu_r, rudder, tau);
+}
+
+void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]) {
+  memset(tau, 0, sizeof(double) * 6);
+  double n2 = rpm * fabs(rpm);
+  double f[3] = {m->p.thruster_kt * n2, 0.0, 0.0};
+  add_force_at(tau, m->p.thruster_r, f);
+  tau[3] -= m->p.thruster_kq * n2; /* reaction torque of the propeller */
+}
+
+void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]) {
+  memset(tau, 0, sizeof(double) * 6);
+  if (!(m->env.seabed > 0.0)) return;
+  double pen = e->depth + m->r_max - m->env.seabed;
+  if (pen <= 0.0) return;
+  double k = m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : 2.0e4;
+  double c = 2.0 * sqrt(k * e->mp->mass);
+  double fz = -k * pen - c * e->vel_ned[2];
+  if (fz > 0.0) fz = 0.0; /* the seabed pushes, never pulls */
+  double fe[3] = {-c * e->vel_ned[0], -c * e->vel_ned[1], fz};
+  double fb[3];
+  for (int i = 0; i < 3; i++) fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
+  static const double origin[3] = {0.0, 0.0, 0.0};
+  add_force_at(tau, origin, fb);
+}

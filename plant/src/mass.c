@@ -1,0 +1,87 @@
+/* Mass properties as they change with the shifter and the buoyancy engine
+ * (paper eq. 25-27), the rigid-body mass matrix and the Coriolis products. */
+#include <string.h>
+
+#include "plant_internal.h"
+
+static void add_elem(double mass, const double r[3], const double inertia[3], double *m,
+                     double mr[3], double I[3][3]) {
+  *m += mass;
+  double rr = la_dot3(r, r);
+  for (int i = 0; i < 3; i++) {
+    mr[i] += mass * r[i];
+    I[i][i] += inertia[i];
+    /* parallel axes: I - m S(r) S(r) = I + m (|r|^2 E - r r^T)  (eq. 26) */
+    for (int j = 0; j < 3; j++) I[i][j] += mass * ((i == j ? rr : 0.0) - r[i] * r[j]);
+  }
+}
+
+void plant_mass_properties(const plant_model_t *m, double ballast, double shifter,
+                           plant_mass_props_t *out) {
+  const plant_params_t *p = &m->p;
+  static const double zero3[3] = {0.0, 0.0, 0.0};
+  double mass = 0.0, mr[3] = {0.0, 0.0, 0.0};
+  memset(out, 0, sizeof *out);
+  add_elem(p->fixed.mass, p->fixed.r, p->fixed.inertia, &mass, mr, out->I_O);
+  double rm[3] = {p->moving.r[0] + shifter, p->moving.r[1], p->moving.r[2]};
+  add_elem(p->moving.mass, rm, p->moving.inertia, &mass, mr, out->I_O);
+  double vol = m->V_fix;
+  double vr[3] = {0.0, 0.0, 0.0};
+  if (p->ballast_kind == PLANT_BALLAST_WATER) {
+    /* b > 0 pumps water out: the vehicle gets lighter. */
+    double mb = p->ballast_water_mass0 - m->env.density * ballast;
+    if (mb < 0.0) mb = 0.0;
+    add_elem(mb, p->ballast_r, zero3, &mass, mr, out->I_O);
+  } else {
+    /* eq. 27: r_B = (V_var r_var + V_fix r_fix) / V_t with r_fix = 0. */
+    vol += ballast;
+    for (int i = 0; i < 3; i++) vr[i] = ballast * p->ballast_r[i];
+  }
+  out->mass = mass;
+  out->volume = vol;
+  for (int i = 0; i < 3; i++) {
+    /* eq. 25 with the total mass as divisor (the paper prints m_s). */
+    out->r_G[i] = mr[i] / mass;
+    out->r_B[i] = vr[i] / vol;
+  }
+  out->weight = mass * m->env.gravity;
+  out->buoyancy = m->env.density * m->env.gravity * vol;
+}
+
+void plant_mrb(const plant_mass_props_t *mp, double M[6][6]) {
+  double m = mp->mass;
+  const double *r = mp->r_G;
+  memset(M, 0, sizeof(double) * 36);
+  for (int i = 0; i < 3; i++) {
+    M[i][i] = m;
+    for (int j = 0; j < 3; j++) M[3 + i][3 + j] = mp->I_O[i][j];
+  }
+  /* M12 = -m S(r_G), M21 = m S(r_G) */
+  double S[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      M[i][3 + j] = -m * S[i][j];
+      M[3 + i][j] = m * S[i][j];
+    }
+}
+
+void plant_coriolis(const double M[6][6], const double nu[6], double out[6]) {
+  /* a = M11 v + M12 w, b = M21 v + M22 w;  C nu = [w x a; v x a + w x b] */
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++) {
+    a[i] = 0.0;
+    b[i] = 0.0;
+    for (int j = 0; j < 6; j++) {
+      a[i] += M[i][j] * nu[j];
+      b[i] += M[3 + i][j] * nu[j];
+    }
+  }
+  double t1[3], t2[3], t3[3];
+  la_cross(&nu[3], a, t1);
+  la_cross(&nu[0], a, t2);
+  la_cross(&nu[3], b, t3);
+  for (int i = 0; i < 3; i++) {
+    out[i] = t1[i];
+    out[3 + i] = t2[i] + t3[i];
+  }
+}

@@ -1,0 +1,201 @@
+/* Parameters, environment and the quantities derived from them at
+ * initialisation: displacement, added mass (strip theory), damping
+ * integrals, lift slopes. */
+#include <math.h>
+#include <string.h>
+
+#include "plant_internal.h"
+
+const char *plant_strerror(int err) {
+  switch (err) {
+  case PLANT_OK: return "ok";
+  case PLANT_EINVAL: return "parameter out of its physical range";
+  case PLANT_ENOCONV: return "solver did not converge";
+  case PLANT_ERANGE: return "condition cannot be reached";
+  case PLANT_ENUMERIC: return "state became non-finite";
+  default: return "unknown plant error";
+  }
+}
+
+void plant_params_default(plant_params_t *p) {
+  memset(p, 0, sizeof *p);
+  p->trim_density = 1025.0;
+  p->wing_stall = 20.0 * PLANT_PI / 180.0;
+  p->rudder_stall = 25.0 * PLANT_PI / 180.0;
+  p->cd_crossflow = 0.6;
+  p->thruster_tau = 0.5;
+}
+
+void plant_env_default(plant_env_t *e, double density) {
+  memset(e, 0, sizeof *e);
+  e->density = density;
+  e->gravity = PLANT_G;
+  e->seabed = 0.0;
+}
+
+void plant_env_current(const plant_env_t *e, double depth, double *north, double *east) {
+  size_t n = e->n_current;
+  if (n == 0) {
+    *north = 0.0;
+    *east = 0.0;
+    return;
+  }
+  const plant_current_point_t *c = e->current;
+  if (n == 1 || depth <= c[0].depth) {
+    *north = c[0].north;
+    *east = c[0].east;
+    return;
+  }
+  for (size_t i = 1; i < n; i++) {
+    if (depth <= c[i].depth) {
+      double t = (depth - c[i - 1].depth) / (c[i].depth - c[i - 1].depth);
+      *north = c[i - 1].north + t * (c[i].north - c[i - 1].north);
+      *east = c[i - 1].east + t * (c[i].east - c[i - 1].east);
+      return;
+    }
+  }
+  *north = c[n - 1].north;
+  *east = c[n - 1].east;
+}
+
+static int finite_nonneg(double x) {
+  return isfinite(x) && x >= 0.0;
+}
+
+static int check_params(const plant_params_t *p, const plant_env_t *env) {
+  if (!(env->density > 500.0 && env->density < 2000.0) || !(env->gravity > 0.0)) return 0;
+  for (size_t i = 1; i < env->n_current; i++)
+    if (!(env->current[i].depth > env->current[i - 1].depth)) return 0;
+  if (env->n_current > PLANT_MAX_CURRENT_POINTS) return 0;
+  if (!(p->fixed.mass > 0.0) || !finite_nonneg(p->moving.mass)) return 0;
+  for (int i = 0; i < 3; i++)
+    if (!finite_nonneg(p->fixed.inertia[i]) || !finite_nonneg(p->moving.inertia[i])) return 0;
+  if (p->shifter_min > p->shifter_max || p->ballast_min > p->ballast_max) return 0;
+  if (!finite_nonneg(p->shifter_rate) || !finite_nonneg(p->ballast_rate) ||
+      !finite_nonneg(p->rudder_rate) || !finite_nonneg(p->rudder_max))
+    return 0;
+  if (!finite_nonneg(p->cd_axial) || !finite_nonneg(p->cd_crossflow) ||
+      !finite_nonneg(p->c_body_lift))
+    return 0;
+  if (p->wing_area > 0.0 && !(p->wing_span > 0.0)) return 0;
+  if (p->rudder_area > 0.0 && !(p->rudder_span > 0.0)) return 0;
+  if (!(p->wing_stall > 0.0 && p->wing_stall < 0.5 * PLANT_PI)) return 0;
+  if (!(p->rudder_stall > 0.0 && p->rudder_stall < 0.5 * PLANT_PI)) return 0;
+  if (!(p->thruster_tau > 0.0) || !finite_nonneg(p->thruster_max) || !finite_nonneg(p->thruster_kt))
+    return 0;
+  if (!finite_nonneg(p->displaced_volume)) return 0;
+  return 1;
+}
+
+/* Added-mass matrix: strip theory over the hull for sway, heave, pitch and
+ * yaw (per unit length rho pi r^2, Newman 1977; as Prestero 2001 for
+ * REMUS), Lamb's k1 of the prolate spheroid of the same length and
+ * diameter for surge (Blevins), flat plates for the wing (heave, roll) and
+ * the rudder (sway, yaw). */
+static void added_mass_strip(plant_model_t *m) {
+  const plant_params_t *p = &m->p;
+  double rho = m->env.density;
+  double (*A)[6] = m->M_A;
+  memset(A, 0, sizeof m->M_A);
+  const int n = 2000;
+  double l = m->hull.length, dx = l / n, i0 = 0, i1 = 0, i2 = 0;
+  for (int i = 0; i < n; i++) {
+    double xi = (i + 0.5) * dx;
+    double r = plant_hull_radius(&p->hull, xi);
+    double x = m->hull.x_cb - xi;
+    double ma = rho * PLANT_PI * r * r * dx;
+    i0 += ma;
+    i1 += ma * x;
+    i2 += ma * x * x;
+  }
+  double as = 0.5 * l, bs = 0.5 * p->hull.d;
+  double e = sqrt(1.0 - (bs / as) * (bs / as));
+  double a0 = 2.0 * (1.0 - e * e) / (e * e * e) * (0.5 * log((1.0 + e) / (1.0 - e)) - e);
+  double k1 = a0 / (2.0 - a0);
+  A[0][0] = k1 * rho * (4.0 / 3.0) * PLANT_PI * as * bs * bs;
+  A[1][1] = A[2][2] = i0;
+  A[4][4] = A[5][5] = i2;
+  A[1][5] = A[5][1] = i1;
+  A[2][4] = A[4][2] = -i1;
+  if (p->wing_area > 0.0) {
+    double c = p->wing_area / p->wing_span, s = p->wing_span;
+    double mw = rho * PLANT_PI * 0.25 * c * c * s, x = p->wing_r[0];
+    A[2][2] += mw;
+    A[2][4] -= x * mw;
+    A[4][2] -= x * mw;
+    A[4][4] += x * x * mw;
+    A[3][3] += rho * PLANT_PI * 0.25 * c * c * s * s * s / 12.0;
+  }
+  if (p->rudder_area > 0.0) {
+    double c = p->rudder_area / p->rudder_span, s = p->rudder_span;
+    double mr = rho * PLANT_PI * 0.25 * c * c * s, x = p->rudder_r[0];
+    A[1][1] += mr;
+    A[1][5] += x * mr;
+    A[5][1] += x * mr;
+    A[5][5] += x * x * mr;
+    A[3][3] += rho * PLANT_PI * 0.25 * c * c * s * s * s / 3.0;
+  }
+}
+
+int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
+               unsigned options) {
+  if (!check_params(p, env)) return PLANT_EINVAL;
+  memset(m, 0, sizeof *m);
+  m->p = *p;
+  m->env = *env;
+  m->options = options;
+  if (plant_hull_properties(&p->hull, &m->hull) != PLANT_OK) return PLANT_EINVAL;
+  m->V_fix = p->displaced_volume > 0.0 ? p->displaced_volume : m->hull.volume;
+  double rho = env->density;
+
+  if (p->added_mass_method == PLANT_ADDED_MASS_EXPLICIT) {
+    for (int i = 0; i < 6; i++) {
+      if (!finite_nonneg(p->added_mass[i])) return PLANT_EINVAL;
+      m->M_A[i][i] = p->added_mass[i];
+    }
+  } else {
+    added_mass_strip(m);
+  }
+
+  /* hull strips (free surface) and cross-flow integrals (Prestero 2001) */
+  double l = m->hull.length;
+  m->strip_dx = l / PLANT_HULL_STRIPS;
+  double s0 = 0, s1 = 0, s1a = 0, s3a = 0;
+  for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
+    double xi = (i + 0.5) * m->strip_dx;
+    double r = plant_hull_radius(&p->hull, xi), x = m->hull.x_cb - xi;
+    m->strip_x[i] = x;
+    m->strip_r[i] = r;
+    if (r > m->r_max) m->r_max = r;
+    double a = 2.0 * r * m->strip_dx;
+    s0 += a;
+    s1 += a * x;
+    s1a += a * x * fabs(x);
+    s3a += a * fabs(x) * x * x;
+  }
+  double k = 0.5 * rho * p->cd_crossflow;
+  double yv = k * s0, nr = k * s3a;
+  m->Y_rr = -k * s1a;
+  m->N_vv = -k * s1;
+  m->Z_qq = k * s1a;
+  m->M_ww = k * s1;
+  double kp = 0.0;
+  if (p->wing_area > 0.0) {
+    /* flat-plate cross-flow of the wings in roll: int c |y|^3 dy */
+    double c = p->wing_area / p->wing_span, hs = 0.5 * p->wing_span;
+    kp = 0.5 * rho * 1.2 * c * hs * hs * hs * hs * 0.5;
+  }
+  double dq_default[6] = {0.0, yv, yv, kp, nr, nr};
+  for (int i = 0; i < 6; i++) m->d_quad[i] = p->d_quad[i] > 0.0 ? p->d_quad[i] : dq_default[i];
+  m->X_uu = -0.5 * rho * p->cd_axial * m->hull.frontal_area;
+  m->body_lift = 0.5 * rho * p->hull.d * p->hull.d * p->c_body_lift;
+  if (p->wing_area > 0.0)
+    m->wing_cl1 = p->wing_cl1 != 0.0
+                      ? p->wing_cl1
+                      : plant_helmbold(p->wing_span * p->wing_span / p->wing_area, p->wing_sweep);
+  if (p->rudder_area > 0.0)
+    m->rudder_cl1 = p->rudder_cl1 != 0.0
+                        ? p->rudder_cl1
+                        : plant_helmbold(2.0 * p->rudder_span * p->rudder_span / p->rudder_area, 0.0);
+  return PLANT_OK;
+}

@@ -1,0 +1,49 @@
+/* Private helpers of libhug_plant. */
+#ifndef HUG_PLANT_INTERNAL_H
+#define HUG_PLANT_INTERNAL_H
+
+#include "hug/plant.h"
+
+#define PLANT_PI 3.14159265358979323846
+
+/* ---- small dense linear algebra (linalg.c) ---- */
+void la_cross(const double a[3], const double b[3], double out[3]);
+double la_dot3(const double a[3], const double b[3]);
+/* Body-to-NED rotation matrix of a unit quaternion (w, x, y, z). */
+void la_quat_to_R(const double q[4], double R[3][3]);
+/* Cholesky factor of a symmetric positive-definite 6x6 matrix, in place
+ * (lower triangle).  Returns 0 or -1 when A is not positive-definite. */
+int la_chol6(double A[6][6]);
+/* Solves L L^T x = b with the factor from la_chol6. */
+void la_chol6_solve(const double L[6][6], const double b[6], double x[6]);
+
+/* ---- mass (mass.c) ---- */
+/* Rigid-body mass matrix about the body origin (Fossen 2011, eq. 3.44). */
+void plant_mrb(const plant_mass_props_t *mp, double M[6][6]);
+/* Fossen's Coriolis-centripetal product C(M, nu) nu for a symmetric 6x6
+ * M (Kirchhoff form; nu^T C nu = 0). */
+void plant_coriolis(const double M[6][6], const double nu[6], double out[6]);
+
+/* ---- forces (forces.c) ---- */
+typedef struct {
+  double R[3][3];      /* body to NED */
+  double depth;        /* of the origin */
+  const plant_mass_props_t *mp;
+  double rudder, rpm;  /* actuator positions */
+  double nu[6];        /* over ground */
+  double nu_r[6];      /* relative to the water */
+  double vel_ned[3];
+} plant_eval_t;
+
+/* Hydrostatics with partial submergence at the free surface; returns the
+ * submerged fraction of the displacement. */
+double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, double tau[6]);
+/* Drag, lift, damping, wing and rudder forces from nu_r. */
+void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], double rudder,
+                              double tau[6]);
+void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]);
+void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]);
+/* Helmbold lift slope of a swept finite wing, per rad. */
+double plant_helmbold(double aspect_ratio, double sweep);
+
+#endif

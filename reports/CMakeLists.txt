@@ -1,0 +1,1 @@
+# reports: see the issues that build this module.
