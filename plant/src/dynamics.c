@@ -19,7 +19,7 @@ typedef struct {
   double rudder, rpm;
 } ctx_t;
 
-static void current_body(const plant_model_t *m, const double R[3][3], double depth,
+static void current_body(const plant_model_t *m, double R[3][3], double depth,
                          double vcb[3], double dvcb_dz[3]) {
   double cn, ce, cn2, ce2;
   plant_env_current(&m->env, depth, &cn, &ce);

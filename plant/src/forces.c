@@ -26,7 +26,7 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   /* gravity direction in body axes: R^T e_z */
   double gb[3] = {e->R[2][0], e->R[2][1], e->R[2][2]};
   double B = mp->buoyancy, rB[3] = {mp->r_B[0], mp->r_B[1], mp->r_B[2]};
-  double frac = 1.0;
+  double frac = 1.0, awp = 0.0, awp2 = 0.0;
   double half = 0.5 * m->hull.length;
   double top = e->depth - fabs(e->R[2][0]) * half - m->r_max;
   if (!(m->options & PLANT_OPT_NO_SURFACE) && top < 0.0) {
@@ -44,6 +44,9 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
         continue;
       } else {
         double k = r * r - h * h;
+        double wl = 2.0 * sqrt(k) * m->strip_dx; /* waterplane of the strip */
+        awp += wl;
+        awp2 += wl * x * x;
         double cap = r * r * acos(h / r) - h * sqrt(k);
         area = PLANT_PI * r * r - cap;
         if (area <= 1e-12) continue;
@@ -75,6 +78,16 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   memset(tau, 0, sizeof(double) * 6);
   add_force_at(tau, mp->r_G, fG);
   add_force_at(tau, rB, fB);
+  if (frac < 1.0 && !(m->options & PLANT_OPT_NO_DAMPING)) {
+    /* Wave radiation damping of heave and pitch while the hull pierces
+     * the surface: a fraction of critical damping of the waterplane
+     * stiffness (the strip model has no free-surface waves of its own). */
+    double rho_g = m->env.density * m->env.gravity;
+    double ch = 2.0 * PLANT_SURFACE_DAMPING * sqrt(rho_g * awp * (mp->mass + m->M_A[2][2]));
+    double cq = 2.0 * PLANT_SURFACE_DAMPING * sqrt(rho_g * awp2 * (mp->I_O[1][1] + m->M_A[4][4]));
+    tau[2] -= ch * e->nu_r[2];
+    tau[4] -= cq * e->nu_r[4];
+  }
   return frac;
 }
 

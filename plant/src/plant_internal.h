@@ -5,6 +5,8 @@
 #include "hug/plant.h"
 
 #define PLANT_PI 3.14159265358979323846
+/* fraction of critical damping of heave and pitch at the free surface */
+#define PLANT_SURFACE_DAMPING 0.3
 
 /* ---- small dense linear algebra (linalg.c) ---- */
 void la_cross(const double a[3], const double b[3], double out[3]);
@@ -43,7 +45,5 @@ void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], doub
                               double tau[6]);
 void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]);
 void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]);
-/* Helmbold lift slope of a swept finite wing, per rad. */
-double plant_helmbold(double aspect_ratio, double sweep);
 
 #endif

@@ -209,6 +209,10 @@ typedef struct {
 int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
                unsigned options);
 
+/* Lift slope of a swept finite wing (Helmbold), per rad:
+ * a = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 sweep) + 4)). */
+double plant_helmbold(double aspect_ratio, double sweep);
+
 /* ---- hull -------------------------------------------------------------- */
 /* Radius at xi metres from the nose; 0 outside [0, length]. */
 double plant_hull_radius(const plant_myring_t *h, double xi);

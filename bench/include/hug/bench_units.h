@@ -1,0 +1,132 @@
+/*
+ * hug/bench_units.h - unit conversion at the edge of the bench.
+ *
+ * Inside hugbench every quantity is SI (m, s, rad, kg, N, m^3; rpm for the
+ * thruster, as in plant.h).  Degrees, cc, mm, litres, deg/s, cc/s, kgf and
+ * the like exist only in files, on the command line and on the bus; this
+ * module is the one place where they are converted.  The table of accepted
+ * units lives in units.c and nowhere else.
+ *
+ * A unit is always looked up for a dimension (what the number means): "deg"
+ * is accepted for an angle but not for a length, and "1/rad" for a lift
+ * slope but not for a drag coefficient.  Unit strings are compared after
+ * normalisation: surrounding blanks are dropped, runs of blanks, '*' and the
+ * middle dot U+00B7 become one space, U+00B2 / U+00B3 become ^2 / ^3 and
+ * U+00B0 becomes "deg"; so "kg*m^2", "kg  m^2" and "kg m²" are the same.
+ * Case matters ("mm" is not "Mm"); the litre is accepted as "L" and "l".
+ *
+ * Dimensional polar coefficients (Graver 2005 style, force = K V^2) are
+ * converted with a reference: C = K / (0.5 rho S) for forces and
+ * C = K / (0.5 rho S c) for moments, c = S / span the mean chord.
+ *
+ * Nothing here allocates, blocks or keeps state; every function is
+ * thread-safe.  Returned strings are static and live forever.
+ */
+#ifndef HUG_BENCH_UNITS_H
+#define HUG_BENCH_UNITS_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+  BENCH_UNIT_OK = 0,
+  BENCH_UNIT_EUNKNOWN = -1, /* unit not accepted for that dimension */
+  BENCH_UNIT_EREF = -2,     /* dimensional coefficient without a usable reference */
+  BENCH_UNIT_EINVAL = -3,   /* NULL argument or dimension out of range */
+};
+
+/* What a number means.  The SI unit of each is given by bench_unit_si(). */
+typedef enum {
+  BENCH_DIM_LENGTH = 0,            /* m */
+  BENCH_DIM_ANGLE,                 /* rad */
+  BENCH_DIM_MASS,                  /* kg */
+  BENCH_DIM_VOLUME,                /* m^3 */
+  BENCH_DIM_DENSITY,               /* kg/m^3 */
+  BENCH_DIM_AREA,                  /* m^2 */
+  BENCH_DIM_INERTIA,               /* kg m^2 */
+  BENCH_DIM_SPEED,                 /* m/s */
+  BENCH_DIM_ANGULAR_RATE,          /* rad/s */
+  BENCH_DIM_VOLUME_RATE,           /* m^3/s */
+  BENCH_DIM_TIME,                  /* s */
+  BENCH_DIM_ROTATION_SPEED,        /* rpm (the plant's unit for the thruster) */
+  BENCH_DIM_THRUST_COEF,           /* N/rpm^2 */
+  BENCH_DIM_TORQUE_COEF,           /* N m/rpm^2 */
+  BENCH_DIM_STIFFNESS,             /* N/m */
+  BENCH_DIM_DIMENSIONLESS,         /* 1 */
+  BENCH_DIM_PER_ANGLE,             /* 1/rad (e.g. a rudder lift slope) */
+  BENCH_DIM_PER_ANGLE2,            /* 1/rad^2 */
+  BENCH_DIM_FORCE_COEF,            /* 1, or N s^2/m^2 with a reference */
+  BENCH_DIM_FORCE_COEF_PER_ANGLE,  /* 1/rad, or N s^2/m^2/rad */
+  BENCH_DIM_FORCE_COEF_PER_ANGLE2, /* 1/rad^2, or N s^2/m^2/rad^2 */
+  BENCH_DIM_MOMENT_COEF,           /* 1, or N s^2/m */
+  BENCH_DIM_MOMENT_COEF_PER_ANGLE, /* 1/rad, or N s^2/m/rad */
+  BENCH_DIM_SI_VECTOR,             /* mixed vector, each entry in its own SI unit: "SI" */
+  BENCH_DIM_COUNT
+} bench_unit_dim_t;
+
+/* What a dimensional polar coefficient is divided by. */
+typedef enum {
+  BENCH_UNIT_REF_NONE = 0,   /* SI = value * scale */
+  BENCH_UNIT_REF_FORCE = 1,  /* SI = value * scale / (0.5 rho S) */
+  BENCH_UNIT_REF_MOMENT = 2, /* SI = value * scale / (0.5 rho S c) */
+} bench_unit_ref_t;
+
+/* One row of the unit table. */
+typedef struct {
+  const char *name;     /* canonical spelling, e.g. "cc/s" */
+  bench_unit_dim_t dim; /* the dimension it is accepted for */
+  double scale;         /* SI per unit (before the reference, if any) */
+  bench_unit_ref_t ref;
+} bench_unit_t;
+
+/* Reference for dimensional polar coefficients. */
+typedef struct {
+  double density; /* kg/m^3 */
+  double area;    /* reference (wing) area S, m^2 */
+  double chord;   /* mean chord c = S / span, m (moments only) */
+} bench_unit_polar_ref_t;
+
+/* The row for `unit` in dimension `dim`, or NULL when that unit is not
+ * accepted there (or an argument is NULL / out of range).  The pointer is
+ * to static storage. */
+const bench_unit_t *bench_unit_find(bench_unit_dim_t dim, const char *unit);
+
+/* Converts `value` expressed in `unit` to SI for `dim`.  `ref` is needed
+ * only by dimensional polar units (it may be NULL otherwise).  Returns
+ * BENCH_UNIT_OK with *si set; BENCH_UNIT_EUNKNOWN, BENCH_UNIT_EREF (ref NULL,
+ * or density, area or, for moments, chord not > 0) or BENCH_UNIT_EINVAL,
+ * with *si unchanged. */
+int bench_unit_to_si(bench_unit_dim_t dim, const char *unit, double value,
+                     const bench_unit_polar_ref_t *ref, double *si);
+
+/* The inverse: `si` expressed in `unit`.  Same returns as bench_unit_to_si. */
+int bench_unit_from_si(bench_unit_dim_t dim, const char *unit, double si,
+                       const bench_unit_polar_ref_t *ref, double *value);
+
+/* Human name of a dimension ("length", "angular rate", ...); "?" if out of
+ * range.  Static string. */
+const char *bench_unit_dim_name(bench_unit_dim_t dim);
+
+/* The SI spelling for a dimension ("m", "rad/s", "1/rad", ...). */
+const char *bench_unit_si(bench_unit_dim_t dim);
+
+/* Writes the accepted spellings for `dim`, comma-separated ("m, cm, mm"),
+ * into buf (always NUL-terminated when len > 0, truncated if needed).
+ * Returns the length the full list needs, excluding the NUL (as snprintf). */
+size_t bench_unit_accepted(bench_unit_dim_t dim, char *buf, size_t len);
+
+/* The whole table, for documentation and tests: number of rows, and row i
+ * (NULL when i is out of range). */
+size_t bench_unit_count(void);
+const bench_unit_t *bench_unit_at(size_t i);
+
+/* Returns a static string for a BENCH_UNIT_* code; never NULL. */
+const char *bench_unit_strerror(int err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,47 @@
+/* Shared pieces of the hugbench subcommands (private). */
+#ifndef HUG_BENCH_CLI_H
+#define HUG_BENCH_CLI_H
+
+#include <stdio.h>
+
+#include "hug/bench_vehicle.h"
+#include "hug/plant.h"
+
+/* Exit codes of every hugbench subcommand. */
+enum {
+  CLI_EXIT_OK = 0,       /* success */
+  CLI_EXIT_FAIL = 1,     /* the run failed (numeric failure, condition not reached) */
+  CLI_EXIT_USAGE = 2,    /* bad command line */
+  CLI_EXIT_INPUT = 3,    /* a vehicle file or script is missing or malformed */
+  CLI_EXIT_OUTPUT = 4,   /* an output file cannot be written */
+};
+
+#define CLI_EXIT_CODES_HELP                                                            \
+  "Exit status: 0 success; 1 the computation failed; 2 bad command line;\n"            \
+  "             3 a vehicle file or script is missing or malformed;\n"                 \
+  "             4 an output file cannot be written.\n"
+
+#define CLI_DEFAULT_VEHICLE "fixtures/vehicles/hug200.yaml"
+
+typedef struct {
+  plant_params_t params;
+  plant_env_t env;
+  plant_model_t model;
+  bench_vehicle_info_t info;
+} cli_vehicle_t;
+
+/* Loads the vehicle file and builds the model in water of the given
+ * density (<= 0: the vehicle's trim density).  Prints the error and returns
+ * an exit code on failure. */
+int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicle_t *v);
+
+/* Parses a finite double; returns 0 or -1 (and prints which option). */
+int cli_parse_double(const char *opt, const char *s, double *out);
+
+/* Deg <-> rad, the edge conversions of the CLI. */
+#define CLI_DEG (3.14159265358979323846 / 180.0)
+
+int cmd_glide(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
+
+#endif

@@ -1,0 +1,109 @@
+/* plant_bench: cost of one RK4 step of the full 6-DOF model.
+ *
+ * Runs batches of steps of a steady 35 deg dive (the common case) and of a
+ * vehicle at the free surface (the strip-integrated hydrostatics), takes
+ * the median batch, and prints ns per step and the factor faster than real
+ * time at the step period.  A baseline measured in the same run -- the cost
+ * of the force evaluation alone -- puts the figure in proportion on a noisy
+ * machine.
+ *
+ * usage: plant_bench [VEHICLE_FILE [STEP_S]]
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "hug/bench_vehicle.h"
+#include "hug/plant.h"
+
+#define BATCHES 31
+#define STEPS 20000
+
+static double now_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median_step_ns(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *c,
+                             double dt) {
+  double t[BATCHES];
+  for (int b = 0; b < BATCHES; b++) {
+    plant_state_t w = *s;
+    double t0 = now_ns();
+    for (int i = 0; i < STEPS; i++)
+      if (plant_step(m, &w, c, dt) != PLANT_OK) return NAN;
+    t[b] = (now_ns() - t0) / STEPS;
+    *s = w;
+  }
+  qsort(t, BATCHES, sizeof t[0], cmp);
+  return t[BATCHES / 2];
+}
+
+static double median_outputs_ns(const plant_model_t *m, const plant_state_t *s) {
+  double t[BATCHES];
+  volatile double sink = 0.0;
+  plant_outputs_t o;
+  for (int b = 0; b < BATCHES; b++) {
+    double t0 = now_ns();
+    for (int i = 0; i < STEPS / 4; i++) {
+      plant_outputs(m, s, &o);
+      sink += o.speed;
+    }
+    t[b] = (now_ns() - t0) / (STEPS / 4);
+  }
+  qsort(t, BATCHES, sizeof t[0], cmp);
+  return t[BATCHES / 2];
+}
+
+int main(int argc, char **argv) {
+  const char *path = argc > 1 ? argv[1] : "fixtures/vehicles/hug200.yaml";
+  double dt = argc > 2 ? atof(argv[2]) : 0.001;
+  plant_params_t p;
+  bench_vehicle_info_t info;
+  char err[512];
+  if (bench_vehicle_load(path, &p, &info, err, sizeof err) != BENCH_VEHICLE_OK) {
+    fprintf(stderr, "plant_bench: %s\n", err);
+    return 3;
+  }
+  plant_env_t env;
+  plant_env_default(&env, p.trim_density);
+  static plant_model_t m;
+  if (plant_init(&m, &p, &env, 0) != PLANT_OK) return 3;
+  plant_glide_t g;
+  double zeta = -35.0 * 3.14159265358979323846 / 180.0;
+  if (plant_glide_at_ballast(&m, zeta, p.ballast_min, &g) != PLANT_OK) return 1;
+
+  /* submerged: settle 100 s into the dive first */
+  plant_state_t s;
+  plant_state_init(&m, &s, 20.0, 0.0, g.pitch, 0.0, p.ballast_min, g.shifter);
+  plant_cmd_t c = {p.ballast_min, g.shifter, 0.05, 300.0};
+  for (int i = 0; i < 100000; i++) plant_step(&m, &s, &c, dt);
+  double sub = median_step_ns(&m, &s, &c, dt);
+  double base = median_outputs_ns(&m, &s);
+
+  /* at the surface: partially emerged hull, strip hydrostatics */
+  plant_state_t f;
+  plant_state_init(&m, &f, 0.05, 0.0, 0.0, 0.0, p.ballast_max, 0.0);
+  plant_cmd_t cf = {p.ballast_max, 0.0, 0.0, 0.0};
+  for (int i = 0; i < 20000; i++) plant_step(&m, &f, &cf, dt);
+  double surf = median_step_ns(&m, &f, &cf, dt);
+
+  printf("plant_bench: vehicle %s, step %.4g s, %d batches of %d steps, median\n", info.name, dt,
+         BATCHES, STEPS);
+  printf("  submerged RK4 step      %8.1f ns  (%.0fx faster than real time)\n", sub,
+         dt * 1e9 / sub);
+  printf("  surface RK4 step        %8.1f ns  (%.0fx faster than real time)\n", surf,
+         dt * 1e9 / surf);
+  printf("  one force evaluation    %8.1f ns  (baseline: a step costs %.2f evaluations)\n", base,
+         sub / base);
+  printf("  target: <= 2000 ns per step: %s\n", (sub <= 2000.0 && surf <= 2000.0) ? "met" : "NOT met");
+  return 0;
+}

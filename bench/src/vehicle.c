@@ -1,0 +1,1323 @@
+/*
+ * vehicle.c - vehicle parameter files -> plant_params_t.  See
+ * hug/bench_vehicle.h and fixtures/vehicles/README.md.
+ *
+ * Three passes over one in-memory copy of the file:
+ *  1. a libyaml event pass records the position (line, column) of every key
+ *     and value by its path ("wing.area.value", "masses.fixed.position.value[2]"),
+ *     and reports YAML syntax errors, aliases and duplicate keys;
+ *  2. libcyaml loads the file against the schema below (unknown keys, missing
+ *     fields, wrong types); its error log (message + backtrace) is captured
+ *     and turned into a path, then into a position through pass 1;
+ *  3. units are converted to SI and ranges checked, field by field, from the
+ *     table in convert(); errors are positioned through pass 1.
+ */
+#include "hug/bench_vehicle.h"
+
+#include <cyaml/cyaml.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+#include "hug/bench_units.h"
+
+#define KEYPATH_MAX 128 /* longest key path we record */
+#define DEPTH_MAX 32    /* deepest nesting accepted */
+#define FRAMES_MAX 16   /* libcyaml backtrace frames kept */
+#define DEG_PER_RAD (180.0 / 3.14159265358979323846)
+
+#if defined(__GNUC__)
+#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define PRINTF_LIKE(f, a)
+#endif
+
+/* ======================================================================
+ * Raw form, as libcyaml loads it.  Every quantity is a raw_q_t whatever its
+ * shape (number, [x, y, z] or six numbers); absent optional ones are NULL.
+ * ====================================================================== */
+typedef struct {
+  double v[6];
+  char *unit;
+  char *source;
+} raw_q_t;
+
+typedef struct {
+  raw_q_t *a, *b, *c, *n, *theta, *d, *a_offset, *c_offset;
+  raw_q_t *displaced_volume;
+} raw_hull_t;
+
+typedef struct {
+  raw_q_t *mass, *position, *inertia;
+  raw_q_t *travel_min, *travel_max, *rate; /* moving mass only */
+} raw_mass_t;
+
+typedef struct {
+  raw_mass_t fixed, moving;
+} raw_masses_t;
+
+typedef struct {
+  int kind;
+  raw_q_t *min, *max, *rate, *position, *water_mass0;
+} raw_ballast_t;
+
+typedef struct {
+  int method;
+  raw_q_t *values;
+} raw_added_t;
+
+typedef struct {
+  raw_q_t *cd_axial, *cd_crossflow, *body_lift, *body_lift_x;
+  raw_q_t *quadratic_damping, *linear_damping;
+} raw_hydro_t;
+
+typedef struct {
+  raw_q_t *area, *span, *sweep, *position;
+  raw_q_t *cl1, *cl2, *cd0, *cd2, *cm0, *cm1, *stall;
+} raw_wing_t;
+
+typedef struct {
+  raw_q_t *area, *span, *position, *cl1, *max, *rate, *stall;
+} raw_rudder_t;
+
+typedef struct {
+  raw_q_t *kt, *kq, *tau, *max, *position;
+} raw_thruster_t;
+
+typedef struct {
+  char *format, *name, *title;
+  raw_q_t *trim_density, *contact_stiffness;
+  raw_hull_t hull;
+  raw_masses_t masses;
+  raw_ballast_t buoyancy_engine;
+  raw_added_t added_mass;
+  raw_hydro_t hull_hydrodynamics;
+  raw_wing_t wing;
+  raw_rudder_t rudder;
+  raw_thruster_t thruster;
+} raw_vehicle_t;
+
+/* ======================================================================
+ * Schema
+ * ====================================================================== */
+#define REQ CYAML_FLAG_POINTER
+#define OPT (CYAML_FLAG_POINTER | CYAML_FLAG_OPTIONAL)
+#define TEXT_MAX 1023
+
+static const cyaml_schema_value_t k_number = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
+
+#define Q_TAIL                                                                        \
+  CYAML_FIELD_STRING_PTR("unit", CYAML_FLAG_POINTER, raw_q_t, unit, 1, 63),          \
+      CYAML_FIELD_STRING_PTR("source", CYAML_FLAG_POINTER, raw_q_t, source, 1, TEXT_MAX), \
+      CYAML_FIELD_END
+
+static const cyaml_schema_field_t k_q1[] = {
+    CYAML_FIELD_FLOAT("value", CYAML_FLAG_DEFAULT, raw_q_t, v[0]), Q_TAIL};
+static const cyaml_schema_field_t k_q3[] = {
+    CYAML_FIELD_SEQUENCE_FIXED("value", CYAML_FLAG_DEFAULT, raw_q_t, v, &k_number, 3), Q_TAIL};
+static const cyaml_schema_field_t k_q6[] = {
+    CYAML_FIELD_SEQUENCE_FIXED("value", CYAML_FLAG_DEFAULT, raw_q_t, v, &k_number, 6), Q_TAIL};
+
+#define Q1(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q1)
+#define Q3(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q3)
+#define Q6(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q6)
+
+static const cyaml_schema_field_t k_hull[] = {
+    Q1("a", REQ, raw_hull_t, a),
+    Q1("b", REQ, raw_hull_t, b),
+    Q1("c", REQ, raw_hull_t, c),
+    Q1("n", REQ, raw_hull_t, n),
+    Q1("theta", REQ, raw_hull_t, theta),
+    Q1("d", REQ, raw_hull_t, d),
+    Q1("a_offset", REQ, raw_hull_t, a_offset),
+    Q1("c_offset", REQ, raw_hull_t, c_offset),
+    Q1("displaced_volume", OPT, raw_hull_t, displaced_volume),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_fixed[] = {
+    Q1("mass", REQ, raw_mass_t, mass),
+    Q3("position", REQ, raw_mass_t, position),
+    Q3("inertia", REQ, raw_mass_t, inertia),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_moving[] = {
+    Q1("mass", REQ, raw_mass_t, mass),
+    Q3("position", REQ, raw_mass_t, position),
+    Q3("inertia", REQ, raw_mass_t, inertia),
+    Q1("travel_min", REQ, raw_mass_t, travel_min),
+    Q1("travel_max", REQ, raw_mass_t, travel_max),
+    Q1("rate", REQ, raw_mass_t, rate),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_masses[] = {
+    CYAML_FIELD_MAPPING("fixed", CYAML_FLAG_DEFAULT, raw_masses_t, fixed, k_fixed),
+    CYAML_FIELD_MAPPING("moving", CYAML_FLAG_DEFAULT, raw_masses_t, moving, k_moving),
+    CYAML_FIELD_END};
+
+static const cyaml_strval_t k_kinds[] = {
+    {"bladder", PLANT_BALLAST_BLADDER},
+    {"water", PLANT_BALLAST_WATER},
+};
+
+static const cyaml_schema_field_t k_ballast[] = {
+    CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT, raw_ballast_t, kind, k_kinds,
+                     CYAML_ARRAY_LEN(k_kinds)),
+    Q1("min", REQ, raw_ballast_t, min),
+    Q1("max", REQ, raw_ballast_t, max),
+    Q1("rate", REQ, raw_ballast_t, rate),
+    Q3("position", REQ, raw_ballast_t, position),
+    Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
+    CYAML_FIELD_END};
+
+static const cyaml_strval_t k_methods[] = {
+    {"strip", PLANT_ADDED_MASS_STRIP},
+    {"explicit", PLANT_ADDED_MASS_EXPLICIT},
+};
+
+static const cyaml_schema_field_t k_added[] = {
+    CYAML_FIELD_ENUM("method", CYAML_FLAG_STRICT, raw_added_t, method, k_methods,
+                     CYAML_ARRAY_LEN(k_methods)),
+    Q6("values", OPT, raw_added_t, values),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_hydro[] = {
+    Q1("cd_axial", REQ, raw_hydro_t, cd_axial),
+    Q1("cd_crossflow", REQ, raw_hydro_t, cd_crossflow),
+    Q1("body_lift", REQ, raw_hydro_t, body_lift),
+    Q1("body_lift_x", REQ, raw_hydro_t, body_lift_x),
+    Q6("quadratic_damping", OPT, raw_hydro_t, quadratic_damping),
+    Q6("linear_damping", OPT, raw_hydro_t, linear_damping),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_wing[] = {
+    Q1("area", REQ, raw_wing_t, area),
+    Q1("span", REQ, raw_wing_t, span),
+    Q1("sweep", REQ, raw_wing_t, sweep),
+    Q3("position", REQ, raw_wing_t, position),
+    Q1("cl1", OPT, raw_wing_t, cl1),
+    Q1("cl2", OPT, raw_wing_t, cl2),
+    Q1("cd0", REQ, raw_wing_t, cd0),
+    Q1("cd2", REQ, raw_wing_t, cd2),
+    Q1("cm0", OPT, raw_wing_t, cm0),
+    Q1("cm1", OPT, raw_wing_t, cm1),
+    Q1("stall", OPT, raw_wing_t, stall),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_rudder[] = {
+    Q1("area", REQ, raw_rudder_t, area),
+    Q1("span", REQ, raw_rudder_t, span),
+    Q3("position", REQ, raw_rudder_t, position),
+    Q1("cl1", OPT, raw_rudder_t, cl1),
+    Q1("max", REQ, raw_rudder_t, max),
+    Q1("rate", REQ, raw_rudder_t, rate),
+    Q1("stall", OPT, raw_rudder_t, stall),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_thruster[] = {
+    Q1("kt", REQ, raw_thruster_t, kt),
+    Q1("kq", REQ, raw_thruster_t, kq),
+    Q1("tau", REQ, raw_thruster_t, tau),
+    Q1("max", REQ, raw_thruster_t, max),
+    Q3("position", REQ, raw_thruster_t, position),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_top[] = {
+    CYAML_FIELD_STRING_PTR("format", CYAML_FLAG_POINTER, raw_vehicle_t, format, 1, 16),
+    CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_vehicle_t, name, 1, 63),
+    CYAML_FIELD_STRING_PTR("title", CYAML_FLAG_POINTER, raw_vehicle_t, title, 1, 159),
+    Q1("trim_density", REQ, raw_vehicle_t, trim_density),
+    Q1("contact_stiffness", OPT, raw_vehicle_t, contact_stiffness),
+    CYAML_FIELD_MAPPING("hull", CYAML_FLAG_DEFAULT, raw_vehicle_t, hull, k_hull),
+    CYAML_FIELD_MAPPING("masses", CYAML_FLAG_DEFAULT, raw_vehicle_t, masses, k_masses),
+    CYAML_FIELD_MAPPING("buoyancy_engine", CYAML_FLAG_DEFAULT, raw_vehicle_t, buoyancy_engine,
+                        k_ballast),
+    CYAML_FIELD_MAPPING("added_mass", CYAML_FLAG_DEFAULT, raw_vehicle_t, added_mass, k_added),
+    CYAML_FIELD_MAPPING("hull_hydrodynamics", CYAML_FLAG_DEFAULT, raw_vehicle_t,
+                        hull_hydrodynamics, k_hydro),
+    CYAML_FIELD_MAPPING("wing", CYAML_FLAG_OPTIONAL, raw_vehicle_t, wing, k_wing),
+    CYAML_FIELD_MAPPING("rudder", CYAML_FLAG_OPTIONAL, raw_vehicle_t, rudder, k_rudder),
+    CYAML_FIELD_MAPPING("thruster", CYAML_FLAG_OPTIONAL, raw_vehicle_t, thruster, k_thruster),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_value_t k_schema = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_vehicle_t, k_top)};
+
+/* ======================================================================
+ * Loader context, error reporting
+ * ====================================================================== */
+
+/* Position of one key and its value, 1-based.  For sequence entries and
+ * for the root the key position is that of the value. */
+typedef struct {
+  char path[KEYPATH_MAX];
+  unsigned kl, kc, vl, vc;
+} mark_t;
+
+typedef struct {
+  const char *file;
+  char *err;
+  size_t errlen;
+  const unsigned char *buf;
+  size_t len;
+  mark_t *marks; /* marks[0] is the root (path "") once pass 1 saw it */
+  size_t n_marks, cap_marks;
+} loader_t;
+
+/* Bounded copy: dst gets as much of src as fits, always NUL-terminated. */
+static void str_copy(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src);
+  if (n == 0) return;
+  if (k >= n) k = n - 1;
+  memmove(dst, src, k);
+  dst[k] = '\0';
+}
+
+/* out = parent.key (or key at the top level), truncated to n. */
+static void join_path(char *out, size_t n, const char *parent, const char *key) {
+  char tmp[2 * KEYPATH_MAX + 2];
+  size_t k = 0, lp = strlen(parent), lk = strlen(key);
+  if (lp > KEYPATH_MAX) lp = KEYPATH_MAX;
+  if (lk > KEYPATH_MAX) lk = KEYPATH_MAX;
+  memcpy(tmp, parent, lp);
+  k = lp;
+  if (lp > 0) tmp[k++] = '.';
+  memcpy(tmp + k, key, lk);
+  tmp[k + lk] = '\0';
+  str_copy(out, n, tmp);
+}
+
+/* Writes "FILE:LINE:COL: field 'F': <msg>" (or shorter forms when line is
+ * 0 or field is empty) into ld->err, as one line.  Returns code. */
+static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
+                const char *fmt, ...) PRINTF_LIKE(6, 7);
+
+static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
+                const char *fmt, ...) {
+  va_list ap;
+  int k;
+  size_t n;
+  if (ld->err == NULL || ld->errlen == 0) return code;
+  if (line > 0)
+    k = snprintf(ld->err, ld->errlen, "%s:%u:%u: ", ld->file, line, col);
+  else
+    k = snprintf(ld->err, ld->errlen, "%s: ", ld->file);
+  n = k < 0 ? 0 : (size_t)k;
+  if (n < ld->errlen && field != NULL && field[0] != '\0') {
+    k = snprintf(ld->err + n, ld->errlen - n, "field '%s': ", field);
+    n += k < 0 ? 0 : (size_t)k;
+  }
+  if (n < ld->errlen) {
+    va_start(ap, fmt);
+    (void)vsnprintf(ld->err + n, ld->errlen - n, fmt, ap);
+    va_end(ap);
+  }
+  for (char *p = ld->err; *p != '\0'; p++)
+    if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+  return code;
+}
+
+static const mark_t *find_mark(const loader_t *ld, const char *path) {
+  for (size_t i = 0; i < ld->n_marks; i++)
+    if (strcmp(ld->marks[i].path, path) == 0) return &ld->marks[i];
+  return NULL;
+}
+
+/* Position of the key at path (falling back to the nearest recorded parent,
+ * then to line 1). */
+static void key_pos(const loader_t *ld, const char *path, unsigned *line, unsigned *col) {
+  char p[KEYPATH_MAX];
+  const mark_t *m;
+  str_copy(p, sizeof p, path);
+  for (;;) {
+    m = find_mark(ld, p);
+    if (m != NULL) {
+      *line = m->kl;
+      *col = m->kc;
+      return;
+    }
+    char *cut = strrchr(p, '.');
+    char *br = strrchr(p, '[');
+    if (br != NULL && (cut == NULL || br > cut)) cut = br;
+    if (cut == NULL) {
+      if (p[0] == '\0') break;
+      p[0] = '\0';
+    } else {
+      *cut = '\0';
+    }
+  }
+  *line = 1;
+  *col = 1;
+}
+
+/* Position of the value at path (same fallbacks). */
+static void value_pos(const loader_t *ld, const char *path, unsigned *line, unsigned *col) {
+  const mark_t *m = find_mark(ld, path);
+  if (m != NULL && m->vl > 0) {
+    *line = m->vl;
+    *col = m->vc;
+    return;
+  }
+  key_pos(ld, path, line, col);
+}
+
+/* ======================================================================
+ * Schema walking (for messages: what is allowed where)
+ * ====================================================================== */
+
+/* Schema of the value at a key path ("" = root), or NULL. */
+static const cyaml_schema_value_t *schema_at(const char *path) {
+  const cyaml_schema_value_t *v = &k_schema;
+  const char *p = path;
+  while (*p != '\0') {
+    size_t k = strcspn(p, ".[");
+    if (k > 0) {
+      const cyaml_schema_field_t *f;
+      if (v->type != CYAML_MAPPING) return NULL;
+      for (f = v->mapping.fields; f->key != NULL; f++)
+        if (strlen(f->key) == k && strncmp(f->key, p, k) == 0) break;
+      if (f->key == NULL) return NULL;
+      v = &f->value;
+      p += k;
+    }
+    while (*p == '[') {
+      if (v->type != CYAML_SEQUENCE && v->type != CYAML_SEQUENCE_FIXED) return NULL;
+      v = v->sequence.entry;
+      p += strcspn(p, "]");
+      if (*p == ']') p++;
+    }
+    if (*p == '.') p++;
+  }
+  return v;
+}
+
+static int is_quantity(const cyaml_schema_value_t *v) {
+  return v != NULL && v->type == CYAML_MAPPING &&
+         (v->mapping.fields == k_q1 || v->mapping.fields == k_q3 || v->mapping.fields == k_q6);
+}
+
+/* Comma-separated keys of the mapping at path, into buf. */
+static void allowed_keys(const char *path, char *buf, size_t n) {
+  const cyaml_schema_value_t *v = schema_at(path);
+  size_t used = 0;
+  buf[0] = '\0';
+  if (v == NULL || v->type != CYAML_MAPPING) return;
+  for (const cyaml_schema_field_t *f = v->mapping.fields; f->key != NULL && used < n; f++) {
+    int k = snprintf(buf + used, n - used, "%s%s", used > 0 ? ", " : "", f->key);
+    used += k < 0 ? 0 : (size_t)k;
+  }
+}
+
+/* Splits a path into the field named in messages and the part inside a
+ * quantity: "hull.a.value[1]" -> "hull.a" + "value[1]"; "hull" -> "hull" + "". */
+static void split_field(const char *path, char *field, size_t n, char *sub, size_t m) {
+  char parent[KEYPATH_MAX];
+  const char *dot = strrchr(path, '.');
+  str_copy(field, n, path);
+  sub[0] = '\0';
+  if (dot == NULL) return;
+  snprintf(parent, sizeof parent, "%.*s", (int)(dot - path), path);
+  if (is_quantity(schema_at(parent))) {
+    str_copy(field, n, parent);
+    str_copy(sub, m, dot + 1);
+  }
+}
+
+/* What a schema value expects, for "expected X, got Y". */
+static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n) {
+  if (v == NULL) {
+    snprintf(buf, n, "something else");
+  } else if (is_quantity(v)) {
+    if (v->mapping.fields == k_q1)
+      snprintf(buf, n, "a quantity {value: <number>, unit: <unit>, source: <where it comes from>}");
+    else
+      snprintf(buf, n, "a quantity {value: [%s numbers], unit: <unit>, source: <where it comes from>}",
+               v->mapping.fields == k_q3 ? "3" : "6");
+  } else {
+    switch (v->type) {
+    case CYAML_FLOAT: snprintf(buf, n, "a number"); break;
+    case CYAML_INT:
+    case CYAML_UINT: snprintf(buf, n, "an integer"); break;
+    case CYAML_STRING: snprintf(buf, n, "text"); break;
+    case CYAML_MAPPING: snprintf(buf, n, "a mapping (key: value lines)"); break;
+    case CYAML_SEQUENCE_FIXED:
+      snprintf(buf, n, "a list of %u numbers", (unsigned)v->sequence.min);
+      break;
+    case CYAML_ENUM: {
+      size_t used = (size_t)snprintf(buf, n, "one of ");
+      for (uint32_t i = 0; i < v->enumeration.count && used < n; i++) {
+        int k = snprintf(buf + used, n - used, "%s%s", i > 0 ? ", " : "",
+                         v->enumeration.strings[i].str);
+        used += k < 0 ? 0 : (size_t)k;
+      }
+      break;
+    }
+    default: snprintf(buf, n, "another kind of value"); break;
+    }
+  }
+}
+
+static const char *describe_event(const char *ev) {
+  if (strcmp(ev, "SCALAR") == 0) return "a single value";
+  if (strcmp(ev, "MAPPING_START") == 0) return "a mapping";
+  if (strcmp(ev, "SEQUENCE_START") == 0) return "a list";
+  if (strcmp(ev, "ALIAS") == 0) return "an alias";
+  return "something else";
+}
+
+/* ======================================================================
+ * Pass 1: libyaml events -> positions of every key and value
+ * ====================================================================== */
+typedef struct {
+  int is_map;
+  int want_key;
+  size_t entry; /* mark of the key whose value comes next (mappings) */
+  unsigned index; /* next entry (sequences) */
+  char path[KEYPATH_MAX];
+} frame_t;
+
+static unsigned mark_line(yaml_mark_t m) {
+  return m.line < 0xFFFFFFFEu ? (unsigned)m.line + 1u : 0xFFFFFFFFu;
+}
+static unsigned mark_col(yaml_mark_t m) {
+  return m.column < 0xFFFFFFFEu ? (unsigned)m.column + 1u : 0xFFFFFFFFu;
+}
+
+/* Appends a mark; returns its index, or (size_t)-1 when out of memory. */
+static size_t add_mark(loader_t *ld, const char *path, yaml_mark_t key, yaml_mark_t val,
+                       int has_val) {
+  mark_t *m;
+  if (ld->n_marks == ld->cap_marks) {
+    size_t cap = ld->cap_marks > 0 ? 2 * ld->cap_marks : 256;
+    mark_t *nm = realloc(ld->marks, cap * sizeof *nm);
+    if (nm == NULL) return (size_t)-1;
+    ld->marks = nm;
+    ld->cap_marks = cap;
+  }
+  m = &ld->marks[ld->n_marks];
+  str_copy(m->path, sizeof m->path, path);
+  m->kl = mark_line(key);
+  m->kc = mark_col(key);
+  m->vl = has_val ? mark_line(val) : 0;
+  m->vc = has_val ? mark_col(val) : 0;
+  return ld->n_marks++;
+}
+
+static void after_value(frame_t *stack, size_t depth) {
+  if (depth == 0) return;
+  if (stack[depth - 1].is_map)
+    stack[depth - 1].want_key = 1;
+  else
+    stack[depth - 1].index++;
+}
+
+/* Line and column of a byte offset (for libyaml reader errors). */
+static void offset_pos(const loader_t *ld, size_t off, unsigned *line, unsigned *col) {
+  unsigned l = 1, c = 1;
+  for (size_t i = 0; i < off && i < ld->len; i++) {
+    if (ld->buf[i] == '\n') {
+      l++;
+      c = 1;
+    } else {
+      c++;
+    }
+  }
+  *line = l;
+  *col = c;
+}
+
+static int syntax_error(loader_t *ld, const yaml_parser_t *pr, const char *last) {
+  unsigned line, col;
+  char near[KEYPATH_MAX + 32] = "";
+  if (last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", last);
+  if (pr->error == YAML_MEMORY_ERROR)
+    return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory while parsing");
+  if (pr->error == YAML_READER_ERROR) {
+    offset_pos(ld, pr->problem_offset, &line, &col);
+    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL, "not a text file%s: %s", near,
+                pr->problem != NULL ? pr->problem : "unreadable bytes");
+  }
+  line = mark_line(pr->problem_mark);
+  col = mark_col(pr->problem_mark);
+  if (pr->context != NULL)
+    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
+                "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
+                pr->problem != NULL ? pr->problem : "?", pr->context,
+                mark_line(pr->context_mark), mark_col(pr->context_mark));
+  return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL, "YAML syntax error%s: %s", near,
+              pr->problem != NULL ? pr->problem : "?");
+}
+
+static int prepass(loader_t *ld) {
+  yaml_parser_t pr;
+  yaml_event_t ev;
+  frame_t stack[DEPTH_MAX];
+  size_t depth = 0;
+  int docs = 0, rc = BENCH_VEHICLE_OK, done = 0;
+  char last[KEYPATH_MAX] = "";
+
+  if (!yaml_parser_initialize(&pr))
+    return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory (YAML parser)");
+  yaml_parser_set_input_string(&pr, ld->buf, ld->len);
+  while (!done && rc == BENCH_VEHICLE_OK) {
+    frame_t *top = depth > 0 ? &stack[depth - 1] : NULL;
+    unsigned line, col;
+    if (!yaml_parser_parse(&pr, &ev)) {
+      rc = syntax_error(ld, &pr, last);
+      break;
+    }
+    line = mark_line(ev.start_mark);
+    col = mark_col(ev.start_mark);
+    switch (ev.type) {
+    case YAML_STREAM_END_EVENT: done = 1; break;
+    case YAML_DOCUMENT_START_EVENT:
+      if (++docs > 1)
+        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, NULL,
+                  "a vehicle file holds one YAML document; a second one starts here");
+      break;
+    case YAML_ALIAS_EVENT:
+      rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, last,
+                "aliases (*%s) are not supported in vehicle files; write the value out",
+                (const char *)ev.data.alias.anchor);
+      break;
+    case YAML_SCALAR_EVENT:
+    case YAML_MAPPING_START_EVENT:
+    case YAML_SEQUENCE_START_EVENT: {
+      char path[KEYPATH_MAX + 16];
+      size_t idx;
+      if (top != NULL && top->is_map && top->want_key) {
+        const mark_t *dup;
+        if (ev.type != YAML_SCALAR_EVENT) {
+          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, top->path,
+                    "a key must be a plain name, not a list or mapping");
+          break;
+        }
+        join_path(path, sizeof path, top->path, (const char *)ev.data.scalar.value);
+        if (strlen(path) >= KEYPATH_MAX) {
+          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, top->path, "key '%s' is too long",
+                    (const char *)ev.data.scalar.value);
+          break;
+        }
+        dup = find_mark(ld, path);
+        if (dup != NULL) {
+          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, path,
+                    "key given twice (first at line %u)", dup->kl);
+          break;
+        }
+        idx = add_mark(ld, path, ev.start_mark, ev.start_mark, 0);
+        if (idx == (size_t)-1) {
+          rc = fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
+          break;
+        }
+        top->entry = idx;
+        top->want_key = 0;
+        memcpy(last, path, strlen(path) + 1); /* fits: checked above */
+        break;
+      }
+      /* a value */
+      if (top == NULL) {
+        idx = add_mark(ld, "", ev.start_mark, ev.start_mark, 1);
+      } else if (top->is_map) {
+        idx = top->entry;
+        ld->marks[idx].vl = line;
+        ld->marks[idx].vc = col;
+      } else {
+        snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
+        idx = add_mark(ld, path, ev.start_mark, ev.start_mark, 1);
+      }
+      if (idx == (size_t)-1) {
+        rc = fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
+        break;
+      }
+      if (ev.type == YAML_SCALAR_EVENT) {
+        after_value(stack, depth);
+        break;
+      }
+      if (depth == DEPTH_MAX) {
+        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, ld->marks[idx].path,
+                  "nested too deeply");
+        break;
+      }
+      stack[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
+      stack[depth].want_key = 1;
+      stack[depth].entry = 0;
+      stack[depth].index = 0;
+      str_copy(stack[depth].path, sizeof stack[depth].path, ld->marks[idx].path);
+      depth++;
+      break;
+    }
+    case YAML_MAPPING_END_EVENT:
+    case YAML_SEQUENCE_END_EVENT:
+      if (depth > 0) depth--;
+      after_value(stack, depth);
+      break;
+    default: break;
+    }
+    yaml_event_delete(&ev);
+  }
+  yaml_parser_delete(&pr);
+  if (rc == BENCH_VEHICLE_OK && (ld->n_marks == 0 || ld->marks[0].path[0] != '\0'))
+    rc = fail(ld, BENCH_VEHICLE_ESCHEMA, 1, 1, NULL,
+              "the file is empty; a vehicle file is a YAML mapping (format: 1, name: ..., ...)");
+  return rc;
+}
+
+/* ======================================================================
+ * Pass 2: libcyaml, and its error log
+ * ====================================================================== */
+typedef struct {
+  char kind; /* 'f' mapping field, 'm' mapping (no field), 's' sequence entry */
+  char name[64];
+  unsigned line, col; /* 0 when not given */
+} cyframe_t;
+
+typedef struct {
+  int state; /* 0 nothing yet, 1 message seen, 2 in the backtrace */
+  char what[512];
+  size_t n;
+  cyframe_t fr[FRAMES_MAX]; /* innermost first */
+} cylog_t;
+
+static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
+  cylog_t *lg = ctx;
+  char line[512];
+  size_t k;
+  if (level < CYAML_LOG_ERROR) return;
+  (void)vsnprintf(line, sizeof line, fmt, args);
+  k = strlen(line);
+  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r')) line[--k] = '\0';
+  if (strncmp(line, "Load: Backtrace:", 16) == 0) {
+    lg->state = 2;
+  } else if (strncmp(line, "  in ", 5) == 0) {
+    cyframe_t f;
+    unsigned idx;
+    memset(&f, 0, sizeof f);
+    if (lg->state != 2 || lg->n == FRAMES_MAX) return;
+    if (sscanf(line, "  in mapping field '%63[^']' (line: %u, column: %u)", f.name, &f.line,
+               &f.col) >= 1 ||
+        sscanf(line, "  in mapping field: %63s", f.name) == 1) {
+      f.kind = 'f';
+    } else if (sscanf(line, "  in sequence entry '%u' (line: %u, column: %u)", &idx, &f.line,
+                      &f.col) >= 1 ||
+               sscanf(line, "  in sequence entry: %u", &idx) == 1) {
+      f.kind = 's';
+    } else {
+      (void)sscanf(line, "  in mapping (line: %u, column: %u)", &f.line, &f.col);
+      f.kind = 'm';
+    }
+    lg->fr[lg->n++] = f;
+  } else if (lg->state == 0) {
+    const char *w = strncmp(line, "Load: ", 6) == 0 ? line + 6 : line;
+    str_copy(lg->what, sizeof lg->what, w);
+    lg->state = 1;
+  }
+}
+
+/* Path of the mapping fields of frames [skip, n) of the backtrace. */
+static void frames_path(const cylog_t *lg, size_t skip, char *out, size_t n) {
+  out[0] = '\0';
+  for (size_t i = lg->n; i-- > skip;) {
+    char tmp[KEYPATH_MAX];
+    if (lg->fr[i].kind != 'f') continue;
+    str_copy(tmp, sizeof tmp, out);
+    join_path(out, n, tmp, lg->fr[i].name); /* join_path copies through a buffer */
+  }
+}
+
+static int starts_with(const char *s, const char *prefix) {
+  return strncmp(s, prefix, strlen(prefix)) == 0;
+}
+
+/* Counts the entries recorded as "path[i]" (the items of a list). */
+static unsigned count_entries(const loader_t *ld, const char *path) {
+  size_t k = strlen(path);
+  unsigned n = 0;
+  for (size_t i = 0; i < ld->n_marks; i++) {
+    const char *m = ld->marks[i].path;
+    const char *rest;
+    if (strncmp(m, path, k) != 0 || m[k] != '[') continue;
+    rest = m + k + 1 + strspn(m + k + 1, "0123456789");
+    if (rest[0] == ']' && rest[1] == '\0') n++;
+  }
+  return n;
+}
+
+static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
+  char path[KEYPATH_MAX], full[KEYPATH_MAX + 80], field[KEYPATH_MAX], sub[KEYPATH_MAX];
+  char buf[512];
+  const char *w = lg->what;
+  unsigned line = 1, col = 1;
+  int code = BENCH_VEHICLE_ESCHEMA;
+
+  if (e == CYAML_ERR_OOM) return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
+  if (e == CYAML_ERR_LIBYAML_PARSER) code = BENCH_VEHICLE_EPARSE;
+  frames_path(lg, 0, path, sizeof path);
+
+  if (starts_with(w, "Unexpected key: ")) {
+    const char *key = w + strlen("Unexpected key: ");
+    join_path(full, sizeof full, path, key);
+    key_pos(ld, full, &line, &col);
+    allowed_keys(path, buf, sizeof buf);
+    return fail(ld, code, line, col, full, "unknown key '%s' in %s%s%s; allowed keys: %s", key,
+                path[0] != '\0' ? "'" : "the top level", path, path[0] != '\0' ? "'" : "", buf);
+  }
+  if (starts_with(w, "Missing required mapping field: ")) {
+    /* the innermost frame is the mapping that lacks the field (its field
+     * name is the last one seen there, or its first one) */
+    const char *key = w + strlen("Missing required mapping field: ");
+    char encl[KEYPATH_MAX];
+    frames_path(lg, 1, encl, sizeof encl);
+    if (encl[0] == '\0')
+      value_pos(ld, "", &line, &col);
+    else
+      key_pos(ld, encl, &line, &col);
+    if (is_quantity(schema_at(encl)))
+      return fail(ld, code, line, col, encl,
+                  "'%s' is missing: every quantity is {value, unit, source}%s", key,
+                  strcmp(key, "source") == 0 ? "; 'source' says where the number comes from"
+                                             : "");
+    join_path(full, sizeof full, encl, key);
+    return fail(ld, code, line, col, full, "required field is missing from %s%s%s", 
+                encl[0] != '\0' ? "'" : "the top level", encl, encl[0] != '\0' ? "'" : "");
+  }
+
+  /* value errors: locate the value by the innermost frame's position when
+   * it is a sequence entry, otherwise by path */
+  str_copy(full, sizeof full, path);
+  if (lg->n > 0 && lg->fr[0].kind == 's' && !starts_with(w, "Insufficient entries") &&
+      !starts_with(w, "Excessive entries")) {
+    for (size_t i = 0; i < ld->n_marks; i++)
+      if (ld->marks[i].vl == lg->fr[0].line && ld->marks[i].vc == lg->fr[0].col &&
+          strncmp(ld->marks[i].path, path, strlen(path)) == 0 &&
+          ld->marks[i].path[strlen(path)] == '[') {
+        str_copy(full, sizeof full, ld->marks[i].path);
+        break;
+      }
+  }
+  value_pos(ld, full, &line, &col);
+  split_field(full, field, sizeof field, sub, sizeof sub);
+  {
+    char what[KEYPATH_MAX + 16];
+    if (sub[0] != '\0')
+      snprintf(what, sizeof what, "'%s'", sub);
+    else
+      snprintf(what, sizeof what, "the value");
+    {
+      char *br = strchr(what, '[');
+      if (br != NULL) { /* 'value[1]' -> 'value' entry 2 */
+        unsigned i = (unsigned)strtoul(br + 1, NULL, 10);
+        snprintf(br, sizeof what - (size_t)(br - what), "' entry %u", i + 1);
+      }
+    }
+    if (starts_with(w, "Invalid FLOAT value: ") || starts_with(w, "FLOAT ")) {
+      const char *v = strchr(w, ':') + 2;
+      return fail(ld, code, line, col, field, "%s must be a number, got '%s'", what, v);
+    }
+    if (starts_with(w, "Invalid INT value: ") || starts_with(w, "Invalid UINT value: "))
+      return fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
+                  strchr(w, ':') + 2);
+    if (starts_with(w, "Invalid ENUM value: ")) {
+      describe_expected(schema_at(full), buf, sizeof buf);
+      return fail(ld, code, line, col, field, "'%s' is not accepted; use %s",
+                  w + strlen("Invalid ENUM value: "), buf);
+    }
+    if (starts_with(w, "Expecting ")) {
+      char exp[32] = "", got[32] = "";
+      (void)sscanf(w, "Expecting %31s got event: %31s", exp, got);
+      describe_expected(schema_at(full), buf, sizeof buf);
+      return fail(ld, code, line, col, field, "%s must be %s, got %s", what, buf,
+                  describe_event(got));
+    }
+    if (starts_with(w, "Insufficient entries") || starts_with(w, "Excessive entries")) {
+      const cyaml_schema_value_t *v = schema_at(path);
+      unsigned want = v != NULL ? (unsigned)v->sequence.min : 0;
+      return fail(ld, code, line, col, field, "%s needs %u numbers, got %u", what, want,
+                  count_entries(ld, path));
+    }
+    if (starts_with(w, "STRING length < "))
+      return fail(ld, code, line, col, field, "%s must not be empty", what);
+    if (starts_with(w, "STRING length > "))
+      return fail(ld, code, line, col, field, "%s is longer than %s characters", what,
+                  w + strlen("STRING length > "));
+    if (starts_with(w, "Mapping field already seen: "))
+      return fail(ld, code, line, col, field, "key given twice");
+    return fail(ld, code, line, col, field, "%s (%s)", w[0] != '\0' ? w : "rejected",
+                cyaml_strerror(e));
+  }
+}
+
+/* ======================================================================
+ * Pass 3: units and ranges
+ * ====================================================================== */
+typedef enum {
+  CK_ANY,        /* finite */
+  CK_NONNEG,     /* >= 0 */
+  CK_POS,        /* > 0 */
+  CK_DENSITY,    /* 900 .. 1100 kg/m^3 */
+  CK_HALF_ANGLE, /* [0, 90) deg */
+  CK_SWEEP,      /* (-90, 90) deg */
+  CK_STALL,      /* (0, 90] deg */
+  CK_DEFLECTION, /* [0, 90] deg */
+} check_t;
+
+typedef struct {
+  const char *path;
+  const raw_q_t *q; /* NULL: optional and absent */
+  double *dst;
+  unsigned n;
+  bench_unit_dim_t dim;
+  check_t ck;
+  const char *const *labels; /* names of vector entries, or NULL */
+} qspec_t;
+
+static const char *const k_xyz[] = {"x", "y", "z"};
+static const char *const k_ixyz[] = {"Ixx", "Iyy", "Izz"};
+static const char *const k_added_lab[] = {"X_udot", "Y_vdot", "Z_wdot",
+                                          "K_pdot", "M_qdot", "N_rdot"};
+static const char *const k_quad_lab[] = {"X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
+static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
+
+#define SPECS_MAX 80
+
+static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p) {
+  size_t n = 0;
+#define Q(P, RAW, DST, N, DIM, CK, LAB) \
+  s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
+  Q("trim_density", r->trim_density, &p->trim_density, 1, DENSITY, CK_DENSITY, NULL);
+  Q("contact_stiffness", r->contact_stiffness, &p->contact_stiffness, 1, STIFFNESS, CK_NONNEG,
+    NULL);
+  Q("hull.a", r->hull.a, &p->hull.a, 1, LENGTH, CK_NONNEG, NULL);
+  Q("hull.b", r->hull.b, &p->hull.b, 1, LENGTH, CK_NONNEG, NULL);
+  Q("hull.c", r->hull.c, &p->hull.c, 1, LENGTH, CK_NONNEG, NULL);
+  Q("hull.n", r->hull.n, &p->hull.n, 1, DIMENSIONLESS, CK_POS, NULL);
+  Q("hull.theta", r->hull.theta, &p->hull.theta, 1, ANGLE, CK_HALF_ANGLE, NULL);
+  Q("hull.d", r->hull.d, &p->hull.d, 1, LENGTH, CK_POS, NULL);
+  Q("hull.a_offset", r->hull.a_offset, &p->hull.a_offset, 1, LENGTH, CK_NONNEG, NULL);
+  Q("hull.c_offset", r->hull.c_offset, &p->hull.c_offset, 1, LENGTH, CK_NONNEG, NULL);
+  Q("hull.displaced_volume", r->hull.displaced_volume, &p->displaced_volume, 1, VOLUME,
+    CK_NONNEG, NULL);
+  Q("masses.fixed.mass", r->masses.fixed.mass, &p->fixed.mass, 1, MASS, CK_POS, NULL);
+  Q("masses.fixed.position", r->masses.fixed.position, p->fixed.r, 3, LENGTH, CK_ANY, k_xyz);
+  Q("masses.fixed.inertia", r->masses.fixed.inertia, p->fixed.inertia, 3, INERTIA, CK_NONNEG,
+    k_ixyz);
+  Q("masses.moving.mass", r->masses.moving.mass, &p->moving.mass, 1, MASS, CK_NONNEG, NULL);
+  Q("masses.moving.position", r->masses.moving.position, p->moving.r, 3, LENGTH, CK_ANY, k_xyz);
+  Q("masses.moving.inertia", r->masses.moving.inertia, p->moving.inertia, 3, INERTIA,
+    CK_NONNEG, k_ixyz);
+  Q("masses.moving.travel_min", r->masses.moving.travel_min, &p->shifter_min, 1, LENGTH, CK_ANY,
+    NULL);
+  Q("masses.moving.travel_max", r->masses.moving.travel_max, &p->shifter_max, 1, LENGTH, CK_ANY,
+    NULL);
+  Q("masses.moving.rate", r->masses.moving.rate, &p->shifter_rate, 1, SPEED, CK_NONNEG, NULL);
+  Q("buoyancy_engine.min", r->buoyancy_engine.min, &p->ballast_min, 1, VOLUME, CK_ANY, NULL);
+  Q("buoyancy_engine.max", r->buoyancy_engine.max, &p->ballast_max, 1, VOLUME, CK_ANY, NULL);
+  Q("buoyancy_engine.rate", r->buoyancy_engine.rate, &p->ballast_rate, 1, VOLUME_RATE,
+    CK_NONNEG, NULL);
+  Q("buoyancy_engine.position", r->buoyancy_engine.position, p->ballast_r, 3, LENGTH, CK_ANY,
+    k_xyz);
+  Q("buoyancy_engine.water_mass0", r->buoyancy_engine.water_mass0, &p->ballast_water_mass0, 1,
+    MASS, CK_NONNEG, NULL);
+  Q("added_mass.values", r->added_mass.values, p->added_mass, 6, SI_VECTOR, CK_NONNEG,
+    k_added_lab);
+  Q("hull_hydrodynamics.cd_axial", r->hull_hydrodynamics.cd_axial, &p->cd_axial, 1,
+    DIMENSIONLESS, CK_NONNEG, NULL);
+  Q("hull_hydrodynamics.cd_crossflow", r->hull_hydrodynamics.cd_crossflow, &p->cd_crossflow, 1,
+    DIMENSIONLESS, CK_NONNEG, NULL);
+  Q("hull_hydrodynamics.body_lift", r->hull_hydrodynamics.body_lift, &p->c_body_lift, 1,
+    DIMENSIONLESS, CK_NONNEG, NULL);
+  Q("hull_hydrodynamics.body_lift_x", r->hull_hydrodynamics.body_lift_x, &p->x_body_lift, 1,
+    LENGTH, CK_ANY, NULL);
+  Q("hull_hydrodynamics.quadratic_damping", r->hull_hydrodynamics.quadratic_damping, p->d_quad,
+    6, SI_VECTOR, CK_NONNEG, k_quad_lab);
+  Q("hull_hydrodynamics.linear_damping", r->hull_hydrodynamics.linear_damping, p->d_lin, 6,
+    SI_VECTOR, CK_NONNEG, k_lin_lab);
+  /* wing area and span before the polar: dimensional units need them */
+  Q("wing.area", r->wing.area, &p->wing_area, 1, AREA, CK_NONNEG, NULL);
+  Q("wing.span", r->wing.span, &p->wing_span, 1, LENGTH, CK_NONNEG, NULL);
+  Q("wing.sweep", r->wing.sweep, &p->wing_sweep, 1, ANGLE, CK_SWEEP, NULL);
+  Q("wing.position", r->wing.position, p->wing_r, 3, LENGTH, CK_ANY, k_xyz);
+  Q("wing.cl1", r->wing.cl1, &p->wing_cl1, 1, FORCE_COEF_PER_ANGLE, CK_NONNEG, NULL);
+  Q("wing.cl2", r->wing.cl2, &p->wing_cl2, 1, FORCE_COEF_PER_ANGLE2, CK_ANY, NULL);
+  Q("wing.cd0", r->wing.cd0, &p->wing_cd0, 1, FORCE_COEF, CK_NONNEG, NULL);
+  Q("wing.cd2", r->wing.cd2, &p->wing_cd2, 1, FORCE_COEF_PER_ANGLE2, CK_NONNEG, NULL);
+  Q("wing.cm0", r->wing.cm0, &p->wing_cm0, 1, MOMENT_COEF, CK_ANY, NULL);
+  Q("wing.cm1", r->wing.cm1, &p->wing_cm1, 1, MOMENT_COEF_PER_ANGLE, CK_ANY, NULL);
+  Q("wing.stall", r->wing.stall, &p->wing_stall, 1, ANGLE, CK_STALL, NULL);
+  Q("rudder.area", r->rudder.area, &p->rudder_area, 1, AREA, CK_NONNEG, NULL);
+  Q("rudder.span", r->rudder.span, &p->rudder_span, 1, LENGTH, CK_NONNEG, NULL);
+  Q("rudder.position", r->rudder.position, p->rudder_r, 3, LENGTH, CK_ANY, k_xyz);
+  Q("rudder.cl1", r->rudder.cl1, &p->rudder_cl1, 1, PER_ANGLE, CK_NONNEG, NULL);
+  Q("rudder.max", r->rudder.max, &p->rudder_max, 1, ANGLE, CK_DEFLECTION, NULL);
+  Q("rudder.rate", r->rudder.rate, &p->rudder_rate, 1, ANGULAR_RATE, CK_NONNEG, NULL);
+  Q("rudder.stall", r->rudder.stall, &p->rudder_stall, 1, ANGLE, CK_STALL, NULL);
+  Q("thruster.kt", r->thruster.kt, &p->thruster_kt, 1, THRUST_COEF, CK_NONNEG, NULL);
+  Q("thruster.kq", r->thruster.kq, &p->thruster_kq, 1, TORQUE_COEF, CK_ANY, NULL);
+  Q("thruster.tau", r->thruster.tau, &p->thruster_tau, 1, TIME, CK_NONNEG, NULL);
+  Q("thruster.max", r->thruster.max, &p->thruster_max, 1, ROTATION_SPEED, CK_NONNEG, NULL);
+  Q("thruster.position", r->thruster.position, p->thruster_r, 3, LENGTH, CK_ANY, k_xyz);
+#undef Q
+  return n;
+}
+
+static const char *article(const char *noun) {
+  return strchr("aeiou", noun[0]) != NULL && noun[0] != '\0' ? "an" : "a";
+}
+
+static int is_blank(const char *s) {
+  for (; *s != '\0'; s++)
+    if (*s != ' ' && *s != '\t' && *s != '\n' && *s != '\r') return 0;
+  return 1;
+}
+
+/* "0.3 m", or "-3 cc (-3e-06 m^3)" when the unit is not the SI one. */
+static void show(char *buf, size_t n, double v, const char *unit, double si,
+                 bench_unit_dim_t dim) {
+  if (strcmp(unit, bench_unit_si(dim)) == 0 || v == si)
+    snprintf(buf, n, "%g %s", v, unit);
+  else
+    snprintf(buf, n, "%g %s (%g %s)", v, unit, si, bench_unit_si(dim));
+}
+
+/* Range check of one SI value; returns NULL or what is wrong. */
+static const char *check_value(check_t ck, double si) {
+  double deg = si * DEG_PER_RAD;
+  switch (ck) {
+  case CK_ANY: return NULL;
+  case CK_NONNEG: return si < 0.0 ? "is negative" : NULL;
+  case CK_POS: return si > 0.0 ? NULL : "must be greater than 0";
+  case CK_DENSITY:
+    return si >= 900.0 && si <= 1100.0 ? NULL
+                                       : "is outside 900..1100 kg/m^3 (sea water is 1020..1030)";
+  case CK_HALF_ANGLE: return deg >= 0.0 && deg < 90.0 ? NULL : "is outside 0..90 deg";
+  case CK_SWEEP: return deg > -90.0 && deg < 90.0 ? NULL : "is outside -90..90 deg";
+  case CK_STALL: return deg > 0.0 && deg <= 90.0 ? NULL : "is outside (0, 90] deg";
+  case CK_DEFLECTION: return deg >= 0.0 && deg <= 90.0 ? NULL : "is outside 0..90 deg";
+  }
+  return NULL;
+}
+
+static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, double *si) {
+  char key[KEYPATH_MAX + 16], buf[512], shown[128];
+  unsigned line, col;
+  const raw_q_t *q = s->q;
+  bench_unit_polar_ref_t ref;
+
+  ref.density = p->trim_density;
+  ref.area = p->wing_area;
+  ref.chord = p->wing_span > 0.0 ? p->wing_area / p->wing_span : 0.0;
+
+  snprintf(key, sizeof key, "%s.source", s->path);
+  if (is_blank(q->source)) {
+    value_pos(ld, key, &line, &col);
+    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, s->path,
+                "'source' is blank; say where the number comes from");
+  }
+  snprintf(key, sizeof key, "%s.unit", s->path);
+  if (bench_unit_find(s->dim, q->unit) == NULL) {
+    value_pos(ld, key, &line, &col);
+    bench_unit_accepted(s->dim, buf, sizeof buf);
+    return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                "unit '%s' is not accepted for %s %s; use %s%s", q->unit,
+                article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim),
+                strchr(buf, ',') != NULL ? "one of: " : "", buf);
+  }
+  for (unsigned i = 0; i < s->n; i++) {
+    const char *bad;
+    int rc;
+    if (s->n > 1)
+      snprintf(key, sizeof key, "%s.value[%u]", s->path, i);
+    else
+      snprintf(key, sizeof key, "%s.value", s->path);
+    if (!isfinite(q->v[i])) {
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value is not a finite number");
+    }
+    rc = bench_unit_to_si(s->dim, q->unit, q->v[i], &ref, &si[i]);
+    if (rc == BENCH_UNIT_EREF) {
+      snprintf(key, sizeof key, "%s.unit", s->path);
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                  "unit '%s' is a dimensional coefficient (K in F = K V^2); converting it needs "
+                  "trim_density, wing.area > 0%s",
+                  q->unit,
+                  bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
+                      ? " and wing.span > 0 (mean chord = area / span)"
+                      : "");
+    }
+    if (rc != BENCH_UNIT_OK) {
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "unit '%s': %s", q->unit,
+                  bench_unit_strerror(rc));
+    }
+    if (!isfinite(si[i])) {
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                  "value overflows when converted to SI");
+    }
+    bad = check_value(s->ck, si[i]);
+    if (bad != NULL) {
+      value_pos(ld, key, &line, &col);
+      if (s->ck >= CK_HALF_ANGLE)
+        snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
+      else
+        show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
+      if (s->n > 1)
+        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s",
+                    i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
+                    s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
+      if (s->ck == CK_NONNEG)
+        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                    "value %s is negative; %s %s cannot be negative", shown,
+                    article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
+      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value %s %s", shown, bad);
+    }
+  }
+  return BENCH_VEHICLE_OK;
+}
+
+/* Positions of a field's value for the cross checks. */
+static int range_at(loader_t *ld, const char *field, const char *fmt, ...) PRINTF_LIKE(3, 4);
+
+static int range_at(loader_t *ld, const char *field, const char *fmt, ...) {
+  char key[KEYPATH_MAX + 16], msg[512];
+  unsigned line, col;
+  va_list ap;
+  snprintf(key, sizeof key, "%s.value", field);
+  value_pos(ld, key, &line, &col);
+  va_start(ap, fmt);
+  (void)vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return fail(ld, BENCH_VEHICLE_ERANGE, line, col, field, "%s", msg);
+}
+
+static int schema_at_key(loader_t *ld, const char *field, const char *msg) {
+  unsigned line, col;
+  key_pos(ld, field, &line, &col);
+  return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, field, "%s", msg);
+}
+
+static int triangle_ok(const double I[3]) {
+  double tol = 1e-9 * (I[0] + I[1] + I[2]);
+  return I[0] <= I[1] + I[2] + tol && I[1] <= I[0] + I[2] + tol && I[2] <= I[0] + I[1] + tol;
+}
+
+static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params_t *p) {
+  const plant_myring_t *h = &p->hull;
+  if (h->a_offset > h->a)
+    return range_at(ld, "hull.a_offset", "a_offset %g m is longer than the nose a = %g m",
+                    h->a_offset, h->a);
+  if (h->c_offset > h->c)
+    return range_at(ld, "hull.c_offset", "c_offset %g m is longer than the tail c = %g m",
+                    h->c_offset, h->c);
+  if (!(h->a + h->b + h->c - h->a_offset - h->c_offset > 0.0))
+    return range_at(ld, "hull.b", "the hull has no length (a + b + c - a_offset - c_offset = 0)");
+  if (!triangle_ok(p->fixed.inertia))
+    return range_at(ld, "masses.fixed.inertia",
+                    "no rigid body has these principal inertias: each must be <= the sum of the "
+                    "other two");
+  if (!triangle_ok(p->moving.inertia))
+    return range_at(ld, "masses.moving.inertia",
+                    "no rigid body has these principal inertias: each must be <= the sum of the "
+                    "other two");
+  if (p->shifter_min > p->shifter_max)
+    return range_at(ld, "masses.moving.travel_min",
+                    "travel_min %g m is above travel_max %g m", p->shifter_min, p->shifter_max);
+  if (p->ballast_min > p->ballast_max)
+    return range_at(ld, "buoyancy_engine.min", "min %g m^3 is above max %g m^3", p->ballast_min,
+                    p->ballast_max);
+  if (p->ballast_kind == PLANT_BALLAST_BLADDER && r->buoyancy_engine.water_mass0 != NULL)
+    return schema_at_key(ld, "buoyancy_engine.water_mass0",
+                         "water_mass0 applies to kind: water only (this engine is a bladder)");
+  if (p->ballast_kind == PLANT_BALLAST_WATER) {
+    double left = p->ballast_water_mass0 - p->trim_density * p->ballast_max;
+    if (left < -1e-9)
+      return range_at(ld,
+                      r->buoyancy_engine.water_mass0 != NULL ? "buoyancy_engine.water_mass0"
+                                                             : "buoyancy_engine.max",
+                      "at ballast max (%g m^3) the tank would hold %g kg of water; water_mass0 "
+                      "must be at least trim_density * max = %g kg",
+                      p->ballast_max, left, p->trim_density * p->ballast_max);
+  }
+  if (p->added_mass_method == PLANT_ADDED_MASS_EXPLICIT && r->added_mass.values == NULL)
+    return schema_at_key(ld, "added_mass",
+                         "method: explicit needs 'values' (X_udot, Y_vdot, Z_wdot, K_pdot, "
+                         "M_qdot, N_rdot; unit SI)");
+  if (p->added_mass_method == PLANT_ADDED_MASS_STRIP && r->added_mass.values != NULL)
+    return schema_at_key(ld, "added_mass.values",
+                         "values are used only with method: explicit (method is strip)");
+  if (p->wing_area > 0.0 && !(p->wing_span > 0.0))
+    return range_at(ld, "wing.span", "a wing with area %g m^2 needs a span > 0", p->wing_area);
+  if (p->rudder_area > 0.0 && !(p->rudder_span > 0.0))
+    return range_at(ld, "rudder.span", "a rudder with area %g m^2 needs a span > 0",
+                    p->rudder_area);
+  return BENCH_VEHICLE_OK;
+}
+
+static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p) {
+  qspec_t specs[SPECS_MAX];
+  size_t n;
+  unsigned line, col;
+  int rc;
+
+  if (strcmp(r->format, "1") != 0) {
+    value_pos(ld, "format", &line, &col);
+    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "format",
+                "format '%s' is not known; this loader reads format 1", r->format);
+  }
+  for (const char *c = r->name; *c != '\0'; c++) {
+    if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+        *c == '-' || *c == '_' || *c == '.')
+      continue;
+    value_pos(ld, "name", &line, &col);
+    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "name",
+                "'%s' is not an identifier (letters, digits, '-', '_', '.'); put prose in title",
+                r->name);
+  }
+  p->ballast_kind = (plant_ballast_kind_t)r->buoyancy_engine.kind;
+  p->added_mass_method = (plant_added_mass_method_t)r->added_mass.method;
+
+  n = build_specs(specs, r, p);
+  for (size_t i = 0; i < n; i++) {
+    double si[6];
+    if (specs[i].q == NULL) continue;
+    rc = convert_one(ld, &specs[i], p, si);
+    if (rc != BENCH_VEHICLE_OK) return rc;
+    for (unsigned k = 0; k < specs[i].n; k++) specs[i].dst[k] = si[k];
+  }
+  return cross_checks(ld, r, p);
+}
+
+/* ======================================================================
+ * Public
+ * ====================================================================== */
+unsigned long long bench_vehicle_fnv1a64(const void *data, size_t n) {
+  const unsigned char *p = data;
+  unsigned long long h = 0xcbf29ce484222325ULL;
+  for (size_t i = 0; i < n; i++) {
+    h ^= p[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+static int read_file(loader_t *ld, unsigned char **out, size_t *len) {
+  FILE *f = fopen(ld->file, "rb");
+  unsigned char *buf = NULL;
+  size_t n = 0, cap = 0;
+  if (f == NULL) return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  for (;;) {
+    size_t got;
+    if (n == cap) {
+      unsigned char *nb;
+      if (cap > BENCH_VEHICLE_MAX_FILE) {
+        free(buf);
+        fclose(f);
+        return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL,
+                    "larger than %u bytes; this is not a vehicle file",
+                    (unsigned)BENCH_VEHICLE_MAX_FILE);
+      }
+      cap = cap > 0 ? 2 * cap : 16384;
+      nb = realloc(buf, cap + 1);
+      if (nb == NULL) {
+        free(buf);
+        fclose(f);
+        return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory reading the file");
+      }
+      buf = nb;
+    }
+    got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  if (ferror(f)) {
+    int e = errno;
+    free(buf);
+    fclose(f);
+    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "cannot read: %s", strerror(e));
+  }
+  fclose(f);
+  if (n > BENCH_VEHICLE_MAX_FILE) {
+    free(buf);
+    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "larger than %u bytes; this is not a vehicle file",
+                (unsigned)BENCH_VEHICLE_MAX_FILE);
+  }
+  buf[n] = '\0';
+  *out = buf;
+  *len = n;
+  return BENCH_VEHICLE_OK;
+}
+
+int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info,
+                       char *err, size_t errlen) {
+  loader_t ld;
+  unsigned char *buf = NULL;
+  cyaml_data_t *data = NULL;
+  cylog_t lg;
+  cyaml_config_t cfg;
+  plant_params_t tmp;
+  int rc;
+
+  memset(&ld, 0, sizeof ld);
+  memset(&lg, 0, sizeof lg);
+  memset(&cfg, 0, sizeof cfg);
+  cfg.log_fn = cy_log;
+  cfg.log_ctx = &lg;
+  cfg.mem_fn = cyaml_mem;
+  cfg.log_level = CYAML_LOG_ERROR;
+  cfg.flags = CYAML_CFG_NO_ALIAS;
+  ld.file = path != NULL ? path : "(null)";
+  ld.err = err;
+  ld.errlen = errlen;
+  if (err != NULL && errlen > 0) err[0] = '\0';
+  if (path == NULL || out == NULL)
+    return fail(&ld, BENCH_VEHICLE_EINVAL, 0, 0, NULL, "bench_vehicle_load: NULL %s",
+                path == NULL ? "path" : "out");
+
+  rc = read_file(&ld, &buf, &ld.len);
+  if (rc != BENCH_VEHICLE_OK) return rc;
+  ld.buf = buf;
+
+  rc = prepass(&ld);
+  if (rc == BENCH_VEHICLE_OK) {
+    cyaml_err_t e = cyaml_load_data(buf, ld.len, &cfg, &k_schema, &data, NULL);
+    if (e != CYAML_OK)
+      rc = cyaml_failure(&ld, e, &lg);
+    else if (data == NULL)
+      rc = fail(&ld, BENCH_VEHICLE_ESCHEMA, 1, 1, NULL, "the file holds no vehicle");
+  }
+  if (rc == BENCH_VEHICLE_OK) {
+    plant_params_default(&tmp);
+    rc = convert(&ld, data, &tmp);
+  }
+  if (rc == BENCH_VEHICLE_OK) {
+    const raw_vehicle_t *r = data;
+    *out = tmp;
+    if (info != NULL) {
+      str_copy(info->name, sizeof info->name, r->name);
+      str_copy(info->title, sizeof info->title, r->title);
+      str_copy(info->path, sizeof info->path, path);
+      info->hash = bench_vehicle_fnv1a64(buf, ld.len);
+    }
+  }
+  if (data != NULL) (void)cyaml_free(&cfg, &k_schema, data, 0);
+  free(ld.marks);
+  free(buf);
+  return rc;
+}
+
+const char *bench_vehicle_strerror(int err) {
+  switch (err) {
+  case BENCH_VEHICLE_OK: return "success";
+  case BENCH_VEHICLE_EINVAL: return "invalid argument";
+  case BENCH_VEHICLE_EIO: return "cannot read the vehicle file";
+  case BENCH_VEHICLE_EPARSE: return "vehicle file is not valid YAML";
+  case BENCH_VEHICLE_ESCHEMA: return "vehicle file does not follow the format";
+  case BENCH_VEHICLE_EUNIT: return "unit not accepted for a vehicle file field";
+  case BENCH_VEHICLE_ERANGE: return "physically impossible value in the vehicle file";
+  case BENCH_VEHICLE_ENOMEM: return "out of memory loading the vehicle file";
+  default: return "unknown vehicle file error";
+  }
+}

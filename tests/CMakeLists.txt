@@ -1,0 +1,18 @@
+# cmocka unit tests, one executable per file, registered with ctest.
+# HUG_SOURCE_DIR lets tests find fixtures/ from any build directory.
+function(hug_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_link_libraries(${name} PRIVATE hug_bench PkgConfig::CMOCKA hug_warnings)
+  target_compile_definitions(${name} PRIVATE HUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "unit" TIMEOUT 300
+    ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+hug_test(test_hull)
+hug_test(test_plant)
+hug_test(test_glide)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_vehicle_file.c)
+  hug_test(test_vehicle_file)
+endif()
+add_subdirectory(cli)

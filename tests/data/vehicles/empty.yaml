@@ -1,0 +1,1 @@
+# Bad input: nothing but comments.  Expect ESCHEMA.
