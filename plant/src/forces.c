@@ -43,14 +43,18 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
       } else if (h <= -r) {
         continue;
       } else {
-        double k = r * r - h * h;
-        double wl = 2.0 * sqrt(k) * m->strip_dx; /* waterplane of the strip */
+        double k = r * r - h * h, sk = sqrt(k);
+        double wl = 2.0 * sk * m->strip_dx; /* waterplane of the strip */
         awp += wl;
         awp2 += wl * x * x;
-        double cap = r * r * acos(h / r) - h * sqrt(k);
-        area = PLANT_PI * r * r - cap;
+        /* circular segment below the surface, from the table (linear) */
+        double u = (h / r + 1.0) * (0.5 * PLANT_SEGMENT_TABLE);
+        int j = (int)u;
+        if (j >= PLANT_SEGMENT_TABLE) j = PLANT_SEGMENT_TABLE - 1;
+        double fr = u - j;
+        area = r * r * (m->segment_area[j] + fr * (m->segment_area[j + 1] - m->segment_area[j]));
         if (area <= 1e-12) continue;
-        dz = (2.0 / 3.0) * k * sqrt(k) / area; /* centroid below the centre */
+        dz = (2.0 / 3.0) * k * sk / area; /* centroid below the centre */
       }
       double v = area * m->strip_dx;
       vs += v;

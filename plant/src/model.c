@@ -160,18 +160,26 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
   /* hull strips (free surface) and cross-flow integrals (Prestero 2001) */
   double l = m->hull.length;
   m->strip_dx = l / PLANT_HULL_STRIPS;
-  double s0 = 0, s1 = 0, s1a = 0, s3a = 0;
   for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
     double xi = (i + 0.5) * m->strip_dx;
-    double r = plant_hull_radius(&p->hull, xi), x = m->hull.x_cb - xi;
-    m->strip_x[i] = x;
+    double r = plant_hull_radius(&p->hull, xi);
+    m->strip_x[i] = m->hull.x_cb - xi;
     m->strip_r[i] = r;
     if (r > m->r_max) m->r_max = r;
-    double a = 2.0 * r * m->strip_dx;
+  }
+  double s0 = 0, s1 = 0, s1a = 0, s3a = 0;
+  const int nf = 2000;
+  for (int i = 0; i < nf; i++) {
+    double xi = (i + 0.5) * l / nf;
+    double x = m->hull.x_cb - xi, a = 2.0 * plant_hull_radius(&p->hull, xi) * l / nf;
     s0 += a;
     s1 += a * x;
     s1a += a * x * fabs(x);
     s3a += a * fabs(x) * x * x;
+  }
+  for (int i = 0; i <= PLANT_SEGMENT_TABLE; i++) {
+    double t = -1.0 + 2.0 * i / PLANT_SEGMENT_TABLE;
+    m->segment_area[i] = PLANT_PI - (acos(t) - t * sqrt(1.0 - t * t));
   }
   double k = 0.5 * rho * p->cd_crossflow;
   double yv = k * s0, nr = k * s3a;

@@ -42,7 +42,8 @@ const char *plant_strerror(int err);
 
 #define PLANT_G 9.80665 /* standard gravity, m/s^2 (kgf definition) */
 #define PLANT_MAX_CURRENT_POINTS 16
-#define PLANT_HULL_STRIPS 64
+#define PLANT_HULL_STRIPS 32
+#define PLANT_SEGMENT_TABLE 1024
 
 /* ---- parameters (what a vehicle file holds) ---------------------------- */
 
@@ -202,6 +203,9 @@ typedef struct {
   double strip_r[PLANT_HULL_STRIPS];  /* radius, m */
   double strip_dx;                    /* m */
   double r_max;                       /* m */
+  /* submerged area of a circle of radius 1 whose centre is t below the
+   * surface, t in [-1, 1] (PLANT_SEGMENT_TABLE + 1 samples) */
+  double segment_area[PLANT_SEGMENT_TABLE + 1];
 } plant_model_t;
 
 /* Derives the model from parameters and environment.  Returns PLANT_OK or
