@@ -447,7 +447,7 @@ static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n
       snprintf(buf, n, "a list of %u numbers", (unsigned)v->sequence.min);
       break;
     case CYAML_ENUM: {
-      size_t used = (size_t)snprintf(buf, n, "one of ");
+      size_t used = (size_t)snprintf(buf, n, "one of: ");
       for (uint32_t i = 0; i < v->enumeration.count && used < n; i++) {
         int k = snprintf(buf + used, n - used, "%s%s", i > 0 ? ", " : "",
                          v->enumeration.strings[i].str);
@@ -542,6 +542,9 @@ static int syntax_error(loader_t *ld, const yaml_parser_t *pr, const char *last)
   }
   line = mark_line(pr->problem_mark);
   col = mark_col(pr->problem_mark);
+  if (pr->problem_mark.index < ld->len && ld->buf[pr->problem_mark.index] == '\t')
+    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
+                "YAML syntax error%s: a tab; YAML indents with spaces only", near);
   if (pr->context != NULL)
     return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
                 "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
@@ -991,10 +994,10 @@ static const char *check_value(check_t ck, double si) {
   case CK_DENSITY:
     return si >= 900.0 && si <= 1100.0 ? NULL
                                        : "is outside 900..1100 kg/m^3 (sea water is 1020..1030)";
-  case CK_HALF_ANGLE: return deg >= 0.0 && deg < 90.0 ? NULL : "is outside 0..90 deg";
-  case CK_SWEEP: return deg > -90.0 && deg < 90.0 ? NULL : "is outside -90..90 deg";
-  case CK_STALL: return deg > 0.0 && deg <= 90.0 ? NULL : "is outside (0, 90] deg";
-  case CK_DEFLECTION: return deg >= 0.0 && deg <= 90.0 ? NULL : "is outside 0..90 deg";
+  case CK_HALF_ANGLE: return deg >= 0.0 && deg < 90.0 ? NULL : "must be in [0, 90) deg";
+  case CK_SWEEP: return deg > -90.0 && deg < 90.0 ? NULL : "must be in (-90, 90) deg";
+  case CK_STALL: return deg > 0.0 && deg <= 90.0 ? NULL : "must be in (0, 90] deg";
+  case CK_DEFLECTION: return deg >= 0.0 && deg <= 90.0 ? NULL : "must be in [0, 90] deg";
   }
   return NULL;
 }
@@ -1040,11 +1043,11 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
       snprintf(key, sizeof key, "%s.unit", s->path);
       value_pos(ld, key, &line, &col);
       return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
-                  "unit '%s' is a dimensional coefficient (K in F = K V^2); converting it needs "
-                  "trim_density, wing.area > 0%s",
-                  q->unit,
+                  "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
+                  "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
+                  q->unit, bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
                   bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
-                      ? " and wing.span > 0 (mean chord = area / span)"
+                      ? " and wing.span > 0 (mean chord c = area / span)"
                       : "");
     }
     if (rc != BENCH_UNIT_OK) {
@@ -1060,8 +1063,11 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
     bad = check_value(s->ck, si[i]);
     if (bad != NULL) {
       value_pos(ld, key, &line, &col);
-      if (s->ck >= CK_HALF_ANGLE)
+      if (s->ck >= CK_HALF_ANGLE && bench_unit_find(BENCH_DIM_ANGLE, q->unit) !=
+                                         bench_unit_find(BENCH_DIM_ANGLE, "deg"))
         snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
+      else if (s->ck >= CK_HALF_ANGLE)
+        snprintf(shown, sizeof shown, "%g %s", q->v[i], q->unit);
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
       if (s->n > 1)
