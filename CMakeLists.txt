@@ -9,7 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(HUG_WERROR "Treat compiler warnings as errors" OFF)
+# -Werror: on with -DHUG_WERROR=ON, or when the environment sets HUG_WERROR=ON
+# (as .ci/run does, so that CI runs the README's command unchanged).
+set(_hug_werror_default OFF)
+if("$ENV{HUG_WERROR}" STREQUAL "ON")
+  set(_hug_werror_default ON)
+endif()
+option(HUG_WERROR "Treat compiler warnings as errors" ${_hug_werror_default})
 option(HUG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Warnings and options for every hugbench target (not for imported ones).
@@ -44,7 +50,7 @@ add_custom_target(main
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/run
   COMMAND $<TARGET_FILE:hugbench> glide --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
   COMMAND $<TARGET_FILE:hugbench> sim --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
-          --script ${CMAKE_SOURCE_DIR}/fixtures/scripts/dive35.csv
+          --script ${CMAKE_SOURCE_DIR}/fixtures/scripts/dive35.csv --duration 1100
           --out ${CMAKE_BINARY_DIR}/run/dive35.csv --summary
   DEPENDS hugbench
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
