@@ -132,7 +132,8 @@ static void test_slocum_graver(void **state) {
   assert_int_equal(p.added_mass_method, PLANT_ADDED_MASS_EXPLICIT);
   {
     const double want[6] = {5, 60, 70, 4, 12, 11};
-    for (int i = 0; i < 6; i++) close_to(p.added_mass[i], want[i], 1e-12);
+    for (int i = 0; i < 6; i++)
+      close_to(p.added_mass[i], want[i], 1e-12);
   }
   /* Graver's lumped polar carries all lift and drag */
   assert_true(p.cd_axial == 0.0 && p.cd_crossflow == 0.0 && p.c_body_lift == 0.0);
@@ -166,36 +167,36 @@ static void test_complete_units(void **state) {
   (void)state;
   assert_int_equal(bench_vehicle_load(DATA "complete.yaml", &p, NULL, err, sizeof err),
                    BENCH_VEHICLE_OK);
-  close_to(p.trim_density, 1025.0, 1e-12);       /* g/cm^3 */
-  close_to(p.contact_stiffness, 5000.0, 1e-12);  /* kN/m */
-  close_to(p.hull.a, 0.3, 1e-12);                /* cm */
-  close_to(p.hull.d, 0.22, 1e-12);               /* mm */
-  close_to(p.hull.theta, 25.0 * DEG, 1e-12);     /* deg */
+  close_to(p.trim_density, 1025.0, 1e-12);      /* g/cm^3 */
+  close_to(p.contact_stiffness, 5000.0, 1e-12); /* kN/m */
+  close_to(p.hull.a, 0.3, 1e-12);               /* cm */
+  close_to(p.hull.d, 0.22, 1e-12);              /* mm */
+  close_to(p.hull.theta, 25.0 * DEG, 1e-12);    /* deg */
   close_to(p.hull.c_offset, 0.05, 1e-12);
-  assert_true(p.displaced_volume == 0.0);        /* absent: from the envelope */
-  close_to(p.fixed.r[2], 0.01, 1e-12);           /* mm vector */
-  close_to(p.fixed.inertia[0], 0.03, 1e-12);     /* kg cm^2 */
+  assert_true(p.displaced_volume == 0.0);    /* absent: from the envelope */
+  close_to(p.fixed.r[2], 0.01, 1e-12);       /* mm vector */
+  close_to(p.fixed.inertia[0], 0.03, 1e-12); /* kg cm^2 */
   close_to(p.fixed.inertia[2], 0.8, 1e-12);
-  close_to(p.moving.inertia[1], 0.05, 1e-12);    /* "kg*m^2" */
+  close_to(p.moving.inertia[1], 0.05, 1e-12); /* "kg*m^2" */
   close_to(p.shifter_min, -0.03, 1e-12);
-  close_to(p.shifter_rate, 0.002, 1e-12);        /* mm/s */
+  close_to(p.shifter_rate, 0.002, 1e-12); /* mm/s */
   assert_int_equal(p.ballast_kind, PLANT_BALLAST_BLADDER);
-  close_to(p.ballast_min, -450e-6, 1e-12);       /* cc */
-  close_to(p.ballast_rate, 6e-6, 1e-12);         /* cc/s */
+  close_to(p.ballast_min, -450e-6, 1e-12); /* cc */
+  close_to(p.ballast_rate, 6e-6, 1e-12);   /* cc/s */
   assert_int_equal(p.added_mass_method, PLANT_ADDED_MASS_STRIP);
   close_to(p.cd_axial, 0.28, 1e-12);
   close_to(p.d_quad[5], 3.0, 1e-12);
-  close_to(p.wing_area, 0.12, 1e-12);            /* cm^2 */
+  close_to(p.wing_area, 0.12, 1e-12); /* cm^2 */
   close_to(p.wing_sweep, 25.0 * DEG, 1e-12);
-  assert_true(p.wing_cl1 == 0.0);                /* absent: Helmbold */
+  assert_true(p.wing_cl1 == 0.0);                    /* absent: Helmbold */
   close_to(p.wing_cl2, 0.0002 / (DEG * DEG), 1e-12); /* 1/deg^2 */
-  close_to(p.wing_cm1, -0.01 / DEG, 1e-12);      /* 1/deg */
-  close_to(p.wing_stall, 20.0 * DEG, 1e-12);     /* default kept */
+  close_to(p.wing_cm1, -0.01 / DEG, 1e-12);          /* 1/deg */
+  close_to(p.wing_stall, 20.0 * DEG, 1e-12);         /* default kept */
   close_to(p.rudder_max, 30.0 * DEG, 1e-12);
-  close_to(p.rudder_rate, 20.0 * DEG, 1e-12);    /* deg/s */
+  close_to(p.rudder_rate, 20.0 * DEG, 1e-12); /* deg/s */
   close_to(p.rudder_stall, 25.0 * DEG, 1e-12);
   close_to(p.thruster_kt, 2e-6, 1e-12);
-  close_to(p.thruster_tau, 0.2, 1e-12);          /* ms */
+  close_to(p.thruster_tau, 0.2, 1e-12); /* ms */
   close_to(p.thruster_max, 1500.0, 1e-12);
   close_to(p.thruster_r[0], -0.9, 1e-12);
 }
@@ -219,10 +220,10 @@ static void test_hug200_if_present(void **state) {
 /* ---- unit table ------------------------------------------------------- */
 
 static double to_si(bench_unit_dim_t dim, const char *unit, double v) {
-  double si = NAN;
+  double si = 0.0;
   int rc = bench_unit_to_si(dim, unit, v, NULL, &si);
-  if (rc != BENCH_UNIT_OK) fail_msg("'%s' for %s: %s", unit, bench_unit_dim_name(dim),
-                                    bench_unit_strerror(rc));
+  if (rc != BENCH_UNIT_OK)
+    fail_msg("'%s' for %s: %s", unit, bench_unit_dim_name(dim), bench_unit_strerror(rc));
   return si;
 }
 
@@ -263,8 +264,8 @@ static void test_units_normalisation(void **state) {
   close_to(to_si(BENCH_DIM_INERTIA, "kg*m^2", 2.0), 2.0, 0);
   close_to(to_si(BENCH_DIM_INERTIA, "  kg   m^2 ", 2.0), 2.0, 0);
   close_to(to_si(BENCH_DIM_INERTIA, "kg\xC2\xB7m\xC2\xB2", 2.0), 2.0, 0); /* kg·m² */
-  close_to(to_si(BENCH_DIM_VOLUME, "m\xC2\xB3", 2.0), 2.0, 0);              /* m³ */
-  close_to(to_si(BENCH_DIM_ANGLE, "\xC2\xB0", 90.0), PI / 2.0, 1e-15);      /* ° */
+  close_to(to_si(BENCH_DIM_VOLUME, "m\xC2\xB3", 2.0), 2.0, 0);            /* m³ */
+  close_to(to_si(BENCH_DIM_ANGLE, "\xC2\xB0", 90.0), PI / 2.0, 1e-15);    /* ° */
   close_to(to_si(BENCH_DIM_ANGULAR_RATE, "\xC2\xB0/s", 90.0), PI / 2.0, 1e-15);
   /* case matters */
   assert_null(bench_unit_find(BENCH_DIM_LENGTH, "MM"));
@@ -277,8 +278,7 @@ static void test_units_rejected(void **state) {
   /* unknown, and known but for another dimension */
   assert_int_equal(bench_unit_to_si(BENCH_DIM_ANGLE, "degrees", 1.0, NULL, &si),
                    BENCH_UNIT_EUNKNOWN);
-  assert_int_equal(bench_unit_to_si(BENCH_DIM_LENGTH, "deg", 1.0, NULL, &si),
-                   BENCH_UNIT_EUNKNOWN);
+  assert_int_equal(bench_unit_to_si(BENCH_DIM_LENGTH, "deg", 1.0, NULL, &si), BENCH_UNIT_EUNKNOWN);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_ANGULAR_RATE, "deg", 1.0, NULL, &si),
                    BENCH_UNIT_EUNKNOWN);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF, "1/rad", 1.0, NULL, &si),
@@ -299,24 +299,24 @@ static void test_units_polar(void **state) {
   const bench_unit_polar_ref_t no_chord = {1025.0, 0.1, 0.0};
   double si = 0.0, back = 0.0, qS = 0.5 * 1025.0 * 0.1;
   (void)state;
-  assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE, "N s^2/m^2/rad", 132.5, &ref,
-                                    &si),
-                   BENCH_UNIT_OK);
+  assert_int_equal(
+      bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE, "N s^2/m^2/rad", 132.5, &ref, &si),
+      BENCH_UNIT_OK);
   close_to(si, 132.5 / qS, 1e-15);
-  assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE, "N s^2/m^2/deg", 1.0, &ref,
-                                    &si),
-                   BENCH_UNIT_OK);
+  assert_int_equal(
+      bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE, "N s^2/m^2/deg", 1.0, &ref, &si),
+      BENCH_UNIT_OK);
   close_to(si, (180.0 / PI) / qS, 1e-15);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF, "N s^2/m^2", 2.15, &ref, &si),
                    BENCH_UNIT_OK);
   close_to(si, 2.15 / qS, 1e-15);
-  assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE2, "N s^2/m^2/rad^2", 25.0,
-                                    &ref, &si),
-                   BENCH_UNIT_OK);
+  assert_int_equal(
+      bench_unit_to_si(BENCH_DIM_FORCE_COEF_PER_ANGLE2, "N s^2/m^2/rad^2", 25.0, &ref, &si),
+      BENCH_UNIT_OK);
   close_to(si, 25.0 / qS, 1e-15);
-  assert_int_equal(bench_unit_to_si(BENCH_DIM_MOMENT_COEF_PER_ANGLE, "N s^2/m/rad", -100.0, &ref,
-                                    &si),
-                   BENCH_UNIT_OK);
+  assert_int_equal(
+      bench_unit_to_si(BENCH_DIM_MOMENT_COEF_PER_ANGLE, "N s^2/m/rad", -100.0, &ref, &si),
+      BENCH_UNIT_OK);
   close_to(si, -100.0 / (qS * 0.1), 1e-15);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_MOMENT_COEF, "N s^2/m", 1.0, &ref, &si),
                    BENCH_UNIT_OK);
@@ -333,9 +333,9 @@ static void test_units_polar(void **state) {
   assert_int_equal(bench_unit_to_si(BENCH_DIM_FORCE_COEF, "N s^2/m^2", 1.0, &no_chord, &si),
                    BENCH_UNIT_OK);
   /* inverse */
-  assert_int_equal(bench_unit_from_si(BENCH_DIM_MOMENT_COEF_PER_ANGLE, "N s^2/m/rad", -19.5, &ref,
-                                      &back),
-                   BENCH_UNIT_OK);
+  assert_int_equal(
+      bench_unit_from_si(BENCH_DIM_MOMENT_COEF_PER_ANGLE, "N s^2/m/rad", -19.5, &ref, &back),
+      BENCH_UNIT_OK);
   close_to(back, -19.5 * qS * 0.1, 1e-15);
 }
 
@@ -346,7 +346,8 @@ static void test_units_table(void **state) {
   char buf[256];
   (void)state;
   for (int d = 0; d < BENCH_DIM_COUNT; d++) {
-    const bench_unit_t *u = bench_unit_find((bench_unit_dim_t)d, bench_unit_si((bench_unit_dim_t)d));
+    const bench_unit_t *u =
+        bench_unit_find((bench_unit_dim_t)d, bench_unit_si((bench_unit_dim_t)d));
     assert_string_not_equal(bench_unit_dim_name((bench_unit_dim_t)d), "?");
     assert_non_null(u);
     assert_true(u->scale == 1.0 && u->ref == BENCH_UNIT_REF_NONE);
@@ -371,6 +372,25 @@ static void test_units_table(void **state) {
   assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, buf, 6), strlen("m, cm, mm"));
   assert_string_equal(buf, "m, cm");
   assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, NULL, 0), strlen("m, cm, mm"));
+}
+
+/* fixtures/vehicles/README.md lists the accepted units: keep it in step
+ * with the table in units.c. */
+static void test_readme_lists_the_table(void **state) {
+  size_t n;
+  char *readme = (char *)slurp(FIXTURES "README.md", &n);
+  (void)state;
+  for (int d = 0; d < BENCH_DIM_COUNT; d++) {
+    char list[512], row[700];
+    bench_unit_accepted((bench_unit_dim_t)d, list, sizeof list);
+    snprintf(row, sizeof row, "| %s | %s | %s |\n", bench_unit_dim_name((bench_unit_dim_t)d),
+             bench_unit_si((bench_unit_dim_t)d), list);
+    if (strstr(readme, row) == NULL) {
+      free(readme);
+      fail_msg("README.md lacks the row: %s", row);
+    }
+  }
+  free(readme);
 }
 
 /* ---- bad input files --------------------------------------------------- */
@@ -489,77 +509,156 @@ static char *edited_copy(const char *orig, const edit_t *e, size_t ne) {
 
 static void test_edits(void **state) {
   static const edit_case_t cases[] = {
-      {"travel-reversed", {{27, "value: -30", "value: 40"}}, BENCH_VEHICLE_ERANGE, 27,
+      {"travel-reversed",
+       {{27, "value: -30", "value: 40"}},
+       BENCH_VEHICLE_ERANGE,
+       27,
        "masses.moving.travel_min"},
-      {"density-range", {{7, "value: 1.025", "value: 1.2"}}, BENCH_VEHICLE_ERANGE, 7,
+      {"density-range",
+       {{7, "value: 1.025", "value: 1.2"}},
+       BENCH_VEHICLE_ERANGE,
+       7,
        "trim_density"},
-      {"a-offset-too-long", {{16, "value: 0,", "value: 0.4,"}}, BENCH_VEHICLE_ERANGE, 16,
+      {"a-offset-too-long",
+       {{16, "value: 0,", "value: 0.4,"}},
+       BENCH_VEHICLE_ERANGE,
+       16,
        "hull.a_offset"},
       {"theta-90", {{14, "value: 25", "value: 90"}}, BENCH_VEHICLE_ERANGE, 14, "hull.theta"},
       {"zero-diameter", {{15, "value: 220", "value: 0"}}, BENCH_VEHICLE_ERANGE, 15, "hull.d"},
       {"not-finite", {{11, "value: 1.0", "value: inf"}}, BENCH_VEHICLE_ERANGE, 11, "hull.b"},
-      {"inertia-triangle", {{22, "8000, 8000]", "8000, 9000]"}}, BENCH_VEHICLE_ERANGE, 22,
+      {"inertia-triangle",
+       {{22, "8000, 8000]", "8000, 9000]"}},
+       BENCH_VEHICLE_ERANGE,
+       22,
        "masses.fixed.inertia"},
-      {"negative-damping", {{43, "1, 2, 3]", "1, -2, 3]"}}, BENCH_VEHICLE_ERANGE, 43,
+      {"negative-damping",
+       {{43, "1, 2, 3]", "1, -2, 3]"}},
+       BENCH_VEHICLE_ERANGE,
+       43,
        "hull_hydrodynamics.quadratic_damping"},
       {"rudder-max-95", {{57, "value: 30", "value: 95"}}, BENCH_VEHICLE_ERANGE, 57, "rudder.max"},
-      {"negative-time-constant", {{62, "value: 200", "value: -200"}}, BENCH_VEHICLE_ERANGE, 62,
+      {"negative-time-constant",
+       {{62, "value: 200", "value: -200"}},
+       BENCH_VEHICLE_ERANGE,
+       62,
        "thruster.tau"},
-      {"wing-without-span", {{46, "value: 1.2", "value: 0"}}, BENCH_VEHICLE_ERANGE, 46,
+      {"wing-without-span",
+       {{46, "value: 1.2", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       46,
        "wing.span"},
       {"water-tank-runs-dry",
        {{31, "bladder", "water"},
         {35, "source: test}", "source: test}\n  water_mass0: {value: 0.2, unit: kg, source: t}"}},
-       BENCH_VEHICLE_ERANGE, 36, "buoyancy_engine.water_mass0"},
-      {"rate-unit-is-angle", {{58, "unit: deg/s", "unit: deg"}}, BENCH_VEHICLE_EUNIT, 58,
+       BENCH_VEHICLE_ERANGE,
+       36,
+       "buoyancy_engine.water_mass0"},
+      {"rate-unit-is-angle",
+       {{58, "unit: deg/s", "unit: deg"}},
+       BENCH_VEHICLE_EUNIT,
+       58,
        "rudder.rate"},
       {"length-in-inches", {{12, "unit: m,", "unit: in,"}}, BENCH_VEHICLE_EUNIT, 12, "hull.c"},
-      {"vector-unit-not-si", {{43, "unit: SI", "unit: kg"}}, BENCH_VEHICLE_EUNIT, 43,
+      {"vector-unit-not-si",
+       {{43, "unit: SI", "unit: kg"}},
+       BENCH_VEHICLE_EUNIT,
+       43,
        "hull_hydrodynamics.quadratic_damping"},
       {"polar-without-area",
        {{45, "value: 1200", "value: 0"},
         {50, "value: 0.01, unit: \"1\"", "value: 2.15, unit: N s^2/m^2"}},
-       BENCH_VEHICLE_EUNIT, 50, "wing.cd0"},
+       BENCH_VEHICLE_EUNIT,
+       50,
+       "wing.cd0"},
       {"moment-without-span",
-       {{46, "value: 1.2", "value: 0"}, {52, "value: -0.01, unit: 1/deg", "value: -1, unit: N s^2/m/rad"}},
-       BENCH_VEHICLE_EUNIT, 52, "wing.cm1"},
+       {{46, "value: 1.2", "value: 0"},
+        {52, "value: -0.01, unit: 1/deg", "value: -1, unit: N s^2/m/rad"}},
+       BENCH_VEHICLE_EUNIT,
+       52,
+       "wing.cm1"},
       {"bladder-with-water-mass",
        {{35, "source: test}", "source: test}\n  water_mass0: {value: 1, unit: kg, source: t}"}},
-       BENCH_VEHICLE_ESCHEMA, 36, "buoyancy_engine.water_mass0"},
-      {"explicit-without-values", {{37, "strip", "explicit"}}, BENCH_VEHICLE_ESCHEMA, 36,
+       BENCH_VEHICLE_ESCHEMA,
+       36,
+       "buoyancy_engine.water_mass0"},
+      {"explicit-without-values",
+       {{37, "strip", "explicit"}},
+       BENCH_VEHICLE_ESCHEMA,
+       36,
        "added_mass"},
       {"strip-with-values",
        {{37, "strip", "strip\n  values: {value: [1, 2, 3, 4, 5, 6], unit: SI, source: t}"}},
-       BENCH_VEHICLE_ESCHEMA, 38, "added_mass.values"},
-      {"kind-unknown", {{31, "bladder", "piston"}}, BENCH_VEHICLE_ESCHEMA, 31,
+       BENCH_VEHICLE_ESCHEMA,
+       38,
+       "added_mass.values"},
+      {"kind-unknown",
+       {{31, "bladder", "piston"}},
+       BENCH_VEHICLE_ESCHEMA,
+       31,
        "buoyancy_engine.kind"},
       {"format-2", {{4, "format: 1", "format: 2"}}, BENCH_VEHICLE_ESCHEMA, 4, "format"},
-      {"name-with-blank", {{5, "name: complete", "name: my vehicle"}}, BENCH_VEHICLE_ESCHEMA, 5,
+      {"name-with-blank",
+       {{5, "name: complete", "name: my vehicle"}},
+       BENCH_VEHICLE_ESCHEMA,
+       5,
        "name"},
-      {"vector-too-long", {{25, "[0, 0, 0.02]", "[0, 0, 0.02, 1]"}}, BENCH_VEHICLE_ESCHEMA, 25,
+      {"vector-too-long",
+       {{25, "[0, 0, 0.02]", "[0, 0, 0.02, 1]"}},
+       BENCH_VEHICLE_ESCHEMA,
+       25,
        "masses.moving.position"},
-      {"vector-too-short", {{25, "[0, 0, 0.02]", "[0, 0.02]"}}, BENCH_VEHICLE_ESCHEMA, 25,
+      {"vector-too-short",
+       {{25, "[0, 0, 0.02]", "[0, 0.02]"}},
+       BENCH_VEHICLE_ESCHEMA,
+       25,
        "masses.moving.position"},
-      {"vector-entry-text", {{25, "[0, 0, 0.02]", "[0, zero, 0.02]"}}, BENCH_VEHICLE_ESCHEMA, 25,
+      {"vector-entry-text",
+       {{25, "[0, 0, 0.02]", "[0, zero, 0.02]"}},
+       BENCH_VEHICLE_ESCHEMA,
+       25,
        "masses.moving.position"},
-      {"scalar-for-vector", {{25, "[0, 0, 0.02]", "0.02"}}, BENCH_VEHICLE_ESCHEMA, 25,
+      {"scalar-for-vector",
+       {{25, "[0, 0, 0.02]", "0.02"}},
+       BENCH_VEHICLE_ESCHEMA,
+       25,
        "masses.moving.position"},
-      {"blank-source", {{12, "source: test", "source: \" \""}}, BENCH_VEHICLE_ESCHEMA, 12,
+      {"blank-source",
+       {{12, "source: test", "source: \" \""}},
+       BENCH_VEHICLE_ESCHEMA,
+       12,
        "hull.c"},
       {"empty-unit", {{12, "unit: m", "unit: \"\""}}, BENCH_VEHICLE_ESCHEMA, 12, "hull.c"},
-      {"unknown-unit-key", {{12, "source: test", "source: test, note: x"}}, BENCH_VEHICLE_ESCHEMA,
-       12, "hull.c.note"},
-      {"unknown-section", {{38, "hull_hydrodynamics:", "hull_hydrodynamic:"}},
-       BENCH_VEHICLE_ESCHEMA, 38, "hull_hydrodynamic"},
-      {"missing-section", {{36, "added_mass:", "# added_mass:"}, {37, "  method", "#"}},
-       BENCH_VEHICLE_ESCHEMA, 4, "added_mass"},
-      {"missing-in-optional-section", {{63, "max: {value: 1500, unit: rpm, source: test}", "# no max"}},
-       BENCH_VEHICLE_ESCHEMA, 59, "thruster.max"},
+      {"unknown-unit-key",
+       {{12, "source: test", "source: test, note: x"}},
+       BENCH_VEHICLE_ESCHEMA,
+       12,
+       "hull.c.note"},
+      {"unknown-section",
+       {{38, "hull_hydrodynamics:", "hull_hydrodynamic:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       38,
+       "hull_hydrodynamic"},
+      {"missing-section",
+       {{36, "added_mass:", "# added_mass:"}, {37, "  method", "#"}},
+       BENCH_VEHICLE_ESCHEMA,
+       4,
+       "added_mass"},
+      {"missing-in-optional-section",
+       {{63, "max: {value: 1500, unit: rpm, source: test}", "# no max"}},
+       BENCH_VEHICLE_ESCHEMA,
+       59,
+       "thruster.max"},
       {"alias",
        {{11, "b: {", "b: &b {"}, {12, "c: {value: 0.5, unit: m, source: test}", "c: *b"}},
-       BENCH_VEHICLE_ESCHEMA, 12, "hull.c"},
-      {"second-document", {{64, "source: test}", "source: test}\n---\nformat: 1"}},
-       BENCH_VEHICLE_ESCHEMA, 65, NULL},
+       BENCH_VEHICLE_ESCHEMA,
+       12,
+       "hull.c"},
+      {"second-document",
+       {{64, "source: test}", "source: test}\n---\nformat: 1"}},
+       BENCH_VEHICLE_ESCHEMA,
+       65,
+       NULL},
       {"tab-indent", {{11, "  b:", "\tb:"}}, BENCH_VEHICLE_EPARSE, 11, NULL},
   };
   const char *tmp = getenv("TMPDIR");
@@ -627,6 +726,7 @@ int main(void) {
       cmocka_unit_test(test_units_rejected),
       cmocka_unit_test(test_units_polar),
       cmocka_unit_test(test_units_table),
+      cmocka_unit_test(test_readme_lists_the_table),
       cmocka_unit_test(test_bad_files),
       cmocka_unit_test(test_messages_say_what),
       cmocka_unit_test(test_missing_file),

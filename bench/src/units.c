@@ -8,7 +8,7 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-#define DEG (PI / 180.0)    /* rad per degree */
+#define DEG (PI / 180.0)     /* rad per degree */
 #define PER_DEG (180.0 / PI) /* (1/rad) per (1/deg) */
 
 /* Longest unit string we look at (after normalisation). */
@@ -268,16 +268,25 @@ size_t bench_unit_accepted(bench_unit_dim_t dim, char *buf, size_t len) {
   return need;
 }
 
-size_t bench_unit_count(void) { return N_UNITS; }
+size_t bench_unit_count(void) {
+  return N_UNITS;
+}
 
-const bench_unit_t *bench_unit_at(size_t i) { return i < N_UNITS ? &k_units[i] : NULL; }
+const bench_unit_t *bench_unit_at(size_t i) {
+  return i < N_UNITS ? &k_units[i] : NULL;
+}
 
 const char *bench_unit_strerror(int err) {
   switch (err) {
-  case BENCH_UNIT_OK: return "success";
-  case BENCH_UNIT_EUNKNOWN: return "unit not accepted for this quantity";
-  case BENCH_UNIT_EREF: return "dimensional coefficient needs a reference density, area and chord";
-  case BENCH_UNIT_EINVAL: return "invalid argument";
-  default: return "unknown unit error";
+  case BENCH_UNIT_OK:
+    return "success";
+  case BENCH_UNIT_EUNKNOWN:
+    return "unit not accepted for this quantity";
+  case BENCH_UNIT_EREF:
+    return "dimensional coefficient needs a reference density, area and chord";
+  case BENCH_UNIT_EINVAL:
+    return "invalid argument";
+  default:
+    return "unknown unit error";
   }
 }

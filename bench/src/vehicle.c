@@ -110,9 +110,9 @@ typedef struct {
 
 static const cyaml_schema_value_t k_number = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
 
-#define Q_TAIL                                                                        \
-  CYAML_FIELD_STRING_PTR("unit", CYAML_FLAG_POINTER, raw_q_t, unit, 1, 63),          \
-      CYAML_FIELD_STRING_PTR("source", CYAML_FLAG_POINTER, raw_q_t, source, 1, TEXT_MAX), \
+#define Q_TAIL                                                                                     \
+  CYAML_FIELD_STRING_PTR("unit", CYAML_FLAG_POINTER, raw_q_t, unit, 1, 63),                        \
+      CYAML_FIELD_STRING_PTR("source", CYAML_FLAG_POINTER, raw_q_t, source, 1, TEXT_MAX),          \
       CYAML_FIELD_END
 
 static const cyaml_schema_field_t k_q1[] = {
@@ -139,19 +139,16 @@ static const cyaml_schema_field_t k_hull[] = {
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_fixed[] = {
-    Q1("mass", REQ, raw_mass_t, mass),
-    Q3("position", REQ, raw_mass_t, position),
-    Q3("inertia", REQ, raw_mass_t, inertia),
-    CYAML_FIELD_END};
+    Q1("mass", REQ, raw_mass_t, mass), Q3("position", REQ, raw_mass_t, position),
+    Q3("inertia", REQ, raw_mass_t, inertia), CYAML_FIELD_END};
 
-static const cyaml_schema_field_t k_moving[] = {
-    Q1("mass", REQ, raw_mass_t, mass),
-    Q3("position", REQ, raw_mass_t, position),
-    Q3("inertia", REQ, raw_mass_t, inertia),
-    Q1("travel_min", REQ, raw_mass_t, travel_min),
-    Q1("travel_max", REQ, raw_mass_t, travel_max),
-    Q1("rate", REQ, raw_mass_t, rate),
-    CYAML_FIELD_END};
+static const cyaml_schema_field_t k_moving[] = {Q1("mass", REQ, raw_mass_t, mass),
+                                                Q3("position", REQ, raw_mass_t, position),
+                                                Q3("inertia", REQ, raw_mass_t, inertia),
+                                                Q1("travel_min", REQ, raw_mass_t, travel_min),
+                                                Q1("travel_max", REQ, raw_mass_t, travel_max),
+                                                Q1("rate", REQ, raw_mass_t, rate),
+                                                CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_masses[] = {
     CYAML_FIELD_MAPPING("fixed", CYAML_FLAG_DEFAULT, raw_masses_t, fixed, k_fixed),
@@ -163,15 +160,15 @@ static const cyaml_strval_t k_kinds[] = {
     {"water", PLANT_BALLAST_WATER},
 };
 
-static const cyaml_schema_field_t k_ballast[] = {
-    CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT, raw_ballast_t, kind, k_kinds,
-                     CYAML_ARRAY_LEN(k_kinds)),
-    Q1("min", REQ, raw_ballast_t, min),
-    Q1("max", REQ, raw_ballast_t, max),
-    Q1("rate", REQ, raw_ballast_t, rate),
-    Q3("position", REQ, raw_ballast_t, position),
-    Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
-    CYAML_FIELD_END};
+static const cyaml_schema_field_t k_ballast[] = {CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT,
+                                                                  raw_ballast_t, kind, k_kinds,
+                                                                  CYAML_ARRAY_LEN(k_kinds)),
+                                                 Q1("min", REQ, raw_ballast_t, min),
+                                                 Q1("max", REQ, raw_ballast_t, max),
+                                                 Q1("rate", REQ, raw_ballast_t, rate),
+                                                 Q3("position", REQ, raw_ballast_t, position),
+                                                 Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
+                                                 CYAML_FIELD_END};
 
 static const cyaml_strval_t k_methods[] = {
     {"strip", PLANT_ADDED_MASS_STRIP},
@@ -181,8 +178,7 @@ static const cyaml_strval_t k_methods[] = {
 static const cyaml_schema_field_t k_added[] = {
     CYAML_FIELD_ENUM("method", CYAML_FLAG_STRICT, raw_added_t, method, k_methods,
                      CYAML_ARRAY_LEN(k_methods)),
-    Q6("values", OPT, raw_added_t, values),
-    CYAML_FIELD_END};
+    Q6("values", OPT, raw_added_t, values), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_hydro[] = {
     Q1("cd_axial", REQ, raw_hydro_t, cd_axial),
@@ -194,36 +190,25 @@ static const cyaml_schema_field_t k_hydro[] = {
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_wing[] = {
-    Q1("area", REQ, raw_wing_t, area),
-    Q1("span", REQ, raw_wing_t, span),
-    Q1("sweep", REQ, raw_wing_t, sweep),
-    Q3("position", REQ, raw_wing_t, position),
-    Q1("cl1", OPT, raw_wing_t, cl1),
-    Q1("cl2", OPT, raw_wing_t, cl2),
-    Q1("cd0", REQ, raw_wing_t, cd0),
-    Q1("cd2", REQ, raw_wing_t, cd2),
-    Q1("cm0", OPT, raw_wing_t, cm0),
-    Q1("cm1", OPT, raw_wing_t, cm1),
-    Q1("stall", OPT, raw_wing_t, stall),
-    CYAML_FIELD_END};
+    Q1("area", REQ, raw_wing_t, area),   Q1("span", REQ, raw_wing_t, span),
+    Q1("sweep", REQ, raw_wing_t, sweep), Q3("position", REQ, raw_wing_t, position),
+    Q1("cl1", OPT, raw_wing_t, cl1),     Q1("cl2", OPT, raw_wing_t, cl2),
+    Q1("cd0", REQ, raw_wing_t, cd0),     Q1("cd2", REQ, raw_wing_t, cd2),
+    Q1("cm0", OPT, raw_wing_t, cm0),     Q1("cm1", OPT, raw_wing_t, cm1),
+    Q1("stall", OPT, raw_wing_t, stall), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_rudder[] = {
-    Q1("area", REQ, raw_rudder_t, area),
-    Q1("span", REQ, raw_rudder_t, span),
-    Q3("position", REQ, raw_rudder_t, position),
-    Q1("cl1", OPT, raw_rudder_t, cl1),
-    Q1("max", REQ, raw_rudder_t, max),
-    Q1("rate", REQ, raw_rudder_t, rate),
-    Q1("stall", OPT, raw_rudder_t, stall),
-    CYAML_FIELD_END};
+    Q1("area", REQ, raw_rudder_t, area),         Q1("span", REQ, raw_rudder_t, span),
+    Q3("position", REQ, raw_rudder_t, position), Q1("cl1", OPT, raw_rudder_t, cl1),
+    Q1("max", REQ, raw_rudder_t, max),           Q1("rate", REQ, raw_rudder_t, rate),
+    Q1("stall", OPT, raw_rudder_t, stall),       CYAML_FIELD_END};
 
-static const cyaml_schema_field_t k_thruster[] = {
-    Q1("kt", REQ, raw_thruster_t, kt),
-    Q1("kq", REQ, raw_thruster_t, kq),
-    Q1("tau", REQ, raw_thruster_t, tau),
-    Q1("max", REQ, raw_thruster_t, max),
-    Q3("position", REQ, raw_thruster_t, position),
-    CYAML_FIELD_END};
+static const cyaml_schema_field_t k_thruster[] = {Q1("kt", REQ, raw_thruster_t, kt),
+                                                  Q1("kq", REQ, raw_thruster_t, kq),
+                                                  Q1("tau", REQ, raw_thruster_t, tau),
+                                                  Q1("max", REQ, raw_thruster_t, max),
+                                                  Q3("position", REQ, raw_thruster_t, position),
+                                                  CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_STRING_PTR("format", CYAML_FLAG_POINTER, raw_vehicle_t, format, 1, 16),
@@ -236,8 +221,8 @@ static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_MAPPING("buoyancy_engine", CYAML_FLAG_DEFAULT, raw_vehicle_t, buoyancy_engine,
                         k_ballast),
     CYAML_FIELD_MAPPING("added_mass", CYAML_FLAG_DEFAULT, raw_vehicle_t, added_mass, k_added),
-    CYAML_FIELD_MAPPING("hull_hydrodynamics", CYAML_FLAG_DEFAULT, raw_vehicle_t,
-                        hull_hydrodynamics, k_hydro),
+    CYAML_FIELD_MAPPING("hull_hydrodynamics", CYAML_FLAG_DEFAULT, raw_vehicle_t, hull_hydrodynamics,
+                        k_hydro),
     CYAML_FIELD_MAPPING("wing", CYAML_FLAG_OPTIONAL, raw_vehicle_t, wing, k_wing),
     CYAML_FIELD_MAPPING("rudder", CYAML_FLAG_OPTIONAL, raw_vehicle_t, rudder, k_rudder),
     CYAML_FIELD_MAPPING("thruster", CYAML_FLAG_OPTIONAL, raw_vehicle_t, thruster, k_thruster),
@@ -279,7 +264,7 @@ static void str_copy(char *dst, size_t n, const char *src) {
 /* out = parent.key (or key at the top level), truncated to n. */
 static void join_path(char *out, size_t n, const char *parent, const char *key) {
   char tmp[2 * KEYPATH_MAX + 2];
-  size_t k = 0, lp = strlen(parent), lk = strlen(key);
+  size_t k, lp = strlen(parent), lk = strlen(key);
   if (lp > KEYPATH_MAX) lp = KEYPATH_MAX;
   if (lk > KEYPATH_MAX) lk = KEYPATH_MAX;
   memcpy(tmp, parent, lp);
@@ -434,15 +419,24 @@ static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n
     if (v->mapping.fields == k_q1)
       snprintf(buf, n, "a quantity {value: <number>, unit: <unit>, source: <where it comes from>}");
     else
-      snprintf(buf, n, "a quantity {value: [%s numbers], unit: <unit>, source: <where it comes from>}",
+      snprintf(buf, n,
+               "a quantity {value: [%s numbers], unit: <unit>, source: <where it comes from>}",
                v->mapping.fields == k_q3 ? "3" : "6");
   } else {
     switch (v->type) {
-    case CYAML_FLOAT: snprintf(buf, n, "a number"); break;
+    case CYAML_FLOAT:
+      snprintf(buf, n, "a number");
+      break;
     case CYAML_INT:
-    case CYAML_UINT: snprintf(buf, n, "an integer"); break;
-    case CYAML_STRING: snprintf(buf, n, "text"); break;
-    case CYAML_MAPPING: snprintf(buf, n, "a mapping (key: value lines)"); break;
+    case CYAML_UINT:
+      snprintf(buf, n, "an integer");
+      break;
+    case CYAML_STRING:
+      snprintf(buf, n, "text");
+      break;
+    case CYAML_MAPPING:
+      snprintf(buf, n, "a mapping (key: value lines)");
+      break;
     case CYAML_SEQUENCE_FIXED:
       snprintf(buf, n, "a list of %u numbers", (unsigned)v->sequence.min);
       break;
@@ -455,7 +449,9 @@ static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n
       }
       break;
     }
-    default: snprintf(buf, n, "another kind of value"); break;
+    default:
+      snprintf(buf, n, "another kind of value");
+      break;
     }
   }
 }
@@ -474,7 +470,7 @@ static const char *describe_event(const char *ev) {
 typedef struct {
   int is_map;
   int want_key;
-  size_t entry; /* mark of the key whose value comes next (mappings) */
+  size_t entry;   /* mark of the key whose value comes next (mappings) */
   unsigned index; /* next entry (sequences) */
   char path[KEYPATH_MAX];
 } frame_t;
@@ -548,8 +544,8 @@ static int syntax_error(loader_t *ld, const yaml_parser_t *pr, const char *last)
   if (pr->context != NULL)
     return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
                 "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
-                pr->problem != NULL ? pr->problem : "?", pr->context,
-                mark_line(pr->context_mark), mark_col(pr->context_mark));
+                pr->problem != NULL ? pr->problem : "?", pr->context, mark_line(pr->context_mark),
+                mark_col(pr->context_mark));
   return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL, "YAML syntax error%s: %s", near,
               pr->problem != NULL ? pr->problem : "?");
 }
@@ -575,7 +571,9 @@ static int prepass(loader_t *ld) {
     line = mark_line(ev.start_mark);
     col = mark_col(ev.start_mark);
     switch (ev.type) {
-    case YAML_STREAM_END_EVENT: done = 1; break;
+    case YAML_STREAM_END_EVENT:
+      done = 1;
+      break;
     case YAML_DOCUMENT_START_EVENT:
       if (++docs > 1)
         rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, NULL,
@@ -640,8 +638,7 @@ static int prepass(loader_t *ld) {
         break;
       }
       if (depth == DEPTH_MAX) {
-        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, ld->marks[idx].path,
-                  "nested too deeply");
+        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, ld->marks[idx].path, "nested too deeply");
         break;
       }
       stack[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
@@ -657,7 +654,8 @@ static int prepass(loader_t *ld) {
       if (depth > 0) depth--;
       after_value(stack, depth);
       break;
-    default: break;
+    default:
+      break;
     }
     yaml_event_delete(&ev);
   }
@@ -689,9 +687,18 @@ static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) 
   char line[512];
   size_t k;
   if (level < CYAML_LOG_ERROR) return;
+  /* the format comes from libcyaml, by design of its log callback */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
   (void)vsnprintf(line, sizeof line, fmt, args);
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
   k = strlen(line);
-  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r')) line[--k] = '\0';
+  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r'))
+    line[--k] = '\0';
   if (strncmp(line, "Load: Backtrace:", 16) == 0) {
     lg->state = 2;
   } else if (strncmp(line, "  in ", 5) == 0) {
@@ -780,10 +787,9 @@ static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
     if (is_quantity(schema_at(encl)))
       return fail(ld, code, line, col, encl,
                   "'%s' is missing: every quantity is {value, unit, source}%s", key,
-                  strcmp(key, "source") == 0 ? "; 'source' says where the number comes from"
-                                             : "");
+                  strcmp(key, "source") == 0 ? "; 'source' says where the number comes from" : "");
     join_path(full, sizeof full, encl, key);
-    return fail(ld, code, line, col, full, "required field is missing from %s%s%s", 
+    return fail(ld, code, line, col, full, "required field is missing from %s%s%s",
                 encl[0] != '\0' ? "'" : "the top level", encl, encl[0] != '\0' ? "'" : "");
   }
 
@@ -815,10 +821,14 @@ static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
         snprintf(br, sizeof what - (size_t)(br - what), "' entry %u", i + 1);
       }
     }
-    if (starts_with(w, "Invalid FLOAT value: ") || starts_with(w, "FLOAT ")) {
-      const char *v = strchr(w, ':') + 2;
-      return fail(ld, code, line, col, field, "%s must be a number, got '%s'", what, v);
-    }
+    if (starts_with(w, "Invalid FLOAT value: "))
+      return fail(ld, code, line, col, field, "%s must be a number, got '%s'", what,
+                  w + strlen("Invalid FLOAT value: "));
+    if (starts_with(w, "FLOAT ")) /* overflow / underflow of a double */
+      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, field,
+                  "%s %s is beyond the range of a "
+                  "double",
+                  what, strchr(w, ':') != NULL ? strchr(w, ':') + 2 : "");
     if (starts_with(w, "Invalid INT value: ") || starts_with(w, "Invalid UINT value: "))
       return fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
                   strchr(w, ':') + 2);
@@ -887,8 +897,8 @@ static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"
 
 static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p) {
   size_t n = 0;
-#define Q(P, RAW, DST, N, DIM, CK, LAB) \
-  s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
+#define Q(P, RAW, DST, N, DIM, CK, LAB)                                                            \
+  if (n < SPECS_MAX) s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
   Q("trim_density", r->trim_density, &p->trim_density, 1, DENSITY, CK_DENSITY, NULL);
   Q("contact_stiffness", r->contact_stiffness, &p->contact_stiffness, 1, STIFFNESS, CK_NONNEG,
     NULL);
@@ -900,16 +910,16 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p)
   Q("hull.d", r->hull.d, &p->hull.d, 1, LENGTH, CK_POS, NULL);
   Q("hull.a_offset", r->hull.a_offset, &p->hull.a_offset, 1, LENGTH, CK_NONNEG, NULL);
   Q("hull.c_offset", r->hull.c_offset, &p->hull.c_offset, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.displaced_volume", r->hull.displaced_volume, &p->displaced_volume, 1, VOLUME,
-    CK_NONNEG, NULL);
+  Q("hull.displaced_volume", r->hull.displaced_volume, &p->displaced_volume, 1, VOLUME, CK_NONNEG,
+    NULL);
   Q("masses.fixed.mass", r->masses.fixed.mass, &p->fixed.mass, 1, MASS, CK_POS, NULL);
   Q("masses.fixed.position", r->masses.fixed.position, p->fixed.r, 3, LENGTH, CK_ANY, k_xyz);
   Q("masses.fixed.inertia", r->masses.fixed.inertia, p->fixed.inertia, 3, INERTIA, CK_NONNEG,
     k_ixyz);
   Q("masses.moving.mass", r->masses.moving.mass, &p->moving.mass, 1, MASS, CK_NONNEG, NULL);
   Q("masses.moving.position", r->masses.moving.position, p->moving.r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("masses.moving.inertia", r->masses.moving.inertia, p->moving.inertia, 3, INERTIA,
-    CK_NONNEG, k_ixyz);
+  Q("masses.moving.inertia", r->masses.moving.inertia, p->moving.inertia, 3, INERTIA, CK_NONNEG,
+    k_ixyz);
   Q("masses.moving.travel_min", r->masses.moving.travel_min, &p->shifter_min, 1, LENGTH, CK_ANY,
     NULL);
   Q("masses.moving.travel_max", r->masses.moving.travel_max, &p->shifter_max, 1, LENGTH, CK_ANY,
@@ -917,24 +927,23 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p)
   Q("masses.moving.rate", r->masses.moving.rate, &p->shifter_rate, 1, SPEED, CK_NONNEG, NULL);
   Q("buoyancy_engine.min", r->buoyancy_engine.min, &p->ballast_min, 1, VOLUME, CK_ANY, NULL);
   Q("buoyancy_engine.max", r->buoyancy_engine.max, &p->ballast_max, 1, VOLUME, CK_ANY, NULL);
-  Q("buoyancy_engine.rate", r->buoyancy_engine.rate, &p->ballast_rate, 1, VOLUME_RATE,
-    CK_NONNEG, NULL);
+  Q("buoyancy_engine.rate", r->buoyancy_engine.rate, &p->ballast_rate, 1, VOLUME_RATE, CK_NONNEG,
+    NULL);
   Q("buoyancy_engine.position", r->buoyancy_engine.position, p->ballast_r, 3, LENGTH, CK_ANY,
     k_xyz);
-  Q("buoyancy_engine.water_mass0", r->buoyancy_engine.water_mass0, &p->ballast_water_mass0, 1,
-    MASS, CK_NONNEG, NULL);
-  Q("added_mass.values", r->added_mass.values, p->added_mass, 6, SI_VECTOR, CK_NONNEG,
-    k_added_lab);
-  Q("hull_hydrodynamics.cd_axial", r->hull_hydrodynamics.cd_axial, &p->cd_axial, 1,
-    DIMENSIONLESS, CK_NONNEG, NULL);
+  Q("buoyancy_engine.water_mass0", r->buoyancy_engine.water_mass0, &p->ballast_water_mass0, 1, MASS,
+    CK_NONNEG, NULL);
+  Q("added_mass.values", r->added_mass.values, p->added_mass, 6, SI_VECTOR, CK_NONNEG, k_added_lab);
+  Q("hull_hydrodynamics.cd_axial", r->hull_hydrodynamics.cd_axial, &p->cd_axial, 1, DIMENSIONLESS,
+    CK_NONNEG, NULL);
   Q("hull_hydrodynamics.cd_crossflow", r->hull_hydrodynamics.cd_crossflow, &p->cd_crossflow, 1,
     DIMENSIONLESS, CK_NONNEG, NULL);
   Q("hull_hydrodynamics.body_lift", r->hull_hydrodynamics.body_lift, &p->c_body_lift, 1,
     DIMENSIONLESS, CK_NONNEG, NULL);
-  Q("hull_hydrodynamics.body_lift_x", r->hull_hydrodynamics.body_lift_x, &p->x_body_lift, 1,
-    LENGTH, CK_ANY, NULL);
-  Q("hull_hydrodynamics.quadratic_damping", r->hull_hydrodynamics.quadratic_damping, p->d_quad,
-    6, SI_VECTOR, CK_NONNEG, k_quad_lab);
+  Q("hull_hydrodynamics.body_lift_x", r->hull_hydrodynamics.body_lift_x, &p->x_body_lift, 1, LENGTH,
+    CK_ANY, NULL);
+  Q("hull_hydrodynamics.quadratic_damping", r->hull_hydrodynamics.quadratic_damping, p->d_quad, 6,
+    SI_VECTOR, CK_NONNEG, k_quad_lab);
   Q("hull_hydrodynamics.linear_damping", r->hull_hydrodynamics.linear_damping, p->d_lin, 6,
     SI_VECTOR, CK_NONNEG, k_lin_lab);
   /* wing area and span before the polar: dimensional units need them */
@@ -976,8 +985,7 @@ static int is_blank(const char *s) {
 }
 
 /* "0.3 m", or "-3 cc (-3e-06 m^3)" when the unit is not the SI one. */
-static void show(char *buf, size_t n, double v, const char *unit, double si,
-                 bench_unit_dim_t dim) {
+static void show(char *buf, size_t n, double v, const char *unit, double si, bench_unit_dim_t dim) {
   if (strcmp(unit, bench_unit_si(dim)) == 0 || v == si)
     snprintf(buf, n, "%g %s", v, unit);
   else
@@ -988,16 +996,23 @@ static void show(char *buf, size_t n, double v, const char *unit, double si,
 static const char *check_value(check_t ck, double si) {
   double deg = si * DEG_PER_RAD;
   switch (ck) {
-  case CK_ANY: return NULL;
-  case CK_NONNEG: return si < 0.0 ? "is negative" : NULL;
-  case CK_POS: return si > 0.0 ? NULL : "must be greater than 0";
+  case CK_ANY:
+    return NULL;
+  case CK_NONNEG:
+    return si < 0.0 ? "is negative" : NULL;
+  case CK_POS:
+    return si > 0.0 ? NULL : "must be greater than 0";
   case CK_DENSITY:
     return si >= 900.0 && si <= 1100.0 ? NULL
                                        : "is outside 900..1100 kg/m^3 (sea water is 1020..1030)";
-  case CK_HALF_ANGLE: return deg >= 0.0 && deg < 90.0 ? NULL : "must be in [0, 90) deg";
-  case CK_SWEEP: return deg > -90.0 && deg < 90.0 ? NULL : "must be in (-90, 90) deg";
-  case CK_STALL: return deg > 0.0 && deg <= 90.0 ? NULL : "must be in (0, 90] deg";
-  case CK_DEFLECTION: return deg >= 0.0 && deg <= 90.0 ? NULL : "must be in [0, 90] deg";
+  case CK_HALF_ANGLE:
+    return deg >= 0.0 && deg < 90.0 ? NULL : "must be in [0, 90) deg";
+  case CK_SWEEP:
+    return deg > -90.0 && deg < 90.0 ? NULL : "must be in (-90, 90) deg";
+  case CK_STALL:
+    return deg > 0.0 && deg <= 90.0 ? NULL : "must be in (0, 90] deg";
+  case CK_DEFLECTION:
+    return deg >= 0.0 && deg <= 90.0 ? NULL : "must be in [0, 90] deg";
   }
   return NULL;
 }
@@ -1045,7 +1060,8 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
       return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
                   "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
                   "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
-                  q->unit, bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
+                  q->unit,
+                  bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
                   bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
                       ? " and wing.span > 0 (mean chord c = area / span)"
                       : "");
@@ -1063,16 +1079,16 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
     bad = check_value(s->ck, si[i]);
     if (bad != NULL) {
       value_pos(ld, key, &line, &col);
-      if (s->ck >= CK_HALF_ANGLE && bench_unit_find(BENCH_DIM_ANGLE, q->unit) !=
-                                         bench_unit_find(BENCH_DIM_ANGLE, "deg"))
+      if (s->ck >= CK_HALF_ANGLE &&
+          bench_unit_find(BENCH_DIM_ANGLE, q->unit) != bench_unit_find(BENCH_DIM_ANGLE, "deg"))
         snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
       else if (s->ck >= CK_HALF_ANGLE)
         snprintf(shown, sizeof shown, "%g %s", q->v[i], q->unit);
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
       if (s->n > 1)
-        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s",
-                    i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
+        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s", i + 1,
+                    s->labels != NULL ? s->labels[i] : "?", shown, bad,
                     s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
       if (s->ck == CK_NONNEG)
         return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
@@ -1129,8 +1145,8 @@ static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params
                     "no rigid body has these principal inertias: each must be <= the sum of the "
                     "other two");
   if (p->shifter_min > p->shifter_max)
-    return range_at(ld, "masses.moving.travel_min",
-                    "travel_min %g m is above travel_max %g m", p->shifter_min, p->shifter_max);
+    return range_at(ld, "masses.moving.travel_min", "travel_min %g m is above travel_max %g m",
+                    p->shifter_min, p->shifter_max);
   if (p->ballast_min > p->ballast_max)
     return range_at(ld, "buoyancy_engine.min", "min %g m^3 is above max %g m^3", p->ballast_min,
                     p->ballast_max);
@@ -1191,7 +1207,8 @@ static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p) {
     if (specs[i].q == NULL) continue;
     rc = convert_one(ld, &specs[i], p, si);
     if (rc != BENCH_VEHICLE_OK) return rc;
-    for (unsigned k = 0; k < specs[i].n; k++) specs[i].dst[k] = si[k];
+    for (unsigned k = 0; k < specs[i].n; k++)
+      specs[i].dst[k] = si[k];
   }
   return cross_checks(ld, r, p);
 }
@@ -1247,7 +1264,8 @@ static int read_file(loader_t *ld, unsigned char **out, size_t *len) {
   fclose(f);
   if (n > BENCH_VEHICLE_MAX_FILE) {
     free(buf);
-    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "larger than %u bytes; this is not a vehicle file",
+    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL,
+                "larger than %u bytes; this is not a vehicle file",
                 (unsigned)BENCH_VEHICLE_MAX_FILE);
   }
   buf[n] = '\0';
@@ -1256,8 +1274,8 @@ static int read_file(loader_t *ld, unsigned char **out, size_t *len) {
   return BENCH_VEHICLE_OK;
 }
 
-int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info,
-                       char *err, size_t errlen) {
+int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info, char *err,
+                       size_t errlen) {
   loader_t ld;
   unsigned char *buf = NULL;
   cyaml_data_t *data = NULL;
@@ -1316,14 +1334,23 @@ int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info
 
 const char *bench_vehicle_strerror(int err) {
   switch (err) {
-  case BENCH_VEHICLE_OK: return "success";
-  case BENCH_VEHICLE_EINVAL: return "invalid argument";
-  case BENCH_VEHICLE_EIO: return "cannot read the vehicle file";
-  case BENCH_VEHICLE_EPARSE: return "vehicle file is not valid YAML";
-  case BENCH_VEHICLE_ESCHEMA: return "vehicle file does not follow the format";
-  case BENCH_VEHICLE_EUNIT: return "unit not accepted for a vehicle file field";
-  case BENCH_VEHICLE_ERANGE: return "physically impossible value in the vehicle file";
-  case BENCH_VEHICLE_ENOMEM: return "out of memory loading the vehicle file";
-  default: return "unknown vehicle file error";
+  case BENCH_VEHICLE_OK:
+    return "success";
+  case BENCH_VEHICLE_EINVAL:
+    return "invalid argument";
+  case BENCH_VEHICLE_EIO:
+    return "cannot read the vehicle file";
+  case BENCH_VEHICLE_EPARSE:
+    return "vehicle file is not valid YAML";
+  case BENCH_VEHICLE_ESCHEMA:
+    return "vehicle file does not follow the format";
+  case BENCH_VEHICLE_EUNIT:
+    return "unit not accepted for a vehicle file field";
+  case BENCH_VEHICLE_ERANGE:
+    return "physically impossible value in the vehicle file";
+  case BENCH_VEHICLE_ENOMEM:
+    return "out of memory loading the vehicle file";
+  default:
+    return "unknown vehicle file error";
   }
 }

@@ -37,10 +37,10 @@ enum {
 
 /* What was loaded, for logs and reports. */
 typedef struct {
-  char name[64];            /* `name:` of the file (identifier) */
-  char title[160];          /* `title:` of the file */
-  char path[512];           /* the path given to bench_vehicle_load (truncated to fit) */
-  unsigned long long hash;  /* FNV-1a 64 of the file bytes */
+  char name[64];           /* `name:` of the file (identifier) */
+  char title[160];         /* `title:` of the file */
+  char path[512];          /* the path given to bench_vehicle_load (truncated to fit) */
+  unsigned long long hash; /* FNV-1a 64 of the file bytes */
 } bench_vehicle_info_t;
 
 /* Loads the vehicle file at `path` into *out: *out starts from
@@ -60,8 +60,8 @@ typedef struct {
  * `info` may be NULL.  Allocates only while loading and frees everything
  * before returning; no pointer into the file outlives the call.  Blocks on
  * file I/O. */
-int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info,
-                       char *err, size_t errlen);
+int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info, char *err,
+                       size_t errlen);
 
 /* Returns a static string for a BENCH_VEHICLE_* code; never NULL. */
 const char *bench_vehicle_strerror(int err);
