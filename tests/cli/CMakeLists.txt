@@ -34,3 +34,7 @@ hug_cli(sim_bad_number 3 "bad_number.csv:3: column 3" ${HB} sim --script ${SRC}/
 hug_cli(sim_bad_header 3 "bad_header.csv:1: expected the header" ${HB} sim --script ${SRC}/tests/data/scripts/bad_header.csv)
 hug_cli(sim_decreasing 3 "decreasing.csv:3: times must be" ${HB} sim --script ${SRC}/tests/data/scripts/decreasing.csv)
 hug_cli(sim_bad_out 4 "cannot write" ${HB} sim --script ${SRC}/fixtures/scripts/dive35.csv --out /nonexistent/dir/x.csv)
+hug_cli(glide_bad_vehicle 3 "negative-mass.yaml:[0-9]+:[0-9]+: field 'masses.moving.mass'" ${HB} glide
+        --vehicle ${SRC}/tests/data/vehicles/negative-mass.yaml)
+hug_cli(sim_bad_vehicle 3 "unknown-key.yaml:[0-9]+:[0-9]+:" ${HB} sim --script ${SRC}/fixtures/scripts/dive35.csv
+        --vehicle ${SRC}/tests/data/vehicles/unknown-key.yaml)
