@@ -153,7 +153,8 @@ typedef struct {
 } plant_params_t;
 
 /* Fills p with neutral defaults (zeros, trim_density 1025, stall 20 deg,
- * rudder stall 25 deg, cd_crossflow 0.6).  A vehicle file overrides it. */
+ * rudder stall 25 deg, cd_crossflow 0.6, thruster_tau 0.5 s).  A vehicle file
+ * overrides it. */
 void plant_params_default(plant_params_t *p);
 
 /* ---- environment ------------------------------------------------------- */
