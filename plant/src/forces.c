@@ -36,31 +36,30 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
       double r = m->strip_r[i], x = m->strip_x[i];
       double h = e->depth + e->R[2][0] * x; /* depth of the section centre */
-      double area, dz;
+      double v, vdz;                        /* volume, and volume x centroid drop */
       if (h >= r) {
-        area = PLANT_PI * r * r;
-        dz = 0.0;
+        v = PLANT_PI * r * r * m->strip_dx;
+        vdz = 0.0;
       } else if (h <= -r) {
         continue;
       } else {
-        double k = r * r - h * h, sk = sqrt(k);
-        double wl = 2.0 * sk * m->strip_dx; /* waterplane of the strip */
-        awp += wl;
-        awp2 += wl * x * x;
-        /* circular segment below the surface, from the table (linear) */
-        double u = (h / r + 1.0) * (0.5 * PLANT_SEGMENT_TABLE);
+        /* circular segment below the surface, tabulated in t = h / r */
+        double u = (h * m->strip_inv_r[i] + 1.0) * (0.5 * PLANT_SEGMENT_TABLE);
         int j = (int)u;
         if (j >= PLANT_SEGMENT_TABLE) j = PLANT_SEGMENT_TABLE - 1;
         double fr = u - j;
-        area = r * r * (m->segment_area[j] + fr * (m->segment_area[j + 1] - m->segment_area[j]));
-        if (area <= 1e-12) continue;
-        dz = (2.0 / 3.0) * k * sk / area; /* centroid below the centre */
+        const plant_segment_t *a = &m->segment[j], *b = &m->segment[j + 1];
+        double r2dx = r * r * m->strip_dx;
+        v = r2dx * (a->area + fr * (b->area - a->area));
+        vdz = r2dx * r * (a->moment + fr * (b->moment - a->moment));
+        double wl = r * m->strip_dx * (a->width + fr * (b->width - a->width));
+        awp += wl; /* waterplane */
+        awp2 += wl * x * x;
       }
-      double v = area * m->strip_dx;
       vs += v;
-      ms[0] += v * (x + gb[0] * dz);
-      ms[1] += v * (gb[1] * dz);
-      ms[2] += v * (gb[2] * dz);
+      ms[0] += v * x + gb[0] * vdz;
+      ms[1] += gb[1] * vdz;
+      ms[2] += gb[2] * vdz;
     }
     frac = vs / m->hull.volume;
     if (frac > 1.0) frac = 1.0;

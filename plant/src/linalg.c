@@ -2,19 +2,6 @@
 
 #include "plant_internal.h"
 
-void la_cross(const double a[3], const double b[3], double out[3]) {
-  double x = a[1] * b[2] - a[2] * b[1];
-  double y = a[2] * b[0] - a[0] * b[2];
-  double z = a[0] * b[1] - a[1] * b[0];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
-}
-
-double la_dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 void la_quat_to_R(const double q[4], double R[3][3]) {
   double w = q[0], x = q[1], y = q[2], z = q[3];
   R[0][0] = 1 - 2 * (y * y + z * z);

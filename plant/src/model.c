@@ -165,6 +165,7 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     double r = plant_hull_radius(&p->hull, xi);
     m->strip_x[i] = m->hull.x_cb - xi;
     m->strip_r[i] = r;
+    m->strip_inv_r[i] = r > 0.0 ? 1.0 / r : 0.0;
     if (r > m->r_max) m->r_max = r;
   }
   double s0 = 0, s1 = 0, s1a = 0, s3a = 0;
@@ -178,8 +179,11 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     s3a += a * fabs(x) * x * x;
   }
   for (int i = 0; i <= PLANT_SEGMENT_TABLE; i++) {
-    double t = -1.0 + 2.0 * i / PLANT_SEGMENT_TABLE;
-    m->segment_area[i] = PLANT_PI - (acos(t) - t * sqrt(1.0 - t * t));
+    double t = -1.0 + 2.0 * i / PLANT_SEGMENT_TABLE, k = 1.0 - t * t;
+    if (k < 0.0) k = 0.0;
+    m->segment[i].area = PLANT_PI - (acos(t) - t * sqrt(k));
+    m->segment[i].moment = (2.0 / 3.0) * k * sqrt(k);
+    m->segment[i].width = 2.0 * sqrt(k);
   }
   double k = 0.5 * rho * p->cd_crossflow;
   double yv = k * s0, nr = k * s3a;

@@ -9,8 +9,17 @@
 #define PLANT_SURFACE_DAMPING 0.3
 
 /* ---- small dense linear algebra (linalg.c) ---- */
-void la_cross(const double a[3], const double b[3], double out[3]);
-double la_dot3(const double a[3], const double b[3]);
+static inline void la_cross(const double a[3], const double b[3], double out[3]) {
+  double x = a[1] * b[2] - a[2] * b[1];
+  double y = a[2] * b[0] - a[0] * b[2];
+  double z = a[0] * b[1] - a[1] * b[0];
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
+}
+static inline double la_dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 /* Body-to-NED rotation matrix of a unit quaternion (w, x, y, z). */
 void la_quat_to_R(const double q[4], double R[3][3]);
 /* Cholesky factor of a symmetric positive-definite 6x6 matrix, in place

@@ -185,6 +185,12 @@ enum {
 };
 
 typedef struct {
+  double area;   /* submerged area */
+  double moment; /* submerged area x depth of its centroid below the centre */
+  double width;  /* waterplane width */
+} plant_segment_t;
+
+typedef struct {
   plant_params_t p;
   plant_env_t env;
   unsigned options;
@@ -204,9 +210,10 @@ typedef struct {
   double strip_r[PLANT_HULL_STRIPS];  /* radius, m */
   double strip_dx;                    /* m */
   double r_max;                       /* m */
-  /* submerged area of a circle of radius 1 whose centre is t below the
-   * surface, t in [-1, 1] (PLANT_SEGMENT_TABLE + 1 samples) */
-  double segment_area[PLANT_SEGMENT_TABLE + 1];
+  double strip_inv_r[PLANT_HULL_STRIPS]; /* 1/radius (0 for a zero radius) */
+  /* a circle of radius 1 whose centre is t below the surface, t in [-1, 1]
+   * (PLANT_SEGMENT_TABLE + 1 samples) */
+  plant_segment_t segment[PLANT_SEGMENT_TABLE + 1];
 } plant_model_t;
 
 /* Derives the model from parameters and environment.  Returns PLANT_OK or
