@@ -10,7 +10,7 @@ add_executable(hugbench
   src/main.c
   src/cmd_glide.c
   src/cmd_sim.c)
-target_link_libraries(hugbench PRIVATE hug_bench hug_warnings)
+target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_warnings)
 
 add_executable(plant_bench src/plant_bench.c)
 target_link_libraries(plant_bench PRIVATE hug_bench hug_warnings)

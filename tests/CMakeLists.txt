@@ -2,10 +2,23 @@
 # HUG_SOURCE_DIR lets tests find fixtures/ from any build directory.
 function(hug_test name)
   add_executable(${name} ${name}.c ${ARGN})
-  target_link_libraries(${name} PRIVATE hug_bench PkgConfig::CMOCKA hug_warnings)
+  target_link_libraries(${name} PRIVATE hug_bench hug_can_io PkgConfig::CMOCKA hug_warnings)
   target_compile_definitions(${name} PRIVATE HUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "unit" TIMEOUT 300
+    ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+# Tests that need a CAN interface: they read the interface name from
+# HUG_VCAN_IF and exit 77 (skipped) without it.  The test 'vcan' (tests/vcan)
+# runs them all with -L vcan on a vcan interface: natively where the kernel
+# can create one, otherwise inside User-Mode Linux.
+function(hug_vcan_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_link_libraries(${name} PRIVATE hug_bench hug_can_io PkgConfig::CMOCKA hug_warnings)
+  target_compile_definitions(${name} PRIVATE HUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 120
     ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
 endfunction()
 
@@ -16,3 +29,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_vehicle_file.c)
   hug_test(test_vehicle_file)
 endif()
 add_subdirectory(cli)
+add_subdirectory(can)
+add_subdirectory(vcan)

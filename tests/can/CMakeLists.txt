@@ -1,0 +1,1 @@
+# CAN protocol and transport tests

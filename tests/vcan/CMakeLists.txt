@@ -1,0 +1,1 @@
+# vcan runner
