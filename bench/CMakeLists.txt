@@ -9,7 +9,8 @@ target_link_libraries(hug_bench PUBLIC hug_plant PkgConfig::CYAML PRIVATE hug_wa
 add_executable(hugbench
   src/main.c
   src/cmd_glide.c
-  src/cmd_sim.c)
+  src/cmd_sim.c
+  src/cmd_dbc.c)
 target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_warnings)
 
 add_executable(plant_bench src/plant_bench.c)

@@ -43,5 +43,6 @@ int cli_parse_double(const char *opt, const char *s, double *out);
 
 int cmd_glide(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
+int cmd_dbc(int argc, char **argv);
 
 #endif

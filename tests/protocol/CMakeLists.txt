@@ -1,0 +1,14 @@
+# The HUG CAN protocol (no interface needed).
+hug_test(test_protocol)
+
+# Interoperation: canmatrix (Debian's python3-canmatrix) reads can_io/hug.dbc
+# and decodes frames packed by hugbench to the same physical values.
+add_executable(canio_vectors canio_vectors.c)
+target_link_libraries(canio_vectors PRIVATE hug_can_io hug_warnings)
+add_test(NAME protocol_canmatrix
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_decode.py
+          ${PROJECT_SOURCE_DIR}/can_io/hug.dbc $<TARGET_FILE:canio_vectors>)
+set_tests_properties(protocol_canmatrix PROPERTIES LABELS "unit" TIMEOUT 120)
+
+# The committed DBC is what 'hugbench dbc' generates.
+add_test(NAME protocol_dbc_check COMMAND hugbench dbc --check ${PROJECT_SOURCE_DIR}/can_io/hug.dbc)

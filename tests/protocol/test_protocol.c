@@ -1,0 +1,283 @@
+/* The HUG CAN protocol: table consistency, bit-exact pack/unpack, CRC,
+ * counters, receive checks by kind, DBC in step with the table, bus load. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hug/can_io.h"
+
+/* Bitwise CRC-8 SAE J1850, independent of the library's table. */
+static uint8_t crc_ref(const uint8_t *d, size_t n) {
+  uint8_t c = 0xFF;
+  for (size_t i = 0; i < n; i++) {
+    c ^= d[i];
+    for (int b = 0; b < 8; b++) c = (uint8_t)((c & 0x80) ? (c << 1) ^ 0x1D : c << 1);
+  }
+  return (uint8_t)(c ^ 0xFF);
+}
+
+static void test_crc(void **state) {
+  (void)state;
+  /* the catalogued check value of CRC-8/SAE-J1850 */
+  assert_int_equal(canio_crc8_j1850((const uint8_t *)"123456789", 9), 0x4B);
+  uint8_t buf[10];
+  for (int k = 0; k < 1000; k++) {
+    for (int i = 0; i < 10; i++) buf[i] = (uint8_t)(rand() & 0xFF);
+    assert_int_equal(canio_crc8_j1850(buf, 10), crc_ref(buf, 10));
+  }
+  /* the E2E CRC covers id low, id high, data[1..] */
+  uint8_t d[8] = {0, 1, 2, 3, 4, 5, 6, 7}, in[9] = {0x10, 0x02, 1, 2, 3, 4, 5, 6, 7};
+  assert_int_equal(canio_e2e_crc(0x210, d, 8), crc_ref(in, 9));
+}
+
+/* Every signal fits its message, no two overlap, ranges are representable,
+ * ids are sorted, unique and 11-bit, names are unique. */
+static void test_table_consistent(void **state) {
+  (void)state;
+  assert_true(CANIO_MSG_COUNT >= 20);
+  for (int i = 0; i < CANIO_MSG_COUNT; i++) {
+    const canio_message_t *m = &canio_messages[i];
+    assert_true(m->id < 0x800);
+    if (i) assert_true(m->id > canio_messages[i - 1].id);
+    assert_true(m->len >= 2 && m->len <= 8);
+    assert_true(m->cycle_ms > 0);
+    assert_true(m->n_signals <= CANIO_MAX_SIGNALS);
+    assert_int_equal(canio_find(m->id), i);
+    assert_string_equal(m->signals[0].name, "CRC");
+    assert_int_equal(m->signals[0].role, CANIO_ROLE_CRC);
+    assert_string_equal(m->signals[1].name, "COUNTER");
+    uint8_t used[64] = {0};
+    for (int k = 0; k < m->n_signals; k++) {
+      const canio_signal_t *s = &m->signals[k];
+      for (int j = 0; j < k; j++) assert_string_not_equal(s->name, m->signals[j].name);
+      /* walk the bits of the signal */
+      int pos = s->start;
+      for (int b = 0; b < s->length; b++) {
+        int p = s->byte_order == CANIO_INTEL ? s->start + b : pos;
+        if (p >= 8 * m->len) fail_msg("%s.%s runs past the payload", m->name, s->name);
+        if (used[p]) fail_msg("%s.%s overlaps another signal at bit %d", m->name, s->name, p);
+        used[p] = 1;
+        pos = (pos & 7) == 0 ? pos + 15 : pos - 1;
+      }
+      double rmin = s->is_signed ? -ldexp(1.0, s->length - 1) : 0.0;
+      double rmax = s->is_signed ? ldexp(1.0, s->length - 1) - 1 : ldexp(1.0, s->length) - 1;
+      double pmin = rmin * s->factor + s->offset, pmax = rmax * s->factor + s->offset;
+      if (s->min < pmin - 1e-9 || s->max > pmax + 1e-9)
+        fail_msg("%s.%s range [%g, %g] not representable ([%g, %g])", m->name, s->name, s->min,
+                 s->max, pmin, pmax);
+    }
+  }
+  assert_int_equal(canio_find(0x7FF), -1);
+}
+
+/* The resolution requirements. */
+static void test_resolution(void **state) {
+  (void)state;
+  const canio_signal_t *d = &canio_messages[CANIO_MSG_DEPTH].signals[CANIO_SIG_DEPTH_DEPTH];
+  assert_true(d->factor <= 0.01 && d->max >= 300.0);
+  const canio_signal_t *r = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_ROLL];
+  assert_true(r->factor <= 0.01);
+  const canio_signal_t *v = &canio_messages[CANIO_MSG_DVL_VELOCITY].signals[CANIO_SIG_DVL_VELOCITY_VX];
+  assert_true(v->factor <= 0.001 && strcmp(v->unit, "m/s") == 0);
+}
+
+/* Hand-computed frame: IMU_ATTITUDE roll 1.23, pitch -4.56, heading 359.99. */
+static void test_bit_exact_intel(void **state) {
+  (void)state;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_IMU_ATTITUDE_ROLL] = 1.23;
+  v[CANIO_SIG_IMU_ATTITUDE_PITCH] = -4.56;
+  v[CANIO_SIG_IMU_ATTITUDE_HEADING] = 359.99;
+  canio_frame_t f;
+  assert_int_equal(canio_pack(CANIO_MSG_IMU_ATTITUDE, v, 5, &f), 0);
+  assert_int_equal(f.id, 0x210);
+  assert_int_equal(f.len, 8);
+  uint8_t expect[8] = {0, 0x05, 0x7B, 0x00, 0x38, 0xFE, 0x9F, 0x8C};
+  uint8_t in[9] = {0x10, 0x02, 0x05, 0x7B, 0x00, 0x38, 0xFE, 0x9F, 0x8C};
+  expect[0] = crc_ref(in, 9);
+  assert_memory_equal(f.data, expect, 8);
+}
+
+/* Motorola (big endian): BATTERY.ENERGY 123.4 Wh = raw 0x04D2, MSB at bit 55. */
+static void test_bit_exact_motorola(void **state) {
+  (void)state;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BATTERY_VOLTAGE] = 24.5;
+  v[CANIO_SIG_BATTERY_CURRENT] = -1.5;
+  v[CANIO_SIG_BATTERY_ENERGY] = 123.4;
+  canio_frame_t f;
+  assert_int_equal(canio_pack(CANIO_MSG_BATTERY, v, 0, &f), 0);
+  assert_int_equal(f.data[6], 0x04);
+  assert_int_equal(f.data[7], 0xD2);
+  assert_int_equal(f.data[2], 0x92); /* 2450 = 0x0992 */
+  assert_int_equal(f.data[3], 0x09);
+  assert_int_equal(f.data[4], 0x6A); /* -150 = 0xFF6A */
+  assert_int_equal(f.data[5], 0xFF);
+  double o[CANIO_MAX_SIGNALS];
+  assert_int_equal(canio_unpack(&f, o), CANIO_MSG_BATTERY);
+  assert_true(fabs(o[CANIO_SIG_BATTERY_ENERGY] - 123.4) < 1e-9);
+  assert_true(fabs(o[CANIO_SIG_BATTERY_CURRENT] + 1.5) < 1e-9);
+}
+
+/* Random values within range through pack and unpack, every message. */
+static void test_round_trip_all(void **state) {
+  (void)state;
+  srand(1234);
+  for (int it = 0; it < 2000; it++) {
+    int msg = it % CANIO_MSG_COUNT;
+    const canio_message_t *m = &canio_messages[msg];
+    double v[CANIO_MAX_SIGNALS], o[CANIO_MAX_SIGNALS];
+    for (int k = 0; k < m->n_signals; k++) {
+      const canio_signal_t *s = &m->signals[k];
+      double u = (double)rand() / RAND_MAX;
+      v[k] = it < CANIO_MSG_COUNT * 2 ? (it < CANIO_MSG_COUNT ? s->min : s->max)
+                                      : s->min + u * (s->max - s->min);
+    }
+    canio_frame_t f;
+    assert_int_equal(canio_pack(msg, v, (uint8_t)(it & 15), &f), 0);
+    for (int b = m->len; b < 8; b++) assert_int_equal(f.data[b], 0);
+    assert_int_equal(canio_unpack(&f, o), msg);
+    for (int k = 2; k < m->n_signals; k++) {
+      const canio_signal_t *s = &m->signals[k];
+      if (fabs(o[k] - v[k]) > 0.5 * s->factor + 1e-9)
+        fail_msg("%s.%s: packed %.9g, unpacked %.9g", m->name, s->name, v[k], o[k]);
+    }
+    assert_int_equal((int)o[1], it & 15);
+    assert_int_equal((int)o[0], canio_e2e_crc(f.id, f.data, f.len));
+  }
+}
+
+static void test_pack_clamps(void **state) {
+  (void)state;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_DEPTH_DEPTH] = 900.0;   /* beyond 655 m */
+  v[CANIO_SIG_DEPTH_TEMPERATURE] = NAN;
+  canio_frame_t f;
+  assert_int_equal(canio_pack(CANIO_MSG_DEPTH, v, 0, &f), 2);
+  double o[CANIO_MAX_SIGNALS];
+  canio_unpack(&f, o);
+  assert_true(fabs(o[CANIO_SIG_DEPTH_DEPTH] - 655.0) < 1e-9);
+  assert_true(fabs(o[CANIO_SIG_DEPTH_TEMPERATURE] + 5.0) < 1e-9);
+  assert_int_equal(canio_pack(CANIO_MSG_COUNT, v, 0, &f), CANIO_EINVAL);
+  assert_int_equal(canio_pack(0, v, 16, &f), CANIO_EINVAL);
+}
+
+static canio_frame_t good_frame(canio_tx_t *tx, int msg) {
+  double v[CANIO_MAX_SIGNALS] = {0};
+  canio_frame_t f;
+  assert_int_equal(canio_tx_encode(tx, msg, v, &f), 0);
+  return f;
+}
+
+/* Every kind of bad frame is counted by kind and rejected. */
+static void test_rx_checks(void **state) {
+  (void)state;
+  canio_rx_t rx;
+  canio_tx_t tx;
+  canio_rx_init(&rx, CANIO_NODE_CONTROLLER);
+  canio_tx_init(&tx);
+  double v[CANIO_MAX_SIGNALS];
+  canio_frame_t f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+  canio_frame_t g = f;
+  g.len = 3;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_ELEN);
+  g = f;
+  g.id = 0x7AB;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_EUNKNOWN);
+  g = f;
+  g.flags = CANIO_FLAG_RTR;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_ERTR);
+  g = f;
+  g.flags = CANIO_FLAG_FD;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_EFD);
+  g = f;
+  g.flags = CANIO_FLAG_EXT;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_EEXT);
+  g = f;
+  g.flags = CANIO_FLAG_ERR;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_EERRFRAME);
+  /* a bench message is not accepted from the bench's own receiver */
+  canio_frame_t b = good_frame(&tx, CANIO_MSG_IMU_RATES);
+  assert_int_equal(canio_rx_check(&rx, &b, v), CANIO_EUNKNOWN);
+  /* corrupt one bit: CRC */
+  g = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  g.data[3] ^= 0x10;
+  assert_int_equal(canio_rx_check(&rx, &g, v), CANIO_ECRC);
+  /* stuck counter: the same frame twice */
+  f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+  assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_ECOUNTER);
+  /* a jump of 4: three frames lost, frame accepted */
+  for (int i = 0; i < 3; i++) good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+  /* out of range: raw angle 60 deg with a valid CRC */
+  f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  canio_set_raw(f.data, &canio_messages[CANIO_MSG_RUDDER_CMD].signals[CANIO_SIG_RUDDER_CMD_ANGLE],
+                6000);
+  f.data[0] = canio_e2e_crc(f.id, f.data, f.len);
+  assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_ERANGE);
+  const canio_rx_stats_t *s = &rx.stats;
+  assert_int_equal(s->ok, 3);
+  assert_int_equal(s->wrong_len, 1);
+  assert_int_equal(s->unknown_id, 2);
+  assert_int_equal(s->rtr, 1);
+  assert_int_equal(s->fd, 1);
+  assert_int_equal(s->ext, 1);
+  assert_int_equal(s->error_frames, 1);
+  assert_int_equal(s->bad_crc, 1);
+  assert_int_equal(s->counter_stuck, 1);
+  assert_int_equal(s->counter_jump, 2); /* the bad-CRC frame's counter was skipped too */
+  assert_int_equal(s->out_of_range, 1);
+  assert_string_equal(canio_strerror(CANIO_ECRC), "CRC mismatch");
+}
+
+/* The committed can_io/hug.dbc is what the table generates. */
+static void test_dbc_in_step(void **state) {
+  (void)state;
+  FILE *g = tmpfile();
+  assert_non_null(g);
+  assert_int_equal(canio_dbc_write(g), 0);
+  long n = ftell(g);
+  rewind(g);
+  char *gen = malloc((size_t)n + 1), *com = malloc((size_t)n + 2);
+  assert_int_equal(fread(gen, 1, (size_t)n, g), (size_t)n);
+  fclose(g);
+  FILE *c = fopen(HUG_SOURCE_DIR "/can_io/hug.dbc", "rb");
+  assert_non_null(c);
+  size_t m = fread(com, 1, (size_t)n + 1, c);
+  fclose(c);
+  if (m != (size_t)n || memcmp(gen, com, (size_t)n) != 0)
+    fail_msg("can_io/hug.dbc differs from the message table: run 'hugbench dbc --out can_io/hug.dbc'");
+  free(gen);
+  free(com);
+}
+
+static void test_bus_load(void **state) {
+  (void)state;
+  /* 8 data bytes: 111 bits + 24 worst-case stuff bits */
+  assert_int_equal(canio_frame_bits_worst(8), 135);
+  assert_int_equal(canio_frame_bits_worst(0), 47 + 8);
+  double total = canio_bus_load_total();
+  printf("# bus load at the default rates: %.2f %% of 500 kbit/s\n", 100 * total);
+  assert_true(total < 0.30);
+  assert_true(fabs(canio_bus_load_message(CANIO_MSG_IMU_ATTITUDE) - 135.0 * 100 / 500000) < 1e-12);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_crc),          cmocka_unit_test(test_table_consistent),
+      cmocka_unit_test(test_resolution),   cmocka_unit_test(test_bit_exact_intel),
+      cmocka_unit_test(test_bit_exact_motorola), cmocka_unit_test(test_round_trip_all),
+      cmocka_unit_test(test_pack_clamps),  cmocka_unit_test(test_rx_checks),
+      cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
