@@ -12,3 +12,8 @@ set_tests_properties(protocol_canmatrix PROPERTIES LABELS "unit" TIMEOUT 120)
 
 # The committed DBC is what 'hugbench dbc' generates.
 add_test(NAME protocol_dbc_check COMMAND hugbench dbc --check ${PROJECT_SOURCE_DIR}/can_io/hug.dbc)
+
+# The bus-load table in can_io/README.md is what 'hugbench dbc --load' prints.
+add_test(NAME protocol_bus_load_doc
+  COMMAND sh -c "$<TARGET_FILE:hugbench> dbc --load > load.txt && grep -qF -f load.txt ${PROJECT_SOURCE_DIR}/can_io/README.md && test $(grep -cFx -f load.txt ${PROJECT_SOURCE_DIR}/can_io/README.md) -eq $(wc -l < load.txt)"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
