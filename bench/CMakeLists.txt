@@ -15,3 +15,6 @@ target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_warnings)
 
 add_executable(plant_bench src/plant_bench.c)
 target_link_libraries(plant_bench PRIVATE hug_bench hug_warnings)
+
+add_executable(can_bench src/can_bench.c)
+target_link_libraries(can_bench PRIVATE hug_can_io hug_warnings)

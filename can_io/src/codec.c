@@ -62,39 +62,44 @@ uint8_t canio_e2e_crc(uint32_t id, const uint8_t *data, uint8_t len) {
   return (uint8_t)(crc ^ 0xFF);
 }
 
+/* The payload as one 64-bit word: little endian for Intel signals (bit n
+ * of the word is DBC bit n), big endian for Motorola ones (DBC bit n of
+ * byte b is word bit (7 - b) * 8 + n % 8). */
+static uint64_t word_le(const uint8_t d[8]) {
+  uint64_t w = 0;
+  for (int i = 7; i >= 0; i--) w = (w << 8) | d[i];
+  return w;
+}
+
+static uint64_t word_be(const uint8_t d[8]) {
+  uint64_t w = 0;
+  for (int i = 0; i < 8; i++) w = (w << 8) | d[i];
+  return w;
+}
+
+static int lsb_position(const canio_signal_t *s) {
+  if (s->byte_order == CANIO_INTEL) return s->start;
+  return (7 - s->start / 8) * 8 + s->start % 8 - (s->length - 1);
+}
+
+static uint64_t field_mask(const canio_signal_t *s) {
+  return s->length >= 64 ? ~UINT64_C(0) : (UINT64_C(1) << s->length) - 1;
+}
+
 uint64_t canio_get_raw(const uint8_t data[8], const canio_signal_t *s) {
-  uint64_t raw = 0;
-  if (s->byte_order == CANIO_INTEL) {
-    for (int i = s->length - 1; i >= 0; i--) {
-      int pos = s->start + i;
-      raw = (raw << 1) | (uint64_t)((data[pos >> 3] >> (pos & 7)) & 1u);
-    }
-  } else {
-    int pos = s->start;
-    for (int i = 0; i < s->length; i++) {
-      raw = (raw << 1) | (uint64_t)((data[pos >> 3] >> (pos & 7)) & 1u);
-      pos = (pos & 7) == 0 ? pos + 15 : pos - 1;
-    }
-  }
-  return raw;
+  uint64_t w = s->byte_order == CANIO_INTEL ? word_le(data) : word_be(data);
+  return (w >> lsb_position(s)) & field_mask(s);
 }
 
 void canio_set_raw(uint8_t data[8], const canio_signal_t *s, uint64_t raw) {
+  int sh = lsb_position(s);
+  uint64_t m = field_mask(s) << sh;
   if (s->byte_order == CANIO_INTEL) {
-    for (int i = 0; i < s->length; i++) {
-      int pos = s->start + i;
-      uint8_t m = (uint8_t)(1u << (pos & 7));
-      if ((raw >> i) & 1u) data[pos >> 3] |= m;
-      else data[pos >> 3] &= (uint8_t)~m;
-    }
+    uint64_t w = (word_le(data) & ~m) | ((raw << sh) & m);
+    for (int i = 0; i < 8; i++) data[i] = (uint8_t)(w >> (8 * i));
   } else {
-    int pos = s->start;
-    for (int i = s->length - 1; i >= 0; i--) {
-      uint8_t m = (uint8_t)(1u << (pos & 7));
-      if ((raw >> i) & 1u) data[pos >> 3] |= m;
-      else data[pos >> 3] &= (uint8_t)~m;
-      pos = (pos & 7) == 0 ? pos + 15 : pos - 1;
-    }
+    uint64_t w = (word_be(data) & ~m) | ((raw << sh) & m);
+    for (int i = 0; i < 8; i++) data[i] = (uint8_t)(w >> (8 * (7 - i)));
   }
 }
 
@@ -130,18 +135,25 @@ int canio_pack(int msg, const double *values, uint8_t counter, canio_frame_t *f)
   memset(f, 0, sizeof *f);
   f->id = m->id;
   f->len = m->len;
+  /* signals never overlap: build both byte orders' words, then merge */
+  uint64_t le = 0, be = 0;
   int n_clamped = 0;
   for (int i = 0; i < m->n_signals; i++) {
     const canio_signal_t *s = &m->signals[i];
+    uint64_t raw;
     if (s->role == CANIO_ROLE_CRC) continue;
     if (s->role == CANIO_ROLE_COUNTER) {
-      canio_set_raw(f->data, s, counter);
-      continue;
+      raw = counter;
+    } else {
+      int c = 0;
+      raw = phys_to_raw(s, values[i], &c);
+      n_clamped += c;
     }
-    int c = 0;
-    canio_set_raw(f->data, s, phys_to_raw(s, values[i], &c));
-    n_clamped += c;
+    uint64_t w = (raw & field_mask(s)) << lsb_position(s);
+    if (s->byte_order == CANIO_INTEL) le |= w;
+    else be |= w;
   }
+  for (int i = 0; i < 8; i++) f->data[i] = (uint8_t)((le >> (8 * i)) | (be >> (8 * (7 - i))));
   f->data[0] = canio_e2e_crc(f->id, f->data, f->len);
   return n_clamped;
 }
@@ -158,7 +170,12 @@ static int frame_kind_check(const canio_frame_t *f) {
 }
 
 static void decode(const canio_message_t *m, const uint8_t data[8], double *values) {
-  for (int i = 0; i < m->n_signals; i++) values[i] = raw_to_phys(&m->signals[i], canio_get_raw(data, &m->signals[i]));
+  uint64_t le = word_le(data), be = word_be(data);
+  for (int i = 0; i < m->n_signals; i++) {
+    const canio_signal_t *s = &m->signals[i];
+    uint64_t w = s->byte_order == CANIO_INTEL ? le : be;
+    values[i] = raw_to_phys(s, (w >> lsb_position(s)) & field_mask(s));
+  }
 }
 
 int canio_unpack(const canio_frame_t *f, double *values) {
