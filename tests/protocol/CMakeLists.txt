@@ -17,3 +17,6 @@ add_test(NAME protocol_dbc_check COMMAND hugbench dbc --check ${PROJECT_SOURCE_D
 add_test(NAME protocol_bus_load_doc
   COMMAND sh -c "$<TARGET_FILE:hugbench> dbc --load > load.txt && grep -qF -f load.txt ${PROJECT_SOURCE_DIR}/can_io/README.md && test $(grep -cFx -f load.txt ${PROJECT_SOURCE_DIR}/can_io/README.md) -eq $(wc -l < load.txt)"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Over a real CAN socket (vcan): run by the 'vcan' test.
+hug_vcan_test(test_vcan_protocol)

@@ -3,6 +3,9 @@
 can_io/hug.dbc, and checks every physical value against hugbench's own.
 
 usage: dbc_decode.py HUG_DBC VECTORS_PROGRAM
+       dbc_decode.py --candump HUG_DBC CANDUMP_LOG EXPECTED
+In the second form the frames come from a candump -L log captured on the
+bus, and EXPECTED holds one line "ID NAME=VALUE ..." per frame, in order.
 Exit 0 when all agree; 1 with the first disagreements listed otherwise."""
 import subprocess
 import sys
@@ -10,10 +13,37 @@ import sys
 import canmatrix.formats
 
 
+def from_candump(log, expected):
+    """Builds the vectors' line format from a candump -L log and the
+    expected values, frame by frame."""
+    frames = []
+    with open(log) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) != 3 or "#" not in parts[2]:
+                continue
+            cid, data = parts[2].split("#")
+            frames.append((cid, data))
+    with open(expected) as f:
+        exp = [l.split() for l in f if l.strip()]
+    if len(frames) != len(exp):
+        raise SystemExit(f"candump captured {len(frames)} frames, {len(exp)} were sent")
+    lines = []
+    for (cid, data), e in zip(frames, exp):
+        if int(cid, 16) != int(e[0], 16):
+            raise SystemExit(f"frame order differs: bus {cid}, sent {e[0]}")
+        lines.append(" ".join([cid, str(len(data) // 2), data] + e[1:]))
+    return "\n".join(lines)
+
+
 def main():
-    dbc, prog = sys.argv[1], sys.argv[2]
-    db = canmatrix.formats.loadp_flat(dbc)
-    out = subprocess.run([prog], check=True, capture_output=True, text=True).stdout
+    if sys.argv[1] == "--candump":
+        db = canmatrix.formats.loadp_flat(sys.argv[2])
+        out = from_candump(sys.argv[3], sys.argv[4])
+    else:
+        dbc, prog = sys.argv[1], sys.argv[2]
+        db = canmatrix.formats.loadp_flat(dbc)
+        out = subprocess.run([prog], check=True, capture_output=True, text=True).stdout
     bad, n = [], 0
     for line in out.splitlines():
         fields = line.split()
