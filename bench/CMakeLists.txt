@@ -18,3 +18,13 @@ target_link_libraries(plant_bench PRIVATE hug_bench hug_warnings)
 
 add_executable(can_bench src/can_bench.c)
 target_link_libraries(can_bench PRIVATE hug_can_io hug_warnings)
+
+find_package(Threads REQUIRED)
+add_executable(can_rtt_bench src/can_rtt_bench.c)
+target_link_libraries(can_rtt_bench PRIVATE hug_can_io Threads::Threads hug_warnings)
+target_compile_definitions(can_rtt_bench PRIVATE _DEFAULT_SOURCE)
+# Run it on vcan with:
+#   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh build -V
+# (a benchmark, not a test: outside the vcan runner it is skipped).
+add_test(NAME bench_can_rtt COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec $<TARGET_FILE:can_rtt_bench> \"$HUG_VCAN_IF\"")
+set_tests_properties(bench_can_rtt PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 77 TIMEOUT 300)

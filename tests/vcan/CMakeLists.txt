@@ -1,1 +1,25 @@
-# vcan runner
+# vcan runner.
+#
+# The test `vcan` runs every test labelled exactly "vcan" (hug_vcan_test) on a
+# virtual CAN interface with run-vcan.sh: natively where the kernel can create
+# one, otherwise inside User-Mode Linux, booted once for all of them.  It is
+# labelled "vcan-runner", not "vcan", and run-vcan.sh selects with -L '^vcan$'
+# (-L is a regular expression): it never runs itself.  Outside the runner the
+# vcan-labelled tests find HUG_VCAN_IF unset and are skipped (77).
+#
+#   ctest --test-dir build -R '^vcan$' -V            the runner, with its output
+#   tests/vcan/run-vcan.sh build [-R NAME] [-V]      the same, by hand
+
+# Self-test of the vcan environment: raw CAN sockets, can-utils, python-can
+# and canmatrix on $HUG_VCAN_IF.
+hug_vcan_test(test_vcan_selftest)
+
+add_test(NAME vcan
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vcan PROPERTIES
+  LABELS "vcan-runner"
+  TIMEOUT 900
+  # 77: an AddressSanitizer build where only UML is available (ASan's shadow
+  # memory does not fit in a UML process); run-vcan.sh says so.
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND}")
