@@ -7,19 +7,22 @@
 # (-L is a regular expression): it never runs itself.  Outside the runner the
 # vcan-labelled tests find HUG_VCAN_IF unset and are skipped (77).
 #
-#   ctest --test-dir build -R '^vcan$' -V            the runner, with its output
+#   ctest --test-dir build -R '^vcan_' -V           the runner, with its output
 #   tests/vcan/run-vcan.sh build [-R NAME] [-V]      the same, by hand
 
 # Self-test of the vcan environment: raw CAN sockets, can-utils, python-can
 # and canmatrix on $HUG_VCAN_IF.
 hug_vcan_test(test_vcan_selftest)
 
-add_test(NAME vcan
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(vcan PROPERTIES
-  LABELS "vcan-runner"
-  TIMEOUT 900
-  # 77: an AddressSanitizer build where only UML is available (ASan's shadow
-  # memory does not fit in a UML process); run-vcan.sh says so.
-  SKIP_RETURN_CODE 77
-  ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND}")
+# Two runner tests, one per way, each skipped (77) where the other applies:
+# the test list then says which way the vcan tests ran.
+foreach(mode native uml)
+  add_test(NAME vcan_${mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(vcan_${mode} PROPERTIES
+    LABELS "vcan-runner"
+    TIMEOUT 900
+    SKIP_RETURN_CODE 77
+    RUN_SERIAL TRUE
+    ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=${mode}")
+endforeach()

@@ -20,7 +20,8 @@
 # Environment: HUG_CTEST (ctest program; the ctest test `vcan` sets it),
 # HUG_VCAN_TIMEOUT (s), HUG_VCAN_UML (the UML kernel; default linux.uml),
 # HUG_VCAN_UML_MEM (default 256M),
-# HUG_VCAN_FORCE_UML=1 (skip the native attempt), HUG_VCAN_KEEP=1 (keep the
+# HUG_VCAN_MODE=native|uml (only that way, else exit 77), HUG_VCAN_FORCE_UML=1
+# (skip the native attempt), HUG_VCAN_KEEP=1 (keep the
 # scratch directory and print its path), HUG_VCAN_VERBOSE=1 (print the UML
 # console).  Tests may append one-line notes to the file $HUG_VCAN_NOTES;
 # this script prints them after the run (ctest hides a passing test's output).
@@ -139,6 +140,24 @@ if [ "${HUG_VCAN_FORCE_UML:-}" != 1 ] && command -v ip >/dev/null 2>&1; then
     native_if=vcan0
   fi
 fi
+
+# HUG_VCAN_MODE=native|uml: run only that way, and skip (77) otherwise, so
+# that two ctest tests (vcan_native, vcan_uml) show in the test list which
+# way the vcan tests ran.
+case ${HUG_VCAN_MODE:-auto} in
+  native)
+    if [ -z "$native_if" ]; then
+      say "no native vcan on this kernel ($(uname -r)); the test vcan_uml runs them in User-Mode Linux"
+      exit 77
+    fi ;;
+  uml)
+    if [ -n "$native_if" ]; then
+      say "native vcan available ($native_if); the test vcan_native runs them"
+      exit 77
+    fi ;;
+  auto) ;;
+  *) die "HUG_VCAN_MODE must be native, uml or auto" ;;
+esac
 
 if [ -n "$native_if" ]; then
   if ! is_up "$native_if"; then
