@@ -21,6 +21,8 @@ enum {
   CANIO_FLAG_ERR = 1u << 2, /* error frame (id holds CAN_ERR_* class bits) */
   CANIO_FLAG_FD = 1u << 3,  /* CAN FD frame (len may be up to 64; data holds 8) */
   CANIO_FLAG_TX = 1u << 4,  /* sent by us (trace direction) */
+  CANIO_FLAG_BRS = 1u << 5, /* CAN FD bit-rate switch (CANFD_BRS) */
+  CANIO_FLAG_ESI = 1u << 6, /* CAN FD error state indicator (CANFD_ESI) */
 };
 
 typedef struct {
