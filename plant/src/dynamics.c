@@ -123,7 +123,14 @@ int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
   if (!(dt > 0.0) || !isfinite(dt)) return PLANT_EINVAL;
   const plant_params_t *p = &m->p;
   plant_state_t n = *s;
-  n.ballast = slew(s->ballast, cmd->ballast, p->ballast_rate, dt, p->ballast_min, p->ballast_max);
+  /* Pumping out (b increasing) works against the sea pressure: slower at
+   * depth.  Letting oil back in is not slowed. */
+  double brate = p->ballast_rate;
+  if (p->ballast_stall_pressure > 0.0 && cmd->ballast > s->ballast && s->pos[2] > 0.0) {
+    double k = 1.0 - m->env.density * m->env.gravity * s->pos[2] / p->ballast_stall_pressure;
+    brate *= k > 0.02 ? k : 0.02;
+  }
+  n.ballast = slew(s->ballast, cmd->ballast, brate, dt, p->ballast_min, p->ballast_max);
   n.shifter = slew(s->shifter, cmd->shifter, p->shifter_rate, dt, p->shifter_min, p->shifter_max);
   n.rudder = slew(s->rudder, cmd->rudder, p->rudder_rate, dt, -p->rudder_max, p->rudder_max);
   double rpm_t = clampd(cmd->rpm, -p->thruster_max, p->thruster_max);

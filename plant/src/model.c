@@ -72,6 +72,7 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
     if (!finite_nonneg(p->fixed.inertia[i]) || !finite_nonneg(p->moving.inertia[i])) return 0;
   if (p->shifter_min > p->shifter_max || p->ballast_min > p->ballast_max) return 0;
   if (!finite_nonneg(p->shifter_rate) || !finite_nonneg(p->ballast_rate) ||
+      !finite_nonneg(p->ballast_stall_pressure) ||
       !finite_nonneg(p->rudder_rate) || !finite_nonneg(p->rudder_max))
     return 0;
   if (!finite_nonneg(p->cd_axial) || !finite_nonneg(p->cd_crossflow) ||

@@ -105,6 +105,9 @@ typedef struct {
   plant_ballast_kind_t ballast_kind;
   double ballast_min, ballast_max; /* m^3 (e.g. -450 cc .. +450 cc) */
   double ballast_rate;             /* m^3/s at the surface */
+  double ballast_stall_pressure;   /* Pa of sea pressure at which pumping out
+                                      stops (rate falls linearly with it);
+                                      0 = the rate does not depend on depth */
   double ballast_r[3];             /* bladder / tank centre, m */
   double ballast_water_mass0;      /* water ballast at b = 0, kg (WATER only) */
 
