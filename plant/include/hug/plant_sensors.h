@@ -51,6 +51,7 @@ typedef struct {
   double imu_gyro_bias_rw; /* rad/s/sqrt(s), bias random walk */
   double imu_gyro_bias0;   /* rad/s, initial bias 1 sigma */
   double imu_accel_noise;  /* m/s^2 */
+  double imu_latency;      /* s from sample to frame on the bus */
   /* pressure / depth */
   double depth_period;     /* s */
   double depth_noise;      /* Pa, 1 sigma */
@@ -59,16 +60,20 @@ typedef struct {
   int depth_unesco;        /* 1: depth by UNESCO 1983; 0: p / (rho g) */
   double temp_surface, temp_deep, thermocline; /* degC, degC, m (e-folding) */
   double temp_noise;       /* degC */
+  double depth_latency;    /* s */
   /* DVL */
   double dvl_period;       /* s */
   double dvl_noise;        /* m/s, per axis */
   double dvl_min_alt, dvl_max_alt; /* m: bottom lock within this range */
   double dvl_alt_noise;    /* m */
+  double dvl_latency;      /* s */
   /* GPS */
   double gps_period;       /* s */
   double gps_noise;        /* m, horizontal 1 sigma */
   double gps_antenna[3];   /* antenna in body axes, m (above the hull: z < 0) */
   double origin_lat, origin_lon; /* rad, of the NED origin */
+  double gps_latency;      /* s */
+  /* leak detectors: none is wet unless a fault (a scenario) says so */
   /* battery */
   double battery_energy;   /* J when full */
   double battery_v_full, battery_v_empty; /* V open circuit */
