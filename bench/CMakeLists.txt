@@ -1,25 +1,29 @@
+find_package(Threads REQUIRED)
 # The hugbench program and the bench library it is built from.
 add_library(hug_bench STATIC
   src/vehicle.c
   src/units.c
-  src/calibrate.c)
+  src/calibrate.c
+  src/ring.c
+  src/rt.c
+  src/writer.c)
 target_include_directories(hug_bench PUBLIC include PRIVATE src)
-target_link_libraries(hug_bench PUBLIC hug_plant PkgConfig::CYAML PRIVATE hug_warnings)
+target_link_libraries(hug_bench PUBLIC hug_plant hug_can_io PkgConfig::CYAML Threads::Threads PRIVATE hug_warnings)
 
 add_executable(hugbench
   src/main.c
   src/cmd_glide.c
   src/cmd_sim.c
-  src/cmd_dbc.c)
-target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_warnings)
+  src/cmd_dbc.c
+  src/cmd_run.c)
+target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_fixtures Threads::Threads hug_warnings)
 
 add_executable(plant_bench src/plant_bench.c)
-target_link_libraries(plant_bench PRIVATE hug_bench hug_warnings)
+target_link_libraries(plant_bench PRIVATE hug_bench hug_fixtures hug_warnings)
 
 add_executable(can_bench src/can_bench.c)
 target_link_libraries(can_bench PRIVATE hug_can_io hug_warnings)
 
-find_package(Threads REQUIRED)
 add_executable(can_rtt_bench src/can_rtt_bench.c)
 target_link_libraries(can_rtt_bench PRIVATE hug_can_io Threads::Threads hug_warnings)
 target_compile_definitions(can_rtt_bench PRIVATE _DEFAULT_SOURCE)

@@ -3,10 +3,11 @@
  * table (bench_unit_*).
  *
  * Bad inputs come two ways: small files under tests/data/vehicles/, and
- * one-line edits of tests/data/vehicles/complete.yaml written to a temporary
- * directory (the table in test_edits).  Each must fail with the right code,
- * a message "FILE:LINE:COL: ..." on the exact line, naming the field, and
- * leave *out and *info untouched.
+ * one-line edits of tests/data/vehicles/complete.yaml and sensors.yaml
+ * written to a temporary directory (the tables in test_edits and
+ * test_sensor_edits).  Each must fail with the right code, a message
+ * "FILE:LINE:COL: ..." on the exact line, naming the field, and leave
+ * *out, *sp and *info untouched, through both entry points.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -38,19 +39,30 @@ static void close_to(double got, double want, double rtol) {
   if (!(fabs(got - want) <= tol)) fail_msg("got %.17g, want %.17g (rtol %g)", got, want, rtol);
 }
 
-/* Loads a file that must fail; checks code, position, field, no change. */
+/* Loads a file that must fail; checks code, position, field, no change,
+ * through bench_vehicle_load and bench_vehicle_load_ex (same code, same
+ * message). */
 static void expect_failure(const char *path, int code, unsigned line, const char *field) {
   plant_params_t p, p0;
+  plant_sensor_params_t sp, sp0;
   bench_vehicle_info_t info, info0;
-  char err[1024], want[1200];
+  char err[1024], err_ex[1024], want[1200];
   int rc;
   memset(&p, 0xA5, sizeof p);
+  memset(&sp, 0x3C, sizeof sp);
   memset(&info, 0x5A, sizeof info);
   memcpy(&p0, &p, sizeof p);
+  memcpy(&sp0, &sp, sizeof sp);
   memcpy(&info0, &info, sizeof info);
+  rc = bench_vehicle_load_ex(path, &p, &sp, &info, err_ex, sizeof err_ex);
+  assert_int_equal(rc, code);
+  assert_memory_equal(&p, &p0, sizeof p);
+  assert_memory_equal(&sp, &sp0, sizeof sp);
+  assert_memory_equal(&info, &info0, sizeof info);
   rc = bench_vehicle_load(path, &p, &info, err, sizeof err);
   print_message("    %s\n", err);
   assert_int_equal(rc, code);
+  assert_string_equal(err, err_ex);
   assert_memory_equal(&p, &p0, sizeof p);
   assert_memory_equal(&info, &info0, sizeof info);
   assert_null(strchr(err, '\n'));
@@ -217,6 +229,321 @@ static void test_hug200_if_present(void **state) {
   assert_string_equal(info.name, "hug200");
 }
 
+/* Field by field (padding bytes are not values): fails naming the first
+ * field that differs. */
+static void same_sensor_params(const plant_sensor_params_t *a, const plant_sensor_params_t *b) {
+#define F(m)                                                                                       \
+  if (!(a->m == b->m)) fail_msg("field %s: %.17g, want %.17g", #m, (double)a->m, (double)b->m)
+  F(imu_period);
+  F(imu_att_noise);
+  F(imu_gyro_noise);
+  F(imu_gyro_bias_rw);
+  F(imu_gyro_bias0);
+  F(imu_accel_noise);
+  F(imu_latency);
+  F(depth_period);
+  F(depth_noise);
+  F(depth_quantum);
+  F(depth_latitude);
+  F(depth_unesco);
+  F(temp_surface);
+  F(temp_deep);
+  F(thermocline);
+  F(temp_noise);
+  F(depth_latency);
+  F(dvl_period);
+  F(dvl_noise);
+  F(dvl_min_alt);
+  F(dvl_max_alt);
+  F(dvl_alt_noise);
+  F(dvl_latency);
+  F(gps_period);
+  F(gps_noise);
+  F(gps_antenna[0]);
+  F(gps_antenna[1]);
+  F(gps_antenna[2]);
+  F(origin_lat);
+  F(origin_lon);
+  F(gps_latency);
+  F(battery_energy);
+  F(battery_v_full);
+  F(battery_v_empty);
+  F(battery_resistance);
+  F(hotel_power);
+  F(pump_efficiency);
+  F(pump_idle_power);
+  F(shifter_power);
+  F(rudder_power);
+  F(thruster_k);
+  F(thruster_idle);
+#undef F
+}
+
+/* The HUG's sensors, battery and pump, in SI. */
+static void test_hug200_sensors(void **state) {
+  const char *path = FIXTURES "hug200.yaml";
+  plant_params_t p, p_old;
+  plant_sensor_params_t sp, def;
+  bench_vehicle_info_t info, info_old;
+  char err[1024];
+  const double rho = 998.0237, g0 = 9.80665;
+  int rc;
+  (void)state;
+  memset(&sp, 0x3C, sizeof sp);
+  memset(&p, 0, sizeof p);
+  memset(&p_old, 0, sizeof p_old);
+  rc = bench_vehicle_load_ex(path, &p, &sp, &info, err, sizeof err);
+  if (rc != BENCH_VEHICLE_OK) fail_msg("%s", err);
+  assert_string_equal(err, "");
+  /* the old entry point gives the same plant parameters and info */
+  assert_int_equal(bench_vehicle_load(path, &p_old, &info_old, err, sizeof err), BENCH_VEHICLE_OK);
+  assert_memory_equal(&p, &p_old, sizeof p);
+  assert_string_equal(info.name, info_old.name);
+  assert_string_equal(info.title, info_old.title);
+  assert_string_equal(info.path, info_old.path);
+  assert_true(info.hash == info_old.hash);
+
+  /* buoyancy engine: 10 cc/s at the surface, stalling at 6 MPa */
+  close_to(p.ballast_rate, 10e-6, 1e-12);
+  close_to(p.ballast_stall_pressure, 6e6, 1e-12); /* MPa */
+  {
+    /* about 2/3 of the surface rate at 200 m of sea water */
+    double k = 1.0 - 1025.0 * g0 * 200.0 / p.ballast_stall_pressure;
+    assert_true(k > 0.64 && k < 0.69);
+  }
+  /* IMU: Hz -> period, deg -> rad, ms -> s */
+  close_to(sp.imu_period, 0.01, 1e-12);
+  close_to(sp.imu_att_noise, 0.1 * DEG, 1e-12);
+  close_to(sp.imu_gyro_noise, 0.02 * DEG, 1e-12);
+  close_to(sp.imu_gyro_bias_rw, 0.002 * DEG, 1e-12);
+  close_to(sp.imu_gyro_bias0, 0.05 * DEG, 1e-12);
+  close_to(sp.imu_accel_noise, 0.02, 1e-12);
+  close_to(sp.imu_latency, 0.005, 1e-12);
+  /* depth: m of water -> Pa with trim_density and g0, mbar -> Pa */
+  close_to(sp.depth_period, 0.1, 1e-12);
+  close_to(sp.depth_noise, 0.02 * rho * g0, 1e-12);
+  close_to(sp.depth_noise, 195.7454, 1e-6);
+  close_to(sp.depth_quantum, 100.0, 1e-12);
+  close_to(sp.depth_latitude, 35.1 * DEG, 1e-12);
+  assert_int_equal(sp.depth_unesco, 1);
+  close_to(sp.temp_surface, 18.0, 1e-12);
+  close_to(sp.temp_deep, 4.0, 1e-12);
+  close_to(sp.thermocline, 100.0, 1e-12);
+  close_to(sp.temp_noise, 0.01, 1e-12);
+  close_to(sp.depth_latency, 0.01, 1e-12);
+  /* DVL: 5 Hz, 0.5..80 m, 5 mm/s */
+  close_to(sp.dvl_period, 0.2, 1e-12);
+  close_to(sp.dvl_noise, 0.005, 1e-12);
+  close_to(sp.dvl_min_alt, 0.5, 1e-12);
+  close_to(sp.dvl_max_alt, 80.0, 1e-12);
+  close_to(sp.dvl_alt_noise, 0.02, 1e-12);
+  close_to(sp.dvl_latency, 0.05, 1e-12);
+  /* GPS: 1 Hz */
+  close_to(sp.gps_period, 1.0, 1e-12);
+  close_to(sp.gps_noise, 2.0, 1e-12);
+  close_to(sp.gps_antenna[0], -0.6, 1e-12);
+  assert_true(sp.gps_antenna[1] == 0.0);
+  close_to(sp.gps_antenna[2], -0.25, 1e-12);
+  close_to(sp.origin_lat, 35.1 * DEG, 1e-12);
+  close_to(sp.origin_lon, 129.0 * DEG, 1e-12);
+  close_to(sp.gps_latency, 0.1, 1e-12);
+  /* battery: kWh -> J, mohm -> ohm; 7S Li-ion */
+  close_to(sp.battery_energy, 1.8 * 3.6e6, 1e-12);
+  close_to(sp.battery_v_full, 29.4, 1e-12);
+  close_to(sp.battery_v_empty, 21.0, 1e-12);
+  close_to(sp.battery_resistance, 0.05, 1e-12);
+  close_to(sp.hotel_power, 8.0, 1e-12);
+  close_to(sp.pump_efficiency, 0.3, 1e-12);
+  close_to(sp.pump_idle_power, 10.0, 1e-12);
+  close_to(sp.shifter_power, 5.0, 1e-12);
+  close_to(sp.rudder_power, 2.0, 1e-12);
+  close_to(sp.thruster_k, 4.3e-9, 1e-12);
+  close_to(sp.thruster_idle, 1.0, 1e-12);
+  /* read from the file, not the defaults: some of them differ */
+  plant_sensor_params_default(&def);
+  assert_true(sp.depth_noise != def.depth_noise && sp.depth_quantum != def.depth_quantum);
+  assert_true(sp.imu_latency != def.imu_latency && sp.hotel_power != def.hotel_power);
+  assert_true(sp.thruster_k != def.thruster_k);
+}
+
+/* Sections the file does not give keep plant_sensor_params_default(), every
+ * field of them. */
+static void test_sensor_defaults(void **state) {
+  plant_params_t p;
+  plant_sensor_params_t sp, def;
+  char err[1024];
+  (void)state;
+  plant_sensor_params_default(&def);
+  /* no sensors, no battery: every byte is the default's */
+  memset(&sp, 0x3C, sizeof sp);
+  assert_int_equal(bench_vehicle_load_ex(DATA "complete.yaml", &p, &sp, NULL, err, sizeof err),
+                   BENCH_VEHICLE_OK);
+  same_sensor_params(&sp, &def);
+  assert_true(p.ballast_stall_pressure == 0.0); /* absent: not depth-dependent */
+  memset(&sp, 0x3C, sizeof sp);
+  assert_int_equal(
+      bench_vehicle_load_ex(FIXTURES "slocum-graver.yaml", &p, &sp, NULL, err, sizeof err),
+      BENCH_VEHICLE_OK);
+  same_sensor_params(&sp, &def);
+  /* sp and info may be NULL */
+  assert_int_equal(bench_vehicle_load_ex(DATA "sensors.yaml", &p, NULL, NULL, err, sizeof err),
+                   BENCH_VEHICLE_OK);
+  assert_string_equal(err, "");
+}
+
+/* One section given, the others default (edits of sensors.yaml). */
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+  assert_int_equal(fclose(f), 0);
+}
+
+static void test_sensor_partial(void **state) {
+  plant_params_t p;
+  plant_sensor_params_t sp, def;
+  char err[1024], dir[512], path[1024];
+  const char *tmp = getenv("TMPDIR");
+  size_t n;
+  char *orig, *cut;
+  (void)state;
+  plant_sensor_params_default(&def);
+  snprintf(dir, sizeof dir, "%s/hug-vehicle-XXXXXX", tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp");
+  assert_non_null(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/dvl-only.yaml", dir);
+  orig = (char *)slurp(DATA "sensors.yaml", &n);
+  /* keep the vehicle, sensors: and its dvl: section only */
+  {
+    char *imu = strstr(orig, "  imu:\n"), *dvl = strstr(orig, "  dvl:\n");
+    char *gps = strstr(orig, "  gps:\n");
+    char *text = malloc(n + 1);
+    assert_non_null(imu);
+    assert_non_null(dvl);
+    assert_non_null(gps);
+    assert_non_null(text);
+    snprintf(text, n + 1, "%.*s%.*s", (int)(imu - orig), orig, (int)(gps - dvl), dvl);
+    write_file(path, text);
+    free(text);
+  }
+  memset(&sp, 0x3C, sizeof sp);
+  if (bench_vehicle_load_ex(path, &p, &sp, NULL, err, sizeof err) != BENCH_VEHICLE_OK)
+    fail_msg("%s", err);
+  close_to(sp.dvl_period, 0.5, 1e-12);
+  close_to(sp.dvl_min_alt, 1.0, 1e-12);
+  close_to(sp.dvl_max_alt, 30.0, 1e-12);
+  {
+    plant_sensor_params_t want = def;
+    want.dvl_period = sp.dvl_period;
+    want.dvl_noise = sp.dvl_noise;
+    want.dvl_min_alt = sp.dvl_min_alt;
+    want.dvl_max_alt = sp.dvl_max_alt;
+    want.dvl_alt_noise = sp.dvl_alt_noise;
+    want.dvl_latency = sp.dvl_latency;
+    same_sensor_params(&sp, &want);
+  }
+  /* the battery alone (no sensors: at all) */
+  cut = strstr(orig, "sensors:\n");
+  assert_non_null(cut);
+  {
+    char *bat = strstr(orig, "battery:\n");
+    char *text = malloc(n + 1);
+    assert_non_null(bat);
+    assert_non_null(text);
+    snprintf(text, n + 1, "%.*s%s", (int)(cut - orig), orig, bat);
+    write_file(path, text);
+    free(text);
+  }
+  memset(&sp, 0x3C, sizeof sp);
+  if (bench_vehicle_load_ex(path, &p, &sp, NULL, err, sizeof err) != BENCH_VEHICLE_OK)
+    fail_msg("%s", err);
+  close_to(sp.battery_energy, 3.6e6, 1e-12);
+  close_to(sp.imu_period, def.imu_period, 0);
+  close_to(sp.gps_period, def.gps_period, 0);
+  {
+    plant_sensor_params_t want = sp;
+    want.battery_energy = def.battery_energy;
+    want.battery_v_full = def.battery_v_full;
+    want.battery_v_empty = def.battery_v_empty;
+    want.battery_resistance = def.battery_resistance;
+    want.hotel_power = def.hotel_power;
+    want.pump_efficiency = def.pump_efficiency;
+    want.pump_idle_power = def.pump_idle_power;
+    want.shifter_power = def.shifter_power;
+    want.rudder_power = def.rudder_power;
+    want.thruster_k = def.thruster_k;
+    want.thruster_idle = def.thruster_idle;
+    same_sensor_params(&want, &def);
+  }
+  /* an empty sensors mapping is allowed: all defaults */
+  {
+    char *text = malloc(n + 32);
+    assert_non_null(text);
+    snprintf(text, n + 32, "%.*ssensors: {}\n", (int)(cut - orig), orig);
+    write_file(path, text);
+    free(text);
+  }
+  memset(&sp, 0x3C, sizeof sp);
+  if (bench_vehicle_load_ex(path, &p, &sp, NULL, err, sizeof err) != BENCH_VEHICLE_OK)
+    fail_msg("%s", err);
+  same_sensor_params(&sp, &def);
+  free(orig);
+  assert_int_equal(unlink(path), 0);
+  assert_int_equal(rmdir(dir), 0);
+}
+
+/* Every sensor and battery field, in other units than the HUG file's. */
+static void test_sensor_units(void **state) {
+  plant_params_t p;
+  plant_sensor_params_t sp;
+  char err[1024];
+  (void)state;
+  if (bench_vehicle_load_ex(DATA "sensors.yaml", &p, &sp, NULL, err, sizeof err) !=
+      BENCH_VEHICLE_OK)
+    fail_msg("%s", err);
+  close_to(p.ballast_stall_pressure, 5e6, 1e-12);                   /* bar */
+  close_to(sp.imu_period, 0.02, 1e-12);                             /* ms */
+  close_to(sp.imu_att_noise, 0.002, 1e-12);                         /* rad */
+  close_to(sp.imu_gyro_noise, 0.001, 1e-12);                        /* rad/s */
+  close_to(sp.imu_gyro_bias_rw, 10.0 * DEG / 3600.0 / 60.0, 1e-12); /* deg/h/sqrt(h) */
+  close_to(sp.imu_gyro_bias0, 0.1 * DEG, 1e-12);
+  close_to(sp.imu_accel_noise, 0.05, 1e-12);
+  close_to(sp.imu_latency, 0.004, 1e-12);
+  close_to(sp.depth_period, 0.25, 1e-12);  /* 4 Hz */
+  close_to(sp.depth_noise, 500.0, 1e-12);  /* kPa */
+  close_to(sp.depth_quantum, 10.0, 1e-12); /* dbar */
+  close_to(sp.depth_latitude, -0.5, 1e-12);
+  assert_int_equal(sp.depth_unesco, 0);   /* conversion: density */
+  close_to(sp.temp_surface, 25.0, 1e-12); /* °C */
+  close_to(sp.temp_deep, 2.5, 1e-12);
+  close_to(sp.thermocline, 50.0, 1e-12);
+  close_to(sp.temp_noise, 0.05, 1e-12);
+  close_to(sp.depth_latency, 0.02, 1e-12);
+  close_to(sp.dvl_period, 0.5, 1e-12);
+  close_to(sp.dvl_noise, 0.01, 1e-12); /* cm/s */
+  close_to(sp.dvl_min_alt, 1.0, 1e-12);
+  close_to(sp.dvl_max_alt, 30.0, 1e-12);
+  close_to(sp.dvl_alt_noise, 0.05, 1e-12); /* mm */
+  assert_true(sp.dvl_latency == 0.0);
+  close_to(sp.gps_period, 5.0, 1e-12); /* 0.2 Hz */
+  close_to(sp.gps_noise, 5.0, 1e-12);  /* cm */
+  close_to(sp.gps_antenna[0], -0.5, 1e-12);
+  close_to(sp.gps_antenna[2], -0.3, 1e-12);
+  close_to(sp.origin_lat, -33.9 * DEG, 1e-12);
+  close_to(sp.origin_lon, 151.2 * DEG, 1e-12);
+  close_to(sp.gps_latency, 0.25, 1e-12);
+  close_to(sp.battery_energy, 3.6e6, 1e-12); /* J */
+  close_to(sp.battery_v_full, 16.8, 1e-12);  /* mV */
+  close_to(sp.battery_v_empty, 12.0, 1e-12);
+  close_to(sp.battery_resistance, 0.1, 1e-12); /* Ω */
+  close_to(sp.hotel_power, 2.5, 1e-12);        /* mW */
+  close_to(sp.pump_efficiency, 0.5, 1e-12);
+  close_to(sp.pump_idle_power, 12.0, 1e-12); /* kW */
+  close_to(sp.shifter_power, 4.0, 1e-12);
+  close_to(sp.rudder_power, 1.5, 1e-12);
+  close_to(sp.thruster_k, 2e-8, 1e-12);
+  close_to(sp.thruster_idle, 0.5, 1e-12);
+}
+
 /* ---- unit table ------------------------------------------------------- */
 
 static double to_si(bench_unit_dim_t dim, const char *unit, double v) {
@@ -256,6 +583,44 @@ static void test_units_conversions(void **state) {
   close_to(to_si(BENCH_DIM_PER_ANGLE2, "1/deg^2", 1.0), (180.0 / PI) * (180.0 / PI), 1e-15);
   close_to(to_si(BENCH_DIM_DIMENSIONLESS, "1", 0.28), 0.28, 0);
   close_to(to_si(BENCH_DIM_SI_VECTOR, "SI", 12.0), 12.0, 0);
+  /* sensors and battery */
+  close_to(to_si(BENCH_DIM_PERIOD, "Hz", 100.0), 0.01, 1e-15);
+  close_to(to_si(BENCH_DIM_PERIOD, "Hz", 0.5), 2.0, 1e-15);
+  close_to(to_si(BENCH_DIM_PERIOD, "ms", 200.0), 0.2, 1e-15);
+  close_to(to_si(BENCH_DIM_ANGULAR_RATE_WALK, "deg/s/sqrt(s)", 1.0), DEG, 1e-15);
+  close_to(to_si(BENCH_DIM_ANGULAR_RATE_WALK, "deg/h/sqrt(h)", 216000.0), DEG, 1e-15);
+  close_to(to_si(BENCH_DIM_PRESSURE, "mbar", 1.0), 100.0, 1e-15);
+  close_to(to_si(BENCH_DIM_PRESSURE, "dbar", 1.0), 1e4, 1e-15);
+  close_to(to_si(BENCH_DIM_PRESSURE, "bar", 1.0), 1e5, 1e-15);
+  close_to(to_si(BENCH_DIM_PRESSURE, "MPa", 6.0), 6e6, 1e-15);
+  close_to(to_si(BENCH_DIM_ENERGY, "Wh", 1.0), 3600.0, 1e-15);
+  close_to(to_si(BENCH_DIM_ENERGY, "kWh", 1.8), 6.48e6, 1e-15);
+  close_to(to_si(BENCH_DIM_VOLTAGE, "mV", 29400.0), 29.4, 1e-15);
+  close_to(to_si(BENCH_DIM_RESISTANCE, "mohm", 50.0), 0.05, 1e-15);
+  close_to(to_si(BENCH_DIM_RESISTANCE, "m\xCE\xA9", 50.0), 0.05, 1e-15); /* mΩ */
+  close_to(to_si(BENCH_DIM_RESISTANCE, "\xE2\x84\xA6", 2.0), 2.0, 0);    /* ohm sign */
+  close_to(to_si(BENCH_DIM_TEMPERATURE, "\xC2\xB0\x43", 20.0), 20.0, 0); /* °C */
+  close_to(to_si(BENCH_DIM_POWER, "kW", 0.01), 10.0, 1e-15);
+  close_to(to_si(BENCH_DIM_ACCELERATION, "m/s^2", 0.1), 0.1, 0);
+  close_to(to_si(BENCH_DIM_THRUSTER_POWER_COEF, "W/rpm^3", 1e-8), 1e-8, 0);
+  {
+    /* a head of water needs the density */
+    const bench_unit_polar_ref_t ref = {1025.0, 0.0, 0.0};
+    double si = 0.0, back = 0.0;
+    assert_int_equal(bench_unit_to_si(BENCH_DIM_PRESSURE, "m of water", 2.0, &ref, &si),
+                     BENCH_UNIT_OK);
+    close_to(si, 2.0 * 1025.0 * 9.80665, 1e-15);
+    assert_int_equal(bench_unit_from_si(BENCH_DIM_PRESSURE, "m  of water", si, &ref, &back),
+                     BENCH_UNIT_OK);
+    close_to(back, 2.0, 1e-15);
+    assert_int_equal(bench_unit_to_si(BENCH_DIM_PRESSURE, "m of water", 2.0, NULL, &si),
+                     BENCH_UNIT_EREF);
+    assert_int_equal(bench_unit_find(BENCH_DIM_PRESSURE, "m of water")->ref, BENCH_UNIT_REF_HEAD);
+    assert_int_equal(bench_unit_find(BENCH_DIM_PERIOD, "Hz")->ref, BENCH_UNIT_REF_RECIPROCAL);
+    /* Hz back from a period */
+    assert_int_equal(bench_unit_from_si(BENCH_DIM_PERIOD, "Hz", 0.2, NULL, &back), BENCH_UNIT_OK);
+    close_to(back, 5.0, 1e-15);
+  }
 }
 
 static void test_units_normalisation(void **state) {
@@ -291,6 +656,13 @@ static void test_units_rejected(void **state) {
   assert_int_equal(bench_unit_to_si(BENCH_DIM_LENGTH, NULL, 1.0, NULL, &si), BENCH_UNIT_EINVAL);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_COUNT, "m", 1.0, NULL, &si), BENCH_UNIT_EINVAL);
   assert_int_equal(bench_unit_to_si(BENCH_DIM_LENGTH, "m", 1.0, NULL, NULL), BENCH_UNIT_EINVAL);
+  /* a rate is not a time, a frequency is a period only */
+  assert_int_equal(bench_unit_to_si(BENCH_DIM_TIME, "Hz", 1.0, NULL, &si), BENCH_UNIT_EUNKNOWN);
+  assert_int_equal(bench_unit_to_si(BENCH_DIM_PERIOD, "hz", 1.0, NULL, &si), BENCH_UNIT_EUNKNOWN);
+  assert_int_equal(bench_unit_to_si(BENCH_DIM_LENGTH, "m of water", 1.0, NULL, &si),
+                   BENCH_UNIT_EUNKNOWN);
+  assert_int_equal(bench_unit_to_si(BENCH_DIM_TEMPERATURE, "K", 1.0, NULL, &si),
+                   BENCH_UNIT_EUNKNOWN);
   close_to(si, 42.0, 0); /* unchanged on error */
 }
 
@@ -490,7 +862,7 @@ static char *edited_copy(const char *orig, const edit_t *e, size_t ne) {
       {
         char *at = strstr(text, e[i].old);
         char tmp[1024];
-        if (at == NULL) fail_msg("complete.yaml line %u has no '%s'", line, e[i].old);
+        if (at == NULL) fail_msg("the base file's line %u has no '%s'", line, e[i].old);
         snprintf(tmp, sizeof tmp, "%.*s%s%s", (int)(at - text), text, e[i].rep,
                  at + strlen(e[i].old));
         assert_true(strlen(tmp) < sizeof text);
@@ -505,6 +877,30 @@ static char *edited_copy(const char *orig, const edit_t *e, size_t ne) {
   }
   out[n] = '\0';
   return out;
+}
+
+/* Writes each edited copy of base to a temporary directory and expects
+ * its failure. */
+static void run_edits(const char *base, const edit_case_t *cases, size_t ncases) {
+  const char *tmp = getenv("TMPDIR");
+  char dir[512];
+  size_t n;
+  char *orig;
+  snprintf(dir, sizeof dir, "%s/hug-vehicle-XXXXXX", tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp");
+  assert_non_null(mkdtemp(dir));
+  orig = (char *)slurp(base, &n);
+  for (size_t i = 0; i < ncases; i++) {
+    char path[1024];
+    char *text = edited_copy(orig, cases[i].edit, 2);
+    snprintf(path, sizeof path, "%s/%s.yaml", dir, cases[i].name);
+    write_file(path, text);
+    free(text);
+    print_message("  %s\n", cases[i].name);
+    expect_failure(path, cases[i].code, cases[i].line, cases[i].field);
+    assert_int_equal(unlink(path), 0);
+  }
+  free(orig);
+  assert_int_equal(rmdir(dir), 0);
 }
 
 static void test_edits(void **state) {
@@ -661,29 +1057,267 @@ static void test_edits(void **state) {
        NULL},
       {"tab-indent", {{11, "  b:", "\tb:"}}, BENCH_VEHICLE_EPARSE, 11, NULL},
   };
+  (void)state;
+  run_edits(DATA "complete.yaml", cases, sizeof cases / sizeof cases[0]);
+}
+
+/* Bad sensor, battery and pump fields: edits of sensors.yaml. */
+static void test_sensor_edits(void **state) {
+  static const edit_case_t cases[] = {
+      {"period-in-metres",
+       {{45, "unit: ms", "unit: m"}},
+       BENCH_VEHICLE_EUNIT,
+       45,
+       "sensors.imu.period"},
+      {"hz-lowercase",
+       {{53, "unit: Hz", "unit: hz"}},
+       BENCH_VEHICLE_EUNIT,
+       53,
+       "sensors.depth.period"},
+      {"gyro-noise-as-angle",
+       {{47, "unit: rad/s", "unit: rad"}},
+       BENCH_VEHICLE_EUNIT,
+       47,
+       "sensors.imu.gyro_noise"},
+      {"bias-walk-as-rate",
+       {{48, "unit: deg/h/sqrt(h)", "unit: deg/s"}},
+       BENCH_VEHICLE_EUNIT,
+       48,
+       "sensors.imu.gyro_bias_walk"},
+      {"depth-noise-in-seconds",
+       {{54, "unit: kPa", "unit: s"}},
+       BENCH_VEHICLE_EUNIT,
+       54,
+       "sensors.depth.noise"},
+      {"temperature-in-kelvin",
+       {{59, "unit: degC", "unit: K"}},
+       BENCH_VEHICLE_EUNIT,
+       59,
+       "sensors.depth.temperature_deep"},
+      {"energy-in-ah", {{78, "unit: J", "unit: Ah"}}, BENCH_VEHICLE_EUNIT, 78, "battery.energy"},
+      {"stall-pressure-as-length",
+       {{34, "unit: bar", "unit: m"}},
+       BENCH_VEHICLE_EUNIT,
+       34,
+       "buoyancy_engine.stall_pressure"},
+      {"negative-dvl-noise",
+       {{65, "value: 1,", "value: -1,"}},
+       BENCH_VEHICLE_ERANGE,
+       65,
+       "sensors.dvl.noise"},
+      {"negative-attitude-noise",
+       {{46, "value: 0.002", "value: -0.002"}},
+       BENCH_VEHICLE_ERANGE,
+       46,
+       "sensors.imu.attitude_noise"},
+      {"negative-gps-noise",
+       {{72, "value: 500", "value: -500"}},
+       BENCH_VEHICLE_ERANGE,
+       72,
+       "sensors.gps.noise"},
+      {"negative-quantum",
+       {{55, "value: 0.001", "value: -0.001"}},
+       BENCH_VEHICLE_ERANGE,
+       55,
+       "sensors.depth.quantum"},
+      {"dvl-min-above-max",
+       {{66, "value: 1,", "value: 40,"}},
+       BENCH_VEHICLE_ERANGE,
+       66,
+       "sensors.dvl.min_altitude"},
+      {"dvl-min-equals-max",
+       {{66, "value: 1,", "value: 30,"}},
+       BENCH_VEHICLE_ERANGE,
+       66,
+       "sensors.dvl.min_altitude"},
+      {"dvl-max-zero",
+       {{66, "value: 1,", "value: 0,"}, {67, "value: 30", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       67,
+       "sensors.dvl.max_altitude"},
+      {"unknown-imu-key",
+       {{47, "gyro_noise:", "gyro_nosie:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       47,
+       "sensors.imu.gyro_nosie"},
+      {"unknown-sensor",
+       {{63, "  dvl:", "  sonar:\n    range: {value: 1, unit: m, source: t}\n  dvl:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       63,
+       "sensors.sonar"},
+      {"unknown-battery-key",
+       {{82, "hotel_power:", "hotel:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       82,
+       "battery.hotel"},
+      {"missing-gps-latency",
+       {{76, "latency:", "# latency:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       70,
+       "sensors.gps.latency"},
+      {"missing-battery-energy",
+       {{78, "energy:", "# energy:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       77,
+       "battery.energy"},
+      {"conversion-unknown",
+       {{57, "density", "linear"}},
+       BENCH_VEHICLE_ESCHEMA,
+       57,
+       "sensors.depth.conversion"},
+      {"sensors-not-a-mapping",
+       {{43, "sensors:", "sensors: 3\nold_sensors:"}},
+       BENCH_VEHICLE_ESCHEMA,
+       43,
+       "sensors"},
+      {"zero-hz", {{71, "value: 0.2", "value: 0"}}, BENCH_VEHICLE_ERANGE, 71, "sensors.gps.period"},
+      {"negative-hz",
+       {{53, "value: 4", "value: -4"}},
+       BENCH_VEHICLE_ERANGE,
+       53,
+       "sensors.depth.period"},
+      {"period-too-long",
+       {{71, "value: 0.2", "value: 0.01"}},
+       BENCH_VEHICLE_ERANGE,
+       71,
+       "sensors.gps.period"},
+      {"period-zero-seconds",
+       {{64, "value: 0.5", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       64,
+       "sensors.dvl.period"},
+      {"negative-latency",
+       {{62, "value: 20", "value: -20"}},
+       BENCH_VEHICLE_ERANGE,
+       62,
+       "sensors.depth.latency"},
+      {"latitude-beyond-pole",
+       {{56, "value: -0.5", "value: -1.6"}},
+       BENCH_VEHICLE_ERANGE,
+       56,
+       "sensors.depth.latitude"},
+      {"origin-at-pole",
+       {{74, "value: -33.9", "value: -90"}},
+       BENCH_VEHICLE_ERANGE,
+       74,
+       "sensors.gps.origin_latitude"},
+      {"longitude-200",
+       {{75, "value: 151.2", "value: 200"}},
+       BENCH_VEHICLE_ERANGE,
+       75,
+       "sensors.gps.origin_longitude"},
+      {"boiling-surface",
+       {{58, "value: 25", "value: 60"}},
+       BENCH_VEHICLE_ERANGE,
+       58,
+       "sensors.depth.temperature_surface"},
+      {"zero-thermocline",
+       {{60, "value: 50", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       60,
+       "sensors.depth.thermocline"},
+      {"zero-energy",
+       {{78, "value: 3.6e6", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       78,
+       "battery.energy"},
+      {"empty-above-full",
+       {{80, "value: 12", "value: 17"}},
+       BENCH_VEHICLE_ERANGE,
+       80,
+       "battery.voltage_empty"},
+      {"zero-voltage",
+       {{80, "value: 12", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       80,
+       "battery.voltage_empty"},
+      {"efficiency-above-one",
+       {{83, "value: 0.5", "value: 1.2"}},
+       BENCH_VEHICLE_ERANGE,
+       83,
+       "battery.pump_efficiency"},
+      {"efficiency-zero",
+       {{83, "value: 0.5", "value: 0"}},
+       BENCH_VEHICLE_ERANGE,
+       83,
+       "battery.pump_efficiency"},
+      {"negative-power",
+       {{86, "value: 1.5", "value: -1.5"}},
+       BENCH_VEHICLE_ERANGE,
+       86,
+       "battery.rudder_power"},
+      {"negative-resistance",
+       {{81, "value: 0.1", "value: -0.1"}},
+       BENCH_VEHICLE_ERANGE,
+       81,
+       "battery.resistance"},
+      {"negative-stall-pressure",
+       {{34, "value: 50", "value: -50"}},
+       BENCH_VEHICLE_ERANGE,
+       34,
+       "buoyancy_engine.stall_pressure"},
+      {"antenna-too-short",
+       {{73, "[-500, 0, -300]", "[-500, -300]"}},
+       BENCH_VEHICLE_ESCHEMA,
+       73,
+       "sensors.gps.antenna"},
+      {"blank-sensor-source",
+       {{50, "source: test", "source: \"\""}},
+       BENCH_VEHICLE_ESCHEMA,
+       50,
+       "sensors.imu.accel_noise"},
+  };
+  (void)state;
+  run_edits(DATA "sensors.yaml", cases, sizeof cases / sizeof cases[0]);
+}
+
+static void test_sensor_messages(void **state) {
+  char err[1024];
+  plant_params_t p;
+  plant_sensor_params_t sp;
+  char dir[512], path[1024];
   const char *tmp = getenv("TMPDIR");
-  char dir[512];
   size_t n;
   char *orig;
+  static const struct {
+    edit_t edit;
+    const char *want[2];
+  } cases[] = {
+      /* a wrong unit lists what is accepted */
+      {{45, "unit: ms", "unit: m"}, {"unit 'm' is not accepted for a period", "s, ms, Hz"}},
+      /* Hz -> period shown with the limits */
+      {{71, "value: 0.2", "value: 0.01"}, {"0.01 Hz (100 s)", "(0, 60] s"}},
+      {{71, "value: 0.2", "value: 0"}, {"0 Hz", "rate must be greater than 0"}},
+      /* noise */
+      {{65, "value: 1,", "value: -1,"}, {"-1 cm/s (-0.01 m/s)", "noise level"}},
+      /* min/max */
+      {{66, "value: 1,", "value: 40,"}, {"min_altitude 40 m is not below max_altitude 30 m", NULL}},
+      {{80, "value: 12", "value: 17"},
+       {"voltage_empty 17 V is not below voltage_full 16.8 V", NULL}},
+      /* unknown key lists the allowed ones */
+      {{47, "gyro_noise:", "gyro_nosie:"},
+       {"unknown key 'gyro_nosie' in 'sensors.imu'", "gyro_bias_walk, gyro_bias"}},
+      {{57, "density", "linear"}, {"'linear' is not accepted; use one of: unesco, density", NULL}},
+      {{74, "value: -33.9", "value: -90"}, {"-90 deg must be in (-90, 90) deg", NULL}},
+  };
   (void)state;
   snprintf(dir, sizeof dir, "%s/hug-vehicle-XXXXXX", tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp");
   assert_non_null(mkdtemp(dir));
-  orig = (char *)slurp(DATA "complete.yaml", &n);
+  snprintf(path, sizeof path, "%s/msg.yaml", dir);
+  orig = (char *)slurp(DATA "sensors.yaml", &n);
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-    char path[1024];
-    char *text = edited_copy(orig, cases[i].edit, 2);
-    FILE *f;
-    snprintf(path, sizeof path, "%s/%s.yaml", dir, cases[i].name);
-    f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
-    assert_int_equal(fclose(f), 0);
+    char *text = edited_copy(orig, &cases[i].edit, 1);
+    write_file(path, text);
     free(text);
-    print_message("  %s\n", cases[i].name);
-    expect_failure(path, cases[i].code, cases[i].line, cases[i].field);
-    assert_int_equal(unlink(path), 0);
+    assert_int_not_equal(bench_vehicle_load_ex(path, &p, &sp, NULL, err, sizeof err),
+                         BENCH_VEHICLE_OK);
+    print_message("    %s\n", err);
+    for (int k = 0; k < 2; k++)
+      if (cases[i].want[k] != NULL && strstr(err, cases[i].want[k]) == NULL)
+        fail_msg("message lacks '%s'", cases[i].want[k]);
   }
   free(orig);
+  assert_int_equal(unlink(path), 0);
   assert_int_equal(rmdir(dir), 0);
 }
 
@@ -695,6 +1329,9 @@ static void test_api_edges(void **state) {
   (void)state;
   assert_int_equal(bench_vehicle_load(NULL, &p, NULL, NULL, 0), BENCH_VEHICLE_EINVAL);
   assert_int_equal(bench_vehicle_load(DATA "complete.yaml", NULL, NULL, NULL, 0),
+                   BENCH_VEHICLE_EINVAL);
+  assert_int_equal(bench_vehicle_load_ex(NULL, &p, NULL, NULL, NULL, 0), BENCH_VEHICLE_EINVAL);
+  assert_int_equal(bench_vehicle_load_ex(DATA "sensors.yaml", NULL, NULL, NULL, NULL, 0),
                    BENCH_VEHICLE_EINVAL);
   /* no err buffer */
   assert_int_equal(bench_vehicle_load(DATA "negative-mass.yaml", &p, NULL, NULL, 0),
@@ -721,6 +1358,10 @@ int main(void) {
       cmocka_unit_test(test_slocum_graver),
       cmocka_unit_test(test_complete_units),
       cmocka_unit_test(test_hug200_if_present),
+      cmocka_unit_test(test_hug200_sensors),
+      cmocka_unit_test(test_sensor_defaults),
+      cmocka_unit_test(test_sensor_partial),
+      cmocka_unit_test(test_sensor_units),
       cmocka_unit_test(test_units_conversions),
       cmocka_unit_test(test_units_normalisation),
       cmocka_unit_test(test_units_rejected),
@@ -731,6 +1372,8 @@ int main(void) {
       cmocka_unit_test(test_messages_say_what),
       cmocka_unit_test(test_missing_file),
       cmocka_unit_test(test_edits),
+      cmocka_unit_test(test_sensor_edits),
+      cmocka_unit_test(test_sensor_messages),
       cmocka_unit_test(test_api_edges),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

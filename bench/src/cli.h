@@ -21,7 +21,7 @@ enum {
   "             3 a vehicle file or script is missing or malformed;\n"                 \
   "             4 an output file cannot be written.\n"
 
-#define CLI_DEFAULT_VEHICLE "fixtures/vehicles/hug200.yaml"
+#define CLI_DEFAULT_VEHICLE HUG_FIXTURES_DIR "/vehicles/hug200.yaml"
 
 typedef struct {
   plant_params_t params;
@@ -44,5 +44,6 @@ int cli_parse_double(const char *opt, const char *s, double *out);
 int cmd_glide(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_dbc(int argc, char **argv);
+int cmd_run(int argc, char **argv);
 
 #endif

@@ -64,7 +64,7 @@ static double median_outputs_ns(const plant_model_t *m, const plant_state_t *s) 
 }
 
 int main(int argc, char **argv) {
-  const char *path = argc > 1 ? argv[1] : "fixtures/vehicles/hug200.yaml";
+  const char *path = argc > 1 ? argv[1] : HUG_FIXTURES_DIR "/vehicles/hug200.yaml";
   double dt = argc > 2 ? atof(argv[2]) : 0.001;
   plant_params_t p;
   bench_vehicle_info_t info;

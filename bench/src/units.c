@@ -10,6 +10,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)     /* rad per degree */
 #define PER_DEG (180.0 / PI) /* (1/rad) per (1/deg) */
+#define G0 9.80665           /* standard gravity, m/s^2 (PLANT_G) */
 
 /* Longest unit string we look at (after normalisation). */
 #define UNIT_MAX 64
@@ -104,6 +105,44 @@ static const bench_unit_t k_units[] = {
   {"N s^2/m/deg",      BENCH_DIM_MOMENT_COEF_PER_ANGLE, PER_DEG,           BENCH_UNIT_REF_MOMENT},
   /* vectors whose entries have different units (added mass, damping) */
   {"SI", BENCH_DIM_SI_VECTOR, 1.0, BENCH_UNIT_REF_NONE},
+  /* sampling period, s; a rate in Hz is turned into its period 1/f */
+  {"s",  BENCH_DIM_PERIOD, 1.0,    BENCH_UNIT_REF_NONE},
+  {"ms", BENCH_DIM_PERIOD, 1e-3,   BENCH_UNIT_REF_NONE},
+  {"Hz", BENCH_DIM_PERIOD, 1.0,    BENCH_UNIT_REF_RECIPROCAL},
+  /* gyro bias random walk (rate random walk), rad/s/sqrt(s); datasheets
+   * also give deg/h/sqrt(h): sqrt(1 h) = 60 sqrt(s) */
+  {"rad/s/sqrt(s)", BENCH_DIM_ANGULAR_RATE_WALK, 1.0,                    BENCH_UNIT_REF_NONE},
+  {"deg/s/sqrt(s)", BENCH_DIM_ANGULAR_RATE_WALK, DEG,                    BENCH_UNIT_REF_NONE},
+  {"deg/h/sqrt(h)", BENCH_DIM_ANGULAR_RATE_WALK, DEG / (3600.0 * 60.0), BENCH_UNIT_REF_NONE},
+  /* acceleration, m/s^2 */
+  {"m/s^2", BENCH_DIM_ACCELERATION, 1.0, BENCH_UNIT_REF_NONE},
+  /* pressure, Pa; a head of water is rho g h with the file's trim density */
+  {"Pa",         BENCH_DIM_PRESSURE, 1.0,   BENCH_UNIT_REF_NONE},
+  {"kPa",        BENCH_DIM_PRESSURE, 1e3,   BENCH_UNIT_REF_NONE},
+  {"MPa",        BENCH_DIM_PRESSURE, 1e6,   BENCH_UNIT_REF_NONE},
+  {"mbar",       BENCH_DIM_PRESSURE, 100.0, BENCH_UNIT_REF_NONE},
+  {"dbar",       BENCH_DIM_PRESSURE, 1e4,   BENCH_UNIT_REF_NONE},
+  {"bar",        BENCH_DIM_PRESSURE, 1e5,   BENCH_UNIT_REF_NONE},
+  {"m of water", BENCH_DIM_PRESSURE, 1.0,   BENCH_UNIT_REF_HEAD},
+  /* temperature, degC (the plant's unit; no kelvin: the conversion is not a scale) */
+  {"degC", BENCH_DIM_TEMPERATURE, 1.0, BENCH_UNIT_REF_NONE},
+  /* energy, J */
+  {"J",   BENCH_DIM_ENERGY, 1.0,   BENCH_UNIT_REF_NONE},
+  {"kJ",  BENCH_DIM_ENERGY, 1e3,   BENCH_UNIT_REF_NONE},
+  {"Wh",  BENCH_DIM_ENERGY, 3.6e3, BENCH_UNIT_REF_NONE},
+  {"kWh", BENCH_DIM_ENERGY, 3.6e6, BENCH_UNIT_REF_NONE},
+  /* voltage, V */
+  {"V",  BENCH_DIM_VOLTAGE, 1.0,  BENCH_UNIT_REF_NONE},
+  {"mV", BENCH_DIM_VOLTAGE, 1e-3, BENCH_UNIT_REF_NONE},
+  /* resistance, ohm (U+03A9 and U+2126 normalise to "ohm") */
+  {"ohm",  BENCH_DIM_RESISTANCE, 1.0,  BENCH_UNIT_REF_NONE},
+  {"mohm", BENCH_DIM_RESISTANCE, 1e-3, BENCH_UNIT_REF_NONE},
+  /* power, W */
+  {"W",  BENCH_DIM_POWER, 1.0,  BENCH_UNIT_REF_NONE},
+  {"mW", BENCH_DIM_POWER, 1e-3, BENCH_UNIT_REF_NONE},
+  {"kW", BENCH_DIM_POWER, 1e3,  BENCH_UNIT_REF_NONE},
+  /* propeller power P = k |n|^3, n in rpm */
+  {"W/rpm^3", BENCH_DIM_THRUSTER_POWER_COEF, 1.0, BENCH_UNIT_REF_NONE},
 };
 
 static const struct {
@@ -134,6 +173,16 @@ static const struct {
   [BENCH_DIM_MOMENT_COEF] = {"moment coefficient", "1"},
   [BENCH_DIM_MOMENT_COEF_PER_ANGLE] = {"moment coefficient per angle", "1/rad"},
   [BENCH_DIM_SI_VECTOR] = {"vector of SI quantities", "SI"},
+  [BENCH_DIM_PERIOD] = {"period", "s"},
+  [BENCH_DIM_ANGULAR_RATE_WALK] = {"angular rate random walk", "rad/s/sqrt(s)"},
+  [BENCH_DIM_ACCELERATION] = {"acceleration", "m/s^2"},
+  [BENCH_DIM_PRESSURE] = {"pressure", "Pa"},
+  [BENCH_DIM_TEMPERATURE] = {"temperature", "degC"},
+  [BENCH_DIM_ENERGY] = {"energy", "J"},
+  [BENCH_DIM_VOLTAGE] = {"voltage", "V"},
+  [BENCH_DIM_RESISTANCE] = {"electrical resistance", "ohm"},
+  [BENCH_DIM_POWER] = {"power", "W"},
+  [BENCH_DIM_THRUSTER_POWER_COEF] = {"thruster power coefficient", "W/rpm^3"},
 };
 /* clang-format on */
 
@@ -176,6 +225,12 @@ static int normalise(const char *in, char out[UNIT_MAX]) {
     } else if (p[0] == 0xC2 && p[1] == 0xB0) {
       rep = "deg";
       adv = 2;
+    } else if (p[0] == 0xCE && p[1] == 0xA9) { /* Greek capital omega */
+      rep = "ohm";
+      adv = 2;
+    } else if (p[0] == 0xE2 && p[1] == 0x84 && p[2] == 0xA6) { /* ohm sign */
+      rep = "ohm";
+      adv = 3;
     }
     if (space) {
       pending_space = n > 0;
@@ -200,10 +255,9 @@ const bench_unit_t *bench_unit_find(bench_unit_dim_t dim, const char *unit) {
 }
 
 /* The divisor a row needs: 1, 0.5 rho S or 0.5 rho S c; 0 when the
- * reference is missing or not positive. */
+ * reference is missing or not positive.  Polar rows only. */
 static double ref_divisor(const bench_unit_t *u, const bench_unit_polar_ref_t *ref) {
   double q;
-  if (u->ref == BENCH_UNIT_REF_NONE) return 1.0;
   if (ref == NULL || !(ref->density > 0.0) || !(ref->area > 0.0)) return 0.0;
   q = 0.5 * ref->density * ref->area;
   if (u->ref == BENCH_UNIT_REF_MOMENT) {
@@ -213,30 +267,48 @@ static double ref_divisor(const bench_unit_t *u, const bench_unit_polar_ref_t *r
   return q;
 }
 
+/* value in unit u -> SI (to_si != 0) or SI -> value in u (to_si == 0). */
+static int convert(const bench_unit_t *u, const bench_unit_polar_ref_t *ref, double x, int to_si,
+                   double *out) {
+  double k;
+  switch (u->ref) {
+  case BENCH_UNIT_REF_NONE:
+    *out = to_si ? x * u->scale : x / u->scale;
+    return BENCH_UNIT_OK;
+  case BENCH_UNIT_REF_RECIPROCAL: /* the same both ways: period = 1 / (f scale) */
+    *out = 1.0 / (x * u->scale);
+    return BENCH_UNIT_OK;
+  case BENCH_UNIT_REF_HEAD:
+    if (ref == NULL || !(ref->density > 0.0)) return BENCH_UNIT_EREF;
+    k = ref->density * G0;
+    *out = to_si ? x * u->scale * k : x / (u->scale * k);
+    return BENCH_UNIT_OK;
+  case BENCH_UNIT_REF_FORCE:
+  case BENCH_UNIT_REF_MOMENT:
+    k = ref_divisor(u, ref);
+    if (k == 0.0) return BENCH_UNIT_EREF;
+    *out = to_si ? x * u->scale / k : x * k / u->scale;
+    return BENCH_UNIT_OK;
+  }
+  return BENCH_UNIT_EINVAL;
+}
+
 int bench_unit_to_si(bench_unit_dim_t dim, const char *unit, double value,
                      const bench_unit_polar_ref_t *ref, double *si) {
   const bench_unit_t *u;
-  double div;
   if (unit == NULL || si == NULL || !dim_ok(dim)) return BENCH_UNIT_EINVAL;
   u = bench_unit_find(dim, unit);
   if (u == NULL) return BENCH_UNIT_EUNKNOWN;
-  div = ref_divisor(u, ref);
-  if (div == 0.0) return BENCH_UNIT_EREF;
-  *si = value * u->scale / div;
-  return BENCH_UNIT_OK;
+  return convert(u, ref, value, 1, si);
 }
 
 int bench_unit_from_si(bench_unit_dim_t dim, const char *unit, double si,
                        const bench_unit_polar_ref_t *ref, double *value) {
   const bench_unit_t *u;
-  double div;
   if (unit == NULL || value == NULL || !dim_ok(dim)) return BENCH_UNIT_EINVAL;
   u = bench_unit_find(dim, unit);
   if (u == NULL) return BENCH_UNIT_EUNKNOWN;
-  div = ref_divisor(u, ref);
-  if (div == 0.0) return BENCH_UNIT_EREF;
-  *value = si * div / u->scale;
-  return BENCH_UNIT_OK;
+  return convert(u, ref, si, 0, value);
 }
 
 const char *bench_unit_dim_name(bench_unit_dim_t dim) {
@@ -283,7 +355,7 @@ const char *bench_unit_strerror(int err) {
   case BENCH_UNIT_EUNKNOWN:
     return "unit not accepted for this quantity";
   case BENCH_UNIT_EREF:
-    return "dimensional coefficient needs a reference density, area and chord";
+    return "unit needs a reference (density, wing area, chord) that is missing or not positive";
   case BENCH_UNIT_EINVAL:
     return "invalid argument";
   default:

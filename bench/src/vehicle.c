@@ -24,6 +24,7 @@
 #include <yaml.h>
 
 #include "hug/bench_units.h"
+#include "hug/plant_sensors.h"
 
 #define KEYPATH_MAX 128 /* longest key path we record */
 #define DEPTH_MAX 32    /* deepest nesting accepted */
@@ -62,7 +63,7 @@ typedef struct {
 
 typedef struct {
   int kind;
-  raw_q_t *min, *max, *rate, *position, *water_mass0;
+  raw_q_t *min, *max, *rate, *position, *water_mass0, *stall_pressure;
 } raw_ballast_t;
 
 typedef struct {
@@ -89,6 +90,40 @@ typedef struct {
 } raw_thruster_t;
 
 typedef struct {
+  raw_q_t *period, *attitude_noise, *gyro_noise, *gyro_bias_walk, *gyro_bias, *accel_noise;
+  raw_q_t *latency;
+} raw_imu_t;
+
+typedef struct {
+  raw_q_t *period, *noise, *quantum, *latitude;
+  int conversion; /* 1 unesco, 0 density */
+  raw_q_t *temperature_surface, *temperature_deep, *thermocline, *temperature_noise;
+  raw_q_t *latency;
+} raw_depth_t;
+
+typedef struct {
+  raw_q_t *period, *noise, *min_altitude, *max_altitude, *altitude_noise, *latency;
+} raw_dvl_t;
+
+typedef struct {
+  raw_q_t *period, *noise, *antenna, *origin_latitude, *origin_longitude, *latency;
+} raw_gps_t;
+
+/* Sections are pointers: NULL = absent (the defaults stay). */
+typedef struct {
+  raw_imu_t *imu;
+  raw_depth_t *depth;
+  raw_dvl_t *dvl;
+  raw_gps_t *gps;
+} raw_sensors_t;
+
+typedef struct {
+  raw_q_t *energy, *voltage_full, *voltage_empty, *resistance, *hotel_power;
+  raw_q_t *pump_efficiency, *pump_idle_power, *shifter_power, *rudder_power;
+  raw_q_t *thruster_power_coefficient, *thruster_idle_power;
+} raw_battery_t;
+
+typedef struct {
   char *format, *name, *title;
   raw_q_t *trim_density, *contact_stiffness;
   raw_hull_t hull;
@@ -99,6 +134,8 @@ typedef struct {
   raw_wing_t wing;
   raw_rudder_t rudder;
   raw_thruster_t thruster;
+  raw_sensors_t *sensors;
+  raw_battery_t *battery;
 } raw_vehicle_t;
 
 /* ======================================================================
@@ -160,15 +197,16 @@ static const cyaml_strval_t k_kinds[] = {
     {"water", PLANT_BALLAST_WATER},
 };
 
-static const cyaml_schema_field_t k_ballast[] = {CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT,
-                                                                  raw_ballast_t, kind, k_kinds,
-                                                                  CYAML_ARRAY_LEN(k_kinds)),
-                                                 Q1("min", REQ, raw_ballast_t, min),
-                                                 Q1("max", REQ, raw_ballast_t, max),
-                                                 Q1("rate", REQ, raw_ballast_t, rate),
-                                                 Q3("position", REQ, raw_ballast_t, position),
-                                                 Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
-                                                 CYAML_FIELD_END};
+static const cyaml_schema_field_t k_ballast[] = {
+    CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT, raw_ballast_t, kind, k_kinds,
+                     CYAML_ARRAY_LEN(k_kinds)),
+    Q1("min", REQ, raw_ballast_t, min),
+    Q1("max", REQ, raw_ballast_t, max),
+    Q1("rate", REQ, raw_ballast_t, rate),
+    Q3("position", REQ, raw_ballast_t, position),
+    Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
+    Q1("stall_pressure", OPT, raw_ballast_t, stall_pressure),
+    CYAML_FIELD_END};
 
 static const cyaml_strval_t k_methods[] = {
     {"strip", PLANT_ADDED_MASS_STRIP},
@@ -210,6 +248,73 @@ static const cyaml_schema_field_t k_thruster[] = {Q1("kt", REQ, raw_thruster_t, 
                                                   Q3("position", REQ, raw_thruster_t, position),
                                                   CYAML_FIELD_END};
 
+/* Sensor and battery sections: optional as a whole; a section that is
+ * given must give every field (so that a file states a whole sensor). */
+static const cyaml_schema_field_t k_imu[] = {Q1("period", REQ, raw_imu_t, period),
+                                             Q1("attitude_noise", REQ, raw_imu_t, attitude_noise),
+                                             Q1("gyro_noise", REQ, raw_imu_t, gyro_noise),
+                                             Q1("gyro_bias_walk", REQ, raw_imu_t, gyro_bias_walk),
+                                             Q1("gyro_bias", REQ, raw_imu_t, gyro_bias),
+                                             Q1("accel_noise", REQ, raw_imu_t, accel_noise),
+                                             Q1("latency", REQ, raw_imu_t, latency),
+                                             CYAML_FIELD_END};
+
+static const cyaml_strval_t k_conversions[] = {
+    {"unesco", 1},
+    {"density", 0},
+};
+
+static const cyaml_schema_field_t k_depth[] = {
+    Q1("period", REQ, raw_depth_t, period),
+    Q1("noise", REQ, raw_depth_t, noise),
+    Q1("quantum", REQ, raw_depth_t, quantum),
+    Q1("latitude", REQ, raw_depth_t, latitude),
+    CYAML_FIELD_ENUM("conversion", CYAML_FLAG_STRICT, raw_depth_t, conversion, k_conversions,
+                     CYAML_ARRAY_LEN(k_conversions)),
+    Q1("temperature_surface", REQ, raw_depth_t, temperature_surface),
+    Q1("temperature_deep", REQ, raw_depth_t, temperature_deep),
+    Q1("thermocline", REQ, raw_depth_t, thermocline),
+    Q1("temperature_noise", REQ, raw_depth_t, temperature_noise),
+    Q1("latency", REQ, raw_depth_t, latency),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_dvl[] = {Q1("period", REQ, raw_dvl_t, period),
+                                             Q1("noise", REQ, raw_dvl_t, noise),
+                                             Q1("min_altitude", REQ, raw_dvl_t, min_altitude),
+                                             Q1("max_altitude", REQ, raw_dvl_t, max_altitude),
+                                             Q1("altitude_noise", REQ, raw_dvl_t, altitude_noise),
+                                             Q1("latency", REQ, raw_dvl_t, latency),
+                                             CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_gps[] = {
+    Q1("period", REQ, raw_gps_t, period),
+    Q1("noise", REQ, raw_gps_t, noise),
+    Q3("antenna", REQ, raw_gps_t, antenna),
+    Q1("origin_latitude", REQ, raw_gps_t, origin_latitude),
+    Q1("origin_longitude", REQ, raw_gps_t, origin_longitude),
+    Q1("latency", REQ, raw_gps_t, latency),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_sensors[] = {
+    CYAML_FIELD_MAPPING_PTR("imu", OPT, raw_sensors_t, imu, k_imu),
+    CYAML_FIELD_MAPPING_PTR("depth", OPT, raw_sensors_t, depth, k_depth),
+    CYAML_FIELD_MAPPING_PTR("dvl", OPT, raw_sensors_t, dvl, k_dvl),
+    CYAML_FIELD_MAPPING_PTR("gps", OPT, raw_sensors_t, gps, k_gps), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_battery[] = {
+    Q1("energy", REQ, raw_battery_t, energy),
+    Q1("voltage_full", REQ, raw_battery_t, voltage_full),
+    Q1("voltage_empty", REQ, raw_battery_t, voltage_empty),
+    Q1("resistance", REQ, raw_battery_t, resistance),
+    Q1("hotel_power", REQ, raw_battery_t, hotel_power),
+    Q1("pump_efficiency", REQ, raw_battery_t, pump_efficiency),
+    Q1("pump_idle_power", REQ, raw_battery_t, pump_idle_power),
+    Q1("shifter_power", REQ, raw_battery_t, shifter_power),
+    Q1("rudder_power", REQ, raw_battery_t, rudder_power),
+    Q1("thruster_power_coefficient", REQ, raw_battery_t, thruster_power_coefficient),
+    Q1("thruster_idle_power", REQ, raw_battery_t, thruster_idle_power),
+    CYAML_FIELD_END};
+
 static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_STRING_PTR("format", CYAML_FLAG_POINTER, raw_vehicle_t, format, 1, 16),
     CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_vehicle_t, name, 1, 63),
@@ -226,6 +331,8 @@ static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_MAPPING("wing", CYAML_FLAG_OPTIONAL, raw_vehicle_t, wing, k_wing),
     CYAML_FIELD_MAPPING("rudder", CYAML_FLAG_OPTIONAL, raw_vehicle_t, rudder, k_rudder),
     CYAML_FIELD_MAPPING("thruster", CYAML_FLAG_OPTIONAL, raw_vehicle_t, thruster, k_thruster),
+    CYAML_FIELD_MAPPING_PTR("sensors", OPT, raw_vehicle_t, sensors, k_sensors),
+    CYAML_FIELD_MAPPING_PTR("battery", OPT, raw_vehicle_t, battery, k_battery),
     CYAML_FIELD_END};
 
 static const cyaml_schema_value_t k_schema = {
@@ -874,7 +981,21 @@ typedef enum {
   CK_SWEEP,      /* (-90, 90) deg */
   CK_STALL,      /* (0, 90] deg */
   CK_DEFLECTION, /* [0, 90] deg */
+  CK_LATITUDE,   /* [-90, 90] deg */
+  CK_ORIGIN_LAT, /* (-90, 90) deg: longitude is undefined at a pole */
+  CK_LONGITUDE,  /* [-180, 180] deg */
+  CK_NOISE,      /* >= 0, a 1-sigma noise level */
+  CK_PERIOD,     /* (0, 60] s */
+  CK_LATENCY,    /* [0, 60] s */
+  CK_FRACTION,   /* (0, 1] */
+  CK_WATER_TEMP, /* [-5, 40] degC */
 } check_t;
+
+/* Checks whose limits are angles (messages show degrees). */
+static int is_angle_check(check_t ck) {
+  return ck == CK_HALF_ANGLE || ck == CK_SWEEP || ck == CK_STALL || ck == CK_DEFLECTION ||
+         ck == CK_LATITUDE || ck == CK_ORIGIN_LAT || ck == CK_LONGITUDE;
+}
 
 typedef struct {
   const char *path;
@@ -893,10 +1014,19 @@ static const char *const k_added_lab[] = {"X_udot", "Y_vdot", "Z_wdot",
 static const char *const k_quad_lab[] = {"X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
 static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
 
-#define SPECS_MAX 80
+#define SPECS_MAX 128
 
-static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p) {
+/* The quantity m of an optional section sec (NULL when sec is absent). */
+#define IN(sec, m) ((sec) != NULL ? (sec)->m : NULL)
+
+static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
+                          plant_sensor_params_t *sp) {
   size_t n = 0;
+  const raw_imu_t *imu = IN(r->sensors, imu);
+  const raw_depth_t *dep = IN(r->sensors, depth);
+  const raw_dvl_t *dvl = IN(r->sensors, dvl);
+  const raw_gps_t *gps = IN(r->sensors, gps);
+  const raw_battery_t *bat = r->battery;
 #define Q(P, RAW, DST, N, DIM, CK, LAB)                                                            \
   if (n < SPECS_MAX) s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
   Q("trim_density", r->trim_density, &p->trim_density, 1, DENSITY, CK_DENSITY, NULL);
@@ -933,6 +1063,8 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p)
     k_xyz);
   Q("buoyancy_engine.water_mass0", r->buoyancy_engine.water_mass0, &p->ballast_water_mass0, 1, MASS,
     CK_NONNEG, NULL);
+  Q("buoyancy_engine.stall_pressure", r->buoyancy_engine.stall_pressure, &p->ballast_stall_pressure,
+    1, PRESSURE, CK_NONNEG, NULL);
   Q("added_mass.values", r->added_mass.values, p->added_mass, 6, SI_VECTOR, CK_NONNEG, k_added_lab);
   Q("hull_hydrodynamics.cd_axial", r->hull_hydrodynamics.cd_axial, &p->cd_axial, 1, DIMENSIONLESS,
     CK_NONNEG, NULL);
@@ -970,6 +1102,64 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p)
   Q("thruster.tau", r->thruster.tau, &p->thruster_tau, 1, TIME, CK_NONNEG, NULL);
   Q("thruster.max", r->thruster.max, &p->thruster_max, 1, ROTATION_SPEED, CK_NONNEG, NULL);
   Q("thruster.position", r->thruster.position, p->thruster_r, 3, LENGTH, CK_ANY, k_xyz);
+  /* sensors and battery: after trim_density, which heads of water need */
+  Q("sensors.imu.period", IN(imu, period), &sp->imu_period, 1, PERIOD, CK_PERIOD, NULL);
+  Q("sensors.imu.attitude_noise", IN(imu, attitude_noise), &sp->imu_att_noise, 1, ANGLE, CK_NOISE,
+    NULL);
+  Q("sensors.imu.gyro_noise", IN(imu, gyro_noise), &sp->imu_gyro_noise, 1, ANGULAR_RATE, CK_NOISE,
+    NULL);
+  Q("sensors.imu.gyro_bias_walk", IN(imu, gyro_bias_walk), &sp->imu_gyro_bias_rw, 1,
+    ANGULAR_RATE_WALK, CK_NOISE, NULL);
+  Q("sensors.imu.gyro_bias", IN(imu, gyro_bias), &sp->imu_gyro_bias0, 1, ANGULAR_RATE, CK_NOISE,
+    NULL);
+  Q("sensors.imu.accel_noise", IN(imu, accel_noise), &sp->imu_accel_noise, 1, ACCELERATION,
+    CK_NOISE, NULL);
+  Q("sensors.imu.latency", IN(imu, latency), &sp->imu_latency, 1, TIME, CK_LATENCY, NULL);
+  Q("sensors.depth.period", IN(dep, period), &sp->depth_period, 1, PERIOD, CK_PERIOD, NULL);
+  Q("sensors.depth.noise", IN(dep, noise), &sp->depth_noise, 1, PRESSURE, CK_NOISE, NULL);
+  Q("sensors.depth.quantum", IN(dep, quantum), &sp->depth_quantum, 1, PRESSURE, CK_NONNEG, NULL);
+  Q("sensors.depth.latitude", IN(dep, latitude), &sp->depth_latitude, 1, ANGLE, CK_LATITUDE, NULL);
+  Q("sensors.depth.temperature_surface", IN(dep, temperature_surface), &sp->temp_surface, 1,
+    TEMPERATURE, CK_WATER_TEMP, NULL);
+  Q("sensors.depth.temperature_deep", IN(dep, temperature_deep), &sp->temp_deep, 1, TEMPERATURE,
+    CK_WATER_TEMP, NULL);
+  Q("sensors.depth.thermocline", IN(dep, thermocline), &sp->thermocline, 1, LENGTH, CK_POS, NULL);
+  Q("sensors.depth.temperature_noise", IN(dep, temperature_noise), &sp->temp_noise, 1, TEMPERATURE,
+    CK_NOISE, NULL);
+  Q("sensors.depth.latency", IN(dep, latency), &sp->depth_latency, 1, TIME, CK_LATENCY, NULL);
+  Q("sensors.dvl.period", IN(dvl, period), &sp->dvl_period, 1, PERIOD, CK_PERIOD, NULL);
+  Q("sensors.dvl.noise", IN(dvl, noise), &sp->dvl_noise, 1, SPEED, CK_NOISE, NULL);
+  Q("sensors.dvl.min_altitude", IN(dvl, min_altitude), &sp->dvl_min_alt, 1, LENGTH, CK_NONNEG,
+    NULL);
+  Q("sensors.dvl.max_altitude", IN(dvl, max_altitude), &sp->dvl_max_alt, 1, LENGTH, CK_POS, NULL);
+  Q("sensors.dvl.altitude_noise", IN(dvl, altitude_noise), &sp->dvl_alt_noise, 1, LENGTH, CK_NOISE,
+    NULL);
+  Q("sensors.dvl.latency", IN(dvl, latency), &sp->dvl_latency, 1, TIME, CK_LATENCY, NULL);
+  Q("sensors.gps.period", IN(gps, period), &sp->gps_period, 1, PERIOD, CK_PERIOD, NULL);
+  Q("sensors.gps.noise", IN(gps, noise), &sp->gps_noise, 1, LENGTH, CK_NOISE, NULL);
+  Q("sensors.gps.antenna", IN(gps, antenna), sp->gps_antenna, 3, LENGTH, CK_ANY, k_xyz);
+  Q("sensors.gps.origin_latitude", IN(gps, origin_latitude), &sp->origin_lat, 1, ANGLE,
+    CK_ORIGIN_LAT, NULL);
+  Q("sensors.gps.origin_longitude", IN(gps, origin_longitude), &sp->origin_lon, 1, ANGLE,
+    CK_LONGITUDE, NULL);
+  Q("sensors.gps.latency", IN(gps, latency), &sp->gps_latency, 1, TIME, CK_LATENCY, NULL);
+  Q("battery.energy", IN(bat, energy), &sp->battery_energy, 1, ENERGY, CK_POS, NULL);
+  Q("battery.voltage_full", IN(bat, voltage_full), &sp->battery_v_full, 1, VOLTAGE, CK_POS, NULL);
+  Q("battery.voltage_empty", IN(bat, voltage_empty), &sp->battery_v_empty, 1, VOLTAGE, CK_POS,
+    NULL);
+  Q("battery.resistance", IN(bat, resistance), &sp->battery_resistance, 1, RESISTANCE, CK_NONNEG,
+    NULL);
+  Q("battery.hotel_power", IN(bat, hotel_power), &sp->hotel_power, 1, POWER, CK_NONNEG, NULL);
+  Q("battery.pump_efficiency", IN(bat, pump_efficiency), &sp->pump_efficiency, 1, DIMENSIONLESS,
+    CK_FRACTION, NULL);
+  Q("battery.pump_idle_power", IN(bat, pump_idle_power), &sp->pump_idle_power, 1, POWER, CK_NONNEG,
+    NULL);
+  Q("battery.shifter_power", IN(bat, shifter_power), &sp->shifter_power, 1, POWER, CK_NONNEG, NULL);
+  Q("battery.rudder_power", IN(bat, rudder_power), &sp->rudder_power, 1, POWER, CK_NONNEG, NULL);
+  Q("battery.thruster_power_coefficient", IN(bat, thruster_power_coefficient), &sp->thruster_k, 1,
+    THRUSTER_POWER_COEF, CK_NONNEG, NULL);
+  Q("battery.thruster_idle_power", IN(bat, thruster_idle_power), &sp->thruster_idle, 1, POWER,
+    CK_NONNEG, NULL);
 #undef Q
   return n;
 }
@@ -984,9 +1174,12 @@ static int is_blank(const char *s) {
   return 1;
 }
 
-/* "0.3 m", or "-3 cc (-3e-06 m^3)" when the unit is not the SI one. */
+/* "0.3 m", or "-3 cc (-3e-06 m^3)" when the unit is not the SI one; a pure
+ * number ("1") without its unit. */
 static void show(char *buf, size_t n, double v, const char *unit, double si, bench_unit_dim_t dim) {
-  if (strcmp(unit, bench_unit_si(dim)) == 0 || v == si)
+  if (strcmp(unit, "1") == 0 && v == si)
+    snprintf(buf, n, "%g", v);
+  else if (strcmp(unit, bench_unit_si(dim)) == 0 || v == si)
     snprintf(buf, n, "%g %s", v, unit);
   else
     snprintf(buf, n, "%g %s (%g %s)", v, unit, si, bench_unit_si(dim));
@@ -1013,6 +1206,23 @@ static const char *check_value(check_t ck, double si) {
     return deg > 0.0 && deg <= 90.0 ? NULL : "must be in (0, 90] deg";
   case CK_DEFLECTION:
     return deg >= 0.0 && deg <= 90.0 ? NULL : "must be in [0, 90] deg";
+  case CK_LATITUDE:
+    return deg >= -90.0 && deg <= 90.0 ? NULL : "must be in [-90, 90] deg";
+  case CK_ORIGIN_LAT:
+    return deg > -90.0 && deg < 90.0 ? NULL
+                                     : "must be in (-90, 90) deg (at a pole east has no direction)";
+  case CK_LONGITUDE:
+    return deg >= -180.0 && deg <= 180.0 ? NULL : "must be in [-180, 180] deg";
+  case CK_NOISE:
+    return si < 0.0 ? "is negative" : NULL;
+  case CK_PERIOD:
+    return si > 0.0 && si <= 60.0 ? NULL : "must be in (0, 60] s";
+  case CK_LATENCY:
+    return si >= 0.0 && si <= 60.0 ? NULL : "must be in [0, 60] s";
+  case CK_FRACTION:
+    return si > 0.0 && si <= 1.0 ? NULL : "must be in (0, 1]";
+  case CK_WATER_TEMP:
+    return si >= -5.0 && si <= 40.0 ? NULL : "is outside -5..40 degC (liquid water at sea)";
   }
   return NULL;
 }
@@ -1053,7 +1263,20 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
       value_pos(ld, key, &line, &col);
       return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value is not a finite number");
     }
+    if (q->v[i] == 0.0 && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_RECIPROCAL) {
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                  "value 0 %s has no period; a rate must be greater than 0", q->unit);
+    }
     rc = bench_unit_to_si(s->dim, q->unit, q->v[i], &ref, &si[i]);
+    if (rc == BENCH_UNIT_EREF && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_HEAD) {
+      snprintf(key, sizeof key, "%s.unit", s->path);
+      value_pos(ld, key, &line, &col);
+      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                  "unit '%s' is a head of water (p = rho g h); converting it needs "
+                  "trim_density > 0",
+                  q->unit);
+    }
     if (rc == BENCH_UNIT_EREF) {
       snprintf(key, sizeof key, "%s.unit", s->path);
       value_pos(ld, key, &line, &col);
@@ -1079,10 +1302,10 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
     bad = check_value(s->ck, si[i]);
     if (bad != NULL) {
       value_pos(ld, key, &line, &col);
-      if (s->ck >= CK_HALF_ANGLE &&
+      if (is_angle_check(s->ck) &&
           bench_unit_find(BENCH_DIM_ANGLE, q->unit) != bench_unit_find(BENCH_DIM_ANGLE, "deg"))
         snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
-      else if (s->ck >= CK_HALF_ANGLE)
+      else if (is_angle_check(s->ck))
         snprintf(shown, sizeof shown, "%g %s", q->v[i], q->unit);
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
@@ -1094,6 +1317,9 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
         return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
                     "value %s is negative; %s %s cannot be negative", shown,
                     article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
+      if (s->ck == CK_NOISE)
+        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                    "value %s is negative; a noise level (1 sigma) cannot be negative", shown);
       return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value %s %s", shown, bad);
     }
   }
@@ -1178,7 +1404,22 @@ static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params
   return BENCH_VEHICLE_OK;
 }
 
-static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p) {
+/* Cross checks of the sensor and battery sections that the file gives. */
+static int sensor_checks(loader_t *ld, const raw_vehicle_t *r, const plant_sensor_params_t *sp) {
+  if (IN(r->sensors, dvl) != NULL && !(sp->dvl_min_alt < sp->dvl_max_alt))
+    return range_at(ld, "sensors.dvl.min_altitude",
+                    "min_altitude %g m is not below max_altitude %g m: the DVL would never "
+                    "lock on the bottom",
+                    sp->dvl_min_alt, sp->dvl_max_alt);
+  if (r->battery != NULL && !(sp->battery_v_empty < sp->battery_v_full))
+    return range_at(ld, "battery.voltage_empty",
+                    "voltage_empty %g V is not below voltage_full %g V", sp->battery_v_empty,
+                    sp->battery_v_full);
+  return BENCH_VEHICLE_OK;
+}
+
+static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p,
+                   plant_sensor_params_t *sp) {
   qspec_t specs[SPECS_MAX];
   size_t n;
   unsigned line, col;
@@ -1200,8 +1441,9 @@ static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p) {
   }
   p->ballast_kind = (plant_ballast_kind_t)r->buoyancy_engine.kind;
   p->added_mass_method = (plant_added_mass_method_t)r->added_mass.method;
+  if (IN(r->sensors, depth) != NULL) sp->depth_unesco = r->sensors->depth->conversion;
 
-  n = build_specs(specs, r, p);
+  n = build_specs(specs, r, p, sp);
   for (size_t i = 0; i < n; i++) {
     double si[6];
     if (specs[i].q == NULL) continue;
@@ -1210,7 +1452,9 @@ static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p) {
     for (unsigned k = 0; k < specs[i].n; k++)
       specs[i].dst[k] = si[k];
   }
-  return cross_checks(ld, r, p);
+  rc = cross_checks(ld, r, p);
+  if (rc != BENCH_VEHICLE_OK) return rc;
+  return sensor_checks(ld, r, sp);
 }
 
 /* ======================================================================
@@ -1276,12 +1520,18 @@ static int read_file(loader_t *ld, unsigned char **out, size_t *len) {
 
 int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info, char *err,
                        size_t errlen) {
+  return bench_vehicle_load_ex(path, out, NULL, info, err, errlen);
+}
+
+int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_params_t *sp,
+                          bench_vehicle_info_t *info, char *err, size_t errlen) {
   loader_t ld;
   unsigned char *buf = NULL;
   cyaml_data_t *data = NULL;
   cylog_t lg;
   cyaml_config_t cfg;
   plant_params_t tmp;
+  plant_sensor_params_t stmp;
   int rc;
 
   memset(&ld, 0, sizeof ld);
@@ -1314,11 +1564,13 @@ int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info
   }
   if (rc == BENCH_VEHICLE_OK) {
     plant_params_default(&tmp);
-    rc = convert(&ld, data, &tmp);
+    plant_sensor_params_default(&stmp);
+    rc = convert(&ld, data, &tmp, &stmp);
   }
   if (rc == BENCH_VEHICLE_OK) {
     const raw_vehicle_t *r = data;
     *out = tmp;
+    if (sp != NULL) *sp = stmp;
     if (info != NULL) {
       str_copy(info->name, sizeof info->name, r->name);
       str_copy(info->title, sizeof info->title, r->title);

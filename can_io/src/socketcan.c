@@ -1,3 +1,4 @@
+#define _GNU_SOURCE /* sendmmsg */
 /*
  * socketcan.c - CAN_RAW transport (hug/canio_socket.h).
  *
@@ -488,6 +489,55 @@ static int send_common(canio_sock_t *s, const canio_frame_t *f, int timeout_ms) 
 
 int canio_sock_send(canio_sock_t *s, const canio_frame_t *f) {
   return send_common(s, f, 0);
+}
+
+int canio_sock_send_many(canio_sock_t *s, const canio_frame_t *f, int n) {
+  if (!s || (!f && n > 0) || n < 0) return CANIO_SOCK_EINVAL;
+  if (!s->is_open || s->fd < 0) return CANIO_SOCK_ECLOSED;
+  int done = 0;
+  while (done < n) {
+    struct can_frame cf[CANIO_SOCK_BATCH];
+    struct mmsghdr mh[CANIO_SOCK_BATCH];
+    struct iovec iov[CANIO_SOCK_BATCH];
+    int k = 0;
+    for (; k < CANIO_SOCK_BATCH && done + k < n; k++) {
+      if (to_can_frame(&f[done + k], &cf[k]) < 0) break;
+      iov[k].iov_base = &cf[k];
+      iov[k].iov_len = sizeof cf[k];
+      memset(&mh[k], 0, sizeof mh[k]);
+      mh[k].msg_hdr.msg_iov = &iov[k];
+      mh[k].msg_hdr.msg_iovlen = 1;
+    }
+    if (k == 0) { /* an invalid frame: count it, go on */
+      s->stats.tx_errors++;
+      done++;
+      continue;
+    }
+    if (s->reopen) {
+      s->stats.tx_errors += (uint64_t)(n - done);
+      return done > 0 ? done : CANIO_SOCK_ENETDOWN;
+    }
+    int r = sendmmsg(s->fd, mh, (unsigned)k, MSG_DONTWAIT);
+    if (r > 0) {
+      note_up(s);
+      s->stats.tx += (uint64_t)r;
+      done += r;
+      continue;
+    }
+    /* the first frame of the batch failed: classify it as a single send */
+    int err = 0;
+    int rc = send_once(s, &cf[0], &err);
+    if (rc == CANIO_SOCK_OK) {
+      s->stats.tx++;
+      done++;
+      continue;
+    }
+    uint64_t left = (uint64_t)(n - done);
+    if (rc == CANIO_SOCK_EAGAIN) s->stats.tx_dropped += left;
+    else s->stats.tx_errors += left;
+    return done > 0 ? done : rc;
+  }
+  return done;
 }
 
 int canio_sock_send_wait(canio_sock_t *s, const canio_frame_t *f, int timeout_ms) {

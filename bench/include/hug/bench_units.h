@@ -1,8 +1,9 @@
 /*
  * hug/bench_units.h - unit conversion at the edge of the bench.
  *
- * Inside hugbench every quantity is SI (m, s, rad, kg, N, m^3; rpm for the
- * thruster, as in plant.h).  Degrees, cc, mm, litres, deg/s, cc/s, kgf and
+ * Inside hugbench every quantity is SI (m, s, rad, kg, N, m^3, Pa, J, V, W;
+ * rpm for the thruster and degC for temperature, as in plant.h and
+ * plant_sensors.h).  Degrees, cc, mm, litres, deg/s, cc/s, kgf and
  * the like exist only in files, on the command line and on the bus; this
  * module is the one place where they are converted.  The table of accepted
  * units lives in units.c and nowhere else.
@@ -11,13 +12,17 @@
  * is accepted for an angle but not for a length, and "1/rad" for a lift
  * slope but not for a drag coefficient.  Unit strings are compared after
  * normalisation: surrounding blanks are dropped, runs of blanks, '*' and the
- * middle dot U+00B7 become one space, U+00B2 / U+00B3 become ^2 / ^3 and
- * U+00B0 becomes "deg"; so "kg*m^2", "kg  m^2" and "kg m²" are the same.
+ * middle dot U+00B7 become one space, U+00B2 / U+00B3 become ^2 / ^3,
+ * U+00B0 becomes "deg" and the omegas U+03A9 / U+2126 become "ohm"; so
+ * "kg*m^2", "kg  m^2" and "kg m²" are the same, and so are "°C" and "degC".
  * Case matters ("mm" is not "Mm"); the litre is accepted as "L" and "l".
  *
  * Dimensional polar coefficients (Graver 2005 style, force = K V^2) are
  * converted with a reference: C = K / (0.5 rho S) for forces and
- * C = K / (0.5 rho S c) for moments, c = S / span the mean chord.
+ * C = K / (0.5 rho S c) for moments, c = S / span the mean chord.  A head
+ * of water ("m of water") is a pressure p = rho g0 h with the reference
+ * density and standard gravity g0 = 9.80665 m/s^2.  A sampling period may
+ * be given as a rate: "Hz" converts to the period 1 / f (and back).
  *
  * Nothing here allocates, blocks or keeps state; every function is
  * thread-safe.  Returned strings are static and live forever.
@@ -64,14 +69,27 @@ typedef enum {
   BENCH_DIM_MOMENT_COEF,           /* 1, or N s^2/m */
   BENCH_DIM_MOMENT_COEF_PER_ANGLE, /* 1/rad, or N s^2/m/rad */
   BENCH_DIM_SI_VECTOR,             /* mixed vector, each entry in its own SI unit: "SI" */
+  BENCH_DIM_PERIOD,                /* s (a sampling period; also given as a rate, Hz) */
+  BENCH_DIM_ANGULAR_RATE_WALK,     /* rad/s/sqrt(s) (gyro bias random walk) */
+  BENCH_DIM_ACCELERATION,          /* m/s^2 */
+  BENCH_DIM_PRESSURE,              /* Pa (also a head of water, with a reference density) */
+  BENCH_DIM_TEMPERATURE,           /* degC (the plant's unit; no kelvin) */
+  BENCH_DIM_ENERGY,                /* J */
+  BENCH_DIM_VOLTAGE,               /* V */
+  BENCH_DIM_RESISTANCE,            /* ohm */
+  BENCH_DIM_POWER,                 /* W */
+  BENCH_DIM_THRUSTER_POWER_COEF,   /* W/rpm^3 (P = k |n|^3) */
   BENCH_DIM_COUNT
 } bench_unit_dim_t;
 
-/* What a dimensional polar coefficient is divided by. */
+/* How a row converts, beyond its scale. */
 typedef enum {
-  BENCH_UNIT_REF_NONE = 0,   /* SI = value * scale */
-  BENCH_UNIT_REF_FORCE = 1,  /* SI = value * scale / (0.5 rho S) */
-  BENCH_UNIT_REF_MOMENT = 2, /* SI = value * scale / (0.5 rho S c) */
+  BENCH_UNIT_REF_NONE = 0,       /* SI = value * scale */
+  BENCH_UNIT_REF_FORCE = 1,      /* SI = value * scale / (0.5 rho S) */
+  BENCH_UNIT_REF_MOMENT = 2,     /* SI = value * scale / (0.5 rho S c) */
+  BENCH_UNIT_REF_HEAD = 3,       /* SI = value * scale * rho * g0 (a head of water) */
+  BENCH_UNIT_REF_RECIPROCAL = 4, /* SI = 1 / (value * scale) (a rate given for a period);
+                                    needs no reference; a value of 0 gives +-inf */
 } bench_unit_ref_t;
 
 /* One row of the unit table. */
@@ -82,9 +100,9 @@ typedef struct {
   bench_unit_ref_t ref;
 } bench_unit_t;
 
-/* Reference for dimensional polar coefficients. */
+/* Reference for dimensional polar coefficients and heads of water. */
 typedef struct {
-  double density; /* kg/m^3 */
+  double density; /* kg/m^3 (polar units and heads of water) */
   double area;    /* reference (wing) area S, m^2 */
   double chord;   /* mean chord c = S / span, m (moments only) */
 } bench_unit_polar_ref_t;
@@ -95,10 +113,12 @@ typedef struct {
 const bench_unit_t *bench_unit_find(bench_unit_dim_t dim, const char *unit);
 
 /* Converts `value` expressed in `unit` to SI for `dim`.  `ref` is needed
- * only by dimensional polar units (it may be NULL otherwise).  Returns
- * BENCH_UNIT_OK with *si set; BENCH_UNIT_EUNKNOWN, BENCH_UNIT_EREF (ref NULL,
- * or density, area or, for moments, chord not > 0) or BENCH_UNIT_EINVAL,
- * with *si unchanged. */
+ * only by dimensional polar units and heads of water (it may be NULL
+ * otherwise).  Returns BENCH_UNIT_OK with *si set; BENCH_UNIT_EUNKNOWN,
+ * BENCH_UNIT_EREF (ref NULL, or density, area or, for moments, chord not
+ * > 0; a head needs only the density) or BENCH_UNIT_EINVAL, with *si
+ * unchanged.  A reciprocal unit turns 0 into an infinity: the caller
+ * range-checks the result. */
 int bench_unit_to_si(bench_unit_dim_t dim, const char *unit, double value,
                      const bench_unit_polar_ref_t *ref, double *si);
 

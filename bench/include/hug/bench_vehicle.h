@@ -1,5 +1,6 @@
 /*
- * hug/bench_vehicle.h - vehicle parameter files (YAML) -> plant_params_t.
+ * hug/bench_vehicle.h - vehicle parameter files (YAML) -> plant_params_t
+ * and plant_sensor_params_t.
  *
  * The format is described field by field in fixtures/vehicles/README.md.
  * In short: every physical parameter is {value, unit, source}; values are
@@ -16,6 +17,7 @@
 #include <stddef.h>
 
 #include "hug/plant.h"
+#include "hug/plant_sensors.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -39,13 +41,16 @@ enum {
 typedef struct {
   char name[64];           /* `name:` of the file (identifier) */
   char title[160];         /* `title:` of the file */
-  char path[512];          /* the path given to bench_vehicle_load (truncated to fit) */
+  char path[512];          /* the path given to bench_vehicle_load[_ex] (truncated to fit) */
   unsigned long long hash; /* FNV-1a 64 of the file bytes */
 } bench_vehicle_info_t;
 
 /* Loads the vehicle file at `path` into *out: *out starts from
  * plant_params_default() and every field the file gives is overwritten
- * with its SI value; fields the file may omit keep their default.
+ * with its SI value; fields the file may omit keep their default.  The
+ * sensor and battery sections are checked but not returned: use
+ * bench_vehicle_load_ex() for them (this function is that one with
+ * sp = NULL).
  *
  * Returns BENCH_VEHICLE_OK, or a negative BENCH_VEHICLE_* code.  On error,
  * *out and *info are unchanged and `err` (when not NULL and errlen > 0)
@@ -62,6 +67,30 @@ typedef struct {
  * file I/O. */
 int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info, char *err,
                        size_t errlen);
+
+/* As bench_vehicle_load(), and also the sensor and battery models: loads
+ * the vehicle file at `path` into *out and, when `sp` is not NULL, into
+ * *sp.  *out starts from plant_params_default() and *sp from
+ * plant_sensor_params_default(); every field the file gives overwrites the
+ * default with its SI value.  The sections sensors.imu, sensors.depth,
+ * sensors.dvl, sensors.gps and battery are optional as a whole: an absent
+ * one keeps all its defaults, a present one must give all its fields.
+ * Rates given in Hz become periods (1 / f); pressures given as a head of
+ * water become rho g0 h with the file's trim_density and standard gravity.
+ *
+ * The file is checked in full whether `sp` is NULL or not: a bad sensor
+ * or battery field fails bench_vehicle_load() too.  (bench_vehicle_load is
+ * this function with sp = NULL.)
+ *
+ * Returns BENCH_VEHICLE_OK, or a negative BENCH_VEHICLE_* code, with the
+ * errors and the err message of bench_vehicle_load() (EINVAL for a NULL
+ * path or out; sp and info may be NULL).  On error *out, *sp and *info are
+ * unchanged.  On success err is set to "", and *sp and *info (when not
+ * NULL) are filled.  Allocates only while loading and frees everything
+ * before returning; no pointer into the file outlives the call.  Blocks on
+ * file I/O.  Keeps no state; thread-safe. */
+int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_params_t *sp,
+                          bench_vehicle_info_t *info, char *err, size_t errlen);
 
 /* Returns a static string for a BENCH_VEHICLE_* code; never NULL. */
 const char *bench_vehicle_strerror(int err);

@@ -185,6 +185,13 @@ int canio_sock_send(canio_sock_t *s, const canio_frame_t *f);
  * at most timeout_ms in total.  Not for the real-time path.
  * Returns as canio_sock_send(), and CANIO_SOCK_ETIMEDOUT when the queue
  * stayed full (the frame then counts in tx_dropped).  Blocks <= timeout_ms. */
+/* Sends n frames in order with as few system calls as possible
+ * (sendmmsg, CANIO_SOCK_BATCH at a time).  Never blocks: frames that do not
+ * fit are counted as dropped (tx_dropped) like canio_sock_send().  Returns
+ * the number of frames sent (>= 0), or a negative code when none could be
+ * sent.  No allocation. */
+#define CANIO_SOCK_BATCH 64
+int canio_sock_send_many(canio_sock_t *s, const canio_frame_t *f, int n);
 int canio_sock_send_wait(canio_sock_t *s, const canio_frame_t *f, int timeout_ms);
 
 /* Checks the interface (two ioctls) and recovers: DOWN -> up when the

@@ -1,0 +1,205 @@
+/*
+ * hug/bench_rt.h - the bench's real-time core: one step of the HIL loop.
+ *
+ * Each step (period `step`, 1 ms by default):
+ *   1. drain the bus (non-blocking): check identifiers, lengths, counters and
+ *      CRCs (canio_rx_check), update the latest actuator commands and the
+ *      controller-heartbeat watchdog;
+ *   2. watchdog: when the controller's heartbeat has been silent for longer
+ *      than its timeout (simulated time), record the event and apply the
+ *      safe action (hold the last commands, or actuators to neutral);
+ *   3. step the plant with the commands (converted to SI here, the one
+ *      plant<->bus mapping);
+ *   4. sample the sensors that are due, encode them, and send them when their
+ *      latency has passed;
+ *   5. hand a snapshot and the frames to the non-real-time writer through
+ *      lock-free rings.
+ * bench_rt_step() never allocates, never blocks, and does no file I/O; the
+ * bus callbacks it is given must not block either.
+ *
+ * The clock lives outside (bench/src/cmd_run.c): real time (absolute
+ * periodic wake-ups) or lockstep (a control cycle at a time, paced by the
+ * controller's commands, see bench_rt_cycle_*).
+ */
+#ifndef HUG_BENCH_RT_H
+#define HUG_BENCH_RT_H
+
+#include <stdint.h>
+
+#include "hug/bench_ring.h"
+#include "hug/can_io.h"
+#include "hug/plant.h"
+#include "hug/plant_sensors.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The bus, as the loop sees it.  send: 0, or < 0 (not sent: counted).
+ * recv: 1 frame, 0 none, < 0 error.  Neither may block. */
+typedef struct {
+  int (*send)(void *ctx, const canio_frame_t *f);
+  int (*recv)(void *ctx, canio_frame_t *f);
+  void *ctx;
+  /* optional: sends n frames in order, returns how many were sent */
+  int (*send_many)(void *ctx, const canio_frame_t *f, int n);
+} bench_bus_t;
+
+typedef enum { BENCH_SAFE_HOLD = 0, BENCH_SAFE_NEUTRAL = 1 } bench_safe_action_t;
+
+typedef enum {
+  BENCH_EV_RUN_START = 1,
+  BENCH_EV_RUN_END,
+  BENCH_EV_WATCHDOG_TRIP,    /* controller heartbeat lost */
+  BENCH_EV_WATCHDOG_CLEAR,   /* heartbeat back */
+  BENCH_EV_CTRL_FIRST,       /* first controller heartbeat */
+  BENCH_EV_CTRL_MODE,        /* controller mode/state changed (a = mode, b = state) */
+  BENCH_EV_LEAK,             /* leak alarm raised */
+  BENCH_EV_SURFACED,         /* antenna out of the water */
+  BENCH_EV_CYCLE_LATE,       /* lockstep: command set not complete in the grace time */
+  BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
+} bench_event_kind_t;
+
+typedef struct {
+  double t;      /* simulated time, s */
+  int32_t kind;  /* bench_event_kind_t */
+  int32_t a, b;  /* details */
+} bench_event_t;
+
+/* What the controller commanded, in CAN units (as received). */
+typedef struct {
+  double ballast_cc, rate_limit_cc_s, shifter_mm, rudder_deg, rpm;
+  int mode, state, faults;
+  double t_hb;       /* simulated time of the last controller heartbeat */
+  int have_hb;
+  uint32_t seen;     /* bit per command message received in this cycle */
+} bench_commands_t;
+
+/* One telemetry record (truth, sensors as sent, commands as received). */
+typedef struct {
+  double t;
+  double pos[3], roll, pitch, yaw;
+  double nu[6];              /* over ground */
+  double speed, alpha, path_angle, horizontal, vertical, altitude, submerged;
+  double ballast, shifter, rudder, rpm; /* actuator positions, SI */
+  double imu_roll, imu_pitch, imu_heading; /* sensors as sent (CAN units) */
+  double imu_rate[3], imu_accel[3];
+  double depth_sensor, pressure_kpa, temperature;
+  int32_t dvl_valid, gps_fix, leak, watchdog;
+  double dvl_vel[3], dvl_alt, gps_lat, gps_lon;
+  double battery_v, battery_a, battery_wh;
+  bench_commands_t cmd;
+} bench_snapshot_t;
+
+/* Wake-latency histogram, as cyclictest keeps it. */
+#define BENCH_LAT_BINS 10000 /* 1 us bins up to 10 ms; beyond: overflow */
+typedef struct {
+  uint64_t bins[BENCH_LAT_BINS];
+  uint64_t overflow, count, overruns;
+  uint64_t sum_ns, max_ns, min_ns;
+} bench_latency_t;
+
+void bench_latency_reset(bench_latency_t *h);
+void bench_latency_add(bench_latency_t *h, uint64_t ns);
+/* Latency (ns, bin resolution) below which a fraction q of the wake-ups lie. */
+uint64_t bench_latency_quantile(const bench_latency_t *h, double q);
+
+typedef struct {
+  double step;             /* s */
+  double control_period;   /* s: the controller's cycle (lockstep pacing, heartbeat) */
+  double hb_timeout;       /* s of simulated time */
+  bench_safe_action_t safe_action;
+  double telemetry_period; /* s between snapshots */
+  uint64_t seed;
+  int batch_cycle;         /* 1: frames go out together at the end of the control
+                              cycle (lockstep: fewer system calls, the same
+                              frames in the same order); 0: at the end of
+                              each step */
+  int drain_in_step;       /* 1: drain the bus every step (real time); 0: the
+                              clock drains it (lockstep: the controller only
+                              answers the cycle's heartbeat, so frames arrive
+                              while the clock waits, and a receive call per
+                              step would only cost time) */
+} bench_rt_config_t;
+
+#define BENCH_TX_QUEUE 64
+#define BENCH_OUTBOX 512
+
+typedef struct {
+  canio_frame_t f;
+  double due;   /* simulated time at which it goes on the bus */
+} bench_pending_t;
+
+typedef struct {
+  uint64_t steps, frames_tx, frames_rx, tx_errors, cycles, cycles_late;
+  uint64_t tx_queue_full;
+  uint64_t snapshots_dropped, frames_dropped, events_dropped;
+} bench_rt_counters_t;
+
+typedef struct {
+  bench_rt_config_t cfg;
+  const plant_model_t *model;
+  const plant_sensor_params_t *sp;
+  plant_state_t state;
+  plant_sensors_t sensors;
+  plant_outputs_t out;
+  bench_commands_t cmd;
+  plant_cmd_t plant_cmd;
+  canio_rx_t rx;
+  canio_tx_t tx;
+  bench_bus_t bus;
+  int watchdog_tripped;
+  int leak;                /* leak alarm state (set by a fault) */
+  int surfaced;
+  /* sensor schedule */
+  double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
+  double next_leak, next_snapshot, last_imu, last_battery;
+  bench_snapshot_t snap;   /* latest values as sent */
+  bench_pending_t pending[BENCH_TX_QUEUE];
+  int n_pending;
+  canio_frame_t outbox[BENCH_OUTBOX]; /* frames due, not yet handed to the bus */
+  int n_outbox;
+  int run_state;           /* BENCH_HEARTBEAT.RUN_STATE */
+  /* outputs to the writer (may be NULL) */
+  bench_ring_t *snapshots, *frames, *events;
+  bench_rt_counters_t counters;
+  double wd_trip_time;     /* simulated time the watchdog tripped, or -1 */
+  /* summary */
+  double max_depth, energy_start;
+} bench_rt_t;
+
+/* Sets up the loop: the vehicle at `depth` at rest with the given ballast
+ * and shifter, sensors seeded from cfg->seed.  `model` and `sp` must outlive
+ * rt.  Returns 0 or PLANT_EINVAL. */
+int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
+                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth,
+                  double ballast, double shifter);
+
+/* One step of the loop (see above).  Returns 0, or PLANT_ENUMERIC when the
+ * plant failed (the state is then unchanged and the run should stop). */
+int bench_rt_step(bench_rt_t *rt);
+
+/* Drains the bus only (lockstep waiting).  Returns the number of frames. */
+int bench_rt_poll_bus(bench_rt_t *rt);
+
+/* Lockstep pacing: after the last step of a control cycle the loop sends
+ * BENCH_HEARTBEAT (done by bench_rt_step at the cycle boundary) and clears
+ * the set of commands seen; the clock then waits until
+ * bench_rt_cycle_complete() (all of BE_CMD, MS_CMD, RUDDER_CMD,
+ * THRUSTER_CMD and CTRL_HEARTBEAT arrived), draining with
+ * bench_rt_poll_bus(). */
+int bench_rt_cycle_boundary(const bench_rt_t *rt);
+int bench_rt_cycle_complete(const bench_rt_t *rt);
+void bench_rt_cycle_late(bench_rt_t *rt);
+
+/* Records an event (into the events ring). */
+void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b);
+
+/* Sends one final BENCH_HEARTBEAT with run state `state` (3 stopping, 4
+ * aborted). */
+void bench_rt_finish(bench_rt_t *rt, int state);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

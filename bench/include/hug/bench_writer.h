@@ -1,0 +1,54 @@
+/*
+ * hug/bench_writer.h - the non-real-time side of a run: drains the rings the
+ * real-time loop fills and writes the run record as it goes:
+ *   telemetry.csv  truth, sensors as sent, commands as received (fixed rate)
+ *   trace.log      every CAN frame received and sent, candump -L format
+ *   events.csv     bench events (watchdog, controller mode changes, ...)
+ * Files are flushed every 0.2 s, so that a run that dies leaves a readable
+ * partial record.  A write error marks the record incomplete and the run
+ * goes on.  The writer also keeps the summary figures of the run.
+ */
+#ifndef HUG_BENCH_WRITER_H
+#define HUG_BENCH_WRITER_H
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+
+#include "hug/bench_ring.h"
+#include "hug/bench_rt.h"
+
+typedef struct {
+  double max_depth;
+  double dive_path_sum, dive_hspeed_sum, climb_path_sum, climb_hspeed_sum;
+  long dive_n, climb_n;
+  double dive_path_min, dive_path_max, climb_path_min, climb_path_max;
+  double left_surface_n, left_surface_e, cycle_distance;
+  int left_surface, cycles;
+  double energy_first_wh, energy_last_wh;
+  double speed_sum, hspeed_max;
+  long speed_n;
+  int have_energy;
+  long snapshots, frames, events, write_errors;
+} bench_summary_t;
+
+typedef struct {
+  bench_ring_t *snapshots, *frames, *events;
+  FILE *telemetry, *trace, *events_csv;
+  char ifname[32];
+  pthread_t thread;
+  atomic_int stop;
+  int started;
+  bench_summary_t sum;
+} bench_writer_t;
+
+/* Opens DIR/telemetry.csv, DIR/trace.log, DIR/events.csv (DIR must exist)
+ * and starts the writer thread.  Returns 0 or -1 (errno set; message in
+ * err). */
+int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
+                       bench_ring_t *snapshots, bench_ring_t *frames, bench_ring_t *events,
+                       char *err, size_t errlen);
+/* Drains what is left, closes the files, joins the thread. */
+void bench_writer_stop(bench_writer_t *w);
+
+#endif

@@ -1,0 +1,430 @@
+/* The real-time core of the bench (see hug/bench_rt.h).  Nothing here
+ * allocates, blocks or touches a file. */
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include "hug/bench_rt.h"
+
+#define DEG (180.0 / 3.14159265358979323846) /* rad -> deg, at the CAN edge */
+
+/* ---- latency histogram ---------------------------------------------------- */
+void bench_latency_reset(bench_latency_t *h) {
+  memset(h, 0, sizeof *h);
+  h->min_ns = UINT64_MAX;
+}
+
+void bench_latency_add(bench_latency_t *h, uint64_t ns) {
+  uint64_t us = ns / 1000;
+  if (us < BENCH_LAT_BINS) h->bins[us]++;
+  else h->overflow++;
+  h->count++;
+  h->sum_ns += ns;
+  if (ns > h->max_ns) h->max_ns = ns;
+  if (ns < h->min_ns) h->min_ns = ns;
+}
+
+uint64_t bench_latency_quantile(const bench_latency_t *h, double q) {
+  if (h->count == 0) return 0;
+  uint64_t want = (uint64_t)ceil(q * (double)h->count), acc = 0;
+  if (want == 0) want = 1;
+  for (int i = 0; i < BENCH_LAT_BINS; i++) {
+    acc += h->bins[i];
+    if (acc >= want) return (uint64_t)i * 1000;
+  }
+  return h->max_ns;
+}
+
+/* ---- helpers ---------------------------------------------------------------- */
+static uint64_t wall_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static long steps_of(double period, double step) {
+  long n = lround(period / step);
+  return n < 1 ? 1 : n;
+}
+
+void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b) {
+  bench_event_t e = {rt->state.t, (int32_t)kind, a, b};
+  if (rt->events && bench_ring_push(rt->events, &e) != 0) rt->counters.events_dropped++;
+}
+
+static void trace_frame(bench_rt_t *rt, const canio_frame_t *f) {
+  if (rt->frames && bench_ring_push(rt->frames, f) != 0) rt->counters.frames_dropped++;
+}
+
+/* Encodes a message and queues it to go on the bus `latency` from now. */
+static void queue_msg(bench_rt_t *rt, int msg, const double *v, double latency) {
+  if (rt->n_pending == BENCH_TX_QUEUE) {
+    rt->counters.tx_queue_full++;
+    return;
+  }
+  bench_pending_t *p = &rt->pending[rt->n_pending++];
+  canio_tx_encode(&rt->tx, msg, v, &p->f);
+  p->due = rt->state.t + latency;
+}
+
+/* Hands the outbox to the bus, in order, stamped with one reading of the
+ * wall clock (a system call where there is no vDSO, as in User-Mode Linux). */
+static void flush_outbox(bench_rt_t *rt) {
+  int n = rt->n_outbox, sent = 0;
+  if (n == 0) return;
+  uint64_t now = wall_ns();
+  for (int i = 0; i < n; i++) {
+    rt->outbox[i].t_ns = now;
+    trace_frame(rt, &rt->outbox[i]);
+  }
+  if (rt->bus.send_many) {
+    int r = rt->bus.send_many(rt->bus.ctx, rt->outbox, n);
+    sent = r > 0 ? r : 0;
+  } else if (rt->bus.send) {
+    for (int i = 0; i < n; i++) sent += rt->bus.send(rt->bus.ctx, &rt->outbox[i]) >= 0;
+  } else {
+    sent = n;
+  }
+  rt->counters.frames_tx += (uint64_t)sent;
+  rt->counters.tx_errors += (uint64_t)(n - sent);
+  rt->n_outbox = 0;
+}
+
+static void send_now(bench_rt_t *rt, canio_frame_t *f) {
+  f->flags |= CANIO_FLAG_TX;
+  if (rt->n_outbox == BENCH_OUTBOX) flush_outbox(rt);
+  rt->outbox[rt->n_outbox++] = *f;
+}
+
+static void send_due(bench_rt_t *rt) {
+  int k = 0;
+  for (int i = 0; i < rt->n_pending; i++) {
+    if (rt->pending[i].due <= rt->state.t + 1e-9) send_now(rt, &rt->pending[i].f);
+    else rt->pending[k++] = rt->pending[i];
+  }
+  rt->n_pending = k;
+}
+
+/* ---- commands in ------------------------------------------------------------ */
+static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
+  double v[CANIO_MAX_SIGNALS];
+  rt->counters.frames_rx++;
+  trace_frame(rt, f);
+  int msg = canio_rx_check(&rt->rx, f, v);
+  bench_commands_t *c = &rt->cmd;
+  switch (msg) {
+  case CANIO_MSG_BE_CMD:
+    c->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
+    c->rate_limit_cc_s = v[CANIO_SIG_BE_CMD_RATE_LIMIT];
+    break;
+  case CANIO_MSG_MS_CMD: c->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
+  case CANIO_MSG_RUDDER_CMD: c->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
+  case CANIO_MSG_THRUSTER_CMD: c->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
+  case CANIO_MSG_CTRL_HEARTBEAT: {
+    int mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE], st = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
+    if (!c->have_hb) bench_rt_event(rt, BENCH_EV_CTRL_FIRST, mode, st);
+    else if (mode != c->mode || st != c->state) bench_rt_event(rt, BENCH_EV_CTRL_MODE, mode, st);
+    c->mode = mode;
+    c->state = st;
+    c->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
+    c->t_hb = rt->state.t;
+    c->have_hb = 1;
+    break;
+  }
+  default: return; /* rejected frames are counted by kind in rt->rx.stats */
+  }
+  c->seen |= 1u << msg;
+}
+
+int bench_rt_poll_bus(bench_rt_t *rt) {
+  int n = 0;
+  canio_frame_t f;
+  while (n < 512 && rt->bus.recv && rt->bus.recv(rt->bus.ctx, &f) == 1) {
+    take_frame(rt, &f);
+    n++;
+  }
+  return n;
+}
+
+static const uint32_t CYCLE_SET = (1u << CANIO_MSG_BE_CMD) | (1u << CANIO_MSG_MS_CMD) |
+                                  (1u << CANIO_MSG_RUDDER_CMD) | (1u << CANIO_MSG_THRUSTER_CMD) |
+                                  (1u << CANIO_MSG_CTRL_HEARTBEAT);
+
+int bench_rt_cycle_boundary(const bench_rt_t *rt) {
+  return rt->counters.steps % (uint64_t)steps_of(rt->cfg.control_period, rt->cfg.step) == 0;
+}
+
+int bench_rt_cycle_complete(const bench_rt_t *rt) {
+  return (rt->cmd.seen & CYCLE_SET) == CYCLE_SET;
+}
+
+void bench_rt_cycle_late(bench_rt_t *rt) {
+  rt->counters.cycles_late++;
+  bench_rt_event(rt, BENCH_EV_CYCLE_LATE, (int32_t)rt->cmd.seen, 0);
+}
+
+/* ---- init -------------------------------------------------------------------- */
+int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
+                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth,
+                  double ballast, double shifter) {
+  if (!(cfg->step > 0.0) || !(cfg->control_period >= cfg->step) || !(cfg->hb_timeout > 0.0) ||
+      !(cfg->telemetry_period > 0.0))
+    return PLANT_EINVAL;
+  memset(rt, 0, sizeof *rt);
+  rt->cfg = *cfg;
+  rt->model = model;
+  rt->sp = sp;
+  rt->bus = bus;
+  plant_state_init(model, &rt->state, depth, 0.0, 0.0, 0.0, ballast, shifter);
+  plant_sensors_init(&rt->sensors, sp, cfg->seed);
+  canio_rx_init(&rt->rx, CANIO_NODE_CONTROLLER);
+  canio_tx_init(&rt->tx);
+  rt->cmd.ballast_cc = rt->state.ballast * 1e6;
+  rt->cmd.shifter_mm = rt->state.shifter * 1e3;
+  rt->plant_cmd.ballast = rt->state.ballast;
+  rt->plant_cmd.shifter = rt->state.shifter;
+  rt->run_state = 1;
+  rt->wd_trip_time = -1.0;
+  rt->max_depth = depth;
+  rt->energy_start = sp->battery_energy;
+  plant_outputs(model, &rt->state, &rt->out);
+  return 0;
+}
+
+/* ---- sensors out --------------------------------------------------------------- */
+static void send_imu(bench_rt_t *rt) {
+  plant_imu_sample_t s;
+  double dt = rt->state.t - rt->last_imu;
+  rt->last_imu = rt->state.t;
+  plant_sample_imu(&rt->sensors, rt->sp, rt->model, &rt->out, dt, &s);
+  bench_snapshot_t *n = &rt->snap;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_IMU_ATTITUDE_ROLL] = n->imu_roll = s.roll * DEG;
+  v[CANIO_SIG_IMU_ATTITUDE_PITCH] = n->imu_pitch = s.pitch * DEG;
+  v[CANIO_SIG_IMU_ATTITUDE_HEADING] = n->imu_heading = s.heading * DEG;
+  queue_msg(rt, CANIO_MSG_IMU_ATTITUDE, v, rt->sp->imu_latency);
+  for (int i = 0; i < 3; i++) n->imu_rate[i] = s.rate[i] * DEG;
+  v[CANIO_SIG_IMU_RATES_P] = n->imu_rate[0];
+  v[CANIO_SIG_IMU_RATES_Q] = n->imu_rate[1];
+  v[CANIO_SIG_IMU_RATES_R] = n->imu_rate[2];
+  queue_msg(rt, CANIO_MSG_IMU_RATES, v, rt->sp->imu_latency);
+  for (int i = 0; i < 3; i++) n->imu_accel[i] = s.accel[i];
+  v[CANIO_SIG_IMU_ACCEL_AX] = s.accel[0];
+  v[CANIO_SIG_IMU_ACCEL_AY] = s.accel[1];
+  v[CANIO_SIG_IMU_ACCEL_AZ] = s.accel[2];
+  queue_msg(rt, CANIO_MSG_IMU_ACCEL, v, rt->sp->imu_latency);
+}
+
+static void send_depth(bench_rt_t *rt) {
+  plant_depth_sample_t s;
+  plant_sample_depth(&rt->sensors, rt->sp, rt->model, &rt->out, &s);
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_DEPTH_VALID] = 1;
+  v[CANIO_SIG_DEPTH_PRESSURE] = rt->snap.pressure_kpa = s.pressure * 1e-3;
+  v[CANIO_SIG_DEPTH_DEPTH] = rt->snap.depth_sensor = s.depth;
+  v[CANIO_SIG_DEPTH_TEMPERATURE] = rt->snap.temperature = s.temperature;
+  queue_msg(rt, CANIO_MSG_DEPTH, v, rt->sp->depth_latency);
+}
+
+static void send_dvl(bench_rt_t *rt) {
+  plant_dvl_sample_t s;
+  plant_sample_dvl(&rt->sensors, rt->sp, rt->model, &rt->out, &s);
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_DVL_VELOCITY_VALID] = rt->snap.dvl_valid = s.valid;
+  for (int i = 0; i < 3; i++) rt->snap.dvl_vel[i] = s.vel[i];
+  v[CANIO_SIG_DVL_VELOCITY_VX] = s.vel[0];
+  v[CANIO_SIG_DVL_VELOCITY_VY] = s.vel[1];
+  v[CANIO_SIG_DVL_VELOCITY_VZ] = s.vel[2];
+  queue_msg(rt, CANIO_MSG_DVL_VELOCITY, v, rt->sp->dvl_latency);
+  double a[CANIO_MAX_SIGNALS] = {0};
+  a[CANIO_SIG_DVL_ALTITUDE_VALID] = s.valid;
+  a[CANIO_SIG_DVL_ALTITUDE_ALTITUDE] = rt->snap.dvl_alt = s.altitude;
+  queue_msg(rt, CANIO_MSG_DVL_ALTITUDE, a, rt->sp->dvl_latency);
+}
+
+static void send_gps(bench_rt_t *rt) {
+  plant_gps_sample_t s;
+  plant_sample_gps(&rt->sensors, rt->sp, rt->model, &rt->state, &rt->out, &s);
+  if (s.fix && !rt->surfaced) bench_rt_event(rt, BENCH_EV_SURFACED, 0, 0);
+  rt->surfaced = s.fix != 0;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_GPS_LAT_FIX] = rt->snap.gps_fix = s.fix;
+  v[CANIO_SIG_GPS_LAT_LATITUDE] = rt->snap.gps_lat = s.lat * DEG;
+  v[CANIO_SIG_GPS_LAT_SATELLITES] = s.satellites;
+  queue_msg(rt, CANIO_MSG_GPS_LAT, v, rt->sp->gps_latency);
+  double w[CANIO_MAX_SIGNALS] = {0};
+  w[CANIO_SIG_GPS_LON_LONGITUDE] = rt->snap.gps_lon = s.lon * DEG;
+  w[CANIO_SIG_GPS_LON_HDOP] = s.hdop;
+  queue_msg(rt, CANIO_MSG_GPS_LON, w, rt->sp->gps_latency);
+}
+
+static void send_status(bench_rt_t *rt, const plant_state_t *prev, double dt) {
+  const plant_state_t *s = &rt->state;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  double rate = (s->ballast - prev->ballast) / dt;
+  v[CANIO_SIG_BE_STATUS_MOVING] = fabs(rate) > 1e-9;
+  v[CANIO_SIG_BE_STATUS_VOLUME] = s->ballast * 1e6;
+  v[CANIO_SIG_BE_STATUS_RATE] = rate * 1e6;
+  queue_msg(rt, CANIO_MSG_BE_STATUS, v, 0.0);
+  double m[CANIO_MAX_SIGNALS] = {0};
+  m[CANIO_SIG_MS_STATUS_MOVING] = s->shifter != prev->shifter;
+  m[CANIO_SIG_MS_STATUS_POSITION] = s->shifter * 1e3;
+  queue_msg(rt, CANIO_MSG_MS_STATUS, m, 0.0);
+  double r[CANIO_MAX_SIGNALS] = {0};
+  r[CANIO_SIG_RUDDER_STATUS_ANGLE] = s->rudder * DEG;
+  queue_msg(rt, CANIO_MSG_RUDDER_STATUS, r, 0.0);
+  double t[CANIO_MAX_SIGNALS] = {0};
+  double n = fabs(s->rpm), pw = n > 1.0 ? rt->sp->thruster_idle + rt->sp->thruster_k * n * n * n : 0;
+  t[CANIO_SIG_THRUSTER_STATUS_RPM] = s->rpm;
+  t[CANIO_SIG_THRUSTER_STATUS_CURRENT] = rt->snap.battery_v > 1.0 ? pw / rt->snap.battery_v : 0.0;
+  queue_msg(rt, CANIO_MSG_THRUSTER_STATUS, t, 0.0);
+}
+
+static void send_battery(bench_rt_t *rt) {
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BATTERY_VOLTAGE] = rt->snap.battery_v;
+  v[CANIO_SIG_BATTERY_CURRENT] = rt->snap.battery_a;
+  v[CANIO_SIG_BATTERY_ENERGY] = rt->snap.battery_wh;
+  queue_msg(rt, CANIO_MSG_BATTERY, v, 0.0);
+}
+
+static void send_leak(bench_rt_t *rt) {
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_LEAK_ALARM] = rt->leak != 0;
+  v[CANIO_SIG_LEAK_DETECTORS] = rt->leak ? 2 : 0; /* mid-body */
+  queue_msg(rt, CANIO_MSG_LEAK, v, 0.0);
+}
+
+static void send_heartbeat(bench_rt_t *rt) {
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = rt->run_state;
+  v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = rt->state.t;
+  canio_frame_t f;
+  canio_tx_encode(&rt->tx, CANIO_MSG_BENCH_HEARTBEAT, v, &f);
+  send_now(rt, &f);
+}
+
+void bench_rt_finish(bench_rt_t *rt, int state) {
+  rt->run_state = state;
+  send_heartbeat(rt);
+  flush_outbox(rt);
+  bench_rt_event(rt, BENCH_EV_RUN_END, state, 0);
+}
+
+/* ---- the step ------------------------------------------------------------------- */
+static double slew(double x, double target, double rate, double dt) {
+  double d = target - x, s = rate * dt;
+  return x + (d > s ? s : (d < -s ? -s : d));
+}
+
+static void fill_snapshot(bench_rt_t *rt) {
+  bench_snapshot_t *n = &rt->snap;
+  const plant_outputs_t *o = &rt->out;
+  const plant_state_t *s = &rt->state;
+  n->t = s->t;
+  memcpy(n->pos, s->pos, sizeof n->pos);
+  n->roll = o->roll;
+  n->pitch = o->pitch;
+  n->yaw = o->yaw;
+  memcpy(n->nu, s->nu, sizeof n->nu);
+  n->speed = o->speed;
+  n->alpha = o->alpha;
+  n->path_angle = o->path_angle;
+  n->horizontal = o->horizontal_speed;
+  n->vertical = o->vertical_speed;
+  n->altitude = o->altitude;
+  n->submerged = o->submerged;
+  n->ballast = s->ballast;
+  n->shifter = s->shifter;
+  n->rudder = s->rudder;
+  n->rpm = s->rpm;
+  n->leak = rt->leak;
+  n->watchdog = rt->watchdog_tripped;
+  n->cmd = rt->cmd;
+}
+
+int bench_rt_step(bench_rt_t *rt) {
+  const bench_rt_config_t *cfg = &rt->cfg;
+  double dt = cfg->step;
+  if (rt->counters.steps == 0) bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+
+  /* 1. commands and heartbeat from the bus */
+  if (cfg->drain_in_step) bench_rt_poll_bus(rt);
+
+  /* 2. watchdog on the controller's heartbeat (simulated time) */
+  double last = rt->cmd.have_hb ? rt->cmd.t_hb : 0.0;
+  if (!rt->watchdog_tripped && rt->state.t - last > cfg->hb_timeout) {
+    rt->watchdog_tripped = 1;
+    rt->wd_trip_time = rt->state.t;
+    bench_rt_event(rt, BENCH_EV_WATCHDOG_TRIP, (int32_t)cfg->safe_action, 0);
+  } else if (rt->watchdog_tripped && rt->cmd.have_hb && rt->state.t - rt->cmd.t_hb <= cfg->hb_timeout) {
+    rt->watchdog_tripped = 0;
+    bench_rt_event(rt, BENCH_EV_WATCHDOG_CLEAR, 0, 0);
+  }
+
+  /* 3. the plant, with the commands in SI */
+  plant_cmd_t *pc = &rt->plant_cmd;
+  if (rt->watchdog_tripped && cfg->safe_action == BENCH_SAFE_NEUTRAL) {
+    pc->ballast = 0.0;
+    pc->shifter = 0.0;
+    pc->rudder = 0.0;
+    pc->rpm = 0.0;
+  } else if (!rt->watchdog_tripped) {
+    double target = rt->cmd.ballast_cc * 1e-6;
+    pc->ballast = rt->cmd.rate_limit_cc_s > 0.0
+                      ? slew(pc->ballast, target, rt->cmd.rate_limit_cc_s * 1e-6, dt)
+                      : target;
+    pc->shifter = rt->cmd.shifter_mm * 1e-3;
+    pc->rudder = rt->cmd.rudder_deg / DEG;
+    pc->rpm = rt->cmd.rpm;
+  } /* hold: the plant keeps the last commands */
+  plant_state_t prev = rt->state;
+  int rc = plant_step(rt->model, &rt->state, pc, dt);
+  if (rc != PLANT_OK) return rc;
+  rt->counters.steps++;
+  uint64_t k = rt->counters.steps;
+  if (rt->state.pos[2] > rt->max_depth) rt->max_depth = rt->state.pos[2];
+
+  /* battery: every step, for the energy of the actuators */
+  plant_battery_sample_t bat;
+  plant_battery_step(&rt->sensors, rt->sp, rt->model, &rt->state, dt, &bat);
+  rt->snap.battery_v = bat.voltage;
+  rt->snap.battery_a = bat.current;
+  rt->snap.battery_wh = bat.energy / 3600.0;
+
+  /* 4. sensors that are due */
+  const plant_sensor_params_t *sp = rt->sp;
+  int imu = k % (uint64_t)steps_of(sp->imu_period, dt) == 0;
+  int dep = k % (uint64_t)steps_of(sp->depth_period, dt) == 0;
+  int dvl = k % (uint64_t)steps_of(sp->dvl_period, dt) == 0;
+  int gps = k % (uint64_t)steps_of(sp->gps_period, dt) == 0;
+  int ctl = k % (uint64_t)steps_of(cfg->control_period, dt) == 0;
+  int bat1 = k % (uint64_t)steps_of(1.0, dt) == 0;
+  int leak = k % (uint64_t)steps_of(0.5, dt) == 0;
+  int tel = k % (uint64_t)steps_of(cfg->telemetry_period, dt) == 0;
+  if (imu || dep || dvl || gps || tel) plant_outputs(rt->model, &rt->state, &rt->out);
+  if (imu) send_imu(rt);
+  if (dep) send_depth(rt);
+  if (dvl) send_dvl(rt);
+  if (gps) send_gps(rt);
+  if (ctl) send_status(rt, &prev, dt);
+  if (bat1) send_battery(rt);
+  if (leak) send_leak(rt);
+  send_due(rt);
+  if (ctl) {
+    /* the heartbeat closes the control cycle: the controller's commands
+     * that answer it belong to the next one */
+    send_heartbeat(rt);
+    rt->cmd.seen = 0;
+    rt->counters.cycles++;
+  }
+  if (!cfg->batch_cycle || ctl) flush_outbox(rt);
+
+  /* 5. the writer */
+  if (tel) {
+    fill_snapshot(rt);
+    if (rt->snapshots && bench_ring_push(rt->snapshots, &rt->snap) != 0)
+      rt->counters.snapshots_dropped++;
+  }
+  return 0;
+}

@@ -1,0 +1,188 @@
+/* The run record writer (non-real-time thread). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "hug/bench_writer.h"
+#include "hug/canio_trace.h"
+
+#define DEG (180.0 / 3.14159265358979323846)
+
+static const char *event_name(int k) {
+  switch (k) {
+  case BENCH_EV_RUN_START: return "run_start";
+  case BENCH_EV_RUN_END: return "run_end";
+  case BENCH_EV_WATCHDOG_TRIP: return "watchdog_trip";
+  case BENCH_EV_WATCHDOG_CLEAR: return "watchdog_clear";
+  case BENCH_EV_CTRL_FIRST: return "controller_first_heartbeat";
+  case BENCH_EV_CTRL_MODE: return "controller_mode";
+  case BENCH_EV_LEAK: return "leak";
+  case BENCH_EV_SURFACED: return "surfaced";
+  case BENCH_EV_CYCLE_LATE: return "cycle_late";
+  case BENCH_EV_BUS_ERROR: return "bus_error";
+  default: return "unknown";
+  }
+}
+
+static void note_error(bench_writer_t *w, int rc) {
+  if (rc < 0) w->sum.write_errors++;
+}
+
+static const char TELEMETRY_HEADER[] =
+    "t_s,north_m,east_m,depth_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,"
+    "r_deg_s,speed_m_s,alpha_deg,path_angle_deg,horizontal_m_s,vertical_m_s,altitude_m,"
+    "submerged,ballast_cc,shifter_mm,rudder_deg,rpm,"
+    "imu_roll_deg,imu_pitch_deg,imu_heading_deg,imu_p_deg_s,imu_q_deg_s,imu_r_deg_s,"
+    "imu_ax_m_s2,imu_ay_m_s2,imu_az_m_s2,depth_sensor_m,pressure_kpa,temperature_c,"
+    "dvl_valid,dvl_vx_m_s,dvl_vy_m_s,dvl_vz_m_s,dvl_altitude_m,gps_fix,gps_lat_deg,gps_lon_deg,"
+    "battery_v,battery_a,battery_wh,leak,watchdog,"
+    "cmd_ballast_cc,cmd_rate_cc_s,cmd_shifter_mm,cmd_rudder_deg,cmd_rpm,ctrl_mode,ctrl_state,"
+    "ctrl_faults\n";
+
+static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
+  const bench_commands_t *c = &s->cmd;
+  int rc = fprintf(
+      w->telemetry,
+      "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.5f,%.5f,"
+      "%.3f,%.5f,%.2f,%.3f,%.3f,%.1f,"
+      "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,"
+      "%d,%.4f,%.4f,%.4f,%.3f,%d,%.7f,%.7f,%.3f,%.3f,%.2f,%d,%d,"
+      "%.2f,%.2f,%.3f,%.3f,%.1f,%d,%d,%d\n",
+      s->t, s->pos[0], s->pos[1], s->pos[2], s->roll * DEG, s->pitch * DEG, s->yaw * DEG, s->nu[0],
+      s->nu[1], s->nu[2], s->nu[3] * DEG, s->nu[4] * DEG, s->nu[5] * DEG, s->speed, s->alpha * DEG,
+      s->path_angle * DEG, s->horizontal, s->vertical, s->altitude, s->submerged, s->ballast * 1e6,
+      s->shifter * 1e3, s->rudder * DEG, s->rpm, s->imu_roll, s->imu_pitch, s->imu_heading,
+      s->imu_rate[0], s->imu_rate[1], s->imu_rate[2], s->imu_accel[0], s->imu_accel[1],
+      s->imu_accel[2], s->depth_sensor, s->pressure_kpa, s->temperature, s->dvl_valid,
+      s->dvl_vel[0], s->dvl_vel[1], s->dvl_vel[2], s->dvl_alt, s->gps_fix, s->gps_lat, s->gps_lon,
+      s->battery_v, s->battery_a, s->battery_wh, s->leak, s->watchdog, c->ballast_cc,
+      c->rate_limit_cc_s, c->shifter_mm, c->rudder_deg, c->rpm, c->mode, c->state, c->faults);
+  note_error(w, rc);
+  /* summary */
+  bench_summary_t *m = &w->sum;
+  m->snapshots++;
+  if (s->pos[2] > m->max_depth) m->max_depth = s->pos[2];
+  if (!m->have_energy) {
+    m->energy_first_wh = s->battery_wh;
+    m->have_energy = 1;
+  }
+  m->energy_last_wh = s->battery_wh;
+  if (s->horizontal > m->hspeed_max) m->hspeed_max = s->horizontal;
+  /* steady glide: deeper than 10 m, engine at a limit, pitch rate small */
+  int steady = s->pos[2] > 10.0 && fabs(s->ballast) > 440e-6 && fabs(s->nu[4]) < 0.2 / DEG &&
+               fabs(s->cmd.ballast_cc * 1e-6 - s->ballast) < 1e-6 && s->speed > 0.05;
+  double g = s->path_angle * DEG;
+  if (steady && s->vertical > 0.0 && s->ballast < 0.0) {
+    if (m->dive_n == 0 || g < m->dive_path_min) m->dive_path_min = g;
+    if (m->dive_n == 0 || g > m->dive_path_max) m->dive_path_max = g;
+    m->dive_path_sum += g;
+    m->dive_hspeed_sum += s->horizontal;
+    m->dive_n++;
+  } else if (steady && s->vertical < 0.0 && s->ballast > 0.0) {
+    if (m->climb_n == 0 || g < m->climb_path_min) m->climb_path_min = g;
+    if (m->climb_n == 0 || g > m->climb_path_max) m->climb_path_max = g;
+    m->climb_path_sum += g;
+    m->climb_hspeed_sum += s->horizontal;
+    m->climb_n++;
+  }
+  if (s->pos[2] > 2.0 && !m->left_surface) {
+    m->left_surface = 1;
+    m->left_surface_n = s->pos[0];
+    m->left_surface_e = s->pos[1];
+  } else if (s->pos[2] < 0.5 && m->left_surface && s->vertical <= 0.0) {
+    m->left_surface = 0;
+    m->cycles++;
+    m->cycle_distance = hypot(s->pos[0] - m->left_surface_n, s->pos[1] - m->left_surface_e);
+  }
+}
+
+static int drain(bench_writer_t *w) {
+  int n = 0;
+  bench_snapshot_t s;
+  while (w->snapshots && bench_ring_pop(w->snapshots, &s)) {
+    write_snapshot(w, &s);
+    n++;
+  }
+  canio_frame_t f;
+  while (w->frames && bench_ring_pop(w->frames, &f)) {
+    note_error(w, canio_trace_write(w->trace, &f, w->ifname, 0));
+    w->sum.frames++;
+    n++;
+  }
+  bench_event_t e;
+  while (w->events && bench_ring_pop(w->events, &e)) {
+    note_error(w, fprintf(w->events_csv, "%.3f,%s,%d,%d\n", e.t, event_name(e.kind), e.a, e.b));
+    w->sum.events++;
+    n++;
+  }
+  return n;
+}
+
+static void flush_all(bench_writer_t *w) {
+  if (fflush(w->telemetry) != 0 || fflush(w->trace) != 0 || fflush(w->events_csv) != 0)
+    w->sum.write_errors++;
+}
+
+static void *writer_main(void *arg) {
+  bench_writer_t *w = arg;
+  int idle = 0;
+  for (;;) {
+    int stop = atomic_load(&w->stop);
+    int n = drain(w);
+    if (stop && n == 0) break;
+    if (n == 0) {
+      struct timespec ts = {0, 2000000};
+      nanosleep(&ts, NULL);
+      if (++idle >= 100) {
+        flush_all(w);
+        idle = 0;
+      }
+    }
+  }
+  flush_all(w);
+  return NULL;
+}
+
+int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
+                       bench_ring_t *snapshots, bench_ring_t *frames, bench_ring_t *events,
+                       char *err, size_t errlen) {
+  memset(w, 0, sizeof *w);
+  w->snapshots = snapshots;
+  w->frames = frames;
+  w->events = events;
+  snprintf(w->ifname, sizeof w->ifname, "%s", ifname ? ifname : "can0");
+  char path[1024];
+  const char *names[3] = {"telemetry.csv", "trace.log", "events.csv"};
+  FILE **fs[3] = {&w->telemetry, &w->trace, &w->events_csv};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    *fs[i] = fopen(path, "w");
+    if (!*fs[i]) {
+      snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+      for (int j = 0; j < i; j++) fclose(*fs[j]);
+      return -1;
+    }
+  }
+  fputs(TELEMETRY_HEADER, w->telemetry);
+  fputs("t_s,event,a,b\n", w->events_csv);
+  atomic_init(&w->stop, 0);
+  if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
+    snprintf(err, errlen, "cannot start the writer thread");
+    for (int j = 0; j < 3; j++) fclose(*fs[j]);
+    return -1;
+  }
+  w->started = 1;
+  return 0;
+}
+
+void bench_writer_stop(bench_writer_t *w) {
+  if (!w->started) return;
+  atomic_store(&w->stop, 1);
+  pthread_join(w->thread, NULL);
+  if (fclose(w->telemetry) != 0) w->sum.write_errors++;
+  if (fclose(w->trace) != 0) w->sum.write_errors++;
+  if (fclose(w->events_csv) != 0) w->sum.write_errors++;
+  w->started = 0;
+}
