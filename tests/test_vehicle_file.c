@@ -325,7 +325,7 @@ static void test_hug200_sensors(void **state) {
   close_to(sp.depth_noise, 195.7454, 1e-6);
   close_to(sp.depth_quantum, 100.0, 1e-12);
   close_to(sp.depth_latitude, 35.1 * DEG, 1e-12);
-  assert_int_equal(sp.depth_unesco, 1);
+  assert_int_equal(sp.depth_unesco, 0); /* fresh water: by density */
   close_to(sp.temp_surface, 18.0, 1e-12);
   close_to(sp.temp_deep, 4.0, 1e-12);
   close_to(sp.thermocline, 100.0, 1e-12);

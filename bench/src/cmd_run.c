@@ -31,6 +31,7 @@ typedef struct {
   clock_mode_t clock;
   double step, duration, depth, ballast_cc, hb_timeout, grace, tel_rate, density, seabed;
   uint64_t seed;
+  double leak_at, ctl_stop_at;
   bench_safe_action_t safe;
   int priority, cpu, until_done, quiet;
 } run_opts_t;
@@ -74,6 +75,9 @@ static void run_help(void) {
       "  --controller CMD     start this controller program with the run (its arguments in\n"
       "                       the same string; '--if IF --clock MODE' are appended), and stop\n"
       "                       it at the end\n"
+      "  --leak-at S          raise the leak alarm at simulated time S\n"
+      "  --controller-stop-at S  stop (SIGSTOP) the --controller process at simulated time\n"
+      "                       S: a silent node, for the heartbeat watchdog\n"
       "  --quiet              no summary on standard output\n"
       "  --help               this text\n"
       "\n"
@@ -139,9 +143,20 @@ typedef struct {
   canio_sock_t *sock;
   const run_opts_t *o;
   bench_latency_t *lat;
+  pid_t ctl;
+  int ctl_stopped;
   int rc;
   char warn[512];
 } loop_ctx_t;
+
+/* Silences the controller at the configured simulated time. */
+static void maybe_stop_controller(loop_ctx_t *c) {
+  if (c->ctl > 0 && !c->ctl_stopped && c->o->ctl_stop_at >= 0.0 &&
+      c->rt->state.t >= c->o->ctl_stop_at) {
+    kill(c->ctl, SIGSTOP);
+    c->ctl_stopped = 1;
+  }
+}
 
 static int mission_done(const bench_rt_t *rt) {
   return rt->cmd.have_hb && (rt->cmd.state & 0x7F) == 7;
@@ -186,7 +201,10 @@ static void *realtime_loop(void *arg) {
       c->rc = CLI_EXIT_FAIL;
       return NULL;
     }
-    if (i % 100 == 0) canio_sock_poll_health(c->sock);
+    if (i % 100 == 0) {
+      canio_sock_poll_health(c->sock);
+      maybe_stop_controller(c);
+    }
     if (mono_ns() > target + period) c->lat->overruns++;
     if (o->until_done && done_at < 0 && mission_done(rt)) done_at = rt->state.t;
     if (done_at >= 0 && rt->state.t > done_at + 5.0) break;
@@ -206,6 +224,7 @@ static void lockstep_loop(loop_ctx_t *c) {
     }
     if (!bench_rt_cycle_boundary(rt)) continue;
     canio_sock_poll_health(c->sock);
+    maybe_stop_controller(c);
     /* wait for the controller's commands for the next cycle */
     uint64_t deadline = mono_ns() + (uint64_t)llround(o->grace * 1e9);
     while (!bench_rt_cycle_complete(rt) && !g_stop) {
@@ -237,12 +256,13 @@ static int parse(int argc, char **argv, run_opts_t *o) {
       {"telemetry-rate", required_argument, 0, 't'}, {"priority", required_argument, 0, 'P'},
       {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'},
       {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
+      {"leak-at", required_argument, 0, 'L'},   {"controller-stop-at", required_argument, 0, 'K'},
       {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
                     .depth = 0.3, .ballast_cc = 450.0, .hb_timeout = 1.0, .grace = 2.0,
                     .tel_rate = 10.0, .seed = 1, .safe = BENCH_SAFE_NEUTRAL, .priority = 80,
-                    .cpu = -1};
+                    .cpu = -1, .leak_at = -1.0, .ctl_stop_at = -1.0};
   int c;
   double x;
   optind = 1;
@@ -289,6 +309,8 @@ static int parse(int argc, char **argv, run_opts_t *o) {
       break;
     case 'x': o->controller = optarg; break;
     case 'u': o->until_done = 1; break;
+    case 'L': bad = cli_parse_double("--leak-at", optarg, &o->leak_at); break;
+    case 'K': bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at); break;
     case 'q': o->quiet = 1; break;
     case 'h': run_help(); return -1;
     default: return CLI_EXIT_USAGE;
@@ -422,6 +444,7 @@ int cmd_run(int argc, char **argv) {
   rt.snapshots = &snaps;
   rt.frames = &frames;
   rt.events = &events;
+  rt.leak_at = o.leak_at;
 
   static bench_writer_t w;
   if (bench_writer_start(&w, o.out, o.ifname, &snaps, &frames, &events, err, sizeof err) != 0) {
@@ -441,7 +464,7 @@ int cmd_run(int argc, char **argv) {
 
   static bench_latency_t lat;
   bench_latency_reset(&lat);
-  loop_ctx_t lc = {.rt = &rt, .sock = &sock, .o = &o, .lat = &lat, .rc = 0};
+  loop_ctx_t lc = {.rt = &rt, .sock = &sock, .o = &o, .lat = &lat, .ctl = ctl, .rc = 0};
   if (o.clock == CLOCK_MODE_REALTIME) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
       fprintf(stderr, "hugbench run: warning: mlockall failed (%s): pages may fault in the loop\n",
@@ -454,6 +477,7 @@ int cmd_run(int argc, char **argv) {
     lockstep_loop(&lc);
   }
   bench_rt_finish(&rt, g_stop ? 4 : 3);
+  if (lc.ctl_stopped) kill(ctl, SIGCONT);
   int cstatus = 0, cstop = ctl > 0 ? stop_controller(ctl, &cstatus) : -1;
   canio_sock_stats_t ss;
   canio_sock_stats(&sock, &ss);

@@ -185,6 +185,7 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
   rt->plant_cmd.shifter = rt->state.shifter;
   rt->run_state = 1;
   rt->wd_trip_time = -1.0;
+  rt->leak_at = -1.0;
   rt->max_depth = depth;
   rt->energy_start = sp->battery_energy;
   plant_outputs(model, &rt->state, &rt->out);
@@ -384,6 +385,11 @@ int bench_rt_step(bench_rt_t *rt) {
   rt->counters.steps++;
   uint64_t k = rt->counters.steps;
   if (rt->state.pos[2] > rt->max_depth) rt->max_depth = rt->state.pos[2];
+
+  if (rt->leak_at >= 0.0 && !rt->leak && rt->state.t >= rt->leak_at - 1e-9) {
+    rt->leak = 1;
+    bench_rt_event(rt, BENCH_EV_LEAK, 1, 0);
+  }
 
   /* battery: every step, for the energy of the actuators */
   plant_battery_sample_t bat;

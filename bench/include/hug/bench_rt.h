@@ -150,6 +150,7 @@ typedef struct {
   bench_bus_t bus;
   int watchdog_tripped;
   int leak;                /* leak alarm state (set by a fault) */
+  double leak_at;          /* simulated time at which a leak starts; < 0 never */
   int surfaced;
   /* sensor schedule */
   double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
