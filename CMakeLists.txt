@@ -45,14 +45,11 @@ add_subdirectory(fixtures)
 add_subdirectory(bench)
 add_subdirectory(tests)
 
-# The README's main job: `cmake --build build --target main`.
+# The README's main job: `cmake --build build --target main` runs one full
+# 35 deg dive-and-climb cycle of the reference controller against the bench
+# on virtual CAN (bench/main_run.sh), and prints its summary.
 add_custom_target(main
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/run
-  COMMAND $<TARGET_FILE:hugbench> glide --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
-  COMMAND $<TARGET_FILE:hugbench> sim --vehicle ${CMAKE_SOURCE_DIR}/fixtures/vehicles/hug200.yaml
-          --script ${CMAKE_SOURCE_DIR}/fixtures/scripts/dive35.csv --duration 1100
-          --out ${CMAKE_BINARY_DIR}/run/dive35.csv --summary
-  DEPENDS hugbench
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/main_run.sh ${CMAKE_BINARY_DIR}
+  DEPENDS hugbench hugctl
   USES_TERMINAL
-  COMMENT "hugbench: steady-glide analysis and an open-loop 35 deg dive")
+  COMMENT "hugbench: a 35 deg dive-and-climb cycle of the reference controller on virtual CAN")

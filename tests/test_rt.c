@@ -262,8 +262,12 @@ static void test_latency_histogram(void **state) {
   assert_int_equal(bench_latency_quantile(&h, 0.5), 50000);
   assert_int_equal(bench_latency_quantile(&h, 0.99), 99000);
   assert_int_equal(h.max_ns, 100000);
-  bench_latency_add(&h, 20000000);
+  bench_latency_add(&h, 20000000); /* 20 ms: a coarse bin */
+  assert_int_equal(h.overflow, 0);
+  bench_latency_add(&h, 2000000000); /* 2 s: beyond */
   assert_int_equal(h.overflow, 1);
+  for (int i = 0; i < 1000; i++) bench_latency_add(&h, 25500000);
+  assert_int_equal(bench_latency_quantile(&h, 0.5), 25000000);
 }
 
 int main(void) {

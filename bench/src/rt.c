@@ -17,6 +17,7 @@ void bench_latency_reset(bench_latency_t *h) {
 void bench_latency_add(bench_latency_t *h, uint64_t ns) {
   uint64_t us = ns / 1000;
   if (us < BENCH_LAT_BINS) h->bins[us]++;
+  else if ((us - BENCH_LAT_BINS) / 1000 < BENCH_LAT_COARSE) h->coarse[(us - BENCH_LAT_BINS) / 1000]++;
   else h->overflow++;
   h->count++;
   h->sum_ns += ns;
@@ -31,6 +32,10 @@ uint64_t bench_latency_quantile(const bench_latency_t *h, double q) {
   for (int i = 0; i < BENCH_LAT_BINS; i++) {
     acc += h->bins[i];
     if (acc >= want) return (uint64_t)i * 1000;
+  }
+  for (int i = 0; i < BENCH_LAT_COARSE; i++) {
+    acc += h->coarse[i];
+    if (acc >= want) return ((uint64_t)BENCH_LAT_BINS + (uint64_t)i * 1000) * 1000;
   }
   return h->max_ns;
 }

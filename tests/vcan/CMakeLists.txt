@@ -21,8 +21,8 @@ foreach(mode native uml)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(vcan_${mode} PROPERTIES
     LABELS "vcan-runner"
-    TIMEOUT 900
+    TIMEOUT 1800
     SKIP_RETURN_CODE 77
     RUN_SERIAL TRUE
-    ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=${mode}")
+    ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=${mode};HUG_VCAN_TIMEOUT=1700")
 endforeach()

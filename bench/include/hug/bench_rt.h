@@ -92,9 +92,11 @@ typedef struct {
 } bench_snapshot_t;
 
 /* Wake-latency histogram, as cyclictest keeps it. */
-#define BENCH_LAT_BINS 10000 /* 1 us bins up to 10 ms; beyond: overflow */
+#define BENCH_LAT_BINS 10000  /* 1 us bins up to 10 ms */
+#define BENCH_LAT_COARSE 990   /* then 1 ms bins up to 1 s; beyond: overflow */
 typedef struct {
   uint64_t bins[BENCH_LAT_BINS];
+  uint64_t coarse[BENCH_LAT_COARSE];
   uint64_t overflow, count, overruns;
   uint64_t sum_ns, max_ns, min_ns;
 } bench_latency_t;
