@@ -21,20 +21,20 @@
 /* ---- a fake bench ------------------------------------------------------------------ */
 typedef struct {
   refctl_t r;
-  canio_tx_t tx;       /* the bench's sensor frames */
-  canio_rx_t rx;       /* the bench's receiver of the controller's commands */
-  double t;            /* s */
+  canio_tx_t tx; /* the bench's sensor frames */
+  canio_rx_t rx; /* the bench's receiver of the controller's commands */
+  double t;      /* s */
   /* the plant as the fake bench reports it */
   double depth, pitch, heading, roll, q, yaw_rate; /* m, deg, deg/s */
-  double volume, rate;  /* cc, cc/s */
+  double volume, rate;                             /* cc, cc/s */
   int depth_valid, send_depth, corrupt_depth, leak;
-  double altitude;      /* m; < 0: no bottom lock */
+  double altitude; /* m; < 0: no bottom lock */
   int gps_fix;
   int run_state;
   /* the latest commands, decoded */
   double ballast_cc, shifter_mm, rudder_deg, rpm;
   int mode, state, faults, hb_counter;
-  int frames_ok;        /* frames of the latest step that passed the bench's checks */
+  int frames_ok; /* frames of the latest step that passed the bench's checks */
   uint32_t ids[REFCTL_N_OUT];
 } bench_t;
 
@@ -125,17 +125,26 @@ static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
     if (msg < 0) continue;
     b->frames_ok++;
     switch (msg) {
-    case CANIO_MSG_BE_CMD: b->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME]; break;
-    case CANIO_MSG_MS_CMD: b->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
-    case CANIO_MSG_RUDDER_CMD: b->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
-    case CANIO_MSG_THRUSTER_CMD: b->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
+    case CANIO_MSG_BE_CMD:
+      b->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
+      break;
+    case CANIO_MSG_MS_CMD:
+      b->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION];
+      break;
+    case CANIO_MSG_RUDDER_CMD:
+      b->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE];
+      break;
+    case CANIO_MSG_THRUSTER_CMD:
+      b->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM];
+      break;
     case CANIO_MSG_CTRL_HEARTBEAT:
       b->mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE];
       b->state = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
       b->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
       b->hb_counter = (int)v[CANIO_SIG_CTRL_HEARTBEAT_COUNTER];
       break;
-    default: break;
+    default:
+      break;
     }
   }
 }
@@ -155,7 +164,8 @@ static void cycle(bench_t *b) {
 }
 
 static void cycles(bench_t *b, int n) {
-  for (int i = 0; i < n; i++) cycle(b);
+  for (int i = 0; i < n; i++)
+    cycle(b);
 }
 
 static refctl_config_t glide_cfg(void) {
@@ -283,7 +293,8 @@ static void test_shifter_pi(void **state) {
   cycles(&b, 10000);
   assert_true(fabs(b.shifter_mm - 100.0) < 0.01);
   const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(v->ms_integral * 1e3 <= 100.0 - p + 0.2 * e * 0.1); /* stopped at the limit (+ one step) */
+  assert_true(v->ms_integral * 1e3 <=
+              100.0 - p + 0.2 * e * 0.1); /* stopped at the limit (+ one step) */
   assert_true(v->ms_integral * 1e3 >= 100.0 - p - 1.0);
   /* the error goes: the command is the integral alone, well inside the travel */
   b.pitch = -29.79;
@@ -429,6 +440,33 @@ static void test_altitude_turn(void **state) {
   assert_int_equal(refctl_counters(&b.r)->turns_altitude, 1);
 }
 
+/* Hybrid: under thrust the path follows the pitch, so the turn flips the
+ * pitch setpoint at once, predicted with the path-reversal time; the
+ * thruster stays on. */
+static void test_hybrid_turn(void **state) {
+  (void)state;
+  static bench_t b;
+  refctl_config_t c;
+  refctl_config_default(&c, REFCTL_MODE_HYBRID);
+  bench_init(&b, &c);
+  b.volume = -450.0;
+  cycles(&b, 2);
+  assert_true(fabs(b.rpm - 2000.0) < 0.5);
+  double turn = ramp_until_turn(&b, 0.5, 1.1, 210.0);
+  double expect = 200.0 - c.turn_aim - 1.1 * c.flip_time * c.overshoot_factor;
+  assert_true(fabs(turn - expect) < 1.0);
+  const refctl_view_t *v = refctl_view(&b.r);
+  assert_true(v->pitch_sp > 0.0); /* climb pitch at once */
+  assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
+  assert_true(fabs(b.rpm - 2000.0) < 0.5);
+  /* rising: ascend, though the engine is still heavy */
+  for (int i = 0; i < 60; i++) {
+    b.depth -= 0.1;
+    cycle(&b);
+  }
+  assert_int_equal(refctl_state(&b.r), REFCTL_ST_ASCEND);
+}
+
 /* Runs one dive-climb cycle with the fake bench (coarse kinematics). */
 static void one_cycle(bench_t *b, int use_gps) {
   b->volume = -450.0;
@@ -531,8 +569,8 @@ static void start_diving(bench_t *b, refctl_mode_t mission, double depth) {
   b->volume = -450.0;
   b->depth = depth;
   cycles(b, 12);
-  assert_int_equal(refctl_state(&b->r), mission == REFCTL_MODE_THRUSTER ? REFCTL_ST_LEVEL
-                                                                         : REFCTL_ST_DESCEND);
+  assert_int_equal(refctl_state(&b->r),
+                   mission == REFCTL_MODE_THRUSTER ? REFCTL_ST_LEVEL : REFCTL_ST_DESCEND);
 }
 
 static void assert_aborted(const bench_t *b, unsigned fault) {
@@ -695,7 +733,8 @@ static void test_bad_frames_counted_and_ignored(void **state) {
   /* out of range: pitch 100 deg (raw 10000), CRC right */
   double a[CANIO_MAX_SIGNALS] = {0};
   make(&b, CANIO_MSG_IMU_ATTITUDE, a, &g);
-  const canio_signal_t *ps = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_PITCH];
+  const canio_signal_t *ps =
+      &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_PITCH];
   canio_set_raw(g.data, ps, 10000u);
   g.data[0] = canio_e2e_crc(g.id, g.data, g.len);
   double pitch0 = refctl_sensors(&b.r)->pitch;
@@ -739,7 +778,8 @@ static void test_output_frames(void **state) {
   for (int k = 0; k < 40; k++) {
     cycle(&b);
     assert_int_equal(b.frames_ok, REFCTL_N_OUT);
-    for (int i = 0; i < REFCTL_N_OUT; i++) assert_int_equal(b.ids[i], ids[i]);
+    for (int i = 0; i < REFCTL_N_OUT; i++)
+      assert_int_equal(b.ids[i], ids[i]);
     if (prev >= 0) assert_int_equal(b.hb_counter, (prev + 1) & 0x0F);
     prev = b.hb_counter;
   }
@@ -805,6 +845,7 @@ int main(void) {
       cmocka_unit_test(test_turn_early),
       cmocka_unit_test(test_turn_hold_when_pump_is_faster),
       cmocka_unit_test(test_altitude_turn),
+      cmocka_unit_test(test_hybrid_turn),
       cmocka_unit_test(test_surfacing_cycles_done),
       cmocka_unit_test(test_thruster_depth_hold),
       cmocka_unit_test(test_safety_leak),

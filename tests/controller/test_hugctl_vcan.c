@@ -45,7 +45,8 @@ static pid_t start_ctl(const char *const *extra) {
   argv[n++] = HUGCTL_PATH;
   argv[n++] = "--if";
   argv[n++] = IF;
-  for (int i = 0; extra && extra[i] && n < 30; i++) argv[n++] = extra[i];
+  for (int i = 0; extra && extra[i] && n < 30; i++)
+    argv[n++] = extra[i];
   argv[n] = NULL;
   pid_t pid = fork();
   assert_true(pid >= 0);
@@ -126,15 +127,22 @@ static void send_cycle(bench_t *b, int run_state) {
 
 static void take(bench_t *b, int msg, const double *v) {
   switch (msg) {
-  case CANIO_MSG_BE_CMD: b->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME]; break;
-  case CANIO_MSG_MS_CMD: b->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
-  case CANIO_MSG_THRUSTER_CMD: b->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
+  case CANIO_MSG_BE_CMD:
+    b->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
+    break;
+  case CANIO_MSG_MS_CMD:
+    b->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION];
+    break;
+  case CANIO_MSG_THRUSTER_CMD:
+    b->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM];
+    break;
   case CANIO_MSG_CTRL_HEARTBEAT:
     b->mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE];
     b->state = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
     b->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
     break;
-  default: break;
+  default:
+    break;
   }
 }
 
@@ -166,7 +174,8 @@ static void expect_set(bench_t *b, int timeout_ms) {
                                CANIO_MSG_THRUSTER_CMD, CANIO_MSG_CTRL_HEARTBEAT};
   int msgs[5];
   assert_int_equal(collect(b, msgs, 5, timeout_ms), 5);
-  for (int i = 0; i < 5; i++) assert_int_equal(msgs[i], order[i]);
+  for (int i = 0; i < 5; i++)
+    assert_int_equal(msgs[i], order[i]);
 }
 
 /* Starts hugctl and waits until it answers a first heartbeat (it may not
@@ -239,8 +248,8 @@ static void test_lockstep_contract(void **state) {
     double t = -1, mt, depth = -1;
     char st[32], mode[32];
     unsigned faults, cyc;
-    if (sscanf(line, "%lf,%lf,%31[^,],%31[^,],%u,%u,%lf", &t, &mt, st, mode, &faults, &cyc, &depth) ==
-            7 &&
+    if (sscanf(line, "%lf,%lf,%31[^,],%31[^,],%u,%u,%lf", &t, &mt, st, mode, &faults, &cyc,
+               &depth) == 7 &&
         fabs(t - t_last) < 1e-3) {
       found = 1;
       assert_true(fabs(depth - depth_last) < 0.006);
