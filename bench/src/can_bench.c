@@ -11,20 +11,10 @@
 #include <time.h>
 
 #include "hug/can_io.h"
+#include "measure.h"
 
 #define BATCHES 31
 #define N 200000
-
-static double now_ns(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
 static volatile double sink;
 
@@ -73,15 +63,14 @@ static double median_ns(round_fn fn) {
   double t[BATCHES];
   double v[CANIO_MAX_SIGNALS] = {0, 0, 1.0, -2.0, 123.0}, o[CANIO_MAX_SIGNALS];
   for (int b = 0; b < BATCHES; b++) {
-    double t0 = now_ns();
+    double t0 = measure_now_ns();
     for (int i = 0; i < N; i++) {
       fn(i, v, o);
       sink += o[2];
     }
-    t[b] = (now_ns() - t0) / N;
+    t[b] = (measure_now_ns() - t0) / N;
   }
-  qsort(t, BATCHES, sizeof t[0], cmp);
-  return t[BATCHES / 2];
+  return measure_median(t, BATCHES);
 }
 
 int main(void) {

@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "hug/can_io.h"
+#include "measure.h"
 #include "hug/canio_socket.h"
 
 static const char *IF;
@@ -99,11 +100,6 @@ static void *bench_thread(void *arg) {
   return NULL;
 }
 
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
 /* n round trips with the responder of `which`; fills t (us); returns the
  * number completed. */
 static int block(int which, int n, double *t) {
@@ -165,8 +161,8 @@ int main(int argc, char **argv) {
             nb, IF);
     return 1;
   }
-  qsort(te, (size_t)ne, sizeof(double), cmp);
-  qsort(tb, (size_t)nb, sizeof(double), cmp);
+  qsort(te, (size_t)ne, sizeof(double), measure_cmp_double);
+  qsort(tb, (size_t)nb, sizeof(double), measure_cmp_double);
   double me = te[ne / 2], mb = tb[nb / 2];
   printf("can_rtt_bench: %s, %d blocks x %d round trips each, alternating\n", IF, blocks, n);
   printf("  raw echo      median %8.1f us  p99 %8.1f us  (n = %d)\n", me, te[ne * 99 / 100], ne);

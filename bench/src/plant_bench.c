@@ -17,34 +17,23 @@
 
 #include "hug/bench_vehicle.h"
 #include "hug/plant.h"
+#include "measure.h"
 
 #define BATCHES 31
 #define STEPS 20000
-
-static double now_ns(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
 static double median_step_ns(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *c,
                              double dt) {
   double t[BATCHES];
   for (int b = 0; b < BATCHES; b++) {
     plant_state_t w = *s;
-    double t0 = now_ns();
+    double t0 = measure_now_ns();
     for (int i = 0; i < STEPS; i++)
       if (plant_step(m, &w, c, dt) != PLANT_OK) return NAN;
-    t[b] = (now_ns() - t0) / STEPS;
+    t[b] = (measure_now_ns() - t0) / STEPS;
     *s = w;
   }
-  qsort(t, BATCHES, sizeof t[0], cmp);
-  return t[BATCHES / 2];
+  return measure_median(t, BATCHES);
 }
 
 static double median_outputs_ns(const plant_model_t *m, const plant_state_t *s) {
@@ -52,15 +41,14 @@ static double median_outputs_ns(const plant_model_t *m, const plant_state_t *s) 
   volatile double sink = 0.0;
   plant_outputs_t o;
   for (int b = 0; b < BATCHES; b++) {
-    double t0 = now_ns();
+    double t0 = measure_now_ns();
     for (int i = 0; i < STEPS / 4; i++) {
       plant_outputs(m, s, &o);
       sink += o.speed;
     }
-    t[b] = (now_ns() - t0) / (STEPS / 4);
+    t[b] = (measure_now_ns() - t0) / (STEPS / 4);
   }
-  qsort(t, BATCHES, sizeof t[0], cmp);
-  return t[BATCHES / 2];
+  return measure_median(t, BATCHES);
 }
 
 int main(int argc, char **argv) {
