@@ -15,7 +15,7 @@ void la_quat_to_R(const double q[4], double R[3][3]) {
   R[2][2] = 1 - 2 * (x * x + y * y);
 }
 
-int la_chol6(double A[6][6]) {
+int la_chol6(double (*A)[6]) {
   for (int j = 0; j < 6; j++) {
     double s = A[j][j];
     for (int k = 0; k < j; k++) s -= A[j][k] * A[j][k];

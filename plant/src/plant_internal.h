@@ -24,7 +24,7 @@ static inline double la_dot3(const double a[3], const double b[3]) {
 void la_quat_to_R(const double q[4], double R[3][3]);
 /* Cholesky factor of a symmetric positive-definite 6x6 matrix, in place
  * (lower triangle).  Returns 0 or -1 when A is not positive-definite. */
-int la_chol6(double A[6][6]);
+int la_chol6(double (*A)[6]);
 /* Solves L L^T x = b with the factor from la_chol6. */
 void la_chol6_solve(const double L[6][6], const double b[6], double x[6]);
 
