@@ -1,1 +1,10 @@
-# reports: see the issues that build this module.
+# hug_reports: run directory -> JUnit XML + one self-contained HTML file.
+# JSON (run.json, verdicts.json) is read with Debian's libjansson-dev.
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+add_library(hug_reports STATIC
+  src/load.c
+  src/xml.c
+  src/junit.c
+  src/html.c)
+target_include_directories(hug_reports PUBLIC include PRIVATE src)
+target_link_libraries(hug_reports PRIVATE PkgConfig::JANSSON hug_warnings m)

@@ -1,0 +1,5 @@
+# hug_reports: loading run directories (fixtures in data/), JUnit XML checked
+# against junit.xsd with xmllint, self-contained HTML.
+hug_test(test_reports)
+target_link_libraries(test_reports PRIVATE hug_reports)
+set_tests_properties(test_reports PROPERTIES LABELS "unit;reports")
