@@ -6,7 +6,8 @@ add_library(hug_bench STATIC
   src/calibrate.c
   src/ring.c
   src/rt.c
-  src/writer.c)
+  src/writer.c
+  src/scenario.c)
 target_include_directories(hug_bench PUBLIC include PRIVATE src)
 target_link_libraries(hug_bench PUBLIC hug_plant hug_can_io PkgConfig::CYAML Threads::Threads PRIVATE hug_warnings)
 

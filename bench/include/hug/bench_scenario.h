@@ -1,0 +1,181 @@
+/*
+ * hug/bench_scenario.h - scenario files (fixtures/scenarios/README.md).
+ *
+ * scn_load() reads one scenario file (YAML, schema-checked with libcyaml),
+ * converts its quantities to SI and checks that every part of it can be
+ * run and every check can be evaluated.  It does not run anything: the
+ * runner that executes a scenario_t comes later.
+ *
+ * Errors are negative SCN_E* codes; the message in err is one line,
+ * "FILE:LINE:COL: field 'checks[2].signal': unknown signal 'depht_m' (did you
+ * mean 'depth_m'?)".  On error *out is left unchanged.
+ */
+#ifndef HUG_BENCH_SCENARIO_H
+#define HUG_BENCH_SCENARIO_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+  SCN_OK = 0,
+  SCN_EINVAL = -1,   /* NULL argument */
+  SCN_EIO = -2,      /* the scenario or its vehicle file cannot be read */
+  SCN_EPARSE = -3,   /* not valid YAML */
+  SCN_ESCHEMA = -4,  /* unknown key, missing field, wrong type, bad name */
+  SCN_ERANGE = -5,   /* a value out of its range, a limit exceeded, band lo > hi */
+  SCN_EUNIT = -6,    /* a unit not accepted for the field */
+  SCN_ESIGNAL = -7,  /* a signal, event or fault that does not exist */
+  SCN_ECHECK = -8,   /* a check that can never be evaluated or lacks a part */
+  SCN_ENOMEM = -9,   /* out of memory */
+  SCN_EVEHICLE = -10 /* the vehicle file exists but does not load */
+};
+
+#define SCN_MAX_EVENTS 64
+#define SCN_MAX_CHECKS 64
+#define SCN_MAX_CURRENT 16
+#define SCN_MAX_REQS 16
+#define SCN_MAX_PARAMS 8
+#define SCN_ID_MAX 64     /* identifiers, incl. NUL */
+#define SCN_TEXT_MAX 160  /* titles, descriptions, commands */
+#define SCN_PATH_MAX 512  /* the resolved vehicle path */
+#define SCN_MAX_DURATION (7.0 * 86400.0)
+
+typedef enum { SCN_EXPECT_PASS = 0, SCN_EXPECT_FAIL } scn_expect_t;
+typedef enum { SCN_CLOCK_LOCKSTEP = 0, SCN_CLOCK_REALTIME } scn_clock_t;
+typedef enum { SCN_CTRL_REFERENCE = 0, SCN_CTRL_EXTERNAL, SCN_CTRL_NONE } scn_ctrl_kind_t;
+typedef enum { SCN_MISSION_GLIDE = 0, SCN_MISSION_THRUSTER, SCN_MISSION_HYBRID } scn_mission_t;
+typedef enum { SCN_ACT_FAULT_ON = 0, SCN_ACT_FAULT_OFF, SCN_ACT_MISSION, SCN_ACT_SET } scn_action_t;
+typedef enum {
+  SCN_CHECK_ALWAYS = 0,
+  SCN_CHECK_EVENTUALLY,
+  SCN_CHECK_AT_END,
+  SCN_CHECK_MAX,
+  SCN_CHECK_MIN,
+  SCN_CHECK_TIME_BETWEEN
+} scn_check_kind_t;
+typedef enum { SCN_OP_GT = 0, SCN_OP_GE, SCN_OP_LT, SCN_OP_LE } scn_op_t;
+
+/* Where a signal comes from (what can produce it). */
+typedef enum {
+  SCN_SRC_TRUTH = 0, /* the plant */
+  SCN_SRC_SENSOR,    /* sensors as sent */
+  SCN_SRC_COMMAND,   /* commands as received: needs a controller */
+  SCN_SRC_CONTROLLER,/* the controller's reported state: needs a controller */
+  SCN_SRC_BENCH      /* bench flags (leak, watchdog) */
+} scn_source_t;
+
+/* One telemetry column (the header of telemetry.csv, bench/src/writer.c). */
+typedef struct {
+  const char *name;
+  const char *unit; /* "" for flags and enumerations */
+  scn_source_t source;
+} scn_signal_t;
+
+/* "SIGNAL OP VALUE", values in the column's unit. */
+typedef struct {
+  int signal; /* index into scn_signals() */
+  scn_op_t op;
+  double value;
+} scn_cond_t;
+
+/* A point in time for time_between: a bench event by name, or the first
+ * moment a condition holds. */
+typedef struct {
+  int is_cond;
+  char event[SCN_ID_MAX]; /* when !is_cond: e.g. "leak", "surfaced" */
+  scn_cond_t cond;        /* when is_cond */
+} scn_ref_t;
+
+typedef struct {
+  char key[SCN_ID_MAX];
+  double value;
+} scn_param_t;
+
+typedef struct {
+  int has_at; /* 1: at `at`; 0: when `when` first holds */
+  double at;  /* s */
+  scn_cond_t when;
+  scn_action_t action;
+  int fault;                     /* index into scn_faults(), or -1 */
+  char command[SCN_TEXT_MAX];    /* mission: extra hugctl-style arguments */
+  unsigned n_params;
+  scn_param_t params[SCN_MAX_PARAMS];
+} scn_event_t;
+
+typedef struct {
+  char id[SCN_ID_MAX];
+  char description[SCN_TEXT_MAX];
+  scn_check_kind_t kind;
+  int signal;        /* index into scn_signals(); -1 for time_between */
+  double lo, hi;     /* band, in the column's unit (not time_between) */
+  double within;     /* eventually: deadline from the window start, s */
+  double t0, t1;     /* window, s (default: 0 .. duration) */
+  scn_ref_t from, to;/* time_between */
+  double limit;      /* time_between: the longest accepted time, s */
+} scn_check_t;
+
+/* A check's result, filled by the runner. */
+typedef struct {
+  int pass;
+  double expected_lo, expected_hi; /* the band, or [0, limit] */
+  double actual;                   /* value (or time) that decided */
+  double when;                     /* s since the start; < 0 if never */
+} scn_verdict_t;
+
+typedef struct {
+  double depth, north, east; /* m, m/s, m/s */
+} scn_current_t;
+
+typedef struct {
+  char id[SCN_ID_MAX];
+  char title[SCN_TEXT_MAX];
+  unsigned n_requirements;
+  char requirements[SCN_MAX_REQS][SCN_ID_MAX];
+  scn_expect_t expect;
+  char vehicle[SCN_PATH_MAX]; /* resolved against the scenario's folder */
+  double density;             /* kg/m^3 */
+  int has_seabed;
+  double seabed;              /* m */
+  unsigned n_current;
+  scn_current_t current[SCN_MAX_CURRENT]; /* increasing depth */
+  double initial_depth;   /* m */
+  double initial_ballast; /* m^3 */
+  int has_shifter;
+  double initial_shifter; /* m */
+  scn_clock_t clock;
+  double duration; /* s */
+  int has_seed;
+  long long seed;
+  scn_ctrl_kind_t controller;
+  scn_mission_t mission;              /* reference */
+  char args[SCN_TEXT_MAX];            /* reference: extra hugctl arguments */
+  char interface[SCN_ID_MAX];         /* external: CAN interface */
+  unsigned n_events;
+  scn_event_t events[SCN_MAX_EVENTS]; /* in file order */
+  unsigned n_checks;
+  scn_check_t checks[SCN_MAX_CHECKS];
+} scn_scenario_t;
+
+/* Loads path into *out.  Returns SCN_OK or an SCN_E* code with a one-line
+ * message in err (may be NULL).  Allocates while loading, frees before it
+ * returns; blocks on file reads (the scenario and its vehicle file, which
+ * it loads to check the initial state against).  *out unchanged on error. */
+int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen);
+
+/* Static text for an SCN_E* code. */
+const char *scn_strerror(int code);
+
+/* The telemetry signals and the fault names; static tables. */
+const scn_signal_t *scn_signals(size_t *count);
+const char *const *scn_faults(size_t *count);
+/* Index of a signal by name, or -1. */
+int scn_signal_find(const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

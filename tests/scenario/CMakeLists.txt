@@ -1,0 +1,1 @@
+hug_test(test_scenario)

@@ -1,0 +1,331 @@
+/* Scenario files: the example loads; each kind of bad input fails with its
+ * code, the exact line and the field name, and leaves the output alone. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "hug/bench_scenario.h"
+
+#define EXAMPLE HUG_SOURCE_DIR "/fixtures/scenarios/nominal-glide-35.yaml"
+#define WRITER HUG_SOURCE_DIR "/bench/src/writer.c"
+#define DEGR (3.14159265358979323846 / 180.0)
+
+static char g_dir[256];
+static scn_scenario_t g_sc;
+
+static int setup(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof g_dir, "/tmp/hug-scn-XXXXXX");
+  return mkdtemp(g_dir) == NULL ? -1 : 0;
+}
+
+static int teardown(void **state) {
+  char cmd[300];
+  (void)state;
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+static void test_example(void **state) {
+  char err[512];
+  int rc;
+  const scn_scenario_t *s = &g_sc;
+  (void)state;
+  memset(&g_sc, 0, sizeof g_sc);
+  rc = scn_load(EXAMPLE, &g_sc, err, sizeof err);
+  if (rc != SCN_OK) fprintf(stderr, "%s\n", err);
+  assert_int_equal(rc, SCN_OK);
+  assert_string_equal(s->id, "nominal-glide-35");
+  assert_int_equal(s->n_requirements, 3);
+  assert_string_equal(s->requirements[2], "HUG-REQ-042");
+  assert_int_equal(s->expect, SCN_EXPECT_PASS);
+  assert_non_null(strstr(s->vehicle, "fixtures/scenarios/../vehicles/hug200.yaml"));
+  assert_true(fabs(s->density - 1025.0) < 1e-9);
+  assert_true(s->has_seabed && fabs(s->seabed - 1000.0) < 1e-9);
+  assert_int_equal(s->n_current, 2);
+  assert_true(fabs(s->current[0].north - 0.2 * 1852.0 / 3600.0) < 1e-12);
+  assert_true(fabs(s->current[1].depth - 100.0) < 1e-12);
+  assert_true(fabs(s->initial_depth - 0.5) < 1e-12);
+  assert_true(fabs(s->initial_ballast) < 1e-12);
+  assert_false(s->has_shifter);
+  assert_int_equal(s->clock, SCN_CLOCK_LOCKSTEP);
+  assert_true(fabs(s->duration - 2400.0) < 1e-9);
+  assert_true(s->has_seed && s->seed == 42);
+  assert_int_equal(s->controller, SCN_CTRL_REFERENCE);
+  assert_int_equal(s->mission, SCN_MISSION_GLIDE);
+  assert_string_equal(s->args, "--depth 200 --angle 35 --cycles 1");
+  assert_int_equal(s->n_events, 2);
+  assert_false(s->events[0].has_at);
+  assert_int_equal(s->events[0].when.signal, scn_signal_find("depth_m"));
+  assert_int_equal(s->events[0].when.op, SCN_OP_GT);
+  assert_true(s->events[0].when.value == 150.0);
+  assert_int_equal(s->events[0].action, SCN_ACT_SET);
+  assert_int_equal(s->events[0].n_params, 1);
+  assert_string_equal(s->events[0].params[0].key, "current_scale");
+  assert_true(s->events[0].params[0].value == 1.5);
+  assert_true(s->events[1].has_at && s->events[1].at == 1500.0);
+  assert_int_equal(s->events[1].action, SCN_ACT_FAULT_ON);
+  assert_string_equal(scn_faults(NULL)[s->events[1].fault], "leak");
+  assert_int_equal(s->n_checks, 5);
+  assert_int_equal(s->checks[0].kind, SCN_CHECK_MAX);
+  assert_true(s->checks[0].lo == 0.0 && s->checks[0].hi == 205.0);
+  assert_true(s->checks[0].t0 == 0.0 && s->checks[0].t1 == 2400.0);
+  assert_true(s->checks[1].t0 == 200.0 && s->checks[1].t1 == 500.0);
+  assert_int_equal(s->checks[1].signal, scn_signal_find("path_angle_deg"));
+  assert_true(fabs(s->checks[2].within - 900.0) < 1e-9);
+  assert_int_equal(s->checks[3].kind, SCN_CHECK_TIME_BETWEEN);
+  assert_false(s->checks[3].from.is_cond);
+  assert_string_equal(s->checks[3].from.event, "leak");
+  assert_true(s->checks[3].to.is_cond);
+  assert_int_equal(s->checks[3].to.cond.signal, scn_signal_find("cmd_ballast_cc"));
+  assert_true(s->checks[3].to.cond.value == 449.0);
+  assert_true(s->checks[3].limit == 5.0);
+  assert_true(s->checks[4].t1 == 2400.0);
+  (void)DEGR;
+}
+
+/* The signal table equals the header written by writer.c. */
+static void test_signals_match_writer(void **state) {
+  FILE *f = fopen(WRITER, "r");
+  char line[512], header[4096] = "", *p, *tok;
+  int in = 0;
+  size_t n, i = 0;
+  const scn_signal_t *sig = scn_signals(&n);
+  (void)state;
+  assert_non_null(f);
+  while (fgets(line, sizeof line, f) != NULL) {
+    if (strstr(line, "TELEMETRY_HEADER[] =") != NULL) {
+      in = 1;
+      continue;
+    }
+    if (!in) continue;
+    for (p = strchr(line, '"'); p != NULL;) {
+      char *q = strchr(p + 1, '"');
+      if (q == NULL) break;
+      strncat(header, p + 1, (size_t)(q - p - 1));
+      p = strchr(q + 1, '"');
+    }
+    if (strchr(line, ';') != NULL) break;
+  }
+  fclose(f);
+  p = strstr(header, "\\n");
+  assert_non_null(p);
+  *p = '\0';
+  for (tok = strtok(header, ","); tok != NULL; tok = strtok(NULL, ","), i++) {
+    assert_true(i < n);
+    assert_string_equal(sig[i].name, tok);
+  }
+  assert_int_equal(i, n);
+}
+
+/* Writes the example with one line replaced (or inserted) into the temp
+ * dir; the vehicle path is made absolute. */
+static const char *variant(const char *name, const char *find, const char *repl) {
+  static char path[512];
+  FILE *in = fopen(EXAMPLE, "r"), *out;
+  char line[512];
+  int done = 0;
+  snprintf(path, sizeof path, "%s/%s.yaml", g_dir, name);
+  out = fopen(path, "w");
+  assert_non_null(in);
+  assert_non_null(out);
+  while (fgets(line, sizeof line, in) != NULL) {
+    if (strncmp(line, "vehicle:", 8) == 0) {
+      fprintf(out, "vehicle: %s/fixtures/vehicles/hug200.yaml\n", HUG_SOURCE_DIR);
+      continue;
+    }
+    if (!done && find != NULL && strstr(line, find) != NULL) {
+      fputs(repl, out);
+      done = 1;
+      continue;
+    }
+    fputs(line, out);
+  }
+  fclose(in);
+  fclose(out);
+  assert_true(find == NULL || done);
+  return path;
+}
+
+static int line_of(const char *file, const char *needle) {
+  FILE *f = fopen(file, "r");
+  char line[512];
+  int n = 0;
+  assert_non_null(f);
+  while (fgets(line, sizeof line, f) != NULL) {
+    n++;
+    if (strstr(line, needle) != NULL) {
+      fclose(f);
+      return n;
+    }
+  }
+  fclose(f);
+  fail_msg("'%s' not in %s", needle, file);
+  return 0;
+}
+
+/* Loads file, expects code, "FILE:LINE:" and field 'field' in the message,
+ * and an untouched output. */
+static void expect_bad(const char *file, int code, int line, const char *field, const char *also) {
+  scn_scenario_t s;
+  char err[512], want[600];
+  memset(&s, 0xA5, sizeof s);
+  int rc = scn_load(file, &s, err, sizeof err);
+  printf("  %s\n", err);
+  assert_int_equal(rc, code);
+  snprintf(want, sizeof want, "%s:%d:", file, line);
+  if (strncmp(err, want, strlen(want)) != 0) fail_msg("want '%s...', got '%s'", want, err);
+  if (field != NULL) {
+    snprintf(want, sizeof want, "field '%s'", field);
+    if (strstr(err, want) == NULL) fail_msg("want %s in '%s'", want, err);
+  }
+  if (also != NULL && strstr(err, also) == NULL) fail_msg("want '%s' in '%s'", also, err);
+  for (size_t i = 0; i < sizeof s; i++)
+    if (((unsigned char *)&s)[i] != 0xA5) fail_msg("output changed at byte %zu", i);
+}
+
+static void test_good_variant(void **state) {
+  char err[512];
+  (void)state;
+  assert_int_equal(scn_load(variant("ok", NULL, NULL), &g_sc, err, sizeof err), SCN_OK);
+}
+
+static void test_malformed(void **state) {
+  const char *f = variant("malformed", "  kind: reference", "  kind: [reference\n");
+  (void)state;
+  scn_scenario_t s;
+  char err[512];
+  memset(&s, 0xA5, sizeof s);
+  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_EPARSE);
+  printf("  %s\n", err);
+  assert_non_null(strstr(err, f));
+  assert_non_null(strstr(err, "YAML syntax error"));
+}
+
+static void test_unknown_key(void **state) {
+  const char *f = variant("key", "    unit: m\n", "    unit: m\n    colour: red\n");
+  (void)state;
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "colour"), "checks[0].colour", "unknown key");
+  f = variant("key2", "clock: lockstep", "clokc: lockstep\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "clokc"), "clokc", "unknown key");
+}
+
+static void test_unknown_signal(void **state) {
+  const char *f = variant("signal", "signal: path_angle_deg", "    signal: depht_m\n");
+  (void)state;
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "depht_m"), "checks[1].signal",
+             "unknown signal 'depht_m' (did you mean 'depth_m'?)");
+  f = variant("cond", "cmd_ballast_cc > 449", "    to_event: \"cmd_balast > 449\"\n");
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "cmd_balast"), "checks[3].to_event", NULL);
+  f = variant("event", "from_event: leak", "    from_event: leek\n");
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "leek"), "checks[3].from_event", "did you mean 'leak'");
+}
+
+static void test_bad_unit(void **state) {
+  const char *f = variant("unit", "duration:", "duration: {value: 40, unit: furlong}\n");
+  (void)state;
+  expect_bad(f, SCN_EUNIT, line_of(f, "furlong"), "duration.unit", "unit 'furlong'");
+  f = variant("unit2", "unit: deg", "    unit: rad\n");
+  expect_bad(f, SCN_EUNIT, line_of(f, "unit: rad"), "checks[1].unit", "'deg'");
+}
+
+static void test_band(void **state) {
+  const char *f = variant("band", "band: [0, 205]", "    band: [205, 0]\n");
+  (void)state;
+  expect_bad(f, SCN_ERANGE, line_of(f, "[205, 0]"), "checks[0].band", "lo is above hi");
+}
+
+static void test_window(void **state) {
+  const char *f = variant("window", "window: [200, 500]", "    window: [200, 5000]\n");
+  (void)state;
+  expect_bad(f, SCN_ECHECK, line_of(f, "[200, 5000]"), "checks[1].window", "never");
+}
+
+static void test_eventually_within(void **state) {
+  const char *f = variant("within", "within:", "");
+  (void)state;
+  expect_bad(f, SCN_ECHECK, line_of(f, "id: reaches-depth"), "checks[2]", "within");
+}
+
+static void test_unknown_fault(void **state) {
+  const char *f = variant("fault", "fault: leak}",
+                          "  - {at: {value: 1500, unit: s}, action: fault_on, fault: lek}\n");
+  (void)state;
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "fault: lek"), "timeline[1].fault", "unknown fault 'lek'");
+}
+
+static void test_missing_vehicle(void **state) {
+  char path[512];
+  FILE *in = fopen(EXAMPLE, "r"), *out;
+  char line[512];
+  (void)state;
+  snprintf(path, sizeof path, "%s/novehicle.yaml", g_dir);
+  out = fopen(path, "w");
+  assert_non_null(in);
+  assert_non_null(out);
+  while (fgets(line, sizeof line, in) != NULL)
+    fputs(strncmp(line, "vehicle:", 8) == 0 ? "vehicle: nowhere.yaml\n" : line, out);
+  fclose(in);
+  fclose(out);
+  expect_bad(path, SCN_EIO, line_of(path, "nowhere.yaml"), "vehicle", "nowhere.yaml");
+}
+
+static void test_more(void **state) {
+  const char *f;
+  (void)state;
+  f = variant("density", "density:", "  density: {value: 1.025, unit: kg/m^3}\n");
+  expect_bad(f, SCN_ERANGE, line_of(f, "1.025"), "environment.density.value", NULL);
+  f = variant("seabed", "seabed:", "  seabed: {value: 0.2, unit: m}\n");
+  expect_bad(f, SCN_ERANGE, line_of(f, "0.2, unit: m}"), "environment.seabed.value", NULL);
+  f = variant("at", "fault: leak}", "  - {at: {value: 2, unit: h}, action: fault_on, fault: leak}\n");
+  expect_bad(f, SCN_ERANGE, line_of(f, "unit: h}"), "timeline[1].at.value", NULL);
+  f = variant("nocontroller", "kind: reference", "  kind: none\n");
+  /* mission/args present with kind none */
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "mission: glide"), "controller.mission", NULL);
+  f = variant("noctl", "mission: glide", "");
+  {
+    /* no controller: a command signal can never be produced */
+    FILE *o;
+    char g[600];
+    snprintf(g, sizeof g, "%s/noctl2.yaml", g_dir);
+    o = fopen(g, "w");
+    assert_non_null(o);
+    fprintf(o, "format: 1\nid: open-loop\ntitle: t\nexpect: pass\n"
+               "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
+               "environment: {density: {value: 1025, unit: kg/m^3}}\n"
+               "initial: {depth: {value: 0, unit: m}, ballast: {value: 100, unit: cc}}\n"
+               "clock: lockstep\nduration: {value: 60, unit: s}\ncontroller: {kind: none}\n"
+               "checks:\n  - {id: c, kind: at_end, signal: cmd_rpm, band: [0, 1]}\n",
+            HUG_SOURCE_DIR);
+    fclose(o);
+    expect_bad(g, SCN_ECHECK, 12, "checks[0].signal", "can never be evaluated");
+  }
+  (void)f;
+  f = variant("tb", "limit:", "");
+  expect_bad(f, SCN_ECHECK, line_of(f, "id: leak-to-surfacing"), "checks[3]", "limit");
+  f = variant("missing", "title:", "");
+  expect_bad(f, SCN_ESCHEMA, 1, "title", "missing");
+  f = variant("enum", "expect: pass", "expect: maybe\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "maybe"), "expect", "maybe");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_example),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
+      cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
+      cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),
+      cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
+      cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
+      cmocka_unit_test(test_more),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
