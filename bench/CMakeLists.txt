@@ -7,7 +7,8 @@ add_library(hug_bench STATIC
   src/ring.c
   src/rt.c
   src/writer.c
-  src/scenario.c)
+  src/scenario.c
+  src/faults.c)
 target_include_directories(hug_bench PUBLIC include PRIVATE src)
 target_link_libraries(hug_bench PUBLIC hug_plant hug_can_io PkgConfig::CYAML Threads::Threads PRIVATE hug_warnings)
 

@@ -270,8 +270,107 @@ static void test_latency_histogram(void **state) {
   assert_int_equal(bench_latency_quantile(&h, 0.5), 25000000);
 }
 
+/* Faults: signal, frame, actuator, device; fault_on/off events. */
+static void test_faults(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  memset(&bus, 0, sizeof bus);
+  static bench_rt_t rt;
+  bench_rt_config_t c = config(3);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  static bench_event_t ev_store[64];
+  bench_ring_t events;
+  bench_ring_init(&events, ev_store, 64, sizeof ev_store[0]);
+  rt.events = &events;
+  const char *specs[] = {"offset:DEPTH.DEPTH:5@0.5-end", "dropout:IMU_RATES@0-end",
+                         "bad_crc:DVL_ALTITUDE@0-end", "duplicate:LEAK@0-end",
+                         "be_jammed@0-end", "stuck:IMU_ATTITUDE.HEADING@0.2-0.6"};
+  char err[256];
+  for (int i = 0; i < 6; i++) {
+    bench_fault_t f;
+    if (bench_fault_parse(specs[i], 1.0, &f, err, sizeof err) != 0) fail_msg("%s", err);
+    assert_true(bench_rt_add_fault(&rt, &f) >= 0);
+  }
+  /* the controller commands -300 cc: the jammed engine does not move */
+  canio_tx_t tx;
+  canio_tx_init(&tx);
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BE_CMD_TARGET_VOLUME] = -300;
+  inject(&bus, &tx, CANIO_MSG_BE_CMD, v);
+  for (int i = 0; i < 1000; i++) bench_rt_step(&rt);
+  assert_true(fabs(rt.state.ballast) < 1e-12);
+  int count[CANIO_MSG_COUNT] = {0};
+  canio_rx_t rx;
+  canio_rx_init(&rx, CANIO_NODE_BENCH);
+  double o[CANIO_MAX_SIGNALS], depth_sent = NAN;
+  int headings = 0;
+  double heading_stuck = NAN;
+  for (int i = 0; i < bus.n_sent; i++) {
+    int msg = canio_find(bus.sent[i].id);
+    count[msg]++;
+    int r = canio_rx_check(&rx, &bus.sent[i], o);
+    if (r == CANIO_MSG_DEPTH) depth_sent = o[CANIO_SIG_DEPTH_DEPTH];
+    if (r == CANIO_MSG_DVL_ALTITUDE) fail_msg("a DVL_ALTITUDE frame passed its CRC");
+    if (r == CANIO_MSG_IMU_ATTITUDE) {
+      double t = (double)(i) / bus.n_sent; /* position in the second */
+      (void)t;
+      if (isnan(heading_stuck)) heading_stuck = o[CANIO_SIG_IMU_ATTITUDE_HEADING];
+      headings++;
+    }
+  }
+  assert_int_equal(count[CANIO_MSG_IMU_RATES], 0);
+  assert_true(count[CANIO_MSG_DVL_ALTITUDE] >= 4);
+  assert_int_equal(rx.stats.bad_crc, (uint32_t)count[CANIO_MSG_DVL_ALTITUDE]);
+  assert_int_equal(count[CANIO_MSG_LEAK], 4); /* 2 per second, twice each */
+  assert_true(rx.stats.counter_stuck >= 2);   /* the duplicates */
+  assert_true(fabs(depth_sent - (rt.out.depth + 5.0)) < 0.1);
+  /* BE_STATUS reports the jam */
+  for (int i = bus.n_sent - 1; i >= 0; i--)
+    if (bus.sent[i].id == CANIO_ID_BE_STATUS) {
+      canio_unpack(&bus.sent[i], o);
+      assert_int_equal((int)o[CANIO_SIG_BE_STATUS_FAULT], 1);
+      break;
+    }
+  /* events: six fault_on, one fault_off (the stuck heading ended at 0.6 s) */
+  bench_event_t e;
+  int on = 0, off = 0;
+  while (bench_ring_pop(&events, &e)) {
+    on += e.kind == BENCH_EV_FAULT_ON;
+    off += e.kind == BENCH_EV_FAULT_OFF;
+  }
+  assert_int_equal(on, 6);
+  assert_int_equal(off, 1);
+  /* silence: nothing at all goes out */
+  bench_fault_t s = {.kind = BENCH_FAULT_SILENCE, .start = 1.0, .end = 2.0};
+  assert_true(bench_rt_add_fault(&rt, &s) >= 0);
+  bus.n_sent = 0;
+  for (int i = 0; i < 500; i++) bench_rt_step(&rt);
+  assert_int_equal(bus.n_sent, 0);
+}
+
+static void test_fault_parse(void **state) {
+  (void)state;
+  bench_fault_t f;
+  char err[256];
+  assert_int_equal(bench_fault_parse("drop:IMU_ATTITUDE:20@10-20", 100, &f, err, sizeof err), 0);
+  assert_int_equal(f.kind, BENCH_FAULT_DROP);
+  assert_int_equal(f.msg, CANIO_MSG_IMU_ATTITUDE);
+  assert_true(f.value == 20 && f.start == 10 && f.end == 20);
+  assert_int_equal(bench_fault_parse("thruster_failed@5-end", 100, &f, err, sizeof err), 0);
+  assert_true(f.end > 100);
+  const char *bad[] = {"fly@1-2", "offset:DEPTH.DEPHT:1@1-2", "offset:BE_CMD.TARGET_VOLUME:1@1-2",
+                       "drop:IMU_ATTITUDE:200@1-2", "drop:IMU_ATTITUDE@1-2", "leak@5-2",
+                       "leak", "offset:DEPTH.DEPTH:x@1-2", "leak:3@1-2"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    err[0] = '\0';
+    if (bench_fault_parse(bad[i], 100, &f, err, sizeof err) == 0) fail_msg("accepted '%s'", bad[i]);
+    assert_non_null(strstr(err, "fault '"));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_faults), cmocka_unit_test(test_fault_parse),
       cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
       cmocka_unit_test(test_latency_histogram),

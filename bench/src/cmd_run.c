@@ -32,6 +32,8 @@ typedef struct {
   double step, duration, depth, ballast_cc, hb_timeout, grace, tel_rate, density, seabed;
   uint64_t seed;
   double leak_at, ctl_stop_at;
+  const char *fault_specs[BENCH_MAX_FAULTS];
+  int n_faults;
   bench_safe_action_t safe;
   int priority, cpu, until_done, quiet;
 } run_opts_t;
@@ -76,6 +78,12 @@ static void run_help(void) {
       "                       the same string; '--if IF --clock MODE' are appended), and stop\n"
       "                       it at the end\n"
       "  --leak-at S          raise the leak alarm at simulated time S\n"
+      "  --fault SPEC         inject a fault, KIND[:MSG[.SIG]][:VALUE]@START-END (repeatable;\n"
+      "                       e.g. offset:DEPTH.DEPTH:5@100-200, drop:IMU_ATTITUDE:20@0-end,\n"
+      "                       be_jammed@300-400); kinds: stuck offset drift scale noise\n"
+      "                       out_of_range nan dropout drop delay duplicate wrong_length\n"
+      "                       bad_crc counter_freeze counter_jump be_jammed shifter_stuck\n"
+      "                       rudder_stuck thruster_failed leak silence\n"
       "  --controller-stop-at S  stop (SIGSTOP) the --controller process at simulated time\n"
       "                       S: a silent node, for the heartbeat watchdog\n"
       "  --quiet              no summary on standard output\n"
@@ -256,7 +264,7 @@ static int parse(int argc, char **argv, run_opts_t *o) {
       {"telemetry-rate", required_argument, 0, 't'}, {"priority", required_argument, 0, 'P'},
       {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'},
       {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
-      {"leak-at", required_argument, 0, 'L'},   {"controller-stop-at", required_argument, 0, 'K'},
+      {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
       {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
@@ -310,6 +318,13 @@ static int parse(int argc, char **argv, run_opts_t *o) {
     case 'x': o->controller = optarg; break;
     case 'u': o->until_done = 1; break;
     case 'L': bad = cli_parse_double("--leak-at", optarg, &o->leak_at); break;
+    case 'F':
+      if (o->n_faults == BENCH_MAX_FAULTS) {
+        fprintf(stderr, "hugbench run: at most %d --fault\n", BENCH_MAX_FAULTS);
+        return CLI_EXIT_USAGE;
+      }
+      o->fault_specs[o->n_faults++] = optarg;
+      break;
     case 'K': bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at); break;
     case 'q': o->quiet = 1; break;
     case 'h': run_help(); return -1;
@@ -390,9 +405,16 @@ int cmd_run(int argc, char **argv) {
   int rc = parse(argc, argv, &o);
   if (rc) return rc < 0 ? CLI_EXIT_OK : rc;
 
+  char err[768];
+  /* faults are checked before anything starts */
+  static bench_fault_t faults[BENCH_MAX_FAULTS];
+  for (int i = 0; i < o.n_faults; i++)
+    if (bench_fault_parse(o.fault_specs[i], o.duration, &faults[i], err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench run: --fault: %s\n", err);
+      return CLI_EXIT_USAGE;
+    }
   static cli_vehicle_t v;
   static plant_sensor_params_t sp;
-  char err[768];
   rc = bench_vehicle_load_ex(o.vehicle, &v.params, &sp, &v.info, err, sizeof err);
   if (rc != BENCH_VEHICLE_OK) {
     fprintf(stderr, "hugbench: %s\n", err);
@@ -445,6 +467,7 @@ int cmd_run(int argc, char **argv) {
   rt.frames = &frames;
   rt.events = &events;
   rt.leak_at = o.leak_at;
+  for (int i = 0; i < o.n_faults; i++) bench_rt_add_fault(&rt, &faults[i]);
 
   static bench_writer_t w;
   if (bench_writer_start(&w, o.out, o.ifname, &snaps, &frames, &events, err, sizeof err) != 0) {

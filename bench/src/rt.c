@@ -61,15 +61,112 @@ static void trace_frame(bench_rt_t *rt, const canio_frame_t *f) {
   if (rt->frames && bench_ring_push(rt->frames, f) != 0) rt->counters.frames_dropped++;
 }
 
-/* Encodes a message and queues it to go on the bus `latency` from now. */
-static void queue_msg(bench_rt_t *rt, int msg, const double *v, double latency) {
+int bench_rt_add_fault(bench_rt_t *rt, const bench_fault_t *f) {
+  if (rt->n_faults == BENCH_MAX_FAULTS || !bench_fault_name(f->kind) || !(f->end > f->start))
+    return -1;
+  rt->faults[rt->n_faults] = *f;
+  rt->faults[rt->n_faults].active = 0;
+  rt->faults[rt->n_faults].applied = 0;
+  return rt->n_faults++;
+}
+
+static int fault_active(const bench_rt_t *rt, int kind) {
+  for (int i = 0; i < rt->n_faults; i++)
+    if (rt->faults[i].active && rt->faults[i].kind == kind) return 1;
+  return 0;
+}
+
+/* Signal faults on the values of a message about to be encoded. */
+static void apply_signal_faults(bench_rt_t *rt, int msg, double *v) {
+  for (int i = 0; i < rt->n_faults; i++) {
+    bench_fault_t *f = &rt->faults[i];
+    if (!f->active || f->msg != msg || f->sig < 0) continue;
+    double *x = &v[f->sig];
+    switch (f->kind) {
+    case BENCH_FAULT_STUCK:
+      if (!f->applied) f->held = *x;
+      *x = f->held;
+      break;
+    case BENCH_FAULT_OFFSET: *x += f->value; break;
+    case BENCH_FAULT_DRIFT: *x += f->value * (rt->state.t - f->start); break;
+    case BENCH_FAULT_SCALE: *x *= f->value; break;
+    case BENCH_FAULT_NOISE: *x += f->value * plant_rng_gauss(&rt->fault_rng); break;
+    case BENCH_FAULT_NAN: *x = NAN; break;
+    default: break;
+    }
+    f->applied = 1;
+  }
+}
+
+static void queue_frame(bench_rt_t *rt, const canio_frame_t *fr, double due) {
   if (rt->n_pending == BENCH_TX_QUEUE) {
     rt->counters.tx_queue_full++;
     return;
   }
-  bench_pending_t *p = &rt->pending[rt->n_pending++];
-  canio_tx_encode(&rt->tx, msg, v, &p->f);
-  p->due = rt->state.t + latency;
+  rt->pending[rt->n_pending].f = *fr;
+  rt->pending[rt->n_pending].due = due;
+  rt->n_pending++;
+}
+
+/* Encodes a message and queues it to go on the bus `latency` from now,
+ * through the faults that are active. */
+static void queue_msg(bench_rt_t *rt, int msg, const double *values, double latency) {
+  if (fault_active(rt, BENCH_FAULT_SILENCE)) return;
+  double v[CANIO_MAX_SIGNALS];
+  memcpy(v, values, sizeof v);
+  apply_signal_faults(rt, msg, v);
+  canio_frame_t fr;
+  canio_tx_encode(&rt->tx, msg, v, &fr);
+  double due = rt->state.t + latency;
+  int copies = 1;
+  for (int i = 0; i < rt->n_faults; i++) {
+    bench_fault_t *f = &rt->faults[i];
+    if (!f->active || f->msg != msg) continue;
+    const canio_message_t *m = &canio_messages[msg];
+    switch (f->kind) {
+    case BENCH_FAULT_OUT_OF_RANGE:
+      canio_set_raw(fr.data, &m->signals[f->sig],
+                    m->signals[f->sig].is_signed ? (UINT64_C(1) << (m->signals[f->sig].length - 1)) - 1
+                                                 : (UINT64_C(1) << m->signals[f->sig].length) - 1);
+      fr.data[0] = canio_e2e_crc(fr.id, fr.data, fr.len);
+      break;
+    case BENCH_FAULT_DROPOUT: copies = 0; break;
+    case BENCH_FAULT_DROP:
+      if (plant_rng_uniform(&rt->fault_rng) * 100.0 < f->value) copies = 0;
+      break;
+    case BENCH_FAULT_DELAY: due += f->value; break;
+    case BENCH_FAULT_DUPLICATE: copies = 2; break;
+    case BENCH_FAULT_WRONG_LENGTH:
+      if (fr.len > 0) fr.len--;
+      break;
+    case BENCH_FAULT_BAD_CRC: fr.data[0] ^= 0x5A; break;
+    case BENCH_FAULT_COUNTER_FREEZE:
+      if (!f->applied) f->held = fr.data[1] & 0x0F;
+      fr.data[1] = (uint8_t)((fr.data[1] & 0xF0) | ((uint8_t)f->held & 0x0F));
+      fr.data[0] = canio_e2e_crc(fr.id, fr.data, fr.len);
+      f->applied = 1;
+      break;
+    case BENCH_FAULT_COUNTER_JUMP:
+      if (!f->applied) rt->tx.counter[msg] = (uint8_t)((rt->tx.counter[msg] + (int)f->value) & 0x0F);
+      f->applied = 1;
+      break;
+    default: break;
+    }
+  }
+  if (copies != 1 || fr.len != canio_messages[msg].len) rt->frames_faulted++;
+  for (int c = 0; c < copies; c++) queue_frame(rt, &fr, due);
+}
+
+/* Starts and ends faults at their times. */
+static void update_faults(bench_rt_t *rt) {
+  for (int i = 0; i < rt->n_faults; i++) {
+    bench_fault_t *f = &rt->faults[i];
+    int on = rt->state.t >= f->start - 1e-9 && rt->state.t < f->end - 1e-9;
+    if (on == f->active) continue;
+    f->active = on;
+    f->applied = 0;
+    bench_rt_event(rt, on ? BENCH_EV_FAULT_ON : BENCH_EV_FAULT_OFF, i, f->kind);
+  }
 }
 
 /* Hands the outbox to the bus, in order, stamped with one reading of the
@@ -102,6 +199,11 @@ static void send_now(bench_rt_t *rt, canio_frame_t *f) {
 }
 
 static void send_due(bench_rt_t *rt) {
+  if (fault_active(rt, BENCH_FAULT_SILENCE)) { /* a silent node sends nothing */
+    rt->frames_faulted += (uint64_t)rt->n_pending;
+    rt->n_pending = 0;
+    return;
+  }
   int k = 0;
   for (int i = 0; i < rt->n_pending; i++) {
     if (rt->pending[i].due <= rt->state.t + 1e-9) send_now(rt, &rt->pending[i].f);
@@ -182,6 +284,7 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
   rt->bus = bus;
   plant_state_init(model, &rt->state, depth, 0.0, 0.0, 0.0, ballast, shifter);
   plant_sensors_init(&rt->sensors, sp, cfg->seed);
+  plant_rng_seed(&rt->fault_rng, cfg->seed, 100);
   canio_rx_init(&rt->rx, CANIO_NODE_CONTROLLER);
   canio_tx_init(&rt->tx);
   rt->cmd.ballast_cc = rt->state.ballast * 1e6;
@@ -269,19 +372,23 @@ static void send_status(bench_rt_t *rt, const plant_state_t *prev, double dt) {
   double v[CANIO_MAX_SIGNALS] = {0};
   double rate = (s->ballast - prev->ballast) / dt;
   v[CANIO_SIG_BE_STATUS_MOVING] = fabs(rate) > 1e-9;
+  v[CANIO_SIG_BE_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_BE_JAMMED);
   v[CANIO_SIG_BE_STATUS_VOLUME] = s->ballast * 1e6;
   v[CANIO_SIG_BE_STATUS_RATE] = rate * 1e6;
   queue_msg(rt, CANIO_MSG_BE_STATUS, v, 0.0);
   double m[CANIO_MAX_SIGNALS] = {0};
   m[CANIO_SIG_MS_STATUS_MOVING] = s->shifter != prev->shifter;
+  m[CANIO_SIG_MS_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_SHIFTER_STUCK);
   m[CANIO_SIG_MS_STATUS_POSITION] = s->shifter * 1e3;
   queue_msg(rt, CANIO_MSG_MS_STATUS, m, 0.0);
   double r[CANIO_MAX_SIGNALS] = {0};
   r[CANIO_SIG_RUDDER_STATUS_ANGLE] = s->rudder * DEG;
+  r[CANIO_SIG_RUDDER_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_RUDDER_STUCK);
   queue_msg(rt, CANIO_MSG_RUDDER_STATUS, r, 0.0);
   double t[CANIO_MAX_SIGNALS] = {0};
   double n = fabs(s->rpm), pw = n > 1.0 ? rt->sp->thruster_idle + rt->sp->thruster_k * n * n * n : 0;
   t[CANIO_SIG_THRUSTER_STATUS_RPM] = s->rpm;
+  t[CANIO_SIG_THRUSTER_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_THRUSTER_FAILED);
   t[CANIO_SIG_THRUSTER_STATUS_CURRENT] = rt->snap.battery_v > 1.0 ? pw / rt->snap.battery_v : 0.0;
   queue_msg(rt, CANIO_MSG_THRUSTER_STATUS, t, 0.0);
 }
@@ -302,6 +409,7 @@ static void send_leak(bench_rt_t *rt) {
 }
 
 static void send_heartbeat(bench_rt_t *rt) {
+  if (fault_active(rt, BENCH_FAULT_SILENCE)) return;
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = rt->run_state;
   v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = rt->state.t;
@@ -357,6 +465,8 @@ int bench_rt_step(bench_rt_t *rt) {
   /* 1. commands and heartbeat from the bus */
   if (cfg->drain_in_step) bench_rt_poll_bus(rt);
 
+  update_faults(rt);
+
   /* 2. watchdog on the controller's heartbeat (simulated time) */
   double last = rt->cmd.have_hb ? rt->cmd.t_hb : 0.0;
   if (!rt->watchdog_tripped && rt->state.t - last > cfg->hb_timeout) {
@@ -384,6 +494,16 @@ int bench_rt_step(bench_rt_t *rt) {
     pc->rudder = rt->cmd.rudder_deg / DEG;
     pc->rpm = rt->cmd.rpm;
   } /* hold: the plant keeps the last commands */
+  /* actuator faults: the actuator does not follow */
+  if (fault_active(rt, BENCH_FAULT_BE_JAMMED)) pc->ballast = rt->state.ballast;
+  if (fault_active(rt, BENCH_FAULT_SHIFTER_STUCK)) pc->shifter = rt->state.shifter;
+  if (fault_active(rt, BENCH_FAULT_RUDDER_STUCK)) pc->rudder = rt->state.rudder;
+  if (fault_active(rt, BENCH_FAULT_THRUSTER_FAILED)) pc->rpm = 0.0;
+  int leak_fault = fault_active(rt, BENCH_FAULT_LEAK);
+  if (leak_fault && !rt->leak) {
+    rt->leak = 1;
+    bench_rt_event(rt, BENCH_EV_LEAK, 1, 0);
+  }
   plant_state_t prev = rt->state;
   int rc = plant_step(rt->model, &rt->state, pc, dt);
   if (rc != PLANT_OK) return rc;

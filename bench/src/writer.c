@@ -22,6 +22,8 @@ static const char *event_name(int k) {
   case BENCH_EV_SURFACED: return "surfaced";
   case BENCH_EV_CYCLE_LATE: return "cycle_late";
   case BENCH_EV_BUS_ERROR: return "bus_error";
+  case BENCH_EV_FAULT_ON: return "fault_on";
+  case BENCH_EV_FAULT_OFF: return "fault_off";
   default: return "unknown";
   }
 }

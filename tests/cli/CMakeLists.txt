@@ -38,3 +38,7 @@ hug_cli(glide_bad_vehicle 3 "negative-mass.yaml:[0-9]+:[0-9]+: field 'masses.mov
         --vehicle ${SRC}/tests/data/vehicles/negative-mass.yaml)
 hug_cli(sim_bad_vehicle 3 "unknown-key.yaml:[0-9]+:[0-9]+:" ${HB} sim --script ${SRC}/fixtures/scripts/dive35.csv
         --vehicle ${SRC}/tests/data/vehicles/unknown-key.yaml)
+hug_cli(run_help 0 "--fault SPEC" ${HB} run --help)
+hug_cli(run_bad_fault 2 "fault 'offset:DEPTH.DEPHT:1@1-2': message DEPTH has no data signal 'DEPHT'" ${HB} run --fault offset:DEPTH.DEPHT:1@1-2)
+hug_cli(run_bad_clock 2 "--clock: realtime or lockstep" ${HB} run --clock fast)
+hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)

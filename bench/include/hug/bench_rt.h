@@ -26,6 +26,7 @@
 
 #include <stdint.h>
 
+#include "hug/bench_faults.h"
 #include "hug/bench_ring.h"
 #include "hug/can_io.h"
 #include "hug/plant.h"
@@ -58,6 +59,8 @@ typedef enum {
   BENCH_EV_SURFACED,         /* antenna out of the water */
   BENCH_EV_CYCLE_LATE,       /* lockstep: command set not complete in the grace time */
   BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
+  BENCH_EV_FAULT_ON,         /* a = fault index, b = bench_fault_kind_t */
+  BENCH_EV_FAULT_OFF,
 } bench_event_kind_t;
 
 typedef struct {
@@ -167,6 +170,11 @@ typedef struct {
   bench_ring_t *snapshots, *frames, *events;
   bench_rt_counters_t counters;
   double wd_trip_time;     /* simulated time the watchdog tripped, or -1 */
+  /* faults */
+  bench_fault_t faults[BENCH_MAX_FAULTS];
+  int n_faults;
+  plant_rng_t fault_rng;
+  uint64_t frames_faulted; /* frames dropped, corrupted or duplicated by faults */
   /* summary */
   double max_depth, energy_start;
 } bench_rt_t;
@@ -194,6 +202,10 @@ int bench_rt_poll_bus(bench_rt_t *rt);
 int bench_rt_cycle_boundary(const bench_rt_t *rt);
 int bench_rt_cycle_complete(const bench_rt_t *rt);
 void bench_rt_cycle_late(bench_rt_t *rt);
+
+/* Adds a fault (before or during the run).  Returns its index, or -1 when
+ * BENCH_MAX_FAULTS are already set or the fault is malformed. */
+int bench_rt_add_fault(bench_rt_t *rt, const bench_fault_t *f);
 
 /* Records an event (into the events ring). */
 void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b);
