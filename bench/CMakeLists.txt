@@ -12,13 +12,25 @@ add_library(hug_bench STATIC
 target_include_directories(hug_bench PUBLIC include PRIVATE src)
 target_link_libraries(hug_bench PUBLIC hug_plant hug_can_io PkgConfig::CYAML Threads::Threads PRIVATE hug_warnings)
 
+# run.json / verdicts.json are written with Debian's libjansson (as the
+# report reader reads them); the git revision is recorded in run.json.
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+  OUTPUT_VARIABLE HUG_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HUG_GIT_REV)
+  set(HUG_GIT_REV unknown)
+endif()
 add_executable(hugbench
   src/main.c
+  src/record.c
+  src/cmd_report.c
   src/cmd_glide.c
   src/cmd_sim.c
   src/cmd_dbc.c
   src/cmd_run.c)
-target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_fixtures Threads::Threads hug_warnings)
+target_link_libraries(hugbench PRIVATE hug_bench hug_can_io hug_reports hug_fixtures PkgConfig::JANSSON
+  Threads::Threads hug_warnings)
+target_compile_definitions(hugbench PRIVATE HUG_GIT_REVISION="${HUG_GIT_REV}")
 
 add_executable(plant_bench src/plant_bench.c)
 target_link_libraries(plant_bench PRIVATE hug_bench hug_fixtures hug_warnings)

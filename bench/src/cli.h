@@ -45,5 +45,6 @@ int cmd_glide(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_dbc(int argc, char **argv);
 int cmd_run(int argc, char **argv);
+int cmd_report(int argc, char **argv);
 
 #endif

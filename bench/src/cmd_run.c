@@ -21,6 +21,7 @@
 #include "hug/bench_rt.h"
 #include "hug/bench_writer.h"
 #include "hug/canio_socket.h"
+#include "record.h"
 
 #define CLI_EXIT_CAN 5
 
@@ -478,6 +479,12 @@ int cmd_run(int argc, char **argv) {
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
 
+  record_info_t ri = {.dir = o.out, .clock = o.clock == CLOCK_MODE_LOCKSTEP ? "lockstep" : "realtime",
+                      .ifname = o.ifname, .scenario_id = "run", .scenario_title = "hugbench run",
+                      .seed = (unsigned long long)o.seed, .vehicle = &v.info, .step = o.step,
+                      .duration = o.duration};
+  if (record_run_json(&ri, NULL, NULL, 0) != 0)
+    fprintf(stderr, "hugbench run: warning: %s/run.json cannot be written\n", o.out);
   pid_t ctl = o.controller ? start_controller(&o) : 0;
   if (o.controller && o.clock == CLOCK_MODE_LOCKSTEP) {
     /* let the controller open its socket before the first heartbeat */
@@ -507,6 +514,11 @@ int cmd_run(int argc, char **argv) {
   bench_writer_stop(&w);
   canio_sock_close(&sock);
 
+  int ok = lc.rc == 0 && w.sum.write_errors == 0;
+  if (record_run_json(&ri, &rt, &lat, !g_stop && w.sum.write_errors == 0) != 0 ||
+      record_verdicts_none(&ri, ok) != 0)
+    fprintf(stderr, "hugbench run: warning: %s/run.json or verdicts.json cannot be written\n",
+            o.out);
   char path[1024];
   snprintf(path, sizeof path, "%s/summary.txt", o.out);
   FILE *sf = fopen(path, "w");

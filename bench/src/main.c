@@ -15,6 +15,7 @@ static void usage(FILE *f) {
           "  glide   steady-glide analysis of a vehicle: table, sweeps, calibration\n"
           "  sim     open-loop 6-DOF simulation with scripted actuator commands (CSV out)\n"
           "  run     the HIL bench in closed loop with a controller over CAN\n"
+          "  report  run directories -> JUnit XML and one self-contained HTML report\n"
           "  dbc     the CAN protocol as a DBC file; its bus load\n"
           "\n"
           "'hugbench COMMAND --help' describes each command.\n" CLI_EXIT_CODES_HELP);
@@ -67,6 +68,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "sim")) return cmd_sim(argc - 1, argv + 1);
   if (!strcmp(cmd, "dbc")) return cmd_dbc(argc - 1, argv + 1);
   if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
+  if (!strcmp(cmd, "report")) return cmd_report(argc - 1, argv + 1);
   fprintf(stderr, "hugbench: unknown command '%s'\n", cmd);
   usage(stderr);
   return CLI_EXIT_USAGE;

@@ -115,7 +115,11 @@ static int drain(bench_writer_t *w) {
   }
   bench_event_t e;
   while (w->events && bench_ring_pop(w->events, &e)) {
-    note_error(w, fprintf(w->events_csv, "%.3f,%s,%d,%d\n", e.t, event_name(e.kind), e.a, e.b));
+    const char *name = (e.kind == BENCH_EV_FAULT_ON || e.kind == BENCH_EV_FAULT_OFF)
+                           ? bench_fault_name(e.b)
+                           : "";
+    note_error(w, fprintf(w->events_csv, "%.3f,%s,%d,%d,%s\n", e.t, event_name(e.kind), e.a, e.b,
+                          name ? name : ""));
     w->sum.events++;
     n++;
   }
@@ -168,7 +172,7 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
     }
   }
   fputs(TELEMETRY_HEADER, w->telemetry);
-  fputs("t_s,event,a,b\n", w->events_csv);
+  fputs("t_s,event,a,b,name\n", w->events_csv);
   atomic_init(&w->stop, 0);
   if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
     snprintf(err, errlen, "cannot start the writer thread");

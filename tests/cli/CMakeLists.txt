@@ -42,3 +42,7 @@ hug_cli(run_help 0 "--fault SPEC" ${HB} run --help)
 hug_cli(run_bad_fault 2 "fault 'offset:DEPTH.DEPHT:1@1-2': message DEPTH has no data signal 'DEPHT'" ${HB} run --fault offset:DEPTH.DEPHT:1@1-2)
 hug_cli(run_bad_clock 2 "--clock: realtime or lockstep" ${HB} run --clock fast)
 hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)
+hug_cli(report_runs 0 "4 run\\(s\\) ->" ${HB} report --junit ${CMAKE_CURRENT_BINARY_DIR}/r.xml
+        --html ${CMAKE_CURRENT_BINARY_DIR}/r.html ${SRC}/tests/reports/data/pass ${SRC}/tests/reports/data/fail
+        ${SRC}/tests/reports/data/xfail ${SRC}/tests/reports/data/aborted)
+hug_cli(report_missing 3 "nope" ${HB} report ${CMAKE_CURRENT_BINARY_DIR}/nope)
