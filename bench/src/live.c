@@ -126,7 +126,8 @@ static void publish_status(live_t *l, const live_status_t *st) {
 static void feed_modbus(live_t *l, const bench_snapshot_t *s, const live_status_t *st) {
   static mbio_view_t v; /* one live thread per process */
   v.snap = *s;
-  v.run_active = st->run_state == 1;
+  v.run_active = st->run_state == 1 || st->run_state == 2;
+  v.paused = st->run_state == 2;
   v.check_failed = st->failed > 0;
   v.checks_failed = (int)st->failed;
   v.overruns = st->overruns;

@@ -16,7 +16,7 @@
  * simulated time and at the end. */
 typedef struct {
   double t;
-  int32_t run_state; /* 1 running, 3 ended, 4 aborted */
+  int32_t run_state; /* 1 running, 2 paused, 3 ended, 4 aborted */
   uint32_t faults;   /* bit per active fault kind */
   uint64_t cycles, cycles_late, can_tx, can_rx, can_rejected, can_tx_errors, overruns, dropped;
   uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns; /* real time only */

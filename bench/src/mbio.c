@@ -171,7 +171,7 @@ static void refresh(struct mbio *m) {
   uint16_t *ir = m->map->tab_input_registers;
   double heading = fmod(s->yaw * DEG + 360.0, 360.0);
   double val[N_IREGS] = {
-      [IR_MAP_VERSION] = 1, [IR_SIM_TIME] = s->t, [IR_DEPTH] = s->pos[2],
+      [IR_MAP_VERSION] = 2, [IR_SIM_TIME] = s->t, [IR_DEPTH] = s->pos[2],
       [IR_PITCH] = s->pitch * DEG, [IR_ROLL] = s->roll * DEG, [IR_HEADING] = heading,
       [IR_SPEED] = s->speed, [IR_PATH_ANGLE] = s->path_angle * DEG,
       [IR_BALLAST] = s->ballast * 1e6, [IR_SHIFTER] = s->shifter * 1e3,
@@ -185,8 +185,9 @@ static void refresh(struct mbio *m) {
       [IR_FAULTS_ACTIVE] = (double)v->faults, [IR_CHECKS_FAILED] = v->checks_failed};
   for (int i = 0; i < N_IREGS; i++) put_reg(ir, &k_iregs[i], val[i]);
   uint8_t *di = m->map->tab_input_bits;
-  int dv[] = {s->leak != 0, s->watchdog != 0, v->check_failed, v->run_active};
-  for (int i = 0; i < N_DISCS && i < 4; i++) di[k_discs[i].addr] = (uint8_t)dv[i];
+  int dv[] = {s->leak != 0, s->watchdog != 0, v->check_failed, v->run_active, v->paused};
+  _Static_assert(sizeof dv / sizeof dv[0] == N_DISCS, "a value per discrete input");
+  for (int i = 0; i < N_DISCS; i++) di[k_discs[i].addr] = (uint8_t)dv[i];
   for (int i = 0; i < N_COILS; i++) m->map->tab_bits[k_coils[i].addr] = (uint8_t)v->coil[i];
   m->map->tab_bits[k_coils[MBIO_COIL_RUN].addr] = (uint8_t)v->run_active;
 }
@@ -569,6 +570,11 @@ fail:
   pthread_mutex_destroy(&m->mx);
   free(m);
   return -1;
+}
+
+int mbio_address(int is_hreg, int index) {
+  if (index < 0 || index >= (is_hreg ? N_HREGS : N_COILS)) return -1;
+  return is_hreg ? k_hregs[index].addr : k_coils[index].addr;
 }
 
 void mbio_update(mbio_t *m, const mbio_view_t *v) {

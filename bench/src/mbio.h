@@ -43,7 +43,7 @@ typedef struct {
 /* What the register map shows (filled by the non-real-time side). */
 typedef struct {
   bench_snapshot_t snap;
-  int run_active, check_failed, checks_failed;
+  int run_active, paused, check_failed, checks_failed;
   uint64_t overruns, can_tx, can_rx, can_rejected, can_tx_errors;
   uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns;
   uint32_t faults;
@@ -71,6 +71,10 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_
  * err (the server goes on as it was). */
 int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int slave, char *err,
                    size_t errlen);
+/* The protocol address of a coil (is_hreg 0) or holding register by its
+ * index; -1 for an index out of range.  Static table: real-time safe. */
+int mbio_address(int is_hreg, int index);
+
 /* The latest state (non-real-time threads). */
 void mbio_update(mbio_t *m, const mbio_view_t *v);
 void mbio_stats(mbio_t *m, mbio_stats_t *out);

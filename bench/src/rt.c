@@ -72,6 +72,12 @@ const char *bench_event_name(int k) {
   case BENCH_EV_MISSION: return "mission_cmd";
   case BENCH_EV_ENV: return "env";
   case BENCH_EV_OPERATOR: return "operator";
+  case BENCH_EV_PAUSE: return "paused";
+  case BENCH_EV_RESUME: return "resumed";
+  case BENCH_EV_PSU: return "psu";
+  case BENCH_EV_PSU_ERROR: return "psu_error";
+  case BENCH_EV_BOARD_OFF: return "board_power_off";
+  case BENCH_EV_BOARD_ON: return "board_power_on";
   default: return "unknown";
   }
 }
@@ -593,6 +599,14 @@ void bench_rt_announce_check(bench_rt_t *rt, int c) {
 
 void bench_rt_send_msg(bench_rt_t *rt, int msg, const double *values, double latency) {
   queue_msg(rt, msg, values, latency);
+}
+
+void bench_rt_hold(bench_rt_t *rt) {
+  int was = rt->run_state;
+  rt->run_state = 2;
+  send_heartbeat(rt);
+  flush_outbox(rt);
+  rt->run_state = was;
 }
 
 void bench_rt_finish(bench_rt_t *rt, int state) {

@@ -273,6 +273,9 @@ typedef struct {
   int mb_nfault[MBIO_N_COILS];
   mbio_stats_t mb_stats;
   int op_stop; /* the operator stopped the run (STOP coil) */
+  int paused;  /* the operator paused the run (PAUSE coil) */
+  uint64_t paused_ns; /* wall time spent paused */
+  unsigned pauses;
   double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
 } ses_t;
 
@@ -575,10 +578,15 @@ static int mb_setup_faults(ses_t *S) {
 static void mb_apply(ses_t *S, const mbio_cmd_t *c) {
   bench_rt_t *rt = &S->rt;
   double now = rt->state.t;
-  bench_rt_event(rt, BENCH_EV_OPERATOR, c->is_hreg ? 1000 + c->index : c->index, c->raw);
+  int addr = mbio_address(c->is_hreg, c->index);
+  bench_rt_event(rt, BENCH_EV_OPERATOR, c->is_hreg ? 1000 + addr : addr, c->raw);
   if (!c->is_hreg) {
     if (c->index == MBIO_COIL_STOP) {
       if (c->value > 0.5) S->op_stop = 1;
+      return;
+    }
+    if (c->index == MBIO_COIL_PAUSE) {
+      S->paused = c->value > 0.5; /* the clock holds (ses_hold) */
       return;
     }
     for (int k = 0; k < S->mb_nfault[c->index]; k++) {
@@ -622,6 +630,13 @@ static void mb_apply(ses_t *S, const mbio_cmd_t *c) {
   }
 }
 
+static void push_status(ses_t *S, int run_state) {
+  if (!S->live.started) return;
+  live_status_t st;
+  live_status_fill(&st, &S->rt, S->o->lockstep ? NULL : &S->lat, run_state);
+  if (bench_ring_push(&S->feed_status, &st) != 0) S->rt.feed_dropped++;
+}
+
 /* After every step (real-time safe): the live status every 0.5 s of
  * simulated time; the timeline's time and condition triggers. */
 static void tl_after_step(ses_t *S) {
@@ -632,10 +647,8 @@ static void tl_after_step(ses_t *S) {
     while (bench_ring_pop(&S->mb_cmds, &c)) mb_apply(S, &c);
   }
   if (S->live.started && rt->state.t >= S->next_status - 1e-9) {
-    live_status_t st;
     S->next_status += 0.5;
-    live_status_fill(&st, rt, S->o->lockstep ? NULL : &S->lat, 1);
-    if (bench_ring_push(&S->feed_status, &st) != 0) rt->feed_dropped++;
+    push_status(S, 1);
   }
   if (!s) return;
   for (unsigned i = 0; i < s->n_events; i++)
@@ -722,6 +735,53 @@ static void inproc_cycle(ses_t *S, int silenced) {
 /* ======================================================================
  * Clocks
  * ====================================================================== */
+static void clock_devices(ses_t *S);
+
+/* The operator's pause (PAUSE coil), in either clock: simulated time, the
+ * plant, the timeline and the checks stand still; every control period of
+ * wall time a BENCH_HEARTBEAT with RUN_STATE 2 and the same SIM_TIME goes
+ * out, and the controller's answers are taken (commands as received, its
+ * heartbeat), so the board knows the bench is holding and neither side
+ * times out.  The operator's writes are taken meanwhile (resume, stop, a
+ * fault switch for the moment the run goes on).  Returns when resumed or
+ * stopped. */
+static void ses_hold(ses_t *S) {
+  bench_rt_t *rt = &S->rt;
+  const ses_opts_t *o = S->o;
+  uint64_t t0 = mono_ns(), next = t0, next_status = t0;
+  uint64_t period = (uint64_t)llround(rt->cfg.control_period * 1e9);
+  bench_rt_event(rt, BENCH_EV_PAUSE, 0, 0);
+  S->pauses++;
+  push_status(S, 2);
+  while (S->paused && !S->op_stop && !g_stop) {
+    uint64_t now = mono_ns();
+    if (now >= next) {
+      next += period;
+      bench_rt_hold(rt);
+      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced);
+      bench_rt_poll_bus(rt);
+      clock_devices(S);
+    }
+    if (now >= next_status) {
+      next_status += 500000000u;
+      push_status(S, 2);
+    }
+    mbio_cmd_t c;
+    while (S->mb && bench_ring_pop(&S->mb_cmds, &c)) mb_apply(S, &c);
+    if (o->bus == SES_BUS_SOCKETCAN) {
+      struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
+      if (poll(&p, 1, 5) > 0) bench_rt_poll_bus(rt);
+    } else {
+      struct timespec ts = {0, 2000000};
+      nanosleep(&ts, NULL);
+    }
+  }
+  uint64_t dt = mono_ns() - t0;
+  S->paused_ns += dt;
+  bench_rt_event(rt, BENCH_EV_RESUME, (int32_t)(dt / 1000000u > INT32_MAX ? INT32_MAX : dt / 1000000u), 0);
+  push_status(S, 1);
+}
+
 static int mission_done(const bench_rt_t *rt) {
   return rt->cmd.have_hb && (rt->cmd.state & 0x7F) == 7;
 }
@@ -798,6 +858,10 @@ static void *realtime_loop(void *arg) {
       return NULL;
     }
     tl_after_step(S);
+    if (S->paused) {
+      ses_hold(S);
+      clock_gettime(CLOCK_MONOTONIC, &next); /* the period schedule starts again */
+    }
     /* the in-process controller answers at once, in this thread: a board
      * whose commands arrive within one step */
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
@@ -824,6 +888,7 @@ static void lockstep_loop(ses_t *S) {
       return;
     }
     tl_after_step(S);
+    if (S->paused) ses_hold(S);
     if (!bench_rt_cycle_boundary(rt)) continue;
     clock_devices(S);
     if ((i & 63) == 0) clock_progress(S);
@@ -886,6 +951,9 @@ static void print_summary(FILE *f, const ses_t *S, const bench_writer_t *w,
   fprintf(f, "  energy used        %.2f Wh\n", m->energy_first_wh - m->energy_last_wh);
   fprintf(f, "  controller         mode %d state %d faults 0x%02x%s\n", rt->cmd.mode,
           rt->cmd.state, rt->cmd.faults, rt->watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
+  if (S->pauses)
+    fprintf(f, "  paused             %u time(s) by the operator, %.3f s of wall time\n", S->pauses,
+            (double)S->paused_ns / 1e9);
   if (rt->wd_trip_time >= 0)
     fprintf(f, "  watchdog           tripped at %.3f s (last heartbeat %.3f s)\n", rt->wd_trip_time,
             rt->cmd.t_hb);

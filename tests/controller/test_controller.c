@@ -623,6 +623,37 @@ static void test_safety_depth_silence(void **state) {
   assert_int_equal(refctl_counters(&b.r)->lost[CANIO_MSG_DEPTH], 1);
 }
 
+/* A bench pause (RUN_STATE 2) of 5 s of the caller's time (a real-time
+ * board's clock runs on) with no sensor frame: the controller's own time
+ * stands still, so no timeout runs; its commands go on unchanged; after the
+ * resume it goes on where it was, and a real silence still trips it. */
+static void test_pause_holds_own_time(void **state) {
+  (void)state;
+  static bench_t b;
+  start_diving(&b, REFCTL_MODE_GLIDE, 50.0);
+  double ballast = b.ballast_cc;
+  b.run_state = 2;
+  for (int i = 0; i < 50; i++) { /* heartbeats only, 5 s */
+    b.t += 0.1;
+    send_hb(&b);
+    canio_frame_t out[REFCTL_N_OUT];
+    assert_int_equal(refctl_step(&b.r, b.t, out), REFCTL_N_OUT);
+    take_commands(&b, out);
+    assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
+    assert_true(fabs(b.ballast_cc - ballast) < 1e-9);
+  }
+  assert_int_equal(refctl_counters(&b.r)->pauses, 1);
+  assert_int_equal(refctl_counters(&b.r)->lost[CANIO_MSG_DEPTH], 0);
+  b.run_state = 1;
+  cycles(&b, 20);
+  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
+  assert_int_equal(b.faults, 0);
+  /* the sensor timeout still holds after the pause */
+  b.send_depth = 0;
+  cycles(&b, 11);
+  assert_aborted(&b, REFCTL_FAULT_DEPTH_LOST);
+}
+
 /* DEPTH frames that arrive but fail the CRC for a second: counted, ignored,
  * and the sensor is lost: abort (depth lost + bad frames). */
 static void test_safety_depth_bad_crc(void **state) {
@@ -1143,6 +1174,7 @@ int main(void) {
       cmocka_unit_test(test_thruster_depth_hold),
       cmocka_unit_test(test_safety_leak),
       cmocka_unit_test(test_safety_depth_silence),
+      cmocka_unit_test(test_pause_holds_own_time),
       cmocka_unit_test(test_safety_depth_bad_crc),
       cmocka_unit_test(test_safety_depth_invalid),
       cmocka_unit_test(test_safety_max_depth),

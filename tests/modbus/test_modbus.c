@@ -27,8 +27,11 @@
 #include <time.h>
 #include <unistd.h>
 
+#define MAP_VERSION 2 /* bench/MODBUS.md */
+
 static pid_t g_pid;
 static int g_port;
+static const char *g_clock = "realtime";
 static char g_dir[256];
 
 static void nap(double s) {
@@ -50,7 +53,7 @@ static void start_bench_rtu(double secs, const char *rtu) {
     char dur[32], out[300];
     snprintf(dur, sizeof dur, "%g", secs);
     snprintf(out, sizeof out, "%s/run", g_dir);
-    execl(HUGBENCH, HUGBENCH, "run", "--clock", "realtime", "--priority", "0", "--duration", dur,
+    execl(HUGBENCH, HUGBENCH, "run", "--clock", g_clock, "--priority", "0", "--duration", dur,
           "--no-dds", "--reference", "--mission glide --depth 30", "--modbus-listen",
           "127.0.0.1:0", "--out", out, rtu ? "--modbus-rtu" : (char *)NULL, rtu, (char *)NULL);
     _exit(127);
@@ -123,20 +126,24 @@ static void test_registers(void **state) {
   uint16_t r[40];
   uint8_t b[20];
   nap(1.0);
-  /* input registers: map version 1, simulated time, depth near the surface */
+  /* input registers: map version 2, simulated time, depth near the surface */
   assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
   assert_int_equal(modbus_read_input_registers(c, 0, 37, r), -1); /* one past the map */
   assert_int_equal(errno, EMBXILADD);
-  assert_int_equal(r[0], 1);
+  assert_int_equal(r[0], MAP_VERSION);
   double t = ((uint32_t)r[1] << 16 | r[2]) * 0.001;
   assert_true(t > 0.5 && t < 10);
   double depth = (int32_t)((uint32_t)r[3] << 16 | r[4]) * 0.001;
   assert_true(depth > -1 && depth < 5);
   assert_true(r[14] > 2000 && r[14] < 4000); /* battery voltage, 0.01 V: 20..40 V */
-  /* discrete inputs: no leak, run active */
-  assert_int_equal(modbus_read_input_bits(c, 0, 4, b), 4);
+  /* discrete inputs: no leak, run active, not paused */
+  assert_int_equal(modbus_read_input_bits(c, 0, 5, b), 5);
+  assert_int_equal(modbus_read_input_bits(c, 0, 6, b), -1); /* one past the map */
+  assert_int_equal(errno, EMBXILADD);
+  assert_int_equal(modbus_read_input_bits(c, 0, 5, b), 5);
   assert_int_equal(b[0], 0);
   assert_int_equal(b[3], 1);
+  assert_int_equal(b[4], 0);
   /* holding: the run's water (the vehicle's trim density, 998.0 kg/m^3) */
   assert_int_equal(modbus_read_registers(c, 0, 6, r), 6);
   assert_int_equal(r[2], 9980);
@@ -197,6 +204,67 @@ static void test_registers(void **state) {
   t_end = atof(k + strlen("simulated"));
   assert_true(t_end > 1.0 && t_end < 30.0); /* stopped long before its 60 s */
   cleanup();
+}
+
+static double sim_time(modbus_t *c) {
+  uint16_t r[2];
+  assert_int_equal(modbus_read_input_registers(c, 1, 2, r), 2);
+  return ((uint32_t)r[0] << 16 | r[1]) * 0.001;
+}
+
+/* PAUSE: simulated time stands still while the wall clock runs on; the
+ * controller is told (RUN_STATE 2) and holds its own time, so a pause
+ * longer than its sensor timeout (1 s) costs it nothing; resume goes on
+ * where it was; both in events.csv and the summary. */
+static void pause_resume(const char *clock) {
+  g_clock = clock;
+  start_bench(strcmp(clock, "lockstep") == 0 ? 3600 : 60);
+  g_clock = "realtime";
+  modbus_t *c = client();
+  uint8_t b[8];
+  nap(1.0);
+  assert_true(sim_time(c) > 0.0);
+  assert_int_equal(modbus_write_bit(c, 2, 1), 1); /* PAUSE */
+  nap(0.3);
+  assert_int_equal(modbus_read_input_bits(c, 3, 2, b), 2);
+  assert_int_equal(b[0], 1); /* run active */
+  assert_int_equal(b[1], 1); /* paused */
+  assert_int_equal(modbus_read_bits(c, 2, 1, b), 1);
+  assert_int_equal(b[0], 1); /* the PAUSE coil reads back */
+  double t0 = sim_time(c);
+  nap(1.6);
+  double t1 = sim_time(c);
+  assert_true(t1 == t0); /* 1.6 s of wall time: not a millisecond simulated */
+  assert_int_equal(modbus_write_bit(c, 2, 0), 1); /* resume */
+  nap(1.0);
+  double t2 = sim_time(c);
+  assert_true(t2 > t1 + 0.3);
+  assert_int_equal(modbus_read_input_bits(c, 4, 1, b), 1);
+  assert_int_equal(b[0], 0);
+  assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench(), 0);
+  const char *ev = slurp("events.csv");
+  const char *p = strstr(ev, ",paused,");
+  assert_non_null(p);
+  assert_non_null(strstr(p, ",resumed,"));
+  assert_null(strstr(ev, ",watchdog_trip,"));
+  const char *sm = slurp("summary.txt");
+  assert_non_null(strstr(sm, "paused             1 time(s) by the operator"));
+  /* the controller held: no fault (a sensor lost would be bit 1) */
+  assert_non_null(strstr(sm, "faults 0x00"));
+  cleanup();
+}
+
+static void test_pause_realtime(void **state) {
+  (void)state;
+  pause_resume("realtime");
+}
+
+static void test_pause_lockstep(void **state) {
+  (void)state;
+  pause_resume("lockstep");
 }
 
 /* 16 clients at once, and one that connects and stalls mid-request: the
@@ -265,7 +333,9 @@ static void test_mbpoll(void **state) {
   snprintf(args, sizeof args, "-m tcp -p %d -t 3 -r 1 -c 3 -1 127.0.0.1", g_port);
   assert_int_equal(mbpoll(args, out, sizeof out), 0);
   /* reference 1 = address 0: the map version */
-  assert_non_null(strstr(out, "[1]: \t1\n"));
+  char want[32];
+  snprintf(want, sizeof want, "[1]: \t%d\n", MAP_VERSION);
+  assert_non_null(strstr(out, want));
   const char *k = strstr(out, "[3]: \t");
   assert_non_null(k);
   double t = atof(k + 5) * 0.001; /* the low word of the simulated time (ms) */
@@ -348,9 +418,9 @@ static void test_rtu(void **state) {
   uint16_t r[40];
   uint8_t b[20];
   nap(1.0);
-  /* input registers: map version 1, simulated time */
+  /* input registers: map version, simulated time */
   assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
-  assert_int_equal(r[0], 1);
+  assert_int_equal(r[0], MAP_VERSION);
   double t = ((uint32_t)r[1] << 16 | r[2]) * 0.001;
   assert_true(t > 0.5 && t < 10);
   /* the leak coil: the alarm goes up, over RTU and over TCP */
@@ -373,7 +443,7 @@ static void test_rtu(void **state) {
   assert_int_equal(errno, ETIMEDOUT);
   assert_int_equal(modbus_set_slave(c, 1), 0);
   assert_int_equal(modbus_read_input_registers(c, 0, 1, r), 1);
-  assert_int_equal(r[0], 1);
+  assert_int_equal(r[0], MAP_VERSION);
   /* a broadcast: coil 15 (IMU frame loss) on, applied, not answered */
   uint8_t bc[] = {0x00, MODBUS_FC_WRITE_SINGLE_COIL, 0x00, 15, 0xFF, 0x00};
   assert_true(modbus_send_raw_request(c, bc, sizeof bc) > 0);
@@ -390,7 +460,9 @@ static void test_rtu(void **state) {
     char args[128], out[4096] = "";
     snprintf(args, sizeof args, "-m rtu -b 19200 -P even -a 1 -t 3 -r 1 -c 1 -1 %s", cab.path[1]);
     assert_int_equal(mbpoll(args, out, sizeof out), 0);
-    assert_non_null(strstr(out, "[1]: \t1\n"));
+    char want[32];
+    snprintf(want, sizeof want, "[1]: \t%d\n", MAP_VERSION);
+    assert_non_null(strstr(out, want));
   }
   /* STOP over TCP; the RTU writes are in the record */
   assert_int_equal(modbus_write_bit(tcp, 1, 1), 1);
@@ -400,7 +472,7 @@ static void test_rtu(void **state) {
   cable_close(&cab);
   const char *ev = slurp("events.csv");
   assert_non_null(strstr(ev, "operator:leak"));
-  assert_non_null(strstr(ev, ",operator,7,1,"));
+  assert_non_null(strstr(ev, ",operator,15,1,"));
   cleanup();
 }
 
@@ -408,6 +480,8 @@ int main(void) {
   signal(SIGPIPE, SIG_IGN);
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_registers),
+      cmocka_unit_test(test_pause_realtime),
+      cmocka_unit_test(test_pause_lockstep),
       cmocka_unit_test(test_many_clients_and_a_stalled_one),
       cmocka_unit_test(test_mbpoll),
       cmocka_unit_test(test_rtu),

@@ -67,8 +67,16 @@ typedef enum {
   BENCH_EV_TIMELINE,         /* a timeline event fired (a = its index, b = scn_action_t) */
   BENCH_EV_MISSION,          /* a mission command was sent (a = MISSION_CMD.COMMAND) */
   BENCH_EV_ENV,              /* the environment changed (a = density changed) */
-  BENCH_EV_OPERATOR,         /* an operator's write over Modbus (a = coil index, or 1000 +
-                                holding-register index; b = the raw value) */
+  BENCH_EV_OPERATOR,         /* an operator's write over Modbus (a = coil address, or 1000 +
+                                holding-register address; b = the raw value) */
+  BENCH_EV_PAUSE,            /* the run was paused (simulated time stands still) */
+  BENCH_EV_RESUME,           /* ... and resumed (a = wall milliseconds it was paused) */
+  BENCH_EV_PSU,              /* a power-supply action was carried out (a = bench_psu_op_t,
+                                b = value in mV or mA, or 0/1 for the output) */
+  BENCH_EV_PSU_ERROR,        /* ... or failed (a = bench_psu_op_t, b = MBIO_PSU_E* code) */
+  BENCH_EV_BOARD_OFF,        /* the board under test lost its power (supply below its
+                                minimum voltage, or the output off) */
+  BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
 } bench_event_kind_t;
 
 /* The events.csv name of an event kind ("run_start", ..., "env"). */
@@ -273,6 +281,11 @@ void bench_rt_announce_check(bench_rt_t *rt, int check);
 
 /* Records an event (into the events ring, and to the evaluator). */
 void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b);
+
+/* Paused (the clock does not step): sends one BENCH_HEARTBEAT with run
+ * state 2 at the current SIM_TIME, so the controller knows the bench is
+ * there and holding.  No allocation. */
+void bench_rt_hold(bench_rt_t *rt);
 
 /* Sends one final BENCH_HEARTBEAT with run state `state` (3 stopping, 4
  * aborted). */
