@@ -36,6 +36,7 @@ add_executable(hugbench
   src/cmd_modbus.c
   src/live.c
   src/mbio.c
+  src/psu_link.c
   src/session.c)
 # the Modbus server (bench/MODBUS.md) with Debian's libmodbus (PkgConfig::MODBUS,
 # found in the top-level CMakeLists.txt)

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hug/bench_psu.h"
 #include "hug/bench_scenario.h"
 #include "hug/rpt.h"
 #include "session.h"
@@ -65,8 +66,9 @@ static void test_help(const char *cmd) {
          "\n"
          "Every scenario is loaded and checked before the first one starts.  A lockstep\n"
          "scenario with the reference controller runs on an in-process bus unless --if is\n"
-         "given (then the hugctl program runs on that CAN interface, e.g. vcan0); a realtime\n"
-         "scenario or an external board needs --if.\n"
+         "given (then the hugctl program runs on that CAN interface, e.g. vcan0); so does a\n"
+         "realtime one (the controller then steps in process every 100 ms of wall time, as\n"
+         "with hugbench run --reference); an external board needs --if.\n"
          "\n"
          "  --out DIR        where the run directories go (default test-runs)\n"
          "  --if LIST        CAN interfaces, comma-separated: one per parallel job\n"
@@ -75,6 +77,9 @@ static void test_help(const char *cmd) {
          "  --junit FILE     JUnit XML (default OUT/junit.xml)\n"
          "  --html FILE      HTML report (default OUT/report.html)\n"
          "  --quiet          no progress, only the verdicts\n"
+         "  --psu FILE       the bench power supply's description (fixtures/instruments/\n"
+         "                   README.md) instead of the one a scenario names: this station's\n"
+         "                   supply (scenarios with instruments.power_supply)\n"
          "DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
          "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
          SES_DDS_HELP
@@ -83,7 +88,8 @@ static void test_help(const char *cmd) {
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
          "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
-         "             written; 5 a CAN interface is missing.\n",
+         "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             reached or set up.\n",
          cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
 }
 
@@ -197,6 +203,7 @@ static int start_job(job_t *j, const char *ifname) {
     o.mb_rtu_baud = g_dds.mb_rtu_baud;
     o.mb_rtu_parity = g_dds.mb_rtu_parity;
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
+    o.psu_desc = g_dds.psu_desc;
     int fd = p[1];
     o.progress = child_progress;
     o.progress_ctx = &fd;
@@ -249,6 +256,23 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
       continue;
     }
     if (ses_validate(&o) != 0) bad = 1;
+    if (j->s.psu.present && jobs > 1)
+      for (int k = 0; k < i; k++)
+        if (g_jobs[k].s.psu.present) {
+          fprintf(stderr,
+                  "hugbench: %s and %s both drive the bench power supply: with -j %d they would "
+                  "share it; run them with -j 1\n",
+                  g_jobs[k].path, paths[i], jobs);
+          bad = 1;
+          break;
+        }
+  }
+  if (g_dds.psu_desc) {
+    mbio_psu_desc_t d;
+    if (mbio_psu_load(g_dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
+      fprintf(stderr, "hugbench: --psu: %s\n", err);
+      bad = 1;
+    }
   }
   if (bad) {
     fprintf(stderr, "hugbench: nothing was started\n");
@@ -371,6 +395,8 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
   if (rc) return rc;
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == CLI_EXIT_CAN) return CLI_EXIT_CAN;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == CLI_EXIT_INSTRUMENT) return CLI_EXIT_INSTRUMENT;
   return ok == n ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
@@ -380,7 +406,8 @@ static int test_main(int argc, char **argv, int suite) {
       {"out", required_argument, 0, 'o'},  {"if", required_argument, 0, 'i'},
       {"jobs", required_argument, 0, 'j'}, {"junit", required_argument, 0, 'J'},
       {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
-      {"help", no_argument, 0, 'h'},       SES_DDS_LONGOPTS, {0, 0, 0, 0}};
+      {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
+      SES_DDS_LONGOPTS,                    {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
   const char *out = "test-runs", *junit = NULL, *html = NULL;
   static char iflist[512];
@@ -411,6 +438,7 @@ static int test_main(int argc, char **argv, int suite) {
     case 'J': junit = optarg; break;
     case 'H': html = optarg; break;
     case 'q': quiet = 1; break;
+    case 'P': g_dds.psu_desc = optarg; break;
     case 'h': test_help(cmd); return CLI_EXIT_OK;
     default:
       if (ses_dds_option(&g_dds, c, optarg) != 1) return CLI_EXIT_USAGE;

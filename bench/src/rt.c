@@ -454,6 +454,8 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
   model = rt->model;
   rt->link_want = 1;
   rt->rpm_limit = 1e9;
+  rt->psu_v = rt->psu_a = NAN;
+  rt->board_power = 1;
   canio_tx_init(&rt->flood_tx);
   plant_state_init(model, &rt->state, depth, 0.0, 0.0, 0.0, ballast, shifter);
   plant_sensors_init(&rt->sensors, sp, cfg->seed);
@@ -627,6 +629,10 @@ static void fill_snapshot(bench_rt_t *rt) {
   const plant_outputs_t *o = &rt->out;
   const plant_state_t *s = &rt->state;
   n->t = s->t;
+  n->psu_v = rt->psu_v;
+  n->psu_a = rt->psu_a;
+  n->psu_output = rt->psu_output;
+  n->board_power = rt->board_power;
   memcpy(n->pos, s->pos, sizeof n->pos);
   n->roll = o->roll;
   n->pitch = o->pitch;

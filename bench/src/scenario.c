@@ -23,6 +23,7 @@
 #include <string.h>
 #include <yaml.h>
 
+#include "hug/bench_psu.h"
 #include "hug/bench_vehicle.h"
 
 #define PATH_MAX_ 128
@@ -47,6 +48,7 @@
 #define C SCN_SRC_COMMAND
 #define K SCN_SRC_CONTROLLER
 #define B SCN_SRC_BENCH
+#define I SCN_SRC_INSTRUMENT
 static const scn_signal_t k_signals[] = {
     {"t_s", "s", T},
     {"north_m", "m", T},
@@ -106,12 +108,17 @@ static const scn_signal_t k_signals[] = {
     {"ctrl_mode", "", K},
     {"ctrl_state", "", K},
     {"ctrl_faults", "", K},
+    {"psu_output", "", I},
+    {"psu_v", "V", I},
+    {"psu_a", "A", I},
+    {"board_power", "", I},
 };
 #undef T
 #undef S
 #undef C
 #undef K
 #undef B
+#undef I
 #define N_SIGNALS (sizeof k_signals / sizeof k_signals[0])
 
 /* Faults the timeline can switch on and off: the one list. */
@@ -135,6 +142,19 @@ static const char *const k_fault_params[] = {
 };
 static const char k_set_params[] =
     "current_scale current_north current_east density seabed hb_timeout";
+
+/* The actions, in scn_action_t order, and the parameters of the power
+ * supply's (the first word of a list is required, except for power_off). */
+static const char *const k_action_names[] = {"fault_on",    "fault_off",         "mission",
+                                             "set",         "power_on",          "power_off",
+                                             "set_voltage", "set_current_limit", "brownout"};
+_Static_assert(sizeof k_action_names / sizeof k_action_names[0] == SCN_N_ACTIONS,
+               "a name per action");
+static const char *const k_psu_params[] = {"", "duration", "volts", "amps", "volts duration"};
+
+const char *scn_action_name(int a) {
+  return a >= 0 && a < SCN_N_ACTIONS ? k_action_names[a] : "?";
+}
 _Static_assert(sizeof k_fault_params / sizeof k_fault_params[0] == N_FAULTS,
                "a parameter list per fault");
 
@@ -152,7 +172,7 @@ static int word_in(const char *list, const char *word) {
 }
 
 /* Bench events (events.csv, bench/src/writer.c) plus the timeline's own;
- * 1 = needs a controller. */
+ * 1 = needs a controller, 2 = needs a power supply. */
 static const struct {
   const char *name;
   int needs_ctrl;
@@ -161,11 +181,13 @@ static const struct {
     {"watchdog_clear", 1}, {"controller_first_heartbeat", 1}, {"controller_mode", 1},
     {"leak", 0},          {"surfaced", 0},        {"cycle_late", 0},
     {"bus_error", 0},     {"fault_on", 0},        {"fault_off", 0},
+    {"paused", 0},        {"resumed", 0},         {"psu", 2},
+    {"psu_error", 2},     {"board_power_off", 2}, {"board_power_on", 2},
 };
 #define N_EVENTS (sizeof k_events / sizeof k_events[0])
 
 /* Units of scenario quantities. */
-typedef enum { D_LENGTH, D_TIME, D_DENSITY, D_SPEED, D_ANGLE, D_VOLUME } dim_t;
+typedef enum { D_LENGTH, D_TIME, D_DENSITY, D_SPEED, D_ANGLE, D_VOLUME, D_VOLTAGE, D_CURRENT } dim_t;
 static const struct {
   dim_t dim;
   const char *name;
@@ -176,10 +198,12 @@ static const struct {
     {D_TIME, "h", 3600.0},        {D_DENSITY, "kg/m^3", 1.0},   {D_SPEED, "m/s", 1.0},
     {D_SPEED, "kn", 1852.0 / 3600.0}, {D_ANGLE, "deg", 3.14159265358979323846 / 180.0},
     {D_ANGLE, "rad", 1.0},        {D_VOLUME, "m^3", 1.0},       {D_VOLUME, "L", 1e-3},
-    {D_VOLUME, "cc", 1e-6},       {D_VOLUME, "mL", 1e-6},
+    {D_VOLUME, "cc", 1e-6},       {D_VOLUME, "mL", 1e-6},       {D_TIME, "ms", 1e-3},
+    {D_VOLTAGE, "V", 1.0},        {D_VOLTAGE, "mV", 1e-3},      {D_CURRENT, "A", 1.0},
+    {D_CURRENT, "mA", 1e-3},
 };
-static const char *const k_dim_names[] = {"a length", "a time", "a density", "a speed",
-                                          "an angle", "a volume"};
+static const char *const k_dim_names[] = {"a length", "a time",   "a density", "a speed",
+                                          "an angle", "a volume", "a voltage", "a current"};
 
 /* ======================================================================
  * Raw form (libcyaml)
@@ -209,6 +233,15 @@ typedef struct {
 } raw_ctrl_t;
 
 typedef struct {
+  char *description;
+  raw_q_t *voltage, *current_limit, *board_min_voltage, *read_period;
+} raw_psu_t;
+
+typedef struct {
+  raw_psu_t *power_supply;
+} raw_instr_t;
+
+typedef struct {
   raw_q_t *at;
   char *when, *fault, *command;
   int action;
@@ -234,6 +267,7 @@ typedef struct {
   raw_init_t initial;
   raw_q_t *duration;
   raw_ctrl_t controller;
+  raw_instr_t *instruments;
   raw_ev_t *timeline;
   unsigned timeline_count;
   raw_check_t *checks;
@@ -277,7 +311,12 @@ static const cyaml_strval_t k_missions[] = {
 static const cyaml_strval_t k_actions[] = {{"fault_on", SCN_ACT_FAULT_ON},
                                            {"fault_off", SCN_ACT_FAULT_OFF},
                                            {"mission", SCN_ACT_MISSION},
-                                           {"set", SCN_ACT_SET}};
+                                           {"set", SCN_ACT_SET},
+                                           {"power_on", SCN_ACT_POWER_ON},
+                                           {"power_off", SCN_ACT_POWER_OFF},
+                                           {"set_voltage", SCN_ACT_SET_VOLTAGE},
+                                           {"set_current_limit", SCN_ACT_SET_CURRENT_LIMIT},
+                                           {"brownout", SCN_ACT_BROWNOUT}};
 static const cyaml_strval_t k_check_kinds[] = {
     {"always", SCN_CHECK_ALWAYS}, {"eventually", SCN_CHECK_EVENTUALLY},
     {"at_end", SCN_CHECK_AT_END}, {"max", SCN_CHECK_MAX},
@@ -293,6 +332,15 @@ static const cyaml_schema_field_t k_ctrl[] = {
     ENUM("mission", CYAML_FLAG_OPTIONAL, raw_ctrl_t, mission, k_missions),
     STR("args", OPT, raw_ctrl_t, args, SCN_TEXT_MAX - 1),
     STR("interface", OPT, raw_ctrl_t, interface, SCN_ID_MAX - 1), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_psu[] = {
+    STR("description", REQ, raw_psu_t, description, SCN_PATH_MAX - 1),
+    Q("voltage", REQ, raw_psu_t, voltage), Q("current_limit", REQ, raw_psu_t, current_limit),
+    Q("board_min_voltage", OPT, raw_psu_t, board_min_voltage),
+    Q("read_period", OPT, raw_psu_t, read_period), CYAML_FIELD_END};
+static const cyaml_schema_field_t k_instr[] = {
+    CYAML_FIELD_MAPPING_PTR("power_supply", OPT, raw_instr_t, power_supply, k_psu),
+    CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_ev[] = {
     Q("at", OPT, raw_ev_t, at),
@@ -334,6 +382,7 @@ static const cyaml_schema_field_t k_top[] = {
     Q("duration", REQ, raw_t, duration),
     CYAML_FIELD_INT("seed", CYAML_FLAG_OPTIONAL, raw_t, seed),
     CYAML_FIELD_MAPPING("controller", CYAML_FLAG_DEFAULT, raw_t, controller, k_ctrl),
+    CYAML_FIELD_MAPPING_PTR("instruments", OPT, raw_t, instruments, k_instr),
     CYAML_FIELD_SEQUENCE("timeline", OPT, raw_t, timeline, &k_ev_entry, 0, SCN_MAX_EVENTS),
     CYAML_FIELD_SEQUENCE("checks", REQ, raw_t, checks, &k_check_entry, 1, SCN_MAX_CHECKS),
     CYAML_FIELD_END};
@@ -358,6 +407,8 @@ typedef struct {
   size_t len;
   mark_t *marks;
   size_t n, cap;
+  const scn_psu_t *psu; /* the scenario's power supply, once read */
+  double psu_vmax, psu_imax; /* its rating (0: none given) */
 } loader_t;
 
 static void str_copy(char *dst, size_t n, const char *src) {
@@ -791,6 +842,11 @@ static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_
     suggest(hint, sizeof hint, name, &k_signals[0].name, N_SIGNALS, sizeof k_signals[0]);
     return fail_at(ld, SCN_ESIGNAL, field, "unknown signal '%s'%s", name, hint);
   }
+  if (k_signals[i].source == SCN_SRC_INSTRUMENT && !(ld->psu && ld->psu->present))
+    return fail_at(ld, SCN_ECHECK, field,
+                   "signal '%s' comes from the bench power supply and this scenario has none "
+                   "(instruments.power_supply): it can never be evaluated",
+                   name);
   if (ck == SCN_CTRL_NONE && (k_signals[i].source == SCN_SRC_COMMAND ||
                               k_signals[i].source == SCN_SRC_CONTROLLER))
     return fail_at(ld, SCN_ECHECK, field,
@@ -838,10 +894,15 @@ static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl
   }
   for (size_t i = 0; i < N_EVENTS; i++)
     if (strcmp(k_events[i].name, text) == 0) {
-      if (k_events[i].needs_ctrl && ck == SCN_CTRL_NONE)
+      if (k_events[i].needs_ctrl == 1 && ck == SCN_CTRL_NONE)
         return fail_at(ld, SCN_ECHECK, field,
                        "event '%s' needs a controller and this scenario has none: it can never "
                        "happen",
+                       text);
+      if (k_events[i].needs_ctrl == 2 && !(ld->psu && ld->psu->present))
+        return fail_at(ld, SCN_ECHECK, field,
+                       "event '%s' needs a power supply (instruments.power_supply) and this "
+                       "scenario has none: it can never happen",
                        text);
       str_copy(r->event, sizeof r->event, text);
       return SCN_OK;
@@ -1030,6 +1091,88 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   return SCN_OK;
 }
 
+/* A parameter's value, or NAN when not given. */
+static double param_of(const scn_event_t *e, const char *key) {
+  for (unsigned p = 0; p < e->n_params; p++)
+    if (strcmp(e->params[p].key, key) == 0) return e->params[p].value;
+  return NAN;
+}
+
+/* The ranges of a power-supply action's parameters (the rating, the run). */
+static int check_psu_event(loader_t *ld, unsigned i, const scn_event_t *e,
+                           const scn_scenario_t *s) {
+  char f[80];
+  const char *need = k_psu_params[e->action - SCN_ACT_POWER_ON];
+  double vmax = ld->psu_vmax > 0 ? ld->psu_vmax : 1000.0;
+  double imax = ld->psu_imax > 0 ? ld->psu_imax : 1000.0;
+  double volts = param_of(e, "volts"), amps = param_of(e, "amps"), dur = param_of(e, "duration");
+  if (e->action != SCN_ACT_POWER_OFF && need[0] != '\0') {
+    char first[16];
+    size_t n = strcspn(need, " ");
+    snprintf(first, sizeof first, "%.*s", (int)n, need);
+    if (isnan(param_of(e, first)) || (e->action == SCN_ACT_BROWNOUT && isnan(dur)))
+      return fail_at(ld, SCN_ESCHEMA, (snprintf(f, sizeof f, "timeline[%u].action", i), f),
+                     "%s needs 'params: {%s}'", k_action_names[e->action], need);
+  }
+  if (!isnan(volts) && !(volts >= 0.0 && volts <= vmax))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.volts", i), f),
+                   "%g V is outside the supply's range [0, %g] V", volts, vmax);
+  if (!isnan(amps) && !(amps > 0.0 && amps <= imax))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.amps", i), f),
+                   "%g A is outside the supply's range (0, %g] A", amps, imax);
+  if (!isnan(dur) && !(dur > 0.0 && dur <= s->duration))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.duration", i), f),
+                   "duration %g s is not in (0, %g] s (the run)", dur, s->duration);
+  return SCN_OK;
+}
+
+/* instruments.power_supply: its description loads, the settings fit it. */
+static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
+  scn_psu_t *p = &s->psu;
+  mbio_psu_desc_t d;
+  char why[MBIO_PSU_ERROR_MAX + 64];
+  resolve(ld->file, r->description, p->description, sizeof p->description);
+  int rc = mbio_psu_load(p->description, &d, why, sizeof why);
+  if (rc != MBIO_PSU_OK)
+    return fail_at(ld, rc == MBIO_PSU_EIO ? SCN_EIO : SCN_ESCHEMA,
+                   "instruments.power_supply.description",
+                   "the supply's description (resolved from the scenario's folder) does not "
+                   "load: %s",
+                   why);
+  ld->psu_vmax = d.voltage_max;
+  ld->psu_imax = d.current_max;
+  TRY(quantity(ld, "instruments.power_supply.voltage", r->voltage, D_VOLTAGE, &p->voltage));
+  if (!(p->voltage > 0.0) || (d.voltage_max > 0 && p->voltage > d.voltage_max))
+    return fail_at(ld, SCN_ERANGE, "instruments.power_supply.voltage.value",
+                   "%g V is not in (0, %g] V (the supply's rating)", p->voltage,
+                   d.voltage_max > 0 ? d.voltage_max : (double)INFINITY);
+  TRY(quantity(ld, "instruments.power_supply.current_limit", r->current_limit, D_CURRENT,
+               &p->current_limit));
+  if (!(p->current_limit > 0.0) || (d.current_max > 0 && p->current_limit > d.current_max))
+    return fail_at(ld, SCN_ERANGE, "instruments.power_supply.current_limit.value",
+                   "%g A is not in (0, %g] A (the supply's rating)", p->current_limit,
+                   d.current_max > 0 ? d.current_max : (double)INFINITY);
+  p->board_min = 0.0;
+  if (r->board_min_voltage) {
+    TRY(quantity(ld, "instruments.power_supply.board_min_voltage", r->board_min_voltage,
+                 D_VOLTAGE, &p->board_min));
+    if (!(p->board_min > 0.0 && p->board_min < p->voltage))
+      return fail_at(ld, SCN_ERANGE, "instruments.power_supply.board_min_voltage.value",
+                     "%g V is not in (0, %g) V (below the supply voltage)", p->board_min,
+                     p->voltage);
+  }
+  p->read_period = 0.1;
+  if (r->read_period) {
+    TRY(quantity(ld, "instruments.power_supply.read_period", r->read_period, D_TIME,
+                 &p->read_period));
+    if (!(p->read_period >= 0.01 && p->read_period <= 10.0))
+      return fail_at(ld, SCN_ERANGE, "instruments.power_supply.read_period.value",
+                     "%g s is not in [0.01, 10] s", p->read_period);
+  }
+  p->present = 1;
+  return SCN_OK;
+}
+
 static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
   const raw_ev_t *re = &r->timeline[i];
   scn_event_t *e = &s->events[i];
@@ -1073,8 +1216,15 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   TRY(read_params(ld, i, e));
   if (e->action == SCN_ACT_SET && e->n_params == 0)
     return fail_at(ld, SCN_ESCHEMA, F("action"), "a set action needs 'params: {key: number}'");
+  int is_psu = e->action >= SCN_ACT_POWER_ON;
+  if (is_psu && !(ld->psu && ld->psu->present))
+    return fail_at(ld, SCN_ECHECK, F("action"),
+                   "'%s' drives the bench power supply and this scenario has none "
+                   "(instruments.power_supply)",
+                   k_action_names[e->action]);
   const char *known = e->action == SCN_ACT_SET         ? k_set_params
                       : e->action == SCN_ACT_FAULT_ON  ? k_fault_params[e->fault]
+                      : is_psu                         ? k_psu_params[e->action - SCN_ACT_POWER_ON]
                                                        : "";
   for (unsigned p = 0; p < e->n_params; p++)
     if (!word_in(known, e->params[p].key)) {
@@ -1082,10 +1232,13 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
       snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, e->params[p].key);
       if (known[0] == '\0')
         return fail_at(ld, SCN_ESIGNAL, pf, "'%s': a %s event takes no parameters",
-                       e->params[p].key, e->action == SCN_ACT_MISSION ? "mission" : "fault_off");
+                       e->params[p].key, k_action_names[e->action]);
       return fail_at(ld, SCN_ESIGNAL, pf, "'%s' is not a parameter of %s (known: %s)",
-                     e->params[p].key, e->action == SCN_ACT_SET ? "set" : k_faults[e->fault], known);
+                     e->params[p].key,
+                     e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : k_action_names[e->action],
+                     known);
     }
+  if (is_psu) TRY(check_psu_event(ld, i, e, s));
   if (e->action == SCN_ACT_FAULT_OFF) {
     int on = 0;
     for (unsigned k = 0; k < i; k++)
@@ -1218,6 +1371,9 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     str_copy(s->interface, sizeof s->interface, r->controller.interface);
   }
 
+  ld->psu = &s->psu;
+  if (r->instruments && r->instruments->power_supply)
+    TRY(convert_psu(ld, r->instruments->power_supply, s));
   for (unsigned i = 0; i < r->timeline_count; i++)
     TRY(convert_event(ld, r, i, s));
   s->n_events = r->timeline_count;

@@ -25,6 +25,7 @@
 #include "refctl_args.h"
 #include "live.h"
 #include "mbio.h"
+#include "psu_link.h"
 #include "session.h"
 
 static volatile sig_atomic_t g_stop;
@@ -239,6 +240,10 @@ typedef struct {
   double duration;        /* fault_on: > 0 ends it after this long */
   double mission[CANIO_MAX_SIGNALS]; /* mission: MISSION_CMD values */
   int done;
+  /* power supply: what a power cycle or a brown-out puts back, and when */
+  double restore_at; /* s; 0: nothing to put back */
+  int restore_op;    /* psu_op_t */
+  double restore_value; /* NAN: the voltage setpoint in force then */
 } tl_item_t;
 
 typedef struct {
@@ -277,6 +282,17 @@ typedef struct {
   uint64_t paused_ns; /* wall time spent paused */
   unsigned pauses;
   double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
+  /* the bench power supply (instruments.power_supply) */
+  psu_link_t psu;
+  int psu_on;           /* the link is up */
+  double psu_next_read; /* s */
+  double psu_vset;      /* V: the setpoint the scenario set last (not a brown-out's) */
+  int psu_pending;      /* readings queued and not answered yet */
+  uint64_t psu_skipped, psu_dropped, psu_errors; /* readings skipped (one pending), requests
+                                                    the ring had no room for, failures */
+  int board_off;        /* the board under test is unpowered */
+  unsigned board_offs, ctl_boots; /* power losses; controller (re)starts after one */
+  int ctl_started;      /* the controller process was started once */
 } ses_t;
 
 /* ======================================================================
@@ -504,6 +520,112 @@ static void tl_set(ses_t *S, const scn_event_t *ev) {
   bench_rt_set_env(rt, &env);
 }
 
+/* ---- the bench power supply (real-time side: rings only) ---- */
+static void psu_push(ses_t *S, int op, double value) {
+  psu_req_t q = {op, value};
+  if (bench_ring_push(&S->psu.req, &q) != 0) {
+    S->psu_dropped++;
+    return;
+  }
+  if (op == PSU_OP_READ) S->psu_pending++;
+}
+
+/* An action, then a reading at once so that its effect shows at the next
+ * sample rather than a read period later. */
+static void psu_act(ses_t *S, int op, double value) {
+  psu_push(S, op, value);
+  psu_push(S, PSU_OP_READ, 0.0);
+}
+
+/* The board under test is powered while the output is on and (with a
+ * board_min_voltage) the voltage measured is not below it.  A simulated
+ * board (the reference controller) loses its state when unpowered and
+ * boots afresh when the power returns; a real board does so by itself. */
+static void psu_board(ses_t *S) {
+  bench_rt_t *rt = &S->rt;
+  const ses_opts_t *o = S->o;
+  double vmin = o->scn->psu.board_min;
+  int powered = rt->psu_output && (vmin > 0.0 ? rt->psu_v >= vmin : 1);
+  if (powered != S->board_off) return; /* no change */
+  S->board_off = !powered;
+  rt->board_power = powered;
+  int32_t mv = isfinite(rt->psu_v) ? (int32_t)lround(rt->psu_v * 1000.0) : 0;
+  bench_rt_event(rt, powered ? BENCH_EV_BOARD_ON : BENCH_EV_BOARD_OFF, mv, 0);
+  if (!powered) {
+    S->board_offs++;
+  } else if (o->ctrl == SES_CTRL_INPROC) { /* a cold boot (refctl_init: no allocation) */
+    refctl_init(&S->ctl, &o->ctl_cfg);
+    refctl_bench_boot_time(&S->ctl, rt->state.t);
+    S->ctl_ended = 0;
+    S->ctl_nbuf = 0;
+    S->ctl_boots++;
+  }
+}
+
+/* Results of the supply, and the readings and put-backs that fall due. */
+static void psu_after_step(ses_t *S) {
+  bench_rt_t *rt = &S->rt;
+  const scn_scenario_t *s = S->o->scn;
+  psu_res_t r;
+  while (bench_ring_pop(&S->psu.res, &r)) {
+    if (r.op == PSU_OP_READ && S->psu_pending > 0) S->psu_pending--;
+    if (r.rc != MBIO_PSU_OK) {
+      S->psu_errors++;
+      bench_rt_event(rt, BENCH_EV_PSU_ERROR, r.op, r.rc);
+    } else if (r.op == PSU_OP_READ) {
+      rt->psu_v = r.v;
+      rt->psu_a = r.a;
+      rt->psu_output = r.out;
+    } else {
+      bench_rt_event(rt, BENCH_EV_PSU, r.op,
+                     (int32_t)lround(r.op == PSU_OP_OUTPUT ? r.value : r.value * 1000.0));
+    }
+  }
+  psu_board(S);
+  double now = rt->state.t;
+  for (unsigned i = 0; i < s->n_events; i++) {
+    tl_item_t *it = &S->tl[i];
+    if (it->restore_at > 0.0 && now >= it->restore_at - 1e-9) {
+      it->restore_at = 0.0;
+      psu_act(S, it->restore_op, isnan(it->restore_value) ? S->psu_vset : it->restore_value);
+    }
+  }
+  if (now >= S->psu_next_read - 1e-9) {
+    S->psu_next_read += s->psu.read_period;
+    if (S->psu_pending == 0) psu_push(S, PSU_OP_READ, 0.0);
+    else S->psu_skipped++;
+  }
+}
+
+static void tl_fire_psu(ses_t *S, unsigned i) {
+  const scn_event_t *ev = &S->o->scn->events[i];
+  tl_item_t *it = &S->tl[i];
+  double now = S->rt.state.t, d = param(ev, "duration", 0.0);
+  switch (ev->action) {
+  case SCN_ACT_POWER_ON: psu_act(S, PSU_OP_OUTPUT, 1.0); break;
+  case SCN_ACT_POWER_OFF:
+    psu_act(S, PSU_OP_OUTPUT, 0.0);
+    if (d > 0.0) { /* a power cycle */
+      it->restore_at = now + d;
+      it->restore_op = PSU_OP_OUTPUT;
+      it->restore_value = 1.0;
+    }
+    break;
+  case SCN_ACT_SET_VOLTAGE:
+    S->psu_vset = param(ev, "volts", S->psu_vset);
+    psu_act(S, PSU_OP_VOLTAGE, S->psu_vset);
+    break;
+  case SCN_ACT_SET_CURRENT_LIMIT: psu_act(S, PSU_OP_CURRENT_LIMIT, param(ev, "amps", 0.0)); break;
+  case SCN_ACT_BROWNOUT:
+    psu_act(S, PSU_OP_VOLTAGE, param(ev, "volts", 0.0));
+    it->restore_at = now + d;
+    it->restore_op = PSU_OP_VOLTAGE;
+    it->restore_value = NAN;
+    break;
+  default: break;
+  }
+}
+
 static void tl_fire(ses_t *S, unsigned i) {
   const scn_event_t *ev = &S->o->scn->events[i];
   tl_item_t *it = &S->tl[i];
@@ -531,6 +653,9 @@ static void tl_fire(ses_t *S, unsigned i) {
     bench_rt_event(rt, BENCH_EV_MISSION, (int32_t)it->mission[CANIO_SIG_MISSION_CMD_COMMAND], 0);
     break;
   case SCN_ACT_SET: tl_set(S, ev); break;
+  default:
+    if (S->psu_on) tl_fire_psu(S, i);
+    break;
   }
 }
 
@@ -651,6 +776,7 @@ static void tl_after_step(ses_t *S) {
     push_status(S, 1);
   }
   if (!s) return;
+  if (S->psu_on) psu_after_step(S);
   for (unsigned i = 0; i < s->n_events; i++)
     if (s->events[i].has_at && !S->tl[i].done && rt->state.t >= s->events[i].at - 1e-9)
       tl_fire(S, i);
@@ -758,7 +884,7 @@ static void ses_hold(ses_t *S) {
     if (now >= next) {
       next += period;
       bench_rt_hold(rt);
-      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced);
+      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->board_off);
       bench_rt_poll_bus(rt);
       clock_devices(S);
     }
@@ -798,6 +924,23 @@ static void clock_devices(ses_t *S) {
     S->pid_stopped = silent;
   }
   S->ctl_silenced = silent;
+  /* a controller process on a board the supply no longer powers: gone
+   * (SIGKILL), and started afresh when the power is back */
+  if (o->ctrl == SES_CTRL_PROCESS && o->controller_cmd && S->ctl_started) {
+    if (S->board_off && S->pid > 0) {
+      kill(S->pid, SIGKILL);
+      waitpid(S->pid, NULL, 0);
+      S->pid = 0;
+      S->pid_stopped = 0;
+    } else if (!S->board_off && S->pid == 0) {
+      S->pid = start_controller(o);
+      S->ctl_boots++;
+      if (o->lockstep) { /* let it open its socket before the next heartbeat */
+        struct timespec ts = {0, 300000000};
+        nanosleep(&ts, NULL);
+      }
+    }
+  }
   if (rt->link_want != S->link_is_up) {
     if (o->bus == SES_BUS_MEMORY) {
       S->mem.link_up = rt->link_want;
@@ -865,7 +1008,7 @@ static void *realtime_loop(void *arg) {
     /* the in-process controller answers at once, in this thread: a board
      * whose commands arrive within one step */
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
-      inproc_cycle(S, S->ctl_silenced);
+      inproc_cycle(S, S->ctl_silenced || S->board_off);
     if (i % 100 == 0) {
       clock_devices(S);
       clock_progress(S);
@@ -888,14 +1031,15 @@ static void lockstep_loop(ses_t *S) {
       return;
     }
     tl_after_step(S);
+    if (S->psu_on) psu_link_service(&S->psu); /* the supply, before the next step */
     if (S->paused) ses_hold(S);
     if (!bench_rt_cycle_boundary(rt)) continue;
     clock_devices(S);
     if ((i & 63) == 0) clock_progress(S);
     /* no command set to wait for: no controller, or one that is silenced or cut off */
-    int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up;
+    int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->board_off;
     if (o->bus == SES_BUS_MEMORY) {
-      if (o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced);
+      if (o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->board_off);
       bench_rt_poll_bus(rt);
       if (!bench_rt_cycle_complete(rt) && !excused) bench_rt_cycle_late(rt);
     } else if (excused) {
@@ -974,6 +1118,17 @@ static void print_summary(FILE *f, const ses_t *S, const bench_writer_t *w,
             (unsigned long long)rt->counters.error_frames_sent,
             (unsigned long long)rt->counters.env_changes,
             (unsigned long long)rt->counters.env_errors, S->link_errors);
+  if (S->psu.psu.desc.name[0]) {
+    const mbio_psu_counters_t *pc = &S->psu.psu.count;
+    fprintf(f, "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
+               "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
+               "board power lost %u time(s), controller booted again %u time(s)\n",
+            S->psu.psu.desc.name, (unsigned long long)S->psu.served, pc->failures, pc->timeouts,
+            pc->exceptions, pc->link_errors, pc->reconnects,
+            (unsigned long long)S->psu_skipped, (unsigned long long)S->psu_dropped, S->board_offs,
+            S->ctl_boots);
+    if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n", mbio_psu_last_error(&S->psu.psu));
+  }
   if (o->ctrl == SES_CTRL_INPROC) {
     const canio_rx_stats_t *cs = refctl_rx_stats(&S->ctl);
     fprintf(f, "  reference ctl      in-process: state %s, faults 0x%02x, rx ok %u, bad crc %u, "
@@ -1116,6 +1271,31 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
       rc = CLI_EXIT_CAN;
     }
   }
+  if (rc == CLI_EXIT_OK && o->scn && o->scn->psu.present) {
+    const scn_psu_t *pc = &o->scn->psu;
+    psu_res_t first;
+    if (psu_link_open(&S.psu, o->psu_desc ? o->psu_desc : pc->description, pc, &first, err,
+                      sizeof err) != 0) {
+      fprintf(stderr, "hugbench: %s\n", err);
+      rc = CLI_EXIT_INSTRUMENT;
+      if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S.sock);
+    } else {
+      S.psu_on = 1;
+      S.psu_vset = pc->voltage;
+      S.psu_next_read = pc->read_period;
+      rt->psu_v = first.v;
+      rt->psu_a = first.a;
+      rt->psu_output = first.out;
+      psu_board(&S);
+      if (!o->lockstep && psu_link_start(&S.psu) != 0) {
+        fprintf(stderr, "hugbench: power supply: cannot start its thread\n");
+        psu_link_close(&S.psu);
+        S.psu_on = 0;
+        rc = CLI_EXIT_INSTRUMENT;
+        if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S.sock);
+      }
+    }
+  }
   if (rc != CLI_EXIT_OK) {
     free(s1);
     free(s2);
@@ -1252,6 +1432,7 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
   if (record_run_json(&ri, NULL, NULL, 0) != 0)
     fprintf(stderr, "hugbench: warning: %s/run.json cannot be written\n", o->out);
   S.pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? start_controller(o) : 0;
+  S.ctl_started = S.pid > 0;
   if (S.pid > 0 && o->lockstep) {
     /* let the controller open its socket before the first heartbeat */
     struct timespec ts = {0, 300000000};
@@ -1275,6 +1456,16 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
   if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(&S, 0);
   if (S.pid_stopped) kill(S.pid, SIGCONT);
   int cstatus = 0, cstop = S.pid > 0 ? stop_controller(S.pid, &cstatus) : -1;
+  if (S.psu_on) { /* the board is left unpowered (after the controller has stopped) */
+    int prc = psu_link_close(&S.psu);
+    psu_res_t r;
+    while (bench_ring_pop(&S.psu.res, &r)) {
+      if (r.rc != MBIO_PSU_OK) S.psu_errors++;
+    }
+    if (prc == MBIO_PSU_OK) bench_rt_event(rt, BENCH_EV_PSU, PSU_OP_OUTPUT, 0);
+    else bench_rt_event(rt, BENCH_EV_PSU_ERROR, PSU_OP_OUTPUT, prc);
+    S.psu_errors += prc != MBIO_PSU_OK;
+  }
   int failed = 0;
   if (o->scn) {
     failed = scn_eval_finish(&S.eval, rt->state.t);

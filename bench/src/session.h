@@ -12,6 +12,7 @@
 #include "refctl.h"
 
 #define CLI_EXIT_CAN 5
+#define CLI_EXIT_INSTRUMENT 6 /* the bench power supply cannot be reached or set up */
 
 typedef enum {
   SES_BUS_SOCKETCAN = 0, /* a CAN interface (vcan or a real adapter) */
@@ -44,6 +45,8 @@ typedef struct {
   const scn_scenario_t *scn;   /* NULL: no timeline, no checks */
   const char *scn_path;        /* the scenario file, copied into the run directory */
   const char *scenario_id, *scenario_title;
+  const char *psu_desc;        /* the supply's description file instead of the scenario's
+                                  (a station's own supply: --psu FILE); NULL: the scenario's */
   /* the Modbus server (bench/MODBUS.md) */
   int modbus;               /* 1: serve */
   const char *mb_host;      /* default 127.0.0.1 */

@@ -12,7 +12,8 @@ static const unsigned char k_precision[BENCH_N_SIGNALS] = {
     3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3,                                     /* IMU, depth */
     0, 4, 4, 4, 3, 0, 7, 7,                                                 /* DVL, GPS */
     3, 3, 2, 0, 0, 0,                                                       /* battery, flags */
-    2, 2, 3, 3, 1, 0, 0, 0};                                                /* commands */
+    2, 2, 3, 3, 1, 0, 0, 0,                                                 /* commands */
+    0, 3, 3, 0};                                                            /* supply */
 
 int bench_signal_precision(int i) {
   return i >= 0 && i < BENCH_N_SIGNALS ? k_precision[i] : 3;
@@ -33,6 +34,8 @@ void bench_snapshot_values(const bench_snapshot_t *s, double *v) {
       s->watchdog, (double)s->faults,
       /* commands as received */
       c->ballast_cc, c->rate_limit_cc_s, c->shifter_mm, c->rudder_deg, c->rpm, c->mode, c->state,
-      c->faults};
+      c->faults,
+      /* the bench power supply */
+      s->psu_output, s->psu_v, s->psu_a, s->board_power};
   for (int i = 0; i < BENCH_N_SIGNALS; i++) v[i] = x[i];
 }

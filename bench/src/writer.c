@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "hug/bench_psu.h"
 #include "hug/bench_writer.h"
 #include "hug/canio_trace.h"
 
@@ -23,7 +24,7 @@ static const char TELEMETRY_HEADER[] =
     "dvl_valid,dvl_vx_m_s,dvl_vy_m_s,dvl_vz_m_s,dvl_altitude_m,gps_fix,gps_lat_deg,gps_lon_deg,"
     "battery_v,battery_a,battery_wh,leak,watchdog,faults,"
     "cmd_ballast_cc,cmd_rate_cc_s,cmd_shifter_mm,cmd_rudder_deg,cmd_rpm,ctrl_mode,ctrl_state,"
-    "ctrl_faults\n";
+    "ctrl_faults,psu_output,psu_v,psu_a,board_power\n";
 
 static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
   double v[BENCH_N_SIGNALS];
@@ -114,13 +115,14 @@ const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_
       const scn_event_t *ev = &w->scn->events[e->a];
       size_t nf;
       const char *const *fn = scn_faults(&nf);
-      static const char *const acts[] = {"fault_on", "fault_off", "mission", "set"};
       name = (ev->action == SCN_ACT_FAULT_ON || ev->action == SCN_ACT_FAULT_OFF) && ev->fault >= 0 &&
                      (size_t)ev->fault < nf
                  ? fn[ev->fault]
-                 : acts[ev->action];
+                 : scn_action_name(ev->action);
     }
     break;
+  case BENCH_EV_PSU:
+  case BENCH_EV_PSU_ERROR: name = mbio_psu_op_name(e->a); break;
   default: break;
   }
   return name ? name : "";

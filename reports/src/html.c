@@ -43,6 +43,9 @@ static const plot_def_t PLOTS[] = {
      {{"cmd_rpm", "command", "#c0392b", 1}, {"rpm", "feedback", "#1f5fa8", 0}},
      2,
      0},
+    /* runs with a bench power supply only (the columns are NaN otherwise) */
+    {"Board supply", "V", {{"psu_v", "voltage", "#1f5fa8", 0}}, 1, 0},
+    {"Board supply current", "A", {{"psu_a", "current", "#1f5fa8", 0}}, 1, 0},
 };
 #define N_PLOTS (sizeof PLOTS / sizeof PLOTS[0])
 
@@ -139,8 +142,7 @@ static int write_plot(FILE *f, const rpt_run_t *r, const plot_def_t *p) {
       fr.y1 = fmax(fr.y1, v);
     }
   }
-  if (!isfinite(fr.x0)) return 0;
-  if (!isfinite(fr.y0)) fr.y0 = 0, fr.y1 = 1;
+  if (!isfinite(fr.x0) || !isfinite(fr.y0)) return 0; /* no value to plot */
   /* a check's band widens the range, but not beyond half the data's span more */
   double span = fr.y1 - fr.y0, lim = span > 0 ? span * 0.5 : 1.0;
   double dy0 = fr.y0, dy1 = fr.y1;

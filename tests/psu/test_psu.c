@@ -198,7 +198,7 @@ static void test_fixture_loads(void **state) {
   assert_string_equal(d.name, "psu-sim");
   assert_int_equal(d.transport, MBIO_PSU_TCP);
   assert_string_equal(d.host, "127.0.0.1");
-  assert_int_equal(d.port, 1502);
+  assert_int_equal(d.port, 5020);
   assert_int_equal(d.slave_id, 1);
   assert_true(fabs(d.response_timeout - 0.5) < 1e-12);
   assert_true(d.voltage_max == 60.0 && d.current_max == 5.0);
@@ -351,7 +351,7 @@ static void test_bad_descriptions(void **state) {
        MBIO_PSU_ESCHEMA,
        {"field 'functions.current_limit.scale'", "must be a number, got 'lots'", NULL}},
       {"bad-port.yaml",
-       "port: 1502",
+       "port: 5020",
        "port: http",
        MBIO_PSU_ESCHEMA,
        {":6:32: field 'transport.tcp.port'", "whole number", "'http'"}},
@@ -366,18 +366,18 @@ static void test_bad_descriptions(void **state) {
        MBIO_PSU_ESCHEMA,
        {"functions.voltage_setpoint.kind", "holding register", NULL}},
       {"both-transports.yaml",
-       "  tcp: {host: 127.0.0.1, port: 1502}\n",
-       "  tcp: {host: 127.0.0.1, port: 1502}\n  rtu: {device: /dev/ttyS0, baud: 19200, parity: "
+       "  tcp: {host: 127.0.0.1, port: 5020}\n",
+       "  tcp: {host: 127.0.0.1, port: 5020}\n  rtu: {device: /dev/ttyS0, baud: 19200, parity: "
        "even, data_bits: 8, stop_bits: 1}\n",
        MBIO_PSU_ESCHEMA,
        {"field 'transport'", "exactly one of 'tcp' or 'rtu'", NULL}},
       {"bad-parity.yaml",
-       "  tcp: {host: 127.0.0.1, port: 1502}\n",
+       "  tcp: {host: 127.0.0.1, port: 5020}\n",
        "  rtu: {device: /dev/ttyS0, baud: 19200, parity: evn, data_bits: 8, stop_bits: 1}\n",
        MBIO_PSU_ESCHEMA,
        {"field 'transport.rtu.parity'", "'evn' is not accepted", "none, even or odd"}},
       {"bad-baud.yaml",
-       "  tcp: {host: 127.0.0.1, port: 1502}\n",
+       "  tcp: {host: 127.0.0.1, port: 5020}\n",
        "  rtu: {device: /dev/ttyS0, baud: 19000, parity: even, data_bits: 8, stop_bits: 1}\n",
        MBIO_PSU_ESCHEMA,
        {"field 'transport.rtu.baud'", "19000", NULL}},

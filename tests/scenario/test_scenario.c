@@ -317,6 +317,105 @@ static void test_more(void **state) {
   expect_bad(f, SCN_ESCHEMA, line_of(f, "maybe"), "expect", "maybe");
 }
 
+/* A scenario with a bench power supply: the instruments block, a timeline
+ * and the checks given (absolute paths). */
+static const char *psu_file(const char *name, const char *instr, const char *timeline,
+                            const char *checks) {
+  static char path[512];
+  snprintf(path, sizeof path, "%s/%s.yaml", g_dir, name);
+  FILE *o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\nid: psu\ntitle: t\nexpect: pass\n"
+             "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
+             "environment: {density: {value: 998, unit: kg/m^3}}\n"
+             "initial: {depth: {value: 0.5, unit: m}, ballast: {value: 0, unit: cc}}\n"
+             "clock: lockstep\nduration: {value: 60, unit: s}\n"
+             "controller: {kind: reference, mission: glide}\n"
+             "%s%s"
+             "checks:\n%s",
+          HUG_SOURCE_DIR, instr, timeline,
+          checks ? checks : "  - {id: c, kind: at_end, signal: psu_v, band: [0, 60]}\n");
+  fclose(o);
+  return path;
+}
+
+static void test_power_supply(void **state) {
+  (void)state;
+  char instr[1024], err[512];
+  const char *ok_tl = "timeline:\n"
+                      "  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12, duration: 2}}\n"
+                      "  - {at: {value: 20, unit: s}, action: power_off, params: {duration: 3}}\n"
+                      "  - {at: {value: 30, unit: s}, action: power_on}\n"
+                      "  - {at: {value: 40, unit: s}, action: set_voltage, params: {volts: 28}}\n"
+                      "  - {at: {value: 50, unit: s}, action: set_current_limit, params: {amps: 1}}\n";
+#define INSTR(extra)                                                                          \
+  (snprintf(instr, sizeof instr,                                                            \
+            "instruments:\n  power_supply:\n"                                                \
+            "    description: %s/fixtures/instruments/psu-sim.yaml\n%s",                   \
+            HUG_SOURCE_DIR, extra),                                                         \
+   instr)
+  const char *base = "    voltage: {value: 24, unit: V}\n    current_limit: {value: 3000, unit: mA}\n";
+  char b2[512];
+  snprintf(b2, sizeof b2, "%s    board_min_voltage: {value: 18, unit: V}\n"
+                          "    read_period: {value: 250, unit: ms}\n", base);
+  const char *f = psu_file("psu-ok", INSTR(b2), ok_tl,
+                           "  - {id: c, kind: at_end, signal: psu_v, band: [0, 60]}\n"
+                           "  - {id: t, kind: time_between, from_event: board_power_off, "
+                           "to_event: board_power_on, limit: {value: 5, unit: s}}\n");
+  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_true(g_sc.psu.present);
+  assert_true(strstr(g_sc.psu.description, "fixtures/instruments/psu-sim.yaml") != NULL);
+  assert_true(fabs(g_sc.psu.voltage - 24.0) < 1e-12);
+  assert_true(fabs(g_sc.psu.current_limit - 3.0) < 1e-12);
+  assert_true(fabs(g_sc.psu.board_min - 18.0) < 1e-12);
+  assert_true(fabs(g_sc.psu.read_period - 0.25) < 1e-12);
+  assert_int_equal(g_sc.n_events, 5);
+  assert_int_equal(g_sc.events[0].action, SCN_ACT_BROWNOUT);
+  assert_int_equal(g_sc.events[4].action, SCN_ACT_SET_CURRENT_LIMIT);
+  assert_string_equal(scn_action_name(SCN_ACT_BROWNOUT), "brownout");
+  /* defaults: no board minimum, a reading every 0.1 s */
+  f = psu_file("psu-def", INSTR(base), "", NULL);
+  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_true(g_sc.psu.board_min == 0.0 && fabs(g_sc.psu.read_period - 0.1) < 1e-12);
+
+  /* the rating of the description: 60 V, 5 A */
+  f = psu_file("psu-70v", INSTR("    voltage: {value: 70, unit: V}\n    current_limit: {value: 1, unit: A}\n"), "", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 70"), "instruments.power_supply.voltage.value", "rating");
+  f = psu_file("psu-6a", INSTR("    voltage: {value: 24, unit: V}\n    current_limit: {value: 6, unit: A}\n"), "", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 6,"), "instruments.power_supply.current_limit.value", NULL);
+  f = psu_file("psu-kv", INSTR("    voltage: {value: 24, unit: kV}\n    current_limit: {value: 1, unit: A}\n"), "", NULL);
+  expect_bad(f, SCN_EUNIT, line_of(f, "kV"), "instruments.power_supply.voltage.unit", "V, mV");
+  snprintf(b2, sizeof b2, "%s    board_min_voltage: {value: 30, unit: V}\n", base);
+  f = psu_file("psu-min", INSTR(b2), "", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 30, unit: V"), "instruments.power_supply.board_min_voltage.value", NULL);
+  /* a description that is not there, or does not load */
+  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: nowhere.yaml\n%s", base);
+  f = psu_file("psu-nofile", instr, "", NULL);
+  expect_bad(f, SCN_EIO, line_of(f, "nowhere"), "instruments.power_supply.description", "nowhere.yaml");
+  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: %s\n%s", EXAMPLE, base);
+  f = psu_file("psu-notpsu", instr, "", NULL);
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "description:"), "instruments.power_supply.description", "does not load");
+  /* timeline: required and known parameters, ranges */
+  f = psu_file("psu-bo", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12}}\n", NULL);
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "brownout"), "timeline[0].action", "volts duration");
+  f = psu_file("psu-bo80", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 80, duration: 1}}\n", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "brownout"), "timeline[0].params.volts", "[0, 60]");
+  f = psu_file("psu-voltz", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: set_voltage, params: {voltz: 12}}\n", NULL);
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "voltz"), "timeline[0].params.voltz", "known: volts");
+  f = psu_file("psu-on", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: power_on, params: {duration: 1}}\n", NULL);
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "power_on"), "timeline[0].params.duration", "takes no parameters");
+  f = psu_file("psu-long", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: power_off, params: {duration: 100}}\n", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "power_off"), "timeline[0].params.duration", NULL);
+  /* no supply: its actions, signals and events can never happen */
+  f = psu_file("psu-none", "", "timeline:\n  - {at: {value: 10, unit: s}, action: power_off}\n", "  - {id: c, kind: at_end, signal: depth_m, band: [0, 60]}\n");
+  expect_bad(f, SCN_ECHECK, line_of(f, "power_off"), "timeline[0].action", "power supply");
+  f = psu_file("psu-nosig", "", "", NULL);
+  expect_bad(f, SCN_ECHECK, line_of(f, "psu_v"), "checks[0].signal", "power supply");
+  f = psu_file("psu-noev", "", "", "  - {id: t, kind: time_between, from_event: board_power_off, to_event: board_power_on, limit: {value: 5, unit: s}}\n");
+  expect_bad(f, SCN_ECHECK, line_of(f, "board_power_off"), "checks[0].from_event", "power supply");
+#undef INSTR
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_example),         cmocka_unit_test(test_signals_match_writer),
@@ -325,7 +424,7 @@ int main(void) {
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),
       cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
-      cmocka_unit_test(test_more),
+      cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

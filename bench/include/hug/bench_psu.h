@@ -187,6 +187,18 @@ const char *mbio_psu_last_error(const mbio_psu_t *psu);
 /* A static string for an MBIO_PSU_* code; never NULL. */
 const char *mbio_psu_strerror(int code);
 
+/* The operations a bench run carries out on its supply (bench/src/
+ * psu_link.h; the `a` of psu and psu_error events in events.csv). */
+typedef enum {
+  MBIO_PSU_OP_OUTPUT = 0,    /* value 0/1 */
+  MBIO_PSU_OP_VOLTAGE,       /* value V */
+  MBIO_PSU_OP_CURRENT_LIMIT, /* value A */
+  MBIO_PSU_OP_READ           /* voltage, current and the output state */
+} mbio_psu_op_t;
+
+/* "output", "voltage", "current_limit", "read"; "?" otherwise.  Static. */
+const char *mbio_psu_op_name(int op);
+
 /* ---- Helpers shared with the simulated supply (fixtures/instruments) ---- */
 
 /* The file's name of a function ("voltage_setpoint") and its SI unit ("V";

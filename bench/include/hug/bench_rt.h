@@ -71,9 +71,11 @@ typedef enum {
                                 holding-register address; b = the raw value) */
   BENCH_EV_PAUSE,            /* the run was paused (simulated time stands still) */
   BENCH_EV_RESUME,           /* ... and resumed (a = wall milliseconds it was paused) */
-  BENCH_EV_PSU,              /* a power-supply action was carried out (a = bench_psu_op_t,
-                                b = value in mV or mA, or 0/1 for the output) */
-  BENCH_EV_PSU_ERROR,        /* ... or failed (a = bench_psu_op_t, b = MBIO_PSU_E* code) */
+  BENCH_EV_PSU,              /* a power-supply action was carried out (a = the operation:
+                                0 output, 1 voltage, 2 current limit; b = 0/1 for the
+                                output, else the value in mV or mA) */
+  BENCH_EV_PSU_ERROR,        /* ... or failed (a = the operation, 3 for a reading;
+                                b = the MBIO_PSU_E* code) */
   BENCH_EV_BOARD_OFF,        /* the board under test lost its power (supply below its
                                 minimum voltage, or the output off) */
   BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
@@ -112,13 +114,16 @@ typedef struct {
   double dvl_vel[3], dvl_alt, gps_lat, gps_lon;
   double battery_v, battery_a, battery_wh;
   bench_commands_t cmd;
+  /* the bench power supply as last read (NaN: no supply) */
+  double psu_v, psu_a;
+  int32_t psu_output, board_power;
 } bench_snapshot_t;
 
 /* The telemetry signals (the columns of telemetry.csv, fixtures/scenarios/
  * README.md): bench_snapshot_values() writes BENCH_N_SIGNALS values, each in
  * its column's unit, into v; bench_signal_precision() gives the decimal
  * places the writer prints.  No allocation. */
-#define BENCH_N_SIGNALS 58
+#define BENCH_N_SIGNALS 62
 void bench_snapshot_values(const bench_snapshot_t *s, double *v);
 int bench_signal_precision(int i);
 
@@ -220,6 +225,10 @@ typedef struct {
   canio_tx_t flood_tx;     /* the flood's own encoder (a rogue sender's counters) */
   int link_want;           /* 1 up, 0 down (LINK_DOWN fault): the clock applies it */
   double rpm_limit;        /* |thruster rpm| commanded is clamped to it (operator) */
+  /* the bench power supply, written by the clock's side (NaN V and A and
+   * output 0 without one; board_power 1 unless the supply cut it) */
+  double psu_v, psu_a;
+  int psu_output, board_power;
   /* scenario evaluation (optional): checks and timeline conditions */
   scn_eval_t *eval;
   /* the live feed (optional, non-real-time readers): snapshots every

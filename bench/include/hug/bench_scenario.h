@@ -47,7 +47,23 @@ typedef enum { SCN_EXPECT_PASS = 0, SCN_EXPECT_FAIL } scn_expect_t;
 typedef enum { SCN_CLOCK_LOCKSTEP = 0, SCN_CLOCK_REALTIME } scn_clock_t;
 typedef enum { SCN_CTRL_REFERENCE = 0, SCN_CTRL_EXTERNAL, SCN_CTRL_NONE } scn_ctrl_kind_t;
 typedef enum { SCN_MISSION_GLIDE = 0, SCN_MISSION_THRUSTER, SCN_MISSION_HYBRID } scn_mission_t;
-typedef enum { SCN_ACT_FAULT_ON = 0, SCN_ACT_FAULT_OFF, SCN_ACT_MISSION, SCN_ACT_SET } scn_action_t;
+typedef enum {
+  SCN_ACT_FAULT_ON = 0,
+  SCN_ACT_FAULT_OFF,
+  SCN_ACT_MISSION,
+  SCN_ACT_SET,
+  /* the bench power supply (instruments.power_supply) */
+  SCN_ACT_POWER_ON,
+  SCN_ACT_POWER_OFF,         /* params: duration (> 0: on again after it: a power cycle) */
+  SCN_ACT_SET_VOLTAGE,       /* params: volts */
+  SCN_ACT_SET_CURRENT_LIMIT, /* params: amps */
+  SCN_ACT_BROWNOUT,          /* params: volts, duration: the setpoint drops, then returns */
+  SCN_N_ACTIONS
+} scn_action_t;
+
+/* The name of an action in the file ("fault_on", ..., "brownout"); "?"
+ * when out of range.  Static strings. */
+const char *scn_action_name(int action);
 typedef enum {
   SCN_CHECK_ALWAYS = 0,
   SCN_CHECK_EVENTUALLY,
@@ -64,7 +80,8 @@ typedef enum {
   SCN_SRC_SENSOR,    /* sensors as sent */
   SCN_SRC_COMMAND,   /* commands as received: needs a controller */
   SCN_SRC_CONTROLLER,/* the controller's reported state: needs a controller */
-  SCN_SRC_BENCH      /* bench flags (leak, watchdog) */
+  SCN_SRC_BENCH,     /* bench flags (leak, watchdog) */
+  SCN_SRC_INSTRUMENT /* the bench power supply: needs instruments.power_supply */
 } scn_source_t;
 
 /* One telemetry column (the header of telemetry.csv, bench/src/writer.c). */
@@ -132,6 +149,17 @@ typedef struct {
   double depth, north, east; /* m, m/s, m/s */
 } scn_current_t;
 
+/* instruments.power_supply: the programmable supply that powers the board
+ * under test (fixtures/instruments/README.md). */
+typedef struct {
+  int present;
+  char description[SCN_PATH_MAX]; /* its description file, resolved against the scenario's folder */
+  double voltage;       /* V: the setpoint at the start (the output is switched on) */
+  double current_limit; /* A */
+  double board_min;     /* V: below it the board under test is unpowered (0: only off is) */
+  double read_period;   /* s of simulated time between readings of voltage and current */
+} scn_psu_t;
+
 typedef struct {
   char id[SCN_ID_MAX];
   char title[SCN_TEXT_MAX];
@@ -156,6 +184,7 @@ typedef struct {
   scn_mission_t mission;              /* reference */
   char args[SCN_TEXT_MAX];            /* reference: extra hugctl arguments */
   char interface[SCN_ID_MAX];         /* external: CAN interface */
+  scn_psu_t psu;
   unsigned n_events;
   scn_event_t events[SCN_MAX_EVENTS]; /* in file order */
   unsigned n_checks;
