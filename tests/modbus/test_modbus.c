@@ -192,9 +192,43 @@ static void test_registers(void **state) {
   const char *on = strstr(ev, ",fault_on,");
   assert_non_null(on);
   assert_non_null(strstr(ev, "operator:leak"));
-  /* the leak is in telemetry from the next step on: a telemetry row with leak 1 */
+  /* the leak is in telemetry from the next step on: the fault_on falls in
+   * the step after the write (the same simulated time as the operator
+   * event, at most one 1 ms step later), every row before it has leak 0 and
+   * every row from it on leak 1 */
+  const char *op = strstr(ev, ",operator,10,1,");
+  assert_non_null(op);
+  while (op > ev && op[-1] != '\n') op--;
+  double t_op = atof(op);
+  const char *fo = strstr(op, ",fault_on,");
+  assert_non_null(fo);
+  while (fo > ev && fo[-1] != '\n') fo--;
+  double t_on = atof(fo);
+  assert_true(t_on >= t_op - 1e-9 && t_on <= t_op + 0.0011);
   const char *tel = slurp("telemetry.csv");
-  assert_non_null(strstr(tel, "leak,watchdog"));
+  int col = -1, ci = 0;
+  for (const char *q = tel; *q && *q != '\n'; ci++) {
+    size_t n = strcspn(q, ",\n");
+    if (n == 4 && strncmp(q, "leak", 4) == 0) col = ci;
+    q += n;
+    if (*q == ',') q++;
+  }
+  assert_true(col > 0);
+  int before = 0, after = 0;
+  for (const char *row = strchr(tel, '\n'); row && row[1]; row = strchr(row + 1, '\n')) {
+    double tr = atof(row + 1);
+    const char *q = row + 1;
+    for (int j = 0; j < col; j++) q = strchr(q, ',') + 1;
+    int leak = atoi(q);
+    if (tr < t_on - 1e-9) {
+      assert_int_equal(leak, 0);
+      before++;
+    } else {
+      assert_int_equal(leak, 1);
+      after++;
+    }
+  }
+  assert_true(before > 5 && after > 2);
   const char *runj = slurp("run.json");
   assert_non_null(strstr(runj, "\"complete\": true"));
   double t_end = -1;
