@@ -25,6 +25,18 @@ target_compile_options(hug_warnings INTERFACE
   -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef
   $<$<BOOL:${HUG_WERROR}>:-Werror>)
 target_compile_definitions(hug_warnings INTERFACE _POSIX_C_SOURCE=200809L)
+# Fuzzing (tests/fuzz): a build tree of its own with clang, every target
+# instrumented for libFuzzer and under ASan + UBSan.
+option(HUG_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)
+if(HUG_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HUG_FUZZ needs clang (-DCMAKE_C_COMPILER=clang)")
+  endif()
+  target_compile_options(hug_warnings INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  target_link_options(hug_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 if(HUG_SANITIZE)
   target_compile_options(hug_warnings INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

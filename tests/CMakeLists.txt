@@ -54,6 +54,7 @@ add_subdirectory(scenario)
 add_subdirectory(dds)
 add_subdirectory(modbus)
 add_subdirectory(psu)
+add_subdirectory(fuzz)
 
 # DDS on loopback (tests/dds): the publisher and subscriber, and runs
 # watched by hugbench monitor.

@@ -213,9 +213,7 @@ static int disc_at(int addr) {
   return -1;
 }
 
-/* Checks a request against the map: 0, or the Modbus exception code.  For
- * writes, fills cmds (n_cmds). */
-static int check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds) {
+int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds) {
   *n_cmds = 0;
   if (len < hl + 1) return -1;
   int fc = q[hl];
@@ -241,6 +239,7 @@ static int check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, in
     }
     return 0;
   case MODBUS_FC_WRITE_SINGLE_COIL: {
+    if (count < 0) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE; /* no value in the frame */
     int c = coil_at(addr);
     if (c < 0 || c == MBIO_COIL_RUN) return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
     if (count != 0xFF00 && count != 0x0000) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
@@ -263,6 +262,8 @@ static int check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, in
   case MODBUS_FC_WRITE_MULTIPLE_REGISTERS: {
     int n = fc == MODBUS_FC_WRITE_SINGLE_REGISTER ? 1 : count;
     const uint8_t *data = fc == MODBUS_FC_WRITE_SINGLE_REGISTER ? q + hl + 3 : q + hl + 6;
+    if (fc == MODBUS_FC_WRITE_SINGLE_REGISTER && len < hl + 5)
+      return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE; /* no value in the frame */
     if (fc == MODBUS_FC_WRITE_MULTIPLE_REGISTERS &&
         (len < hl + 6 || n < 1 || n > 16 || q[hl + 5] != 2 * n || len < hl + 6 + 2 * n))
       return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
@@ -291,7 +292,7 @@ static void serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int l
                           int answer, int tcp) {
   mbio_cmd_t cmds[64];
   int n = 0;
-  int ex = check_request(q, len, hl, cmds, &n);
+  int ex = mbio_check_request(q, len, hl, cmds, &n);
   pthread_mutex_lock(&m->mx);
   m->st.requests++;
   if (ex > 0) {
@@ -377,8 +378,8 @@ static uint16_t rtu_crc(const uint8_t *p, size_t n) {
   return crc;
 }
 
-/* The length a request must have by its function code (0: any other). */
-static int rtu_request_length(const uint8_t *q, int len) {
+int mbio_rtu_request_length(const uint8_t *q, int len) {
+  if (len < 2) return 0;
   int fc = q[1];
   if (fc >= MODBUS_FC_READ_COILS && fc <= MODBUS_FC_WRITE_SINGLE_REGISTER) return 8;
   if (fc == MODBUS_FC_WRITE_MULTIPLE_COILS || fc == MODBUS_FC_WRITE_MULTIPLE_REGISTERS)
@@ -433,7 +434,7 @@ static void *rtu_main(void *arg) {
       continue;
     }
     if (q[0] != m->rtu_slave && q[0] != 0) continue;
-    int want = rtu_request_length(q, len);
+    int want = mbio_rtu_request_length(q, len);
     if (want != 0 && want != len) {
       pthread_mutex_lock(&m->mx);
       m->st.malformed++;

@@ -75,6 +75,18 @@ int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int sla
  * index; -1 for an index out of range.  Static table: real-time safe. */
 int mbio_address(int is_hreg, int index);
 
+/* Checks one request (q[len], the ADU: an hl-byte header -- 7 MBAP bytes
+ * on TCP, the slave byte on RTU -- then the PDU) against the map: 0, or the
+ * Modbus exception code to answer, or -1 for a frame too short to hold a
+ * function code.  For writes it fills cmds[64] (*n_cmds).  Reads nothing
+ * beyond q[len - 1].  No allocation, no state: the server's request path,
+ * exposed for the tests and the fuzz target (tests/fuzz). */
+int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds);
+
+/* RTU: the length a request of q's function code must have (0: any other
+ * function, or len < 2).  q[len] is what has arrived so far. */
+int mbio_rtu_request_length(const uint8_t *q, int len);
+
 /* The latest state (non-real-time threads). */
 void mbio_update(mbio_t *m, const mbio_view_t *v);
 void mbio_stats(mbio_t *m, mbio_stats_t *out);

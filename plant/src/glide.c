@@ -24,7 +24,7 @@ static double ratio_residual(const plant_model_t *m, double s, double a, double 
   double L, D, M;
   plant_glide_coefficients(m, s * a, &L, &D, &M);
   L *= s;
-  if (!(L > 0.0)) return INFINITY;
+  if (!(L > 0.0)) return (double)INFINITY;
   return D / L - target;
 }
 
