@@ -1,6 +1,7 @@
 /* hugbench: hardware-in-the-loop bench for the hybrid underwater glider. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,6 +56,10 @@ int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicl
 }
 
 int main(int argc, char **argv) {
+  /* a file that reaches the size limit (RLIMIT_FSIZE) is a full disk to the
+   * writer: the write fails (EFBIG), is counted and the run goes on, rather
+   * than SIGXFSZ ending the bench and with it the record */
+  signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     usage(stderr);
     return CLI_EXIT_USAGE;

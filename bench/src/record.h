@@ -16,6 +16,7 @@ typedef struct {
   const scn_scenario_t *scn; /* optional: requirements, expect, the file and its hash */
   const char *scn_path;
   unsigned long long scn_hash;
+  const char *record_error; /* NULL, or what made the record incomplete (one line) */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and

@@ -1148,6 +1148,9 @@ static void print_summary(FILE *f, const ses_t *S, const bench_writer_t *w,
              "%s/events.csv%s\n",
           o->out, m->snapshots, o->out, m->frames, o->out,
           m->write_errors ? " -- INCOMPLETE: write errors" : "");
+  if (m->write_errors)
+    fprintf(f, "  record incomplete  %s: writing failed at %.3f s (%s); %ld write(s) failed\n",
+            w->error_file, w->error_t, w->error_text, m->write_errors);
   if (rt->counters.snapshots_dropped || rt->counters.frames_dropped)
     fprintf(f, "  writer overrun     %llu snapshots, %llu frames not recorded\n",
             (unsigned long long)rt->counters.snapshots_dropped,
@@ -1492,6 +1495,14 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
   if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S.sock);
 
   int run_ok = S.rc == 0 && w.sum.write_errors == 0 && !g_stop;
+  static char rec_err[256];
+  if (w.sum.write_errors) { /* the run went on; the record stops where the writes failed */
+    snprintf(rec_err, sizeof rec_err,
+             "%s: writing failed at %.3f s of simulated time (%s); %ld write(s) failed in all",
+             w.error_file, w.error_t, w.error_text, w.sum.write_errors);
+    ri.record_error = rec_err;
+    fprintf(stderr, "hugbench: %s/%s\n", o->out, rec_err);
+  }
   int not_eval = 0;
   for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++) not_eval += !S.eval.v[i].evaluated;
   int verdict = !run_ok || not_eval ? 2 : failed ? 1 : 0;

@@ -11,8 +11,13 @@
 
 #define DEG (180.0 / 3.14159265358979323846)
 
-static void note_error(bench_writer_t *w, int rc) {
-  if (rc < 0) w->sum.write_errors++;
+static void note_error(bench_writer_t *w, int rc, const char *file) {
+  if (rc >= 0) return;
+  if (w->sum.write_errors++ == 0) {
+    snprintf(w->error_file, sizeof w->error_file, "%s", file);
+    snprintf(w->error_text, sizeof w->error_text, "%s", errno ? strerror(errno) : "write failed");
+    w->error_t = w->last_t;
+  }
 }
 
 static const char TELEMETRY_HEADER[] =
@@ -34,8 +39,10 @@ static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
   for (int i = 0; i < BENCH_N_SIGNALS && n < sizeof line; i++)
     n += (size_t)snprintf(line + n, sizeof line - n, "%s%.*f", i ? "," : "",
                           bench_signal_precision(i), v[i]);
+  w->last_t = s->t;
+  errno = 0;
   int rc = n < sizeof line - 1 ? fprintf(w->telemetry, "%s\n", line) : -1;
-  note_error(w, rc);
+  note_error(w, rc, "telemetry.csv");
   /* summary */
   bench_summary_t *m = &w->sum;
   m->snapshots++;
@@ -83,14 +90,18 @@ static int drain(bench_writer_t *w) {
   }
   canio_frame_t f;
   while (w->frames && bench_ring_pop(w->frames, &f)) {
-    note_error(w, canio_trace_write(w->trace, &f, w->ifname, 0));
+    errno = 0;
+    note_error(w, canio_trace_write(w->trace, &f, w->ifname, 0), "trace.log");
     w->sum.frames++;
     n++;
   }
   bench_event_t e;
   while (w->events && bench_ring_pop(w->events, &e)) {
-    note_error(w, fprintf(w->events_csv, "%.3f,%s,%d,%d,%s\n", e.t, bench_event_name(e.kind), e.a,
-                          e.b, bench_writer_event_label(w, &e)));
+    errno = 0;
+    note_error(w,
+               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s\n", e.t, bench_event_name(e.kind), e.a, e.b,
+                       bench_writer_event_label(w, &e)),
+               "events.csv");
     w->sum.events++;
     n++;
   }
@@ -129,8 +140,12 @@ const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_
 }
 
 static void flush_all(bench_writer_t *w) {
-  if (fflush(w->telemetry) != 0 || fflush(w->trace) != 0 || fflush(w->events_csv) != 0)
-    w->sum.write_errors++;
+  errno = 0;
+  note_error(w, fflush(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
+  errno = 0;
+  note_error(w, fflush(w->trace) == 0 ? 0 : -1, "trace.log");
+  errno = 0;
+  note_error(w, fflush(w->events_csv) == 0 ? 0 : -1, "events.csv");
 }
 
 static void *writer_main(void *arg) {
@@ -193,8 +208,11 @@ void bench_writer_stop(bench_writer_t *w) {
   if (!w->started) return;
   atomic_store(&w->stop, 1);
   pthread_join(w->thread, NULL);
-  if (fclose(w->telemetry) != 0) w->sum.write_errors++;
-  if (fclose(w->trace) != 0) w->sum.write_errors++;
-  if (fclose(w->events_csv) != 0) w->sum.write_errors++;
+  errno = 0;
+  note_error(w, fclose(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
+  errno = 0;
+  note_error(w, fclose(w->trace) == 0 ? 0 : -1, "trace.log");
+  errno = 0;
+  note_error(w, fclose(w->events_csv) == 0 ? 0 : -1, "events.csv");
   w->started = 0;
 }

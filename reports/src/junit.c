@@ -103,7 +103,9 @@ static counts_t count_run(const rpt_run_t *r) {
     c.run_case = 3;
     c.run_msg = !r->has_run_json   ? "run aborted: no run.json"
                 : !r->has_verdicts ? "run aborted: no verdicts.json"
-                                   : "run aborted: run.json says the run did not complete";
+                : r->record_error && r->record_error[0]
+                    ? "record incomplete (the run went on; see the notes)"
+                    : "run aborted: run.json says the run did not complete";
   } else if (r->verdict == RPT_ERROR) {
     c.run_case = 3;
     c.run_msg = "scenario verdict: error";

@@ -377,6 +377,10 @@ static void load_run_json(ctx_t *c, json_t *o) {
   json_t *cpl = json_object_get(o, "complete");
   r->complete = json_is_true(cpl);
   if (!json_is_boolean(cpl)) note(c, "run.json: no \"complete\": taken as false");
+  json_t *rec = json_object_get(o, "record_error");
+  free(r->record_error);
+  r->record_error = jstr(c, o, "record_error");
+  if (json_is_string(rec)) note(c, "record incomplete: %s", json_string_value(rec));
 
   json_t *req = json_object_get(o, "requirements");
   if (json_is_array(req) && json_array_size(req) > 0) {
@@ -559,7 +563,8 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
   char **strs[] = {&out->hugbench_version, &out->git_revision, &out->scenario_id,
                    &out->scenario_title,   &out->seed,         &out->clock,
                    &out->interface,        &out->vehicle_name, &out->vehicle_path,
-                   &out->vehicle_hash,     &out->kernel,       &out->start_utc};
+                   &out->vehicle_hash,     &out->kernel,       &out->start_utc,
+                   &out->record_error};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->aborted = !out->has_run_json || !out->has_verdicts || !out->complete;
@@ -585,7 +590,7 @@ void rpt_free_run(rpt_run_t *r) {
                   r->scenario_id,  r->scenario_title,   r->seed,
                   r->clock,        r->interface,        r->vehicle_name,
                   r->vehicle_path, r->vehicle_hash,     r->kernel,
-                  r->start_utc};
+                  r->start_utc,    r->record_error};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     free(strs[i]);
   free_strv(r->requirements, r->n_requirements);

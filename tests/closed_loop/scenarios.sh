@@ -5,6 +5,9 @@
 #                expected; the JUnit XML must validate against the schema and
 #                the HTML must be well-formed.  The reports stay in OUT.
 #   determinism  one scenario twice: the same telemetry and events, byte for byte.
+#   sigkill      a run killed with SIGKILL: the record stays readable (aborted).
+#   diskfull     the record's files hit a size limit: the run goes on, the
+#                record and the report say where it stops and why.
 #   vcan         bus-level scenarios over a CAN interface ($HUG_VCAN_IF) with
 #                hugctl, and the nominal glide over vcan against the same
 #                scenario on the in-process bus: the same telemetry (lockstep
@@ -61,6 +64,37 @@ sigkill)
   grep -q 'ABORTED\|aborted' "$out/r.html" || fail "the HTML report does not say aborted"
   grep -q '<path fill="none" stroke="#1f5fa8"' "$out/r.html" || fail "the partial telemetry is not plotted"
   echo "scenarios: killed after $rows telemetry rows; the record reports as aborted"
+  ;;
+diskfull)
+  # the record's files reach a size limit (RLIMIT_FSIZE: to the writer, a
+  # full disk): the run goes on to its end, the record says where it stops
+  # and why, nothing written before is lost, the report says so
+  rm -rf "$out"
+  mkdir -p "$out"
+  prlimit --fsize=400000 "$hb" test --quiet --out "$out" "$scn/leak.yaml" >"$out/out.txt" 2>&1
+  rc=$?
+  d=$out/leak
+  [ $rc -eq 1 ] || fail "exit $rc (1: the verdict is not as expected): $(cat "$out/out.txt")"
+  grep -q "simulated          900.0 s" "$d/summary.txt" || fail "the run did not go on to its end"
+  grep -q '"complete": false' "$d/run.json" || fail "run.json does not say incomplete"
+  grep -q '"record_error": "[a-z.]*: writing failed at [0-9.]* s of simulated time (File too large)' "$d/run.json" ||
+    fail "run.json does not say what failed: $(grep record_error "$d/run.json")"
+  grep -q "record incomplete  .*writing failed" "$d/summary.txt" || fail "the summary does not say"
+  grep -q "writing failed" "$out/out.txt" || fail "the bench did not say"
+  # the events (a small file) are whole: the end of the run and every verdict
+  grep -q ",run_end," "$d/events.csv" || fail "events.csv lost the end of the run"
+  [ "$(grep -c ',check,' "$d/events.csv")" -eq 4 ] || fail "events.csv lost verdicts"
+  grep -q '"verdict": "error"' "$d/verdicts.json" || fail "verdicts.json: not an error"
+  # what was written before the limit is intact: every whole row has every column
+  [ "$(wc -l < "$d/telemetry.csv")" -gt 500 ] || fail "telemetry rows lost"
+  head -n -1 "$d/telemetry.csv" | awk -F, 'NR == 1 { n = NF } NF != n { bad++ } END { exit bad > 0 }' ||
+    fail "a telemetry row before the limit is damaged"
+  "$hb" report --junit "$out/j.xml" --html "$out/r.html" "$d" >/dev/null || fail "report failed"
+  xmllint --noout --schema "$src/tests/reports/junit.xsd" "$out/j.xml" || fail "junit does not validate"
+  xmllint --noout "$out/r.html" || fail "report.html is not well-formed"
+  grep -q 'record incomplete (the run went on' "$out/j.xml" || fail "the JUnit report does not say"
+  grep -q 'record incomplete: .*writing failed at' "$out/r.html" || fail "the HTML report does not say"
+  echo "scenarios: $(grep -o '"record_error": "[^"]*"' "$d/run.json")"
   ;;
 vcan)
   [ -n "${HUG_VCAN_IF:-}" ] || exit 77

@@ -110,6 +110,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   run.kernel = s[3];
   run.start_utc = s[4];
   run.complete = !run.aborted;
+  run.record_error = s[5];
   run.has_loop = 1;
   run.loop_p50_us = x;
   run.loop_p99_us = 3.0;

@@ -40,6 +40,13 @@ typedef struct {
   atomic_int stop;
   int started;
   bench_summary_t sum;
+  double last_t; /* simulated time of the latest record written */
+  /* the first write that failed (the disk full, a file size limit, an I/O
+   * error): which file, at what simulated time, why; the writer goes on
+   * (the loop never waits for it) and counts the failures in sum.write_errors */
+  char error_file[32];
+  double error_t;
+  char error_text[96];
   /* optional, for the events' name column; set before the run, read-only while it runs */
   const bench_fault_t *faults;  /* fault_on/fault_off: the fault's label */
   const scn_scenario_t *scn;    /* check: the check's id; timeline: the event's fault/action */

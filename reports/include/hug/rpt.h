@@ -78,6 +78,7 @@ typedef struct {
   char *seed; /* as written (number or string), "" if absent */
   char *clock, *interface, *vehicle_name, *vehicle_path, *vehicle_hash, *kernel, *start_utc;
   int complete;
+  char *record_error; /* run.json's record_error: why the record is incomplete ("" if none) */
   int has_loop;
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;
