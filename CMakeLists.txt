@@ -25,6 +25,17 @@ target_compile_options(hug_warnings INTERFACE
   -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef
   $<$<BOOL:${HUG_WERROR}>:-Werror>)
 target_compile_definitions(hug_warnings INTERFACE _POSIX_C_SOURCE=200809L)
+# ThreadSanitizer (exclusive with HUG_SANITIZE): CI runs the tests labelled
+# "tsan" with it -- those that run the real-time thread beside the writer,
+# the live feed (DDS), the Modbus server and the power-supply link.
+option(HUG_TSAN "Build with ThreadSanitizer" OFF)
+if(HUG_TSAN AND HUG_SANITIZE)
+  message(FATAL_ERROR "HUG_TSAN and HUG_SANITIZE cannot be combined")
+endif()
+if(HUG_TSAN)
+  target_compile_options(hug_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(hug_warnings INTERFACE -fsanitize=thread)
+endif()
 # Fuzzing (tests/fuzz): a build tree of its own with clang, every target
 # instrumented for libFuzzer and under ASan + UBSan.
 option(HUG_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)

@@ -10,6 +10,6 @@ target_compile_options(hug_plant PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 # inline across them when it can.
 include(CheckIPOSupported)
 check_ipo_supported(RESULT hug_ipo OUTPUT hug_ipo_msg LANGUAGES C)
-if(hug_ipo AND NOT HUG_SANITIZE AND NOT HUG_FUZZ)
+if(hug_ipo AND NOT HUG_SANITIZE AND NOT HUG_FUZZ AND NOT HUG_TSAN)
   set_property(TARGET hug_plant PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
 endif()

@@ -38,6 +38,7 @@ hug_test(test_hull)
 hug_test(test_plant)
 hug_test(test_glide)
 hug_test(test_rt)
+set_property(TEST test_rt APPEND PROPERTY LABELS tsan) # the loop's thread beside the writer and the feed
 # the allocation counter replaces malloc: the compiler must not assume it knows malloc
 target_compile_options(test_rt PRIVATE -fno-builtin)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_vehicle_file.c)
@@ -61,12 +62,12 @@ add_subdirectory(fuzz)
 add_executable(test_dds dds/test_dds.c)
 target_link_libraries(test_dds PRIVATE hug_dds PkgConfig::CMOCKA m hug_warnings)
 add_test(NAME test_dds COMMAND test_dds)
-set_tests_properties(test_dds PROPERTIES LABELS "unit" TIMEOUT 120
+set_tests_properties(test_dds PROPERTIES LABELS "unit;tsan" TIMEOUT 120
   ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
-foreach(case csv late ros2 nodds sigint)
+foreach(case csv late ros2 nodds sigint peergone)
   add_test(NAME dds_run_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ${case}
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)
-  set_tests_properties(dds_run_${case} PROPERTIES LABELS "dds" TIMEOUT 300)
+  set_tests_properties(dds_run_${case} PROPERTIES LABELS "dds;tsan" TIMEOUT 300)
 endforeach()
 hug_pin_dds()

@@ -291,6 +291,7 @@ typedef struct {
   uint64_t psu_skipped, psu_dropped, psu_errors; /* readings skipped (one pending), requests
                                                     the ring had no room for, failures */
   int board_off;        /* the board under test is unpowered */
+  int ctl_down;         /* the simulated controller is down (unpowered or crashed) */
   unsigned board_offs, ctl_boots; /* power losses; controller (re)starts after one */
   int ctl_started;      /* the controller process was started once */
 } ses_t;
@@ -317,6 +318,7 @@ static const fault_map_t k_map[] = {
     {"shifter_stuck", 1, {{BENCH_FAULT_SHIFTER_STUCK, NULL, NULL}}},
     {"thruster_failed", 1, {{BENCH_FAULT_THRUSTER_FAILED, NULL, NULL}}},
     {"rudder_stuck", 1, {{BENCH_FAULT_RUDDER_STUCK, NULL, NULL}}},
+    {"controller_crash", 1, {{BENCH_FAULT_CTRL_CRASH, NULL, NULL}}},
     {"imu_frame_loss", 3, {{BENCH_FAULT_DROP, "IMU_ATTITUDE", NULL}, {BENCH_FAULT_DROP, "IMU_RATES", NULL}, {BENCH_FAULT_DROP, "IMU_ACCEL", NULL}}},
     {"crc_corruption", 2, {{BENCH_FAULT_FLOOD, "DEPTH", NULL}, {BENCH_FAULT_FLOOD, "IMU_ATTITUDE", NULL}}},
     {"bus_off", 1, {{BENCH_FAULT_BUS_OFF, NULL, NULL}}},
@@ -520,6 +522,25 @@ static void tl_set(ses_t *S, const scn_event_t *ev) {
   bench_rt_set_env(rt, &env);
 }
 
+/* A simulated controller is down while its board is unpowered or it has
+ * crashed (controller_crash): in process it is not stepped, and boots
+ * afresh (refctl_init: no allocation) when it is up again; hugctl on an
+ * interface is killed, and started again (clock_devices).  Real-time safe
+ * for the in-process controller. */
+static void ctl_power(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  int down = S->board_off || bench_rt_fault_active(&S->rt, BENCH_FAULT_CTRL_CRASH);
+  if (down == S->ctl_down) return;
+  S->ctl_down = down;
+  if (!down && o->ctrl == SES_CTRL_INPROC) {
+    refctl_init(&S->ctl, &o->ctl_cfg);
+    refctl_bench_boot_time(&S->ctl, S->rt.state.t);
+    S->ctl_ended = 0;
+    S->ctl_nbuf = 0;
+    S->ctl_boots++;
+  }
+}
+
 /* ---- the bench power supply (real-time side: rings only) ---- */
 static void psu_push(ses_t *S, int op, double value) {
   psu_req_t q = {op, value};
@@ -551,15 +572,8 @@ static void psu_board(ses_t *S) {
   rt->board_power = powered;
   int32_t mv = isfinite(rt->psu_v) ? (int32_t)lround(rt->psu_v * 1000.0) : 0;
   bench_rt_event(rt, powered ? BENCH_EV_BOARD_ON : BENCH_EV_BOARD_OFF, mv, 0);
-  if (!powered) {
-    S->board_offs++;
-  } else if (o->ctrl == SES_CTRL_INPROC) { /* a cold boot (refctl_init: no allocation) */
-    refctl_init(&S->ctl, &o->ctl_cfg);
-    refctl_bench_boot_time(&S->ctl, rt->state.t);
-    S->ctl_ended = 0;
-    S->ctl_nbuf = 0;
-    S->ctl_boots++;
-  }
+  if (!powered) S->board_offs++;
+  ctl_power(S); /* the simulated board goes down (or boots) at once */
 }
 
 /* Results of the supply, and the readings and put-backs that fall due. */
@@ -884,7 +898,7 @@ static void ses_hold(ses_t *S) {
     if (now >= next) {
       next += period;
       bench_rt_hold(rt);
-      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->board_off);
+      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->ctl_down);
       bench_rt_poll_bus(rt);
       clock_devices(S);
     }
@@ -924,15 +938,16 @@ static void clock_devices(ses_t *S) {
     S->pid_stopped = silent;
   }
   S->ctl_silenced = silent;
-  /* a controller process on a board the supply no longer powers: gone
-   * (SIGKILL), and started afresh when the power is back */
+  ctl_power(S);
+  /* a controller process that crashed, or on a board the supply no longer
+   * powers: gone (SIGKILL), and started afresh when it is up again */
   if (o->ctrl == SES_CTRL_PROCESS && o->controller_cmd && S->ctl_started) {
-    if (S->board_off && S->pid > 0) {
+    if (S->ctl_down && S->pid > 0) {
       kill(S->pid, SIGKILL);
       waitpid(S->pid, NULL, 0);
       S->pid = 0;
       S->pid_stopped = 0;
-    } else if (!S->board_off && S->pid == 0) {
+    } else if (!S->ctl_down && S->pid == 0) {
       S->pid = start_controller(o);
       S->ctl_boots++;
       if (o->lockstep) { /* let it open its socket before the next heartbeat */
@@ -1008,7 +1023,7 @@ static void *realtime_loop(void *arg) {
     /* the in-process controller answers at once, in this thread: a board
      * whose commands arrive within one step */
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
-      inproc_cycle(S, S->ctl_silenced || S->board_off);
+      inproc_cycle(S, S->ctl_silenced || S->ctl_down);
     if (i % 100 == 0) {
       clock_devices(S);
       clock_progress(S);
@@ -1037,9 +1052,9 @@ static void lockstep_loop(ses_t *S) {
     clock_devices(S);
     if ((i & 63) == 0) clock_progress(S);
     /* no command set to wait for: no controller, or one that is silenced or cut off */
-    int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->board_off;
+    int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->ctl_down;
     if (o->bus == SES_BUS_MEMORY) {
-      if (o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->board_off);
+      if (o->ctrl == SES_CTRL_INPROC) inproc_cycle(S, S->ctl_silenced || S->ctl_down);
       bench_rt_poll_bus(rt);
       if (!bench_rt_cycle_complete(rt) && !excused) bench_rt_cycle_late(rt);
     } else if (excused) {
@@ -1095,6 +1110,17 @@ static void print_summary(FILE *f, const ses_t *S, const bench_writer_t *w,
   fprintf(f, "  energy used        %.2f Wh\n", m->energy_first_wh - m->energy_last_wh);
   fprintf(f, "  controller         mode %d state %d faults 0x%02x%s\n", rt->cmd.mode,
           rt->cmd.state, rt->cmd.faults, rt->watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
+  if (S->mb) {
+    const mbio_stats_t *ms = &S->mb_stats;
+    fprintf(f, "  Modbus             %llu client(s) (%llu refused), %llu requests, %llu replies, "
+               "%llu writes; exceptions: function %llu, address %llu, value %llu; malformed %llu, "
+               "timeouts %llu\n",
+            (unsigned long long)ms->clients, (unsigned long long)ms->clients_refused,
+            (unsigned long long)ms->requests, (unsigned long long)ms->replies,
+            (unsigned long long)ms->writes, (unsigned long long)ms->ex_function,
+            (unsigned long long)ms->ex_address, (unsigned long long)ms->ex_value,
+            (unsigned long long)ms->malformed, (unsigned long long)ms->timeouts);
+  }
   if (S->pauses)
     fprintf(f, "  paused             %u time(s) by the operator, %.3f s of wall time\n", S->pauses,
             (double)S->paused_ns / 1e9);
@@ -1129,6 +1155,8 @@ static void print_summary(FILE *f, const ses_t *S, const bench_writer_t *w,
             S->ctl_boots);
     if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n", mbio_psu_last_error(&S->psu.psu));
   }
+  if (S->ctl_boots && !S->psu.psu.desc.name[0])
+    fprintf(f, "  controller         started afresh %u time(s) after a crash\n", S->ctl_boots);
   if (o->ctrl == SES_CTRL_INPROC) {
     const canio_rx_stats_t *cs = refctl_rx_stats(&S->ctl);
     fprintf(f, "  reference ctl      in-process: state %s, faults 0x%02x, rx ok %u, bad crc %u, "

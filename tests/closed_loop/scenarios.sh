@@ -100,7 +100,7 @@ vcan)
   [ -n "${HUG_VCAN_IF:-}" ] || exit 77
   rm -rf "$out"
   "$hb" test --if "$HUG_VCAN_IF" --out "$out/vcan" "$scn/bus-off.yaml" "$scn/link-down.yaml" \
-    "$scn/heartbeat-loss.yaml" "$scn/nominal-glide-35.yaml" || fail "over $HUG_VCAN_IF: not as expected"
+    "$scn/heartbeat-loss.yaml" "$scn/controller-crash.yaml" "$scn/nominal-glide-35.yaml" || fail "over $HUG_VCAN_IF: not as expected"
   "$hb" test --quiet --out "$out/mem" "$scn/nominal-glide-35.yaml" >/dev/null || fail "in-process run"
   cmp "$out/vcan/nominal-glide-35/telemetry.csv" "$out/mem/nominal-glide-35/telemetry.csv" ||
     fail "the nominal glide over $HUG_VCAN_IF and on the in-process bus differ"

@@ -11,6 +11,9 @@ dds_run.py CASE HUGBENCH SRC OUT
   nodds   DDS that cannot start (a configuration Cyclone refuses): the bench
           says so and the run goes on; --no-dds publishes nothing
   sigint  the monitor ends cleanly on Ctrl-C
+  peergone  a monitor killed (SIGKILL) in the middle of a real-time run: the
+          bench runs on to its end with nothing lost, and a monitor started
+          after that still sees the run and its end
 Each case uses a DDS domain of its own.
 """
 import csv
@@ -146,6 +149,37 @@ elif case == "nodds":
     if rc != 0 or mrc != 1:
         fail("--no-dds: run exit %d, monitor exit %d (expected 0 and 1: nothing heard)" % (rc, mrc))
     print("dds_run nodds: a refused configuration is reported and the run goes on; --no-dds is silent")
+elif case == "peergone":
+    a = monitor(86, "--csv")
+    time.sleep(1.0)  # discovery
+    run = subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", "8",
+                            "--dds-domain", "86", "--reference", "--mission glide --depth 30",
+                            "--out", os.path.join(d, "run")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    if a.poll() is not None:
+        fail("the first monitor ended early: %s" % a.stderr.read())
+    a.kill()  # SIGKILL: no goodbye to the bench's writers
+    a.wait()
+    time.sleep(1.0)
+    b = monitor(86)
+    rc, o, e = wait(run, "the run", 60)
+    mrc, mo, me = wait(b, "the second monitor", 30)
+    if rc != 0:
+        fail("the run failed (exit %d) after its reader vanished: %s" % (rc, e))
+    if "DDS" in e and "warning" in e:
+        fail("the bench complained: %s" % e)
+    if mrc != 0 or "the run ended (completed)" not in mo:
+        fail("the second monitor did not see the run end (exit %d): %s %s" % (mrc, mo[-400:], me))
+    with open(os.path.join(d, "run", "telemetry.csv")) as f:
+        rows = sum(1 for _ in f) - 1
+    with open(os.path.join(d, "run", "run.json")) as f:
+        if '"complete": true' not in f.read():
+            fail("run.json does not say complete")
+    if rows < 79:  # 8 s at 10 rows per second
+        fail("only %d telemetry rows" % rows)
+    print("dds_run peergone: a monitor killed at 3 s; the run went on (%d rows, complete); "
+          "a new monitor saw its end" % rows)
 elif case == "sigint":
     import signal
     mon = monitor(86)

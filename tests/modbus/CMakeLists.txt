@@ -4,7 +4,7 @@ target_link_libraries(test_modbus PRIVATE PkgConfig::MODBUS PkgConfig::CMOCKA hu
 target_compile_definitions(test_modbus PRIVATE HUGBENCH="$<TARGET_FILE:hugbench>")
 add_dependencies(test_modbus hugbench)
 add_test(NAME test_modbus COMMAND test_modbus)
-set_tests_properties(test_modbus PROPERTIES LABELS "modbus" TIMEOUT 300
+set_tests_properties(test_modbus PROPERTIES LABELS "modbus;tsan" TIMEOUT 300
   ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
 
 # The map as served is the map documented: bench/modbus-map.csv (what tools

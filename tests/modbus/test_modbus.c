@@ -301,6 +301,108 @@ static void test_pause_lockstep(void **state) {
   pause_resume("lockstep");
 }
 
+/* A client that floods malformed frames (random bytes, MBAP headers that
+ * lie about their length or protocol, PDUs cut short; no write function
+ * code anywhere), reconnecting each time the server drops it, as fast as
+ * it can for 3 s. */
+static volatile int g_flooding;
+static unsigned long g_flood_bytes;
+
+static void *flood(void *arg) {
+  (void)arg;
+  uint32_t x = 12345u;
+  struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)g_port)};
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  while (g_flooding) {
+    int s = socket(AF_INET, SOCK_STREAM, 0);
+    if (s < 0 || connect(s, (struct sockaddr *)&a, sizeof a) != 0) {
+      if (s >= 0) close(s);
+      nap(0.01);
+      continue;
+    }
+    uint8_t buf[4096];
+    for (int round = 0; round < 64 && g_flooding; round++) {
+      size_t n = 0;
+      while (n + 16 < sizeof buf) {
+        x = x * 1664525u + 1013904223u;
+        switch ((x >> 28) % 4) {
+        case 0: /* random bytes */
+          for (int k = 0; k < 12; k++) buf[n++] = (uint8_t)((x >> (k % 24)) ^ (uint32_t)k * 37u);
+          break;
+        case 1: /* an MBAP header whose length lies: 300 bytes announced */
+          buf[n++] = 0; buf[n++] = 1; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0x01;
+          buf[n++] = 0x2C; buf[n++] = 1; buf[n++] = 3;
+          break;
+        case 2: /* a wrong protocol identifier */
+          buf[n++] = 0; buf[n++] = 2; buf[n++] = 0x12; buf[n++] = 0x34; buf[n++] = 0;
+          buf[n++] = 6; buf[n++] = 1; buf[n++] = 4; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0;
+          buf[n++] = 1;
+          break;
+        default: /* a read cut short */
+          buf[n++] = 0; buf[n++] = 3; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0;
+          buf[n++] = 3; buf[n++] = 1; buf[n++] = 4;
+          break;
+        }
+      }
+      /* no byte is a write's function code, so that no run of rubbish can
+       * parse as a write (Modbus has no way to tell an operator from noise:
+       * a valid write is obeyed) */
+      for (size_t k = 0; k < n; k++)
+        if (buf[k] == 5 || buf[k] == 6 || buf[k] == 15 || buf[k] == 16) buf[k] = 0x41;
+      ssize_t w = send(s, buf, n, MSG_NOSIGNAL);
+      if (w <= 0) break; /* dropped by the server: connect again */
+      g_flood_bytes += (unsigned long)w;
+    }
+    close(s);
+  }
+  return NULL;
+}
+
+/* Malformed frames in a flood from one client: the bench answers a good
+ * client throughout, the loop runs on, the rubbish is counted, and the run
+ * ends complete. */
+static void test_malformed_flood(void **state) {
+  (void)state;
+  start_bench(60);
+  modbus_t *c = client();
+  nap(0.5);
+  double t0 = sim_time(c);
+  g_flooding = 1;
+  pthread_t th;
+  assert_int_equal(pthread_create(&th, NULL, flood, NULL), 0);
+  uint16_t r[36];
+  int good = 0;
+  for (int i = 0; i < 60; i++) { /* 3 s of reads beside the flood */
+    assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
+    assert_int_equal(r[0], MAP_VERSION);
+    good++;
+    nap(0.05);
+  }
+  double t1 = sim_time(c);
+  g_flooding = 0;
+  pthread_join(th, NULL);
+  assert_true(g_flood_bytes > 100000); /* it did flood */
+  assert_true(t1 > t0 + 2.0);          /* and the loop ran on meanwhile */
+  assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench(), 0);
+  const char *sm = slurp("summary.txt");
+  const char *k = strstr(sm, "  Modbus ");
+  assert_non_null(k);
+  printf("  %d good reads beside %lu bytes of rubbish;%.260s\n", good, g_flood_bytes, k + 8);
+  unsigned long long clients = 0, req = 0, rep = 0, wr = 0, ef = 0, ea = 0, ev = 0;
+  assert_int_equal(sscanf(k, " Modbus %llu client(s) (%*u refused), %llu requests, %llu replies, "
+                             "%llu writes; exceptions: function %llu, address %llu, value %llu",
+                          &clients, &req, &rep, &wr, &ef, &ea, &ev),
+                   7);
+  assert_true(clients > 2);      /* the flooder was dropped and came back */
+  assert_true(ef + ea + ev > 0); /* rubbish that parsed as requests got exceptions */
+  assert_int_equal(wr, 1);       /* and none of it wrote: the one write is STOP */
+  assert_non_null(strstr(slurp("run.json"), "\"complete\": true"));
+  cleanup();
+}
+
 /* 16 clients at once, and one that connects and stalls mid-request: the
  * others are served, the loop runs on, malformed bytes change nothing. */
 static void test_many_clients_and_a_stalled_one(void **state) {
@@ -517,6 +619,7 @@ int main(void) {
       cmocka_unit_test(test_pause_realtime),
       cmocka_unit_test(test_pause_lockstep),
       cmocka_unit_test(test_many_clients_and_a_stalled_one),
+      cmocka_unit_test(test_malformed_flood),
       cmocka_unit_test(test_mbpoll),
       cmocka_unit_test(test_rtu),
   };

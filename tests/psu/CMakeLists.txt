@@ -15,5 +15,5 @@ set_tests_properties(test_psu PROPERTIES LABELS "unit;psu" TIMEOUT 120)
 # The scenarios that drive the supply (fixtures/scenarios/instruments), against hugpsu.
 add_test(NAME psu_scenarios COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/psu_scenarios.sh
   $<TARGET_FILE:hugbench> $<TARGET_FILE:hugpsu> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/psu-scenarios)
-set_tests_properties(psu_scenarios PROPERTIES LABELS "psu;scenario" TIMEOUT 300)
+set_tests_properties(psu_scenarios PROPERTIES LABELS "psu;scenario;tsan" TIMEOUT 300)
 hug_pin_dds()

@@ -45,6 +45,8 @@ typedef enum {
   BENCH_FAULT_CURRENT,       /* a uniform current: value north, value2 east, m/s */
   BENCH_FAULT_DENSITY,       /* water density value kg/m^3 */
   BENCH_FAULT_SEABED,        /* the seabed at value m */
+  BENCH_FAULT_CTRL_CRASH,    /* the controller crashes (hugctl: SIGKILL) and is started
+                                afresh at the end (in process: not stepped, then a cold boot) */
   BENCH_FAULT_KIND_COUNT
 } bench_fault_kind_t;
 
