@@ -13,6 +13,8 @@ add_library(hug_bench STATIC
   src/eval.c
   src/psu.c)
 target_include_directories(hug_bench PUBLIC include PRIVATE src)
+# the bench's own fixtures: a place scenario files may name (scenario.c)
+target_compile_definitions(hug_bench PRIVATE HUG_BENCH_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures")
 target_link_libraries(hug_bench PUBLIC hug_plant hug_can_io hug_refctl PkgConfig::CYAML PkgConfig::MODBUS Threads::Threads PRIVATE hug_warnings)
 
 # run.json / verdicts.json are written with Debian's libjansson (as the

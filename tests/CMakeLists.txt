@@ -3,10 +3,16 @@
 # the folder CYCLONEDDS_URI = tests/dds/cyclonedds-lo.xml (interface lo, no
 # multicast, peer 127.0.0.1).
 set(HUG_DDS_LO "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/cyclonedds-lo.xml")
+# In a ThreadSanitizer build every test also gets the suppressions of
+# tests/tsan.supp (each one says why it is there).
+set(HUG_TSAN_ENV "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp:halt_on_error=0:exitcode=66:second_deadlock_stack=1")
 macro(hug_pin_dds)
   get_property(_hug_tests DIRECTORY PROPERTY TESTS)
   foreach(_t IN LISTS _hug_tests)
     set_property(TEST ${_t} APPEND PROPERTY ENVIRONMENT "${HUG_DDS_LO}")
+    if(HUG_TSAN)
+      set_property(TEST ${_t} APPEND PROPERTY ENVIRONMENT "${HUG_TSAN_ENV}")
+    endif()
   endforeach()
 endmacro()
 

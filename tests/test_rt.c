@@ -15,8 +15,31 @@
 #include "hug/bench_vehicle.h"
 #include "test_support.h"
 
-/* ---- allocation counter: this binary's malloc family wraps glibc's ----- */
-#if !defined(__SANITIZE_ADDRESS__)
+/* ---- allocation counter --------------------------------------------------
+ * Plain build: this binary's malloc family wraps glibc's.  Under ASan or
+ * TSan (which own malloc): the sanitizers' allocation hooks count instead
+ * (__sanitizer_malloc_hook / __sanitizer_free_hook), so
+ * the no-allocation tests run in every configuration.  The probe test shows
+ * the counter counts. */
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define HUG_COUNT_ALLOCS 1
+/* volatile: the compiler must not move these across a call to malloc, which
+ * it takes to be unable to touch a file's static variables */
+static _Thread_local volatile int counting;
+static _Thread_local volatile long allocations;
+static void *volatile probe;
+/* the sanitizers' allocation hooks (weak in libasan and libtsan) */
+void __sanitizer_malloc_hook(const volatile void *p, size_t n);
+void __sanitizer_free_hook(const volatile void *p);
+void __sanitizer_malloc_hook(const volatile void *p, size_t n) {
+  (void)p;
+  (void)n;
+  if (counting) allocations++;
+}
+void __sanitizer_free_hook(const volatile void *p) {
+  if (counting && p) allocations++;
+}
+#else
 #define HUG_COUNT_ALLOCS 1
 extern void *__libc_malloc(size_t);
 extern void *__libc_calloc(size_t, size_t);

@@ -11,11 +11,15 @@
  *  3. quantities are converted to SI, names looked up and every check
  *     tested for being evaluable; errors are positioned through pass 1.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "hug/bench_scenario.h"
 #include "refctl_args.h"
 
 #include <cyaml/cyaml.h>
 #include <errno.h>
+#include <limits.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -943,6 +947,54 @@ static void resolve(const char *scenario, const char *rel, char *out, size_t n) 
     snprintf(out, n, "%.*s/%s", (int)(slash - scenario), scenario, rel);
 }
 
+/* ---- where a scenario's files may be -------------------------------------
+ * A path in a scenario (the vehicle, the supply's description) is resolved
+ * against the scenario's folder, then, symbolic links followed, must lie
+ * inside one of: the scenario's project (the nearest folder above it that
+ * holds a .git, else the scenario's own folder), the bench's fixtures, the
+ * user's home, the working directory (none of them '/').  "../../../etc/x",
+ * an absolute path elsewhere or a link out of those is refused, so a
+ * scenario from somewhere else cannot make the bench read (and copy into
+ * its run directory) a file outside them. */
+static int under(const char *path, const char *root) {
+  size_t n = strlen(root);
+  return n > 1 && strncmp(path, root, n) == 0 && (path[n] == '/' || path[n] == '\0');
+}
+
+static void project_of(const char *scenario, char *out, size_t n) {
+  char dir[PATH_MAX], git[PATH_MAX + 8], *slash;
+  struct stat st;
+  out[0] = '\0';
+  if (!realpath(scenario, dir)) return;
+  if ((slash = strrchr(dir, '/')) != NULL) *slash = '\0';
+  str_copy(out, n, dir); /* no .git above: the scenario's own folder */
+  for (;;) {
+    snprintf(git, sizeof git, "%s/.git", dir);
+    if (stat(git, &st) == 0) {
+      str_copy(out, n, dir);
+      return;
+    }
+    if ((slash = strrchr(dir, '/')) == NULL || slash == dir) return;
+    *slash = '\0';
+  }
+}
+
+static int path_allowed(loader_t *ld, const char *field, const char *resolved) {
+  char real[PATH_MAX], roots[4][PATH_MAX];
+  if (!realpath(resolved, real)) return SCN_OK; /* missing: the loader says so */
+  project_of(ld->file, roots[0], sizeof roots[0]);
+  const char *home = getenv("HOME");
+  if (!realpath(HUG_BENCH_FIXTURES, roots[1])) roots[1][0] = '\0';
+  if (!home || !realpath(home, roots[2])) roots[2][0] = '\0';
+  if (!getcwd(roots[3], sizeof roots[3])) roots[3][0] = '\0';
+  for (int i = 0; i < 4; i++)
+    if (under(real, roots[i])) return SCN_OK;
+  return fail_at(ld, SCN_ESCHEMA, field,
+                 "'%s' is '%s', outside the scenario's project (%s), the bench's fixtures, the "
+                 "home and the working directory: a scenario cannot name files there",
+                 resolved, real, roots[0][0] ? roots[0] : "?");
+}
+
 /* Parameters of timeline[i] from pass 1: keys under "timeline[i].params.". */
 static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
   char prefix[64];
@@ -1132,6 +1184,7 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   mbio_psu_desc_t d;
   char why[MBIO_PSU_ERROR_MAX + 64];
   resolve(ld->file, r->description, p->description, sizeof p->description);
+  TRY(path_allowed(ld, "instruments.power_supply.description", p->description));
   int rc = mbio_psu_load(p->description, &d, why, sizeof why);
   if (rc != MBIO_PSU_OK)
     return fail_at(ld, rc == MBIO_PSU_EIO ? SCN_EIO : SCN_ESCHEMA,
@@ -1317,6 +1370,7 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 
   /* the vehicle: exists and loads; the initial state fits it */
   resolve(ld->file, r->vehicle, s->vehicle, sizeof s->vehicle);
+  TRY(path_allowed(ld, "vehicle", s->vehicle));
   vrc = bench_vehicle_load(s->vehicle, &vp, NULL, verr, sizeof verr);
   if (vrc == BENCH_VEHICLE_EIO)
     return fail_at(ld, SCN_EIO, "vehicle", "vehicle file '%s' (resolved from the scenario's "

@@ -28,7 +28,9 @@
 #include "psu_link.h"
 #include "session.h"
 
-static volatile sig_atomic_t g_stop;
+/* set by a signal handler (main thread), read by the real-time thread: a
+ * lock-free atomic (async-signal-safe, and no data race between threads) */
+static _Atomic int g_stop;
 
 void ses_request_stop(void) {
   g_stop = 1;

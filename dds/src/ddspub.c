@@ -95,9 +95,13 @@ static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
     return DDSPUB_EINVAL;
   }
   dds_domainid_t id = o->domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)o->domain;
-  if (o->config) {
+  const char *uri = getenv("CYCLONEDDS_URI");
+  const char *config = o->config ? o->config
+                       : (uri && uri[0]) ? NULL /* Cyclone reads it itself */
+                                         : DDSPUB_LOOPBACK_CONFIG;
+  if (config) {
     if (o->domain < 0) id = 0;
-    c->domain = dds_create_domain(id, o->config);
+    c->domain = dds_create_domain(id, config);
     if (c->domain < 0) return fail(err, n, "configuration not accepted", c->domain);
   }
   c->participant = dds_create_participant(id, NULL, NULL);

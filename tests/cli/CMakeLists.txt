@@ -192,3 +192,9 @@ add_test(NAME cli_suite_modbus_ports COMMAND sh -c
 set_tests_properties(cli_suite_modbus_ports PROPERTIES LABELS "cli" TIMEOUT 300 WORKING_DIRECTORY ${SRC})
 
 hug_pin_dds()
+
+# Nothing listens beyond loopback unless asked (the Modbus server, DDS at its
+# built-in loopback default, every socket of a run).
+add_test(NAME cli_listen_loopback COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/listen.sh
+  $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR}/listen)
+set_tests_properties(cli_listen_loopback PROPERTIES LABELS "security" TIMEOUT 60)

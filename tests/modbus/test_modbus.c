@@ -305,7 +305,7 @@ static void test_pause_lockstep(void **state) {
  * lie about their length or protocol, PDUs cut short; no write function
  * code anywhere), reconnecting each time the server drops it, as fast as
  * it can for 3 s. */
-static volatile int g_flooding;
+static _Atomic int g_flooding;
 static unsigned long g_flood_bytes;
 
 static void *flood(void *arg) {

@@ -75,6 +75,11 @@ grep -q -- "--psu: $work/bad-psu.yaml" "$work/bad.out" || fail "bad --psu: $(cat
 
 echo "== the supply is not there"
 kill $pid
+# (a ThreadSanitizer build of hugpsu may not run its SIGTERM handler: TSan
+# defers handlers; after 5 s it is killed outright)
+i=0
+while grep -qs '^State:[[:space:]]*[RSD]' /proc/$pid/status && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null || true
 set +e
 "$hb" test --psu "$work/station-psu.yaml" --out "$work/gone" "$scn/power-cycle-brownout.yaml" >"$work/gone.out" 2>&1

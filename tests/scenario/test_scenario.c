@@ -392,7 +392,15 @@ static void test_power_supply(void **state) {
   snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: nowhere.yaml\n%s", base);
   f = psu_file("psu-nofile", instr, "", NULL);
   expect_bad(f, SCN_EIO, line_of(f, "nowhere"), "instruments.power_supply.description", "nowhere.yaml");
-  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: %s\n%s", EXAMPLE, base);
+  {
+    char np[600];
+    snprintf(np, sizeof np, "%s/notpsu.yaml", g_dir);
+    FILE *o = fopen(np, "w");
+    assert_non_null(o);
+    fputs("format: 1\nid: a-scenario\ntitle: not a supply\n", o);
+    fclose(o);
+  }
+  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: notpsu.yaml\n%s", base);
   f = psu_file("psu-notpsu", instr, "", NULL);
   expect_bad(f, SCN_ESCHEMA, line_of(f, "description:"), "instruments.power_supply.description", "does not load");
   /* timeline: required and known parameters, ranges */
@@ -416,6 +424,41 @@ static void test_power_supply(void **state) {
 #undef INSTR
 }
 
+/* A path in a scenario cannot leave the scenario's project, the bench's
+ * fixtures, the home and the working directory: "..", an absolute path
+ * elsewhere and a symbolic link out are refused before anything is read. */
+static void test_paths_stay_inside(void **state) {
+  (void)state;
+  char link[600], f[600];
+  snprintf(link, sizeof link, "%s/out.yaml", g_dir);
+  unlink(link);
+  assert_int_equal(symlink("/etc/passwd", link), 0);
+  const char *bad[] = {"../../../../../../../../etc/passwd", "/etc/hostname", "out.yaml"};
+  for (int i = 0; i < 3; i++) {
+    char line[300];
+    snprintf(line, sizeof line, "vehicle: %s\n", bad[i]);
+    snprintf(f, sizeof f, "%s", variant("escape", NULL, NULL));
+    /* variant() rewrites the vehicle line; put the escaping one back */
+    FILE *in = fopen(f, "r");
+    assert_non_null(in);
+    static char text[1 << 16];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = '\0';
+    char *v = strstr(text, "vehicle: ");
+    assert_non_null(v);
+    char *end = strchr(v, '\n');
+    FILE *out = fopen(f, "w");
+    assert_non_null(out);
+    fprintf(out, "%.*s%s%s", (int)(v - text), text, line, end + 1);
+    fclose(out);
+    expect_bad(f, SCN_ESCHEMA, line_of(f, "vehicle:"), "vehicle", "outside the scenario's project");
+  }
+  /* inside: the shipped vehicle by an absolute path (the bench's fixtures) */
+  assert_int_equal(scn_load(variant("inside", NULL, NULL), &g_sc, f, sizeof f), SCN_OK);
+  unlink(link);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_example),         cmocka_unit_test(test_signals_match_writer),
@@ -425,6 +468,7 @@ int main(void) {
       cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
       cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),
+      cmocka_unit_test(test_paths_stay_inside),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

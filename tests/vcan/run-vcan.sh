@@ -196,6 +196,12 @@ if [ "${HUG_VCAN_ASAN_IN_UML:-}" != 1 ] &&
   say "skipped: $build is an AddressSanitizer build (HUG_SANITIZE); ASan binaries cannot run inside User-Mode Linux (its 512 GiB user address space has no room for ASan's shadow memory). Run the vcan tests from a build without HUG_SANITIZE, or natively on a kernel with vcan."
   exit 77
 fi
+# ThreadSanitizer's shadow is as high (it wants the top of the 47-bit space).
+if [ "${HUG_VCAN_ASAN_IN_UML:-}" != 1 ] &&
+   grep -Eqs '^HUG_TSAN:BOOL=(ON|on|1|TRUE|true|YES|yes)$' "$build/CMakeCache.txt"; then
+  say "skipped: $build is a ThreadSanitizer build (HUG_TSAN); TSan binaries cannot run inside User-Mode Linux (no room for its shadow memory). Run the vcan tests from a build without it, or natively on a kernel with vcan."
+  exit 77
+fi
 
 if [ "$(id -u)" -ne 0 ]; then
   die "User-Mode Linux with the host file system as root (and 'ip link add' natively) needs root; run as root, or create an up vcan interface beforehand and name it in HUG_VCAN_IF"

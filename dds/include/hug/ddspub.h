@@ -41,11 +41,23 @@ typedef enum { DDSPUB_NAMES_NATIVE = 0, DDSPUB_NAMES_ROS2 } ddspub_naming_t;
 
 typedef struct {
   int domain;             /* DDS domain id 0..230; -1: the default (0, or CYCLONEDDS_URI's) */
-  const char *config;     /* Cyclone configuration (XML, or file://PATH); NULL: CYCLONEDDS_URI */
+  const char *config;     /* Cyclone configuration (XML, or file://PATH); NULL: CYCLONEDDS_URI,
+                             and without it DDSPUB_LOOPBACK_CONFIG (loopback only) */
   ddspub_naming_t naming;
 } ddspub_opts_t;
 
 void ddspub_opts_default(ddspub_opts_t *o);
+
+/* The configuration used when neither --dds-config nor CYCLONEDDS_URI
+ * names one: interface lo, no multicast, unicast discovery of 127.0.0.1
+ * (participant indices up to 100), so that a bench sends and advertises
+ * nothing beyond loopback unless told to (dds/README.md). */
+#define DDSPUB_LOOPBACK_CONFIG                                                               \
+  "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"      \
+  "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"               \
+  "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100"                  \
+  "</MaxAutoParticipantIndex><Peers><Peer Address=\"127.0.0.1\"/></Peers></Discovery>"     \
+  "</Domain></CycloneDDS>"
 
 /* The topic names of a naming: "hugbench/state" or "rt/hugbench/state", ... */
 typedef enum {
