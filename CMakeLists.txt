@@ -69,6 +69,13 @@ add_subdirectory(fixtures)
 add_subdirectory(bench)
 add_subdirectory(tests)
 
+# Every benchmark of the project, into reports/BENCHMARKS.md (bench/benchmarks.sh).
+add_custom_target(benchmarks
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/benchmarks.sh ${CMAKE_BINARY_DIR}
+  DEPENDS hugbench hugctl plant_bench can_bench can_rtt_bench dds_bench modbus_bench test_rt
+  USES_TERMINAL
+  COMMENT "hugbench: every benchmark, into reports/BENCHMARKS.md")
+
 # The README's main job: `cmake --build build --target main` runs one full
 # 35 deg dive-and-climb cycle of the reference controller against the bench
 # on virtual CAN (bench/main_run.sh), and prints its summary.

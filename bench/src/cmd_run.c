@@ -32,7 +32,7 @@ typedef struct {
   const char *fault_specs[BENCH_MAX_FAULTS];
   int n_faults;
   bench_safe_action_t safe;
-  int priority, cpu, until_done, quiet;
+  int priority, cpu, until_done, quiet, no_trace;
 } run_opts_t;
 
 static void on_signal(int sig) {
@@ -67,6 +67,8 @@ static void run_help(void) {
       "                       neutral (default neutral)\n"
       "  --grace S            lockstep: wall time to wait for a cycle's commands (default 2)\n"
       "  --telemetry-rate HZ  telemetry records per simulated second (default 10)\n"
+      "  --trace all|none     the CAN trace (trace.log, every frame) or none: for long\n"
+      "                       runs (default all)\n"
       "  --priority N         realtime: SCHED_FIFO priority (default 80; 0 = do not ask)\n"
       "  --cpu N              realtime: pin the loop to CPU N (default: not pinned)\n"
       "  --reference ARGS     the reference controller in this process, on an in-process bus\n"
@@ -83,8 +85,9 @@ static void run_help(void) {
       "                       bad_crc counter_freeze counter_jump be_jammed shifter_stuck\n"
       "                       rudder_stuck thruster_failed leak silence\n"
       "  --controller-stop-at S  stop (SIGSTOP) the --controller process at simulated time\n"
-      "                       S: a silent node, for the heartbeat watchdog\n"
-      SES_DDS_HELP
+      "                       S: a silent node, for the heartbeat watchdog\n");
+  fputs(SES_DDS_HELP, stdout);
+  printf(
       "  --quiet              no summary on standard output\n"
       "  --help               this text\n"
       "\n"
@@ -108,6 +111,7 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'}, {"reference", required_argument, 0, 'X'},
       {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
       {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
+      {"trace", required_argument, 0, 'T'},
       {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
@@ -150,6 +154,11 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       break;
     case 'g': bad = cli_parse_double("--grace", optarg, &o->grace); break;
     case 't': bad = cli_parse_double("--telemetry-rate", optarg, &o->tel_rate); break;
+    case 'T':
+      if (!strcmp(optarg, "all")) o->no_trace = 0;
+      else if (!strcmp(optarg, "none")) o->no_trace = 1;
+      else bad = (fprintf(stderr, "hugbench run: --trace: all or none\n"), 1);
+      break;
     case 'P':
       bad = cli_parse_double("--priority", optarg, &x);
       o->priority = (int)x;
@@ -225,6 +234,7 @@ int cmd_run(int argc, char **argv) {
   so.hb_timeout = o.hb_timeout;
   so.grace = o.grace;
   so.tel_rate = o.tel_rate;
+  so.no_trace = o.no_trace;
   so.seed = (unsigned long long)o.seed;
   so.safe = o.safe;
   so.priority = o.priority;

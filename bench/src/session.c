@@ -1336,7 +1336,7 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
     return rc;
   }
   rt->snapshots = &snaps;
-  rt->frames = &frames;
+  rt->frames = o->no_trace ? NULL : &frames; /* --trace none: nothing to trace.log */
   rt->events = &events;
   rt->leak_at = o->leak_at;
   if (o->scn) {

@@ -33,6 +33,7 @@ typedef struct {
   unsigned n_current;
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   double hb_timeout, grace, tel_rate;
+  int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
   unsigned long long seed;
   bench_safe_action_t safe;
   int priority, cpu, until_done, quiet;

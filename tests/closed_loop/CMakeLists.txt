@@ -43,4 +43,12 @@ add_test(NAME scenario_vcan
   COMMAND bash ${HUG_SCN_SH} vcan $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/scenario-vcan)
 set_tests_properties(scenario_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 1200)
 
+
+# Soak: 24 simulated hours of sawtooth dives in lockstep (a few minutes),
+# with DDS and Modbus on: memory flat, no descriptor leaked, the run and its
+# record complete (bench/soak.sh; the 10-minute real-time soak is run by
+# hand: bench/soak.sh build/bench/hugbench realtime 600 OUT).
+add_test(NAME soak_lockstep_24h
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
+set_tests_properties(soak_lockstep_24h PROPERTIES LABELS "soak" TIMEOUT 1800)
 hug_pin_dds()
