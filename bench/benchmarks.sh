@@ -23,11 +23,13 @@ export CYCLONEDDS_URI=file://$src/tests/dds/cyclonedds-lo.xml
 tmp=$work/BENCHMARKS.md
 failed=0
 
-# section TITLE COMMAND...: the command (as a user types it, from the top of
-# the repository) and what it printed
+# section TITLE SHOWN COMMAND...: runs COMMAND (from the top of the
+# repository); the report shows SHOWN, the command as a user types it ("" for
+# COMMAND itself), and what it printed
 section() {
-  local title=$1
-  shift
+  local title=$1 shown=$2
+  shift 2
+  [ -n "$shown" ] || shown="$*"
   echo "== $title" >&2
   local t0 t1
   t0=$(date +%s)
@@ -38,7 +40,7 @@ section() {
     echo "## $title"
     echo
     echo '```sh'
-    echo "$*" | sed "s|$build|build|g; s|$src/||g; s|$work|\$TMP|g"
+    echo "$shown" | sed "s|$build|build|g; s|$src/||g; s|$work|\$TMP|g"
     echo '```'
     echo
     echo '```'
@@ -91,22 +93,22 @@ lockstep_speed() { # a full 35 deg cycle in process: simulated s per wall s
   echo
 } >"$tmp"
 
-section "Plant step cost, and the factor faster than real time" "$build/bench/plant_bench"
-section "CAN codec cost against a hand-written codec" "$build/bench/can_bench"
-section "Allocations in the real-time loop (must be 0)" sh -c "$build/tests/test_rt | grep -E 'allocations|PASSED|FAILED'"
-section "Lockstep speed of a full cycle (in-process bus)" lockstep_speed
-section "Peak resident memory of a full run" peak_rss "$hb" run --clock lockstep --reference "--mission glide --depth 200 --angle 35" --duration 1500 --out "$work/rss" --quiet
-section "Loop wake latency with DDS off, on, watched, off again (real time, in process)" bench/dds_loop_bench.sh "$hb" "$secs"
-section "Modbus round trip against bare libmodbus; loop latency with a client polling vs without Modbus" bench/modbus_loop_bench.sh "$hb" "$build/bench/modbus_bench" "$secs"
-section "DDS round trip against ddsperf (same run)" "$build/bench/dds_bench" 5
+section "Plant step cost, and the factor faster than real time" "" "$build/bench/plant_bench"
+section "CAN codec cost against a hand-written codec" "" "$build/bench/can_bench"
+section "Allocations in the real-time loop (must be 0)" "build/tests/test_rt   # test_step_does_not_allocate: malloc counted around 2000 steps with faults and the feed on" sh -c "$build/tests/test_rt | grep -E 'allocations|PASSED|FAILED'"
+section "Lockstep speed of a full cycle (in-process bus)" "time build/bench/hugbench test fixtures/scenarios/nominal-glide-35.yaml" lockstep_speed
+section "Peak resident memory of a full run" "build/bench/hugbench run --clock lockstep --reference '--mission glide --depth 200 --angle 35' --duration 1500 --out \$TMP/rss --quiet   # peak RSS from getrusage(RUSAGE_CHILDREN)" peak_rss "$hb" run --clock lockstep --reference "--mission glide --depth 200 --angle 35" --duration 1500 --out "$work/rss" --quiet
+section "Loop wake latency with DDS off, on, watched, off again (real time, in process)" "" bench/dds_loop_bench.sh "$hb" "$secs"
+section "Modbus round trip against bare libmodbus; loop latency with a client polling vs without Modbus" "" bench/modbus_loop_bench.sh "$hb" "$build/bench/modbus_bench" "$secs"
+section "DDS round trip against ddsperf (same run)" "CYCLONEDDS_URI=file://$PWD/tests/dds/cyclonedds-lo.xml build/bench/dds_bench 5" "$build/bench/dds_bench" 5
 vcan_benchmarks() { # the vcan-bench tests (natively or in UML), their figures
   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh "$build" -V >"$work/vcan.txt" 2>&1
   local rc=$?
-  grep -E "can_rtt_bench:|raw echo|bench path|ratio|lockstep:|bench loop:|cyclictest:|DDS (off|on|watched)|using|natively|skipped|tests passed" \
+  grep -E "can_rtt_bench:|raw echo|bench path|ratio |ratios |lockstep:|bench loop:|cyclictest:|DDS (off|on|watched)|using|natively|skipped|tests passed" \
     "$work/vcan.txt" | sed 's/^[0-9]*: //'
   return $rc
 }
-section "On vcan: round trip against a raw echo, lockstep speed over vcan, loop latency against cyclictest, and with DDS" vcan_benchmarks
+section "On vcan: round trip against a raw echo, lockstep speed over vcan, loop latency against cyclictest, and with DDS" "HUG_VCAN_LABEL='^vcan-bench\$' tests/vcan/run-vcan.sh build -V   # can_rtt_bench and bench/loop_bench.sh on vcan0" vcan_benchmarks
 
 mv "$tmp" "$out"
 echo "wrote $out" >&2

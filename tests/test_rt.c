@@ -155,8 +155,8 @@ static void test_step_does_not_allocate(void **state) {
   }
   counting = 0;
   /* the figure the benchmark report quotes (bench/benchmarks.sh) */
-  printf("allocations in the real-time loop: %ld in 2000 steps (1 counted for the probe "
-         "malloc before them)\n", (long)allocations);
+  printf("allocations in the real-time loop: %ld in 2000 steps (the counter saw the one "
+         "malloc made before them to prove it counts)\n", (long)allocations);
   assert_int_equal(allocations, 0);
   assert_true(rt.counters.frames_tx > 0);
   assert_int_equal((int)bench_ring_count(&feed), 100); /* 2 s at 50 per second */
