@@ -1052,7 +1052,7 @@ static void lockstep_loop(ses_t *S) {
     if (S->paused) ses_hold(S);
     if (!bench_rt_cycle_boundary(rt)) continue;
     clock_devices(S);
-    if ((i & 63) == 0) clock_progress(S);
+    clock_progress(S); /* every cycle: it looks at the wall clock and redraws twice a second */
     /* no command set to wait for: no controller, or one that is silenced or cut off */
     int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->ctl_down;
     if (o->bus == SES_BUS_MEMORY) {
