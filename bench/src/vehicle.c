@@ -1362,6 +1362,13 @@ static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params
                     h->c_offset, h->c);
   if (!(h->a + h->b + h->c - h->a_offset - h->c_offset > 0.0))
     return range_at(ld, "hull.b", "the hull has no length (a + b + c - a_offset - c_offset = 0)");
+  plant_hull_props_t hp;
+  if (plant_hull_properties(h, &hp) != PLANT_OK) /* found by tests/fuzz/fuzz_vehicle */
+    return range_at(ld, "hull.theta",
+                    "Myring's tail with c = %g m, d = %g m and theta = %g deg leaves the hull's "
+                    "diameter or crosses its axis (its radius must stay within 0 .. d/2 over "
+                    "the tail): a smaller theta or a longer tail makes a hull",
+                    h->c, h->d, h->theta * 57.29577951308232);
   if (!triangle_ok(p->fixed.inertia))
     return range_at(ld, "masses.fixed.inertia",
                     "no rigid body has these principal inertias: each must be <= the sum of the "

@@ -12,7 +12,7 @@ fi
 rm -rf "$work"
 mkdir -p "$work/corpus" "$work/artifacts"
 set +e
-"$fz" -max_total_time="$secs" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+"$fz" -seed=1 -max_total_time="$secs" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
   -artifact_prefix="$work/artifacts/" "$work/corpus" "$seeds" >"$work/log" 2>&1
 rc=$?
 set -e
