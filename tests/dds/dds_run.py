@@ -91,7 +91,7 @@ elif case == "late":
     run = run_scenario(82, d, "nominal-glide-35.yaml")
     ev = os.path.join(d, "nominal-glide-35", "events.csv")
     early = set()
-    for _ in range(600):  # until a verdict has fallen
+    for _ in range(12000):  # until a verdict has fallen (up to 120 s: slow under TSan)
         if os.path.exists(ev):
             with open(ev) as f:
                 early = {l.split(",")[4].strip() for l in f if ",check," in l}
