@@ -69,7 +69,7 @@ add_subdirectory(fixtures)
 add_subdirectory(bench)
 add_subdirectory(tests)
 
-# Every benchmark of the project, into reports/BENCHMARKS.md (bench/benchmarks.sh).
+# Every benchmark of the project, into reports/BENCHMARKS.md (bench/perf/benchmarks.sh).
 add_custom_target(benchmarks
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/benchmarks.sh ${CMAKE_BINARY_DIR}
   DEPENDS hugbench hugctl plant_bench can_bench can_rtt_bench dds_bench modbus_bench test_rt
@@ -78,7 +78,7 @@ add_custom_target(benchmarks
 
 # The README's main job: `cmake --build build --target main` runs one full
 # 35 deg dive-and-climb cycle of the reference controller against the bench
-# on virtual CAN (bench/main_run.sh), and prints its summary.
+# on virtual CAN (bench/cli/main_run.sh), and prints its summary.
 add_custom_target(main
   COMMAND bash ${CMAKE_SOURCE_DIR}/bench/main_run.sh ${CMAKE_BINARY_DIR}
   DEPENDS hugbench hugctl

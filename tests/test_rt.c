@@ -154,7 +154,7 @@ static void test_step_does_not_allocate(void **state) {
     assert_int_equal(bench_rt_step(&rt), 0);
   }
   counting = 0;
-  /* the figure the benchmark report quotes (bench/benchmarks.sh) */
+  /* the figure the benchmark report quotes (bench/perf/benchmarks.sh) */
   printf("allocations in the real-time loop: %ld in 2000 steps (the counter saw the one "
          "malloc made before them to prove it counts)\n", (long)allocations);
   assert_int_equal(allocations, 0);

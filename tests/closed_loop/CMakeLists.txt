@@ -11,14 +11,14 @@ foreach(case glide35 watchdog determinism realtime)
     TIMEOUT 900)
 endforeach()
 
-# The README's main job (bench/main_run.sh runs it on vcan): the nominal 35
+# The README's main job (bench/cli/main_run.sh runs it on vcan): the nominal 35
 # deg scenario against hugctl over vcan in lockstep, with its report.  Not a
 # test of the suite (label vcan-main).
 add_test(NAME main_cycle
   COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; rm -rf ${CMAKE_BINARY_DIR}/main && mkdir -p ${CMAKE_BINARY_DIR}/main && $<TARGET_FILE:hugbench> test --if \"$HUG_VCAN_IF\" --out ${CMAKE_BINARY_DIR}/main ${PROJECT_SOURCE_DIR}/fixtures/scenarios/nominal-glide-35.yaml > ${CMAKE_BINARY_DIR}/main/test.log 2>&1; rc=$?; cat ${CMAKE_BINARY_DIR}/main/test.log; exit $rc")
 set_tests_properties(main_cycle PROPERTIES LABELS "vcan-main" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
-# Loop benchmarks (bench/loop_bench.sh): not tests.
+# Loop benchmarks (bench/perf/loop_bench.sh): not tests.
 add_test(NAME bench_loop
   COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec bash ${PROJECT_SOURCE_DIR}/bench/loop_bench.sh $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> \"$HUG_VCAN_IF\" 30")
 set_tests_properties(bench_loop PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 77 TIMEOUT 900)
@@ -46,8 +46,8 @@ set_tests_properties(scenario_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 
 
 # Soak: 24 simulated hours of sawtooth dives in lockstep (a few minutes),
 # with DDS and Modbus on: memory flat, no descriptor leaked, the run and its
-# record complete (bench/soak.sh; the 10-minute real-time soak is run by
-# hand: bench/soak.sh build/bench/hugbench realtime 600 OUT).
+# record complete (bench/perf/soak.sh; the 10-minute real-time soak is run by
+# hand: bench/perf/soak.sh build/bench/hugbench realtime 600 OUT).
 add_test(NAME soak_lockstep_24h
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_lockstep_24h PROPERTIES LABELS "soak" TIMEOUT 1800)

@@ -1,4 +1,4 @@
-/* Fuzz target: the bench's Modbus request handling (bench/src/mbio.c):
+/* Fuzz target: the bench's Modbus request handling (bench/io/src/mbio.c):
  * mbio_check_request on TCP-framed (7-byte MBAP header) and RTU-framed
  * (slave byte) requests, and the RTU framer's length rule.  Oracles: no
  * read outside the request (ASan), an answer that is 0, -1 or a Modbus
@@ -10,7 +10,7 @@
 
 #include <modbus.h>
 
-#include "mbio.h"
+#include "hug/bench_mbio.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

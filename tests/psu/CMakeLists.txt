@@ -1,4 +1,4 @@
-# The bench supply over Modbus (bench/include/hug/bench_psu.h): description
+# The bench supply over Modbus (bench/io/include/hug/bench_psu.h): description
 # files, the client against the simulated supply hugpsu
 # (fixtures/instruments) on a free port of 127.0.0.1 and over Modbus RTU on
 # pseudo-terminals, and Debian's mbpoll reading the same registers.

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hug/bench_scenario.h"
 #include "hug/bench_eval.h"
 #include "hug/bench_rt.h"
 

@@ -15,7 +15,7 @@
 #include "hug/bench_scenario.h"
 
 #define EXAMPLE HUG_SOURCE_DIR "/tests/scenario/data/example.yaml"
-#define WRITER HUG_SOURCE_DIR "/bench/src/writer.c"
+#define WRITER HUG_SOURCE_DIR "/bench/run/src/writer.c"
 #define DEGR (3.14159265358979323846 / 180.0)
 
 static char g_dir[256];

@@ -1,0 +1,55 @@
+/* Shared pieces of the hugbench subcommands (private to bench/cli):
+ * cli_common.c holds the option parsing and the vehicle loading they share. */
+#ifndef HUG_BENCH_CLI_H
+#define HUG_BENCH_CLI_H
+
+#include <stdio.h>
+
+#include "hug/bench_exit.h"
+#include "hug/bench_session.h"
+#include "hug/bench_vehicle.h"
+#include "hug/rpt.h"
+#include "hug/plant.h"
+
+#define CLI_EXIT_CODES_HELP                                                            \
+  "Exit status: 0 success; 1 the computation failed; 2 bad command line;\n"            \
+  "             3 a vehicle file or script is missing or malformed;\n"                 \
+  "             4 an output file cannot be written.\n"
+
+#define CLI_DEFAULT_VEHICLE SES_DEFAULT_VEHICLE
+
+typedef struct {
+  plant_params_t params;
+  plant_env_t env;
+  plant_model_t model;
+  bench_vehicle_info_t info;
+} cli_vehicle_t;
+
+/* Loads the vehicle file and builds the model in water of the given
+ * density (<= 0: the vehicle's trim density).  Prints the error and returns
+ * an exit code on failure. */
+int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicle_t *v);
+
+/* Parses a finite double; returns 0 or -1 (and prints which option). */
+int cli_parse_double(const char *opt, const char *s, double *out);
+
+/* Deg <-> rad, the edge conversions of the CLI. */
+#define CLI_DEG (3.14159265358979323846 / 180.0)
+
+int cmd_glide(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
+int cmd_dbc(int argc, char **argv);
+int cmd_run(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+
+/* Writes the JUnit XML and HTML reports of n runs (hug/rpt.h); prints
+ * "WHO: PATH: cannot write" for a file that fails.  Returns BENCH_EXIT_OK or
+ * BENCH_EXIT_OUTPUT. */
+int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
+                      const char *html);
+int cmd_test(int argc, char **argv);
+int cmd_suite(int argc, char **argv);
+int cmd_monitor(int argc, char **argv);
+int cmd_modbus_map(int argc, char **argv);
+
+#endif

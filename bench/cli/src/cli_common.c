@@ -1,0 +1,36 @@
+/* What the hugbench subcommands share: option values and the vehicle. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cli.h"
+
+int cli_parse_double(const char *opt, const char *s, double *out) {
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (errno != 0 || end == s || *end != '\0' || !isfinite(v)) {
+    fprintf(stderr, "hugbench: %s: not a number: '%s'\n", opt, s);
+    return -1;
+  }
+  *out = v;
+  return 0;
+}
+
+int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicle_t *v) {
+  char err[768];
+  int rc = bench_vehicle_load(path, &v->params, &v->info, err, sizeof err);
+  if (rc != BENCH_VEHICLE_OK) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    return BENCH_EXIT_INPUT;
+  }
+  plant_env_default(&v->env, density > 0.0 ? density : v->params.trim_density);
+  v->env.seabed = seabed;
+  rc = plant_init(&v->model, &v->params, &v->env, 0);
+  if (rc != PLANT_OK) {
+    fprintf(stderr, "hugbench: %s: %s\n", path, plant_strerror(rc));
+    return BENCH_EXIT_INPUT;
+  }
+  return BENCH_EXIT_OK;
+}

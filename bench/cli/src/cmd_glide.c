@@ -1,0 +1,288 @@
+/* hugbench glide: steady-glide analysis (paper eq. 3-7, Table 2, Figures
+ * 9-13), hull profile, polar calibration. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "hug/bench_calibrate.h"
+
+#define MAX_ANGLES 32
+
+static void glide_help(void) {
+  printf("usage: hugbench glide [OPTIONS]\n"
+         "\n"
+         "Steady glides of a vehicle: for each path angle the angle of attack, pitch,\n"
+         "speed along the path, horizontal and vertical speed, and the mass-shifter\n"
+         "position that trims it, diving and climbing; the cycle distance of a dive to\n"
+         "--depth and back.  Uses the same force model as 'hugbench sim'.\n"
+         "\n"
+         "  --vehicle FILE     vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
+         "  --density RHO      water density, kg/m^3 (default: the vehicle's trim density)\n"
+         "  --ballast CC       buoyancy-engine volume, cc (default: the engine's full range)\n"
+         "  --angle DEG        path angle; repeat for several (default 35 and 30)\n"
+         "  --depth M          depth of the dive for the cycle distance (default 200)\n"
+         "  --sweep angle      table over path angles --from..--to by --step (Figures 9-11)\n"
+         "  --sweep ballast    best horizontal speed against ballast, --from..--to cc (Fig. 12-13)\n"
+         "  --from X --to X --step X   sweep range (defaults 15..60 by 1 deg; 50..450 by 50 cc)\n"
+         "  --format text|csv  output format (default text)\n"
+         "  --profile FILE     write the hull profile (xi, x_body, radius; m) as CSV\n"
+         "  --calibrate ZETA:ALPHA:VX   a steady dive observed (deg, deg, m/s); give it twice\n"
+         "                     to fit cd_axial and the wing polar to them (prints YAML values)\n"
+         "  --stiffness K      with --calibrate: total static pitch stiffness, N m/rad per\n"
+         "                     (m/s)^2, sets wing.cm1 (default -5)\n"
+         "  --thrust RPM:SPEED with --calibrate: fit thruster kt to a level-flight speed\n"
+         "  --help             this text\n"
+         "\n" CLI_EXIT_CODES_HELP);
+}
+
+static int write_profile(const plant_model_t *m, const char *path) {
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    perror(path);
+    return BENCH_EXIT_OUTPUT;
+  }
+  fprintf(f, "xi_m,x_body_m,radius_m\n");
+  int n = 400;
+  for (int i = 0; i <= n; i++) {
+    double xi = m->hull.length * i / n;
+    fprintf(f, "%.6f,%.6f,%.6f\n", xi, m->hull.x_cb - xi, plant_hull_radius(&m->p.hull, xi));
+  }
+  if (fclose(f) != 0) {
+    perror(path);
+    return BENCH_EXIT_OUTPUT;
+  }
+  return BENCH_EXIT_OK;
+}
+
+static void print_header(int csv) {
+  if (csv)
+    printf("path_angle_deg,ballast_cc,net_buoyancy_kgf,alpha_deg,pitch_deg,speed_m_s,"
+           "horizontal_m_s,vertical_m_s,horizontal_kn,shifter_mm,shifter_in_range,"
+           "cos_sqrt_sin\n");
+  else
+    printf("%8s %8s %8s %7s %8s %7s %7s %7s %6s %9s\n", "zeta", "ballast", "net", "alpha",
+           "pitch", "V", "Vx", "Vz", "Vx", "shifter");
+  if (!csv)
+    printf("%8s %8s %8s %7s %8s %7s %7s %7s %6s %9s\n", "deg", "cc", "kgf", "deg", "deg", "m/s",
+           "m/s", "m/s", "kn", "mm");
+}
+
+static void print_row(const plant_glide_t *g, int csv) {
+  double zd = g->path_angle / CLI_DEG;
+  double f = cos(fabs(g->path_angle)) * sqrt(sin(fabs(g->path_angle)));
+  if (csv)
+    printf("%.4f,%.3f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.5f,%.3f,%d,%.6f\n", zd, g->ballast * 1e6,
+           g->net_buoyancy, g->alpha / CLI_DEG, g->pitch / CLI_DEG, g->speed, g->horizontal,
+           g->vertical, g->horizontal / 0.514444, g->shifter * 1e3, g->shifter_in_range, f);
+  else
+    printf("%8.2f %8.1f %8.4f %7.3f %8.3f %7.4f %7.4f %7.4f %6.3f %8.1f%s\n", zd, g->ballast * 1e6,
+           g->net_buoyancy, g->alpha / CLI_DEG, g->pitch / CLI_DEG, g->speed, g->horizontal,
+           g->vertical, g->horizontal / 0.514444, g->shifter * 1e3,
+           g->shifter_in_range ? " " : "!");
+}
+
+static int parse_triplet(const char *s, double *a, double *b, double *c) {
+  char extra;
+  if (c) return sscanf(s, "%lf:%lf:%lf%c", a, b, c, &extra) == 3 ? 0 : -1;
+  return sscanf(s, "%lf:%lf%c", a, b, &extra) == 2 ? 0 : -1;
+}
+
+static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, double stiffness,
+                         const double *thrust) {
+  if (nobs != 2) {
+    fprintf(stderr, "hugbench glide: --calibrate needs exactly two observations\n");
+    return BENCH_EXIT_USAGE;
+  }
+  bench_glide_obs_t o[2];
+  double bal = v->params.ballast_min;
+  for (int i = 0; i < 2; i++) {
+    o[i].path_angle = -fabs(obs[i][0]) * CLI_DEG;
+    o[i].alpha = obs[i][1] * CLI_DEG;
+    o[i].horizontal = obs[i][2];
+    o[i].ballast = bal;
+  }
+  bench_polar_fit_t fit;
+  int rc = bench_fit_polar(&v->params, &v->env, o, stiffness, &fit);
+  if (rc != PLANT_OK) {
+    fprintf(stderr, "hugbench glide: calibration failed: %s\n", plant_strerror(rc));
+    return BENCH_EXIT_FAIL;
+  }
+  printf("# fitted in %d Newton iterations; relative residuals %.1e %.1e %.1e %.1e\n",
+         fit.iterations, fit.residual[0], fit.residual[1], fit.residual[2], fit.residual[3]);
+  printf("hull_hydrodynamics.cd_axial: %.6f\n", fit.cd_axial);
+  printf("wing.cl1: %.6f   # 1/rad\n", fit.wing_cl1);
+  printf("wing.cl2: %.6f   # 1/rad^2\n", fit.wing_cl2);
+  printf("wing.cd2: %.6f   # 1/rad^2\n", fit.wing_cd2);
+  printf("wing.cm1: %.6f   # 1/rad (pitch stiffness %.2f N m/rad per (m/s)^2)\n", fit.wing_cm1,
+         stiffness);
+  if (thrust) {
+    rc = bench_fit_thruster(&v->params, &v->env, thrust[0], thrust[1]);
+    if (rc != PLANT_OK) {
+      fprintf(stderr, "hugbench glide: thruster fit failed: %s\n", plant_strerror(rc));
+      return BENCH_EXIT_FAIL;
+    }
+    printf("thruster.kt: %.6e   # N/rpm^2\n", v->params.thruster_kt);
+  }
+  return BENCH_EXIT_OK;
+}
+
+int cmd_glide(int argc, char **argv) {
+  static const struct option opts[] = {
+      {"vehicle", required_argument, 0, 'v'}, {"density", required_argument, 0, 'r'},
+      {"ballast", required_argument, 0, 'b'}, {"angle", required_argument, 0, 'a'},
+      {"depth", required_argument, 0, 'd'},   {"sweep", required_argument, 0, 's'},
+      {"from", required_argument, 0, 'F'},    {"to", required_argument, 0, 'T'},
+      {"step", required_argument, 0, 'S'},    {"format", required_argument, 0, 'f'},
+      {"profile", required_argument, 0, 'p'}, {"calibrate", required_argument, 0, 'c'},
+      {"stiffness", required_argument, 0, 'k'}, {"thrust", required_argument, 0, 't'},
+      {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
+  const char *vehicle = CLI_DEFAULT_VEHICLE, *sweep = NULL, *profile = NULL;
+  double density = 0.0, ballast_cc = NAN, depth = 200.0, from = NAN, to = NAN, step = NAN;
+  double angles[MAX_ANGLES], obs[2][3], stiffness = -5.0, thrust[2];
+  int nang = 0, nobs = 0, csv = 0, have_thrust = 0, c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    int bad = 0;
+    switch (c) {
+    case 'v': vehicle = optarg; break;
+    case 'r': bad = cli_parse_double("--density", optarg, &density); break;
+    case 'b': bad = cli_parse_double("--ballast", optarg, &ballast_cc); break;
+    case 'a':
+      if (nang == MAX_ANGLES) {
+        fprintf(stderr, "hugbench glide: at most %d --angle\n", MAX_ANGLES);
+        return BENCH_EXIT_USAGE;
+      }
+      bad = cli_parse_double("--angle", optarg, &angles[nang++]);
+      break;
+    case 'd': bad = cli_parse_double("--depth", optarg, &depth); break;
+    case 's': sweep = optarg; break;
+    case 'F': bad = cli_parse_double("--from", optarg, &from); break;
+    case 'T': bad = cli_parse_double("--to", optarg, &to); break;
+    case 'S': bad = cli_parse_double("--step", optarg, &step); break;
+    case 'f':
+      if (!strcmp(optarg, "csv")) csv = 1;
+      else if (!strcmp(optarg, "text")) csv = 0;
+      else bad = (fprintf(stderr, "hugbench glide: --format: text or csv\n"), 1);
+      break;
+    case 'p': profile = optarg; break;
+    case 'c':
+      if (nobs == 2 || parse_triplet(optarg, &obs[nobs][0], &obs[nobs][1], &obs[nobs][2])) {
+        fprintf(stderr, "hugbench glide: --calibrate ZETA:ALPHA:VX, twice: '%s'\n", optarg);
+        return BENCH_EXIT_USAGE;
+      }
+      nobs++;
+      break;
+    case 'k': bad = cli_parse_double("--stiffness", optarg, &stiffness); break;
+    case 't':
+      if (parse_triplet(optarg, &thrust[0], &thrust[1], NULL)) {
+        fprintf(stderr, "hugbench glide: --thrust RPM:SPEED: '%s'\n", optarg);
+        return BENCH_EXIT_USAGE;
+      }
+      have_thrust = 1;
+      break;
+    case 'h': glide_help(); return BENCH_EXIT_OK;
+    default: return BENCH_EXIT_USAGE;
+    }
+    if (bad) return BENCH_EXIT_USAGE;
+  }
+  if (optind < argc) {
+    fprintf(stderr, "hugbench glide: unexpected argument '%s'\n", argv[optind]);
+    return BENCH_EXIT_USAGE;
+  }
+  if (sweep && strcmp(sweep, "angle") && strcmp(sweep, "ballast")) {
+    fprintf(stderr, "hugbench glide: --sweep: angle or ballast\n");
+    return BENCH_EXIT_USAGE;
+  }
+  if (!(depth > 0.0)) {
+    fprintf(stderr, "hugbench glide: --depth must be positive\n");
+    return BENCH_EXIT_USAGE;
+  }
+  static cli_vehicle_t v;
+  int rc = cli_load_vehicle(vehicle, density, 0.0, &v);
+  if (rc) return rc;
+  const plant_model_t *m = &v.model;
+  if (profile && (rc = write_profile(m, profile))) return rc;
+  if (nobs) return run_calibrate(&v, (const double(*)[3])obs, nobs, stiffness,
+                                 have_thrust ? thrust : NULL);
+
+  double bmax = fabs(v.params.ballast_min) < fabs(v.params.ballast_max) ? fabs(v.params.ballast_min)
+                                                                        : fabs(v.params.ballast_max);
+  double bal = isnan(ballast_cc) ? bmax : fabs(ballast_cc) * 1e-6;
+  if (!csv)
+    printf("hugbench glide: %s (%s), water %.1f kg/m^3, ballast +/-%.0f cc\n", v.info.name,
+           v.info.title, v.env.density, bal * 1e6);
+
+  if (sweep && !strcmp(sweep, "ballast")) {
+    /* best horizontal speed (over path angle) against ballast: Fig. 12-13 */
+    double f0 = isnan(from) ? 50 : from, f1 = isnan(to) ? 450 : to, st = isnan(step) ? 50 : step;
+    if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
+    else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
+    if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
+    for (double b = f0; b <= f1 + 1e-9; b += st) {
+      plant_glide_t best = {0};
+      for (double z = 1.0; z < 89.0; z += 0.25) {
+        plant_glide_t g;
+        if (plant_glide_at_ballast(m, -z * CLI_DEG, -b * 1e-6, &g) == PLANT_OK &&
+            g.horizontal > best.horizontal)
+          best = g;
+      }
+      if (best.speed == 0.0) continue;
+      if (csv)
+        printf("%.1f,%.5f,%.2f,%.4f,%.5f,%.4f\n", b, best.net_buoyancy, -best.path_angle / CLI_DEG,
+               best.alpha / CLI_DEG, best.horizontal, best.horizontal / 0.514444);
+      else
+        printf("%9.1f %9.4f %10.2f %8.3f %9.4f %7.3f\n", b, best.net_buoyancy,
+               -best.path_angle / CLI_DEG, best.alpha / CLI_DEG, best.horizontal,
+               best.horizontal / 0.514444);
+    }
+    return BENCH_EXIT_OK;
+  }
+  if (sweep) {
+    double f0 = isnan(from) ? 15 : from, f1 = isnan(to) ? 60 : to, st = isnan(step) ? 1 : step;
+    if (!(st > 0.0)) {
+      fprintf(stderr, "hugbench glide: --step must be positive\n");
+      return BENCH_EXIT_USAGE;
+    }
+    print_header(csv);
+    int any = 0;
+    for (double z = f0; z <= f1 + 1e-9; z += st) {
+      plant_glide_t g;
+      if (plant_glide_at_ballast(m, -z * CLI_DEG, -bal, &g) != PLANT_OK) continue;
+      print_row(&g, csv);
+      any = 1;
+    }
+    if (!any) {
+      fprintf(stderr, "hugbench glide: no steady glide in that range\n");
+      return BENCH_EXIT_FAIL;
+    }
+    return BENCH_EXIT_OK;
+  }
+  if (nang == 0) {
+    angles[0] = 35.0;
+    angles[1] = 30.0;
+    nang = 2;
+  }
+  print_header(csv);
+  int failed = 0;
+  for (int i = 0; i < nang; i++) {
+    plant_glide_t d, u;
+    int rd = plant_glide_at_ballast(m, -fabs(angles[i]) * CLI_DEG, -bal, &d);
+    int ru = plant_glide_at_ballast(m, fabs(angles[i]) * CLI_DEG, bal, &u);
+    if (rd != PLANT_OK || ru != PLANT_OK) {
+      fprintf(stderr, "hugbench glide: no steady glide at %.2f deg: %s\n", angles[i],
+              plant_strerror(rd != PLANT_OK ? rd : ru));
+      failed = 1;
+      continue;
+    }
+    print_row(&d, csv);
+    print_row(&u, csv);
+    if (!csv)
+      printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
+             depth, plant_glide_cycle_distance(&d, &u, depth));
+  }
+  if (!csv) printf("('!' after the shifter: trim outside the shifter's travel)\n");
+  return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
+}

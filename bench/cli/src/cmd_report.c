@@ -1,0 +1,80 @@
+/* hugbench report: run directories -> JUnit XML and one HTML report. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "hug/rpt.h"
+
+static void report_help(void) {
+  printf("usage: hugbench report [--junit FILE] [--html FILE] RUN_DIR...\n"
+         "\n"
+         "Reads run directories (telemetry.csv, events.csv, run.json, verdicts.json; a run\n"
+         "that was killed renders as aborted) and writes JUnit XML for CI and one\n"
+         "self-contained HTML file (SVG plots, no external assets).\n"
+         "\n"
+         "  --junit FILE   JUnit XML (default: RUN_DIR/report.xml of the first run)\n"
+         "  --html FILE    HTML (default: RUN_DIR/report.html of the first run)\n"
+         "  --help         this text\n"
+         "\n" CLI_EXIT_CODES_HELP);
+}
+
+int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
+                      const char *html) {
+  int rc = BENCH_EXIT_OK;
+  FILE *f = fopen(junit, "w");
+  if (!f || rpt_write_junit(f, runs, n) != 0 || fclose(f) != 0) {
+    fprintf(stderr, "%s: %s: cannot write\n", who, junit);
+    rc = BENCH_EXIT_OUTPUT;
+  }
+  f = fopen(html, "w");
+  if (!f || rpt_write_html(f, runs, n) != 0 || fclose(f) != 0) {
+    fprintf(stderr, "%s: %s: cannot write\n", who, html);
+    rc = BENCH_EXIT_OUTPUT;
+  }
+  return rc;
+}
+
+int cmd_report(int argc, char **argv) {
+  static const struct option opts[] = {{"junit", required_argument, 0, 'j'},
+                                       {"html", required_argument, 0, 'H'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  const char *junit = NULL, *html = NULL;
+  int c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    switch (c) {
+    case 'j': junit = optarg; break;
+    case 'H': html = optarg; break;
+    case 'h': report_help(); return BENCH_EXIT_OK;
+    default: return BENCH_EXIT_USAGE;
+    }
+  }
+  int n = argc - optind;
+  if (n < 1) {
+    fprintf(stderr, "hugbench report: no run directory (see --help)\n");
+    return BENCH_EXIT_USAGE;
+  }
+  rpt_run_t *runs = calloc((size_t)n, sizeof *runs);
+  if (!runs) return BENCH_EXIT_FAIL;
+  char err[512];
+  for (int i = 0; i < n; i++)
+    if (rpt_load_run(argv[optind + i], &runs[i], err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench report: %s\n", err);
+      for (int k = 0; k < i; k++) rpt_free_run(&runs[k]);
+      free(runs);
+      return BENCH_EXIT_INPUT;
+    }
+  char jpath[1024], hpath[1024];
+  snprintf(jpath, sizeof jpath, "%s", junit ? junit : "");
+  snprintf(hpath, sizeof hpath, "%s", html ? html : "");
+  if (!junit) snprintf(jpath, sizeof jpath, "%s/report.xml", argv[optind]);
+  if (!html) snprintf(hpath, sizeof hpath, "%s/report.html", argv[optind]);
+  int rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
+  if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
+  for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
+  free(runs);
+  return rc;
+}

@@ -1,0 +1,481 @@
+/* hugbench test / hugbench suite: the scenario runner. */
+#define _GNU_SOURCE
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "hug/bench_psu_desc.h"
+#include "hug/bench_scenario.h"
+#include "hug/rpt.h"
+#include "hug/bench_session.h"
+
+#define MAX_SCN 256
+#define MAX_IF 16
+
+typedef struct {
+  char path[1024];
+  char dir[1024];
+  scn_scenario_t s;
+  pid_t pid;
+  int fd;          /* progress pipe */
+  int slot;        /* the job slot (0 .. jobs-1): its interface, its Modbus port */
+  double t, duration;
+  int state;       /* 0 waiting, 1 running, 2 done */
+  int status;      /* child's exit status */
+  double wall;     /* s */
+  uint64_t t0;
+  int verdict;     /* 0 pass 1 fail 2 error, from verdicts.json */
+  int as_expected;
+  char line[64];
+  size_t nline;
+} job_t;
+
+static job_t g_jobs[MAX_SCN];
+static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
+static volatile sig_atomic_t g_interrupted;
+
+static void on_signal(int sig) {
+  (void)sig;
+  g_interrupted = 1;
+  ses_request_stop();
+}
+
+static uint64_t mono_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void test_help(const char *cmd) {
+  printf("usage: hugbench %s [OPTIONS] %s\n"
+         "\n"
+         "Runs scenario files (fixtures/scenarios/README.md) against their controller and\n"
+         "writes, under --out, a run directory per scenario (telemetry.csv, trace.log,\n"
+         "events.csv, run.json, verdicts.json, scenario.yaml, vehicle.yaml, summary.txt)\n"
+         "and the report of them all: junit.xml and report.html.\n"
+         "\n"
+         "Every scenario is loaded and checked before the first one starts.  A lockstep\n"
+         "scenario with the reference controller runs on an in-process bus unless --if is\n"
+         "given (then the hugctl program runs on that CAN interface, e.g. vcan0); so does a\n"
+         "realtime one (the controller then steps in process every 100 ms of wall time, as\n"
+         "with hugbench run --reference); an external board needs --if.\n"
+         "\n"
+         "  --out DIR        where the run directories go (default test-runs)\n"
+         "  --if LIST        CAN interfaces, comma-separated: one per parallel job\n"
+         "  -j, --jobs N     scenarios run in parallel (default 1; with --if at most one per\n"
+         "                   interface)\n"
+         "  --junit FILE     JUnit XML (default OUT/junit.xml)\n"
+         "  --html FILE      HTML report (default OUT/report.html)\n"
+         "  --quiet          no progress, only the verdicts\n"
+         "  --psu FILE       the bench power supply's description (fixtures/instruments/\n"
+         "                   README.md) instead of the one a scenario names: this station's\n"
+         "                   supply (scenarios with instruments.power_supply)\n"
+         "DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
+         "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
+         SES_DDS_HELP
+         "  --help           this text\n"
+         "\n"
+         "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
+         "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
+         "             is missing or malformed (nothing was started); 4 the output cannot be\n"
+         "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             reached or set up.\n",
+         cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
+}
+
+/* mkdir -p. */
+static int mkdir_p(const char *dir) {
+  char p[1024];
+  snprintf(p, sizeof p, "%s", dir);
+  for (char *c = p + 1; *c; c++)
+    if (*c == '/') {
+      *c = '\0';
+      if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
+      *c = '/';
+    }
+  return mkdir(p, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+static int by_name(const void *a, const void *b) {
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The *.yaml files of a folder, sorted. */
+static int list_dir(const char *dir, char **out, int max) {
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  int n = 0;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL && n < max) {
+    size_t l = strlen(e->d_name);
+    if (l > 5 && !strcmp(e->d_name + l - 5, ".yaml")) {
+      char *p = malloc(strlen(dir) + l + 2);
+      if (!p) break;
+      sprintf(p, "%s/%s", dir, e->d_name);
+      out[n++] = p;
+    }
+  }
+  closedir(d);
+  qsort(out, (size_t)n, sizeof *out, by_name);
+  return n;
+}
+
+/* Progress from a child: "t duration\n" lines. */
+static void child_progress(void *ctx, double t, double duration) {
+  int fd = *(int *)ctx;
+  char b[64];
+  int n = snprintf(b, sizeof b, "%.1f %.1f\n", t, duration);
+  if (write(fd, b, (size_t)n) < 0) { /* the parent is gone: nothing to tell */
+  }
+}
+
+static void read_progress(job_t *j) {
+  char b[256];
+  ssize_t n = read(j->fd, b, sizeof b);
+  for (ssize_t i = 0; i < n; i++) {
+    if (b[i] == '\n') {
+      j->line[j->nline] = '\0';
+      double t, d;
+      if (sscanf(j->line, "%lf %lf", &t, &d) == 2) j->t = t;
+      j->nline = 0;
+    } else if (j->nline < sizeof j->line - 1) {
+      j->line[j->nline++] = b[i];
+    }
+  }
+  if (n == 0) {
+    close(j->fd);
+    j->fd = -1;
+  }
+}
+
+static void show_progress(const job_t *jobs, int n, int tty, int done) {
+  char buf[1024];
+  int k = snprintf(buf, sizeof buf, "[%d/%d done]", done, n);
+  for (int i = 0; i < n && k < (int)sizeof buf - 80; i++)
+    if (jobs[i].state == 1)
+      k += snprintf(buf + k, sizeof buf - (size_t)k, " %s %3.0f%% (%.0f/%.0f s)", jobs[i].s.id,
+                    100.0 * jobs[i].t / jobs[i].duration, jobs[i].t, jobs[i].duration);
+  if (tty) printf("\r\033[K%s", buf);
+  else printf("%s\n", buf);
+  fflush(stdout);
+}
+
+static int start_job(job_t *j, const char *ifname) {
+  int p[2];
+  if (pipe(p) != 0) return -1;
+  fflush(stdout);
+  fflush(stderr);
+  pid_t pid = fork();
+  if (pid < 0) {
+    close(p[0]);
+    close(p[1]);
+    return -1;
+  }
+  if (pid == 0) {
+    close(p[0]);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN);
+    static ses_opts_t o;
+    char err[768];
+    if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, ifname, err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench: %s\n", err);
+      _exit(BENCH_EXIT_INPUT);
+    }
+    o.dds = g_dds.dds;
+    o.dds_opts = g_dds.dds_opts;
+    o.dds_rate = g_dds.dds_rate;
+    o.modbus = g_dds.modbus; /* and Modbus (one server per scenario: with -j N, N ports) */
+    o.mb_host = g_dds.mb_host;
+    /* each job slot its own port: PORT, PORT + 1, ... (port 0: any free one) */
+    o.mb_port = g_dds.mb_port > 0 ? g_dds.mb_port + (j->slot > 0 ? j->slot : 0) : 0;
+    o.mb_rtu = g_dds.mb_rtu;
+    o.mb_rtu_baud = g_dds.mb_rtu_baud;
+    o.mb_rtu_parity = g_dds.mb_rtu_parity;
+    o.mb_rtu_slave = g_dds.mb_rtu_slave;
+    o.psu_desc = g_dds.psu_desc;
+    int fd = p[1];
+    o.progress = child_progress;
+    o.progress_ctx = &fd;
+    ses_result_t r;
+    int rc = ses_run(&o, &r);
+    child_progress(&fd, r.simulated, o.duration);
+    _exit(rc);
+  }
+  close(p[1]);
+  j->pid = pid;
+  j->fd = p[0];
+  j->state = 1;
+  j->t0 = mono_ns();
+  return 0;
+}
+
+static int run_scenarios(char **paths, int n, const char *out, char **ifs, int nif, int jobs,
+                         const char *junit, const char *html, int quiet) {
+  if (n > MAX_SCN) {
+    fprintf(stderr, "hugbench: at most %d scenarios\n", MAX_SCN);
+    return BENCH_EXIT_USAGE;
+  }
+  /* everything is loaded and checked before anything starts */
+  char err[1024];
+  int bad = 0;
+  for (int i = 0; i < n; i++) {
+    job_t *j = &g_jobs[i];
+    memset(j, 0, sizeof *j);
+    j->fd = -1;
+    j->slot = -1;
+    snprintf(j->path, sizeof j->path, "%s", paths[i]);
+    int rc = scn_load(paths[i], &j->s, err, sizeof err);
+    if (rc != SCN_OK) {
+      fprintf(stderr, "hugbench: %s\n", err);
+      bad = 1;
+      continue;
+    }
+    for (int k = 0; k < i; k++)
+      if (!strcmp(g_jobs[k].s.id, j->s.id)) {
+        fprintf(stderr, "hugbench: %s: id '%s' is also the id of %s\n", paths[i], j->s.id,
+                g_jobs[k].path);
+        bad = 1;
+      }
+    snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
+    j->duration = j->s.duration;
+    static ses_opts_t o;
+    if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench: %s\n", err);
+      bad = 1;
+      continue;
+    }
+    if (ses_validate(&o) != 0) bad = 1;
+    if (j->s.psu.present && jobs > 1)
+      for (int k = 0; k < i; k++)
+        if (g_jobs[k].s.psu.present) {
+          fprintf(stderr,
+                  "hugbench: %s and %s both drive the bench power supply: with -j %d they would "
+                  "share it; run them with -j 1\n",
+                  g_jobs[k].path, paths[i], jobs);
+          bad = 1;
+          break;
+        }
+  }
+  if (g_dds.psu_desc) {
+    mbio_psu_desc_t d;
+    if (mbio_psu_load(g_dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
+      fprintf(stderr, "hugbench: --psu: %s\n", err);
+      bad = 1;
+    }
+  }
+  if (bad) {
+    fprintf(stderr, "hugbench: nothing was started\n");
+    return BENCH_EXIT_INPUT;
+  }
+  if (mkdir_p(out) != 0) {
+    fprintf(stderr, "hugbench: %s: cannot create: %s\n", out, strerror(errno));
+    return BENCH_EXIT_OUTPUT;
+  }
+  if (nif && jobs > nif) {
+    fprintf(stderr, "hugbench: -j %d needs %d interfaces (--if gives %d)\n", jobs, jobs, nif);
+    return BENCH_EXIT_USAGE;
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  int tty = isatty(1) && !quiet;
+  int running = 0, done = 0, next = 0;
+  int slot_busy[64] = {0};
+  uint64_t t_start = mono_ns(), next_show = 0;
+  if (!quiet)
+    printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
+           nif ? "CAN interfaces" : "the in-process lockstep bus", out);
+  while (done < n) {
+    while (!g_interrupted && running < jobs && next < n) {
+      job_t *j = &g_jobs[next++];
+      const char *ifname = NULL;
+      for (int k = 0; k < jobs; k++)
+        if (!slot_busy[k]) {
+          j->slot = k;
+          break;
+        }
+      slot_busy[j->slot] = 1;
+      if (nif) ifname = ifs[j->slot];
+      if (start_job(j, ifname) != 0) {
+        fprintf(stderr, "hugbench: cannot start %s: %s\n", j->s.id, strerror(errno));
+        j->state = 2;
+        j->status = BENCH_EXIT_FAIL;
+        done++;
+        continue;
+      }
+      running++;
+    }
+    if (g_interrupted && next < n) { /* not started: counted as not run */
+      for (; next < n; next++) {
+        g_jobs[next].state = 2;
+        g_jobs[next].status = -1;
+        done++;
+      }
+      if (done == n) break;
+    }
+    struct pollfd pf[MAX_SCN];
+    int idx[MAX_SCN], np = 0;
+    for (int i = 0; i < n; i++)
+      if (g_jobs[i].state == 1 && g_jobs[i].fd >= 0) {
+        pf[np].fd = g_jobs[i].fd;
+        pf[np].events = POLLIN;
+        idx[np++] = i;
+      }
+    if (np) poll(pf, (nfds_t)np, 200);
+    else {
+      struct timespec ts = {0, 50000000};
+      nanosleep(&ts, NULL);
+    }
+    for (int k = 0; k < np; k++)
+      if (pf[k].revents) read_progress(&g_jobs[idx[k]]);
+    for (int i = 0; i < n; i++) {
+      job_t *j = &g_jobs[i];
+      if (j->state != 1 || j->fd >= 0) continue;
+      int st;
+      if (waitpid(j->pid, &st, 0) != j->pid) continue;
+      j->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      j->wall = (double)(mono_ns() - j->t0) * 1e-9;
+      j->state = 2;
+      if (j->slot >= 0) slot_busy[j->slot] = 0;
+      running--;
+      done++;
+      rpt_run_t r;
+      j->verdict = 2;
+      if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
+        j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
+        j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
+        rpt_free_run(&r);
+      }
+      if (j->status != 0) j->as_expected = 0;
+      if (tty) printf("\r\033[K");
+      printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s\n",
+             j->as_expected ? "OK" : "NOT OK", j->s.id,
+             j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
+             j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
+             j->status ? " (the run itself failed)" : "");
+      fflush(stdout);
+    }
+    uint64_t now = mono_ns();
+    if (!quiet && running && now >= next_show) {
+      next_show = now + (tty ? 250000000u : 10000000000u);
+      show_progress(g_jobs, n, tty, done);
+    }
+  }
+  if (tty) printf("\r\033[K");
+  /* the report of them all */
+  rpt_run_t *runs = calloc(n > 0 ? (size_t)n : 1u, sizeof *runs);
+  int nr = 0, ok = 0, rc = BENCH_EXIT_OK;
+  for (int i = 0; runs && i < n; i++) {
+    ok += g_jobs[i].as_expected;
+    if (g_jobs[i].state == 2 && g_jobs[i].status >= 0 &&
+        rpt_load_run(g_jobs[i].dir, &runs[nr], err, sizeof err) == 0)
+      nr++;
+  }
+  char jp[1100], hp[1100];
+  snprintf(jp, sizeof jp, "%s", junit ? junit : "");
+  snprintf(hp, sizeof hp, "%s", html ? html : "");
+  if (!junit) snprintf(jp, sizeof jp, "%s/junit.xml", out);
+  if (!html) snprintf(hp, sizeof hp, "%s/report.html", out);
+  rc = cli_write_reports("hugbench", runs, (size_t)nr, jp, hp);
+  for (int i = 0; i < nr; i++) rpt_free_run(&runs[i]);
+  free(runs);
+  printf("hugbench: %d of %d scenario(s) as expected in %.1f s%s\n", ok, n,
+         (double)(mono_ns() - t_start) * 1e-9, g_interrupted ? " (interrupted)" : "");
+  printf("  JUnit   %s\n  HTML    %s\n", jp, hp);
+  if (rc) return rc;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
+  return ok == n ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
+}
+
+static int test_main(int argc, char **argv, int suite) {
+  const char *cmd = suite ? "suite" : "test";
+  static const struct option opts[] = {
+      {"out", required_argument, 0, 'o'},  {"if", required_argument, 0, 'i'},
+      {"jobs", required_argument, 0, 'j'}, {"junit", required_argument, 0, 'J'},
+      {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
+      {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
+      SES_DDS_LONGOPTS,                    {0, 0, 0, 0}};
+  ses_opts_default(&g_dds);
+  const char *out = "test-runs", *junit = NULL, *html = NULL;
+  static char iflist[512];
+  char *ifs[MAX_IF];
+  int nif = 0, jobs = 1, quiet = 0, c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
+    switch (c) {
+    case 'o': out = optarg; break;
+    case 'i':
+      snprintf(iflist, sizeof iflist, "%s", optarg);
+      for (char *t = strtok(iflist, ","); t && nif < MAX_IF; t = strtok(NULL, ",")) ifs[nif++] = t;
+      if (nif == 0) {
+        fprintf(stderr, "hugbench %s: --if: no interface\n", cmd);
+        return BENCH_EXIT_USAGE;
+      }
+      break;
+    case 'j': {
+      char *end;
+      long v = strtol(optarg, &end, 10);
+      if (*end || v < 1 || v > 64) {
+        fprintf(stderr, "hugbench %s: -j: '%s' is not a number of jobs in 1..64\n", cmd, optarg);
+        return BENCH_EXIT_USAGE;
+      }
+      jobs = (int)v;
+      break;
+    }
+    case 'J': junit = optarg; break;
+    case 'H': html = optarg; break;
+    case 'q': quiet = 1; break;
+    case 'P': g_dds.psu_desc = optarg; break;
+    case 'h': test_help(cmd); return BENCH_EXIT_OK;
+    default:
+      if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+      break;
+    }
+  }
+  if (optind >= argc) {
+    fprintf(stderr, "hugbench %s: no %s (see --help)\n", cmd, suite ? "folder" : "scenario file");
+    return BENCH_EXIT_USAGE;
+  }
+  static char *paths[MAX_SCN];
+  int n = 0;
+  for (int i = optind; i < argc; i++) {
+    if (!suite) {
+      if (n < MAX_SCN) paths[n++] = argv[i];
+      continue;
+    }
+    int k = list_dir(argv[i], paths + n, MAX_SCN - n);
+    if (k < 0) {
+      fprintf(stderr, "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
+              argv[i], strerror(errno));
+      return BENCH_EXIT_INPUT;
+    }
+    if (k == 0) {
+      fprintf(stderr, "hugbench suite: %s: no *.yaml scenario in it\nhugbench: nothing was started\n",
+              argv[i]);
+      return BENCH_EXIT_INPUT;
+    }
+    n += k;
+  }
+  return run_scenarios(paths, n, out, ifs, nif, jobs, junit, html, quiet);
+}
+
+int cmd_test(int argc, char **argv) {
+  return test_main(argc, argv, 0);
+}
+
+int cmd_suite(int argc, char **argv) {
+  return test_main(argc, argv, 1);
+}

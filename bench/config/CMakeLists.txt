@@ -1,0 +1,14 @@
+# Everything that reads a file: vehicles, scenarios, supply descriptions,
+# units and calibration (README.md).
+add_library(hug_bench_config STATIC
+  src/vehicle.c
+  src/scenario.c
+  src/psu_desc.c
+  src/units.c
+  src/calibrate.c)
+target_include_directories(hug_bench_config PUBLIC include)
+# the bench's own fixtures: a place scenario files may name (scenario.c)
+target_compile_definitions(hug_bench_config PRIVATE HUG_BENCH_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures")
+# hug_refctl: the scenario loader checks the reference controller's arguments
+target_link_libraries(hug_bench_config PUBLIC hug_bench_core hug_plant hug_refctl PkgConfig::CYAML
+  PRIVATE hug_warnings)

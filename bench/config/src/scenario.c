@@ -1,0 +1,1540 @@
+/*
+ * scenario.c - scenario files -> scn_scenario_t.  See hug/bench_scenario.h
+ * and fixtures/scenarios/README.md.
+ *
+ * The approach of vehicle.c, in a smaller form:
+ *  1. a libyaml event pass records the position of every key and value by
+ *     its path ("checks[2].signal") and the text of every scalar; it
+ *     reports YAML syntax errors, aliases and duplicate keys;
+ *  2. libcyaml loads the file against the schema below; its error log is
+ *     turned into a path, then into a position through pass 1;
+ *  3. quantities are converted to SI, names looked up and every check
+ *     tested for being evaluable; errors are positioned through pass 1.
+ */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include "hug/bench_scenario.h"
+#include "refctl_args.h"
+
+#include <cyaml/cyaml.h>
+#include <errno.h>
+#include <limits.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+#include "hug/bench_psu_desc.h"
+#include "hug/bench_vehicle.h"
+
+#define PATH_MAX_ 128
+#define DEPTH_MAX 32
+#define SCALAR_MAX 64
+#define MAX_FILE (1u << 20)
+
+#if defined(__GNUC__)
+#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define PRINTF_LIKE(f, a)
+#endif
+
+/* ======================================================================
+ * Tables
+ * ====================================================================== */
+
+/* The columns of telemetry.csv, in order.  A copy of TELEMETRY_HEADER in
+ * bench/run/src/writer.c: tests/scenario/test_scenario.c compares the two. */
+#define T SCN_SRC_TRUTH
+#define S SCN_SRC_SENSOR
+#define C SCN_SRC_COMMAND
+#define K SCN_SRC_CONTROLLER
+#define B SCN_SRC_BENCH
+#define I SCN_SRC_INSTRUMENT
+static const scn_signal_t k_signals[] = {
+    {"t_s", "s", T},
+    {"north_m", "m", T},
+    {"east_m", "m", T},
+    {"depth_m", "m", T},
+    {"roll_deg", "deg", T},
+    {"pitch_deg", "deg", T},
+    {"yaw_deg", "deg", T},
+    {"u_m_s", "m/s", T},
+    {"v_m_s", "m/s", T},
+    {"w_m_s", "m/s", T},
+    {"p_deg_s", "deg/s", T},
+    {"q_deg_s", "deg/s", T},
+    {"r_deg_s", "deg/s", T},
+    {"speed_m_s", "m/s", T},
+    {"alpha_deg", "deg", T},
+    {"path_angle_deg", "deg", T},
+    {"horizontal_m_s", "m/s", T},
+    {"vertical_m_s", "m/s", T},
+    {"altitude_m", "m", T},
+    {"submerged", "", T},
+    {"ballast_cc", "cc", T},
+    {"shifter_mm", "mm", T},
+    {"rudder_deg", "deg", T},
+    {"rpm", "rpm", T},
+    {"imu_roll_deg", "deg", S},
+    {"imu_pitch_deg", "deg", S},
+    {"imu_heading_deg", "deg", S},
+    {"imu_p_deg_s", "deg/s", S},
+    {"imu_q_deg_s", "deg/s", S},
+    {"imu_r_deg_s", "deg/s", S},
+    {"imu_ax_m_s2", "m/s^2", S},
+    {"imu_ay_m_s2", "m/s^2", S},
+    {"imu_az_m_s2", "m/s^2", S},
+    {"depth_sensor_m", "m", S},
+    {"pressure_kpa", "kPa", S},
+    {"temperature_c", "degC", S},
+    {"dvl_valid", "", S},
+    {"dvl_vx_m_s", "m/s", S},
+    {"dvl_vy_m_s", "m/s", S},
+    {"dvl_vz_m_s", "m/s", S},
+    {"dvl_altitude_m", "m", S},
+    {"gps_fix", "", S},
+    {"gps_lat_deg", "deg", S},
+    {"gps_lon_deg", "deg", S},
+    {"battery_v", "V", T},
+    {"battery_a", "A", T},
+    {"battery_wh", "Wh", T},
+    {"leak", "", B},
+    {"watchdog", "", B},
+    {"faults", "", B},
+    {"cmd_ballast_cc", "cc", C},
+    {"cmd_rate_cc_s", "cc/s", C},
+    {"cmd_shifter_mm", "mm", C},
+    {"cmd_rudder_deg", "deg", C},
+    {"cmd_rpm", "rpm", C},
+    {"ctrl_mode", "", K},
+    {"ctrl_state", "", K},
+    {"ctrl_faults", "", K},
+    {"psu_output", "", I},
+    {"psu_v", "V", I},
+    {"psu_a", "A", I},
+    {"board_power", "", I},
+};
+#undef T
+#undef S
+#undef C
+#undef K
+#undef B
+#undef I
+#define N_SIGNALS (sizeof k_signals / sizeof k_signals[0])
+
+/* Faults the timeline can switch on and off: the one list. */
+static const char *const k_faults[] = {
+    "leak",          "depth_sensor_loss", "dvl_dropout",    "imu_gyro_bias", "be_jammed",
+    "shifter_stuck", "thruster_failed",   "rudder_stuck",   "imu_frame_loss", "crc_corruption",
+    "bus_off",       "controller_silent", "current_step",   "density_change", "seabed_rise",
+    "link_down",     "controller_crash",
+};
+#define N_FAULTS (sizeof k_faults / sizeof k_faults[0])
+
+/* The parameters each fault takes (space-separated; their ranges are the
+ * runner's, bench/run/src/session.c), and those of `set`. */
+static const char *const k_fault_params[] = {
+    "duration",                   "duration",               "duration",
+    "duration bias_deg_s axis",   "duration",               "duration",
+    "duration",                   "duration",               "duration percent",
+    "duration rate",              "duration",               "duration",
+    "duration north east",        "duration density",       "duration depth",
+    "duration",                   "duration",
+};
+static const char k_set_params[] =
+    "current_scale current_north current_east density seabed hb_timeout";
+
+/* The actions, in scn_action_t order, and the parameters of the power
+ * supply's (the first word of a list is required, except for power_off). */
+static const char *const k_action_names[] = {"fault_on",    "fault_off",         "mission",
+                                             "set",         "power_on",          "power_off",
+                                             "set_voltage", "set_current_limit", "brownout"};
+_Static_assert(sizeof k_action_names / sizeof k_action_names[0] == SCN_N_ACTIONS,
+               "a name per action");
+static const char *const k_psu_params[] = {"", "duration", "volts", "amps", "volts duration"};
+
+const char *scn_action_name(int a) {
+  return a >= 0 && a < SCN_N_ACTIONS ? k_action_names[a] : "?";
+}
+_Static_assert(sizeof k_fault_params / sizeof k_fault_params[0] == N_FAULTS,
+               "a parameter list per fault");
+
+/* 1 when word is one of the space-separated words of list. */
+static int word_in(const char *list, const char *word) {
+  size_t n = strlen(word);
+  for (const char *p = list; *p;) {
+    const char *e = strchr(p, ' ');
+    size_t l = e ? (size_t)(e - p) : strlen(p);
+    if (l == n && strncmp(p, word, n) == 0) return 1;
+    if (!e) break;
+    p = e + 1;
+  }
+  return 0;
+}
+
+/* Bench events (events.csv, bench/run/src/writer.c) plus the timeline's own;
+ * 1 = needs a controller, 2 = needs a power supply. */
+static const struct {
+  const char *name;
+  int needs_ctrl;
+} k_events[] = {
+    {"run_start", 0},     {"run_end", 0},         {"watchdog_trip", 1},
+    {"watchdog_clear", 1}, {"controller_first_heartbeat", 1}, {"controller_mode", 1},
+    {"leak", 0},          {"surfaced", 0},        {"cycle_late", 0},
+    {"bus_error", 0},     {"fault_on", 0},        {"fault_off", 0},
+    {"paused", 0},        {"resumed", 0},         {"psu", 2},
+    {"psu_error", 2},     {"board_power_off", 2}, {"board_power_on", 2},
+};
+#define N_EVENTS (sizeof k_events / sizeof k_events[0])
+
+/* Units of scenario quantities. */
+typedef enum { D_LENGTH, D_TIME, D_DENSITY, D_SPEED, D_ANGLE, D_VOLUME, D_VOLTAGE, D_CURRENT } dim_t;
+static const struct {
+  dim_t dim;
+  const char *name;
+  double to_si;
+} k_units[] = {
+    {D_LENGTH, "m", 1.0},         {D_LENGTH, "km", 1000.0},     {D_LENGTH, "cm", 0.01},
+    {D_LENGTH, "mm", 0.001},      {D_TIME, "s", 1.0},           {D_TIME, "min", 60.0},
+    {D_TIME, "h", 3600.0},        {D_DENSITY, "kg/m^3", 1.0},   {D_SPEED, "m/s", 1.0},
+    {D_SPEED, "kn", 1852.0 / 3600.0}, {D_ANGLE, "deg", 3.14159265358979323846 / 180.0},
+    {D_ANGLE, "rad", 1.0},        {D_VOLUME, "m^3", 1.0},       {D_VOLUME, "L", 1e-3},
+    {D_VOLUME, "cc", 1e-6},       {D_VOLUME, "mL", 1e-6},       {D_TIME, "ms", 1e-3},
+    {D_VOLTAGE, "V", 1.0},        {D_VOLTAGE, "mV", 1e-3},      {D_CURRENT, "A", 1.0},
+    {D_CURRENT, "mA", 1e-3},
+};
+static const char *const k_dim_names[] = {"a length", "a time",   "a density", "a speed",
+                                          "an angle", "a volume", "a voltage", "a current"};
+
+/* ======================================================================
+ * Raw form (libcyaml)
+ * ====================================================================== */
+typedef struct {
+  double value;
+  char *unit;
+} raw_q_t;
+
+typedef struct {
+  raw_q_t depth, north, east;
+} raw_cur_t;
+
+typedef struct {
+  raw_q_t *density, *seabed;
+  raw_cur_t *current;
+  unsigned current_count;
+} raw_env_t;
+
+typedef struct {
+  raw_q_t *depth, *ballast, *shifter;
+} raw_init_t;
+
+typedef struct {
+  int kind, mission;
+  char *args, *interface;
+} raw_ctrl_t;
+
+typedef struct {
+  char *description;
+  raw_q_t *voltage, *current_limit, *board_min_voltage, *read_period;
+} raw_psu_t;
+
+typedef struct {
+  raw_psu_t *power_supply;
+} raw_instr_t;
+
+typedef struct {
+  raw_q_t *at;
+  char *when, *fault, *command;
+  int action;
+} raw_ev_t;
+
+typedef struct {
+  char *id, *description, *signal, *from_event, *to_event, *unit;
+  int kind;
+  double *band;
+  unsigned band_count;
+  char **window;
+  unsigned window_count;
+  raw_q_t *within, *limit;
+} raw_check_t;
+
+typedef struct {
+  char *format, *id, *title, *vehicle;
+  char **requirements;
+  unsigned requirements_count;
+  int expect, clock;
+  long long seed;
+  raw_env_t environment;
+  raw_init_t initial;
+  raw_q_t *duration;
+  raw_ctrl_t controller;
+  raw_instr_t *instruments;
+  raw_ev_t *timeline;
+  unsigned timeline_count;
+  raw_check_t *checks;
+  unsigned checks_count;
+} raw_t;
+
+#define REQ CYAML_FLAG_POINTER
+#define OPT (CYAML_FLAG_POINTER | CYAML_FLAG_OPTIONAL)
+
+static const cyaml_schema_field_t k_q[] = {
+    CYAML_FIELD_FLOAT("value", CYAML_FLAG_DEFAULT, raw_q_t, value),
+    CYAML_FIELD_STRING_PTR("unit", CYAML_FLAG_POINTER, raw_q_t, unit, 1, 15), CYAML_FIELD_END};
+#define Q(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q)
+#define STR(key, flags, st, m, max) CYAML_FIELD_STRING_PTR(key, flags, st, m, 0, max)
+
+static const cyaml_schema_value_t k_number = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
+static const cyaml_schema_value_t k_string = {
+    CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 0, SCN_ID_MAX - 1)};
+
+static const cyaml_schema_field_t k_cur[] = {
+    CYAML_FIELD_MAPPING("depth", CYAML_FLAG_DEFAULT, raw_cur_t, depth, k_q),
+    CYAML_FIELD_MAPPING("north", CYAML_FLAG_DEFAULT, raw_cur_t, north, k_q),
+    CYAML_FIELD_MAPPING("east", CYAML_FLAG_DEFAULT, raw_cur_t, east, k_q), CYAML_FIELD_END};
+static const cyaml_schema_value_t k_cur_entry = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_cur_t, k_cur)};
+
+static const cyaml_schema_field_t k_env[] = {
+    Q("density", REQ, raw_env_t, density), Q("seabed", OPT, raw_env_t, seabed),
+    CYAML_FIELD_SEQUENCE("current", OPT, raw_env_t, current, &k_cur_entry, 0, SCN_MAX_CURRENT),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_init[] = {Q("depth", REQ, raw_init_t, depth),
+                                              Q("ballast", REQ, raw_init_t, ballast),
+                                              Q("shifter", OPT, raw_init_t, shifter),
+                                              CYAML_FIELD_END};
+
+static const cyaml_strval_t k_kinds[] = {
+    {"reference", SCN_CTRL_REFERENCE}, {"external", SCN_CTRL_EXTERNAL}, {"none", SCN_CTRL_NONE}};
+static const cyaml_strval_t k_missions[] = {
+    {"glide", SCN_MISSION_GLIDE}, {"thruster", SCN_MISSION_THRUSTER}, {"hybrid", SCN_MISSION_HYBRID}};
+static const cyaml_strval_t k_actions[] = {{"fault_on", SCN_ACT_FAULT_ON},
+                                           {"fault_off", SCN_ACT_FAULT_OFF},
+                                           {"mission", SCN_ACT_MISSION},
+                                           {"set", SCN_ACT_SET},
+                                           {"power_on", SCN_ACT_POWER_ON},
+                                           {"power_off", SCN_ACT_POWER_OFF},
+                                           {"set_voltage", SCN_ACT_SET_VOLTAGE},
+                                           {"set_current_limit", SCN_ACT_SET_CURRENT_LIMIT},
+                                           {"brownout", SCN_ACT_BROWNOUT}};
+static const cyaml_strval_t k_check_kinds[] = {
+    {"always", SCN_CHECK_ALWAYS}, {"eventually", SCN_CHECK_EVENTUALLY},
+    {"at_end", SCN_CHECK_AT_END}, {"max", SCN_CHECK_MAX},
+    {"min", SCN_CHECK_MIN},       {"time_between", SCN_CHECK_TIME_BETWEEN}};
+static const cyaml_strval_t k_expects[] = {{"pass", SCN_EXPECT_PASS}, {"fail", SCN_EXPECT_FAIL}};
+static const cyaml_strval_t k_clocks[] = {{"lockstep", SCN_CLOCK_LOCKSTEP},
+                                          {"realtime", SCN_CLOCK_REALTIME}};
+#define ENUM(key, flags, st, m, tab)                                                               \
+  CYAML_FIELD_ENUM(key, (flags) | CYAML_FLAG_STRICT, st, m, tab, CYAML_ARRAY_LEN(tab))
+
+static const cyaml_schema_field_t k_ctrl[] = {
+    ENUM("kind", CYAML_FLAG_DEFAULT, raw_ctrl_t, kind, k_kinds),
+    ENUM("mission", CYAML_FLAG_OPTIONAL, raw_ctrl_t, mission, k_missions),
+    STR("args", OPT, raw_ctrl_t, args, SCN_TEXT_MAX - 1),
+    STR("interface", OPT, raw_ctrl_t, interface, SCN_ID_MAX - 1), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_psu[] = {
+    STR("description", REQ, raw_psu_t, description, SCN_PATH_MAX - 1),
+    Q("voltage", REQ, raw_psu_t, voltage), Q("current_limit", REQ, raw_psu_t, current_limit),
+    Q("board_min_voltage", OPT, raw_psu_t, board_min_voltage),
+    Q("read_period", OPT, raw_psu_t, read_period), CYAML_FIELD_END};
+static const cyaml_schema_field_t k_instr[] = {
+    CYAML_FIELD_MAPPING_PTR("power_supply", OPT, raw_instr_t, power_supply, k_psu),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t k_ev[] = {
+    Q("at", OPT, raw_ev_t, at),
+    STR("when", OPT, raw_ev_t, when, SCN_TEXT_MAX - 1),
+    ENUM("action", CYAML_FLAG_DEFAULT, raw_ev_t, action, k_actions),
+    STR("fault", OPT, raw_ev_t, fault, SCN_ID_MAX - 1),
+    STR("command", OPT, raw_ev_t, command, SCN_TEXT_MAX - 1),
+    CYAML_FIELD_IGNORE("params", CYAML_FLAG_OPTIONAL), /* read from pass 1 */
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t k_ev_entry = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_ev_t, k_ev)};
+
+static const cyaml_schema_field_t k_check[] = {
+    STR("id", REQ, raw_check_t, id, SCN_ID_MAX - 1),
+    STR("description", OPT, raw_check_t, description, SCN_TEXT_MAX - 1),
+    ENUM("kind", CYAML_FLAG_DEFAULT, raw_check_t, kind, k_check_kinds),
+    STR("signal", OPT, raw_check_t, signal, SCN_ID_MAX - 1),
+    CYAML_FIELD_SEQUENCE("band", OPT, raw_check_t, band, &k_number, 2, 2),
+    Q("within", OPT, raw_check_t, within),
+    CYAML_FIELD_SEQUENCE("window", OPT, raw_check_t, window, &k_string, 2, 2),
+    STR("from_event", OPT, raw_check_t, from_event, SCN_TEXT_MAX - 1),
+    STR("to_event", OPT, raw_check_t, to_event, SCN_TEXT_MAX - 1),
+    Q("limit", OPT, raw_check_t, limit),
+    STR("unit", OPT, raw_check_t, unit, 15),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t k_check_entry = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_check_t, k_check)};
+
+static const cyaml_schema_field_t k_top[] = {
+    STR("format", REQ, raw_t, format, 16),
+    STR("id", REQ, raw_t, id, SCN_ID_MAX - 1),
+    STR("title", REQ, raw_t, title, SCN_TEXT_MAX - 1),
+    CYAML_FIELD_SEQUENCE("requirements", OPT, raw_t, requirements, &k_string, 0, SCN_MAX_REQS),
+    ENUM("expect", CYAML_FLAG_DEFAULT, raw_t, expect, k_expects),
+    STR("vehicle", REQ, raw_t, vehicle, SCN_PATH_MAX - 1),
+    CYAML_FIELD_MAPPING("environment", CYAML_FLAG_DEFAULT, raw_t, environment, k_env),
+    CYAML_FIELD_MAPPING("initial", CYAML_FLAG_DEFAULT, raw_t, initial, k_init),
+    ENUM("clock", CYAML_FLAG_DEFAULT, raw_t, clock, k_clocks),
+    Q("duration", REQ, raw_t, duration),
+    CYAML_FIELD_INT("seed", CYAML_FLAG_OPTIONAL, raw_t, seed),
+    CYAML_FIELD_MAPPING("controller", CYAML_FLAG_DEFAULT, raw_t, controller, k_ctrl),
+    CYAML_FIELD_MAPPING_PTR("instruments", OPT, raw_t, instruments, k_instr),
+    CYAML_FIELD_SEQUENCE("timeline", OPT, raw_t, timeline, &k_ev_entry, 0, SCN_MAX_EVENTS),
+    CYAML_FIELD_SEQUENCE("checks", REQ, raw_t, checks, &k_check_entry, 1, SCN_MAX_CHECKS),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_value_t k_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
+
+/* ======================================================================
+ * Loader, positions, messages
+ * ====================================================================== */
+typedef struct {
+  char path[PATH_MAX_];
+  char text[SCALAR_MAX]; /* the scalar value, truncated; "" otherwise */
+  unsigned kl, kc, vl, vc;
+  int is_scalar;
+} mark_t;
+
+typedef struct {
+  const char *file;
+  char *err;
+  size_t errlen;
+  const unsigned char *buf;
+  size_t len;
+  mark_t *marks;
+  size_t n, cap;
+  const scn_psu_t *psu; /* the scenario's power supply, once read */
+  double psu_vmax, psu_imax; /* its rating (0: none given) */
+} loader_t;
+
+static void str_copy(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src);
+  if (n == 0) return;
+  if (k >= n) k = n - 1;
+  memmove(dst, src, k);
+  dst[k] = '\0';
+}
+
+static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
+                const char *fmt, ...) PRINTF_LIKE(6, 7);
+static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
+                const char *fmt, ...) {
+  va_list ap;
+  int k;
+  size_t n;
+  if (ld->err == NULL || ld->errlen == 0) return code;
+  if (line > 0)
+    k = snprintf(ld->err, ld->errlen, "%s:%u:%u: ", ld->file, line, col);
+  else
+    k = snprintf(ld->err, ld->errlen, "%s: ", ld->file);
+  n = k < 0 ? 0 : (size_t)k;
+  if (n < ld->errlen && field != NULL && field[0] != '\0') {
+    k = snprintf(ld->err + n, ld->errlen - n, "field '%s': ", field);
+    n += k < 0 ? 0 : (size_t)k;
+  }
+  if (n < ld->errlen) {
+    va_start(ap, fmt);
+    (void)vsnprintf(ld->err + n, ld->errlen - n, fmt, ap);
+    va_end(ap);
+  }
+  for (char *p = ld->err; *p != '\0'; p++)
+    if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+  return code;
+}
+
+static const mark_t *find_mark(const loader_t *ld, const char *path) {
+  for (size_t i = 0; i < ld->n; i++)
+    if (strcmp(ld->marks[i].path, path) == 0) return &ld->marks[i];
+  return NULL;
+}
+
+/* Position of the value (or, with key, the key) at path, falling back to
+ * the nearest recorded parent, then 1:1. */
+static void pos(const loader_t *ld, const char *path, int key, unsigned *line, unsigned *col) {
+  char p[PATH_MAX_];
+  str_copy(p, sizeof p, path);
+  for (;;) {
+    const mark_t *m = find_mark(ld, p);
+    if (m != NULL) {
+      *line = key || m->vl == 0 ? m->kl : m->vl;
+      *col = key || m->vl == 0 ? m->kc : m->vc;
+      return;
+    }
+    char *cut = strrchr(p, '.');
+    char *br = strrchr(p, '[');
+    if (br != NULL && (cut == NULL || br > cut)) cut = br;
+    if (cut == NULL) break;
+    *cut = '\0';
+    key = 1;
+  }
+  *line = 1;
+  *col = 1;
+}
+
+/* fail() at the value of field (a path). */
+static int fail_at(loader_t *ld, int code, const char *field, const char *fmt, ...)
+    PRINTF_LIKE(4, 5);
+static int fail_at(loader_t *ld, int code, const char *field, const char *fmt, ...) {
+  char msg[512];
+  unsigned line, col;
+  va_list ap;
+  pos(ld, field, 0, &line, &col);
+  va_start(ap, fmt);
+  (void)vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return fail(ld, code, line, col, field, "%s", msg);
+}
+
+static int present(const loader_t *ld, const char *path) { return find_mark(ld, path) != NULL; }
+
+/* ======================================================================
+ * Pass 1: libyaml events
+ * ====================================================================== */
+typedef struct {
+  int is_map, want_key;
+  size_t entry;
+  unsigned index;
+  char path[PATH_MAX_];
+} frame_t;
+
+static unsigned ml(yaml_mark_t m) { return (unsigned)m.line + 1u; }
+static unsigned mc(yaml_mark_t m) { return (unsigned)m.column + 1u; }
+
+static size_t add_mark(loader_t *ld, const char *path, yaml_mark_t at, int has_val) {
+  mark_t *m;
+  if (ld->n == ld->cap) {
+    size_t cap = ld->cap > 0 ? 2 * ld->cap : 256;
+    mark_t *nm = realloc(ld->marks, cap * sizeof *nm);
+    if (nm == NULL) return (size_t)-1;
+    ld->marks = nm;
+    ld->cap = cap;
+  }
+  m = &ld->marks[ld->n];
+  memset(m, 0, sizeof *m);
+  str_copy(m->path, sizeof m->path, path);
+  m->kl = ml(at);
+  m->kc = mc(at);
+  m->vl = has_val ? m->kl : 0;
+  m->vc = has_val ? m->kc : 0;
+  return ld->n++;
+}
+
+static void after_value(frame_t *st, size_t depth) {
+  if (depth == 0) return;
+  if (st[depth - 1].is_map)
+    st[depth - 1].want_key = 1;
+  else
+    st[depth - 1].index++;
+}
+
+static int prepass(loader_t *ld) {
+  yaml_parser_t pr;
+  yaml_event_t ev;
+  frame_t st[DEPTH_MAX];
+  size_t depth = 0;
+  int rc = SCN_OK, done = 0, docs = 0;
+
+  if (!yaml_parser_initialize(&pr)) return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+  yaml_parser_set_input_string(&pr, ld->buf, ld->len);
+  while (!done && rc == SCN_OK) {
+    frame_t *top = depth > 0 ? &st[depth - 1] : NULL;
+    char path[PATH_MAX_ + 16];
+    size_t idx;
+    unsigned line, col;
+    if (!yaml_parser_parse(&pr, &ev)) {
+      if (pr.error == YAML_MEMORY_ERROR) {
+        rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory while parsing");
+      } else {
+        yaml_mark_t m = pr.problem_mark;
+        if (pr.context != NULL)
+          rc = fail(ld, SCN_EPARSE, ml(m), mc(m), NULL,
+                    "YAML syntax error: %s (%s that starts at line %u, column %u)",
+                    pr.problem != NULL ? pr.problem : "?", pr.context, ml(pr.context_mark),
+                    mc(pr.context_mark));
+        else
+          rc = fail(ld, SCN_EPARSE, ml(m), mc(m), NULL, "YAML syntax error: %s",
+                    pr.problem != NULL ? pr.problem : "?");
+      }
+      break;
+    }
+    line = ml(ev.start_mark);
+    col = mc(ev.start_mark);
+    switch (ev.type) {
+    case YAML_STREAM_END_EVENT:
+      done = 1;
+      break;
+    case YAML_DOCUMENT_START_EVENT:
+      if (++docs > 1)
+        rc = fail(ld, SCN_ESCHEMA, line, col, NULL,
+                  "a scenario file holds one YAML document; a second one starts here");
+      break;
+    case YAML_ALIAS_EVENT:
+      rc = fail(ld, SCN_ESCHEMA, line, col, NULL,
+                "aliases are not supported in scenario files; write the value out");
+      break;
+    case YAML_SCALAR_EVENT:
+    case YAML_MAPPING_START_EVENT:
+    case YAML_SEQUENCE_START_EVENT:
+      if (top != NULL && top->is_map && top->want_key) {
+        const mark_t *dup;
+        if (ev.type != YAML_SCALAR_EVENT) {
+          rc = fail(ld, SCN_ESCHEMA, line, col, top->path, "a key must be a plain name");
+          break;
+        }
+        if (top->path[0] != '\0')
+          snprintf(path, sizeof path, "%s.%s", top->path, (const char *)ev.data.scalar.value);
+        else
+          snprintf(path, sizeof path, "%s", (const char *)ev.data.scalar.value);
+        if (strlen(path) >= PATH_MAX_) {
+          rc = fail(ld, SCN_ESCHEMA, line, col, top->path, "key too long");
+          break;
+        }
+        dup = find_mark(ld, path);
+        if (dup != NULL) {
+          rc = fail(ld, SCN_ESCHEMA, line, col, path, "key given twice (first at line %u)",
+                    dup->kl);
+          break;
+        }
+        idx = add_mark(ld, path, ev.start_mark, 0);
+        if (idx == (size_t)-1) {
+          rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+          break;
+        }
+        top->entry = idx;
+        top->want_key = 0;
+        break;
+      }
+      if (top == NULL) {
+        idx = add_mark(ld, "", ev.start_mark, 1);
+      } else if (top->is_map) {
+        idx = top->entry;
+        ld->marks[idx].vl = line;
+        ld->marks[idx].vc = col;
+      } else {
+        snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
+        idx = add_mark(ld, path, ev.start_mark, 1);
+      }
+      if (idx == (size_t)-1) {
+        rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+        break;
+      }
+      if (ev.type == YAML_SCALAR_EVENT) {
+        ld->marks[idx].is_scalar = 1;
+        str_copy(ld->marks[idx].text, SCALAR_MAX, (const char *)ev.data.scalar.value);
+        after_value(st, depth);
+        break;
+      }
+      if (depth == DEPTH_MAX) {
+        rc = fail(ld, SCN_ESCHEMA, line, col, ld->marks[idx].path, "nested too deeply");
+        break;
+      }
+      st[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
+      st[depth].want_key = 1;
+      st[depth].entry = 0;
+      st[depth].index = 0;
+      str_copy(st[depth].path, sizeof st[depth].path, ld->marks[idx].path);
+      depth++;
+      break;
+    case YAML_MAPPING_END_EVENT:
+    case YAML_SEQUENCE_END_EVENT:
+      if (depth > 0) depth--;
+      after_value(st, depth);
+      break;
+    default:
+      break;
+    }
+    yaml_event_delete(&ev);
+  }
+  yaml_parser_delete(&pr);
+  if (rc == SCN_OK && (ld->n == 0 || ld->marks[0].path[0] != '\0' || ld->marks[0].is_scalar))
+    rc = fail(ld, SCN_ESCHEMA, 1, 1, NULL,
+              "a scenario file is a YAML mapping (format: 1, id: ..., ...)");
+  return rc;
+}
+
+/* ======================================================================
+ * Pass 2: libcyaml and its error log
+ * ====================================================================== */
+typedef struct {
+  int state; /* 0 nothing, 1 message, 2 backtrace */
+  char what[256];
+  size_t n;
+  struct {
+    char kind; /* 'f' field, 's' sequence entry, 'm' mapping */
+    char name[64];
+    unsigned index;
+  } fr[16]; /* innermost first */
+} cylog_t;
+
+static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
+  cylog_t *lg = ctx;
+  char line[512];
+  size_t k;
+  if (level < CYAML_LOG_ERROR) return;
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
+  (void)vsnprintf(line, sizeof line, fmt, args);
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+  k = strlen(line);
+  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r'))
+    line[--k] = '\0';
+  if (strncmp(line, "Load: Backtrace:", 16) == 0) {
+    lg->state = 2;
+  } else if (strncmp(line, "  in ", 5) == 0) {
+    size_t i = lg->n;
+    if (lg->state != 2 || i == 16) return;
+    memset(&lg->fr[i], 0, sizeof lg->fr[i]);
+    if (sscanf(line, "  in mapping field '%63[^']'", lg->fr[i].name) == 1 ||
+        sscanf(line, "  in mapping field: %63s", lg->fr[i].name) == 1)
+      lg->fr[i].kind = 'f';
+    else if (sscanf(line, "  in sequence entry '%u'", &lg->fr[i].index) == 1 ||
+             sscanf(line, "  in sequence entry: %u", &lg->fr[i].index) == 1)
+      lg->fr[i].kind = 's'; /* libcyaml counts entries from 1 here */
+    else
+      lg->fr[i].kind = 'm';
+    if (lg->fr[i].kind == 's' && lg->fr[i].index > 0) lg->fr[i].index--;
+    lg->n++;
+  } else if (lg->state == 0) {
+    str_copy(lg->what, sizeof lg->what, strncmp(line, "Load: ", 6) == 0 ? line + 6 : line);
+    lg->state = 1;
+  }
+}
+
+/* Path of frames [skip, n): "checks[2].signal". */
+static void frames_path(const cylog_t *lg, size_t skip, char *out, size_t n) {
+  size_t used = 0;
+  out[0] = '\0';
+  for (size_t i = lg->n; i-- > skip;) {
+    int k = 0;
+    if (lg->fr[i].kind == 'f')
+      k = snprintf(out + used, n - used, "%s%s", used > 0 ? "." : "", lg->fr[i].name);
+    else if (lg->fr[i].kind == 's')
+      k = snprintf(out + used, n - used, "[%u]", lg->fr[i].index);
+    used += k < 0 ? 0 : (size_t)k;
+    if (used >= n) {
+      out[n - 1] = '\0';
+      return;
+    }
+  }
+}
+
+static int starts(const char *s, const char *p) { return strncmp(s, p, strlen(p)) == 0; }
+
+static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
+  char path[PATH_MAX_], full[PATH_MAX_ + 80];
+  const char *w = lg->what;
+  unsigned line, col;
+  if (e == CYAML_ERR_OOM) return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+  frames_path(lg, 0, path, sizeof path);
+  if (starts(w, "Unexpected key: ")) {
+    const char *key = w + strlen("Unexpected key: ");
+    if (path[0] != '\0')
+      snprintf(full, sizeof full, "%s.%s", path, key);
+    else
+      snprintf(full, sizeof full, "%s", key);
+    pos(ld, full, 1, &line, &col);
+    return fail(ld, SCN_ESCHEMA, line, col, full, "unknown key '%s'", key);
+  }
+  if (starts(w, "Missing required mapping field: ")) {
+    const char *key = w + strlen("Missing required mapping field: ");
+    char encl[PATH_MAX_];
+    /* the innermost frame is the mapping that lacks the field, named by
+     * the last field seen in it */
+    frames_path(lg, 1, encl, sizeof encl);
+    if (encl[0] == '\0') {
+      line = 1;
+      col = 1;
+    } else {
+      pos(ld, encl, 1, &line, &col);
+    }
+    if (encl[0] != '\0')
+      snprintf(full, sizeof full, "%s.%s", encl, key);
+    else
+      snprintf(full, sizeof full, "%s", key);
+    return fail(ld, SCN_ESCHEMA, line, col, full, "required field is missing");
+  }
+  if (starts(w, "Excessive entries")) {
+    pos(ld, path, 1, &line, &col);
+    return fail(ld, SCN_ERANGE, line, col, path, "too many entries (%s)", w);
+  }
+  pos(ld, path, 0, &line, &col);
+  if (starts(w, "Invalid ENUM value: "))
+    return fail(ld, SCN_ESCHEMA, line, col, path, "'%s' is not one of the accepted values",
+                w + strlen("Invalid ENUM value: "));
+  return fail(ld, SCN_ESCHEMA, line, col, path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
+}
+
+/* ======================================================================
+ * Pass 3: conversion and semantic checks
+ * ====================================================================== */
+static int is_ident(const char *s) {
+  if (s == NULL || *s == '\0') return 0;
+  for (; *s != '\0'; s++)
+    if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+          *s == '-' || *s == '_' || *s == '.'))
+      return 0;
+  return 1;
+}
+
+static size_t edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b), row[SCN_ID_MAX + 1];
+  if (la > SCN_ID_MAX || lb > SCN_ID_MAX) return 99;
+  for (size_t j = 0; j <= lb; j++)
+    row[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t up = row[j];
+      size_t best = diag + (a[i - 1] != b[j - 1]);
+      if (row[j] + 1 < best) best = row[j] + 1;
+      if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+      row[j] = best;
+      diag = up;
+    }
+  }
+  return row[lb];
+}
+
+/* " (did you mean 'x'?)" for the nearest name within distance 2, or "". */
+static void suggest(char *buf, size_t n, const char *got, const char *const *names, size_t count,
+                    size_t stride) {
+  size_t best = 3;
+  const char *pick = NULL;
+  buf[0] = '\0';
+  for (size_t i = 0; i < count; i++) {
+    const char *nm = *(const char *const *)(const void *)((const char *)names + i * stride);
+    size_t d = edit_distance(got, nm);
+    if (d < best) {
+      best = d;
+      pick = nm;
+    }
+  }
+  if (pick != NULL) snprintf(buf, n, " (did you mean '%s'?)", pick);
+}
+
+int scn_signal_find(const char *name) {
+  for (size_t i = 0; i < N_SIGNALS; i++)
+    if (strcmp(k_signals[i].name, name) == 0) return (int)i;
+  return -1;
+}
+
+static int fault_find(const char *name) {
+  for (size_t i = 0; i < N_FAULTS; i++)
+    if (strcmp(k_faults[i], name) == 0) return (int)i;
+  return -1;
+}
+
+/* A signal by name that the scenario's controller kind can produce. */
+static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_ctrl_kind_t ck,
+                         int *out) {
+  char hint[96];
+  int i = scn_signal_find(name);
+  if (i < 0) {
+    suggest(hint, sizeof hint, name, &k_signals[0].name, N_SIGNALS, sizeof k_signals[0]);
+    return fail_at(ld, SCN_ESIGNAL, field, "unknown signal '%s'%s", name, hint);
+  }
+  if (k_signals[i].source == SCN_SRC_INSTRUMENT && !(ld->psu && ld->psu->present))
+    return fail_at(ld, SCN_ECHECK, field,
+                   "signal '%s' comes from the bench power supply and this scenario has none "
+                   "(instruments.power_supply): it can never be evaluated",
+                   name);
+  if (ck == SCN_CTRL_NONE && (k_signals[i].source == SCN_SRC_COMMAND ||
+                              k_signals[i].source == SCN_SRC_CONTROLLER))
+    return fail_at(ld, SCN_ECHECK, field,
+                   "signal '%s' comes from a controller and this scenario has none "
+                   "(controller.kind: none): it can never be evaluated",
+                   name);
+  *out = i;
+  return SCN_OK;
+}
+
+/* "SIGNAL OP VALUE". */
+static int parse_cond(loader_t *ld, const char *field, const char *text, scn_ctrl_kind_t ck,
+                      scn_cond_t *c) {
+  char name[SCN_ID_MAX], op[4], rest[8];
+  double v;
+  int rc;
+  if (sscanf(text, " %63[A-Za-z0-9_] %3[<>=] %lf %7s", name, op, &v, rest) != 3 || !isfinite(v))
+    return fail_at(ld, SCN_ESCHEMA, field,
+                   "'%s' is not a condition; write SIGNAL OP NUMBER, e.g. 'depth_m > 150' "
+                   "(OP one of > >= < <=)",
+                   text);
+  if (strcmp(op, ">") == 0)
+    c->op = SCN_OP_GT;
+  else if (strcmp(op, ">=") == 0)
+    c->op = SCN_OP_GE;
+  else if (strcmp(op, "<") == 0)
+    c->op = SCN_OP_LT;
+  else if (strcmp(op, "<=") == 0)
+    c->op = SCN_OP_LE;
+  else
+    return fail_at(ld, SCN_ESCHEMA, field, "operator '%s' is not one of > >= < <=", op);
+  rc = lookup_signal(ld, field, name, ck, &c->signal);
+  c->value = v;
+  return rc;
+}
+
+/* A bench event name or a condition. */
+static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl_kind_t ck,
+                     scn_ref_t *r) {
+  char hint[96];
+  memset(r, 0, sizeof *r);
+  if (strpbrk(text, "<>=") != NULL) {
+    r->is_cond = 1;
+    return parse_cond(ld, field, text, ck, &r->cond);
+  }
+  for (size_t i = 0; i < N_EVENTS; i++)
+    if (strcmp(k_events[i].name, text) == 0) {
+      if (k_events[i].needs_ctrl == 1 && ck == SCN_CTRL_NONE)
+        return fail_at(ld, SCN_ECHECK, field,
+                       "event '%s' needs a controller and this scenario has none: it can never "
+                       "happen",
+                       text);
+      if (k_events[i].needs_ctrl == 2 && !(ld->psu && ld->psu->present))
+        return fail_at(ld, SCN_ECHECK, field,
+                       "event '%s' needs a power supply (instruments.power_supply) and this "
+                       "scenario has none: it can never happen",
+                       text);
+      str_copy(r->event, sizeof r->event, text);
+      return SCN_OK;
+    }
+  suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
+  return fail_at(ld, SCN_ESIGNAL, field, "unknown event '%s'%s", text, hint);
+}
+
+/* A quantity of dimension dim at path -> SI. */
+static int quantity(loader_t *ld, const char *path, const raw_q_t *q, dim_t dim, double *si) {
+  char f[PATH_MAX_ + 8], list[128];
+  size_t used = 0;
+  for (size_t i = 0; i < sizeof k_units / sizeof k_units[0]; i++)
+    if (k_units[i].dim == dim && strcmp(k_units[i].name, q->unit) == 0) {
+      snprintf(f, sizeof f, "%s.value", path);
+      if (!isfinite(q->value)) return fail_at(ld, SCN_ERANGE, f, "value is not a finite number");
+      *si = q->value * k_units[i].to_si;
+      return SCN_OK;
+    }
+  list[0] = '\0';
+  for (size_t i = 0; i < sizeof k_units / sizeof k_units[0] && used < sizeof list; i++)
+    if (k_units[i].dim == dim) {
+      int k = snprintf(list + used, sizeof list - used, "%s%s", used > 0 ? ", " : "",
+                       k_units[i].name);
+      used += k < 0 ? 0 : (size_t)k;
+    }
+  snprintf(f, sizeof f, "%s.unit", path);
+  return fail_at(ld, SCN_EUNIT, f, "unit '%s' is not accepted for %s; use one of: %s", q->unit,
+                 k_dim_names[dim], list);
+}
+
+/* The vehicle path, relative to the scenario's folder. */
+static void resolve(const char *scenario, const char *rel, char *out, size_t n) {
+  const char *slash = strrchr(scenario, '/');
+  if (rel[0] == '/' || slash == NULL)
+    snprintf(out, n, "%s", rel);
+  else
+    snprintf(out, n, "%.*s/%s", (int)(slash - scenario), scenario, rel);
+}
+
+/* ---- where a scenario's files may be -------------------------------------
+ * A path in a scenario (the vehicle, the supply's description) is resolved
+ * against the scenario's folder, then, symbolic links followed, must lie
+ * inside one of: the scenario's project (the nearest folder above it that
+ * holds a .git, else the scenario's own folder), the bench's fixtures, the
+ * user's home, the working directory (none of them '/').  "../../../etc/x",
+ * an absolute path elsewhere or a link out of those is refused, so a
+ * scenario from somewhere else cannot make the bench read (and copy into
+ * its run directory) a file outside them. */
+static int under(const char *path, const char *root) {
+  size_t n = strlen(root);
+  return n > 1 && strncmp(path, root, n) == 0 && (path[n] == '/' || path[n] == '\0');
+}
+
+static void project_of(const char *scenario, char *out, size_t n) {
+  char dir[PATH_MAX], git[PATH_MAX + 8], *slash;
+  struct stat st;
+  out[0] = '\0';
+  if (!realpath(scenario, dir)) return;
+  if ((slash = strrchr(dir, '/')) != NULL) *slash = '\0';
+  str_copy(out, n, dir); /* no .git above: the scenario's own folder */
+  for (;;) {
+    snprintf(git, sizeof git, "%s/.git", dir);
+    if (stat(git, &st) == 0) {
+      str_copy(out, n, dir);
+      return;
+    }
+    if ((slash = strrchr(dir, '/')) == NULL || slash == dir) return;
+    *slash = '\0';
+  }
+}
+
+static int path_allowed(loader_t *ld, const char *field, const char *resolved) {
+  char real[PATH_MAX], roots[4][PATH_MAX];
+  if (!realpath(resolved, real)) return SCN_OK; /* missing: the loader says so */
+  project_of(ld->file, roots[0], sizeof roots[0]);
+  const char *home = getenv("HOME");
+  if (!realpath(HUG_BENCH_FIXTURES, roots[1])) roots[1][0] = '\0';
+  if (!home || !realpath(home, roots[2])) roots[2][0] = '\0';
+  if (!getcwd(roots[3], sizeof roots[3])) roots[3][0] = '\0';
+  for (int i = 0; i < 4; i++)
+    if (under(real, roots[i])) return SCN_OK;
+  return fail_at(ld, SCN_ESCHEMA, field,
+                 "'%s' is '%s', outside the scenario's project (%s), the bench's fixtures, the "
+                 "home and the working directory: a scenario cannot name files there",
+                 resolved, real, roots[0][0] ? roots[0] : "?");
+}
+
+/* Parameters of timeline[i] from pass 1: keys under "timeline[i].params.". */
+static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
+  char prefix[64];
+  size_t k;
+  snprintf(prefix, sizeof prefix, "timeline[%u].params", i);
+  k = strlen(prefix);
+  if (present(ld, prefix) && find_mark(ld, prefix)->vl > 0) {
+    const mark_t *pm = find_mark(ld, prefix);
+    if (pm->is_scalar)
+      return fail_at(ld, SCN_ESCHEMA, prefix, "params must be a mapping (key: number)");
+  }
+  for (size_t m = 0; m < ld->n; m++) {
+    const mark_t *mk = &ld->marks[m];
+    const char *key;
+    char *end;
+    double v;
+    if (strncmp(mk->path, prefix, k) != 0 || mk->path[k] != '.') continue;
+    key = mk->path + k + 1;
+    if (strchr(key, '.') != NULL || strchr(key, '[') != NULL) continue;
+    if (!mk->is_scalar)
+      return fail_at(ld, SCN_ESCHEMA, mk->path, "a parameter's value must be a number");
+    v = strtod(mk->text, &end);
+    if (end == mk->text || *end != '\0' || !isfinite(v))
+      return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a finite number", mk->text);
+    if (!is_ident(key) || strlen(key) >= SCN_ID_MAX)
+      return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a parameter name", key);
+    if (e->n_params == SCN_MAX_PARAMS)
+      return fail_at(ld, SCN_ERANGE, mk->path, "at most %d parameters per event",
+                     SCN_MAX_PARAMS);
+    str_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
+    e->params[e->n_params++].value = v;
+  }
+  return SCN_OK;
+}
+
+/* A window bound: seconds, or "end". */
+static int window_bound(loader_t *ld, const char *field, const char *text, double duration,
+                        double *t) {
+  char *end;
+  if (strcmp(text, "end") == 0) {
+    *t = duration;
+    return SCN_OK;
+  }
+  *t = strtod(text, &end);
+  if (end == text || *end != '\0' || !isfinite(*t))
+    return fail_at(ld, SCN_ESCHEMA, field, "'%s' is not a time in seconds or 'end'", text);
+  return SCN_OK;
+}
+
+#define TRY(x)                                                                                     \
+  do {                                                                                             \
+    int rc_ = (x);                                                                                 \
+    if (rc_ != SCN_OK) return rc_;                                                                 \
+  } while (0)
+
+static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
+  const raw_check_t *rc = &r->checks[i];
+  scn_check_t *c = &s->checks[i];
+  char f[PATH_MAX_];
+  int banded;
+#define F(name) (snprintf(f, sizeof f, "checks[%u].%s", i, name), f)
+  if (!is_ident(rc->id))
+    return fail_at(ld, SCN_ESCHEMA, F("id"), "'%s' is not an identifier", rc->id);
+  for (unsigned j = 0; j < i; j++)
+    if (strcmp(s->checks[j].id, rc->id) == 0)
+      return fail_at(ld, SCN_ESCHEMA, F("id"), "check id '%s' is already used by checks[%u]",
+                     rc->id, j);
+  str_copy(c->id, sizeof c->id, rc->id);
+  if (rc->description != NULL) str_copy(c->description, sizeof c->description, rc->description);
+  c->kind = (scn_check_kind_t)rc->kind;
+  c->signal = -1;
+  c->t0 = 0.0;
+  c->t1 = s->duration;
+  banded = c->kind != SCN_CHECK_TIME_BETWEEN;
+  snprintf(f, sizeof f, "checks[%u]", i);
+  if (banded) {
+    if (rc->signal == NULL)
+      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'signal'",
+                     k_check_kinds[rc->kind].str);
+    if (rc->band == NULL)
+      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'band: [lo, hi]'",
+                     k_check_kinds[rc->kind].str);
+    TRY(lookup_signal(ld, F("signal"), rc->signal, s->controller, &c->signal));
+    c->lo = rc->band[0];
+    c->hi = rc->band[1];
+    if (!isfinite(c->lo) || !isfinite(c->hi))
+      return fail_at(ld, SCN_ERANGE, F("band"), "band entries must be finite numbers");
+    if (c->lo > c->hi)
+      return fail_at(ld, SCN_ERANGE, F("band"), "band [%g, %g]: lo is above hi", c->lo, c->hi);
+    if (rc->unit != NULL && strcmp(rc->unit, k_signals[c->signal].unit) != 0)
+      return fail_at(ld, SCN_EUNIT, F("unit"),
+                     "unit '%s' does not match signal '%s', whose values are in %s%s%s", rc->unit,
+                     rc->signal, k_signals[c->signal].unit[0] != '\0' ? "'" : "",
+                     k_signals[c->signal].unit[0] != '\0' ? k_signals[c->signal].unit
+                                                          : "no unit (a flag or a code)",
+                     k_signals[c->signal].unit[0] != '\0' ? "'" : "");
+    if (rc->from_event != NULL || rc->to_event != NULL || rc->limit != NULL)
+      return fail_at(ld, SCN_ECHECK, rc->from_event != NULL ? F("from_event")
+                                     : rc->to_event != NULL ? F("to_event")
+                                                            : F("limit"),
+                     "from_event, to_event and limit belong to time_between checks");
+  } else {
+    if (rc->from_event == NULL || rc->to_event == NULL || rc->limit == NULL)
+      return fail_at(ld, SCN_ECHECK, f, "a time_between check needs from_event, to_event and "
+                                        "limit");
+    if (rc->signal != NULL || rc->band != NULL || rc->unit != NULL)
+      return fail_at(ld, SCN_ECHECK,
+                     rc->signal != NULL ? F("signal") : rc->band != NULL ? F("band") : F("unit"),
+                     "a time_between check has no signal, band or unit (it measures time)");
+    TRY(parse_ref(ld, F("from_event"), rc->from_event, s->controller, &c->from));
+    TRY(parse_ref(ld, F("to_event"), rc->to_event, s->controller, &c->to));
+    TRY(quantity(ld, F("limit"), rc->limit, D_TIME, &c->limit));
+    if (!(c->limit > 0.0) || c->limit > s->duration)
+      return fail_at(ld, SCN_ECHECK, F("limit.value"),
+                     "limit %g s must be > 0 and <= the duration %g s", c->limit, s->duration);
+  }
+  if (rc->window != NULL) {
+    char g[PATH_MAX_ + 8];
+    snprintf(g, sizeof g, "checks[%u].window[0]", i);
+    TRY(window_bound(ld, g, rc->window[0], s->duration, &c->t0));
+    snprintf(g, sizeof g, "checks[%u].window[1]", i);
+    TRY(window_bound(ld, g, rc->window[1], s->duration, &c->t1));
+    if (c->t0 < 0.0)
+      return fail_at(ld, SCN_ERANGE, F("window"), "window starts before 0 s");
+    if (!(c->t0 < c->t1))
+      return fail_at(ld, SCN_ERANGE, F("window"), "window [%g, %g] s is empty", c->t0, c->t1);
+    if (c->t0 >= s->duration || c->t1 > s->duration)
+      return fail_at(ld, SCN_ECHECK, F("window"),
+                     "window [%g, %g] s ends after the run (duration %g s): the check can never "
+                     "be evaluated",
+                     c->t0, c->t1, s->duration);
+  }
+  if (c->kind == SCN_CHECK_EVENTUALLY) {
+    if (rc->within == NULL)
+      return fail_at(ld, SCN_ECHECK, (snprintf(f, sizeof f, "checks[%u]", i), f),
+                     "an eventually check needs 'within' (a deadline from the window start)");
+    TRY(quantity(ld, F("within"), rc->within, D_TIME, &c->within));
+    if (!(c->within > 0.0) || c->t0 + c->within > s->duration)
+      return fail_at(ld, SCN_ECHECK, F("within.value"),
+                     "within %g s must be > 0 and end by the duration %g s", c->within,
+                     s->duration);
+  } else if (rc->within != NULL) {
+    return fail_at(ld, SCN_ECHECK, F("within"), "'within' belongs to eventually checks");
+  }
+#undef F
+  return SCN_OK;
+}
+
+/* A parameter's value, or NAN when not given. */
+static double param_of(const scn_event_t *e, const char *key) {
+  for (unsigned p = 0; p < e->n_params; p++)
+    if (strcmp(e->params[p].key, key) == 0) return e->params[p].value;
+  return NAN;
+}
+
+/* The ranges of a power-supply action's parameters (the rating, the run). */
+static int check_psu_event(loader_t *ld, unsigned i, const scn_event_t *e,
+                           const scn_scenario_t *s) {
+  char f[80];
+  const char *need = k_psu_params[e->action - SCN_ACT_POWER_ON];
+  double vmax = ld->psu_vmax > 0 ? ld->psu_vmax : 1000.0;
+  double imax = ld->psu_imax > 0 ? ld->psu_imax : 1000.0;
+  double volts = param_of(e, "volts"), amps = param_of(e, "amps"), dur = param_of(e, "duration");
+  if (e->action != SCN_ACT_POWER_OFF && need[0] != '\0') {
+    char first[16];
+    size_t n = strcspn(need, " ");
+    snprintf(first, sizeof first, "%.*s", (int)n, need);
+    if (isnan(param_of(e, first)) || (e->action == SCN_ACT_BROWNOUT && isnan(dur)))
+      return fail_at(ld, SCN_ESCHEMA, (snprintf(f, sizeof f, "timeline[%u].action", i), f),
+                     "%s needs 'params: {%s}'", k_action_names[e->action], need);
+  }
+  if (!isnan(volts) && !(volts >= 0.0 && volts <= vmax))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.volts", i), f),
+                   "%g V is outside the supply's range [0, %g] V", volts, vmax);
+  if (!isnan(amps) && !(amps > 0.0 && amps <= imax))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.amps", i), f),
+                   "%g A is outside the supply's range (0, %g] A", amps, imax);
+  if (!isnan(dur) && !(dur > 0.0 && dur <= s->duration))
+    return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "timeline[%u].params.duration", i), f),
+                   "duration %g s is not in (0, %g] s (the run)", dur, s->duration);
+  return SCN_OK;
+}
+
+/* instruments.power_supply: its description loads, the settings fit it. */
+static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
+  scn_psu_t *p = &s->psu;
+  mbio_psu_desc_t d;
+  char why[MBIO_PSU_ERROR_MAX + 64];
+  resolve(ld->file, r->description, p->description, sizeof p->description);
+  TRY(path_allowed(ld, "instruments.power_supply.description", p->description));
+  int rc = mbio_psu_load(p->description, &d, why, sizeof why);
+  if (rc != MBIO_PSU_OK)
+    return fail_at(ld, rc == MBIO_PSU_EIO ? SCN_EIO : SCN_ESCHEMA,
+                   "instruments.power_supply.description",
+                   "the supply's description (resolved from the scenario's folder) does not "
+                   "load: %s",
+                   why);
+  ld->psu_vmax = d.voltage_max;
+  ld->psu_imax = d.current_max;
+  TRY(quantity(ld, "instruments.power_supply.voltage", r->voltage, D_VOLTAGE, &p->voltage));
+  if (!(p->voltage > 0.0) || (d.voltage_max > 0 && p->voltage > d.voltage_max))
+    return fail_at(ld, SCN_ERANGE, "instruments.power_supply.voltage.value",
+                   "%g V is not in (0, %g] V (the supply's rating)", p->voltage,
+                   d.voltage_max > 0 ? d.voltage_max : (double)INFINITY);
+  TRY(quantity(ld, "instruments.power_supply.current_limit", r->current_limit, D_CURRENT,
+               &p->current_limit));
+  if (!(p->current_limit > 0.0) || (d.current_max > 0 && p->current_limit > d.current_max))
+    return fail_at(ld, SCN_ERANGE, "instruments.power_supply.current_limit.value",
+                   "%g A is not in (0, %g] A (the supply's rating)", p->current_limit,
+                   d.current_max > 0 ? d.current_max : (double)INFINITY);
+  p->board_min = 0.0;
+  if (r->board_min_voltage) {
+    TRY(quantity(ld, "instruments.power_supply.board_min_voltage", r->board_min_voltage,
+                 D_VOLTAGE, &p->board_min));
+    if (!(p->board_min > 0.0 && p->board_min < p->voltage))
+      return fail_at(ld, SCN_ERANGE, "instruments.power_supply.board_min_voltage.value",
+                     "%g V is not in (0, %g) V (below the supply voltage)", p->board_min,
+                     p->voltage);
+  }
+  p->read_period = 0.1;
+  if (r->read_period) {
+    TRY(quantity(ld, "instruments.power_supply.read_period", r->read_period, D_TIME,
+                 &p->read_period));
+    if (!(p->read_period >= 0.01 && p->read_period <= 10.0))
+      return fail_at(ld, SCN_ERANGE, "instruments.power_supply.read_period.value",
+                     "%g s is not in [0.01, 10] s", p->read_period);
+  }
+  p->present = 1;
+  return SCN_OK;
+}
+
+static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
+  const raw_ev_t *re = &r->timeline[i];
+  scn_event_t *e = &s->events[i];
+  char f[PATH_MAX_], hint[96];
+#define F(name) (snprintf(f, sizeof f, "timeline[%u].%s", i, name), f)
+  e->action = (scn_action_t)re->action;
+  e->fault = -1;
+  if ((re->at == NULL) == (re->when == NULL))
+    return fail_at(ld, SCN_ESCHEMA, (snprintf(f, sizeof f, "timeline[%u]", i), f),
+                   "an event has exactly one of 'at' (a time) or 'when' (a condition)");
+  if (re->at != NULL) {
+    e->has_at = 1;
+    TRY(quantity(ld, F("at"), re->at, D_TIME, &e->at));
+    if (e->at < 0.0 || e->at > s->duration)
+      return fail_at(ld, SCN_ERANGE, F("at.value"), "at %g s is outside the run [0, %g] s",
+                     e->at, s->duration);
+  } else {
+    TRY(parse_cond(ld, F("when"), re->when, s->controller, &e->when));
+  }
+  if (e->action == SCN_ACT_FAULT_ON || e->action == SCN_ACT_FAULT_OFF) {
+    if (re->fault == NULL)
+      return fail_at(ld, SCN_ESCHEMA, F("action"), "a fault action needs 'fault'");
+    e->fault = fault_find(re->fault);
+    if (e->fault < 0) {
+      suggest(hint, sizeof hint, re->fault, k_faults, N_FAULTS, sizeof k_faults[0]);
+      return fail_at(ld, SCN_ESIGNAL, F("fault"), "unknown fault '%s'%s", re->fault, hint);
+    }
+  } else if (re->fault != NULL) {
+    return fail_at(ld, SCN_ESCHEMA, F("fault"), "'fault' belongs to fault_on / fault_off");
+  }
+  if (e->action == SCN_ACT_MISSION) {
+    if (re->command == NULL || re->command[0] == '\0')
+      return fail_at(ld, SCN_ESCHEMA, F("action"), "a mission action needs 'command'");
+    if (s->controller != SCN_CTRL_REFERENCE)
+      return fail_at(ld, SCN_ECHECK, F("action"),
+                     "mission commands go to the reference controller only");
+    str_copy(e->command, sizeof e->command, re->command);
+  } else if (re->command != NULL) {
+    return fail_at(ld, SCN_ESCHEMA, F("command"), "'command' belongs to mission actions");
+  }
+  TRY(read_params(ld, i, e));
+  if (e->action == SCN_ACT_SET && e->n_params == 0)
+    return fail_at(ld, SCN_ESCHEMA, F("action"), "a set action needs 'params: {key: number}'");
+  int is_psu = e->action >= SCN_ACT_POWER_ON;
+  if (is_psu && !(ld->psu && ld->psu->present))
+    return fail_at(ld, SCN_ECHECK, F("action"),
+                   "'%s' drives the bench power supply and this scenario has none "
+                   "(instruments.power_supply)",
+                   k_action_names[e->action]);
+  const char *known = e->action == SCN_ACT_SET         ? k_set_params
+                      : e->action == SCN_ACT_FAULT_ON  ? k_fault_params[e->fault]
+                      : is_psu                         ? k_psu_params[e->action - SCN_ACT_POWER_ON]
+                                                       : "";
+  for (unsigned p = 0; p < e->n_params; p++)
+    if (!word_in(known, e->params[p].key)) {
+      char pf[80];
+      snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, e->params[p].key);
+      if (known[0] == '\0')
+        return fail_at(ld, SCN_ESIGNAL, pf, "'%s': a %s event takes no parameters",
+                       e->params[p].key, k_action_names[e->action]);
+      return fail_at(ld, SCN_ESIGNAL, pf, "'%s' is not a parameter of %s (known: %s)",
+                     e->params[p].key,
+                     e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : k_action_names[e->action],
+                     known);
+    }
+  if (is_psu) TRY(check_psu_event(ld, i, e, s));
+  if (e->action == SCN_ACT_FAULT_OFF) {
+    int on = 0;
+    for (unsigned k = 0; k < i; k++)
+      on |= s->events[k].action == SCN_ACT_FAULT_ON && s->events[k].fault == e->fault;
+    if (!on)
+      return fail_at(ld, SCN_ECHECK, F("fault"), "fault_off '%s' with no fault_on of it before it",
+                     k_faults[e->fault]);
+  }
+#undef F
+  return SCN_OK;
+}
+
+static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+  char f[PATH_MAX_];
+  plant_params_t vp;
+  char verr[512];
+  int vrc;
+  if (strcmp(r->format, "1") != 0)
+    return fail_at(ld, SCN_ESCHEMA, "format", "format '%s' is not known; this loader reads 1",
+                   r->format);
+  if (!is_ident(r->id))
+    return fail_at(ld, SCN_ESCHEMA, "id",
+                   "'%s' is not an identifier (letters, digits, '-', '_', '.')", r->id);
+  str_copy(s->id, sizeof s->id, r->id);
+  str_copy(s->title, sizeof s->title, r->title);
+  for (unsigned i = 0; i < r->requirements_count; i++) {
+    snprintf(f, sizeof f, "requirements[%u]", i);
+    if (!is_ident(r->requirements[i]))
+      return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", r->requirements[i]);
+    str_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
+  }
+  s->n_requirements = r->requirements_count;
+  s->expect = (scn_expect_t)r->expect;
+  s->clock = (scn_clock_t)r->clock;
+  s->has_seed = present(ld, "seed");
+  s->seed = r->seed;
+
+  TRY(quantity(ld, "duration", r->duration, D_TIME, &s->duration));
+  if (!(s->duration > 0.0) || s->duration > SCN_MAX_DURATION)
+    return fail_at(ld, SCN_ERANGE, "duration.value", "duration %g s is not in (0, 7 days]",
+                   s->duration);
+
+  TRY(quantity(ld, "environment.density", r->environment.density, D_DENSITY, &s->density));
+  if (s->density < 900.0 || s->density > 1100.0)
+    return fail_at(ld, SCN_ERANGE, "environment.density.value",
+                   "density %g kg/m^3 is not water (900 .. 1100)", s->density);
+  TRY(quantity(ld, "initial.depth", r->initial.depth, D_LENGTH, &s->initial_depth));
+  if (s->initial_depth < 0.0 || s->initial_depth > 11000.0)
+    return fail_at(ld, SCN_ERANGE, "initial.depth.value", "depth %g m is not in [0, 11000]",
+                   s->initial_depth);
+  if (r->environment.seabed != NULL) {
+    s->has_seabed = 1;
+    TRY(quantity(ld, "environment.seabed", r->environment.seabed, D_LENGTH, &s->seabed));
+    if (!(s->seabed > s->initial_depth))
+      return fail_at(ld, SCN_ERANGE, "environment.seabed.value",
+                     "seabed %g m is not below the initial depth %g m", s->seabed,
+                     s->initial_depth);
+  }
+  for (unsigned i = 0; i < r->environment.current_count; i++) {
+    const raw_cur_t *c = &r->environment.current[i];
+    scn_current_t *o = &s->current[i];
+    snprintf(f, sizeof f, "environment.current[%u].depth", i);
+    TRY(quantity(ld, f, &c->depth, D_LENGTH, &o->depth));
+    if (o->depth < 0.0 || (i > 0 && !(o->depth > s->current[i - 1].depth)))
+      return fail_at(ld, SCN_ERANGE, strcat(f, ".value"),
+                     "current depths must be >= 0 and increasing (%g m)", o->depth);
+    snprintf(f, sizeof f, "environment.current[%u].north", i);
+    TRY(quantity(ld, f, &c->north, D_SPEED, &o->north));
+    snprintf(f, sizeof f, "environment.current[%u].east", i);
+    TRY(quantity(ld, f, &c->east, D_SPEED, &o->east));
+    if (hypot(o->north, o->east) > 5.0)
+      return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "environment.current[%u]", i), f),
+                     "current %g m/s is faster than 5 m/s", hypot(o->north, o->east));
+  }
+  s->n_current = r->environment.current_count;
+
+  /* the vehicle: exists and loads; the initial state fits it */
+  resolve(ld->file, r->vehicle, s->vehicle, sizeof s->vehicle);
+  TRY(path_allowed(ld, "vehicle", s->vehicle));
+  vrc = bench_vehicle_load(s->vehicle, &vp, NULL, verr, sizeof verr);
+  if (vrc == BENCH_VEHICLE_EIO)
+    return fail_at(ld, SCN_EIO, "vehicle", "vehicle file '%s' (resolved from the scenario's "
+                                           "folder): %s",
+                   s->vehicle, verr);
+  if (vrc != BENCH_VEHICLE_OK)
+    return fail_at(ld, SCN_EVEHICLE, "vehicle", "vehicle file does not load: %s", verr);
+  TRY(quantity(ld, "initial.ballast", r->initial.ballast, D_VOLUME, &s->initial_ballast));
+  if (s->initial_ballast < vp.ballast_min - 1e-12 || s->initial_ballast > vp.ballast_max + 1e-12)
+    return fail_at(ld, SCN_ERANGE, "initial.ballast.value",
+                   "ballast %g cc is outside the vehicle's range [%g, %g] cc",
+                   s->initial_ballast * 1e6, vp.ballast_min * 1e6, vp.ballast_max * 1e6);
+  if (r->initial.shifter != NULL) {
+    s->has_shifter = 1;
+    TRY(quantity(ld, "initial.shifter", r->initial.shifter, D_LENGTH, &s->initial_shifter));
+    if (s->initial_shifter < vp.shifter_min - 1e-12 ||
+        s->initial_shifter > vp.shifter_max + 1e-12)
+      return fail_at(ld, SCN_ERANGE, "initial.shifter.value",
+                     "shifter %g mm is outside the vehicle's travel [%g, %g] mm",
+                     s->initial_shifter * 1e3, vp.shifter_min * 1e3, vp.shifter_max * 1e3);
+  }
+
+  /* controller */
+  s->controller = (scn_ctrl_kind_t)r->controller.kind;
+  s->mission = (scn_mission_t)r->controller.mission;
+  if (s->controller == SCN_CTRL_REFERENCE && !present(ld, "controller.mission"))
+    return fail_at(ld, SCN_ESCHEMA, "controller", "the reference controller needs 'mission'");
+  if (s->controller != SCN_CTRL_REFERENCE &&
+      (present(ld, "controller.mission") || r->controller.args != NULL))
+    return fail_at(ld, SCN_ESCHEMA,
+                   present(ld, "controller.mission") ? "controller.mission" : "controller.args",
+                   "mission and args belong to the reference controller");
+  if (s->controller == SCN_CTRL_EXTERNAL && r->controller.interface == NULL)
+    return fail_at(ld, SCN_ESCHEMA, "controller",
+                   "an external controller needs 'interface' (e.g. can0)");
+  if (s->controller == SCN_CTRL_NONE && r->controller.interface != NULL)
+    return fail_at(ld, SCN_ESCHEMA, "controller.interface", "no controller, no interface");
+  if (r->controller.args != NULL) str_copy(s->args, sizeof s->args, r->controller.args);
+  if (s->controller == SCN_CTRL_REFERENCE) {
+    refctl_config_t cfg;
+    char why[256];
+    refctl_mode_t m = s->mission == SCN_MISSION_THRUSTER ? REFCTL_MODE_THRUSTER
+                      : s->mission == SCN_MISSION_HYBRID ? REFCTL_MODE_HYBRID
+                                                         : REFCTL_MODE_GLIDE;
+    if (refctl_args_parse(s->args, m, s->clock == SCN_CLOCK_REALTIME, &cfg, why, sizeof why) != 0)
+      return fail_at(ld, SCN_ESCHEMA, "controller.args", "%s", why);
+  }
+  if (r->controller.interface != NULL) {
+    if (!is_ident(r->controller.interface))
+      return fail_at(ld, SCN_ESCHEMA, "controller.interface", "'%s' is not an interface name",
+                     r->controller.interface);
+    str_copy(s->interface, sizeof s->interface, r->controller.interface);
+  }
+
+  ld->psu = &s->psu;
+  if (r->instruments && r->instruments->power_supply)
+    TRY(convert_psu(ld, r->instruments->power_supply, s));
+  for (unsigned i = 0; i < r->timeline_count; i++)
+    TRY(convert_event(ld, r, i, s));
+  s->n_events = r->timeline_count;
+  for (unsigned i = 0; i < r->checks_count; i++)
+    TRY(convert_check(ld, r, i, s));
+  s->n_checks = r->checks_count;
+  return SCN_OK;
+}
+
+/* ======================================================================
+ * Public
+ * ====================================================================== */
+static int read_all(loader_t *ld, unsigned char **out, size_t *len) {
+  FILE *f = fopen(ld->file, "rb");
+  unsigned char *buf;
+  size_t n;
+  if (f == NULL) return fail(ld, SCN_EIO, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  buf = malloc(MAX_FILE + 1);
+  if (buf == NULL) {
+    fclose(f);
+    return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+  }
+  n = fread(buf, 1, MAX_FILE + 1, f);
+  if (ferror(f) || n > MAX_FILE) {
+    int e = errno;
+    fclose(f);
+    free(buf);
+    return fail(ld, SCN_EIO, 0, 0, NULL, "%s",
+                n > MAX_FILE ? "larger than 1 MiB; not a scenario file" : strerror(e));
+  }
+  fclose(f);
+  buf[n] = '\0';
+  *out = buf;
+  *len = n;
+  return SCN_OK;
+}
+
+int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
+  loader_t ld;
+  cylog_t lg;
+  cyaml_config_t cfg;
+  cyaml_data_t *data = NULL;
+  unsigned char *buf = NULL;
+  scn_scenario_t *tmp = NULL;
+  int rc;
+
+  memset(&ld, 0, sizeof ld);
+  memset(&lg, 0, sizeof lg);
+  memset(&cfg, 0, sizeof cfg);
+  cfg.log_fn = cy_log;
+  cfg.log_ctx = &lg;
+  cfg.mem_fn = cyaml_mem;
+  cfg.log_level = CYAML_LOG_ERROR;
+  cfg.flags = CYAML_CFG_NO_ALIAS;
+  ld.file = path != NULL ? path : "(null)";
+  ld.err = err;
+  ld.errlen = errlen;
+  if (err != NULL && errlen > 0) err[0] = '\0';
+  if (path == NULL || out == NULL)
+    return fail(&ld, SCN_EINVAL, 0, 0, NULL, "scn_load: NULL %s", path == NULL ? "path" : "out");
+  rc = read_all(&ld, &buf, &ld.len);
+  if (rc != SCN_OK) return rc;
+  ld.buf = buf;
+  rc = prepass(&ld);
+  if (rc == SCN_OK) {
+    cyaml_err_t e = cyaml_load_data(buf, ld.len, &cfg, &k_schema, &data, NULL);
+    if (e != CYAML_OK)
+      rc = cyaml_failure(&ld, e, &lg);
+    else if (data == NULL)
+      rc = fail(&ld, SCN_ESCHEMA, 1, 1, NULL, "the file holds no scenario");
+  }
+  if (rc == SCN_OK) {
+    tmp = calloc(1, sizeof *tmp);
+    if (tmp == NULL) rc = fail(&ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+  }
+  if (rc == SCN_OK) rc = convert(&ld, data, tmp);
+  if (rc == SCN_OK) *out = *tmp;
+  free(tmp);
+  if (data != NULL) (void)cyaml_free(&cfg, &k_schema, data, 0);
+  free(ld.marks);
+  free(buf);
+  return rc;
+}
+
+const char *scn_strerror(int code) {
+  switch (code) {
+  case SCN_OK: return "success";
+  case SCN_EINVAL: return "invalid argument";
+  case SCN_EIO: return "cannot read the scenario or its vehicle file";
+  case SCN_EPARSE: return "scenario file is not valid YAML";
+  case SCN_ESCHEMA: return "scenario file does not follow the format";
+  case SCN_ERANGE: return "value out of range in the scenario file";
+  case SCN_EUNIT: return "unit not accepted in the scenario file";
+  case SCN_ESIGNAL: return "unknown signal, event or fault in the scenario file";
+  case SCN_ECHECK: return "a check in the scenario can never be evaluated";
+  case SCN_ENOMEM: return "out of memory loading the scenario";
+  case SCN_EVEHICLE: return "the scenario's vehicle file does not load";
+  default: return "unknown scenario error";
+  }
+}
+
+const scn_signal_t *scn_signals(size_t *count) {
+  if (count != NULL) *count = N_SIGNALS;
+  return k_signals;
+}
+
+const char *const *scn_faults(size_t *count) {
+  if (count != NULL) *count = N_FAULTS;
+  return k_faults;
+}

@@ -1,0 +1,306 @@
+/*
+ * hug/bench_rt.h - the bench's real-time core: one step of the HIL loop.
+ *
+ * Each step (period `step`, 1 ms by default):
+ *   1. drain the bus (non-blocking): check identifiers, lengths, counters and
+ *      CRCs (canio_rx_check), update the latest actuator commands and the
+ *      controller-heartbeat watchdog;
+ *   2. watchdog: when the controller's heartbeat has been silent for longer
+ *      than its timeout (simulated time), record the event and apply the
+ *      safe action (hold the last commands, or actuators to neutral);
+ *   3. step the plant with the commands (converted to SI here, the one
+ *      plant<->bus mapping);
+ *   4. sample the sensors that are due, encode them, and send them when their
+ *      latency has passed;
+ *   5. hand a snapshot and the frames to the non-real-time writer through
+ *      lock-free rings.
+ * bench_rt_step() never allocates, never blocks, and does no file I/O; the
+ * bus callbacks it is given must not block either.
+ *
+ * The clock lives outside (bench/cli/src/cmd_run.c): real time (absolute
+ * periodic wake-ups) or lockstep (a control cycle at a time, paced by the
+ * controller's commands, see bench_rt_cycle_*).
+ */
+#ifndef HUG_BENCH_RT_H
+#define HUG_BENCH_RT_H
+
+#include <stdint.h>
+
+#include "hug/bench_eval.h"
+#include "hug/bench_faults.h"
+#include "hug/bench_ring.h"
+#include "hug/can_io.h"
+#include "hug/plant.h"
+#include "hug/plant_sensors.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The bus, as the loop sees it.  send: 0, or < 0 (not sent: counted).
+ * recv: 1 frame, 0 none, < 0 error.  Neither may block. */
+typedef struct {
+  int (*send)(void *ctx, const canio_frame_t *f);
+  int (*recv)(void *ctx, canio_frame_t *f);
+  void *ctx;
+  /* optional: sends n frames in order, returns how many were sent */
+  int (*send_many)(void *ctx, const canio_frame_t *f, int n);
+} bench_bus_t;
+
+typedef enum { BENCH_SAFE_HOLD = 0, BENCH_SAFE_NEUTRAL = 1 } bench_safe_action_t;
+
+typedef enum {
+  BENCH_EV_RUN_START = 1,
+  BENCH_EV_RUN_END,
+  BENCH_EV_WATCHDOG_TRIP,    /* controller heartbeat lost */
+  BENCH_EV_WATCHDOG_CLEAR,   /* heartbeat back */
+  BENCH_EV_CTRL_FIRST,       /* first controller heartbeat */
+  BENCH_EV_CTRL_MODE,        /* controller mode/state changed (a = mode, b = state) */
+  BENCH_EV_LEAK,             /* leak alarm raised */
+  BENCH_EV_SURFACED,         /* antenna out of the water */
+  BENCH_EV_CYCLE_LATE,       /* lockstep: command set not complete in the grace time */
+  BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
+  BENCH_EV_FAULT_ON,         /* a = fault index, b = bench_fault_kind_t */
+  BENCH_EV_FAULT_OFF,
+  BENCH_EV_CHECK,            /* a check's verdict fell (a = check index, b = 1 pass, 0 fail,
+                                2 not evaluated) */
+  BENCH_EV_TIMELINE,         /* a timeline event fired (a = its index, b = scn_action_t) */
+  BENCH_EV_MISSION,          /* a mission command was sent (a = MISSION_CMD.COMMAND) */
+  BENCH_EV_ENV,              /* the environment changed (a = density changed) */
+  BENCH_EV_OPERATOR,         /* an operator's write over Modbus (a = coil address, or 1000 +
+                                holding-register address; b = the raw value) */
+  BENCH_EV_PAUSE,            /* the run was paused (simulated time stands still) */
+  BENCH_EV_RESUME,           /* ... and resumed (a = wall milliseconds it was paused) */
+  BENCH_EV_PSU,              /* a power-supply action was carried out (a = the operation:
+                                0 output, 1 voltage, 2 current limit; b = 0/1 for the
+                                output, else the value in mV or mA) */
+  BENCH_EV_PSU_ERROR,        /* ... or failed (a = the operation, 3 for a reading;
+                                b = the MBIO_PSU_E* code) */
+  BENCH_EV_BOARD_OFF,        /* the board under test lost its power (supply below its
+                                minimum voltage, or the output off) */
+  BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
+} bench_event_kind_t;
+
+/* The events.csv name of an event kind ("run_start", ..., "env"). */
+const char *bench_event_name(int kind);
+
+typedef struct {
+  double t;      /* simulated time, s */
+  int32_t kind;  /* bench_event_kind_t */
+  int32_t a, b;  /* details */
+} bench_event_t;
+
+/* What the controller commanded, in CAN units (as received). */
+typedef struct {
+  double ballast_cc, rate_limit_cc_s, shifter_mm, rudder_deg, rpm;
+  int mode, state, faults;
+  double t_hb;       /* simulated time of the last controller heartbeat */
+  int have_hb;
+  uint32_t seen;     /* bit per command message received in this cycle */
+} bench_commands_t;
+
+/* One telemetry record (truth, sensors as sent, commands as received). */
+typedef struct {
+  double t;
+  double pos[3], roll, pitch, yaw;
+  double nu[6];              /* over ground */
+  double speed, alpha, path_angle, horizontal, vertical, altitude, submerged;
+  double ballast, shifter, rudder, rpm; /* actuator positions, SI */
+  double imu_roll, imu_pitch, imu_heading; /* sensors as sent (CAN units) */
+  double imu_rate[3], imu_accel[3];
+  double depth_sensor, pressure_kpa, temperature;
+  int32_t dvl_valid, gps_fix, leak, watchdog;
+  uint32_t faults;           /* bit k: a fault of kind k (bench_fault_kind_t) is active */
+  double dvl_vel[3], dvl_alt, gps_lat, gps_lon;
+  double battery_v, battery_a, battery_wh;
+  bench_commands_t cmd;
+  /* the bench power supply as last read (NaN: no supply) */
+  double psu_v, psu_a;
+  int32_t psu_output, board_power;
+} bench_snapshot_t;
+
+/* The telemetry signals (the columns of telemetry.csv, fixtures/scenarios/
+ * README.md): bench_snapshot_values() writes BENCH_N_SIGNALS values, each in
+ * its column's unit, into v; bench_signal_precision() gives the decimal
+ * places the writer prints.  No allocation. */
+#define BENCH_N_SIGNALS 62
+void bench_snapshot_values(const bench_snapshot_t *s, double *v);
+int bench_signal_precision(int i);
+
+/* A check's verdict as it fell, for the live feed (DDS). */
+typedef struct {
+  double t;           /* simulated time of the announcement */
+  int32_t index;      /* the check */
+  int32_t result;     /* 0 fail, 1 pass, 2 not evaluated */
+  scn_verdict_t v;
+} bench_verdict_msg_t;
+
+/* Wake-latency histogram, as cyclictest keeps it. */
+#define BENCH_LAT_BINS 10000  /* 1 us bins up to 10 ms */
+#define BENCH_LAT_COARSE 990   /* then 1 ms bins up to 1 s; beyond: overflow */
+typedef struct {
+  uint64_t bins[BENCH_LAT_BINS];
+  uint64_t coarse[BENCH_LAT_COARSE];
+  uint64_t overflow, count, overruns;
+  uint64_t sum_ns, max_ns, min_ns;
+} bench_latency_t;
+
+void bench_latency_reset(bench_latency_t *h);
+void bench_latency_add(bench_latency_t *h, uint64_t ns);
+/* Latency (ns, bin resolution) below which a fraction q of the wake-ups lie. */
+uint64_t bench_latency_quantile(const bench_latency_t *h, double q);
+
+typedef struct {
+  double step;             /* s */
+  double control_period;   /* s: the controller's cycle (lockstep pacing, heartbeat) */
+  double hb_timeout;       /* s of simulated time */
+  bench_safe_action_t safe_action;
+  double telemetry_period; /* s between snapshots */
+  uint64_t seed;
+  int batch_cycle;         /* 1: frames go out together at the end of the control
+                              cycle (lockstep: fewer system calls, the same
+                              frames in the same order); 0: at the end of
+                              each step */
+  int lockstep;            /* 1: the lockstep clock: BENCH_HEARTBEAT carries the clock and
+                              still goes out while the bench node is silenced or bus-off
+                              (else the controller could not step at all) */
+  int drain_in_step;       /* 1: drain the bus every step (real time); 0: the
+                              clock drains it (lockstep: the controller only
+                              answers the cycle's heartbeat, so frames arrive
+                              while the clock waits, and a receive call per
+                              step would only cost time) */
+} bench_rt_config_t;
+
+#define BENCH_TX_QUEUE 64
+#define BENCH_OUTBOX 512
+
+typedef struct {
+  canio_frame_t f;
+  double due;   /* simulated time at which it goes on the bus */
+} bench_pending_t;
+
+typedef struct {
+  uint64_t steps, frames_tx, frames_rx, tx_errors, cycles, cycles_late;
+  uint64_t tx_queue_full;
+  uint64_t snapshots_dropped, frames_dropped, events_dropped;
+  uint64_t flood_frames, error_frames_sent, env_changes, env_errors;
+} bench_rt_counters_t;
+
+typedef struct {
+  bench_rt_config_t cfg;
+  const plant_model_t *model; /* = &live */
+  plant_model_t live;         /* the model in use: the environment may change in the run */
+  plant_env_t base_env;       /* the environment without environment faults */
+  const plant_sensor_params_t *sp;
+  plant_state_t state;
+  plant_sensors_t sensors;
+  plant_outputs_t out;
+  bench_commands_t cmd;
+  plant_cmd_t plant_cmd;
+  canio_rx_t rx;
+  canio_tx_t tx;
+  bench_bus_t bus;
+  int watchdog_tripped;
+  int leak;                /* leak alarm state (set by a fault) */
+  double leak_at;          /* simulated time at which a leak starts; < 0 never */
+  int surfaced;
+  /* sensor schedule */
+  double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
+  double next_leak, next_snapshot, last_imu, last_battery;
+  bench_snapshot_t snap;   /* latest values as sent */
+  bench_pending_t pending[BENCH_TX_QUEUE];
+  int n_pending;
+  canio_frame_t outbox[BENCH_OUTBOX]; /* frames due, not yet handed to the bus */
+  int n_outbox;
+  int run_state;           /* BENCH_HEARTBEAT.RUN_STATE */
+  /* outputs to the writer (may be NULL) */
+  bench_ring_t *snapshots, *frames, *events;
+  bench_rt_counters_t counters;
+  double wd_trip_time;     /* simulated time the watchdog tripped, or -1 */
+  /* faults */
+  bench_fault_t faults[BENCH_MAX_FAULTS];
+  int n_faults;
+  plant_rng_t fault_rng;
+  uint64_t frames_faulted; /* frames dropped, corrupted or duplicated by faults */
+  canio_tx_t flood_tx;     /* the flood's own encoder (a rogue sender's counters) */
+  int link_want;           /* 1 up, 0 down (LINK_DOWN fault): the clock applies it */
+  double rpm_limit;        /* |thruster rpm| commanded is clamped to it (operator) */
+  /* the bench power supply, written by the clock's side (NaN V and A and
+   * output 0 without one; board_power 1 unless the supply cut it) */
+  double psu_v, psu_a;
+  int psu_output, board_power;
+  /* scenario evaluation (optional): checks and timeline conditions */
+  scn_eval_t *eval;
+  /* the live feed (optional, non-real-time readers): snapshots every
+   * feed_period of simulated time and every verdict as it falls */
+  bench_ring_t *feed, *feed_verdicts;
+  double feed_period;        /* s: a snapshot every round(feed_period / step) steps */
+  uint64_t feed_dropped;
+  int fired[SCN_MAX_EVENTS]; /* timeline events whose condition held, for the clock */
+  int n_fired;
+  /* summary */
+  double max_depth, energy_start;
+} bench_rt_t;
+
+/* Sets up the loop: the vehicle at `depth` at rest with the given ballast
+ * and shifter, sensors seeded from cfg->seed.  The model is copied (the
+ * environment may change during the run); `sp` must outlive rt.  Returns 0
+ * or PLANT_EINVAL. */
+int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
+                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth,
+                  double ballast, double shifter);
+
+/* One step of the loop (see above).  Returns 0, or PLANT_ENUMERIC when the
+ * plant failed (the state is then unchanged and the run should stop). */
+int bench_rt_step(bench_rt_t *rt);
+
+/* Drains the bus only (lockstep waiting).  Returns the number of frames. */
+int bench_rt_poll_bus(bench_rt_t *rt);
+
+/* Lockstep pacing: after the last step of a control cycle the loop sends
+ * BENCH_HEARTBEAT (done by bench_rt_step at the cycle boundary) and clears
+ * the set of commands seen; the clock then waits until
+ * bench_rt_cycle_complete() (all of BE_CMD, MS_CMD, RUDDER_CMD,
+ * THRUSTER_CMD and CTRL_HEARTBEAT arrived), draining with
+ * bench_rt_poll_bus(). */
+int bench_rt_cycle_boundary(const bench_rt_t *rt);
+int bench_rt_cycle_complete(const bench_rt_t *rt);
+void bench_rt_cycle_late(bench_rt_t *rt);
+
+/* Adds a fault (before or during the run).  Returns its index, or -1 when
+ * BENCH_MAX_FAULTS are already set or the fault is malformed. */
+int bench_rt_add_fault(bench_rt_t *rt, const bench_fault_t *f);
+
+/* 1 while a fault of this kind is active. */
+int bench_rt_fault_active(const bench_rt_t *rt, int kind);
+
+/* Encodes a message of the bench node and queues it `latency` seconds from
+ * now, through the active faults (e.g. MISSION_CMD).  No allocation. */
+void bench_rt_send_msg(bench_rt_t *rt, int msg, const double *values, double latency);
+
+/* Sets the environment without faults (a timeline `set`); the active
+ * environment faults are applied over it.  A change of density re-derives
+ * the model (plant_init: no allocation, some tens of microseconds).
+ * Returns 0 or PLANT_EINVAL (the environment is then unchanged, counted). */
+int bench_rt_set_env(bench_rt_t *rt, const plant_env_t *base);
+
+/* Records a check's verdict: a `check` event and, with a feed, a
+ * bench_verdict_msg_t. */
+void bench_rt_announce_check(bench_rt_t *rt, int check);
+
+/* Records an event (into the events ring, and to the evaluator). */
+void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b);
+
+/* Paused (the clock does not step): sends one BENCH_HEARTBEAT with run
+ * state 2 at the current SIM_TIME, so the controller knows the bench is
+ * there and holding.  No allocation. */
+void bench_rt_hold(bench_rt_t *rt);
+
+/* Sends one final BENCH_HEARTBEAT with run state `state` (3 stopping, 4
+ * aborted). */
+void bench_rt_finish(bench_rt_t *rt, int state);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,98 @@
+/* The bench as a Modbus TCP and RTU server (bench/io; the
+ * register map is bench/io/include/hug/bench_mbio_map.def, documented in bench/MODBUS.md).
+ *
+ * Threads: an accept thread and one thread per TCP client (each with its own
+ * libmodbus context), and one thread for the RTU line (mbio_start_rtu),
+ * none of them real-time; all of them check and answer a request the same
+ * way.  Reads are answered from the
+ * latest state the live feed hands over (mbio_update_*, under a mutex of the
+ * non-real-time side).  Writes are checked (address, value range: the
+ * Modbus exception otherwise, counted) and queued to the real-time loop
+ * through a lock-free ring (mbio_cmd_t): they take effect at its next step.
+ * A client that stalls holds only its own thread. */
+#ifndef HUG_BENCH_MBIO_H
+#define HUG_BENCH_MBIO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "hug/bench_ring.h"
+#include "hug/bench_rt.h"
+
+typedef enum {
+#define COIL(a, n, d) MBIO_COIL_##n,
+#include "hug/bench_mbio_map.def"
+  MBIO_N_COILS
+} mbio_coil_t;
+
+typedef enum {
+#define HREG(a, n, t, s, u, lo, hi, d) MBIO_HREG_##n,
+#include "hug/bench_mbio_map.def"
+  MBIO_N_HREGS
+} mbio_hreg_t;
+
+/* A write, for the real-time loop. */
+typedef struct {
+  int32_t is_hreg;  /* 0 coil, 1 holding register */
+  int32_t index;    /* mbio_coil_t or mbio_hreg_t */
+  double value;     /* coil 0/1; register: in its unit (mbio_map.def) */
+  uint16_t raw;
+} mbio_cmd_t;
+
+/* What the register map shows (filled by the non-real-time side). */
+typedef struct {
+  bench_snapshot_t snap;
+  int run_active, paused, check_failed, checks_failed;
+  uint64_t overruns, can_tx, can_rx, can_rejected, can_tx_errors;
+  uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns;
+  uint32_t faults;
+  int coil[MBIO_N_COILS];     /* the state of the switches */
+  double hreg[MBIO_N_HREGS];  /* holding values, in their units */
+} mbio_view_t;
+
+typedef struct {
+  uint64_t clients, clients_refused, requests, replies, writes;
+  uint64_t ex_function, ex_address, ex_value, malformed, timeouts;
+} mbio_stats_t;
+
+typedef struct mbio mbio_t;
+
+/* Listens on host:port (127.0.0.1 by default in the callers; host NULL: no
+ * TCP, for a server on RTU only).  `cmds` is the ring to the loop (this side produces).  The
+ * initial view gives the holding registers' start values.  Returns 0 or -1
+ * with the reason in err (nothing left open). */
+int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_ring_t *cmds,
+               const mbio_view_t *initial, char *err, size_t errlen);
+/* Serves the same map over Modbus RTU on the serial device (baud, parity
+ * 'N', 'E' or 'O', 8 data bits, 1 stop bit) as slave `slave` (1..247):
+ * requests for other slaves are ignored, broadcast (slave 0) writes applied
+ * and not answered.  Once per server.  Returns 0 or -1 with the reason in
+ * err (the server goes on as it was). */
+int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int slave, char *err,
+                   size_t errlen);
+/* The protocol address of a coil (is_hreg 0) or holding register by its
+ * index; -1 for an index out of range.  Static table: real-time safe. */
+int mbio_address(int is_hreg, int index);
+
+/* Checks one request (q[len], the ADU: an hl-byte header -- 7 MBAP bytes
+ * on TCP, the slave byte on RTU -- then the PDU) against the map: 0, or the
+ * Modbus exception code to answer, or -1 for a frame too short to hold a
+ * function code.  For writes it fills cmds[64] (*n_cmds).  Reads nothing
+ * beyond q[len - 1].  No allocation, no state: the server's request path,
+ * exposed for the tests and the fuzz target (tests/fuzz). */
+int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds);
+
+/* RTU: the length a request of q's function code must have (0: any other
+ * function, or len < 2).  q[len] is what has arrived so far. */
+int mbio_rtu_request_length(const uint8_t *q, int len);
+
+/* The latest state (non-real-time threads). */
+void mbio_update(mbio_t *m, const mbio_view_t *v);
+void mbio_stats(mbio_t *m, mbio_stats_t *out);
+int mbio_port(const mbio_t *m); /* the port listened on (useful with port 0) */
+void mbio_stop(mbio_t *m);
+
+/* The map, for `hugbench modbus-map`: writes it as CSV or Markdown. */
+void mbio_map_write(FILE *f, int markdown);
+#endif

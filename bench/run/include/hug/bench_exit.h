@@ -1,0 +1,19 @@
+/*
+ * hug/bench_exit.h - the exit codes of hugbench.  A run's outcome
+ * (ses_run(), hug/bench_session.h) is one of them, and every subcommand
+ * returns one; the help texts (CLI_EXIT_CODES_HELP, bench/cli) describe them.
+ */
+#ifndef HUG_BENCH_EXIT_H
+#define HUG_BENCH_EXIT_H
+
+enum {
+  BENCH_EXIT_OK = 0,         /* success */
+  BENCH_EXIT_FAIL = 1,       /* the run failed (numeric failure, condition not reached) */
+  BENCH_EXIT_USAGE = 2,      /* bad command line */
+  BENCH_EXIT_INPUT = 3,      /* a vehicle file or script is missing or malformed */
+  BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written */
+  BENCH_EXIT_CAN = 5,        /* the CAN interface cannot be opened or used */
+  BENCH_EXIT_INSTRUMENT = 6  /* the bench power supply cannot be reached or set up */
+};
+
+#endif

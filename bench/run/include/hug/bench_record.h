@@ -1,0 +1,33 @@
+/* The run's own files beside the writer's: run.json (environment, written at
+ * the start with "complete": false and again at the end) and
+ * verdicts.json (bench/run). */
+#ifndef HUG_BENCH_RECORD_H
+#define HUG_BENCH_RECORD_H
+
+#include "hug/bench_rt.h"
+#include "hug/bench_scenario.h"
+#include "hug/bench_vehicle.h"
+
+typedef struct {
+  const char *dir, *clock, *ifname, *scenario_id, *scenario_title;
+  unsigned long long seed;
+  const bench_vehicle_info_t *vehicle;
+  double step, duration;
+  const scn_scenario_t *scn; /* optional: requirements, expect, the file and its hash */
+  const char *scn_path;
+  unsigned long long scn_hash;
+  const char *record_error; /* NULL, or what made the record incomplete (one line) */
+} record_info_t;
+
+/* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and
+ * lat NULL: the start of the run ("complete": false).  Returns 0 or -1. */
+int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_latency_t *lat,
+                    int complete);
+/* Writes DIR/verdicts.json of a scenario: its verdict (0 pass, 1 fail,
+ * 2 error) and every check's (reports/README.md).  Returns 0 or -1. */
+int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_verdict_t *v,
+                    int verdict);
+/* Writes DIR/verdicts.json for a run without checks. */
+int record_verdicts_none(const record_info_t *ri, int ok);
+
+#endif

@@ -1,0 +1,123 @@
+/* One bench run (bench/run): what `hugbench run` and the
+ * scenario runner (`hugbench test` / `suite`) share.  A session loads the
+ * vehicle, opens the bus, starts the controller, runs the clock with the
+ * real-time core, executes the scenario's timeline and evaluates its
+ * checks, and writes the run directory. */
+#ifndef HUG_BENCH_SESSION_H
+#define HUG_BENCH_SESSION_H
+
+#include "hug/bench_eval.h"
+#include "hug/bench_exit.h"
+#include "hug/bench_rt.h"
+#include "hug/ddspub.h"
+#include "refctl.h"
+
+
+/* The vehicle a run uses unless told otherwise (the shipped HUG). */
+#define SES_DEFAULT_VEHICLE HUG_FIXTURES_DIR "/vehicles/hug200.yaml"
+
+typedef enum {
+  SES_BUS_SOCKETCAN = 0, /* a CAN interface (vcan or a real adapter) */
+  SES_BUS_MEMORY         /* lockstep only: an in-process bus to an in-process reference controller */
+} ses_bus_t;
+
+typedef enum { SES_CTRL_NONE = 0, SES_CTRL_PROCESS, SES_CTRL_INPROC, SES_CTRL_EXTERNAL } ses_ctrl_t;
+
+typedef struct {
+  const char *out;       /* run directory (created) */
+  const char *ifname;    /* SES_BUS_SOCKETCAN */
+  const char *vehicle;   /* vehicle file */
+  ses_bus_t bus;
+  int lockstep;
+  double step, duration, depth, ballast, shifter; /* s, s, m, m^3, m */
+  double density;        /* <= 0: the vehicle's trim density */
+  double seabed;         /* <= 0: none */
+  unsigned n_current;
+  plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
+  double hb_timeout, grace, tel_rate;
+  int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
+  unsigned long long seed;
+  bench_safe_action_t safe;
+  int priority, cpu, until_done, quiet;
+  ses_ctrl_t ctrl;
+  const char *controller_cmd; /* SES_CTRL_PROCESS: the program and its arguments */
+  refctl_config_t ctl_cfg;    /* SES_CTRL_INPROC */
+  bench_fault_t faults[BENCH_MAX_FAULTS]; /* fixed faults (hugbench run --fault) */
+  int n_faults;
+  double leak_at, ctl_stop_at; /* < 0: none */
+  const scn_scenario_t *scn;   /* NULL: no timeline, no checks */
+  const char *scn_path;        /* the scenario file, copied into the run directory */
+  const char *scenario_id, *scenario_title;
+  const char *psu_desc;        /* the supply's description file instead of the scenario's
+                                  (a station's own supply: --psu FILE); NULL: the scenario's */
+  /* the Modbus server (bench/MODBUS.md) */
+  int modbus;               /* 1: serve */
+  const char *mb_host;      /* default 127.0.0.1 */
+  int mb_port;              /* default 1502 */
+  const char *mb_rtu;       /* --modbus-rtu: the serial device (NULL: no RTU) */
+  int mb_rtu_baud;          /* default 19200 */
+  char mb_rtu_parity;       /* 'N', 'E' (default) or 'O' */
+  int mb_rtu_slave;         /* default 1 */
+  /* live state on DDS */
+  int dds;                  /* 1: publish (default) */
+  ddspub_opts_t dds_opts;
+  double dds_rate;          /* state samples per simulated second (default 50) */
+  /* progress (may be NULL): called from the clock about twice a second of wall time */
+  void (*progress)(void *ctx, double t, double duration);
+  void *progress_ctx;
+} ses_opts_t;
+
+typedef struct {
+  int rc;           /* CLI exit code of the run itself (0: it ran to its end) */
+  int failed;       /* checks that did not pass (or were not evaluated) */
+  int verdict;      /* 0 pass, 1 fail, 2 error: the scenario's verdict */
+  double simulated; /* s */
+} ses_result_t;
+
+/* Defaults of `hugbench run`. */
+void ses_opts_default(ses_opts_t *o);
+
+/* Parses a DDS option of `run`, `test` and `suite` (--dds-domain N,
+ * --dds-config URI, --dds-rate HZ, --ros2-names, --no-dds) by its getopt
+ * code (see SES_DDS_LONGOPTS).  Returns 1 when it took it, 0 when the code is
+ * not a DDS option, -1 on a bad value (printed). */
+int ses_dds_option(ses_opts_t *o, int code, const char *arg);
+#define SES_DDS_LONGOPTS                                                                    \
+  {"dds-domain", required_argument, 0, 0x1001}, {"dds-config", required_argument, 0, 0x1002}, \
+      {"dds-rate", required_argument, 0, 0x1003}, {"ros2-names", no_argument, 0, 0x1004},     \
+      {"no-dds", no_argument, 0, 0x1005}, {"modbus", no_argument, 0, 0x1006},                 \
+      {"modbus-listen", required_argument, 0, 0x1007},                                       \
+      {"modbus-rtu", required_argument, 0, 0x1008}
+#define SES_DDS_HELP                                                                        \
+  "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
+  "  --dds-config URI     Cyclone DDS configuration (XML or file://PATH; default\n"         \
+  "                       CYCLONEDDS_URI)\n"                                                \
+  "  --dds-rate HZ        vehicle state samples per simulated second (default 50)\n"        \
+  "  --ros2-names         ROS 2 topic and type names (rt/hugbench/..., hugbench_msgs)\n"    \
+  "  --no-dds             publish nothing on DDS\n"                                         \
+  "  --modbus             serve the Modbus register map (bench/MODBUS.md) on 127.0.0.1:1502\n" \
+  "  --modbus-listen ADDR:PORT  the same on another address or port (0: any free port)\n" \
+  "  --modbus-rtu DEV[:BAUD[:PARITY[:SLAVE]]]  the same over Modbus RTU on a serial\n"      \
+  "                       device (default 19200, E (N/E/O), 8 data bits, 1 stop, slave 1)\n"
+
+/* Builds the options of a scenario run: from the scenario, into the run
+ * directory out, on the interface ifname (NULL: the in-process bus, which
+ * a lockstep scenario with the reference controller needs none for).
+ * Returns 0, or -1 with a message in err naming the scenario file and the
+ * field (nothing started). */
+int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *path,
+                           const char *out, const char *ifname, char *err, size_t errlen);
+
+/* Runs the session; prints the summary unless o->quiet.  Returns the CLI
+ * exit code and fills *res (may be NULL). */
+int ses_run(const ses_opts_t *o, ses_result_t *res);
+
+/* Checks everything ses_run() checks before it starts (the vehicle, the
+ * controller's configuration, the timeline) and starts nothing.  Returns 0
+ * or the exit code ses_run() would return (the error printed). */
+int ses_validate(const ses_opts_t *o);
+
+/* Asks a running session to stop (signal handler safe). */
+void ses_request_stop(void);
+
+#endif

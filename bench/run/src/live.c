@@ -1,0 +1,220 @@
+/* The live feed: rings -> DDS (live.h). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "hug/bench_scenario.h"
+#include "hug/bench_live.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_latency_t *lat,
+                      int run_state) {
+  memset(st, 0, sizeof *st);
+  st->t = rt->state.t;
+  st->run_state = run_state;
+  for (int i = 0; i < rt->n_faults; i++)
+    if (rt->faults[i].active) st->faults |= 1u << rt->faults[i].kind;
+  st->cycles = rt->counters.cycles;
+  st->cycles_late = rt->counters.cycles_late;
+  st->can_tx = rt->counters.frames_tx;
+  st->can_rx = rt->counters.frames_rx;
+  const canio_rx_stats_t *r = &rt->rx.stats;
+  st->can_rejected = (uint64_t)r->unknown_id + r->wrong_len + r->rtr + r->fd + r->ext +
+                     r->bad_crc + r->counter_stuck + r->counter_jump + r->out_of_range;
+  st->can_tx_errors = rt->counters.tx_errors;
+  st->dropped = rt->feed_dropped;
+  if (lat && lat->count) {
+    st->overruns = lat->overruns;
+    st->lat_p50_ns = bench_latency_quantile(lat, 0.5);
+    st->lat_p99_ns = bench_latency_quantile(lat, 0.99);
+    st->lat_max_ns = lat->max_ns;
+  }
+  if (rt->eval) {
+    st->checks = rt->eval->s->n_checks;
+    for (unsigned i = 0; i < st->checks; i++) {
+      const scn_verdict_t *v = &rt->eval->v[i];
+      if (!v->decided) st->pending++;
+      else if (v->evaluated && v->pass) st->passed++;
+      else st->failed++;
+    }
+  }
+}
+
+static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
+  if (!l->pub) return;
+  char *id = l->run_id;
+  hugbench_VehicleState vs = {
+      .run_id = id, .t = s->t, .north = s->pos[0], .east = s->pos[1], .depth = s->pos[2],
+      .roll = s->roll, .pitch = s->pitch, .yaw = s->yaw, .u = s->nu[0], .v = s->nu[1],
+      .w = s->nu[2], .p = s->nu[3], .q = s->nu[4], .r = s->nu[5], .speed = s->speed,
+      .alpha = s->alpha, .path_angle = s->path_angle, .horizontal_speed = s->horizontal,
+      .vertical_speed = s->vertical, .altitude = s->altitude, .submerged = s->submerged};
+  /* sensors as sent: CAN units -> SI */
+  hugbench_Sensors se = {
+      .run_id = id, .t = s->t, .imu_roll = s->imu_roll * DEG, .imu_pitch = s->imu_pitch * DEG,
+      .imu_heading = s->imu_heading * DEG, .imu_p = s->imu_rate[0] * DEG,
+      .imu_q = s->imu_rate[1] * DEG, .imu_r = s->imu_rate[2] * DEG, .imu_ax = s->imu_accel[0],
+      .imu_ay = s->imu_accel[1], .imu_az = s->imu_accel[2], .depth = s->depth_sensor,
+      .pressure = s->pressure_kpa * 1e3, .water_temperature = s->temperature,
+      .dvl_valid = s->dvl_valid != 0, .dvl_vx = s->dvl_vel[0], .dvl_vy = s->dvl_vel[1],
+      .dvl_vz = s->dvl_vel[2], .dvl_altitude = s->dvl_alt, .gps_fix = s->gps_fix != 0,
+      .gps_latitude = s->gps_lat, .gps_longitude = s->gps_lon};
+  const bench_commands_t *c = &s->cmd;
+  hugbench_Actuators ac = {
+      .run_id = id, .t = s->t, .ballast_cmd = c->ballast_cc * 1e-6, .ballast = s->ballast,
+      .ballast_rate_limit = c->rate_limit_cc_s * 1e-6, .shifter_cmd = c->shifter_mm * 1e-3,
+      .shifter = s->shifter, .rudder_cmd = c->rudder_deg * DEG, .rudder = s->rudder,
+      .rpm_cmd = c->rpm, .rpm = s->rpm, .ctrl_mode = (uint8_t)c->mode,
+      .ctrl_state = (uint8_t)c->state, .ctrl_faults = (uint8_t)c->faults,
+      .battery_voltage = s->battery_v, .battery_current = s->battery_a,
+      .battery_energy = s->battery_wh * 3600.0, .leak = s->leak != 0, .watchdog = s->watchdog != 0};
+  int e = (ddspub_write_state(l->pub, &vs) != 0) + (ddspub_write_sensors(l->pub, &se) != 0) +
+          (ddspub_write_actuators(l->pub, &ac) != 0);
+  l->errors += (uint64_t)e;
+  l->published += 3u - (uint64_t)e;
+}
+
+static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {
+  if (!l->pub) return;
+  char none[] = "", unit[16] = "";
+  const scn_check_t *c = l->scn && m->index >= 0 && (unsigned)m->index < l->scn->n_checks
+                             ? &l->scn->checks[m->index]
+                             : NULL;
+  if (c) {
+    size_t ns;
+    const scn_signal_t *sig = scn_signals(&ns);
+    snprintf(unit, sizeof unit, "%s", c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit);
+  }
+  char cid[SCN_ID_MAX];
+  snprintf(cid, sizeof cid, "%s", c ? c->id : "");
+  hugbench_Verdict v = {.run_id = l->run_id, .check_id = c ? cid : none, .index = (uint32_t)m->index,
+                        .result = (uint8_t)m->result, .expected_lo = m->v.expected_lo,
+                        .expected_hi = m->v.expected_hi, .actual = m->v.actual,
+                        .t = m->v.evaluated ? m->v.when : -1.0, .unit = unit};
+  if (ddspub_write_verdict(l->pub, &v) != 0) l->errors++;
+  else l->published++;
+}
+
+static void publish_status(live_t *l, const live_status_t *st) {
+  if (!l->pub) return;
+  char names[256] = "";
+  size_t k = 0;
+  for (int i = 0; i < l->n_faults && k < sizeof names - 40; i++) {
+    const bench_fault_t *f = &l->faults[i];
+    if (!(f->start <= st->t && st->t < f->end)) continue;
+    const char *nm = f->label[0] ? f->label : bench_fault_name(f->kind);
+    if (strstr(names, nm)) continue; /* one name per scenario fault */
+    k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", k ? "," : "", nm);
+  }
+  hugbench_BenchStatus b = {
+      .run_id = l->run_id, .scenario_id = l->scenario_id, .scenario_title = l->scenario_title,
+      .clock = l->clock, .can_interface = l->ifname, .run_state = (uint8_t)st->run_state,
+      .t = st->t, .duration = l->duration, .step = l->step, .cycles = st->cycles,
+      .cycles_late = st->cycles_late, .latency_p50 = (double)st->lat_p50_ns * 1e-9,
+      .latency_p99 = (double)st->lat_p99_ns * 1e-9, .latency_max = (double)st->lat_max_ns * 1e-9,
+      .overruns = st->overruns, .can_tx = st->can_tx, .can_rx = st->can_rx,
+      .can_rx_rejected = st->can_rejected, .can_tx_errors = st->can_tx_errors,
+      .faults_active = st->faults, .faults = names, .checks = st->checks,
+      .checks_passed = st->passed, .checks_failed = st->failed, .checks_pending = st->pending,
+      .dds_dropped = st->dropped};
+  if (ddspub_write_status(l->pub, &b) != 0) l->errors++;
+  else l->published++;
+}
+
+/* The Modbus view from the latest snapshot and status. */
+static void feed_modbus(live_t *l, const bench_snapshot_t *s, const live_status_t *st) {
+  static mbio_view_t v; /* one live thread per process */
+  v.snap = *s;
+  v.run_active = st->run_state == 1 || st->run_state == 2;
+  v.paused = st->run_state == 2;
+  v.check_failed = st->failed > 0;
+  v.checks_failed = (int)st->failed;
+  v.overruns = st->overruns;
+  v.can_tx = st->can_tx;
+  v.can_rx = st->can_rx;
+  v.can_rejected = st->can_rejected;
+  v.can_tx_errors = st->can_tx_errors;
+  v.lat_p50_ns = st->lat_p50_ns;
+  v.lat_p99_ns = st->lat_p99_ns;
+  v.lat_max_ns = st->lat_max_ns;
+  v.faults = s->faults;
+  mbio_update(l->mb, &v);
+}
+
+/* Publishes what the rings hold; returns how many records. */
+static int drain(live_t *l) {
+  int n = 0, fresh = 0;
+  bench_snapshot_t s;
+  bench_verdict_msg_t v;
+  live_status_t st;
+  /* a bounded batch of snapshots, so that verdicts and status are never
+   * starved by a fast (lockstep) producer */
+  for (int k = 0; k < 64 && l->snaps && bench_ring_pop(l->snaps, &s); k++) {
+    publish_snapshot(l, &s);
+    l->last_snap = s;
+    fresh = 1;
+    n++;
+  }
+  while (l->verdicts && bench_ring_pop(l->verdicts, &v)) {
+    publish_verdict(l, &v);
+    n++;
+  }
+  while (l->status && bench_ring_pop(l->status, &st)) {
+    publish_status(l, &st);
+    l->last_status = st;
+    fresh = 1;
+    n++;
+  }
+  if (fresh && l->mb) feed_modbus(l, &l->last_snap, &l->last_status);
+  return n;
+}
+
+static void *live_main(void *arg) {
+  live_t *l = arg;
+  for (;;) {
+    int stop = atomic_load(&l->stop);
+    int n = drain(l);
+    if (stop && n == 0) break;
+    if (n == 0) {
+      struct timespec ts = {0, 2000000};
+      nanosleep(&ts, NULL);
+    }
+  }
+  return NULL;
+}
+
+int live_start(live_t *l, const ddspub_opts_t *o, char *err, size_t errlen) {
+  l->started = 0;
+  l->pub = NULL;
+  int rc = 0;
+  if (o && ddspub_open(&l->pub, o, err, errlen) != DDSPUB_OK) {
+    l->pub = NULL;
+    rc = -1;
+  }
+  if (!l->pub && !l->mb) return -1;
+  atomic_init(&l->stop, 0);
+  if (pthread_create(&l->thread, NULL, live_main, l) != 0) {
+    snprintf(err, errlen, "cannot start the live-feed thread");
+    ddspub_close(l->pub);
+    l->pub = NULL;
+    return -1;
+  }
+  l->started = 1;
+  return rc;
+}
+
+void live_stop(live_t *l, const live_status_t *last) {
+  if (!l->started) return;
+  atomic_store(&l->stop, 1);
+  pthread_join(l->thread, NULL);
+  while (drain(l) > 0) {
+  }
+  if (last) {
+    publish_status(l, last);
+    if (l->mb) feed_modbus(l, &l->last_snap, last);
+  }
+  ddspub_close(l->pub);
+  l->started = 0;
+}

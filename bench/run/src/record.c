@@ -1,0 +1,136 @@
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/utsname.h>
+#include <time.h>
+
+#include "hug/bench_record.h"
+
+#ifndef HUG_GIT_REVISION
+#define HUG_GIT_REVISION "unknown"
+#endif
+
+static int dump_atomic(json_t *j, const char *dir, const char *name) {
+  char path[1024], tmp[1100];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  int rc = json_dump_file(j, tmp, JSON_INDENT(2) | JSON_SORT_KEYS);
+  json_decref(j);
+  if (rc != 0) return -1;
+  return rename(tmp, path) == 0 ? 0 : -1;
+}
+
+int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_latency_t *lat,
+                    int complete) {
+  struct utsname u;
+  const char *kernel = uname(&u) == 0 ? u.release : "unknown";
+  char start[32];
+  time_t now = time(NULL);
+  struct tm tm;
+  gmtime_r(&now, &tm);
+  strftime(start, sizeof start, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  char hash[32];
+  snprintf(hash, sizeof hash, "fnv1a64:%016llx", ri->vehicle->hash);
+  json_t *j = json_pack("{s:s, s:s, s:s, s:s, s:[], s:I, s:s, s:s, s:{s:s, s:s, s:s}, s:s, s:s, "
+                        "s:b, s:f, s:f}",
+                        "hugbench_version", "0.1.0", "git_revision", HUG_GIT_REVISION,
+                        "scenario_id", ri->scenario_id, "scenario_title", ri->scenario_title,
+                        "requirements", "seed", (json_int_t)ri->seed, "clock", ri->clock,
+                        "interface", ri->ifname, "vehicle", "name", ri->vehicle->name, "path",
+                        ri->vehicle->path, "hash", hash, "kernel", kernel, "start_utc", start,
+                        "complete", complete, "step_s", ri->step, "duration_s", ri->duration);
+  if (!j) return -1;
+  if (ri->scn) {
+    json_t *req = json_object_get(j, "requirements");
+    for (unsigned i = 0; i < ri->scn->n_requirements; i++)
+      json_array_append_new(req, json_string(ri->scn->requirements[i]));
+    char sh[32];
+    snprintf(sh, sizeof sh, "fnv1a64:%016llx", ri->scn_hash);
+    json_object_set_new(j, "scenario", json_pack("{s:s, s:s, s:s, s:s}", "path",
+                                                 ri->scn_path ? ri->scn_path : "", "copy",
+                                                 "scenario.yaml", "hash", sh, "expect",
+                                                 ri->scn->expect == SCN_EXPECT_FAIL ? "fail"
+                                                                                    : "pass"));
+  }
+  json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
+  if (ri->record_error) json_object_set_new(j, "record_error", json_string(ri->record_error));
+  if (rt) {
+    json_object_set_new(j, "simulated_s", json_real(rt->state.t));
+    json_t *faults = json_array();
+    for (int i = 0; i < rt->n_faults; i++) {
+      const bench_fault_t *f = &rt->faults[i];
+      if (f->start > ri->duration) continue; /* a timeline fault that never fired */
+      json_array_append_new(faults, json_pack("{s:s, s:s, s:f, s:f}", "name",
+                                              f->label[0] ? f->label : bench_fault_name(f->kind),
+                                              "kind", bench_fault_name(f->kind), "start_s",
+                                              f->start, "end_s",
+                                              f->end < ri->duration ? f->end : ri->duration));
+    }
+    json_object_set_new(j, "faults", faults);
+    const canio_rx_stats_t *s = &rt->rx.stats;
+    json_object_set_new(j, "can",
+                        json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i}", "tx",
+                                  (json_int_t)rt->counters.frames_tx, "rx",
+                                  (json_int_t)rt->counters.frames_rx, "ok", (int)s->ok, "bad_crc",
+                                  (int)s->bad_crc, "counter_stuck", (int)s->counter_stuck,
+                                  "counter_jump", (int)s->counter_jump, "unknown_id",
+                                  (int)s->unknown_id));
+  }
+  if (lat && lat->count)
+    json_object_set_new(j, "loop",
+                        json_pack("{s:f, s:f, s:f, s:I}", "p50_us",
+                                  (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
+                                  (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
+                                  (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns));
+  return dump_atomic(j, ri->dir, "run.json");
+}
+
+int record_verdicts_none(const record_info_t *ri, int ok) {
+  json_t *j = json_pack("{s:s, s:b, s:s, s:[]}", "scenario", ri->scenario_id, "expected_to_fail",
+                        0, "verdict", ok ? "pass" : "error", "checks");
+  if (!j) return -1;
+  return dump_atomic(j, ri->dir, "verdicts.json");
+}
+
+static const char *const k_kinds[] = {"always", "eventually", "at_end", "max", "min", "time_between"};
+
+int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_verdict_t *v,
+                    int verdict) {
+  static const char *const names[] = {"pass", "fail", "error"};
+  json_t *checks = json_array();
+  size_t ns;
+  const scn_signal_t *sig = scn_signals(&ns);
+  for (unsigned i = 0; i < s->n_checks; i++) {
+    const scn_check_t *c = &s->checks[i];
+    const scn_verdict_t *x = &v[i];
+    int tb = c->kind == SCN_CHECK_TIME_BETWEEN;
+    const char *unit = tb ? "s" : sig[c->signal].unit;
+    char expected[160], actual[96];
+    if (tb)
+      snprintf(expected, sizeof expected, "%s -> %s within %g s",
+               c->from.is_cond ? "condition" : c->from.event,
+               c->to.is_cond ? "condition" : c->to.event, c->limit);
+    else
+      snprintf(expected, sizeof expected, "%s in [%g, %g] %s", k_kinds[c->kind], c->lo, c->hi, unit);
+    if (!x->evaluated)
+      snprintf(actual, sizeof actual, "%s", tb ? "from_event never happened" : "no sample in the window");
+    else
+      snprintf(actual, sizeof actual, "%.4g %s", x->actual, unit);
+    json_t *o = json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:[f, f]}", "id", c->id,
+                          "description", c->description, "kind", k_kinds[c->kind], "signal",
+                          tb ? "" : sig[c->signal].name, "expected", expected, "actual", actual,
+                          "verdict", !x->evaluated ? "not_evaluated" : x->pass ? "pass" : "fail",
+                          "band", x->expected_lo, x->expected_hi);
+    if (!o) continue;
+    json_object_set_new(o, "t_s", x->when >= 0 && x->evaluated ? json_real(x->when) : json_null());
+    json_object_set_new(o, "window", tb ? json_null() : json_pack("[f, f]", c->t0, c->t1));
+    json_object_set_new(o, "value", x->evaluated && isfinite(x->actual) ? json_real(x->actual) : json_null());
+    json_array_append_new(checks, o);
+  }
+  json_t *j = json_pack("{s:s, s:s, s:b, s:s, s:o}", "scenario", s->id, "title", s->title,
+                        "expected_to_fail", s->expect == SCN_EXPECT_FAIL, "verdict",
+                        names[verdict < 0 || verdict > 2 ? 2 : verdict], "checks", checks);
+  if (!j) return -1;
+  return dump_atomic(j, ri->dir, "verdicts.json");
+}

@@ -1,0 +1,219 @@
+/* The run record writer (non-real-time thread). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "hug/bench_scenario.h"
+#include "hug/bench_psu_desc.h"
+#include "hug/bench_writer.h"
+#include "hug/canio_trace.h"
+
+#define DEG (180.0 / 3.14159265358979323846)
+
+static void note_error(bench_writer_t *w, int rc, const char *file) {
+  if (rc >= 0) return;
+  if (w->sum.write_errors++ == 0) {
+    snprintf(w->error_file, sizeof w->error_file, "%s", file);
+    snprintf(w->error_text, sizeof w->error_text, "%s", errno ? strerror(errno) : "write failed");
+    w->error_t = w->last_t;
+  }
+}
+
+static const char TELEMETRY_HEADER[] =
+    "t_s,north_m,east_m,depth_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,"
+    "r_deg_s,speed_m_s,alpha_deg,path_angle_deg,horizontal_m_s,vertical_m_s,altitude_m,"
+    "submerged,ballast_cc,shifter_mm,rudder_deg,rpm,"
+    "imu_roll_deg,imu_pitch_deg,imu_heading_deg,imu_p_deg_s,imu_q_deg_s,imu_r_deg_s,"
+    "imu_ax_m_s2,imu_ay_m_s2,imu_az_m_s2,depth_sensor_m,pressure_kpa,temperature_c,"
+    "dvl_valid,dvl_vx_m_s,dvl_vy_m_s,dvl_vz_m_s,dvl_altitude_m,gps_fix,gps_lat_deg,gps_lon_deg,"
+    "battery_v,battery_a,battery_wh,leak,watchdog,faults,"
+    "cmd_ballast_cc,cmd_rate_cc_s,cmd_shifter_mm,cmd_rudder_deg,cmd_rpm,ctrl_mode,ctrl_state,"
+    "ctrl_faults,psu_output,psu_v,psu_a,board_power\n";
+
+static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
+  double v[BENCH_N_SIGNALS];
+  bench_snapshot_values(s, v);
+  char line[2048];
+  size_t n = 0;
+  for (int i = 0; i < BENCH_N_SIGNALS && n < sizeof line; i++)
+    n += (size_t)snprintf(line + n, sizeof line - n, "%s%.*f", i ? "," : "",
+                          bench_signal_precision(i), v[i]);
+  w->last_t = s->t;
+  errno = 0;
+  int rc = n < sizeof line - 1 ? fprintf(w->telemetry, "%s\n", line) : -1;
+  note_error(w, rc, "telemetry.csv");
+  /* summary */
+  bench_summary_t *m = &w->sum;
+  m->snapshots++;
+  if (s->pos[2] > m->max_depth) m->max_depth = s->pos[2];
+  if (!m->have_energy) {
+    m->energy_first_wh = s->battery_wh;
+    m->have_energy = 1;
+  }
+  m->energy_last_wh = s->battery_wh;
+  if (s->horizontal > m->hspeed_max) m->hspeed_max = s->horizontal;
+  /* steady glide: deeper than 10 m, engine at a limit, pitch rate small */
+  int steady = s->pos[2] > 10.0 && fabs(s->ballast) > 440e-6 && fabs(s->nu[4]) < 0.2 / DEG &&
+               fabs(s->cmd.ballast_cc * 1e-6 - s->ballast) < 1e-6 && s->speed > 0.05;
+  double g = s->path_angle * DEG;
+  if (steady && s->vertical > 0.0 && s->ballast < 0.0) {
+    if (m->dive_n == 0 || g < m->dive_path_min) m->dive_path_min = g;
+    if (m->dive_n == 0 || g > m->dive_path_max) m->dive_path_max = g;
+    m->dive_path_sum += g;
+    m->dive_hspeed_sum += s->horizontal;
+    m->dive_n++;
+  } else if (steady && s->vertical < 0.0 && s->ballast > 0.0) {
+    if (m->climb_n == 0 || g < m->climb_path_min) m->climb_path_min = g;
+    if (m->climb_n == 0 || g > m->climb_path_max) m->climb_path_max = g;
+    m->climb_path_sum += g;
+    m->climb_hspeed_sum += s->horizontal;
+    m->climb_n++;
+  }
+  if (s->pos[2] > 2.0 && !m->left_surface) {
+    m->left_surface = 1;
+    m->left_surface_n = s->pos[0];
+    m->left_surface_e = s->pos[1];
+  } else if (s->pos[2] < 0.5 && m->left_surface && s->vertical <= 0.0) {
+    m->left_surface = 0;
+    m->cycles++;
+    m->cycle_distance = hypot(s->pos[0] - m->left_surface_n, s->pos[1] - m->left_surface_e);
+  }
+}
+
+static int drain(bench_writer_t *w) {
+  int n = 0;
+  bench_snapshot_t s;
+  while (w->snapshots && bench_ring_pop(w->snapshots, &s)) {
+    write_snapshot(w, &s);
+    n++;
+  }
+  canio_frame_t f;
+  while (w->frames && bench_ring_pop(w->frames, &f)) {
+    errno = 0;
+    note_error(w, canio_trace_write(w->trace, &f, w->ifname, 0), "trace.log");
+    w->sum.frames++;
+    n++;
+  }
+  bench_event_t e;
+  while (w->events && bench_ring_pop(w->events, &e)) {
+    errno = 0;
+    note_error(w,
+               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s\n", e.t, bench_event_name(e.kind), e.a, e.b,
+                       bench_writer_event_label(w, &e)),
+               "events.csv");
+    w->sum.events++;
+    n++;
+  }
+  return n;
+}
+
+const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_t *e) {
+  const char *name = NULL;
+  switch (e->kind) {
+  case BENCH_EV_FAULT_ON:
+  case BENCH_EV_FAULT_OFF:
+    if (w->faults && e->a >= 0 && e->a < BENCH_MAX_FAULTS && w->faults[e->a].label[0])
+      name = w->faults[e->a].label;
+    else
+      name = bench_fault_name(e->b);
+    break;
+  case BENCH_EV_CHECK:
+    if (w->scn && e->a >= 0 && (unsigned)e->a < w->scn->n_checks) name = w->scn->checks[e->a].id;
+    break;
+  case BENCH_EV_TIMELINE:
+    if (w->scn && e->a >= 0 && (unsigned)e->a < w->scn->n_events) {
+      const scn_event_t *ev = &w->scn->events[e->a];
+      size_t nf;
+      const char *const *fn = scn_faults(&nf);
+      name = (ev->action == SCN_ACT_FAULT_ON || ev->action == SCN_ACT_FAULT_OFF) && ev->fault >= 0 &&
+                     (size_t)ev->fault < nf
+                 ? fn[ev->fault]
+                 : scn_action_name(ev->action);
+    }
+    break;
+  case BENCH_EV_PSU:
+  case BENCH_EV_PSU_ERROR: name = mbio_psu_op_name(e->a); break;
+  default: break;
+  }
+  return name ? name : "";
+}
+
+static void flush_all(bench_writer_t *w) {
+  errno = 0;
+  note_error(w, fflush(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
+  errno = 0;
+  note_error(w, fflush(w->trace) == 0 ? 0 : -1, "trace.log");
+  errno = 0;
+  note_error(w, fflush(w->events_csv) == 0 ? 0 : -1, "events.csv");
+}
+
+static void *writer_main(void *arg) {
+  bench_writer_t *w = arg;
+  int idle = 0;
+  for (;;) {
+    int stop = atomic_load(&w->stop);
+    int n = drain(w);
+    if (stop && n == 0) break;
+    if (n == 0) {
+      struct timespec ts = {0, 2000000};
+      nanosleep(&ts, NULL);
+      if (++idle >= 100) {
+        flush_all(w);
+        idle = 0;
+      }
+    }
+  }
+  flush_all(w);
+  return NULL;
+}
+
+int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
+                       bench_ring_t *snapshots, bench_ring_t *frames, bench_ring_t *events,
+                       char *err, size_t errlen) {
+  const bench_fault_t *faults = w->faults; /* set by the caller before the start */
+  const scn_scenario_t *scn = w->scn;
+  memset(w, 0, sizeof *w);
+  w->faults = faults;
+  w->scn = scn;
+  w->snapshots = snapshots;
+  w->frames = frames;
+  w->events = events;
+  snprintf(w->ifname, sizeof w->ifname, "%s", ifname ? ifname : "can0");
+  char path[1024];
+  const char *names[3] = {"telemetry.csv", "trace.log", "events.csv"};
+  FILE **fs[3] = {&w->telemetry, &w->trace, &w->events_csv};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    *fs[i] = fopen(path, "w");
+    if (!*fs[i]) {
+      snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+      for (int j = 0; j < i; j++) fclose(*fs[j]);
+      return -1;
+    }
+  }
+  fputs(TELEMETRY_HEADER, w->telemetry);
+  fputs("t_s,event,a,b,name\n", w->events_csv);
+  atomic_init(&w->stop, 0);
+  if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
+    snprintf(err, errlen, "cannot start the writer thread");
+    for (int j = 0; j < 3; j++) fclose(*fs[j]);
+    return -1;
+  }
+  w->started = 1;
+  return 0;
+}
+
+void bench_writer_stop(bench_writer_t *w) {
+  if (!w->started) return;
+  atomic_store(&w->stop, 1);
+  pthread_join(w->thread, NULL);
+  errno = 0;
+  note_error(w, fclose(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
+  errno = 0;
+  note_error(w, fclose(w->trace) == 0 ? 0 : -1, "trace.log");
+  errno = 0;
+  note_error(w, fclose(w->events_csv) == 0 ? 0 : -1, "events.csv");
+  w->started = 0;
+}
