@@ -15,3 +15,12 @@ add_subdirectory(perf)
 # more than one room.
 add_library(hug_bench INTERFACE)
 target_link_libraries(hug_bench INTERFACE hug_bench_run hug_bench_io hug_bench_config hug_bench_core)
+
+# bench/core links plant and can_io only (its README); tests/layers checks
+# its symbols, this its link interface.
+get_target_property(_hug_core_links hug_bench_core LINK_LIBRARIES)
+foreach(_l IN LISTS _hug_core_links)
+  if(NOT _l MATCHES "^(hug_plant|hug_can_io|hug_warnings)$")
+    message(FATAL_ERROR "bench/core links ${_l}: it may link hug_plant and hug_can_io only")
+  endif()
+endforeach()

@@ -129,6 +129,86 @@ static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, doub
   return BENCH_EXIT_OK;
 }
 
+/* --sweep ballast: the best horizontal speed (over path angle) against
+ * ballast (the paper's Fig. 12-13). */
+static int sweep_ballast(const plant_model_t *m, int csv, double from, double to, double step) {
+  double f0 = isnan(from) ? 50 : from, f1 = isnan(to) ? 450 : to, st = isnan(step) ? 50 : step;
+  if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
+  else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
+  if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
+  for (double b = f0; b <= f1 + 1e-9; b += st) {
+    plant_glide_t best = {0};
+    for (double z = 1.0; z < 89.0; z += 0.25) {
+      plant_glide_t g;
+      if (plant_glide_at_ballast(m, -z * CLI_DEG, -b * 1e-6, &g) == PLANT_OK &&
+          g.horizontal > best.horizontal)
+        best = g;
+    }
+    if (best.speed == 0.0) continue;
+    if (csv)
+      printf("%.1f,%.5f,%.2f,%.4f,%.5f,%.4f\n", b, best.net_buoyancy, -best.path_angle / CLI_DEG,
+             best.alpha / CLI_DEG, best.horizontal, best.horizontal / 0.514444);
+    else
+      printf("%9.1f %9.4f %10.2f %8.3f %9.4f %7.3f\n", b, best.net_buoyancy,
+             -best.path_angle / CLI_DEG, best.alpha / CLI_DEG, best.horizontal,
+             best.horizontal / 0.514444);
+  }
+  return BENCH_EXIT_OK;
+}
+
+/* --sweep angle: the steady glide at each path angle of the range. */
+static int sweep_angle(const plant_model_t *m, double bal, int csv, double from, double to,
+                       double step) {
+  double f0 = isnan(from) ? 15 : from, f1 = isnan(to) ? 60 : to, st = isnan(step) ? 1 : step;
+  if (!(st > 0.0)) {
+    fprintf(stderr, "hugbench glide: --step must be positive\n");
+    return BENCH_EXIT_USAGE;
+  }
+  print_header(csv);
+  int any = 0;
+  for (double z = f0; z <= f1 + 1e-9; z += st) {
+    plant_glide_t g;
+    if (plant_glide_at_ballast(m, -z * CLI_DEG, -bal, &g) != PLANT_OK) continue;
+    print_row(&g, csv);
+    any = 1;
+  }
+  if (!any) {
+    fprintf(stderr, "hugbench glide: no steady glide in that range\n");
+    return BENCH_EXIT_FAIL;
+  }
+  return BENCH_EXIT_OK;
+}
+
+/* The table of dive and climb at each --angle, with the cycle distance. */
+static int glide_table(const plant_model_t *m, double *angles, int nang, double bal,
+                       double depth, int csv) {
+  if (nang == 0) {
+    angles[0] = 35.0;
+    angles[1] = 30.0;
+    nang = 2;
+  }
+  print_header(csv);
+  int failed = 0;
+  for (int i = 0; i < nang; i++) {
+    plant_glide_t d, u;
+    int rd = plant_glide_at_ballast(m, -fabs(angles[i]) * CLI_DEG, -bal, &d);
+    int ru = plant_glide_at_ballast(m, fabs(angles[i]) * CLI_DEG, bal, &u);
+    if (rd != PLANT_OK || ru != PLANT_OK) {
+      fprintf(stderr, "hugbench glide: no steady glide at %.2f deg: %s\n", angles[i],
+              plant_strerror(rd != PLANT_OK ? rd : ru));
+      failed = 1;
+      continue;
+    }
+    print_row(&d, csv);
+    print_row(&u, csv);
+    if (!csv)
+      printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
+             depth, plant_glide_cycle_distance(&d, &u, depth));
+  }
+  if (!csv) printf("('!' after the shifter: trim outside the shifter's travel)\n");
+  return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
+}
+
 int cmd_glide(int argc, char **argv) {
   static const struct option opts[] = {
       {"vehicle", required_argument, 0, 'v'}, {"density", required_argument, 0, 'r'},
@@ -215,74 +295,7 @@ int cmd_glide(int argc, char **argv) {
     printf("hugbench glide: %s (%s), water %.1f kg/m^3, ballast +/-%.0f cc\n", v.info.name,
            v.info.title, v.env.density, bal * 1e6);
 
-  if (sweep && !strcmp(sweep, "ballast")) {
-    /* best horizontal speed (over path angle) against ballast: Fig. 12-13 */
-    double f0 = isnan(from) ? 50 : from, f1 = isnan(to) ? 450 : to, st = isnan(step) ? 50 : step;
-    if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
-    else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
-    if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
-    for (double b = f0; b <= f1 + 1e-9; b += st) {
-      plant_glide_t best = {0};
-      for (double z = 1.0; z < 89.0; z += 0.25) {
-        plant_glide_t g;
-        if (plant_glide_at_ballast(m, -z * CLI_DEG, -b * 1e-6, &g) == PLANT_OK &&
-            g.horizontal > best.horizontal)
-          best = g;
-      }
-      if (best.speed == 0.0) continue;
-      if (csv)
-        printf("%.1f,%.5f,%.2f,%.4f,%.5f,%.4f\n", b, best.net_buoyancy, -best.path_angle / CLI_DEG,
-               best.alpha / CLI_DEG, best.horizontal, best.horizontal / 0.514444);
-      else
-        printf("%9.1f %9.4f %10.2f %8.3f %9.4f %7.3f\n", b, best.net_buoyancy,
-               -best.path_angle / CLI_DEG, best.alpha / CLI_DEG, best.horizontal,
-               best.horizontal / 0.514444);
-    }
-    return BENCH_EXIT_OK;
-  }
-  if (sweep) {
-    double f0 = isnan(from) ? 15 : from, f1 = isnan(to) ? 60 : to, st = isnan(step) ? 1 : step;
-    if (!(st > 0.0)) {
-      fprintf(stderr, "hugbench glide: --step must be positive\n");
-      return BENCH_EXIT_USAGE;
-    }
-    print_header(csv);
-    int any = 0;
-    for (double z = f0; z <= f1 + 1e-9; z += st) {
-      plant_glide_t g;
-      if (plant_glide_at_ballast(m, -z * CLI_DEG, -bal, &g) != PLANT_OK) continue;
-      print_row(&g, csv);
-      any = 1;
-    }
-    if (!any) {
-      fprintf(stderr, "hugbench glide: no steady glide in that range\n");
-      return BENCH_EXIT_FAIL;
-    }
-    return BENCH_EXIT_OK;
-  }
-  if (nang == 0) {
-    angles[0] = 35.0;
-    angles[1] = 30.0;
-    nang = 2;
-  }
-  print_header(csv);
-  int failed = 0;
-  for (int i = 0; i < nang; i++) {
-    plant_glide_t d, u;
-    int rd = plant_glide_at_ballast(m, -fabs(angles[i]) * CLI_DEG, -bal, &d);
-    int ru = plant_glide_at_ballast(m, fabs(angles[i]) * CLI_DEG, bal, &u);
-    if (rd != PLANT_OK || ru != PLANT_OK) {
-      fprintf(stderr, "hugbench glide: no steady glide at %.2f deg: %s\n", angles[i],
-              plant_strerror(rd != PLANT_OK ? rd : ru));
-      failed = 1;
-      continue;
-    }
-    print_row(&d, csv);
-    print_row(&u, csv);
-    if (!csv)
-      printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
-             depth, plant_glide_cycle_distance(&d, &u, depth));
-  }
-  if (!csv) printf("('!' after the shifter: trim outside the shifter's travel)\n");
-  return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
+  if (sweep && !strcmp(sweep, "ballast")) return sweep_ballast(m, csv, from, to, step);
+  if (sweep) return sweep_angle(m, bal, csv, from, to, step);
+  return glide_table(m, angles, nang, bal, depth, csv);
 }

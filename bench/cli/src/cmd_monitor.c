@@ -137,6 +137,58 @@ static void draw(const view_t *w, int tty) {
   fflush(stdout);
 }
 
+/* Takes what one poll brought for the run followed (the one asked for,
+ * else the first seen) into the view; CSV rows as they come.  Returns 1
+ * when the run's status says it ended. */
+static int take(view_t *w, const ddspub_take_t *tk, char *run, size_t runlen, int csv) {
+  int ended = 0;
+  if (!run[0]) {
+    if (tk->have_status) snprintf(run, runlen, "%s", tk->status.run_id);
+    else if (tk->have_state) snprintf(run, runlen, "%s", tk->state.run_id);
+  }
+  for (int i = 0; i < tk->n_states; i++)
+    if (!strcmp(tk->states[i].run_id, run)) {
+      if (csv) csv_row(&tk->states[i]);
+      w->st = tk->states[i];
+      w->have_state = 1;
+    }
+  if (tk->have_sensors && !strcmp(tk->sensors.run_id, run)) {
+    w->se = tk->sensors;
+    w->have_sens = 1;
+  }
+  if (tk->have_actuators && !strcmp(tk->actuators.run_id, run)) {
+    w->ac = tk->actuators;
+    w->have_act = 1;
+  }
+  if (tk->have_status && !strcmp(tk->status.run_id, run)) {
+    w->bs = tk->status;
+    w->have_status = 1;
+    snprintf(w->status_run, sizeof w->status_run, "%s", tk->status.run_id);
+    snprintf(w->scenario, sizeof w->scenario, "%s", tk->status.scenario_id);
+    snprintf(w->title, sizeof w->title, "%s", tk->status.scenario_title);
+    snprintf(w->clock, sizeof w->clock, "%s", tk->status.clock);
+    snprintf(w->ifname, sizeof w->ifname, "%s", tk->status.can_interface);
+    snprintf(w->faults, sizeof w->faults, "%s", tk->status.faults);
+    if (tk->status.run_state == 3 || tk->status.run_state == 4) ended = 1;
+  }
+  for (int i = 0; i < tk->n_verdicts; i++) {
+    const hugbench_Verdict *v = &tk->verdicts[i];
+    if (strcmp(v->run_id, run) != 0) continue;
+    int k = 0;
+    while (k < w->nv && strcmp(w->v[k].id, v->check_id) != 0) k++;
+    if (k == w->nv && w->nv < DDSPUB_MAX_VERDICTS) w->nv++;
+    if (k >= w->nv) continue;
+    snprintf(w->v[k].id, sizeof w->v[k].id, "%s", v->check_id);
+    snprintf(w->v[k].unit, sizeof w->v[k].unit, "%s", v->unit);
+    w->v[k].result = v->result;
+    w->v[k].lo = v->expected_lo;
+    w->v[k].hi = v->expected_hi;
+    w->v[k].actual = v->actual;
+    w->v[k].t = v->t;
+  }
+  return ended;
+}
+
 int cmd_monitor(int argc, char **argv) {
   static const struct option opts[] = {
       {"dds-domain", required_argument, 0, 'd'}, {"dds-config", required_argument, 0, 'c'},
@@ -211,51 +263,7 @@ int cmd_monitor(int argc, char **argv) {
       rc = w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
       break;
     }
-    /* which run: the one asked for, else the first seen */
-    if (!run[0]) {
-      if (tk.have_status) snprintf(run, sizeof run, "%s", tk.status.run_id);
-      else if (tk.have_state) snprintf(run, sizeof run, "%s", tk.state.run_id);
-    }
-    for (int i = 0; i < tk.n_states; i++)
-      if (!strcmp(tk.states[i].run_id, run)) {
-        if (csv) csv_row(&tk.states[i]);
-        w.st = tk.states[i];
-        w.have_state = 1;
-      }
-    if (tk.have_sensors && !strcmp(tk.sensors.run_id, run)) {
-      w.se = tk.sensors;
-      w.have_sens = 1;
-    }
-    if (tk.have_actuators && !strcmp(tk.actuators.run_id, run)) {
-      w.ac = tk.actuators;
-      w.have_act = 1;
-    }
-    if (tk.have_status && !strcmp(tk.status.run_id, run)) {
-      w.bs = tk.status;
-      w.have_status = 1;
-      snprintf(w.status_run, sizeof w.status_run, "%s", tk.status.run_id);
-      snprintf(w.scenario, sizeof w.scenario, "%s", tk.status.scenario_id);
-      snprintf(w.title, sizeof w.title, "%s", tk.status.scenario_title);
-      snprintf(w.clock, sizeof w.clock, "%s", tk.status.clock);
-      snprintf(w.ifname, sizeof w.ifname, "%s", tk.status.can_interface);
-      snprintf(w.faults, sizeof w.faults, "%s", tk.status.faults);
-      if (tk.status.run_state == 3 || tk.status.run_state == 4) ended = 1;
-    }
-    for (int i = 0; i < tk.n_verdicts; i++) {
-      const hugbench_Verdict *v = &tk.verdicts[i];
-      if (strcmp(v->run_id, run) != 0) continue;
-      int k = 0;
-      while (k < w.nv && strcmp(w.v[k].id, v->check_id) != 0) k++;
-      if (k == w.nv && w.nv < DDSPUB_MAX_VERDICTS) w.nv++;
-      if (k >= w.nv) continue;
-      snprintf(w.v[k].id, sizeof w.v[k].id, "%s", v->check_id);
-      snprintf(w.v[k].unit, sizeof w.v[k].unit, "%s", v->unit);
-      w.v[k].result = v->result;
-      w.v[k].lo = v->expected_lo;
-      w.v[k].hi = v->expected_hi;
-      w.v[k].actual = v->actual;
-      w.v[k].t = v->t;
-    }
+    if (take(&w, &tk, run, sizeof run, csv)) ended = 1;
     if (csv) {
       fflush(stdout);
       continue;

@@ -220,13 +220,9 @@ static int start_job(job_t *j, const char *ifname) {
   return 0;
 }
 
-static int run_scenarios(char **paths, int n, const char *out, char **ifs, int nif, int jobs,
-                         const char *junit, const char *html, int quiet) {
-  if (n > MAX_SCN) {
-    fprintf(stderr, "hugbench: at most %d scenarios\n", MAX_SCN);
-    return BENCH_EXIT_USAGE;
-  }
-  /* everything is loaded and checked before anything starts */
+/* Loads and checks every scenario (and --psu) before anything starts.
+ * Returns 0, or 1 when one is bad (each printed). */
+static int load_all(char **paths, int n, const char *out, char **ifs, int nif, int jobs) {
   char err[1024];
   int bad = 0;
   for (int i = 0; i < n; i++) {
@@ -274,105 +270,120 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
       bad = 1;
     }
   }
-  if (bad) {
-    fprintf(stderr, "hugbench: nothing was started\n");
-    return BENCH_EXIT_INPUT;
-  }
-  if (mkdir_p(out) != 0) {
-    fprintf(stderr, "hugbench: %s: cannot create: %s\n", out, strerror(errno));
-    return BENCH_EXIT_OUTPUT;
-  }
-  if (nif && jobs > nif) {
-    fprintf(stderr, "hugbench: -j %d needs %d interfaces (--if gives %d)\n", jobs, jobs, nif);
-    return BENCH_EXIT_USAGE;
-  }
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
-  int tty = isatty(1) && !quiet;
-  int running = 0, done = 0, next = 0;
-  int slot_busy[64] = {0};
-  uint64_t t_start = mono_ns(), next_show = 0;
-  if (!quiet)
-    printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
-           nif ? "CAN interfaces" : "the in-process lockstep bus", out);
-  while (done < n) {
-    while (!g_interrupted && running < jobs && next < n) {
-      job_t *j = &g_jobs[next++];
-      const char *ifname = NULL;
-      for (int k = 0; k < jobs; k++)
-        if (!slot_busy[k]) {
-          j->slot = k;
-          break;
-        }
-      slot_busy[j->slot] = 1;
-      if (nif) ifname = ifs[j->slot];
-      if (start_job(j, ifname) != 0) {
-        fprintf(stderr, "hugbench: cannot start %s: %s\n", j->s.id, strerror(errno));
-        j->state = 2;
-        j->status = BENCH_EXIT_FAIL;
-        done++;
-        continue;
+  return bad;
+}
+
+/* The scheduler's state: n jobs, at most `jobs` at a time. */
+typedef struct {
+  int n, jobs, nif, tty, quiet;
+  char **ifs;
+  int running, done, next;
+  int slot_busy[64];
+} sched_t;
+
+/* Starts jobs while slots are free; after an interrupt, counts the rest as
+ * not run. */
+static void start_ready(sched_t *q) {
+  while (!g_interrupted && q->running < q->jobs && q->next < q->n) {
+    job_t *j = &g_jobs[q->next++];
+    const char *ifname = NULL;
+    for (int k = 0; k < q->jobs; k++)
+      if (!q->slot_busy[k]) {
+        j->slot = k;
+        break;
       }
-      running++;
-    }
-    if (g_interrupted && next < n) { /* not started: counted as not run */
-      for (; next < n; next++) {
-        g_jobs[next].state = 2;
-        g_jobs[next].status = -1;
-        done++;
-      }
-      if (done == n) break;
-    }
-    struct pollfd pf[MAX_SCN];
-    int idx[MAX_SCN], np = 0;
-    for (int i = 0; i < n; i++)
-      if (g_jobs[i].state == 1 && g_jobs[i].fd >= 0) {
-        pf[np].fd = g_jobs[i].fd;
-        pf[np].events = POLLIN;
-        idx[np++] = i;
-      }
-    if (np) poll(pf, (nfds_t)np, 200);
-    else {
-      struct timespec ts = {0, 50000000};
-      nanosleep(&ts, NULL);
-    }
-    for (int k = 0; k < np; k++)
-      if (pf[k].revents) read_progress(&g_jobs[idx[k]]);
-    for (int i = 0; i < n; i++) {
-      job_t *j = &g_jobs[i];
-      if (j->state != 1 || j->fd >= 0) continue;
-      int st;
-      if (waitpid(j->pid, &st, 0) != j->pid) continue;
-      j->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      j->wall = (double)(mono_ns() - j->t0) * 1e-9;
+    q->slot_busy[j->slot] = 1;
+    if (q->nif) ifname = q->ifs[j->slot];
+    if (start_job(j, ifname) != 0) {
+      fprintf(stderr, "hugbench: cannot start %s: %s\n", j->s.id, strerror(errno));
       j->state = 2;
-      if (j->slot >= 0) slot_busy[j->slot] = 0;
-      running--;
-      done++;
-      rpt_run_t r;
-      j->verdict = 2;
-      if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
-        j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
-        j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
-        rpt_free_run(&r);
-      }
-      if (j->status != 0) j->as_expected = 0;
-      if (tty) printf("\r\033[K");
-      printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s\n",
-             j->as_expected ? "OK" : "NOT OK", j->s.id,
-             j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
-             j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
-             j->status ? " (the run itself failed)" : "");
-      fflush(stdout);
+      j->status = BENCH_EXIT_FAIL;
+      q->done++;
+      continue;
     }
+    q->running++;
+  }
+  if (g_interrupted && q->next < q->n) /* not started: counted as not run */
+    for (; q->next < q->n; q->next++) {
+      g_jobs[q->next].state = 2;
+      g_jobs[q->next].status = -1;
+      q->done++;
+    }
+}
+
+/* Reads the progress pipes of the running jobs (waits up to 200 ms). */
+static void poll_progress(const sched_t *q) {
+  struct pollfd pf[MAX_SCN];
+  int idx[MAX_SCN], np = 0;
+  for (int i = 0; i < q->n; i++)
+    if (g_jobs[i].state == 1 && g_jobs[i].fd >= 0) {
+      pf[np].fd = g_jobs[i].fd;
+      pf[np].events = POLLIN;
+      idx[np++] = i;
+    }
+  if (np) poll(pf, (nfds_t)np, 200);
+  else {
+    struct timespec ts = {0, 50000000};
+    nanosleep(&ts, NULL);
+  }
+  for (int k = 0; k < np; k++)
+    if (pf[k].revents) read_progress(&g_jobs[idx[k]]);
+}
+
+/* Reaps the jobs whose pipe closed; prints each one's verdict line. */
+static void reap_finished(sched_t *q) {
+  char err[1024];
+  for (int i = 0; i < q->n; i++) {
+    job_t *j = &g_jobs[i];
+    if (j->state != 1 || j->fd >= 0) continue;
+    int st;
+    if (waitpid(j->pid, &st, 0) != j->pid) continue;
+    j->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    j->wall = (double)(mono_ns() - j->t0) * 1e-9;
+    j->state = 2;
+    if (j->slot >= 0) q->slot_busy[j->slot] = 0;
+    q->running--;
+    q->done++;
+    rpt_run_t r;
+    j->verdict = 2;
+    if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
+      j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
+      j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
+      rpt_free_run(&r);
+    }
+    if (j->status != 0) j->as_expected = 0;
+    if (q->tty) printf("\r\033[K");
+    printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s\n",
+           j->as_expected ? "OK" : "NOT OK", j->s.id,
+           j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
+           j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
+           j->status ? " (the run itself failed)" : "");
+    fflush(stdout);
+  }
+}
+
+/* Runs every job to its end, `jobs` at a time, with progress. */
+static void run_jobs(sched_t *q) {
+  uint64_t next_show = 0;
+  while (q->done < q->n) {
+    start_ready(q);
+    if (q->done == q->n) break;
+    poll_progress(q);
+    reap_finished(q);
     uint64_t now = mono_ns();
-    if (!quiet && running && now >= next_show) {
-      next_show = now + (tty ? 250000000u : 10000000000u);
-      show_progress(g_jobs, n, tty, done);
+    if (!q->quiet && q->running && now >= next_show) {
+      next_show = now + (q->tty ? 250000000u : 10000000000u);
+      show_progress(g_jobs, q->n, q->tty, q->done);
     }
   }
-  if (tty) printf("\r\033[K");
-  /* the report of them all */
+  if (q->tty) printf("\r\033[K");
+}
+
+/* The JUnit and HTML report of every run that left a record, and the exit
+ * status of them all. */
+static int report_all(int n, const char *out, const char *junit, const char *html,
+                      uint64_t t_start) {
+  char err[1024];
   rpt_run_t *runs = calloc(n > 0 ? (size_t)n : 1u, sizeof *runs);
   int nr = 0, ok = 0, rc = BENCH_EXIT_OK;
   for (int i = 0; runs && i < n; i++) {
@@ -398,6 +409,37 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
   return ok == n ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
+}
+
+static int run_scenarios(char **paths, int n, const char *out, char **ifs, int nif, int jobs,
+                         const char *junit, const char *html, int quiet) {
+  if (n > MAX_SCN) {
+    fprintf(stderr, "hugbench: at most %d scenarios\n", MAX_SCN);
+    return BENCH_EXIT_USAGE;
+  }
+  /* everything is loaded and checked before anything starts */
+  if (load_all(paths, n, out, ifs, nif, jobs)) {
+    fprintf(stderr, "hugbench: nothing was started\n");
+    return BENCH_EXIT_INPUT;
+  }
+  if (mkdir_p(out) != 0) {
+    fprintf(stderr, "hugbench: %s: cannot create: %s\n", out, strerror(errno));
+    return BENCH_EXIT_OUTPUT;
+  }
+  if (nif && jobs > nif) {
+    fprintf(stderr, "hugbench: -j %d needs %d interfaces (--if gives %d)\n", jobs, jobs, nif);
+    return BENCH_EXIT_USAGE;
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  sched_t q = {.n = n, .jobs = jobs, .nif = nif, .ifs = ifs, .quiet = quiet};
+  q.tty = isatty(1) && !quiet;
+  uint64_t t_start = mono_ns();
+  if (!quiet)
+    printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
+           nif ? "CAN interfaces" : "the in-process lockstep bus", out);
+  run_jobs(&q);
+  return report_all(n, out, junit, html, t_start);
 }
 
 static int test_main(int argc, char **argv, int suite) {

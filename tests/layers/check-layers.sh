@@ -1,0 +1,89 @@
+#!/bin/sh
+# check-layers.sh SOURCE_DIR CORE_ARCHIVE PLANT_ARCHIVE CANIO_ARCHIVE
+#
+# The bench's rooms (bench/README.md) depend one way only:
+#   cli -> run -> {config, io} -> core -> {plant, can_io}
+# with reports/ and dds/ beside.  This check fails when
+#  1. a file of a room includes a bench header of a room it may not use
+#     (its own, the rooms below it, and the project's other modules only);
+#  2. bench/core's library needs a symbol that is neither its own, nor
+#     plant's or can_io's, nor on the short list of C library functions the
+#     real-time step may call: no allocation, no file or socket I/O, no
+#     threads, no libyaml, libcyaml, DDS, Modbus or JSON.
+# Each failure names the file (or the symbol) and the rule.
+set -u
+src=$1 core=$2 plant=$3 canio=$4
+fail=0
+say() { echo "check-layers: $*" >&2; fail=1; }
+
+# ---- 1. includes -----------------------------------------------------------
+# The bench headers each room owns (file names under its include/hug).
+owned() { ls "$src/bench/$1/include/hug" 2>/dev/null; }
+# Rooms a room may include, itself first.
+allowed_rooms() {
+  case $1 in
+    core) echo core ;;
+    config) echo config core ;;
+    io) echo io config core ;;
+    run) echo run io config core ;;
+    cli) echo cli run io config core ;;
+    perf) echo perf run io config core ;;
+  esac
+}
+# Headers that are not the bench's: the project's other modules and the
+# reference controller; which rooms may use them.
+other_ok() { # ROOM HEADER
+  case $2 in
+    hug/plant.h | hug/plant_sensors.h | hug/can_io.h | hug/canio_*) return 0 ;;
+    hug/ddspub.h | hugbench.h | hug/rpt.h | refctl.h)
+      case $1 in run | cli | perf) return 0 ;; esac ;;
+    refctl_args.h)
+      case $1 in config | run | cli) return 0 ;; esac ;;
+    cli.h) [ "$1" = cli ] && return 0 ;;
+    measure.h) [ "$1" = perf ] && return 0 ;;
+  esac
+  return 1
+}
+for room in core config io run cli perf; do
+  [ -d "$src/bench/$room" ] || { say "bench/$room: missing"; continue; }
+  ok=""
+  for r in $(allowed_rooms "$room"); do ok="$ok $(owned "$r" | tr '\n' ' ')"; done
+  for f in $(find "$src/bench/$room" -name '*.[ch]' -o -name '*.def'); do
+    grep -o '^#include "[^"]*"' "$f" | sed 's/^#include "//; s/"$//' | while read -r h; do
+      base=${h#hug/}
+      case " $ok " in *" $base "*) [ "hug/$base" = "$h" ] && continue ;; esac
+      other_ok "$room" "$h" && continue
+      echo "check-layers: ${f#"$src"/}: includes \"$h\", which bench/$room may not use (it may use bench/{$(allowed_rooms "$room" | tr ' ' ',')})" >&2
+      echo x
+    done
+  done
+done >"${TMPDIR:-/tmp}/check-layers.$$"
+[ -s "${TMPDIR:-/tmp}/check-layers.$$" ] && fail=1
+rm -f "${TMPDIR:-/tmp}/check-layers.$$"
+
+# ---- 2. bench/core's symbols -----------------------------------------------
+for a in "$core" "$plant" "$canio"; do
+  [ -f "$a" ] || { say "$a: no such library"; exit 1; }
+done
+defined=$(nm -g --defined-only "$core" "$plant" "$canio" 2>/dev/null | awk 'NF == 3 {print $3}' | sort -u)
+undef=$(nm -u "$core" | awk '{print $NF}' | grep -v ':$' | sort -u)
+# The C library functions the step may call: strings, maths, formatting
+# into caller-owned buffers, the monotonic clock.  Nothing that allocates,
+# opens, reads or writes a file or socket, or starts or locks a thread.
+libc_ok='^(mem(cpy|set|move|cmp)|str(cmp|ncmp|len|chr|rchr|tok|tod|tol|toul|spn|cspn|ncpy|str)|v?snprintf|__(v|)snprintf_chk|__memcpy_chk|__memset_chk|__stack_chk_fail|clock_gettime|(f|)(abs|min|max|mod|floor|ceil|round|trunc)f?|l?lround|sqrt|hypot|exp|expm1|log|log1p|log10|pow|sin|cos|tan|asin|acos|atan|atan2|sinh|cosh|tanh|copysign|nan|isnan|isinf|__isnan|__isinf|__errno_location|_GLOBAL_OFFSET_TABLE_|__asan_.*|__ubsan_.*|__tsan_.*|__sanitizer_.*|__sancov_.*|__start___sancov.*|__stop___sancov.*|__odr_asan.*)$'
+for s in $undef; do
+  echo "$defined" | grep -qxF "$s" && continue
+  echo "$s" | grep -Eq "$libc_ok" && continue
+  say "bench/core needs '$s', which is not plant's, can_io's or a C library function the real-time step may call (no allocation, files, threads, YAML, DDS or Modbus in core)"
+done
+# whatever the list above says, these never belong in the core
+for s in $undef; do
+  case $s in
+    malloc | calloc | realloc | free | fopen | fclose | fread | fwrite | open | read | write | \
+      pthread_* | yaml_* | cyaml_* | dds_* | modbus_* | json_*)
+      say "bench/core calls $s" ;;
+  esac
+done
+
+[ "$fail" -eq 0 ] && echo "check-layers: bench/ rooms include only downwards; bench/core needs only plant, can_io and $(echo "$undef" | grep -Ec "$libc_ok") C library functions"
+exit "$fail"
