@@ -17,7 +17,7 @@
  * bench_rt_step() never allocates, never blocks, and does no file I/O; the
  * bus callbacks it is given must not block either.
  *
- * The clock lives outside (bench/cli/src/cmd_run.c): real time (absolute
+ * The clock lives outside, in bench/run (the run's loops): real time (absolute
  * periodic wake-ups) or lockstep (a control cycle at a time, paced by the
  * controller's commands, see bench_rt_cycle_*).
  */
