@@ -9,6 +9,19 @@ if(NOT HUG_GIT_REV)
 endif()
 add_library(hug_bench_run STATIC
   src/session.c
+  src/options.c
+  src/setup.c
+  src/open.c
+  src/bus.c
+  src/devices.c
+  src/controller.c
+  src/timeline.c
+  src/clock.c
+  src/loop_lockstep.c
+  src/loop_realtime.c
+  src/stop.c
+  src/rundir.c
+  src/summary.c
   src/writer.c
   src/record.c
   src/live.c)

@@ -135,7 +135,7 @@ static const char *const k_faults[] = {
 #define N_FAULTS (sizeof k_faults / sizeof k_faults[0])
 
 /* The parameters each fault takes (space-separated; their ranges are the
- * runner's, bench/run/src/session.c), and those of `set`. */
+ * runner's, bench/run/src/timeline.c), and those of `set`. */
 static const char *const k_fault_params[] = {
     "duration",                   "duration",               "duration",
     "duration bias_deg_s axis",   "duration",               "duration",

@@ -125,22 +125,22 @@ static void publish_status(live_t *l, const live_status_t *st) {
 
 /* The Modbus view from the latest snapshot and status. */
 static void feed_modbus(live_t *l, const bench_snapshot_t *s, const live_status_t *st) {
-  static mbio_view_t v; /* one live thread per process */
-  v.snap = *s;
-  v.run_active = st->run_state == 1 || st->run_state == 2;
-  v.paused = st->run_state == 2;
-  v.check_failed = st->failed > 0;
-  v.checks_failed = (int)st->failed;
-  v.overruns = st->overruns;
-  v.can_tx = st->can_tx;
-  v.can_rx = st->can_rx;
-  v.can_rejected = st->can_rejected;
-  v.can_tx_errors = st->can_tx_errors;
-  v.lat_p50_ns = st->lat_p50_ns;
-  v.lat_p99_ns = st->lat_p99_ns;
-  v.lat_max_ns = st->lat_max_ns;
-  v.faults = s->faults;
-  mbio_update(l->mb, &v);
+  mbio_view_t *v = &l->mb_view;
+  v->snap = *s;
+  v->run_active = st->run_state == 1 || st->run_state == 2;
+  v->paused = st->run_state == 2;
+  v->check_failed = st->failed > 0;
+  v->checks_failed = (int)st->failed;
+  v->overruns = st->overruns;
+  v->can_tx = st->can_tx;
+  v->can_rx = st->can_rx;
+  v->can_rejected = st->can_rejected;
+  v->can_tx_errors = st->can_tx_errors;
+  v->lat_p50_ns = st->lat_p50_ns;
+  v->lat_p99_ns = st->lat_p99_ns;
+  v->lat_max_ns = st->lat_max_ns;
+  v->faults = s->faults;
+  mbio_update(l->mb, v);
 }
 
 /* Publishes what the rings hold; returns how many records. */

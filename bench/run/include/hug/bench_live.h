@@ -39,6 +39,7 @@ typedef struct {
   uint64_t published, errors;
   bench_snapshot_t last_snap; /* the latest, for Modbus */
   live_status_t last_status;
+  mbio_view_t mb_view;        /* the live thread's: the view it gives the Modbus server */
 } live_t;
 
 /* Opens DDS (o not NULL) and starts the thread (which also feeds l->mb when

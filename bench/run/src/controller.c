@@ -1,0 +1,116 @@
+/* The controller of a run: a process (hugctl or the board's own program on
+ * an interface) started, silenced, killed and restarted by the clock, or
+ * the reference controller in process, stepped on the in-process bus. */
+#include <signal.h>
+#include <stdio.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "run_priv.h"
+
+/* Starts o->controller_cmd on the run's interface and clock (sh -c). */
+pid_t ses_controller_spawn(const ses_opts_t *o) {
+  char cmd[2048];
+  snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
+           o->lockstep ? "lockstep" : "realtime");
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+    _exit(127);
+  }
+  return pid;
+}
+
+/* Waits for the process to end (1 s), then SIGTERM (2 s), then SIGKILL.
+ * Returns 0 exited, 1 stopped with SIGTERM, 2 killed, -1 no process. */
+int ses_controller_reap(pid_t pid, int *status) {
+  if (pid <= 0) return -1;
+  for (int i = 0; i < 50; i++) {
+    if (waitpid(pid, status, WNOHANG) == pid) return 0;
+    struct timespec ts = {0, 20000000};
+    nanosleep(&ts, NULL);
+  }
+  kill(pid, SIGTERM);
+  for (int i = 0; i < 100; i++) {
+    if (waitpid(pid, status, WNOHANG) == pid) return 1;
+    struct timespec ts = {0, 20000000};
+    nanosleep(&ts, NULL);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, status, 0);
+  return 2;
+}
+
+static int is_bench_heartbeat(const canio_frame_t *f) {
+  return f->id == CANIO_ID_BENCH_HEARTBEAT &&
+         !(f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_RTR | CANIO_FLAG_ERR | CANIO_FLAG_FD));
+}
+
+/* The in-process reference controller takes what the bench sent in this
+ * cycle, exactly as hugctl does in lockstep (fixtures/controller/README.md):
+ * frames before a BENCH_HEARTBEAT belong to its cycle; a heartbeat that
+ * passes its checks runs one control step at its SIM_TIME. */
+void ses_inproc_cycle(ses_t *S, int silenced) {
+  canio_frame_t f;
+  while (ses_memq_pop(&S->mem.to_ctl, &f)) {
+    if (silenced || S->ctl_ended) { /* a stopped board takes nothing */
+      S->ctl_dropped++;
+      continue;
+    }
+    double t_sim = refctl_bench_sim_time(&S->ctl);
+    if (!is_bench_heartbeat(&f)) {
+      if (S->ctl_nbuf < (int)(sizeof S->ctl_buf / sizeof S->ctl_buf[0])) S->ctl_buf[S->ctl_nbuf++] = f;
+      else refctl_on_frame(&S->ctl, &f, t_sim);
+      continue;
+    }
+    if (refctl_on_frame(&S->ctl, &f, t_sim) != CANIO_MSG_BENCH_HEARTBEAT) {
+      S->ctl_hb_rejected++;
+      continue;
+    }
+    t_sim = refctl_bench_sim_time(&S->ctl);
+    for (int i = 0; i < S->ctl_nbuf; i++) refctl_on_frame(&S->ctl, &S->ctl_buf[i], t_sim);
+    S->ctl_nbuf = 0;
+    int run = refctl_bench_run_state(&S->ctl);
+    if (run == 3 || run == 4) {
+      S->ctl_ended = 1;
+      continue;
+    }
+    canio_frame_t out[REFCTL_N_OUT];
+    if (refctl_step(&S->ctl, t_sim, out) == REFCTL_N_OUT && S->mem.link_up)
+      for (int i = 0; i < REFCTL_N_OUT; i++)
+        if (ses_memq_push(&S->mem.to_bench, &out[i]) != 0) S->mem.overflow++;
+  }
+}
+
+/* A simulated controller is down while its board is unpowered or it has
+ * crashed (controller_crash): in process it is not stepped, and boots
+ * afresh (refctl_init: no allocation) when it is up again; hugctl on an
+ * interface is killed, and started again (ses_clock_devices).  Real-time safe
+ * for the in-process controller. */
+void ses_ctl_power(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  int down = S->board_off || bench_rt_fault_active(&S->rt, BENCH_FAULT_CTRL_CRASH);
+  if (down == S->ctl_down) return;
+  S->ctl_down = down;
+  if (!down && o->ctrl == SES_CTRL_INPROC) {
+    refctl_init(&S->ctl, &o->ctl_cfg);
+    refctl_bench_boot_time(&S->ctl, S->rt.state.t);
+    S->ctl_ended = 0;
+    S->ctl_nbuf = 0;
+    S->ctl_boots++;
+  }
+}
+
+
+/* The controller process, once the bus is open (SES_CTRL_PROCESS). */
+void ses_start_controller(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  S->pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? ses_controller_spawn(o) : 0;
+  S->ctl_started = S->pid > 0;
+  if (S->pid > 0 && o->lockstep) {
+    /* let the controller open its socket before the first heartbeat */
+    struct timespec ts = {0, 300000000};
+    nanosleep(&ts, NULL);
+  }
+}

@@ -1,0 +1,83 @@
+/* The real-time clock: a thread of its own (SCHED_FIFO, pinned if asked)
+ * steps the loop core every o->step of wall time.  Nothing here allocates
+ * (tests/test_rt.c); the memory is locked first. */
+#define _GNU_SOURCE /* sched_setaffinity, CPU_SET */
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <sched.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include "run_priv.h"
+
+static void *realtime_loop(void *arg) {
+  ses_t *S = arg;
+  const ses_opts_t *o = S->o;
+  bench_rt_t *rt = &S->rt;
+  S->warn[0] = '\0';
+  if (o->priority > 0) {
+    struct sched_param sp = {.sched_priority = o->priority};
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+      snprintf(S->warn, sizeof S->warn,
+               "SCHED_FIFO %d not permitted (run as root or with CAP_SYS_NICE); ", o->priority);
+  }
+  if (o->cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET((size_t)o->cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
+      snprintf(S->warn + strlen(S->warn), sizeof S->warn - strlen(S->warn),
+               "cannot pin to CPU %d; ", o->cpu);
+  }
+  uint64_t period = (uint64_t)llround(o->step * 1e9);
+  long nsteps = lround(o->duration / o->step);
+  struct timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  double done_at = -1.0;
+  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop; i++) {
+    next.tv_nsec += (long)period;
+    while (next.tv_nsec >= 1000000000L) {
+      next.tv_nsec -= 1000000000L;
+      next.tv_sec++;
+    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR && !ses_stopping()) {
+    }
+    uint64_t target = (uint64_t)next.tv_sec * 1000000000u + (uint64_t)next.tv_nsec;
+    uint64_t now = mono_ns();
+    bench_latency_add(&S->lat, now > target ? now - target : 0);
+    if (bench_rt_step(rt) != 0) {
+      S->rc = BENCH_EXIT_FAIL;
+      return NULL;
+    }
+    ses_tl_after_step(S);
+    if (S->paused) {
+      ses_hold(S);
+      clock_gettime(CLOCK_MONOTONIC, &next); /* the period schedule starts again */
+    }
+    /* the in-process controller answers at once, in this thread: a board
+     * whose commands arrive within one step */
+    if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
+      ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down);
+    if (i % 100 == 0) {
+      ses_clock_devices(S);
+      ses_clock_progress(S);
+    }
+    if (mono_ns() > target + period) S->lat.overruns++;
+    if (o->until_done && done_at < 0 && ses_mission_done(rt)) done_at = rt->state.t;
+    if (done_at >= 0 && rt->state.t > done_at + 5.0) break;
+  }
+  return NULL;
+}
+
+void ses_loop_realtime(ses_t *S) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    fprintf(stderr, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
+            strerror(errno));
+  pthread_t th;
+  pthread_create(&th, NULL, realtime_loop, S);
+  pthread_join(th, NULL);
+  if (S->warn[0]) fprintf(stderr, "hugbench: warning: %s\n", S->warn);
+}

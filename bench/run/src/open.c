@@ -1,0 +1,140 @@
+/* The run's open, before the loop: the record's rings (their storage
+ * allocated here, once), the run directory, the bus, the supply and the
+ * writer; then the live feed (ses_open_feed, after the Modbus server it
+ * also feeds). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "run_priv.h"
+
+/* The rings the loop fills and the writer drains. */
+static int open_rings(ses_t *S) {
+  S->snaps_buf = calloc(SES_RING_SNAPS, sizeof(bench_snapshot_t));
+  S->frames_buf = calloc(SES_RING_FRAMES, sizeof(canio_frame_t));
+  S->events_buf = calloc(SES_RING_EVENTS, sizeof(bench_event_t));
+  if (!S->snaps_buf || !S->frames_buf || !S->events_buf) {
+    fprintf(stderr, "hugbench: out of memory\n");
+    return BENCH_EXIT_FAIL;
+  }
+  bench_ring_init(&S->snaps, S->snaps_buf, SES_RING_SNAPS, sizeof(bench_snapshot_t));
+  bench_ring_init(&S->frames, S->frames_buf, SES_RING_FRAMES, sizeof(canio_frame_t));
+  bench_ring_init(&S->events, S->events_buf, SES_RING_EVENTS, sizeof(bench_event_t));
+  return BENCH_EXIT_OK;
+}
+
+/* The CAN interface (SES_BUS_SOCKETCAN). */
+static int open_bus(ses_t *S) {
+  canio_sock_opts_t so;
+  canio_sock_opts_default(&so);
+  so.consume_err = 0; /* error frames reach the checks and are counted there too */
+  if (canio_sock_open(&S->sock, S->o->ifname, NULL, 0, &so) != CANIO_SOCK_OK) {
+    fprintf(stderr, "hugbench: %s\n", canio_sock_errmsg(&S->sock));
+    return BENCH_EXIT_CAN;
+  }
+  return BENCH_EXIT_OK;
+}
+
+/* The loop core's record (rings, checks) and the writer that drains it.
+ * On failure the bus and the supply are closed again. */
+static int open_writer(ses_t *S, char *err, size_t errlen) {
+  const ses_opts_t *o = S->o;
+  bench_rt_t *rt = &S->rt;
+  rt->snapshots = &S->snaps;
+  rt->frames = o->no_trace ? NULL : &S->frames; /* --trace none: nothing to trace.log */
+  rt->events = &S->events;
+  rt->leak_at = o->leak_at;
+  if (o->scn) {
+    scn_eval_init(&S->eval, o->scn);
+    rt->eval = &S->eval;
+  }
+  memset(&S->w, 0, sizeof S->w);
+  S->w.faults = rt->faults;
+  S->w.scn = o->scn;
+  const char *trace_if = o->bus == SES_BUS_MEMORY ? "mem0" : o->ifname;
+  if (bench_writer_start(&S->w, o->out, trace_if, &S->snaps, &S->frames, &S->events, err,
+                         errlen) != 0) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
+    if (S->psu_on) { /* its thread must not outlive the run */
+      psu_link_close(&S->psu);
+      S->psu_on = 0;
+    }
+    return BENCH_EXIT_OUTPUT;
+  }
+  return BENCH_EXIT_OK;
+}
+
+int ses_open(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  char err[768];
+  int rc = open_rings(S);
+  if (rc == BENCH_EXIT_OK && mkdir(o->out, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, "hugbench: %s: cannot create: %s\n", o->out, strerror(errno));
+    rc = BENCH_EXIT_OUTPUT;
+  }
+  if (rc == BENCH_EXIT_OK && o->bus == SES_BUS_SOCKETCAN) rc = open_bus(S);
+  if (rc == BENCH_EXIT_OK && o->scn && o->scn->psu.present &&
+      ses_open_psu(S, err, sizeof err) != 0) {
+    rc = BENCH_EXIT_INSTRUMENT;
+    if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
+  }
+  if (rc != BENCH_EXIT_OK) return rc;
+  return open_writer(S, err, sizeof err);
+}
+
+/* The identity every live sample carries. */
+static void feed_identity(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  live_t *l = &S->live;
+  memset(l, 0, sizeof *l);
+  time_t now = time(NULL);
+  struct tm tm;
+  gmtime_r(&now, &tm);
+  char ts[32];
+  strftime(ts, sizeof ts, "%Y%m%dT%H%M%SZ", &tm);
+  snprintf(l->run_id, sizeof l->run_id, "%.40s-%s-%ld", o->scenario_id, ts, (long)getpid());
+  snprintf(l->scenario_id, sizeof l->scenario_id, "%s", o->scenario_id);
+  snprintf(l->scenario_title, sizeof l->scenario_title, "%s", o->scenario_title);
+  snprintf(l->clock, sizeof l->clock, "%s", o->lockstep ? "lockstep" : "realtime");
+  snprintf(l->ifname, sizeof l->ifname, "%s", o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname);
+  l->duration = o->duration;
+  l->step = o->step;
+  l->scn = o->scn;
+  l->faults = S->rt.faults;
+  l->n_faults = S->rt.n_faults;
+}
+
+/* The live feed (DDS, and the Modbus server's view): its rings allocated
+ * here, before the loop.  A feed that cannot start is a warning. */
+void ses_open_feed(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  bench_rt_t *rt = &S->rt;
+  live_t *l = &S->live;
+  char err[768] = "";
+  if (!o->dds && !S->mb) return;
+  S->feed_buf = calloc(SES_FEED_SNAPS, sizeof(bench_snapshot_t));
+  S->feed_verdicts_buf = calloc(SES_FEED_VERDICTS, sizeof(bench_verdict_msg_t));
+  S->feed_status_buf = calloc(SES_FEED_STATUS, sizeof(live_status_t));
+  feed_identity(S);
+  if (!S->feed_buf || !S->feed_verdicts_buf || !S->feed_status_buf) return;
+  bench_ring_init(&S->feed, S->feed_buf, SES_FEED_SNAPS, sizeof(bench_snapshot_t));
+  bench_ring_init(&S->feed_verdicts, S->feed_verdicts_buf, SES_FEED_VERDICTS,
+                  sizeof(bench_verdict_msg_t));
+  bench_ring_init(&S->feed_status, S->feed_status_buf, SES_FEED_STATUS, sizeof(live_status_t));
+  l->snaps = &S->feed;
+  l->verdicts = &S->feed_verdicts;
+  l->status = &S->feed_status;
+  l->mb = S->mb;
+  if (live_start(l, o->dds ? &o->dds_opts : NULL, err, sizeof err) != 0 && o->dds)
+    fprintf(stderr, "hugbench: warning: %s: the run goes on without DDS\n", err);
+  if (l->started) {
+    rt->feed = &S->feed;
+    rt->feed_verdicts = &S->feed_verdicts;
+    rt->feed_period = 1.0 / o->dds_rate;
+  }
+}

@@ -1,0 +1,210 @@
+/* The run object and its stages (bench/run private).  A run (ses_t) is
+ * allocated once by session() and passed to every stage; everything the
+ * loops touch lives in it or in storage it allocated at set-up, so the
+ * loops never allocate.  The stages, in order (session.c):
+ *   ses_setup            vehicle and model, loop core, faults, timeline (setup.c)
+ *   ses_open             rings, run directory, bus, supply, writer (open.c)
+ *   ses_open_modbus      the Modbus server (devices.c)
+ *   ses_open_feed        the live feed on DDS (open.c)
+ *   ses_record_start     copies, run.json as incomplete (rundir.c)
+ *   ses_start_controller (controller.c)
+ *   ses_loop_lockstep / ses_loop_realtime (loop_lockstep.c, loop_realtime.c)
+ *   ses_stop             controller, supply, checks, feed, Modbus, writer, bus (stop.c)
+ *   ses_record_end       run.json, verdicts.json (rundir.c)
+ *   ses_summary          summary.txt and the console (summary.c) */
+#ifndef HUG_RUN_PRIV_H
+#define HUG_RUN_PRIV_H
+
+#include <stdint.h>
+#include <sys/types.h>
+#include <time.h>
+
+#include "hug/bench_live.h"
+#include "hug/bench_mbio.h"
+#include "hug/bench_psu_link.h"
+#include "hug/bench_record.h"
+#include "hug/bench_session.h"
+#include "hug/bench_writer.h"
+#include "hug/canio_socket.h"
+
+/* The vehicle of a run: its parameters, the water and the model. */
+typedef struct {
+  plant_params_t params;
+  plant_env_t env;
+  plant_model_t model;
+  bench_vehicle_info_t info;
+} ses_vehicle_t;
+
+/* The in-process bus (lockstep): two frame queues, bench <-> controller,
+ * and the link state (bus.c). */
+#define MEMQ 4096
+typedef struct {
+  canio_frame_t f[MEMQ];
+  unsigned head, tail; /* head: next to pop; tail: next free */
+} memq_t;
+
+typedef struct {
+  memq_t to_ctl, to_bench;
+  int link_up;
+  uint64_t overflow, dropped_down;
+} membus_t;
+
+static inline int ses_memq_push(memq_t *q, const canio_frame_t *f) {
+  if (q->tail - q->head == MEMQ) return -1;
+  q->f[q->tail++ % MEMQ] = *f;
+  return 0;
+}
+
+static inline int ses_memq_pop(memq_t *q, canio_frame_t *f) {
+  if (q->head == q->tail) return 0;
+  *f = q->f[q->head++ % MEMQ];
+  return 1;
+}
+
+#define TL_MAX_FAULTS 4 /* bench faults per timeline fault */
+
+/* A timeline event as the run carries it out (timeline.c). */
+typedef struct {
+  int n;
+  int idx[TL_MAX_FAULTS]; /* rt fault indices (fault_on) */
+  int on_event;           /* fault_off: the timeline event whose faults it ends, -1 */
+  double duration;        /* fault_on: > 0 ends it after this long */
+  double mission[CANIO_MAX_SIGNALS]; /* mission: MISSION_CMD values */
+  int done;
+  /* power supply: what a power cycle or a brown-out puts back, and when */
+  double restore_at; /* s; 0: nothing to put back */
+  int restore_op;    /* psu_op_t */
+  double restore_value; /* NAN: the voltage setpoint in force then */
+} tl_item_t;
+
+/* Ring sizes (elements), allocated in ses_open / ses_open_feed /
+ * ses_open_modbus, before the loop. */
+#define SES_RING_SNAPS 4096
+#define SES_RING_FRAMES (1u << 16)
+#define SES_RING_EVENTS 4096
+#define SES_FEED_SNAPS 4096
+#define SES_FEED_VERDICTS 128
+#define SES_FEED_STATUS 64
+#define SES_MB_CMDS 256
+
+typedef struct {
+  const ses_opts_t *o;
+  /* the vehicle and the sensors (the loop core points at them) */
+  ses_vehicle_t v;
+  plant_sensor_params_t sp;
+  bench_rt_t rt;
+  scn_eval_t eval;
+  tl_item_t tl[SCN_MAX_EVENTS];
+  canio_sock_t sock;
+  membus_t mem;
+  /* the record: the rings the loop fills, the writer that drains them */
+  bench_ring_t snaps, frames, events;
+  void *snaps_buf, *frames_buf, *events_buf;
+  bench_writer_t w;
+  record_info_t ri;
+  char rec_err[256];
+  char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
+  /* in-process controller */
+  refctl_t ctl;
+  canio_frame_t ctl_buf[512];
+  int ctl_nbuf;
+  uint64_t ctl_dropped, ctl_hb_rejected;
+  int ctl_ended;
+  /* controller process */
+  pid_t pid;
+  int pid_stopped, ctl_silenced;
+  int cstatus, cstop; /* how it ended (ses_stop) */
+  int link_is_up, link_errors;
+  bench_latency_t lat;
+  int rc;
+  char warn[512];
+  uint64_t next_progress;
+  /* the live feed */
+  live_t live;
+  bench_ring_t feed, feed_verdicts, feed_status;
+  void *feed_buf, *feed_verdicts_buf, *feed_status_buf;
+  double next_status;
+  /* the Modbus server */
+  mbio_t *mb;
+  bench_ring_t mb_cmds;
+  void *mb_cmds_buf;
+  int mb_fault[MBIO_N_COILS][TL_MAX_FAULTS]; /* rt fault indices of each fault coil */
+  int mb_nfault[MBIO_N_COILS];
+  mbio_stats_t mb_stats;
+  int op_stop; /* the operator stopped the run (STOP coil) */
+  int paused;  /* the operator paused the run (PAUSE coil) */
+  uint64_t paused_ns; /* wall time spent paused */
+  unsigned pauses;
+  double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
+  /* the bench power supply (instruments.power_supply) */
+  psu_link_t psu;
+  int psu_on;           /* the link is up */
+  double psu_next_read; /* s */
+  double psu_vset;      /* V: the setpoint the scenario set last (not a brown-out's) */
+  int psu_pending;      /* readings queued and not answered yet */
+  uint64_t psu_skipped, psu_dropped, psu_errors; /* readings skipped (one pending), requests
+                                                    the ring had no room for, failures */
+  int board_off;        /* the board under test is unpowered */
+  int ctl_down;         /* the simulated controller is down (unpowered or crashed) */
+  unsigned board_offs, ctl_boots; /* power losses; controller (re)starts after one */
+  int ctl_started;      /* the controller process was started once */
+  /* the end of the run */
+  canio_sock_stats_t ss;
+  int failed;  /* checks that did not pass */
+  int verdict; /* 0 pass, 1 fail, 2 error */
+} ses_t;
+
+static inline uint64_t mono_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* ---- session.c ---- */
+int ses_stopping(void); /* ses_request_stop() was called (signal handler safe flag) */
+
+/* ---- the stages ---- */
+int ses_setup(ses_t *S);
+int ses_open(ses_t *S);
+void ses_open_modbus(ses_t *S);
+void ses_open_feed(ses_t *S);
+void ses_record_start(ses_t *S);
+void ses_start_controller(ses_t *S);
+void ses_loop_lockstep(ses_t *S);
+void ses_loop_realtime(ses_t *S);
+void ses_stop(ses_t *S);
+void ses_record_end(ses_t *S);
+void ses_summary(ses_t *S);
+
+/* ---- bus.c ---- */
+bench_bus_t ses_bus(ses_t *S);
+int ses_link_set(int fd, const char *ifname, int up);
+
+/* ---- controller.c ---- */
+pid_t ses_controller_spawn(const ses_opts_t *o);
+int ses_controller_reap(pid_t pid, int *status);
+void ses_inproc_cycle(ses_t *S, int silenced);
+void ses_ctl_power(ses_t *S);
+
+/* ---- timeline.c ---- */
+int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen);
+void ses_tl_after_step(ses_t *S);
+void ses_push_status(ses_t *S, int run_state);
+int ses_msg_find(const char *name);
+int ses_sig_find(int msg, const char *name);
+
+/* ---- devices.c: the supply and the Modbus server ---- */
+void ses_psu_board(ses_t *S);
+void ses_psu_after_step(ses_t *S);
+void ses_psu_act(ses_t *S, int op, double value);
+void ses_mb_apply(ses_t *S, const mbio_cmd_t *c);
+int ses_open_psu(ses_t *S, char *err, size_t errlen);
+void ses_close_psu(ses_t *S);
+
+/* ---- clock.c: what both clocks share ---- */
+void ses_hold(ses_t *S);
+void ses_clock_devices(ses_t *S);
+void ses_clock_progress(ses_t *S);
+int ses_mission_done(const bench_rt_t *rt);
+
+#endif

@@ -1,0 +1,83 @@
+/* The run directory besides what the writer streams: the scenario and
+ * vehicle files copied, run.json written as incomplete before the run and
+ * again at its end, with verdicts.json (record.c writes them). */
+#include <stdio.h>
+
+#include "run_priv.h"
+
+static int copy_file(const char *from, const char *dir, const char *name) {
+  char path[1200];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *in = fopen(from, "rb");
+  if (!in) return -1;
+  FILE *out = fopen(path, "wb");
+  if (!out) {
+    fclose(in);
+    return -1;
+  }
+  char buf[8192];
+  size_t n;
+  int rc = 0;
+  while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+    if (fwrite(buf, 1, n, out) != n) rc = -1;
+  fclose(in);
+  if (fclose(out) != 0) rc = -1;
+  return rc;
+}
+
+/* The scenario file as copied into the run directory, and its hash (0: it
+ * cannot be read back). */
+static unsigned long long copy_scenario(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  unsigned long long scn_hash = 0;
+  if (copy_file(o->scn_path, o->out, "scenario.yaml") != 0)
+    fprintf(stderr, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
+  char p[1200];
+  snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
+  FILE *sf = fopen(p, "rb");
+  if (sf) {
+    size_t n = fread(S->scn_buf, 1, sizeof S->scn_buf, sf);
+    fclose(sf);
+    scn_hash = bench_vehicle_fnv1a64(S->scn_buf, n);
+  }
+  return scn_hash;
+}
+
+/* Before the controller starts: the copies, and run.json as incomplete (a
+ * run that dies leaves it so). */
+void ses_record_start(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  unsigned long long scn_hash = o->scn_path ? copy_scenario(S) : 0;
+  if (copy_file(o->vehicle, o->out, "vehicle.yaml") != 0)
+    fprintf(stderr, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
+  S->ri = (record_info_t){.dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
+                          .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
+                          .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
+                          .seed = o->seed, .vehicle = &S->v.info, .step = o->step,
+                          .duration = o->duration, .scn = o->scn, .scn_path = o->scn_path,
+                          .scn_hash = scn_hash};
+  if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
+    fprintf(stderr, "hugbench: warning: %s/run.json cannot be written\n", o->out);
+}
+
+/* After the run (the writer stopped): the verdict, run.json complete (or
+ * not: stopped, or write errors) and verdicts.json. */
+void ses_record_end(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  const bench_writer_t *w = &S->w;
+  int run_ok = S->rc == 0 && w->sum.write_errors == 0 && !ses_stopping();
+  if (w->sum.write_errors) { /* the run went on; the record stops where the writes failed */
+    snprintf(S->rec_err, sizeof S->rec_err,
+             "%s: writing failed at %.3f s of simulated time (%s); %ld write(s) failed in all",
+             w->error_file, w->error_t, w->error_text, w->sum.write_errors);
+    S->ri.record_error = S->rec_err;
+    fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
+  }
+  int not_eval = 0;
+  for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++) not_eval += !S->eval.v[i].evaluated;
+  S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
+  if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping() && w->sum.write_errors == 0) != 0 ||
+      (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
+              : record_verdicts_none(&S->ri, run_ok)) != 0)
+    fprintf(stderr, "hugbench: warning: %s/run.json or verdicts.json cannot be written\n", o->out);
+}

@@ -1,0 +1,67 @@
+/* The run's set-up: the vehicle and its model, the controller's
+ * configuration, the loop core, the fixed faults and the timeline.
+ * Nothing is opened or started here: ses_validate() ends after it. */
+#include <stdio.h>
+#include <string.h>
+
+#include "run_priv.h"
+
+/* The vehicle file, the water and the model. */
+static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
+  const ses_opts_t *o = S->o;
+  ses_vehicle_t *v = &S->v;
+  int rc = bench_vehicle_load_ex(o->vehicle, &v->params, &S->sp, &v->info, err, errlen);
+  if (rc != BENCH_VEHICLE_OK) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    return BENCH_EXIT_INPUT;
+  }
+  plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
+  v->env.seabed = o->seabed;
+  v->env.n_current = o->n_current;
+  memcpy(v->env.current, o->current, sizeof o->current);
+  if ((rc = plant_init(&v->model, &v->params, &v->env, 0)) != PLANT_OK) {
+    fprintf(stderr, "hugbench: %s: %s\n", o->vehicle, plant_strerror(rc));
+    return BENCH_EXIT_INPUT;
+  }
+  return BENCH_EXIT_OK;
+}
+
+/* The loop core on the run's bus, the fixed faults, the timeline. */
+static int setup_core(ses_t *S, char *err, size_t errlen) {
+  const ses_opts_t *o = S->o;
+  bench_rt_t *rt = &S->rt;
+  bench_rt_config_t cfg = {.step = o->step, .control_period = 0.1,
+                           .hb_timeout = o->ctrl == SES_CTRL_NONE ? 1e9 : o->hb_timeout,
+                           .safe_action = o->safe, .telemetry_period = 1.0 / o->tel_rate,
+                           .seed = o->seed, .lockstep = o->lockstep,
+                           .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep};
+  int rc = BENCH_EXIT_OK;
+  if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast,
+                    o->shifter) != 0) {
+    fprintf(stderr, "hugbench: bad loop configuration\n");
+    rc = BENCH_EXIT_USAGE;
+  }
+  for (int i = 0; rc == BENCH_EXIT_OK && i < o->n_faults; i++)
+    if (bench_rt_add_fault(rt, &o->faults[i]) < 0) {
+      fprintf(stderr, "hugbench: too many faults (at most %d)\n", BENCH_MAX_FAULTS);
+      rc = BENCH_EXIT_USAGE;
+    }
+  if (rc == BENCH_EXIT_OK && o->scn &&
+      ses_tl_setup(S, o->scn_path ? o->scn_path : o->scn->id, err, errlen) != 0) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    rc = BENCH_EXIT_INPUT;
+  }
+  return rc;
+}
+
+int ses_setup(ses_t *S) {
+  const ses_opts_t *o = S->o;
+  char err[768];
+  int rc = setup_vehicle(S, err, sizeof err);
+  if (rc != BENCH_EXIT_OK) return rc;
+  if (o->ctrl == SES_CTRL_INPROC && refctl_init(&S->ctl, &o->ctl_cfg) != REFCTL_OK) {
+    fprintf(stderr, "hugbench: the reference controller's configuration is invalid\n");
+    return BENCH_EXIT_USAGE;
+  }
+  return setup_core(S, err, sizeof err);
+}
