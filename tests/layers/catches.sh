@@ -34,5 +34,14 @@ sh "$chk" "$w/tree" "$w/libclean.a" "$plant" "$canio" >"$w/inc.out" 2>&1 &&
 grep -q 'bench/core/src/up.c: includes "hug/bench_session.h"' "$w/inc.out" ||
   { echo "catches: the include was not named:"; cat "$w/inc.out"; st=1; }
 
-[ "$st" -eq 0 ] && echo "catches: check-layers.sh fails on an allocating core, a file-opening core and an upward include, and passes a clean tree"
+# another room's private header is not a way round
+rm -f "$w/tree/bench/core/src/up.c"
+: >"$w/tree/bench/cli/src/cli.h"
+printf '#include "cli.h"\n' >"$w/tree/bench/core/src/priv.c"
+sh "$chk" "$w/tree" "$w/libclean.a" "$plant" "$canio" >"$w/priv.out" 2>&1 &&
+  { echo "catches: core including bench/cli's private header passed"; st=1; }
+grep -q 'bench/core/src/priv.c: includes "cli.h"' "$w/priv.out" ||
+  { echo "catches: the private include was not named:"; cat "$w/priv.out"; st=1; }
+
+[ "$st" -eq 0 ] && echo "catches: check-layers.sh fails on an allocating core, a file-opening core and an upward include (public or private), and passes a clean tree"
 exit "$st"

@@ -39,8 +39,6 @@ other_ok() { # ROOM HEADER
       case $1 in run | cli | perf) return 0 ;; esac ;;
     refctl_args.h)
       case $1 in config | run | cli) return 0 ;; esac ;;
-    cli.h) [ "$1" = cli ] && return 0 ;;
-    measure.h) [ "$1" = perf ] && return 0 ;;
   esac
   return 1
 }
@@ -53,6 +51,8 @@ for room in core config io run cli perf; do
       base=${h#hug/}
       case " $ok " in *" $base "*) [ "hug/$base" = "$h" ] && continue ;; esac
       other_ok "$room" "$h" && continue
+      # a room's private header, beside its sources
+      case $h in */*) ;; *) [ -f "$src/bench/$room/src/$h" ] && continue ;; esac
       echo "check-layers: ${f#"$src"/}: includes \"$h\", which bench/$room may not use (it may use bench/{$(allowed_rooms "$room" | tr ' ' ',')})" >&2
       echo x
     done
