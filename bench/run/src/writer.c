@@ -140,13 +140,19 @@ const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_
   return name ? name : "";
 }
 
+/* fflush (or fclose, close != 0) of the three record files, each failure
+ * noted with its file's name. */
+static void end_files(bench_writer_t *w, int close) {
+  FILE *fs[3] = {w->telemetry, w->trace, w->events_csv};
+  const char *names[3] = {"telemetry.csv", "trace.log", "events.csv"};
+  for (int i = 0; i < 3; i++) {
+    errno = 0;
+    note_error(w, (close ? fclose(fs[i]) : fflush(fs[i])) == 0 ? 0 : -1, names[i]);
+  }
+}
+
 static void flush_all(bench_writer_t *w) {
-  errno = 0;
-  note_error(w, fflush(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
-  errno = 0;
-  note_error(w, fflush(w->trace) == 0 ? 0 : -1, "trace.log");
-  errno = 0;
-  note_error(w, fflush(w->events_csv) == 0 ? 0 : -1, "events.csv");
+  end_files(w, 0);
 }
 
 static void *writer_main(void *arg) {
@@ -209,11 +215,6 @@ void bench_writer_stop(bench_writer_t *w) {
   if (!w->started) return;
   atomic_store(&w->stop, 1);
   pthread_join(w->thread, NULL);
-  errno = 0;
-  note_error(w, fclose(w->telemetry) == 0 ? 0 : -1, "telemetry.csv");
-  errno = 0;
-  note_error(w, fclose(w->trace) == 0 ? 0 : -1, "trace.log");
-  errno = 0;
-  note_error(w, fclose(w->events_csv) == 0 ? 0 : -1, "events.csv");
+  end_files(w, 1);
   w->started = 0;
 }
