@@ -1,11 +1,13 @@
 # Everything that reads a file: vehicles, scenarios, supply descriptions,
-# units and calibration (README.md).
+# units and calibration (README.md); src/yaml.c is the YAML machinery the
+# three file loaders share (hug/bench_yaml.h).
 add_library(hug_bench_config STATIC
   src/vehicle.c
   src/scenario.c
   src/psu_desc.c
   src/units.c
-  src/calibrate.c)
+  src/calibrate.c
+  src/yaml.c)
 target_include_directories(hug_bench_config PUBLIC include)
 # the bench's own fixtures: a place scenario files may name (scenario.c)
 target_compile_definitions(hug_bench_config PRIVATE HUG_BENCH_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures")

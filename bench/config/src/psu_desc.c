@@ -8,32 +8,20 @@
  * line and column); then every function's register is checked and the
  * registers of each table are checked for overlaps.  Positions of keys
  * and values for the messages come from a libyaml scan of the same bytes
- * (locate()).  The format has no lists, so a position is found by its
- * dotted path alone.
+ * (hug/bench_yaml.h, shared with the vehicle and scenario loaders).  The
+ * format has no lists, so a position is found by its dotted path alone.
  */
 #include "hug/bench_psu_desc.h"
 
 #include <cyaml/cyaml.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <float.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <yaml.h>
 
-#if defined(__GNUC__)
-#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
-#else
-#define PRINTF_LIKE(f, a)
-#endif
+#include "hug/bench_yaml.h"
 
 #define PATH_LEN 96 /* longest dotted path in a message */
-#define LOC_DEPTH 8 /* deepest nesting locate() follows */
 
 /* ======================================================================
  * Names
@@ -42,7 +30,10 @@ static const char *const k_func_names[MBIO_PSU_NFUNC] = {"output",           "vo
                                                          "current_limit",    "measured_voltage",
                                                          "measured_current", "measured_power"};
 static const char *const k_func_units[MBIO_PSU_NFUNC] = {"", "V", "A", "V", "A", "W"};
-static const char *const k_kind_names[] = {"holding", "input", "coil"};
+/* The register kinds in mbio_psu_kind_t order: their names and the schema's enum. */
+static const cyaml_strval_t k_kinds[] = {[MBIO_PSU_HOLDING] = {"holding", MBIO_PSU_HOLDING},
+                                         [MBIO_PSU_INPUT] = {"input", MBIO_PSU_INPUT},
+                                         [MBIO_PSU_COIL] = {"coil", MBIO_PSU_COIL}};
 
 const char *mbio_psu_func_name(mbio_psu_func_t f) {
   return (unsigned)f < MBIO_PSU_NFUNC ? k_func_names[f] : "?";
@@ -53,7 +44,7 @@ const char *mbio_psu_func_unit(mbio_psu_func_t f) {
 }
 
 const char *mbio_psu_kind_name(mbio_psu_kind_t k) {
-  return (unsigned)k <= MBIO_PSU_COIL ? k_kind_names[k] : "?";
+  return (unsigned)k <= MBIO_PSU_COIL ? k_kinds[k].str : "?";
 }
 
 const char *mbio_psu_op_name(int op) {
@@ -249,8 +240,6 @@ typedef struct {
   CYAML_FIELD_ENUM_PTR(key, (flags) | CYAML_FLAG_STRICT, st, m, tab, CYAML_ARRAY_LEN(tab))
 
 static const cyaml_strval_t k_parities[] = {{"none", 'N'}, {"even", 'E'}, {"odd", 'O'}};
-static const cyaml_strval_t k_kinds[] = {
-    {"holding", MBIO_PSU_HOLDING}, {"input", MBIO_PSU_INPUT}, {"coil", MBIO_PSU_COIL}};
 static const cyaml_strval_t k_types[] = {{"u16", MBIO_PSU_U16},
                                          {"s16", MBIO_PSU_S16},
                                          {"u32", MBIO_PSU_U32},
@@ -304,315 +293,89 @@ static const cyaml_schema_value_t k_schema = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_top_t, k_top)};
 
 /* ======================================================================
- * Messages and positions
+ * The file kind, libcyaml's failures
  * ====================================================================== */
-/* The file being loaded, and where its error message goes. */
-typedef struct {
-  const char *file;
-  const unsigned char *buf; /* its bytes */
-  size_t len;
-  char *err;
-  size_t errlen;
-} loader_t;
+_Static_assert(MBIO_PSU_MAX_FILE == 64u * 1024u, "the message says 64 KiB");
 
-/* err = "FILE:LINE:COL: field 'F': MSG" on one line (no position when
- * line is 0, no field when field is NULL).  Returns code. */
-static int put_error(const loader_t *ld, int code, unsigned line, unsigned col, const char *field,
-                     const char *msg) {
-  char pos[32] = "";
-  if (ld->err == NULL || ld->errlen == 0) return code;
-  if (line > 0) snprintf(pos, sizeof pos, ":%u:%u", line, col);
-  snprintf(ld->err, ld->errlen, "%s%s: %s%s%s%s", ld->file, pos, field != NULL ? "field '" : "",
-           field != NULL ? field : "", field != NULL ? "': " : "", msg);
-  for (char *p = strpbrk(ld->err, "\n\r\t"); p != NULL; p = strpbrk(p, "\n\r\t"))
-    *p = ' ';
-  return code;
-}
+/* Positions come from pass 1 in its BYAML_POSITIONS_ONLY form: by the
+ * dotted path alone (the format has no lists), at most 8 levels of keys of
+ * up to 39 bytes; a key given twice is found at its second place. */
+static const byaml_cfg_t k_yaml = {
+    .api = "mbio_psu_load",
+    .flags = BYAML_POSITIONS_ONLY | BYAML_READ_REGULAR,
+    .file_max = MBIO_PSU_MAX_FILE,
+    .path_max = BYAML_PATH_MAX,
+    .depth_max = 8,
+    .key_max = 39,
+    .msg_max = 256,
+    .code = {MBIO_PSU_EINVAL, MBIO_PSU_EIO, MBIO_PSU_EPARSE, MBIO_PSU_ESCHEMA, MBIO_PSU_ENOMEM},
+    .no_data = "empty: a supply description is a mapping (format: 1, name: ..., ...)",
+    .too_large = "larger than 64 KiB: not a supply description",
+};
 
-/* An error about the whole file (it cannot be read, is empty, ...). */
-static int fail(const loader_t *ld, int code, const char *fmt, ...) PRINTF_LIKE(3, 4);
-static int fail(const loader_t *ld, int code, const char *fmt, ...) {
-  char msg[256];
-  va_list ap;
-  va_start(ap, fmt);
-  (void)vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  return put_error(ld, code, 0, 0, NULL, msg);
-}
-
-typedef struct {
-  int is_map, want_key;
-  char key[40];
-} lframe_t;
-
-/* Whether the keys of st[0..depth) spell a prefix of path that ends at a
- * component boundary; its length then, else 0. */
-static size_t prefix_of(const lframe_t *st, size_t depth, const char *path) {
-  size_t at = 0;
-  for (size_t i = 0; i < depth; i++) {
-    size_t k = strlen(st[i].key);
-    if (!st[i].is_map) return 0;
-    if (i > 0) {
-      if (path[at] != '.') return 0;
-      at++;
-    }
-    if (strncmp(path + at, st[i].key, k) != 0) return 0;
-    at += k;
+/* A value's error: a bad number or enum, a wrong kind of node, ... */
+static int value_failure(const byaml_doc_t *ld, cyaml_err_t e, const byaml_cyerr_t *ce) {
+  const char *w = ce->what, *path = ce->path;
+  const cyaml_schema_value_t *f = path[0] != '\0' ? byaml_schema_at(&k_schema, path) : NULL;
+  char list[256];
+  if (byaml_after(w, "Invalid ENUM value: ") != NULL && f != NULL) {
+    byaml_list_enum(f, " or ", list, sizeof list);
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "'%s' is not accepted; use %s",
+                         w + strlen("Invalid ENUM value: "), list);
   }
-  return path[at] == '\0' || path[at] == '.' ? at : 0;
-}
-
-/* Position (1-based) of the key at the dotted path, or of its value when
- * `value` is set; of the nearest enclosing key that exists when it does
- * not; 1:1 when nothing matches. */
-static void locate(const loader_t *ld, const char *path, int value, unsigned *line, unsigned *col) {
-  yaml_parser_t p;
-  yaml_event_t ev;
-  lframe_t st[LOC_DEPTH];
-  size_t depth = 0, best = 0, want = strlen(path);
-  int done = 0, take = 0;
-  *line = 1;
-  *col = 1;
-  if (!yaml_parser_initialize(&p)) return;
-  yaml_parser_set_input_string(&p, ld->buf, ld->len);
-  while (!done && yaml_parser_parse(&p, &ev)) {
-    lframe_t *top = depth > 0 ? &st[depth - 1] : NULL;
-    int is_key = top != NULL && top->is_map && top->want_key;
-    if (ev.type == YAML_STREAM_END_EVENT) {
-      done = 1;
-    } else if (is_key && ev.type == YAML_SCALAR_EVENT) {
-      size_t m;
-      snprintf(top->key, sizeof top->key, "%s", (const char *)ev.data.scalar.value);
-      top->want_key = 0;
-      m = prefix_of(st, depth, path);
-      if (m > 0 && m >= best) { /* the last of equals: a key given twice is its second */
-        best = m;
-        *line = (unsigned)ev.start_mark.line + 1u;
-        *col = (unsigned)ev.start_mark.column + 1u;
-        take = value && m == want;
-      }
-    } else if (ev.type == YAML_SCALAR_EVENT || ev.type == YAML_ALIAS_EVENT ||
-               ev.type == YAML_MAPPING_START_EVENT || ev.type == YAML_SEQUENCE_START_EVENT) {
-      if (take) {
-        *line = (unsigned)ev.start_mark.line + 1u;
-        *col = (unsigned)ev.start_mark.column + 1u;
-        take = 0;
-      }
-      if (ev.type == YAML_MAPPING_START_EVENT || ev.type == YAML_SEQUENCE_START_EVENT) {
-        if (depth == LOC_DEPTH) {
-          done = 1;
-        } else {
-          st[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
-          st[depth].want_key = 1;
-          st[depth].key[0] = '\0';
-          depth++;
-        }
-      } else if (top != NULL && top->is_map) {
-        top->want_key = 1;
-      }
-    } else if (ev.type == YAML_MAPPING_END_EVENT || ev.type == YAML_SEQUENCE_END_EVENT) {
-      if (depth > 0) depth--;
-      if (depth > 0 && st[depth - 1].is_map) st[depth - 1].want_key = 1;
-    }
-    yaml_event_delete(&ev);
-  }
-  yaml_parser_delete(&p);
-}
-
-/* An error at the key (value = 0) or the value (value = 1) of a field. */
-static int fail_at(const loader_t *ld, int code, const char *path, int value, const char *fmt, ...)
-    PRINTF_LIKE(5, 6);
-static int fail_at(const loader_t *ld, int code, const char *path, int value, const char *fmt,
-                   ...) {
-  char msg[256];
-  unsigned line, col;
-  va_list ap;
-  va_start(ap, fmt);
-  (void)vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  locate(ld, path, value, &line, &col);
-  return put_error(ld, code, line, col, path[0] != '\0' ? path : NULL, msg);
-}
-
-/* ======================================================================
- * libcyaml's error log -> one message
- * ====================================================================== */
-typedef struct {
-  char what[256]; /* the first error line, without "Load: " */
-  size_t n;
-  char fields[LOC_DEPTH][40]; /* the backtrace's mapping fields, innermost first;
-                                 "" for a mapping before its first field */
-} cylog_t;
-
-static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
-  cylog_t *lg = ctx;
-  char text[256], name[40];
-  size_t k;
-  if (level < CYAML_LOG_ERROR) return;
-  (void)vsnprintf(text, sizeof text, fmt, args); /* libcyaml's own format */
-  k = strcspn(text, "\r\n");
-  text[k] = '\0';
-  if (sscanf(text, "  in mapping field '%39[^']'", name) == 1 ||
-      sscanf(text, "  in mapping field: %39s", name) == 1) {
-    if (lg->n < LOC_DEPTH) snprintf(lg->fields[lg->n++], sizeof lg->fields[0], "%s", name);
-  } else if (strncmp(text, "  in mapping", 12) == 0) {
-    if (lg->n < LOC_DEPTH) lg->fields[lg->n++][0] = '\0'; /* a mapping before its first field */
-  } else if (lg->what[0] == '\0' && strncmp(text, "  in ", 5) != 0 &&
-             strcmp(text, "Load: Backtrace:") != 0) {
-    snprintf(lg->what, sizeof lg->what, "%s", strncmp(text, "Load: ", 6) == 0 ? text + 6 : text);
-  }
-}
-
-/* The dotted path of backtrace fields [skip, n), outermost first. */
-static void log_path(const cylog_t *lg, size_t skip, char *out, size_t n) {
-  size_t used = 0;
-  out[0] = '\0';
-  for (size_t i = lg->n; i-- > skip && used < n;) {
-    int k;
-    if (lg->fields[i][0] == '\0') continue;
-    k = snprintf(out + used, n - used, "%s%s", used > 0 ? "." : "", lg->fields[i]);
-    if (k > 0) used += (size_t)k;
-  }
-}
-
-/* The schema fields of the mapping at a dotted path (NULL if none). */
-static const cyaml_schema_field_t *fields_at(const char *path) {
-  const cyaml_schema_field_t *f = k_top;
-  const char *p = path;
-  while (*p != '\0' && f != NULL) {
-    size_t k = strcspn(p, ".");
-    const cyaml_schema_field_t *hit = NULL;
-    for (const cyaml_schema_field_t *g = f; g->key != NULL; g++)
-      if (strlen(g->key) == k && strncmp(g->key, p, k) == 0) hit = g;
-    if (hit == NULL) return NULL;
-    f = hit->value.type == CYAML_MAPPING ? hit->value.mapping.fields : NULL;
-    p += k;
-    if (*p == '.') p++;
-  }
-  return f;
-}
-
-/* "a, b or c": the keys of a mapping (list_keys), the names of an enum (list_enum). */
-static void list_keys(const cyaml_schema_field_t *f, char *buf, size_t n) {
-  size_t used = 0, count = 0, i = 0;
-  buf[0] = '\0';
-  if (f == NULL) return;
-  while (f[count].key != NULL)
-    count++;
-  for (; i < count && used < n; i++) {
-    int k = snprintf(buf + used, n - used, "%s%s",
-                     i == 0           ? ""
-                     : i + 1 == count ? " or "
-                                      : ", ",
-                     f[i].key);
-    if (k > 0) used += (size_t)k;
-  }
-}
-
-static void list_enum(const cyaml_schema_value_t *v, char *buf, size_t n) {
-  size_t used = 0;
-  buf[0] = '\0';
-  for (uint32_t i = 0; i < v->enumeration.count && used < n; i++) {
-    int k = snprintf(buf + used, n - used, "%s%s",
-                     i == 0                          ? ""
-                     : i + 1 == v->enumeration.count ? " or "
-                                                     : ", ",
-                     v->enumeration.strings[i].str);
-    if (k > 0) used += (size_t)k;
-  }
-}
-
-/* The schema field at a dotted path (NULL if none). */
-static const cyaml_schema_field_t *field_at(const char *path) {
-  char parent[PATH_LEN];
-  const char *dot = strrchr(path, '.');
-  const cyaml_schema_field_t *f;
-  size_t k = dot != NULL ? (size_t)(dot - path) : 0;
-  if (k >= sizeof parent) return NULL;
-  memcpy(parent, path, k);
-  parent[k] = '\0';
-  f = fields_at(parent);
-  for (; f != NULL && f->key != NULL; f++)
-    if (strcmp(f->key, dot != NULL ? dot + 1 : path) == 0) return f;
-  return NULL;
-}
-
-static int starts(const char *s, const char *prefix) {
-  return strncmp(s, prefix, strlen(prefix)) == 0;
-}
-
-static int cyaml_failure(const loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
-  char path[PATH_LEN], full[2 * PATH_LEN], list[256];
-  const char *w = lg->what;
-  const cyaml_schema_field_t *f;
-  if (e == CYAML_ERR_OOM) return fail(ld, MBIO_PSU_ENOMEM, "out of memory");
-  if (e == CYAML_ERR_LIBYAML_PARSER) {
-    /* libcyaml does not say where: ask libyaml */
-    yaml_parser_t p;
-    yaml_event_t ev;
-    int rc = fail(ld, MBIO_PSU_EPARSE, "YAML syntax error");
-    if (!yaml_parser_initialize(&p)) return rc;
-    yaml_parser_set_input_string(&p, ld->buf, ld->len);
-    for (int more = 1; more;) {
-      if (!yaml_parser_parse(&p, &ev)) {
-        char msg[200];
-        snprintf(msg, sizeof msg, "YAML syntax error: %s",
-                 p.problem != NULL ? p.problem : "not valid YAML");
-        rc = put_error(ld, MBIO_PSU_EPARSE, (unsigned)p.problem_mark.line + 1u,
-                       (unsigned)p.problem_mark.column + 1u, NULL, msg);
-        break;
-      }
-      more = ev.type != YAML_STREAM_END_EVENT;
-      yaml_event_delete(&ev);
-    }
-    yaml_parser_delete(&p);
-    return rc;
-  }
-  log_path(lg, 0, path, sizeof path);
-  if (starts(w, "Unexpected key: ")) {
-    const char *key = w + strlen("Unexpected key: ");
-    snprintf(full, sizeof full, "%s%s%s", path, path[0] != '\0' ? "." : "", key);
-    list_keys(fields_at(path), list, sizeof list);
-    return fail_at(ld, MBIO_PSU_ESCHEMA, full, 0, "unknown key '%s'; %s%s%s takes %s", key,
-                   path[0] != '\0' ? "'" : "the top level", path, path[0] != '\0' ? "'" : "", list);
-  }
-  if (starts(w, "Missing required mapping field: ")) {
-    const char *key = w + strlen("Missing required mapping field: ");
-    /* the innermost frame is the incomplete mapping: named by the last
-     * field seen in it, or unnamed when it has none */
-    if (lg->n > 0 && lg->fields[0][0] != '\0') log_path(lg, 1, path, sizeof path);
-    snprintf(full, sizeof full, "%s%s%s", path, path[0] != '\0' ? "." : "", key);
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 0, "'%s' is missing (required field %s)", key, full);
-  }
-  f = field_at(path);
-  if (starts(w, "Invalid ENUM value: ") && f != NULL) {
-    list_enum(&f->value, list, sizeof list);
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 1, "'%s' is not accepted; use %s",
-                   w + strlen("Invalid ENUM value: "), list);
-  }
-  if (starts(w, "Invalid ") && strstr(w, " value: ") != NULL && f != NULL) {
+  if (byaml_after(w, "Invalid ") != NULL && strstr(w, " value: ") != NULL && f != NULL) {
     /* "Invalid FLOAT value: x", "Invalid uint64_t value: 'x' (Invalid value)" */
     const char *v = strstr(w, " value: ") + 8;
     if (*v == '\'' || *v == '"') v++;
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 1, "must be %s, got '%.*s'",
-                   f->value.type == CYAML_UINT ? "a whole number >= 0" : "a number",
-                   (int)strcspn(v, "'\""), v);
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s, got '%.*s'",
+                         f->type == CYAML_UINT ? "a whole number >= 0" : "a number",
+                         (int)strcspn(v, "'\""), v);
   }
-  if (starts(w, "Expecting ") && path[0] == '\0')
-    return put_error(ld, MBIO_PSU_ESCHEMA, 1, 1, NULL,
-                     "a supply description is a mapping (format: 1, name: ..., ...)");
-  if (starts(w, "Expecting ")) {
-    const char *want =
-        f != NULL && f->value.type == CYAML_MAPPING ? "a mapping (key: value)" : "a single value";
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 1, "must be %s", want);
+  if (byaml_after(w, "Expecting ") != NULL && path[0] == '\0')
+    return byaml_fail(ld, MBIO_PSU_ESCHEMA, 1, 1, NULL, "%s",
+                      "a supply description is a mapping (format: 1, name: ..., ...)");
+  if (byaml_after(w, "Expecting ") != NULL)
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s",
+                         f != NULL && f->type == CYAML_MAPPING ? "a mapping (key: value)"
+                                                               : "a single value");
+  if (byaml_after(w, "STRING length") != NULL)
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s",
+                         byaml_after(w, "STRING length < ") != NULL ? "must not be empty"
+                                                                    : "is too long");
+  if (byaml_after(w, "Mapping field already seen: ") != NULL)
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_KEY, "key given twice");
+  return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s (%s)",
+                       w[0] != '\0' ? w : "rejected", cyaml_strerror(e));
+}
+
+static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
+  char what[256], list[256];
+  byaml_cyerr_t ce;
+  const byaml_syntax_t *syn;
+  const char *w;
+  int rc;
+  /* libcyaml's message as this loader keeps it: 255 bytes of one line */
+  byaml_copy(what, sizeof what, ld->log.line);
+  what[strcspn(what, "\r\n")] = '\0';
+  w = byaml_after(what, "Load: ");
+  rc = byaml_cyaml_error(ld, e, w != NULL ? w : what, &ce);
+  if (rc != MBIO_PSU_OK) return rc;
+  if (e == CYAML_ERR_LIBYAML_PARSER) { /* libcyaml does not say where: pass 1 met it */
+    syn = byaml_syntax(ld);
+    if (syn == NULL) return byaml_fail(ld, MBIO_PSU_EPARSE, 0, 0, NULL, "YAML syntax error");
+    return byaml_fail(ld, MBIO_PSU_EPARSE, syn->line, syn->col, NULL, "YAML syntax error: %s",
+                      syn->problem != NULL ? syn->problem : "not valid YAML");
   }
-  if (starts(w, "STRING length"))
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 1, "%s",
-                   starts(w, "STRING length < ") ? "must not be empty" : "is too long");
-  if (starts(w, "Mapping field already seen: "))
-    return fail_at(ld, MBIO_PSU_ESCHEMA, path, 0, "key given twice");
-  return fail_at(ld, MBIO_PSU_ESCHEMA, path, 1, "%s (%s)", w[0] != '\0' ? w : "rejected",
-                 cyaml_strerror(e));
+  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
+    byaml_list_keys(byaml_schema_at(&k_schema, ce.path), " or ", list, sizeof list);
+    return byaml_fail_at(
+        ld, MBIO_PSU_ESCHEMA, ce.full, BYAML_KEY, "unknown key '%s'; %s%s%s takes %s", ce.key,
+        ce.path[0] != '\0' ? "'" : "the top level", ce.path, ce.path[0] != '\0' ? "'" : "", list);
+  }
+  if (ce.kind == BYAML_CY_MISSING)
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, ce.encl, BYAML_KEY,
+                         "'%s' is missing (required field %s)", ce.key, ce.full);
+  return value_failure(ld, e, &ce);
 }
 
 /* ======================================================================
@@ -626,49 +389,51 @@ static int is_baud(unsigned b) {
   return 0;
 }
 
-static int convert_transport(const loader_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
+static int convert_transport(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
   const raw_transport_t *tr = t->transport;
   if ((tr->tcp == NULL) == (tr->rtu == NULL))
-    return fail_at(ld, MBIO_PSU_ESCHEMA, "transport", 0, "give exactly one of 'tcp' or 'rtu'%s",
-                   tr->tcp != NULL ? ", not both" : "");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport", BYAML_KEY,
+                         "give exactly one of 'tcp' or 'rtu'%s",
+                         tr->tcp != NULL ? ", not both" : "");
   if (tr->tcp != NULL) {
     d->transport = MBIO_PSU_TCP;
     snprintf(d->host, sizeof d->host, "%s", tr->tcp->host);
     if (tr->tcp->port < 1 || tr->tcp->port > 65535)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "transport.tcp.port", 1,
-                     "%u is not a TCP port (1 to 65535)", tr->tcp->port);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.tcp.port", BYAML_VALUE,
+                           "%u is not a TCP port (1 to 65535)", tr->tcp->port);
     d->port = tr->tcp->port;
     if (t->slave_id > 255)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", 1,
-                     "%u is not a Modbus TCP unit identifier (0 to 255)", t->slave_id);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
+                           "%u is not a Modbus TCP unit identifier (0 to 255)", t->slave_id);
   } else {
     const raw_rtu_t *r = tr->rtu;
     d->transport = MBIO_PSU_RTU;
     snprintf(d->device, sizeof d->device, "%s", r->device);
     if (!is_baud(r->baud))
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.baud", 1,
-                     "%u is not a serial rate this bench drives (1200, 2400, 4800, 9600, 19200, "
-                     "38400, 57600, 115200, 230400, 460800, 921600)",
-                     r->baud);
+      return byaml_fail_at(
+          ld, MBIO_PSU_ESCHEMA, "transport.rtu.baud", BYAML_VALUE,
+          "%u is not a serial rate this bench drives (1200, 2400, 4800, 9600, 19200, "
+          "38400, 57600, 115200, 230400, 460800, 921600)",
+          r->baud);
     if (r->data_bits != 7 && r->data_bits != 8)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.data_bits", 1, "must be 7 or 8, got %u",
-                     r->data_bits);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.data_bits", BYAML_VALUE,
+                           "must be 7 or 8, got %u", r->data_bits);
     if (r->stop_bits != 1 && r->stop_bits != 2)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.stop_bits", 1, "must be 1 or 2, got %u",
-                     r->stop_bits);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.stop_bits", BYAML_VALUE,
+                           "must be 1 or 2, got %u", r->stop_bits);
     d->baud = r->baud;
     d->parity = (char)r->parity;
     d->data_bits = r->data_bits;
     d->stop_bits = r->stop_bits;
     if (t->slave_id < 1 || t->slave_id > 247)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", 1,
-                     "%u is not a Modbus RTU slave address (1 to 247)", t->slave_id);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
+                           "%u is not a Modbus RTU slave address (1 to 247)", t->slave_id);
   }
   d->slave_id = (int)t->slave_id;
   return MBIO_PSU_OK;
 }
 
-static int convert_reg(const loader_t *ld, mbio_psu_func_t fn, const raw_reg_t *r,
+static int convert_reg(const byaml_doc_t *ld, mbio_psu_func_t fn, const raw_reg_t *r,
                        mbio_psu_reg_t *out) {
   char p[PATH_LEN];
   const char *name = k_func_names[fn];
@@ -681,17 +446,18 @@ static int convert_reg(const loader_t *ld, mbio_psu_func_t fn, const raw_reg_t *
   out->scale = r->scale != NULL ? *r->scale : 1.0;
   out->offset = r->offset != NULL ? *r->offset : 0.0;
   if (is_output && out->kind == MBIO_PSU_INPUT)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), 1,
-                   "the output is switched: a coil, or a holding register");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                         "the output is switched: a coil, or a holding register");
   if (is_set && out->kind != MBIO_PSU_HOLDING)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), 1, "a setpoint is a holding register, not %s",
-                   out->kind == MBIO_PSU_COIL ? "a coil" : "an input register");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                         "a setpoint is a holding register, not %s",
+                         out->kind == MBIO_PSU_COIL ? "a coil" : "an input register");
   if (!is_output && !is_set && out->kind == MBIO_PSU_COIL)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), 1,
-                   "a measurement is an input or holding register, not a coil");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                         "a measurement is an input or holding register, not a coil");
   if (r->address > 65535)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".address"), 1,
-                   "%u is beyond the last Modbus address (65535)", r->address);
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".address"), BYAML_VALUE,
+                         "%u is beyond the last Modbus address (65535)", r->address);
   out->address = (uint16_t)r->address;
   if (out->kind == MBIO_PSU_COIL) {
     const char *extra = r->type != NULL         ? "type"
@@ -701,45 +467,49 @@ static int convert_reg(const loader_t *ld, mbio_psu_func_t fn, const raw_reg_t *
                         : r->unit != NULL       ? "unit"
                                                 : NULL;
     if (extra != NULL)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), 0, "a coil is one bit: '%s' does not apply",
-                     extra);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                           "a coil is one bit: '%s' does not apply", extra);
     return MBIO_PSU_OK;
   }
   if (r->type == NULL)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), 0,
-                   "'type' is missing (required for a register: u16, s16, u32, s32 or f32)");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                         "'type' is missing (required for a register: u16, s16, u32, s32 or f32)");
   out->type = (mbio_psu_type_t)*r->type;
   if (is_output) {
     if (out->type != MBIO_PSU_U16)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".type"), 1,
-                     "an output register is u16 (0 off, 1 on)");
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".type"), BYAML_VALUE,
+                           "an output register is u16 (0 off, 1 on)");
     if (r->scale != NULL || r->offset != NULL || r->unit != NULL || r->word_order != NULL)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), 0,
-                     "an output register is 0 or 1: no scale, offset, unit or word_order");
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                           "an output register is 0 or 1: no scale, offset, unit or word_order");
     return MBIO_PSU_OK;
   }
   if (mbio_psu_reg_words(out) == 2u) {
     if (r->word_order == NULL)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), 0,
-                     "'word_order' is missing (required for 32-bit types: high_first or "
-                     "low_first)");
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                           "'word_order' is missing (required for 32-bit types: high_first or "
+                           "low_first)");
     out->low_word_first = *r->word_order;
   } else if (r->word_order != NULL) {
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".word_order"), 0,
-                   "a 16-bit register has no word order");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".word_order"), BYAML_KEY,
+                         "a 16-bit register has no word order");
   }
   if (!isfinite(out->scale) || out->scale == 0.0)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".scale"), 1, "must be a finite number other than 0");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".scale"), BYAML_VALUE,
+                         "must be a finite number other than 0");
   if (!isfinite(out->offset))
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".offset"), 1, "must be a finite number");
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".offset"), BYAML_VALUE,
+                         "must be a finite number");
   if (r->unit == NULL)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), 0,
-                   "'unit' is missing (the unit of raw * scale + offset: %s)", k_func_units[fn]);
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                         "'unit' is missing (the unit of raw * scale + offset: %s)",
+                         k_func_units[fn]);
   if (strcmp(r->unit, k_func_units[fn]) != 0)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, AT(".unit"), 1,
-                   "'%s' is not accepted: raw * scale + offset is in %s (scale the raw counts "
-                   "to %s)",
-                   r->unit, k_func_units[fn], k_func_units[fn]);
+    return byaml_fail_at(
+        ld, MBIO_PSU_ESCHEMA, AT(".unit"), BYAML_VALUE,
+        "'%s' is not accepted: raw * scale + offset is in %s (scale the raw counts "
+        "to %s)",
+        r->unit, k_func_units[fn], k_func_units[fn]);
   return MBIO_PSU_OK;
 #undef AT
 }
@@ -753,7 +523,7 @@ static void span(const mbio_psu_reg_t *r, char *buf, size_t n) {
 }
 
 /* Two functions in one table whose registers share an address. */
-static int check_overlaps(const loader_t *ld, const mbio_psu_desc_t *d) {
+static int check_overlaps(const byaml_doc_t *ld, const mbio_psu_desc_t *d) {
   for (int i = 0; i < MBIO_PSU_NFUNC; i++) {
     const mbio_psu_reg_t *a = &d->reg[i];
     unsigned a0 = a->address, a1 = a0 + mbio_psu_reg_words(a) - 1u;
@@ -761,28 +531,28 @@ static int check_overlaps(const loader_t *ld, const mbio_psu_desc_t *d) {
     if (!a->present) continue;
     snprintf(p, sizeof p, "functions.%s.address", k_func_names[i]);
     if (a1 > 65535u)
-      return fail_at(ld, MBIO_PSU_ESCHEMA, p, 1,
-                     "a 32-bit register at %u runs past the last Modbus address (65535)", a0);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
+                           "a 32-bit register at %u runs past the last Modbus address (65535)", a0);
     for (int j = 0; j < i; j++) {
       const mbio_psu_reg_t *b = &d->reg[j];
       unsigned b0 = b->address, b1 = b0 + mbio_psu_reg_words(b) - 1u;
       if (!b->present || b->kind != a->kind || a0 > b1 || b0 > a1) continue;
       span(a, sa, sizeof sa);
       span(b, sb, sizeof sb);
-      return fail_at(ld, MBIO_PSU_ESCHEMA, p, 1,
-                     "%s overlaps '%s' (%s): each function needs registers of its own", sa,
-                     k_func_names[j], sb);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
+                           "%s overlaps '%s' (%s): each function needs registers of its own", sa,
+                           k_func_names[j], sb);
     }
   }
   return MBIO_PSU_OK;
 }
 
-static int convert(const loader_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
+static int convert(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
   int rc;
   memset(d, 0, sizeof *d);
   if (t->format != 1)
-    return fail_at(ld, MBIO_PSU_ESCHEMA, "format", 1, "format %u is not known; this is format 1",
-                   t->format);
+    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "format", BYAML_VALUE,
+                         "format %u is not known; this is format 1", t->format);
   snprintf(d->name, sizeof d->name, "%s", t->name);
   rc = convert_transport(ld, t, d);
   if (rc != MBIO_PSU_OK) return rc;
@@ -790,8 +560,8 @@ static int convert(const loader_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
   if (t->response_timeout != NULL) {
     d->response_timeout = *t->response_timeout;
     if (!(d->response_timeout >= 0.001 && d->response_timeout <= 60.0))
-      return fail_at(ld, MBIO_PSU_ESCHEMA, "response_timeout", 1,
-                     "%g s is not a response timeout (0.001 to 60 s)", d->response_timeout);
+      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "response_timeout", BYAML_VALUE,
+                           "%g s is not a response timeout (0.001 to 60 s)", d->response_timeout);
   }
   if (t->rating != NULL) {
     const double *v[2] = {t->rating->voltage, t->rating->current};
@@ -800,7 +570,8 @@ static int convert(const loader_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
     for (int i = 0; i < 2; i++) {
       if (v[i] == NULL) continue;
       if (!(isfinite(*v[i]) && *v[i] > 0))
-        return fail_at(ld, MBIO_PSU_ESCHEMA, path[i], 1, "a rating is a number > 0, got %g", *v[i]);
+        return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path[i], BYAML_VALUE,
+                             "a rating is a number > 0, got %g", *v[i]);
       *out[i] = *v[i];
     }
   }
@@ -812,67 +583,15 @@ static int convert(const loader_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
   return check_overlaps(ld, d);
 }
 
-/* The whole file, NUL-terminated, in *buf (free()d by the caller). */
-static int read_whole(const loader_t *ld, unsigned char **buf, size_t *len) {
-  struct stat st;
-  ssize_t got = 0;
-  int fd = open(ld->file, O_RDONLY), e;
-  if (fd < 0) return fail(ld, MBIO_PSU_EIO, "cannot open: %s", strerror(errno));
-  if (fstat(fd, &st) != 0) {
-    e = errno;
-    close(fd);
-    return fail(ld, MBIO_PSU_EIO, "cannot read: %s", strerror(e));
-  }
-  if (!S_ISREG(st.st_mode) || st.st_size > (off_t)MBIO_PSU_MAX_FILE) {
-    close(fd);
-    return fail(ld, MBIO_PSU_EIO, "%s",
-                S_ISREG(st.st_mode) ? "larger than 64 KiB: not a supply description"
-                                    : "not a regular file");
-  }
-  *len = (size_t)st.st_size;
-  *buf = malloc(*len + 1u);
-  if (*buf != NULL) got = read(fd, *buf, *len);
-  e = errno;
-  close(fd);
-  if (*buf == NULL) return fail(ld, MBIO_PSU_ENOMEM, "out of memory");
-  if (got != (ssize_t)*len) {
-    free(*buf);
-    return fail(ld, MBIO_PSU_EIO, "cannot read: %s", got < 0 ? strerror(e) : "short read");
-  }
-  (*buf)[*len] = '\0';
-  return MBIO_PSU_OK;
-}
-
 int mbio_psu_load(const char *path, mbio_psu_desc_t *desc, char *err, size_t errlen) {
-  loader_t ld = {path != NULL ? path : "(null)", NULL, 0, err, errlen};
-  cylog_t lg = {.n = 0};
-  const cyaml_config_t cfg = {.log_fn = cy_log,
-                              .log_ctx = &lg,
-                              .mem_fn = cyaml_mem,
-                              .log_level = CYAML_LOG_ERROR,
-                              .flags = CYAML_CFG_NO_ALIAS};
-  raw_top_t *raw = NULL;
+  byaml_doc_t ld;
+  void *raw = NULL;
   mbio_psu_desc_t d;
-  unsigned char *buf = NULL;
-  cyaml_err_t e;
-  int rc;
+  int rc = byaml_init(&ld, &k_yaml, path, desc == NULL ? "desc" : NULL, err, errlen);
 
-  if (err != NULL && errlen > 0) err[0] = '\0';
-  if (path == NULL || desc == NULL)
-    return fail(&ld, MBIO_PSU_EINVAL, "mbio_psu_load: NULL %s", path == NULL ? "path" : "desc");
-  rc = read_whole(&ld, &buf, &ld.len);
-  if (rc != MBIO_PSU_OK) return rc;
-  ld.buf = buf;
-  e = cyaml_load_data(buf, ld.len, &cfg, &k_schema, (cyaml_data_t **)&raw, NULL);
-  if (e != CYAML_OK)
-    rc = cyaml_failure(&ld, e, &lg);
-  else if (raw == NULL)
-    rc = put_error(&ld, MBIO_PSU_ESCHEMA, 1, 1, NULL,
-                   "empty: a supply description is a mapping (format: 1, name: ..., ...)");
-  else
-    rc = convert(&ld, raw, &d);
+  if (rc == MBIO_PSU_OK) rc = byaml_load(&ld, &k_schema, &raw, cyaml_failure);
+  if (rc == MBIO_PSU_OK) rc = convert(&ld, raw, &d);
   if (rc == MBIO_PSU_OK) *desc = d;
-  if (raw != NULL) (void)cyaml_free(&cfg, &k_schema, raw, 0);
-  free(buf);
+  byaml_done(&ld, &k_schema, raw);
   return rc;
 }

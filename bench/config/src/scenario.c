@@ -2,7 +2,8 @@
  * scenario.c - scenario files -> scn_scenario_t.  See hug/bench_scenario.h
  * and fixtures/scenarios/README.md.
  *
- * The approach of vehicle.c, in a smaller form:
+ * The approach of vehicle.c, in a smaller form (passes 1 and 2 are
+ * hug/bench_yaml.h's, shared with the vehicle and supply loaders):
  *  1. a libyaml event pass records the position of every key and value by
  *     its path ("checks[2].signal") and the text of every scalar; it
  *     reports YAML syntax errors, aliases and duplicate keys;
@@ -16,7 +17,6 @@
 #include "refctl_args.h"
 
 #include <cyaml/cyaml.h>
-#include <errno.h>
 #include <limits.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -25,21 +25,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <yaml.h>
 
 #include "hug/bench_psu_desc.h"
 #include "hug/bench_vehicle.h"
+#include "hug/bench_yaml.h"
 
-#define PATH_MAX_ 128
-#define DEPTH_MAX 32
-#define SCALAR_MAX 64
-#define MAX_FILE (1u << 20)
-
-#if defined(__GNUC__)
-#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
-#else
-#define PRINTF_LIKE(f, a)
-#endif
+#define PATH_MAX_ 128       /* longest key path accepted */
+#define MAX_FILE (1u << 20) /* the largest scenario file, bytes */
 
 /* ======================================================================
  * Tables
@@ -394,386 +386,59 @@ static const cyaml_schema_field_t k_top[] = {
 static const cyaml_schema_value_t k_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
 
 /* ======================================================================
- * Loader, positions, messages
+ * Loader, positions, messages (hug/bench_yaml.h: passes 1 and 2)
  * ====================================================================== */
-typedef struct {
-  char path[PATH_MAX_];
-  char text[SCALAR_MAX]; /* the scalar value, truncated; "" otherwise */
-  unsigned kl, kc, vl, vc;
-  int is_scalar;
-} mark_t;
+static const byaml_cfg_t k_yaml = {
+    .api = "scn_load",
+    .kind = "scenario",
+    .flags = BYAML_INDEX_PATHS | BYAML_READ_BARE_ERRNO,
+    .file_max = MAX_FILE,
+    .code = {SCN_EINVAL, SCN_EIO, SCN_EPARSE, SCN_ESCHEMA, SCN_ENOMEM},
+    .not_mapping = "a scenario file is a YAML mapping (format: 1, id: ..., ...)",
+    .no_data = "the file holds no scenario",
+    .too_large = "larger than 1 MiB; not a scenario file",
+};
+_Static_assert(SCN_ID_MAX == BYAML_NAME_MAX, "suggestions compare identifiers");
 
 typedef struct {
-  const char *file;
-  char *err;
-  size_t errlen;
-  const unsigned char *buf;
-  size_t len;
-  mark_t *marks;
-  size_t n, cap;
-  const scn_psu_t *psu; /* the scenario's power supply, once read */
+  byaml_doc_t y;             /* the file, its marks and message */
+  const scn_psu_t *psu;      /* the scenario's power supply, once read */
   double psu_vmax, psu_imax; /* its rating (0: none given) */
 } loader_t;
 
-static void str_copy(char *dst, size_t n, const char *src) {
-  size_t k = strlen(src);
-  if (n == 0) return;
-  if (k >= n) k = n - 1;
-  memmove(dst, src, k);
-  dst[k] = '\0';
-}
+/* A message at the value of field (a path). */
+#define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
 
-static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
-                const char *fmt, ...) PRINTF_LIKE(6, 7);
-static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
-                const char *fmt, ...) {
-  va_list ap;
-  int k;
-  size_t n;
-  if (ld->err == NULL || ld->errlen == 0) return code;
-  if (line > 0)
-    k = snprintf(ld->err, ld->errlen, "%s:%u:%u: ", ld->file, line, col);
-  else
-    k = snprintf(ld->err, ld->errlen, "%s: ", ld->file);
-  n = k < 0 ? 0 : (size_t)k;
-  if (n < ld->errlen && field != NULL && field[0] != '\0') {
-    k = snprintf(ld->err + n, ld->errlen - n, "field '%s': ", field);
-    n += k < 0 ? 0 : (size_t)k;
-  }
-  if (n < ld->errlen) {
-    va_start(ap, fmt);
-    (void)vsnprintf(ld->err + n, ld->errlen - n, fmt, ap);
-    va_end(ap);
-  }
-  for (char *p = ld->err; *p != '\0'; p++)
-    if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
-  return code;
-}
-
-static const mark_t *find_mark(const loader_t *ld, const char *path) {
-  for (size_t i = 0; i < ld->n; i++)
-    if (strcmp(ld->marks[i].path, path) == 0) return &ld->marks[i];
-  return NULL;
-}
-
-/* Position of the value (or, with key, the key) at path, falling back to
- * the nearest recorded parent, then 1:1. */
-static void pos(const loader_t *ld, const char *path, int key, unsigned *line, unsigned *col) {
-  char p[PATH_MAX_];
-  str_copy(p, sizeof p, path);
-  for (;;) {
-    const mark_t *m = find_mark(ld, p);
-    if (m != NULL) {
-      *line = key || m->vl == 0 ? m->kl : m->vl;
-      *col = key || m->vl == 0 ? m->kc : m->vc;
-      return;
-    }
-    char *cut = strrchr(p, '.');
-    char *br = strrchr(p, '[');
-    if (br != NULL && (cut == NULL || br > cut)) cut = br;
-    if (cut == NULL) break;
-    *cut = '\0';
-    key = 1;
-  }
-  *line = 1;
-  *col = 1;
-}
-
-/* fail() at the value of field (a path). */
-static int fail_at(loader_t *ld, int code, const char *field, const char *fmt, ...)
-    PRINTF_LIKE(4, 5);
-static int fail_at(loader_t *ld, int code, const char *field, const char *fmt, ...) {
-  char msg[512];
-  unsigned line, col;
-  va_list ap;
-  pos(ld, field, 0, &line, &col);
-  va_start(ap, fmt);
-  (void)vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  return fail(ld, code, line, col, field, "%s", msg);
+static const byaml_mark_t *find_mark(const loader_t *ld, const char *path) {
+  return byaml_find(&ld->y, path);
 }
 
 static int present(const loader_t *ld, const char *path) { return find_mark(ld, path) != NULL; }
 
 /* ======================================================================
- * Pass 1: libyaml events
+ * Pass 2: libcyaml's error log -> a message
  * ====================================================================== */
-typedef struct {
-  int is_map, want_key;
-  size_t entry;
-  unsigned index;
-  char path[PATH_MAX_];
-} frame_t;
-
-static unsigned ml(yaml_mark_t m) { return (unsigned)m.line + 1u; }
-static unsigned mc(yaml_mark_t m) { return (unsigned)m.column + 1u; }
-
-static size_t add_mark(loader_t *ld, const char *path, yaml_mark_t at, int has_val) {
-  mark_t *m;
-  if (ld->n == ld->cap) {
-    size_t cap = ld->cap > 0 ? 2 * ld->cap : 256;
-    mark_t *nm = realloc(ld->marks, cap * sizeof *nm);
-    if (nm == NULL) return (size_t)-1;
-    ld->marks = nm;
-    ld->cap = cap;
-  }
-  m = &ld->marks[ld->n];
-  memset(m, 0, sizeof *m);
-  str_copy(m->path, sizeof m->path, path);
-  m->kl = ml(at);
-  m->kc = mc(at);
-  m->vl = has_val ? m->kl : 0;
-  m->vc = has_val ? m->kc : 0;
-  return ld->n++;
-}
-
-static void after_value(frame_t *st, size_t depth) {
-  if (depth == 0) return;
-  if (st[depth - 1].is_map)
-    st[depth - 1].want_key = 1;
-  else
-    st[depth - 1].index++;
-}
-
-static int prepass(loader_t *ld) {
-  yaml_parser_t pr;
-  yaml_event_t ev;
-  frame_t st[DEPTH_MAX];
-  size_t depth = 0;
-  int rc = SCN_OK, done = 0, docs = 0;
-
-  if (!yaml_parser_initialize(&pr)) return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
-  yaml_parser_set_input_string(&pr, ld->buf, ld->len);
-  while (!done && rc == SCN_OK) {
-    frame_t *top = depth > 0 ? &st[depth - 1] : NULL;
-    char path[PATH_MAX_ + 16];
-    size_t idx;
-    unsigned line, col;
-    if (!yaml_parser_parse(&pr, &ev)) {
-      if (pr.error == YAML_MEMORY_ERROR) {
-        rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory while parsing");
-      } else {
-        yaml_mark_t m = pr.problem_mark;
-        if (pr.context != NULL)
-          rc = fail(ld, SCN_EPARSE, ml(m), mc(m), NULL,
-                    "YAML syntax error: %s (%s that starts at line %u, column %u)",
-                    pr.problem != NULL ? pr.problem : "?", pr.context, ml(pr.context_mark),
-                    mc(pr.context_mark));
-        else
-          rc = fail(ld, SCN_EPARSE, ml(m), mc(m), NULL, "YAML syntax error: %s",
-                    pr.problem != NULL ? pr.problem : "?");
-      }
-      break;
-    }
-    line = ml(ev.start_mark);
-    col = mc(ev.start_mark);
-    switch (ev.type) {
-    case YAML_STREAM_END_EVENT:
-      done = 1;
-      break;
-    case YAML_DOCUMENT_START_EVENT:
-      if (++docs > 1)
-        rc = fail(ld, SCN_ESCHEMA, line, col, NULL,
-                  "a scenario file holds one YAML document; a second one starts here");
-      break;
-    case YAML_ALIAS_EVENT:
-      rc = fail(ld, SCN_ESCHEMA, line, col, NULL,
-                "aliases are not supported in scenario files; write the value out");
-      break;
-    case YAML_SCALAR_EVENT:
-    case YAML_MAPPING_START_EVENT:
-    case YAML_SEQUENCE_START_EVENT:
-      if (top != NULL && top->is_map && top->want_key) {
-        const mark_t *dup;
-        if (ev.type != YAML_SCALAR_EVENT) {
-          rc = fail(ld, SCN_ESCHEMA, line, col, top->path, "a key must be a plain name");
-          break;
-        }
-        if (top->path[0] != '\0')
-          snprintf(path, sizeof path, "%s.%s", top->path, (const char *)ev.data.scalar.value);
-        else
-          snprintf(path, sizeof path, "%s", (const char *)ev.data.scalar.value);
-        if (strlen(path) >= PATH_MAX_) {
-          rc = fail(ld, SCN_ESCHEMA, line, col, top->path, "key too long");
-          break;
-        }
-        dup = find_mark(ld, path);
-        if (dup != NULL) {
-          rc = fail(ld, SCN_ESCHEMA, line, col, path, "key given twice (first at line %u)",
-                    dup->kl);
-          break;
-        }
-        idx = add_mark(ld, path, ev.start_mark, 0);
-        if (idx == (size_t)-1) {
-          rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
-          break;
-        }
-        top->entry = idx;
-        top->want_key = 0;
-        break;
-      }
-      if (top == NULL) {
-        idx = add_mark(ld, "", ev.start_mark, 1);
-      } else if (top->is_map) {
-        idx = top->entry;
-        ld->marks[idx].vl = line;
-        ld->marks[idx].vc = col;
-      } else {
-        snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
-        idx = add_mark(ld, path, ev.start_mark, 1);
-      }
-      if (idx == (size_t)-1) {
-        rc = fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
-        break;
-      }
-      if (ev.type == YAML_SCALAR_EVENT) {
-        ld->marks[idx].is_scalar = 1;
-        str_copy(ld->marks[idx].text, SCALAR_MAX, (const char *)ev.data.scalar.value);
-        after_value(st, depth);
-        break;
-      }
-      if (depth == DEPTH_MAX) {
-        rc = fail(ld, SCN_ESCHEMA, line, col, ld->marks[idx].path, "nested too deeply");
-        break;
-      }
-      st[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
-      st[depth].want_key = 1;
-      st[depth].entry = 0;
-      st[depth].index = 0;
-      str_copy(st[depth].path, sizeof st[depth].path, ld->marks[idx].path);
-      depth++;
-      break;
-    case YAML_MAPPING_END_EVENT:
-    case YAML_SEQUENCE_END_EVENT:
-      if (depth > 0) depth--;
-      after_value(st, depth);
-      break;
-    default:
-      break;
-    }
-    yaml_event_delete(&ev);
-  }
-  yaml_parser_delete(&pr);
-  if (rc == SCN_OK && (ld->n == 0 || ld->marks[0].path[0] != '\0' || ld->marks[0].is_scalar))
-    rc = fail(ld, SCN_ESCHEMA, 1, 1, NULL,
-              "a scenario file is a YAML mapping (format: 1, id: ..., ...)");
-  return rc;
-}
-
-/* ======================================================================
- * Pass 2: libcyaml and its error log
- * ====================================================================== */
-typedef struct {
-  int state; /* 0 nothing, 1 message, 2 backtrace */
-  char what[256];
-  size_t n;
-  struct {
-    char kind; /* 'f' field, 's' sequence entry, 'm' mapping */
-    char name[64];
-    unsigned index;
-  } fr[16]; /* innermost first */
-} cylog_t;
-
-static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
-  cylog_t *lg = ctx;
-  char line[512];
-  size_t k;
-  if (level < CYAML_LOG_ERROR) return;
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-#endif
-  (void)vsnprintf(line, sizeof line, fmt, args);
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
-  k = strlen(line);
-  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r'))
-    line[--k] = '\0';
-  if (strncmp(line, "Load: Backtrace:", 16) == 0) {
-    lg->state = 2;
-  } else if (strncmp(line, "  in ", 5) == 0) {
-    size_t i = lg->n;
-    if (lg->state != 2 || i == 16) return;
-    memset(&lg->fr[i], 0, sizeof lg->fr[i]);
-    if (sscanf(line, "  in mapping field '%63[^']'", lg->fr[i].name) == 1 ||
-        sscanf(line, "  in mapping field: %63s", lg->fr[i].name) == 1)
-      lg->fr[i].kind = 'f';
-    else if (sscanf(line, "  in sequence entry '%u'", &lg->fr[i].index) == 1 ||
-             sscanf(line, "  in sequence entry: %u", &lg->fr[i].index) == 1)
-      lg->fr[i].kind = 's'; /* libcyaml counts entries from 1 here */
-    else
-      lg->fr[i].kind = 'm';
-    if (lg->fr[i].kind == 's' && lg->fr[i].index > 0) lg->fr[i].index--;
-    lg->n++;
-  } else if (lg->state == 0) {
-    str_copy(lg->what, sizeof lg->what, strncmp(line, "Load: ", 6) == 0 ? line + 6 : line);
-    lg->state = 1;
-  }
-}
-
-/* Path of frames [skip, n): "checks[2].signal". */
-static void frames_path(const cylog_t *lg, size_t skip, char *out, size_t n) {
-  size_t used = 0;
-  out[0] = '\0';
-  for (size_t i = lg->n; i-- > skip;) {
-    int k = 0;
-    if (lg->fr[i].kind == 'f')
-      k = snprintf(out + used, n - used, "%s%s", used > 0 ? "." : "", lg->fr[i].name);
-    else if (lg->fr[i].kind == 's')
-      k = snprintf(out + used, n - used, "[%u]", lg->fr[i].index);
-    used += k < 0 ? 0 : (size_t)k;
-    if (used >= n) {
-      out[n - 1] = '\0';
-      return;
-    }
-  }
-}
-
-static int starts(const char *s, const char *p) { return strncmp(s, p, strlen(p)) == 0; }
-
-static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
-  char path[PATH_MAX_], full[PATH_MAX_ + 80];
-  const char *w = lg->what;
+static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
+  char w[256]; /* libcyaml's message, as this loader keeps it */
+  byaml_cyerr_t ce;
   unsigned line, col;
-  if (e == CYAML_ERR_OOM) return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
-  frames_path(lg, 0, path, sizeof path);
-  if (starts(w, "Unexpected key: ")) {
-    const char *key = w + strlen("Unexpected key: ");
-    if (path[0] != '\0')
-      snprintf(full, sizeof full, "%s.%s", path, key);
-    else
-      snprintf(full, sizeof full, "%s", key);
-    pos(ld, full, 1, &line, &col);
-    return fail(ld, SCN_ESCHEMA, line, col, full, "unknown key '%s'", key);
+  int rc;
+  byaml_copy(w, sizeof w, byaml_log_what(d));
+  rc = byaml_cyaml_error(d, e, w, &ce);
+  if (rc != SCN_OK) return rc;
+  if (ce.kind == BYAML_CY_UNKNOWN_KEY)
+    return byaml_fail(d, SCN_ESCHEMA, ce.line, ce.col, ce.full, "unknown key '%s'", ce.key);
+  if (ce.kind == BYAML_CY_MISSING)
+    return byaml_fail(d, SCN_ESCHEMA, ce.line, ce.col, ce.full, "required field is missing");
+  if (byaml_after(w, "Excessive entries") != NULL) {
+    byaml_key_pos(d, ce.path, &line, &col);
+    return byaml_fail(d, SCN_ERANGE, line, col, ce.path, "too many entries (%s)", w);
   }
-  if (starts(w, "Missing required mapping field: ")) {
-    const char *key = w + strlen("Missing required mapping field: ");
-    char encl[PATH_MAX_];
-    /* the innermost frame is the mapping that lacks the field, named by
-     * the last field seen in it */
-    frames_path(lg, 1, encl, sizeof encl);
-    if (encl[0] == '\0') {
-      line = 1;
-      col = 1;
-    } else {
-      pos(ld, encl, 1, &line, &col);
-    }
-    if (encl[0] != '\0')
-      snprintf(full, sizeof full, "%s.%s", encl, key);
-    else
-      snprintf(full, sizeof full, "%s", key);
-    return fail(ld, SCN_ESCHEMA, line, col, full, "required field is missing");
-  }
-  if (starts(w, "Excessive entries")) {
-    pos(ld, path, 1, &line, &col);
-    return fail(ld, SCN_ERANGE, line, col, path, "too many entries (%s)", w);
-  }
-  pos(ld, path, 0, &line, &col);
-  if (starts(w, "Invalid ENUM value: "))
-    return fail(ld, SCN_ESCHEMA, line, col, path, "'%s' is not one of the accepted values",
-                w + strlen("Invalid ENUM value: "));
-  return fail(ld, SCN_ESCHEMA, line, col, path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
+  byaml_value_pos(d, ce.path, &line, &col);
+  if (byaml_after(w, "Invalid ENUM value: ") != NULL)
+    return byaml_fail(d, SCN_ESCHEMA, line, col, ce.path, "'%s' is not one of the accepted values",
+                      w + strlen("Invalid ENUM value: "));
+  return byaml_fail(d, SCN_ESCHEMA, line, col, ce.path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
 }
 
 /* ======================================================================
@@ -786,43 +451,6 @@ static int is_ident(const char *s) {
           *s == '-' || *s == '_' || *s == '.'))
       return 0;
   return 1;
-}
-
-static size_t edit_distance(const char *a, const char *b) {
-  size_t la = strlen(a), lb = strlen(b), row[SCN_ID_MAX + 1];
-  if (la > SCN_ID_MAX || lb > SCN_ID_MAX) return 99;
-  for (size_t j = 0; j <= lb; j++)
-    row[j] = j;
-  for (size_t i = 1; i <= la; i++) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= lb; j++) {
-      size_t up = row[j];
-      size_t best = diag + (a[i - 1] != b[j - 1]);
-      if (row[j] + 1 < best) best = row[j] + 1;
-      if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-      row[j] = best;
-      diag = up;
-    }
-  }
-  return row[lb];
-}
-
-/* " (did you mean 'x'?)" for the nearest name within distance 2, or "". */
-static void suggest(char *buf, size_t n, const char *got, const char *const *names, size_t count,
-                    size_t stride) {
-  size_t best = 3;
-  const char *pick = NULL;
-  buf[0] = '\0';
-  for (size_t i = 0; i < count; i++) {
-    const char *nm = *(const char *const *)(const void *)((const char *)names + i * stride);
-    size_t d = edit_distance(got, nm);
-    if (d < best) {
-      best = d;
-      pick = nm;
-    }
-  }
-  if (pick != NULL) snprintf(buf, n, " (did you mean '%s'?)", pick);
 }
 
 int scn_signal_find(const char *name) {
@@ -843,7 +471,7 @@ static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_
   char hint[96];
   int i = scn_signal_find(name);
   if (i < 0) {
-    suggest(hint, sizeof hint, name, &k_signals[0].name, N_SIGNALS, sizeof k_signals[0]);
+    byaml_suggest(hint, sizeof hint, name, &k_signals[0].name, N_SIGNALS, sizeof k_signals[0]);
     return fail_at(ld, SCN_ESIGNAL, field, "unknown signal '%s'%s", name, hint);
   }
   if (k_signals[i].source == SCN_SRC_INSTRUMENT && !(ld->psu && ld->psu->present))
@@ -908,10 +536,10 @@ static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl
                        "event '%s' needs a power supply (instruments.power_supply) and this "
                        "scenario has none: it can never happen",
                        text);
-      str_copy(r->event, sizeof r->event, text);
+      byaml_copy(r->event, sizeof r->event, text);
       return SCN_OK;
     }
-  suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
+  byaml_suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
   return fail_at(ld, SCN_ESIGNAL, field, "unknown event '%s'%s", text, hint);
 }
 
@@ -967,11 +595,11 @@ static void project_of(const char *scenario, char *out, size_t n) {
   out[0] = '\0';
   if (!realpath(scenario, dir)) return;
   if ((slash = strrchr(dir, '/')) != NULL) *slash = '\0';
-  str_copy(out, n, dir); /* no .git above: the scenario's own folder */
+  byaml_copy(out, n, dir); /* no .git above: the scenario's own folder */
   for (;;) {
     snprintf(git, sizeof git, "%s/.git", dir);
     if (stat(git, &st) == 0) {
-      str_copy(out, n, dir);
+      byaml_copy(out, n, dir);
       return;
     }
     if ((slash = strrchr(dir, '/')) == NULL || slash == dir) return;
@@ -982,7 +610,7 @@ static void project_of(const char *scenario, char *out, size_t n) {
 static int path_allowed(loader_t *ld, const char *field, const char *resolved) {
   char real[PATH_MAX], roots[4][PATH_MAX];
   if (!realpath(resolved, real)) return SCN_OK; /* missing: the loader says so */
-  project_of(ld->file, roots[0], sizeof roots[0]);
+  project_of(ld->y.file, roots[0], sizeof roots[0]);
   const char *home = getenv("HOME");
   if (!realpath(HUG_BENCH_FIXTURES, roots[1])) roots[1][0] = '\0';
   if (!home || !realpath(home, roots[2])) roots[2][0] = '\0';
@@ -1002,12 +630,12 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
   snprintf(prefix, sizeof prefix, "timeline[%u].params", i);
   k = strlen(prefix);
   if (present(ld, prefix) && find_mark(ld, prefix)->vl > 0) {
-    const mark_t *pm = find_mark(ld, prefix);
+    const byaml_mark_t *pm = find_mark(ld, prefix);
     if (pm->is_scalar)
       return fail_at(ld, SCN_ESCHEMA, prefix, "params must be a mapping (key: number)");
   }
-  for (size_t m = 0; m < ld->n; m++) {
-    const mark_t *mk = &ld->marks[m];
+  for (size_t m = 0; m < ld->y.n; m++) {
+    const byaml_mark_t *mk = &ld->y.marks[m];
     const char *key;
     char *end;
     double v;
@@ -1024,7 +652,7 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
     if (e->n_params == SCN_MAX_PARAMS)
       return fail_at(ld, SCN_ERANGE, mk->path, "at most %d parameters per event",
                      SCN_MAX_PARAMS);
-    str_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
+    byaml_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
     e->params[e->n_params++].value = v;
   }
   return SCN_OK;
@@ -1062,8 +690,8 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     if (strcmp(s->checks[j].id, rc->id) == 0)
       return fail_at(ld, SCN_ESCHEMA, F("id"), "check id '%s' is already used by checks[%u]",
                      rc->id, j);
-  str_copy(c->id, sizeof c->id, rc->id);
-  if (rc->description != NULL) str_copy(c->description, sizeof c->description, rc->description);
+  byaml_copy(c->id, sizeof c->id, rc->id);
+  if (rc->description != NULL) byaml_copy(c->description, sizeof c->description, rc->description);
   c->kind = (scn_check_kind_t)rc->kind;
   c->signal = -1;
   c->t0 = 0.0;
@@ -1183,7 +811,7 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   scn_psu_t *p = &s->psu;
   mbio_psu_desc_t d;
   char why[MBIO_PSU_ERROR_MAX + 64];
-  resolve(ld->file, r->description, p->description, sizeof p->description);
+  resolve(ld->y.file, r->description, p->description, sizeof p->description);
   TRY(path_allowed(ld, "instruments.power_supply.description", p->description));
   int rc = mbio_psu_load(p->description, &d, why, sizeof why);
   if (rc != MBIO_PSU_OK)
@@ -1250,7 +878,7 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
       return fail_at(ld, SCN_ESCHEMA, F("action"), "a fault action needs 'fault'");
     e->fault = fault_find(re->fault);
     if (e->fault < 0) {
-      suggest(hint, sizeof hint, re->fault, k_faults, N_FAULTS, sizeof k_faults[0]);
+      byaml_suggest(hint, sizeof hint, re->fault, k_faults, N_FAULTS, sizeof k_faults[0]);
       return fail_at(ld, SCN_ESIGNAL, F("fault"), "unknown fault '%s'%s", re->fault, hint);
     }
   } else if (re->fault != NULL) {
@@ -1262,7 +890,7 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     if (s->controller != SCN_CTRL_REFERENCE)
       return fail_at(ld, SCN_ECHECK, F("action"),
                      "mission commands go to the reference controller only");
-    str_copy(e->command, sizeof e->command, re->command);
+    byaml_copy(e->command, sizeof e->command, re->command);
   } else if (re->command != NULL) {
     return fail_at(ld, SCN_ESCHEMA, F("command"), "'command' belongs to mission actions");
   }
@@ -1282,7 +910,9 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   for (unsigned p = 0; p < e->n_params; p++)
     if (!word_in(known, e->params[p].key)) {
       char pf[80];
-      snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, e->params[p].key);
+      /* a long key is cut to fit: the path only names the field in the message */
+      if (snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, e->params[p].key) >= (int)sizeof pf)
+        pf[sizeof pf - 1] = '\0';
       if (known[0] == '\0')
         return fail_at(ld, SCN_ESIGNAL, pf, "'%s': a %s event takes no parameters",
                        e->params[p].key, k_action_names[e->action]);
@@ -1304,31 +934,34 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   return SCN_OK;
 }
 
-static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+/* format, id, title, requirements, expect, clock, seed. */
+static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   char f[PATH_MAX_];
-  plant_params_t vp;
-  char verr[512];
-  int vrc;
   if (strcmp(r->format, "1") != 0)
     return fail_at(ld, SCN_ESCHEMA, "format", "format '%s' is not known; this loader reads 1",
                    r->format);
   if (!is_ident(r->id))
     return fail_at(ld, SCN_ESCHEMA, "id",
                    "'%s' is not an identifier (letters, digits, '-', '_', '.')", r->id);
-  str_copy(s->id, sizeof s->id, r->id);
-  str_copy(s->title, sizeof s->title, r->title);
+  byaml_copy(s->id, sizeof s->id, r->id);
+  byaml_copy(s->title, sizeof s->title, r->title);
   for (unsigned i = 0; i < r->requirements_count; i++) {
     snprintf(f, sizeof f, "requirements[%u]", i);
     if (!is_ident(r->requirements[i]))
       return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", r->requirements[i]);
-    str_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
+    byaml_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
   }
   s->n_requirements = r->requirements_count;
   s->expect = (scn_expect_t)r->expect;
   s->clock = (scn_clock_t)r->clock;
   s->has_seed = present(ld, "seed");
   s->seed = r->seed;
+  return SCN_OK;
+}
 
+/* The duration, the water (density, seabed, currents), the initial depth. */
+static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+  char f[PATH_MAX_];
   TRY(quantity(ld, "duration", r->duration, D_TIME, &s->duration));
   if (!(s->duration > 0.0) || s->duration > SCN_MAX_DURATION)
     return fail_at(ld, SCN_ERANGE, "duration.value", "duration %g s is not in (0, 7 days]",
@@ -1367,9 +1000,15 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                      "current %g m/s is faster than 5 m/s", hypot(o->north, o->east));
   }
   s->n_current = r->environment.current_count;
+  return SCN_OK;
+}
 
-  /* the vehicle: exists and loads; the initial state fits it */
-  resolve(ld->file, r->vehicle, s->vehicle, sizeof s->vehicle);
+/* The vehicle: exists and loads; the initial state fits it. */
+static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+  plant_params_t vp;
+  char verr[512];
+  int vrc;
+  resolve(ld->y.file, r->vehicle, s->vehicle, sizeof s->vehicle);
   TRY(path_allowed(ld, "vehicle", s->vehicle));
   vrc = bench_vehicle_load(s->vehicle, &vp, NULL, verr, sizeof verr);
   if (vrc == BENCH_VEHICLE_EIO)
@@ -1392,8 +1031,11 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                      "shifter %g mm is outside the vehicle's travel [%g, %g] mm",
                      s->initial_shifter * 1e3, vp.shifter_min * 1e3, vp.shifter_max * 1e3);
   }
+  return SCN_OK;
+}
 
-  /* controller */
+/* The controller: its kind, mission, arguments and interface agree. */
+static int convert_controller(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   s->controller = (scn_ctrl_kind_t)r->controller.kind;
   s->mission = (scn_mission_t)r->controller.mission;
   if (s->controller == SCN_CTRL_REFERENCE && !present(ld, "controller.mission"))
@@ -1408,7 +1050,7 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    "an external controller needs 'interface' (e.g. can0)");
   if (s->controller == SCN_CTRL_NONE && r->controller.interface != NULL)
     return fail_at(ld, SCN_ESCHEMA, "controller.interface", "no controller, no interface");
-  if (r->controller.args != NULL) str_copy(s->args, sizeof s->args, r->controller.args);
+  if (r->controller.args != NULL) byaml_copy(s->args, sizeof s->args, r->controller.args);
   if (s->controller == SCN_CTRL_REFERENCE) {
     refctl_config_t cfg;
     char why[256];
@@ -1422,9 +1064,16 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     if (!is_ident(r->controller.interface))
       return fail_at(ld, SCN_ESCHEMA, "controller.interface", "'%s' is not an interface name",
                      r->controller.interface);
-    str_copy(s->interface, sizeof s->interface, r->controller.interface);
+    byaml_copy(s->interface, sizeof s->interface, r->controller.interface);
   }
+  return SCN_OK;
+}
 
+static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+  TRY(convert_head(ld, r, s));
+  TRY(convert_environment(ld, r, s));
+  TRY(convert_vehicle(ld, r, s));
+  TRY(convert_controller(ld, r, s));
   ld->psu = &s->psu;
   if (r->instruments && r->instruments->power_supply)
     TRY(convert_psu(ld, r->instruments->power_supply, s));
@@ -1440,75 +1089,23 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 /* ======================================================================
  * Public
  * ====================================================================== */
-static int read_all(loader_t *ld, unsigned char **out, size_t *len) {
-  FILE *f = fopen(ld->file, "rb");
-  unsigned char *buf;
-  size_t n;
-  if (f == NULL) return fail(ld, SCN_EIO, 0, 0, NULL, "cannot open: %s", strerror(errno));
-  buf = malloc(MAX_FILE + 1);
-  if (buf == NULL) {
-    fclose(f);
-    return fail(ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
-  }
-  n = fread(buf, 1, MAX_FILE + 1, f);
-  if (ferror(f) || n > MAX_FILE) {
-    int e = errno;
-    fclose(f);
-    free(buf);
-    return fail(ld, SCN_EIO, 0, 0, NULL, "%s",
-                n > MAX_FILE ? "larger than 1 MiB; not a scenario file" : strerror(e));
-  }
-  fclose(f);
-  buf[n] = '\0';
-  *out = buf;
-  *len = n;
-  return SCN_OK;
-}
-
 int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
   loader_t ld;
-  cylog_t lg;
-  cyaml_config_t cfg;
-  cyaml_data_t *data = NULL;
-  unsigned char *buf = NULL;
+  void *data = NULL;
   scn_scenario_t *tmp = NULL;
   int rc;
 
   memset(&ld, 0, sizeof ld);
-  memset(&lg, 0, sizeof lg);
-  memset(&cfg, 0, sizeof cfg);
-  cfg.log_fn = cy_log;
-  cfg.log_ctx = &lg;
-  cfg.mem_fn = cyaml_mem;
-  cfg.log_level = CYAML_LOG_ERROR;
-  cfg.flags = CYAML_CFG_NO_ALIAS;
-  ld.file = path != NULL ? path : "(null)";
-  ld.err = err;
-  ld.errlen = errlen;
-  if (err != NULL && errlen > 0) err[0] = '\0';
-  if (path == NULL || out == NULL)
-    return fail(&ld, SCN_EINVAL, 0, 0, NULL, "scn_load: NULL %s", path == NULL ? "path" : "out");
-  rc = read_all(&ld, &buf, &ld.len);
-  if (rc != SCN_OK) return rc;
-  ld.buf = buf;
-  rc = prepass(&ld);
-  if (rc == SCN_OK) {
-    cyaml_err_t e = cyaml_load_data(buf, ld.len, &cfg, &k_schema, &data, NULL);
-    if (e != CYAML_OK)
-      rc = cyaml_failure(&ld, e, &lg);
-    else if (data == NULL)
-      rc = fail(&ld, SCN_ESCHEMA, 1, 1, NULL, "the file holds no scenario");
-  }
+  rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  if (rc == SCN_OK) rc = byaml_load(&ld.y, &k_schema, &data, cyaml_failure);
   if (rc == SCN_OK) {
     tmp = calloc(1, sizeof *tmp);
-    if (tmp == NULL) rc = fail(&ld, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+    if (tmp == NULL) rc = byaml_fail(&ld.y, SCN_ENOMEM, 0, 0, NULL, "out of memory");
   }
   if (rc == SCN_OK) rc = convert(&ld, data, tmp);
   if (rc == SCN_OK) *out = *tmp;
   free(tmp);
-  if (data != NULL) (void)cyaml_free(&cfg, &k_schema, data, 0);
-  free(ld.marks);
-  free(buf);
+  byaml_done(&ld.y, &k_schema, data);
   return rc;
 }
 

@@ -2,7 +2,8 @@
  * vehicle.c - vehicle parameter files -> plant_params_t.  See
  * hug/bench_vehicle.h and fixtures/vehicles/README.md.
  *
- * Three passes over one in-memory copy of the file:
+ * Three passes over one in-memory copy of the file (passes 1 and 2 are
+ * hug/bench_yaml.h's, shared with the scenario and supply loaders):
  *  1. a libyaml event pass records the position (line, column) of every key
  *     and value by its path ("wing.area.value", "masses.fixed.position.value[2]"),
  *     and reports YAML syntax errors, aliases and duplicate keys;
@@ -15,27 +16,18 @@
 #include "hug/bench_vehicle.h"
 
 #include <cyaml/cyaml.h>
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <yaml.h>
 
 #include "hug/bench_units.h"
+#include "hug/bench_yaml.h"
 #include "hug/plant_sensors.h"
 
-#define KEYPATH_MAX 128 /* longest key path we record */
-#define DEPTH_MAX 32    /* deepest nesting accepted */
-#define FRAMES_MAX 16   /* libcyaml backtrace frames kept */
+#define KEYPATH_MAX 128 /* longest key path accepted */
 #define DEG_PER_RAD (180.0 / 3.14159265358979323846)
-
-#if defined(__GNUC__)
-#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
-#else
-#define PRINTF_LIKE(f, a)
-#endif
 
 /* ======================================================================
  * Raw form, as libcyaml loads it.  Every quantity is a raw_q_t whatever its
@@ -339,122 +331,23 @@ static const cyaml_schema_value_t k_schema = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_vehicle_t, k_top)};
 
 /* ======================================================================
- * Loader context, error reporting
+ * The file kind (hug/bench_yaml.h: pass 1, positions, messages)
  * ====================================================================== */
+_Static_assert(BENCH_VEHICLE_MAX_FILE == 1048576u, "the message says 1048576 bytes");
 
-/* Position of one key and its value, 1-based.  For sequence entries and
- * for the root the key position is that of the value. */
-typedef struct {
-  char path[KEYPATH_MAX];
-  unsigned kl, kc, vl, vc;
-} mark_t;
-
-typedef struct {
-  const char *file;
-  char *err;
-  size_t errlen;
-  const unsigned char *buf;
-  size_t len;
-  mark_t *marks; /* marks[0] is the root (path "") once pass 1 saw it */
-  size_t n_marks, cap_marks;
-} loader_t;
-
-/* Bounded copy: dst gets as much of src as fits, always NUL-terminated. */
-static void str_copy(char *dst, size_t n, const char *src) {
-  size_t k = strlen(src);
-  if (n == 0) return;
-  if (k >= n) k = n - 1;
-  memmove(dst, src, k);
-  dst[k] = '\0';
-}
-
-/* out = parent.key (or key at the top level), truncated to n. */
-static void join_path(char *out, size_t n, const char *parent, const char *key) {
-  char tmp[2 * KEYPATH_MAX + 2];
-  size_t k, lp = strlen(parent), lk = strlen(key);
-  if (lp > KEYPATH_MAX) lp = KEYPATH_MAX;
-  if (lk > KEYPATH_MAX) lk = KEYPATH_MAX;
-  memcpy(tmp, parent, lp);
-  k = lp;
-  if (lp > 0) tmp[k++] = '.';
-  memcpy(tmp + k, key, lk);
-  tmp[k + lk] = '\0';
-  str_copy(out, n, tmp);
-}
-
-/* Writes "FILE:LINE:COL: field 'F': <msg>" (or shorter forms when line is
- * 0 or field is empty) into ld->err, as one line.  Returns code. */
-static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
-                const char *fmt, ...) PRINTF_LIKE(6, 7);
-
-static int fail(loader_t *ld, int code, unsigned line, unsigned col, const char *field,
-                const char *fmt, ...) {
-  va_list ap;
-  int k;
-  size_t n;
-  if (ld->err == NULL || ld->errlen == 0) return code;
-  if (line > 0)
-    k = snprintf(ld->err, ld->errlen, "%s:%u:%u: ", ld->file, line, col);
-  else
-    k = snprintf(ld->err, ld->errlen, "%s: ", ld->file);
-  n = k < 0 ? 0 : (size_t)k;
-  if (n < ld->errlen && field != NULL && field[0] != '\0') {
-    k = snprintf(ld->err + n, ld->errlen - n, "field '%s': ", field);
-    n += k < 0 ? 0 : (size_t)k;
-  }
-  if (n < ld->errlen) {
-    va_start(ap, fmt);
-    (void)vsnprintf(ld->err + n, ld->errlen - n, fmt, ap);
-    va_end(ap);
-  }
-  for (char *p = ld->err; *p != '\0'; p++)
-    if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
-  return code;
-}
-
-static const mark_t *find_mark(const loader_t *ld, const char *path) {
-  for (size_t i = 0; i < ld->n_marks; i++)
-    if (strcmp(ld->marks[i].path, path) == 0) return &ld->marks[i];
-  return NULL;
-}
-
-/* Position of the key at path (falling back to the nearest recorded parent,
- * then to line 1). */
-static void key_pos(const loader_t *ld, const char *path, unsigned *line, unsigned *col) {
-  char p[KEYPATH_MAX];
-  const mark_t *m;
-  str_copy(p, sizeof p, path);
-  for (;;) {
-    m = find_mark(ld, p);
-    if (m != NULL) {
-      *line = m->kl;
-      *col = m->kc;
-      return;
-    }
-    char *cut = strrchr(p, '.');
-    char *br = strrchr(p, '[');
-    if (br != NULL && (cut == NULL || br > cut)) cut = br;
-    if (cut == NULL) {
-      if (p[0] == '\0') break;
-      p[0] = '\0';
-    } else {
-      *cut = '\0';
-    }
-  }
-  *line = 1;
-  *col = 1;
-}
-
-/* Position of the value at path (same fallbacks). */
-static void value_pos(const loader_t *ld, const char *path, unsigned *line, unsigned *col) {
-  const mark_t *m = find_mark(ld, path);
-  if (m != NULL && m->vl > 0) {
-    *line = m->vl;
-    *col = m->vc;
-    return;
-  }
-  key_pos(ld, path, line, col);
-}
+static const byaml_cfg_t k_yaml = {
+    .api = "bench_vehicle_load",
+    .kind = "vehicle",
+    .flags = BYAML_EXPLAIN | BYAML_ROOT_SCALAR_OK | BYAML_ROOT_POS,
+    .file_max = BENCH_VEHICLE_MAX_FILE,
+    .code = {BENCH_VEHICLE_EINVAL, BENCH_VEHICLE_EIO, BENCH_VEHICLE_EPARSE, BENCH_VEHICLE_ESCHEMA,
+             BENCH_VEHICLE_ENOMEM},
+    .not_mapping =
+        "the file is empty; a vehicle file is a YAML mapping (format: 1, name: ..., ...)",
+    .no_data = "the file holds no vehicle",
+    .too_large = "larger than 1048576 bytes; this is not a vehicle file",
+    .read_oom = "out of memory reading the file",
+};
 
 /* ======================================================================
  * Schema walking (for messages: what is allowed where)
@@ -462,28 +355,7 @@ static void value_pos(const loader_t *ld, const char *path, unsigned *line, unsi
 
 /* Schema of the value at a key path ("" = root), or NULL. */
 static const cyaml_schema_value_t *schema_at(const char *path) {
-  const cyaml_schema_value_t *v = &k_schema;
-  const char *p = path;
-  while (*p != '\0') {
-    size_t k = strcspn(p, ".[");
-    if (k > 0) {
-      const cyaml_schema_field_t *f;
-      if (v->type != CYAML_MAPPING) return NULL;
-      for (f = v->mapping.fields; f->key != NULL; f++)
-        if (strlen(f->key) == k && strncmp(f->key, p, k) == 0) break;
-      if (f->key == NULL) return NULL;
-      v = &f->value;
-      p += k;
-    }
-    while (*p == '[') {
-      if (v->type != CYAML_SEQUENCE && v->type != CYAML_SEQUENCE_FIXED) return NULL;
-      v = v->sequence.entry;
-      p += strcspn(p, "]");
-      if (*p == ']') p++;
-    }
-    if (*p == '.') p++;
-  }
-  return v;
+  return byaml_schema_at(&k_schema, path);
 }
 
 static int is_quantity(const cyaml_schema_value_t *v) {
@@ -491,30 +363,18 @@ static int is_quantity(const cyaml_schema_value_t *v) {
          (v->mapping.fields == k_q1 || v->mapping.fields == k_q3 || v->mapping.fields == k_q6);
 }
 
-/* Comma-separated keys of the mapping at path, into buf. */
-static void allowed_keys(const char *path, char *buf, size_t n) {
-  const cyaml_schema_value_t *v = schema_at(path);
-  size_t used = 0;
-  buf[0] = '\0';
-  if (v == NULL || v->type != CYAML_MAPPING) return;
-  for (const cyaml_schema_field_t *f = v->mapping.fields; f->key != NULL && used < n; f++) {
-    int k = snprintf(buf + used, n - used, "%s%s", used > 0 ? ", " : "", f->key);
-    used += k < 0 ? 0 : (size_t)k;
-  }
-}
-
 /* Splits a path into the field named in messages and the part inside a
  * quantity: "hull.a.value[1]" -> "hull.a" + "value[1]"; "hull" -> "hull" + "". */
 static void split_field(const char *path, char *field, size_t n, char *sub, size_t m) {
   char parent[KEYPATH_MAX];
   const char *dot = strrchr(path, '.');
-  str_copy(field, n, path);
+  byaml_copy(field, n, path);
   sub[0] = '\0';
   if (dot == NULL) return;
   snprintf(parent, sizeof parent, "%.*s", (int)(dot - path), path);
   if (is_quantity(schema_at(parent))) {
-    str_copy(field, n, parent);
-    str_copy(sub, m, dot + 1);
+    byaml_copy(field, n, parent);
+    byaml_copy(sub, m, dot + 1);
   }
 }
 
@@ -549,11 +409,7 @@ static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n
       break;
     case CYAML_ENUM: {
       size_t used = (size_t)snprintf(buf, n, "one of: ");
-      for (uint32_t i = 0; i < v->enumeration.count && used < n; i++) {
-        int k = snprintf(buf + used, n - used, "%s%s", i > 0 ? ", " : "",
-                         v->enumeration.strings[i].str);
-        used += k < 0 ? 0 : (size_t)k;
-      }
+      if (used < n) byaml_list_enum(v, NULL, buf + used, n - used);
       break;
     }
     default:
@@ -572,287 +428,17 @@ static const char *describe_event(const char *ev) {
 }
 
 /* ======================================================================
- * Pass 1: libyaml events -> positions of every key and value
+ * Pass 2: libcyaml's error log -> a message
  * ====================================================================== */
-typedef struct {
-  int is_map;
-  int want_key;
-  size_t entry;   /* mark of the key whose value comes next (mappings) */
-  unsigned index; /* next entry (sequences) */
-  char path[KEYPATH_MAX];
-} frame_t;
-
-static unsigned mark_line(yaml_mark_t m) {
-  return m.line < 0xFFFFFFFEu ? (unsigned)m.line + 1u : 0xFFFFFFFFu;
-}
-static unsigned mark_col(yaml_mark_t m) {
-  return m.column < 0xFFFFFFFEu ? (unsigned)m.column + 1u : 0xFFFFFFFFu;
-}
-
-/* Appends a mark; returns its index, or (size_t)-1 when out of memory. */
-static size_t add_mark(loader_t *ld, const char *path, yaml_mark_t key, yaml_mark_t val,
-                       int has_val) {
-  mark_t *m;
-  if (ld->n_marks == ld->cap_marks) {
-    size_t cap = ld->cap_marks > 0 ? 2 * ld->cap_marks : 256;
-    mark_t *nm = realloc(ld->marks, cap * sizeof *nm);
-    if (nm == NULL) return (size_t)-1;
-    ld->marks = nm;
-    ld->cap_marks = cap;
-  }
-  m = &ld->marks[ld->n_marks];
-  str_copy(m->path, sizeof m->path, path);
-  m->kl = mark_line(key);
-  m->kc = mark_col(key);
-  m->vl = has_val ? mark_line(val) : 0;
-  m->vc = has_val ? mark_col(val) : 0;
-  return ld->n_marks++;
-}
-
-static void after_value(frame_t *stack, size_t depth) {
-  if (depth == 0) return;
-  if (stack[depth - 1].is_map)
-    stack[depth - 1].want_key = 1;
-  else
-    stack[depth - 1].index++;
-}
-
-/* Line and column of a byte offset (for libyaml reader errors). */
-static void offset_pos(const loader_t *ld, size_t off, unsigned *line, unsigned *col) {
-  unsigned l = 1, c = 1;
-  for (size_t i = 0; i < off && i < ld->len; i++) {
-    if (ld->buf[i] == '\n') {
-      l++;
-      c = 1;
-    } else {
-      c++;
-    }
-  }
-  *line = l;
-  *col = c;
-}
-
-static int syntax_error(loader_t *ld, const yaml_parser_t *pr, const char *last) {
-  unsigned line, col;
-  char near[KEYPATH_MAX + 32] = "";
-  if (last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", last);
-  if (pr->error == YAML_MEMORY_ERROR)
-    return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory while parsing");
-  if (pr->error == YAML_READER_ERROR) {
-    offset_pos(ld, pr->problem_offset, &line, &col);
-    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL, "not a text file%s: %s", near,
-                pr->problem != NULL ? pr->problem : "unreadable bytes");
-  }
-  line = mark_line(pr->problem_mark);
-  col = mark_col(pr->problem_mark);
-  if (pr->problem_mark.index < ld->len && ld->buf[pr->problem_mark.index] == '\t')
-    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
-                "YAML syntax error%s: a tab; YAML indents with spaces only", near);
-  if (pr->context != NULL)
-    return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL,
-                "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
-                pr->problem != NULL ? pr->problem : "?", pr->context, mark_line(pr->context_mark),
-                mark_col(pr->context_mark));
-  return fail(ld, BENCH_VEHICLE_EPARSE, line, col, NULL, "YAML syntax error%s: %s", near,
-              pr->problem != NULL ? pr->problem : "?");
-}
-
-static int prepass(loader_t *ld) {
-  yaml_parser_t pr;
-  yaml_event_t ev;
-  frame_t stack[DEPTH_MAX];
-  size_t depth = 0;
-  int docs = 0, rc = BENCH_VEHICLE_OK, done = 0;
-  char last[KEYPATH_MAX] = "";
-
-  if (!yaml_parser_initialize(&pr))
-    return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory (YAML parser)");
-  yaml_parser_set_input_string(&pr, ld->buf, ld->len);
-  while (!done && rc == BENCH_VEHICLE_OK) {
-    frame_t *top = depth > 0 ? &stack[depth - 1] : NULL;
-    unsigned line, col;
-    if (!yaml_parser_parse(&pr, &ev)) {
-      rc = syntax_error(ld, &pr, last);
-      break;
-    }
-    line = mark_line(ev.start_mark);
-    col = mark_col(ev.start_mark);
-    switch (ev.type) {
-    case YAML_STREAM_END_EVENT:
-      done = 1;
-      break;
-    case YAML_DOCUMENT_START_EVENT:
-      if (++docs > 1)
-        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, NULL,
-                  "a vehicle file holds one YAML document; a second one starts here");
-      break;
-    case YAML_ALIAS_EVENT:
-      rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, last,
-                "aliases (*%s) are not supported in vehicle files; write the value out",
-                (const char *)ev.data.alias.anchor);
-      break;
-    case YAML_SCALAR_EVENT:
-    case YAML_MAPPING_START_EVENT:
-    case YAML_SEQUENCE_START_EVENT: {
-      char path[KEYPATH_MAX + 16];
-      size_t idx;
-      if (top != NULL && top->is_map && top->want_key) {
-        const mark_t *dup;
-        if (ev.type != YAML_SCALAR_EVENT) {
-          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, top->path,
-                    "a key must be a plain name, not a list or mapping");
-          break;
-        }
-        join_path(path, sizeof path, top->path, (const char *)ev.data.scalar.value);
-        if (strlen(path) >= KEYPATH_MAX) {
-          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, top->path, "key '%s' is too long",
-                    (const char *)ev.data.scalar.value);
-          break;
-        }
-        dup = find_mark(ld, path);
-        if (dup != NULL) {
-          rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, path,
-                    "key given twice (first at line %u)", dup->kl);
-          break;
-        }
-        idx = add_mark(ld, path, ev.start_mark, ev.start_mark, 0);
-        if (idx == (size_t)-1) {
-          rc = fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
-          break;
-        }
-        top->entry = idx;
-        top->want_key = 0;
-        memcpy(last, path, strlen(path) + 1); /* fits: checked above */
-        break;
-      }
-      /* a value */
-      if (top == NULL) {
-        idx = add_mark(ld, "", ev.start_mark, ev.start_mark, 1);
-      } else if (top->is_map) {
-        idx = top->entry;
-        ld->marks[idx].vl = line;
-        ld->marks[idx].vc = col;
-      } else {
-        snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
-        idx = add_mark(ld, path, ev.start_mark, ev.start_mark, 1);
-      }
-      if (idx == (size_t)-1) {
-        rc = fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
-        break;
-      }
-      if (ev.type == YAML_SCALAR_EVENT) {
-        after_value(stack, depth);
-        break;
-      }
-      if (depth == DEPTH_MAX) {
-        rc = fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, ld->marks[idx].path, "nested too deeply");
-        break;
-      }
-      stack[depth].is_map = ev.type == YAML_MAPPING_START_EVENT;
-      stack[depth].want_key = 1;
-      stack[depth].entry = 0;
-      stack[depth].index = 0;
-      str_copy(stack[depth].path, sizeof stack[depth].path, ld->marks[idx].path);
-      depth++;
-      break;
-    }
-    case YAML_MAPPING_END_EVENT:
-    case YAML_SEQUENCE_END_EVENT:
-      if (depth > 0) depth--;
-      after_value(stack, depth);
-      break;
-    default:
-      break;
-    }
-    yaml_event_delete(&ev);
-  }
-  yaml_parser_delete(&pr);
-  if (rc == BENCH_VEHICLE_OK && (ld->n_marks == 0 || ld->marks[0].path[0] != '\0'))
-    rc = fail(ld, BENCH_VEHICLE_ESCHEMA, 1, 1, NULL,
-              "the file is empty; a vehicle file is a YAML mapping (format: 1, name: ..., ...)");
-  return rc;
-}
-
-/* ======================================================================
- * Pass 2: libcyaml, and its error log
- * ====================================================================== */
-typedef struct {
-  char kind; /* 'f' mapping field, 'm' mapping (no field), 's' sequence entry */
-  char name[64];
-  unsigned line, col; /* 0 when not given */
-} cyframe_t;
-
-typedef struct {
-  int state; /* 0 nothing yet, 1 message seen, 2 in the backtrace */
-  char what[512];
-  size_t n;
-  cyframe_t fr[FRAMES_MAX]; /* innermost first */
-} cylog_t;
-
-static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
-  cylog_t *lg = ctx;
-  char line[512];
-  size_t k;
-  if (level < CYAML_LOG_ERROR) return;
-  /* the format comes from libcyaml, by design of its log callback */
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-#endif
-  (void)vsnprintf(line, sizeof line, fmt, args);
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
-  k = strlen(line);
-  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r'))
-    line[--k] = '\0';
-  if (strncmp(line, "Load: Backtrace:", 16) == 0) {
-    lg->state = 2;
-  } else if (strncmp(line, "  in ", 5) == 0) {
-    cyframe_t f;
-    unsigned idx;
-    memset(&f, 0, sizeof f);
-    if (lg->state != 2 || lg->n == FRAMES_MAX) return;
-    if (sscanf(line, "  in mapping field '%63[^']' (line: %u, column: %u)", f.name, &f.line,
-               &f.col) >= 1 ||
-        sscanf(line, "  in mapping field: %63s", f.name) == 1) {
-      f.kind = 'f';
-    } else if (sscanf(line, "  in sequence entry '%u' (line: %u, column: %u)", &idx, &f.line,
-                      &f.col) >= 1 ||
-               sscanf(line, "  in sequence entry: %u", &idx) == 1) {
-      f.kind = 's';
-    } else {
-      (void)sscanf(line, "  in mapping (line: %u, column: %u)", &f.line, &f.col);
-      f.kind = 'm';
-    }
-    lg->fr[lg->n++] = f;
-  } else if (lg->state == 0) {
-    const char *w = strncmp(line, "Load: ", 6) == 0 ? line + 6 : line;
-    str_copy(lg->what, sizeof lg->what, w);
-    lg->state = 1;
-  }
-}
-
-/* Path of the mapping fields of frames [skip, n) of the backtrace. */
-static void frames_path(const cylog_t *lg, size_t skip, char *out, size_t n) {
-  out[0] = '\0';
-  for (size_t i = lg->n; i-- > skip;) {
-    char tmp[KEYPATH_MAX];
-    if (lg->fr[i].kind != 'f') continue;
-    str_copy(tmp, sizeof tmp, out);
-    join_path(out, n, tmp, lg->fr[i].name); /* join_path copies through a buffer */
-  }
-}
-
 static int starts_with(const char *s, const char *prefix) {
-  return strncmp(s, prefix, strlen(prefix)) == 0;
+  return byaml_after(s, prefix) != NULL;
 }
 
 /* Counts the entries recorded as "path[i]" (the items of a list). */
-static unsigned count_entries(const loader_t *ld, const char *path) {
+static unsigned count_entries(const byaml_doc_t *ld, const char *path) {
   size_t k = strlen(path);
   unsigned n = 0;
-  for (size_t i = 0; i < ld->n_marks; i++) {
+  for (size_t i = 0; i < ld->n; i++) {
     const char *m = ld->marks[i].path;
     const char *rest;
     if (strncmp(m, path, k) != 0 || m[k] != '[') continue;
@@ -862,111 +448,108 @@ static unsigned count_entries(const loader_t *ld, const char *path) {
   return n;
 }
 
-static int cyaml_failure(loader_t *ld, cyaml_err_t e, const cylog_t *lg) {
-  char path[KEYPATH_MAX], full[KEYPATH_MAX + 80], field[KEYPATH_MAX], sub[KEYPATH_MAX];
-  char buf[512];
-  const char *w = lg->what;
+/* The path of the value libcyaml refused: that of the innermost frame
+ * when it is a list entry (found by its position), else path. */
+static void refused_value(const byaml_doc_t *ld, const char *w, const char *path, char *full,
+                          size_t n) {
+  const byaml_log_t *lg = &ld->log;
+  byaml_copy(full, n, path);
+  if (lg->n == 0 || lg->fr[0].kind != 's' || starts_with(w, "Insufficient entries") ||
+      starts_with(w, "Excessive entries"))
+    return;
+  for (size_t i = 0; i < ld->n; i++)
+    if (ld->marks[i].vl == lg->fr[0].line && ld->marks[i].vc == lg->fr[0].col &&
+        strncmp(ld->marks[i].path, path, strlen(path)) == 0 &&
+        ld->marks[i].path[strlen(path)] == '[') {
+      byaml_copy(full, n, ld->marks[i].path);
+      return;
+    }
+}
+
+/* A value libcyaml refused: a bad number, enum or string, a wrong kind of
+ * node, a list of the wrong length, ... */
+static int value_failure(byaml_doc_t *ld, cyaml_err_t e, int code, const char *w,
+                         const char *path) {
+  char full[KEYPATH_MAX + 80], field[KEYPATH_MAX], sub[KEYPATH_MAX], buf[512];
+  char what[KEYPATH_MAX + 16];
   unsigned line = 1, col = 1;
-  int code = BENCH_VEHICLE_ESCHEMA;
-
-  if (e == CYAML_ERR_OOM) return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory");
-  if (e == CYAML_ERR_LIBYAML_PARSER) code = BENCH_VEHICLE_EPARSE;
-  frames_path(lg, 0, path, sizeof path);
-
-  if (starts_with(w, "Unexpected key: ")) {
-    const char *key = w + strlen("Unexpected key: ");
-    join_path(full, sizeof full, path, key);
-    key_pos(ld, full, &line, &col);
-    allowed_keys(path, buf, sizeof buf);
-    return fail(ld, code, line, col, full, "unknown key '%s' in %s%s%s; allowed keys: %s", key,
-                path[0] != '\0' ? "'" : "the top level", path, path[0] != '\0' ? "'" : "", buf);
-  }
-  if (starts_with(w, "Missing required mapping field: ")) {
-    /* the innermost frame is the mapping that lacks the field (its field
-     * name is the last one seen there, or its first one) */
-    const char *key = w + strlen("Missing required mapping field: ");
-    char encl[KEYPATH_MAX];
-    frames_path(lg, 1, encl, sizeof encl);
-    if (encl[0] == '\0')
-      value_pos(ld, "", &line, &col);
-    else
-      key_pos(ld, encl, &line, &col);
-    if (is_quantity(schema_at(encl)))
-      return fail(ld, code, line, col, encl,
-                  "'%s' is missing: every quantity is {value, unit, source}%s", key,
-                  strcmp(key, "source") == 0 ? "; 'source' says where the number comes from" : "");
-    join_path(full, sizeof full, encl, key);
-    return fail(ld, code, line, col, full, "required field is missing from %s%s%s",
-                encl[0] != '\0' ? "'" : "the top level", encl, encl[0] != '\0' ? "'" : "");
-  }
-
-  /* value errors: locate the value by the innermost frame's position when
-   * it is a sequence entry, otherwise by path */
-  str_copy(full, sizeof full, path);
-  if (lg->n > 0 && lg->fr[0].kind == 's' && !starts_with(w, "Insufficient entries") &&
-      !starts_with(w, "Excessive entries")) {
-    for (size_t i = 0; i < ld->n_marks; i++)
-      if (ld->marks[i].vl == lg->fr[0].line && ld->marks[i].vc == lg->fr[0].col &&
-          strncmp(ld->marks[i].path, path, strlen(path)) == 0 &&
-          ld->marks[i].path[strlen(path)] == '[') {
-        str_copy(full, sizeof full, ld->marks[i].path);
-        break;
-      }
-  }
-  value_pos(ld, full, &line, &col);
+  refused_value(ld, w, path, full, sizeof full);
+  byaml_value_pos(ld, full, &line, &col);
   split_field(full, field, sizeof field, sub, sizeof sub);
+  if (sub[0] != '\0')
+    snprintf(what, sizeof what, "'%s'", sub);
+  else
+    snprintf(what, sizeof what, "the value");
   {
-    char what[KEYPATH_MAX + 16];
-    if (sub[0] != '\0')
-      snprintf(what, sizeof what, "'%s'", sub);
-    else
-      snprintf(what, sizeof what, "the value");
-    {
-      char *br = strchr(what, '[');
-      if (br != NULL) { /* 'value[1]' -> 'value' entry 2 */
-        unsigned i = (unsigned)strtoul(br + 1, NULL, 10);
-        snprintf(br, sizeof what - (size_t)(br - what), "' entry %u", i + 1);
-      }
+    char *br = strchr(what, '[');
+    if (br != NULL) { /* 'value[1]' -> 'value' entry 2 */
+      unsigned i = (unsigned)strtoul(br + 1, NULL, 10);
+      snprintf(br, sizeof what - (size_t)(br - what), "' entry %u", i + 1);
     }
-    if (starts_with(w, "Invalid FLOAT value: "))
-      return fail(ld, code, line, col, field, "%s must be a number, got '%s'", what,
-                  w + strlen("Invalid FLOAT value: "));
-    if (starts_with(w, "FLOAT ")) /* overflow / underflow of a double */
-      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, field,
-                  "%s %s is beyond the range of a "
-                  "double",
-                  what, strchr(w, ':') != NULL ? strchr(w, ':') + 2 : "");
-    if (starts_with(w, "Invalid INT value: ") || starts_with(w, "Invalid UINT value: "))
-      return fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
-                  strchr(w, ':') + 2);
-    if (starts_with(w, "Invalid ENUM value: ")) {
-      describe_expected(schema_at(full), buf, sizeof buf);
-      return fail(ld, code, line, col, field, "'%s' is not accepted; use %s",
-                  w + strlen("Invalid ENUM value: "), buf);
-    }
-    if (starts_with(w, "Expecting ")) {
-      char exp[32] = "", got[32] = "";
-      (void)sscanf(w, "Expecting %31s got event: %31s", exp, got);
-      describe_expected(schema_at(full), buf, sizeof buf);
-      return fail(ld, code, line, col, field, "%s must be %s, got %s", what, buf,
-                  describe_event(got));
-    }
-    if (starts_with(w, "Insufficient entries") || starts_with(w, "Excessive entries")) {
-      const cyaml_schema_value_t *v = schema_at(path);
-      unsigned want = v != NULL ? (unsigned)v->sequence.min : 0;
-      return fail(ld, code, line, col, field, "%s needs %u numbers, got %u", what, want,
-                  count_entries(ld, path));
-    }
-    if (starts_with(w, "STRING length < "))
-      return fail(ld, code, line, col, field, "%s must not be empty", what);
-    if (starts_with(w, "STRING length > "))
-      return fail(ld, code, line, col, field, "%s is longer than %s characters", what,
-                  w + strlen("STRING length > "));
-    if (starts_with(w, "Mapping field already seen: "))
-      return fail(ld, code, line, col, field, "key given twice");
-    return fail(ld, code, line, col, field, "%s (%s)", w[0] != '\0' ? w : "rejected",
-                cyaml_strerror(e));
   }
+  if (starts_with(w, "Invalid FLOAT value: "))
+    return byaml_fail(ld, code, line, col, field, "%s must be a number, got '%s'", what,
+                      w + strlen("Invalid FLOAT value: "));
+  if (starts_with(w, "FLOAT ")) /* overflow / underflow of a double */
+    return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field,
+                      "%s %s is beyond the range of a "
+                      "double",
+                      what, strchr(w, ':') != NULL ? strchr(w, ':') + 2 : "");
+  if (starts_with(w, "Invalid INT value: ") || starts_with(w, "Invalid UINT value: "))
+    return byaml_fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
+                      strchr(w, ':') + 2);
+  if (starts_with(w, "Invalid ENUM value: ")) {
+    describe_expected(schema_at(full), buf, sizeof buf);
+    return byaml_fail(ld, code, line, col, field, "'%s' is not accepted; use %s",
+                      w + strlen("Invalid ENUM value: "), buf);
+  }
+  if (starts_with(w, "Expecting ")) {
+    char exp[32] = "", got[32] = "";
+    (void)sscanf(w, "Expecting %31s got event: %31s", exp, got);
+    describe_expected(schema_at(full), buf, sizeof buf);
+    return byaml_fail(ld, code, line, col, field, "%s must be %s, got %s", what, buf,
+                      describe_event(got));
+  }
+  if (starts_with(w, "Insufficient entries") || starts_with(w, "Excessive entries")) {
+    const cyaml_schema_value_t *v = schema_at(path);
+    unsigned want = v != NULL ? (unsigned)v->sequence.min : 0;
+    return byaml_fail(ld, code, line, col, field, "%s needs %u numbers, got %u", what, want,
+                      count_entries(ld, path));
+  }
+  if (starts_with(w, "STRING length < "))
+    return byaml_fail(ld, code, line, col, field, "%s must not be empty", what);
+  if (starts_with(w, "STRING length > "))
+    return byaml_fail(ld, code, line, col, field, "%s is longer than %s characters", what,
+                      w + strlen("STRING length > "));
+  if (starts_with(w, "Mapping field already seen: "))
+    return byaml_fail(ld, code, line, col, field, "key given twice");
+  return byaml_fail(ld, code, line, col, field, "%s (%s)", w[0] != '\0' ? w : "rejected",
+                    cyaml_strerror(e));
+}
+
+static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
+  byaml_cyerr_t ce;
+  char buf[512];
+  int code = e == CYAML_ERR_LIBYAML_PARSER ? BENCH_VEHICLE_EPARSE : BENCH_VEHICLE_ESCHEMA;
+  int rc = byaml_cyaml_error(ld, e, NULL, &ce);
+  if (rc != BENCH_VEHICLE_OK) return rc;
+  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
+    byaml_list_keys(schema_at(ce.path), NULL, buf, sizeof buf);
+    return byaml_fail(
+        ld, code, ce.line, ce.col, ce.full, "unknown key '%s' in %s%s%s; allowed keys: %s", ce.key,
+        ce.path[0] != '\0' ? "'" : "the top level", ce.path, ce.path[0] != '\0' ? "'" : "", buf);
+  }
+  if (ce.kind == BYAML_CY_MISSING) {
+    if (is_quantity(schema_at(ce.encl)))
+      return byaml_fail(
+          ld, code, ce.line, ce.col, ce.encl,
+          "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
+          strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from" : "");
+    return byaml_fail(ld, code, ce.line, ce.col, ce.full, "required field is missing from %s%s%s",
+                      ce.encl[0] != '\0' ? "'" : "the top level", ce.encl,
+                      ce.encl[0] != '\0' ? "'" : "");
+  }
+  return value_failure(ld, e, code, ce.what, ce.path);
 }
 
 /* ======================================================================
@@ -1019,16 +602,13 @@ static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"
 /* The quantity m of an optional section sec (NULL when sec is absent). */
 #define IN(sec, m) ((sec) != NULL ? (sec)->m : NULL)
 
-static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
-                          plant_sensor_params_t *sp) {
-  size_t n = 0;
-  const raw_imu_t *imu = IN(r->sensors, imu);
-  const raw_depth_t *dep = IN(r->sensors, depth);
-  const raw_dvl_t *dvl = IN(r->sensors, dvl);
-  const raw_gps_t *gps = IN(r->sensors, gps);
-  const raw_battery_t *bat = r->battery;
+/* One spec more (the table holds SPECS_MAX). */
 #define Q(P, RAW, DST, N, DIM, CK, LAB)                                                            \
   if (n < SPECS_MAX) s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
+
+/* The specs from s[n] on, in the order they are converted; each returns
+ * the new count. */
+static size_t specs_body(qspec_t *s, size_t n, const raw_vehicle_t *r, plant_params_t *p) {
   Q("trim_density", r->trim_density, &p->trim_density, 1, DENSITY, CK_DENSITY, NULL);
   Q("contact_stiffness", r->contact_stiffness, &p->contact_stiffness, 1, STIFFNESS, CK_NONNEG,
     NULL);
@@ -1078,6 +658,10 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
     SI_VECTOR, CK_NONNEG, k_quad_lab);
   Q("hull_hydrodynamics.linear_damping", r->hull_hydrodynamics.linear_damping, p->d_lin, 6,
     SI_VECTOR, CK_NONNEG, k_lin_lab);
+  return n;
+}
+
+static size_t specs_surfaces(qspec_t *s, size_t n, const raw_vehicle_t *r, plant_params_t *p) {
   /* wing area and span before the polar: dimensional units need them */
   Q("wing.area", r->wing.area, &p->wing_area, 1, AREA, CK_NONNEG, NULL);
   Q("wing.span", r->wing.span, &p->wing_span, 1, LENGTH, CK_NONNEG, NULL);
@@ -1102,6 +686,15 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
   Q("thruster.tau", r->thruster.tau, &p->thruster_tau, 1, TIME, CK_NONNEG, NULL);
   Q("thruster.max", r->thruster.max, &p->thruster_max, 1, ROTATION_SPEED, CK_NONNEG, NULL);
   Q("thruster.position", r->thruster.position, p->thruster_r, 3, LENGTH, CK_ANY, k_xyz);
+  return n;
+}
+
+static size_t specs_sensors(qspec_t *s, size_t n, const raw_sensors_t *sen,
+                            plant_sensor_params_t *sp) {
+  const raw_imu_t *imu = IN(sen, imu);
+  const raw_depth_t *dep = IN(sen, depth);
+  const raw_dvl_t *dvl = IN(sen, dvl);
+  const raw_gps_t *gps = IN(sen, gps);
   /* sensors and battery: after trim_density, which heads of water need */
   Q("sensors.imu.period", IN(imu, period), &sp->imu_period, 1, PERIOD, CK_PERIOD, NULL);
   Q("sensors.imu.attitude_noise", IN(imu, attitude_noise), &sp->imu_att_noise, 1, ANGLE, CK_NOISE,
@@ -1143,6 +736,11 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
   Q("sensors.gps.origin_longitude", IN(gps, origin_longitude), &sp->origin_lon, 1, ANGLE,
     CK_LONGITUDE, NULL);
   Q("sensors.gps.latency", IN(gps, latency), &sp->gps_latency, 1, TIME, CK_LATENCY, NULL);
+  return n;
+}
+
+static size_t specs_battery(qspec_t *s, size_t n, const raw_battery_t *bat,
+                            plant_sensor_params_t *sp) {
   Q("battery.energy", IN(bat, energy), &sp->battery_energy, 1, ENERGY, CK_POS, NULL);
   Q("battery.voltage_full", IN(bat, voltage_full), &sp->battery_v_full, 1, VOLTAGE, CK_POS, NULL);
   Q("battery.voltage_empty", IN(bat, voltage_empty), &sp->battery_v_empty, 1, VOLTAGE, CK_POS,
@@ -1160,8 +758,16 @@ static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
     THRUSTER_POWER_COEF, CK_NONNEG, NULL);
   Q("battery.thruster_idle_power", IN(bat, thruster_idle_power), &sp->thruster_idle, 1, POWER,
     CK_NONNEG, NULL);
-#undef Q
   return n;
+}
+#undef Q
+
+static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
+                          plant_sensor_params_t *sp) {
+  size_t n = specs_body(s, 0, r, p);
+  n = specs_surfaces(s, n, r, p);
+  n = specs_sensors(s, n, r->sensors, sp);
+  return specs_battery(s, n, r->battery, sp);
 }
 
 static const char *article(const char *noun) {
@@ -1227,7 +833,7 @@ static const char *check_value(check_t ck, double si) {
   return NULL;
 }
 
-static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, double *si) {
+static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *p, double *si) {
   char key[KEYPATH_MAX + 16], buf[512], shown[128];
   unsigned line, col;
   const raw_q_t *q = s->q;
@@ -1239,18 +845,18 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
 
   snprintf(key, sizeof key, "%s.source", s->path);
   if (is_blank(q->source)) {
-    value_pos(ld, key, &line, &col);
-    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, s->path,
-                "'source' is blank; say where the number comes from");
+    byaml_value_pos(ld, key, &line, &col);
+    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, s->path,
+                      "'source' is blank; say where the number comes from");
   }
   snprintf(key, sizeof key, "%s.unit", s->path);
   if (bench_unit_find(s->dim, q->unit) == NULL) {
-    value_pos(ld, key, &line, &col);
+    byaml_value_pos(ld, key, &line, &col);
     bench_unit_accepted(s->dim, buf, sizeof buf);
-    return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
-                "unit '%s' is not accepted for %s %s; use %s%s", q->unit,
-                article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim),
-                strchr(buf, ',') != NULL ? "one of: " : "", buf);
+    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                      "unit '%s' is not accepted for %s %s; use %s%s", q->unit,
+                      article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim),
+                      strchr(buf, ',') != NULL ? "one of: " : "", buf);
   }
   for (unsigned i = 0; i < s->n; i++) {
     const char *bad;
@@ -1260,48 +866,49 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
     else
       snprintf(key, sizeof key, "%s.value", s->path);
     if (!isfinite(q->v[i])) {
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value is not a finite number");
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                        "value is not a finite number");
     }
     if (q->v[i] == 0.0 && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_RECIPROCAL) {
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
-                  "value 0 %s has no period; a rate must be greater than 0", q->unit);
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                        "value 0 %s has no period; a rate must be greater than 0", q->unit);
     }
     rc = bench_unit_to_si(s->dim, q->unit, q->v[i], &ref, &si[i]);
     if (rc == BENCH_UNIT_EREF && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_HEAD) {
       snprintf(key, sizeof key, "%s.unit", s->path);
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
-                  "unit '%s' is a head of water (p = rho g h); converting it needs "
-                  "trim_density > 0",
-                  q->unit);
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                        "unit '%s' is a head of water (p = rho g h); converting it needs "
+                        "trim_density > 0",
+                        q->unit);
     }
     if (rc == BENCH_UNIT_EREF) {
       snprintf(key, sizeof key, "%s.unit", s->path);
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
-                  "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
-                  "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
-                  q->unit,
-                  bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
-                  bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
-                      ? " and wing.span > 0 (mean chord c = area / span)"
-                      : "");
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+                        "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
+                        "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
+                        q->unit,
+                        bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
+                        bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
+                            ? " and wing.span > 0 (mean chord c = area / span)"
+                            : "");
     }
     if (rc != BENCH_UNIT_OK) {
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "unit '%s': %s", q->unit,
-                  bench_unit_strerror(rc));
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "unit '%s': %s", q->unit,
+                        bench_unit_strerror(rc));
     }
     if (!isfinite(si[i])) {
-      value_pos(ld, key, &line, &col);
-      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
-                  "value overflows when converted to SI");
+      byaml_value_pos(ld, key, &line, &col);
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                        "value overflows when converted to SI");
     }
     bad = check_value(s->ck, si[i]);
     if (bad != NULL) {
-      value_pos(ld, key, &line, &col);
+      byaml_value_pos(ld, key, &line, &col);
       if (is_angle_check(s->ck) &&
           bench_unit_find(BENCH_DIM_ANGLE, q->unit) != bench_unit_find(BENCH_DIM_ANGLE, "deg"))
         snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
@@ -1310,41 +917,42 @@ static int convert_one(loader_t *ld, const qspec_t *s, const plant_params_t *p, 
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
       if (s->n > 1)
-        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s", i + 1,
-                    s->labels != NULL ? s->labels[i] : "?", shown, bad,
-                    s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s",
+                          i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
+                          s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
       if (s->ck == CK_NONNEG)
-        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
-                    "value %s is negative; %s %s cannot be negative", shown,
-                    article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                          "value %s is negative; %s %s cannot be negative", shown,
+                          article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
       if (s->ck == CK_NOISE)
-        return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
-                    "value %s is negative; a noise level (1 sigma) cannot be negative", shown);
-      return fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value %s %s", shown, bad);
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+                          "value %s is negative; a noise level (1 sigma) cannot be negative",
+                          shown);
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value %s %s", shown, bad);
     }
   }
   return BENCH_VEHICLE_OK;
 }
 
 /* Positions of a field's value for the cross checks. */
-static int range_at(loader_t *ld, const char *field, const char *fmt, ...) PRINTF_LIKE(3, 4);
+static int range_at(byaml_doc_t *ld, const char *field, const char *fmt, ...) BYAML_PRINTF(3, 4);
 
-static int range_at(loader_t *ld, const char *field, const char *fmt, ...) {
+static int range_at(byaml_doc_t *ld, const char *field, const char *fmt, ...) {
   char key[KEYPATH_MAX + 16], msg[512];
   unsigned line, col;
   va_list ap;
   snprintf(key, sizeof key, "%s.value", field);
-  value_pos(ld, key, &line, &col);
+  byaml_value_pos(ld, key, &line, &col);
   va_start(ap, fmt);
   (void)vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return fail(ld, BENCH_VEHICLE_ERANGE, line, col, field, "%s", msg);
+  return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field, "%s", msg);
 }
 
-static int schema_at_key(loader_t *ld, const char *field, const char *msg) {
+static int schema_at_key(byaml_doc_t *ld, const char *field, const char *msg) {
   unsigned line, col;
-  key_pos(ld, field, &line, &col);
-  return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, field, "%s", msg);
+  byaml_key_pos(ld, field, &line, &col);
+  return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, field, "%s", msg);
 }
 
 static int triangle_ok(const double I[3]) {
@@ -1352,7 +960,7 @@ static int triangle_ok(const double I[3]) {
   return I[0] <= I[1] + I[2] + tol && I[1] <= I[0] + I[2] + tol && I[2] <= I[0] + I[1] + tol;
 }
 
-static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params_t *p) {
+static int cross_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_params_t *p) {
   const plant_myring_t *h = &p->hull;
   if (h->a_offset > h->a)
     return range_at(ld, "hull.a_offset", "a_offset %g m is longer than the nose a = %g m",
@@ -1412,7 +1020,7 @@ static int cross_checks(loader_t *ld, const raw_vehicle_t *r, const plant_params
 }
 
 /* Cross checks of the sensor and battery sections that the file gives. */
-static int sensor_checks(loader_t *ld, const raw_vehicle_t *r, const plant_sensor_params_t *sp) {
+static int sensor_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_sensor_params_t *sp) {
   if (IN(r->sensors, dvl) != NULL && !(sp->dvl_min_alt < sp->dvl_max_alt))
     return range_at(ld, "sensors.dvl.min_altitude",
                     "min_altitude %g m is not below max_altitude %g m: the DVL would never "
@@ -1425,7 +1033,7 @@ static int sensor_checks(loader_t *ld, const raw_vehicle_t *r, const plant_senso
   return BENCH_VEHICLE_OK;
 }
 
-static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p,
+static int convert(byaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
                    plant_sensor_params_t *sp) {
   qspec_t specs[SPECS_MAX];
   size_t n;
@@ -1433,18 +1041,18 @@ static int convert(loader_t *ld, const raw_vehicle_t *r, plant_params_t *p,
   int rc;
 
   if (strcmp(r->format, "1") != 0) {
-    value_pos(ld, "format", &line, &col);
-    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "format",
-                "format '%s' is not known; this loader reads format 1", r->format);
+    byaml_value_pos(ld, "format", &line, &col);
+    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "format",
+                      "format '%s' is not known; this loader reads format 1", r->format);
   }
   for (const char *c = r->name; *c != '\0'; c++) {
     if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
         *c == '-' || *c == '_' || *c == '.')
       continue;
-    value_pos(ld, "name", &line, &col);
-    return fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "name",
-                "'%s' is not an identifier (letters, digits, '-', '_', '.'); put prose in title",
-                r->name);
+    byaml_value_pos(ld, "name", &line, &col);
+    return byaml_fail(
+        ld, BENCH_VEHICLE_ESCHEMA, line, col, "name",
+        "'%s' is not an identifier (letters, digits, '-', '_', '.'); put prose in title", r->name);
   }
   p->ballast_kind = (plant_ballast_kind_t)r->buoyancy_engine.kind;
   p->added_mass_method = (plant_added_mass_method_t)r->added_mass.method;
@@ -1477,54 +1085,6 @@ unsigned long long bench_vehicle_fnv1a64(const void *data, size_t n) {
   return h;
 }
 
-static int read_file(loader_t *ld, unsigned char **out, size_t *len) {
-  FILE *f = fopen(ld->file, "rb");
-  unsigned char *buf = NULL;
-  size_t n = 0, cap = 0;
-  if (f == NULL) return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "cannot open: %s", strerror(errno));
-  for (;;) {
-    size_t got;
-    if (n == cap) {
-      unsigned char *nb;
-      if (cap > BENCH_VEHICLE_MAX_FILE) {
-        free(buf);
-        fclose(f);
-        return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL,
-                    "larger than %u bytes; this is not a vehicle file",
-                    (unsigned)BENCH_VEHICLE_MAX_FILE);
-      }
-      cap = cap > 0 ? 2 * cap : 16384;
-      nb = realloc(buf, cap + 1);
-      if (nb == NULL) {
-        free(buf);
-        fclose(f);
-        return fail(ld, BENCH_VEHICLE_ENOMEM, 0, 0, NULL, "out of memory reading the file");
-      }
-      buf = nb;
-    }
-    got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-  }
-  if (ferror(f)) {
-    int e = errno;
-    free(buf);
-    fclose(f);
-    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL, "cannot read: %s", strerror(e));
-  }
-  fclose(f);
-  if (n > BENCH_VEHICLE_MAX_FILE) {
-    free(buf);
-    return fail(ld, BENCH_VEHICLE_EIO, 0, 0, NULL,
-                "larger than %u bytes; this is not a vehicle file",
-                (unsigned)BENCH_VEHICLE_MAX_FILE);
-  }
-  buf[n] = '\0';
-  *out = buf;
-  *len = n;
-  return BENCH_VEHICLE_OK;
-}
-
 int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info_t *info, char *err,
                        size_t errlen) {
   return bench_vehicle_load_ex(path, out, NULL, info, err, errlen);
@@ -1532,43 +1092,13 @@ int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info
 
 int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_params_t *sp,
                           bench_vehicle_info_t *info, char *err, size_t errlen) {
-  loader_t ld;
-  unsigned char *buf = NULL;
-  cyaml_data_t *data = NULL;
-  cylog_t lg;
-  cyaml_config_t cfg;
+  byaml_doc_t ld;
+  void *data = NULL;
   plant_params_t tmp;
   plant_sensor_params_t stmp;
-  int rc;
+  int rc = byaml_init(&ld, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
 
-  memset(&ld, 0, sizeof ld);
-  memset(&lg, 0, sizeof lg);
-  memset(&cfg, 0, sizeof cfg);
-  cfg.log_fn = cy_log;
-  cfg.log_ctx = &lg;
-  cfg.mem_fn = cyaml_mem;
-  cfg.log_level = CYAML_LOG_ERROR;
-  cfg.flags = CYAML_CFG_NO_ALIAS;
-  ld.file = path != NULL ? path : "(null)";
-  ld.err = err;
-  ld.errlen = errlen;
-  if (err != NULL && errlen > 0) err[0] = '\0';
-  if (path == NULL || out == NULL)
-    return fail(&ld, BENCH_VEHICLE_EINVAL, 0, 0, NULL, "bench_vehicle_load: NULL %s",
-                path == NULL ? "path" : "out");
-
-  rc = read_file(&ld, &buf, &ld.len);
-  if (rc != BENCH_VEHICLE_OK) return rc;
-  ld.buf = buf;
-
-  rc = prepass(&ld);
-  if (rc == BENCH_VEHICLE_OK) {
-    cyaml_err_t e = cyaml_load_data(buf, ld.len, &cfg, &k_schema, &data, NULL);
-    if (e != CYAML_OK)
-      rc = cyaml_failure(&ld, e, &lg);
-    else if (data == NULL)
-      rc = fail(&ld, BENCH_VEHICLE_ESCHEMA, 1, 1, NULL, "the file holds no vehicle");
-  }
+  if (rc == BENCH_VEHICLE_OK) rc = byaml_load(&ld, &k_schema, &data, cyaml_failure);
   if (rc == BENCH_VEHICLE_OK) {
     plant_params_default(&tmp);
     plant_sensor_params_default(&stmp);
@@ -1579,37 +1109,28 @@ int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_pa
     *out = tmp;
     if (sp != NULL) *sp = stmp;
     if (info != NULL) {
-      str_copy(info->name, sizeof info->name, r->name);
-      str_copy(info->title, sizeof info->title, r->title);
-      str_copy(info->path, sizeof info->path, path);
-      info->hash = bench_vehicle_fnv1a64(buf, ld.len);
+      byaml_copy(info->name, sizeof info->name, r->name);
+      byaml_copy(info->title, sizeof info->title, r->title);
+      byaml_copy(info->path, sizeof info->path, path);
+      info->hash = bench_vehicle_fnv1a64(ld.buf, ld.len);
     }
   }
-  if (data != NULL) (void)cyaml_free(&cfg, &k_schema, data, 0);
-  free(ld.marks);
-  free(buf);
+  byaml_done(&ld, &k_schema, data);
   return rc;
 }
 
 const char *bench_vehicle_strerror(int err) {
-  switch (err) {
-  case BENCH_VEHICLE_OK:
-    return "success";
-  case BENCH_VEHICLE_EINVAL:
-    return "invalid argument";
-  case BENCH_VEHICLE_EIO:
-    return "cannot read the vehicle file";
-  case BENCH_VEHICLE_EPARSE:
-    return "vehicle file is not valid YAML";
-  case BENCH_VEHICLE_ESCHEMA:
-    return "vehicle file does not follow the format";
-  case BENCH_VEHICLE_EUNIT:
-    return "unit not accepted for a vehicle file field";
-  case BENCH_VEHICLE_ERANGE:
-    return "physically impossible value in the vehicle file";
-  case BENCH_VEHICLE_ENOMEM:
-    return "out of memory loading the vehicle file";
-  default:
-    return "unknown vehicle file error";
-  }
+  static const char *const k_what[] = {
+      [-BENCH_VEHICLE_OK] = "success",
+      [-BENCH_VEHICLE_EINVAL] = "invalid argument",
+      [-BENCH_VEHICLE_EIO] = "cannot read the vehicle file",
+      [-BENCH_VEHICLE_EPARSE] = "vehicle file is not valid YAML",
+      [-BENCH_VEHICLE_ESCHEMA] = "vehicle file does not follow the format",
+      [-BENCH_VEHICLE_EUNIT] = "unit not accepted for a vehicle file field",
+      [-BENCH_VEHICLE_ERANGE] = "physically impossible value in the vehicle file",
+      [-BENCH_VEHICLE_ENOMEM] = "out of memory loading the vehicle file",
+  };
+  const int n = (int)(sizeof k_what / sizeof k_what[0]);
+  if (err > 0 || err <= -n || k_what[-err] == NULL) return "unknown vehicle file error";
+  return k_what[-err];
 }

@@ -1,0 +1,806 @@
+/*
+ * yaml.c - the YAML machinery of the file loaders (vehicle.c, scenario.c,
+ * psu_desc.c): reading the file, pass 1 over libyaml's events, libcyaml's
+ * load and error log, positions and messages.  See hug/bench_yaml.h.
+ */
+#include "hug/bench_yaml.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml.h>
+
+#define NO_MARK ((size_t)-2) /* a key or value pass 1 does not record */
+#define OOM ((size_t)-1)     /* add_mark(): out of memory */
+
+/* The limits of a file kind, defaults applied. */
+static size_t path_max(const byaml_cfg_t *c) {
+  if (c->path_max == 0) return 128;
+  return c->path_max < BYAML_PATH_MAX ? c->path_max : BYAML_PATH_MAX;
+}
+static size_t depth_max(const byaml_cfg_t *c) {
+  return c->depth_max > 0 && c->depth_max < BYAML_DEPTH_MAX ? c->depth_max : BYAML_DEPTH_MAX;
+}
+static const char *read_oom(const byaml_cfg_t *c) {
+  return c->read_oom != NULL ? c->read_oom : "out of memory";
+}
+
+/* ======================================================================
+ * Text
+ * ====================================================================== */
+void byaml_copy(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src);
+  if (n == 0) return;
+  if (k >= n) k = n - 1;
+  memmove(dst, src, k);
+  dst[k] = '\0';
+}
+
+void byaml_join(char *out, size_t n, const char *parent, const char *key) {
+  char tmp[2 * BYAML_LOG_PATH + 2];
+  size_t k, lp = strlen(parent), lk = strlen(key);
+  if (lp > BYAML_LOG_PATH) lp = BYAML_LOG_PATH;
+  if (lk > BYAML_LOG_PATH) lk = BYAML_LOG_PATH;
+  memcpy(tmp, parent, lp);
+  k = lp;
+  if (lp > 0) tmp[k++] = '.';
+  memcpy(tmp + k, key, lk);
+  tmp[k + lk] = '\0';
+  byaml_copy(out, n, tmp);
+}
+
+const char *byaml_after(const char *s, const char *prefix) {
+  size_t k = strlen(prefix);
+  return strncmp(s, prefix, k) == 0 ? s + k : NULL;
+}
+
+static size_t edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b), row[BYAML_NAME_MAX + 1];
+  if (la > BYAML_NAME_MAX || lb > BYAML_NAME_MAX) return 99;
+  for (size_t j = 0; j <= lb; j++)
+    row[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t up = row[j];
+      size_t best = diag + (a[i - 1] != b[j - 1]);
+      if (row[j] + 1 < best) best = row[j] + 1;
+      if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+      row[j] = best;
+      diag = up;
+    }
+  }
+  return row[lb];
+}
+
+void byaml_suggest(char *buf, size_t n, const char *got, const char *const *names, size_t count,
+                   size_t stride) {
+  size_t best = 3;
+  const char *pick = NULL;
+  buf[0] = '\0';
+  for (size_t i = 0; i < count; i++) {
+    const char *nm = *(const char *const *)(const void *)((const char *)names + i * stride);
+    size_t d = edit_distance(got, nm);
+    if (d < best) {
+      best = d;
+      pick = nm;
+    }
+  }
+  if (pick != NULL) snprintf(buf, n, " (did you mean '%s'?)", pick);
+}
+
+/* ======================================================================
+ * Messages
+ * ====================================================================== */
+int byaml_fail(const byaml_doc_t *d, int code, unsigned line, unsigned col, const char *field,
+               const char *fmt, ...) {
+  va_list ap;
+  int k;
+  size_t n;
+  if (d->err == NULL || d->errlen == 0) return code;
+  if (line > 0)
+    k = snprintf(d->err, d->errlen, "%s:%u:%u: ", d->file, line, col);
+  else
+    k = snprintf(d->err, d->errlen, "%s: ", d->file);
+  n = k < 0 ? 0 : (size_t)k;
+  if (n < d->errlen && field != NULL && field[0] != '\0') {
+    k = snprintf(d->err + n, d->errlen - n, "field '%s': ", field);
+    n += k < 0 ? 0 : (size_t)k;
+  }
+  if (n < d->errlen) {
+    va_start(ap, fmt);
+    (void)vsnprintf(d->err + n, d->errlen - n, fmt, ap);
+    va_end(ap);
+  }
+  for (char *p = d->err; *p != '\0'; p++)
+    if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+  return code;
+}
+
+int byaml_fail_at(const byaml_doc_t *d, int code, const char *path, int where, const char *fmt,
+                  ...) {
+  char msg[512];
+  size_t m = d->cfg->msg_max > 0 && d->cfg->msg_max < sizeof msg ? d->cfg->msg_max : sizeof msg;
+  unsigned line, col;
+  va_list ap;
+  va_start(ap, fmt);
+  (void)vsnprintf(msg, m, fmt, ap);
+  va_end(ap);
+  if (where == BYAML_KEY)
+    byaml_key_pos(d, path, &line, &col);
+  else
+    byaml_value_pos(d, path, &line, &col);
+  return byaml_fail(d, code, line, col, path, "%s", msg);
+}
+
+/* ======================================================================
+ * Document
+ * ====================================================================== */
+/* libcyaml's log: the first message, then the backtrace's frames. */
+static void parse_frame(const char *line, byaml_frame_t *f) {
+  memset(f, 0, sizeof *f);
+  if (sscanf(line, "  in mapping field '%63[^']' (line: %u, column: %u)", f->name, &f->line,
+             &f->col) >= 1 ||
+      sscanf(line, "  in mapping field: %63s", f->name) == 1) {
+    f->kind = 'f';
+  } else if (sscanf(line, "  in sequence entry '%u' (line: %u, column: %u)", &f->index, &f->line,
+                    &f->col) >= 1 ||
+             sscanf(line, "  in sequence entry: %u", &f->index) == 1) {
+    f->kind = 's';
+  } else {
+    (void)sscanf(line, "  in mapping (line: %u, column: %u)", &f->line, &f->col);
+    f->kind = 'm';
+  }
+}
+
+static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
+  byaml_log_t *lg = ctx;
+  char line[sizeof lg->line];
+  size_t k;
+  if (level < CYAML_LOG_ERROR) return;
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
+  (void)vsnprintf(line, sizeof line, fmt, args); /* libcyaml's format, by design of its log */
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+  k = strlen(line);
+  while (k > 0 && (line[k - 1] == '\n' || line[k - 1] == '\r'))
+    line[--k] = '\0';
+  if (strncmp(line, "Load: Backtrace:", 16) == 0) {
+    lg->state = 2;
+  } else if (strncmp(line, "  in ", 5) == 0) {
+    if (lg->state == 2 && lg->n < BYAML_FRAMES_MAX) parse_frame(line, &lg->fr[lg->n++]);
+  } else if (lg->state == 0) {
+    byaml_copy(lg->line, sizeof lg->line, line);
+    lg->state = 1;
+  }
+}
+
+int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const char *missing,
+               char *err, size_t errlen) {
+  memset(d, 0, sizeof *d);
+  d->cfg = cfg;
+  d->file = path != NULL ? path : "(null)";
+  d->err = err;
+  d->errlen = errlen;
+  d->cy.log_fn = cy_log;
+  d->cy.log_ctx = &d->log;
+  d->cy.mem_fn = cyaml_mem;
+  d->cy.log_level = CYAML_LOG_ERROR;
+  d->cy.flags = CYAML_CFG_NO_ALIAS;
+  if (err != NULL && errlen > 0) err[0] = '\0';
+  if (path == NULL || missing != NULL)
+    return byaml_fail(d, cfg->code.inval, 0, 0, NULL, "%s: NULL %s", cfg->api,
+                      path == NULL ? "path" : missing);
+  return 0;
+}
+
+void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
+  if (data != NULL) (void)cyaml_free(&d->cy, schema, data, 0);
+  free(d->marks);
+  free(d->buf);
+  d->marks = NULL;
+  d->buf = NULL;
+  d->n = d->cap = 0;
+}
+
+/* ======================================================================
+ * Reading the file
+ * ====================================================================== */
+/* BYAML_READ_REGULAR: fstat, then one read(). */
+static int read_regular(byaml_doc_t *d) {
+  const byaml_cfg_t *c = d->cfg;
+  struct stat st;
+  ssize_t got = 0;
+  int fd = open(d->file, O_RDONLY), e;
+  if (fd < 0) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  if (fstat(fd, &st) != 0) {
+    e = errno;
+    close(fd);
+    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
+  }
+  if (!S_ISREG(st.st_mode) || st.st_size > (off_t)c->file_max) {
+    close(fd);
+    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s",
+                      S_ISREG(st.st_mode) ? c->too_large : "not a regular file");
+  }
+  d->len = (size_t)st.st_size;
+  d->buf = malloc(d->len + 1u);
+  if (d->buf != NULL) got = read(fd, d->buf, d->len);
+  e = errno;
+  close(fd);
+  if (d->buf == NULL) return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+  if (got != (ssize_t)d->len) {
+    free(d->buf);
+    d->buf = NULL;
+    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s",
+                      got < 0 ? strerror(e) : "short read");
+  }
+  d->buf[d->len] = '\0';
+  return 0;
+}
+
+/* A read error: "cannot read: why", or why alone (BYAML_READ_BARE_ERRNO). */
+static int read_error(const byaml_doc_t *d, int e) {
+  if (d->cfg->flags & BYAML_READ_BARE_ERRNO)
+    return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "%s", strerror(e));
+  return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
+}
+
+/* Any stream, read to its end in a growing buffer. */
+static int read_stream(byaml_doc_t *d) {
+  const byaml_cfg_t *c = d->cfg;
+  FILE *f = fopen(d->file, "rb");
+  unsigned char *buf = NULL;
+  size_t n = 0, cap = 0;
+  int rc = 0;
+  if (f == NULL) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  for (;;) {
+    size_t got;
+    if (n == cap) {
+      unsigned char *nb;
+      if (cap > c->file_max) {
+        rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+        break;
+      }
+      cap = cap > 0 ? 2 * cap : 16384;
+      nb = realloc(buf, cap + 1);
+      if (nb == NULL) {
+        rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+        break;
+      }
+      buf = nb;
+    }
+    got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  if (rc == 0 && ferror(f)) rc = read_error(d, errno);
+  fclose(f);
+  if (rc == 0 && n > c->file_max) rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+  if (rc != 0) {
+    free(buf);
+    return rc;
+  }
+  buf[n] = '\0';
+  d->buf = buf;
+  d->len = n;
+  return 0;
+}
+
+static int read_file(byaml_doc_t *d) {
+  return d->cfg->flags & BYAML_READ_REGULAR ? read_regular(d) : read_stream(d);
+}
+
+/* ======================================================================
+ * Pass 1: libyaml events -> positions of every key and value
+ * ====================================================================== */
+typedef struct {
+  int is_map, want_key;
+  int record;     /* its keys are recorded (BYAML_POSITIONS_ONLY: inside mappings only) */
+  size_t entry;   /* mark of the key whose value comes next (mappings) */
+  unsigned index; /* next entry (lists) */
+  char path[BYAML_PATH_MAX];  /* of this node */
+  char kpath[BYAML_PATH_MAX]; /* of its current (or last) key */
+} frame_t;
+
+typedef struct {
+  byaml_doc_t *d;
+  const byaml_cfg_t *c;
+  int quiet;     /* BYAML_POSITIONS_ONLY */
+  int recording; /* quiet: 0 once nesting or memory ended the recording */
+  int docs;
+  size_t depth;
+  char last[BYAML_PATH_MAX]; /* the last key read (BYAML_EXPLAIN) */
+  frame_t st[BYAML_DEPTH_MAX];
+} pass_t;
+
+static unsigned mark_line(yaml_mark_t m) {
+  return m.line < 0xFFFFFFFEu ? (unsigned)m.line + 1u : 0xFFFFFFFFu;
+}
+static unsigned mark_col(yaml_mark_t m) {
+  return m.column < 0xFFFFFFFEu ? (unsigned)m.column + 1u : 0xFFFFFFFFu;
+}
+
+/* Appends a mark; returns its index, or OOM. */
+static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned col, int has_val) {
+  byaml_mark_t *m;
+  size_t room = path_max(d->cfg);
+  if (d->n == d->cap) {
+    size_t cap = d->cap > 0 ? 2 * d->cap : 256;
+    byaml_mark_t *nm = realloc(d->marks, cap * sizeof *nm);
+    if (nm == NULL) return OOM;
+    d->marks = nm;
+    d->cap = cap;
+  }
+  m = &d->marks[d->n];
+  memset(m, 0, sizeof *m);
+  byaml_copy(m->path, room, path);
+  m->kl = line;
+  m->kc = col;
+  m->vl = has_val ? line : 0;
+  m->vc = has_val ? col : 0;
+  return d->n++;
+}
+
+static void after_value(pass_t *ps) {
+  frame_t *top;
+  if (ps->depth == 0) return;
+  top = &ps->st[ps->depth - 1];
+  if (top->is_map)
+    top->want_key = 1;
+  else
+    top->index++;
+}
+
+/* The path of key in frame f: "parent.key" ("key" at the top); quiet:
+ * one '.' a level below the top, the key cut to key_max bytes. */
+static void key_path(const pass_t *ps, const frame_t *f, const char *key, char *out, size_t n) {
+  if (ps->quiet)
+    snprintf(out, n, "%s%s%.*s", f->path, f > ps->st ? "." : "",
+             ps->c->key_max > 0 ? (int)ps->c->key_max : INT_MAX, key);
+  else if (f->path[0] != '\0')
+    snprintf(out, n, "%s.%s", f->path, key);
+  else
+    snprintf(out, n, "%s", key);
+}
+
+/* Opens a mapping or list at path (the mark idx holds its value). */
+static int push(pass_t *ps, const yaml_event_t *ev, const char *path, size_t idx, unsigned line,
+                unsigned col) {
+  const frame_t *top = ps->depth > 0 ? &ps->st[ps->depth - 1] : NULL;
+  frame_t *f;
+  if (ps->depth == depth_max(ps->c)) {
+    if (ps->quiet) {
+      ps->recording = 0;
+      return 0;
+    }
+    return byaml_fail(ps->d, ps->c->code.schema, line, col,
+                      idx < ps->d->n ? ps->d->marks[idx].path : path, "nested too deeply");
+  }
+  f = &ps->st[ps->depth];
+  f->is_map = ev->type == YAML_MAPPING_START_EVENT;
+  f->want_key = 1;
+  f->record = !ps->quiet || top == NULL || (top->record && top->is_map);
+  f->entry = NO_MARK;
+  f->index = 0;
+  byaml_copy(f->path, sizeof f->path, path);
+  key_path(ps, f, "", f->kpath, sizeof f->kpath);
+  ps->depth++;
+  return 0;
+}
+
+/* The index of the mark at path, or NO_MARK. */
+static size_t find_index(const byaml_doc_t *d, const char *path) {
+  for (size_t i = 0; i < d->n; i++)
+    if (strcmp(d->marks[i].path, path) == 0) return i;
+  return NO_MARK;
+}
+
+/* quiet: a key given again is placed at its later position. */
+static size_t again(byaml_doc_t *d, size_t i, unsigned line, unsigned col) {
+  byaml_mark_t *m = &d->marks[i];
+  m->kl = line;
+  m->kc = col;
+  m->vl = m->vc = 0;
+  m->is_scalar = 0;
+  m->text[0] = '\0';
+  return i;
+}
+
+/* A scalar key (the others are refused, or opened as in libyaml's order). */
+static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned line, unsigned col) {
+  const byaml_cfg_t *c = ps->c;
+  int explain = (c->flags & BYAML_EXPLAIN) != 0;
+  char path[BYAML_PATH_MAX + 16];
+  const char *key;
+  size_t idx = NO_MARK, dup;
+  if (ev->type != YAML_SCALAR_EVENT) {
+    if (ps->quiet) return push(ps, ev, top->kpath, NO_MARK, line, col);
+    return byaml_fail(ps->d, c->code.schema, line, col, top->path, "%s",
+                      explain ? "a key must be a plain name, not a list or mapping"
+                              : "a key must be a plain name");
+  }
+  key = (const char *)ev->data.scalar.value;
+  key_path(ps, top, key, path, sizeof path);
+  if (!ps->quiet && strlen(path) >= path_max(c)) {
+    if (explain)
+      return byaml_fail(ps->d, c->code.schema, line, col, top->path, "key '%s' is too long", key);
+    return byaml_fail(ps->d, c->code.schema, line, col, top->path, "key too long");
+  }
+  if (top->record && !(ps->quiet && path[0] == '\0')) {
+    dup = find_index(ps->d, path);
+    if (dup != NO_MARK && !ps->quiet)
+      return byaml_fail(ps->d, c->code.schema, line, col, path,
+                        "key given twice (first at line %u)", ps->d->marks[dup].kl);
+    idx = dup != NO_MARK ? again(ps->d, dup, line, col) : add_mark(ps->d, path, line, col, 0);
+  }
+  if (idx == OOM) {
+    if (!ps->quiet) return byaml_fail(ps->d, c->code.nomem, 0, 0, NULL, "out of memory");
+    ps->recording = 0;
+    return 0;
+  }
+  top->entry = idx;
+  top->want_key = 0;
+  byaml_copy(top->kpath, sizeof top->kpath, path);
+  byaml_copy(ps->last, sizeof ps->last, path);
+  return 0;
+}
+
+/* A value: the top node, a mapping's value, a list entry. */
+static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
+  byaml_doc_t *d = ps->d;
+  frame_t *top = ps->depth > 0 ? &ps->st[ps->depth - 1] : NULL;
+  char path[BYAML_PATH_MAX + 16];
+  size_t idx;
+  if (top == NULL) {
+    idx = ps->quiet ? NO_MARK : add_mark(d, "", line, col, 1);
+  } else if (top->is_map) {
+    idx = top->entry;
+    if (idx < d->n) {
+      d->marks[idx].vl = line;
+      d->marks[idx].vc = col;
+    }
+  } else if (ps->quiet) {
+    idx = NO_MARK;
+  } else {
+    snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
+    idx = add_mark(d, path, line, col, 1);
+  }
+  if (idx == OOM) {
+    if (!ps->quiet) return byaml_fail(d, ps->c->code.nomem, 0, 0, NULL, "out of memory");
+    ps->recording = 0;
+    return 0;
+  }
+  if (ev->type == YAML_SCALAR_EVENT || ev->type == YAML_ALIAS_EVENT) {
+    if (ev->type == YAML_SCALAR_EVENT && idx < d->n) {
+      d->marks[idx].is_scalar = 1;
+      byaml_copy(d->marks[idx].text, BYAML_TEXT_MAX, (const char *)ev->data.scalar.value);
+    }
+    after_value(ps);
+    return 0;
+  }
+  return push(ps, ev,
+              top != NULL && top->is_map ? top->kpath
+              : idx < d->n               ? d->marks[idx].path
+                                         : "",
+              idx, line, col);
+}
+
+static int alias_error(const pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
+  const byaml_cfg_t *c = ps->c;
+  if (c->flags & BYAML_EXPLAIN)
+    return byaml_fail(ps->d, c->code.schema, line, col, ps->last,
+                      "aliases (*%s) are not supported in %s files; write the value out",
+                      (const char *)ev->data.alias.anchor, c->kind);
+  return byaml_fail(ps->d, c->code.schema, line, col, NULL,
+                    "aliases are not supported in %s files; write the value out", c->kind);
+}
+
+static int on_event(pass_t *ps, const yaml_event_t *ev) {
+  frame_t *top = ps->depth > 0 ? &ps->st[ps->depth - 1] : NULL;
+  int at_key = top != NULL && top->is_map && top->want_key;
+  unsigned line = mark_line(ev->start_mark), col = mark_col(ev->start_mark);
+  switch (ev->type) {
+  case YAML_DOCUMENT_START_EVENT:
+    if (!ps->quiet && ++ps->docs > 1)
+      return byaml_fail(ps->d, ps->c->code.schema, line, col, NULL,
+                        "a %s file holds one YAML document; a second one starts here", ps->c->kind);
+    return 0;
+  case YAML_ALIAS_EVENT:
+    if (!ps->quiet) return alias_error(ps, ev, line, col);
+    return at_key ? 0 : on_value(ps, ev, line, col); /* an alias key is passed over */
+  case YAML_SCALAR_EVENT:
+  case YAML_MAPPING_START_EVENT:
+  case YAML_SEQUENCE_START_EVENT:
+    return at_key ? on_key(ps, ev, top, line, col) : on_value(ps, ev, line, col);
+  case YAML_MAPPING_END_EVENT:
+  case YAML_SEQUENCE_END_EVENT:
+    if (ps->depth > 0) ps->depth--;
+    after_value(ps);
+    return 0;
+  default:
+    return 0;
+  }
+}
+
+/* Line and column of a byte offset (for libyaml reader errors). */
+static void offset_pos(const byaml_doc_t *d, size_t off, unsigned *line, unsigned *col) {
+  unsigned l = 1, c = 1;
+  for (size_t i = 0; i < off && i < d->len; i++) {
+    if (d->buf[i] == '\n') {
+      l++;
+      c = 1;
+    } else {
+      c++;
+    }
+  }
+  *line = l;
+  *col = c;
+}
+
+static int syntax_error(pass_t *ps, const yaml_parser_t *pr) {
+  byaml_doc_t *d = ps->d;
+  const byaml_cfg_t *c = ps->c;
+  int explain = (c->flags & BYAML_EXPLAIN) != 0;
+  unsigned line = mark_line(pr->problem_mark), col = mark_col(pr->problem_mark);
+  char near[BYAML_PATH_MAX + 32] = "";
+  if (ps->quiet) { /* for byaml_syntax() */
+    d->syntax.found = 1;
+    d->syntax.problem = pr->problem;
+    d->syntax.line = line;
+    d->syntax.col = col;
+    return 0;
+  }
+  if (explain && ps->last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", ps->last);
+  if (pr->error == YAML_MEMORY_ERROR)
+    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "out of memory while parsing");
+  if (explain && pr->error == YAML_READER_ERROR) {
+    offset_pos(d, pr->problem_offset, &line, &col);
+    return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
+                      pr->problem != NULL ? pr->problem : "unreadable bytes");
+  }
+  if (explain && pr->problem_mark.index < d->len && d->buf[pr->problem_mark.index] == '\t')
+    return byaml_fail(d, c->code.parse, line, col, NULL,
+                      "YAML syntax error%s: a tab; YAML indents with spaces only", near);
+  if (pr->context != NULL)
+    return byaml_fail(d, c->code.parse, line, col, NULL,
+                      "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
+                      pr->problem != NULL ? pr->problem : "?", pr->context,
+                      mark_line(pr->context_mark), mark_col(pr->context_mark));
+  return byaml_fail(d, c->code.parse, line, col, NULL, "YAML syntax error%s: %s", near,
+                    pr->problem != NULL ? pr->problem : "?");
+}
+
+/* After pass 1: the document is a mapping (cfg->not_mapping). */
+static int check_top(const byaml_doc_t *d) {
+  const byaml_cfg_t *c = d->cfg;
+  if (c->not_mapping == NULL || (c->flags & BYAML_POSITIONS_ONLY)) return 0;
+  if (d->n == 0 || d->marks[0].path[0] != '\0' ||
+      (!(c->flags & BYAML_ROOT_SCALAR_OK) && d->marks[0].is_scalar))
+    return byaml_fail(d, c->code.schema, 1, 1, NULL, "%s", c->not_mapping);
+  return 0;
+}
+
+int byaml_prepass(byaml_doc_t *d) {
+  const byaml_cfg_t *c = d->cfg;
+  int quiet = (c->flags & BYAML_POSITIONS_ONLY) != 0;
+  yaml_parser_t pr;
+  yaml_event_t ev;
+  pass_t *ps = calloc(1, sizeof *ps);
+  int rc = 0, done = 0;
+  if (ps == NULL || !yaml_parser_initialize(&pr)) {
+    free(ps);
+    if (quiet) return 0; /* no positions: messages say 1:1 */
+    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s",
+                      c->flags & BYAML_EXPLAIN ? "out of memory (YAML parser)" : "out of memory");
+  }
+  ps->d = d;
+  ps->c = c;
+  ps->quiet = quiet;
+  ps->recording = 1;
+  yaml_parser_set_input_string(&pr, d->buf, d->len);
+  while (!done && rc == 0) {
+    if (!yaml_parser_parse(&pr, &ev)) {
+      rc = syntax_error(ps, &pr);
+      break;
+    }
+    done = ev.type == YAML_STREAM_END_EVENT;
+    if (ps->recording) rc = on_event(ps, &ev);
+    yaml_event_delete(&ev);
+  }
+  yaml_parser_delete(&pr);
+  free(ps);
+  return rc != 0 ? rc : check_top(d);
+}
+
+const byaml_syntax_t *byaml_syntax(const byaml_doc_t *d) {
+  return d->syntax.found ? &d->syntax : NULL;
+}
+
+int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
+               byaml_failure_fn failure) {
+  cyaml_data_t *out = NULL;
+  cyaml_err_t e;
+  int rc;
+  *data = NULL;
+  rc = read_file(d);
+  if (rc == 0) rc = byaml_prepass(d);
+  if (rc != 0) return rc;
+  e = cyaml_load_data(d->buf, d->len, &d->cy, schema, &out, NULL);
+  *data = out;
+  if (e != CYAML_OK) return failure(d, e);
+  if (out == NULL) return byaml_fail(d, d->cfg->code.schema, 1, 1, NULL, "%s", d->cfg->no_data);
+  return 0;
+}
+
+/* ======================================================================
+ * Positions
+ * ====================================================================== */
+const byaml_mark_t *byaml_find(const byaml_doc_t *d, const char *path) {
+  size_t i = find_index(d, path);
+  return i != NO_MARK ? &d->marks[i] : NULL;
+}
+
+void byaml_key_pos(const byaml_doc_t *d, const char *path, unsigned *line, unsigned *col) {
+  char p[BYAML_PATH_MAX];
+  unsigned flags = d->cfg->flags;
+  byaml_copy(p, path_max(d->cfg), path);
+  for (;;) {
+    const byaml_mark_t *m = byaml_find(d, p);
+    char *cut = strrchr(p, '.');
+    char *br = flags & BYAML_POSITIONS_ONLY ? NULL : strrchr(p, '[');
+    if (m != NULL) {
+      *line = m->kl;
+      *col = m->kc;
+      return;
+    }
+    if (br != NULL && (cut == NULL || br > cut)) cut = br;
+    if (cut != NULL)
+      *cut = '\0';
+    else if ((flags & BYAML_ROOT_POS) && p[0] != '\0')
+      p[0] = '\0';
+    else
+      break;
+  }
+  *line = 1;
+  *col = 1;
+}
+
+void byaml_value_pos(const byaml_doc_t *d, const char *path, unsigned *line, unsigned *col) {
+  const byaml_mark_t *m = byaml_find(d, path);
+  if (m != NULL && m->vl > 0) {
+    *line = m->vl;
+    *col = m->vc;
+    return;
+  }
+  byaml_key_pos(d, path, line, col);
+}
+
+/* ======================================================================
+ * libcyaml's failures
+ * ====================================================================== */
+const char *byaml_log_what(const byaml_doc_t *d) {
+  const char *w = byaml_after(d->log.line, "Load: ");
+  return w != NULL ? w : d->log.line;
+}
+
+void byaml_log_path(const byaml_doc_t *d, size_t skip, char *out, size_t n) {
+  const byaml_log_t *lg = &d->log;
+  int lists = (d->cfg->flags & BYAML_INDEX_PATHS) != 0;
+  size_t used = 0;
+  out[0] = '\0';
+  for (size_t i = lg->n; i-- > skip;) {
+    const byaml_frame_t *f = &lg->fr[i];
+    int k = 0;
+    if (f->kind == 'f')
+      k = snprintf(out + used, n - used, "%s%s", used > 0 ? "." : "", f->name);
+    else if (f->kind == 's' && lists) /* libcyaml counts entries from 1 */
+      k = snprintf(out + used, n - used, "[%u]", f->index > 0 ? f->index - 1 : 0);
+    used += k < 0 ? 0 : (size_t)k;
+    if (used >= n) {
+      out[n - 1] = '\0';
+      return;
+    }
+  }
+}
+
+int byaml_cyaml_error(const byaml_doc_t *d, cyaml_err_t e, const char *what, byaml_cyerr_t *out) {
+  memset(out, 0, sizeof *out);
+  if (e == CYAML_ERR_OOM) return byaml_fail(d, d->cfg->code.nomem, 0, 0, NULL, "out of memory");
+  out->what = what != NULL ? what : byaml_log_what(d);
+  out->line = out->col = 1;
+  byaml_log_path(d, 0, out->path, sizeof out->path);
+  if ((out->key = byaml_after(out->what, "Unexpected key: ")) != NULL) {
+    out->kind = BYAML_CY_UNKNOWN_KEY;
+    snprintf(out->full, sizeof out->full, "%s%s%s", out->path, out->path[0] != '\0' ? "." : "",
+             out->key);
+    byaml_key_pos(d, out->full, &out->line, &out->col);
+  } else if ((out->key = byaml_after(out->what, "Missing required mapping field: ")) != NULL) {
+    /* the innermost frame is the mapping that lacks the field, named by
+     * the last field seen in it (or unnamed when it has none) */
+    out->kind = BYAML_CY_MISSING;
+    byaml_log_path(d, 1, out->encl, sizeof out->encl);
+    snprintf(out->full, sizeof out->full, "%s%s%s", out->encl, out->encl[0] != '\0' ? "." : "",
+             out->key);
+    if (out->encl[0] != '\0')
+      byaml_key_pos(d, out->encl, &out->line, &out->col);
+    else if (d->cfg->flags & BYAML_ROOT_POS)
+      byaml_value_pos(d, "", &out->line, &out->col);
+  }
+  return 0;
+}
+
+/* ======================================================================
+ * Schemas
+ * ====================================================================== */
+const cyaml_schema_value_t *byaml_schema_at(const cyaml_schema_value_t *top, const char *path) {
+  const cyaml_schema_value_t *v = top;
+  const char *p = path;
+  while (*p != '\0') {
+    size_t k = strcspn(p, ".[");
+    if (k > 0) {
+      const cyaml_schema_field_t *f;
+      if (v->type != CYAML_MAPPING) return NULL;
+      for (f = v->mapping.fields; f->key != NULL; f++)
+        if (strlen(f->key) == k && strncmp(f->key, p, k) == 0) break;
+      if (f->key == NULL) return NULL;
+      v = &f->value;
+      p += k;
+    }
+    while (*p == '[') {
+      if (v->type != CYAML_SEQUENCE && v->type != CYAML_SEQUENCE_FIXED) return NULL;
+      v = v->sequence.entry;
+      p += strcspn(p, "]");
+      if (*p == ']') p++;
+    }
+    if (*p == '.') p++;
+  }
+  return v;
+}
+
+/* "a, b, c" or "a, b<last>c" of count names. */
+static void list_names(const char *(*name)(const cyaml_schema_value_t *, size_t),
+                       const cyaml_schema_value_t *v, size_t count, const char *last, char *buf,
+                       size_t n) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < count && used < n; i++) {
+    int k = snprintf(buf + used, n - used, "%s%s",
+                     i == 0                           ? ""
+                     : i + 1 == count && last != NULL ? last
+                                                      : ", ",
+                     name(v, i));
+    used += k < 0 ? 0 : (size_t)k;
+  }
+}
+
+static const char *key_name(const cyaml_schema_value_t *v, size_t i) {
+  return v->mapping.fields[i].key;
+}
+
+static const char *enum_name(const cyaml_schema_value_t *v, size_t i) {
+  return v->enumeration.strings[i].str;
+}
+
+void byaml_list_keys(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
+  size_t count = 0;
+  buf[0] = '\0';
+  if (v == NULL || v->type != CYAML_MAPPING) return;
+  while (v->mapping.fields[count].key != NULL)
+    count++;
+  list_names(key_name, v, count, last, buf, n);
+}
+
+void byaml_list_enum(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
+  list_names(enum_name, v, v->enumeration.count, last, buf, n);
+}
