@@ -71,7 +71,7 @@ add_subdirectory(tests)
 
 # Every benchmark of the project, into reports/BENCHMARKS.md (bench/perf/benchmarks.sh).
 add_custom_target(benchmarks
-  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/benchmarks.sh ${CMAKE_BINARY_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/perf/benchmarks.sh ${CMAKE_BINARY_DIR}
   DEPENDS hugbench hugctl plant_bench can_bench can_rtt_bench dds_bench modbus_bench test_rt
   USES_TERMINAL
   COMMENT "hugbench: every benchmark, into reports/BENCHMARKS.md")
@@ -80,7 +80,7 @@ add_custom_target(benchmarks
 # 35 deg dive-and-climb cycle of the reference controller against the bench
 # on virtual CAN (bench/cli/main_run.sh), and prints its summary.
 add_custom_target(main
-  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/main_run.sh ${CMAKE_BINARY_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/cli/main_run.sh ${CMAKE_BINARY_DIR}
   DEPENDS hugbench hugctl
   USES_TERMINAL
   COMMENT "hugbench: a 35 deg dive-and-climb cycle of the reference controller on virtual CAN")

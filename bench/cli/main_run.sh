@@ -7,7 +7,7 @@
 # The run directory is BUILD_DIR/main/nominal-glide-35.
 set -uo pipefail
 build=$(cd "$1" && pwd -P)
-src=$(cd "$(dirname "$0")/.." && pwd -P)
+src=$(cd "$(dirname "$0")/../.." && pwd -P)
 rm -rf "$build/main"
 HUG_VCAN_LABEL='^vcan-main$' bash "$src/tests/vcan/run-vcan.sh" "$build" > "$build/main-run.log" 2>&1
 rc=$?

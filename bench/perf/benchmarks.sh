@@ -14,7 +14,7 @@
 set -uo pipefail
 build=$(cd "$1" && pwd)
 secs=${2:-15}
-src=$(cd "$(dirname "$0")/.." && pwd)
+src=$(cd "$(dirname "$0")/../.." && pwd)
 out=$src/reports/BENCHMARKS.md
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
