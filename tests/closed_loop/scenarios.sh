@@ -8,10 +8,14 @@
 #   sigkill      a run killed with SIGKILL: the record stays readable (aborted).
 #   diskfull     the record's files hit a size limit: the run goes on, the
 #                record and the report say where it stops and why.
+#   traceclock   trace.log in simulated time (lockstep's default): from the
+#                first cycle to the end of the run, never backwards, the same
+#                in two runs; --trace-clock wall gives the wall clock.
 #   vcan         bus-level scenarios over a CAN interface ($HUG_VCAN_IF) with
 #                hugctl, and the nominal glide over vcan against the same
 #                scenario on the in-process bus: the same telemetry (lockstep
-#                is deterministic and the two buses carry the same frames).
+#                is deterministic and the two buses carry the same frames);
+#                a lockstep trace replayed by canplayer takes its simulated time.
 set -uo pipefail
 mode=$1 hb=$2 src=$3 out=$4
 scn=$src/fixtures/scenarios
@@ -96,6 +100,37 @@ diskfull)
   grep -q 'record incomplete: .*writing failed at' "$out/r.html" || fail "the HTML report does not say"
   echo "scenarios: $(grep -o '"record_error": "[^"]*"' "$d/run.json")"
   ;;
+traceclock)
+  rm -rf "$out"
+  run() { "$hb" run --reference "--mission glide --depth 20 --angle 30" --clock lockstep --duration 20 \
+    --no-dds --quiet --out "$out/$1" "${@:2}" >"$out/$1.txt" 2>&1 || fail "run $1: $(cat "$out/$1.txt")"; }
+  mkdir -p "$out"
+  run sim1
+  run sim2
+  run simx --trace-clock sim
+  run wall --trace-clock wall
+  t=$out/sim1/trace.log
+  [ "$(wc -l <"$t")" -gt 1000 ] || fail "only $(wc -l <"$t") frames traced"
+  grep -q '"trace_clock": "sim"' "$out/sim1/run.json" || fail "run.json does not say the trace is in simulated time"
+  grep -q '"trace_clock": "wall"' "$out/wall/run.json" || fail "run.json does not say the trace is in wall time"
+  # simulated time: from the first control cycle (0.1 s) to the end (20 s), never backwards
+  awk '{ t = substr($1, 2, length($1) - 2) + 0
+         if (NR == 1) first = t
+         if (t < last) { print "backwards at line " NR; bad = 1 }
+         last = t }
+       END { if (first < 0 || first > 0.2) { print "first " first; bad = 1 }
+             if (last != 20) { print "last " last; bad = 1 }
+             exit bad }' "$t" || fail "trace.log is not in simulated time 0.1 .. 20 s"
+  cmp "$t" "$out/sim2/trace.log" || fail "two lockstep runs give different traces"
+  cmp "$t" "$out/simx/trace.log" || fail "--trace-clock sim differs from the lockstep default"
+  w0=$(head -1 "$out/wall/trace.log" | cut -c2-11)
+  [ "$w0" -gt 1000000000 ] || fail "--trace-clock wall: first timestamp $w0 is not the wall clock"
+  "$hb" run --trace-clock utc --out "$out/bad" >"$out/bad.txt" 2>&1
+  rc=$?
+  [ $rc -eq 2 ] || fail "--trace-clock utc: exit $rc, not 2"
+  grep -q "trace-clock: 'utc' is not wall or sim" "$out/bad.txt" || fail "--trace-clock utc: $(cat "$out/bad.txt")"
+  echo "scenarios: lockstep trace.log in simulated time (0.1 .. 20 s, identical in two runs); wall on request"
+  ;;
 vcan)
   [ -n "${HUG_VCAN_IF:-}" ] || exit 77
   rm -rf "$out"
@@ -105,7 +140,17 @@ vcan)
   cmp "$out/vcan/nominal-glide-35/telemetry.csv" "$out/mem/nominal-glide-35/telemetry.csv" ||
     fail "the nominal glide over $HUG_VCAN_IF and on the in-process bus differ"
   grep -q ',error frames [1-9]' "$out/vcan/bus-off/summary.txt" || true
-  echo "scenarios: bus-level scenarios as expected over $HUG_VCAN_IF; vcan and in-process telemetry identical"
+  # a lockstep trace (simulated time) replayed onto the bus takes the time it
+  # simulates: canplayer keeps the gaps between frames
+  t=$out/mem/nominal-glide-35/trace.log
+  head -n "$(awk '$1 > "(0000000005.000000)" {print NR - 1; exit}' "$t")" "$t" >"$out/replay.log"
+  span=$(awk 'NR == 1 {a = substr($1, 2, 17)} END {print substr($1, 2, 17) - a}' "$out/replay.log")
+  t0=$(date +%s.%N)
+  canplayer -I "$out/replay.log" "$HUG_VCAN_IF=mem0" || fail "canplayer failed"
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" -v s="$span" 'BEGIN { exit !(b - a >= s - 0.05) }' ||
+    fail "canplayer replayed $span s of simulated time in $(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}') s"
+  echo "scenarios: bus-level scenarios as expected over $HUG_VCAN_IF; vcan and in-process telemetry identical; a ${span} s lockstep trace replayed in $(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.2f", b - a}') s"
   ;;
 *) fail "unknown mode $mode" ;;
 esac

@@ -204,6 +204,7 @@ static int start_job(job_t *j, const char *ifname) {
     o.mb_rtu_parity = g_dds.mb_rtu_parity;
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
     o.psu_desc = g_dds.psu_desc;
+    o.trace_clock = g_dds.trace_clock;
     int fd = p[1];
     o.progress = child_progress;
     o.progress_ctx = &fd;

@@ -88,8 +88,21 @@ void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t 
   if (rt->eval && kind != BENCH_EV_CHECK) scn_eval_event(rt->eval, rt->state.t, bench_event_name(kind));
 }
 
+/* The simulated time of the current step, ns, rounded to the microsecond
+ * (the trace's resolution; the sum of steps carries rounding below it). */
+static uint64_t sim_ns(const bench_rt_t *rt) {
+  return rt->state.t > 0.0 ? (uint64_t)llround(rt->state.t * 1e6) * 1000u : 0u;
+}
+
 static void trace_frame(bench_rt_t *rt, const canio_frame_t *f) {
-  if (rt->frames && bench_ring_push(rt->frames, f) != 0) rt->counters.frames_dropped++;
+  if (!rt->frames) return;
+  if (rt->cfg.trace_sim_time) {
+    canio_frame_t g = *f;
+    g.t_ns = sim_ns(rt);
+    if (bench_ring_push(rt->frames, &g) != 0) rt->counters.frames_dropped++;
+    return;
+  }
+  if (bench_ring_push(rt->frames, f) != 0) rt->counters.frames_dropped++;
 }
 
 int bench_rt_add_fault(bench_rt_t *rt, const bench_fault_t *f) {
@@ -337,11 +350,12 @@ static void send_flood(bench_rt_t *rt, double dt) {
 }
 
 /* Hands the outbox to the bus, in order, stamped with one reading of the
- * wall clock (a system call where there is no vDSO, as in User-Mode Linux). */
+ * wall clock (a system call where there is no vDSO, as in User-Mode Linux),
+ * or with the simulated time when the trace is in simulated time. */
 static void flush_outbox(bench_rt_t *rt) {
   int n = rt->n_outbox, sent = 0;
   if (n == 0) return;
-  uint64_t now = wall_ns();
+  uint64_t now = rt->cfg.trace_sim_time ? sim_ns(rt) : wall_ns();
   for (int i = 0; i < n; i++) {
     rt->outbox[i].t_ns = now;
     trace_frame(rt, &rt->outbox[i]);

@@ -40,6 +40,10 @@ void ses_opts_default(ses_opts_t *o) {
   o->mb_rtu_slave = 1;
 }
 
+int ses_trace_sim(const ses_opts_t *o) {
+  return o->trace_clock == SES_TRACE_SIM || (o->trace_clock == SES_TRACE_AUTO && o->lockstep);
+}
+
 int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
   char *end = NULL;
   double x = 0.0;
@@ -80,6 +84,14 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
     o->mb_port = (int)port;
     return 1;
   }
+  case 0x1009:
+    if (!strcmp(arg, "wall")) o->trace_clock = SES_TRACE_WALL;
+    else if (!strcmp(arg, "sim")) o->trace_clock = SES_TRACE_SIM;
+    else {
+      fprintf(stderr, "hugbench: --trace-clock: '%s' is not wall or sim\n", arg);
+      return -1;
+    }
+    return 1;
   case 0x1008: { /* DEVICE[:BAUD[:PARITY[:SLAVE]]] */
     static char dev[256];
     char *f[4] = {NULL, NULL, NULL, NULL};

@@ -54,6 +54,7 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                                                                                     : "pass"));
   }
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
+  if (ri->trace_clock) json_object_set_new(j, "trace_clock", json_string(ri->trace_clock));
   if (ri->record_error) json_object_set_new(j, "record_error", json_string(ri->record_error));
   if (rt) {
     json_object_set_new(j, "simulated_s", json_real(rt->state.t));

@@ -51,6 +51,7 @@ void ses_record_start(ses_t *S) {
   if (copy_file(o->vehicle, o->out, "vehicle.yaml") != 0)
     fprintf(stderr, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
   S->ri = (record_info_t){.dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
+                          .trace_clock = ses_trace_sim(o) ? "sim" : "wall",
                           .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
                           .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
                           .seed = o->seed, .vehicle = &S->v.info, .step = o->step,

@@ -169,6 +169,11 @@ typedef struct {
                               answers the cycle's heartbeat, so frames arrive
                               while the clock waits, and a receive call per
                               step would only cost time) */
+  int trace_sim_time;      /* 1: frames handed to the trace are stamped with the
+                              simulated time (the time of the step that sent or
+                              took them), so trace.log replays at the simulated
+                              pace; 0: with the wall clock (send time, or the
+                              kernel's receive time) */
 } bench_rt_config_t;
 
 #define BENCH_TX_QUEUE 64

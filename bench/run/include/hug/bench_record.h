@@ -10,6 +10,7 @@
 
 typedef struct {
   const char *dir, *clock, *ifname, *scenario_id, *scenario_title;
+  const char *trace_clock; /* "sim" or "wall": trace.log's timestamps */
   unsigned long long seed;
   const bench_vehicle_info_t *vehicle;
   double step, duration;

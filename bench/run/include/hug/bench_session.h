@@ -21,6 +21,8 @@ typedef enum {
   SES_BUS_MEMORY         /* lockstep only: an in-process bus to an in-process reference controller */
 } ses_bus_t;
 
+typedef enum { SES_TRACE_AUTO = 0, SES_TRACE_WALL, SES_TRACE_SIM } ses_trace_clock_t;
+
 typedef enum { SES_CTRL_NONE = 0, SES_CTRL_PROCESS, SES_CTRL_INPROC, SES_CTRL_EXTERNAL } ses_ctrl_t;
 
 typedef struct {
@@ -36,6 +38,8 @@ typedef struct {
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   double hb_timeout, grace, tel_rate;
   int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
+  int trace_clock;       /* trace.log's timestamps: SES_TRACE_AUTO (simulated time in
+                            lockstep, the wall clock in real time), _WALL or _SIM */
   unsigned long long seed;
   bench_safe_action_t safe;
   int priority, cpu, until_done, quiet;
@@ -74,11 +78,16 @@ typedef struct {
   double simulated; /* s */
 } ses_result_t;
 
+/* 1 when trace.log carries simulated time (o->trace_clock, or its default:
+ * simulated time in lockstep). */
+int ses_trace_sim(const ses_opts_t *o);
+
 /* Defaults of `hugbench run`. */
 void ses_opts_default(ses_opts_t *o);
 
 /* Parses a DDS option of `run`, `test` and `suite` (--dds-domain N,
- * --dds-config URI, --dds-rate HZ, --ros2-names, --no-dds) by its getopt
+ * --dds-config URI, --dds-rate HZ, --ros2-names, --no-dds, the Modbus
+ * options and --trace-clock) by its getopt
  * code (see SES_DDS_LONGOPTS).  Returns 1 when it took it, 0 when the code is
  * not a DDS option, -1 on a bad value (printed). */
 int ses_dds_option(ses_opts_t *o, int code, const char *arg);
@@ -87,7 +96,8 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
       {"dds-rate", required_argument, 0, 0x1003}, {"ros2-names", no_argument, 0, 0x1004},     \
       {"no-dds", no_argument, 0, 0x1005}, {"modbus", no_argument, 0, 0x1006},                 \
       {"modbus-listen", required_argument, 0, 0x1007},                                       \
-      {"modbus-rtu", required_argument, 0, 0x1008}
+      {"modbus-rtu", required_argument, 0, 0x1008},                                         \
+      {"trace-clock", required_argument, 0, 0x1009}
 #define SES_DDS_HELP                                                                        \
   "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
   "  --dds-config URI     Cyclone DDS configuration (XML or file://PATH; default\n"         \
@@ -98,7 +108,10 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
   "  --modbus             serve the Modbus register map (bench/MODBUS.md) on 127.0.0.1:1502\n" \
   "  --modbus-listen ADDR:PORT  the same on another address or port (0: any free port)\n" \
   "  --modbus-rtu DEV[:BAUD[:PARITY[:SLAVE]]]  the same over Modbus RTU on a serial\n"      \
-  "                       device (default 19200, E (N/E/O), 8 data bits, 1 stop, slave 1)\n"
+  "                       device (default 19200, E (N/E/O), 8 data bits, 1 stop, slave 1)\n" \
+  "  --trace-clock wall|sim  trace.log's timestamps: the wall clock, or simulated time\n"   \
+  "                       (canplayer then replays at the simulated pace); default sim\n"   \
+  "                       in lockstep, wall in real time\n"
 
 /* Builds the options of a scenario run: from the scenario, into the run
  * directory out, on the interface ifname (NULL: the in-process bus, which
