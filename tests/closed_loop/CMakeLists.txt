@@ -39,6 +39,9 @@ set_tests_properties(scenario_sigkill PROPERTIES LABELS "scenario" TIMEOUT 120)
 add_test(NAME scenario_diskfull
   COMMAND bash ${HUG_SCN_SH} diskfull $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/diskfull)
 set_tests_properties(scenario_diskfull PROPERTIES LABELS "scenario" TIMEOUT 120)
+add_test(NAME scenario_record
+  COMMAND bash ${HUG_SCN_SH} record $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/record)
+set_tests_properties(scenario_record PROPERTIES LABELS "scenario" TIMEOUT 300)
 add_test(NAME scenario_traceclock
   COMMAND bash ${HUG_SCN_SH} traceclock $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/traceclock)
 set_tests_properties(scenario_traceclock PROPERTIES LABELS "scenario" TIMEOUT 300)

@@ -98,8 +98,9 @@ def case_glide(hb, ctl, src, angle, out):
     ev = [e["event"] for e in events(out)]
     check("surfaced" in ev, "a surfacing event is recorded")
     summary = open(os.path.join(out, "summary.txt")).read()
-    check("rejected: unknown 0, length 0, rtr 0, fd 0, ext 0, error frames 0, crc 0, "
-          "counter stuck 0, jump 0 (lost 0), range 0" in summary, "no protocol errors at the bench")
+    check("(counter jumps 0, 0 frame(s) lost before them); rejected: unknown 0, length 0, rtr 0, "
+          "fd 0, ext 0, error frames 0, crc 0, counter stuck 0, range 0" in summary,
+          "no protocol errors at the bench")
 
 
 def case_thruster(hb, ctl, src, out):

@@ -8,6 +8,10 @@
 #   sigkill      a run killed with SIGKILL: the record stays readable (aborted).
 #   diskfull     the record's files hit a size limit: the run goes on, the
 #                record and the report say where it stops and why.
+#   record       what run.json and the summary say of a run: start_utc is the
+#                start, end_utc the end; every watchdog trip counted (first,
+#                last, time tripped); counter jumps among the frames accepted;
+#                no "surfaced" for a vehicle that starts afloat.
 #   traceclock   trace.log in simulated time (lockstep's default): from the
 #                first cycle to the end of the run, never backwards, the same
 #                in two runs; --trace-clock wall gives the wall clock.
@@ -99,6 +103,37 @@ diskfull)
   grep -q 'record incomplete (the run went on' "$out/j.xml" || fail "the JUnit report does not say"
   grep -q 'record incomplete: .*writing failed at' "$out/r.html" || fail "the HTML report does not say"
   echo "scenarios: $(grep -o '"record_error": "[^"]*"' "$d/run.json")"
+  ;;
+record)
+  rm -rf "$out"
+  mkdir -p "$out"
+  # two heartbeat losses: two trips, the first at 10 s + the timeout
+  "$hb" run --reference "--mission glide --depth 30 --angle 30" --clock lockstep --duration 60 \
+    --no-dds --out "$out/wd" --fault controller_silent@10-15 --fault controller_silent@30-34 \
+    >"$out/wd.txt" 2>&1 || fail "watchdog run: $(cat "$out/wd.txt")"
+  grep -q "watchdog           tripped 2 time(s), first at 11.[0-9]* s, [0-9.]* s tripped in all; last at 31.[0-9]* s" \
+    "$out/wd/summary.txt" || fail "the summary's watchdog line: $(grep watchdog "$out/wd/summary.txt")"
+  python3 - "$out/wd/run.json" <<'PY' || fail "run.json's watchdog"
+import json, sys
+w = json.load(open(sys.argv[1]))["watchdog"]
+assert w["trips"] == 2 and 10.9 < w["first_trip_s"] < 12 and 30.9 < w["last_trip_s"] < 32, w
+assert 6.0 < w["tripped_s"] < 9.1 and w["tripped_at_end"] is False, w
+PY
+  # counter jumps are accepted frames: listed with ok, not under rejected
+  grep -q "ok [0-9]* (counter jumps 0, 0 frame(s) lost before them); rejected: unknown 0," \
+    "$out/wd/summary.txt" || fail "the CAN line: $(grep '  CAN ' "$out/wd/summary.txt")"
+  # a vehicle afloat at the start has not surfaced
+  awk -F, '$2 == "surfaced" { print; exit 1 }' "$out/wd/events.csv" || fail "a surfaced event in a run that never dived under"
+  # start_utc is when the run started: a real-time run of 3 s ends at least 2 s later
+  "$hb" run --reference "--mission glide --depth 5 --angle 30" --clock realtime --priority 0 --duration 3 \
+    --no-dds --out "$out/rt" >"$out/rt.txt" 2>&1 || fail "real-time run: $(cat "$out/rt.txt")"
+  python3 - "$out/rt/run.json" <<'PY' || fail "run.json's start_utc and end_utc"
+import calendar, json, sys, time
+j = json.load(open(sys.argv[1]))
+t = lambda k: calendar.timegm(time.strptime(j[k], "%Y-%m-%dT%H:%M:%SZ"))
+assert t("end_utc") - t("start_utc") >= 2, (j["start_utc"], j["end_utc"])
+PY
+  echo "scenarios: run.json's start and end, the watchdog's two trips, the CAN line and no false surfacing"
   ;;
 traceclock)
   rm -rf "$out"

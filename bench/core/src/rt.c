@@ -105,6 +105,10 @@ static void trace_frame(bench_rt_t *rt, const canio_frame_t *f) {
   if (bench_ring_push(rt->frames, f) != 0) rt->counters.frames_dropped++;
 }
 
+double bench_rt_watchdog_tripped_s(const bench_rt_t *rt) {
+  return rt->wd_tripped_s + (rt->watchdog_tripped ? rt->state.t - rt->wd_trip_time : 0.0);
+}
+
 int bench_rt_add_fault(bench_rt_t *rt, const bench_fault_t *f) {
   if (rt->n_faults == BENCH_MAX_FAULTS || !bench_fault_name(f->kind) || !(f->end > f->start))
     return -1;
@@ -482,6 +486,11 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
   rt->plant_cmd.shifter = rt->state.shifter;
   rt->run_state = 1;
   rt->wd_trip_time = -1.0;
+  rt->wd_first_trip = -1.0;
+  /* "surfaced" is the first GPS fix after a dive (deeper than
+   * BENCH_DIVE_DEPTH): a vehicle that starts afloat, or bobs at the
+   * surface, has not surfaced */
+  rt->dived = rt->state.pos[2] > BENCH_DIVE_DEPTH;
   rt->leak_at = -1.0;
   rt->max_depth = depth;
   rt->energy_start = sp->battery_energy;
@@ -539,7 +548,10 @@ static void send_dvl(bench_rt_t *rt) {
 static void send_gps(bench_rt_t *rt) {
   plant_gps_sample_t s;
   plant_sample_gps(&rt->sensors, rt->sp, rt->model, &rt->state, &rt->out, &s);
-  if (s.fix && !rt->surfaced) bench_rt_event(rt, BENCH_EV_SURFACED, 0, 0);
+  if (s.fix && rt->dived) {
+    bench_rt_event(rt, BENCH_EV_SURFACED, 0, 0);
+    rt->dived = 0;
+  }
   rt->surfaced = s.fix != 0;
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_GPS_LAT_FIX] = s.fix;
@@ -686,9 +698,11 @@ int bench_rt_step(bench_rt_t *rt) {
   if (!rt->watchdog_tripped && rt->state.t - last > cfg->hb_timeout) {
     rt->watchdog_tripped = 1;
     rt->wd_trip_time = rt->state.t;
+    if (rt->wd_trips++ == 0) rt->wd_first_trip = rt->state.t;
     bench_rt_event(rt, BENCH_EV_WATCHDOG_TRIP, (int32_t)cfg->safe_action, 0);
   } else if (rt->watchdog_tripped && rt->cmd.have_hb && rt->state.t - rt->cmd.t_hb <= cfg->hb_timeout) {
     rt->watchdog_tripped = 0;
+    rt->wd_tripped_s += rt->state.t - rt->wd_trip_time;
     bench_rt_event(rt, BENCH_EV_WATCHDOG_CLEAR, 0, 0);
   }
 
@@ -724,6 +738,7 @@ int bench_rt_step(bench_rt_t *rt) {
   rt->counters.steps++;
   uint64_t k = rt->counters.steps;
   if (rt->state.pos[2] > rt->max_depth) rt->max_depth = rt->state.pos[2];
+  if (rt->state.pos[2] > BENCH_DIVE_DEPTH) rt->dived = 1;
 
   if (rt->leak_at >= 0.0 && !rt->leak && rt->state.t >= rt->leak_at - 1e-9) {
     rt->leak = 1;

@@ -25,11 +25,13 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                     int complete) {
   struct utsname u;
   const char *kernel = uname(&u) == 0 ? u.release : "unknown";
-  char start[32];
-  time_t now = time(NULL);
+  char start[32], end[32];
+  time_t now = time(NULL), t0 = ri->start_utc > 0 ? (time_t)ri->start_utc : now;
   struct tm tm;
-  gmtime_r(&now, &tm);
+  gmtime_r(&t0, &tm);
   strftime(start, sizeof start, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  gmtime_r(&now, &tm);
+  strftime(end, sizeof end, "%Y-%m-%dT%H:%M:%SZ", &tm);
   char hash[32];
   snprintf(hash, sizeof hash, "fnv1a64:%016llx", ri->vehicle->hash);
   json_t *j = json_pack("{s:s, s:s, s:s, s:s, s:[], s:I, s:s, s:s, s:{s:s, s:s, s:s}, s:s, s:s, "
@@ -57,7 +59,16 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   if (ri->trace_clock) json_object_set_new(j, "trace_clock", json_string(ri->trace_clock));
   if (ri->record_error) json_object_set_new(j, "record_error", json_string(ri->record_error));
   if (rt) {
+    json_object_set_new(j, "end_utc", json_string(end));
     json_object_set_new(j, "simulated_s", json_real(rt->state.t));
+    json_object_set_new(j, "watchdog",
+                        json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips,
+                                  "first_trip_s",
+                                  rt->wd_trips ? json_real(rt->wd_first_trip) : json_null(),
+                                  "last_trip_s",
+                                  rt->wd_trips ? json_real(rt->wd_trip_time) : json_null(),
+                                  "tripped_s", bench_rt_watchdog_tripped_s(rt), "tripped_at_end",
+                                  rt->watchdog_tripped));
     json_t *faults = json_array();
     for (int i = 0; i < rt->n_faults; i++) {
       const bench_fault_t *f = &rt->faults[i];

@@ -3,6 +3,8 @@
  * again at its end, with verdicts.json (record.c writes them). */
 #include <stdio.h>
 
+#include <time.h>
+
 #include "run_priv.h"
 
 static int copy_file(const char *from, const char *dir, const char *name) {
@@ -56,7 +58,7 @@ void ses_record_start(ses_t *S) {
                           .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
                           .seed = o->seed, .vehicle = &S->v.info, .step = o->step,
                           .duration = o->duration, .scn = o->scn, .scn_path = o->scn_path,
-                          .scn_hash = scn_hash};
+                          .scn_hash = scn_hash, .start_utc = (long long)time(NULL)};
   if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
     fprintf(stderr, "hugbench: warning: %s/run.json cannot be written\n", o->out);
 }

@@ -55,16 +55,20 @@ static void summary_links(FILE *f, const ses_t *S) {
   if (S->pauses)
     fprintf(f, "  paused             %u time(s) by the operator, %.3f s of wall time\n", S->pauses,
             (double)S->paused_ns / 1e9);
-  if (rt->wd_trip_time >= 0)
-    fprintf(f, "  watchdog           tripped at %.3f s (last heartbeat %.3f s)\n", rt->wd_trip_time,
-            rt->cmd.t_hb);
+  if (rt->wd_trips > 0)
+    fprintf(f,
+            "  watchdog           tripped %u time(s), first at %.3f s, %.3f s tripped in all; last "
+            "at %.3f s%s (last heartbeat %.3f s)\n",
+            rt->wd_trips, rt->wd_first_trip, bench_rt_watchdog_tripped_s(rt), rt->wd_trip_time,
+            rt->watchdog_tripped ? ", still tripped at the end" : "", rt->cmd.t_hb);
   fprintf(f,
-          "  CAN                tx %llu, rx %llu ok %u; rejected: unknown %u, length %u, rtr %u, "
-          "fd %u, ext %u, error frames %u, crc %u, counter stuck %u, jump %u (lost %u), range "
-          "%u; tx errors %llu, tx dropped %llu, rx overflow %llu, netdown %llu\n",
+          "  CAN                tx %llu, rx %llu ok %u (counter jumps %u, %u frame(s) lost before "
+          "them); rejected: unknown %u, length %u, rtr %u, fd %u, ext %u, error frames %u, crc %u, "
+          "counter stuck %u, range %u; tx errors %llu, tx dropped %llu, rx overflow %llu, netdown "
+          "%llu\n",
           (unsigned long long)rt->counters.frames_tx, (unsigned long long)rt->counters.frames_rx,
-          rs->ok, rs->unknown_id, rs->wrong_len, rs->rtr, rs->fd, rs->ext, rs->error_frames,
-          rs->bad_crc, rs->counter_stuck, rs->counter_jump, rs->frames_lost, rs->out_of_range,
+          rs->ok, rs->counter_jump, rs->frames_lost, rs->unknown_id, rs->wrong_len, rs->rtr, rs->fd,
+          rs->ext, rs->error_frames, rs->bad_crc, rs->counter_stuck, rs->out_of_range,
           (unsigned long long)rt->counters.tx_errors, (unsigned long long)ss->tx_dropped,
           (unsigned long long)ss->rx_overflow_drops, (unsigned long long)ss->netdown);
   if (rt->counters.flood_frames || rt->counters.error_frames_sent || rt->counters.env_changes ||

@@ -177,6 +177,7 @@ typedef struct {
 } bench_rt_config_t;
 
 #define BENCH_TX_QUEUE 64
+#define BENCH_DIVE_DEPTH 1.0 /* m: deeper than this is a dive; the next GPS fix is "surfaced" */
 #define BENCH_OUTBOX 512
 
 typedef struct {
@@ -208,7 +209,8 @@ typedef struct {
   int watchdog_tripped;
   int leak;                /* leak alarm state (set by a fault) */
   double leak_at;          /* simulated time at which a leak starts; < 0 never */
-  int surfaced;
+  int surfaced;            /* the GPS has a fix (the antenna is out of the water) */
+  int dived;               /* deeper than BENCH_DIVE_DEPTH since the last "surfaced" */
   /* sensor schedule */
   double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
   double next_leak, next_snapshot, last_imu, last_battery;
@@ -221,7 +223,11 @@ typedef struct {
   /* outputs to the writer (may be NULL) */
   bench_ring_t *snapshots, *frames, *events;
   bench_rt_counters_t counters;
-  double wd_trip_time;     /* simulated time the watchdog tripped, or -1 */
+  double wd_trip_time;     /* simulated time the watchdog last tripped, or -1 */
+  double wd_first_trip;    /* simulated time it first tripped, or -1 */
+  unsigned wd_trips;       /* times it tripped */
+  double wd_tripped_s;     /* simulated time spent tripped, trips that cleared
+                              (bench_rt_watchdog_tripped_s() adds a trip still on) */
   /* faults */
   bench_fault_t faults[BENCH_MAX_FAULTS];
   int n_faults;
@@ -271,6 +277,10 @@ int bench_rt_poll_bus(bench_rt_t *rt);
 int bench_rt_cycle_boundary(const bench_rt_t *rt);
 int bench_rt_cycle_complete(const bench_rt_t *rt);
 void bench_rt_cycle_late(bench_rt_t *rt);
+
+/* Simulated time the watchdog has spent tripped so far, s (a trip still
+ * on counts up to now). */
+double bench_rt_watchdog_tripped_s(const bench_rt_t *rt);
 
 /* Adds a fault (before or during the run).  Returns its index, or -1 when
  * BENCH_MAX_FAULTS are already set or the fault is malformed. */

@@ -18,6 +18,7 @@ typedef struct {
   const char *scn_path;
   unsigned long long scn_hash;
   const char *record_error; /* NULL, or what made the record incomplete (one line) */
+  long long start_utc;      /* s since the epoch when the run started (0: now) */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and
