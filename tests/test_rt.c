@@ -485,13 +485,75 @@ static void test_fault_parse(void **state) {
   }
 }
 
+/* A rejected frame gets a frame_rejected event with its identifier and
+ * reason, at most one per message per simulated second; the counters keep
+ * every one. */
+static void test_reject_events(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  memset(&bus, 0, sizeof bus);
+  static bench_rt_t rt;
+  static bench_event_t ev_store[256];
+  static bench_ring_t events;
+  bench_ring_init(&events, ev_store, 256, sizeof(bench_event_t));
+  bench_rt_config_t c = config(1);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  rt.events = &events;
+  canio_tx_t tx;
+  canio_tx_init(&tx);
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_THRUSTER_CMD_RPM] = 500;
+  /* three corrupt THRUSTER_CMDs in the first 0.5 s, one more at 1.2 s, and a
+   * short MS_CMD at 0.5 s */
+  int at[] = {10, 200, 500, 1200};
+  for (int k = 0, i = 0; i < 1300; i++) {
+    if (k < 4 && i == at[k]) {
+      canio_frame_t bad;
+      canio_tx_encode(&tx, CANIO_MSG_THRUSTER_CMD, v, &bad);
+      bad.data[3] ^= 1;
+      bus.inbox[bus.n_in++] = bad;
+      k++;
+    }
+    if (i == 500) {
+      canio_frame_t shrt;
+      canio_tx_encode(&tx, CANIO_MSG_MS_CMD, v, &shrt);
+      shrt.len = 2;
+      bus.inbox[bus.n_in++] = shrt;
+    }
+    bench_rt_step(&rt);
+  }
+  assert_int_equal(rt.rx.stats.bad_crc, 4);
+  assert_int_equal(rt.rx.stats.wrong_len, 1);
+  bench_event_t e;
+  int n = 0, crc = 0, len = 0;
+  double t_crc[4];
+  while (bench_ring_pop(&events, &e)) {
+    if (e.kind != BENCH_EV_RX_REJECT) continue;
+    n++;
+    assert_string_equal(bench_event_name(e.kind), "frame_rejected");
+    if (e.a == (int32_t)CANIO_ID_THRUSTER_CMD) {
+      assert_int_equal(e.b, CANIO_ECRC);
+      t_crc[crc++] = e.t;
+    } else {
+      assert_int_equal(e.a, (int32_t)CANIO_ID_MS_CMD);
+      assert_int_equal(e.b, CANIO_ELEN);
+      len++;
+    }
+  }
+  assert_int_equal(n, 3);
+  assert_int_equal(crc, 2);
+  assert_int_equal(len, 1);
+  assert_true(t_crc[0] < 0.1 && t_crc[1] > 1.1);
+  assert_int_equal(rt.counters.reject_events_suppressed, 2);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_faults), cmocka_unit_test(test_fault_parse),
       cmocka_unit_test(test_bus_and_environment_faults),
       cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
-      cmocka_unit_test(test_latency_histogram),
+      cmocka_unit_test(test_latency_histogram),     cmocka_unit_test(test_reject_events),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

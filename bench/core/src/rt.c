@@ -78,6 +78,7 @@ const char *bench_event_name(int k) {
   case BENCH_EV_PSU_ERROR: return "psu_error";
   case BENCH_EV_BOARD_OFF: return "board_power_off";
   case BENCH_EV_BOARD_ON: return "board_power_on";
+  case BENCH_EV_RX_REJECT: return "frame_rejected";
   default: return "unknown";
   }
 }
@@ -398,6 +399,19 @@ static void send_due(bench_rt_t *rt) {
 }
 
 /* ---- commands in ------------------------------------------------------------ */
+/* A rejected frame's event: at most one per message per
+ * BENCH_REJECT_EVENT_PERIOD of simulated time. */
+static void reject_event(bench_rt_t *rt, const canio_frame_t *f, int reason) {
+  int m = (f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_ERR)) ? -1 : canio_find(f->id);
+  int slot = m >= 0 && m < CANIO_MSG_COUNT ? m : CANIO_MSG_COUNT;
+  if (rt->state.t < rt->reject_event_next[slot]) {
+    rt->counters.reject_events_suppressed++;
+    return;
+  }
+  rt->reject_event_next[slot] = rt->state.t + BENCH_REJECT_EVENT_PERIOD;
+  bench_rt_event(rt, BENCH_EV_RX_REJECT, (int32_t)f->id, reason);
+}
+
 static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
   double v[CANIO_MAX_SIGNALS];
   rt->counters.frames_rx++;
@@ -423,7 +437,9 @@ static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
     c->have_hb = 1;
     break;
   }
-  default: return; /* rejected frames are counted by kind in rt->rx.stats */
+  default: /* rejected frames are counted by kind in rt->rx.stats; an event, rate-limited */
+    if (msg < 0) reject_event(rt, f, msg);
+    return;
   }
   c->seen |= 1u << msg;
 }

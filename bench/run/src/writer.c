@@ -109,7 +109,7 @@ static int drain(bench_writer_t *w) {
   return n;
 }
 
-const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_t *e) {
+const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) {
   const char *name = NULL;
   switch (e->kind) {
   case BENCH_EV_FAULT_ON:
@@ -135,6 +135,13 @@ const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_
     break;
   case BENCH_EV_PSU:
   case BENCH_EV_PSU_ERROR: name = mbio_psu_op_name(e->a); break;
+  case BENCH_EV_RX_REJECT: { /* "BE_CMD: CRC mismatch" */
+    int m = e->b == CANIO_EEXT || e->b == CANIO_EERRFRAME ? -1 : canio_find((uint32_t)e->a);
+    snprintf(w->label, sizeof w->label, "%s: %s", m >= 0 ? canio_messages[m].name : "unknown identifier",
+             canio_strerror(e->b));
+    name = w->label;
+    break;
+  }
   default: break;
   }
   return name ? name : "";

@@ -79,7 +79,13 @@ typedef enum {
   BENCH_EV_BOARD_OFF,        /* the board under test lost its power (supply below its
                                 minimum voltage, or the output off) */
   BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
+  BENCH_EV_RX_REJECT,        /* a frame from the bus was rejected (a = its CAN identifier,
+                                b = the CANIO_E* reason); at most one per message (and one
+                                for unknown identifiers) per BENCH_REJECT_EVENT_PERIOD of
+                                simulated time: the counters have them all */
 } bench_event_kind_t;
+
+#define BENCH_REJECT_EVENT_PERIOD 1.0 /* s of simulated time */
 
 /* The events.csv name of an event kind ("run_start", ..., "env"). */
 const char *bench_event_name(int kind);
@@ -190,6 +196,7 @@ typedef struct {
   uint64_t tx_queue_full;
   uint64_t snapshots_dropped, frames_dropped, events_dropped;
   uint64_t flood_frames, error_frames_sent, env_changes, env_errors;
+  uint64_t reject_events_suppressed; /* rejected frames not given an event (rate limit) */
 } bench_rt_counters_t;
 
 typedef struct {
@@ -209,6 +216,8 @@ typedef struct {
   int watchdog_tripped;
   int leak;                /* leak alarm state (set by a fault) */
   double leak_at;          /* simulated time at which a leak starts; < 0 never */
+  double reject_event_next[CANIO_MSG_COUNT + 1]; /* rate limit of BENCH_EV_RX_REJECT, per
+                                                    message (the last: unknown ids) */
   int surfaced;            /* the GPS has a fix (the antenna is out of the water) */
   int dived;               /* deeper than BENCH_DIVE_DEPTH since the last "surfaced" */
   /* sensor schedule */

@@ -50,10 +50,12 @@ typedef struct {
   /* optional, for the events' name column; set before the run, read-only while it runs */
   const bench_fault_t *faults;  /* fault_on/fault_off: the fault's label */
   const scn_scenario_t *scn;    /* check: the check's id; timeline: the event's fault/action */
+  char label[96];               /* the writer thread's scratch for a composed name */
 } bench_writer_t;
 
-/* The events.csv name column of an event ("" when it has none). */
-const char *bench_writer_event_label(const bench_writer_t *w, const bench_event_t *e);
+/* The events.csv name column of an event ("" when it has none); a
+ * frame_rejected event's is "MESSAGE: reason" (composed in w->label). */
+const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e);
 
 /* Opens DIR/telemetry.csv, DIR/trace.log, DIR/events.csv (DIR must exist)
  * and starts the writer thread.  w->faults and w->scn are kept (set them, or
