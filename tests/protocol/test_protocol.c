@@ -140,6 +140,46 @@ static void test_bit_exact_motorola(void **state) {
  * 40), path angle 30.5 deg (raw 61 = 0x3D at bit 56), counter 2; then back,
  * through the controller's receive checks (it accepts the bench's messages;
  * the bench's own receiver does not take it). */
+/* CTRL_HEARTBEAT: 8 bytes; SIM_TIME_ECHO at bits 32..63, the encoding of
+ * BENCH_HEARTBEAT.SIM_TIME (a SIM_TIME packed by the one comes back
+ * unchanged through the other), little endian. */
+static void test_ctrl_heartbeat_layout(void **state) {
+  (void)state;
+  const canio_message_t *m = &canio_messages[CANIO_MSG_CTRL_HEARTBEAT];
+  assert_int_equal(m->id, 0x100);
+  assert_int_equal(m->len, 8);
+  assert_int_equal(m->sender, CANIO_NODE_CONTROLLER);
+  const canio_signal_t *e = &m->signals[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO];
+  const canio_signal_t *t =
+      &canio_messages[CANIO_MSG_BENCH_HEARTBEAT].signals[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME];
+  assert_string_equal(e->name, "SIM_TIME_ECHO");
+  assert_int_equal(e->start, 32);
+  assert_int_equal(e->length, 32);
+  assert_int_equal(e->byte_order, CANIO_INTEL);
+  assert_int_equal(e->is_signed, 0);
+  assert_true(e->factor == t->factor && e->offset == t->offset && e->min == t->min &&
+              e->max == t->max && e->length == t->length);
+  assert_string_equal(e->unit, "s");
+  double v[CANIO_MAX_SIGNALS] = {0}, o[CANIO_MAX_SIGNALS];
+  v[CANIO_SIG_CTRL_HEARTBEAT_MODE] = 1;
+  v[CANIO_SIG_CTRL_HEARTBEAT_STATE] = 2;
+  v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS] = 0x10;
+  v[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO] = 1500.1; /* 1500100 ms = 0x0016E3C4 */
+  canio_frame_t f;
+  static const uint8_t payload[8] = {0, 0x13, 0x02, 0x10, 0xC4, 0xE3, 0x16, 0x00};
+  assert_packs_to(CANIO_MSG_CTRL_HEARTBEAT, v, 3, 0x100, payload, &f);
+  canio_rx_t bench;
+  canio_rx_init(&bench, CANIO_NODE_CONTROLLER);
+  assert_int_equal(canio_rx_check(&bench, &f, o), CANIO_MSG_CTRL_HEARTBEAT);
+  assert_true(fabs(o[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO] - 1500.1) < 1e-9);
+  /* the bench's SIM_TIME, packed as BENCH_HEARTBEAT encodes it, is the same code */
+  double h[CANIO_MAX_SIGNALS] = {0};
+  h[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = 1500.1;
+  canio_frame_t g;
+  assert_int_equal(canio_pack(CANIO_MSG_BENCH_HEARTBEAT, h, 0, &g), 0);
+  assert_int_equal(canio_get_raw(g.data, t), canio_get_raw(f.data, e));
+}
+
 static void test_mission_cmd_layout(void **state) {
   (void)state;
   const canio_message_t *m = &canio_messages[CANIO_MSG_MISSION_CMD];
@@ -337,7 +377,7 @@ static void test_bus_load(void **state) {
   double sum = 0.0;
   for (int i = 0; i < CANIO_MSG_COUNT; i++) sum += canio_bus_load_message(i);
   assert_true(fabs(total - sum) < 1e-12);
-  assert_true(fabs(total * CANIO_BITRATE - 55225.0) < 1e-6);
+  assert_true(fabs(total * CANIO_BITRATE - 55625.0) < 1e-6); /* can_io/README.md */
 }
 
 /* Reads the generated DBC into buf (NUL-terminated); returns its length. */
@@ -387,7 +427,7 @@ int main(void) {
       cmocka_unit_test(test_bit_exact_motorola), cmocka_unit_test(test_round_trip_all),
       cmocka_unit_test(test_pack_clamps),  cmocka_unit_test(test_rx_checks),
       cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
-      cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
+      cmocka_unit_test(test_ctrl_heartbeat_layout), cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
