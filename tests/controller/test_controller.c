@@ -34,6 +34,7 @@ typedef struct {
   /* the latest commands, decoded */
   double ballast_cc, shifter_mm, rudder_deg, rpm;
   int mode, state, faults, hb_counter;
+  double echo; /* CTRL_HEARTBEAT.SIM_TIME_ECHO */
   int frames_ok; /* frames of the latest step that passed the bench's checks */
   uint32_t ids[REFCTL_N_OUT];
 } bench_t;
@@ -155,6 +156,7 @@ static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
       b->state = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
       b->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
       b->hb_counter = (int)v[CANIO_SIG_CTRL_HEARTBEAT_COUNTER];
+      b->echo = v[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO];
       break;
     default:
       break;
@@ -826,6 +828,7 @@ static void test_output_frames(void **state) {
       assert_int_equal(b.ids[i], ids[i]);
     if (prev >= 0) assert_int_equal(b.hb_counter, (prev + 1) & 0x0F);
     prev = b.hb_counter;
+    assert_true(fabs(b.echo - b.t) < 1e-6); /* the step answers the cycle's heartbeat */
   }
   const canio_rx_stats_t *st = &b.rx.stats;
   assert_int_equal(st->ok, 40 * REFCTL_N_OUT);
@@ -840,6 +843,86 @@ static void test_output_frames(void **state) {
   assert_int_equal(b.state, REFCTL_ST_SAFE); /* no fault bit */
   assert_int_equal(b.mode, REFCTL_MODE_SURFACE);
   assert_surfacing(&b);
+}
+
+/* The lockstep start handshake: a waiting heartbeat (RUN_STATE 0) is
+ * answered with CTRL_HEARTBEAT alone, echoing its SIM_TIME, and no step
+ * runs; the first running heartbeat then steps.  Before any heartbeat the
+ * echo is 0 (real time). */
+static void test_hello_handshake(void **state) {
+  (void)state;
+  static bench_t b;
+  refctl_config_t c = glide_cfg();
+  bench_init(&b, &c);
+  canio_frame_t out[REFCTL_N_OUT];
+  assert_int_equal(refctl_hello(NULL, out), REFCTL_EINVAL);
+  assert_int_equal(refctl_hello(&b.r, out), 1); /* before any heartbeat: echo 0 */
+  take_commands(&b, out);
+  assert_int_equal(b.frames_ok, 1);
+  assert_int_equal(b.ids[0], CANIO_ID_CTRL_HEARTBEAT);
+  assert_true(b.echo == 0.0);
+  assert_int_equal(b.state, REFCTL_ST_INIT);
+  b.run_state = 0;
+  for (int k = 0; k < 3; k++) { /* three waiting heartbeats at SIM_TIME 0 */
+    send_hb(&b);
+    assert_int_equal(refctl_hello(&b.r, out), 1);
+    take_commands(&b, out);
+    assert_int_equal(b.frames_ok, 1);
+    assert_true(b.echo == 0.0);
+  }
+  assert_int_equal(refctl_counters(&b.r)->steps, 0);
+  assert_int_equal(refctl_counters(&b.r)->hellos, 4);
+  assert_int_equal(b.rx.stats.counter_jump + b.rx.stats.counter_stuck, 0);
+  b.run_state = 1;
+  cycle(&b);
+  assert_int_equal(refctl_counters(&b.r)->steps, 1);
+  assert_true(fabs(b.echo - 0.1) < 1e-9);
+  assert_int_equal(b.frames_ok, REFCTL_N_OUT);
+  /* a step before any heartbeat (real time) answers SIM_TIME 0 */
+  static bench_t rt;
+  bench_init(&rt, &c);
+  assert_int_equal(refctl_step(&rt.r, 0.1, out), REFCTL_N_OUT);
+  take_commands(&rt, out);
+  assert_true(rt.echo == 0.0);
+}
+
+/* The number of waiting heartbeats a controller happens to see never
+ * changes what it computes: two controllers, the same cycles, one of them
+ * also handed waiting heartbeats (at the start, and again mid-dive as after
+ * a restart of the bench's wait), command the same, step for step. */
+static void test_waiting_heartbeats_change_nothing(void **state) {
+  (void)state;
+  static bench_t a, w;
+  refctl_config_t c = glide_cfg();
+  bench_init(&a, &c);
+  bench_init(&w, &c);
+  canio_frame_t out[REFCTL_N_OUT];
+  for (int k = 0; k < 600; k++) {
+    int waits = k == 0 ? 5 : k == 300 ? 2 : 0;
+    for (int i = 0; i < waits; i++) { /* the waiting heartbeats, at the current SIM_TIME */
+      w.run_state = 0;
+      send_hb(&w);
+      assert_int_equal(refctl_hello(&w.r, out), 1);
+      w.run_state = 1;
+    }
+    /* the same plant for both (a depth ramp, a pitch wobble) */
+    a.depth = w.depth = 0.3 + 0.25 * k;
+    a.pitch = w.pitch = -25.0 + 3.0 * sin(0.05 * k);
+    a.q = w.q = 0.15 * cos(0.05 * k);
+    a.volume = w.volume = k < 40 ? 450.0 - 22.5 * k : -450.0;
+    cycle(&a);
+    cycle(&w);
+    const refctl_view_t *va = refctl_view(&a.r), *vw = refctl_view(&w.r);
+    assert_true(va->cmd_ballast == vw->cmd_ballast && va->cmd_shifter == vw->cmd_shifter);
+    assert_true(va->cmd_rudder == vw->cmd_rudder && va->cmd_rpm == vw->cmd_rpm);
+    assert_true(va->ms_integral == vw->ms_integral && va->vz == vw->vz);
+    assert_int_equal(va->state, vw->state);
+    assert_true(a.ballast_cc == w.ballast_cc && a.shifter_mm == w.shifter_mm && a.echo == w.echo);
+    assert_int_equal(a.state, w.state);
+  }
+  assert_int_equal(refctl_state(&a.r), REFCTL_ST_TURN); /* it got somewhere */
+  assert_int_equal(refctl_counters(&a.r)->steps, refctl_counters(&w.r)->steps);
+  assert_int_equal(refctl_counters(&w.r)->hellos, 7);
 }
 
 /* --duration: the glide gives up (surfacing, safe without faults); the
@@ -1181,6 +1264,8 @@ int main(void) {
       cmocka_unit_test(test_safety_bench_lost),
       cmocka_unit_test(test_bad_frames_counted_and_ignored),
       cmocka_unit_test(test_output_frames),
+      cmocka_unit_test(test_hello_handshake),
+      cmocka_unit_test(test_waiting_heartbeats_change_nothing),
       cmocka_unit_test(test_duration),
       cmocka_unit_test(test_no_depth_at_start),
       cmocka_unit_test(test_mission_heading),

@@ -81,6 +81,8 @@ typedef struct {
   /* decoded from the controller */
   double ballast_cc, rpm, shifter_mm;
   int state, mode, faults;
+  double echo; /* CTRL_HEARTBEAT.SIM_TIME_ECHO of the latest heartbeat */
+  int stale;   /* heartbeats that echoed an earlier SIM_TIME (expect_set) */
 } bench_t;
 
 static void bench_open(bench_t *b) {
@@ -140,6 +142,7 @@ static void take(bench_t *b, int msg, const double *v) {
     b->mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE];
     b->state = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
     b->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
+    b->echo = v[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO];
     break;
   default:
     break;
@@ -169,28 +172,54 @@ static int collect(bench_t *b, int *msgs, int n, int timeout_ms) {
   return got;
 }
 
+/* The answer to the cycle's heartbeat: the four commands in order, then
+ * CTRL_HEARTBEAT echoing b->t.  Heartbeats alone that echo an earlier
+ * SIM_TIME (the answers to surplus waiting heartbeats of the handshake) may
+ * come first: counted in b->stale. */
 static void expect_set(bench_t *b, int timeout_ms) {
   static const int order[5] = {CANIO_MSG_BE_CMD, CANIO_MSG_MS_CMD, CANIO_MSG_RUDDER_CMD,
                                CANIO_MSG_THRUSTER_CMD, CANIO_MSG_CTRL_HEARTBEAT};
-  int msgs[5];
-  assert_int_equal(collect(b, msgs, 5, timeout_ms), 5);
+  int msgs[5], n = 0;
+  while (n < 5) {
+    assert_int_equal(collect(b, &msgs[n], 1, timeout_ms), 1);
+    if (n == 0 && msgs[0] == CANIO_MSG_CTRL_HEARTBEAT && fabs(b->echo - b->t) > 1e-6) {
+      assert_true(b->echo < b->t); /* an earlier heartbeat's */
+      b->stale++;
+      continue;
+    }
+    n++;
+  }
   for (int i = 0; i < 5; i++)
     assert_int_equal(msgs[i], order[i]);
+  assert_true(fabs(b->echo - b->t) < 1e-6);
 }
 
-/* Starts hugctl and waits until it answers a first heartbeat (it may not
- * have its socket yet when the first ones go out); then drains. */
+/* The lockstep start handshake: BENCH_HEARTBEAT RUN_STATE 0 at b->t every
+ * 100 ms until the controller answers with CTRL_HEARTBEAT alone echoing
+ * it (it may not have its socket yet when the first ones go out).  Returns
+ * the number of waiting heartbeats sent. */
+static int handshake(bench_t *b) {
+  int sent = 0;
+  for (;;) {
+    assert_true(sent < 100); /* 10 s */
+    double h[CANIO_MAX_SIGNALS] = {0};
+    h[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = 0;
+    h[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = b->t;
+    bench_send(b, CANIO_MSG_BENCH_HEARTBEAT, h);
+    sent++;
+    int msg;
+    if (collect(b, &msg, 1, 100) == 1) {
+      assert_int_equal(msg, CANIO_MSG_CTRL_HEARTBEAT); /* the heartbeat alone */
+      assert_true(fabs(b->echo - b->t) < 1e-6);
+      return sent;
+    }
+  }
+}
+
+/* Starts hugctl and meets it with the handshake. */
 static pid_t start_and_sync(bench_t *b, const char *const *extra) {
   pid_t pid = start_ctl(extra);
-  int msgs[5];
-  for (int tries = 0; tries < 100; tries++) {
-    b->t += 0.1;
-    send_cycle(b, 1);
-    if (collect(b, msgs, 5, 100) == 5) break;
-  }
-  sleep_ms(200);
-  while (collect(b, msgs, 1, 20) == 1) {
-  }
+  handshake(b);
   return pid;
 }
 
@@ -208,25 +237,28 @@ static void test_lockstep_contract(void **state) {
   int msgs[8];
   sleep_ms(300);
   assert_int_equal(collect(&b, msgs, 1, 200), 0);
-  /* sync: resend the first cycle until answered */
-  int answered = 0;
-  for (int tries = 0; tries < 50 && !answered; tries++) {
-    b.t += 0.1;
-    send_cycle(&b, 1);
-    answered = collect(&b, msgs, 5, 100) == 5;
-  }
-  assert_true(answered);
-  sleep_ms(200);
-  while (collect(&b, msgs, 1, 20) == 1) {
-  }
-  /* 50 cycles, each with its own depth */
+  /* the start handshake at SIM_TIME 0: the heartbeat alone, no step */
+  int waits = handshake(&b);
+  /* 50 cycles, each with its own depth; after 25, waiting heartbeats again
+   * (the bench meets a restarted controller so): each answered by the
+   * heartbeat alone, and no step (the log's rows below) */
   for (int k = 0; k < 50; k++) {
     b.t += 0.1;
     b.depth = 10.0 + 0.01 * k;
     send_cycle(&b, 1);
     expect_set(&b, 2000);
-    assert_int_equal(collect(&b, msgs, 1, 5), 0); /* no sixth frame */
+    if (k == 25) {
+      for (int i = 0; i < 3; i++) {
+        double h[CANIO_MAX_SIGNALS] = {0};
+        h[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = b.t;
+        bench_send(&b, CANIO_MSG_BENCH_HEARTBEAT, h);
+        assert_int_equal(collect(&b, msgs, 1, 2000), 1);
+        assert_int_equal(msgs[0], CANIO_MSG_CTRL_HEARTBEAT);
+        assert_true(fabs(b.echo - b.t) < 1e-6);
+      }
+    }
   }
+  assert_true(b.stale <= waits - 1); /* only the surplus waiting heartbeats' answers */
   assert_true(fabs(b.ballast_cc + 450.0) < 0.05); /* descending */
   assert_int_equal(b.state, 1);
   assert_int_equal(b.mode, 1);
@@ -257,7 +289,7 @@ static void test_lockstep_contract(void **state) {
   }
   fclose(f);
   assert_true(found);
-  assert_true(rows >= 51);
+  assert_int_equal(rows, 50); /* one step per running heartbeat, none for the waiting ones */
   canio_sock_close(&b.s);
 }
 
