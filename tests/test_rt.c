@@ -465,6 +465,210 @@ static void test_bus_and_environment_faults(void **state) {
   assert_int_equal((int)rt.counters.env_changes, 2); /* three faults on in one step, one off */
 }
 
+/* Lockstep answers: the commands are held until the CTRL_HEARTBEAT that
+ * echoes the SIM_TIME of the latest BENCH_HEARTBEAT; a heartbeat with
+ * another echo (or a second one for the same heartbeat) is stale: counted,
+ * its commands dropped; every frame goes through the receive checks in
+ * order all the same.  Real time applies on receipt. */
+static void answer(fake_bus_t *b, canio_tx_t *tx, double echo, double ballast, double rpm,
+                   int full) {
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BE_CMD_TARGET_VOLUME] = ballast;
+  inject(b, tx, CANIO_MSG_BE_CMD, v);
+  if (full) {
+    memset(v, 0, sizeof v);
+    v[CANIO_SIG_MS_CMD_TARGET_POSITION] = 5.0;
+    inject(b, tx, CANIO_MSG_MS_CMD, v);
+    memset(v, 0, sizeof v);
+    v[CANIO_SIG_RUDDER_CMD_ANGLE] = 2.0;
+    inject(b, tx, CANIO_MSG_RUDDER_CMD, v);
+  }
+  memset(v, 0, sizeof v);
+  v[CANIO_SIG_THRUSTER_CMD_RPM] = rpm;
+  inject(b, tx, CANIO_MSG_THRUSTER_CMD, v);
+  memset(v, 0, sizeof v);
+  v[CANIO_SIG_CTRL_HEARTBEAT_MODE] = 1;
+  v[CANIO_SIG_CTRL_HEARTBEAT_STATE] = 1;
+  v[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO] = echo;
+  inject(b, tx, CANIO_MSG_CTRL_HEARTBEAT, v);
+}
+
+/* The latest BENCH_HEARTBEAT sent: RUN_STATE and SIM_TIME. */
+static void last_heartbeat(const fake_bus_t *b, int *run_state, double *sim_time) {
+  for (int i = b->n_sent - 1; i >= 0; i--)
+    if (b->sent[i].id == CANIO_ID_BENCH_HEARTBEAT) {
+      double v[CANIO_MAX_SIGNALS];
+      canio_unpack(&b->sent[i], v);
+      *run_state = (int)v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE];
+      *sim_time = v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME];
+      return;
+    }
+  fail_msg("no BENCH_HEARTBEAT sent");
+}
+
+static void run_cycle(bench_rt_t *rt) {
+  do assert_int_equal(bench_rt_step(rt), 0);
+  while (!bench_rt_cycle_boundary(rt));
+}
+
+static void test_lockstep_answers(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  memset(&bus, 0, sizeof bus);
+  static bench_rt_t rt;
+  bench_rt_config_t c = config(9);
+  c.lockstep = 1;
+  c.drain_in_step = 0;
+  c.batch_cycle = 1;
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL},
+                                 30.0, 0.0, 0.0), 0);
+  static bench_event_t ev_store[256];
+  bench_ring_t events;
+  bench_ring_init(&events, ev_store, 256, sizeof ev_store[0]);
+  rt.events = &events;
+  canio_tx_t tx;
+  canio_tx_init(&tx);
+  int rs;
+  double st;
+
+  /* the start handshake: RUN_STATE 0 at SIM_TIME 0, answered by the
+   * heartbeat alone (no command needed, none missing) */
+  bench_rt_hello(&rt);
+  last_heartbeat(&bus, &rs, &st);
+  assert_int_equal(rs, 0);
+  assert_true(st == 0.0);
+  assert_false(bench_rt_cycle_complete(&rt));
+  double h[CANIO_MAX_SIGNALS] = {0};
+  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, h);
+  bench_rt_poll_bus(&rt);
+  assert_true(bench_rt_cycle_complete(&rt));
+  assert_true(rt.cmd.have_hb);
+  assert_int_equal((int)rt.counters.cycles_late, 0);
+
+  /* cycle 1 (0.1 s): the answer to SIM_TIME 0 again is stale; nothing applied */
+  run_cycle(&rt);
+  last_heartbeat(&bus, &rs, &st);
+  assert_int_equal(rs, 1);
+  assert_true(fabs(st - 0.1) < 1e-9);
+  assert_false(bench_rt_cycle_complete(&rt));
+  double ballast0 = rt.cmd.ballast_cc;
+  answer(&bus, &tx, 0.0, -300, 800, 1);
+  bench_rt_poll_bus(&rt);
+  assert_false(bench_rt_cycle_complete(&rt));
+  assert_int_equal((int)rt.counters.stale_answers, 1);
+  assert_true(rt.cmd.ballast_cc == ballast0 && rt.cmd.rpm == 0.0);
+  /* held, not applied, until the answer's heartbeat; then applied */
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BE_CMD_TARGET_VOLUME] = -200;
+  inject(&bus, &tx, CANIO_MSG_BE_CMD, v);
+  bench_rt_poll_bus(&rt);
+  assert_true(rt.cmd.ballast_cc == ballast0);
+  answer(&bus, &tx, 0.1, -250, 600, 1);
+  bench_rt_poll_bus(&rt);
+  assert_true(bench_rt_cycle_complete(&rt));
+  assert_true(fabs(rt.cmd.ballast_cc + 250) < 1e-9 && fabs(rt.cmd.rpm - 600) < 1e-9);
+  assert_true(fabs(rt.cmd.shifter_mm - 5.0) < 1e-9 && fabs(rt.cmd.rudder_deg - 2.0) < 1e-9);
+  assert_int_equal(rt.cmd.state, 1);
+  assert_int_equal((int)rt.counters.cycles_late, 0);
+  /* a second answer to the same heartbeat is stale too */
+  answer(&bus, &tx, 0.1, 100, 100, 1);
+  bench_rt_poll_bus(&rt);
+  assert_int_equal((int)rt.counters.stale_answers, 2);
+  assert_true(fabs(rt.cmd.ballast_cc + 250) < 1e-9 && fabs(rt.cmd.rpm - 600) < 1e-9);
+  /* the commands take effect from the next step on */
+  run_cycle(&rt);
+  assert_true(fabs(rt.plant_cmd.rpm - 600) < 1e-9);
+
+  /* cycle 2: an answer without MS_CMD and RUDDER_CMD completes the cycle;
+   * counted (cycle_late) and the missing commands keep their values */
+  answer(&bus, &tx, 0.2, -100, 300, 0);
+  bench_rt_poll_bus(&rt);
+  assert_true(bench_rt_cycle_complete(&rt));
+  assert_int_equal((int)rt.counters.cycles_late, 1);
+  assert_true(fabs(rt.cmd.ballast_cc + 100) < 1e-9 && fabs(rt.cmd.shifter_mm - 5.0) < 1e-9);
+
+  /* cycle 3, closed unanswered (the run keeps the controller silent):
+   * even the right echo is stale */
+  run_cycle(&rt);
+  bench_rt_cycle_close(&rt);
+  answer(&bus, &tx, 0.3, 450, 0, 1);
+  bench_rt_poll_bus(&rt);
+  assert_false(bench_rt_cycle_complete(&rt));
+  assert_int_equal((int)rt.counters.stale_answers, 3);
+  assert_true(fabs(rt.cmd.ballast_cc + 100) < 1e-9);
+  /* ... and a handshake at the same SIM_TIME (a controller started afresh)
+   * is answered by its heartbeat alone, without counting it incomplete */
+  bench_rt_hello(&rt);
+  last_heartbeat(&bus, &rs, &st);
+  assert_int_equal(rs, 0);
+  assert_true(fabs(st - 0.3) < 1e-9);
+  h[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO] = 0.3;
+  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, h);
+  bench_rt_poll_bus(&rt);
+  assert_true(bench_rt_cycle_complete(&rt));
+  assert_int_equal((int)rt.counters.cycles_late, 1);
+
+  /* every frame passed the receive checks in order: no counter jumps */
+  assert_int_equal((int)rt.rx.stats.ok, bus.n_in);
+  assert_int_equal((int)rt.rx.stats.counter_jump, 0);
+  assert_int_equal((int)rt.counters.foreign_frames, 0);
+  /* the latest frames received, oldest first */
+  bench_rx_note_t notes[BENCH_RX_NOTES];
+  assert_int_equal(bench_rt_rx_notes(&rt, notes), BENCH_RX_NOTES);
+  assert_int_equal(notes[BENCH_RX_NOTES - 1].id, CANIO_ID_CTRL_HEARTBEAT); /* the handshake's */
+  assert_int_equal(notes[BENCH_RX_NOTES - 2].id, CANIO_ID_CTRL_HEARTBEAT);
+  assert_int_equal(notes[BENCH_RX_NOTES - 3].id, CANIO_ID_THRUSTER_CMD);
+  assert_true(fabs(notes[BENCH_RX_NOTES - 1].t_sim - 0.3) < 1e-9);
+
+  /* events: the first heartbeat (the handshake's) and one incomplete cycle */
+  bench_event_t e;
+  int first = 0, late = 0, start = -1, k = 0;
+  while (bench_ring_pop(&events, &e)) {
+    if (e.kind == BENCH_EV_RUN_START && start < 0) start = k;
+    if (e.kind == BENCH_EV_CTRL_FIRST) {
+      first++;
+      assert_true(start == 0); /* the run starts with its handshake */
+    }
+    if (e.kind == BENCH_EV_CYCLE_LATE) {
+      late++;
+      assert_int_equal(e.a, (1 << CANIO_MSG_BE_CMD) | (1 << CANIO_MSG_THRUSTER_CMD) |
+                                (1 << CANIO_MSG_CTRL_HEARTBEAT));
+    }
+    k++;
+  }
+  assert_int_equal(first, 1);
+  assert_int_equal(late, 1);
+}
+
+/* A frame with an identifier of the bench's own messages is a second
+ * sender (another bench, a replay): counted, in either clock, and rejected
+ * as any unknown identifier. */
+static void test_foreign_frames(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  memset(&bus, 0, sizeof bus);
+  static bench_rt_t rt;
+  bench_rt_config_t c = config(2); /* real time */
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  canio_tx_t other; /* another bench's encoder */
+  canio_tx_init(&other);
+  double v[CANIO_MAX_SIGNALS] = {0};
+  v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = 1;
+  v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = 12.3;
+  inject(&bus, &other, CANIO_MSG_BENCH_HEARTBEAT, v);
+  inject(&bus, &other, CANIO_MSG_DEPTH, v);
+  /* real time: commands applied as they come, whatever the echo */
+  canio_tx_t tx;
+  canio_tx_init(&tx);
+  answer(&bus, &tx, 99.0, -123, 456, 1);
+  bench_rt_step(&rt);
+  assert_int_equal((int)rt.counters.foreign_frames, 2);
+  assert_int_equal(rt.foreign_id, CANIO_ID_BENCH_HEARTBEAT);
+  assert_int_equal((int)rt.rx.stats.unknown_id, 2);
+  assert_true(fabs(rt.cmd.ballast_cc + 123) < 1e-9 && fabs(rt.cmd.rpm - 456) < 1e-9);
+  assert_int_equal((int)rt.counters.stale_answers, 0);
+}
+
 static void test_fault_parse(void **state) {
   (void)state;
   bench_fault_t f;
@@ -491,7 +695,8 @@ int main(void) {
       cmocka_unit_test(test_bus_and_environment_faults),
       cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
-      cmocka_unit_test(test_latency_histogram),
+      cmocka_unit_test(test_latency_histogram),     cmocka_unit_test(test_lockstep_answers),
+      cmocka_unit_test(test_foreign_frames),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -41,6 +41,7 @@ char *rpt_summary_text(const rpt_run_t *r) {
       r->has_verdicts ? rpt_verdict_name(r->verdict) : "none (no verdicts.json)",
       r->expected_to_fail ? " (expected to fail)" : "", r->n_checks, cnt[RPT_PASS], cnt[RPT_FAIL],
       cnt[RPT_ERROR], cnt[RPT_NOT_EVALUATED]);
+  if (r->end_reason && r->end_reason[0]) fprintf(m, "run ended early: %s\n", r->end_reason);
   if (r->n_requirements) {
     fputs("requirements:", m);
     for (size_t i = 0; i < r->n_requirements; i++)
@@ -108,7 +109,7 @@ static counts_t count_run(const rpt_run_t *r) {
                     : "run aborted: run.json says the run did not complete";
   } else if (r->verdict == RPT_ERROR) {
     c.run_case = 3;
-    c.run_msg = "scenario verdict: error";
+    c.run_msg = r->end_reason && r->end_reason[0] ? r->end_reason : "scenario verdict: error";
   } else if (r->expected_to_fail && r->verdict == RPT_PASS) {
     c.run_case = 2;
     c.run_msg = "scenario expected to fail, but it passed";

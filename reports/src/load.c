@@ -381,6 +381,12 @@ static void load_run_json(ctx_t *c, json_t *o) {
   free(r->record_error);
   r->record_error = jstr(c, o, "record_error");
   if (json_is_string(rec)) note(c, "record incomplete: %s", json_string_value(rec));
+  json_t *end = json_object_get(o, "end_message");
+  if (json_is_string(end)) {
+    free(r->end_reason);
+    r->end_reason = jstr(c, o, "end_message");
+    note(c, "run ended early: %s", json_string_value(end));
+  }
 
   json_t *req = json_object_get(o, "requirements");
   if (json_is_array(req) && json_array_size(req) > 0) {
@@ -438,6 +444,12 @@ static void load_verdicts(ctx_t *c, json_t *o) {
   if (!known || r->verdict == RPT_NOT_EVALUATED) {
     note(c, "verdicts.json: no scenario verdict: taken as error");
     r->verdict = RPT_ERROR;
+  }
+  json_t *why = json_object_get(o, "reason");
+  if (json_is_string(why) && (!r->end_reason || !r->end_reason[0])) {
+    free(r->end_reason);
+    r->end_reason = jstr(c, o, "reason");
+    note(c, "run ended early: %s", json_string_value(why));
   }
   json_t *checks = json_object_get(o, "checks");
   if (!json_is_array(checks) || json_array_size(checks) == 0) return;
@@ -564,7 +576,7 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
                    &out->scenario_title,   &out->seed,         &out->clock,
                    &out->interface,        &out->vehicle_name, &out->vehicle_path,
                    &out->vehicle_hash,     &out->kernel,       &out->start_utc,
-                   &out->record_error};
+                   &out->record_error,     &out->end_reason};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->aborted = !out->has_run_json || !out->has_verdicts || !out->complete;
@@ -590,7 +602,7 @@ void rpt_free_run(rpt_run_t *r) {
                   r->scenario_id,  r->scenario_title,   r->seed,
                   r->clock,        r->interface,        r->vehicle_name,
                   r->vehicle_path, r->vehicle_hash,     r->kernel,
-                  r->start_utc,    r->record_error};
+                  r->start_utc,    r->record_error,     r->end_reason};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     free(strs[i]);
   free_strv(r->requirements, r->n_requirements);

@@ -39,6 +39,16 @@ set_tests_properties(scenario_sigkill PROPERTIES LABELS "scenario" TIMEOUT 120)
 add_test(NAME scenario_diskfull
   COMMAND bash ${HUG_SCN_SH} diskfull $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/diskfull)
 set_tests_properties(scenario_diskfull PROPERTIES LABELS "scenario" TIMEOUT 120)
+# The lockstep protocol at the level of a run (lockstep.sh): a controller
+# that stops answering in process; over vcan the handshake, a killed and a
+# stopped hugctl, a second sender.
+set(HUG_LOCKSTEP_SH ${CMAKE_CURRENT_SOURCE_DIR}/lockstep.sh)
+add_test(NAME lockstep_hang
+  COMMAND bash ${HUG_LOCKSTEP_SH} hang $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep-hang)
+set_tests_properties(lockstep_hang PROPERTIES LABELS "scenario" TIMEOUT 120)
+add_test(NAME lockstep_vcan
+  COMMAND bash ${HUG_LOCKSTEP_SH} vcan $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep-vcan)
+set_tests_properties(lockstep_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME scenario_vcan
   COMMAND bash ${HUG_SCN_SH} vcan $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/scenario-vcan)
 set_tests_properties(scenario_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 1200)

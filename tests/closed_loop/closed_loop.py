@@ -131,7 +131,7 @@ def case_hybrid(hb, ctl, src, out):
 
 def case_watchdog(hb, ctl, src, out):
     p = run(hb, ctl, out, "--mission glide --depth 200", "--clock", "lockstep", "--duration",
-            "130", "--controller-stop-at", "100", "--grace", "0.02", "--hb-timeout", "1.0")
+            "130", "--controller-stop-at", "100", "--hb-timeout", "1.0")
     check(p.returncode == 0, f"run exits 0 (got {p.returncode})")
     trips = [float(e["t_s"]) for e in events(out) if e["event"] == "watchdog_trip"]
     check(len(trips) >= 1, f"the watchdog tripped ({len(trips)} times)")

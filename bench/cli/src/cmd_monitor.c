@@ -93,7 +93,7 @@ static void draw(const view_t *w, int tty) {
   printf("hugbench monitor  run %s  %s (%s)\n", w->status_run[0] ? w->status_run : "?",
          w->scenario, w->title);
   if (w->have_status)
-    printf("  bench   t %.1f / %.0f s, %s clock, %s, step %.4g s, %s; cycles %llu (%llu late)\n",
+    printf("  bench   t %.1f / %.0f s, %s clock, %s, step %.4g s, %s; cycles %llu (%llu answered incomplete)\n",
            w->bs.t, w->bs.duration, w->clock, w->ifname, w->bs.step,
            w->bs.run_state == 1 ? "running" : w->bs.run_state == 3 ? "ENDED" : "ABORTED",
            (unsigned long long)w->bs.cycles, (unsigned long long)w->bs.cycles_late);

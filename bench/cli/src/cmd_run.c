@@ -27,6 +27,7 @@ typedef struct {
   const char *ifname, *vehicle, *out, *controller, *reference;
   clock_mode_t clock;
   double step, duration, depth, ballast_cc, hb_timeout, grace, tel_rate, density, seabed;
+  double lockstep_timeout;
   uint64_t seed;
   double leak_at, ctl_stop_at;
   const char *fault_specs[BENCH_MAX_FAULTS];
@@ -51,8 +52,9 @@ static void run_help(void) {
       "  --if NAME            CAN interface (default vcan0)\n"
       "  --vehicle FILE       vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
       "  --clock MODE         realtime (wall-clock periods; for a real board) or lockstep\n"
-      "                       (a control cycle at a time, paced by the controller's commands;\n"
-      "                       for CI).  Default realtime\n"
+      "                       (a control cycle at a time, paced by the controller's answers:\n"
+      "                       a start handshake, then each cycle waits for the CTRL_HEARTBEAT\n"
+      "                       that echoes its SIM_TIME; for CI).  Default realtime\n"
       "  --step S             plant step period (default 0.001)\n"
       "  --duration S         simulated time (default 600)\n"
       "  --until-done         end the run 5 s after the controller reports its mission done\n"
@@ -65,7 +67,9 @@ static void run_help(void) {
       "  --hb-timeout S       controller heartbeat timeout, simulated time (default 1.0)\n"
       "  --safe hold|neutral  watchdog action: hold the last commands, or actuators to\n"
       "                       neutral (default neutral)\n"
-      "  --grace S            lockstep: wall time to wait for a cycle's commands (default 2)\n"
+      SES_LOCKSTEP_TIMEOUT_HELP
+      "  --grace S            obsolete, accepted and ignored: lockstep waits for every answer\n"
+      "                       (--lockstep-timeout bounds the wait)\n"
       "  --telemetry-rate HZ  telemetry records per simulated second (default 10)\n"
       "  --trace all|none     the CAN trace (trace.log, every frame) or none: for long\n"
       "                       runs (default all)\n"
@@ -83,7 +87,8 @@ static void run_help(void) {
       "                       be_jammed@300-400); kinds: stuck offset drift scale noise\n"
       "                       out_of_range nan dropout drop delay duplicate wrong_length\n"
       "                       bad_crc counter_freeze counter_jump be_jammed shifter_stuck\n"
-      "                       rudder_stuck thruster_failed leak silence\n"
+      "                       rudder_stuck thruster_failed leak silence controller_hang (the\n"
+      "                       controller stops answering unannounced: lockstep ends, exit 7)\n"
       "  --controller-stop-at S  stop (SIGSTOP) the --controller process at simulated time\n"
       "                       S: a silent node, for the heartbeat watchdog\n");
   fputs(SES_DDS_HELP, stdout);
@@ -91,10 +96,14 @@ static void run_help(void) {
       "  --quiet              no summary on standard output\n"
       "  --help               this text\n"
       "\n"
-      "Exit status: 0 the run completed; 1 it failed (plant, controller, or --until-done\n"
-      "             not reached); 2 bad command line; 3 a vehicle file is missing or\n"
+      "Exit status: 0 the run completed; 1 it failed (plant, or --until-done not\n"
+      "             reached); 2 bad command line; 3 a vehicle file is missing or\n"
       "             malformed; 4 the run directory cannot be written; 5 the CAN interface\n"
-      "             is missing or unusable.\n");
+      "             is missing or unusable; 7 the controller failed the run: in lockstep it\n"
+      "             stopped answering (--lockstep-timeout), the --controller process ended\n"
+      "             by itself (status or signal named), or a second sender is on the bus\n"
+      "             (in lockstep; real time counts its frames).  The record is complete\n"
+      "             and says why (run.json end_reason, verdicts.json reason).\n");
 }
 
 /* ---- options ---------------------------------------------------------------- */
@@ -111,11 +120,12 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'}, {"reference", required_argument, 0, 'X'},
       {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
       {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
-      {"trace", required_argument, 0, 'T'},
+      {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
       {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
                     .depth = 0.3, .ballast_cc = 450.0, .hb_timeout = 1.0, .grace = 2.0,
+                    .lockstep_timeout = 60.0,
                     .tel_rate = 10.0, .seed = 1, .safe = BENCH_SAFE_NEUTRAL, .priority = 80,
                     .cpu = -1, .leak_at = -1.0, .ctl_stop_at = -1.0};
   int c;
@@ -152,7 +162,8 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       else if (!strcmp(optarg, "neutral")) o->safe = BENCH_SAFE_NEUTRAL;
       else bad = (fprintf(stderr, "hugbench run: --safe: hold or neutral\n"), 1);
       break;
-    case 'g': bad = cli_parse_double("--grace", optarg, &o->grace); break;
+    case 'g': bad = cli_parse_double("--grace", optarg, &o->grace); break; /* ignored */
+    case 'W': bad = cli_parse_double("--lockstep-timeout", optarg, &o->lockstep_timeout); break;
     case 't': bad = cli_parse_double("--telemetry-rate", optarg, &o->tel_rate); break;
     case 'T':
       if (!strcmp(optarg, "all")) o->no_trace = 0;
@@ -198,9 +209,10 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
     return BENCH_EXIT_USAGE;
   }
   if (!(o->step > 0.0 && o->step <= 0.01) || !(o->duration > 0.0) || !(o->hb_timeout > 0.0) ||
-      !(o->grace > 0.0) || !(o->tel_rate > 0.0 && o->tel_rate <= 1.0 / o->step)) {
-    fprintf(stderr, "hugbench run: --step in (0, 0.01], --duration, --hb-timeout, --grace "
-                    "positive, --telemetry-rate in (0, 1/step]\n");
+      !(o->grace > 0.0) || !(o->lockstep_timeout > 0.0) ||
+      !(o->tel_rate > 0.0 && o->tel_rate <= 1.0 / o->step)) {
+    fprintf(stderr, "hugbench run: --step in (0, 0.01], --duration, --hb-timeout, --grace, "
+                    "--lockstep-timeout positive, --telemetry-rate in (0, 1/step]\n");
     return BENCH_EXIT_USAGE;
   }
   return 0;
@@ -232,7 +244,7 @@ int cmd_run(int argc, char **argv) {
   so.density = o.density;
   so.seabed = o.seabed;
   so.hb_timeout = o.hb_timeout;
-  so.grace = o.grace;
+  so.lockstep_timeout = o.lockstep_timeout;
   so.tel_rate = o.tel_rate;
   so.no_trace = o.no_trace;
   so.seed = (unsigned long long)o.seed;

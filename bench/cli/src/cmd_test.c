@@ -80,6 +80,7 @@ static void test_help(const char *cmd) {
          "  --psu FILE       the bench power supply's description (fixtures/instruments/\n"
          "                   README.md) instead of the one a scenario names: this station's\n"
          "                   supply (scenarios with instruments.power_supply)\n"
+         SES_LOCKSTEP_TIMEOUT_HELP
          "DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
          "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
          SES_DDS_HELP
@@ -89,7 +90,9 @@ static void test_help(const char *cmd) {
          "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
          "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
-         "             reached or set up.\n",
+         "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
+         "             answering, its process ended by itself, or a second sender was on the\n"
+         "             bus): that run's verdict is error, with the reason.\n",
          cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
 }
 
@@ -204,6 +207,7 @@ static int start_job(job_t *j, const char *ifname) {
     o.mb_rtu_parity = g_dds.mb_rtu_parity;
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
     o.psu_desc = g_dds.psu_desc;
+    o.lockstep_timeout = g_dds.lockstep_timeout;
     int fd = p[1];
     o.progress = child_progress;
     o.progress_ctx = &fd;
@@ -346,18 +350,21 @@ static void reap_finished(sched_t *q) {
     q->done++;
     rpt_run_t r;
     j->verdict = 2;
+    char reason[600] = "";
     if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
       j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
       j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
+      if (r.end_reason && r.end_reason[0]) snprintf(reason, sizeof reason, ": %s", r.end_reason);
       rpt_free_run(&r);
     }
     if (j->status != 0) j->as_expected = 0;
     if (q->tty) printf("\r\033[K");
-    printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s\n",
+    printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s%s%s\n",
            j->as_expected ? "OK" : "NOT OK", j->s.id,
            j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
            j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
-           j->status ? " (the run itself failed)" : "");
+           j->status ? " (the run itself failed" : "", j->status ? reason : "",
+           j->status ? ")" : "");
     fflush(stdout);
   }
 }
@@ -408,6 +415,8 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
     if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == BENCH_EXIT_CONTROLLER) return BENCH_EXIT_CONTROLLER;
   return ok == n ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
 }
 
@@ -449,6 +458,7 @@ static int test_main(int argc, char **argv, int suite) {
       {"jobs", required_argument, 0, 'j'}, {"junit", required_argument, 0, 'J'},
       {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
       {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
+      {"lockstep-timeout", required_argument, 0, 'W'},
       SES_DDS_LONGOPTS,                    {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
   const char *out = "test-runs", *junit = NULL, *html = NULL;
@@ -481,6 +491,17 @@ static int test_main(int argc, char **argv, int suite) {
     case 'H': html = optarg; break;
     case 'q': quiet = 1; break;
     case 'P': g_dds.psu_desc = optarg; break;
+    case 'W': {
+      char *end;
+      double x = strtod(optarg, &end);
+      if (*end || end == optarg || !(x > 0.0 && x < 1e6)) {
+        fprintf(stderr, "hugbench %s: --lockstep-timeout: '%s' is not a positive number of "
+                        "seconds\n", cmd, optarg);
+        return BENCH_EXIT_USAGE;
+      }
+      g_dds.lockstep_timeout = x;
+      break;
+    }
     case 'h': test_help(cmd); return BENCH_EXIT_OK;
     default:
       if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;

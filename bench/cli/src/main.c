@@ -23,7 +23,11 @@ static void usage(FILE *f) {
           "  modbus-map  the Modbus register map that --modbus serves\n"
           "  dbc     the CAN protocol as a DBC file; its bus load\n"
           "\n"
-          "'hugbench COMMAND --help' describes each command.\n" CLI_EXIT_CODES_HELP);
+          "'hugbench COMMAND --help' describes each command.\n" CLI_EXIT_CODES_HELP
+          "run, test and suite also: 5 the CAN interface is missing or unusable; 6 the\n"
+          "             power supply cannot be reached; 7 the controller failed the run\n"
+          "             (in lockstep it stopped answering, its process ended by itself, or a\n"
+          "             second sender was on the bus).\n");
 }
 
 int main(int argc, char **argv) {

@@ -122,7 +122,7 @@ static const char *const k_faults[] = {
     "leak",          "depth_sensor_loss", "dvl_dropout",    "imu_gyro_bias", "be_jammed",
     "shifter_stuck", "thruster_failed",   "rudder_stuck",   "imu_frame_loss", "crc_corruption",
     "bus_off",       "controller_silent", "current_step",   "density_change", "seabed_rise",
-    "link_down",     "controller_crash",
+    "link_down",     "controller_crash",  "controller_hang",
 };
 #define N_FAULTS (sizeof k_faults / sizeof k_faults[0])
 
@@ -134,7 +134,7 @@ static const char *const k_fault_params[] = {
     "duration",                   "duration",               "duration percent",
     "duration rate",              "duration",               "duration",
     "duration north east",        "duration density",       "duration depth",
-    "duration",                   "duration",
+    "duration",                   "duration",               "duration",
 };
 static const char k_set_params[] =
     "current_scale current_north current_east density seabed hb_timeout";

@@ -37,6 +37,7 @@ static const char *const NAMES[BENCH_FAULT_KIND_COUNT] = {
     [BENCH_FAULT_DENSITY] = "density",
     [BENCH_FAULT_SEABED] = "seabed",
     [BENCH_FAULT_CTRL_CRASH] = "controller_crash",
+    [BENCH_FAULT_CTRL_HANG] = "controller_hang",
 };
 
 int bench_fault_is_env(int k) {

@@ -380,12 +380,104 @@ static void send_due(bench_rt_t *rt) {
 }
 
 /* ---- commands in ------------------------------------------------------------ */
+static const uint32_t CYCLE_SET = (1u << CANIO_MSG_BE_CMD) | (1u << CANIO_MSG_MS_CMD) |
+                                  (1u << CANIO_MSG_RUDDER_CMD) | (1u << CANIO_MSG_THRUSTER_CMD) |
+                                  (1u << CANIO_MSG_CTRL_HEARTBEAT);
+
+/* A SIM_TIME (or its echo) as the 1 ms code it travels as. */
+static uint32_t sim_code(double t) {
+  double c = floor(t / 0.001 + 0.5);
+  return c <= 0.0 ? 0u : c >= 4294967295.0 ? 4294967295u : (uint32_t)c;
+}
+
+/* The controller's heartbeat: mode, state and faults, and the watchdog's
+ * time of it. */
+static void apply_heartbeat(bench_rt_t *rt, const double *v) {
+  bench_commands_t *c = &rt->cmd;
+  int mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE], st = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
+  if (!c->have_hb) bench_rt_event(rt, BENCH_EV_CTRL_FIRST, mode, st);
+  else if (mode != c->mode || st != c->state) bench_rt_event(rt, BENCH_EV_CTRL_MODE, mode, st);
+  c->mode = mode;
+  c->state = st;
+  c->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
+  c->t_hb = rt->state.t;
+  c->have_hb = 1;
+}
+
+/* Lockstep: a CTRL_HEARTBEAT closes the answer the commands before it
+ * belong to.  It is the cycle's when it echoes the SIM_TIME of the latest
+ * BENCH_HEARTBEAT and that one was not answered yet: the pending commands
+ * and the heartbeat are applied.  Else it is stale: counted, its commands
+ * dropped. */
+static void take_answer(bench_rt_t *rt, const double *v) {
+  bench_pending_cmd_t *p = &rt->pend;
+  bench_commands_t *c = &rt->cmd;
+  if (!rt->answer_open || sim_code(v[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO]) != rt->echo_want) {
+    rt->counters.stale_answers++;
+    p->seen = 0;
+    return;
+  }
+  if (p->seen & (1u << CANIO_MSG_BE_CMD)) {
+    c->ballast_cc = p->ballast_cc;
+    c->rate_limit_cc_s = p->rate_limit_cc_s;
+  }
+  if (p->seen & (1u << CANIO_MSG_MS_CMD)) c->shifter_mm = p->shifter_mm;
+  if (p->seen & (1u << CANIO_MSG_RUDDER_CMD)) c->rudder_deg = p->rudder_deg;
+  if (p->seen & (1u << CANIO_MSG_THRUSTER_CMD)) c->rpm = p->rpm;
+  apply_heartbeat(rt, v);
+  c->seen = p->seen | 1u << CANIO_MSG_CTRL_HEARTBEAT;
+  p->seen = 0;
+  rt->answer_open = 0;
+  rt->answered = 1;
+  if (rt->want_full && (c->seen & CYCLE_SET) != CYCLE_SET) {
+    rt->counters.cycles_late++;
+    bench_rt_event(rt, BENCH_EV_CYCLE_LATE, (int32_t)c->seen, 0);
+  }
+}
+
+/* A frame of the bench node's own messages: the bench never receives its
+ * own frames, so another sender is on the bus (a second bench, a replay). */
+static void note_foreign(bench_rt_t *rt, const canio_frame_t *f) {
+  if (f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_ERR | CANIO_FLAG_RTR | CANIO_FLAG_FD)) return;
+  int k = canio_find(f->id);
+  if (k < 0 || canio_messages[k].sender != CANIO_NODE_BENCH) return;
+  if (rt->counters.foreign_frames++ == 0) {
+    rt->foreign_id = f->id;
+    rt->foreign_t = rt->state.t;
+  }
+}
+
 static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
   double v[CANIO_MAX_SIGNALS];
   rt->counters.frames_rx++;
   trace_frame(rt, f);
+  bench_rx_note_t *nt = &rt->rx_notes[rt->n_rx_notes++ % BENCH_RX_NOTES];
+  nt->id = f->id;
+  nt->flags = f->flags;
+  nt->t_ns = f->t_ns;
+  nt->t_sim = rt->state.t;
   int msg = canio_rx_check(&rt->rx, f, v);
-  bench_commands_t *c = &rt->cmd;
+  if (msg < 0) { /* counted by kind in rt->rx.stats */
+    note_foreign(rt, f);
+    return;
+  }
+  if (rt->cfg.lockstep) { /* held until the answer's heartbeat */
+    bench_pending_cmd_t *p = &rt->pend;
+    switch (msg) {
+    case CANIO_MSG_BE_CMD:
+      p->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
+      p->rate_limit_cc_s = v[CANIO_SIG_BE_CMD_RATE_LIMIT];
+      break;
+    case CANIO_MSG_MS_CMD: p->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
+    case CANIO_MSG_RUDDER_CMD: p->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
+    case CANIO_MSG_THRUSTER_CMD: p->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
+    case CANIO_MSG_CTRL_HEARTBEAT: take_answer(rt, v); return;
+    default: return;
+    }
+    p->seen |= 1u << msg;
+    return;
+  }
+  bench_commands_t *c = &rt->cmd; /* real time: applied as received */
   switch (msg) {
   case CANIO_MSG_BE_CMD:
     c->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
@@ -394,18 +486,8 @@ static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
   case CANIO_MSG_MS_CMD: c->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
   case CANIO_MSG_RUDDER_CMD: c->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
   case CANIO_MSG_THRUSTER_CMD: c->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
-  case CANIO_MSG_CTRL_HEARTBEAT: {
-    int mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE], st = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
-    if (!c->have_hb) bench_rt_event(rt, BENCH_EV_CTRL_FIRST, mode, st);
-    else if (mode != c->mode || st != c->state) bench_rt_event(rt, BENCH_EV_CTRL_MODE, mode, st);
-    c->mode = mode;
-    c->state = st;
-    c->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
-    c->t_hb = rt->state.t;
-    c->have_hb = 1;
-    break;
-  }
-  default: return; /* rejected frames are counted by kind in rt->rx.stats */
+  case CANIO_MSG_CTRL_HEARTBEAT: apply_heartbeat(rt, v); break;
+  default: return;
   }
   c->seen |= 1u << msg;
 }
@@ -420,21 +502,24 @@ int bench_rt_poll_bus(bench_rt_t *rt) {
   return n;
 }
 
-static const uint32_t CYCLE_SET = (1u << CANIO_MSG_BE_CMD) | (1u << CANIO_MSG_MS_CMD) |
-                                  (1u << CANIO_MSG_RUDDER_CMD) | (1u << CANIO_MSG_THRUSTER_CMD) |
-                                  (1u << CANIO_MSG_CTRL_HEARTBEAT);
-
 int bench_rt_cycle_boundary(const bench_rt_t *rt) {
   return rt->counters.steps % (uint64_t)steps_of(rt->cfg.control_period, rt->cfg.step) == 0;
 }
 
 int bench_rt_cycle_complete(const bench_rt_t *rt) {
+  if (rt->cfg.lockstep) return rt->answered;
   return (rt->cmd.seen & CYCLE_SET) == CYCLE_SET;
 }
 
-void bench_rt_cycle_late(bench_rt_t *rt) {
-  rt->counters.cycles_late++;
-  bench_rt_event(rt, BENCH_EV_CYCLE_LATE, (int32_t)rt->cmd.seen, 0);
+void bench_rt_cycle_close(bench_rt_t *rt) {
+  rt->answer_open = 0;
+}
+
+int bench_rt_rx_notes(const bench_rt_t *rt, bench_rx_note_t *out) {
+  unsigned n = rt->n_rx_notes < BENCH_RX_NOTES ? rt->n_rx_notes : BENCH_RX_NOTES;
+  for (unsigned i = 0; i < n; i++)
+    out[i] = rt->rx_notes[(rt->n_rx_notes - n + i) % BENCH_RX_NOTES];
+  return (int)n;
 }
 
 /* ---- init -------------------------------------------------------------------- */
@@ -579,7 +664,13 @@ static void send_leak(bench_rt_t *rt) {
   queue_msg(rt, CANIO_MSG_LEAK, v, 0.0);
 }
 
+/* BENCH_HEARTBEAT at the current SIM_TIME; its answer is opened (lockstep:
+ * what answers an earlier one is stale from now on). */
 static void send_heartbeat(bench_rt_t *rt) {
+  rt->echo_want = sim_code(rt->state.t);
+  rt->answer_open = 1;
+  rt->answered = 0;
+  rt->want_full = rt->run_state == 1;
   if (node_silent(rt) && !rt->cfg.lockstep) return; /* lockstep: it is the clock */
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = rt->run_state;
@@ -606,6 +697,18 @@ void bench_rt_send_msg(bench_rt_t *rt, int msg, const double *values, double lat
 void bench_rt_hold(bench_rt_t *rt) {
   int was = rt->run_state;
   rt->run_state = 2;
+  send_heartbeat(rt);
+  flush_outbox(rt);
+  rt->run_state = was;
+}
+
+void bench_rt_hello(bench_rt_t *rt) {
+  if (!rt->started) { /* the run starts with its handshake */
+    rt->started = 1;
+    bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+  }
+  int was = rt->run_state;
+  rt->run_state = 0;
   send_heartbeat(rt);
   flush_outbox(rt);
   rt->run_state = was;
@@ -660,7 +763,10 @@ static void fill_snapshot(bench_rt_t *rt) {
 int bench_rt_step(bench_rt_t *rt) {
   const bench_rt_config_t *cfg = &rt->cfg;
   double dt = cfg->step;
-  if (rt->counters.steps == 0) bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+  if (!rt->started) {
+    rt->started = 1;
+    bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+  }
 
   /* 1. commands and heartbeat from the bus */
   if (cfg->drain_in_step) bench_rt_poll_bus(rt);

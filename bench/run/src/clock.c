@@ -3,18 +3,60 @@
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <sys/wait.h>
 #include <time.h>
 
 #include "run_priv.h"
 
+/* The run ends early, as an error of its own (rc): the message goes to
+ * stderr at once and into the record (run.json's end_reason and
+ * end_message, the verdict's reason, the summary).  The first reason
+ * stands. */
+void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...) {
+  if (S->ended) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(S->end_msg, sizeof S->end_msg, fmt, ap);
+  va_end(ap);
+  S->ended = 1;
+  S->end_reason = reason;
+  S->rc = rc;
+  fprintf(stderr, "hugbench: %s\n", S->end_msg);
+}
+
+/* After a drain of the bus: a frame of the bench's own messages means a
+ * second sender on the bus (another bench, a canplayer replay).  Lockstep:
+ * the run ends (its frames would pace, answer or confuse the run); real
+ * time: counted and reported.  Returns 1 when the run ends. */
+int ses_bus_check(ses_t *S) {
+  const bench_rt_t *rt = &S->rt;
+  if (!rt->counters.foreign_frames || !S->o->lockstep) return 0;
+  int k = canio_find(rt->foreign_id);
+  ses_end(S, BENCH_EXIT_CONTROLLER, "second_sender",
+          "a second sender on %s: %s 0x%03X was received at SIM_TIME %.3f s; another bench "
+          "or a replay is on this bus",
+          S->o->bus == SES_BUS_MEMORY ? "the in-process bus" : S->o->ifname,
+          k >= 0 ? canio_messages[k].name : "?", (unsigned)rt->foreign_id, rt->foreign_t);
+  return 1;
+}
+
+/* Lockstep: a cycle with no answer to wait for -- no controller, or one the
+ * run itself keeps silent (controller_silent, crashed or unpowered, the
+ * link down).  (The operator's pause is the other: ses_hold, which waits
+ * for nothing.) */
+int ses_excused(const ses_t *S) {
+  return S->o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->ctl_down;
+}
+
 /* The operator's pause (PAUSE coil), in either clock: simulated time, the
  * plant, the timeline and the checks stand still; every control period of
  * wall time a BENCH_HEARTBEAT with RUN_STATE 2 and the same SIM_TIME goes
- * out, and the controller's answers are taken (commands as received, its
- * heartbeat), so the board knows the bench is holding and neither side
- * times out.  The operator's writes are taken meanwhile (resume, stop, a
+ * out, and the controller's answers are taken (in lockstep those that echo
+ * it), so the board knows the bench is holding and neither side times out;
+ * nothing is waited for.  The operator's writes are taken meanwhile (resume, stop, a
  * fault switch for the moment the run goes on).  Returns when resumed or
  * stopped. */
 void ses_hold(ses_t *S) {
@@ -25,13 +67,15 @@ void ses_hold(ses_t *S) {
   bench_rt_event(rt, BENCH_EV_PAUSE, 0, 0);
   S->pauses++;
   ses_push_status(S, 2);
-  while (S->paused && !S->op_stop && !ses_stopping()) {
+  while (S->paused && !S->op_stop && !ses_stopping() && !S->ended) {
     uint64_t now = mono_ns();
     if (now >= next) {
       next += period;
       bench_rt_hold(rt);
-      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down);
+      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC)
+        ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
       bench_rt_poll_bus(rt);
+      if (ses_bus_check(S)) break;
       ses_clock_devices(S);
     }
     if (now >= next_status) {
@@ -43,6 +87,7 @@ void ses_hold(ses_t *S) {
     if (o->bus == SES_BUS_SOCKETCAN) {
       struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
       if (poll(&p, 1, 5) > 0) bench_rt_poll_bus(rt);
+      if (ses_bus_check(S)) break;
     } else {
       struct timespec ts = {0, 2000000};
       nanosleep(&ts, NULL);
@@ -58,18 +103,23 @@ int ses_mission_done(const bench_rt_t *rt) {
   return rt->cmd.have_hb && (rt->cmd.state & 0x7F) == 7;
 }
 
-/* Device faults the clock carries out (outside the real-time core's step):
- * the controller silenced, the link down. */
+/* Device faults the clock carries out (outside the real-time core's step),
+ * every control cycle: the controller process checked (an exit the run did
+ * not cause ends it), silenced or hung, crashed and restarted; the link
+ * down. */
 void ses_clock_devices(ses_t *S) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
+  if (ses_controller_check(S)) return;
   int silent = bench_rt_fault_active(rt, BENCH_FAULT_CTRL_SILENT) ||
                (o->ctl_stop_at >= 0.0 && rt->state.t >= o->ctl_stop_at);
-  if (S->pid > 0 && silent != S->pid_stopped) {
-    kill(S->pid, silent ? SIGSTOP : SIGCONT);
-    S->pid_stopped = silent;
+  int hung = bench_rt_fault_active(rt, BENCH_FAULT_CTRL_HANG);
+  if (S->pid > 0 && (silent || hung) != S->pid_stopped) {
+    kill(S->pid, silent || hung ? SIGSTOP : SIGCONT);
+    S->pid_stopped = silent || hung;
   }
   S->ctl_silenced = silent;
+  S->ctl_hung = hung;
   ses_ctl_power(S);
   /* a controller process that crashed, or on a board the supply no longer
    * powers: gone (SIGKILL), and started afresh when it is up again */
@@ -82,10 +132,7 @@ void ses_clock_devices(ses_t *S) {
     } else if (!S->ctl_down && S->pid == 0) {
       S->pid = ses_controller_spawn(o);
       S->ctl_boots++;
-      if (o->lockstep) { /* let it open its socket before the next heartbeat */
-        struct timespec ts = {0, 300000000};
-        nanosleep(&ts, NULL);
-      }
+      S->hello_pending = 1; /* lockstep: the handshake before its first cycle, no sleep */
     }
   }
   if (rt->link_want != S->link_is_up) {
@@ -95,6 +142,9 @@ void ses_clock_devices(ses_t *S) {
       S->link_errors++;
     }
     S->link_is_up = rt->link_want;
+    /* up again: the cycle's heartbeat went nowhere, so the controller is
+     * met with the handshake (lockstep), as after a restart */
+    if (S->link_is_up) S->hello_pending = 1;
   }
   if (o->bus == SES_BUS_SOCKETCAN) canio_sock_poll_health(&S->sock);
 }

@@ -3,6 +3,7 @@
  * the reference controller in process, stepped on the in-process bus. */
 #include <signal.h>
 #include <stdio.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -42,6 +43,41 @@ int ses_controller_reap(pid_t pid, int *status) {
   return 2;
 }
 
+/* The program's name: the first word of the command, without its folder. */
+static void program_name(const char *cmd, char *out, size_t n) {
+  while (*cmd == ' ') cmd++;
+  size_t len = strcspn(cmd, " ");
+  const char *base = cmd;
+  for (size_t i = 0; i < len; i++)
+    if (cmd[i] == '/') base = cmd + i + 1;
+  len -= (size_t)(base - cmd);
+  snprintf(out, n, "%.*s", (int)(len < n ? len : n - 1), base);
+}
+
+/* The controller process the run started (SES_CTRL_PROCESS), every cycle:
+ * has it ended?  An end the run did not cause (not controller_crash, not
+ * the run's own stop) ends the run at once, naming the exit status or the
+ * signal.  Returns 1 when the run ends. */
+int ses_controller_check(ses_t *S) {
+  if (S->pid <= 0 || S->ended) return 0;
+  int st = 0;
+  if (waitpid(S->pid, &st, WNOHANG) != S->pid) return 0;
+  S->pid = 0;
+  S->pid_stopped = 0;
+  S->cstatus = st;
+  if (ses_stopping() || S->op_stop) return 0; /* the run is stopping: a signal to us both */
+  char name[64], how[96];
+  program_name(S->o->controller_cmd ? S->o->controller_cmd : "controller", name, sizeof name);
+  if (WIFSIGNALED(st))
+    snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
+  else
+    snprintf(how, sizeof how, "exited with status %d", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+  ses_end(S, BENCH_EXIT_CONTROLLER, "controller_exited",
+          "the controller process %s %s at cycle %llu (SIM_TIME %.3f s); the run did not stop it",
+          name, how, (unsigned long long)S->rt.counters.cycles, S->rt.state.t);
+  return 1;
+}
+
 static int is_bench_heartbeat(const canio_frame_t *f) {
   return f->id == CANIO_ID_BENCH_HEARTBEAT &&
          !(f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_RTR | CANIO_FLAG_ERR | CANIO_FLAG_FD));
@@ -50,7 +86,8 @@ static int is_bench_heartbeat(const canio_frame_t *f) {
 /* The in-process reference controller takes what the bench sent in this
  * cycle, exactly as hugctl does in lockstep (fixtures/controller/README.md):
  * frames before a BENCH_HEARTBEAT belong to its cycle; a heartbeat that
- * passes its checks runs one control step at its SIM_TIME. */
+ * passes its checks runs one control step at its SIM_TIME, except a
+ * waiting one (RUN_STATE 0), which is answered with CTRL_HEARTBEAT alone. */
 void ses_inproc_cycle(ses_t *S, int silenced) {
   canio_frame_t f;
   while (ses_memq_pop(&S->mem.to_ctl, &f)) {
@@ -68,10 +105,17 @@ void ses_inproc_cycle(ses_t *S, int silenced) {
       S->ctl_hb_rejected++;
       continue;
     }
+    int run = refctl_bench_run_state(&S->ctl);
+    if (run == 0) { /* waiting: the heartbeat alone, no step; the buffer stays */
+      canio_frame_t hello;
+      if (refctl_hello(&S->ctl, &hello) == 1 && S->mem.link_up &&
+          ses_memq_push(&S->mem.to_bench, &hello) != 0)
+        S->mem.overflow++;
+      continue;
+    }
     t_sim = refctl_bench_sim_time(&S->ctl);
     for (int i = 0; i < S->ctl_nbuf; i++) refctl_on_frame(&S->ctl, &S->ctl_buf[i], t_sim);
     S->ctl_nbuf = 0;
-    int run = refctl_bench_run_state(&S->ctl);
     if (run == 3 || run == 4) {
       S->ctl_ended = 1;
       continue;
@@ -93,6 +137,7 @@ void ses_ctl_power(ses_t *S) {
   int down = S->board_off || bench_rt_fault_active(&S->rt, BENCH_FAULT_CTRL_CRASH);
   if (down == S->ctl_down) return;
   S->ctl_down = down;
+  if (!down) S->hello_pending = 1; /* lockstep: a new controller, the handshake first */
   if (!down && o->ctrl == SES_CTRL_INPROC) {
     refctl_init(&S->ctl, &o->ctl_cfg);
     refctl_bench_boot_time(&S->ctl, S->rt.state.t);
@@ -103,14 +148,11 @@ void ses_ctl_power(ses_t *S) {
 }
 
 
-/* The controller process, once the bus is open (SES_CTRL_PROCESS). */
+/* The controller process, once the bus is open (SES_CTRL_PROCESS).  No
+ * sleep: in lockstep the start handshake waits for it (ses_loop_lockstep). */
 void ses_start_controller(ses_t *S) {
   const ses_opts_t *o = S->o;
   S->pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? ses_controller_spawn(o) : 0;
   S->ctl_started = S->pid > 0;
-  if (S->pid > 0 && o->lockstep) {
-    /* let the controller open its socket before the first heartbeat */
-    struct timespec ts = {0, 300000000};
-    nanosleep(&ts, NULL);
-  }
+  S->hello_pending = o->ctrl != SES_CTRL_NONE;
 }

@@ -1,18 +1,122 @@
 /* The lockstep clock: simulated time advances step by step, and at every
- * control cycle waits (up to o->grace of wall time) for the controller's
- * command set, so that a run repeats exactly.  Nothing here allocates. */
+ * control cycle the bench waits for the controller's answer to the cycle's
+ * BENCH_HEARTBEAT (its CTRL_HEARTBEAT echoing the SIM_TIME; the core holds
+ * the commands until then and drops stale ones), so that a run repeats
+ * exactly whatever the wall clock does.  There is no wall-clock fallback
+ * that changes what is simulated: a controller that does not answer within
+ * o->lockstep_timeout ends the run (exit 7).  A new controller (the run's
+ * start, a restart, a board powered again) and one the run kept silent
+ * (after the silence) is first waited for with the start handshake:
+ * BENCH_HEARTBEAT RUN_STATE 0 at the current SIM_TIME, every 100 ms of wall
+ * time, until a CTRL_HEARTBEAT echoes that SIM_TIME (the answer to the
+ * cycle's own heartbeat does too).  Nothing here allocates. */
 #include <math.h>
 #include <poll.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
 
 #include "run_priv.h"
+
+#define HELLO_PERIOD_NS 100000000u /* the handshake's heartbeat, every 100 ms of wall time */
+#define WAIT_SLICE_MS 50           /* the child and the link are looked at this often */
+
+/* "ID NAME AGE, ..." of the latest frames received (up to 5), for the
+ * message of a controller that stopped answering. */
+static void last_frames(const bench_rt_t *rt, char *out, size_t n) {
+  bench_rx_note_t notes[BENCH_RX_NOTES];
+  int k = bench_rt_rx_notes(rt, notes);
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  uint64_t now = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+  size_t len = 0;
+  out[0] = '\0';
+  if (k == 0) snprintf(out, n, "none");
+  for (int i = k - 1; i >= 0 && len < n; i--) { /* the latest first */
+    const bench_rx_note_t *f = &notes[i];
+    int m = f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_ERR) ? -1 : canio_find(f->id);
+    const char *name = f->flags & CANIO_FLAG_ERR ? "error frame" : m >= 0 ? canio_messages[m].name : "unknown";
+    char age[64];
+    if (f->t_ns > 0 && now >= f->t_ns)
+      snprintf(age, sizeof age, "%.1f s ago", (double)(now - f->t_ns) * 1e-9);
+    else
+      snprintf(age, sizeof age, "at SIM_TIME %.3f s", f->t_sim);
+    len += (size_t)snprintf(out + len, n - len, "%s0x%03X %s %s", i == k - 1 ? "" : ", ",
+                            (unsigned)f->id, name, age);
+  }
+}
+
+static void stopped_answering(ses_t *S, int hello, double waited) {
+  const bench_rt_t *rt = &S->rt;
+  char frames[512], what[160];
+  last_frames(rt, frames, sizeof frames);
+  if (S->o->bus == SES_BUS_MEMORY)
+    snprintf(what, sizeof what, "the in-process controller gave no answer");
+  else if (hello)
+    snprintf(what, sizeof what, "waited %.1f s, BENCH_HEARTBEAT RUN_STATE 0 every 100 ms", waited);
+  else
+    snprintf(what, sizeof what, "waited %.1f s", waited);
+  ses_end(S, BENCH_EXIT_CONTROLLER, "controller_stopped_answering",
+          "controller stopped answering at cycle %llu (SIM_TIME %.3f s%s): %s; last frames "
+          "received: %s",
+          (unsigned long long)rt->counters.cycles, rt->state.t,
+          hello ? rt->counters.cycles ? ", the handshake after a silence or a restart" : ", the start handshake" : "", what,
+          frames);
+}
+
+/* Waits for the answer of the latest BENCH_HEARTBEAT (hello: the start
+ * handshake, repeating the waiting heartbeat).  Returns 0 when it came, -1
+ * when the run ends (the controller did not answer, its process ended, a
+ * second sender, or the run was stopped). */
+static int await_answer(ses_t *S, int hello) {
+  const ses_opts_t *o = S->o;
+  bench_rt_t *rt = &S->rt;
+  uint64_t t0 = mono_ns(), next_hello = t0;
+  uint64_t deadline = t0 + (uint64_t)llround(o->lockstep_timeout * 1e9);
+  for (;;) {
+    if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_hung);
+    bench_rt_poll_bus(rt);
+    if (ses_bus_check(S)) return -1;
+    if (bench_rt_cycle_complete(rt)) {
+      if (hello) S->hello_pending = 0;
+      return 0;
+    }
+    if (ses_stopping() || S->op_stop) return -1;
+    uint64_t now = mono_ns();
+    if (hello && now >= next_hello) { /* (again) a waiting heartbeat */
+      bench_rt_hello(rt);
+      next_hello = now + HELLO_PERIOD_NS;
+      continue;
+    }
+    if (o->bus == SES_BUS_MEMORY) { /* in process the answer comes at once, or never */
+      stopped_answering(S, hello, 0.0);
+      return -1;
+    }
+    if (now >= deadline) {
+      stopped_answering(S, hello, (double)(now - t0) * 1e-9);
+      return -1;
+    }
+    uint64_t until = deadline;
+    if (hello && next_hello < until) until = next_hello;
+    int ms = (int)((until - now + 999999u) / 1000000u);
+    struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
+    if (poll(&p, 1, ms > WAIT_SLICE_MS ? WAIT_SLICE_MS : ms) <= 0) {
+      /* nothing for a while: a controller process that died is seen here */
+      canio_sock_poll_health(&S->sock);
+      if (ses_controller_check(S)) return -1;
+    }
+  }
+}
 
 void ses_loop_lockstep(ses_t *S) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   long nsteps = lround(o->duration / o->step);
   double done_at = -1.0;
-  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop; i++) {
+  /* the start handshake, before simulated time starts */
+  if (S->hello_pending && !ses_excused(S) && await_answer(S, 1) != 0) return;
+  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop && !S->ended; i++) {
     if (bench_rt_step(rt) != 0) {
       S->rc = BENCH_EXIT_FAIL;
       return;
@@ -20,30 +124,25 @@ void ses_loop_lockstep(ses_t *S) {
     ses_tl_after_step(S);
     if (S->psu_on) psu_link_service(&S->psu); /* the supply, before the next step */
     if (S->paused) ses_hold(S);
+    if (S->ended) return;
     if (!bench_rt_cycle_boundary(rt)) continue;
-    ses_clock_devices(S);
+    ses_clock_devices(S); /* the controller checked, silenced, restarted; the link */
+    if (S->ended) return;
     ses_clock_progress(S); /* every cycle: it looks at the wall clock and redraws twice a second */
-    /* no command set to wait for: no controller, or one that is silenced or cut off */
-    int excused = o->ctrl == SES_CTRL_NONE || S->ctl_silenced || !S->link_is_up || S->ctl_down;
-    if (o->bus == SES_BUS_MEMORY) {
-      if (o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down);
+    if (ses_excused(S)) {
+      /* no answer to wait for: the run keeps the controller silent; an
+       * answer that comes after all is stale.  Afterwards the controller is
+       * met with the handshake: it may have missed the heartbeat of the
+       * cycle that ends the silence (its receive queue full while it was
+       * stopped, the link just up, a new process) */
+      bench_rt_cycle_close(rt);
+      S->hello_pending = 1;
+      if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC)
+        ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
       bench_rt_poll_bus(rt);
-      if (!bench_rt_cycle_complete(rt) && !excused) bench_rt_cycle_late(rt);
-    } else if (excused) {
-      bench_rt_poll_bus(rt);
-    } else {
-      uint64_t deadline = mono_ns() + (uint64_t)llround(o->grace * 1e9);
-      while (!bench_rt_cycle_complete(rt) && !ses_stopping()) {
-        uint64_t now = mono_ns();
-        if (now >= deadline) {
-          bench_rt_cycle_late(rt);
-          break;
-        }
-        struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
-        int ms = (int)((deadline - now) / 1000000u) + 1;
-        if (poll(&p, 1, ms > 50 ? 50 : ms) > 0) bench_rt_poll_bus(rt);
-        else canio_sock_poll_health(&S->sock);
-      }
+      if (ses_bus_check(S)) return;
+    } else if (await_answer(S, S->hello_pending) != 0) {
+      return;
     }
     if (o->until_done && done_at < 0 && ses_mission_done(rt)) done_at = rt->state.t;
     if (done_at >= 0 && rt->state.t > done_at + 5.0) break;

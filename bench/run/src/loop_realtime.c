@@ -37,7 +37,7 @@ static void *realtime_loop(void *arg) {
   struct timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   double done_at = -1.0;
-  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop; i++) {
+  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop && !S->ended; i++) {
     next.tv_nsec += (long)period;
     while (next.tv_nsec >= 1000000000L) {
       next.tv_nsec -= 1000000000L;
@@ -60,7 +60,7 @@ static void *realtime_loop(void *arg) {
     /* the in-process controller answers at once, in this thread: a board
      * whose commands arrive within one step */
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
-      ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down);
+      ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
     if (i % 100 == 0) {
       ses_clock_devices(S);
       ses_clock_progress(S);

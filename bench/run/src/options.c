@@ -20,7 +20,7 @@ void ses_opts_default(ses_opts_t *o) {
   o->depth = 0.3;
   o->ballast = 450e-6;
   o->hb_timeout = 1.0;
-  o->grace = 2.0;
+  o->lockstep_timeout = 60.0;
   o->tel_rate = 10.0;
   o->seed = 1;
   o->safe = BENCH_SAFE_NEUTRAL;

@@ -55,6 +55,10 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   }
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
   if (ri->record_error) json_object_set_new(j, "record_error", json_string(ri->record_error));
+  if (ri->end_reason) {
+    json_object_set_new(j, "end_reason", json_string(ri->end_reason));
+    json_object_set_new(j, "end_message", json_string(ri->end_message ? ri->end_message : ""));
+  }
   if (rt) {
     json_object_set_new(j, "simulated_s", json_real(rt->state.t));
     json_t *faults = json_array();
@@ -76,6 +80,12 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                                   (int)s->bad_crc, "counter_stuck", (int)s->counter_stuck,
                                   "counter_jump", (int)s->counter_jump, "unknown_id",
                                   (int)s->unknown_id));
+    json_object_set_new(j, "cycles",
+                        json_pack("{s:I, s:I, s:I, s:I}", "total",
+                                  (json_int_t)rt->counters.cycles, "incomplete_answers",
+                                  (json_int_t)rt->counters.cycles_late, "stale_answers",
+                                  (json_int_t)rt->counters.stale_answers, "foreign_frames",
+                                  (json_int_t)rt->counters.foreign_frames));
   }
   if (lat && lat->count)
     json_object_set_new(j, "loop",
@@ -90,6 +100,7 @@ int record_verdicts_none(const record_info_t *ri, int ok) {
   json_t *j = json_pack("{s:s, s:b, s:s, s:[]}", "scenario", ri->scenario_id, "expected_to_fail",
                         0, "verdict", ok ? "pass" : "error", "checks");
   if (!j) return -1;
+  if (ri->end_message) json_object_set_new(j, "reason", json_string(ri->end_message));
   return dump_atomic(j, ri->dir, "verdicts.json");
 }
 
@@ -132,5 +143,6 @@ int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_
                         "expected_to_fail", s->expect == SCN_EXPECT_FAIL, "verdict",
                         names[verdict < 0 || verdict > 2 ? 2 : verdict], "checks", checks);
   if (!j) return -1;
+  if (ri->end_message) json_object_set_new(j, "reason", json_string(ri->end_message));
   return dump_atomic(j, ri->dir, "verdicts.json");
 }

@@ -113,6 +113,9 @@ typedef struct {
   /* controller process */
   pid_t pid;
   int pid_stopped, ctl_silenced;
+  int ctl_hung;      /* controller_hang: stopped, and the bench is not told */
+  int hello_pending; /* lockstep: the controller is new (the run's start, a restart, a
+                        board powered again): the next wait is the start handshake */
   int cstatus, cstop; /* how it ended (ses_stop) */
   int link_is_up, link_errors;
   bench_latency_t lat;
@@ -149,6 +152,10 @@ typedef struct {
   unsigned board_offs, ctl_boots; /* power losses; controller (re)starts after one */
   int ctl_started;      /* the controller process was started once */
   /* the end of the run */
+  int ended;               /* the run ends early: S->rc and end_msg say why */
+  const char *end_reason;  /* "controller_stopped_answering", "controller_exited",
+                              "second_sender"; NULL: none */
+  char end_msg[1024];
   canio_sock_stats_t ss;
   int failed;  /* checks that did not pass */
   int verdict; /* 0 pass, 1 fail, 2 error */
@@ -183,6 +190,7 @@ int ses_link_set(int fd, const char *ifname, int up);
 /* ---- controller.c ---- */
 pid_t ses_controller_spawn(const ses_opts_t *o);
 int ses_controller_reap(pid_t pid, int *status);
+int ses_controller_check(ses_t *S);
 void ses_inproc_cycle(ses_t *S, int silenced);
 void ses_ctl_power(ses_t *S);
 
@@ -202,6 +210,10 @@ int ses_open_psu(ses_t *S, char *err, size_t errlen);
 void ses_close_psu(ses_t *S);
 
 /* ---- clock.c: what both clocks share ---- */
+void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+int ses_bus_check(ses_t *S);
+int ses_excused(const ses_t *S);
 void ses_hold(ses_t *S);
 void ses_clock_devices(ses_t *S);
 void ses_clock_progress(ses_t *S);

@@ -73,6 +73,10 @@ void ses_record_end(ses_t *S) {
     S->ri.record_error = S->rec_err;
     fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
   }
+  if (S->end_reason) { /* the run ended early: the record is whole and says why */
+    S->ri.end_reason = S->end_reason;
+    S->ri.end_message = S->end_msg;
+  }
   int not_eval = 0;
   for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++) not_eval += !S->eval.v[i].evaluated;
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;

@@ -12,9 +12,11 @@ void ses_stop(ses_t *S) {
   bench_rt_t *rt = &S->rt;
   if (!S->link_is_up && o->bus == SES_BUS_SOCKETCAN)
     ses_link_set(canio_sock_fd(&S->sock), o->ifname, 1);
-  bench_rt_finish(rt, ses_stopping() ? 4 : 3);
+  bench_rt_finish(rt, ses_stopping() || S->ended ? 4 : 3);
   if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, 0);
-  if (S->pid_stopped) kill(S->pid, SIGCONT);
+  /* stopped by the run, or by someone else (a hung controller): it must see
+   * the end */
+  if (S->pid > 0 && (S->pid_stopped || S->ended)) kill(S->pid, SIGCONT);
   S->cstatus = 0;
   S->cstop = S->pid > 0 ? ses_controller_reap(S->pid, &S->cstatus) : -1;
   if (S->psu_on) ses_close_psu(S); /* after the controller has stopped */
@@ -26,7 +28,7 @@ void ses_stop(ses_t *S) {
   }
   if (S->live.started) { /* the loop has ended: this thread is the rings' producer now */
     live_status_t st;
-    live_status_fill(&st, rt, o->lockstep ? NULL : &S->lat, ses_stopping() ? 4 : 3);
+    live_status_fill(&st, rt, o->lockstep ? NULL : &S->lat, ses_stopping() || S->ended ? 4 : 3);
     live_stop(&S->live, &st);
   }
   if (S->mb) {

@@ -16,8 +16,14 @@ static void summary_motion(FILE *f, const ses_t *S) {
           o->seed, o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn) fprintf(f, "  scenario           %s: %s\n", o->scn->id, o->scn->title);
-  fprintf(f, "  simulated          %.1f s, %llu control cycles (%llu late)\n", rt->state.t,
-          (unsigned long long)rt->counters.cycles, (unsigned long long)rt->counters.cycles_late);
+  if (S->end_msg[0]) fprintf(f, "  RUN ENDED          error (exit %d): %s\n", S->rc, S->end_msg);
+  fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
+          (unsigned long long)rt->counters.cycles);
+  if (o->lockstep)
+    fprintf(f, " (%llu answered without every command, %llu stale answers dropped)",
+            (unsigned long long)rt->counters.cycles_late,
+            (unsigned long long)rt->counters.stale_answers);
+  fputc('\n', f);
   fprintf(f, "  maximum depth      %.2f m\n", rt->max_depth);
   if (m->dive_n)
     fprintf(f, "  steady dive        path angle %.2f deg (%.2f..%.2f), horizontal %.3f m/s\n",
@@ -67,6 +73,13 @@ static void summary_links(FILE *f, const ses_t *S) {
           rs->bad_crc, rs->counter_stuck, rs->counter_jump, rs->frames_lost, rs->out_of_range,
           (unsigned long long)rt->counters.tx_errors, (unsigned long long)ss->tx_dropped,
           (unsigned long long)ss->rx_overflow_drops, (unsigned long long)ss->netdown);
+  if (rt->counters.foreign_frames) {
+    int k = canio_find(rt->foreign_id);
+    fprintf(f, "  second sender      %llu frame(s) with the bench's own identifiers received (the "
+               "first: %s 0x%03X at %.3f s): another bench or a replay on the bus\n",
+            (unsigned long long)rt->counters.foreign_frames, k >= 0 ? canio_messages[k].name : "?",
+            (unsigned)rt->foreign_id, rt->foreign_t);
+  }
   if (rt->counters.flood_frames || rt->counters.error_frames_sent || rt->counters.env_changes ||
       S->link_errors)
     fprintf(f, "  injected           flood frames %llu, error frames %llu, environment changes %llu "

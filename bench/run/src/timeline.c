@@ -28,6 +28,7 @@ static const fault_map_t k_map[] = {
     {"thruster_failed", 1, {{BENCH_FAULT_THRUSTER_FAILED, NULL, NULL}}},
     {"rudder_stuck", 1, {{BENCH_FAULT_RUDDER_STUCK, NULL, NULL}}},
     {"controller_crash", 1, {{BENCH_FAULT_CTRL_CRASH, NULL, NULL}}},
+    {"controller_hang", 1, {{BENCH_FAULT_CTRL_HANG, NULL, NULL}}},
     {"imu_frame_loss", 3, {{BENCH_FAULT_DROP, "IMU_ATTITUDE", NULL}, {BENCH_FAULT_DROP, "IMU_RATES", NULL}, {BENCH_FAULT_DROP, "IMU_ACCEL", NULL}}},
     {"crc_corruption", 2, {{BENCH_FAULT_FLOOD, "DEPTH", NULL}, {BENCH_FAULT_FLOOD, "IMU_ATTITUDE", NULL}}},
     {"bus_off", 1, {{BENCH_FAULT_BUS_OFF, NULL, NULL}}},

@@ -14,7 +14,7 @@ float64 t                 # simulated time, s
 float64 duration          # s
 float64 step              # s
 uint64 cycles             # control cycles
-uint64 cycles_late        # control cycles without the controller's commands in time
+uint64 cycles_late        # lockstep: cycles answered without the full command set
 float64 latency_p50       # wake latency, s (real time only)
 float64 latency_p99       # wake latency, s (real time only)
 float64 latency_max       # wake latency, s (real time only)

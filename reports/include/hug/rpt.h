@@ -79,6 +79,8 @@ typedef struct {
   char *clock, *interface, *vehicle_name, *vehicle_path, *vehicle_hash, *kernel, *start_utc;
   int complete;
   char *record_error; /* run.json's record_error: why the record is incomplete ("" if none) */
+  char *end_reason;   /* why the run ended early, as an error of its own (verdicts.json's
+                         reason, else run.json's end_message; "" if it did not) */
   int has_loop;
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;

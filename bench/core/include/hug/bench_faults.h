@@ -47,6 +47,9 @@ typedef enum {
   BENCH_FAULT_SEABED,        /* the seabed at value m */
   BENCH_FAULT_CTRL_CRASH,    /* the controller crashes (hugctl: SIGKILL) and is started
                                 afresh at the end (in process: not stepped, then a cold boot) */
+  BENCH_FAULT_CTRL_HANG,     /* the controller hangs and the bench is not told (hugctl:
+                                SIGSTOP; in process: not stepped): lockstep waits for its
+                                answer and ends the run after --lockstep-timeout */
   BENCH_FAULT_KIND_COUNT
 } bench_fault_kind_t;
 

@@ -19,7 +19,17 @@
  *
  * The clock lives outside, in bench/run (the run's loops): real time (absolute
  * periodic wake-ups) or lockstep (a control cycle at a time, paced by the
- * controller's commands, see bench_rt_cycle_*).
+ * controller's answers, see bench_rt_cycle_*).
+ *
+ * Commands in real time are applied as they arrive.  In lockstep every
+ * answer belongs to a cycle: the commands received (BE_CMD, MS_CMD,
+ * RUDDER_CMD, THRUSTER_CMD) are held as pending until a CTRL_HEARTBEAT
+ * closes the answer; when its SIM_TIME_ECHO is the SIM_TIME of the latest
+ * BENCH_HEARTBEAT sent (and that heartbeat was not answered yet), the
+ * pending commands and the heartbeat's MODE/STATE/FAULTS are applied and
+ * the cycle is complete; otherwise it is a stale answer: counted, its
+ * commands dropped, nothing applied.  Every frame goes through
+ * canio_rx_check in the order received all the same.
  */
 #ifndef HUG_BENCH_RT_H
 #define HUG_BENCH_RT_H
@@ -58,7 +68,10 @@ typedef enum {
   BENCH_EV_CTRL_MODE,        /* controller mode/state changed (a = mode, b = state) */
   BENCH_EV_LEAK,             /* leak alarm raised */
   BENCH_EV_SURFACED,         /* antenna out of the water */
-  BENCH_EV_CYCLE_LATE,       /* lockstep: command set not complete in the grace time */
+  BENCH_EV_CYCLE_LATE,       /* lockstep: the cycle's answer (its CTRL_HEARTBEAT with the
+                                echo) came without one of the four commands; a = the
+                                messages it had (bit per CANIO_MSG_*); the missing
+                                commands keep their values */
   BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
   BENCH_EV_FAULT_ON,         /* a = fault index, b = bench_fault_kind_t */
   BENCH_EV_FAULT_OFF,
@@ -96,8 +109,26 @@ typedef struct {
   int mode, state, faults;
   double t_hb;       /* simulated time of the last controller heartbeat */
   int have_hb;
-  uint32_t seen;     /* bit per command message received in this cycle */
+  uint32_t seen;     /* bit per command message received in this cycle (lockstep:
+                        applied with the cycle's answer) */
 } bench_commands_t;
+
+/* Lockstep: the commands received since the last CTRL_HEARTBEAT, not yet
+ * applied (CAN units). */
+typedef struct {
+  double ballast_cc, rate_limit_cc_s, shifter_mm, rudder_deg, rpm;
+  uint32_t seen; /* bit per command message held */
+} bench_pending_cmd_t;
+
+/* One frame the bench received, for the message of a controller that
+ * stopped answering. */
+typedef struct {
+  uint32_t id;
+  uint8_t flags;
+  uint64_t t_ns; /* the transport's receive time (CLOCK_REALTIME), 0 on the in-process bus */
+  double t_sim;  /* simulated time when it was taken */
+} bench_rx_note_t;
+#define BENCH_RX_NOTES 5
 
 /* One telemetry record (truth, sensors as sent, commands as received). */
 typedef struct {
@@ -180,7 +211,11 @@ typedef struct {
 } bench_pending_t;
 
 typedef struct {
-  uint64_t steps, frames_tx, frames_rx, tx_errors, cycles, cycles_late;
+  uint64_t steps, frames_tx, frames_rx, tx_errors, cycles;
+  uint64_t cycles_late;    /* lockstep: answers without the full command set (BENCH_EV_CYCLE_LATE) */
+  uint64_t stale_answers;  /* lockstep: CTRL_HEARTBEATs whose echo was not the latest
+                              BENCH_HEARTBEAT's SIM_TIME, or that answered it twice */
+  uint64_t foreign_frames; /* frames with an identifier of the bench node: a second sender */
   uint64_t tx_queue_full;
   uint64_t snapshots_dropped, frames_dropped, events_dropped;
   uint64_t flood_frames, error_frames_sent, env_changes, env_errors;
@@ -213,6 +248,19 @@ typedef struct {
   canio_frame_t outbox[BENCH_OUTBOX]; /* frames due, not yet handed to the bus */
   int n_outbox;
   int run_state;           /* BENCH_HEARTBEAT.RUN_STATE */
+  int started;             /* run_start recorded (the first step, or the handshake) */
+  /* lockstep: the answer of the latest BENCH_HEARTBEAT */
+  uint32_t echo_want;      /* its SIM_TIME, ms (the raw SIM_TIME_ECHO that answers it) */
+  int answer_open;         /* its answer may still be taken */
+  int answered;            /* ... and was */
+  int want_full;           /* a running cycle's heartbeat: its answer should carry the
+                              four commands (a waiting or paused one needs none) */
+  bench_pending_cmd_t pend;
+  /* the latest frames received (ring), and the first foreign one */
+  bench_rx_note_t rx_notes[BENCH_RX_NOTES];
+  unsigned n_rx_notes;     /* frames noted in all */
+  uint32_t foreign_id;
+  double foreign_t;
   /* outputs to the writer (may be NULL) */
   bench_ring_t *snapshots, *frames, *events;
   bench_rt_counters_t counters;
@@ -258,14 +306,25 @@ int bench_rt_step(bench_rt_t *rt);
 int bench_rt_poll_bus(bench_rt_t *rt);
 
 /* Lockstep pacing: after the last step of a control cycle the loop sends
- * BENCH_HEARTBEAT (done by bench_rt_step at the cycle boundary) and clears
- * the set of commands seen; the clock then waits until
- * bench_rt_cycle_complete() (all of BE_CMD, MS_CMD, RUDDER_CMD,
- * THRUSTER_CMD and CTRL_HEARTBEAT arrived), draining with
- * bench_rt_poll_bus(). */
+ * BENCH_HEARTBEAT with RUN_STATE 1 (done by bench_rt_step at the cycle
+ * boundary) and opens its answer; the clock then waits, draining with
+ * bench_rt_poll_bus(), until bench_rt_cycle_complete(): the CTRL_HEARTBEAT
+ * whose SIM_TIME_ECHO is that SIM_TIME has come (see the top of this file).
+ * bench_rt_cycle_close() closes the answer unanswered (the clock knows the
+ * controller silent): whatever answers it later is stale. */
 int bench_rt_cycle_boundary(const bench_rt_t *rt);
 int bench_rt_cycle_complete(const bench_rt_t *rt);
-void bench_rt_cycle_late(bench_rt_t *rt);
+void bench_rt_cycle_close(bench_rt_t *rt);
+
+/* Lockstep start handshake: one BENCH_HEARTBEAT with RUN_STATE 0
+ * ("waiting") at the current SIM_TIME, and its answer opened; a controller
+ * answers it with CTRL_HEARTBEAT alone (the echo), without a control step.
+ * The clock repeats it until bench_rt_cycle_complete().  No allocation. */
+void bench_rt_hello(bench_rt_t *rt);
+
+/* The latest frames received, oldest first, into out (at most
+ * BENCH_RX_NOTES); returns how many. */
+int bench_rt_rx_notes(const bench_rt_t *rt, bench_rx_note_t *out);
 
 /* Adds a fault (before or during the run).  Returns its index, or -1 when
  * BENCH_MAX_FAULTS are already set or the fault is malformed. */

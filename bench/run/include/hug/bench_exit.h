@@ -13,7 +13,10 @@ enum {
   BENCH_EXIT_INPUT = 3,      /* a vehicle file or script is missing or malformed */
   BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written */
   BENCH_EXIT_CAN = 5,        /* the CAN interface cannot be opened or used */
-  BENCH_EXIT_INSTRUMENT = 6  /* the bench power supply cannot be reached or set up */
+  BENCH_EXIT_INSTRUMENT = 6, /* the bench power supply cannot be reached or set up */
+  BENCH_EXIT_CONTROLLER = 7  /* the controller failed the run: in lockstep it stopped answering
+                                (--lockstep-timeout), its process ended by itself, or a second
+                                sender is on the bus */
 };
 
 #endif

@@ -17,6 +17,11 @@ typedef struct {
   const char *scn_path;
   unsigned long long scn_hash;
   const char *record_error; /* NULL, or what made the record incomplete (one line) */
+  const char *end_reason;   /* NULL, or why the run ended early as an error of its own
+                               ("controller_stopped_answering", "controller_exited",
+                               "second_sender"): run.json end_reason */
+  const char *end_message;  /* ... and the message (run.json end_message, verdicts.json
+                               reason) */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and

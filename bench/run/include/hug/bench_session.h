@@ -34,7 +34,9 @@ typedef struct {
   double seabed;         /* <= 0: none */
   unsigned n_current;
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
-  double hb_timeout, grace, tel_rate;
+  double hb_timeout, tel_rate;
+  double lockstep_timeout; /* s of wall time: lockstep waits this long for a cycle's answer
+                              (and the start handshake), then ends the run (exit 7) */
   int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
   unsigned long long seed;
   bench_safe_action_t safe;
@@ -66,6 +68,12 @@ typedef struct {
   void (*progress)(void *ctx, double t, double duration);
   void *progress_ctx;
 } ses_opts_t;
+
+#define SES_LOCKSTEP_TIMEOUT_HELP                                                            \
+  "  --lockstep-timeout S  lockstep: wall time to wait for the controller's answer to a\n"   \
+  "                       cycle (and for the start handshake); then the run ends as an\n"  \
+  "                       error, exit 7 (default 60).  A bound, not a pace: the bench\n"   \
+  "                       goes on as soon as the answer is there\n"
 
 typedef struct {
   int rc;           /* CLI exit code of the run itself (0: it ran to its end) */
