@@ -130,9 +130,10 @@ static int send_mission(bench_t *b, int command, unsigned fields, double heading
 }
 
 /* Decodes the step's output on the bench side. */
-static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
+/* The bench side takes the n frames a step (or a hello) produced. */
+static void take_frames(bench_t *b, const canio_frame_t *out, int n) {
   b->frames_ok = 0;
-  for (int i = 0; i < REFCTL_N_OUT; i++) {
+  for (int i = 0; i < n; i++) {
     double v[CANIO_MAX_SIGNALS];
     b->ids[i] = out[i].id;
     int msg = canio_rx_check(&b->rx, &out[i], v);
@@ -162,6 +163,10 @@ static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
       break;
     }
   }
+}
+
+static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
+  take_frames(b, out, REFCTL_N_OUT);
 }
 
 /* One lockstep control cycle of 100 ms: the sensor frames, the heartbeat at
@@ -857,7 +862,7 @@ static void test_hello_handshake(void **state) {
   canio_frame_t out[REFCTL_N_OUT];
   assert_int_equal(refctl_hello(NULL, out), REFCTL_EINVAL);
   assert_int_equal(refctl_hello(&b.r, out), 1); /* before any heartbeat: echo 0 */
-  take_commands(&b, out);
+  take_frames(&b, out, 1);
   assert_int_equal(b.frames_ok, 1);
   assert_int_equal(b.ids[0], CANIO_ID_CTRL_HEARTBEAT);
   assert_true(b.echo == 0.0);
@@ -866,7 +871,7 @@ static void test_hello_handshake(void **state) {
   for (int k = 0; k < 3; k++) { /* three waiting heartbeats at SIM_TIME 0 */
     send_hb(&b);
     assert_int_equal(refctl_hello(&b.r, out), 1);
-    take_commands(&b, out);
+    take_frames(&b, out, 1);
     assert_int_equal(b.frames_ok, 1);
     assert_true(b.echo == 0.0);
   }
