@@ -11,19 +11,26 @@ typedef struct {
   double pos[3], quat[4], nu[6];
 } xs_t;
 
+/* What stays the same over the four evaluations of one step: the mass
+ * properties and matrix at the step's actuator positions, its factor, the
+ * thrust. */
 typedef struct {
   const plant_model_t *m;
   plant_mass_props_t mp;
   double M_RB[6][6];
   double L[6][6]; /* Cholesky factor of M_RB + M_A */
   double rudder, rpm;
+  double thrust[6]; /* plant_force_thruster at rpm */
 } ctx_t;
 
 static void current_body(const plant_model_t *m, double R[3][3], double depth,
                          double vcb[3], double dvcb_dz[3]) {
+  if (m->env.n_current == 0) {
+    for (int i = 0; i < 3; i++) vcb[i] = dvcb_dz[i] = 0.0;
+    return;
+  }
   double cn, ce, cn2, ce2;
-  plant_env_current(&m->env, depth, &cn, &ce);
-  plant_env_current(&m->env, depth + 0.01, &cn2, &ce2);
+  plant_env_current2(&m->env, depth, 0.01, &cn, &ce, &cn2, &ce2);
   double dn = (cn2 - cn) / 0.01, de = (ce2 - ce) / 0.01;
   for (int i = 0; i < 3; i++) {
     vcb[i] = R[0][i] * cn + R[1][i] * ce;
@@ -58,23 +65,23 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   plant_forces_t f;
   double frac = plant_force_hydrostatic(m, &e, f.hydrostatic);
   plant_force_hydrodynamic(m, e.nu_r, c->rudder, f.hydrodynamic);
-  plant_force_thruster(m, c->rpm, f.thruster);
+  memcpy(f.thruster, c->thrust, sizeof f.thruster);
   plant_force_contact(m, &e, f.contact);
   for (int i = 0; i < 6; i++)
     f.total[i] = f.hydrostatic[i] + f.hydrodynamic[i] + f.thruster[i] + f.contact[i];
 
   double crb[6], ca[6];
-  plant_coriolis(c->M_RB, e.nu, crb);
-  plant_coriolis(m->M_A, e.nu_r, ca);
-  /* nu_c_dot for a current fixed in NED: -w x v_cb + R^T dv_c/dz * z_dot */
-  double ncd[6] = {0, 0, 0, 0, 0, 0}, wxv[3];
-  la_cross(&x->nu[3], vcb, wxv);
-  for (int i = 0; i < 3; i++) ncd[i] = -wxv[i] + dvcb[i] * e.vel_ned[2];
+  plant_coriolis_rb(c->M_RB, e.nu, crb);
+  plant_coriolis_added(m, e.nu_r, ca);
   double rhs[6];
-  for (int i = 0; i < 6; i++) {
-    double mac = 0.0;
-    for (int j = 0; j < 6; j++) mac += m->M_A[i][j] * ncd[j];
-    rhs[i] = f.total[i] - crb[i] - ca[i] + mac;
+  for (int i = 0; i < 6; i++) rhs[i] = f.total[i] - crb[i] - ca[i];
+  if (m->env.n_current > 0) {
+    /* nu_c_dot for a current fixed in NED: -w x v_cb + R^T dv_c/dz * z_dot */
+    double ncd[6] = {0, 0, 0, 0, 0, 0}, wxv[3], mac[6];
+    la_cross(&x->nu[3], vcb, wxv);
+    for (int i = 0; i < 3; i++) ncd[i] = -wxv[i] + dvcb[i] * e.vel_ned[2];
+    plant_mul_added(m, ncd, mac);
+    for (int i = 0; i < 6; i++) rhs[i] += mac[i];
   }
   la_chol6_solve(c->L, rhs, dx->nu);
   for (int i = 0; i < 3; i++) dx->pos[i] = e.vel_ned[i];
@@ -94,6 +101,7 @@ static int ctx_init(ctx_t *c, const plant_model_t *m, const plant_state_t *s) {
   c->rpm = s->rpm;
   plant_mass_properties(m, s->ballast, s->shifter, &c->mp);
   plant_mrb(&c->mp, c->M_RB);
+  plant_force_thruster(m, c->rpm, c->thrust);
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 6; j++) c->L[i][j] = c->M_RB[i][j] + m->M_A[i][j];
   return la_chol6(c->L);

@@ -27,8 +27,7 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   double gb[3] = {e->R[2][0], e->R[2][1], e->R[2][2]};
   double B = mp->buoyancy, rB[3] = {mp->r_B[0], mp->r_B[1], mp->r_B[2]};
   double frac = 1.0, awp = 0.0, awp2 = 0.0;
-  double half = 0.5 * m->hull.length;
-  double top = e->depth - fabs(e->R[2][0]) * half - m->r_max;
+  double top = e->depth - fabs(e->R[2][0]) * m->half_length - m->r_max;
   if (!(m->options & PLANT_OPT_NO_SURFACE) && top < 0.0) {
     /* Partial submergence: integrate circular sections of the hull below
      * the free surface (roll's effect on the section is neglected). */
@@ -36,26 +35,23 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
       double r = m->strip_r[i], x = m->strip_x[i];
       double h = e->depth + e->R[2][0] * x; /* depth of the section centre */
-      double v, vdz;                        /* volume, and volume x centroid drop */
-      if (h >= r) {
-        v = PLANT_PI * r * r * m->strip_dx;
-        vdz = 0.0;
-      } else if (h <= -r) {
+      if (h >= r) { /* under water: its volume, its centroid on the axis */
+        vs += m->strip_vol[i];
+        ms[0] += m->strip_volx[i];
         continue;
-      } else {
-        /* circular segment below the surface, tabulated in t = h / r */
-        double u = (h * m->strip_inv_r[i] + 1.0) * (0.5 * PLANT_SEGMENT_TABLE);
-        int j = (int)u;
-        if (j >= PLANT_SEGMENT_TABLE) j = PLANT_SEGMENT_TABLE - 1;
-        double fr = u - j;
-        const plant_segment_t *a = &m->segment[j], *b = &m->segment[j + 1];
-        double r2dx = r * r * m->strip_dx;
-        v = r2dx * (a->area + fr * (b->area - a->area));
-        vdz = r2dx * r * (a->moment + fr * (b->moment - a->moment));
-        double wl = r * m->strip_dx * (a->width + fr * (b->width - a->width));
-        awp += wl; /* waterplane */
-        awp2 += wl * x * x;
       }
+      if (h <= -r) continue;
+      /* circular segment below the surface, tabulated in t = h / r */
+      double u = (h * m->strip_inv_r[i] + 1.0) * (0.5 * PLANT_SEGMENT_TABLE);
+      int j = (int)u;
+      if (j >= PLANT_SEGMENT_TABLE) j = PLANT_SEGMENT_TABLE - 1;
+      double fr = u - j;
+      const plant_segment_t *a = &m->segment[j];
+      double v = m->strip_r2dx[i] * (a->area + fr * a->d_area);
+      double vdz = m->strip_r3dx[i] * (a->moment + fr * a->d_moment); /* volume x centroid drop */
+      double wl = m->strip_rdx[i] * (a->width + fr * a->d_width);
+      awp += wl; /* waterplane */
+      awp2 += wl * x * x;
       vs += v;
       ms[0] += v * x + gb[0] * vdz;
       ms[1] += gb[1] * vdz;
@@ -94,47 +90,50 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   return frac;
 }
 
+/* The flat plate past the stall angle (|alpha| = a > stall, sg its sign),
+ * continuous with the polar at the stall angle. */
+static void polar_stalled(const plant_polar_t *po, double a, double sg, double *cl, double *cd,
+                          double *cm) {
+  double s = sin(a);
+  *cl = sg * po->cl_stall * sin(2.0 * a) / po->sin2_stall;
+  double f = (s * s - po->sin_stall_sq) / po->cos_sq_stall;
+  if (f < 0.0) f = 0.0;
+  *cd = po->cd_stall + (1.2 - po->cd_stall) * f;
+  *cm = (po->cm0 + sg * po->cm1 * po->stall) * cos(a) / po->cos_stall;
+}
+
 /* Lift, drag and moment coefficients of a lifting surface at angle alpha
  * (any value in (-pi, pi]): the polar up to the stall angle, a flat plate
  * beyond it, continuous at the stall angle. */
-static void polar(double alpha, double cl1, double cl2, double cd0, double cd2, double cm0,
-                  double cm1, double stall, double *cl, double *cd, double *cm) {
-  double a = fabs(alpha), sg = alpha < 0.0 ? -1.0 : 1.0;
-  if (a <= stall) {
-    *cl = cl1 * alpha + cl2 * alpha * a;
-    *cd = cd0 + cd2 * alpha * alpha;
-    *cm = cm0 + cm1 * alpha;
+static inline void polar(const plant_polar_t *po, double alpha, double *cl, double *cd,
+                         double *cm) {
+  double a = fabs(alpha);
+  if (a <= po->stall) {
+    *cl = po->cl1 * alpha + po->cl2 * alpha * a;
+    *cd = po->cd0 + po->cd2 * alpha * alpha;
+    *cm = po->cm0 + po->cm1 * alpha;
     return;
   }
-  double cls = cl1 * stall + cl2 * stall * stall, cds = cd0 + cd2 * stall * stall;
-  double ss = sin(stall), s = sin(a);
-  *cl = sg * cls * sin(2.0 * a) / sin(2.0 * stall);
-  double f = (s * s - ss * ss) / (1.0 - ss * ss);
-  if (f < 0.0) f = 0.0;
-  *cd = cds + (1.2 - cds) * f;
-  *cm = (cm0 + sg * cm1 * stall) * cos(a) / cos(stall);
+  polar_stalled(po, a, alpha < 0.0 ? -1.0 : 1.0, cl, cd, cm);
 }
 
 static void wing_forces(const plant_model_t *m, const double nu_r[6], double tau[6]) {
   const plant_params_t *p = &m->p;
   if (!(p->wing_area > 0.0)) return;
-  double chord = p->wing_area / p->wing_span;
-  double yc = 0.25 * p->wing_span;
   for (int side = -1; side <= 1; side += 2) {
-    double rp[3] = {p->wing_r[0], p->wing_r[1] + side * yc, p->wing_r[2]};
+    double rp[3] = {p->wing_r[0], p->wing_r[1] + side * m->wing_yc, p->wing_r[2]};
     double wr[3];
     la_cross(&nu_r[3], rp, wr);
     double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2];
     double V2 = ul * ul + wl * wl;
     if (V2 < 1e-12) continue;
     double V = sqrt(V2), alpha = atan2(wl, ul), cl, cd, cm;
-    polar(alpha, m->wing_cl1, p->wing_cl2, p->wing_cd0, p->wing_cd2, p->wing_cm0, p->wing_cm1,
-          p->wing_stall, &cl, &cd, &cm);
-    double qs = 0.5 * m->env.density * 0.5 * p->wing_area * V2;
+    polar(&m->wing_polar, alpha, &cl, &cd, &cm);
+    double qs = m->wing_q * V2;
     double L = qs * cl, D = qs * cd, sa = wl / V, ca = ul / V;
     double f[3] = {L * sa - D * ca, 0.0, -L * ca - D * sa};
     add_force_at(tau, rp, f);
-    tau[4] += qs * chord * cm;
+    tau[4] += qs * m->wing_chord * cm;
   }
 }
 
@@ -151,12 +150,9 @@ static void rudder_forces(const plant_model_t *m, const double nu_r[6], double d
   double a = beta + delta;
   if (a > PLANT_PI) a -= 2.0 * PLANT_PI;
   if (a < -PLANT_PI) a += 2.0 * PLANT_PI;
-  /* induced drag with the hull as reflection plane (effective AR doubled) */
-  double ar = 2.0 * p->rudder_span * p->rudder_span / p->rudder_area;
   double cl, cd, cm;
-  polar(a, m->rudder_cl1, 0.0, 0.0, m->rudder_cl1 * m->rudder_cl1 / (PLANT_PI * 0.9 * ar), 0.0,
-        0.0, p->rudder_stall, &cl, &cd, &cm);
-  double qs = 0.5 * m->env.density * p->rudder_area * V2;
+  polar(&m->rudder_polar, a, &cl, &cd, &cm);
+  double qs = m->rudder_q * V2;
   double L = qs * cl, D = qs * cd, sb = vl / V, cb = ul / V;
   /* positive attack angle pushes the fin to port (-y) */
   double f[3] = {L * sb - D * cb, -L * cb - D * sb, 0.0};

@@ -16,13 +16,22 @@ static void add_elem(double mass, const double r[3], const double inertia[3], do
   }
 }
 
+void plant_mass_fixed(plant_model_t *m) {
+  const plant_params_t *p = &m->p;
+  m->fix_mass = 0.0;
+  memset(m->fix_mr, 0, sizeof m->fix_mr);
+  memset(m->fix_I, 0, sizeof m->fix_I);
+  add_elem(p->fixed.mass, p->fixed.r, p->fixed.inertia, &m->fix_mass, m->fix_mr, m->fix_I);
+}
+
 void plant_mass_properties(const plant_model_t *m, double ballast, double shifter,
                            plant_mass_props_t *out) {
   const plant_params_t *p = &m->p;
   static const double zero3[3] = {0.0, 0.0, 0.0};
-  double mass = 0.0, mr[3] = {0.0, 0.0, 0.0};
+  /* the fixed element first, as plant_init summed it (the same sums) */
+  double mass = m->fix_mass, mr[3] = {m->fix_mr[0], m->fix_mr[1], m->fix_mr[2]};
   memset(out, 0, sizeof *out);
-  add_elem(p->fixed.mass, p->fixed.r, p->fixed.inertia, &mass, mr, out->I_O);
+  memcpy(out->I_O, m->fix_I, sizeof out->I_O);
   double rm[3] = {p->moving.r[0] + shifter, p->moving.r[1], p->moving.r[2]};
   add_elem(p->moving.mass, rm, p->moving.inertia, &mass, mr, out->I_O);
   double vol = m->V_fix;
@@ -80,6 +89,57 @@ void plant_coriolis(const double M[6][6], const double nu[6], double out[6]) {
   la_cross(&nu[3], a, t1);
   la_cross(&nu[0], a, t2);
   la_cross(&nu[3], b, t3);
+  for (int i = 0; i < 3; i++) {
+    out[i] = t1[i];
+    out[3 + i] = t2[i] + t3[i];
+  }
+}
+
+/* The products of the matrix with a vector below add the same terms in the
+ * same order as the dense loop of plant_coriolis; the terms they leave out
+ * are those of entries that are zero, so the results are the same. */
+void plant_coriolis_rb(const double M[6][6], const double nu[6], double out[6]) {
+  /* plant_mrb: m I, -m S(r_G); m S(r_G), I_O (the diagonals of S are 0) */
+  double u = nu[0], v = nu[1], w = nu[2], p = nu[3], q = nu[4], r = nu[5];
+  double a[3] = {M[0][0] * u + M[0][4] * q + M[0][5] * r, M[1][1] * v + M[1][3] * p + M[1][5] * r,
+                 M[2][2] * w + M[2][3] * p + M[2][4] * q};
+  double b[3] = {M[3][1] * v + M[3][2] * w + M[3][3] * p + M[3][4] * q + M[3][5] * r,
+                 M[4][0] * u + M[4][2] * w + M[4][3] * p + M[4][4] * q + M[4][5] * r,
+                 M[5][0] * u + M[5][1] * v + M[5][3] * p + M[5][4] * q + M[5][5] * r};
+  double t1[3], t2[3], t3[3];
+  la_cross(&nu[3], a, t1);
+  la_cross(&nu[0], a, t2);
+  la_cross(&nu[3], b, t3);
+  for (int i = 0; i < 3; i++) {
+    out[i] = t1[i];
+    out[3 + i] = t2[i] + t3[i];
+  }
+}
+
+void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
+  const double(*A)[6] = m->M_A;
+  if (!m->M_A_sparse) {
+    for (int i = 0; i < 6; i++) {
+      out[i] = 0.0;
+      for (int j = 0; j < 6; j++) out[i] += A[i][j] * x[j];
+    }
+    return;
+  }
+  out[0] = A[0][0] * x[0];
+  out[1] = A[1][1] * x[1] + A[1][5] * x[5];
+  out[2] = A[2][2] * x[2] + A[2][4] * x[4];
+  out[3] = A[3][3] * x[3];
+  out[4] = A[4][2] * x[2] + A[4][4] * x[4];
+  out[5] = A[5][1] * x[1] + A[5][5] * x[5];
+}
+
+void plant_coriolis_added(const plant_model_t *m, const double nu[6], double out[6]) {
+  double ab[6];
+  plant_mul_added(m, nu, ab);
+  double t1[3], t2[3], t3[3];
+  la_cross(&nu[3], ab, t1);
+  la_cross(&nu[0], ab, t2);
+  la_cross(&nu[3], &ab[3], t3);
   for (int i = 0; i < 3; i++) {
     out[i] = t1[i];
     out[3 + i] = t2[i] + t3[i];

@@ -33,29 +33,48 @@ void plant_env_default(plant_env_t *e, double density) {
   e->seabed = 0.0;
 }
 
-void plant_env_current(const plant_env_t *e, double depth, double *north, double *east) {
+/* The current at a depth, searching the profile from point `from` on (1 for
+ * all of it); returns where the search stopped, from which a deeper depth
+ * may go on. */
+static size_t current_eval(const plant_env_t *e, double depth, size_t from, double *north,
+                           double *east) {
   size_t n = e->n_current;
-  if (n == 0) {
-    *north = 0.0;
-    *east = 0.0;
-    return;
-  }
   const plant_current_point_t *c = e->current;
   if (n == 1 || depth <= c[0].depth) {
     *north = c[0].north;
     *east = c[0].east;
-    return;
+    return 1;
   }
-  for (size_t i = 1; i < n; i++) {
+  for (size_t i = from; i < n; i++) {
     if (depth <= c[i].depth) {
       double t = (depth - c[i - 1].depth) / (c[i].depth - c[i - 1].depth);
       *north = c[i - 1].north + t * (c[i].north - c[i - 1].north);
       *east = c[i - 1].east + t * (c[i].east - c[i - 1].east);
-      return;
+      return i;
     }
   }
   *north = c[n - 1].north;
   *east = c[n - 1].east;
+  return n;
+}
+
+void plant_env_current(const plant_env_t *e, double depth, double *north, double *east) {
+  if (e->n_current == 0) {
+    *north = 0.0;
+    *east = 0.0;
+    return;
+  }
+  (void)current_eval(e, depth, 1, north, east);
+}
+
+void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north,
+                        double *east, double *north2, double *east2) {
+  if (e->n_current == 0) {
+    *north = *east = *north2 = *east2 = 0.0;
+    return;
+  }
+  size_t from = current_eval(e, depth, 1, north, east);
+  (void)current_eval(e, depth + dz, from, north2, east2);
 }
 
 static int finite_nonneg(double x) {
@@ -138,6 +157,63 @@ static void added_mass_strip(plant_model_t *m) {
   }
 }
 
+static void polar_init(plant_polar_t *po, double cl1, double cl2, double cd0, double cd2,
+                       double cm0, double cm1, double stall) {
+  po->cl1 = cl1;
+  po->cl2 = cl2;
+  po->cd0 = cd0;
+  po->cd2 = cd2;
+  po->cm0 = cm0;
+  po->cm1 = cm1;
+  po->stall = stall;
+  po->cl_stall = cl1 * stall + cl2 * stall * stall;
+  po->cd_stall = cd0 + cd2 * stall * stall;
+  double ss = sin(stall);
+  po->sin2_stall = sin(2.0 * stall);
+  po->sin_stall_sq = ss * ss;
+  po->cos_sq_stall = 1.0 - ss * ss;
+  po->cos_stall = cos(stall);
+}
+
+/* What the step needs that depends on the parameters and the density only
+ * (plant_model_t, "constants of the step"). */
+static void step_constants(plant_model_t *m) {
+  const plant_params_t *p = &m->p;
+  double rho = m->env.density;
+  m->M_A_sparse = 1;
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      int kept = i == j || (i == 1 && j == 5) || (i == 5 && j == 1) || (i == 2 && j == 4) ||
+                 (i == 4 && j == 2);
+      if (!kept && m->M_A[i][j] != 0.0) m->M_A_sparse = 0;
+    }
+  plant_mass_fixed(m);
+  for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
+    double r = m->strip_r[i];
+    m->strip_vol[i] = PLANT_PI * r * r * m->strip_dx;
+    m->strip_volx[i] = m->strip_vol[i] * m->strip_x[i];
+    m->strip_r2dx[i] = r * r * m->strip_dx;
+    m->strip_r3dx[i] = m->strip_r2dx[i] * r;
+    m->strip_rdx[i] = r * m->strip_dx;
+  }
+  m->half_length = 0.5 * m->hull.length;
+  polar_init(&m->wing_polar, m->wing_cl1, p->wing_cl2, p->wing_cd0, p->wing_cd2, p->wing_cm0,
+             p->wing_cm1, p->wing_stall);
+  if (p->wing_area > 0.0) {
+    m->wing_chord = p->wing_area / p->wing_span;
+    m->wing_yc = 0.25 * p->wing_span;
+    m->wing_q = 0.5 * rho * 0.5 * p->wing_area;
+  }
+  double rudder_cd2 = 0.0;
+  if (p->rudder_area > 0.0) {
+    /* induced drag with the hull as reflection plane (effective AR doubled) */
+    double ar = 2.0 * p->rudder_span * p->rudder_span / p->rudder_area;
+    rudder_cd2 = m->rudder_cl1 * m->rudder_cl1 / (PLANT_PI * 0.9 * ar);
+    m->rudder_q = 0.5 * rho * p->rudder_area;
+  }
+  polar_init(&m->rudder_polar, m->rudder_cl1, 0.0, 0.0, rudder_cd2, 0.0, 0.0, p->rudder_stall);
+}
+
 int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
                unsigned options) {
   if (!check_params(p, env)) return PLANT_EINVAL;
@@ -186,6 +262,13 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     m->segment[i].moment = (2.0 / 3.0) * k * sqrt(k);
     m->segment[i].width = 2.0 * sqrt(k);
   }
+  for (int i = 0; i < PLANT_SEGMENT_TABLE; i++) {
+    plant_segment_t *a = &m->segment[i];
+    const plant_segment_t *b = &m->segment[i + 1];
+    a->d_area = b->area - a->area;
+    a->d_moment = b->moment - a->moment;
+    a->d_width = b->width - a->width;
+  }
   double k = 0.5 * rho * p->cd_crossflow;
   double yv = k * s0, nr = k * s3a;
   m->Y_rr = -k * s1a;
@@ -210,5 +293,6 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     m->rudder_cl1 = p->rudder_cl1 != 0.0
                         ? p->rudder_cl1
                         : plant_helmbold(2.0 * p->rudder_span * p->rudder_span / p->rudder_area, 0.0);
+  step_constants(m);
   return PLANT_OK;
 }

@@ -29,11 +29,23 @@ int la_chol6(double (*A)[6]);
 void la_chol6_solve(const double L[6][6], const double b[6], double x[6]);
 
 /* ---- mass (mass.c) ---- */
+/* The fixed element's part of the mass properties (m->fix_*), at init. */
+void plant_mass_fixed(plant_model_t *m);
 /* Rigid-body mass matrix about the body origin (Fossen 2011, eq. 3.44). */
 void plant_mrb(const plant_mass_props_t *mp, double M[6][6]);
 /* Fossen's Coriolis-centripetal product C(M, nu) nu for a symmetric 6x6
  * M (Kirchhoff form; nu^T C nu = 0). */
 void plant_coriolis(const double M[6][6], const double nu[6], double out[6]);
+/* The same for M_RB as plant_mrb builds it, and for the model's M_A, with
+ * the same results (the zero entries left out); plant_mul_added: M_A x. */
+void plant_coriolis_rb(const double M[6][6], const double nu[6], double out[6]);
+void plant_coriolis_added(const plant_model_t *m, const double nu[6], double out[6]);
+void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]);
+
+/* ---- environment (model.c) ---- */
+/* plant_env_current at depth and at depth + dz (dz >= 0) in one pass. */
+void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north,
+                        double *east, double *north2, double *east2);
 
 /* ---- forces (forces.c) ---- */
 typedef struct {

@@ -191,7 +191,22 @@ typedef struct {
   double area;   /* submerged area */
   double moment; /* submerged area x depth of its centroid below the centre */
   double width;  /* waterplane width */
+  /* the next sample's values less these (0 for the last sample): the step
+   * of the linear interpolation, so that it costs one multiply-add */
+  double d_area, d_moment, d_width;
 } plant_segment_t;
+
+/* The polar of a lifting surface (C_L = cl1 a + cl2 a|a|, C_D = cd0 + cd2 a^2,
+ * C_M = cm0 + cm1 a up to the stall angle, a flat plate beyond it), with the
+ * values at the stall angle that the flat-plate branch needs. */
+typedef struct {
+  double cl1, cl2, cd0, cd2, cm0, cm1, stall;
+  double cl_stall, cd_stall; /* the polar's C_L and C_D at the stall angle */
+  double sin2_stall;         /* sin(2 stall) */
+  double sin_stall_sq;       /* sin^2(stall) */
+  double cos_sq_stall;       /* 1 - sin^2(stall) */
+  double cos_stall;          /* cos(stall) */
+} plant_polar_t;
 
 typedef struct {
   plant_params_t p;
@@ -217,6 +232,26 @@ typedef struct {
   /* a circle of radius 1 whose centre is t below the surface, t in [-1, 1]
    * (PLANT_SEGMENT_TABLE + 1 samples) */
   plant_segment_t segment[PLANT_SEGMENT_TABLE + 1];
+
+  /* Constants of the step, derived by plant_init from the fields above so
+   * that plant_step does not recompute them at every force evaluation.
+   * Read-only: a caller that changes a parameter, the density or gravity
+   * calls plant_init again (the current profile and the seabed of env may
+   * be changed in place). */
+  int M_A_sparse;    /* 1: M_A has no entries off the diagonal but (1,5), (5,1),
+                        (2,4), (4,2), as both methods give: the step skips the rest */
+  double fix_mass, fix_mr[3];        /* the fixed mass element: m, m r (eq. 25) */
+  double fix_I[3][3];                /* its inertia about the origin (eq. 26) */
+  double strip_vol[PLANT_HULL_STRIPS];  /* pi r^2 dx: a submerged strip's volume, m^3 */
+  double strip_volx[PLANT_HULL_STRIPS]; /* ... times its x, m^4 */
+  double strip_r2dx[PLANT_HULL_STRIPS]; /* r^2 dx */
+  double strip_r3dx[PLANT_HULL_STRIPS]; /* r^3 dx */
+  double strip_rdx[PLANT_HULL_STRIPS];  /* r dx */
+  double half_length;                /* m */
+  plant_polar_t wing_polar, rudder_polar; /* the lift slopes resolved */
+  double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
+  double wing_q;                     /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
+  double rudder_q;                   /* 1/2 rho area */
 } plant_model_t;
 
 /* Derives the model from parameters and environment.  Returns PLANT_OK or
