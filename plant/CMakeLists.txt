@@ -6,6 +6,10 @@ target_include_directories(hug_plant PUBLIC include PRIVATE src)
 target_link_libraries(hug_plant PUBLIC m PRIVATE hug_warnings)
 # The real-time step is the hot path of every run: optimise it fully.
 target_compile_options(hug_plant PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+# Nothing reads errno after the plant's calls to libm (it has no error path
+# through errno): sqrt then compiles to the instruction alone, with no call
+# for a negative argument.  The results are the same.
+target_compile_options(hug_plant PRIVATE -fno-math-errno)
 # The step is a chain of small functions across files; let the compiler
 # inline across them when it can.
 include(CheckIPOSupported)

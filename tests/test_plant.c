@@ -235,6 +235,41 @@ static void test_deterministic(void **state) {
   assert_memory_equal(&a, &b, sizeof a);
 }
 
+/* The step's two ways through the mass matrix agree: the one every vehicle
+ * takes (added mass in the pattern both methods give it: products over that
+ * pattern, the inverse through the Schur complement of the diagonal block)
+ * and the general one (dense products, the inverse from a Cholesky factor),
+ * submerged in a current with rudder and thrust, and at the surface. */
+static void test_step_paths_agree(void **state) {
+  (void)state;
+  static plant_model_t m, g;
+  plant_env_t env;
+  plant_env_default(&env, P.trim_density);
+  env.n_current = 2;
+  env.current[0] = (plant_current_point_t){0.0, 0.1, 0.0};
+  env.current[1] = (plant_current_point_t){100.0, 0.05, 0.02};
+  assert_int_equal(plant_init(&m, &P, &env, 0), PLANT_OK);
+  assert_int_equal(m.M_A_sparse, 1);
+  g = m;
+  g.M_A_sparse = 0; /* the general path, with the same matrices */
+  for (int k = 0; k < 2; k++) {
+    plant_state_t a, b;
+    plant_state_init(&m, &a, k ? 0.05 : 20.0, 0.0, k ? 0.0 : -30 * DEG, 0.3, k ? 450e-6 : -450e-6,
+                     0.005);
+    b = a;
+    plant_cmd_t c = {k ? 450e-6 : -300e-6, 0.0, 8 * DEG, k ? 0.0 : 800.0};
+    run(&m, &a, &c, 30.0);
+    run(&g, &b, &c, 30.0);
+    for (int i = 0; i < 3; i++) assert_abs(a.pos[i], b.pos[i], 1e-9, "position");
+    for (int i = 0; i < 4; i++) assert_abs(a.quat[i], b.quat[i], 1e-12, "attitude");
+    for (int i = 0; i < 6; i++) assert_abs(a.nu[i], b.nu[i], 1e-12, "velocity");
+    plant_outputs_t oa, ob;
+    plant_outputs(&m, &a, &oa);
+    plant_outputs(&g, &a, &ob);
+    for (int i = 0; i < 6; i++) assert_abs(oa.nu_dot[i], ob.nu_dot[i], 1e-12, "acceleration");
+  }
+}
+
 static void test_bad_input(void **state) {
   (void)state;
   plant_state_t s, before;
@@ -269,6 +304,7 @@ int main(void) {
       cmocka_unit_test(test_rudder_turns_starboard),  cmocka_unit_test(test_dive_climb_mirror),
       cmocka_unit_test(test_buoyant_floats_heavy_sinks), cmocka_unit_test(test_seabed),
       cmocka_unit_test(test_current_carries),         cmocka_unit_test(test_deterministic),
+      cmocka_unit_test(test_step_paths_agree),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -12,13 +12,13 @@ typedef struct {
 } xs_t;
 
 /* What stays the same over the four evaluations of one step: the mass
- * properties and matrix at the step's actuator positions, its factor, the
- * thrust. */
+ * properties and matrix at the step's actuator positions, the inverse of
+ * the whole mass matrix, the thrust. */
 typedef struct {
   const plant_model_t *m;
   plant_mass_props_t mp;
   double M_RB[6][6];
-  double L[6][6]; /* Cholesky factor of M_RB + M_A */
+  double Minv[6][6]; /* (M_RB + M_A)^-1 */
   double rudder, rpm;
   double thrust[6]; /* plant_force_thruster at rpm */
 } ctx_t;
@@ -44,11 +44,7 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
                   plant_eval_t *ev_out, double *frac_out) {
   const plant_model_t *m = c->m;
   plant_eval_t e;
-  double qn[4], qq = 0.0;
-  for (int i = 0; i < 4; i++) qq += x->quat[i] * x->quat[i];
-  qq = 1.0 / sqrt(qq);
-  for (int i = 0; i < 4; i++) qn[i] = x->quat[i] * qq;
-  la_quat_to_R(qn, e.R);
+  la_quat_to_R_any(x->quat, e.R); /* the stages' quaternions are not normalised */
   e.depth = x->pos[2];
   e.mp = &c->mp;
   e.rudder = c->rudder;
@@ -83,7 +79,11 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
     plant_mul_added(m, ncd, mac);
     for (int i = 0; i < 6; i++) rhs[i] += mac[i];
   }
-  la_chol6_solve(c->L, rhs, dx->nu);
+  for (int i = 0; i < 6; i++) {
+    double s = 0.0;
+    for (int j = 0; j < 6; j++) s += c->Minv[i][j] * rhs[j];
+    dx->nu[i] = s;
+  }
   for (int i = 0; i < 3; i++) dx->pos[i] = e.vel_ned[i];
   const double *q = x->quat, *w = &x->nu[3];
   dx->quat[0] = 0.5 * (-q[1] * w[0] - q[2] * w[1] - q[3] * w[2]);
@@ -102,9 +102,15 @@ static int ctx_init(ctx_t *c, const plant_model_t *m, const plant_state_t *s) {
   plant_mass_properties(m, s->ballast, s->shifter, &c->mp);
   plant_mrb(&c->mp, c->M_RB);
   plant_force_thruster(m, c->rpm, c->thrust);
+  double M[6][6];
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) c->L[i][j] = c->M_RB[i][j] + m->M_A[i][j];
-  return la_chol6(c->L);
+    for (int j = 0; j < 6; j++) M[i][j] = c->M_RB[i][j] + m->M_A[i][j];
+  /* M_RB's top-left block is m I: with M_A in its pattern, M's is diagonal,
+   * and the inverse through that block's Schur complement does */
+  if (m->M_A_sparse) return la_inv6_spd_diag11((const double(*)[6])M, c->Minv);
+  if (la_chol6(M) != 0) return -1;
+  la_chol6_inverse((const double(*)[6])M, c->Minv);
+  return 0;
 }
 
 static double clampd(double x, double lo, double hi) {

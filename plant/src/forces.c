@@ -31,13 +31,16 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   if (!(m->options & PLANT_OPT_NO_SURFACE) && top < 0.0) {
     /* Partial submergence: integrate circular sections of the hull below
      * the free surface (roll's effect on the section is neglected). */
-    double vs = 0.0, ms[3] = {0.0, 0.0, 0.0};
+    /* sums over the strips: volume, its first moment along x, volume x
+     * centroid drop (along gravity, so the moment's y and z and the rest of
+     * x follow from it once), waterplane width and its second moment */
+    double vs = 0.0, vx = 0.0, vdz = 0.0;
     for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
       double r = m->strip_r[i], x = m->strip_x[i];
       double h = e->depth + e->R[2][0] * x; /* depth of the section centre */
       if (h >= r) { /* under water: its volume, its centroid on the axis */
         vs += m->strip_vol[i];
-        ms[0] += m->strip_volx[i];
+        vx += m->strip_volx[i];
         continue;
       }
       if (h <= -r) continue;
@@ -48,15 +51,14 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
       double fr = u - j;
       const plant_segment_t *a = &m->segment[j];
       double v = m->strip_r2dx[i] * (a->area + fr * a->d_area);
-      double vdz = m->strip_r3dx[i] * (a->moment + fr * a->d_moment); /* volume x centroid drop */
       double wl = m->strip_rdx[i] * (a->width + fr * a->d_width);
-      awp += wl; /* waterplane */
-      awp2 += wl * x * x;
+      vdz += m->strip_r3dx[i] * (a->moment + fr * a->d_moment);
       vs += v;
-      ms[0] += v * x + gb[0] * vdz;
-      ms[1] += gb[1] * vdz;
-      ms[2] += gb[2] * vdz;
+      vx += v * x;
+      awp += wl; /* waterplane */
+      awp2 += wl * m->strip_x2[i];
     }
+    double ms[3] = {vx + gb[0] * vdz, gb[1] * vdz, gb[2] * vdz};
     frac = vs / m->hull.volume;
     if (frac > 1.0) frac = 1.0;
     double rho_g = m->env.density * m->env.gravity;
@@ -94,12 +96,12 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
  * continuous with the polar at the stall angle. */
 static void polar_stalled(const plant_polar_t *po, double a, double sg, double *cl, double *cd,
                           double *cm) {
-  double s = sin(a);
-  *cl = sg * po->cl_stall * sin(2.0 * a) / po->sin2_stall;
+  double s = sin(a), c = cos(a); /* one sincos; sin 2a = 2 sin a cos a */
+  *cl = sg * po->cl_stall * (2.0 * s * c) / po->sin2_stall;
   double f = (s * s - po->sin_stall_sq) / po->cos_sq_stall;
   if (f < 0.0) f = 0.0;
   *cd = po->cd_stall + (1.2 - po->cd_stall) * f;
-  *cm = (po->cm0 + sg * po->cm1 * po->stall) * cos(a) / po->cos_stall;
+  *cm = (po->cm0 + sg * po->cm1 * po->stall) * c / po->cos_stall;
 }
 
 /* Lift, drag and moment coefficients of a lifting surface at angle alpha

@@ -195,6 +195,7 @@ static void step_constants(plant_model_t *m) {
     m->strip_r2dx[i] = r * r * m->strip_dx;
     m->strip_r3dx[i] = m->strip_r2dx[i] * r;
     m->strip_rdx[i] = r * m->strip_dx;
+    m->strip_x2[i] = m->strip_x[i] * m->strip_x[i];
   }
   m->half_length = 0.5 * m->hull.length;
   polar_init(&m->wing_polar, m->wing_cl1, p->wing_cl2, p->wing_cd0, p->wing_cd2, p->wing_cm0,

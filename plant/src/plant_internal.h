@@ -22,11 +22,19 @@ static inline double la_dot3(const double a[3], const double b[3]) {
 }
 /* Body-to-NED rotation matrix of a unit quaternion (w, x, y, z). */
 void la_quat_to_R(const double q[4], double R[3][3]);
+/* The same for a quaternion of any norm (not zero): the rotation of q / |q|,
+ * without the square root of normalising it first. */
+void la_quat_to_R_any(const double q[4], double R[3][3]);
 /* Cholesky factor of a symmetric positive-definite 6x6 matrix, in place
  * (lower triangle).  Returns 0 or -1 when A is not positive-definite. */
 int la_chol6(double (*A)[6]);
-/* Solves L L^T x = b with the factor from la_chol6. */
-void la_chol6_solve(const double L[6][6], const double b[6], double x[6]);
+/* The inverse of L L^T from the factor of la_chol6 (symmetric). */
+void la_chol6_inverse(const double L[6][6], double Ainv[6][6]);
+/* The inverse of a symmetric 6x6 matrix whose top-left 3x3 block is
+ * diagonal (only A's diagonal there, its upper-right block and its
+ * bottom-right block are read), through the Schur complement of that block.
+ * Returns 0, or -1 when A is not positive-definite. */
+int la_inv6_spd_diag11(const double A[6][6], double Ainv[6][6]);
 
 /* ---- mass (mass.c) ---- */
 /* The fixed element's part of the mass properties (m->fix_*), at init. */

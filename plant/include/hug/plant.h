@@ -247,6 +247,7 @@ typedef struct {
   double strip_r2dx[PLANT_HULL_STRIPS]; /* r^2 dx */
   double strip_r3dx[PLANT_HULL_STRIPS]; /* r^3 dx */
   double strip_rdx[PLANT_HULL_STRIPS];  /* r dx */
+  double strip_x2[PLANT_HULL_STRIPS];   /* x^2, m^2 */
   double half_length;                /* m */
   plant_polar_t wing_polar, rudder_polar; /* the lift slopes resolved */
   double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
