@@ -122,7 +122,7 @@ static void test_step_does_not_allocate(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(7);
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0,
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0,
                                  -450e-6, 0.0), 0);
   static bench_snapshot_t snap_store[64];
   static canio_frame_t frame_store[8192];
@@ -171,7 +171,7 @@ static void test_sensor_rates(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(1);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
   for (int i = 0; i < 1000; i++) bench_rt_step(&rt); /* 1 s */
   int count[CANIO_MSG_COUNT] = {0};
   for (int i = 0; i < bus.n_sent; i++) count[canio_find(bus.sent[i].id)]++;
@@ -212,7 +212,7 @@ static void test_commands_and_watchdog(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(1);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
   canio_tx_t tx;
   canio_tx_init(&tx);
   double v[CANIO_MAX_SIGNALS] = {0};
@@ -258,13 +258,79 @@ static void test_commands_and_watchdog(void **state) {
   assert_true(fabs(rt.cmd.rpm - 800) < 1e-9);
 }
 
+/* The bus's batched receive, when it has one: the same frames taken, in
+ * order, in as few calls as the batch allows, and never a call after a
+ * batch that came back short. */
+static int fb_recv_calls, fb_recv_many_calls;
+static int fb_recv_counted(void *ctx, canio_frame_t *f) {
+  fb_recv_calls++;
+  return fb_recv(ctx, f);
+}
+static int fb_recv_many(void *ctx, canio_frame_t *f, int max) {
+  fake_bus_t *b = ctx;
+  fb_recv_many_calls++;
+  int n = 0;
+  while (n < max && b->next_in < b->n_in) f[n++] = b->inbox[b->next_in++];
+  return n;
+}
+
+static void test_poll_bus_batched(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  static bench_rt_t rt, ref;
+  bench_rt_config_t c = config(1);
+  canio_tx_t tx;
+  double v[CANIO_MAX_SIGNALS] = {0};
+  /* the five commands of a cycle, then 59 more thruster commands: 64 frames */
+  canio_tx_init(&tx);
+  memset(&bus, 0, sizeof bus);
+  v[CANIO_SIG_BE_CMD_TARGET_VOLUME] = -300;
+  inject(&bus, &tx, CANIO_MSG_BE_CMD, v);
+  inject(&bus, &tx, CANIO_MSG_MS_CMD, v);
+  inject(&bus, &tx, CANIO_MSG_RUDDER_CMD, v);
+  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, v);
+  for (int i = 0; bus.n_in < 64; i++) {
+    memset(v, 0, sizeof v);
+    v[CANIO_SIG_THRUSTER_CMD_RPM] = 10 * i;
+    inject(&bus, &tx, CANIO_MSG_THRUSTER_CMD, v);
+  }
+  static fake_bus_t copy;
+  copy = bus;
+  fb_recv_calls = fb_recv_many_calls = 0;
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv_counted, &bus, NULL, fb_recv_many},
+                30.0, 0.0, 0.0);
+  bench_rt_init(&ref, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &copy, NULL, NULL}, 30.0, 0.0,
+                0.0);
+  /* 64 pending: one full batch, then one call that finds nothing */
+  assert_int_equal(bench_rt_poll_bus(&rt), 64);
+  assert_int_equal(fb_recv_many_calls, 2);
+  assert_int_equal(fb_recv_calls, 0);
+  assert_int_equal(bench_rt_poll_bus(&ref), 64);
+  assert_true(bench_rt_cycle_complete(&rt));
+  assert_int_equal(rt.counters.frames_rx, ref.counters.frames_rx);
+  assert_memory_equal(&rt.cmd, &ref.cmd, sizeof rt.cmd);
+  assert_memory_equal(&rt.rx.stats, &ref.rx.stats, sizeof rt.rx.stats);
+  assert_true(fabs(rt.cmd.rpm - 10 * 59) < 1e-9); /* the last one, as it came */
+  /* a few pending: one call */
+  bus.n_in = bus.next_in = 0;
+  memset(v, 0, sizeof v);
+  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, v);
+  inject(&bus, &tx, CANIO_MSG_THRUSTER_CMD, v);
+  fb_recv_many_calls = 0;
+  assert_int_equal(bench_rt_poll_bus(&rt), 2);
+  assert_int_equal(fb_recv_many_calls, 1);
+  assert_int_equal(bench_rt_poll_bus(&rt), 0);
+  assert_int_equal(fb_recv_many_calls, 2);
+  assert_int_equal(fb_recv_calls, 0);
+}
+
 /* The same seed gives the same record, bit for bit; another seed differs. */
 static void run_one(uint64_t seed, bench_snapshot_t *out, int n) {
   static fake_bus_t bus;
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(seed);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, -450e-6, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, -450e-6, 0.0);
   bench_ring_t snaps;
   static bench_snapshot_t store[256];
   bench_ring_init(&snaps, store, 256, sizeof store[0]);
@@ -313,7 +379,7 @@ static void test_faults(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(3);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
   static bench_event_t ev_store[64];
   bench_ring_t events;
   bench_ring_init(&events, ev_store, 64, sizeof ev_store[0]);
@@ -395,7 +461,7 @@ static void test_bus_and_environment_faults(void **state) {
   static bench_rt_t rt;
   bench_rt_config_t c = config(5);
   c.lockstep = 1;
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL},
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL},
                                  30.0, 0.0, 0.0), 0);
   const char *specs[] = {"flood:DEPTH:1000@0.1-0.3", "bus_off@0.5-0.7", "density:1010@0.2-end",
                          "seabed:45@0.2-0.8", "current:0.3,-0.1@0.2-end",
@@ -491,6 +557,7 @@ int main(void) {
       cmocka_unit_test(test_bus_and_environment_faults),
       cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
+      cmocka_unit_test(test_poll_bus_batched),
       cmocka_unit_test(test_latency_histogram),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -1,4 +1,4 @@
-#define _GNU_SOURCE /* sendmmsg */
+#define _GNU_SOURCE /* sendmmsg, recvmmsg */
 /*
  * socketcan.c - CAN_RAW transport (hug/canio_socket.h).
  *
@@ -244,6 +244,7 @@ void canio_sock_close(canio_sock_t *s) {
   if (s->is_open && s->fd >= 0) close(s->fd);
   s->fd = -1;
   s->is_open = 0;
+  s->rx_pending = 0;
 }
 
 /* Updates state and counters from an error frame (classic, can_id has CAN_ERR_FLAG). */
@@ -289,113 +290,175 @@ static void decode_error(canio_sock_t *s, const struct can_frame *cf) {
   }
 }
 
+/* The control-message buffer of one received frame: its timestamp and the
+ * drop count (and room for what else the kernel may add). */
+typedef struct {
+  _Alignas(struct cmsghdr) char buf[CMSG_SPACE(sizeof(struct timespec)) +
+                                    CMSG_SPACE(sizeof(uint32_t)) + 64];
+} rx_ctl_t;
+
+static void rx_msghdr(struct msghdr *msg, struct iovec *iov, struct canfd_frame *cf,
+                      rx_ctl_t *ctl) {
+  iov->iov_base = cf;
+  iov->iov_len = sizeof *cf;
+  memset(msg, 0, sizeof *msg);
+  msg->msg_iov = iov;
+  msg->msg_iovlen = 1;
+  msg->msg_control = ctl->buf;
+  msg->msg_controllen = sizeof ctl->buf;
+}
+
+/* A failed recvmsg()/recvmmsg() (errno e): 0 for nothing pending, 1 for
+ * EINTR (try again), else the code, counted. */
+static int rx_failed(canio_sock_t *s, int e) {
+  if (e == EAGAIN || e == EWOULDBLOCK) return 0;
+  if (e == EINTR) return 1;
+  s->last_errno = e;
+  if (e == ENETDOWN) {
+    mark_down(s, 0);
+    return CANIO_SOCK_ENETDOWN;
+  }
+  if (e == ENODEV || e == ENXIO) {
+    mark_down(s, 1);
+    return CANIO_SOCK_ENETDOWN;
+  }
+  s->stats.rx_errors++;
+  return CANIO_SOCK_EIO;
+}
+
+/* One received message of n bytes: the checks and counters of
+ * canio_sock_recv().  Returns 1 (a frame in *f) or 0 (consumed: an FD
+ * frame, a short read, an error frame with consume_err). */
+static int rx_take(canio_sock_t *s, struct msghdr *msg, ssize_t n,
+                   const struct canfd_frame *cf, canio_frame_t *f, uint64_t now_ns) {
+  int have_ts = 0;
+  uint64_t ts_ns = 0;
+  for (struct cmsghdr *c = CMSG_FIRSTHDR(msg); c; c = CMSG_NXTHDR(msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(struct timespec))) {
+      struct timespec ts;
+      memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      ts_ns = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+      have_ts = 1;
+    } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
+      uint32_t cnt;
+      memcpy(&cnt, CMSG_DATA(c), sizeof cnt);
+      /* u32 modular difference: correct across the kernel counter's wrap */
+      s->stats.rx_overflow_drops += (uint32_t)(cnt - s->last_dropcnt);
+      s->last_dropcnt = cnt;
+    }
+  }
+
+  if (n == (ssize_t)CANFD_MTU) { /* only with count_fd */
+    s->stats.rx_fd_rejected++;
+    return 0;
+  }
+  if (n != (ssize_t)CAN_MTU) {
+    s->stats.rx_errors++;
+    return 0;
+  }
+  /* no note_up() here: a frame queued before a down proves nothing */
+
+  const struct can_frame *cc = (const struct can_frame *)(const void *)cf;
+  memset(f, 0, sizeof *f);
+  f->len = cc->can_dlc > 8 ? 8 : cc->can_dlc;
+  if (cc->can_id & CAN_ERR_FLAG) {
+    decode_error(s, cc);
+    if (s->opts.consume_err) return 0;
+    f->id = cc->can_id & CAN_ERR_MASK;
+    f->flags = CANIO_FLAG_ERR;
+  } else if (cc->can_id & CAN_EFF_FLAG) {
+    f->id = cc->can_id & CAN_EFF_MASK;
+    f->flags = CANIO_FLAG_EXT;
+  } else {
+    f->id = cc->can_id & CAN_SFF_MASK;
+  }
+  if ((cc->can_id & CAN_RTR_FLAG) && !(cc->can_id & CAN_ERR_FLAG))
+    f->flags |= CANIO_FLAG_RTR;
+  else
+    memcpy(f->data, cc->data, f->len);
+  if (msg->msg_flags & MSG_CONFIRM) {
+    f->flags |= CANIO_FLAG_TX;
+    s->stats.rx_own++;
+  }
+  if (have_ts) {
+    f->t_ns = ts_ns;
+  } else {
+    f->t_ns = now_ns;
+    s->stats.rx_no_timestamp++;
+  }
+  s->stats.rx++;
+  return 1;
+}
+
+/* An error that canio_sock_recv_many() met after it had taken frames. */
+static int rx_pending(canio_sock_t *s) {
+  int rc = s->rx_pending;
+  s->rx_pending = 0;
+  return rc;
+}
+
 int canio_sock_recv(canio_sock_t *s, canio_frame_t *f, uint64_t now_ns) {
   if (!s || !f) return CANIO_SOCK_EINVAL;
+  if (s->is_open && s->rx_pending) return rx_pending(s);
   if (!s->is_open || s->fd < 0 || s->reopen) return CANIO_SOCK_ECLOSED;
 
-  for (int skipped = 0; skipped < SKIP_MAX;) {
+  for (int skipped = 0; skipped < SKIP_MAX; skipped++) {
     struct canfd_frame cf;
-    union {
-      struct cmsghdr align;
-      char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t)) + 64];
-    } ctl;
-    struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
-    struct sockaddr_can addr;
+    rx_ctl_t ctl;
+    struct iovec iov;
     struct msghdr msg;
-    memset(&msg, 0, sizeof msg);
-    msg.msg_name = &addr;
-    msg.msg_namelen = sizeof addr;
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctl.buf;
-    msg.msg_controllen = sizeof ctl.buf;
-
+    rx_msghdr(&msg, &iov, &cf, &ctl);
     ssize_t n = recvmsg(s->fd, &msg, MSG_DONTWAIT);
     if (n < 0) {
-      int e = errno;
-      if (e == EAGAIN || e == EWOULDBLOCK) return 0;
-      if (e == EINTR) {
-        skipped++;
-        continue;
-      }
-      s->last_errno = e;
-      if (e == ENETDOWN) {
-        mark_down(s, 0);
-        return CANIO_SOCK_ENETDOWN;
-      }
-      if (e == ENODEV || e == ENXIO) {
-        mark_down(s, 1);
-        return CANIO_SOCK_ENETDOWN;
-      }
-      s->stats.rx_errors++;
-      return CANIO_SOCK_EIO;
+      int rc = rx_failed(s, errno);
+      if (rc == 1) continue; /* EINTR */
+      return rc;
     }
-
-    int have_ts = 0;
-    uint64_t ts_ns = 0;
-    for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(struct timespec))) {
-        struct timespec ts;
-        memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        ts_ns = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-        have_ts = 1;
-      } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
-        uint32_t cnt;
-        memcpy(&cnt, CMSG_DATA(c), sizeof cnt);
-        /* u32 modular difference: correct across the kernel counter's wrap */
-        s->stats.rx_overflow_drops += (uint32_t)(cnt - s->last_dropcnt);
-        s->last_dropcnt = cnt;
-      }
-    }
-
-    if (n == (ssize_t)CANFD_MTU) { /* only with count_fd */
-      s->stats.rx_fd_rejected++;
-      skipped++;
-      continue;
-    }
-    if (n != (ssize_t)CAN_MTU) {
-      s->stats.rx_errors++;
-      skipped++;
-      continue;
-    }
-    /* no note_up() here: a frame queued before a down proves nothing */
-
-    const struct can_frame *cc = (const struct can_frame *)(const void *)&cf;
-    memset(f, 0, sizeof *f);
-    f->len = cc->can_dlc > 8 ? 8 : cc->can_dlc;
-    if (cc->can_id & CAN_ERR_FLAG) {
-      decode_error(s, cc);
-      if (s->opts.consume_err) {
-        skipped++;
-        continue;
-      }
-      f->id = cc->can_id & CAN_ERR_MASK;
-      f->flags = CANIO_FLAG_ERR;
-    } else if (cc->can_id & CAN_EFF_FLAG) {
-      f->id = cc->can_id & CAN_EFF_MASK;
-      f->flags = CANIO_FLAG_EXT;
-    } else {
-      f->id = cc->can_id & CAN_SFF_MASK;
-    }
-    if ((cc->can_id & CAN_RTR_FLAG) && !(cc->can_id & CAN_ERR_FLAG))
-      f->flags |= CANIO_FLAG_RTR;
-    else
-      memcpy(f->data, cc->data, f->len);
-    if (msg.msg_flags & MSG_CONFIRM) {
-      f->flags |= CANIO_FLAG_TX;
-      s->stats.rx_own++;
-    }
-    if (have_ts) {
-      f->t_ns = ts_ns;
-    } else {
-      f->t_ns = now_ns;
-      s->stats.rx_no_timestamp++;
-    }
-    s->stats.rx++;
-    return 1;
+    if (rx_take(s, &msg, n, &cf, f, now_ns)) return 1;
   }
   return 0;
+}
+
+int canio_sock_recv_many(canio_sock_t *s, canio_frame_t *f, int max, uint64_t now_ns) {
+  if (!s || (!f && max > 0) || max < 0) return CANIO_SOCK_EINVAL;
+  if (s->is_open && s->rx_pending) return rx_pending(s);
+  if (!s->is_open || s->fd < 0 || s->reopen) return CANIO_SOCK_ECLOSED;
+
+  int got = 0, skipped = 0;
+  while (got < max && skipped < SKIP_MAX) {
+    struct canfd_frame cf[CANIO_SOCK_BATCH];
+    rx_ctl_t ctl[CANIO_SOCK_BATCH];
+    struct iovec iov[CANIO_SOCK_BATCH];
+    struct mmsghdr mh[CANIO_SOCK_BATCH];
+    /* no more messages than frames wanted: each one may be a frame */
+    int k = max - got < CANIO_SOCK_BATCH ? max - got : CANIO_SOCK_BATCH;
+    for (int i = 0; i < k; i++) {
+      rx_msghdr(&mh[i].msg_hdr, &iov[i], &cf[i], &ctl[i]);
+      mh[i].msg_len = 0;
+    }
+    int r = recvmmsg(s->fd, mh, (unsigned)k, MSG_DONTWAIT, NULL);
+    if (r < 0) {
+      int rc = rx_failed(s, errno);
+      if (rc == 1) { /* EINTR */
+        skipped++;
+        continue;
+      }
+      if (got == 0) return rc;
+      /* an error after frames: they are returned now, the error by the
+       * next receive (the kernel has handed it over already) */
+      if (rc < 0) s->rx_pending = rc;
+      return got;
+    }
+    for (int i = 0; i < r; i++) {
+      if (rx_take(s, &mh[i].msg_hdr, (ssize_t)mh[i].msg_len, &cf[i], &f[got], now_ns))
+        got++;
+      else
+        skipped++;
+    }
+    if (r < k) break; /* the queue is empty: no call just to hear EAGAIN */
+  }
+  return got;
 }
 
 /* Builds the kernel frame; returns OK or EINVAL. */

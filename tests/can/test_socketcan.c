@@ -763,6 +763,160 @@ static void test_link_down_up(void **state) {
   canio_sock_close(&b);
 }
 
+/* Waits until s has something to read (at most ms), then `settle_ms` more
+ * for the rest of a burst to arrive. */
+static void wait_burst(canio_sock_t *s, int ms, int settle_ms) {
+  struct pollfd p = {canio_sock_fd(s), POLLIN, 0};
+  (void)poll(&p, 1, ms);
+  sleep_ms(settle_ms);
+}
+
+/* canio_sock_recv_many(): the frames, flags, timestamps and counters of
+ * canio_sock_recv(), several a call, bounded by max, in order. */
+static void test_recv_many(void **state) {
+  (void)state;
+  canio_sock_t a, b, m, own, ce;
+  canio_sock_opts_t o;
+  open_ok(&a, IF, NULL, 0, NULL);
+  open_ok(&b, IF, NULL, 0, NULL); /* the reference: canio_sock_recv() */
+  canio_sock_opts_default(&o);
+  o.rcvbuf = 1 << 20;             /* room for a few hundred frames */
+  open_ok(&m, IF, NULL, 0, &o);
+  canio_sock_opts_default(&o);
+  o.recv_own = 1;
+  open_ok(&own, IF, NULL, 0, &o);
+  canio_sock_opts_default(&o);
+  o.consume_err = 1;
+  open_ok(&ce, IF, NULL, 0, &o);
+
+  static canio_frame_t fm[256], fb[256];
+  assert_int_equal(canio_sock_recv_many(NULL, fm, 1, 0), CANIO_SOCK_EINVAL);
+  assert_int_equal(canio_sock_recv_many(&m, NULL, 1, 0), CANIO_SOCK_EINVAL);
+  assert_int_equal(canio_sock_recv_many(&m, fm, -1, 0), CANIO_SOCK_EINVAL);
+  assert_int_equal(canio_sock_recv_many(&m, NULL, 0, 0), 0);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 0); /* nothing pending */
+
+  /* 1. a mix, one of them from `own`: the same frames as canio_sock_recv() */
+  canio_frame_t err = frame(CAN_ERR_CRTL, CANIO_FLAG_ERR, 8, 0);
+  memset(err.data, 0, 8);
+  err.data[1] = CAN_ERR_CRTL_TX_WARNING;
+  err.data[6] = 96;
+  const canio_frame_t sent[] = {
+      frame(0x123, 0, 8, 0x10),
+      frame(0x000, 0, 0, 0),
+      frame(0x1ABCDEF0, CANIO_FLAG_EXT, 3, 0x80),
+      frame(0x7FF, CANIO_FLAG_RTR, 4, 0),
+      err,
+      frame(0x1FFFFFFF, CANIO_FLAG_EXT | CANIO_FLAG_RTR, 0, 0),
+      frame(0x321, 0, 2, 0x55), /* sent by own */
+  };
+  const int n = (int)(sizeof sent / sizeof sent[0]);
+  uint64_t t0 = real_ns();
+  for (int i = 0; i < n; i++)
+    assert_int_equal(canio_sock_send(i == n - 1 ? &own : &a, &sent[i]), CANIO_SOCK_OK);
+  wait_burst(&m, 2000, 100);
+  uint64_t t1 = real_ns();
+  assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), n);
+  for (int i = 0; i < n; i++) assert_int_equal(recv_wait(&b, &fb[i], 2000), 1);
+  for (int i = 0; i < n; i++) {
+    assert_same_frame(&fm[i], &sent[i]);
+    /* the same frame, kernel timestamp included (one skb, one stamp) */
+    assert_memory_equal(&fm[i], &fb[i], sizeof fm[i]);
+    assert_true(fm[i].t_ns >= t0 && fm[i].t_ns <= t1);
+  }
+  assert_int_equal(fm[4].flags, CANIO_FLAG_ERR);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 0);
+  canio_sock_stats_t sm, sb;
+  canio_sock_stats(&m, &sm);
+  canio_sock_stats(&b, &sb);
+  assert_int_equal(sm.rx, (uint64_t)n);
+  assert_int_equal(sm.rx, sb.rx);
+  assert_int_equal(sm.err_frames, 1);
+  assert_int_equal(sm.err_warning, 1);
+  assert_int_equal(sm.tec, 96);
+  assert_int_equal(sm.rx_no_timestamp, 0);
+  assert_int_equal(sm.rx_own, 0);
+  assert_int_equal(canio_sock_state(&m), CANIO_SOCK_ST_ERR_WARNING);
+  assert_int_equal(canio_sock_state(&m), canio_sock_state(&b));
+  /* own frames come back flagged, to their sender */
+  assert_int_equal(canio_sock_recv_many(&own, fm, 64, 0), n);
+  for (int i = 0; i < n; i++)
+    assert_int_equal((fm[i].flags & CANIO_FLAG_TX) != 0, i == n - 1);
+  canio_sock_stats_t so;
+  canio_sock_stats(&own, &so);
+  assert_int_equal(so.rx_own, 1);
+  /* consume_err: the error frame is decoded and skipped */
+  assert_int_equal(canio_sock_recv_many(&ce, fm, 64, 0), n - 1);
+  assert_same_frame(&fm[4], &sent[5]);
+  canio_sock_stats_t sc;
+  canio_sock_stats(&ce, &sc);
+  assert_int_equal(sc.err_frames, 1);
+  assert_int_equal(sc.rx, (uint64_t)(n - 1));
+  (void)drain(&b, 10);
+  (void)drain(&own, 10);
+  (void)drain(&ce, 10);
+
+  /* 2. max bounds a call; what is left waits for the next, in order */
+  for (int i = 0; i < 10; i++)
+    assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x200, .len = 1, .data = {(uint8_t)i}}),
+                     CANIO_SOCK_OK);
+  wait_burst(&m, 2000, 100);
+  int seen = 0;
+  const int want[] = {4, 4, 2, 0};
+  for (int k = 0; k < 4; k++) {
+    int r = canio_sock_recv_many(&m, fm, 4, 0);
+    assert_int_equal(r, want[k]);
+    for (int i = 0; i < r; i++) assert_int_equal(fm[i].data[0], seen++);
+  }
+
+  /* 3. more than one batch (CANIO_SOCK_BATCH) pending: one call takes them all */
+  const int N = 150;
+  for (int i = 0; i < N; i++)
+    assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x201, .len = 1, .data = {(uint8_t)i}}),
+                     CANIO_SOCK_OK);
+  wait_burst(&m, 2000, 200);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 256, 0), N);
+  for (int i = 0; i < N; i++) assert_int_equal(fm[i].data[0], (uint8_t)i);
+  canio_sock_stats(&m, &sm);
+  assert_int_equal(sm.rx, (uint64_t)(n + 10 + N));
+  assert_int_equal(sm.rx_overflow_drops, 0);
+
+  /* 4. an error met after frames were taken is reported by the next call
+   *    (white box: the state that call leaves) */
+  m.rx_pending = CANIO_SOCK_EIO;
+  assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
+  wait_burst(&m, 2000, 50);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), CANIO_SOCK_EIO);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 1);
+
+  /* 5. the interface goes down with frames queued: ENETDOWN first, once,
+   *    then the frames from before it, as canio_sock_recv() does */
+  if (have_root_tools()) {
+    for (int i = 0; i < 5; i++) assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
+    wait_burst(&m, 2000, 100);
+    assert_int_equal(sh("ip link set %s down", IF), 0);
+    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), CANIO_SOCK_ENETDOWN);
+    assert_int_equal(canio_sock_state(&m), CANIO_SOCK_ST_DOWN);
+    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 5);
+    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 0);
+    assert_int_equal(sh("ip link set %s up", IF), 0);
+    assert_int_equal(canio_sock_poll_health(&m), CANIO_SOCK_ST_UP);
+    canio_sock_stats(&m, &sm);
+    assert_int_equal(sm.netdown, 1);
+    assert_int_equal(sm.recoveries, 1);
+  } else {
+    printf("not root or no ip(8): the down part of recv_many skipped\n");
+  }
+  canio_sock_close(&m);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), CANIO_SOCK_ECLOSED);
+  printf("recv_many: the frames of recv, %d in one call across batches of %d\n", N,
+         CANIO_SOCK_BATCH);
+  canio_sock_close(&a);
+  canio_sock_close(&b);
+  canio_sock_close(&own);
+  canio_sock_close(&ce);
+}
+
 /* The interface is deleted and created again: the socket is re-opened. */
 static void test_interface_recreated(void **state) {
   (void)state;
@@ -939,6 +1093,7 @@ int main(void) {
       cmocka_unit_test_teardown(test_open_close, teardown),
       cmocka_unit_test_teardown(test_open_errors, teardown),
       cmocka_unit_test_teardown(test_send_recv_timestamps, teardown),
+      cmocka_unit_test_teardown(test_recv_many, teardown),
       cmocka_unit_test_teardown(test_filters, teardown),
       cmocka_unit_test_teardown(test_error_frames, teardown),
       cmocka_unit_test_teardown(test_rx_overflow, teardown),

@@ -411,9 +411,21 @@ static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
 }
 
 int bench_rt_poll_bus(bench_rt_t *rt) {
+  const int limit = 512;
   int n = 0;
+  if (rt->bus.recv_many) {
+    while (n < limit) {
+      int want = limit - n < BENCH_RX_BATCH ? limit - n : BENCH_RX_BATCH;
+      int r = rt->bus.recv_many(rt->bus.ctx, rt->inbox, want);
+      if (r <= 0) break;
+      for (int i = 0; i < r; i++) take_frame(rt, &rt->inbox[i]);
+      n += r;
+      if (r < want) break; /* the queue is empty */
+    }
+    return n;
+  }
   canio_frame_t f;
-  while (n < 512 && rt->bus.recv && rt->bus.recv(rt->bus.ctx, &f) == 1) {
+  while (n < limit && rt->bus.recv && rt->bus.recv(rt->bus.ctx, &f) == 1) {
     take_frame(rt, &f);
     n++;
   }

@@ -41,6 +41,10 @@ static int sock_recv(void *ctx, canio_frame_t *f) {
   return canio_sock_recv(ctx, f, 0);
 }
 
+static int sock_recv_many(void *ctx, canio_frame_t *f, int max) {
+  return canio_sock_recv_many(ctx, f, max, 0);
+}
+
 /* Takes a network interface up or down (needs CAP_NET_ADMIN).  Returns 0
  * or -errno. */
 int ses_link_set(int fd, const char *ifname, int up) {
@@ -57,6 +61,6 @@ int ses_link_set(int fd, const char *ifname, int up) {
 /* The loop core's bus for the run's o->bus. */
 bench_bus_t ses_bus(ses_t *S) {
   return S->o->bus == SES_BUS_MEMORY
-             ? (bench_bus_t){mem_send, mem_recv, &S->mem, NULL}
-             : (bench_bus_t){sock_send, sock_recv, &S->sock, sock_send_many};
+             ? (bench_bus_t){mem_send, mem_recv, &S->mem, NULL, NULL}
+             : (bench_bus_t){sock_send, sock_recv, &S->sock, sock_send_many, sock_recv_many};
 }

@@ -58,6 +58,7 @@ enum {
 #define CANIO_SOCK_MAX_IDS 64  /* receive filter entries kept for re-open */
 #define CANIO_SOCK_IFNAMSIZ 16 /* = IFNAMSIZ, including the NUL */
 #define CANIO_SOCK_ERRLEN 160  /* canio_sock_errmsg() buffer */
+#define CANIO_SOCK_BATCH 64    /* frames per system call of send_many / recv_many */
 
 typedef enum {
   CANIO_SOCK_ST_CLOSED = 0,  /* not open */
@@ -86,7 +87,8 @@ typedef struct {
 
 /* Counters since open (re-opens keep them).  All monotonic. */
 typedef struct {
-  uint64_t rx;                /* frames returned by canio_sock_recv() (incl. own, error) */
+  uint64_t rx;                /* frames returned by canio_sock_recv() or _recv_many() (incl.
+                                 own, error) */
   uint64_t rx_own;            /* of rx: own frames (CANIO_FLAG_TX) */
   uint64_t rx_overflow_drops; /* frames the kernel dropped: our receive queue was full */
   uint64_t rx_fd_rejected;    /* CAN FD frames received and discarded (count_fd) */
@@ -125,6 +127,7 @@ typedef struct {
   uint8_t reopen;        /* socket must be re-created (interface gone or re-created) */
   uint8_t is_open;
   int last_errno;
+  int rx_pending;        /* an error canio_sock_recv_many() met after frames: reported next */
   canio_sock_stats_t stats;
   char errmsg[CANIO_SOCK_ERRLEN];
 } canio_sock_t;
@@ -170,6 +173,19 @@ void canio_sock_close(canio_sock_t *s);
  * Allocates nothing; never blocks. */
 int canio_sock_recv(canio_sock_t *s, canio_frame_t *f, uint64_t now_ns);
 
+/* Receives up to max frames into f[0..], in the order they arrived, without
+ * blocking, with as few system calls as possible (recvmmsg, at most
+ * CANIO_SOCK_BATCH messages a call; one call when fewer are pending).
+ * Every frame gets the checks, flags, timestamp and counters of
+ * canio_sock_recv(); consumed frames are skipped as there, at most 64 per
+ * call.  Returns the number of frames (0: nothing pending, or max 0), or
+ * negative when it took none: the codes of canio_sock_recv()
+ * (CANIO_SOCK_EINVAL also for max < 0, or f NULL with max > 0).  An error
+ * met after frames were taken (the interface went down meanwhile) is not
+ * lost: the frames are returned, and the next receive call reports it.
+ * Allocates nothing; never blocks.  Uses about 18 KiB of stack. */
+int canio_sock_recv_many(canio_sock_t *s, canio_frame_t *f, int max, uint64_t now_ns);
+
 /* Sends one classic frame (data or remote; CANIO_FLAG_EXT for 29-bit ids;
  * CANIO_FLAG_ERR sends id | CAN_ERR_FLAG: a synthetic error frame, as
  * can-utils' canerrsim does; meant for tests on vcan, where receivers with an
@@ -181,17 +197,17 @@ int canio_sock_recv(canio_sock_t *s, canio_frame_t *f, uint64_t now_ns);
  * Allocates nothing; never blocks. */
 int canio_sock_send(canio_sock_t *s, const canio_frame_t *f);
 
-/* As canio_sock_send(), but while the queue is full waits (poll) for room,
- * at most timeout_ms in total.  Not for the real-time path.
- * Returns as canio_sock_send(), and CANIO_SOCK_ETIMEDOUT when the queue
- * stayed full (the frame then counts in tx_dropped).  Blocks <= timeout_ms. */
 /* Sends n frames in order with as few system calls as possible
  * (sendmmsg, CANIO_SOCK_BATCH at a time).  Never blocks: frames that do not
  * fit are counted as dropped (tx_dropped) like canio_sock_send().  Returns
  * the number of frames sent (>= 0), or a negative code when none could be
  * sent.  No allocation. */
-#define CANIO_SOCK_BATCH 64
 int canio_sock_send_many(canio_sock_t *s, const canio_frame_t *f, int n);
+
+/* As canio_sock_send(), but while the queue is full waits (poll) for room,
+ * at most timeout_ms in total.  Not for the real-time path.
+ * Returns as canio_sock_send(), and CANIO_SOCK_ETIMEDOUT when the queue
+ * stayed full (the frame then counts in tx_dropped).  Blocks <= timeout_ms. */
 int canio_sock_send_wait(canio_sock_t *s, const canio_frame_t *f, int timeout_ms);
 
 /* Checks the interface (two ioctls) and recovers: DOWN -> up when the

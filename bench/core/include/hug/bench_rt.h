@@ -38,13 +38,16 @@ extern "C" {
 #endif
 
 /* The bus, as the loop sees it.  send: 0, or < 0 (not sent: counted).
- * recv: 1 frame, 0 none, < 0 error.  Neither may block. */
+ * recv: 1 frame, 0 none, < 0 error.  None of them may block. */
 typedef struct {
   int (*send)(void *ctx, const canio_frame_t *f);
   int (*recv)(void *ctx, canio_frame_t *f);
   void *ctx;
   /* optional: sends n frames in order, returns how many were sent */
   int (*send_many)(void *ctx, const canio_frame_t *f, int n);
+  /* optional: receives up to max frames into f[0..] in order, returns how
+   * many (0 none), < 0 on error; used instead of recv when given */
+  int (*recv_many)(void *ctx, canio_frame_t *f, int max);
 } bench_bus_t;
 
 typedef enum { BENCH_SAFE_HOLD = 0, BENCH_SAFE_NEUTRAL = 1 } bench_safe_action_t;
@@ -173,6 +176,7 @@ typedef struct {
 
 #define BENCH_TX_QUEUE 64
 #define BENCH_OUTBOX 512
+#define BENCH_RX_BATCH 64 /* frames asked of the bus's recv_many at a time */
 
 typedef struct {
   canio_frame_t f;
@@ -212,6 +216,7 @@ typedef struct {
   int n_pending;
   canio_frame_t outbox[BENCH_OUTBOX]; /* frames due, not yet handed to the bus */
   int n_outbox;
+  canio_frame_t inbox[BENCH_RX_BATCH]; /* frames taken from the bus's recv_many */
   int run_state;           /* BENCH_HEARTBEAT.RUN_STATE */
   /* outputs to the writer (may be NULL) */
   bench_ring_t *snapshots, *frames, *events;
@@ -254,7 +259,10 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
  * plant failed (the state is then unchanged and the run should stop). */
 int bench_rt_step(bench_rt_t *rt);
 
-/* Drains the bus only (lockstep waiting).  Returns the number of frames. */
+/* Drains the bus only (lockstep waiting), at most 512 frames: with the
+ * bus's recv_many, BENCH_RX_BATCH frames a call, and no call after one that
+ * returned fewer than it was asked for (the queue is empty).  Returns the
+ * number of frames. */
 int bench_rt_poll_bus(bench_rt_t *rt);
 
 /* Lockstep pacing: after the last step of a control cycle the loop sends
