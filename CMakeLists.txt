@@ -71,7 +71,7 @@ add_subdirectory(tests)
 
 # Every benchmark of the project, into reports/BENCHMARKS.md (bench/perf/benchmarks.sh).
 add_custom_target(benchmarks
-  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/benchmarks.sh ${CMAKE_BINARY_DIR}
+  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/perf/benchmarks.sh ${CMAKE_BINARY_DIR}
   DEPENDS hugbench hugctl plant_bench can_bench can_rtt_bench dds_bench modbus_bench test_rt
   USES_TERMINAL
   COMMENT "hugbench: every benchmark, into reports/BENCHMARKS.md")

@@ -16,6 +16,10 @@ target_compile_definitions(can_rtt_bench PRIVATE _DEFAULT_SOURCE)
 # (a benchmark, not a test: outside the vcan runner it is skipped).
 add_test(NAME bench_can_rtt COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec $<TARGET_FILE:can_rtt_bench> \"$HUG_VCAN_IF\"")
 set_tests_properties(bench_can_rtt PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 77 TIMEOUT 300)
+# System calls per lockstep control cycle of the bench and of hugctl
+# (bench/perf/syscall_bench.sh; strace), on vcan like the one above.
+add_test(NAME bench_syscalls COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec bash ${PROJECT_SOURCE_DIR}/bench/perf/syscall_bench.sh $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> \"$HUG_VCAN_IF\"")
+set_tests_properties(bench_syscalls PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # DDS latency next to ddsperf (a benchmark, not a test):
 #   CYCLONEDDS_URI=file://$PWD/tests/dds/cyclonedds-lo.xml build/bench/dds_bench 10

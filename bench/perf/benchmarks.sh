@@ -14,7 +14,7 @@
 set -uo pipefail
 build=$(cd "$1" && pwd)
 secs=${2:-15}
-src=$(cd "$(dirname "$0")/.." && pwd)
+src=$(cd "$(dirname "$0")/../.." && pwd)
 out=$src/reports/BENCHMARKS.md
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -104,11 +104,11 @@ section "DDS round trip against ddsperf (same run)" "CYCLONEDDS_URI=file://$PWD/
 vcan_benchmarks() { # the vcan-bench tests (natively or in UML), their figures
   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh "$build" -V >"$work/vcan.txt" 2>&1
   local rc=$?
-  grep -E "can_rtt_bench:|raw echo|bench path|ratio |ratios |lockstep:|bench loop:|cyclictest:|DDS (off|on|watched)|using|natively|skipped|tests passed" \
+  grep -E "can_rtt_bench:|raw echo|bench path|ratio |ratios |lockstep:|bench loop:|cyclictest:|DDS (off|on|watched)|syscalls|using|natively|skipped|tests passed" \
     "$work/vcan.txt" | sed 's/^[0-9]*: //'
   return $rc
 }
-section "On vcan: round trip against a raw echo, lockstep speed over vcan, loop latency against cyclictest, and with DDS" "HUG_VCAN_LABEL='^vcan-bench\$' tests/vcan/run-vcan.sh build -V   # can_rtt_bench and bench/perf/loop_bench.sh on vcan0" vcan_benchmarks
+section "On vcan: round trip against a raw echo, lockstep speed over vcan, loop latency against cyclictest, and with DDS; system calls per lockstep cycle" "HUG_VCAN_LABEL='^vcan-bench\$' tests/vcan/run-vcan.sh build -V   # can_rtt_bench, bench/perf/loop_bench.sh and bench/perf/syscall_bench.sh on vcan0" vcan_benchmarks
 
 mv "$tmp" "$out"
 echo "wrote $out" >&2

@@ -20,7 +20,7 @@ set_tests_properties(main_cycle PROPERTIES LABELS "vcan-main" SKIP_RETURN_CODE 7
 
 # Loop benchmarks (bench/perf/loop_bench.sh): not tests.
 add_test(NAME bench_loop
-  COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec bash ${PROJECT_SOURCE_DIR}/bench/loop_bench.sh $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> \"$HUG_VCAN_IF\" 30")
+  COMMAND sh -c "[ -n \"$HUG_VCAN_IF\" ] || exit 77; exec bash ${PROJECT_SOURCE_DIR}/bench/perf/loop_bench.sh $<TARGET_FILE:hugbench> $<TARGET_FILE:hugctl> \"$HUG_VCAN_IF\" 30")
 set_tests_properties(bench_loop PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # The shipped scenarios (fixtures/scenarios) against the reference controller
@@ -49,6 +49,6 @@ set_tests_properties(scenario_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 
 # record complete (bench/perf/soak.sh; the 10-minute real-time soak is run by
 # hand: bench/perf/soak.sh build/bench/hugbench realtime 600 OUT).
 add_test(NAME soak_lockstep_24h
-  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/perf/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_lockstep_24h PROPERTIES LABELS "soak" TIMEOUT 1800)
 hug_pin_dds()
