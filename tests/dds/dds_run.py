@@ -124,7 +124,8 @@ elif case == "ros2":
     mrc, mo, me = wait(mon, "the ROS 2 monitor", 30)
     nrc, no, ne = wait(native, "the native monitor", 30)
     if rc or mrc:
-        fail("run exit %d, ROS 2 monitor exit %d: %s" % (rc, mrc, me))
+        fail("run exit %d, ROS 2 monitor exit %d\nrun stdout: %s\nrun stderr: %s\nmonitor stderr: %s"
+             % (rc, mrc, o, e, me))
     if "the run ended (completed)" not in mo or "leak-to-surfacing" not in mo:
         fail("the ROS 2 monitor missed the run: %s" % mo[-500:])
     if nrc != 1 or "nothing heard" not in ne:
