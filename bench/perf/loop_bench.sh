@@ -15,7 +15,7 @@ trap 'rm -rf "$work"' EXIT
 
 t0=$(date +%s.%N)
 "$hb" run --if "$ifname" --clock lockstep --duration 2500 --until-done --quiet \
-  --out "$work/lockstep" --controller "$ctl --mission glide --depth 200 --angle 35"
+  --out "$work/lockstep" --controller "$ctl --mission glide --depth 200 --angle 35" --controller-ready
 t1=$(date +%s.%N)
 sim=$(tail -n 1 "$work/lockstep/telemetry.csv" | cut -d, -f1)
 awk -v s="$sim" -v a="$t0" -v b="$t1" 'BEGIN {

@@ -29,7 +29,8 @@ static void monitor_help(void) {
          "verdicts and loop statistics, redrawn 4 times a second; or streams the vehicle\n"
          "state as CSV (--csv; the columns and decimals of telemetry.csv).  A monitor\n"
          "started late gets the run's latest status and every verdict so far.  It exits\n"
-         "when the run ends, or on Ctrl-C.\n"
+         "when the run ends, or on Ctrl-C.  Once subscribed (and Ctrl-C handled) it says so\n"
+         "on standard error: \"hugbench monitor: listening (DDS domain N, native names)\".\n"
          "\n"
          "  --dds-domain N     DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"
          "  --dds-config URI   Cyclone DDS configuration (XML or file://PATH; default\n"
@@ -239,6 +240,13 @@ int cmd_monitor(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  /* ready: whoever started the monitor may start the run (or press Ctrl-C) */
+  if (o.domain >= 0)
+    fprintf(stderr, "hugbench monitor: listening (DDS domain %d, %s names)\n", o.domain,
+            o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
+  else
+    fprintf(stderr, "hugbench monitor: listening (the default DDS domain, %s names)\n",
+            o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
   static ddspub_take_t tk;
   static view_t w;
   char run[96] = "";

@@ -32,7 +32,7 @@ typedef struct {
   const char *fault_specs[BENCH_MAX_FAULTS];
   int n_faults;
   bench_safe_action_t safe;
-  int priority, cpu, until_done, quiet, no_trace;
+  int priority, cpu, until_done, quiet, no_trace, controller_ready;
 } run_opts_t;
 
 static void on_signal(int sig) {
@@ -77,6 +77,9 @@ static void run_help(void) {
       "  --controller CMD     start this controller program with the run (its arguments in\n"
       "                       the same string; '--if IF --clock MODE' are appended), and stop\n"
       "                       it at the end\n"
+      "  --controller-ready   the --controller program takes hugctl's '--ready-fd N' (it is\n"
+      "                       appended): in lockstep the first heartbeat goes out once it has\n"
+      "                       said it listens (up to 30 s), not after a fixed 0.3 s\n"
       "  --leak-at S          raise the leak alarm at simulated time S\n"
       "  --fault SPEC         inject a fault, KIND[:MSG[.SIG]][:VALUE]@START-END (repeatable;\n"
       "                       e.g. offset:DEPTH.DEPTH:5@100-200, drop:IMU_ATTITUDE:20@0-end,\n"
@@ -111,7 +114,7 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'}, {"reference", required_argument, 0, 'X'},
       {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
       {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
-      {"trace", required_argument, 0, 'T'},
+      {"trace", required_argument, 0, 'T'},     {"controller-ready", no_argument, 0, 'R'},
       {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
@@ -168,6 +171,7 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       o->cpu = (int)x;
       break;
     case 'x': o->controller = optarg; break;
+    case 'R': o->controller_ready = 1; break;
     case 'X': o->reference = optarg; break;
     case 'u': o->until_done = 1; break;
     case 'L': bad = cli_parse_double("--leak-at", optarg, &o->leak_at); break;
@@ -243,6 +247,7 @@ int cmd_run(int argc, char **argv) {
   so.quiet = o.quiet;
   so.ctrl = o.controller ? SES_CTRL_PROCESS : SES_CTRL_EXTERNAL;
   so.controller_cmd = o.controller;
+  so.ctl_ready = o.controller_ready;
   if (o.reference) { /* the reference controller in this process, on the in-process bus */
     char why[256];
     if (refctl_args_parse(o.reference, REFCTL_MODE_GLIDE, !so.lockstep, &so.ctl_cfg, why,

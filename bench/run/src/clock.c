@@ -80,12 +80,8 @@ void ses_clock_devices(ses_t *S) {
       S->pid = 0;
       S->pid_stopped = 0;
     } else if (!S->ctl_down && S->pid == 0) {
-      S->pid = ses_controller_spawn(o);
+      S->pid = ses_controller_spawn(o); /* lockstep: listening before the next heartbeat */
       S->ctl_boots++;
-      if (o->lockstep) { /* let it open its socket before the next heartbeat */
-        struct timespec ts = {0, 300000000};
-        nanosleep(&ts, NULL);
-      }
     }
   }
   if (rt->link_want != S->link_is_up) {

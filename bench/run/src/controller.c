@@ -1,23 +1,77 @@
 /* The controller of a run: a process (hugctl or the board's own program on
  * an interface) started, silenced, killed and restarted by the clock, or
  * the reference controller in process, stepped on the in-process bus. */
+#include <errno.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "run_priv.h"
 
-/* Starts o->controller_cmd on the run's interface and clock (sh -c). */
+#define CTL_READY_S 30 /* at most this long for a controller's ready line */
+
+/* Waits for the ready line hugctl writes to --ready-fd once it listens
+ * (fixtures/controller/README.md); 0 when it came. */
+static int ctl_wait_ready(int fd, char *got, size_t cap) {
+  size_t len = 0;
+  struct timespec t0, now;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  got[0] = '\0';
+  for (;;) {
+    if (strchr(got, '\n')) return strncmp(got, "hugctl: ready", 13) == 0 ? 0 : -1;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    long left = CTL_READY_S * 1000L - ((now.tv_sec - t0.tv_sec) * 1000L +
+                                       (now.tv_nsec - t0.tv_nsec) / 1000000L);
+    struct pollfd p = {.fd = fd, .events = POLLIN};
+    if (left <= 0 || len + 1 >= cap) return -1;
+    int rc = poll(&p, 1, (int)left);
+    if (rc < 0 && errno == EINTR) continue;
+    if (rc <= 0) return -1;
+    ssize_t n = read(fd, got + len, cap - 1 - len);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return -1; /* closed without the line: it ended */
+    len += (size_t)n;
+    got[len] = '\0';
+  }
+}
+
+/* Starts o->controller_cmd on the run's interface and clock (sh -c).  In
+ * lockstep it must listen before the first heartbeat: a controller that
+ * takes --ready-fd (o->ctl_ready) is waited for until it says so; any
+ * other gets 0.3 s. */
 pid_t ses_controller_spawn(const ses_opts_t *o) {
   char cmd[2048];
-  snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
-           o->lockstep ? "lockstep" : "realtime");
+  int p[2] = {-1, -1};
+  int ready = o->ctl_ready && o->lockstep && pipe(p) == 0;
+  if (ready)
+    snprintf(cmd, sizeof cmd, "exec %s --if %s --clock lockstep --ready-fd %d", o->controller_cmd,
+             o->ifname, p[1]);
+  else
+    snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
+             o->lockstep ? "lockstep" : "realtime");
   pid_t pid = fork();
   if (pid == 0) {
+    if (ready) close(p[0]);
     execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
     _exit(127);
+  }
+  if (ready) {
+    char got[256];
+    close(p[1]);
+    if (pid > 0 && ctl_wait_ready(p[0], got, sizeof got) != 0)
+      fprintf(stderr,
+              "hugbench: warning: the controller did not say it listens (--ready-fd) within %d s%s%s; "
+              "the run goes on\n",
+              CTL_READY_S, got[0] ? ": " : "", got);
+    close(p[0]);
+  } else if (pid > 0 && o->lockstep) {
+    /* let the controller open its socket before the first heartbeat */
+    struct timespec ts = {0, 300000000};
+    nanosleep(&ts, NULL);
   }
   return pid;
 }
@@ -108,9 +162,4 @@ void ses_start_controller(ses_t *S) {
   const ses_opts_t *o = S->o;
   S->pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? ses_controller_spawn(o) : 0;
   S->ctl_started = S->pid > 0;
-  if (S->pid > 0 && o->lockstep) {
-    /* let the controller open its socket before the first heartbeat */
-    struct timespec ts = {0, 300000000};
-    nanosleep(&ts, NULL);
-  }
 }

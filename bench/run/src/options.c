@@ -176,6 +176,7 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
       snprintf(cmd, sizeof cmd, "%s --mission %s %s", HUG_HUGCTL_PATH, missions[s->mission],
                s->args);
       o->controller_cmd = cmd;
+      o->ctl_ready = 1; /* hugctl says when it listens (--ready-fd) */
     } else {
       o->ctrl = SES_CTRL_INPROC;
       o->bus = SES_BUS_MEMORY;
