@@ -629,9 +629,10 @@ static void test_link_down_up(void **state) {
     printf("not root or no ip(8): down/up test skipped\n");
     return;
   }
-  int stop[2], rep[2];
+  int stop[2], rep[2], saw[2];
   assert_int_equal(pipe(stop), 0);
   assert_int_equal(pipe(rep), 0);
+  assert_int_equal(pipe(saw), 0); /* the sender: one byte once it has seen the link down */
   fflush(stdout);
   pid_t pid = fork();
   child_pid = pid;
@@ -639,6 +640,7 @@ static void test_link_down_up(void **state) {
   if (pid == 0) { /* sender: 1 frame per ms, poll_health every 10 ms */
     close(stop[1]);
     close(rep[0]);
+    close(saw[0]);
     fcntl(stop[0], F_SETFL, O_NONBLOCK);
     canio_sock_t s;
     if (canio_sock_open(&s, IF, NULL, 0, NULL) != CANIO_SOCK_OK) _exit(2);
@@ -651,8 +653,11 @@ static void test_link_down_up(void **state) {
       memcpy(f.data, &seq, 4);
       if (canio_sock_send(&s, &f) == CANIO_SOCK_OK) seq++;
       if (seq % 10 == 0 || canio_sock_state(&s) == CANIO_SOCK_ST_DOWN)
-        if (canio_sock_poll_health(&s) == CANIO_SOCK_ST_DOWN) states_seen |= 1;
-      sleep_ms(1);
+        if (canio_sock_poll_health(&s) == CANIO_SOCK_ST_DOWN && !(states_seen & 1)) {
+          states_seen |= 1;
+          if (write(saw[1], "d", 1) != 1) _exit(3);
+        }
+      sleep_ms(1); /* the sender's pace (a frame a millisecond), not a wait for anything */
     }
     canio_sock_stats_t st;
     canio_sock_stats(&s, &st);
@@ -663,19 +668,21 @@ static void test_link_down_up(void **state) {
   }
   close(stop[0]);
   close(rep[1]);
+  close(saw[1]);
 
   canio_sock_t b;
   open_ok(&b, IF, NULL, 0, NULL);
   canio_frame_t got;
   uint32_t last_seq = 0;
   int before = 0;
-  uint64_t end = mono_ms() + 500;
-  while (mono_ms() < end)
-    if (recv_wait(&b, &got, 50) == 1) {
+  /* the sender's traffic flows (some of it, at least, before the down) */
+  uint64_t end = mono_ms() + 10000;
+  while (before <= 10 && mono_ms() < end)
+    if (recv_wait(&b, &got, 50) == 1 && got.id == 0x0D0) {
       before++;
       memcpy(&last_seq, got.data, 4);
     }
-  assert_true(before > 10);
+  if (before <= 10) fail_msg("only %d frames from the sender within 10 s", before);
 
   uint64_t t_down = mono_ms();
   assert_int_equal(sh("ip link set %s down", IF), 0);
@@ -683,7 +690,7 @@ static void test_link_down_up(void **state) {
   /* the receiver notices: ENETDOWN from recv, or poll_health */
   int rc, saw_enetdown = 0;
   canio_sock_state_t st = CANIO_SOCK_ST_UP;
-  end = mono_ms() + 3000;
+  end = mono_ms() + 10000;
   while (mono_ms() < end) {
     while ((rc = canio_sock_recv(&b, &got, 0)) == 1) {
     }
@@ -696,7 +703,14 @@ static void test_link_down_up(void **state) {
   uint64_t detect = mono_ms() - t_down;
   canio_frame_t f = frame(0x0D1, 0, 1, 0);
   assert_int_equal(canio_sock_send(&b, &f), CANIO_SOCK_ENETDOWN);
-  sleep_ms(300);
+  /* the sender has tried to send while down and seen the link down (it
+   * says so on its pipe): anything it sent got no further than the stack */
+  {
+    struct pollfd p = {saw[0], POLLIN, 0};
+    char ch;
+    if (poll(&p, 1, 10000) != 1 || read(saw[0], &ch, 1) != 1)
+      fail_msg("the sender did not see %s down within 10 s", IF);
+  }
   /* frames queued before the down are still there (ENETDOWN is reported
    * ahead of them); nothing that arrives now entered the stack after it */
   int queued_at_down = 0;
@@ -712,14 +726,14 @@ static void test_link_down_up(void **state) {
 
   uint64_t t_up = mono_ms();
   assert_int_equal(sh("ip link set %s up", IF), 0);
-  end = mono_ms() + 3000;
+  end = mono_ms() + 10000;
   while (mono_ms() < end && canio_sock_poll_health(&b) != CANIO_SOCK_ST_UP)
     sleep_ms(5);
   assert_int_equal(canio_sock_state(&b), CANIO_SOCK_ST_UP);
   /* the sender recovered by itself: its frames arrive again, later numbers */
   int after = 0;
   uint32_t seq_after = 0;
-  end = mono_ms() + 3000;
+  end = mono_ms() + 10000;
   while (mono_ms() < end && after < 20)
     if (recv_wait(&b, &got, 100) == 1 && got.id == 0x0D0) {
       after++;
@@ -742,6 +756,7 @@ static void test_link_down_up(void **state) {
   child_pid = -1;
   assert_true(WIFEXITED(wst) && WEXITSTATUS(wst) == 0);
   close(rep[0]);
+  close(saw[0]);
   canio_sock_stats_t sb;
   canio_sock_stats(&b, &sb);
   printf("down/up: receiver saw DOWN after %llu ms (ENETDOWN from recv: %s), traffic back %llu ms "

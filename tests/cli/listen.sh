@@ -16,7 +16,18 @@ env -u CYCLONEDDS_URI "$hb" run --clock realtime --priority 0 --duration 6 --dds
   --reference "--mission glide --depth 30" --modbus-listen 127.0.0.1:0 --out "$work/run" \
   >"$work/out.txt" 2>&1 &
 pid=$!
-sleep 3
+# Every socket of the run is open once it has printed its Modbus server's
+# line and written run.json (as incomplete: after the servers and the DDS
+# feed started, before the loop; bench/run/README.md).  Polled, with a
+# deadline of 30 s (the run lasts 6 s of wall time from its loop's start).
+end=$(($(date +%s) + 30))
+until grep -q "Modbus TCP server on 127.0.0.1:" "$work/out.txt" && [ -f "$work/run/run.json" ]; do
+  if ! kill -0 $pid 2>/dev/null || grep -qs '^State:[[:space:]]*Z' /proc/$pid/status; then
+    cat "$work/out.txt"; echo "listen: the run ended before it was ready" >&2; exit 1
+  fi
+  [ "$(date +%s)" -lt $end ] || { cat "$work/out.txt"; echo "listen: the run was not ready within 30 s (no Modbus line or no run.json)" >&2; kill $pid; exit 1; }
+  sleep 0.05
+done
 [ -d /proc/$pid ] || { cat "$work/out.txt"; echo "listen: the run ended early" >&2; exit 1; }
 ls -l /proc/$pid/fd | sed -n 's/.*socket:\[\([0-9]*\)\].*/\1/p' | sort -u >"$work/inodes"
 for f in tcp tcp6 udp udp6; do

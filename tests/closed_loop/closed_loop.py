@@ -28,7 +28,9 @@ def check(ok, what):
 
 def run(hb, ctl, out, ctl_args, *bench_args, timeout=900):
     iface = os.environ["HUG_VCAN_IF"]
-    cmd = [hb, "run", "--if", iface, "--out", out, "--controller", f"{ctl} {ctl_args}"]
+    # hugctl says when it listens (--controller-ready): no first heartbeat is lost
+    cmd = [hb, "run", "--if", iface, "--out", out, "--controller", f"{ctl} {ctl_args}",
+           "--controller-ready"]
     cmd += list(bench_args)
     print("$ " + " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)

@@ -47,8 +47,14 @@ sigkill)
   setsid "$hb" test --quiet --out "$out" "$scn/nominal-glide-35.yaml" >/dev/null 2>&1 &
   pid=$!
   tel=$out/nominal-glide-35/telemetry.csv
-  for _ in $(seq 300); do
-    [ -f "$tel" ] && [ "$(wc -l < "$tel")" -gt 1000 ] && break
+  # killed once its telemetry has more than 1000 rows (polled, with a deadline)
+  end=$((SECONDS + 60))
+  until [ -f "$tel" ] && [ "$(wc -l < "$tel")" -gt 1000 ]; do
+    jobs -rp | grep -qx "$pid" || fail "the run ended before it had 1000 telemetry rows"
+    if [ $SECONDS -ge $end ]; then
+      kill -KILL -- "-$pid" 2>/dev/null
+      fail "the run wrote no 1000 telemetry rows within 60 s"
+    fi
     sleep 0.05
   done
   kill -KILL -- "-$pid" 2>/dev/null || fail "the run ended before it could be killed"

@@ -8,7 +8,7 @@ target_link_libraries(test_controller PRIVATE hug_refctl)
 # 3 (no such CAN interface; also where the kernel has no CAN at all).
 add_test(NAME controller_cli_help COMMAND hugctl --help)
 add_test(NAME controller_cli_usage
-  COMMAND sh -c "for a in '--bogus' '--mission nope' '--clock fast' '--angle x' '--cycles 0' '--depth -5' 'extra'; do $<TARGET_FILE:hugctl> $a 2>/dev/null; rc=$?; [ $rc -eq 2 ] || { echo \"hugctl $a: exit $rc, expected 2\"; exit 1; }; done")
+  COMMAND sh -c "for a in '--bogus' '--mission nope' '--clock fast' '--angle x' '--cycles 0' '--depth -5' '--ready-fd x' '--ready-fd 999' 'extra'; do $<TARGET_FILE:hugctl> $a 2>/dev/null; rc=$?; [ $rc -eq 2 ] || { echo \"hugctl $a: exit $rc, expected 2\"; exit 1; }; done")
 add_test(NAME controller_cli_no_interface
   COMMAND sh -c "$<TARGET_FILE:hugctl> --if hugnone0; rc=$?; [ $rc -eq 3 ] || { echo \"exit $rc, expected 3\"; exit 1; }")
 set_tests_properties(controller_cli_help controller_cli_usage controller_cli_no_interface

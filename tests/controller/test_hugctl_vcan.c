@@ -39,30 +39,65 @@ static void sleep_ms(long ms) {
 }
 
 /* ---- the controller process ----------------------------------------------------------- */
+/* Starts hugctl and waits (at most 20 s) for its ready line (--ready-fd):
+ * from then on it listens on the interface and handles SIGTERM. */
 static pid_t start_ctl(const char *const *extra) {
   const char *argv[32];
-  int n = 0;
+  char fdarg[16];
+  int n = 0, p[2];
+  assert_int_equal(pipe(p), 0);
+  snprintf(fdarg, sizeof fdarg, "%d", p[1]);
   argv[n++] = HUGCTL_PATH;
   argv[n++] = "--if";
   argv[n++] = IF;
+  argv[n++] = "--ready-fd";
+  argv[n++] = fdarg;
   for (int i = 0; extra && extra[i] && n < 30; i++)
     argv[n++] = extra[i];
   argv[n] = NULL;
+  fflush(stdout);
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
+    close(p[0]);
     execv(HUGCTL_PATH, (char *const *)argv);
     _exit(127);
   }
+  close(p[1]);
+  char line[128] = "";
+  size_t len = 0;
+  double end = mono() + 20.0;
+  while (!strchr(line, '\n')) {
+    int left = (int)((end - mono()) * 1e3);
+    struct pollfd pf = {.fd = p[0], .events = POLLIN, .revents = 0};
+    ssize_t r = 0;
+    if (left > 0 && poll(&pf, 1, left) > 0) r = read(p[0], line + len, sizeof line - 1 - len);
+    if (r <= 0) { /* the deadline, or hugctl closed the pipe without the line (it ended) */
+      close(p[0]);
+      kill(pid, SIGKILL);
+      int st = 0;
+      waitpid(pid, &st, 0);
+      fail_msg("hugctl --if %s did not become ready within 20 s (%s; read '%s')", IF,
+               r == 0 && left > 0 ? "it closed --ready-fd" : "no ready line", line);
+    }
+    len += (size_t)r;
+    line[len] = '\0';
+  }
+  close(p[0]);
+  char want[64];
+  snprintf(want, sizeof want, "hugctl: ready on %s\n", IF);
+  assert_string_equal(line, want);
   return pid;
 }
 
 /* Exit status of pid within timeout_ms, or -1 (then killed). */
 static int wait_exit(pid_t pid, int timeout_ms) {
   int st = 0;
-  for (int waited = 0; waited <= timeout_ms; waited += 10) {
+  double end = mono() + timeout_ms * 1e-3;
+  for (;;) { /* polled: a condition with a deadline */
     pid_t r = waitpid(pid, &st, WNOHANG);
     if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    if (mono() > end) break;
     sleep_ms(10);
   }
   kill(pid, SIGKILL);
@@ -178,19 +213,13 @@ static void expect_set(bench_t *b, int timeout_ms) {
     assert_int_equal(msgs[i], order[i]);
 }
 
-/* Starts hugctl and waits until it answers a first heartbeat (it may not
- * have its socket yet when the first ones go out); then drains. */
+/* Starts hugctl (lockstep) and runs a first cycle: once it is ready, the
+ * first heartbeat is answered. */
 static pid_t start_and_sync(bench_t *b, const char *const *extra) {
   pid_t pid = start_ctl(extra);
-  int msgs[5];
-  for (int tries = 0; tries < 100; tries++) {
-    b->t += 0.1;
-    send_cycle(b, 1);
-    if (collect(b, msgs, 5, 100) == 5) break;
-  }
-  sleep_ms(200);
-  while (collect(b, msgs, 1, 20) == 1) {
-  }
+  b->t += 0.1;
+  send_cycle(b, 1);
+  expect_set(b, 5000);
   return pid;
 }
 
@@ -204,21 +233,15 @@ static void test_lockstep_contract(void **state) {
   const char *log = "hugctl_vcan_lockstep.csv";
   const char *const args[] = {"--clock", "lockstep", "--log", log, NULL};
   pid_t pid = start_ctl(args);
-  /* nothing before the first heartbeat */
+  /* nothing before the first heartbeat: hugctl listens (it said so), and
+   * sends nothing in 300 ms of waiting for one */
   int msgs[8];
-  sleep_ms(300);
-  assert_int_equal(collect(&b, msgs, 1, 200), 0);
-  /* sync: resend the first cycle until answered */
-  int answered = 0;
-  for (int tries = 0; tries < 50 && !answered; tries++) {
-    b.t += 0.1;
-    send_cycle(&b, 1);
-    answered = collect(&b, msgs, 5, 100) == 5;
-  }
-  assert_true(answered);
-  sleep_ms(200);
-  while (collect(&b, msgs, 1, 20) == 1) {
-  }
+  assert_int_equal(collect(&b, msgs, 1, 300), 0);
+  /* the first heartbeat is answered */
+  b.t += 0.1;
+  send_cycle(&b, 1);
+  expect_set(&b, 5000);
+  assert_int_equal(collect(&b, msgs, 1, 5), 0); /* no sixth frame */
   /* 50 cycles, each with its own depth */
   for (int k = 0; k < 50; k++) {
     b.t += 0.1;
@@ -323,9 +346,8 @@ static void test_realtime_bench_lost(void **state) {
   bench_open(&b);
   const char *const args[] = {"--clock", "realtime", "--bench-timeout", "0.5", NULL};
   pid_t pid = start_ctl(args);
-  sleep_ms(300);
   int msgs[5];
-  while (collect(&b, msgs, 1, 20) == 1) {
+  while (collect(&b, msgs, 1, 20) == 1) { /* what it sent before this bench's first heartbeat */
   }
   /* 1 s with the bench alive: about ten sets */
   double t0 = mono();

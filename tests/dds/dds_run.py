@@ -14,10 +14,14 @@ dds_run.py CASE HUGBENCH SRC OUT
   peergone  a monitor killed (SIGKILL) in the middle of a real-time run: the
           bench runs on to its end with nothing lost, and a monitor started
           after that still sees the run and its end
-Each case uses a DDS domain of its own.
+Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
+monitor is used once it has said it is listening (its line on standard
+error), and the other waits are on what the case is about (a CSV row, a
+verdict in events.csv, a process's end), each with a deadline.
 """
 import csv
 import os
+import select
 import shutil
 import subprocess
 import sys
@@ -38,9 +42,46 @@ def fresh(d):
     return d
 
 
-def monitor(domain, *args, stdout=None):
-    return subprocess.Popen([hb, "monitor", "--dds-domain", str(domain), "--timeout", "60"] + list(args),
-                            stdout=stdout or subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+READY = b"hugbench monitor: listening"
+
+
+def read_until(p, stream, what, done, timeout=30):
+    """Reads stream (p's stdout or stderr) until done(bytes so far) holds;
+    fails naming `what` when p ends first or after timeout seconds.  What
+    was read is kept in p.early[stream] (wait() puts it back in front)."""
+    fd = stream.fileno()
+    buf = b""
+    end = time.monotonic() + timeout
+    while not done(buf):
+        left = end - time.monotonic()
+        if left <= 0 or not select.select([fd], [], [], left)[0]:
+            p.kill()
+            p.wait()
+            fail("%s: nothing within %g s; it printed: %s" % (what, timeout, buf.decode(errors="replace")))
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            p.wait()
+            fail("%s: it ended first (exit %s); it printed: %s"
+                 % (what, p.returncode, buf.decode(errors="replace")))
+        buf += chunk
+    if not hasattr(p, "early"):
+        p.early = {}
+    p.early[stream] = p.early.get(stream, b"") + buf
+    return buf
+
+
+def start_monitor(domain, *args):
+    """A monitor on the domain, once it says it is listening (readers up,
+    Ctrl-C handled)."""
+    p = subprocess.Popen([hb, "monitor", "--dds-domain", str(domain)] + list(args),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    read_until(p, p.stderr, "the monitor (domain %d %s) was to say it listens" % (domain, " ".join(args)),
+               lambda b: READY in b and b"\n" in b[b.index(READY):])
+    return p
+
+
+def monitor(domain, *args):
+    return start_monitor(domain, "--timeout", "60", *args)
 
 
 def run_scenario(domain, outdir, name, *args):
@@ -54,14 +95,17 @@ def wait(p, what, timeout=300):
         o, e = p.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         p.kill()
+        p.wait()
         fail("%s did not end" % what)
+    early = getattr(p, "early", {})
+    o = early.get(p.stdout, b"").decode(errors="replace") + (o or "")
+    e = early.get(p.stderr, b"").decode(errors="replace") + (e or "")
     return p.returncode, o, e
 
 
 d = fresh(os.path.join(out, case))
 if case == "csv":
     mon = monitor(81, "--csv")
-    time.sleep(1.0)  # discovery
     # 10 state samples per simulated second: each at a telemetry time (a
     # best-effort stream at 600x real time loses samples on a busy machine;
     # those that arrive must be equal)
@@ -91,15 +135,17 @@ elif case == "late":
     run = run_scenario(82, d, "nominal-glide-35.yaml")
     ev = os.path.join(d, "nominal-glide-35", "events.csv")
     early = set()
-    for _ in range(12000):  # until a verdict has fallen (up to 120 s: slow under TSan)
+    end = time.monotonic() + 120  # until a verdict has fallen (up to 120 s: slow under TSan)
+    while True:
+        ended = run.poll() is not None
         if os.path.exists(ev):
             with open(ev) as f:
                 early = {l.split(",")[4].strip() for l in f if ",check," in l}
-        if early:
+        if early or ended or time.monotonic() > end:
             break
-        time.sleep(0.01)
+        time.sleep(0.01)  # polled: events.csv, with a deadline
     if not early:
-        fail("no verdict fell")
+        fail("no verdict fell within 120 s (run exit %s)" % run.poll())
     mon = monitor(82)
     rc, o, e = wait(run, "the run")
     mrc, mo, me = wait(mon, "the monitor", 30)
@@ -116,9 +162,7 @@ elif case == "late":
     print("dds_run late: joined after %s; got the status and all 8 verdicts" % sorted(early))
 elif case == "ros2":
     mon = monitor(83, "--ros2-names")
-    native = subprocess.Popen([hb, "monitor", "--dds-domain", "83", "--timeout", "3"],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.0)
+    native = start_monitor(83, "--timeout", "3")
     run = run_scenario(83, d, "leak.yaml", "--ros2-names")
     rc, o, e = wait(run, "the run")
     mrc, mo, me = wait(mon, "the ROS 2 monitor", 30)
@@ -140,9 +184,7 @@ elif case == "nodds":
         fail("no clear message: %s" % e)
     if not os.path.exists(os.path.join(d, "leak", "verdicts.json")):
         fail("the run left no verdicts")
-    mon = subprocess.Popen([hb, "monitor", "--dds-domain", "85", "--timeout", "3"],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.0)
+    mon = start_monitor(85, "--timeout", "3")
     run = run_scenario(85, fresh(os.path.join(out, "nodds2")), "leak.yaml", "--no-dds")
     rc, o, e = wait(run, "the --no-dds run")
     mrc, mo, me = wait(mon, "the monitor", 30)
@@ -151,17 +193,20 @@ elif case == "nodds":
     print("dds_run nodds: a refused configuration is reported and the run goes on; --no-dds is silent")
 elif case == "peergone":
     a = monitor(86, "--csv")
-    time.sleep(1.0)  # discovery
     run = subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", "8",
                             "--dds-domain", "86", "--reference", "--mission glide --depth 30",
                             "--out", os.path.join(d, "run")],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)
+    # the monitor hears the run (its header, then a first CSV row): the
+    # bench's writers have matched its readers
+    read_until(a, a.stdout, "the first monitor was to hear the run",
+               lambda b: b.count(b"\n") >= 2, timeout=60)
     if a.poll() is not None:
         fail("the first monitor ended early: %s" % a.stderr.read())
+    if run.poll() is not None:
+        fail("the run ended (exit %d) before its monitor was killed" % run.returncode)
     a.kill()  # SIGKILL: no goodbye to the bench's writers
     a.wait()
-    time.sleep(1.0)
     b = monitor(86)
     rc, o, e = wait(run, "the run", 60)
     mrc, mo, me = wait(b, "the second monitor", 30)
@@ -178,12 +223,11 @@ elif case == "peergone":
             fail("run.json does not say complete")
     if rows < 79:  # 8 s at 10 rows per second
         fail("only %d telemetry rows" % rows)
-    print("dds_run peergone: a monitor killed at 3 s; the run went on (%d rows, complete); "
-          "a new monitor saw its end" % rows)
+    print("dds_run peergone: a monitor killed once it heard the run; the run went on (%d rows, "
+          "complete); a new monitor saw its end" % rows)
 elif case == "sigint":
     import signal
     mon = monitor(86)
-    time.sleep(1.0)
     t0 = time.time()
     mon.send_signal(signal.SIGINT)
     rc, o, e = wait(mon, "the monitor after SIGINT", 10)

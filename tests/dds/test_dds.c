@@ -18,11 +18,6 @@
 
 static ddspub_take_t g_take;
 
-static void nap(double s) {
-  struct timespec ts = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
-  nanosleep(&ts, NULL);
-}
-
 static ddspub_opts_t opts(int domain, ddspub_naming_t naming) {
   ddspub_opts_t o;
   ddspub_opts_default(&o);
@@ -158,12 +153,13 @@ static void test_late_reader(void **state) {
                               .run_state = 1, .t = 100.0 * k, .checks = 5};
     assert_int_equal(ddspub_write_status(p, &b), DDSPUB_OK);
   }
-  nap(0.2);
+  /* the reader is created after every write has returned: it joins late,
+   * whatever the machine's speed (no pause needed to make it so) */
   ddspub_sub_t *s;
   assert_int_equal(ddspub_sub_open(&s, &o, err, sizeof err), DDSPUB_OK);
   int verdicts[5] = {0}, have_status = 0;
   double status_t = -1;
-  for (int i = 0; i < 100; i++) {
+  for (int i = 0; i < 600; i++) { /* at least 30 s: discovery, then the history */
     assert_true(ddspub_sub_poll(s, 0.05, &g_take) >= 0);
     for (int k = 0; k < g_take.n_verdicts; k++) {
       const hugbench_Verdict *v = &g_take.verdicts[k];

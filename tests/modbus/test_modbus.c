@@ -39,13 +39,27 @@ static void nap(double s) {
   nanosleep(&ts, NULL);
 }
 
-/* Starts `hugbench run` for `secs` and reads the port it listens on; with
- * `rtu` (--modbus-rtu's argument) it serves RTU too, and is waited for. */
+static double mono(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* How long a test waits for the bench to show something (its server up,
+ * the loop running, a write taking effect) before it fails saying what did
+ * not happen: far beyond what any of them takes, even on a loaded machine. */
+#define WAIT_S 30.0
+
+/* Starts `hugbench run` for `secs` and reads the port it listens on (its
+ * line "Modbus TCP server on 127.0.0.1:PORT", printed once the server
+ * listens); with `rtu` (--modbus-rtu's argument) it serves RTU too, and its
+ * line "Modbus RTU server on" is waited for as well. */
 static void start_bench_rtu(double secs, const char *rtu) {
   snprintf(g_dir, sizeof g_dir, "/tmp/hug-mb-XXXXXX");
   assert_non_null(mkdtemp(g_dir));
   int p[2];
   assert_int_equal(pipe(p), 0);
+  fflush(stdout);
   g_pid = fork();
   if (g_pid == 0) {
     dup2(p[1], 1);
@@ -59,25 +73,42 @@ static void start_bench_rtu(double secs, const char *rtu) {
     _exit(127);
   }
   close(p[1]);
-  FILE *f = fdopen(p[0], "r");
-  char line[256];
-  g_port = 0;
+  static char got[4096];
+  size_t len = 0;
+  const char *tcp_line = "Modbus TCP server on 127.0.0.1:";
+  const char *k = NULL;
   int rtu_up = 0;
-  while (fgets(line, sizeof line, f)) {
-    const char *k = strstr(line, "Modbus TCP server on 127.0.0.1:");
-    if (k) g_port = atoi(k + strlen("Modbus TCP server on 127.0.0.1:"));
-    if (strstr(line, "Modbus RTU server on ")) rtu_up = 1;
-    if (g_port > 0 && (!rtu || rtu_up)) break;
+  double end = mono() + WAIT_S;
+  got[0] = '\0';
+  for (;;) {
+    k = strstr(got, tcp_line);
+    rtu_up = strstr(got, "Modbus RTU server on ") != NULL;
+    if (k && strchr(k, '\n') && (!rtu || rtu_up)) break;
+    int left = (int)((end - mono()) * 1e3);
+    struct pollfd pf = {.fd = p[0], .events = POLLIN, .revents = 0};
+    ssize_t r = 0;
+    if (left > 0 && len + 1 < sizeof got && poll(&pf, 1, left) > 0)
+      r = read(p[0], got + len, sizeof got - 1 - len);
+    if (r <= 0) {
+      close(p[0]);
+      kill(g_pid, SIGKILL);
+      waitpid(g_pid, NULL, 0);
+      fail_msg("hugbench run did not report its Modbus %s server within %.0f s (%s); it printed: %s",
+               k ? "RTU" : "TCP", WAIT_S, r == 0 && left > 0 ? "it ended" : "no line", got);
+    }
+    len += (size_t)r;
+    got[len] = '\0';
   }
+  g_port = atoi(k + strlen(tcp_line));
   /* the rest of the output is not read: let it go to a file-less end */
   if (fork() == 0) { /* drain the pipe so that the bench never blocks on it */
-    while (fgets(line, sizeof line, f)) {
+    char buf[4096];
+    while (read(p[0], buf, sizeof buf) > 0) {
     }
     _exit(0);
   }
-  fclose(f);
+  close(p[0]);
   assert_true(g_port > 0);
-  assert_true(!rtu || rtu_up);
 }
 
 static void start_bench(double secs) {
@@ -96,6 +127,36 @@ static modbus_t *client(void) {
   modbus_set_response_timeout(c, 2, 0);
   assert_int_equal(modbus_connect(c), 0);
   return c;
+}
+
+/* The simulated time the bench serves (input registers 1-2, ms). */
+static double sim_time(modbus_t *c) {
+  uint16_t r[2];
+  assert_int_equal(modbus_read_input_registers(c, 1, 2, r), 2);
+  return ((uint32_t)r[0] << 16 | r[1]) * 0.001;
+}
+
+/* Polls (every 10 ms) until the simulated time passes t: the loop runs.
+ * Returns the time read then. */
+static double wait_sim_time(modbus_t *c, double t, const char *what) {
+  double end = mono() + WAIT_S, now;
+  while ((now = sim_time(c)) <= t) {
+    if (mono() > end) fail_msg("%s: simulated time %.3f s, not past %.3f s after %.0f s", what, now, t, WAIT_S);
+    nap(0.01);
+  }
+  return now;
+}
+
+/* Polls (every 10 ms) until discrete input `addr` reads `value`. */
+static void wait_input_bit(modbus_t *c, int addr, int value, const char *what) {
+  double end = mono() + WAIT_S;
+  uint8_t b = (uint8_t)!value;
+  for (;;) {
+    assert_int_equal(modbus_read_input_bits(c, addr, 1, &b), 1);
+    if (b == value) return;
+    if (mono() > end) fail_msg("%s: discrete input %d still %d after %.0f s", what, addr, b, WAIT_S);
+    nap(0.01);
+  }
 }
 
 static char *slurp(const char *name) {
@@ -125,7 +186,8 @@ static void test_registers(void **state) {
   modbus_t *c = client();
   uint16_t r[40];
   uint8_t b[20];
-  nap(1.0);
+  /* the loop runs: a second simulated (the telemetry has rows before the leak below) */
+  wait_sim_time(c, 1.0, "the loop");
   /* input registers: map version 2, simulated time, depth near the surface */
   assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
   assert_int_equal(modbus_read_input_registers(c, 0, 37, r), -1); /* one past the map */
@@ -156,9 +218,9 @@ static void test_registers(void **state) {
   assert_int_equal(modbus_write_register(c, 2, 10100), 1); /* density 1010.0 */
   assert_int_equal(modbus_write_register(c, 3, 300), 1);   /* rpm limit */
   assert_int_equal(modbus_write_bit(c, 10, 1), 1);         /* leak on */
-  nap(0.5);
-  assert_int_equal(modbus_read_input_bits(c, 0, 1, b), 1);
-  assert_int_equal(b[0], 1); /* the leak alarm is up */
+  wait_input_bit(c, 0, 1, "the leak coil"); /* the leak alarm is up */
+  /* and the run goes on with it for half a second (telemetry rows with the leak) */
+  wait_sim_time(c, sim_time(c) + 0.5, "the loop after the leak");
   assert_int_equal(modbus_read_registers(c, 2, 1, r), 1);
   assert_int_equal(r[0], 10100);
   /* exceptions: an address the map does not have, a value out of range, a
@@ -240,12 +302,6 @@ static void test_registers(void **state) {
   cleanup();
 }
 
-static double sim_time(modbus_t *c) {
-  uint16_t r[2];
-  assert_int_equal(modbus_read_input_registers(c, 1, 2, r), 2);
-  return ((uint32_t)r[0] << 16 | r[1]) * 0.001;
-}
-
 /* PAUSE: simulated time stands still while the wall clock runs on; the
  * controller is told (RUN_STATE 2) and holds its own time, so a pause
  * longer than its sensor timeout (1 s) costs it nothing; resume goes on
@@ -256,23 +312,23 @@ static void pause_resume(const char *clock) {
   g_clock = "realtime";
   modbus_t *c = client();
   uint8_t b[8];
-  nap(1.0);
-  assert_true(sim_time(c) > 0.0);
+  wait_sim_time(c, 0.0, "the loop");
   assert_int_equal(modbus_write_bit(c, 2, 1), 1); /* PAUSE */
-  nap(0.3);
+  wait_input_bit(c, 4, 1, "PAUSE");
   assert_int_equal(modbus_read_input_bits(c, 3, 2, b), 2);
   assert_int_equal(b[0], 1); /* run active */
   assert_int_equal(b[1], 1); /* paused */
   assert_int_equal(modbus_read_bits(c, 2, 1, b), 1);
   assert_int_equal(b[0], 1); /* the PAUSE coil reads back */
   double t0 = sim_time(c);
+  /* the pause held for 1.6 s of wall time, longer than the controller's
+   * sensor timeout (1 s): what is tested, not a wait for anything (a
+   * slower machine only makes the pause longer) */
   nap(1.6);
   double t1 = sim_time(c);
   assert_true(t1 == t0); /* 1.6 s of wall time: not a millisecond simulated */
   assert_int_equal(modbus_write_bit(c, 2, 0), 1); /* resume */
-  nap(1.0);
-  double t2 = sim_time(c);
-  assert_true(t2 > t1 + 0.3);
+  wait_sim_time(c, t1 + 0.3, "resume");
   assert_int_equal(modbus_read_input_bits(c, 4, 1, b), 1);
   assert_int_equal(b[0], 0);
   assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
@@ -304,9 +360,10 @@ static void test_pause_lockstep(void **state) {
 /* A client that floods malformed frames (random bytes, MBAP headers that
  * lie about their length or protocol, PDUs cut short; no write function
  * code anywhere), reconnecting each time the server drops it, as fast as
- * it can for 3 s. */
+ * it can until told to stop. */
 static _Atomic int g_flooding;
-static unsigned long g_flood_bytes;
+static _Atomic unsigned long g_flood_bytes;
+static _Atomic int g_flood_conns; /* connections it made */
 
 static void *flood(void *arg) {
   (void)arg;
@@ -317,9 +374,10 @@ static void *flood(void *arg) {
     int s = socket(AF_INET, SOCK_STREAM, 0);
     if (s < 0 || connect(s, (struct sockaddr *)&a, sizeof a) != 0) {
       if (s >= 0) close(s);
-      nap(0.01);
+      nap(0.01); /* the flooder's pace between refused connects */
       continue;
     }
+    g_flood_conns++;
     uint8_t buf[4096];
     for (int round = 0; round < 64 && g_flooding; round++) {
       size_t n = 0;
@@ -365,20 +423,27 @@ static void test_malformed_flood(void **state) {
   (void)state;
   start_bench(60);
   modbus_t *c = client();
-  nap(0.5);
-  double t0 = sim_time(c);
+  double t0 = wait_sim_time(c, 0.0, "the loop");
   g_flooding = 1;
   pthread_t th;
   assert_int_equal(pthread_create(&th, NULL, flood, NULL), 0);
   uint16_t r[36];
   int good = 0;
-  for (int i = 0; i < 60; i++) { /* 3 s of reads beside the flood */
+  double t1 = t0, end = mono() + WAIT_S;
+  /* reads (20 a second) beside the flood for at least 3 s, until the loop
+   * has run 2 s of simulated time and the flood has sent 100 kB and been
+   * dropped (and come back) twice */
+  while (good < 60 || t1 <= t0 + 2.0 || g_flood_bytes <= 100000 || g_flood_conns < 3) {
+    if (mono() > end)
+      fail_msg("after %.0f s beside the flood: %d good reads, %.3f s simulated, %lu bytes "
+               "flooded, %d connections",
+               WAIT_S, good, t1 - t0, (unsigned long)g_flood_bytes, (int)g_flood_conns);
     assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
     assert_int_equal(r[0], MAP_VERSION);
     good++;
-    nap(0.05);
+    t1 = sim_time(c);
+    nap(0.05); /* the good client's pace */
   }
-  double t1 = sim_time(c);
   g_flooding = 0;
   pthread_join(th, NULL);
   assert_true(g_flood_bytes > 100000); /* it did flood */
@@ -464,7 +529,10 @@ static void test_mbpoll(void **state) {
   (void)state;
   if (!have_mbpoll()) skip();
   start_bench(20);
-  nap(1.0);
+  modbus_t *c = client();
+  wait_sim_time(c, 0.5, "the loop"); /* half a second simulated */
+  modbus_close(c);
+  modbus_free(c);
   char args[128], out[4096] = "";
   snprintf(args, sizeof args, "-m tcp -p %d -t 3 -r 1 -c 3 -1 127.0.0.1", g_port);
   assert_int_equal(mbpoll(args, out, sizeof out), 0);
@@ -553,7 +621,7 @@ static void test_rtu(void **state) {
   modbus_set_response_timeout(c, 1, 0);
   uint16_t r[40];
   uint8_t b[20];
-  nap(1.0);
+  wait_sim_time(c, 0.5, "the loop over RTU");
   /* input registers: map version, simulated time */
   assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
   assert_int_equal(r[0], MAP_VERSION);
@@ -561,9 +629,7 @@ static void test_rtu(void **state) {
   assert_true(t > 0.5 && t < 10);
   /* the leak coil: the alarm goes up, over RTU and over TCP */
   assert_int_equal(modbus_write_bit(c, 10, 1), 1);
-  nap(0.5);
-  assert_int_equal(modbus_read_input_bits(c, 0, 1, b), 1);
-  assert_int_equal(b[0], 1);
+  wait_input_bit(c, 0, 1, "the leak coil over RTU");
   modbus_t *tcp = client();
   assert_int_equal(modbus_read_input_bits(tcp, 0, 1, b), 1);
   assert_int_equal(b[0], 1);

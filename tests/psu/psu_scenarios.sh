@@ -14,9 +14,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$psu" --port 0 --log "$work/psu.log" "$src/fixtures/instruments/psu-sim.yaml" >"$work/psu.out" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-i=0
+# its ready line ("... on 127.0.0.1:PORT (Modbus TCP ...", printed once it
+# listens), polled with a deadline of 30 s
+end=$(($(date +%s) + 30))
 while ! grep -q "Modbus TCP" "$work/psu.out" 2>/dev/null; do
-  i=$((i + 1)); [ $i -lt 100 ] || fail "hugpsu did not start: $(cat "$work/psu.out")"
+  kill -0 $pid 2>/dev/null || fail "hugpsu ended before it was ready: $(cat "$work/psu.out")"
+  [ "$(date +%s)" -lt $end ] || fail "hugpsu printed no ready line within 30 s: $(cat "$work/psu.out")"
   sleep 0.05
 done
 port=$(sed -n 's/.* on 127\.0\.0\.1:\([0-9]*\) .*/\1/p' "$work/psu.out")
@@ -77,6 +80,7 @@ echo "== the supply is not there"
 kill $pid
 # (a ThreadSanitizer build of hugpsu may not run its SIGTERM handler: TSan
 # defers handlers; after 5 s it is killed outright)
+# (polled: its end, with a deadline)
 i=0
 while grep -qs '^State:[[:space:]]*[RSD]' /proc/$pid/status && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
 kill -9 $pid 2>/dev/null || true

@@ -62,6 +62,14 @@ static void sleep_s(double s) {
   nanosleep(&ts, NULL);
 }
 
+/* Sleeps until mono() reads t (CLOCK_MONOTONIC): a pace or a hold of a
+ * test's own, never a wait for something else to happen. */
+static void sleep_until(double t) {
+  struct timespec ts = {(time_t)t, (long)((t - floor(t)) * 1e9)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+  }
+}
+
 static void scratch(char *buf, size_t n, const char *name) {
   snprintf(buf, n, "%s/%s", g_dir, name);
 }
@@ -123,12 +131,15 @@ static void sim_start(sim_t *s, const char *desc, const char *const *extra) {
   }
   close(pfd[1]);
   live(s->pid, 1);
-  if (read_line(pfd[0], s->line, sizeof s->line, 5.0) != 0) {
+  /* its ready line ("... on 127.0.0.1:PORT (Modbus TCP ..." or "... (Modbus RTU ..."),
+   * printed once it serves */
+  if (read_line(pfd[0], s->line, sizeof s->line, 30.0) != 0) {
     kill(s->pid, SIGKILL);
     waitpid(s->pid, NULL, 0);
     live(s->pid, 0);
     close(pfd[0]);
-    fail_msg("hugpsu did not become ready");
+    fail_msg("hugpsu %s did not become ready (no ready line within 30 s; read '%s')", desc,
+             s->line);
   }
   close(pfd[0]);
   {
@@ -145,7 +156,7 @@ static void sim_stop(sim_t *s) {
   live(s->pid, 0);
   kill(s->pid, SIGTERM);
   while (mono() < end && (r = waitpid(s->pid, &st, WNOHANG)) == 0)
-    sleep_s(0.01);
+    sleep_s(0.01); /* polled: its exit, with a deadline */
   if (r != s->pid) {
     kill(s->pid, SIGKILL);
     waitpid(s->pid, NULL, 0);
@@ -516,16 +527,17 @@ static void test_brownout(void **state) {
   ok(&psu, mbio_psu_set_voltage(&psu, 24.0));
   ok(&psu, mbio_psu_set_output(&psu, 1));
   expect_read(&psu, 24.0, 2.0);
-  /* the brown-out: 18 V for 0.5 s, then back to 24 V */
+  /* the brown-out: 18 V for 0.5 s, then back to 24 V; read every 50 ms
+   * meanwhile.  The 0.5 s is the brown-out's length (what is tested), and
+   * the reads are paced by the clock, not by how long each one takes */
   ok(&psu, mbio_psu_set_voltage(&psu, 18.0));
   t0 = mono();
-  while (mono() - t0 < 0.45) {
+  for (int k = 0; k < 9 && mono() - t0 < 0.45; k++) {
     expect_read(&psu, 18.0, 1.5);
     reads++;
-    sleep_s(0.05);
+    sleep_until(t0 + 0.05 * (k + 1));
   }
-  while (mono() - t0 < 0.5)
-    sleep_s(0.005);
+  sleep_until(t0 + 0.5);
   ok(&psu, mbio_psu_set_voltage(&psu, 24.0));
   expect_read(&psu, 24.0, 2.0);
   assert_true(reads >= 5);
@@ -744,7 +756,19 @@ static void test_malformed_requests(void **state) {
   /* garbage on another connection */
   fd = tcp_connect(s.port);
   assert_int_equal(write(fd, "GET / HTTP/1.0\r\n\r\n", 18), 18);
-  sleep_s(0.1);
+  /* hugpsu answers what parses as requests (exceptions), then drops the
+   * connection on the bytes that cannot be framed: its end of the stream */
+  {
+    double end = mono() + 30.0;
+    ssize_t k = 1;
+    while (k > 0) {
+      struct pollfd p = {fd, POLLIN, 0};
+      int left = (int)((end - mono()) * 1000);
+      if (left <= 0 || poll(&p, 1, left) <= 0)
+        fail_msg("hugpsu did not drop a connection that sent it garbage within 30 s");
+      k = read(fd, rsp, sizeof rsp);
+    }
+  }
   close(fd);
   /* the supply still serves, and refuses what it must through the client too */
   open_sim(&psu, &s, PSU_FILE);
@@ -994,7 +1018,11 @@ static void test_rtu_over_pty(void **state) {
   if (mbio_psu_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) fail_msg("RTU open: %s", err);
   switch_on(&psu, 24.0, 2.0);
   expect_read(&psu, 12.0, 2.0); /* 6 ohm: constant current */
-  /* noise on the line (a truncated frame, a bad CRC): ignored, the next request is served */
+  /* noise on the line (a truncated frame, a bad CRC): ignored, the next
+   * request is served.  Each is followed by 50 ms of silence: on a serial
+   * line silence ends a frame (hugpsu: 3.5 characters, at least 5 ms), so
+   * these pauses are what makes them two frames, not a wait for anything
+   * (longer ones on a loaded machine change nothing) */
   assert_int_equal(write(sup.master, "\x01\x03\x00", 3), 3);
   sleep_s(0.05);
   assert_int_equal(write(sup.master, "\x01\x03\x00\x00\x00\x02\x00\x00", 8), 8);

@@ -73,7 +73,12 @@ cleanup() {
   if [ -n "$uml_pid" ] && kill -0 "$uml_pid" 2>/dev/null; then
     # timeout(1) leads its own process group: UML and its helpers are in it.
     kill -TERM -- "-$uml_pid" 2>/dev/null
-    sleep 1
+    # until timeout(1) has ended (UML with it), polled, for at most 5 s;
+    # then whatever is left of the group is killed
+    for _ in $(seq 50); do
+      jobs -rp | grep -qx "$uml_pid" || break
+      sleep 0.1
+    done
     kill -KILL -- "-$uml_pid" 2>/dev/null
   fi
   [ -n "$tail_pid" ] && kill "$tail_pid" 2>/dev/null

@@ -245,7 +245,7 @@ static int reap(pid_t pid, int timeout_ms) {
       waitpid(pid, &st, 0);
       return -1;
     }
-    struct timespec ts = {0, 10 * 1000 * 1000};
+    struct timespec ts = {0, 10 * 1000 * 1000}; /* polled: its end, with a deadline */
     nanosleep(&ts, NULL);
   }
 }

@@ -26,6 +26,10 @@ halt_now() {
   poweroff -f >/dev/null 2>&1
   halt -f >/dev/null 2>&1
   echo o > /proc/sysrq-trigger 2>/dev/null
+  # Only reached when neither poweroff -f nor halt -f could run: SysRq 'o'
+  # powers off from a kernel work queue; this is its grace before the
+  # last resort.  Not a wait for anything: the results (rc) are written
+  # before halt_now, and either way UML ends.
   sleep 5
   exit 1  # init exits: the kernel panics, which ends UML too
 }
