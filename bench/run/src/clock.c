@@ -130,7 +130,7 @@ void ses_clock_devices(ses_t *S) {
       S->pid = 0;
       S->pid_stopped = 0;
     } else if (!S->ctl_down && S->pid == 0) {
-      S->pid = ses_controller_spawn(o);
+      S->pid = ses_controller_spawn(o); /* lockstep: listening before the next heartbeat */
       S->ctl_boots++;
       S->hello_pending = 1; /* lockstep: the handshake before its first cycle, no sleep */
     }
