@@ -30,6 +30,11 @@
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
+#include <linux/sock_diag.h>
+
+#ifndef SO_MEMINFO
+#define SO_MEMINFO 55 /* <asm-generic/socket.h>, hidden by the feature macros */
+#endif
 
 #include "hug/canio_socket.h"
 #include "hug/canio_trace.h"
@@ -778,12 +783,33 @@ static void test_link_down_up(void **state) {
   canio_sock_close(&b);
 }
 
-/* Waits until s has something to read (at most ms), then `settle_ms` more
- * for the rest of a burst to arrive. */
-static void wait_burst(canio_sock_t *s, int ms, int settle_ms) {
-  struct pollfd p = {canio_sock_fd(s), POLLIN, 0};
-  (void)poll(&p, 1, ms);
-  sleep_ms(settle_ms);
+/* Bytes in s's kernel receive queue (SO_MEMINFO), or -1. */
+static long queued_bytes(canio_sock_t *s) {
+  uint32_t mi[SK_MEMINFO_VARS];
+  socklen_t len = sizeof mi;
+  if (getsockopt(canio_sock_fd(s), SOL_SOCKET, SO_MEMINFO, mi, &len) != 0) return -1;
+  return (long)mi[SK_MEMINFO_RMEM_ALLOC];
+}
+
+/* The size one queued frame takes (every classic frame the same: each
+ * receiver queues a clone of one skb); set by the first wait_queued(). */
+static long g_frame_bytes;
+
+/* Waits until s's kernel queue holds n frames (at most 10 s): the frames of
+ * a burst are all there when recv_many() is called, however loaded the
+ * machine.  The first call, with n = 1 on an empty queue, measures a frame. */
+static void wait_queued(canio_sock_t *s, int n) {
+  struct timespec t0, now;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  for (;;) { /* polled: a condition with a deadline */
+    long q = queued_bytes(s);
+    assert_true(q >= 0);
+    if (g_frame_bytes == 0 && q > 0) g_frame_bytes = q;
+    if (g_frame_bytes > 0 && q >= n * g_frame_bytes) return;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    assert_true((double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) < 10.0);
+    sleep_ms(1);
+  }
 }
 
 /* canio_sock_recv_many(): the frames, flags, timestamps and counters of
@@ -811,6 +837,15 @@ static void test_recv_many(void **state) {
   assert_int_equal(canio_sock_recv_many(&m, NULL, 0, 0), 0);
   assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 0); /* nothing pending */
 
+  /* the size of one queued frame (wait_queued), then an empty queue again */
+  assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x100, .len = 8}), CANIO_SOCK_OK);
+  wait_queued(&m, 1);
+  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 1);
+  assert_int_equal(queued_bytes(&m), 0);
+  (void)drain(&b, 10);
+  (void)drain(&own, 10);
+  (void)drain(&ce, 10);
+
   /* 1. a mix, one of them from `own`: the same frames as canio_sock_recv() */
   canio_frame_t err = frame(CAN_ERR_CRTL, CANIO_FLAG_ERR, 8, 0);
   memset(err.data, 0, 8);
@@ -829,7 +864,7 @@ static void test_recv_many(void **state) {
   uint64_t t0 = real_ns();
   for (int i = 0; i < n; i++)
     assert_int_equal(canio_sock_send(i == n - 1 ? &own : &a, &sent[i]), CANIO_SOCK_OK);
-  wait_burst(&m, 2000, 100);
+  wait_queued(&m, n);
   uint64_t t1 = real_ns();
   assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), n);
   for (int i = 0; i < n; i++) assert_int_equal(recv_wait(&b, &fb[i], 2000), 1);
@@ -844,7 +879,7 @@ static void test_recv_many(void **state) {
   canio_sock_stats_t sm, sb;
   canio_sock_stats(&m, &sm);
   canio_sock_stats(&b, &sb);
-  assert_int_equal(sm.rx, (uint64_t)n);
+  assert_int_equal(sm.rx, (uint64_t)n + 1); /* and the measuring frame */
   assert_int_equal(sm.rx, sb.rx);
   assert_int_equal(sm.err_frames, 1);
   assert_int_equal(sm.err_warning, 1);
@@ -866,7 +901,7 @@ static void test_recv_many(void **state) {
   canio_sock_stats_t sc;
   canio_sock_stats(&ce, &sc);
   assert_int_equal(sc.err_frames, 1);
-  assert_int_equal(sc.rx, (uint64_t)(n - 1));
+  assert_int_equal(sc.rx, (uint64_t)n); /* n - 1, and the measuring frame */
   (void)drain(&b, 10);
   (void)drain(&own, 10);
   (void)drain(&ce, 10);
@@ -875,7 +910,7 @@ static void test_recv_many(void **state) {
   for (int i = 0; i < 10; i++)
     assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x200, .len = 1, .data = {(uint8_t)i}}),
                      CANIO_SOCK_OK);
-  wait_burst(&m, 2000, 100);
+  wait_queued(&m, 10);
   int seen = 0;
   const int want[] = {4, 4, 2, 0};
   for (int k = 0; k < 4; k++) {
@@ -889,18 +924,18 @@ static void test_recv_many(void **state) {
   for (int i = 0; i < N; i++)
     assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x201, .len = 1, .data = {(uint8_t)i}}),
                      CANIO_SOCK_OK);
-  wait_burst(&m, 2000, 200);
+  wait_queued(&m, N);
   assert_int_equal(canio_sock_recv_many(&m, fm, 256, 0), N);
   for (int i = 0; i < N; i++) assert_int_equal(fm[i].data[0], (uint8_t)i);
   canio_sock_stats(&m, &sm);
-  assert_int_equal(sm.rx, (uint64_t)(n + 10 + N));
+  assert_int_equal(sm.rx, (uint64_t)(1 + n + 10 + N));
   assert_int_equal(sm.rx_overflow_drops, 0);
 
   /* 4. an error met after frames were taken is reported by the next call
    *    (white box: the state that call leaves) */
   m.rx_pending = CANIO_SOCK_EIO;
   assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
-  wait_burst(&m, 2000, 50);
+  wait_queued(&m, 1);
   assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), CANIO_SOCK_EIO);
   assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 1);
 
@@ -908,7 +943,7 @@ static void test_recv_many(void **state) {
    *    then the frames from before it, as canio_sock_recv() does */
   if (have_root_tools()) {
     for (int i = 0; i < 5; i++) assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
-    wait_burst(&m, 2000, 100);
+    wait_queued(&m, 5);
     assert_int_equal(sh("ip link set %s down", IF), 0);
     assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), CANIO_SOCK_ENETDOWN);
     assert_int_equal(canio_sock_state(&m), CANIO_SOCK_ST_DOWN);
