@@ -599,10 +599,22 @@ static void test_lockstep_answers(void **state) {
 
   /* the start handshake: RUN_STATE 0 at SIM_TIME 0, answered by the
    * heartbeat alone (no command needed, none missing) */
-  bench_rt_hello(&rt);
+  bench_rt_hello(&rt, 0);
   last_heartbeat(&bus, &rs, &st);
   assert_int_equal(rs, 0);
   assert_true(st == 0.0);
+  assert_false(bench_rt_cycle_complete(&rt));
+  /* its copies (the wall clock's 100 ms) are the same frame, alive counter
+   * and CRC too: how many went out changes no later frame */
+  int h0 = bus.n_sent - 1;
+  bench_rt_hello(&rt, 1);
+  bench_rt_hello(&rt, 1);
+  assert_int_equal(bus.n_sent, h0 + 3);
+  for (int i = 1; i <= 2; i++) {
+    assert_int_equal(bus.sent[h0 + i].id, bus.sent[h0].id);
+    assert_int_equal(bus.sent[h0 + i].len, bus.sent[h0].len);
+    assert_memory_equal(bus.sent[h0 + i].data, bus.sent[h0].data, bus.sent[h0].len);
+  }
   assert_false(bench_rt_cycle_complete(&rt));
   double h[CANIO_MAX_SIGNALS] = {0};
   inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, h);
@@ -664,7 +676,7 @@ static void test_lockstep_answers(void **state) {
   assert_true(fabs(rt.cmd.ballast_cc + 100) < 1e-9);
   /* ... and a handshake at the same SIM_TIME (a controller started afresh)
    * is answered by its heartbeat alone, without counting it incomplete */
-  bench_rt_hello(&rt);
+  bench_rt_hello(&rt, 0);
   last_heartbeat(&bus, &rs, &st);
   assert_int_equal(rs, 0);
   assert_true(fabs(st - 0.3) < 1e-9);

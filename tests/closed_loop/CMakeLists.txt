@@ -68,3 +68,14 @@ add_test(NAME soak_lockstep_24h
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/perf/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_lockstep_24h PROPERTIES LABELS "soak" TIMEOUT 1800)
 hug_pin_dds()
+
+# Determinism under load (load.sh): the same lockstep scenario on a quiet
+# machine and with every core busy and the controller stopped at random
+# gives the same record, in process and over vcan.
+set(HUG_LOAD_SH ${CMAKE_CURRENT_SOURCE_DIR}/load.sh)
+add_test(NAME lockstep_load
+  COMMAND bash ${HUG_LOAD_SH} inproc $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/load)
+set_tests_properties(lockstep_load PROPERTIES LABELS "scenario" TIMEOUT 300)
+add_test(NAME lockstep_load_vcan
+  COMMAND bash ${HUG_LOAD_SH} vcan $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/load-vcan)
+set_tests_properties(lockstep_load_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 600)

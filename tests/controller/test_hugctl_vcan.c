@@ -359,6 +359,29 @@ static void test_lockstep_leak_abort(void **state) {
 }
 
 /* SIGTERM: one set of neutral-safe commands, then exit. */
+/* Lockstep: a mission that reaches its --duration is over, the run is not:
+ * every later cycle is still answered (the surfacing commands of giving
+ * up), and hugctl exits with its own code (4) when the bench stops. */
+static void test_lockstep_duration(void **state) {
+  (void)state;
+  static bench_t b;
+  bench_open(&b);
+  const char *const args[] = {"--mission", "glide", "--depth", "30", "--duration", "1", NULL};
+  pid_t pid = start_and_sync(&b, args);
+  for (int k = 0; k < 30; k++) { /* 3 s: two past the duration */
+    b.t += 0.1;
+    send_cycle(&b, 1);
+    expect_set(&b, 2000); /* answered, every one */
+  }
+  assert_int_equal(b.state & 0x7f, 6); /* gave up: surfacing */
+  assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
+  assert_true(waitpid(pid, NULL, WNOHANG) == 0); /* still running */
+  b.t += 0.1;
+  send_cycle(&b, 3);
+  assert_int_equal(wait_exit(pid, 3000), 4);
+  canio_sock_close(&b.s);
+}
+
 static void test_sigterm_safe_commands(void **state) {
   (void)state;
   static bench_t b;
@@ -428,6 +451,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lockstep_contract),
       cmocka_unit_test(test_lockstep_leak_abort),
+      cmocka_unit_test(test_lockstep_duration),
       cmocka_unit_test(test_sigterm_safe_commands),
       cmocka_unit_test(test_realtime_bench_lost),
   };

@@ -730,6 +730,7 @@ static void send_heartbeat(bench_rt_t *rt) {
   v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = rt->state.t;
   canio_frame_t f;
   canio_tx_encode(&rt->tx, CANIO_MSG_BENCH_HEARTBEAT, v, &f);
+  if (rt->run_state == 0) rt->hello = f;
   send_now(rt, &f);
 }
 
@@ -755,10 +756,16 @@ void bench_rt_hold(bench_rt_t *rt) {
   rt->run_state = was;
 }
 
-void bench_rt_hello(bench_rt_t *rt) {
+void bench_rt_hello(bench_rt_t *rt, int repeat) {
   if (!rt->started) { /* the run starts with its handshake */
     rt->started = 1;
     bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+  }
+  if (repeat && rt->hello.id == CANIO_ID_BENCH_HEARTBEAT) {
+    canio_frame_t f = rt->hello; /* the same frame again */
+    send_now(rt, &f);
+    flush_outbox(rt);
+    return;
   }
   int was = rt->run_state;
   rt->run_state = 0;

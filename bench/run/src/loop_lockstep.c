@@ -73,6 +73,7 @@ static int await_answer(ses_t *S, int hello) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   uint64_t t0 = mono_ns(), next_hello = t0;
+  int hellos = 0;
   uint64_t deadline = t0 + (uint64_t)llround(o->lockstep_timeout * 1e9);
   for (;;) {
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_hung);
@@ -85,7 +86,7 @@ static int await_answer(ses_t *S, int hello) {
     if (ses_stopping() || S->op_stop) return -1;
     uint64_t now = mono_ns();
     if (hello && now >= next_hello) { /* (again) a waiting heartbeat */
-      bench_rt_hello(rt);
+      bench_rt_hello(rt, hellos++ > 0); /* the copies: the same frame */
       next_hello = now + HELLO_PERIOD_NS;
       continue;
     }

@@ -273,6 +273,7 @@ typedef struct {
   /* lockstep: the answer of the latest BENCH_HEARTBEAT */
   uint32_t echo_want;      /* its SIM_TIME, ms (the raw SIM_TIME_ECHO that answers it) */
   int answer_open;         /* its answer may still be taken */
+  canio_frame_t hello;     /* the handshake's waiting heartbeat, resent as it is */
   int answered;            /* ... and was */
   int want_full;           /* a running cycle's heartbeat: its answer should carry the
                               four commands (a waiting or paused one needs none) */
@@ -347,8 +348,11 @@ void bench_rt_cycle_close(bench_rt_t *rt);
 /* Lockstep start handshake: one BENCH_HEARTBEAT with RUN_STATE 0
  * ("waiting") at the current SIM_TIME, and its answer opened; a controller
  * answers it with CTRL_HEARTBEAT alone (the echo), without a control step.
- * The clock repeats it until bench_rt_cycle_complete().  No allocation. */
-void bench_rt_hello(bench_rt_t *rt);
+ * The clock repeats it until bench_rt_cycle_complete(): repeat nonzero
+ * resends the same frame, byte for byte (its alive counter too: a receiver
+ * that took it rejects the copies as a repeated counter), so that how many
+ * copies the wall clock asked for changes no later frame.  No allocation. */
+void bench_rt_hello(bench_rt_t *rt, int repeat);
 
 /* The latest frames received, oldest first, into out (at most
  * BENCH_RX_NOTES); returns how many. */
