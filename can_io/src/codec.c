@@ -209,29 +209,33 @@ int canio_rx_check(canio_rx_t *rx, const canio_frame_t *f, double *values) {
     st->bad_crc++;
     return CANIO_ECRC;
   }
+  /* the counter, then the ranges; only a frame that passes every check
+   * moves the receiver's counter state (seen, last counter): a rejected
+   * frame, whatever its reason, leaves it as it was, so the next accepted
+   * frame counts it among the frames lost */
   uint8_t c = (uint8_t)(f->data[1] & 0x0F);
-  if (rx->seen[msg]) {
-    uint8_t delta = (uint8_t)((c - rx->last_counter[msg]) & 0x0F);
-    if (delta == 0) {
-      st->counter_stuck++;
-      return CANIO_ECOUNTER;
-    }
-    if (delta != 1) {
-      st->counter_jump++;
-      st->frames_lost += (uint32_t)(delta - 1);
-    }
+  uint8_t delta = rx->seen[msg] ? (uint8_t)((c - rx->last_counter[msg]) & 0x0F) : 1u;
+  if (delta == 0) {
+    st->counter_stuck++;
+    return CANIO_ECOUNTER;
   }
-  rx->seen[msg] = 1;
-  rx->last_counter[msg] = c;
-  decode(m, f->data, values);
+  double w[CANIO_MAX_SIGNALS];
+  decode(m, f->data, w);
   for (int i = 0; i < m->n_signals; i++) {
     const canio_signal_t *s = &m->signals[i];
     double tol = 0.5 * fabs(s->factor);
-    if (values[i] < s->min - tol || values[i] > s->max + tol) {
+    if (w[i] < s->min - tol || w[i] > s->max + tol) {
       st->out_of_range++;
       return CANIO_ERANGE;
     }
   }
+  if (delta != 1) {
+    st->counter_jump++;
+    st->frames_lost += (uint32_t)(delta - 1);
+  }
+  rx->seen[msg] = 1;
+  rx->last_counter[msg] = c;
+  memcpy(values, w, sizeof(double) * m->n_signals);
   st->ok++;
   rx->received[msg]++;
   return msg;

@@ -342,6 +342,67 @@ static void test_rx_checks(void **state) {
   assert_string_equal(canio_strerror(CANIO_ECRC), "CRC mismatch");
 }
 
+/* What a rejected frame does to the receiver's counter state: nothing,
+ * whatever the reason (CRC, length, range).  The next accepted frame
+ * counts it among the lost, and the sender may send the same counter again
+ * without a stuck-counter reject.  A first frame takes any counter. */
+static void test_rx_reject_counter_state(void **state) {
+  (void)state;
+  const canio_signal_t *ang = &canio_messages[CANIO_MSG_RUDDER_CMD].signals[CANIO_SIG_RUDDER_CMD_ANGLE];
+  for (int kind = 0; kind < 3; kind++) {
+    canio_rx_t rx;
+    canio_tx_t tx;
+    canio_rx_init(&rx, CANIO_NODE_CONTROLLER);
+    canio_tx_init(&tx);
+    tx.counter[CANIO_MSG_RUDDER_CMD] = 9; /* any start */
+    double v[CANIO_MAX_SIGNALS];
+    canio_frame_t f = good_frame(&tx, CANIO_MSG_RUDDER_CMD); /* counter 9 */
+    assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+    canio_frame_t bad = good_frame(&tx, CANIO_MSG_RUDDER_CMD), again = bad; /* counter 10 */
+    int want;
+    if (kind == 0) {
+      bad.data[2] ^= 0x01;
+      want = CANIO_ECRC;
+    } else if (kind == 1) {
+      bad.len = 3;
+      want = CANIO_ELEN;
+    } else { /* 60 deg, the CRC right; and a jump of 3 on top: not counted */
+      bad.data[1] = (uint8_t)((bad.data[1] & 0xF0) | 12);
+      canio_set_raw(bad.data, ang, 6000);
+      bad.data[0] = canio_e2e_crc(bad.id, bad.data, bad.len);
+      want = CANIO_ERANGE;
+    }
+    assert_int_equal(canio_rx_check(&rx, &bad, v), want);
+    assert_int_equal(rx.last_counter[CANIO_MSG_RUDDER_CMD], 9);
+    assert_int_equal(rx.stats.counter_jump, 0);
+    /* the same counter again, now good: accepted, no jump, nothing stuck */
+    assert_int_equal(canio_rx_check(&rx, &again, v), CANIO_MSG_RUDDER_CMD);
+    assert_int_equal(rx.stats.counter_jump + rx.stats.counter_stuck, 0);
+    /* a rejected frame, then the sender's next one: one frame lost */
+    bad = good_frame(&tx, CANIO_MSG_RUDDER_CMD); /* 11 */
+    if (kind == 0) bad.data[0] ^= 0xFF;
+    else if (kind == 1) bad.len = 5;
+    else {
+      canio_set_raw(bad.data, ang, (uint64_t)-6000 & 0xFFFF);
+      bad.data[0] = canio_e2e_crc(bad.id, bad.data, bad.len);
+    }
+    assert_int_equal(canio_rx_check(&rx, &bad, v), want);
+    f = good_frame(&tx, CANIO_MSG_RUDDER_CMD); /* 12 */
+    assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+    assert_int_equal(rx.stats.counter_jump, 1);
+    assert_int_equal(rx.stats.frames_lost, 1);
+    /* the counter wraps 15 -> 0 */
+    tx.counter[CANIO_MSG_RUDDER_CMD] = 15;
+    f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+    assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD); /* 12 -> 15: a jump */
+    f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+    assert_int_equal(f.data[1] & 0x0F, 0);
+    assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
+    assert_int_equal(rx.stats.counter_jump, 2);
+    assert_int_equal(rx.stats.ok, 5);
+  }
+}
+
 /* The committed can_io/hug.dbc is what the table generates. */
 static void test_dbc_in_step(void **state) {
   (void)state;
@@ -426,6 +487,7 @@ int main(void) {
       cmocka_unit_test(test_resolution),   cmocka_unit_test(test_bit_exact_intel),
       cmocka_unit_test(test_bit_exact_motorola), cmocka_unit_test(test_round_trip_all),
       cmocka_unit_test(test_pack_clamps),  cmocka_unit_test(test_rx_checks),
+      cmocka_unit_test(test_rx_reject_counter_state),
       cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
       cmocka_unit_test(test_ctrl_heartbeat_layout), cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
   };

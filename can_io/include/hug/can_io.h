@@ -158,12 +158,18 @@ typedef struct {
 /* Accepts the messages sent by `from` (e.g. the bench accepts the
  * controller's). */
 void canio_rx_init(canio_rx_t *rx, canio_node_t from);
-/* Checks and decodes one received frame: identifier, length, frame kind,
- * CRC, alive counter (a repeated counter is rejected as stuck; a jump is
- * accepted and the lost frames counted), ranges (out-of-range values are
- * counted and the frame rejected).  Every rejection is counted by kind in
- * rx->stats.  Returns the message index (values filled) or a negative
- * CANIO_* code (values unspecified).  No allocation; O(signals). */
+/* Checks and decodes one received frame, in this order: frame kind,
+ * identifier (and its sender), length, CRC, alive counter (a repeated
+ * counter is rejected as stuck), ranges (a value outside its signal's
+ * range, by more than half its resolution, rejects the frame).  A counter
+ * that jumps is accepted and the frames lost are counted.  Only an
+ * accepted frame moves the counter state of its message: a frame rejected
+ * for any reason (CRC, length, stuck, range, ...) leaves it as it was, so
+ * the next accepted frame counts the rejected one among the lost; the
+ * first accepted frame of a message takes any counter.  Every rejection
+ * is counted by kind in rx->stats.  Returns the message index (values
+ * filled) or a negative CANIO_* code (values untouched).  No allocation;
+ * O(signals). */
 int canio_rx_check(canio_rx_t *rx, const canio_frame_t *f, double *values);
 
 /* ---- transmit ------------------------------------------------------------------- */
