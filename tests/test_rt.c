@@ -640,6 +640,41 @@ static void test_lockstep_answers(void **state) {
   assert_int_equal(late, 1);
 }
 
+/* The IMU heading of a vehicle heading north, its noise straddling 0:
+ * every frame carries a heading in [0, 360) (never 360.00) and passes a
+ * receiver that checks the DBC's range [0, 359.99]. */
+static void test_heading_wraps(void **state) {
+  (void)state;
+  static fake_bus_t bus;
+  memset(&bus, 0, sizeof bus);
+  static bench_rt_t rt;
+  plant_sensor_params_t sp = SP;
+  sp.imu_att_noise = 0.01 / (180.0 / 3.14159265358979323846); /* 0.01 deg */
+  bench_rt_config_t c = config(5);
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &sp, (bench_bus_t){fb_send, fb_recv, &bus, NULL},
+                                 30.0, 0.0, 0.0), 0);
+  for (int i = 0; i < 1000; i++) bench_rt_step(&rt);
+  canio_rx_t rx;
+  canio_rx_init(&rx, CANIO_NODE_BENCH);
+  const canio_signal_t *h = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
+  int n = 0, zero = 0, below = 0;
+  double v[CANIO_MAX_SIGNALS];
+  for (int i = 0; i < bus.n_sent; i++) {
+    if (bus.sent[i].id != CANIO_ID_IMU_ATTITUDE) continue;
+    uint64_t raw = canio_get_raw(bus.sent[i].data, h);
+    assert_true(raw < 36000u);
+    zero += raw == 0;
+    below += raw >= 35990u;
+    assert_int_equal(canio_rx_check(&rx, &bus.sent[i], v), CANIO_MSG_IMU_ATTITUDE);
+    n++;
+  }
+  assert_true(n >= 99); /* 100 sampled in 1 s, the last may wait for its latency */
+  assert_int_equal((int)rx.stats.out_of_range, 0);
+  /* both sides of north were sent, and 0.00 for what would round to 360.00 */
+  assert_true(zero > 10 && below > 10);
+  assert_int_equal((int)rt.tx.clamped, 0);
+}
+
 /* A frame with an identifier of the bench's own messages is a second
  * sender (another bench, a replay): counted, in either clock, and rejected
  * as any unknown identifier. */
@@ -759,6 +794,7 @@ int main(void) {
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
       cmocka_unit_test(test_latency_histogram),     cmocka_unit_test(test_reject_events),
       cmocka_unit_test(test_lockstep_answers),      cmocka_unit_test(test_foreign_frames),
+      cmocka_unit_test(test_heading_wraps),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

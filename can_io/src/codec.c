@@ -241,6 +241,16 @@ int canio_rx_check(canio_rx_t *rx, const canio_frame_t *f, double *values) {
   return msg;
 }
 
+double canio_wrap_deg(double deg, double step) {
+  if (!isfinite(deg) || !(step > 0.0)) return deg;
+  double w = fmod(deg, 360.0);
+  if (w < 0.0) w += 360.0;
+  double n = floor(w / step + 0.5);        /* the code it travels as */
+  double full = floor(360.0 / step + 0.5); /* 360 deg: the same as 0 */
+  if (n >= full) n -= full;
+  return n * step;
+}
+
 void canio_tx_init(canio_tx_t *tx) {
   memset(tx, 0, sizeof *tx);
 }

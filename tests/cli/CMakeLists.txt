@@ -191,6 +191,12 @@ add_test(NAME cli_suite_modbus_ports COMMAND sh -c
   sh ${CMAKE_CURRENT_BINARY_DIR}/suite-modbus ${HB} ${SRC}/fixtures/scenarios)
 set_tests_properties(cli_suite_modbus_ports PROPERTIES LABELS "cli" TIMEOUT 300 WORKING_DIRECTORY ${SRC})
 
+# A vehicle whose shifter travel the CAN protocol cannot carry (MS_STATUS.POSITION,
+# MS_CMD.TARGET_POSITION: [-100, 100] mm in can_io/hug.dbc) is refused before a run.
+hug_cli(run_shifter_beyond_dbc 3 "travel \\[-150, 150\\] mm is beyond the CAN protocol's \\[-100, 100\\] mm"
+        ${HB} run --reference "--mission glide" --clock lockstep --duration 1 --no-dds --quiet
+        --vehicle ${SRC}/tests/data/vehicles/wide-shifter.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/wide-shifter)
+
 hug_pin_dds()
 
 # Nothing listens beyond loopback unless asked (the Modbus server, DDS at its

@@ -403,6 +403,33 @@ static void test_rx_reject_counter_state(void **state) {
   }
 }
 
+/* Headings go out wrapped into [0, 360) at their resolution. */
+static void test_wrap_deg(void **state) {
+  (void)state;
+  assert_true(canio_wrap_deg(-1e-7, 0.01) == 0.0);
+  assert_true(canio_wrap_deg(359.996, 0.01) == 0.0);
+  assert_true(canio_wrap_deg(360.0, 0.01) == 0.0);
+  assert_true(fabs(canio_wrap_deg(359.994, 0.01) - 359.99) < 1e-9);
+  assert_true(fabs(canio_wrap_deg(-90.0, 0.01) - 270.0) < 1e-9);
+  assert_true(fabs(canio_wrap_deg(720.5, 0.01) - 0.5) < 1e-9);
+  assert_true(isnan(canio_wrap_deg(NAN, 0.01)));
+  /* every value of a turn packs within the DBC's [0, 359.99] */
+  canio_tx_t tx;
+  canio_rx_t rx;
+  canio_tx_init(&tx);
+  canio_rx_init(&rx, CANIO_NODE_BENCH);
+  const canio_signal_t *h = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
+  for (double a = -0.01; a <= 360.01; a += 0.0007) {
+    double v[CANIO_MAX_SIGNALS] = {0}, w[CANIO_MAX_SIGNALS];
+    v[CANIO_SIG_IMU_ATTITUDE_HEADING] = canio_wrap_deg(a, h->factor);
+    canio_frame_t f;
+    assert_int_equal(canio_tx_encode(&tx, CANIO_MSG_IMU_ATTITUDE, v, &f), CANIO_OK);
+    assert_true(canio_get_raw(f.data, h) < 36000u);
+    assert_int_equal(canio_rx_check(&rx, &f, w), CANIO_MSG_IMU_ATTITUDE);
+  }
+  assert_int_equal(tx.clamped, 0);
+}
+
 /* The committed can_io/hug.dbc is what the table generates. */
 static void test_dbc_in_step(void **state) {
   (void)state;
@@ -487,7 +514,7 @@ int main(void) {
       cmocka_unit_test(test_resolution),   cmocka_unit_test(test_bit_exact_intel),
       cmocka_unit_test(test_bit_exact_motorola), cmocka_unit_test(test_round_trip_all),
       cmocka_unit_test(test_pack_clamps),  cmocka_unit_test(test_rx_checks),
-      cmocka_unit_test(test_rx_reject_counter_state),
+      cmocka_unit_test(test_rx_reject_counter_state), cmocka_unit_test(test_wrap_deg),
       cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
       cmocka_unit_test(test_ctrl_heartbeat_layout), cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
   };

@@ -214,6 +214,10 @@ static void queue_msg(bench_rt_t *rt, int msg, const double *values, double late
   double v[CANIO_MAX_SIGNALS];
   memcpy(v, values, sizeof v);
   apply_signal_faults(rt, msg, v);
+  if (msg == CANIO_MSG_IMU_ATTITUDE) /* an angle, whatever a fault did to it: [0, 360) */
+    v[CANIO_SIG_IMU_ATTITUDE_HEADING] =
+        canio_wrap_deg(v[CANIO_SIG_IMU_ATTITUDE_HEADING],
+                       canio_messages[msg].signals[CANIO_SIG_IMU_ATTITUDE_HEADING].factor);
   canio_frame_t fr;
   canio_tx_encode(&rt->tx, msg, v, &fr);
   double due = rt->state.t + latency;

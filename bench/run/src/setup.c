@@ -15,6 +15,17 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
     fprintf(stderr, "hugbench: %s\n", err);
     return BENCH_EXIT_INPUT;
   }
+  /* the shifter's travel must lie within what MS_STATUS.POSITION and
+   * MS_CMD.TARGET_POSITION can carry (hug.dbc): a board that has only the
+   * DBC takes its range for the travel */
+  const canio_signal_t *pos = &canio_messages[CANIO_MSG_MS_STATUS].signals[CANIO_SIG_MS_STATUS_POSITION];
+  if (v->params.shifter_min * 1e3 < pos->min - 1e-9 || v->params.shifter_max * 1e3 > pos->max + 1e-9) {
+    fprintf(stderr,
+            "hugbench: %s: the mass shifter's travel [%g, %g] mm is beyond the CAN protocol's "
+            "[%g, %g] mm (MS_STATUS.POSITION, MS_CMD.TARGET_POSITION in can_io/hug.dbc)\n",
+            o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3, pos->min, pos->max);
+    return BENCH_EXIT_INPUT;
+  }
   plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
   v->env.seabed = o->seabed;
   v->env.n_current = o->n_current;

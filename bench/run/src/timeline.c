@@ -85,7 +85,9 @@ static int parse_mission(const char *path, unsigned i, const char *text, double 
     if (!val || *end || !isfinite(x))
       return TL_ERR("%s: timeline[%u].command: '%s' needs a number", path, i, t);
     if (!strcmp(t, "--heading") && x >= 0 && x < 360) {
-      v[CANIO_SIG_MISSION_CMD_HEADING] = x;
+      /* 359.996 travels as 0.00, not clamped to 359.99 */
+      v[CANIO_SIG_MISSION_CMD_HEADING] = canio_wrap_deg(
+          x, canio_messages[CANIO_MSG_MISSION_CMD].signals[CANIO_SIG_MISSION_CMD_HEADING].factor);
       fields |= 1u;
     } else if (!strcmp(t, "--depth") && x > 0 && x <= 655) {
       v[CANIO_SIG_MISSION_CMD_TARGET_DEPTH] = x;

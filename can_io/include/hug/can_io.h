@@ -182,6 +182,13 @@ void canio_tx_init(canio_tx_t *tx);
 /* Packs with the message's next alive counter.  Returns 0 or CANIO_EINVAL. */
 int canio_tx_encode(canio_tx_t *tx, int msg, const double *values, canio_frame_t *f);
 
+/* An angle in degrees wrapped into [0, 360) as it travels at a resolution
+ * of `step` degrees: the value whose code rounds to 360 (e.g. 359.996 at
+ * 0.01) is 0, so a heading never goes out as 360.00.  Returns a multiple
+ * of step in [0, 360 - step]; NaN, infinities and a step <= 0 are returned
+ * as they are.  Pure. */
+double canio_wrap_deg(double deg, double step);
+
 /* ---- DBC, bus load ------------------------------------------------------------- */
 /* Writes the table as a DBC file (Vector CANdb++ format).  Returns 0 or -1
  * on a write error. */
