@@ -633,6 +633,7 @@ static void test_lockstep_answers(void **state) {
       late++;
       assert_int_equal(e.a, (1 << CANIO_MSG_BE_CMD) | (1 << CANIO_MSG_THRUSTER_CMD) |
                                 (1 << CANIO_MSG_CTRL_HEARTBEAT));
+      assert_int_equal(e.b, (1 << CANIO_MSG_MS_CMD) | (1 << CANIO_MSG_RUDDER_CMD)); /* missing */
     }
     k++;
   }

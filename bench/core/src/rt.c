@@ -467,7 +467,7 @@ static void take_answer(bench_rt_t *rt, const double *v) {
   rt->answered = 1;
   if (rt->want_full && (c->seen & CYCLE_SET) != CYCLE_SET) {
     rt->counters.cycles_late++;
-    bench_rt_event(rt, BENCH_EV_CYCLE_LATE, (int32_t)c->seen, 0);
+    bench_rt_event(rt, BENCH_EV_CYCLE_LATE, (int32_t)c->seen, (int32_t)(CYCLE_SET & ~c->seen));
   }
 }
 

@@ -85,13 +85,17 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
     }
     json_object_set_new(j, "faults", faults);
     const canio_rx_stats_t *s = &rt->rx.stats;
+    uint32_t rejected = s->unknown_id + s->wrong_len + s->rtr + s->fd + s->ext + s->error_frames +
+                        s->bad_crc + s->counter_stuck + s->out_of_range;
     json_object_set_new(j, "can",
-                        json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i}", "tx",
+                        json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "tx",
                                   (json_int_t)rt->counters.frames_tx, "rx",
-                                  (json_int_t)rt->counters.frames_rx, "ok", (int)s->ok, "bad_crc",
-                                  (int)s->bad_crc, "counter_stuck", (int)s->counter_stuck,
-                                  "counter_jump", (int)s->counter_jump, "unknown_id",
-                                  (int)s->unknown_id));
+                                  (json_int_t)rt->counters.frames_rx, "ok", (int)s->ok, "rejected",
+                                  (int)rejected, "bad_crc", (int)s->bad_crc, "counter_stuck",
+                                  (int)s->counter_stuck, "counter_jump", (int)s->counter_jump,
+                                  "frames_lost", (int)s->frames_lost, "unknown_id", (int)s->unknown_id,
+                                  "wrong_len", (int)s->wrong_len, "out_of_range",
+                                  (int)s->out_of_range));
     json_object_set_new(j, "cycles",
                         json_pack("{s:I, s:I, s:I, s:I}", "total",
                                   (json_int_t)rt->counters.cycles, "incomplete_answers",

@@ -135,6 +135,14 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
     break;
   case BENCH_EV_PSU:
   case BENCH_EV_PSU_ERROR: name = mbio_psu_op_name(e->a); break;
+  case BENCH_EV_CYCLE_LATE: { /* "missing MS_CMD RUDDER_CMD" */
+    size_t len = (size_t)snprintf(w->label, sizeof w->label, "missing");
+    for (int m = 0; m < CANIO_MSG_COUNT && m < 31 && len < sizeof w->label; m++)
+      if ((uint32_t)e->b & (1u << m))
+        len += (size_t)snprintf(w->label + len, sizeof w->label - len, " %s", canio_messages[m].name);
+    name = w->label;
+    break;
+  }
   case BENCH_EV_RX_REJECT: { /* "BE_CMD: CRC mismatch" */
     int m = e->b == CANIO_EEXT || e->b == CANIO_EERRFRAME ? -1 : canio_find((uint32_t)e->a);
     snprintf(w->label, sizeof w->label, "%s: %s", m >= 0 ? canio_messages[m].name : "unknown identifier",

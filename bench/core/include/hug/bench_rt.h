@@ -70,8 +70,9 @@ typedef enum {
   BENCH_EV_SURFACED,         /* antenna out of the water */
   BENCH_EV_CYCLE_LATE,       /* lockstep: the cycle's answer (its CTRL_HEARTBEAT with the
                                 echo) came without one of the four commands; a = the
-                                messages it had (bit per CANIO_MSG_*); the missing
-                                commands keep their values */
+                                messages it had, b = those it lacked (bit per CANIO_MSG_*:
+                                bit 0 CTRL_HEARTBEAT, 1 BE_CMD, 2 MS_CMD, 3 RUDDER_CMD,
+                                4 THRUSTER_CMD); the missing commands keep their values */
   BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
   BENCH_EV_FAULT_ON,         /* a = fault index, b = bench_fault_kind_t */
   BENCH_EV_FAULT_OFF,
