@@ -158,12 +158,18 @@ typedef struct {
 /* Accepts the messages sent by `from` (e.g. the bench accepts the
  * controller's). */
 void canio_rx_init(canio_rx_t *rx, canio_node_t from);
-/* Checks and decodes one received frame: identifier, length, frame kind,
- * CRC, alive counter (a repeated counter is rejected as stuck; a jump is
- * accepted and the lost frames counted), ranges (out-of-range values are
- * counted and the frame rejected).  Every rejection is counted by kind in
- * rx->stats.  Returns the message index (values filled) or a negative
- * CANIO_* code (values unspecified).  No allocation; O(signals). */
+/* Checks and decodes one received frame, in this order: frame kind,
+ * identifier (and its sender), length, CRC, alive counter (a repeated
+ * counter is rejected as stuck), ranges (a value outside its signal's
+ * range, by more than half its resolution, rejects the frame).  A counter
+ * that jumps is accepted and the frames lost are counted.  Only an
+ * accepted frame moves the counter state of its message: a frame rejected
+ * for any reason (CRC, length, stuck, range, ...) leaves it as it was, so
+ * the next accepted frame counts the rejected one among the lost; the
+ * first accepted frame of a message takes any counter.  Every rejection
+ * is counted by kind in rx->stats.  Returns the message index (values
+ * filled) or a negative CANIO_* code (values untouched).  No allocation;
+ * O(signals). */
 int canio_rx_check(canio_rx_t *rx, const canio_frame_t *f, double *values);
 
 /* ---- transmit ------------------------------------------------------------------- */
@@ -175,6 +181,13 @@ typedef struct {
 void canio_tx_init(canio_tx_t *tx);
 /* Packs with the message's next alive counter.  Returns 0 or CANIO_EINVAL. */
 int canio_tx_encode(canio_tx_t *tx, int msg, const double *values, canio_frame_t *f);
+
+/* An angle in degrees wrapped into [0, 360) as it travels at a resolution
+ * of `step` degrees: the value whose code rounds to 360 (e.g. 359.996 at
+ * 0.01) is 0, so a heading never goes out as 360.00.  Returns a multiple
+ * of step in [0, 360 - step]; NaN, infinities and a step <= 0 are returned
+ * as they are.  Pure. */
+double canio_wrap_deg(double deg, double step);
 
 /* ---- DBC, bus load ------------------------------------------------------------- */
 /* Writes the table as a DBC file (Vector CANdb++ format).  Returns 0 or -1
