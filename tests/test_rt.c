@@ -730,7 +730,7 @@ static void test_heading_wraps(void **state) {
   plant_sensor_params_t sp = SP;
   sp.imu_att_noise = 0.01 / (180.0 / 3.14159265358979323846); /* 0.01 deg */
   bench_rt_config_t c = config(5);
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &sp, (bench_bus_t){fb_send, fb_recv, &bus, NULL},
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &sp, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL},
                                  30.0, 0.0, 0.0), 0);
   for (int i = 0; i < 1000; i++) bench_rt_step(&rt);
   canio_rx_t rx;
