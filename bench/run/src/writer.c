@@ -172,18 +172,24 @@ static void flush_all(bench_writer_t *w) {
 
 static void *writer_main(void *arg) {
   bench_writer_t *w = arg;
-  int idle = 0;
+  long idle_ms = 0;
   for (;;) {
     int stop = atomic_load(&w->stop);
     int n = drain(w);
     if (stop && n == 0) break;
-    if (n == 0) {
-      struct timespec ts = {0, 2000000};
+    /* the pace follows the flow: what one pass found sets the next sleep,
+     * so a slow run (real time, a bus under User-Mode Linux) wakes the
+     * writer seldom and a fast one (lockstep in process, ~100 frames a
+     * millisecond) often enough that no ring comes near full (the frame
+     * ring holds 65536; 10 ms of the fastest run is a few thousand) */
+    long ms = n > 4096 ? 0 : n > 256 ? 2 : 10;
+    if (ms > 0) {
+      struct timespec ts = {0, ms * 1000000L};
       nanosleep(&ts, NULL);
-      if (++idle >= 100) {
-        flush_all(w);
-        idle = 0;
-      }
+    }
+    if (n == 0 && (idle_ms += ms) >= 200) { /* quiet for 200 ms: on disk */
+      flush_all(w);
+      idle_ms = 0;
     }
   }
   flush_all(w);
