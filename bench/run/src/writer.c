@@ -172,7 +172,7 @@ static void flush_all(bench_writer_t *w) {
 
 static void *writer_main(void *arg) {
   bench_writer_t *w = arg;
-  long idle_ms = 0;
+  long idle_ms = 0; /* ms slept since the last flush */
   for (;;) {
     int stop = atomic_load(&w->stop);
     int n = drain(w);
@@ -187,7 +187,7 @@ static void *writer_main(void *arg) {
       struct timespec ts = {0, ms * 1000000L};
       nanosleep(&ts, NULL);
     }
-    if (n == 0 && (idle_ms += ms) >= 200) { /* quiet for 200 ms: on disk */
+    if ((idle_ms += ms) >= 200) { /* on disk every 200 ms or so of sleep */
       flush_all(w);
       idle_ms = 0;
     }
