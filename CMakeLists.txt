@@ -58,6 +58,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CYAML REQUIRED IMPORTED_TARGET libcyaml yaml-0.1)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)  # bench I/O (bench/MODBUS.md)
+pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)  # can_io: the CAN controller (canio_ctl.h)
 
 enable_testing()
 

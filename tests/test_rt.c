@@ -372,6 +372,68 @@ static void test_latency_histogram(void **state) {
   assert_int_equal(bench_latency_quantile(&h, 0.5), 25000000);
 }
 
+/* Real time or not: the overrun limit as a count or a percentage, the
+ * latency limit (the control period by default), the message. */
+static void test_realtime_judge(void **state) {
+  (void)state;
+  char err[256], why[512];
+  bench_rt_limits_t lim = BENCH_RT_LIMITS_DEFAULT;
+  assert_int_equal(bench_rt_limits_parse_overruns("10", &lim, err, sizeof err), 0);
+  assert_true(lim.overruns == 10.0 && !lim.percent);
+  assert_int_equal(bench_rt_limits_parse_overruns("0.5%", &lim, err, sizeof err), 0);
+  assert_true(lim.overruns == 0.5 && lim.percent);
+  assert_int_equal(bench_rt_limits_parse_overruns("0", &lim, err, sizeof err), 0);
+  assert_true(lim.overruns == 0.0 && !lim.percent);
+  const char *bad[] = {"", "x", "2.5", "-1", "101%", "5%%", "5 %", "nan", "1e99"};
+  for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+    bench_rt_limits_t keep = lim;
+    assert_int_equal(bench_rt_limits_parse_overruns(bad[i], &lim, err, sizeof err), -1);
+    assert_non_null(strstr(err, "neither a count of overruns"));
+    assert_memory_equal(&keep, &lim, sizeof lim); /* unchanged on error */
+  }
+  char spec[32];
+  lim = BENCH_RT_LIMITS_DEFAULT;
+  bench_rt_limits_overruns_str(&lim, spec, sizeof spec);
+  assert_string_equal(spec, "1%");
+  assert_int_equal(bench_rt_limits_overruns_allowed(&lim, 6000), 60);
+  assert_int_equal(bench_rt_limits_overruns_allowed(&lim, 99), 0);
+  assert_true(bench_rt_limits_latency(&lim, 0.1) == 0.1);
+
+  static bench_latency_t h;
+  bench_latency_reset(&h);
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* no wake-up */
+  for (int i = 0; i < 6000; i++) bench_latency_add(&h, 50000); /* 50 us */
+  h.overruns = 60;
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* at the limit */
+  assert_string_equal(why, "");
+  h.overruns = 61;
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 1);
+  assert_string_equal(why, "the loop fell behind: 61 overruns in 6000 wake-ups (1.02 %), more than "
+                           "the limit 1% (--max-overruns)");
+  h.overruns = 0;
+  bench_latency_add(&h, 100000000); /* exactly the control period: still on time */
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0);
+  bench_latency_add(&h, 1000000000); /* 1 s late */
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 1);
+  assert_string_equal(why, "the loop fell behind: a wake-up 1000.000 ms late, later than the limit "
+                           "100.000 ms (--max-latency; the default is the control period)");
+  h.overruns = 1000;
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 1);
+  assert_non_null(strstr(why, "1000 overruns in 6002 wake-ups (16.66 %)"));
+  assert_non_null(strstr(why, "; a wake-up 1000.000 ms late"));
+  /* a count; a latency limit of its own */
+  assert_int_equal(bench_rt_limits_parse_overruns("1000", &lim, err, sizeof err), 0);
+  lim.max_latency = 2.0;
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0);
+  lim.max_latency = 0.5;
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 1);
+  assert_non_null(strstr(why, "later than the limit 500.000 ms (--max-latency)"));
+  /* a short buffer: cut, terminated */
+  char small[16];
+  assert_int_equal(bench_rt_judge(&h, &lim, 0.1, small, sizeof small), 1);
+  assert_int_equal(strlen(small), sizeof small - 1);
+}
+
 /* Faults: signal, frame, actuator, device; fault_on/off events. */
 static void test_faults(void **state) {
   (void)state;
@@ -669,6 +731,7 @@ static void test_lockstep_answers(void **state) {
    * even the right echo is stale */
   run_cycle(&rt);
   bench_rt_cycle_close(&rt);
+  canio_tx_t fresh = tx; /* a controller started afresh counts from here again */
   answer(&bus, &tx, 0.3, 450, 0, 1);
   bench_rt_poll_bus(&rt);
   assert_false(bench_rt_cycle_complete(&rt));
@@ -681,9 +744,12 @@ static void test_lockstep_answers(void **state) {
   assert_int_equal(rs, 0);
   assert_true(fabs(st - 0.3) < 1e-9);
   h[CANIO_SIG_CTRL_HEARTBEAT_SIM_TIME_ECHO] = 0.3;
-  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, h);
+  /* ... whose heartbeat counter may repeat the last one taken (the
+   * handshake forgets the counters: the first frame takes any) */
+  inject(&bus, &fresh, CANIO_MSG_CTRL_HEARTBEAT, h);
   bench_rt_poll_bus(&rt);
   assert_true(bench_rt_cycle_complete(&rt));
+  assert_int_equal((int)rt.rx.stats.counter_stuck, 0);
   assert_int_equal((int)rt.counters.cycles_late, 1);
 
   /* every frame passed the receive checks in order: no counter jumps */
@@ -872,6 +938,7 @@ int main(void) {
       cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
       cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
       cmocka_unit_test(test_latency_histogram),     cmocka_unit_test(test_reject_events),
+      cmocka_unit_test(test_realtime_judge),
       cmocka_unit_test(test_lockstep_answers),      cmocka_unit_test(test_foreign_frames),
       cmocka_unit_test(test_poll_bus_batched),
       cmocka_unit_test(test_heading_wraps),

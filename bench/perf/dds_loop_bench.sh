@@ -25,7 +25,7 @@ for mode in off on watched off2; do
     sleep 1
     ;;
   esac
-  "$hb" run --clock realtime --duration "$secs" --priority 80 --quiet --out "$work/$mode" \
+  "$hb" run --clock realtime --duration "$secs" --priority 80 --max-overruns 100% --max-latency 3600 --quiet --out "$work/$mode" \
     "${args[@]}" --reference "--mission glide --depth 30"
   if [ -n "$mon" ]; then wait "$mon" 2>/dev/null || true; fi
   read -r p50 p99 max < <(lat_of "$work/$mode")

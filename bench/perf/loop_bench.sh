@@ -29,7 +29,7 @@ fi
 # a histogram to 10 ms; its summary gives min/avg/max, the histogram p50/p99.
 loops=$((secs * 1000))
 cyclictest -q -m -p 80 -i 1000 -l "$loops" -h 10000 > "$work/cyclic.txt" 2>&1 || true
-"$hb" run --if "$ifname" --clock realtime --duration "$secs" --priority 80 --quiet \
+"$hb" run --if "$ifname" --clock realtime --duration "$secs" --priority 80 --max-overruns 100% --max-latency 3600 --quiet \
   --out "$work/rt" --controller "$ctl --mission glide --depth 30"
 line=$(grep "wake latency" "$work/rt/summary.txt")
 echo "bench loop: $line"
@@ -63,7 +63,7 @@ for mode in off on watched; do
     sleep 1
     ;;
   esac
-  "$hb" run --if "$ifname" --clock realtime --duration "$secs" --priority 80 --quiet \
+  "$hb" run --if "$ifname" --clock realtime --duration "$secs" --priority 80 --max-overruns 100% --max-latency 3600 --quiet \
     --out "$work/dds-$mode" "${args[@]}" --controller "$ctl --mission glide --depth 30"
   [ -n "$mon" ] && wait "$mon" 2>/dev/null || true
   read -r p50 p99 max < <(lat_of "$work/dds-$mode")

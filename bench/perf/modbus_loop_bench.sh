@@ -12,9 +12,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 port=$((20000 + RANDOM % 20000))
 lat_of() { grep "wake latency" "$1/summary.txt" | sed -E 's/.*p50 ([0-9.]+) us, p99 ([0-9.]+) us, max ([0-9.]+) us.*/\1 \2 \3/'; }
-"$hb" run --clock realtime --duration "$secs" --priority 80 --quiet --no-dds --out "$work/off" \
+"$hb" run --clock realtime --duration "$secs" --priority 80 --max-overruns 100% --max-latency 3600 --quiet --no-dds --out "$work/off" \
   --reference "--mission glide --depth 30"
-"$hb" run --clock realtime --duration "$secs" --priority 80 --quiet --no-dds --out "$work/on" \
+"$hb" run --clock realtime --duration "$secs" --priority 80 --max-overruns 100% --max-latency 3600 --quiet --no-dds --out "$work/on" \
   --reference "--mission glide --depth 30" --modbus-listen "127.0.0.1:$port" &
 bench=$!
 sleep 1

@@ -17,7 +17,10 @@ set -uo pipefail
 hb=$1 clock=$2 dur=$3 out=$4
 rm -rf "$out"
 mkdir -p "$out"
+# memory and descriptors are soaked, not the host's timing: the loop may fall
+# behind on a loaded machine (its latency is reported, not judged)
 args=(run --clock "$clock" --duration "$dur" --priority 0 --telemetry-rate 1 --trace none
+  --max-overruns 100% --max-latency 3600
   --reference "--mission glide --depth 200 --angle 35 --cycles 1000"
   --modbus-listen 127.0.0.1:0 --dds-domain 88 --out "$out/run")
 "$hb" "${args[@]}" >"$out/stdout.txt" 2>"$out/stderr.txt" &

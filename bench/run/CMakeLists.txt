@@ -13,6 +13,7 @@ add_library(hug_bench_run STATIC
   src/setup.c
   src/open.c
   src/bus.c
+  src/canctl.c
   src/devices.c
   src/controller.c
   src/timeline.c
@@ -28,5 +29,5 @@ add_library(hug_bench_run STATIC
 target_include_directories(hug_bench_run PUBLIC include)
 target_compile_definitions(hug_bench_run PRIVATE HUG_GIT_REVISION="${HUG_GIT_REV}"
   HUG_HUGCTL_PATH="$<TARGET_FILE:hugctl>")
-target_link_libraries(hug_bench_run PUBLIC hug_bench_io hug_bench_config hug_bench_core hug_can_io
+target_link_libraries(hug_bench_run PUBLIC hug_bench_io hug_bench_config hug_bench_core hug_can_ctl hug_can_io
   hug_refctl hug_dds hug_fixtures PRIVATE PkgConfig::JANSSON Threads::Threads hug_warnings)

@@ -191,6 +191,10 @@ void canio_rx_init(canio_rx_t *rx, canio_node_t from) {
   rx->accept_from = 1u << from;
 }
 
+void canio_rx_restart(canio_rx_t *rx) {
+  memset(rx->seen, 0, sizeof rx->seen);
+}
+
 int canio_rx_check(canio_rx_t *rx, const canio_frame_t *f, double *values) {
   canio_rx_stats_t *st = &rx->stats;
   int msg = frame_kind_check(f);

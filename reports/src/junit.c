@@ -41,7 +41,7 @@ char *rpt_summary_text(const rpt_run_t *r) {
       r->has_verdicts ? rpt_verdict_name(r->verdict) : "none (no verdicts.json)",
       r->expected_to_fail ? " (expected to fail)" : "", r->n_checks, cnt[RPT_PASS], cnt[RPT_FAIL],
       cnt[RPT_ERROR], cnt[RPT_NOT_EVALUATED]);
-  if (r->end_reason && r->end_reason[0]) fprintf(m, "run ended early: %s\n", r->end_reason);
+  if (r->end_reason && r->end_reason[0]) fprintf(m, "%s: %s\n", rpt_end_label(r), r->end_reason);
   if (r->n_requirements) {
     fputs("requirements:", m);
     for (size_t i = 0; i < r->n_requirements; i++)

@@ -381,11 +381,13 @@ static void load_run_json(ctx_t *c, json_t *o) {
   free(r->record_error);
   r->record_error = jstr(c, o, "record_error");
   if (json_is_string(rec)) note(c, "record incomplete: %s", json_string_value(rec));
+  const char *code = json_string_value(json_object_get(o, "end_reason"));
+  r->not_real_time = code && !strcmp(code, "not_real_time");
   json_t *end = json_object_get(o, "end_message");
   if (json_is_string(end)) {
     free(r->end_reason);
     r->end_reason = jstr(c, o, "end_message");
-    note(c, "run ended early: %s", json_string_value(end));
+    note(c, "%s: %s", rpt_end_label(r), json_string_value(end));
   }
 
   json_t *req = json_object_get(o, "requirements");
@@ -431,6 +433,10 @@ static void load_run_json(ctx_t *c, json_t *o) {
   }
 }
 
+const char *rpt_end_label(const rpt_run_t *r) {
+  return r->not_real_time ? "run error" : "run ended early";
+}
+
 static void load_verdicts(ctx_t *c, json_t *o) {
   rpt_run_t *r = c->run;
   if (!r->scenario_id || !r->scenario_id[0]) {
@@ -449,7 +455,7 @@ static void load_verdicts(ctx_t *c, json_t *o) {
   if (json_is_string(why) && (!r->end_reason || !r->end_reason[0])) {
     free(r->end_reason);
     r->end_reason = jstr(c, o, "reason");
-    note(c, "run ended early: %s", json_string_value(why));
+    note(c, "%s: %s", rpt_end_label(r), json_string_value(why));
   }
   json_t *checks = json_object_get(o, "checks");
   if (!json_is_array(checks) || json_array_size(checks) == 0) return;

@@ -41,6 +41,10 @@ hug_cli(sim_bad_vehicle 3 "unknown-key.yaml:[0-9]+:[0-9]+:" ${HB} sim --script $
 hug_cli(run_help 0 "--fault SPEC" ${HB} run --help)
 hug_cli(run_bad_fault 2 "fault 'offset:DEPTH.DEPHT:1@1-2': message DEPTH has no data signal 'DEPHT'" ${HB} run --fault offset:DEPTH.DEPHT:1@1-2)
 hug_cli(run_bad_clock 2 "--clock: realtime or lockstep" ${HB} run --clock fast)
+hug_cli(run_bad_max_overruns 2 "--max-overruns: '0.5' is neither a count of overruns" ${HB} run --max-overruns 0.5)
+hug_cli(run_bad_max_latency 2 "--max-latency: '0' is not a number of seconds" ${HB} run --max-latency 0)
+hug_cli(test_bad_max_overruns 2 "--max-overruns: '101%' is neither" ${HB} test --max-overruns 101% x.yaml)
+hug_cli(run_help_realtime 0 "8 a real-time run was not" ${HB} run --help)
 hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)
 hug_cli(report_runs 0 "4 run\\(s\\) ->" ${HB} report --junit ${CMAKE_CURRENT_BINARY_DIR}/r.xml
         --html ${CMAKE_CURRENT_BINARY_DIR}/r.html ${SRC}/tests/reports/data/pass ${SRC}/tests/reports/data/fail

@@ -12,7 +12,10 @@ hb=$1 work=$2
 rm -rf "$work"
 mkdir -p "$work"
 domain=87
+# (the sockets are tested, not the host's timing: a loaded machine may make
+# the loop fall behind, which --max-overruns/--max-latency tolerate here)
 env -u CYCLONEDDS_URI "$hb" run --clock realtime --priority 0 --duration 6 --dds-domain $domain \
+  --max-overruns 100% --max-latency 3600 \
   --reference "--mission glide --depth 30" --modbus-listen 127.0.0.1:0 --out "$work/run" \
   >"$work/out.txt" 2>&1 &
 pid=$!

@@ -59,6 +59,12 @@ add_test(NAME scenario_vcan
   COMMAND bash ${HUG_SCN_SH} vcan $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/scenario-vcan)
 set_tests_properties(scenario_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 1200)
 
+# An honest real time (realtime.sh): a real-time run whose loop fell behind
+# (the bench stopped for 1 s) has the verdict error "not real time", exit 8;
+# a scenario's realtime limits, and the command line's over them.
+add_test(NAME realtime_honest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/realtime.sh $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/realtime)
+set_tests_properties(realtime_honest PROPERTIES LABELS "scenario" TIMEOUT 180)
 
 # Soak: 24 simulated hours of sawtooth dives in lockstep (a few minutes),
 # with DDS and Modbus on: memory flat, no descriptor leaked, the run and its

@@ -132,6 +132,7 @@ PY
   awk -F, '$2 == "surfaced" { print; exit 1 }' "$out/wd/events.csv" || fail "a surfaced event in a run that never dived under"
   # start_utc is when the run started: a real-time run of 3 s ends at least 2 s later
   "$hb" run --reference "--mission glide --depth 5 --angle 30" --clock realtime --priority 0 --duration 3 \
+    --max-overruns 100% --max-latency 3600 \
     --no-dds --out "$out/rt" >"$out/rt.txt" 2>&1 || fail "real-time run: $(cat "$out/rt.txt")"
   python3 - "$out/rt/run.json" <<'PY' || fail "run.json's start_utc and end_utc"
 import calendar, json, sys, time

@@ -194,7 +194,10 @@ elif case == "nodds":
     print("dds_run nodds: a refused configuration is reported and the run goes on; --no-dds is silent")
 elif case == "peergone":
     a = monitor(86, "--csv")
+    # (DDS is tested, not the host's timing: a loaded machine may make the
+    # loop fall behind, which the two limits tolerate here)
     run = subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", "8",
+                            "--max-overruns", "100%", "--max-latency", "3600",
                             "--dds-domain", "86", "--reference", "--mission glide --depth 30",
                             "--out", os.path.join(d, "run")],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -150,7 +150,11 @@ static void test_late_reader(void **state) {
   for (int k = 1; k <= 3; k++) {
     hugbench_BenchStatus b = {.run_id = id, .scenario_id = scn, .scenario_title = title,
                               .clock = clk, .can_interface = ifn, .faults = none,
-                              .run_state = 1, .t = 100.0 * k, .checks = 5};
+                              .run_state = 1, .t = 100.0 * k, .checks = 5,
+                              /* the CAN controller: error-passive after a bus-off */
+                              .can_controller = 2, .can_state = 2, .can_bitrate = 500000,
+                              .can_tx_error_counter = (uint16_t)(128 + k), .can_rx_error_counter = 5,
+                              .can_bus_off = 1, .can_error_passive = 2, .can_restarts = 1};
     assert_int_equal(ddspub_write_status(p, &b), DDSPUB_OK);
   }
   /* the reader is created after every write has returned: it joins late,
@@ -172,6 +176,10 @@ static void test_late_reader(void **state) {
       have_status = 1;
       status_t = g_take.status.t;
       assert_string_equal(g_take.status.scenario_id, "leak");
+      const hugbench_BenchStatus *b = &g_take.status;
+      assert_true(b->can_controller == 2 && b->can_state == 2 && b->can_bitrate == 500000);
+      assert_true(b->can_rx_error_counter == 5 && b->can_bus_off == 1 && b->can_restarts == 1);
+      assert_true(b->can_error_passive == 2 && b->can_tx_error_counter > 128);
     }
     if (have_status && verdicts[0] && verdicts[1] && verdicts[2] && verdicts[3] && verdicts[4])
       break;

@@ -67,8 +67,10 @@ static void start_bench_rtu(double secs, const char *rtu) {
     char dur[32], out[300];
     snprintf(dur, sizeof dur, "%g", secs);
     snprintf(out, sizeof out, "%s/run", g_dir);
+    /* what is tested is Modbus, not the host's timing: a loaded machine may
+     * make the loop fall behind (the run would be "not real time", exit 8) */
     execl(HUGBENCH, HUGBENCH, "run", "--clock", g_clock, "--priority", "0", "--duration", dur,
-          "--no-dds", "--reference", "--mission glide --depth 30", "--modbus-listen",
+          "--max-overruns", "100%", "--max-latency", "3600", "--no-dds", "--reference", "--mission glide --depth 30", "--modbus-listen",
           "127.0.0.1:0", "--out", out, rtu ? "--modbus-rtu" : (char *)NULL, rtu, (char *)NULL);
     _exit(127);
   }

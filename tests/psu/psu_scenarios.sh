@@ -28,7 +28,9 @@ port=$(sed -n 's/.* on 127\.0\.0\.1:\([0-9]*\) .*/\1/p' "$work/psu.out")
 sed "s/port: 5020/port: $port/" "$src/fixtures/instruments/psu-sim.yaml" >"$work/station-psu.yaml"
 
 echo "== both scenarios (lockstep, then realtime)"
-"$hb" test --quiet --psu "$work/station-psu.yaml" --out "$work/runs" \
+# (the supply is tested, not the host's timing: the real-time scenario's loop
+# may fall behind on a loaded machine, which the two limits tolerate here)
+"$hb" test --quiet --psu "$work/station-psu.yaml" --out "$work/runs" --max-overruns 100% --max-latency 3600 \
   "$scn/power-cycle-brownout.yaml" "$scn/power-cycle-realtime.yaml" || fail "verdicts not as expected"
 for id in power-cycle-brownout power-cycle-realtime; do
   d=$work/runs/$id

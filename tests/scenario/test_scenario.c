@@ -237,6 +237,32 @@ static void test_bad_unit(void **state) {
   expect_bad(f, SCN_EUNIT, line_of(f, "unit: rad"), "checks[1].unit", "'deg'");
 }
 
+/* The realtime block: its limits, only with clock realtime, a bad count. */
+static void test_realtime_limits(void **state) {
+  char err[512];
+  (void)state;
+  const char *f = variant("rt", "clock: lockstep",
+                          "clock: realtime\nrealtime: {max_overruns: 0.5%, max_latency: {value: 20, "
+                          "unit: ms}}\n");
+  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(g_sc.clock, SCN_CLOCK_REALTIME);
+  assert_true(g_sc.has_rt_overruns && g_sc.rt_overruns_percent);
+  assert_true(g_sc.rt_overruns == 0.5);
+  assert_true(fabs(g_sc.rt_max_latency - 0.020) < 1e-12);
+  f = variant("rt2", "clock: lockstep", "clock: realtime\nrealtime: {max_overruns: 12}\n");
+  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_true(g_sc.has_rt_overruns && !g_sc.rt_overruns_percent && g_sc.rt_overruns == 12.0);
+  assert_true(g_sc.rt_max_latency == 0.0);
+  f = variant("rt3", "clock: lockstep", "clock: lockstep\nrealtime: {max_overruns: 12}\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "realtime:"), "realtime", "clock: realtime only");
+  f = variant("rt4", "clock: lockstep", "clock: realtime\nrealtime: {max_overruns: 2.5}\n");
+  expect_bad(f, SCN_ERANGE, line_of(f, "realtime:"), "realtime.max_overruns",
+             "neither a count of overruns");
+  f = variant("rt5", "clock: lockstep",
+              "clock: realtime\nrealtime: {max_latency: {value: -1, unit: s}}\n");
+  expect_bad(f, SCN_ERANGE, line_of(f, "realtime:"), "realtime.max_latency.value", "not in (0, 1 h]");
+}
+
 static void test_band(void **state) {
   const char *f = variant("band", "band: [0, 205]", "    band: [205, 0]\n");
   (void)state;
@@ -465,6 +491,7 @@ int main(void) {
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),
+      cmocka_unit_test(test_realtime_limits),
       cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
       cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "hug/canio_ctl.h"
 #include "cli.h"
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
@@ -128,6 +129,14 @@ static void draw(const view_t *w, int tty) {
       printf("; wake latency p50 %.1f p99 %.1f max %.1f us, overruns %llu",
              w->bs.latency_p50 * 1e6, w->bs.latency_p99 * 1e6, w->bs.latency_max * 1e6,
              (unsigned long long)w->bs.overruns);
+    if (w->bs.can_controller == 1) printf("\n  CAN ctl virtual: bitrate, state and error counters do not apply");
+    else if (w->bs.can_controller == 2)
+      printf("\n  CAN ctl %u bit/s, %s, error counters tx %u rx %u; bus-off %u, error-passive %u, "
+             "restarts %u",
+             (unsigned)w->bs.can_bitrate, canio_ctl_state_name(w->bs.can_state == 255 ? -1 : w->bs.can_state),
+             (unsigned)w->bs.can_tx_error_counter, (unsigned)w->bs.can_rx_error_counter,
+             (unsigned)w->bs.can_bus_off, (unsigned)w->bs.can_error_passive,
+             (unsigned)w->bs.can_restarts);
     printf("\n  checks  %u: %u pass, %u fail, %u pending\n", w->bs.checks, w->bs.checks_passed,
            w->bs.checks_failed, w->bs.checks_pending);
   }

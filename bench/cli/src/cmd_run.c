@@ -49,7 +49,9 @@ static void run_help(void) {
       "real interface, or the reference controller (--controller) on vcan.  Writes the run\n"
       "record to --out: telemetry.csv, trace.log (candump -L), events.csv, summary.txt.\n"
       "\n"
-      "  --if NAME            CAN interface (default vcan0)\n"
+      "  --if NAME            CAN interface (default vcan0)\n");
+  printf(SES_CAN_HELP);
+  printf(
       "  --vehicle FILE       vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
       "  --clock MODE         realtime (wall-clock periods; for a real board) or lockstep\n"
       "                       (a control cycle at a time, paced by the controller's answers:\n"
@@ -74,7 +76,9 @@ static void run_help(void) {
       "  --trace all|none     the CAN trace (trace.log, every frame) or none: for long\n"
       "                       runs (default all)\n"
       "  --priority N         realtime: SCHED_FIFO priority (default 80; 0 = do not ask)\n"
-      "  --cpu N              realtime: pin the loop to CPU N (default: not pinned)\n"
+      "  --cpu N              realtime: pin the loop to CPU N (default: not pinned)\n");
+  printf(SES_RT_LIMITS_HELP);
+  printf(
       "  --reference ARGS     the reference controller in this process, on an in-process bus\n"
       "                       (no CAN interface; ARGS are hugctl's mission options, e.g.\n"
       "                       \"--mission glide --depth 200\"): for benchmarks and CI\n"
@@ -105,8 +109,10 @@ static void run_help(void) {
       "             is missing or unusable; 7 the controller failed the run: in lockstep it\n"
       "             stopped answering (--lockstep-timeout), the --controller process ended\n"
       "             by itself (status or signal named), or a second sender is on the bus\n"
-      "             (in lockstep; real time counts its frames).  The record is complete\n"
-      "             and says why (run.json end_reason, verdicts.json reason).\n");
+      "             (in lockstep; real time counts its frames); 8 a real-time run was not\n"
+      "             real time: its loop fell behind (--max-overruns, --max-latency).  The\n"
+      "             record is complete and says why (run.json end_reason, verdicts.json\n"
+      "             reason).\n");
 }
 
 /* ---- options ---------------------------------------------------------------- */
@@ -125,7 +131,9 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
       {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
       {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
       {"controller-ready", no_argument, 0, 'R'},
-      {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, {0, 0, 0, 0}};
+      {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, SES_RT_LIMITS_LONGOPTS,
+      SES_CAN_LONGOPTS,
+      {0, 0, 0, 0}};
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
                     .depth = 0.3, .ballast_cc = 450.0, .hb_timeout = 1.0, .grace = 2.0,
@@ -199,6 +207,8 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
     case 'h': run_help(); return -1;
     default: {
       int d = ses_dds_option(so, c, optarg);
+      if (d == 0) d = ses_rt_limits_option(so, c, optarg);
+      if (d == 0) d = ses_can_option(so, c, optarg);
       if (d == 0 || d < 0) return BENCH_EXIT_USAGE;
       break;
     }

@@ -42,6 +42,8 @@ typedef struct {
 
 static job_t g_jobs[MAX_SCN];
 static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
+static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latency given: they
+                                                   override the scenarios' realtime limits */
 static volatile sig_atomic_t g_interrupted;
 
 static void on_signal(int sig) {
@@ -81,7 +83,11 @@ static void test_help(const char *cmd) {
          "                   README.md) instead of the one a scenario names: this station's\n"
          "                   supply (scenarios with instruments.power_supply)\n"
          SES_LOCKSTEP_TIMEOUT_HELP
-         "DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
+         SES_RT_LIMITS_HELP
+         "                   (they override a scenario's realtime: limits)\n",
+         cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
+  printf(SES_CAN_HELP);
+  printf("DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
          "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
          SES_DDS_HELP
          "  --help           this text\n"
@@ -92,8 +98,8 @@ static void test_help(const char *cmd) {
          "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
-         "             bus): that run's verdict is error, with the reason.\n",
-         cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
+         "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
+         "             run was not real time (its loop fell behind): its verdict is error.\n");
 }
 
 /* mkdir -p. */
@@ -209,6 +215,13 @@ static int start_job(job_t *j, const char *ifname) {
     o.psu_desc = g_dds.psu_desc;
     o.trace_clock = g_dds.trace_clock;
     o.lockstep_timeout = g_dds.lockstep_timeout;
+    if (g_rt_overruns_set) {
+      o.rt_limits.overruns = g_dds.rt_limits.overruns;
+      o.rt_limits.percent = g_dds.rt_limits.percent;
+    }
+    if (g_rt_latency_set) o.rt_limits.max_latency = g_dds.rt_limits.max_latency;
+    o.bitrate = g_dds.bitrate; /* --bitrate: the interfaces of --if */
+    o.restart_ms = g_dds.restart_ms;
     int fd = p[1];
     o.progress = child_progress;
     o.progress_ctx = &fd;
@@ -418,6 +431,8 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
     if (g_jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_CONTROLLER) return BENCH_EXIT_CONTROLLER;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == BENCH_EXIT_REALTIME) return BENCH_EXIT_REALTIME;
   return ok == n ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
 }
 
@@ -460,7 +475,8 @@ static int test_main(int argc, char **argv, int suite) {
       {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
       {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
       {"lockstep-timeout", required_argument, 0, 'W'},
-      SES_DDS_LONGOPTS,                    {0, 0, 0, 0}};
+      SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
+      {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
   const char *out = "test-runs", *junit = NULL, *html = NULL;
   static char iflist[512];
@@ -504,6 +520,16 @@ static int test_main(int argc, char **argv, int suite) {
       break;
     }
     case 'h': test_help(cmd); return BENCH_EXIT_OK;
+    case 0x1100:
+    case 0x1101:
+      if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+      if (c == 0x1100) g_rt_overruns_set = 1;
+      else g_rt_latency_set = 1;
+      break;
+    case 0x1200:
+    case 0x1201:
+      if (ses_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+      break;
     default:
       if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
       break;

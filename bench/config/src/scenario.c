@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "hug/bench_psu_desc.h"
+#include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
 #include "hug/bench_yaml.h"
 
@@ -255,6 +256,11 @@ typedef struct {
 } raw_check_t;
 
 typedef struct {
+  char *max_overruns;
+  raw_q_t *max_latency;
+} raw_rt_t;
+
+typedef struct {
   char *format, *id, *title, *vehicle;
   char **requirements;
   unsigned requirements_count;
@@ -263,6 +269,7 @@ typedef struct {
   raw_env_t environment;
   raw_init_t initial;
   raw_q_t *duration;
+  raw_rt_t *realtime;
   raw_ctrl_t controller;
   raw_instr_t *instruments;
   raw_ev_t *timeline;
@@ -366,6 +373,10 @@ static const cyaml_schema_field_t k_check[] = {
 static const cyaml_schema_value_t k_check_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_check_t, k_check)};
 
+static const cyaml_schema_field_t k_rt[] = {
+    STR("max_overruns", OPT, raw_rt_t, max_overruns, 31),
+    Q("max_latency", OPT, raw_rt_t, max_latency), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t k_top[] = {
     STR("format", REQ, raw_t, format, 16),
     STR("id", REQ, raw_t, id, SCN_ID_MAX - 1),
@@ -378,6 +389,7 @@ static const cyaml_schema_field_t k_top[] = {
     ENUM("clock", CYAML_FLAG_DEFAULT, raw_t, clock, k_clocks),
     Q("duration", REQ, raw_t, duration),
     CYAML_FIELD_INT("seed", CYAML_FLAG_OPTIONAL, raw_t, seed),
+    CYAML_FIELD_MAPPING_PTR("realtime", OPT, raw_t, realtime, k_rt),
     CYAML_FIELD_MAPPING("controller", CYAML_FLAG_DEFAULT, raw_t, controller, k_ctrl),
     CYAML_FIELD_MAPPING_PTR("instruments", OPT, raw_t, instruments, k_instr),
     CYAML_FIELD_SEQUENCE("timeline", OPT, raw_t, timeline, &k_ev_entry, 0, SCN_MAX_EVENTS),
@@ -957,6 +969,28 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   s->clock = (scn_clock_t)r->clock;
   s->has_seed = present(ld, "seed");
   s->seed = r->seed;
+  if (r->realtime) {
+    if (s->clock != SCN_CLOCK_REALTIME)
+      return fail_at(ld, SCN_ESCHEMA, "realtime",
+                     "the realtime limits apply to clock: realtime only (this scenario's clock "
+                     "is lockstep)");
+    if (r->realtime->max_overruns) {
+      bench_rt_limits_t lim = BENCH_RT_LIMITS_DEFAULT;
+      char why[256];
+      if (bench_rt_limits_parse_overruns(r->realtime->max_overruns, &lim, why, sizeof why) != 0)
+        return fail_at(ld, SCN_ERANGE, "realtime.max_overruns", "%s", why);
+      s->has_rt_overruns = 1;
+      s->rt_overruns = lim.overruns;
+      s->rt_overruns_percent = lim.percent;
+    }
+    if (r->realtime->max_latency) {
+      TRY(quantity(ld, "realtime.max_latency", r->realtime->max_latency, D_TIME,
+                   &s->rt_max_latency));
+      if (!(s->rt_max_latency > 0.0 && s->rt_max_latency <= 3600.0))
+        return fail_at(ld, SCN_ERANGE, "realtime.max_latency.value",
+                       "max_latency %g s is not in (0, 1 h]", s->rt_max_latency);
+    }
+  }
   return SCN_OK;
 }
 

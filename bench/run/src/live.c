@@ -119,6 +119,20 @@ static void publish_status(live_t *l, const live_status_t *st) {
       .faults_active = st->faults, .faults = names, .checks = st->checks,
       .checks_passed = st->passed, .checks_failed = st->failed, .checks_pending = st->pending,
       .dds_dropped = st->dropped};
+  const canio_ctl_info_t *c = &l->ctl;
+  b.can_controller = (uint8_t)c->kind;
+  b.can_state = c->kind == CANIO_CTL_CONTROLLER && c->have_state && c->state >= 0 && c->state < 255
+                    ? (uint8_t)c->state
+                    : 255;
+  if (c->kind == CANIO_CTL_CONTROLLER) {
+    b.can_bitrate = c->have_bitrate ? c->bitrate : 0;
+    b.can_tx_error_counter = c->tx_errors;
+    b.can_rx_error_counter = c->rx_errors;
+    b.can_bus_errors = c->bus_errors;
+    b.can_error_passive = c->error_passive;
+    b.can_bus_off = c->bus_off;
+    b.can_restarts = c->restarts;
+  }
   if (ddspub_write_status(l->pub, &b) != 0) l->errors++;
   else l->published++;
 }
@@ -171,10 +185,25 @@ static int drain(live_t *l) {
   return n;
 }
 
+/* A CAN controller read again, about once a second (this thread only). */
+static void read_controller(live_t *l, int now) {
+  if (l->ctl.kind != CANIO_CTL_CONTROLLER) return;
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  uint64_t t = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+  if (!now && t < l->ctl_next_ns) return;
+  l->ctl_next_ns = t + 1000000000u;
+  canio_ctl_info_t c;
+  char err[256];
+  if (canio_ctl_read(l->ctl_ifname, &c, err, sizeof err) == 0 && c.kind == CANIO_CTL_CONTROLLER)
+    l->ctl = c;
+}
+
 static void *live_main(void *arg) {
   live_t *l = arg;
   for (;;) {
     int stop = atomic_load(&l->stop);
+    read_controller(l, 0);
     int n = drain(l);
     if (stop && n == 0) break;
     if (n == 0) {
@@ -212,6 +241,7 @@ void live_stop(live_t *l, const live_status_t *last) {
   while (drain(l) > 0) {
   }
   if (last) {
+    read_controller(l, 1); /* the thread has ended: this one reads */
     publish_status(l, last);
     if (l->mb) feed_modbus(l, &l->last_snap, last);
   }

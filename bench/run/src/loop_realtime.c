@@ -80,4 +80,17 @@ void ses_loop_realtime(ses_t *S) {
   pthread_create(&th, NULL, realtime_loop, S);
   pthread_join(th, NULL);
   if (S->warn[0]) fprintf(stderr, "hugbench: warning: %s\n", S->warn);
+  ses_judge_realtime(S);
+}
+
+/* After the loop: a run whose loop fell behind is not real time -- its
+ * verdict is error, exit 8 -- unless it already ended as an error of its
+ * own (that reason stands) or was stopped. */
+void ses_judge_realtime(ses_t *S) {
+  char why[512];
+  if (S->ended || S->rc || ses_stopping() || S->op_stop) return;
+  if (!bench_rt_judge(&S->lat, &S->o->rt_limits, S->rt.cfg.control_period, why, sizeof why))
+    return;
+  ses_end(S, BENCH_EXIT_REALTIME, "not_real_time", "not real time: %s", why);
+  S->not_rt = 1;
 }

@@ -29,6 +29,8 @@ static int open_rings(ses_t *S) {
 
 /* The CAN interface (SES_BUS_SOCKETCAN). */
 static int open_bus(ses_t *S) {
+  int rc = ses_canctl_open(S); /* --bitrate set or checked; the state at the start */
+  if (rc != BENCH_EXIT_OK) return rc;
   canio_sock_opts_t so;
   canio_sock_opts_default(&so);
   so.consume_err = 0; /* error frames reach the checks and are counted there too */
@@ -107,6 +109,8 @@ static void feed_identity(ses_t *S) {
   l->scn = o->scn;
   l->faults = S->rt.faults;
   l->n_faults = S->rt.n_faults;
+  l->ctl = S->can_start; /* read when the bus opened (kind NONE on the in-process bus) */
+  snprintf(l->ctl_ifname, sizeof l->ctl_ifname, "%s", o->ifname ? o->ifname : "");
 }
 
 /* The live feed (DDS, and the Modbus server's view): its rings allocated

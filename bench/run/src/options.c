@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "hug/bench_session.h"
+#include "hug/canio_ctl.h"
 #include "refctl_args.h"
 
 void ses_opts_default(ses_opts_t *o) {
@@ -21,6 +22,8 @@ void ses_opts_default(ses_opts_t *o) {
   o->ballast = 450e-6;
   o->hb_timeout = 1.0;
   o->lockstep_timeout = 60.0;
+  o->rt_limits = BENCH_RT_LIMITS_DEFAULT;
+  o->restart_ms = 100;
   o->tel_rate = 10.0;
   o->seed = 1;
   o->safe = BENCH_SAFE_NEUTRAL;
@@ -137,6 +140,48 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
   }
 }
 
+int ses_rt_limits_option(ses_opts_t *o, int code, const char *arg) {
+  char err[256], *end = NULL;
+  if (code == 0x1100) {
+    if (bench_rt_limits_parse_overruns(arg, &o->rt_limits, err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench: --max-overruns: %s\n", err);
+      return -1;
+    }
+    return 1;
+  }
+  if (code != 0x1101) return 0;
+  double x = strtod(arg, &end);
+  if (end == arg || *end || !(x > 0.0 && x <= 3600.0)) {
+    fprintf(stderr, "hugbench: --max-latency: '%s' is not a number of seconds in (0, 3600]\n", arg);
+    return -1;
+  }
+  o->rt_limits.max_latency = x;
+  return 1;
+}
+
+int ses_can_option(ses_opts_t *o, int code, const char *arg) {
+  char err[320], *end = NULL;
+  if (code == 0x1200) {
+    uint32_t bps = 0;
+    if (canio_bitrate_parse(arg, &bps, err, sizeof err) != 0 ||
+        canio_bitrate_check(bps, err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench: --bitrate %s: %s\n", arg, err);
+      return -1;
+    }
+    o->bitrate = bps;
+    return 1;
+  }
+  if (code != 0x1201) return 0;
+  long ms = strtol(arg, &end, 10);
+  if (end == arg || *end || ms < 0 || ms > 60000) {
+    fprintf(stderr, "hugbench: --restart-ms: '%s' is not a number of milliseconds in 0..60000\n",
+            arg);
+    return -1;
+  }
+  o->restart_ms = (uint32_t)ms;
+  return 1;
+}
+
 int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *path,
                            const char *out, const char *ifname, char *err, size_t errlen) {
   ses_opts_default(o);
@@ -156,6 +201,11 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
     o->current[i].east = s->current[i].east;
   }
   if (s->has_seed) o->seed = (unsigned long long)s->seed;
+  if (s->has_rt_overruns) {
+    o->rt_limits.overruns = s->rt_overruns;
+    o->rt_limits.percent = s->rt_overruns_percent;
+  }
+  if (s->rt_max_latency > 0.0) o->rt_limits.max_latency = s->rt_max_latency;
   o->scn = s;
   o->scn_path = path;
   o->scenario_id = s->id;

@@ -103,12 +103,60 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                                   (json_int_t)rt->counters.stale_answers, "foreign_frames",
                                   (json_int_t)rt->counters.foreign_frames));
   }
-  if (lat && lat->count)
-    json_object_set_new(j, "loop",
-                        json_pack("{s:f, s:f, s:f, s:I}", "p50_us",
-                                  (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
-                                  (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
-                                  (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns));
+  if (rt && ri->can_start) {
+    const canio_ctl_info_t *a = ri->can_start, *e = ri->can_end;
+    static const char *const kinds[] = {"not_read", "virtual", "controller", "unknown"};
+    json_t *c = json_pack("{s:s, s:s, s:s}", "interface", ri->ifname, "kind",
+                          kinds[a->kind <= CANIO_CTL_UNKNOWN ? a->kind : 0], "link_kind",
+                          a->link_kind);
+    if (c && a->kind == CANIO_CTL_VIRTUAL)
+      json_object_set_new(c, "note",
+                          json_string("virtual: bitrate, state and error counters do not apply"));
+    if (c && a->kind == CANIO_CTL_CONTROLLER) {
+      if (!e || e->kind != CANIO_CTL_CONTROLLER) e = a;
+      if (a->have_bitrate) {
+        json_object_set_new(c, "bitrate", json_integer(a->bitrate));
+        json_object_set_new(c, "restart_ms", json_integer(a->restart_ms));
+      }
+      json_object_set_new(c, "bitrate_set", json_boolean(ri->can_set));
+      json_object_set_new(c, "state_start", a->have_state ? json_string(canio_ctl_state_name(a->state)) : json_null());
+      json_object_set_new(c, "state_end", e->have_state ? json_string(canio_ctl_state_name(e->state)) : json_null());
+      if (e->have_berr) {
+        json_object_set_new(c, "tx_error_counter", json_integer(e->tx_errors));
+        json_object_set_new(c, "rx_error_counter", json_integer(e->rx_errors));
+      }
+      if (e->have_stats)
+        json_object_set_new(c, "device_stats",
+                            json_pack("{s:I, s:I, s:I, s:I, s:I, s:I}", "bus_errors",
+                                      (json_int_t)e->bus_errors, "error_warning",
+                                      (json_int_t)e->error_warning, "error_passive",
+                                      (json_int_t)e->error_passive, "bus_off",
+                                      (json_int_t)e->bus_off, "restarts", (json_int_t)e->restarts,
+                                      "arbitration_lost", (json_int_t)e->arbitration_lost));
+    }
+    json_object_set_new(j, "can_controller", c);
+  }
+  if (lat && lat->count) {
+    json_t *loop = json_pack("{s:f, s:f, s:f, s:I, s:I}", "p50_us",
+                             (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
+                             (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
+                             (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns,
+                             "wakeups", (json_int_t)lat->count);
+    if (loop && ri->rt_limits) {
+      char spec[32], why[8];
+      bench_rt_limits_overruns_str(ri->rt_limits, spec, sizeof spec);
+      json_object_set_new(
+          loop, "limits",
+          json_pack("{s:s, s:I, s:f}", "max_overruns", spec, "overruns_allowed",
+                    (json_int_t)bench_rt_limits_overruns_allowed(ri->rt_limits, lat->count),
+                    "max_latency_us",
+                    bench_rt_limits_latency(ri->rt_limits, ri->control_period) * 1e6));
+      json_object_set_new(loop, "real_time",
+                          json_boolean(!bench_rt_judge(lat, ri->rt_limits, ri->control_period,
+                                                       why, sizeof why)));
+    }
+    json_object_set_new(j, "loop", loop);
+  }
   return dump_atomic(j, ri->dir, "run.json");
 }
 

@@ -25,7 +25,9 @@
 #include "hug/bench_record.h"
 #include "hug/bench_session.h"
 #include "hug/bench_writer.h"
+#include "hug/canio_ctl.h"
 #include "hug/canio_socket.h"
+#include <stdio.h>
 
 /* The vehicle of a run: its parameters, the water and the model. */
 typedef struct {
@@ -154,9 +156,15 @@ typedef struct {
   /* the end of the run */
   int ended;               /* the run ends early: S->rc and end_msg say why */
   const char *end_reason;  /* "controller_stopped_answering", "controller_exited",
-                              "second_sender"; NULL: none */
+                              "second_sender", "not_real_time"; NULL: none */
   char end_msg[1024];
+  int not_rt;  /* ended is set, the reason "not_real_time": the run went to its end all the
+                  same (its controller and feed are told it ended, not that it was cut short) */
   canio_sock_stats_t ss;
+  /* the CAN controller behind the interface (canctl.c): at the start (after
+   * --bitrate set it) and at the end */
+  canio_ctl_info_t can_start, can_end;
+  int can_set; /* --bitrate had to set the bitrate or restart-ms */
   int failed;  /* checks that did not pass */
   int verdict; /* 0 pass, 1 fail, 2 error */
 } ses_t;
@@ -179,9 +187,15 @@ void ses_record_start(ses_t *S);
 void ses_start_controller(ses_t *S);
 void ses_loop_lockstep(ses_t *S);
 void ses_loop_realtime(ses_t *S);
+void ses_judge_realtime(ses_t *S); /* loop_realtime.c: after the loop */
 void ses_stop(ses_t *S);
 void ses_record_end(ses_t *S);
 void ses_summary(ses_t *S);
+
+/* ---- canctl.c: the CAN controller, outside the loop ---- */
+int ses_canctl_open(ses_t *S); /* before the socket: BENCH_EXIT_OK or _CAN (printed) */
+void ses_canctl_end(ses_t *S);
+void ses_canctl_summary(FILE *f, const ses_t *S);
 
 /* ---- bus.c ---- */
 bench_bus_t ses_bus(ses_t *S);

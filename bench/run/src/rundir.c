@@ -58,7 +58,9 @@ void ses_record_start(ses_t *S) {
                           .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
                           .seed = o->seed, .vehicle = &S->v.info, .step = o->step,
                           .duration = o->duration, .scn = o->scn, .scn_path = o->scn_path,
-                          .scn_hash = scn_hash, .start_utc = (long long)time(NULL)};
+                          .scn_hash = scn_hash, .start_utc = (long long)time(NULL),
+                          .rt_limits = o->lockstep ? NULL : &o->rt_limits,
+                          .control_period = S->rt.cfg.control_period};
   if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
     fprintf(stderr, "hugbench: warning: %s/run.json cannot be written\n", o->out);
 }
@@ -75,6 +77,11 @@ void ses_record_end(ses_t *S) {
              w->error_file, w->error_t, w->error_text, w->sum.write_errors);
     S->ri.record_error = S->rec_err;
     fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
+  }
+  if (o->bus == SES_BUS_SOCKETCAN) {
+    S->ri.can_start = &S->can_start;
+    S->ri.can_end = &S->can_end;
+    S->ri.can_set = S->can_set;
   }
   if (S->end_reason) { /* the run ended early: the record is whole and says why */
     S->ri.end_reason = S->end_reason;

@@ -12,7 +12,8 @@ void ses_stop(ses_t *S) {
   bench_rt_t *rt = &S->rt;
   if (!S->link_is_up && o->bus == SES_BUS_SOCKETCAN)
     ses_link_set(canio_sock_fd(&S->sock), o->ifname, 1);
-  bench_rt_finish(rt, ses_stopping() || S->ended ? 4 : 3);
+  int early = ses_stopping() || (S->ended && !S->not_rt); /* cut short, not merely judged */
+  bench_rt_finish(rt, early ? 4 : 3);
   if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, 0);
   /* stopped by the run, or by someone else (a hung controller): it must see
    * the end */
@@ -28,7 +29,7 @@ void ses_stop(ses_t *S) {
   }
   if (S->live.started) { /* the loop has ended: this thread is the rings' producer now */
     live_status_t st;
-    live_status_fill(&st, rt, o->lockstep ? NULL : &S->lat, ses_stopping() || S->ended ? 4 : 3);
+    live_status_fill(&st, rt, o->lockstep ? NULL : &S->lat, early ? 4 : 3);
     live_stop(&S->live, &st);
   }
   if (S->mb) {
@@ -36,7 +37,10 @@ void ses_stop(ses_t *S) {
     mbio_stop(S->mb);
   }
   memset(&S->ss, 0, sizeof S->ss);
-  if (o->bus == SES_BUS_SOCKETCAN) canio_sock_stats(&S->sock, &S->ss);
+  if (o->bus == SES_BUS_SOCKETCAN) {
+    canio_sock_stats(&S->sock, &S->ss);
+    ses_canctl_end(S); /* the controller's state and counters at the end */
+  }
   bench_writer_stop(&S->w);
   if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
 }

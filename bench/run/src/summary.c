@@ -16,7 +16,9 @@ static void summary_motion(FILE *f, const ses_t *S) {
           o->seed, o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn) fprintf(f, "  scenario           %s: %s\n", o->scn->id, o->scn->title);
-  if (S->end_msg[0]) fprintf(f, "  RUN ENDED          error (exit %d): %s\n", S->rc, S->end_msg);
+  if (S->end_msg[0])
+    fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
+            S->end_msg);
   fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
           (unsigned long long)rt->counters.cycles);
   if (o->lockstep)
@@ -77,6 +79,7 @@ static void summary_links(FILE *f, const ses_t *S) {
           rs->ext, rs->error_frames, rs->bad_crc, rs->counter_stuck, rs->out_of_range,
           (unsigned long long)rt->counters.tx_errors, (unsigned long long)ss->tx_dropped,
           (unsigned long long)ss->rx_overflow_drops, (unsigned long long)ss->netdown);
+  ses_canctl_summary(f, S);
   if (rt->counters.foreign_frames) {
     int k = canio_find(rt->foreign_id);
     fprintf(f, "  second sender      %llu frame(s) with the bench's own identifiers received (the "
@@ -118,7 +121,9 @@ static void summary_power(FILE *f, const ses_t *S) {
             refctl_state_name(refctl_state(&S->ctl)), refctl_faults(&S->ctl), cs->ok, cs->bad_crc,
             cs->counter_jump, cs->error_frames, (unsigned long long)S->ctl_dropped);
   }
-  if (!o->lockstep && lat->count)
+  if (!o->lockstep && lat->count) {
+    char spec[32];
+    bench_rt_limits_overruns_str(&o->rt_limits, spec, sizeof spec);
     fprintf(f,
             "  wake latency       min %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us, avg %.1f "
             "us over %llu wake-ups; overruns %llu\n",
@@ -126,6 +131,11 @@ static void summary_power(FILE *f, const ses_t *S) {
             (double)bench_latency_quantile(lat, 0.99) / 1e3, (double)lat->max_ns / 1e3,
             (double)lat->sum_ns / (double)lat->count / 1e3, (unsigned long long)lat->count,
             (unsigned long long)lat->overruns);
+    fprintf(f, "  real time          %s: at most %llu overruns (%s) and no wake-up later than %.3f ms\n",
+            S->not_rt ? "NO, the loop fell behind" : "yes",
+            (unsigned long long)bench_rt_limits_overruns_allowed(&o->rt_limits, lat->count), spec,
+            bench_rt_limits_latency(&o->rt_limits, S->rt.cfg.control_period) * 1e3);
+  }
 }
 
 /* The record and the checks. */

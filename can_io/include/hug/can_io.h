@@ -158,6 +158,10 @@ typedef struct {
 /* Accepts the messages sent by `from` (e.g. the bench accepts the
  * controller's). */
 void canio_rx_init(canio_rx_t *rx, canio_node_t from);
+/* The sender starts afresh (a new process, a board powered again): the
+ * next frame of each message takes any alive counter, as the first one
+ * did.  The statistics stay. */
+void canio_rx_restart(canio_rx_t *rx);
 /* Checks and decodes one received frame, in this order: frame kind,
  * identifier (and its sender), length, CRC, alive counter (a repeated
  * counter is rejected as stuck), ranges (a value outside its signal's

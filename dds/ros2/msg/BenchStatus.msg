@@ -30,3 +30,12 @@ uint32 checks_passed      # checks decided: passed
 uint32 checks_failed      # checks decided: failed or not evaluated
 uint32 checks_pending     # checks not decided yet
 uint64 dds_dropped        # samples the publisher could not take in time
+uint8 can_controller      # 0 none (in-process bus) or not read, 1 virtual (vcan: what follows does not apply), 2 a CAN controller, 3 another kind
+uint8 can_state           # 0 error-active, 1 error-warning, 2 error-passive, 3 bus-off, 4 stopped, 5 sleeping; 255 unknown or does not apply
+uint32 can_bitrate        # bit/s (0: unknown or does not apply)
+uint16 can_tx_error_counter # the CAN controller's transmit error counter (TEC)
+uint16 can_rx_error_counter # the CAN controller's receive error counter (REC)
+uint32 can_bus_errors     # bus errors the driver counted
+uint32 can_error_passive  # changes to error-passive the driver counted
+uint32 can_bus_off        # bus-offs the driver counted
+uint32 can_restarts       # restarts after bus-off the driver counted

@@ -79,8 +79,12 @@ typedef struct {
   char *clock, *interface, *vehicle_name, *vehicle_path, *vehicle_hash, *kernel, *start_utc;
   int complete;
   char *record_error; /* run.json's record_error: why the record is incomplete ("" if none) */
-  char *end_reason;   /* why the run ended early, as an error of its own (verdicts.json's
-                         reason, else run.json's end_message; "" if it did not) */
+  char *end_reason;   /* why the run ended early, or went to its end but is an error of its
+                         own (verdicts.json's reason, else run.json's end_message; "" if
+                         neither) */
+  int not_real_time;  /* run.json's end_reason is "not_real_time": the run went to its end,
+                         its loop fell behind (end_reason says how); the reports say "run
+                         error", not "run ended early" */
   int has_loop;
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;
@@ -107,6 +111,10 @@ typedef struct {
   char **notes;
   size_t n_notes;
 } rpt_run_t;
+
+/* How the reports introduce r->end_reason: "run error" (not real time: the
+ * run went to its end) or "run ended early".  A static string. */
+const char *rpt_end_label(const rpt_run_t *r);
 
 /* Loads the run directory `dir` into *out (which need not be initialised).
  * Returns 0 on success, including an aborted run (a missing run.json or

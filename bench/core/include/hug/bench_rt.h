@@ -191,6 +191,39 @@ void bench_latency_add(bench_latency_t *h, uint64_t ns);
 /* Latency (ns, bin resolution) below which a fraction q of the wake-ups lie. */
 uint64_t bench_latency_quantile(const bench_latency_t *h, double q);
 
+/* How far a real-time run's loop may fall behind and still be real time
+ * (hugbench run --max-overruns / --max-latency, a scenario's `realtime`).
+ * An overrun is a step that ended more than one step period after the
+ * wake-up it was due at; the wake latency is how late the loop woke. */
+typedef struct {
+  double overruns;    /* the most overruns: a count, or (percent) a percentage of the wake-ups */
+  int percent;        /* 1: overruns is a percentage in [0, 100] */
+  double max_latency; /* s: the latest wake-up; <= 0: the control period */
+} bench_rt_limits_t;
+/* 1 % of the wake-ups; no wake-up later than the control period. */
+#define BENCH_RT_LIMITS_DEFAULT ((bench_rt_limits_t){1.0, 1, 0.0})
+
+/* Parses an overrun limit: a count ("10") or a percentage of the wake-ups
+ * ("0.5%").  Returns 0 and sets lim->overruns and lim->percent, or -1 with a
+ * message in err (lim unchanged).  No allocation. */
+int bench_rt_limits_parse_overruns(const char *s, bench_rt_limits_t *lim, char *err, size_t errlen);
+
+/* Writes the overrun limit as it was given ("1%", "10") into buf. */
+void bench_rt_limits_overruns_str(const bench_rt_limits_t *lim, char *buf, size_t n);
+
+/* The overruns a run of h->count wake-ups may have under lim. */
+uint64_t bench_rt_limits_overruns_allowed(const bench_rt_limits_t *lim, uint64_t wakeups);
+
+/* The latency limit in s (lim->max_latency, or the control period). */
+double bench_rt_limits_latency(const bench_rt_limits_t *lim, double control_period);
+
+/* Judges a real-time run's loop: returns 1 when it fell behind -- more
+ * overruns than the limit allows, or a wake-up later than the latency limit
+ * -- with why in why ("the loop fell behind: ..."), 0 when it kept time (why
+ * ""), also when there was no wake-up.  Pure: no allocation, no clock. */
+int bench_rt_judge(const bench_latency_t *h, const bench_rt_limits_t *lim, double control_period,
+                   char *why, size_t n);
+
 typedef struct {
   double step;             /* s */
   double control_period;   /* s: the controller's cycle (lockstep pacing, heartbeat) */

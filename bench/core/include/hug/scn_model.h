@@ -159,6 +159,12 @@ typedef struct {
   double duration; /* s */
   int has_seed;
   long long seed;
+  /* clock realtime: the optional `realtime` block (how far the loop may fall
+   * behind; hug/bench_rt.h, bench_rt_judge) */
+  int has_rt_overruns;     /* realtime.max_overruns given */
+  double rt_overruns;      /* a count, or (rt_overruns_percent) a percentage */
+  int rt_overruns_percent;
+  double rt_max_latency;   /* s; 0: not given (the control period) */
   scn_ctrl_kind_t controller;
   scn_mission_t mission;              /* reference */
   char args[SCN_TEXT_MAX];            /* reference: extra hugctl arguments */

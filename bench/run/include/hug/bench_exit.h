@@ -14,9 +14,12 @@ enum {
   BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written */
   BENCH_EXIT_CAN = 5,        /* the CAN interface cannot be opened or used */
   BENCH_EXIT_INSTRUMENT = 6, /* the bench power supply cannot be reached or set up */
-  BENCH_EXIT_CONTROLLER = 7  /* the controller failed the run: in lockstep it stopped answering
+  BENCH_EXIT_CONTROLLER = 7, /* the controller failed the run: in lockstep it stopped answering
                                 (--lockstep-timeout), its process ended by itself, or a second
                                 sender is on the bus */
+  BENCH_EXIT_REALTIME = 8    /* a real-time run was not real time: its loop fell behind (more
+                                overruns than --max-overruns, or a wake-up later than
+                                --max-latency); the run went to its end, its verdict is error */
 };
 
 #endif

@@ -11,6 +11,7 @@
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
 #include "hug/bench_mbio.h"
+#include "hug/canio_ctl.h"
 
 /* A status record, made by the clock (real-time thread) every 0.5 s of
  * simulated time and at the end. */
@@ -40,6 +41,12 @@ typedef struct {
   bench_snapshot_t last_snap; /* the latest, for Modbus */
   live_status_t last_status;
   mbio_view_t mb_view;        /* the live thread's: the view it gives the Modbus server */
+  /* the CAN controller (hug/canio_ctl.h): ctl.kind CANIO_CTL_NONE on the
+   * in-process bus; a controller is read again by the thread about once a
+   * second of wall time (netlink: never in the real-time loop) */
+  canio_ctl_info_t ctl;
+  char ctl_ifname[32];
+  uint64_t ctl_next_ns;
 } live_t;
 
 /* Opens DDS (o not NULL) and starts the thread (which also feeds l->mb when

@@ -7,6 +7,7 @@
 #include "hug/bench_rt.h"
 #include "hug/bench_scenario.h"
 #include "hug/bench_vehicle.h"
+#include "hug/canio_ctl.h"
 
 typedef struct {
   const char *dir, *clock, *ifname, *scenario_id, *scenario_title;
@@ -21,9 +22,16 @@ typedef struct {
   long long start_utc;      /* s since the epoch when the run started (0: now) */
   const char *end_reason;   /* NULL, or why the run ended early as an error of its own
                                ("controller_stopped_answering", "controller_exited",
-                               "second_sender"): run.json end_reason */
+                               "second_sender", "not_real_time"): run.json end_reason */
   const char *end_message;  /* ... and the message (run.json end_message, verdicts.json
                                reason) */
+  const bench_rt_limits_t *rt_limits; /* real time: the loop's limits (run.json loop.limits,
+                                         loop.real_time); NULL in lockstep */
+  double control_period;              /* s: the default latency limit */
+  const canio_ctl_info_t *can_start;  /* the CAN controller at the start (run.json
+                                         can_controller); NULL: the in-process bus */
+  const canio_ctl_info_t *can_end;    /* ... and at the end (kind NONE: not read) */
+  int can_set;                        /* --bitrate set it */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and

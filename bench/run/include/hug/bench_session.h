@@ -39,6 +39,12 @@ typedef struct {
   double hb_timeout, tel_rate;
   double lockstep_timeout; /* s of wall time: lockstep waits this long for a cycle's answer
                               (and the start handshake), then ends the run (exit 7) */
+  bench_rt_limits_t rt_limits; /* real time: how far the loop may fall behind; beyond, the
+                                  verdict is error "not real time" (exit 8) */
+  uint32_t bitrate;        /* --bitrate: bit/s the interface must run at (set when it does
+                              not; must be the protocol's, hug.dbc's); 0: only read */
+  uint32_t restart_ms;     /* --restart-ms: the controller's restart after bus-off (default
+                              100 with --bitrate) */
   int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
   int trace_clock;       /* trace.log's timestamps: SES_TRACE_AUTO (simulated time in
                             lockstep, the wall clock in real time), _WALL or _SIM */
@@ -80,6 +86,39 @@ typedef struct {
   "                       cycle (and for the start handshake); then the run ends as an\n"  \
   "                       error, exit 7 (default 60).  A bound, not a pace: the bench\n"   \
   "                       goes on as soon as the answer is there\n"
+
+/* (a printf format: its percent signs are doubled) */
+#define SES_RT_LIMITS_HELP                                                                   \
+  "  --max-overruns N|P%%\n"                                                             \
+  "                       realtime: the most overruns (steps that ended more than a\n"    \
+  "                       step period late) a run may have: a count, or a percentage\n"  \
+  "                       of the wake-ups (default 1%%); more, and the run's verdict is\n" \
+  "                       error \"not real time\", exit 8\n"                              \
+  "  --max-latency S      realtime: the latest a wake-up may be (default: the control\n"   \
+  "                       period, 0.1 s); later, the same\n"
+
+/* Parses --max-overruns (getopt code 0x1100) or --max-latency (0x1101) into
+ * o->rt_limits.  Returns 1 when it took it, 0 when the code is neither, -1
+ * on a bad value (printed, naming the option). */
+int ses_rt_limits_option(ses_opts_t *o, int code, const char *arg);
+#define SES_RT_LIMITS_LONGOPTS                                                              \
+  {"max-overruns", required_argument, 0, 0x1100}, {"max-latency", required_argument, 0, 0x1101}
+
+/* (a printf format) */
+#define SES_CAN_HELP                                                                        \
+  "  --bitrate RATE       a real CAN interface's bitrate (bit/s: 500000, 500k, 1M): set it\n" \
+  "                       (with --restart-ms) when the interface runs otherwise, check it\n" \
+  "                       when it does; a bitrate other than the protocol's (hug.dbc: 500k)\n" \
+  "                       is refused.  On vcan these do not apply (the summary says so)\n"   \
+  "  --restart-ms MS      with --bitrate: the controller's automatic restart after bus-off\n" \
+  "                       (default 100; 0: none)\n"
+
+/* Parses --bitrate (getopt code 0x1200) or --restart-ms (0x1201) into o.
+ * Returns 1 when it took it, 0 when the code is neither, -1 on a bad value
+ * (printed, naming the option: a disagreeing bitrate is refused here). */
+int ses_can_option(ses_opts_t *o, int code, const char *arg);
+#define SES_CAN_LONGOPTS                                                                    \
+  {"bitrate", required_argument, 0, 0x1200}, {"restart-ms", required_argument, 0, 0x1201}
 
 typedef struct {
   int rc;           /* CLI exit code of the run itself (0: it ran to its end) */
