@@ -44,8 +44,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# the process to stop under the run (pid $1): the run itself (in process)
-# or the hugctl it started; empty while there is none
+# the process to stop under `hugbench test` (pid $1): the run, its child
+# (in process), or the hugctl the run started; empty while there is none
 target() {
   local run
   run=$(cat /proc/"$1"/task/*/children 2>/dev/null | tr ' ' '\n' | grep -m1 .)
@@ -76,8 +76,8 @@ for _ in $(seq "$ncpu"); do
   sh -c 'while :; do :; done' &
   hogs+=($!)
 done
-run loaded &
-pid=$!
+"$hb" test --quiet --no-dds "${ifargs[@]}" --out "$out/loaded" "$scn" >"$out/loaded.log" 2>&1 &
+pid=$! # hugbench test; the run is its child, hugctl the run's
 stops=0 held=0
 while kill -0 "$pid" 2>/dev/null; do
   t=$(target "$pid")
