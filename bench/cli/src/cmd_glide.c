@@ -133,6 +133,10 @@ static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, doub
  * ballast (the paper's Fig. 12-13). */
 static int sweep_ballast(const plant_model_t *m, int csv, double from, double to, double step) {
   double f0 = isnan(from) ? 50 : from, f1 = isnan(to) ? 450 : to, st = isnan(step) ? 50 : step;
+  if (!(st > 0.0)) {
+    fprintf(stderr, "hugbench glide: --step must be positive\n");
+    return BENCH_EXIT_USAGE;
+  }
   if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
   else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
   if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
