@@ -49,6 +49,16 @@ hug_cli(run_bad_max_overruns 2 "--max-overruns: '0.5' is neither a count of over
 hug_cli(run_bad_max_latency 2 "--max-latency: '0' is not a number of seconds" ${HB} run --max-latency 0)
 hug_cli(test_bad_max_overruns 2 "--max-overruns: '101%' is neither" ${HB} test --max-overruns 101% x.yaml)
 hug_cli(run_help_realtime 0 "8 a real-time run was not" ${HB} run --help)
+# durations and step counts beyond the documented maximum (7 days; a step of
+# at least 1e-6 s) are refused before anything starts
+hug_cli(run_duration_huge 2 "hugbench run: --duration: 1e\\+308 s is not in \\(0, 604800\\] s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_duration_8days 2 "--duration: 691200 s is not in" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 691200 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_step_tiny 2 "hugbench run: --step: 1e-300 s is shorter than 1e-06 s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1 --step 1e-300 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(sim_duration_huge 2 "hugbench sim: --duration: 1e\\+308 s is not in" ${HB} sim
+        --script ${SRC}/fixtures/scripts/dive35.csv --duration 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-huge.csv)
 hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)
 hug_cli(report_runs 0 "4 run\\(s\\) ->" ${HB} report --junit ${CMAKE_CURRENT_BINARY_DIR}/r.xml
         --html ${CMAKE_CURRENT_BINARY_DIR}/r.html ${SRC}/tests/reports/data/pass ${SRC}/tests/reports/data/fail

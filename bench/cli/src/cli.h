@@ -33,6 +33,18 @@ int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicl
 /* Parses a finite double; returns 0 or -1 (and prints which option). */
 int cli_parse_double(const char *opt, const char *s, double *out);
 
+/* The longest simulated time a run or a simulation may ask for (the
+ * scenarios' limit, 7 days), and the shortest step: so the step count of
+ * any accepted run is at most CLI_MAX_DURATION / CLI_MIN_STEP (6e11), far
+ * inside a long. */
+#define CLI_MAX_DURATION SCN_MAX_DURATION
+#define CLI_MIN_STEP 1e-6
+
+/* Checks a duration and a step against those limits; prints
+ * "hugbench CMD: --duration ..." or "--step ..." and returns
+ * BENCH_EXIT_USAGE, or returns 0. */
+int cli_check_duration(const char *cmd, const char *step_opt, double duration, double step);
+
 /* Deg <-> rad, the edge conversions of the CLI. */
 #define CLI_DEG (3.14159265358979323846 / 180.0)
 

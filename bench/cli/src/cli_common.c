@@ -18,6 +18,20 @@ int cli_parse_double(const char *opt, const char *s, double *out) {
   return 0;
 }
 
+int cli_check_duration(const char *cmd, const char *step_opt, double duration, double step) {
+  if (!(duration > 0.0 && duration <= CLI_MAX_DURATION)) {
+    fprintf(stderr, "hugbench %s: --duration: %g s is not in (0, %g] s (7 days)\n", cmd, duration,
+            CLI_MAX_DURATION);
+    return BENCH_EXIT_USAGE;
+  }
+  if (!(step >= CLI_MIN_STEP)) {
+    fprintf(stderr, "hugbench %s: %s: %g s is shorter than %g s\n", cmd, step_opt, step,
+            CLI_MIN_STEP);
+    return BENCH_EXIT_USAGE;
+  }
+  return 0;
+}
+
 int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicle_t *v) {
   char err[768];
   int rc = bench_vehicle_load(path, &v->params, &v->info, err, sizeof err);

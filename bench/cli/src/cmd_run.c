@@ -57,8 +57,8 @@ static void run_help(void) {
       "                       (a control cycle at a time, paced by the controller's answers:\n"
       "                       a start handshake, then each cycle waits for the CTRL_HEARTBEAT\n"
       "                       that echoes its SIM_TIME; for CI).  Default realtime\n"
-      "  --step S             plant step period (default 0.001)\n"
-      "  --duration S         simulated time (default 600)\n"
+      "  --step S             plant step period, 1e-6 to 0.01 (default 0.001)\n"
+      "  --duration S         simulated time, at most 604800 (7 days; default 600)\n"
       "  --until-done         end the run 5 s after the controller reports its mission done\n"
       "  --seed N             noise seed (default 1); printed and recorded\n"
       "  --out DIR            run directory (default run); created if missing\n"
@@ -230,7 +230,7 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
                     "--lockstep-timeout positive, --telemetry-rate in (0, 1/step]\n");
     return BENCH_EXIT_USAGE;
   }
-  return 0;
+  return cli_check_duration("run", "--step", o->duration, o->step);
 }
 
 int cmd_run(int argc, char **argv) {

@@ -25,8 +25,9 @@ static void sim_help(void) {
          "  --vehicle FILE   vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
          "  --script FILE    CSV: t_s,ballast_cc,shifter_mm,rudder_deg,rpm  ('#' comments)\n"
          "  --out FILE       CSV output ('-' = standard output, the default)\n"
-         "  --duration S     simulated time (default: 60 s after the last script row)\n"
-         "  --dt S           integration step (default 0.001)\n"
+         "  --duration S     simulated time, at most 604800 (7 days; default: 60 s after the\n"
+         "                   last script row)\n"
+         "  --dt S           integration step, 1e-6 to 0.1 (default 0.001)\n"
          "  --rate HZ        output rate (default 10)\n"
          "  --depth M        initial depth of the body origin (default 0.5)\n"
          "  --density RHO    water density, kg/m^3 (default: the vehicle's trim density)\n"
@@ -197,6 +198,8 @@ int cmd_sim(int argc, char **argv) {
     if (plant_init(&v.model, &v.params, &v.env, 0) != PLANT_OK) return BENCH_EXIT_INPUT;
   }
   if (isnan(duration)) duration = rows[nrows - 1].t + 60.0;
+  rc = cli_check_duration("sim", "--dt", duration, dt);
+  if (rc) return rc;
 
   FILE *f = strcmp(out, "-") ? fopen(out, "w") : stdout;
   if (!f) {
