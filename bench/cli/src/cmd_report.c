@@ -3,19 +3,27 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "hug/rpt.h"
 
 static void report_help(void) {
-  printf("usage: hugbench report [--junit FILE] [--html FILE] RUN_DIR...\n"
+  printf("usage: hugbench report [--out DIR] [--junit FILE] [--html FILE] RUN_DIR...\n"
          "\n"
          "Reads run directories (telemetry.csv, events.csv, run.json, verdicts.json; a run\n"
          "that was killed renders as aborted) and writes JUnit XML for CI and one\n"
          "self-contained HTML file (SVG plots, no external assets).\n"
          "\n"
-         "  --junit FILE   JUnit XML (default: RUN_DIR/report.xml of the first run)\n"
-         "  --html FILE    HTML (default: RUN_DIR/report.html of the first run)\n"
+         "  --out DIR      where report.xml and report.html go (created if missing)\n"
+         "  --junit FILE   JUnit XML (default: OUT/report.xml, or RUN_DIR/report.xml of the\n"
+         "                 first run)\n"
+         "  --html FILE    HTML (default: OUT/report.html, or RUN_DIR/report.html of the\n"
+         "                 first run)\n"
+         "\n"
+         "Without --out, a report file without its option goes into the first RUN_DIR only\n"
+         "if that is a run directory (it has run.json); otherwise the command is refused\n"
+         "(exit 2) and nothing is written.\n"
          "  --help         this text\n"
          "\n" CLI_EXIT_CODES_HELP);
 }
@@ -39,15 +47,17 @@ int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const ch
 int cmd_report(int argc, char **argv) {
   static const struct option opts[] = {{"junit", required_argument, 0, 'j'},
                                        {"html", required_argument, 0, 'H'},
+                                       {"out", required_argument, 0, 'o'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
-  const char *junit = NULL, *html = NULL;
+  const char *junit = NULL, *html = NULL, *out = NULL;
   int c;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
     case 'j': junit = optarg; break;
     case 'H': html = optarg; break;
+    case 'o': out = optarg; break;
     case 'h': report_help(); return BENCH_EXIT_OK;
     default: return BENCH_EXIT_USAGE;
     }
@@ -67,12 +77,35 @@ int cmd_report(int argc, char **argv) {
       free(runs);
       return BENCH_EXIT_INPUT;
     }
+  /* a default report file goes into --out, or into the first run directory
+   * if it is one: never into any folder named on the command line */
+  const char *dir = out ? out : argv[optind];
+  int rc = BENCH_EXIT_OK;
+  struct stat st;
+  char probe[1100];
+  snprintf(probe, sizeof probe, "%s/run.json", dir);
+  if (junit && html) {
+  } else if (out) {
+    if (mkdir(out, 0777) != 0 && (stat(out, &st) != 0 || !S_ISDIR(st.st_mode))) {
+      fprintf(stderr, "hugbench report: --out %s: cannot create the folder\n", out);
+      rc = BENCH_EXIT_OUTPUT;
+    }
+  } else if (stat(probe, &st) != 0 || !S_ISREG(st.st_mode)) {
+    fprintf(stderr, "hugbench report: %s is not a run directory (no run.json): the report "
+                    "would go there; give --out DIR (or --junit and --html)\n", dir);
+    rc = BENCH_EXIT_USAGE;
+  }
+  if (rc != BENCH_EXIT_OK) {
+    for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
+    free(runs);
+    return rc;
+  }
   char jpath[1024], hpath[1024];
   snprintf(jpath, sizeof jpath, "%s", junit ? junit : "");
   snprintf(hpath, sizeof hpath, "%s", html ? html : "");
-  if (!junit) snprintf(jpath, sizeof jpath, "%s/report.xml", argv[optind]);
-  if (!html) snprintf(hpath, sizeof hpath, "%s/report.html", argv[optind]);
-  int rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
+  if (!junit) snprintf(jpath, sizeof jpath, "%s/report.xml", dir);
+  if (!html) snprintf(hpath, sizeof hpath, "%s/report.html", dir);
+  rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
   if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
   for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
   free(runs);
