@@ -233,3 +233,9 @@ hug_pin_dds()
 add_test(NAME cli_listen_loopback COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/listen.sh
   $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR}/listen)
 set_tests_properties(cli_listen_loopback PROPERTIES LABELS "security" TIMEOUT 60)
+
+# Control characters from a file (a scenario title) are escaped in the
+# summary (summary.txt; run prints the same text on the console).
+add_test(NAME cli_summary_escape COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/escape.sh
+  $<TARGET_FILE:hugbench> ${SRC} ${CMAKE_CURRENT_BINARY_DIR}/escape)
+set_tests_properties(cli_summary_escape PROPERTIES LABELS "cli" TIMEOUT 120)
