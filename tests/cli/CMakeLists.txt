@@ -239,3 +239,11 @@ set_tests_properties(cli_listen_loopback PROPERTIES LABELS "security" TIMEOUT 60
 add_test(NAME cli_summary_escape COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/escape.sh
   $<TARGET_FILE:hugbench> ${SRC} ${CMAKE_CURRENT_BINARY_DIR}/escape)
 set_tests_properties(cli_summary_escape PROPERTIES LABELS "cli" TIMEOUT 120)
+
+# The exit status of run: a record that could not be written (exit 4), a run
+# interrupted by SIGINT or SIGTERM (130, 143).
+foreach(mode diskfull sigint sigterm)
+  add_test(NAME cli_run_exit_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_exit.sh ${mode}
+    $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR}/run-exit-${mode})
+  set_tests_properties(cli_run_exit_${mode} PROPERTIES LABELS "cli" TIMEOUT 180)
+endforeach()

@@ -37,8 +37,7 @@ typedef struct {
 } run_opts_t;
 
 static void on_signal(int sig) {
-  (void)sig;
-  ses_request_stop();
+  ses_request_stop(sig);
 }
 
 static void run_help(void) {
@@ -105,14 +104,17 @@ static void run_help(void) {
       "\n"
       "Exit status: 0 the run completed; 1 it failed (plant, or --until-done not\n"
       "             reached); 2 bad command line; 3 a vehicle file is missing or\n"
-      "             malformed; 4 the run directory cannot be written; 5 the CAN interface\n"
+      "             malformed; 4 the run directory cannot be written, or the record could\n"
+      "             not be written in full (a full disk: the run went on); 5 the CAN interface\n"
       "             is missing or unusable; 7 the controller failed the run: in lockstep it\n"
       "             stopped answering (--lockstep-timeout), the --controller process ended\n"
       "             by itself (status or signal named), or a second sender is on the bus\n"
       "             (in lockstep; real time counts its frames); 8 a real-time run was not\n"
       "             real time: its loop fell behind (--max-overruns, --max-latency).  The\n"
       "             record is complete and says why (run.json end_reason, verdicts.json\n"
-      "             reason).\n");
+      "             reason); 128 + N the run was interrupted by signal N (130 SIGINT, 143\n"
+      "             SIGTERM): cut short, run.json \"complete\": false, the summary says\n"
+      "             INTERRUPTED.\n");
 }
 
 /* ---- options ---------------------------------------------------------------- */

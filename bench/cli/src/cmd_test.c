@@ -47,9 +47,8 @@ static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latenc
 static volatile sig_atomic_t g_interrupted;
 
 static void on_signal(int sig) {
-  (void)sig;
   g_interrupted = 1;
-  ses_request_stop();
+  ses_request_stop(sig);
 }
 
 static uint64_t mono_ns(void) {

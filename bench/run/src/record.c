@@ -17,7 +17,10 @@ static int dump_atomic(json_t *j, const char *dir, const char *name) {
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   int rc = json_dump_file(j, tmp, JSON_INDENT(2) | JSON_SORT_KEYS);
   json_decref(j);
-  if (rc != 0) return -1;
+  if (rc != 0) {
+    remove(tmp); /* a full disk: no half-written run.json.tmp left behind */
+    return -1;
+  }
   return rename(tmp, path) == 0 ? 0 : -1;
 }
 

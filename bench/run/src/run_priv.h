@@ -105,6 +105,7 @@ typedef struct {
   bench_writer_t w;
   record_info_t ri;
   char rec_err[256];
+  int rec_failed; /* a record file could not be written (in full): exit BENCH_EXIT_OUTPUT */
   char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
   /* in-process controller */
   refctl_t ctl;
@@ -176,7 +177,8 @@ static inline uint64_t mono_ns(void) {
 }
 
 /* ---- session.c ---- */
-int ses_stopping(void); /* ses_request_stop() was called (signal handler safe flag) */
+int ses_stopping(void);    /* ses_request_stop() was called (signal handler safe flag) */
+int ses_stop_signal(void); /* the signal it was given */
 
 /* ---- the stages ---- */
 int ses_setup(ses_t *S);

@@ -77,6 +77,7 @@ void ses_record_end(ses_t *S) {
              w->error_file, w->error_t, w->error_text, w->sum.write_errors);
     S->ri.record_error = S->rec_err;
     fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
+    S->rec_failed = 1;
   }
   if (o->bus == SES_BUS_SOCKETCAN) {
     S->ri.can_start = &S->can_start;
@@ -92,6 +93,8 @@ void ses_record_end(ses_t *S) {
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
   if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping() && w->sum.write_errors == 0) != 0 ||
       (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
-              : record_verdicts_none(&S->ri, run_ok)) != 0)
-    fprintf(stderr, "hugbench: warning: %s/run.json or verdicts.json cannot be written\n", o->out);
+              : record_verdicts_none(&S->ri, run_ok)) != 0) {
+    fprintf(stderr, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
+    S->rec_failed = 1;
+  }
 }

@@ -11,14 +11,19 @@
 
 /* set by a signal handler (main thread), read by the real-time thread: a
  * lock-free atomic (async-signal-safe, and no data race between threads) */
-static _Atomic int g_stop;
+static _Atomic int g_stop, g_stop_sig;
 
-void ses_request_stop(void) {
+void ses_request_stop(int sig) {
+  if (!g_stop) g_stop_sig = sig;
   g_stop = 1;
 }
 
 int ses_stopping(void) {
   return g_stop;
+}
+
+int ses_stop_signal(void) {
+  return g_stop_sig;
 }
 
 /* The run object and the storage it allocated (free(NULL) is nothing). */
@@ -42,6 +47,12 @@ static int ses_result(const ses_t *S, ses_result_t *res) {
     res->simulated = S->rt.state.t;
   }
   if (S->rc) return S->rc;
+  if (ses_stopping()) return BENCH_EXIT_SIGNAL + ses_stop_signal();
+  if (S->rec_failed) {
+    fprintf(stderr, "hugbench: %s: the record could not be written in full (exit %d)\n", S->o->out,
+            BENCH_EXIT_OUTPUT);
+    return BENCH_EXIT_OUTPUT;
+  }
   if (S->o->until_done && !ses_mission_done(&S->rt)) {
     fprintf(stderr, "hugbench run: the controller did not report its mission done\n");
     return BENCH_EXIT_FAIL;

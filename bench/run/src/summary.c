@@ -1,4 +1,5 @@
 /* The summary of a run: summary.txt and, unless quiet, the console. */
+#include <signal.h>
 #include <stdio.h>
 #include <sys/wait.h>
 
@@ -39,6 +40,12 @@ static void summary_motion(FILE *f, const ses_t *S) {
   if (S->end_msg[0])
     fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
             esc(e2, sizeof e2, S->end_msg));
+  if (ses_stopping()) {
+    int sig = ses_stop_signal();
+    fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short (exit %d)\n",
+            "INTERRUPTED", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
+            rt->state.t, o->duration, S->rc ? S->rc : BENCH_EXIT_SIGNAL + sig);
+  }
   fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
           (unsigned long long)rt->counters.cycles);
   if (o->lockstep)
@@ -206,9 +213,10 @@ void ses_summary(ses_t *S) {
   char path[1024];
   snprintf(path, sizeof path, "%s/summary.txt", o->out);
   FILE *sf = fopen(path, "w");
-  if (sf) {
-    print_summary(sf, S);
-    fclose(sf);
+  if (sf) print_summary(sf, S);
+  if (!sf || ferror(sf) || fclose(sf) != 0) {
+    fprintf(stderr, "hugbench: %s cannot be written\n", path);
+    S->rec_failed = 1;
   }
   if (!o->quiet) print_summary(stdout, S);
   if (S->pid > 0 && !o->quiet)

@@ -17,9 +17,12 @@ enum {
   BENCH_EXIT_CONTROLLER = 7, /* the controller failed the run: in lockstep it stopped answering
                                 (--lockstep-timeout), its process ended by itself, or a second
                                 sender is on the bus */
-  BENCH_EXIT_REALTIME = 8    /* a real-time run was not real time: its loop fell behind (more
+  BENCH_EXIT_REALTIME = 8,   /* a real-time run was not real time: its loop fell behind (more
                                 overruns than --max-overruns, or a wake-up later than
                                 --max-latency); the run went to its end, its verdict is error */
+  BENCH_EXIT_SIGNAL = 128    /* + N: the run was interrupted by signal N (130 SIGINT, 143
+                                SIGTERM) and cut short; run.json says "complete": false and the
+                                summary says "interrupted" */
 };
 
 #endif

@@ -179,7 +179,10 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
  * or the exit code ses_run() would return (the error printed). */
 int ses_validate(const ses_opts_t *o);
 
-/* Asks a running session to stop (signal handler safe). */
-void ses_request_stop(void);
+/* Asks a running session to stop (signal handler safe): sig is the signal
+ * that asked (SIGINT, SIGTERM).  The run is cut short, says "interrupted" in
+ * its summary, and ses_run() returns BENCH_EXIT_SIGNAL + sig unless it
+ * failed in its own right first. */
+void ses_request_stop(int sig);
 
 #endif
