@@ -183,6 +183,7 @@ static int start_job(job_t *j, const char *ifname) {
   if (pipe(p) != 0) return -1;
   fflush(stdout);
   fflush(stderr);
+  pid_t self = getpid();
   pid_t pid = fork();
   if (pid < 0) {
     close(p[0]);
@@ -193,6 +194,8 @@ static int start_job(job_t *j, const char *ifname) {
     close(p[0]);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    /* the scenario ends with the runner: SIGTERM when it dies (kill -9) */
+    if (ses_die_with_parent(self) != 0) _exit(BENCH_EXIT_SIGNAL + SIGTERM);
     signal(SIGPIPE, SIG_IGN);
     static ses_opts_t o;
     char err[768];

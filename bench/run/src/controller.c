@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -39,6 +40,12 @@ static int ctl_wait_ready(int fd, char *got, size_t cap) {
   }
 }
 
+int ses_die_with_parent(pid_t parent) {
+  if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) return -1;
+  /* the parent may have died between fork() and prctl(): then no signal comes */
+  return getppid() == parent ? 0 : -1;
+}
+
 /* Starts o->controller_cmd on the run's interface and clock (sh -c).  In
  * lockstep it must listen before the first heartbeat: a controller that
  * takes --ready-fd (o->ctl_ready) is waited for until it says so; any
@@ -53,8 +60,10 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
   else
     snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
              o->lockstep ? "lockstep" : "realtime");
+  pid_t self = getpid();
   pid_t pid = fork();
   if (pid == 0) {
+    if (ses_die_with_parent(self) != 0) _exit(127);
     if (ready) close(p[0]);
     execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
     _exit(127);

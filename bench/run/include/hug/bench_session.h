@@ -11,6 +11,7 @@
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
 #include "refctl.h"
+#include <sys/types.h> /* pid_t */
 
 
 /* The vehicle a run uses unless told otherwise (the shipped HUG). */
@@ -178,6 +179,13 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
  * controller's configuration, the timeline) and starts nothing.  Returns 0
  * or the exit code ses_run() would return (the error printed). */
 int ses_validate(const ses_opts_t *o);
+
+/* In a child just forked from `parent`: the kernel sends it SIGTERM when the
+ * parent dies (PR_SET_PDEATHSIG), so that a `kill -9` of the bench leaves no
+ * scenario run or controller behind.  Returns 0, or -1 when the parent has
+ * died already (before the request took effect: the child should _exit) or
+ * the request failed.  Linux; no allocation. */
+int ses_die_with_parent(pid_t parent);
 
 /* Asks a running session to stop (signal handler safe): sig is the signal
  * that asked (SIGINT, SIGTERM).  The run is cut short, says "interrupted" in
