@@ -94,7 +94,8 @@ static void test_help(const char *cmd) {
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
          "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
-         "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             written, or another hugbench writes into --out (OUT/.hugbench.lock is\n"
+         "             locked: nothing was started); 5 a CAN interface is missing; 6 the power supply cannot be\n"
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
          "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
@@ -457,6 +458,9 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     fprintf(stderr, "hugbench: -j %d needs %d interfaces (--if gives %d)\n", jobs, jobs, nif);
     return BENCH_EXIT_USAGE;
   }
+  /* one writer at a time in OUT: a second suite is refused, not mixed in */
+  int lock = ses_lock_dir(out);
+  if (lock < 0) return BENCH_EXIT_OUTPUT;
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   sched_t q = {.n = n, .jobs = jobs, .nif = nif, .ifs = ifs, .quiet = quiet};
@@ -466,7 +470,9 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
            nif ? "CAN interfaces" : "the in-process lockstep bus", out);
   run_jobs(&q);
-  return report_all(n, out, junit, html, t_start);
+  int rc = report_all(n, out, junit, html, t_start);
+  close(lock);
+  return rc;
 }
 
 static int test_main(int argc, char **argv, int suite) {

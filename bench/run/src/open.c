@@ -79,6 +79,7 @@ int ses_open(ses_t *S) {
     fprintf(stderr, "hugbench: %s: cannot create: %s\n", o->out, strerror(errno));
     rc = BENCH_EXIT_OUTPUT;
   }
+  if (rc == BENCH_EXIT_OK && (S->lock_fd = ses_lock_dir(o->out)) < 0) rc = BENCH_EXIT_OUTPUT;
   if (rc == BENCH_EXIT_OK && o->bus == SES_BUS_SOCKETCAN) rc = open_bus(S);
   if (rc == BENCH_EXIT_OK && o->scn && o->scn->psu.present &&
       ses_open_psu(S, err, sizeof err) != 0) {

@@ -105,6 +105,7 @@ typedef struct {
   bench_writer_t w;
   record_info_t ri;
   char rec_err[256];
+  int lock_fd;    /* the run directory's lock (ses_lock_dir), -1: none */
   int rec_failed; /* a record file could not be written (in full): exit BENCH_EXIT_OUTPUT */
   char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
   /* in-process controller */

@@ -1,11 +1,44 @@
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
-
+#include <string.h>
+#include <sys/file.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "run_priv.h"
+
+int ses_lock_dir(const char *dir) {
+  char path[1200];
+  snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
+  int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+  if (fd < 0) {
+    fprintf(stderr, "hugbench: %s: cannot create: %s\n", path, strerror(errno));
+    return -1;
+  }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    int e = errno;
+    char who[32] = "";
+    ssize_t n = pread(fd, who, sizeof who - 1, 0);
+    who[n > 0 ? n : 0] = '\0';
+    who[strcspn(who, "\n")] = '\0';
+    close(fd);
+    if (e == EWOULDBLOCK)
+      fprintf(stderr, "hugbench: %s is in use by another hugbench (pid %s; %s is locked): "
+                      "refusing to write into it; give another --out\n",
+              dir, who[0] ? who : "?", path);
+    else fprintf(stderr, "hugbench: %s: cannot lock: %s\n", path, strerror(e));
+    return e == EWOULDBLOCK ? -2 : -1;
+  }
+  char pid[32];
+  int k = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)k, 0) != k) { /* the pid is a courtesy */
+  }
+  return fd;
+}
 
 static int copy_file(const char *from, const char *dir, const char *name) {
   char path[1200];

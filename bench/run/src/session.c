@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "run_priv.h"
 
@@ -28,6 +29,7 @@ int ses_stop_signal(void) {
 
 /* The run object and the storage it allocated (free(NULL) is nothing). */
 static void ses_free(ses_t *S) {
+  if (S->lock_fd >= 0) close(S->lock_fd);
   free(S->snaps_buf);
   free(S->frames_buf);
   free(S->events_buf);
@@ -68,6 +70,7 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
     return BENCH_EXIT_FAIL;
   }
   S->o = o;
+  S->lock_fd = -1;
   S->link_is_up = 1;
   S->mem.link_up = 1;
 

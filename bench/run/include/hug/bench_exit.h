@@ -11,7 +11,9 @@ enum {
   BENCH_EXIT_FAIL = 1,       /* the run failed (numeric failure, condition not reached) */
   BENCH_EXIT_USAGE = 2,      /* bad command line */
   BENCH_EXIT_INPUT = 3,      /* a vehicle file or script is missing or malformed */
-  BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written */
+  BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written, a run's record could not be
+                                written in full, or the output folder is locked by another
+                                hugbench (ses_lock_dir: one writer at a time) */
   BENCH_EXIT_CAN = 5,        /* the CAN interface cannot be opened or used */
   BENCH_EXIT_INSTRUMENT = 6, /* the bench power supply cannot be reached or set up */
   BENCH_EXIT_CONTROLLER = 7, /* the controller failed the run: in lockstep it stopped answering

@@ -180,6 +180,16 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
  * or the exit code ses_run() would return (the error printed). */
 int ses_validate(const ses_opts_t *o);
 
+/* The lock of an output folder (a run directory, or the --out of a suite):
+ * DIR/.hugbench.lock, held with flock() for as long as the returned
+ * descriptor is open (close-on-exec; a forked child shares it), with this
+ * process's id in it.  Returns the descriptor (>= 0); -1 when the file
+ * cannot be opened, -2 when another process holds the lock (a second writer:
+ * refused).  Prints why on stderr ("hugbench: DIR is in use by another
+ * hugbench (pid N) ..."); the caller exits BENCH_EXIT_OUTPUT.  Does not block. */
+int ses_lock_dir(const char *dir);
+#define SES_LOCK_FILE ".hugbench.lock"
+
 /* In a child just forked from `parent`: the kernel sends it SIGTERM when the
  * parent dies (PR_SET_PDEATHSIG), so that a `kill -9` of the bench leaves no
  * scenario run or controller behind.  Returns 0, or -1 when the parent has
