@@ -289,7 +289,7 @@ static const char *outcome_label(const rpt_run_t *r) {
   rpt_verdict_t o = rpt_run_outcome(r);
   if (o == RPT_PASS) return r->expected_to_fail ? "PASS (failed as expected)" : "PASS";
   if (o == RPT_FAIL) return r->expected_to_fail ? "FAIL (expected to fail, passed)" : "FAIL";
-  return r->aborted ? "ERROR (aborted)" : "ERROR";
+  return r->not_run ? "NOT RUN" : r->aborted ? "ERROR (aborted)" : "ERROR";
 }
 
 static void td(FILE *f, const char *s, size_t max) {
@@ -453,16 +453,20 @@ static void write_run(FILE *f, const rpt_run_t *r, size_t idx) {
 
 int rpt_write_html(FILE *f, const rpt_run_t *runs, size_t n) {
   if (!f || (!runs && n)) return RPT_EINVAL;
-  size_t cnt[3] = {0, 0, 0};
-  for (size_t i = 0; i < n; i++)
-    cnt[rpt_run_outcome(&runs[i])]++;
+  size_t cnt[3] = {0, 0, 0}, not_run = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (runs[i].not_run) not_run++;
+    else cnt[rpt_run_outcome(&runs[i])]++;
+  }
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n"
         "<title>hugbench report</title>\n<style>",
         f);
   fputs(CSS, f);
   fputs("</style>\n</head>\n<body>\n<h1>hugbench report</h1>\n", f);
-  fprintf(f, "<p>%zu run%s: %zu pass, %zu fail, %zu error.</p>\n", n, n == 1 ? "" : "s",
+  fprintf(f, "<p>%zu run%s: %zu pass, %zu fail, %zu error", n, n == 1 ? "" : "s",
           cnt[RPT_PASS], cnt[RPT_FAIL], cnt[RPT_ERROR]);
+  if (not_run) fprintf(f, ", %zu not run", not_run);
+  fputs(".</p>\n", f);
   fputs("<table><tr><th>scenario</th><th>title</th><th>requirements</th><th>checks</th>"
         "<th>not passed</th><th>verdict</th></tr>\n",
         f);

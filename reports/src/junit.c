@@ -21,7 +21,7 @@ static const char *outcome_text(const rpt_run_t *r) {
   case RPT_FAIL:
     return r->expected_to_fail ? "FAIL (expected to fail, but it passed)" : "FAIL";
   default:
-    return r->aborted ? "ERROR (run aborted)" : "ERROR";
+    return r->not_run ? "NOT RUN" : r->aborted ? "ERROR (run aborted)" : "ERROR";
   }
 }
 
@@ -41,6 +41,7 @@ char *rpt_summary_text(const rpt_run_t *r) {
       r->has_verdicts ? rpt_verdict_name(r->verdict) : "none (no verdicts.json)",
       r->expected_to_fail ? " (expected to fail)" : "", r->n_checks, cnt[RPT_PASS], cnt[RPT_FAIL],
       cnt[RPT_ERROR], cnt[RPT_NOT_EVALUATED]);
+  if (r->not_run) fprintf(m, "not run: %s\n", r->not_run);
   if (r->end_reason && r->end_reason[0]) fprintf(m, "%s: %s\n", rpt_end_label(r), r->end_reason);
   if (r->n_requirements) {
     fputs("requirements:", m);
@@ -54,7 +55,7 @@ char *rpt_summary_text(const rpt_run_t *r) {
     fprintf(m, "vehicle %s (%s, %s)\n", r->vehicle_name, r->vehicle_path, r->vehicle_hash);
     fprintf(m, "kernel %s, started %s, complete: %s\n", r->kernel, r->start_utc,
             r->complete ? "yes" : "no");
-  } else {
+  } else if (!r->not_run) {
     fputs("run.json: missing - the run was aborted before it finished\n", m);
   }
   if (r->has_loop)
@@ -82,14 +83,20 @@ char *rpt_summary_text(const rpt_run_t *r) {
 
 /* Per-run counts, as the testsuite element states them. */
 typedef struct {
-  size_t tests, failures, errors;
-  int run_case; /* 0 none, 1 pass, 2 failure, 3 error */
+  size_t tests, failures, errors, skipped;
+  int run_case; /* 0 none, 1 pass, 2 failure, 3 error, 4 skipped (not run) */
   const char *run_msg;
 } counts_t;
 
 static counts_t count_run(const rpt_run_t *r) {
-  counts_t c = {0, 0, 0, 0, NULL};
+  counts_t c = {0, 0, 0, 0, 0, NULL};
   size_t failed = 0;
+  if (r->not_run) {
+    c.tests = c.skipped = 1;
+    c.run_case = 4;
+    c.run_msg = r->not_run;
+    return c;
+  }
   for (size_t i = 0; i < r->n_checks; i++) {
     rpt_verdict_t v = r->checks[i].verdict;
     c.tests++;
@@ -134,8 +141,13 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
   const char *name = rpt_run_name(r);
   fputs("  <testsuite name=\"", f);
   rpt_xml_put(f, name, MSG_MAX, 1);
-  fprintf(f, "\" tests=\"%zu\" failures=\"%zu\" errors=\"%zu\" skipped=\"0\" time=\"%.3f\">\n",
-          c.tests, c.failures, c.errors, rpt_duration(r));
+  fprintf(f, "\" tests=\"%zu\" failures=\"%zu\" errors=\"%zu\" skipped=\"%zu\" time=\"%.3f\">\n",
+          c.tests, c.failures, c.errors, c.skipped, rpt_duration(r));
+  if (r->not_run) {
+    fputs("    <properties>\n      <property name=\"scenario_title\" value=\"", f);
+    rpt_xml_put(f, r->scenario_title, MSG_MAX, 1);
+    fputs("\"/>\n    </properties>\n", f);
+  }
   if (r->has_run_json) {
     const char *props[][2] = {{"scenario_title", r->scenario_title},
                               {"git_revision", r->git_revision},
@@ -163,6 +175,10 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     fprintf(f, "\" time=\"%.3f\"", rpt_duration(r));
     if (c.run_case == 1) {
       fputs("/>\n", f);
+    } else if (c.run_case == 4) {
+      fputs(">\n      <skipped message=\"not run: ", f);
+      rpt_xml_put(f, c.run_msg, MSG_MAX, 1);
+      fputs("\"/>\n    </testcase>\n", f);
     } else {
       const char *tag = c.run_case == 2 ? "failure" : "error";
       fprintf(f, ">\n      <%s message=\"", tag);

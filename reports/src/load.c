@@ -596,6 +596,30 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
   return 0;
 }
 
+int rpt_not_run(const char *dir, const char *id, const char *title, const char *reason,
+                rpt_run_t *out) {
+  if (!out) return RPT_EINVAL;
+  memset(out, 0, sizeof *out);
+  if (!reason) return RPT_EINVAL;
+  ctx_t c = {out, 0};
+  out->dir = dup_str(&c, dir);
+  out->scenario_id = dup_str(&c, id);
+  out->scenario_title = dup_str(&c, title);
+  out->not_run = dup_str(&c, reason);
+  char **strs[] = {&out->hugbench_version, &out->git_revision, &out->seed,
+                   &out->clock,            &out->interface,    &out->vehicle_name,
+                   &out->vehicle_path,     &out->vehicle_hash, &out->kernel,
+                   &out->start_utc,        &out->record_error, &out->end_reason};
+  for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
+    fill_empty(&c, strs[i]);
+  out->verdict = RPT_ERROR;
+  if (c.oom) {
+    rpt_free_run(out);
+    return RPT_ENOMEM;
+  }
+  return 0;
+}
+
 static void free_strv(char **v, size_t n) {
   for (size_t i = 0; i < n; i++)
     free(v[i]);
@@ -608,7 +632,8 @@ void rpt_free_run(rpt_run_t *r) {
                   r->scenario_id,  r->scenario_title,   r->seed,
                   r->clock,        r->interface,        r->vehicle_name,
                   r->vehicle_path, r->vehicle_hash,     r->kernel,
-                  r->start_utc,    r->record_error,     r->end_reason};
+                  r->start_utc,    r->record_error,     r->end_reason,
+                  r->not_run};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     free(strs[i]);
   free_strv(r->requirements, r->n_requirements);

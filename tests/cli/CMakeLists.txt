@@ -248,9 +248,10 @@ foreach(mode diskfull sigint sigterm)
   set_tests_properties(cli_run_exit_${mode} PROPERTIES LABELS "cli" TIMEOUT 180)
 endforeach()
 
-# The processes of a suite (processes.sh): none left behind by a kill -9; one
-# writer at a time in an output folder.
-foreach(mode orphans lock)
+# The processes of a suite (processes.sh): none left behind by a kill -9; an
+# interrupted suite reports the scenarios it did not run; one writer at a
+# time in an output folder.
+foreach(mode orphans sigint sigterm lock)
   add_test(NAME cli_suite_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes.sh ${mode}
     $<TARGET_FILE:hugbench> ${SRC} ${CMAKE_CURRENT_BINARY_DIR}/suite-${mode})
   set_tests_properties(cli_suite_${mode} PROPERTIES LABELS "cli" TIMEOUT 180)

@@ -3,6 +3,11 @@
 # scenarios are two long lockstep glides (tests/data/scenarios/long).
 #   orphans   `kill -9` of the suite: its scenario processes end with it
 #             (they are gone within 30 s), none runs on alone
+#   sigint    a suite interrupted (the signal to the runner alone, as a CI
+#   sigterm   timeout sends it) while its first scenario runs: the running
+#             one is stopped and reported aborted ("interrupted by SIG..."),
+#             the one not started is in JUnit as <skipped> and in the HTML as
+#             NOT RUN, with the reason; exit 130 (SIGINT) or 143 (SIGTERM)
 #   lock      a second suite into the --out of a running one is refused (exit
 #             4, it says who holds it) and writes nothing; so is a run into
 #             the run directory of a running scenario; once the first has
@@ -51,6 +56,47 @@ orphans)
   wait "$pid" 2>/dev/null
   gone "the suite was killed"
   echo "processes: the suite killed with SIGKILL; its scenario processes ($kids) ended with it"
+  ;;
+sigint|sigterm)
+  sig=${mode#sig}; sig=${sig^^}
+  want=$([ "$sig" = INT ] && echo 130 || echo 143)
+  s=$out/s
+  "$hb" suite -j 1 --no-dds --out "$s" "$long" >"$s.log" 2>&1 &
+  pid=$!
+  end=$((SECONDS + 60))
+  until [ -f "$s/long-a/run.json" ] && [ -n "$(pgrep -P "$pid")" ]; do
+    alive "$pid" || fail "the suite ended before its first scenario ran: $(cat "$s.log")"
+    [ $SECONDS -lt $end ] || { kill -KILL "$pid"; fail "no run.json of the first scenario within 60 s"; }
+    sleep 0.05
+  done
+  kids=$(pgrep -P "$pid" | tr '\n' ' ')
+  kill -"$sig" "$pid"
+  end=$((SECONDS + 60))
+  while alive "$pid"; do
+    [ $SECONDS -lt $end ] || { kill -KILL "$pid" $kids; fail "the suite did not end within 60 s of SIG$sig"; }
+    sleep 0.05
+  done
+  wait "$pid"
+  rc=$?
+  gone "the suite ended"
+  [ $rc -eq "$want" ] || fail "SIG$sig: exit $rc, not $want: $(cat "$s.log")"
+  j=$s/junit.xml h=$s/report.html
+  xmllint --noout --schema "$src/tests/reports/junit.xsd" "$j" || fail "junit.xml does not validate"
+  xmllint --noout "$h" || fail "report.html is not well-formed"
+  [ "$(grep -c '<testsuite ' "$j")" -eq 2 ] || fail "junit.xml has not both scenarios: $(grep '<testsuite ' "$j")"
+  grep -q '<testsuite name="long-b" tests="1" failures="0" errors="0" skipped="1"' "$j" ||
+    fail "the scenario not started is not skipped: $(grep '<testsuite name="long-b"' "$j")"
+  grep -q "<skipped message=\"not run: the suite was interrupted by SIG$sig before it started\"/>" "$j" ||
+    fail "no reason for the skipped scenario"
+  grep -q '<testsuite name="long-a" tests="[0-9]*" failures="0" errors="[1-9]' "$j" ||
+    fail "the interrupted scenario is not an error: $(grep '<testsuite name="long-a"' "$j")"
+  grep -q "run ended early: interrupted by SIG$sig at [0-9.]* s of 604800.0 s" "$j" || fail "the JUnit does not say interrupted"
+  grep -q '2 runs: 0 pass, 0 fail, 1 error, 1 not run' "$h" || fail "the HTML's count: $(grep -o '<p>[0-9]* runs*:[^<]*' "$h")"
+  grep -q 'NOT RUN' "$h" && grep -q "not run: the suite was interrupted by SIG$sig before it started" "$h" ||
+    fail "the HTML does not say not run, and why"
+  grep -q "^NOT RUN  *long-b  *(the suite was interrupted by SIG$sig before it started)" "$s.log" ||
+    fail "the console does not list the scenario not run"
+  echo "processes: SIG$sig: exit $want; the running scenario aborted, the other skipped in JUnit and NOT RUN in HTML"
   ;;
 lock)
   start_suite

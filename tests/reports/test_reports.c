@@ -219,6 +219,40 @@ static void test_junit_fixtures(void **state) {
   free_runs(r, NFIX);
 }
 
+/* A scenario that never ran (an interrupted suite): skipped in JUnit, with
+ * the reason, counted in the totals' tests; NOT RUN in the HTML. */
+static void test_not_run(void **state) {
+  (void)state;
+  rpt_run_t r[2];
+  char err[256];
+  assert_int_equal(rpt_load_run(DATA "/pass", &r[0], err, sizeof err), 0);
+  assert_int_equal(rpt_not_run("out/SCN-B", "SCN-B", "B & <b>", "the suite was interrupted", &r[1]),
+                   0);
+  assert_int_equal(rpt_run_outcome(&r[1]), RPT_ERROR); /* never a pass */
+  char path[128];
+  snprintf(path, sizeof path, "%s/not-run.xml", tmpdir);
+  write_to(path, 1, r, 2);
+  char *x = slurp(path, NULL);
+  assert_non_null(strstr(x, "<testsuites name=\"hugbench\" tests=\"4\" failures=\"0\" errors=\"0\""));
+  assert_non_null(
+      strstr(x, "<testsuite name=\"SCN-B\" tests=\"1\" failures=\"0\" errors=\"0\" skipped=\"1\""));
+  assert_non_null(strstr(x, "<testcase name=\"run\" classname=\"SCN-B\" time=\"0.000\">\n"
+                            "      <skipped message=\"not run: the suite was interrupted\"/>"));
+  assert_non_null(strstr(x, "<property name=\"scenario_title\" value=\"B &amp; &lt;b&gt;\"/>"));
+  assert_non_null(strstr(x, "outcome: NOT RUN"));
+  free(x);
+  if (have_xmllint()) assert_int_equal(xmllint(path, 1), 0);
+  snprintf(path, sizeof path, "%s/not-run.html", tmpdir);
+  write_to(path, 0, r, 2);
+  char *h = slurp(path, NULL);
+  assert_non_null(strstr(h, "2 runs: 1 pass, 0 fail, 0 error, 1 not run."));
+  assert_non_null(strstr(h, "<td class=\"error\">NOT RUN</td>"));
+  assert_non_null(strstr(h, "not run: the suite was interrupted"));
+  free(h);
+  if (have_xmllint()) assert_int_equal(xmllint(path, 0), 0);
+  free_runs(r, 2);
+}
+
 /* ---- HTML ---- */
 
 static void check_html_common(const char *h) {
@@ -407,7 +441,7 @@ int main(void) {
       cmocka_unit_test(test_load_pass),      cmocka_unit_test(test_load_fail_and_xfail),
       cmocka_unit_test(test_load_aborted),   cmocka_unit_test(test_load_errors),
       cmocka_unit_test(test_junit_fixtures), cmocka_unit_test(test_html_fixtures),
-      cmocka_unit_test(test_hostile),
+      cmocka_unit_test(test_hostile),        cmocka_unit_test(test_not_run),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

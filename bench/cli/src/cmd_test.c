@@ -44,11 +44,15 @@ static job_t g_jobs[MAX_SCN];
 static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
 static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latency given: they
                                                    override the scenarios' realtime limits */
-static volatile sig_atomic_t g_interrupted;
+static volatile sig_atomic_t g_interrupted; /* the signal that interrupted the runner, or 0 */
 
 static void on_signal(int sig) {
-  g_interrupted = 1;
+  if (!g_interrupted) g_interrupted = sig;
   ses_request_stop(sig);
+}
+
+static const char *sig_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
 static uint64_t mono_ns(void) {
@@ -99,7 +103,10 @@ static void test_help(const char *cmd) {
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
          "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
-         "             run was not real time (its loop fell behind): its verdict is error.\n");
+         "             run was not real time (its loop fell behind): its verdict is error;\n"
+         "             128 + N interrupted by signal N (130 SIGINT, 143 SIGTERM): the running\n"
+         "             scenarios are stopped (aborted in the reports), the ones not started\n"
+         "             are in the reports as not run (JUnit <skipped>, HTML NOT RUN).\n");
 }
 
 /* mkdir -p. */
@@ -386,10 +393,18 @@ static void reap_finished(sched_t *q) {
   }
 }
 
-/* Runs every job to its end, `jobs` at a time, with progress. */
+/* Runs every job to its end, `jobs` at a time, with progress.  Once the
+ * runner is interrupted, the signal goes on to the running scenarios (a
+ * SIGTERM to the runner alone, as a CI timeout sends, must end them too). */
 static void run_jobs(sched_t *q) {
   uint64_t next_show = 0;
+  int forwarded = 0;
   while (q->done < q->n) {
+    if (g_interrupted && !forwarded) {
+      forwarded = 1;
+      for (int i = 0; i < q->n; i++)
+        if (g_jobs[i].state == 1) kill(g_jobs[i].pid, g_interrupted);
+    }
     start_ready(q);
     if (q->done == q->n) break;
     poll_progress(q);
@@ -411,10 +426,20 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
   rpt_run_t *runs = calloc(n > 0 ? (size_t)n : 1u, sizeof *runs);
   int nr = 0, ok = 0, rc = BENCH_EXIT_OK;
   for (int i = 0; runs && i < n; i++) {
-    ok += g_jobs[i].as_expected;
-    if (g_jobs[i].state == 2 && g_jobs[i].status >= 0 &&
-        rpt_load_run(g_jobs[i].dir, &runs[nr], err, sizeof err) == 0)
+    job_t *j = &g_jobs[i];
+    ok += j->as_expected;
+    char why[1200];
+    if (j->state == 2 && j->status >= 0 && rpt_load_run(j->dir, &runs[nr], err, sizeof err) == 0) {
       nr++;
+      continue;
+    }
+    /* never started, or left no record: in the reports as not run, with why */
+    if (j->status < 0)
+      snprintf(why, sizeof why, "the suite was interrupted by %s before it started",
+               sig_name(g_interrupted));
+    else snprintf(why, sizeof why, "its run (exit %d) left no record: %s", j->status, err);
+    if (j->status < 0) printf("%-8s %-28s (%s)\n", "NOT RUN", j->s.id, why);
+    if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
   }
   char jp[1100], hp[1100];
   snprintf(jp, sizeof jp, "%s", junit ? junit : "");
@@ -428,6 +453,7 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
          (double)(mono_ns() - t_start) * 1e-9, g_interrupted ? " (interrupted)" : "");
   printf("  JUnit   %s\n  HTML    %s\n", jp, hp);
   if (rc) return rc;
+  if (g_interrupted) return BENCH_EXIT_SIGNAL + g_interrupted;
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
   for (int i = 0; i < n; i++)

@@ -3,6 +3,7 @@
  * again at its end, with verdicts.json (record.c writes them). */
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/file.h>
@@ -116,6 +117,13 @@ void ses_record_end(ses_t *S) {
     S->ri.can_start = &S->can_start;
     S->ri.can_end = &S->can_end;
     S->ri.can_set = S->can_set;
+  }
+  if (!S->end_reason && ses_stopping()) { /* interrupted: the record says by what, and when */
+    int sig = ses_stop_signal();
+    S->end_reason = "interrupted";
+    snprintf(S->end_msg, sizeof S->end_msg, "interrupted by %s at %.1f s of %.1f s",
+             sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", S->rt.state.t,
+             o->duration);
   }
   if (S->end_reason) { /* the run ended early: the record is whole and says why */
     S->ri.end_reason = S->end_reason;

@@ -37,7 +37,7 @@ static void summary_motion(FILE *f, const ses_t *S) {
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn)
     fprintf(f, "  scenario           %s: %s\n", o->scn->id, esc(e2, sizeof e2, o->scn->title));
-  if (S->end_msg[0])
+  if (S->ended)
     fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
             esc(e2, sizeof e2, S->end_msg));
   if (ses_stopping()) {

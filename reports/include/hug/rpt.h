@@ -110,6 +110,10 @@ typedef struct {
   /* what the loader could not read, one line each (for the report) */
   char **notes;
   size_t n_notes;
+
+  /* a scenario that never ran (rpt_not_run()): why, e.g. "the suite was
+   * interrupted by SIGINT before it started"; NULL for a run that was loaded */
+  char *not_run;
 } rpt_run_t;
 
 /* How the reports introduce r->end_reason: "run error" (not real time: the
@@ -124,6 +128,15 @@ const char *rpt_end_label(const rpt_run_t *r);
  * pass to rpt_free_run) and a message goes to err (if err != NULL, errlen > 0).
  * Allocates; *out owns everything until rpt_free_run().  Blocks on file I/O. */
 int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen);
+
+/* A scenario that never ran (a suite interrupted before it started it), for
+ * the reports: *out gets the id, title, directory and reason, no record.  It
+ * is reported as not run (JUnit: one testcase "run" with <skipped message=
+ * "not run: REASON">; HTML: "NOT RUN"); its outcome (rpt_run_outcome) is
+ * RPT_ERROR, never a pass.  Returns 0, RPT_EINVAL for NULL out or reason,
+ * RPT_ENOMEM (then *out is empty).  Allocates; free with rpt_free_run(). */
+int rpt_not_run(const char *dir, const char *id, const char *title, const char *reason,
+                rpt_run_t *out);
 
 /* Frees everything *run owns and zeroes it.  NULL-safe; idempotent. */
 void rpt_free_run(rpt_run_t *run);
