@@ -3,6 +3,7 @@
  * the reference controller in process, stepped on the in-process bus. */
 #include <errno.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -46,6 +47,13 @@ int ses_die_with_parent(pid_t parent) {
   return getppid() == parent ? 0 : -1;
 }
 
+/* The thread that starts the run's controller (ses_start_controller): a
+ * controller it forks dies with the bench.  One the real-time thread starts
+ * again (a restart after a crash) does not ask for it: the signal comes when
+ * the forking thread ends, and that thread ends before the controller is
+ * stopped (ses_stop). */
+static pthread_t g_ctl_thread;
+
 /* Starts o->controller_cmd on the run's interface and clock (sh -c).  In
  * lockstep it must listen before the first heartbeat: a controller that
  * takes --ready-fd (o->ctl_ready) is waited for until it says so; any
@@ -61,9 +69,10 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
     snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
              o->lockstep ? "lockstep" : "realtime");
   pid_t self = getpid();
+  int die_with_us = pthread_equal(pthread_self(), g_ctl_thread);
   pid_t pid = fork();
   if (pid == 0) {
-    if (ses_die_with_parent(self) != 0) _exit(127);
+    if (die_with_us && ses_die_with_parent(self) != 0) _exit(127);
     if (ready) close(p[0]);
     execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
     _exit(127);
@@ -214,6 +223,7 @@ void ses_ctl_power(ses_t *S) {
  * sleep: in lockstep the start handshake waits for it (ses_loop_lockstep). */
 void ses_start_controller(ses_t *S) {
   const ses_opts_t *o = S->o;
+  g_ctl_thread = pthread_self();
   S->pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? ses_controller_spawn(o) : 0;
   S->ctl_started = S->pid > 0;
   S->hello_pending = o->ctrl != SES_CTRL_NONE;

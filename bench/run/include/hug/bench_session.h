@@ -191,8 +191,9 @@ int ses_lock_dir(const char *dir);
 #define SES_LOCK_FILE ".hugbench.lock"
 
 /* In a child just forked from `parent`: the kernel sends it SIGTERM when the
- * parent dies (PR_SET_PDEATHSIG), so that a `kill -9` of the bench leaves no
- * scenario run or controller behind.  Returns 0, or -1 when the parent has
+ * parent dies (PR_SET_PDEATHSIG; strictly, when the parent's thread that
+ * forked it ends: fork from the main thread), so that a `kill -9` of the
+ * bench leaves no scenario run or controller behind.  Returns 0, or -1 when the parent has
  * died already (before the request took effect: the child should _exit) or
  * the request failed.  Linux; no allocation. */
 int ses_die_with_parent(pid_t parent);
