@@ -378,7 +378,9 @@ static void reap_finished(sched_t *q) {
     if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
       j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
       j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
-      if (r.end_reason && r.end_reason[0]) snprintf(reason, sizeof reason, ": %s", r.end_reason);
+      char e[560];
+      if (r.end_reason && r.end_reason[0])
+        snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
       rpt_free_run(&r);
     }
     if (j->status != 0) j->as_expected = 0;

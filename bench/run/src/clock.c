@@ -24,7 +24,8 @@ void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...) {
   S->ended = 1;
   S->end_reason = reason;
   S->rc = rc;
-  fprintf(stderr, "hugbench: %s\n", S->end_msg);
+  char e[2048];
+  fprintf(stderr, "hugbench: %s\n", ses_escape(e, sizeof e, S->end_msg));
 }
 
 /* After a drain of the bus: a frame of the bench's own messages means a

@@ -12,6 +12,19 @@
 
 #include "run_priv.h"
 
+const char *ses_escape(char *buf, size_t n, const char *s) {
+  size_t k = 0;
+  for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n; p++) {
+    if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
+    else if (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f)
+      k += (size_t)snprintf(buf + k, n - k, "\\u%04x", *++p);
+    else if (*p == '\\') k += (size_t)snprintf(buf + k, n - k, "\\\\");
+    else buf[k++] = (char)*p;
+  }
+  buf[k] = '\0';
+  return buf;
+}
+
 int ses_lock_dir(const char *dir) {
   char path[1200];
   snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);

@@ -5,24 +5,6 @@
 
 #include "run_priv.h"
 
-/* s as it may go into summary.txt and onto a terminal: a control character
- * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH and a
- * backslash \\, so that no file (a scenario title, a vehicle name) can move
- * the cursor, clear the screen or start a line of its own.  Cut at n - 1
- * bytes; returns buf. */
-static const char *esc(char *buf, size_t n, const char *s) {
-  size_t k = 0;
-  for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n; p++) {
-    if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
-    else if (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f)
-      k += (size_t)snprintf(buf + k, n - k, "\\u%04x", *++p);
-    else if (*p == '\\') k += (size_t)snprintf(buf + k, n - k, "\\\\");
-    else buf[k++] = (char)*p;
-  }
-  buf[k] = '\0';
-  return buf;
-}
-
 /* The run and the vehicle's motion: what was run, how far and deep it went,
  * the energy, the controller's last state. */
 static void summary_motion(FILE *f, const ses_t *S) {
@@ -30,16 +12,17 @@ static void summary_motion(FILE *f, const ses_t *S) {
   const bench_rt_t *rt = &S->rt;
   const bench_summary_t *m = &S->w.sum;
   char e1[4 * SCN_TEXT_MAX + 8], e2[2048];
-  const char *vehicle_name = esc(e1, sizeof e1, S->v.info.name);
+  const char *vehicle_name = ses_escape(e1, sizeof e1, S->v.info.name);
   fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n",
           o->scn ? "test" : "run", vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step,
           o->seed, o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn)
-    fprintf(f, "  scenario           %s: %s\n", o->scn->id, esc(e2, sizeof e2, o->scn->title));
+    fprintf(f, "  scenario           %s: %s\n", o->scn->id,
+            ses_escape(e2, sizeof e2, o->scn->title));
   if (S->ended)
     fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
-            esc(e2, sizeof e2, S->end_msg));
+            ses_escape(e2, sizeof e2, S->end_msg));
   if (ses_stopping()) {
     int sig = ses_stop_signal();
     fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short (exit %d)\n",
@@ -134,12 +117,13 @@ static void summary_power(FILE *f, const ses_t *S) {
     fprintf(f, "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
                "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
                "board power lost %u time(s), controller booted again %u time(s)\n",
-            esc(e, sizeof e, S->psu.psu.desc.name), (unsigned long long)S->psu.served, pc->failures, pc->timeouts,
+            ses_escape(e, sizeof e, S->psu.psu.desc.name), (unsigned long long)S->psu.served,
+            pc->failures, pc->timeouts,
             pc->exceptions, pc->link_errors, pc->reconnects,
             (unsigned long long)S->psu_skipped, (unsigned long long)S->psu_dropped, S->board_offs,
             S->ctl_boots);
     if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n",
-                            esc(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
+                            ses_escape(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
   }
   if (S->ctl_boots && !S->psu.psu.desc.name[0])
     fprintf(f, "  controller         started afresh %u time(s) after a crash\n", S->ctl_boots);

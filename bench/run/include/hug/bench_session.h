@@ -180,6 +180,14 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
  * or the exit code ses_run() would return (the error printed). */
 int ses_validate(const ses_opts_t *o);
 
+/* s as it may go into a text summary or onto a terminal: a control character
+ * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH and a
+ * backslash \\, so that no file (a scenario title, a controller command)
+ * can move the cursor, clear the screen or start a line of its own.  Writes
+ * at most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape;
+ * returns buf.  No allocation. */
+const char *ses_escape(char *buf, size_t n, const char *s);
+
 /* The lock of an output folder (a run directory, or the --out of a suite):
  * DIR/.hugbench.lock, held with flock() for as long as the returned
  * descriptor is open (close-on-exec; a forked child shares it), with this
