@@ -57,6 +57,8 @@ hug_cli(run_duration_8days 2 "--duration: 691200 s is not in" ${HB} run
         --reference "--mission glide" --clock lockstep --no-dds --duration 691200 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
 hug_cli(run_step_tiny 2 "hugbench run: --step: 1e-300 s is shorter than 1e-06 s" ${HB} run
         --reference "--mission glide" --clock lockstep --no-dds --duration 1 --step 1e-300 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_lockstep_timeout_huge 2 "hugbench run: --lockstep-timeout: 1e\\+308 s is not below 1e6 s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1 --lockstep-timeout 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
 hug_cli(sim_duration_huge 2 "hugbench sim: --duration: 1e\\+308 s is not in" ${HB} sim
         --script ${SRC}/fixtures/scripts/dive35.csv --duration 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-huge.csv)
 hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)

@@ -233,6 +233,11 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
                     "--lockstep-timeout positive, --telemetry-rate in (0, 1/step]\n");
     return BENCH_EXIT_USAGE;
   }
+  if (!(o->lockstep_timeout < 1e6)) { /* as test's: a deadline in nanoseconds must not overflow */
+    fprintf(stderr, "hugbench run: --lockstep-timeout: %g s is not below 1e6 s\n",
+            o->lockstep_timeout);
+    return BENCH_EXIT_USAGE;
+  }
   return cli_check_duration("run", "--step", o->duration, o->step);
 }
 

@@ -85,8 +85,8 @@ typedef struct {
 #define SES_LOCKSTEP_TIMEOUT_HELP                                                            \
   "  --lockstep-timeout S  lockstep: wall time to wait for the controller's answer to a\n"   \
   "                       cycle (and for the start handshake); then the run ends as an\n"  \
-  "                       error, exit 7 (default 60).  A bound, not a pace: the bench\n"   \
-  "                       goes on as soon as the answer is there\n"
+  "                       error, exit 7 (default 60; below 1e6).  A bound, not a pace:\n"   \
+  "                       the bench goes on as soon as the answer is there\n"
 
 /* (a printf format: its percent signs are doubled) */
 #define SES_RT_LIMITS_HELP                                                                   \
