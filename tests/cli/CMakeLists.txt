@@ -21,6 +21,10 @@ hug_cli(bad_number 2 "--angle: not a number: 'x'" ${HB} glide --angle x)
 hug_cli(glide_table 0 "-35.00 +-450.0 +0.449. +5.210 .* 0.7800 " ${HB} glide --vehicle ${HUG})
 hug_cli(glide_csv 0 "^path_angle_deg,ballast_cc" ${HB} glide --vehicle ${HUG} --format csv --sweep angle)
 hug_cli(glide_ballast_sweep 0 "450.0 +0.449" ${HB} glide --vehicle ${HUG} --sweep ballast)
+# a sweep step that is not positive is refused (it would never end)
+hug_cli(glide_ballast_step_zero 2 "--step must be positive" ${HB} glide --vehicle ${HUG} --sweep ballast --step 0)
+hug_cli(glide_ballast_step_negative 2 "--step must be positive" ${HB} glide --vehicle ${HUG} --sweep ballast --step -50)
+hug_cli(glide_angle_step_zero 2 "--step must be positive" ${HB} glide --vehicle ${HUG} --sweep angle --step 0)
 hug_cli(glide_slocum 0 "slocum-graver" ${HB} glide --vehicle ${SRC}/fixtures/vehicles/slocum-graver.yaml --angle 25)
 hug_cli(glide_missing_vehicle 3 "nope.yaml: cannot open" ${HB} glide --vehicle nope.yaml)
 hug_cli(glide_calibrate 0 "cd_axial: 0.0874" ${HB} glide --vehicle ${HUG}
@@ -45,10 +49,33 @@ hug_cli(run_bad_max_overruns 2 "--max-overruns: '0.5' is neither a count of over
 hug_cli(run_bad_max_latency 2 "--max-latency: '0' is not a number of seconds" ${HB} run --max-latency 0)
 hug_cli(test_bad_max_overruns 2 "--max-overruns: '101%' is neither" ${HB} test --max-overruns 101% x.yaml)
 hug_cli(run_help_realtime 0 "8 a real-time run was not" ${HB} run --help)
+# durations and step counts beyond the documented maximum (7 days; a step of
+# at least 1e-6 s) are refused before anything starts
+hug_cli(run_duration_huge 2 "hugbench run: --duration: 1e\\+308 s is not in \\(0, 604800\\] s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_duration_8days 2 "--duration: 691200 s is not in" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 691200 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_step_tiny 2 "hugbench run: --step: 1e-300 s is shorter than 1e-06 s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1 --step 1e-300 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(run_lockstep_timeout_huge 2 "hugbench run: --lockstep-timeout: 1e\\+308 s is not below 1e6 s" ${HB} run
+        --reference "--mission glide" --clock lockstep --no-dds --duration 1 --lockstep-timeout 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+hug_cli(sim_duration_huge 2 "hugbench sim: --duration: 1e\\+308 s is not in" ${HB} sim
+        --script ${SRC}/fixtures/scripts/dive35.csv --duration 1e308 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-huge.csv)
 hug_cli(run_missing_interface 5 "nosuchcan0" ${HB} run --if nosuchcan0 --duration 1 --out ${CMAKE_CURRENT_BINARY_DIR}/run-noif)
 hug_cli(report_runs 0 "4 run\\(s\\) ->" ${HB} report --junit ${CMAKE_CURRENT_BINARY_DIR}/r.xml
         --html ${CMAKE_CURRENT_BINARY_DIR}/r.html ${SRC}/tests/reports/data/pass ${SRC}/tests/reports/data/fail
         ${SRC}/tests/reports/data/xfail ${SRC}/tests/reports/data/aborted)
+# report never writes into a folder that is not a run directory unless told
+# where (--out): `hugbench report /` wrote /report.xml
+add_test(NAME cli_report_not_run_dir COMMAND sh -c [=[
+d=$1/notrun; rm -rf "$1" && mkdir -p "$d" || exit 1
+"$2" 2 "is not a run directory \(no run.json\)" "$3" report "$d" || exit 1
+[ -z "$(ls -A "$d")" ] || { echo "report wrote into $d:" >&2; ls -A "$d" >&2; exit 1; }
+"$2" 0 "1 run\(s\) -> $1/rep/report.xml" "$3" report --out "$1/rep" "$d" || exit 1
+[ -s "$1/rep/report.xml" ] && [ -s "$1/rep/report.html" ] || { echo "no report in --out" >&2; exit 1; }
+cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/report.xml" "$3" report "$1/pass"]=]
+  sh ${CMAKE_CURRENT_BINARY_DIR}/report-dir ${X} ${HB} ${SRC}/tests/reports/data/pass)
+set_tests_properties(cli_report_not_run_dir PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 hug_cli(report_missing 3 "nope" ${HB} report ${CMAKE_CURRENT_BINARY_DIR}/nope)
 
 # ---------------------------------------------------------------------------
@@ -208,3 +235,26 @@ hug_pin_dds()
 add_test(NAME cli_listen_loopback COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/listen.sh
   $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR}/listen)
 set_tests_properties(cli_listen_loopback PROPERTIES LABELS "security" TIMEOUT 60)
+
+# Control characters from a file (a scenario title) are escaped in the
+# summary (summary.txt; run prints the same text on the console).
+add_test(NAME cli_summary_escape COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/escape.sh
+  $<TARGET_FILE:hugbench> ${SRC} ${CMAKE_CURRENT_BINARY_DIR}/escape)
+set_tests_properties(cli_summary_escape PROPERTIES LABELS "cli" TIMEOUT 120)
+
+# The exit status of run: a record that could not be written (exit 4), a run
+# interrupted by SIGINT or SIGTERM (130, 143).
+foreach(mode diskfull sigint sigterm)
+  add_test(NAME cli_run_exit_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_exit.sh ${mode}
+    $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR}/run-exit-${mode})
+  set_tests_properties(cli_run_exit_${mode} PROPERTIES LABELS "cli" TIMEOUT 180)
+endforeach()
+
+# The processes of a suite (processes.sh): none left behind by a kill -9; an
+# interrupted suite reports the scenarios it did not run; one writer at a
+# time in an output folder.
+foreach(mode orphans sigint sigterm lock)
+  add_test(NAME cli_suite_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes.sh ${mode}
+    $<TARGET_FILE:hugbench> ${SRC} ${CMAKE_CURRENT_BINARY_DIR}/suite-${mode})
+  set_tests_properties(cli_suite_${mode} PROPERTIES LABELS "cli" TIMEOUT 180)
+endforeach()

@@ -37,8 +37,7 @@ typedef struct {
 } run_opts_t;
 
 static void on_signal(int sig) {
-  (void)sig;
-  ses_request_stop();
+  ses_request_stop(sig);
 }
 
 static void run_help(void) {
@@ -57,8 +56,8 @@ static void run_help(void) {
       "                       (a control cycle at a time, paced by the controller's answers:\n"
       "                       a start handshake, then each cycle waits for the CTRL_HEARTBEAT\n"
       "                       that echoes its SIM_TIME; for CI).  Default realtime\n"
-      "  --step S             plant step period (default 0.001)\n"
-      "  --duration S         simulated time (default 600)\n"
+      "  --step S             plant step period, 1e-6 to 0.01 (default 0.001)\n"
+      "  --duration S         simulated time, at most 604800 (7 days; default 600)\n"
       "  --until-done         end the run 5 s after the controller reports its mission done\n"
       "  --seed N             noise seed (default 1); printed and recorded\n"
       "  --out DIR            run directory (default run); created if missing\n"
@@ -105,14 +104,18 @@ static void run_help(void) {
       "\n"
       "Exit status: 0 the run completed; 1 it failed (plant, or --until-done not\n"
       "             reached); 2 bad command line; 3 a vehicle file is missing or\n"
-      "             malformed; 4 the run directory cannot be written; 5 the CAN interface\n"
+      "             malformed; 4 the run directory cannot be written, or the record could\n"
+      "             not be written in full (a full disk: the run went on), or another\n"
+      "             hugbench writes into --out (DIR/.hugbench.lock is locked); 5 the CAN interface\n"
       "             is missing or unusable; 7 the controller failed the run: in lockstep it\n"
       "             stopped answering (--lockstep-timeout), the --controller process ended\n"
       "             by itself (status or signal named), or a second sender is on the bus\n"
       "             (in lockstep; real time counts its frames); 8 a real-time run was not\n"
       "             real time: its loop fell behind (--max-overruns, --max-latency).  The\n"
       "             record is complete and says why (run.json end_reason, verdicts.json\n"
-      "             reason).\n");
+      "             reason); 128 + N the run was interrupted by signal N (130 SIGINT, 143\n"
+      "             SIGTERM): cut short, run.json \"complete\": false, the summary says\n"
+      "             INTERRUPTED.\n");
 }
 
 /* ---- options ---------------------------------------------------------------- */
@@ -230,7 +233,12 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
                     "--lockstep-timeout positive, --telemetry-rate in (0, 1/step]\n");
     return BENCH_EXIT_USAGE;
   }
-  return 0;
+  if (!(o->lockstep_timeout < 1e6)) { /* as test's: a deadline in nanoseconds must not overflow */
+    fprintf(stderr, "hugbench run: --lockstep-timeout: %g s is not below 1e6 s\n",
+            o->lockstep_timeout);
+    return BENCH_EXIT_USAGE;
+  }
+  return cli_check_duration("run", "--step", o->duration, o->step);
 }
 
 int cmd_run(int argc, char **argv) {

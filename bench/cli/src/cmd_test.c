@@ -44,12 +44,15 @@ static job_t g_jobs[MAX_SCN];
 static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
 static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latency given: they
                                                    override the scenarios' realtime limits */
-static volatile sig_atomic_t g_interrupted;
+static volatile sig_atomic_t g_interrupted; /* the signal that interrupted the runner, or 0 */
 
 static void on_signal(int sig) {
-  (void)sig;
-  g_interrupted = 1;
-  ses_request_stop();
+  if (!g_interrupted) g_interrupted = sig;
+  ses_request_stop(sig);
+}
+
+static const char *sig_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
 static uint64_t mono_ns(void) {
@@ -95,11 +98,15 @@ static void test_help(const char *cmd) {
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
          "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
-         "             written; 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             written, or another hugbench writes into --out (OUT/.hugbench.lock is\n"
+         "             locked: nothing was started); 5 a CAN interface is missing; 6 the power supply cannot be\n"
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
          "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
-         "             run was not real time (its loop fell behind): its verdict is error.\n");
+         "             run was not real time (its loop fell behind): its verdict is error;\n"
+         "             128 + N interrupted by signal N (130 SIGINT, 143 SIGTERM): the running\n"
+         "             scenarios are stopped (aborted in the reports), the ones not started\n"
+         "             are in the reports as not run (JUnit <skipped>, HTML NOT RUN).\n");
 }
 
 /* mkdir -p. */
@@ -184,6 +191,7 @@ static int start_job(job_t *j, const char *ifname) {
   if (pipe(p) != 0) return -1;
   fflush(stdout);
   fflush(stderr);
+  pid_t self = getpid();
   pid_t pid = fork();
   if (pid < 0) {
     close(p[0]);
@@ -194,6 +202,8 @@ static int start_job(job_t *j, const char *ifname) {
     close(p[0]);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    /* the scenario ends with the runner: SIGTERM when it dies (kill -9) */
+    if (ses_die_with_parent(self) != 0) _exit(BENCH_EXIT_SIGNAL + SIGTERM);
     signal(SIGPIPE, SIG_IGN);
     static ses_opts_t o;
     char err[768];
@@ -368,7 +378,9 @@ static void reap_finished(sched_t *q) {
     if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
       j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
       j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
-      if (r.end_reason && r.end_reason[0]) snprintf(reason, sizeof reason, ": %s", r.end_reason);
+      char e[560];
+      if (r.end_reason && r.end_reason[0])
+        snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
       rpt_free_run(&r);
     }
     if (j->status != 0) j->as_expected = 0;
@@ -383,10 +395,18 @@ static void reap_finished(sched_t *q) {
   }
 }
 
-/* Runs every job to its end, `jobs` at a time, with progress. */
+/* Runs every job to its end, `jobs` at a time, with progress.  Once the
+ * runner is interrupted, the signal goes on to the running scenarios (a
+ * SIGTERM to the runner alone, as a CI timeout sends, must end them too). */
 static void run_jobs(sched_t *q) {
   uint64_t next_show = 0;
+  int forwarded = 0;
   while (q->done < q->n) {
+    if (g_interrupted && !forwarded) {
+      forwarded = 1;
+      for (int i = 0; i < q->n; i++)
+        if (g_jobs[i].state == 1) kill(g_jobs[i].pid, g_interrupted);
+    }
     start_ready(q);
     if (q->done == q->n) break;
     poll_progress(q);
@@ -408,10 +428,20 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
   rpt_run_t *runs = calloc(n > 0 ? (size_t)n : 1u, sizeof *runs);
   int nr = 0, ok = 0, rc = BENCH_EXIT_OK;
   for (int i = 0; runs && i < n; i++) {
-    ok += g_jobs[i].as_expected;
-    if (g_jobs[i].state == 2 && g_jobs[i].status >= 0 &&
-        rpt_load_run(g_jobs[i].dir, &runs[nr], err, sizeof err) == 0)
+    job_t *j = &g_jobs[i];
+    ok += j->as_expected;
+    char why[1200];
+    if (j->state == 2 && j->status >= 0 && rpt_load_run(j->dir, &runs[nr], err, sizeof err) == 0) {
       nr++;
+      continue;
+    }
+    /* never started, or left no record: in the reports as not run, with why */
+    if (j->status < 0)
+      snprintf(why, sizeof why, "the suite was interrupted by %s before it started",
+               sig_name(g_interrupted));
+    else snprintf(why, sizeof why, "its run (exit %d) left no record: %s", j->status, err);
+    if (j->status < 0) printf("%-8s %-28s (%s)\n", "NOT RUN", j->s.id, why);
+    if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
   }
   char jp[1100], hp[1100];
   snprintf(jp, sizeof jp, "%s", junit ? junit : "");
@@ -425,6 +455,7 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
          (double)(mono_ns() - t_start) * 1e-9, g_interrupted ? " (interrupted)" : "");
   printf("  JUnit   %s\n  HTML    %s\n", jp, hp);
   if (rc) return rc;
+  if (g_interrupted) return BENCH_EXIT_SIGNAL + g_interrupted;
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
   for (int i = 0; i < n; i++)
@@ -455,6 +486,9 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     fprintf(stderr, "hugbench: -j %d needs %d interfaces (--if gives %d)\n", jobs, jobs, nif);
     return BENCH_EXIT_USAGE;
   }
+  /* one writer at a time in OUT: a second suite is refused, not mixed in */
+  int lock = ses_lock_dir(out);
+  if (lock < 0) return BENCH_EXIT_OUTPUT;
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   sched_t q = {.n = n, .jobs = jobs, .nif = nif, .ifs = ifs, .quiet = quiet};
@@ -464,7 +498,9 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
            nif ? "CAN interfaces" : "the in-process lockstep bus", out);
   run_jobs(&q);
-  return report_all(n, out, junit, html, t_start);
+  int rc = report_all(n, out, junit, html, t_start);
+  close(lock);
+  return rc;
 }
 
 static int test_main(int argc, char **argv, int suite) {

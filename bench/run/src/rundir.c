@@ -1,11 +1,58 @@
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
-
+#include <string.h>
+#include <sys/file.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "run_priv.h"
+
+const char *ses_escape(char *buf, size_t n, const char *s) {
+  size_t k = 0;
+  for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n; p++) {
+    if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
+    else if (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f)
+      k += (size_t)snprintf(buf + k, n - k, "\\u%04x", *++p);
+    else if (*p == '\\') k += (size_t)snprintf(buf + k, n - k, "\\\\");
+    else buf[k++] = (char)*p;
+  }
+  buf[k] = '\0';
+  return buf;
+}
+
+int ses_lock_dir(const char *dir) {
+  char path[1200];
+  snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
+  int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+  if (fd < 0) {
+    fprintf(stderr, "hugbench: %s: cannot create: %s\n", path, strerror(errno));
+    return -1;
+  }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    int e = errno;
+    char who[32] = "";
+    ssize_t n = pread(fd, who, sizeof who - 1, 0);
+    who[n > 0 ? n : 0] = '\0';
+    who[strcspn(who, "\n")] = '\0';
+    close(fd);
+    if (e == EWOULDBLOCK)
+      fprintf(stderr, "hugbench: %s is in use by another hugbench (pid %s; %s is locked): "
+                      "refusing to write into it; give another --out\n",
+              dir, who[0] ? who : "?", path);
+    else fprintf(stderr, "hugbench: %s: cannot lock: %s\n", path, strerror(e));
+    return e == EWOULDBLOCK ? -2 : -1;
+  }
+  char pid[32];
+  int k = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)k, 0) != k) { /* the pid is a courtesy */
+  }
+  return fd;
+}
 
 static int copy_file(const char *from, const char *dir, const char *name) {
   char path[1200];
@@ -77,11 +124,19 @@ void ses_record_end(ses_t *S) {
              w->error_file, w->error_t, w->error_text, w->sum.write_errors);
     S->ri.record_error = S->rec_err;
     fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
+    S->rec_failed = 1;
   }
   if (o->bus == SES_BUS_SOCKETCAN) {
     S->ri.can_start = &S->can_start;
     S->ri.can_end = &S->can_end;
     S->ri.can_set = S->can_set;
+  }
+  if (!S->end_reason && ses_stopping()) { /* interrupted: the record says by what, and when */
+    int sig = ses_stop_signal();
+    S->end_reason = "interrupted";
+    snprintf(S->end_msg, sizeof S->end_msg, "interrupted by %s at %.1f s of %.1f s",
+             sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", S->rt.state.t,
+             o->duration);
   }
   if (S->end_reason) { /* the run ended early: the record is whole and says why */
     S->ri.end_reason = S->end_reason;
@@ -92,6 +147,8 @@ void ses_record_end(ses_t *S) {
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
   if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping() && w->sum.write_errors == 0) != 0 ||
       (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
-              : record_verdicts_none(&S->ri, run_ok)) != 0)
-    fprintf(stderr, "hugbench: warning: %s/run.json or verdicts.json cannot be written\n", o->out);
+              : record_verdicts_none(&S->ri, run_ok)) != 0) {
+    fprintf(stderr, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
+    S->rec_failed = 1;
+  }
 }

@@ -1,4 +1,5 @@
 /* The summary of a run: summary.txt and, unless quiet, the console. */
+#include <signal.h>
 #include <stdio.h>
 #include <sys/wait.h>
 
@@ -10,15 +11,24 @@ static void summary_motion(FILE *f, const ses_t *S) {
   const ses_opts_t *o = S->o;
   const bench_rt_t *rt = &S->rt;
   const bench_summary_t *m = &S->w.sum;
-  const char *vehicle_name = S->v.info.name;
+  char e1[4 * SCN_TEXT_MAX + 8], e2[2048];
+  const char *vehicle_name = ses_escape(e1, sizeof e1, S->v.info.name);
   fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n",
           o->scn ? "test" : "run", vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step,
           o->seed, o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
-  if (o->scn) fprintf(f, "  scenario           %s: %s\n", o->scn->id, o->scn->title);
-  if (S->end_msg[0])
+  if (o->scn)
+    fprintf(f, "  scenario           %s: %s\n", o->scn->id,
+            ses_escape(e2, sizeof e2, o->scn->title));
+  if (S->ended)
     fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
-            S->end_msg);
+            ses_escape(e2, sizeof e2, S->end_msg));
+  if (ses_stopping()) {
+    int sig = ses_stop_signal();
+    fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short (exit %d)\n",
+            "INTERRUPTED", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
+            rt->state.t, o->duration, S->rc ? S->rc : BENCH_EXIT_SIGNAL + sig);
+  }
   fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
           (unsigned long long)rt->counters.cycles);
   if (o->lockstep)
@@ -101,16 +111,19 @@ static void summary_links(FILE *f, const ses_t *S) {
 static void summary_power(FILE *f, const ses_t *S) {
   const ses_opts_t *o = S->o;
   const bench_latency_t *lat = &S->lat;
+  char e[1024];
   if (S->psu.psu.desc.name[0]) {
     const mbio_psu_counters_t *pc = &S->psu.psu.count;
     fprintf(f, "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
                "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
                "board power lost %u time(s), controller booted again %u time(s)\n",
-            S->psu.psu.desc.name, (unsigned long long)S->psu.served, pc->failures, pc->timeouts,
+            ses_escape(e, sizeof e, S->psu.psu.desc.name), (unsigned long long)S->psu.served,
+            pc->failures, pc->timeouts,
             pc->exceptions, pc->link_errors, pc->reconnects,
             (unsigned long long)S->psu_skipped, (unsigned long long)S->psu_dropped, S->board_offs,
             S->ctl_boots);
-    if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n", mbio_psu_last_error(&S->psu.psu));
+    if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n",
+                            ses_escape(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
   }
   if (S->ctl_boots && !S->psu.psu.desc.name[0])
     fprintf(f, "  controller         started afresh %u time(s) after a crash\n", S->ctl_boots);
@@ -184,9 +197,10 @@ void ses_summary(ses_t *S) {
   char path[1024];
   snprintf(path, sizeof path, "%s/summary.txt", o->out);
   FILE *sf = fopen(path, "w");
-  if (sf) {
-    print_summary(sf, S);
-    fclose(sf);
+  if (sf) print_summary(sf, S);
+  if (!sf || ferror(sf) || fclose(sf) != 0) {
+    fprintf(stderr, "hugbench: %s cannot be written\n", path);
+    S->rec_failed = 1;
   }
   if (!o->quiet) print_summary(stdout, S);
   if (S->pid > 0 && !o->quiet)

@@ -11,6 +11,7 @@
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
 #include "refctl.h"
+#include <sys/types.h> /* pid_t */
 
 
 /* The vehicle a run uses unless told otherwise (the shipped HUG). */
@@ -84,8 +85,8 @@ typedef struct {
 #define SES_LOCKSTEP_TIMEOUT_HELP                                                            \
   "  --lockstep-timeout S  lockstep: wall time to wait for the controller's answer to a\n"   \
   "                       cycle (and for the start handshake); then the run ends as an\n"  \
-  "                       error, exit 7 (default 60).  A bound, not a pace: the bench\n"   \
-  "                       goes on as soon as the answer is there\n"
+  "                       error, exit 7 (default 60; below 1e6).  A bound, not a pace:\n"   \
+  "                       the bench goes on as soon as the answer is there\n"
 
 /* (a printf format: its percent signs are doubled) */
 #define SES_RT_LIMITS_HELP                                                                   \
@@ -179,7 +180,36 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
  * or the exit code ses_run() would return (the error printed). */
 int ses_validate(const ses_opts_t *o);
 
-/* Asks a running session to stop (signal handler safe). */
-void ses_request_stop(void);
+/* s as it may go into a text summary or onto a terminal: a control character
+ * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH and a
+ * backslash \\, so that no file (a scenario title, a controller command)
+ * can move the cursor, clear the screen or start a line of its own.  Writes
+ * at most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape;
+ * returns buf.  No allocation. */
+const char *ses_escape(char *buf, size_t n, const char *s);
+
+/* The lock of an output folder (a run directory, or the --out of a suite):
+ * DIR/.hugbench.lock, held with flock() for as long as the returned
+ * descriptor is open (close-on-exec; a forked child shares it), with this
+ * process's id in it.  Returns the descriptor (>= 0); -1 when the file
+ * cannot be opened, -2 when another process holds the lock (a second writer:
+ * refused).  Prints why on stderr ("hugbench: DIR is in use by another
+ * hugbench (pid N) ..."); the caller exits BENCH_EXIT_OUTPUT.  Does not block. */
+int ses_lock_dir(const char *dir);
+#define SES_LOCK_FILE ".hugbench.lock"
+
+/* In a child just forked from `parent`: the kernel sends it SIGTERM when the
+ * parent dies (PR_SET_PDEATHSIG; strictly, when the parent's thread that
+ * forked it ends: fork from the main thread), so that a `kill -9` of the
+ * bench leaves no scenario run or controller behind.  Returns 0, or -1 when the parent has
+ * died already (before the request took effect: the child should _exit) or
+ * the request failed.  Linux; no allocation. */
+int ses_die_with_parent(pid_t parent);
+
+/* Asks a running session to stop (signal handler safe): sig is the signal
+ * that asked (SIGINT, SIGTERM).  The run is cut short, says "interrupted" in
+ * its summary, and ses_run() returns BENCH_EXIT_SIGNAL + sig unless it
+ * failed in its own right first. */
+void ses_request_stop(int sig);
 
 #endif
