@@ -3,7 +3,10 @@
  * (slave byte) requests, and the RTU framer's length rule.  Oracles: no
  * read outside the request (ASan), an answer that is 0, -1 or a Modbus
  * exception code 1..3, writes only for the write function codes, each to
- * an index of the map with a value in its range (0/1 for a coil). */
+ * an index of the map with a value in its range (0/1 for a coil); and the
+ * TCP framer (mbio_tcp_frame): a frame it takes or drops lies within the
+ * input, 8..260 bytes, as its MBAP length says, and one it serves has
+ * protocol id 0 and a request's function code. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +44,18 @@ static void one(const uint8_t *q, int len, int hl) {
   }
 }
 
+static void frame(const uint8_t *b, int n) {
+  int flen = -1;
+  int rc = mbio_tcp_frame(b, n, &flen);
+  if (rc == 0 || rc == MBIO_FRAME_BAD_LENGTH) {
+    if (flen != 0) abort();
+    return;
+  }
+  if (rc != MBIO_FRAME_BAD_PROTOCOL && rc != MBIO_FRAME_BAD_PDU && rc != flen) abort();
+  if (flen < 8 || flen > 260 || flen > n || flen != 6 + (b[4] << 8 | b[5])) abort();
+  if (rc > 0 && (b[2] != 0 || b[3] != 0 || b[7] == 0 || b[7] >= 0x80)) abort();
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (size > 300) return 0;
   /* an exact-size copy, so that ASan sees a read one past the request */
@@ -49,6 +64,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   memcpy(q, data, size);
   one(q, (int)size, 7);
   one(q, (int)size, 1);
+  frame(q, (int)size);
   int want = mbio_rtu_request_length(q, (int)size);
   if (want < 0 || want > 9 + 255) abort();
   free(q);

@@ -33,6 +33,7 @@ static pid_t g_pid;
 static int g_port;
 static const char *g_clock = "realtime";
 static char g_dir[256];
+static const char *g_extra[8]; /* more options of the run (NULL-terminated) */
 
 static void nap(double s) {
   struct timespec ts = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
@@ -69,9 +70,17 @@ static void start_bench_rtu(double secs, const char *rtu) {
     snprintf(out, sizeof out, "%s/run", g_dir);
     /* what is tested is Modbus, not the host's timing: a loaded machine may
      * make the loop fall behind (the run would be "not real time", exit 8) */
-    execl(HUGBENCH, HUGBENCH, "run", "--clock", g_clock, "--priority", "0", "--duration", dur,
+    const char *argv[40] = {HUGBENCH, "run", "--clock", g_clock, "--priority", "0", "--duration", dur,
           "--max-overruns", "100%", "--max-latency", "3600", "--no-dds", "--reference", "--mission glide --depth 30", "--modbus-listen",
-          "127.0.0.1:0", "--out", out, rtu ? "--modbus-rtu" : (char *)NULL, rtu, (char *)NULL);
+          "127.0.0.1:0", "--out", out};
+    int n = 19;
+    for (int i = 0; g_extra[i]; i++) argv[n++] = g_extra[i];
+    if (rtu) {
+      argv[n++] = "--modbus-rtu";
+      argv[n++] = rtu;
+    }
+    argv[n] = NULL;
+    execv(HUGBENCH, (char *const *)argv);
     _exit(127);
   }
   close(p[1]);
@@ -95,6 +104,7 @@ static void start_bench_rtu(double secs, const char *rtu) {
       close(p[0]);
       kill(g_pid, SIGKILL);
       waitpid(g_pid, NULL, 0);
+      g_pid = 0;
       fail_msg("hugbench run did not report its Modbus %s server within %.0f s (%s); it printed: %s",
                k ? "RTU" : "TCP", WAIT_S, r == 0 && left > 0 ? "it ended" : "no line", got);
     }
@@ -117,10 +127,35 @@ static void start_bench(double secs) {
   start_bench_rtu(secs, NULL);
 }
 
+/* The same with one more option and its value. */
+static void start_bench_opt(double secs, const char *opt, const char *value) {
+  g_extra[0] = opt;
+  g_extra[1] = value;
+  start_bench_rtu(secs, NULL);
+  g_extra[0] = g_extra[1] = NULL;
+}
+
 static int wait_bench(void) {
   int st;
   assert_int_equal(waitpid(g_pid, &st, 0), g_pid);
+  g_pid = 0;
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* After a test: a bench that a failed test left running is ended, and its
+ * run directory removed. */
+static int end_bench(void **state) {
+  (void)state;
+  if (g_pid > 0) {
+    kill(g_pid, SIGKILL);
+    waitpid(g_pid, NULL, 0);
+    g_pid = 0;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
+    if (system(cmd) != 0) return -1;
+  }
+  g_extra[0] = g_extra[1] = NULL;
+  return 0;
 }
 
 static modbus_t *client(void) {
@@ -464,7 +499,11 @@ static void test_malformed_flood(void **state) {
                           &clients, &req, &rep, &wr, &ef, &ea, &ev),
                    7);
   assert_true(clients > 2);      /* the flooder was dropped and came back */
-  assert_true(ef + ea + ev > 0); /* rubbish that parsed as requests got exceptions */
+  unsigned long long mal = 0;
+  const char *km = strstr(k, "malformed ");
+  assert_non_null(km);
+  assert_int_equal(sscanf(km, "malformed %llu", &mal), 1);
+  assert_true(mal > clients / 2); /* the rubbish was dropped and counted, not answered */
   assert_int_equal(wr, 1);       /* and none of it wrote: the one write is STOP */
   assert_non_null(strstr(slurp("run.json"), "\"complete\": true"));
   cleanup();
@@ -508,6 +547,179 @@ static void test_many_clients_and_a_stalled_one(void **state) {
   assert_int_equal(wait_bench(), 0);
   const char *sm = slurp("summary.txt");
   assert_non_null(strstr(sm, "simulated          20.0 s"));
+  cleanup();
+}
+
+/* A raw TCP connection to the bench (no libmodbus: frames as they are). */
+static int raw_connect(void) {
+  int s = socket(AF_INET, SOCK_STREAM, 0);
+  assert_true(s >= 0);
+  struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)g_port)};
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  assert_int_equal(connect(s, (struct sockaddr *)&a, sizeof a), 0);
+  return s;
+}
+
+/* Reads from s until the bench closes it (at most `max` bytes kept);
+ * fails when it has not closed within WAIT_S.  Returns the bytes read. */
+static size_t read_to_close(int s, uint8_t *ans, size_t max, const char *what) {
+  size_t n = 0;
+  double end = mono() + WAIT_S;
+  for (;;) {
+    int left = (int)((end - mono()) * 1e3);
+    struct pollfd pf = {.fd = s, .events = POLLIN, .revents = 0};
+    if (left <= 0 || poll(&pf, 1, left) <= 0)
+      fail_msg("%s: the bench did not close the connection within %.0f s", what, WAIT_S);
+    uint8_t buf[512];
+    ssize_t r = recv(s, buf, sizeof buf, 0);
+    if (r <= 0) return n;
+    for (ssize_t i = 0; i < r && n < max; i++) ans[n++] = buf[i];
+  }
+}
+
+/* Sends `req` on a new connection, says it has no more (shutdown), and
+ * reads what comes back until the bench closes the connection. */
+static size_t exchange(const uint8_t *req, size_t len, uint8_t *ans, size_t max, const char *what) {
+  int s = raw_connect();
+  assert_int_equal(send(s, req, len, MSG_NOSIGNAL), (ssize_t)len);
+  assert_int_equal(shutdown(s, SHUT_WR), 0);
+  size_t n = read_to_close(s, ans, max, what);
+  close(s);
+  return n;
+}
+
+static unsigned long long summary_count(const char *sm, const char *label) {
+  const char *k = strstr(sm, label);
+  if (!k) fail_msg("no '%s' in the summary: %s", label, sm);
+  return strtoull(k + strlen(label), NULL, 10);
+}
+
+/* Modbus TCP framing (Modbus messaging on TCP/IP implementation guide
+ * 1.0b, 3.1.3; application protocol 1.1b3, 4.1 and 6): a frame whose MBAP
+ * length is out of 2..254 or does not fit its function code, or whose
+ * protocol identifier is not 0, or whose function code is an exception's
+ * (0x80..0xFF), is dropped unanswered and counted; the unit identifier is
+ * not a filter on TCP: any is answered, and echoed. */
+static void test_mbap_conformance(void **state) {
+  (void)state;
+  start_bench(600);
+  uint8_t ans[1024];
+  static const struct {
+    const char *what;
+    uint8_t req[12];
+  } bad[] = {
+      {"MBAP length 0", {0, 1, 0, 0, 0x00, 0x00, 1, 4, 0, 0, 0, 1}},
+      {"MBAP length 3", {0, 1, 0, 0, 0x00, 0x03, 1, 4, 0, 0, 0, 1}},
+      {"MBAP length 20", {0, 1, 0, 0, 0x00, 0x14, 1, 4, 0, 0, 0, 1}},
+      {"MBAP length 300", {0, 1, 0, 0, 0x01, 0x2C, 1, 4, 0, 0, 0, 1}},
+      {"MBAP length 65535", {0, 1, 0, 0, 0xFF, 0xFF, 1, 4, 0, 0, 0, 1}},
+      {"protocol id 1", {0, 1, 0, 1, 0x00, 0x06, 1, 4, 0, 0, 0, 1}},
+      {"protocol id 0x1234", {0, 1, 0x12, 0x34, 0x00, 0x06, 1, 4, 0, 0, 0, 1}},
+      {"function code 0x81", {0, 1, 0, 0, 0x00, 0x06, 1, 0x81, 0, 1, 0, 1}},
+      {"function code 0x84", {0, 1, 0, 0, 0x00, 0x06, 1, 0x84, 0, 0, 0, 1}},
+      {"function code 0", {0, 1, 0, 0, 0x00, 0x06, 1, 0, 0, 0, 0, 1}},
+  };
+  int n_bad = (int)(sizeof bad / sizeof bad[0]);
+  for (int i = 0; i < n_bad; i++) {
+    size_t n = exchange(bad[i].req, sizeof bad[i].req, ans, sizeof ans, bad[i].what);
+    if (n != 0)
+      fail_msg("%s: answered (%zu bytes, function code 0x%02x)", bad[i].what, n, n > 7 ? ans[7] : 0);
+  }
+  /* a good frame, one with a bad protocol id (its length right: skipped),
+   * a good one: two answers, the first's and the third's */
+  uint8_t three[] = {0, 1, 0, 0, 0, 6, 1, 4, 0, 0, 0, 1, /* input register 0 */
+                     0, 2, 0, 7, 0, 6, 1, 4, 0, 0, 0, 1, /* protocol 7 */
+                     0, 3, 0, 0, 0, 6, 1, 4, 0, 0, 0, 1};
+  size_t n = exchange(three, sizeof three, ans, sizeof ans, "good, bad protocol, good");
+  assert_int_equal(n, 2 * 11);
+  assert_int_equal(ans[1], 1);
+  assert_int_equal(ans[12], 3);
+  assert_int_equal(ans[7], 4);
+  assert_int_equal(ans[9] << 8 | ans[10], MAP_VERSION);
+  /* the unit id: any is answered, and echoed */
+  static const uint8_t units[] = {0, 1, 17, 247, 255};
+  for (size_t u = 0; u < sizeof units; u++) {
+    uint8_t q[] = {0, 9, 0, 0, 0, 6, units[u], 4, 0, 0, 0, 1};
+    assert_int_equal(exchange(q, sizeof q, ans, sizeof ans, "unit id"), 11);
+    assert_int_equal(ans[6], units[u]);
+    assert_int_equal(ans[7], 4);
+  }
+  modbus_t *c = client();
+  assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench(), 0);
+  const char *sm = slurp("summary.txt");
+  /* every bad frame counted (a frame cut short by the close counts too) */
+  unsigned long long mal = summary_count(sm, "malformed ");
+  if (mal < (unsigned long long)n_bad + 1)
+    fail_msg("%llu malformed counted for %d bad frames and a bad protocol id", mal, n_bad);
+  cleanup();
+}
+
+static long rss_kb(pid_t pid) {
+  char path[64], line[256];
+  snprintf(path, sizeof path, "/proc/%d/status", (int)pid);
+  FILE *f = fopen(path, "r");
+  assert_non_null(f);
+  long kb = -1;
+  while (fgets(line, sizeof line, f))
+    if (sscanf(line, "VmRSS: %ld kB", &kb) == 1) break;
+  fclose(f);
+  assert_true(kb > 0);
+  return kb;
+}
+
+/* 64 idle clients (connected, silent) against a real-time run (mlockall):
+ * a 65th can still read and STOP the run -- it takes the slot of the
+ * quietest -- and the bench's resident memory stays within 20 MB of what it
+ * was without them (no thread, no stack per client). */
+static void test_idle_clients(void **state) {
+  (void)state;
+  start_bench(600);
+  modbus_t *c = client();
+  wait_sim_time(c, 0.0, "the loop");
+  modbus_close(c);
+  modbus_free(c);
+  long rss0 = rss_kb(g_pid);
+  int idle[64];
+  for (int i = 0; i < 64; i++) idle[i] = raw_connect();
+  c = client();
+  uint16_t r[1];
+  assert_int_equal(modbus_read_input_registers(c, 0, 1, r), 1); /* the 65th is served */
+  assert_int_equal(r[0], MAP_VERSION);
+  long rss1 = rss_kb(g_pid);
+  printf("  resident memory %ld kB without clients, %ld kB with 64 idle ones\n", rss0, rss1);
+  assert_true(rss1 - rss0 < 20 * 1024);
+  assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench(), 0);
+  for (int i = 0; i < 64; i++) close(idle[i]);
+  const char *sm = slurp("summary.txt");
+  assert_true(summary_count(sm, "displaced ") >= 33); /* 32 slots: 65 came, 33 made room */
+  cleanup();
+}
+
+/* --modbus-idle: a client that sends nothing, or half a frame, is dropped
+ * after the idle time (here short) and counted. */
+static void test_idle_timeout(void **state) {
+  (void)state;
+  start_bench_opt(600, "--modbus-idle", "0.5");
+  int s = raw_connect(), h = raw_connect();
+  uint8_t half[] = {0x00, 0x01, 0x00, 0x00, 0x00, 0x06, 0x01};
+  assert_int_equal(send(h, half, sizeof half, MSG_NOSIGNAL), (ssize_t)sizeof half);
+  uint8_t ans[64];
+  assert_int_equal(read_to_close(s, ans, sizeof ans, "a silent client"), 0);
+  assert_int_equal(read_to_close(h, ans, sizeof ans, "a client with half a frame"), 0);
+  close(s);
+  close(h);
+  modbus_t *c = client();
+  assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench(), 0);
+  assert_true(summary_count(slurp("summary.txt"), "idle timeouts ") >= 2);
   cleanup();
 }
 
@@ -688,8 +900,13 @@ int main(void) {
       cmocka_unit_test(test_pause_lockstep),
       cmocka_unit_test(test_many_clients_and_a_stalled_one),
       cmocka_unit_test(test_malformed_flood),
+      cmocka_unit_test_teardown(test_mbap_conformance, end_bench),
+      cmocka_unit_test_teardown(test_idle_clients, end_bench),
+      cmocka_unit_test_teardown(test_idle_timeout, end_bench),
       cmocka_unit_test(test_mbpoll),
       cmocka_unit_test(test_rtu),
   };
+  /* TEST_FILTER=test_idle* runs only the tests it matches (cmocka's filter) */
+  if (getenv("TEST_FILTER")) cmocka_set_test_filter(getenv("TEST_FILTER"));
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -212,6 +212,8 @@ static int start_job(job_t *j, const char *ifname) {
     o.mb_rtu_baud = g_dds.mb_rtu_baud;
     o.mb_rtu_parity = g_dds.mb_rtu_parity;
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
+    o.mb_clients = g_dds.mb_clients;
+    o.mb_idle = g_dds.mb_idle;
     o.psu_desc = g_dds.psu_desc;
     o.trace_clock = g_dds.trace_clock;
     o.lockstep_timeout = g_dds.lockstep_timeout;

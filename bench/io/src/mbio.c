@@ -1,6 +1,7 @@
 /* The bench as a Modbus TCP and RTU server (mbio.h), with libmodbus. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <modbus/modbus.h>
 #include <poll.h>
@@ -8,6 +9,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -115,11 +117,22 @@ void mbio_map_write(FILE *f, int md) {
 }
 
 /* ---- the server ------------------------------------------------------------ */
-#define MAX_CLIENTS 64
+#define MAX_CLIENTS MBIO_MAX_CLIENTS
+#define MBAP_LEN 7                /* transaction, protocol, length, unit */
+#define TCP_BUF (MBAP_LEN + 253)  /* one whole ADU: the longest PDU is 253 bytes */
+
+struct client {
+  int fd;                /* -1: a free slot */
+  int n;                 /* bytes in buf */
+  int served;            /* a whole frame has come (an active client, not a bare connection) */
+  uint64_t last_ns;      /* connected, or its last whole frame */
+  uint8_t buf[TCP_BUF];
+};
 
 struct mbio {
   int listen_fd, port, max_clients, tcp; /* tcp: 1 when listening */
-  pthread_t accept_thread;
+  uint64_t idle_ns;                      /* 0: no idle timeout */
+  pthread_t tcp_thread;
   atomic_int stop;
   pthread_mutex_t mx;         /* view, mapping, stats, the ring's producer side */
   mbio_view_t view;
@@ -129,12 +142,8 @@ struct mbio {
   modbus_t *rtu;              /* the RTU context (NULL: none) */
   pthread_t rtu_thread;
   int rtu_fd, rtu_slave, rtu_silence_ms;
-  struct client {
-    pthread_t th;
-    int fd, used;
-    atomic_int done;
-    struct mbio *m;
-  } clients[MAX_CLIENTS];
+  modbus_t *tcp_ctx;          /* answers on each client's socket in turn (the TCP thread's) */
+  struct client clients[MAX_CLIENTS];
 };
 
 static void put_reg(uint16_t *regs, const reg_t *r, double value) {
@@ -217,6 +226,7 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
   *n_cmds = 0;
   if (len < hl + 1) return -1;
   int fc = q[hl];
+  if (fc == 0 || fc >= 0x80) return -1; /* no function code: 0 is none, 0x80.. are exceptions */
   int addr = len >= hl + 3 ? (q[hl + 1] << 8) | q[hl + 2] : -1;
   int count = len >= hl + 5 ? (q[hl + 3] << 8) | q[hl + 4] : -1;
   switch (fc) {
@@ -284,12 +294,9 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
 
 /* Serves one request (both transports): counts it, checks it against the
  * map, queues its writes and answers (unless `answer` is 0: an RTU
- * broadcast).  `tcp`: the frame was read by modbus_receive(), which sizes a
- * frame by its function code: after one it does not know, the rest of the
- * frame may still be waiting, and is dropped before the answer (after it,
- * the client's next request could already be there too). */
-static void serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int len, int hl,
-                          int answer, int tcp) {
+ * broadcast).  Returns -1 when the answer could not be sent, else 0. */
+static int serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int len, int hl,
+                         int answer) {
   mbio_cmd_t cmds[64];
   int n = 0;
   int ex = mbio_check_request(q, len, hl, cmds, &n);
@@ -300,14 +307,13 @@ static void serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int l
     else if (ex == MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS) m->st.ex_address++;
     else m->st.ex_value++;
     pthread_mutex_unlock(&m->mx);
-    if (tcp && ex == MODBUS_EXCEPTION_ILLEGAL_FUNCTION) modbus_flush(ctx);
-    if (answer) modbus_reply_exception(ctx, q, (unsigned)ex);
-    return;
+    if (answer && modbus_reply_exception(ctx, q, (unsigned)ex) < 0) return -1;
+    return 0;
   }
   if (ex < 0) {
     m->st.malformed++;
     pthread_mutex_unlock(&m->mx);
-    return;
+    return 0;
   }
   refresh(m);
   /* writes: queued to the loop; the map shows them at once */
@@ -321,44 +327,159 @@ static void serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int l
   int r = modbus_reply(ctx, q, len, m->map);
   if (r >= 0 && answer) m->st.replies++;
   pthread_mutex_unlock(&m->mx);
+  return r < 0 && answer ? -1 : 0;
 }
 
-static void *client_main(void *arg) {
-  struct client *c = arg;
-  struct mbio *m = c->m;
-  modbus_t *ctx = modbus_new_tcp("127.0.0.1", m->port);
-  if (!ctx) {
-    close(c->fd);
-    atomic_store(&c->done, 1);
-    return NULL;
-  }
-  modbus_set_socket(ctx, c->fd);
-  modbus_set_indication_timeout(ctx, 0, 200000); /* to look at `stop` */
-  modbus_set_byte_timeout(ctx, 0, 500000);       /* a client that stalls mid-frame */
-  uint8_t q[MODBUS_TCP_MAX_ADU_LENGTH];
-  int hl = modbus_get_header_length(ctx);
-  while (!atomic_load(&m->stop)) {
-    int len = modbus_receive(ctx, q);
-    if (len == 0) continue; /* not for us */
-    if (len < 0) {
-      if (errno == ETIMEDOUT) {
-        /* no request (the indication timeout), or one cut short */
-        continue;
-      }
-      if (errno == EMBBADDATA || errno == EMBBADCRC || errno == EMBXILFUN || errno == EMBMDATA) {
-        pthread_mutex_lock(&m->mx);
-        m->st.malformed++;
-        pthread_mutex_unlock(&m->mx);
-        modbus_flush(ctx); /* resynchronise on the next request */
-        continue;
-      }
-      break; /* the connection closed */
+/* ---- TCP ---------------------------------------------------------------------
+ * One thread serves every client with poll(): no thread (and no stack,
+ * which mlockall would pin) per client.  Frames are delimited by the MBAP
+ * header's length field (Modbus messaging on TCP/IP implementation guide
+ * 1.0b, 3.1.3), not by the function code. */
+int mbio_tcp_frame(const uint8_t *b, int n, int *frame_len) {
+  *frame_len = 0;
+  if (n < MBAP_LEN) return 0;
+  int proto = b[2] << 8 | b[3], len = b[4] << 8 | b[5];
+  if (len < 2 || len > 254) return MBIO_FRAME_BAD_LENGTH; /* unit id + a PDU of 1..253 bytes */
+  if (n < 6 + len) return 0;
+  *frame_len = 6 + len;
+  if (proto != 0) return MBIO_FRAME_BAD_PROTOCOL;
+  const uint8_t *pdu = b + MBAP_LEN;
+  int pl = len - 1, fc = pdu[0];
+  if (fc == 0 || fc >= 0x80) return MBIO_FRAME_BAD_PDU; /* 0 is no function; 0x80.. are exceptions */
+  if (fc >= MODBUS_FC_READ_COILS && fc <= MODBUS_FC_WRITE_SINGLE_REGISTER && pl != 5)
+    return MBIO_FRAME_BAD_PDU;
+  if ((fc == MODBUS_FC_WRITE_MULTIPLE_COILS || fc == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
+      (pl < 6 || pl != 6 + pdu[5]))
+    return MBIO_FRAME_BAD_PDU;
+  return *frame_len;
+}
+
+static uint64_t now_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void count(struct mbio *m, uint64_t *counter) {
+  pthread_mutex_lock(&m->mx);
+  (*counter)++;
+  pthread_mutex_unlock(&m->mx);
+}
+
+static void drop_client(struct client *c) {
+  close(c->fd);
+  c->fd = -1;
+  c->n = 0;
+}
+
+/* The frames in c's buffer: served, or dropped and counted.  Returns -1
+ * when the client is to be dropped (its framing is lost, or it does not
+ * take its answers). */
+static int client_frames(struct mbio *m, struct client *c, uint64_t now) {
+  int off = 0, rc = 0;
+  while (rc == 0) {
+    int flen, k = mbio_tcp_frame(c->buf + off, c->n - off, &flen);
+    if (k == 0) break;
+    if (k == MBIO_FRAME_BAD_LENGTH) {
+      count(m, &m->st.malformed);
+      rc = -1;
+      break;
     }
-    serve_request(m, ctx, q, len, hl, 1, 1);
+    c->served = 1;
+    c->last_ns = now;
+    if (k < 0) count(m, &m->st.malformed);
+    else {
+      modbus_set_socket(m->tcp_ctx, c->fd);
+      if (serve_request(m, m->tcp_ctx, c->buf + off, flen, MBAP_LEN, 1) != 0) rc = -1;
+    }
+    off += flen;
   }
-  modbus_close(ctx);
-  modbus_free(ctx);
-  atomic_store(&c->done, 1);
+  memmove(c->buf, c->buf + off, (size_t)(c->n - off));
+  c->n -= off;
+  return rc;
+}
+
+/* Reads what c has sent and serves its whole frames.  Returns -1 when the
+ * client is gone or to be dropped. */
+static int client_read(struct mbio *m, struct client *c, uint64_t now) {
+  for (int round = 0; round < 16; round++) { /* a fair share, then the others */
+    ssize_t r = recv(c->fd, c->buf + c->n, sizeof c->buf - (size_t)c->n, MSG_DONTWAIT);
+    if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return 0;
+    if (r <= 0) {
+      if (c->n > 0) count(m, &m->st.malformed); /* a frame cut short by the close */
+      return -1;
+    }
+    c->n += (int)r;
+    if (client_frames(m, c, now) != 0) return -1;
+  }
+  return 0;
+}
+
+/* A slot for a new client when all are taken: the client that has been
+ * quiet longest, first among those that never sent a whole frame (bare
+ * connections), so that a storm of connections displaces its own before an
+ * operator's. */
+static int displace(struct mbio *m) {
+  int best = -1;
+  for (int i = 0; i < m->max_clients; i++) {
+    const struct client *c = &m->clients[i];
+    if (c->fd < 0) return i;
+    if (best < 0 || c->served < m->clients[best].served ||
+        (c->served == m->clients[best].served && c->last_ns < m->clients[best].last_ns))
+      best = i;
+  }
+  drop_client(&m->clients[best]);
+  count(m, &m->st.displaced);
+  return best;
+}
+
+static void tcp_accept(struct mbio *m, uint64_t now) {
+  for (int k = 0; k < 64; k++) { /* at most a backlog's worth per pass */
+    int fd = accept4(m->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNABORTED)
+        count(m, &m->st.clients_refused); /* out of descriptors: the connection is refused */
+      return;
+    }
+    struct client *c = &m->clients[displace(m)];
+    c->fd = fd;
+    c->n = 0;
+    c->served = 0;
+    c->last_ns = now;
+    count(m, &m->st.clients);
+  }
+}
+
+static void *tcp_main(void *arg) {
+  struct mbio *m = arg;
+  struct pollfd p[MAX_CLIENTS + 1];
+  int who[MAX_CLIENTS + 1];
+  while (!atomic_load(&m->stop)) {
+    int np = 0;
+    p[np++] = (struct pollfd){.fd = m->listen_fd, .events = POLLIN};
+    for (int i = 0; i < m->max_clients; i++)
+      if (m->clients[i].fd >= 0) {
+        who[np] = i;
+        p[np++] = (struct pollfd){.fd = m->clients[i].fd, .events = POLLIN};
+      }
+    int k = poll(p, (nfds_t)np, 100); /* 100 ms: to look at `stop` and the idle clients */
+    uint64_t now = now_ns();
+    if (k < 0 && errno != EINTR) break;
+    for (int j = 1; k > 0 && j < np; j++) {
+      struct client *c = &m->clients[who[j]];
+      if (p[j].revents && client_read(m, c, now) != 0) drop_client(c);
+    }
+    for (int i = 0; m->idle_ns && i < m->max_clients; i++) {
+      struct client *c = &m->clients[i];
+      if (c->fd >= 0 && now - c->last_ns > m->idle_ns) {
+        drop_client(c);
+        count(m, &m->st.timeouts);
+      }
+    }
+    if (k > 0 && p[0].revents & POLLIN) tcp_accept(m, now);
+  }
+  for (int i = 0; i < m->max_clients; i++)
+    if (m->clients[i].fd >= 0) drop_client(&m->clients[i]);
   return NULL;
 }
 
@@ -445,7 +566,7 @@ static void *rtu_main(void *arg) {
     int write = q[1] == MODBUS_FC_WRITE_SINGLE_COIL || q[1] == MODBUS_FC_WRITE_SINGLE_REGISTER ||
                 q[1] == MODBUS_FC_WRITE_MULTIPLE_COILS || q[1] == MODBUS_FC_WRITE_MULTIPLE_REGISTERS;
     if (q[0] == 0 && !write) continue;
-    serve_request(m, m->rtu, q, len, hl, q[0] != 0, 0);
+    serve_request(m, m->rtu, q, len, hl, q[0] != 0);
   }
   return NULL;
 }
@@ -478,51 +599,8 @@ int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int sla
   return 0;
 }
 
-static void reap(struct mbio *m, int all) {
-  for (int i = 0; i < MAX_CLIENTS; i++)
-    if (m->clients[i].used && (all || atomic_load(&m->clients[i].done))) {
-      pthread_join(m->clients[i].th, NULL);
-      m->clients[i].used = 0;
-    }
-}
-
-static void *accept_main(void *arg) {
-  struct mbio *m = arg;
-  while (!atomic_load(&m->stop)) {
-    struct pollfd p = {.fd = m->listen_fd, .events = POLLIN};
-    reap(m, 0);
-    if (poll(&p, 1, 100) <= 0) continue;
-    int fd = accept(m->listen_fd, NULL, NULL);
-    if (fd < 0) continue;
-    int slot = -1, active = 0;
-    for (int i = 0; i < MAX_CLIENTS; i++) {
-      if (m->clients[i].used) active++;
-      else if (slot < 0) slot = i;
-    }
-    pthread_mutex_lock(&m->mx);
-    if (slot < 0 || active >= m->max_clients) {
-      m->st.clients_refused++;
-      pthread_mutex_unlock(&m->mx);
-      close(fd);
-      continue;
-    }
-    m->st.clients++;
-    pthread_mutex_unlock(&m->mx);
-    struct client *c = &m->clients[slot];
-    c->fd = fd;
-    c->m = m;
-    atomic_init(&c->done, 0);
-    c->used = 1;
-    if (pthread_create(&c->th, NULL, client_main, c) != 0) {
-      close(fd);
-      c->used = 0;
-    }
-  }
-  return NULL;
-}
-
-int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_ring_t *cmds,
-               const mbio_view_t *initial, char *err, size_t errlen) {
+int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double idle_s,
+               bench_ring_t *cmds, const mbio_view_t *initial, char *err, size_t errlen) {
   struct mbio *m = calloc(1, sizeof *m);
   if (!m) {
     snprintf(err, errlen, "Modbus: out of memory");
@@ -530,6 +608,8 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_
   }
   m->cmds = cmds;
   m->max_clients = max_clients > 0 && max_clients <= MAX_CLIENTS ? max_clients : MAX_CLIENTS;
+  m->idle_ns = idle_s > 0 ? (uint64_t)llround(idle_s * 1e9) : 0;
+  for (int i = 0; i < MAX_CLIENTS; i++) m->clients[i].fd = -1;
   m->view = *initial;
   m->map = modbus_mapping_new(extent_bits(k_coils, N_COILS), extent_bits(k_discs, N_DISCS),
                               extent_regs(k_hregs, N_HREGS), extent_regs(k_iregs, N_IREGS));
@@ -546,9 +626,9 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_
     *out = m;
     return 0;
   }
-  modbus_t *lctx = modbus_new_tcp(host, port);
-  if (lctx) m->listen_fd = modbus_tcp_listen(lctx, 64);
-  if (lctx) modbus_free(lctx); /* the listening socket stays ours */
+  m->tcp_ctx = modbus_new_tcp(host, port);
+  if (m->tcp_ctx) m->listen_fd = modbus_tcp_listen(m->tcp_ctx, 128);
+  if (m->listen_fd >= 0) fcntl(m->listen_fd, F_SETFL, fcntl(m->listen_fd, F_GETFL) | O_NONBLOCK);
   if (m->listen_fd < 0) {
     snprintf(err, errlen, "Modbus: cannot listen on %s:%d: %s", host, port, strerror(errno));
     goto fail;
@@ -558,7 +638,7 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_
   m->port = port;
   if (getsockname(m->listen_fd, (struct sockaddr *)&sa, &sl) == 0 && sa.ss_family == AF_INET)
     m->port = ntohs(((struct sockaddr_in *)&sa)->sin_port);
-  if (pthread_create(&m->accept_thread, NULL, accept_main, m) != 0) {
+  if (pthread_create(&m->tcp_thread, NULL, tcp_main, m) != 0) {
     snprintf(err, errlen, "Modbus: cannot start the server thread");
     close(m->listen_fd);
     goto fail;
@@ -567,6 +647,7 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_
   *out = m;
   return 0;
 fail:
+  if (m->tcp_ctx) modbus_free(m->tcp_ctx);
   modbus_mapping_free(m->map);
   pthread_mutex_destroy(&m->mx);
   free(m);
@@ -605,8 +686,7 @@ void mbio_stop(mbio_t *m) {
   if (!m) return;
   atomic_store(&m->stop, 1);
   if (m->tcp) {
-    pthread_join(m->accept_thread, NULL);
-    reap(m, 1);
+    pthread_join(m->tcp_thread, NULL);
     close(m->listen_fd);
   }
   if (m->rtu) {
@@ -614,6 +694,7 @@ void mbio_stop(mbio_t *m) {
     modbus_close(m->rtu);
     modbus_free(m->rtu);
   }
+  if (m->tcp_ctx) modbus_free(m->tcp_ctx); /* (its socket is a client's, closed already) */
   modbus_mapping_free(m->map);
   pthread_mutex_destroy(&m->mx);
   free(m);

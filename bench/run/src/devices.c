@@ -250,7 +250,8 @@ void ses_open_modbus(ses_t *S) {
   mb_initial_view(S, &init);
   if (S->mb_cmds_buf) bench_ring_init(&S->mb_cmds, S->mb_cmds_buf, SES_MB_CMDS, sizeof(mbio_cmd_t));
   if (!S->mb_cmds_buf || mb_setup_faults(S) != 0 ||
-      mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, 32, &S->mb_cmds, &init, err,
+      mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, o->mb_clients, o->mb_idle,
+                 &S->mb_cmds, &init, err,
                  sizeof err) != 0) {
     fprintf(stderr, "hugbench: warning: %s: the run goes on without Modbus\n",
             S->mb_cmds_buf ? err : "out of memory");

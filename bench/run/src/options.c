@@ -41,6 +41,8 @@ void ses_opts_default(ses_opts_t *o) {
   o->mb_rtu_baud = 19200;
   o->mb_rtu_parity = 'E';
   o->mb_rtu_slave = 1;
+  o->mb_clients = 32;
+  o->mb_idle = 60.0;
 }
 
 int ses_trace_sim(const ses_opts_t *o) {
@@ -136,6 +138,22 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
     o->mb_rtu_slave = (int)slave;
     return 1;
   }
+  case 0x100A:
+    x = strtod(arg, &end);
+    if (end == arg || *end || !(x >= 1 && x <= 256) || x != floor(x)) {
+      fprintf(stderr, "hugbench: --modbus-clients: '%s' is not a whole number 1..256\n", arg);
+      return -1;
+    }
+    o->mb_clients = (int)x;
+    return 1;
+  case 0x100B:
+    x = strtod(arg, &end);
+    if (end == arg || *end || !(x >= 0 && x <= 1e6)) {
+      fprintf(stderr, "hugbench: --modbus-idle: '%s' is not a number of seconds 0..1e6\n", arg);
+      return -1;
+    }
+    o->mb_idle = x;
+    return 1;
   default: return 0;
   }
 }

@@ -53,12 +53,13 @@ static void summary_links(FILE *f, const ses_t *S) {
     const mbio_stats_t *ms = &S->mb_stats;
     fprintf(f, "  Modbus             %llu client(s) (%llu refused), %llu requests, %llu replies, "
                "%llu writes; exceptions: function %llu, address %llu, value %llu; malformed %llu, "
-               "timeouts %llu\n",
+               "idle timeouts %llu, displaced %llu\n",
             (unsigned long long)ms->clients, (unsigned long long)ms->clients_refused,
             (unsigned long long)ms->requests, (unsigned long long)ms->replies,
             (unsigned long long)ms->writes, (unsigned long long)ms->ex_function,
             (unsigned long long)ms->ex_address, (unsigned long long)ms->ex_value,
-            (unsigned long long)ms->malformed, (unsigned long long)ms->timeouts);
+            (unsigned long long)ms->malformed, (unsigned long long)ms->timeouts,
+            (unsigned long long)ms->displaced);
   }
   if (S->pauses)
     fprintf(f, "  paused             %u time(s) by the operator, %.3f s of wall time\n", S->pauses,

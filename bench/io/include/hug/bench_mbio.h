@@ -1,15 +1,17 @@
 /* The bench as a Modbus TCP and RTU server (bench/io; the
  * register map is bench/io/include/hug/bench_mbio_map.def, documented in bench/MODBUS.md).
  *
- * Threads: an accept thread and one thread per TCP client (each with its own
- * libmodbus context), and one thread for the RTU line (mbio_start_rtu),
- * none of them real-time; all of them check and answer a request the same
- * way.  Reads are answered from the
+ * Threads: one thread serves every TCP client (poll(); frames delimited by
+ * the MBAP length field, see mbio_tcp_frame), and one thread the RTU line
+ * (mbio_start_rtu), none of them real-time; both check and answer a request
+ * the same way.  Reads are answered from the
  * latest state the live feed hands over (mbio_update_*, under a mutex of the
  * non-real-time side).  Writes are checked (address, value range: the
  * Modbus exception otherwise, counted) and queued to the real-time loop
  * through a lock-free ring (mbio_cmd_t): they take effect at its next step.
- * A client that stalls holds only its own thread. */
+ * A client that stalls, or sends half a frame, holds only its own slot: a
+ * slot is freed after the idle timeout, and a new client takes the slot of
+ * the quietest one when all are taken (mbio_start). */
 #ifndef HUG_BENCH_MBIO_H
 #define HUG_BENCH_MBIO_H
 
@@ -53,17 +55,27 @@ typedef struct {
 
 typedef struct {
   uint64_t clients, clients_refused, requests, replies, writes;
-  uint64_t ex_function, ex_address, ex_value, malformed, timeouts;
+  uint64_t ex_function, ex_address, ex_value, malformed;
+  uint64_t timeouts;  /* TCP clients dropped after the idle timeout */
+  uint64_t displaced; /* TCP clients dropped to make room for a new one */
 } mbio_stats_t;
+
+/* At most this many TCP clients at once (mbio_start's max_clients). */
+#define MBIO_MAX_CLIENTS 256
 
 typedef struct mbio mbio_t;
 
 /* Listens on host:port (127.0.0.1 by default in the callers; host NULL: no
- * TCP, for a server on RTU only).  `cmds` is the ring to the loop (this side produces).  The
- * initial view gives the holding registers' start values.  Returns 0 or -1
- * with the reason in err (nothing left open). */
-int mbio_start(mbio_t **out, const char *host, int port, int max_clients, bench_ring_t *cmds,
-               const mbio_view_t *initial, char *err, size_t errlen);
+ * TCP, for a server on RTU only).  At most max_clients (1..MBIO_MAX_CLIENTS;
+ * out of range: MBIO_MAX_CLIENTS) TCP clients at once: a new one takes the
+ * slot of the client quiet longest -- first of those that never sent a whole
+ * frame -- (stats.displaced); a client that sends no whole frame for idle_s
+ * seconds (0: no limit) is dropped (stats.timeouts).  `cmds` is the ring to
+ * the loop (this side produces).  The initial view gives the holding
+ * registers' start values.  Allocates the server (freed by mbio_stop).
+ * Returns 0 or -1 with the reason in err (nothing left open). */
+int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double idle_s,
+               bench_ring_t *cmds, const mbio_view_t *initial, char *err, size_t errlen);
 /* Serves the same map over Modbus RTU on the serial device (baud, parity
  * 'N', 'E' or 'O', 8 data bits, 1 stop bit) as slave `slave` (1..247):
  * requests for other slaves are ignored, broadcast (slave 0) writes applied
@@ -77,11 +89,23 @@ int mbio_address(int is_hreg, int index);
 
 /* Checks one request (q[len], the ADU: an hl-byte header -- 7 MBAP bytes
  * on TCP, the slave byte on RTU -- then the PDU) against the map: 0, or the
- * Modbus exception code to answer, or -1 for a frame too short to hold a
- * function code.  For writes it fills cmds[64] (*n_cmds).  Reads nothing
+ * Modbus exception code to answer, or -1 for a frame to drop unanswered:
+ * too short to hold a function code, or function code 0 or 0x80..0xFF
+ * (the codes of exception responses, never of a request).  For writes it fills cmds[64] (*n_cmds).  Reads nothing
  * beyond q[len - 1].  No allocation, no state: the server's request path,
  * exposed for the tests and the fuzz target (tests/fuzz). */
 int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds);
+
+/* TCP: the first frame of the n bytes at b, by its MBAP header.  Returns 0
+ * when it has not all come yet; its length (also in *frame_len) for a frame
+ * to serve; MBIO_FRAME_BAD_PROTOCOL (a protocol identifier other than 0) or
+ * MBIO_FRAME_BAD_PDU (function code 0 or 0x80..0xFF -- exception codes --,
+ * or a PDU whose length does not fit its function code) for a frame to
+ * drop, *frame_len bytes long; MBIO_FRAME_BAD_LENGTH when the length field
+ * is outside 2..254, after which the stream cannot be framed again.  No
+ * state, no allocation. */
+enum { MBIO_FRAME_BAD_LENGTH = -1, MBIO_FRAME_BAD_PROTOCOL = -2, MBIO_FRAME_BAD_PDU = -3 };
+int mbio_tcp_frame(const uint8_t *b, int n, int *frame_len);
 
 /* RTU: the length a request of q's function code must have (0: any other
  * function, or len < 2).  q[len] is what has arrived so far. */

@@ -72,6 +72,9 @@ typedef struct {
   int mb_rtu_baud;          /* default 19200 */
   char mb_rtu_parity;       /* 'N', 'E' (default) or 'O' */
   int mb_rtu_slave;         /* default 1 */
+  int mb_clients;           /* TCP clients at once (--modbus-clients; default 32) */
+  double mb_idle;           /* s without a whole frame before a TCP client is dropped
+                               (--modbus-idle; default 60; 0: never) */
   /* live state on DDS */
   int dds;                  /* 1: publish (default) */
   ddspub_opts_t dds_opts;
@@ -146,6 +149,8 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
       {"no-dds", no_argument, 0, 0x1005}, {"modbus", no_argument, 0, 0x1006},                 \
       {"modbus-listen", required_argument, 0, 0x1007},                                       \
       {"modbus-rtu", required_argument, 0, 0x1008},                                         \
+      {"modbus-clients", required_argument, 0, 0x100A},                                     \
+      {"modbus-idle", required_argument, 0, 0x100B},                                        \
       {"trace-clock", required_argument, 0, 0x1009}
 #define SES_DDS_HELP                                                                        \
   "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
@@ -158,6 +163,10 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
   "  --modbus-listen ADDR:PORT  the same on another address or port (0: any free port)\n" \
   "  --modbus-rtu DEV[:BAUD[:PARITY[:SLAVE]]]  the same over Modbus RTU on a serial\n"      \
   "                       device (default 19200, E (N/E/O), 8 data bits, 1 stop, slave 1)\n" \
+  "  --modbus-clients N   Modbus TCP clients at once, 1..256 (default 32): a new client\n"  \
+  "                       takes the slot of the one quiet longest\n"                        \
+  "  --modbus-idle S      drop a Modbus TCP client silent for S seconds (default 60;\n"     \
+  "                       0: never)\n"                                                      \
   "  --trace-clock wall|sim  trace.log's timestamps: the wall clock, or simulated time\n"   \
   "                       (canplayer then replays at the simulated pace); default sim\n"   \
   "                       in lockstep, wall in real time\n"
