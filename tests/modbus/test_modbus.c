@@ -723,6 +723,44 @@ static void test_idle_timeout(void **state) {
   cleanup();
 }
 
+/* Waits (WAIT_S, polling) for the bench to end by itself; its exit status. */
+static int wait_bench_ends(const char *what) {
+  double end = mono() + WAIT_S;
+  int st;
+  for (;;) {
+    pid_t r = waitpid(g_pid, &st, WNOHANG);
+    if (r == g_pid) {
+      g_pid = 0;
+      return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    }
+    if (mono() > end)
+      fail_msg("%s: the run had not ended %.0f s later", what, WAIT_S);
+    nap(0.05); /* the pace of the look at the process */
+  }
+}
+
+/* --max-pause: a PAUSE that nobody lifts (its client gone) ends the run as
+ * an error after the limit (here short), recorded in run.json and
+ * events.csv. */
+static void test_pause_limit(void **state) {
+  (void)state;
+  start_bench_opt(600, "--max-pause", "1");
+  modbus_t *c = client();
+  wait_sim_time(c, 0.0, "the loop");
+  assert_int_equal(modbus_write_bit(c, 2, 1), 1); /* PAUSE */
+  wait_input_bit(c, 4, 1, "PAUSE");
+  modbus_close(c);
+  modbus_free(c);
+  assert_int_equal(wait_bench_ends("a pause past --max-pause"), 1);
+  assert_non_null(strstr(slurp("run.json"), "\"end_reason\": \"pause_limit\""));
+  const char *ev = slurp("events.csv");
+  const char *p = strstr(ev, ",paused,");
+  assert_non_null(p);
+  assert_non_null(strstr(p, ",pause_limit,"));
+  assert_non_null(strstr(slurp("summary.txt"), "--max-pause"));
+  cleanup();
+}
+
 static int have_mbpoll(void) {
   return system("command -v mbpoll >/dev/null 2>&1") == 0;
 }
@@ -903,6 +941,7 @@ int main(void) {
       cmocka_unit_test_teardown(test_mbap_conformance, end_bench),
       cmocka_unit_test_teardown(test_idle_clients, end_bench),
       cmocka_unit_test_teardown(test_idle_timeout, end_bench),
+      cmocka_unit_test_teardown(test_pause_limit, end_bench),
       cmocka_unit_test(test_mbpoll),
       cmocka_unit_test(test_rtu),
   };

@@ -103,16 +103,16 @@ static void run_help(void) {
       "  --quiet              no summary on standard output\n"
       "  --help               this text\n"
       "\n"
-      "Exit status: 0 the run completed; 1 it failed (plant, or --until-done not\n"
-      "             reached); 2 bad command line; 3 a vehicle file is missing or\n"
-      "             malformed; 4 the run directory cannot be written; 5 the CAN interface\n"
-      "             is missing or unusable; 7 the controller failed the run: in lockstep it\n"
-      "             stopped answering (--lockstep-timeout), the --controller process ended\n"
-      "             by itself (status or signal named), or a second sender is on the bus\n"
-      "             (in lockstep; real time counts its frames); 8 a real-time run was not\n"
-      "             real time: its loop fell behind (--max-overruns, --max-latency).  The\n"
-      "             record is complete and says why (run.json end_reason, verdicts.json\n"
-      "             reason).\n");
+      "Exit status: 0 the run completed; 1 it failed (plant, --until-done not\n"
+      "             reached, or a Modbus PAUSE past --max-pause); 2 bad command line;\n"
+      "             3 a vehicle file is missing or malformed; 4 the run directory cannot\n"
+      "             be written; 5 the CAN interface is missing or unusable; 7 the\n"
+      "             controller failed the run: in lockstep it stopped answering\n"
+      "             (--lockstep-timeout), the --controller process ended by itself (status\n"
+      "             or signal named), or a second sender is on the bus (in lockstep; real\n"
+      "             time counts its frames); 8 a real-time run was not real time: its loop\n"
+      "             fell behind (--max-overruns, --max-latency).  The record is complete\n"
+      "             and says why (run.json end_reason, verdicts.json reason).\n");
 }
 
 /* ---- options ---------------------------------------------------------------- */

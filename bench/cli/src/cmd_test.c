@@ -214,6 +214,7 @@ static int start_job(job_t *j, const char *ifname) {
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
     o.mb_clients = g_dds.mb_clients;
     o.mb_idle = g_dds.mb_idle;
+    o.max_pause = g_dds.max_pause;
     o.psu_desc = g_dds.psu_desc;
     o.trace_clock = g_dds.trace_clock;
     o.lockstep_timeout = g_dds.lockstep_timeout;

@@ -180,7 +180,7 @@ static const struct {
     {"bus_error", 0},     {"fault_on", 0},        {"fault_off", 0},
     {"paused", 0},        {"resumed", 0},         {"psu", 2},
     {"psu_error", 2},     {"board_power_off", 2}, {"board_power_on", 2},
-    {"frame_rejected", 0},
+    {"frame_rejected", 0}, {"pause_limit", 0},
 };
 #define N_EVENTS (sizeof k_events / sizeof k_events[0])
 

@@ -139,6 +139,7 @@ const char *bench_event_name(int k) {
   case BENCH_EV_BOARD_OFF: return "board_power_off";
   case BENCH_EV_BOARD_ON: return "board_power_on";
   case BENCH_EV_RX_REJECT: return "frame_rejected";
+  case BENCH_EV_PAUSE_LIMIT: return "pause_limit";
   default: return "unknown";
   }
 }

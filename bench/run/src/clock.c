@@ -58,7 +58,8 @@ int ses_excused(const ses_t *S) {
  * it), so the board knows the bench is holding and neither side times out;
  * nothing is waited for.  The operator's writes are taken meanwhile (resume, stop, a
  * fault switch for the moment the run goes on).  Returns when resumed or
- * stopped. */
+ * stopped, or when the pause outlasted o->max_pause (the run then ends as
+ * an error, "pause_limit"). */
 void ses_hold(ses_t *S) {
   bench_rt_t *rt = &S->rt;
   const ses_opts_t *o = S->o;
@@ -67,8 +68,17 @@ void ses_hold(ses_t *S) {
   bench_rt_event(rt, BENCH_EV_PAUSE, 0, 0);
   S->pauses++;
   ses_push_status(S, 2);
+  uint64_t limit = o->max_pause > 0 ? (uint64_t)llround(o->max_pause * 1e9) : 0;
   while (S->paused && !S->op_stop && !ses_stopping() && !S->ended) {
     uint64_t now = mono_ns();
+    if (limit && now - t0 >= limit) { /* nobody resumes: the run must not hang on */
+      uint64_t ms = (now - t0) / 1000000u;
+      bench_rt_event(rt, BENCH_EV_PAUSE_LIMIT, (int32_t)(ms > INT32_MAX ? INT32_MAX : ms), 0);
+      ses_end(S, BENCH_EXIT_FAIL, "pause_limit",
+              "paused for longer than --max-pause (%g s) over Modbus: the run ends as an error",
+              o->max_pause);
+      break;
+    }
     if (now >= next) {
       next += period;
       bench_rt_hold(rt);

@@ -43,6 +43,7 @@ void ses_opts_default(ses_opts_t *o) {
   o->mb_rtu_slave = 1;
   o->mb_clients = 32;
   o->mb_idle = 60.0;
+  o->max_pause = 600.0;
 }
 
 int ses_trace_sim(const ses_opts_t *o) {
@@ -147,12 +148,15 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
     o->mb_clients = (int)x;
     return 1;
   case 0x100B:
+  case 0x100C:
     x = strtod(arg, &end);
     if (end == arg || *end || !(x >= 0 && x <= 1e6)) {
-      fprintf(stderr, "hugbench: --modbus-idle: '%s' is not a number of seconds 0..1e6\n", arg);
+      fprintf(stderr, "hugbench: %s: '%s' is not a number of seconds 0..1e6\n",
+              code == 0x100B ? "--modbus-idle" : "--max-pause", arg);
       return -1;
     }
-    o->mb_idle = x;
+    if (code == 0x100B) o->mb_idle = x;
+    else o->max_pause = x;
     return 1;
   default: return 0;
   }

@@ -100,6 +100,8 @@ typedef enum {
                                 b = the CANIO_E* reason); at most one per message (and one
                                 for unknown identifiers) per BENCH_REJECT_EVENT_PERIOD of
                                 simulated time: the counters have them all */
+  BENCH_EV_PAUSE_LIMIT,      /* a pause outlasted --max-pause: the run ends as an error
+                                (a = wall milliseconds it was paused) */
 } bench_event_kind_t;
 
 #define BENCH_REJECT_EVENT_PERIOD 1.0 /* s of simulated time */

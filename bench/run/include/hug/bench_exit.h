@@ -8,7 +8,8 @@
 
 enum {
   BENCH_EXIT_OK = 0,         /* success */
-  BENCH_EXIT_FAIL = 1,       /* the run failed (numeric failure, condition not reached) */
+  BENCH_EXIT_FAIL = 1,       /* the run failed (numeric failure, condition not reached, a
+                                Modbus PAUSE longer than --max-pause) */
   BENCH_EXIT_USAGE = 2,      /* bad command line */
   BENCH_EXIT_INPUT = 3,      /* a vehicle file or script is missing or malformed */
   BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written */

@@ -75,6 +75,8 @@ typedef struct {
   int mb_clients;           /* TCP clients at once (--modbus-clients; default 32) */
   double mb_idle;           /* s without a whole frame before a TCP client is dropped
                                (--modbus-idle; default 60; 0: never) */
+  double max_pause;         /* s of wall time a Modbus PAUSE may hold the run before it ends
+                               as an error (--max-pause; default 600; 0: no limit) */
   /* live state on DDS */
   int dds;                  /* 1: publish (default) */
   ddspub_opts_t dds_opts;
@@ -139,7 +141,7 @@ void ses_opts_default(ses_opts_t *o);
 
 /* Parses a DDS option of `run`, `test` and `suite` (--dds-domain N,
  * --dds-config URI, --dds-rate HZ, --ros2-names, --no-dds, the Modbus
- * options and --trace-clock) by its getopt
+ * options, --max-pause and --trace-clock) by its getopt
  * code (see SES_DDS_LONGOPTS).  Returns 1 when it took it, 0 when the code is
  * not a DDS option, -1 on a bad value (printed). */
 int ses_dds_option(ses_opts_t *o, int code, const char *arg);
@@ -151,6 +153,7 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
       {"modbus-rtu", required_argument, 0, 0x1008},                                         \
       {"modbus-clients", required_argument, 0, 0x100A},                                     \
       {"modbus-idle", required_argument, 0, 0x100B},                                        \
+      {"max-pause", required_argument, 0, 0x100C},                                          \
       {"trace-clock", required_argument, 0, 0x1009}
 #define SES_DDS_HELP                                                                        \
   "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
@@ -167,6 +170,8 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
   "                       takes the slot of the one quiet longest\n"                        \
   "  --modbus-idle S      drop a Modbus TCP client silent for S seconds (default 60;\n"     \
   "                       0: never)\n"                                                      \
+  "  --max-pause S        a Modbus PAUSE longer than S seconds of wall time ends the run\n" \
+  "                       as an error (default 600; 0: no limit)\n"                         \
   "  --trace-clock wall|sim  trace.log's timestamps: the wall clock, or simulated time\n"   \
   "                       (canplayer then replays at the simulated pace); default sim\n"   \
   "                       in lockstep, wall in real time\n"
