@@ -28,6 +28,7 @@ target_link_libraries(dds_bench PRIVATE hug_dds hug_warnings)
 
 # Modbus round trips against a bare libmodbus server (a benchmark):
 #   build/bench/modbus_bench PORT 10   (a bench serving --modbus-listen 127.0.0.1:PORT)
-# and bench/perf/modbus_loop_bench.sh: the loop's wake latency with a client polling every register.
+# and bench/perf/modbus_loop_bench.sh: the loop's wake latency with a client polling every register,
+# and under a connection storm (build/bench/modbus_bench --storm PORT SECONDS 1000).
 add_executable(modbus_bench src/modbus_bench.c)
 target_link_libraries(modbus_bench PRIVATE PkgConfig::MODBUS Threads::Threads hug_warnings)

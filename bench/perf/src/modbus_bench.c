@@ -8,7 +8,13 @@
  * request rate and the round trip (median, p99).  Without a PORT, or after
  * that: the same polling against a bare libmodbus server in this process
  * (modbus_reply on a mapping of the same size, no bench behind it), as the
- * baseline, and the ratio. */
+ * baseline, and the ratio.
+ *
+ *   modbus_bench --storm PORT SECONDS [CONNECTIONS]
+ *
+ * A connection storm against the bench on PORT for SECONDS: opens
+ * CONNECTIONS (default 1000) connections that send nothing, closes them,
+ * and again, until the time is up; prints how many it opened. */
 #define _GNU_SOURCE
 #include <arpa/inet.h>
 #include <errno.h>
@@ -97,7 +103,46 @@ static void *base_server(void *arg) {
   return NULL;
 }
 
+static int storm(int port, double secs, int conns) {
+  struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)port)};
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  int *fd = calloc((size_t)conns, sizeof *fd);
+  if (!fd) return 1;
+  long opened = 0, failed = 0, rounds = 0;
+  double t0 = now_s(), end = t0 + secs;
+  while (now_s() < end) {
+    int n = 0;
+    for (; n < conns && now_s() < end; n++) {
+      fd[n] = socket(AF_INET, SOCK_STREAM, 0);
+      if (fd[n] < 0 || connect(fd[n], (struct sockaddr *)&a, sizeof a) != 0) {
+        if (fd[n] >= 0) close(fd[n]);
+        failed++;
+        n--;
+        if (failed > 100000) break;
+        continue;
+      }
+      opened++;
+    }
+    for (int k = 0; k < n; k++) close(fd[k]);
+    rounds++;
+  }
+  free(fd);
+  printf("storm on 127.0.0.1:%d: %ld connections opened (%d at once, %ld rounds) in %.1f s, "
+         "%ld failed\n",
+         port, opened, conns, rounds, now_s() - t0, failed);
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc >= 4 && strcmp(argv[1], "--storm") == 0) {
+    int sport = atoi(argv[2]), conns = argc > 4 ? atoi(argv[4]) : 1000;
+    double ssecs = atof(argv[3]);
+    if (sport <= 0 || sport > 65535 || !(ssecs > 0 && ssecs <= 3600) || conns < 1 || conns > 10000) {
+      fprintf(stderr, "usage: modbus_bench --storm PORT SECONDS [CONNECTIONS]\n");
+      return 2;
+    }
+    return storm(sport, ssecs, conns);
+  }
   int port = argc > 1 ? atoi(argv[1]) : 0;
   double secs = argc > 2 ? atof(argv[2]) : 10.0;
   if (port < 0 || port > 65535 || !(secs > 0 && secs <= 3600)) {
