@@ -41,6 +41,9 @@ void ses_opts_default(ses_opts_t *o) {
   o->mb_rtu_baud = 19200;
   o->mb_rtu_parity = 'E';
   o->mb_rtu_slave = 1;
+  o->mb_clients = 32;
+  o->mb_idle = 60.0;
+  o->max_pause = 600.0;
 }
 
 int ses_trace_sim(const ses_opts_t *o) {
@@ -136,6 +139,25 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
     o->mb_rtu_slave = (int)slave;
     return 1;
   }
+  case 0x100A:
+    x = strtod(arg, &end);
+    if (end == arg || *end || !(x >= 1 && x <= 256) || x != floor(x)) {
+      fprintf(stderr, "hugbench: --modbus-clients: '%s' is not a whole number 1..256\n", arg);
+      return -1;
+    }
+    o->mb_clients = (int)x;
+    return 1;
+  case 0x100B:
+  case 0x100C:
+    x = strtod(arg, &end);
+    if (end == arg || *end || !(x >= 0 && x <= 1e6)) {
+      fprintf(stderr, "hugbench: %s: '%s' is not a number of seconds 0..1e6\n",
+              code == 0x100B ? "--modbus-idle" : "--max-pause", arg);
+      return -1;
+    }
+    if (code == 0x100B) o->mb_idle = x;
+    else o->max_pause = x;
+    return 1;
   default: return 0;
   }
 }
