@@ -343,6 +343,46 @@ static void test_more(void **state) {
   expect_bad(f, SCN_ESCHEMA, line_of(f, "maybe"), "expect", "maybe");
 }
 
+/* Numbers with trailing text are refused at their value, not read as the
+ * number they start with (15min was 15 s, seed 1.5 was 1). */
+static void test_number_junk(void **state) {
+  static const struct {
+    const char *name, *find, *repl, *at, *field, *what;
+  } cases[] = {
+      {"min", "duration:", "duration: {value: 15min, unit: s}\n", "15min", "duration.value",
+       "not a number"},
+      {"abc", "duration:", "duration: {value: 20abc, unit: s}\n", "20abc", "duration.value",
+       "not a number"},
+      {"underscore", "duration:", "duration: {value: 2_0, unit: s}\n", "2_0", "duration.value",
+       "not a number"},
+      {"exp", "duration:", "duration: {value: 1e1x, unit: s}\n", "1e1x", "duration.value",
+       "not a number"},
+      {"band", "band: [0, 205]", "    band: [0, 10abc]\n", "10abc", "checks[0].band[1]",
+       "not a number"},
+      {"density", "density:", "  density: {value: 0.30abc, unit: kg/m^3}\n", "0.30abc",
+       "environment.density.value", "not a number"},
+      {"seed", "seed:", "seed: 1.5\n", "1.5", "seed", "not an integer"},
+      {"seedjunk", "seed:", "seed: 42x\n", "42x", "seed", "not an integer"},
+  };
+  (void)state;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const char *f = variant(cases[i].name, cases[i].find, cases[i].repl);
+    char want[600];
+    FILE *in = fopen(f, "r");
+    char line[512];
+    int n = 0, col = 0;
+    assert_non_null(in);
+    while (col == 0 && fgets(line, sizeof line, in) != NULL) {
+      const char *at = strstr(line, cases[i].at);
+      n++;
+      if (at != NULL) col = (int)(at - line) + 1;
+    }
+    fclose(in);
+    snprintf(want, sizeof want, "%d:%d: field '%s': %s", n, col, cases[i].field, cases[i].what);
+    expect_bad(f, SCN_ESCHEMA, n, cases[i].field, want);
+  }
+}
+
 /* A scenario with a bench power supply: the instruments block, a timeline
  * and the checks given (absolute paths). */
 static const char *psu_file(const char *name, const char *instr, const char *timeline,
@@ -487,7 +527,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

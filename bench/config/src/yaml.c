@@ -456,6 +456,32 @@ static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned lin
   return 0;
 }
 
+/* A scalar whose schema is a number and that starts as one must be one to
+ * its last byte: libcyaml takes "20abc" as 20 and "1.5" as the integer 1.
+ * Text that is no number at all is left to libcyaml (the loader's wording). */
+static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, unsigned line,
+                        unsigned col) {
+  const cyaml_schema_value_t *v = ps->d->schema ? byaml_schema_at(ps->d->schema, m->path) : NULL;
+  char *end = NULL;
+  const char *what;
+  if (v == NULL) return 0;
+  if (v->type == CYAML_FLOAT) {
+    (void)strtod(text, &end);
+    what = "not a number";
+  } else if (v->type == CYAML_INT || v->type == CYAML_UINT) {
+    if (v->type == CYAML_INT)
+      (void)strtoll(text, &end, 0);
+    else
+      (void)strtoull(text, &end, 0);
+    what = "not an integer";
+  } else {
+    return 0;
+  }
+  if (end == text || *end == '\0') return 0;
+  return byaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
+                    BYAML_TEXT_MAX, text);
+}
+
 /* A value: the top node, a mapping's value, a list entry. */
 static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
   byaml_doc_t *d = ps->d;
@@ -483,8 +509,12 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
   }
   if (ev->type == YAML_SCALAR_EVENT || ev->type == YAML_ALIAS_EVENT) {
     if (ev->type == YAML_SCALAR_EVENT && idx < d->n) {
+      int rc;
       d->marks[idx].is_scalar = 1;
       byaml_copy(d->marks[idx].text, BYAML_TEXT_MAX, (const char *)ev->data.scalar.value);
+      if (!ps->quiet &&
+          (rc = check_number(ps, &d->marks[idx], (const char *)ev->data.scalar.value, line, col)))
+        return rc;
     }
     after_value(ps);
     return 0;
@@ -633,6 +663,7 @@ int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
   cyaml_err_t e;
   int rc;
   *data = NULL;
+  d->schema = schema;
   rc = read_file(d);
   if (rc == 0) rc = byaml_prepass(d);
   if (rc != 0) return rc;

@@ -139,6 +139,10 @@ typedef struct {
   byaml_syntax_t syntax;
   byaml_log_t log;
   cyaml_config_t cy;
+  /* byaml_load()'s schema: pass 1 refuses a scalar that it types as a
+   * number and that is not one to its last byte ("20abc", "1.5" for an
+   * integer): "field 'F': not a number: 'TEXT'" (or "not an integer") */
+  const cyaml_schema_value_t *schema;
 } byaml_doc_t;
 
 /* Sets up d for path and clears err.  code.inval ("api: NULL path") when
