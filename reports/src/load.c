@@ -1,5 +1,6 @@
 /* Reading a run directory (format: reports/README.md). */
 #include <errno.h>
+#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
@@ -7,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "hug/rpt.h"
 
@@ -107,16 +109,43 @@ static char *path_join(ctx_t *c, const char *dir, const char *name) {
   return p;
 }
 
-/* Opens dir/name; NULL if it does not exist (sets *exists = 0). */
-static FILE *open_in(ctx_t *c, const char *dir, const char *name, int *exists) {
+/* The largest record files read: a long real-time run's telemetry, and
+ * run.json / verdicts.json. */
+#define RPT_CSV_MAX (2LL << 30)
+#define RPT_JSON_MAX (64LL << 20)
+
+/* Opens dir/name for reading, without ever blocking: O_NONBLOCK (a FIFO
+ * with no writer returns at once), then a regular file of at most max bytes
+ * is required (a FIFO, a link to /dev/zero, a directory are refused with a
+ * note).  NULL when it does not exist (*exists = 0) or is refused
+ * (*exists = 1, noted). */
+static FILE *open_in(ctx_t *c, const char *dir, const char *name, long long max, int *exists) {
   char *p = path_join(c, dir, name);
+  struct stat st;
+  FILE *f = NULL;
+  int fd;
   *exists = 0;
   if (!p) return NULL;
-  FILE *f = fopen(p, "rb");
-  if (f)
-    *exists = 1;
-  else if (errno != ENOENT)
+  fd = open(p, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    if (errno != ENOENT) {
+      *exists = 1;
+      note(c, "%s: %s", name, strerror(errno));
+    }
+    free(p);
+    return NULL;
+  }
+  *exists = 1;
+  if (fstat(fd, &st) != 0)
     note(c, "%s: %s", name, strerror(errno));
+  else if (!S_ISREG(st.st_mode))
+    note(c, "%s: not a regular file (%s); not read", p,
+         S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISDIR(st.st_mode) ? "a directory" : "a device or socket");
+  else if ((long long)st.st_size > max)
+    note(c, "%s: larger than %lld bytes; not read", p, max);
+  else if (fcntl(fd, F_SETFL, 0) != 0 || (f = fdopen(fd, "rb")) == NULL)
+    note(c, "%s: %s", name, strerror(errno));
+  if (f == NULL) close(fd);
   free(p);
   return f;
 }
@@ -337,12 +366,9 @@ static rpt_verdict_t parse_verdict(const char *s, int *known) {
 }
 
 static json_t *load_json(ctx_t *c, const char *dir, const char *name, int *exists) {
-  char *p = path_join(c, dir, name);
-  if (!p) return NULL;
   json_error_t je;
   json_t *root = NULL;
-  FILE *f = fopen(p, "rb");
-  *exists = f != NULL;
+  FILE *f = open_in(c, dir, name, RPT_JSON_MAX, exists);
   if (f) {
     root = json_loadf(f, 0, &je);
     fclose(f);
@@ -354,7 +380,6 @@ static json_t *load_json(ctx_t *c, const char *dir, const char *name, int *exist
       root = NULL;
     }
   }
-  free(p);
   return root;
 }
 
@@ -548,14 +573,14 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
   out->verdict = RPT_ERROR;
 
   int exists;
-  FILE *f = open_in(&c, dir, "telemetry.csv", &exists);
+  FILE *f = open_in(&c, dir, "telemetry.csv", RPT_CSV_MAX, &exists);
   out->has_telemetry = exists;
   if (f) {
     load_telemetry(&c, f);
     fclose(f);
   } else
     note(&c, "telemetry.csv: missing");
-  f = open_in(&c, dir, "events.csv", &exists);
+  f = open_in(&c, dir, "events.csv", RPT_CSV_MAX, &exists);
   out->has_events = exists;
   if (f) {
     load_events(&c, f);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "hug/bench_input.h"
 #include "hug/can_io.h"
 
 static void dbc_help(void) {
@@ -39,10 +40,10 @@ static int print_load(void) {
 }
 
 static int check(const char *path) {
-  FILE *f = fopen(path, "rb");
+  char why[128];
+  FILE *f = bench_input_fopen(path, 16LL << 20, NULL, why, sizeof why);
   if (!f) {
-    fprintf(stderr, "hugbench dbc: %s: cannot open: ", path);
-    perror(NULL);
+    fprintf(stderr, "hugbench dbc: %s: %s\n", path, why);
     return BENCH_EXIT_INPUT;
   }
   FILE *g = tmpfile();

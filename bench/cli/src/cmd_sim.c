@@ -7,6 +7,10 @@
 #include <string.h>
 
 #include "cli.h"
+#include "hug/bench_input.h"
+
+/* the largest script read: MAX_SCRIPT lines of at most 512 bytes, and room for comments */
+#define SCRIPT_MAX_BYTES (8LL << 20)
 
 #define MAX_SCRIPT 4096
 
@@ -44,10 +48,10 @@ static void sim_help(void) {
 
 /* Reads the script; returns the number of rows or -1 (error printed). */
 static int read_script(const char *path, script_row_t *rows, int max) {
-  FILE *f = fopen(path, "r");
+  char why[128];
+  FILE *f = bench_input_fopen(path, SCRIPT_MAX_BYTES, NULL, why, sizeof why);
   if (!f) {
-    fprintf(stderr, "hugbench sim: %s: cannot open: ", path);
-    perror(NULL);
+    fprintf(stderr, "hugbench sim: %s: %s\n", path, why);
     return -1;
   }
   char line[512];

@@ -5,6 +5,8 @@
  */
 #include "hug/bench_yaml.h"
 
+#include "hug/bench_input.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -216,39 +218,6 @@ void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) 
 /* ======================================================================
  * Reading the file
  * ====================================================================== */
-/* BYAML_READ_REGULAR: fstat, then one read(). */
-static int read_regular(byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
-  struct stat st;
-  ssize_t got = 0;
-  int fd = open(d->file, O_RDONLY), e;
-  if (fd < 0) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
-  if (fstat(fd, &st) != 0) {
-    e = errno;
-    close(fd);
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
-  }
-  if (!S_ISREG(st.st_mode) || st.st_size > (off_t)c->file_max) {
-    close(fd);
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s",
-                      S_ISREG(st.st_mode) ? c->too_large : "not a regular file");
-  }
-  d->len = (size_t)st.st_size;
-  d->buf = malloc(d->len + 1u);
-  if (d->buf != NULL) got = read(fd, d->buf, d->len);
-  e = errno;
-  close(fd);
-  if (d->buf == NULL) return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
-  if (got != (ssize_t)d->len) {
-    free(d->buf);
-    d->buf = NULL;
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s",
-                      got < 0 ? strerror(e) : "short read");
-  }
-  d->buf[d->len] = '\0';
-  return 0;
-}
-
 /* A read error: "cannot read: why", or why alone (BYAML_READ_BARE_ERRNO). */
 static int read_error(const byaml_doc_t *d, int e) {
   if (d->cfg->flags & BYAML_READ_BARE_ERRNO)
@@ -256,23 +225,31 @@ static int read_error(const byaml_doc_t *d, int e) {
   return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
 }
 
-/* Any stream, read to its end in a growing buffer. */
-static int read_stream(byaml_doc_t *d) {
+/* The file, opened without blocking (bench_input_open(): a FIFO or device
+ * is refused at once), must be regular and at most file_max bytes; it is
+ * read to its end, and a file that grew past file_max meanwhile is refused
+ * too.  BYAML_READ_REGULAR: in one read(). */
+static int read_file(byaml_doc_t *d) {
   const byaml_cfg_t *c = d->cfg;
-  FILE *f = fopen(d->file, "rb");
+  char why[128];
+  struct stat st;
   unsigned char *buf = NULL;
-  size_t n = 0, cap = 0;
-  int rc = 0;
-  if (f == NULL) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  size_t n = 0, cap;
+  int rc = 0, fd = bench_input_open(d->file, (long long)c->file_max, &st, why, sizeof why);
+  if (fd < 0) {
+    if (errno == EFBIG) return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", why);
+  }
+  cap = (size_t)st.st_size + 1u; /* one more byte: the end is seen, or growth */
   for (;;) {
-    size_t got;
+    ssize_t got;
     if (n == cap) {
       unsigned char *nb;
-      if (cap > c->file_max) {
+      if (cap > c->file_max || (c->flags & BYAML_READ_REGULAR)) {
         rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
         break;
       }
-      cap = cap > 0 ? 2 * cap : 16384;
+      cap = 2 * cap;
       nb = realloc(buf, cap + 1);
       if (nb == NULL) {
         rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
@@ -280,12 +257,20 @@ static int read_stream(byaml_doc_t *d) {
       }
       buf = nb;
     }
-    got = fread(buf + n, 1, cap - n, f);
-    n += got;
+    if (buf == NULL && (buf = malloc(cap + 1)) == NULL) {
+      rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+      break;
+    }
+    got = read(fd, buf + n, cap - n);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      rc = read_error(d, errno);
+      break;
+    }
     if (got == 0) break;
+    n += (size_t)got;
   }
-  if (rc == 0 && ferror(f)) rc = read_error(d, errno);
-  fclose(f);
+  close(fd);
   if (rc == 0 && n > c->file_max) rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
   if (rc != 0) {
     free(buf);
@@ -295,10 +280,6 @@ static int read_stream(byaml_doc_t *d) {
   d->buf = buf;
   d->len = n;
   return 0;
-}
-
-static int read_file(byaml_doc_t *d) {
-  return d->cfg->flags & BYAML_READ_REGULAR ? read_regular(d) : read_stream(d);
 }
 
 /* ======================================================================

@@ -1,29 +1,64 @@
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
+#include <errno.h>
 #include <stdio.h>
-
+#include <stdlib.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "hug/bench_input.h"
 #include "run_priv.h"
 
+/* the largest input file copied into a run directory (a vehicle or a
+ * scenario: their loaders accept far less) */
+#define RUNDIR_COPY_MAX (64LL << 20)
+
+/* Copies the input file from to dir/name.  The input may already be that
+ * file (a vehicle given as OUT/vehicle.yaml, a link to it): then it stays as
+ * it is.  Otherwise the copy is written to a temporary file beside it and
+ * renamed over dir/name, so that no open for writing ever truncates an
+ * input (a hard link to it included).  The input is opened as every input
+ * is (hug/bench_input.h: no FIFO, no device). */
 static int copy_file(const char *from, const char *dir, const char *name) {
-  char path[1200];
+  char path[1200], tmp[1300], why[128];
+  struct stat src, dst;
+  int in = bench_input_open(from, RUNDIR_COPY_MAX, &src, why, sizeof why), out;
+  if (in < 0) return -1;
   snprintf(path, sizeof path, "%s/%s", dir, name);
-  FILE *in = fopen(from, "rb");
-  if (!in) return -1;
-  FILE *out = fopen(path, "wb");
-  if (!out) {
-    fclose(in);
+  if (stat(path, &dst) == 0 && dst.st_dev == src.st_dev && dst.st_ino == src.st_ino) {
+    close(in);
+    return 0;
+  }
+  snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", dir, name);
+  out = mkstemp(tmp);
+  if (out < 0) {
+    close(in);
     return -1;
   }
   char buf[8192];
-  size_t n;
+  ssize_t n;
   int rc = 0;
-  while ((n = fread(buf, 1, sizeof buf, in)) > 0)
-    if (fwrite(buf, 1, n, out) != n) rc = -1;
-  fclose(in);
-  if (fclose(out) != 0) rc = -1;
+  while ((n = read(in, buf, sizeof buf)) != 0) {
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      rc = -1;
+      break;
+    }
+    for (ssize_t w = 0; w < n && rc == 0;) {
+      ssize_t k = write(out, buf + w, (size_t)(n - w));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) rc = -1;
+      else w += k;
+    }
+    if (rc != 0) break;
+  }
+  close(in);
+  if (fchmod(out, 0644) != 0) rc = -1;
+  if (close(out) != 0) rc = -1;
+  if (rc == 0 && rename(tmp, path) != 0) rc = -1;
+  if (rc != 0) (void)unlink(tmp);
   return rc;
 }
 
@@ -36,7 +71,7 @@ static unsigned long long copy_scenario(ses_t *S) {
     fprintf(stderr, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
   char p[1200];
   snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
-  FILE *sf = fopen(p, "rb");
+  FILE *sf = bench_input_fopen(p, 0, NULL, NULL, 0);
   if (sf) {
     size_t n = fread(S->scn_buf, 1, sizeof S->scn_buf, sf);
     fclose(sf);

@@ -65,7 +65,8 @@ enum {
    * byaml_syntax()) or nesting beyond depth_max ends the recording, and
    * aliases, documents and odd keys are passed over */
   BYAML_POSITIONS_ONLY = 1u << 4,
-  /* the file must be a regular file (fstat), read in one read() */
+  /* a file that grows while it is read is refused as too large (every kind
+   * opens without blocking and reads regular files only: hug/bench_input.h) */
   BYAML_READ_REGULAR = 1u << 5,
   /* a read error is strerror() alone (else "cannot read: ...") */
   BYAML_READ_BARE_ERRNO = 1u << 6,
@@ -161,7 +162,8 @@ int byaml_prepass(byaml_doc_t *d);
 /* The translation of a libcyaml failure into the loader's message. */
 typedef int (*byaml_failure_fn)(byaml_doc_t *d, cyaml_err_t e);
 /* Reads the whole file into d->buf (code.io: it cannot be opened or read,
- * or is over file_max; code.nomem), runs pass 1, then libcyaml against
+ * is not a regular file (a FIFO, a device, ...: never waited for) or is over
+ * file_max; code.nomem), runs pass 1, then libcyaml against
  * schema into *data (NULL until then); a libcyaml failure returns
  * failure(d, e), an empty document cfg->no_data. */
 int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
