@@ -828,6 +828,31 @@ static void test_missing_file(void **state) {
   expect_failure(DATA, BENCH_VEHICLE_EIO, 0, NULL);
 }
 
+/* A file of more keys than the cap is refused at the one too many, at
+ * once (the duplicate check was quadratic: 145,000 keys took 50 s). */
+static void test_key_cap(void **state) {
+  const char *tmp = getenv("TMPDIR");
+  char path[512];
+  size_t cap = 20001 * 12 + 1, n = 0;
+  char *text = malloc(cap);
+  (void)state;
+  assert_non_null(text);
+  for (int i = 0; i < 20001; i++)
+    n += (size_t)snprintf(text + n, cap - n, "k%d: 1\n", i);
+  snprintf(path, sizeof path, "%s/hug-vehicle-keys-%ld.yaml",
+           tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp", (long)getpid());
+  write_file(path, text);
+  free(text);
+  expect_failure(path, BENCH_VEHICLE_ESCHEMA, 20001, NULL);
+  {
+    plant_params_t p;
+    char err[512];
+    bench_vehicle_load(path, &p, NULL, err, sizeof err);
+    assert_non_null(strstr(err, ":20001:1: more than 20000 keys: not a vehicle file"));
+  }
+  assert_int_equal(unlink(path), 0);
+}
+
 /* ---- one-line edits of complete.yaml ----------------------------------- */
 
 typedef struct {
@@ -1385,7 +1410,7 @@ int main(void) {
       cmocka_unit_test(test_readme_lists_the_table),
       cmocka_unit_test(test_bad_files),
       cmocka_unit_test(test_messages_say_what),
-      cmocka_unit_test(test_missing_file),
+      cmocka_unit_test(test_missing_file), cmocka_unit_test(test_key_cap),
       cmocka_unit_test(test_edits),
       cmocka_unit_test(test_sensor_edits),
       cmocka_unit_test(test_sensor_messages),

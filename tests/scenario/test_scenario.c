@@ -383,6 +383,41 @@ static void test_number_junk(void **state) {
   }
 }
 
+/* The caps of the loaders, each with its own message: the count of keys,
+ * of list entries, and the file's size (a file of many keys took
+ * quadratic time to refuse). */
+static void test_caps(void **state) {
+  char path[512], err[512];
+  scn_scenario_t s;
+  FILE *o;
+  (void)state;
+  snprintf(path, sizeof path, "%s/keys.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  for (int i = 0; i < 20001; i++)
+    fprintf(o, "k%d: 1\n", i);
+  fclose(o);
+  expect_bad(path, SCN_ESCHEMA, 20001, NULL, "more than 20000 keys: not a scenario file");
+  snprintf(path, sizeof path, "%s/list.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\nrequirements:\n");
+  for (int i = 0; i < 20001; i++)
+    fprintf(o, "  - r\n");
+  fclose(o);
+  expect_bad(path, SCN_ESCHEMA, 20003, "requirements", "more than 20000 list entries");
+  snprintf(path, sizeof path, "%s/big.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\n");
+  for (int i = 0; i < 70000; i++)
+    fprintf(o, "# a comment line\n");
+  fclose(o);
+  assert_int_equal(scn_load(path, &s, err, sizeof err), SCN_EIO);
+  printf("  %s\n", err);
+  assert_non_null(strstr(err, "larger than 1 MiB"));
+}
+
 /* A scenario with a bench power supply: the instruments block, a timeline
  * and the checks given (absolute paths). */
 static const char *psu_file(const char *name, const char *instr, const char *timeline,
@@ -527,7 +562,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

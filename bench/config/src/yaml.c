@@ -25,6 +25,12 @@ static size_t path_max(const byaml_cfg_t *c) {
   if (c->path_max == 0) return 128;
   return c->path_max < BYAML_PATH_MAX ? c->path_max : BYAML_PATH_MAX;
 }
+static size_t keys_max(const byaml_cfg_t *c) {
+  return c->keys_max > 0 ? c->keys_max : BYAML_KEYS_MAX;
+}
+static size_t items_max(const byaml_cfg_t *c) {
+  return c->items_max > 0 ? c->items_max : BYAML_ITEMS_MAX;
+}
 static size_t depth_max(const byaml_cfg_t *c) {
   return c->depth_max > 0 && c->depth_max < BYAML_DEPTH_MAX ? c->depth_max : BYAML_DEPTH_MAX;
 }
@@ -209,8 +215,11 @@ int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const c
 void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
   if (data != NULL) (void)cyaml_free(&d->cy, schema, data, 0);
   free(d->marks);
+  free(d->index);
   free(d->buf);
   d->marks = NULL;
+  d->index = NULL;
+  d->slots = 0;
   d->buf = NULL;
   d->n = d->cap = 0;
 }
@@ -300,6 +309,7 @@ typedef struct {
   int quiet;     /* BYAML_POSITIONS_ONLY */
   int recording; /* quiet: 0 once nesting or memory ended the recording */
   int docs;
+  size_t keys, items; /* counted against keys_max, items_max */
   size_t depth;
   char last[BYAML_PATH_MAX]; /* the last key read (BYAML_EXPLAIN) */
   frame_t st[BYAML_DEPTH_MAX];
@@ -312,10 +322,45 @@ static unsigned mark_col(yaml_mark_t m) {
   return m.column < 0xFFFFFFFEu ? (unsigned)m.column + 1u : 0xFFFFFFFFu;
 }
 
+/* The index of marks by path: open addressing, linear probing, slots hold
+ * a mark's index + 1 (0: empty), at most half full.  Marks are only ever
+ * appended and their paths never change, so that the first of equal paths
+ * is met first on its probe. */
+static size_t path_hash(const char *p) {
+  size_t h = (size_t)1469598103934665603ull; /* FNV-1a */
+  for (; *p != '\0'; p++)
+    h = (h ^ (unsigned char)*p) * (size_t)1099511628211ull;
+  return h;
+}
+
+static void index_put(byaml_doc_t *d, size_t i) {
+  size_t mask = d->slots - 1, k = path_hash(d->marks[i].path) & mask;
+  while (d->index[k] != 0)
+    k = (k + 1) & mask;
+  d->index[k] = i + 1;
+}
+
+/* Room in the index for one more mark; 0, or -1 out of memory. */
+static int index_room(byaml_doc_t *d) {
+  size_t slots;
+  size_t *ni;
+  if (2 * (d->n + 1) <= d->slots) return 0;
+  slots = d->slots > 0 ? 2 * d->slots : 1024;
+  ni = calloc(slots, sizeof *ni);
+  if (ni == NULL) return -1;
+  free(d->index);
+  d->index = ni;
+  d->slots = slots;
+  for (size_t i = 0; i < d->n; i++)
+    index_put(d, i);
+  return 0;
+}
+
 /* Appends a mark; returns its index, or OOM. */
 static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned col, int has_val) {
   byaml_mark_t *m;
   size_t room = path_max(d->cfg);
+  if (index_room(d) != 0) return OOM;
   if (d->n == d->cap) {
     size_t cap = d->cap > 0 ? 2 * d->cap : 256;
     byaml_mark_t *nm = realloc(d->marks, cap * sizeof *nm);
@@ -330,6 +375,7 @@ static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned
   m->kc = col;
   m->vl = has_val ? line : 0;
   m->vc = has_val ? col : 0;
+  index_put(d, d->n);
   return d->n++;
 }
 
@@ -382,8 +428,11 @@ static int push(pass_t *ps, const yaml_event_t *ev, const char *path, size_t idx
 
 /* The index of the mark at path, or NO_MARK. */
 static size_t find_index(const byaml_doc_t *d, const char *path) {
-  for (size_t i = 0; i < d->n; i++)
-    if (strcmp(d->marks[i].path, path) == 0) return i;
+  size_t mask, k;
+  if (d->slots == 0) return NO_MARK;
+  mask = d->slots - 1;
+  for (k = path_hash(path) & mask; d->index[k] != 0; k = (k + 1) & mask)
+    if (strcmp(d->marks[d->index[k] - 1].path, path) == 0) return d->index[k] - 1;
   return NO_MARK;
 }
 
@@ -412,6 +461,9 @@ static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned lin
                               : "a key must be a plain name");
   }
   key = (const char *)ev->data.scalar.value;
+  if (!ps->quiet && ++ps->keys > keys_max(c))
+    return byaml_fail(ps->d, c->code.schema, line, col, NULL, "more than %zu keys: not a %s file",
+                      keys_max(c), c->kind);
   key_path(ps, top, key, path, sizeof path);
   if (!ps->quiet && strlen(path) >= path_max(c)) {
     if (explain)
@@ -480,6 +532,10 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
   } else if (ps->quiet) {
     idx = NO_MARK;
   } else {
+    if (++ps->items > items_max(ps->c))
+      return byaml_fail(d, ps->c->code.schema, line, col, top->path,
+                        "more than %zu list entries: not a %s file", items_max(ps->c),
+                        ps->c->kind);
     snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
     idx = add_mark(d, path, line, col, 1);
   }

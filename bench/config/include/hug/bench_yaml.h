@@ -45,6 +45,8 @@ extern "C" {
 #define BYAML_FRAMES_MAX 16 /* libcyaml backtrace frames kept */
 #define BYAML_LOG_PATH 128  /* a path made of libcyaml's backtrace */
 #define BYAML_NAME_MAX 64   /* byaml_suggest() compares names shorter than this */
+#define BYAML_KEYS_MAX 20000  /* default byaml_cfg_t.keys_max */
+#define BYAML_ITEMS_MAX 20000 /* default byaml_cfg_t.items_max */
 
 /* The details in which the file kinds differ (byaml_cfg_t.flags). */
 enum {
@@ -92,6 +94,8 @@ typedef struct {
   size_t depth_max; /* the deepest nesting (<= BYAML_DEPTH_MAX; 0: that) */
   size_t key_max;   /* BYAML_POSITIONS_ONLY: bytes of a key that name it (0: all) */
   size_t msg_max;   /* byaml_fail_at() cuts a message to msg_max - 1 (<= 512; 0: 512) */
+  size_t keys_max;  /* the most keys in a file, all mappings (0: BYAML_KEYS_MAX) */
+  size_t items_max; /* the most list entries in a file, all lists (0: BYAML_ITEMS_MAX) */
 } byaml_cfg_t;
 
 /* Position of one key and its value, 1-based.  For list entries and for
@@ -137,6 +141,7 @@ typedef struct {
   size_t len;
   byaml_mark_t *marks; /* pass 1, in document order; marks[0] is the top node */
   size_t n, cap;
+  size_t *index, slots; /* the marks by path (a hash table of slots entries) */
   byaml_syntax_t syntax;
   byaml_log_t log;
   cyaml_config_t cy;
@@ -154,9 +159,12 @@ int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const c
 /* Frees the bytes, the marks and (when not NULL) data loaded with schema. */
 void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data);
 
-/* Pass 1: records every key and value; reports YAML syntax errors
+/* Pass 1: records every key and value (a hash table finds a path: the
+ * pass takes time in proportion to the file); reports YAML syntax errors
  * (code.parse), a second document, aliases, keys that are not names, too
- * long or given twice, nesting beyond depth_max and a file that is no
+ * long or given twice, nesting beyond depth_max, more than keys_max keys or
+ * items_max list entries ("more than N keys: not a KIND file", "more than
+ * N list entries: ...", at the one too many) and a file that is no
  * mapping (code.schema), code.nomem.  See BYAML_POSITIONS_ONLY. */
 int byaml_prepass(byaml_doc_t *d);
 /* The translation of a libcyaml failure into the loader's message. */
