@@ -215,3 +215,15 @@ set_tests_properties(cli_listen_loopback PROPERTIES LABELS "security" TIMEOUT 60
 add_test(NAME cli_input_files COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/input_files.sh ${HB} ${SRC}
   ${CMAKE_CURRENT_BINARY_DIR}/input-files)
 set_tests_properties(cli_input_files PROPERTIES LABELS "cli" TIMEOUT 600 WORKING_DIRECTORY ${SRC})
+
+# The starting state on the command line is range-checked before anything
+# starts (issue 15, item 13): exit 2 with the option and its range.
+set(RUN_RANGE ${HB} run --reference "--mission glide" --clock lockstep --duration 2 --vehicle ${HUG}
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run-range)
+hug_cli(run_depth_huge 2 "--depth 1e\\+308 m is not in \\[0, 11000\\] m" ${RUN_RANGE} --depth 1e308)
+hug_cli(run_depth_negative 2 "--depth -1 m is not in \\[0, 11000\\] m" ${RUN_RANGE} --depth -1)
+hug_cli(run_density_zero 2 "--density 0 kg/m\\^3 is not in \\[900, 1100\\]" ${RUN_RANGE} --density 0)
+hug_cli(run_seabed_negative 2 "--seabed -1 m is not in \\(0, 11000\\] m" ${RUN_RANGE} --seabed -1)
+hug_cli(run_ballast_huge 2 "--ballast 1e\\+308 cc is outside .*buoyancy engine range \\[-450, 450\\] cc"
+  ${RUN_RANGE} --ballast 1e308)
+hug_cli(glide_density_zero 2 "--density 0 kg/m\\^3 is not in \\[900, 1100\\]" ${HB} glide --vehicle ${HUG} --density 0)

@@ -383,6 +383,41 @@ static void test_number_junk(void **state) {
   }
 }
 
+/* set's parameters, and the faults', are range-checked at load, at the
+ * value (current_north 1e308 ended the run at 1 s; hb_timeout 0 or -5,
+ * density 1e308 were dropped; a seabed at -5 or 0 was taken). */
+static void test_param_ranges(void **state) {
+  static const struct {
+    const char *name, *event, *at, *field;
+  } cases[] = {
+      {"north", "action: set, params: {current_north: 1e308}", "1e308", "current_north"},
+      {"hb0", "action: set, params: {hb_timeout: 0}", "0}", "hb_timeout"},
+      {"hbneg", "action: set, params: {hb_timeout: -5}", "-5", "hb_timeout"},
+      {"dens", "action: set, params: {density: 1e308}", "1e308", "density"},
+      {"seabedneg", "action: set, params: {seabed: -5}", "-5", "seabed"},
+      {"seabed0", "action: set, params: {seabed: 0}", "0}", "seabed"},
+      {"scale", "action: set, params: {current_scale: -1}", "-1", "current_scale"},
+      {"rate", "action: fault_on, fault: crc_corruption, params: {rate: 0}", "0}", "rate"},
+      {"bias", "action: fault_on, fault: imu_gyro_bias, params: {bias_deg_s: 500}", "500",
+       "bias_deg_s"},
+      {"dur", "action: fault_on, fault: leak, params: {duration: -1}", "-1", "duration"},
+  };
+  (void)state;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char repl[300], want[300];
+    const char *f;
+    int line, col;
+    snprintf(repl, sizeof repl, "  - {at: {value: 1500, unit: s}, %s}\n", cases[i].event);
+    f = variant(cases[i].name, "fault: leak}", repl);
+    line = line_of(f, cases[i].event);
+    col = (int)(strstr(repl, cases[i].event) - repl) +
+          (int)(strstr(cases[i].event, cases[i].at) - cases[i].event) + 1;
+    snprintf(want, sizeof want, ":%d:%d: field 'timeline[1].params.%s': %s ", line, col,
+             cases[i].field, cases[i].field);
+    expect_bad(f, SCN_ERANGE, line, NULL, want);
+  }
+}
+
 /* The caps of the loaders, each with its own message: the count of keys,
  * of list entries, and the file's size (a file of many keys took
  * quadratic time to refuse). */
@@ -562,7 +597,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

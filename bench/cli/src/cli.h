@@ -32,6 +32,10 @@ int cli_load_vehicle(const char *path, double density, double seabed, cli_vehicl
 
 /* Parses a finite double; returns 0 or -1 (and prints which option). */
 int cli_parse_double(const char *opt, const char *s, double *out);
+/* 0 when x is in [lo, hi] ((lo, hi] when lo_open), else -1 with
+ * "CMD: OPT X UNIT is not in [lo, hi] UNIT" on stderr. */
+int cli_check_range(const char *cmd, const char *opt, double x, double lo, double hi, int lo_open,
+                    const char *unit);
 
 /* Deg <-> rad, the edge conversions of the CLI. */
 #define CLI_DEG (3.14159265358979323846 / 180.0)

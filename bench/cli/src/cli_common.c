@@ -6,6 +6,14 @@
 
 #include "cli.h"
 
+int cli_check_range(const char *cmd, const char *opt, double x, double lo, double hi, int lo_open,
+                    const char *unit) {
+  if ((lo_open ? x > lo : x >= lo) && x <= hi) return 0;
+  fprintf(stderr, "%s: %s %g %s is not in %c%g, %g] %s\n", cmd, opt, x, unit, lo_open ? '(' : '[',
+          lo, hi, unit);
+  return -1;
+}
+
 int cli_parse_double(const char *opt, const char *s, double *out) {
   char *end = NULL;
   errno = 0;

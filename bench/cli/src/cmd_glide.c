@@ -228,7 +228,10 @@ int cmd_glide(int argc, char **argv) {
     int bad = 0;
     switch (c) {
     case 'v': vehicle = optarg; break;
-    case 'r': bad = cli_parse_double("--density", optarg, &density); break;
+    case 'r':
+      bad = cli_parse_double("--density", optarg, &density) ||
+            cli_check_range("hugbench glide", "--density", density, 900.0, 1100.0, 0, "kg/m^3");
+      break;
     case 'b': bad = cli_parse_double("--ballast", optarg, &ballast_cc); break;
     case 'a':
       if (nang == MAX_ANGLES) {

@@ -166,8 +166,14 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
     case 'o': o->out = optarg; break;
     case 'd': bad = cli_parse_double("--depth", optarg, &o->depth); break;
     case 'b': bad = cli_parse_double("--ballast", optarg, &o->ballast_cc); break;
-    case 'r': bad = cli_parse_double("--density", optarg, &o->density); break;
-    case 'B': bad = cli_parse_double("--seabed", optarg, &o->seabed); break;
+    case 'r':
+      bad = cli_parse_double("--density", optarg, &o->density) ||
+            cli_check_range("hugbench run", "--density", o->density, 900.0, 1100.0, 0, "kg/m^3");
+      break;
+    case 'B':
+      bad = cli_parse_double("--seabed", optarg, &o->seabed) ||
+            cli_check_range("hugbench run", "--seabed", o->seabed, 0.0, 11000.0, 1, "m");
+      break;
     case 'H': bad = cli_parse_double("--hb-timeout", optarg, &o->hb_timeout); break;
     case 'a':
       if (!strcmp(optarg, "hold")) o->safe = BENCH_SAFE_HOLD;
@@ -221,6 +227,12 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
   }
   if (o->reference && o->controller) {
     fprintf(stderr, "hugbench run: --reference or --controller, not both\n");
+    return BENCH_EXIT_USAGE;
+  }
+  /* the ranges of the starting state (--ballast: the vehicle's, at set-up) */
+  if (cli_check_range("hugbench run", "--depth", o->depth, 0.0, 11000.0, 0, "m")) return BENCH_EXIT_USAGE;
+  if (o->seabed > 0.0 && !(o->seabed > o->depth)) {
+    fprintf(stderr, "hugbench run: --seabed %g m is not below --depth %g m\n", o->seabed, o->depth);
     return BENCH_EXIT_USAGE;
   }
   if (!(o->step > 0.0 && o->step <= 0.01) || !(o->duration > 0.0) || !(o->hb_timeout > 0.0) ||

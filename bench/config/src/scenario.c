@@ -140,6 +140,32 @@ static const char *const k_fault_params[] = {
 static const char k_set_params[] =
     "current_scale current_north current_east density seabed hb_timeout";
 
+/* The ranges of parameters, checked at load (at the value's line and
+ * column): `set`'s (fault NULL) and the faults'.  lo_open/hi_open: the
+ * bound itself is outside. */
+static const struct {
+  const char *fault, *key;
+  double lo, hi;
+  int lo_open, hi_open;
+  const char *unit;
+} k_param_ranges[] = {
+    {NULL, "current_scale", 0, 10, 0, 0, ""},
+    {NULL, "current_north", -5, 5, 0, 0, " m/s"},
+    {NULL, "current_east", -5, 5, 0, 0, " m/s"},
+    {NULL, "density", 900, 1100, 0, 0, " kg/m^3"},
+    {NULL, "seabed", 0, 11000, 1, 0, " m"},
+    {NULL, "hb_timeout", 0, 3600, 1, 0, " s"},
+    {"", "duration", 0, SCN_MAX_DURATION, 0, 0, " s"}, /* every fault's */
+    {"imu_gyro_bias", "bias_deg_s", -100, 100, 0, 0, " deg/s"},
+    {"imu_gyro_bias", "axis", 0, 2, 0, 0, " (0 p, 1 q, 2 r)"},
+    {"imu_frame_loss", "percent", 0, 100, 0, 0, " %"},
+    {"crc_corruption", "rate", 0, 10000, 1, 0, " frames/s"},
+    {"current_step", "north", -5, 5, 0, 0, " m/s"},
+    {"current_step", "east", -5, 5, 0, 0, " m/s"},
+    {"density_change", "density", 900, 1100, 0, 0, " kg/m^3"},
+    {"seabed_rise", "depth", 0, 11000, 1, 0, " m"},
+};
+
 /* The actions, in scn_action_t order, and the parameters of the power
  * supply's (the first word of a list is required, except for power_off). */
 static const char *const k_action_names[] = {"fault_on",    "fault_off",         "mission",
@@ -867,6 +893,32 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   return SCN_OK;
 }
 
+/* The parameters of a set or fault_on event against k_param_ranges. */
+static int check_ranges(loader_t *ld, unsigned i, const scn_event_t *e) {
+  const char *fault = e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : NULL;
+  for (unsigned p = 0; p < e->n_params; p++) {
+    const char *key = e->params[p].key;
+    double x = e->params[p].value;
+    for (size_t k = 0; k < sizeof k_param_ranges / sizeof k_param_ranges[0]; k++) {
+      const char *rf = k_param_ranges[k].fault;
+      char pf[80];
+      int in;
+      if (strcmp(k_param_ranges[k].key, key) != 0) continue;
+      if (fault == NULL ? rf != NULL : rf == NULL || (rf[0] != '\0' && strcmp(rf, fault) != 0))
+        continue;
+      in = (k_param_ranges[k].lo_open ? x > k_param_ranges[k].lo : x >= k_param_ranges[k].lo) &&
+           (k_param_ranges[k].hi_open ? x < k_param_ranges[k].hi : x <= k_param_ranges[k].hi);
+      if (in) break;
+      snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, key);
+      return fail_at(ld, SCN_ERANGE, pf, "%s %g is not in %c%g, %g%c%s", key, x,
+                     k_param_ranges[k].lo_open ? '(' : '[', k_param_ranges[k].lo,
+                     k_param_ranges[k].hi, k_param_ranges[k].hi_open ? ')' : ']',
+                     k_param_ranges[k].unit);
+    }
+  }
+  return SCN_OK;
+}
+
 static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
   const raw_ev_t *re = &r->timeline[i];
   scn_event_t *e = &s->events[i];
@@ -934,6 +986,7 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                      e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : k_action_names[e->action],
                      known);
     }
+  if (e->action == SCN_ACT_SET || e->action == SCN_ACT_FAULT_ON) TRY(check_ranges(ld, i, e));
   if (is_psu) TRY(check_psu_event(ld, i, e, s));
   if (e->action == SCN_ACT_FAULT_OFF) {
     int on = 0;

@@ -26,6 +26,11 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
             o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3, pos->min, pos->max);
     return BENCH_EXIT_INPUT;
   }
+  if (!(o->ballast >= v->params.ballast_min - 1e-12 && o->ballast <= v->params.ballast_max + 1e-12)) {
+    fprintf(stderr, "hugbench: --ballast %g cc is outside %s's buoyancy engine range [%g, %g] cc\n",
+            o->ballast * 1e6, o->vehicle, v->params.ballast_min * 1e6, v->params.ballast_max * 1e6);
+    return BENCH_EXIT_USAGE;
+  }
   plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
   v->env.seabed = o->seabed;
   v->env.n_current = o->n_current;
