@@ -418,6 +418,19 @@ static void test_param_ranges(void **state) {
   }
 }
 
+/* Bytes that are not UTF-8 are reported where they are (they were at 1:1). */
+static void test_bad_utf8_position(void **state) {
+  char path[512];
+  FILE *o;
+  (void)state;
+  snprintf(path, sizeof path, "%s/utf8.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\nid: x\ntitle: \"a \xff b\"\n");
+  fclose(o);
+  expect_bad(path, SCN_EPARSE, 3, NULL, ":3:11: YAML syntax error: invalid leading UTF-8 octet");
+}
+
 /* The caps of the loaders, each with its own message: the count of keys,
  * of list entries, and the file's size (a file of many keys took
  * quadratic time to refuse). */
@@ -597,7 +610,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

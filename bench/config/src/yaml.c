@@ -631,10 +631,11 @@ static int syntax_error(pass_t *ps, const yaml_parser_t *pr) {
   if (explain && ps->last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", ps->last);
   if (pr->error == YAML_MEMORY_ERROR)
     return byaml_fail(d, c->code.nomem, 0, 0, NULL, "out of memory while parsing");
-  if (explain && pr->error == YAML_READER_ERROR) {
+  if (pr->error == YAML_READER_ERROR) { /* libyaml gives the byte, not its mark */
     offset_pos(d, pr->problem_offset, &line, &col);
-    return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
-                      pr->problem != NULL ? pr->problem : "unreadable bytes");
+    if (explain)
+      return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
+                        pr->problem != NULL ? pr->problem : "unreadable bytes");
   }
   if (explain && pr->problem_mark.index < d->len && d->buf[pr->problem_mark.index] == '\t')
     return byaml_fail(d, c->code.parse, line, col, NULL,
