@@ -431,6 +431,26 @@ static void test_bad_utf8_position(void **state) {
   expect_bad(path, SCN_EPARSE, 3, NULL, ":3:11: YAML syntax error: invalid leading UTF-8 octet");
 }
 
+/* A mission command the runner cannot send is refused at load, at the
+ * command's line and column (the runner said only "timeline[1].command"). */
+static void test_mission_position(void **state) {
+  static const char *const bad[] = {"--heading 400", "--depth abc", "--speed 3", " "};
+  (void)state;
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    char repl[200], want[100], name[16];
+    const char *f;
+    int line;
+    snprintf(repl, sizeof repl, "  - {at: {value: 1500, unit: s}, action: mission, command: \"%s\"}\n",
+             bad[i]);
+    snprintf(name, sizeof name, "mission%zu", i);
+    f = variant(name, "fault: leak}", repl);
+    line = line_of(f, "action: mission");
+    snprintf(want, sizeof want, ":%d:%d: field 'timeline[1].command'", line,
+             (int)(strstr(repl, "\"") - repl) + 1);
+    expect_bad(f, SCN_ESCHEMA, line, NULL, want);
+  }
+}
+
 /* The caps of the loaders, each with its own message: the count of keys,
  * of list entries, and the file's size (a file of many keys took
  * quadratic time to refuse). */
@@ -610,7 +630,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "hug/bench_psu_desc.h"
+#include "hug/can_io.h"
 #include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
 #include "hug/bench_yaml.h"
@@ -893,6 +894,52 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   return SCN_OK;
 }
 
+/* Mission command text -> MISSION_CMD values (hug/bench_scenario.h). */
+int scn_mission_parse(const char *text, double *v, char *err, size_t errlen) {
+  char buf[SCN_TEXT_MAX], *save = NULL;
+  unsigned fields = 0;
+  int command = 1;
+  snprintf(buf, sizeof buf, "%s", text);
+  memset(v, 0, sizeof(double) * CANIO_MAX_SIGNALS);
+  for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+    char *val, *end = NULL;
+    double x = 0.0;
+    if (!strcmp(t, "--surface")) {
+      command = 2;
+      continue;
+    }
+    if (!strcmp(t, "--resume")) {
+      command = 3;
+      continue;
+    }
+    val = strtok_r(NULL, " \t", &save);
+    if (val) x = strtod(val, &end);
+    if (!val || *end || !isfinite(x))
+      return snprintf(err, errlen, "'%s' needs a number", t), -1;
+    if (!strcmp(t, "--heading") && x >= 0 && x < 360) {
+      /* 359.996 travels as 0.00, not clamped to 359.99 */
+      v[CANIO_SIG_MISSION_CMD_HEADING] = canio_wrap_deg(
+          x, canio_messages[CANIO_MSG_MISSION_CMD].signals[CANIO_SIG_MISSION_CMD_HEADING].factor);
+      fields |= 1u;
+    } else if (!strcmp(t, "--depth") && x > 0 && x <= 655) {
+      v[CANIO_SIG_MISSION_CMD_TARGET_DEPTH] = x;
+      fields |= 2u;
+    } else if (!strcmp(t, "--angle") && x > 0 && x < 90) {
+      v[CANIO_SIG_MISSION_CMD_PATH_ANGLE] = x;
+      fields |= 4u;
+    } else {
+      return snprintf(err, errlen,
+                      "'%s %s' is not one of --heading DEG [0, 360), --depth M (0, 655], "
+                      "--angle DEG (0, 90), --surface, --resume",
+                      t, val), -1;
+    }
+  }
+  if (command == 1 && fields == 0) return snprintf(err, errlen, "'%s' commands nothing", text), -1;
+  v[CANIO_SIG_MISSION_CMD_COMMAND] = command;
+  v[CANIO_SIG_MISSION_CMD_FIELDS] = fields;
+  return 0;
+}
+
 /* The parameters of a set or fault_on event against k_param_ranges. */
 static int check_ranges(loader_t *ld, unsigned i, const scn_event_t *e) {
   const char *fault = e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : NULL;
@@ -956,6 +1003,12 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
       return fail_at(ld, SCN_ECHECK, F("action"),
                      "mission commands go to the reference controller only");
     byaml_copy(e->command, sizeof e->command, re->command);
+    {
+      double v[CANIO_MAX_SIGNALS];
+      char why[200];
+      if (scn_mission_parse(e->command, v, why, sizeof why) != 0)
+        return fail_at(ld, SCN_ESCHEMA, F("command"), "%s", why);
+    }
   } else if (re->command != NULL) {
     return fail_at(ld, SCN_ESCHEMA, F("command"), "'command' belongs to mission actions");
   }

@@ -62,52 +62,6 @@ static double param(const scn_event_t *ev, const char *key, double def) {
 
 #define TL_ERR(...) (snprintf(err, errlen, __VA_ARGS__), -1)
 
-/* Mission command text -> MISSION_CMD values. */
-static int parse_mission(const char *path, unsigned i, const char *text, double *v, char *err,
-                         size_t errlen) {
-  char buf[SCN_TEXT_MAX];
-  snprintf(buf, sizeof buf, "%s", text);
-  memset(v, 0, sizeof(double) * CANIO_MAX_SIGNALS);
-  unsigned fields = 0;
-  int command = 1;
-  for (char *t = strtok(buf, " \t"); t; t = strtok(NULL, " \t")) {
-    if (!strcmp(t, "--surface")) {
-      command = 2;
-      continue;
-    }
-    if (!strcmp(t, "--resume")) {
-      command = 3;
-      continue;
-    }
-    char *val = strtok(NULL, " \t"), *end = NULL;
-    double x = 0.0;
-    if (val) x = strtod(val, &end);
-    if (!val || *end || !isfinite(x))
-      return TL_ERR("%s: timeline[%u].command: '%s' needs a number", path, i, t);
-    if (!strcmp(t, "--heading") && x >= 0 && x < 360) {
-      /* 359.996 travels as 0.00, not clamped to 359.99 */
-      v[CANIO_SIG_MISSION_CMD_HEADING] = canio_wrap_deg(
-          x, canio_messages[CANIO_MSG_MISSION_CMD].signals[CANIO_SIG_MISSION_CMD_HEADING].factor);
-      fields |= 1u;
-    } else if (!strcmp(t, "--depth") && x > 0 && x <= 655) {
-      v[CANIO_SIG_MISSION_CMD_TARGET_DEPTH] = x;
-      fields |= 2u;
-    } else if (!strcmp(t, "--angle") && x > 0 && x < 90) {
-      v[CANIO_SIG_MISSION_CMD_PATH_ANGLE] = x;
-      fields |= 4u;
-    } else {
-      return TL_ERR("%s: timeline[%u].command: '%s %s' is not one of --heading DEG [0, 360), "
-                    "--depth M (0, 655], --angle DEG (0, 90), --surface, --resume",
-                    path, i, t, val);
-    }
-  }
-  if (command == 1 && fields == 0)
-    return TL_ERR("%s: timeline[%u].command: '%s' commands nothing", path, i, text);
-  v[CANIO_SIG_MISSION_CMD_COMMAND] = command;
-  v[CANIO_SIG_MISSION_CMD_FIELDS] = fields;
-  return 0;
-}
-
 /* Prepares the timeline: the bench faults of every fault_on (inactive until
  * it fires), mission frames, parameter ranges.  Nothing real-time here. */
 int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
@@ -195,7 +149,9 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
     } else if (ev->action == SCN_ACT_MISSION) {
       if (S->o->ctrl == SES_CTRL_NONE)
         return TL_ERR("%s: timeline[%u]: a mission command needs a controller", path, i);
-      if (parse_mission(path, i, ev->command, it->mission, err, errlen) != 0) return -1;
+      char why[200];
+      if (scn_mission_parse(ev->command, it->mission, why, sizeof why) != 0)
+        return TL_ERR("%s: timeline[%u].command: %s", path, i, why);
     }
   }
   return 0;

@@ -45,6 +45,12 @@ const char *scn_action_name(int action);
  * it loads to check the initial state against).  *out unchanged on error. */
 int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen);
 
+/* A mission action's command ("--heading DEG --depth M --angle DEG",
+ * "--surface", "--resume") into the MISSION_CMD signal values v[], which has
+ * CANIO_MAX_SIGNALS entries.  0, or -1 with the reason (without the field's
+ * name) in err.  No allocation, no global state. */
+int scn_mission_parse(const char *text, double *v, char *err, size_t errlen);
+
 /* Static text for an SCN_E* code. */
 const char *scn_strerror(int code);
 
