@@ -401,6 +401,7 @@ static void test_param_ranges(void **state) {
       {"bias", "action: fault_on, fault: imu_gyro_bias, params: {bias_deg_s: 500}", "500",
        "bias_deg_s"},
       {"dur", "action: fault_on, fault: leak, params: {duration: -1}", "-1", "duration"},
+      {"axis", "action: fault_on, fault: imu_gyro_bias, params: {axis: 1.5}", "1.5", "axis"},
   };
   (void)state;
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -955,8 +955,10 @@ static int check_ranges(loader_t *ld, unsigned i, const scn_event_t *e) {
         continue;
       in = (k_param_ranges[k].lo_open ? x > k_param_ranges[k].lo : x >= k_param_ranges[k].lo) &&
            (k_param_ranges[k].hi_open ? x < k_param_ranges[k].hi : x <= k_param_ranges[k].hi);
-      if (in) break;
       snprintf(pf, sizeof pf, "timeline[%u].params.%s", i, key);
+      if (in && strcmp(key, "axis") == 0 && x != floor(x))
+        return fail_at(ld, SCN_ERANGE, pf, "axis %g is not 0 (p), 1 (q) or 2 (r)", x);
+      if (in) break;
       return fail_at(ld, SCN_ERANGE, pf, "%s %g is not in %c%g, %g%c%s", key, x,
                      k_param_ranges[k].lo_open ? '(' : '[', k_param_ranges[k].lo,
                      k_param_ranges[k].hi, k_param_ranges[k].hi_open ? ')' : ']',
