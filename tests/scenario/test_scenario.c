@@ -343,6 +343,150 @@ static void test_more(void **state) {
   expect_bad(f, SCN_ESCHEMA, line_of(f, "maybe"), "expect", "maybe");
 }
 
+/* Numbers with trailing text are refused at their value, not read as the
+ * number they start with (15min was 15 s, seed 1.5 was 1). */
+static void test_number_junk(void **state) {
+  static const struct {
+    const char *name, *find, *repl, *at, *field, *what;
+  } cases[] = {
+      {"min", "duration:", "duration: {value: 15min, unit: s}\n", "15min", "duration.value",
+       "not a number"},
+      {"abc", "duration:", "duration: {value: 20abc, unit: s}\n", "20abc", "duration.value",
+       "not a number"},
+      {"underscore", "duration:", "duration: {value: 2_0, unit: s}\n", "2_0", "duration.value",
+       "not a number"},
+      {"exp", "duration:", "duration: {value: 1e1x, unit: s}\n", "1e1x", "duration.value",
+       "not a number"},
+      {"band", "band: [0, 205]", "    band: [0, 10abc]\n", "10abc", "checks[0].band[1]",
+       "not a number"},
+      {"density", "density:", "  density: {value: 0.30abc, unit: kg/m^3}\n", "0.30abc",
+       "environment.density.value", "not a number"},
+      {"seed", "seed:", "seed: 1.5\n", "1.5", "seed", "not an integer"},
+      {"seedjunk", "seed:", "seed: 42x\n", "42x", "seed", "not an integer"},
+  };
+  (void)state;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const char *f = variant(cases[i].name, cases[i].find, cases[i].repl);
+    char want[600];
+    FILE *in = fopen(f, "r");
+    char line[512];
+    int n = 0, col = 0;
+    assert_non_null(in);
+    while (col == 0 && fgets(line, sizeof line, in) != NULL) {
+      const char *at = strstr(line, cases[i].at);
+      n++;
+      if (at != NULL) col = (int)(at - line) + 1;
+    }
+    fclose(in);
+    snprintf(want, sizeof want, "%d:%d: field '%s': %s", n, col, cases[i].field, cases[i].what);
+    expect_bad(f, SCN_ESCHEMA, n, cases[i].field, want);
+  }
+}
+
+/* set's parameters, and the faults', are range-checked at load, at the
+ * value (current_north 1e308 ended the run at 1 s; hb_timeout 0 or -5,
+ * density 1e308 were dropped; a seabed at -5 or 0 was taken). */
+static void test_param_ranges(void **state) {
+  static const struct {
+    const char *name, *event, *at, *field;
+  } cases[] = {
+      {"north", "action: set, params: {current_north: 1e308}", "1e308", "current_north"},
+      {"hb0", "action: set, params: {hb_timeout: 0}", "0}", "hb_timeout"},
+      {"hbneg", "action: set, params: {hb_timeout: -5}", "-5", "hb_timeout"},
+      {"dens", "action: set, params: {density: 1e308}", "1e308", "density"},
+      {"seabedneg", "action: set, params: {seabed: -5}", "-5", "seabed"},
+      {"seabed0", "action: set, params: {seabed: 0}", "0}", "seabed"},
+      {"scale", "action: set, params: {current_scale: -1}", "-1", "current_scale"},
+      {"rate", "action: fault_on, fault: crc_corruption, params: {rate: 0}", "0}", "rate"},
+      {"bias", "action: fault_on, fault: imu_gyro_bias, params: {bias_deg_s: 500}", "500",
+       "bias_deg_s"},
+      {"dur", "action: fault_on, fault: leak, params: {duration: -1}", "-1", "duration"},
+      {"axis", "action: fault_on, fault: imu_gyro_bias, params: {axis: 1.5}", "1.5", "axis"},
+  };
+  (void)state;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char repl[300], want[300];
+    const char *f;
+    int line, col;
+    snprintf(repl, sizeof repl, "  - {at: {value: 1500, unit: s}, %s}\n", cases[i].event);
+    f = variant(cases[i].name, "fault: leak}", repl);
+    line = line_of(f, cases[i].event);
+    col = (int)(strstr(repl, cases[i].event) - repl) +
+          (int)(strstr(cases[i].event, cases[i].at) - cases[i].event) + 1;
+    snprintf(want, sizeof want, ":%d:%d: field 'timeline[1].params.%s': %s ", line, col,
+             cases[i].field, cases[i].field);
+    expect_bad(f, SCN_ERANGE, line, NULL, want);
+  }
+}
+
+/* Bytes that are not UTF-8 are reported where they are (they were at 1:1). */
+static void test_bad_utf8_position(void **state) {
+  char path[512];
+  FILE *o;
+  (void)state;
+  snprintf(path, sizeof path, "%s/utf8.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\nid: x\ntitle: \"a \xff b\"\n");
+  fclose(o);
+  expect_bad(path, SCN_EPARSE, 3, NULL, ":3:11: YAML syntax error: invalid leading UTF-8 octet");
+}
+
+/* A mission command the runner cannot send is refused at load, at the
+ * command's line and column (the runner said only "timeline[1].command"). */
+static void test_mission_position(void **state) {
+  static const char *const bad[] = {"--heading 400", "--depth abc", "--speed 3", " "};
+  (void)state;
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    char repl[200], want[100], name[16];
+    const char *f;
+    int line;
+    snprintf(repl, sizeof repl, "  - {at: {value: 1500, unit: s}, action: mission, command: \"%s\"}\n",
+             bad[i]);
+    snprintf(name, sizeof name, "mission%zu", i);
+    f = variant(name, "fault: leak}", repl);
+    line = line_of(f, "action: mission");
+    snprintf(want, sizeof want, ":%d:%d: field 'timeline[1].command'", line,
+             (int)(strstr(repl, "\"") - repl) + 1);
+    expect_bad(f, SCN_ESCHEMA, line, NULL, want);
+  }
+}
+
+/* The caps of the loaders, each with its own message: the count of keys,
+ * of list entries, and the file's size (a file of many keys took
+ * quadratic time to refuse). */
+static void test_caps(void **state) {
+  char path[512], err[512];
+  scn_scenario_t s;
+  FILE *o;
+  (void)state;
+  snprintf(path, sizeof path, "%s/keys.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  for (int i = 0; i < 20001; i++)
+    fprintf(o, "k%d: 1\n", i);
+  fclose(o);
+  expect_bad(path, SCN_ESCHEMA, 20001, NULL, "more than 20000 keys: not a scenario file");
+  snprintf(path, sizeof path, "%s/list.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\nrequirements:\n");
+  for (int i = 0; i < 20001; i++)
+    fprintf(o, "  - r\n");
+  fclose(o);
+  expect_bad(path, SCN_ESCHEMA, 20003, "requirements", "more than 20000 list entries");
+  snprintf(path, sizeof path, "%s/big.yaml", g_dir);
+  o = fopen(path, "w");
+  assert_non_null(o);
+  fprintf(o, "format: 1\n");
+  for (int i = 0; i < 70000; i++)
+    fprintf(o, "# a comment line\n");
+  fclose(o);
+  assert_int_equal(scn_load(path, &s, err, sizeof err), SCN_EIO);
+  printf("  %s\n", err);
+  assert_non_null(strstr(err, "larger than 1 MiB"));
+}
+
 /* A scenario with a bench power supply: the instruments block, a timeline
  * and the checks given (absolute paths). */
 static const char *psu_file(const char *name, const char *instr, const char *timeline,
@@ -487,7 +631,7 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),

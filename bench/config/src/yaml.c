@@ -5,6 +5,8 @@
  */
 #include "hug/bench_yaml.h"
 
+#include "hug/bench_input.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -22,6 +24,12 @@
 static size_t path_max(const byaml_cfg_t *c) {
   if (c->path_max == 0) return 128;
   return c->path_max < BYAML_PATH_MAX ? c->path_max : BYAML_PATH_MAX;
+}
+static size_t keys_max(const byaml_cfg_t *c) {
+  return c->keys_max > 0 ? c->keys_max : BYAML_KEYS_MAX;
+}
+static size_t items_max(const byaml_cfg_t *c) {
+  return c->items_max > 0 ? c->items_max : BYAML_ITEMS_MAX;
 }
 static size_t depth_max(const byaml_cfg_t *c) {
   return c->depth_max > 0 && c->depth_max < BYAML_DEPTH_MAX ? c->depth_max : BYAML_DEPTH_MAX;
@@ -207,8 +215,11 @@ int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const c
 void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
   if (data != NULL) (void)cyaml_free(&d->cy, schema, data, 0);
   free(d->marks);
+  free(d->index);
   free(d->buf);
   d->marks = NULL;
+  d->index = NULL;
+  d->slots = 0;
   d->buf = NULL;
   d->n = d->cap = 0;
 }
@@ -216,39 +227,6 @@ void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) 
 /* ======================================================================
  * Reading the file
  * ====================================================================== */
-/* BYAML_READ_REGULAR: fstat, then one read(). */
-static int read_regular(byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
-  struct stat st;
-  ssize_t got = 0;
-  int fd = open(d->file, O_RDONLY), e;
-  if (fd < 0) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
-  if (fstat(fd, &st) != 0) {
-    e = errno;
-    close(fd);
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
-  }
-  if (!S_ISREG(st.st_mode) || st.st_size > (off_t)c->file_max) {
-    close(fd);
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s",
-                      S_ISREG(st.st_mode) ? c->too_large : "not a regular file");
-  }
-  d->len = (size_t)st.st_size;
-  d->buf = malloc(d->len + 1u);
-  if (d->buf != NULL) got = read(fd, d->buf, d->len);
-  e = errno;
-  close(fd);
-  if (d->buf == NULL) return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
-  if (got != (ssize_t)d->len) {
-    free(d->buf);
-    d->buf = NULL;
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot read: %s",
-                      got < 0 ? strerror(e) : "short read");
-  }
-  d->buf[d->len] = '\0';
-  return 0;
-}
-
 /* A read error: "cannot read: why", or why alone (BYAML_READ_BARE_ERRNO). */
 static int read_error(const byaml_doc_t *d, int e) {
   if (d->cfg->flags & BYAML_READ_BARE_ERRNO)
@@ -256,23 +234,31 @@ static int read_error(const byaml_doc_t *d, int e) {
   return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
 }
 
-/* Any stream, read to its end in a growing buffer. */
-static int read_stream(byaml_doc_t *d) {
+/* The file, opened without blocking (bench_input_open(): a FIFO or device
+ * is refused at once), must be regular and at most file_max bytes; it is
+ * read to its end, and a file that grew past file_max meanwhile is refused
+ * too.  BYAML_READ_REGULAR: in one read(). */
+static int read_file(byaml_doc_t *d) {
   const byaml_cfg_t *c = d->cfg;
-  FILE *f = fopen(d->file, "rb");
+  char why[128];
+  struct stat st;
   unsigned char *buf = NULL;
-  size_t n = 0, cap = 0;
-  int rc = 0;
-  if (f == NULL) return byaml_fail(d, c->code.io, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  size_t n = 0, cap;
+  int rc = 0, fd = bench_input_open(d->file, (long long)c->file_max, &st, why, sizeof why);
+  if (fd < 0) {
+    if (errno == EFBIG) return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", why);
+  }
+  cap = (size_t)st.st_size + 1u; /* one more byte: the end is seen, or growth */
   for (;;) {
-    size_t got;
+    ssize_t got;
     if (n == cap) {
       unsigned char *nb;
-      if (cap > c->file_max) {
+      if (cap > c->file_max || (c->flags & BYAML_READ_REGULAR)) {
         rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
         break;
       }
-      cap = cap > 0 ? 2 * cap : 16384;
+      cap = 2 * cap;
       nb = realloc(buf, cap + 1);
       if (nb == NULL) {
         rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
@@ -280,12 +266,20 @@ static int read_stream(byaml_doc_t *d) {
       }
       buf = nb;
     }
-    got = fread(buf + n, 1, cap - n, f);
-    n += got;
+    if (buf == NULL && (buf = malloc(cap + 1)) == NULL) {
+      rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+      break;
+    }
+    got = read(fd, buf + n, cap - n);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      rc = read_error(d, errno);
+      break;
+    }
     if (got == 0) break;
+    n += (size_t)got;
   }
-  if (rc == 0 && ferror(f)) rc = read_error(d, errno);
-  fclose(f);
+  close(fd);
   if (rc == 0 && n > c->file_max) rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
   if (rc != 0) {
     free(buf);
@@ -295,10 +289,6 @@ static int read_stream(byaml_doc_t *d) {
   d->buf = buf;
   d->len = n;
   return 0;
-}
-
-static int read_file(byaml_doc_t *d) {
-  return d->cfg->flags & BYAML_READ_REGULAR ? read_regular(d) : read_stream(d);
 }
 
 /* ======================================================================
@@ -319,6 +309,7 @@ typedef struct {
   int quiet;     /* BYAML_POSITIONS_ONLY */
   int recording; /* quiet: 0 once nesting or memory ended the recording */
   int docs;
+  size_t keys, items; /* counted against keys_max, items_max */
   size_t depth;
   char last[BYAML_PATH_MAX]; /* the last key read (BYAML_EXPLAIN) */
   frame_t st[BYAML_DEPTH_MAX];
@@ -331,10 +322,45 @@ static unsigned mark_col(yaml_mark_t m) {
   return m.column < 0xFFFFFFFEu ? (unsigned)m.column + 1u : 0xFFFFFFFFu;
 }
 
+/* The index of marks by path: open addressing, linear probing, slots hold
+ * a mark's index + 1 (0: empty), at most half full.  Marks are only ever
+ * appended and their paths never change, so that the first of equal paths
+ * is met first on its probe. */
+static size_t path_hash(const char *p) {
+  size_t h = (size_t)1469598103934665603ull; /* FNV-1a */
+  for (; *p != '\0'; p++)
+    h = (h ^ (unsigned char)*p) * (size_t)1099511628211ull;
+  return h;
+}
+
+static void index_put(byaml_doc_t *d, size_t i) {
+  size_t mask = d->slots - 1, k = path_hash(d->marks[i].path) & mask;
+  while (d->index[k] != 0)
+    k = (k + 1) & mask;
+  d->index[k] = i + 1;
+}
+
+/* Room in the index for one more mark; 0, or -1 out of memory. */
+static int index_room(byaml_doc_t *d) {
+  size_t slots;
+  size_t *ni;
+  if (2 * (d->n + 1) <= d->slots) return 0;
+  slots = d->slots > 0 ? 2 * d->slots : 1024;
+  ni = calloc(slots, sizeof *ni);
+  if (ni == NULL) return -1;
+  free(d->index);
+  d->index = ni;
+  d->slots = slots;
+  for (size_t i = 0; i < d->n; i++)
+    index_put(d, i);
+  return 0;
+}
+
 /* Appends a mark; returns its index, or OOM. */
 static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned col, int has_val) {
   byaml_mark_t *m;
   size_t room = path_max(d->cfg);
+  if (index_room(d) != 0) return OOM;
   if (d->n == d->cap) {
     size_t cap = d->cap > 0 ? 2 * d->cap : 256;
     byaml_mark_t *nm = realloc(d->marks, cap * sizeof *nm);
@@ -349,6 +375,7 @@ static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned
   m->kc = col;
   m->vl = has_val ? line : 0;
   m->vc = has_val ? col : 0;
+  index_put(d, d->n);
   return d->n++;
 }
 
@@ -401,8 +428,11 @@ static int push(pass_t *ps, const yaml_event_t *ev, const char *path, size_t idx
 
 /* The index of the mark at path, or NO_MARK. */
 static size_t find_index(const byaml_doc_t *d, const char *path) {
-  for (size_t i = 0; i < d->n; i++)
-    if (strcmp(d->marks[i].path, path) == 0) return i;
+  size_t mask, k;
+  if (d->slots == 0) return NO_MARK;
+  mask = d->slots - 1;
+  for (k = path_hash(path) & mask; d->index[k] != 0; k = (k + 1) & mask)
+    if (strcmp(d->marks[d->index[k] - 1].path, path) == 0) return d->index[k] - 1;
   return NO_MARK;
 }
 
@@ -431,6 +461,9 @@ static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned lin
                               : "a key must be a plain name");
   }
   key = (const char *)ev->data.scalar.value;
+  if (!ps->quiet && ++ps->keys > keys_max(c))
+    return byaml_fail(ps->d, c->code.schema, line, col, NULL, "more than %zu keys: not a %s file",
+                      keys_max(c), c->kind);
   key_path(ps, top, key, path, sizeof path);
   if (!ps->quiet && strlen(path) >= path_max(c)) {
     if (explain)
@@ -456,6 +489,32 @@ static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned lin
   return 0;
 }
 
+/* A scalar whose schema is a number and that starts as one must be one to
+ * its last byte: libcyaml takes "20abc" as 20 and "1.5" as the integer 1.
+ * Text that is no number at all is left to libcyaml (the loader's wording). */
+static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, unsigned line,
+                        unsigned col) {
+  const cyaml_schema_value_t *v = ps->d->schema ? byaml_schema_at(ps->d->schema, m->path) : NULL;
+  char *end = NULL;
+  const char *what;
+  if (v == NULL) return 0;
+  if (v->type == CYAML_FLOAT) {
+    (void)strtod(text, &end);
+    what = "not a number";
+  } else if (v->type == CYAML_INT || v->type == CYAML_UINT) {
+    if (v->type == CYAML_INT)
+      (void)strtoll(text, &end, 0);
+    else
+      (void)strtoull(text, &end, 0);
+    what = "not an integer";
+  } else {
+    return 0;
+  }
+  if (end == text || *end == '\0') return 0;
+  return byaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
+                    BYAML_TEXT_MAX, text);
+}
+
 /* A value: the top node, a mapping's value, a list entry. */
 static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
   byaml_doc_t *d = ps->d;
@@ -473,6 +532,10 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
   } else if (ps->quiet) {
     idx = NO_MARK;
   } else {
+    if (++ps->items > items_max(ps->c))
+      return byaml_fail(d, ps->c->code.schema, line, col, top->path,
+                        "more than %zu list entries: not a %s file", items_max(ps->c),
+                        ps->c->kind);
     snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
     idx = add_mark(d, path, line, col, 1);
   }
@@ -483,8 +546,12 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
   }
   if (ev->type == YAML_SCALAR_EVENT || ev->type == YAML_ALIAS_EVENT) {
     if (ev->type == YAML_SCALAR_EVENT && idx < d->n) {
+      int rc;
       d->marks[idx].is_scalar = 1;
       byaml_copy(d->marks[idx].text, BYAML_TEXT_MAX, (const char *)ev->data.scalar.value);
+      if (!ps->quiet &&
+          (rc = check_number(ps, &d->marks[idx], (const char *)ev->data.scalar.value, line, col)))
+        return rc;
     }
     after_value(ps);
     return 0;
@@ -564,10 +631,11 @@ static int syntax_error(pass_t *ps, const yaml_parser_t *pr) {
   if (explain && ps->last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", ps->last);
   if (pr->error == YAML_MEMORY_ERROR)
     return byaml_fail(d, c->code.nomem, 0, 0, NULL, "out of memory while parsing");
-  if (explain && pr->error == YAML_READER_ERROR) {
+  if (pr->error == YAML_READER_ERROR) { /* libyaml gives the byte, not its mark */
     offset_pos(d, pr->problem_offset, &line, &col);
-    return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
-                      pr->problem != NULL ? pr->problem : "unreadable bytes");
+    if (explain)
+      return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
+                        pr->problem != NULL ? pr->problem : "unreadable bytes");
   }
   if (explain && pr->problem_mark.index < d->len && d->buf[pr->problem_mark.index] == '\t')
     return byaml_fail(d, c->code.parse, line, col, NULL,
@@ -633,6 +701,7 @@ int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
   cyaml_err_t e;
   int rc;
   *data = NULL;
+  d->schema = schema;
   rc = read_file(d);
   if (rc == 0) rc = byaml_prepass(d);
   if (rc != 0) return rc;
