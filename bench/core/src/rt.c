@@ -843,6 +843,10 @@ void bench_rt_hello(bench_rt_t *rt, int repeat) {
   rt->run_state = was;
 }
 
+void bench_rt_flush(bench_rt_t *rt) {
+  if (rt->n_outbox > 0) flush_outbox(rt);
+}
+
 void bench_rt_finish(bench_rt_t *rt, int state) {
   rt->run_state = state;
   send_heartbeat(rt);
@@ -989,7 +993,7 @@ int bench_rt_step(bench_rt_t *rt) {
     rt->cmd.seen = 0;
     rt->counters.cycles++;
   }
-  if (!cfg->batch_cycle || ctl) flush_outbox(rt);
+  if (!cfg->batch_cycle || (ctl && !cfg->hold_cycle)) flush_outbox(rt);
 
   /* 5. the writer */
   if (tel) {

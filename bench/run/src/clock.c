@@ -141,11 +141,17 @@ void ses_clock_devices(ses_t *S) {
       S->pid = 0;
       S->pid_stopped = 0;
     } else if (!S->ctl_down && S->pid == 0) {
+      bench_rt_flush(rt); /* the cycle's frames went out before it: a new controller starts after them */
       S->pid = ses_controller_spawn(o); /* lockstep: listening before the next heartbeat */
       S->ctl_boots++;
       S->hello_pending = 1; /* lockstep: the handshake before its first cycle, no sleep */
     }
   }
+  /* lockstep (hold_cycle): the frames that end the cycle, its heartbeat
+   * last, go out now: after the controller was stopped or killed, so that
+   * it cannot answer a heartbeat it is about to lose however the host
+   * schedules it, and before the link changes */
+  bench_rt_flush(rt);
   if (rt->link_want != S->link_is_up) {
     if (o->bus == SES_BUS_MEMORY) {
       S->mem.link_up = rt->link_want;

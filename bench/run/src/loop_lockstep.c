@@ -128,6 +128,7 @@ void ses_loop_lockstep(ses_t *S) {
     if (S->ended) return;
     if (!bench_rt_cycle_boundary(rt)) continue;
     ses_clock_devices(S); /* the controller checked, silenced, restarted; the link */
+    bench_rt_flush(rt);   /* the cycle's frames (ses_clock_devices sent them, unless it ended the run) */
     if (S->ended) return;
     ses_clock_progress(S); /* every cycle: it looks at the wall clock and redraws twice a second */
     if (ses_excused(S)) {

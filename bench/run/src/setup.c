@@ -50,7 +50,7 @@ static int setup_core(ses_t *S, char *err, size_t errlen) {
                            .hb_timeout = o->ctrl == SES_CTRL_NONE ? 1e9 : o->hb_timeout,
                            .safe_action = o->safe, .telemetry_period = 1.0 / o->tel_rate,
                            .seed = o->seed, .lockstep = o->lockstep,
-                           .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep,
+                           .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep, .hold_cycle = o->lockstep,
                            .trace_sim_time = ses_trace_sim(o)};
   int rc = BENCH_EXIT_OK;
   if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast,

@@ -237,6 +237,10 @@ typedef struct {
                               cycle (lockstep: fewer system calls, the same
                               frames in the same order); 0: at the end of
                               each step */
+  int hold_cycle;          /* 1 (with batch_cycle): the frames that end a control
+                              cycle wait for bench_rt_flush(), so that the clock
+                              can stop or kill the controller before that
+                              cycle's heartbeat reaches it */
   int lockstep;            /* 1: the lockstep clock: BENCH_HEARTBEAT carries the clock and
                               still goes out while the bench node is silenced or bus-off
                               (else the controller could not step at all) */
@@ -389,6 +393,10 @@ void bench_rt_cycle_close(bench_rt_t *rt);
  * that took it rejects the copies as a repeated counter), so that how many
  * copies the wall clock asked for changes no later frame.  No allocation. */
 void bench_rt_hello(bench_rt_t *rt, int repeat);
+
+/* Sends the frames held back (hold_cycle: the end of a control cycle); a
+ * no-op when there are none.  No allocation. */
+void bench_rt_flush(bench_rt_t *rt);
 
 /* The latest frames received, oldest first, into out (at most
  * BENCH_RX_NOTES); returns how many. */
