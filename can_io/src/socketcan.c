@@ -141,7 +141,7 @@ static int sock_setup(canio_sock_t *s, int *fd_out, int *ifindex_out, int *is_up
   if (!what && s->opts.recv_own &&
       setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &one, sizeof one) < 0)
     what = "setsockopt(CAN_RAW_RECV_OWN_MSGS) failed";
-  if (!what && s->opts.count_fd &&
+  if (!what && (s->opts.count_fd || s->opts.return_fd) &&
       setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one) < 0)
     what = "setsockopt(CAN_RAW_FD_FRAMES) failed";
   if (!what && setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) < 0)
@@ -326,9 +326,48 @@ static int rx_failed(canio_sock_t *s, int e) {
   return CANIO_SOCK_EIO;
 }
 
+/* A CAN FD frame as the protocol layer sees it (return_fd): flagged, its
+ * first 8 data bytes. */
+static void take_fd(const struct canfd_frame *cf, canio_frame_t *f) {
+  memset(f, 0, sizeof *f);
+  f->len = cf->len > 8 ? 8 : cf->len;
+  f->flags = CANIO_FLAG_FD | ((cf->flags & CANFD_BRS) ? CANIO_FLAG_BRS : 0) |
+             ((cf->flags & CANFD_ESI) ? CANIO_FLAG_ESI : 0);
+  if (cf->can_id & CAN_EFF_FLAG) {
+    f->id = cf->can_id & CAN_EFF_MASK;
+    f->flags |= CANIO_FLAG_EXT;
+  } else {
+    f->id = cf->can_id & CAN_SFF_MASK;
+  }
+  memcpy(f->data, cf->data, f->len);
+}
+
+/* A classic frame.  Returns 0 when it is an error frame consumed here
+ * (consume_err), else 1. */
+static int take_classic(canio_sock_t *s, const struct can_frame *cc, canio_frame_t *f) {
+  memset(f, 0, sizeof *f);
+  f->len = cc->can_dlc > 8 ? 8 : cc->can_dlc;
+  if (cc->can_id & CAN_ERR_FLAG) {
+    decode_error(s, cc);
+    if (s->opts.consume_err) return 0;
+    f->id = cc->can_id & CAN_ERR_MASK;
+    f->flags = CANIO_FLAG_ERR;
+  } else if (cc->can_id & CAN_EFF_FLAG) {
+    f->id = cc->can_id & CAN_EFF_MASK;
+    f->flags = CANIO_FLAG_EXT;
+  } else {
+    f->id = cc->can_id & CAN_SFF_MASK;
+  }
+  if ((cc->can_id & CAN_RTR_FLAG) && !(cc->can_id & CAN_ERR_FLAG))
+    f->flags |= CANIO_FLAG_RTR;
+  else
+    memcpy(f->data, cc->data, f->len);
+  return 1;
+}
+
 /* One received message of n bytes: the checks and counters of
  * canio_sock_recv().  Returns 1 (a frame in *f) or 0 (consumed: an FD
- * frame, a short read, an error frame with consume_err). */
+ * frame without return_fd, a short read, an error frame with consume_err). */
 static int rx_take(canio_sock_t *s, struct msghdr *msg, ssize_t n,
                    const struct canfd_frame *cf, canio_frame_t *f, uint64_t now_ns) {
   int have_ts = 0;
@@ -349,34 +388,19 @@ static int rx_take(canio_sock_t *s, struct msghdr *msg, ssize_t n,
     }
   }
 
-  if (n == (ssize_t)CANFD_MTU) { /* only with count_fd */
-    s->stats.rx_fd_rejected++;
-    return 0;
-  }
-  if (n != (ssize_t)CAN_MTU) {
+  if (n == (ssize_t)CANFD_MTU) { /* only with count_fd or return_fd */
+    if (!s->opts.return_fd) {
+      s->stats.rx_fd_rejected++;
+      return 0;
+    }
+    take_fd(cf, f);
+  } else if (n != (ssize_t)CAN_MTU) {
     s->stats.rx_errors++;
     return 0;
+  } else if (!take_classic(s, (const struct can_frame *)(const void *)cf, f)) {
+    return 0; /* an error frame, consumed */
   }
   /* no note_up() here: a frame queued before a down proves nothing */
-
-  const struct can_frame *cc = (const struct can_frame *)(const void *)cf;
-  memset(f, 0, sizeof *f);
-  f->len = cc->can_dlc > 8 ? 8 : cc->can_dlc;
-  if (cc->can_id & CAN_ERR_FLAG) {
-    decode_error(s, cc);
-    if (s->opts.consume_err) return 0;
-    f->id = cc->can_id & CAN_ERR_MASK;
-    f->flags = CANIO_FLAG_ERR;
-  } else if (cc->can_id & CAN_EFF_FLAG) {
-    f->id = cc->can_id & CAN_EFF_MASK;
-    f->flags = CANIO_FLAG_EXT;
-  } else {
-    f->id = cc->can_id & CAN_SFF_MASK;
-  }
-  if ((cc->can_id & CAN_RTR_FLAG) && !(cc->can_id & CAN_ERR_FLAG))
-    f->flags |= CANIO_FLAG_RTR;
-  else
-    memcpy(f->data, cc->data, f->len);
   if (msg->msg_flags & MSG_CONFIRM) {
     f->flags |= CANIO_FLAG_TX;
     s->stats.rx_own++;

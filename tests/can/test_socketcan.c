@@ -36,6 +36,7 @@
 #define SO_MEMINFO 55 /* <asm-generic/socket.h>, hidden by the feature macros */
 #endif
 
+#include "hug/can_io.h"
 #include "hug/canio_socket.h"
 #include "hug/canio_trace.h"
 
@@ -586,23 +587,32 @@ static void test_fd_frames(void **state) {
   addr.can_ifindex = (int)ifindex;
   assert_int_equal(bind(fd, (struct sockaddr *)&addr, sizeof addr), 0);
 
-  canio_sock_t plain, counting;
+  canio_sock_t plain, counting, returning;
   canio_sock_opts_t o;
   open_ok(&plain, IF, NULL, 0, NULL);
   canio_sock_opts_default(&o);
   o.count_fd = 1;
   open_ok(&counting, IF, NULL, 0, &o);
+  canio_sock_opts_default(&o);
+  o.return_fd = 1;
+  open_ok(&returning, IF, NULL, 0, &o);
 
   struct canfd_frame cfd;
   memset(&cfd, 0, sizeof cfd);
   cfd.can_id = 0x123;
   cfd.len = 64;
   cfd.flags = CANFD_BRS;
+  for (int i = 0; i < 64; i++) cfd.data[i] = (uint8_t)(0xA0 + i);
   if (write(fd, &cfd, CANFD_MTU) != (ssize_t)CANFD_MTU) {
-    printf("FD frame not sent on %s (%s; MTU 16?): FD part skipped\n", IF, strerror(errno));
+    /* the vcan runner's interfaces carry CAN FD (MTU 72): there it is a failure */
+    const char *runner = getenv("HUG_VCAN_RUNNER");
+    printf("FD frame not sent on %s (%s; MTU 16?)\n", IF, strerror(errno));
+    assert_true(runner == NULL || strcmp(runner, "uml") != 0);
+    printf("FD part skipped\n");
     close(fd);
     canio_sock_close(&plain);
     canio_sock_close(&counting);
+    canio_sock_close(&returning);
     return;
   }
   canio_frame_t f = frame(0x124, 0, 2, 1), got;
@@ -613,6 +623,22 @@ static void test_fd_frames(void **state) {
   canio_sock_stats(&counting, &s);
   assert_int_equal(s.rx_fd_rejected, 1);
   assert_int_equal(s.rx, 1);
+  /* return_fd: the FD frame comes first, flagged, its first 8 bytes */
+  assert_int_equal(recv_wait(&returning, &got, 2000), 1);
+  assert_int_equal(got.id, 0x123);
+  assert_int_equal(got.flags & (CANIO_FLAG_FD | CANIO_FLAG_BRS), CANIO_FLAG_FD | CANIO_FLAG_BRS);
+  assert_int_equal(got.len, 8);
+  assert_int_equal(got.data[0], 0xA0);
+  assert_int_equal(got.data[7], 0xA7);
+  double v[16];
+  assert_int_equal(canio_unpack(&got, v), CANIO_EFD); /* the protocol layer refuses it */
+  assert_int_equal(recv_wait(&returning, &got, 2000), 1);
+  assert_int_equal(got.id, 0x124);
+  assert_int_equal(got.flags & CANIO_FLAG_FD, 0);
+  canio_sock_stats(&returning, &s);
+  assert_int_equal(s.rx_fd_rejected, 0);
+  assert_int_equal(s.rx, 2);
+  canio_sock_close(&returning);
   /* without count_fd the kernel never hands the FD frame over */
   f.id = 0x125;
   assert_int_equal(canio_sock_send(&counting, &f), CANIO_SOCK_OK);

@@ -169,6 +169,31 @@ vcan)
     grep -q "hugbench: a second sender on $if: $want was received at SIM_TIME 0.000 s; another bench or a replay is on this bus" "$d.log" ||
       fail "$how: no clear error"
   done
+  # 5. a node that talks CAN FD by mistake: while the bench waits for the
+  #    handshake, 300 CAN FD frames with BE_CMD's identifier, then hugctl
+  #    (started apart, as a board is); the bench counts and reports every
+  #    one, and the run itself is not disturbed
+  command -v cangen >/dev/null || fail "cangen missing"
+  [ "$(cat "/sys/class/net/$if/mtu")" = 72 ] || fail "$if is not CAN FD capable (MTU $(cat "/sys/class/net/$if/mtu"), not 72)"
+  d=$out/fd
+  "$hb" run --if "$if" --clock lockstep --duration 20 --no-dds --quiet --out "$d" >"$d.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do [ -f "$d/run.json" ] && break; sleep 0.1; done  # the bus is open
+  [ -f "$d/run.json" ] || fail "FD: the run did not start"
+  cangen "$if" -f -b -I 101 -L 64 -D i -g 1 -n 300 || fail "cangen -f failed"
+  $ctlcmd --if "$if" >"$d.ctl.log" 2>&1 || { cat "$d.ctl.log"; fail "FD: hugctl failed"; }
+  wait $pid || { cat "$d.log"; fail "FD: the run failed"; }
+  cat "$d.log"
+  line=$(grep "^  CAN " "$d/summary.txt")
+  fd=$(echo "$line" | sed -n 's/.* fd \([0-9]*\),.*/\1/p')
+  ov=$(echo "$line" | sed -n 's/.* rx overflow \([0-9]*\),.*/\1/p')
+  [ -n "$fd" ] && [ -n "$ov" ] || fail "FD: no fd or overflow count in: $line"
+  [ "$fd" -ge 1 ] && [ $((fd + ov)) -eq 300 ] || fail "FD: fd $fd + rx overflow $ov, not 300: $line"
+  grep -q "^0.000,frame_rejected,257,-5,BE_CMD: CAN FD frame$" "$d/events.csv" ||
+    fail "FD: no frame_rejected event for BE_CMD's CAN FD frame: $(grep frame_rejected "$d/events.csv" | head -3)"
+  grep -q "200 control cycles (0 answered without every command" "$d/summary.txt" ||
+    fail "FD: the run was disturbed: $(grep simulated "$d/summary.txt")"
+  say "CAN FD frames: $fd rejected and reported (fd), $ov lost to the receive queue, the run undisturbed"
   records "$out/kill" controller_exited "$out/stop" controller_stopped_answering \
     "$out/second1" second_sender "$out/second2" second_sender
   say "hugctl killed or stopped, and a second sender, each end the run with exit 7 and say why"

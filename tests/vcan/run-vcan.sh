@@ -140,8 +140,8 @@ if [ "${HUG_VCAN_FORCE_UML:-}" != 1 ] && command -v ip >/dev/null 2>&1; then
     native_if=$HUG_VCAN_IF
   elif is_vcan vcan0; then
     native_if=vcan0
-  elif ip link add dev vcan0 type vcan 2>"$work/ip.err"; then
-    created_if=vcan0
+  elif ip link add dev vcan0 type vcan mtu 72 2>"$work/ip.err"; then
+    created_if=vcan0  # CAN FD capable, as inside User-Mode Linux
     native_if=vcan0
   fi
 fi

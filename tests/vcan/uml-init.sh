@@ -83,9 +83,12 @@ done
 . "$W/env.sh" 2>>"$W/init.err" || fail "cannot read $W/env.sh"
 
 # Network: loopback and vcan0, nothing else (UML has no other interface).
+# vcan0 carries CAN FD (MTU 72), as a real FD-capable controller would, so
+# that the tests can send CAN FD frames at the bench and hugctl.
 (( ${#HUG_VCAN_MODULES[@]} )) &&
   step modprobe -d "$W/modroot" -S "$HUG_VCAN_UML_VERSION" -a "${HUG_VCAN_MODULES[@]}"
-printf '%s\n' "link set dev lo up" "link add dev vcan0 type vcan" "link set dev vcan0 up" \
+printf '%s\n' "link set dev lo up" "link add dev vcan0 type vcan" "link set dev vcan0 mtu 72" \
+  "link set dev vcan0 up" \
   > "$W/ip.batch"
 step ip -batch "$W/ip.batch"
 flags=0

@@ -34,6 +34,7 @@ static int open_bus(ses_t *S) {
   canio_sock_opts_t so;
   canio_sock_opts_default(&so);
   so.consume_err = 0; /* error frames reach the checks and are counted there too */
+  so.return_fd = 1;   /* CAN FD frames are rejected, counted and reported (fd) */
   if (canio_sock_open(&S->sock, S->o->ifname, NULL, 0, &so) != CANIO_SOCK_OK) {
     fprintf(stderr, "hugbench: %s\n", canio_sock_errmsg(&S->sock));
     return BENCH_EXIT_CAN;

@@ -13,9 +13,11 @@
  *   - kernel receive timestamps (SO_TIMESTAMPNS, CLOCK_REALTIME) in
  *     canio_frame_t.t_ns;
  *   - the kernel's receive-queue drop count (SO_RXQ_OVFL) as a counter;
- *   - classic CAN only: CAN_RAW_FD_FRAMES stays off, so the kernel itself
- *     discards CAN FD frames before they reach this socket (they cannot be
- *     counted then: see canio_sock_opts_t.count_fd);
+ *   - classic CAN only: by default CAN_RAW_FD_FRAMES stays off, so the
+ *     kernel itself discards CAN FD frames before they reach this socket;
+ *     count_fd counts them here, return_fd hands them over flagged
+ *     CANIO_FLAG_FD for the protocol layer to reject (the bench and hugctl
+ *     use it, so that a node that talks CAN FD by mistake is seen);
  *   - own frames optionally looped back to this socket (CAN_RAW_RECV_OWN_MSGS),
  *     for tracing; they come back flagged CANIO_FLAG_TX.
  *
@@ -80,6 +82,13 @@ typedef struct {
   int count_fd;      /* nonzero: enable CAN_RAW_FD_FRAMES only so that CAN FD
                         frames reach this socket, where they are counted
                         (rx_fd_rejected) and discarded; never returned */
+  int return_fd;     /* nonzero: enable CAN_RAW_FD_FRAMES and return CAN FD
+                        frames, flagged CANIO_FLAG_FD (and CANIO_FLAG_BRS /
+                        CANIO_FLAG_ESI), with their first 8 data bytes and
+                        len = min(FD length, 8), so that the protocol layer
+                        rejects and reports them (canio_rx_check: fd).  They
+                        count in rx, not in rx_fd_rejected.  Takes precedence
+                        over count_fd. */
   int rcvbuf;        /* SO_RCVBUF in bytes (the kernel doubles it); 0: default */
   int sndbuf;        /* SO_SNDBUF in bytes (the kernel doubles it); 0: default */
   uint32_t err_mask; /* CAN_ERR_* classes to receive; 0: all (CAN_ERR_MASK) */
