@@ -194,6 +194,31 @@ vcan)
   grep -q "200 control cycles (0 answered without every command" "$d/summary.txt" ||
     fail "FD: the run was disturbed: $(grep simulated "$d/summary.txt")"
   say "CAN FD frames: $fd rejected and reported (fd), $ov lost to the receive queue, the run undisturbed"
+  # 6. the real-time clock restarts a crashed controller (controller_crash):
+  #    the new one dies with the bench too, when the bench is killed (-9).
+  #    The controller is a process that never ends by itself.
+  d=$out/restart
+  "$hb" run --if "$if" --clock realtime --priority 0 --duration 600 --no-dds --quiet --out "$d" \
+    --fault controller_crash@1-1.5 --controller "sh -c 'exec sleep 3600'" >"$d.log" 2>&1 &
+  pid=$!
+  wait_rows "$d/telemetry.csv" 1
+  first=$(child_of $pid)
+  again=""
+  for _ in $(seq 600); do  # the restart at 1.5 s: a new child
+    again=$(cat /proc/"$pid"/task/*/children 2>/dev/null | tr ' ' '\n' | grep -m1 .)
+    [ -n "$again" ] && [ "$again" != "$first" ] && break
+    kill -0 $pid 2>/dev/null || { cat "$d.log"; fail "restart: the run ended"; }
+    sleep 0.1
+  done
+  [ -n "$again" ] && [ "$again" != "$first" ] || { kill -KILL $pid; fail "restart: no new controller within 60 s"; }
+  kill -KILL $pid
+  wait $pid 2>/dev/null
+  for _ in $(seq 300); do kill -0 "$again" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$again" 2>/dev/null; then
+    kill -KILL "$again"
+    fail "restart: the restarted controller ($again) outlived the killed bench by 30 s"
+  fi
+  say "a controller the real-time loop restarted ends with the bench (kill -9)"
   records "$out/kill" controller_exited "$out/stop" controller_stopped_answering \
     "$out/second1" second_sender "$out/second2" second_sender
   say "hugctl killed or stopped, and a second sender, each end the run with exit 7 and say why"

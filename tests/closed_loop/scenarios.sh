@@ -88,7 +88,7 @@ diskfull)
   prlimit --fsize=400000 "$hb" test --quiet --out "$out" "$scn/leak.yaml" >"$out/out.txt" 2>&1
   rc=$?
   d=$out/leak
-  [ $rc -eq 1 ] || fail "exit $rc (1: the verdict is not as expected): $(cat "$out/out.txt")"
+  [ $rc -eq 4 ] || fail "exit $rc (4: a record is incomplete): $(cat "$out/out.txt")"
   grep -q "simulated          900.0 s" "$d/summary.txt" || fail "the run did not go on to its end"
   grep -q '"complete": false' "$d/run.json" || fail "run.json does not say incomplete"
   grep -q '"record_error": "[a-z.]*: writing failed at [0-9.]* s of simulated time (File too large)' "$d/run.json" ||

@@ -98,8 +98,9 @@ static void test_help(const char *cmd) {
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
          "             fail must fail); 1 one is not; 2 bad command line; 3 a scenario file\n"
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
-         "             written, or another hugbench writes into --out (OUT/.hugbench.lock is\n"
-         "             locked: nothing was started); 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             written: a run's record is incomplete (its verdict is error, the reports\n"
+         "             are written and say where the record stops), or another hugbench writes\n"
+         "             into --out (OUT/.hugbench.lock is locked: nothing was started); 5 a CAN interface is missing; 6 the power supply cannot be\n"
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
          "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
@@ -459,6 +460,8 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
   printf("  JUnit   %s\n  HTML    %s\n", jp, hp);
   if (rc) return rc;
   if (g_interrupted) return BENCH_EXIT_SIGNAL + g_interrupted;
+  for (int i = 0; i < n; i++)
+    if (g_jobs[i].status == BENCH_EXIT_OUTPUT) return BENCH_EXIT_OUTPUT; /* a record incomplete */
   for (int i = 0; i < n; i++)
     if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
   for (int i = 0; i < n; i++)

@@ -135,14 +135,21 @@ void ses_clock_devices(ses_t *S) {
   /* a controller process that crashed, or on a board the supply no longer
    * powers: gone (SIGKILL), and started afresh when it is up again */
   if (o->ctrl == SES_CTRL_PROCESS && o->controller_cmd && S->ctl_started) {
-    if (S->ctl_down && S->pid > 0) {
+    pid_t got = S->spawn_pending ? atomic_exchange(&S->spawned, 0) : 0;
+    if (got != 0) { /* the start ses_controller_restart asked for */
+      S->pid = got;
+      S->spawn_pending = 0;
+    }
+    if (S->spawn_pending) {
+      /* the new controller is being started */
+    } else if (S->ctl_down && S->pid > 0) {
       kill(S->pid, SIGKILL);
       waitpid(S->pid, NULL, 0);
       S->pid = 0;
       S->pid_stopped = 0;
     } else if (!S->ctl_down && S->pid == 0) {
       bench_rt_flush(rt); /* the cycle's frames went out before it: a new controller starts after them */
-      S->pid = ses_controller_spawn(o); /* lockstep: listening before the next heartbeat */
+      ses_controller_restart(S); /* lockstep: listening before the next heartbeat */
       S->ctl_boots++;
       S->hello_pending = 1; /* lockstep: the handshake before its first cycle, no sleep */
     }

@@ -48,10 +48,10 @@ int ses_die_with_parent(pid_t parent) {
 }
 
 /* The thread that starts the run's controller (ses_start_controller): a
- * controller it forks dies with the bench.  One the real-time thread starts
- * again (a restart after a crash) does not ask for it: the signal comes when
- * the forking thread ends, and that thread ends before the controller is
- * stopped (ses_stop). */
+ * controller it forks dies with the bench (PR_SET_PDEATHSIG).  Only this
+ * thread forks one: the signal comes when the forking thread ends, and the
+ * real-time thread ends before the controller is stopped (ses_stop), so its
+ * restarts are forked here too (ses_controller_restart). */
 static pthread_t g_ctl_thread;
 
 /* Starts o->controller_cmd on the run's interface and clock (sh -c).  In
@@ -218,6 +218,35 @@ void ses_ctl_power(ses_t *S) {
   }
 }
 
+
+/* A controller started afresh.  In the thread that started the first one
+ * it is forked at once (lockstep: the loop runs there).  The real-time
+ * thread asks that thread instead (ses_loop_realtime serves S->spawn_fd):
+ * a controller dies with the thread that forked it (PR_SET_PDEATHSIG), the
+ * real-time thread ends before the controller is stopped, and a fork does
+ * not belong on the real-time path.  The pid arrives in S->spawned. */
+void ses_controller_restart(ses_t *S) {
+  if (S->spawn_fd < 0 || pthread_equal(pthread_self(), g_ctl_thread)) {
+    S->pid = ses_controller_spawn(S->o);
+    return;
+  }
+  char c = 's';
+  if (write(S->spawn_fd, &c, 1) == 1) S->spawn_pending = 1;
+  else S->pid = -1; /* cannot ask: no controller, as when a fork fails */
+}
+
+/* Serves the real-time thread's requests (ses_controller_restart) until
+ * it writes 'q'; from the thread that started the controller. */
+void ses_controller_serve(ses_t *S, int fd) {
+  for (;;) {
+    char c;
+    ssize_t n = read(fd, &c, 1);
+    if (n < 0 && errno == EINTR) continue;
+    if (n != 1 || c == 'q') return;
+    pid_t pid = ses_controller_spawn(S->o);
+    atomic_store(&S->spawned, pid != 0 ? pid : -1);
+  }
+}
 
 /* The controller process, once the bus is open (SES_CTRL_PROCESS).  No
  * sleep: in lockstep the start handshake waits for it (ses_loop_lockstep). */

@@ -3,6 +3,7 @@
  * (tests/test_rt.c); the memory is locked first. */
 #define _GNU_SOURCE /* sched_setaffinity, CPU_SET */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <sched.h>
@@ -10,8 +11,16 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "run_priv.h"
+
+/* The loop has ended: the thread serving its restarts stops serving. */
+static void realtime_done(ses_t *S) {
+  char q = 'q';
+  if (S->spawn_fd >= 0 && write(S->spawn_fd, &q, 1) != 1)
+    fprintf(stderr, "hugbench: warning: cannot end the controller's spawner\n");
+}
 
 static void *realtime_loop(void *arg) {
   ses_t *S = arg;
@@ -50,7 +59,7 @@ static void *realtime_loop(void *arg) {
     bench_latency_add(&S->lat, now > target ? now - target : 0);
     if (bench_rt_step(rt) != 0) {
       S->rc = BENCH_EXIT_FAIL;
-      return NULL;
+      break;
     }
     ses_tl_after_step(S);
     if (S->paused) {
@@ -69,6 +78,7 @@ static void *realtime_loop(void *arg) {
     if (o->until_done && done_at < 0 && ses_mission_done(rt)) done_at = rt->state.t;
     if (done_at >= 0 && rt->state.t > done_at + 5.0) break;
   }
+  realtime_done(S);
   return NULL;
 }
 
@@ -76,9 +86,29 @@ void ses_loop_realtime(ses_t *S) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     fprintf(stderr, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
             strerror(errno));
+  /* a controller the real-time thread restarts is forked here, by the
+   * thread that started the first one (ses_controller_restart) */
+  int sp[2] = {-1, -1};
+  int serve = S->o->ctrl == SES_CTRL_PROCESS && S->o->controller_cmd && S->ctl_started &&
+              pipe2(sp, O_CLOEXEC) == 0;
+  if (serve) S->spawn_fd = sp[1];
   pthread_t th;
-  pthread_create(&th, NULL, realtime_loop, S);
-  pthread_join(th, NULL);
+  if (pthread_create(&th, NULL, realtime_loop, S) != 0) {
+    fprintf(stderr, "hugbench: cannot start the real-time thread\n");
+    S->rc = BENCH_EXIT_FAIL;
+  } else {
+    if (serve) ses_controller_serve(S, sp[0]);
+    pthread_join(th, NULL);
+  }
+  if (serve) {
+    S->spawn_fd = -1;
+    close(sp[0]);
+    close(sp[1]);
+    /* a start asked for as the loop ended: its controller is stopped with the run */
+    pid_t late = atomic_exchange(&S->spawned, 0);
+    if (S->spawn_pending && late != 0) S->pid = late;
+    S->spawn_pending = 0;
+  }
   if (S->warn[0]) fprintf(stderr, "hugbench: warning: %s\n", S->warn);
   ses_judge_realtime(S);
 }

@@ -15,6 +15,7 @@
 #ifndef HUG_RUN_PRIV_H
 #define HUG_RUN_PRIV_H
 
+#include <stdatomic.h>
 #include <stdint.h>
 #include <sys/types.h>
 #include <time.h>
@@ -118,6 +119,11 @@ typedef struct {
   pid_t pid;
   int pid_stopped, ctl_silenced;
   int ctl_hung;      /* controller_hang: stopped, and the bench is not told */
+  /* the real-time clock: a restart is forked by the thread that started
+   * the controller (ses_loop_realtime), so that it dies with the bench too */
+  int spawn_fd;           /* write end: one byte asks for a start; -1: fork here */
+  int spawn_pending;      /* asked, not yet picked up */
+  _Atomic pid_t spawned;  /* 0: none yet; the new controller's pid (or -1) */
   int hello_pending; /* lockstep: the controller is new (the run's start, a restart, a
                         board powered again): the next wait is the start handshake */
   int cstatus, cstop; /* how it ended (ses_stop) */
@@ -206,6 +212,8 @@ int ses_link_set(int fd, const char *ifname, int up);
 
 /* ---- controller.c ---- */
 pid_t ses_controller_spawn(const ses_opts_t *o);
+void ses_controller_restart(ses_t *S);
+void ses_controller_serve(ses_t *S, int fd);
 int ses_controller_reap(pid_t pid, int *status);
 int ses_controller_check(ses_t *S);
 void ses_inproc_cycle(ses_t *S, int silenced);

@@ -71,6 +71,7 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
   }
   S->o = o;
   S->lock_fd = -1;
+  S->spawn_fd = -1;
   S->link_is_up = 1;
   S->mem.link_up = 1;
 
