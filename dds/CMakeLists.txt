@@ -21,6 +21,6 @@ configure_file(${HUG_IDL_IN} ${HUG_IDL_DIR}/hugbench_msgs.idl @ONLY)
 idlc_generate(TARGET hug_dds_types FILES ${HUG_IDL_DIR}/hugbench.idl ${HUG_IDL_DIR}/hugbench_msgs.idl
   WARNINGS no-implicit-extensibility)
 
-add_library(hug_dds STATIC src/ddspub.c)
+add_library(hug_dds STATIC src/ddspub.c src/lopin.c)
 target_include_directories(hug_dds PUBLIC include)
 target_link_libraries(hug_dds PUBLIC hug_dds_types CycloneDDS::ddsc PRIVATE hug_warnings)

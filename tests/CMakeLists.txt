@@ -72,7 +72,7 @@ target_link_libraries(test_dds PRIVATE hug_dds PkgConfig::CMOCKA m hug_warnings)
 add_test(NAME test_dds COMMAND test_dds)
 set_tests_properties(test_dds PROPERTIES LABELS "unit;tsan" TIMEOUT 120
   ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
-foreach(case csv late ros2 nodds sigint peergone)
+foreach(case csv late ros2 nodds sigint peergone loopback)
   add_test(NAME dds_run_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ${case}
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)

@@ -7,6 +7,7 @@
 
 #include "hug/ddspub.h"
 #include "hugbench_msgs.h"
+#include "lopin.h"
 
 /* The two namings share one layout: the same template, field for field. */
 _Static_assert(sizeof(hugbench_VehicleState) == sizeof(hugbench_msgs_msg_dds__VehicleState_), "layout");
@@ -86,6 +87,19 @@ static int fail(char *err, size_t n, const char *what, dds_return_t rc) {
   return DDSPUB_EDDS;
 }
 
+/* DDS refused because the built-in configuration's sockets cannot be kept
+ * on loopback (the domain, if created, deleted). */
+static int lo_fail(conn_t *c, char *err, size_t n, const char *why) {
+  if (c->domain > 0) dds_delete(c->domain);
+  c->domain = 0;
+  if (err && n)
+    snprintf(err, n,
+             "DDS: cannot keep the loopback configuration's sockets on loopback (%s); "
+             "--dds-config or CYCLONEDDS_URI publishes anyway",
+             why);
+  return DDSPUB_EDDS;
+}
+
 /* Participant and topics (the domain created with the configuration when
  * one is given). */
 static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
@@ -96,19 +110,32 @@ static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
   }
   dds_domainid_t id = o->domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)o->domain;
   const char *uri = getenv("CYCLONEDDS_URI");
-  const char *config = o->config ? o->config
-                       : (uri && uri[0]) ? NULL /* Cyclone reads it itself */
-                                         : DDSPUB_LOOPBACK_CONFIG;
+  /* the built-in configuration when neither o->config nor CYCLONEDDS_URI
+   * names one (Cyclone reads the variable itself) */
+  const int pin = !o->config && !(uri && uri[0]);
+  const char *config = o->config ? o->config : pin ? DDSPUB_LOOPBACK_CONFIG : NULL;
+  /* The built-in configuration keeps every socket on loopback: Cyclone
+   * binds its receive sockets to all addresses, so they are bound to the
+   * device lo as soon as they exist, before the participant announces
+   * itself (lopin.h); if that is not possible, DDS does not start. */
+  ddspub_lo_t before;
+  char why[160];
+  if (pin && ddspub_lo_mark(&before, why, sizeof why) != 0) return lo_fail(c, err, n, why);
   if (config) {
     if (o->domain < 0) id = 0;
     c->domain = dds_create_domain(id, config);
     if (c->domain < 0) return fail(err, n, "configuration not accepted", c->domain);
   }
+  if (pin && ddspub_lo_pin(&before, why, sizeof why) < 0) return lo_fail(c, err, n, why);
   c->participant = dds_create_participant(id, NULL, NULL);
   if (c->participant < 0) {
     dds_return_t rc = c->participant;
     if (c->domain > 0) dds_delete(c->domain);
     return fail(err, n, "cannot create a participant", rc);
+  }
+  if (pin && ddspub_lo_pin(&before, why, sizeof why) < 0) {
+    dds_delete(c->participant);
+    return lo_fail(c, err, n, why);
   }
   for (int t = 0; t < DDSPUB_N_TOPICS; t++) {
     c->topic[t] = dds_create_topic(c->participant, k_desc[o->naming][t], k_topics[o->naming][t],

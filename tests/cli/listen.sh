@@ -5,7 +5,8 @@
 # in-process controller.  Every TCP socket of the process must be on
 # 127.0.0.1; the only UDP sockets bound to all addresses may be Cyclone DDS
 # 0.10's two unicast receive sockets (it has no setting to bind them to an
-# interface: dds/README.md), recognised by their port numbers.
+# address: dds/README.md), recognised by their port numbers, and those must
+# be bound to the device lo (`ss` shows 0.0.0.0%lo:PORT).
 # usage: listen.sh HUGBENCH WORK_DIR
 set -eu
 hb=$1 work=$2
@@ -36,6 +37,7 @@ ls -l /proc/$pid/fd | sed -n 's/.*socket:\[\([0-9]*\)\].*/\1/p' | sort -u >"$wor
 for f in tcp tcp6 udp udp6; do
   awk -v f=$f 'NR > 1 { print f, $2, $4, $10 }' /proc/net/$f
 done | awk 'NR == FNR { want[$1] = 1; next } ($4 in want)' "$work/inodes" - >"$work/sockets"
+ss -uapn | grep "pid=$pid," >"$work/ss" || true
 wait $pid || { cat "$work/out.txt"; echo "listen: the run failed" >&2; exit 1; }
 cat "$work/sockets"
 [ -s "$work/sockets" ] || { echo "listen: no socket seen" >&2; exit 1; }
@@ -50,8 +52,8 @@ while read -r kind local state inode; do
   if [ "$kind" = udp ] && [ "$addr" = 00000000 ]; then
     # Cyclone's unicast discovery and data ports: 7400 + 250 d + 10 + 2 i (+ 1)
     k=$((port - 7400 - 250 * domain - 10))
-    if [ $k -ge 0 ] && [ $k -le 201 ]; then
-      echo "listen: udp 0.0.0.0:$port is Cyclone DDS's unicast port (participant index $((k / 2)))"
+    if [ $k -ge 0 ] && [ $k -le 201 ] && grep -q " 0\.0\.0\.0%lo:$port " "$work/ss"; then
+      echo "listen: udp 0.0.0.0%lo:$port is Cyclone DDS's unicast port (participant index $((k / 2))), bound to lo"
       continue
     fi
   fi
@@ -60,4 +62,4 @@ while read -r kind local state inode; do
 done <"$work/sockets"
 grep -q "^tcp 0100007F:[0-9A-F]* 0A" "$work/sockets" || { echo "listen: no Modbus listener on 127.0.0.1" >&2; exit 1; }
 [ $bad -eq 0 ]
-echo "listen: every socket on loopback but Cyclone's two unicast ports"
+echo "listen: every socket on loopback (Cyclone's two unicast ports bound to the device lo)"

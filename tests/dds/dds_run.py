@@ -14,6 +14,11 @@ dds_run.py CASE HUGBENCH SRC OUT
   peergone  a monitor killed (SIGKILL) in the middle of a real-time run: the
           bench runs on to its end with nothing lost, and a monitor started
           after that still sees the run and its end
+  loopback  with no CYCLONEDDS_URI (the built-in loopback configuration) a
+          monitor sees a real-time run, and every UDP socket of both
+          processes, as `ss` shows it, is on 127.0.0.0/8 or ::1, or bound to
+          the device lo (Cyclone's receive sockets, on all addresses of lo
+          only: dds/README.md)
 Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
 monitor is used once it has said it is listening (its line on standard
 error), and the other waits are on what the case is about (a CSV row, a
@@ -70,18 +75,36 @@ def read_until(p, stream, what, done, timeout=30):
     return buf
 
 
-def start_monitor(domain, *args):
+def start_monitor(domain, *args, env=None):
     """A monitor on the domain, once it says it is listening (readers up,
     Ctrl-C handled)."""
     p = subprocess.Popen([hb, "monitor", "--dds-domain", str(domain)] + list(args),
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     read_until(p, p.stderr, "the monitor (domain %d %s) was to say it listens" % (domain, " ".join(args)),
                lambda b: READY in b and b"\n" in b[b.index(READY):])
     return p
 
 
-def monitor(domain, *args):
-    return start_monitor(domain, "--timeout", "60", *args)
+def monitor(domain, *args, env=None):
+    return start_monitor(domain, "--timeout", "60", *args, env=env)
+
+
+def realtime_run(domain, outdir, seconds, env=None):
+    """A real-time run of the reference controller in this process.  (DDS is
+    tested, not the host's timing: a loaded machine may make the loop fall
+    behind, which the two limits tolerate here.)"""
+    return subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", str(seconds),
+                             "--max-overruns", "100%", "--max-latency", "3600",
+                             "--dds-domain", str(domain), "--reference", "--mission glide --depth 30",
+                             "--out", outdir],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+def udp_sockets(pid):
+    """The local addresses of the UDP sockets of process pid, as `ss -uapn`
+    prints them (a socket bound to a device: ADDR%DEV:PORT)."""
+    o = subprocess.run(["ss", "-uapn"], capture_output=True, text=True, check=True).stdout
+    return [l.split()[3] for l in o.splitlines()[1:] if "pid=%d," % pid in l]
 
 
 def run_scenario(domain, outdir, name, *args):
@@ -194,13 +217,7 @@ elif case == "nodds":
     print("dds_run nodds: a refused configuration is reported and the run goes on; --no-dds is silent")
 elif case == "peergone":
     a = monitor(86, "--csv")
-    # (DDS is tested, not the host's timing: a loaded machine may make the
-    # loop fall behind, which the two limits tolerate here)
-    run = subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", "8",
-                            "--max-overruns", "100%", "--max-latency", "3600",
-                            "--dds-domain", "86", "--reference", "--mission glide --depth 30",
-                            "--out", os.path.join(d, "run")],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    run = realtime_run(86, os.path.join(d, "run"), 8)
     # the monitor hears the run (its header, then a first CSV row): the
     # bench's writers have matched its readers
     read_until(a, a.stdout, "the first monitor was to hear the run",
@@ -229,6 +246,34 @@ elif case == "peergone":
         fail("only %d telemetry rows" % rows)
     print("dds_run peergone: a monitor killed once it heard the run; the run went on (%d rows, "
           "complete); a new monitor saw its end" % rows)
+elif case == "loopback":
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    mon = monitor(89, "--csv", env=env)
+    run = realtime_run(89, os.path.join(d, "run"), 8, env=env)
+    # the monitor hears the run (its header, then a first CSV row): both
+    # participants exist and have matched, every socket is open
+    read_until(mon, mon.stdout, "the monitor was to hear the run", lambda b: b.count(b"\n") >= 2, timeout=60)
+    if run.poll() is not None:
+        fail("the run ended (exit %d) before its sockets were seen" % run.returncode)
+    seen = {}
+    for who, p in (("bench", run), ("monitor", mon)):
+        socks = udp_sockets(p.pid)
+        seen[who] = socks
+        if len(socks) < 2:  # Cyclone's receive and send sockets at least
+            fail("%s: only %d UDP sockets seen: %s" % (who, len(socks), socks))
+        for a in socks:
+            host = a.rsplit(":", 1)[0]
+            if host.startswith("127.") or host == "[::1]" or host.endswith("%lo"):
+                continue
+            fail("%s: a UDP socket on %s, beyond loopback (all: %s)" % (who, a, socks))
+    rc, o, e = wait(run, "the run", 60)
+    mrc, mo, me = wait(mon, "the monitor", 30)
+    if rc != 0 or ("DDS" in e and "warning" in e):
+        fail("the run failed (exit %d) or complained about DDS: %s" % (rc, e))
+    if mrc != 0 or len(mo.splitlines()) < 2:
+        fail("the monitor did not follow the run to its end (exit %d): %s" % (mrc, me))
+    print("dds_run loopback: a monitor saw the run; UDP sockets bench %s, monitor %s"
+          % (" ".join(seen["bench"]), " ".join(seen["monitor"])))
 elif case == "sigint":
     import signal
     mon = monitor(86)

@@ -51,7 +51,12 @@ void ddspub_opts_default(ddspub_opts_t *o);
 /* The configuration used when neither --dds-config nor CYCLONEDDS_URI
  * names one: interface lo, no multicast, unicast discovery of 127.0.0.1
  * (participant indices up to 100), so that a bench sends and advertises
- * nothing beyond loopback unless told to (dds/README.md). */
+ * nothing beyond loopback unless told to (dds/README.md).  With it,
+ * ddspub_open and ddspub_sub_open also bind Cyclone's receive sockets,
+ * which Cyclone DDS 0.10 binds to all addresses, to the device lo
+ * (SO_BINDTODEVICE; Linux 5.7 or later, or CAP_NET_RAW), so that nothing
+ * from beyond the machine reaches them; where that is refused they fail
+ * with DDSPUB_EDDS, the reason in err. */
 #define DDSPUB_LOOPBACK_CONFIG                                                               \
   "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"      \
   "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"               \

@@ -159,7 +159,9 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
 #define SES_DDS_HELP                                                                        \
   "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
   "  --dds-config URI     Cyclone DDS configuration (XML or file://PATH; default\n"         \
-  "                       CYCLONEDDS_URI)\n"                                                \
+  "                       CYCLONEDDS_URI; without either, loopback only: every socket\n"    \
+  "                       on 127.0.0.1 or bound to lo).  To publish on a network, name\n"  \
+  "                       its interface and peers here (dds/README.md)\n"                  \
   "  --dds-rate HZ        vehicle state samples per simulated second (default 50)\n"        \
   "  --ros2-names         ROS 2 topic and type names (rt/hugbench/..., hugbench_msgs)\n"    \
   "  --no-dds             publish nothing on DDS\n"                                         \
