@@ -64,6 +64,7 @@ add_subdirectory(dds)
 add_subdirectory(modbus)
 add_subdirectory(psu)
 add_subdirectory(fuzz)
+add_subdirectory(slurm)
 
 # DDS on loopback (tests/dds): the publisher and subscriber, and runs
 # watched by hugbench monitor.
