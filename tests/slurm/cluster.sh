@@ -200,7 +200,7 @@ stepds() {
   local p line rest ppid
   declare -A kids=()
   for p in /proc/[0-9]*; do
-    read -r line <"$p/stat" 2>/dev/null || continue
+    read -r line 2>/dev/null <"$p/stat" || continue
     rest="${line##*) }"   # the fields after "pid (comm)": state ppid ...
     ppid="${rest#* }"
     ppid="${ppid%% *}"
@@ -208,7 +208,7 @@ stepds() {
   done
   for p in /proc/[0-9]*; do
     [ "$(cat "$p/comm" 2>/dev/null)" = slurmstepd ] || continue
-    tr '\0' '\n' <"$p/environ" 2>/dev/null | grep -qxF "SLURM_CONF=$DIR/slurm.conf" || continue
+    tr '\0' '\n' 2>/dev/null <"$p/environ" | grep -qxF "SLURM_CONF=$DIR/slurm.conf" || continue
     tree "${p#/proc/}"
   done
 }
