@@ -4,6 +4,7 @@
 add_library(hug_bench_config STATIC
   src/vehicle.c
   src/scenario.c
+  src/set.c
   src/psu_desc.c
   src/units.c
   src/calibrate.c

@@ -1,6 +1,7 @@
 /* hugbench test / hugbench suite: the scenario runner. */
 #define _GNU_SOURCE
 #include <dirent.h>
+#include <fnmatch.h>
 #include <errno.h>
 #include <getopt.h>
 #include <poll.h>
@@ -16,11 +17,14 @@
 #include "cli.h"
 #include "hug/bench_psu_desc.h"
 #include "hug/bench_scenario.h"
+#include "hug/bench_set.h"
 #include "hug/rpt.h"
 #include "hug/bench_session.h"
 
 #define MAX_SCN 256
 #define MAX_IF 16
+#define MAX_SETS 64
+#define MAX_REPEAT 1000
 
 typedef struct {
   char path[1024];
@@ -38,7 +42,21 @@ typedef struct {
   int as_expected;
   char line[64];
   size_t nline;
+  char *veh;       /* the vehicle document as --set edited it (NULL: the file) */
+  size_t veh_len;
+  char vehicle[1100]; /* DIR/vehicle.yaml when veh */
+  char command[4096]; /* the command that reproduces this run */
 } job_t;
+
+/* --seed, --set, --repeat: applied to every scenario, in order. */
+static struct {
+  int have_seed;
+  long long seed;
+  int n;
+  char key[MAX_SETS][SCN_SET_KEY_MAX], value[MAX_SETS][SCN_SET_VALUE_MAX];
+  const char *arg[MAX_SETS]; /* as given: "KEY=VALUE" */
+  int repeat;
+} g_set = {.repeat = 1};
 
 static job_t g_jobs[MAX_SCN];
 static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
@@ -85,6 +103,16 @@ static void test_help(const char *cmd) {
          "  --psu FILE       the bench power supply's description (fixtures/instruments/\n"
          "                   README.md) instead of the one a scenario names: this station's\n"
          "                   supply (scenarios with instruments.power_supply)\n"
+         "  --seed N         the scenario's seed instead of the file's\n"
+         "  --set KEY=VALUE  a scenario or vehicle parameter, as if written in the file\n"
+         "                   (repeatable): environment.density=1000, 'initial.depth=5 m',\n"
+         "                   'timeline[leak].at=120 s', 'checks[max-depth].band[1]=210',\n"
+         "                   'vehicle.hull_hydrodynamics.cd_axial=*1.2' (a multiplier);\n"
+         "                   fixtures/scenarios/SETTING.md.  A bad key or value: exit 3\n"
+         "  --repeat N       test: each scenario N times, seeds seed, seed+1, ... (OUT/ID-seedS)\n"
+         "  --list           suite: print ID, tags, requirements, path of what would run\n"
+         "  --filter EXPR    suite: GLOB on the id, tag:GLOB, req:GLOB, !TERM; comma-separated\n"
+         "  --shard K/N      suite: the K-th of N slices of the sorted list (from 1)\n"
          SES_LOCKSTEP_TIMEOUT_HELP
          SES_RT_LIMITS_HELP
          "                   (they override a scenario's realtime: limits)\n",
@@ -233,6 +261,18 @@ static int start_job(job_t *j, const char *ifname) {
       o.rt_limits.percent = g_dds.rt_limits.percent;
     }
     if (g_rt_latency_set) o.rt_limits.max_latency = g_dds.rt_limits.max_latency;
+    if (j->veh) { /* the vehicle as --set edited it: the file the run reads and keeps */
+      FILE *vf = NULL;
+      if (mkdir_p(j->dir) != 0 || (vf = fopen(j->vehicle, "w")) == NULL ||
+          fwrite(j->veh, 1, j->veh_len, vf) != j->veh_len || fclose(vf) != 0) {
+        fprintf(stderr, "hugbench: %s: cannot write: %s\n", j->vehicle, strerror(errno));
+        _exit(BENCH_EXIT_OUTPUT);
+      }
+      o.vehicle = j->vehicle;
+    }
+    o.command = j->command;
+    o.sets = g_set.arg;
+    o.n_sets = g_set.n;
     o.bitrate = g_dds.bitrate; /* --bitrate: the interfaces of --if */
     o.restart_ms = g_dds.restart_ms;
     int fd = p[1];
@@ -251,6 +291,88 @@ static int start_job(job_t *j, const char *ifname) {
   return 0;
 }
 
+/* word as one shell word: as it is when it is safe, else in single quotes. */
+static void shell_word(char *buf, size_t n, const char *word) {
+  size_t k = strlen(buf);
+  int safe = word[0] != '\0';
+  for (const char *c = word; *c; c++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%^", *c))
+      safe = 0;
+  if (k + 1 < n && k > 0) buf[k++] = ' ';
+  if (safe) {
+    snprintf(buf + k, n - k, "%s", word);
+    return;
+  }
+  if (k + 1 < n) buf[k++] = '\'';
+  for (const char *c = word; *c && k + 5 < n; c++) {
+    if (*c == '\'') {
+      memcpy(buf + k, "'\\''", 4);
+      k += 4;
+    } else {
+      buf[k++] = *c;
+    }
+  }
+  if (k + 1 < n) buf[k++] = '\'';
+  buf[k < n ? k : n - 1] = '\0';
+}
+
+/* A loader's message without its FILE:LINE:COL (that of the edited document). */
+static const char *without_pos(const char *msg) {
+  const char *f = strstr(msg, "field '"), *g;
+  while (f && (g = strstr(f + 1, "field '")) != NULL) f = g; /* the innermost (the vehicle's) */
+  return f ? f : msg;
+}
+
+/* Loads one scenario with --seed and --set applied (the r-th repeat: seed
+ * + r).  0, or -1 with the error printed. */
+static int load_job(job_t *j, int r) {
+  char err[1024], v[32];
+  scn_set_t *st = NULL;
+  int rc = scn_set_open(j->path, &st, err, sizeof err);
+  if (rc != SCN_OK) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    return -1;
+  }
+  rc = scn_set_load(st, &j->s, err, sizeof err);
+  long long seed = g_set.have_seed ? g_set.seed : j->s.has_seed ? j->s.seed : 1;
+  if (rc == SCN_OK && (g_set.have_seed || g_set.repeat > 1)) {
+    snprintf(v, sizeof v, "%lld", seed + r);
+    rc = scn_set_apply(st, "seed", v, err, sizeof err);
+    if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
+    if (rc != SCN_OK) fprintf(stderr, "hugbench: --seed %lld: %s: %s\n", seed + r, j->path, err);
+  }
+  for (int k = 0; rc == SCN_OK && k < g_set.n; k++) {
+    rc = scn_set_apply(st, g_set.key[k], g_set.value[k], err, sizeof err);
+    if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
+    if (rc != SCN_OK) {
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n", g_set.arg[k], j->path, without_pos(err));
+      rc = SCN_ESCHEMA;
+    }
+  }
+  if (rc == SCN_OK) {
+    size_t len;
+    const char *vt = scn_set_vehicle_text(st, &len);
+    if (vt && (j->veh = malloc(len)) != NULL) {
+      memcpy(j->veh, vt, len);
+      j->veh_len = len;
+    }
+    if (!j->s.has_seed) j->s.seed = 1;
+    snprintf(v, sizeof v, "%lld", j->s.has_seed ? j->s.seed : 1);
+    j->command[0] = '\0';
+    shell_word(j->command, sizeof j->command, "hugbench");
+    shell_word(j->command, sizeof j->command, "test");
+    shell_word(j->command, sizeof j->command, j->path);
+    shell_word(j->command, sizeof j->command, "--seed");
+    shell_word(j->command, sizeof j->command, v);
+    for (int k = 0; k < g_set.n; k++) {
+      shell_word(j->command, sizeof j->command, "--set");
+      shell_word(j->command, sizeof j->command, g_set.arg[k]);
+    }
+  }
+  scn_set_close(st);
+  return rc == SCN_OK ? 0 : -1;
+}
+
 /* Loads and checks every scenario (and --psu) before anything starts.
  * Returns 0, or 1 when one is bad (each printed). */
 static int load_all(char **paths, int n, const char *out, char **ifs, int nif, int jobs) {
@@ -262,19 +384,21 @@ static int load_all(char **paths, int n, const char *out, char **ifs, int nif, i
     j->fd = -1;
     j->slot = -1;
     snprintf(j->path, sizeof j->path, "%s", paths[i]);
-    int rc = scn_load(paths[i], &j->s, err, sizeof err);
-    if (rc != SCN_OK) {
-      fprintf(stderr, "hugbench: %s\n", err);
+    if (load_job(j, i % g_set.repeat) != 0) {
       bad = 1;
       continue;
     }
-    for (int k = 0; k < i; k++)
+    for (int k = 0; k < i && g_set.repeat == 1; k++)
       if (!strcmp(g_jobs[k].s.id, j->s.id)) {
         fprintf(stderr, "hugbench: %s: id '%s' is also the id of %s\n", paths[i], j->s.id,
                 g_jobs[k].path);
         bad = 1;
       }
-    snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
+    if (g_set.repeat > 1)
+      snprintf(j->dir, sizeof j->dir, "%s/%s-seed%lld", out, j->s.id, j->s.seed);
+    else
+      snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
+    snprintf(j->vehicle, sizeof j->vehicle, "%s/vehicle.yaml", j->dir);
     j->duration = j->s.duration;
     static ses_opts_t o;
     if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
@@ -506,6 +630,111 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
   return rc;
 }
 
+/* --shard K/N: 1 <= K <= N.  0, or -1 (printed). */
+static int parse_shard(const char *arg, int *k, int *n) {
+  char *e1, *e2;
+  long a = strtol(arg, &e1, 10), b = e1 != arg && *e1 == '/' ? strtol(e1 + 1, &e2, 10) : 0;
+  if (e1 == arg || *e1 != '/' || e2 == e1 + 1 || *e2 || b < 1 || b > MAX_SCN || a < 1 || a > b) {
+    fprintf(stderr,
+            "hugbench suite: --shard '%s': not K/N with N in 1..%d and K in 1..N (the K-th of N "
+            "slices, from 1: 1/3, 2/3, 3/3)\n",
+            arg, MAX_SCN);
+    return -1;
+  }
+  *k = (int)a;
+  *n = (int)b;
+  return 0;
+}
+
+/* 1 when scenario s matches one term of a --filter (tag:GLOB, req:GLOB,
+ * id:GLOB or GLOB on the id). */
+static int term_matches(const scn_scenario_t *s, const char *term) {
+  const char *g;
+  if ((g = strncmp(term, "tag:", 4) == 0 ? term + 4 : NULL) != NULL) {
+    for (unsigned i = 0; i < s->n_tags; i++)
+      if (fnmatch(g, s->tags[i], 0) == 0) return 1;
+    return 0;
+  }
+  if ((g = strncmp(term, "req:", 4) == 0 ? term + 4 : NULL) != NULL) {
+    for (unsigned i = 0; i < s->n_requirements; i++)
+      if (fnmatch(g, s->requirements[i], 0) == 0) return 1;
+    return 0;
+  }
+  return fnmatch(strncmp(term, "id:", 3) == 0 ? term + 3 : term, s->id, 0) == 0;
+}
+
+/* Kept by expr: it matches one of its terms (when it has any that are not
+ * !TERM) and none of its !TERMs. */
+static int filter_keeps(const scn_scenario_t *s, const char *expr) {
+  char buf[1024];
+  int any = 0, hit = 0;
+  snprintf(buf, sizeof buf, "%s", expr);
+  for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+    if (t[0] == '!') {
+      if (term_matches(s, t + 1)) return 0;
+      continue;
+    }
+    any = 1;
+    hit |= term_matches(s, t);
+  }
+  return !any || hit;
+}
+
+static int by_id(const void *a, const void *b) {
+  const job_t *x = &g_jobs[*(const int *)a], *y = &g_jobs[*(const int *)b];
+  int c = strcmp(x->s.id, y->s.id);
+  return c ? c : strcmp(x->path, y->path);
+}
+
+/* --filter, then the sort by id, then --shard K/N (the K-th of N contiguous
+ * slices: entries [(K-1) n / N, K n / N)); --list prints what is left.
+ * Reads every file (the loader's checks: a bad one stops everything).
+ * Returns the new count of paths, or minus an exit status. */
+static int select_scenarios(char **paths, int n, const char *filter, int k, int nshard, int list) {
+  char err[1024];
+  int idx[MAX_SCN], m = 0, bad = 0;
+  for (int i = 0; i < n; i++) {
+    job_t *j = &g_jobs[i];
+    snprintf(j->path, sizeof j->path, "%s", paths[i]);
+    if (scn_load(paths[i], &j->s, err, sizeof err) != SCN_OK) {
+      fprintf(stderr, "hugbench: %s\n", err);
+      bad = 1;
+    } else if (!filter || filter_keeps(&j->s, filter)) {
+      idx[m++] = i;
+    }
+  }
+  if (bad) {
+    fprintf(stderr, "hugbench: nothing was started\n");
+    return -BENCH_EXIT_INPUT;
+  }
+  qsort(idx, (size_t)m, sizeof idx[0], by_id);
+  int lo = 0, hi = m;
+  if (nshard > 0) {
+    lo = (int)((long)(k - 1) * m / nshard);
+    hi = (int)((long)k * m / nshard);
+  }
+  static char *sel[MAX_SCN];
+  int out = 0;
+  for (int i = lo; i < hi; i++) sel[out++] = paths[idx[i]];
+  if (list) {
+    for (int i = lo; i < hi; i++) {
+      const scn_scenario_t *s = &g_jobs[idx[i]].s;
+      printf("%s\t", s->id);
+      for (unsigned t = 0; t < s->n_tags; t++) printf("%s%s", t ? "," : "", s->tags[t]);
+      printf("%s\t", s->n_tags ? "" : "-");
+      for (unsigned t = 0; t < s->n_requirements; t++)
+        printf("%s%s", t ? "," : "", s->requirements[t]);
+      printf("%s\t%s\n", s->n_requirements ? "" : "-", g_jobs[idx[i]].path);
+    }
+  }
+  for (int i = 0; i < out; i++) paths[i] = sel[i];
+  if (out == 0 && !list) {
+    fprintf(stderr, "hugbench suite: no scenario left by --filter/--shard\nhugbench: nothing was started\n");
+    return -BENCH_EXIT_INPUT;
+  }
+  return out;
+}
+
 static int test_main(int argc, char **argv, int suite) {
   const char *cmd = suite ? "suite" : "test";
   static const struct option opts[] = {
@@ -514,13 +743,20 @@ static int test_main(int argc, char **argv, int suite) {
       {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
       {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
       {"lockstep-timeout", required_argument, 0, 'W'},
+      {"seed", required_argument, 0, 0x1300}, {"set", required_argument, 0, 0x1301},
+      {"repeat", required_argument, 0, 0x1302}, {"list", no_argument, 0, 0x1303},
+      {"filter", required_argument, 0, 0x1304}, {"shard", required_argument, 0, 0x1305},
       SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
       {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
   const char *out = "test-runs", *junit = NULL, *html = NULL;
   static char iflist[512];
   char *ifs[MAX_IF];
-  int nif = 0, jobs = 1, quiet = 0, c;
+  int nif = 0, jobs = 1, quiet = 0, c, list = 0, shard_k = 0, shard_n = 0;
+  const char *filter = NULL;
+  g_set.n = 0;
+  g_set.have_seed = 0;
+  g_set.repeat = 1;
   optind = 1;
   while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
     switch (c) {
@@ -559,6 +795,54 @@ static int test_main(int argc, char **argv, int suite) {
       break;
     }
     case 'h': test_help(cmd); return BENCH_EXIT_OK;
+    case 0x1300: {
+      char *end;
+      errno = 0;
+      long long v = strtoll(optarg, &end, 10);
+      if (end == optarg || *end || errno == ERANGE) {
+        fprintf(stderr, "hugbench %s: --seed: '%s' is not an integer\n", cmd, optarg);
+        return BENCH_EXIT_USAGE;
+      }
+      g_set.have_seed = 1;
+      g_set.seed = v;
+      break;
+    }
+    case 0x1301: {
+      char why[128];
+      if (g_set.n == MAX_SETS) {
+        fprintf(stderr, "hugbench %s: at most %d --set\n", cmd, MAX_SETS);
+        return BENCH_EXIT_USAGE;
+      }
+      if (scn_set_split(optarg, g_set.key[g_set.n], sizeof g_set.key[0], g_set.value[g_set.n],
+                        sizeof g_set.value[0], why, sizeof why) != 0) {
+        fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd, optarg, why);
+        return BENCH_EXIT_INPUT;
+      }
+      g_set.arg[g_set.n++] = optarg;
+      break;
+    }
+    case 0x1302: {
+      char *end;
+      long v = strtol(optarg, &end, 10);
+      if (end == optarg || *end || v < 1 || v > MAX_REPEAT) {
+        fprintf(stderr, "hugbench %s: --repeat: '%s' is not a count in 1..%d\n", cmd, optarg,
+                MAX_REPEAT);
+        return BENCH_EXIT_USAGE;
+      }
+      g_set.repeat = (int)v;
+      break;
+    }
+    case 0x1303:
+    case 0x1304:
+    case 0x1305:
+      if (!suite) {
+        fprintf(stderr, "hugbench test: --list, --filter and --shard belong to hugbench suite\n");
+        return BENCH_EXIT_USAGE;
+      }
+      if (c == 0x1303) list = 1;
+      else if (c == 0x1304) filter = optarg;
+      else if (parse_shard(optarg, &shard_k, &shard_n) != 0) return BENCH_EXIT_USAGE;
+      break;
     case 0x1100:
     case 0x1101:
       if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
@@ -597,6 +881,19 @@ static int test_main(int argc, char **argv, int suite) {
       return BENCH_EXIT_INPUT;
     }
     n += k;
+  }
+  if (suite && (n = select_scenarios(paths, n, filter, shard_k, shard_n, list)) < 0)
+    return -n;
+  if (list) return BENCH_EXIT_OK;
+  if (g_set.repeat > 1) { /* each scenario repeat times in a row: seeds seed, seed + 1, ... */
+    if ((long)n * g_set.repeat > MAX_SCN) {
+      fprintf(stderr, "hugbench %s: at most %d runs (%d scenario(s) x --repeat %d)\n", cmd,
+              MAX_SCN, n, g_set.repeat);
+      return BENCH_EXIT_USAGE;
+    }
+    for (int i = n - 1; i >= 0; i--)
+      for (int r = g_set.repeat - 1; r >= 0; r--) paths[i * g_set.repeat + r] = paths[i];
+    n *= g_set.repeat;
   }
   return run_scenarios(paths, n, out, ifs, nif, jobs, junit, html, quiet);
 }

@@ -31,6 +31,7 @@
 #include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
 #include "hug/bench_yaml.h"
+#include "schemas.h"
 
 #define PATH_MAX_ 128       /* longest key path accepted */
 #define MAX_FILE (1u << 20) /* the largest scenario file, bytes */
@@ -291,6 +292,8 @@ typedef struct {
   char *format, *id, *title, *vehicle;
   char **requirements;
   unsigned requirements_count;
+  char **tags;
+  unsigned tags_count;
   int expect, clock;
   long long seed;
   raw_env_t environment;
@@ -409,6 +412,7 @@ static const cyaml_schema_field_t k_top[] = {
     STR("id", REQ, raw_t, id, SCN_ID_MAX - 1),
     STR("title", REQ, raw_t, title, SCN_TEXT_MAX - 1),
     CYAML_FIELD_SEQUENCE("requirements", OPT, raw_t, requirements, &k_string, 0, SCN_MAX_REQS),
+    CYAML_FIELD_SEQUENCE("tags", OPT, raw_t, tags, &k_string, 0, SCN_MAX_TAGS),
     ENUM("expect", CYAML_FLAG_DEFAULT, raw_t, expect, k_expects),
     STR("vehicle", REQ, raw_t, vehicle, SCN_PATH_MAX - 1),
     CYAML_FIELD_MAPPING("environment", CYAML_FLAG_DEFAULT, raw_t, environment, k_env),
@@ -444,6 +448,8 @@ typedef struct {
   byaml_doc_t y;             /* the file, its marks and message */
   const scn_psu_t *psu;      /* the scenario's power supply, once read */
   double psu_vmax, psu_imax; /* its rating (0: none given) */
+  const char *vehicle_text;  /* scn_load_text(): the vehicle document (NULL: read the file) */
+  size_t vehicle_len;
 } loader_t;
 
 /* A message at the value of field (a path). */
@@ -1073,6 +1079,14 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     byaml_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
   }
   s->n_requirements = r->requirements_count;
+  for (unsigned i = 0; i < r->tags_count; i++) {
+    snprintf(f, sizeof f, "tags[%u]", i);
+    if (!is_ident(r->tags[i]))
+      return fail_at(ld, SCN_ESCHEMA, f,
+                     "'%s' is not a tag (letters, digits, '-', '_', '.')", r->tags[i]);
+    byaml_copy(s->tags[i], SCN_ID_MAX, r->tags[i]);
+  }
+  s->n_tags = r->tags_count;
   s->expect = (scn_expect_t)r->expect;
   s->clock = (scn_clock_t)r->clock;
   s->has_seed = present(ld, "seed");
@@ -1153,7 +1167,8 @@ static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   int vrc;
   resolve(ld->y.file, r->vehicle, s->vehicle, sizeof s->vehicle);
   TRY(path_allowed(ld, "vehicle", s->vehicle));
-  vrc = bench_vehicle_load(s->vehicle, &vp, NULL, verr, sizeof verr);
+  vrc = bench_vehicle_load_text(s->vehicle, ld->vehicle_text, ld->vehicle_len, &vp, NULL, NULL,
+                                verr, sizeof verr);
   if (vrc == BENCH_VEHICLE_EIO)
     return fail_at(ld, SCN_EIO, "vehicle", "vehicle file '%s' (resolved from the scenario's "
                                            "folder): %s",
@@ -1233,13 +1248,39 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
  * Public
  * ====================================================================== */
 int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
+  return scn_load_text(path, NULL, 0, NULL, 0, out, err, errlen);
+}
+
+const cyaml_schema_value_t *scn_schema(void) { return &k_schema; }
+
+int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
+                    int *hi_open, const char **unit) {
+  for (size_t i = 0; i < sizeof k_param_ranges / sizeof k_param_ranges[0]; i++) {
+    const char *f = k_param_ranges[i].fault;
+    int match = fault == NULL ? f == NULL : f != NULL && (!f[0] || !strcmp(f, fault));
+    if (!match || strcmp(k_param_ranges[i].key, key) != 0) continue;
+    *lo = k_param_ranges[i].lo;
+    *hi = k_param_ranges[i].hi;
+    *lo_open = k_param_ranges[i].lo_open;
+    *hi_open = k_param_ranges[i].hi_open;
+    *unit = k_param_ranges[i].unit;
+    return 1;
+  }
+  return 0;
+}
+
+int scn_load_text(const char *path, const char *text, size_t len, const char *vehicle_text,
+                  size_t vehicle_len, scn_scenario_t *out, char *err, size_t errlen) {
   loader_t ld;
   void *data = NULL;
   scn_scenario_t *tmp = NULL;
   int rc;
 
   memset(&ld, 0, sizeof ld);
+  ld.vehicle_text = vehicle_text;
+  ld.vehicle_len = vehicle_len;
   rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  if (rc == SCN_OK && text != NULL) byaml_use_text(&ld.y, text, len);
   if (rc == SCN_OK) rc = byaml_load(&ld.y, &k_schema, &data, cyaml_failure);
   if (rc == SCN_OK) {
     tmp = calloc(1, sizeof *tmp);

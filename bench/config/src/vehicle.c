@@ -25,6 +25,7 @@
 #include "hug/bench_units.h"
 #include "hug/bench_yaml.h"
 #include "hug/plant_sensors.h"
+#include "schemas.h"
 
 #define KEYPATH_MAX 128 /* longest key path accepted */
 #define DEG_PER_RAD (180.0 / 3.14159265358979323846)
@@ -1092,12 +1093,19 @@ int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info
 
 int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_params_t *sp,
                           bench_vehicle_info_t *info, char *err, size_t errlen) {
+  return bench_vehicle_load_text(path, NULL, 0, out, sp, info, err, errlen);
+}
+
+int bench_vehicle_load_text(const char *path, const char *text, size_t len, plant_params_t *out,
+                            plant_sensor_params_t *sp, bench_vehicle_info_t *info, char *err,
+                            size_t errlen) {
   byaml_doc_t ld;
   void *data = NULL;
   plant_params_t tmp;
   plant_sensor_params_t stmp;
   int rc = byaml_init(&ld, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
 
+  if (rc == BENCH_VEHICLE_OK && text != NULL) byaml_use_text(&ld, text, len);
   if (rc == BENCH_VEHICLE_OK) rc = byaml_load(&ld, &k_schema, &data, cyaml_failure);
   if (rc == BENCH_VEHICLE_OK) {
     plant_params_default(&tmp);
@@ -1117,6 +1125,64 @@ int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_pa
   }
   byaml_done(&ld, &k_schema, data);
   return rc;
+}
+
+const cyaml_schema_value_t *bench_vehicle_schema(void) { return &k_schema; }
+
+/* The SI range a check admits: [lo, hi], an open bound flagged. */
+static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *hi_open) {
+  const double r = 1.0 / DEG_PER_RAD;
+  double l = -HUGE_VAL, h = HUGE_VAL;
+  int lopen = 0, hopen = 0;
+  switch (ck) {
+  case CK_ANY: break;
+  case CK_NONNEG: case CK_NOISE: l = 0.0; break;
+  case CK_POS: l = 0.0; lopen = 1; break;
+  case CK_DENSITY: l = 900.0; h = 1100.0; break;
+  case CK_HALF_ANGLE: l = 0.0; h = 90.0 * r; hopen = 1; break;
+  case CK_SWEEP: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
+  case CK_STALL: l = 0.0; h = 90.0 * r; lopen = 1; break;
+  case CK_DEFLECTION: l = 0.0; h = 90.0 * r; break;
+  case CK_LATITUDE: l = -90.0 * r; h = 90.0 * r; break;
+  case CK_ORIGIN_LAT: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
+  case CK_LONGITUDE: l = -180.0 * r; h = 180.0 * r; break;
+  case CK_PERIOD: l = 0.0; h = 60.0; lopen = 1; break;
+  case CK_LATENCY: l = 0.0; h = 60.0; break;
+  case CK_FRACTION: l = 0.0; h = 1.0; lopen = 1; break;
+  case CK_WATER_TEMP: l = -5.0; h = 40.0; break;
+  }
+  *lo = l;
+  *hi = h;
+  *lo_open = lopen;
+  *hi_open = hopen;
+}
+
+int bench_vehicle_field(const char *field, bench_vehicle_field_t *out) {
+  /* zero sections: only the table's paths, dimensions and checks are read */
+  raw_imu_t imu = {0};
+  raw_depth_t dep = {0};
+  raw_dvl_t dvl = {0};
+  raw_gps_t gps = {0};
+  raw_battery_t bat = {0};
+  raw_sensors_t sv = {&imu, &dep, &dvl, &gps};
+  raw_vehicle_t rv;
+  plant_params_t p;
+  plant_sensor_params_t sp;
+  qspec_t specs[SPECS_MAX];
+  memset(&rv, 0, sizeof rv);
+  rv.sensors = &sv;
+  rv.battery = &bat;
+  size_t n = build_specs(specs, &rv, &p, &sp);
+  for (size_t i = 0; i < n; i++) {
+    if (strcmp(specs[i].path, field) != 0) continue;
+    if (out != NULL) {
+      out->dim = specs[i].dim;
+      out->n = specs[i].n;
+      check_range(specs[i].ck, &out->lo, &out->hi, &out->lo_open, &out->hi_open);
+    }
+    return BENCH_VEHICLE_OK;
+  }
+  return BENCH_VEHICLE_ESCHEMA;
 }
 
 const char *bench_vehicle_strerror(int err) {

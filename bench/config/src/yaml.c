@@ -212,6 +212,25 @@ int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const c
   return 0;
 }
 
+void byaml_use_text(byaml_doc_t *d, const char *text, size_t len) {
+  d->text = text;
+  d->text_len = len;
+}
+
+/* byaml_use_text()'s bytes as if read from the file. */
+static int read_text(byaml_doc_t *d) {
+  const byaml_cfg_t *c = d->cfg;
+  unsigned char *buf;
+  if (d->text_len > c->file_max) return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+  if ((buf = malloc(d->text_len + 1u)) == NULL)
+    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+  memcpy(buf, d->text, d->text_len);
+  buf[d->text_len] = '\0';
+  d->buf = buf;
+  d->len = d->text_len;
+  return 0;
+}
+
 void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
   if (data != NULL) (void)cyaml_free(&d->cy, schema, data, 0);
   free(d->marks);
@@ -702,7 +721,7 @@ int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
   int rc;
   *data = NULL;
   d->schema = schema;
-  rc = read_file(d);
+  rc = d->text != NULL ? read_text(d) : read_file(d);
   if (rc == 0) rc = byaml_prepass(d);
   if (rc != 0) return rc;
   e = cyaml_load_data(d->buf, d->len, &d->cy, schema, &out, NULL);

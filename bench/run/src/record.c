@@ -59,6 +59,10 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                                                                                     : "pass"));
   }
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
+  json_t *sets = json_array();
+  for (int i = 0; i < ri->n_sets; i++) json_array_append_new(sets, json_string(ri->sets[i]));
+  json_object_set_new(j, "sets", sets);
+  if (ri->command) json_object_set_new(j, "command", json_string(ri->command));
   if (ri->trace_clock) json_object_set_new(j, "trace_clock", json_string(ri->trace_clock));
   if (ri->record_error) json_object_set_new(j, "record_error", json_string(ri->record_error));
   if (ri->end_reason) {

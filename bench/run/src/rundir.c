@@ -139,6 +139,7 @@ void ses_record_start(ses_t *S) {
                           .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
                           .seed = o->seed, .vehicle = &S->v.info, .step = o->step,
                           .duration = o->duration, .scn = o->scn, .scn_path = o->scn_path,
+                          .command = o->command, .sets = o->sets, .n_sets = o->n_sets,
                           .scn_hash = scn_hash, .start_utc = (long long)time(NULL),
                           .rt_limits = o->lockstep ? NULL : &o->rt_limits,
                           .control_period = S->rt.cfg.control_period};

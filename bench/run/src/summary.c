@@ -20,6 +20,7 @@ static void summary_motion(FILE *f, const ses_t *S) {
   if (o->scn)
     fprintf(f, "  scenario           %s: %s\n", o->scn->id,
             ses_escape(e2, sizeof e2, o->scn->title));
+  if (o->command) fprintf(f, "  reproduce          %s\n", ses_escape(e2, sizeof e2, o->command));
   if (S->ended)
     fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
             ses_escape(e2, sizeof e2, S->end_msg));

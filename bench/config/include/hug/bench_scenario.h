@@ -45,6 +45,15 @@ const char *scn_action_name(int action);
  * it loads to check the initial state against).  *out unchanged on error. */
 int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen);
 
+/* As scn_load(), from the len bytes at text instead of the file: path
+ * still names the file in messages and is what the relative paths in it
+ * (the vehicle, ...) are resolved against.  vehicle_text (may be NULL: the
+ * vehicle file the scenario names is read) is the vehicle document the
+ * initial state is checked against, as if it were that file.  The same
+ * errors, checks and allocation as scn_load(); text NULL reads path. */
+int scn_load_text(const char *path, const char *text, size_t len, const char *vehicle_text,
+                  size_t vehicle_len, scn_scenario_t *out, char *err, size_t errlen);
+
 /* A mission action's command ("--heading DEG --depth M --angle DEG",
  * "--surface", "--resume") into the MISSION_CMD signal values v[], which has
  * CANIO_MAX_SIGNALS entries.  0, or -1 with the reason (without the field's

@@ -92,6 +92,33 @@ int bench_vehicle_load(const char *path, plant_params_t *out, bench_vehicle_info
 int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_params_t *sp,
                           bench_vehicle_info_t *info, char *err, size_t errlen);
 
+/* As bench_vehicle_load_ex(), from the len bytes at text (the document as
+ * it would be in the file; not NUL-terminated needed) instead of reading
+ * `path`, which still names the file in messages and in *info (its hash is
+ * that of text).  text NULL: reads path.  The same errors, checks and
+ * allocation; nothing is kept. */
+int bench_vehicle_load_text(const char *path, const char *text, size_t len, plant_params_t *out,
+                            plant_sensor_params_t *sp, bench_vehicle_info_t *info, char *err,
+                            size_t errlen);
+
+/* A physical field of the file (a quantity), as the loader converts and
+ * checks it: its dimension (hug/bench_units.h), its number of values
+ * (1, 3 or 6) and the SI range every value must lie in (lo/hi may be
+ * -HUGE_VAL/HUGE_VAL; an open bound is outside).  Cross checks between
+ * fields (travel_min <= travel_max, ...) are not part of it. */
+typedef struct {
+  int dim; /* bench_unit_dim_t */
+  unsigned n;
+  double lo, hi;
+  int lo_open, hi_open;
+} bench_vehicle_field_t;
+
+/* Fills *out (may be NULL) for field, a quantity's path in the file
+ * ("wing.area", "sensors.imu.gyro_noise").  BENCH_VEHICLE_OK, or
+ * BENCH_VEHICLE_ESCHEMA when field is not a quantity of the format.  No
+ * allocation, no state. */
+int bench_vehicle_field(const char *field, bench_vehicle_field_t *out);
+
 /* Returns a static string for a BENCH_VEHICLE_* code; never NULL. */
 const char *bench_vehicle_strerror(int err);
 

@@ -149,6 +149,9 @@ typedef struct {
    * number and that is not one to its last byte ("20abc", "1.5" for an
    * integer): "field 'F': not a number: 'TEXT'" (or "not an integer") */
   const cyaml_schema_value_t *schema;
+  /* byaml_use_text(): the document's bytes, read instead of the file */
+  const char *text;
+  size_t text_len;
 } byaml_doc_t;
 
 /* Sets up d for path and clears err.  code.inval ("api: NULL path") when
@@ -156,6 +159,11 @@ typedef struct {
  * NULL ("out"); only byaml_done() may follow then. */
 int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const char *missing,
                char *err, size_t errlen);
+/* After byaml_init(): byaml_load() takes the len bytes at text (which
+ * must outlive the load) instead of reading the file; the path still names
+ * it in messages and is what relative paths in it are resolved against.
+ * The size cap (file_max) applies as to a file.  No allocation. */
+void byaml_use_text(byaml_doc_t *d, const char *text, size_t len);
 /* Frees the bytes, the marks and (when not NULL) data loaded with schema. */
 void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data);
 

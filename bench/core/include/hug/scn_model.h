@@ -19,6 +19,7 @@ extern "C" {
 #define SCN_MAX_CHECKS 64
 #define SCN_MAX_CURRENT 16
 #define SCN_MAX_REQS 16
+#define SCN_MAX_TAGS 16
 #define SCN_MAX_PARAMS 8
 #define SCN_ID_MAX 64     /* identifiers, incl. NUL */
 #define SCN_TEXT_MAX 160  /* titles, descriptions, commands */
@@ -144,6 +145,8 @@ typedef struct {
   char title[SCN_TEXT_MAX];
   unsigned n_requirements;
   char requirements[SCN_MAX_REQS][SCN_ID_MAX];
+  unsigned n_tags;                    /* `tags`: labels a suite selects by (--filter tag:NAME) */
+  char tags[SCN_MAX_TAGS][SCN_ID_MAX];
   scn_expect_t expect;
   char vehicle[SCN_PATH_MAX]; /* resolved against the scenario's folder */
   double density;             /* kg/m^3 */

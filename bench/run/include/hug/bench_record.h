@@ -17,6 +17,9 @@ typedef struct {
   double step, duration;
   const scn_scenario_t *scn; /* optional: requirements, expect, the file and its hash */
   const char *scn_path;
+  const char *command;         /* NULL, or the command that reproduces the run */
+  const char *const *sets;     /* the --set KEY=VALUE applied */
+  int n_sets;
   unsigned long long scn_hash;
   const char *record_error; /* NULL, or what made the record incomplete (one line) */
   long long start_utc;      /* s since the epoch when the run started (0: now) */

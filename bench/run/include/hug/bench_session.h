@@ -63,6 +63,10 @@ typedef struct {
   const scn_scenario_t *scn;   /* NULL: no timeline, no checks */
   const char *scn_path;        /* the scenario file, copied into the run directory */
   const char *scenario_id, *scenario_title;
+  const char *command;         /* the command line that reproduces the run (shell-quoted;
+                                  summary and run.json "command"), or NULL */
+  const char *const *sets;     /* the --set KEY=VALUE applied to the scenario (run.json "sets") */
+  int n_sets;
   const char *psu_desc;        /* the supply's description file instead of the scenario's
                                   (a station's own supply: --psu FILE); NULL: the scenario's */
   /* the Modbus server (bench/MODBUS.md) */
