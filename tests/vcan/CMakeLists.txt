@@ -16,15 +16,27 @@ hug_vcan_test(test_vcan_selftest)
 
 # Two runner tests, one per way, each skipped (77) where the other applies:
 # the test list then says which way the vcan tests ran.
-foreach(mode native uml)
-  add_test(NAME vcan_${mode}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(vcan_${mode} PROPERTIES
-    LABELS "vcan-runner"
-    TIMEOUT 1800
+# Natively the tests share the host's vcan0, so they run in one runner,
+# alone (RUN_SERIAL).  Inside User-Mode Linux each runner boots its own
+# kernel with its own vcan0, and one UML runs its tests one after another on
+# one CPU: two runners, each with its share (the longest test alone in one),
+# run side by side, so the vcan tests take about half the wall time.
+set(HUG_VCAN_UML_FIRST "^(scenario_vcan|closed_loop_glide35)$")
+add_test(NAME vcan_native COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vcan_native PROPERTIES LABELS "vcan-runner" TIMEOUT 1800 SKIP_RETURN_CODE 77
+  RUN_SERIAL TRUE
+  ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=native;HUG_VCAN_TIMEOUT=1700")
+foreach(part a b)
+  if(part STREQUAL "a")
+    set(select -R ${HUG_VCAN_UML_FIRST})
+  else()
+    set(select -E ${HUG_VCAN_UML_FIRST})
+  endif()
+  add_test(NAME vcan_uml_${part}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR} ${select})
+  set_tests_properties(vcan_uml_${part} PROPERTIES LABELS "vcan-runner" TIMEOUT 1800
     SKIP_RETURN_CODE 77
-    RUN_SERIAL TRUE
-    ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=${mode};HUG_VCAN_TIMEOUT=1700")
+    ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=uml;HUG_VCAN_TIMEOUT=1700")
 endforeach()
 
 hug_pin_dds()

@@ -147,12 +147,12 @@ if [ "${HUG_VCAN_FORCE_UML:-}" != 1 ] && command -v ip >/dev/null 2>&1; then
 fi
 
 # HUG_VCAN_MODE=native|uml: run only that way, and skip (77) otherwise, so
-# that two ctest tests (vcan_native, vcan_uml) show in the test list which
-# way the vcan tests ran.
+# that the ctest tests (vcan_native; vcan_uml_a and vcan_uml_b, each a share
+# of the tests) show in the test list which way the vcan tests ran.
 case ${HUG_VCAN_MODE:-auto} in
   native)
     if [ -z "$native_if" ]; then
-      say "no native vcan on this kernel ($(uname -r)); the test vcan_uml runs them in User-Mode Linux"
+      say "no native vcan on this kernel ($(uname -r)); the tests vcan_uml_a and vcan_uml_b run them in User-Mode Linux"
       exit 77
     fi ;;
   uml)

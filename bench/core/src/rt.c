@@ -113,6 +113,22 @@ static long steps_of(double period, double step) {
   return n < 1 ? 1 : n;
 }
 
+/* k % steps_of(period, step) == 0, for step counts k that only grow by one,
+ * without a division or a rounding each step: the period in steps and the
+ * next due step are kept, and made afresh when the period or the step
+ * changes (or k went past the next one). */
+static int due(struct bench_due *d, double period, double step, uint64_t k) {
+  if (period != d->period || step != d->step || k > d->next) {
+    d->period = period;
+    d->step = step;
+    d->n = (uint64_t)steps_of(period, step);
+    d->next = (k + d->n - 1) / d->n * d->n; /* the first multiple of n from k on */
+  }
+  if (k != d->next) return 0;
+  d->next += d->n;
+  return 1;
+}
+
 const char *bench_event_name(int k) {
   switch (k) {
   case BENCH_EV_RUN_START: return "run_start";
@@ -613,7 +629,7 @@ int bench_rt_poll_bus(bench_rt_t *rt) {
 }
 
 int bench_rt_cycle_boundary(const bench_rt_t *rt) {
-  return rt->counters.steps % (uint64_t)steps_of(rt->cfg.control_period, rt->cfg.step) == 0;
+  return rt->counters.steps % rt->ctl_steps == 0;
 }
 
 int bench_rt_cycle_complete(const bench_rt_t *rt) {
@@ -641,6 +657,7 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
     return PLANT_EINVAL;
   memset(rt, 0, sizeof *rt);
   rt->cfg = *cfg;
+  rt->ctl_steps = (uint64_t)steps_of(cfg->control_period, cfg->step);
   rt->sp = sp;
   rt->bus = bus;
   rt->live = *model;
@@ -967,15 +984,16 @@ int bench_rt_step(bench_rt_t *rt) {
 
   /* 4. sensors that are due */
   const plant_sensor_params_t *sp = rt->sp;
-  int imu = k % (uint64_t)steps_of(sp->imu_period, dt) == 0;
-  int dep = k % (uint64_t)steps_of(sp->depth_period, dt) == 0;
-  int dvl = k % (uint64_t)steps_of(sp->dvl_period, dt) == 0;
-  int gps = k % (uint64_t)steps_of(sp->gps_period, dt) == 0;
-  int ctl = k % (uint64_t)steps_of(cfg->control_period, dt) == 0;
-  int bat1 = k % (uint64_t)steps_of(1.0, dt) == 0;
-  int leak = k % (uint64_t)steps_of(0.5, dt) == 0;
-  int tel = k % (uint64_t)steps_of(cfg->telemetry_period, dt) == 0;
-  int feed = rt->feed && k % (uint64_t)steps_of(rt->feed_period, dt) == 0;
+  struct bench_due *du = rt->due;
+  int imu = due(&du[BENCH_DUE_IMU], sp->imu_period, dt, k);
+  int dep = due(&du[BENCH_DUE_DEPTH], sp->depth_period, dt, k);
+  int dvl = due(&du[BENCH_DUE_DVL], sp->dvl_period, dt, k);
+  int gps = due(&du[BENCH_DUE_GPS], sp->gps_period, dt, k);
+  int ctl = due(&du[BENCH_DUE_CTL], cfg->control_period, dt, k);
+  int bat1 = due(&du[BENCH_DUE_BATTERY], 1.0, dt, k);
+  int leak = due(&du[BENCH_DUE_LEAK], 0.5, dt, k);
+  int tel = due(&du[BENCH_DUE_TELEMETRY], cfg->telemetry_period, dt, k);
+  int feed = rt->feed && due(&du[BENCH_DUE_FEED], rt->feed_period, dt, k);
   if (imu || dep || dvl || gps || tel || feed) plant_outputs(rt->model, &rt->state, &rt->out);
   if (imu) send_imu(rt);
   if (dep) send_depth(rt);

@@ -10,8 +10,16 @@
  * Both responders wait in poll(2).  The two are run in alternating blocks
  * so that drift of the machine affects both alike.
  *
+ * Then the floor of a lockstep cycle over the same interface: the frames
+ * of one 0.1 s control cycle at the message table's rates (the bench's
+ * cyclic messages, then the controller's five commands), each side with one
+ * sendmmsg and recvmmsg, between raw sockets with no plant and no
+ * controller: what the bus alone costs a lockstep cycle, and so the speed
+ * no lockstep run over this interface can pass.
+ *
  * usage: can_rtt_bench IFNAME [ROUND_TRIPS_PER_BLOCK [BLOCKS]]
  */
+#define _GNU_SOURCE /* sendmmsg, recvmmsg */
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -137,6 +145,109 @@ static int block(int which, int n, double *t) {
   return done;
 }
 
+
+/* ---- the floor of a lockstep cycle ------------------------------------ */
+#define CYCLE_MS 100
+#define MAX_CYCLE_FRAMES 256
+static int n_bench_frames, n_ctl_frames;
+
+/* Frames one node sends in one control cycle at the table's rates: its
+ * cyclic messages (event messages aside). */
+static int frames_per_cycle(canio_node_t who) {
+  int n = 0;
+  for (int i = 0; i < CANIO_MSG_COUNT; i++) {
+    const canio_message_t *m = &canio_messages[i];
+    if (m->sender == who && m->repeats == 0 && m->cycle_ms > 0)
+      n += (CYCLE_MS + m->cycle_ms - 1) / m->cycle_ms;
+  }
+  return n;
+}
+
+static int send_all(int s, struct can_frame *f, int n) {
+  struct mmsghdr mh[MAX_CYCLE_FRAMES];
+  struct iovec iov[MAX_CYCLE_FRAMES];
+  memset(mh, 0, sizeof(struct mmsghdr) * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    iov[i].iov_base = &f[i];
+    iov[i].iov_len = sizeof f[i];
+    mh[i].msg_hdr.msg_iov = &iov[i];
+    mh[i].msg_hdr.msg_iovlen = 1;
+  }
+  int sent = 0;
+  while (sent < n) {
+    int r = sendmmsg(s, mh + sent, (unsigned)(n - sent), 0);
+    if (r <= 0) return -1;
+    sent += r;
+  }
+  return 0;
+}
+
+/* Waits (poll, then recvmmsg, again until done) for n frames; 0 when they
+ * came within 1 s. */
+static int recv_all(int s, int n) {
+  struct can_frame f[MAX_CYCLE_FRAMES];
+  struct mmsghdr mh[MAX_CYCLE_FRAMES];
+  struct iovec iov[MAX_CYCLE_FRAMES];
+  int got = 0;
+  while (got < n) {
+    struct pollfd p = {.fd = s, .events = POLLIN};
+    if (poll(&p, 1, 1000) <= 0) return -1;
+    int k = n - got;
+    memset(mh, 0, sizeof(struct mmsghdr) * (size_t)k);
+    for (int i = 0; i < k; i++) {
+      iov[i].iov_base = &f[i];
+      iov[i].iov_len = sizeof f[i];
+      mh[i].msg_hdr.msg_iov = &iov[i];
+      mh[i].msg_hdr.msg_iovlen = 1;
+    }
+    int r = recvmmsg(s, mh, (unsigned)k, MSG_DONTWAIT, NULL);
+    if (r > 0) got += r;
+  }
+  return 0;
+}
+
+static void fill(struct can_frame *f, int n, canid_t id) {
+  memset(f, 0, sizeof(struct can_frame) * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    f[i].can_id = id;
+    f[i].can_dlc = 8;
+  }
+}
+
+static void *cycle_ctl_thread(void *arg) {
+  int s = *(int *)arg;
+  struct can_frame out[MAX_CYCLE_FRAMES];
+  fill(out, n_ctl_frames, CANIO_ID_RUDDER_CMD);
+  while (!atomic_load(&stop_flag)) {
+    if (recv_all(s, n_bench_frames) != 0) continue;
+    if (send_all(s, out, n_ctl_frames) != 0) break;
+  }
+  return NULL;
+}
+
+/* n lockstep cycles' exchanges; fills t (us); returns the number done. */
+static int cycle_block(int n, double *t) {
+  int sc = raw_open(CANIO_ID_RUDDER_STATUS), sb = raw_open(CANIO_ID_RUDDER_CMD);
+  if (sc < 0 || sb < 0) return 0;
+  atomic_store(&stop_flag, 0);
+  pthread_t th;
+  pthread_create(&th, NULL, cycle_ctl_thread, &sc);
+  struct can_frame out[MAX_CYCLE_FRAMES];
+  fill(out, n_bench_frames, CANIO_ID_RUDDER_STATUS);
+  int done = 0;
+  for (int i = 0; i < n; i++) {
+    double t0 = now_us();
+    if (send_all(sb, out, n_bench_frames) != 0) break;
+    if (recv_all(sb, n_ctl_frames) != 0) break;
+    t[done++] = now_us() - t0;
+  }
+  atomic_store(&stop_flag, 1);
+  pthread_join(th, NULL);
+  close(sc);
+  close(sb);
+  return done;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: can_rtt_bench IFNAME [ROUND_TRIPS_PER_BLOCK [BLOCKS]]\n");
@@ -168,6 +279,26 @@ int main(int argc, char **argv) {
   printf("  raw echo      median %8.1f us  p99 %8.1f us  (n = %d)\n", me, te[ne * 99 / 100], ne);
   printf("  bench path    median %8.1f us  p99 %8.1f us  (n = %d)\n", mb, tb[nb * 99 / 100], nb);
   printf("  ratio bench / echo (median) %.3f  (target <= 1.2)\n", mb / me);
+  n_bench_frames = frames_per_cycle(CANIO_NODE_BENCH);
+  n_ctl_frames = frames_per_cycle(CANIO_NODE_CONTROLLER);
+  if (n_bench_frames < 1 || n_ctl_frames < 1 || n_bench_frames > MAX_CYCLE_FRAMES ||
+      n_ctl_frames > MAX_CYCLE_FRAMES) {
+    fprintf(stderr, "can_rtt_bench: %d and %d frames a cycle: out of range\n", n_bench_frames,
+            n_ctl_frames);
+    return 1;
+  }
+  int nc = cycle_block(n, t);
+  if (nc < n / 2) {
+    fprintf(stderr, "can_rtt_bench: only %d of %d lockstep cycle exchanges on %s\n", nc, n, IF);
+    return 1;
+  }
+  qsort(t, (size_t)nc, sizeof(double), measure_cmp_double);
+  double mc = t[nc / 2];
+  printf("  lockstep cycle floor: %d bench + %d controller frames a %d ms cycle (the table's rates),\n"
+         "    one sendmmsg/recvmmsg a side, raw sockets: median %8.1f us  p99 %8.1f us  (n = %d)\n"
+         "    = at most %.0fx real time for any lockstep run over %s (the bus alone)\n",
+         n_bench_frames, n_ctl_frames, CYCLE_MS, mc, t[nc * 99 / 100], nc,
+         CYCLE_MS * 1000.0 / mc, IF);
   free(te);
   free(tb);
   free(t);

@@ -114,6 +114,14 @@ int ses_mission_done(const bench_rt_t *rt) {
   return rt->cmd.have_hb && (rt->cmd.state & 0x7F) == 7;
 }
 
+/* In lockstep the controller's process and the interface's health are
+ * looked at every this many control cycles (and whenever an answer is slow
+ * to come, ses_loop_lockstep), not every cycle: over a virtual bus the two
+ * system calls of a health check and the waitpid() were a third of the
+ * loop's.  A controller that ended stops answering, so the run ends at the
+ * same cycle either way. */
+#define SES_CHECK_CYCLES 10
+
 /* Device faults the clock carries out (outside the real-time core's step),
  * every control cycle: the controller process checked (an exit the run did
  * not cause ends it), silenced or hung, crashed and restarted; the link
@@ -121,7 +129,8 @@ int ses_mission_done(const bench_rt_t *rt) {
 void ses_clock_devices(ses_t *S) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
-  if (ses_controller_check(S)) return;
+  int check = !o->lockstep || rt->counters.cycles % SES_CHECK_CYCLES == 0;
+  if (check && ses_controller_check(S)) return;
   int silent = bench_rt_fault_active(rt, BENCH_FAULT_CTRL_SILENT) ||
                (o->ctl_stop_at >= 0.0 && rt->state.t >= o->ctl_stop_at);
   int hung = bench_rt_fault_active(rt, BENCH_FAULT_CTRL_HANG);
@@ -166,11 +175,12 @@ void ses_clock_devices(ses_t *S) {
       S->link_errors++;
     }
     S->link_is_up = rt->link_want;
+    check = 1; /* the interface's state at once */
     /* up again: the cycle's heartbeat went nowhere, so the controller is
      * met with the handshake (lockstep), as after a restart */
     if (S->link_is_up) S->hello_pending = 1;
   }
-  if (o->bus == SES_BUS_SOCKETCAN) canio_sock_poll_health(&S->sock);
+  if (check && o->bus == SES_BUS_SOCKETCAN) canio_sock_poll_health(&S->sock);
 }
 
 void ses_clock_progress(ses_t *S) {

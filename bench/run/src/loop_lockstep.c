@@ -20,6 +20,8 @@
 #include "run_priv.h"
 
 #define HELLO_PERIOD_NS 100000000u /* the handshake's heartbeat, every 100 ms of wall time */
+/* wake-ups without the answer before the wall clock is read */
+#define SLOW_WAKES 8
 #define WAIT_SLICE_MS 50           /* the child and the link are looked at this often */
 
 /* "ID NAME AGE, ..." of the latest frames received (up to 5), for the
@@ -72,9 +74,13 @@ static void stopped_answering(ses_t *S, int hello, double waited) {
 static int await_answer(ses_t *S, int hello) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
-  uint64_t t0 = mono_ns(), next_hello = t0;
-  int hellos = 0;
-  uint64_t deadline = t0 + (uint64_t)llround(o->lockstep_timeout * 1e9);
+  /* The wall clock is read in the handshake, and otherwise only once the
+   * answer is slow to come (a wait slice ran out, or many wake-ups went by
+   * without it): where there is no vDSO (User-Mode Linux) a reading is a
+   * system call, and the usual answer comes within one wake-up. */
+  uint64_t timeout = (uint64_t)llround(o->lockstep_timeout * 1e9);
+  uint64_t t0 = hello ? mono_ns() : 0, next_hello = t0, deadline = t0 + timeout;
+  int hellos = 0, wakes = 0;
   for (;;) {
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_hung);
     bench_rt_poll_bus(rt);
@@ -84,7 +90,11 @@ static int await_answer(ses_t *S, int hello) {
       return 0;
     }
     if (ses_stopping() || S->op_stop) return -1;
-    uint64_t now = mono_ns();
+    if (!t0 && (wakes >= SLOW_WAKES || o->bus == SES_BUS_MEMORY)) {
+      t0 = mono_ns();
+      deadline = t0 + timeout;
+    }
+    uint64_t now = t0 ? mono_ns() : 0;
     if (hello && now >= next_hello) { /* (again) a waiting heartbeat */
       bench_rt_hello(rt, hellos++ > 0); /* the copies: the same frame */
       next_hello = now + HELLO_PERIOD_NS;
@@ -94,18 +104,28 @@ static int await_answer(ses_t *S, int hello) {
       stopped_answering(S, hello, 0.0);
       return -1;
     }
-    if (now >= deadline) {
+    if (t0 && now >= deadline) {
       stopped_answering(S, hello, (double)(now - t0) * 1e-9);
       return -1;
     }
-    uint64_t until = deadline;
-    if (hello && next_hello < until) until = next_hello;
-    int ms = (int)((until - now + 999999u) / 1000000u);
+    int ms = WAIT_SLICE_MS;
+    if (t0) {
+      uint64_t until = deadline;
+      if (hello && next_hello < until) until = next_hello;
+      uint64_t left = (until - now + 999999u) / 1000000u;
+      if (left < (uint64_t)ms) ms = (int)left;
+    }
     struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
-    if (poll(&p, 1, ms > WAIT_SLICE_MS ? WAIT_SLICE_MS : ms) <= 0) {
+    if (poll(&p, 1, ms) <= 0) {
       /* nothing for a while: a controller process that died is seen here */
+      if (!t0) { /* the slice just waited counts */
+        t0 = mono_ns() - (uint64_t)ms * 1000000u;
+        deadline = t0 + timeout;
+      }
       canio_sock_poll_health(&S->sock);
       if (ses_controller_check(S)) return -1;
+    } else {
+      wakes++;
     }
   }
 }

@@ -49,6 +49,10 @@ extern "C" {
 
 /* The bus, as the loop sees it.  send: 0, or < 0 (not sent: counted).
  * recv: 1 frame, 0 none, < 0 error.  None of them may block. */
+/* what bench_rt_step schedules by whole steps (bench_rt_t.due) */
+enum { BENCH_DUE_IMU, BENCH_DUE_DEPTH, BENCH_DUE_DVL, BENCH_DUE_GPS, BENCH_DUE_CTL,
+       BENCH_DUE_BATTERY, BENCH_DUE_LEAK, BENCH_DUE_TELEMETRY, BENCH_DUE_FEED, BENCH_DUE_COUNT };
+
 typedef struct {
   int (*send)(void *ctx, const canio_frame_t *f);
   int (*recv)(void *ctx, canio_frame_t *f);
@@ -299,7 +303,13 @@ typedef struct {
                                                     message (the last: unknown ids) */
   int surfaced;            /* the GPS has a fix (the antenna is out of the water) */
   int dived;               /* deeper than BENCH_DIVE_DEPTH since the last "surfaced" */
-  /* sensor schedule */
+  /* sensor schedule: which steps are due (bench_rt_step), each a period
+   * in whole steps and its next step, recomputed when the period changes */
+  struct bench_due {
+    double period, step;
+    uint64_t n, next;
+  } due[BENCH_DUE_COUNT];
+  uint64_t ctl_steps;      /* steps a control cycle (cfg.control_period / cfg.step) */
   double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
   double next_leak, next_snapshot, last_imu, last_battery;
   bench_snapshot_t snap;   /* latest values as sent */
