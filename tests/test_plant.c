@@ -270,6 +270,57 @@ static void test_step_paths_agree(void **state) {
   }
 }
 
+/* plant_step_cached gives plant_step's states bit for bit: through actuator
+ * moves (the cache made afresh), holds (the cache used), a density change
+ * of the same model (seen by its key), a model re-derived at the same
+ * address (after plant_step_cache_reset) and at the surface; and the
+ * cache is used (most steps of a hold do not make it again). */
+static void test_step_cache_exact(void **state) {
+  (void)state;
+  static plant_model_t m;
+  plant_env_t env;
+  plant_env_default(&env, P.trim_density);
+  env.n_current = 2;
+  env.current[0] = (plant_current_point_t){0.0, 0.1, 0.0};
+  env.current[1] = (plant_current_point_t){100.0, 0.05, 0.02};
+  assert_int_equal(plant_init(&m, &P, &env, 0), PLANT_OK);
+  plant_state_t a, b;
+  plant_state_init(&m, &a, 0.3, 0.0, 0.0, 0.2, 0.0, 0.0);
+  b = a;
+  plant_step_cache_t cache;
+  plant_step_cache_reset(&cache);
+  /* moves: the ballast and the shifter on their way (a new context every
+   * step); holds: every actuator where it is (the cache's); thrust
+   * spinning up (its lag never quite settles: new contexts) */
+  enum { MOVE, HOLD, THRUST };
+  const int kind[7] = {MOVE, HOLD, THRUST, HOLD, HOLD, HOLD, MOVE};
+  int fills[7] = {0};
+  for (int phase = 0; phase < 7; phase++) {
+    if (phase == 4) m.env.density += 3.0; /* water denser: the key sees it */
+    if (phase == 5) { /* the model re-derived in place */
+      plant_env_t e2 = m.env;
+      e2.density -= 5.0;
+      assert_int_equal(plant_init(&m, &P, &e2, 0), PLANT_OK);
+      plant_step_cache_reset(&cache);
+    }
+    plant_cmd_t c = {a.ballast, a.shifter, a.rudder, a.rpm};
+    if (kind[phase] == MOVE) c = (plant_cmd_t){phase ? 200e-6 : -300e-6, phase ? -0.002 : 0.004, 5 * DEG, a.rpm};
+    if (kind[phase] == THRUST) c.rpm = 900.0;
+    for (int i = 0; i < 20000; i++) {
+      plant_step_cache_t before = cache;
+      assert_int_equal(plant_step(&m, &a, &c, 0.001), PLANT_OK);
+      assert_int_equal(plant_step_cached(&m, &b, &c, 0.001, &cache), PLANT_OK);
+      assert_memory_equal(&a, &b, sizeof a);
+      fills[phase] += !before.valid || memcmp(before.key, cache.key, sizeof cache.key) != 0;
+    }
+    printf("step cache: phase %d (%s): %d of 20000 steps made their context afresh\n", phase,
+           kind[phase] == MOVE ? "moving" : kind[phase] == HOLD ? "holding" : "thrust", fills[phase]);
+    if (kind[phase] == HOLD && phase != 3) assert_true(fills[phase] <= 1);
+    if (kind[phase] == MOVE) assert_true(fills[phase] > 1000);
+  }
+  assert_true(a.pos[2] > 1.0); /* it dived */
+}
+
 static void test_bad_input(void **state) {
   (void)state;
   plant_state_t s, before;
@@ -304,7 +355,7 @@ int main(void) {
       cmocka_unit_test(test_rudder_turns_starboard),  cmocka_unit_test(test_dive_climb_mirror),
       cmocka_unit_test(test_buoyant_floats_heavy_sinks), cmocka_unit_test(test_seabed),
       cmocka_unit_test(test_current_carries),         cmocka_unit_test(test_deterministic),
-      cmocka_unit_test(test_step_paths_agree),
+      cmocka_unit_test(test_step_paths_agree),         cmocka_unit_test(test_step_cache_exact),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

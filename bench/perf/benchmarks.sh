@@ -66,7 +66,7 @@ lockstep_speed() { # a full 35 deg cycle in process: simulated s per wall s
   "$hb" test --quiet --out "$work/ls" fixtures/scenarios/nominal-glide-35.yaml >/dev/null || return 1
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" 'BEGIN { printf "lockstep, in-process bus: the nominal 35 deg cycle, 1500 s simulated in %.2f s of wall time: %.0f simulated s per wall s\n", b - a, 1500 / (b - a) }'
-  grep -E "^  (simulated|CAN)" "$work/ls/nominal-glide-35/summary.txt"
+  grep -E "^  (simulated|wall time|CAN)" "$work/ls/nominal-glide-35/summary.txt"
 }
 
 {

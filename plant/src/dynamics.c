@@ -13,14 +13,12 @@ typedef struct {
 
 /* What stays the same over the four evaluations of one step: the mass
  * properties and matrix at the step's actuator positions, the inverse of
- * the whole mass matrix, the thrust. */
+ * the whole mass matrix (M_RB + M_A)^-1, the thrust (plant_force_thruster
+ * at rpm): in a plant_step_cache_t, the caller's or the step's own. */
 typedef struct {
   const plant_model_t *m;
-  plant_mass_props_t mp;
-  double M_RB[6][6];
-  double Minv[6][6]; /* (M_RB + M_A)^-1 */
+  const plant_step_cache_t *k;
   double rudder, rpm;
-  double thrust[6]; /* plant_force_thruster at rpm */
 } ctx_t;
 
 static void current_body(const plant_model_t *m, double R[3][3], double depth,
@@ -46,7 +44,7 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   plant_eval_t e;
   la_quat_to_R_any(x->quat, e.R); /* the stages' quaternions are not normalised */
   e.depth = x->pos[2];
-  e.mp = &c->mp;
+  e.mp = &c->k->mp;
   e.rudder = c->rudder;
   e.rpm = c->rpm;
   double vcb[3], dvcb[3];
@@ -61,13 +59,13 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   plant_forces_t f;
   double frac = plant_force_hydrostatic(m, &e, f.hydrostatic);
   plant_force_hydrodynamic(m, e.nu_r, c->rudder, f.hydrodynamic);
-  memcpy(f.thruster, c->thrust, sizeof f.thruster);
+  memcpy(f.thruster, c->k->thrust, sizeof f.thruster);
   plant_force_contact(m, &e, f.contact);
   for (int i = 0; i < 6; i++)
     f.total[i] = f.hydrostatic[i] + f.hydrodynamic[i] + f.thruster[i] + f.contact[i];
 
   double crb[6], ca[6];
-  plant_coriolis_rb(c->M_RB, e.nu, crb);
+  plant_coriolis_rb(c->k->M_RB, e.nu, crb);
   plant_coriolis_added(m, e.nu_r, ca);
   double rhs[6];
   for (int i = 0; i < 6; i++) rhs[i] = f.total[i] - crb[i] - ca[i];
@@ -81,7 +79,7 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   }
   for (int i = 0; i < 6; i++) {
     double s = 0.0;
-    for (int j = 0; j < 6; j++) s += c->Minv[i][j] * rhs[j];
+    for (int j = 0; j < 6; j++) s += c->k->Minv[i][j] * rhs[j];
     dx->nu[i] = s;
   }
   for (int i = 0; i < 3; i++) dx->pos[i] = e.vel_ned[i];
@@ -95,21 +93,45 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   if (frac_out) *frac_out = frac;
 }
 
-static int ctx_init(ctx_t *c, const plant_model_t *m, const plant_state_t *s) {
+/* Makes k's matrices for the actuator positions of s. */
+static int cache_fill(plant_step_cache_t *k, const plant_model_t *m, const plant_state_t *s) {
+  plant_mass_properties(m, s->ballast, s->shifter, &k->mp);
+  plant_mrb(&k->mp, k->M_RB);
+  plant_force_thruster(m, s->rpm, k->thrust);
+  double M[6][6];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) M[i][j] = k->M_RB[i][j] + m->M_A[i][j];
+  /* M_RB's top-left block is m I: with M_A in its pattern, M's is diagonal,
+   * and the inverse through that block's Schur complement does */
+  if (m->M_A_sparse) return la_inv6_spd_diag11((const double(*)[6])M, k->Minv);
+  if (la_chol6(M) != 0) return -1;
+  la_chol6_inverse((const double(*)[6])M, k->Minv);
+  return 0;
+}
+
+void plant_step_cache_reset(plant_step_cache_t *c) {
+  if (c) memset(c, 0, sizeof *c);
+}
+
+/* The step's context for s: from the cache when it was made for the same
+ * inputs, else made (into the cache, or into own when there is none). */
+static int ctx_init(ctx_t *c, const plant_model_t *m, const plant_state_t *s,
+                    plant_step_cache_t *cache, plant_step_cache_t *own) {
   c->m = m;
   c->rudder = s->rudder;
   c->rpm = s->rpm;
-  plant_mass_properties(m, s->ballast, s->shifter, &c->mp);
-  plant_mrb(&c->mp, c->M_RB);
-  plant_force_thruster(m, c->rpm, c->thrust);
-  double M[6][6];
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) M[i][j] = c->M_RB[i][j] + m->M_A[i][j];
-  /* M_RB's top-left block is m I: with M_A in its pattern, M's is diagonal,
-   * and the inverse through that block's Schur complement does */
-  if (m->M_A_sparse) return la_inv6_spd_diag11((const double(*)[6])M, c->Minv);
-  if (la_chol6(M) != 0) return -1;
-  la_chol6_inverse((const double(*)[6])M, c->Minv);
+  double key[5] = {s->ballast, s->shifter, s->rpm, m->env.density, m->env.gravity};
+  if (cache && cache->valid && cache->m == m && memcmp(cache->key, key, sizeof key) == 0) {
+    c->k = cache;
+    return 0;
+  }
+  plant_step_cache_t *k = cache ? cache : own;
+  k->valid = 0;
+  if (cache_fill(k, m, s) != 0) return -1;
+  k->m = m;
+  memcpy(k->key, key, sizeof key);
+  k->valid = 1;
+  c->k = k;
   return 0;
 }
 
@@ -134,6 +156,11 @@ static void axpy(xs_t *out, const xs_t *x, double h, const xs_t *d) {
 }
 
 int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt) {
+  return plant_step_cached(m, s, cmd, dt, NULL);
+}
+
+int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
+                      double dt, plant_step_cache_t *cache) {
   if (!(dt > 0.0) || !isfinite(dt)) return PLANT_EINVAL;
   const plant_params_t *p = &m->p;
   plant_state_t n = *s;
@@ -151,7 +178,8 @@ int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
   n.rpm = rpm_t + (s->rpm - rpm_t) * exp(-dt / p->thruster_tau);
 
   ctx_t c;
-  if (ctx_init(&c, m, &n) != 0) return PLANT_ENUMERIC;
+  plant_step_cache_t own;
+  if (ctx_init(&c, m, &n, cache, &own) != 0) return PLANT_ENUMERIC;
   xs_t x, k1, k2, k3, k4, t;
   memcpy(x.pos, s->pos, sizeof x.pos);
   memcpy(x.quat, s->quat, sizeof x.quat);
@@ -203,7 +231,10 @@ void plant_outputs(const plant_model_t *m, const plant_state_t *s, plant_outputs
   memcpy(x.nu, s->nu, sizeof x.nu);
   plant_eval_t e;
   double frac = 1.0;
-  if (ctx_init(&c, m, s) == 0) {
+  plant_step_cache_t own;
+  memset(&own.mp, 0, sizeof own.mp);
+  c.k = &own;
+  if (ctx_init(&c, m, s, NULL, &own) == 0) {
     deriv(&c, &x, &d, &o->forces, &e, &frac);
     memcpy(o->nu_dot, d.nu, sizeof o->nu_dot);
   } else {
@@ -212,7 +243,7 @@ void plant_outputs(const plant_model_t *m, const plant_state_t *s, plant_outputs
     for (int i = 0; i < 3; i++)
       e.vel_ned[i] = e.R[i][0] * s->nu[0] + e.R[i][1] * s->nu[1] + e.R[i][2] * s->nu[2];
   }
-  o->mp = c.mp;
+  o->mp = c.k->mp;
   o->submerged = frac;
   plant_euler_from_quat(s->quat, &o->roll, &o->pitch, &o->yaw);
   o->depth = s->pos[2];

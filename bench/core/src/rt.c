@@ -367,6 +367,7 @@ static int apply_env(bench_rt_t *rt) {
       return PLANT_EINVAL;
     }
     rt->live = next;
+    plant_step_cache_reset(&rt->step_cache); /* a model made afresh at the same address */
   } else {
     rt->live.env = env;
   }
@@ -963,7 +964,7 @@ int bench_rt_step(bench_rt_t *rt) {
     bench_rt_event(rt, BENCH_EV_LEAK, 1, 0);
   }
   plant_state_t prev = rt->state;
-  int rc = plant_step(rt->model, &rt->state, pc, dt);
+  int rc = plant_step_cached(rt->model, &rt->state, pc, dt, &rt->step_cache);
   if (rc != PLANT_OK) return rc;
   rt->counters.steps++;
   uint64_t k = rt->counters.steps;

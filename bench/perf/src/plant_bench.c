@@ -22,14 +22,15 @@
 #define BATCHES 31
 #define STEPS 20000
 
+/* cache NULL: plant_step; else plant_step_cached with it */
 static double median_step_ns(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *c,
-                             double dt) {
+                             double dt, plant_step_cache_t *cache) {
   double t[BATCHES];
   for (int b = 0; b < BATCHES; b++) {
     plant_state_t w = *s;
     double t0 = measure_now_ns();
     for (int i = 0; i < STEPS; i++)
-      if (plant_step(m, &w, c, dt) != PLANT_OK) return NAN;
+      if (plant_step_cached(m, &w, c, dt, cache) != PLANT_OK) return NAN;
     t[b] = (measure_now_ns() - t0) / STEPS;
     *s = w;
   }
@@ -72,9 +73,15 @@ int main(int argc, char **argv) {
   /* submerged: settle 100 s into the dive first */
   plant_state_t s;
   plant_state_init(&m, &s, 20.0, 0.0, g.pitch, 0.0, p.ballast_min, g.shifter);
-  plant_cmd_t c = {p.ballast_min, g.shifter, 0.05, 300.0};
+  plant_cmd_t c = {p.ballast_min, g.shifter, 0.05, 0.0};
   for (int i = 0; i < 100000; i++) plant_step(&m, &s, &c, dt);
-  double sub = median_step_ns(&m, &s, &c, dt);
+  plant_state_t s2 = s;
+  double sub = median_step_ns(&m, &s, &c, dt, NULL);
+  /* the same glide, the actuators holding, as the bench steps it: what the
+   * step keeps from the one before (plant_step_cached) */
+  plant_step_cache_t cache;
+  plant_step_cache_reset(&cache);
+  double sub_cached = median_step_ns(&m, &s2, &c, dt, &cache);
   double base = median_outputs_ns(&m, &s);
 
   /* at the surface: partially emerged hull, strip hydrostatics */
@@ -82,12 +89,15 @@ int main(int argc, char **argv) {
   plant_state_init(&m, &f, 0.05, 0.0, 0.0, 0.0, p.ballast_max, 0.0);
   plant_cmd_t cf = {p.ballast_max, 0.0, 0.0, 0.0};
   for (int i = 0; i < 20000; i++) plant_step(&m, &f, &cf, dt);
-  double surf = median_step_ns(&m, &f, &cf, dt);
+  double surf = median_step_ns(&m, &f, &cf, dt, NULL);
 
   printf("plant_bench: vehicle %s, step %.4g s, %d batches of %d steps, median\n", info.name, dt,
          BATCHES, STEPS);
   printf("  submerged RK4 step      %8.1f ns  (%.0fx faster than real time)\n", sub,
          dt * 1e9 / sub);
+  printf("  the same, cached context %8.1f ns  (%.0fx; ratio cached / plain %.3f: the actuators\n"
+         "                           holding, as in a glide; plant_step_cached, as the bench steps)\n",
+         sub_cached, dt * 1e9 / sub_cached, sub_cached / sub);
   printf("  surface RK4 step        %8.1f ns  (%.0fx faster than real time)\n", surf,
          dt * 1e9 / surf);
   printf("  one force evaluation    %8.1f ns  (baseline: a step costs %.2f evaluations)\n", base,

@@ -72,6 +72,10 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   if (rt) {
     json_object_set_new(j, "end_utc", json_string(end));
     json_object_set_new(j, "simulated_s", json_real(rt->state.t));
+    if (ri->loop_wall_s > 0.0) { /* the wall clock's: never compared between runs */
+      json_object_set_new(j, "loop_wall_s", json_real(ri->loop_wall_s));
+      json_object_set_new(j, "speed_factor", json_real(rt->state.t / ri->loop_wall_s));
+    }
     json_object_set_new(j, "watchdog",
                         json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips,
                                   "first_trip_s",

@@ -91,8 +91,10 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only) {
   ses_start_controller(S); /* once the bus is open */
 
   bench_latency_reset(&S->lat);
+  uint64_t loop_t0 = mono_ns();
   if (o->lockstep) ses_loop_lockstep(S);
   else ses_loop_realtime(S);
+  S->ri.loop_wall_s = (double)(mono_ns() - loop_t0) * 1e-9;
 
   ses_stop(S);
   ses_record_end(S); /* run.json, verdicts.json */

@@ -37,6 +37,9 @@ static void summary_motion(FILE *f, const ses_t *S) {
             (unsigned long long)rt->counters.cycles_late,
             (unsigned long long)rt->counters.stale_answers);
   fputc('\n', f);
+  if (S->ri.loop_wall_s > 0.0)
+    fprintf(f, "  wall time          %.2f s of the loop: %.0fx real time\n", S->ri.loop_wall_s,
+            rt->state.t / S->ri.loop_wall_s);
   fprintf(f, "  maximum depth      %.2f m\n", rt->max_depth);
   if (m->dive_n)
     fprintf(f, "  steady dive        path angle %.2f deg (%.2f..%.2f), horizontal %.3f m/s\n",

@@ -314,6 +314,32 @@ void plant_state_init(const plant_model_t *m, plant_state_t *s, double depth, do
  * No allocation, no I/O. */
 int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt);
 
+/* What plant_step_cached() keeps from one step to the next: the mass
+ * properties, the mass matrix and its inverse and the thrust, for the
+ * actuator positions, model and environment they were made for.  Most
+ * steps of a glide move no actuator, so most steps need none of them made
+ * afresh.  Caller-owned; its fields are the plant's own.  Zero it (or
+ * plant_step_cache_reset()) before the first step, and again after
+ * plant_init() re-derives a model at the same address with other
+ * parameters (a change of m->env.density or m->env.gravity alone is seen). */
+typedef struct {
+  int valid;
+  const plant_model_t *m;
+  double key[5]; /* ballast, shifter, rpm, density, gravity, compared bit for bit */
+  plant_mass_props_t mp;
+  double M_RB[6][6];
+  double Minv[6][6];
+  double thrust[6];
+} plant_step_cache_t;
+
+void plant_step_cache_reset(plant_step_cache_t *c);
+
+/* plant_step() with the cache: the same result, bit for bit (what is kept
+ * is what the step would make again from the same inputs).  cache may be
+ * NULL (then it is plant_step()). */
+int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
+                      double dt, plant_step_cache_t *cache);
+
 /* Generalised forces, body frame, about the origin. */
 typedef struct {
   double hydrostatic[6];

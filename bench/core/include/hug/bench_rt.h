@@ -310,6 +310,7 @@ typedef struct {
     uint64_t n, next;
   } due[BENCH_DUE_COUNT];
   uint64_t ctl_steps;      /* steps a control cycle (cfg.control_period / cfg.step) */
+  plant_step_cache_t step_cache; /* what plant_step_cached keeps between steps */
   double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
   double next_leak, next_snapshot, last_imu, last_battery;
   bench_snapshot_t snap;   /* latest values as sent */

@@ -35,6 +35,9 @@ typedef struct {
                                          can_controller); NULL: the in-process bus */
   const canio_ctl_info_t *can_end;    /* ... and at the end (kind NONE: not read) */
   int can_set;                        /* --bitrate set it */
+  double loop_wall_s; /* wall time of the simulation loop (start handshake included,
+                         set-up and reports not): run.json loop_wall_s and
+                         speed_factor; 0: not known */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and
