@@ -18,6 +18,16 @@ static int setup(void **state) {
   return 0;
 }
 
+/* The HUG in trim water with a current that turns with depth. */
+static void model_in_current(plant_model_t *m) {
+  plant_env_t env;
+  plant_env_default(&env, P.trim_density);
+  env.n_current = 2;
+  env.current[0] = (plant_current_point_t){0.0, 0.1, 0.0};
+  env.current[1] = (plant_current_point_t){100.0, 0.05, 0.02};
+  assert_int_equal(plant_init(m, &P, &env, 0), PLANT_OK);
+}
+
 static void run(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *c, double seconds) {
   long n = lround(seconds / 0.001);
   for (long i = 0; i < n; i++) assert_int_equal(plant_step(m, s, c, 0.001), PLANT_OK);
@@ -243,12 +253,7 @@ static void test_deterministic(void **state) {
 static void test_step_paths_agree(void **state) {
   (void)state;
   static plant_model_t m, g;
-  plant_env_t env;
-  plant_env_default(&env, P.trim_density);
-  env.n_current = 2;
-  env.current[0] = (plant_current_point_t){0.0, 0.1, 0.0};
-  env.current[1] = (plant_current_point_t){100.0, 0.05, 0.02};
-  assert_int_equal(plant_init(&m, &P, &env, 0), PLANT_OK);
+  model_in_current(&m);
   assert_int_equal(m.M_A_sparse, 1);
   g = m;
   g.M_A_sparse = 0; /* the general path, with the same matrices */
@@ -278,12 +283,7 @@ static void test_step_paths_agree(void **state) {
 static void test_step_cache_exact(void **state) {
   (void)state;
   static plant_model_t m;
-  plant_env_t env;
-  plant_env_default(&env, P.trim_density);
-  env.n_current = 2;
-  env.current[0] = (plant_current_point_t){0.0, 0.1, 0.0};
-  env.current[1] = (plant_current_point_t){100.0, 0.05, 0.02};
-  assert_int_equal(plant_init(&m, &P, &env, 0), PLANT_OK);
+  model_in_current(&m);
   plant_state_t a, b;
   plant_state_init(&m, &a, 0.3, 0.0, 0.0, 0.2, 0.0, 0.0);
   b = a;
