@@ -85,3 +85,13 @@ add_custom_target(main
   DEPENDS hugbench hugctl
   USES_TERMINAL
   COMMENT "hugbench: a 35 deg dive-and-climb cycle of the reference controller on virtual CAN")
+
+# The stored golden runs that `hugbench test --baseline fixtures/baselines`
+# compares with (fixtures/baselines/README.md): the nominal scenario run again
+# and stored, its tolerances.txt kept.
+add_custom_target(baselines
+  COMMAND sh ${CMAKE_SOURCE_DIR}/fixtures/baselines/regenerate.sh $<TARGET_FILE:hugbench>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/baselines-run
+  DEPENDS hugbench
+  USES_TERMINAL
+  COMMENT "hugbench: the golden runs of fixtures/baselines, run again and stored")

@@ -5,6 +5,9 @@ add_library(hug_reports STATIC
   src/load.c
   src/xml.c
   src/junit.c
-  src/html.c)
+  src/html.c
+  src/svg.c
+  src/compare.c
+  src/compare_html.c)
 target_include_directories(hug_reports PUBLIC include PRIVATE src)
 target_link_libraries(hug_reports PRIVATE PkgConfig::JANSSON hug_warnings m)

@@ -4,6 +4,7 @@ add_executable(hugbench
   src/main.c
   src/cli_common.c
   src/cmd_report.c
+  src/cmd_compare.c
   src/cmd_glide.c
   src/cmd_sim.c
   src/cmd_dbc.c

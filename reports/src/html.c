@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "svg.h"
 #include "xml.h"
 
 #define TXT_MAX 1024      /* bytes of one table cell from a file */
@@ -49,31 +50,18 @@ static const plot_def_t PLOTS[] = {
 };
 #define N_PLOTS (sizeof PLOTS / sizeof PLOTS[0])
 
-enum { W = 760, H = 230, ML = 64, MR = 12, MT = 26, MB = 34 };
+#define W RPT_SVG_W
+#define H RPT_SVG_H
+#define ML RPT_SVG_ML
+#define MR RPT_SVG_MR
+#define MT RPT_SVG_MT
+#define MB RPT_SVG_MB
+typedef rpt_frame_t frame_t;
+#define px rpt_svg_px
+#define py rpt_svg_py
+#define clampd rpt_clampd
 
-typedef struct {
-  double x0, x1, y0, y1;
-  int invert;
-} frame_t;
-
-static double px(const frame_t *fr, double x) {
-  return ML + (x - fr->x0) / (fr->x1 - fr->x0) * (W - ML - MR);
-}
-static double py(const frame_t *fr, double y) {
-  double u = (y - fr->y0) / (fr->y1 - fr->y0);
-  if (fr->invert) u = 1.0 - u;
-  return H - MB - u * (H - MT - MB);
-}
-static double clampd(double v, double lo, double hi) {
-  return v < lo ? lo : v > hi ? hi : v;
-}
-
-static double nice_step(double span) {
-  double raw = span / 5.0, mag = pow(10.0, floor(log10(raw))), f = raw / mag;
-  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
-}
-
-static double tval(const rpt_run_t *r, int it, size_t row) {
+double rpt_tval(const rpt_run_t *r, int it, size_t row) {
   return it >= 0 ? r->data[row * r->n_cols + (size_t)it] : (double)row;
 }
 
@@ -85,18 +73,18 @@ static int check_on_plot(const rpt_check_t *k, const plot_def_t *p) {
 
 /* One polyline, decimated to at most RPT_MAX_PLOT_POINTS points by keeping
  * each bucket's min and max in time order; NaN breaks the line. */
-static void write_line(FILE *f, const rpt_run_t *r, int it, int ic, const series_t *s,
-                       const frame_t *fr) {
+void rpt_svg_line(FILE *f, const rpt_run_t *r, int it, int ic, const char *color, int dashed,
+                  const frame_t *fr) {
   size_t n = r->n_rows, nb = RPT_MAX_PLOT_POINTS / 2;
   size_t per = n <= RPT_MAX_PLOT_POINTS ? 1 : (n + nb - 1) / nb;
-  fprintf(f, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"1.4\"%s d=\"", s->color,
-          s->dashed ? " stroke-dasharray=\"5 3\"" : "");
+  fprintf(f, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"1.4\"%s d=\"", color,
+          dashed ? " stroke-dasharray=\"5 3\"" : "");
   int pen = 0;
   for (size_t b = 0; b < n; b += per) {
     size_t e = b + per < n ? b + per : n, imin = n, imax = n;
     for (size_t i = b; i < e; i++) {
       double v = r->data[i * r->n_cols + (size_t)ic];
-      if (!isfinite(v) || !isfinite(tval(r, it, i))) {
+      if (!isfinite(v) || !isfinite(rpt_tval(r, it, i))) {
         if (per == 1) pen = 0;
         continue;
       }
@@ -111,7 +99,7 @@ static void write_line(FILE *f, const rpt_run_t *r, int it, int ic, const series
     size_t np = imin == imax ? 1 : 2;
     for (size_t j = 0; j < np; j++) {
       double v = r->data[pts[j] * r->n_cols + (size_t)ic];
-      fprintf(f, "%c%.1f %.1f ", pen ? 'L' : 'M', px(fr, tval(r, it, pts[j])), py(fr, v));
+      fprintf(f, "%c%.1f %.1f ", pen ? 'L' : 'M', px(fr, rpt_tval(r, it, pts[j])), py(fr, v));
       pen = 1;
     }
   }
@@ -130,7 +118,7 @@ static int write_plot(FILE *f, const rpt_run_t *r, const plot_def_t *p) {
 
   frame_t fr = {INFINITY, -INFINITY, INFINITY, -INFINITY, p->invert};
   for (size_t row = 0; row < r->n_rows; row++) {
-    double t = tval(r, it, row);
+    double t = rpt_tval(r, it, row);
     if (!isfinite(t)) continue;
     fr.x0 = fmin(fr.x0, t);
     fr.x1 = fmax(fr.x1, t);
@@ -156,14 +144,7 @@ static int write_plot(FILE *f, const rpt_run_t *r, const plot_def_t *p) {
       if (b > fr.y1) fr.y1 = fmin(b, dy1 + lim);
     }
   }
-  if (fr.x1 <= fr.x0) fr.x1 = fr.x0 + 1.0;
-  if (fr.y1 - fr.y0 < 1e-9) {
-    double d = fabs(fr.y0) > 1e-9 ? fabs(fr.y0) * 0.1 : 1.0;
-    fr.y0 -= d, fr.y1 += d;
-  } else {
-    double pad = (fr.y1 - fr.y0) * 0.05;
-    fr.y0 -= pad, fr.y1 += pad;
-  }
+  rpt_svg_pad(&fr);
   double top = MT, bot = H - MB, left = ML, right = W - MR;
 
   fprintf(f, "<svg class=\"plot\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" role=\"img\">\n",
@@ -228,27 +209,10 @@ static int write_plot(FILE *f, const rpt_run_t *r, const plot_def_t *p) {
       fprintf(f, ": %s at %.3f s</title></line>\n", rpt_verdict_name(ck->verdict), ck->t_s);
     }
   }
-  /* grid and ticks */
-  double ys = nice_step(fr.y1 - fr.y0), xs = nice_step(fr.x1 - fr.x0);
-  for (double v = ceil(fr.y0 / ys) * ys; v <= fr.y1 + ys * 1e-9; v += ys) {
-    double y = py(&fr, v);
-    if (fabs(v) < ys * 1e-9) v = 0.0;
-    fprintf(f,
-            "<line x1=\"%g\" y1=\"%.1f\" x2=\"%g\" y2=\"%.1f\" stroke=\"#ddd\"/>"
-            "<text x=\"%g\" y=\"%.1f\" font-size=\"10\" text-anchor=\"end\">%g</text>\n",
-            left, y, right, y, left - 4, y + 3, v);
-  }
-  for (double v = ceil(fr.x0 / xs) * xs; v <= fr.x1 + xs * 1e-9; v += xs) {
-    double x = px(&fr, v);
-    if (fabs(v) < xs * 1e-9) v = 0.0;
-    fprintf(f,
-            "<line x1=\"%.1f\" y1=\"%g\" x2=\"%.1f\" y2=\"%g\" stroke=\"#eee\"/>"
-            "<text x=\"%.1f\" y=\"%g\" font-size=\"10\" text-anchor=\"middle\">%g</text>\n",
-            x, top, x, bot, x, bot + 13, v);
-  }
+  rpt_svg_grid(f, &fr);
   /* data */
   for (size_t i = 0; i < p->ns; i++)
-    if (ic[i] >= 0) write_line(f, r, it, ic[i], &p->s[i], &fr);
+    if (ic[i] >= 0) rpt_svg_line(f, r, it, ic[i], p->s[i].color, p->s[i].dashed, &fr);
   /* labels and legend */
   fprintf(f, "<text x=\"%g\" y=\"16\" font-size=\"13\" font-weight=\"bold\">%s (%s)</text>\n", left,
           p->title, p->unit);
@@ -269,7 +233,7 @@ static int write_plot(FILE *f, const rpt_run_t *r, const plot_def_t *p) {
 
 /* ---- HTML ---- */
 
-static const char CSS[] =
+const char rpt_html_css[] =
     "body{font-family:system-ui,sans-serif;margin:1.5em;color:#222;max-width:70em}"
     "h1{font-size:1.6em}h2{border-top:2px solid #888;padding-top:.6em;margin-top:2em}"
     "table{border-collapse:collapse;margin:.5em 0}"
@@ -461,7 +425,7 @@ int rpt_write_html(FILE *f, const rpt_run_t *runs, size_t n) {
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n"
         "<title>hugbench report</title>\n<style>",
         f);
-  fputs(CSS, f);
+  fputs(rpt_html_css, f);
   fputs("</style>\n</head>\n<body>\n<h1>hugbench report</h1>\n", f);
   fprintf(f, "<p>%zu run%s: %zu pass, %zu fail, %zu error", n, n == 1 ? "" : "s",
           cnt[RPT_PASS], cnt[RPT_FAIL], cnt[RPT_ERROR]);

@@ -42,6 +42,9 @@ char *rpt_summary_text(const rpt_run_t *r) {
       r->expected_to_fail ? " (expected to fail)" : "", r->n_checks, cnt[RPT_PASS], cnt[RPT_FAIL],
       cnt[RPT_ERROR], cnt[RPT_NOT_EVALUATED]);
   if (r->not_run) fprintf(m, "not run: %s\n", r->not_run);
+  if (r->has_baseline)
+    fprintf(m, "baseline %s: %s%s%s\n", r->baseline_dir, r->baseline_verdict,
+            r->baseline_out[0] ? "; out of tolerance: " : "", r->baseline_out);
   if (r->end_reason && r->end_reason[0]) fprintf(m, "%s: %s\n", rpt_end_label(r), r->end_reason);
   if (r->n_requirements) {
     fputs("requirements:", m);
@@ -131,10 +134,37 @@ static counts_t count_run(const rpt_run_t *r) {
     if (c.run_case == 2) c.failures++;
     if (c.run_case == 3) c.errors++;
   }
+  if (r->has_baseline) {
+    c.tests++;
+    c.failures += r->baseline_differs != 0;
+  }
   return c;
 }
 
 #define MSG_MAX 1024 /* bytes of one string in a message attribute */
+
+/* The testcase "baseline": the run against its stored baseline (compare.json). */
+static void write_baseline(FILE *f, const rpt_run_t *r, const char *name) {
+  fputs("    <testcase name=\"baseline\" classname=\"", f);
+  rpt_xml_put(f, name, MSG_MAX, 1);
+  fputs("\" time=\"0.000\">\n", f);
+  if (r->baseline_differs) {
+    fputs("      <failure message=\"differs from the baseline: ", f);
+    rpt_xml_put(f, r->baseline_out[0] ? r->baseline_out : "(no detail)", MSG_MAX, 1);
+    fputs("\" type=\"baseline\">baseline: ", f);
+  } else {
+    fputs("      <system-out>baseline: ", f);
+  }
+  rpt_xml_put(f, r->baseline_dir, MSG_MAX, 0);
+  fputs("\ncomparison: ", f);
+  rpt_xml_put(f, r->baseline_verdict, MSG_MAX, 0);
+  if (r->baseline_out[0]) {
+    fputs("\nout of tolerance: ", f);
+    rpt_xml_put(f, r->baseline_out, RPT_MAX_TEXT, 0);
+  }
+  fputs(r->baseline_differs ? "</failure>\n    </testcase>\n" : "</system-out>\n    </testcase>\n",
+        f);
+}
 
 static void write_suite(FILE *f, const rpt_run_t *r) {
   counts_t c = count_run(r);
@@ -191,6 +221,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
       fprintf(f, "</%s>\n    </testcase>\n", tag);
     }
   }
+  if (r->has_baseline) write_baseline(f, r, name);
   for (size_t i = 0; i < r->n_checks; i++) {
     const rpt_check_t *k = &r->checks[i];
     fputs("    <testcase name=\"", f);

@@ -520,6 +520,49 @@ static void load_verdicts(ctx_t *c, json_t *o) {
   }
 }
 
+/* compare.json: the comparison with a baseline (hugbench test --baseline). */
+static void load_compare(ctx_t *c, json_t *o) {
+  rpt_run_t *r = c->run;
+  const char *v = json_string_value(json_object_get(o, "verdict"));
+  r->has_baseline = 1;
+  r->baseline_dir = jstr(c, o, "a");
+  r->baseline_verdict = jstr(c, o, "verdict");
+  r->baseline_differs = !v || !strcmp(v, "differs");
+  char *buf = NULL;
+  size_t len = 0, n = 0, i;
+  FILE *m = open_memstream(&buf, &len);
+  if (!m) {
+    c->oom = 1;
+    return;
+  }
+  json_t *row;
+  json_array_foreach(json_object_get(o, "metrics"), i, row) {
+    const char *st = json_string_value(json_object_get(row, "state"));
+    if (!st || strcmp(st, "differs")) continue;
+    double a = NAN, b = NAN, d = NAN, al = NAN;
+    jnum(row, "a", &a), jnum(row, "b", &b), jnum(row, "delta", &d), jnum(row, "allowed", &al);
+    const char *tol = json_string_value(json_object_get(row, "tolerance"));
+    fprintf(m, "%s%s: %.6g -> %.6g %s (delta %.6g, tolerance %s)", n++ ? "; " : "",
+            json_string_value(json_object_get(row, "name")), a, b,
+            json_string_value(json_object_get(row, "unit")), d, tol ? tol : "none");
+  }
+  json_array_foreach(json_object_get(o, "checks"), i, row) {
+    const char *st = json_string_value(json_object_get(row, "state"));
+    if (!st || strcmp(st, "differs")) continue;
+    const char *a = json_string_value(json_object_get(row, "a")),
+               *b = json_string_value(json_object_get(row, "b"));
+    fprintf(m, "%scheck %s: %s -> %s", n++ ? "; " : "",
+            json_string_value(json_object_get(row, "id")), a ? a : "absent", b ? b : "absent");
+  }
+  if (fclose(m) != 0) {
+    free(buf);
+    c->oom = 1;
+    return;
+  }
+  free(r->baseline_out);
+  r->baseline_out = buf;
+}
+
 /* Faults from fault_on/fault_off events, when run.json gives none. */
 static void faults_from_events(ctx_t *c) {
   rpt_run_t *r = c->run;
@@ -602,12 +645,18 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
     json_decref(vj);
   }
   if (out->n_faults == 0 && !c.oom) faults_from_events(&c);
+  json_t *cj = load_json(&c, dir, "compare.json", &exists);
+  if (cj) {
+    load_compare(&c, cj);
+    json_decref(cj);
+  }
 
   char **strs[] = {&out->hugbench_version, &out->git_revision, &out->scenario_id,
                    &out->scenario_title,   &out->seed,         &out->clock,
                    &out->interface,        &out->vehicle_name, &out->vehicle_path,
                    &out->vehicle_hash,     &out->kernel,       &out->start_utc,
-                   &out->record_error,     &out->end_reason};
+                   &out->record_error,     &out->end_reason,   &out->baseline_dir,
+                   &out->baseline_verdict, &out->baseline_out};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->aborted = !out->has_run_json || !out->has_verdicts || !out->complete;
@@ -658,7 +707,8 @@ void rpt_free_run(rpt_run_t *r) {
                   r->clock,        r->interface,        r->vehicle_name,
                   r->vehicle_path, r->vehicle_hash,     r->kernel,
                   r->start_utc,    r->record_error,     r->end_reason,
-                  r->not_run};
+                  r->not_run,      r->baseline_dir,     r->baseline_verdict,
+                  r->baseline_out};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     free(strs[i]);
   free_strv(r->requirements, r->n_requirements);
@@ -696,8 +746,9 @@ int rpt_column(const rpt_run_t *run, const char *name) {
 rpt_verdict_t rpt_run_outcome(const rpt_run_t *run) {
   if (run->aborted || run->verdict == RPT_ERROR || run->verdict == RPT_NOT_EVALUATED)
     return RPT_ERROR;
-  if (run->expected_to_fail) return run->verdict == RPT_FAIL ? RPT_PASS : RPT_FAIL;
-  return run->verdict;
+  rpt_verdict_t v = run->expected_to_fail ? run->verdict == RPT_FAIL ? RPT_PASS : RPT_FAIL
+                                         : run->verdict;
+  return v == RPT_PASS && run->has_baseline && run->baseline_differs ? RPT_FAIL : v;
 }
 
 const char *rpt_run_name(const rpt_run_t *run) {

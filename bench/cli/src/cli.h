@@ -64,6 +64,16 @@ int cmd_report(int argc, char **argv);
 int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
                       const char *html);
 int cmd_test(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
+
+/* Compares run_dir with its baseline baseline_root/id/ (with that folder's
+ * tolerances.txt if it has one, else the defaults) and writes
+ * run_dir/compare.json.  Returns BENCH_EXIT_OK (equal or within tolerance),
+ * BENCH_EXIT_FAIL (differs), BENCH_EXIT_INPUT (no baseline, or a file of it
+ * or of the run missing or malformed) or BENCH_EXIT_OUTPUT; msg says which
+ * (the metrics out of tolerance, or the path missing). */
+int cli_baseline_check(const char *run_dir, const char *baseline_root, const char *id,
+                       char *msg, size_t msglen);
 int cmd_suite(int argc, char **argv);
 int cmd_monitor(int argc, char **argv);
 int cmd_modbus_map(int argc, char **argv);

@@ -62,6 +62,7 @@ static job_t g_jobs[MAX_SCN];
 static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
 static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latency given: they
                                                    override the scenarios' realtime limits */
+static const char *g_baseline; /* --baseline DIR: each run compared with DIR/<id>/ */
 static volatile sig_atomic_t g_interrupted; /* the signal that interrupted the runner, or 0 */
 
 static void on_signal(int sig) {
@@ -113,6 +114,12 @@ static void test_help(const char *cmd) {
          "  --list           suite: print ID, tags, requirements, path of what would run\n"
          "  --filter EXPR    suite: GLOB on the id, tag:GLOB, req:GLOB, !TERM; comma-separated\n"
          "  --shard K/N      suite: the K-th of N slices of the sorted list (from 1)\n"
+         "  --baseline DIR   compare each run with the stored run DIR/<scenario id>/ and its\n"
+         "                   tolerances (DIR/<id>/tolerances.txt, else hugbench compare's\n"
+         "                   defaults): beyond tolerance the scenario fails (exit 1), the\n"
+         "                   console and JUnit (testcase 'baseline') name the metrics; the\n"
+         "                   comparison is kept as RUN_DIR/compare.json.  A missing\n"
+         "                   baseline: exit 3, nothing started (see hugbench compare --help)\n"
          SES_LOCKSTEP_TIMEOUT_HELP
          SES_RT_LIMITS_HELP
          "                   (they override a scenario's realtime: limits)\n",
@@ -500,6 +507,11 @@ static void reap_finished(sched_t *q) {
     if (j->slot >= 0) q->slot_busy[j->slot] = 0;
     q->running--;
     q->done++;
+    char bmsg[1400] = "";
+    int brc = g_baseline && j->status == 0 ? cli_baseline_check(j->dir, g_baseline, j->s.id,
+                                                                bmsg, sizeof bmsg)
+                                           : 0;
+    if (brc == BENCH_EXIT_OUTPUT) j->status = brc;
     rpt_run_t r;
     j->verdict = 2;
     char reason[600] = "";
@@ -511,7 +523,7 @@ static void reap_finished(sched_t *q) {
         snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
       rpt_free_run(&r);
     }
-    if (j->status != 0) j->as_expected = 0;
+    if (j->status != 0 || brc != 0) j->as_expected = 0;
     if (q->tty) printf("\r\033[K");
     printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s%s%s\n",
            j->as_expected ? "OK" : "NOT OK", j->s.id,
@@ -519,6 +531,7 @@ static void reap_finished(sched_t *q) {
            j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
            j->status ? " (the run itself failed" : "", j->status ? reason : "",
            j->status ? ")" : "");
+    if (bmsg[0]) printf("         baseline: %s\n", bmsg);
     fflush(stdout);
   }
 }
@@ -607,6 +620,16 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
   if (load_all(paths, n, out, ifs, nif, jobs)) {
     fprintf(stderr, "hugbench: nothing was started\n");
     return BENCH_EXIT_INPUT;
+  }
+  for (int i = 0; g_baseline && i < n; i++) { /* every baseline there before anything starts */
+    char bp[1400];
+    struct stat st;
+    snprintf(bp, sizeof bp, "%s/%s/run.json", g_baseline, g_jobs[i].s.id);
+    if (stat(bp, &st) != 0) {
+      fprintf(stderr, "hugbench: --baseline: %s: no baseline for %s (%s)\nhugbench: nothing was "
+                      "started\n", bp, g_jobs[i].s.id, strerror(errno));
+      return BENCH_EXIT_INPUT;
+    }
   }
   if (mkdir_p(out) != 0) {
     fprintf(stderr, "hugbench: %s: cannot create: %s\n", out, strerror(errno));
@@ -749,6 +772,7 @@ static int test_main(int argc, char **argv, int suite) {
       {"seed", required_argument, 0, 0x1300}, {"set", required_argument, 0, 0x1301},
       {"repeat", required_argument, 0, 0x1302}, {"list", no_argument, 0, 0x1303},
       {"filter", required_argument, 0, 0x1304}, {"shard", required_argument, 0, 0x1305},
+      {"baseline", required_argument, 0, 0x1306},
       SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
       {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
@@ -760,6 +784,7 @@ static int test_main(int argc, char **argv, int suite) {
   g_set.n = 0;
   g_set.have_seed = 0;
   g_set.repeat = 1;
+  g_baseline = NULL;
   optind = 1;
   while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
     switch (c) {
@@ -798,6 +823,7 @@ static int test_main(int argc, char **argv, int suite) {
       break;
     }
     case 'h': test_help(cmd); return BENCH_EXIT_OK;
+    case 0x1306: g_baseline = optarg; break;
     case 0x1300: {
       char *end;
       errno = 0;

@@ -17,6 +17,7 @@ static void usage(FILE *f) {
           "  sim     open-loop 6-DOF simulation with scripted actuator commands (CSV out)\n"
           "  run     the HIL bench in closed loop with a controller over CAN\n"
           "  report  run directories -> JUnit XML and one self-contained HTML report\n"
+          "  compare two run directories: metric deltas against tolerances, a verdict\n"
           "  test    run scenario files: checks, verdicts, run directories and the report\n"
           "  suite   run every scenario of a folder, -j N in parallel, with progress\n"
           "  monitor the live state of a run, from DDS (terminal view or CSV)\n"
@@ -53,6 +54,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "dbc")) return cmd_dbc(argc - 1, argv + 1);
   if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
   if (!strcmp(cmd, "report")) return cmd_report(argc - 1, argv + 1);
+  if (!strcmp(cmd, "compare")) return cmd_compare(argc - 1, argv + 1);
   if (!strcmp(cmd, "test")) return cmd_test(argc - 1, argv + 1);
   if (!strcmp(cmd, "suite")) return cmd_suite(argc - 1, argv + 1);
   if (!strcmp(cmd, "monitor")) return cmd_monitor(argc - 1, argv + 1);

@@ -114,6 +114,16 @@ typedef struct {
   /* a scenario that never ran (rpt_not_run()): why, e.g. "the suite was
    * interrupted by SIGINT before it started"; NULL for a run that was loaded */
   char *not_run;
+
+  /* compare.json (hugbench test --baseline DIR): the run compared with its
+   * baseline (hug/rpt_compare.h).  A run that differs from it fails
+   * (rpt_run_outcome); JUnit adds a testcase "baseline". */
+  int has_baseline;
+  int baseline_differs;
+  char *baseline_dir;      /* the baseline's directory ("" if none) */
+  char *baseline_verdict;  /* "equal", "within", "differs" ("" if none) */
+  char *baseline_out;      /* what is out of tolerance, "NAME: A -> B UNIT (delta D, tolerance
+                              T)" joined by "; " ("" if nothing) */
 } rpt_run_t;
 
 /* How the reports introduce r->end_reason: "run error" (not real time: the
@@ -146,7 +156,8 @@ int rpt_column(const rpt_run_t *run, const char *name);
 
 /* The run's outcome as CI sees it: RPT_ERROR for an aborted run or an
  * "error" verdict; for a run expected to fail, "fail" counts as RPT_PASS and
- * "pass" as RPT_FAIL; otherwise the scenario's verdict. */
+ * "pass" as RPT_FAIL; otherwise the scenario's verdict.  A run that passes
+ * but differs from its baseline beyond tolerance (compare.json) is RPT_FAIL. */
 rpt_verdict_t rpt_run_outcome(const rpt_run_t *run);
 
 /* The scenario id to show: scenario_id from run.json, else verdicts.json's
