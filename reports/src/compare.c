@@ -132,10 +132,10 @@ int rpt_cmp_load(const char *dir, rpt_run_t *run, rpt_metrics_t *m, char *err, s
     if (loaded[i]) continue;
     const char *why = note_about(run, FILES[i]);
     int missing = !file_exists(dir, FILES[i]);
-    say(err, errlen, "%s/%s:%s", run->dir, FILES[i],
-        missing ? " missing"
-        : why   ? why
-                : " malformed");
+    const char *what = missing ? " missing" : why ? why : " malformed";
+    const char *cut = strstr(what, "; row dropped"); /* an error here, not a note */
+    say(err, errlen, "%s/%s:%.*s", run->dir, FILES[i],
+        (int)(cut ? (size_t)(cut - what) : strlen(what)), what);
     rpt_free_run(run);
     return missing ? RPT_ENOENT : RPT_EFORMAT;
   }

@@ -14,3 +14,7 @@ foreach(mode self drag bad baseline golden)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${mode})
   set_tests_properties(${name} PROPERTIES LABELS "cli;reports" TIMEOUT 120)
 endforeach()
+
+hug_test(test_compare)
+target_link_libraries(test_compare PRIVATE hug_reports m)
+set_tests_properties(test_compare PROPERTIES LABELS "unit;reports")
