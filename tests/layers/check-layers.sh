@@ -35,7 +35,7 @@ allowed_rooms() {
 other_ok() { # ROOM HEADER
   case $2 in
     hug/plant.h | hug/plant_sensors.h | hug/can_io.h | hug/canio_*) return 0 ;;
-    hug/ddspub.h | hugbench.h | hug/rpt.h | refctl.h)
+    hug/ddspub.h | hugbench.h | hug/rpt.h | hug/rpt_compare.h | refctl.h)
       case $1 in run | cli | perf) return 0 ;; esac ;;
     refctl_args.h)
       case $1 in config | run | cli) return 0 ;; esac ;;
