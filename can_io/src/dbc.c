@@ -89,6 +89,15 @@ int canio_dbc_write(FILE *o) {
     W("BA_ \"GenMsgNrOfRepetition\" BO_ %u %u;\n", m->id, m->repeats);
     W("BA_ \"GenMsgCycleTimeFast\" BO_ %u %u;\n", m->id, m->cycle_ms);
   }
+  for (int i = 0; i < canio_n_values; i++) { /* VAL_ tables: "VAL_ id SIGNAL 0 \"idle\" ... ;" */
+    const canio_values_t *t = &canio_values[i];
+    W("VAL_ %u %s", canio_messages[t->msg].id, canio_messages[t->msg].signals[t->sig].name);
+    const char *p = t->names, *name;
+    long k;
+    size_t len;
+    while (canio_value_entry(&p, &k, &name, &len)) W(" %ld \"%.*s\"", k, (int)len, name);
+    W(" ;\n");
+  }
 #undef W
   return err ? -1 : 0;
 }

@@ -1,6 +1,10 @@
 /* The message table, expanded from hug/canio_messages.def. */
 #include "hug/can_io.h"
 
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #define INTEL CANIO_INTEL
 #define MOTOROLA CANIO_MOTOROLA
 #define U 0
@@ -44,6 +48,48 @@ const canio_message_t canio_messages[CANIO_MSG_COUNT] = {
 #undef E2E
 #undef CYCLIC
 #undef ON_EVENT
+
+#define MSG(name, id, len, timing, sender, comment)
+#define SIG(...)
+#define E2E(msg)
+#define VALS(msg, signal, names) {CANIO_MSG_##msg, CANIO_SIG_##msg##_##signal, names},
+const canio_values_t canio_values[] = {
+#include "hug/canio_messages.def"
+};
+#undef MSG
+#undef SIG
+#undef E2E
+#undef VALS
+const int canio_n_values = (int)COUNT_OF(canio_values);
+
+const char *canio_value_names(int msg, int sig) {
+  for (int i = 0; i < canio_n_values; i++)
+    if (canio_values[i].msg == msg && canio_values[i].sig == sig) return canio_values[i].names;
+  return NULL;
+}
+
+int canio_value_entry(const char **p, long *v, const char **name, size_t *len) {
+  if (!p || !*p || !**p) return 0;
+  char *end;
+  *v = strtol(*p, &end, 10);
+  *name = end + (*end == ' ');
+  *len = strcspn(*name, "|");
+  *p = *name + *len + ((*name)[*len] == '|');
+  return 1;
+}
+
+const char *canio_value_name(int msg, int sig, long v, char *buf, size_t n) {
+  const char *p = canio_value_names(msg, sig), *name;
+  long k;
+  size_t len;
+  if (!buf || n == 0) return NULL;
+  while (canio_value_entry(&p, &k, &name, &len))
+    if (k == v) {
+      snprintf(buf, n, "%.*s", (int)len, name);
+      return buf;
+    }
+  return NULL;
+}
 
 int canio_find(uint32_t id) {
   int lo = 0, hi = CANIO_MSG_COUNT - 1;

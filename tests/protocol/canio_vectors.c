@@ -2,7 +2,8 @@
  * one per line: "ID LEN HEX NAME=VALUE ...", for a decoder written by
  * someone else (canmatrix, tests/protocol/dbc_decode.py) to check.
  * With --timing: one line per message, "ID CYCLE_MS REPEATS" (REPEATS 0:
- * cyclic; n: on event, n frames CYCLE_MS apart). */
+ * cyclic; n: on event, n frames CYCLE_MS apart).  With --values: one line per
+ * named value, "ID SIGNAL VALUE NAME" (the name may hold spaces). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,18 @@ int main(int argc, char **argv) {
     for (int i = 0; i < CANIO_MSG_COUNT; i++)
       printf("%03X %u %u\n", canio_messages[i].id, canio_messages[i].cycle_ms,
              canio_messages[i].repeats);
+    return 0;
+  }
+  if (argc > 1 && !strcmp(argv[1], "--values")) {
+    for (int i = 0; i < canio_n_values; i++) {
+      const canio_values_t *t = &canio_values[i];
+      const char *p = t->names, *name;
+      long v;
+      size_t len;
+      while (canio_value_entry(&p, &v, &name, &len))
+        printf("%03X %s %ld %.*s\n", canio_messages[t->msg].id,
+               canio_messages[t->msg].signals[t->sig].name, v, (int)len, name);
+    }
     return 0;
   }
   srand(42);

@@ -64,6 +64,27 @@ def check_timing(db, prog):
     return bad
 
 
+def check_values(db, prog):
+    """Disagreements between the table's value names (canio_vectors
+    --values) and the VAL_ tables canmatrix read."""
+    want = {}
+    out = subprocess.run([prog, "--values"], check=True, capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        fid, sig, value, name = line.split(" ", 3)
+        want.setdefault((int(fid, 16), sig), {})[int(value)] = name
+    bad = []
+    for (fid, sig), names in sorted(want.items()):
+        frame = db.frame_by_id(canmatrix.ArbitrationId(fid))
+        s = frame.signal_by_name(sig) if frame else None
+        got = {int(k): v for k, v in (s.values if s else {}).items()}
+        if got != names:
+            bad.append(f"{fid:03X} {sig}: values {got} in canmatrix, {names} in the table")
+    if not want:
+        bad.append("the table names no values")
+    print(f"canmatrix read the value names of {len(want)} signals, {len(bad)} disagreements")
+    return bad
+
+
 def main():
     if sys.argv[1] == "--candump":
         db = canmatrix.formats.loadp_flat(sys.argv[2])
@@ -73,7 +94,7 @@ def main():
         dbc, prog = sys.argv[1], sys.argv[2]
         db = canmatrix.formats.loadp_flat(dbc)
         out = subprocess.run([prog], check=True, capture_output=True, text=True).stdout
-        timing = check_timing(db, prog)
+        timing = check_timing(db, prog) + check_values(db, prog)
     bad, n = [], 0
     for line in out.splitlines():
         fields = line.split()

@@ -484,6 +484,34 @@ static size_t dbc_text(char *buf, size_t n) {
 /* The timing in the table: MISSION_CMD is the one event message (3 frames
  * 100 ms apart); in the DBC it has no cycle time, send type NoMsgSendType
  * and its repetitions; every cyclic message has its cycle time. */
+/* Value names (VALS): a mode, a state with its fault bit, a fault bit; no
+ * name for a combination of bits, a value beyond the table, a signal
+ * without one; the name cut to the buffer. */
+static void test_value_names(void **state) {
+  (void)state;
+  char b[32];
+  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, 1, b, sizeof b), "glide");
+  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, 135, b, sizeof b), "done (fault)");
+  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 8, b, sizeof b), "bench heartbeat lost");
+  assert_null(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 3, b, sizeof b));
+  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 9, b, sizeof b));
+  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME, 0, b, sizeof b));
+  assert_string_equal(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 0, b, 5), "wait");
+  /* every table's values fit its signal's range */
+  for (int i = 0; i < canio_n_values; i++) {
+    const canio_signal_t *sg = &canio_messages[canio_values[i].msg].signals[canio_values[i].sig];
+    const char *p = canio_values[i].names, *name;
+    long v;
+    size_t len;
+    int n = 0;
+    while (canio_value_entry(&p, &v, &name, &len)) {
+      assert_true(v >= sg->min && v <= sg->max && len > 0);
+      n++;
+    }
+    assert_true(n >= 2);
+  }
+}
+
 static void test_event_message_timing(void **state) {
   (void)state;
   for (int i = 0; i < CANIO_MSG_COUNT; i++)
@@ -517,6 +545,7 @@ int main(void) {
       cmocka_unit_test(test_rx_reject_counter_state), cmocka_unit_test(test_wrap_deg),
       cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
       cmocka_unit_test(test_ctrl_heartbeat_layout), cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
+      cmocka_unit_test(test_value_names),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

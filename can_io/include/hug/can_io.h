@@ -100,6 +100,28 @@ typedef struct {
 extern const canio_message_t canio_messages[CANIO_MSG_COUNT];
 /* Index of the message with this identifier, or -1.  O(log n). */
 int canio_find(uint32_t id);
+
+/* The names of a signal's values (VALS in the table): "0 idle|1 glide|...".
+ * canio_values[] lists every signal that has them, in table order. */
+typedef struct {
+  int msg, sig;      /* CANIO_MSG_*, CANIO_SIG_* */
+  const char *names; /* entries "VALUE NAME", '|' between them */
+} canio_values_t;
+extern const canio_values_t canio_values[];
+extern const int canio_n_values;
+
+/* Walks a value-name table: *p at an entry (start with the table) gives
+ * its value, its name (not NUL-terminated) and the name's length, and moves
+ * *p to the next entry.  Returns 1, or 0 at the end. */
+int canio_value_entry(const char **p, long *v, const char **name, size_t *len);
+
+/* The value-name table of a signal, or NULL when it has none. */
+const char *canio_value_names(int msg, int sig);
+
+/* The name of value v of the signal, copied into buf (n bytes, cut to
+ * fit); NULL when the signal has no table or the table has no name for v
+ * (a bit field's combination of several bits, for one). */
+const char *canio_value_name(int msg, int sig, long v, char *buf, size_t n);
 const char *canio_node_name(canio_node_t n);
 
 /* ---- errors ---------------------------------------------------------------- */
