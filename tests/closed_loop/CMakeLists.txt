@@ -70,9 +70,20 @@ set_tests_properties(realtime_honest PROPERTIES LABELS "scenario" TIMEOUT 180)
 # with DDS and Modbus on: memory flat, no descriptor leaked, the run and its
 # record complete (bench/perf/soak.sh; the 10-minute real-time soak is run by
 # hand: bench/perf/soak.sh build/bench/hugbench realtime 600 OUT).
-add_test(NAME soak_lockstep_24h
-  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/perf/soak.sh $<TARGET_FILE:hugbench> lockstep 86400 ${CMAKE_CURRENT_BINARY_DIR}/soak)
-set_tests_properties(soak_lockstep_24h PROPERTIES LABELS "soak" TIMEOUT 1800)
+# In a sanitizer build, several times slower, the soak is 4 simulated hours:
+# the same checks (memory, descriptors, the record) over about ten dive
+# cycles, the dive, turn and climb that the 24 hours repeat, under the
+# sanitizers' own.
+if(HUG_SANITIZE OR HUG_TSAN)
+  set(hug_soak_name soak_lockstep_4h)
+  set(hug_soak_s 14400)
+else()
+  set(hug_soak_name soak_lockstep_24h)
+  set(hug_soak_s 86400)
+endif()
+add_test(NAME ${hug_soak_name}
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/perf/soak.sh $<TARGET_FILE:hugbench> lockstep ${hug_soak_s} ${CMAKE_CURRENT_BINARY_DIR}/soak)
+set_tests_properties(${hug_soak_name} PROPERTIES LABELS "soak" TIMEOUT 1800)
 hug_pin_dds()
 
 # Determinism under load (load.sh): the same lockstep scenario on a quiet
