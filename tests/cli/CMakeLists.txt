@@ -77,6 +77,17 @@ cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/report.xml" "$3" report "$1/pass"]=]
   sh ${CMAKE_CURRENT_BINARY_DIR}/report-dir ${X} ${HB} ${SRC}/tests/reports/data/pass)
 set_tests_properties(cli_report_not_run_dir PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 hug_cli(report_missing 3 "nope" ${HB} report ${CMAKE_CURRENT_BINARY_DIR}/nope)
+# the help says what the code does: report's and dbc's exit 3, the register
+# map's version as the map serves it
+hug_cli(report_help_exit 0 "3 a run directory's record is missing" ${HB} report --help)
+hug_cli(dbc_help_exit 0 "3 --check: FILE is missing" ${HB} dbc --help)
+add_test(NAME cli_modbus_map_version COMMAND sh -c [=[
+v=$("$1" modbus-map --csv | sed -n 's/^input,[0-9]*,MAP_VERSION,.*register map version (\([0-9]*\)).*/\1/p')
+[ -n "$v" ] || { echo "no MAP_VERSION in the map" >&2; exit 1; }
+"$1" modbus-map --help | grep -q "(version $v, input register MAP_VERSION)" ||
+  { echo "modbus-map --help does not give version $v:" >&2; "$1" modbus-map --help | head -3 >&2; exit 1; }
+echo "modbus-map --help: version $v, as the map"]=] sh ${HB})
+set_tests_properties(cli_modbus_map_version PROPERTIES LABELS "cli" TIMEOUT 60)
 
 # ---------------------------------------------------------------------------
 # hugbench test / suite: bad input is refused before anything starts.

@@ -21,7 +21,11 @@ static void dbc_help(void) {
          "  --load        print the bus load of every message at its default rate\n"
          "                (worst-case bit stuffing, 500 kbit/s)\n"
          "  --help        this text\n"
-         "\n" CLI_EXIT_CODES_HELP);
+         "\n"
+         "Exit status: 0 written, or --check: FILE is what the table generates; 1 --check:\n"
+         "             FILE differs (the first line that does is named); 2 bad command line;\n"
+         "             3 --check: FILE is missing, not a regular file or too large;\n"
+         "             4 the output cannot be written.\n");
 }
 
 static int print_load(void) {

@@ -13,7 +13,7 @@ int cmd_modbus_map(int argc, char **argv) {
     else if (!strcmp(argv[i], "--help")) {
       printf("usage: hugbench modbus-map [--csv|--markdown]\n"
              "\n"
-             "Prints the register map that `hugbench run|test --modbus` serves (version 1):\n"
+             "Prints the register map that `hugbench run|test --modbus` serves (version 2, input register MAP_VERSION):\n"
              "as CSV (default; the machine-readable bench/modbus-map.csv) or as the Markdown\n"
              "table of bench/MODBUS.md.\n");
       return BENCH_EXIT_OK;

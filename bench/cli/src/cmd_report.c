@@ -25,7 +25,11 @@ static void report_help(void) {
          "if that is a run directory (it has run.json); otherwise the command is refused\n"
          "(exit 2) and nothing is written.\n"
          "  --help         this text\n"
-         "\n" CLI_EXIT_CODES_HELP);
+         "\n"
+         "Exit status: 0 the reports are written; 2 bad command line, or no run directory\n"
+         "             for a report file to go into; 3 a run directory's record is missing or\n"
+         "             malformed (the file and the position named; nothing is written);\n"
+         "             4 a report file cannot be written.\n");
 }
 
 int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
