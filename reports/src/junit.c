@@ -166,13 +166,26 @@ static void write_baseline(FILE *f, const rpt_run_t *r, const char *name) {
         f);
 }
 
+/* "\nrequirements: A B" for a testcase's text: a CI server that lists
+ * testcases alone shows which requirements each one covers. */
+static void put_requirements(FILE *f, const rpt_run_t *r, int lead) {
+  if (!r->n_requirements) return;
+  fputs(lead ? "\nrequirements:" : "requirements:", f);
+  for (size_t i = 0; i < r->n_requirements; i++) {
+    fputc(' ', f);
+    rpt_xml_put(f, r->requirements[i], MSG_MAX, 0);
+  }
+}
+
 static void write_suite(FILE *f, const rpt_run_t *r) {
   counts_t c = count_run(r);
   const char *name = rpt_run_name(r);
   fputs("  <testsuite name=\"", f);
   rpt_xml_put(f, name, MSG_MAX, 1);
+  /* times are wall seconds, as a CI server takes them (the run's simulated
+   * time is a property) */
   fprintf(f, "\" tests=\"%zu\" failures=\"%zu\" errors=\"%zu\" skipped=\"%zu\" time=\"%.3f\">\n",
-          c.tests, c.failures, c.errors, c.skipped, rpt_duration(r));
+          c.tests, c.failures, c.errors, c.skipped, r->wall_s);
   if (r->not_run) {
     fputs("    <properties>\n      <property name=\"scenario_title\" value=\"", f);
     rpt_xml_put(f, r->scenario_title, MSG_MAX, 1);
@@ -192,6 +205,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
       rpt_xml_put(f, props[i][1], MSG_MAX, 1);
       fputs("\"/>\n", f);
     }
+    fprintf(f, "      <property name=\"simulated_s\" value=\"%.3f\"/>\n", rpt_duration(r));
     for (size_t i = 0; i < r->n_requirements; i++) {
       fputs("      <property name=\"requirement\" value=\"", f);
       rpt_xml_put(f, r->requirements[i], MSG_MAX, 1);
@@ -202,9 +216,13 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
   if (c.run_case) {
     fputs("    <testcase name=\"run\" classname=\"", f);
     rpt_xml_put(f, name, MSG_MAX, 1);
-    fprintf(f, "\" time=\"%.3f\"", rpt_duration(r));
-    if (c.run_case == 1) {
+    fprintf(f, "\" time=\"%.3f\"", r->wall_s);
+    if (c.run_case == 1 && !r->n_requirements) {
       fputs("/>\n", f);
+    } else if (c.run_case == 1) {
+      fputs(">\n      <system-out>", f);
+      put_requirements(f, r, 0);
+      fputs("</system-out>\n    </testcase>\n", f);
     } else if (c.run_case == 4) {
       fputs(">\n      <skipped message=\"not run: ", f);
       rpt_xml_put(f, c.run_msg, MSG_MAX, 1);
@@ -218,6 +236,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
         rpt_xml_put(f, r->notes[i], RPT_MAX_TEXT, 0);
         fputc('\n', f);
       }
+      put_requirements(f, r, 0);
       fprintf(f, "</%s>\n    </testcase>\n", tag);
     }
   }
@@ -262,6 +281,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     if (k->has_t) fprintf(f, "\nt_s: %.3f", k->t_s);
     if (k->has_band) fprintf(f, "\nband: [%g, %g]", k->band[0], k->band[1]);
     if (k->has_window) fprintf(f, "\nwindow: [%g, %g] s", k->window[0], k->window[1]);
+    put_requirements(f, r, 1);
     fprintf(f, "</%s>\n    </testcase>\n", tag ? tag : "system-out");
   }
   char *sum = rpt_summary_text(r);
@@ -283,7 +303,7 @@ int rpt_write_junit(FILE *f, const rpt_run_t *runs, size_t n) {
     tests += c.tests;
     failures += c.failures;
     errors += c.errors;
-    time += rpt_duration(&runs[i]);
+    time += runs[i].wall_s;
   }
   fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
   fprintf(f,

@@ -431,6 +431,7 @@ static void load_run_json(ctx_t *c, json_t *o) {
       r->requirements[r->n_requirements++] = s;
     }
   }
+  if (!jnum(o, "loop_wall_s", &r->wall_s) || !(r->wall_s > 0.0)) r->wall_s = 0.0;
   json_t *loop = json_object_get(o, "loop");
   if (json_is_object(loop)) {
     double ov = 0;

@@ -240,6 +240,11 @@ static void test_not_run(void **state) {
                             "      <skipped message=\"not run: the suite was interrupted\"/>"));
   assert_non_null(strstr(x, "<property name=\"scenario_title\" value=\"B &amp; &lt;b&gt;\"/>"));
   assert_non_null(strstr(x, "outcome: NOT RUN"));
+  /* times in wall seconds (run.json loop_wall_s), the simulated time a
+   * property; every testcase names the scenario's requirements */
+  assert_non_null(strstr(x, "time=\"2.500\">\n    <properties>"));
+  assert_non_null(strstr(x, "<property name=\"simulated_s\" value=\"400.000\"/>"));
+  assert_non_null(strstr(x, "\nrequirements: REQ-GLIDE-001 REQ-GLIDE-002</system-out>"));
   free(x);
   if (have_xmllint()) assert_int_equal(xmllint(path, 1), 0);
   snprintf(path, sizeof path, "%s/not-run.html", tmpdir);

@@ -88,6 +88,8 @@ typedef struct {
   int has_loop;
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;
+  double wall_s;       /* run.json loop_wall_s: the wall time of its loop (0: not known);
+                          the JUnit times */
   rpt_fault_t *faults; /* from run.json, else paired fault_on/fault_off events */
   size_t n_faults;
 
