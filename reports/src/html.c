@@ -345,7 +345,8 @@ static void write_checks(FILE *f, const rpt_run_t *r) {
     return;
   }
   fputs("<table><tr><th>id</th><th>description</th><th>kind</th><th>signal</th><th>expected</th>"
-        "<th>actual</th><th>t (s)</th><th>band</th><th>window (s)</th><th>verdict</th></tr>\n",
+        "<th>actual</th><th>t (s)</th><th>first out of the band (s)</th><th>band</th>"
+        "<th>window (s)</th><th>verdict</th></tr>\n",
         f);
   for (size_t i = 0; i < r->n_checks; i++) {
     const rpt_check_t *k = &r->checks[i];
@@ -358,6 +359,10 @@ static void write_checks(FILE *f, const rpt_run_t *r) {
     td(f, k->actual, TXT_MAX);
     if (k->has_t)
       fprintf(f, "<td>%.3f</td>", k->t_s);
+    else
+      fputs("<td></td>", f);
+    if (k->has_first)
+      fprintf(f, "<td>%.3f (%g)</td>", k->first_t_s, k->first_value);
     else
       fputs("<td></td>", f);
     if (k->has_band)

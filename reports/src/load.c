@@ -516,6 +516,9 @@ static void load_verdicts(ctx_t *c, json_t *o) {
     k->verdict = parse_verdict(json_string_value(json_object_get(ck, "verdict")), &known);
     if (!known) k->verdict = RPT_NOT_EVALUATED;
     k->has_t = jnum(ck, "t_s", &k->t_s);
+    json_t *fv = json_object_get(ck, "first_violation");
+    k->has_first = json_is_object(fv) && jnum(fv, "t_s", &k->first_t_s);
+    if (k->has_first && !jnum(fv, "value", &k->first_value)) k->first_value = NAN;
     k->has_band = jpair(ck, "band", k->band);
     k->has_window = jpair(ck, "window", k->window);
   }

@@ -96,3 +96,27 @@ set_tests_properties(lockstep_load PROPERTIES LABELS "scenario" TIMEOUT 300)
 add_test(NAME lockstep_load_vcan
   COMMAND bash ${HUG_LOAD_SH} vcan $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/load-vcan)
 set_tests_properties(lockstep_load_vcan PROPERTIES LABELS "vcan" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# A max check that fails names its first sample out of the band, not only its
+# peak: in summary.txt, verdicts.json (first_violation), JUnit and HTML.
+add_test(NAME scenario_first_violation COMMAND sh -c [=[
+o=$2/first-violation; rm -rf "$o"
+"$1" test --quiet --no-dds --out "$o" --set 'checks[max-depth].band=[0, 150]' --set 'duration=10 min' \
+  "$3/fixtures/scenarios/nominal-glide-35.yaml" >/dev/null; rc=$?
+[ $rc -eq 1 ] || { echo "exit $rc, expected 1 (the check fails)" >&2; exit 1; }
+d=$o/nominal-glide-35
+grep -q "check max-depth .*FAIL .*actual 20[0-9.]* at 4[0-9.]* s; first out of the band at 3[0-9.]* s (150\.[0-9]*)" "$d/summary.txt" ||
+  { echo "summary: $(grep max-depth "$d/summary.txt")" >&2; exit 1; }
+/usr/bin/python3 - "$d/verdicts.json" <<'PY' || exit 1
+import json, sys
+c = [c for c in json.load(open(sys.argv[1]))["checks"] if c["id"] == "max-depth"][0]
+fv = c["first_violation"]
+assert fv and 150.0 < fv["value"] < 151.0 and fv["t_s"] < c["t_s"] - 60, c
+ok = [c for c in json.load(open(sys.argv[1]))["checks"] if c["id"] == "no-fault"][0]
+assert ok["first_violation"] is None, ok
+PY
+grep -q 'first out of the band at t = 3[0-9.]* s (150\.' "$o/junit.xml" || { echo "junit does not say" >&2; exit 1; }
+grep -q 'first out of the band (s)' "$o/report.html" || { echo "report.html does not say" >&2; exit 1; }
+echo "first violation: $(grep -o 'first out of the band at [0-9.]* s ([0-9.]*)' "$d/summary.txt")"]=]
+  sh $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(scenario_first_violation PROPERTIES LABELS "scenario" TIMEOUT 120)

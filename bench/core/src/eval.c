@@ -90,6 +90,12 @@ static void sample_check(scn_eval_t *e, unsigned i, double t, const double *valu
   int first = !e->seen[i];
   e->seen[i] = 1;
   v->evaluated = 1;
+  if (!v->has_first_out && c->kind != SCN_CHECK_EVENTUALLY && c->kind != SCN_CHECK_AT_END &&
+      !in_band(c, x)) {
+    v->has_first_out = 1;
+    v->first_out_t = t;
+    v->first_out_value = x;
+  }
   switch (c->kind) {
   case SCN_CHECK_ALWAYS: {
     if (!in_band(c, x)) {

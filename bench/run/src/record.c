@@ -212,6 +212,12 @@ int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_
     json_object_set_new(o, "t_s", x->when >= 0 && x->evaluated ? json_real(x->when) : json_null());
     json_object_set_new(o, "window", tb ? json_null() : json_pack("[f, f]", c->t0, c->t1));
     json_object_set_new(o, "value", x->evaluated && isfinite(x->actual) ? json_real(x->actual) : json_null());
+    json_object_set_new(o, "first_violation",
+                        x->has_first_out
+                            ? json_pack("{s:f, s:o}", "t_s", x->first_out_t, "value",
+                                        isfinite(x->first_out_value) ? json_real(x->first_out_value)
+                                                                     : json_null())
+                            : json_null());
     json_array_append_new(checks, o);
   }
   json_t *j = json_pack("{s:s, s:s, s:b, s:s, s:o}", "scenario", s->id, "title", s->title,

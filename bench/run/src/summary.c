@@ -179,11 +179,14 @@ static void summary_record(FILE *f, const ses_t *S) {
     for (unsigned i = 0; i < o->scn->n_checks; i++) {
       const scn_check_t *c = &o->scn->checks[i];
       const scn_verdict_t *v = &S->eval.v[i];
-      fprintf(f, "  check %-24s %-13s %s %s [%g, %g], actual %.4g at %.1f s\n", c->id,
+      fprintf(f, "  check %-24s %-13s %s %s [%g, %g], actual %.4g at %.1f s", c->id,
               !v->evaluated ? "NOT EVALUATED" : v->pass ? "pass" : "FAIL",
               c->kind == SCN_CHECK_TIME_BETWEEN ? "time" : sig[c->signal].name,
               c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit, v->expected_lo,
               v->expected_hi, v->actual, v->when);
+      if (v->has_first_out && !v->pass)
+        fprintf(f, "; first out of the band at %.1f s (%.6g)", v->first_out_t, v->first_out_value);
+      fputc('\n', f);
     }
   }
 }

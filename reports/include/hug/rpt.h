@@ -46,6 +46,8 @@ typedef struct {
   rpt_verdict_t verdict;
   int has_t;
   double t_s;
+  int has_first;      /* verdicts.json first_violation: the first sample out of the band */
+  double first_t_s, first_value;
   int has_band;
   double band[2]; /* lo, hi */
   int has_window;

@@ -123,6 +123,10 @@ typedef struct {
   double expected_lo, expected_hi; /* the band, or [0, limit] */
   double actual;                   /* value (or time) that decided */
   double when;                     /* s since the start; < 0 if never */
+  /* max, min, always: the first sample out of the band (a max check's
+   * `when` is its peak, which may come long after the band was left) */
+  int has_first_out;
+  double first_out_t, first_out_value;
 } scn_verdict_t;
 
 typedef struct {
