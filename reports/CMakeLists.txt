@@ -8,6 +8,7 @@ add_library(hug_reports STATIC
   src/html.c
   src/svg.c
   src/compare.c
-  src/compare_html.c)
+  src/compare_html.c
+  src/campaign_html.c)
 target_include_directories(hug_reports PUBLIC include PRIVATE src)
 target_link_libraries(hug_reports PRIVATE PkgConfig::JANSSON hug_warnings m)

@@ -5,3 +5,6 @@ target_link_libraries(test_reports PRIVATE hug_reports)
 set_tests_properties(test_reports PROPERTIES LABELS "unit;reports")
 
 hug_pin_dds()
+hug_test(test_campaign_report)
+target_link_libraries(test_campaign_report PRIVATE hug_reports)
+set_tests_properties(test_campaign_report PROPERTIES LABELS "unit;reports")
