@@ -1,5 +1,5 @@
 # The bench, one folder per role (bench/README.md).  Layers, top to bottom:
-#   cli -> run -> {config, io} -> core -> {plant, can_io}
+#   cli -> campaign -> run -> {config, io} -> core -> {plant, can_io}
 # with reports/ and dds/ beside.  A folder includes and links only the
 # folders below it; tests/bench_layers checks that core links nothing but
 # plant and can_io.
@@ -8,6 +8,7 @@ add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(run)
+add_subdirectory(campaign)
 add_subdirectory(cli)
 add_subdirectory(perf)
 

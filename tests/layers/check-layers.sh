@@ -26,7 +26,8 @@ allowed_rooms() {
     config) echo config core ;;
     io) echo io config core ;;
     run) echo run io config core ;;
-    cli) echo cli run io config core ;;
+    campaign) echo campaign config core ;;
+    cli) echo cli campaign run io config core ;;
     perf) echo perf run io config core ;;
   esac
 }
@@ -36,13 +37,13 @@ other_ok() { # ROOM HEADER
   case $2 in
     hug/plant.h | hug/plant_sensors.h | hug/can_io.h | hug/canio_*) return 0 ;;
     hug/ddspub.h | hugbench.h | hug/rpt.h | refctl.h)
-      case $1 in run | cli | perf) return 0 ;; esac ;;
+      case $1 in run | campaign | cli | perf) return 0 ;; esac ;;
     refctl_args.h)
       case $1 in config | run | cli) return 0 ;; esac ;;
   esac
   return 1
 }
-for room in core config io run cli perf; do
+for room in core config io run campaign cli perf; do
   [ -d "$src/bench/$room" ] || { say "bench/$room: missing"; continue; }
   ok=""
   for r in $(allowed_rooms "$room"); do ok="$ok $(owned "$r" | tr '\n' ' ')"; done

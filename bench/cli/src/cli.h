@@ -65,6 +65,7 @@ int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const ch
                       const char *html);
 int cmd_test(int argc, char **argv);
 int cmd_suite(int argc, char **argv);
+int cmd_campaign(int argc, char **argv);
 int cmd_monitor(int argc, char **argv);
 int cmd_modbus_map(int argc, char **argv);
 

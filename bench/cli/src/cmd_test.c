@@ -18,6 +18,7 @@
 #include "hug/bench_psu_desc.h"
 #include "hug/bench_scenario.h"
 #include "hug/bench_set.h"
+#include "hug/bench_campaign.h"
 #include "hug/rpt.h"
 #include "hug/bench_session.h"
 
@@ -292,30 +293,8 @@ static int start_job(job_t *j, const char *ifname) {
   return 0;
 }
 
-/* word as one shell word: as it is when it is safe, else in single quotes. */
-static void shell_word(char *buf, size_t n, const char *word) {
-  size_t k = strlen(buf);
-  int safe = word[0] != '\0';
-  for (const char *c = word; *c; c++)
-    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%^", *c))
-      safe = 0;
-  if (k + 1 < n && k > 0) buf[k++] = ' ';
-  if (safe) {
-    snprintf(buf + k, n - k, "%s", word);
-    return;
-  }
-  if (k + 1 < n) buf[k++] = '\'';
-  for (const char *c = word; *c && k + 5 < n; c++) {
-    if (*c == '\'') {
-      memcpy(buf + k, "'\\''", 4);
-      k += 4;
-    } else {
-      buf[k++] = *c;
-    }
-  }
-  if (k + 1 < n) buf[k++] = '\'';
-  buf[k < n ? k : n - 1] = '\0';
-}
+/* word as one shell word (the quoting a campaign's reproduce commands share). */
+#define shell_word camp_shell_word
 
 /* A loader's message without its FILE:LINE:COL (that of the edited document). */
 static const char *without_pos(const char *msg) {

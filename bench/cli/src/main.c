@@ -19,6 +19,7 @@ static void usage(FILE *f) {
           "  report  run directories -> JUnit XML and one self-contained HTML report\n"
           "  test    run scenario files: checks, verdicts, run directories and the report\n"
           "  suite   run every scenario of a folder, -j N in parallel, with progress\n"
+          "  campaign  sweeps and Monte Carlo campaigns of runs, locally or on Slurm\n"
           "  monitor the live state of a run, from DDS (terminal view or CSV)\n"
           "  modbus-map  the Modbus register map that --modbus serves\n"
           "  dbc     the CAN protocol as a DBC file; its bus load\n"
@@ -55,6 +56,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "report")) return cmd_report(argc - 1, argv + 1);
   if (!strcmp(cmd, "test")) return cmd_test(argc - 1, argv + 1);
   if (!strcmp(cmd, "suite")) return cmd_suite(argc - 1, argv + 1);
+  if (!strcmp(cmd, "campaign")) return cmd_campaign(argc - 1, argv + 1);
   if (!strcmp(cmd, "monitor")) return cmd_monitor(argc - 1, argv + 1);
   if (!strcmp(cmd, "modbus-map")) return cmd_modbus_map(argc - 1, argv + 1);
   fprintf(stderr, "hugbench: unknown command '%s'\n", cmd);

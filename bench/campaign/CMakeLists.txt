@@ -1,0 +1,12 @@
+# Campaigns of scenario runs (README.md): the campaign file's loader and
+# expansion, the local runner of `hugbench test` children, the merge into
+# campaign.json and junit.xml.  Above run: it uses config (scenario sets)
+# and reports (the runs' records).
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+add_library(hug_bench_campaign STATIC
+  src/campaign.c
+  src/runner.c
+  src/results.c)
+target_include_directories(hug_bench_campaign PUBLIC include)
+target_link_libraries(hug_bench_campaign PUBLIC hug_bench_config hug_plant
+  PRIVATE hug_reports PkgConfig::JANSSON hug_warnings m)

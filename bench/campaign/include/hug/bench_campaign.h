@@ -1,0 +1,158 @@
+/*
+ * hug/bench_campaign.h - campaigns of scenario runs: parameter sweeps and
+ * Monte Carlo dispersions over the keys of `hugbench test --set`
+ * (fixtures/campaigns/README.md).
+ *
+ * camp_load() reads a campaign file (YAML, through the bench's YAML helper:
+ * every error is "FILE:LINE:COL: field 'F': ..."), finds its scenarios,
+ * checks every parameter against every scenario (the key exists,
+ * scn_set_key(); a dispersion's bounds lie inside the key's range) and
+ * expands it into runs: scenario x grid point x sample, each with a stable
+ * id, a seed and its `--set` values drawn with the plant's deterministic RNG.
+ * Every run is then loaded once with its values (scn_set_load()), so a value
+ * the loaders refuse is an error before anything runs.
+ *
+ * Determinism: run i (0-based, in expansion order) has the seed
+ * camp_run_seed(campaign seed, i) and draws parameter p from
+ * plant_rng_seed(rng, that seed, p + 1): its values depend on the campaign
+ * seed, its index and the file only, never on the order or the number of
+ * jobs that run it.
+ *
+ * Loading only: everything allocates and blocks on file reads; a camp_t
+ * belongs to one thread at a time.  Errors are negative CAMP_E* codes with a
+ * one-line message in err (may be NULL); on error *out is empty (safe to
+ * camp_free()).
+ */
+#ifndef HUG_BENCH_CAMPAIGN_H
+#define HUG_BENCH_CAMPAIGN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hug/bench_set.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+  CAMP_OK = 0,
+  CAMP_EINVAL = -1,  /* a NULL argument */
+  CAMP_EIO = -2,     /* the file (or a scenario) cannot be read */
+  CAMP_EPARSE = -3,  /* not valid YAML */
+  CAMP_ESCHEMA = -4, /* does not follow the format: unknown field or key, a bad distribution */
+  CAMP_ERANGE = -5,  /* a bound outside the key's range, a value the loaders refuse */
+  CAMP_EEMPTY = -6,  /* no scenario, or zero runs */
+  CAMP_ENOMEM = -7
+};
+const char *camp_strerror(int code);
+
+#define CAMP_MAX_PARAMS 32
+#define CAMP_MAX_VALUES 64    /* values of one grid */
+#define CAMP_MAX_SCENARIOS 256
+#define CAMP_MAX_RUNS 100000
+#define CAMP_PATH_MAX 1024
+#define CAMP_ID_MAX 64
+#define CAMP_CMD_MAX 8192
+
+typedef enum { CAMP_GRID = 0, CAMP_UNIFORM, CAMP_NORMAL, CAMP_TRUNCNORMAL } camp_kind_t;
+/* "grid", "uniform", "normal", "truncnormal"; static. */
+const char *camp_kind_name(camp_kind_t k);
+
+typedef struct {
+  char key[SCN_SET_KEY_MAX];
+  camp_kind_t kind;
+  int mult;              /* dispersions: the numbers are factors of the file's value ("*0.8") */
+  unsigned n_values;     /* grid */
+  char (*values)[SCN_SET_VALUE_MAX]; /* grid: the values as written (the --set text) */
+  /* dispersions, SI (or factors when mult): uniform lo, hi; normal mean, sd;
+   * truncnormal mean, sd, lo, hi */
+  double mean, sd, lo, hi;
+  char text[4][48];      /* the bounds as written (mean, sd, lo, hi), for the record */
+} camp_param_t;
+
+typedef struct {
+  char id[CAMP_ID_MAX + 16];  /* "<scenario id>-<index, zero padded>" */
+  unsigned index;             /* in expansion order, from 0 */
+  unsigned scenario;          /* into camp_t.scenarios */
+  long long seed;
+  unsigned n_sets;
+  /* per parameter (camp_t.params order): the value as set ("KEY=VALUE" is
+   * key=value) and in SI (NAN for a value that is not a number) */
+  char (*value)[SCN_SET_VALUE_MAX];
+  double *si;
+  char command[CAMP_CMD_MAX]; /* hugbench test FILE --seed N --set K=V ... (shell-quoted) */
+} camp_run_t;
+
+typedef struct {
+  char path[CAMP_PATH_MAX]; /* as the runs name it: relative to the working directory */
+  char id[CAMP_ID_MAX];
+} camp_scenario_t;
+
+typedef struct {
+  char file[CAMP_PATH_MAX];
+  char id[CAMP_ID_MAX];
+  uint64_t seed;
+  unsigned samples;
+  unsigned n_scenarios, n_params, n_runs;
+  camp_scenario_t *scenarios;
+  camp_param_t params[CAMP_MAX_PARAMS];
+  camp_run_t *runs;
+} camp_t;
+
+/* Loads, checks and expands the campaign file at path into *out (camp_free()
+ * frees it).  The errors above; the message "FILE:LINE:COL: field 'F': ...". */
+int camp_load(const char *path, camp_t *out, char *err, size_t errlen);
+void camp_free(camp_t *c);
+
+/* The seed of run index i of a campaign with seed `seed`: splitmix64's
+ * output for the state seed + (i + 1) * 0x9E3779B97F4A7C15, shifted right
+ * by 33 bits (a positive 31-bit integer, as any scenario file takes). */
+long long camp_run_seed(uint64_t seed, unsigned i);
+
+/* Appends word to buf (n bytes) as one POSIX shell word, after a space when
+ * buf is not empty: as it is when it is safe, else in single quotes (the
+ * quoting of `hugbench test`'s reproduce line). */
+void camp_shell_word(char *buf, size_t n, const char *word);
+
+/* ======================================================================
+ * Running and collecting (src/runner.c, src/results.c).  A campaign's
+ * output folder DIR holds runs/<id>/ per run: the `hugbench test --out`
+ * folder of that run (its run directory runs/<id>/<scenario id>/, test.log
+ * with what the test printed) and `status`, written when the test ended:
+ * "exit N" or "signal N", then "wall SECONDS".
+ * ====================================================================== */
+
+/* What a run left in DIR. */
+typedef enum {
+  CAMP_RUN_MISSING = 0, /* no status: never ran, or its runner was killed */
+  CAMP_RUN_BROKEN,      /* ended by a signal, no complete record, or verdict error */
+  CAMP_RUN_DONE         /* a complete record with verdict pass or fail */
+} camp_run_state_t;
+camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run);
+
+/* Runs the runs todo[0 .. n-1] of c into dir, `jobs` at a time, each as a
+ * child process `RUNNER test FILE --seed N --set ... --out DIR/runs/ID
+ * --quiet --no-dds` (runner: a hugbench, or a program that takes its
+ * arguments), its output in DIR/runs/ID/test.log; writes each one's status
+ * file when it ends, and a line per finished run with the progress and an
+ * ETA on stderr (unless quiet).  A child that dies by a signal is recorded
+ * as such; the others go on.  On SIGINT or SIGTERM the running children get
+ * SIGTERM and no more start.  Returns the number of runs that ended, or a
+ * negative CAMP_E* (the message in err).  Blocks until they are done. */
+int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
+                   const char *runner, int quiet, char *err, size_t errlen);
+
+/* Merges what dir holds for every run of c into dir/campaign.json and
+ * dir/junit.xml (fixtures/campaigns/README.md has their fields): sorted by
+ * run id, no wall-clock field, so the same runs give the same bytes whoever
+ * ran them.  *n_done, *n_pass (may be NULL): runs with a complete record,
+ * runs that passed.  CAMP_OK, or CAMP_EIO (err says which file). */
+int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
+                 size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

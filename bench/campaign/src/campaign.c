@@ -1,0 +1,687 @@
+/*
+ * campaign.c - the campaign file: loading (the bench's YAML helper), the
+ * checks against the scenarios' keys, and the expansion into runs.  See
+ * hug/bench_campaign.h and fixtures/campaigns/README.md.
+ */
+#define _GNU_SOURCE
+#include "hug/bench_campaign.h"
+
+#include <cyaml/cyaml.h>
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "hug/bench_units.h"
+#include "hug/bench_yaml.h"
+#include "hug/plant_sensors.h"
+
+#define MAX_FILE (256u * 1024u)
+
+/* ======================================================================
+ * Schema
+ * ====================================================================== */
+typedef struct {
+  char *key;
+  char **values;
+  unsigned values_count;
+  int *dist;
+  char *mean, *sd, *lo, *hi;
+} raw_param_t;
+
+typedef struct {
+  char *format, *id;
+  unsigned long long seed;
+  unsigned *samples;
+  char **scenarios;
+  unsigned scenarios_count;
+  char **tags;
+  unsigned tags_count;
+  raw_param_t *parameters;
+  unsigned parameters_count;
+} raw_t;
+
+#define REQ CYAML_FLAG_POINTER
+#define OPT (CYAML_FLAG_POINTER | CYAML_FLAG_OPTIONAL)
+#define STR(key, flags, st, m, max) CYAML_FIELD_STRING_PTR(key, flags, st, m, 0, max)
+
+static const cyaml_strval_t k_dists[] = {{"uniform", CAMP_UNIFORM},
+                                         {"normal", CAMP_NORMAL},
+                                         {"truncnormal", CAMP_TRUNCNORMAL}};
+static const cyaml_schema_value_t k_value = {
+    CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 0, SCN_SET_VALUE_MAX - 1)};
+static const cyaml_schema_value_t k_path = {
+    CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 1, CAMP_PATH_MAX - 1)};
+static const cyaml_schema_value_t k_tag = {
+    CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 1, CAMP_ID_MAX - 1)};
+
+static const cyaml_schema_field_t k_param[] = {
+    STR("key", REQ, raw_param_t, key, SCN_SET_KEY_MAX - 1),
+    CYAML_FIELD_SEQUENCE("values", OPT, raw_param_t, values, &k_value, 0, CAMP_MAX_VALUES),
+    CYAML_FIELD_ENUM_PTR("dist", OPT | CYAML_FLAG_STRICT, raw_param_t, dist, k_dists,
+                         CYAML_ARRAY_LEN(k_dists)),
+    STR("mean", OPT, raw_param_t, mean, 47),
+    STR("sd", OPT, raw_param_t, sd, 47),
+    STR("lo", OPT, raw_param_t, lo, 47),
+    STR("hi", OPT, raw_param_t, hi, 47),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t k_param_entry = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_param_t, k_param)};
+
+static const cyaml_schema_field_t k_top[] = {
+    STR("format", REQ, raw_t, format, 16),
+    STR("id", REQ, raw_t, id, CAMP_ID_MAX - 1),
+    CYAML_FIELD_UINT("seed", CYAML_FLAG_DEFAULT, raw_t, seed),
+    CYAML_FIELD_UINT_PTR("samples", OPT, raw_t, samples),
+    CYAML_FIELD_SEQUENCE("scenarios", CYAML_FLAG_POINTER, raw_t, scenarios, &k_path, 0,
+                         CAMP_MAX_SCENARIOS),
+    CYAML_FIELD_SEQUENCE("tags", OPT, raw_t, tags, &k_tag, 0, 32),
+    CYAML_FIELD_SEQUENCE("parameters", OPT, raw_t, parameters, &k_param_entry, 0,
+                         CAMP_MAX_PARAMS),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t k_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
+
+static const byaml_cfg_t k_yaml = {
+    .api = "camp_load",
+    .kind = "campaign",
+    .flags = BYAML_INDEX_PATHS | BYAML_READ_BARE_ERRNO | BYAML_READ_REGULAR,
+    .file_max = MAX_FILE,
+    .code = {CAMP_EINVAL, CAMP_EIO, CAMP_EPARSE, CAMP_ESCHEMA, CAMP_ENOMEM},
+    .not_mapping = "a campaign file is a YAML mapping (format: 1, id: ..., seed: ..., ...)",
+    .no_data = "the file holds no campaign",
+    .too_large = "larger than 256 KiB; not a campaign file",
+};
+
+/* libcyaml's error log -> a message at its place. */
+static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
+  char w[256], list[256];
+  byaml_cyerr_t ce;
+  unsigned line, col;
+  int rc;
+  byaml_copy(w, sizeof w, byaml_log_what(d));
+  rc = byaml_cyaml_error(d, e, w, &ce);
+  if (rc != CAMP_OK) return rc;
+  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
+    byaml_list_keys(byaml_schema_at(&k_schema, ce.path), " or ", list, sizeof list);
+    return byaml_fail(d, CAMP_ESCHEMA, ce.line, ce.col, ce.full, "unknown key '%s' (it takes %s)",
+                      ce.key, list);
+  }
+  if (ce.kind == BYAML_CY_MISSING)
+    return byaml_fail(d, CAMP_ESCHEMA, ce.line, ce.col, ce.full, "required field is missing");
+  byaml_value_pos(d, ce.path, &line, &col);
+  if (byaml_after(w, "Invalid ENUM value: ") != NULL)
+    return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path,
+                      "'%s' is not a distribution (uniform, normal or truncnormal)",
+                      w + strlen("Invalid ENUM value: "));
+  return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
+}
+
+/* ======================================================================
+ * Numbers and units
+ * ====================================================================== */
+/* The shortest %g that reads back as x. */
+static void fmt_num(char *buf, size_t n, double x) {
+  for (int p = 15; p <= 17; p++) {
+    snprintf(buf, n, "%.*g", p, x);
+    if (strtod(buf, NULL) == x) return;
+  }
+}
+
+/* "NUMBER [UNIT]" -> the number and the unit ("" when none).  0 or -1. */
+static int split_num(const char *s, double *x, char *unit, size_t un) {
+  char *end;
+  while (*s == ' ') s++;
+  errno = 0;
+  *x = strtod(s, &end);
+  if (end == s || errno == ERANGE || !isfinite(*x)) return -1;
+  while (*end == ' ') end++;
+  byaml_copy(unit, un, end);
+  size_t l = strlen(unit);
+  while (l > 0 && unit[l - 1] == ' ') unit[--l] = '\0';
+  return 0;
+}
+
+/* x in unit -> SI for a key whose SI unit is si (the dimension whose SI
+ * unit it is and that takes unit).  0 or -1. */
+static int to_si(const char *si, const char *unit, double x, double *out) {
+  if (si == NULL || unit[0] == '\0') {
+    *out = x;
+    return 0;
+  }
+  for (int d = 0; d < BENCH_DIM_COUNT; d++)
+    if (strcmp(bench_unit_si((bench_unit_dim_t)d), si) == 0 &&
+        bench_unit_find((bench_unit_dim_t)d, unit) != NULL &&
+        bench_unit_to_si((bench_unit_dim_t)d, unit, x, NULL, out) == BENCH_UNIT_OK)
+      return 0;
+  return -1;
+}
+
+/* A value's text as --set reads it -> SI for the key (info), base its value
+ * in the file (SI; NAN when unknown).  0, or -1 when it is not a number. */
+static int value_si(const scn_key_info_t *info, double base, const char *text, double *out) {
+  char unit[48];
+  double x;
+  if (text[0] == '*') {
+    if (split_num(text + 1, &x, unit, sizeof unit) != 0 || unit[0] || !isfinite(base)) return -1;
+    *out = base * x;
+    return 0;
+  }
+  if (split_num(text, &x, unit, sizeof unit) != 0) return -1;
+  if (info->kind == SCN_KEY_QUANTITY && unit[0] == '\0') byaml_copy(unit, sizeof unit, info->unit);
+  if (info->kind != SCN_KEY_QUANTITY && unit[0]) return -1;
+  return to_si(info->kind == SCN_KEY_QUANTITY ? info->si_unit : NULL, unit, x, out);
+}
+
+/* The key's value in the file, SI (NAN when absent or not a number). */
+static double base_si(const scn_key_info_t *info) {
+  double x = NAN;
+  scn_key_info_t i2 = *info;
+  if (!info->present || value_si(&i2, NAN, info->value, &x) != 0) return NAN;
+  return x;
+}
+
+/* ======================================================================
+ * Shell words, seeds
+ * ====================================================================== */
+void camp_shell_word(char *buf, size_t n, const char *word) {
+  size_t k = strlen(buf);
+  int safe = word[0] != '\0';
+  for (const char *c = word; *c; c++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%^", *c))
+      safe = 0;
+  if (k + 1 < n && k > 0) buf[k++] = ' ';
+  if (safe) {
+    snprintf(buf + k, n - k, "%s", word);
+    return;
+  }
+  if (k + 1 < n) buf[k++] = '\'';
+  for (const char *c = word; *c && k + 5 < n; c++) {
+    if (*c == '\'') {
+      memcpy(buf + k, "'\\''", 4);
+      k += 4;
+    } else {
+      buf[k++] = *c;
+    }
+  }
+  if (k + 1 < n) buf[k++] = '\'';
+  buf[k < n ? k : n - 1] = '\0';
+}
+
+long long camp_run_seed(uint64_t seed, unsigned i) {
+  uint64_t z = seed + ((uint64_t)i + 1u) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return (long long)(z >> 33);
+}
+
+const char *camp_kind_name(camp_kind_t k) {
+  switch (k) {
+  case CAMP_GRID: return "grid";
+  case CAMP_UNIFORM: return "uniform";
+  case CAMP_NORMAL: return "normal";
+  case CAMP_TRUNCNORMAL: return "truncnormal";
+  default: return "?";
+  }
+}
+
+const char *camp_strerror(int code) {
+  switch (code) {
+  case CAMP_OK: return "success";
+  case CAMP_EINVAL: return "invalid argument";
+  case CAMP_EIO: return "cannot read the campaign or a scenario";
+  case CAMP_EPARSE: return "campaign file is not valid YAML";
+  case CAMP_ESCHEMA: return "campaign file does not follow the format";
+  case CAMP_ERANGE: return "a value outside its key's range in the campaign";
+  case CAMP_EEMPTY: return "the campaign has no run";
+  case CAMP_ENOMEM: return "out of memory loading the campaign";
+  default: return "unknown campaign error";
+  }
+}
+
+/* ======================================================================
+ * Scenarios
+ * ====================================================================== */
+typedef struct {
+  byaml_doc_t y;
+  camp_t *c;
+  scn_set_t **sets;     /* one per scenario, as in the files */
+  double *base;         /* [scenario][param]: the key's value in the file, SI */
+  scn_key_info_t *info; /* [scenario][param] */
+} loader_t;
+
+#define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
+
+static int by_str(const void *a, const void *b) {
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static int add_scenario(loader_t *ld, const char *path, const raw_t *r, const char *field) {
+  camp_t *c = ld->c;
+  char err[1024];
+  scn_scenario_t *s;
+  for (unsigned i = 0; i < c->n_scenarios; i++)
+    if (strcmp(c->scenarios[i].path, path) == 0) return CAMP_OK;
+  if (c->n_scenarios == CAMP_MAX_SCENARIOS)
+    return fail_at(ld, CAMP_ESCHEMA, field, "more than %d scenarios", CAMP_MAX_SCENARIOS);
+  if ((s = malloc(sizeof *s)) == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+  if (scn_load(path, s, err, sizeof err) != SCN_OK) {
+    free(s);
+    return fail_at(ld, CAMP_EIO, field, "%s", err);
+  }
+  int keep = r->tags_count == 0;
+  for (unsigned t = 0; t < r->tags_count && !keep; t++)
+    for (unsigned k = 0; k < s->n_tags; k++)
+      if (strcmp(r->tags[t], s->tags[k]) == 0) keep = 1;
+  if (keep) {
+    camp_scenario_t *e = &c->scenarios[c->n_scenarios++];
+    byaml_copy(e->path, sizeof e->path, path);
+    byaml_copy(e->id, sizeof e->id, s->id);
+  }
+  free(s);
+  return CAMP_OK;
+}
+
+/* Every scenario entry: a file, or a folder (its *.yaml, sorted). */
+static int find_scenarios(loader_t *ld, const raw_t *r) {
+  camp_t *c = ld->c;
+  char dir[CAMP_PATH_MAX], field[64], path[2 * CAMP_PATH_MAX];
+  const char *slash = strrchr(c->file, '/');
+  snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - c->file) : 0, c->file);
+  c->scenarios = calloc(CAMP_MAX_SCENARIOS, sizeof *c->scenarios);
+  if (c->scenarios == NULL) return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
+  for (unsigned i = 0; i < r->scenarios_count; i++) {
+    const char *e = r->scenarios[i];
+    struct stat st;
+    snprintf(field, sizeof field, "scenarios[%u]", i);
+    if (e[0] == '/' || dir[0] == '\0') snprintf(path, sizeof path, "%s", e);
+    else snprintf(path, sizeof path, "%s/%s", dir, e);
+    size_t l = strlen(path);
+    while (l > 1 && path[l - 1] == '/') path[--l] = '\0';
+    if (stat(path, &st) != 0)
+      return fail_at(ld, CAMP_EIO, field, "%s: %s (a path relative to the campaign file)", path,
+                     strerror(errno));
+    if (!S_ISDIR(st.st_mode)) {
+      int rc = add_scenario(ld, path, r, field);
+      if (rc != CAMP_OK) return rc;
+      continue;
+    }
+    DIR *d = opendir(path);
+    if (d == NULL) return fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
+    char *names[CAMP_MAX_SCENARIOS];
+    int n = 0;
+    struct dirent *de;
+    while ((de = readdir(d)) != NULL && n < CAMP_MAX_SCENARIOS) {
+      size_t dl = strlen(de->d_name);
+      if (dl > 5 && strcmp(de->d_name + dl - 5, ".yaml") == 0 &&
+          (names[n] = strdup(de->d_name)) != NULL)
+        n++;
+    }
+    closedir(d);
+    qsort(names, (size_t)n, sizeof names[0], by_str);
+    int rc = CAMP_OK;
+    for (int k = 0; k < n; k++) {
+      char p2[3 * CAMP_PATH_MAX];
+      snprintf(p2, sizeof p2, "%s/%s", path, names[k]);
+      if (rc == CAMP_OK) rc = add_scenario(ld, p2, r, field);
+      free(names[k]);
+    }
+    if (rc != CAMP_OK) return rc;
+  }
+  if (c->n_scenarios == 0)
+    return fail_at(ld, CAMP_EEMPTY, "scenarios", "no scenario%s: an empty campaign",
+                   r->tags_count ? " has one of the campaign's tags" : "");
+  /* sorted by id (then path); ids unique */
+  for (unsigned i = 1; i < c->n_scenarios; i++)
+    for (unsigned j = i; j > 0; j--) {
+      camp_scenario_t *a = &c->scenarios[j - 1], *b = &c->scenarios[j];
+      int k = strcmp(a->id, b->id);
+      if (k == 0)
+        return fail_at(ld, CAMP_ESCHEMA, "scenarios", "%s and %s have the same id '%s'", a->path,
+                       b->path, a->id);
+      if (k < 0) break;
+      camp_scenario_t t = *a;
+      *a = *b;
+      *b = t;
+    }
+  return CAMP_OK;
+}
+
+/* ======================================================================
+ * Parameters
+ * ====================================================================== */
+/* Checks a dispersion's bound (text at field) of parameter p against the
+ * scenarios: a number; x its value in SI (or the factor). */
+static int read_bound(loader_t *ld, unsigned p, const char *name, const char *text, double *x,
+                      int is_spread) {
+  camp_param_t *cp = &ld->c->params[p];
+  char field[96], unit[48];
+  snprintf(field, sizeof field, "parameters[%u].%s", p, name);
+  if (text == NULL) return fail_at(ld, CAMP_ESCHEMA, field, "required by dist %s", camp_kind_name(cp->kind));
+  int mult = text[0] == '*';
+  if (mult != cp->mult)
+    return fail_at(ld, CAMP_ESCHEMA, field,
+                   "'%s': give every number of a distribution as a factor (\"*0.8\") or none", text);
+  double v;
+  if (mult) {
+    if (split_num(text + 1, &v, unit, sizeof unit) != 0 || unit[0])
+      return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a factor (*NUMBER)", text);
+    *x = v;
+  } else {
+    /* in SI for the first scenario's key (the unit is the key's: the same in every scenario) */
+    const scn_key_info_t *info = &ld->info[p];
+    if (value_si(info, NAN, text, &v) != 0)
+      return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a number (NUMBER, NUMBER UNIT%s%s)",
+                     text, info->kind == SCN_KEY_QUANTITY ? " in " : "",
+                     info->kind == SCN_KEY_QUANTITY ? info->si_unit : "");
+    if (is_spread) { /* a spread: its difference from zero (a unit with an offset) */
+      double x0, z;
+      char zt[64];
+      if (split_num(text, &x0, unit, sizeof unit) == 0) {
+        snprintf(zt, sizeof zt, "0%s%s", unit[0] ? " " : "", unit);
+        if (value_si(info, NAN, zt, &z) == 0) v -= z;
+      }
+    }
+    *x = v;
+  }
+  byaml_copy(cp->text[name[0] == 'm' ? 0 : name[0] == 's' ? 1 : name[0] == 'l' ? 2 : 3],
+             sizeof cp->text[0], text);
+  return CAMP_OK;
+}
+
+/* a .. b (SI) inside the key's range in scenario s. */
+static int inside(const scn_key_info_t *in, double a, double b) {
+  if (!in->has_range) return 1;
+  if (a > b) {
+    double t = a;
+    a = b;
+    b = t;
+  }
+  int lo_ok = in->lo_open ? a > in->lo : a >= in->lo;
+  int hi_ok = in->hi_open ? b < in->hi : b <= in->hi;
+  return lo_ok && hi_ok;
+}
+
+static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
+  camp_t *c = ld->c;
+  camp_param_t *cp = &c->params[p];
+  char field[96], err[1024];
+  snprintf(field, sizeof field, "parameters[%u].key", p);
+  byaml_copy(cp->key, sizeof cp->key, rp->key);
+  for (unsigned q = 0; q < p; q++)
+    if (strcmp(c->params[q].key, cp->key) == 0)
+      return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is also parameters[%u]", cp->key, q);
+  if (strcmp(cp->key, "seed") == 0)
+    return fail_at(ld, CAMP_ESCHEMA, field, "the runs' seeds come from the campaign's seed");
+  for (unsigned s = 0; s < c->n_scenarios; s++) {
+    scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
+    if (scn_set_key(ld->sets[s], cp->key, in, err, sizeof err) != SCN_OK)
+      return fail_at(ld, CAMP_ESCHEMA, field, "%s: %s", c->scenarios[s].path, err);
+    ld->base[s * CAMP_MAX_PARAMS + p] = base_si(in);
+  }
+  if (rp->dist == NULL) {
+    snprintf(field, sizeof field, "parameters[%u]", p);
+    if (rp->values == NULL)
+      return fail_at(ld, CAMP_ESCHEMA, field, "give 'values' (a grid) or 'dist' (a dispersion)");
+    if (rp->mean || rp->sd || rp->lo || rp->hi)
+      return fail_at(ld, CAMP_ESCHEMA, field, "mean, sd, lo and hi belong to a 'dist'");
+    snprintf(field, sizeof field, "parameters[%u].values", p);
+    if (rp->values_count == 0)
+      return fail_at(ld, CAMP_EEMPTY, field, "an empty grid: the campaign has zero runs");
+    cp->kind = CAMP_GRID;
+    cp->n_values = rp->values_count;
+    cp->values = calloc(rp->values_count, sizeof *cp->values);
+    if (cp->values == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+    for (unsigned v = 0; v < rp->values_count; v++) byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
+    return CAMP_OK;
+  }
+  cp->kind = (camp_kind_t)*rp->dist;
+  snprintf(field, sizeof field, "parameters[%u]", p);
+  if (rp->values != NULL)
+    return fail_at(ld, CAMP_ESCHEMA, field, "'values' (a grid) and 'dist' (a dispersion): give one");
+  const scn_key_info_t *in0 = &ld->info[p];
+  if (in0->kind != SCN_KEY_QUANTITY && in0->kind != SCN_KEY_NUMBER) {
+    snprintf(field, sizeof field, "parameters[%u].dist", p);
+    return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a number: it can only be a grid", cp->key);
+  }
+  const char *first = cp->kind == CAMP_UNIFORM ? rp->lo : rp->mean;
+  cp->mult = first != NULL && first[0] == '*';
+  int rc = CAMP_OK;
+  if (cp->kind == CAMP_UNIFORM) {
+    snprintf(field, sizeof field, "parameters[%u]", p);
+    if (rp->mean || rp->sd) return fail_at(ld, CAMP_ESCHEMA, field, "uniform takes lo and hi only");
+    rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
+    if (rc == CAMP_OK) rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
+  } else {
+    rc = read_bound(ld, p, "mean", rp->mean, &cp->mean, 0);
+    if (rc == CAMP_OK) rc = read_bound(ld, p, "sd", rp->sd, &cp->sd, 1);
+    if (rc == CAMP_OK && cp->kind == CAMP_NORMAL && (rp->lo || rp->hi))
+      return fail_at(ld, CAMP_ESCHEMA, field, "normal takes mean and sd (bounds: dist truncnormal)");
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL) rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL) rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
+    snprintf(field, sizeof field, "parameters[%u].sd", p);
+    if (rc == CAMP_OK && !(cp->sd > 0.0))
+      return fail_at(ld, CAMP_ESCHEMA, field, "sd must be above zero");
+  }
+  if (rc != CAMP_OK) return rc;
+  snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_NORMAL ? "mean" : "hi");
+  if (cp->kind != CAMP_NORMAL && !(cp->lo < cp->hi))
+    return fail_at(ld, CAMP_ESCHEMA, field, "hi must be above lo");
+  if (cp->kind == CAMP_TRUNCNORMAL && !(cp->mean > cp->lo - 3 * cp->sd && cp->mean < cp->hi + 3 * cp->sd))
+    return fail_at(ld, CAMP_ESCHEMA, field, "the mean lies more than 3 sd outside lo .. hi");
+  /* the values a draw can take, against every scenario's range */
+  for (unsigned s = 0; s < c->n_scenarios; s++) {
+    const scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
+    double base = ld->base[s * CAMP_MAX_PARAMS + p], a, b;
+    if (cp->kind == CAMP_NORMAL) a = cp->mean - 4 * cp->sd, b = cp->mean + 4 * cp->sd;
+    else a = cp->lo, b = cp->hi;
+    if (cp->mult) {
+      if (!isfinite(base)) {
+        snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_UNIFORM ? "lo" : "mean");
+        return fail_at(ld, CAMP_ESCHEMA, field, "a factor of a value %s does not have",
+                       c->scenarios[s].path);
+      }
+      a *= base, b *= base;
+    }
+    if (!inside(in, a, b)) {
+      char t1[32], t2[32], r1[32], r2[32];
+      fmt_num(t1, sizeof t1, a < b ? a : b);
+      fmt_num(t2, sizeof t2, a < b ? b : a);
+      fmt_num(r1, sizeof r1, in->lo);
+      fmt_num(r2, sizeof r2, in->hi);
+      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s %s%s is outside the range of '%s' (%s%s .. %s%s %s)%s",
+                     cp->kind == CAMP_NORMAL ? "mean +- 4 sd," : "the bounds,", t1, t2,
+                     in->kind == SCN_KEY_QUANTITY ? in->si_unit : "", cp->mult ? " (SI)" : "",
+                     cp->key, in->lo_open ? "above " : "", r1, in->hi_open ? "below " : "", r2,
+                     in->kind == SCN_KEY_QUANTITY ? in->si_unit : "",
+                     cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
+    }
+  }
+  return CAMP_OK;
+}
+
+/* ======================================================================
+ * Expansion
+ * ====================================================================== */
+static double draw(const camp_param_t *p, plant_rng_t *r) {
+  switch (p->kind) {
+  case CAMP_UNIFORM: return p->lo + (p->hi - p->lo) * plant_rng_uniform(r);
+  case CAMP_NORMAL: return p->mean + p->sd * plant_rng_gauss(r);
+  default:
+    for (int k = 0; k < 100000; k++) { /* rejection: the normal restricted to lo .. hi */
+      double x = p->mean + p->sd * plant_rng_gauss(r);
+      if (x >= p->lo && x <= p->hi) return x;
+    }
+    return p->mean < p->lo ? p->lo : p->mean > p->hi ? p->hi : p->mean;
+  }
+}
+
+/* The --set text of drawn value x of p for scenario info in. */
+static void drawn_text(const camp_param_t *p, const scn_key_info_t *in, double x, char *out,
+                       size_t n) {
+  char num[40];
+  fmt_num(num, sizeof num, x);
+  if (p->mult) snprintf(out, n, "*%s", num);
+  else if (in->kind == SCN_KEY_QUANTITY) snprintf(out, n, "%s %s", num, in->si_unit);
+  else snprintf(out, n, "%s", num);
+}
+
+/* Loads run r with its values (nothing is run): the loaders' checks. */
+static int check_run(loader_t *ld, const camp_run_t *r) {
+  camp_t *c = ld->c;
+  char err[1024], v[32];
+  scn_set_t *st = NULL;
+  scn_scenario_t *s = malloc(sizeof *s);
+  int rc = s == NULL ? SCN_ENOMEM : scn_set_open(c->scenarios[r->scenario].path, &st, err, sizeof err);
+  unsigned bad = 0;
+  snprintf(v, sizeof v, "%lld", r->seed);
+  if (rc == SCN_OK) rc = scn_set_apply(st, "seed", v, err, sizeof err);
+  for (unsigned p = 0; rc == SCN_OK && p < c->n_params; p++) {
+    bad = p;
+    rc = scn_set_apply(st, c->params[p].key, r->value[p], err, sizeof err);
+    if (rc == SCN_OK) rc = scn_set_load(st, s, err, sizeof err);
+  }
+  if (rc == SCN_OK && c->n_params == 0) rc = scn_set_load(st, s, err, sizeof err);
+  scn_set_close(st);
+  free(s);
+  if (rc == SCN_OK) return CAMP_OK;
+  char field[64];
+  snprintf(field, sizeof field, "parameters[%u]", bad);
+  return fail_at(ld, rc == SCN_ENOMEM ? CAMP_ENOMEM : CAMP_ERANGE, field,
+                 "run %s: --set %s=%s: %s", r->id, c->params[bad].key, r->value[bad], err);
+}
+
+static int expand(loader_t *ld) {
+  camp_t *c = ld->c;
+  unsigned long long points = 1;
+  for (unsigned p = 0; p < c->n_params; p++)
+    if (c->params[p].kind == CAMP_GRID) points *= c->params[p].n_values;
+  unsigned long long n = (unsigned long long)c->n_scenarios * points * c->samples;
+  if (n > CAMP_MAX_RUNS)
+    return fail_at(ld, CAMP_ERANGE, "samples", "%llu runs: at most %d", n, CAMP_MAX_RUNS);
+  c->n_runs = (unsigned)n;
+  c->runs = calloc(n, sizeof *c->runs);
+  if (c->runs == NULL) return fail_at(ld, CAMP_ENOMEM, "samples", "out of memory");
+  int width = 4;
+  for (unsigned long long m = n; m >= 10000; m /= 10) width++;
+  unsigned i = 0;
+  for (unsigned s = 0; s < c->n_scenarios; s++)
+    for (unsigned long long g = 0; g < points; g++)
+      for (unsigned k = 0; k < c->samples; k++, i++) {
+        camp_run_t *r = &c->runs[i];
+        r->index = i;
+        r->scenario = s;
+        r->seed = camp_run_seed(c->seed, i);
+        snprintf(r->id, sizeof r->id, "%s-%0*u", c->scenarios[s].id, width, i);
+        r->n_sets = c->n_params;
+        r->value = calloc(c->n_params ? c->n_params : 1, sizeof *r->value);
+        r->si = calloc(c->n_params ? c->n_params : 1, sizeof *r->si);
+        if (r->value == NULL || r->si == NULL) return fail_at(ld, CAMP_ENOMEM, "samples", "out of memory");
+        unsigned long long rest = g;
+        /* grid points row-major: the last grid varies fastest */
+        for (unsigned p = c->n_params; p-- > 0;) {
+          const camp_param_t *cp = &c->params[p];
+          const scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
+          double base = ld->base[s * CAMP_MAX_PARAMS + p], x;
+          if (cp->kind == CAMP_GRID) {
+            byaml_copy(r->value[p], sizeof r->value[0], cp->values[rest % cp->n_values]);
+            rest /= cp->n_values;
+            r->si[p] = value_si(in, base, r->value[p], &x) == 0 ? x : (double)NAN;
+          } else {
+            plant_rng_t rng;
+            plant_rng_seed(&rng, (uint64_t)r->seed, p + 1u);
+            x = draw(cp, &rng);
+            drawn_text(cp, in, x, r->value[p], sizeof r->value[0]);
+            r->si[p] = cp->mult ? base * x : x;
+          }
+        }
+        char v[32];
+        snprintf(v, sizeof v, "%lld", r->seed);
+        r->command[0] = '\0';
+        camp_shell_word(r->command, sizeof r->command, "hugbench");
+        camp_shell_word(r->command, sizeof r->command, "test");
+        camp_shell_word(r->command, sizeof r->command, c->scenarios[s].path);
+        camp_shell_word(r->command, sizeof r->command, "--seed");
+        camp_shell_word(r->command, sizeof r->command, v);
+        for (unsigned p = 0; p < c->n_params; p++) {
+          char kv[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
+          snprintf(kv, sizeof kv, "%s=%s", c->params[p].key, r->value[p]);
+          camp_shell_word(r->command, sizeof r->command, "--set");
+          camp_shell_word(r->command, sizeof r->command, kv);
+        }
+        int rc = check_run(ld, r);
+        if (rc != CAMP_OK) return rc;
+      }
+  return CAMP_OK;
+}
+
+/* ======================================================================
+ * Public
+ * ====================================================================== */
+static int convert(loader_t *ld, const raw_t *r) {
+  camp_t *c = ld->c;
+  if (strcmp(r->format, "1") != 0)
+    return fail_at(ld, CAMP_ESCHEMA, "format", "'%s': this hugbench reads format 1", r->format);
+  byaml_copy(c->id, sizeof c->id, r->id);
+  c->seed = r->seed;
+  c->samples = r->samples ? *r->samples : 1;
+  if (c->samples == 0) return fail_at(ld, CAMP_EEMPTY, "samples", "0 samples: the campaign has zero runs");
+  if (r->scenarios_count == 0)
+    return fail_at(ld, CAMP_EEMPTY, "scenarios", "no scenario: an empty campaign");
+  int rc = find_scenarios(ld, r);
+  if (rc != CAMP_OK) return rc;
+  char err[1024];
+  ld->sets = calloc(c->n_scenarios, sizeof *ld->sets);
+  ld->base = calloc((size_t)c->n_scenarios * CAMP_MAX_PARAMS, sizeof *ld->base);
+  ld->info = calloc((size_t)c->n_scenarios * CAMP_MAX_PARAMS, sizeof *ld->info);
+  if (!ld->sets || !ld->base || !ld->info) return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
+  for (unsigned s = 0; s < c->n_scenarios; s++)
+    if (scn_set_open(c->scenarios[s].path, &ld->sets[s], err, sizeof err) != SCN_OK)
+      return fail_at(ld, CAMP_EIO, "scenarios", "%s", err);
+  c->n_params = r->parameters_count;
+  for (unsigned p = 0; p < c->n_params; p++)
+    if ((rc = check_param(ld, &r->parameters[p], p)) != CAMP_OK) return rc;
+  return expand(ld);
+}
+
+int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
+  loader_t ld;
+  void *data = NULL;
+  int rc;
+  memset(&ld, 0, sizeof ld);
+  if (out != NULL) memset(out, 0, sizeof *out);
+  rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  if (rc == CAMP_OK) rc = byaml_load(&ld.y, &k_schema, &data, cyaml_failure);
+  if (rc == CAMP_OK) {
+    ld.c = out;
+    byaml_copy(out->file, sizeof out->file, path);
+    rc = convert(&ld, data);
+  }
+  if (ld.sets)
+    for (unsigned s = 0; s < out->n_scenarios; s++) scn_set_close(ld.sets[s]);
+  free(ld.sets);
+  free(ld.base);
+  free(ld.info);
+  byaml_done(&ld.y, &k_schema, data);
+  if (rc != CAMP_OK && out != NULL) camp_free(out);
+  return rc;
+}
+
+void camp_free(camp_t *c) {
+  if (c == NULL) return;
+  for (unsigned p = 0; p < CAMP_MAX_PARAMS; p++) free(c->params[p].values);
+  if (c->runs)
+    for (unsigned i = 0; i < c->n_runs; i++) {
+      free(c->runs[i].value);
+      free(c->runs[i].si);
+    }
+  free(c->runs);
+  free(c->scenarios);
+  char file[CAMP_PATH_MAX];
+  byaml_copy(file, sizeof file, c->file);
+  memset(c, 0, sizeof *c);
+  byaml_copy(c->file, sizeof c->file, file);
+}

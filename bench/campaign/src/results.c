@@ -1,0 +1,339 @@
+/*
+ * results.c - what a campaign's runs left: their state, the metrics read
+ * from each run's record, campaign.json and junit.xml
+ * (hug/bench_campaign.h, fixtures/campaigns/README.md).
+ */
+#define _GNU_SOURCE
+#include <jansson.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hug/bench_campaign.h"
+#include "hug/rpt.h"
+
+/* DIR/runs/ID/status: 0 and *sig / *code, or -1 when there is none. */
+static int read_status(const char *dir, const char *id, int *sig, int *code) {
+  char p[CAMP_PATH_MAX + 96], w[16];
+  snprintf(p, sizeof p, "%s/runs/%s/status", dir, id);
+  FILE *f = fopen(p, "r");
+  int v = 0, ok;
+  if (f == NULL) return -1;
+  ok = fscanf(f, "%15s %d", w, &v) == 2;
+  fclose(f);
+  if (!ok) return -1;
+  *sig = strcmp(w, "signal") == 0 ? v : 0;
+  *code = *sig ? 128 + v : v;
+  return 0;
+}
+
+static void run_dir(const camp_t *c, const char *dir, const camp_run_t *r, char *out, size_t n) {
+  snprintf(out, n, "%s/runs/%s/%s", dir, r->id, c->scenarios[r->scenario].id);
+}
+
+/* The outcome of one run: verdict (0 pass, 1 fail, 2 error, 3 missing) and why. */
+typedef struct {
+  int verdict;
+  char reason[600];
+  int has_record;
+  rpt_run_t rec;
+} outcome_t;
+
+static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outcome_t *o) {
+  char rd[CAMP_PATH_MAX + 160], err[512];
+  int sig = 0, code = 0;
+  memset(o, 0, sizeof *o);
+  int have_status = read_status(dir, r->id, &sig, &code) == 0;
+  run_dir(c, dir, r, rd, sizeof rd);
+  o->has_record = rpt_load_run(rd, &o->rec, err, sizeof err) == 0 && o->rec.has_run_json;
+  if (!have_status && !o->has_record) {
+    o->verdict = 3;
+    snprintf(o->reason, sizeof o->reason, "missing: the run has not run (or its runner was stopped)");
+    return;
+  }
+  if (sig) {
+    o->verdict = 2;
+    snprintf(o->reason, sizeof o->reason, "hugbench test died by SIG%s (signal %d)",
+             sigabbrev_np(sig) ? sigabbrev_np(sig) : "?", sig);
+    return;
+  }
+  if (!have_status) {
+    o->verdict = 3;
+    snprintf(o->reason, sizeof o->reason, "missing: the run did not end (no status)");
+    return;
+  }
+  if (!o->has_record || o->rec.aborted || !o->rec.complete) {
+    o->verdict = 2;
+    snprintf(o->reason, sizeof o->reason, "no complete record (hugbench test exit %d)%s%s", code,
+             o->has_record && o->rec.end_reason[0] ? ": " : "",
+             o->has_record ? o->rec.end_reason : "");
+    return;
+  }
+  o->verdict = o->rec.verdict == RPT_PASS ? 0 : o->rec.verdict == RPT_FAIL ? 1 : 2;
+  if (o->verdict == 2)
+    snprintf(o->reason, sizeof o->reason, "%s", o->rec.end_reason[0] ? o->rec.end_reason : "run error");
+}
+
+camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run) {
+  outcome_t o;
+  outcome(c, dir, &c->runs[run], &o);
+  rpt_free_run(&o.rec);
+  return o.verdict == 3 ? CAMP_RUN_MISSING : o.verdict == 2 ? CAMP_RUN_BROKEN : CAMP_RUN_DONE;
+}
+
+/* ======================================================================
+ * Metrics from telemetry.csv and events.csv
+ * ====================================================================== */
+static json_t *num_or_null(double x) { return isfinite(x) ? json_real(x) : json_null(); }
+
+static double col(const rpt_run_t *r, int c, size_t row) {
+  return r->data[row * r->n_cols + (size_t)c];
+}
+
+static json_t *metrics(const rpt_run_t *r) {
+  json_t *m = json_object();
+  int cd = rpt_column(r, "depth_m"), cz = rpt_column(r, "path_angle_deg"),
+      ch = rpt_column(r, "horizontal_m_s"), ce = rpt_column(r, "battery_wh"),
+      cf = rpt_column(r, "ctrl_faults"), ct = rpt_column(r, "t_s");
+  double dmax = NAN, e0 = NAN, e1 = NAN;
+  size_t imax = 0;
+  long faults = 0;
+  int have_faults = 0;
+  for (size_t i = 0; i < r->n_rows; i++) {
+    if (cd >= 0 && isfinite(col(r, cd, i)) && !(col(r, cd, i) <= dmax)) dmax = col(r, cd, i), imax = i;
+    if (ce >= 0 && isfinite(col(r, ce, i))) {
+      if (!isfinite(e0)) e0 = col(r, ce, i);
+      e1 = col(r, ce, i);
+    }
+    if (cf >= 0 && isfinite(col(r, cf, i))) {
+      faults |= (long)col(r, cf, i);
+      have_faults = 1;
+    }
+  }
+  /* the steady dive: rows before the deepest point whose depth is between
+   * 25 % and 75 % of the maximum depth */
+  double sz = 0, sh = 0;
+  size_t ns = 0;
+  for (size_t i = 0; cd >= 0 && isfinite(dmax) && i <= imax; i++) {
+    double d = col(r, cd, i);
+    if (!(d >= 0.25 * dmax && d <= 0.75 * dmax)) continue;
+    if (cz >= 0) sz += col(r, cz, i);
+    if (ch >= 0) sh += col(r, ch, i);
+    ns++;
+  }
+  double t_surf = NAN;
+  for (size_t i = 0; i < r->n_events; i++)
+    if (strcmp(r->events[i].event, "surfaced") == 0) {
+      t_surf = r->events[i].t_s;
+      break;
+    }
+  (void)ct;
+  json_object_set_new(m, "max_depth_m", num_or_null(dmax));
+  json_object_set_new(m, "steady_path_angle_deg", num_or_null(ns && cz >= 0 ? sz / (double)ns : (double)NAN));
+  json_object_set_new(m, "steady_horizontal_m_s", num_or_null(ns && ch >= 0 ? sh / (double)ns : (double)NAN));
+  json_object_set_new(m, "steady_rows", json_integer((json_int_t)ns));
+  json_object_set_new(m, "energy_used_wh", num_or_null(e0 - e1));
+  json_object_set_new(m, "time_to_surface_s", num_or_null(t_surf));
+  json_object_set_new(m, "controller_faults", have_faults ? json_integer(faults) : json_null());
+  return m;
+}
+
+/* ======================================================================
+ * campaign.json, junit.xml
+ * ====================================================================== */
+static const char *const k_verdicts[] = {"pass", "fail", "error", "missing"};
+
+static int by_id(const void *a, const void *b, void *ctx) {
+  const camp_t *c = ctx;
+  return strcmp(c->runs[*(const unsigned *)a].id, c->runs[*(const unsigned *)b].id);
+}
+
+static void xml_text(FILE *f, const char *s) {
+  for (; *s; s++) {
+    unsigned char ch = (unsigned char)*s;
+    if (ch == '&') fputs("&amp;", f);
+    else if (ch == '<') fputs("&lt;", f);
+    else if (ch == '>') fputs("&gt;", f);
+    else if (ch == '"') fputs("&quot;", f);
+    else if (ch < 0x20 && ch != '\n' && ch != '\t') fputc(' ', f);
+    else fputc(ch, f);
+  }
+}
+
+static json_t *rate(json_t *o, const char *name) {
+  json_t *e = json_object_get(o, name);
+  if (e == NULL) {
+    e = json_pack("{s:i,s:i,s:i,s:i,s:i}", "runs", 0, "pass", 0, "fail", 0, "error", 0, "missing", 0);
+    json_object_set_new(o, name, e);
+  }
+  return e;
+}
+
+static void count(json_t *e, const char *what) {
+  json_object_set_new(e, what, json_integer(json_integer_value(json_object_get(e, what)) + 1));
+  json_object_set_new(e, "runs", json_integer(json_integer_value(json_object_get(e, "runs")) + 1));
+}
+
+static void add_rates(json_t *o) {
+  const char *k;
+  json_t *e;
+  json_object_foreach(o, k, e) {
+    double n = (double)json_integer_value(json_object_get(e, "runs"));
+    double p = (double)json_integer_value(json_object_get(e, "pass"));
+    json_object_set_new(e, "pass_rate", n > 0 ? json_real(p / n) : json_null());
+  }
+}
+
+int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
+                 size_t errlen) {
+  unsigned *ord = malloc((c->n_runs ? c->n_runs : 1) * sizeof *ord);
+  if (ord == NULL) return CAMP_ENOMEM;
+  for (unsigned i = 0; i < c->n_runs; i++) ord[i] = i;
+  qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
+  json_t *top = json_object(), *camp = json_object(), *params = json_array(), *runs = json_array();
+  json_t *by_scn = json_object(), *by_check = json_object();
+  json_object_set_new(camp, "file", json_string(c->file));
+  json_object_set_new(camp, "id", json_string(c->id));
+  json_object_set_new(camp, "seed", json_integer((json_int_t)c->seed));
+  json_object_set_new(camp, "samples", json_integer(c->samples));
+  json_object_set_new(camp, "runs", json_integer(c->n_runs));
+  json_t *scns = json_array();
+  for (unsigned s = 0; s < c->n_scenarios; s++)
+    json_array_append_new(scns, json_pack("{s:s,s:s}", "id", c->scenarios[s].id, "path",
+                                          c->scenarios[s].path));
+  json_object_set_new(camp, "scenarios", scns);
+  for (unsigned p = 0; p < c->n_params; p++) {
+    const camp_param_t *cp = &c->params[p];
+    json_t *e = json_pack("{s:s,s:s}", "key", cp->key, "kind", camp_kind_name(cp->kind));
+    if (cp->kind == CAMP_GRID) {
+      json_t *v = json_array();
+      for (unsigned k = 0; k < cp->n_values; k++) json_array_append_new(v, json_string(cp->values[k]));
+      json_object_set_new(e, "values", v);
+    } else {
+      static const char *const names[] = {"mean", "sd", "lo", "hi"};
+      for (int k = 0; k < 4; k++)
+        if (cp->text[k][0]) json_object_set_new(e, names[k], json_string(cp->text[k]));
+      json_object_set_new(e, "factor", json_boolean(cp->mult));
+    }
+    json_array_append_new(params, e);
+  }
+  json_object_set_new(camp, "parameters", params);
+  json_object_set_new(top, "campaign", camp);
+
+  char jp[CAMP_PATH_MAX + 32];
+  snprintf(jp, sizeof jp, "%s/junit.xml", dir);
+  FILE *jx = fopen(jp, "w");
+  if (jx == NULL) {
+    snprintf(err, errlen, "%s: cannot write", jp);
+    json_decref(top);
+    json_decref(by_scn);
+    json_decref(by_check);
+    json_decref(runs);
+    free(ord);
+    return CAMP_EIO;
+  }
+  unsigned done = 0, pass = 0, nfail = 0, nerr = 0;
+  char *body = NULL;
+  size_t body_len = 0;
+  FILE *bf = open_memstream(&body, &body_len);
+  for (unsigned k = 0; k < c->n_runs; k++) {
+    const camp_run_t *r = &c->runs[ord[k]];
+    const camp_scenario_t *sc = &c->scenarios[r->scenario];
+    outcome_t o;
+    outcome(c, dir, r, &o);
+    json_t *e = json_object();
+    json_object_set_new(e, "id", json_string(r->id));
+    json_object_set_new(e, "index", json_integer(r->index));
+    json_object_set_new(e, "scenario", json_string(sc->id));
+    json_object_set_new(e, "scenario_path", json_string(sc->path));
+    json_object_set_new(e, "seed", json_integer(r->seed));
+    json_t *vals = json_array();
+    for (unsigned p = 0; p < c->n_params; p++)
+      json_array_append_new(vals, json_pack("{s:s,s:s,s:o}", "key", c->params[p].key, "set",
+                                            r->value[p], "si", num_or_null(r->si[p])));
+    json_object_set_new(e, "values", vals);
+    json_object_set_new(e, "command", json_string(r->command));
+    char rd[CAMP_PATH_MAX + 160];
+    snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
+    json_object_set_new(e, "dir", json_string(rd));
+    json_object_set_new(e, "verdict", json_string(k_verdicts[o.verdict]));
+    json_object_set_new(e, "reason", o.reason[0] ? json_string(o.reason) : json_null());
+    json_t *checks = json_array();
+    if (o.verdict <= 2 && o.has_record) {
+      json_object_set_new(e, "metrics", metrics(&o.rec));
+      for (size_t i = 0; i < o.rec.n_checks; i++) {
+        const rpt_check_t *ck = &o.rec.checks[i];
+        json_array_append_new(checks, json_pack("{s:s,s:s}", "id", ck->id, "verdict",
+                                                rpt_verdict_name(ck->verdict)));
+        char name[2 * CAMP_ID_MAX + 8];
+        snprintf(name, sizeof name, "%s/%s", sc->id, ck->id);
+        json_t *cr = rate(by_check, name);
+        count(cr, ck->verdict == RPT_PASS ? "pass" : ck->verdict == RPT_FAIL ? "fail" : "error");
+      }
+    } else {
+      json_object_set_new(e, "metrics", json_null());
+    }
+    json_object_set_new(e, "checks", checks);
+    json_array_append_new(runs, e);
+    count(rate(by_scn, sc->id), k_verdicts[o.verdict]);
+    done += o.verdict <= 1;
+    pass += o.verdict == 0;
+    nfail += o.verdict == 1;
+    nerr += o.verdict >= 2;
+    /* junit: one testcase per run */
+    fprintf(bf, "    <testcase classname=\"campaign.");
+    xml_text(bf, sc->id);
+    fprintf(bf, "\" name=\"");
+    xml_text(bf, r->id);
+    fprintf(bf, "\" time=\"0\">\n");
+    if (o.verdict == 1) {
+      fprintf(bf, "      <failure message=\"checks failed\" type=\"fail\">");
+      for (size_t i = 0; i < o.rec.n_checks; i++)
+        if (o.rec.checks[i].verdict == RPT_FAIL) {
+          xml_text(bf, o.rec.checks[i].id);
+          fputc('\n', bf);
+        }
+      fprintf(bf, "</failure>\n");
+    } else if (o.verdict >= 2) {
+      fprintf(bf, "      <error message=\"");
+      xml_text(bf, o.reason);
+      fprintf(bf, "\" type=\"%s\"/>\n", k_verdicts[o.verdict]);
+    }
+    fprintf(bf, "      <system-out>");
+    xml_text(bf, r->command);
+    fprintf(bf, "</system-out>\n    </testcase>\n");
+    rpt_free_run(&o.rec);
+  }
+  fclose(bf);
+  add_rates(by_scn);
+  add_rates(by_check);
+  json_object_set_new(top, "runs", runs);
+  json_object_set_new(top, "pass_rates",
+                      json_pack("{s:o,s:o}", "scenarios", by_scn, "checks", by_check));
+  json_object_set_new(top, "totals", json_pack("{s:i,s:i,s:i,s:i}", "runs", c->n_runs, "pass",
+                                               pass, "fail", nfail, "error", nerr));
+  fprintf(jx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
+  fprintf(jx, "  <testsuite name=\"campaign ");
+  xml_text(jx, c->id);
+  fprintf(jx, "\" tests=\"%u\" failures=\"%u\" errors=\"%u\" skipped=\"0\" time=\"0\">\n", c->n_runs,
+          nfail, nerr);
+  if (body) fwrite(body, 1, body_len, jx);
+  fprintf(jx, "  </testsuite>\n</testsuites>\n");
+  free(body);
+  int bad = fclose(jx) != 0;
+  char cp[CAMP_PATH_MAX + 32];
+  snprintf(cp, sizeof cp, "%s/campaign.json", dir);
+  if (!bad && json_dump_file(top, cp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0) {
+    snprintf(err, errlen, "%s: cannot write", cp);
+    bad = 2;
+  } else if (bad) {
+    snprintf(err, errlen, "%s: cannot write", jp);
+  }
+  json_decref(top);
+  free(ord);
+  if (n_done) *n_done = done;
+  if (n_pass) *n_pass = pass;
+  return bad ? CAMP_EIO : CAMP_OK;
+}
