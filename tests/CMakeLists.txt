@@ -66,6 +66,7 @@ add_subdirectory(modbus)
 add_subdirectory(psu)
 add_subdirectory(fuzz)
 add_subdirectory(slurm)
+add_subdirectory(campaign)
 
 # DDS on loopback (tests/dds): the publisher and subscriber, and runs
 # watched by hugbench monitor.

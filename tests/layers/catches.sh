@@ -9,7 +9,7 @@ chk="$src/tests/layers/check-layers.sh"
 rm -rf "$w" && mkdir -p "$w" || exit 1
 st=0
 # a tree with every room, each with one header
-for r in core config io run cli perf; do mkdir -p "$w/tree/bench/$r/include/hug" "$w/tree/bench/$r/src"; done
+for r in core config io run campaign cli perf; do mkdir -p "$w/tree/bench/$r/include/hug" "$w/tree/bench/$r/src"; done
 : >"$w/tree/bench/run/include/hug/bench_session.h"
 : >"$w/tree/bench/core/include/hug/bench_rt.h"
 printf '#include "hug/bench_rt.h"\nint core_ok(void) { return 1; }\n' >"$w/tree/bench/core/src/ok.c"

@@ -151,6 +151,7 @@ static int to_si(const char *si, const char *unit, double x, double *out) {
     *out = x;
     return 0;
   }
+  if (scn_unit_to_si(si, unit, x, out) == SCN_OK) return 0; /* a scenario quantity's unit */
   for (int d = 0; d < BENCH_DIM_COUNT; d++)
     if (strcmp(bench_unit_si((bench_unit_dim_t)d), si) == 0 &&
         bench_unit_find((bench_unit_dim_t)d, unit) != NULL &&
@@ -424,6 +425,10 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
   }
   if (rp->dist == NULL) {
     snprintf(field, sizeof field, "parameters[%u]", p);
+    char vf[96];
+    snprintf(vf, sizeof vf, "parameters[%u].values", p);
+    if (rp->values == NULL && byaml_find(&ld->y, vf) != NULL)
+      return fail_at(ld, CAMP_EEMPTY, vf, "an empty grid: the campaign has zero runs");
     if (rp->values == NULL)
       return fail_at(ld, CAMP_ESCHEMA, field, "give 'values' (a grid) or 'dist' (a dispersion)");
     if (rp->mean || rp->sd || rp->lo || rp->hi)
@@ -487,17 +492,20 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
       a *= base, b *= base;
     }
     if (!inside(in, a, b)) {
+      const char *unit = in->kind == SCN_KEY_QUANTITY && strcmp(in->si_unit, "1") ? in->si_unit : "";
+      if (cp->kind != CAMP_NORMAL) /* the bound that is outside */
+        snprintf(field, sizeof field, "parameters[%u].%s", p,
+                 inside(in, a, a) == (cp->mult && base < 0) ? "lo" : "hi");
       char t1[32], t2[32], r1[32], r2[32];
       fmt_num(t1, sizeof t1, a < b ? a : b);
       fmt_num(t2, sizeof t2, a < b ? b : a);
       fmt_num(r1, sizeof r1, in->lo);
       fmt_num(r2, sizeof r2, in->hi);
-      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s %s%s is outside the range of '%s' (%s%s .. %s%s %s)%s",
+      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s%s%s%s lie outside the range of '%s' (%s%s .. %s%s%s%s)%s",
                      cp->kind == CAMP_NORMAL ? "mean +- 4 sd," : "the bounds,", t1, t2,
-                     in->kind == SCN_KEY_QUANTITY ? in->si_unit : "", cp->mult ? " (SI)" : "",
+                     unit[0] ? " " : "", unit, cp->mult ? " (SI)" : "",
                      cp->key, in->lo_open ? "above " : "", r1, in->hi_open ? "below " : "", r2,
-                     in->kind == SCN_KEY_QUANTITY ? in->si_unit : "",
-                     cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
+                     unit[0] ? " " : "", unit, cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
     }
   }
   return CAMP_OK;

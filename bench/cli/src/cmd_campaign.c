@@ -167,6 +167,13 @@ static unsigned *read_todo(const char *dir, const camp_t *c, unsigned *n) {
 /* ======================================================================
  * Slurm
  * ====================================================================== */
+static int self_path(char *buf, size_t n) {
+  ssize_t l = readlink("/proc/self/exe", buf, n - 1);
+  if (l <= 0) return -1;
+  buf[l] = '\0';
+  return 0;
+}
+
 static int on_path(const char *prog) {
   const char *path = getenv("PATH");
   char buf[PATH_MAX];
@@ -232,8 +239,10 @@ static int slurm_submit(const camp_t *c, const char *dir, const char *runner, co
     fprintf(stderr, WHO ": %s: cannot write: %s\n", script, strerror(errno));
     return BENCH_EXIT_OUTPUT;
   }
-  char q[3][PATH_MAX + 8] = {"", "", ""};
-  camp_shell_word(q[0], sizeof q[0], runner);
+  char q[3][PATH_MAX + 8] = {"", "", ""}, self[PATH_MAX];
+  (void)runner; /* the runs' program is the plan's; the shard is this hugbench */
+  if (self_path(self, sizeof self) != 0) snprintf(self, sizeof self, "hugbench");
+  camp_shell_word(q[0], sizeof q[0], self);
   camp_shell_word(q[1], sizeof q[1], dir);
   fprintf(f, "#!/bin/sh\n# hugbench campaign %s: %u run(s) in %d array task(s)\n", c->id, n, k);
   fprintf(f, "#SBATCH --job-name=hug-%s\n#SBATCH --array=0-%d\n", c->id, k - 1);
@@ -328,13 +337,6 @@ static int execute(const camp_t *c, const char *dir, const char *runner, const u
     }
   }
   return collect(c, dir, o->quiet);
-}
-
-static int self_path(char *buf, size_t n) {
-  ssize_t l = readlink("/proc/self/exe", buf, n - 1);
-  if (l <= 0) return -1;
-  buf[l] = '\0';
-  return 0;
 }
 
 static int parse_opts(int argc, char **argv, copts_t *o) {
@@ -446,7 +448,14 @@ int cmd_campaign(int argc, char **argv) {
   snprintf(dir, sizeof dir, "%s", pos[0]);
   runner[0] = '\0';
   if ((rc = open_plan(dir, sizeof dir, &c, runner, sizeof runner)) != 0) return rc;
-  if (o.runner) snprintf(runner, sizeof runner, "%s", o.runner);
+  if (o.runner) { /* resume --runner: the runner of the runs to come, shards too */
+    snprintf(runner, sizeof runner, "%s", o.runner);
+    if (!strcmp(sub, "resume") && write_plan(dir, c.file, runner) != 0) {
+      fprintf(stderr, WHO ": %s/campaign.plan: cannot write: %s\n", dir, strerror(errno));
+      camp_free(&c);
+      return BENCH_EXIT_OUTPUT;
+    }
+  }
   if (!runner[0] && self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "hugbench");
   if (!strcmp(sub, "collect")) {
     rc = collect(&c, dir, o.quiet);

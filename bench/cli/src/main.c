@@ -28,7 +28,7 @@ static void usage(FILE *f) {
           "run, test and suite also: 5 the CAN interface is missing or unusable; 6 the\n"
           "             power supply cannot be reached; 7 the controller failed the run\n"
           "             (in lockstep it stopped answering, its process ended by itself, or a\n"
-          "             second sender was on the bus).\n");
+          "             second sender was on the bus); campaign --slurm: 9 Slurm is not reachable.\n");
 }
 
 int main(int argc, char **argv) {

@@ -499,6 +499,19 @@ static int is_ident(const char *s) {
   return 1;
 }
 
+int scn_unit_to_si(const char *si_unit, const char *unit, double value, double *si) {
+  const size_t n = sizeof k_units / sizeof k_units[0];
+  for (size_t i = 0; si_unit != NULL && unit != NULL && i < n; i++) {
+    if (k_units[i].to_si != 1.0 || strcmp(k_units[i].name, si_unit) != 0) continue;
+    for (size_t j = 0; j < n; j++)
+      if (k_units[j].dim == k_units[i].dim && strcmp(k_units[j].name, unit) == 0) {
+        *si = value * k_units[j].to_si;
+        return SCN_OK;
+      }
+  }
+  return SCN_EUNIT;
+}
+
 int scn_signal_find(const char *name) {
   for (size_t i = 0; i < N_SIGNALS; i++)
     if (strcmp(k_signals[i].name, name) == 0) return (int)i;

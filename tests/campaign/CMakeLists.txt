@@ -1,0 +1,19 @@
+# Campaigns (fixtures/campaigns/README.md): the loader's errors, a local
+# campaign with -j 1 and -j 2 and its reproduce commands, the drag
+# sensitivity, and the same on a single-node Slurm cluster (label slurm,
+# skipped without Slurm).
+add_test(NAME campaign_loader
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loader_errors.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loader)
+add_test(NAME campaign_local
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_local.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/local)
+add_test(NAME campaign_sensitivity
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sensitivity)
+set_tests_properties(campaign_loader campaign_local campaign_sensitivity PROPERTIES
+  LABELS "cli" TIMEOUT 300)
+add_test(NAME campaign_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
