@@ -31,6 +31,9 @@ while IFS="$(printf '\t')" read -r id seed cmd; do
   eval "set -- ${cmd#hugbench }"
   "$hb" "$@" --out "$w/re/$id" --quiet --no-dds >"$w/re.out" 2>&1 || fail "$id: reproduce exit $?"
   scn=$(ls "$w/j1/runs/$id" | grep -v -e '\.' -e status)
+  # the run's own record names the same command (its summary's reproduce line)
+  grep -qF "reproduce          $cmd" "$w/j1/runs/$id/$scn/summary.txt" ||
+    fail "$id: summary.txt's reproduce line is not the campaign's command"
   cmp -s "$w/re/$id/$scn/telemetry.csv" "$w/j1/runs/$id/$scn/telemetry.csv" ||
     fail "$id: the reproduce command's telemetry.csv differs"
   k=$((k + 1))

@@ -219,8 +219,8 @@ static int count_ended(const camp_t *c, const char *dir, const unsigned *todo, u
 
 /* Submits the runs of DIR/todo as an array and (unless --no-wait) waits for
  * it.  An exit status: 0 once it is done. */
-static int slurm_submit(const camp_t *c, const char *dir, const char *runner, const unsigned *todo,
-                        unsigned n, const copts_t *o) {
+static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, unsigned n,
+                        const copts_t *o) {
   char script[PATH_MAX + 32], cmd[CAMP_CMD_MAX], out[4096], cwd[PATH_MAX];
   if (!on_path("sbatch")) {
     fprintf(stderr, WHO ": Slurm is not reachable: sbatch is not installed (not on PATH); "
@@ -240,7 +240,7 @@ static int slurm_submit(const camp_t *c, const char *dir, const char *runner, co
     return BENCH_EXIT_OUTPUT;
   }
   char q[3][PATH_MAX + 8] = {"", "", ""}, self[PATH_MAX];
-  (void)runner; /* the runs' program is the plan's; the shard is this hugbench */
+  /* the shard is this hugbench; the runs' program is the plan's runner */
   if (self_path(self, sizeof self) != 0) snprintf(self, sizeof self, "hugbench");
   camp_shell_word(q[0], sizeof q[0], self);
   camp_shell_word(q[1], sizeof q[1], dir);
@@ -324,7 +324,7 @@ static int execute(const camp_t *c, const char *dir, const char *runner, const u
     return BENCH_EXIT_OUTPUT;
   }
   if (n > 0 && o->slurm) {
-    int rc = slurm_submit(c, dir, runner, todo, n, o);
+    int rc = slurm_submit(c, dir, todo, n, o);
     if (rc != 0 || o->no_wait) return rc;
   } else if (n > 0) {
     if (!o->quiet)

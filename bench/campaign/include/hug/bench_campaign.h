@@ -138,8 +138,10 @@ camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run);
  * file when it ends, and a line per finished run with the progress and an
  * ETA on stderr (unless quiet).  A child that dies by a signal is recorded
  * as such; the others go on.  On SIGINT or SIGTERM the running children get
- * SIGTERM and no more start.  Returns the number of runs that ended, or a
- * negative CAMP_E* (the message in err).  Blocks until they are done. */
+ * SIGTERM and no more start.  Returns the number of runs that ended, a
+ * negative CAMP_E* (the message in err), or -(128 + N) when interrupted by
+ * signal N (after the running children ended).  Blocks until they are done.
+ * Installs its own SIGINT and SIGTERM handlers meanwhile (restored after). */
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
                    const char *runner, int quiet, char *err, size_t errlen);
 
