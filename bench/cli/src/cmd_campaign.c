@@ -58,8 +58,9 @@ static void campaign_help(void) {
          "Exit status: 0 every run passed; 1 a run failed, broke or is missing; 2 bad\n"
          "             command line; 3 the campaign file is missing or malformed, or\n"
          "             changed since DIR was planned (nothing was run); 4 DIR cannot be\n"
-         "             written; 9 --slurm: Slurm is not reachable (sbatch missing, or it\n"
-         "             cannot reach the controller): nothing was submitted; 128 + N\n"
+         "             written, or another campaign runs in it (DIR/.hugbench.lock);\n"
+         "             9 --slurm: Slurm is not reachable (sbatch missing, or it cannot\n"
+         "             reach the controller): nothing was submitted; 128 + N\n"
          "             interrupted by signal N.\n");
 }
 
@@ -420,10 +421,12 @@ int cmd_campaign(int argc, char **argv) {
       camp_free(&c);
       return BENCH_EXIT_OUTPUT;
     }
-    unsigned *todo = malloc(c.n_runs * sizeof *todo);
+    int lock = ses_lock_dir(dir); /* one campaign at a time in DIR */
+    unsigned *todo = lock >= 0 ? malloc(c.n_runs * sizeof *todo) : NULL;
     for (unsigned i = 0; todo && i < c.n_runs; i++) todo[i] = i;
     rc = todo ? execute(&c, dir, runner, todo, c.n_runs, &o) : BENCH_EXIT_OUTPUT;
     free(todo);
+    if (lock >= 0) close(lock);
     camp_free(&c);
     return rc;
   }
@@ -476,12 +479,14 @@ int cmd_campaign(int argc, char **argv) {
     rc = rc < 0 ? (rc <= -128 ? -rc : BENCH_EXIT_OUTPUT) : BENCH_EXIT_OK;
     free(todo);
   } else { /* resume */
-    unsigned *todo = malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo), n = 0;
+    int lock = ses_lock_dir(dir);
+    unsigned *todo = lock >= 0 ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL, n = 0;
     for (unsigned i = 0; todo && i < c.n_runs; i++)
       if (camp_run_state(&c, dir, i) != CAMP_RUN_DONE) todo[n++] = i;
     if (!o.quiet) fprintf(stderr, WHO " resume: %u of %u run(s) to run again\n", n, c.n_runs);
     rc = todo ? execute(&c, dir, runner, todo, n, &o) : BENCH_EXIT_OUTPUT;
     free(todo);
+    if (lock >= 0) close(lock);
   }
   camp_free(&c);
   return rc;
