@@ -84,8 +84,8 @@ err=$(echo "$v" | tr ' ' '\n' | grep -c '^error$')
 # the cancelled task's runs: its running one killed (an error), the rest missing
 [ "$miss" -ge 1 ] && [ "$pass" -ge 24 ] && [ $((miss + pass + err)) -eq 48 ] ||
   fail "partial campaign: $pass pass, $miss missing, $err error (want 24 or more passed, the rest missing or error)"
-grep -q '"reason": "hugbench test died by SIGTERM' "$DIR/s2/campaign.json" || [ "$err" -eq 0 ] ||
-  fail "the cancelled run's reason is not its SIGTERM"
+grep -Eq '"reason": "(hugbench test died by SIGTERM|no complete record \(hugbench test exit 143)' "$DIR/s2/campaign.json" ||
+  [ "$err" -eq 0 ] || fail "the cancelled run's reason is not its SIGTERM"
 miss=$((miss + err))
 grep -q '"set-short": {' "$DIR/s2/campaign.json" || fail "no pass rate per scenario"
 "$hb" campaign resume "$DIR/s2" --slurm --runner "$hb" >"$DIR/resume.out" 2>&1 || fail "resume --slurm: exit $? ($(tail -3 "$DIR/resume.out"))"
