@@ -75,6 +75,7 @@ int cmd_compare(int argc, char **argv);
 int cli_baseline_check(const char *run_dir, const char *baseline_root, const char *id,
                        char *msg, size_t msglen);
 int cmd_suite(int argc, char **argv);
+int cmd_campaign(int argc, char **argv);
 int cmd_monitor(int argc, char **argv);
 int cmd_modbus_map(int argc, char **argv);
 

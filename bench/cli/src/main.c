@@ -20,6 +20,7 @@ static void usage(FILE *f) {
           "  compare two run directories: metric deltas against tolerances, a verdict\n"
           "  test    run scenario files: checks, verdicts, run directories and the report\n"
           "  suite   run every scenario of a folder, -j N in parallel, with progress\n"
+          "  campaign  sweeps and Monte Carlo campaigns of runs, locally or on Slurm\n"
           "  monitor the live state of a run, from DDS (terminal view or CSV)\n"
           "  modbus-map  the Modbus register map that --modbus serves\n"
           "  dbc     the CAN protocol as a DBC file; its bus load\n"
@@ -28,7 +29,7 @@ static void usage(FILE *f) {
           "run, test and suite also: 5 the CAN interface is missing or unusable; 6 the\n"
           "             power supply cannot be reached; 7 the controller failed the run\n"
           "             (in lockstep it stopped answering, its process ended by itself, or a\n"
-          "             second sender was on the bus).\n");
+          "             second sender was on the bus); campaign --slurm: 9 Slurm is not reachable.\n");
 }
 
 int main(int argc, char **argv) {
@@ -57,6 +58,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 1, argv + 1);
   if (!strcmp(cmd, "test")) return cmd_test(argc - 1, argv + 1);
   if (!strcmp(cmd, "suite")) return cmd_suite(argc - 1, argv + 1);
+  if (!strcmp(cmd, "campaign")) return cmd_campaign(argc - 1, argv + 1);
   if (!strcmp(cmd, "monitor")) return cmd_monitor(argc - 1, argv + 1);
   if (!strcmp(cmd, "modbus-map")) return cmd_modbus_map(argc - 1, argv + 1);
   fprintf(stderr, "hugbench: unknown command '%s'\n", cmd);
