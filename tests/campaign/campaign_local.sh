@@ -21,6 +21,16 @@ grep -q '^\[48/48\] .*ETA' "$w/j2.err" || fail "no progress line with an ETA on 
 xmllint --noout --schema "$src/tests/reports/junit.xsd" "$w/j1/junit.xml" 2>"$w/xmllint.err" ||
   fail "junit.xml does not validate: $(cat "$w/xmllint.err")"
 [ "$(grep -c '<testcase ' "$w/j1/junit.xml")" -eq 48 ] || fail "junit.xml has not one testcase per run"
+# the campaign's report: well-formed, a histogram per metric, a scatter per
+# metric and dispersed parameter (three here), no failing run
+r=$w/j1/report.html
+xmllint --noout "$r" 2>"$w/xmllint.err" || fail "report.html is not well-formed: $(head -3 "$w/xmllint.err")"
+h=$(grep -c ' of 48 runs</title>' "$r")
+none=$(grep -c ': no run has it.</p>' "$r") # time to surface: these short runs never surface
+[ $((h + none)) -eq 6 ] && [ "$h" -ge 4 ] || fail "report.html: $h histograms and $none without data, not one per metric"
+sc=$(grep -c ' against [^<]*</title>' "$r")
+[ "$sc" -eq $((h * 3)) ] || fail "report.html: $sc scatters, not $h metrics x 3 dispersed parameters"
+grep -q 'None: every run passed.' "$r" || fail "report.html: failing runs listed in a campaign that passed"
 # the list's commands are campaign.json's
 "$hb" campaign list "$camp" >"$w/list" || fail "campaign list: exit $?"
 # every run, again, by its reproduce command

@@ -13,6 +13,7 @@
 
 #include "hug/bench_campaign.h"
 #include "hug/rpt.h"
+#include "hug/rpt_campaign.h"
 
 /* DIR/runs/ID/status: 0 and *sig / *code, or -1 when there is none. */
 static int read_status(const char *dir, const char *id, int *sig, int *code) {
@@ -333,6 +334,18 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   }
   json_decref(top);
   free(ord);
+  if (!bad) { /* the report, from the campaign.json just written */
+    char hp[CAMP_PATH_MAX + 32], why[CAMP_PATH_MAX + 160];
+    snprintf(hp, sizeof hp, "%s/report.html", dir);
+    FILE *h = fopen(hp, "w");
+    int rc = h ? rpt_write_campaign_html(h, cp, why, sizeof why) : RPT_EIO;
+    if (h && fclose(h) != 0 && rc == 0) rc = RPT_EIO;
+    if (rc != 0) {
+      snprintf(err, errlen, "%s: cannot write%s%s", hp, rc == RPT_EIO ? "" : ": ",
+               rc == RPT_EIO ? "" : why);
+      bad = 3;
+    }
+  }
   if (n_done) *n_done = done;
   if (n_pass) *n_pass = pass;
   return bad ? CAMP_EIO : CAMP_OK;

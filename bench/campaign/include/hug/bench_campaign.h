@@ -146,7 +146,8 @@ int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsig
                    const char *runner, int quiet, char *err, size_t errlen);
 
 /* Merges what dir holds for every run of c into dir/campaign.json and
- * dir/junit.xml (fixtures/campaigns/README.md has their fields): sorted by
+ * dir/junit.xml (fixtures/campaigns/README.md has their fields), and writes
+ * dir/report.html from campaign.json (rpt_write_campaign_html): sorted by
  * run id, no wall-clock field, so the same runs give the same bytes whoever
  * ran them.  *n_done, *n_pass (may be NULL): runs with a complete record,
  * runs that passed.  CAMP_OK, or CAMP_EIO (err says which file). */
