@@ -100,6 +100,7 @@ section "Lockstep speed of a full cycle (in-process bus)" "time build/bench/hugb
 section "Peak resident memory of a full run" "build/bench/hugbench run --clock lockstep --reference '--mission glide --depth 200 --angle 35' --duration 1500 --out \$TMP/rss --quiet   # peak RSS from getrusage(RUSAGE_CHILDREN)" peak_rss "$hb" run --clock lockstep --reference "--mission glide --depth 200 --angle 35" --duration 1500 --out "$work/rss" --quiet
 section "Loop wake latency with DDS off, on, watched, off again (real time, in process)" "" bench/perf/dds_loop_bench.sh "$hb" "$secs"
 section "Modbus round trip against bare libmodbus; loop latency with a client polling vs without Modbus" "" bench/perf/modbus_loop_bench.sh "$hb" "$build/bench/modbus_bench" "$secs"
+section "Campaigns: runs per minute against test --repeat of the same runs; the campaign process's memory over 1000 runs" "" bench/perf/campaign_bench.sh "$hb" 100
 section "DDS round trip against ddsperf (same run)" "CYCLONEDDS_URI=file://$PWD/tests/dds/cyclonedds-lo.xml build/bench/dds_bench 5" "$build/bench/dds_bench" 5
 vcan_benchmarks() { # the vcan-bench tests (natively or in UML), their figures
   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh "$build" -V >"$work/vcan.txt" 2>&1
