@@ -11,7 +11,10 @@ add_test(NAME campaign_local
 add_test(NAME campaign_sensitivity
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sensitivity)
-set_tests_properties(campaign_loader campaign_local campaign_sensitivity PROPERTIES
+add_test(NAME campaign_baseline
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
+set_tests_properties(campaign_loader campaign_local campaign_sensitivity campaign_baseline PROPERTIES
   LABELS "cli" TIMEOUT 300)
 add_test(NAME campaign_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>

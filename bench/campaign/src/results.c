@@ -72,7 +72,8 @@ static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outco
              o->has_record ? o->rec.end_reason : "");
     return;
   }
-  o->verdict = o->rec.verdict == RPT_PASS ? 0 : o->rec.verdict == RPT_FAIL ? 1 : 2;
+  rpt_verdict_t v = rpt_run_outcome(&o->rec); /* with a baseline: fail when the run differs */
+  o->verdict = v == RPT_PASS ? 0 : v == RPT_FAIL ? 1 : 2;
   if (o->verdict == 2)
     snprintf(o->reason, sizeof o->reason, "%s", o->rec.end_reason[0] ? o->rec.end_reason : "run error");
 }
@@ -221,6 +222,7 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
     json_array_append_new(params, e);
   }
   json_object_set_new(camp, "parameters", params);
+  json_object_set_new(camp, "baseline", c->baseline[0] ? json_string(c->baseline) : json_null());
   json_object_set_new(top, "campaign", camp);
 
   char jp[CAMP_PATH_MAX + 32];
@@ -273,6 +275,13 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
         json_t *cr = rate(by_check, name);
         count(cr, ck->verdict == RPT_PASS ? "pass" : ck->verdict == RPT_FAIL ? "fail" : "error");
       }
+      if (o.rec.has_baseline) { /* the comparison with the stored run, as a check */
+        json_array_append_new(checks, json_pack("{s:s,s:s}", "id", "baseline", "verdict",
+                                                o.rec.baseline_differs ? "fail" : "pass"));
+        char name[CAMP_ID_MAX + 16];
+        snprintf(name, sizeof name, "%s/baseline", sc->id);
+        count(rate(by_check, name), o.rec.baseline_differs ? "fail" : "pass");
+      }
     } else {
       json_object_set_new(e, "metrics", json_null());
     }
@@ -296,6 +305,11 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
           xml_text(bf, o.rec.checks[i].id);
           fputc('\n', bf);
         }
+      if (o.rec.has_baseline && o.rec.baseline_differs) {
+        fputs("baseline: ", bf);
+        xml_text(bf, o.rec.baseline_out);
+        fputc('\n', bf);
+      }
       fprintf(bf, "</failure>\n");
     } else if (o.verdict >= 2) {
       fprintf(bf, "      <error message=\"");

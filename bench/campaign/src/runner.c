@@ -63,6 +63,10 @@ static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const
   argv[a++] = rdir;
   argv[a++] = "--quiet";
   argv[a++] = "--no-dds";
+  if (c->baseline[0]) {
+    argv[a++] = "--baseline";
+    argv[a++] = c->baseline;
+  }
   argv[a] = NULL;
   fflush(stdout);
   fflush(stderr);

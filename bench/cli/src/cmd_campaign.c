@@ -48,6 +48,10 @@ static void campaign_help(void) {
          "  --quiet            no progress on stderr\n"
          "  --runner PROG      the program each run is (default this hugbench; a wrapper\n"
          "                     that ends in `exec hugbench \"$@\"`)\n"
+         "  --baseline DIR     run and resume: every run is compared with the stored run of\n"
+         "                     its scenario, DIR/<scenario id>/ (hugbench test --baseline); a\n"
+         "                     run that differs fails, its check 'baseline' names the metrics;\n"
+         "                     a scenario without one in DIR: exit 3, nothing run\n"
          "  --slurm            submit the runs as a job array (DIR/campaign.sbatch, one task\n"
          "                     per shard) with sbatch --parsable, wait for it, collect\n"
          "  --shards K         array tasks (default: the runs to do, at most 16)\n"
@@ -65,7 +69,7 @@ static void campaign_help(void) {
 }
 
 typedef struct {
-  const char *out, *runner, *partition, *time, *cpus;
+  const char *out, *runner, *partition, *time, *cpus, *baseline;
   int jobs, jobs_set, quiet, slurm, shards, no_wait;
 } copts_t;
 
@@ -83,7 +87,8 @@ static uint64_t file_hash(const char *path, int *ok) {
   return h;
 }
 
-static int write_plan(const char *dir, const char *file, const char *runner) {
+static int write_plan(const char *dir, const char *file, const char *runner,
+                      const char *baseline) {
   char p[PATH_MAX + 32], cwd[PATH_MAX];
   int ok;
   uint64_t h = file_hash(file, &ok);
@@ -93,7 +98,32 @@ static int write_plan(const char *dir, const char *file, const char *runner) {
   if (f == NULL) return -1;
   fprintf(f, "file %s\nhash fnv1a64:%016llx\ncwd %s\nrunner %s\n", file, (unsigned long long)h, cwd,
           runner);
+  if (baseline && baseline[0]) fprintf(f, "baseline %s\n", baseline);
   return fclose(f);
+}
+
+/* --baseline DIR: every scenario of the campaign has its stored run in it
+ * (DIR/<scenario id>/run.json), checked before anything runs; kept absolute. */
+static int set_baseline(camp_t *c, const char *dir) {
+  char abs[PATH_MAX], p[PATH_MAX + CAMP_ID_MAX + 16];
+  if (realpath(dir, abs) == NULL) {
+    fprintf(stderr, WHO ": --baseline %s: %s\n", dir, strerror(errno));
+    return -1;
+  }
+  for (unsigned s = 0; s < c->n_scenarios; s++) {
+    snprintf(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id);
+    if (access(p, R_OK) != 0) {
+      fprintf(stderr, WHO ": --baseline %s: no stored run of scenario %s (%s: %s); nothing was run\n",
+              dir, c->scenarios[s].id, p, strerror(errno));
+      return -1;
+    }
+  }
+  if (strlen(abs) >= sizeof c->baseline) {
+    fprintf(stderr, WHO ": --baseline %s: the path is too long\n", dir);
+    return -1;
+  }
+  memcpy(c->baseline, abs, strlen(abs) + 1);
+  return 0;
 }
 
 static int write_todo(const char *dir, const unsigned *todo, unsigned n) {
@@ -109,7 +139,7 @@ static int write_todo(const char *dir, const unsigned *todo, unsigned n) {
  * first) and loads its campaign.  An exit status, or 0. */
 static int open_plan(char *dir, size_t dirlen, camp_t *c, char *runner, size_t rlen) {
   char abs[PATH_MAX], p[PATH_MAX + 32], line[PATH_MAX + 32], file[PATH_MAX] = "", cwd[PATH_MAX] = "",
-       hash[64] = "", err[2048];
+       hash[64] = "", err[2048], base[PATH_MAX] = "";
   if (realpath(dir, abs) == NULL) {
     fprintf(stderr, WHO ": %s: %s\n", dir, strerror(errno));
     return BENCH_EXIT_INPUT;
@@ -127,6 +157,7 @@ static int open_plan(char *dir, size_t dirlen, camp_t *c, char *runner, size_t r
     else if (!strncmp(line, "hash ", 5)) snprintf(hash, sizeof hash, "%.60s", line + 5);
     else if (!strncmp(line, "cwd ", 4)) snprintf(cwd, sizeof cwd, "%.4000s", line + 4);
     else if (!strncmp(line, "runner ", 7)) snprintf(runner, rlen, "%.4000s", line + 7);
+    else if (!strncmp(line, "baseline ", 9)) snprintf(base, sizeof base, "%.4000s", line + 9);
   }
   fclose(f);
   if (!file[0] || !cwd[0] || chdir(cwd) != 0) {
@@ -145,6 +176,11 @@ static int open_plan(char *dir, size_t dirlen, camp_t *c, char *runner, size_t r
     fprintf(stderr, "hugbench: %s\n", err);
     return BENCH_EXIT_INPUT;
   }
+  if (strlen(base) >= sizeof c->baseline) {
+    fprintf(stderr, WHO ": %s: the baseline's path is too long\n", p);
+    return BENCH_EXIT_INPUT;
+  }
+  memcpy(c->baseline, base, strlen(base) + 1);
   return 0;
 }
 
@@ -347,6 +383,7 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
       {"slurm", no_argument, 0, 's'},           {"shards", required_argument, 0, 'k'},
       {"partition", required_argument, 0, 'p'}, {"time", required_argument, 0, 't'},
       {"cpus-per-task", required_argument, 0, 'c'}, {"no-wait", no_argument, 0, 'n'},
+      {"baseline", required_argument, 0, 'b'},
       {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
   int ch;
   optind = 1;
@@ -373,6 +410,7 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
     case 't': o->time = optarg; break;
     case 'c': o->cpus = optarg; break;
     case 'n': o->no_wait = 1; break;
+    case 'b': o->baseline = optarg; break;
     case 'h': campaign_help(); return -1;
     default: return BENCH_EXIT_USAGE;
     }
@@ -415,8 +453,12 @@ int cmd_campaign(int argc, char **argv) {
     }
     if (o.runner) snprintf(runner, sizeof runner, "%s", o.runner);
     else if (self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "%s", "hugbench");
+    if (o.baseline && set_baseline(&c, o.baseline) != 0) {
+      camp_free(&c);
+      return BENCH_EXIT_INPUT;
+    }
     if ((mkdir(o.out, 0777) != 0 && errno != EEXIST) || realpath(o.out, dir) == NULL ||
-        write_plan(dir, pos[0], runner) != 0) {
+        write_plan(dir, pos[0], runner, c.baseline) != 0) {
       fprintf(stderr, WHO ": %s: cannot write: %s\n", o.out, strerror(errno));
       camp_free(&c);
       return BENCH_EXIT_OUTPUT;
@@ -451,9 +493,13 @@ int cmd_campaign(int argc, char **argv) {
   snprintf(dir, sizeof dir, "%s", pos[0]);
   runner[0] = '\0';
   if ((rc = open_plan(dir, sizeof dir, &c, runner, sizeof runner)) != 0) return rc;
-  if (o.runner) { /* resume --runner: the runner of the runs to come, shards too */
-    snprintf(runner, sizeof runner, "%s", o.runner);
-    if (!strcmp(sub, "resume") && write_plan(dir, c.file, runner) != 0) {
+  if (o.baseline && set_baseline(&c, o.baseline) != 0) {
+    camp_free(&c);
+    return BENCH_EXIT_INPUT;
+  }
+  if (o.runner || o.baseline) { /* resume --runner/--baseline: for the runs to come, shards too */
+    if (o.runner) snprintf(runner, sizeof runner, "%s", o.runner);
+    if (!strcmp(sub, "resume") && write_plan(dir, c.file, runner, c.baseline) != 0) {
       fprintf(stderr, WHO ": %s/campaign.plan: cannot write: %s\n", dir, strerror(errno));
       camp_free(&c);
       return BENCH_EXIT_OUTPUT;

@@ -98,6 +98,9 @@ typedef struct {
   camp_scenario_t *scenarios;
   camp_param_t params[CAMP_MAX_PARAMS];
   camp_run_t *runs;
+  char baseline[CAMP_PATH_MAX]; /* "" or the stored runs every run is compared with
+                                   (hugbench test --baseline; set by the caller,
+                                   kept in DIR/campaign.plan) */
 } camp_t;
 
 /* Loads, checks and expands the campaign file at path into *out (camp_free()
