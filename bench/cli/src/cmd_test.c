@@ -732,6 +732,12 @@ static int select_scenarios(char **paths, int n, const char *filter, int k, int 
       printf("%s\t%s\n", s->n_requirements ? "" : "-", g_jobs[idx[i]].path);
     }
   }
+  /* the paths (list_dir's) that the filter or the shard dropped */
+  static unsigned char kept[MAX_SCN];
+  memset(kept, 0, sizeof kept);
+  for (int i = lo; i < hi; i++) kept[idx[i]] = 1;
+  for (int i = 0; i < n; i++)
+    if (!kept[i]) free(paths[i]);
   for (int i = 0; i < out; i++) paths[i] = sel[i];
   if (out == 0 && !list) {
     fprintf(stderr, "hugbench suite: no scenario left by --filter/--shard\nhugbench: nothing was started\n");
