@@ -1393,6 +1393,49 @@ static void test_api_edges(void **state) {
   assert_true(bench_vehicle_fnv1a64("foobar", 6) == 0x85944171f73967e8ULL);
 }
 
+/* A stall angle of 90 deg: the flat plate beyond the stall divides by its
+ * cosine, so the loader refuses it (it accepted it, and plant_init() then
+ * refused the model: fuzz_vehicle found it); just under 90 loads, and the
+ * model is made. */
+static void test_stall_range(void **state) {
+  (void)state;
+  char dir[256], path[300], err[512];
+  const char *tmp = getenv("TMPDIR");
+  size_t n;
+  plant_params_t p;
+  plant_sensor_params_t sp;
+  snprintf(dir, sizeof dir, "%s/hug-vehicle-XXXXXX", tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp");
+  assert_non_null(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/stall.yaml", dir);
+  char *orig = (char *)slurp(FIXTURES "hug200.yaml", &n);
+  const struct {
+    const char *value;
+    int ok;
+  } cases[] = {{"value: 90", 0}, {"value: 89.9", 1}, {"value: 0", 0}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    edit_t e = {74, "value: 20", cases[i].value};
+    char *text = edited_copy(orig, &e, 1);
+    write_file(path, text);
+    free(text);
+    int rc = bench_vehicle_load_ex(path, &p, &sp, NULL, err, sizeof err);
+    if (cases[i].ok) {
+      assert_int_equal(rc, BENCH_VEHICLE_OK);
+      plant_env_t env;
+      static plant_model_t m;
+      plant_env_default(&env, p.trim_density);
+      assert_int_equal(plant_init(&m, &p, &env, 0), PLANT_OK);
+    } else {
+      assert_int_not_equal(rc, BENCH_VEHICLE_OK);
+      print_message("    %s\n", err);
+      assert_non_null(strstr(err, "must be in (0, 90) deg"));
+      assert_non_null(strstr(err, "wing.stall"));
+    }
+  }
+  free(orig);
+  assert_int_equal(unlink(path), 0);
+  assert_int_equal(rmdir(dir), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_slocum_graver),
@@ -1415,6 +1458,7 @@ int main(void) {
       cmocka_unit_test(test_sensor_edits),
       cmocka_unit_test(test_sensor_messages),
       cmocka_unit_test(test_api_edges),
+      cmocka_unit_test(test_stall_range),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -563,7 +563,7 @@ typedef enum {
   CK_DENSITY,    /* 900 .. 1100 kg/m^3 */
   CK_HALF_ANGLE, /* [0, 90) deg */
   CK_SWEEP,      /* (-90, 90) deg */
-  CK_STALL,      /* (0, 90] deg */
+  CK_STALL,      /* (0, 90) deg: the flat plate beyond it divides by cos(stall) */
   CK_DEFLECTION, /* [0, 90] deg */
   CK_LATITUDE,   /* [-90, 90] deg */
   CK_ORIGIN_LAT, /* (-90, 90) deg: longitude is undefined at a pole */
@@ -810,7 +810,7 @@ static const char *check_value(check_t ck, double si) {
   case CK_SWEEP:
     return deg > -90.0 && deg < 90.0 ? NULL : "must be in (-90, 90) deg";
   case CK_STALL:
-    return deg > 0.0 && deg <= 90.0 ? NULL : "must be in (0, 90] deg";
+    return deg > 0.0 && deg < 90.0 ? NULL : "must be in (0, 90) deg";
   case CK_DEFLECTION:
     return deg >= 0.0 && deg <= 90.0 ? NULL : "must be in [0, 90] deg";
   case CK_LATITUDE:
@@ -1141,7 +1141,7 @@ static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *h
   case CK_DENSITY: l = 900.0; h = 1100.0; break;
   case CK_HALF_ANGLE: l = 0.0; h = 90.0 * r; hopen = 1; break;
   case CK_SWEEP: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
-  case CK_STALL: l = 0.0; h = 90.0 * r; lopen = 1; break;
+  case CK_STALL: l = 0.0; h = 90.0 * r; lopen = hopen = 1; break;
   case CK_DEFLECTION: l = 0.0; h = 90.0 * r; break;
   case CK_LATITUDE: l = -90.0 * r; h = 90.0 * r; break;
   case CK_ORIGIN_LAT: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
