@@ -14,8 +14,11 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
   memset(st, 0, sizeof *st);
   st->t = rt->state.t;
   st->run_state = run_state;
-  for (int i = 0; i < rt->n_faults; i++)
+  _Static_assert(BENCH_MAX_FAULTS <= 32, "fault_on holds one bit per fault");
+  for (int i = 0; i < rt->n_faults; i++) {
     if (rt->faults[i].active) st->faults |= 1u << rt->faults[i].kind;
+    if (rt->faults[i].start <= st->t && st->t < rt->faults[i].end) st->fault_on |= 1u << i;
+  }
   st->cycles = rt->counters.cycles;
   st->cycles_late = rt->counters.cycles_late;
   st->can_tx = rt->counters.frames_tx;
@@ -103,7 +106,7 @@ static void publish_status(live_t *l, const live_status_t *st) {
   size_t k = 0;
   for (int i = 0; i < l->n_faults && k < sizeof names - 40; i++) {
     const bench_fault_t *f = &l->faults[i];
-    if (!(f->start <= st->t && st->t < f->end)) continue;
+    if (!(st->fault_on & 1u << i)) continue;
     const char *nm = f->label[0] ? f->label : bench_fault_name(f->kind);
     if (strstr(names, nm)) continue; /* one name per scenario fault */
     k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", k ? "," : "", nm);

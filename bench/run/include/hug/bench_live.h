@@ -19,6 +19,7 @@ typedef struct {
   double t;
   int32_t run_state; /* 1 running, 2 paused, 3 ended, 4 aborted */
   uint32_t faults;   /* bit per active fault kind */
+  uint32_t fault_on; /* bit per fault index (< BENCH_MAX_FAULTS) in [start, end) */
   uint64_t cycles, cycles_late, can_tx, can_rx, can_rejected, can_tx_errors, overruns, dropped;
   uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns; /* real time only */
   uint32_t checks, passed, failed, pending;
@@ -35,7 +36,8 @@ typedef struct {
   char run_id[96], scenario_id[64], scenario_title[160], clock[16], ifname[32];
   double duration, step;
   const scn_scenario_t *scn;
-  const bench_fault_t *faults; /* labels, read-only while it runs */
+  const bench_fault_t *faults; /* only kind and label are read: the clock writes the
+                                * times (fault_on in the status says which are on) */
   int n_faults;
   uint64_t published, errors;
   bench_snapshot_t last_snap; /* the latest, for Modbus */
