@@ -15,7 +15,8 @@ hug_cli(glide_help 0 "Exit status" ${HB} glide --help)
 hug_cli(sim_help 0 "Output columns" ${HB} sim --help)
 hug_cli(no_command 2 "usage" ${HB})
 hug_cli(unknown_command 2 "unknown command 'fly'" ${HB} fly)
-hug_cli(bad_option 2 "unrecognized option" ${HB} glide --nonsense)
+hug_cli(bad_option 2 "hugbench glide: unrecognized option" ${HB} glide --nonsense)
+hug_cli(bad_option_test 2 "hugbench test: unrecognized option '--bogus'" ${HB} test --bogus)
 hug_cli(bad_number 2 "--angle: not a number: 'x'" ${HB} glide --angle x)
 # Table 2 rows: 35 deg -> 5.21 deg, 0.78 m/s; 30 deg -> 6.90 deg, 0.67 m/s
 hug_cli(glide_table 0 "-35.00 +-450.0 +0.449. +5.210 .* 0.7800 " ${HB} glide --vehicle ${HUG})
@@ -288,3 +289,19 @@ hug_cli(run_seabed_negative 2 "--seabed -1 m is not in \\(0, 11000\\] m" ${RUN_R
 hug_cli(run_ballast_huge 2 "--ballast 1e\\+308 cc is outside .*buoyancy engine range \\[-450, 450\\] cc"
   ${RUN_RANGE} --ballast 1e308)
 hug_cli(glide_density_zero 2 "--density 0 kg/m\\^3 is not in \\[900, 1100\\]" ${HB} glide --vehicle ${HUG} --density 0)
+
+# test and suite have each their own help; a failing scenario's console line
+# names its failed checks, with the band, the value and the first violation
+hug_cli(test_help_own 0 "usage: hugbench test \\[OPTIONS\\] SCENARIO" ${HB} test --help)
+hug_cli(suite_help_own 0 "usage: hugbench suite \\[OPTIONS\\] DIR.*" ${HB} suite --help)
+add_test(NAME cli_test_help_differs COMMAND sh -c [=[
+  t=$("$1" test --help) && s=$("$1" suite --help) || exit 1
+  [ "$t" != "$s" ] || { echo "test and suite print the same help"; exit 1; }
+  printf '%s\n' "$t" | grep -q -- '^  --shard K' && { echo "test --help lists --shard"; exit 1; }
+  printf '%s\n' "$s" | grep -q -- '^  --shard K' || { echo "suite --help lacks --shard"; exit 1; }
+  exit 0]=] sh ${HB})
+set_tests_properties(cli_test_help_differs PROPERTIES LABELS "cli" TIMEOUT 60)
+hug_cli(test_not_ok_names_check 1
+  "^ +failed max-depth: expected max in \\[0, 20\\] m, actual [0-9.]+ m, first out of the band at t = [0-9.]+ s"
+  ${HB} test --quiet --no-dds --out ${CMAKE_CURRENT_BINARY_DIR}/not-ok ${SRC}/fixtures/scenarios/nominal-glide-35.yaml
+  --set "checks[max-depth].band[1]=20")

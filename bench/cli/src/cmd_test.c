@@ -82,18 +82,33 @@ static uint64_t mono_ns(void) {
 }
 
 static void test_help(const char *cmd) {
-  printf("usage: hugbench %s [OPTIONS] %s\n"
-         "\n"
-         "Runs scenario files (fixtures/scenarios/README.md) against their controller and\n"
-         "writes, under --out, a run directory per scenario (telemetry.csv, trace.log,\n"
-         "events.csv, run.json, verdicts.json, scenario.yaml, vehicle.yaml, summary.txt)\n"
-         "and the report of them all: junit.xml and report.html.\n"
-         "\n"
+  int suite = !strcmp(cmd, "suite");
+  if (suite)
+    printf("usage: hugbench suite [OPTIONS] DIR...\n"
+           "\n"
+           "Runs every scenario file (*.yaml, fixtures/scenarios/README.md) of the folders\n"
+           "DIR..., sorted by id, -j N at a time, with a progress line per running job, and\n"
+           "writes under --out a run directory per scenario and the report of them all:\n"
+           "junit.xml (a testsuite per scenario) and report.html (with the requirement ->\n"
+           "scenario -> check matrix).  --list, --filter and --shard choose what runs, so\n"
+           "CI can split one suite over machines.  For one or a few named files, use\n"
+           "hugbench test.\n");
+  else
+    printf("usage: hugbench test [OPTIONS] SCENARIO...\n"
+           "\n"
+           "Runs the scenario files SCENARIO... (fixtures/scenarios/README.md) in the order\n"
+           "given and writes under --out a run directory per scenario (telemetry.csv,\n"
+           "trace.log, events.csv, run.json, verdicts.json, scenario.yaml, vehicle.yaml,\n"
+           "summary.txt) and the report of them all: junit.xml and report.html.  --repeat N\n"
+           "runs each N times with successive seeds.  For every scenario of a folder, with\n"
+           "--list/--filter/--shard, use hugbench suite.\n");
+  printf("\n"
          "Every scenario is loaded and checked before the first one starts.  A lockstep\n"
          "scenario with the reference controller runs on an in-process bus unless --if is\n"
          "given (then the hugctl program runs on that CAN interface, e.g. vcan0); so does a\n"
          "realtime one (the controller then steps in process every 100 ms of wall time, as\n"
-         "with hugbench run --reference); an external board needs --if.\n"
+         "with hugbench run --reference); an external board needs --if.  A failing\n"
+         "scenario's line on the console (NOT OK) is followed by its failed checks.\n"
          "\n"
          "  --out DIR        where the run directories go (default test-runs)\n"
          "  --if LIST        CAN interfaces, comma-separated: one per parallel job\n"
@@ -110,12 +125,13 @@ static void test_help(const char *cmd) {
          "                   (repeatable): environment.density=1000, 'initial.depth=5 m',\n"
          "                   'timeline[leak].at=120 s', 'checks[max-depth].band[1]=210',\n"
          "                   'vehicle.hull_hydrodynamics.cd_axial=*1.2' (a multiplier);\n"
-         "                   fixtures/scenarios/SETTING.md.  A bad key or value: exit 3\n"
-         "  --repeat N       test: each scenario N times, seeds seed, seed+1, ... (OUT/ID-seedS)\n"
-         "  --list           suite: print ID, tags, requirements, path of what would run\n"
-         "  --filter EXPR    suite: GLOB on the id, tag:GLOB, req:GLOB, !TERM; comma-separated\n"
-         "  --shard K/N      suite: the K-th of N slices of the sorted list (from 1)\n"
-         "  --baseline DIR   compare each run with the stored run DIR/<scenario id>/ and its\n"
+         "                   fixtures/scenarios/SETTING.md.  A bad key or value: exit 3\n");
+  printf("  --repeat N       each scenario N times, seeds seed, seed+1, ... (OUT/ID-seedS)\n");
+  if (suite)
+    printf("  --list           print ID, tags, requirements, path of what would run; run nothing\n"
+           "  --filter EXPR    GLOB on the id, tag:GLOB, req:GLOB, !TERM; comma-separated\n"
+           "  --shard K/N      the K-th of N slices of the sorted list (from 1)\n");
+  printf("  --baseline DIR   compare each run with the stored run DIR/<scenario id>/ and its\n"
          "                   tolerances (DIR/<id>/tolerances.txt, else hugbench compare's\n"
          "                   defaults): beyond tolerance the scenario fails (exit 1), the\n"
          "                   console and JUnit (testcase 'baseline') name the metrics; the\n"
@@ -123,8 +139,7 @@ static void test_help(const char *cmd) {
          "                   baseline: exit 3, nothing started (see hugbench compare --help)\n"
          SES_LOCKSTEP_TIMEOUT_HELP
          SES_RT_LIMITS_HELP
-         "                   (they override a scenario's realtime: limits)\n",
-         cmd, strcmp(cmd, "suite") ? "SCENARIO..." : "DIR...");
+         "                   (they override a scenario's realtime: limits)\n");
   printf(SES_CAN_HELP);
   printf("DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
          "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
@@ -472,6 +487,33 @@ static void poll_progress(const sched_t *q) {
     if (pf[k].revents) read_progress(&g_jobs[idx[k]]);
 }
 
+/* The checks of a run that failed or could not be decided, a line each
+ * under its verdict line: name, what was expected, what was seen, when it
+ * first left the band.  Text from files is escaped. */
+static void failed_checks(const rpt_run_t *r, char *out, size_t cap) {
+  size_t k = 0;
+  out[0] = '\0';
+  for (size_t i = 0; i < r->n_checks && k + 1 < cap; i++) {
+    const rpt_check_t *c = &r->checks[i];
+    if (c->verdict == RPT_PASS) continue;
+    char id[200], ex[200], ac[200], when[96] = "";
+    if (c->has_first)
+      snprintf(when, sizeof when, ", first out of the band at t = %.3f s (%g)", c->first_t_s,
+               c->first_value);
+    else if (c->has_t)
+      snprintf(when, sizeof when, " at t = %.3f s", c->t_s);
+    int w = snprintf(out + k, cap - k, "         %s %s: expected %s, actual %s%s\n",
+                     c->verdict == RPT_FAIL ? "failed" : "not decided",
+                     ses_escape(id, sizeof id, c->id), ses_escape(ex, sizeof ex, c->expected),
+                     c->actual[0] ? ses_escape(ac, sizeof ac, c->actual) : "(none)", when);
+    if (w < 0 || (size_t)w >= cap - k) {
+      snprintf(out + k, cap - k, "         ...\n");
+      break;
+    }
+    k += (size_t)w;
+  }
+}
+
 /* Reaps the jobs whose pipe closed; prints each one's verdict line. */
 static void reap_finished(sched_t *q) {
   char err[1024];
@@ -493,23 +535,27 @@ static void reap_finished(sched_t *q) {
     if (brc == BENCH_EXIT_OUTPUT) j->status = brc;
     rpt_run_t r;
     j->verdict = 2;
-    char reason[600] = "";
+    char reason[600] = "", failed[2048] = "";
+    int no_checks = 0;
     if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
       j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
       j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
       char e[560];
       if (r.end_reason && r.end_reason[0])
         snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
+      no_checks = r.n_checks == 0;
+      failed_checks(&r, failed, sizeof failed);
       rpt_free_run(&r);
     }
     if (j->status != 0 || brc != 0) j->as_expected = 0;
     if (q->tty) printf("\r\033[K");
-    printf("%-8s %-28s verdict %-5s (expected %s), %.0f s simulated in %.1f s%s%s%s\n",
+    printf("%-8s %-28s verdict %-5s (expected %s)%s, %.0f s simulated in %.1f s%s%s%s\n",
            j->as_expected ? "OK" : "NOT OK", j->s.id,
            j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
-           j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", j->t, j->wall,
-           j->status ? " (the run itself failed" : "", j->status ? reason : "",
+           j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", no_checks ? ", NO CHECKS" : "",
+           j->t, j->wall, j->status ? " (the run itself failed" : "", j->status ? reason : "",
            j->status ? ")" : "");
+    if (!j->as_expected) fputs(failed, stdout);
     if (bmsg[0]) printf("         baseline: %s\n", bmsg);
     fflush(stdout);
   }
@@ -850,7 +896,8 @@ static int test_main(int argc, char **argv, int suite) {
     case 0x1304:
     case 0x1305:
       if (!suite) {
-        fprintf(stderr, "hugbench test: --list, --filter and --shard belong to hugbench suite\n");
+        fprintf(stderr, "hugbench test: --list, --filter and --shard belong to hugbench suite "
+                        "(see hugbench suite --help)\n");
         return BENCH_EXIT_USAGE;
       }
       if (c == 0x1303) list = 1;

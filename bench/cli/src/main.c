@@ -50,6 +50,10 @@ int main(int argc, char **argv) {
     printf("hugbench 0.1.0\n");
     return BENCH_EXIT_OK;
   }
+  /* getopt names the program as argv[0] in its messages: 'hugbench test:' */
+  static char prog[48];
+  snprintf(prog, sizeof prog, "hugbench %s", cmd);
+  argv[1] = prog;
   if (!strcmp(cmd, "glide")) return cmd_glide(argc - 1, argv + 1);
   if (!strcmp(cmd, "sim")) return cmd_sim(argc - 1, argv + 1);
   if (!strcmp(cmd, "dbc")) return cmd_dbc(argc - 1, argv + 1);
