@@ -67,14 +67,14 @@ hug_cli(report_runs 0 "4 run\\(s\\) ->" ${HB} report --junit ${CMAKE_CURRENT_BIN
         --html ${CMAKE_CURRENT_BINARY_DIR}/r.html ${SRC}/tests/reports/data/pass ${SRC}/tests/reports/data/fail
         ${SRC}/tests/reports/data/xfail ${SRC}/tests/reports/data/aborted)
 # report never writes into a folder that is not a run directory unless told
-# where (--out): `hugbench report /` wrote /report.xml
+# where (--out): `hugbench report /` wrote /junit.xml
 add_test(NAME cli_report_not_run_dir COMMAND sh -c [=[
 d=$1/notrun; rm -rf "$1" && mkdir -p "$d" || exit 1
 "$2" 2 "is not a run directory \(no run.json\)" "$3" report "$d" || exit 1
 [ -z "$(ls -A "$d")" ] || { echo "report wrote into $d:" >&2; ls -A "$d" >&2; exit 1; }
-"$2" 0 "1 run\(s\) -> $1/rep/report.xml" "$3" report --out "$1/rep" "$d" || exit 1
-[ -s "$1/rep/report.xml" ] && [ -s "$1/rep/report.html" ] || { echo "no report in --out" >&2; exit 1; }
-cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/report.xml" "$3" report "$1/pass"]=]
+"$2" 0 "1 run\(s\) -> $1/rep/junit.xml" "$3" report --out "$1/rep" "$d" || exit 1
+[ -s "$1/rep/junit.xml" ] && [ -s "$1/rep/report.html" ] || { echo "no report in --out" >&2; exit 1; }
+cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/junit.xml" "$3" report "$1/pass"]=]
   sh ${CMAKE_CURRENT_BINARY_DIR}/report-dir ${X} ${HB} ${SRC}/tests/reports/data/pass)
 set_tests_properties(cli_report_not_run_dir PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 hug_cli(report_missing 3 "nope" ${HB} report ${CMAKE_CURRENT_BINARY_DIR}/nope)

@@ -15,8 +15,8 @@ static void report_help(void) {
          "that was killed renders as aborted) and writes JUnit XML for CI and one\n"
          "self-contained HTML file (SVG plots, no external assets).\n"
          "\n"
-         "  --out DIR      where report.xml and report.html go (created if missing)\n"
-         "  --junit FILE   JUnit XML (default: OUT/report.xml, or RUN_DIR/report.xml of the\n"
+         "  --out DIR      where junit.xml and report.html go (created if missing)\n"
+         "  --junit FILE   JUnit XML (default: OUT/junit.xml, or RUN_DIR/junit.xml of the\n"
          "                 first run)\n"
          "  --html FILE    HTML (default: OUT/report.html, or RUN_DIR/report.html of the\n"
          "                 first run)\n"
@@ -107,7 +107,7 @@ int cmd_report(int argc, char **argv) {
   char jpath[1024], hpath[1024];
   snprintf(jpath, sizeof jpath, "%s", junit ? junit : "");
   snprintf(hpath, sizeof hpath, "%s", html ? html : "");
-  if (!junit) snprintf(jpath, sizeof jpath, "%s/report.xml", dir);
+  if (!junit) snprintf(jpath, sizeof jpath, "%s/junit.xml", dir);
   if (!html) snprintf(hpath, sizeof hpath, "%s/report.html", dir);
   rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
   if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
