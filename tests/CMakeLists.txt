@@ -68,6 +68,7 @@ add_subdirectory(psu)
 add_subdirectory(fuzz)
 add_subdirectory(slurm)
 add_subdirectory(campaign)
+add_subdirectory(water)
 
 # DDS on loopback (tests/dds): the publisher and subscriber, and runs
 # watched by hugbench monitor.

@@ -9,7 +9,8 @@ add_library(hug_bench_config STATIC
   src/units.c
   src/calibrate.c
   src/yaml.c
-  src/input.c)
+  src/input.c
+  src/water.c)
 target_include_directories(hug_bench_config PUBLIC include)
 # the bench's own fixtures: a place scenario files may name (scenario.c)
 target_compile_definitions(hug_bench_config PRIVATE HUG_BENCH_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures")

@@ -168,7 +168,13 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
    * depth.  Letting oil back in is not slowed. */
   double brate = p->ballast_rate;
   if (p->ballast_stall_pressure > 0.0 && cmd->ballast > s->ballast && s->pos[2] > 0.0) {
-    double k = 1.0 - m->env.density * m->env.gravity * s->pos[2] / p->ballast_stall_pressure;
+    double sea = m->env.density * m->env.gravity * s->pos[2];
+    if (m->env.n_water > 0) {
+      plant_water_t w;
+      plant_water_at(m, s->pos[2], &w);
+      sea = w.p;
+    }
+    double k = 1.0 - sea / p->ballast_stall_pressure;
     brate *= k > 0.02 ? k : 0.02;
   }
   n.ballast = slew(s->ballast, cmd->ballast, brate, dt, p->ballast_min, p->ballast_max);

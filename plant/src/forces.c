@@ -27,6 +27,18 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   double gb[3] = {e->R[2][0], e->R[2][1], e->R[2][2]};
   double B = mp->buoyancy, rB[3] = {mp->r_B[0], mp->r_B[1], mp->r_B[2]};
   double frac = 1.0, awp = 0.0, awp2 = 0.0;
+  /* the local water: its density scales the buoyancy made at env.density;
+   * the hull's own change of volume displaces it at the hull's centre */
+  double wr = 1.0, dV = 0.0;
+  if (m->local_water) {
+    plant_water_t w;
+    plant_water_at(m, e->depth, &w);
+    wr = w.rho / m->env.density;
+    dV = -m->p.hull_compressibility * w.p;
+    if (m->env.n_water > 0) dV += m->p.hull_thermal_expansion * (w.ct - m->p.hull_reference_temperature);
+    dV *= m->V_fix * w.rho * m->env.gravity; /* now the force, N */
+    B *= wr;
+  }
   double top = e->depth - fabs(e->R[2][0]) * m->half_length - m->r_max;
   if (!(m->options & PLANT_OPT_NO_SURFACE) && top < 0.0) {
     /* Partial submergence: integrate circular sections of the hull below
@@ -61,7 +73,7 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     double ms[3] = {vx + gb[0] * vdz, gb[1] * vdz, gb[2] * vdz};
     frac = vs / m->hull.volume;
     if (frac > 1.0) frac = 1.0;
-    double rho_g = m->env.density * m->env.gravity;
+    double rho_g = m->env.density * m->env.gravity * wr;
     double Bfix = rho_g * m->V_fix * frac;
     double Bvar = (m->p.ballast_kind == PLANT_BALLAST_BLADDER) ? rho_g * e->mp->volume * frac - Bfix
                                                               : 0.0;
@@ -79,6 +91,8 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   memset(tau, 0, sizeof(double) * 6);
   add_force_at(tau, mp->r_G, fG);
   add_force_at(tau, rB, fB);
+  if (dV != 0.0) /* the fixed volume's centre is the body origin (eq. 27) */
+    for (int i = 0; i < 3; i++) tau[i] -= dV * frac * gb[i];
   if (frac < 1.0 && !(m->options & PLANT_OPT_NO_DAMPING)) {
     /* Wave radiation damping of heave and pitch while the hull pierces
      * the surface: a fraction of critical damping of the waterplane

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "hug/plant_water.h"
 #include "plant_internal.h"
 
 const char *plant_strerror(int err) {
@@ -81,8 +82,27 @@ static int finite_nonneg(double x) {
   return isfinite(x) && x >= 0.0;
 }
 
+/* A water profile: depths increasing from the surface down, TEOS-10's
+ * range (hug/plant_water.h), at most PLANT_MAX_WATER_POINTS. */
+static int check_water(const plant_env_t *env) {
+  if (env->n_water > PLANT_MAX_WATER_POINTS) return 0;
+  for (size_t i = 0; i < env->n_water; i++) {
+    const plant_water_point_t *w = &env->water[i];
+    if (!(w->depth >= 0.0 && w->depth < 12000.0) || !plant_sw_in_range(w->sa, w->ct, 0.0))
+      return 0;
+    if (i > 0 && !(w->depth > env->water[i - 1].depth)) return 0;
+  }
+  return 1;
+}
+
 static int check_params(const plant_params_t *p, const plant_env_t *env) {
-  if (!(env->density > 500.0 && env->density < 2000.0) || !(env->gravity > 0.0)) return 0;
+  if (!check_water(env)) return 0;
+  if (env->n_water == 0 && !(env->density > 500.0 && env->density < 2000.0)) return 0;
+  if (!(env->gravity > 0.0 && env->gravity < 100.0)) return 0;
+  /* the hull: between rigid and four times as compressible as sea water */
+  if (!(p->hull_compressibility >= 0.0 && p->hull_compressibility < 2e-9)) return 0;
+  if (!(fabs(p->hull_thermal_expansion) < 1e-3)) return 0;
+  if (!(fabs(p->hull_reference_temperature) < 100.0)) return 0;
   for (size_t i = 1; i < env->n_current; i++)
     if (!(env->current[i].depth > env->current[i - 1].depth)) return 0;
   if (env->n_current > PLANT_MAX_CURRENT_POINTS) return 0;
@@ -215,6 +235,76 @@ static void step_constants(plant_model_t *m) {
   polar_init(&m->rudder_polar, m->rudder_cl1, 0.0, 0.0, rudder_cd2, 0.0, 0.0, p->rudder_stall);
 }
 
+/* CT and SA of the profile at a depth: linear between points, constant
+ * beyond the ends. */
+static void water_profile(const plant_env_t *e, double z, double *ct, double *sa) {
+  const plant_water_point_t *w = e->water;
+  size_t n = e->n_water, i = 1;
+  if (z <= w[0].depth || n == 1) {
+    *ct = w[0].ct;
+    *sa = w[0].sa;
+    return;
+  }
+  while (i < n && z > w[i].depth) i++;
+  if (i == n) {
+    *ct = w[n - 1].ct;
+    *sa = w[n - 1].sa;
+    return;
+  }
+  double t = (z - w[i - 1].depth) / (w[i].depth - w[i - 1].depth);
+  *ct = w[i - 1].ct + t * (w[i].ct - w[i - 1].ct);
+  *sa = w[i - 1].sa + t * (w[i].sa - w[i - 1].sa);
+}
+
+/* The column's table: pressure by the trapezoidal integral of rho g over
+ * each metre, the density there at that pressure (two passes of the
+ * fixed point, to well below 1e-6 kg/m^3). */
+static void water_table(plant_model_t *m) {
+  const plant_env_t *e = &m->env;
+  double g = e->gravity, p = 0.0, rho_prev = 0.0;
+  for (int i = 0; i < PLANT_WATER_TABLE; i++) {
+    double ct, sa;
+    water_profile(e, (double)i, &ct, &sa);
+    double rho = plant_sw_rho(sa, ct, 0.0);
+    if (i > 0) {
+      for (int k = 0; k < 3; k++) {
+        double pi = p + 0.5 * g * (rho_prev + rho);
+        rho = plant_sw_rho(sa, ct, pi * 1e-4);
+      }
+      p += 0.5 * g * (rho_prev + rho);
+    }
+    m->water_rho[i] = rho;
+    m->water_p[i] = p;
+    m->water_ct[i] = ct;
+    m->water_sa[i] = sa;
+    rho_prev = rho;
+  }
+}
+
+void plant_water_at(const plant_model_t *m, double depth, plant_water_t *w) {
+  if (m->env.n_water == 0) {
+    w->rho = m->env.density;
+    w->p = depth > 0.0 ? m->env.density * m->env.gravity * depth : 0.0;
+    w->ct = w->sa = NAN;
+    return;
+  }
+  if (!(depth > 0.0)) {
+    w->rho = m->water_rho[0];
+    w->p = 0.0;
+    w->ct = m->water_ct[0];
+    w->sa = m->water_sa[0];
+    return;
+  }
+  const int last = PLANT_WATER_TABLE - 1;
+  int i = depth < (double)last ? (int)depth : last - 1;
+  double f = depth - (double)i; /* beyond the table: > 1, the last metre's gradient */
+  w->rho = m->water_rho[i] + f * (m->water_rho[i + 1] - m->water_rho[i]);
+  w->p = m->water_p[i] + f * (m->water_p[i + 1] - m->water_p[i]);
+  if (f > 1.0) f = 1.0;
+  w->ct = m->water_ct[i] + f * (m->water_ct[i + 1] - m->water_ct[i]);
+  w->sa = m->water_sa[i] + f * (m->water_sa[i + 1] - m->water_sa[i]);
+}
+
 int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
                unsigned options) {
   if (!check_params(p, env)) return PLANT_EINVAL;
@@ -222,9 +312,14 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
   m->p = *p;
   m->env = *env;
   m->options = options;
+  if (env->n_water > 0) {
+    water_table(m);
+    m->env.density = m->water_rho[0];
+  }
+  m->local_water = env->n_water > 0 || p->hull_compressibility > 0.0;
   if (plant_hull_properties(&p->hull, &m->hull) != PLANT_OK) return PLANT_EINVAL;
   m->V_fix = p->displaced_volume > 0.0 ? p->displaced_volume : m->hull.volume;
-  double rho = env->density;
+  double rho = m->env.density;
 
   if (p->added_mass_method == PLANT_ADDED_MASS_EXPLICIT) {
     for (int i = 0; i < 6; i++) {

@@ -167,14 +167,25 @@ void plant_sample_depth(plant_sensors_t *st, const plant_sensor_params_t *sp,
                         const plant_model_t *m, const plant_outputs_t *o,
                         plant_depth_sample_t *out) {
   double z = o->depth > 0.0 ? o->depth : 0.0;
-  double p = m->env.density * m->env.gravity * z + sp->depth_noise * plant_rng_gauss(&st->rng_depth);
+  double sea = m->env.density * m->env.gravity * z;
+  plant_water_t w = {.ct = NAN};
+  if (m->env.n_water > 0) {
+    plant_water_at(m, z, &w);
+    sea = w.p;
+  }
+  double p = sea + sp->depth_noise * plant_rng_gauss(&st->rng_depth);
   if (sp->depth_quantum > 0.0) p = nearbyint(p / sp->depth_quantum) * sp->depth_quantum;
   if (p < 0.0) p = 0.0;
   out->pressure = p + PLANT_ATMOSPHERE;
   out->depth = sp->depth_unesco ? plant_unesco_depth(p, sp->depth_latitude)
                                 : p / (m->p.trim_density * PLANT_G);
-  out->temperature = sp->temp_deep + (sp->temp_surface - sp->temp_deep) * exp(-z / sp->thermocline) +
-                     sp->temp_noise * plant_rng_gauss(&st->rng_temp);
+  /* the water's temperature: the column's (its Conservative Temperature,
+   * within about 0.05 degC of the in-situ temperature in the upper 1000 m of
+   * open-ocean water), else the sensor's own profile */
+  double tw = m->env.n_water > 0 ? w.ct
+                                 : sp->temp_deep + (sp->temp_surface - sp->temp_deep) *
+                                                       exp(-z / sp->thermocline);
+  out->temperature = tw + sp->temp_noise * plant_rng_gauss(&st->rng_temp);
 }
 
 void plant_sample_dvl(plant_sensors_t *st, const plant_sensor_params_t *sp,
@@ -228,6 +239,11 @@ void plant_battery_step(plant_sensors_t *st, const plant_sensor_params_t *sp,
     if (dv != 0.0) {
       double z = s->pos[2] > 0.0 ? s->pos[2] : 0.0;
       double pg = m->env.density * m->env.gravity * z; /* against sea pressure */
+      if (m->env.n_water > 0) {
+        plant_water_t w;
+        plant_water_at(m, z, &w);
+        pg = w.p;
+      }
       P += sp->pump_idle_power;
       if (dv > 0.0 && sp->pump_efficiency > 0.0) P += pg * dv / dt / sp->pump_efficiency;
     }

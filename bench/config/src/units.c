@@ -143,6 +143,16 @@ static const bench_unit_t k_units[] = {
   {"kW", BENCH_DIM_POWER, 1e3,  BENCH_UNIT_REF_NONE},
   /* propeller power P = k |n|^3, n in rpm */
   {"W/rpm^3", BENCH_DIM_THRUSTER_POWER_COEF, 1.0, BENCH_UNIT_REF_NONE},
+  /* compressibility, 1/Pa (sea water: about 4.4e-10 1/Pa, 4.4e-6 1/dbar) */
+  {"1/Pa",   BENCH_DIM_COMPRESSIBILITY, 1.0,  BENCH_UNIT_REF_NONE},
+  {"1/MPa",  BENCH_DIM_COMPRESSIBILITY, 1e-6, BENCH_UNIT_REF_NONE},
+  {"1/GPa",  BENCH_DIM_COMPRESSIBILITY, 1e-9, BENCH_UNIT_REF_NONE},
+  {"1/dbar", BENCH_DIM_COMPRESSIBILITY, 1e-4, BENCH_UNIT_REF_NONE},
+  {"1/bar",  BENCH_DIM_COMPRESSIBILITY, 1e-5, BENCH_UNIT_REF_NONE},
+  /* volumetric thermal expansion, 1/K (a kelvin and a degree Celsius are the same step) */
+  {"1/K",    BENCH_DIM_THERMAL_EXPANSION, 1.0,  BENCH_UNIT_REF_NONE},
+  {"1/degC", BENCH_DIM_THERMAL_EXPANSION, 1.0,  BENCH_UNIT_REF_NONE},
+  {"ppm/K",  BENCH_DIM_THERMAL_EXPANSION, 1e-6, BENCH_UNIT_REF_NONE},
 };
 
 static const struct {
@@ -183,6 +193,8 @@ static const struct {
   [BENCH_DIM_RESISTANCE] = {"electrical resistance", "ohm"},
   [BENCH_DIM_POWER] = {"power", "W"},
   [BENCH_DIM_THRUSTER_POWER_COEF] = {"thruster power coefficient", "W/rpm^3"},
+  [BENCH_DIM_COMPRESSIBILITY] = {"compressibility", "1/Pa"},
+  [BENCH_DIM_THERMAL_EXPANSION] = {"thermal expansion", "1/K"},
 };
 /* clang-format on */
 

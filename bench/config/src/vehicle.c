@@ -42,7 +42,7 @@ typedef struct {
 
 typedef struct {
   raw_q_t *a, *b, *c, *n, *theta, *d, *a_offset, *c_offset;
-  raw_q_t *displaced_volume;
+  raw_q_t *displaced_volume, *compressibility, *thermal_expansion, *reference_temperature;
 } raw_hull_t;
 
 typedef struct {
@@ -166,6 +166,9 @@ static const cyaml_schema_field_t k_hull[] = {
     Q1("a_offset", REQ, raw_hull_t, a_offset),
     Q1("c_offset", REQ, raw_hull_t, c_offset),
     Q1("displaced_volume", OPT, raw_hull_t, displaced_volume),
+    Q1("compressibility", OPT, raw_hull_t, compressibility),
+    Q1("thermal_expansion", OPT, raw_hull_t, thermal_expansion),
+    Q1("reference_temperature", OPT, raw_hull_t, reference_temperature),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_fixed[] = {
@@ -573,6 +576,8 @@ typedef enum {
   CK_LATENCY,    /* [0, 60] s */
   CK_FRACTION,   /* (0, 1] */
   CK_WATER_TEMP, /* [-5, 40] degC */
+  CK_COMPRESS,   /* [0, 2e-9) 1/Pa: rigid to four times as compressible as sea water */
+  CK_EXPANSION,  /* (-1e-3, 1e-3) 1/K */
 } check_t;
 
 /* Checks whose limits are angles (messages show degrees). */
@@ -623,6 +628,12 @@ static size_t specs_body(qspec_t *s, size_t n, const raw_vehicle_t *r, plant_par
   Q("hull.c_offset", r->hull.c_offset, &p->hull.c_offset, 1, LENGTH, CK_NONNEG, NULL);
   Q("hull.displaced_volume", r->hull.displaced_volume, &p->displaced_volume, 1, VOLUME, CK_NONNEG,
     NULL);
+  Q("hull.compressibility", r->hull.compressibility, &p->hull_compressibility, 1, COMPRESSIBILITY,
+    CK_COMPRESS, NULL);
+  Q("hull.thermal_expansion", r->hull.thermal_expansion, &p->hull_thermal_expansion, 1,
+    THERMAL_EXPANSION, CK_EXPANSION, NULL);
+  Q("hull.reference_temperature", r->hull.reference_temperature, &p->hull_reference_temperature, 1,
+    TEMPERATURE, CK_WATER_TEMP, NULL);
   Q("masses.fixed.mass", r->masses.fixed.mass, &p->fixed.mass, 1, MASS, CK_POS, NULL);
   Q("masses.fixed.position", r->masses.fixed.position, p->fixed.r, 3, LENGTH, CK_ANY, k_xyz);
   Q("masses.fixed.inertia", r->masses.fixed.inertia, p->fixed.inertia, 3, INERTIA, CK_NONNEG,
@@ -830,6 +841,12 @@ static const char *check_value(check_t ck, double si) {
     return si > 0.0 && si <= 1.0 ? NULL : "must be in (0, 1]";
   case CK_WATER_TEMP:
     return si >= -5.0 && si <= 40.0 ? NULL : "is outside -5..40 degC (liquid water at sea)";
+  case CK_COMPRESS:
+    return si >= 0.0 && si < 2e-9 ? NULL
+                                  : "is outside 0..2e-9 1/Pa (sea water's is 4.4e-10 1/Pa; a hull "
+                                    "is rigid at 0)";
+  case CK_EXPANSION:
+    return si > -1e-3 && si < 1e-3 ? NULL : "is outside -1e-3..1e-3 1/K (aluminium's is 7e-5 1/K)";
   }
   return NULL;
 }
@@ -1150,6 +1167,8 @@ static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *h
   case CK_LATENCY: l = 0.0; h = 60.0; break;
   case CK_FRACTION: l = 0.0; h = 1.0; lopen = 1; break;
   case CK_WATER_TEMP: l = -5.0; h = 40.0; break;
+  case CK_COMPRESS: l = 0.0; h = 2e-9; hopen = 1; break;
+  case CK_EXPANSION: l = -1e-3; h = 1e-3; lopen = hopen = 1; break;
   }
   *lo = l;
   *hi = h;

@@ -42,6 +42,8 @@ const char *plant_strerror(int err);
 
 #define PLANT_G 9.80665 /* standard gravity, m/s^2 (kgf definition) */
 #define PLANT_MAX_CURRENT_POINTS 16
+#define PLANT_MAX_WATER_POINTS 128 /* points of a temperature-salinity profile */
+#define PLANT_WATER_TABLE 1001     /* the water column, tabulated 0..1000 m every metre */
 #define PLANT_HULL_STRIPS 32
 #define PLANT_SEGMENT_TABLE 1024
 
@@ -94,6 +96,14 @@ typedef struct {
   /* hull */
   plant_myring_t hull;
   double displaced_volume; /* m^3 at zero ballast; 0 = envelope of the hull */
+  /* The hull's own volume (the fixed displacement) as it changes with the
+   * water around it: V = V0 (1 - hull_compressibility p + hull_thermal_expansion
+   * (T - hull_reference_temperature)), p the sea pressure, T the water's
+   * temperature (the hull taken in equilibrium with it; only with a water
+   * profile in env).  0, 0: a rigid hull. */
+  double hull_compressibility;       /* 1/Pa */
+  double hull_thermal_expansion;     /* 1/K */
+  double hull_reference_temperature; /* degC, where displaced_volume is given */
 
   /* masses */
   plant_mass_elem_t fixed;  /* hull, structure, fixed equipment */
@@ -166,13 +176,38 @@ typedef struct {
   double north, east; /* current velocity, m/s */
 } plant_current_point_t;
 
+/* A point of a water profile: TEOS-10's variables (hug/plant_water.h). */
 typedef struct {
-  double density;     /* kg/m^3 */
+  double depth; /* m */
+  double ct;    /* Conservative Temperature, degC */
+  double sa;    /* Absolute Salinity, g/kg */
+} plant_water_point_t;
+
+typedef struct {
+  double density;     /* kg/m^3: the water's, uniform; with a profile, plant_init
+                         sets it to the profile's density at the surface (the
+                         hydrodynamic terms use it) */
   double gravity;     /* m/s^2 */
   double seabed;      /* seabed depth, m; <= 0 means none */
   size_t n_current;   /* 0 = still water; else a profile, linear in depth */
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
+  /* 0: water of one density; else a stratified, compressible column: CT and
+   * SA linear in depth between the points (depths increasing), constant
+   * beyond the first and the last; density by TEOS-10 at the local
+   * pressure, pressure by integrating rho g over depth.  Buoyancy, the
+   * depth sensor's pressure, the pump's back pressure and the hull's volume
+   * use the local water. */
+  size_t n_water;
+  plant_water_point_t water[PLANT_MAX_WATER_POINTS];
 } plant_env_t;
+
+/* The water at a depth. */
+typedef struct {
+  double rho; /* kg/m^3 */
+  double p;   /* sea pressure, Pa (0 at and above the surface) */
+  double ct;  /* Conservative Temperature, degC (NAN without a profile) */
+  double sa;  /* Absolute Salinity, g/kg (NAN without a profile) */
+} plant_water_t;
 
 /* Still water of the given density, standard gravity, no seabed. */
 void plant_env_default(plant_env_t *e, double density);
@@ -253,12 +288,21 @@ typedef struct {
   double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
   double wing_q;                     /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
   double rudder_q;                   /* 1/2 rho area */
+  /* the water column (env.n_water > 0), every metre from the surface: density,
+   * sea pressure, CT, SA; below the table the last metre's gradient goes on */
+  int local_water;                   /* 1: buoyancy needs the water at depth */
+  double water_rho[PLANT_WATER_TABLE], water_p[PLANT_WATER_TABLE];
+  double water_ct[PLANT_WATER_TABLE], water_sa[PLANT_WATER_TABLE];
 } plant_model_t;
 
 /* Derives the model from parameters and environment.  Returns PLANT_OK or
  * PLANT_EINVAL (m is then unspecified).  No allocation. */
 int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
                unsigned options);
+
+/* The water at a depth (m): from the column's table with a profile, else
+ * env.density and p = rho g depth.  No allocation. */
+void plant_water_at(const plant_model_t *m, double depth, plant_water_t *w);
 
 /* Lift slope of a swept finite wing (Helmbold), per rad:
  * a = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 sweep) + 4)). */

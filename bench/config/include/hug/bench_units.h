@@ -79,6 +79,8 @@ typedef enum {
   BENCH_DIM_RESISTANCE,            /* ohm */
   BENCH_DIM_POWER,                 /* W */
   BENCH_DIM_THRUSTER_POWER_COEF,   /* W/rpm^3 (P = k |n|^3) */
+  BENCH_DIM_COMPRESSIBILITY,       /* 1/Pa (a fractional change of volume per pressure) */
+  BENCH_DIM_THERMAL_EXPANSION,     /* 1/K (a fractional change of volume per kelvin) */
   BENCH_DIM_COUNT
 } bench_unit_dim_t;
 
