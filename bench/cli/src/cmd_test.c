@@ -792,6 +792,160 @@ static int select_scenarios(char **paths, int n, const char *filter, int k, int 
   return out;
 }
 
+/* The command line of test and suite, once parsed. */
+typedef struct {
+  const char *out, *junit, *html, *filter;
+  char iflist[512];
+  char *ifs[MAX_IF];
+  int nif, jobs, quiet, list, shard_k, shard_n;
+} test_args_t;
+
+/* One option of test/suite: -1 to go on, else the exit status. */
+static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
+  switch (c) {
+  case 'o': a->out = optarg; break;
+  case 'i':
+    snprintf(a->iflist, sizeof a->iflist, "%s", optarg);
+    for (char *t = strtok(a->iflist, ","); t && a->nif < MAX_IF; t = strtok(NULL, ","))
+      a->ifs[a->nif++] = t;
+    if (a->nif == 0) {
+      fprintf(stderr, "hugbench %s: --if: no interface\n", cmd);
+      return BENCH_EXIT_USAGE;
+    }
+    break;
+  case 'j': {
+    char *end;
+    long v = strtol(optarg, &end, 10);
+    if (*end || v < 1 || v > 64) {
+      fprintf(stderr, "hugbench %s: -j: '%s' is not a number of jobs in 1..64\n", cmd, optarg);
+      return BENCH_EXIT_USAGE;
+    }
+    a->jobs = (int)v;
+    break;
+  }
+  case 'J': a->junit = optarg; break;
+  case 'H': a->html = optarg; break;
+  case 'q': a->quiet = 1; break;
+  case 'P': g_dds.psu_desc = optarg; break;
+  case 'W': {
+    char *end;
+    double x = strtod(optarg, &end);
+    if (*end || end == optarg || !(x > 0.0 && x < 1e6)) {
+      fprintf(stderr, "hugbench %s: --lockstep-timeout: '%s' is not a positive number of "
+                      "seconds\n", cmd, optarg);
+      return BENCH_EXIT_USAGE;
+    }
+    g_dds.lockstep_timeout = x;
+    break;
+  }
+  case 'h': test_help(cmd); return BENCH_EXIT_OK;
+  case 0x1306: g_baseline = optarg; break;
+  case 0x1300: {
+    char *end;
+    errno = 0;
+    long long v = strtoll(optarg, &end, 10);
+    if (end == optarg || *end || errno == ERANGE) {
+      fprintf(stderr, "hugbench %s: --seed: '%s' is not an integer\n", cmd, optarg);
+      return BENCH_EXIT_USAGE;
+    }
+    g_set.have_seed = 1;
+    g_set.seed = v;
+    break;
+  }
+  case 0x1301: {
+    char why[128];
+    if (g_set.n == MAX_SETS) {
+      fprintf(stderr, "hugbench %s: at most %d --set\n", cmd, MAX_SETS);
+      return BENCH_EXIT_USAGE;
+    }
+    if (scn_set_split(optarg, g_set.key[g_set.n], sizeof g_set.key[0], g_set.value[g_set.n],
+                      sizeof g_set.value[0], why, sizeof why) != 0) {
+      fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd, optarg, why);
+      return BENCH_EXIT_INPUT;
+    }
+    g_set.arg[g_set.n++] = optarg;
+    break;
+  }
+  case 0x1302: {
+    char *end;
+    long v = strtol(optarg, &end, 10);
+    if (end == optarg || *end || v < 1 || v > MAX_REPEAT) {
+      fprintf(stderr, "hugbench %s: --repeat: '%s' is not a count in 1..%d\n", cmd, optarg,
+              MAX_REPEAT);
+      return BENCH_EXIT_USAGE;
+    }
+    g_set.repeat = (int)v;
+    break;
+  }
+  case 0x1303:
+  case 0x1304:
+  case 0x1305:
+    if (!suite) {
+      fprintf(stderr, "hugbench test: --list, --filter and --shard belong to hugbench suite "
+                      "(see hugbench suite --help)\n");
+      return BENCH_EXIT_USAGE;
+    }
+    if (c == 0x1303) a->list = 1;
+    else if (c == 0x1304) a->filter = optarg;
+    else if (parse_shard(optarg, &a->shard_k, &a->shard_n) != 0) return BENCH_EXIT_USAGE;
+    break;
+  case 0x1100:
+  case 0x1101:
+    if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (c == 0x1100) g_rt_overruns_set = 1;
+    else g_rt_latency_set = 1;
+    break;
+  case 0x1200:
+  case 0x1201:
+    if (ses_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    break;
+  default:
+    if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    break;
+  }
+  return -1;
+}
+
+/* The scenario files named (test) or found in the folders (suite), then
+ * the suite's selection; their count, or minus an exit status. */
+static int collect_paths(int argc, char **argv, int suite, const test_args_t *a, char **paths) {
+  int n = 0;
+  for (int i = optind; i < argc; i++) {
+    if (!suite) {
+      if (n < MAX_SCN) paths[n++] = argv[i];
+      continue;
+    }
+    int k = list_dir(argv[i], paths + n, MAX_SCN - n);
+    if (k < 0) {
+      fprintf(stderr, "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
+              argv[i], strerror(errno));
+      return -BENCH_EXIT_INPUT;
+    }
+    if (k == 0) {
+      fprintf(stderr, "hugbench suite: %s: no *.yaml scenario in it\nhugbench: nothing was started\n",
+              argv[i]);
+      return -BENCH_EXIT_INPUT;
+    }
+    n += k;
+  }
+  if (suite) n = select_scenarios(paths, n, a->filter, a->shard_k, a->shard_n, a->list);
+  return n;
+}
+
+/* --repeat: each scenario repeat times in a row (seeds seed, seed + 1, ...);
+ * the new count, or minus an exit status. */
+static int expand_repeats(char **paths, int n, const char *cmd) {
+  if (g_set.repeat <= 1) return n;
+  if ((long)n * g_set.repeat > MAX_SCN) {
+    fprintf(stderr, "hugbench %s: at most %d runs (%d scenario(s) x --repeat %d)\n", cmd, MAX_SCN,
+            n, g_set.repeat);
+    return -BENCH_EXIT_USAGE;
+  }
+  for (int i = n - 1; i >= 0; i--)
+    for (int r = g_set.repeat - 1; r >= 0; r--) paths[i * g_set.repeat + r] = paths[i];
+  return n * g_set.repeat;
+}
+
 static int test_main(int argc, char **argv, int suite) {
   const char *cmd = suite ? "suite" : "test";
   static const struct option opts[] = {
@@ -807,156 +961,30 @@ static int test_main(int argc, char **argv, int suite) {
       SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
       {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
-  const char *out = "test-runs", *junit = NULL, *html = NULL;
-  static char iflist[512];
-  char *ifs[MAX_IF];
-  int nif = 0, jobs = 1, quiet = 0, c, list = 0, shard_k = 0, shard_n = 0;
-  const char *filter = NULL;
+  static test_args_t a;
+  memset(&a, 0, sizeof a);
+  a.out = "test-runs";
+  a.jobs = 1;
   g_set.n = 0;
   g_set.have_seed = 0;
   g_set.repeat = 1;
   g_baseline = NULL;
   optind = 1;
+  int c;
   while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
-    switch (c) {
-    case 'o': out = optarg; break;
-    case 'i':
-      snprintf(iflist, sizeof iflist, "%s", optarg);
-      for (char *t = strtok(iflist, ","); t && nif < MAX_IF; t = strtok(NULL, ",")) ifs[nif++] = t;
-      if (nif == 0) {
-        fprintf(stderr, "hugbench %s: --if: no interface\n", cmd);
-        return BENCH_EXIT_USAGE;
-      }
-      break;
-    case 'j': {
-      char *end;
-      long v = strtol(optarg, &end, 10);
-      if (*end || v < 1 || v > 64) {
-        fprintf(stderr, "hugbench %s: -j: '%s' is not a number of jobs in 1..64\n", cmd, optarg);
-        return BENCH_EXIT_USAGE;
-      }
-      jobs = (int)v;
-      break;
-    }
-    case 'J': junit = optarg; break;
-    case 'H': html = optarg; break;
-    case 'q': quiet = 1; break;
-    case 'P': g_dds.psu_desc = optarg; break;
-    case 'W': {
-      char *end;
-      double x = strtod(optarg, &end);
-      if (*end || end == optarg || !(x > 0.0 && x < 1e6)) {
-        fprintf(stderr, "hugbench %s: --lockstep-timeout: '%s' is not a positive number of "
-                        "seconds\n", cmd, optarg);
-        return BENCH_EXIT_USAGE;
-      }
-      g_dds.lockstep_timeout = x;
-      break;
-    }
-    case 'h': test_help(cmd); return BENCH_EXIT_OK;
-    case 0x1306: g_baseline = optarg; break;
-    case 0x1300: {
-      char *end;
-      errno = 0;
-      long long v = strtoll(optarg, &end, 10);
-      if (end == optarg || *end || errno == ERANGE) {
-        fprintf(stderr, "hugbench %s: --seed: '%s' is not an integer\n", cmd, optarg);
-        return BENCH_EXIT_USAGE;
-      }
-      g_set.have_seed = 1;
-      g_set.seed = v;
-      break;
-    }
-    case 0x1301: {
-      char why[128];
-      if (g_set.n == MAX_SETS) {
-        fprintf(stderr, "hugbench %s: at most %d --set\n", cmd, MAX_SETS);
-        return BENCH_EXIT_USAGE;
-      }
-      if (scn_set_split(optarg, g_set.key[g_set.n], sizeof g_set.key[0], g_set.value[g_set.n],
-                        sizeof g_set.value[0], why, sizeof why) != 0) {
-        fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd, optarg, why);
-        return BENCH_EXIT_INPUT;
-      }
-      g_set.arg[g_set.n++] = optarg;
-      break;
-    }
-    case 0x1302: {
-      char *end;
-      long v = strtol(optarg, &end, 10);
-      if (end == optarg || *end || v < 1 || v > MAX_REPEAT) {
-        fprintf(stderr, "hugbench %s: --repeat: '%s' is not a count in 1..%d\n", cmd, optarg,
-                MAX_REPEAT);
-        return BENCH_EXIT_USAGE;
-      }
-      g_set.repeat = (int)v;
-      break;
-    }
-    case 0x1303:
-    case 0x1304:
-    case 0x1305:
-      if (!suite) {
-        fprintf(stderr, "hugbench test: --list, --filter and --shard belong to hugbench suite "
-                        "(see hugbench suite --help)\n");
-        return BENCH_EXIT_USAGE;
-      }
-      if (c == 0x1303) list = 1;
-      else if (c == 0x1304) filter = optarg;
-      else if (parse_shard(optarg, &shard_k, &shard_n) != 0) return BENCH_EXIT_USAGE;
-      break;
-    case 0x1100:
-    case 0x1101:
-      if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
-      if (c == 0x1100) g_rt_overruns_set = 1;
-      else g_rt_latency_set = 1;
-      break;
-    case 0x1200:
-    case 0x1201:
-      if (ses_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
-      break;
-    default:
-      if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
-      break;
-    }
+    int rc = test_option(c, cmd, suite, &a);
+    if (rc >= 0) return rc;
   }
   if (optind >= argc) {
     fprintf(stderr, "hugbench %s: no %s (see --help)\n", cmd, suite ? "folder" : "scenario file");
     return BENCH_EXIT_USAGE;
   }
   static char *paths[MAX_SCN];
-  int n = 0;
-  for (int i = optind; i < argc; i++) {
-    if (!suite) {
-      if (n < MAX_SCN) paths[n++] = argv[i];
-      continue;
-    }
-    int k = list_dir(argv[i], paths + n, MAX_SCN - n);
-    if (k < 0) {
-      fprintf(stderr, "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
-              argv[i], strerror(errno));
-      return BENCH_EXIT_INPUT;
-    }
-    if (k == 0) {
-      fprintf(stderr, "hugbench suite: %s: no *.yaml scenario in it\nhugbench: nothing was started\n",
-              argv[i]);
-      return BENCH_EXIT_INPUT;
-    }
-    n += k;
-  }
-  if (suite && (n = select_scenarios(paths, n, filter, shard_k, shard_n, list)) < 0)
-    return -n;
-  if (list) return BENCH_EXIT_OK;
-  if (g_set.repeat > 1) { /* each scenario repeat times in a row: seeds seed, seed + 1, ... */
-    if ((long)n * g_set.repeat > MAX_SCN) {
-      fprintf(stderr, "hugbench %s: at most %d runs (%d scenario(s) x --repeat %d)\n", cmd,
-              MAX_SCN, n, g_set.repeat);
-      return BENCH_EXIT_USAGE;
-    }
-    for (int i = n - 1; i >= 0; i--)
-      for (int r = g_set.repeat - 1; r >= 0; r--) paths[i * g_set.repeat + r] = paths[i];
-    n *= g_set.repeat;
-  }
-  return run_scenarios(paths, n, out, ifs, nif, jobs, junit, html, quiet);
+  int n = collect_paths(argc, argv, suite, &a, paths);
+  if (n < 0) return -n;
+  if (a.list) return BENCH_EXIT_OK;
+  if ((n = expand_repeats(paths, n, cmd)) < 0) return -n;
+  return run_scenarios(paths, n, a.out, a.ifs, a.nif, a.jobs, a.junit, a.html, a.quiet);
 }
 
 int cmd_test(int argc, char **argv) {
