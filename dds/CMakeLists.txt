@@ -21,6 +21,13 @@ configure_file(${HUG_IDL_IN} ${HUG_IDL_DIR}/hugbench_msgs.idl @ONLY)
 idlc_generate(TARGET hug_dds_types FILES ${HUG_IDL_DIR}/hugbench.idl ${HUG_IDL_DIR}/hugbench_msgs.idl
   WARNINGS no-implicit-extensibility)
 
-add_library(hug_dds STATIC src/ddspub.c src/lopin.c)
+# the standard ROS 2 messages (sensor_msgs Imu, FluidPressure, NavSatFix,
+# nav_msgs Odometry and what they hold), in rmw_cyclonedds_cpp's naming:
+# a target of their own, so that a ROS 2-type subscriber can be built from
+# them and Cyclone alone (tests/dds/ros2_std_sub.c)
+idlc_generate(TARGET hug_ros2_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_std.idl
+  WARNINGS no-implicit-extensibility)
+
+add_library(hug_dds STATIC src/ddspub.c src/lopin.c src/ros2std.c)
 target_include_directories(hug_dds PUBLIC include)
-target_link_libraries(hug_dds PUBLIC hug_dds_types CycloneDDS::ddsc PRIVATE hug_warnings)
+target_link_libraries(hug_dds PUBLIC hug_dds_types hug_ros2_types CycloneDDS::ddsc m PRIVATE hug_warnings)

@@ -82,4 +82,14 @@ foreach(case csv late ros2 nodds sigint peergone loopback)
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)
   set_tests_properties(dds_run_${case} PROPERTIES LABELS "dds;tsan" TIMEOUT 300)
 endforeach()
+# The standard ROS 2 messages of a run with --ros2-names --native-names, read
+# by a subscriber built from their IDL and Cyclone alone (tests/dds/ros2_std_sub.c)
+find_package(CycloneDDS REQUIRED)
+add_executable(ros2_std_sub dds/ros2_std_sub.c)
+target_link_libraries(ros2_std_sub PRIVATE hug_ros2_types CycloneDDS::ddsc hug_warnings)
+add_test(NAME dds_run_ros2std
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ros2std
+          $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs
+          $<TARGET_FILE:ros2_std_sub>)
+set_tests_properties(dds_run_ros2std PROPERTIES LABELS "dds;tsan" TIMEOUT 300)
 hug_pin_dds()

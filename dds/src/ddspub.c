@@ -45,6 +45,25 @@ static const dds_topic_descriptor_t *const k_desc[2][DDSPUB_N_TOPICS] = {
      &hugbench_msgs_msg_dds__Actuators__desc, &hugbench_msgs_msg_dds__BenchStatus__desc,
      &hugbench_msgs_msg_dds__Verdict__desc}};
 
+/* Which namings a naming publishes: bit 0 native, bit 1 ROS 2. */
+static unsigned naming_set(ddspub_naming_t n) {
+  return n == DDSPUB_NAMES_BOTH ? 3u : n == DDSPUB_NAMES_ROS2 ? 2u : 1u;
+}
+
+static const char *const k_ros2_topics[DDSPUB_N_ROS2] = {"rt/hugbench/imu", "rt/hugbench/depth",
+                                                          "rt/hugbench/gps", "rt/hugbench/odom"};
+static const dds_topic_descriptor_t *const k_ros2_desc[DDSPUB_N_ROS2] = {
+    &sensor_msgs_msg_dds__Imu__desc, &sensor_msgs_msg_dds__FluidPressure__desc,
+    &sensor_msgs_msg_dds__NavSatFix__desc, &nav_msgs_msg_dds__Odometry__desc};
+
+const char *ddspub_ros2_topic_name(ddspub_ros2_topic_t t) {
+  return (unsigned)t < DDSPUB_N_ROS2 ? k_ros2_topics[t] : NULL;
+}
+
+const char *ddspub_ros2_type_name(ddspub_ros2_topic_t t) {
+  return (unsigned)t < DDSPUB_N_ROS2 ? k_ros2_desc[t]->m_typename : NULL;
+}
+
 const char *ddspub_topic_name(ddspub_naming_t naming, ddspub_topic_t t) {
   return (unsigned)naming < 2 && (unsigned)t < DDSPUB_N_TOPICS ? k_topics[naming][t] : NULL;
 }
@@ -79,7 +98,7 @@ static dds_qos_t *topic_qos(ddspub_topic_t t) {
 
 typedef struct {
   dds_entity_t domain, participant;
-  dds_entity_t topic[DDSPUB_N_TOPICS];
+  dds_entity_t topic[2][DDSPUB_N_TOPICS]; /* per naming (0: not in use) */
 } conn_t;
 
 static int fail(char *err, size_t n, const char *what, dds_return_t rc) {
@@ -104,7 +123,7 @@ static int lo_fail(conn_t *c, char *err, size_t n, const char *why) {
  * one is given). */
 static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
   memset(c, 0, sizeof *c);
-  if (o->domain < -1 || o->domain > 230 || (unsigned)o->naming > 1) {
+  if (o->domain < -1 || o->domain > 230 || (unsigned)o->naming > DDSPUB_NAMES_BOTH) {
     if (err && n) snprintf(err, n, "DDS: domain %d (0..230) or naming out of range", o->domain);
     return DDSPUB_EINVAL;
   }
@@ -137,14 +156,16 @@ static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
     dds_delete(c->participant);
     return lo_fail(c, err, n, why);
   }
-  for (int t = 0; t < DDSPUB_N_TOPICS; t++) {
-    c->topic[t] = dds_create_topic(c->participant, k_desc[o->naming][t], k_topics[o->naming][t],
-                                   NULL, NULL);
-    if (c->topic[t] < 0) {
-      dds_return_t rc = c->topic[t];
-      dds_delete(c->participant);
-      if (c->domain > 0) dds_delete(c->domain);
-      return fail(err, n, k_topics[o->naming][t], rc);
+  for (int k = 0; k < 2; k++) {
+    if (!(naming_set(o->naming) & 1u << k)) continue;
+    for (int t = 0; t < DDSPUB_N_TOPICS; t++) {
+      c->topic[k][t] = dds_create_topic(c->participant, k_desc[k][t], k_topics[k][t], NULL, NULL);
+      if (c->topic[k][t] < 0) {
+        dds_return_t rc = c->topic[k][t];
+        dds_delete(c->participant);
+        if (c->domain > 0) dds_delete(c->domain);
+        return fail(err, n, k_topics[k][t], rc);
+      }
     }
   }
   return DDSPUB_OK;
@@ -158,9 +179,43 @@ static void conn_close(conn_t *c) {
 /* ---- publisher ------------------------------------------------------------- */
 struct ddspub {
   conn_t c;
-  dds_entity_t writer[DDSPUB_N_TOPICS];
+  dds_entity_t writer[2][DDSPUB_N_TOPICS]; /* per naming (0: not in use) */
+  dds_entity_t ros2_topic[DDSPUB_N_ROS2], ros2_writer[DDSPUB_N_ROS2]; /* 0: not in use */
   uint64_t errors;
 };
+
+/* ROS 2's sensor-data QoS (rmw_qos_profile_sensor_data): best-effort,
+ * volatile, keep last 5. */
+static dds_qos_t *sensor_data_qos(void) {
+  dds_qos_t *q = dds_create_qos();
+  if (!q) return NULL;
+  dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 5);
+  return q;
+}
+
+static int open_writers(ddspub_t *p, unsigned set, char *err, size_t errlen) {
+  for (int k = 0; k < 2; k++) {
+    if (!(set & 1u << k)) continue;
+    for (int t = 0; t < DDSPUB_N_TOPICS; t++) {
+      dds_qos_t *q = topic_qos((ddspub_topic_t)t);
+      p->writer[k][t] = dds_create_writer(p->c.participant, p->c.topic[k][t], q, NULL);
+      dds_delete_qos(q);
+      if (p->writer[k][t] < 0) return fail(err, errlen, "cannot create a writer", p->writer[k][t]);
+    }
+  }
+  if (!(set & 2u)) return DDSPUB_OK;
+  for (int t = 0; t < DDSPUB_N_ROS2; t++) {
+    p->ros2_topic[t] = dds_create_topic(p->c.participant, k_ros2_desc[t], k_ros2_topics[t], NULL, NULL);
+    if (p->ros2_topic[t] < 0) return fail(err, errlen, k_ros2_topics[t], p->ros2_topic[t]);
+    dds_qos_t *q = sensor_data_qos();
+    p->ros2_writer[t] = dds_create_writer(p->c.participant, p->ros2_topic[t], q, NULL);
+    dds_delete_qos(q);
+    if (p->ros2_writer[t] < 0) return fail(err, errlen, "cannot create a writer", p->ros2_writer[t]);
+  }
+  return DDSPUB_OK;
+}
 
 int ddspub_open(ddspub_t **out, const ddspub_opts_t *o, char *err, size_t errlen) {
   if (!out || !o) return DDSPUB_EINVAL;
@@ -171,28 +226,31 @@ int ddspub_open(ddspub_t **out, const ddspub_opts_t *o, char *err, size_t errlen
     free(p);
     return rc;
   }
-  for (int t = 0; t < DDSPUB_N_TOPICS; t++) {
-    dds_qos_t *q = topic_qos((ddspub_topic_t)t);
-    p->writer[t] = dds_create_writer(p->c.participant, p->c.topic[t], q, NULL);
-    dds_delete_qos(q);
-    if (p->writer[t] < 0) {
-      rc = fail(err, errlen, "cannot create a writer", p->writer[t]);
-      conn_close(&p->c);
-      free(p);
-      return rc;
-    }
+  rc = open_writers(p, naming_set(o->naming), err, errlen);
+  if (rc != DDSPUB_OK) {
+    conn_close(&p->c);
+    free(p);
+    return rc;
   }
   *out = p;
   return DDSPUB_OK;
 }
 
-static int put(ddspub_t *p, ddspub_topic_t t, const void *s) {
-  if (!p || !s) return DDSPUB_EINVAL;
-  if (dds_write(p->writer[t], s) < 0) {
+/* Writes s on a writer (0: not in use, nothing written). */
+static int put_on(ddspub_t *p, dds_entity_t w, const void *s) {
+  if (w == 0) return DDSPUB_OK;
+  if (dds_write(w, s) < 0) {
     p->errors++;
     return DDSPUB_EDDS;
   }
   return DDSPUB_OK;
+}
+
+/* In each naming published (the two share one layout). */
+static int put(ddspub_t *p, ddspub_topic_t t, const void *s) {
+  if (!p || !s) return DDSPUB_EINVAL;
+  int a = put_on(p, p->writer[0][t], s), b = put_on(p, p->writer[1][t], s);
+  return a != DDSPUB_OK ? a : b;
 }
 
 int ddspub_write_state(ddspub_t *p, const hugbench_VehicleState *s) {
@@ -211,10 +269,48 @@ int ddspub_write_verdict(ddspub_t *p, const hugbench_Verdict *s) {
   return put(p, DDSPUB_T_VERDICTS, s);
 }
 
+int ddspub_ros2_std(const ddspub_t *p) {
+  return p && p->ros2_writer[DDSPUB_R_IMU] > 0;
+}
+
+int ddspub_write_imu(ddspub_t *p, const ddspub_imu_t *m) {
+  if (!p || !m) return DDSPUB_EINVAL;
+  sensor_msgs_msg_dds__Imu_ s;
+  ddspub_ros2_imu(m, &s);
+  return put_on(p, p->ros2_writer[DDSPUB_R_IMU], &s);
+}
+
+int ddspub_write_pressure(ddspub_t *p, const ddspub_pressure_t *m) {
+  if (!p || !m) return DDSPUB_EINVAL;
+  sensor_msgs_msg_dds__FluidPressure_ s;
+  ddspub_ros2_pressure(m, &s);
+  return put_on(p, p->ros2_writer[DDSPUB_R_DEPTH], &s);
+}
+
+int ddspub_write_fix(ddspub_t *p, const ddspub_fix_t *m) {
+  if (!p || !m) return DDSPUB_EINVAL;
+  sensor_msgs_msg_dds__NavSatFix_ s;
+  ddspub_ros2_fix(m, &s);
+  return put_on(p, p->ros2_writer[DDSPUB_R_GPS], &s);
+}
+
+int ddspub_write_odom(ddspub_t *p, const ddspub_odom_t *m) {
+  if (!p || !m) return DDSPUB_EINVAL;
+  nav_msgs_msg_dds__Odometry_ s;
+  ddspub_ros2_odom(m, &s);
+  return put_on(p, p->ros2_writer[DDSPUB_R_ODOM], &s);
+}
+
 int ddspub_state_readers(const ddspub_t *p) {
-  dds_publication_matched_status_t st;
-  if (!p || dds_get_publication_matched_status(p->writer[DDSPUB_T_STATE], &st) < 0) return 0;
-  return (int)st.current_count;
+  if (!p) return 0;
+  int n = 0;
+  for (int k = 0; k < 2; k++) {
+    dds_publication_matched_status_t st;
+    if (p->writer[k][DDSPUB_T_STATE] > 0 &&
+        dds_get_publication_matched_status(p->writer[k][DDSPUB_T_STATE], &st) >= 0)
+      n += (int)st.current_count;
+  }
+  return n;
 }
 
 uint64_t ddspub_write_errors(const ddspub_t *p) {
@@ -224,8 +320,11 @@ uint64_t ddspub_write_errors(const ddspub_t *p) {
 void ddspub_close(ddspub_t *p) {
   if (!p) return;
   /* the last status and verdicts reach the readers before the writers go */
-  dds_wait_for_acks(p->writer[DDSPUB_T_STATUS], DDS_SECS(1));
-  dds_wait_for_acks(p->writer[DDSPUB_T_VERDICTS], DDS_SECS(1));
+  for (int k = 0; k < 2; k++) {
+    if (p->writer[k][DDSPUB_T_STATUS] <= 0) continue;
+    dds_wait_for_acks(p->writer[k][DDSPUB_T_STATUS], DDS_SECS(1));
+    dds_wait_for_acks(p->writer[k][DDSPUB_T_VERDICTS], DDS_SECS(1));
+  }
   conn_close(&p->c);
   free(p);
 }
@@ -250,6 +349,11 @@ int ddspub_sub_open(ddspub_sub_t **out, const ddspub_opts_t *o, char *err, size_
   ddspub_sub_t *s = calloc(1, sizeof *s);
   if (!s) return DDSPUB_ENOMEM;
   s->naming = o->naming;
+  if ((unsigned)o->naming > DDSPUB_NAMES_ROS2) {
+    free(s);
+    if (err && errlen) snprintf(err, errlen, "DDS: a subscriber takes one naming");
+    return DDSPUB_EINVAL;
+  }
   int rc = conn_open(&s->c, o, err, errlen);
   if (rc != DDSPUB_OK) {
     free(s);
@@ -260,7 +364,7 @@ int ddspub_sub_open(ddspub_sub_t **out, const ddspub_opts_t *o, char *err, size_
     dds_qos_t *q = topic_qos((ddspub_topic_t)t);
     /* the reader keeps every state sample between two polls (for --csv) */
     if (t == DDSPUB_T_STATE) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, STATE_BUF);
-    s->reader[t] = dds_create_reader(s->c.participant, s->c.topic[t], q, NULL);
+    s->reader[t] = dds_create_reader(s->c.participant, s->c.topic[s->naming][t], q, NULL);
     dds_delete_qos(q);
     if (s->reader[t] < 0) {
       rc = fail(err, errlen, "cannot create a reader", s->reader[t]);

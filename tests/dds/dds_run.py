@@ -19,6 +19,15 @@ dds_run.py CASE HUGBENCH SRC OUT
           processes, as `ss` shows it, is on 127.0.0.0/8 or ::1, or bound to
           the device lo (Cyclone's receive sockets, on all addresses of lo
           only: dds/README.md)
+  ros2std  a real-time run with --ros2-names --native-names: a subscriber
+          built only from the standard ROS 2 message IDL (ros2_std_sub, the
+          5th argument) gets Imu and Odometry at the documented rates (50 Hz:
+          the IMU's 100 Hz, as the live feed's --dds-rate 50 samples it; the
+          truth at --dds-rate), FluidPressure at 10 Hz and NavSatFix at 1 Hz,
+          with increasing stamps on the sampling grid, unit quaternions,
+          the IMU's attitude near the truth's, the pressure consistent with
+          the depth, the frames and covariances of dds/README.md; a native
+          and a ROS 2 monitor both follow the same run
 Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
 monitor is used once it has said it is listening (its line on standard
 error), and the other waits are on what the case is about (a CSV row, a
@@ -274,6 +283,128 @@ elif case == "loopback":
         fail("the monitor did not follow the run to its end (exit %d): %s" % (mrc, me))
     print("dds_run loopback: a monitor saw the run; UDP sockets bench %s, monitor %s"
           % (" ".join(seen["bench"]), " ".join(seen["monitor"])))
+elif case == "ros2std":
+    import math
+    import signal
+    sub_exe = sys.argv[5]
+        # its samples into a file (a pipe nobody reads during the run would fill
+    # and hold the subscriber up)
+    sub_out = os.path.join(d, "ros2_std_sub.txt")
+    with open(sub_out, "w") as f:
+        sub = subprocess.Popen([sub_exe, "90"], stdout=f, stderr=subprocess.PIPE, text=True)
+    read_until(sub, sub.stderr, "the ROS 2-type subscriber was to say it listens",
+               lambda b: b"ros2_std_sub: listening" in b and b"\n" in b[b.index(b"listening"):])
+    native = monitor(90, "--csv")
+    ros2mon = monitor(90, "--ros2-names")
+    seconds = 8
+    run = subprocess.Popen([hb, "run", "--clock", "realtime", "--priority", "0", "--duration", str(seconds),
+                            "--max-overruns", "100%", "--max-latency", "3600", "--dds-domain", "90",
+                            "--ros2-names", "--native-names", "--reference", "--mission glide --depth 30",
+                            "--out", os.path.join(d, "run")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    rc, o, e = wait(run, "the run", 120)
+    if rc != 0 or ("DDS" in e and "warning" in e):
+        fail("the run failed (exit %d) or complained about DDS: %s" % (rc, e))
+    nrc, no, ne = wait(native, "the native monitor", 30)
+    mrc, mo, me = wait(ros2mon, "the ROS 2 monitor", 30)
+    if nrc != 0 or len(no.splitlines()) < 2:
+        fail("the native monitor did not follow the run (exit %d): %s" % (nrc, ne))
+    if mrc != 0:
+        fail("the ROS 2 monitor did not follow the run (exit %d): %s" % (mrc, me))
+    sub.send_signal(signal.SIGINT)
+    src_, so, se = wait(sub, "the ROS 2-type subscriber", 30)
+    if src_ != 0:
+        fail("the subscriber exit %d: %s" % (src_, se))
+    rows = {}
+    with open(sub_out) as f:
+        so = f.read()
+    for line in so.splitlines():
+        f = line.split()
+        rows.setdefault(f[0], []).append(f)
+    def stamp(f):
+        return int(f[2]) + int(f[3]) * 1e-9
+    measured = {}
+    # topic: (documented rate in simulated Hz, the fewest samples of an 8 s run)
+    for topic, rate, least in (("imu", 50.0, 200), ("odom", 50.0, 200), ("depth", 10.0, 40), ("gps", 1.0, 4)):
+        r = rows.get(topic, [])
+        if len(r) < least:
+            fail("%s: %d samples (at least %d expected of %d s at %g Hz)" % (topic, len(r), least, seconds, rate))
+        st = [stamp(f) for f in r]
+        for a_, b_ in zip(st, st[1:]):
+            if not b_ > a_:
+                fail("%s: stamp %.9f after %.9f: not increasing" % (topic, b_, a_))
+            k = (b_ - a_) * rate  # whole sampling periods between two samples
+            if abs(k - round(k)) > 1e-6:
+                fail("%s: stamps %.9f, %.9f are not on the %g Hz grid" % (topic, a_, b_, rate))
+        sim_rate = (len(st) - 1) / (st[-1] - st[0])
+        wl = [float(f[1]) for f in r]
+        wall_rate = (len(wl) - 1) / (wl[-1] - wl[0])
+        # best-effort on loopback may lose a sample; the stamps say what was sent
+        if not 0.9 * rate <= sim_rate <= rate * (1 + 1e-9):
+            fail("%s: %.2f samples per simulated second, documented %g" % (topic, sim_rate, rate))
+        # the run is real time: the wall rate follows (loosely: a loaded or a
+        # ThreadSanitizer build's loop may fall behind)
+        if not 0.5 * rate <= wall_rate <= 1.5 * rate:
+            fail("%s: %.2f samples per wall second, documented %g" % (topic, wall_rate, rate))
+        measured[topic] = (len(st), sim_rate, wall_rate)
+    def qnorm(f, i):
+        return math.sqrt(sum(float(x) ** 2 for x in f[i:i + 4]))
+    def qdot(a_, b_):
+        return abs(sum(float(x) * float(y) for x, y in zip(a_, b_)))
+    odom = {f[2] + "." + f[3]: f for f in rows["odom"]}
+    compared = 0
+    for f in rows["imu"]:
+        if f[4] != "base_link":
+            fail("Imu frame_id %s, not base_link" % f[4])
+        if abs(qnorm(f, 5) - 1) > 1e-9:
+            fail("Imu quaternion of norm %.12f at %.3f s" % (qnorm(f, 5), stamp(f)))
+        acc = [float(x) for x in f[12:15]]
+        if not (7.0 < math.sqrt(sum(x * x for x in acc)) < 12.6 and acc[2] > 7.0):
+            fail("Imu specific force %s at %.3f s: not about +g up (FLU)" % (acc, stamp(f)))
+        cov = [float(x) for x in f[15:21]]
+        if not all(c > 0 for c in cov) or cov[0] != cov[1] or cov[4] != cov[5]:
+            fail("Imu covariances %s: not the sensor noise on the diagonal" % cov)
+        o_ = odom.get(f[2] + "." + f[3])
+        if o_:  # the same instant: the IMU's attitude within 1 deg of the truth's
+            compared += 1
+            ang = 2 * math.degrees(math.acos(min(1.0, qdot(f[5:9], o_[9:13]))))
+            if ang > 1.0:
+                fail("Imu attitude %.2f deg from the truth at %.3f s" % (ang, stamp(f)))
+    if compared < 100:
+        fail("only %d Imu samples at an Odometry stamp" % compared)
+    for f in rows["odom"]:
+        if f[4] != "odom" or f[5] != "base_link":
+            fail("Odometry frames %s -> %s, not odom -> base_link" % (f[4], f[5]))
+        if abs(qnorm(f, 9) - 1) > 1e-9:
+            fail("Odometry quaternion of norm %.12f" % qnorm(f, 9))
+        if not -40.0 < float(f[8]) <= 0.5:
+            fail("Odometry z %s: not minus a depth" % f[8])
+    depth_pairs = 0
+    for f in rows["depth"]:
+        p, var = float(f[5]), float(f[6])
+        o_ = odom.get(f[2] + "." + f[3])
+        if var <= 0:
+            fail("FluidPressure variance %g: not the sensor's" % var)
+        if o_:
+            z = -float(o_[8])
+            expect = 101325.0 + 1025.0 * 9.81 * max(z, 0.0)
+            if abs(p - expect) > 5 * math.sqrt(var) + 0.02 * (expect - 101325.0):
+                fail("FluidPressure %.0f Pa at depth %.3f m (expected about %.0f)" % (p, z, expect))
+            depth_pairs += 1
+    if depth_pairs < 30:
+        fail("only %d FluidPressure samples at an Odometry stamp" % depth_pairs)
+    for f in rows["gps"]:
+        status, lat = int(f[5]), float(f[7])
+        if status not in (-1, 0) or f[6] != "1":
+            fail("NavSatFix status %s service %s" % (f[5], f[6]))
+        if status == 0 and not (abs(lat) <= 90 and float(f[10]) == 2 and float(f[11]) > 0):
+            fail("NavSatFix with a fix: %s" % f)
+        if status == -1 and not math.isnan(lat):
+            fail("NavSatFix without a fix has a latitude: %s" % f)
+    print("dds_run ros2std: " + "; ".join(
+        "%s %d samples, %.2f Hz simulated, %.2f Hz wall" % ((k,) + v) for k, v in measured.items())
+        + "; %d Imu attitudes against the truth, %d pressures against the depth; native and ROS 2 "
+        "monitors followed the run" % (compared, depth_pairs))
 elif case == "sigint":
     import signal
     mon = monitor(86)

@@ -242,6 +242,8 @@ static void snap_sent(bench_rt_t *rt, int msg, const double *v) {
     n->imu_roll = v[CANIO_SIG_IMU_ATTITUDE_ROLL];
     n->imu_pitch = v[CANIO_SIG_IMU_ATTITUDE_PITCH];
     n->imu_heading = v[CANIO_SIG_IMU_ATTITUDE_HEADING];
+    n->imu_t = rt->state.t;
+    n->imu_n++;
     break;
   case CANIO_MSG_IMU_RATES:
     n->imu_rate[0] = v[CANIO_SIG_IMU_RATES_P];
@@ -257,6 +259,8 @@ static void snap_sent(bench_rt_t *rt, int msg, const double *v) {
     n->pressure_kpa = v[CANIO_SIG_DEPTH_PRESSURE];
     n->depth_sensor = v[CANIO_SIG_DEPTH_DEPTH];
     n->temperature = v[CANIO_SIG_DEPTH_TEMPERATURE];
+    n->depth_t = rt->state.t;
+    n->depth_n++;
     break;
   case CANIO_MSG_DVL_VELOCITY:
     n->dvl_valid = (int32_t)v[CANIO_SIG_DVL_VELOCITY_VALID];
@@ -268,6 +272,8 @@ static void snap_sent(bench_rt_t *rt, int msg, const double *v) {
   case CANIO_MSG_GPS_LAT:
     n->gps_fix = (int32_t)v[CANIO_SIG_GPS_LAT_FIX];
     n->gps_lat = v[CANIO_SIG_GPS_LAT_LATITUDE];
+    n->gps_t = rt->state.t;
+    n->gps_n++;
     break;
   case CANIO_MSG_GPS_LON: n->gps_lon = v[CANIO_SIG_GPS_LON_LONGITUDE]; break;
   default: break;

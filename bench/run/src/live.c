@@ -45,6 +45,45 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
   }
 }
 
+static void count(live_t *l, int rc) {
+  if (rc != 0) l->errors++;
+  else l->published++;
+}
+
+/* The standard ROS 2 messages of a snapshot (hug/ddspub.h: the conventions
+ * converted there): the truth as Odometry, every snapshot; each sensor's
+ * sample once, when the snapshot holds a new one, stamped with the time it
+ * was sampled. */
+static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
+  ddspub_odom_t od = {.t = s->t, .pos = {s->pos[0], s->pos[1], s->pos[2]}, .roll = s->roll,
+                      .pitch = s->pitch, .yaw = s->yaw};
+  memcpy(od.nu, s->nu, sizeof od.nu);
+  count(l, ddspub_write_odom(l->pub, &od));
+  if (s->imu_n != l->ros2_imu_n) {
+    l->ros2_imu_n = s->imu_n;
+    ddspub_imu_t m = {.t = s->imu_t, .roll = s->imu_roll * DEG, .pitch = s->imu_pitch * DEG,
+                      .yaw = s->imu_heading * DEG, .att_var = l->var_att,
+                      .rate_var = l->var_rate, .accel_var = l->var_accel};
+    for (int i = 0; i < 3; i++) {
+      m.rate[i] = s->imu_rate[i] * DEG;
+      m.accel[i] = s->imu_accel[i];
+    }
+    count(l, ddspub_write_imu(l->pub, &m));
+  }
+  if (s->depth_n != l->ros2_depth_n) {
+    l->ros2_depth_n = s->depth_n;
+    ddspub_pressure_t m = {.t = s->depth_t, .pressure = s->pressure_kpa * 1e3,
+                           .variance = l->var_pressure};
+    count(l, ddspub_write_pressure(l->pub, &m));
+  }
+  if (s->gps_n != l->ros2_gps_n) {
+    l->ros2_gps_n = s->gps_n;
+    ddspub_fix_t m = {.t = s->gps_t, .fix = s->gps_fix != 0, .lat = s->gps_lat,
+                      .lon = s->gps_lon, .variance = l->var_position};
+    count(l, ddspub_write_fix(l->pub, &m));
+  }
+}
+
 static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
   if (!l->pub) return;
   char *id = l->run_id;
@@ -77,6 +116,7 @@ static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
           (ddspub_write_actuators(l->pub, &ac) != 0);
   l->errors += (uint64_t)e;
   l->published += 3u - (uint64_t)e;
+  if (ddspub_ros2_std(l->pub)) publish_ros2(l, s);
 }
 
 static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {

@@ -113,6 +113,17 @@ static void feed_identity(ses_t *S) {
   l->n_faults = S->rt.n_faults;
   l->ctl = S->can_start; /* read when the bus opened (kind NONE on the in-process bus) */
   snprintf(l->ctl_ifname, sizeof l->ctl_ifname, "%s", o->ifname ? o->ifname : "");
+  /* the sensors' variances, for the covariances of the ROS 2 messages:
+   * white noise as the sensor parameters give it (the gyro's bias is not
+   * in it); the transducer's quantum as a uniform error */
+  const plant_sensor_params_t *sp = S->rt.sp;
+  if (sp) {
+    l->var_att = sp->imu_att_noise * sp->imu_att_noise;
+    l->var_rate = sp->imu_gyro_noise * sp->imu_gyro_noise;
+    l->var_accel = sp->imu_accel_noise * sp->imu_accel_noise;
+    l->var_pressure = sp->depth_noise * sp->depth_noise + sp->depth_quantum * sp->depth_quantum / 12.0;
+    l->var_position = sp->gps_noise * sp->gps_noise;
+  }
 }
 
 /* The live feed (DDS, and the Modbus server's view): its rings allocated

@@ -71,7 +71,12 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg) {
     }
     o->dds_rate = x;
     return 1;
-  case 0x1004: o->dds_opts.naming = DDSPUB_NAMES_ROS2; return 1;
+  /* --ros2-names with --native-names, in either order: both namings */
+  case 0x1004: o->dds_opts.naming = o->dds_native ? DDSPUB_NAMES_BOTH : DDSPUB_NAMES_ROS2; return 1;
+  case 0x100D:
+    o->dds_native = 1;
+    if (o->dds_opts.naming == DDSPUB_NAMES_ROS2) o->dds_opts.naming = DDSPUB_NAMES_BOTH;
+    return 1;
   case 0x1005: o->dds = 0; return 1;
   case 0x1006: o->modbus = 1; return 1;
   case 0x1007: {

@@ -164,6 +164,11 @@ typedef struct {
   /* the bench power supply as last read (NaN: no supply) */
   double psu_v, psu_a;
   int32_t psu_output, board_power;
+  /* each sensor's latest sample as sent: its simulated time (s) and how
+   * many it has sent, so that the live feed publishes a sample once
+   * (IMU: IMU_ATTITUDE; depth: DEPTH; GPS: GPS_LAT) */
+  double imu_t, depth_t, gps_t;
+  uint32_t imu_n, depth_n, gps_n;
 } bench_snapshot_t;
 
 /* The telemetry signals (the columns of telemetry.csv, fixtures/scenarios/

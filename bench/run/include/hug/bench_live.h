@@ -49,6 +49,11 @@ typedef struct {
   canio_ctl_info_t ctl;
   char ctl_ifname[32];
   uint64_t ctl_next_ns;
+  /* the standard ROS 2 messages (hug/ddspub.h): the sensor sample counts
+   * last published (a sample goes out once), the sensors' variances per
+   * axis (rad^2, (rad/s)^2, (m/s^2)^2, Pa^2, m^2) */
+  uint32_t ros2_imu_n, ros2_depth_n, ros2_gps_n;
+  double var_att, var_rate, var_accel, var_pressure, var_position;
 } live_t;
 
 /* Opens DDS (o not NULL) and starts the thread (which also feeds l->mb when

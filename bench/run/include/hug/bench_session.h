@@ -84,7 +84,8 @@ typedef struct {
                                as an error (--max-pause; default 600; 0: no limit) */
   /* live state on DDS */
   int dds;                  /* 1: publish (default) */
-  ddspub_opts_t dds_opts;
+  ddspub_opts_t dds_opts;   /* .naming: --ros2-names, with --native-names too: both */
+  int dds_native;           /* 1: --native-names was given */
   double dds_rate;          /* state samples per simulated second (default 50) */
   /* progress (may be NULL): called from the clock about twice a second of wall time */
   void (*progress)(void *ctx, double t, double duration);
@@ -145,7 +146,7 @@ int ses_trace_sim(const ses_opts_t *o);
 void ses_opts_default(ses_opts_t *o);
 
 /* Parses a DDS option of `run`, `test` and `suite` (--dds-domain N,
- * --dds-config URI, --dds-rate HZ, --ros2-names, --no-dds, the Modbus
+ * --dds-config URI, --dds-rate HZ, --ros2-names, --native-names, --no-dds, the Modbus
  * options, --max-pause and --trace-clock) by its getopt
  * code (see SES_DDS_LONGOPTS).  Returns 1 when it took it, 0 when the code is
  * not a DDS option, -1 on a bad value (printed). */
@@ -153,6 +154,7 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
 #define SES_DDS_LONGOPTS                                                                    \
   {"dds-domain", required_argument, 0, 0x1001}, {"dds-config", required_argument, 0, 0x1002}, \
       {"dds-rate", required_argument, 0, 0x1003}, {"ros2-names", no_argument, 0, 0x1004},     \
+      {"native-names", no_argument, 0, 0x100D},                                           \
       {"no-dds", no_argument, 0, 0x1005}, {"modbus", no_argument, 0, 0x1006},                 \
       {"modbus-listen", required_argument, 0, 0x1007},                                       \
       {"modbus-rtu", required_argument, 0, 0x1008},                                         \
@@ -167,7 +169,9 @@ int ses_dds_option(ses_opts_t *o, int code, const char *arg);
   "                       on 127.0.0.1 or bound to lo).  To publish on a network, name\n"  \
   "                       its interface and peers here (dds/README.md)\n"                  \
   "  --dds-rate HZ        vehicle state samples per simulated second (default 50)\n"        \
-  "  --ros2-names         ROS 2 topic and type names (rt/hugbench/..., hugbench_msgs)\n"    \
+  "  --ros2-names         ROS 2 topic and type names (rt/hugbench/..., hugbench_msgs), and\n" \
+  "                       the standard ROS 2 messages: rt/hugbench/imu, depth, gps, odom\n" \
+  "  --native-names       with --ros2-names: the native names as well (both namings)\n"     \
   "  --no-dds             publish nothing on DDS\n"                                         \
   "  --modbus             serve the Modbus register map (bench/MODBUS.md) on 127.0.0.1:1502\n" \
   "  --modbus-listen ADDR:PORT  the same on another address or port (0: any free port)\n" \
