@@ -11,4 +11,7 @@ add_test(NAME dds_ros2_msgs
 set_tests_properties(dds_ros2_msgs PROPERTIES LABELS "unit" TIMEOUT 60
   REQUIRED_FILES ${HUG_ROS2_IDL})
 
+# --ros2-names, --native-names and both
+hug_test(test_dds_naming)
+
 hug_pin_dds()
