@@ -26,7 +26,8 @@ dds_run.py CASE HUGBENCH SRC OUT
           truth at --dds-rate), FluidPressure at 10 Hz and NavSatFix at 1 Hz,
           with increasing stamps on the sampling grid, unit quaternions,
           the IMU's attitude near the truth's, the pressure consistent with
-          the depth, the frames and covariances of dds/README.md; a native
+          the depth, the frames and covariances of dds/README.md, the
+          writers' type names and sensor-data QoS as discovered; a native
           and a ROS 2 monitor both follow the same run
 Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
 monitor is used once it has said it is listening (its line on standard
@@ -323,6 +324,15 @@ elif case == "ros2std":
         rows.setdefault(f[0], []).append(f)
     def stamp(f):
         return int(f[2]) + int(f[3]) * 1e-9
+    # the writers as discovery shows them: rmw_cyclonedds_cpp's names and
+    # ROS 2's sensor-data QoS
+    types = {"imu": "sensor_msgs::msg::dds_::Imu_", "odom": "nav_msgs::msg::dds_::Odometry_",
+             "depth": "sensor_msgs::msg::dds_::FluidPressure_", "gps": "sensor_msgs::msg::dds_::NavSatFix_"}
+    writers = {f[1]: f[2:] for f in rows.get("writer", [])}
+    for topic, typ in types.items():
+        w = writers.get("rt/hugbench/" + topic)
+        if w != [typ, "best_effort", "volatile", "keep_last", "5"]:
+            fail("rt/hugbench/%s: writer %s, expected %s best-effort, volatile, keep last 5" % (topic, w, typ))
     measured = {}
     # topic: (documented rate in simulated Hz, the fewest samples of an 8 s run)
     for topic, rate, least in (("imu", 50.0, 200), ("odom", 50.0, 200), ("depth", 10.0, 40), ("gps", 1.0, 4)):
@@ -403,7 +413,8 @@ elif case == "ros2std":
             fail("NavSatFix without a fix has a latitude: %s" % f)
     print("dds_run ros2std: " + "; ".join(
         "%s %d samples, %.2f Hz simulated, %.2f Hz wall" % ((k,) + v) for k, v in measured.items())
-        + "; %d Imu attitudes against the truth, %d pressures against the depth; native and ROS 2 "
+        + "; %d Imu attitudes against the truth, %d pressures against the depth; writers best-effort, "
+        "volatile, keep last 5; native and ROS 2 "
         "monitors followed the run" % (compared, depth_pairs))
 elif case == "sigint":
     import signal

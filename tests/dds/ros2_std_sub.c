@@ -14,7 +14,11 @@
  *   depth WALL SEC NANOSEC FRAME PRESSURE VARIANCE
  *   gps   WALL SEC NANOSEC FRAME STATUS SERVICE LAT LON ALT COVTYPE PC0 PC4
  * WALL is the receive time (CLOCK_MONOTONIC, s); OC0 ... are covariance
- * elements 0 and 4.  tests/dds/dds_run.py (case ros2std) checks them.
+ * elements 0 and 4.  With the first sample of a topic, a line for each
+ * writer it matched, with the QoS that writer offers as discovery tells it:
+ *   writer TOPIC TYPE RELIABILITY DURABILITY HISTORY DEPTH
+ * (best_effort or reliable; volatile, transient_local, ...; keep_last or
+ * keep_all, "-" when discovery does not carry it).  tests/dds/dds_run.py (case ros2std) checks them.
  * Exit status: 0, or 1 when DDS cannot start. */
 #include <signal.h>
 #include <stdio.h>
@@ -57,6 +61,32 @@ static void vec(const geometry_msgs_msg_dds__Vector3_ *v) {
 
 static void quat(const geometry_msgs_msg_dds__Quaternion_ *q) {
   printf(" %.17g %.17g %.17g %.17g", q->x, q->y, q->z, q->w);
+}
+
+/* The writers a reader has matched and what they offer. */
+static void print_writers(dds_entity_t rd) {
+  dds_instance_handle_t ih[8];
+  dds_return_t n = dds_get_matched_publications(rd, ih, 8);
+  for (int i = 0; i < n && i < 8; i++) {
+    dds_builtintopic_endpoint_t *e = dds_get_matched_publication_data(rd, ih[i]);
+    if (!e) continue;
+    dds_reliability_kind_t rel;
+    dds_duration_t blk;
+    dds_durability_kind_t dur;
+    dds_history_kind_t hk;
+    int32_t depth;
+    static const char *const durs[] = {"volatile", "transient_local", "transient", "persistent"};
+    printf("writer %s %s %s %s", e->topic_name, e->type_name,
+           !dds_qget_reliability(e->qos, &rel, &blk) ? "-"
+           : rel == DDS_RELIABILITY_RELIABLE      ? "reliable"
+                                                  : "best_effort",
+           dds_qget_durability(e->qos, &dur) && (unsigned)dur < 4 ? durs[dur] : "-");
+    if (dds_qget_history(e->qos, &hk, &depth))
+      printf(" %s %d\n", hk == DDS_HISTORY_KEEP_ALL ? "keep_all" : "keep_last", (int)depth);
+    else
+      printf(" - -\n");
+    dds_builtintopic_free_endpoint(e);
+  }
 }
 
 static void print(int k, const void *p, double w) {
@@ -155,6 +185,7 @@ int main(int argc, char **argv) {
       while ((n = dds_take(rd[k], ptrs, info, 16, 16)) > 0) {
         for (int i = 0; i < n; i++)
           if (info[i].valid_data) {
+            if (counts[k] == 0) print_writers(rd[k]);
             print(k, ptrs[i], w);
             counts[k]++;
           }
