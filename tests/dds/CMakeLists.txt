@@ -11,6 +11,14 @@ add_test(NAME dds_ros2_msgs
 set_tests_properties(dds_ros2_msgs PROPERTIES LABELS "unit" TIMEOUT 60
   REQUIRED_FILES ${HUG_ROS2_IDL})
 
+# The standard ROS 2 message IDL against the ROS 2 .msg files it is written
+# from (tests/dds/ros2_std_msgs: copies of ros2/common_interfaces and
+# ros2/rcl_interfaces): the same fields, types and constants
+add_test(NAME dds_ros2_std_idl
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ros2_std_idl.py
+          ${PROJECT_SOURCE_DIR}/dds/idl/ros2_std.idl ${CMAKE_CURRENT_SOURCE_DIR}/ros2_std_msgs)
+set_tests_properties(dds_ros2_std_idl PROPERTIES LABELS "unit" TIMEOUT 60)
+
 # --ros2-names, --native-names and both
 hug_test(test_dds_naming)
 

@@ -250,22 +250,28 @@ def check(idl_path, msg_dir):
     return errors, len(idl_types)
 
 
-def main(argv):
+def run(argv, check, name, usage, what):
+    """The command line of a checker: check(IDL, DIR) -> (errors, count);
+    prints the differences, or that `count what` are in step."""
     if len(argv) != 3:
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        print(usage, file=sys.stderr)
         return 2
     try:
         errors, n = check(argv[1], argv[2])
     except BadInput as e:
-        print(f"test_ros2_msgs: {e}", file=sys.stderr)
+        print(f"{name}: {e}", file=sys.stderr)
         return 2
     for e in errors:
         print(e)
     if errors:
-        print(f"test_ros2_msgs: {len(errors)} difference(s)")
+        print(f"{name}: {len(errors)} difference(s)")
         return 1
-    print(f"test_ros2_msgs: {n} types in step ({argv[1]}, {argv[2]})")
+    print(f"{name}: {n} {what} in step ({argv[1]}, {argv[2]})")
     return 0
+
+
+def main(argv):
+    return run(argv, check, "test_ros2_msgs", __doc__.strip().splitlines()[2], "types")
 
 
 if __name__ == "__main__":
