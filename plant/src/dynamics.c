@@ -60,6 +60,15 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   double frac = plant_force_hydrostatic(m, &e, f.hydrostatic);
   plant_force_hydrodynamic(m, e.nu_r, c->rudder, f.hydrodynamic);
   memcpy(f.thruster, c->k->thrust, sizeof f.thruster);
+  if (frac < 1.0) {
+    /* at the surface the water's forces act on the part of the hull that is
+     * in it: drag, lift, damping and thrust scale with the submerged
+     * fraction, and are gone out of the water */
+    for (int i = 0; i < 6; i++) {
+      f.hydrodynamic[i] *= frac;
+      f.thruster[i] *= frac;
+    }
+  }
   plant_force_contact(m, &e, f.contact);
   for (int i = 0; i < 6; i++)
     f.total[i] = f.hydrostatic[i] + f.hydrodynamic[i] + f.thruster[i] + f.contact[i];
@@ -166,7 +175,7 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
   plant_state_t n = *s;
   /* Pumping out (b increasing) works against the sea pressure: slower at
    * depth.  Letting oil back in is not slowed. */
-  double brate = p->ballast_rate;
+  double brate = p->ballast_rate, btarget = cmd->ballast;
   if (p->ballast_stall_pressure > 0.0 && cmd->ballast > s->ballast && s->pos[2] > 0.0) {
     double sea = m->env.density * m->env.gravity * s->pos[2];
     if (m->env.n_water > 0) {
@@ -175,9 +184,10 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
       sea = w.p;
     }
     double k = 1.0 - sea / p->ballast_stall_pressure;
-    brate *= k > 0.02 ? k : 0.02;
+    if (k > 0.0) brate *= k;
+    else btarget = s->ballast; /* at and beyond the stall pressure the pump stalls */
   }
-  n.ballast = slew(s->ballast, cmd->ballast, brate, dt, p->ballast_min, p->ballast_max);
+  n.ballast = slew(s->ballast, btarget, brate, dt, p->ballast_min, p->ballast_max);
   n.shifter = slew(s->shifter, cmd->shifter, p->shifter_rate, dt, p->shifter_min, p->shifter_max);
   n.rudder = slew(s->rudder, cmd->rudder, p->rudder_rate, dt, -p->rudder_max, p->rudder_max);
   double rpm_t = clampd(cmd->rpm, -p->thruster_max, p->thruster_max);
@@ -217,6 +227,16 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
   n.t = s->t + dt;
   *s = n;
   return PLANT_OK;
+}
+
+void plant_state_with_water(const plant_model_t *m, plant_state_t *s) {
+  double cn, ce, R[3][3];
+  plant_env_current(&m->env, s->pos[2], &cn, &ce);
+  la_quat_to_R(s->quat, R);
+  for (int i = 0; i < 3; i++) {
+    s->nu[i] = R[0][i] * cn + R[1][i] * ce; /* R^T v_c */
+    s->nu[3 + i] = 0.0;
+  }
 }
 
 void plant_state_init(const plant_model_t *m, plant_state_t *s, double depth, double roll,

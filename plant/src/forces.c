@@ -209,18 +209,45 @@ void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]) {
   tau[3] -= m->p.thruster_kq * n2; /* reaction torque of the propeller */
 }
 
+/* One contact point r (body axes) against the seabed: a spring and a
+ * critical damper along the vertical that push and never pull, and a
+ * damper along the seabed; added to tau about the origin. */
+static void contact_point(const plant_model_t *m, const plant_eval_t *e, const double r[3],
+                          double k, double c, double tau[6]) {
+  double z = e->depth + e->R[2][0] * r[0] + e->R[2][1] * r[1] + e->R[2][2] * r[2];
+  double pen = z - m->env.seabed;
+  if (pen <= 0.0) return;
+  double wr[3], v[3];
+  la_cross(&e->nu[3], r, wr); /* the point's velocity: v + w x r, in NED */
+  for (int i = 0; i < 3; i++)
+    v[i] = e->vel_ned[i] + e->R[i][0] * wr[0] + e->R[i][1] * wr[1] + e->R[i][2] * wr[2];
+  double fz = -k * pen - c * v[2];
+  if (fz > 0.0) fz = 0.0; /* the seabed pushes, never pulls */
+  double fe[3] = {-c * v[0], -c * v[1], fz};
+  double fb[3];
+  for (int i = 0; i < 3; i++) fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
+  add_force_at(tau, r, fb);
+}
+
 void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]) {
   memset(tau, 0, sizeof(double) * 6);
   if (!(m->env.seabed > 0.0)) return;
-  double pen = e->depth + m->r_max - m->env.seabed;
-  if (pen <= 0.0) return;
-  double k = m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : 2.0e4;
+  /* the hull touches the seabed at its nose and tail tips and at the
+   * lowest point of the section through the origin (whatever the roll):
+   * each a third of the stiffness, so that a hull lying flat is held as
+   * the one point of the full stiffness held it */
+  double reach = m->hull.x_cb > m->hull.length - m->hull.x_cb ? m->hull.x_cb
+                                                               : m->hull.length - m->hull.x_cb;
+  if (e->depth + reach + m->r_max <= m->env.seabed) return; /* far from it */
+  double k = (m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : 2.0e4) / 3.0;
   double c = 2.0 * sqrt(k * e->mp->mass);
-  double fz = -k * pen - c * e->vel_ned[2];
-  if (fz > 0.0) fz = 0.0; /* the seabed pushes, never pulls */
-  double fe[3] = {-c * e->vel_ned[0], -c * e->vel_ned[1], fz};
-  double fb[3];
-  for (int i = 0; i < 3; i++) fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
-  static const double origin[3] = {0.0, 0.0, 0.0};
-  add_force_at(tau, origin, fb);
+  double pn[3] = {m->hull.x_cb, 0.0, 0.0}, pt[3] = {m->hull.x_cb - m->hull.length, 0.0, 0.0};
+  /* the widest section's lowest point: r_max along the vertical, in body axes */
+  contact_point(m, e, pn, k, c, tau);
+  contact_point(m, e, pt, k, c, tau);
+  double n = sqrt(e->R[2][1] * e->R[2][1] + e->R[2][2] * e->R[2][2]);
+  if (n > 1e-9) { /* not standing on its nose or tail */
+    double pb[3] = {0.0, m->r_max * e->R[2][1] / n, m->r_max * e->R[2][2] / n};
+    contact_point(m, e, pb, k, c, tau);
+  }
 }

@@ -7,3 +7,4 @@ add_test(NAME water_oracle
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/water_oracle.py
           $<TARGET_FILE:water_eval> ${PROJECT_SOURCE_DIR})
 set_tests_properties(water_oracle PROPERTIES LABELS "plant" TIMEOUT 300)
+hug_test(test_water)

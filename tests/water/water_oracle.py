@@ -9,7 +9,8 @@ usage: water_oracle.py WATER_EVAL SOURCE_DIR
 3. each shipped profile's column: density against gsw.rho at the column's own
    CT, SA and pressure, and the pressure against an independent integral of
    gsw.rho g over depth (0.1 m steps);
-4. the buoyancy budget of the HUG at 200 m in the thermocline profile: the
+4. the buoyancy budget of the HUG at 200 m in the lake's thermocline (the
+   HUG is trimmed for fresh water): the
    change of net buoyancy from the surface, split into the water's density,
    the hull's compression and its thermal contraction, by hand (here), equal
    to the plant's.
@@ -97,7 +98,7 @@ def column_by_hand(path, zmax=1000.0, dz=0.1):
     return zs, p, rho, ct, sa
 
 
-for name in ("thermocline-summer.csv", "isothermal-winter.csv"):
+for name in ("thermocline-summer.csv", "isothermal-winter.csv", "lake-summer.csv"):
     path = f"{SRC}/fixtures/ocean/{name}"
     out = np.array([[float(x) for x in ln.split()] for ln in run("column", VEH, path).splitlines()])
     z, p, rho, ct, sa = out.T
@@ -115,7 +116,7 @@ for name in ("thermocline-summer.csv", "isothermal-winter.csv"):
 # less compressible than sea water (4.4e-10 1/Pa), aluminium's volumetric
 # expansion (3 x 23e-6 1/K), its volume measured at 20 degC
 kappa, alpha, tref = 3.0e-10, 6.9e-5, 20.0
-path = f"{SRC}/fixtures/ocean/thermocline-summer.csv"
+path = f"{SRC}/fixtures/ocean/lake-summer.csv"
 out = dict(ln.split() for ln in run("budget", VEH, path, "200", repr(kappa), repr(alpha), repr(tref)).splitlines())
 V0 = float(out["volume"])
 plant = (float(out["net_depth"]) - float(out["net_surface"])) * 1000.0  # g

@@ -677,6 +677,7 @@ int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_mode
   rt->board_power = 1;
   canio_tx_init(&rt->flood_tx);
   plant_state_init(model, &rt->state, depth, 0.0, 0.0, 0.0, ballast, shifter);
+  if (!cfg->start_over_ground) plant_state_with_water(model, &rt->state);
   plant_sensors_init(&rt->sensors, sp, cfg->seed);
   plant_rng_seed(&rt->fault_rng, cfg->seed, 100);
   canio_rx_init(&rt->rx, CANIO_NODE_CONTROLLER);

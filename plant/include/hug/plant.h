@@ -352,6 +352,12 @@ typedef struct {
 void plant_state_init(const plant_model_t *m, plant_state_t *s, double depth, double roll,
                       double pitch, double yaw, double ballast, double shifter);
 
+/* Sets s's velocity to the water's at its depth: at rest relative to the
+ * water, so over the ground it drifts with the current (a vehicle let go in
+ * a current).  Angular rates are set to 0.  Without a current, the same as
+ * at rest. */
+void plant_state_with_water(const plant_model_t *m, plant_state_t *s);
+
 /* Advances s by dt seconds (fixed-step RK4; actuators move at their rates
  * toward cmd over the step).  Returns PLANT_OK, PLANT_EINVAL for dt <= 0, or
  * PLANT_ENUMERIC when the result is not finite (s is then unchanged).

@@ -263,6 +263,10 @@ typedef struct {
                               took them), so trace.log replays at the simulated
                               pace; 0: with the wall clock (send time, or the
                               kernel's receive time) */
+  int start_over_ground;   /* 0: the vehicle starts at rest in the water, drifting
+                              with the current at its depth (plant_state_with_water);
+                              1: at rest over the ground (in a current, the water
+                              then hits it at once) */
 } bench_rt_config_t;
 
 #define BENCH_TX_QUEUE 64
