@@ -76,7 +76,14 @@ target_link_libraries(test_dds PRIVATE hug_dds PkgConfig::CMOCKA m hug_warnings)
 add_test(NAME test_dds COMMAND test_dds)
 set_tests_properties(test_dds PROPERTIES LABELS "unit;tsan" TIMEOUT 120
   ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
-foreach(case csv late ros2 nodds sigint peergone loopback)
+# the monitor's layouts, without DDS (tests/dds/test_monitor_view.c)
+add_executable(test_monitor_view dds/test_monitor_view.c ${PROJECT_SOURCE_DIR}/bench/cli/src/monitor_view.c)
+target_include_directories(test_monitor_view PRIVATE ${PROJECT_SOURCE_DIR}/bench/cli/src)
+target_link_libraries(test_monitor_view PRIVATE hug_dds hug_bench_core hug_can_io hug_can_ctl PkgConfig::CMOCKA m hug_warnings)
+add_test(NAME test_monitor_view COMMAND test_monitor_view)
+set_tests_properties(test_monitor_view PROPERTIES LABELS "unit" TIMEOUT 60
+  ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+foreach(case csv late ros2 nodds sigint peergone loopback screen plain tworuns)
   add_test(NAME dds_run_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ${case}
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)

@@ -12,6 +12,7 @@ add_executable(hugbench
   src/cmd_test.c
   src/cmd_campaign.c
   src/cmd_monitor.c
+  src/monitor_view.c
   src/cmd_modbus.c)
 set_target_properties(hugbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 target_link_libraries(hugbench PRIVATE hug_bench_campaign hug_bench_run hug_bench_io hug_bench_config hug_bench_core

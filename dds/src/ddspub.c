@@ -241,7 +241,7 @@ struct ddspub_sub {
   hugbench_VehicleState states[STATE_BUF];
   hugbench_Sensors sensors[16];
   hugbench_Actuators actuators[16];
-  hugbench_BenchStatus status[4];
+  hugbench_BenchStatus status[DDSPUB_MAX_STATUS];
   hugbench_Verdict verdicts[DDSPUB_MAX_VERDICTS];
 };
 
@@ -260,6 +260,9 @@ int ddspub_sub_open(ddspub_sub_t **out, const ddspub_opts_t *o, char *err, size_
     dds_qos_t *q = topic_qos((ddspub_topic_t)t);
     /* the reader keeps every state sample between two polls (for --csv) */
     if (t == DDSPUB_T_STATE) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, STATE_BUF);
+    /* and every status: several runs on a domain share the (keyless) topic,
+     * and one run's latest must not push out another's (its end, say) */
+    if (t == DDSPUB_T_STATUS) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, DDSPUB_MAX_STATUS);
     s->reader[t] = dds_create_reader(s->c.participant, s->c.topic[t], q, NULL);
     dds_delete_qos(q);
     if (s->reader[t] < 0) {
@@ -313,7 +316,7 @@ static int take(ddspub_sub_t *s, ddspub_topic_t t, void *buf, size_t sz, int n) 
 int ddspub_sub_poll(ddspub_sub_t *s, double timeout_s, ddspub_take_t *t) {
   if (!s || !t) return DDSPUB_EINVAL;
   t->have_state = t->have_sensors = t->have_actuators = t->have_status = 0;
-  t->n_verdicts = t->n_states = 0;
+  t->n_verdicts = t->n_states = t->n_statuses = 0;
   dds_attach_t trig[DDSPUB_N_TOPICS];
   dds_return_t w = dds_waitset_wait(s->waitset, trig, DDSPUB_N_TOPICS,
                                     (dds_duration_t)(timeout_s * 1e9));
@@ -336,7 +339,9 @@ int ddspub_sub_poll(ddspub_sub_t *s, double timeout_s, ddspub_take_t *t) {
     t->have_actuators = 1;
     total += n;
   }
-  if ((n = take(s, DDSPUB_T_STATUS, s->status, sizeof s->status[0], 4)) > 0) {
+  if ((n = take(s, DDSPUB_T_STATUS, s->status, sizeof s->status[0], DDSPUB_MAX_STATUS)) > 0) {
+    memcpy(t->statuses, s->status, (size_t)n * sizeof s->status[0]);
+    t->n_statuses = n;
     t->status = s->status[n - 1];
     t->have_status = 1;
     total += n;
@@ -357,7 +362,7 @@ void ddspub_sub_close(ddspub_sub_t *s) {
     dds_sample_free(&s->sensors[i], &hugbench_Sensors_desc, DDS_FREE_CONTENTS);
     dds_sample_free(&s->actuators[i], &hugbench_Actuators_desc, DDS_FREE_CONTENTS);
   }
-  for (int i = 0; i < 4; i++) dds_sample_free(&s->status[i], &hugbench_BenchStatus_desc, DDS_FREE_CONTENTS);
+  for (int i = 0; i < DDSPUB_MAX_STATUS; i++) dds_sample_free(&s->status[i], &hugbench_BenchStatus_desc, DDS_FREE_CONTENTS);
   for (int i = 0; i < DDSPUB_MAX_VERDICTS; i++)
     dds_sample_free(&s->verdicts[i], &hugbench_Verdict_desc, DDS_FREE_CONTENTS);
   free(s);

@@ -19,6 +19,16 @@ dds_run.py CASE HUGBENCH SRC OUT
           processes, as `ss` shows it, is on 127.0.0.0/8 or ::1, or bound to
           the device lo (Cyclone's receive sockets, on all addresses of lo
           only: dds/README.md)
+  screen  the terminal screen under tmux at 80 and 132 columns while a
+          scenario with a fault runs: no line wider than the pane (wrapped
+          lines joined back, tmux capture-pane -J), the key fields there, the
+          fault bits by name, the 132-column screen wider and shorter
+  plain   piped (not a terminal): lines, no escape sequences, a line a second
+          or at a change, not screens; each verdict once, the end
+  tworuns two real-time runs on one domain: --list shows both (id, scenario,
+          start time), --run follows the one picked and warns of the other, a
+          monitor without --run warns, names the run it follows and says how
+          to pick another; --list on an empty domain says so, exit 1
 Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
 monitor is used once it has said it is listening (its line on standard
 error), and the other waits are on what the case is about (a CSV row, a
@@ -100,6 +110,29 @@ def realtime_run(domain, outdir, seconds, env=None):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
 
 
+def wait_file(path, what, done, timeout=60):
+    """Reads a file that a process writes (one under tmux, which a pipe
+    cannot reach) until done(its text) holds, with a deadline."""
+    end = time.monotonic() + timeout
+    while True:
+        try:
+            with open(path, errors="replace") as f:
+                text = f.read()
+        except FileNotFoundError:
+            text = ""
+        if done(text):
+            return text
+        if time.monotonic() > end:
+            fail("%s: not within %g s; %s has: %s" % (what, timeout, path, text[-800:]))
+        time.sleep(0.02)  # polled: a file, with a deadline
+
+
+def verdict_ids(run_dir):
+    import json
+    with open(os.path.join(run_dir, "verdicts.json")) as f:
+        return [c["id"] for c in json.load(f)["checks"]]
+
+
 def udp_sockets(pid):
     """The local addresses of the UDP sockets of process pid, as `ss -uapn`
     prints them (a socket bound to a device: ADDR%DEV:PORT)."""
@@ -177,10 +210,9 @@ elif case == "late":
     if "the run ended (completed)" not in mo:
         fail("the monitor did not see the end: %s" % mo[-500:])
     for cid in early:
-        if not any(l.strip().startswith(cid + " ") for l in mo.splitlines()):
+        if not any(l.startswith("check %s " % cid) for l in mo.splitlines()):
             fail("check %s, decided before the monitor started, is not shown" % cid)
-    checks = [l for l in mo.splitlines() if l.startswith("    ") and " pass " in l]
-    if "checks  8: 8 pass" not in mo:
+    if "checks 8: 8 pass" not in mo:
         fail("the final status does not count 8 passed checks: %s" % mo[-800:])
     print("dds_run late: joined after %s; got the status and all 8 verdicts" % sorted(early))
 elif case == "ros2":
@@ -283,5 +315,173 @@ elif case == "sigint":
     if rc != 0 or time.time() - t0 > 2.0:
         fail("Ctrl-C: exit %d after %.1f s: %s" % (rc, time.time() - t0, e))
     print("dds_run sigint: the monitor ends cleanly on Ctrl-C (exit 0, %.2f s)" % (time.time() - t0))
+elif case == "screen":
+    import shlex
+    sock = os.path.join(d, "tmux.sock")
+    tmux = ["tmux", "-S", sock, "-f", "/dev/null"]
+    env = "env CYCLONEDDS_URI=%s " % shlex.quote(os.environ["CYCLONEDDS_URI"]) \
+        if "CYCLONEDDS_URI" in os.environ else ""
+    sizes = (80, 132)
+    server = None
+    try:
+        for cols in sizes:
+            err = os.path.join(d, "monitor-%d.err" % cols)
+            # the pane stays after the monitor's end (read waits on the pane's
+            # terminal) so that its last screen can be captured
+            cmd = "%s%s monitor --dds-domain 100 --timeout 60 2>%s; echo \"exit $?\" >>%s; read x" % (
+                env, shlex.quote(hb), shlex.quote(err), shlex.quote(err))
+            subprocess.run(tmux + ["new-session", "-d", "-s", "m%d" % cols, "-x", str(cols), "-y", "40", cmd],
+                           check=True)
+            if server is None:
+                server = int(subprocess.run(tmux + ["display-message", "-p", "#{pid}"], check=True,
+                                            capture_output=True, text=True).stdout)
+        for cols in sizes:
+            wait_file(os.path.join(d, "monitor-%d.err" % cols), "the monitor at %d columns was to listen" % cols,
+                      lambda t: READY.decode() in t)
+        run = run_scenario(100, d, "leak.yaml")
+        rc, o, e = wait(run, "the run")
+        if rc != 0:
+            fail("run exit %d: %s" % (rc, e))
+        checks = verdict_ids(os.path.join(d, "leak"))
+        screens = {}
+        for cols in sizes:
+            text = wait_file(os.path.join(d, "monitor-%d.err" % cols), "the monitor at %d columns was to end" % cols,
+                             lambda t: "exit " in t, timeout=30)
+            if "exit 0" not in text:
+                fail("the monitor at %d columns: %s" % (cols, text))
+            # -J: a line that wrapped at the pane's edge comes back as one
+            cap = subprocess.run(tmux + ["capture-pane", "-p", "-J", "-t", "m%d" % cols], check=True,
+                                 capture_output=True, text=True).stdout
+            with open(os.path.join(d, "screen-%d.txt" % cols), "w") as f:
+                f.write(cap)
+            lines = [l.rstrip() for l in cap.splitlines()]
+            while lines and not lines[-1]:
+                lines.pop()
+            screens[cols] = lines
+            for l in lines:
+                if len(l) > cols:
+                    fail("%d columns: a line of %d: %r\n%s" % (cols, len(l), l, cap))
+            screen = "\n".join(lines)
+            want = ["hugbench monitor  run leak-", "Leak alarm at 100 s", "ENDED", "lockstep clock",
+                    "in-process", "started 20", "depth", "pitch", "heading", "ballast", "shifter",
+                    "thruster", "battery", "mode abort", "state safe (fault)", "faults leak", "LEAK",
+                    "active leak", "kinds leak", "tx ", "4 checks", "4 pass", "0 fail",
+                    "the run ended (completed)"]
+            want += ["  %s " % c for c in checks]
+            miss = [w for w in want if w not in screen]
+            if miss:
+                fail("%d columns: missing %s on the screen:\n%s" % (cols, miss, screen))
+        n80, n132 = len(screens[80]), len(screens[132])
+        if not n132 < n80 or max(len(l) for l in screens[132]) <= 80:
+            fail("the 132-column screen is not laid out wider (%d lines against %d at 80)" % (n132, n80))
+        print("dds_run screen: %d lines at 80 columns, %d at 132, none wider than its pane; "
+              "captures in %s" % (n80, n132, d))
+    finally:
+        subprocess.run(tmux + ["kill-server"], capture_output=True)
+        if server:
+            try:
+                os.kill(server, 0)
+                os.kill(server, 15)
+            except ProcessLookupError:
+                pass
+elif case == "plain":
+    mon = monitor(101)
+    t0 = time.monotonic()
+    run = run_scenario(101, d, "leak.yaml")
+    rc, o, e = wait(run, "the run")
+    mrc, mo, me = wait(mon, "the monitor", 30)
+    wall = time.monotonic() - t0
+    if rc != 0 or mrc != 0:
+        fail("run exit %d, monitor exit %d: %s %s" % (rc, mrc, e, me))
+    if "\x1b" in mo:
+        fail("an escape sequence in the piped output: %r" % mo[:300])
+    lines = mo.splitlines()
+    status = [l for l in lines if l.startswith("t=")]
+    verdicts = [l for l in lines if l.startswith("check ")]
+    other = [l for l in lines if l not in status and l not in verdicts]
+    if len(other) != 2 or not other[0].startswith("hugbench monitor: run leak-") \
+            or not other[1].startswith("hugbench monitor: the run ended (completed): checks 4: 4 pass"):
+        fail("the lines besides status and checks: %s" % other)
+    # a line a second and one at each change (run state, faults, controller
+    # state or fault bits): a few dozen, not a screen 4 times a second
+    if not 2 <= len(status) <= wall + 40:
+        fail("%d status lines in %.1f s:\n%s" % (len(status), wall, mo))
+    keys = ["t=", " run=", " depth=", " pitch=", " heading=", " speed=", " ballast=", " state=",
+            " ctl_faults=", " faults=", " pass=", " fail=", " pending="]
+    full = [l for l in status if all(k in l for k in keys)]
+    if not full:
+        fail("no status line with every key: %s" % status)
+    if not any(" ctl_faults=leak " in l and " faults=leak " in l for l in status):
+        fail("no line with the leak decoded (controller and bench): %s" % status)
+    if " run=ended " not in status[-1]:
+        fail("the last status line is not the end: %s" % status[-1])
+    ids = verdict_ids(os.path.join(d, "leak"))
+    for c in ids:
+        n = sum(1 for l in verdicts if l.startswith("check %s pass " % c))
+        if n != 1:
+            fail("check %s: %d lines: %s" % (c, n, verdicts))
+    print("dds_run plain: %d lines in %.1f s (%d status, %d checks), no escape sequences"
+          % (len(lines), wall, len(status), len(verdicts)))
+elif case == "tworuns":
+    import re
+    runs = [realtime_run(102, os.path.join(d, "run%d" % i), 20) for i in (1, 2)]
+    try:
+        for i, r in enumerate(runs, 1):
+            # the run is in its loop (and its feed up): telemetry rows
+            wait_file(os.path.join(d, "run%d" % i, "telemetry.csv"), "run %d was to write telemetry" % i,
+                      lambda t: t.count("\n") >= 3)
+        ids = {}
+        lst = subprocess.run([hb, "monitor", "--dds-domain", "102", "--list", "--timeout", "5"],
+                             capture_output=True, text=True, timeout=60)
+        if lst.returncode != 0:
+            fail("--list: exit %d: %s %s" % (lst.returncode, lst.stdout, lst.stderr))
+        rows = lst.stdout.splitlines()
+        if not rows or not rows[0].startswith("RUN ID"):
+            fail("--list: no header: %s" % lst.stdout)
+        for r in runs:
+            row = [l for l in rows[1:] if re.match(r"\S+-%d " % r.pid, l)]
+            if len(row) != 1:
+                fail("--list: run of pid %d not listed once:\n%s" % (r.pid, lst.stdout))
+            f = row[0].split()
+            m = re.match(r"(.*)-(\d{8}T\d{6}Z)-%d$" % r.pid, f[0])
+            # the start time is the run id's, in the STARTED column
+            when = time.strftime("%Y-%m-%d %H:%M:%S", time.strptime(m.group(2), "%Y%m%dT%H%M%SZ"))
+            if not m or f[1] != "run" or " ".join(f[2:4]) != when or f[4] != "running,":
+                fail("--list: row %r (scenario run, started %s, running)" % (row[0], when))
+            ids[r.pid] = f[0]
+        picked, other = ids[runs[1].pid], ids[runs[0].pid]
+        a = monitor(102, "--run", picked)
+        b = monitor(102)
+        arc, ao, ae = wait(a, "the --run monitor", 60)
+        brc, bo, be = wait(b, "the monitor without --run", 60)
+        if arc != 0 or brc != 0:
+            fail("monitors' exit %d and %d: %s %s" % (arc, brc, ae, be))
+        if not ao.startswith("hugbench monitor: run %s: " % picked) or other in ao \
+                or "the run ended (completed)" not in ao:
+            fail("--run %s: it did not follow that run alone:\n%s" % (picked, ao[:2000]))
+        if "warning: 2 runs publish on DDS domain 102: following %s (--run); ignored: %s" % (picked, other) \
+                not in ae:
+            fail("--run: no warning of the other run: %s" % ae)
+        m = re.search(r"warning: 2 runs publish on DDS domain 102: following (\S+) \(the first heard\), "
+                      r"not (\S+); --run ID follows another \(--list lists them\)", be)
+        if not m or {m.group(1), m.group(2)} != set(ids.values()):
+            fail("no --run: no warning naming both runs: %s" % be)
+        if not bo.startswith("hugbench monitor: run %s: " % m.group(1)):
+            fail("no --run: it follows another run than it says: %s" % bo[:300])
+        for i, r in enumerate(runs, 1):
+            rc, o, e = wait(r, "run %d" % i, 60)
+            if rc != 0:
+                fail("run %d exit %d: %s" % (i, rc, e))
+    finally:
+        for r in runs:
+            if r.poll() is None:
+                r.kill()
+                r.wait()
+    none = subprocess.run([hb, "monitor", "--dds-domain", "103", "--list", "--timeout", "1"],
+                          capture_output=True, text=True, timeout=60)
+    if none.returncode != 1 or none.stdout or "no run heard on DDS domain 103 within 1 s" not in none.stderr:
+        fail("--list on an empty domain: exit %d, %r %r" % (none.returncode, none.stdout, none.stderr))
+    print("dds_run tworuns: --list showed both runs; --run followed %s and warned of %s; "
+          "without --run it warned and named the run it followed" % (picked, other))
 else:
     fail("unknown case")

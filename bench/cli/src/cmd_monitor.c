@@ -1,19 +1,21 @@
-/* hugbench monitor: the live state of a run, from DDS. */
+/* hugbench monitor: the live state of a run, from DDS (monitor_view.h lays it out). */
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
-#include "hug/canio_ctl.h"
 #include "cli.h"
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
+#include "monitor_view.h"
 
 #define DEG (180.0 / 3.14159265358979323846)
+#define LIST_WAIT 2.0 /* s: --list's default time to hear the runs */
 
 static volatile sig_atomic_t g_quit;
 
@@ -23,28 +25,52 @@ static void on_signal(int sig) {
 }
 
 static void monitor_help(void) {
-  printf("usage: hugbench monitor [OPTIONS]\n"
-         "\n"
-         "Subscribes to a bench run's DDS topics (dds/README.md) and shows its state live:\n"
-         "depth, attitude, speeds, ballast, shifter, thruster, battery, faults, check\n"
-         "verdicts and loop statistics, redrawn 4 times a second; or streams the vehicle\n"
-         "state as CSV (--csv; the columns and decimals of telemetry.csv).  A monitor\n"
-         "started late gets the run's latest status and every verdict so far.  It exits\n"
-         "when the run ends, or on Ctrl-C.  Once subscribed (and Ctrl-C handled) it says so\n"
-         "on standard error: \"hugbench monitor: listening (DDS domain N, native names)\".\n"
-         "\n"
-         "  --dds-domain N     DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"
-         "  --dds-config URI   Cyclone DDS configuration (XML or file://PATH; default\n"
-         "                     CYCLONEDDS_URI; without either, loopback only, as the bench):\n"
-         "                     for another machine, name its interface and address as a peer\n"
-         "  --ros2-names       the ROS 2 topic and type names (hugbench --ros2-names)\n"
-         "  --run ID           follow this run id (default: the first run seen)\n"
-         "  --csv              the vehicle state as CSV on standard output\n"
-         "  --timeout S        give up after S seconds without any sample (default: wait)\n"
-         "  --help             this text\n"
-         "\n"
-         "Exit status: 0 the run ended (or Ctrl-C); 1 --timeout passed with nothing heard;\n"
-         "             2 bad command line; 5 DDS cannot start.\n");
+  printf(
+      "usage: hugbench monitor [OPTIONS]\n"
+      "       hugbench monitor --list [--timeout S] [DDS OPTIONS]\n"
+      "\n"
+      "Subscribes to the bench runs' DDS topics (dds/README.md) and shows one run's\n"
+      "state live: the first run heard, or --run ID.  A monitor started late gets the\n"
+      "run's latest status and every verdict so far.  It exits when the run ends, on\n"
+      "Ctrl-C, or after --timeout.  Once subscribed (and Ctrl-C handled) it says so on\n"
+      "standard error: \"hugbench monitor: listening (DDS domain N, native names)\".\n"
+      "\n"
+      "On a terminal: a screen redrawn 4 times a second, laid out for the terminal's\n"
+      "width (80 columns, and wider when there is room; TIOCGWINSZ, else COLUMNS):\n"
+      "bench (time, clock, cycles, start), vehicle, actuators, controller (mode, state,\n"
+      "fault bits by name), sensors, the bench's active faults (their names and kinds),\n"
+      "CAN counters, wake latency, checks and every verdict.\n"
+      "Not on a terminal (or --plain): lines, no screen.  A line naming the run; then\n"
+      "at most one line a second, and one at once when the run's state, the active\n"
+      "faults or the controller's state or fault bits change, of key=value fields:\n"
+      "  t (s)  run (running, ended, aborted)  depth (m)  pitch, heading (deg)\n"
+      "  speed (m/s)  ballast (cc)  state, ctl_faults (the controller's; names)\n"
+      "  faults (the bench's active faults)  pass, fail, pending (checks)\n"
+      "(a value with a space is quoted); a line \"check ID RESULT actual ...\" for each\n"
+      "verdict as it falls; at the end \"hugbench monitor: the run ended (completed)\".\n"
+      "\n"
+      "Several runs on one domain (hugbench suite -j N, two benches): the monitor says\n"
+      "so on standard error (and on the screen), names the run it follows, and ignores\n"
+      "the others; --list shows them all, --run ID picks one.\n"
+      "\n"
+      "  --list             list the runs heard on the domain within --timeout S (default\n"
+      "                     2 s): run id, scenario, start time (UTC), state; then exit\n"
+      "  --run ID           follow this run id (default: the first run heard)\n"
+      "  --plain            the line form even on a terminal\n"
+      "  --csv              the vehicle state as CSV on standard output (the columns and\n"
+      "                     decimals of telemetry.csv)\n"
+      "  --timeout S        give up after S seconds without a sample of the run (default:\n"
+      "                     wait); with --list, how long to listen\n"
+      "  --dds-domain N     DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"
+      "  --dds-config URI   Cyclone DDS configuration (XML or file://PATH; default\n"
+      "                     CYCLONEDDS_URI; without either, loopback only, as the bench):\n"
+      "                     for another machine, name its interface and address as a peer\n"
+      "  --ros2-names       the ROS 2 topic and type names (hugbench --ros2-names)\n"
+      "  --help             this text\n"
+      "\n"
+      "Exit status: 0 the run ended, Ctrl-C, or a timeout after its status was heard;\n"
+      "             --list: runs were heard; 1 a timeout with no status heard (--list:\n"
+      "             no run heard); 2 bad command line; 5 DDS cannot start.\n");
 }
 
 /* The CSV columns: telemetry.csv's names, units and decimals. */
@@ -68,136 +94,183 @@ static void csv_row(const hugbench_VehicleState *s) {
   putchar('\n');
 }
 
-typedef struct {
-  int have_state, have_sens, have_act, have_status;
-  hugbench_VehicleState st;
-  hugbench_Sensors se;
-  hugbench_Actuators ac;
-  hugbench_BenchStatus bs;
-  char status_run[96], scenario[64], title[160], clock[16], ifname[32], faults[256];
-  struct {
-    char id[64];
-    int result;
-    double lo, hi, actual, t;
-    char unit[16];
-  } v[DDSPUB_MAX_VERDICTS];
-  int nv;
-} view_t;
-
-static const char *state_name(int s) {
-  static const char *const n[] = {"init", "descend", "turn", "ascend", "at surface",
-                                  "level", "safe",    "done", "surfacing"};
-  s &= 0x7F;
-  return s >= 0 && s < 9 ? n[s] : "?";
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-static void draw(const view_t *w, int tty) {
-  if (tty) printf("\033[H\033[2J");
-  printf("hugbench monitor  run %s  %s (%s)\n", w->status_run[0] ? w->status_run : "?",
-         w->scenario, w->title);
-  if (w->have_status)
-    printf("  bench   t %.1f / %.0f s, %s clock, %s, step %.4g s, %s; cycles %llu (%llu answered incomplete)\n",
-           w->bs.t, w->bs.duration, w->clock, w->ifname, w->bs.step,
-           w->bs.run_state == 1 ? "running" : w->bs.run_state == 3 ? "ENDED" : "ABORTED",
-           (unsigned long long)w->bs.cycles, (unsigned long long)w->bs.cycles_late);
-  if (w->have_state)
-    printf("  vehicle t %8.1f s  depth %7.2f m  altitude %7.2f m  pitch %6.1f  roll %6.1f  "
-           "heading %6.1f deg\n"
-           "          speed %.3f m/s  horizontal %.3f m/s  vertical %+.3f m/s  path %6.1f deg  "
-           "alpha %5.2f deg\n",
-           w->st.t, w->st.depth, w->st.altitude, w->st.pitch * DEG, w->st.roll * DEG,
-           fmod(w->st.yaw * DEG + 360.0, 360.0), w->st.speed, w->st.horizontal_speed,
-           w->st.vertical_speed, w->st.path_angle * DEG, w->st.alpha * DEG);
-  if (w->have_act)
-    printf("  actuators ballast %+6.1f cc (cmd %+6.1f)  shifter %+6.1f mm (cmd %+6.1f)  rudder "
-           "%+5.1f deg  thruster %5.0f rpm (cmd %5.0f)\n"
-           "          battery %.2f V %.2f A %.1f Wh  controller state %s, faults 0x%02x%s%s\n",
-           w->ac.ballast * 1e6, w->ac.ballast_cmd * 1e6, w->ac.shifter * 1e3,
-           w->ac.shifter_cmd * 1e3, w->ac.rudder * DEG, w->ac.rpm, w->ac.rpm_cmd,
-           w->ac.battery_voltage, w->ac.battery_current, w->ac.battery_energy / 3600.0,
-           state_name(w->ac.ctrl_state), w->ac.ctrl_faults, w->ac.leak ? "  LEAK" : "",
-           w->ac.watchdog ? "  WATCHDOG" : "");
-  if (w->have_sens)
-    printf("  sensors depth %.2f m  heading %.1f deg  DVL %s  GPS %s\n", w->se.depth,
-           w->se.imu_heading * DEG, w->se.dvl_valid ? "lock" : "no lock",
-           w->se.gps_fix ? "fix" : "no fix");
-  if (w->have_status) {
-    printf("  faults  %s\n", w->faults[0] ? w->faults : "none");
-    printf("  CAN     tx %llu rx %llu rejected %llu tx errors %llu",
-           (unsigned long long)w->bs.can_tx, (unsigned long long)w->bs.can_rx,
-           (unsigned long long)w->bs.can_rx_rejected, (unsigned long long)w->bs.can_tx_errors);
-    if (w->bs.latency_max > 0)
-      printf("; wake latency p50 %.1f p99 %.1f max %.1f us, overruns %llu",
-             w->bs.latency_p50 * 1e6, w->bs.latency_p99 * 1e6, w->bs.latency_max * 1e6,
-             (unsigned long long)w->bs.overruns);
-    if (w->bs.can_controller == 1) printf("\n  CAN ctl virtual: bitrate, state and error counters do not apply");
-    else if (w->bs.can_controller == 2)
-      printf("\n  CAN ctl %u bit/s, %s, error counters tx %u rx %u; bus-off %u, error-passive %u, "
-             "restarts %u",
-             (unsigned)w->bs.can_bitrate, canio_ctl_state_name(w->bs.can_state == 255 ? -1 : w->bs.can_state),
-             (unsigned)w->bs.can_tx_error_counter, (unsigned)w->bs.can_rx_error_counter,
-             (unsigned)w->bs.can_bus_off, (unsigned)w->bs.can_error_passive,
-             (unsigned)w->bs.can_restarts);
-    printf("\n  checks  %u: %u pass, %u fail, %u pending\n", w->bs.checks, w->bs.checks_passed,
-           w->bs.checks_failed, w->bs.checks_pending);
+static int same(const char *id, const char *run) {
+  return id && run[0] && !strcmp(id, run);
+}
+
+/* The terminal's size: TIOCGWINSZ, else COLUMNS and LINES, else 80 x 24. */
+static void term_size(int *cols, int *rows) {
+  struct winsize ws;
+  *cols = 80;
+  *rows = 24;
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) {
+    *cols = ws.ws_col;
+    *rows = ws.ws_row;
+    return;
   }
-  for (int i = 0; i < w->nv; i++)
-    printf("    %-26s %-13s [%g, %g] %s, actual %.4g at %.1f s\n", w->v[i].id,
-           w->v[i].result == 1 ? "pass" : w->v[i].result == 0 ? "FAIL" : "not evaluated",
-           w->v[i].lo, w->v[i].hi, w->v[i].unit, w->v[i].actual, w->v[i].t);
+  const char *c = getenv("COLUMNS"), *l = getenv("LINES");
+  if (c && atoi(c) > 0) *cols = atoi(c);
+  if (l && atoi(l) > 0) *rows = atoi(l);
+}
+
+/* The screen, drawn over the last one: home, each line cleared to its end,
+ * the rest of the screen cleared (a new size: the whole screen first). */
+static void draw_screen(const mv_view_t *w) {
+  static mv_screen_t scr;
+  static int last_cols = -1, last_rows = -1;
+  int cols, rows;
+  term_size(&cols, &rows);
+  mv_layout(w, cols, rows, &scr);
+  fputs(cols != last_cols || rows != last_rows ? "\033[H\033[2J" : "\033[H", stdout);
+  last_cols = cols;
+  last_rows = rows;
+  for (int i = 0; i < scr.n; i++) printf("%s\033[K\n", scr.line[i]);
+  fputs("\033[J", stdout);
   fflush(stdout);
 }
 
-/* Takes what one poll brought for the run followed (the one asked for,
- * else the first seen) into the view; CSV rows as they come.  Returns 1
+typedef struct {
+  int csv, tty, plain, list, picked;
+  const char *domain_text;
+  char run[96];       /* the run followed ("" until one is heard) */
+  mv_view_t w;
+  mv_runs_t runs;
+  int warned;         /* runs that the warnings have named */
+  int defer_warnings; /* the screen is on standard error's terminal: warn at the end */
+  char warnings[4][320];
+  int n_warnings;
+  double last_heard, last_line;
+  /* what the plain form last printed a line for */
+  int header_done, line_state, line_ctl_state, line_ctl_faults;
+  unsigned line_faults;
+  int dirty; /* something new since the last line */
+} mon_t;
+
+static void warn(mon_t *m, const char *msg) {
+  if (m->defer_warnings) {
+    if (m->n_warnings < 4) snprintf(m->warnings[m->n_warnings++], sizeof m->warnings[0], "%s", msg);
+  } else fprintf(stderr, "hugbench monitor: warning: %s\n", msg);
+}
+
+/* A warning for each run heard beyond the one followed. */
+static void warn_runs(mon_t *m) {
+  int total = m->runs.n + m->runs.overflow;
+  m->w.n_runs = total;
+  if (!m->run[0] || total < 2) return;
+  while (m->warned < m->runs.n) {
+    const char *id = m->runs.r[m->warned++].id;
+    if (same(id, m->run)) continue;
+    char msg[320];
+    if (m->picked)
+      snprintf(msg, sizeof msg, "%d runs publish on %s: following %s (--run); ignored: %s", total,
+               m->domain_text, m->run, id);
+    else
+      snprintf(msg, sizeof msg,
+               "%d runs publish on %s: following %s (the first heard), not %s; --run ID follows "
+               "another (--list lists them)",
+               total, m->domain_text, m->run, id);
+    warn(m, msg);
+  }
+}
+
+/* Takes one poll: notes every run heard, picks the run to follow (the
+ * first heard unless --run), takes its samples into the view.  Returns 1
  * when the run's status says it ended. */
-static int take(view_t *w, const ddspub_take_t *tk, char *run, size_t runlen, int csv) {
-  int ended = 0;
-  if (!run[0]) {
-    if (tk->have_status) snprintf(run, runlen, "%s", tk->status.run_id);
-    else if (tk->have_state) snprintf(run, runlen, "%s", tk->state.run_id);
+static int take_poll(mon_t *m, const ddspub_take_t *tk, double now) {
+  for (int i = 0; i < tk->n_statuses; i++) mv_runs_status(&m->runs, &tk->statuses[i]);
+  for (int i = 0; i < tk->n_states; i++) mv_runs_note(&m->runs, tk->states[i].run_id);
+  if (tk->have_sensors) mv_runs_note(&m->runs, tk->sensors.run_id);
+  if (tk->have_actuators) mv_runs_note(&m->runs, tk->actuators.run_id);
+  for (int i = 0; i < tk->n_verdicts; i++) mv_runs_note(&m->runs, tk->verdicts[i].run_id);
+  if (m->list) return 0;
+  if (!m->run[0]) {
+    const char *id = tk->n_statuses       ? tk->statuses[0].run_id
+                     : tk->n_states       ? tk->states[0].run_id
+                     : tk->have_actuators ? tk->actuators.run_id
+                     : tk->have_sensors   ? tk->sensors.run_id
+                     : tk->n_verdicts     ? tk->verdicts[0].run_id
+                                          : NULL;
+    if (id) snprintf(m->run, sizeof m->run, "%s", id);
   }
+  int ended = 0, heard = 0;
+  mv_view_t *w = &m->w;
   for (int i = 0; i < tk->n_states; i++)
-    if (!strcmp(tk->states[i].run_id, run)) {
-      if (csv) csv_row(&tk->states[i]);
-      w->st = tk->states[i];
-      w->have_state = 1;
+    if (same(tk->states[i].run_id, m->run)) {
+      if (m->csv) csv_row(&tk->states[i]);
+      mv_take_state(w, &tk->states[i]);
+      heard = 1;
     }
-  if (tk->have_sensors && !strcmp(tk->sensors.run_id, run)) {
-    w->se = tk->sensors;
-    w->have_sens = 1;
+  if (tk->have_sensors && same(tk->sensors.run_id, m->run)) {
+    mv_take_sensors(w, &tk->sensors);
+    heard = 1;
   }
-  if (tk->have_actuators && !strcmp(tk->actuators.run_id, run)) {
-    w->ac = tk->actuators;
-    w->have_act = 1;
+  if (tk->have_actuators && same(tk->actuators.run_id, m->run)) {
+    mv_take_actuators(w, &tk->actuators);
+    heard = 1;
   }
-  if (tk->have_status && !strcmp(tk->status.run_id, run)) {
-    w->bs = tk->status;
-    w->have_status = 1;
-    snprintf(w->status_run, sizeof w->status_run, "%s", tk->status.run_id);
-    snprintf(w->scenario, sizeof w->scenario, "%s", tk->status.scenario_id);
-    snprintf(w->title, sizeof w->title, "%s", tk->status.scenario_title);
-    snprintf(w->clock, sizeof w->clock, "%s", tk->status.clock);
-    snprintf(w->ifname, sizeof w->ifname, "%s", tk->status.can_interface);
-    snprintf(w->faults, sizeof w->faults, "%s", tk->status.faults);
-    if (tk->status.run_state == 3 || tk->status.run_state == 4) ended = 1;
+  char line[512];
+  for (int i = 0; i < tk->n_statuses; i++) {
+    const hugbench_BenchStatus *s = &tk->statuses[i];
+    if (!same(s->run_id, m->run)) continue;
+    mv_take_status(w, s);
+    heard = 1;
+    if (s->run_state == 3 || s->run_state == 4) ended = 1;
+  }
+  /* the plain form opens with the run's line once its status is there (the
+   * verdicts and state that came before it follow it) */
+  if (m->plain && !m->header_done && w->have_status) {
+    mv_plain_header(w, line, sizeof line);
+    puts(line);
+    m->header_done = 1;
+    for (int k = 0; k < w->nv; k++) {
+      mv_plain_verdict(&w->v[k], line, sizeof line);
+      puts(line);
+    }
   }
   for (int i = 0; i < tk->n_verdicts; i++) {
     const hugbench_Verdict *v = &tk->verdicts[i];
-    if (strcmp(v->run_id, run) != 0) continue;
-    int k = 0;
-    while (k < w->nv && strcmp(w->v[k].id, v->check_id) != 0) k++;
-    if (k == w->nv && w->nv < DDSPUB_MAX_VERDICTS) w->nv++;
-    if (k >= w->nv) continue;
-    snprintf(w->v[k].id, sizeof w->v[k].id, "%s", v->check_id);
-    snprintf(w->v[k].unit, sizeof w->v[k].unit, "%s", v->unit);
-    w->v[k].result = v->result;
-    w->v[k].lo = v->expected_lo;
-    w->v[k].hi = v->expected_hi;
-    w->v[k].actual = v->actual;
-    w->v[k].t = v->t;
+    if (!same(v->run_id, m->run)) continue;
+    int changed, k = mv_take_verdict(w, v, &changed);
+    heard = 1;
+    if (m->plain && m->header_done && k >= 0 && changed) {
+      mv_plain_verdict(&w->v[k], line, sizeof line);
+      puts(line);
+    }
   }
+  if (heard) {
+    m->last_heard = now;
+    m->dirty = 1;
+  }
+  warn_runs(m);
   return ended;
+}
+
+/* The plain form: a line a second, or at once when the run's state, the
+ * active faults or the controller's state or fault bits change. */
+static void plain_update(mon_t *m, double now, int ended) {
+  const mv_view_t *w = &m->w;
+  if (!m->dirty || !m->header_done) return;
+  int st = w->have_status ? w->bs.run_state : -1;
+  unsigned f = w->have_status ? w->bs.faults_active : 0;
+  int cs = w->have_act ? w->ac.ctrl_state : -1, cf = w->have_act ? w->ac.ctrl_faults : -1;
+  if (!ended && now - m->last_line < 1.0 && st == m->line_state && f == m->line_faults &&
+      cs == m->line_ctl_state && cf == m->line_ctl_faults)
+    return;
+  char line[768];
+  mv_plain_status(w, line, sizeof line);
+  puts(line);
+  m->last_line = now;
+  m->line_state = st;
+  m->line_faults = f;
+  m->line_ctl_state = cs;
+  m->line_ctl_faults = cf;
+  m->dirty = 0;
 }
 
 int cmd_monitor(int argc, char **argv) {
@@ -205,11 +278,14 @@ int cmd_monitor(int argc, char **argv) {
       {"dds-domain", required_argument, 0, 'd'}, {"dds-config", required_argument, 0, 'c'},
       {"ros2-names", no_argument, 0, 'r'},       {"run", required_argument, 0, 'R'},
       {"csv", no_argument, 0, 'C'},              {"timeout", required_argument, 0, 't'},
+      {"list", no_argument, 0, 'l'},             {"plain", no_argument, 0, 'p'},
       {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
   ddspub_opts_t o;
   ddspub_opts_default(&o);
+  static mon_t m;
+  memset(&m, 0, sizeof m);
   const char *follow = NULL;
-  int csv = 0, c;
+  int c, plain = 0;
   double timeout = -1.0, x;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -223,8 +299,17 @@ int cmd_monitor(int argc, char **argv) {
       break;
     case 'c': o.config = optarg; break;
     case 'r': o.naming = DDSPUB_NAMES_ROS2; break;
-    case 'R': follow = optarg; break;
-    case 'C': csv = 1; break;
+    case 'R':
+      if (!optarg[0] || strlen(optarg) >= sizeof m.run) {
+        fprintf(stderr, "hugbench monitor: --run: a run id (1 to %zu characters)\n",
+                sizeof m.run - 1);
+        return BENCH_EXIT_USAGE;
+      }
+      follow = optarg;
+      break;
+    case 'C': m.csv = 1; break;
+    case 'l': m.list = 1; break;
+    case 'p': plain = 1; break;
     case 't':
       if (cli_parse_double("--timeout", optarg, &timeout) || !(timeout > 0)) {
         fprintf(stderr, "hugbench monitor: --timeout: a positive number of seconds\n");
@@ -239,6 +324,14 @@ int cmd_monitor(int argc, char **argv) {
     fprintf(stderr, "hugbench monitor: unexpected argument '%s'\n", argv[optind]);
     return BENCH_EXIT_USAGE;
   }
+  if (m.list && (follow || m.csv || plain)) {
+    fprintf(stderr, "hugbench monitor: --list goes with no --run, --csv or --plain\n");
+    return BENCH_EXIT_USAGE;
+  }
+  if (m.csv && plain) {
+    fprintf(stderr, "hugbench monitor: --csv or --plain, not both\n");
+    return BENCH_EXIT_USAGE;
+  }
   char err[512];
   ddspub_sub_t *sub;
   if (ddspub_sub_open(&sub, &o, err, sizeof err) != DDSPUB_OK) {
@@ -250,53 +343,75 @@ int cmd_monitor(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  char domain_text[48];
+  if (o.domain >= 0) snprintf(domain_text, sizeof domain_text, "DDS domain %d", o.domain);
+  else snprintf(domain_text, sizeof domain_text, "the default DDS domain");
+  m.domain_text = domain_text;
   /* ready: whoever started the monitor may start the run (or press Ctrl-C) */
-  if (o.domain >= 0)
-    fprintf(stderr, "hugbench monitor: listening (DDS domain %d, %s names)\n", o.domain,
-            o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
-  else
-    fprintf(stderr, "hugbench monitor: listening (the default DDS domain, %s names)\n",
-            o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
+  fprintf(stderr, "hugbench monitor: listening (%s, %s names)\n", domain_text,
+          o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
   static ddspub_take_t tk;
-  static view_t w;
-  char run[96] = "";
-  if (follow) snprintf(run, sizeof run, "%s", follow);
-  int tty = isatty(1), ended = 0, rc = BENCH_EXIT_OK;
-  double quiet = 0.0, since_draw = 0.0;
-  if (csv) {
+  if (follow) {
+    snprintf(m.run, sizeof m.run, "%s", follow);
+    m.picked = m.w.picked = 1;
+  }
+  m.tty = !m.csv && !m.list && !plain && isatty(STDOUT_FILENO);
+  m.plain = !m.csv && !m.list && !m.tty;
+  m.defer_warnings = m.tty && isatty(STDERR_FILENO);
+  m.line_state = m.line_ctl_state = m.line_ctl_faults = -2;
+  int ended = 0, rc = BENCH_EXIT_OK;
+  const double t0 = now_s();
+  m.last_heard = t0;
+  double since_draw = 0.0;
+  if (m.csv) {
     for (size_t i = 0; i < N_CSV; i++) printf("%s%s", i ? "," : "", k_csv[i].name);
     putchar('\n');
     fflush(stdout);
   }
+  const double list_wait = timeout > 0 ? timeout : LIST_WAIT;
   while (!g_quit && !ended) {
-    int n = ddspub_sub_poll(sub, 0.25, &tk);
+    double now = now_s(), wait = 0.25;
+    if (m.list && t0 + list_wait - now < wait) wait = t0 + list_wait - now;
+    if (m.list && wait <= 0) break;
+    int n = ddspub_sub_poll(sub, wait, &tk);
     if (n < 0) {
       fprintf(stderr, "hugbench monitor: DDS read failed\n");
       rc = 5;
       break;
     }
-    quiet = n > 0 ? 0.0 : quiet + 0.25;
-    if (timeout > 0 && quiet >= timeout) {
+    now = now_s();
+    if (take_poll(&m, &tk, now)) ended = 1;
+    if (m.list) continue;
+    if (timeout > 0 && now - m.last_heard >= timeout) {
       fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", timeout);
-      rc = w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
+      rc = m.w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
       break;
     }
-    if (take(&w, &tk, run, sizeof run, csv)) ended = 1;
-    if (csv) {
+    if (m.csv) fflush(stdout);
+    else if (m.plain) {
+      plain_update(&m, now, ended);
       fflush(stdout);
-      continue;
-    }
-    /* redrawn 4 times a second on a terminal, once a second otherwise */
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    double now = (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-    if (ended || now - since_draw >= (tty ? 0.25 : 1.0)) {
-      if (w.have_state || w.have_status) draw(&w, tty);
+    } else if (ended || now - since_draw >= 0.25) { /* the screen, 4 times a second */
+      if (m.w.have_state || m.w.have_status) draw_screen(&m.w);
       since_draw = now;
     }
   }
-  if (!csv && ended) printf("hugbench monitor: the run ended (%s)\n",
-                            w.bs.run_state == 3 ? "completed" : "aborted");
+  if (m.list) {
+    if (m.runs.n) mv_runs_print(stdout, &m.runs);
+    else {
+      fprintf(stderr, "hugbench monitor: no run heard on %s within %g s\n", domain_text,
+              list_wait);
+      rc = BENCH_EXIT_FAIL;
+    }
+  } else if (!m.csv && ended) {
+    const hugbench_BenchStatus *b = &m.w.bs;
+    printf("hugbench monitor: the run ended (%s): checks %u: %u pass, %u fail, %u pending\n",
+           b->run_state == 3 ? "completed" : "aborted", b->checks, b->checks_passed,
+           b->checks_failed, b->checks_pending);
+  }
+  fflush(stdout);
+  for (int i = 0; i < m.n_warnings; i++)
+    fprintf(stderr, "hugbench monitor: warning: %s\n", m.warnings[i]);
   ddspub_sub_close(sub);
   return rc;
 }

@@ -121,7 +121,7 @@ static void publish_status(live_t *l, const live_status_t *st) {
       .can_rx_rejected = st->can_rejected, .can_tx_errors = st->can_tx_errors,
       .faults_active = st->faults, .faults = names, .checks = st->checks,
       .checks_passed = st->passed, .checks_failed = st->failed, .checks_pending = st->pending,
-      .dds_dropped = st->dropped};
+      .dds_dropped = st->dropped, .start_time = l->start_time};
   const canio_ctl_info_t *c = &l->ctl;
   b.can_controller = (uint8_t)c->kind;
   b.can_state = c->kind == CANIO_CTL_CONTROLLER && c->have_state && c->state >= 0 && c->state < 255

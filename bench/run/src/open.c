@@ -106,6 +106,7 @@ static void feed_identity(ses_t *S) {
   snprintf(l->scenario_title, sizeof l->scenario_title, "%s", o->scenario_title);
   snprintf(l->clock, sizeof l->clock, "%s", o->lockstep ? "lockstep" : "realtime");
   snprintf(l->ifname, sizeof l->ifname, "%s", o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname);
+  l->start_time = (double)now;
   l->duration = o->duration;
   l->step = o->step;
   l->scn = o->scn;

@@ -101,6 +101,7 @@ typedef struct ddspub_sub ddspub_sub_t;
  * (have_* set when one arrived in this call) and every new verdict.  The
  * strings point into the subscriber and stay valid until the next poll. */
 #define DDSPUB_MAX_VERDICTS 64
+#define DDSPUB_MAX_STATUS 64
 typedef struct {
   int have_state, have_sensors, have_actuators, have_status;
   hugbench_VehicleState state;
@@ -112,6 +113,11 @@ typedef struct {
   /* every state sample taken in this call, oldest first (for --csv) */
   int n_states;
   hugbench_VehicleState states[256];
+  /* every status taken in this call, oldest first (status is the last):
+   * runs that share a domain each have theirs (the reader keeps the last
+   * DDSPUB_MAX_STATUS, of whichever runs) */
+  int n_statuses;
+  hugbench_BenchStatus statuses[DDSPUB_MAX_STATUS];
 } ddspub_take_t;
 
 int ddspub_sub_open(ddspub_sub_t **out, const ddspub_opts_t *o, char *err, size_t errlen);

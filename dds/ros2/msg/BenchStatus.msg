@@ -39,3 +39,4 @@ uint32 can_bus_errors     # bus errors the driver counted
 uint32 can_error_passive  # changes to error-passive the driver counted
 uint32 can_bus_off        # bus-offs the driver counted
 uint32 can_restarts       # restarts after bus-off the driver counted
+float64 start_time        # wall-clock time the run started, s since 1970-01-01 UTC (the time in run_id)

@@ -35,6 +35,7 @@ typedef struct {
   /* identity, for every sample */
   char run_id[96], scenario_id[64], scenario_title[160], clock[16], ifname[32];
   double duration, step;
+  double start_time; /* wall clock, s since the epoch (UTC): the time in run_id */
   const scn_scenario_t *scn;
   const bench_fault_t *faults; /* only kind and label are read: the clock writes the
                                 * times (fault_on in the status says which are on) */
