@@ -83,7 +83,7 @@ target_link_libraries(test_monitor_view PRIVATE hug_dds hug_bench_core hug_can_i
 add_test(NAME test_monitor_view COMMAND test_monitor_view)
 set_tests_properties(test_monitor_view PROPERTIES LABELS "unit" TIMEOUT 60
   ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
-foreach(case csv late ros2 nodds sigint peergone loopback screen plain tworuns)
+foreach(case csv late ros2 nodds sigint peergone loopback screen plain tworuns usage)
   add_test(NAME dds_run_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ${case}
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)

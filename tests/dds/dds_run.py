@@ -29,6 +29,8 @@ dds_run.py CASE HUGBENCH SRC OUT
           start time), --run follows the one picked and warns of the other, a
           monitor without --run warns, names the run it follows and says how
           to pick another; --list on an empty domain says so, exit 1
+  usage   the help names the new options and fits 80 columns; options that
+          do not go together are refused (exit 2)
 Each case uses a DDS domain of its own.  Nothing here sleeps to wait: a
 monitor is used once it has said it is listening (its line on standard
 error), and the other waits are on what the case is about (a CSV row, a
@@ -125,6 +127,63 @@ def wait_file(path, what, done, timeout=60):
         if time.monotonic() > end:
             fail("%s: not within %g s; %s has: %s" % (what, timeout, path, text[-800:]))
         time.sleep(0.02)  # polled: a file, with a deadline
+
+
+class Tmux:
+    """A tmux server of the case's own (its socket in the case's folder)
+    whose panes run monitors; stop() ends it: kill-server on that socket,
+    then its pid if it is still there."""
+
+    def __init__(self, d):
+        self.d, self.sock, self.pid = d, os.path.join(d, "tmux.sock"), None
+
+    def run(self, *args):
+        if not shutil.which("tmux"):
+            fail("tmux is not installed (.ci/setup installs it)")
+        return subprocess.run(["tmux", "-S", self.sock, "-f", "/dev/null"] + list(args), check=True,
+                              capture_output=True, text=True, timeout=30).stdout
+
+    def monitor(self, name, cols, domain, *args):
+        """A monitor on a terminal of cols x 40 in session `name`, standard
+        error to NAME.err, once it says it is listening.  The pane stays
+        after the monitor's end (read waits on the pane's terminal) so that
+        its last screen can be captured; NAME.err then ends "exit N"."""
+        import shlex
+        err = os.path.join(self.d, name + ".err")
+        env = "env CYCLONEDDS_URI=%s " % shlex.quote(os.environ["CYCLONEDDS_URI"]) \
+            if "CYCLONEDDS_URI" in os.environ else ""
+        cmd = "%s%s monitor --dds-domain %d --timeout 60 %s 2>%s; echo \"exit $?\" >>%s; read x" % (
+            env, shlex.quote(hb), domain, " ".join(shlex.quote(a) for a in args), shlex.quote(err),
+            shlex.quote(err))
+        self.run("new-session", "-d", "-s", name, "-x", str(cols), "-y", "40", cmd)
+        if self.pid is None:
+            self.pid = int(self.run("display-message", "-p", "-t", name, "#{pid}"))
+        wait_file(err, "the monitor at %d columns was to listen" % cols, lambda t: READY.decode() in t)
+        return err
+
+    def capture(self, name, cols, keep=True):
+        """The pane's screen as lines (trailing blanks dropped), each
+        checked to fit cols: -J gives a line that wrapped at the pane's edge
+        back as one."""
+        cap = self.run("capture-pane", "-p", "-J", "-t", name)
+        if keep:
+            with open(os.path.join(self.d, "screen-%s.txt" % name), "w") as f:
+                f.write(cap)
+        lines = [l.rstrip() for l in cap.splitlines()]
+        while lines and not lines[-1]:
+            lines.pop()
+        for l in lines:
+            if len(l) > cols:
+                fail("%s: a line of %d columns on a %d-column terminal: %r\n%s" % (name, len(l), cols, l, cap))
+        return lines
+
+    def stop(self):
+        subprocess.run(["tmux", "-S", self.sock, "kill-server"], capture_output=True, timeout=30)
+        if self.pid:
+            try:
+                os.kill(self.pid, 15)
+            except ProcessLookupError:
+                pass
 
 
 def verdict_ids(run_dir):
@@ -316,28 +375,11 @@ elif case == "sigint":
         fail("Ctrl-C: exit %d after %.1f s: %s" % (rc, time.time() - t0, e))
     print("dds_run sigint: the monitor ends cleanly on Ctrl-C (exit 0, %.2f s)" % (time.time() - t0))
 elif case == "screen":
-    import shlex
-    sock = os.path.join(d, "tmux.sock")
-    tmux = ["tmux", "-S", sock, "-f", "/dev/null"]
-    env = "env CYCLONEDDS_URI=%s " % shlex.quote(os.environ["CYCLONEDDS_URI"]) \
-        if "CYCLONEDDS_URI" in os.environ else ""
+    tm = Tmux(d)
     sizes = (80, 132)
-    server = None
     try:
         for cols in sizes:
-            err = os.path.join(d, "monitor-%d.err" % cols)
-            # the pane stays after the monitor's end (read waits on the pane's
-            # terminal) so that its last screen can be captured
-            cmd = "%s%s monitor --dds-domain 100 --timeout 60 2>%s; echo \"exit $?\" >>%s; read x" % (
-                env, shlex.quote(hb), shlex.quote(err), shlex.quote(err))
-            subprocess.run(tmux + ["new-session", "-d", "-s", "m%d" % cols, "-x", str(cols), "-y", "40", cmd],
-                           check=True)
-            if server is None:
-                server = int(subprocess.run(tmux + ["display-message", "-p", "#{pid}"], check=True,
-                                            capture_output=True, text=True).stdout)
-        for cols in sizes:
-            wait_file(os.path.join(d, "monitor-%d.err" % cols), "the monitor at %d columns was to listen" % cols,
-                      lambda t: READY.decode() in t)
+            tm.monitor("m%d" % cols, cols, 100)
         run = run_scenario(100, d, "leak.yaml")
         rc, o, e = wait(run, "the run")
         if rc != 0:
@@ -345,22 +387,11 @@ elif case == "screen":
         checks = verdict_ids(os.path.join(d, "leak"))
         screens = {}
         for cols in sizes:
-            text = wait_file(os.path.join(d, "monitor-%d.err" % cols), "the monitor at %d columns was to end" % cols,
+            text = wait_file(os.path.join(d, "m%d.err" % cols), "the monitor at %d columns was to end" % cols,
                              lambda t: "exit " in t, timeout=30)
             if "exit 0" not in text:
                 fail("the monitor at %d columns: %s" % (cols, text))
-            # -J: a line that wrapped at the pane's edge comes back as one
-            cap = subprocess.run(tmux + ["capture-pane", "-p", "-J", "-t", "m%d" % cols], check=True,
-                                 capture_output=True, text=True).stdout
-            with open(os.path.join(d, "screen-%d.txt" % cols), "w") as f:
-                f.write(cap)
-            lines = [l.rstrip() for l in cap.splitlines()]
-            while lines and not lines[-1]:
-                lines.pop()
-            screens[cols] = lines
-            for l in lines:
-                if len(l) > cols:
-                    fail("%d columns: a line of %d: %r\n%s" % (cols, len(l), l, cap))
+            lines = screens[cols] = tm.capture("m%d" % cols, cols)
             screen = "\n".join(lines)
             want = ["hugbench monitor  run leak-", "Leak alarm at 100 s", "ENDED", "lockstep clock",
                     "in-process", "started 20", "depth", "pitch", "heading", "ballast", "shifter",
@@ -377,13 +408,7 @@ elif case == "screen":
         print("dds_run screen: %d lines at 80 columns, %d at 132, none wider than its pane; "
               "captures in %s" % (n80, n132, d))
     finally:
-        subprocess.run(tmux + ["kill-server"], capture_output=True)
-        if server:
-            try:
-                os.kill(server, 0)
-                os.kill(server, 15)
-            except ProcessLookupError:
-                pass
+        tm.stop()
 elif case == "plain":
     mon = monitor(101)
     t0 = time.monotonic()
@@ -450,6 +475,29 @@ elif case == "tworuns":
                 fail("--list: row %r (scenario run, started %s, running)" % (row[0], when))
             ids[r.pid] = f[0]
         picked, other = ids[runs[1].pid], ids[runs[0].pid]
+        # on a terminal, 80 columns: the screen says so too, while the runs run
+        tm = Tmux(d)
+        try:
+            err = tm.monitor("w80", 80, 102)
+            end = time.monotonic() + 60
+            while True:
+                screen = "\n".join(tm.capture("w80", 80, keep=False))
+                if all(w in screen for w in ("2 publish on this domain", "running", "vehicle")):
+                    break
+                if time.monotonic() > end:
+                    fail("80 columns: no warning of two runs on the screen:\n%s" % screen)
+                time.sleep(0.05)  # polled: the screen, with a deadline
+            lines = tm.capture("w80", 80)
+            screen = "\n".join(lines)
+            for w in ("following the first heard", "--run ID picks one, --list lists them", "realtime clock",
+                      "latency", "p99"):
+                if w not in screen:
+                    fail("80 columns, two runs: no %r on the screen:\n%s" % (w, screen))
+            with open(err) as f:
+                if "warning: 2 runs publish on DDS domain 102: following" not in f.read():
+                    fail("80 columns, two runs: no warning on standard error")
+        finally:
+            tm.stop()
         a = monitor(102, "--run", picked)
         b = monitor(102)
         arc, ao, ae = wait(a, "the --run monitor", 60)
@@ -483,5 +531,22 @@ elif case == "tworuns":
         fail("--list on an empty domain: exit %d, %r %r" % (none.returncode, none.stdout, none.stderr))
     print("dds_run tworuns: --list showed both runs; --run followed %s and warned of %s; "
           "without --run it warned and named the run it followed" % (picked, other))
+elif case == "usage":
+    h = subprocess.run([hb, "monitor", "--help"], capture_output=True, text=True, timeout=30)
+    if h.returncode != 0 or any(len(l) > 80 for l in h.stdout.splitlines()):
+        fail("--help: exit %d, or a line wider than 80 columns:\n%s" % (h.returncode, h.stdout))
+    for w in ("--list", "--run ID", "--plain", "--csv", "--timeout S", "key=value", "80 columns",
+              "Exit status"):
+        if w not in h.stdout:
+            fail("--help does not say %r" % w)
+    for args, msg in ((["--list", "--run", "x"], "--list goes with no --run"),
+                      (["--list", "--csv"], "--list goes with no"),
+                      (["--csv", "--plain"], "--csv or --plain, not both"),
+                      (["--run", ""], "--run: a run id"),
+                      (["--timeout", "0"], "--timeout: a positive number")):
+        r = subprocess.run([hb, "monitor"] + args, capture_output=True, text=True, timeout=30)
+        if r.returncode != 2 or msg not in r.stderr:
+            fail("%s: exit %d, %r (expected 2 and %r)" % (" ".join(args), r.returncode, r.stderr, msg))
+    print("dds_run usage: the help fits 80 columns; bad combinations exit 2")
 else:
     fail("unknown case")

@@ -294,12 +294,19 @@ static void verdict_rest(const mv_verdict_t *v, char *buf, size_t n) {
            v->unit, v->lo, v->hi, at);
 }
 
+/* The run's time: its latest state's or status's, whichever is later (a
+ * state sample may be lost, the final status is not). */
+static double now_t(const mv_view_t *w) {
+  if (!w->have_status) return w->st.t;
+  return w->have_state && w->st.t > w->bs.t ? w->st.t : w->bs.t;
+}
+
 static void bench_section(const mv_view_t *w, mv_screen_t *scr) {
   flow_t f;
   const hugbench_BenchStatus *b = &w->bs;
   char when[32];
   sec(&f, scr, "bench");
-  item(&f, "t %7.1f / %.0f s", w->have_state ? w->st.t : b->t, b->duration);
+  item(&f, "t %7.1f / %.0f s", now_t(w), b->duration);
   item(&f, "%s", b->run_state == 1 ? "running" : b->run_state == 3 ? "ENDED"
                  : b->run_state == 4 ? "ABORTED" : run_state_name(b->run_state));
   item(&f, "%s clock", w->clock);
@@ -479,7 +486,7 @@ void mv_plain_header(const mv_view_t *w, char *buf, size_t n) {
 void mv_plain_status(const mv_view_t *w, char *buf, size_t n) {
   char a[256];
   buf[0] = 0;
-  kv(buf, n, "t", "%.1f", w->have_state ? w->st.t : w->bs.t);
+  kv(buf, n, "t", "%.1f", now_t(w));
   if (w->have_status) kv(buf, n, "run", "%s", run_state_name(w->bs.run_state));
   if (w->have_state) {
     kv(buf, n, "depth", "%.2f", w->st.depth);
