@@ -455,6 +455,7 @@ elif case == "tworuns":
             # the run is in its loop (and its feed up): telemetry rows
             wait_file(os.path.join(d, "run%d" % i, "telemetry.csv"), "run %d was to write telemetry" % i,
                       lambda t: t.count("\n") >= 3)
+        b = monitor(102)  # no --run: it follows one and warns of the other
         ids = {}
         lst = subprocess.run([hb, "monitor", "--dds-domain", "102", "--list", "--timeout", "5"],
                              capture_output=True, text=True, timeout=60)
@@ -475,6 +476,7 @@ elif case == "tworuns":
                 fail("--list: row %r (scenario run, started %s, running)" % (row[0], when))
             ids[r.pid] = f[0]
         picked, other = ids[runs[1].pid], ids[runs[0].pid]
+        a = monitor(102, "--run", picked)
         # on a terminal, 80 columns: the screen says so too, while the runs run
         tm = Tmux(d)
         try:
@@ -498,8 +500,6 @@ elif case == "tworuns":
                     fail("80 columns, two runs: no warning on standard error")
         finally:
             tm.stop()
-        a = monitor(102, "--run", picked)
-        b = monitor(102)
         arc, ao, ae = wait(a, "the --run monitor", 60)
         brc, bo, be = wait(b, "the monitor without --run", 60)
         if arc != 0 or brc != 0:

@@ -23,39 +23,76 @@ static mv_screen_t g_scr;
 static void full_view(mv_view_t *w, int nv) {
   memset(w, 0, sizeof *w);
   w->have_state = w->have_sens = w->have_act = w->have_status = 1;
-  snprintf(w->run, sizeof w->run, "%s", "a-scenario-id-of-forty-characters-long-x-20261224T013811Z-4194303");
+  snprintf(w->run, sizeof w->run, "%s",
+           "a-scenario-id-of-forty-characters-long-x-20261224T013811Z-4194303");
   snprintf(w->scenario, sizeof w->scenario, "%s", "a-scenario-id-of-forty-characters-long-x");
   memset(w->title, 'T', sizeof w->title - 1);
   snprintf(w->clock, sizeof w->clock, "realtime");
   snprintf(w->ifname, sizeof w->ifname, "can0");
   snprintf(w->faults, sizeof w->faults, "%s",
            "depth_sensor_loss,imu_stuck,dvl_dropout,flood_the_bus_with_frames,leak,rudder_stuck");
-  w->bs = (hugbench_BenchStatus){.run_state = 1, .t = 123456.7, .duration = 604800, .step = 0.001,
-                                 .start_time = 1766540291.0, .cycles = 18446744073709551615u,
-                                 .cycles_late = 18446744073709551615u, .latency_p50 = 12e-6,
-                                 .latency_p99 = 0.5, .latency_max = 3600.0,
+  w->bs = (hugbench_BenchStatus){.run_state = 1,
+                                 .t = 123456.7,
+                                 .duration = 604800,
+                                 .step = 0.001,
+                                 .start_time = 1766540291.0,
+                                 .cycles = 18446744073709551615u,
+                                 .cycles_late = 18446744073709551615u,
+                                 .latency_p50 = 12e-6,
+                                 .latency_p99 = 0.5,
+                                 .latency_max = 3600.0,
                                  .overruns = 18446744073709551615u,
-                                 .can_tx = 18446744073709551615u, .can_rx = 18446744073709551615u,
+                                 .can_tx = 18446744073709551615u,
+                                 .can_rx = 18446744073709551615u,
                                  .can_rx_rejected = 18446744073709551615u,
-                                 .can_tx_errors = 18446744073709551615u, .faults_active = 0xFFFFFFFFu,
-                                 .checks = 64, .checks_passed = 60, .checks_failed = 3,
-                                 .checks_pending = 1, .dds_dropped = 99999999,
-                                 .can_controller = 2, .can_state = 2, .can_bitrate = 1000000,
-                                 .can_tx_error_counter = 65535, .can_rx_error_counter = 65535,
-                                 .can_bus_off = 4294967295u, .can_error_passive = 4294967295u,
+                                 .can_tx_errors = 18446744073709551615u,
+                                 .faults_active = 0xFFFFFFFFu,
+                                 .checks = 64,
+                                 .checks_passed = 60,
+                                 .checks_failed = 3,
+                                 .checks_pending = 1,
+                                 .dds_dropped = 99999999,
+                                 .can_controller = 2,
+                                 .can_state = 2,
+                                 .can_bitrate = 1000000,
+                                 .can_tx_error_counter = 65535,
+                                 .can_rx_error_counter = 65535,
+                                 .can_bus_off = 4294967295u,
+                                 .can_error_passive = 4294967295u,
                                  .can_restarts = 4294967295u};
-  w->st = (hugbench_VehicleState){.t = 123456.7, .depth = -12345.678, .altitude = 99999.9,
-                                  .pitch = -1.5, .roll = 3.1, .yaw = -0.0001, .speed = 1234.5,
-                                  .alpha = 3.14, .path_angle = -1.57, .horizontal_speed = -999.9,
+  w->st = (hugbench_VehicleState){.t = 123456.7,
+                                  .depth = -12345.678,
+                                  .altitude = 99999.9,
+                                  .pitch = -1.5,
+                                  .roll = 3.1,
+                                  .yaw = -0.0001,
+                                  .speed = 1234.5,
+                                  .alpha = 3.14,
+                                  .path_angle = -1.57,
+                                  .horizontal_speed = -999.9,
                                   .vertical_speed = 999.9};
-  w->ac = (hugbench_Actuators){.ballast = -4.5e-4, .ballast_cmd = 1.0, .shifter = -0.1,
-                               .shifter_cmd = 99.0, .rudder = 0.5, .rudder_cmd = -0.5,
-                               .rpm = 123456, .rpm_cmd = -123456, .ctrl_mode = 5,
-                               .ctrl_state = 130, .ctrl_faults = 0xFF, .battery_voltage = 29.6,
-                               .battery_current = 1234.5, .battery_energy = 1e12, .leak = 1,
+  w->ac = (hugbench_Actuators){.ballast = -4.5e-4,
+                               .ballast_cmd = 1.0,
+                               .shifter = -0.1,
+                               .shifter_cmd = 99.0,
+                               .rudder = 0.5,
+                               .rudder_cmd = -0.5,
+                               .rpm = 123456,
+                               .rpm_cmd = -123456,
+                               .ctrl_mode = 5,
+                               .ctrl_state = 130,
+                               .ctrl_faults = 0xFF,
+                               .battery_voltage = 29.6,
+                               .battery_current = 1234.5,
+                               .battery_energy = 1e12,
+                               .leak = 1,
                                .watchdog = 1};
-  w->se = (hugbench_Sensors){.depth = 200.5, .imu_heading = 6.2, .imu_pitch = -0.6,
-                             .water_temperature = -2.5, .dvl_valid = 1, .dvl_altitude = 12.5};
+  w->se = (hugbench_Sensors){.depth = 200.5,
+                             .imu_heading = 6.2,
+                             .imu_pitch = -0.6,
+                             .water_temperature = -2.5,
+                             .dvl_valid = 1,
+                             .dvl_altitude = 12.5};
   w->nv = nv;
   for (int i = 0; i < nv; i++) {
     mv_verdict_t *v = &w->v[i];
@@ -85,7 +122,8 @@ static void test_fits_every_width(void **state) {
     assert_int_equal(g_scr.width, w);
     assert_true(g_scr.n > 10);
     for (int i = 0; i < g_scr.n; i++) {
-      if ((int)strlen(g_scr.line[i]) > w) fprintf(stderr, "%d columns, line %d: %s\n", cols, i, g_scr.line[i]);
+      if ((int)strlen(g_scr.line[i]) > w)
+        fprintf(stderr, "%d columns, line %d: %s\n", cols, i, g_scr.line[i]);
       assert_true((int)strlen(g_scr.line[i]) <= w);
       assert_null(strchr(g_scr.line[i], '\033'));
     }
@@ -183,9 +221,16 @@ static void test_runs(void **state) {
   assert_int_equal(mv_runs_note(&rs, a), 1);
   assert_int_equal(mv_runs_note(&rs, a), 0);
   assert_int_equal(mv_runs_note(&rs, ""), 0);
-  hugbench_BenchStatus s = {.run_id = a, .scenario_id = sa, .scenario_title = none, .clock = none,
-                            .can_interface = none, .faults = none, .run_state = 1, .t = 5,
-                            .duration = 60, .start_time = 1766541600.0};
+  hugbench_BenchStatus s = {.run_id = a,
+                            .scenario_id = sa,
+                            .scenario_title = none,
+                            .clock = none,
+                            .can_interface = none,
+                            .faults = none,
+                            .run_state = 1,
+                            .t = 5,
+                            .duration = 60,
+                            .start_time = 1766541600.0};
   assert_int_equal(mv_runs_status(&rs, &s), 0);
   s.run_id = b;
   s.scenario_id = sb;
@@ -199,12 +244,14 @@ static void test_runs(void **state) {
   mv_runs_print(f, &rs);
   fclose(f);
   /* by start time; the runs without a status (start 0) first */
-  const char *pc = strstr(out, "c-no-status"), *pa = strstr(out, "a-2026"), *pb = strstr(out, "b-2026");
+  const char *pc = strstr(out, "c-no-status"), *pa = strstr(out, "a-2026"),
+             *pb = strstr(out, "b-2026");
   assert_true(strncmp(out, "RUN ID", 6) == 0);
   assert_true(pc && pa && pb && pc < pa && pa < pb);
   assert_non_null(strstr(out, "a-20261224T010000Z-1  a         2025-12-24 01:00:00  ended\n"));
   assert_non_null(strstr(out, "2025-12-24 02:00:00  running, t 5.0 of 60 s\n"));
-  assert_non_null(strstr(out, "c-no-status           ?         ?                    ? (no status heard)\n"));
+  assert_non_null(
+      strstr(out, "c-no-status           ?         ?                    ? (no status heard)\n"));
   for (int i = 0; i < MV_MAX_RUNS + 3; i++) {
     char id[32];
     snprintf(id, sizeof id, "r%d", i);
@@ -230,10 +277,12 @@ static void test_shared_domain(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_fits_every_width), cmocka_unit_test(test_fits_the_height),
-      cmocka_unit_test(test_wider_takes_fewer_lines), cmocka_unit_test(test_names),
-      cmocka_unit_test(test_plain), cmocka_unit_test(test_runs),
-      cmocka_unit_test(test_shared_domain)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_fits_every_width),
+                                     cmocka_unit_test(test_fits_the_height),
+                                     cmocka_unit_test(test_wider_takes_fewer_lines),
+                                     cmocka_unit_test(test_names),
+                                     cmocka_unit_test(test_plain),
+                                     cmocka_unit_test(test_runs),
+                                     cmocka_unit_test(test_shared_domain)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -55,6 +55,7 @@ static void monitor_help(void) {
       "\n"
       "  --list            list the runs heard on the domain within --timeout S\n"
       "                    (default 2 s): run id, scenario, start time (UTC), state\n"
+      "                    (of the naming asked for: --ros2-names lists those runs)\n"
       "  --run ID          follow this run id (default: the first run heard)\n"
       "  --plain           the line form even on a terminal\n"
       "  --csv             the vehicle state as CSV on standard output (the columns\n"
@@ -369,6 +370,11 @@ int cmd_monitor(int argc, char **argv) {
     putchar('\n');
     fflush(stdout);
   }
+  if (m.tty) { /* until the first sample: the screen is the next draw's */
+    printf("\033[H\033[2Jhugbench monitor: waiting for a run on %s (%s names)\n", domain_text,
+           o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
+    fflush(stdout);
+  }
   const double list_wait = timeout > 0 ? timeout : LIST_WAIT;
   while (!g_quit && !ended) {
     double now = now_s(), wait = 0.25;
@@ -384,7 +390,8 @@ int cmd_monitor(int argc, char **argv) {
     if (take_poll(&m, &tk, now)) ended = 1;
     if (m.list) continue;
     if (timeout > 0 && now - m.last_heard >= timeout) {
-      fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", timeout);
+      if (m.picked) fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", m.run, timeout);
+      else fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", timeout);
       rc = m.w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
       break;
     }
@@ -396,6 +403,11 @@ int cmd_monitor(int argc, char **argv) {
       if (m.w.have_state || m.w.have_status) draw_screen(&m.w);
       since_draw = now;
     }
+  }
+  if (m.plain && m.dirty && m.header_done) { /* Ctrl-C, a timeout: what came last */
+    char line[768];
+    mv_plain_status(&m.w, line, sizeof line);
+    puts(line);
   }
   if (m.list) {
     if (m.runs.n) mv_runs_print(stdout, &m.runs);

@@ -64,7 +64,8 @@ void mv_take_status(mv_view_t *w, const hugbench_BenchStatus *s) {
 int mv_take_verdict(mv_view_t *w, const hugbench_Verdict *v, int *changed) {
   const char *id = v->check_id ? v->check_id : "";
   int k = 0;
-  while (k < w->nv && strcmp(w->v[k].id, id) != 0) k++;
+  while (k < w->nv && strcmp(w->v[k].id, id) != 0)
+    k++;
   *changed = 0;
   if (k == w->nv) {
     if (w->nv == DDSPUB_MAX_VERDICTS) return -1;
@@ -72,8 +73,11 @@ int mv_take_verdict(mv_view_t *w, const hugbench_Verdict *v, int *changed) {
     *changed = 1;
   }
   mv_verdict_t *r = &w->v[k];
-  mv_verdict_t n = {.result = v->result, .lo = v->expected_lo, .hi = v->expected_hi,
-                    .actual = v->actual, .t = v->t};
+  mv_verdict_t n = {.result = v->result,
+                    .lo = v->expected_lo,
+                    .hi = v->expected_hi,
+                    .actual = v->actual,
+                    .t = v->t};
   copy(n.id, sizeof n.id, id);
   copy(n.unit, sizeof n.unit, v->unit);
   if (!*changed && memcmp(&n, r, sizeof n) != 0) *changed = 1;
@@ -151,10 +155,12 @@ void mv_runs_print(FILE *f, const mv_runs_t *rs) {
   fprintf(f, "%-*s  %-*s  %-19s  %s\n", wi, "RUN ID", ws, "SCENARIO", "STARTED (UTC)", "STATE");
   for (int i = 0; i < rs->n; i++) {
     char when[32], state[96];
-    if (!r[i].have_status) copy(state, sizeof state, "? (no status heard)");
+    if (!r[i].have_status)
+      copy(state, sizeof state, "? (no status heard)");
     else if (r[i].run_state == 1)
       snprintf(state, sizeof state, "running, t %.1f of %.0f s", r[i].t, r[i].duration);
-    else snprintf(state, sizeof state, "%s", run_state_name(r[i].run_state));
+    else
+      snprintf(state, sizeof state, "%s", run_state_name(r[i].run_state));
     fprintf(f, "%-*s  %-*s  %-19s  %s\n", wi, r[i].id, ws, r[i].have_status ? r[i].scenario : "?",
             mv_utc(r[i].have_status ? r[i].start_time : 0, when, sizeof when), state);
   }
@@ -288,10 +294,12 @@ static const char *result_name(int r) {
 /* A verdict's columns after its name: "pass  actual 200.3 m  in [190, 210]  at 640.0 s". */
 static void verdict_rest(const mv_verdict_t *v, char *buf, size_t n) {
   char at[32];
-  if (v->t < 0) copy(at, sizeof at, "never");
-  else snprintf(at, sizeof at, "at %.1f s", v->t);
-  snprintf(buf, n, "%-8s %10.4g %-5s in [%g, %g]  %s", result_name(v->result), v->actual,
-           v->unit, v->lo, v->hi, at);
+  if (v->t < 0)
+    copy(at, sizeof at, "never");
+  else
+    snprintf(at, sizeof at, "at %.1f s", v->t);
+  snprintf(buf, n, "%-8s %10.4g %-5s in [%g, %g]  %s", result_name(v->result), v->actual, v->unit,
+           v->lo, v->hi, at);
 }
 
 /* The run's time: its latest state's or status's, whichever is later (a
@@ -307,8 +315,11 @@ static void bench_section(const mv_view_t *w, mv_screen_t *scr) {
   char when[32];
   sec(&f, scr, "bench");
   item(&f, "t %7.1f / %.0f s", now_t(w), b->duration);
-  item(&f, "%s", b->run_state == 1 ? "running" : b->run_state == 3 ? "ENDED"
-                 : b->run_state == 4 ? "ABORTED" : run_state_name(b->run_state));
+  item(&f, "%s",
+       b->run_state == 1   ? "running"
+       : b->run_state == 3 ? "ENDED"
+       : b->run_state == 4 ? "ABORTED"
+                           : run_state_name(b->run_state));
   item(&f, "%s clock", w->clock);
   item(&f, "%s%s", strcmp(w->ifname, "in-process") ? "CAN " : "", w->ifname);
   item(&f, "step %.4g s", b->step);
@@ -325,8 +336,10 @@ static void vehicle_sections(const mv_view_t *w, mv_screen_t *scr) {
     const hugbench_VehicleState *v = &w->st;
     sec(&f, scr, "vehicle");
     item(&f, "depth %7.2f m", v->depth);
-    if (v->altitude >= 0) item(&f, "altitude %6.2f m", v->altitude);
-    else item(&f, "altitude -");
+    if (v->altitude >= 0)
+      item(&f, "altitude %6.2f m", v->altitude);
+    else
+      item(&f, "altitude -");
     item(&f, "speed %5.3f m/s", v->speed);
     item(&f, "pitch %6.1f deg", deg1(v->pitch));
     item(&f, "roll %6.1f deg", deg1(v->roll));
@@ -359,8 +372,10 @@ static void vehicle_sections(const mv_view_t *w, mv_screen_t *scr) {
     item(&f, "heading %5.1f deg", heading_deg(e->imu_heading));
     item(&f, "pitch %6.1f deg", deg1(e->imu_pitch));
     item(&f, "water %.1f degC", e->water_temperature);
-    if (e->dvl_valid) item(&f, "DVL lock, altitude %.1f m", e->dvl_altitude);
-    else item(&f, "DVL no lock");
+    if (e->dvl_valid)
+      item(&f, "DVL lock, altitude %.1f m", e->dvl_altitude);
+    else
+      item(&f, "DVL no lock");
     item(&f, "GPS %s", e->gps_fix ? "fix" : "no fix");
   }
 }
@@ -370,7 +385,8 @@ static void status_sections(const mv_view_t *w, mv_screen_t *scr) {
   const hugbench_BenchStatus *b = &w->bs;
   char k[256];
   sec(&f, scr, "faults");
-  if (!w->faults[0] && !b->faults_active) item(&f, "none");
+  if (!w->faults[0] && !b->faults_active)
+    item(&f, "none");
   else {
     item_list(&f, "active", w->faults[0] ? w->faults : "-");
     item_list(&f, "kinds", mv_fault_kinds(b->faults_active, ",", k, sizeof k));
@@ -380,7 +396,8 @@ static void status_sections(const mv_view_t *w, mv_screen_t *scr) {
   item(&f, "rx %llu", (unsigned long long)b->can_rx);
   item(&f, "rejected %llu", (unsigned long long)b->can_rx_rejected);
   item(&f, "tx errors %llu", (unsigned long long)b->can_tx_errors);
-  if (b->can_controller == 1) item(&f, "virtual controller");
+  if (b->can_controller == 1)
+    item(&f, "virtual controller");
   else if (b->can_controller == 2) {
     item(&f, "%u bit/s", (unsigned)b->can_bitrate);
     item(&f, "%s", canio_ctl_state_name(b->can_state == 255 ? -1 : b->can_state));
@@ -421,7 +438,8 @@ static void verdict_rows(const mv_view_t *w, mv_screen_t *scr, int shown) {
   }
   if (shown < w->nv) {
     int fails = 0;
-    for (int i = shown; i < w->nv; i++) fails += w->v[i].result != 1;
+    for (int i = shown; i < w->nv; i++)
+      fails += w->v[i].result != 1;
     text(scr, "  ... %d more checks (%d not passed): a taller terminal shows them", w->nv - shown,
          fails);
   }
@@ -441,7 +459,8 @@ void mv_layout(const mv_view_t *w, int cols, int rows, mv_screen_t *scr) {
     flow_t f;
     sec(&f, scr, "! runs");
     item(&f, "%d publish on this domain", w->n_runs);
-    if (w->picked) item(&f, "the others are ignored (--run)");
+    if (w->picked)
+      item(&f, "the others are ignored (--run)");
     else {
       item(&f, "following the first heard");
       item(&f, "--run ID picks one, --list lists them");
@@ -477,8 +496,9 @@ __attribute__((format(printf, 4, 5))) static void kv(char *buf, size_t n, const 
 
 void mv_plain_header(const mv_view_t *w, char *buf, size_t n) {
   char when[32];
-  snprintf(buf, n, "hugbench monitor: run %s: scenario %s \"%s\", %s clock, %s, started %s UTC, "
-                   "duration %.0f s",
+  snprintf(buf, n,
+           "hugbench monitor: run %s: scenario %s \"%s\", %s clock, %s, started %s UTC, "
+           "duration %.0f s",
            w->run, w->scenario, w->title, w->clock, w->ifname,
            mv_utc(w->bs.start_time, when, sizeof when), w->bs.duration);
 }
@@ -509,8 +529,10 @@ void mv_plain_status(const mv_view_t *w, char *buf, size_t n) {
 
 void mv_plain_verdict(const mv_verdict_t *v, char *buf, size_t n) {
   char at[32];
-  if (v->t < 0) copy(at, sizeof at, "never decided");
-  else snprintf(at, sizeof at, "at %.1f s", v->t);
-  snprintf(buf, n, "check %s %s actual %.4g%s%s, band [%g, %g], %s", v->id,
-           result_name(v->result), v->actual, v->unit[0] ? " " : "", v->unit, v->lo, v->hi, at);
+  if (v->t < 0)
+    copy(at, sizeof at, "never decided");
+  else
+    snprintf(at, sizeof at, "at %.1f s", v->t);
+  snprintf(buf, n, "check %s %s actual %.4g%s%s, band [%g, %g], %s", v->id, result_name(v->result),
+           v->actual, v->unit[0] ? " " : "", v->unit, v->lo, v->hi, at);
 }
