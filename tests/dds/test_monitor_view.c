@@ -3,7 +3,8 @@
  * height with the longest values a run can send; a wider terminal takes
  * fewer lines; fault bits, controller modes and states are shown by name;
  * the plain line is key=value on one line; the --list table; the warning
- * line of a shared domain. */
+ * line of a shared domain; strings from DDS with escape sequences, control
+ * characters and bytes that are not UTF-8 never reach the terminal. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -276,6 +277,98 @@ static void test_shared_domain(void **state) {
   assert_true(has_line(&g_scr, "the others are ignored (--run)"));
 }
 
+/* 1 when s is valid UTF-8 with no control character. */
+static int shows_clean(const char *s) {
+  const unsigned char *p = (const unsigned char *)s;
+  while (*p) {
+    if (*p < 0x20 || *p == 0x7F) return 0;
+    size_t len = *p < 0x80             ? 1
+                 : (*p & 0xE0) == 0xC0 ? 2
+                 : (*p & 0xF0) == 0xE0 ? 3
+                 : (*p & 0xF8) == 0xF0 ? 4
+                                       : 0;
+    if (!len) return 0;
+    for (size_t i = 1; i < len; i++)
+      if ((p[i] & 0xC0) != 0x80) return 0;
+    if (p[0] == 0xC2 && p[1] < 0xA0) return 0; /* C1 */
+    p += len;
+  }
+  return 1;
+}
+
+/* Strings from DDS are anybody's: escape sequences, C1 controls, bytes
+ * that are not UTF-8 are shown as '?', never sent to the terminal; UTF-8
+ * text stays, and a line is never cut inside a character. */
+static void test_hostile_strings(void **state) {
+  (void)state;
+  char b[64];
+  mv_clean(b, sizeof b,
+           "a\033[2Jb\x9b"
+           "1;1H\xc2\x9b"
+           "c\xff\xfe\x80"
+           "35\xc2\xb0 \xe2\x82\xac\x7f\t\n");
+  assert_string_equal(b, "a?[2Jb?1;1H?c??35\xc2\xb0 \xe2\x82\xac???");
+  mv_clean(b, 4, "ab\xc2\xb0");
+  assert_string_equal(b, "ab");
+  mv_clean(b, sizeof b, NULL);
+  assert_string_equal(b, "");
+  char id[] = "run\033]0;pwned\007-1", scn[] = "s\033[31m",
+       title[] =
+           "Gl\xc3\xa9"
+           "de \xc3\xa0 35\xc2\xb0 \xe2\x80\x94 \xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6"
+           "\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1"
+           "\xe5\xba\xa6"
+           "\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1"
+           "\xe5\xba\xa6"
+           "\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1"
+           "\xe5\xba\xa6",
+       clk[] = "lock\rstep", ifn[] = "can0\b", flt[] = "leak,\033[Hx,\xc3\xa9t\xc3\xa9",
+       cid[] = "\xe6\xb7\xb1\xe5\xba\xa6-max-"
+               "\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6"
+               "\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\xe6\xb7\xb1\xe5\xba\xa6\033[2J",
+       unit[] = "\xc2\xb5m\033";
+  full_view(&g_w, 0);
+  hugbench_BenchStatus st = {.run_id = id,
+                             .scenario_id = scn,
+                             .scenario_title = title,
+                             .clock = clk,
+                             .can_interface = ifn,
+                             .faults = flt,
+                             .run_state = 1,
+                             .t = 1,
+                             .duration = 10};
+  mv_take_status(&g_w, &st);
+  hugbench_Verdict v = {.run_id = id, .check_id = cid, .result = 1, .t = 1, .unit = unit};
+  int changed;
+  assert_int_equal(mv_take_verdict(&g_w, &v, &changed), 0);
+  for (int cols = 40; cols <= 200; cols++) {
+    mv_layout(&g_w, cols, 0, &g_scr);
+    for (int i = 0; i < g_scr.n; i++) {
+      if (!shows_clean(g_scr.line[i])) fprintf(stderr, "%d columns: %s\n", cols, g_scr.line[i]);
+      assert_true(shows_clean(g_scr.line[i]));
+      assert_true((int)strlen(g_scr.line[i]) <= cols); /* bytes: no fewer than columns */
+    }
+  }
+  assert_true(has_line(&g_scr, "run run?]0;pwned?-1  s?[31m: Gl\xc3\xa9"
+                               "de"));
+  char line[1024];
+  mv_plain_header(&g_w, line, sizeof line);
+  assert_true(shows_clean(line));
+  mv_plain_status(&g_w, line, sizeof line);
+  assert_true(shows_clean(line));
+  mv_plain_verdict(&g_w.v[0], line, sizeof line);
+  assert_true(shows_clean(line));
+  static mv_runs_t rs;
+  memset(&rs, 0, sizeof rs);
+  mv_runs_status(&rs, &st);
+  char out[1024] = "";
+  FILE *f = fmemopen(out, sizeof out, "w");
+  mv_runs_print(f, &rs);
+  fclose(f);
+  for (char *l = strtok(out, "\n"); l; l = strtok(NULL, "\n"))
+    assert_true(shows_clean(l));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_fits_every_width),
                                      cmocka_unit_test(test_fits_the_height),
@@ -283,6 +376,7 @@ int main(void) {
                                      cmocka_unit_test(test_names),
                                      cmocka_unit_test(test_plain),
                                      cmocka_unit_test(test_runs),
-                                     cmocka_unit_test(test_shared_domain)};
+                                     cmocka_unit_test(test_shared_domain),
+                                     cmocka_unit_test(test_hostile_strings)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -165,18 +165,21 @@ static void warn_runs(mon_t *m) {
   int total = m->runs.n + m->runs.overflow;
   m->w.n_runs = total;
   if (!m->run[0] || total < 2) return;
+  char run[96], id[96];
+  mv_clean(run, sizeof run, m->run);
   while (m->warned < m->runs.n) {
-    const char *id = m->runs.r[m->warned++].id;
-    if (same(id, m->run)) continue;
+    const char *raw = m->runs.r[m->warned++].id;
+    if (same(raw, m->run)) continue;
+    mv_clean(id, sizeof id, raw);
     char msg[320];
     if (m->picked)
       snprintf(msg, sizeof msg, "%d runs publish on %s: following %s (--run); ignored: %s", total,
-               m->domain_text, m->run, id);
+               m->domain_text, run, id);
     else
       snprintf(msg, sizeof msg,
                "%d runs publish on %s: following %s (the first heard), not %s; --run ID follows "
                "another (--list lists them)",
-               total, m->domain_text, m->run, id);
+               total, m->domain_text, run, id);
     warn(m, msg);
   }
 }
@@ -390,7 +393,7 @@ int cmd_monitor(int argc, char **argv) {
     if (take_poll(&m, &tk, now)) ended = 1;
     if (m.list) continue;
     if (timeout > 0 && now - m.last_heard >= timeout) {
-      if (m.picked) fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", m.run, timeout);
+      if (m.picked) fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", follow, timeout);
       else fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", timeout);
       rc = m.w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
       break;

@@ -29,6 +29,48 @@ static void copy(char *dst, size_t n, const char *src) {
   snprintf(dst, n, "%s", src ? src : "");
 }
 
+/* The length of the valid UTF-8 sequence at p (2 to 4), or 0. */
+static size_t utf8_seq(const unsigned char *p) {
+  size_t len = p[0] >= 0xC2 && p[0] <= 0xDF   ? 2
+               : p[0] >= 0xE0 && p[0] <= 0xEF ? 3
+               : p[0] >= 0xF0 && p[0] <= 0xF4 ? 4
+                                              : 0;
+  for (size_t i = 1; i < len; i++)
+    if ((p[i] & 0xC0) != 0x80) return 0;
+  return len;
+}
+
+void mv_clean(char *dst, size_t n, const char *src) {
+  const unsigned char *p = (const unsigned char *)(src ? src : "");
+  size_t k = 0;
+  if (!n) return;
+  while (*p && k + 1 < n) {
+    size_t len = *p < 0x80 ? 1 : utf8_seq(p);
+    /* C0 controls, DEL, C1 controls (U+0080..U+009F) and bytes that are
+     * not UTF-8: '?' */
+    if (*p < 0x20 || *p == 0x7F || !len || (p[0] == 0xC2 && p[1] < 0xA0)) {
+      dst[k++] = '?';
+      p++;
+      while ((*p & 0xC0) == 0x80)
+        p++; /* the rest of a bad sequence */
+      continue;
+    }
+    if (k + len >= n) break;
+    memcpy(dst + k, p, len);
+    k += len;
+    p += len;
+  }
+  dst[k] = 0;
+}
+
+/* Cuts s to at most n bytes without leaving a UTF-8 sequence in halves. */
+static void utf8_cut(char *s, size_t n) {
+  if (strlen(s) <= n) return;
+  while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80)
+    n--;
+  s[n] = 0;
+}
+
 /* ---- the view --------------------------------------------------------------- */
 void mv_take_state(mv_view_t *w, const hugbench_VehicleState *s) {
   w->st = *s;
@@ -50,19 +92,20 @@ void mv_take_actuators(mv_view_t *w, const hugbench_Actuators *s) {
 
 void mv_take_status(mv_view_t *w, const hugbench_BenchStatus *s) {
   w->bs = *s;
-  copy(w->run, sizeof w->run, s->run_id);
-  copy(w->scenario, sizeof w->scenario, s->scenario_id);
-  copy(w->title, sizeof w->title, s->scenario_title);
-  copy(w->clock, sizeof w->clock, s->clock);
-  copy(w->ifname, sizeof w->ifname, s->can_interface);
-  copy(w->faults, sizeof w->faults, s->faults);
+  mv_clean(w->run, sizeof w->run, s->run_id);
+  mv_clean(w->scenario, sizeof w->scenario, s->scenario_id);
+  mv_clean(w->title, sizeof w->title, s->scenario_title);
+  mv_clean(w->clock, sizeof w->clock, s->clock);
+  mv_clean(w->ifname, sizeof w->ifname, s->can_interface);
+  mv_clean(w->faults, sizeof w->faults, s->faults);
   w->bs.run_id = w->bs.scenario_id = w->bs.scenario_title = NULL;
   w->bs.clock = w->bs.can_interface = w->bs.faults = NULL;
   w->have_status = 1;
 }
 
 int mv_take_verdict(mv_view_t *w, const hugbench_Verdict *v, int *changed) {
-  const char *id = v->check_id ? v->check_id : "";
+  char id[sizeof w->v[0].id];
+  mv_clean(id, sizeof id, v->check_id);
   int k = 0;
   while (k < w->nv && strcmp(w->v[k].id, id) != 0)
     k++;
@@ -79,7 +122,7 @@ int mv_take_verdict(mv_view_t *w, const hugbench_Verdict *v, int *changed) {
                     .actual = v->actual,
                     .t = v->t};
   copy(n.id, sizeof n.id, id);
-  copy(n.unit, sizeof n.unit, v->unit);
+  mv_clean(n.unit, sizeof n.unit, v->unit);
   if (!*changed && memcmp(&n, r, sizeof n) != 0) *changed = 1;
   *r = n;
   return k;
@@ -146,8 +189,13 @@ void mv_runs_print(FILE *f, const mv_runs_t *rs) {
   mv_run_t r[MV_MAX_RUNS];
   memcpy(r, rs->r, (size_t)rs->n * sizeof r[0]);
   qsort(r, (size_t)rs->n, sizeof r[0], by_start);
-  int wi = 6, ws = 8; /* "RUN ID", "SCENARIO" */
-  for (int i = 0; i < rs->n; i++) {
+  int wi = 6, ws = 8;               /* "RUN ID", "SCENARIO" */
+  for (int i = 0; i < rs->n; i++) { /* as shown: no control characters */
+    char t[sizeof r[i].id];
+    mv_clean(t, sizeof t, r[i].id);
+    memcpy(r[i].id, t, sizeof t);
+    mv_clean(t, sizeof r[i].scenario, r[i].scenario);
+    memcpy(r[i].scenario, t, sizeof r[i].scenario);
     int li = (int)strlen(r[i].id), ls = r[i].have_status ? (int)strlen(r[i].scenario) : 1;
     if (li > wi) wi = li;
     if (ls > ws) ws = ls;
@@ -236,8 +284,9 @@ __attribute__((format(printf, 2, 3))) static void text(mv_screen_t *scr, const c
   if (!l) return;
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(l, (size_t)scr->width + 1, fmt, ap);
+  vsnprintf(l, MV_MAX_COLS + 1, fmt, ap);
   va_end(ap);
+  utf8_cut(l, (size_t)scr->width);
 }
 
 static void sec(flow_t *f, mv_screen_t *scr, const char *label) {
@@ -256,8 +305,8 @@ __attribute__((format(printf, 2, 3))) static void item(flow_t *f, const char *fm
   vsnprintf(it, sizeof it, fmt, ap);
   va_end(ap);
   const int w = f->scr->width, room = w - MV_LABEL;
-  int len = (int)strlen(it);
-  if (len > room) it[len = room] = 0; /* an item wider than the room: cut */
+  utf8_cut(it, (size_t)room); /* an item wider than the room: cut */
+  const int len = (int)strlen(it);
   const int gap = f->tight ? 1 : 2;
   f->tight = 0;
   if (f->items && f->col + gap + len > w) {
@@ -433,8 +482,11 @@ static void verdict_rows(const mv_view_t *w, mv_screen_t *scr, int shown) {
   if (namew > scr->width - 4 - restw) namew = scr->width - 4 - restw;
   if (namew < 12) namew = 12;
   for (int i = 0; i < shown && i < w->nv; i++) {
+    char name[sizeof w->v[i].id];
+    copy(name, sizeof name, w->v[i].id);
+    utf8_cut(name, (size_t)namew);
     verdict_rest(&w->v[i], rest, sizeof rest);
-    text(scr, "  %-*.*s  %s", namew, namew, w->v[i].id, rest);
+    text(scr, "  %-*s  %s", namew, name, rest);
   }
   if (shown < w->nv) {
     int fails = 0;

@@ -75,6 +75,12 @@ int mv_runs_status(mv_runs_t *rs, const hugbench_BenchStatus *s);
  * STARTED (UTC), STATE), by start time. */
 void mv_runs_print(FILE *f, const mv_runs_t *rs);
 
+/* Copies src (NULL: "") into dst (n bytes, cut at a character's end) as it
+ * may be shown: C0 and C1 control characters, DEL and bytes that are not
+ * UTF-8 become '?' (a run id or a title from DDS cannot move the cursor
+ * or clear the screen). */
+void mv_clean(char *dst, size_t n, const char *src);
+
 /* "2026-12-24 01:38:11" (UTC) of a time in s since the epoch; "?" for 0. */
 const char *mv_utc(double t, char *buf, size_t n);
 
