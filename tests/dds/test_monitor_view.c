@@ -1,5 +1,5 @@
 /* hugbench monitor's layouts (bench/cli/src/monitor_view.h), without DDS:
- * the screen fits every width from 40 to 400 columns and the terminal's
+ * the screen fits every width from 20 to 400 columns and the terminal's
  * height with the longest values a run can send; a wider terminal takes
  * fewer lines; fault bits, controller modes and states are shown by name;
  * the plain line is key=value on one line; the --list table; the warning
@@ -117,7 +117,7 @@ static void test_fits_every_width(void **state) {
   (void)state;
   full_view(&g_w, DDSPUB_MAX_VERDICTS);
   g_w.n_runs = 3;
-  for (int cols = 20; cols <= 420; cols++) {
+  for (int cols = 1; cols <= 420; cols++) {
     mv_layout(&g_w, cols, 0, &g_scr);
     const int w = cols < MV_MIN_COLS ? MV_MIN_COLS : cols > MV_MAX_COLS ? MV_MAX_COLS : cols;
     assert_int_equal(g_scr.width, w);
@@ -128,8 +128,9 @@ static void test_fits_every_width(void **state) {
       assert_true((int)strlen(g_scr.line[i]) <= w);
       assert_null(strchr(g_scr.line[i], '\033'));
     }
-    /* no limit on the height: every check has its row */
-    assert_true(has_line(&g_scr, "check-63-"));
+    /* no limit on the height: every check has its row (narrower than 40
+     * columns, the sections alone may fill MV_MAX_LINES) */
+    if (w >= 40) assert_true(has_line(&g_scr, "check-63-"));
   }
 }
 
@@ -341,7 +342,7 @@ static void test_hostile_strings(void **state) {
   hugbench_Verdict v = {.run_id = id, .check_id = cid, .result = 1, .t = 1, .unit = unit};
   int changed;
   assert_int_equal(mv_take_verdict(&g_w, &v, &changed), 0);
-  for (int cols = 40; cols <= 200; cols++) {
+  for (int cols = 20; cols <= 200; cols++) {
     mv_layout(&g_w, cols, 0, &g_scr);
     for (int i = 0; i < g_scr.n; i++) {
       if (!shows_clean(g_scr.line[i])) fprintf(stderr, "%d columns: %s\n", cols, g_scr.line[i]);

@@ -17,7 +17,7 @@
 
 #include "hug/ddspub.h"
 
-#define MV_MIN_COLS 40   /* narrower terminals are drawn at this width */
+#define MV_MIN_COLS 20   /* narrower terminals are drawn at this width */
 #define MV_MAX_COLS 400  /* wider ones at this */
 #define MV_MAX_LINES 160 /* lines of a screen at the most */
 #define MV_MAX_RUNS 32   /* runs a monitor keeps track of (more: counted, not named) */
