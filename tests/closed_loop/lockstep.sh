@@ -189,7 +189,7 @@ vcan)
   ov=$(echo "$line" | sed -n 's/.* rx overflow \([0-9]*\),.*/\1/p')
   [ -n "$fd" ] && [ -n "$ov" ] || fail "FD: no fd or overflow count in: $line"
   [ "$fd" -ge 1 ] && [ $((fd + ov)) -eq 300 ] || fail "FD: fd $fd + rx overflow $ov, not 300: $line"
-  grep -q "^0.000,frame_rejected,257,-5,BE_CMD: CAN FD frame$" "$d/events.csv" ||
+  grep -q "^0.000,frame_rejected,257,-5,BE_CMD: CAN FD frame," "$d/events.csv" ||
     fail "FD: no frame_rejected event for BE_CMD's CAN FD frame: $(grep frame_rejected "$d/events.csv" | head -3)"
   grep -q "200 control cycles (0 answered without every command" "$d/summary.txt" ||
     fail "FD: the run was disturbed: $(grep simulated "$d/summary.txt")"

@@ -39,7 +39,7 @@ for id in power-cycle-brownout power-cycle-realtime; do
   for ev in board_power_off board_power_on watchdog_trip watchdog_clear; do
     grep -q ",$ev," "$d/events.csv" || fail "$id: no $ev event"
   done
-  grep -q "^[0-9.]*,psu,0,0,output$" "$d/events.csv" || fail "$id: the output not switched off at the end"
+  grep -q "^[0-9.]*,psu,0,0,output," "$d/events.csv" || fail "$id: the output not switched off at the end"
   grep -q "power supply       psu-sim: .* (0 failed" "$d/summary.txt" || fail "$id: summary"
 done
 # what the supply was told (its log): the brown-outs, the cycle, the last write off

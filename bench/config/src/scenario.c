@@ -281,6 +281,8 @@ typedef struct {
   char **window;
   unsigned window_count;
   raw_q_t *within, *limit;
+  char **requirements;
+  unsigned requirements_count;
 } raw_check_t;
 
 typedef struct {
@@ -399,6 +401,8 @@ static const cyaml_schema_field_t k_check[] = {
     STR("to_event", OPT, raw_check_t, to_event, SCN_TEXT_MAX - 1),
     Q("limit", OPT, raw_check_t, limit),
     STR("unit", OPT, raw_check_t, unit, 15),
+    CYAML_FIELD_SEQUENCE("requirements", OPT, raw_check_t, requirements, &k_string, 0,
+                         SCN_MAX_CHECK_REQS),
     CYAML_FIELD_END};
 static const cyaml_schema_value_t k_check_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_check_t, k_check)};
@@ -737,6 +741,34 @@ static int window_bound(loader_t *ld, const char *field, const char *text, doubl
     if (rc_ != SCN_OK) return rc_;                                                                 \
   } while (0)
 
+/* A check's `requirements`: identifiers, each one of the scenario's own
+ * (the scenario's list is what it covers; a check names which of them). */
+static int check_requirements(loader_t *ld, const raw_check_t *rc, unsigned i,
+                              scn_scenario_t *s) {
+  char f[PATH_MAX_];
+  scn_check_t *c = &s->checks[i];
+  for (unsigned k = 0; k < rc->requirements_count; k++) {
+    const char *id = rc->requirements[k];
+    unsigned j = 0;
+    snprintf(f, sizeof f, "checks[%u].requirements[%u]", i, k);
+    if (!is_ident(id))
+      return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", id);
+    while (j < s->n_requirements && strcmp(s->requirements[j], id) != 0)
+      j++;
+    if (j == s->n_requirements)
+      return fail_at(ld, SCN_ECHECK, f,
+                     "requirement '%s' is not one of the scenario's requirements (add it to the "
+                     "top-level 'requirements' list)",
+                     id);
+    for (j = 0; j < k; j++)
+      if (strcmp(c->requirements[j], id) == 0)
+        return fail_at(ld, SCN_ESCHEMA, f, "requirement '%s' is listed twice", id);
+    byaml_copy(c->requirements[k], SCN_ID_MAX, id);
+  }
+  c->n_requirements = rc->requirements_count;
+  return SCN_OK;
+}
+
 static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
   const raw_check_t *rc = &r->checks[i];
   scn_check_t *c = &s->checks[i];
@@ -826,6 +858,7 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   } else if (rc->within != NULL) {
     return fail_at(ld, SCN_ECHECK, F("within"), "'within' belongs to eventually checks");
   }
+  TRY(check_requirements(ld, rc, i, s));
 #undef F
   return SCN_OK;
 }

@@ -171,6 +171,34 @@ static double get_reg(const reg_t *r, uint16_t raw) {
   return (r->type == T_S16 ? (double)(int16_t)raw : (double)raw) * r->scale;
 }
 
+static int decimals(double scale) {
+  int d = 0;
+  for (double s = scale; s < 0.999 && d < 6; s *= 10.0) d++;
+  return d;
+}
+
+int mbio_describe_write(int addr, uint16_t raw, char *buf, size_t n) {
+  if (!buf || n == 0) return -1;
+  if (addr >= 1000) {
+    for (int i = 0; i < N_HREGS; i++) {
+      const reg_t *r = &k_hregs[i];
+      if (r->addr != addr - 1000) continue;
+      snprintf(buf, n, "holding register %s = %.*f%s%s", r->name, decimals(r->scale),
+               get_reg(r, raw), r->unit[0] ? " " : "", r->unit);
+      return 0;
+    }
+    snprintf(buf, n, "holding register %d (not in the map) = raw %u", addr - 1000, (unsigned)raw);
+    return -1;
+  }
+  for (int i = 0; i < N_COILS; i++)
+    if (k_coils[i].addr == addr) {
+      snprintf(buf, n, "coil %s %s", k_coils[i].name, raw ? "on" : "off");
+      return 0;
+    }
+  snprintf(buf, n, "coil %d (not in the map) = %u", addr, (unsigned)raw);
+  return -1;
+}
+
 #define DEG (180.0 / 3.14159265358979323846)
 
 /* The mapping from the view (under mx). */

@@ -218,6 +218,10 @@ int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_
                                         isfinite(x->first_out_value) ? json_real(x->first_out_value)
                                                                      : json_null())
                             : json_null());
+    json_t *req = json_array();
+    for (unsigned k = 0; k < c->n_requirements; k++)
+      json_array_append_new(req, json_string(c->requirements[k]));
+    json_object_set_new(o, "requirements", req);
     json_array_append_new(checks, o);
   }
   json_t *j = json_pack("{s:s, s:s, s:b, s:s, s:o}", "scenario", s->id, "title", s->title,

@@ -8,6 +8,7 @@
 #include "hug/bench_scenario.h"
 #include "hug/bench_psu_desc.h"
 #include "hug/bench_writer.h"
+#include "hug/bench_mbio.h"
 #include "hug/canio_trace.h"
 
 #define DEG (180.0 / 3.14159265358979323846)
@@ -99,9 +100,14 @@ static int drain(bench_writer_t *w) {
   bench_event_t e;
   while (w->events && bench_ring_pop(w->events, &e)) {
     errno = 0;
+    char text[BENCH_EVENT_TEXT_MAX];
+    const char *label = bench_writer_event_label(w, &e); /* before the text: both use w->label */
+    char name[sizeof w->label];
+    snprintf(name, sizeof name, "%s", label);
+    bench_writer_event_text(w, &e, text, sizeof text);
     note_error(w,
-               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s\n", e.t, bench_event_name(e.kind), e.a, e.b,
-                       bench_writer_event_label(w, &e)),
+               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s,%s\n", e.t, bench_event_name(e.kind), e.a,
+                       e.b, name, text),
                "events.csv");
     w->sum.events++;
     n++;
@@ -153,6 +159,87 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
   default: break;
   }
   return name ? name : "";
+}
+
+/* A value's name from the message table, else the number. */
+static const char *vname(int msg, int sig, long v, char *buf, size_t n) {
+  if (!canio_value_name(msg, sig, v, buf, n)) snprintf(buf, n, "%ld", v);
+  return buf;
+}
+
+void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *buf, size_t n) {
+  char x[64], y[64];
+  const char *label = bench_writer_event_label(w, e);
+  if (!buf || n == 0) return;
+  switch (e->kind) {
+  case BENCH_EV_RUN_START: snprintf(buf, n, "run started"); break;
+  case BENCH_EV_RUN_END:
+    snprintf(buf, n, "run ended (bench run state: %s)",
+             vname(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, e->a, x, sizeof x));
+    break;
+  case BENCH_EV_WATCHDOG_TRIP:
+    snprintf(buf, n, "controller heartbeat lost: watchdog tripped (safe action: %s)",
+             e->a == BENCH_SAFE_NEUTRAL ? "neutral" : "hold");
+    break;
+  case BENCH_EV_WATCHDOG_CLEAR: snprintf(buf, n, "controller heartbeat back: watchdog cleared"); break;
+  case BENCH_EV_CTRL_FIRST:
+  case BENCH_EV_CTRL_MODE:
+    snprintf(buf, n, "%scontroller mode %s; state %s",
+             e->kind == BENCH_EV_CTRL_FIRST ? "first heartbeat: " : "",
+             vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, e->a, x, sizeof x),
+             vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, e->b, y, sizeof y));
+    break;
+  case BENCH_EV_LEAK: snprintf(buf, n, "leak alarm raised"); break;
+  case BENCH_EV_SURFACED: snprintf(buf, n, "surfaced: the antenna is out of the water"); break;
+  case BENCH_EV_CYCLE_LATE: snprintf(buf, n, "a cycle's answer came %s", label); break;
+  case BENCH_EV_BUS_ERROR: snprintf(buf, n, "bus send error (code %d)", e->a); break;
+  case BENCH_EV_FAULT_ON: snprintf(buf, n, "fault %s on", label); break;
+  case BENCH_EV_FAULT_OFF: snprintf(buf, n, "fault %s off", label); break;
+  case BENCH_EV_CHECK:
+    snprintf(buf, n, "check %s: %s", label,
+             e->b == 1 ? "pass" : e->b == 0 ? "FAIL" : "not evaluated");
+    break;
+  case BENCH_EV_TIMELINE:
+    snprintf(buf, n, "timeline event %d: %s%s%s", e->a, scn_action_name(e->b),
+             strcmp(label, scn_action_name(e->b)) ? " " : "",
+             strcmp(label, scn_action_name(e->b)) ? label : "");
+    break;
+  case BENCH_EV_MISSION:
+    snprintf(buf, n, "mission command sent: %s",
+             vname(CANIO_MSG_MISSION_CMD, CANIO_SIG_MISSION_CMD_COMMAND, e->a, x, sizeof x));
+    break;
+  case BENCH_EV_ENV:
+    snprintf(buf, n, "environment changed%s", e->a ? " (the water density too)" : "");
+    break;
+  case BENCH_EV_OPERATOR: {
+    char d[96];
+    mbio_describe_write(e->a, (uint16_t)e->b, d, sizeof d);
+    snprintf(buf, n, "operator (Modbus) wrote %s", d);
+    break;
+  }
+  case BENCH_EV_PAUSE: snprintf(buf, n, "run paused (simulated time stands still)"); break;
+  case BENCH_EV_RESUME: snprintf(buf, n, "run resumed after %d ms (wall clock)", e->a); break;
+  case BENCH_EV_PSU:
+    if (e->a == MBIO_PSU_OP_OUTPUT)
+      snprintf(buf, n, "power supply output %s", e->b ? "on" : "off");
+    else
+      snprintf(buf, n, "power supply %s set to %.3f %s", e->a == MBIO_PSU_OP_VOLTAGE ? "voltage" : "current limit",
+               e->b / 1000.0, e->a == MBIO_PSU_OP_VOLTAGE ? "V" : "A");
+    break;
+  case BENCH_EV_PSU_ERROR:
+    snprintf(buf, n, "power supply %s failed: %s", label, mbio_psu_strerror(e->b));
+    break;
+  case BENCH_EV_BOARD_OFF: snprintf(buf, n, "board under test unpowered (%.3f V)", e->a / 1000.0); break;
+  case BENCH_EV_BOARD_ON: snprintf(buf, n, "board under test powered again (%.3f V): it boots", e->a / 1000.0); break;
+  case BENCH_EV_RX_REJECT: snprintf(buf, n, "frame rejected: %s", label); break;
+  case BENCH_EV_PAUSE_LIMIT:
+    snprintf(buf, n, "paused %d ms, beyond --max-pause: the run ends as an error", e->a);
+    break;
+  default: snprintf(buf, n, "%s", bench_event_name(e->kind)); break;
+  }
+  /* the record's CSV splits at commas and ends rows at newlines */
+  for (char *p = buf; *p; p++)
+    if (*p == ',' || *p == '\n' || *p == '\r') *p = ';';
 }
 
 /* fflush (or fclose, close != 0) of the three record files, each failure
@@ -221,7 +308,7 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
     }
   }
   fputs(TELEMETRY_HEADER, w->telemetry);
-  fputs("t_s,event,a,b,name\n", w->events_csv);
+  fputs("t_s,event,a,b,name,text\n", w->events_csv);
   atomic_init(&w->stop, 0);
   if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
     snprintf(err, errlen, "cannot start the writer thread");

@@ -19,6 +19,7 @@ extern "C" {
 #define SCN_MAX_CHECKS 64
 #define SCN_MAX_CURRENT 16
 #define SCN_MAX_REQS 16
+#define SCN_MAX_CHECK_REQS 8 /* requirement ids of one check */
 #define SCN_MAX_TAGS 16
 #define SCN_MAX_PARAMS 8
 #define SCN_ID_MAX 64     /* identifiers, incl. NUL */
@@ -112,6 +113,9 @@ typedef struct {
   double t0, t1;     /* window, s (default: 0 .. duration) */
   scn_ref_t from, to;/* time_between */
   double limit;      /* time_between: the longest accepted time, s */
+  unsigned n_requirements; /* `requirements`: the ids this check covers, each one of the
+                              scenario's requirements */
+  char requirements[SCN_MAX_CHECK_REQS][SCN_ID_MAX];
 } scn_check_t;
 
 /* A check's result, filled by the runner. */

@@ -117,6 +117,14 @@ void mbio_stats(mbio_t *m, mbio_stats_t *out);
 int mbio_port(const mbio_t *m); /* the port listened on (useful with port 0) */
 void mbio_stop(mbio_t *m);
 
+/* An operator's write as a person reads it, for the record (events.csv's
+ * text of an `operator` event: addr is a coil's address, or 1000 + a holding
+ * register's; raw the value written): "holding register FAULT_DEPTH_OFFSET =
+ * 5.00 m", "coil FAULT_LEAK on".  Cut to fit buf (n bytes).  Returns 0, or
+ * -1 for an address the map does not have (buf still says what it was).
+ * Static tables, no allocation. */
+int mbio_describe_write(int addr, uint16_t raw, char *buf, size_t n);
+
 /* The map, for `hugbench modbus-map`: writes it as CSV or Markdown. */
 void mbio_map_write(FILE *f, int markdown);
 #endif

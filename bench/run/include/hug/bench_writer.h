@@ -57,6 +57,14 @@ typedef struct {
  * frame_rejected event's is "MESSAGE: reason" (composed in w->label). */
 const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e);
 
+/* The events.csv text column of an event: what it means, decoded, for a
+ * person ("controller mode glide; state descend", "operator (Modbus) wrote
+ * holding register FAULT_DEPTH_OFFSET = 5.00 m", "fault leak on"); never
+ * empty, without commas or newlines (replaced by ';').  Writes into buf
+ * (n bytes, cut to fit); may use w->label.  The writer thread's. */
+#define BENCH_EVENT_TEXT_MAX 192
+void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *buf, size_t n);
+
 /* Opens DIR/telemetry.csv, DIR/trace.log, DIR/events.csv (DIR must exist)
  * and starts the writer thread.  w->faults and w->scn are kept (set them, or
  * zero *w, before the call); everything else is reset.  Returns 0 or -1 (errno set; message in
