@@ -177,6 +177,27 @@ static void put_requirements(FILE *f, const rpt_run_t *r, int lead) {
   }
 }
 
+/* A testcase's <properties>: the requirement ids it covers (the check's
+ * own, else the scenario's), the expected failure, a run without checks.
+ * Nothing when there is none. */
+static void put_case_properties(FILE *f, const rpt_run_t *r, const rpt_check_t *k, int no_checks) {
+  char *const *req = k && k->n_requirements ? k->requirements : r->requirements;
+  size_t nreq = k && k->n_requirements ? k->n_requirements : r->n_requirements;
+  int xfail = r->expected_to_fail && (!k || k->verdict == RPT_FAIL);
+  if (!nreq && !xfail && !no_checks) return;
+  fputs("      <properties>\n", f);
+  for (size_t i = 0; i < nreq; i++) {
+    fputs("        <property name=\"requirement\" value=\"", f);
+    rpt_xml_put(f, req[i], MSG_MAX, 1);
+    fputs("\"/>\n", f);
+  }
+  if (xfail)
+    fputs("        <property name=\"expected_failure\" value=\"true\"/>\n", f);
+  if (no_checks)
+    fputs("        <property name=\"no_checks\" value=\"true\"/>\n", f);
+  fputs("      </properties>\n", f);
+}
+
 static void write_suite(FILE *f, const rpt_run_t *r) {
   counts_t c = count_run(r);
   const char *name = rpt_run_name(r);
@@ -216,20 +237,19 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
   if (c.run_case) {
     fputs("    <testcase name=\"run\" classname=\"", f);
     rpt_xml_put(f, name, MSG_MAX, 1);
-    fprintf(f, "\" time=\"%.3f\"", r->wall_s);
-    if (c.run_case == 1 && !r->n_requirements) {
-      fputs("/>\n", f);
-    } else if (c.run_case == 1) {
-      fputs(">\n      <system-out>", f);
-      put_requirements(f, r, 0);
+    fprintf(f, "\" time=\"%.3f\">\n", r->wall_s);
+    put_case_properties(f, r, NULL, c.run_case == 1);
+    if (c.run_case == 1) { /* a run without checks: it passes, but verified nothing */
+      fputs("      <system-out>NO CHECKS: the scenario has no checks; nothing was verified", f);
+      put_requirements(f, r, 1);
       fputs("</system-out>\n    </testcase>\n", f);
     } else if (c.run_case == 4) {
-      fputs(">\n      <skipped message=\"not run: ", f);
+      fputs("      <skipped message=\"not run: ", f);
       rpt_xml_put(f, c.run_msg, MSG_MAX, 1);
       fputs("\"/>\n    </testcase>\n", f);
     } else {
       const char *tag = c.run_case == 2 ? "failure" : "error";
-      fprintf(f, ">\n      <%s message=\"", tag);
+      fprintf(f, "      <%s message=\"", tag);
       rpt_xml_put(f, c.run_msg, MSG_MAX, 1);
       fprintf(f, "\" type=\"%s\">", c.run_case == 2 ? "fail" : "aborted");
       for (size_t i = 0; i < r->n_notes; i++) {
@@ -248,6 +268,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     fputs("\" classname=\"", f);
     rpt_xml_put(f, name, MSG_MAX, 1);
     fputs("\" time=\"0.000\">\n", f);
+    put_case_properties(f, r, k, 0);
     const char *tag = NULL;
     if (k->verdict == RPT_FAIL && !r->expected_to_fail)
       tag = "failure";
@@ -266,9 +287,12 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     } else {
       fputs("      <system-out>", f);
     }
-    /* the details, as text */
-    rpt_xml_put(f, k->description, RPT_MAX_TEXT, 0);
-    fputs("\nkind: ", f);
+    /* the details, as text (no blank first line when there is no description) */
+    if (k->description[0]) {
+      rpt_xml_put(f, k->description, RPT_MAX_TEXT, 0);
+      fputc('\n', f);
+    }
+    fputs("kind: ", f);
     rpt_xml_put(f, k->kind, MSG_MAX, 0);
     fputs("; signal: ", f);
     rpt_xml_put(f, k->signal, MSG_MAX, 0);
@@ -282,6 +306,13 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     if (k->has_t) fprintf(f, "\nt_s: %.3f", k->t_s);
     if (k->has_band) fprintf(f, "\nband: [%g, %g]", k->band[0], k->band[1]);
     if (k->has_window) fprintf(f, "\nwindow: [%g, %g] s", k->window[0], k->window[1]);
+    if (k->n_requirements) {
+      fputs("\nverifies:", f);
+      for (size_t q = 0; q < k->n_requirements; q++) {
+        fputc(' ', f);
+        rpt_xml_put(f, k->requirements[q], MSG_MAX, 0);
+      }
+    }
     put_requirements(f, r, 1);
     fprintf(f, "</%s>\n    </testcase>\n", tag ? tag : "system-out");
   }

@@ -267,7 +267,7 @@ static void load_events(ctx_t *c, FILE *f) {
   enum { MAXF = 64 };
   char *fields[MAXF];
   /* column positions, by name; the documented order when the header lacks one */
-  long it = 0, ie = 1, ia = 2, ib = 3, il = -1;
+  long it = 0, ie = 1, ia = 2, ib = 3, il = -1, ix = -1;
   if (read_line(&line, &lcap, f, &complete) == 0) {
     free(line);
     return;
@@ -286,6 +286,8 @@ static void load_events(ctx_t *c, FILE *f) {
       ib = li;
     else if (!strcmp(fields[i], "name") || !strcmp(fields[i], "label"))
       il = li;
+    else if (!strcmp(fields[i], "text"))
+      ix = li;
   }
   while (read_line(&line, &lcap, f, &complete) > 0) {
     lineno++;
@@ -310,14 +312,28 @@ static void load_events(ctx_t *c, FILE *f) {
     e->b = (size_t)ib < k ? strtol(fields[ib], NULL, 10) : 0;
     e->event = dup_str(c, fields[ie]);
     if (il >= 0 && (size_t)il < k && fields[il][0]) e->label = dup_str(c, fields[il]);
+    if (ix >= 0 && (size_t)ix < k && fields[ix][0]) e->text = dup_str(c, fields[ix]);
     if (c->oom) {
       free(e->event);
       free(e->label);
+      free(e->text);
       break;
     }
     r->n_events++;
   }
   free(line);
+}
+
+/* A whole small file as one string. */
+static void load_text(ctx_t *c, FILE *f, char **out) {
+  char *buf = malloc(RPT_MAX_YAML + 1);
+  if (!buf) {
+    c->oom = 1;
+    return;
+  }
+  size_t n = fread(buf, 1, RPT_MAX_YAML, f);
+  buf[n] = '\0';
+  *out = buf;
 }
 
 /* ---- JSON ---- */
@@ -363,6 +379,25 @@ static rpt_verdict_t parse_verdict(const char *s, int *known) {
   if (s && !strcmp(s, "not_evaluated")) return RPT_NOT_EVALUATED;
   *known = 0;
   return RPT_ERROR;
+}
+
+/* An array of strings (its other members skipped) into *out, *n. */
+static void jstrv(ctx_t *c, json_t *o, const char *key, char ***out, size_t *n) {
+  json_t *a = json_object_get(o, key);
+  size_t i;
+  json_t *v;
+  if (!json_is_array(a) || json_array_size(a) == 0) return;
+  *out = calloc(json_array_size(a), sizeof **out);
+  if (!*out) {
+    c->oom = 1;
+    return;
+  }
+  json_array_foreach(a, i, v) {
+    if (!json_is_string(v)) continue;
+    char *s = dup_str(c, json_string_value(v));
+    if (!s) return;
+    (*out)[(*n)++] = s;
+  }
 }
 
 static json_t *load_json(ctx_t *c, const char *dir, const char *name, int *exists) {
@@ -415,22 +450,12 @@ static void load_run_json(ctx_t *c, json_t *o) {
     note(c, "%s: %s", rpt_end_label(r), json_string_value(end));
   }
 
-  json_t *req = json_object_get(o, "requirements");
-  if (json_is_array(req) && json_array_size(req) > 0) {
-    r->requirements = calloc(json_array_size(req), sizeof *r->requirements);
-    if (!r->requirements) {
-      c->oom = 1;
-      return;
-    }
-    size_t i;
-    json_t *v;
-    json_array_foreach(req, i, v) {
-      if (!json_is_string(v)) continue;
-      char *s = dup_str(c, json_string_value(v));
-      if (!s) return;
-      r->requirements[r->n_requirements++] = s;
-    }
-  }
+  jstrv(c, o, "requirements", &r->requirements, &r->n_requirements);
+  jstrv(c, o, "sets", &r->sets, &r->n_sets);
+  r->command = jstr(c, o, "command");
+  r->trace_clock = jstr(c, o, "trace_clock");
+  r->end_utc = jstr(c, o, "end_utc");
+  if (!jnum(o, "speed_factor", &r->speed_factor) || !(r->speed_factor > 0.0)) r->speed_factor = 0.0;
   if (!jnum(o, "loop_wall_s", &r->wall_s) || !(r->wall_s > 0.0)) r->wall_s = 0.0;
   json_t *loop = json_object_get(o, "loop");
   if (json_is_object(loop)) {
@@ -521,6 +546,8 @@ static void load_verdicts(ctx_t *c, json_t *o) {
     if (k->has_first && !jnum(fv, "value", &k->first_value)) k->first_value = NAN;
     k->has_band = jpair(ck, "band", k->band);
     k->has_window = jpair(ck, "window", k->window);
+    jstrv(c, ck, "requirements", &k->requirements, &k->n_requirements);
+    if (c->oom) return;
   }
 }
 
@@ -634,6 +661,15 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
     fclose(f);
   }
 
+  f = open_in(&c, dir, "scenario.yaml", RPT_MAX_YAML, &exists);
+  if (f) {
+    load_text(&c, f, &out->scenario_yaml);
+    fclose(f);
+  }
+  f = open_in(&c, dir, "trace.log", RPT_CSV_MAX, &exists);
+  out->has_trace = f != NULL;
+  if (f) fclose(f);
+
   json_t *rj = load_json(&c, dir, "run.json", &exists);
   if (!exists) note(&c, "run.json: missing (run aborted?)");
   if (rj) {
@@ -660,7 +696,8 @@ int rpt_load_run(const char *dir, rpt_run_t *out, char *err, size_t errlen) {
                    &out->interface,        &out->vehicle_name, &out->vehicle_path,
                    &out->vehicle_hash,     &out->kernel,       &out->start_utc,
                    &out->record_error,     &out->end_reason,   &out->baseline_dir,
-                   &out->baseline_verdict, &out->baseline_out};
+                   &out->baseline_verdict, &out->baseline_out, &out->command,
+                   &out->trace_clock,      &out->end_utc};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->aborted = !out->has_run_json || !out->has_verdicts || !out->complete;
@@ -687,7 +724,8 @@ int rpt_not_run(const char *dir, const char *id, const char *title, const char *
   char **strs[] = {&out->hugbench_version, &out->git_revision, &out->seed,
                    &out->clock,            &out->interface,    &out->vehicle_name,
                    &out->vehicle_path,     &out->vehicle_hash, &out->kernel,
-                   &out->start_utc,        &out->record_error, &out->end_reason};
+                   &out->start_utc,        &out->record_error, &out->end_reason,
+                   &out->command,          &out->trace_clock,  &out->end_utc};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->verdict = RPT_ERROR;
@@ -712,10 +750,12 @@ void rpt_free_run(rpt_run_t *r) {
                   r->vehicle_path, r->vehicle_hash,     r->kernel,
                   r->start_utc,    r->record_error,     r->end_reason,
                   r->not_run,      r->baseline_dir,     r->baseline_verdict,
-                  r->baseline_out};
+                  r->baseline_out, r->command,          r->trace_clock,
+                  r->end_utc,      r->scenario_yaml};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     free(strs[i]);
   free_strv(r->requirements, r->n_requirements);
+  free_strv(r->sets, r->n_sets);
   for (size_t i = 0; i < r->n_faults; i++)
     free(r->faults[i].name);
   free(r->faults);
@@ -727,6 +767,7 @@ void rpt_free_run(rpt_run_t *r) {
     free(k->signal);
     free(k->expected);
     free(k->actual);
+    free_strv(k->requirements, k->n_requirements);
   }
   free(r->checks);
   free_strv(r->cols, r->n_cols);
@@ -734,6 +775,7 @@ void rpt_free_run(rpt_run_t *r) {
   for (size_t i = 0; i < r->n_events; i++) {
     free(r->events[i].event);
     free(r->events[i].label);
+    free(r->events[i].text);
   }
   free(r->events);
   free_strv(r->notes, r->n_notes);

@@ -278,16 +278,21 @@ static void test_html_fixtures(void **state) {
   write_to(path, 0, r, NFIX);
   char *h = slurp(path, NULL);
   check_html_common(h);
-  /* 7 plots per run; the aborted one has no thruster columns */
-  assert_int_equal(count(h, "<svg"), 7 + 7 + 7 + 6);
-  assert_int_equal(count(h, "</svg>"), 27);
+  /* 7 plots per run (the fixtures have no roll, heading, rudder or
+   * position columns); the aborted one has no thruster columns; the failed
+   * one has a plot of its own for its check on the watchdog */
+  assert_int_equal(count(h, "<svg"), 7 + 8 + 7 + 6);
+  assert_int_equal(count(h, "</svg>"), 28);
+  assert_int_equal(count(h, "data-signals=\"watchdog\""), 1);
+  /* every band is labelled in text at the band */
+  assert_int_equal(count(h, "<rect class=\"band\""), count(h, "<text class=\"band-label\""));
   assert_int_equal(count(h, "<section "), 4);
   assert_non_null(strstr(h, "REQ-GLIDE-001"));
   assert_non_null(strstr(h, "PASS (failed as expected)"));
   assert_non_null(strstr(h, "ERROR (aborted)"));
   assert_non_null(strstr(h, "p99 48.0 &#181;s"));
   assert_int_equal(count(h, "class=\"fault\""),
-                   7 + 7 + 6); /* fail, xfail, aborted shade their faults */
+                   8 + 7 + 6); /* fail, xfail, aborted shade their faults */
   assert_true(count(h, "class=\"band\"") >= 4);
   assert_non_null(strstr(h, "|cmd - fb| &lt;= 3 mm"));
   free(h);

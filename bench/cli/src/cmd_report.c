@@ -41,7 +41,7 @@ int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const ch
     rc = BENCH_EXIT_OUTPUT;
   }
   f = fopen(html, "w");
-  if (!f || rpt_write_html(f, runs, n) != 0 || fclose(f) != 0) {
+  if (!f || rpt_write_html_at(f, runs, n, html) != 0 || fclose(f) != 0) {
     fprintf(stderr, "%s: %s: cannot write\n", who, html);
     rc = BENCH_EXIT_OUTPUT;
   }

@@ -52,6 +52,8 @@ typedef struct {
   double band[2]; /* lo, hi */
   int has_window;
   double window[2]; /* t0, t1 */
+  char **requirements; /* verdicts.json "requirements": the ids this check verifies */
+  size_t n_requirements;
 } rpt_check_t;
 
 typedef struct {
@@ -65,6 +67,8 @@ typedef struct {
   char *event; /* never NULL */
   long a, b;   /* integer arguments (0 if absent or not a number) */
   char *label; /* a column "name" or "label" if events.csv has one, else NULL */
+  char *text;  /* the column "text": the event decoded by the bench ("controller mode
+                  glide; state descend"); NULL in a record without it */
 } rpt_event_t;
 
 typedef struct {
@@ -90,6 +94,13 @@ typedef struct {
   int has_loop;
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;
+  char *command, *trace_clock, *end_utc; /* run.json ("" when absent) */
+  char **sets;         /* run.json "sets": the --set options the run was given */
+  size_t n_sets;
+  double speed_factor; /* run.json: simulated over wall time (0: not known) */
+  char *scenario_yaml; /* the run directory's scenario.yaml (at most RPT_MAX_YAML bytes);
+                          NULL when there is none */
+  int has_trace;       /* the run directory has trace.log */
   double wall_s;       /* run.json loop_wall_s: the wall time of its loop (0: not known);
                           the JUnit times */
   rpt_fault_t *faults; /* from run.json, else paired fault_on/fault_off events */
@@ -176,12 +187,23 @@ int rpt_write_junit(FILE *f, const rpt_run_t *runs, size_t n);
 
 /* Writes one self-contained HTML file (inline CSS and SVG, no scripts, no
  * external references; well-formed XML as well) for the n runs to f.
- * Returns as rpt_write_junit(). Allocates temporary buffers; blocks on f. */
+ * Returns as rpt_write_junit(). Allocates temporary buffers; blocks on f.
+ * The links to each run's record files are its directory as loaded. */
 int rpt_write_html(FILE *f, const rpt_run_t *runs, size_t n);
+
+/* As rpt_write_html(), for a file that will be at html_path (NULL: as
+ * rpt_write_html): the links to each run's telemetry.csv, trace.log and
+ * events.csv are relative to html_path's folder, so the report and its run
+ * directories can be moved together. */
+int rpt_write_html_at(FILE *f, const rpt_run_t *runs, size_t n, const char *html_path);
 
 /* Maximum points drawn per plotted line (longer telemetry is decimated by
  * keeping each bucket's minimum and maximum, so spikes survive). */
 #define RPT_MAX_PLOT_POINTS 2000
+
+/* The largest scenario.yaml the loader keeps for the report (a larger one is
+ * noted and left out). */
+#define RPT_MAX_YAML (256 * 1024)
 
 /* Longest text printed from any one file string, in bytes; longer text is cut
  * at a UTF-8 boundary and marked "... [truncated, N bytes]". */
