@@ -269,6 +269,30 @@ static void test_band(void **state) {
   expect_bad(f, SCN_ERANGE, line_of(f, "[205, 0]"), "checks[0].band", "lo is above hi");
 }
 
+/* A check's requirement ids: read; each must be one of the scenario's, an
+ * identifier, not listed twice; the error at its FILE:LINE. */
+static void test_check_requirements(void **state) {
+  char err[512];
+  (void)state;
+  const char *f = variant("creq", "band: [0, 205]",
+                          "    band: [0, 205]\n    requirements: [HUG-REQ-010, HUG-REQ-042]\n");
+  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(g_sc.checks[0].n_requirements, 2);
+  assert_string_equal(g_sc.checks[0].requirements[1], "HUG-REQ-042");
+  assert_int_equal(g_sc.checks[1].n_requirements, 0);
+  f = variant("creq-unknown", "band: [0, 205]",
+              "    band: [0, 205]\n    requirements: [HUG-REQ-010, HUG-REQ-999]\n");
+  expect_bad(f, SCN_ECHECK, line_of(f, "HUG-REQ-999"), "checks[0].requirements[1]",
+             "not one of the scenario's requirements");
+  f = variant("creq-ident", "band: [0, 205]", "    band: [0, 205]\n    requirements: [\"a b\"]\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "\"a b\""), "checks[0].requirements[0]",
+             "not a requirement id");
+  f = variant("creq-twice", "band: [0, 205]",
+              "    band: [0, 205]\n    requirements: [HUG-REQ-010, HUG-REQ-010]\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "HUG-REQ-010, HUG-REQ-010"), "checks[0].requirements[1]",
+             "listed twice");
+}
+
 static void test_window(void **state) {
   const char *f = variant("window", "window: [200, 500]", "    window: [200, 5000]\n");
   (void)state;
@@ -634,7 +658,7 @@ int main(void) {
       cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
-      cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band),
+      cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band), cmocka_unit_test(test_check_requirements),
       cmocka_unit_test(test_realtime_limits),
       cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
