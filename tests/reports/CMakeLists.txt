@@ -8,3 +8,13 @@ hug_pin_dds()
 hug_test(test_campaign_report)
 target_link_libraries(test_campaign_report PRIVATE hug_reports)
 set_tests_properties(test_campaign_report PROPERTIES LABELS "unit;reports")
+
+# The reports as their consumers read them: the HTML in headless Chromium
+# (its DOM checked; skipped without chromium), the JUnit file with junitparser.
+foreach(mode chromium junit)
+  add_test(NAME report_${mode}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_view.sh ${mode} $<TARGET_FILE:hugbench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-${mode})
+  set_tests_properties(report_${mode} PROPERTIES LABELS "cli;reports" TIMEOUT 180
+    SKIP_RETURN_CODE 77)
+endforeach()
