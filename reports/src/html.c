@@ -498,8 +498,12 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
   } else if (no_checks(r)) {
     fputs("NO CHECKS: this run has no checks, so nothing was verified (it is not a pass).", f);
   } else {
-    fprintf(f, "%s: %zu of %zu check%s not passed", outcome_label(r), bad, r->n_checks,
-            r->n_checks == 1 ? "" : "s");
+    if (bad)
+      fprintf(f, "%s: %zu of %zu check%s did not pass", outcome_label(r), bad, r->n_checks,
+              r->n_checks == 1 ? "" : "s");
+    else
+      fprintf(f, "%s: %s %zu check%s passed", outcome_label(r), r->n_checks == 1 ? "the" : "all",
+              r->n_checks, r->n_checks == 1 ? "" : "s");
     if (r->expected_to_fail) fputs(" (the scenario is expected to fail)", f);
     fputs(".", f);
   }
@@ -713,8 +717,34 @@ static int has_req(char *const *v, size_t n, const char *id) {
   return 0;
 }
 
-/* Rows of requirement id: each check naming it, or the whole scenario
- * when it lists the requirement and no check names it. */
+/* One row of the matrix: the requirement's cell on its first row (spanning
+ * its rows), the scenario, the check (NULL: the whole scenario), the verdict. */
+static void matrix_row(FILE *f, const char *id, size_t row, size_t span, const rpt_run_t *r,
+                       size_t idx, const rpt_check_t *ck) {
+  fputs("<tr>", f);
+  if (row == 0) {
+    fprintf(f, "<td class=\"id\" rowspan=\"%zu\">", span);
+    rpt_xml_put(f, id, 128, 0);
+    fputs("</td>", f);
+  }
+  fprintf(f, "<td class=\"id\"><a href=\"#run-%zu\">", idx + 1);
+  rpt_xml_put(f, rpt_run_name(r), 256, 0);
+  fputs("</a></td>", f);
+  if (ck) {
+    td_class(f, "id", ck->id, 256);
+    fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", vclass(ck->verdict),
+            check_verdict_label(r, ck));
+  } else {
+    fprintf(f,
+            "<td class=\"muted\">(the whole scenario: no check names it)</td>"
+            "<td class=\"%s nowrap\">%s</td></tr>\n",
+            outcome_class(r), outcome_label(r));
+  }
+}
+
+/* Rows of requirement id (written when f != NULL; counted either way): each
+ * check naming it, or the whole scenario when it lists the requirement and
+ * no check names it. */
 static size_t matrix_rows(const rpt_run_t *runs, size_t n, const char *id, FILE *f,
                           size_t span) {
   size_t rows = 0;
@@ -725,37 +755,11 @@ static size_t matrix_rows(const rpt_run_t *runs, size_t n, const char *id, FILE 
       const rpt_check_t *ck = &r->checks[k];
       if (!has_req(ck->requirements, ck->n_requirements, id)) continue;
       named++;
-      if (f) {
-        fputs("<tr>", f);
-        if (rows == 0) {
-          fprintf(f, "<td class=\"id\" rowspan=\"%zu\">", span);
-          rpt_xml_put(f, id, 128, 0);
-          fputs("</td>", f);
-        }
-        fprintf(f, "<td class=\"id\"><a href=\"#run-%zu\">", i + 1);
-        rpt_xml_put(f, rpt_run_name(r), 256, 0);
-        fputs("</a></td>", f);
-        td_class(f, "id", ck->id, 256);
-        fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", vclass(ck->verdict),
-                check_verdict_label(r, ck));
-      }
+      if (f) matrix_row(f, id, rows, span, r, i, ck);
       rows++;
     }
     if (!named && has_req(r->requirements, r->n_requirements, id)) {
-      if (f) {
-        fputs("<tr>", f);
-        if (rows == 0) {
-          fprintf(f, "<td class=\"id\" rowspan=\"%zu\">", span);
-          rpt_xml_put(f, id, 128, 0);
-          fputs("</td>", f);
-        }
-        fprintf(f, "<td class=\"id\"><a href=\"#run-%zu\">", i + 1);
-        rpt_xml_put(f, rpt_run_name(r), 256, 0);
-        fprintf(f,
-                "</a></td><td class=\"muted\">(the whole scenario: no check names it)</td>"
-                "<td class=\"%s nowrap\">%s</td></tr>\n",
-                outcome_class(r), outcome_label(r));
-      }
+      if (f) matrix_row(f, id, rows, span, r, i, NULL);
       rows++;
     }
   }

@@ -1,8 +1,12 @@
 /* Fuzz target: the JUnit XML and HTML writers (rpt_write_junit,
  * rpt_write_html) fed hostile strings -- '<', '&', quotes, control
  * characters, invalid UTF-8, very long text -- in every text field of a run
- * (names, titles, requirements, check texts, faults, events, labels, notes,
- * telemetry column names) and odd numbers (NaN, infinities, huge).
+ * (names, titles, requirements, check texts and their requirement ids,
+ * faults, events with their decoded text, labels, notes, telemetry column
+ * names -- a checked one gets a plot of its own --, the command, the --set
+ * options, the trace clock, the end time, the scenario file shown in the
+ * report, the run's directory in the record links) and odd numbers (NaN,
+ * infinities, huge); with checks and without (NO CHECKS).
  * Oracle: both outputs are well-formed XML (libxml2, no network, no
  * entities), so no input string can break out of its element or
  * attribute. */
@@ -19,7 +23,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-#define NS 24
+#define NS 32
 
 static void quiet(void *ctx, const char *msg, ...) {
   (void)ctx;
@@ -65,6 +69,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   double odd[] = {NAN, INFINITY, -INFINITY, 1e308, -0.0, 42.5};
   double x = size ? odd[data[0] % 6] : 0.0;
 
+  char *creqs[2] = {s[24], s[25]};
   rpt_check_t checks[2];
   memset(checks, 0, sizeof checks);
   for (int i = 0; i < 2; i++) {
@@ -83,13 +88,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     checks[i].has_window = i;
     checks[i].window[0] = 0.0;
     checks[i].window[1] = x;
+    checks[i].requirements = creqs;
+    checks[i].n_requirements = (size_t)(2 - i);
+    checks[i].has_first = 1;
+    checks[i].first_t_s = i ? 1.0 : x;
+    checks[i].first_value = x;
   }
+  checks[1].signal = s[15]; /* a column no standard plot shows: a plot of its own */
   rpt_fault_t faults[1] = {{s[8], 2.0, NAN}};
-  rpt_event_t events[2] = {{1.0, s[9], 1, 2, s[10]}, {x, s[11], -1, 0, NULL}};
+  rpt_event_t events[3] = {{1.0, s[9], 1, 2, s[10], s[26]},
+                           {x, s[11], -1, 0, NULL, NULL},
+                           {2.0, "fault_on", 0, 0, s[8], s[27]}};
   char *reqs[2] = {s[12], s[13]};
   char *notes[1] = {s[14]};
-  char *cols[3] = {"t_s", "depth_m", s[15]};
-  double tel[12] = {0, 1, 2, 1, 2, x, 2, 3, 4, 3, x, 5};
+  char *sets[2] = {s[28], s[29]};
+  char *cols[6] = {"t_s", "depth_m", s[15], "ctrl_faults", "north_m", "east_m"};
+  double tel[24] = {0, 1, 2, 0, 0, 0, 1, 2, x, 3, 1, x, 2, 3, 4, 1, 2, 2, 3, x, 5, 0, x, 3};
   rpt_run_t run;
   memset(&run, 0, sizeof run);
   run.dir = s[16];
@@ -121,11 +135,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   run.checks = checks;
   run.n_checks = 2;
   run.cols = cols;
-  run.n_cols = 3;
+  run.n_cols = 6;
   run.n_rows = 4;
   run.data = tel;
   run.events = events;
-  run.n_events = 2;
+  run.n_events = 3;
+  run.command = s[30];
+  run.sets = sets;
+  run.n_sets = 2;
+  run.trace_clock = s[31];
+  run.end_utc = s[3];
+  run.end_reason = s[6];
+  run.scenario_yaml = s[7];
+  run.has_trace = 1;
+  run.wall_s = x;
+  run.speed_factor = 3.0;
+  run.expected_to_fail = (int)(size % 5 == 0);
+  if (size % 3 == 0) run.n_checks = 0; /* NO CHECKS */
   run.notes = notes;
   run.n_notes = 1;
 
@@ -142,7 +168,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   n = 0;
   f = open_memstream(&buf, &n);
   if (f) {
-    (void)rpt_write_html(f, &run, 1);
+    (void)rpt_write_html_at(f, &run, 1, size % 2 ? "report.html" : NULL);
     fclose(f);
     must_parse("report.html", buf, n);
     free(buf);
