@@ -14,6 +14,8 @@
 #include <fcntl.h>
 #include <math.h>
 #include <modbus/modbus.h>
+
+#include "hug/bench_mbio.h" /* mbio_describe_write: the text of an operator event */
 #include <netinet/in.h>
 #include <poll.h>
 #include <pthread.h>
@@ -214,6 +216,21 @@ static void cleanup(void) {
   assert_int_equal(system(cmd), 0);
 }
 
+/* An operator's write as events.csv's text says it: the register's name,
+ * its value scaled, signed where the register is, and its unit. */
+static void test_describe_write(void **state) {
+  char buf[96];
+  (void)state;
+  assert_int_equal(mbio_describe_write(1004, 500, buf, sizeof buf), 0);
+  assert_string_equal(buf, "holding register FAULT_DEPTH_OFFSET = 5.00 m");
+  assert_int_equal(mbio_describe_write(1004, (uint16_t)-250, buf, sizeof buf), 0);
+  assert_string_equal(buf, "holding register FAULT_DEPTH_OFFSET = -2.50 m");
+  assert_int_equal(mbio_describe_write(10, 1, buf, sizeof buf), 0);
+  assert_string_equal(buf, "coil FAULT_LEAK on");
+  assert_int_equal(mbio_describe_write(1999, 7, buf, sizeof buf), -1);
+  assert_non_null(strstr(buf, "not in the map"));
+}
+
 /* Every kind of register, read and written; the writes take effect in the
  * loop (events.csv, telemetry); exceptions for what the map does not allow;
  * STOP ends the run with a complete record. */
@@ -288,6 +305,9 @@ static void test_registers(void **state) {
   const char *ev = slurp("events.csv");
   assert_non_null(strstr(ev, ",operator,1002,10100,"));
   assert_non_null(strstr(ev, ",operator,1003,300,"));
+  /* the text column decodes them: register name, scaled value, unit */
+  assert_non_null(strstr(ev, ",operator (Modbus) wrote holding register WATER_DENSITY = 1010.0 kg/m^3\n"));
+  assert_non_null(strstr(ev, ",operator (Modbus) wrote holding register RPM_LIMIT = 300 rpm\n"));
   const char *on = strstr(ev, ",fault_on,");
   assert_non_null(on);
   assert_non_null(strstr(ev, "operator:leak"));
@@ -933,6 +953,7 @@ static void test_rtu(void **state) {
 int main(void) {
   signal(SIGPIPE, SIG_IGN);
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_describe_write),
       cmocka_unit_test(test_registers),
       cmocka_unit_test(test_pause_realtime),
       cmocka_unit_test(test_pause_lockstep),
