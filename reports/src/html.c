@@ -148,6 +148,31 @@ static double *track_distance(const rpt_run_t *r) {
   return d;
 }
 
+/* For a plot of the controller's mode or state: the values it took, by
+ * name ("values: 1 descend, 3 ascend, 7 done"); NULL for other columns. */
+static const char *code_names(const rpt_run_t *r, const char *col, char *buf, size_t n) {
+  int sig = !strcmp(col, "ctrl_state")  ? CANIO_SIG_CTRL_HEARTBEAT_STATE
+            : !strcmp(col, "ctrl_mode") ? CANIO_SIG_CTRL_HEARTBEAT_MODE
+                                        : -1;
+  int ic = rpt_column(r, col);
+  if (sig < 0 || ic < 0) return NULL;
+  long seen[16];
+  size_t ns = 0, k = (size_t)snprintf(buf, n, "Values:");
+  for (size_t i = 0; i < r->n_rows && ns < 16; i++) {
+    double v = r->data[i * r->n_cols + (size_t)ic];
+    if (!isfinite(v)) continue;
+    size_t j = 0;
+    while (j < ns && seen[j] != (long)v) j++;
+    if (j == ns) seen[ns++] = (long)v;
+  }
+  for (size_t j = 0; j < ns && k < n; j++) {
+    char name[48];
+    const char *nm = canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, sig, seen[j], name, sizeof name);
+    k += (size_t)snprintf(buf + k, n - k, "%s %ld %s", j ? "," : "", seen[j], nm ? nm : "?");
+  }
+  return ns ? buf : NULL;
+}
+
 static void write_plots(FILE *f, const rpt_run_t *r) {
   rpt_plot_t std[N_PLOTS];
   int done[N_PLOTS];
@@ -169,7 +194,9 @@ static void write_plots(FILE *f, const rpt_run_t *r) {
     for (size_t i = 0; i < N_PLOTS && !seen; i++) seen = rpt_plot_has_check(ck, &std[i]);
     for (size_t j = 0; j < k && !seen; j++) seen = !strcmp(r->checks[j].signal, ck->signal);
     if (seen) continue;
-    rpt_plot_t p = time_plot(ck->signal, col_unit(ck->signal), 0, NULL);
+    char note[512];
+    rpt_plot_t p = time_plot(ck->signal, col_unit(ck->signal), 0,
+                             code_names(r, ck->signal, note, sizeof note));
     add_series(&p, r, ck->signal, ck->signal, BLUE, 0);
     checked += rpt_plot_write(f, r, &p);
   }
@@ -446,6 +473,11 @@ static const char *check_verdict_label(const rpt_run_t *r, const rpt_check_t *k)
   return k->verdict == RPT_PASS ? "pass" : rpt_verdict_name(k->verdict);
 }
 
+/* A failed check of a run expected to fail counts as a pass: green. */
+static const char *check_verdict_class(const rpt_run_t *r, const rpt_check_t *k) {
+  return k->verdict == RPT_FAIL && r->expected_to_fail ? "pass" : vclass(k->verdict);
+}
+
 static void write_checks(FILE *f, const rpt_run_t *r) {
   fputs("<h3>Checks</h3>\n", f);
   if (r->n_checks == 0) {
@@ -472,7 +504,7 @@ static void write_checks(FILE *f, const rpt_run_t *r) {
     if (k->has_first) fprintf(f, "%.3f (%g)", k->first_t_s, k->first_value);
     fputs("</td>", f);
     td_pair(f, k->has_window, k->window);
-    fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", vclass(k->verdict),
+    fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", check_verdict_class(r, k),
             check_verdict_label(r, k));
   }
   fputs("</table>\n", f);
@@ -524,7 +556,7 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
     for (size_t i = 0; i < r->n_checks; i++) {
       const rpt_check_t *k = &r->checks[i];
       if (k->verdict == RPT_PASS) continue;
-      fprintf(f, "<tr class=\"%s\">", vclass(k->verdict));
+      fprintf(f, "<tr class=\"%s\">", check_verdict_class(r, k));
       td_class(f, "id", k->id, 256);
       fputs("<td class=\"num\">", f);
       if (k->has_band) fprintf(f, "[%g, %g]", k->band[0], k->band[1]);
@@ -732,7 +764,7 @@ static void matrix_row(FILE *f, const char *id, size_t row, size_t span, const r
   fputs("</a></td>", f);
   if (ck) {
     td_class(f, "id", ck->id, 256);
-    fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", vclass(ck->verdict),
+    fprintf(f, "<td class=\"%s nowrap\">%s</td></tr>\n", check_verdict_class(r, ck),
             check_verdict_label(r, ck));
   } else {
     fprintf(f,
