@@ -712,7 +712,7 @@ static void write_environment(FILE *f, const rpt_run_t *r) {
     write_strv(f, r->sets, r->n_sets);
     fputs("</td></tr>\n", f);
   }
-  fputs("<tr><th>loop latency</th><td class=\"num\">", f);
+  fputs("<tr><th>loop latency</th><td class=\"nowrap\">", f);
   if (r->has_loop)
     fprintf(f, "p50 %.1f &#181;s, p99 %.1f &#181;s, max %.1f &#181;s, overruns %lld",
             r->loop_p50_us, r->loop_p99_us, r->loop_max_us, r->loop_overruns);

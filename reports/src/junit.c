@@ -307,7 +307,7 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     if (k->has_band) fprintf(f, "\nband: [%g, %g]", k->band[0], k->band[1]);
     if (k->has_window) fprintf(f, "\nwindow: [%g, %g] s", k->window[0], k->window[1]);
     if (k->n_requirements) {
-      fputs("\nverifies:", f);
+      fputs("\nthis check verifies:", f);
       for (size_t q = 0; q < k->n_requirements; q++) {
         fputc(' ', f);
         rpt_xml_put(f, k->requirements[q], MSG_MAX, 0);

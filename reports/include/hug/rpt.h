@@ -180,7 +180,11 @@ rpt_verdict_t rpt_run_outcome(const rpt_run_t *run);
 const char *rpt_run_name(const rpt_run_t *run);
 
 /* Writes JUnit XML (the Jenkins/GitLab flavour: tests/reports/junit.xsd) for
- * the n runs to f: one <testsuite> per run, one <testcase> per check.
+ * the n runs to f: one <testsuite> per run, one <testcase> per check, each
+ * with <properties> of the requirement ids it verifies (the check's, else
+ * the scenario's), `expected_failure` on a failure the scenario expects and
+ * `no_checks` on the `run` testcase of a run without checks; times in wall
+ * seconds (run.json loop_wall_s), the simulated time a suite property.
  * Returns 0, RPT_EIO if a write failed, RPT_EINVAL for f == NULL or
  * runs == NULL with n > 0.  Allocates nothing beyond stdio; blocks on f. */
 int rpt_write_junit(FILE *f, const rpt_run_t *runs, size_t n);
