@@ -540,7 +540,7 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
     fputs(".", f);
   }
   fputs("</p>\n", f);
-  if (r->end_reason[0]) {
+  if (r->end_reason && r->end_reason[0]) {
     fprintf(f, "<p class=\"fail\"><b>%s:</b> ", rpt_end_label(r));
     rpt_xml_put(f, r->end_reason, TXT_MAX, 0);
     fputs("</p>\n", f);

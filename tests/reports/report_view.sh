@@ -41,6 +41,10 @@ scn=$src/fixtures/scenarios
 [ "$(ls -d "$work"/suite/*/ | wc -l)" -eq 4 ] || fail "the suite did not run 4 scenarios: $(cat "$work/suite.txt")"
 
 if [ "$mode" = junit ]; then
+  if command -v xmllint >/dev/null 2>&1; then # as CI reads it: the schema of tests/reports
+    xmllint --noout --schema "$src/tests/reports/junit.xsd" "$work/suite/junit.xml" 2>"$work/xsd.err" ||
+      fail "junit.xml does not validate: $(tail -3 "$work/xsd.err")"
+  fi
   exec $py - "$work/suite" <<'EOF'
 import json, os, sys
 from junitparser import JUnitXml, Properties
