@@ -362,6 +362,20 @@ static int fault_event(const rpt_run_t *r, const rpt_event_t *e) {
   return !strcmp(e->event, "timeline") && (e->b == 0 || e->b == 1); /* scn_action_t */
 }
 
+/* The parameters the timeline gave a fault ("north=0 east=0.2"): what its
+ * timeline event's text has after the fault's name; NULL if none. */
+static const char *fault_params(const rpt_run_t *r, const rpt_fault_t *ft) {
+  for (size_t i = 0; i < r->n_events; i++) {
+    const rpt_event_t *e = &r->events[i];
+    if (strcmp(e->event, "timeline") || !e->text || !e->label || strcmp(e->label, ft->name) ||
+        fabs(e->t_s - ft->start_s) > 1e-3)
+      continue;
+    const char *p = strstr(e->text, ft->name);
+    if (p && p[strlen(ft->name)] == ' ' && p[strlen(ft->name) + 1]) return p + strlen(ft->name) + 1;
+  }
+  return NULL;
+}
+
 /* The controller's fault bits by name ("leak + max depth"). */
 static void put_ctrl_faults(FILE *f, long v) {
   char buf[64];
@@ -425,6 +439,12 @@ static void write_timeline(FILE *f, const rpt_run_t *r) {
       const rpt_fault_t *ft = &r->faults[tl[j].i];
       fprintf(f, "<tr class=\"fault-row\"><td class=\"num\">%.3f</td><td>fault</td><td>", tl[j].t);
       rpt_xml_put(f, ft->name, TXT_MAX, 0);
+      const char *params = fault_params(r, ft);
+      if (params) {
+        fputs(" (", f);
+        rpt_xml_put(f, params, TXT_MAX, 0);
+        fputs(")", f);
+      }
       if (isnan(ft->end_s))
         fprintf(f, ": from <span class=\"num\">%.3f s</span> to the end of the run</td></tr>\n",
                 ft->start_s);

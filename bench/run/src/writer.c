@@ -199,11 +199,16 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     snprintf(buf, n, "check %s: %s", label,
              e->b == 1 ? "pass" : e->b == 0 ? "FAIL" : "not evaluated");
     break;
-  case BENCH_EV_TIMELINE:
-    snprintf(buf, n, "timeline event %d: %s%s%s", e->a, scn_action_name(e->b),
-             strcmp(label, scn_action_name(e->b)) ? " " : "",
-             strcmp(label, scn_action_name(e->b)) ? label : "");
+  case BENCH_EV_TIMELINE: { /* "timeline event 0: set current_scale=1.5" */
+    size_t k = (size_t)snprintf(buf, n, "timeline event %d: %s%s%s", e->a, scn_action_name(e->b),
+                                strcmp(label, scn_action_name(e->b)) ? " " : "",
+                                strcmp(label, scn_action_name(e->b)) ? label : "");
+    const scn_event_t *ev =
+        w->scn && e->a >= 0 && (unsigned)e->a < w->scn->n_events ? &w->scn->events[e->a] : NULL;
+    for (unsigned p = 0; ev && p < ev->n_params && k < n; p++)
+      k += (size_t)snprintf(buf + k, n - k, " %s=%g", ev->params[p].key, ev->params[p].value);
     break;
+  }
   case BENCH_EV_MISSION:
     snprintf(buf, n, "mission command sent: %s",
              vname(CANIO_MSG_MISSION_CMD, CANIO_SIG_MISSION_CMD_COMMAND, e->a, x, sizeof x));
