@@ -274,7 +274,7 @@ const char rpt_html_css[] =
     "header.run-head{background:#fafafa;border:1px solid #ddd;padding:.6em .9em;margin:.4em 0}"
     "header.run-head p{margin:.35em 0}.verdict-line{font-size:1.1em;font-weight:bold}"
     "figure.plot{margin:.6em 0}figure.plot figcaption{font-size:.85em}"
-    "svg.plot{display:block;border:1px solid #ddd}"
+    "svg.plot{display:block;border:1px solid #ddd;width:100%;max-width:1000px;height:auto}"
     "details{margin:.5em 0}summary{cursor:pointer;font-weight:bold}"
     ".fault-row{background:#fdedec}.muted{color:#777}";
 
