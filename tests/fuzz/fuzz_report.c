@@ -140,13 +140,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   run.data = tel;
   run.events = events;
   run.n_events = 3;
-  run.command = s[30];
+  /* the run's newer text fields, each a hostile string */
+  struct {
+    char **field;
+    int k;
+  } more[] = {{&run.command, 30}, {&run.trace_clock, 31}, {&run.end_utc, 3},
+              {&run.end_reason, 6}, {&run.scenario_yaml, 7}};
+  for (size_t i = 0; i < sizeof more / sizeof more[0]; i++) *more[i].field = s[more[i].k];
   run.sets = sets;
   run.n_sets = 2;
-  run.trace_clock = s[31];
-  run.end_utc = s[3];
-  run.end_reason = s[6];
-  run.scenario_yaml = s[7];
   run.has_trace = 1;
   run.wall_s = x;
   run.speed_factor = 3.0;
