@@ -188,14 +188,27 @@ static void add_rates(json_t *o) {
   }
 }
 
-int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
-                 size_t errlen) {
-  unsigned *ord = malloc((c->n_runs ? c->n_runs : 1) * sizeof *ord);
-  if (ord == NULL) return CAMP_ENOMEM;
-  for (unsigned i = 0; i < c->n_runs; i++) ord[i] = i;
-  qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
-  json_t *top = json_object(), *camp = json_object(), *params = json_array(), *runs = json_array();
-  json_t *by_scn = json_object(), *by_check = json_object();
+/* One parameter of the plan for campaign.json: key, kind, and its values
+ * (a grid) or its distribution's settings (a dispersion). */
+static json_t *param_json(const camp_param_t *cp) {
+  json_t *e = json_pack("{s:s,s:s}", "key", cp->key, "kind", camp_kind_name(cp->kind));
+  if (cp->kind == CAMP_GRID) {
+    json_t *v = json_array();
+    for (unsigned k = 0; k < cp->n_values; k++)
+      json_array_append_new(v, json_string(cp->values[k]));
+    json_object_set_new(e, "values", v);
+  } else {
+    static const char *const names[] = {"mean", "sd", "lo", "hi"};
+    for (int k = 0; k < 4; k++)
+      if (cp->text[k][0]) json_object_set_new(e, names[k], json_string(cp->text[k]));
+    json_object_set_new(e, "factor", json_boolean(cp->mult));
+  }
+  return e;
+}
+
+/* campaign.json's "campaign": the plan (file, id, seed, scenarios, parameters, baseline). */
+static json_t *plan_json(const camp_t *c) {
+  json_t *camp = json_object(), *params = json_array();
   json_object_set_new(camp, "file", json_string(c->file));
   json_object_set_new(camp, "id", json_string(c->id));
   json_object_set_new(camp, "seed", json_integer((json_int_t)c->seed));
@@ -206,24 +219,163 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
     json_array_append_new(scns, json_pack("{s:s,s:s}", "id", c->scenarios[s].id, "path",
                                           c->scenarios[s].path));
   json_object_set_new(camp, "scenarios", scns);
-  for (unsigned p = 0; p < c->n_params; p++) {
-    const camp_param_t *cp = &c->params[p];
-    json_t *e = json_pack("{s:s,s:s}", "key", cp->key, "kind", camp_kind_name(cp->kind));
-    if (cp->kind == CAMP_GRID) {
-      json_t *v = json_array();
-      for (unsigned k = 0; k < cp->n_values; k++) json_array_append_new(v, json_string(cp->values[k]));
-      json_object_set_new(e, "values", v);
-    } else {
-      static const char *const names[] = {"mean", "sd", "lo", "hi"};
-      for (int k = 0; k < 4; k++)
-        if (cp->text[k][0]) json_object_set_new(e, names[k], json_string(cp->text[k]));
-      json_object_set_new(e, "factor", json_boolean(cp->mult));
-    }
-    json_array_append_new(params, e);
-  }
+  for (unsigned p = 0; p < c->n_params; p++)
+    json_array_append_new(params, param_json(&c->params[p]));
   json_object_set_new(camp, "parameters", params);
   json_object_set_new(camp, "baseline", c->baseline[0] ? json_string(c->baseline) : json_null());
-  json_object_set_new(top, "campaign", camp);
+  return camp;
+}
+
+/* The checks of a run's record (and its baseline comparison, as a check
+ * 'baseline') as a list; each counted under SCENARIO/CHECK in by_check. */
+static json_t *checks_json(const camp_scenario_t *sc, const rpt_run_t *rec, json_t *by_check) {
+  json_t *checks = json_array();
+  for (size_t i = 0; i < rec->n_checks; i++) {
+    const rpt_check_t *ck = &rec->checks[i];
+    json_array_append_new(checks, json_pack("{s:s,s:s}", "id", ck->id, "verdict",
+                                            rpt_verdict_name(ck->verdict)));
+    char name[2 * CAMP_ID_MAX + 8];
+    snprintf(name, sizeof name, "%s/%s", sc->id, ck->id);
+    json_t *cr = rate(by_check, name);
+    count(cr, ck->verdict == RPT_PASS ? "pass" : ck->verdict == RPT_FAIL ? "fail" : "error");
+  }
+  if (rec->has_baseline) { /* the comparison with the stored run, as a check */
+    json_array_append_new(checks, json_pack("{s:s,s:s}", "id", "baseline", "verdict",
+                                            rec->baseline_differs ? "fail" : "pass"));
+    char name[CAMP_ID_MAX + 16];
+    snprintf(name, sizeof name, "%s/baseline", sc->id);
+    count(rate(by_check, name), rec->baseline_differs ? "fail" : "pass");
+  }
+  return checks;
+}
+
+/* campaign.json's entry for run r with outcome o: what it was, its verdict,
+ * metrics and checks (the checks counted in by_check). */
+static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o,
+                        json_t *by_check) {
+  const camp_scenario_t *sc = &c->scenarios[r->scenario];
+  json_t *e = json_object();
+  json_object_set_new(e, "id", json_string(r->id));
+  json_object_set_new(e, "index", json_integer(r->index));
+  json_object_set_new(e, "scenario", json_string(sc->id));
+  json_object_set_new(e, "scenario_path", json_string(sc->path));
+  json_object_set_new(e, "seed", json_integer(r->seed));
+  json_t *vals = json_array();
+  for (unsigned p = 0; p < c->n_params; p++)
+    json_array_append_new(vals, json_pack("{s:s,s:s,s:o}", "key", c->params[p].key, "set",
+                                          r->value[p], "si", num_or_null(r->si[p])));
+  json_object_set_new(e, "values", vals);
+  json_object_set_new(e, "command", json_string(r->command));
+  char rd[CAMP_PATH_MAX + 160];
+  snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
+  json_object_set_new(e, "dir", json_string(rd));
+  json_object_set_new(e, "verdict", json_string(k_verdicts[o->verdict]));
+  json_object_set_new(e, "reason", o->reason[0] ? json_string(o->reason) : json_null());
+  json_t *checks;
+  if (o->verdict <= 2 && o->has_record) {
+    json_object_set_new(e, "metrics", metrics(&o->rec));
+    checks = checks_json(sc, &o->rec, by_check);
+  } else {
+    json_object_set_new(e, "metrics", json_null());
+    checks = json_array();
+  }
+  json_object_set_new(e, "checks", checks);
+  return e;
+}
+
+/* junit.xml's testcase for run r with outcome o, into f: its failed checks,
+ * or its error, and its command. */
+static void junit_case(FILE *f, const camp_scenario_t *sc, const camp_run_t *r,
+                       const outcome_t *o) {
+  fprintf(f, "    <testcase classname=\"campaign.");
+  xml_text(f, sc->id);
+  fprintf(f, "\" name=\"");
+  xml_text(f, r->id);
+  fprintf(f, "\" time=\"0\">\n");
+  if (o->verdict == 1) {
+    fprintf(f, "      <failure message=\"checks failed\" type=\"fail\">");
+    for (size_t i = 0; i < o->rec.n_checks; i++)
+      if (o->rec.checks[i].verdict == RPT_FAIL) {
+        xml_text(f, o->rec.checks[i].id);
+        fputc('\n', f);
+      }
+    if (o->rec.has_baseline && o->rec.baseline_differs) {
+      fputs("baseline: ", f);
+      xml_text(f, o->rec.baseline_out);
+      fputc('\n', f);
+    }
+    fprintf(f, "</failure>\n");
+  } else if (o->verdict >= 2) {
+    fprintf(f, "      <error message=\"");
+    xml_text(f, o->reason);
+    fprintf(f, "\" type=\"%s\"/>\n", k_verdicts[o->verdict]);
+  }
+  fprintf(f, "      <system-out>");
+  xml_text(f, r->command);
+  fprintf(f, "</system-out>\n    </testcase>\n");
+}
+
+/* The runs' verdicts, counted. */
+typedef struct {
+  unsigned done, pass, fail, err;
+} tally_t;
+
+/* Reads every run (in id order) into campaign.json's runs, the pass rates
+ * by scenario and by check, the tally, and junit.xml's testcases into bf. */
+static void collect_runs(const camp_t *c, const char *dir, const unsigned *ord, json_t *runs,
+                         json_t *by_scn, json_t *by_check, FILE *bf, tally_t *t) {
+  for (unsigned k = 0; k < c->n_runs; k++) {
+    const camp_run_t *r = &c->runs[ord[k]];
+    const camp_scenario_t *sc = &c->scenarios[r->scenario];
+    outcome_t o;
+    outcome(c, dir, r, &o);
+    json_array_append_new(runs, run_json(c, r, &o, by_check));
+    count(rate(by_scn, sc->id), k_verdicts[o.verdict]);
+    t->done += o.verdict <= 1;
+    t->pass += o.verdict == 0;
+    t->fail += o.verdict == 1;
+    t->err += o.verdict >= 2;
+    junit_case(bf, sc, r, &o); /* junit: one testcase per run */
+    rpt_free_run(&o.rec);
+  }
+}
+
+/* junit.xml into jx: one testsuite, the campaign, around the testcases in body. */
+static void write_junit(FILE *jx, const camp_t *c, const char *body, size_t body_len,
+                        const tally_t *t) {
+  fprintf(jx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
+  fprintf(jx, "  <testsuite name=\"campaign ");
+  xml_text(jx, c->id);
+  fprintf(jx, "\" tests=\"%u\" failures=\"%u\" errors=\"%u\" skipped=\"0\" time=\"0\">\n", c->n_runs,
+          t->fail, t->err);
+  if (body) fwrite(body, 1, body_len, jx);
+  fprintf(jx, "  </testsuite>\n</testsuites>\n");
+}
+
+/* DIR/report.html from the campaign.json at cp: 0, or -1 with err set. */
+static int write_report(const char *dir, const char *cp, char *err, size_t errlen) {
+  char hp[CAMP_PATH_MAX + 32], why[CAMP_PATH_MAX + 160];
+  snprintf(hp, sizeof hp, "%s/report.html", dir);
+  FILE *h = fopen(hp, "w");
+  int rc = h ? rpt_write_campaign_html(h, cp, why, sizeof why) : RPT_EIO;
+  if (h && fclose(h) != 0 && rc == 0) rc = RPT_EIO;
+  if (rc != 0) {
+    snprintf(err, errlen, "%s: cannot write%s%s", hp, rc == RPT_EIO ? "" : ": ",
+             rc == RPT_EIO ? "" : why);
+    return -1;
+  }
+  return 0;
+}
+
+int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
+                 size_t errlen) {
+  unsigned *ord = malloc((c->n_runs ? c->n_runs : 1) * sizeof *ord);
+  if (ord == NULL) return CAMP_ENOMEM;
+  for (unsigned i = 0; i < c->n_runs; i++) ord[i] = i;
+  qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
+  json_t *top = json_object(), *runs = json_array();
+  json_t *by_scn = json_object(), *by_check = json_object();
+  json_object_set_new(top, "campaign", plan_json(c));
 
   char jp[CAMP_PATH_MAX + 32];
   snprintf(jp, sizeof jp, "%s/junit.xml", dir);
@@ -237,90 +389,11 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
     free(ord);
     return CAMP_EIO;
   }
-  unsigned done = 0, pass = 0, nfail = 0, nerr = 0;
+  tally_t t = {0, 0, 0, 0};
   char *body = NULL;
   size_t body_len = 0;
   FILE *bf = open_memstream(&body, &body_len);
-  for (unsigned k = 0; k < c->n_runs; k++) {
-    const camp_run_t *r = &c->runs[ord[k]];
-    const camp_scenario_t *sc = &c->scenarios[r->scenario];
-    outcome_t o;
-    outcome(c, dir, r, &o);
-    json_t *e = json_object();
-    json_object_set_new(e, "id", json_string(r->id));
-    json_object_set_new(e, "index", json_integer(r->index));
-    json_object_set_new(e, "scenario", json_string(sc->id));
-    json_object_set_new(e, "scenario_path", json_string(sc->path));
-    json_object_set_new(e, "seed", json_integer(r->seed));
-    json_t *vals = json_array();
-    for (unsigned p = 0; p < c->n_params; p++)
-      json_array_append_new(vals, json_pack("{s:s,s:s,s:o}", "key", c->params[p].key, "set",
-                                            r->value[p], "si", num_or_null(r->si[p])));
-    json_object_set_new(e, "values", vals);
-    json_object_set_new(e, "command", json_string(r->command));
-    char rd[CAMP_PATH_MAX + 160];
-    snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
-    json_object_set_new(e, "dir", json_string(rd));
-    json_object_set_new(e, "verdict", json_string(k_verdicts[o.verdict]));
-    json_object_set_new(e, "reason", o.reason[0] ? json_string(o.reason) : json_null());
-    json_t *checks = json_array();
-    if (o.verdict <= 2 && o.has_record) {
-      json_object_set_new(e, "metrics", metrics(&o.rec));
-      for (size_t i = 0; i < o.rec.n_checks; i++) {
-        const rpt_check_t *ck = &o.rec.checks[i];
-        json_array_append_new(checks, json_pack("{s:s,s:s}", "id", ck->id, "verdict",
-                                                rpt_verdict_name(ck->verdict)));
-        char name[2 * CAMP_ID_MAX + 8];
-        snprintf(name, sizeof name, "%s/%s", sc->id, ck->id);
-        json_t *cr = rate(by_check, name);
-        count(cr, ck->verdict == RPT_PASS ? "pass" : ck->verdict == RPT_FAIL ? "fail" : "error");
-      }
-      if (o.rec.has_baseline) { /* the comparison with the stored run, as a check */
-        json_array_append_new(checks, json_pack("{s:s,s:s}", "id", "baseline", "verdict",
-                                                o.rec.baseline_differs ? "fail" : "pass"));
-        char name[CAMP_ID_MAX + 16];
-        snprintf(name, sizeof name, "%s/baseline", sc->id);
-        count(rate(by_check, name), o.rec.baseline_differs ? "fail" : "pass");
-      }
-    } else {
-      json_object_set_new(e, "metrics", json_null());
-    }
-    json_object_set_new(e, "checks", checks);
-    json_array_append_new(runs, e);
-    count(rate(by_scn, sc->id), k_verdicts[o.verdict]);
-    done += o.verdict <= 1;
-    pass += o.verdict == 0;
-    nfail += o.verdict == 1;
-    nerr += o.verdict >= 2;
-    /* junit: one testcase per run */
-    fprintf(bf, "    <testcase classname=\"campaign.");
-    xml_text(bf, sc->id);
-    fprintf(bf, "\" name=\"");
-    xml_text(bf, r->id);
-    fprintf(bf, "\" time=\"0\">\n");
-    if (o.verdict == 1) {
-      fprintf(bf, "      <failure message=\"checks failed\" type=\"fail\">");
-      for (size_t i = 0; i < o.rec.n_checks; i++)
-        if (o.rec.checks[i].verdict == RPT_FAIL) {
-          xml_text(bf, o.rec.checks[i].id);
-          fputc('\n', bf);
-        }
-      if (o.rec.has_baseline && o.rec.baseline_differs) {
-        fputs("baseline: ", bf);
-        xml_text(bf, o.rec.baseline_out);
-        fputc('\n', bf);
-      }
-      fprintf(bf, "</failure>\n");
-    } else if (o.verdict >= 2) {
-      fprintf(bf, "      <error message=\"");
-      xml_text(bf, o.reason);
-      fprintf(bf, "\" type=\"%s\"/>\n", k_verdicts[o.verdict]);
-    }
-    fprintf(bf, "      <system-out>");
-    xml_text(bf, r->command);
-    fprintf(bf, "</system-out>\n    </testcase>\n");
-    rpt_free_run(&o.rec);
-  }
+  collect_runs(c, dir, ord, runs, by_scn, by_check, bf, &t);
   fclose(bf);
   add_rates(by_scn);
   add_rates(by_check);
@@ -328,14 +401,8 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   json_object_set_new(top, "pass_rates",
                       json_pack("{s:o,s:o}", "scenarios", by_scn, "checks", by_check));
   json_object_set_new(top, "totals", json_pack("{s:i,s:i,s:i,s:i}", "runs", c->n_runs, "pass",
-                                               pass, "fail", nfail, "error", nerr));
-  fprintf(jx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
-  fprintf(jx, "  <testsuite name=\"campaign ");
-  xml_text(jx, c->id);
-  fprintf(jx, "\" tests=\"%u\" failures=\"%u\" errors=\"%u\" skipped=\"0\" time=\"0\">\n", c->n_runs,
-          nfail, nerr);
-  if (body) fwrite(body, 1, body_len, jx);
-  fprintf(jx, "  </testsuite>\n</testsuites>\n");
+                                               t.pass, "fail", t.fail, "error", t.err));
+  write_junit(jx, c, body, body_len, &t);
   free(body);
   int bad = fclose(jx) != 0;
   char cp[CAMP_PATH_MAX + 32];
@@ -348,19 +415,9 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   }
   json_decref(top);
   free(ord);
-  if (!bad) { /* the report, from the campaign.json just written */
-    char hp[CAMP_PATH_MAX + 32], why[CAMP_PATH_MAX + 160];
-    snprintf(hp, sizeof hp, "%s/report.html", dir);
-    FILE *h = fopen(hp, "w");
-    int rc = h ? rpt_write_campaign_html(h, cp, why, sizeof why) : RPT_EIO;
-    if (h && fclose(h) != 0 && rc == 0) rc = RPT_EIO;
-    if (rc != 0) {
-      snprintf(err, errlen, "%s: cannot write%s%s", hp, rc == RPT_EIO ? "" : ": ",
-               rc == RPT_EIO ? "" : why);
-      bad = 3;
-    }
-  }
-  if (n_done) *n_done = done;
-  if (n_pass) *n_pass = pass;
+  /* the report, from the campaign.json just written */
+  if (!bad && write_report(dir, cp, err, errlen) != 0) bad = 3;
+  if (n_done) *n_done = t.done;
+  if (n_pass) *n_pass = t.pass;
   return bad ? CAMP_EIO : CAMP_OK;
 }
