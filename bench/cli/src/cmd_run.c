@@ -119,111 +119,118 @@ static void run_help(void) {
 }
 
 /* ---- options ---------------------------------------------------------------- */
-static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
-  static const struct option opts[] = {
-      {"if", required_argument, 0, 'i'},        {"vehicle", required_argument, 0, 'v'},
-      {"clock", required_argument, 0, 'c'},     {"step", required_argument, 0, 's'},
-      {"duration", required_argument, 0, 'D'},  {"seed", required_argument, 0, 'S'},
-      {"out", required_argument, 0, 'o'},       {"depth", required_argument, 0, 'd'},
-      {"ballast", required_argument, 0, 'b'},   {"density", required_argument, 0, 'r'},
-      {"seabed", required_argument, 0, 'B'},    {"hb-timeout", required_argument, 0, 'H'},
-      {"safe", required_argument, 0, 'a'},      {"grace", required_argument, 0, 'g'},
-      {"telemetry-rate", required_argument, 0, 't'}, {"priority", required_argument, 0, 'P'},
-      {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'}, {"reference", required_argument, 0, 'X'},
-      {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
-      {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
-      {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
-      {"controller-ready", no_argument, 0, 'R'},
-      {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, SES_RT_LIMITS_LONGOPTS,
-      SES_CAN_LONGOPTS,
-      {0, 0, 0, 0}};
+static const struct option k_run_options[] = {
+    {"if", required_argument, 0, 'i'},        {"vehicle", required_argument, 0, 'v'},
+    {"clock", required_argument, 0, 'c'},     {"step", required_argument, 0, 's'},
+    {"duration", required_argument, 0, 'D'},  {"seed", required_argument, 0, 'S'},
+    {"out", required_argument, 0, 'o'},       {"depth", required_argument, 0, 'd'},
+    {"ballast", required_argument, 0, 'b'},   {"density", required_argument, 0, 'r'},
+    {"seabed", required_argument, 0, 'B'},    {"hb-timeout", required_argument, 0, 'H'},
+    {"safe", required_argument, 0, 'a'},      {"grace", required_argument, 0, 'g'},
+    {"telemetry-rate", required_argument, 0, 't'}, {"priority", required_argument, 0, 'P'},
+    {"cpu", required_argument, 0, 'C'},       {"controller", required_argument, 0, 'x'}, {"reference", required_argument, 0, 'X'},
+    {"until-done", no_argument, 0, 'u'},      {"quiet", no_argument, 0, 'q'},
+    {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
+    {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
+    {"controller-ready", no_argument, 0, 'R'},
+    {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, SES_RT_LIMITS_LONGOPTS,
+    SES_CAN_LONGOPTS,
+    {0, 0, 0, 0}};
+
+/* The options' defaults. */
+static void run_defaults(run_opts_t *o) {
   *o = (run_opts_t){.ifname = "vcan0", .vehicle = CLI_DEFAULT_VEHICLE, .out = "run",
                     .clock = CLOCK_MODE_REALTIME, .step = 0.001, .duration = 600.0,
                     .depth = 0.3, .ballast_cc = 450.0, .hb_timeout = 1.0, .grace = 2.0,
                     .lockstep_timeout = 60.0,
                     .tel_rate = 10.0, .seed = 1, .safe = BENCH_SAFE_NEUTRAL, .priority = 80,
                     .cpu = -1, .leak_at = -1.0, .ctl_stop_at = -1.0};
-  int c;
+}
+
+/* One option c (its argument in optarg) into o, or into so (the DDS, real-time
+ * limits and CAN options): 0 to go on, -1 after --help, else the exit status. */
+static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
+  int bad = 0;
   double x;
-  optind = 1;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-    int bad = 0;
-    switch (c) {
-    case 'i': o->ifname = optarg; break;
-    case 'v': o->vehicle = optarg; break;
-    case 'c':
-      if (!strcmp(optarg, "realtime")) o->clock = CLOCK_MODE_REALTIME;
-      else if (!strcmp(optarg, "lockstep")) o->clock = CLOCK_MODE_LOCKSTEP;
-      else bad = (fprintf(stderr, "hugbench run: --clock: realtime or lockstep\n"), 1);
-      break;
-    case 's': bad = cli_parse_double("--step", optarg, &o->step); break;
-    case 'D': bad = cli_parse_double("--duration", optarg, &o->duration); break;
-    case 'S': {
-      char *end;
-      errno = 0;
-      unsigned long long v = strtoull(optarg, &end, 0);
-      if (errno || *end || end == optarg) bad = (fprintf(stderr, "hugbench run: --seed: '%s'\n", optarg), 1);
-      o->seed = v;
-      break;
-    }
-    case 'o': o->out = optarg; break;
-    case 'd': bad = cli_parse_double("--depth", optarg, &o->depth); break;
-    case 'b': bad = cli_parse_double("--ballast", optarg, &o->ballast_cc); break;
-    case 'r':
-      bad = cli_parse_double("--density", optarg, &o->density) ||
-            cli_check_range("hugbench run", "--density", o->density, 900.0, 1100.0, 0, "kg/m^3");
-      break;
-    case 'B':
-      bad = cli_parse_double("--seabed", optarg, &o->seabed) ||
-            cli_check_range("hugbench run", "--seabed", o->seabed, 0.0, 11000.0, 1, "m");
-      break;
-    case 'H': bad = cli_parse_double("--hb-timeout", optarg, &o->hb_timeout); break;
-    case 'a':
-      if (!strcmp(optarg, "hold")) o->safe = BENCH_SAFE_HOLD;
-      else if (!strcmp(optarg, "neutral")) o->safe = BENCH_SAFE_NEUTRAL;
-      else bad = (fprintf(stderr, "hugbench run: --safe: hold or neutral\n"), 1);
-      break;
-    case 'g': bad = cli_parse_double("--grace", optarg, &o->grace); break; /* ignored */
-    case 'W': bad = cli_parse_double("--lockstep-timeout", optarg, &o->lockstep_timeout); break;
-    case 't': bad = cli_parse_double("--telemetry-rate", optarg, &o->tel_rate); break;
-    case 'T':
-      if (!strcmp(optarg, "all")) o->no_trace = 0;
-      else if (!strcmp(optarg, "none")) o->no_trace = 1;
-      else bad = (fprintf(stderr, "hugbench run: --trace: all or none\n"), 1);
-      break;
-    case 'P':
-      bad = cli_parse_double("--priority", optarg, &x);
-      o->priority = (int)x;
-      break;
-    case 'C':
-      bad = cli_parse_double("--cpu", optarg, &x);
-      o->cpu = (int)x;
-      break;
-    case 'x': o->controller = optarg; break;
-    case 'R': o->controller_ready = 1; break;
-    case 'X': o->reference = optarg; break;
-    case 'u': o->until_done = 1; break;
-    case 'L': bad = cli_parse_double("--leak-at", optarg, &o->leak_at); break;
-    case 'F':
-      if (o->n_faults == BENCH_MAX_FAULTS) {
-        fprintf(stderr, "hugbench run: at most %d --fault\n", BENCH_MAX_FAULTS);
-        return BENCH_EXIT_USAGE;
-      }
-      o->fault_specs[o->n_faults++] = optarg;
-      break;
-    case 'K': bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at); break;
-    case 'q': o->quiet = 1; break;
-    case 'h': run_help(); return -1;
-    default: {
-      int d = ses_dds_option(so, c, optarg);
-      if (d == 0) d = ses_rt_limits_option(so, c, optarg);
-      if (d == 0) d = ses_can_option(so, c, optarg);
-      if (d == 0 || d < 0) return BENCH_EXIT_USAGE;
-      break;
-    }
-    }
-    if (bad) return BENCH_EXIT_USAGE;
+  switch (c) {
+  case 'i': o->ifname = optarg; break;
+  case 'v': o->vehicle = optarg; break;
+  case 'c':
+    if (!strcmp(optarg, "realtime")) o->clock = CLOCK_MODE_REALTIME;
+    else if (!strcmp(optarg, "lockstep")) o->clock = CLOCK_MODE_LOCKSTEP;
+    else bad = (fprintf(stderr, "hugbench run: --clock: realtime or lockstep\n"), 1);
+    break;
+  case 's': bad = cli_parse_double("--step", optarg, &o->step); break;
+  case 'D': bad = cli_parse_double("--duration", optarg, &o->duration); break;
+  case 'S': {
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(optarg, &end, 0);
+    if (errno || *end || end == optarg) bad = (fprintf(stderr, "hugbench run: --seed: '%s'\n", optarg), 1);
+    o->seed = v;
+    break;
   }
+  case 'o': o->out = optarg; break;
+  case 'd': bad = cli_parse_double("--depth", optarg, &o->depth); break;
+  case 'b': bad = cli_parse_double("--ballast", optarg, &o->ballast_cc); break;
+  case 'r':
+    bad = cli_parse_double("--density", optarg, &o->density) ||
+          cli_check_range("hugbench run", "--density", o->density, 900.0, 1100.0, 0, "kg/m^3");
+    break;
+  case 'B':
+    bad = cli_parse_double("--seabed", optarg, &o->seabed) ||
+          cli_check_range("hugbench run", "--seabed", o->seabed, 0.0, 11000.0, 1, "m");
+    break;
+  case 'H': bad = cli_parse_double("--hb-timeout", optarg, &o->hb_timeout); break;
+  case 'a':
+    if (!strcmp(optarg, "hold")) o->safe = BENCH_SAFE_HOLD;
+    else if (!strcmp(optarg, "neutral")) o->safe = BENCH_SAFE_NEUTRAL;
+    else bad = (fprintf(stderr, "hugbench run: --safe: hold or neutral\n"), 1);
+    break;
+  case 'g': bad = cli_parse_double("--grace", optarg, &o->grace); break; /* ignored */
+  case 'W': bad = cli_parse_double("--lockstep-timeout", optarg, &o->lockstep_timeout); break;
+  case 't': bad = cli_parse_double("--telemetry-rate", optarg, &o->tel_rate); break;
+  case 'T':
+    if (!strcmp(optarg, "all")) o->no_trace = 0;
+    else if (!strcmp(optarg, "none")) o->no_trace = 1;
+    else bad = (fprintf(stderr, "hugbench run: --trace: all or none\n"), 1);
+    break;
+  case 'P':
+    bad = cli_parse_double("--priority", optarg, &x);
+    o->priority = (int)x;
+    break;
+  case 'C':
+    bad = cli_parse_double("--cpu", optarg, &x);
+    o->cpu = (int)x;
+    break;
+  case 'x': o->controller = optarg; break;
+  case 'R': o->controller_ready = 1; break;
+  case 'X': o->reference = optarg; break;
+  case 'u': o->until_done = 1; break;
+  case 'L': bad = cli_parse_double("--leak-at", optarg, &o->leak_at); break;
+  case 'F':
+    if (o->n_faults == BENCH_MAX_FAULTS) {
+      fprintf(stderr, "hugbench run: at most %d --fault\n", BENCH_MAX_FAULTS);
+      return BENCH_EXIT_USAGE;
+    }
+    o->fault_specs[o->n_faults++] = optarg;
+    break;
+  case 'K': bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at); break;
+  case 'q': o->quiet = 1; break;
+  case 'h': run_help(); return -1;
+  default: {
+    int d = ses_dds_option(so, c, optarg);
+    if (d == 0) d = ses_rt_limits_option(so, c, optarg);
+    if (d == 0) d = ses_can_option(so, c, optarg);
+    if (d == 0 || d < 0) return BENCH_EXIT_USAGE;
+    break;
+  }
+  }
+  return bad ? BENCH_EXIT_USAGE : 0;
+}
+
+/* The checks of the options together, once all are read: 0, or the exit status. */
+static int check_options(int argc, char **argv, const run_opts_t *o) {
   if (optind < argc) {
     fprintf(stderr, "hugbench run: unexpected argument '%s'\n", argv[optind]);
     return BENCH_EXIT_USAGE;
@@ -251,6 +258,18 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
     return BENCH_EXIT_USAGE;
   }
   return cli_check_duration("run", "--step", o->duration, o->step);
+}
+
+/* hugbench run's command line into o and so: 0, -1 after --help, else the exit status. */
+static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
+  run_defaults(o);
+  int c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "h", k_run_options, NULL)) != -1) {
+    int rc = run_option(c, o, so);
+    if (rc) return rc;
+  }
+  return check_options(argc, argv, o);
 }
 
 int cmd_run(int argc, char **argv) {
