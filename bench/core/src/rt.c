@@ -917,33 +917,28 @@ static void fill_snapshot(bench_rt_t *rt) {
   n->cmd = rt->cmd;
 }
 
-int bench_rt_step(bench_rt_t *rt) {
+/* 2. The watchdog on the controller's heartbeat (simulated time): trips when
+ * the heartbeat is older than hb_timeout, clears when a fresh one came. */
+static inline void check_watchdog(bench_rt_t *rt) {
   const bench_rt_config_t *cfg = &rt->cfg;
-  double dt = cfg->step;
-  if (!rt->started) {
-    rt->started = 1;
-    bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
-  }
-
-  /* 1. commands and heartbeat from the bus */
-  if (cfg->drain_in_step) bench_rt_poll_bus(rt);
-
-  update_faults(rt);
-
-  /* 2. watchdog on the controller's heartbeat (simulated time) */
   double last = rt->cmd.have_hb ? rt->cmd.t_hb : 0.0;
   if (!rt->watchdog_tripped && rt->state.t - last > cfg->hb_timeout) {
     rt->watchdog_tripped = 1;
     rt->wd_trip_time = rt->state.t;
     if (rt->wd_trips++ == 0) rt->wd_first_trip = rt->state.t;
     bench_rt_event(rt, BENCH_EV_WATCHDOG_TRIP, (int32_t)cfg->safe_action, 0);
-  } else if (rt->watchdog_tripped && rt->cmd.have_hb && rt->state.t - rt->cmd.t_hb <= cfg->hb_timeout) {
+  } else if (rt->watchdog_tripped && rt->cmd.have_hb &&
+             rt->state.t - rt->cmd.t_hb <= cfg->hb_timeout) {
     rt->watchdog_tripped = 0;
     rt->wd_tripped_s += rt->state.t - rt->wd_trip_time;
     bench_rt_event(rt, BENCH_EV_WATCHDOG_CLEAR, 0, 0);
   }
+}
 
-  /* 3. the plant, with the commands in SI */
+/* 3. The plant's commands in SI: the controller's (or the safe action's), then
+ * the actuator faults (the actuator does not follow); a leak fault raises the leak. */
+static inline void plant_commands(bench_rt_t *rt, double dt) {
+  const bench_rt_config_t *cfg = &rt->cfg;
   plant_cmd_t *pc = &rt->plant_cmd;
   if (rt->watchdog_tripped && cfg->safe_action == BENCH_SAFE_NEUTRAL) {
     pc->ballast = 0.0;
@@ -969,11 +964,12 @@ int bench_rt_step(bench_rt_t *rt) {
     rt->leak = 1;
     bench_rt_event(rt, BENCH_EV_LEAK, 1, 0);
   }
-  plant_state_t prev = rt->state;
-  int rc = plant_step_cached(rt->model, &rt->state, pc, dt, &rt->step_cache);
-  if (rc != PLANT_OK) return rc;
+}
+
+/* After a plant step: the step count, the deepest point, the dive, the leak
+ * at its time (leak_at) and the battery (every step, for the actuators' energy). */
+static inline void after_plant_step(bench_rt_t *rt, double dt) {
   rt->counters.steps++;
-  uint64_t k = rt->counters.steps;
   if (rt->state.pos[2] > rt->max_depth) rt->max_depth = rt->state.pos[2];
   if (rt->state.pos[2] > BENCH_DIVE_DEPTH) rt->dived = 1;
 
@@ -988,39 +984,59 @@ int bench_rt_step(bench_rt_t *rt) {
   rt->snap.battery_v = bat.voltage;
   rt->snap.battery_a = bat.current;
   rt->snap.battery_wh = bat.energy / 3600.0;
+}
 
-  /* 4. sensors that are due */
+/* What is due at a step: each sensor, the control cycle, telemetry, the live feed. */
+typedef struct {
+  int imu, dep, dvl, gps, ctl, bat1, leak, tel, feed;
+} step_due_t;
+
+/* What is due at step k (each of them counted forward by due()). */
+static inline step_due_t due_at(bench_rt_t *rt, double dt, uint64_t k) {
   const plant_sensor_params_t *sp = rt->sp;
   struct bench_due *du = rt->due;
-  int imu = due(&du[BENCH_DUE_IMU], sp->imu_period, dt, k);
-  int dep = due(&du[BENCH_DUE_DEPTH], sp->depth_period, dt, k);
-  int dvl = due(&du[BENCH_DUE_DVL], sp->dvl_period, dt, k);
-  int gps = due(&du[BENCH_DUE_GPS], sp->gps_period, dt, k);
-  int ctl = due(&du[BENCH_DUE_CTL], cfg->control_period, dt, k);
-  int bat1 = due(&du[BENCH_DUE_BATTERY], 1.0, dt, k);
-  int leak = due(&du[BENCH_DUE_LEAK], 0.5, dt, k);
-  int tel = due(&du[BENCH_DUE_TELEMETRY], cfg->telemetry_period, dt, k);
-  int feed = rt->feed && due(&du[BENCH_DUE_FEED], rt->feed_period, dt, k);
-  if (imu || dep || dvl || gps || tel || feed) plant_outputs(rt->model, &rt->state, &rt->out);
-  if (imu) send_imu(rt);
-  if (dep) send_depth(rt);
-  if (dvl) send_dvl(rt);
-  if (gps) send_gps(rt);
-  if (ctl) send_status(rt, &prev, dt);
-  if (bat1) send_battery(rt);
-  if (leak) send_leak(rt);
+  step_due_t d;
+  d.imu = due(&du[BENCH_DUE_IMU], sp->imu_period, dt, k);
+  d.dep = due(&du[BENCH_DUE_DEPTH], sp->depth_period, dt, k);
+  d.dvl = due(&du[BENCH_DUE_DVL], sp->dvl_period, dt, k);
+  d.gps = due(&du[BENCH_DUE_GPS], sp->gps_period, dt, k);
+  d.ctl = due(&du[BENCH_DUE_CTL], rt->cfg.control_period, dt, k);
+  d.bat1 = due(&du[BENCH_DUE_BATTERY], 1.0, dt, k);
+  d.leak = due(&du[BENCH_DUE_LEAK], 0.5, dt, k);
+  d.tel = due(&du[BENCH_DUE_TELEMETRY], rt->cfg.telemetry_period, dt, k);
+  d.feed = rt->feed && due(&du[BENCH_DUE_FEED], rt->feed_period, dt, k);
+  return d;
+}
+
+/* 4. The sensor frames that are due, the timed and flooding frames, the
+ * heartbeat that closes a control cycle; the outbox flushed when it may be. */
+static inline void send_sensors(bench_rt_t *rt, const step_due_t *d, const plant_state_t *prev,
+                                double dt) {
+  const bench_rt_config_t *cfg = &rt->cfg;
+  if (d->imu || d->dep || d->dvl || d->gps || d->tel || d->feed)
+    plant_outputs(rt->model, &rt->state, &rt->out);
+  if (d->imu) send_imu(rt);
+  if (d->dep) send_depth(rt);
+  if (d->dvl) send_dvl(rt);
+  if (d->gps) send_gps(rt);
+  if (d->ctl) send_status(rt, prev, dt);
+  if (d->bat1) send_battery(rt);
+  if (d->leak) send_leak(rt);
   send_due(rt);
   send_flood(rt, dt);
-  if (ctl) {
+  if (d->ctl) {
     /* the heartbeat closes the control cycle: the controller's commands
      * that answer it belong to the next one */
     send_heartbeat(rt);
     rt->cmd.seen = 0;
     rt->counters.cycles++;
   }
-  if (!cfg->batch_cycle || (ctl && !cfg->hold_cycle)) flush_outbox(rt);
+  if (!cfg->batch_cycle || (d->ctl && !cfg->hold_cycle)) flush_outbox(rt);
+}
 
-  /* 5. the writer */
+/* 5. The snapshot to the writer's ring and the checks (telemetry steps), and
+ * to the live feed's ring (feed steps). */
+static inline void write_snapshot(bench_rt_t *rt, int tel, int feed) {
   if (tel) {
     fill_snapshot(rt);
     if (rt->snapshots && bench_ring_push(rt->snapshots, &rt->snap) != 0)
@@ -1038,5 +1054,27 @@ int bench_rt_step(bench_rt_t *rt) {
     if (!tel) fill_snapshot(rt);
     if (bench_ring_push(rt->feed, &rt->snap) != 0) rt->feed_dropped++;
   }
+}
+
+int bench_rt_step(bench_rt_t *rt) {
+  double dt = rt->cfg.step;
+  if (!rt->started) {
+    rt->started = 1;
+    bench_rt_event(rt, BENCH_EV_RUN_START, 0, 0);
+  }
+
+  /* 1. commands and heartbeat from the bus */
+  if (rt->cfg.drain_in_step) bench_rt_poll_bus(rt);
+
+  update_faults(rt);
+  check_watchdog(rt);
+  plant_commands(rt, dt);
+  plant_state_t prev = rt->state;
+  int rc = plant_step_cached(rt->model, &rt->state, &rt->plant_cmd, dt, &rt->step_cache);
+  if (rc != PLANT_OK) return rc;
+  after_plant_step(rt, dt);
+  step_due_t d = due_at(rt, dt, rt->counters.steps);
+  send_sensors(rt, &d, &prev, dt);
+  write_snapshot(rt, d.tel, d.feed);
   return 0;
 }
