@@ -24,6 +24,139 @@ static int dump_atomic(json_t *j, const char *dir, const char *name) {
   return rename(tmp, path) == 0 ? 0 : -1;
 }
 
+/* run.json's scenario part: its requirements into j's list, its file (path,
+ * copy, hash) and what it expects. */
+static void scenario_json(json_t *j, const record_info_t *ri) {
+  json_t *req = json_object_get(j, "requirements");
+  for (unsigned i = 0; i < ri->scn->n_requirements; i++)
+    json_array_append_new(req, json_string(ri->scn->requirements[i]));
+  char sh[32];
+  snprintf(sh, sizeof sh, "fnv1a64:%016llx", ri->scn_hash);
+  json_object_set_new(j, "scenario", json_pack("{s:s, s:s, s:s, s:s}", "path",
+                                               ri->scn_path ? ri->scn_path : "", "copy",
+                                               "scenario.yaml", "hash", sh, "expect",
+                                               ri->scn->expect == SCN_EXPECT_FAIL ? "fail"
+                                                                                  : "pass"));
+}
+
+/* run.json's "faults": each fault that fired, with its span (cut at the run's end). */
+static json_t *faults_json(const record_info_t *ri, const bench_rt_t *rt) {
+  json_t *faults = json_array();
+  for (int i = 0; i < rt->n_faults; i++) {
+    const bench_fault_t *f = &rt->faults[i];
+    if (f->start > ri->duration) continue; /* a timeline fault that never fired */
+    json_array_append_new(faults, json_pack("{s:s, s:s, s:f, s:f}", "name",
+                                            f->label[0] ? f->label : bench_fault_name(f->kind),
+                                            "kind", bench_fault_name(f->kind), "start_s",
+                                            f->start, "end_s",
+                                            f->end < ri->duration ? f->end : ri->duration));
+  }
+  return faults;
+}
+
+/* run.json's "can": the frames sent and taken, and the received ones rejected, by why. */
+static json_t *can_json(const bench_rt_t *rt) {
+  const canio_rx_stats_t *s = &rt->rx.stats;
+  uint32_t rejected = s->unknown_id + s->wrong_len + s->rtr + s->fd + s->ext + s->error_frames +
+                      s->bad_crc + s->counter_stuck + s->out_of_range;
+  return json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "tx",
+                   (json_int_t)rt->counters.frames_tx, "rx", (json_int_t)rt->counters.frames_rx,
+                   "ok", (int)s->ok, "rejected", (int)rejected, "bad_crc", (int)s->bad_crc,
+                   "counter_stuck", (int)s->counter_stuck, "counter_jump", (int)s->counter_jump,
+                   "frames_lost", (int)s->frames_lost, "unknown_id", (int)s->unknown_id,
+                   "wrong_len", (int)s->wrong_len, "out_of_range", (int)s->out_of_range);
+}
+
+/* What the loop left, into j: the end time, the simulated and wall time, the
+ * watchdog, the faults, the CAN counts and the control cycles. */
+static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *rt,
+                          const char *end) {
+  json_object_set_new(j, "end_utc", json_string(end));
+  json_object_set_new(j, "simulated_s", json_real(rt->state.t));
+  if (ri->loop_wall_s > 0.0) { /* the wall clock's: never compared between runs */
+    json_object_set_new(j, "loop_wall_s", json_real(ri->loop_wall_s));
+    json_object_set_new(j, "speed_factor", json_real(rt->state.t / ri->loop_wall_s));
+  }
+  json_object_set_new(j, "watchdog",
+                      json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips,
+                                "first_trip_s",
+                                rt->wd_trips ? json_real(rt->wd_first_trip) : json_null(),
+                                "last_trip_s",
+                                rt->wd_trips ? json_real(rt->wd_trip_time) : json_null(),
+                                "tripped_s", bench_rt_watchdog_tripped_s(rt), "tripped_at_end",
+                                rt->watchdog_tripped));
+  json_object_set_new(j, "faults", faults_json(ri, rt));
+  json_object_set_new(j, "can", can_json(rt));
+  json_object_set_new(j, "cycles",
+                      json_pack("{s:I, s:I, s:I, s:I}", "total",
+                                (json_int_t)rt->counters.cycles, "incomplete_answers",
+                                (json_int_t)rt->counters.cycles_late, "stale_answers",
+                                (json_int_t)rt->counters.stale_answers, "foreign_frames",
+                                (json_int_t)rt->counters.foreign_frames));
+}
+
+/* run.json's "can_controller": the interface's kind and, for a real
+ * controller, its bitrate, states and error counters (at the start and end). */
+static json_t *can_controller_json(const record_info_t *ri) {
+  const canio_ctl_info_t *a = ri->can_start, *e = ri->can_end;
+  static const char *const kinds[] = {"not_read", "virtual", "controller", "unknown"};
+  json_t *c = json_pack("{s:s, s:s, s:s}", "interface", ri->ifname, "kind",
+                        kinds[a->kind <= CANIO_CTL_UNKNOWN ? a->kind : 0], "link_kind",
+                        a->link_kind);
+  if (c && a->kind == CANIO_CTL_VIRTUAL)
+    json_object_set_new(c, "note",
+                        json_string("virtual: bitrate, state and error counters do not apply"));
+  if (c && a->kind == CANIO_CTL_CONTROLLER) {
+    if (!e || e->kind != CANIO_CTL_CONTROLLER) e = a;
+    if (a->have_bitrate) {
+      json_object_set_new(c, "bitrate", json_integer(a->bitrate));
+      json_object_set_new(c, "restart_ms", json_integer(a->restart_ms));
+    }
+    json_object_set_new(c, "bitrate_set", json_boolean(ri->can_set));
+    json_object_set_new(c, "state_start",
+                        a->have_state ? json_string(canio_ctl_state_name(a->state)) : json_null());
+    json_object_set_new(c, "state_end",
+                        e->have_state ? json_string(canio_ctl_state_name(e->state)) : json_null());
+    if (e->have_berr) {
+      json_object_set_new(c, "tx_error_counter", json_integer(e->tx_errors));
+      json_object_set_new(c, "rx_error_counter", json_integer(e->rx_errors));
+    }
+    if (e->have_stats)
+      json_object_set_new(c, "device_stats",
+                          json_pack("{s:I, s:I, s:I, s:I, s:I, s:I}", "bus_errors",
+                                    (json_int_t)e->bus_errors, "error_warning",
+                                    (json_int_t)e->error_warning, "error_passive",
+                                    (json_int_t)e->error_passive, "bus_off",
+                                    (json_int_t)e->bus_off, "restarts", (json_int_t)e->restarts,
+                                    "arbitration_lost", (json_int_t)e->arbitration_lost));
+  }
+  return c;
+}
+
+/* run.json's "loop": the real-time loop's wake latency and overruns, and with
+ * limits, the limits and whether the run was real time. */
+static json_t *latency_json(const record_info_t *ri, const bench_latency_t *lat) {
+  json_t *loop = json_pack("{s:f, s:f, s:f, s:I, s:I}", "p50_us",
+                           (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
+                           (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
+                           (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns,
+                           "wakeups", (json_int_t)lat->count);
+  if (loop && ri->rt_limits) {
+    char spec[32], why[8];
+    bench_rt_limits_overruns_str(ri->rt_limits, spec, sizeof spec);
+    json_object_set_new(
+        loop, "limits",
+        json_pack("{s:s, s:I, s:f}", "max_overruns", spec, "overruns_allowed",
+                  (json_int_t)bench_rt_limits_overruns_allowed(ri->rt_limits, lat->count),
+                  "max_latency_us",
+                  bench_rt_limits_latency(ri->rt_limits, ri->control_period) * 1e6));
+    json_object_set_new(loop, "real_time",
+                        json_boolean(!bench_rt_judge(lat, ri->rt_limits, ri->control_period,
+                                                     why, sizeof why)));
+  }
+  return loop;
+}
+
 int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_latency_t *lat,
                     int complete) {
   struct utsname u;
@@ -46,18 +179,7 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
                         ri->vehicle->path, "hash", hash, "kernel", kernel, "start_utc", start,
                         "complete", complete, "step_s", ri->step, "duration_s", ri->duration);
   if (!j) return -1;
-  if (ri->scn) {
-    json_t *req = json_object_get(j, "requirements");
-    for (unsigned i = 0; i < ri->scn->n_requirements; i++)
-      json_array_append_new(req, json_string(ri->scn->requirements[i]));
-    char sh[32];
-    snprintf(sh, sizeof sh, "fnv1a64:%016llx", ri->scn_hash);
-    json_object_set_new(j, "scenario", json_pack("{s:s, s:s, s:s, s:s}", "path",
-                                                 ri->scn_path ? ri->scn_path : "", "copy",
-                                                 "scenario.yaml", "hash", sh, "expect",
-                                                 ri->scn->expect == SCN_EXPECT_FAIL ? "fail"
-                                                                                    : "pass"));
-  }
+  if (ri->scn) scenario_json(j, ri);
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
   json_t *sets = json_array();
   for (int i = 0; i < ri->n_sets; i++) json_array_append_new(sets, json_string(ri->sets[i]));
@@ -69,105 +191,9 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
     json_object_set_new(j, "end_reason", json_string(ri->end_reason));
     json_object_set_new(j, "end_message", json_string(ri->end_message ? ri->end_message : ""));
   }
-  if (rt) {
-    json_object_set_new(j, "end_utc", json_string(end));
-    json_object_set_new(j, "simulated_s", json_real(rt->state.t));
-    if (ri->loop_wall_s > 0.0) { /* the wall clock's: never compared between runs */
-      json_object_set_new(j, "loop_wall_s", json_real(ri->loop_wall_s));
-      json_object_set_new(j, "speed_factor", json_real(rt->state.t / ri->loop_wall_s));
-    }
-    json_object_set_new(j, "watchdog",
-                        json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips,
-                                  "first_trip_s",
-                                  rt->wd_trips ? json_real(rt->wd_first_trip) : json_null(),
-                                  "last_trip_s",
-                                  rt->wd_trips ? json_real(rt->wd_trip_time) : json_null(),
-                                  "tripped_s", bench_rt_watchdog_tripped_s(rt), "tripped_at_end",
-                                  rt->watchdog_tripped));
-    json_t *faults = json_array();
-    for (int i = 0; i < rt->n_faults; i++) {
-      const bench_fault_t *f = &rt->faults[i];
-      if (f->start > ri->duration) continue; /* a timeline fault that never fired */
-      json_array_append_new(faults, json_pack("{s:s, s:s, s:f, s:f}", "name",
-                                              f->label[0] ? f->label : bench_fault_name(f->kind),
-                                              "kind", bench_fault_name(f->kind), "start_s",
-                                              f->start, "end_s",
-                                              f->end < ri->duration ? f->end : ri->duration));
-    }
-    json_object_set_new(j, "faults", faults);
-    const canio_rx_stats_t *s = &rt->rx.stats;
-    uint32_t rejected = s->unknown_id + s->wrong_len + s->rtr + s->fd + s->ext + s->error_frames +
-                        s->bad_crc + s->counter_stuck + s->out_of_range;
-    json_object_set_new(j, "can",
-                        json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "tx",
-                                  (json_int_t)rt->counters.frames_tx, "rx",
-                                  (json_int_t)rt->counters.frames_rx, "ok", (int)s->ok, "rejected",
-                                  (int)rejected, "bad_crc", (int)s->bad_crc, "counter_stuck",
-                                  (int)s->counter_stuck, "counter_jump", (int)s->counter_jump,
-                                  "frames_lost", (int)s->frames_lost, "unknown_id", (int)s->unknown_id,
-                                  "wrong_len", (int)s->wrong_len, "out_of_range",
-                                  (int)s->out_of_range));
-    json_object_set_new(j, "cycles",
-                        json_pack("{s:I, s:I, s:I, s:I}", "total",
-                                  (json_int_t)rt->counters.cycles, "incomplete_answers",
-                                  (json_int_t)rt->counters.cycles_late, "stale_answers",
-                                  (json_int_t)rt->counters.stale_answers, "foreign_frames",
-                                  (json_int_t)rt->counters.foreign_frames));
-  }
-  if (rt && ri->can_start) {
-    const canio_ctl_info_t *a = ri->can_start, *e = ri->can_end;
-    static const char *const kinds[] = {"not_read", "virtual", "controller", "unknown"};
-    json_t *c = json_pack("{s:s, s:s, s:s}", "interface", ri->ifname, "kind",
-                          kinds[a->kind <= CANIO_CTL_UNKNOWN ? a->kind : 0], "link_kind",
-                          a->link_kind);
-    if (c && a->kind == CANIO_CTL_VIRTUAL)
-      json_object_set_new(c, "note",
-                          json_string("virtual: bitrate, state and error counters do not apply"));
-    if (c && a->kind == CANIO_CTL_CONTROLLER) {
-      if (!e || e->kind != CANIO_CTL_CONTROLLER) e = a;
-      if (a->have_bitrate) {
-        json_object_set_new(c, "bitrate", json_integer(a->bitrate));
-        json_object_set_new(c, "restart_ms", json_integer(a->restart_ms));
-      }
-      json_object_set_new(c, "bitrate_set", json_boolean(ri->can_set));
-      json_object_set_new(c, "state_start", a->have_state ? json_string(canio_ctl_state_name(a->state)) : json_null());
-      json_object_set_new(c, "state_end", e->have_state ? json_string(canio_ctl_state_name(e->state)) : json_null());
-      if (e->have_berr) {
-        json_object_set_new(c, "tx_error_counter", json_integer(e->tx_errors));
-        json_object_set_new(c, "rx_error_counter", json_integer(e->rx_errors));
-      }
-      if (e->have_stats)
-        json_object_set_new(c, "device_stats",
-                            json_pack("{s:I, s:I, s:I, s:I, s:I, s:I}", "bus_errors",
-                                      (json_int_t)e->bus_errors, "error_warning",
-                                      (json_int_t)e->error_warning, "error_passive",
-                                      (json_int_t)e->error_passive, "bus_off",
-                                      (json_int_t)e->bus_off, "restarts", (json_int_t)e->restarts,
-                                      "arbitration_lost", (json_int_t)e->arbitration_lost));
-    }
-    json_object_set_new(j, "can_controller", c);
-  }
-  if (lat && lat->count) {
-    json_t *loop = json_pack("{s:f, s:f, s:f, s:I, s:I}", "p50_us",
-                             (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
-                             (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
-                             (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns,
-                             "wakeups", (json_int_t)lat->count);
-    if (loop && ri->rt_limits) {
-      char spec[32], why[8];
-      bench_rt_limits_overruns_str(ri->rt_limits, spec, sizeof spec);
-      json_object_set_new(
-          loop, "limits",
-          json_pack("{s:s, s:I, s:f}", "max_overruns", spec, "overruns_allowed",
-                    (json_int_t)bench_rt_limits_overruns_allowed(ri->rt_limits, lat->count),
-                    "max_latency_us",
-                    bench_rt_limits_latency(ri->rt_limits, ri->control_period) * 1e6));
-      json_object_set_new(loop, "real_time",
-                          json_boolean(!bench_rt_judge(lat, ri->rt_limits, ri->control_period,
-                                                       why, sizeof why)));
-    }
-    json_object_set_new(j, "loop", loop);
-  }
+  if (rt) loop_end_json(j, ri, rt, end);
+  if (rt && ri->can_start) json_object_set_new(j, "can_controller", can_controller_json(ri));
+  if (lat && lat->count) json_object_set_new(j, "loop", latency_json(ri, lat));
   return dump_atomic(j, ri->dir, "run.json");
 }
 
