@@ -278,20 +278,29 @@ static void plain_update(mon_t *m, double now, int ended) {
   m->dirty = 0;
 }
 
-int cmd_monitor(int argc, char **argv) {
+/* The monitor's command line. */
+typedef struct {
+  ddspub_opts_t o;
+  const char *follow; /* --run */
+  int plain;
+  double timeout;     /* s; < 0: none */
+} mon_args_t;
+
+/* Parses the command line into a (and m's --csv, --list); -1 to go on, else
+ * the exit status. */
+static int monitor_args(int argc, char **argv, mon_args_t *a, mon_t *m) {
   static const struct option opts[] = {
       {"dds-domain", required_argument, 0, 'd'}, {"dds-config", required_argument, 0, 'c'},
       {"ros2-names", no_argument, 0, 'r'},       {"run", required_argument, 0, 'R'},
       {"csv", no_argument, 0, 'C'},              {"timeout", required_argument, 0, 't'},
       {"list", no_argument, 0, 'l'},             {"plain", no_argument, 0, 'p'},
       {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
-  ddspub_opts_t o;
-  ddspub_opts_default(&o);
-  static mon_t m;
-  memset(&m, 0, sizeof m);
-  const char *follow = NULL;
-  int c, plain = 0;
-  double timeout = -1.0, x;
+  ddspub_opts_default(&a->o);
+  a->follow = NULL;
+  a->plain = 0;
+  a->timeout = -1.0;
+  int c;
+  double x;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
@@ -300,23 +309,23 @@ int cmd_monitor(int argc, char **argv) {
         fprintf(stderr, "hugbench monitor: --dds-domain: 0..230\n");
         return BENCH_EXIT_USAGE;
       }
-      o.domain = (int)x;
+      a->o.domain = (int)x;
       break;
-    case 'c': o.config = optarg; break;
-    case 'r': o.naming = DDSPUB_NAMES_ROS2; break;
+    case 'c': a->o.config = optarg; break;
+    case 'r': a->o.naming = DDSPUB_NAMES_ROS2; break;
     case 'R':
-      if (!optarg[0] || strlen(optarg) >= sizeof m.run) {
+      if (!optarg[0] || strlen(optarg) >= sizeof m->run) {
         fprintf(stderr, "hugbench monitor: --run: a run id (1 to %zu characters)\n",
-                sizeof m.run - 1);
+                sizeof m->run - 1);
         return BENCH_EXIT_USAGE;
       }
-      follow = optarg;
+      a->follow = optarg;
       break;
-    case 'C': m.csv = 1; break;
-    case 'l': m.list = 1; break;
-    case 'p': plain = 1; break;
+    case 'C': m->csv = 1; break;
+    case 'l': m->list = 1; break;
+    case 'p': a->plain = 1; break;
     case 't':
-      if (cli_parse_double("--timeout", optarg, &timeout) || !(timeout > 0)) {
+      if (cli_parse_double("--timeout", optarg, &a->timeout) || !(a->timeout > 0)) {
         fprintf(stderr, "hugbench monitor: --timeout: a positive number of seconds\n");
         return BENCH_EXIT_USAGE;
       }
@@ -329,17 +338,91 @@ int cmd_monitor(int argc, char **argv) {
     fprintf(stderr, "hugbench monitor: unexpected argument '%s'\n", argv[optind]);
     return BENCH_EXIT_USAGE;
   }
-  if (m.list && (follow || m.csv || plain)) {
+  if (m->list && (a->follow || m->csv || a->plain)) {
     fprintf(stderr, "hugbench monitor: --list goes with no --run, --csv or --plain\n");
     return BENCH_EXIT_USAGE;
   }
-  if (m.csv && plain) {
+  if (m->csv && a->plain) {
     fprintf(stderr, "hugbench monitor: --csv or --plain, not both\n");
     return BENCH_EXIT_USAGE;
   }
+  return -1;
+}
+
+/* Takes samples and shows them until the run ends, Ctrl-C, the timeout or
+ * (--list) the listening time; returns the exit status, *ended set. */
+static int monitor_loop(mon_t *m, ddspub_sub_t *sub, const mon_args_t *a, double t0,
+                        int *ended) {
+  static ddspub_take_t tk;
+  double since_draw = 0.0;
+  const double list_wait = a->timeout > 0 ? a->timeout : LIST_WAIT;
+  while (!g_quit && !*ended) {
+    double now = now_s(), wait = 0.25;
+    if (m->list && t0 + list_wait - now < wait) wait = t0 + list_wait - now;
+    if (m->list && wait <= 0) break;
+    int n = ddspub_sub_poll(sub, wait, &tk);
+    if (n < 0) {
+      fprintf(stderr, "hugbench monitor: DDS read failed\n");
+      return 5;
+    }
+    now = now_s();
+    if (take_poll(m, &tk, now)) *ended = 1;
+    if (m->list) continue;
+    if (a->timeout > 0 && now - m->last_heard >= a->timeout) {
+      if (m->picked)
+        fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", a->follow,
+                a->timeout);
+      else fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", a->timeout);
+      return m->w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
+    }
+    if (m->csv) fflush(stdout);
+    else if (m->plain) {
+      plain_update(m, now, *ended);
+      fflush(stdout);
+    } else if (*ended || now - since_draw >= 0.25) { /* the screen, 4 times a second */
+      if (m->w.have_state || m->w.have_status) draw_screen(&m->w);
+      since_draw = now;
+    }
+  }
+  return BENCH_EXIT_OK;
+}
+
+/* What the monitor prints once it stops: the last plain line, the --list
+ * table, the end of the run, the deferred warnings. */
+static int monitor_finish(mon_t *m, const mon_args_t *a, int ended, int rc) {
+  if (m->plain && m->dirty && m->header_done) { /* Ctrl-C, a timeout: what came last */
+    char line[768];
+    mv_plain_status(&m->w, line, sizeof line);
+    puts(line);
+  }
+  if (m->list) {
+    if (m->runs.n) mv_runs_print(stdout, &m->runs);
+    else {
+      fprintf(stderr, "hugbench monitor: no run heard on %s within %g s\n", m->domain_text,
+              a->timeout > 0 ? a->timeout : LIST_WAIT);
+      rc = BENCH_EXIT_FAIL;
+    }
+  } else if (!m->csv && ended) {
+    const hugbench_BenchStatus *b = &m->w.bs;
+    printf("hugbench monitor: the run ended (%s): checks %u: %u pass, %u fail, %u pending\n",
+           b->run_state == 3 ? "completed" : "aborted", b->checks, b->checks_passed,
+           b->checks_failed, b->checks_pending);
+  }
+  fflush(stdout);
+  for (int i = 0; i < m->n_warnings; i++)
+    fprintf(stderr, "hugbench monitor: warning: %s\n", m->warnings[i]);
+  return rc;
+}
+
+int cmd_monitor(int argc, char **argv) {
+  static mon_t m;
+  memset(&m, 0, sizeof m);
+  static mon_args_t a;
+  int rc = monitor_args(argc, argv, &a, &m);
+  if (rc >= 0) return rc;
   char err[512];
   ddspub_sub_t *sub;
-  if (ddspub_sub_open(&sub, &o, err, sizeof err) != DDSPUB_OK) {
+  if (ddspub_sub_open(&sub, &a.o, err, sizeof err) != DDSPUB_OK) {
     fprintf(stderr, "hugbench monitor: %s\n", err);
     return 5;
   }
@@ -348,26 +431,23 @@ int cmd_monitor(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  char domain_text[48];
-  if (o.domain >= 0) snprintf(domain_text, sizeof domain_text, "DDS domain %d", o.domain);
+  static char domain_text[48];
+  if (a.o.domain >= 0) snprintf(domain_text, sizeof domain_text, "DDS domain %d", a.o.domain);
   else snprintf(domain_text, sizeof domain_text, "the default DDS domain");
   m.domain_text = domain_text;
+  const char *names = a.o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native";
   /* ready: whoever started the monitor may start the run (or press Ctrl-C) */
-  fprintf(stderr, "hugbench monitor: listening (%s, %s names)\n", domain_text,
-          o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
-  static ddspub_take_t tk;
-  if (follow) {
-    snprintf(m.run, sizeof m.run, "%s", follow);
+  fprintf(stderr, "hugbench monitor: listening (%s, %s names)\n", domain_text, names);
+  if (a.follow) {
+    snprintf(m.run, sizeof m.run, "%s", a.follow);
     m.picked = m.w.picked = 1;
   }
-  m.tty = !m.csv && !m.list && !plain && isatty(STDOUT_FILENO);
+  m.tty = !m.csv && !m.list && !a.plain && isatty(STDOUT_FILENO);
   m.plain = !m.csv && !m.list && !m.tty;
   m.defer_warnings = m.tty && isatty(STDERR_FILENO);
   m.line_state = m.line_ctl_state = m.line_ctl_faults = -2;
-  int ended = 0, rc = BENCH_EXIT_OK;
   const double t0 = now_s();
   m.last_heard = t0;
-  double since_draw = 0.0;
   if (m.csv) {
     for (size_t i = 0; i < N_CSV; i++) printf("%s%s", i ? "," : "", k_csv[i].name);
     putchar('\n');
@@ -375,59 +455,12 @@ int cmd_monitor(int argc, char **argv) {
   }
   if (m.tty) { /* until the first sample: the screen is the next draw's */
     printf("\033[H\033[2Jhugbench monitor: waiting for a run on %s (%s names)\n", domain_text,
-           o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native");
+           names);
     fflush(stdout);
   }
-  const double list_wait = timeout > 0 ? timeout : LIST_WAIT;
-  while (!g_quit && !ended) {
-    double now = now_s(), wait = 0.25;
-    if (m.list && t0 + list_wait - now < wait) wait = t0 + list_wait - now;
-    if (m.list && wait <= 0) break;
-    int n = ddspub_sub_poll(sub, wait, &tk);
-    if (n < 0) {
-      fprintf(stderr, "hugbench monitor: DDS read failed\n");
-      rc = 5;
-      break;
-    }
-    now = now_s();
-    if (take_poll(&m, &tk, now)) ended = 1;
-    if (m.list) continue;
-    if (timeout > 0 && now - m.last_heard >= timeout) {
-      if (m.picked) fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", follow, timeout);
-      else fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", timeout);
-      rc = m.w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
-      break;
-    }
-    if (m.csv) fflush(stdout);
-    else if (m.plain) {
-      plain_update(&m, now, ended);
-      fflush(stdout);
-    } else if (ended || now - since_draw >= 0.25) { /* the screen, 4 times a second */
-      if (m.w.have_state || m.w.have_status) draw_screen(&m.w);
-      since_draw = now;
-    }
-  }
-  if (m.plain && m.dirty && m.header_done) { /* Ctrl-C, a timeout: what came last */
-    char line[768];
-    mv_plain_status(&m.w, line, sizeof line);
-    puts(line);
-  }
-  if (m.list) {
-    if (m.runs.n) mv_runs_print(stdout, &m.runs);
-    else {
-      fprintf(stderr, "hugbench monitor: no run heard on %s within %g s\n", domain_text,
-              list_wait);
-      rc = BENCH_EXIT_FAIL;
-    }
-  } else if (!m.csv && ended) {
-    const hugbench_BenchStatus *b = &m.w.bs;
-    printf("hugbench monitor: the run ended (%s): checks %u: %u pass, %u fail, %u pending\n",
-           b->run_state == 3 ? "completed" : "aborted", b->checks, b->checks_passed,
-           b->checks_failed, b->checks_pending);
-  }
-  fflush(stdout);
-  for (int i = 0; i < m.n_warnings; i++)
-    fprintf(stderr, "hugbench monitor: warning: %s\n", m.warnings[i]);
+  int ended = 0;
+  rc = monitor_loop(&m, sub, &a, t0, &ended);
+  rc = monitor_finish(&m, &a, ended, rc);
   ddspub_sub_close(sub);
   return rc;
 }
