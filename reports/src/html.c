@@ -599,7 +599,7 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
   if (r->wall_s > 0) {
     fprintf(f, " in <span class=\"num\">%.2f s</span> of wall-clock time", r->wall_s);
     if (r->speed_factor > 0)
-      fprintf(f, " (<span class=\"num\">%.3gx</span> real time)", r->speed_factor);
+      fprintf(f, " (<span class=\"num\">%.*fx</span> real time)", r->speed_factor < 10.0 ? 1 : 0, r->speed_factor);
   } else {
     fputs(" <span class=\"muted\">(wall-clock time not recorded)</span>", f);
   }
