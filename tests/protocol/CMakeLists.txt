@@ -22,3 +22,12 @@ add_test(NAME protocol_bus_load_doc
 hug_vcan_test(test_vcan_protocol)
 
 hug_pin_dds()
+
+# canmatrix names the values of the frames a run put on the bus (its
+# trace.log), as the DBC's VAL_ tables give them, and they agree with the
+# controller mode changes the bench recorded.
+add_test(NAME protocol_canmatrix_names
+  COMMAND sh -c "rm -rf names && $1 test --no-dds --quiet --out names $2/fixtures/scenarios/depth-sensor-loss.yaml > /dev/null && /usr/bin/python3 $2/tests/protocol/dbc_names_bus.py $2/can_io/hug.dbc names/depth-sensor-loss"
+          sh $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(protocol_canmatrix_names PROPERTIES LABELS "unit" TIMEOUT 300)
