@@ -479,6 +479,84 @@ static void test_mission_position(void **state) {
 /* The caps of the loaders, each with its own message: the count of keys,
  * of list entries, and the file's size (a file of many keys took
  * quadratic time to refuse). */
+/* environment.water: a profile instead of a density, initial.start. */
+static void test_water_profile(void **state) {
+  (void)state;
+  char repl[700], err[512];
+  snprintf(repl, sizeof repl, "  water: %s/fixtures/ocean/lake-summer.csv\n", HUG_SOURCE_DIR);
+  const char *f = variant("water", "  density: {value: 1025", repl);
+  static scn_scenario_t s;
+  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_OK);
+  assert_int_equal(s.n_water, 10);
+  assert_true(s.density > 998.0 && s.density < 998.4); /* the lake's at the surface */
+  assert_non_null(strstr(s.water, "lake-summer.csv"));
+  assert_int_equal(s.start_over_ground, 0);
+  /* both, neither */
+  snprintf(repl, sizeof repl, "  density: {value: 1025, unit: kg/m^3}\n  water: %s/fixtures/ocean/lake-summer.csv\n",
+           HUG_SOURCE_DIR);
+  f = variant("water-both", "  density: {value: 1025", repl);
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "water:"), "environment.water", "not both");
+  f = variant("water-none", "  density: {value: 1025", "");
+  /* (a mapping's own position is that of its first key) */
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "environment:") + 1, "environment", "the water is missing");
+  /* a profile that does not load: its own FILE:LINE:COL in the message */
+  f = variant("water-missing", "  density: {value: 1025", "  water: no-such-profile.csv\n");
+  expect_bad(f, SCN_EIO, line_of(f, "water:"), "environment.water", "cannot open");
+  char bad[600];
+  snprintf(bad, sizeof bad, "%s/bad-profile.csv", g_dir);
+  FILE *o = fopen(bad, "w");
+  assert_non_null(o);
+  fputs("depth_m,temperature_degC,absolute_salinity_g_kg\n0,10,35\n", o);
+  fclose(o);
+  snprintf(repl, sizeof repl, "  water: %s\n", bad);
+  f = variant("water-bad", "  density: {value: 1025", repl);
+  expect_bad(f, SCN_EIO, line_of(f, "water:"), "environment.water", "bad-profile.csv:1:9: column");
+  /* initial.start */
+  f = variant("start", "  depth: {value: 0.5, unit: m}",
+              "  depth: {value: 0.5, unit: m}\n  start: over_ground\n");
+  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_OK);
+  assert_int_equal(s.start_over_ground, 1);
+  f = variant("start-bad", "  depth: {value: 0.5, unit: m}",
+              "  depth: {value: 0.5, unit: m}\n  start: floating\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "floating"), "initial.start", "'floating' is not a start");
+}
+
+/* The example over the lake's profile, with the line holding find replaced
+ * by repl; its path (static). */
+static const char *water_variant(const char *name, const char *find, const char *repl) {
+  static char path[600];
+  char line[512];
+  snprintf(path, sizeof path, "%s/%s.yaml", g_dir, name);
+  FILE *in = fopen(EXAMPLE, "r"), *out = fopen(path, "w");
+  assert_non_null(in);
+  assert_non_null(out);
+  while (fgets(line, sizeof line, in)) {
+    if (!strncmp(line, "vehicle:", 8))
+      fprintf(out, "vehicle: %s/fixtures/vehicles/hug200.yaml\n", HUG_SOURCE_DIR);
+    else if (strstr(line, "  density: {value: 1025"))
+      fprintf(out, "  water: %s/fixtures/ocean/lake-summer.csv\n", HUG_SOURCE_DIR);
+    else if (strstr(line, find)) fputs(repl, out);
+    else fputs(line, out);
+  }
+  fclose(in);
+  fclose(out);
+  return path;
+}
+
+/* A density set or a density_change fault over a water profile is refused. */
+static void test_water_no_density_change(void **state) {
+  (void)state;
+  const char *f = water_variant("water-density", "params: {current_scale: 1.5}",
+                                "  - {when: \"depth_m > 150\", action: set, params: {density: 1010}}\n");
+  expect_bad(f, SCN_ECHECK, line_of(f, "density: 1010"), "timeline[0].params.density",
+             "over a water profile");
+  f = water_variant("water-fault", "action: fault_on, fault: leak",
+                    "  - {at: {value: 100, unit: s}, action: fault_on, fault: density_change, "
+                    "params: {density: 1010}}\n");
+  expect_bad(f, SCN_ECHECK, line_of(f, "density_change"), "timeline[1].fault",
+             "density_change over a water profile");
+}
+
 static void test_caps(void **state) {
   char path[512], err[512];
   scn_scenario_t s;
@@ -655,7 +733,8 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_water_profile),
+      cmocka_unit_test(test_water_no_density_change), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band), cmocka_unit_test(test_check_requirements),

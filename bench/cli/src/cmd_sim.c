@@ -33,10 +33,13 @@ static void sim_help(void) {
          "                   last script row)\n"
          "  --dt S           integration step, 1e-6 to 0.1 (default 0.001)\n"
          "  --rate HZ        output rate (default 10)\n"
-         "  --depth M        initial depth of the body origin (default 0.5)\n"
+         "  --depth M        initial depth of the body origin, 0 to 11000 (default 0.5)\n"
          "  --density RHO    water density, kg/m^3 (default: the vehicle's trim density)\n"
          "  --seabed M       seabed depth (default: none)\n"
-         "  --current N,E    uniform current, m/s north and east (default none)\n"
+         "  --current N,E    uniform current, m/s north and east (default none); the vehicle\n"
+         "                   starts at rest in the water, drifting with it\n"
+         "  --over-ground    start at rest over the ground instead (the current then hits\n"
+         "                   the vehicle at once)\n"
          "  --summary        print a summary (max depth, steady dive and climb) on stderr\n"
          "  --help           this text\n"
          "\n"
@@ -138,6 +141,47 @@ static void write_row(FILE *f, const plant_model_t *m, const plant_state_t *s) {
           plant_energy(m, s));
 }
 
+/* What --summary tells of the run. */
+typedef struct {
+  double max_depth, min_path, max_path, dist; /* m, rad, rad, m */
+} sim_summary_t;
+
+/* Steps s through the script to the duration, a row of f every 1/rate s;
+ * BENCH_EXIT_OK, or BENCH_EXIT_FAIL when a step fails (said on stderr). */
+static int sim_steps(FILE *f, const plant_model_t *m, plant_state_t *sp, const script_row_t *rows,
+                     int nrows, double duration, double dt, double rate, int summary,
+                     sim_summary_t *sum) {
+  plant_state_t s = *sp;
+  long nsteps = lround(duration / dt);
+  long every = lround(1.0 / (rate * dt));
+  if (every < 1) every = 1;
+  int k = 0;
+  *sum = (sim_summary_t){.max_depth = s.pos[2]};
+  for (long i = 0; i <= nsteps; i++) {
+    while (k + 1 < nrows && rows[k + 1].t <= s.t + 1e-9) k++;
+    if (i % every == 0) write_row(f, m, &s);
+    if (i == nsteps) break;
+    double n0 = s.pos[0], e = s.pos[1];
+    int rc = plant_step(m, &s, &rows[k].cmd, dt);
+    if (rc != PLANT_OK) {
+      fprintf(stderr, "hugbench sim: step at t = %.3f s failed: %s\n", s.t, plant_strerror(rc));
+      return BENCH_EXIT_FAIL;
+    }
+    sum->dist += hypot(s.pos[0] - n0, s.pos[1] - e);
+    if (s.pos[2] > sum->max_depth) sum->max_depth = s.pos[2];
+    if (summary && i % 1000 == 0) {
+      plant_outputs_t o;
+      plant_outputs(m, &s, &o);
+      if (o.speed > 0.2 && o.depth > 5.0) {
+        if (o.path_angle < sum->min_path) sum->min_path = o.path_angle;
+        if (o.path_angle > sum->max_path) sum->max_path = o.path_angle;
+      }
+    }
+  }
+  *sp = s;
+  return BENCH_EXIT_OK;
+}
+
 int cmd_sim(int argc, char **argv) {
   static const struct option opts[] = {
       {"vehicle", required_argument, 0, 'v'}, {"script", required_argument, 0, 's'},
@@ -146,11 +190,11 @@ int cmd_sim(int argc, char **argv) {
       {"depth", required_argument, 0, 'd'},   {"density", required_argument, 0, 'R'},
       {"seabed", required_argument, 0, 'b'},  {"current", required_argument, 0, 'c'},
       {"summary", no_argument, 0, 'S'},       {"help", no_argument, 0, 'h'},
-      {0, 0, 0, 0}};
+      {"over-ground", no_argument, 0, 'G'},   {0, 0, 0, 0}};
   const char *vehicle = CLI_DEFAULT_VEHICLE, *script = NULL, *out = "-";
   double duration = NAN, dt = 0.001, rate = 10.0, depth = 0.5, density = 0.0, seabed = 0.0;
   double cur[2] = {0.0, 0.0};
-  int summary = 0, c;
+  int summary = 0, c, over_ground = 0;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     int bad = 0;
@@ -173,6 +217,7 @@ int cmd_sim(int argc, char **argv) {
       break;
     }
     case 'S': summary = 1; break;
+    case 'G': over_ground = 1; break;
     case 'h': sim_help(); return BENCH_EXIT_OK;
     default: return BENCH_EXIT_USAGE;
     }
@@ -184,6 +229,15 @@ int cmd_sim(int argc, char **argv) {
   }
   if (!script) {
     fprintf(stderr, "hugbench sim: --script is required (see --help)\n");
+    return BENCH_EXIT_USAGE;
+  }
+  /* the body origin starts in the water: above the surface the model has no
+   * air to fly in */
+  if (cli_check_range("hugbench sim", "--depth", depth, 0.0, 11000.0, 0, "m") ||
+      (seabed != 0.0 && (cli_check_range("hugbench sim", "--seabed", seabed, 0.0, 11000.0, 1, "m") ||
+                         !(seabed > depth)))) {
+    if (seabed != 0.0 && !(seabed > depth))
+      fprintf(stderr, "hugbench sim: --seabed %g m is not below --depth %g m\n", seabed, depth);
     return BENCH_EXIT_USAGE;
   }
   if (!(dt > 0.0 && dt <= 0.1) || !(rate > 0.0) || (!isnan(duration) && !(duration > 0.0))) {
@@ -218,32 +272,12 @@ int cmd_sim(int argc, char **argv) {
              "vertical_m_s,ballast_cc,shifter_mm,rudder_deg,rpm,energy_J\n");
   plant_state_t s;
   plant_state_init(&v.model, &s, depth, 0.0, 0.0, 0.0, rows[0].cmd.ballast, rows[0].cmd.shifter);
-  long nsteps = lround(duration / dt);
-  long every = lround(1.0 / (rate * dt));
-  if (every < 1) every = 1;
-  int k = 0;
-  double max_depth = s.pos[2], min_path = 0, max_path = 0, dist = 0;
-  for (long i = 0; i <= nsteps; i++) {
-    while (k + 1 < nrows && rows[k + 1].t <= s.t + 1e-9) k++;
-    if (i % every == 0) write_row(f, &v.model, &s);
-    if (i == nsteps) break;
-    double n0 = s.pos[0], e = s.pos[1];
-    rc = plant_step(&v.model, &s, &rows[k].cmd, dt);
-    if (rc != PLANT_OK) {
-      fprintf(stderr, "hugbench sim: step at t = %.3f s failed: %s\n", s.t, plant_strerror(rc));
-      if (f != stdout) fclose(f);
-      return BENCH_EXIT_FAIL;
-    }
-    dist += hypot(s.pos[0] - n0, s.pos[1] - e);
-    if (s.pos[2] > max_depth) max_depth = s.pos[2];
-    if (summary && i % 1000 == 0) {
-      plant_outputs_t o;
-      plant_outputs(&v.model, &s, &o);
-      if (o.speed > 0.2 && o.depth > 5.0) {
-        if (o.path_angle < min_path) min_path = o.path_angle;
-        if (o.path_angle > max_path) max_path = o.path_angle;
-      }
-    }
+  if (!over_ground) plant_state_with_water(&v.model, &s);
+  sim_summary_t sum;
+  rc = sim_steps(f, &v.model, &s, rows, nrows, duration, dt, rate, summary, &sum);
+  if (rc != BENCH_EXIT_OK) {
+    if (f != stdout) fclose(f);
+    return rc;
   }
   if (f != stdout && fclose(f) != 0) {
     fprintf(stderr, "hugbench sim: %s: write error\n", out);
@@ -253,6 +287,7 @@ int cmd_sim(int argc, char **argv) {
     fprintf(stderr,
             "hugbench sim: %.0f s simulated; max depth %.1f m; steepest dive %.1f deg, steepest "
             "climb %.1f deg; horizontal distance %.1f m; final depth %.2f m; telemetry %s\n",
-            duration, max_depth, min_path / CLI_DEG, max_path / CLI_DEG, dist, s.pos[2], out);
+            duration, sum.max_depth, sum.min_path / CLI_DEG, sum.max_path / CLI_DEG, sum.dist,
+            s.pos[2], out);
   return BENCH_EXIT_OK;
 }

@@ -30,7 +30,9 @@
 #include "hug/can_io.h"
 #include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
+#include "hug/bench_water.h"
 #include "hug/bench_yaml.h"
+#include "hug/plant_water.h"
 #include "schemas.h"
 
 #define PATH_MAX_ 128       /* longest key path accepted */
@@ -247,10 +249,12 @@ typedef struct {
   raw_q_t *density, *seabed;
   raw_cur_t *current;
   unsigned current_count;
+  char *water;
 } raw_env_t;
 
 typedef struct {
   raw_q_t *depth, *ballast, *shifter;
+  char *start;
 } raw_init_t;
 
 typedef struct {
@@ -331,13 +335,14 @@ static const cyaml_schema_value_t k_cur_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_cur_t, k_cur)};
 
 static const cyaml_schema_field_t k_env[] = {
-    Q("density", REQ, raw_env_t, density), Q("seabed", OPT, raw_env_t, seabed),
+    Q("density", OPT, raw_env_t, density), Q("seabed", OPT, raw_env_t, seabed),
     CYAML_FIELD_SEQUENCE("current", OPT, raw_env_t, current, &k_cur_entry, 0, SCN_MAX_CURRENT),
-    CYAML_FIELD_END};
+    STR("water", OPT, raw_env_t, water, SCN_PATH_MAX - 1), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_init[] = {Q("depth", REQ, raw_init_t, depth),
                                               Q("ballast", REQ, raw_init_t, ballast),
                                               Q("shifter", OPT, raw_init_t, shifter),
+                                              STR("start", OPT, raw_init_t, start, 31),
                                               CYAML_FIELD_END};
 
 static const cyaml_strval_t k_kinds[] = {
@@ -1162,6 +1167,49 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   return SCN_OK;
 }
 
+/* environment.density or environment.water (a profile file, resolved from
+ * the scenario's folder: fixtures/ocean/README.md), one of the two; and
+ * initial.start. */
+static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
+  const raw_env_t *e = &r->environment;
+  if (e->density && e->water)
+    return fail_at(ld, SCN_ESCHEMA, "environment.water",
+                   "give the water's density or its profile (water), not both");
+  if (!e->density && !e->water)
+    return fail_at(ld, SCN_ESCHEMA, "environment",
+                   "the water is missing: give its density (density: {value: 1025, unit: "
+                   "kg/m^3}) or its profile (water: FILE, fixtures/ocean/README.md)");
+  if (e->density) {
+    TRY(quantity(ld, "environment.density", e->density, D_DENSITY, &s->density));
+    if (s->density < 900.0 || s->density > 1100.0)
+      return fail_at(ld, SCN_ERANGE, "environment.density.value",
+                     "density %g kg/m^3 is not water (900 .. 1100)", s->density);
+  } else {
+    resolve(ld->y.file, e->water, s->water, sizeof s->water);
+    TRY(path_allowed(ld, "environment.water", s->water));
+    static plant_env_t env; /* set-up only */
+    char why[600];
+    plant_env_default(&env, 1000.0);
+    if (bench_water_load(s->water, &env, why, sizeof why) != 0)
+      return fail_at(ld, SCN_EIO, "environment.water",
+                     "the water profile (resolved from the scenario's folder) does not load: %s",
+                     why);
+    s->n_water = (unsigned)env.n_water;
+    memcpy(s->water_points, env.water, env.n_water * sizeof env.water[0]);
+    s->density = plant_sw_rho(env.water[0].sa, env.water[0].ct, 0.0); /* at the surface */
+  }
+  s->start_over_ground = 0;
+  if (r->initial.start) {
+    if (!strcmp(r->initial.start, "over_ground")) s->start_over_ground = 1;
+    else if (strcmp(r->initial.start, "with_water") != 0)
+      return fail_at(ld, SCN_ESCHEMA, "initial.start",
+                     "'%s' is not a start: with_water (at rest in the water, drifting with the "
+                     "current; the default) or over_ground (at rest over the ground)",
+                     r->initial.start);
+  }
+  return SCN_OK;
+}
+
 /* The duration, the water (density, seabed, currents), the initial depth. */
 static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   char f[PATH_MAX_];
@@ -1170,10 +1218,7 @@ static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) 
     return fail_at(ld, SCN_ERANGE, "duration.value", "duration %g s is not in (0, 7 days]",
                    s->duration);
 
-  TRY(quantity(ld, "environment.density", r->environment.density, D_DENSITY, &s->density));
-  if (s->density < 900.0 || s->density > 1100.0)
-    return fail_at(ld, SCN_ERANGE, "environment.density.value",
-                   "density %g kg/m^3 is not water (900 .. 1100)", s->density);
+  TRY(convert_water(ld, r, s));
   TRY(quantity(ld, "initial.depth", r->initial.depth, D_LENGTH, &s->initial_depth));
   if (s->initial_depth < 0.0 || s->initial_depth > 11000.0)
     return fail_at(ld, SCN_ERANGE, "initial.depth.value", "depth %g m is not in [0, 11000]",
@@ -1273,6 +1318,30 @@ static int convert_controller(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   return SCN_OK;
 }
 
+/* Over a water profile the density is the profile's, at every depth: a
+ * timeline that sets one density, or a density_change fault, is refused. */
+static int water_events(loader_t *ld, const scn_scenario_t *s) {
+  if (s->n_water == 0) return SCN_OK;
+  size_t nf;
+  const char *const *faults = scn_faults(&nf);
+  char f[96];
+  for (unsigned i = 0; i < s->n_events; i++) {
+    const scn_event_t *e = &s->events[i];
+    if (e->action == SCN_ACT_FAULT_ON && e->fault >= 0 && (size_t)e->fault < nf &&
+        !strcmp(faults[e->fault], "density_change"))
+      return fail_at(ld, SCN_ECHECK, (snprintf(f, sizeof f, "timeline[%u].fault", i), f),
+                     "density_change over a water profile (environment.water): the density "
+                     "is the profile's at each depth");
+    for (unsigned k = 0; e->action == SCN_ACT_SET && k < e->n_params; k++)
+      if (!strcmp(e->params[k].key, "density"))
+        return fail_at(ld, SCN_ECHECK,
+                       (snprintf(f, sizeof f, "timeline[%u].params.density", i), f),
+                       "a density over a water profile (environment.water): the density is "
+                       "the profile's at each depth");
+  }
+  return SCN_OK;
+}
+
 static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   TRY(convert_head(ld, r, s));
   TRY(convert_environment(ld, r, s));
@@ -1284,6 +1353,7 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   for (unsigned i = 0; i < r->timeline_count; i++)
     TRY(convert_event(ld, r, i, s));
   s->n_events = r->timeline_count;
+  TRY(water_events(ld, s));
   for (unsigned i = 0; i < r->checks_count; i++)
     TRY(convert_check(ld, r, i, s));
   s->n_checks = r->checks_count;

@@ -364,6 +364,12 @@ static int apply_env(bench_rt_t *rt) {
       env.seabed = f->value;
     }
   }
+  if (env.n_water > 0 && env.density != rt->live.env.density) {
+    /* over a water profile the density is the profile's at each depth:
+     * a density asked for (a fault, a Modbus write) is not applied */
+    env.density = rt->live.env.density;
+    rt->counters.env_errors++;
+  }
   int dens = env.density != rt->live.env.density;
   if (dens) {
     plant_params_t p = rt->live.p; /* plant_init reads it while it writes live */

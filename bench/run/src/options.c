@@ -221,6 +221,10 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
   o->shifter = s->has_shifter ? s->initial_shifter : 0.0;
   o->density = s->density;
   o->seabed = s->has_seabed ? s->seabed : 0.0;
+  o->n_water = s->n_water;
+  memcpy(o->water, s->water_points, s->n_water * sizeof s->water_points[0]);
+  o->water_path = s->n_water ? s->water : NULL;
+  o->start_over_ground = s->start_over_ground;
   o->n_current = s->n_current;
   for (unsigned i = 0; i < s->n_current && i < PLANT_MAX_CURRENT_POINTS; i++) {
     o->current[i].depth = s->current[i].depth;

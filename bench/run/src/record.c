@@ -181,6 +181,13 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   if (!j) return -1;
   if (ri->scn) scenario_json(j, ri);
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
+  json_t *water = json_pack("{s:s, s:f}", "kind", ri->water_path ? "profile" : "uniform",
+                            "surface_density", ri->surface_density);
+  if (water && ri->water_path) {
+    json_object_set_new(water, "path", json_string(ri->water_path));
+    json_object_set_new(water, "copy", json_string("water.csv"));
+  }
+  if (water) json_object_set_new(j, "water", water);
   json_t *sets = json_array();
   for (int i = 0; i < ri->n_sets; i++) json_array_append_new(sets, json_string(ri->sets[i]));
   json_object_set_new(j, "sets", sets);

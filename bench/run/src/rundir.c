@@ -133,7 +133,10 @@ void ses_record_start(ses_t *S) {
   unsigned long long scn_hash = o->scn_path ? copy_scenario(S) : 0;
   if (copy_file(o->vehicle, o->out, "vehicle.yaml") != 0)
     fprintf(stderr, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
-  S->ri = (record_info_t){.dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
+  if (o->water_path && copy_file(o->water_path, o->out, "water.csv") != 0)
+    fprintf(stderr, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
+  S->ri = (record_info_t){.water_path = o->water_path, .surface_density = S->v.model.env.density,
+                          .dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
                           .trace_clock = ses_trace_sim(o) ? "sim" : "wall",
                           .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
                           .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,

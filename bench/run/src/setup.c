@@ -33,6 +33,8 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
   }
   plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
   v->env.seabed = o->seabed;
+  v->env.n_water = o->n_water;
+  memcpy(v->env.water, o->water, o->n_water * sizeof o->water[0]);
   v->env.n_current = o->n_current;
   memcpy(v->env.current, o->current, sizeof o->current);
   if ((rc = plant_init(&v->model, &v->params, &v->env, 0)) != PLANT_OK) {
@@ -51,7 +53,8 @@ static int setup_core(ses_t *S, char *err, size_t errlen) {
                            .safe_action = o->safe, .telemetry_period = 1.0 / o->tel_rate,
                            .seed = o->seed, .lockstep = o->lockstep,
                            .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep, .hold_cycle = o->lockstep,
-                           .trace_sim_time = ses_trace_sim(o)};
+                           .trace_sim_time = ses_trace_sim(o),
+                           .start_over_ground = o->start_over_ground};
   int rc = BENCH_EXIT_OK;
   if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast,
                     o->shifter) != 0) {

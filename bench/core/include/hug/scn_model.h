@@ -11,6 +11,8 @@
 
 #include <stddef.h>
 
+#include "hug/plant.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -162,6 +164,13 @@ typedef struct {
   double seabed;              /* m */
   unsigned n_current;
   scn_current_t current[SCN_MAX_CURRENT]; /* increasing depth */
+  /* environment.water: a water profile (fixtures/ocean/README.md), resolved
+   * against the scenario's folder, and its points; density is then the
+   * profile's at the surface.  n_water 0: water of `density`. */
+  char water[SCN_PATH_MAX];
+  unsigned n_water;
+  plant_water_point_t water_points[PLANT_MAX_WATER_POINTS];
+  int start_over_ground; /* initial.start: over_ground (1) or with_water (0, default) */
   double initial_depth;   /* m */
   double initial_ballast; /* m^3 */
   int has_shifter;

@@ -21,6 +21,8 @@ typedef struct {
   const char *const *sets;     /* the --set KEY=VALUE applied */
   int n_sets;
   unsigned long long scn_hash;
+  const char *water_path;    /* NULL, or the water profile (copied as water.csv) */
+  double surface_density;    /* kg/m^3: the water's at the surface */
   const char *record_error; /* NULL, or what made the record incomplete (one line) */
   long long start_utc;      /* s since the epoch when the run started (0: now) */
   const char *end_reason;   /* NULL, or why the run ended early as an error of its own

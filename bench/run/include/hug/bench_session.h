@@ -35,6 +35,10 @@ typedef struct {
   double step, duration, depth, ballast, shifter; /* s, s, m, m^3, m */
   double density;        /* <= 0: the vehicle's trim density */
   double seabed;         /* <= 0: none */
+  unsigned n_water;      /* a water profile (plant_env_t.water); 0: water of `density` */
+  plant_water_point_t water[PLANT_MAX_WATER_POINTS];
+  const char *water_path; /* where the profile came from (run.json), or NULL */
+  int start_over_ground; /* 1: at rest over the ground; 0: at rest in the water */
   unsigned n_current;
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   double hb_timeout, tel_rate;
