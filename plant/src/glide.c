@@ -62,7 +62,9 @@ int plant_glide_at_ballast(const plant_model_t *m, double zeta, double ballast,
   plant_mass_props_t mp;
   plant_mass_properties(m, ballast, 0.0, &mp);
   double net = mp.weight - mp.buoyancy; /* N, > 0 heavy */
-  if (net == 0.0 || (net > 0.0) != (zeta < 0.0)) return PLANT_EINVAL;
+  /* neutral (to rounding: a vehicle trimmed for the water at zero ballast
+   * comes out 1e-16 of its weight off) glides neither way */
+  if (fabs(net) <= 1e-9 * mp.weight || (net > 0.0) != (zeta < 0.0)) return PLANT_EINVAL;
   double alpha;
   int rc = solve_alpha(m, zeta, &alpha);
   if (rc != PLANT_OK) return rc;

@@ -305,3 +305,31 @@ hug_cli(test_not_ok_names_check 1
   "^ +failed max-depth: expected max in \\[0, 20\\] m, actual [0-9.]+ m, first out of the band at t = [0-9.]+ s"
   ${HB} test --quiet --no-dds --out ${CMAKE_CURRENT_BINARY_DIR}/not-ok ${SRC}/fixtures/scenarios/nominal-glide-35.yaml
   --set "checks[max-depth].band[1]=20")
+
+# glide and sim at their edges: a glide that cannot be is explained (the
+# net weight, the water, the trim), the rows that can be are printed, the
+# engine's range holds, negative ballasts are climbs, the start is in the water
+hug_cli(glide_sea_water_hint 1
+  "no steady dive at 35.00 deg: with the engine at -450 cc the vehicle is 0.904 kgf light in 1025.0 kg/m\\^3 water \\(it is trimmed for 998.0"
+  ${HB} glide --vehicle ${HUG} --density 1025)
+hug_cli(glide_neutral_hint 1 "no steady climb at 35.00 deg: .* heavy in 998.0 kg/m\\^3 water .*it cannot climb"
+  ${HB} glide --vehicle ${HUG} --ballast 0)
+hug_cli(glide_slocum_fresh_dives 1 "^ +-35.00 +-488.0 +1.70" ${HB} glide
+  --vehicle ${SRC}/fixtures/vehicles/slocum-graver.yaml --density 1000)
+hug_cli(glide_ballast_beyond_engine 2 "--ballast 1000 cc is beyond hug200's buoyancy engine, \\+/-450 cc"
+  ${HB} glide --vehicle ${HUG} --ballast 1000)
+hug_cli(glide_sweep_climbs 0 "^ +-450.0 +-0.4491 +44.50" ${HB} glide --vehicle ${HUG} --sweep ballast
+  --from -450 --to -150 --step 150)
+hug_cli(sim_above_surface 2 "--depth -5 m is not in \\[0, 11000\\] m" ${HB} sim --vehicle ${HUG}
+  --script ${SRC}/fixtures/scripts/dive35.csv --depth -5)
+hug_cli(sim_help_over_ground 0 "path_angle_deg, horizontal_m_s and vertical_m_s are over the ground" ${HB} sim --help)
+add_test(NAME cli_sim_yaw_range COMMAND sh -c [=[
+  printf 't_s,ballast_cc,shifter_mm,rudder_deg,rpm\n0,-450,0,25,1500\n' > turn.csv
+  "$1" sim --vehicle "$2" --script turn.csv --duration 400 --depth 5 > turn-out.csv || exit 1
+  awk -F, 'NR > 2 { n++; if ($8 < 0 || $8 >= 360) { print "yaw out of [0, 360): " $0; bad = 1; exit } }
+           NR > 2 && $8 > 350 { high = 1 } NR > 2 && $8 < 10 { low = 1 }
+           END { if (bad) exit 1; if (!high || !low) { print "the turn did not go round"; exit 1 } }' turn-out.csv]=]
+  sh ${HB} ${HUG})
+set_tests_properties(cli_sim_yaw_range PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+hug_cli(sim_summary_steady 0 "steady dive -3[45]\\.[0-9] deg, steady climb 3[45]\\.[0-9] deg" ${HB} sim
+  --vehicle ${HUG} --script ${SRC}/fixtures/scripts/dive35.csv --duration 1100 --summary --out /dev/null)

@@ -21,11 +21,14 @@ static void glide_help(void) {
          "\n"
          "  --vehicle FILE     vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
          "  --density RHO      water density, kg/m^3 (default: the vehicle's trim density)\n"
-         "  --ballast CC       buoyancy-engine volume, cc (default: the engine's full range)\n"
+         "  --ballast CC       buoyancy-engine volume, cc, within the engine's range (default:\n"
+         "                     its full range); the dive takes it in, the climb out\n"
          "  --angle DEG        path angle; repeat for several (default 35 and 30)\n"
          "  --depth M          depth of the dive for the cycle distance (default 200)\n"
          "  --sweep angle      table over path angles --from..--to by --step (Figures 9-11)\n"
-         "  --sweep ballast    best horizontal speed against ballast, --from..--to cc (Fig. 12-13)\n"
+         "  --sweep ballast    best horizontal speed against ballast, --from..--to cc (Fig. 12-13):\n"
+         "                     cc pumped in (heavy: the best dive); a negative value, out (the\n"
+         "                     best climb); 0 is neutral\n"
          "  --from X --to X --step X   sweep range (defaults 15..60 by 1 deg; 50..450 by 50 cc)\n"
          "  --format text|csv  output format (default text)\n"
          "  --profile FILE     write the hull profile (xi, x_body, radius; m) as CSV\n"
@@ -129,6 +132,32 @@ static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, doub
   return BENCH_EXIT_OK;
 }
 
+/* Why no steady glide at path angle zeta (rad, < 0 diving) with the engine
+ * at ballast (m^3): the net weight's sign, else the solver's reason. */
+static void glide_why(const plant_model_t *m, double zeta, double ballast, int rc, char *buf,
+                      size_t n) {
+  plant_mass_props_t mp;
+  plant_mass_properties(m, ballast, 0.0, &mp);
+  double net = (mp.weight - mp.buoyancy) / m->env.gravity; /* kgf, > 0 heavy */
+  const char *what = zeta < 0.0 ? "dive" : "climb";
+  fflush(stdout); /* the rows so far, before the reason */
+  if (fabs(net) <= 1e-9 * mp.weight / m->env.gravity)
+    snprintf(buf, n, "with the engine at %+.0f cc the vehicle is neutral in %.1f kg/m^3 water: "
+             "it glides neither way (give a ballast other than 0, or none for the engine's full "
+             "range)", ballast * 1e6, m->env.density);
+  else if ((net > 0.0) != (zeta < 0.0)) {
+    char amount[32];
+    if (fabs(net) < 0.01) snprintf(amount, sizeof amount, "%.2g g", fabs(net) * 1e3);
+    else snprintf(amount, sizeof amount, "%.3f kgf", fabs(net));
+    snprintf(buf, n, "with the engine at %+.0f cc the vehicle is %s %s in %.1f kg/m^3 water "
+             "(it is trimmed for %.1f kg/m^3): it cannot %s", ballast * 1e6, amount,
+             net > 0.0 ? "heavy" : "light", m->env.density, m->p.trim_density, what);
+  }
+  else
+    snprintf(buf, n, "%s (no angle of attack of the polar gives a %s at %.2f deg)",
+             plant_strerror(rc), what, fabs(zeta) / CLI_DEG);
+}
+
 /* --sweep ballast: the best horizontal speed (over path angle) against
  * ballast (the paper's Fig. 12-13). */
 static int sweep_ballast(const plant_model_t *m, int csv, double from, double to, double step) {
@@ -140,24 +169,33 @@ static int sweep_ballast(const plant_model_t *m, int csv, double from, double to
   if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
   else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
   if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
+  int any = 0;
   for (double b = f0; b <= f1 + 1e-9; b += st) {
+    /* b cc pumped in: heavy, a dive; a negative b, light: a climb */
+    double sg = b >= 0.0 ? -1.0 : 1.0;
     plant_glide_t best = {0};
     for (double z = 1.0; z < 89.0; z += 0.25) {
       plant_glide_t g;
-      if (plant_glide_at_ballast(m, -z * CLI_DEG, -b * 1e-6, &g) == PLANT_OK &&
+      if (plant_glide_at_ballast(m, sg * z * CLI_DEG, -b * 1e-6, &g) == PLANT_OK &&
           g.horizontal > best.horizontal)
         best = g;
     }
-    if (best.speed == 0.0) continue;
+    if (best.speed == 0.0) {
+      char why[400];
+      glide_why(m, sg * 35.0 * CLI_DEG, -b * 1e-6, PLANT_ENOCONV, why, sizeof why);
+      fprintf(stderr, "hugbench glide: no glide at %+.1f cc: %s\n", b, why);
+      continue;
+    }
+    any = 1;
     if (csv)
-      printf("%.1f,%.5f,%.2f,%.4f,%.5f,%.4f\n", b, best.net_buoyancy, -best.path_angle / CLI_DEG,
+      printf("%.1f,%.5f,%.2f,%.4f,%.5f,%.4f\n", b, best.net_buoyancy, best.path_angle / CLI_DEG,
              best.alpha / CLI_DEG, best.horizontal, best.horizontal / 0.514444);
     else
       printf("%9.1f %9.4f %10.2f %8.3f %9.4f %7.3f\n", b, best.net_buoyancy,
-             -best.path_angle / CLI_DEG, best.alpha / CLI_DEG, best.horizontal,
+             best.path_angle / CLI_DEG, best.alpha / CLI_DEG, best.horizontal,
              best.horizontal / 0.514444);
   }
-  return BENCH_EXIT_OK;
+  return any ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
 }
 
 /* --sweep angle: the steady glide at each path angle of the range. */
@@ -195,16 +233,24 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
   int failed = 0;
   for (int i = 0; i < nang; i++) {
     plant_glide_t d, u;
-    int rd = plant_glide_at_ballast(m, -fabs(angles[i]) * CLI_DEG, -bal, &d);
-    int ru = plant_glide_at_ballast(m, fabs(angles[i]) * CLI_DEG, bal, &u);
+    double zd = -fabs(angles[i]) * CLI_DEG, zu = fabs(angles[i]) * CLI_DEG;
+    int rd = plant_glide_at_ballast(m, zd, -bal, &d);
+    int ru = plant_glide_at_ballast(m, zu, bal, &u);
+    char why[400];
+    if (rd == PLANT_OK) print_row(&d, csv);
+    else {
+      glide_why(m, zd, -bal, rd, why, sizeof why);
+      fprintf(stderr, "hugbench glide: no steady dive at %.2f deg: %s\n", fabs(angles[i]), why);
+    }
+    if (ru == PLANT_OK) print_row(&u, csv);
+    else {
+      glide_why(m, zu, bal, ru, why, sizeof why);
+      fprintf(stderr, "hugbench glide: no steady climb at %.2f deg: %s\n", fabs(angles[i]), why);
+    }
     if (rd != PLANT_OK || ru != PLANT_OK) {
-      fprintf(stderr, "hugbench glide: no steady glide at %.2f deg: %s\n", angles[i],
-              plant_strerror(rd != PLANT_OK ? rd : ru));
       failed = 1;
       continue;
     }
-    print_row(&d, csv);
-    print_row(&u, csv);
     if (!csv)
       printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
              depth, plant_glide_cycle_distance(&d, &u, depth));
@@ -297,6 +343,11 @@ int cmd_glide(int argc, char **argv) {
 
   double bmax = fabs(v.params.ballast_min) < fabs(v.params.ballast_max) ? fabs(v.params.ballast_min)
                                                                         : fabs(v.params.ballast_max);
+  if (!isnan(ballast_cc) && !(fabs(ballast_cc) * 1e-6 <= bmax + 1e-12)) {
+    fprintf(stderr, "hugbench glide: --ballast %g cc is beyond %s's buoyancy engine, +/-%.0f cc\n",
+            ballast_cc, v.info.name, bmax * 1e6);
+    return BENCH_EXIT_USAGE;
+  }
   double bal = isnan(ballast_cc) ? bmax : fabs(ballast_cc) * 1e-6;
   if (!csv)
     printf("hugbench glide: %s (%s), water %.1f kg/m^3, ballast +/-%.0f cc\n", v.info.name,

@@ -40,13 +40,17 @@ static void sim_help(void) {
          "                   starts at rest in the water, drifting with it\n"
          "  --over-ground    start at rest over the ground instead (the current then hits\n"
          "                   the vehicle at once)\n"
-         "  --summary        print a summary (max depth, steady dive and climb) on stderr\n"
+         "  --summary        print a summary on stderr: max depth, the steady dive and climb\n"
+         "                   (median path angles below 10 m, faster than 0.2 m/s, over a\n"
+         "                   minute at least), distance\n"
          "  --help           this text\n"
          "\n"
          "Output columns: t_s, north_m, east_m, depth_m, altitude_m, roll_deg, pitch_deg,\n"
          "yaw_deg, u_m_s, v_m_s, w_m_s, p_deg_s, q_deg_s, r_deg_s, speed_m_s, alpha_deg,\n"
          "path_angle_deg, horizontal_m_s, vertical_m_s, ballast_cc, shifter_mm,\n"
-         "rudder_deg, rpm, energy_J (speeds relative to the water except the last two).\n"
+         "rudder_deg, rpm, energy_J.  u, v, w, p, q, r, speed and alpha are relative to the\n"
+         "water; path_angle_deg, horizontal_m_s and vertical_m_s are over the ground (in a\n"
+         "current they differ from the glide through the water); yaw_deg in [0, 360).\n"
          "\n" CLI_EXIT_CODES_HELP);
 }
 
@@ -135,16 +139,34 @@ static void write_row(FILE *f, const plant_model_t *m, const plant_state_t *s) {
           "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,"
           "%.5f,%.5f,%.2f,%.3f,%.3f,%.1f,%.4f\n",
           s->t, s->pos[0], s->pos[1], o.depth, o.altitude, o.roll / CLI_DEG, o.pitch / CLI_DEG,
-          o.yaw / CLI_DEG, n[0], n[1], n[2], n[3] / CLI_DEG, n[4] / CLI_DEG, n[5] / CLI_DEG,
+          o.yaw / CLI_DEG >= 359.99995 ? o.yaw / CLI_DEG - 360.0 : o.yaw / CLI_DEG, n[0], n[1], n[2], n[3] / CLI_DEG, n[4] / CLI_DEG, n[5] / CLI_DEG,
           o.speed, o.alpha / CLI_DEG, o.path_angle / CLI_DEG, o.horizontal_speed,
           o.vertical_speed, s->ballast * 1e6, s->shifter * 1e3, s->rudder / CLI_DEG, s->rpm,
           plant_energy(m, s));
 }
 
-/* What --summary tells of the run. */
+/* What --summary tells of the run: the path angles of the samples (once a
+ * simulated second) deeper than 10 m and faster than 0.2 m/s, diving and
+ * climbing, whose medians are the steady dive and climb (the transient
+ * from rest and the turns are a small part of them). */
+#define SIM_SAMPLES 16384
 typedef struct {
-  double max_depth, min_path, max_path, dist; /* m, rad, rad, m */
+  double max_depth, dist; /* m */
+  double dive[SIM_SAMPLES], climb[SIM_SAMPLES];
+  int n_dive, n_climb;
 } sim_summary_t;
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The median of x[0..n) (sorted in place); NAN when n is 0. */
+static double median(double *x, int n) {
+  if (n == 0) return NAN;
+  qsort(x, (size_t)n, sizeof x[0], cmp_double);
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
 
 /* Steps s through the script to the duration, a row of f every 1/rate s;
  * BENCH_EXIT_OK, or BENCH_EXIT_FAIL when a step fails (said on stderr). */
@@ -156,7 +178,9 @@ static int sim_steps(FILE *f, const plant_model_t *m, plant_state_t *sp, const s
   long every = lround(1.0 / (rate * dt));
   if (every < 1) every = 1;
   int k = 0;
-  *sum = (sim_summary_t){.max_depth = s.pos[2]};
+  sum->max_depth = s.pos[2];
+  sum->dist = 0.0;
+  sum->n_dive = sum->n_climb = 0;
   for (long i = 0; i <= nsteps; i++) {
     while (k + 1 < nrows && rows[k + 1].t <= s.t + 1e-9) k++;
     if (i % every == 0) write_row(f, m, &s);
@@ -172,9 +196,11 @@ static int sim_steps(FILE *f, const plant_model_t *m, plant_state_t *sp, const s
     if (summary && i % 1000 == 0) {
       plant_outputs_t o;
       plant_outputs(m, &s, &o);
-      if (o.speed > 0.2 && o.depth > 5.0) {
-        if (o.path_angle < sum->min_path) sum->min_path = o.path_angle;
-        if (o.path_angle > sum->max_path) sum->max_path = o.path_angle;
+      if (o.speed > 0.2 && o.depth > 10.0) {
+        if (o.vertical_speed > 0.0 && sum->n_dive < SIM_SAMPLES)
+          sum->dive[sum->n_dive++] = o.path_angle;
+        else if (o.vertical_speed < 0.0 && sum->n_climb < SIM_SAMPLES)
+          sum->climb[sum->n_climb++] = o.path_angle;
       }
     }
   }
@@ -273,7 +299,7 @@ int cmd_sim(int argc, char **argv) {
   plant_state_t s;
   plant_state_init(&v.model, &s, depth, 0.0, 0.0, 0.0, rows[0].cmd.ballast, rows[0].cmd.shifter);
   if (!over_ground) plant_state_with_water(&v.model, &s);
-  sim_summary_t sum;
+  static sim_summary_t sum;
   rc = sim_steps(f, &v.model, &s, rows, nrows, duration, dt, rate, summary, &sum);
   if (rc != BENCH_EXIT_OK) {
     if (f != stdout) fclose(f);
@@ -283,11 +309,19 @@ int cmd_sim(int argc, char **argv) {
     fprintf(stderr, "hugbench sim: %s: write error\n", out);
     return BENCH_EXIT_OUTPUT;
   }
-  if (summary)
+  if (summary) {
+    double dive = median(sum.dive, sum.n_dive), climb = median(sum.climb, sum.n_climb);
+    char d[48] = "none", u[48] = "none";
+    /* a minute of samples at least, or it is a transient, not a steady glide */
+    if (sum.n_dive >= 60) snprintf(d, sizeof d, "%.1f deg", dive / CLI_DEG);
+    else if (sum.n_dive) snprintf(d, sizeof d, "not reached (%d s of it)", sum.n_dive);
+    if (sum.n_climb >= 60) snprintf(u, sizeof u, "%.1f deg", climb / CLI_DEG);
+    else if (sum.n_climb) snprintf(u, sizeof u, "not reached (%d s of it)", sum.n_climb);
     fprintf(stderr,
-            "hugbench sim: %.0f s simulated; max depth %.1f m; steepest dive %.1f deg, steepest "
-            "climb %.1f deg; horizontal distance %.1f m; final depth %.2f m; telemetry %s\n",
-            duration, sum.max_depth, sum.min_path / CLI_DEG, sum.max_path / CLI_DEG, sum.dist,
-            s.pos[2], out);
+            "hugbench sim: %.0f s simulated; max depth %.1f m; steady dive %s, steady climb %s "
+            "(medians of the path angle over the ground below 10 m); horizontal distance "
+            "%.1f m; final depth %.2f m; telemetry %s\n",
+            duration, sum.max_depth, d, u, sum.dist, s.pos[2], out);
+  }
   return BENCH_EXIT_OK;
 }

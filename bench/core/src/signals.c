@@ -2,6 +2,7 @@
  * column's unit.  The writer prints these values and the scenario checks
  * and conditions evaluate the same ones, so a verdict can always be
  * re-derived from the recorded telemetry. */
+#include <math.h>
 #include "hug/bench_rt.h"
 
 #define DEG (180.0 / 3.14159265358979323846)
@@ -37,5 +38,9 @@ void bench_snapshot_values(const bench_snapshot_t *s, double *v) {
       c->faults,
       /* the bench power supply */
       s->psu_output, s->psu_v, s->psu_a, s->board_power};
+  /* a heading just below 360 degrees is written as 0, not as 360.000 */
+  double half_digit = 0.5;
+  for (int d = bench_signal_precision(6); d > 0; d--) half_digit *= 0.1;
+  if (x[6] >= 360.0 - half_digit) x[6] -= 360.0;
   for (int i = 0; i < BENCH_N_SIGNALS; i++) v[i] = x[i];
 }
