@@ -5,7 +5,9 @@
  * the median batch, and prints ns per step and the factor faster than real
  * time at the step period.  A baseline measured in the same run -- the cost
  * of the force evaluation alone -- puts the figure in proportion on a noisy
- * machine.
+ * machine.  The same dive in the stratified lake (fixtures/ocean/
+ * lake-summer.csv) with a compressible hull gives the cost of the water
+ * column, as a ratio to the dive in water of one density.
  *
  * usage: plant_bench [VEHICLE_FILE [STEP_S]]
  */
@@ -16,6 +18,7 @@
 #include <time.h>
 
 #include "hug/bench_vehicle.h"
+#include "hug/bench_water.h"
 #include "hug/plant.h"
 #include "measure.h"
 
@@ -91,6 +94,23 @@ int main(int argc, char **argv) {
   for (int i = 0; i < 20000; i++) plant_step(&m, &f, &cf, dt);
   double surf = median_step_ns(&m, &f, &cf, dt, NULL);
 
+  /* the same dive in the stratified lake, the hull compressible */
+  static plant_model_t mw;
+  plant_params_t pw = p;
+  pw.hull_compressibility = 3e-10;
+  pw.hull_thermal_expansion = 6.9e-5;
+  pw.hull_reference_temperature = 20.0;
+  if (bench_water_load(HUG_FIXTURES_DIR "/ocean/lake-summer.csv", &env, err, sizeof err) != 0) {
+    fprintf(stderr, "plant_bench: %s\n", err);
+    return 3;
+  }
+  if (plant_init(&mw, &pw, &env, 0) != PLANT_OK) return 3;
+  plant_state_t sw;
+  plant_state_init(&mw, &sw, 20.0, 0.0, g.pitch, 0.0, p.ballast_min, g.shifter);
+  for (int i = 0; i < 100000; i++) plant_step(&mw, &sw, &c, dt);
+  double water = median_step_ns(&mw, &sw, &c, dt, NULL);
+  double sub_again = median_step_ns(&m, &s, &c, dt, NULL); /* after, for the ratio */
+
   printf("plant_bench: vehicle %s, step %.4g s, %d batches of %d steps, median\n", info.name, dt,
          BATCHES, STEPS);
   printf("  submerged RK4 step      %8.1f ns  (%.0fx faster than real time)\n", sub,
@@ -102,6 +122,9 @@ int main(int argc, char **argv) {
          dt * 1e9 / surf);
   printf("  one force evaluation    %8.1f ns  (baseline: a step costs %.2f evaluations)\n", base,
          sub / base);
+  printf("  submerged, water column %8.1f ns  (ratio to one density %.3f: TEOS-10 lake profile,\n"
+         "                           compressible hull; target <= 1.15)\n",
+         water, water / (0.5 * (sub + sub_again)));
   printf("  target: <= 2000 ns per step: %s\n", (sub <= 2000.0 && surf <= 2000.0) ? "met" : "NOT met");
   return 0;
 }
