@@ -18,6 +18,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hug/bench_water.h"
+#include "hug/plant_water.h"
 #include "refctl_args.h"
 #include "hug/bench_session.h"
 
@@ -25,6 +27,8 @@ typedef enum { CLOCK_MODE_REALTIME, CLOCK_MODE_LOCKSTEP } clock_mode_t;
 
 typedef struct {
   const char *ifname, *vehicle, *out, *controller, *reference;
+  const char *water; /* --water: a water profile file */
+  int over_ground;   /* --over-ground: start at rest over the ground */
   clock_mode_t clock;
   double step, duration, depth, ballast_cc, hb_timeout, grace, tel_rate, density, seabed;
   double lockstep_timeout;
@@ -64,6 +68,10 @@ static void run_help(void) {
       "  --depth M            initial depth (default 0.3: at the surface)\n"
       "  --ballast CC         initial buoyancy-engine volume (default 450: floating)\n"
       "  --density RHO        water density (default: the vehicle's trim density)\n"
+      "  --water FILE         a water profile instead (fixtures/ocean/README.md): the\n"
+      "                       density by TEOS-10 at each depth; not with --density\n"
+      "  --over-ground        start at rest over the ground (default: at rest in the\n"
+      "                       water, drifting with the current)\n"
       "  --seabed M           seabed depth (default: none)\n"
       "  --hb-timeout S       controller heartbeat timeout, simulated time (default 1.0)\n"
       "  --safe hold|neutral  watchdog action: hold the last commands, or actuators to\n"
@@ -133,6 +141,7 @@ static const struct option k_run_options[] = {
     {"leak-at", required_argument, 0, 'L'},   {"fault", required_argument, 0, 'F'},   {"controller-stop-at", required_argument, 0, 'K'},
     {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
     {"controller-ready", no_argument, 0, 'R'},
+    {"water", required_argument, 0, 0x1400},  {"over-ground", no_argument, 0, 0x1401},
     {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, SES_RT_LIMITS_LONGOPTS,
     SES_CAN_LONGOPTS,
     {0, 0, 0, 0}};
@@ -173,6 +182,8 @@ static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
   case 'o': o->out = optarg; break;
   case 'd': bad = cli_parse_double("--depth", optarg, &o->depth); break;
   case 'b': bad = cli_parse_double("--ballast", optarg, &o->ballast_cc); break;
+  case 0x1400: o->water = optarg; break;
+  case 0x1401: o->over_ground = 1; break;
   case 'r':
     bad = cli_parse_double("--density", optarg, &o->density) ||
           cli_check_range("hugbench run", "--density", o->density, 900.0, 1100.0, 0, "kg/m^3");
@@ -239,6 +250,10 @@ static int check_options(int argc, char **argv, const run_opts_t *o) {
     fprintf(stderr, "hugbench run: --reference or --controller, not both\n");
     return BENCH_EXIT_USAGE;
   }
+  if (o->water && o->density > 0.0) {
+    fprintf(stderr, "hugbench run: --density or --water, not both\n");
+    return BENCH_EXIT_USAGE;
+  }
   /* the ranges of the starting state (--ballast: the vehicle's, at set-up) */
   if (cli_check_range("hugbench run", "--depth", o->depth, 0.0, 11000.0, 0, "m")) return BENCH_EXIT_USAGE;
   if (o->seabed > 0.0 && !(o->seabed > o->depth)) {
@@ -297,6 +312,19 @@ int cmd_run(int argc, char **argv) {
   so.ballast = o.ballast_cc * 1e-6;
   so.density = o.density;
   so.seabed = o.seabed;
+  so.start_over_ground = o.over_ground;
+  if (o.water) { /* the profile is read and checked before anything starts */
+    static plant_env_t wenv;
+    plant_env_default(&wenv, 1000.0);
+    if (bench_water_load(o.water, &wenv, err, sizeof err) != 0) {
+      fprintf(stderr, "hugbench run: --water: %s\nhugbench: nothing was started\n", err);
+      return BENCH_EXIT_INPUT;
+    }
+    so.n_water = (unsigned)wenv.n_water;
+    memcpy(so.water, wenv.water, wenv.n_water * sizeof wenv.water[0]);
+    so.water_path = o.water;
+    so.density = plant_sw_rho(wenv.water[0].sa, wenv.water[0].ct, 0.0);
+  }
   so.hb_timeout = o.hb_timeout;
   so.lockstep_timeout = o.lockstep_timeout;
   so.tel_rate = o.tel_rate;
