@@ -88,7 +88,7 @@ static const struct {
 
 static void csv_row(const hugbench_VehicleState *s) {
   double v[N_CSV] = {s->t,          s->north,       s->east,  s->depth, s->roll * DEG,
-                     s->pitch * DEG, s->yaw * DEG,  s->u,     s->v,     s->w,
+                     s->pitch * DEG, bench_heading_deg(s->yaw), s->u,     s->v,     s->w,
                      s->speed,      s->alpha * DEG, s->path_angle * DEG,  s->horizontal_speed,
                      s->vertical_speed, s->altitude};
   for (size_t i = 0; i < N_CSV; i++)

@@ -38,9 +38,12 @@ void bench_snapshot_values(const bench_snapshot_t *s, double *v) {
       c->faults,
       /* the bench power supply */
       s->psu_output, s->psu_v, s->psu_a, s->board_power};
-  /* a heading just below 360 degrees is written as 0, not as 360.000 */
-  double half_digit = 0.5;
-  for (int d = bench_signal_precision(6); d > 0; d--) half_digit *= 0.1;
-  if (x[6] >= 360.0 - half_digit) x[6] -= 360.0;
+  x[6] = bench_heading_deg(s->yaw);
   for (int i = 0; i < BENCH_N_SIGNALS; i++) v[i] = x[i];
+}
+
+double bench_heading_deg(double yaw) {
+  double d = yaw * DEG, half_digit = 0.5;
+  for (int k = bench_signal_precision(6); k > 0; k--) half_digit *= 0.1;
+  return d >= 360.0 - half_digit ? 0.0 : d; /* not 360.000, nor -0.000 */
 }

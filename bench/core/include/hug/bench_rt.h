@@ -178,6 +178,10 @@ typedef struct {
 #define BENCH_N_SIGNALS 62
 void bench_snapshot_values(const bench_snapshot_t *s, double *v);
 int bench_signal_precision(int i);
+/* A heading (rad, in [0, 2 pi)) in degrees as telemetry writes it: in
+ * [0, 360) at the yaw_deg column's precision (one that would print as
+ * 360 is 0). */
+double bench_heading_deg(double yaw);
 
 /* A check's verdict as it fell, for the live feed (DDS). */
 typedef struct {
