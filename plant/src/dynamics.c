@@ -177,13 +177,9 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
    * depth.  Letting oil back in is not slowed. */
   double brate = p->ballast_rate, btarget = cmd->ballast;
   if (p->ballast_stall_pressure > 0.0 && cmd->ballast > s->ballast && s->pos[2] > 0.0) {
-    double sea = m->env.density * m->env.gravity * s->pos[2];
-    if (m->env.n_water > 0) {
-      plant_water_t w;
-      plant_water_at(m, s->pos[2], &w);
-      sea = w.p;
-    }
-    double k = 1.0 - sea / p->ballast_stall_pressure;
+    plant_water_t w;
+    plant_water_at(m, s->pos[2], &w); /* the sea pressure, uniform water or a column */
+    double k = 1.0 - w.p / p->ballast_stall_pressure;
     if (k > 0.0) brate *= k;
     else btarget = s->ballast; /* at and beyond the stall pressure the pump stalls */
   }

@@ -167,13 +167,9 @@ void plant_sample_depth(plant_sensors_t *st, const plant_sensor_params_t *sp,
                         const plant_model_t *m, const plant_outputs_t *o,
                         plant_depth_sample_t *out) {
   double z = o->depth > 0.0 ? o->depth : 0.0;
-  double sea = m->env.density * m->env.gravity * z;
-  plant_water_t w = {.ct = NAN};
-  if (m->env.n_water > 0) {
-    plant_water_at(m, z, &w);
-    sea = w.p;
-  }
-  double p = sea + sp->depth_noise * plant_rng_gauss(&st->rng_depth);
+  plant_water_t w;
+  plant_water_at(m, z, &w);
+  double p = w.p + sp->depth_noise * plant_rng_gauss(&st->rng_depth);
   if (sp->depth_quantum > 0.0) p = nearbyint(p / sp->depth_quantum) * sp->depth_quantum;
   if (p < 0.0) p = 0.0;
   out->pressure = p + PLANT_ATMOSPHERE;
@@ -238,12 +234,9 @@ void plant_battery_step(plant_sensors_t *st, const plant_sensor_params_t *sp,
     double dv = s->ballast - st->prev_ballast;
     if (dv != 0.0) {
       double z = s->pos[2] > 0.0 ? s->pos[2] : 0.0;
-      double pg = m->env.density * m->env.gravity * z; /* against sea pressure */
-      if (m->env.n_water > 0) {
-        plant_water_t w;
-        plant_water_at(m, z, &w);
-        pg = w.p;
-      }
+      plant_water_t w; /* against the sea pressure */
+      plant_water_at(m, z, &w);
+      double pg = w.p;
       P += sp->pump_idle_power;
       if (dv > 0.0 && sp->pump_efficiency > 0.0) P += pg * dv / dt / sp->pump_efficiency;
     }

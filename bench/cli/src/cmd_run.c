@@ -19,7 +19,6 @@
 
 #include "cli.h"
 #include "hug/bench_water.h"
-#include "hug/plant_water.h"
 #include "refctl_args.h"
 #include "hug/bench_session.h"
 
@@ -323,7 +322,7 @@ int cmd_run(int argc, char **argv) {
     so.n_water = (unsigned)wenv.n_water;
     memcpy(so.water, wenv.water, wenv.n_water * sizeof wenv.water[0]);
     so.water_path = o.water;
-    so.density = plant_sw_rho(wenv.water[0].sa, wenv.water[0].ct, 0.0);
+    so.density = wenv.density; /* the profile's at the surface */
   }
   so.hb_timeout = o.hb_timeout;
   so.lockstep_timeout = o.lockstep_timeout;

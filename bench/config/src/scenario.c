@@ -32,7 +32,6 @@
 #include "hug/bench_vehicle.h"
 #include "hug/bench_water.h"
 #include "hug/bench_yaml.h"
-#include "hug/plant_water.h"
 #include "schemas.h"
 
 #define PATH_MAX_ 128       /* longest key path accepted */
@@ -1187,7 +1186,7 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   } else {
     resolve(ld->y.file, e->water, s->water, sizeof s->water);
     TRY(path_allowed(ld, "environment.water", s->water));
-    static plant_env_t env; /* set-up only */
+    plant_env_t env;
     char why[600];
     plant_env_default(&env, 1000.0);
     if (bench_water_load(s->water, &env, why, sizeof why) != 0)
@@ -1196,7 +1195,7 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                      why);
     s->n_water = (unsigned)env.n_water;
     memcpy(s->water_points, env.water, env.n_water * sizeof env.water[0]);
-    s->density = plant_sw_rho(env.water[0].sa, env.water[0].ct, 0.0); /* at the surface */
+    s->density = env.density; /* the profile's at the surface */
   }
   s->start_over_ground = 0;
   if (r->initial.start) {

@@ -60,7 +60,7 @@ __attribute__((format(printf, 3, 4))) static int fail(const wctx_t *c, int col,
 }
 
 /* The header: which column is which.  kinds[i] for field i. */
-static int header(wctx_t *c, char *line, int kinds[3], int *sal_kind) {
+static int header(wctx_t *c, char *line, int kinds[3]) {
   int n = 0, have[4] = {0};
   char *save = NULL, *start = line;
   for (char *f = strtok_r(line, ",", &save); f; f = strtok_r(NULL, ",", &save)) {
@@ -74,7 +74,6 @@ static int header(wctx_t *c, char *line, int kinds[3], int *sal_kind) {
     if (have[slot]) return fail(c, col, "column '%s' given twice (or both salinities)", f);
     have[slot] = 1;
     kinds[n++] = k;
-    if (k == COL_SA || k == COL_SP) *sal_kind = k;
   }
   if (!have[COL_DEPTH]) return fail(c, 0, "no depth_m column in the header");
   if (!have[COL_CT])
@@ -149,9 +148,9 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
     snprintf(err, errlen, "%s: %s", path, why);
     return -1;
   }
-  static plant_water_point_t pts[PLANT_MAX_WATER_POINTS]; /* set-up only */
+  plant_water_point_t pts[PLANT_MAX_WATER_POINTS];
   wctx_t c = {.path = path, .err = err, .errlen = errlen};
-  int kinds[3] = {0}, sal = COL_SA, have_header = 0, rc = 0;
+  int kinds[3] = {0}, have_header = 0, rc = 0;
   size_t n = 0;
   char line[512];
   while (rc == 0 && fgets(line, sizeof line, f)) {
@@ -164,7 +163,7 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
     while (*s == ' ' || *s == '\t') s++;
     if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0') continue;
     if (!have_header) {
-      rc = header(&c, line, kinds, &sal);
+      rc = header(&c, line, kinds);
       have_header = 1;
       continue;
     }
@@ -190,8 +189,8 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
     snprintf(err, errlen, "%s: %s", path, have_header ? "no rows after the header" : "empty: no header");
     return -1;
   }
-  (void)sal;
   memcpy(env->water, pts, n * sizeof pts[0]);
   env->n_water = n;
+  env->density = plant_sw_rho(pts[0].sa, pts[0].ct, 0.0); /* as plant_init will set it */
   return 0;
 }

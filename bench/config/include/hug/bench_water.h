@@ -13,8 +13,9 @@
  * An in-situ or potential temperature column is refused with what to do
  * (convert it with TEOS-10's CT_from_t or CT_from_pt first).
  *
- * Contract: loads into env->water / env->n_water (the rest of env is left
- * as it was); on error returns -1, leaves env unchanged and writes one line
+ * Contract: loads into env->water / env->n_water and sets env->density to
+ * the profile's density at the surface (what plant_init sets it to; the
+ * rest of env is left as it was); on error returns -1, leaves env unchanged and writes one line
  * "FILE:LINE:COL: what" (or "FILE: cannot open: why") into err.  No
  * allocation beyond the stdio stream, which is closed before returning;
  * blocks on file I/O only (bench_input.h: regular files of at most 1 MiB).
