@@ -57,7 +57,10 @@ assert r["complete"] is True, "run.json: not complete"
 assert r["end_reason"] == "not_real_time", r.get("end_reason")
 assert r["end_message"].startswith("not real time: the loop fell behind: "), r["end_message"]
 loop = r["loop"]
-assert loop["real_time"] is False and loop["max_us"] >= 1e6 and loop["wakeups"] == 6000, loop
+# the latest wake-up is the 1 s stop, less the time from the STOP to the
+# loop's next wake-up and what the shell takes between the two signals (on a
+# loaded machine 997 ms was seen): bounded below at 0.9 s, nine times the limit
+assert loop["real_time"] is False and loop["max_us"] >= 0.9e6 and loop["wakeups"] == 6000, loop
 assert loop["overruns"] > loop["limits"]["overruns_allowed"] == 60, loop
 assert loop["limits"] == {"max_overruns": "1%", "overruns_allowed": 60, "max_latency_us": 100000.0}, loop
 v = json.load(open(d + "/verdicts.json"))
