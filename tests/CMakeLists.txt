@@ -43,6 +43,7 @@ endfunction()
 hug_test(test_hull)
 hug_test(test_plant)
 hug_test(test_glide)
+hug_test(test_stability)
 hug_test(test_rt)
 set_property(TEST test_rt APPEND PROPERTY LABELS tsan) # the loop's thread beside the writer and the feed
 # the allocation counter replaces malloc: the compiler must not assume it knows malloc

@@ -10,6 +10,7 @@
 #include "hug/bench_calibrate.h"
 #include "test_support.h"
 
+static const double TEST_PI = 3.14159265358979323846;
 static plant_params_t P;
 static plant_model_t M;
 
@@ -42,48 +43,110 @@ static void test_figure11_maximum(void **state) {
 }
 
 /* Table 2 with +/-450 cc: (35 deg: 5.21 deg, 0.78 m/s), (30 deg: 6.9 deg,
- * 0.67 m/s), within 3 %.  The polar of hug200.yaml is calibrated to these
- * rows (see the file), so this checks that the analysis reproduces them;
- * the checks below use data the fit never saw. */
+ * 0.67 m/s).  The HUG's lift and pitch moment come from its lifting
+ * surfaces; only cd_axial is fitted, to the 35 deg row's speed.  What the
+ * rest of the table gives, and why the model does not follow it (README,
+ * "What the model does"):
+ * - the angle of attack is what the surfaces need to carry the weight,
+ *   checked here against lifting-surface theory by hand (Helmbold slopes,
+ *   the wing's downwash at the tail, Hoerner's body lift), not Table 2's
+ *   5.21 deg, which no stable vehicle of this geometry can have;
+ * - the 30 deg row's speed is what the paper's own eq. 7 gives with one
+ *   drag coefficient (the ratio cos z sqrt(sin z) of Figure 11), not
+ *   0.67 m/s, which needs the drag to grow by a third between the rows. */
 static void test_table2(void **state) {
   (void)state;
   const double rows[2][3] = {{35.0, 5.21, 0.78}, {30.0, 6.9, 0.67}};
+  plant_glide_t g[2];
   for (int i = 0; i < 2; i++) {
-    plant_glide_t g;
-    assert_int_equal(plant_glide_at_ballast(&M, -rows[i][0] * DEG, -450e-6, &g), PLANT_OK);
-    assert_rel(g.alpha / DEG, rows[i][1], 0.03, "angle of attack");
-    assert_rel(g.horizontal, rows[i][2], 0.03, "horizontal speed");
-    assert_abs(g.path_angle / DEG, -rows[i][0], 1e-9, "path angle");
-    assert_abs(g.pitch, g.path_angle + g.alpha, 1e-12, "pitch = path + alpha");
-    assert_abs(g.net_buoyancy, 0.45, 0.005, "0.45 kgf of ballast");
-    assert_true(g.shifter_in_range);
+    assert_int_equal(plant_glide_at_ballast(&M, -rows[i][0] * DEG, -450e-6, &g[i]), PLANT_OK);
+    assert_abs(g[i].path_angle / DEG, -rows[i][0], 1e-9, "path angle");
+    assert_abs(g[i].pitch, g[i].path_angle + g[i].alpha, 1e-12, "pitch = path + alpha");
+    assert_abs(g[i].net_buoyancy, 0.45, 0.005, "0.45 kgf of ballast");
+    assert_true(g[i].shifter_in_range);
     /* eq. 4-6 with the model's own drag: D = m0 g sin(zeta) */
-    assert_rel(g.drag, g.net_buoyancy * PLANT_G * sin(fabs(g.path_angle)), 1e-9, "drag balance");
-    assert_rel(g.lift, g.net_buoyancy * PLANT_G * cos(fabs(g.path_angle)), 1e-9, "lift balance");
+    assert_rel(g[i].drag, g[i].net_buoyancy * PLANT_G * sin(fabs(g[i].path_angle)), 1e-9,
+               "drag balance");
+    assert_rel(g[i].lift, g[i].net_buoyancy * PLANT_G * cos(fabs(g[i].path_angle)), 1e-9,
+               "lift balance");
+    /* the angle of attack by hand: L = q alpha (a_w S_w + a_t S_t (1 - de/da)
+     * + d^2 c_yd), a = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 sweep) + 4)) */
+    double ar_w = P.wing_span * P.wing_span / P.wing_area;
+    double ar_t = P.tail_span * P.tail_span / P.tail_area;
+    double a_w = 2 * TEST_PI * ar_w / (2 + sqrt(ar_w * ar_w * (1 + pow(tan(P.wing_sweep), 2)) + 4));
+    double a_t = 2 * TEST_PI * ar_t / (2 + sqrt(ar_t * ar_t * (1 + pow(tan(P.tail_sweep), 2)) + 4));
+    double deda = 2 * a_w / (TEST_PI * ar_w);
+    double slope = a_w * P.wing_area + a_t * P.tail_area * (1 - deda) +
+                   P.hull.d * P.hull.d * P.c_body_lift;
+    double q = 0.5 * P.trim_density * g[i].speed * g[i].speed;
+    double alpha_hand = g[i].lift / (q * slope);
+    printf("# %.0f deg glide: alpha %.3f deg (by hand %.3f; Table 2 %.2f), Vx %.4f m/s (Table 2 "
+           "%.2f)\n", rows[i][0], g[i].alpha / DEG, alpha_hand / DEG, rows[i][1], g[i].horizontal,
+           rows[i][2]);
+    assert_rel(g[i].alpha, alpha_hand, 0.02, "angle of attack against lifting-surface theory");
   }
+  assert_rel(g[0].horizontal, 0.78, 1e-6, "35 deg: Table 2's horizontal speed");
+  double eq7 = 0.78 * f11(30 * DEG) / f11(35 * DEG);
+  assert_rel(g[1].horizontal, eq7, 0.01, "30 deg: eq. 7 with one drag coefficient");
 }
 
-/* Not fitted: the file's polar values are what the calibration gives, from
- * a start far from them (nobody tuned them by hand). */
+/* Not fitted: cd_axial of the file is what the drag fit gives from Table
+ * 2's 35 deg row, from a start far from it (nobody tuned it by hand). */
 static void test_calibration_reproduces_file(void **state) {
   (void)state;
   plant_params_t p = P;
+  p.cd_axial = 0.2;
+  plant_env_t env;
+  plant_env_default(&env, p.trim_density);
+  bench_glide_obs_t obs = {-35 * DEG, -450e-6, NAN, 0.78};
+  double res = 1.0;
+  assert_int_equal(bench_fit_drag(&p, &env, &obs, &res), PLANT_OK);
+  assert_rel(p.cd_axial, P.cd_axial, 1e-5, "cd_axial");
+  assert_true(fabs(res) < 1e-10);
+}
+
+/* The polar fit recovers a polar it did not see: the glides of a known
+ * polar (the HUG hull with a lumped wing polar, no tail) are its input. */
+static void test_polar_fit_recovers(void **state) {
+  (void)state;
+  plant_params_t truth = P;
+  truth.tail_area = 0.0;
+  truth.cd_axial = 0.087;
+  truth.wing_cl1 = 0.31;
+  truth.wing_cl2 = 4.08;
+  truth.wing_cd0 = 0.0;
+  truth.wing_cd2 = 2.49;
+  truth.wing_cm1 = -11.8;
+  plant_env_t env;
+  plant_env_default(&env, truth.trim_density);
+  plant_model_t m;
+  assert_int_equal(plant_init(&m, &truth, &env, 0), PLANT_OK);
+  bench_glide_obs_t obs[2];
+  for (int i = 0; i < 2; i++) {
+    plant_glide_t g;
+    double z = (i ? -30 : -35) * DEG;
+    assert_int_equal(plant_glide_at_ballast(&m, z, -450e-6, &g), PLANT_OK);
+    obs[i] = (bench_glide_obs_t){z, -450e-6, g.alpha, g.horizontal};
+  }
+  plant_params_t p = truth;
   p.cd_axial = 0.2;
   p.wing_cl1 = 1.0;
   p.wing_cl2 = 2.0;
   p.wing_cd2 = 2.0;
   p.wing_cm1 = 0.0;
-  plant_env_t env;
-  plant_env_default(&env, p.trim_density);
-  bench_glide_obs_t obs[2] = {{-35 * DEG, -450e-6, 5.21 * DEG, 0.78},
-                              {-30 * DEG, -450e-6, 6.9 * DEG, 0.67}};
   bench_polar_fit_t fit;
   assert_int_equal(bench_fit_polar(&p, &env, obs, -5.0, &fit), PLANT_OK);
-  assert_rel(fit.cd_axial, P.cd_axial, 1e-4, "cd_axial");
-  assert_rel(fit.wing_cl1, P.wing_cl1, 1e-4, "cl1");
-  assert_rel(fit.wing_cl2, P.wing_cl2, 1e-4, "cl2");
-  assert_rel(fit.wing_cd2, P.wing_cd2, 1e-4, "cd2");
-  assert_rel(fit.wing_cm1, P.wing_cm1, 1e-4, "cm1");
+  assert_rel(fit.cd_axial, truth.cd_axial, 1e-4, "cd_axial");
+  assert_rel(fit.wing_cl1, truth.wing_cl1, 1e-4, "cl1");
+  assert_rel(fit.wing_cl2, truth.wing_cl2, 1e-4, "cl2");
+  assert_rel(fit.wing_cd2, truth.wing_cd2, 1e-4, "cd2");
+  /* the stiffness target: dM/dalpha at 0 is -5 with the fitted cm1 */
+  plant_model_t mf;
+  assert_int_equal(plant_init(&mf, &p, &env, 0), PLANT_OK);
+  double L, D, M0, M1;
+  plant_glide_coefficients(&mf, -1e-4, &L, &D, &M0);
+  plant_glide_coefficients(&mf, 1e-4, &L, &D, &M1);
+  assert_rel((M1 - M0) / 2e-4, -5.0, 1e-4, "pitch stiffness");
 }
 
 /* Not fitted: Figure 9's trend -- the angle of attack falls as the path
@@ -101,9 +164,11 @@ static void test_trend_and_symmetry(void **state) {
     assert_abs(u.alpha, -d.alpha, 1e-9, "climb alpha mirrors dive");
     assert_abs(u.pitch, -d.pitch, 1e-9, "climb pitch mirrors dive");
   }
-  /* the polar has a minimum glide angle: a shallow glide is impossible */
+  /* the lift-to-drag ratio has a maximum (about 10, a 5.7 deg glide): a
+   * shallower glide is impossible */
   plant_glide_t g;
-  assert_int_equal(plant_glide_at_ballast(&M, -10 * DEG, -450e-6, &g), PLANT_ERANGE);
+  assert_int_equal(plant_glide_at_ballast(&M, -5 * DEG, -450e-6, &g), PLANT_ERANGE);
+  assert_int_equal(plant_glide_at_ballast(&M, -6 * DEG, -450e-6, &g), PLANT_OK);
   /* wrong sign: a heavy vehicle cannot climb */
   assert_int_equal(plant_glide_at_ballast(&M, 35 * DEG, -450e-6, &g), PLANT_EINVAL);
 }
@@ -146,7 +211,8 @@ static void test_cycle_distance(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_figure11_maximum), cmocka_unit_test(test_table2),
-      cmocka_unit_test(test_calibration_reproduces_file), cmocka_unit_test(test_trend_and_symmetry),
+      cmocka_unit_test(test_calibration_reproduces_file),
+      cmocka_unit_test(test_polar_fit_recovers), cmocka_unit_test(test_trend_and_symmetry),
       cmocka_unit_test(test_slocum_graver),    cmocka_unit_test(test_cycle_distance),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -76,7 +76,8 @@ static void test_thruster_500rpm(void **state) {
   plant_outputs_t o;
   plant_outputs(&M, &s, &o);
   assert_rel(o.speed, 0.46, 0.05, "terminal speed at 500 rpm");
-  assert_abs(o.depth, 50.0, 0.5, "level flight");
+  /* the rudder's drag, 0.2 m above the axis, trims the nose up a little */
+  assert_abs(o.depth, 50.0, 1.0, "level flight");
   /* The paper reports 0.46 m/s "after 10 s".  With the drag that Table 2
    * implies (cd_axial ~ 0.09) and 53 kg of mass and surge added mass, the
    * quadratic-drag time constant m V / T is ~70 s: 90 % takes ~100 s. */
@@ -151,8 +152,10 @@ static void test_dive_climb_mirror(void **state) {
   plant_state_init(&M, &d, 100.0, 0.0, 0.0, 0.0, -450e-6, gd.shifter);
   plant_state_init(&M, &u, 300.0, 0.0, 0.0, 0.0, 450e-6, gu.shifter);
   plant_cmd_t cd = {-450e-6, gd.shifter, 0, 0}, cu = {450e-6, gu.shifter, 0, 0};
-  run(&M, &d, &cd, 150.0);
-  run(&M, &u, &cu, 150.0);
+  /* 300 s: the slowest longitudinal mode's time constant is ~20 s, and
+   * differs between dive and climb by the rudder's drag above the axis */
+  run(&M, &d, &cd, 300.0);
+  run(&M, &u, &cu, 300.0);
   plant_outputs_t od, ou;
   plant_outputs(&M, &d, &od);
   plant_outputs(&M, &u, &ou);
@@ -201,11 +204,15 @@ static void test_seabed(void **state) {
   plant_state_t s;
   plant_state_init(&m, &s, 20.0, 0.0, 0.0, 0.0, -450e-6, 0.0);
   plant_cmd_t c = {-450e-6, 0.0, 0.0, 0.0};
-  run(&m, &s, &c, 120.0);
+  /* untrimmed, the wings glide it down at a shallow angle: 600 s to reach
+   * the seabed 10 m below and come to rest on it */
+  run(&m, &s, &c, 600.0);
   plant_outputs_t o;
   plant_outputs(&m, &s, &o);
   assert_abs(o.altitude, 30.0 - s.pos[2], 1e-12, "altitude");
-  assert_true(o.altitude > m.r_max - 0.01 && o.altitude < m.r_max + 0.01);
+  if (!(o.altitude > m.r_max - 0.01 && o.altitude < m.r_max + 0.01))
+    fail_msg("resting altitude %.4f m, the hull's radius %.4f m (pitch %.2f deg)", o.altitude,
+             m.r_max, o.pitch / DEG);
   assert_abs(o.vertical_speed, 0.0, 1e-3, "resting on the seabed");
 }
 

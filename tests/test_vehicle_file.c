@@ -227,6 +227,11 @@ static void test_hug200_if_present(void **state) {
   rc = bench_vehicle_load(path, &p, &info, err, sizeof err);
   if (rc != BENCH_VEHICLE_OK) fail_msg("%s", err);
   assert_string_equal(info.name, "hug200");
+  /* the surfaces from their planforms: no polar given */
+  assert_true(p.wing_cl1 == 0.0 && p.wing_cl2 == 0.0 && p.wing_cd2 == 0.0 && p.wing_cm1 == 0.0);
+  assert_true(p.tail_area == 0.06 && p.tail_span == 0.46 && p.tail_cl1 == 0.0);
+  assert_true(p.tail_r[0] == -0.85 && p.tail_cd0 == 0.01 && fabs(p.tail_stall - 15 * DEG) < 1e-15);
+  assert_true(p.rudder_cd0 == 0.01 && p.rudder_sweep == 0.0);
 }
 
 /* Field by field (padding bytes are not values): fails naming the first
@@ -1412,8 +1417,20 @@ static void test_stall_range(void **state) {
     const char *value;
     int ok;
   } cases[] = {{"value: 90", 0}, {"value: 89.9", 1}, {"value: 0", 0}};
-  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-    edit_t e = {74, "value: 20", cases[i].value};
+  /* the wing's and the tail fins' stall lines of hug200.yaml */
+  struct {
+    const char *section, *field;
+    unsigned line;
+  } lines[] = {{"\nwing:", "wing.stall", 0}, {"\ntail:", "tail.stall", 0}};
+  for (size_t l = 0; l < 2; l++) {
+    const char *sec = strstr(orig, lines[l].section), *st = sec ? strstr(sec, "  stall: ") : NULL;
+    assert_non_null(st);
+    lines[l].line = 1;
+    for (const char *c = orig; c < st; c++) lines[l].line += *c == '\n';
+  }
+  for (size_t k = 0; k < 2 * sizeof cases / sizeof cases[0]; k++) {
+    size_t i = k % (sizeof cases / sizeof cases[0]), l = k / (sizeof cases / sizeof cases[0]);
+    edit_t e = {lines[l].line, "value: 15", cases[i].value};
     char *text = edited_copy(orig, &e, 1);
     write_file(path, text);
     free(text);
@@ -1428,11 +1445,44 @@ static void test_stall_range(void **state) {
       assert_int_not_equal(rc, BENCH_VEHICLE_OK);
       print_message("    %s\n", err);
       assert_non_null(strstr(err, "must be in (0, 90) deg"));
-      assert_non_null(strstr(err, "wing.stall"));
+      assert_non_null(strstr(err, lines[l].field));
     }
   }
   free(orig);
   assert_int_equal(unlink(path), 0);
+  assert_int_equal(rmdir(dir), 0);
+}
+
+/* Tail fins with an area and no span are refused, naming the field. */
+static void test_tail_needs_span(void **state) {
+  (void)state;
+  const char *path = FIXTURES "hug200.yaml";
+  plant_params_t p;
+  bench_vehicle_info_t info;
+  char err[1024];
+  int rc;
+  size_t n;
+  char *orig = (char *)slurp(path, &n), dir[256], fpath[300];
+  const char *tmp = getenv("TMPDIR");
+  snprintf(dir, sizeof dir, "%s/hug-vehicle-XXXXXX", tmp != NULL && tmp[0] != '\0' ? tmp : "/tmp");
+  assert_non_null(mkdtemp(dir));
+  snprintf(fpath, sizeof fpath, "%s/no-span.yaml", dir);
+  const char *at = strstr(orig, "\ntail:");
+  assert_non_null(at);
+  unsigned line = 1;
+  at = strstr(at, "  span: ");
+  for (const char *c = orig; c < at; c++) line += *c == '\n';
+  edit_t e = {line, "value: 0.46", "value: 0"};
+  char *text = edited_copy(orig, &e, 1);
+  write_file(fpath, text);
+  free(text);
+  free(orig);
+  rc = bench_vehicle_load(fpath, &p, &info, err, sizeof err);
+  print_message("    %s\n", err);
+  assert_int_not_equal(rc, BENCH_VEHICLE_OK);
+  assert_non_null(strstr(err, "tail.span"));
+  assert_non_null(strstr(err, "need a span > 0"));
+  assert_int_equal(unlink(fpath), 0);
   assert_int_equal(rmdir(dir), 0);
 }
 
@@ -1441,6 +1491,7 @@ int main(void) {
       cmocka_unit_test(test_slocum_graver),
       cmocka_unit_test(test_complete_units),
       cmocka_unit_test(test_hug200_if_present),
+      cmocka_unit_test(test_tail_needs_span),
       cmocka_unit_test(test_hug200_sensors),
       cmocka_unit_test(test_sensor_defaults),
       cmocka_unit_test(test_sensor_partial),

@@ -1,5 +1,6 @@
 /* External forces: hydrostatics (eq. 11-14), hull drag and damping
- * (eq. 15-16), body lift (eq. 21-23), wing polar, rudder, thruster (eq. 19),
+ * (eq. 15-16), body lift (eq. 21-23), the lifting surfaces (wing, tail fins,
+ * rudder), thruster (eq. 19),
  * seabed contact.  All in body axes about the body origin. */
 #include <math.h>
 #include <string.h>
@@ -133,24 +134,37 @@ static inline void polar(const plant_polar_t *po, double alpha, double *cl, doub
   polar_stalled(po, a, alpha < 0.0 ? -1.0 : 1.0, cl, cd, cm);
 }
 
-static void wing_forces(const plant_model_t *m, const double nu_r[6], double tau[6]) {
-  const plant_params_t *p = &m->p;
-  if (!(p->wing_area > 0.0)) return;
+/* A horizontal pair of lifting surfaces (the wing, the tail fins), each
+ * half at its spanwise centre (+-yc) with its local flow, turned down by
+ * eps (rad; the downwash it flies in).  Adds to tau; returns the pair's
+ * mean lift coefficient. */
+static double pair_forces(const plant_polar_t *po, const double r[3], double yc, double q,
+                          double chord, double eps, const double nu_r[6], double tau[6]) {
+  double cl_sum = 0.0;
   for (int side = -1; side <= 1; side += 2) {
-    double rp[3] = {p->wing_r[0], p->wing_r[1] + side * m->wing_yc, p->wing_r[2]};
+    double rp[3] = {r[0], r[1] + side * yc, r[2]};
     double wr[3];
     la_cross(&nu_r[3], rp, wr);
     double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2];
     double V2 = ul * ul + wl * wl;
     if (V2 < 1e-12) continue;
     double V = sqrt(V2), alpha = atan2(wl, ul), cl, cd, cm;
-    polar(&m->wing_polar, alpha, &cl, &cd, &cm);
-    double qs = m->wing_q * V2;
-    double L = qs * cl, D = qs * cd, sa = wl / V, ca = ul / V;
+    double sa = wl / V, ca = ul / V;
+    if (eps != 0.0) { /* the flow turned down by eps: alpha and the wind axes */
+      double se = sin(eps), ce = cos(eps), s2 = sa * ce - ca * se;
+      ca = ca * ce + sa * se;
+      sa = s2;
+      alpha -= eps;
+    }
+    polar(po, alpha, &cl, &cd, &cm);
+    cl_sum += cl;
+    double qs = q * V2;
+    double L = qs * cl, D = qs * cd;
     double f[3] = {L * sa - D * ca, 0.0, -L * ca - D * sa};
     add_force_at(tau, rp, f);
-    tau[4] += qs * m->wing_chord * cm;
+    tau[4] += qs * chord * cm;
   }
+  return 0.5 * cl_sum;
 }
 
 static void rudder_forces(const plant_model_t *m, const double nu_r[6], double delta,
@@ -197,7 +211,13 @@ void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], doub
   tau[2] += Zb;
   tau[4] += -p->x_body_lift * Zb;
   tau[5] += p->x_body_lift * Yb;
-  wing_forces(m, nu_r, tau);
+  double cl_wing = 0.0;
+  if (p->wing_area > 0.0)
+    cl_wing = pair_forces(&m->wing_polar, p->wing_r, m->wing_yc, m->wing_q, m->wing_chord, 0.0,
+                          nu_r, tau);
+  if (p->tail_area > 0.0)
+    pair_forces(&m->tail_polar, p->tail_r, m->tail_yc, m->tail_q, 0.0, m->downwash * cl_wing, nu_r,
+                tau);
   rudder_forces(m, nu_r, rudder, tau);
 }
 

@@ -22,6 +22,7 @@ void plant_params_default(plant_params_t *p) {
   memset(p, 0, sizeof *p);
   p->trim_density = 1025.0;
   p->wing_stall = 20.0 * PLANT_PI / 180.0;
+  p->tail_stall = 20.0 * PLANT_PI / 180.0;
   p->rudder_stall = 25.0 * PLANT_PI / 180.0;
   p->cd_crossflow = 0.6;
   p->thruster_tau = 0.5;
@@ -119,12 +120,30 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
     return 0;
   if (p->wing_area > 0.0 && !(p->wing_span > 0.0)) return 0;
   if (p->rudder_area > 0.0 && !(p->rudder_span > 0.0)) return 0;
+  if (!finite_nonneg(p->tail_area) || !finite_nonneg(p->tail_cd0) || !finite_nonneg(p->rudder_cd0))
+    return 0;
+  if (p->tail_area > 0.0 && !(p->tail_span > 0.0)) return 0;
+  if (!(p->tail_stall > 0.0 && p->tail_stall < 0.5 * PLANT_PI)) return 0;
+  if (!(fabs(p->tail_sweep) < 0.5 * PLANT_PI) || !(fabs(p->rudder_sweep) < 0.5 * PLANT_PI)) return 0;
   if (!(p->wing_stall > 0.0 && p->wing_stall < 0.5 * PLANT_PI)) return 0;
   if (!(p->rudder_stall > 0.0 && p->rudder_stall < 0.5 * PLANT_PI)) return 0;
   if (!(p->thruster_tau > 0.0) || !finite_nonneg(p->thruster_max) || !finite_nonneg(p->thruster_kt))
     return 0;
   if (!finite_nonneg(p->displaced_volume)) return 0;
   return 1;
+}
+
+/* A horizontal pair of flat plates (the wing, the tail fins) of total area
+ * and span at x: its added mass in heave (rho pi c^2 / 4 per metre of span)
+ * and pitch, and in roll about the axis. */
+static void plate_pair(double A[6][6], double rho, double area, double span, double x) {
+  double c = area / span, s = span;
+  double mw = rho * PLANT_PI * 0.25 * c * c * s;
+  A[2][2] += mw;
+  A[2][4] -= x * mw;
+  A[4][2] -= x * mw;
+  A[4][4] += x * x * mw;
+  A[3][3] += rho * PLANT_PI * 0.25 * c * c * s * s * s / 12.0;
 }
 
 /* Added-mass matrix: strip theory over the hull for sway, heave, pitch and
@@ -157,15 +176,8 @@ static void added_mass_strip(plant_model_t *m) {
   A[4][4] = A[5][5] = i2;
   A[1][5] = A[5][1] = i1;
   A[2][4] = A[4][2] = -i1;
-  if (p->wing_area > 0.0) {
-    double c = p->wing_area / p->wing_span, s = p->wing_span;
-    double mw = rho * PLANT_PI * 0.25 * c * c * s, x = p->wing_r[0];
-    A[2][2] += mw;
-    A[2][4] -= x * mw;
-    A[4][2] -= x * mw;
-    A[4][4] += x * x * mw;
-    A[3][3] += rho * PLANT_PI * 0.25 * c * c * s * s * s / 12.0;
-  }
+  if (p->wing_area > 0.0) plate_pair(A, rho, p->wing_area, p->wing_span, p->wing_r[0]);
+  if (p->tail_area > 0.0) plate_pair(A, rho, p->tail_area, p->tail_span, p->tail_r[0]);
   if (p->rudder_area > 0.0) {
     double c = p->rudder_area / p->rudder_span, s = p->rudder_span;
     double mr = rho * PLANT_PI * 0.25 * c * c * s, x = p->rudder_r[0];
@@ -195,6 +207,12 @@ static void polar_init(plant_polar_t *po, double cl1, double cl2, double cd0, do
   po->cos_stall = cos(stall);
 }
 
+/* Lifting-line induced drag of a surface of lift slope a and aspect ratio
+ * ar, as the polar's cd2: C_Di = (a alpha)^2 / (pi e AR). */
+static double induced_cd2(double a, double ar) {
+  return a * a / (PLANT_PI * PLANT_SPAN_EFFICIENCY * ar);
+}
+
 /* What the step needs that depends on the parameters and the density only
  * (plant_model_t, "constants of the step"). */
 static void step_constants(plant_model_t *m) {
@@ -218,21 +236,35 @@ static void step_constants(plant_model_t *m) {
     m->strip_x2[i] = m->strip_x[i] * m->strip_x[i];
   }
   m->half_length = 0.5 * m->hull.length;
-  polar_init(&m->wing_polar, m->wing_cl1, p->wing_cl2, p->wing_cd0, p->wing_cd2, p->wing_cm0,
-             p->wing_cm1, p->wing_stall);
+  double wing_cd2 = p->wing_cd2;
+  m->downwash = 0.0;
   if (p->wing_area > 0.0) {
+    double ar = p->wing_span * p->wing_span / p->wing_area;
     m->wing_chord = p->wing_area / p->wing_span;
     m->wing_yc = 0.25 * p->wing_span;
     m->wing_q = 0.5 * rho * 0.5 * p->wing_area;
+    /* a wing from its planform alone (no polar given): lifting-line drag */
+    if (p->wing_cl1 == 0.0 && p->wing_cl2 == 0.0 && p->wing_cd2 == 0.0)
+      wing_cd2 = induced_cd2(m->wing_cl1, ar);
+    m->downwash = 2.0 / (PLANT_PI * ar);
   }
+  polar_init(&m->wing_polar, m->wing_cl1, p->wing_cl2, p->wing_cd0, wing_cd2, p->wing_cm0,
+             p->wing_cm1, p->wing_stall);
+  double tail_cd2 = 0.0;
+  if (p->tail_area > 0.0) {
+    m->tail_yc = 0.25 * p->tail_span;
+    m->tail_q = 0.5 * rho * 0.5 * p->tail_area;
+    tail_cd2 = induced_cd2(m->tail_cl1, p->tail_span * p->tail_span / p->tail_area);
+  }
+  polar_init(&m->tail_polar, m->tail_cl1, 0.0, p->tail_cd0, tail_cd2, 0.0, 0.0, p->tail_stall);
   double rudder_cd2 = 0.0;
   if (p->rudder_area > 0.0) {
     /* induced drag with the hull as reflection plane (effective AR doubled) */
-    double ar = 2.0 * p->rudder_span * p->rudder_span / p->rudder_area;
-    rudder_cd2 = m->rudder_cl1 * m->rudder_cl1 / (PLANT_PI * 0.9 * ar);
+    rudder_cd2 = induced_cd2(m->rudder_cl1, 2.0 * p->rudder_span * p->rudder_span / p->rudder_area);
     m->rudder_q = 0.5 * rho * p->rudder_area;
   }
-  polar_init(&m->rudder_polar, m->rudder_cl1, 0.0, 0.0, rudder_cd2, 0.0, 0.0, p->rudder_stall);
+  polar_init(&m->rudder_polar, m->rudder_cl1, 0.0, p->rudder_cd0, rudder_cd2, 0.0, 0.0,
+             p->rudder_stall);
 }
 
 /* CT and SA of the profile at a depth: linear between points, constant
@@ -385,10 +417,15 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     m->wing_cl1 = p->wing_cl1 != 0.0
                       ? p->wing_cl1
                       : plant_helmbold(p->wing_span * p->wing_span / p->wing_area, p->wing_sweep);
+  if (p->tail_area > 0.0)
+    m->tail_cl1 = p->tail_cl1 != 0.0
+                      ? p->tail_cl1
+                      : plant_helmbold(p->tail_span * p->tail_span / p->tail_area, p->tail_sweep);
   if (p->rudder_area > 0.0)
     m->rudder_cl1 = p->rudder_cl1 != 0.0
                         ? p->rudder_cl1
-                        : plant_helmbold(2.0 * p->rudder_span * p->rudder_span / p->rudder_area, 0.0);
+                        : plant_helmbold(2.0 * p->rudder_span * p->rudder_span / p->rudder_area,
+                                         p->rudder_sweep);
   step_constants(m);
   return PLANT_OK;
 }

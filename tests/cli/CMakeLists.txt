@@ -18,8 +18,8 @@ hug_cli(unknown_command 2 "unknown command 'fly'" ${HB} fly)
 hug_cli(bad_option 2 "hugbench glide: unrecognized option" ${HB} glide --nonsense)
 hug_cli(bad_option_test 2 "hugbench test: unrecognized option '--bogus'" ${HB} test --bogus)
 hug_cli(bad_number 2 "--angle: not a number: 'x'" ${HB} glide --angle x)
-# Table 2 rows: 35 deg -> 5.21 deg, 0.78 m/s; 30 deg -> 6.90 deg, 0.67 m/s
-hug_cli(glide_table 0 "-35.00 +-450.0 +0.449. +5.210 .* 0.7800 " ${HB} glide --vehicle ${HUG})
+# Table 2's 35 deg row: 0.78 m/s (the angle of attack is the surfaces', 0.70 deg)
+hug_cli(glide_table 0 "-35.00 +-450.0 +0.449. +0.700 .* 0.7800 " ${HB} glide --vehicle ${HUG})
 hug_cli(glide_csv 0 "^path_angle_deg,ballast_cc" ${HB} glide --vehicle ${HUG} --format csv --sweep angle)
 hug_cli(glide_ballast_sweep 0 "450.0 +0.449" ${HB} glide --vehicle ${HUG} --sweep ballast)
 # a sweep step that is not positive is refused (it would never end)
@@ -28,8 +28,10 @@ hug_cli(glide_ballast_step_negative 2 "--step must be positive" ${HB} glide --ve
 hug_cli(glide_angle_step_zero 2 "--step must be positive" ${HB} glide --vehicle ${HUG} --sweep angle --step 0)
 hug_cli(glide_slocum 0 "slocum-graver" ${HB} glide --vehicle ${SRC}/fixtures/vehicles/slocum-graver.yaml --angle 25)
 hug_cli(glide_missing_vehicle 3 "nope.yaml: cannot open" ${HB} glide --vehicle nope.yaml)
-hug_cli(glide_calibrate 0 "cd_axial: 0.0874" ${HB} glide --vehicle ${HUG}
-        --calibrate 35:5.21:0.78 --calibrate 30:6.9:0.67 --thrust 500:0.46)
+hug_cli(glide_calibrate 0 "cd_axial: 0.089936" ${HB} glide --vehicle ${HUG}
+        --calibrate 35:0.78 --thrust 500:0.46)
+hug_cli(glide_calibrate_mixed 2 "two observations ZETA:ALPHA:VX .* or one ZETA:VX" ${HB} glide
+        --vehicle ${HUG} --calibrate 35:0.78 --calibrate 30:6.9:0.67)
 hug_cli(glide_profile 0 "zeta" ${HB} glide --vehicle ${HUG} --profile ${CMAKE_CURRENT_BINARY_DIR}/profile.csv)
 hug_cli(sim_dive 0 "max depth 19[0-9]|max depth 20[0-9]" ${HB} sim --vehicle ${HUG}
         --script ${SRC}/fixtures/scripts/dive35.csv --duration 1100
@@ -318,7 +320,7 @@ hug_cli(glide_slocum_fresh_dives 1 "^ +-35.00 +-488.0 +1.70" ${HB} glide
   --vehicle ${SRC}/fixtures/vehicles/slocum-graver.yaml --density 1000)
 hug_cli(glide_ballast_beyond_engine 2 "--ballast 1000 cc is beyond hug200's buoyancy engine, \\+/-450 cc"
   ${HB} glide --vehicle ${HUG} --ballast 1000)
-hug_cli(glide_sweep_climbs 0 "^ +-450.0 +-0.4491 +44.50" ${HB} glide --vehicle ${HUG} --sweep ballast
+hug_cli(glide_sweep_climbs 0 "^ +-450.0 +-0.4491 +35.50" ${HB} glide --vehicle ${HUG} --sweep ballast
   --from -450 --to -150 --step 150)
 hug_cli(sim_above_surface 2 "--depth -5 m is not in \\[0, 11000\\] m" ${HB} sim --vehicle ${HUG}
   --script ${SRC}/fixtures/scripts/dive35.csv --depth -5)
@@ -348,3 +350,10 @@ add_test(NAME cli_run_water COMMAND sh -c [=[
   exit 0]=] sh ${HB} ${SRC})
 set_tests_properties(cli_run_water PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 hug_cli(run_water_and_density 2 "--density or --water, not both" ${HB} run --water x.csv --density 1000)
+# the thruster fit after the drag fit: Figure 19's 0.46 m/s at 500 rpm
+hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34782.e-06" ${HB} glide --vehicle ${HUG}
+        --calibrate 35:0.78 --thrust 500:0.46)
+# the linear analysis of a glide: stable longitudinal modes, a static margin,
+# a steady turn; without the tail fins the glide diverges
+hug_cli(glide_modes 0 "static margin [0-9.]+ mm" ${HB} glide
+        --vehicle ${HUG} --angle 35 --modes)

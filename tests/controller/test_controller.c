@@ -249,7 +249,7 @@ static void test_descend_command(void **state) {
   assert_true(fabs(b.rpm) < 0.5);
   const refctl_view_t *v = refctl_view(&b.r);
   assert_true(v->pitch_sp < 0.0);
-  assert_true(fabs(v->pitch_sp / DEGR + (35.0 - 5.21)) < 1e-9);
+  assert_true(fabs(v->pitch_sp / DEGR + (35.0 - 0.70)) < 1e-9);
   /* level, above the dive setpoint: the shifter goes forward (nose down) */
   assert_true(b.shifter_mm > 0.0);
 }
@@ -294,7 +294,7 @@ static void test_shifter_pi(void **state) {
   static bench_t b;
   refctl_config_t c = glide_cfg();
   bench_init(&b, &c);
-  b.pitch = -10.0; /* setpoint -29.79: nose too high */
+  b.pitch = -10.0; /* setpoint -34.30: nose too high */
   cycles(&b, 2);
   assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
   double first = b.shifter_mm;
@@ -307,7 +307,7 @@ static void test_shifter_pi(void **state) {
   b.depth = 3.5;
   cycles(&b, 100);
   assert_true(b.shifter_mm > first + 30.0);
-  double e = -10.0 + 29.79;
+  double e = -10.0 + 34.30;
   double p = 2.0 * e; /* mm: the proportional part */
   /* hold the error for 1000 s: saturates at the travel */
   cycles(&b, 10000);
@@ -317,7 +317,7 @@ static void test_shifter_pi(void **state) {
               100.0 - p + 0.2 * e * 0.1); /* stopped at the limit (+ one step) */
   assert_true(v->ms_integral * 1e3 >= 100.0 - p - 1.0);
   /* the error goes: the command is the integral alone, well inside the travel */
-  b.pitch = -29.79;
+  b.pitch = -34.30;
   cycle(&b);
   assert_true(b.shifter_mm < 100.0 - p + 0.5 * e * 0.1);
   assert_true(b.shifter_mm > 0.0);
@@ -328,11 +328,11 @@ static void test_shifter_pi(void **state) {
   /* saturated aft: the integral stops there too */
   cycles(&b, 20000);
   assert_true(fabs(b.shifter_mm + 100.0) < 0.01);
-  double pn = 2.0 * (60.0 - 29.79);
-  assert_true(refctl_view(&b.r)->ms_integral * 1e3 >= -(100.0 - pn) - 0.2 * (60.0 - 29.79) * 0.1);
+  double pn = 2.0 * (60.0 - 34.30);
+  assert_true(refctl_view(&b.r)->ms_integral * 1e3 >= -(100.0 - pn) - 0.2 * (60.0 - 34.30) * 0.1);
   assert_true(refctl_view(&b.r)->ms_integral * 1e3 <= -(100.0 - pn) + 1.0);
   /* pitch rate damping: nose rising -> forward */
-  b.pitch = -29.79;
+  b.pitch = -34.30;
   cycle(&b);
   double base = b.shifter_mm;
   b.q = 2.0;
@@ -383,7 +383,7 @@ static void test_turn_early(void **state) {
   b.depth += 0.05;
   cycle(&b);
   assert_int_equal(refctl_state(&b.r), REFCTL_ST_ASCEND);
-  assert_true(fabs(v->pitch_sp / DEGR - (35.0 - 5.21)) < 1e-9);
+  assert_true(fabs(v->pitch_sp / DEGR - (35.0 - 0.70)) < 1e-9);
   assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
   assert_int_equal(refctl_counters(&b.r)->turns_depth, 1);
 }
@@ -1032,7 +1032,7 @@ static void test_mission_rejected(void **state) {
   /* one bad field refuses the good ones with it */
   assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 700.0, 30.0), REFCTL_ECOMMAND);
   assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 0.0, 30.0), REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 100.0, 5.0), REFCTL_ECOMMAND);
+  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 100.0, 0.5), REFCTL_ECOMMAND);
   assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_HEADING | 0x08u, 180.0, 0, 0),
                    REFCTL_ECOMMAND);
   assert_int_equal(send_mission(&b, 7, 0, 0, 0, 0), REFCTL_ECOMMAND);
@@ -1101,12 +1101,12 @@ static void test_mission_surface_resume(void **state) {
   assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
   assert_true(fabs(b.rpm) < 0.5);
   const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->pitch_sp / DEGR + (35.0 - 5.21)) < 1e-9); /* heavy: the dive pitch */
+  assert_true(fabs(v->pitch_sp / DEGR + (35.0 - 0.70)) < 1e-9); /* heavy: the dive pitch */
   /* through neutral: climb */
   b.volume = 5.0;
   cycle(&b);
   assert_int_equal(refctl_state(&b.r), REFCTL_ST_SURFACING);
-  assert_true(fabs(v->pitch_sp / DEGR - (35.0 - 5.21)) < 1e-9);
+  assert_true(fabs(v->pitch_sp / DEGR - (35.0 - 0.70)) < 1e-9);
   while (b.depth > 0.5 && refctl_state(&b.r) == REFCTL_ST_SURFACING) {
     b.depth -= 0.5;
     cycle(&b);
@@ -1195,7 +1195,7 @@ static void test_mission_shallower_target_while_deep(void **state) {
                    CANIO_MSG_MISSION_CMD);
   cycle(&b);
   const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->pitch_sp / DEGR + (25.0 - 5.21)) < 1e-9);
+  assert_true(fabs(v->pitch_sp / DEGR + (25.0 - 0.70)) < 1e-9);
   assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 50.0, 0),
                    CANIO_MSG_MISSION_CMD);
   b.depth += 0.05;
@@ -1219,7 +1219,7 @@ static void test_mission_shallower_target_while_deep(void **state) {
   cycle(&b);
   assert_int_equal(refctl_state(&b.r), REFCTL_ST_ASCEND);
   assert_true(fabs(b.r.cfg.max_depth - 60.0) < 1e-9);
-  assert_true(fabs(v->pitch_sp / DEGR - (25.0 - 5.21)) < 1e-9); /* the new angle, climbing */
+  assert_true(fabs(v->pitch_sp / DEGR - (25.0 - 0.70)) < 1e-9); /* the new angle, climbing */
   assert_int_equal(b.faults, 0);
 }
 

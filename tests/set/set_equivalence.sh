@@ -14,7 +14,7 @@ V=$SRC/fixtures/vehicles/hug200.yaml
   --set 'timeline[0].params.bias_deg_s=*2' \
   --set 'vehicle.hull_hydrodynamics.cd_axial=0.1' > "$W/set.log"
 # the same values written in the files
-sed -e 's|cd_axial: {value: 0.087415,|cd_axial: {value: 0.1,|' "$V" > "$W/vehicle.yaml"
+sed -E 's|cd_axial: \{value: [0-9.]+,|cd_axial: {value: 0.1,|' "$V" > "$W/vehicle.yaml"
 grep -q 'cd_axial: {value: 0.1,' "$W/vehicle.yaml"
 sed -e 's|^vehicle: .*|vehicle: '"$W"'/vehicle.yaml|' \
     -e 's|density: {value: 998,|density: {value: 1000,|' \

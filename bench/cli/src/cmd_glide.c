@@ -34,9 +34,15 @@ static void glide_help(void) {
          "  --profile FILE     write the hull profile (xi, x_body, radius; m) as CSV\n"
          "  --calibrate ZETA:ALPHA:VX   a steady dive observed (deg, deg, m/s); give it twice\n"
          "                     to fit cd_axial and the wing polar to them (prints YAML values)\n"
+         "  --calibrate ZETA:VX a steady dive's horizontal speed, once: fits cd_axial alone,\n"
+         "                     for a vehicle whose lift and moment come from its surfaces\n"
          "  --stiffness K      with --calibrate: total static pitch stiffness, N m/rad per\n"
          "                     (m/s)^2, sets wing.cm1 (default -5)\n"
          "  --thrust RPM:SPEED with --calibrate: fit thruster kt to a level-flight speed\n"
+         "  --modes            for each glide, the modes of the 6-DOF model linearised about\n"
+         "                     it (longitudinal u w q theta, lateral v p r phi), the pitch\n"
+         "                     stiffness and static margin, and the steady turn of the\n"
+         "                     linear model at 10 deg of rudder\n"
          "  --help             this text\n"
          "\n" CLI_EXIT_CODES_HELP);
 }
@@ -93,10 +99,41 @@ static int parse_triplet(const char *s, double *a, double *b, double *c) {
   return sscanf(s, "%lf:%lf%c", a, b, &extra) == 2 ? 0 : -1;
 }
 
+/* --thrust with --calibrate: kt for the level-flight speed (after the
+ * drag is fitted), printed as YAML. */
+static int calibrate_thrust(cli_vehicle_t *v, const double *thrust) {
+  if (!thrust) return BENCH_EXIT_OK;
+  int rc = bench_fit_thruster(&v->params, &v->env, thrust[0], thrust[1]);
+  if (rc != PLANT_OK) {
+    fprintf(stderr, "hugbench glide: thruster fit failed: %s\n", plant_strerror(rc));
+    return BENCH_EXIT_FAIL;
+  }
+  printf("thruster.kt: %.6e   # N/rpm^2\n", v->params.thruster_kt);
+  return BENCH_EXIT_OK;
+}
+
+/* --calibrate ZETA:VX once: cd_axial alone (lift and moment are the
+ * vehicle's own). */
+static int run_calibrate_drag(cli_vehicle_t *v, const double obs[3], const double *thrust) {
+  bench_glide_obs_t o = {-fabs(obs[0]) * CLI_DEG, v->params.ballast_min, NAN, obs[2]};
+  double res = 0.0;
+  int rc = bench_fit_drag(&v->params, &v->env, &o, &res);
+  if (rc != PLANT_OK) {
+    fprintf(stderr, "hugbench glide: calibration failed: %s\n", plant_strerror(rc));
+    return BENCH_EXIT_FAIL;
+  }
+  printf("# the drag alone fitted to a %.2f deg dive at %.4f m/s; relative residual %.1e\n",
+         fabs(obs[0]), obs[2], res);
+  printf("hull_hydrodynamics.cd_axial: %.6f\n", v->params.cd_axial);
+  return calibrate_thrust(v, thrust);
+}
+
 static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, double stiffness,
                          const double *thrust) {
-  if (nobs != 2) {
-    fprintf(stderr, "hugbench glide: --calibrate needs exactly two observations\n");
+  if (nobs == 1 && isnan(obs[0][1])) return run_calibrate_drag(v, obs[0], thrust);
+  if (nobs != 2 || isnan(obs[0][1]) || isnan(obs[1][1])) {
+    fprintf(stderr, "hugbench glide: --calibrate needs two observations ZETA:ALPHA:VX (the polar "
+                    "and the drag), or one ZETA:VX (the drag alone)\n");
     return BENCH_EXIT_USAGE;
   }
   bench_glide_obs_t o[2];
@@ -121,15 +158,7 @@ static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, doub
   printf("wing.cd2: %.6f   # 1/rad^2\n", fit.wing_cd2);
   printf("wing.cm1: %.6f   # 1/rad (pitch stiffness %.2f N m/rad per (m/s)^2)\n", fit.wing_cm1,
          stiffness);
-  if (thrust) {
-    rc = bench_fit_thruster(&v->params, &v->env, thrust[0], thrust[1]);
-    if (rc != PLANT_OK) {
-      fprintf(stderr, "hugbench glide: thruster fit failed: %s\n", plant_strerror(rc));
-      return BENCH_EXIT_FAIL;
-    }
-    printf("thruster.kt: %.6e   # N/rpm^2\n", v->params.thruster_kt);
-  }
-  return BENCH_EXIT_OK;
+  return calibrate_thrust(v, thrust);
 }
 
 /* Why no steady glide at path angle zeta (rad, < 0 diving) with the engine
@@ -222,8 +251,63 @@ static int sweep_angle(const plant_model_t *m, double bal, int csv, double from,
 }
 
 /* The table of dive and climb at each --angle, with the cycle distance. */
+/* One block's modes, as text: a pair as period and damping ratio, a real
+ * mode as its time constant (or "diverges"). */
+static void print_block(const char *name, const plant_modes_t *b) {
+  printf("%10s %s:", "", name);
+  for (int i = 0; i < 4; i++) {
+    double re = b->re[i], im = b->im[i];
+    if (im > 0.0 && i + 1 < 4) {
+      double wn = sqrt(re * re + im * im);
+      printf(" %s%.3f%+.3fi (period %.1f s, damping %.3f)", i ? "; " : "", re, im,
+             2.0 * 180.0 * CLI_DEG / im, -re / wn);
+      i++;
+    } else if (fabs(re) < 1e-6) {
+      printf("%s 0 (neutral)", i ? ";" : "");
+    } else {
+      printf("%s %.3f (%s %.1f s)", i ? ";" : "", re, re < 0.0 ? "time constant" : "DIVERGES, doubling",
+             re < 0.0 ? -1.0 / re : log(2.0) / re);
+    }
+  }
+  printf("\n");
+}
+
+/* --modes: the small-perturbation modes of a glide, its static margin and
+ * the steady turn of the linear model at 10 deg of rudder. */
+static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
+  plant_glide_modes_t md;
+  int rc = plant_glide_modes(m, g, &md);
+  printf("%8s %s at %.2f deg:\n", "", g->path_angle < 0.0 ? "dive" : "climb",
+         fabs(g->path_angle) / CLI_DEG);
+  if (rc != PLANT_OK) {
+    printf("%10s no linear analysis: %s\n", "", plant_strerror(rc));
+    return;
+  }
+  print_block("longitudinal modes, 1/s", &md.lon);
+  print_block("lateral modes, 1/s", &md.lat);
+  double L0, D0, M0, L1, D1, M1, h = 1e-5;
+  plant_glide_coefficients(m, g->alpha - h, &L0, &D0, &M0);
+  plant_glide_coefficients(m, g->alpha + h, &L1, &D1, &M1);
+  plant_mass_props_t mp;
+  plant_mass_properties(m, g->ballast, g->shifter, &mp);
+  double s = g->alpha < 0.0 ? -1.0 : 1.0; /* lift grows with |alpha| */
+  double dl = s * (L1 - L0) / (2 * h), dm = s * (M1 - M0) / (2 * h), xnp = dm / dl;
+  printf("%10s pitch stiffness %.2f N m/rad per (m/s)^2; neutral point %.1f mm %s the origin, "
+         "centre of gravity %.1f mm %s: static margin %.1f mm (%.2f %% of the length)\n",
+         "", s * dm, fabs(xnp) * 1e3, xnp < 0.0 ? "behind" : "ahead of", fabs(mp.r_G[0]) * 1e3,
+         mp.r_G[0] < 0.0 ? "behind" : "ahead", (mp.r_G[0] - xnp) * 1e3,
+         100.0 * (mp.r_G[0] - xnp) / m->hull.length);
+  double yaw = md.yaw_rate_per_rudder * 10.0 * CLI_DEG;
+  if (m->p.rudder_area > 0.0 && fabs(yaw) > 1e-12)
+    printf("%10s steady turn at 10 deg of rudder (linear): heading rate %.2f deg/s, turn radius "
+           "%.2f m, roll %.2f deg, sideslip %.2f deg\n",
+           "", yaw / CLI_DEG, g->horizontal / fabs(yaw),
+           md.turn_per_rudder[3] * 10.0, atan2(md.turn_per_rudder[0] * 10.0 * CLI_DEG,
+                                                 g->speed) / CLI_DEG);
+}
+
 static int glide_table(const plant_model_t *m, double *angles, int nang, double bal,
-                       double depth, int csv) {
+                       double depth, int csv, int modes) {
   if (nang == 0) {
     angles[0] = 35.0;
     angles[1] = 30.0;
@@ -254,6 +338,10 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
     if (!csv)
       printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
              depth, plant_glide_cycle_distance(&d, &u, depth));
+    if (modes && !csv) {
+      print_modes(m, &d);
+      print_modes(m, &u);
+    }
   }
   if (!csv) printf("('!' after the shifter: trim outside the shifter's travel)\n");
   return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
@@ -268,11 +356,12 @@ int cmd_glide(int argc, char **argv) {
       {"step", required_argument, 0, 'S'},    {"format", required_argument, 0, 'f'},
       {"profile", required_argument, 0, 'p'}, {"calibrate", required_argument, 0, 'c'},
       {"stiffness", required_argument, 0, 'k'}, {"thrust", required_argument, 0, 't'},
+      {"modes", no_argument, 0, 'm'},
       {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
   const char *vehicle = CLI_DEFAULT_VEHICLE, *sweep = NULL, *profile = NULL;
   double density = 0.0, ballast_cc = NAN, depth = 200.0, from = NAN, to = NAN, step = NAN;
   double angles[MAX_ANGLES], obs[2][3], stiffness = -5.0, thrust[2];
-  int nang = 0, nobs = 0, csv = 0, have_thrust = 0, c;
+  int nang = 0, nobs = 0, csv = 0, have_thrust = 0, modes = 0, c;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     int bad = 0;
@@ -302,8 +391,11 @@ int cmd_glide(int argc, char **argv) {
       break;
     case 'p': profile = optarg; break;
     case 'c':
-      if (nobs == 2 || parse_triplet(optarg, &obs[nobs][0], &obs[nobs][1], &obs[nobs][2])) {
-        fprintf(stderr, "hugbench glide: --calibrate ZETA:ALPHA:VX, twice: '%s'\n", optarg);
+      if (nobs < 2 && !parse_triplet(optarg, &obs[nobs][0], &obs[nobs][2], NULL)) {
+        obs[nobs][1] = NAN; /* ZETA:VX, the drag alone */
+      } else if (nobs == 2 || parse_triplet(optarg, &obs[nobs][0], &obs[nobs][1], &obs[nobs][2])) {
+        fprintf(stderr, "hugbench glide: --calibrate ZETA:ALPHA:VX twice, or ZETA:VX once: '%s'\n",
+                optarg);
         return BENCH_EXIT_USAGE;
       }
       nobs++;
@@ -316,6 +408,7 @@ int cmd_glide(int argc, char **argv) {
       }
       have_thrust = 1;
       break;
+    case 'm': modes = 1; break;
     case 'h': glide_help(); return BENCH_EXIT_OK;
     default: return BENCH_EXIT_USAGE;
     }
@@ -355,5 +448,5 @@ int cmd_glide(int argc, char **argv) {
 
   if (sweep && !strcmp(sweep, "ballast")) return sweep_ballast(m, csv, from, to, step);
   if (sweep) return sweep_angle(m, bal, csv, from, to, step);
-  return glide_table(m, angles, nang, bal, depth, csv);
+  return glide_table(m, angles, nang, bal, depth, csv, modes);
 }

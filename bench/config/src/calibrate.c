@@ -116,6 +116,43 @@ int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide
   return PLANT_OK;
 }
 
+/* The relative error of obs's horizontal speed with cd_axial = cd. */
+static int drag_residual(const plant_params_t *p0, const plant_env_t *env,
+                         const bench_glide_obs_t *obs, double cd, double *r) {
+  plant_params_t p = *p0;
+  p.cd_axial = cd;
+  plant_model_t m;
+  int rc = plant_init(&m, &p, env, 0);
+  if (rc != PLANT_OK) return rc;
+  plant_glide_t g;
+  rc = plant_glide_at_ballast(&m, obs->path_angle, obs->ballast, &g);
+  if (rc != PLANT_OK) return rc;
+  *r = g.horizontal / obs->horizontal - 1.0;
+  return PLANT_OK;
+}
+
+int bench_fit_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
+                   double *residual) {
+  if (!(obs->horizontal > 0.0)) return PLANT_EINVAL;
+  double x0 = p->cd_axial > 0.0 ? p->cd_axial : 0.05, x1 = 1.05 * x0, r0, r1;
+  int rc = drag_residual(p, env, obs, x0, &r0);
+  if (rc == PLANT_OK) rc = drag_residual(p, env, obs, x1, &r1);
+  for (int it = 0; rc == PLANT_OK && it < 60 && fabs(r1) > 1e-12; it++) {
+    if (r1 == r0) return PLANT_ENOCONV;
+    double x2 = x1 - r1 * (x1 - x0) / (r1 - r0);
+    if (!(x2 > 0.0)) x2 = 0.5 * x1; /* drag stays positive */
+    x0 = x1;
+    r0 = r1;
+    x1 = x2;
+    rc = drag_residual(p, env, obs, x1, &r1);
+  }
+  if (rc != PLANT_OK) return rc;
+  if (!(fabs(r1) <= 1e-10)) return PLANT_ENOCONV;
+  p->cd_axial = x1;
+  if (residual) *residual = r1;
+  return PLANT_OK;
+}
+
 int bench_fit_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed) {
   plant_model_t m;
   int rc = plant_init(&m, p, env, 0);

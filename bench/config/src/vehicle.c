@@ -75,7 +75,11 @@ typedef struct {
 } raw_wing_t;
 
 typedef struct {
-  raw_q_t *area, *span, *position, *cl1, *max, *rate, *stall;
+  raw_q_t *area, *span, *sweep, *position, *cl1, *cd0, *stall;
+} raw_tail_t;
+
+typedef struct {
+  raw_q_t *area, *span, *sweep, *position, *cl1, *cd0, *max, *rate, *stall;
 } raw_rudder_t;
 
 typedef struct {
@@ -125,6 +129,7 @@ typedef struct {
   raw_added_t added_mass;
   raw_hydro_t hull_hydrodynamics;
   raw_wing_t wing;
+  raw_tail_t tail;
   raw_rudder_t rudder;
   raw_thruster_t thruster;
   raw_sensors_t *sensors;
@@ -227,12 +232,19 @@ static const cyaml_schema_field_t k_wing[] = {
     Q1("area", REQ, raw_wing_t, area),   Q1("span", REQ, raw_wing_t, span),
     Q1("sweep", REQ, raw_wing_t, sweep), Q3("position", REQ, raw_wing_t, position),
     Q1("cl1", OPT, raw_wing_t, cl1),     Q1("cl2", OPT, raw_wing_t, cl2),
-    Q1("cd0", REQ, raw_wing_t, cd0),     Q1("cd2", REQ, raw_wing_t, cd2),
+    Q1("cd0", REQ, raw_wing_t, cd0),     Q1("cd2", OPT, raw_wing_t, cd2),
     Q1("cm0", OPT, raw_wing_t, cm0),     Q1("cm1", OPT, raw_wing_t, cm1),
     Q1("stall", OPT, raw_wing_t, stall), CYAML_FIELD_END};
 
+static const cyaml_schema_field_t k_tail[] = {
+    Q1("area", REQ, raw_tail_t, area),         Q1("span", REQ, raw_tail_t, span),
+    Q1("sweep", OPT, raw_tail_t, sweep),       Q3("position", REQ, raw_tail_t, position),
+    Q1("cl1", OPT, raw_tail_t, cl1),           Q1("cd0", OPT, raw_tail_t, cd0),
+    Q1("stall", OPT, raw_tail_t, stall),       CYAML_FIELD_END};
+
 static const cyaml_schema_field_t k_rudder[] = {
     Q1("area", REQ, raw_rudder_t, area),         Q1("span", REQ, raw_rudder_t, span),
+    Q1("sweep", OPT, raw_rudder_t, sweep),       Q1("cd0", OPT, raw_rudder_t, cd0),
     Q3("position", REQ, raw_rudder_t, position), Q1("cl1", OPT, raw_rudder_t, cl1),
     Q1("max", REQ, raw_rudder_t, max),           Q1("rate", REQ, raw_rudder_t, rate),
     Q1("stall", OPT, raw_rudder_t, stall),       CYAML_FIELD_END};
@@ -325,6 +337,7 @@ static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_MAPPING("hull_hydrodynamics", CYAML_FLAG_DEFAULT, raw_vehicle_t, hull_hydrodynamics,
                         k_hydro),
     CYAML_FIELD_MAPPING("wing", CYAML_FLAG_OPTIONAL, raw_vehicle_t, wing, k_wing),
+    CYAML_FIELD_MAPPING("tail", CYAML_FLAG_OPTIONAL, raw_vehicle_t, tail, k_tail),
     CYAML_FIELD_MAPPING("rudder", CYAML_FLAG_OPTIONAL, raw_vehicle_t, rudder, k_rudder),
     CYAML_FIELD_MAPPING("thruster", CYAML_FLAG_OPTIONAL, raw_vehicle_t, thruster, k_thruster),
     CYAML_FIELD_MAPPING_PTR("sensors", OPT, raw_vehicle_t, sensors, k_sensors),
@@ -686,8 +699,17 @@ static size_t specs_surfaces(qspec_t *s, size_t n, const raw_vehicle_t *r, plant
   Q("wing.cm0", r->wing.cm0, &p->wing_cm0, 1, MOMENT_COEF, CK_ANY, NULL);
   Q("wing.cm1", r->wing.cm1, &p->wing_cm1, 1, MOMENT_COEF_PER_ANGLE, CK_ANY, NULL);
   Q("wing.stall", r->wing.stall, &p->wing_stall, 1, ANGLE, CK_STALL, NULL);
+  Q("tail.area", r->tail.area, &p->tail_area, 1, AREA, CK_NONNEG, NULL);
+  Q("tail.span", r->tail.span, &p->tail_span, 1, LENGTH, CK_NONNEG, NULL);
+  Q("tail.sweep", r->tail.sweep, &p->tail_sweep, 1, ANGLE, CK_SWEEP, NULL);
+  Q("tail.position", r->tail.position, p->tail_r, 3, LENGTH, CK_ANY, k_xyz);
+  Q("tail.cl1", r->tail.cl1, &p->tail_cl1, 1, PER_ANGLE, CK_NONNEG, NULL);
+  Q("tail.cd0", r->tail.cd0, &p->tail_cd0, 1, DIMENSIONLESS, CK_NONNEG, NULL);
+  Q("tail.stall", r->tail.stall, &p->tail_stall, 1, ANGLE, CK_STALL, NULL);
   Q("rudder.area", r->rudder.area, &p->rudder_area, 1, AREA, CK_NONNEG, NULL);
   Q("rudder.span", r->rudder.span, &p->rudder_span, 1, LENGTH, CK_NONNEG, NULL);
+  Q("rudder.sweep", r->rudder.sweep, &p->rudder_sweep, 1, ANGLE, CK_SWEEP, NULL);
+  Q("rudder.cd0", r->rudder.cd0, &p->rudder_cd0, 1, DIMENSIONLESS, CK_NONNEG, NULL);
   Q("rudder.position", r->rudder.position, p->rudder_r, 3, LENGTH, CK_ANY, k_xyz);
   Q("rudder.cl1", r->rudder.cl1, &p->rudder_cl1, 1, PER_ANGLE, CK_NONNEG, NULL);
   Q("rudder.max", r->rudder.max, &p->rudder_max, 1, ANGLE, CK_DEFLECTION, NULL);
@@ -1031,6 +1053,8 @@ static int cross_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_par
                          "values are used only with method: explicit (method is strip)");
   if (p->wing_area > 0.0 && !(p->wing_span > 0.0))
     return range_at(ld, "wing.span", "a wing with area %g m^2 needs a span > 0", p->wing_area);
+  if (p->tail_area > 0.0 && !(p->tail_span > 0.0))
+    return range_at(ld, "tail.span", "tail fins with area %g m^2 need a span > 0", p->tail_area);
   if (p->rudder_area > 0.0 && !(p->rudder_span > 0.0))
     return range_at(ld, "rudder.span", "a rudder with area %g m^2 needs a span > 0",
                     p->rudder_area);

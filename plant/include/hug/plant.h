@@ -46,6 +46,10 @@ const char *plant_strerror(int err);
 #define PLANT_WATER_TABLE 1001     /* the water column, tabulated 0..1000 m every metre */
 #define PLANT_HULL_STRIPS 32
 #define PLANT_SEGMENT_TABLE 1024
+/* Span efficiency e of every lifting surface in its lifting-line induced
+ * drag C_Di = C_L^2 / (pi e AR): a planar wing with a body (Raymer, Aircraft
+ * Design, 12.6) */
+#define PLANT_SPAN_EFFICIENCY 0.9
 
 /* ---- parameters (what a vehicle file holds) ---------------------------- */
 
@@ -134,7 +138,19 @@ typedef struct {
   double d_quad[6];    /* |X_uu| unused; Y_vv Z_ww K_pp M_qq N_rr, SI */
   double d_lin[6];     /* linear damping magnitudes, N s/m, N m s/rad */
 
-  /* wing pair: polar C_L = cl1 a + cl2 a|a|, C_D = cd0 + cd2 a^2,
+  /* Lifting surfaces: the wing pair, the horizontal tail fins (a pair) and
+   * the rudder (one vertical all-moving fin).  Each is evaluated per half
+   * (the rudder whole) at its aerodynamic centre with the local flow
+   * (u + w x r, so that rotation gives damping): lift slope from the
+   * planform by Helmbold's equation for swept finite wings unless given
+   * (cl1 = 0), induced drag by lifting-line theory, C_Di = C_L^2 / (pi e AR)
+   * with span efficiency PLANT_SPAN_EFFICIENCY, unless a polar is given
+   * (cl1 != 0 or cd2 != 0).  The tail sees the wing's downwash,
+   * eps = 2 C_L,wing / (pi AR_wing) (lifting line, far field).  A fin
+   * on the hull has the hull as a reflection plane: the rudder's effective
+   * aspect ratio is 2 span^2 / area.
+   *
+   * wing pair: polar C_L = cl1 a + cl2 a|a|, C_D = cd0 + cd2 a^2,
    * C_M = cm0 + cm1 a (about r, on area x mean chord) */
   double wing_area;  /* total planform, m^2 (polar reference area) */
   double wing_span;  /* tip to tip, m */
@@ -146,10 +162,23 @@ typedef struct {
   double wing_cm0, wing_cm1;
   double wing_stall; /* rad; |alpha| is limited to this in the polar */
 
+  /* horizontal tail fins: a fixed pair on the hull, total planform area and
+   * span tip to tip, as the wing's (aspect ratio span^2 / area: each fin
+   * has the hull as reflection plane); no pitch moment about their own
+   * aerodynamic centre (symmetric sections) */
+  double tail_area, tail_span; /* m^2, m; area 0 = none */
+  double tail_sweep;           /* rad, of the quarter-chord line */
+  double tail_r[3];            /* aerodynamic centre of the pair, m */
+  double tail_cl1;             /* per rad; 0 = Helmbold */
+  double tail_cd0;             /* profile drag */
+  double tail_stall;           /* rad */
+
   /* rudder */
   double rudder_area, rudder_span; /* m^2, m */
+  double rudder_sweep;             /* rad */
   double rudder_r[3];              /* m */
   double rudder_cl1;               /* per rad; 0 = Helmbold */
+  double rudder_cd0;               /* profile drag */
   double rudder_max;               /* rad */
   double rudder_rate;              /* rad/s */
   double rudder_stall;             /* rad */
@@ -165,8 +194,8 @@ typedef struct {
   double contact_stiffness; /* N/m; 0 = default */
 } plant_params_t;
 
-/* Fills p with neutral defaults (zeros, trim_density 1025, stall 20 deg,
- * rudder stall 25 deg, cd_crossflow 0.6, thruster_tau 0.5 s).  A vehicle file
+/* Fills p with neutral defaults (zeros, trim_density 1025, wing and tail
+ * stall 20 deg, rudder stall 25 deg, cd_crossflow 0.6, thruster_tau 0.5 s).  A vehicle file
  * overrides it. */
 void plant_params_default(plant_params_t *p);
 
@@ -257,6 +286,7 @@ typedef struct {
   double X_uu;       /* axial drag, N s^2/m^2 (negative) */
   double body_lift;  /* 1/2 rho d^2 c_yd, N s^2/m^2 */
   double wing_cl1;   /* resolved lift slope */
+  double tail_cl1;
   double rudder_cl1;
   /* hull strips, for partial submergence at the free surface */
   double strip_x[PLANT_HULL_STRIPS];  /* body x of the strip centre, m */
@@ -284,9 +314,11 @@ typedef struct {
   double strip_rdx[PLANT_HULL_STRIPS];  /* r dx */
   double strip_x2[PLANT_HULL_STRIPS];   /* x^2, m^2 */
   double half_length;                /* m */
-  plant_polar_t wing_polar, rudder_polar; /* the lift slopes resolved */
+  plant_polar_t wing_polar, tail_polar, rudder_polar; /* the lift slopes resolved */
   double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
   double wing_q;                     /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
+  double tail_yc, tail_q;            /* the same for a tail fin */
+  double downwash;                   /* eps at the tail per wing C_L: 2 / (pi AR_wing) */
   double rudder_q;                   /* 1/2 rho area */
   /* the water column (env.n_water > 0), every metre from the surface: density,
    * sea pressure, CT, SA; below the table the last metre's gradient goes on */
@@ -462,6 +494,34 @@ void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift
 /* Horizontal distance of one dive from the surface to depth and back, m. */
 double plant_glide_cycle_distance(const plant_glide_t *dive, const plant_glide_t *climb,
                                   double depth);
+
+/* ---- small perturbations about a steady glide --------------------------- */
+/* Eigenvalues s = re + i im (1/s) of one block; a complex pair is adjacent
+ * (+im first), sorted by decreasing real part: re[0] < 0 means stable. */
+typedef struct {
+  double re[4], im[4];
+} plant_modes_t;
+
+typedef struct {
+  plant_modes_t lon;      /* longitudinal: u, w, q, theta */
+  plant_modes_t lat;      /* lateral-directional: v, p, r, phi (heading is neutral) */
+  double lon_a[4][4];     /* the longitudinal system matrix, d(rates)/d(states) */
+  double lat_a[4][4];     /* the lateral one */
+  double lat_b[4];        /* the lateral rates per radian of rudder */
+  /* the steady turn of the linear model per radian of rudder: v (m/s),
+   * p, r (rad/s), phi (rad); and the heading rate r / cos(theta) */
+  double turn_per_rudder[4];
+  double yaw_rate_per_rudder; /* rad/s per rad */
+} plant_glide_modes_t;
+
+/* Linearises the 6-DOF model about the steady glide g (from
+ * plant_glide_at_ballast on m; depth 100 m, no current) by central
+ * differences of its accelerations, and gives the modes of the
+ * longitudinal and lateral blocks and the steady turn per radian of rudder.
+ * Returns PLANT_OK, PLANT_EINVAL (NULL, or no speed), PLANT_ENUMERIC or
+ * PLANT_ERANGE (the lateral block is singular: no steady turn).  No
+ * allocation. */
+int plant_glide_modes(const plant_model_t *m, const plant_glide_t *g, plant_glide_modes_t *out);
 
 #ifdef __cplusplus
 }

@@ -35,6 +35,16 @@ typedef struct {
 int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t obs[2],
                     double pitch_stiffness, bench_polar_fit_t *out);
 
+/* Fits cd_axial alone so that the steady glide of obs has the observed
+ * horizontal speed (obs->alpha unused): for a vehicle whose lift and
+ * pitch moment come from its geometry (lifting surfaces with no polar
+ * given), where only the drag is left to the data.  Secant method from
+ * the value in *p.  On success writes cd_axial into *p, the relative
+ * residual into *residual (may be NULL) and returns 0; returns a PLANT_*
+ * error otherwise (*p unchanged). */
+int bench_fit_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
+                   double *residual);
+
 /* Sets thruster_kt so that level flight at rpm reaches speed (thrust equal
  * to the model's drag at zero angle of attack).  Returns 0 or PLANT_*. */
 int bench_fit_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed);

@@ -1,0 +1,214 @@
+/* Stability from the vehicle's geometry: the HUG's lift, pitch and yaw
+ * stiffness and damping come from its lifting surfaces (Helmbold lift
+ * slopes, lifting-line induced drag and downwash) and the hull's Munk and
+ * cross-flow terms; nothing assumes a moment slope.  The 35 deg glide is
+ * stable (its modes printed), in the linear analysis and in the 6-DOF
+ * model; without the tail fins it diverges; the turn at 10 deg of rudder
+ * of the 6-DOF model is compared with the linear steady-turn analysis. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <string.h>
+
+#include "test_support.h"
+
+static plant_params_t P;
+static plant_model_t M;
+
+static int setup(void **state) {
+  (void)state;
+  load_model(HUG_FILE, &P, &M, 0);
+  return 0;
+}
+
+static void print_modes(const char *what, const plant_modes_t *b) {
+  printf("# %s:", what);
+  for (int i = 0; i < 4; i++) {
+    if (b->im[i] > 0.0 && i + 1 < 4) {
+      double wn = hypot(b->re[i], b->im[i]);
+      printf("  pair %.4f%+.4fi /s: period %.2f s, damping ratio %.3f", b->re[i], b->im[i],
+             2.0 * 3.14159265358979323846 / b->im[i], -b->re[i] / wn);
+      i++;
+    } else {
+      printf("  real %.4f /s (time constant %.2f s)", b->re[i], -1.0 / b->re[i]);
+    }
+  }
+  printf("\n");
+}
+
+/* The steady 35 deg glide, diving (side -1) or climbing (+1), on model m. */
+static void glide35(const plant_model_t *m, int side, plant_glide_t *g) {
+  double bal = side < 0 ? m->p.ballast_min : m->p.ballast_max;
+  assert_int_equal(plant_glide_at_ballast(m, side * 35.0 * DEG, bal, g), PLANT_OK);
+}
+
+/* s at the steady glide g, at depth 100 m, pitched by dtheta from it. */
+static void at_glide(const plant_model_t *m, const plant_glide_t *g, double dtheta,
+                     plant_state_t *s) {
+  plant_state_init(m, s, 100.0, 0.0, g->pitch + dtheta, 0.0, g->ballast, g->shifter);
+  s->nu[0] = g->speed * cos(g->alpha);
+  s->nu[2] = g->speed * sin(g->alpha);
+}
+
+/* Largest |pitch - steady pitch| over [t0, t1] of a run from s (dt 10 ms). */
+static double pitch_excursion(const plant_model_t *m, plant_state_t *s, const plant_glide_t *g,
+                              double t0, double t1) {
+  plant_cmd_t c = {g->ballast, g->shifter, 0.0, 0.0};
+  double worst = 0.0;
+  while (s->t < t1 - 1e-9) {
+    assert_int_equal(plant_step(m, s, &c, 0.01), PLANT_OK);
+    if (s->t < t0) continue;
+    plant_outputs_t o;
+    plant_outputs(m, s, &o);
+    worst = fmax(worst, fabs(o.pitch - g->pitch));
+  }
+  return worst;
+}
+
+/* m: the HUG without its tail fins. */
+static void no_tail_model(plant_model_t *m) {
+  plant_params_t p = P;
+  p.tail_area = 0.0;
+  plant_env_t env;
+  plant_env_default(&env, p.trim_density);
+  assert_int_equal(plant_init(m, &p, &env, 0), PLANT_OK);
+}
+
+static int all_stable(const plant_modes_t *b) {
+  for (int i = 0; i < 4; i++)
+    if (!(b->re[i] < 0.0)) return 0;
+  return 1;
+}
+
+static void test_glide_is_stable(void **state) {
+  (void)state;
+  for (int side = -1; side <= 1; side += 2) {
+    plant_glide_t g;
+    plant_glide_modes_t md;
+    glide35(&M, side, &g);
+    assert_int_equal(plant_glide_modes(&M, &g, &md), PLANT_OK);
+    printf("# HUG %s at 35 deg (alpha %.3f deg, %.4f m/s)\n", side < 0 ? "dive" : "climb",
+           g.alpha / DEG, g.speed);
+    print_modes("longitudinal (u w q theta)", &md.lon);
+    print_modes("lateral (v p r phi)", &md.lat);
+    assert_true(all_stable(&md.lon));
+    assert_true(all_stable(&md.lat));
+    /* the 6-DOF model: 5 deg of pitch off the glide dies out */
+    plant_state_t s;
+    at_glide(&M, &g, 5.0 * DEG, &s);
+    double early = pitch_excursion(&M, &s, &g, 0.0, 5.0);
+    double late = pitch_excursion(&M, &s, &g, 150.0, 160.0);
+    printf("# 5 deg pitch disturbance: largest %.3f deg in the first 5 s, %.5f deg at 150-160 s\n",
+           early / DEG, late / DEG);
+    assert_true(late < 0.01 * DEG);
+  }
+}
+
+/* The stability is the tail fins': without them the glide (trimmed again)
+ * has an unstable mode, and the 6-DOF model departs from it. */
+static void test_no_tail_fins_diverges(void **state) {
+  (void)state;
+  static plant_model_t m;
+  no_tail_model(&m);
+  plant_glide_t g;
+  plant_glide_modes_t md;
+  glide35(&m, -1, &g);
+  assert_int_equal(plant_glide_modes(&m, &g, &md), PLANT_OK);
+  print_modes("no tail fins, 35 deg dive, longitudinal", &md.lon);
+  assert_true(md.lon.re[0] > 0.0);
+  plant_state_t s;
+  at_glide(&m, &g, 0.1 * DEG, &s);
+  double grown = pitch_excursion(&m, &s, &g, 0.0, 120.0);
+  printf("# no tail fins: 0.1 deg of pitch grows to %.1f deg within 120 s\n", grown / DEG);
+  assert_true(grown > 5.0 * DEG);
+}
+
+/* The pitch stiffness is the surfaces' and the hull's sum: removing the
+ * fins moves it by their lift slope times their arm, as lifting-surface
+ * theory says (Helmbold slope, the wing's downwash), less their share of
+ * the Munk moment. */
+static void test_fins_stiffness_by_hand(void **state) {
+  (void)state;
+  static plant_model_t m;
+  no_tail_model(&m);
+  double h = 1e-5, L0, D0, M0, L1, D1, M1, l0, d0, m0, l1, d1, m1;
+  plant_glide_coefficients(&M, -h, &L0, &D0, &M0);
+  plant_glide_coefficients(&M, h, &L1, &D1, &M1);
+  plant_glide_coefficients(&m, -h, &l0, &d0, &m0);
+  plant_glide_coefficients(&m, h, &l1, &d1, &m1);
+  double with = (M1 - M0) / (2 * h), without = (m1 - m0) / (2 * h);
+  double ar_w = P.wing_span * P.wing_span / P.wing_area, ar_t = P.tail_span * P.tail_span / P.tail_area;
+  double a_w = plant_helmbold(ar_w, P.wing_sweep), a_t = plant_helmbold(ar_t, P.tail_sweep);
+  double deda = 2.0 * a_w / (3.14159265358979323846 * ar_w);
+  /* fin lift per (m/s)^2 and radian, at x_t: moment x_t L (z down, lift up) */
+  double fins = 0.5 * P.trim_density * P.tail_area * a_t * (1.0 - deda) * P.tail_r[0];
+  /* and the fins' added mass in heave (a flat plate, rho pi c^2 / 4 per
+   * metre of span) adds to the Munk moment (Z_wdot - X_udot) u w */
+  double c = P.tail_area / P.tail_span;
+  fins += P.trim_density * 3.14159265358979323846 * 0.25 * c * c * P.tail_span;
+  printf("# pitch stiffness at alpha 0: %.3f N m/rad per (m/s)^2 with the fins, %.3f without; "
+         "the fins by hand %.3f\n", with, without, fins);
+  assert_rel(with - without, fins, 0.01, "the fins' share of the pitch stiffness");
+  assert_true(with < 0.0 && without > 0.0);
+}
+
+/* The 6-DOF model's steady turn in the 35 deg dive at rudder delta: its
+ * heading rate (rad/s) and radius over the ground (m), over 120..180 s. */
+static void turn_6dof(const plant_glide_t *g, double delta, double *rate, double *radius) {
+  plant_state_t s;
+  at_glide(&M, g, 0.0, &s);
+  plant_cmd_t c = {g->ballast, g->shifter, delta, 0.0};
+  const double pi = 3.14159265358979323846, t0 = 120.0, t1 = 180.0;
+  double turned = 0.0, prev = 0.0, vh = 0.0, n = 0.0;
+  while (s.t < t1 - 1e-9) {
+    assert_int_equal(plant_step(&M, &s, &c, 0.01), PLANT_OK);
+    plant_outputs_t o;
+    plant_outputs(&M, &s, &o);
+    if (s.t >= t0) {
+      double d = o.yaw - prev; /* unwrapped */
+      if (d > pi) d -= 2 * pi;
+      if (d < -pi) d += 2 * pi;
+      turned += d;
+      vh += o.horizontal_speed;
+      n += 1.0;
+    }
+    prev = o.yaw;
+  }
+  *rate = turned / (t1 - t0);
+  *radius = (vh / n) / fabs(*rate);
+}
+
+/* The turn in the 35 deg dive: the 6-DOF model against the linear
+ * steady-turn analysis (plant_glide_modes), which it must meet for a small
+ * rudder angle; at 10 deg the printed figures are the note's. */
+static void test_turn_radius(void **state) {
+  (void)state;
+  plant_glide_t g;
+  plant_glide_modes_t md;
+  glide35(&M, -1, &g);
+  assert_int_equal(plant_glide_modes(&M, &g, &md), PLANT_OK);
+  const double deltas[2] = {1.0 * DEG, 10.0 * DEG};
+  for (int i = 0; i < 2; i++) {
+    double rate_lin = md.yaw_rate_per_rudder * deltas[i], r_lin = g.horizontal / fabs(rate_lin);
+    double rate, r;
+    turn_6dof(&g, deltas[i], &rate, &r);
+    printf("# %.0f deg of rudder, 35 deg dive: 6-DOF heading rate %.3f deg/s, radius %.2f m "
+           "(%.2f body lengths); linear steady turn %.3f deg/s, %.2f m\n",
+           deltas[i] / DEG, rate / DEG, r, r / M.hull.length, rate_lin / DEG, r_lin);
+    assert_true(rate > 0.0 && rate_lin > 0.0); /* starboard rudder, starboard turn */
+    if (i == 0) assert_rel(rate, rate_lin, 0.05, "small-rudder turn rate against the analysis");
+    else assert_rel(r, r_lin, 0.35, "10 deg turn radius against the linear analysis");
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_glide_is_stable),
+      cmocka_unit_test(test_no_tail_fins_diverges),
+      cmocka_unit_test(test_fins_stiffness_by_hand),
+      cmocka_unit_test(test_turn_radius),
+  };
+  return cmocka_run_group_tests(tests, setup, NULL);
+}
