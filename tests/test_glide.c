@@ -85,7 +85,7 @@ static void test_table2(void **state) {
            rows[i][2]);
     assert_rel(g[i].alpha, alpha_hand, 0.02, "angle of attack against lifting-surface theory");
   }
-  assert_rel(g[0].horizontal, 0.78, 1e-6, "35 deg: Table 2's horizontal speed");
+  assert_rel(g[0].horizontal, 0.78, 1e-5, "35 deg: Table 2's horizontal speed"); /* cd_axial to 6 digits */
   double eq7 = 0.78 * f11(30 * DEG) / f11(35 * DEG);
   assert_rel(g[1].horizontal, eq7, 0.01, "30 deg: eq. 7 with one drag coefficient");
 }

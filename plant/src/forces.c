@@ -134,35 +134,34 @@ static inline void polar(const plant_polar_t *po, double alpha, double *cl, doub
   polar_stalled(po, a, alpha < 0.0 ? -1.0 : 1.0, cl, cd, cm);
 }
 
+/* atan2(y, x): atan(y / x) where the flow comes from ahead (the usual
+ * case, and the cheaper call). */
+static inline double flow_angle(double y, double x) {
+  return x > 0.0 ? atan(y / x) : atan2(y, x);
+}
+
 /* A horizontal pair of lifting surfaces (the wing, the tail fins), each
- * half at its spanwise centre (+-yc) with its local flow, turned down by
- * eps (rad; the downwash it flies in).  Adds to tau; returns the pair's
- * mean lift coefficient. */
+ * half at its spanwise centre (+-yc) with its local flow, less the
+ * downwash: a vertical velocity of dw times the local axial speed (the
+ * wing's induced velocity at the tail, tan eps = dw).  Adds to tau; returns
+ * the pair's mean lift coefficient. */
 static double pair_forces(const plant_polar_t *po, const double r[3], double yc, double q,
-                          double chord, double eps, const double nu_r[6], double tau[6]) {
+                          double chord, double dw, const double nu_r[6], double tau[6]) {
   double cl_sum = 0.0;
   for (int side = -1; side <= 1; side += 2) {
     double rp[3] = {r[0], r[1] + side * yc, r[2]};
     double wr[3];
     la_cross(&nu_r[3], rp, wr);
-    double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2];
+    double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2] - dw * (nu_r[0] + wr[0]);
     double V2 = ul * ul + wl * wl;
     if (V2 < 1e-12) continue;
-    double V = sqrt(V2), alpha = atan2(wl, ul), cl, cd, cm;
-    double sa = wl / V, ca = ul / V;
-    if (eps != 0.0) { /* the flow turned down by eps: alpha and the wind axes */
-      double se = sin(eps), ce = cos(eps), s2 = sa * ce - ca * se;
-      ca = ca * ce + sa * se;
-      sa = s2;
-      alpha -= eps;
-    }
+    double qV = q * sqrt(V2), alpha = flow_angle(wl, ul), cl, cd, cm;
     polar(po, alpha, &cl, &cd, &cm);
     cl_sum += cl;
-    double qs = q * V2;
-    double L = qs * cl, D = qs * cd;
-    double f[3] = {L * sa - D * ca, 0.0, -L * ca - D * sa};
+    /* lift q V^2 cl normal to the local flow (ul, wl) / V, drag along it */
+    double f[3] = {qV * (cl * wl - cd * ul), 0.0, -qV * (cl * ul + cd * wl)};
     add_force_at(tau, rp, f);
-    tau[4] += qs * chord * cm;
+    tau[4] += q * V2 * chord * cm;
   }
   return 0.5 * cl_sum;
 }
@@ -176,16 +175,16 @@ static void rudder_forces(const plant_model_t *m, const double nu_r[6], double d
   double ul = nu_r[0] + wr[0], vl = nu_r[1] + wr[1];
   double V2 = ul * ul + vl * vl;
   if (V2 < 1e-12) return;
-  double V = sqrt(V2), beta = atan2(vl, ul);
+  double beta = flow_angle(vl, ul);
   double a = beta + delta;
   if (a > PLANT_PI) a -= 2.0 * PLANT_PI;
   if (a < -PLANT_PI) a += 2.0 * PLANT_PI;
   double cl, cd, cm;
   polar(&m->rudder_polar, a, &cl, &cd, &cm);
-  double qs = m->rudder_q * V2;
-  double L = qs * cl, D = qs * cd, sb = vl / V, cb = ul / V;
-  /* positive attack angle pushes the fin to port (-y) */
-  double f[3] = {L * sb - D * cb, -L * cb - D * sb, 0.0};
+  double qV = m->rudder_q * sqrt(V2);
+  /* positive attack angle pushes the fin to port (-y): lift q V^2 cl
+   * normal to the local flow (ul, vl) / V, drag along it */
+  double f[3] = {qV * (cl * vl - cd * ul), -qV * (cl * ul + cd * vl), 0.0};
   add_force_at(tau, p->rudder_r, f);
 }
 

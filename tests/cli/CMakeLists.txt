@@ -28,7 +28,7 @@ hug_cli(glide_ballast_step_negative 2 "--step must be positive" ${HB} glide --ve
 hug_cli(glide_angle_step_zero 2 "--step must be positive" ${HB} glide --vehicle ${HUG} --sweep angle --step 0)
 hug_cli(glide_slocum 0 "slocum-graver" ${HB} glide --vehicle ${SRC}/fixtures/vehicles/slocum-graver.yaml --angle 25)
 hug_cli(glide_missing_vehicle 3 "nope.yaml: cannot open" ${HB} glide --vehicle nope.yaml)
-hug_cli(glide_calibrate 0 "cd_axial: 0.089936" ${HB} glide --vehicle ${HUG}
+hug_cli(glide_calibrate 0 "cd_axial: 0.089937" ${HB} glide --vehicle ${HUG}
         --calibrate 35:0.78 --thrust 500:0.46)
 hug_cli(glide_calibrate_mixed 2 "two observations ZETA:ALPHA:VX .* or one ZETA:VX" ${HB} glide
         --vehicle ${HUG} --calibrate 35:0.78 --calibrate 30:6.9:0.67)
@@ -351,7 +351,7 @@ add_test(NAME cli_run_water COMMAND sh -c [=[
 set_tests_properties(cli_run_water PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 hug_cli(run_water_and_density 2 "--density or --water, not both" ${HB} run --water x.csv --density 1000)
 # the thruster fit after the drag fit: Figure 19's 0.46 m/s at 500 rpm
-hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34782.e-06" ${HB} glide --vehicle ${HUG}
+hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34784.e-06" ${HB} glide --vehicle ${HUG}
         --calibrate 35:0.78 --thrust 500:0.46)
 # the linear analysis of a glide: stable longitudinal modes, a static margin,
 # a steady turn; without the tail fins the glide diverges

@@ -42,7 +42,7 @@ static void glide_help(void) {
          "  --modes            for each glide, the modes of the 6-DOF model linearised about\n"
          "                     it (longitudinal u w q theta, lateral v p r phi), the pitch\n"
          "                     stiffness and static margin, and the steady turn of the\n"
-         "                     linear model at 10 deg of rudder\n"
+         "                     linear model at 1 deg of rudder\n"
          "  --help             this text\n"
          "\n" CLI_EXIT_CODES_HELP);
 }
@@ -259,7 +259,7 @@ static void print_block(const char *name, const plant_modes_t *b) {
     double re = b->re[i], im = b->im[i];
     if (im > 0.0 && i + 1 < 4) {
       double wn = sqrt(re * re + im * im);
-      printf(" %s%.3f%+.3fi (period %.1f s, damping %.3f)", i ? "; " : "", re, im,
+      printf("%s %.3f%+.3fi (period %.1f s, damping %.3f)", i ? ";" : "", re, im,
              2.0 * 180.0 * CLI_DEG / im, -re / wn);
       i++;
     } else if (fabs(re) < 1e-6) {
@@ -273,7 +273,7 @@ static void print_block(const char *name, const plant_modes_t *b) {
 }
 
 /* --modes: the small-perturbation modes of a glide, its static margin and
- * the steady turn of the linear model at 10 deg of rudder. */
+ * the steady turn of the linear model at 1 deg of rudder. */
 static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
   plant_glide_modes_t md;
   int rc = plant_glide_modes(m, g, &md);
@@ -297,13 +297,14 @@ static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
          "", s * dm, fabs(xnp) * 1e3, xnp < 0.0 ? "behind" : "ahead of", fabs(mp.r_G[0]) * 1e3,
          mp.r_G[0] < 0.0 ? "behind" : "ahead", (mp.r_G[0] - xnp) * 1e3,
          100.0 * (mp.r_G[0] - xnp) / m->hull.length);
-  double yaw = md.yaw_rate_per_rudder * 10.0 * CLI_DEG;
+  /* the linear turn holds for small rudder angles: 1 deg (hugbench sim
+   * gives the 6-DOF model's turn at any angle) */
+  double yaw = md.yaw_rate_per_rudder * CLI_DEG;
   if (m->p.rudder_area > 0.0 && fabs(yaw) > 1e-12)
-    printf("%10s steady turn at 10 deg of rudder (linear): heading rate %.2f deg/s, turn radius "
-           "%.2f m, roll %.2f deg, sideslip %.2f deg\n",
-           "", yaw / CLI_DEG, g->horizontal / fabs(yaw),
-           md.turn_per_rudder[3] * 10.0, atan2(md.turn_per_rudder[0] * 10.0 * CLI_DEG,
-                                                 g->speed) / CLI_DEG);
+    printf("%10s steady turn at 1 deg of rudder (linear): heading rate %.3f deg/s, turn radius "
+           "%.1f m, roll %.2f deg, sideslip %.2f deg\n",
+           "", yaw / CLI_DEG, g->horizontal / fabs(yaw), md.turn_per_rudder[3],
+           atan2(md.turn_per_rudder[0] * CLI_DEG, g->speed) / CLI_DEG);
 }
 
 static int glide_table(const plant_model_t *m, double *angles, int nang, double bal,

@@ -145,8 +145,9 @@ typedef struct {
    * planform by Helmbold's equation for swept finite wings unless given
    * (cl1 = 0), induced drag by lifting-line theory, C_Di = C_L^2 / (pi e AR)
    * with span efficiency PLANT_SPAN_EFFICIENCY, unless a polar is given
-   * (cl1 != 0 or cd2 != 0).  The tail sees the wing's downwash,
-   * eps = 2 C_L,wing / (pi AR_wing) (lifting line, far field).  A fin
+   * (cl1 != 0 or cd2 != 0).  The tail sees the wing's downwash, a
+   * vertical velocity of 2 C_L,wing / (pi AR_wing) times its axial speed
+   * (lifting line, far field: tan eps = 2 C_L / (pi AR)).  A fin
    * on the hull has the hull as a reflection plane: the rudder's effective
    * aspect ratio is 2 span^2 / area.
    *
@@ -318,7 +319,7 @@ typedef struct {
   double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
   double wing_q;                     /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
   double tail_yc, tail_q;            /* the same for a tail fin */
-  double downwash;                   /* eps at the tail per wing C_L: 2 / (pi AR_wing) */
+  double downwash;                   /* tan eps at the tail per wing C_L: 2 / (pi AR_wing) */
   double rudder_q;                   /* 1/2 rho area */
   /* the water column (env.n_water > 0), every metre from the surface: density,
    * sea pressure, CT, SA; below the table the last metre's gradient goes on */

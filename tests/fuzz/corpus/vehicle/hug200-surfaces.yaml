@@ -60,7 +60,7 @@ buoyancy_engine:
 added_mass:
   method: strip
 hull_hydrodynamics:
-  cd_axial: {value: 0.089936, unit: "1", source: "calibrated: Table 2's 35 deg dive at 0.78 m/s (see the header); the paper's CFD gives 0.28"}
+  cd_axial: {value: 0.089937, unit: "1", source: "calibrated: Table 2's 35 deg dive at 0.78 m/s (see the header); the paper's CFD gives 0.28"}
   cd_crossflow: {value: 0.6, unit: "1", source: "assumed: cross-flow drag of circular sections, Hoerner"}
   body_lift: {value: 0.03, unit: "1", source: "paper eq. 22, Hoerner & Borst for length/diameter near 10"}
   body_lift_x: {value: -0.19, unit: m, source: "derived: geometric centre of the hull relative to its centre of buoyancy (eq. 23 x_c)"}
@@ -92,7 +92,7 @@ rudder:
   rate: {value: 20, unit: deg/s, source: "assumed: servo"}
   stall: {value: 25, unit: deg, source: "assumed"}
 thruster:
-  kt: {value: 2.347822e-6, unit: N/rpm^2, source: "calibrated: Figure 19, 0.46 m/s at 500 rpm in level flight"}
+  kt: {value: 2.347841e-6, unit: N/rpm^2, source: "calibrated: Figure 19, 0.46 m/s at 500 rpm in level flight"}
   kq: {value: 0.0, unit: N m/rpm^2, source: "assumed: reaction torque neglected (no data)"}
   tau: {value: 0.5, unit: s, source: "assumed: first-order rpm lag of the motor"}
   max: {value: 2000, unit: rpm, source: "paper: 500 rpm is 25 % of the maximum, 2000 rpm"}
