@@ -82,6 +82,43 @@ static int all_stable(const plant_modes_t *b) {
   return 1;
 }
 
+/* det of a 4x4 matrix by cofactors along the first row */
+static double det3(double a, double b, double c, double d, double e, double f, double g, double h,
+                   double i) {
+  return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+}
+static double det4(double A[4][4]) {
+  double d = 0.0;
+  for (int j = 0; j < 4; j++) {
+    double m[9];
+    int k = 0;
+    for (int r = 1; r < 4; r++)
+      for (int c = 0; c < 4; c++)
+        if (c != j) m[k++] = A[r][c];
+    d += (j % 2 ? -1.0 : 1.0) * A[0][j] * det3(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
+  }
+  return d;
+}
+
+/* The eigenvalues are those of the system matrix: their sum is its trace,
+ * their product its determinant. */
+static void check_eigen(double A[4][4], const plant_modes_t *b) {
+  double tr = A[0][0] + A[1][1] + A[2][2] + A[3][3], sum = 0.0, im = 0.0;
+  double pr = 1.0, pi_ = 0.0; /* the complex product */
+  for (int i = 0; i < 4; i++) {
+    sum += b->re[i];
+    im += b->im[i];
+    double r = pr * b->re[i] - pi_ * b->im[i];
+    pi_ = pr * b->im[i] + pi_ * b->re[i];
+    pr = r;
+  }
+  assert_abs(sum, tr, 1e-9 * (1.0 + fabs(tr)), "sum of the eigenvalues = trace");
+  assert_abs(im, 0.0, 1e-9, "conjugate pairs");
+  double det = det4(A);
+  assert_abs(pr, det, 1e-7 * (1.0 + fabs(det)), "product of the eigenvalues = det");
+  assert_abs(pi_, 0.0, 1e-7 * (1.0 + fabs(det)), "real product");
+}
+
 static void test_glide_is_stable(void **state) {
   (void)state;
   for (int side = -1; side <= 1; side += 2) {
@@ -93,16 +130,21 @@ static void test_glide_is_stable(void **state) {
            g.alpha / DEG, g.speed);
     print_modes("longitudinal (u w q theta)", &md.lon);
     print_modes("lateral (v p r phi)", &md.lat);
+    check_eigen(md.lon_a, &md.lon);
+    check_eigen(md.lat_a, &md.lat);
     assert_true(all_stable(&md.lon));
     assert_true(all_stable(&md.lat));
-    /* the 6-DOF model: 5 deg of pitch off the glide dies out */
+    /* the 6-DOF model: 5 deg of pitch off the glide dies out, at the end as
+     * the slowest longitudinal mode of the linear analysis says */
     plant_state_t s;
     at_glide(&M, &g, 5.0 * DEG, &s);
-    double early = pitch_excursion(&M, &s, &g, 0.0, 5.0);
-    double late = pitch_excursion(&M, &s, &g, 150.0, 160.0);
-    printf("# 5 deg pitch disturbance: largest %.3f deg in the first 5 s, %.5f deg at 150-160 s\n",
-           early / DEG, late / DEG);
+    double mid = pitch_excursion(&M, &s, &g, 100.0, 100.5);
+    double late = pitch_excursion(&M, &s, &g, 150.0, 150.5);
+    double tau = 50.0 / log(mid / late), tau_lin = -1.0 / md.lon.re[0];
+    printf("# 5 deg pitch disturbance: %.5f deg at 100 s, %.6f deg at 150 s: decay time "
+           "constant %.2f s (the slowest mode's %.2f s)\n", mid / DEG, late / DEG, tau, tau_lin);
     assert_true(late < 0.01 * DEG);
+    assert_rel(tau, tau_lin, 0.1, "the 6-DOF decay against the slowest mode");
   }
 }
 

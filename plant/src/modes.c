@@ -43,7 +43,7 @@ static void jacobian(const plant_model_t *m, const plant_state_t *s0, const int 
   plant_euler_from_quat(s0->quat, &roll, &x0[7], &yaw);
   x0[6] = roll;
   for (int j = 0; j <= 4; j++) {
-    double xp[8], xm[8], fp[8], fm[8], h = j < 4 ? 1e-5 : 1e-5;
+    double xp[8], xm[8], fp[8], fm[8], h = 1e-5;
     memcpy(xp, x0, sizeof xp);
     memcpy(xm, x0, sizeof xm);
     double dp = s0->rudder, dm = s0->rudder;
@@ -111,8 +111,8 @@ static void eig4(double A[4][4], double complex lam[4]) {
     }
 }
 
-/* Sorts the modes (slowest decay last is not needed: by real part, then
- * imaginary part, so that a pair is adjacent, + first). */
+/* The modes by decreasing real part (the least stable first), a complex
+ * pair adjacent with its + imaginary part first. */
 static void fill_modes(const double complex lam[4], plant_modes_t *out) {
   double complex l[4];
   memcpy(l, lam, sizeof l);
@@ -153,8 +153,8 @@ int plant_glide_modes(const plant_model_t *m, const plant_glide_t *g, plant_glid
   fill_modes(lam, &out->lat);
   for (int i = 0; i < 4; i++)
     if (!isfinite(out->lon.re[i]) || !isfinite(out->lat.re[i])) return PLANT_ENUMERIC;
-  /* steady turn per radian of rudder: A x + B delta = 0 (Cramer by the
-   * plant's 6x6 solver is not needed: 4x4 Gaussian elimination) */
+  /* the steady turn per radian of rudder: A x + B delta = 0, by
+   * Gauss-Jordan elimination with partial pivoting */
   double M[4][5];
   for (int i = 0; i < 4; i++) {
     for (int j = 0; j < 4; j++) M[i][j] = A[i][j];
