@@ -196,6 +196,35 @@ static void test_fins_stiffness_by_hand(void **state) {
   assert_true(with < 0.0 && without > 0.0);
 }
 
+/* The yaw stiffness is the rudder's against the hull's Munk moment:
+ * removing the rudder moves it by the fin's side force times its arm
+ * (Helmbold slope of its effective aspect ratio 2 span^2 / area, and its
+ * profile drag's side component), less its share of the Munk moment. */
+static void test_rudder_yaw_stiffness_by_hand(void **state) {
+  (void)state;
+  plant_params_t p = P;
+  p.rudder_area = 0.0;
+  plant_env_t env;
+  plant_env_default(&env, p.trim_density);
+  static plant_model_t m;
+  assert_int_equal(plant_init(&m, &p, &env, 0), PLANT_OK);
+  double h = 1e-5, y0, n0, y1, n1, a0, b0, a1, b1;
+  plant_sideslip_coefficients(&M, -h, &y0, &n0);
+  plant_sideslip_coefficients(&M, h, &y1, &n1);
+  plant_sideslip_coefficients(&m, -h, &a0, &b0);
+  plant_sideslip_coefficients(&m, h, &a1, &b1);
+  double with = (n1 - n0) / (2 * h), without = (b1 - b0) / (2 * h);
+  double ar = 2.0 * P.rudder_span * P.rudder_span / P.rudder_area;
+  double a_r = plant_helmbold(ar, P.rudder_sweep), c = P.rudder_area / P.rudder_span;
+  double fin = -0.5 * P.trim_density * P.rudder_area * (a_r + P.rudder_cd0) * P.rudder_r[0];
+  fin -= P.trim_density * 3.14159265358979323846 * 0.25 * c * c * P.rudder_span;
+  printf("# yaw stiffness at beta 0: %.3f N m/rad per (m/s)^2 with the rudder, %.3f without; "
+         "the rudder by hand %.3f (margin over the hull's Munk moment %.0f %%)\n",
+         with, without, fin, 100.0 * with / -without);
+  assert_rel(with - without, fin, 0.01, "the rudder's share of the yaw stiffness");
+  assert_true(with > 0.0 && without < 0.0); /* stable with the rudder only */
+}
+
 /* The 6-DOF model's steady turn in the 35 deg dive at rudder delta: its
  * heading rate (rad/s) and radius over the ground (m), over 120..180 s. */
 static void turn_6dof(const plant_glide_t *g, double delta, double *rate, double *radius) {
@@ -250,6 +279,7 @@ int main(void) {
       cmocka_unit_test(test_glide_is_stable),
       cmocka_unit_test(test_no_tail_fins_diverges),
       cmocka_unit_test(test_fins_stiffness_by_hand),
+      cmocka_unit_test(test_rudder_yaw_stiffness_by_hand),
       cmocka_unit_test(test_turn_radius),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -19,6 +19,16 @@ void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift
   *moment = tau[4] - ca[4];
 }
 
+void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side,
+                                 double *yaw) {
+  double nu[6] = {cos(beta), sin(beta), 0.0, 0.0, 0.0, 0.0};
+  double tau[6], ca[6];
+  plant_force_hydrodynamic(m, nu, 0.0, tau);
+  plant_coriolis(m->M_A, nu, ca);
+  *side = tau[1] - ca[1];
+  *yaw = tau[5] - ca[5];
+}
+
 /* D/L - tan|zeta| on the side s (+1 dive, -1 climb) at |alpha| = a. */
 static double ratio_residual(const plant_model_t *m, double s, double a, double target) {
   double L, D, M;

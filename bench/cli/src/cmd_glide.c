@@ -297,6 +297,13 @@ static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
          "", s * dm, fabs(xnp) * 1e3, xnp < 0.0 ? "behind" : "ahead of", fabs(mp.r_G[0]) * 1e3,
          mp.r_G[0] < 0.0 ? "behind" : "ahead", (mp.r_G[0] - xnp) * 1e3,
          100.0 * (mp.r_G[0] - xnp) / m->hull.length);
+  double y0, n0, y1, n1;
+  plant_sideslip_coefficients(m, -h, &y0, &n0);
+  plant_sideslip_coefficients(m, h, &y1, &n1);
+  double yb = (y1 - y0) / (2 * h), nb = (n1 - n0) / (2 * h), xdp = yb != 0.0 ? nb / yb : 0.0;
+  printf("%10s yaw stiffness %.2f N m/rad per (m/s)^2 (> 0: the bow turns into the flow); "
+         "directional neutral point %.1f mm %s the origin: margin %.1f mm\n",
+         "", nb, fabs(xdp) * 1e3, xdp < 0.0 ? "behind" : "ahead of", (mp.r_G[0] - xdp) * 1e3);
   /* the linear turn holds for small rudder angles: 1 deg (hugbench sim
    * gives the 6-DOF model's turn at any angle) */
   double yaw = md.yaw_rate_per_rudder * CLI_DEG;

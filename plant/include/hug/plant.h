@@ -492,6 +492,13 @@ int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed,
  * analysis and the simulation agree. */
 void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
                               double *moment);
+/* Unit-speed side force (N per (m/s)^2, +y) and yaw moment (N m per
+ * (m/s)^2, about the origin, Munk moment included) at sideslip beta
+ * (velocity (cos beta, sin beta, 0) relative to the water), rates and
+ * rudder zero: the directional counterpart of plant_glide_coefficients.
+ * dyaw/dbeta > 0 is directionally stable (the bow turns into the flow). */
+void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side,
+                                 double *yaw);
 /* Horizontal distance of one dive from the surface to depth and back, m. */
 double plant_glide_cycle_distance(const plant_glide_t *dive, const plant_glide_t *climb,
                                   double depth);
