@@ -558,15 +558,29 @@ static void test_many_clients_and_a_stalled_one(void **state) {
       assert_true(t >= t_prev - 0.2); /* the loop runs on */
       if (t > t_prev) t_prev = t;
     }
+  /* the loop runs on with the stalled and the garbage clients connected:
+   * its simulated time passes 2 s (read from the bench, no sleep); then STOP
+   * ends the run, with a complete record, before its 20 s */
+  double end = mono() + WAIT_S;
+  while (t_prev < 2.0) {
+    if (mono() > end) fail_msg("the loop's time stands at %.3f s", t_prev);
+    assert_int_equal(modbus_read_input_registers(c[0], 0, 3, r), 3);
+    double t = ((uint32_t)r[1] << 16 | r[2]) * 0.001;
+    if (t > t_prev) t_prev = t;
+  }
+  assert_int_equal(modbus_write_bit(c[0], 1, 1), 1);
   for (int i = 0; i < 16; i++) {
     modbus_close(c[i]);
     modbus_free(c[i]);
   }
+  assert_int_equal(wait_bench(), 0);
   close(s);
   close(g);
-  assert_int_equal(wait_bench(), 0);
   const char *sm = slurp("summary.txt");
-  assert_non_null(strstr(sm, "simulated          20.0 s"));
+  const char *sim = strstr(sm, "simulated ");
+  assert_non_null(sim);
+  double simulated = strtod(sim + strlen("simulated "), NULL);
+  if (!(simulated >= 2.0 && simulated < 20.0)) fail_msg("simulated %g s: %s", simulated, sm);
   cleanup();
 }
 
