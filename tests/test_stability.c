@@ -67,13 +67,11 @@ static double pitch_excursion(const plant_model_t *m, plant_state_t *s, const pl
   return worst;
 }
 
-/* m: the HUG without its tail fins. */
-static void no_tail_model(plant_model_t *m) {
-  plant_params_t p = P;
-  p.tail_area = 0.0;
+/* m: the model of the HUG's parameters edited into p, in its trim water. */
+static void model_of(plant_model_t *m, const plant_params_t *p) {
   plant_env_t env;
-  plant_env_default(&env, p.trim_density);
-  assert_int_equal(plant_init(m, &p, &env, 0), PLANT_OK);
+  plant_env_default(&env, p->trim_density);
+  assert_int_equal(plant_init(m, p, &env, 0), PLANT_OK);
 }
 
 static int all_stable(const plant_modes_t *b) {
@@ -153,7 +151,9 @@ static void test_glide_is_stable(void **state) {
 static void test_no_tail_fins_diverges(void **state) {
   (void)state;
   static plant_model_t m;
-  no_tail_model(&m);
+  plant_params_t p = P;
+  p.tail_area = 0.0;
+  model_of(&m, &p);
   plant_glide_t g;
   plant_glide_modes_t md;
   glide35(&m, -1, &g);
@@ -174,7 +174,9 @@ static void test_no_tail_fins_diverges(void **state) {
 static void test_fins_stiffness_by_hand(void **state) {
   (void)state;
   static plant_model_t m;
-  no_tail_model(&m);
+  plant_params_t p = P;
+  p.tail_area = 0.0;
+  model_of(&m, &p);
   double h = 1e-5, L0, D0, M0, L1, D1, M1, l0, d0, m0, l1, d1, m1;
   plant_glide_coefficients(&M, -h, &L0, &D0, &M0);
   plant_glide_coefficients(&M, h, &L1, &D1, &M1);
@@ -202,12 +204,10 @@ static void test_fins_stiffness_by_hand(void **state) {
  * profile drag's side component), less its share of the Munk moment. */
 static void test_rudder_yaw_stiffness_by_hand(void **state) {
   (void)state;
+  static plant_model_t m;
   plant_params_t p = P;
   p.rudder_area = 0.0;
-  plant_env_t env;
-  plant_env_default(&env, p.trim_density);
-  static plant_model_t m;
-  assert_int_equal(plant_init(&m, &p, &env, 0), PLANT_OK);
+  model_of(&m, &p);
   double h = 1e-5, y0, n0, y1, n1, a0, b0, a1, b1;
   plant_sideslip_coefficients(&M, -h, &y0, &n0);
   plant_sideslip_coefficients(&M, h, &y1, &n1);

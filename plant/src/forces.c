@@ -152,7 +152,7 @@ static double pair_forces(const plant_polar_t *po, const double r[3], double yc,
     double rp[3] = {r[0], r[1] + side * yc, r[2]};
     double wr[3];
     la_cross(&nu_r[3], rp, wr);
-    double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2] - dw * (nu_r[0] + wr[0]);
+    double ul = nu_r[0] + wr[0], wl = nu_r[2] + wr[2] - dw * ul;
     double V2 = ul * ul + wl * wl;
     if (V2 < 1e-12) continue;
     double qV = q * sqrt(V2), alpha = flow_angle(wl, ul), cl, cd, cm;

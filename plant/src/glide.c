@@ -7,26 +7,31 @@
 
 #include "plant_internal.h"
 
-void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
-                              double *moment) {
-  double nu[6] = {cos(alpha), 0.0, sin(alpha), 0.0, 0.0, 0.0};
+/* The hydrodynamic force and moment, Munk and Coriolis terms included, on
+ * the body moving at unit speed along dir (rates and rudder zero). */
+static void unit_flow(const plant_model_t *m, const double dir[3], double f[6]) {
+  double nu[6] = {dir[0], dir[1], dir[2], 0.0, 0.0, 0.0};
   double tau[6], ca[6];
   plant_force_hydrodynamic(m, nu, 0.0, tau);
   plant_coriolis(m->M_A, nu, ca);
-  double fx = tau[0] - ca[0], fz = tau[2] - ca[2];
-  *lift = fx * sin(alpha) - fz * cos(alpha);
-  *drag = -(fx * cos(alpha) + fz * sin(alpha));
-  *moment = tau[4] - ca[4];
+  for (int i = 0; i < 6; i++) f[i] = tau[i] - ca[i];
+}
+
+void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
+                              double *moment) {
+  double f[6], dir[3] = {cos(alpha), 0.0, sin(alpha)};
+  unit_flow(m, dir, f);
+  *lift = f[0] * sin(alpha) - f[2] * cos(alpha);
+  *drag = -(f[0] * cos(alpha) + f[2] * sin(alpha));
+  *moment = f[4];
 }
 
 void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side,
                                  double *yaw) {
-  double nu[6] = {cos(beta), sin(beta), 0.0, 0.0, 0.0, 0.0};
-  double tau[6], ca[6];
-  plant_force_hydrodynamic(m, nu, 0.0, tau);
-  plant_coriolis(m->M_A, nu, ca);
-  *side = tau[1] - ca[1];
-  *yaw = tau[5] - ca[5];
+  double f[6], dir[3] = {cos(beta), sin(beta), 0.0};
+  unit_flow(m, dir, f);
+  *side = f[1];
+  *yaw = f[5];
 }
 
 /* D/L - tan|zeta| on the side s (+1 dive, -1 climb) at |alpha| = a. */

@@ -11,7 +11,9 @@
 
 #include "plant_internal.h"
 
-/* the state of the glide, as plant_state_t (at depth 100 m, heading 0) */
+/* the state of the glide, as plant_state_t (at depth 100 m, heading 0);
+ * its actuators where the glide has them, even a shifter trim outside the
+ * travel (plant_state_init clamps it): the equilibrium as solved */
 static void glide_state(const plant_model_t *m, const plant_glide_t *g, plant_state_t *s) {
   plant_state_init(m, s, 100.0, 0.0, g->pitch, 0.0, g->ballast, g->shifter);
   s->ballast = g->ballast;

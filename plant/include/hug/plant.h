@@ -144,8 +144,9 @@ typedef struct {
    * (u + w x r, so that rotation gives damping): lift slope from the
    * planform by Helmbold's equation for swept finite wings unless given
    * (cl1 = 0), induced drag by lifting-line theory, C_Di = C_L^2 / (pi e AR)
-   * with span efficiency PLANT_SPAN_EFFICIENCY, unless a polar is given
-   * (cl1 != 0 or cd2 != 0).  The tail sees the wing's downwash, a
+   * with span efficiency PLANT_SPAN_EFFICIENCY: the tail's and the
+   * rudder's always (with their lift slope), the wing's when it has no
+   * polar (cl1, cl2 and cd2 all 0; else its cd2).  The tail sees the wing's downwash, a
    * vertical velocity of 2 C_L,wing / (pi AR_wing) times its axial speed
    * (lifting line, far field: tan eps = 2 C_L / (pi AR)).  A fin
    * on the hull has the hull as a reflection plane: the rudder's effective
