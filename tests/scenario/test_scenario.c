@@ -443,6 +443,24 @@ static void test_param_ranges(void **state) {
   }
 }
 
+/* An id names a folder of the record (OUT/ID) and is a word on command
+ * lines: ".", "..", a hidden name and an option-like name are refused. */
+static void test_id_not_a_path(void **state) {
+  static const char *const bad[] = {"..", ".", ".hidden", "-rf", "a/b", ""};
+  char line[64], name[32];
+  (void)state;
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(line, sizeof line, "id: \"%s\"\n", bad[i]);
+    snprintf(name, sizeof name, "id%zu", i);
+    const char *f = variant(name, "id: ", line);
+    expect_bad(f, SCN_ESCHEMA, line_of(f, "id: \""), "id", "is not an identifier");
+  }
+  assert_true(scn_is_ident("nominal-glide-35"));
+  assert_true(scn_is_ident("_x.1"));
+  assert_false(scn_is_ident(".."));
+  assert_false(scn_is_ident("-x"));
+}
+
 /* Bytes that are not UTF-8 are reported where they are (they were at 1:1). */
 static void test_bad_utf8_position(void **state) {
   char path[512];
@@ -742,7 +760,7 @@ int main(void) {
       cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
       cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),
-      cmocka_unit_test(test_paths_stay_inside),
+      cmocka_unit_test(test_paths_stay_inside), cmocka_unit_test(test_id_not_a_path),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

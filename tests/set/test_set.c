@@ -207,12 +207,69 @@ static void test_key_info(void **st) {
   scn_set_close(s);
 }
 
+/* One spelling per field: list entries by index, a quantity's ".value"
+ * dropped; fields inside fields overlap. */
+static void test_same_field(void **st) {
+  (void)st;
+  scn_set_t *s = open_short();
+  scn_key_info_t a, b;
+  assert_int_equal(scn_set_key(s, "checks[max-depth].band[1]", &a, g_err, sizeof g_err), SCN_OK);
+  assert_int_equal(scn_set_key(s, "checks[0].band[1]", &b, g_err, sizeof g_err), SCN_OK);
+  assert_string_equal(a.canon, "checks[0].band[1]");
+  assert_true(scn_set_same_field(a.canon, b.canon));
+  assert_int_equal(scn_set_key(s, "environment.density.value", &a, g_err, sizeof g_err), SCN_OK);
+  assert_int_equal(scn_set_key(s, "environment.density", &b, g_err, sizeof g_err), SCN_OK);
+  assert_string_equal(a.canon, "environment.density");
+  assert_true(scn_set_same_field(a.canon, b.canon));
+  assert_int_equal(scn_set_key(s, "vehicle.masses.fixed.position.value[2]", &a, g_err, sizeof g_err),
+                   SCN_OK);
+  assert_int_equal(scn_set_key(s, "vehicle.masses.fixed.position[2]", &b, g_err, sizeof g_err),
+                   SCN_OK);
+  assert_string_equal(a.canon, b.canon);
+  assert_string_equal(b.canon, "vehicle.masses.fixed.position[2]");
+  assert_true(scn_set_same_field("checks[0].band", "checks[0].band[1]"));
+  assert_true(scn_set_same_field("environment.density.unit", "environment.density"));
+  assert_false(scn_set_same_field("checks[0].band[1]", "checks[0].band[0]"));
+  assert_false(scn_set_same_field("checks[1]", "checks[10]"));
+  assert_false(scn_set_same_field("environment.density", "environment.densityx"));
+  assert_false(scn_set_same_field("environment.density", "vehicle.environment.density"));
+  scn_set_close(s);
+}
+
+/* Text that is not UTF-8 is refused, naming the byte (libyaml's emitter
+ * spun forever on it); blanks around a value are not part of it. */
+static void test_value_text(void **st) {
+  (void)st;
+  scn_set_t *s = open_short();
+  static const char *const bad[] = {"caf\xe9", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                                    "ok\xe2\x82"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    assert_int_equal(scn_set_apply(s, "title", bad[i], g_err, sizeof g_err), SCN_ESCHEMA);
+    assert_non_null(strstr(g_err, "not UTF-8"));
+  }
+  assert_int_equal(scn_set_apply(s, "title", "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8c\x8a", g_err,
+                                 sizeof g_err),
+                   SCN_OK);
+  assert_string_equal(load(s)->title, "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8c\x8a");
+  assert_int_equal(scn_set_apply(s, "environment.density", "  1000  ", g_err, sizeof g_err), SCN_OK);
+  assert_true(load(s)->density == 1000.0);
+  assert_int_equal(scn_set_apply(s, "environment.density", "  ", g_err, sizeof g_err), SCN_ESCHEMA);
+  /* digits past what the field holds are refused, never cut */
+  char big[120];
+  memset(big, '1', 100);
+  big[100] = '\0';
+  assert_int_equal(scn_set_apply(s, "checks[0].band[1]", big, g_err, sizeof g_err), SCN_ESCHEMA);
+  assert_non_null(strstr(g_err, "too many digits"));
+  scn_set_close(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_split),          cmocka_unit_test(test_values_and_keys),
       cmocka_unit_test(test_unknown_key),    cmocka_unit_test(test_out_of_range),
       cmocka_unit_test(test_malformed),      cmocka_unit_test(test_multipliers),
       cmocka_unit_test(test_fault_times),    cmocka_unit_test(test_key_info),
+      cmocka_unit_test(test_same_field),     cmocka_unit_test(test_value_text),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

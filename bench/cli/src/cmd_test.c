@@ -325,6 +325,37 @@ static const char *without_pos(const char *msg) {
   return f ? f : msg;
 }
 
+/* Two --set (or --seed and --set seed) of one field: only the last would
+ * be applied, and the record would list both.  SCN_OK, or SCN_ESCHEMA with
+ * both spellings printed. */
+static int check_same_fields(const scn_set_t *st, const char *path) {
+  scn_key_info_t *in = calloc((size_t)g_set.n + 1, sizeof *in);
+  char err[1024], a[3 * SCN_SET_VALUE_MAX], b[3 * sizeof err];
+  int rc = in != NULL ? SCN_OK : SCN_ENOMEM, n = 0;
+  if (rc == SCN_OK && (g_set.have_seed || g_set.repeat > 1))
+    rc = scn_set_key(st, "seed", &in[n++], err, sizeof err);
+  for (int k = 0; rc == SCN_OK && k < g_set.n; k++, n++) {
+    rc = scn_set_key(st, g_set.key[k], &in[n], err, sizeof err);
+    if (rc != SCN_OK) {
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, g_set.arg[k]), path,
+              ses_escape(b, sizeof b, err));
+      break;
+    }
+    for (int q = 0; q < n; q++) {
+      if (!scn_set_same_field(in[q].canon, in[n].canon)) continue;
+      int seed = q == 0 && (g_set.have_seed || g_set.repeat > 1);
+      fprintf(stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
+              ses_escape(a, sizeof a, g_set.arg[k]), seed ? "--seed" : "--set ",
+              seed ? "" : ses_escape(b, sizeof b, g_set.arg[q - (g_set.have_seed || g_set.repeat > 1)]),
+              in[n].canon);
+      rc = SCN_ESCHEMA;
+      break;
+    }
+  }
+  free(in);
+  return rc;
+}
+
 /* Loads one scenario with --seed and --set applied (the r-th repeat: seed
  * + r).  0, or -1 with the error printed. */
 static int load_job(job_t *j, int r) {
@@ -343,11 +374,14 @@ static int load_job(job_t *j, int r) {
     if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) fprintf(stderr, "hugbench: --seed %lld: %s: %s\n", seed + r, j->path, err);
   }
+  if (rc == SCN_OK) rc = check_same_fields(st, j->path);
   for (int k = 0; rc == SCN_OK && k < g_set.n; k++) {
     rc = scn_set_apply(st, g_set.key[k], g_set.value[k], err, sizeof err);
     if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) {
-      fprintf(stderr, "hugbench: --set %s: %s: %s\n", g_set.arg[k], j->path, without_pos(err));
+      char a[3 * SCN_SET_VALUE_MAX], e[3 * sizeof err];
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, g_set.arg[k]),
+              j->path, ses_escape(e, sizeof e, without_pos(err)));
       rc = SCN_ESCHEMA;
     }
   }
@@ -860,7 +894,9 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
     }
     if (scn_set_split(optarg, g_set.key[g_set.n], sizeof g_set.key[0], g_set.value[g_set.n],
                       sizeof g_set.value[0], why, sizeof why) != 0) {
-      fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd, optarg, why);
+      char q[3 * SCN_SET_VALUE_MAX];
+      fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd,
+              ses_escape(q, sizeof q, optarg), why);
       return BENCH_EXIT_INPUT;
     }
     g_set.arg[g_set.n++] = optarg;

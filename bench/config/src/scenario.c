@@ -498,14 +498,15 @@ static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
 /* ======================================================================
  * Pass 3: conversion and semantic checks
  * ====================================================================== */
-static int is_ident(const char *s) {
-  if (s == NULL || *s == '\0') return 0;
+int scn_is_ident(const char *s) {
+  if (s == NULL || *s == '\0' || *s == '.' || *s == '-') return 0;
   for (; *s != '\0'; s++)
     if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
           *s == '-' || *s == '_' || *s == '.'))
       return 0;
   return 1;
 }
+#define is_ident scn_is_ident
 
 int scn_unit_to_si(const char *si_unit, const char *unit, double value, double *si) {
   const size_t n = sizeof k_units / sizeof k_units[0];
@@ -780,7 +781,8 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   int banded;
 #define F(name) (snprintf(f, sizeof f, "checks[%u].%s", i, name), f)
   if (!is_ident(rc->id))
-    return fail_at(ld, SCN_ESCHEMA, F("id"), "'%s' is not an identifier", rc->id);
+    return fail_at(ld, SCN_ESCHEMA, F("id"), "'%s' is not an identifier (" SCN_IDENT_RULE ")",
+                   rc->id);
   for (unsigned j = 0; j < i; j++)
     if (strcmp(s->checks[j].id, rc->id) == 0)
       return fail_at(ld, SCN_ESCHEMA, F("id"), "check id '%s' is already used by checks[%u]",
@@ -1119,7 +1121,7 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    r->format);
   if (!is_ident(r->id))
     return fail_at(ld, SCN_ESCHEMA, "id",
-                   "'%s' is not an identifier (letters, digits, '-', '_', '.')", r->id);
+                   "'%s' is not an identifier (" SCN_IDENT_RULE ")", r->id);
   byaml_copy(s->id, sizeof s->id, r->id);
   byaml_copy(s->title, sizeof s->title, r->title);
   for (unsigned i = 0; i < r->requirements_count; i++) {
@@ -1133,7 +1135,7 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     snprintf(f, sizeof f, "tags[%u]", i);
     if (!is_ident(r->tags[i]))
       return fail_at(ld, SCN_ESCHEMA, f,
-                     "'%s' is not a tag (letters, digits, '-', '_', '.')", r->tags[i]);
+                     "'%s' is not a tag (" SCN_IDENT_RULE ")", r->tags[i]);
     byaml_copy(s->tags[i], SCN_ID_MAX, r->tags[i]);
   }
   s->n_tags = r->tags_count;

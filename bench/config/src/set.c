@@ -372,8 +372,14 @@ static int walk(yaml_document_t *d, const cyaml_schema_value_t *top, const char 
       fs = &f->value;
       if (fs->type == CYAML_IGNORE) t->in_params = 1, fs = NULL;
     }
-    if (t->canon[0]) byaml_join(t->canon, sizeof t->canon, t->canon, s.name);
-    else byaml_copy(t->canon, sizeof t->canon, s.name);
+    /* a quantity's value is the quantity: one spelling for both */
+    int quantity_value = sch != NULL && is_quantity(sch) && strcmp(s.name, "value") == 0;
+    if (quantity_value) {
+    } else if (t->canon[0]) {
+      byaml_join(t->canon, sizeof t->canon, t->canon, s.name);
+    } else {
+      byaml_copy(t->canon, sizeof t->canon, s.name);
+    }
     t->parent = cur;
     byaml_copy(t->last, sizeof t->last, s.name);
     int next = map_get(d, cur, s.name);
@@ -478,6 +484,7 @@ static int number_text(const char *value, const char *old, int integer, char *ou
   }
   if (parse_num(value, &x, NULL) != 0)
     return failf(err, errlen, SCN_ESCHEMA, "'%s' is not a number", value);
+  if (strlen(value) >= n) return failf(err, errlen, SCN_ESCHEMA, "'%s': too many digits", value);
   byaml_copy(out, n, value);
   return SCN_OK;
 }
@@ -498,7 +505,9 @@ static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *
     if (!*unit)
       return failf(err, errlen, SCN_ESCHEMA,
                    "not in the file: give the value with its unit (e.g. '%s m')", value);
-    snprintf(num, sizeof num, "%.*s", (int)(unit - value), value);
+    int w = snprintf(num, sizeof num, "%.*s", (int)(unit - value), value);
+    if (w < 0 || (size_t)w >= sizeof num)
+      return failf(err, errlen, SCN_ESCHEMA, "'%s': too many digits", value);
     num[strcspn(num, " ")] = '\0';
     vid = yaml_document_add_mapping(d, NULL, YAML_FLOW_MAPPING_STYLE);
     int a = new_scalar(d, "value", YAML_PLAIN_SCALAR_STYLE), b = new_scalar(d, num, YAML_PLAIN_SCALAR_STYLE);
@@ -576,11 +585,10 @@ static int set_value(target_t *t, const char *value, char *err, size_t errlen) {
     if (value[0] != '*' && parse_num(value, &x, &unit) != 0)
       return failf(err, errlen, SCN_ESCHEMA, "'%s' is not a number (NUMBER, NUMBER UNIT or *FACTOR)",
                    value);
-    char nb[64];
-    snprintf(nb, sizeof nb, "%s", value);
+    char nb[SCN_SET_VALUE_MAX];
+    byaml_copy(nb, sizeof nb, value); /* (value is shorter: scn_set_apply() checked) */
     if (value[0] != '*') {
-      size_t w = (size_t)(unit - value);
-      nb[w < sizeof nb ? w : sizeof nb - 1] = '\0';
+      nb[unit - value] = '\0';
       nb[strcspn(nb, " ")] = '\0';
     }
     if ((rc = number_text(nb, scalar(t->d, vid), 0, num, sizeof num, err, errlen)) != SCN_OK)
@@ -648,6 +656,22 @@ int scn_set_apply(scn_set_t *s, const char *key, const char *value, char *err, s
   if (strcmp(key, "vehicle") == 0)
     return failf(err, errlen, SCN_ESCHEMA,
                  "the vehicle file is not set on the command line (its fields are: vehicle.FIELD)");
+  long bad = byaml_utf8_bad(key, strlen(key));
+  if (bad >= 0)
+    return failf(err, errlen, SCN_ESCHEMA, "the key is not UTF-8 (byte %ld, 0x%02x)", bad + 1,
+                 (unsigned)(unsigned char)key[bad]);
+  if ((bad = byaml_utf8_bad(value, strlen(value))) >= 0)
+    return failf(err, errlen, SCN_ESCHEMA, "the value is not UTF-8 (byte %ld, 0x%02x)", bad + 1,
+                 (unsigned)(unsigned char)value[bad]);
+  char trimmed[SCN_SET_VALUE_MAX];
+  size_t vl = strlen(value);
+  while (*value == ' ' || *value == '\t') value++, vl--;
+  while (vl > 0 && (value[vl - 1] == ' ' || value[vl - 1] == '\t')) vl--;
+  if (vl >= sizeof trimmed) return failf(err, errlen, SCN_ESCHEMA, "the value is too long");
+  memcpy(trimmed, value, vl);
+  trimmed[vl] = '\0';
+  value = trimmed;
+  if (value[0] == '\0') return failf(err, errlen, SCN_ESCHEMA, "no value (only blanks)");
   yaml_document_t d;
   target_t t;
   int rc = find_target(s, key, &d, &t, err, errlen);
@@ -773,7 +797,11 @@ int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char 
     const char *u = info->kind == SCN_KEY_QUANTITY ? scalar(&d, map_get(&d, t.id, "unit")) : NULL;
     byaml_copy(info->value, sizeof info->value, v != NULL ? v : "");
     byaml_copy(info->unit, sizeof info->unit, u != NULL ? u : "");
-    key_range(s, &t, info);
+    int w = snprintf(info->canon, sizeof info->canon, "%s%s", in_vehicle ? "vehicle." : "",
+                     t.canon);
+    if (w < 0 || (size_t)w >= sizeof info->canon)
+      rc = failf(err, errlen, SCN_ESCHEMA, "the key is too long");
+    else key_range(s, &t, info);
   }
   yaml_document_delete(&d);
   return rc;
@@ -795,6 +823,16 @@ int scn_set_apply_num(scn_set_t *s, const char *key, double value, char *err, si
     return failf(err, errlen, SCN_ESCHEMA, "not a number field");
   }
   return scn_set_apply(s, key, v, err, errlen);
+}
+
+int scn_set_same_field(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > lb) {
+    const char *t = a;
+    a = b, b = t;
+    la = lb;
+  }
+  return strncmp(a, b, la) == 0 && (b[la] == '\0' || b[la] == '.' || b[la] == '[');
 }
 
 int scn_set_load(const scn_set_t *s, scn_scenario_t *out, char *err, size_t errlen) {

@@ -12,6 +12,7 @@
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -65,6 +66,35 @@ void byaml_join(char *out, size_t n, const char *parent, const char *key) {
 const char *byaml_after(const char *s, const char *prefix) {
   size_t k = strlen(prefix);
   return strncmp(s, prefix, k) == 0 ? s + k : NULL;
+}
+
+size_t byaml_utf8_len(const char *s, size_t n) {
+  const unsigned char *p = (const unsigned char *)s;
+  unsigned c, len, min;
+  uint32_t cp;
+  if (n == 0 || p[0] == 0) return 0;
+  c = p[0];
+  if (c < 0x80) return 1;
+  if (c >= 0xc2 && c <= 0xdf) len = 2, min = 0x80, cp = c & 0x1f;
+  else if (c >= 0xe0 && c <= 0xef) len = 3, min = 0x800, cp = c & 0x0f;
+  else if (c >= 0xf0 && c <= 0xf4) len = 4, min = 0x10000, cp = c & 0x07;
+  else return 0;
+  if (n < len) return 0;
+  for (unsigned k = 1; k < len; k++) {
+    if ((p[k] & 0xc0) != 0x80) return 0;
+    cp = (cp << 6) | (p[k] & 0x3fu);
+  }
+  if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return 0;
+  return len;
+}
+
+long byaml_utf8_bad(const char *s, size_t n) {
+  for (size_t i = 0; i < n;) {
+    size_t k = byaml_utf8_len(s + i, n - i);
+    if (k == 0) return (long)i;
+    i += k;
+  }
+  return -1;
 }
 
 static size_t edit_distance(const char *a, const char *b) {

@@ -13,24 +13,38 @@
 #include <unistd.h>
 
 #include "hug/bench_input.h"
+#include "hug/bench_yaml.h"
 #include "run_priv.h"
 
 const char *ses_escape(char *buf, size_t n, const char *s) {
-  size_t k = 0;
-  for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n; p++) {
-    if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
-    else if (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f)
-      k += (size_t)snprintf(buf + k, n - k, "\\u%04x", *++p);
-    else if (*p == '\\') k += (size_t)snprintf(buf + k, n - k, "\\\\");
-    else buf[k++] = (char)*p;
+  size_t k = 0, left = s ? strlen(s) : 0;
+  for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n;) {
+    size_t u = byaml_utf8_len((const char *)p, left);
+    if (*p < 0x20 || *p == 0x7f || u == 0) {
+      k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
+      u = 1;
+    } else if (u == 2 && *p == 0xc2 && p[1] <= 0x9f) { /* a C1 control */
+      k += (size_t)snprintf(buf + k, n - k, "\\u%04x", p[1]);
+    } else if (*p == '\\') {
+      k += (size_t)snprintf(buf + k, n - k, "\\\\");
+    } else {
+      memcpy(buf + k, p, u);
+      k += u;
+    }
+    p += u;
+    left -= u;
   }
-  buf[k] = '\0';
+  if (n > 0) buf[k < n ? k : n - 1] = '\0';
   return buf;
 }
 
 int ses_lock_dir(const char *dir) {
-  char path[1200];
-  snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
+  char path[4200];
+  int w = snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
+  if (w < 0 || (size_t)w >= sizeof path) {
+    fprintf(stderr, "hugbench: %s: the path is too long to lock\n", dir);
+    return -1;
+  }
   int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) {
     fprintf(stderr, "hugbench: %s: cannot create: %s\n", path, strerror(errno));

@@ -60,6 +60,14 @@ int scn_load_text(const char *path, const char *text, size_t len, const char *ve
  * name) in err.  No allocation, no global state. */
 int scn_mission_parse(const char *text, double *v, char *err, size_t errlen);
 
+/* 1 when s is an identifier: letters, digits, '-', '_' and '.', not
+ * empty and not starting with '.' or '-' (so never ".", "..", a hidden
+ * file or an option: an id names a folder of the run's record and appears
+ * on command lines).  The rule of every id, tag and name in a scenario,
+ * and of a campaign's id.  No allocation. */
+int scn_is_ident(const char *s);
+#define SCN_IDENT_RULE "letters, digits, '-', '_', '.'; not starting with '.' or '-'"
+
 /* Static text for an SCN_E* code. */
 const char *scn_strerror(int code);
 

@@ -66,6 +66,9 @@ typedef struct {
   int has_range;       /* 1: lo .. hi below are the loader's range for one value */
   double lo, hi;       /* SI for a quantity; the field's own unit for a number */
   int lo_open, hi_open;/* 1: that bound itself is outside */
+  char canon[SCN_SET_KEY_MAX]; /* the field's one spelling: list entries by index, a
+                                  quantity's ".value" left out, "vehicle." kept
+                                  ("checks[0].band[1]", "environment.density") */
 } scn_key_info_t;
 
 /* Reads the scenario file at path and the vehicle file it names, and
@@ -79,8 +82,10 @@ void scn_set_close(scn_set_t *s);
  * mean"; a list entry that is not there: SCN_ERANGE) and the value's form
  * (not a number where one belongs, a multiplier of a value the file does
  * not have, a quantity added without a unit: SCN_ESCHEMA); ranges and
- * units are the loader's, checked by scn_set_load().  The message names
- * neither the key nor the value (the caller's: "--set KEY=VALUE: ..."). */
+ * units are the loader's, checked by scn_set_load().  The value is taken
+ * without blanks around it; a key or value that is not UTF-8 is
+ * SCN_ESCHEMA, naming the byte.  The message names neither the key nor
+ * the value (the caller's: "--set KEY=VALUE: ..."). */
 int scn_set_apply(scn_set_t *s, const char *key, const char *value, char *err, size_t errlen);
 
 /* scn_set_apply() of a number: in SI for a quantity (written with its SI
@@ -92,6 +97,13 @@ int scn_set_apply_num(scn_set_t *s, const char *key, double value, char *err, si
  * SCN_OK, or the errors of scn_set_apply() for a bad key.  No change. */
 int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char *err,
                 size_t errlen);
+
+/* 1 when the keys of canonical spellings a and b (scn_key_info_t.canon)
+ * set the same value: equal, or one is a field or entry inside the other
+ * ("checks[0].band" and "checks[0].band[1]", "environment.density" and
+ * "environment.density.unit").  Two such sets of one run are refused by
+ * their callers (only the last would be applied).  No allocation. */
+int scn_set_same_field(const char *a, const char *b);
 
 /* Loads the edited scenario with the edited vehicle into *out: scn_load()'s
  * checks and errors (its message: "FILE:LINE:COL: field 'F': ..."; the

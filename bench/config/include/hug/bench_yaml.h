@@ -247,6 +247,15 @@ void byaml_copy(char *dst, size_t n, const char *src);
 void byaml_join(char *out, size_t n, const char *parent, const char *key);
 /* s + strlen(prefix) when s starts with prefix, else NULL. */
 const char *byaml_after(const char *s, const char *prefix);
+/* The offset of the first byte of s (n bytes) that does not begin a
+ * well-formed UTF-8 sequence (RFC 3629: no overlong form, no surrogate,
+ * nothing above U+10FFFF, no NUL inside), or -1 when all of s is UTF-8.
+ * What every text from outside a file (a --set value, a grid value) is
+ * checked with before it goes into a YAML document. */
+long byaml_utf8_bad(const char *s, size_t n);
+/* The length (1 to 4) of the well-formed UTF-8 sequence s begins with (n
+ * bytes available), or 0 when s[0] begins none (or is NUL). */
+size_t byaml_utf8_len(const char *s, size_t n);
 /* buf = " (did you mean 'x'?)" for the nearest of count names within two
  * edits of got, else "".  names[i] is at (const char *)names + i * stride,
  * so that a field of a table of structs serves. */

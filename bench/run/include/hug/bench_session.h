@@ -209,8 +209,8 @@ int ses_run(const ses_opts_t *o, ses_result_t *res);
 int ses_validate(const ses_opts_t *o);
 
 /* s as it may go into a text summary or onto a terminal: a control character
- * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH and a
- * backslash \\, so that no file (a scenario title, a controller command)
+ * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH, a byte that
+ * is not part of well-formed UTF-8 \xHH, and a backslash \\, so that no file (a scenario title, a controller command)
  * can move the cursor, clear the screen or start a line of its own.  Writes
  * at most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape;
  * returns buf.  No allocation. */
