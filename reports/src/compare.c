@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "hug/rpt_compare.h"
+#include "hug/rpt_files.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -80,18 +81,28 @@ static const char *note_about(const rpt_run_t *r, const char *name) {
   return NULL;
 }
 
+/* The largest metrics.json and tolerance file read (a stored baseline
+ * writes a few KiB of each). */
+#define METRICS_JSON_MAX (1LL << 20)
+#define TOL_FILE_MAX (1LL << 20)
+
 static int file_exists(const char *dir, const char *name) {
-  char p[2048];
+  char p[RPT_FILE_PATH_MAX];
   struct stat st;
-  snprintf(p, sizeof p, "%s/%s", dir, name);
-  return stat(p, &st) == 0;
+  return rpt_path_join(p, sizeof p, dir, name) == 0 && lstat(p, &st) == 0;
 }
 
 static int read_metrics_json(const char *dir, rpt_metrics_t *m, char *err, size_t errlen) {
-  char p[2048];
+  char p[RPT_FILE_PATH_MAX];
   json_error_t je;
-  snprintf(p, sizeof p, "%s/metrics.json", dir);
-  json_t *root = json_load_file(p, 0, &je);
+  if (rpt_path_join(p, sizeof p, dir, "metrics.json") != 0) {
+    say(err, errlen, "%.200s...: the path is too long", dir);
+    return RPT_EFORMAT;
+  }
+  FILE *f = rpt_in_open(p, METRICS_JSON_MAX, err, errlen);
+  if (!f) return RPT_EFORMAT;
+  json_t *root = json_loadf(f, 0, &je);
+  fclose(f);
   if (!root) {
     say(err, errlen, "%s: line %d, column %d: %s", p, je.line, je.column, je.text);
     return RPT_EFORMAT;
@@ -264,11 +275,8 @@ int rpt_tol_parse(const char *spec, rpt_tol_t *t, char *err, size_t errlen) {
 
 int rpt_tol_load(const char *path, rpt_cmp_opts_t *o, char *err, size_t errlen) {
   if (!path || !o) return RPT_EINVAL;
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    say(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-    return RPT_ENOENT;
-  }
+  FILE *f = rpt_in_open(path, TOL_FILE_MAX, err, errlen);
+  if (!f) return errno == ENOENT ? RPT_ENOENT : RPT_EFORMAT;
   rpt_cmp_opts_t tmp = *o;
   char line[512], why[256];
   int lineno = 0, rc = 0;
@@ -630,27 +638,37 @@ int rpt_write_compare_json(FILE *f, const rpt_cmp_t *c, const rpt_run_t *a, cons
 
 static int copy_file(const char *from_dir, const char *to_dir, const char *name, char *err,
                      size_t errlen) {
-  char src[2048], dst[2048], buf[65536];
-  snprintf(src, sizeof src, "%s/%s", from_dir, name);
-  snprintf(dst, sizeof dst, "%s/%s", to_dir, name);
-  FILE *in = fopen(src, "rb"), *out = in ? fopen(dst, "wb") : NULL;
-  int rc = in && out ? 0 : RPT_EIO;
+  char src[RPT_FILE_PATH_MAX], dst[RPT_FILE_PATH_MAX], buf[65536];
+  rpt_out_t o;
+  if (rpt_path_join(src, sizeof src, from_dir, name) != 0 ||
+      rpt_path_join(dst, sizeof dst, to_dir, name) != 0) {
+    say(err, errlen, "%s: the path is too long", name);
+    return RPT_EIO;
+  }
+  FILE *in = rpt_in_open(src, 0, err, errlen);
+  if (!in) return RPT_EIO;
+  int rc = rpt_out_open(&o, dst, err, errlen) == 0 ? 0 : RPT_EIO;
   size_t n;
   while (rc == 0 && (n = fread(buf, 1, sizeof buf, in)) > 0)
-    if (fwrite(buf, 1, n, out) != n) rc = RPT_EIO;
-  if (in && ferror(in)) rc = RPT_EIO;
-  if (in) fclose(in);
-  if (out && fclose(out) != 0) rc = RPT_EIO;
-  if (rc) say(err, errlen, "%s: cannot copy to %s", src, dst);
+    if (fwrite(buf, 1, n, o.f) != n) rc = RPT_EIO;
+  if (ferror(in)) rc = RPT_EIO;
+  fclose(in);
+  if (rc == 0) return rpt_out_commit(&o, err, errlen) == 0 ? 0 : RPT_EIO;
+  if (o.f) say(err, errlen, "%s: cannot copy to %s", src, dst);
+  rpt_out_abort(&o);
   return rc;
 }
 
-int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_cmp_opts_t *o,
-                       double period, const char *dir, char *err, size_t errlen) {
-  if (!run || !m || !dir) return RPT_EINVAL;
-  char p[2048];
-  snprintf(p, sizeof p, "%s", dir);
-  for (char *s = p + 1; *s; s++) /* mkdir -p */
+/* mkdir -p dir.  0, or -1 with err set. */
+static int make_dirs(const char *dir, char *err, size_t errlen) {
+  char p[RPT_FILE_PATH_MAX];
+  size_t l = strlen(dir);
+  if (l == 0 || l >= sizeof p) {
+    say(err, errlen, "%.200s: the path is empty or too long", dir);
+    return -1;
+  }
+  memcpy(p, dir, l + 1);
+  for (char *s = p + 1; *s; s++)
     if (*s == '/') {
       *s = '\0';
       mkdir(p, 0777);
@@ -658,7 +676,22 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
     }
   if (mkdir(p, 0777) != 0 && errno != EEXIST) {
     say(err, errlen, "%s: cannot create: %s", dir, strerror(errno));
-    return RPT_EIO;
+    return -1;
+  }
+  return 0;
+}
+
+int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_cmp_opts_t *o,
+                       double period, const char *dir, char *err, size_t errlen) {
+  if (!run || !m || !dir) return RPT_EINVAL;
+  char p[RPT_FILE_PATH_MAX];
+  struct stat sd, sr;
+  if (make_dirs(dir, err, errlen) != 0) return RPT_EIO;
+  if (stat(dir, &sd) == 0 && stat(run->dir, &sr) == 0 && sd.st_dev == sr.st_dev &&
+      sd.st_ino == sr.st_ino) {
+    say(err, errlen, "%s is the run directory %s itself: a baseline is stored in another folder",
+        dir, run->dir);
+    return RPT_EFORMAT;
   }
   static const char *const COPIES[] = {"run.json", "verdicts.json", "events.csv"};
   for (size_t i = 0; i < sizeof COPIES / sizeof COPIES[0]; i++)
@@ -677,11 +710,20 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
                       json_string("SI: m, rad, m/s, J, s; controller_faults a "
                                   "bit mask"));
   json_object_set_new(root, "telemetry_rows", json_integer((json_int_t)run->n_rows));
-  snprintf(p, sizeof p, "%s/metrics.json", dir);
-  int rc = json_dump_file(root, p, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+  rpt_out_t out;
+  int rc = rpt_path_join(p, sizeof p, dir, "metrics.json") == 0 ? rpt_out_open(&out, p, err, errlen)
+                                                                : RPT_EINVAL;
+  if (rc == 0 &&
+      (json_dumpf(root, out.f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17)) != 0 ||
+       fputc('\n', out.f) == EOF)) {
+    rpt_out_abort(&out);
+    rc = RPT_EIO;
+  } else if (rc == 0) {
+    rc = rpt_out_commit(&out, err, errlen);
+  }
   json_decref(root);
   if (rc != 0) {
-    say(err, errlen, "%s: cannot write", p);
+    say(err, errlen, "%s/metrics.json: cannot write", dir);
     return RPT_EIO;
   }
   /* telemetry.csv: t_s and the signals, every period s */
@@ -695,12 +737,11 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
       return RPT_EFORMAT;
     }
   }
-  snprintf(p, sizeof p, "%s/telemetry.csv", dir);
-  FILE *f = fopen(p, "w");
-  if (!f) {
-    say(err, errlen, "%s: cannot write: %s", p, strerror(errno));
+  if (rpt_path_join(p, sizeof p, dir, "telemetry.csv") != 0 || rpt_out_open(&out, p, err, errlen) != 0) {
+    say(err, errlen, "%s/telemetry.csv: cannot write", dir);
     return RPT_EIO;
   }
+  FILE *f = out.f;
   for (size_t s = 0; s <= ns; s++)
     fprintf(f, "%s%s", s ? "," : "", run->cols[cols[s]]);
   fputc('\n', f);
@@ -716,9 +757,5 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
     }
     fputc('\n', f);
   }
-  if (ferror(f) | (fclose(f) != 0)) {
-    say(err, errlen, "%s: cannot write", p);
-    return RPT_EIO;
-  }
-  return 0;
+  return rpt_out_commit(&out, err, errlen) == 0 ? 0 : RPT_EIO;
 }

@@ -1,7 +1,7 @@
 # hugbench compare and the baseline check of test/suite (reports/README.md,
 # "Comparing runs"): short in-process lockstep runs, and the golden run of the
 # nominal scenario against fixtures/baselines.
-foreach(mode self drag bad baseline golden)
+foreach(mode self drag bad baseline golden store)
   if(mode STREQUAL "golden")
     set(name baseline_golden)
   elseif(mode STREQUAL "baseline")

@@ -8,6 +8,11 @@
 #             same with more drag fails (exit 1) and names the metrics in the
 #             console, the JUnit testcase 'baseline' and compare.json
 #   golden    the nominal scenario against fixtures/baselines (exit 0)
+#   store     --store onto its own run is refused with the run untouched; a
+#             link in the store folder is replaced, never written through;
+#             FIFOs and /dev/zero as metrics.json, tolerances.txt, --tol-file
+#             or an output are refused at once (each under a timeout that
+#             only catches a hang)
 set -eu
 MODE=$1 HB=$2 SRC=$3 W=$4
 rm -rf "$W" && mkdir -p "$W"
@@ -116,6 +121,49 @@ golden)
   grep -q 'baseline: \(equal to\|within tolerance of\) the baseline' "$W/golden.log" ||
     fail "no baseline line"
   test -f "$W/runs/nominal-glide-35/compare.json" || fail "no compare.json"
+  ;;
+store)
+  run a
+  ( cd "$A" && sha256sum run.json verdicts.json events.csv telemetry.csv ) > "$W/sums"
+  st "$W/self.log" "$HB" compare --store "$A" "$A"
+  cat "$W/self.log"
+  [ "$rc" = 3 ] || fail "--store R R: exit $rc, expected 3"
+  grep -q 'is the run directory .* itself' "$W/self.log" || fail "--store R R: no reason"
+  ( cd "$A" && sha256sum -c --quiet "$W/sums" ) || fail "--store R R changed the run"
+  ln -s "$A" "$W/alias"
+  st "$W/alias.log" "$HB" compare --store "$W/alias" "$A"
+  [ "$rc" = 3 ] || fail "--store LINK-TO-R R: exit $rc, expected 3"
+  ( cd "$A" && sha256sum -c --quiet "$W/sums" ) || fail "--store LINK-TO-R R changed the run"
+  # a link in the store folder: replaced, its target untouched
+  mkdir -p "$W/store" && echo "victim" > "$W/victim.txt"
+  ln -s ../victim.txt "$W/store/events.csv"
+  ln -s ../victim.txt "$W/store/metrics.json"
+  "$HB" compare --store "$W/store" "$A" > "$W/store.log" 2>&1 || { cat "$W/store.log"; fail "--store"; }
+  [ "$(cat "$W/victim.txt")" = victim ] || fail "--store wrote through a link"
+  [ ! -L "$W/store/events.csv" ] && cmp -s "$W/store/events.csv" "$A/events.csv" ||
+    fail "events.csv not stored in place of the link"
+  [ ! -L "$W/store/metrics.json" ] || fail "metrics.json still a link"
+  if ls -a "$W/store" | grep -q '^\.[a-z].*\.[A-Za-z0-9]\{6\}$'; then fail "a temporary file left"; fi
+  # readers refuse what is not a regular file, at once
+  cp -r "$W/store" "$W/fifo" && rm "$W/fifo/metrics.json" && mkfifo "$W/fifo/metrics.json"
+  st "$W/fifo.log" timeout 60 "$HB" compare "$W/fifo" "$A"
+  cat "$W/fifo.log"
+  [ "$rc" = 3 ] || fail "a FIFO metrics.json: exit $rc, expected 3"
+  grep -q 'metrics.json: not a regular file (a FIFO)' "$W/fifo.log" || fail "the FIFO not named"
+  mkdir -p "$W/zero" && cp -r "$W/store" "$W/zero/compare-dive"
+  ln -s /dev/zero "$W/zero/compare-dive/tolerances.txt"
+  st "$W/zero.log" timeout 60 "$HB" test --quiet --no-dds --out "$W/z" --baseline "$W/zero" "$S"
+  cat "$W/zero.log"
+  [ "$rc" = 1 ] || fail "tolerances.txt -> /dev/zero: exit $rc, expected 1 (the baseline check fails)"
+  grep -q 'tolerances.txt: not a regular file (a device)' "$W/zero.log" || fail "/dev/zero not named"
+  mkfifo "$W/tols.fifo"
+  st "$W/tolfifo.log" timeout 60 "$HB" compare --tol-file "$W/tols.fifo" "$A" "$A"
+  [ "$rc" = 3 ] || fail "--tol-file FIFO: exit $rc, expected 3"
+  mkfifo "$W/out.fifo"
+  st "$W/outfifo.log" timeout 60 "$HB" compare --json "$W/out.fifo" "$A" "$A"
+  cat "$W/outfifo.log"
+  [ "$rc" = 4 ] || fail "--json FIFO: exit $rc, expected 4"
+  grep -q 'a FIFO, not a file: not written' "$W/outfifo.log" || fail "--json FIFO: no reason"
   ;;
 *) fail "unknown mode $MODE" ;;
 esac

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "hug/rpt_files.h"
 #include "hug/rpt_compare.h"
 
 static void compare_help(void) {
@@ -61,13 +62,16 @@ static void compare_help(void) {
 
 static int write_out(const char *path, int html, const rpt_cmp_t *c, const rpt_run_t *a,
                      const rpt_run_t *b) {
-  FILE *f = fopen(path, "w");
-  int rc =
-      f ? html ? rpt_write_compare_html(f, c, a, b) : rpt_write_compare_json(f, c, a, b) : RPT_EIO;
-  if (f && fclose(f) != 0) rc = RPT_EIO;
+  char err[RPT_FILE_PATH_MAX + 128];
+  rpt_out_t o;
+  int rc = rpt_out_open(&o, path, err, sizeof err);
+  if (rc == 0) {
+    rc = html ? rpt_write_compare_html(o.f, c, a, b) : rpt_write_compare_json(o.f, c, a, b);
+    if (rc == 0) rc = rpt_out_commit(&o, err, sizeof err);
+    else snprintf(err, sizeof err, "%s: cannot write", path), rpt_out_abort(&o);
+  }
   if (rc != 0) {
-    fprintf(stderr, "hugbench compare: %s: cannot write%s%s\n", path, f ? "" : ": ",
-            f ? "" : strerror(errno));
+    fprintf(stderr, "hugbench compare: %s\n", err);
     return BENCH_EXIT_OUTPUT;
   }
   return BENCH_EXIT_OK;
@@ -125,18 +129,23 @@ static int load_and_compare(const char *who, const char *da, const char *db,
 
 int cli_baseline_check(const char *run_dir, const char *baseline_root, const char *id, char *msg,
                        size_t msglen) {
-  char bdir[1100], tols[1200], err[1200], out[1200];
+  char bdir[RPT_FILE_PATH_MAX], tols[RPT_FILE_PATH_MAX], err[RPT_FILE_PATH_MAX + 200],
+      out[RPT_FILE_PATH_MAX];
   rpt_cmp_opts_t o;
   struct stat st;
   rpt_cmp_opts_default(&o);
-  snprintf(bdir, sizeof bdir, "%s/%s", baseline_root, id);
+  if (rpt_path_join(bdir, sizeof bdir, baseline_root, id) != 0 ||
+      rpt_path_join(tols, sizeof tols, bdir, "tolerances.txt") != 0 ||
+      rpt_path_join(out, sizeof out, run_dir, "compare.json") != 0) {
+    snprintf(msg, msglen, "the baseline's or the run's path is too long");
+    return BENCH_EXIT_INPUT;
+  }
   if (stat(bdir, &st) != 0 || !S_ISDIR(st.st_mode)) {
     snprintf(msg, msglen, "no baseline: %s: %s", bdir,
              stat(bdir, &st) ? strerror(errno) : "not a folder");
     return BENCH_EXIT_INPUT;
   }
-  snprintf(tols, sizeof tols, "%s/tolerances.txt", bdir);
-  if (stat(tols, &st) == 0 && rpt_tol_load(tols, &o, err, sizeof err) != 0) {
+  if (lstat(tols, &st) == 0 && rpt_tol_load(tols, &o, err, sizeof err) != 0) {
     snprintf(msg, msglen, "%s", err);
     return BENCH_EXIT_INPUT;
   }
@@ -147,10 +156,13 @@ int cli_baseline_check(const char *run_dir, const char *baseline_root, const cha
     snprintf(msg, msglen, "the comparison with %s failed (above)", bdir);
     return rc;
   }
-  snprintf(out, sizeof out, "%s/compare.json", run_dir);
-  FILE *f = fopen(out, "w");
+  rpt_out_t f;
   rc = BENCH_EXIT_OK;
-  if (!f || rpt_write_compare_json(f, &c, &a, &b) != 0 || fclose(f) != 0) {
+  if (rpt_out_open(&f, out, err, sizeof err) != 0) {
+    snprintf(msg, msglen, "%s", err);
+    rc = BENCH_EXIT_OUTPUT;
+  } else if (rpt_write_compare_json(f.f, &c, &a, &b) != 0 || rpt_out_commit(&f, err, sizeof err) != 0) {
+    rpt_out_abort(&f);
     snprintf(msg, msglen, "%s: cannot write", out);
     rc = BENCH_EXIT_OUTPUT;
   } else if (c.verdict == RPT_CMP_DIFFERS) {
