@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "hug/rpt_campaign.h"
+#include "hug/rpt_files.h"
 #include "svg.h"
 #include "xml.h"
 
@@ -42,26 +43,9 @@ static void set_err(char *err, size_t n, const char *a, const char *b) {
 /* campaign.json, opened without blocking (a FIFO is refused, not waited
  * on), a regular file of bounded size. */
 static json_t *load(const char *path, int *rc, char *err, size_t errlen) {
-  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    set_err(err, errlen, path, strerror(errno));
-    *rc = RPT_ENOENT;
-    return NULL;
-  }
-  struct stat st;
-  const char *bad = fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ? "not a regular file"
-                    : st.st_size > CAMP_MAX_BYTES               ? "larger than 256 MiB"
-                                                                : NULL;
-  if (bad) {
-    set_err(err, errlen, path, bad);
-    close(fd);
-    *rc = RPT_EFORMAT;
-    return NULL;
-  }
-  FILE *f = fdopen(fd, "r");
+  FILE *f = rpt_in_open(path, CAMP_MAX_BYTES, err, errlen);
   if (!f) {
-    close(fd);
-    *rc = RPT_ENOMEM;
+    *rc = errno == ENOENT ? RPT_ENOENT : RPT_EFORMAT;
     return NULL;
   }
   json_error_t je;

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "hug/rpt.h"
+#include "hug/rpt_files.h"
 
 const char *rpt_strerror(int code) {
   switch (code) {
@@ -120,32 +121,17 @@ static char *path_join(ctx_t *c, const char *dir, const char *name) {
  * note).  NULL when it does not exist (*exists = 0) or is refused
  * (*exists = 1, noted). */
 static FILE *open_in(ctx_t *c, const char *dir, const char *name, long long max, int *exists) {
-  char *p = path_join(c, dir, name);
+  char *p = path_join(c, dir, name), why[600];
   struct stat st;
-  FILE *f = NULL;
-  int fd;
+  FILE *f;
   *exists = 0;
   if (!p) return NULL;
-  fd = open(p, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    if (errno != ENOENT) {
-      *exists = 1;
-      note(c, "%s: %s", name, strerror(errno));
-    }
+  if (lstat(p, &st) != 0 && errno == ENOENT) {
     free(p);
     return NULL;
   }
   *exists = 1;
-  if (fstat(fd, &st) != 0)
-    note(c, "%s: %s", name, strerror(errno));
-  else if (!S_ISREG(st.st_mode))
-    note(c, "%s: not a regular file (%s); not read", p,
-         S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISDIR(st.st_mode) ? "a directory" : "a device or socket");
-  else if ((long long)st.st_size > max)
-    note(c, "%s: larger than %lld bytes; not read", p, max);
-  else if (fcntl(fd, F_SETFL, 0) != 0 || (f = fdopen(fd, "rb")) == NULL)
-    note(c, "%s: %s", name, strerror(errno));
-  if (f == NULL) close(fd);
+  if ((f = rpt_in_open(p, max, why, sizeof why)) == NULL) note(c, "%s", why);
   free(p);
   return f;
 }

@@ -18,3 +18,7 @@ foreach(mode chromium junit)
   set_tests_properties(report_${mode} PROPERTIES LABELS "cli;reports" TIMEOUT 180
     SKIP_RETURN_CODE 77)
 endforeach()
+
+hug_test(test_rpt_files)
+target_link_libraries(test_rpt_files PRIVATE hug_reports)
+set_tests_properties(test_rpt_files PROPERTIES LABELS "unit;reports")

@@ -148,7 +148,7 @@ static void test_errors(void **state) {
   assert_non_null(f);
   snprintf(p, sizeof p, "%s/none.json", dir);
   assert_int_equal(rpt_write_campaign_html(f, p, err, sizeof err), RPT_ENOENT);
-  assert_non_null(strstr(err, "none.json: No such file"));
+  assert_non_null(strstr(err, "none.json: cannot open: No such file"));
   snprintf(p, sizeof p, "%s/bad.json", dir);
   write_file(p, "{\"campaign\": {},\n \"runs\": [1, }\n");
   assert_int_equal(rpt_write_campaign_html(f, p, err, sizeof err), RPT_EFORMAT);
