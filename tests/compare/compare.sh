@@ -163,7 +163,7 @@ store)
   st "$W/outfifo.log" timeout 60 "$HB" compare --json "$W/out.fifo" "$A" "$A"
   cat "$W/outfifo.log"
   [ "$rc" = 4 ] || fail "--json FIFO: exit $rc, expected 4"
-  grep -q 'a FIFO, not a file: not written' "$W/outfifo.log" || fail "--json FIFO: no reason"
+  grep -q 'a FIFO that nobody reads' "$W/outfifo.log" || fail "--json FIFO: no reason"
   ;;
 *) fail "unknown mode $MODE" ;;
 esac

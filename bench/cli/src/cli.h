@@ -9,6 +9,7 @@
 #include "hug/bench_session.h"
 #include "hug/bench_vehicle.h"
 #include "hug/rpt.h"
+#include "hug/rpt_files.h"
 #include "hug/plant.h"
 
 #define CLI_EXIT_CODES_HELP                                                            \
@@ -48,6 +49,24 @@ int cli_check_range(const char *cmd, const char *opt, double x, double lo, doubl
  * "hugbench CMD: --duration ..." or "--step ..." and returns
  * BENCH_EXIT_USAGE, or returns 0. */
 int cli_check_duration(const char *cmd, const char *step_opt, double duration, double step);
+
+/* An output file of a subcommand (--out, --html, --junit, ...): written
+ * through a temporary file renamed over it at the end (hug/rpt_files.h:
+ * never through a link, never half a file); a device or a FIFO the user
+ * named (/dev/null, /dev/stdout) is written as it is (a FIFO nobody reads
+ * is an error at once); "-" is standard output when dash_ok.
+ * cli_out_open() returns the stream or NULL (the error printed as "WHO:
+ * ..."); cli_out_close() finishes it (ok = 0: the caller failed, the old
+ * file stays) and returns 0 or BENCH_EXIT_OUTPUT, printed; cli_out_abort()
+ * drops it silently. */
+typedef struct {
+  rpt_out_t o;
+  int is_stdout;
+  FILE *direct; /* a device or FIFO, written as it is */
+} cli_out_t;
+FILE *cli_out_open(const char *who, cli_out_t *out, const char *path, int dash_ok);
+int cli_out_close(const char *who, cli_out_t *out, int ok);
+void cli_out_abort(cli_out_t *out);
 
 /* Deg <-> rad, the edge conversions of the CLI. */
 #define CLI_DEG (3.14159265358979323846 / 180.0)

@@ -62,19 +62,11 @@ static void compare_help(void) {
 
 static int write_out(const char *path, int html, const rpt_cmp_t *c, const rpt_run_t *a,
                      const rpt_run_t *b) {
-  char err[RPT_FILE_PATH_MAX + 128];
-  rpt_out_t o;
-  int rc = rpt_out_open(&o, path, err, sizeof err);
-  if (rc == 0) {
-    rc = html ? rpt_write_compare_html(o.f, c, a, b) : rpt_write_compare_json(o.f, c, a, b);
-    if (rc == 0) rc = rpt_out_commit(&o, err, sizeof err);
-    else snprintf(err, sizeof err, "%s: cannot write", path), rpt_out_abort(&o);
-  }
-  if (rc != 0) {
-    fprintf(stderr, "hugbench compare: %s\n", err);
-    return BENCH_EXIT_OUTPUT;
-  }
-  return BENCH_EXIT_OK;
+  cli_out_t o;
+  FILE *f = cli_out_open("hugbench compare", &o, path, 0);
+  if (!f) return BENCH_EXIT_OUTPUT;
+  int rc = html ? rpt_write_compare_html(f, c, a, b) : rpt_write_compare_json(f, c, a, b);
+  return cli_out_close("hugbench compare", &o, rc == 0);
 }
 
 static void print_table(const rpt_cmp_t *c) {

@@ -103,17 +103,9 @@ int cmd_dbc(int argc, char **argv) {
   }
   if (load) return print_load();
   if (chk) return check(chk);
-  FILE *f = out ? fopen(out, "w") : stdout;
-  if (!f) {
-    fprintf(stderr, "hugbench dbc: %s: cannot write: ", out);
-    perror(NULL);
-    return BENCH_EXIT_OUTPUT;
-  }
-  int rc = canio_dbc_write(f);
-  if (f != stdout && fclose(f) != 0) rc = -1;
-  if (rc != 0) {
-    fprintf(stderr, "hugbench dbc: write error\n");
-    return BENCH_EXIT_OUTPUT;
-  }
-  return BENCH_EXIT_OK;
+  cli_out_t o;
+  FILE *f = cli_out_open("hugbench dbc", &o, out ? out : "-", 1);
+  if (!f) return BENCH_EXIT_OUTPUT;
+  return cli_out_close("hugbench dbc", &o, canio_dbc_write(f) == 0) == 0 ? BENCH_EXIT_OK
+                                                                          : BENCH_EXIT_OUTPUT;
 }

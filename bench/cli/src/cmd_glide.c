@@ -48,22 +48,16 @@ static void glide_help(void) {
 }
 
 static int write_profile(const plant_model_t *m, const char *path) {
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    perror(path);
-    return BENCH_EXIT_OUTPUT;
-  }
+  cli_out_t o;
+  FILE *f = cli_out_open("hugbench glide", &o, path, 0);
+  if (!f) return BENCH_EXIT_OUTPUT;
   fprintf(f, "xi_m,x_body_m,radius_m\n");
   int n = 400;
   for (int i = 0; i <= n; i++) {
     double xi = m->hull.length * i / n;
     fprintf(f, "%.6f,%.6f,%.6f\n", xi, m->hull.x_cb - xi, plant_hull_radius(&m->p.hull, xi));
   }
-  if (fclose(f) != 0) {
-    perror(path);
-    return BENCH_EXIT_OUTPUT;
-  }
-  return BENCH_EXIT_OK;
+  return cli_out_close("hugbench glide", &o, 1) == 0 ? BENCH_EXIT_OK : BENCH_EXIT_OUTPUT;
 }
 
 static void print_header(int csv) {

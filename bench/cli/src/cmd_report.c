@@ -35,16 +35,12 @@ static void report_help(void) {
 int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
                       const char *html) {
   int rc = BENCH_EXIT_OK;
-  FILE *f = fopen(junit, "w");
-  if (!f || rpt_write_junit(f, runs, n) != 0 || fclose(f) != 0) {
-    fprintf(stderr, "%s: %s: cannot write\n", who, junit);
+  cli_out_t o;
+  FILE *f = cli_out_open(who, &o, junit, 0);
+  if (!f || cli_out_close(who, &o, rpt_write_junit(f, runs, n) == 0) != 0) rc = BENCH_EXIT_OUTPUT;
+  f = cli_out_open(who, &o, html, 0);
+  if (!f || cli_out_close(who, &o, rpt_write_html_at(f, runs, n, html) == 0) != 0)
     rc = BENCH_EXIT_OUTPUT;
-  }
-  f = fopen(html, "w");
-  if (!f || rpt_write_html_at(f, runs, n, html) != 0 || fclose(f) != 0) {
-    fprintf(stderr, "%s: %s: cannot write\n", who, html);
-    rc = BENCH_EXIT_OUTPUT;
-  }
   return rc;
 }
 

@@ -285,12 +285,9 @@ int cmd_sim(int argc, char **argv) {
   rc = cli_check_duration("sim", "--dt", duration, dt);
   if (rc) return rc;
 
-  FILE *f = strcmp(out, "-") ? fopen(out, "w") : stdout;
-  if (!f) {
-    fprintf(stderr, "hugbench sim: %s: cannot write: ", out);
-    perror(NULL);
-    return BENCH_EXIT_OUTPUT;
-  }
+  cli_out_t o;
+  FILE *f = cli_out_open("hugbench sim", &o, out, 1);
+  if (!f) return BENCH_EXIT_OUTPUT;
   fprintf(f, "# hugbench sim: vehicle %s (%s, hash %016llx), script %s, dt %g s\n", v.info.name,
           v.info.path, v.info.hash, script, dt);
   fprintf(f, "t_s,north_m,east_m,depth_m,altitude_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,"
@@ -301,14 +298,11 @@ int cmd_sim(int argc, char **argv) {
   if (!over_ground) plant_state_with_water(&v.model, &s);
   static sim_summary_t sum;
   rc = sim_steps(f, &v.model, &s, rows, nrows, duration, dt, rate, summary, &sum);
-  if (rc != BENCH_EXIT_OK) {
-    if (f != stdout) fclose(f);
+  if (rc != BENCH_EXIT_OK) { /* (the simulation's own error, printed: the file is not kept) */
+    cli_out_abort(&o);
     return rc;
   }
-  if (f != stdout && fclose(f) != 0) {
-    fprintf(stderr, "hugbench sim: %s: write error\n", out);
-    return BENCH_EXIT_OUTPUT;
-  }
+  if (cli_out_close("hugbench sim", &o, 1) != 0) return BENCH_EXIT_OUTPUT;
   if (summary) {
     double dive = median(sum.dive, sum.n_dive), climb = median(sum.climb, sum.n_climb);
     char d[48] = "none", u[48] = "none";
