@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "hug/bench_scenario.h"
+#include "hug/bench_yaml.h"
 
 #define EXAMPLE HUG_SOURCE_DIR "/tests/scenario/data/example.yaml"
 #define WRITER HUG_SOURCE_DIR "/bench/run/src/writer.c"
@@ -461,6 +462,24 @@ static void test_id_not_a_path(void **state) {
   assert_false(scn_is_ident("-x"));
 }
 
+/* Numbers in a file are decimal: libcyaml took "0x10" as 16. */
+static void test_decimal_numbers(void **state) {
+  (void)state;
+  const char *f = variant("hexseed", "seed: ", "seed: 0x10\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "seed: 0x10"), "seed", "not an integer: '0x10'");
+  f = variant("hexdensity", "density:", "  density: {value: 0x3e8, unit: kg/m^3}\n");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "0x3e8"), NULL, "not a number: '0x3e8'");
+  assert_true(byaml_decimal("-1.5e3", 6, BYAML_NUM_REAL));
+  assert_true(byaml_decimal(".5", 2, BYAML_NUM_REAL));
+  assert_true(byaml_decimal("7.", 2, BYAML_NUM_REAL));
+  assert_false(byaml_decimal("1e", 2, BYAML_NUM_REAL));
+  assert_false(byaml_decimal("nan", 3, BYAML_NUM_REAL));
+  assert_false(byaml_decimal("-1", 2, BYAML_NUM_COUNT));
+  assert_true(byaml_decimal("-1", 2, BYAML_NUM_INTEGER));
+  assert_false(byaml_decimal("1.0", 3, BYAML_NUM_INTEGER));
+  assert_false(byaml_decimal("", 0, BYAML_NUM_COUNT));
+}
+
 /* Bytes that are not UTF-8 are reported where they are (they were at 1:1). */
 static void test_bad_utf8_position(void **state) {
   char path[512];
@@ -761,6 +780,7 @@ int main(void) {
       cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
       cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),
       cmocka_unit_test(test_paths_stay_inside), cmocka_unit_test(test_id_not_a_path),
+      cmocka_unit_test(test_decimal_numbers),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -254,6 +254,10 @@ static void test_value_text(void **st) {
   assert_int_equal(scn_set_apply(s, "environment.density", "  1000  ", g_err, sizeof g_err), SCN_OK);
   assert_true(load(s)->density == 1000.0);
   assert_int_equal(scn_set_apply(s, "environment.density", "  ", g_err, sizeof g_err), SCN_ESCHEMA);
+  /* numbers are decimal */
+  assert_int_equal(scn_set_apply(s, "environment.density", "0x3e8", g_err, sizeof g_err), SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "checks[0].band[1]", "inf", g_err, sizeof g_err), SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "seed", "0x10", g_err, sizeof g_err), SCN_ESCHEMA);
   /* digits past what the field holds are refused, never cut */
   char big[120];
   memset(big, '1', 100);

@@ -97,6 +97,22 @@ static void test_load_errors(void **state) {
   refused("hot.csv", t, ":2:1: conservative temperature 45 degC: outside TEOS-10's range");
   snprintf(t, sizeof t, "%s0,10,50\n", H);
   refused("salty.csv", t, ":2:1: salinity 50 g/kg: outside TEOS-10's range");
+  /* numbers are decimal: no hex, no inf or nan */
+  snprintf(t, sizeof t, "%s0,10,35\n0x10,9,35\n", H);
+  refused("hex.csv", t, ":3:1: '0x10' is not a number");
+  snprintf(t, sizeof t, "%s0,10,35\n10,inf,35\n", H);
+  refused("inf.csv", t, ":3:4: 'inf' is not a number");
+  snprintf(t, sizeof t, "%s0,1e1,0x2p3\n", H);
+  refused("hexfloat.csv", t, ":2:7: '0x2p3' is not a number");
+  /* a UTF-8 byte order mark before the header is not part of it; UTF-16 is named */
+  snprintf(t, sizeof t, "\xef\xbb\xbf%s0,10,35\n10,9.5,35.5\n", H);
+  {
+    plant_env_t env;
+    char err[512];
+    assert_int_equal(bench_water_load(file_with("bom.csv", t), &env, err, sizeof err), 0);
+    assert_int_equal(env.n_water, 2);
+  }
+  refused("utf16.csv", "\xff\xfe" "d,e\n", ":1:1: UTF-16 text (a byte order mark)");
   refused("empty.csv", "# nothing\n", ": empty: no header");
   refused("header-only.csv", H, ": no rows after the header");
   /* one row too many */

@@ -713,7 +713,8 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
     if (!mk->is_scalar)
       return fail_at(ld, SCN_ESCHEMA, mk->path, "a parameter's value must be a number");
     v = strtod(mk->text, &end);
-    if (end == mk->text || *end != '\0' || !isfinite(v))
+    if (end == mk->text || *end != '\0' || !isfinite(v) ||
+        !byaml_decimal(mk->text, strlen(mk->text), BYAML_NUM_REAL))
       return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a finite number", mk->text);
     if (!is_ident(key) || strlen(key) >= SCN_ID_MAX)
       return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a parameter name", key);
@@ -735,7 +736,8 @@ static int window_bound(loader_t *ld, const char *field, const char *text, doubl
     return SCN_OK;
   }
   *t = strtod(text, &end);
-  if (end == text || *end != '\0' || !isfinite(*t))
+  if (end == text || *end != '\0' || !isfinite(*t) ||
+      !byaml_decimal(text, strlen(text), BYAML_NUM_REAL))
     return fail_at(ld, SCN_ESCHEMA, field, "'%s' is not a time in seconds or 'end'", text);
   return SCN_OK;
 }
@@ -972,7 +974,7 @@ int scn_mission_parse(const char *text, double *v, char *err, size_t errlen) {
     }
     val = strtok_r(NULL, " \t", &save);
     if (val) x = strtod(val, &end);
-    if (!val || *end || !isfinite(x))
+    if (!val || *end || !isfinite(x) || !byaml_decimal(val, strlen(val), BYAML_NUM_REAL))
       return snprintf(err, errlen, "'%s' needs a number", t), -1;
     if (!strcmp(t, "--heading") && x >= 0 && x < 360) {
       /* 359.996 travels as 0.00, not clamped to 359.99 */

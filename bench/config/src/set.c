@@ -452,7 +452,9 @@ static int parse_num(const char *v, double *x, const char **rest) {
   while (*v == ' ') v++;
   errno = 0;
   *x = strtod(v, &end);
-  if (end == v || errno == ERANGE || !isfinite(*x)) return -1;
+  if (end == v || errno == ERANGE || !isfinite(*x) ||
+      !byaml_decimal(v, (size_t)(end - v), BYAML_NUM_REAL))
+    return -1;
   while (*end == ' ') end++;
   if (rest != NULL) *rest = end;
   return rest == NULL && *end ? -1 : 0;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "hug/bench_input.h"
+#include "hug/bench_yaml.h"
 #include "hug/bench_water.h"
 #include "hug/plant_water.h"
 
@@ -91,7 +92,8 @@ static int row(wctx_t *c, char *line, const int kinds[3], plant_water_point_t *p
     char *end;
     errno = 0;
     double v = strtod(p, &end);
-    if (end == p || errno == ERANGE || !isfinite(v)) {
+    if (end == p || errno == ERANGE || !isfinite(v) ||
+        !byaml_decimal(p, (size_t)(end - p), BYAML_NUM_REAL)) {
       char tok[40];
       snprintf(tok, sizeof tok, "%.*s", (int)strcspn(p, ",\r\n"), p);
       return fail(c, col, "'%s' is not a number", tok);
@@ -160,6 +162,12 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
       break;
     }
     char *s = line;
+    if (c.line == 1 && strncmp(s, "\xef\xbb\xbf", 3) == 0) /* a UTF-8 byte order mark */
+      memmove(line, line + 3, strlen(line + 3) + 1);
+    if (c.line == 1 && ((unsigned char)s[0] == 0xff || (unsigned char)s[0] == 0xfe)) {
+      rc = fail(&c, 1, "UTF-16 text (a byte order mark): save the file as UTF-8 or ASCII");
+      break;
+    }
     while (*s == ' ' || *s == '\t') s++;
     if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0') continue;
     if (!have_header) {

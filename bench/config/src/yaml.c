@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <yaml.h>
@@ -538,28 +539,58 @@ static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned lin
   return 0;
 }
 
+int byaml_decimal(const char *s, size_t n, byaml_num_t kind) {
+  size_t i = 0, digits = 0;
+  if (i < n && (s[i] == '-' || s[i] == '+')) {
+    if (kind == BYAML_NUM_COUNT) return 0;
+    i++;
+  }
+  while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
+  if (kind != BYAML_NUM_REAL) return digits > 0 && i == n;
+  if (i < n && s[i] == '.') {
+    i++;
+    while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
+  }
+  if (digits == 0) return 0;
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    size_t e = 0;
+    i++;
+    if (i < n && (s[i] == '-' || s[i] == '+')) i++;
+    while (i < n && s[i] >= '0' && s[i] <= '9') i++, e++;
+    if (e == 0) return 0;
+  }
+  return i == n;
+}
+
 /* A scalar whose schema is a number and that starts as one must be one to
- * its last byte: libcyaml takes "20abc" as 20 and "1.5" as the integer 1.
- * Text that is no number at all is left to libcyaml (the loader's wording). */
+ * its last byte, in decimal: libcyaml takes "20abc" as 20, "1.5" as the
+ * integer 1, "0x10" as 16 and "-1" as 2^64 - 1 for a count.  Text that is
+ * no number at all is left to libcyaml (the loader's wording). */
 static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, unsigned line,
                         unsigned col) {
   const cyaml_schema_value_t *v = ps->d->schema ? byaml_schema_at(ps->d->schema, m->path) : NULL;
   char *end = NULL;
   const char *what;
+  byaml_num_t kind;
   if (v == NULL) return 0;
   if (v->type == CYAML_FLOAT) {
     (void)strtod(text, &end);
     what = "not a number";
+    kind = BYAML_NUM_REAL;
   } else if (v->type == CYAML_INT || v->type == CYAML_UINT) {
     if (v->type == CYAML_INT)
       (void)strtoll(text, &end, 0);
     else
       (void)strtoull(text, &end, 0);
-    what = "not an integer";
+    what = v->type == CYAML_INT ? "not an integer" : "not a count (decimal digits, no sign)";
+    kind = v->type == CYAML_INT ? BYAML_NUM_INTEGER : BYAML_NUM_COUNT;
   } else {
     return 0;
   }
-  if (end == text || *end == '\0') return 0;
+  const char *mag = text + (text[0] == '-' || text[0] == '+');
+  if (kind == BYAML_NUM_REAL && (strncasecmp(mag, "inf", 3) == 0 || strncasecmp(mag, "nan", 3) == 0))
+    return 0; /* a number, not a finite one: the loaders' range checks say so */
+  if (end == text || byaml_decimal(text, strlen(text), kind)) return 0;
   return byaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
                     BYAML_TEXT_MAX, text);
 }

@@ -256,6 +256,12 @@ long byaml_utf8_bad(const char *s, size_t n);
 /* The length (1 to 4) of the well-formed UTF-8 sequence s begins with (n
  * bytes available), or 0 when s[0] begins none (or is NUL). */
 size_t byaml_utf8_len(const char *s, size_t n);
+/* 1 when s (n bytes, all of them) is a number written in decimal, of the
+ * kind: a count (digits only), an integer (a sign, digits) or a real (a
+ * sign, digits with a point, an exponent: "-1.5e3", ".5", "7."); no hex,
+ * no "inf" or "nan", no blank.  What every loader takes as a number. */
+typedef enum { BYAML_NUM_COUNT = 0, BYAML_NUM_INTEGER, BYAML_NUM_REAL } byaml_num_t;
+int byaml_decimal(const char *s, size_t n, byaml_num_t kind);
 /* buf = " (did you mean 'x'?)" for the nearest of count names within two
  * edits of got, else "".  names[i] is at (const char *)names + i * stride,
  * so that a field of a table of structs serves. */
