@@ -5,7 +5,7 @@
 # builds under the main build (build/fuzz); each fuzz_NAME test then runs
 # one target for HUG_FUZZ_SECONDS (default 20) from its seed corpus
 # (corpus/NAME) and fails on any crash, sanitizer report or broken oracle.
-set(HUG_FUZZ_TARGETS can_frame candump vehicle scenario psu_desc modbus report)
+set(HUG_FUZZ_TARGETS can_frame candump vehicle scenario psu_desc modbus report set)
 
 if(HUG_FUZZ)
   find_package(Threads REQUIRED)

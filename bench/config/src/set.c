@@ -93,6 +93,32 @@ int scn_set_open(const char *path, scn_set_t **out, char *err, size_t errlen) {
   return SCN_OK;
 }
 
+static char *dup_text(const char *t, size_t n) {
+  char *c = malloc(n + 1);
+  if (c != NULL) {
+    memcpy(c, t, n);
+    c[n] = '\0';
+  }
+  return c;
+}
+
+int scn_set_copy(const scn_set_t *s, scn_set_t **out, char *err, size_t errlen) {
+  if (s == NULL || out == NULL) return failf(err, errlen, SCN_EINVAL, "scn_set_copy: NULL");
+  scn_set_t *c = malloc(sizeof *c);
+  *out = NULL;
+  if (c != NULL) {
+    *c = *s;
+    c->scn = dup_text(s->scn, s->scn_len);
+    c->veh = dup_text(s->veh, s->veh_len);
+  }
+  if (c == NULL || c->scn == NULL || c->veh == NULL) {
+    scn_set_close(c);
+    return failf(err, errlen, SCN_ENOMEM, "out of memory");
+  }
+  *out = c;
+  return SCN_OK;
+}
+
 void scn_set_close(scn_set_t *s) {
   if (s == NULL) return;
   free(s->scn);

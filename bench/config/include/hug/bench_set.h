@@ -76,6 +76,10 @@ typedef struct {
  * frees it), or NULL on error. */
 int scn_set_open(const char *path, scn_set_t **out, char *err, size_t errlen);
 void scn_set_close(scn_set_t *s);
+/* A new set with s's documents as they are now (no file is read): for
+ * trying values one after another from the same start.  *out is NULL on
+ * error (SCN_ENOMEM). */
+int scn_set_copy(const scn_set_t *s, scn_set_t **out, char *err, size_t errlen);
 
 /* Sets key to value (the text forms above) in its document.  Checks the
  * key against the file formats (an unknown one: SCN_ESCHEMA with "did you
