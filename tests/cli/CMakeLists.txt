@@ -276,6 +276,9 @@ endforeach()
 # Input files that are FIFOs or devices are refused at once (every command
 # bounded by `timeout 20`), and an input that is also the record's copy
 # keeps its bytes (issue 15, items 2 and 3).
+add_test(NAME cli_limits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/limits.sh ${HB} ${SRC}
+  ${CMAKE_CURRENT_BINARY_DIR}/limits)
+set_tests_properties(cli_limits PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_input_files COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/input_files.sh ${HB} ${SRC}
   ${CMAKE_CURRENT_BINARY_DIR}/input-files)
 set_tests_properties(cli_input_files PROPERTIES LABELS "cli" TIMEOUT 600 WORKING_DIRECTORY ${SRC})

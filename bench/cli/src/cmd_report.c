@@ -82,9 +82,11 @@ int cmd_report(int argc, char **argv) {
   const char *dir = out ? out : argv[optind];
   int rc = BENCH_EXIT_OK;
   struct stat st;
-  char probe[1100];
-  snprintf(probe, sizeof probe, "%s/run.json", dir);
-  if (junit && html) {
+  char probe[RPT_FILE_PATH_MAX];
+  if (rpt_path_join(probe, sizeof probe, dir, "run.json") != 0) {
+    fprintf(stderr, "hugbench report: %s: the path is too long\n", dir);
+    rc = BENCH_EXIT_USAGE;
+  } else if (junit && html) {
   } else if (out) {
     if (mkdir(out, 0777) != 0 && (stat(out, &st) != 0 || !S_ISDIR(st.st_mode))) {
       fprintf(stderr, "hugbench report: --out %s: cannot create the folder\n", out);
@@ -100,12 +102,16 @@ int cmd_report(int argc, char **argv) {
     free(runs);
     return rc;
   }
-  char jpath[1024], hpath[1024];
-  snprintf(jpath, sizeof jpath, "%s", junit ? junit : "");
-  snprintf(hpath, sizeof hpath, "%s", html ? html : "");
-  if (!junit) snprintf(jpath, sizeof jpath, "%s/junit.xml", dir);
-  if (!html) snprintf(hpath, sizeof hpath, "%s/report.html", dir);
-  rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
+  char jpath[RPT_FILE_PATH_MAX], hpath[RPT_FILE_PATH_MAX];
+  if ((junit ? snprintf(jpath, sizeof jpath, "%s", junit) >= (int)sizeof jpath
+             : rpt_path_join(jpath, sizeof jpath, dir, "junit.xml") != 0) ||
+      (html ? snprintf(hpath, sizeof hpath, "%s", html) >= (int)sizeof hpath
+            : rpt_path_join(hpath, sizeof hpath, dir, "report.html") != 0)) {
+    fprintf(stderr, "hugbench report: the JUnit or HTML report's path is too long\n");
+    rc = BENCH_EXIT_OUTPUT;
+  } else {
+    rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
+  }
   if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
   for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
   free(runs);

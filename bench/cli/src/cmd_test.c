@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fnmatch.h>
 #include <errno.h>
+#include <limits.h>
 #include <getopt.h>
 #include <poll.h>
 #include <signal.h>
@@ -29,7 +30,7 @@
 
 typedef struct {
   char path[1024];
-  char dir[1024];
+  char dir[PATH_MAX];
   scn_scenario_t s;
   pid_t pid;
   int fd;          /* progress pipe */
@@ -45,7 +46,7 @@ typedef struct {
   size_t nline;
   char *veh;       /* the vehicle document as --set edited it (NULL: the file) */
   size_t veh_len;
-  char vehicle[1100]; /* DIR/vehicle.yaml when veh */
+  char vehicle[PATH_MAX + 16]; /* DIR/vehicle.yaml when veh */
   char command[4096]; /* the command that reproduces this run */
 } job_t;
 
@@ -163,8 +164,13 @@ static void test_help(const char *cmd) {
 
 /* mkdir -p. */
 static int mkdir_p(const char *dir) {
-  char p[1024];
-  snprintf(p, sizeof p, "%s", dir);
+  char p[PATH_MAX];
+  size_t l = strlen(dir);
+  if (l >= sizeof p) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  memcpy(p, dir, l + 1);
   for (char *c = p + 1; *c; c++)
     if (*c == '/') {
       *c = '\0';
@@ -178,22 +184,31 @@ static int by_name(const void *a, const void *b) {
   return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* The *.yaml files of a folder, sorted. */
+/* The *.yaml files of a folder, sorted: all of them, or -1 (errno set:
+ * the folder cannot be read; E2BIG: more than max). */
 static int list_dir(const char *dir, char **out, int max) {
   DIR *d = opendir(dir);
   if (!d) return -1;
-  int n = 0;
+  int n = 0, more = 0;
   struct dirent *e;
-  while ((e = readdir(d)) != NULL && n < max) {
+  while ((e = readdir(d)) != NULL) {
     size_t l = strlen(e->d_name);
-    if (l > 5 && !strcmp(e->d_name + l - 5, ".yaml")) {
-      char *p = malloc(strlen(dir) + l + 2);
-      if (!p) break;
-      sprintf(p, "%s/%s", dir, e->d_name);
-      out[n++] = p;
+    if (l <= 5 || strcmp(e->d_name + l - 5, ".yaml") != 0) continue;
+    if (n == max) { /* every name is counted, none dropped by directory order */
+      more = 1;
+      continue;
     }
+    char *p = malloc(strlen(dir) + l + 2);
+    if (!p) break;
+    sprintf(p, "%s/%s", dir, e->d_name);
+    out[n++] = p;
   }
   closedir(d);
+  if (more) {
+    for (int i = 0; i < n; i++) free(out[i]);
+    errno = E2BIG;
+    return -1;
+  }
   qsort(out, (size_t)n, sizeof *out, by_name);
   return n;
 }
@@ -286,10 +301,10 @@ static int start_job(job_t *j, const char *ifname) {
     }
     if (g_rt_latency_set) o.rt_limits.max_latency = g_dds.rt_limits.max_latency;
     if (j->veh) { /* the vehicle as --set edited it: the file the run reads and keeps */
-      FILE *vf = NULL;
-      if (mkdir_p(j->dir) != 0 || (vf = fopen(j->vehicle, "w")) == NULL ||
-          fwrite(j->veh, 1, j->veh_len, vf) != j->veh_len || fclose(vf) != 0) {
-        fprintf(stderr, "hugbench: %s: cannot write: %s\n", j->vehicle, strerror(errno));
+      cli_out_t vo;
+      FILE *vf = mkdir_p(j->dir) == 0 ? cli_out_open("hugbench", &vo, j->vehicle, 0) : NULL;
+      if (vf == NULL || cli_out_close("hugbench", &vo, fwrite(j->veh, 1, j->veh_len, vf) == j->veh_len) != 0) {
+        if (vf == NULL) fprintf(stderr, "hugbench: %s: cannot create: %s\n", j->dir, strerror(errno));
         _exit(BENCH_EXIT_OUTPUT);
       }
       o.vehicle = j->vehicle;
@@ -430,11 +445,16 @@ static int load_all(char **paths, int n, const char *out, char **ifs, int nif, i
                 g_jobs[k].path);
         bad = 1;
       }
-    if (g_set.repeat > 1)
-      snprintf(j->dir, sizeof j->dir, "%s/%s-seed%lld", out, j->s.id, j->s.seed);
-    else
-      snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
-    snprintf(j->vehicle, sizeof j->vehicle, "%s/vehicle.yaml", j->dir);
+    int w = g_set.repeat > 1
+                ? snprintf(j->dir, sizeof j->dir, "%s/%s-seed%lld", out, j->s.id, j->s.seed)
+                : snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
+    if (w < 0 || (size_t)w >= sizeof j->dir ||
+        rpt_path_join(j->vehicle, sizeof j->vehicle, j->dir, "vehicle.yaml") != 0) {
+      fprintf(stderr, "hugbench: %s: the run directory's path (under %s) is too long\n", paths[i],
+              out);
+      bad = 1;
+      continue;
+    }
     j->duration = j->s.duration;
     static ses_opts_t o;
     if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
@@ -643,12 +663,16 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
     if (j->status < 0) printf("%-8s %-28s (%s)\n", "NOT RUN", j->s.id, why);
     if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
   }
-  char jp[1100], hp[1100];
-  snprintf(jp, sizeof jp, "%s", junit ? junit : "");
-  snprintf(hp, sizeof hp, "%s", html ? html : "");
-  if (!junit) snprintf(jp, sizeof jp, "%s/junit.xml", out);
-  if (!html) snprintf(hp, sizeof hp, "%s/report.html", out);
-  rc = cli_write_reports("hugbench", runs, (size_t)nr, jp, hp);
+  char jp[PATH_MAX], hp[PATH_MAX];
+  if ((junit ? snprintf(jp, sizeof jp, "%s", junit) >= (int)sizeof jp
+             : rpt_path_join(jp, sizeof jp, out, "junit.xml") != 0) ||
+      (html ? snprintf(hp, sizeof hp, "%s", html) >= (int)sizeof hp
+            : rpt_path_join(hp, sizeof hp, out, "report.html") != 0)) {
+    fprintf(stderr, "hugbench: the JUnit or HTML report's path is too long\n");
+    rc = BENCH_EXIT_OUTPUT;
+  } else {
+    rc = cli_write_reports("hugbench", runs, (size_t)nr, jp, hp);
+  }
   for (int i = 0; i < nr; i++) rpt_free_run(&runs[i]);
   free(runs);
   printf("hugbench: %d of %d scenario(s) as expected in %.1f s%s\n", ok, n,
@@ -681,9 +705,14 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     return BENCH_EXIT_INPUT;
   }
   for (int i = 0; g_baseline && i < n; i++) { /* every baseline there before anything starts */
-    char bp[1400];
+    char bp[PATH_MAX];
     struct stat st;
-    snprintf(bp, sizeof bp, "%s/%s/run.json", g_baseline, g_jobs[i].s.id);
+    int w = snprintf(bp, sizeof bp, "%s/%s/run.json", g_baseline, g_jobs[i].s.id);
+    if (w < 0 || (size_t)w >= sizeof bp) {
+      fprintf(stderr, "hugbench: --baseline %s: the path is too long\nhugbench: nothing was started\n",
+              g_baseline);
+      return BENCH_EXIT_INPUT;
+    }
     if (stat(bp, &st) != 0) {
       fprintf(stderr, "hugbench: --baseline: %s: no baseline for %s (%s)\nhugbench: nothing was "
                       "started\n", bp, g_jobs[i].s.id, strerror(errno));
@@ -948,10 +977,20 @@ static int collect_paths(int argc, char **argv, int suite, const test_args_t *a,
   int n = 0;
   for (int i = optind; i < argc; i++) {
     if (!suite) {
-      if (n < MAX_SCN) paths[n++] = argv[i];
+      if (n == MAX_SCN) {
+        fprintf(stderr, "hugbench test: more than %d scenarios\nhugbench: nothing was started\n",
+                MAX_SCN);
+        return -BENCH_EXIT_INPUT;
+      }
+      paths[n++] = argv[i];
       continue;
     }
     int k = list_dir(argv[i], paths + n, MAX_SCN - n);
+    if (k < 0 && errno == E2BIG) {
+      fprintf(stderr, "hugbench suite: %s: more than %d scenarios in all\nhugbench: nothing was started\n",
+              argv[i], MAX_SCN);
+      return -BENCH_EXIT_INPUT;
+    }
     if (k < 0) {
       fprintf(stderr, "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
               argv[i], strerror(errno));

@@ -1,3 +1,4 @@
+#define _GNU_SOURCE /* mkostemp */
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
@@ -82,17 +83,18 @@ int ses_lock_dir(const char *dir) {
  * input (a hard link to it included).  The input is opened as every input
  * is (hug/bench_input.h: no FIFO, no device). */
 static int copy_file(const char *from, const char *dir, const char *name) {
-  char path[1200], tmp[1300], why[128];
+  char path[4200], tmp[4300], why[128];
   struct stat src, dst;
-  int in = bench_input_open(from, RUNDIR_COPY_MAX, &src, why, sizeof why), out;
-  if (in < 0) return -1;
-  snprintf(path, sizeof path, "%s/%s", dir, name);
+  int pw = snprintf(path, sizeof path, "%s/%s", dir, name), out, in;
+  if (pw < 0 || (size_t)pw >= sizeof path ||
+      snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", dir, name) >= (int)sizeof tmp)
+    return -1;
+  if ((in = bench_input_open(from, RUNDIR_COPY_MAX, &src, why, sizeof why)) < 0) return -1;
   if (stat(path, &dst) == 0 && dst.st_dev == src.st_dev && dst.st_ino == src.st_ino) {
     close(in);
     return 0;
   }
-  snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", dir, name);
-  out = mkstemp(tmp);
+  out = mkostemp(tmp, O_CLOEXEC);
   if (out < 0) {
     close(in);
     return -1;
@@ -129,9 +131,9 @@ static unsigned long long copy_scenario(ses_t *S) {
   unsigned long long scn_hash = 0;
   if (copy_file(o->scn_path, o->out, "scenario.yaml") != 0)
     fprintf(stderr, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
-  char p[1200];
-  snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
-  FILE *sf = bench_input_fopen(p, 0, NULL, NULL, 0);
+  char p[4200];
+  int w = snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
+  FILE *sf = w > 0 && (size_t)w < sizeof p ? bench_input_fopen(p, 0, NULL, NULL, 0) : NULL;
   if (sf) {
     size_t n = fread(S->scn_buf, 1, sizeof S->scn_buf, sf);
     fclose(sf);

@@ -77,6 +77,11 @@ static int setup_core(ses_t *S, char *err, size_t errlen) {
 int ses_setup(ses_t *S) {
   const ses_opts_t *o = S->o;
   char err[768];
+  if (o->out != NULL && strlen(o->out) > SES_OUT_MAX) {
+    fprintf(stderr, "hugbench: the run directory's path is too long (%zu bytes; at most %d): %.80s...\n",
+            strlen(o->out), SES_OUT_MAX, o->out);
+    return BENCH_EXIT_USAGE;
+  }
   int rc = setup_vehicle(S, err, sizeof err);
   if (rc != BENCH_EXIT_OK) return rc;
   if (o->ctrl == SES_CTRL_INPROC && refctl_init(&S->ctl, &o->ctl_cfg) != REFCTL_OK) {

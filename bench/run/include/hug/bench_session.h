@@ -225,6 +225,10 @@ const char *ses_escape(char *buf, size_t n, const char *s);
  * hugbench (pid N) ..."); the caller exits BENCH_EXIT_OUTPUT.  Does not block. */
 int ses_lock_dir(const char *dir);
 #define SES_LOCK_FILE ".hugbench.lock"
+/* The longest run directory (ses_opts_t.out) a run takes, in bytes: its
+ * record's paths (DIR/.telemetry.csv.XXXXXX and the rest) then fit the
+ * run's path buffers.  A longer one is refused before anything starts. */
+#define SES_OUT_MAX 960
 
 /* In a child just forked from `parent`: the kernel sends it SIGTERM when the
  * parent dies (PR_SET_PDEATHSIG; strictly, when the parent's thread that
