@@ -15,8 +15,14 @@
 # trace (--trace none).  Exit 0 when every check holds.
 set -uo pipefail
 hb=$1 clock=$2 dur=$3 out=$4
+# OUT is the soak's own: an existing OUT is emptied only when an earlier
+# soak made it (its marker file), never a folder of the user's
+if [ -e "$out" ] && [ ! -f "$out/.hugbench-soak" ]; then
+  echo "soak: $out exists and is not a soak's folder (no .hugbench-soak): give a new OUT" >&2
+  exit 2
+fi
 rm -rf "$out"
-mkdir -p "$out"
+mkdir -p "$out" && : > "$out/.hugbench-soak"
 # memory and descriptors are soaked, not the host's timing: the loop may fall
 # behind on a loaded machine (its latency is reported, not judged)
 args=(run --clock "$clock" --duration "$dur" --priority 0 --telemetry-rate 1 --trace none
