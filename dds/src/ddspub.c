@@ -1,7 +1,11 @@
 /* The bench's live state on DDS (hug/ddspub.h). */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <dds/dds.h>
 
@@ -119,6 +123,46 @@ static int lo_fail(conn_t *c, char *err, size_t n, const char *why) {
   return DDSPUB_EDDS;
 }
 
+/* The files a configuration (--dds-config or CYCLONEDDS_URI) names, as
+ * Cyclone would read them: a comma-separated list of paths or file://
+ * URIs (text with '<' in it is XML, not checked here).  Each must be a
+ * regular file of at most 1 MiB: Cyclone would block for ever on a FIFO
+ * and read /dev/zero until memory ran out.  0, or -1 with err set. */
+static int config_files_ok(const char *config, const char *what, char *err, size_t n) {
+  if (config == NULL || strchr(config, '<') != NULL) return 0;
+  for (const char *p = config; *p;) {
+    size_t l = strcspn(p, ",");
+    char path[4096];
+    const char *q = p;
+    while (l > 0 && (*q == ' ' || *q == '\t')) q++, l--;
+    while (l > 0 && (q[l - 1] == ' ' || q[l - 1] == '\t')) l--;
+    if (l >= 7 && strncmp(q, "file://", 7) == 0) q += 7, l -= 7;
+    if (l > 0) {
+      struct stat st;
+      int fd = -1;
+      const char *bad = l >= sizeof path ? "the path is too long" : NULL;
+      if (!bad) {
+        memcpy(path, q, l);
+        path[l] = '\0';
+        fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+        bad = fd < 0                                 ? strerror(errno)
+              : fstat(fd, &st) != 0                  ? strerror(errno)
+              : !S_ISREG(st.st_mode)                 ? "not a regular file"
+              : st.st_size > (off_t)(1 << 20)        ? "larger than 1 MiB"
+                                                     : NULL;
+        if (fd >= 0) close(fd);
+      }
+      if (bad) {
+        if (err && n) snprintf(err, n, "DDS: %s: %.200s: %s", what, l >= sizeof path ? q : path, bad);
+        return -1;
+      }
+    }
+    p += strcspn(p, ",");
+    if (*p == ',') p++;
+  }
+  return 0;
+}
+
 /* Participant and topics (the domain created with the configuration when
  * one is given). */
 static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
@@ -132,6 +176,9 @@ static int conn_open(conn_t *c, const ddspub_opts_t *o, char *err, size_t n) {
   /* the built-in configuration when neither o->config nor CYCLONEDDS_URI
    * names one (Cyclone reads the variable itself) */
   const int pin = !o->config && !(uri && uri[0]);
+  if (config_files_ok(o->config, "--dds-config", err, n) != 0 ||
+      (!o->config && config_files_ok(uri, "CYCLONEDDS_URI", err, n) != 0))
+    return DDSPUB_EINVAL;
   const char *config = o->config ? o->config : pin ? DDSPUB_LOOPBACK_CONFIG : NULL;
   /* The built-in configuration keeps every socket on loopback: Cyclone
    * binds its receive sockets to all addresses, so they are bound to the

@@ -6,7 +6,8 @@
 #  - a FIFO (no writer) or /dev/zero given as a scenario, a scenario's
 #    vehicle or supply description, `run --vehicle`, `glide --vehicle`,
 #    `sim --script`, `test --psu` is refused at once with exit 3 and its
-#    path; `hugbench report DIR` with such record files ends and names them.
+#    path (a --dds-config or CYCLONEDDS_URI file: the run goes on without
+#    DDS, saying so); `hugbench report DIR` with such record files ends and names them.
 #    Every command runs under `timeout -k 5 20`: a hang fails (124, 137), it
 #    never stalls the suite;
 #  - an input file that is also the record's copy (OUT/vehicle.yaml for
@@ -55,6 +56,12 @@ for bad in "$fifo" "$zero"; do
   expect 3 "$bad: not a regular file" "$hb" glide --vehicle "$bad"
   expect 3 "$bad: not a regular file" "$hb" sim --vehicle "$hug" --script "$bad" --duration 1
   expect 3 "$bad: not a regular file" "$hb" test --psu "$bad" --out "$work/o5" "$psu"
+  # a DDS configuration file Cyclone would block on or read for ever: the
+  # run goes on without DDS, saying why
+  expect 0 "DDS: --dds-config: $bad: not a regular file: the run goes on without DDS" \
+    "$hb" test --quiet --out "$work/o6" --dds-config "file://$bad" "$src/tests/set/short.yaml"
+  CYCLONEDDS_URI=$bad expect 0 "DDS: CYCLONEDDS_URI: $bad: not a regular file" \
+    "$hb" test --quiet --out "$work/o7" "$src/tests/set/short.yaml"
 done
 
 # report: telemetry.csv a FIFO, run.json a link to /dev/zero
