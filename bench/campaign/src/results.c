@@ -4,22 +4,27 @@
  * (hug/bench_campaign.h, fixtures/campaigns/README.md).
  */
 #define _GNU_SOURCE
+#include <errno.h>
 #include <jansson.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "hug/bench_camp_plan.h"
 #include "hug/bench_campaign.h"
+#include "hug/bench_input.h"
 #include "hug/rpt.h"
 #include "hug/rpt_campaign.h"
 
-/* DIR/runs/ID/status: 0 and *sig / *code, or -1 when there is none. */
+/* DIR/runs/ID/status: 0 and *sig / *code, or -1 when there is none (or it
+ * is not a status: a FIFO, a large file). */
 static int read_status(const char *dir, const char *id, int *sig, int *code) {
-  char p[CAMP_PATH_MAX + 96], w[16];
-  snprintf(p, sizeof p, "%s/runs/%s/status", dir, id);
-  FILE *f = fopen(p, "r");
+  char p[PATH_MAX], w[16];
+  if (camp_path(p, sizeof p, "%s/runs/%s/status", dir, id) != 0) return -1;
+  FILE *f = bench_input_fopen(p, 4096, NULL, NULL, 0);
   int v = 0, ok;
   if (f == NULL) return -1;
   ok = fscanf(f, "%15s %d", w, &v) == 2;
@@ -30,8 +35,8 @@ static int read_status(const char *dir, const char *id, int *sig, int *code) {
   return 0;
 }
 
-static void run_dir(const camp_t *c, const char *dir, const camp_run_t *r, char *out, size_t n) {
-  snprintf(out, n, "%s/runs/%s/%s", dir, r->id, c->scenarios[r->scenario].id);
+static int run_dir(const camp_t *c, const char *dir, const camp_run_t *r, char *out, size_t n) {
+  return camp_path(out, n, "%s/runs/%s/%s", dir, r->id, c->scenarios[r->scenario].id);
 }
 
 /* The outcome of one run: verdict (0 pass, 1 fail, 2 error, 3 missing) and why. */
@@ -43,12 +48,12 @@ typedef struct {
 } outcome_t;
 
 static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outcome_t *o) {
-  char rd[CAMP_PATH_MAX + 160], err[512];
+  char rd[PATH_MAX], err[512];
   int sig = 0, code = 0;
   memset(o, 0, sizeof *o);
   int have_status = read_status(dir, r->id, &sig, &code) == 0;
-  run_dir(c, dir, r, rd, sizeof rd);
-  o->has_record = rpt_load_run(rd, &o->rec, err, sizeof err) == 0 && o->rec.has_run_json;
+  o->has_record = run_dir(c, dir, r, rd, sizeof rd) == 0 &&
+                  rpt_load_run(rd, &o->rec, err, sizeof err) == 0 && o->rec.has_run_json;
   if (!have_status && !o->has_record) {
     o->verdict = 3;
     snprintf(o->reason, sizeof o->reason, "missing: the run has not run (or its runner was stopped)");
@@ -354,13 +359,15 @@ static void write_junit(FILE *jx, const camp_t *c, const char *body, size_t body
 
 /* DIR/report.html from the campaign.json at cp: 0, or -1 with err set. */
 static int write_report(const char *dir, const char *cp, char *err, size_t errlen) {
-  char hp[CAMP_PATH_MAX + 32], why[CAMP_PATH_MAX + 160];
-  snprintf(hp, sizeof hp, "%s/report.html", dir);
-  FILE *h = fopen(hp, "w");
+  char why[PATH_MAX + 160], *text = NULL;
+  size_t len = 0;
+  FILE *h = open_memstream(&text, &len);
   int rc = h ? rpt_write_campaign_html(h, cp, why, sizeof why) : RPT_EIO;
   if (h && fclose(h) != 0 && rc == 0) rc = RPT_EIO;
+  if (rc == 0 && camp_write_file(dir, "report.html", text, len) != 0) rc = RPT_EIO;
+  free(text);
   if (rc != 0) {
-    snprintf(err, errlen, "%s: cannot write%s%s", hp, rc == RPT_EIO ? "" : ": ",
+    snprintf(err, errlen, "%s/report.html: cannot write%s%s", dir, rc == RPT_EIO ? "" : ": ",
              rc == RPT_EIO ? "" : why);
     return -1;
   }
@@ -369,32 +376,30 @@ static int write_report(const char *dir, const char *cp, char *err, size_t errle
 
 int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
                  size_t errlen) {
+  char cp[PATH_MAX];
+  if (camp_path(cp, sizeof cp, "%s/campaign.json", dir) != 0) {
+    snprintf(err, errlen, "%s/campaign.json: the path is too long", dir);
+    return CAMP_EIO;
+  }
   unsigned *ord = malloc((c->n_runs ? c->n_runs : 1) * sizeof *ord);
-  if (ord == NULL) return CAMP_ENOMEM;
+  char *body = NULL, *junit = NULL;
+  size_t body_len = 0, junit_len = 0;
+  FILE *bf = open_memstream(&body, &body_len), *jx = open_memstream(&junit, &junit_len);
+  if (ord == NULL || bf == NULL || jx == NULL) {
+    if (bf) fclose(bf);
+    if (jx) fclose(jx);
+    free(body), free(junit), free(ord);
+    return CAMP_ENOMEM;
+  }
   for (unsigned i = 0; i < c->n_runs; i++) ord[i] = i;
   qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
   json_t *top = json_object(), *runs = json_array();
   json_t *by_scn = json_object(), *by_check = json_object();
   json_object_set_new(top, "campaign", plan_json(c));
-
-  char jp[CAMP_PATH_MAX + 32];
-  snprintf(jp, sizeof jp, "%s/junit.xml", dir);
-  FILE *jx = fopen(jp, "w");
-  if (jx == NULL) {
-    snprintf(err, errlen, "%s: cannot write", jp);
-    json_decref(top);
-    json_decref(by_scn);
-    json_decref(by_check);
-    json_decref(runs);
-    free(ord);
-    return CAMP_EIO;
-  }
   tally_t t = {0, 0, 0, 0};
-  char *body = NULL;
-  size_t body_len = 0;
-  FILE *bf = open_memstream(&body, &body_len);
   collect_runs(c, dir, ord, runs, by_scn, by_check, bf, &t);
   fclose(bf);
+  free(ord);
   add_rates(by_scn);
   add_rates(by_check);
   json_object_set_new(top, "runs", runs);
@@ -404,19 +409,18 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
                                                t.pass, "fail", t.fail, "error", t.err));
   write_junit(jx, c, body, body_len, &t);
   free(body);
-  int bad = fclose(jx) != 0;
-  char cp[CAMP_PATH_MAX + 32];
-  snprintf(cp, sizeof cp, "%s/campaign.json", dir);
-  if (!bad && json_dump_file(top, cp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0) {
-    snprintf(err, errlen, "%s: cannot write", cp);
-    bad = 2;
-  } else if (bad) {
-    snprintf(err, errlen, "%s: cannot write", jp);
-  }
+  char *js = json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
   json_decref(top);
-  free(ord);
+  int bad = fclose(jx) != 0 || js == NULL;
+  const char *what = bad ? "campaign.json" : NULL;
+  if (!bad && camp_write_file(dir, "junit.xml", junit, junit_len) != 0) bad = 1, what = "junit.xml";
+  if (!bad && camp_write_file(dir, "campaign.json", js, strlen(js)) != 0)
+    bad = 1, what = "campaign.json";
+  if (bad) snprintf(err, errlen, "%s/%s: cannot write: %s", dir, what, strerror(errno));
+  free(junit);
+  free(js);
   /* the report, from the campaign.json just written */
-  if (!bad && write_report(dir, cp, err, errlen) != 0) bad = 3;
+  if (!bad && write_report(dir, cp, err, errlen) != 0) bad = 1;
   if (n_done) *n_done = t.done;
   if (n_pass) *n_pass = t.pass;
   return bad ? CAMP_EIO : CAMP_OK;

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "hug/bench_camp_plan.h"
 #include "hug/bench_campaign.h"
 
 static volatile sig_atomic_t g_stop;
@@ -32,23 +34,54 @@ static int rm_one(const char *p, const struct stat *st, int flag, struct FTW *f)
   return remove(p);
 }
 
-/* An empty DIR/runs/ID: what an earlier attempt left is removed. */
-static int fresh_dir(const char *dir, const char *id, char *out, size_t n) {
-  char runs[CAMP_PATH_MAX + 8];
-  snprintf(runs, sizeof runs, "%s/runs", dir);
-  snprintf(out, n, "%s/runs/%s", dir, id);
-  if (mkdir(runs, 0777) != 0 && errno != EEXIST) return -1;
-  if (nftw(out, rm_one, 16, FTW_DEPTH | FTW_PHYS) != 0 && errno != ENOENT) return -1;
-  return mkdir(out, 0777);
+/* An empty DIR/runs/ID with the runner's marker in it: a folder an earlier
+ * attempt of the run left (it holds the marker) is removed first; anything
+ * else in its place (a link, a file, a folder without the marker) is left
+ * alone and is an error. */
+static int fresh_dir(const char *dir, const char *id, char *out, size_t n, char *err,
+                     size_t errlen) {
+  char runs[PATH_MAX], mark[PATH_MAX];
+  struct stat st;
+  if (camp_path(runs, sizeof runs, "%s/runs", dir) != 0 ||
+      camp_path(out, n, "%s/runs/%s", dir, id) != 0 ||
+      camp_path(mark, sizeof mark, "%s/%s", out, CAMP_RUN_MARKER) != 0) {
+    snprintf(err, errlen, "%s/runs/%s: the path is too long", dir, id);
+    return -1;
+  }
+  if (mkdir(runs, 0777) != 0 && errno != EEXIST) {
+    snprintf(err, errlen, "%s: cannot create: %s", runs, strerror(errno));
+    return -1;
+  }
+  if (lstat(runs, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    snprintf(err, errlen, "%s: not a folder (a link?): refusing to write through it", runs);
+    return -1;
+  }
+  if (lstat(out, &st) == 0) {
+    struct stat ms;
+    if (!S_ISDIR(st.st_mode) || lstat(mark, &ms) != 0 || !S_ISREG(ms.st_mode)) {
+      snprintf(err, errlen, "%s: in the way, and not a run folder of a campaign (no %s in it): "
+               "left as it is; move it away to run the run again", out, CAMP_RUN_MARKER);
+      return -1;
+    }
+    if (nftw(out, rm_one, 16, FTW_DEPTH | FTW_PHYS | FTW_MOUNT) != 0) {
+      snprintf(err, errlen, "%s: cannot remove the earlier attempt: %s", out, strerror(errno));
+      return -1;
+    }
+  }
+  if (mkdir(out, 0777) != 0 || camp_write_file(out, CAMP_RUN_MARKER, id, strlen(id)) != 0) {
+    snprintf(err, errlen, "%s: cannot create: %s", out, strerror(errno));
+    return -1;
+  }
+  return 0;
 }
 
 static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const char *runner) {
-  char seed[32], log[2 * CAMP_PATH_MAX + 200];
+  char seed[32], log[PATH_MAX];
   const char *argv[2 * CAMP_MAX_PARAMS + 16];
   static char kv[CAMP_MAX_PARAMS][SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
   int a = 0;
   snprintf(seed, sizeof seed, "%lld", r->seed);
-  snprintf(log, sizeof log, "%s/test.log", rdir);
+  if (camp_path(log, sizeof log, "%s/test.log", rdir) != 0) return -1;
   argv[a++] = runner;
   argv[a++] = "test";
   argv[a++] = c->scenarios[r->scenario].path;
@@ -78,7 +111,7 @@ static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const
   if (getppid() != parent) _exit(128 + SIGTERM);
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
-  int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  int fd = open(log, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   int nul = open("/dev/null", O_RDONLY | O_CLOEXEC);
   if (fd < 0 || nul < 0 || dup2(nul, 0) < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) _exit(127);
   execvp(runner, (char *const *)argv);
@@ -86,19 +119,16 @@ static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const
   _exit(127);
 }
 
-static void write_status(const char *rdir, int st, double wall) {
-  char p[2 * CAMP_PATH_MAX + 200];
-  snprintf(p, sizeof p, "%s/status", rdir);
-  FILE *f = fopen(p, "w");
-  if (f == NULL) return;
-  if (WIFSIGNALED(st)) fprintf(f, "signal %d\n", WTERMSIG(st));
-  else fprintf(f, "exit %d\n", WEXITSTATUS(st));
-  fprintf(f, "wall %.3f\n", wall);
-  fclose(f);
+static int write_status(const char *rdir, int st, double wall) {
+  char text[64];
+  int k = WIFSIGNALED(st) ? snprintf(text, sizeof text, "signal %d\nwall %.3f\n", WTERMSIG(st), wall)
+                          : snprintf(text, sizeof text, "exit %d\nwall %.3f\n", WEXITSTATUS(st), wall);
+  return camp_write_file(rdir, "status", text, (size_t)k);
 }
 
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
-                   const char *runner, int quiet, char *err, size_t errlen) {
+                   const char *runner, camp_progress_fn progress, void *ctx, char *err,
+                   size_t errlen) {
   typedef struct {
     pid_t pid;
     unsigned run;
@@ -121,11 +151,10 @@ int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsig
   while (done < n && !(g_stop && running == 0)) {
     while (!g_stop && running < jobs && next < n) {
       const camp_run_t *r = &c->runs[todo[next]];
-      char rdir[CAMP_PATH_MAX + 80];
+      char rdir[PATH_MAX];
       int k = 0;
       while (slot[k].pid != 0) k++;
-      if (fresh_dir(dir, r->id, rdir, sizeof rdir) != 0) {
-        snprintf(err, errlen, "%s: cannot create: %s", rdir, strerror(errno));
+      if (fresh_dir(dir, r->id, rdir, sizeof rdir, err, errlen) != 0) {
         rc = CAMP_EIO;
         g_stop = SIGTERM;
         break;
@@ -156,21 +185,19 @@ int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsig
     for (int k = 0; k < jobs; k++) {
       if (slot[k].pid != pid) continue;
       const camp_run_t *r = &c->runs[slot[k].run];
-      char rdir[CAMP_PATH_MAX + 80];
+      char rdir[PATH_MAX];
       double now = mono_s(), wall = now - slot[k].t0;
-      snprintf(rdir, sizeof rdir, "%s/runs/%s", dir, r->id);
-      write_status(rdir, st, wall);
       slot[k].pid = 0;
       running--;
       done++;
-      if (!quiet) {
-        double eta = (now - t_start) / done * (n - done);
-        char how[48];
-        if (WIFSIGNALED(st)) snprintf(how, sizeof how, "killed by signal %d", WTERMSIG(st));
-        else snprintf(how, sizeof how, "exit %d", WEXITSTATUS(st));
-        fprintf(stderr, "[%u/%u] %-28s %s in %.1f s; ETA %.0f s\n", done, n, r->id, how, wall,
-                eta);
+      /* the path was composed (and checked) when the run started */
+      if ((camp_path(rdir, sizeof rdir, "%s/runs/%s", dir, r->id) != 0 ||
+           write_status(rdir, st, wall) != 0) && rc == 0) {
+        snprintf(err, errlen, "%s/status: cannot write: %s", rdir, strerror(errno));
+        rc = CAMP_EIO;
+        g_stop = SIGTERM;
       }
+      if (progress) progress(ctx, r, done, n, st, wall, (now - t_start) / done * (n - done));
     }
   }
   sigaction(SIGINT, &old_int, NULL);

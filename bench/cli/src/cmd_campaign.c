@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hug/bench_camp_plan.h"
 #include "hug/bench_campaign.h"
 
 #define WHO "hugbench campaign"
@@ -73,132 +74,48 @@ typedef struct {
   int jobs, jobs_set, quiet, slurm, shards, no_wait;
 } copts_t;
 
-/* ======================================================================
- * The plan: DIR/campaign.plan (file, hash, cwd, runner), DIR/todo
- * ====================================================================== */
-static uint64_t file_hash(const char *path, int *ok) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  FILE *f = fopen(path, "rb");
-  int ch;
-  *ok = f != NULL;
-  if (!f) return 0;
-  while ((ch = fgetc(f)) != EOF) h = (h ^ (uint64_t)(unsigned char)ch) * 0x100000001b3ull;
-  fclose(f);
-  return h;
+/* ses_escape() of s into one of a few rotating buffers: what a campaign
+ * prints of its files' text (ids, values, paths) reaches the terminal
+ * escaped, as `test` prints it. */
+static const char *esc(const char *s) {
+  static char buf[4][4 * PATH_MAX + 16];
+  static unsigned k;
+  k = (k + 1) % 4;
+  return ses_escape(buf[k], sizeof buf[k], s);
 }
 
-static int write_plan(const char *dir, const char *file, const char *runner,
-                      const char *baseline) {
-  char p[PATH_MAX + 32], cwd[PATH_MAX];
-  int ok;
-  uint64_t h = file_hash(file, &ok);
-  if (getcwd(cwd, sizeof cwd) == NULL) return -1;
-  snprintf(p, sizeof p, "%s/campaign.plan", dir);
-  FILE *f = fopen(p, "w");
-  if (f == NULL) return -1;
-  fprintf(f, "file %s\nhash fnv1a64:%016llx\ncwd %s\nrunner %s\n", file, (unsigned long long)h, cwd,
-          runner);
-  if (baseline && baseline[0]) fprintf(f, "baseline %s\n", baseline);
-  return fclose(f);
+/* A CAMP_PLAN_E* code as the exit status. */
+static int plan_exit(int rc) {
+  switch (rc) {
+  case CAMP_PLAN_OK: return BENCH_EXIT_OK;
+  case CAMP_PLAN_EINPUT:
+  case CAMP_PLAN_ECHANGED: return BENCH_EXIT_INPUT;
+  case CAMP_PLAN_EUSAGE: return BENCH_EXIT_USAGE;
+  default: return BENCH_EXIT_OUTPUT;
+  }
 }
 
 /* --baseline DIR: every scenario of the campaign has its stored run in it
  * (DIR/<scenario id>/run.json), checked before anything runs; kept absolute. */
 static int set_baseline(camp_t *c, const char *dir) {
-  char abs[PATH_MAX], p[PATH_MAX + CAMP_ID_MAX + 16];
+  char abs[PATH_MAX], p[PATH_MAX];
   if (realpath(dir, abs) == NULL) {
-    fprintf(stderr, WHO ": --baseline %s: %s\n", dir, strerror(errno));
+    fprintf(stderr, WHO ": --baseline %s: %s\n", esc(dir), strerror(errno));
     return -1;
   }
   for (unsigned s = 0; s < c->n_scenarios; s++) {
-    snprintf(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id);
-    if (access(p, R_OK) != 0) {
+    if (camp_path(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id) != 0 ||
+        access(p, R_OK) != 0) {
       fprintf(stderr, WHO ": --baseline %s: no stored run of scenario %s (%s: %s); nothing was run\n",
-              dir, c->scenarios[s].id, p, strerror(errno));
+              esc(dir), esc(c->scenarios[s].id), esc(p), strerror(errno));
       return -1;
     }
   }
-  if (strlen(abs) >= sizeof c->baseline) {
-    fprintf(stderr, WHO ": --baseline %s: the path is too long\n", dir);
+  if (camp_path(c->baseline, sizeof c->baseline, "%s", abs) != 0) {
+    fprintf(stderr, WHO ": --baseline %s: the path is too long\n", esc(dir));
     return -1;
   }
-  memcpy(c->baseline, abs, strlen(abs) + 1);
   return 0;
-}
-
-static int write_todo(const char *dir, const unsigned *todo, unsigned n) {
-  char p[PATH_MAX + 32];
-  snprintf(p, sizeof p, "%s/todo", dir);
-  FILE *f = fopen(p, "w");
-  if (f == NULL) return -1;
-  for (unsigned i = 0; i < n; i++) fprintf(f, "%u\n", todo[i]);
-  return fclose(f);
-}
-
-/* Reads DIR's plan, goes to its working directory (dir made absolute
- * first) and loads its campaign.  An exit status, or 0. */
-static int open_plan(char *dir, size_t dirlen, camp_t *c, char *runner, size_t rlen) {
-  char abs[PATH_MAX], p[PATH_MAX + 32], line[PATH_MAX + 32], file[PATH_MAX] = "", cwd[PATH_MAX] = "",
-       hash[64] = "", err[2048], base[PATH_MAX] = "";
-  if (realpath(dir, abs) == NULL) {
-    fprintf(stderr, WHO ": %s: %s\n", dir, strerror(errno));
-    return BENCH_EXIT_INPUT;
-  }
-  snprintf(dir, dirlen, "%s", abs);
-  snprintf(p, sizeof p, "%s/campaign.plan", dir);
-  FILE *f = fopen(p, "r");
-  if (f == NULL) {
-    fprintf(stderr, WHO ": %s: %s (not a campaign's folder: see campaign run)\n", p, strerror(errno));
-    return BENCH_EXIT_INPUT;
-  }
-  while (fgets(line, sizeof line, f)) {
-    line[strcspn(line, "\n")] = '\0';
-    if (!strncmp(line, "file ", 5)) snprintf(file, sizeof file, "%.4000s", line + 5);
-    else if (!strncmp(line, "hash ", 5)) snprintf(hash, sizeof hash, "%.60s", line + 5);
-    else if (!strncmp(line, "cwd ", 4)) snprintf(cwd, sizeof cwd, "%.4000s", line + 4);
-    else if (!strncmp(line, "runner ", 7)) snprintf(runner, rlen, "%.4000s", line + 7);
-    else if (!strncmp(line, "baseline ", 9)) snprintf(base, sizeof base, "%.4000s", line + 9);
-  }
-  fclose(f);
-  if (!file[0] || !cwd[0] || chdir(cwd) != 0) {
-    fprintf(stderr, WHO ": %s: no campaign file or working directory '%s' in it\n", p, cwd);
-    return BENCH_EXIT_INPUT;
-  }
-  int ok;
-  char now[64];
-  snprintf(now, sizeof now, "fnv1a64:%016llx", (unsigned long long)file_hash(file, &ok));
-  if (!ok || strcmp(now, hash) != 0) {
-    fprintf(stderr, WHO ": %s/%s: the campaign file changed since %s was planned (%s, now %s)\n",
-            cwd, file, dir, hash, ok ? now : "unreadable");
-    return BENCH_EXIT_INPUT;
-  }
-  if (camp_load(file, c, err, sizeof err) != CAMP_OK) {
-    fprintf(stderr, "hugbench: %s\n", err);
-    return BENCH_EXIT_INPUT;
-  }
-  if (strlen(base) >= sizeof c->baseline) {
-    fprintf(stderr, WHO ": %s: the baseline's path is too long\n", p);
-    return BENCH_EXIT_INPUT;
-  }
-  memcpy(c->baseline, base, strlen(base) + 1);
-  return 0;
-}
-
-static unsigned *read_todo(const char *dir, const camp_t *c, unsigned *n) {
-  char p[PATH_MAX + 32];
-  snprintf(p, sizeof p, "%s/todo", dir);
-  unsigned *t = malloc((c->n_runs ? c->n_runs : 1) * sizeof *t), v;
-  FILE *f = fopen(p, "r");
-  *n = 0;
-  if (!t || !f) {
-    if (f) fclose(f);
-    free(t);
-    return NULL;
-  }
-  while (*n < c->n_runs && fscanf(f, "%u", &v) == 1)
-    if (v < c->n_runs) t[(*n)++] = v;
-  fclose(f);
-  return t;
 }
 
 /* ======================================================================
@@ -206,7 +123,7 @@ static unsigned *read_todo(const char *dir, const camp_t *c, unsigned *n) {
  * ====================================================================== */
 static int self_path(char *buf, size_t n) {
   ssize_t l = readlink("/proc/self/exe", buf, n - 1);
-  if (l <= 0) return -1;
+  if (l <= 0 || (size_t)l >= n - 1) return -1; /* none, or cut */
   buf[l] = '\0';
   return 0;
 }
@@ -217,8 +134,8 @@ static int on_path(const char *prog) {
   if (!path) return 0;
   for (const char *p = path; *p;) {
     size_t l = strcspn(p, ":");
-    snprintf(buf, sizeof buf, "%.*s/%s", (int)l, p, prog);
-    if (l && access(buf, X_OK) == 0) return 1;
+    if (l && camp_path(buf, sizeof buf, "%.*s/%s", (int)l, p, prog) == 0 && access(buf, X_OK) == 0)
+      return 1;
     p += l + (p[l] == ':');
   }
   return 0;
@@ -228,8 +145,8 @@ static int on_path(const char *prog) {
  * The exit status, or -1. */
 static int capture(const char *cmd, char *out, size_t n) {
   char full[CAMP_CMD_MAX];
-  snprintf(full, sizeof full, "%s 2>&1", cmd);
-  FILE *p = popen(full, "r");
+  if (camp_path(full, sizeof full, "%s 2>&1", cmd) != 0) return -1;
+  FILE *p = popen(full, "re");
   size_t k = 0;
   if (!p) return -1;
   while (k + 1 < n) {
@@ -246,11 +163,10 @@ static int capture(const char *cmd, char *out, size_t n) {
 
 static int count_ended(const camp_t *c, const char *dir, const unsigned *todo, unsigned n) {
   int k = 0;
-  char p[PATH_MAX + 128];
-  for (unsigned i = 0; i < n; i++) {
-    snprintf(p, sizeof p, "%s/runs/%s/status", dir, c->runs[todo[i]].id);
-    k += access(p, F_OK) == 0;
-  }
+  char p[PATH_MAX];
+  for (unsigned i = 0; i < n; i++)
+    k += camp_path(p, sizeof p, "%s/runs/%s/status", dir, c->runs[todo[i]].id) == 0 &&
+         access(p, F_OK) == 0;
   return k;
 }
 
@@ -258,42 +174,41 @@ static int count_ended(const camp_t *c, const char *dir, const unsigned *todo, u
  * it.  An exit status: 0 once it is done. */
 static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, unsigned n,
                         const copts_t *o) {
-  char script[PATH_MAX + 32], cmd[CAMP_CMD_MAX], out[4096], cwd[PATH_MAX];
+  char script[PATH_MAX], cmd[CAMP_CMD_MAX], out[4096], cwd[PATH_MAX], logs[PATH_MAX],
+      self[PATH_MAX], err[2 * PATH_MAX];
   if (!on_path("sbatch")) {
     fprintf(stderr, WHO ": Slurm is not reachable: sbatch is not installed (not on PATH); "
                     "nothing was submitted\n");
     return BENCH_EXIT_SCHEDULER;
   }
-  int k = o->shards > 0 ? o->shards : (int)(n < 16 ? n : 16);
-  if (k > (int)n) k = (int)n;
-  if (getcwd(cwd, sizeof cwd) == NULL) return BENCH_EXIT_OUTPUT;
-  snprintf(script, sizeof script, "%s/campaign.sbatch", dir);
-  char logs[PATH_MAX + 16];
-  snprintf(logs, sizeof logs, "%s/slurm", dir);
-  if (mkdir(logs, 0777) != 0 && errno != EEXIST) return BENCH_EXIT_OUTPUT;
-  FILE *f = fopen(script, "w");
-  if (!f) {
-    fprintf(stderr, WHO ": %s: cannot write: %s\n", script, strerror(errno));
+  unsigned k = o->shards > 0 ? (unsigned)o->shards : (n < 16 ? n : 16);
+  if (k > n) k = n;
+  if (getcwd(cwd, sizeof cwd) == NULL || self_path(self, sizeof self) != 0 ||
+      camp_path(script, sizeof script, "%s/campaign.sbatch", dir) != 0 ||
+      camp_path(logs, sizeof logs, "%s/slurm", dir) != 0) {
+    fprintf(stderr, WHO ": %s: the working directory, this program or DIR's path: %s\n", esc(dir),
+            strerror(errno));
     return BENCH_EXIT_OUTPUT;
   }
-  char q[3][PATH_MAX + 8] = {"", "", ""}, self[PATH_MAX];
-  /* the shard is this hugbench; the runs' program is the plan's runner */
-  if (self_path(self, sizeof self) != 0) snprintf(self, sizeof self, "hugbench");
-  camp_shell_word(q[0], sizeof q[0], self);
-  camp_shell_word(q[1], sizeof q[1], dir);
-  fprintf(f, "#!/bin/sh\n# hugbench campaign %s: %u run(s) in %d array task(s)\n", c->id, n, k);
-  fprintf(f, "#SBATCH --job-name=hug-%s\n#SBATCH --array=0-%d\n", c->id, k - 1);
-  fprintf(f, "#SBATCH --output=%s/slurm/%%A_%%a.out\n#SBATCH --chdir=%s\n", dir, cwd);
-  if (o->partition) fprintf(f, "#SBATCH --partition=%s\n", o->partition);
-  if (o->time) fprintf(f, "#SBATCH --time=%s\n", o->time);
-  if (o->cpus) fprintf(f, "#SBATCH --cpus-per-task=%s\n", o->cpus);
-  fprintf(f, "exec %s campaign shard %s \"$((SLURM_ARRAY_TASK_ID + 1))/%d\" --quiet\n", q[0], q[1], k);
-  if (fclose(f) != 0) return BENCH_EXIT_OUTPUT;
+  camp_slurm_opts_t so = {o->partition, o->time, o->cpus};
+  int rc = camp_sbatch_write(dir, cwd, c, self, n, k, &so, err, sizeof err);
+  if (rc != CAMP_PLAN_OK) {
+    fprintf(stderr, WHO ": %s\n", esc(err));
+    return plan_exit(rc);
+  }
+  if (mkdir(logs, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, WHO ": %s: cannot create: %s\n", esc(logs), strerror(errno));
+    return BENCH_EXIT_OUTPUT;
+  }
   cmd[0] = '\0';
   camp_shell_word(cmd, sizeof cmd, "sbatch");
   camp_shell_word(cmd, sizeof cmd, "--parsable");
   camp_shell_word(cmd, sizeof cmd, script);
-  int rc = capture(cmd, out, sizeof out);
+  if (strlen(cmd) + 2 >= sizeof cmd) {
+    fprintf(stderr, WHO ": %s: the path is too long for a command line\n", esc(script));
+    return BENCH_EXIT_OUTPUT;
+  }
+  rc = capture(cmd, out, sizeof out);
   out[strcspn(out, "\n")] = rc == 0 ? '\0' : out[strcspn(out, "\n")];
   char *end;
   long job = strtol(out, &end, 10);
@@ -302,10 +217,11 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
       if (*p == '\n' && p[1]) *p = ' ';
     out[strcspn(out, "\n")] = '\0';
     fprintf(stderr, WHO ": Slurm is not reachable: sbatch failed (exit %d): %s; nothing was "
-                    "submitted\n", rc, out);
+                    "submitted\n", rc, esc(out));
     return BENCH_EXIT_SCHEDULER;
   }
-  fprintf(stderr, WHO ": submitted job %ld: %u run(s) in %d array task(s) (%s)\n", job, n, k, script);
+  fprintf(stderr, WHO ": submitted job %ld: %u run(s) in %u array task(s) (%s)\n", job, n, k,
+          esc(script));
   if (o->no_wait) return 0;
   /* wait until no task of the array is in the queue */
   int lost = 0, last = -1;
@@ -340,37 +256,59 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
  * Subcommands
  * ====================================================================== */
 static int collect(const camp_t *c, const char *dir, int quiet) {
-  char err[1024];
+  char err[2 * PATH_MAX];
   unsigned done, pass;
   if (camp_collect(c, dir, &done, &pass, err, sizeof err) != CAMP_OK) {
-    fprintf(stderr, WHO ": %s\n", err);
+    fprintf(stderr, WHO ": %s\n", esc(err));
     return BENCH_EXIT_OUTPUT;
   }
   if (!quiet)
     printf("hugbench campaign %s: %u run(s): %u passed, %u failed, %u missing or error\n"
            "  %s/campaign.json\n  %s/junit.xml\n",
-           c->id, c->n_runs, pass, done - pass, c->n_runs - done, dir, dir);
+           esc(c->id), c->n_runs, pass, done - pass, c->n_runs - done, esc(dir), esc(dir));
   return pass == c->n_runs ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
+}
+
+/* A line on stderr per finished run: "[12/40] ID exit 0 in 0.1 s; ETA 3 s". */
+static void progress_line(void *ctx, const camp_run_t *r, unsigned done, unsigned n, int st,
+                          double wall, double eta) {
+  char how[48];
+  (void)ctx;
+  if (WIFSIGNALED(st)) snprintf(how, sizeof how, "killed by signal %d", WTERMSIG(st));
+  else snprintf(how, sizeof how, "exit %d", WEXITSTATUS(st));
+  fprintf(stderr, "[%u/%u] %-28s %s in %.1f s; ETA %.0f s\n", done, n, esc(r->id), how, wall, eta);
+}
+
+/* camp_run_local() of todo[0 .. n-1]: an exit status. */
+static int run_local(const camp_t *c, const char *dir, const char *runner, const unsigned *todo,
+                     unsigned n, const copts_t *o, const char *who) {
+  char err[2 * PATH_MAX];
+  int rc = camp_run_local(c, dir, todo, n, o->jobs, runner, o->quiet ? NULL : progress_line, NULL,
+                          err, sizeof err);
+  if (rc >= 0) return BENCH_EXIT_OK;
+  fprintf(stderr, "%s: %s\n", who, esc(err));
+  return rc <= -128 ? -rc : BENCH_EXIT_OUTPUT;
 }
 
 static int execute(const camp_t *c, const char *dir, const char *runner, const unsigned *todo,
                    unsigned n, const copts_t *o) {
-  char err[1024];
-  if (write_todo(dir, todo, n) != 0) {
-    fprintf(stderr, WHO ": %s/todo: cannot write: %s\n", dir, strerror(errno));
-    return BENCH_EXIT_OUTPUT;
+  char err[2 * PATH_MAX];
+  int rc = camp_todo_write(dir, todo, n, err, sizeof err);
+  if (rc != CAMP_PLAN_OK) {
+    fprintf(stderr, WHO ": %s\n", esc(err));
+    return plan_exit(rc);
   }
   if (n > 0 && o->slurm) {
-    int rc = slurm_submit(c, dir, todo, n, o);
+    rc = slurm_submit(c, dir, todo, n, o);
     if (rc != 0 || o->no_wait) return rc;
   } else if (n > 0) {
     if (!o->quiet)
-      fprintf(stderr, WHO " %s: %u run(s), %d at a time, into %s/runs/\n", c->id, n, o->jobs, dir);
-    int rc = camp_run_local(c, dir, todo, n, o->jobs, runner, o->quiet, err, sizeof err);
-    if (rc < 0) {
-      fprintf(stderr, WHO ": %s\n", err);
+      fprintf(stderr, WHO " %s: %u run(s), %d at a time, into %s/runs/\n", esc(c->id), n, o->jobs,
+              esc(dir));
+    rc = run_local(c, dir, runner, todo, n, o, WHO);
+    if (rc != 0) {
       collect(c, dir, 1);
-      return rc <= -128 ? -rc : BENCH_EXIT_OUTPUT;
+      return rc;
     }
   }
   return collect(c, dir, o->quiet);
@@ -397,7 +335,7 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
       v = strtol(optarg, &end, 10);
       if (*end || v < 1 || v > (ch == 'j' ? 64 : 10000)) {
         fprintf(stderr, WHO ": %s: '%s' is not a count in 1..%d\n", ch == 'j' ? "-j" : "--shards",
-                optarg, ch == 'j' ? 64 : 10000);
+                esc(optarg), ch == 'j' ? 64 : 10000);
         return BENCH_EXIT_USAGE;
       }
       if (ch == 'j') o->jobs = (int)v, o->jobs_set = 1;
@@ -415,7 +353,70 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
     default: return BENCH_EXIT_USAGE;
     }
   }
+  char err[1024];
+  camp_slurm_opts_t so = {o->partition, o->time, o->cpus};
+  if (camp_slurm_check(&so, err, sizeof err) != CAMP_PLAN_OK) {
+    fprintf(stderr, WHO ": %s\n", esc(err));
+    return BENCH_EXIT_USAGE;
+  }
   return 0;
+}
+
+/* campaign list FILE, campaign run FILE --out DIR. */
+static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
+  char err[2 * PATH_MAX], runner[PATH_MAX], dir[PATH_MAX];
+  camp_t c;
+  if (camp_load(file, &c, err, sizeof err) != CAMP_OK) {
+    fprintf(stderr, "hugbench: %s\nhugbench: nothing was run\n", esc(err));
+    return BENCH_EXIT_INPUT;
+  }
+  if (!strcmp(sub, "list")) {
+    for (unsigned i = 0; i < c.n_runs; i++)
+      printf("%s\t%lld\t%s\n", esc(c.runs[i].id), c.runs[i].seed, esc(c.runs[i].command));
+    camp_free(&c);
+    return BENCH_EXIT_OK;
+  }
+  int rc = 0;
+  if (o->runner) rc = camp_path(runner, sizeof runner, "%s", o->runner);
+  else if (self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "%s", "hugbench");
+  if (rc != 0 || (o->baseline && set_baseline(&c, o->baseline) != 0)) {
+    if (rc != 0) fprintf(stderr, WHO ": --runner: the path is too long\n");
+    camp_free(&c);
+    return rc != 0 ? BENCH_EXIT_USAGE : BENCH_EXIT_INPUT;
+  }
+  if ((mkdir(o->out, 0777) != 0 && errno != EEXIST) || realpath(o->out, dir) == NULL) {
+    fprintf(stderr, WHO ": %s: cannot write: %s\n", esc(o->out), strerror(errno));
+    camp_free(&c);
+    return BENCH_EXIT_OUTPUT;
+  }
+  int lock = ses_lock_dir(dir); /* one campaign at a time in DIR: before anything is written */
+  rc = lock < 0 ? CAMP_PLAN_EIO : camp_plan_write(dir, &c, runner, err, sizeof err);
+  if (lock >= 0 && rc != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
+  unsigned *todo = rc == CAMP_PLAN_OK ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL;
+  for (unsigned i = 0; todo && i < c.n_runs; i++) todo[i] = i;
+  rc = todo ? execute(&c, dir, runner, todo, c.n_runs, o) : rc ? plan_exit(rc) : BENCH_EXIT_OUTPUT;
+  free(todo);
+  if (lock >= 0) close(lock);
+  camp_free(&c);
+  return rc;
+}
+
+/* campaign shard DIR K/N: the K-th slice of DIR/todo, on this machine. */
+static int cmd_shard(const camp_t *c, const char *dir, const char *runner, unsigned k, unsigned n,
+                     copts_t *o) {
+  char err[2 * PATH_MAX];
+  unsigned cnt, lo, hi, *todo;
+  int rc = camp_todo_read(dir, c, &todo, &cnt, err, sizeof err);
+  if (rc != CAMP_PLAN_OK) {
+    fprintf(stderr, WHO " shard: %s\n", esc(err));
+    return plan_exit(rc);
+  }
+  camp_shard_range(k, n, cnt, &lo, &hi);
+  const char *cpt = getenv("SLURM_CPUS_PER_TASK");
+  if (!o->jobs_set && cpt && atoi(cpt) > 0) o->jobs = atoi(cpt) > 64 ? 64 : atoi(cpt);
+  rc = run_local(c, dir, runner, todo + lo, hi - lo, o, WHO " shard");
+  free(todo);
+  return rc;
 }
 
 int cmd_campaign(int argc, char **argv) {
@@ -433,7 +434,7 @@ int cmd_campaign(int argc, char **argv) {
   if (rc) return rc < 0 ? BENCH_EXIT_OK : rc;
   int npos = argc - 1 - optind;
   char **pos = argv + 1 + optind;
-  char err[2048], runner[PATH_MAX], dir[PATH_MAX];
+  char err[4 * PATH_MAX], runner[PATH_MAX], dir[PATH_MAX];
   camp_t c;
   if (!strcmp(sub, "run") || !strcmp(sub, "list")) {
     if (npos != 1 || (!strcmp(sub, "run") && !o.out)) {
@@ -441,99 +442,62 @@ int cmd_campaign(int argc, char **argv) {
               strcmp(sub, "run") ? "" : " and --out DIR");
       return BENCH_EXIT_USAGE;
     }
-    if (camp_load(pos[0], &c, err, sizeof err) != CAMP_OK) {
-      fprintf(stderr, "hugbench: %s\nhugbench: nothing was run\n", err);
-      return BENCH_EXIT_INPUT;
-    }
-    if (!strcmp(sub, "list")) {
-      for (unsigned i = 0; i < c.n_runs; i++)
-        printf("%s\t%lld\t%s\n", c.runs[i].id, c.runs[i].seed, c.runs[i].command);
-      camp_free(&c);
-      return BENCH_EXIT_OK;
-    }
-    if (o.runner) snprintf(runner, sizeof runner, "%s", o.runner);
-    else if (self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "%s", "hugbench");
-    if (o.baseline && set_baseline(&c, o.baseline) != 0) {
-      camp_free(&c);
-      return BENCH_EXIT_INPUT;
-    }
-    if ((mkdir(o.out, 0777) != 0 && errno != EEXIST) || realpath(o.out, dir) == NULL ||
-        write_plan(dir, pos[0], runner, c.baseline) != 0) {
-      fprintf(stderr, WHO ": %s: cannot write: %s\n", o.out, strerror(errno));
-      camp_free(&c);
-      return BENCH_EXIT_OUTPUT;
-    }
-    int lock = ses_lock_dir(dir); /* one campaign at a time in DIR */
-    unsigned *todo = lock >= 0 ? malloc(c.n_runs * sizeof *todo) : NULL;
-    for (unsigned i = 0; todo && i < c.n_runs; i++) todo[i] = i;
-    rc = todo ? execute(&c, dir, runner, todo, c.n_runs, &o) : BENCH_EXIT_OUTPUT;
-    free(todo);
-    if (lock >= 0) close(lock);
-    camp_free(&c);
-    return rc;
+    return cmd_run_list(sub, pos[0], &o);
   }
   if (strcmp(sub, "resume") && strcmp(sub, "collect") && strcmp(sub, "shard")) {
-    fprintf(stderr, WHO ": unknown subcommand '%s' (run, resume, collect, shard, list)\n", sub);
+    fprintf(stderr, WHO ": unknown subcommand '%s' (run, resume, collect, shard, list)\n", esc(sub));
     return BENCH_EXIT_USAGE;
   }
   if (npos != (strcmp(sub, "shard") ? 1 : 2)) {
     fprintf(stderr, WHO " %s: give DIR%s (see --help)\n", sub, strcmp(sub, "shard") ? "" : " K/N");
     return BENCH_EXIT_USAGE;
   }
-  int shard_k = 0, shard_n = 0;
-  if (!strcmp(sub, "shard")) {
-    char *e1, *e2 = NULL;
-    long a = strtol(pos[1], &e1, 10), b = *e1 == '/' ? strtol(e1 + 1, &e2, 10) : 0;
-    if (e1 == pos[1] || *e1 != '/' || !e2 || *e2 || b < 1 || a < 1 || a > b) {
-      fprintf(stderr, WHO " shard: '%s' is not K/N with 1 <= K <= N\n", pos[1]);
-      return BENCH_EXIT_USAGE;
-    }
-    shard_k = (int)a, shard_n = (int)b;
+  unsigned shard_k = 0, shard_n = 0;
+  if (!strcmp(sub, "shard") && camp_shard_parse(pos[1], &shard_k, &shard_n) != 0) {
+    fprintf(stderr, WHO " shard: '%s' is not K/N with 1 <= K <= N <= %d (decimal digits)\n",
+            esc(pos[1]), CAMP_MAX_RUNS);
+    return BENCH_EXIT_USAGE;
   }
-  snprintf(dir, sizeof dir, "%s", pos[0]);
-  runner[0] = '\0';
-  if ((rc = open_plan(dir, sizeof dir, &c, runner, sizeof runner)) != 0) return rc;
-  if (o.baseline && set_baseline(&c, o.baseline) != 0) {
-    camp_free(&c);
+  if (realpath(pos[0], dir) == NULL) {
+    fprintf(stderr, WHO ": %s: %s\n", esc(pos[0]), strerror(errno));
     return BENCH_EXIT_INPUT;
   }
-  if (o.runner || o.baseline) { /* resume --runner/--baseline: for the runs to come, shards too */
-    if (o.runner) snprintf(runner, sizeof runner, "%s", o.runner);
-    if (!strcmp(sub, "resume") && write_plan(dir, c.file, runner, c.baseline) != 0) {
-      fprintf(stderr, WHO ": %s/campaign.plan: cannot write: %s\n", dir, strerror(errno));
-      camp_free(&c);
-      return BENCH_EXIT_OUTPUT;
-    }
+  /* resume writes into DIR: its lock first, before the plan is read or rewritten */
+  int lock = strcmp(sub, "resume") ? -1 : ses_lock_dir(dir);
+  if (!strcmp(sub, "resume") && lock < 0) return BENCH_EXIT_OUTPUT;
+  rc = camp_plan_open(dir, &c, runner, sizeof runner, err, sizeof err);
+  if (rc != CAMP_PLAN_OK) {
+    fprintf(stderr, WHO ": %s\n", esc(err));
+    if (lock >= 0) close(lock);
+    return plan_exit(rc);
   }
-  if (!runner[0] && self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "hugbench");
-  if (!strcmp(sub, "collect")) {
+  if (o.baseline && set_baseline(&c, o.baseline) != 0) rc = BENCH_EXIT_INPUT;
+  if (!rc && o.runner && camp_path(runner, sizeof runner, "%s", o.runner) != 0) {
+    fprintf(stderr, WHO ": --runner: the path is too long\n");
+    rc = BENCH_EXIT_USAGE;
+  }
+  if (!rc && (o.runner || o.baseline) && !strcmp(sub, "resume")) {
+    /* resume --runner/--baseline: for the runs to come, shards too */
+    int pr = camp_plan_write(dir, &c, runner, err, sizeof err);
+    if (pr != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
+    rc = plan_exit(pr);
+  }
+  if (!rc && !runner[0] && self_path(runner, sizeof runner) != 0)
+    snprintf(runner, sizeof runner, "hugbench");
+  if (rc) {
+  } else if (!strcmp(sub, "collect")) {
     rc = collect(&c, dir, o.quiet);
   } else if (!strcmp(sub, "shard")) {
-    unsigned n;
-    unsigned *todo = read_todo(dir, &c, &n);
-    if (!todo) {
-      fprintf(stderr, WHO " shard: %s/todo: cannot read\n", dir);
-      camp_free(&c);
-      return BENCH_EXIT_INPUT;
-    }
-    unsigned lo = (unsigned)((unsigned long long)(shard_k - 1) * n / (unsigned)shard_n),
-             hi = (unsigned)((unsigned long long)shard_k * n / (unsigned)shard_n);
-    const char *cpt = getenv("SLURM_CPUS_PER_TASK");
-    if (!o.jobs_set && cpt && atoi(cpt) > 0) o.jobs = atoi(cpt) > 64 ? 64 : atoi(cpt);
-    rc = camp_run_local(&c, dir, todo + lo, hi - lo, o.jobs, runner, o.quiet, err, sizeof err);
-    if (rc < 0) fprintf(stderr, WHO " shard: %s\n", err);
-    rc = rc < 0 ? (rc <= -128 ? -rc : BENCH_EXIT_OUTPUT) : BENCH_EXIT_OK;
-    free(todo);
+    rc = cmd_shard(&c, dir, runner, shard_k, shard_n, &o);
   } else { /* resume */
-    int lock = ses_lock_dir(dir);
-    unsigned *todo = lock >= 0 ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL, n = 0;
+    unsigned *todo = malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo), n = 0;
     for (unsigned i = 0; todo && i < c.n_runs; i++)
       if (camp_run_state(&c, dir, i) != CAMP_RUN_DONE) todo[n++] = i;
     if (!o.quiet) fprintf(stderr, WHO " resume: %u of %u run(s) to run again\n", n, c.n_runs);
     rc = todo ? execute(&c, dir, runner, todo, n, &o) : BENCH_EXIT_OUTPUT;
     free(todo);
-    if (lock >= 0) close(lock);
   }
+  if (lock >= 0) close(lock);
   camp_free(&c);
   return rc;
 }

@@ -134,19 +134,29 @@ typedef enum {
 } camp_run_state_t;
 camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run);
 
+/* Called by camp_run_local() as each run ends: the run, how many ended of
+ * n, its wait status, its wall time and the estimated time left (s). */
+typedef void (*camp_progress_fn)(void *ctx, const camp_run_t *r, unsigned done, unsigned n,
+                                 int status, double wall, double eta);
+
 /* Runs the runs todo[0 .. n-1] of c into dir, `jobs` at a time, each as a
  * child process `RUNNER test FILE --seed N --set ... --out DIR/runs/ID
  * --quiet --no-dds` (runner: a hugbench, or a program that takes its
  * arguments), its output in DIR/runs/ID/test.log; writes each one's status
- * file when it ends, and a line per finished run with the progress and an
- * ETA on stderr (unless quiet).  A child that dies by a signal is recorded
- * as such; the others go on.  On SIGINT or SIGTERM the running children get
- * SIGTERM and no more start.  Returns the number of runs that ended, a
- * negative CAMP_E* (the message in err), or -(128 + N) when interrupted by
- * signal N (after the running children ended).  Blocks until they are done.
- * Installs its own SIGINT and SIGTERM handlers meanwhile (restored after). */
+ * file when it ends (a temporary file renamed) and calls progress (may be
+ * NULL) with ctx.  DIR/runs/ID is made with the marker CAMP_RUN_MARKER in
+ * it (hug/bench_camp_plan.h); what an earlier attempt left there is removed
+ * only when it holds that marker (anything else in its place is an error,
+ * left alone).  A child that dies by a signal is recorded as such; the
+ * others go on.  On SIGINT or SIGTERM the running children get SIGTERM and
+ * no more start.  Returns the number of runs that ended, a negative CAMP_E*
+ * (the message in err: a path too long, a folder in the way), or -(128 + N)
+ * when interrupted by signal N (after the running children ended).  Blocks
+ * until they are done.  Installs its own SIGINT and SIGTERM handlers
+ * meanwhile (restored after). */
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
-                   const char *runner, int quiet, char *err, size_t errlen);
+                   const char *runner, camp_progress_fn progress, void *ctx, char *err,
+                   size_t errlen);
 
 /* Merges what dir holds for every run of c into dir/campaign.json and
  * dir/junit.xml (fixtures/campaigns/README.md has their fields), and writes
