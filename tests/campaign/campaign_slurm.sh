@@ -10,7 +10,15 @@
 #     those and the campaign.json is again the local one;
 #  3. a run whose test dies by SIGSEGV is an error with its reason, the
 #     others pass;
-#  4. Slurm unreachable (SLURM_CONF of the stopped cluster; no sbatch on
+#  4. hostile paths and values: run from and into a folder whose name holds
+#     a blank, a % and both quotes, the campaign passes (the script's
+#     #SBATCH lines quoted, % doubled; each task's output in DIR/slurm); a
+#     DIR with a newline or a backslash is refused before anything is
+#     submitted (exit 4); --partition and --time with a newline: exit 2; a
+#     campaign id with a newline (refused by the loader, exit 3, or kept off
+#     any line of its own): nothing the user did not write runs (no INJECTED
+#     file anywhere);
+#  5. Slurm unreachable (SLURM_CONF of the stopped cluster; no sbatch on
 #     PATH): nothing submitted, the message, exit 9.
 # Exit 77 (skipped) where Slurm or munge is not installed.
 set -uo pipefail
@@ -113,7 +121,40 @@ PY
 xmllint --noout --schema "$src/tests/reports/junit.xsd" "$DIR/s3/junit.xml" 2>/dev/null || fail "junit.xml does not validate"
 grep -q '<error message="hugbench test died by SIGSEGV' "$DIR/s3/junit.xml" || fail "junit.xml has no error for the crash"
 
-# 4. Slurm unreachable
+# 4. hostile paths and values
+weird="$DIR/a b%x'q\"z"
+mkdir -p "$weird" || fail "cannot make $weird"
+(cd "$weird" && "$hb" campaign run "$src/tests/campaign/crash.yaml" --out "$weird/c" --slurm --quiet) >"$DIR/w.out" 2>&1 ||
+  fail "a DIR with a blank, a % and quotes: exit $? ($(tail -3 "$DIR/w.out"))"
+grep -q '^#SBATCH --output="[^"]*/a b%%x'"'"'q\\"z/c/slurm/%A_%a.out"$' "$weird/c/campaign.sbatch" ||
+  fail "the output line is not quoted with % doubled: $(grep output "$weird/c/campaign.sbatch")"
+[ "$(ls "$weird/c/slurm" | grep -c '^[0-9]*_[0-9]*\.out$')" -eq 3 ] || fail "no output of each task in DIR/slurm: $(ls "$weird/c/slurm")"
+grep -q '"verdict": "pass"' "$weird/c/campaign.json" || fail "a DIR with a blank, a % and quotes: no run passed"
+nl='
+'
+jobs_before=$(squeue -h -o %i | wc -l)
+for bad in "$DIR/new${nl}line" "$DIR/back\\slash"; do
+  "$hb" campaign run "$camp" --out "$bad" --slurm >"$DIR/b.out" 2>&1
+  rc=$?
+  [ "$rc" -eq 4 ] || fail "DIR $(printf '%s' "$bad" | tr '\n' '|'): exit $rc, not 4"
+  grep -q 'cannot go into an #SBATCH line; nothing was submitted' "$DIR/b.out" || fail "DIR with a newline: $(cat "$DIR/b.out")"
+  [ ! -e "$bad/campaign.sbatch" ] || fail "DIR $(printf '%s' "$bad" | tr '\n' '|'): a batch script was written"
+done
+for opt in "--partition=hug${nl}touch INJECTED" "--time=10${nl}touch INJECTED"; do
+  "$hb" campaign run "$camp" --out "$DIR/o" --slurm "$opt" >"$DIR/o.out" 2>&1
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "$(printf '%s' "$opt" | tr '\n' '|'): exit $rc, not 2"
+  [ ! -e "$DIR/o" ] || fail "$(printf '%s' "$opt" | tr '\n' '|'): DIR was written"
+done
+[ "$(squeue -h -o %i | wc -l)" -eq "$jobs_before" ] || fail "a refused campaign submitted a job"
+printf 'format: 1\nid: "x\\ntouch INJECTED #"\nseed: 5\nscenarios: [%s]\n' "$src/tests/set/short.yaml" >"$weird/id.yaml"
+(cd "$weird" && "$hb" campaign run id.yaml --out "$weird/i" --slurm --quiet) >"$DIR/i.out" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || fail "an id with a newline: exit $rc, not 0 or 3 ($(tail -3 "$DIR/i.out"))"
+inj=$(find "$DIR" "$src" -maxdepth 1 -name INJECTED; find "$DIR" -name INJECTED)
+[ -z "$inj" ] || fail "a line the user did not write ran: $inj"
+
+# 5. Slurm unreachable
 conf=$SLURM_CONF
 "$CLUSTER" stop "$DIR/cluster" >/dev/null 2>&1
 "$hb" campaign run "$camp" --out "$DIR/s4" --slurm >"$DIR/s4.out" 2>&1
@@ -125,5 +166,5 @@ PATH=/nonexistent SLURM_CONF=$conf "$hb" campaign run "$camp" --out "$DIR/s5" --
 rc=$?
 [ "$rc" -eq 9 ] || fail "no sbatch: exit $rc, not 9"
 grep -q 'sbatch is not installed' "$DIR/s5.out" || fail "no sbatch: $(cat "$DIR/s5.out")"
-[ "$st" -eq 0 ] && echo "campaign_slurm: --slurm equals -j 2; a cancelled task's runs missing in collect, resumed to the same campaign.json; a SIGSEGV run an error; unreachable Slurm exit 9"
+[ "$st" -eq 0 ] && echo "campaign_slurm: --slurm equals -j 2; a cancelled task's runs missing in collect, resumed to the same campaign.json; a SIGSEGV run an error; a DIR with a blank, % and quotes runs, one with a newline or a backslash and option values with newlines are refused, nothing injected runs; unreachable Slurm exit 9"
 exit "$st"
