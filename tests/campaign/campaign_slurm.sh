@@ -124,7 +124,7 @@ grep -q '<error message="hugbench test died by SIGSEGV' "$DIR/s3/junit.xml" || f
 # 4. hostile paths and values
 weird="$DIR/a b%x'q\"z"
 mkdir -p "$weird" || fail "cannot make $weird"
-(cd "$weird" && "$hb" campaign run "$src/tests/campaign/crash.yaml" --out "$weird/c" --slurm --quiet) >"$DIR/w.out" 2>&1 ||
+(cd "$weird" && "$hb" campaign run "$src/tests/campaign/crash.yaml" --out "$weird/c" --slurm --partition hug --time 10:00 --quiet) >"$DIR/w.out" 2>&1 ||
   fail "a DIR with a blank, a % and quotes: exit $? ($(tail -3 "$DIR/w.out"))"
 grep -q '^#SBATCH --output="[^"]*/a b%%x'"'"'q\\"z/c/slurm/%A_%a.out"$' "$weird/c/campaign.sbatch" ||
   fail "the output line is not quoted with % doubled: $(grep output "$weird/c/campaign.sbatch")"

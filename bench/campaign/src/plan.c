@@ -386,6 +386,7 @@ static int check_hashes(const char *dir, const plan_t *pl, char *err, size_t err
       snprintf(now, sizeof now, "fnv1a64:%016llx", (unsigned long long)h);
     else snprintf(now, sizeof now, "unreadable");
     if (!strcmp(now, e->hash)) continue;
+    if (err == NULL || errlen == 0) return CAMP_PLAN_ECHANGED;
     if (changed++ == 0)
       k += (size_t)snprintf(err + k, errlen - k, "%s changed since %s was planned:", "inputs", dir);
     if (k < errlen)
