@@ -163,6 +163,17 @@ inputs)
   grep -q "vehicle .*v.yaml" out || fail "resume: the message does not name the vehicle: $(cat out)"
   cp "$src/fixtures/vehicles/hug200.yaml" v.yaml
   "$hb" campaign resume c --quiet >out 2>&1 || fail "resume with the inputs as planned: exit $? ($(cat out))"
+  # the plan carries any path: a working directory with a newline and a
+  # backslash, a scenario whose name starts with a blank
+  odd="$w/new
+line\\x"
+  mkdir -p "$odd" && cp s.yaml "$odd/ s.yaml" && cp v.yaml "$odd/v.yaml" || exit 1
+  (cd "$odd" && SCN="' s.yaml'" camp c.yaml odd 0.5 && "$hb" campaign run c.yaml --out c --runner "$w/stub.sh" --quiet) >out 2>&1
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "run from a folder with a newline: exit $rc, not 1 (the stub's run has no record): $(cat out)"
+  "$hb" campaign collect "$odd/c" --quiet >out 2>&1
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "collect of a plan with a newline in its paths: exit $rc, not 1: $(cat out)"
   # readers: a FIFO is refused at once
   mv c/todo todo.keep && mkfifo c/todo
   timeout 20 "$hb" campaign shard c 1/1 --quiet >out 2>&1

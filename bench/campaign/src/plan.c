@@ -355,11 +355,13 @@ static int parse_plan(const char *dir, char *text, plan_t *pl, char *err, size_t
     else if (!strncmp(s, "version ", 8))
       ok = get_value(sp + 1, pl->version, sizeof pl->version) == 0;
     else if (!strncmp(s, "input ", 6)) {
-      char kind[16], hash[32], path[PATH_MAX];
-      int at = 0;
-      ok = sscanf(sp + 1, "%15s %31s %n", kind, hash, &at) == 2 && at > 0 &&
-           get_value(sp + 1 + at, path, sizeof path) == 0 && input_add(&pl->in, kind, path) == 0;
-      if (ok) snprintf(pl->in.v[pl->in.n - 1].hash, sizeof hash, "%s", hash);
+      /* "input KIND HASH PATH", one blank between (a path may start with one) */
+      char *kind = sp + 1, *hash = strchr(kind, ' '), *path = hash ? strchr(hash + 1, ' ') : NULL;
+      char p[PATH_MAX];
+      ok = path != NULL && hash - kind < 16 && path - hash - 1 < 32;
+      if (ok) *hash++ = '\0', *path++ = '\0';
+      ok = ok && get_value(path, p, sizeof p) == 0 && input_add(&pl->in, kind, p) == 0;
+      if (ok) snprintf(pl->in.v[pl->in.n - 1].hash, sizeof pl->in.v[0].hash, "%s", hash);
     } else ok = 0;
     if (!ok) {
       say(err, errlen, "%s/campaign.plan:%u: not a line of a plan", dir, line);
