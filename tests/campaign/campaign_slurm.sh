@@ -138,7 +138,7 @@ for bad in "$DIR/new${nl}line" "$DIR/back\\slash"; do
   rc=$?
   [ "$rc" -eq 4 ] || fail "DIR $(printf '%s' "$bad" | tr '\n' '|'): exit $rc, not 4"
   grep -q 'cannot go into an #SBATCH line; nothing was submitted' "$DIR/b.out" || fail "DIR with a newline: $(cat "$DIR/b.out")"
-  [ ! -e "$bad/campaign.sbatch" ] || fail "DIR $(printf '%s' "$bad" | tr '\n' '|'): a batch script was written"
+  [ ! -e "$bad" ] || fail "DIR $(printf '%s' "$bad" | tr '\n' '|'): made (and written)"
 done
 for opt in "--partition=hug${nl}touch INJECTED" "--time=10${nl}touch INJECTED"; do
   "$hb" campaign run "$camp" --out "$DIR/o" --slurm "$opt" >"$DIR/o.out" 2>&1

@@ -214,6 +214,14 @@ slurm-args)
   [ "$rc" -eq 4 ] || fail "DIR with a newline: exit $rc, not 4"
   grep -q "cannot go into an #SBATCH line" out || fail "DIR with a newline: $(cat out)"
   [ ! -e submitted.sbatch ] || fail "DIR with a newline: submitted"
+  [ ! -e "$w/new${nl}line" ] || fail "DIR with a newline: made (and written)"
+  # run from a working directory with a newline (the script's --chdir)
+  mkdir "$w/cwd${nl}nl" || exit 1
+  (cd "$w/cwd${nl}nl" && PATH="$w/bin:$PATH" "$hb" campaign run "$w/c.yaml" --out c --slurm --no-wait) >out 2>&1
+  rc=$?
+  [ "$rc" -eq 4 ] && grep -q "the working directory .*cannot go into an #SBATCH line" out ||
+    fail "a working directory with a newline: exit $rc: $(cat out)"
+  [ ! -e submitted.sbatch ] && [ ! -e "$w/cwd${nl}nl/c" ] || fail "a working directory with a newline: written or submitted"
   # a campaign id with a newline: refused by the loader, or kept off any line of its own
   camp i.yaml 'x\ntouch INJECTED #' 0.5
   PATH="$w/bin:$PATH" "$hb" campaign run i.yaml --out c3 --slurm --no-wait >out 2>&1

@@ -594,9 +594,14 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen) {
  * (an output file name pattern).  -1 for a control character or a
  * backslash in s (a file name pattern drops backslashes): no #SBATCH line
  * carries those. */
+int camp_sbatch_path_ok(const char *path) {
+  for (const unsigned char *p = (const unsigned char *)path; *p; p++)
+    if (*p < 0x20 || *p == 0x7f || *p == '\\') return 0;
+  return 1;
+}
+
 static int sbatch_value(FILE *f, const char *s, int pct, const char *suffix) {
-  for (const unsigned char *p = (const unsigned char *)s; *p; p++)
-    if (*p < 0x20 || *p == 0x7f || *p == '\\') return -1;
+  if (!camp_sbatch_path_ok(s)) return -1;
   fputc('"', f);
   for (const char *p = s; *p; p++) {
     if (*p == '"') fputc('\\', f);
@@ -642,9 +647,8 @@ int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const c
   free(cmd);
   if (fclose(f) != 0) rc = CAMP_PLAN_EIO, say(err, errlen, "out of memory");
   if (rc == CAMP_PLAN_OK && badp) {
-    say(err, errlen, "%s %s: a path with a control character (a newline, a tab) or a "
-        "backslash cannot go into an #SBATCH line; nothing was submitted: run the campaign from "
-        "and into folders without them", badp == dir ? "DIR" : "the working directory", badp);
+    say(err, errlen, "%s %s: " CAMP_SBATCH_PATH_MSG, badp == dir ? "DIR" : "the working directory",
+        badp);
     rc = CAMP_PLAN_EPATH;
   }
   if (rc == CAMP_PLAN_OK && camp_write_file(dir, "campaign.sbatch", text, len) != 0) {

@@ -391,6 +391,15 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
     camp_free(&c);
     return rc != 0 ? BENCH_EXIT_USAGE : BENCH_EXIT_INPUT;
   }
+  char cwd[PATH_MAX] = "";
+  if (o->slurm && (getcwd(cwd, sizeof cwd) == NULL || !camp_sbatch_path_ok(cwd) ||
+                   !camp_sbatch_path_ok(o->out))) { /* before DIR is made */
+    fprintf(stderr, WHO ": %s %s: " CAMP_SBATCH_PATH_MSG "\n",
+            camp_sbatch_path_ok(o->out) ? "the working directory" : "DIR",
+            esc(camp_sbatch_path_ok(o->out) ? cwd : o->out));
+    camp_free(&c);
+    return BENCH_EXIT_OUTPUT;
+  }
   if ((mkdir(o->out, 0777) != 0 && errno != EEXIST) || realpath(o->out, dir) == NULL) {
     fprintf(stderr, WHO ": %s: cannot write: %s\n", esc(o->out), strerror(errno));
     camp_free(&c);

@@ -112,6 +112,13 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen);
  * (o), _EPATH (dir or cwd holds a control character, a newline included,
  * or a backslash, which no #SBATCH line can carry: nothing written) or
  * _EIO. */
+/* 1 when path can go into an #SBATCH line (no control character, no
+ * backslash), else 0; CAMP_SBATCH_PATH_MSG says why not. */
+int camp_sbatch_path_ok(const char *path);
+#define CAMP_SBATCH_PATH_MSG                                                               \
+  "a path with a control character (a newline, a tab) or a backslash cannot go into an "  \
+  "#SBATCH line; nothing was submitted: run the campaign from and into folders without them"
+
 int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const char *self,
                       unsigned n, unsigned k, const camp_slurm_opts_t *o, char *err,
                       size_t errlen);
