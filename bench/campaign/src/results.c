@@ -271,10 +271,9 @@ static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o
                                           r->value[p], "si", num_or_null(r->si[p])));
   json_object_set_new(e, "values", vals);
   json_object_set_new(e, "command", json_string(r->command));
-  char rd[PATH_MAX]; /* ids are short: never too long */
-  json_object_set_new(e, "dir", camp_path(rd, sizeof rd, "runs/%s/%s", r->id, sc->id) == 0
-                                    ? json_string(rd)
-                                    : json_null());
+  char rd[CAMP_PATH_MAX + 160];
+  snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
+  json_object_set_new(e, "dir", json_string(rd));
   json_object_set_new(e, "verdict", json_string(k_verdicts[o->verdict]));
   json_object_set_new(e, "reason", o->reason[0] ? json_string(o->reason) : json_null());
   json_t *checks;
