@@ -11,15 +11,6 @@ add_test(NAME campaign_local
 add_test(NAME campaign_sensitivity
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sensitivity)
-add_test(NAME campaign_baseline
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
-          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
-set_tests_properties(campaign_loader campaign_local campaign_sensitivity campaign_baseline PROPERTIES
-  LABELS "cli" TIMEOUT 300)
-add_test(NAME campaign_slurm
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
-          ${PROJECT_SOURCE_DIR})
-set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # What a campaign refuses or does safely with hostile input (guards.sh: one
 # case a test): terminal escapes, a 1103-byte working directory, a DIR in
 # use, shard K/N, inputs changed since the plan, Slurm option values.
@@ -29,3 +20,12 @@ foreach(_case escape deep lock shard inputs slurm-args)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/guard-${_case} ${_case})
   set_tests_properties(campaign_guard_${_case} PROPERTIES LABELS "cli" TIMEOUT 120)
 endforeach()
+add_test(NAME campaign_baseline
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
+set_tests_properties(campaign_loader campaign_local campaign_sensitivity campaign_baseline PROPERTIES
+  LABELS "cli" TIMEOUT 300)
+add_test(NAME campaign_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
