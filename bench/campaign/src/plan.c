@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "hug/bench_camp_plan.h"
+#include "hug/rpt_files.h"
 #include "hug/bench_input.h"
 #include "hug/bench_scenario.h"
 
@@ -52,28 +53,17 @@ int camp_path(char *buf, size_t n, const char *fmt, ...) {
 }
 
 int camp_write_file(const char *dir, const char *name, const void *data, size_t len) {
-  char path[PATH_MAX], tmp[PATH_MAX];
-  if (camp_path(path, sizeof path, "%s/%s", dir, name) != 0 ||
-      camp_path(tmp, sizeof tmp, "%s/.%s.XXXXXX", dir, name) != 0)
-    return -1;
-  int fd = mkostemp(tmp, O_CLOEXEC);
-  if (fd < 0) return -1;
-  int rc = 0;
-  for (size_t w = 0; w < len && rc == 0;) {
-    ssize_t k = write(fd, (const char *)data + w, len - w);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) rc = -1;
-    else w += (size_t)k;
-  }
-  if (fchmod(fd, 0644) != 0) rc = -1;
-  int e = errno;
-  if (close(fd) != 0 && rc == 0) rc = -1, e = errno;
-  if (rc == 0 && rename(tmp, path) != 0) rc = -1, e = errno;
-  if (rc != 0) {
-    (void)unlink(tmp);
+  char path[PATH_MAX];
+  rpt_out_t o;
+  if (camp_path(path, sizeof path, "%s/%s", dir, name) != 0) return -1;
+  if (rpt_out_open(&o, path, NULL, 0) != 0) return -1;
+  if (fwrite(data, 1, len, o.f) != len) {
+    int e = errno;
+    rpt_out_abort(&o);
     errno = e;
+    return -1;
   }
-  return rc;
+  return rpt_out_commit(&o, NULL, 0) == 0 ? 0 : -1;
 }
 
 /* ======================================================================
