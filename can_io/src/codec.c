@@ -1,6 +1,7 @@
 /* Generic, bit-exact pack and unpack over the message table; CRC-8 SAE
  * J1850; alive counters; receive checks. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "hug/can_io.h"
@@ -20,6 +21,19 @@ const char *canio_strerror(int err) {
   case CANIO_EERRFRAME: return "error frame";
   default: return "unknown CAN error";
   }
+}
+
+int canio_reject_msg(uint32_t id, int reason) {
+  return reason == CANIO_EERRFRAME ? -1 : canio_find(id);
+}
+
+const char *canio_reject_name(uint32_t id, int reason, char *buf, size_t n) {
+  if (!buf || n == 0) return buf;
+  int m = canio_reject_msg(id, reason);
+  if (m >= 0) snprintf(buf, n, "%s: %s", canio_messages[m].name, canio_strerror(reason));
+  else if (reason == CANIO_EERRFRAME) snprintf(buf, n, "error class 0x%03X: %s", (unsigned)id, canio_strerror(reason));
+  else snprintf(buf, n, "0x%0*X: %s", id > 0x7FFu ? 8 : 3, (unsigned)id, canio_strerror(reason));
+  return buf;
 }
 
 /* CRC-8 SAE J1850 (poly 0x1D) table, generated once by bitwise division. */

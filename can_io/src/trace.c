@@ -426,7 +426,7 @@ int canio_trace_read_file(const char *path, canio_trace_frame_cb cb, void *user,
   if (n_frames) *n_frames = 0;
   if (err && errlen) err[0] = '\0';
   if (!path || !cb) return CANIO_TRACE_EINVAL;
-  FILE *fp = fopen(path, "r");
+  FILE *fp = fopen(path, "re");
   if (!fp) {
     int e = errno;
     char eb[96];

@@ -1,5 +1,7 @@
 # CAN protocol and transport tests
 hug_test(test_trace)
+# the one naming rule of rejected frames, and events.csv's frame_rejected
+hug_test(test_reject_name)
 # the CAN controller's decisions (--bitrate, hug.dbc's bitrate, link kinds)
 hug_test(test_canctl)
 target_link_libraries(test_canctl PRIVATE hug_can_ctl)

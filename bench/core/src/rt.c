@@ -493,10 +493,13 @@ static void send_due(bench_rt_t *rt) {
 }
 
 /* ---- commands in ------------------------------------------------------------ */
-/* A rejected frame's event: at most one per message per
- * BENCH_REJECT_EVENT_PERIOD of simulated time. */
+/* A rejected frame's event (a = its identifier, or an error frame's class;
+ * b = the reason): at most one per message per BENCH_REJECT_EVENT_PERIOD of
+ * simulated time, the message named by the rule of canio_reject_msg (the
+ * identifier's, whatever the frame's kind), and one for all the frames that
+ * name none (identifiers of no message, error frames). */
 static void reject_event(bench_rt_t *rt, const canio_frame_t *f, int reason) {
-  int m = (f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_ERR)) ? -1 : canio_find(f->id);
+  int m = canio_reject_msg(f->id, reason);
   int slot = m >= 0 && m < CANIO_MSG_COUNT ? m : CANIO_MSG_COUNT;
   if (rt->state.t < rt->reject_event_next[slot]) {
     rt->counters.reject_events_suppressed++;

@@ -1,13 +1,16 @@
 /* The controller of a run: a process (hugctl or the board's own program on
  * an interface) started, silenced, killed and restarted by the clock, or
  * the reference controller in process, stepped on the in-process bus. */
+#define _GNU_SOURCE /* pipe2, close_range */
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -15,30 +18,66 @@
 #include "run_priv.h"
 
 #define CTL_READY_S 30 /* at most this long for a controller's ready line */
+#define CTL_READY_FD 3 /* the ready descriptor, in the controller */
 
-/* Waits for the ready line hugctl writes to --ready-fd once it listens
- * (fixtures/controller/README.md); 0 when it came. */
+enum { READY_LINE, READY_LATE, READY_CLOSED };
+
+/* Waits for the ready line (can_io/INTEGRATION.md, "The ready line"):
+ * whatever the controller writes to its ready descriptor up to the first
+ * newline, within CTL_READY_S of wall time.  The text is not interpreted;
+ * its first cap - 1 bytes are kept in got (for a warning).  Returns
+ * READY_LINE, READY_LATE (no newline in time) or READY_CLOSED (the
+ * descriptor closed, or failed, before a newline: the controller ended, or
+ * does not take --ready-fd). */
 static int ctl_wait_ready(int fd, char *got, size_t cap) {
   size_t len = 0;
   struct timespec t0, now;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   got[0] = '\0';
   for (;;) {
-    if (strchr(got, '\n')) return strncmp(got, "hugctl: ready", 13) == 0 ? 0 : -1;
     clock_gettime(CLOCK_MONOTONIC, &now);
     long left = CTL_READY_S * 1000L - ((now.tv_sec - t0.tv_sec) * 1000L +
                                        (now.tv_nsec - t0.tv_nsec) / 1000000L);
+    if (left <= 0) return READY_LATE;
     struct pollfd p = {.fd = fd, .events = POLLIN};
-    if (left <= 0 || len + 1 >= cap) return -1;
     int rc = poll(&p, 1, (int)left);
     if (rc < 0 && errno == EINTR) continue;
-    if (rc <= 0) return -1;
-    ssize_t n = read(fd, got + len, cap - 1 - len);
+    if (rc < 0) return READY_CLOSED;
+    if (rc == 0) return READY_LATE;
+    char buf[256];
+    ssize_t n = read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return -1; /* closed without the line: it ended */
-    len += (size_t)n;
+    if (n <= 0) return READY_CLOSED;
+    char *nl = memchr(buf, '\n', (size_t)n);
+    size_t take = nl ? (size_t)(nl - buf) : (size_t)n;
+    if (take > cap - 1 - len) take = cap - 1 - len;
+    memcpy(got + len, buf, take);
+    len += take;
     got[len] = '\0';
+    if (nl) return READY_LINE;
   }
+}
+
+/* In the child, before exec: only 0, 1, 2 and (ready >= 0) the ready
+ * descriptor, as CTL_READY_FD, stay open.  Whatever else the bench holds
+ * (the record's files, the CAN socket, the lock file, the Modbus and DDS
+ * sockets, descriptors the bench inherited, some a library opened without
+ * O_CLOEXEC, even while this fork happened) is closed.  Async-signal-safe. */
+static int child_descriptors(int ready) {
+  int first = 3;
+  if (ready >= 0) {
+    if (ready != CTL_READY_FD && dup2(ready, CTL_READY_FD) != CTL_READY_FD) return -1;
+    if (fcntl(CTL_READY_FD, F_SETFD, 0) != 0) return -1; /* kept across exec */
+    first = CTL_READY_FD + 1;
+  }
+  if (close_range((unsigned)first, ~0U, 0) == 0) return 0;
+  struct rlimit rl; /* a kernel before 5.9 */
+  rlim_t max = getrlimit(RLIMIT_NOFILE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+                       rl.rlim_cur < 65536
+                   ? rl.rlim_cur
+                   : 65536;
+  for (rlim_t fd = (rlim_t)first; fd < max; fd++) close((int)fd);
+  return 0;
 }
 
 int ses_die_with_parent(pid_t parent) {
@@ -54,37 +93,50 @@ int ses_die_with_parent(pid_t parent) {
  * restarts are forked here too (ses_controller_restart). */
 static pthread_t g_ctl_thread;
 
-/* Starts o->controller_cmd on the run's interface and clock (sh -c).  In
- * lockstep it must listen before the first heartbeat: a controller that
- * takes --ready-fd (o->ctl_ready) is waited for until it says so; any
- * other gets 0.3 s. */
+/* Starts o->controller_cmd on the run's interface and clock:
+ * /bin/sh -c 'exec CMD "$@"' with --if IF --clock MODE [--ready-fd 3] as
+ * the arguments (can_io/INTEGRATION.md, "How the bench starts a
+ * controller").  In lockstep it must listen before the first heartbeat: a
+ * controller that takes --ready-fd (o->ctl_ready) is waited for until it
+ * says so (its ready line); any other gets 0.3 s. */
 pid_t ses_controller_spawn(const ses_opts_t *o) {
-  char cmd[2048];
+  static const char script[] = "c=$1; shift; eval \"exec $c \\\"\\$@\\\"\"";
   int p[2] = {-1, -1};
-  int ready = o->ctl_ready && o->lockstep && pipe(p) == 0;
-  if (ready)
-    snprintf(cmd, sizeof cmd, "exec %s --if %s --clock lockstep --ready-fd %d", o->controller_cmd,
-             o->ifname, p[1]);
-  else
-    snprintf(cmd, sizeof cmd, "exec %s --if %s --clock %s", o->controller_cmd, o->ifname,
-             o->lockstep ? "lockstep" : "realtime");
+  int ready = o->ctl_ready && o->lockstep && pipe2(p, O_CLOEXEC) == 0;
+  char fdarg[16];
+  snprintf(fdarg, sizeof fdarg, "%d", CTL_READY_FD);
   pid_t self = getpid();
   int die_with_us = pthread_equal(pthread_self(), g_ctl_thread);
   pid_t pid = fork();
   if (pid == 0) {
     if (die_with_us && ses_die_with_parent(self) != 0) _exit(127);
-    if (ready) close(p[0]);
-    execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+    if (child_descriptors(ready ? p[1] : -1) != 0) _exit(127);
+    if (ready)
+      execl("/bin/sh", "sh", "-c", script, "sh", o->controller_cmd, "--if", o->ifname, "--clock",
+            "lockstep", "--ready-fd", fdarg, (char *)NULL);
+    else
+      execl("/bin/sh", "sh", "-c", script, "sh", o->controller_cmd, "--if", o->ifname, "--clock",
+            o->lockstep ? "lockstep" : "realtime", (char *)NULL);
     _exit(127);
   }
   if (ready) {
-    char got[256];
+    char got[256], e[4 * sizeof got + 8];
     close(p[1]);
-    if (pid > 0 && ctl_wait_ready(p[0], got, sizeof got) != 0)
+    int r = pid > 0 ? ctl_wait_ready(p[0], got, sizeof got) : READY_LINE;
+    if (r == READY_LATE)
       fprintf(stderr,
-              "hugbench: warning: the controller did not say it listens (--ready-fd) within %d s%s%s; "
-              "the run goes on\n",
-              CTL_READY_S, got[0] ? ": " : "", got);
+              "hugbench: warning: --controller-ready: the controller wrote no ready line "
+              "(a line ending in a newline) to descriptor %d within %d s%s%s%s; the run goes "
+              "on: the start handshake waits for its first answer\n",
+              CTL_READY_FD, CTL_READY_S, got[0] ? " (it wrote '" : "",
+              got[0] ? ses_escape(e, sizeof e, got) : "", got[0] ? "' without a newline)" : "");
+    else if (r == READY_CLOSED)
+      fprintf(stderr,
+              "hugbench: warning: --controller-ready: the controller closed descriptor %d "
+              "without a ready line%s%s%s (it ended, or does not take --ready-fd); the run "
+              "goes on\n",
+              CTL_READY_FD, got[0] ? " (it wrote '" : "", got[0] ? ses_escape(e, sizeof e, got) : "",
+              got[0] ? "' without a newline)" : "");
     close(p[0]);
   } else if (pid > 0 && o->lockstep) {
     /* let the controller open its socket before the first heartbeat */

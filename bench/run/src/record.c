@@ -1,9 +1,11 @@
+#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/utsname.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "hug/bench_record.h"
 
@@ -11,14 +13,22 @@
 #define HUG_GIT_REVISION "unknown"
 #endif
 
+/* j (taken) as DIR/NAME, through NAME.tmp (O_CLOEXEC, never through a
+ * link) renamed over it.  0, or -1 (nothing half-written left behind). */
 static int dump_atomic(json_t *j, const char *dir, const char *name) {
   char path[1024], tmp[1100];
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  int rc = json_dump_file(j, tmp, JSON_INDENT(2) | JSON_SORT_KEYS);
+  int np = snprintf(path, sizeof path, "%s/%s", dir, name);
+  int nt = snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
+  if (np < 0 || (size_t)np >= sizeof path || nt < 0 || (size_t)nt >= sizeof tmp) {
+    json_decref(j);
+    return -1; /* a path cut short is never used */
+  }
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+  int rc = fd < 0 ? -1 : json_dumpfd(j, fd, JSON_INDENT(2) | JSON_SORT_KEYS);
   json_decref(j);
+  if (fd >= 0 && close(fd) != 0) rc = -1;
   if (rc != 0) {
-    remove(tmp); /* a full disk: no half-written run.json.tmp left behind */
+    if (fd >= 0) remove(tmp); /* a full disk: no half-written run.json.tmp left behind */
     return -1;
   }
   return rename(tmp, path) == 0 ? 0 : -1;
@@ -54,17 +64,48 @@ static json_t *faults_json(const record_info_t *ri, const bench_rt_t *rt) {
   return faults;
 }
 
-/* run.json's "can": the frames sent and taken, and the received ones rejected, by why. */
-static json_t *can_json(const bench_rt_t *rt) {
+/* run.json's "can": the frames sent and taken, the received ones rejected,
+ * by why (every kind canio_rx_check counts: rx = ok + rejected, rejected =
+ * the sum of the kinds), the send errors and the socket's counters, and the
+ * frames a fault put on the bus: every counter of the summary's CAN lines. */
+static json_t *can_json(const record_info_t *ri, const bench_rt_t *rt) {
   const canio_rx_stats_t *s = &rt->rx.stats;
-  uint32_t rejected = s->unknown_id + s->wrong_len + s->rtr + s->fd + s->ext + s->error_frames +
-                      s->bad_crc + s->counter_stuck + s->out_of_range;
-  return json_pack("{s:I, s:I, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "tx",
-                   (json_int_t)rt->counters.frames_tx, "rx", (json_int_t)rt->counters.frames_rx,
-                   "ok", (int)s->ok, "rejected", (int)rejected, "bad_crc", (int)s->bad_crc,
-                   "counter_stuck", (int)s->counter_stuck, "counter_jump", (int)s->counter_jump,
-                   "frames_lost", (int)s->frames_lost, "unknown_id", (int)s->unknown_id,
-                   "wrong_len", (int)s->wrong_len, "out_of_range", (int)s->out_of_range);
+  const canio_sock_stats_t *ss = ri->can_sock;
+  const struct {
+    const char *name;
+    uint64_t value;
+    int kind; /* a kind of reject: summed into "rejected" */
+  } c[] = {
+      {"tx", rt->counters.frames_tx, 0},
+      {"rx", rt->counters.frames_rx, 0},
+      {"ok", s->ok, 0},
+      {"counter_jump", s->counter_jump, 0},
+      {"frames_lost", s->frames_lost, 0},
+      {"unknown_id", s->unknown_id, 1},
+      {"wrong_len", s->wrong_len, 1},
+      {"rtr", s->rtr, 1},
+      {"fd", s->fd, 1},
+      {"ext", s->ext, 1},
+      {"error_frames", s->error_frames, 1},
+      {"bad_crc", s->bad_crc, 1},
+      {"counter_stuck", s->counter_stuck, 1},
+      {"out_of_range", s->out_of_range, 1},
+      {"tx_errors", rt->counters.tx_errors, 0},
+      {"tx_dropped", ss ? ss->tx_dropped : 0, 0},
+      {"rx_overflow", ss ? ss->rx_overflow_drops : 0, 0},
+      {"netdown", ss ? ss->netdown : 0, 0},
+      {"reject_events_suppressed", rt->counters.reject_events_suppressed, 0},
+      {"injected_flood_frames", rt->counters.flood_frames, 0},
+      {"injected_error_frames", rt->counters.error_frames_sent, 0},
+  };
+  json_t *j = json_object();
+  uint64_t rejected = 0;
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    json_object_set_new(j, c[i].name, json_integer((json_int_t)c[i].value));
+    if (c[i].kind) rejected += c[i].value;
+  }
+  json_object_set_new(j, "rejected", json_integer((json_int_t)rejected));
+  return j;
 }
 
 /* What the loop left, into j: the end time, the simulated and wall time, the
@@ -86,7 +127,7 @@ static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *
                                 "tripped_s", bench_rt_watchdog_tripped_s(rt), "tripped_at_end",
                                 rt->watchdog_tripped));
   json_object_set_new(j, "faults", faults_json(ri, rt));
-  json_object_set_new(j, "can", can_json(rt));
+  json_object_set_new(j, "can", can_json(ri, rt));
   json_object_set_new(j, "cycles",
                       json_pack("{s:I, s:I, s:I, s:I}", "total",
                                 (json_int_t)rt->counters.cycles, "incomplete_answers",

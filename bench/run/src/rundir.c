@@ -1,6 +1,7 @@
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
+#define _GNU_SOURCE /* mkostemp */
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -78,7 +79,7 @@ static int copy_file(const char *from, const char *dir, const char *name) {
     return 0;
   }
   snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", dir, name);
-  out = mkstemp(tmp);
+  out = mkostemp(tmp, O_CLOEXEC);
   if (out < 0) {
     close(in);
     return -1;
@@ -168,6 +169,7 @@ void ses_record_end(ses_t *S) {
     S->ri.can_start = &S->can_start;
     S->ri.can_end = &S->can_end;
     S->ri.can_set = S->can_set;
+    S->ri.can_sock = &S->ss;
   }
   if (!S->end_reason && ses_stopping()) { /* interrupted: the record says by what, and when */
     int sig = ses_stop_signal();

@@ -204,7 +204,7 @@ void ses_summary(ses_t *S) {
   const ses_opts_t *o = S->o;
   char path[1024];
   snprintf(path, sizeof path, "%s/summary.txt", o->out);
-  FILE *sf = fopen(path, "w");
+  FILE *sf = fopen(path, "we");
   if (sf) print_summary(sf, S);
   if (!sf || ferror(sf) || fclose(sf) != 0) {
     fprintf(stderr, "hugbench: %s cannot be written\n", path);

@@ -149,13 +149,9 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
     name = w->label;
     break;
   }
-  case BENCH_EV_RX_REJECT: { /* "BE_CMD: CRC mismatch" */
-    int m = e->b == CANIO_EEXT || e->b == CANIO_EERRFRAME ? -1 : canio_find((uint32_t)e->a);
-    snprintf(w->label, sizeof w->label, "%s: %s", m >= 0 ? canio_messages[m].name : "unknown identifier",
-             canio_strerror(e->b));
-    name = w->label;
+  case BENCH_EV_RX_REJECT: /* "BE_CMD: CRC mismatch", "0x7FF: unknown identifier" */
+    name = canio_reject_name((uint32_t)e->a, e->b, w->label, sizeof w->label);
     break;
-  }
   default: break;
   }
   return name ? name : "";
@@ -305,7 +301,7 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
   FILE **fs[3] = {&w->telemetry, &w->trace, &w->events_csv};
   for (int i = 0; i < 3; i++) {
     snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    *fs[i] = fopen(path, "w");
+    *fs[i] = fopen(path, "we"); /* O_CLOEXEC: no child inherits the record */
     if (!*fs[i]) {
       snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
       for (int j = 0; j < i; j++) fclose(*fs[j]);

@@ -140,6 +140,21 @@ enum {
 };
 const char *canio_strerror(int err);
 
+/* The naming rule of a rejected frame (can_io/INTEGRATION.md, "What a
+ * receiver checks"), the same for every kind.  id is the frame's identifier
+ * as received (11 or 29 bits; for an error frame its error class, the
+ * CAN_ERR_* bits of linux/can/error.h), reason the CANIO_E* code it was
+ * rejected for.  canio_reject_msg returns the message (CANIO_MSG_*) whose
+ * identifier id is, whatever the frame's kind (data, remote, CAN FD,
+ * extended), or -1: an identifier of no message, or an error frame (which
+ * has none).  canio_reject_name writes "WHO: REASON" into buf (n bytes,
+ * cut to fit, NUL-terminated) and returns buf: WHO is that message's name,
+ * else the identifier in hex ("0x7FF", "0x12345678"), or "error class
+ * 0x004" for an error frame; REASON is canio_strerror(reason).  Neither
+ * allocates nor blocks. */
+int canio_reject_msg(uint32_t id, int reason);
+const char *canio_reject_name(uint32_t id, int reason, char *buf, size_t n);
+
 /* ---- CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xorout 0xFF) ------------------ */
 uint8_t canio_crc8_j1850(const uint8_t *data, size_t n);
 /* The E2E CRC of a frame: over id low byte, id high byte, data[1..len-1]. */

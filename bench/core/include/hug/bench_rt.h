@@ -101,9 +101,12 @@ typedef enum {
                                 minimum voltage, or the output off) */
   BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
   BENCH_EV_RX_REJECT,        /* a frame from the bus was rejected (a = its CAN identifier,
-                                b = the CANIO_E* reason); at most one per message (and one
-                                for unknown identifiers) per BENCH_REJECT_EVENT_PERIOD of
-                                simulated time: the counters have them all */
+                                11 or 29 bits, or an error frame's class; b = the CANIO_E*
+                                reason; named by canio_reject_name); at most one per
+                                message (canio_reject_msg, whatever the frame's kind) and
+                                one for all frames of no message per
+                                BENCH_REJECT_EVENT_PERIOD of simulated time: the counters
+                                have them all */
   BENCH_EV_PAUSE_LIMIT,      /* a pause outlasted --max-pause: the run ends as an error
                                 (a = wall milliseconds it was paused) */
 } bench_event_kind_t;

@@ -8,6 +8,7 @@
 #include "hug/bench_scenario.h"
 #include "hug/bench_vehicle.h"
 #include "hug/canio_ctl.h"
+#include "hug/canio_socket.h"
 
 typedef struct {
   const char *dir, *clock, *ifname, *scenario_id, *scenario_title;
@@ -37,6 +38,8 @@ typedef struct {
                                          can_controller); NULL: the in-process bus */
   const canio_ctl_info_t *can_end;    /* ... and at the end (kind NONE: not read) */
   int can_set;                        /* --bitrate set it */
+  const canio_sock_stats_t *can_sock; /* the socket's counters at the end (run.json can:
+                                         tx_dropped, rx_overflow, netdown); NULL: none, 0 */
   double loop_wall_s; /* wall time of the simulation loop (start handshake included,
                          set-up and reports not): run.json loop_wall_s and
                          speed_factor; 0: not known */
