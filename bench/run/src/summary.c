@@ -212,7 +212,9 @@ void ses_summary(ses_t *S) {
   }
   if (!o->quiet) print_summary(stdout, S);
   if (S->pid > 0 && !o->quiet)
-    printf("  controller process %s (status %d)\n",
+    printf("  controller process %s (%s %d)\n",
            S->cstop == 0 ? "exited" : (S->cstop == 1 ? "stopped with SIGTERM" : "killed"),
-           WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus) : -1);
+           WIFSIGNALED(S->cstatus) ? "signal" : "status",
+           WIFSIGNALED(S->cstatus) ? WTERMSIG(S->cstatus)
+                                   : WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus) : -1);
 }
