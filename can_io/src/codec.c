@@ -30,9 +30,12 @@ int canio_reject_msg(uint32_t id, int reason) {
 const char *canio_reject_name(uint32_t id, int reason, char *buf, size_t n) {
   if (!buf || n == 0) return buf;
   int m = canio_reject_msg(id, reason);
-  if (m >= 0) snprintf(buf, n, "%s: %s", canio_messages[m].name, canio_strerror(reason));
-  else if (reason == CANIO_EERRFRAME) snprintf(buf, n, "error class 0x%03X: %s", (unsigned)id, canio_strerror(reason));
-  else snprintf(buf, n, "0x%0*X: %s", id > 0x7FFu ? 8 : 3, (unsigned)id, canio_strerror(reason));
+  if (m >= 0)
+    snprintf(buf, n, "%s: %s", canio_messages[m].name, canio_strerror(reason));
+  else if (reason == CANIO_EERRFRAME)
+    snprintf(buf, n, "error class 0x%03X: %s", (unsigned)id, canio_strerror(reason));
+  else
+    snprintf(buf, n, "0x%0*X: %s", id > 0x7FFu ? 8 : 3, (unsigned)id, canio_strerror(reason));
   return buf;
 }
 

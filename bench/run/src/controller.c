@@ -72,11 +72,12 @@ static int child_descriptors(int ready) {
   }
   if (close_range((unsigned)first, ~0U, 0) == 0) return 0;
   struct rlimit rl; /* a kernel before 5.9 */
-  rlim_t max = getrlimit(RLIMIT_NOFILE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
-                       rl.rlim_cur < 65536
-                   ? rl.rlim_cur
-                   : 65536;
-  for (rlim_t fd = (rlim_t)first; fd < max; fd++) close((int)fd);
+  rlim_t max =
+      getrlimit(RLIMIT_NOFILE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && rl.rlim_cur < 65536
+          ? rl.rlim_cur
+          : 65536;
+  for (rlim_t fd = (rlim_t)first; fd < max; fd++)
+    close((int)fd);
   return 0;
 }
 
@@ -135,8 +136,8 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
               "hugbench: warning: --controller-ready: the controller closed descriptor %d "
               "without a ready line%s%s%s (it ended, or does not take --ready-fd); the run "
               "goes on\n",
-              CTL_READY_FD, got[0] ? " (it wrote '" : "", got[0] ? ses_escape(e, sizeof e, got) : "",
-              got[0] ? "' without a newline)" : "");
+              CTL_READY_FD, got[0] ? " (it wrote '" : "",
+              got[0] ? ses_escape(e, sizeof e, got) : "", got[0] ? "' without a newline)" : "");
     close(p[0]);
   } else if (pid > 0 && o->lockstep) {
     /* let the controller open its socket before the first heartbeat */

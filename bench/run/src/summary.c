@@ -216,5 +216,6 @@ void ses_summary(ses_t *S) {
            S->cstop == 0 ? "exited" : (S->cstop == 1 ? "stopped with SIGTERM" : "killed"),
            WIFSIGNALED(S->cstatus) ? "signal" : "status",
            WIFSIGNALED(S->cstatus) ? WTERMSIG(S->cstatus)
-                                   : WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus) : -1);
+           : WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus)
+                                   : -1);
 }
