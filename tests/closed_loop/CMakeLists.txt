@@ -120,3 +120,22 @@ grep -q 'first out of the band (s)' "$o/report.html" || { echo "report.html does
 echo "first violation: $(grep -o 'first out of the band at [0-9.]* s ([0-9.]*)' "$d/summary.txt")"]=]
   sh $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenario_first_violation PROPERTIES LABELS "scenario" TIMEOUT 120)
+
+# A record is never written through a symbolic link: a link at summary.txt
+# is replaced (its target untouched), one at telemetry.csv (trace.log,
+# events.csv) refuses the run, exit 4, its target untouched.
+add_test(NAME record_links COMMAND sh -c [=[
+o=$2/record-links; rm -rf "$o"; mkdir -p "$o/a" "$o/b" || exit 1
+echo victim > "$o/va"; echo victim > "$o/vb"
+ln -s ../va "$o/a/summary.txt"; ln -s ../vb "$o/b/telemetry.csv"
+run() { "$1" run --clock lockstep --reference "--mission glide --depth 10" --duration 5 --no-dds --quiet --out "$2"; }
+run "$1" "$o/a" || { echo "a link at summary.txt: exit $?, expected 0" >&2; exit 1; }
+[ "$(cat "$o/va")" = victim ] || { echo "summary.txt was written through the link" >&2; exit 1; }
+[ -f "$o/a/summary.txt" ] && [ ! -L "$o/a/summary.txt" ] || { echo "summary.txt is not a file of its own" >&2; exit 1; }
+run "$1" "$o/b" 2>"$o/b.err"; rc=$?
+[ $rc -eq 4 ] || { echo "a link at telemetry.csv: exit $rc, expected 4" >&2; exit 1; }
+[ "$(cat "$o/vb")" = victim ] || { echo "telemetry.csv was written through the link" >&2; exit 1; }
+grep -q "telemetry.csv: cannot write: it is a symbolic link" "$o/b.err" || { cat "$o/b.err" >&2; exit 1; }
+echo "record links: summary.txt replaced, telemetry.csv refused (exit 4), both targets untouched"]=]
+  sh $<TARGET_FILE:hugbench> ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(record_links PROPERTIES LABELS "scenario" TIMEOUT 60)

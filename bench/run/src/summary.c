@@ -1,7 +1,9 @@
 /* The summary of a run: summary.txt and, unless quiet, the console. */
+#include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "run_priv.h"
 
@@ -202,13 +204,25 @@ static void print_summary(FILE *f, const ses_t *S) {
  * controller process ended. */
 void ses_summary(ses_t *S) {
   const ses_opts_t *o = S->o;
-  char path[1024];
-  snprintf(path, sizeof path, "%s/summary.txt", o->out);
-  FILE *sf = fopen(path, "we");
-  if (sf) print_summary(sf, S);
-  if (!sf || ferror(sf) || fclose(sf) != 0) {
-    fprintf(stderr, "hugbench: %s cannot be written\n", path);
+  char path[1024], tmp[1100];
+  int np = snprintf(path, sizeof path, "%s/summary.txt", o->out);
+  int nt = snprintf(tmp, sizeof tmp, "%s/summary.txt.tmp", o->out);
+  if (np < 0 || (size_t)np >= sizeof path || nt < 0 || (size_t)nt >= sizeof tmp) {
+    fprintf(stderr, "hugbench: %s: the path of summary.txt is too long\n", o->out);
     S->rec_failed = 1;
+  } else { /* through a temporary file renamed over it, never through a link */
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+    FILE *sf = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!sf && fd >= 0) close(fd);
+    if (sf) print_summary(sf, S);
+    int bad = !sf || ferror(sf);
+    if (sf && fclose(sf) != 0) bad = 1;
+    if (!bad && rename(tmp, path) != 0) bad = 1;
+    if (bad) {
+      if (fd >= 0) (void)unlink(tmp);
+      fprintf(stderr, "hugbench: %s cannot be written\n", path);
+      S->rec_failed = 1;
+    }
   }
   if (!o->quiet) print_summary(stdout, S);
   if (S->pid > 0 && !o->quiet)

@@ -1,9 +1,11 @@
 /* The run record writer (non-real-time thread). */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "hug/bench_scenario.h"
 #include "hug/bench_psu_desc.h"
@@ -300,10 +302,20 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
   const char *names[3] = {"telemetry.csv", "trace.log", "events.csv"};
   FILE **fs[3] = {&w->telemetry, &w->trace, &w->events_csv};
   for (int i = 0; i < 3; i++) {
-    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    *fs[i] = fopen(path, "we"); /* O_CLOEXEC: no child inherits the record */
+    int np = snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    /* O_CLOEXEC: no child inherits the record; O_NOFOLLOW: never written
+     * through a link */
+    int fd = np < 0 || (size_t)np >= sizeof path
+                 ? -1
+                 : open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (np >= 0 && (size_t)np >= sizeof path) errno = ENAMETOOLONG;
+    *fs[i] = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!*fs[i]) {
-      snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+      int e = errno;
+      if (fd >= 0) close(fd);
+      snprintf(err, errlen, "%s/%s: cannot write: %s", dir, names[i],
+               e == ELOOP ? "it is a symbolic link (a record is never written through one)"
+                          : strerror(e));
       for (int j = 0; j < i; j++) fclose(*fs[j]);
       return -1;
     }
