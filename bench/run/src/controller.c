@@ -97,13 +97,15 @@ static pthread_t g_ctl_thread;
 /* Starts o->controller_cmd on the run's interface and clock:
  * /bin/sh -c 'exec CMD "$@"' with --if IF --clock MODE [--ready-fd 3] as
  * the arguments (can_io/INTEGRATION.md, "How the bench starts a
- * controller").  In lockstep it must listen before the first heartbeat: a
- * controller that takes --ready-fd (o->ctl_ready) is waited for until it
- * says so (its ready line); any other gets 0.3 s. */
+ * controller").  A controller that takes --ready-fd (o->ctl_ready) is
+ * waited for until it says it listens (its ready line), in either clock:
+ * the run's loop starts only then (a restart: lockstep waits with it, real
+ * time goes on).  Without it, in lockstep, it gets 0.3 s. */
 pid_t ses_controller_spawn(const ses_opts_t *o) {
   static const char script[] = "c=$1; shift; eval \"exec $c \\\"\\$@\\\"\"";
   int p[2] = {-1, -1};
-  int ready = o->ctl_ready && o->lockstep && pipe2(p, O_CLOEXEC) == 0;
+  int ready = o->ctl_ready && pipe2(p, O_CLOEXEC) == 0;
+  const char *clock = o->lockstep ? "lockstep" : "realtime";
   char fdarg[16];
   snprintf(fdarg, sizeof fdarg, "%d", CTL_READY_FD);
   pid_t self = getpid();
@@ -114,10 +116,10 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
     if (child_descriptors(ready ? p[1] : -1) != 0) _exit(127);
     if (ready)
       execl("/bin/sh", "sh", "-c", script, "sh", o->controller_cmd, "--if", o->ifname, "--clock",
-            "lockstep", "--ready-fd", fdarg, (char *)NULL);
+            clock, "--ready-fd", fdarg, (char *)NULL);
     else
       execl("/bin/sh", "sh", "-c", script, "sh", o->controller_cmd, "--if", o->ifname, "--clock",
-            o->lockstep ? "lockstep" : "realtime", (char *)NULL);
+            clock, (char *)NULL);
     _exit(127);
   }
   if (ready) {

@@ -58,8 +58,8 @@ typedef struct {
   int priority, cpu, until_done, quiet;
   ses_ctrl_t ctrl;
   const char *controller_cmd; /* SES_CTRL_PROCESS: the program and its arguments */
-  int ctl_ready;              /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (lockstep:
-                                 its ready line is waited for before the first heartbeat) */
+  int ctl_ready;              /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (either
+                                 clock: its ready line is waited for before the loop) */
   refctl_config_t ctl_cfg;    /* SES_CTRL_INPROC */
   bench_fault_t faults[BENCH_MAX_FAULTS]; /* fixed faults (hugbench run --fault) */
   int n_faults;
