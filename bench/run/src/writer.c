@@ -1,9 +1,11 @@
 /* The run record writer (non-real-time thread). */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "hug/bench_scenario.h"
 #include "hug/bench_psu_desc.h"
@@ -149,13 +151,9 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
     name = w->label;
     break;
   }
-  case BENCH_EV_RX_REJECT: { /* "BE_CMD: CRC mismatch" */
-    int m = e->b == CANIO_EEXT || e->b == CANIO_EERRFRAME ? -1 : canio_find((uint32_t)e->a);
-    snprintf(w->label, sizeof w->label, "%s: %s", m >= 0 ? canio_messages[m].name : "unknown identifier",
-             canio_strerror(e->b));
-    name = w->label;
+  case BENCH_EV_RX_REJECT: /* "BE_CMD: CRC mismatch", "0x7FF: unknown identifier" */
+    name = canio_reject_name((uint32_t)e->a, e->b, w->label, sizeof w->label);
     break;
-  }
   default: break;
   }
   return name ? name : "";
@@ -304,10 +302,20 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
   const char *names[3] = {"telemetry.csv", "trace.log", "events.csv"};
   FILE **fs[3] = {&w->telemetry, &w->trace, &w->events_csv};
   for (int i = 0; i < 3; i++) {
-    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    *fs[i] = fopen(path, "w");
+    int np = snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    /* O_CLOEXEC: no child inherits the record; O_NOFOLLOW: never written
+     * through a link */
+    int fd = np < 0 || (size_t)np >= sizeof path
+                 ? -1
+                 : open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (np >= 0 && (size_t)np >= sizeof path) errno = ENAMETOOLONG;
+    *fs[i] = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!*fs[i]) {
-      snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+      int e = errno;
+      if (fd >= 0) close(fd);
+      snprintf(err, errlen, "%s/%s: cannot write: %s", dir, names[i],
+               e == ELOOP ? "it is a symbolic link (a record is never written through one)"
+                          : strerror(e));
       for (int j = 0; j < i; j++) fclose(*fs[j]);
       return -1;
     }
