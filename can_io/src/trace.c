@@ -9,6 +9,9 @@
 #include "hug/canio_trace.h"
 
 #include <errno.h>
+#include <unistd.h>
+#include <sys/stat.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <string.h>
 
@@ -426,12 +429,23 @@ int canio_trace_read_file(const char *path, canio_trace_frame_cb cb, void *user,
   if (n_frames) *n_frames = 0;
   if (err && errlen) err[0] = '\0';
   if (!path || !cb) return CANIO_TRACE_EINVAL;
-  FILE *fp = fopen(path, "re");
+  /* an input as every reader of the project takes it: opened without
+   * blocking (a FIFO with no writer returns at once), a regular file of at
+   * most CANIO_TRACE_FILE_MAX bytes */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY), e = 0;
+  struct stat st;
+  const char *bad = NULL;
+  FILE *fp = NULL;
+  if (fd < 0) e = errno;
+  else if (fstat(fd, &st) != 0) e = errno;
+  else if (!S_ISREG(st.st_mode)) bad = S_ISFIFO(st.st_mode) ? "not a regular file (a FIFO)" : "not a regular file";
+  else if ((unsigned long long)st.st_size > CANIO_TRACE_FILE_MAX) bad = "larger than " CANIO_TRACE_FILE_MAX_TEXT;
+  else if (fcntl(fd, F_SETFL, 0) != 0 || (fp = fdopen(fd, "r")) == NULL) e = errno;
   if (!fp) {
-    int e = errno;
     char eb[96];
-    if (strerror_r(e, eb, sizeof eb) != 0) snprintf(eb, sizeof eb, "errno %d", e);
-    if (err && errlen) snprintf(err, errlen, "%s: %s", path, eb);
+    if (fd >= 0) close(fd);
+    if (!bad && strerror_r(e, eb, sizeof eb) != 0) snprintf(eb, sizeof eb, "errno %d", e);
+    if (err && errlen) snprintf(err, errlen, "%s: %s", path, bad ? bad : eb);
     return CANIO_TRACE_EIO;
   }
   int rc = canio_trace_read_stream(fp, path, cb, user, n_frames, err, errlen);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -501,6 +502,17 @@ static void test_file_misc(void **state) {
       canio_trace_read_file("/nonexistent/trace.log", collect, NULL, NULL, err, sizeof err),
       CANIO_TRACE_EIO);
   assert_string_equal(err, "/nonexistent/trace.log: No such file or directory");
+  /* a FIFO with no writer and a device are refused at once, never read */
+  char fifo[64];
+  snprintf(fifo, sizeof fifo, "/tmp/hug-trace-fifo-%d", (int)getpid());
+  unlink(fifo);
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  assert_int_equal(canio_trace_read_file(fifo, collect, NULL, NULL, err, sizeof err), CANIO_TRACE_EIO);
+  assert_non_null(strstr(err, ": not a regular file (a FIFO)"));
+  unlink(fifo);
+  assert_int_equal(canio_trace_read_file("/dev/zero", collect, NULL, NULL, err, sizeof err),
+                   CANIO_TRACE_EIO);
+  assert_string_equal(err, "/dev/zero: not a regular file");
   /* no final newline, empty file */
   tmpfile_with(path, "(0.000001) vcan0 001#01\n(0.000002) vcan0 002#02");
   canio_frame_t arr[2];

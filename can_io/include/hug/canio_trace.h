@@ -127,7 +127,11 @@ int canio_trace_read_stream(FILE *fp, const char *name, canio_trace_frame_cb cb,
                             unsigned long *n_frames, char *err, size_t errlen);
 
 /* As canio_trace_read_stream() on the file at path (opened and closed here;
- * CANIO_TRACE_EIO "PATH: <strerror>" if it cannot be opened). */
+ * CANIO_TRACE_EIO "PATH: <strerror>" if it cannot be opened, "PATH: not a
+ * regular file (a FIFO)" for a FIFO, device or folder, refused at once, and
+ * "PATH: larger than 64 GiB"). */
+#define CANIO_TRACE_FILE_MAX (64ULL << 30)
+#define CANIO_TRACE_FILE_MAX_TEXT "64 GiB"
 int canio_trace_read_file(const char *path, canio_trace_frame_cb cb, void *user,
                           unsigned long *n_frames, char *err, size_t errlen);
 
