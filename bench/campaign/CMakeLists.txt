@@ -3,10 +3,11 @@
 # campaign.json and junit.xml.  Above run: it uses config (scenario sets)
 # and reports (the runs' records).
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl) # truncnormal draws (inverse normal CDF)
 add_library(hug_bench_campaign STATIC
   src/campaign.c
   src/runner.c
   src/results.c)
 target_include_directories(hug_bench_campaign PUBLIC include)
 target_link_libraries(hug_bench_campaign PUBLIC hug_bench_config hug_plant
-  PRIVATE hug_reports PkgConfig::JANSSON hug_warnings m)
+  PRIVATE hug_reports PkgConfig::JANSSON PkgConfig::GSL hug_warnings m)

@@ -5,7 +5,10 @@
 #
 #   bench/perf/benchmarks.sh BUILD_DIR [SECONDS]    (or: cmake --build build --target benchmarks)
 #
-# SECONDS (default 15) is the length of each latency phase.  The vcan
+# SECONDS (default 15) is the length of each latency phase.
+# HUG_BASELINE_HUGBENCH=PATH (another build's hugbench, e.g. of the revision
+# before) is measured beside this one where a benchmark takes a baseline
+# binary (the campaign loader).  The vcan
 # benchmarks (round trip against a raw echo, lockstep speed over vcan, loop
 # latency against cyclictest) run on a vcan interface: natively where the
 # kernel can make one, else inside User-Mode Linux (tests/vcan/run-vcan.sh).
@@ -101,6 +104,7 @@ section "Peak resident memory of a full run" "build/bench/hugbench run --clock l
 section "Loop wake latency with DDS off, on, watched, off again (real time, in process)" "" bench/perf/dds_loop_bench.sh "$hb" "$secs"
 section "Modbus round trip against bare libmodbus; loop latency with a client polling vs without Modbus" "" bench/perf/modbus_loop_bench.sh "$hb" "$build/bench/modbus_bench" "$secs"
 section "Campaigns: runs per minute against test --repeat of the same runs; the campaign process's memory over 1000 runs" "" bench/perf/campaign_bench.sh "$hb" 100
+section "Campaign loader: campaign list of 1,000 to 100,000 runs x 16 parameters (linear in runs + parameters), against HUG_BASELINE_HUGBENCH if set" "" bench/perf/campaign_load_bench.sh "$hb" "${HUG_BASELINE_HUGBENCH:-}" "$work/campaign-load"
 section "DDS round trip against ddsperf (same run)" "CYCLONEDDS_URI=file://$PWD/tests/dds/cyclonedds-lo.xml build/bench/dds_bench 5" "$build/bench/dds_bench" 5
 vcan_benchmarks() { # the vcan-bench tests (natively or in UML), their figures
   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh "$build" -V >"$work/vcan.txt" 2>&1

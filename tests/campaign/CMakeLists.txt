@@ -1,10 +1,14 @@
-# Campaigns (fixtures/campaigns/README.md): the loader's errors, a local
+# Campaigns (fixtures/campaigns/README.md): the loader's errors, its scale
+# (100,000 runs x 16 parameters), the truncnormal draws' moments, a local
 # campaign with -j 1 and -j 2 and its reproduce commands, the drag
 # sensitivity, and the same on a single-node Slurm cluster (label slurm,
 # skipped without Slurm).
 add_test(NAME campaign_loader
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loader_errors.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loader)
+add_test(NAME campaign_loader_scale
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loader_scale.sh $<TARGET_FILE:hugbench>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scale)
 add_test(NAME campaign_local
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_local.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/local)
@@ -14,9 +18,13 @@ add_test(NAME campaign_sensitivity
 add_test(NAME campaign_baseline
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
-set_tests_properties(campaign_loader campaign_local campaign_sensitivity campaign_baseline PROPERTIES
+set_tests_properties(campaign_loader campaign_loader_scale campaign_local campaign_sensitivity campaign_baseline PROPERTIES
   LABELS "cli" TIMEOUT 300)
 add_test(NAME campaign_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# truncnormal draws against the truncated normal's analytic moments (GSL)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+hug_test(test_truncnormal)
+target_link_libraries(test_truncnormal PRIVATE hug_bench_campaign PkgConfig::GSL)

@@ -5,7 +5,7 @@
 # builds under the main build (build/fuzz); each fuzz_NAME test then runs
 # one target for HUG_FUZZ_SECONDS (default 20) from its seed corpus
 # (corpus/NAME) and fails on any crash, sanitizer report or broken oracle.
-set(HUG_FUZZ_TARGETS can_frame candump vehicle scenario psu_desc modbus report)
+set(HUG_FUZZ_TARGETS can_frame candump vehicle scenario psu_desc modbus report campaign)
 
 if(HUG_FUZZ)
   find_package(Threads REQUIRED)
@@ -21,6 +21,7 @@ if(HUG_FUZZ)
   # the server's request check, from the bench's Modbus library (bench/io)
   target_link_libraries(fuzz_modbus PRIVATE hug_bench_io PkgConfig::MODBUS Threads::Threads)
   target_link_libraries(fuzz_report PRIVATE PkgConfig::LIBXML2)
+  target_link_libraries(fuzz_campaign PRIVATE hug_bench_campaign)
 else()
   find_program(HUG_CLANG NAMES clang-14 clang)
   set(_dir ${CMAKE_BINARY_DIR}/fuzz)

@@ -15,6 +15,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "hug/bench_units.h"
 #include "hug/bench_yaml.h"
 #include "hug/plant_sensors.h"
@@ -34,8 +36,8 @@ typedef struct {
 
 typedef struct {
   char *format, *id;
-  unsigned long long seed;
-  unsigned *samples;
+  char *seed, *samples; /* decimal digits, read by read_decimal() (libcyaml's
+                           integers take 0x10 and wrap -1) */
   char **scenarios;
   unsigned scenarios_count;
   char **tags;
@@ -74,8 +76,8 @@ static const cyaml_schema_value_t k_param_entry = {
 static const cyaml_schema_field_t k_top[] = {
     STR("format", REQ, raw_t, format, 16),
     STR("id", REQ, raw_t, id, CAMP_ID_MAX - 1),
-    CYAML_FIELD_UINT("seed", CYAML_FLAG_DEFAULT, raw_t, seed),
-    CYAML_FIELD_UINT_PTR("samples", OPT, raw_t, samples),
+    STR("seed", REQ, raw_t, seed, 47),
+    STR("samples", OPT, raw_t, samples, 47),
     CYAML_FIELD_SEQUENCE("scenarios", CYAML_FLAG_POINTER, raw_t, scenarios, &k_path, 0,
                          CAMP_MAX_SCENARIOS),
     CYAML_FIELD_SEQUENCE("tags", OPT, raw_t, tags, &k_tag, 0, 32),
@@ -187,28 +189,29 @@ static double base_si(const scn_key_info_t *info) {
 /* ======================================================================
  * Shell words, seeds
  * ====================================================================== */
-void camp_shell_word(char *buf, size_t n, const char *word) {
-  size_t k = strlen(buf);
+int camp_shell_word(char *buf, size_t n, const char *word) {
+  size_t k = strlen(buf), need = (k > 0) + 2;
   int safe = word[0] != '\0';
-  for (const char *c = word; *c; c++)
+  for (const char *c = word; *c; c++) {
     if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%^", *c))
       safe = 0;
-  if (k + 1 < n && k > 0) buf[k++] = ' ';
-  if (safe) {
-    snprintf(buf + k, n - k, "%s", word);
-    return;
+    need += *c == '\'' ? 4 : 1;
   }
-  if (k + 1 < n) buf[k++] = '\'';
-  for (const char *c = word; *c && k + 5 < n; c++) {
-    if (*c == '\'') {
+  if (safe) need -= 2;
+  if (k + need >= n) return -1; /* never half a word */
+  if (k > 0) buf[k++] = ' ';
+  if (!safe) buf[k++] = '\'';
+  for (const char *c = word; *c; c++) {
+    if (*c == '\'' && !safe) {
       memcpy(buf + k, "'\\''", 4);
       k += 4;
     } else {
       buf[k++] = *c;
     }
   }
-  if (k + 1 < n) buf[k++] = '\'';
-  buf[k < n ? k : n - 1] = '\0';
+  if (!safe) buf[k++] = '\'';
+  buf[k] = '\0';
+  return 0;
 }
 
 long long camp_run_seed(uint64_t seed, unsigned i) {
@@ -252,9 +255,34 @@ typedef struct {
   scn_set_t **sets;     /* one per scenario, as in the files */
   double *base;         /* [scenario][param]: the key's value in the file, SI */
   scn_key_info_t *info; /* [scenario][param] */
+  scn_scenario_t *scn;  /* what a check loads into */
 } loader_t;
 
 #define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
+
+/* What byte i of text is, for a message that must not print it. */
+static void byte_name(const char *text, size_t i, char *buf, size_t n) {
+  unsigned char b = (unsigned char)text[i];
+  if (b == '\n') snprintf(buf, n, "a newline");
+  else if (b < 0x20 || b == 0x7f) snprintf(buf, n, "a control character (0x%02X)", b);
+  else if (b >= 0x80) snprintf(buf, n, "a byte 0x%02X", b);
+  else snprintf(buf, n, "'%c'", b);
+}
+
+/* A key or grid value (text at field, what it is): not empty, no control
+ * characters (they would reach a terminal, a shell, a batch script). */
+static int check_text(loader_t *ld, const char *field, const char *what, const char *text) {
+  if (text[0] == '\0')
+    return fail_at(ld, CAMP_ESCHEMA, field, "an empty %s (--set takes KEY=VALUE, both given)", what);
+  for (size_t i = 0; text[i]; i++)
+    if ((unsigned char)text[i] < 0x20 || text[i] == 0x7f) {
+      char b[48];
+      byte_name(text, i, b, sizeof b);
+      return fail_at(ld, CAMP_ESCHEMA, field, "the %s has %s at byte %zu: no control characters",
+                     what, b, i + 1);
+    }
+  return CAMP_OK;
+}
 
 static int by_str(const void *a, const void *b) {
   return strcmp(*(char *const *)a, *(char *const *)b);
@@ -286,10 +314,44 @@ static int add_scenario(loader_t *ld, const char *path, const raw_t *r, const ch
   return CAMP_OK;
 }
 
+/* The *.yaml of folder path (not its subfolders), every one of them read
+ * and then sorted (strcmp: not the folder's order, not the locale's):
+ * *names (n of them, the caller frees each and the array).  More than
+ * CAMP_MAX_SCENARIOS is an error (none is dropped silently). */
+static int list_folder(loader_t *ld, const char *path, const char *field, char ***names,
+                       size_t *n) {
+  DIR *d = opendir(path);
+  if (d == NULL) return fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
+  size_t cap = 0;
+  int rc = CAMP_OK;
+  struct dirent *de;
+  errno = 0;
+  while (rc == CAMP_OK && (de = readdir(d)) != NULL) {
+    size_t dl = strlen(de->d_name);
+    if (dl <= 5 || strcmp(de->d_name + dl - 5, ".yaml") != 0) continue;
+    if (*n == cap) {
+      char **m = realloc(*names, (cap = cap ? 2 * cap : 64) * sizeof *m);
+      if (m == NULL) rc = fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+      else *names = m;
+    }
+    if (rc == CAMP_OK && ((*names)[*n] = strdup(de->d_name)) == NULL)
+      rc = fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+    else if (rc == CAMP_OK) (*n)++;
+    errno = 0;
+  }
+  if (rc == CAMP_OK && errno != 0) rc = fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
+  closedir(d);
+  if (rc == CAMP_OK && *n > CAMP_MAX_SCENARIOS)
+    rc = fail_at(ld, CAMP_ESCHEMA, field, "%s holds %zu scenario files (*.yaml): at most %d", path,
+                 *n, CAMP_MAX_SCENARIOS);
+  if (rc == CAMP_OK && *n > 0) qsort(*names, *n, sizeof **names, by_str);
+  return rc;
+}
+
 /* Every scenario entry: a file, or a folder (its *.yaml, sorted). */
 static int find_scenarios(loader_t *ld, const raw_t *r) {
   camp_t *c = ld->c;
-  char dir[CAMP_PATH_MAX], field[64], path[2 * CAMP_PATH_MAX];
+  char dir[CAMP_PATH_MAX], field[64], path[2 * CAMP_PATH_MAX + 2];
   const char *slash = strrchr(c->file, '/');
   snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - c->file) : 0, c->file);
   c->scenarios = calloc(CAMP_MAX_SCENARIOS, sizeof *c->scenarios);
@@ -298,8 +360,12 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
     const char *e = r->scenarios[i];
     struct stat st;
     snprintf(field, sizeof field, "scenarios[%u]", i);
-    if (e[0] == '/' || dir[0] == '\0') snprintf(path, sizeof path, "%s", e);
-    else snprintf(path, sizeof path, "%s/%s", dir, e);
+    int rc0 = check_text(ld, field, "path", e);
+    if (rc0 != CAMP_OK) return rc0;
+    int pl = e[0] == '/' || dir[0] == '\0' ? snprintf(path, sizeof path, "%s", e)
+                                           : snprintf(path, sizeof path, "%s/%s", dir, e);
+    if (pl < 0 || (size_t)pl >= CAMP_PATH_MAX)
+      return fail_at(ld, CAMP_ESCHEMA, field, "the path is longer than %d bytes", CAMP_PATH_MAX - 1);
     size_t l = strlen(path);
     while (l > 1 && path[l - 1] == '/') path[--l] = '\0';
     if (stat(path, &st) != 0)
@@ -310,26 +376,19 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
       if (rc != CAMP_OK) return rc;
       continue;
     }
-    DIR *d = opendir(path);
-    if (d == NULL) return fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
-    char *names[CAMP_MAX_SCENARIOS];
-    int n = 0;
-    struct dirent *de;
-    while ((de = readdir(d)) != NULL && n < CAMP_MAX_SCENARIOS) {
-      size_t dl = strlen(de->d_name);
-      if (dl > 5 && strcmp(de->d_name + dl - 5, ".yaml") == 0 &&
-          (names[n] = strdup(de->d_name)) != NULL)
-        n++;
-    }
-    closedir(d);
-    qsort(names, (size_t)n, sizeof names[0], by_str);
-    int rc = CAMP_OK;
-    for (int k = 0; k < n; k++) {
-      char p2[3 * CAMP_PATH_MAX];
-      snprintf(p2, sizeof p2, "%s/%s", path, names[k]);
+    char **names = NULL;
+    size_t n = 0;
+    int rc = list_folder(ld, path, field, &names, &n);
+    for (size_t k = 0; k < n; k++) {
+      char p2[CAMP_PATH_MAX];
+      int l2 = snprintf(p2, sizeof p2, "%s/%s", path, names[k]);
+      if (rc == CAMP_OK && (l2 < 0 || (size_t)l2 >= sizeof p2))
+        rc = fail_at(ld, CAMP_ESCHEMA, field, "%s/%s: the path is longer than %d bytes", path,
+                     names[k], CAMP_PATH_MAX - 1);
       if (rc == CAMP_OK) rc = add_scenario(ld, p2, r, field);
       free(names[k]);
     }
+    free(names);
     if (rc != CAMP_OK) return rc;
   }
   if (c->n_scenarios == 0)
@@ -406,12 +465,69 @@ static int inside(const scn_key_info_t *in, double a, double b) {
   return lo_ok && hi_ok;
 }
 
+/* " (above 900 .. 1100 kg/m^3)": the key's range, into buf. */
+static void range_text(const scn_key_info_t *in, char *buf, size_t n) {
+  const char *unit = in->kind == SCN_KEY_QUANTITY && strcmp(in->si_unit, "1") ? in->si_unit : "";
+  char r1[32], r2[32];
+  fmt_num(r1, sizeof r1, in->lo);
+  fmt_num(r2, sizeof r2, in->hi);
+  snprintf(buf, n, "%s%s .. %s%s%s%s", in->lo_open ? "above " : "", r1, in->hi_open ? "below " : "",
+           r2, unit[0] ? " " : "", unit);
+}
+
+/* 1 when keys whose paths (scn_key_info_t.path) are a and b set the same
+ * value: the same path, or one is the other's field or entry. */
+static int same_field(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b), m = la < lb ? la : lb;
+  if (strncmp(a, b, m) != 0) return 0;
+  char next = la < lb ? b[m] : a[m];
+  return next == '\0' || next == '.' || next == '[';
+}
+
+/* Scenario s loaded with parameter p set to text alone (at field): the
+ * loaders' checks of one grid value. */
+static int check_alone(loader_t *ld, unsigned s, unsigned p, const char *text, const char *field) {
+  camp_t *c = ld->c;
+  char err[1024];
+  const char *path = c->scenarios[s].path, *key = c->params[p].key;
+  scn_set_t *st = NULL;
+  int rc = scn_set_open(path, &st, err, sizeof err), applied = 0;
+  if (rc == SCN_OK) rc = scn_set_apply(st, key, text, err, sizeof err);
+  if (rc == SCN_OK) applied = 1, rc = scn_set_load(st, ld->scn, err, sizeof err);
+  scn_set_close(st);
+  if (rc == SCN_OK) return CAMP_OK;
+  if (rc == SCN_ENOMEM) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+  return fail_at(ld, CAMP_ERANGE, field, "%s%s--set %s=%s: %s", applied ? "" : path,
+                 applied ? "" : ": ", key, text, err);
+}
+
+/* Each distinct value of each grid alone, in every scenario. */
+static int check_grids(loader_t *ld) {
+  camp_t *c = ld->c;
+  char field[96];
+  for (unsigned p = 0; p < c->n_params; p++) {
+    const camp_param_t *cp = &c->params[p];
+    for (unsigned s = 0; s < c->n_scenarios && cp->kind == CAMP_GRID; s++)
+      for (unsigned v = 0; v < cp->n_values; v++) {
+        unsigned w = 0;
+        while (w < v && strcmp(cp->values[w], cp->values[v]) != 0) w++;
+        if (w < v) continue;
+        snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
+        int rc = check_alone(ld, s, p, cp->values[v], field);
+        if (rc != CAMP_OK) return rc;
+      }
+  }
+  return CAMP_OK;
+}
+
 static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
   camp_t *c = ld->c;
   camp_param_t *cp = &c->params[p];
   char field[96], err[1024];
   snprintf(field, sizeof field, "parameters[%u].key", p);
   byaml_copy(cp->key, sizeof cp->key, rp->key);
+  int rc = check_text(ld, field, "key", cp->key);
+  if (rc != CAMP_OK) return rc;
   for (unsigned q = 0; q < p; q++)
     if (strcmp(c->params[q].key, cp->key) == 0)
       return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is also parameters[%u]", cp->key, q);
@@ -422,6 +538,13 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
     if (scn_set_key(ld->sets[s], cp->key, in, err, sizeof err) != SCN_OK)
       return fail_at(ld, CAMP_ESCHEMA, field, "%s: %s", c->scenarios[s].path, err);
     ld->base[s * CAMP_MAX_PARAMS + p] = base_si(in);
+    for (unsigned q = 0; q < p; q++) /* two spellings of one field */
+      if (same_field(ld->info[s * CAMP_MAX_PARAMS + q].path, in->path))
+        return fail_at(ld, CAMP_ESCHEMA, field,
+                       "'%s' and parameters[%u] '%s' set the same field ('%s' and '%s' in %s): "
+                       "give it once",
+                       cp->key, q, c->params[q].key, in->path, ld->info[s * CAMP_MAX_PARAMS + q].path,
+                       c->scenarios[s].path);
   }
   if (rp->dist == NULL) {
     snprintf(field, sizeof field, "parameters[%u]", p);
@@ -440,7 +563,11 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
     cp->n_values = rp->values_count;
     cp->values = calloc(rp->values_count, sizeof *cp->values);
     if (cp->values == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
-    for (unsigned v = 0; v < rp->values_count; v++) byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
+    for (unsigned v = 0; v < rp->values_count; v++) {
+      byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
+      snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
+      if ((rc = check_text(ld, field, "value", cp->values[v])) != CAMP_OK) return rc;
+    }
     return CAMP_OK;
   }
   cp->kind = (camp_kind_t)*rp->dist;
@@ -454,7 +581,6 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
   }
   const char *first = cp->kind == CAMP_UNIFORM ? rp->lo : rp->mean;
   cp->mult = first != NULL && first[0] == '*';
-  int rc = CAMP_OK;
   if (cp->kind == CAMP_UNIFORM) {
     snprintf(field, sizeof field, "parameters[%u]", p);
     if (rp->mean || rp->sd) return fail_at(ld, CAMP_ESCHEMA, field, "uniform takes lo and hi only");
@@ -496,16 +622,14 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
       if (cp->kind != CAMP_NORMAL) /* the bound that is outside */
         snprintf(field, sizeof field, "parameters[%u].%s", p,
                  inside(in, a, a) == (cp->mult && base < 0) ? "lo" : "hi");
-      char t1[32], t2[32], r1[32], r2[32];
+      char t1[32], t2[32], range[96];
       fmt_num(t1, sizeof t1, a < b ? a : b);
       fmt_num(t2, sizeof t2, a < b ? b : a);
-      fmt_num(r1, sizeof r1, in->lo);
-      fmt_num(r2, sizeof r2, in->hi);
-      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s%s%s%s lie outside the range of '%s' (%s%s .. %s%s%s%s)%s",
+      range_text(in, range, sizeof range);
+      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s%s%s%s lie outside the range of '%s' (%s)%s",
                      cp->kind == CAMP_NORMAL ? "mean +- 4 sd," : "the bounds,", t1, t2,
-                     unit[0] ? " " : "", unit, cp->mult ? " (SI)" : "",
-                     cp->key, in->lo_open ? "above " : "", r1, in->hi_open ? "below " : "", r2,
-                     unit[0] ? " " : "", unit, cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
+                     unit[0] ? " " : "", unit, cp->mult ? " (SI)" : "", cp->key, range,
+                     cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
     }
   }
   return CAMP_OK;
@@ -514,16 +638,28 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
 /* ======================================================================
  * Expansion
  * ====================================================================== */
+/* The truncated normal by its inverse CDF: u uniform over Phi(a) ..
+ * Phi(b) (a, b the bounds in sd from the mean), z = Phi^-1(u); in the
+ * upper tail through Q = 1 - Phi, whose small values keep their digits
+ * (the loader keeps the mean within 3 sd of lo .. hi: neither underflows). */
+static double draw_truncnormal(const camp_param_t *p, plant_rng_t *r) {
+  double a = (p->lo - p->mean) / p->sd, b = (p->hi - p->mean) / p->sd, u = plant_rng_uniform(r), z;
+  if (a > 0.0) {
+    double qa = gsl_cdf_ugaussian_Q(a), qb = gsl_cdf_ugaussian_Q(b);
+    z = gsl_cdf_ugaussian_Qinv(qa - (qa - qb) * u);
+  } else {
+    double pa = gsl_cdf_ugaussian_P(a), pb = gsl_cdf_ugaussian_P(b);
+    z = gsl_cdf_ugaussian_Pinv(pa + (pb - pa) * u);
+  }
+  double x = p->mean + p->sd * (z > a ? (z < b ? z : b) : a); /* (rounding; Pinv(0) = -inf) */
+  return x < p->lo ? p->lo : x > p->hi ? p->hi : x;
+}
+
 static double draw(const camp_param_t *p, plant_rng_t *r) {
   switch (p->kind) {
   case CAMP_UNIFORM: return p->lo + (p->hi - p->lo) * plant_rng_uniform(r);
   case CAMP_NORMAL: return p->mean + p->sd * plant_rng_gauss(r);
-  default:
-    for (int k = 0; k < 100000; k++) { /* rejection: the normal restricted to lo .. hi */
-      double x = p->mean + p->sd * plant_rng_gauss(r);
-      if (x >= p->lo && x <= p->hi) return x;
-    }
-    return p->mean < p->lo ? p->lo : p->mean > p->hi ? p->hi : p->mean;
+  default: return draw_truncnormal(p, r);
   }
 }
 
@@ -537,46 +673,105 @@ static void drawn_text(const camp_param_t *p, const scn_key_info_t *in, double x
   else snprintf(out, n, "%s", num);
 }
 
-/* Loads run r with its values (nothing is run): the loaders' checks. */
+/* Run r loaded as `hugbench test` loads it (nothing is run): --seed, then
+ * each --set in order, the loaders' checks after each. */
 static int check_run(loader_t *ld, const camp_run_t *r) {
   camp_t *c = ld->c;
   char err[1024], v[32];
   scn_set_t *st = NULL;
-  scn_scenario_t *s = malloc(sizeof *s);
-  int rc = s == NULL ? SCN_ENOMEM : scn_set_open(c->scenarios[r->scenario].path, &st, err, sizeof err);
+  int rc = scn_set_open(c->scenarios[r->scenario].path, &st, err, sizeof err);
   unsigned bad = 0;
   snprintf(v, sizeof v, "%lld", r->seed);
   if (rc == SCN_OK) rc = scn_set_apply(st, "seed", v, err, sizeof err);
+  if (rc == SCN_OK) rc = scn_set_load(st, ld->scn, err, sizeof err);
   for (unsigned p = 0; rc == SCN_OK && p < c->n_params; p++) {
     bad = p;
     rc = scn_set_apply(st, c->params[p].key, r->value[p], err, sizeof err);
-    if (rc == SCN_OK) rc = scn_set_load(st, s, err, sizeof err);
+    if (rc == SCN_OK) rc = scn_set_load(st, ld->scn, err, sizeof err);
   }
-  if (rc == SCN_OK && c->n_params == 0) rc = scn_set_load(st, s, err, sizeof err);
   scn_set_close(st);
-  free(s);
   if (rc == SCN_OK) return CAMP_OK;
+  if (rc == SCN_ENOMEM) return fail_at(ld, CAMP_ENOMEM, "parameters", "out of memory");
   char field[64];
+  if (c->n_params == 0) return fail_at(ld, CAMP_ERANGE, "scenarios", "run %s: %s", r->id, err);
   snprintf(field, sizeof field, "parameters[%u]", bad);
-  return fail_at(ld, rc == SCN_ENOMEM ? CAMP_ENOMEM : CAMP_ERANGE, field,
-                 "run %s: --set %s=%s: %s", r->id, c->params[bad].key, r->value[bad], err);
+  return fail_at(ld, CAMP_ERANGE, field, "run %s: --set %s=%s: %s", r->id, c->params[bad].key,
+                 r->value[bad], err);
 }
 
-static int expand(loader_t *ld) {
+/* The runs' values: pointer and SI arrays of n_runs x n_params, and the
+ * drawn values' text in chunks that never move. */
+typedef struct camp_chunk {
+  struct camp_chunk *next;
+  size_t used, size;
+  char text[];
+} camp_chunk_t;
+
+struct camp_store {
+  const char **value;
+  double *si;
+  camp_chunk_t *texts;
+};
+
+static const char *store_text(struct camp_store *st, const char *t) {
+  size_t l = strlen(t) + 1;
+  camp_chunk_t *k = st->texts;
+  if (k == NULL || k->size - k->used < l) {
+    size_t size = l > 65536 ? l : 65536;
+    if ((k = malloc(sizeof *k + size)) == NULL) return NULL;
+    k->next = st->texts;
+    k->used = 0;
+    k->size = size;
+    st->texts = k;
+  }
+  char *p = k->text + k->used;
+  memcpy(p, t, l);
+  k->used += l;
+  return p;
+}
+
+/* The number of runs, in checked arithmetic: CAMP_OK, or more than
+ * CAMP_MAX_RUNS (counted no further). */
+static int count_runs(loader_t *ld, const raw_t *raw, unsigned long long *points,
+                      unsigned long long *n) {
   camp_t *c = ld->c;
-  unsigned long long points = 1;
-  for (unsigned p = 0; p < c->n_params; p++)
-    if (c->params[p].kind == CAMP_GRID) points *= c->params[p].n_values;
-  unsigned long long n = (unsigned long long)c->n_scenarios * points * c->samples;
-  if (n > CAMP_MAX_RUNS)
-    return fail_at(ld, CAMP_ERANGE, "samples", "%llu runs: at most %d", n, CAMP_MAX_RUNS);
-  c->n_runs = (unsigned)n;
+  *points = 1;
+  for (unsigned p = 0; p < c->n_params; p++) {
+    if (c->params[p].kind != CAMP_GRID) continue;
+    *points *= c->params[p].n_values; /* <= CAMP_MAX_RUNS * CAMP_MAX_VALUES */
+    if (*points > CAMP_MAX_RUNS)
+      return fail_at(ld, CAMP_ERANGE, "parameters",
+                     "the grids up to parameters[%u] have %llu points: at most %d runs", p, *points,
+                     CAMP_MAX_RUNS);
+  }
+  *n = *points * c->n_scenarios;             /* <= CAMP_MAX_RUNS * CAMP_MAX_SCENARIOS */
+  if (*n <= CAMP_MAX_RUNS) *n *= c->samples; /* samples <= CAMP_MAX_SAMPLES */
+  if (*n > CAMP_MAX_RUNS)
+    return fail_at(ld, CAMP_ERANGE, raw->samples ? "samples" : "parameters",
+                   "%u scenarios x %llu grid points x %u samples: more than %d runs",
+                   c->n_scenarios, *points, c->samples, CAMP_MAX_RUNS);
+  return CAMP_OK;
+}
+
+static int expand(loader_t *ld, const raw_t *raw) {
+  camp_t *c = ld->c;
+  unsigned long long points = 1, n = 0;
+  int rc = count_runs(ld, raw, &points, &n);
+  if (rc == CAMP_OK) rc = check_grids(ld);
+  if (rc != CAMP_OK) return rc;
+  size_t np = c->n_params ? c->n_params : 1;
   c->runs = calloc(n, sizeof *c->runs);
-  if (c->runs == NULL) return fail_at(ld, CAMP_ENOMEM, "samples", "out of memory");
+  c->store = calloc(1, sizeof *c->store);
+  if (c->store) c->store->value = calloc(n * np, sizeof *c->store->value);
+  if (c->store) c->store->si = calloc(n * np, sizeof *c->store->si);
+  if (!c->runs || !c->store || !c->store->value || !c->store->si)
+    return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
+  c->n_runs = (unsigned)n;
   int width = 4;
   for (unsigned long long m = n; m >= 10000; m /= 10) width++;
   unsigned i = 0;
-  for (unsigned s = 0; s < c->n_scenarios; s++)
+  for (unsigned s = 0; s < c->n_scenarios; s++) {
+    unsigned first = i;
     for (unsigned long long g = 0; g < points; g++)
       for (unsigned k = 0; k < c->samples; k++, i++) {
         camp_run_t *r = &c->runs[i];
@@ -585,9 +780,8 @@ static int expand(loader_t *ld) {
         r->seed = camp_run_seed(c->seed, i);
         snprintf(r->id, sizeof r->id, "%s-%0*u", c->scenarios[s].id, width, i);
         r->n_sets = c->n_params;
-        r->value = calloc(c->n_params ? c->n_params : 1, sizeof *r->value);
-        r->si = calloc(c->n_params ? c->n_params : 1, sizeof *r->si);
-        if (r->value == NULL || r->si == NULL) return fail_at(ld, CAMP_ENOMEM, "samples", "out of memory");
+        r->value = c->store->value + (size_t)i * np;
+        r->si = c->store->si + (size_t)i * np;
         unsigned long long rest = g;
         /* grid points row-major: the last grid varies fastest */
         for (unsigned p = c->n_params; p-- > 0;) {
@@ -595,64 +789,136 @@ static int expand(loader_t *ld) {
           const scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
           double base = ld->base[s * CAMP_MAX_PARAMS + p], x;
           if (cp->kind == CAMP_GRID) {
-            byaml_copy(r->value[p], sizeof r->value[0], cp->values[rest % cp->n_values]);
+            r->value[p] = cp->values[rest % cp->n_values];
             rest /= cp->n_values;
             r->si[p] = value_si(in, base, r->value[p], &x) == 0 ? x : (double)NAN;
-          } else {
-            plant_rng_t rng;
-            plant_rng_seed(&rng, (uint64_t)r->seed, p + 1u);
-            x = draw(cp, &rng);
-            drawn_text(cp, in, x, r->value[p], sizeof r->value[0]);
-            r->si[p] = cp->mult ? base * x : x;
+            continue;
+          }
+          plant_rng_t rng;
+          char text[64];
+          plant_rng_seed(&rng, (uint64_t)r->seed, p + 1u);
+          x = draw(cp, &rng);
+          drawn_text(cp, in, x, text, sizeof text);
+          if ((r->value[p] = store_text(c->store, text)) == NULL)
+            return fail_at(ld, CAMP_ENOMEM, "parameters", "out of memory");
+          r->si[p] = cp->mult ? base * x : x;
+          if (!inside(in, r->si[p], r->si[p])) { /* a normal's tail past the key's range */
+            char f[64], t[32], range[96];
+            snprintf(f, sizeof f, "parameters[%u]", p);
+            fmt_num(t, sizeof t, r->si[p]);
+            range_text(in, range, sizeof range);
+            return fail_at(ld, CAMP_ERANGE, f,
+                           "run %s draws %s = %s%s%s, outside its range (%s) in %s; bound it with "
+                           "dist truncnormal",
+                           r->id, cp->key, t, in->kind == SCN_KEY_QUANTITY ? " " : "",
+                           in->kind == SCN_KEY_QUANTITY ? in->si_unit : "", range,
+                           c->scenarios[s].path);
           }
         }
-        char v[32];
-        snprintf(v, sizeof v, "%lld", r->seed);
-        r->command[0] = '\0';
-        camp_shell_word(r->command, sizeof r->command, "hugbench");
-        camp_shell_word(r->command, sizeof r->command, "test");
-        camp_shell_word(r->command, sizeof r->command, c->scenarios[s].path);
-        camp_shell_word(r->command, sizeof r->command, "--seed");
-        camp_shell_word(r->command, sizeof r->command, v);
-        for (unsigned p = 0; p < c->n_params; p++) {
-          char kv[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
-          snprintf(kv, sizeof kv, "%s=%s", c->params[p].key, r->value[p]);
-          camp_shell_word(r->command, sizeof r->command, "--set");
-          camp_shell_word(r->command, sizeof r->command, kv);
-        }
-        int rc = check_run(ld, r);
-        if (rc != CAMP_OK) return rc;
       }
+    /* the scenario's first and last run whole (the combinations of values) */
+    if ((rc = check_run(ld, &c->runs[first])) != CAMP_OK) return rc;
+    if (i - 1 != first && (rc = check_run(ld, &c->runs[i - 1])) != CAMP_OK) return rc;
+  }
   return CAMP_OK;
+}
+
+int camp_run_command(const camp_t *c, unsigned i, char *buf, size_t n) {
+  if (c == NULL || buf == NULL || n == 0 || i >= c->n_runs) return CAMP_EINVAL;
+  const camp_run_t *r = &c->runs[i];
+  char v[32];
+  int bad = 0;
+  snprintf(v, sizeof v, "%lld", r->seed);
+  buf[0] = '\0';
+  bad |= camp_shell_word(buf, n, "hugbench");
+  bad |= camp_shell_word(buf, n, "test");
+  bad |= camp_shell_word(buf, n, c->scenarios[r->scenario].path);
+  bad |= camp_shell_word(buf, n, "--seed");
+  bad |= camp_shell_word(buf, n, v);
+  for (unsigned p = 0; p < c->n_params && !bad; p++) {
+    char kv[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
+    snprintf(kv, sizeof kv, "%s=%s", c->params[p].key, r->value[p]);
+    bad |= camp_shell_word(buf, n, "--set");
+    bad |= camp_shell_word(buf, n, kv);
+  }
+  if (!bad) return CAMP_OK;
+  buf[0] = '\0';
+  return CAMP_ERANGE;
 }
 
 /* ======================================================================
  * Public
  * ====================================================================== */
+/* The campaign's id: it names DIR's files, the Slurm job and the runs'
+ * records, and reaches shells and terminals. */
+static int check_id(loader_t *ld, const char *id) {
+  const char *rule = "an id is letters, digits, '_', '.' and '-', not starting with '.' or '-'";
+  if (id[0] == '\0') return fail_at(ld, CAMP_ESCHEMA, "id", "an empty id: %s", rule);
+  for (size_t i = 0; id[i]; i++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-", id[i])) {
+      char b[48];
+      byte_name(id, i, b, sizeof b);
+      return fail_at(ld, CAMP_ESCHEMA, "id", "the id has %s at byte %zu: %s", b, i + 1, rule);
+    }
+  if (id[0] == '.' || id[0] == '-')
+    return fail_at(ld, CAMP_ESCHEMA, "id", "'%s' is not an id: %s", id, rule);
+  return CAMP_OK;
+}
+
+/* text (field) as a decimal integer lo .. hi: digits only (no sign, no
+ * 0x, no exponent), checked for overflow. */
+static int read_decimal(loader_t *ld, const char *field, const char *text, uint64_t lo,
+                        uint64_t hi, uint64_t *out) {
+  uint64_t v = 0;
+  size_t i = 0;
+  int over = 0;
+  for (; text[i] >= '0' && text[i] <= '9'; i++) {
+    unsigned d = (unsigned)(text[i] - '0');
+    if (v > (UINT64_MAX - d) / 10) over = 1;
+    else v = v * 10 + d;
+  }
+  if (i == 0 || text[i] != '\0')
+    return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a decimal integer (digits only: %llu .. %llu)",
+                   text, (unsigned long long)lo, (unsigned long long)hi);
+  if (over || v < lo || v > hi)
+    return fail_at(ld, v < lo && !over ? CAMP_EEMPTY : CAMP_ERANGE, field, "%s: out of %llu .. %llu",
+                   text, (unsigned long long)lo, (unsigned long long)hi);
+  *out = v;
+  return CAMP_OK;
+}
+
 static int convert(loader_t *ld, const raw_t *r) {
   camp_t *c = ld->c;
+  uint64_t samples = 1;
+  int rc;
   if (strcmp(r->format, "1") != 0)
     return fail_at(ld, CAMP_ESCHEMA, "format", "'%s': this hugbench reads format 1", r->format);
+  if ((rc = check_id(ld, r->id)) != CAMP_OK) return rc;
   byaml_copy(c->id, sizeof c->id, r->id);
-  c->seed = r->seed;
-  c->samples = r->samples ? *r->samples : 1;
-  if (c->samples == 0) return fail_at(ld, CAMP_EEMPTY, "samples", "0 samples: the campaign has zero runs");
+  if ((rc = read_decimal(ld, "seed", r->seed, 0, UINT64_MAX, &c->seed)) != CAMP_OK) return rc;
+  if (r->samples && strcmp(r->samples, "0") == 0)
+    return fail_at(ld, CAMP_EEMPTY, "samples", "0 samples: the campaign has zero runs");
+  if (r->samples && (rc = read_decimal(ld, "samples", r->samples, 1, CAMP_MAX_SAMPLES, &samples)) != CAMP_OK)
+    return rc;
+  c->samples = (unsigned)samples;
   if (r->scenarios_count == 0)
     return fail_at(ld, CAMP_EEMPTY, "scenarios", "no scenario: an empty campaign");
-  int rc = find_scenarios(ld, r);
+  rc = find_scenarios(ld, r);
   if (rc != CAMP_OK) return rc;
   char err[1024];
   ld->sets = calloc(c->n_scenarios, sizeof *ld->sets);
   ld->base = calloc((size_t)c->n_scenarios * CAMP_MAX_PARAMS, sizeof *ld->base);
   ld->info = calloc((size_t)c->n_scenarios * CAMP_MAX_PARAMS, sizeof *ld->info);
-  if (!ld->sets || !ld->base || !ld->info) return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
+  ld->scn = malloc(sizeof *ld->scn);
+  if (!ld->sets || !ld->base || !ld->info || !ld->scn)
+    return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
   for (unsigned s = 0; s < c->n_scenarios; s++)
     if (scn_set_open(c->scenarios[s].path, &ld->sets[s], err, sizeof err) != SCN_OK)
       return fail_at(ld, CAMP_EIO, "scenarios", "%s", err);
   c->n_params = r->parameters_count;
   for (unsigned p = 0; p < c->n_params; p++)
     if ((rc = check_param(ld, &r->parameters[p], p)) != CAMP_OK) return rc;
-  return expand(ld);
+  return expand(ld, r);
 }
 
 int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
@@ -673,6 +939,7 @@ int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
   free(ld.sets);
   free(ld.base);
   free(ld.info);
+  free(ld.scn);
   byaml_done(&ld.y, &k_schema, data);
   if (rc != CAMP_OK && out != NULL) camp_free(out);
   return rc;
@@ -681,11 +948,15 @@ int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
 void camp_free(camp_t *c) {
   if (c == NULL) return;
   for (unsigned p = 0; p < CAMP_MAX_PARAMS; p++) free(c->params[p].values);
-  if (c->runs)
-    for (unsigned i = 0; i < c->n_runs; i++) {
-      free(c->runs[i].value);
-      free(c->runs[i].si);
+  if (c->store) {
+    free(c->store->value);
+    free(c->store->si);
+    for (camp_chunk_t *k = c->store->texts, *next; k != NULL; k = next) {
+      next = k->next;
+      free(k);
     }
+    free(c->store);
+  }
   free(c->runs);
   free(c->scenarios);
   char file[CAMP_PATH_MAX];

@@ -265,7 +265,9 @@ static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o
     json_array_append_new(vals, json_pack("{s:s,s:s,s:o}", "key", c->params[p].key, "set",
                                           r->value[p], "si", num_or_null(r->si[p])));
   json_object_set_new(e, "values", vals);
-  json_object_set_new(e, "command", json_string(r->command));
+  char cmd[CAMP_CMD_MAX];
+  camp_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
+  json_object_set_new(e, "command", json_string(cmd));
   char rd[CAMP_PATH_MAX + 160];
   snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
   json_object_set_new(e, "dir", json_string(rd));
@@ -285,7 +287,7 @@ static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o
 
 /* junit.xml's testcase for run r with outcome o, into f: its failed checks,
  * or its error, and its command. */
-static void junit_case(FILE *f, const camp_scenario_t *sc, const camp_run_t *r,
+static void junit_case(FILE *f, const camp_t *c, const camp_scenario_t *sc, const camp_run_t *r,
                        const outcome_t *o) {
   fprintf(f, "    <testcase classname=\"campaign.");
   xml_text(f, sc->id);
@@ -311,7 +313,9 @@ static void junit_case(FILE *f, const camp_scenario_t *sc, const camp_run_t *r,
     fprintf(f, "\" type=\"%s\"/>\n", k_verdicts[o->verdict]);
   }
   fprintf(f, "      <system-out>");
-  xml_text(f, r->command);
+  char cmd[CAMP_CMD_MAX];
+  camp_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
+  xml_text(f, cmd);
   fprintf(f, "</system-out>\n    </testcase>\n");
 }
 
@@ -335,7 +339,7 @@ static void collect_runs(const camp_t *c, const char *dir, const unsigned *ord, 
     t->pass += o.verdict == 0;
     t->fail += o.verdict == 1;
     t->err += o.verdict >= 2;
-    junit_case(bf, sc, r, &o); /* junit: one testcase per run */
+    junit_case(bf, c, sc, r, &o); /* junit: one testcase per run */
     rpt_free_run(&o.rec);
   }
 }

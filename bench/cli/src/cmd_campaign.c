@@ -446,8 +446,10 @@ int cmd_campaign(int argc, char **argv) {
       return BENCH_EXIT_INPUT;
     }
     if (!strcmp(sub, "list")) {
+      static char cmd[CAMP_CMD_MAX];
       for (unsigned i = 0; i < c.n_runs; i++)
-        printf("%s\t%lld\t%s\n", c.runs[i].id, c.runs[i].seed, c.runs[i].command);
+        if (camp_run_command(&c, i, cmd, sizeof cmd) == CAMP_OK)
+          printf("%s\t%lld\t%s\n", c.runs[i].id, c.runs[i].seed, cmd);
       camp_free(&c);
       return BENCH_EXIT_OK;
     }

@@ -773,6 +773,9 @@ int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char 
     const char *u = info->kind == SCN_KEY_QUANTITY ? scalar(&d, map_get(&d, t.id, "unit")) : NULL;
     byaml_copy(info->value, sizeof info->value, v != NULL ? v : "");
     byaml_copy(info->unit, sizeof info->unit, u != NULL ? u : "");
+    size_t b = t.vec >= 0 ? (size_t)(strrchr(t.canon, '[') - t.canon) : strlen(t.canon);
+    snprintf(info->path, sizeof info->path, "%s%.*s%s%s", in_vehicle ? "vehicle." : "", (int)b,
+             t.canon, t.vec >= 0 ? ".value" : "", t.canon + b);
     key_range(s, &t, info);
   }
   yaml_document_delete(&d);

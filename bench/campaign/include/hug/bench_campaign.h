@@ -6,11 +6,16 @@
  * camp_load() reads a campaign file (YAML, through the bench's YAML helper:
  * every error is "FILE:LINE:COL: field 'F': ..."), finds its scenarios,
  * checks every parameter against every scenario (the key exists,
- * scn_set_key(); a dispersion's bounds lie inside the key's range) and
- * expands it into runs: scenario x grid point x sample, each with a stable
- * id, a seed and its `--set` values drawn with the plant's deterministic RNG.
- * Every run is then loaded once with its values (scn_set_load()), so a value
- * the loaders refuse is an error before anything runs.
+ * scn_set_key(); no two keys name the same field; a dispersion's bounds lie
+ * inside the key's range) and expands it into runs: scenario x grid point x
+ * sample, each with a stable id, a seed and its `--set` values drawn with
+ * the plant's deterministic RNG.  What is loaded (scn_set_load()), so that
+ * a value the loaders refuse is an error before anything runs: every
+ * distinct grid value alone in every scenario, and each scenario's first
+ * and last run whole (its --seed and every --set, in the order `hugbench
+ * test` applies them); every drawn value of every run is checked against
+ * the key's range.  Time and memory are linear in runs + parameters
+ * (fixtures/campaigns/README.md, "Checked before anything runs").
  *
  * Determinism: run i (0-based, in expansion order) has the seed
  * camp_run_seed(campaign seed, i) and draws parameter p from
@@ -40,8 +45,10 @@ enum {
   CAMP_EINVAL = -1,  /* a NULL argument */
   CAMP_EIO = -2,     /* the file (or a scenario) cannot be read */
   CAMP_EPARSE = -3,  /* not valid YAML */
-  CAMP_ESCHEMA = -4, /* does not follow the format: unknown field or key, a bad distribution */
-  CAMP_ERANGE = -5,  /* a bound outside the key's range, a value the loaders refuse */
+  CAMP_ESCHEMA = -4, /* does not follow the format: unknown field or key, a bad distribution,
+                        a bad id, seed or samples, a field set twice, too many scenario files */
+  CAMP_ERANGE = -5,  /* a bound outside the key's range, a value the loaders refuse,
+                        more than CAMP_MAX_RUNS runs */
   CAMP_EEMPTY = -6,  /* no scenario, or zero runs */
   CAMP_ENOMEM = -7
 };
@@ -49,11 +56,12 @@ const char *camp_strerror(int code);
 
 #define CAMP_MAX_PARAMS 32
 #define CAMP_MAX_VALUES 64    /* values of one grid */
-#define CAMP_MAX_SCENARIOS 256
+#define CAMP_MAX_SCENARIOS 256 /* scenario files, also of one folder */
 #define CAMP_MAX_RUNS 100000
+#define CAMP_MAX_SAMPLES CAMP_MAX_RUNS
 #define CAMP_PATH_MAX 1024
-#define CAMP_ID_MAX 64
-#define CAMP_CMD_MAX 8192
+#define CAMP_ID_MAX 64 /* an id, incl. NUL: [A-Za-z0-9_.-], not starting with '.' or '-' */
+#define CAMP_CMD_MAX 65536 /* a reproduce command always fits (every byte quoted) */
 
 typedef enum { CAMP_GRID = 0, CAMP_UNIFORM, CAMP_NORMAL, CAMP_TRUNCNORMAL } camp_kind_t;
 /* "grid", "uniform", "normal", "truncnormal"; static. */
@@ -78,10 +86,10 @@ typedef struct {
   long long seed;
   unsigned n_sets;
   /* per parameter (camp_t.params order): the value as set ("KEY=VALUE" is
-   * key=value) and in SI (NAN for a value that is not a number) */
-  char (*value)[SCN_SET_VALUE_MAX];
+   * key=value) and in SI (NAN for a value that is not a number); both point
+   * into storage the camp_t owns (a grid's value is its camp_param_t's) */
+  const char **value;
   double *si;
-  char command[CAMP_CMD_MAX]; /* hugbench test FILE --seed N --set K=V ... (shell-quoted) */
 } camp_run_t;
 
 typedef struct {
@@ -92,12 +100,13 @@ typedef struct {
 typedef struct {
   char file[CAMP_PATH_MAX];
   char id[CAMP_ID_MAX];
-  uint64_t seed;
-  unsigned samples;
+  uint64_t seed;    /* 0 .. 18446744073709551615, decimal digits in the file */
+  unsigned samples; /* 1 .. CAMP_MAX_SAMPLES, decimal digits in the file */
   unsigned n_scenarios, n_params, n_runs;
   camp_scenario_t *scenarios;
   camp_param_t params[CAMP_MAX_PARAMS];
   camp_run_t *runs;
+  struct camp_store *store; /* the runs' values (private; camp_free()) */
   char baseline[CAMP_PATH_MAX]; /* "" or the stored runs every run is compared with
                                    (hugbench test --baseline; set by the caller,
                                    kept in DIR/campaign.plan) */
@@ -108,6 +117,13 @@ typedef struct {
 int camp_load(const char *path, camp_t *out, char *err, size_t errlen);
 void camp_free(camp_t *c);
 
+/* The reproduce command of run i of c into buf (n bytes): `hugbench test
+ * FILE --seed N --set KEY=VALUE ...`, each word quoted for a POSIX shell
+ * (camp_shell_word()).  Made on demand (the runs do not keep it).  CAMP_OK;
+ * CAMP_EINVAL for a NULL argument or no run i; CAMP_ERANGE when it does not
+ * fit in n (buf is then ""; CAMP_CMD_MAX always fits).  No allocation. */
+int camp_run_command(const camp_t *c, unsigned i, char *buf, size_t n);
+
 /* The seed of run index i of a campaign with seed `seed`: splitmix64's
  * output for the state seed + (i + 1) * 0x9E3779B97F4A7C15, shifted right
  * by 33 bits (a positive 31-bit integer, as any scenario file takes). */
@@ -115,8 +131,9 @@ long long camp_run_seed(uint64_t seed, unsigned i);
 
 /* Appends word to buf (n bytes) as one POSIX shell word, after a space when
  * buf is not empty: as it is when it is safe, else in single quotes (the
- * quoting of `hugbench test`'s reproduce line). */
-void camp_shell_word(char *buf, size_t n, const char *word);
+ * quoting of `hugbench test`'s reproduce line).  0, or -1 when the quoted
+ * word does not fit (buf is then unchanged: never half a word). */
+int camp_shell_word(char *buf, size_t n, const char *word);
 
 /* ======================================================================
  * Running and collecting (src/runner.c, src/results.c).  A campaign's

@@ -66,6 +66,12 @@ typedef struct {
   int has_range;       /* 1: lo .. hi below are the loader's range for one value */
   double lo, hi;       /* SI for a quantity; the field's own unit for a number */
   int lo_open, hi_open;/* 1: that bound itself is outside */
+  /* the field it names, one spelling per field: list entries by index, a
+   * vector quantity's entry as Q.value[i], "vehicle." kept
+   * ("checks[max-depth].band[1]" -> "checks[0].band[1]").  Two keys set
+   * the same value when one's path is the other's or starts with it and
+   * then '.' or '[' ("environment.density", "environment.density.value"). */
+  char path[SCN_SET_KEY_MAX];
 } scn_key_info_t;
 
 /* Reads the scenario file at path and the vehicle file it names, and
