@@ -133,5 +133,11 @@ while [ $i -lt 260 ]; do
 done
 case_ folder-over "5:13: field 'scenarios[0]': $w/many holds 260 scenario files (*.yaml): at most 256" \
   "scenarios: [$w/many]"
+# a scenario path longer than the runs keep whole (511 bytes): refused, never cut
+d100=$(printf '%0100d' 0)
+deep="$w/$d100/$d100/$d100/$d100/$d100"
+mkdir -p "$deep" || exit 1
+sed "s|^vehicle: .*|vehicle: $src/fixtures/vehicles/hug200.yaml|" "$scn" >"$deep/short.yaml"
+case_ path-long "5:13: field 'scenarios[0]': the path is longer than 511 bytes" "scenarios: [$deep/short.yaml]"
 [ "$st" -eq 0 ] && echo "loader_errors: $n bad campaign files, each refused with its FILE:LINE:COL and exit 3, nothing run"
 exit "$st"

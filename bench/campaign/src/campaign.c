@@ -22,6 +22,8 @@
 #include "hug/plant_sensors.h"
 
 #define MAX_FILE (256u * 1024u)
+/* a scenario's path: what the runs and scn_set_open() keep whole */
+#define SCENARIO_PATH_MAX (SCN_PATH_MAX < CAMP_PATH_MAX ? SCN_PATH_MAX : CAMP_PATH_MAX)
 
 /* ======================================================================
  * Schema
@@ -364,8 +366,8 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
     if (rc0 != CAMP_OK) return rc0;
     int pl = e[0] == '/' || dir[0] == '\0' ? snprintf(path, sizeof path, "%s", e)
                                            : snprintf(path, sizeof path, "%s/%s", dir, e);
-    if (pl < 0 || (size_t)pl >= CAMP_PATH_MAX)
-      return fail_at(ld, CAMP_ESCHEMA, field, "the path is longer than %d bytes", CAMP_PATH_MAX - 1);
+    if (pl < 0 || (size_t)pl >= SCENARIO_PATH_MAX)
+      return fail_at(ld, CAMP_ESCHEMA, field, "the path is longer than %d bytes", SCENARIO_PATH_MAX - 1);
     size_t l = strlen(path);
     while (l > 1 && path[l - 1] == '/') path[--l] = '\0';
     if (stat(path, &st) != 0)
@@ -382,9 +384,9 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
     for (size_t k = 0; k < n; k++) {
       char p2[CAMP_PATH_MAX];
       int l2 = snprintf(p2, sizeof p2, "%s/%s", path, names[k]);
-      if (rc == CAMP_OK && (l2 < 0 || (size_t)l2 >= sizeof p2))
+      if (rc == CAMP_OK && (l2 < 0 || (size_t)l2 >= SCENARIO_PATH_MAX))
         rc = fail_at(ld, CAMP_ESCHEMA, field, "%s/%s: the path is longer than %d bytes", path,
-                     names[k], CAMP_PATH_MAX - 1);
+                     names[k], SCENARIO_PATH_MAX - 1);
       if (rc == CAMP_OK) rc = add_scenario(ld, p2, r, field);
       free(names[k]);
     }
