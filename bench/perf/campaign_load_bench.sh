@@ -12,9 +12,13 @@
 # HUG_LOADER_BENCH_FULL=1: the loader that loaded every run once per
 # parameter needs about 40 minutes there), and the ratio of the two.
 #
-# Measured back to back on 2 busy cores (issue 23, item 18): the loader of
-# b492524 took 2391 s of CPU and 1.2 GB for `campaign list` of 100,000 runs
-# x 16 parameters; this one takes 2.0 s and 74 MB.
+# Measured back to back on 2 shared cores (issue 23, item 18), `campaign
+# list` of 100,000 runs x 16 parameters (many_runs.sh ... 1000): the loader
+# of b492524 (every run loaded once per parameter, 8 KiB of command per
+# run) 2657 s of CPU (2057 user + 600 system; 3850 s wall), 755 MiB peak
+# resident; this one 2.27 s of CPU (2.94 s wall), 72 MiB: 1170x less CPU,
+# 10x less memory.  The same 100,000 ids, seeds and commands but for the
+# truncnormal parameter's draws (now by the inverse CDF).
 set -u
 hb=$1 base=${2:-} work=${3:-$(mktemp -d)}
 src=$(cd "$(dirname "$0")/../.." && pwd)
