@@ -3,6 +3,7 @@
 # campaign.json and junit.xml.  Above run: it uses config (scenario sets)
 # and reports (the runs' records).
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl) # truncnormal draws (inverse normal CDF)
 add_library(hug_bench_campaign STATIC
   src/campaign.c
   src/runner.c
@@ -15,4 +16,4 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
 target_compile_definitions(hug_bench_campaign PRIVATE HUG_VERSION="${PROJECT_VERSION}"
   HUG_GIT_REVISION="$<IF:$<BOOL:${HUG_CAMP_GIT_REV}>,${HUG_CAMP_GIT_REV},unknown>")
 target_link_libraries(hug_bench_campaign PUBLIC hug_bench_config hug_plant
-  PRIVATE hug_reports PkgConfig::JANSSON hug_warnings m)
+  PRIVATE hug_reports PkgConfig::JANSSON PkgConfig::GSL hug_warnings m)

@@ -49,11 +49,16 @@ ctl() { printf '%s' "$1" | tr -d '\t\n -~' | od -An -c | tr -d ' \n'; } # contro
 
 case $what in
 escape)
-  # an OSC title, a clear screen and a bell in a grid value
-  printf 'format: 1\nid: esc\nseed: 1\nscenarios: [%s]\nparameters:\n  - key: title\n    values: ["a\\e]0;PWNED\\a\\e[2J", "plain"]\n' "$scn" >"$w/esc.yaml"
-  "$hb" campaign list "$w/esc.yaml" >"$w/list.out" 2>&1 || fail "list: exit $?: $(cat "$w/list.out")"
-  [ -z "$(ctl "$(cat "$w/list.out")")" ] || fail "list printed control bytes: $(ctl "$(cat "$w/list.out")")"
-  grep -qF 'title=a\x1b]0;PWNED\x07\x1b[2J' "$w/list.out" || fail "list does not show the value escaped: $(cat "$w/list.out")"
+  # an OSC title, a clear screen and a bell in a grid value, a C1 CSI:
+  # refused by the loader (exit 3), never printed raw
+  for v in 'a\\e]0;PWNED\\a\\e[2J' 'b\\u009b2J'; do
+    printf "format: 1\\nid: esc\\nseed: 1\\nscenarios: [%s]\\nparameters:\\n  - key: title\\n    values: [\"$v\", \"plain\"]\\n" "$scn" >"$w/esc.yaml"
+    rc=0
+    "$hb" campaign list "$w/esc.yaml" >"$w/list.out" 2>&1 || rc=$?
+    [ "$rc" -eq 3 ] || fail "list of $v: exit $rc, not 3: $(cat "$w/list.out")"
+    grep -q "field 'parameters\\[0\\].values\\[0\\]'" "$w/list.out" || fail "list of $v: the value not named"
+    [ -z "$(ctl "$(cat "$w/list.out")")" ] || fail "list printed control bytes: $(ctl "$(cat "$w/list.out")")"
+  done
   # an id with a clear screen: refused by the loader (exit 3) or run; never printed raw
   printf 'format: 1\nid: "x\\e[2Jy"\nseed: 1\nscenarios: [%s]\nparameters:\n  - key: title\n    values: ["a\\e]0;PWNED\\a"]\n' "$scn" >"$w/id.yaml"
   "$hb" campaign run "$w/id.yaml" --out "$w/c" --runner "$w/stub.sh" >"$w/run.out" 2>&1

@@ -378,10 +378,17 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
     return BENCH_EXIT_INPUT;
   }
   if (!strcmp(sub, "list")) {
-    for (unsigned i = 0; i < c.n_runs; i++)
-      printf("%s\t%lld\t%s\n", esc(c.runs[i].id), c.runs[i].seed, esc(c.runs[i].command));
+    static char cmd[CAMP_CMD_MAX], ecmd[4 * CAMP_CMD_MAX];
+    int bad = 0;
+    for (unsigned i = 0; i < c.n_runs && !bad; i++) {
+      bad = camp_run_command(&c, i, cmd, sizeof cmd) != CAMP_OK;
+      if (!bad)
+        printf("%s\t%lld\t%s\n", esc(c.runs[i].id), c.runs[i].seed,
+               ses_escape(ecmd, sizeof ecmd, cmd));
+      else fprintf(stderr, WHO ": run %s: its command does not fit\n", esc(c.runs[i].id));
+    }
     camp_free(&c);
-    return BENCH_EXIT_OK;
+    return bad ? BENCH_EXIT_INPUT : BENCH_EXIT_OK;
   }
   int rc = 0;
   if (o->runner) rc = camp_path(runner, sizeof runner, "%s", o->runner);
