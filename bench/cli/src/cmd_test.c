@@ -410,14 +410,18 @@ static int load_job(job_t *j, int r) {
     if (!j->s.has_seed) j->s.seed = 1;
     snprintf(v, sizeof v, "%lld", j->s.has_seed ? j->s.seed : 1);
     j->command[0] = '\0';
-    shell_word(j->command, sizeof j->command, "hugbench");
-    shell_word(j->command, sizeof j->command, "test");
-    shell_word(j->command, sizeof j->command, j->path);
-    shell_word(j->command, sizeof j->command, "--seed");
-    shell_word(j->command, sizeof j->command, v);
-    for (int k = 0; k < g_set.n; k++) {
-      shell_word(j->command, sizeof j->command, "--set");
-      shell_word(j->command, sizeof j->command, g_set.arg[k]);
+    int cut = shell_word(j->command, sizeof j->command, "hugbench") |
+              shell_word(j->command, sizeof j->command, "test") |
+              shell_word(j->command, sizeof j->command, j->path) |
+              shell_word(j->command, sizeof j->command, "--seed") |
+              shell_word(j->command, sizeof j->command, v);
+    for (int k = 0; k < g_set.n; k++)
+      cut |= shell_word(j->command, sizeof j->command, "--set") |
+             shell_word(j->command, sizeof j->command, g_set.arg[k]);
+    if (cut) { /* the record's reproduce line is never a cut command */
+      fprintf(stderr, "hugbench: %s: the command that reproduces the run is longer than %zu bytes\n",
+              j->path, sizeof j->command - 1);
+      rc = SCN_ESCHEMA;
     }
   }
   scn_set_close(st);

@@ -77,7 +77,13 @@ int scn_set_open(const char *path, scn_set_t **out, char *err, size_t errlen) {
   scn_scenario_t *tmp = malloc(sizeof *tmp);
   scn_set_t *s = calloc(1, sizeof *s);
   int rc = tmp != NULL && s != NULL ? SCN_OK : failf(err, errlen, SCN_ENOMEM, "out of memory");
+  if (rc == SCN_OK && strlen(path) >= sizeof s->path)
+    rc = failf(err, errlen, SCN_EIO, "%.80s...: the path is longer than %zu bytes", path,
+               sizeof s->path - 1);
   if (rc == SCN_OK) rc = scn_load(path, tmp, err, errlen);
+  if (rc == SCN_OK && strlen(tmp->vehicle) >= sizeof s->vpath)
+    rc = failf(err, errlen, SCN_EIO, "%s: the vehicle's path is longer than %zu bytes", path,
+               sizeof s->vpath - 1);
   if (rc == SCN_OK) {
     byaml_copy(s->path, sizeof s->path, path);
     byaml_copy(s->vpath, sizeof s->vpath, tmp->vehicle);
