@@ -77,11 +77,13 @@ int cmd_dbc(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 
-/* Writes the JUnit XML and HTML reports of n runs (hug/rpt.h); prints
- * "WHO: PATH: cannot write" for a file that fails.  Returns BENCH_EXIT_OK or
- * BENCH_EXIT_OUTPUT. */
-int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
-                      const char *html);
+/* Writes the JUnit XML and HTML reports of n runs (hug/rpt.h) to junit and
+ * html, or when NULL to DIR/junit.xml and DIR/report.html; the paths used
+ * go into jp and hp (pn bytes each; one that does not fit is an error,
+ * never cut).  Prints "WHO: PATH: cannot write" for a file that fails.
+ * Returns BENCH_EXIT_OK or BENCH_EXIT_OUTPUT. */
+int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *dir,
+                      const char *junit, const char *html, char *jp, char *hp, size_t pn);
 int cmd_test(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 

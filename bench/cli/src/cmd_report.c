@@ -32,9 +32,16 @@ static void report_help(void) {
          "             4 a report file cannot be written.\n");
 }
 
-int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *junit,
-                      const char *html) {
+int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *dir,
+                      const char *junit, const char *html, char *jp, char *hp, size_t pn) {
   int rc = BENCH_EXIT_OK;
+  if ((junit ? snprintf(jp, pn, "%s", junit) >= (int)pn : rpt_path_join(jp, pn, dir, "junit.xml") != 0) ||
+      (html ? snprintf(hp, pn, "%s", html) >= (int)pn : rpt_path_join(hp, pn, dir, "report.html") != 0)) {
+    fprintf(stderr, "%s: the JUnit or HTML report's path is too long\n", who);
+    return BENCH_EXIT_OUTPUT;
+  }
+  junit = jp;
+  html = hp;
   cli_out_t o;
   FILE *f = cli_out_open(who, &o, junit, 0);
   if (!f || cli_out_close(who, &o, rpt_write_junit(f, runs, n) == 0) != 0) rc = BENCH_EXIT_OUTPUT;
@@ -103,15 +110,8 @@ int cmd_report(int argc, char **argv) {
     return rc;
   }
   char jpath[RPT_FILE_PATH_MAX], hpath[RPT_FILE_PATH_MAX];
-  if ((junit ? snprintf(jpath, sizeof jpath, "%s", junit) >= (int)sizeof jpath
-             : rpt_path_join(jpath, sizeof jpath, dir, "junit.xml") != 0) ||
-      (html ? snprintf(hpath, sizeof hpath, "%s", html) >= (int)sizeof hpath
-            : rpt_path_join(hpath, sizeof hpath, dir, "report.html") != 0)) {
-    fprintf(stderr, "hugbench report: the JUnit or HTML report's path is too long\n");
-    rc = BENCH_EXIT_OUTPUT;
-  } else {
-    rc = cli_write_reports("hugbench report", runs, (size_t)n, jpath, hpath);
-  }
+  rc = cli_write_reports("hugbench report", runs, (size_t)n, dir, junit, html, jpath, hpath,
+                         sizeof jpath);
   if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
   for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
   free(runs);

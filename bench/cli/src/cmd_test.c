@@ -668,15 +668,7 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
     if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
   }
   char jp[PATH_MAX], hp[PATH_MAX];
-  if ((junit ? snprintf(jp, sizeof jp, "%s", junit) >= (int)sizeof jp
-             : rpt_path_join(jp, sizeof jp, out, "junit.xml") != 0) ||
-      (html ? snprintf(hp, sizeof hp, "%s", html) >= (int)sizeof hp
-            : rpt_path_join(hp, sizeof hp, out, "report.html") != 0)) {
-    fprintf(stderr, "hugbench: the JUnit or HTML report's path is too long\n");
-    rc = BENCH_EXIT_OUTPUT;
-  } else {
-    rc = cli_write_reports("hugbench", runs, (size_t)nr, jp, hp);
-  }
+  rc = cli_write_reports("hugbench", runs, (size_t)nr, out, junit, html, jp, hp, sizeof jp);
   for (int i = 0; i < nr; i++) rpt_free_run(&runs[i]);
   free(runs);
   printf("hugbench: %d of %d scenario(s) as expected in %.1f s%s\n", ok, n,
