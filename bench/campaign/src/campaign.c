@@ -854,6 +854,7 @@ int camp_run_command(const camp_t *c, unsigned i, char *buf, size_t n) {
  * records, and reaches shells and terminals. */
 static int check_id(loader_t *ld, const char *id) {
   const char *rule = "an id is letters, digits, '_', '.' and '-', not starting with '.' or '-'";
+  if (scn_is_ident(id)) return CAMP_OK; /* the scenarios' rule (hug/bench_scenario.h) */
   if (id[0] == '\0') return fail_at(ld, CAMP_ESCHEMA, "id", "an empty id: %s", rule);
   for (size_t i = 0; id[i]; i++)
     if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-", id[i])) {
@@ -861,9 +862,7 @@ static int check_id(loader_t *ld, const char *id) {
       byte_name(id, i, b, sizeof b);
       return fail_at(ld, CAMP_ESCHEMA, "id", "the id has %s at byte %zu: %s", b, i + 1, rule);
     }
-  if (id[0] == '.' || id[0] == '-')
-    return fail_at(ld, CAMP_ESCHEMA, "id", "'%s' is not an id: %s", id, rule);
-  return CAMP_OK;
+  return fail_at(ld, CAMP_ESCHEMA, "id", "'%s' is not an id: %s", id, rule);
 }
 
 /* text (field) as a decimal integer lo .. hi: digits only (no sign, no
