@@ -6,7 +6,31 @@ set(HUG_DDS_LO "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/cyclonedds
 # In a ThreadSanitizer build every test also gets the suppressions of
 # tests/tsan.supp (each one says why it is there).
 set(HUG_TSAN_ENV "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp:halt_on_error=0:exitcode=66:second_deadlock_stack=1")
+# The long tests, with their seconds on 2 cores (the larger of the plain and
+# the sanitizer build's): ctest's COST, so that a first run (a fresh clone,
+# no Testing/Temporary/CTestCostData.txt yet) starts them first rather than
+# in test order, where one of them would end the run alone.  Later runs use
+# the times ctest measured.
+set(HUG_TEST_COSTS
+  vcan_uml_a=300 vcan_uml_b=300 campaign_local=100 soak_lockstep_24h=95
+  campaign_slurm=95 scenario_suite=80 soak_lockstep_4h=70 fuzz_build=35
+  report_chromium=32 campaign_sensitivity=31 psu_scenarios=27 report_junit=23
+  dds_run_tworuns=22 slurm_cluster=20 test_plant=19 lockstep_load=18
+  test_modbus=17 realtime_honest=15 scenario_determinism=15)
+# hug_costs() (called at the end of each tests/ folder, by hug_pin_dds() or
+# by itself) gives the folder's tests of HUG_TEST_COSTS their COST.
+macro(hug_costs)
+  get_property(_hug_tests DIRECTORY PROPERTY TESTS)
+  foreach(_t IN LISTS _hug_tests)
+    foreach(_c IN LISTS HUG_TEST_COSTS)
+      if(_c MATCHES "^${_t}=([0-9]+)$")
+        set_property(TEST ${_t} PROPERTY COST ${CMAKE_MATCH_1})
+      endif()
+    endforeach()
+  endforeach()
+endmacro()
 macro(hug_pin_dds)
+  hug_costs()
   get_property(_hug_tests DIRECTORY PROPERTY TESTS)
   foreach(_t IN LISTS _hug_tests)
     set_property(TEST ${_t} APPEND PROPERTY ENVIRONMENT "${HUG_DDS_LO}")

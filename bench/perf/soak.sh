@@ -29,6 +29,15 @@ args=(run --clock "$clock" --duration "$dur" --priority 0 --telemetry-rate 1 --t
   --max-overruns 100% --max-latency 3600
   --reference "--mission glide --depth 200 --angle 35 --cycles 1000"
   --modbus-listen 127.0.0.1:0 --dds-domain 88 --out "$out/run")
+# Under AddressSanitizer, freed memory waits in a quarantine (up to 256 MiB)
+# that fills over the whole run: resident memory grows with it, not with the
+# bench.  HUG_SOAK_SANITIZED=1 (the sanitizer build's soak) turns the
+# quarantine off for this run, so memory measures the bench; LeakSanitizer
+# still checks at the exit, and use after free is the other tests' to find.
+if [ "${HUG_SOAK_SANITIZED:-}" = 1 ]; then
+  export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0:thread_local_quarantine_size_kb=0"
+  echo "soak: sanitizer build: ASAN_OPTIONS=$ASAN_OPTIONS"
+fi
 "$hb" "${args[@]}" >"$out/stdout.txt" 2>"$out/stderr.txt" &
 pid=$!
 t0=$(date +%s.%N)

@@ -37,3 +37,5 @@ set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_R
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 hug_test(test_truncnormal)
 target_link_libraries(test_truncnormal PRIVATE hug_bench_campaign PkgConfig::GSL)
+
+hug_costs()

@@ -84,6 +84,9 @@ endif()
 add_test(NAME ${hug_soak_name}
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/perf/soak.sh $<TARGET_FILE:hugbench> lockstep ${hug_soak_s} ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(${hug_soak_name} PROPERTIES LABELS "soak" TIMEOUT 1800)
+if(HUG_SANITIZE)
+  set_property(TEST ${hug_soak_name} APPEND PROPERTY ENVIRONMENT HUG_SOAK_SANITIZED=1)
+endif()
 hug_pin_dds()
 
 # Determinism under load (load.sh): the same lockstep scenario on a quiet

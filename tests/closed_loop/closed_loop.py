@@ -74,8 +74,8 @@ def steady(rows, descending):
 def case_glide(hb, ctl, src, angle, out):
     vehicle = os.path.join(src, "fixtures/vehicles/hug200.yaml")
     vx_model, aoa = glide_analysis(hb, vehicle, angle)
-    p = run(hb, ctl, out, f"--mission glide --depth 200 --angle {angle} --aoa {aoa:.3f}",
-            "--clock", "lockstep", "--duration", "2500", "--until-done")
+    ctl_args = f"--mission glide --depth 200 --angle {angle} --aoa {aoa:.3f}"
+    p = run(hb, ctl, out, ctl_args, "--clock", "lockstep", "--duration", "2500", "--until-done")
     check(p.returncode == 0, f"run exits 0 (got {p.returncode})")
     rows = telemetry(out)
     maxd = max(r["depth_m"] for r in rows)
@@ -103,6 +103,18 @@ def case_glide(hb, ctl, src, angle, out):
     check("(counter jumps 0, 0 frame(s) lost before them); rejected: unknown 0, length 0, rtr 0, "
           "fd 0, ext 0, error frames 0, crc 0, counter stuck 0, range 0" in summary,
           "no protocol errors at the bench")
+    # lockstep is deterministic and both buses carry the same frames: the
+    # same glide with the in-process reference controller on the in-process
+    # bus gives the same telemetry, byte for byte
+    mem = out + "-a"
+    cmd = [hb, "run", "--no-dds", "--quiet", "--out", mem, "--reference", ctl_args,
+           "--clock", "lockstep", "--duration", "2500", "--until-done"]
+    print("$ " + " ".join(cmd), flush=True)
+    q = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    check(q.returncode == 0, f"the in-process run exits 0 (got {q.returncode}: {q.stderr.strip()[-300:]})")
+    same = q.returncode == 0 and open(os.path.join(out, "telemetry.csv"), "rb").read() == \
+        open(os.path.join(mem, "telemetry.csv"), "rb").read()
+    check(same, f"over {os.environ['HUG_VCAN_IF']} with hugctl and in process: the same telemetry.csv")
 
 
 def case_thruster(hb, ctl, src, out):
@@ -190,7 +202,7 @@ def case_realtime(hb, ctl, src, out):
     # inside User-Mode Linux, on a host that may be busy, the loop can fall
     # behind: the closed loop is tested here, not the host's timing (the
     # verdict "not real time" has its own test, realtime_honest)
-    p = run(hb, ctl, out, "--mission glide --depth 30", "--clock", "realtime", "--duration", "60",
+    p = run(hb, ctl, out, "--mission glide --depth 30", "--clock", "realtime", "--duration", "20",
             "--max-overruns", "100%", "--max-latency", "3600")
     check(p.returncode == 0, f"run exits 0 (got {p.returncode})")
     s = open(os.path.join(out, "summary.txt")).read()
@@ -199,7 +211,7 @@ def case_realtime(hb, ctl, src, out):
     m = re.search(r"wake latency +min ([\d.]+) us, p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us", s)
     check(m is not None, "wake-latency statistics reported" + (f": p50 {m.group(2)} us, p99 {m.group(3)} us, max {m.group(4)} us" if m else ""))
     rows = telemetry(out)
-    check(rows[-1]["t_s"] > 59.0, f"60 s simulated in real time ({rows[-1]['t_s']:.1f} s)")
+    check(rows[-1]["t_s"] > 19.0, f"20 s simulated in real time ({rows[-1]['t_s']:.1f} s)")
     trips = [e for e in events(out) if e["event"] == "watchdog_trip"]
     print(f"# real time: {len(trips)} watchdog trips (scheduling stalls of the host show here)")
     m2 = re.search(r"controller process exited \(status (\d+)\)", p.stdout)

@@ -16,10 +16,9 @@
 #                first cycle to the end of the run, never backwards, the same
 #                in two runs; --trace-clock wall gives the wall clock.
 #   vcan         bus-level scenarios over a CAN interface ($HUG_VCAN_IF) with
-#                hugctl, and the nominal glide over vcan against the same
-#                scenario on the in-process bus: the same telemetry (lockstep
-#                is deterministic and the two buses carry the same frames);
-#                a lockstep trace replayed by canplayer takes its simulated time.
+#                hugctl (the glide over vcan against the in-process bus is
+#                closed_loop_glide35's); a lockstep trace replayed by
+#                canplayer takes its simulated time.
 set -uo pipefail
 mode=$1 hb=$2 src=$3 out=$4
 scn=$src/fixtures/scenarios
@@ -176,11 +175,11 @@ traceclock)
 vcan)
   [ -n "${HUG_VCAN_IF:-}" ] || exit 77
   rm -rf "$out"
+  # (the nominal glide over vcan against the in-process bus, byte for byte,
+  # is closed_loop_glide35's)
   "$hb" test --if "$HUG_VCAN_IF" --out "$out/vcan" "$scn/bus-off.yaml" "$scn/link-down.yaml" \
-    "$scn/heartbeat-loss.yaml" "$scn/controller-crash.yaml" "$scn/nominal-glide-35.yaml" || fail "over $HUG_VCAN_IF: not as expected"
-  "$hb" test --quiet --out "$out/mem" "$scn/nominal-glide-35.yaml" >/dev/null || fail "in-process run"
-  cmp "$out/vcan/nominal-glide-35/telemetry.csv" "$out/mem/nominal-glide-35/telemetry.csv" ||
-    fail "the nominal glide over $HUG_VCAN_IF and on the in-process bus differ"
+    "$scn/heartbeat-loss.yaml" "$scn/controller-crash.yaml" || fail "over $HUG_VCAN_IF: not as expected"
+  "$hb" test --quiet --no-dds --out "$out/mem" "$scn/nominal-glide-35.yaml" >/dev/null || fail "in-process run"
   grep -q ',error frames [1-9]' "$out/vcan/bus-off/summary.txt" || true
   # a lockstep trace (simulated time) replayed onto the bus takes the time it
   # simulates: canplayer keeps the gaps between frames
@@ -192,7 +191,7 @@ vcan)
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" -v s="$span" 'BEGIN { exit !(b - a >= s - 0.05) }' ||
     fail "canplayer replayed $span s of simulated time in $(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}') s"
-  echo "scenarios: bus-level scenarios as expected over $HUG_VCAN_IF; vcan and in-process telemetry identical; a ${span} s lockstep trace replayed in $(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.2f", b - a}') s"
+  echo "scenarios: bus-level scenarios as expected over $HUG_VCAN_IF; a ${span} s lockstep trace replayed in $(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.2f", b - a}') s"
   ;;
 *) fail "unknown mode $mode" ;;
 esac

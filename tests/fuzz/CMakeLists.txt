@@ -41,3 +41,5 @@ else()
       TIMEOUT 1800)
   endforeach()
 endif()
+
+hug_costs()

@@ -8,3 +8,5 @@ set_tests_properties(slurm_cluster PROPERTIES
   LABELS "slurm"
   TIMEOUT 300
   SKIP_RETURN_CODE 77)
+
+hug_costs()
