@@ -22,7 +22,6 @@
  * the no-allocation tests run in every configuration.  The probe test shows
  * the counter counts. */
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define HUG_COUNT_ALLOCS 1
 /* volatile: the compiler must not move these across a call to malloc, which
  * it takes to be unable to touch a file's static variables */
 static _Thread_local volatile int counting;
@@ -40,7 +39,6 @@ void __sanitizer_free_hook(const volatile void *p) {
   if (counting && p) allocations++;
 }
 #else
-#define HUG_COUNT_ALLOCS 1
 extern void *__libc_malloc(size_t);
 extern void *__libc_calloc(size_t, size_t);
 extern void *__libc_realloc(void *, size_t);
@@ -117,7 +115,6 @@ static bench_rt_config_t config(uint64_t seed) {
 
 static void test_step_does_not_allocate(void **state) {
   (void)state;
-#ifdef HUG_COUNT_ALLOCS
   static fake_bus_t bus;
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
@@ -160,9 +157,6 @@ static void test_step_does_not_allocate(void **state) {
   assert_int_equal(allocations, 0);
   assert_true(rt.counters.frames_tx > 0);
   assert_int_equal((int)bench_ring_count(&feed), 100); /* 2 s at 50 per second */
-#else
-  skip();
-#endif
 }
 
 static void test_sensor_rates(void **state) {
@@ -535,10 +529,8 @@ static void test_bus_and_environment_faults(void **state) {
     assert_true(bench_rt_add_fault(&rt, &f) >= 0);
   }
   double rho0 = rt.model->env.density, xuu0 = rt.model->X_uu;
-#ifdef HUG_COUNT_ALLOCS
   counting = 1;
   allocations = 0;
-#endif
   canio_rx_t rx;
   canio_rx_init(&rx, CANIO_NODE_BENCH);
   double o[CANIO_MAX_SIGNALS];
@@ -573,10 +565,8 @@ static void test_bus_and_environment_faults(void **state) {
       assert_false(rt.snap.faults & (1u << BENCH_FAULT_FLOOD));
     }
   }
-#ifdef HUG_COUNT_ALLOCS
   counting = 0;
   assert_int_equal(allocations, 0);
-#endif
   /* 1000 frames/s for 0.2 s, every one rejected by the receiver */
   assert_true(flood >= 195 && flood <= 205);
   assert_int_equal((int)rt.counters.flood_frames, flood);

@@ -32,7 +32,26 @@ hug_cli(glide_calibrate 0 "cd_axial: 0.089937" ${HB} glide --vehicle ${HUG}
         --calibrate 35:0.78 --thrust 500:0.46)
 hug_cli(glide_calibrate_mixed 2 "two observations ZETA:ALPHA:VX .* or one ZETA:VX" ${HB} glide
         --vehicle ${HUG} --calibrate 35:0.78 --calibrate 30:6.9:0.67)
-hug_cli(glide_profile 0 "zeta" ${HB} glide --vehicle ${HUG} --profile ${CMAKE_CURRENT_BINARY_DIR}/profile.csv)
+# --profile writes the hull's profile: the header, the nose and the tail on
+# the axis, the length of Table 1 (1.97 m) from nose to tail, the radius of
+# its 0.22 m diameter, a radius that never exceeds it
+add_test(NAME cli_glide_profile COMMAND sh -c [=[
+p=$1/profile.csv; rm -f "$p"
+"$2" 0 "zeta" "$3" glide --vehicle "$4" --profile "$p" || exit 1
+[ "$(head -1 "$p")" = "xi_m,x_body_m,radius_m" ] || { echo "header: $(head -1 "$p")" >&2; exit 1; }
+awk -F, 'NR == 1 { next }
+  NF != 3 { print "line " NR ": " NF " fields" > "/dev/stderr"; bad = 1 }
+  { n++; if (n == 1) { x0 = $2; r0 = $3 } x1 = $2; r1 = $3; if ($3 > rmax) rmax = $3
+    if (n > 1 && !($2 < xp)) { print "line " NR ": x_body not decreasing" > "/dev/stderr"; bad = 1 } xp = $2 }
+  END {
+    if (n < 100) { print n " rows" > "/dev/stderr"; exit 1 }
+    if (r0 != 0) { print "the nose is not on the axis: " r0 > "/dev/stderr"; exit 1 }
+    if (r1 > 0.02) { print "the tail ends at radius " r1 > "/dev/stderr"; exit 1 }
+    L = x0 - x1; if (L < 1.965 || L > 1.975) { print "length " L " m, not 1.97" > "/dev/stderr"; exit 1 }
+    if (rmax < 0.1099 || rmax > 0.1101) { print "largest radius " rmax " m, not 0.11" > "/dev/stderr"; exit 1 }
+    printf "profile: %d rows, %.3f m long, radius %.3f m\n", n, L, rmax; exit bad }' "$p"]=]
+  sh ${CMAKE_CURRENT_BINARY_DIR} ${X} ${HB} ${HUG})
+set_tests_properties(cli_glide_profile PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 hug_cli(sim_dive 0 "max depth 19[0-9]|max depth 20[0-9]" ${HB} sim --vehicle ${HUG}
         --script ${SRC}/fixtures/scripts/dive35.csv --duration 1100
         --out ${CMAKE_CURRENT_BINARY_DIR}/dive35.csv --summary)
@@ -76,8 +95,15 @@ d=$1/notrun; rm -rf "$1" && mkdir -p "$d" || exit 1
 [ -z "$(ls -A "$d")" ] || { echo "report wrote into $d:" >&2; ls -A "$d" >&2; exit 1; }
 "$2" 0 "1 run\(s\) -> $1/rep/junit.xml" "$3" report --out "$1/rep" "$d" || exit 1
 [ -s "$1/rep/junit.xml" ] && [ -s "$1/rep/report.html" ] || { echo "no report in --out" >&2; exit 1; }
-cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/junit.xml" "$3" report "$1/pass"]=]
-  sh ${CMAKE_CURRENT_BINARY_DIR}/report-dir ${X} ${HB} ${SRC}/tests/reports/data/pass)
+grep -q '<error message="run aborted: no run.json"' "$1/rep/junit.xml" ||
+  { echo "the report of a folder that is not a run does not say so" >&2; exit 1; }
+cp -r "$4" "$1/pass" && "$2" 0 "-> $1/pass/junit.xml" "$3" report "$1/pass" || exit 1
+xmllint --noout --schema "$5/tests/reports/junit.xsd" "$1/pass/junit.xml" || exit 1
+xmllint --noout "$1/pass/report.html" || exit 1
+grep -q '<testsuites name="hugbench" tests="3" failures="0" errors="0"' "$1/pass/junit.xml" ||
+  { echo "the run's junit.xml does not hold its three passed checks" >&2; exit 1; }
+grep -q 'SCN-DIVE-35' "$1/pass/report.html" || { echo "report.html does not name the run" >&2; exit 1; }]=]
+  sh ${CMAKE_CURRENT_BINARY_DIR}/report-dir ${X} ${HB} ${SRC}/tests/reports/data/pass ${SRC})
 set_tests_properties(cli_report_not_run_dir PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 hug_cli(report_missing 3 "nope" ${HB} report ${CMAKE_CURRENT_BINARY_DIR}/nope)
 # the help says what the code does: report's and dbc's exit 3, the register
@@ -358,5 +384,17 @@ hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34784.e-06" ${HB} glide --vehic
         --calibrate 35:0.78 --thrust 500:0.46)
 # the linear analysis of a glide: stable longitudinal modes, a static margin,
 # a steady turn; without the tail fins the glide diverges
-hug_cli(glide_modes 0 "static margin [0-9.]+ mm" ${HB} glide
-        --vehicle ${HUG} --angle 35 --modes)
+# (the static margin of the 35 deg dive is the README's figure, "Stability":
+# the two stay in step)
+add_test(NAME cli_glide_modes COMMAND sh -c [=[
+want=$(tr '\n' ' ' <"$4/README.md" | grep -o 'static margin of *[0-9.]* mm ([0-9.]* % of the length) in the 35° dive' |
+  head -1 | sed 's/static margin of *\([0-9.]*\) mm.*/\1/')
+[ -n "$want" ] || { echo "README.md quotes no static margin for the 35 deg dive" >&2; exit 1; }
+out=$("$3" glide --vehicle "$4/fixtures/vehicles/hug200.yaml" --angle 35 --modes) || exit 1
+got=$(printf '%s\n' "$out" | sed -n 's/.*static margin \([0-9.-]*\) mm.*/\1/p' | head -1)
+[ -n "$got" ] || { printf '%s\n' "$out" >&2; echo "no static margin printed" >&2; exit 1; }
+awk -v g="$got" -v w="$want" 'BEGIN { d = g - w; if (d < 0) d = -d; exit !(d <= 0.5) }' ||
+  { echo "static margin in the 35 deg dive $got mm, the README says $want mm" >&2; exit 1; }
+echo "static margin $got mm (README: $want mm)"]=]
+  sh ${CMAKE_CURRENT_BINARY_DIR} ${X} ${HB} ${SRC})
+set_tests_properties(cli_glide_modes PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
