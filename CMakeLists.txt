@@ -18,13 +18,17 @@ endif()
 option(HUG_WERROR "Treat compiler warnings as errors" ${_hug_werror_default})
 option(HUG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# The C library's interfaces: POSIX and the GNU extensions (sendmmsg,
+# mkostemp, pipe2, sched_setaffinity, open_memstream ...), for every file,
+# here only.  (strerror_r is then GNU's, returning the message.)
+add_compile_definitions(_GNU_SOURCE)
+
 # Warnings and options for every hugbench target (not for imported ones).
 add_library(hug_warnings INTERFACE)
 target_compile_options(hug_warnings INTERFACE
   -Wall -Wextra -pedantic -Wconversion -Wshadow -Wdouble-promotion
   -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef
   $<$<BOOL:${HUG_WERROR}>:-Werror>)
-target_compile_definitions(hug_warnings INTERFACE _POSIX_C_SOURCE=200809L)
 # ThreadSanitizer (exclusive with HUG_SANITIZE): CI runs the tests labelled
 # "tsan" with it -- those that run the real-time thread beside the writer,
 # the live feed (DDS), the Modbus server and the power-supply link.
@@ -54,11 +58,17 @@ if(HUG_SANITIZE)
   target_link_options(hug_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Every dependency is looked up here, once (Debian's packages: .ci/setup).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CYAML REQUIRED IMPORTED_TARGET libcyaml yaml-0.1)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)  # bench I/O (bench/MODBUS.md)
 pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)  # can_io: the CAN controller (canio_ctl.h)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)  # run.json, verdicts.json, campaign.json
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)  # campaigns: truncated-normal draws
+pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)  # the fuzz targets' HTML oracle (HUG_FUZZ)
+find_package(Threads REQUIRED)
+find_package(CycloneDDS REQUIRED)  # dds/: the live feed
 
 enable_testing()
 

@@ -3,7 +3,6 @@
 # with reports/ and dds/ beside.  A folder includes and links only the
 # folders below it; tests/bench_layers checks that core links nothing but
 # plant and can_io.
-find_package(Threads REQUIRED)
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)

@@ -6,7 +6,6 @@ list(REMOVE_ITEM HUG_CANIO_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/ctl.c)
 add_library(hug_can_io STATIC ${HUG_CANIO_SOURCES})
 target_include_directories(hug_can_io PUBLIC include PRIVATE src)
 target_link_libraries(hug_can_io PUBLIC m PRIVATE hug_warnings)
-target_compile_definitions(hug_can_io PRIVATE _DEFAULT_SOURCE)
 
 # libhug_can_ctl: the CAN controller behind an interface (hug/canio_ctl.h):
 # bitrate and restart-ms, state and error counters, through Debian's
@@ -15,4 +14,3 @@ target_compile_definitions(hug_can_io PRIVATE _DEFAULT_SOURCE)
 add_library(hug_can_ctl STATIC src/ctl.c)
 target_include_directories(hug_can_ctl PUBLIC include PRIVATE src)
 target_link_libraries(hug_can_ctl PUBLIC hug_can_io PkgConfig::SOCKETCAN m PRIVATE hug_warnings)
-target_compile_definitions(hug_can_ctl PRIVATE _DEFAULT_SOURCE)

@@ -1,7 +1,6 @@
 # dds: the bench's live state on DDS (Cyclone DDS): the IDL types (made by
 # idlc in the build, in two namings), the publisher and the subscriber the
 # monitor uses (hug_dds, prefix ddspub_).  See dds/README.md.
-find_package(CycloneDDS REQUIRED)
 
 set(HUG_IDL_IN ${CMAKE_CURRENT_SOURCE_DIR}/idl/hugbench.idl.in)
 set(HUG_IDL_DIR ${CMAKE_CURRENT_BINARY_DIR}/idl)

@@ -1,6 +1,5 @@
 # hug_reports: run directory -> JUnit XML + one self-contained HTML file.
 # JSON (run.json, verdicts.json) is read with Debian's libjansson-dev.
-pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 add_library(hug_reports STATIC
   src/load.c
   src/xml.c

@@ -13,12 +13,21 @@ set(HUG_TSAN_ENV "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.sup
 # the times ctest measured.
 set(HUG_TEST_COSTS
   vcan_uml_a=300 vcan_uml_b=300 campaign_local=100 soak_lockstep_24h=95
-  campaign_slurm=95 scenario_suite=80 soak_lockstep_4h=70 fuzz_build=35
+  campaign_slurm=95 scenario_suite=80 soak_lockstep_2h=40 fuzz_build=35
   report_chromium=32 campaign_sensitivity=31 psu_scenarios=27 report_junit=23
   dds_run_tworuns=22 slurm_cluster=20 test_plant=19 lockstep_load=18
   test_modbus=17 realtime_honest=15 scenario_determinism=15)
+# The label "long": the tests that, under the sanitizers, spend minutes
+# repeating at length what shorter tests already run there (48-run
+# campaigns, the real Slurm, the reports read by Chromium and junitparser).
+# CI's sanitizer stage leaves them out (.ci/sanitizers: -LE); they run in
+# every plain suite, and `ctest --test-dir build-asan -L long` runs them
+# sanitized.
+set(HUG_LONG_TESTS campaign_local campaign_slurm campaign_sensitivity report_chromium
+  report_junit)
 # hug_costs() (called at the end of each tests/ folder, by hug_pin_dds() or
-# by itself) gives the folder's tests of HUG_TEST_COSTS their COST.
+# by itself) gives the folder's tests of HUG_TEST_COSTS their COST, and
+# those of HUG_LONG_TESTS the label "long".
 macro(hug_costs)
   get_property(_hug_tests DIRECTORY PROPERTY TESTS)
   foreach(_t IN LISTS _hug_tests)
@@ -27,6 +36,12 @@ macro(hug_costs)
         set_property(TEST ${_t} PROPERTY COST ${CMAKE_MATCH_1})
       endif()
     endforeach()
+    if(_t IN_LIST HUG_LONG_TESTS)
+      get_property(_l TEST ${_t} PROPERTY LABELS)
+      if(NOT "long" IN_LIST _l)
+        set_property(TEST ${_t} APPEND PROPERTY LABELS long)
+      endif()
+    endif()
   endforeach()
 endmacro()
 macro(hug_pin_dds)
@@ -117,7 +132,6 @@ foreach(case csv late ros2 nodds sigint peergone loopback screen plain tworuns u
 endforeach()
 # The standard ROS 2 messages of a run with --ros2-names --native-names, read
 # by a subscriber built from their IDL and Cyclone alone (tests/dds/ros2_std_sub.c)
-find_package(CycloneDDS REQUIRED)
 add_executable(ros2_std_sub dds/ros2_std_sub.c)
 target_link_libraries(ros2_std_sub PRIVATE hug_ros2_types CycloneDDS::ddsc hug_warnings)
 add_test(NAME dds_run_ros2std

@@ -10,7 +10,6 @@ target_link_libraries(can_bench PRIVATE hug_can_io hug_warnings)
 
 add_executable(can_rtt_bench src/can_rtt_bench.c)
 target_link_libraries(can_rtt_bench PRIVATE hug_can_io Threads::Threads hug_warnings)
-target_compile_definitions(can_rtt_bench PRIVATE _DEFAULT_SOURCE)
 # Run it on vcan with:
 #   HUG_VCAN_LABEL='^vcan-bench$' tests/vcan/run-vcan.sh build -V
 # (a benchmark, not a test: outside the vcan runner it is skipped).

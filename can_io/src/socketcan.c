@@ -1,4 +1,3 @@
-#define _GNU_SOURCE /* sendmmsg, recvmmsg */
 /*
  * socketcan.c - CAN_RAW transport (hug/canio_socket.h).
  *
@@ -50,10 +49,9 @@ _Static_assert(CANIO_SOCK_IFNAMSIZ == IFNAMSIZ, "CANIO_SOCK_IFNAMSIZ must equal 
 
 static void set_msg(canio_sock_t *s, int err, const char *what) {
   char eb[96];
-  eb[0] = '\0';
-  if (err != 0 && strerror_r(err, eb, sizeof eb) != 0) snprintf(eb, sizeof eb, "errno %d", err);
   if (err != 0)
-    snprintf(s->errmsg, sizeof s->errmsg, "CAN interface '%s': %s (%s)", s->ifname, what, eb);
+    snprintf(s->errmsg, sizeof s->errmsg, "CAN interface '%s': %s (%s)", s->ifname, what,
+             strerror_r(err, eb, sizeof eb)); /* GNU's: the message, in eb or static */
   else
     snprintf(s->errmsg, sizeof s->errmsg, "CAN interface '%s': %s", s->ifname, what);
 }

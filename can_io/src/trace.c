@@ -444,8 +444,7 @@ int canio_trace_read_file(const char *path, canio_trace_frame_cb cb, void *user,
   if (!fp) {
     char eb[96];
     if (fd >= 0) close(fd);
-    if (!bad && strerror_r(e, eb, sizeof eb) != 0) snprintf(eb, sizeof eb, "errno %d", e);
-    if (err && errlen) snprintf(err, errlen, "%s: %s", path, bad ? bad : eb);
+    if (err && errlen) snprintf(err, errlen, "%s: %s", path, bad ? bad : strerror_r(e, eb, sizeof eb));
     return CANIO_TRACE_EIO;
   }
   int rc = canio_trace_read_stream(fp, path, cb, user, n_frames, err, errlen);

@@ -1,5 +1,4 @@
 /* Cyclone DDS 0.10's wildcard receive sockets bound to lo (lopin.h). */
-#define _GNU_SOURCE /* SO_BINDTODEVICE */
 #include <dirent.h>
 #include <errno.h>
 #include <netinet/in.h>

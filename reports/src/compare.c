@@ -1,6 +1,5 @@
 /* Comparing two runs: metrics, tolerances, signal differences, verdict
  * (hug/rpt_compare.h; reports/README.md "Comparing runs"). */
-#define _GNU_SOURCE
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>

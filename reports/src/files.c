@@ -1,5 +1,4 @@
 /* Reading an input file and writing a record file (hug/rpt_files.h). */
-#define _GNU_SOURCE
 #include "hug/rpt_files.h"
 
 #include <errno.h>

@@ -7,7 +7,6 @@
  * the plots of what was checked, the sensors under a fault against the
  * truth, the trajectory, the other signals, and the environment and the
  * scenario file. */
-#define _XOPEN_SOURCE 700 /* realpath */
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>

@@ -34,7 +34,6 @@ add_test(NAME campaign_slurm
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # truncnormal draws against the truncated normal's analytic moments (GSL)
-pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 hug_test(test_truncnormal)
 target_link_libraries(test_truncnormal PRIVATE hug_bench_campaign PkgConfig::GSL)
 

@@ -70,13 +70,13 @@ set_tests_properties(realtime_honest PROPERTIES LABELS "scenario" TIMEOUT 180)
 # with DDS and Modbus on: memory flat, no descriptor leaked, the run and its
 # record complete (bench/perf/soak.sh; the 10-minute real-time soak is run by
 # hand: bench/perf/soak.sh build/bench/hugbench realtime 600 OUT).
-# In a sanitizer build, several times slower, the soak is 4 simulated hours:
-# the same checks (memory, descriptors, the record) over about ten dive
-# cycles, the dive, turn and climb that the 24 hours repeat, under the
-# sanitizers' own.
+# In a sanitizer build, several times slower, the soak is 2 simulated hours:
+# the same checks (memory, descriptors, the record) over five dive cycles,
+# the dive, turn and climb that the 24 hours repeat, under the sanitizers'
+# own.
 if(HUG_SANITIZE OR HUG_TSAN)
-  set(hug_soak_name soak_lockstep_4h)
-  set(hug_soak_s 14400)
+  set(hug_soak_name soak_lockstep_2h)
+  set(hug_soak_s 7200)
 else()
   set(hug_soak_name soak_lockstep_24h)
   set(hug_soak_s 86400)

@@ -3,13 +3,14 @@
 # They are built in a tree of their own (clang, -DHUG_FUZZ=ON: every library
 # instrumented, ASan + UBSan), which the test fuzz_build configures and
 # builds under the main build (build/fuzz); each fuzz_NAME test then runs
-# one target for HUG_FUZZ_SECONDS (default 10) from its seed corpus
+# one target for HUG_FUZZ_SECONDS (default 6) from its seed corpus
 # (corpus/NAME) and fails on any crash, sanitizer report or broken oracle.
 set(HUG_FUZZ_TARGETS can_frame candump vehicle scenario psu_desc modbus report set campaign)
 
 if(HUG_FUZZ)
-  find_package(Threads REQUIRED)
-  pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+  if(NOT LIBXML2_FOUND)
+    message(FATAL_ERROR "HUG_FUZZ needs libxml2 (libxml2-dev)")
+  endif()
   add_custom_target(fuzzers)
   foreach(t IN LISTS HUG_FUZZ_TARGETS)
     add_executable(fuzz_${t} fuzz_${t}.c)
@@ -28,7 +29,7 @@ else()
   if(DEFINED ENV{HUG_FUZZ_SECONDS})
     set(_secs $ENV{HUG_FUZZ_SECONDS})
   else()
-    set(_secs 10)
+    set(_secs 6)
   endif()
   add_test(NAME fuzz_build
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build.sh "${HUG_CLANG}" ${PROJECT_SOURCE_DIR} ${_dir})

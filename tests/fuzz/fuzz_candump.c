@@ -3,7 +3,6 @@
  * and the formatted line parses to the same frame (round trip); the stream
  * reader delivers exactly the frames the line parser accepts before the
  * first malformed line. */
-#define _GNU_SOURCE /* fmemopen */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>

@@ -4,7 +4,6 @@
  * the shipped vehicle and supply files by absolute path. */
 #ifndef HUG_FUZZ_FILE_H
 #define HUG_FUZZ_FILE_H
-#define _GNU_SOURCE /* memfd_create */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>

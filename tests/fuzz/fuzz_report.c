@@ -10,7 +10,6 @@
  * Oracle: both outputs are well-formed XML (libxml2, no network, no
  * entities), so no input string can break out of its element or
  * attribute. */
-#define _GNU_SOURCE /* open_memstream */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>

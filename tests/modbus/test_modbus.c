@@ -2,7 +2,6 @@
  * reference controller in process (no CAN interface) with --modbus-listen
  * 127.0.0.1:0, driven by libmodbus clients and Debian's mbpoll; and as a
  * Modbus RTU server (--modbus-rtu) on a pseudo-terminal. */
-#define _GNU_SOURCE /* posix_openpt, grantpt, unlockpt, ptsname, cfmakeraw */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -7,7 +7,6 @@
  * connection, a supply that is not there, and Modbus RTU over
  * pseudo-terminals.  Everything stays on 127.0.0.1 and on ptys.
  */
-#define _XOPEN_SOURCE 700 /* posix_openpt, grantpt, unlockpt, ptsname */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -22,3 +22,5 @@ endforeach()
 hug_test(test_rpt_files)
 target_link_libraries(test_rpt_files PRIVATE hug_reports)
 set_tests_properties(test_rpt_files PROPERTIES LABELS "unit;reports")
+
+hug_costs()

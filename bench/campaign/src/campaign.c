@@ -3,7 +3,6 @@
  * checks against the scenarios' keys, and the expansion into runs.  See
  * hug/bench_campaign.h and fixtures/campaigns/README.md.
  */
-#define _GNU_SOURCE
 #include "hug/bench_campaign.h"
 
 #include <cyaml/cyaml.h>

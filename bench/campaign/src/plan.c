@@ -3,7 +3,6 @@
  * hashes of its inputs, todo, shards, campaign.sbatch
  * (hug/bench_camp_plan.h).
  */
-#define _GNU_SOURCE
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -17,18 +16,16 @@
 #include <unistd.h>
 
 #include "hug/bench_camp_plan.h"
+#include "hug/bench_version.h"
 #include "hug/rpt_files.h"
 #include "hug/bench_input.h"
 #include "hug/bench_scenario.h"
 
-#ifndef HUG_VERSION
-#define HUG_VERSION "unknown"
-#endif
-#ifndef HUG_GIT_REVISION
-#define HUG_GIT_REVISION "unknown"
-#endif
-
-const char *camp_version(void) { return "hugbench " HUG_VERSION " (" HUG_GIT_REVISION ")"; }
+const char *camp_version(void) {
+  static char v[96];
+  if (!v[0]) snprintf(v, sizeof v, "hugbench %s (%s)", bench_version_number(), bench_version_revision());
+  return v;
+}
 
 static void say(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static void say(char *err, size_t errlen, const char *fmt, ...) {

@@ -3,7 +3,6 @@
  * from each run's record, campaign.json and junit.xml
  * (hug/bench_campaign.h, fixtures/campaigns/README.md).
  */
-#define _GNU_SOURCE
 #include <errno.h>
 #include <jansson.h>
 #include <limits.h>

@@ -2,7 +2,6 @@
  * runner.c - a campaign's runs on this machine: each one a `hugbench test`
  * child process, `jobs` at a time (hug/bench_campaign.h).
  */
-#define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>

@@ -1,6 +1,5 @@
 /* hugbench campaign: sweeps and Monte Carlo campaigns of scenario runs, on
  * this machine or as a Slurm job array (fixtures/campaigns/README.md). */
-#define _GNU_SOURCE
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>

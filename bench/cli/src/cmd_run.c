@@ -1,6 +1,5 @@
 /* hugbench run: the HIL bench in closed loop with a controller over CAN,
  * in real time or in lockstep. */
-#define _GNU_SOURCE /* sched_setaffinity, CPU_SET */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>

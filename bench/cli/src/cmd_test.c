@@ -1,5 +1,4 @@
 /* hugbench test / hugbench suite: the scenario runner. */
-#define _GNU_SOURCE
 #include <dirent.h>
 #include <fnmatch.h>
 #include <errno.h>

@@ -12,7 +12,6 @@
  *  3. quantities are converted to SI, names looked up and every check
  *     tested for being evaluable; errors are positioned through pass 1.
  */
-#define _XOPEN_SOURCE 700 /* realpath */
 #include "hug/bench_scenario.h"
 #include "refctl_args.h"
 

@@ -1,5 +1,4 @@
 /* The bench as a Modbus TCP and RTU server (mbio.h), with libmodbus. */
-#define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>

@@ -1,5 +1,4 @@
 /* The bench power supply in a run (psu_link.h). */
-#define _GNU_SOURCE
 #include "hug/bench_psu_link.h"
 
 #include <stdio.h>

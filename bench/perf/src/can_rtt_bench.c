@@ -19,7 +19,6 @@
  *
  * usage: can_rtt_bench IFNAME [ROUND_TRIPS_PER_BLOCK [BLOCKS]]
  */
-#define _GNU_SOURCE /* sendmmsg, recvmmsg */
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>

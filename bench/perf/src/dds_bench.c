@@ -11,7 +11,6 @@
  *   - ddsperf: `ddsperf -u pong waitset` and `ddsperf -u ping 1kHz size N waitset`
  *     with N the serialized size of a VehicleState.
  * It prints the round-trip medians and 99th percentiles and their ratio. */
-#define _GNU_SOURCE
 #include <dds/dds.h>
 #include <math.h>
 #include <signal.h>

@@ -15,7 +15,6 @@
  * A connection storm against the bench on PORT for SECONDS: opens
  * CONNECTIONS (default 1000) connections that send nothing, closes them,
  * and again, until the time is up; prints how many it opened. */
-#define _GNU_SOURCE
 #include <arpa/inet.h>
 #include <errno.h>
 #include <modbus/modbus.h>

@@ -2,7 +2,6 @@
  * <-> controller, and the link state; frames pass through the same
  * encoders, checks and faults as on a CAN interface, only the kernel is
  * left out -- or a SocketCAN interface. */
-#define _GNU_SOURCE /* struct ifreq, IFF_UP */
 #include <errno.h>
 #include <net/if.h>
 #include <stdio.h>

@@ -1,7 +1,6 @@
 /* The controller of a run: a process (hugctl or the board's own program on
  * an interface) started, silenced, killed and restarted by the clock, or
  * the reference controller in process, stepped on the in-process bus. */
-#define _GNU_SOURCE /* pipe2, close_range */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>

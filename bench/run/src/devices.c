@@ -2,7 +2,6 @@
  * (instruments.power_supply; the loop's side is rings only) and the Modbus
  * server (bench/MODBUS.md; the operator's writes come in through a ring).
  * Opened before the loop, closed after it; the rest is real-time safe. */
-#define _GNU_SOURCE /* M_PI */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

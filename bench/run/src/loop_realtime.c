@@ -1,7 +1,6 @@
 /* The real-time clock: a thread of its own (SCHED_FIFO, pinned if asked)
  * steps the loop core every o->step of wall time.  Nothing here allocates
  * (tests/test_rt.c); the memory is locked first. */
-#define _GNU_SOURCE /* sched_setaffinity, CPU_SET */
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>

@@ -8,10 +8,8 @@
 #include <unistd.h>
 
 #include "hug/bench_record.h"
+#include "hug/bench_version.h"
 
-#ifndef HUG_GIT_REVISION
-#define HUG_GIT_REVISION "unknown"
-#endif
 
 /* j (taken) as DIR/NAME, through NAME.tmp (O_CLOEXEC, never through a
  * link) renamed over it.  0, or -1 (nothing half-written left behind). */
@@ -213,7 +211,7 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   snprintf(hash, sizeof hash, "fnv1a64:%016llx", ri->vehicle->hash);
   json_t *j = json_pack("{s:s, s:s, s:s, s:s, s:[], s:I, s:s, s:s, s:{s:s, s:s, s:s}, s:s, s:s, "
                         "s:b, s:f, s:f}",
-                        "hugbench_version", "0.1.0", "git_revision", HUG_GIT_REVISION,
+                        "hugbench_version", bench_version_number(), "git_revision", bench_version_revision(),
                         "scenario_id", ri->scenario_id, "scenario_title", ri->scenario_title,
                         "requirements", "seed", (json_int_t)ri->seed, "clock", ri->clock,
                         "interface", ri->ifname, "vehicle", "name", ri->vehicle->name, "path",

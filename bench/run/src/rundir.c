@@ -1,8 +1,6 @@
-#define _GNU_SOURCE /* mkostemp */
 /* The run directory besides what the writer streams: the scenario and
  * vehicle files copied, run.json written as incomplete before the run and
  * again at its end, with verdicts.json (record.c writes them). */
-#define _GNU_SOURCE /* mkostemp */
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
