@@ -165,6 +165,9 @@ static void test_open_errors(void **state) {
   printf("missing interface: %s: %s\n", canio_sock_strerror(rc), canio_sock_errmsg(&s));
   assert_non_null(strstr(canio_sock_errmsg(&s), "'nosuchcan0'"));
   assert_non_null(strstr(canio_sock_errmsg(&s), "no such interface"));
+  /* the reason in words (the C library's message), never a bare errno */
+  assert_non_null(strstr(canio_sock_errmsg(&s), "(No such device)"));
+  assert_null(strstr(canio_sock_errmsg(&s), "errno"));
   assert_int_equal(canio_sock_fd(&s), -1);
   assert_int_equal(canio_sock_state(&s), CANIO_SOCK_ST_CLOSED);
   canio_sock_close(&s);
