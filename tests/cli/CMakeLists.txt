@@ -384,6 +384,25 @@ hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34784.e-06" ${HB} glide --vehic
         --calibrate 35:0.78 --thrust 500:0.46)
 # the linear analysis of a glide: stable longitudinal modes, a static margin,
 # a steady turn; without the tail fins the glide diverges
+# The shallowest glide is the least D/L over the angle of attack (a
+# minimiser, not a sweep): a sweep in steps of 0.0001 deg around it finds no
+# steady glide below it and one within 0.0002 deg above it; the README
+# quotes it
+add_test(NAME cli_glide_shallowest COMMAND sh -c [=[
+out=$("$3" glide --vehicle "$4/fixtures/vehicles/hug200.yaml") || exit 1
+z=$(printf '%s\n' "$out" | sed -n 's/.*shallowest dive: \([0-9.]*\) deg at an angle of attack of \([0-9.]*\) deg.*/\1/p')
+[ -n "$z" ] || { printf '%s\n' "$out" >&2; echo "no shallowest dive printed" >&2; exit 1; }
+lo=$(awk -v z="$z" 'BEGIN { printf "%.4f", z - 0.0010 }') hi=$(awk -v z="$z" 'BEGIN { printf "%.4f", z + 0.0010 }')
+first=$("$3" glide --vehicle "$4/fixtures/vehicles/hug200.yaml" --sweep angle --from "$lo" --to "$hi" --step 0.0001 \
+  --format csv 2>/dev/null | sed -n '2s/^-\([0-9.]*\),.*/\1/p')
+[ -n "$first" ] || { echo "no steady glide between $lo and $hi deg" >&2; exit 1; }
+awk -v f="$first" -v z="$z" 'BEGIN { exit !(f >= z - 0.00005 && f <= z + 0.0002) }' ||
+  { echo "the first steady glide of the sweep is at $first deg, the shallowest printed $z deg" >&2; exit 1; }
+tr '\n' ' ' <"$4/README.md" | grep -q "the shallowest glide is *$(printf %.2f "$z")°" ||
+  { echo "README.md does not quote the shallowest glide, $(printf %.2f "$z") deg" >&2; exit 1; }
+echo "shallowest dive $z deg; the sweep's first steady glide at $first deg"]=]
+  sh ${CMAKE_CURRENT_BINARY_DIR} ${X} ${HB} ${SRC})
+set_tests_properties(cli_glide_shallowest PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
 # (the static margin of the 35 deg dive is the README's figure, "Stability":
 # the two stay in step)
 add_test(NAME cli_glide_modes COMMAND sh -c [=[

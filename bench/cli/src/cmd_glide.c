@@ -1,6 +1,8 @@
 /* hugbench glide: steady-glide analysis (paper eq. 3-7, Table 2, Figures
  * 9-13), hull profile, polar calibration. */
 #include <getopt.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -308,6 +310,70 @@ static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
            atan2(md.turn_per_rudder[0] * CLI_DEG, g->speed) / CLI_DEG);
 }
 
+/* D/L at |alpha| = a on the side s (+1 dive, -1 climb): tan of the path
+ * angle a steady glide at that angle of attack flies; +inf where the lift
+ * does not hold the side. */
+typedef struct {
+  const plant_model_t *m;
+  double s;
+} ratio_ctx_t;
+static double drag_over_lift(double a, void *p) {
+  const ratio_ctx_t *c = p;
+  double L, D, M;
+  plant_glide_coefficients(c->m, c->s * a, &L, &D, &M);
+  L *= c->s;
+  return L > 0.0 ? D / L : (double)INFINITY;
+}
+
+/* The shallowest steady glide on side s: the least D/L over the angle of
+ * attack (the best lift-to-drag ratio), tan|zeta| = D/L.  A scan of 600
+ * angles up to the stall (or 20 deg) brackets the minimum; GSL's Brent
+ * minimiser then converges on it to 1e-10 rad.  0, or -1 when D/L has no
+ * minimum inside the range (it falls to the stall). */
+static int shallowest(const plant_model_t *m, double s, double *zeta, double *alpha, double *ld) {
+  ratio_ctx_t c = {m, s};
+  const int n = 600;
+  double amax = m->p.wing_area > 0.0 ? m->p.wing_stall : 20.0 * CLI_DEG;
+  int k = 1;
+  double best = drag_over_lift(amax / n, &c);
+  for (int i = 2; i < n; i++) {
+    double r = drag_over_lift(amax * i / n, &c);
+    if (r < best) best = r, k = i;
+  }
+  if (k == 1 || k == n - 1 || !isfinite(best)) return -1;
+  gsl_set_error_handler_off();
+  gsl_function f = {drag_over_lift, &c};
+  gsl_min_fminimizer *b = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+  if (b == NULL) return -1;
+  double lo = amax * (k - 1) / n, hi = amax * (k + 1) / n, x = amax * k / n;
+  int rc = gsl_min_fminimizer_set(b, &f, x, lo, hi);
+  for (int it = 0; rc == GSL_SUCCESS && it < 200; it++) {
+    if ((rc = gsl_min_fminimizer_iterate(b)) != GSL_SUCCESS) break;
+    lo = gsl_min_fminimizer_x_lower(b), hi = gsl_min_fminimizer_x_upper(b);
+    if (gsl_min_test_interval(lo, hi, 1e-10, 0.0) == GSL_SUCCESS) break;
+  }
+  x = gsl_min_fminimizer_x_minimum(b);
+  gsl_min_fminimizer_free(b);
+  if (rc != GSL_SUCCESS) return -1;
+  double r = drag_over_lift(x, &c);
+  *alpha = s * x;
+  *zeta = -s * atan(r);
+  *ld = 1.0 / r;
+  return 0;
+}
+
+static void print_shallowest(const plant_model_t *m) {
+  for (int side = 0; side < 2; side++) {
+    double s = side ? -1.0 : 1.0, z, a, ld;
+    if (shallowest(m, s, &z, &a, &ld) == 0)
+      printf("%8s shallowest %s: %.4f deg at an angle of attack of %.2f deg (best L/D %.2f)\n",
+             "", side ? "climb" : "dive", fabs(z) / CLI_DEG, fabs(a) / CLI_DEG, ld);
+    else
+      printf("%8s shallowest %s: none below the stall (D/L falls up to it)\n", "",
+             side ? "climb" : "dive");
+  }
+}
+
 static int glide_table(const plant_model_t *m, double *angles, int nang, double bal,
                        double depth, int csv, int modes) {
   if (nang == 0) {
@@ -345,7 +411,10 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
       print_modes(m, &u);
     }
   }
-  if (!csv) printf("('!' after the shifter: trim outside the shifter's travel)\n");
+  if (!csv) {
+    print_shallowest(m);
+    printf("('!' after the shifter: trim outside the shifter's travel)\n");
+  }
   return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
 }
 
