@@ -55,13 +55,18 @@ static void flu(const double *frd, geometry_msgs_msg_dds__Vector3_ *v) {
   v->z = -frd[2];
 }
 
-static void header(double t, const char *frame, std_msgs_msg_dds__Header_ *h) {
+/* The frame names the samples point to (the IDL's strings are char *: the
+ * samples are only written, never freed nor changed). */
+static char k_world_frame[] = DDSPUB_ROS2_WORLD_FRAME;
+static char k_body_frame[] = DDSPUB_ROS2_BODY_FRAME;
+
+static void header(double t, char *frame, std_msgs_msg_dds__Header_ *h) {
   ddspub_ros2_stamp(t, &h->stamp);
-  h->frame_id = (char *)frame; /* a constant: the sample is only written, never freed */
+  h->frame_id = frame; /* a constant: the sample is only written, never freed */
 }
 
 void ddspub_ros2_imu(const ddspub_imu_t *in, sensor_msgs_msg_dds__Imu_ *out) {
-  header(in->t, DDSPUB_ROS2_BODY_FRAME, &out->header);
+  header(in->t, k_body_frame, &out->header);
   ddspub_ros2_quat(in->roll, in->pitch, in->yaw, &out->orientation);
   cov3(out->orientation_covariance, in->att_var);
   flu(in->rate, &out->angular_velocity);
@@ -71,13 +76,13 @@ void ddspub_ros2_imu(const ddspub_imu_t *in, sensor_msgs_msg_dds__Imu_ *out) {
 }
 
 void ddspub_ros2_pressure(const ddspub_pressure_t *in, sensor_msgs_msg_dds__FluidPressure_ *out) {
-  header(in->t, DDSPUB_ROS2_BODY_FRAME, &out->header);
+  header(in->t, k_body_frame, &out->header);
   out->fluid_pressure = in->pressure;
   out->variance = in->variance > 0 ? in->variance : 0.0;
 }
 
 void ddspub_ros2_fix(const ddspub_fix_t *in, sensor_msgs_msg_dds__NavSatFix_ *out) {
-  header(in->t, DDSPUB_ROS2_BODY_FRAME, &out->header);
+  header(in->t, k_body_frame, &out->header);
   out->status.service = sensor_msgs_msg_NavSatStatus_Constants_SERVICE_GPS;
   out->altitude = NAN; /* the bench's GPS gives none */
   memset(out->position_covariance, 0, sizeof out->position_covariance);
@@ -100,8 +105,8 @@ void ddspub_ros2_fix(const ddspub_fix_t *in, sensor_msgs_msg_dds__NavSatFix_ *ou
 }
 
 void ddspub_ros2_odom(const ddspub_odom_t *in, nav_msgs_msg_dds__Odometry_ *out) {
-  header(in->t, DDSPUB_ROS2_WORLD_FRAME, &out->header);
-  out->child_frame_id = (char *)DDSPUB_ROS2_BODY_FRAME;
+  header(in->t, k_world_frame, &out->header);
+  out->child_frame_id = k_body_frame;
   geometry_msgs_msg_dds__Pose_ *p = &out->pose.pose;
   p->position.x = in->pos[1];
   p->position.y = in->pos[0];

@@ -93,7 +93,8 @@ static const rpt_cmp_row_t *row(const rpt_cmp_t *c, const char *name) {
   for (size_t i = 0; i < c->n_rows; i++)
     if (!strcmp(c->rows[i].name, name)) return &c->rows[i];
   fail_msg("no row %s", name);
-  return NULL;
+  static const rpt_cmp_row_t none; /* not reached: fail_msg ends the test */
+  return &none;
 }
 
 static void test_tolerances(void **state) {

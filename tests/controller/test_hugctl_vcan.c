@@ -24,6 +24,7 @@
 
 #include "hug/can_io.h"
 #include "hug/canio_socket.h"
+#include "../test_exec.h"
 
 static const char *IF;
 
@@ -60,7 +61,7 @@ static pid_t start_ctl(const char *const *extra) {
   assert_true(pid >= 0);
   if (pid == 0) {
     close(p[0]);
-    execv(HUGCTL_PATH, (char *const *)argv);
+    hug_execv(HUGCTL_PATH, argv);
     _exit(127);
   }
   close(p[1]);

@@ -27,6 +27,7 @@
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
+#include "../test_exec.h"
 
 #define MAP_VERSION 2 /* bench/MODBUS.md */
 
@@ -81,7 +82,7 @@ static void start_bench_rtu(double secs, const char *rtu) {
       argv[n++] = rtu;
     }
     argv[n] = NULL;
-    execv(HUGBENCH, (char *const *)argv);
+    hug_execv(HUGBENCH, argv);
     _exit(127);
   }
   close(p[1]);

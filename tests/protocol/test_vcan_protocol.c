@@ -22,6 +22,7 @@
 
 #include "hug/can_io.h"
 #include "hug/canio_socket.h"
+#include "../test_exec.h"
 
 static const char *IF;
 
@@ -44,7 +45,7 @@ typedef struct {
 } dump_t;
 
 /* Starts candump: argv is its command line (NULL-terminated). */
-static void dump_start(dump_t *d, char *const argv[]) {
+static void dump_start(dump_t *d, const char *const argv[]) {
   int p[2];
   d->eof = 0;
   d->len = 0;
@@ -63,7 +64,7 @@ static void dump_start(dump_t *d, char *const argv[]) {
     dup2(p[1], 2);
     close(p[0]);
     close(p[1]);
-    execvp(argv[0], argv);
+    hug_execvp(argv[0], argv);
     dprintf(2, "exec %s: %s\n", argv[0], strerror(errno));
     _exit(127);
   }
@@ -223,7 +224,7 @@ static void test_candump_sees_bytes(void **state) {
   static dump_t d;
   char filter[64];
   snprintf(filter, sizeof filter, "%s,%03X:7FF", IF, CANIO_ID_IMU_ATTITUDE);
-  char *argv[] = {"candump", "-L", filter, NULL};
+  const char *argv[] = {"candump", "-L", filter, NULL};
   dump_start(&d, argv);
   canio_sock_t a, b;
   open_pair(&a, &b);
@@ -261,7 +262,7 @@ static void test_canmatrix_from_the_bus(void **state) {
   assert_non_null(e);
   assert_non_null(l);
   static dump_t d;
-  char *argv[] = {"candump", "-L", (char *)IF, NULL};
+  const char *argv[] = {"candump", "-L", IF, NULL};
   dump_start(&d, argv);
   canio_sock_t a, b;
   open_pair(&a, &b);

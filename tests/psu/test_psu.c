@@ -33,6 +33,7 @@
 #include <unistd.h>
 
 #include "hug/bench_psu.h"
+#include "../test_exec.h"
 
 #define PSU_FILE HUG_SOURCE_DIR "/fixtures/instruments/psu-sim.yaml"
 #define V_TOL 0.006  /* V: half a count of 0.01 V, and float */
@@ -125,7 +126,7 @@ static void sim_start(sim_t *s, const char *desc, const char *const *extra) {
     dup2(pfd[1], STDOUT_FILENO);
     close(pfd[0]);
     close(pfd[1]);
-    execv(HUG_PSU_PATH, (char *const *)argv);
+    hug_execv(HUG_PSU_PATH, argv);
     _exit(127);
   }
   close(pfd[1]);

@@ -24,6 +24,7 @@
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
+#include "../test_exec.h"
 
 static const char *ifname;
 
@@ -191,7 +192,7 @@ static void test_round_trip(void **state) {
 }
 
 /* Starts argv with stdin from /dev/null and stdout+stderr into a pipe. */
-static pid_t spawn(char *const argv[], int *out_fd) {
+static pid_t spawn(const char *const argv[], int *out_fd) {
   int p[2];
   if (pipe(p) != 0) fail_msg("pipe: %s", strerror(errno));
   pid_t pid = fork();
@@ -203,7 +204,7 @@ static pid_t spawn(char *const argv[], int *out_fd) {
     dup2(p[1], 2);
     close(p[0]);
     close(p[1]);
-    execvp(argv[0], argv);
+    hug_execvp(argv[0], argv);
     dprintf(2, "exec %s: %s\n", argv[0], strerror(errno));
     _exit(127);
   }
@@ -250,7 +251,7 @@ static int reap(pid_t pid, int timeout_ms) {
   }
 }
 
-static int run(char *const argv[], char *buf, size_t cap, int timeout_ms) {
+static int run(const char *const argv[], char *buf, size_t cap, int timeout_ms) {
   int fd;
   size_t len = 0;
   buf[0] = '\0';
@@ -267,7 +268,7 @@ static void test_can_utils(void **state) {
   int rx = can_open(&f, 1, 0);
   char filter[64], frame[] = "123#DEADBEEF";
   snprintf(filter, sizeof filter, "%s,123:7FF", ifname);
-  char *dump_argv[] = {"candump", "-L", "-n", "1", filter, NULL};
+  const char *dump_argv[] = {"candump", "-L", "-n", "1", filter, NULL};
   int dump_fd;
   pid_t dump = spawn(dump_argv, &dump_fd);
   char dumped[1024] = "", sent[1024];
@@ -277,7 +278,7 @@ static void test_can_utils(void **state) {
   /* candump may not have bound its socket yet: send until it reports. */
   int seen = 0;
   for (int tries = 0; tries < 50 && !seen; tries++) {
-    char *send_argv[] = {"cansend", (char *)ifname, frame, NULL};
+    const char *send_argv[] = {"cansend", ifname, frame, NULL};
     int rc = run(send_argv, sent, sizeof sent, 10000);
     if (rc != 0) fail_msg("cansend %s %s: exit status %d: %s", ifname, frame, rc, sent);
     seen = read_until(dump_fd, dumped, sizeof dumped, &len, want, 200);
@@ -322,7 +323,7 @@ static void test_python_can_canmatrix(void **state) {
   struct can_filter f = {0x131, CAN_SFF_MASK | CAN_EFF_FLAG};
   int rx = can_open(&f, 1, 0);
   int tx = can_open(NULL, 0, 0);
-  char *argv[] = {"/usr/bin/python3", "-c", (char *)py_script, (char *)ifname, NULL};
+  const char *argv[] = {"/usr/bin/python3", "-c", py_script, ifname, NULL};
   int fd;
   pid_t pid = spawn(argv, &fd);
   char out[8192] = "";
