@@ -744,11 +744,11 @@ static void test_units_table(void **state) {
     close_to(back, 3.5, 1e-14);
   }
   /* the list, and its truncation to whole names */
-  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, buf, sizeof buf), strlen("m, cm, mm"));
-  assert_string_equal(buf, "m, cm, mm");
-  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, buf, 6), strlen("m, cm, mm"));
+  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, buf, sizeof buf), strlen("m, cm, mm, km"));
+  assert_string_equal(buf, "m, cm, mm, km");
+  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, buf, 6), strlen("m, cm, mm, km"));
   assert_string_equal(buf, "m, cm");
-  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, NULL, 0), strlen("m, cm, mm"));
+  assert_int_equal(bench_unit_accepted(BENCH_DIM_LENGTH, NULL, 0), strlen("m, cm, mm, km"));
 }
 
 /* fixtures/vehicles/README.md lists the accepted units: keep it in step

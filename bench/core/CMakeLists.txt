@@ -6,5 +6,7 @@ add_library(hug_bench_core STATIC
   src/eval.c
   src/signals.c
   src/ring.c)
-target_include_directories(hug_bench_core PUBLIC include)
+# reports/include for the telemetry signals' table (hug/rpt_signals.def,
+# header only: the format of the record the reports read; nothing linked)
+target_include_directories(hug_bench_core PUBLIC include ${PROJECT_SOURCE_DIR}/reports/include)
 target_link_libraries(hug_bench_core PUBLIC hug_plant hug_can_io PRIVATE hug_warnings)

@@ -11,6 +11,7 @@
 
 #include "hug/rpt_compare.h"
 #include "hug/rpt_files.h"
+#include "signals.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -170,14 +171,17 @@ static double cell(const rpt_run_t *r, size_t row, int col) {
   return col >= 0 ? r->data[row * r->n_cols + (size_t)col] : (double)NAN;
 }
 
+/* The column SIG_x of r, or -1. */
+#define COL(x) rpt_column(r, rpt_signal_name(SIG_##x))
+
 void rpt_run_metrics(const rpt_run_t *r, rpt_metrics_t *m) {
   memset(m, 0, sizeof *m);
-  int c_depth = rpt_column(r, "depth_m"), c_ball = rpt_column(r, "ballast_cc"),
-      c_cmd = rpt_column(r, "cmd_ballast_cc"), c_q = rpt_column(r, "q_deg_s"),
-      c_speed = rpt_column(r, "speed_m_s"), c_vert = rpt_column(r, "vertical_m_s"),
-      c_path = rpt_column(r, "path_angle_deg"), c_h = rpt_column(r, "horizontal_m_s"),
-      c_alt = rpt_column(r, "altitude_m"), c_wh = rpt_column(r, "battery_wh"),
-      c_flt = rpt_column(r, "ctrl_faults");
+  int c_depth = COL(depth_m), c_ball = COL(ballast_cc),
+      c_cmd = COL(cmd_ballast_cc), c_q = COL(q_deg_s),
+      c_speed = COL(speed_m_s), c_vert = COL(vertical_m_s),
+      c_path = COL(path_angle_deg), c_h = COL(horizontal_m_s),
+      c_alt = COL(altitude_m), c_wh = COL(battery_wh),
+      c_flt = COL(ctrl_faults);
   double dive_path = 0, dive_h = 0, climb_path = 0, climb_h = 0, wh0 = NAN, wh1 = NAN;
   size_t dive_n = 0, climb_n = 0;
   unsigned long faults = 0;

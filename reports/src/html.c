@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "hug/can_io.h"
+#include "signals.h"
 #include "svg.h"
 #include "xml.h"
 
@@ -28,78 +29,69 @@
 /* ---- the plots ---- */
 
 typedef struct {
-  const char *col, *label;
+  int sig; /* the column, SIG_*; SIG_NONE: no line */
+  const char *label;
   int dashed; /* the command: dashed red; else solid blue */
 } line_def_t;
 
 typedef struct {
-  const char *title, *unit;
+  const char *title; /* in the unit of the first line's column */
   line_def_t s[2];
   int invert;
   const char *note;
 } plot_def_t;
 
+#define NO_LINE {SIG_NONE, NULL, 0}
 static const plot_def_t PLOTS[] = {
-    {"Depth", "m", {{"depth_m", "depth", 0}, {NULL, NULL, 0}}, 1, NULL},
-    {"Pitch", "deg", {{"pitch_deg", "pitch", 0}, {NULL, NULL, 0}}, 0, NULL},
-    {"Roll", "deg", {{"roll_deg", "roll", 0}, {NULL, NULL, 0}}, 0, NULL},
-    {"Heading", "deg", {{"yaw_deg", "heading (yaw)", 0}, {NULL, NULL, 0}}, 0, NULL},
+    {"Depth", {{SIG_depth_m, "depth", 0}, NO_LINE}, 1, NULL},
+    {"Pitch", {{SIG_pitch_deg, "pitch", 0}, NO_LINE}, 0, NULL},
+    {"Roll", {{SIG_roll_deg, "roll", 0}, NO_LINE}, 0, NULL},
+    {"Heading", {{SIG_yaw_deg, "heading (yaw)", 0}, NO_LINE}, 0, NULL},
     {"Path angle",
-     "deg",
-     {{"path_angle_deg", "path angle", 0}, {NULL, NULL, 0}},
+     {{SIG_path_angle_deg, "path angle", 0}, NO_LINE},
      0,
      "Not drawn where the speed through the water is below 0.05 m/s: the path angle of a "
      "vehicle nearly at rest means nothing."},
-    {"Speed", "m/s", {{"speed_m_s", "speed", 0}, {NULL, NULL, 0}}, 0, NULL},
-    {"Ballast", "cc", {{"cmd_ballast_cc", "command", 1}, {"ballast_cc", "feedback", 0}}, 0, NULL},
-    {"Shifter", "mm", {{"cmd_shifter_mm", "command", 1}, {"shifter_mm", "feedback", 0}}, 0, NULL},
-    {"Rudder", "deg", {{"cmd_rudder_deg", "command", 1}, {"rudder_deg", "feedback", 0}}, 0, NULL},
-    {"Thruster", "rpm", {{"cmd_rpm", "command", 1}, {"rpm", "feedback", 0}}, 0, NULL},
+    {"Speed", {{SIG_speed_m_s, "speed", 0}, NO_LINE}, 0, NULL},
+    {"Ballast", {{SIG_cmd_ballast_cc, "command", 1}, {SIG_ballast_cc, "feedback", 0}}, 0, NULL},
+    {"Shifter", {{SIG_cmd_shifter_mm, "command", 1}, {SIG_shifter_mm, "feedback", 0}}, 0, NULL},
+    {"Rudder", {{SIG_cmd_rudder_deg, "command", 1}, {SIG_rudder_deg, "feedback", 0}}, 0, NULL},
+    {"Thruster", {{SIG_cmd_rpm, "command", 1}, {SIG_rpm, "feedback", 0}}, 0, NULL},
     /* runs with a bench power supply only (the columns are NaN otherwise) */
-    {"Board supply", "V", {{"psu_v", "voltage", 0}, {NULL, NULL, 0}}, 0, NULL},
-    {"Board supply current", "A", {{"psu_a", "current", 0}, {NULL, NULL, 0}}, 0, NULL},
+    {"Board supply", {{SIG_psu_v, "voltage", 0}, NO_LINE}, 0, NULL},
+    {"Board supply current", {{SIG_psu_a, "current", 0}, NO_LINE}, 0, NULL},
 };
 #define N_PLOTS (sizeof PLOTS / sizeof PLOTS[0])
 
-/* A sensor as sent against the truth it measures, drawn when a fault whose
- * name contains `fault` was active in the run. */
+/* A sensor as sent against the truth it measures (in the truth's unit),
+ * drawn when a fault whose name contains `fault` was active in the run. */
 static const struct {
-  const char *fault, *title, *unit, *sensor, *truth;
+  const char *fault, *title;
+  int sensor, truth; /* SIG_* */
 } SENSORS[] = {
-    {"depth", "Depth sensor against truth", "m", "depth_sensor_m", "depth_m"},
-    {"dvl", "DVL forward velocity against truth", "m/s", "dvl_vx_m_s", "u_m_s"},
-    {"dvl", "DVL altitude against truth", "m", "dvl_altitude_m", "altitude_m"},
-    {"imu_gyro", "IMU roll rate against truth", "deg/s", "imu_p_deg_s", "p_deg_s"},
-    {"imu_gyro", "IMU pitch rate against truth", "deg/s", "imu_q_deg_s", "q_deg_s"},
-    {"imu_gyro", "IMU yaw rate against truth", "deg/s", "imu_r_deg_s", "r_deg_s"},
-    {"imu", "IMU pitch against truth", "deg", "imu_pitch_deg", "pitch_deg"},
-    {"imu", "IMU heading against truth", "deg", "imu_heading_deg", "yaw_deg"},
+    {"depth", "Depth sensor against truth", SIG_depth_sensor_m, SIG_depth_m},
+    {"dvl", "DVL forward velocity against truth", SIG_dvl_vx_m_s, SIG_u_m_s},
+    {"dvl", "DVL altitude against truth", SIG_dvl_altitude_m, SIG_altitude_m},
+    {"imu_gyro", "IMU roll rate against truth", SIG_imu_p_deg_s, SIG_p_deg_s},
+    {"imu_gyro", "IMU pitch rate against truth", SIG_imu_q_deg_s, SIG_q_deg_s},
+    {"imu_gyro", "IMU yaw rate against truth", SIG_imu_r_deg_s, SIG_r_deg_s},
+    {"imu", "IMU pitch against truth", SIG_imu_pitch_deg, SIG_pitch_deg},
+    {"imu", "IMU heading against truth", SIG_imu_heading_deg, SIG_yaw_deg},
 };
 #define N_SENSORS (sizeof SENSORS / sizeof SENSORS[0])
+
+/* The name of column SIG_x, and the unit of column sig (SIG_*). */
+#define COL(x) rpt_signal_name(SIG_##x)
+#define UNIT(sig) rpt_signal_unit(rpt_signal_name(sig))
 
 #define BLUE "#1f5fa8"
 #define RED "#c0392b"
 #define ORANGE "#d35400"
 
-/* The unit of a telemetry column from its name's suffix ("" for flags and codes). */
-static const char *col_unit(const char *col) {
-  static const char *const suf[][2] = {
-      {"_m_s2", "m/s^2"}, {"_m_s", "m/s"}, {"_deg_s", "deg/s"}, {"_cc_s", "cc/s"},
-      {"_deg", "deg"},    {"_cc", "cc"},   {"_mm", "mm"},       {"_kpa", "kPa"},
-      {"_wh", "Wh"},      {"_m", "m"},     {"_s", "s"},         {"_c", "degC"},
-      {"_v", "V"},        {"_a", "A"}};
-  size_t n = strlen(col);
-  for (size_t i = 0; i < sizeof suf / sizeof suf[0]; i++) {
-    size_t k = strlen(suf[i][0]);
-    if (n > k && !strcmp(col + n - k, suf[i][0])) return suf[i][1];
-  }
-  return "";
-}
-
 static void add_series(rpt_plot_t *p, const rpt_run_t *r, const char *col, const char *label,
                        const char *color, int dashed) {
   rpt_series_t *s = &p->s[p->ns];
-  *s = (rpt_series_t){rpt_column(r, col), rpt_column(r, "t_s"), -1, 0.0, NULL, label, color, dashed};
+  *s = (rpt_series_t){rpt_column(r, col), rpt_column(r, COL(t_s)), -1, 0.0, NULL, label, color, dashed};
   p->cols[p->ns++] = col;
 }
 
@@ -112,11 +104,12 @@ static rpt_plot_t time_plot(const char *title, const char *unit, int invert, con
 }
 
 static rpt_plot_t std_plot(const rpt_run_t *r, const plot_def_t *d) {
-  rpt_plot_t p = time_plot(d->title, d->unit, d->invert, d->note);
-  for (size_t i = 0; i < 2 && d->s[i].col; i++)
-    add_series(&p, r, d->s[i].col, d->s[i].label, d->s[i].dashed ? RED : BLUE, d->s[i].dashed);
-  if (!strcmp(d->s[0].col, "path_angle_deg")) {
-    p.s[0].im = rpt_column(r, "speed_m_s");
+  rpt_plot_t p = time_plot(d->title, UNIT(d->s[0].sig), d->invert, d->note);
+  for (size_t i = 0; i < 2 && d->s[i].sig != SIG_NONE; i++)
+    add_series(&p, r, rpt_signal_name(d->s[i].sig), d->s[i].label, d->s[i].dashed ? RED : BLUE,
+               d->s[i].dashed);
+  if (d->s[0].sig == SIG_path_angle_deg) {
+    p.s[0].im = rpt_column(r, COL(speed_m_s));
     p.s[0].mask_min = PATH_ANGLE_MIN_SPEED;
   }
   return p;
@@ -131,7 +124,7 @@ static int plot_has_checks(const rpt_run_t *r, const rpt_plot_t *p) {
 /* Distance along the track over the ground, m: the sum of the horizontal
  * steps (north, east); NULL when the run has no position. */
 static double *track_distance(const rpt_run_t *r) {
-  int in = rpt_column(r, "north_m"), ie = rpt_column(r, "east_m");
+  int in = rpt_column(r, COL(north_m)), ie = rpt_column(r, COL(east_m));
   if (in < 0 || ie < 0 || r->n_rows == 0) return NULL;
   double *d = malloc(r->n_rows * sizeof *d), sum = 0, pn = NAN, pe = NAN;
   if (!d) return NULL;
@@ -151,9 +144,9 @@ static double *track_distance(const rpt_run_t *r) {
 /* For a plot of the controller's mode or state: the values it took, by
  * name ("values: 1 descend, 3 ascend, 7 done"); NULL for other columns. */
 static const char *code_names(const rpt_run_t *r, const char *col, char *buf, size_t n) {
-  int sig = !strcmp(col, "ctrl_state")  ? CANIO_SIG_CTRL_HEARTBEAT_STATE
-            : !strcmp(col, "ctrl_mode") ? CANIO_SIG_CTRL_HEARTBEAT_MODE
-                                        : -1;
+  int sig = !strcmp(col, COL(ctrl_state))  ? CANIO_SIG_CTRL_HEARTBEAT_STATE
+            : !strcmp(col, COL(ctrl_mode)) ? CANIO_SIG_CTRL_HEARTBEAT_MODE
+                                           : -1;
   int ic = rpt_column(r, col);
   if (sig < 0 || ic < 0) return NULL;
   long seen[16];
@@ -195,7 +188,7 @@ static void write_plots(FILE *f, const rpt_run_t *r) {
     for (size_t j = 0; j < k && !seen; j++) seen = !strcmp(r->checks[j].signal, ck->signal);
     if (seen) continue;
     char note[512];
-    rpt_plot_t p = time_plot(ck->signal, col_unit(ck->signal), 0,
+    rpt_plot_t p = time_plot(ck->signal, rpt_signal_unit(ck->signal), 0,
                              code_names(r, ck->signal, note, sizeof note));
     add_series(&p, r, ck->signal, ck->signal, BLUE, 0);
     checked += rpt_plot_write(f, r, &p);
@@ -214,11 +207,11 @@ static void write_plots(FILE *f, const rpt_run_t *r) {
     }
     if (!under) continue;
     if (!sensors++) fputs("<h3>Sensors under a fault, against the truth</h3>\n", f);
-    rpt_plot_t p = time_plot(SENSORS[i].title, SENSORS[i].unit, 0,
+    rpt_plot_t p = time_plot(SENSORS[i].title, UNIT(SENSORS[i].truth), 0,
                              "The sensor as the bench sent it to the board, against the "
                              "plant's truth; shaded: the fault windows.");
-    add_series(&p, r, SENSORS[i].truth, "truth", BLUE, 0);
-    add_series(&p, r, SENSORS[i].sensor, "sensor as sent", ORANGE, 1);
+    add_series(&p, r, rpt_signal_name(SENSORS[i].truth), "truth", BLUE, 0);
+    add_series(&p, r, rpt_signal_name(SENSORS[i].sensor), "sensor as sent", ORANGE, 1);
     plotted += rpt_plot_write(f, r, &p);
   }
 
@@ -227,14 +220,14 @@ static void write_plots(FILE *f, const rpt_run_t *r) {
   memset(&tr, 0, sizeof tr);
   tr.title = "Trajectory: depth against distance over the ground", tr.unit = "m";
   tr.xlabel = "distance along the track (m)", tr.invert = 1;
-  add_series(&tr, r, "depth_m", "depth", BLUE, 0);
+  add_series(&tr, r, COL(depth_m), "depth", BLUE, 0);
   tr.s[0].dx = dist;
   tr.s[0].ic = dist ? tr.s[0].ic : -1;
   rpt_plot_t ne;
   memset(&ne, 0, sizeof ne);
   ne.title = "Trajectory: north against east", ne.unit = "m", ne.xlabel = "east (m)";
-  add_series(&ne, r, "north_m", "track", BLUE, 0);
-  ne.s[0].ix = rpt_column(r, "east_m");
+  add_series(&ne, r, COL(north_m), "track", BLUE, 0);
+  ne.s[0].ix = rpt_column(r, COL(east_m));
   if (ne.s[0].ix < 0) ne.s[0].ic = -1;
   if (tr.s[0].ic >= 0 || ne.s[0].ic >= 0) {
     fputs("<h3>Trajectory</h3>\n", f);
@@ -398,7 +391,7 @@ static void put_ctrl_faults(FILE *f, long v) {
 }
 
 static void write_timeline(FILE *f, const rpt_run_t *r) {
-  int ic = rpt_column(r, "ctrl_faults"), it = rpt_column(r, "t_s");
+  int ic = rpt_column(r, COL(ctrl_faults)), it = rpt_column(r, COL(t_s));
   size_t n = r->n_events + r->n_faults + 1;
   fputs("<h3>Timeline</h3>\n", f);
   long last = 0;

@@ -174,7 +174,7 @@ hug_scn_bad(scn_unknown_signal
 # 4. unit and range ('.' stands for the ';' of the message: ';' would split
 #    the argument as a CMake list)
 hug_scn_bad(scn_duration_in_m
-  "scenarios/duration-in-m\\.yaml:15:29: field 'duration\\.unit': unit 'm' is not accepted for a time. use one of: s, min, h"
+  "scenarios/duration-in-m\\.yaml:15:29: field 'duration\\.unit': unit 'm' is not accepted for a time. use one of: s, ms, min, h"
   test ${SCN}/duration-in-m.yaml)
 hug_scn_bad(scn_density_range
   "scenarios/density-range\\.yaml:9:20: field 'environment\\.density\\.value': density 5 kg/m\\^3 is not water"

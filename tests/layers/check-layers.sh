@@ -36,6 +36,7 @@ allowed_rooms() {
 other_ok() { # ROOM HEADER
   case $2 in
     hug/plant.h | hug/plant_sensors.h | hug/plant_water.h | hug/can_io.h | hug/canio_*) return 0 ;;
+    hug/rpt_signals.def) return 0 ;; # the telemetry signals' table: header only
     hug/ddspub.h | hugbench.h | hug/rpt.h | hug/rpt_compare.h | hug/rpt_campaign.h | hug/rpt_files.h | refctl.h)
       case $1 in run | campaign | cli | perf) return 0 ;; esac ;;
     refctl_args.h)

@@ -16,7 +16,6 @@
 #include "hug/bench_yaml.h"
 
 #define EXAMPLE HUG_SOURCE_DIR "/tests/scenario/data/example.yaml"
-#define WRITER HUG_SOURCE_DIR "/bench/run/src/writer.c"
 #define DEGR (3.14159265358979323846 / 180.0)
 
 static char g_dir[256];
@@ -91,40 +90,6 @@ static void test_example(void **state) {
   assert_true(s->checks[3].limit == 5.0);
   assert_true(s->checks[4].t1 == 2400.0);
   (void)DEGR;
-}
-
-/* The signal table equals the header written by writer.c. */
-static void test_signals_match_writer(void **state) {
-  FILE *f = fopen(WRITER, "r");
-  char line[512], header[4096] = "", *p, *tok;
-  int in = 0;
-  size_t n, i = 0;
-  const scn_signal_t *sig = scn_signals(&n);
-  (void)state;
-  assert_non_null(f);
-  while (fgets(line, sizeof line, f) != NULL) {
-    if (strstr(line, "TELEMETRY_HEADER[] =") != NULL) {
-      in = 1;
-      continue;
-    }
-    if (!in) continue;
-    for (p = strchr(line, '"'); p != NULL;) {
-      char *q = strchr(p + 1, '"');
-      if (q == NULL) break;
-      strncat(header, p + 1, (size_t)(q - p - 1));
-      p = strchr(q + 1, '"');
-    }
-    if (strchr(line, ';') != NULL) break;
-  }
-  fclose(f);
-  p = strstr(header, "\\n");
-  assert_non_null(p);
-  *p = '\0';
-  for (tok = strtok(header, ","); tok != NULL; tok = strtok(NULL, ","), i++) {
-    assert_true(i < n);
-    assert_string_equal(sig[i].name, tok);
-  }
-  assert_int_equal(i, n);
 }
 
 /* Writes the example with one line replaced (or inserted) into the temp
@@ -771,7 +736,7 @@ static void test_paths_stay_inside(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_water_profile),
-      cmocka_unit_test(test_water_no_density_change), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),         cmocka_unit_test(test_signals_match_writer),
+      cmocka_unit_test(test_water_no_density_change), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),
       cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
       cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
       cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band), cmocka_unit_test(test_check_requirements),

@@ -155,7 +155,6 @@ static int to_si(const char *si, const char *unit, double x, double *out) {
     *out = x;
     return 0;
   }
-  if (scn_unit_to_si(si, unit, x, out) == SCN_OK) return 0; /* a scenario quantity's unit */
   for (int d = 0; d < BENCH_DIM_COUNT; d++)
     if (strcmp(bench_unit_si((bench_unit_dim_t)d), si) == 0 &&
         bench_unit_find((bench_unit_dim_t)d, unit) != NULL &&

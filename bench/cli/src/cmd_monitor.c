@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "hug/bench_rt.h"
+#include "hug/bench_scenario.h"
 #include "hug/ddspub.h"
 #include "monitor_view.h"
 
@@ -75,24 +76,51 @@ static void monitor_help(void) {
       "             no run heard); 2 bad command line; 5 DDS cannot start.\n");
 }
 
-/* The CSV columns: telemetry.csv's names, units and decimals. */
-static const struct {
-  const char *name;
-  int col; /* telemetry column (signals.c) */
-} k_csv[] = {{"t_s", 0},        {"north_m", 1},        {"east_m", 2},         {"depth_m", 3},
-             {"roll_deg", 4},   {"pitch_deg", 5},      {"yaw_deg", 6},        {"u_m_s", 7},
-             {"v_m_s", 8},      {"w_m_s", 9},          {"speed_m_s", 13},     {"alpha_deg", 14},
-             {"path_angle_deg", 15}, {"horizontal_m_s", 16}, {"vertical_m_s", 17},
-             {"altitude_m", 18}};
-#define N_CSV (sizeof k_csv / sizeof k_csv[0])
+/* The CSV columns: telemetry.csv's (hug/rpt_signals.def: names and
+ * decimals), each with its value from the DDS vehicle state. */
+#define N_CSV 16
+typedef struct {
+  int col; /* BENCH_SIG_* */
+  double v;
+} csv_cell_t;
+
+static void csv_cells(const hugbench_VehicleState *s, csv_cell_t c[N_CSV]) {
+  const csv_cell_t x[N_CSV] = {
+      {BENCH_SIG_t_s, s->t},
+      {BENCH_SIG_north_m, s->north},
+      {BENCH_SIG_east_m, s->east},
+      {BENCH_SIG_depth_m, s->depth},
+      {BENCH_SIG_roll_deg, s->roll * DEG},
+      {BENCH_SIG_pitch_deg, s->pitch * DEG},
+      {BENCH_SIG_yaw_deg, bench_heading_deg(s->yaw)},
+      {BENCH_SIG_u_m_s, s->u},
+      {BENCH_SIG_v_m_s, s->v},
+      {BENCH_SIG_w_m_s, s->w},
+      {BENCH_SIG_speed_m_s, s->speed},
+      {BENCH_SIG_alpha_deg, s->alpha * DEG},
+      {BENCH_SIG_path_angle_deg, s->path_angle * DEG},
+      {BENCH_SIG_horizontal_m_s, s->horizontal_speed},
+      {BENCH_SIG_vertical_m_s, s->vertical_speed},
+      {BENCH_SIG_altitude_m, s->altitude},
+  };
+  memcpy(c, x, sizeof x);
+}
+
+/* The header: the columns of the cells of any state. */
+static void csv_header(void) {
+  csv_cell_t c[N_CSV];
+  hugbench_VehicleState zero;
+  memset(&zero, 0, sizeof zero);
+  csv_cells(&zero, c);
+  const scn_signal_t *sig = scn_signals(NULL);
+  for (size_t i = 0; i < N_CSV; i++) printf("%s%s", i ? "," : "", sig[c[i].col].name);
+}
 
 static void csv_row(const hugbench_VehicleState *s) {
-  double v[N_CSV] = {s->t,          s->north,       s->east,  s->depth, s->roll * DEG,
-                     s->pitch * DEG, bench_heading_deg(s->yaw), s->u,     s->v,     s->w,
-                     s->speed,      s->alpha * DEG, s->path_angle * DEG,  s->horizontal_speed,
-                     s->vertical_speed, s->altitude};
+  csv_cell_t c[N_CSV];
+  csv_cells(s, c);
   for (size_t i = 0; i < N_CSV; i++)
-    printf("%s%.*f", i ? "," : "", bench_signal_precision(k_csv[i].col), v[i]);
+    printf("%s%.*f", i ? "," : "", bench_signal_precision(c[i].col), c[i].v);
   putchar('\n');
 }
 
@@ -449,7 +477,7 @@ int cmd_monitor(int argc, char **argv) {
   const double t0 = now_s();
   m.last_heard = t0;
   if (m.csv) {
-    for (size_t i = 0; i < N_CSV; i++) printf("%s%s", i ? "," : "", k_csv[i].name);
+    csv_header();
     putchar('\n');
     fflush(stdout);
   }

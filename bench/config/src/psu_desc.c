@@ -349,7 +349,7 @@ static int value_failure(const byaml_doc_t *ld, cyaml_err_t e, const byaml_cyerr
 }
 
 static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
-  char what[256], list[256];
+  char what[256];
   byaml_cyerr_t ce;
   const byaml_syntax_t *syn;
   const char *w;
@@ -366,15 +366,7 @@ static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
     return byaml_fail(ld, MBIO_PSU_EPARSE, syn->line, syn->col, NULL, "YAML syntax error: %s",
                       syn->problem != NULL ? syn->problem : "not valid YAML");
   }
-  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
-    byaml_list_keys(byaml_schema_at(&k_schema, ce.path), " or ", list, sizeof list);
-    return byaml_fail_at(
-        ld, MBIO_PSU_ESCHEMA, ce.full, BYAML_KEY, "unknown key '%s'; %s%s%s takes %s", ce.key,
-        ce.path[0] != '\0' ? "'" : "the top level", ce.path, ce.path[0] != '\0' ? "'" : "", list);
-  }
-  if (ce.kind == BYAML_CY_MISSING)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, ce.encl, BYAML_KEY,
-                         "'%s' is missing (required field %s)", ce.key, ce.full);
+  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(ld, MBIO_PSU_ESCHEMA, &k_schema, &ce);
   return value_failure(ld, e, &ce);
 }
 

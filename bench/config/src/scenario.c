@@ -30,6 +30,7 @@
 #include "hug/can_io.h"
 #include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
+#include "hug/bench_units.h"
 #include "hug/bench_water.h"
 #include "hug/bench_yaml.h"
 #include "schemas.h"
@@ -41,111 +42,28 @@
  * Tables
  * ====================================================================== */
 
-/* The columns of telemetry.csv, in order.  A copy of TELEMETRY_HEADER in
- * bench/run/src/writer.c: tests/scenario/test_scenario.c compares the two. */
-#define T SCN_SRC_TRUTH
-#define S SCN_SRC_SENSOR
-#define C SCN_SRC_COMMAND
-#define K SCN_SRC_CONTROLLER
-#define B SCN_SRC_BENCH
-#define I SCN_SRC_INSTRUMENT
+/* The columns of telemetry.csv, in order: their table, hug/rpt_signals.def. */
 static const scn_signal_t k_signals[] = {
-    {"t_s", "s", T},
-    {"north_m", "m", T},
-    {"east_m", "m", T},
-    {"depth_m", "m", T},
-    {"roll_deg", "deg", T},
-    {"pitch_deg", "deg", T},
-    {"yaw_deg", "deg", T},
-    {"u_m_s", "m/s", T},
-    {"v_m_s", "m/s", T},
-    {"w_m_s", "m/s", T},
-    {"p_deg_s", "deg/s", T},
-    {"q_deg_s", "deg/s", T},
-    {"r_deg_s", "deg/s", T},
-    {"speed_m_s", "m/s", T},
-    {"alpha_deg", "deg", T},
-    {"path_angle_deg", "deg", T},
-    {"horizontal_m_s", "m/s", T},
-    {"vertical_m_s", "m/s", T},
-    {"altitude_m", "m", T},
-    {"submerged", "", T},
-    {"ballast_cc", "cc", T},
-    {"shifter_mm", "mm", T},
-    {"rudder_deg", "deg", T},
-    {"rpm", "rpm", T},
-    {"imu_roll_deg", "deg", S},
-    {"imu_pitch_deg", "deg", S},
-    {"imu_heading_deg", "deg", S},
-    {"imu_p_deg_s", "deg/s", S},
-    {"imu_q_deg_s", "deg/s", S},
-    {"imu_r_deg_s", "deg/s", S},
-    {"imu_ax_m_s2", "m/s^2", S},
-    {"imu_ay_m_s2", "m/s^2", S},
-    {"imu_az_m_s2", "m/s^2", S},
-    {"depth_sensor_m", "m", S},
-    {"pressure_kpa", "kPa", S},
-    {"temperature_c", "degC", S},
-    {"dvl_valid", "", S},
-    {"dvl_vx_m_s", "m/s", S},
-    {"dvl_vy_m_s", "m/s", S},
-    {"dvl_vz_m_s", "m/s", S},
-    {"dvl_altitude_m", "m", S},
-    {"gps_fix", "", S},
-    {"gps_lat_deg", "deg", S},
-    {"gps_lon_deg", "deg", S},
-    {"battery_v", "V", T},
-    {"battery_a", "A", T},
-    {"battery_wh", "Wh", T},
-    {"leak", "", B},
-    {"watchdog", "", B},
-    {"faults", "", B},
-    {"cmd_ballast_cc", "cc", C},
-    {"cmd_rate_cc_s", "cc/s", C},
-    {"cmd_shifter_mm", "mm", C},
-    {"cmd_rudder_deg", "deg", C},
-    {"cmd_rpm", "rpm", C},
-    {"ctrl_mode", "", K},
-    {"ctrl_state", "", K},
-    {"ctrl_faults", "", K},
-    {"psu_output", "", I},
-    {"psu_v", "V", I},
-    {"psu_a", "A", I},
-    {"board_power", "", I},
+#define SIGNAL(name, unit, precision, source, expression) {#name, unit, SCN_SRC_##source},
+#include "hug/rpt_signals.def"
 };
-#undef T
-#undef S
-#undef C
-#undef K
-#undef B
-#undef I
 #define N_SIGNALS (sizeof k_signals / sizeof k_signals[0])
 
-/* Faults the timeline can switch on and off: the one list. */
+/* Faults the timeline can switch on and off: their table,
+ * hug/bench_scenario_faults.def. */
 static const char *const k_faults[] = {
-    "leak",          "depth_sensor_loss", "dvl_dropout",    "imu_gyro_bias", "be_jammed",
-    "shifter_stuck", "thruster_failed",   "rudder_stuck",   "imu_frame_loss", "crc_corruption",
-    "bus_off",       "controller_silent", "current_step",   "density_change", "seabed_rise",
-    "link_down",     "controller_crash",  "controller_hang",
+#define FAULT(name) #name,
+#include "hug/bench_scenario_faults.def"
 };
 #define N_FAULTS (sizeof k_faults / sizeof k_faults[0])
 
-/* The parameters each fault takes (space-separated; their ranges are the
- * runner's, bench/run/src/timeline.c), and those of `set`. */
-static const char *const k_fault_params[] = {
-    "duration",                   "duration",               "duration",
-    "duration bias_deg_s axis",   "duration",               "duration",
-    "duration",                   "duration",               "duration percent",
-    "duration rate",              "duration",               "duration",
-    "duration north east",        "duration density",       "duration depth",
-    "duration",                   "duration",               "duration",
-};
+/* The parameters of `set`. */
 static const char k_set_params[] =
     "current_scale current_north current_east density seabed hb_timeout";
 
 /* The ranges of parameters, checked at load (at the value's line and
- * column): `set`'s (fault NULL) and the faults'.  lo_open/hi_open: the
- * bound itself is outside. */
+ * column): `set`'s (fault NULL) and the faults' (their table's).
+ * lo_open/hi_open: the bound itself is outside. */
 static const struct {
   const char *fault, *key;
   double lo, hi;
@@ -159,15 +77,22 @@ static const struct {
     {NULL, "seabed", 0, 11000, 1, 0, " m"},
     {NULL, "hb_timeout", 0, 3600, 1, 0, " s"},
     {"", "duration", 0, SCN_MAX_DURATION, 0, 0, " s"}, /* every fault's */
-    {"imu_gyro_bias", "bias_deg_s", -100, 100, 0, 0, " deg/s"},
-    {"imu_gyro_bias", "axis", 0, 2, 0, 0, " (0 p, 1 q, 2 r)"},
-    {"imu_frame_loss", "percent", 0, 100, 0, 0, " %"},
-    {"crc_corruption", "rate", 0, 10000, 1, 0, " frames/s"},
-    {"current_step", "north", -5, 5, 0, 0, " m/s"},
-    {"current_step", "east", -5, 5, 0, 0, " m/s"},
-    {"density_change", "density", 900, 1100, 0, 0, " kg/m^3"},
-    {"seabed_rise", "depth", 0, 11000, 1, 0, " m"},
+#define FAULT_PARAM(fault, key, lo, hi, lo_open, hi_open, unit, def) \
+  {#fault, #key, lo, hi, lo_open, hi_open, unit},
+#include "hug/bench_scenario_faults.def"
 };
+#define N_RANGES (sizeof k_param_ranges / sizeof k_param_ranges[0])
+
+/* The parameters fault takes, space-separated ("duration bias_deg_s
+ * axis"), into buf; returns buf. */
+static const char *fault_params(int fault, char *buf, size_t n) {
+  size_t k = (size_t)snprintf(buf, n, "duration");
+  for (size_t i = 0; i < N_RANGES && k < n; i++)
+    if (k_param_ranges[i].fault != NULL && k_param_ranges[i].fault[0] != '\0' &&
+        strcmp(k_param_ranges[i].fault, k_faults[fault]) == 0)
+      k += (size_t)snprintf(buf + k, n - k, " %s", k_param_ranges[i].key);
+  return buf;
+}
 
 /* The actions, in scn_action_t order, and the parameters of the power
  * supply's (the first word of a list is required, except for power_off). */
@@ -181,8 +106,6 @@ static const char *const k_psu_params[] = {"", "duration", "volts", "amps", "vol
 const char *scn_action_name(int a) {
   return a >= 0 && a < SCN_N_ACTIONS ? k_action_names[a] : "?";
 }
-_Static_assert(sizeof k_fault_params / sizeof k_fault_params[0] == N_FAULTS,
-               "a parameter list per fault");
 
 /* 1 when word is one of the space-separated words of list. */
 static int word_in(const char *list, const char *word) {
@@ -197,40 +120,25 @@ static int word_in(const char *list, const char *word) {
   return 0;
 }
 
-/* Bench events (events.csv, bench/run/src/writer.c) plus the timeline's own;
- * 1 = needs a controller, 2 = needs a power supply. */
+/* The bench events a scenario may name, and what each needs: the rows of
+ * hug/bench_events.def but those of the bench's own record (BENCH). */
+typedef enum { NEEDS_ANY, NEEDS_CONTROLLER, NEEDS_SUPPLY } needs_t;
+#define EV_ANY(name) {#name, NEEDS_ANY},
+#define EV_CONTROLLER(name) {#name, NEEDS_CONTROLLER},
+#define EV_SUPPLY(name) {#name, NEEDS_SUPPLY},
+#define EV_BENCH(name)
 static const struct {
   const char *name;
-  int needs_ctrl;
+  needs_t needs;
 } k_events[] = {
-    {"run_start", 0},     {"run_end", 0},         {"watchdog_trip", 1},
-    {"watchdog_clear", 1}, {"controller_first_heartbeat", 1}, {"controller_mode", 1},
-    {"leak", 0},          {"surfaced", 0},        {"cycle_late", 0},
-    {"bus_error", 0},     {"fault_on", 0},        {"fault_off", 0},
-    {"paused", 0},        {"resumed", 0},         {"psu", 2},
-    {"psu_error", 2},     {"board_power_off", 2}, {"board_power_on", 2},
-    {"frame_rejected", 0}, {"pause_limit", 0},
+#define EVENT(id, name, needs, text) EV_##needs(name)
+#include "hug/bench_events.def"
 };
+#undef EV_ANY
+#undef EV_CONTROLLER
+#undef EV_SUPPLY
+#undef EV_BENCH
 #define N_EVENTS (sizeof k_events / sizeof k_events[0])
-
-/* Units of scenario quantities. */
-typedef enum { D_LENGTH, D_TIME, D_DENSITY, D_SPEED, D_ANGLE, D_VOLUME, D_VOLTAGE, D_CURRENT } dim_t;
-static const struct {
-  dim_t dim;
-  const char *name;
-  double to_si;
-} k_units[] = {
-    {D_LENGTH, "m", 1.0},         {D_LENGTH, "km", 1000.0},     {D_LENGTH, "cm", 0.01},
-    {D_LENGTH, "mm", 0.001},      {D_TIME, "s", 1.0},           {D_TIME, "min", 60.0},
-    {D_TIME, "h", 3600.0},        {D_DENSITY, "kg/m^3", 1.0},   {D_SPEED, "m/s", 1.0},
-    {D_SPEED, "kn", 1852.0 / 3600.0}, {D_ANGLE, "deg", 3.14159265358979323846 / 180.0},
-    {D_ANGLE, "rad", 1.0},        {D_VOLUME, "m^3", 1.0},       {D_VOLUME, "L", 1e-3},
-    {D_VOLUME, "cc", 1e-6},       {D_VOLUME, "mL", 1e-6},       {D_TIME, "ms", 1e-3},
-    {D_VOLTAGE, "V", 1.0},        {D_VOLTAGE, "mV", 1e-3},      {D_CURRENT, "A", 1.0},
-    {D_CURRENT, "mA", 1e-3},
-};
-static const char *const k_dim_names[] = {"a length", "a time",   "a density", "a speed",
-                                          "an angle", "a volume", "a voltage", "a current"};
 
 /* ======================================================================
  * Raw form (libcyaml)
@@ -480,10 +388,7 @@ static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
   byaml_copy(w, sizeof w, byaml_log_what(d));
   rc = byaml_cyaml_error(d, e, w, &ce);
   if (rc != SCN_OK) return rc;
-  if (ce.kind == BYAML_CY_UNKNOWN_KEY)
-    return byaml_fail(d, SCN_ESCHEMA, ce.line, ce.col, ce.full, "unknown key '%s'", ce.key);
-  if (ce.kind == BYAML_CY_MISSING)
-    return byaml_fail(d, SCN_ESCHEMA, ce.line, ce.col, ce.full, "required field is missing");
+  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, SCN_ESCHEMA, &k_schema, &ce);
   if (byaml_after(w, "Excessive entries") != NULL) {
     byaml_key_pos(d, ce.path, &line, &col);
     return byaml_fail(d, SCN_ERANGE, line, col, ce.path, "too many entries (%s)", w);
@@ -507,19 +412,6 @@ int scn_is_ident(const char *s) {
   return 1;
 }
 #define is_ident scn_is_ident
-
-int scn_unit_to_si(const char *si_unit, const char *unit, double value, double *si) {
-  const size_t n = sizeof k_units / sizeof k_units[0];
-  for (size_t i = 0; si_unit != NULL && unit != NULL && i < n; i++) {
-    if (k_units[i].to_si != 1.0 || strcmp(k_units[i].name, si_unit) != 0) continue;
-    for (size_t j = 0; j < n; j++)
-      if (k_units[j].dim == k_units[i].dim && strcmp(k_units[j].name, unit) == 0) {
-        *si = value * k_units[j].to_si;
-        return SCN_OK;
-      }
-  }
-  return SCN_EUNIT;
-}
 
 int scn_signal_find(const char *name) {
   for (size_t i = 0; i < N_SIGNALS; i++)
@@ -594,12 +486,12 @@ static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl
   }
   for (size_t i = 0; i < N_EVENTS; i++)
     if (strcmp(k_events[i].name, text) == 0) {
-      if (k_events[i].needs_ctrl == 1 && ck == SCN_CTRL_NONE)
+      if (k_events[i].needs == NEEDS_CONTROLLER && ck == SCN_CTRL_NONE)
         return fail_at(ld, SCN_ECHECK, field,
                        "event '%s' needs a controller and this scenario has none: it can never "
                        "happen",
                        text);
-      if (k_events[i].needs_ctrl == 2 && !(ld->psu && ld->psu->present))
+      if (k_events[i].needs == NEEDS_SUPPLY && !(ld->psu && ld->psu->present))
         return fail_at(ld, SCN_ECHECK, field,
                        "event '%s' needs a power supply (instruments.power_supply) and this "
                        "scenario has none: it can never happen",
@@ -611,27 +503,18 @@ static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl
   return fail_at(ld, SCN_ESIGNAL, field, "unknown event '%s'%s", text, hint);
 }
 
-/* A quantity of dimension dim at path -> SI. */
-static int quantity(loader_t *ld, const char *path, const raw_q_t *q, dim_t dim, double *si) {
-  char f[PATH_MAX_ + 8], list[128];
-  size_t used = 0;
-  for (size_t i = 0; i < sizeof k_units / sizeof k_units[0]; i++)
-    if (k_units[i].dim == dim && strcmp(k_units[i].name, q->unit) == 0) {
-      snprintf(f, sizeof f, "%s.value", path);
-      if (!isfinite(q->value)) return fail_at(ld, SCN_ERANGE, f, "value is not a finite number");
-      *si = q->value * k_units[i].to_si;
-      return SCN_OK;
-    }
-  list[0] = '\0';
-  for (size_t i = 0; i < sizeof k_units / sizeof k_units[0] && used < sizeof list; i++)
-    if (k_units[i].dim == dim) {
-      int k = snprintf(list + used, sizeof list - used, "%s%s", used > 0 ? ", " : "",
-                       k_units[i].name);
-      used += k < 0 ? 0 : (size_t)k;
-    }
+/* A quantity of dimension dim at path -> SI (the units of hug/bench_units.h). */
+static int quantity(loader_t *ld, const char *path, const raw_q_t *q, bench_unit_dim_t dim,
+                    double *si) {
+  char f[PATH_MAX_ + 8], why[640];
+  if (bench_unit_find(dim, q->unit) != NULL) {
+    snprintf(f, sizeof f, "%s.value", path);
+    if (!isfinite(q->value)) return fail_at(ld, SCN_ERANGE, f, "value is not a finite number");
+    bench_unit_to_si(dim, q->unit, q->value, NULL, si);
+    return SCN_OK;
+  }
   snprintf(f, sizeof f, "%s.unit", path);
-  return fail_at(ld, SCN_EUNIT, f, "unit '%s' is not accepted for %s; use one of: %s", q->unit,
-                 k_dim_names[dim], list);
+  return fail_at(ld, SCN_EUNIT, f, "%s", bench_unit_not_accepted(dim, q->unit, why, sizeof why));
 }
 
 /* The vehicle path, relative to the scenario's folder. */
@@ -833,7 +716,7 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                      "a time_between check has no signal, band or unit (it measures time)");
     TRY(parse_ref(ld, F("from_event"), rc->from_event, s->controller, &c->from));
     TRY(parse_ref(ld, F("to_event"), rc->to_event, s->controller, &c->to));
-    TRY(quantity(ld, F("limit"), rc->limit, D_TIME, &c->limit));
+    TRY(quantity(ld, F("limit"), rc->limit, BENCH_DIM_TIME, &c->limit));
     if (!(c->limit > 0.0) || c->limit > s->duration)
       return fail_at(ld, SCN_ECHECK, F("limit.value"),
                      "limit %g s must be > 0 and <= the duration %g s", c->limit, s->duration);
@@ -858,7 +741,7 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     if (rc->within == NULL)
       return fail_at(ld, SCN_ECHECK, (snprintf(f, sizeof f, "checks[%u]", i), f),
                      "an eventually check needs 'within' (a deadline from the window start)");
-    TRY(quantity(ld, F("within"), rc->within, D_TIME, &c->within));
+    TRY(quantity(ld, F("within"), rc->within, BENCH_DIM_TIME, &c->within));
     if (!(c->within > 0.0) || c->t0 + c->within > s->duration)
       return fail_at(ld, SCN_ECHECK, F("within.value"),
                      "within %g s must be > 0 and end by the duration %g s", c->within,
@@ -922,12 +805,12 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
                    why);
   ld->psu_vmax = d.voltage_max;
   ld->psu_imax = d.current_max;
-  TRY(quantity(ld, "instruments.power_supply.voltage", r->voltage, D_VOLTAGE, &p->voltage));
+  TRY(quantity(ld, "instruments.power_supply.voltage", r->voltage, BENCH_DIM_VOLTAGE, &p->voltage));
   if (!(p->voltage > 0.0) || (d.voltage_max > 0 && p->voltage > d.voltage_max))
     return fail_at(ld, SCN_ERANGE, "instruments.power_supply.voltage.value",
                    "%g V is not in (0, %g] V (the supply's rating)", p->voltage,
                    d.voltage_max > 0 ? d.voltage_max : (double)INFINITY);
-  TRY(quantity(ld, "instruments.power_supply.current_limit", r->current_limit, D_CURRENT,
+  TRY(quantity(ld, "instruments.power_supply.current_limit", r->current_limit, BENCH_DIM_CURRENT,
                &p->current_limit));
   if (!(p->current_limit > 0.0) || (d.current_max > 0 && p->current_limit > d.current_max))
     return fail_at(ld, SCN_ERANGE, "instruments.power_supply.current_limit.value",
@@ -936,7 +819,7 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   p->board_min = 0.0;
   if (r->board_min_voltage) {
     TRY(quantity(ld, "instruments.power_supply.board_min_voltage", r->board_min_voltage,
-                 D_VOLTAGE, &p->board_min));
+                 BENCH_DIM_VOLTAGE, &p->board_min));
     if (!(p->board_min > 0.0 && p->board_min < p->voltage))
       return fail_at(ld, SCN_ERANGE, "instruments.power_supply.board_min_voltage.value",
                      "%g V is not in (0, %g) V (below the supply voltage)", p->board_min,
@@ -944,7 +827,7 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   }
   p->read_period = 0.1;
   if (r->read_period) {
-    TRY(quantity(ld, "instruments.power_supply.read_period", r->read_period, D_TIME,
+    TRY(quantity(ld, "instruments.power_supply.read_period", r->read_period, BENCH_DIM_TIME,
                  &p->read_period));
     if (!(p->read_period >= 0.01 && p->read_period <= 10.0))
       return fail_at(ld, SCN_ERANGE, "instruments.power_supply.read_period.value",
@@ -1006,7 +889,7 @@ static int check_ranges(loader_t *ld, unsigned i, const scn_event_t *e) {
   for (unsigned p = 0; p < e->n_params; p++) {
     const char *key = e->params[p].key;
     double x = e->params[p].value;
-    for (size_t k = 0; k < sizeof k_param_ranges / sizeof k_param_ranges[0]; k++) {
+    for (size_t k = 0; k < N_RANGES; k++) {
       const char *rf = k_param_ranges[k].fault;
       char pf[80];
       int in;
@@ -1040,7 +923,7 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                    "an event has exactly one of 'at' (a time) or 'when' (a condition)");
   if (re->at != NULL) {
     e->has_at = 1;
-    TRY(quantity(ld, F("at"), re->at, D_TIME, &e->at));
+    TRY(quantity(ld, F("at"), re->at, BENCH_DIM_TIME, &e->at));
     if (e->at < 0.0 || e->at > s->duration)
       return fail_at(ld, SCN_ERANGE, F("at.value"), "at %g s is outside the run [0, %g] s",
                      e->at, s->duration);
@@ -1083,8 +966,9 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                    "'%s' drives the bench power supply and this scenario has none "
                    "(instruments.power_supply)",
                    k_action_names[e->action]);
+  char fparams[256];
   const char *known = e->action == SCN_ACT_SET         ? k_set_params
-                      : e->action == SCN_ACT_FAULT_ON  ? k_fault_params[e->fault]
+                      : e->action == SCN_ACT_FAULT_ON  ? fault_params(e->fault, fparams, sizeof fparams)
                       : is_psu                         ? k_psu_params[e->action - SCN_ACT_POWER_ON]
                                                        : "";
   for (unsigned p = 0; p < e->n_params; p++)
@@ -1160,7 +1044,7 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
       s->rt_overruns_percent = lim.percent;
     }
     if (r->realtime->max_latency) {
-      TRY(quantity(ld, "realtime.max_latency", r->realtime->max_latency, D_TIME,
+      TRY(quantity(ld, "realtime.max_latency", r->realtime->max_latency, BENCH_DIM_TIME,
                    &s->rt_max_latency));
       if (!(s->rt_max_latency > 0.0 && s->rt_max_latency <= 3600.0))
         return fail_at(ld, SCN_ERANGE, "realtime.max_latency.value",
@@ -1183,7 +1067,7 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    "the water is missing: give its density (density: {value: 1025, unit: "
                    "kg/m^3}) or its profile (water: FILE, fixtures/ocean/README.md)");
   if (e->density) {
-    TRY(quantity(ld, "environment.density", e->density, D_DENSITY, &s->density));
+    TRY(quantity(ld, "environment.density", e->density, BENCH_DIM_DENSITY, &s->density));
     if (s->density < 900.0 || s->density > 1100.0)
       return fail_at(ld, SCN_ERANGE, "environment.density.value",
                      "density %g kg/m^3 is not water (900 .. 1100)", s->density);
@@ -1216,19 +1100,19 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 /* The duration, the water (density, seabed, currents), the initial depth. */
 static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   char f[PATH_MAX_];
-  TRY(quantity(ld, "duration", r->duration, D_TIME, &s->duration));
+  TRY(quantity(ld, "duration", r->duration, BENCH_DIM_TIME, &s->duration));
   if (!(s->duration > 0.0) || s->duration > SCN_MAX_DURATION)
     return fail_at(ld, SCN_ERANGE, "duration.value", "duration %g s is not in (0, 7 days]",
                    s->duration);
 
   TRY(convert_water(ld, r, s));
-  TRY(quantity(ld, "initial.depth", r->initial.depth, D_LENGTH, &s->initial_depth));
+  TRY(quantity(ld, "initial.depth", r->initial.depth, BENCH_DIM_LENGTH, &s->initial_depth));
   if (s->initial_depth < 0.0 || s->initial_depth > 11000.0)
     return fail_at(ld, SCN_ERANGE, "initial.depth.value", "depth %g m is not in [0, 11000]",
                    s->initial_depth);
   if (r->environment.seabed != NULL) {
     s->has_seabed = 1;
-    TRY(quantity(ld, "environment.seabed", r->environment.seabed, D_LENGTH, &s->seabed));
+    TRY(quantity(ld, "environment.seabed", r->environment.seabed, BENCH_DIM_LENGTH, &s->seabed));
     if (!(s->seabed > s->initial_depth))
       return fail_at(ld, SCN_ERANGE, "environment.seabed.value",
                      "seabed %g m is not below the initial depth %g m", s->seabed,
@@ -1238,14 +1122,14 @@ static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) 
     const raw_cur_t *c = &r->environment.current[i];
     scn_current_t *o = &s->current[i];
     snprintf(f, sizeof f, "environment.current[%u].depth", i);
-    TRY(quantity(ld, f, &c->depth, D_LENGTH, &o->depth));
+    TRY(quantity(ld, f, &c->depth, BENCH_DIM_LENGTH, &o->depth));
     if (o->depth < 0.0 || (i > 0 && !(o->depth > s->current[i - 1].depth)))
       return fail_at(ld, SCN_ERANGE, strcat(f, ".value"),
                      "current depths must be >= 0 and increasing (%g m)", o->depth);
     snprintf(f, sizeof f, "environment.current[%u].north", i);
-    TRY(quantity(ld, f, &c->north, D_SPEED, &o->north));
+    TRY(quantity(ld, f, &c->north, BENCH_DIM_SPEED, &o->north));
     snprintf(f, sizeof f, "environment.current[%u].east", i);
-    TRY(quantity(ld, f, &c->east, D_SPEED, &o->east));
+    TRY(quantity(ld, f, &c->east, BENCH_DIM_SPEED, &o->east));
     if (hypot(o->north, o->east) > 5.0)
       return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "environment.current[%u]", i), f),
                      "current %g m/s is faster than 5 m/s", hypot(o->north, o->east));
@@ -1269,14 +1153,14 @@ static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    s->vehicle, verr);
   if (vrc != BENCH_VEHICLE_OK)
     return fail_at(ld, SCN_EVEHICLE, "vehicle", "vehicle file does not load: %s", verr);
-  TRY(quantity(ld, "initial.ballast", r->initial.ballast, D_VOLUME, &s->initial_ballast));
+  TRY(quantity(ld, "initial.ballast", r->initial.ballast, BENCH_DIM_VOLUME, &s->initial_ballast));
   if (s->initial_ballast < vp.ballast_min - 1e-12 || s->initial_ballast > vp.ballast_max + 1e-12)
     return fail_at(ld, SCN_ERANGE, "initial.ballast.value",
                    "ballast %g cc is outside the vehicle's range [%g, %g] cc",
                    s->initial_ballast * 1e6, vp.ballast_min * 1e6, vp.ballast_max * 1e6);
   if (r->initial.shifter != NULL) {
     s->has_shifter = 1;
-    TRY(quantity(ld, "initial.shifter", r->initial.shifter, D_LENGTH, &s->initial_shifter));
+    TRY(quantity(ld, "initial.shifter", r->initial.shifter, BENCH_DIM_LENGTH, &s->initial_shifter));
     if (s->initial_shifter < vp.shifter_min - 1e-12 ||
         s->initial_shifter > vp.shifter_max + 1e-12)
       return fail_at(ld, SCN_ERANGE, "initial.shifter.value",
@@ -1374,7 +1258,7 @@ const cyaml_schema_value_t *scn_schema(void) { return &k_schema; }
 
 int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
                     int *hi_open, const char **unit) {
-  for (size_t i = 0; i < sizeof k_param_ranges / sizeof k_param_ranges[0]; i++) {
+  for (size_t i = 0; i < N_RANGES; i++) {
     const char *f = k_param_ranges[i].fault;
     int match = fault == NULL ? f == NULL : f != NULL && (!f[0] || !strcmp(f, fault));
     if (!match || strcmp(k_param_ranges[i].key, key) != 0) continue;

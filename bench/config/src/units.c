@@ -21,6 +21,7 @@ static const bench_unit_t k_units[] = {
   {"m",   BENCH_DIM_LENGTH, 1.0,  BENCH_UNIT_REF_NONE},
   {"cm",  BENCH_DIM_LENGTH, 1e-2, BENCH_UNIT_REF_NONE},
   {"mm",  BENCH_DIM_LENGTH, 1e-3, BENCH_UNIT_REF_NONE},
+  {"km",  BENCH_DIM_LENGTH, 1e3,  BENCH_UNIT_REF_NONE},
   /* angle, rad */
   {"rad", BENCH_DIM_ANGLE, 1.0, BENCH_UNIT_REF_NONE},
   {"deg", BENCH_DIM_ANGLE, DEG, BENCH_UNIT_REF_NONE},
@@ -53,6 +54,7 @@ static const bench_unit_t k_units[] = {
   {"m/s",  BENCH_DIM_SPEED, 1.0,  BENCH_UNIT_REF_NONE},
   {"cm/s", BENCH_DIM_SPEED, 1e-2, BENCH_UNIT_REF_NONE},
   {"mm/s", BENCH_DIM_SPEED, 1e-3, BENCH_UNIT_REF_NONE},
+  {"kn",   BENCH_DIM_SPEED, 1852.0 / 3600.0, BENCH_UNIT_REF_NONE},
   /* angular rate, rad/s */
   {"rad/s", BENCH_DIM_ANGULAR_RATE, 1.0, BENCH_UNIT_REF_NONE},
   {"deg/s", BENCH_DIM_ANGULAR_RATE, DEG, BENCH_UNIT_REF_NONE},
@@ -67,6 +69,7 @@ static const bench_unit_t k_units[] = {
   {"s",   BENCH_DIM_TIME, 1.0,  BENCH_UNIT_REF_NONE},
   {"ms",  BENCH_DIM_TIME, 1e-3, BENCH_UNIT_REF_NONE},
   {"min", BENCH_DIM_TIME, 60.0, BENCH_UNIT_REF_NONE},
+  {"h",   BENCH_DIM_TIME, 3600.0, BENCH_UNIT_REF_NONE},
   /* rotation speed, rpm (kept in rpm inside, see plant.h) */
   {"rpm",     BENCH_DIM_ROTATION_SPEED, 1.0,               BENCH_UNIT_REF_NONE},
   {"rev/min", BENCH_DIM_ROTATION_SPEED, 1.0,               BENCH_UNIT_REF_NONE},
@@ -153,6 +156,9 @@ static const bench_unit_t k_units[] = {
   {"1/K",    BENCH_DIM_THERMAL_EXPANSION, 1.0,  BENCH_UNIT_REF_NONE},
   {"1/degC", BENCH_DIM_THERMAL_EXPANSION, 1.0,  BENCH_UNIT_REF_NONE},
   {"ppm/K",  BENCH_DIM_THERMAL_EXPANSION, 1e-6, BENCH_UNIT_REF_NONE},
+  /* current, A (the bench power supply's limit) */
+  {"A",  BENCH_DIM_CURRENT, 1.0,  BENCH_UNIT_REF_NONE},
+  {"mA", BENCH_DIM_CURRENT, 1e-3, BENCH_UNIT_REF_NONE},
 };
 
 static const struct {
@@ -195,6 +201,7 @@ static const struct {
   [BENCH_DIM_THRUSTER_POWER_COEF] = {"thruster power coefficient", "W/rpm^3"},
   [BENCH_DIM_COMPRESSIBILITY] = {"compressibility", "1/Pa"},
   [BENCH_DIM_THERMAL_EXPANSION] = {"thermal expansion", "1/K"},
+  [BENCH_DIM_CURRENT] = {"current", "A"},
 };
 /* clang-format on */
 
@@ -350,6 +357,17 @@ size_t bench_unit_accepted(bench_unit_dim_t dim, char *buf, size_t len) {
     need += (size_t)k;
   }
   return need;
+}
+
+const char *bench_unit_not_accepted(bench_unit_dim_t dim, const char *unit, char *buf, size_t n) {
+  char list[512];
+  const char *noun = bench_unit_dim_name(dim);
+  bench_unit_accepted(dim, list, sizeof list);
+  if (buf != NULL && n > 0)
+    snprintf(buf, n, "unit '%s' is not accepted for %s %s; use %s%s", unit != NULL ? unit : "",
+             strchr("aeiou", noun[0]) != NULL && noun[0] != '\0' ? "an" : "a", noun,
+             strchr(list, ',') != NULL ? "one of: " : "", list);
+  return buf;
 }
 
 size_t bench_unit_count(void) {

@@ -546,26 +546,15 @@ static int value_failure(byaml_doc_t *ld, cyaml_err_t e, int code, const char *w
 
 static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
   byaml_cyerr_t ce;
-  char buf[512];
   int code = e == CYAML_ERR_LIBYAML_PARSER ? BENCH_VEHICLE_EPARSE : BENCH_VEHICLE_ESCHEMA;
   int rc = byaml_cyaml_error(ld, e, NULL, &ce);
   if (rc != BENCH_VEHICLE_OK) return rc;
-  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
-    byaml_list_keys(schema_at(ce.path), NULL, buf, sizeof buf);
+  if (ce.kind == BYAML_CY_MISSING && is_quantity(schema_at(ce.encl)))
     return byaml_fail(
-        ld, code, ce.line, ce.col, ce.full, "unknown key '%s' in %s%s%s; allowed keys: %s", ce.key,
-        ce.path[0] != '\0' ? "'" : "the top level", ce.path, ce.path[0] != '\0' ? "'" : "", buf);
-  }
-  if (ce.kind == BYAML_CY_MISSING) {
-    if (is_quantity(schema_at(ce.encl)))
-      return byaml_fail(
-          ld, code, ce.line, ce.col, ce.encl,
-          "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
-          strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from" : "");
-    return byaml_fail(ld, code, ce.line, ce.col, ce.full, "required field is missing from %s%s%s",
-                      ce.encl[0] != '\0' ? "'" : "the top level", ce.encl,
-                      ce.encl[0] != '\0' ? "'" : "");
-  }
+        ld, code, ce.line, ce.col, ce.encl,
+        "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
+        strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from" : "");
+  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(ld, code, &k_schema, &ce);
   return value_failure(ld, e, code, ce.what, ce.path);
 }
 
@@ -892,11 +881,8 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
   snprintf(key, sizeof key, "%s.unit", s->path);
   if (bench_unit_find(s->dim, q->unit) == NULL) {
     byaml_value_pos(ld, key, &line, &col);
-    bench_unit_accepted(s->dim, buf, sizeof buf);
-    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
-                      "unit '%s' is not accepted for %s %s; use %s%s", q->unit,
-                      article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim),
-                      strchr(buf, ',') != NULL ? "one of: " : "", buf);
+    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "%s",
+                      bench_unit_not_accepted(s->dim, q->unit, buf, sizeof buf));
   }
   for (unsigned i = 0; i < s->n; i++) {
     const char *bad;

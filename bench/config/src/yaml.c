@@ -941,6 +941,23 @@ static const char *enum_name(const cyaml_schema_value_t *v, size_t i) {
   return v->enumeration.strings[i].str;
 }
 
+int byaml_schema_fail(const byaml_doc_t *d, int code, const cyaml_schema_value_t *top,
+                      const byaml_cyerr_t *ce) {
+  char list[512];
+  if (ce->kind == BYAML_CY_UNKNOWN_KEY) {
+    byaml_list_keys(byaml_schema_at(top, ce->path), NULL, list, sizeof list);
+    return byaml_fail(d, code, ce->line, ce->col, ce->full,
+                      "unknown key '%s' in %s%s%s; allowed keys: %s", ce->key,
+                      ce->path[0] != '\0' ? "'" : "the top level", ce->path,
+                      ce->path[0] != '\0' ? "'" : "", list);
+  }
+  if (ce->kind == BYAML_CY_MISSING)
+    return byaml_fail(d, code, ce->line, ce->col, ce->full, "required field is missing from %s%s%s",
+                      ce->encl[0] != '\0' ? "'" : "the top level", ce->encl,
+                      ce->encl[0] != '\0' ? "'" : "");
+  return 0;
+}
+
 void byaml_list_keys(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
   size_t count = 0;
   buf[0] = '\0';

@@ -129,35 +129,19 @@ static int due(struct bench_due *d, double period, double step, uint64_t k) {
   return 1;
 }
 
+static const struct {
+  const char *name, *text;
+} k_events[BENCH_EV_COUNT] = {
+#define EVENT(id, name, needs, text) [BENCH_EV_##id] = {#name, text},
+#include "hug/bench_events.def"
+};
+
 const char *bench_event_name(int k) {
-  switch (k) {
-  case BENCH_EV_RUN_START: return "run_start";
-  case BENCH_EV_RUN_END: return "run_end";
-  case BENCH_EV_WATCHDOG_TRIP: return "watchdog_trip";
-  case BENCH_EV_WATCHDOG_CLEAR: return "watchdog_clear";
-  case BENCH_EV_CTRL_FIRST: return "controller_first_heartbeat";
-  case BENCH_EV_CTRL_MODE: return "controller_mode";
-  case BENCH_EV_LEAK: return "leak";
-  case BENCH_EV_SURFACED: return "surfaced";
-  case BENCH_EV_CYCLE_LATE: return "cycle_late";
-  case BENCH_EV_BUS_ERROR: return "bus_error";
-  case BENCH_EV_FAULT_ON: return "fault_on";
-  case BENCH_EV_FAULT_OFF: return "fault_off";
-  case BENCH_EV_CHECK: return "check";
-  case BENCH_EV_TIMELINE: return "timeline";
-  case BENCH_EV_MISSION: return "mission_cmd";
-  case BENCH_EV_ENV: return "env";
-  case BENCH_EV_OPERATOR: return "operator";
-  case BENCH_EV_PAUSE: return "paused";
-  case BENCH_EV_RESUME: return "resumed";
-  case BENCH_EV_PSU: return "psu";
-  case BENCH_EV_PSU_ERROR: return "psu_error";
-  case BENCH_EV_BOARD_OFF: return "board_power_off";
-  case BENCH_EV_BOARD_ON: return "board_power_on";
-  case BENCH_EV_RX_REJECT: return "frame_rejected";
-  case BENCH_EV_PAUSE_LIMIT: return "pause_limit";
-  default: return "unknown";
-  }
+  return k > BENCH_EV_NONE && k < BENCH_EV_COUNT ? k_events[k].name : "unknown";
+}
+
+const char *bench_event_text(int k) {
+  return k > BENCH_EV_NONE && k < BENCH_EV_COUNT ? k_events[k].text : NULL;
 }
 
 void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b) {

@@ -8,35 +8,25 @@
 
 #include "run_priv.h"
 
-typedef struct {
-  const char *name;
-  int n;
-  struct {
-    int kind;
-    const char *msg, *sig;
-  } f[TL_MAX_FAULTS];
-} fault_map_t;
+/* What each scenario fault is on the bench: the bench faults it sets
+ * (hug/bench_scenario_faults.def, fixtures/scenarios/README.md). */
+static const struct {
+  const char *fault;
+  int kind;
+  const char *msg, *sig;
+} k_sets[] = {
+#define FAULT_SETS(fault, kind, msg, sig) {#fault, BENCH_FAULT_##kind, msg, sig},
+#include "hug/bench_scenario_faults.def"
+};
+#define N_SETS (sizeof k_sets / sizeof k_sets[0])
 
-/* What each scenario fault is on the bench (fixtures/scenarios/README.md). */
-static const fault_map_t k_map[] = {
-    {"leak", 1, {{BENCH_FAULT_LEAK, NULL, NULL}}},
-    {"depth_sensor_loss", 1, {{BENCH_FAULT_DROPOUT, "DEPTH", NULL}}},
-    {"dvl_dropout", 2, {{BENCH_FAULT_DROPOUT, "DVL_VELOCITY", NULL}, {BENCH_FAULT_DROPOUT, "DVL_ALTITUDE", NULL}}},
-    {"imu_gyro_bias", 1, {{BENCH_FAULT_OFFSET, "IMU_RATES", "R"}}},
-    {"be_jammed", 1, {{BENCH_FAULT_BE_JAMMED, NULL, NULL}}},
-    {"shifter_stuck", 1, {{BENCH_FAULT_SHIFTER_STUCK, NULL, NULL}}},
-    {"thruster_failed", 1, {{BENCH_FAULT_THRUSTER_FAILED, NULL, NULL}}},
-    {"rudder_stuck", 1, {{BENCH_FAULT_RUDDER_STUCK, NULL, NULL}}},
-    {"controller_crash", 1, {{BENCH_FAULT_CTRL_CRASH, NULL, NULL}}},
-    {"controller_hang", 1, {{BENCH_FAULT_CTRL_HANG, NULL, NULL}}},
-    {"imu_frame_loss", 3, {{BENCH_FAULT_DROP, "IMU_ATTITUDE", NULL}, {BENCH_FAULT_DROP, "IMU_RATES", NULL}, {BENCH_FAULT_DROP, "IMU_ACCEL", NULL}}},
-    {"crc_corruption", 2, {{BENCH_FAULT_FLOOD, "DEPTH", NULL}, {BENCH_FAULT_FLOOD, "IMU_ATTITUDE", NULL}}},
-    {"bus_off", 1, {{BENCH_FAULT_BUS_OFF, NULL, NULL}}},
-    {"controller_silent", 1, {{BENCH_FAULT_CTRL_SILENT, NULL, NULL}}},
-    {"link_down", 1, {{BENCH_FAULT_LINK_DOWN, NULL, NULL}}},
-    {"current_step", 1, {{BENCH_FAULT_CURRENT, NULL, NULL}}},
-    {"density_change", 1, {{BENCH_FAULT_DENSITY, NULL, NULL}}},
-    {"seabed_rise", 1, {{BENCH_FAULT_SEABED, NULL, NULL}}},
+/* ... and the values of the parameters an event does not give. */
+static const struct {
+  const char *fault, *key;
+  double def;
+} k_defaults[] = {
+#define FAULT_PARAM(fault, key, lo, hi, lo_open, hi_open, unit, def) {#fault, #key, def},
+#include "hug/bench_scenario_faults.def"
 };
 
 int ses_msg_find(const char *name) {
@@ -52,12 +42,22 @@ int ses_sig_find(int msg, const char *name) {
   return -1;
 }
 
-/* params[key], or def (the loader has checked the keys against the fault's,
- * k_fault_params in scenario.c; the ranges are checked here). */
+/* params[key], or def (the loader has checked the keys and their ranges
+ * against the action's or fault's, hug/bench_scenario_faults.def; the
+ * bench's own limits are checked here). */
 static double param(const scn_event_t *ev, const char *key, double def) {
   for (unsigned i = 0; i < ev->n_params; i++)
     if (!strcmp(ev->params[i].key, key)) return ev->params[i].value;
   return def;
+}
+
+/* A fault's parameter, or its default in the table (NAN: none; duration: 0). */
+static double fault_param(const scn_event_t *ev, const char *fault, const char *key) {
+  double def = strcmp(key, "duration") ? (double)NAN : 0.0;
+  for (size_t i = 0; i < sizeof k_defaults / sizeof k_defaults[0]; i++)
+    if (!strcmp(k_defaults[i].fault, fault) && !strcmp(k_defaults[i].key, key))
+      def = k_defaults[i].def;
+  return param(ev, key, def);
 }
 
 #define TL_ERR(...) (snprintf(err, errlen, __VA_ARGS__), -1)
@@ -74,61 +74,62 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
     it->on_event = -1;
     if (ev->action == SCN_ACT_FAULT_ON) {
       const char *fname = fnames[ev->fault];
-      const fault_map_t *m = NULL;
-      for (size_t k = 0; k < sizeof k_map / sizeof k_map[0]; k++)
-        if (!strcmp(k_map[k].name, fname)) m = &k_map[k];
-      if (!m) return TL_ERR("%s: timeline[%u].fault: '%s' has no bench mapping", path, i, fname);
-      it->duration = param(ev, "duration", 0.0);
+      int n_sets = 0; /* the bench faults it sets */
+      for (size_t k = 0; k < N_SETS; k++) n_sets += !strcmp(k_sets[k].fault, fname);
+      if (n_sets == 0 || n_sets > TL_MAX_FAULTS)
+        return TL_ERR("%s: timeline[%u].fault: '%s' has no bench mapping", path, i, fname);
+      it->duration = fault_param(ev, fname, "duration");
       if (it->duration < 0) return TL_ERR("%s: timeline[%u].params.duration: must be >= 0 s", path, i);
-      for (int k = 0; k < m->n; k++) {
+      for (size_t k = 0; k < N_SETS; k++) {
+        if (strcmp(k_sets[k].fault, fname)) continue;
         bench_fault_t f;
         memset(&f, 0, sizeof f);
-        f.kind = m->f[k].kind;
-        f.msg = m->f[k].msg ? ses_msg_find(m->f[k].msg) : -1;
-        f.sig = m->f[k].sig ? ses_sig_find(f.msg, m->f[k].sig) : -1;
+        f.kind = k_sets[k].kind;
+        f.msg = k_sets[k].msg ? ses_msg_find(k_sets[k].msg) : -1;
+        f.sig = k_sets[k].sig ? ses_sig_find(f.msg, k_sets[k].sig) : -1;
         f.start = 1e30; /* set when the event fires */
         f.end = 2e30;
         snprintf(f.label, sizeof f.label, "%s", fname);
         switch (f.kind) {
         case BENCH_FAULT_OFFSET: { /* imu_gyro_bias */
-          double axis = param(ev, "axis", 2.0);
+          double axis = fault_param(ev, fname, "axis");
           if (axis != 0 && axis != 1 && axis != 2)
             return TL_ERR("%s: timeline[%u].params.axis: 0 (p), 1 (q) or 2 (r)", path, i);
           f.sig = ses_sig_find(f.msg, axis == 0 ? "P" : axis == 1 ? "Q" : "R");
-          f.value = param(ev, "bias_deg_s", 0.5);
+          f.value = fault_param(ev, fname, "bias_deg_s");
           if (!(fabs(f.value) <= 100))
             return TL_ERR("%s: timeline[%u].params.bias_deg_s: within +/-100 deg/s", path, i);
           break;
         }
         case BENCH_FAULT_DROP:
-          f.value = param(ev, "percent", 20.0);
+          f.value = fault_param(ev, fname, "percent");
           if (!(f.value >= 0 && f.value <= 100))
             return TL_ERR("%s: timeline[%u].params.percent: 0..100", path, i);
           break;
         case BENCH_FAULT_FLOOD:
-          f.value = param(ev, "rate", 1000.0) / m->n;
-          if (!(f.value > 0 && f.value * m->n <= 10000))
+          f.value = fault_param(ev, fname, "rate") / n_sets;
+          if (!(f.value > 0 && f.value * n_sets <= 10000))
             return TL_ERR("%s: timeline[%u].params.rate: (0, 10000] frames/s", path, i);
           break;
         case BENCH_FAULT_CURRENT:
-          f.value = param(ev, "north", 0.0);
-          f.value2 = param(ev, "east", 0.0);
+          f.value = fault_param(ev, fname, "north");
+          f.value2 = fault_param(ev, fname, "east");
           if (!(fabs(f.value) <= 5 && fabs(f.value2) <= 5))
             return TL_ERR("%s: timeline[%u].params: north/east within +/-5 m/s", path, i);
           break;
         case BENCH_FAULT_DENSITY:
-          f.value = param(ev, "density", NAN);
+          f.value = fault_param(ev, fname, "density");
           if (!(f.value >= 900 && f.value <= 1100))
             return TL_ERR("%s: timeline[%u].params.density: required, 900..1100 kg/m^3", path, i);
           break;
         case BENCH_FAULT_SEABED:
-          f.value = param(ev, "depth", NAN);
+          f.value = fault_param(ev, fname, "depth");
           if (!(f.value > 0 && f.value <= 11000))
             return TL_ERR("%s: timeline[%u].params.depth: required, (0, 11000] m", path, i);
           break;
         default: break;
         }
-        if (f.msg < -1 || (m->f[k].sig && f.sig < 0))
+        if (f.msg < -1 || (k_sets[k].sig && f.sig < 0))
           return TL_ERR("%s: timeline[%u]: internal fault mapping error", path, i);
         int idx = bench_rt_add_fault(&S->rt, &f);
         if (idx < 0)

@@ -24,16 +24,12 @@ static void note_error(bench_writer_t *w, int rc, const char *file) {
   }
 }
 
-static const char TELEMETRY_HEADER[] =
-    "t_s,north_m,east_m,depth_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,"
-    "r_deg_s,speed_m_s,alpha_deg,path_angle_deg,horizontal_m_s,vertical_m_s,altitude_m,"
-    "submerged,ballast_cc,shifter_mm,rudder_deg,rpm,"
-    "imu_roll_deg,imu_pitch_deg,imu_heading_deg,imu_p_deg_s,imu_q_deg_s,imu_r_deg_s,"
-    "imu_ax_m_s2,imu_ay_m_s2,imu_az_m_s2,depth_sensor_m,pressure_kpa,temperature_c,"
-    "dvl_valid,dvl_vx_m_s,dvl_vy_m_s,dvl_vz_m_s,dvl_altitude_m,gps_fix,gps_lat_deg,gps_lon_deg,"
-    "battery_v,battery_a,battery_wh,leak,watchdog,faults,"
-    "cmd_ballast_cc,cmd_rate_cc_s,cmd_shifter_mm,cmd_rudder_deg,cmd_rpm,ctrl_mode,ctrl_state,"
-    "ctrl_faults,psu_output,psu_v,psu_a,board_power\n";
+/* The header of telemetry.csv: the signals' names (hug/rpt_signals.def),
+ * each followed by a comma; the last comma is written as the line's end. */
+static const char TELEMETRY_NAMES[] =
+#define SIGNAL(name, unit, precision, source, expression) #name ","
+#include "hug/rpt_signals.def"
+    ;
 
 static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
   double v[BENCH_N_SIGNALS];
@@ -170,7 +166,6 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
   const char *label = bench_writer_event_label(w, e);
   if (!buf || n == 0) return;
   switch (e->kind) {
-  case BENCH_EV_RUN_START: snprintf(buf, n, "run started"); break;
   case BENCH_EV_RUN_END:
     snprintf(buf, n, "run ended (bench run state: %s)",
              vname(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, e->a, x, sizeof x));
@@ -179,7 +174,6 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     snprintf(buf, n, "controller heartbeat lost: watchdog tripped (safe action: %s)",
              e->a == BENCH_SAFE_NEUTRAL ? "neutral" : "hold");
     break;
-  case BENCH_EV_WATCHDOG_CLEAR: snprintf(buf, n, "controller heartbeat back: watchdog cleared"); break;
   case BENCH_EV_CTRL_FIRST:
   case BENCH_EV_CTRL_MODE:
     snprintf(buf, n, "%scontroller mode %s; state %s",
@@ -187,8 +181,6 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
              vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, e->a, x, sizeof x),
              vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, e->b, y, sizeof y));
     break;
-  case BENCH_EV_LEAK: snprintf(buf, n, "leak alarm raised"); break;
-  case BENCH_EV_SURFACED: snprintf(buf, n, "surfaced: the antenna is out of the water"); break;
   case BENCH_EV_CYCLE_LATE: snprintf(buf, n, "a cycle's answer came %s", label); break;
   case BENCH_EV_BUS_ERROR: snprintf(buf, n, "bus send error (code %d)", e->a); break;
   case BENCH_EV_FAULT_ON: snprintf(buf, n, "fault %s on", label); break;
@@ -220,7 +212,6 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     snprintf(buf, n, "operator (Modbus) wrote %s", d);
     break;
   }
-  case BENCH_EV_PAUSE: snprintf(buf, n, "run paused (simulated time stands still)"); break;
   case BENCH_EV_RESUME: snprintf(buf, n, "run resumed after %d ms (wall clock)", e->a); break;
   case BENCH_EV_PSU:
     if (e->a == MBIO_PSU_OP_OUTPUT)
@@ -238,7 +229,9 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
   case BENCH_EV_PAUSE_LIMIT:
     snprintf(buf, n, "paused %d ms, beyond --max-pause: the run ends as an error", e->a);
     break;
-  default: snprintf(buf, n, "%s", bench_event_name(e->kind)); break;
+  default: /* the table's text (hug/bench_events.def), else the name */
+    snprintf(buf, n, "%s", bench_event_text(e->kind) ? bench_event_text(e->kind) : bench_event_name(e->kind));
+    break;
   }
   /* the record's CSV splits at commas and ends rows at newlines */
   for (char *p = buf; *p; p++)
@@ -320,7 +313,7 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
       return -1;
     }
   }
-  fputs(TELEMETRY_HEADER, w->telemetry);
+  fprintf(w->telemetry, "%.*s\n", (int)sizeof TELEMETRY_NAMES - 2, TELEMETRY_NAMES);
   fputs("t_s,event,a,b,name,text\n", w->events_csv);
   atomic_init(&w->stop, 0);
   if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {

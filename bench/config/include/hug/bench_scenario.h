@@ -76,10 +76,6 @@ const scn_signal_t *scn_signals(size_t *count);
 const char *const *scn_faults(size_t *count);
 /* Index of a signal by name, or -1. */
 int scn_signal_find(const char *name);
-/* value in unit (a unit a scenario quantity takes: "kn", "km", "cc", ...)
- * -> *si, for the quantity whose SI unit is si_unit ("m/s", "m", "m^3").
- * SCN_OK, or SCN_EUNIT when that quantity does not take unit. */
-int scn_unit_to_si(const char *si_unit, const char *unit, double value, double *si);
 
 #ifdef __cplusplus
 }

@@ -81,6 +81,7 @@ typedef enum {
   BENCH_DIM_THRUSTER_POWER_COEF,   /* W/rpm^3 (P = k |n|^3) */
   BENCH_DIM_COMPRESSIBILITY,       /* 1/Pa (a fractional change of volume per pressure) */
   BENCH_DIM_THERMAL_EXPANSION,     /* 1/K (a fractional change of volume per kelvin) */
+  BENCH_DIM_CURRENT,               /* A */
   BENCH_DIM_COUNT
 } bench_unit_dim_t;
 
@@ -139,6 +140,12 @@ const char *bench_unit_si(bench_unit_dim_t dim);
  * into buf (always NUL-terminated when len > 0, truncated if needed).
  * Returns the length the full list needs, excluding the NUL (as snprintf). */
 size_t bench_unit_accepted(bench_unit_dim_t dim, char *buf, size_t len);
+
+/* The one wording of a unit not accepted, for every loader: writes
+ * "unit 'U' is not accepted for a length; use one of: m, cm, mm, km" ("use
+ * m" when the dimension has one unit) into buf (truncated to n, always
+ * NUL-terminated when n > 0) and returns buf.  No allocation. */
+const char *bench_unit_not_accepted(bench_unit_dim_t dim, const char *unit, char *buf, size_t n);
 
 /* The whole table, for documentation and tests: number of rows, and row i
  * (NULL when i is out of range). */

@@ -225,6 +225,16 @@ typedef struct {
   unsigned line, col;        /* UNKNOWN_KEY: the key; MISSING: encl's key (or the top) */
 } byaml_cyerr_t;
 int byaml_cyaml_error(const byaml_doc_t *d, cyaml_err_t e, const char *what, byaml_cyerr_t *out);
+/* The one wording of libcyaml's two schema failures, for every loader
+ * (top: the loader's schema, for the keys a mapping allows):
+ *  UNKNOWN_KEY: "unknown key 'K' in 'PATH'; allowed keys: a, b, c" ("in the
+ *    top level" at the top), field PATH.K, at the key;
+ *  MISSING: "required field is missing from 'ENCL'" ("from the top
+ *    level"), field ENCL.K, at ENCL's key (or the top).
+ * Returns byaml_fail()'s code for those two kinds, 0 for BYAML_CY_OTHER
+ * (the loader words it: nothing written). */
+int byaml_schema_fail(const byaml_doc_t *d, int code, const cyaml_schema_value_t *top,
+                      const byaml_cyerr_t *ce);
 /* The dotted path of backtrace frames [skip, n), outermost first
  * (BYAML_INDEX_PATHS: with "[i]" for list entries, counted from 0). */
 void byaml_log_path(const byaml_doc_t *d, size_t skip, char *out, size_t n);

@@ -66,55 +66,22 @@ typedef struct {
 
 typedef enum { BENCH_SAFE_HOLD = 0, BENCH_SAFE_NEUTRAL = 1 } bench_safe_action_t;
 
+/* The bench's events, BENCH_EV_RUN_START (1) ... : their table,
+ * hug/bench_events.def, says what a and b of each hold. */
 typedef enum {
-  BENCH_EV_RUN_START = 1,
-  BENCH_EV_RUN_END,
-  BENCH_EV_WATCHDOG_TRIP,    /* controller heartbeat lost */
-  BENCH_EV_WATCHDOG_CLEAR,   /* heartbeat back */
-  BENCH_EV_CTRL_FIRST,       /* first controller heartbeat */
-  BENCH_EV_CTRL_MODE,        /* controller mode/state changed (a = mode, b = state) */
-  BENCH_EV_LEAK,             /* leak alarm raised */
-  BENCH_EV_SURFACED,         /* antenna out of the water */
-  BENCH_EV_CYCLE_LATE,       /* lockstep: the cycle's answer (its CTRL_HEARTBEAT with the
-                                echo) came without one of the four commands; a = the
-                                messages it had, b = those it lacked (bit per CANIO_MSG_*:
-                                bit 0 CTRL_HEARTBEAT, 1 BE_CMD, 2 MS_CMD, 3 RUDDER_CMD,
-                                4 THRUSTER_CMD); the missing commands keep their values */
-  BENCH_EV_BUS_ERROR,        /* bus send error (a = error code) */
-  BENCH_EV_FAULT_ON,         /* a = fault index, b = bench_fault_kind_t */
-  BENCH_EV_FAULT_OFF,
-  BENCH_EV_CHECK,            /* a check's verdict fell (a = check index, b = 1 pass, 0 fail,
-                                2 not evaluated) */
-  BENCH_EV_TIMELINE,         /* a timeline event fired (a = its index, b = scn_action_t) */
-  BENCH_EV_MISSION,          /* a mission command was sent (a = MISSION_CMD.COMMAND) */
-  BENCH_EV_ENV,              /* the environment changed (a = density changed) */
-  BENCH_EV_OPERATOR,         /* an operator's write over Modbus (a = coil address, or 1000 +
-                                holding-register address; b = the raw value) */
-  BENCH_EV_PAUSE,            /* the run was paused (simulated time stands still) */
-  BENCH_EV_RESUME,           /* ... and resumed (a = wall milliseconds it was paused) */
-  BENCH_EV_PSU,              /* a power-supply action was carried out (a = the operation:
-                                0 output, 1 voltage, 2 current limit; b = 0/1 for the
-                                output, else the value in mV or mA) */
-  BENCH_EV_PSU_ERROR,        /* ... or failed (a = the operation, 3 for a reading;
-                                b = the MBIO_PSU_E* code) */
-  BENCH_EV_BOARD_OFF,        /* the board under test lost its power (supply below its
-                                minimum voltage, or the output off) */
-  BENCH_EV_BOARD_ON,         /* ... and has it again: it boots afresh */
-  BENCH_EV_RX_REJECT,        /* a frame from the bus was rejected (a = its CAN identifier,
-                                11 or 29 bits, or an error frame's class; b = the CANIO_E*
-                                reason; named by canio_reject_name); at most one per
-                                message (canio_reject_msg, whatever the frame's kind) and
-                                one for all frames of no message per
-                                BENCH_REJECT_EVENT_PERIOD of simulated time: the counters
-                                have them all */
-  BENCH_EV_PAUSE_LIMIT,      /* a pause outlasted --max-pause: the run ends as an error
-                                (a = wall milliseconds it was paused) */
+  BENCH_EV_NONE = 0, /* no event: the kinds start at 1 */
+#define EVENT(id, name, needs, text) BENCH_EV_##id,
+#include "hug/bench_events.def"
+  BENCH_EV_COUNT
 } bench_event_kind_t;
 
 #define BENCH_REJECT_EVENT_PERIOD 1.0 /* s of simulated time */
 
-/* The events.csv name of an event kind ("run_start", ..., "env"). */
+/* The events.csv name of an event kind ("run_start", ..., "env"), "unknown"
+ * for another number; its fixed text, or NULL when the writer composes it
+ * (and for another number).  Static strings. */
 const char *bench_event_name(int kind);
+const char *bench_event_text(int kind);
 
 typedef struct {
   double t;      /* simulated time, s */
@@ -174,11 +141,17 @@ typedef struct {
   uint32_t imu_n, depth_n, gps_n;
 } bench_snapshot_t;
 
-/* The telemetry signals (the columns of telemetry.csv, fixtures/scenarios/
- * README.md): bench_snapshot_values() writes BENCH_N_SIGNALS values, each in
- * its column's unit, into v; bench_signal_precision() gives the decimal
- * places the writer prints.  No allocation. */
-#define BENCH_N_SIGNALS 62
+/* The telemetry signals (the columns of telemetry.csv, in the order of
+ * their table, hug/rpt_signals.def): BENCH_SIG_<name> is a column's index
+ * (BENCH_SIG_depth_m), BENCH_N_SIGNALS their number.
+ * bench_snapshot_values() writes BENCH_N_SIGNALS values, each in its
+ * column's unit, into v; bench_signal_precision() gives the decimal places
+ * the writer prints (3 for an index out of range).  No allocation. */
+enum {
+#define SIGNAL(name, unit, precision, source, expression) BENCH_SIG_##name,
+#include "hug/rpt_signals.def"
+  BENCH_N_SIGNALS
+};
 void bench_snapshot_values(const bench_snapshot_t *s, double *v);
 int bench_signal_precision(int i);
 /* A heading (rad, in [0, 2 pi)) in degrees as telemetry writes it: in

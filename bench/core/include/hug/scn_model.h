@@ -67,7 +67,7 @@ typedef enum {
   SCN_SRC_INSTRUMENT /* the bench power supply: needs instruments.power_supply */
 } scn_source_t;
 
-/* One telemetry column (the header of telemetry.csv, bench/run/src/writer.c). */
+/* One telemetry column (a row of hug/rpt_signals.def: the header of telemetry.csv). */
 typedef struct {
   const char *name;
   const char *unit; /* "" for flags and enumerations */
