@@ -57,12 +57,8 @@ static const char *const k_faults[] = {
 };
 #define N_FAULTS (sizeof k_faults / sizeof k_faults[0])
 
-/* The parameters of `set`. */
-static const char k_set_params[] =
-    "current_scale current_north current_east density seabed hb_timeout";
-
-/* The ranges of parameters, checked at load (at the value's line and
- * column): `set`'s (fault NULL) and the faults' (their table's).
+/* The parameters of `set` (fault NULL) and of the faults (their table's)
+ * with their ranges, checked at load (at the value's line and column).
  * lo_open/hi_open: the bound itself is outside. */
 static const struct {
   const char *fault, *key;
@@ -83,14 +79,15 @@ static const struct {
 };
 #define N_RANGES (sizeof k_param_ranges / sizeof k_param_ranges[0])
 
-/* The parameters fault takes, space-separated ("duration bias_deg_s
- * axis"), into buf; returns buf. */
-static const char *fault_params(int fault, char *buf, size_t n) {
-  size_t k = (size_t)snprintf(buf, n, "duration");
-  for (size_t i = 0; i < N_RANGES && k < n; i++)
-    if (k_param_ranges[i].fault != NULL && k_param_ranges[i].fault[0] != '\0' &&
-        strcmp(k_param_ranges[i].fault, k_faults[fault]) == 0)
-      k += (size_t)snprintf(buf + k, n - k, " %s", k_param_ranges[i].key);
+/* The parameters a fault (fault >= 0) or `set` (fault < 0) takes,
+ * space-separated ("duration bias_deg_s axis"), into buf; returns buf. */
+static const char *known_params(int fault, char *buf, size_t n) {
+  size_t k = (size_t)snprintf(buf, n, "%s", fault >= 0 ? "duration" : "");
+  for (size_t i = 0; i < N_RANGES && k < n; i++) {
+    const char *rf = k_param_ranges[i].fault;
+    if (fault < 0 ? rf == NULL : rf != NULL && rf[0] != '\0' && strcmp(rf, k_faults[fault]) == 0)
+      k += (size_t)snprintf(buf + k, n - k, "%s%s", k > 0 ? " " : "", k_param_ranges[i].key);
+  }
   return buf;
 }
 
@@ -967,8 +964,8 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                    "(instruments.power_supply)",
                    k_action_names[e->action]);
   char fparams[256];
-  const char *known = e->action == SCN_ACT_SET         ? k_set_params
-                      : e->action == SCN_ACT_FAULT_ON  ? fault_params(e->fault, fparams, sizeof fparams)
+  const char *known = e->action == SCN_ACT_SET         ? known_params(-1, fparams, sizeof fparams)
+                      : e->action == SCN_ACT_FAULT_ON  ? known_params(e->fault, fparams, sizeof fparams)
                       : is_psu                         ? k_psu_params[e->action - SCN_ACT_POWER_ON]
                                                        : "";
   for (unsigned p = 0; p < e->n_params; p++)
