@@ -7,7 +7,9 @@ add_library(hug_bench_core STATIC
   src/signals.c
   src/ring.c
   ${CMAKE_CURRENT_BINARY_DIR}/bench_version_rev.c)
-target_include_directories(hug_bench_core PUBLIC include)
+# reports/include for the telemetry signals' table (hug/rpt_signals.def,
+# header only: the format of the record the reports read; nothing linked)
+target_include_directories(hug_bench_core PUBLIC include ${PROJECT_SOURCE_DIR}/reports/include)
 # The version and the git revision (bench_version.h), taken at build time:
 # hug_revision runs at every build and rewrites the source only when the
 # revision changed.
