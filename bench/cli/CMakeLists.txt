@@ -3,6 +3,7 @@
 add_executable(hugbench
   src/main.c
   src/cli_common.c
+  src/run_options.c
   src/cmd_report.c
   src/cmd_compare.c
   src/cmd_glide.c

@@ -19,7 +19,8 @@ add_test(NAME dds_ros2_std_idl
           ${PROJECT_SOURCE_DIR}/dds/idl/ros2_std.idl ${CMAKE_CURRENT_SOURCE_DIR}/ros2_std_msgs)
 set_tests_properties(dds_ros2_std_idl PROPERTIES LABELS "unit" TIMEOUT 60)
 
-# --ros2-names, --native-names and both
-hug_test(test_dds_naming)
+# --ros2-names, --native-names and both (bench/cli's parser of a run's options)
+hug_test(test_dds_naming ${PROJECT_SOURCE_DIR}/bench/cli/src/run_options.c)
+target_include_directories(test_dds_naming PRIVATE ${PROJECT_SOURCE_DIR}/bench/cli/src)
 
 hug_pin_dds()

@@ -1,5 +1,5 @@
-/* The naming options of run, test and suite (ses_dds_option, through
- * getopt_long with SES_DDS_LONGOPTS as the commands parse them):
+/* The naming options of run, test and suite (cli_dds_option, through
+ * getopt_long with CLI_DDS_LONGOPTS as the commands parse them):
  * --ros2-names alone the ROS 2 naming; with --native-names, in either
  * order, both; --native-names alone the native naming, as without. */
 #include <setjmp.h>
@@ -10,16 +10,16 @@
 
 #include <getopt.h>
 
-#include "hug/bench_session.h"
+#include "run_options.h"
 
 static ddspub_naming_t parse(int argc, char **argv) {
-  static const struct option longopts[] = {SES_DDS_LONGOPTS, {0, 0, 0, 0}};
+  static const struct option longopts[] = {CLI_DDS_LONGOPTS, {0, 0, 0, 0}};
   ses_opts_t o;
   ses_opts_default(&o);
   optind = 0; /* getopt again from the start (glibc) */
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1)
-    assert_int_equal(ses_dds_option(&o, c, optarg), 1);
+    assert_int_equal(cli_dds_option(&o, c, optarg), 1);
   return o.dds_opts.naming;
 }
 

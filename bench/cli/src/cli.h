@@ -1,16 +1,19 @@
 /* Shared pieces of the hugbench subcommands (private to bench/cli):
- * cli_common.c holds the option parsing and the vehicle loading they share. */
+ * cli_common.c holds the option parsing and the vehicle loading they share;
+ * run_options.h the options of a run and what the program makes of its
+ * outcome. */
 #ifndef HUG_BENCH_CLI_H
 #define HUG_BENCH_CLI_H
 
 #include <stdio.h>
 
-#include "hug/bench_exit.h"
+#include "bench_exit.h"
 #include "hug/bench_session.h"
 #include "hug/bench_vehicle.h"
 #include "hug/rpt.h"
 #include "hug/rpt_files.h"
 #include "hug/plant.h"
+#include "run_options.h"
 
 #define CLI_EXIT_CODES_HELP                                                            \
   "Exit status: 0 success; 1 the computation failed; 2 bad command line;\n"            \

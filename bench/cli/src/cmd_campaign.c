@@ -412,7 +412,7 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
     camp_free(&c);
     return BENCH_EXIT_OUTPUT;
   }
-  int lock = ses_lock_dir(dir); /* one campaign at a time in DIR: before anything is written */
+  int lock = cli_lock_dir(dir); /* one campaign at a time in DIR: before anything is written */
   rc = lock < 0 ? CAMP_PLAN_EIO : camp_plan_write(dir, &c, runner, err, sizeof err);
   if (lock >= 0 && rc != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
   unsigned *todo = rc == CAMP_PLAN_OK ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL;
@@ -486,7 +486,7 @@ int cmd_campaign(int argc, char **argv) {
     return BENCH_EXIT_INPUT;
   }
   /* resume writes into DIR: its lock first, before the plan is read or rewritten */
-  int lock = strcmp(sub, "resume") ? -1 : ses_lock_dir(dir);
+  int lock = strcmp(sub, "resume") ? -1 : cli_lock_dir(dir);
   if (!strcmp(sub, "resume") && lock < 0) return BENCH_EXIT_OUTPUT;
   rc = camp_plan_open(dir, &c, runner, sizeof runner, err, sizeof err);
   if (rc != CAMP_PLAN_OK) {

@@ -40,7 +40,7 @@ typedef struct {
 } run_opts_t;
 
 static void on_signal(int sig) {
-  ses_request_stop(sig);
+  cli_request_stop(sig);
 }
 
 static void run_help(void) {
@@ -52,7 +52,7 @@ static void run_help(void) {
       "record to --out: telemetry.csv, trace.log (candump -L), events.csv, summary.txt.\n"
       "\n"
       "  --if NAME            CAN interface (default vcan0)\n");
-  printf(SES_CAN_HELP);
+  printf(CLI_CAN_HELP);
   printf(
       "  --vehicle FILE       vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
       "  --clock MODE         realtime (wall-clock periods; for a real board) or lockstep\n"
@@ -75,7 +75,7 @@ static void run_help(void) {
       "  --hb-timeout S       controller heartbeat timeout, simulated time (default 1.0)\n"
       "  --safe hold|neutral  watchdog action: hold the last commands, or actuators to\n"
       "                       neutral (default neutral)\n"
-      SES_LOCKSTEP_TIMEOUT_HELP
+      CLI_LOCKSTEP_TIMEOUT_HELP
       "  --grace S            obsolete, accepted and ignored: lockstep waits for every answer\n"
       "                       (--lockstep-timeout bounds the wait)\n"
       "  --telemetry-rate HZ  telemetry records per simulated second (default 10)\n"
@@ -83,7 +83,7 @@ static void run_help(void) {
       "                       runs (default all)\n"
       "  --priority N         realtime: SCHED_FIFO priority (default 80; 0 = do not ask)\n"
       "  --cpu N              realtime: pin the loop to CPU N (default: not pinned)\n");
-  printf(SES_RT_LIMITS_HELP);
+  printf(CLI_RT_LIMITS_HELP);
   printf(
       "  --reference ARGS     the reference controller in this process, on an in-process bus\n"
       "                       (no CAN interface; ARGS are hugctl's mission options, e.g.\n"
@@ -104,7 +104,7 @@ static void run_help(void) {
       "                       controller stops answering unannounced: lockstep ends, exit 7)\n"
       "  --controller-stop-at S  stop (SIGSTOP) the --controller process at simulated time\n"
       "                       S: a silent node, for the heartbeat watchdog\n");
-  fputs(SES_DDS_HELP, stdout);
+  fputs(CLI_DDS_HELP, stdout);
   printf(
       "  --quiet              no summary on standard output\n"
       "  --help               this text\n"
@@ -141,8 +141,8 @@ static const struct option k_run_options[] = {
     {"trace", required_argument, 0, 'T'},     {"lockstep-timeout", required_argument, 0, 'W'},
     {"controller-ready", no_argument, 0, 'R'},
     {"water", required_argument, 0, 0x1400},  {"over-ground", no_argument, 0, 0x1401},
-    {"help", no_argument, 0, 'h'},            SES_DDS_LONGOPTS, SES_RT_LIMITS_LONGOPTS,
-    SES_CAN_LONGOPTS,
+    {"help", no_argument, 0, 'h'},            CLI_DDS_LONGOPTS, CLI_RT_LIMITS_LONGOPTS,
+    CLI_CAN_LONGOPTS,
     {0, 0, 0, 0}};
 
 /* The options' defaults. */
@@ -229,9 +229,9 @@ static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
   case 'q': o->quiet = 1; break;
   case 'h': run_help(); return -1;
   default: {
-    int d = ses_dds_option(so, c, optarg);
-    if (d == 0) d = ses_rt_limits_option(so, c, optarg);
-    if (d == 0) d = ses_can_option(so, c, optarg);
+    int d = cli_dds_option(so, c, optarg);
+    if (d == 0) d = cli_rt_limits_option(so, c, optarg);
+    if (d == 0) d = cli_can_option(so, c, optarg);
     if (d == 0 || d < 0) return BENCH_EXIT_USAGE;
     break;
   }
@@ -247,6 +247,11 @@ static int check_options(int argc, char **argv, const run_opts_t *o) {
   }
   if (o->reference && o->controller) {
     fprintf(stderr, "hugbench run: --reference or --controller, not both\n");
+    return BENCH_EXIT_USAGE;
+  }
+  if (o->controller && strlen(o->controller) >= SES_CMD_MAX) { /* never a cut command */
+    fprintf(stderr, "hugbench run: --controller: the command is longer than %d bytes\n",
+            SES_CMD_MAX - 1);
     return BENCH_EXIT_USAGE;
   }
   if (o->water && o->density > 0.0) {
@@ -333,9 +338,9 @@ int cmd_run(int argc, char **argv) {
   so.priority = o.priority;
   so.cpu = o.cpu;
   so.until_done = o.until_done;
-  so.quiet = o.quiet;
+  so.console = o.quiet ? NULL : stdout;
   so.ctrl = o.controller ? SES_CTRL_PROCESS : SES_CTRL_EXTERNAL;
-  so.controller_cmd = o.controller;
+  snprintf(so.controller_cmd, sizeof so.controller_cmd, "%s", o.controller ? o.controller : "");
   so.ctl_ready = o.controller_ready;
   if (o.reference) { /* the reference controller in this process, on the in-process bus */
     char why[256];
@@ -352,5 +357,5 @@ int cmd_run(int argc, char **argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
-  return ses_run(&so, NULL);
+  return cli_run(&so, NULL);
 }

@@ -69,7 +69,7 @@ static volatile sig_atomic_t g_interrupted; /* the signal that interrupted the r
 
 static void on_signal(int sig) {
   if (!g_interrupted) g_interrupted = sig;
-  ses_request_stop(sig);
+  cli_request_stop(sig);
 }
 
 static const char *sig_name(int sig) {
@@ -138,13 +138,13 @@ static void test_help(const char *cmd) {
          "                   console and JUnit (testcase 'baseline') name the metrics; the\n"
          "                   comparison is kept as RUN_DIR/compare.json.  A missing\n"
          "                   baseline: exit 3, nothing started (see hugbench compare --help)\n"
-         SES_LOCKSTEP_TIMEOUT_HELP
-         SES_RT_LIMITS_HELP
+         CLI_LOCKSTEP_TIMEOUT_HELP
+         CLI_RT_LIMITS_HELP
          "                   (they override a scenario's realtime: limits)\n");
-  printf(SES_CAN_HELP);
+  printf(CLI_CAN_HELP);
   printf("DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
          "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
-         SES_DDS_HELP
+         CLI_DDS_HELP
          "  --help           this text\n"
          "\n"
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
@@ -282,10 +282,10 @@ static int start_job(job_t *j, const char *ifname) {
     o.dds_opts = g_dds.dds_opts;
     o.dds_rate = g_dds.dds_rate;
     o.modbus = g_dds.modbus; /* and Modbus (one server per scenario: with -j N, N ports) */
-    o.mb_host = g_dds.mb_host;
+    memcpy(o.mb_host, g_dds.mb_host, sizeof o.mb_host);
     /* each job slot its own port: PORT, PORT + 1, ... (port 0: any free one) */
     o.mb_port = g_dds.mb_port > 0 ? g_dds.mb_port + (j->slot > 0 ? j->slot : 0) : 0;
-    o.mb_rtu = g_dds.mb_rtu;
+    memcpy(o.mb_rtu, g_dds.mb_rtu, sizeof o.mb_rtu);
     o.mb_rtu_baud = g_dds.mb_rtu_baud;
     o.mb_rtu_parity = g_dds.mb_rtu_parity;
     o.mb_rtu_slave = g_dds.mb_rtu_slave;
@@ -318,7 +318,7 @@ static int start_job(job_t *j, const char *ifname) {
     o.progress = child_progress;
     o.progress_ctx = &fd;
     ses_result_t r;
-    int rc = ses_run(&o, &r);
+    int rc = cli_run(&o, &r);
     child_progress(&fd, r.simulated, o.duration);
     _exit(rc);
   }
@@ -466,7 +466,7 @@ static int load_all(char **paths, int n, const char *out, char **ifs, int nif, i
       bad = 1;
       continue;
     }
-    if (ses_validate(&o) != 0) bad = 1;
+    if (cli_validate(&o) != 0) bad = 1;
     if (j->s.psu.present && jobs > 1)
       for (int k = 0; k < i; k++)
         if (g_jobs[k].s.psu.present) {
@@ -724,7 +724,7 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
     return BENCH_EXIT_USAGE;
   }
   /* one writer at a time in OUT: a second suite is refused, not mixed in */
-  int lock = ses_lock_dir(out);
+  int lock = cli_lock_dir(out);
   if (lock < 0) return BENCH_EXIT_OUTPUT;
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
@@ -952,16 +952,16 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
     break;
   case 0x1100:
   case 0x1101:
-    if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (cli_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
     if (c == 0x1100) g_rt_overruns_set = 1;
     else g_rt_latency_set = 1;
     break;
   case 0x1200:
   case 0x1201:
-    if (ses_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (cli_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
     break;
   default:
-    if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (cli_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
     break;
   }
   return -1;
@@ -1029,7 +1029,7 @@ static int test_main(int argc, char **argv, int suite) {
       {"repeat", required_argument, 0, 0x1302}, {"list", no_argument, 0, 0x1303},
       {"filter", required_argument, 0, 0x1304}, {"shard", required_argument, 0, 0x1305},
       {"baseline", required_argument, 0, 0x1306},
-      SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
+      CLI_DDS_LONGOPTS,                    CLI_RT_LIMITS_LONGOPTS, CLI_CAN_LONGOPTS,
       {0, 0, 0, 0}};
   ses_opts_default(&g_dds);
   static test_args_t a;

@@ -16,45 +16,39 @@ int ses_canctl_open(ses_t *S) {
   S->can_set = 0;
   if (canio_ctl_read(o->ifname, &S->can_start, err, sizeof err) != 0) {
     memset(&S->can_start, 0, sizeof S->can_start);
-    if (!o->bitrate) return BENCH_EXIT_OK; /* opening the socket names what is wrong */
-    fprintf(stderr, "hugbench: --bitrate: %s\n", err);
-    return BENCH_EXIT_CAN;
+    if (!o->bitrate) return SES_OK; /* opening the socket names what is wrong */
+    return ses_fail(S, SES_ECAN, "--bitrate: %s", err);
   }
   switch (S->can_start.kind) {
   case CANIO_CTL_CONTROLLER:
     if (o->bitrate) {
       if (canio_ctl_configure(o->ifname, o->bitrate, o->restart_ms, &S->can_set, err,
-                              sizeof err) != 0) {
-        fprintf(stderr, "hugbench: --bitrate: %s\n", err);
-        return BENCH_EXIT_CAN;
-      }
+                              sizeof err) != 0)
+        return ses_fail(S, SES_ECAN, "--bitrate: %s", err);
       if (S->can_set) {
-        fprintf(stderr, "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
-                        "restart-ms %u)\n",
+        ses_log(S, "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
+                   "restart-ms %u)\n",
                 o->ifname, (unsigned)o->bitrate, (unsigned)o->restart_ms,
                 (unsigned)S->can_start.bitrate, (unsigned)S->can_start.restart_ms);
         canio_ctl_read(o->ifname, &S->can_start, err, sizeof err);
       }
     } else if (S->can_start.have_bitrate && canio_bitrate_check(S->can_start.bitrate, err,
                                                                  sizeof err) != 0) {
-      fprintf(stderr, "hugbench: warning: %s runs at %s (--bitrate 500k sets it)\n", o->ifname,
-              err);
+      ses_log(S, "hugbench: warning: %s runs at %s (--bitrate 500k sets it)\n", o->ifname, err);
     }
     break;
   case CANIO_CTL_UNKNOWN:
-    if (o->bitrate) {
-      fprintf(stderr,
-              "hugbench: --bitrate: %s (link kind '%s') is not a CAN controller of the kernel's "
-              "can-dev: the bench can neither set nor read its bitrate; set it by hand and run "
-              "without --bitrate\n",
-              o->ifname, S->can_start.link_kind);
-      return BENCH_EXIT_CAN;
-    }
+    if (o->bitrate)
+      return ses_fail(S, SES_ECAN,
+                      "--bitrate: %s (link kind '%s') is not a CAN controller of the kernel's "
+                      "can-dev: the bench can neither set nor read its bitrate; set it by hand "
+                      "and run without --bitrate",
+                      o->ifname, S->can_start.link_kind);
     break;
   case CANIO_CTL_VIRTUAL:
   case CANIO_CTL_NONE: break;
   }
-  return BENCH_EXIT_OK;
+  return SES_OK;
 }
 
 void ses_canctl_end(ses_t *S) {

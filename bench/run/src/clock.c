@@ -11,8 +11,8 @@
 
 #include "run_priv.h"
 
-/* The run ends early, as an error of its own (rc): the message goes to
- * stderr at once and into the record (run.json's end_reason and
+/* The run ends early, as an error of its own (rc, a SES_E* code): the
+ * message goes to the log at once and into the record (run.json's end_reason and
  * end_message, the verdict's reason, the summary).  The first reason
  * stands. */
 void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...) {
@@ -25,7 +25,7 @@ void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...) {
   S->end_reason = reason;
   S->rc = rc;
   char e[2048];
-  fprintf(stderr, "hugbench: %s\n", ses_escape(e, sizeof e, S->end_msg));
+  ses_log(S, "hugbench: %s\n", ses_escape(e, sizeof e, S->end_msg));
 }
 
 /* After a drain of the bus: a frame of the bench's own messages means a
@@ -36,7 +36,7 @@ int ses_bus_check(ses_t *S) {
   const bench_rt_t *rt = &S->rt;
   if (!rt->counters.foreign_frames || !S->o->lockstep) return 0;
   int k = canio_find(rt->foreign_id);
-  ses_end(S, BENCH_EXIT_CONTROLLER, "second_sender",
+  ses_end(S, SES_ECONTROLLER, "second_sender",
           "a second sender on %s: %s 0x%03X was received at SIM_TIME %.3f s; another bench "
           "or a replay is on this bus",
           S->o->bus == SES_BUS_MEMORY ? "the in-process bus" : S->o->ifname,
@@ -70,12 +70,12 @@ void ses_hold(ses_t *S) {
   S->pauses++;
   ses_push_status(S, 2);
   uint64_t limit = o->max_pause > 0 ? (uint64_t)llround(o->max_pause * 1e9) : 0;
-  while (S->paused && !S->op_stop && !ses_stopping() && !S->ended) {
+  while (S->paused && !S->op_stop && !ses_stopping(S) && !S->ended) {
     uint64_t now = mono_ns();
     if (limit && now - t0 >= limit) { /* nobody resumes: the run must not hang on */
       uint64_t ms = (now - t0) / 1000000u;
       bench_rt_event(rt, BENCH_EV_PAUSE_LIMIT, (int32_t)(ms > INT32_MAX ? INT32_MAX : ms), 0);
-      ses_end(S, BENCH_EXIT_FAIL, "pause_limit",
+      ses_end(S, SES_EFAIL, "pause_limit",
               "paused for longer than --max-pause (%g s) over Modbus: the run ends as an error",
               o->max_pause);
       break;
@@ -143,7 +143,7 @@ void ses_clock_devices(ses_t *S) {
   ses_ctl_power(S);
   /* a controller process that crashed, or on a board the supply no longer
    * powers: gone (SIGKILL), and started afresh when it is up again */
-  if (o->ctrl == SES_CTRL_PROCESS && o->controller_cmd && S->ctl_started) {
+  if (o->ctrl == SES_CTRL_PROCESS && S->ctl_started) {
     pid_t got = S->spawn_pending ? atomic_exchange(&S->spawned, 0) : 0;
     if (got != 0) { /* the start ses_controller_restart asked for */
       S->pid = got;

@@ -87,12 +87,12 @@ int ses_die_with_parent(pid_t parent) {
   return getppid() == parent ? 0 : -1;
 }
 
-/* The thread that starts the run's controller (ses_start_controller): a
- * controller it forks dies with the bench (PR_SET_PDEATHSIG).  Only this
- * thread forks one: the signal comes when the forking thread ends, and the
- * real-time thread ends before the controller is stopped (ses_stop), so its
- * restarts are forked here too (ses_controller_restart). */
-static pthread_t g_ctl_thread;
+/* The thread that starts the run's controller (ses_start_controller,
+ * S->ctl_thread): a controller it forks dies with the bench
+ * (PR_SET_PDEATHSIG).  Only this thread forks one: the signal comes when
+ * the forking thread ends, and the real-time thread ends before the
+ * controller is stopped (ses_stop), so its restarts are forked here too
+ * (ses_controller_restart). */
 
 /* Starts o->controller_cmd on the run's interface and clock:
  * /bin/sh -c 'exec CMD "$@"' with --if IF --clock MODE [--ready-fd 3] as
@@ -101,7 +101,8 @@ static pthread_t g_ctl_thread;
  * waited for until it says it listens (its ready line), in either clock:
  * the run's loop starts only then (a restart: lockstep waits with it, real
  * time goes on).  Without it, in lockstep, it gets 0.3 s. */
-pid_t ses_controller_spawn(const ses_opts_t *o) {
+pid_t ses_controller_spawn(ses_t *S) {
+  const ses_opts_t *o = S->o;
   static const char script[] = "c=$1; shift; eval \"exec $c \\\"\\$@\\\"\"";
   int p[2] = {-1, -1};
   int ready = o->ctl_ready && pipe2(p, O_CLOEXEC) == 0;
@@ -109,7 +110,7 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
   char fdarg[16];
   snprintf(fdarg, sizeof fdarg, "%d", CTL_READY_FD);
   pid_t self = getpid();
-  int die_with_us = pthread_equal(pthread_self(), g_ctl_thread);
+  int die_with_us = pthread_equal(pthread_self(), S->ctl_thread);
   pid_t pid = fork();
   if (pid == 0) {
     if (die_with_us && ses_die_with_parent(self) != 0) _exit(127);
@@ -127,14 +128,14 @@ pid_t ses_controller_spawn(const ses_opts_t *o) {
     close(p[1]);
     int r = pid > 0 ? ctl_wait_ready(p[0], got, sizeof got) : READY_LINE;
     if (r == READY_LATE)
-      fprintf(stderr,
+      ses_log(S,
               "hugbench: warning: --controller-ready: the controller wrote no ready line "
               "(a line ending in a newline) to descriptor %d within %d s%s%s%s; the run goes "
               "on: the start handshake waits for its first answer\n",
               CTL_READY_FD, CTL_READY_S, got[0] ? " (it wrote '" : "",
               got[0] ? ses_escape(e, sizeof e, got) : "", got[0] ? "' without a newline)" : "");
     else if (r == READY_CLOSED)
-      fprintf(stderr,
+      ses_log(S,
               "hugbench: warning: --controller-ready: the controller closed descriptor %d "
               "without a ready line%s%s%s (it ended, or does not take --ready-fd); the run "
               "goes on\n",
@@ -191,14 +192,14 @@ int ses_controller_check(ses_t *S) {
   S->pid = 0;
   S->pid_stopped = 0;
   S->cstatus = st;
-  if (ses_stopping() || S->op_stop) return 0; /* the run is stopping: a signal to us both */
+  if (ses_stopping(S) || S->op_stop) return 0; /* the run is stopping: a signal to us both */
   char name[64], how[96];
-  program_name(S->o->controller_cmd ? S->o->controller_cmd : "controller", name, sizeof name);
+  program_name(S->o->controller_cmd, name, sizeof name);
   if (WIFSIGNALED(st))
     snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
   else
     snprintf(how, sizeof how, "exited with status %d", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
-  ses_end(S, BENCH_EXIT_CONTROLLER, "controller_exited",
+  ses_end(S, SES_ECONTROLLER, "controller_exited",
           "the controller process %s %s at cycle %llu (SIM_TIME %.3f s); the run did not stop it",
           name, how, (unsigned long long)S->rt.counters.cycles, S->rt.state.t);
   return 1;
@@ -281,8 +282,8 @@ void ses_ctl_power(ses_t *S) {
  * real-time thread ends before the controller is stopped, and a fork does
  * not belong on the real-time path.  The pid arrives in S->spawned. */
 void ses_controller_restart(ses_t *S) {
-  if (S->spawn_fd < 0 || pthread_equal(pthread_self(), g_ctl_thread)) {
-    S->pid = ses_controller_spawn(S->o);
+  if (S->spawn_fd < 0 || pthread_equal(pthread_self(), S->ctl_thread)) {
+    S->pid = ses_controller_spawn(S);
     return;
   }
   char c = 's';
@@ -298,7 +299,7 @@ void ses_controller_serve(ses_t *S, int fd) {
     ssize_t n = read(fd, &c, 1);
     if (n < 0 && errno == EINTR) continue;
     if (n != 1 || c == 'q') return;
-    pid_t pid = ses_controller_spawn(S->o);
+    pid_t pid = ses_controller_spawn(S);
     atomic_store(&S->spawned, pid != 0 ? pid : -1);
   }
 }
@@ -307,8 +308,8 @@ void ses_controller_serve(ses_t *S, int fd) {
  * sleep: in lockstep the start handshake waits for it (ses_loop_lockstep). */
 void ses_start_controller(ses_t *S) {
   const ses_opts_t *o = S->o;
-  g_ctl_thread = pthread_self();
-  S->pid = o->ctrl == SES_CTRL_PROCESS && o->controller_cmd ? ses_controller_spawn(o) : 0;
+  S->ctl_thread = pthread_self();
+  S->pid = o->ctrl == SES_CTRL_PROCESS ? ses_controller_spawn(S) : 0;
   S->ctl_started = S->pid > 0;
   S->hello_pending = o->ctrl != SES_CTRL_NONE;
 }

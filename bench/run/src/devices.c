@@ -82,7 +82,7 @@ void ses_psu_after_step(ses_t *S) {
 
 /* Opens the supply and brings it to the scenario's start, the board's power
  * as read; the link's thread (realtime clock).  Returns 0, or -1 with the
- * error printed (the supply closed). */
+ * error in S->err (the supply closed). */
 int ses_open_psu(ses_t *S, char *err, size_t errlen) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
@@ -90,7 +90,7 @@ int ses_open_psu(ses_t *S, char *err, size_t errlen) {
   psu_res_t first;
   if (psu_link_open(&S->psu, o->psu_desc ? o->psu_desc : pc->description, pc, &first, err,
                     errlen) != 0) {
-    fprintf(stderr, "hugbench: %s\n", err);
+    ses_fail(S, SES_EINSTRUMENT, "%s", err);
     return -1;
   }
   S->psu_on = 1;
@@ -101,7 +101,7 @@ int ses_open_psu(ses_t *S, char *err, size_t errlen) {
   rt->psu_output = first.out;
   ses_psu_board(S);
   if (!o->lockstep && psu_link_start(&S->psu) != 0) {
-    fprintf(stderr, "hugbench: power supply: cannot start its thread\n");
+    ses_fail(S, SES_EINSTRUMENT, "power supply: cannot start its thread");
     psu_link_close(&S->psu);
     S->psu_on = 0;
     return -1;
@@ -244,7 +244,7 @@ static void mb_initial_view(const ses_t *S, mbio_view_t *init) {
 void ses_open_modbus(ses_t *S) {
   const ses_opts_t *o = S->o;
   char err[768] = "";
-  if (!o->modbus && !o->mb_rtu) return;
+  if (!o->modbus && !o->mb_rtu[0]) return;
   S->mb_cmds_buf = calloc(SES_MB_CMDS, sizeof(mbio_cmd_t));
   mbio_view_t init;
   mb_initial_view(S, &init);
@@ -253,22 +253,23 @@ void ses_open_modbus(ses_t *S) {
       mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, o->mb_clients, o->mb_idle,
                  &S->mb_cmds, &init, err,
                  sizeof err) != 0) {
-    fprintf(stderr, "hugbench: warning: %s: the run goes on without Modbus\n",
+    ses_log(S, "hugbench: warning: %s: the run goes on without Modbus\n",
             S->mb_cmds_buf ? err : "out of memory");
     S->mb = NULL;
-  } else if (!o->quiet && o->modbus) {
-    printf("hugbench: Modbus TCP server on %s:%d (map: bench/MODBUS.md)\n", o->mb_host,
-           mbio_port(S->mb));
-    fflush(stdout);
+  } else if (o->console && o->modbus) {
+    fprintf(o->console, "hugbench: Modbus TCP server on %s:%d (map: bench/MODBUS.md)\n",
+            o->mb_host, mbio_port(S->mb));
+    fflush(o->console);
   }
-  if (S->mb && o->mb_rtu) {
+  if (S->mb && o->mb_rtu[0]) {
     if (mbio_start_rtu(S->mb, o->mb_rtu, o->mb_rtu_baud, o->mb_rtu_parity, o->mb_rtu_slave, err,
                        sizeof err) != 0) {
-      fprintf(stderr, "hugbench: warning: %s: the run goes on without Modbus RTU\n", err);
-    } else if (!o->quiet) {
-      printf("hugbench: Modbus RTU server on %s (%d 8%c1, slave %d; map: bench/MODBUS.md)\n",
-             o->mb_rtu, o->mb_rtu_baud, o->mb_rtu_parity, o->mb_rtu_slave);
-      fflush(stdout);
+      ses_log(S, "hugbench: warning: %s: the run goes on without Modbus RTU\n", err);
+    } else if (o->console) {
+      fprintf(o->console,
+              "hugbench: Modbus RTU server on %s (%d 8%c1, slave %d; map: bench/MODBUS.md)\n",
+              o->mb_rtu, o->mb_rtu_baud, o->mb_rtu_parity, o->mb_rtu_slave);
+      fflush(o->console);
     }
   }
 }

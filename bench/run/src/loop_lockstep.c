@@ -4,7 +4,7 @@
  * the commands until then and drops stale ones), so that a run repeats
  * exactly whatever the wall clock does.  There is no wall-clock fallback
  * that changes what is simulated: a controller that does not answer within
- * o->lockstep_timeout ends the run (exit 7).  A new controller (the run's
+ * o->lockstep_timeout ends the run (SES_ECONTROLLER).  A new controller (the run's
  * start, a restart, a board powered again) and one the run kept silent
  * (after the silence) is first waited for with the start handshake:
  * BENCH_HEARTBEAT RUN_STATE 0 at the current SIM_TIME, every 100 ms of wall
@@ -59,7 +59,7 @@ static void stopped_answering(ses_t *S, int hello, double waited) {
     snprintf(what, sizeof what, "waited %.1f s, BENCH_HEARTBEAT RUN_STATE 0 every 100 ms", waited);
   else
     snprintf(what, sizeof what, "waited %.1f s", waited);
-  ses_end(S, BENCH_EXIT_CONTROLLER, "controller_stopped_answering",
+  ses_end(S, SES_ECONTROLLER, "controller_stopped_answering",
           "controller stopped answering at cycle %llu (SIM_TIME %.3f s%s): %s; last frames "
           "received: %s",
           (unsigned long long)rt->counters.cycles, rt->state.t,
@@ -89,7 +89,7 @@ static int await_answer(ses_t *S, int hello) {
       if (hello) S->hello_pending = 0;
       return 0;
     }
-    if (ses_stopping() || S->op_stop) return -1;
+    if (ses_stopping(S) || S->op_stop) return -1;
     if (!t0 && (wakes >= SLOW_WAKES || o->bus == SES_BUS_MEMORY)) {
       t0 = mono_ns();
       deadline = t0 + timeout;
@@ -137,9 +137,9 @@ void ses_loop_lockstep(ses_t *S) {
   double done_at = -1.0;
   /* the start handshake, before simulated time starts */
   if (S->hello_pending && !ses_excused(S) && await_answer(S, 1) != 0) return;
-  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop && !S->ended; i++) {
+  for (long i = 0; i < nsteps && !ses_stopping(S) && !S->op_stop && !S->ended; i++) {
     if (bench_rt_step(rt) != 0) {
-      S->rc = BENCH_EXIT_FAIL;
+      S->rc = SES_EFAIL;
       return;
     }
     ses_tl_after_step(S);

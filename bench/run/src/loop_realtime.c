@@ -19,7 +19,7 @@
 static void realtime_done(ses_t *S) {
   char q = 'q';
   if (S->spawn_fd >= 0 && write(S->spawn_fd, &q, 1) != 1)
-    fprintf(stderr, "hugbench: warning: cannot end the controller's spawner\n");
+    ses_log(S, "hugbench: warning: cannot end the controller's spawner\n");
 }
 
 static void *realtime_loop(void *arg) {
@@ -46,19 +46,19 @@ static void *realtime_loop(void *arg) {
   struct timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   double done_at = -1.0;
-  for (long i = 0; i < nsteps && !ses_stopping() && !S->op_stop && !S->ended; i++) {
+  for (long i = 0; i < nsteps && !ses_stopping(S) && !S->op_stop && !S->ended; i++) {
     next.tv_nsec += (long)period;
     while (next.tv_nsec >= 1000000000L) {
       next.tv_nsec -= 1000000000L;
       next.tv_sec++;
     }
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR && !ses_stopping()) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR && !ses_stopping(S)) {
     }
     uint64_t target = (uint64_t)next.tv_sec * 1000000000u + (uint64_t)next.tv_nsec;
     uint64_t now = mono_ns();
     bench_latency_add(&S->lat, now > target ? now - target : 0);
     if (bench_rt_step(rt) != 0) {
-      S->rc = BENCH_EXIT_FAIL;
+      S->rc = SES_EFAIL;
       break;
     }
     ses_tl_after_step(S);
@@ -84,18 +84,18 @@ static void *realtime_loop(void *arg) {
 
 void ses_loop_realtime(ses_t *S) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    fprintf(stderr, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
+    ses_log(S, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
             strerror(errno));
   /* a controller the real-time thread restarts is forked here, by the
    * thread that started the first one (ses_controller_restart) */
   int sp[2] = {-1, -1};
-  int serve = S->o->ctrl == SES_CTRL_PROCESS && S->o->controller_cmd && S->ctl_started &&
+  int serve = S->o->ctrl == SES_CTRL_PROCESS && S->ctl_started &&
               pipe2(sp, O_CLOEXEC) == 0;
   if (serve) S->spawn_fd = sp[1];
   pthread_t th;
   if (pthread_create(&th, NULL, realtime_loop, S) != 0) {
-    fprintf(stderr, "hugbench: cannot start the real-time thread\n");
-    S->rc = BENCH_EXIT_FAIL;
+    ses_log(S, "hugbench: cannot start the real-time thread\n");
+    S->rc = SES_EFAIL;
   } else {
     if (serve) ses_controller_serve(S, sp[0]);
     pthread_join(th, NULL);
@@ -109,18 +109,18 @@ void ses_loop_realtime(ses_t *S) {
     if (S->spawn_pending && late != 0) S->pid = late;
     S->spawn_pending = 0;
   }
-  if (S->warn[0]) fprintf(stderr, "hugbench: warning: %s\n", S->warn);
+  if (S->warn[0]) ses_log(S, "hugbench: warning: %s\n", S->warn);
   ses_judge_realtime(S);
 }
 
 /* After the loop: a run whose loop fell behind is not real time -- its
- * verdict is error, exit 8 -- unless it already ended as an error of its
+ * verdict is error, SES_ENOTRT -- unless it already ended as an error of its
  * own (that reason stands) or was stopped. */
 void ses_judge_realtime(ses_t *S) {
   char why[512];
-  if (S->ended || S->rc || ses_stopping() || S->op_stop) return;
+  if (S->ended || S->rc || ses_stopping(S) || S->op_stop) return;
   if (!bench_rt_judge(&S->lat, &S->o->rt_limits, S->rt.cfg.control_period, why, sizeof why))
     return;
-  ses_end(S, BENCH_EXIT_REALTIME, "not_real_time", "not real time: %s", why);
+  ses_end(S, SES_ENOTRT, "not_real_time", "not real time: %s", why);
   S->not_rt = 1;
 }

@@ -17,29 +17,25 @@ static int open_rings(ses_t *S) {
   S->snaps_buf = calloc(SES_RING_SNAPS, sizeof(bench_snapshot_t));
   S->frames_buf = calloc(SES_RING_FRAMES, sizeof(canio_frame_t));
   S->events_buf = calloc(SES_RING_EVENTS, sizeof(bench_event_t));
-  if (!S->snaps_buf || !S->frames_buf || !S->events_buf) {
-    fprintf(stderr, "hugbench: out of memory\n");
-    return BENCH_EXIT_FAIL;
-  }
+  if (!S->snaps_buf || !S->frames_buf || !S->events_buf)
+    return ses_fail(S, SES_ENOMEM, "out of memory");
   bench_ring_init(&S->snaps, S->snaps_buf, SES_RING_SNAPS, sizeof(bench_snapshot_t));
   bench_ring_init(&S->frames, S->frames_buf, SES_RING_FRAMES, sizeof(canio_frame_t));
   bench_ring_init(&S->events, S->events_buf, SES_RING_EVENTS, sizeof(bench_event_t));
-  return BENCH_EXIT_OK;
+  return SES_OK;
 }
 
 /* The CAN interface (SES_BUS_SOCKETCAN). */
 static int open_bus(ses_t *S) {
   int rc = ses_canctl_open(S); /* --bitrate set or checked; the state at the start */
-  if (rc != BENCH_EXIT_OK) return rc;
+  if (rc != SES_OK) return rc;
   canio_sock_opts_t so;
   canio_sock_opts_default(&so);
   so.consume_err = 0; /* error frames reach the checks and are counted there too */
   so.return_fd = 1;   /* CAN FD frames are rejected, counted and reported (fd) */
-  if (canio_sock_open(&S->sock, S->o->ifname, NULL, 0, &so) != CANIO_SOCK_OK) {
-    fprintf(stderr, "hugbench: %s\n", canio_sock_errmsg(&S->sock));
-    return BENCH_EXIT_CAN;
-  }
-  return BENCH_EXIT_OK;
+  if (canio_sock_open(&S->sock, S->o->ifname, NULL, 0, &so) != CANIO_SOCK_OK)
+    return ses_fail(S, SES_ECAN, "%s", canio_sock_errmsg(&S->sock));
+  return SES_OK;
 }
 
 /* The loop core's record (rings, checks) and the writer that drains it.
@@ -61,33 +57,31 @@ static int open_writer(ses_t *S, char *err, size_t errlen) {
   const char *trace_if = o->bus == SES_BUS_MEMORY ? "mem0" : o->ifname;
   if (bench_writer_start(&S->w, o->out, trace_if, &S->snaps, &S->frames, &S->events, err,
                          errlen) != 0) {
-    fprintf(stderr, "hugbench: %s\n", err);
+    ses_fail(S, SES_EOUTPUT, "%s", err);
     if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
     if (S->psu_on) { /* its thread must not outlive the run */
       psu_link_close(&S->psu);
       S->psu_on = 0;
     }
-    return BENCH_EXIT_OUTPUT;
+    return SES_EOUTPUT;
   }
-  return BENCH_EXIT_OK;
+  return SES_OK;
 }
 
 int ses_open(ses_t *S) {
   const ses_opts_t *o = S->o;
-  char err[768];
+  char err[SES_ERR_MAX];
   int rc = open_rings(S);
-  if (rc == BENCH_EXIT_OK && mkdir(o->out, 0777) != 0 && errno != EEXIST) {
-    fprintf(stderr, "hugbench: %s: cannot create: %s\n", o->out, strerror(errno));
-    rc = BENCH_EXIT_OUTPUT;
-  }
-  if (rc == BENCH_EXIT_OK && (S->lock_fd = ses_lock_dir(o->out)) < 0) rc = BENCH_EXIT_OUTPUT;
-  if (rc == BENCH_EXIT_OK && o->bus == SES_BUS_SOCKETCAN) rc = open_bus(S);
-  if (rc == BENCH_EXIT_OK && o->scn && o->scn->psu.present &&
-      ses_open_psu(S, err, sizeof err) != 0) {
-    rc = BENCH_EXIT_INSTRUMENT;
+  if (rc == SES_OK && mkdir(o->out, 0777) != 0 && errno != EEXIST)
+    rc = ses_fail(S, SES_EOUTPUT, "%s: cannot create: %s", o->out, strerror(errno));
+  if (rc == SES_OK && (S->lock_fd = ses_lock_dir(o->out, err, sizeof err)) < 0)
+    rc = ses_fail(S, SES_EOUTPUT, "%s", err);
+  if (rc == SES_OK && o->bus == SES_BUS_SOCKETCAN) rc = open_bus(S);
+  if (rc == SES_OK && o->scn && o->scn->psu.present && ses_open_psu(S, err, sizeof err) != 0) {
+    rc = SES_EINSTRUMENT;
     if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
   }
-  if (rc != BENCH_EXIT_OK) return rc;
+  if (rc != SES_OK) return rc;
   return open_writer(S, err, sizeof err);
 }
 
@@ -149,7 +143,7 @@ void ses_open_feed(ses_t *S) {
   l->status = &S->feed_status;
   l->mb = S->mb;
   if (live_start(l, o->dds ? &o->dds_opts : NULL, err, sizeof err) != 0 && o->dds)
-    fprintf(stderr, "hugbench: warning: %s: the run goes on without DDS\n", err);
+    ses_log(S, "hugbench: warning: %s: the run goes on without DDS\n", err);
   if (l->started) {
     rt->feed = &S->feed;
     rt->feed_verdicts = &S->feed_verdicts;

@@ -15,6 +15,7 @@
 #ifndef HUG_RUN_PRIV_H
 #define HUG_RUN_PRIV_H
 
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <sys/types.h>
@@ -92,6 +93,9 @@ typedef struct {
 
 typedef struct {
   const ses_opts_t *o;
+  const _Atomic int *stop; /* the run's stop token: o->stop, or stop_none */
+  _Atomic int stop_none;   /* 0 for ever: the token of a run given none */
+  char err[SES_ERR_MAX];   /* the error that ends the run (ses_fail), for the caller */
   /* the vehicle and the sensors (the loop core points at them) */
   ses_vehicle_t v;
   plant_sensor_params_t sp;
@@ -107,7 +111,7 @@ typedef struct {
   record_info_t ri;
   char rec_err[256];
   int lock_fd;    /* the run directory's lock (ses_lock_dir), -1: none */
-  int rec_failed; /* a record file could not be written (in full): exit BENCH_EXIT_OUTPUT */
+  int rec_failed; /* a record file could not be written (in full): SES_ERECORD */
   char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
   /* in-process controller */
   refctl_t ctl;
@@ -117,6 +121,7 @@ typedef struct {
   int ctl_ended;
   /* controller process */
   pid_t pid;
+  pthread_t ctl_thread; /* the thread that started the controller (ses_start_controller) */
   int pid_stopped, ctl_silenced;
   int ctl_hung;      /* controller_hang: stopped, and the bench is not told */
   /* the real-time clock: a restart is forked by the thread that started
@@ -129,7 +134,7 @@ typedef struct {
   int cstatus, cstop; /* how it ended (ses_stop) */
   int link_is_up, link_errors;
   bench_latency_t lat;
-  int rc;
+  int rc;     /* SES_OK, or the SES_E* code the run ends with */
   char warn[512];
   uint64_t next_progress;
   /* the live feed */
@@ -184,8 +189,18 @@ static inline uint64_t mono_ns(void) {
 }
 
 /* ---- session.c ---- */
-int ses_stopping(void);    /* ses_request_stop() was called (signal handler safe flag) */
-int ses_stop_signal(void); /* the signal it was given */
+/* The run's stop token was set (its value: the signal that asked, or 0). */
+static inline int ses_stop_signal(const ses_t *S) {
+  return atomic_load_explicit(S->stop, memory_order_relaxed);
+}
+static inline int ses_stopping(const ses_t *S) {
+  return ses_stop_signal(S) != 0;
+}
+/* A line to the caller's log (o->log; nothing when NULL), formatted. */
+void ses_log(const ses_t *S, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The error that ends the run, formatted into S->err (the first one
+ * stands); returns code. */
+int ses_fail(ses_t *S, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* ---- the stages ---- */
 int ses_setup(ses_t *S);
@@ -202,7 +217,7 @@ void ses_record_end(ses_t *S);
 void ses_summary(ses_t *S);
 
 /* ---- canctl.c: the CAN controller, outside the loop ---- */
-int ses_canctl_open(ses_t *S); /* before the socket: BENCH_EXIT_OK or _CAN (printed) */
+int ses_canctl_open(ses_t *S); /* before the socket: SES_OK or SES_ECAN (ses_fail) */
 void ses_canctl_end(ses_t *S);
 void ses_canctl_summary(FILE *f, const ses_t *S);
 
@@ -211,7 +226,7 @@ bench_bus_t ses_bus(ses_t *S);
 int ses_link_set(int fd, const char *ifname, int up);
 
 /* ---- controller.c ---- */
-pid_t ses_controller_spawn(const ses_opts_t *o);
+pid_t ses_controller_spawn(ses_t *S);
 void ses_controller_restart(ses_t *S);
 void ses_controller_serve(ses_t *S, int fd);
 int ses_controller_reap(pid_t pid, int *status);

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,16 +41,27 @@ const char *ses_escape(char *buf, size_t n, const char *s) {
   return buf;
 }
 
-int ses_lock_dir(const char *dir) {
+/* The message of ses_lock_dir() (err may be NULL). */
+static void lock_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void lock_err(char *err, size_t errlen, const char *fmt, ...) {
+  if (!err || !errlen) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errlen, fmt, ap);
+  va_end(ap);
+}
+
+int ses_lock_dir(const char *dir, char *err, size_t errlen) {
   char path[4200];
   int w = snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
   if (w < 0 || (size_t)w >= sizeof path) {
-    fprintf(stderr, "hugbench: %s: the path is too long to lock\n", dir);
+    lock_err(err, errlen, "%s: the path is too long to lock", dir);
     return -1;
   }
   int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) {
-    fprintf(stderr, "hugbench: %s: cannot create: %s\n", path, strerror(errno));
+    lock_err(err, errlen, "%s: cannot create: %s", path, strerror(errno));
     return -1;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -60,10 +72,11 @@ int ses_lock_dir(const char *dir) {
     who[strcspn(who, "\n")] = '\0';
     close(fd);
     if (e == EWOULDBLOCK)
-      fprintf(stderr, "hugbench: %s is in use by another hugbench (pid %s; %s is locked): "
-                      "refusing to write into it; give another --out\n",
-              dir, who[0] ? who : "?", path);
-    else fprintf(stderr, "hugbench: %s: cannot lock: %s\n", path, strerror(e));
+      lock_err(err, errlen,
+               "%s is in use by another hugbench (pid %s; %s is locked): refusing to write "
+               "into it; give another --out",
+               dir, who[0] ? who : "?", path);
+    else lock_err(err, errlen, "%s: cannot lock: %s", path, strerror(e));
     return e == EWOULDBLOCK ? -2 : -1;
   }
   char pid[32];
@@ -131,7 +144,7 @@ static unsigned long long copy_scenario(ses_t *S) {
   const ses_opts_t *o = S->o;
   unsigned long long scn_hash = 0;
   if (copy_file(o->scn_path, o->out, "scenario.yaml") != 0)
-    fprintf(stderr, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
+    ses_log(S, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
   char p[4200];
   int w = snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
   FILE *sf = w > 0 && (size_t)w < sizeof p ? bench_input_fopen(p, 0, NULL, NULL, 0) : NULL;
@@ -149,9 +162,9 @@ void ses_record_start(ses_t *S) {
   const ses_opts_t *o = S->o;
   unsigned long long scn_hash = o->scn_path ? copy_scenario(S) : 0;
   if (copy_file(o->vehicle, o->out, "vehicle.yaml") != 0)
-    fprintf(stderr, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
+    ses_log(S, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
   if (o->water_path && copy_file(o->water_path, o->out, "water.csv") != 0)
-    fprintf(stderr, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
+    ses_log(S, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
   S->ri = (record_info_t){.water_path = o->water_path, .surface_density = S->v.model.env.density,
                           .dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
                           .trace_clock = ses_trace_sim(o) ? "sim" : "wall",
@@ -164,7 +177,7 @@ void ses_record_start(ses_t *S) {
                           .rt_limits = o->lockstep ? NULL : &o->rt_limits,
                           .control_period = S->rt.cfg.control_period};
   if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
-    fprintf(stderr, "hugbench: warning: %s/run.json cannot be written\n", o->out);
+    ses_log(S, "hugbench: warning: %s/run.json cannot be written\n", o->out);
 }
 
 /* After the run (the writer stopped): the verdict, run.json complete (or
@@ -172,13 +185,13 @@ void ses_record_start(ses_t *S) {
 void ses_record_end(ses_t *S) {
   const ses_opts_t *o = S->o;
   const bench_writer_t *w = &S->w;
-  int run_ok = S->rc == 0 && w->sum.write_errors == 0 && !ses_stopping();
+  int run_ok = S->rc == 0 && w->sum.write_errors == 0 && !ses_stopping(S);
   if (w->sum.write_errors) { /* the run went on; the record stops where the writes failed */
     snprintf(S->rec_err, sizeof S->rec_err,
              "%s: writing failed at %.3f s of simulated time (%s); %ld write(s) failed in all",
              w->error_file, w->error_t, w->error_text, w->sum.write_errors);
     S->ri.record_error = S->rec_err;
-    fprintf(stderr, "hugbench: %s/%s\n", o->out, S->rec_err);
+    ses_log(S, "hugbench: %s/%s\n", o->out, S->rec_err);
     S->rec_failed = 1;
   }
   if (o->bus == SES_BUS_SOCKETCAN) {
@@ -187,8 +200,8 @@ void ses_record_end(ses_t *S) {
     S->ri.can_set = S->can_set;
     S->ri.can_sock = &S->ss;
   }
-  if (!S->end_reason && ses_stopping()) { /* interrupted: the record says by what, and when */
-    int sig = ses_stop_signal();
+  if (!S->end_reason && ses_stopping(S)) { /* interrupted: the record says by what, and when */
+    int sig = ses_stop_signal(S);
     S->end_reason = "interrupted";
     snprintf(S->end_msg, sizeof S->end_msg, "interrupted by %s at %.1f s of %.1f s",
              sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", S->rt.state.t,
@@ -201,10 +214,10 @@ void ses_record_end(ses_t *S) {
   int not_eval = 0;
   for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++) not_eval += !S->eval.v[i].evaluated;
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
-  if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping() && w->sum.write_errors == 0) != 0 ||
+  if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping(S) && w->sum.write_errors == 0) != 0 ||
       (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
               : record_verdicts_none(&S->ri, run_ok)) != 0) {
-    fprintf(stderr, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
+    ses_log(S, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
     S->rec_failed = 1;
   }
 }

@@ -11,25 +11,22 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
   const ses_opts_t *o = S->o;
   ses_vehicle_t *v = &S->v;
   int rc = bench_vehicle_load_ex(o->vehicle, &v->params, &S->sp, &v->info, err, errlen);
-  if (rc != BENCH_VEHICLE_OK) {
-    fprintf(stderr, "hugbench: %s\n", err);
-    return BENCH_EXIT_INPUT;
-  }
+  if (rc != BENCH_VEHICLE_OK) return ses_fail(S, SES_EINPUT, "%s", err);
   /* the shifter's travel must lie within what MS_STATUS.POSITION and
    * MS_CMD.TARGET_POSITION can carry (hug.dbc): a board that has only the
    * DBC takes its range for the travel */
   const canio_signal_t *pos = &canio_messages[CANIO_MSG_MS_STATUS].signals[CANIO_SIG_MS_STATUS_POSITION];
   if (v->params.shifter_min * 1e3 < pos->min - 1e-9 || v->params.shifter_max * 1e3 > pos->max + 1e-9) {
-    fprintf(stderr,
-            "hugbench: %s: the mass shifter's travel [%g, %g] mm is beyond the CAN protocol's "
-            "[%g, %g] mm (MS_STATUS.POSITION, MS_CMD.TARGET_POSITION in can_io/hug.dbc)\n",
-            o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3, pos->min, pos->max);
-    return BENCH_EXIT_INPUT;
+    return ses_fail(S, SES_EINPUT,
+                    "%s: the mass shifter's travel [%g, %g] mm is beyond the CAN protocol's "
+                    "[%g, %g] mm (MS_STATUS.POSITION, MS_CMD.TARGET_POSITION in can_io/hug.dbc)",
+                    o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3,
+                    pos->min, pos->max);
   }
   if (!(o->ballast >= v->params.ballast_min - 1e-12 && o->ballast <= v->params.ballast_max + 1e-12)) {
-    fprintf(stderr, "hugbench: --ballast %g cc is outside %s's buoyancy engine range [%g, %g] cc\n",
-            o->ballast * 1e6, o->vehicle, v->params.ballast_min * 1e6, v->params.ballast_max * 1e6);
-    return BENCH_EXIT_USAGE;
+    return ses_fail(S, SES_EOPTS, "--ballast %g cc is outside %s's buoyancy engine range [%g, %g] cc",
+                    o->ballast * 1e6, o->vehicle, v->params.ballast_min * 1e6,
+                    v->params.ballast_max * 1e6);
   }
   plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
   v->env.seabed = o->seabed;
@@ -37,11 +34,9 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
   memcpy(v->env.water, o->water, o->n_water * sizeof o->water[0]);
   v->env.n_current = o->n_current;
   memcpy(v->env.current, o->current, sizeof o->current);
-  if ((rc = plant_init(&v->model, &v->params, &v->env, 0)) != PLANT_OK) {
-    fprintf(stderr, "hugbench: %s: %s\n", o->vehicle, plant_strerror(rc));
-    return BENCH_EXIT_INPUT;
-  }
-  return BENCH_EXIT_OK;
+  if ((rc = plant_init(&v->model, &v->params, &v->env, 0)) != PLANT_OK)
+    return ses_fail(S, SES_EINPUT, "%s: %s", o->vehicle, plant_strerror(rc));
+  return SES_OK;
 }
 
 /* The loop core on the run's bus, the fixed faults, the timeline. */
@@ -55,38 +50,26 @@ static int setup_core(ses_t *S, char *err, size_t errlen) {
                            .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep, .hold_cycle = o->lockstep,
                            .trace_sim_time = ses_trace_sim(o),
                            .start_over_ground = o->start_over_ground};
-  int rc = BENCH_EXIT_OK;
   if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast,
-                    o->shifter) != 0) {
-    fprintf(stderr, "hugbench: bad loop configuration\n");
-    rc = BENCH_EXIT_USAGE;
-  }
-  for (int i = 0; rc == BENCH_EXIT_OK && i < o->n_faults; i++)
-    if (bench_rt_add_fault(rt, &o->faults[i]) < 0) {
-      fprintf(stderr, "hugbench: too many faults (at most %d)\n", BENCH_MAX_FAULTS);
-      rc = BENCH_EXIT_USAGE;
-    }
-  if (rc == BENCH_EXIT_OK && o->scn &&
-      ses_tl_setup(S, o->scn_path ? o->scn_path : o->scn->id, err, errlen) != 0) {
-    fprintf(stderr, "hugbench: %s\n", err);
-    rc = BENCH_EXIT_INPUT;
-  }
-  return rc;
+                    o->shifter) != 0)
+    return ses_fail(S, SES_EOPTS, "bad loop configuration");
+  for (int i = 0; i < o->n_faults; i++)
+    if (bench_rt_add_fault(rt, &o->faults[i]) < 0)
+      return ses_fail(S, SES_EOPTS, "too many faults (at most %d)", BENCH_MAX_FAULTS);
+  if (o->scn && ses_tl_setup(S, o->scn_path ? o->scn_path : o->scn->id, err, errlen) != 0)
+    return ses_fail(S, SES_EINPUT, "%s", err);
+  return SES_OK;
 }
 
 int ses_setup(ses_t *S) {
   const ses_opts_t *o = S->o;
   char err[768];
-  if (o->out != NULL && strlen(o->out) > SES_OUT_MAX) {
-    fprintf(stderr, "hugbench: the run directory's path is too long (%zu bytes; at most %d): %.80s...\n",
-            strlen(o->out), SES_OUT_MAX, o->out);
-    return BENCH_EXIT_USAGE;
-  }
+  if (o->out != NULL && strlen(o->out) > SES_OUT_MAX)
+    return ses_fail(S, SES_EOPTS, "the run directory's path is too long (%zu bytes; at most %d): %.80s...",
+                    strlen(o->out), SES_OUT_MAX, o->out);
   int rc = setup_vehicle(S, err, sizeof err);
-  if (rc != BENCH_EXIT_OK) return rc;
-  if (o->ctrl == SES_CTRL_INPROC && refctl_init(&S->ctl, &o->ctl_cfg) != REFCTL_OK) {
-    fprintf(stderr, "hugbench: the reference controller's configuration is invalid\n");
-    return BENCH_EXIT_USAGE;
-  }
+  if (rc != SES_OK) return rc;
+  if (o->ctrl == SES_CTRL_INPROC && refctl_init(&S->ctl, &o->ctl_cfg) != REFCTL_OK)
+    return ses_fail(S, SES_EOPTS, "the reference controller's configuration is invalid");
   return setup_core(S, err, sizeof err);
 }

@@ -12,7 +12,7 @@ void ses_stop(ses_t *S) {
   bench_rt_t *rt = &S->rt;
   if (!S->link_is_up && o->bus == SES_BUS_SOCKETCAN)
     ses_link_set(canio_sock_fd(&S->sock), o->ifname, 1);
-  int early = ses_stopping() || (S->ended && !S->not_rt); /* cut short, not merely judged */
+  int early = ses_stopping(S) || (S->ended && !S->not_rt); /* cut short, not merely judged */
   bench_rt_finish(rt, early ? 4 : 3);
   if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, 0);
   /* stopped by the run, or by someone else (a hung controller): it must see

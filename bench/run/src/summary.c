@@ -7,13 +7,21 @@
 
 #include "run_priv.h"
 
+/* " (exit N)": the caller's number for the outcome status (signal sig), or
+ * nothing when the caller gives none (o->code). */
+static const char *outcome_code(const ses_t *S, int status, int sig, char *buf, size_t n) {
+  if (!S->o->code) return "";
+  snprintf(buf, n, " (exit %d)", S->o->code(status, sig));
+  return buf;
+}
+
 /* The run and the vehicle's motion: what was run, how far and deep it went,
  * the energy, the controller's last state. */
 static void summary_motion(FILE *f, const ses_t *S) {
   const ses_opts_t *o = S->o;
   const bench_rt_t *rt = &S->rt;
   const bench_summary_t *m = &S->w.sum;
-  char e1[4 * SCN_TEXT_MAX + 8], e2[2048];
+  char e1[4 * SCN_TEXT_MAX + 8], e2[2048], code[32];
   const char *vehicle_name = ses_escape(e1, sizeof e1, S->v.info.name);
   fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n",
           o->scn ? "test" : "run", vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step,
@@ -24,13 +32,13 @@ static void summary_motion(FILE *f, const ses_t *S) {
             ses_escape(e2, sizeof e2, o->scn->title));
   if (o->command) fprintf(f, "  reproduce          %s\n", ses_escape(e2, sizeof e2, o->command));
   if (S->ended)
-    fprintf(f, "  %-18s error (exit %d): %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED", S->rc,
-            ses_escape(e2, sizeof e2, S->end_msg));
-  if (ses_stopping()) {
-    int sig = ses_stop_signal();
-    fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short (exit %d)\n",
-            "INTERRUPTED", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
-            rt->state.t, o->duration, S->rc ? S->rc : BENCH_EXIT_SIGNAL + sig);
+    fprintf(f, "  %-18s error%s: %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED",
+            outcome_code(S, S->rc, 0, code, sizeof code), ses_escape(e2, sizeof e2, S->end_msg));
+  if (ses_stopping(S)) {
+    int sig = ses_stop_signal(S);
+    fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short%s\n", "INTERRUPTED",
+            sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", rt->state.t,
+            o->duration, outcome_code(S, S->rc ? S->rc : SES_EINTR, S->rc ? 0 : sig, code, sizeof code));
   }
   fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
           (unsigned long long)rt->counters.cycles);
@@ -200,15 +208,15 @@ static void print_summary(FILE *f, const ses_t *S) {
   summary_record(f, S);
 }
 
-/* summary.txt in the run directory; the console unless quiet, with how the
- * controller process ended. */
+/* summary.txt in the run directory; the console (o->console, if any), with
+ * how the controller process ended. */
 void ses_summary(ses_t *S) {
   const ses_opts_t *o = S->o;
   char path[1024], tmp[1100];
   int np = snprintf(path, sizeof path, "%s/summary.txt", o->out);
   int nt = snprintf(tmp, sizeof tmp, "%s/summary.txt.tmp", o->out);
   if (np < 0 || (size_t)np >= sizeof path || nt < 0 || (size_t)nt >= sizeof tmp) {
-    fprintf(stderr, "hugbench: %s: the path of summary.txt is too long\n", o->out);
+    ses_log(S, "hugbench: %s: the path of summary.txt is too long\n", o->out);
     S->rec_failed = 1;
   } else { /* through a temporary file renamed over it, never through a link */
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
@@ -220,13 +228,13 @@ void ses_summary(ses_t *S) {
     if (!bad && rename(tmp, path) != 0) bad = 1;
     if (bad) {
       if (fd >= 0) (void)unlink(tmp);
-      fprintf(stderr, "hugbench: %s cannot be written\n", path);
+      ses_log(S, "hugbench: %s cannot be written\n", path);
       S->rec_failed = 1;
     }
   }
-  if (!o->quiet) print_summary(stdout, S);
-  if (S->pid > 0 && !o->quiet)
-    printf("  controller process %s (%s %d)\n",
+  if (o->console) print_summary(o->console, S);
+  if (S->pid > 0 && o->console)
+    fprintf(o->console, "  controller process %s (%s %d)\n",
            S->cstop == 0 ? "exited" : (S->cstop == 1 ? "stopped with SIGTERM" : "killed"),
            WIFSIGNALED(S->cstatus) ? "signal" : "status",
            WIFSIGNALED(S->cstatus) ? WTERMSIG(S->cstatus)

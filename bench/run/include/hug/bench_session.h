@@ -2,15 +2,24 @@
  * scenario runner (`hugbench test` / `suite`) share.  A session loads the
  * vehicle, opens the bus, starts the controller, runs the clock with the
  * real-time core, executes the scenario's timeline and evaluates its
- * checks, and writes the run directory. */
+ * checks, and writes the run directory.
+ *
+ * A library: no command line, no exit codes, no process-wide state.  The
+ * caller gives the options (ses_opts_t: its strings are arrays of its own or
+ * the caller's, see below), the streams the run may write to (log, console;
+ * NULL: none), a stop token, and an error buffer; ses_run() returns a
+ * status (SES_OK or a negative SES_E* code) that the caller maps to its own
+ * outcome (bench/cli: the exit code).  One process may make any number of
+ * runs one after the other, each with its own options. */
 #ifndef HUG_BENCH_SESSION_H
 #define HUG_BENCH_SESSION_H
 
 #include "hug/bench_eval.h"
-#include "hug/bench_exit.h"
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
 #include "refctl.h"
+#include <stdatomic.h>
+#include <stdio.h>
 #include <sys/types.h> /* pid_t */
 
 
@@ -26,6 +35,43 @@ typedef enum { SES_TRACE_AUTO = 0, SES_TRACE_WALL, SES_TRACE_SIM } ses_trace_clo
 
 typedef enum { SES_CTRL_NONE = 0, SES_CTRL_PROCESS, SES_CTRL_INPROC, SES_CTRL_EXTERNAL } ses_ctrl_t;
 
+/* The outcome of a run (ses_run(), ses_validate()): SES_OK, or one of these
+ * negative codes (ses_strerror() names each).  What went wrong is in the
+ * caller's error buffer, or was given to the log as it happened. */
+enum {
+  SES_OK = 0,
+  SES_EFAIL = -1,       /* the run failed: the plant's step, a Modbus PAUSE longer than
+                           max_pause, the real-time thread could not start */
+  SES_EOPTS = -2,       /* the options are invalid (a value out of range, too many faults) */
+  SES_EINPUT = -3,      /* the vehicle file or the scenario's timeline is missing or malformed */
+  SES_EOUTPUT = -4,     /* the run directory cannot be created, locked or written */
+  SES_ERECORD = -5,     /* the run went to its end, but its record could not be written in
+                           full (a full disk) */
+  SES_ECAN = -6,        /* the CAN interface cannot be opened or used */
+  SES_EINSTRUMENT = -7, /* the bench power supply cannot be reached or set up */
+  SES_ECONTROLLER = -8, /* the controller failed the run: in lockstep it stopped answering, its
+                           process ended by itself, or a second sender is on the bus */
+  SES_ENOTRT = -9,      /* a real-time run was not real time (rt_limits); it went to its end */
+  SES_ENOTDONE = -10,   /* until_done: the controller did not report its mission done */
+  SES_ENOMEM = -11,     /* out of memory */
+  SES_EINTR = -12       /* the stop token asked the run to stop: it was cut short
+                           (ses_result_t.stop_signal says by what) */
+};
+
+/* The name of a status (a static string). */
+const char *ses_strerror(int status);
+
+/* The caller's number for an outcome (bench/cli: the program's exit code),
+ * which the summary quotes ("error (exit 7)", "cut short (exit 130)"): status
+ * is a SES_E* code, sig the signal of SES_EINTR (else 0). */
+typedef int (*ses_code_fn)(int status, int sig);
+
+/* The longest controller command a run keeps (ses_opts_t.controller_cmd). */
+#define SES_CMD_MAX 4096
+
+/* The options of one run.  Strings: the arrays are the options' own (a copy
+ * of a ses_opts_t is a second, independent set); every pointer is the
+ * caller's and must stay valid until ses_run() or ses_validate() returns. */
 typedef struct {
   const char *out;       /* run directory (created) */
   const char *ifname;    /* SES_BUS_SOCKETCAN */
@@ -43,9 +89,9 @@ typedef struct {
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   double hb_timeout, tel_rate;
   double lockstep_timeout; /* s of wall time: lockstep waits this long for a cycle's answer
-                              (and the start handshake), then ends the run (exit 7) */
+                              (and the start handshake), then ends the run (SES_ECONTROLLER) */
   bench_rt_limits_t rt_limits; /* real time: how far the loop may fall behind; beyond, the
-                                  verdict is error "not real time" (exit 8) */
+                                  verdict is error "not real time" (SES_ENOTRT) */
   uint32_t bitrate;        /* --bitrate: bit/s the interface must run at (set when it does
                               not; must be the protocol's, hug.dbc's); 0: only read */
   uint32_t restart_ms;     /* --restart-ms: the controller's restart after bus-off (default
@@ -55,9 +101,10 @@ typedef struct {
                             lockstep, the wall clock in real time), _WALL or _SIM */
   unsigned long long seed;
   bench_safe_action_t safe;
-  int priority, cpu, until_done, quiet;
+  int priority, cpu, until_done;
   ses_ctrl_t ctrl;
-  const char *controller_cmd; /* SES_CTRL_PROCESS: the program and its arguments */
+  char controller_cmd[SES_CMD_MAX]; /* SES_CTRL_PROCESS: the program and its arguments
+                                       (started with the run) */
   int ctl_ready;              /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (either
                                  clock: its ready line is waited for before the loop) */
   refctl_config_t ctl_cfg;    /* SES_CTRL_INPROC */
@@ -75,9 +122,9 @@ typedef struct {
                                   (a station's own supply: --psu FILE); NULL: the scenario's */
   /* the Modbus server (bench/MODBUS.md) */
   int modbus;               /* 1: serve */
-  const char *mb_host;      /* default 127.0.0.1 */
+  char mb_host[64];         /* default 127.0.0.1 */
   int mb_port;              /* default 1502 */
-  const char *mb_rtu;       /* --modbus-rtu: the serial device (NULL: no RTU) */
+  char mb_rtu[256];         /* --modbus-rtu: the serial device ("": no RTU) */
   int mb_rtu_baud;          /* default 19200 */
   char mb_rtu_parity;       /* 'N', 'E' (default) or 'O' */
   int mb_rtu_slave;         /* default 1 */
@@ -94,49 +141,23 @@ typedef struct {
   /* progress (may be NULL): called from the clock about twice a second of wall time */
   void (*progress)(void *ctx, double t, double duration);
   void *progress_ctx;
+  /* the caller's streams and stop token */
+  FILE *log;               /* the run's warnings and notices as they happen, one line each
+                              ("hugbench: warning: ..."), and an early end's message (NULL:
+                              none; bench/cli: stderr) */
+  FILE *console;           /* the summary and the servers' listening lines (NULL: none;
+                              bench/cli: stdout unless --quiet) */
+  const _Atomic int *stop; /* the stop token (NULL: none): once nonzero, the run is cut short,
+                              says "interrupted" and ends with SES_EINTR; its value is the
+                              signal that asked (SIGINT, SIGTERM) or another positive number.
+                              Read from the run's threads; set it from anywhere (a signal
+                              handler: a lock-free atomic) */
+  ses_code_fn code;        /* the numbers the summary quotes (NULL: it quotes none) */
 } ses_opts_t;
 
-#define SES_LOCKSTEP_TIMEOUT_HELP                                                            \
-  "  --lockstep-timeout S  lockstep: wall time to wait for the controller's answer to a\n"   \
-  "                       cycle (and for the start handshake); then the run ends as an\n"  \
-  "                       error, exit 7 (default 60; below 1e6).  A bound, not a pace:\n"   \
-  "                       the bench goes on as soon as the answer is there\n"
-
-/* (a printf format: its percent signs are doubled) */
-#define SES_RT_LIMITS_HELP                                                                   \
-  "  --max-overruns N|P%%\n"                                                             \
-  "                       realtime: the most overruns (steps that ended more than a\n"    \
-  "                       step period late) a run may have: a count, or a percentage\n"  \
-  "                       of the wake-ups (default 1%%); more, and the run's verdict is\n" \
-  "                       error \"not real time\", exit 8\n"                              \
-  "  --max-latency S      realtime: the latest a wake-up may be (default: the control\n"   \
-  "                       period, 0.1 s); later, the same\n"
-
-/* Parses --max-overruns (getopt code 0x1100) or --max-latency (0x1101) into
- * o->rt_limits.  Returns 1 when it took it, 0 when the code is neither, -1
- * on a bad value (printed, naming the option). */
-int ses_rt_limits_option(ses_opts_t *o, int code, const char *arg);
-#define SES_RT_LIMITS_LONGOPTS                                                              \
-  {"max-overruns", required_argument, 0, 0x1100}, {"max-latency", required_argument, 0, 0x1101}
-
-/* (a printf format) */
-#define SES_CAN_HELP                                                                        \
-  "  --bitrate RATE       a real CAN interface's bitrate (bit/s: 500000, 500k, 1M): set it\n" \
-  "                       (with --restart-ms) when the interface runs otherwise, check it\n" \
-  "                       when it does; a bitrate other than the protocol's (hug.dbc: 500k)\n" \
-  "                       is refused.  On vcan these do not apply (the summary says so)\n"   \
-  "  --restart-ms MS      with --bitrate: the controller's automatic restart after bus-off\n" \
-  "                       (default 100; 0: none)\n"
-
-/* Parses --bitrate (getopt code 0x1200) or --restart-ms (0x1201) into o.
- * Returns 1 when it took it, 0 when the code is neither, -1 on a bad value
- * (printed, naming the option: a disagreeing bitrate is refused here). */
-int ses_can_option(ses_opts_t *o, int code, const char *arg);
-#define SES_CAN_LONGOPTS                                                                    \
-  {"bitrate", required_argument, 0, 0x1200}, {"restart-ms", required_argument, 0, 0x1201}
-
 typedef struct {
-  int rc;           /* CLI exit code of the run itself (0: it ran to its end) */
+  int status;       /* what ses_run() returned */
+  int stop_signal;  /* SES_EINTR: the stop token's value; else 0 */
   int failed;       /* checks that did not pass (or were not evaluated) */
   int verdict;      /* 0 pass, 1 fail, 2 error: the scenario's verdict */
   double simulated; /* s */
@@ -146,67 +167,35 @@ typedef struct {
  * simulated time in lockstep). */
 int ses_trace_sim(const ses_opts_t *o);
 
-/* Defaults of `hugbench run`. */
+/* Defaults of `hugbench run`: no log, no console, no stop token, no code. */
 void ses_opts_default(ses_opts_t *o);
-
-/* Parses a DDS option of `run`, `test` and `suite` (--dds-domain N,
- * --dds-config URI, --dds-rate HZ, --ros2-names, --native-names, --no-dds, the Modbus
- * options, --max-pause and --trace-clock) by its getopt
- * code (see SES_DDS_LONGOPTS).  Returns 1 when it took it, 0 when the code is
- * not a DDS option, -1 on a bad value (printed). */
-int ses_dds_option(ses_opts_t *o, int code, const char *arg);
-#define SES_DDS_LONGOPTS                                                                    \
-  {"dds-domain", required_argument, 0, 0x1001}, {"dds-config", required_argument, 0, 0x1002}, \
-      {"dds-rate", required_argument, 0, 0x1003}, {"ros2-names", no_argument, 0, 0x1004},     \
-      {"native-names", no_argument, 0, 0x100D},                                           \
-      {"no-dds", no_argument, 0, 0x1005}, {"modbus", no_argument, 0, 0x1006},                 \
-      {"modbus-listen", required_argument, 0, 0x1007},                                       \
-      {"modbus-rtu", required_argument, 0, 0x1008},                                         \
-      {"modbus-clients", required_argument, 0, 0x100A},                                     \
-      {"modbus-idle", required_argument, 0, 0x100B},                                        \
-      {"max-pause", required_argument, 0, 0x100C},                                          \
-      {"trace-clock", required_argument, 0, 0x1009}
-#define SES_DDS_HELP                                                                        \
-  "  --dds-domain N       DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"                \
-  "  --dds-config URI     Cyclone DDS configuration (XML or file://PATH; default\n"         \
-  "                       CYCLONEDDS_URI; without either, loopback only: every socket\n"    \
-  "                       on 127.0.0.1 or bound to lo).  To publish on a network, name\n"  \
-  "                       its interface and peers here (dds/README.md)\n"                  \
-  "  --dds-rate HZ        vehicle state samples per simulated second (default 50)\n"        \
-  "  --ros2-names         ROS 2 topic and type names (rt/hugbench/..., hugbench_msgs), and\n" \
-  "                       the standard ROS 2 messages: rt/hugbench/imu, depth, gps, odom\n" \
-  "  --native-names       with --ros2-names: the native names as well (both namings)\n"     \
-  "  --no-dds             publish nothing on DDS\n"                                         \
-  "  --modbus             serve the Modbus register map (bench/MODBUS.md) on 127.0.0.1:1502\n" \
-  "  --modbus-listen ADDR:PORT  the same on another address or port (0: any free port)\n" \
-  "  --modbus-rtu DEV[:BAUD[:PARITY[:SLAVE]]]  the same over Modbus RTU on a serial\n"      \
-  "                       device (default 19200, E (N/E/O), 8 data bits, 1 stop, slave 1)\n" \
-  "  --modbus-clients N   Modbus TCP clients at once, 1..256 (default 32): a new client\n"  \
-  "                       takes the slot of the one quiet longest\n"                        \
-  "  --modbus-idle S      drop a Modbus TCP client silent for S seconds (default 60;\n"     \
-  "                       0: never)\n"                                                      \
-  "  --max-pause S        a Modbus PAUSE longer than S seconds of wall time ends the run\n" \
-  "                       as an error (default 600; 0: no limit)\n"                         \
-  "  --trace-clock wall|sim  trace.log's timestamps: the wall clock, or simulated time\n"   \
-  "                       (canplayer then replays at the simulated pace); default sim\n"   \
-  "                       in lockstep, wall in real time\n"
 
 /* Builds the options of a scenario run: from the scenario, into the run
  * directory out, on the interface ifname (NULL: the in-process bus, which
  * a lockstep scenario with the reference controller needs none for).
  * Returns 0, or -1 with a message in err naming the scenario file and the
- * field (nothing started). */
+ * field (nothing started).  o points into s (its vehicle, id, title,
+ * timeline) and at path, out and ifname: they must outlive the run. */
 int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *path,
                            const char *out, const char *ifname, char *err, size_t errlen);
 
-/* Runs the session; prints the summary unless o->quiet.  Returns the CLI
- * exit code and fills *res (may be NULL). */
-int ses_run(const ses_opts_t *o, ses_result_t *res);
+/* An error buffer of this many bytes holds every message of ses_run(),
+ * ses_validate() and ses_lock_dir() whole. */
+#define SES_ERR_MAX 8800
+
+/* Runs the session: the run directory o->out, its summary.txt, and the
+ * summary on o->console.  Returns SES_OK or a SES_E* code and fills *res
+ * (may be NULL).  An error that ends the run before it starts, or the
+ * record's, is written into err (errlen bytes, cut; "" when there is
+ * none, or when it went to o->log as it happened: an early end's message);
+ * err may be NULL.  Allocates the run object (freed before it returns);
+ * blocks for the run's length. */
+int ses_run(const ses_opts_t *o, ses_result_t *res, char *err, size_t errlen);
 
 /* Checks everything ses_run() checks before it starts (the vehicle, the
- * controller's configuration, the timeline) and starts nothing.  Returns 0
- * or the exit code ses_run() would return (the error printed). */
-int ses_validate(const ses_opts_t *o);
+ * controller's configuration, the timeline) and starts nothing.  Returns
+ * SES_OK or the code ses_run() would return, with the error in err. */
+int ses_validate(const ses_opts_t *o, char *err, size_t errlen);
 
 /* s as it may go into a text summary or onto a terminal: a control character
  * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH, a byte that
@@ -221,9 +210,10 @@ const char *ses_escape(char *buf, size_t n, const char *s);
  * descriptor is open (close-on-exec; a forked child shares it), with this
  * process's id in it.  Returns the descriptor (>= 0); -1 when the file
  * cannot be opened, -2 when another process holds the lock (a second writer:
- * refused).  Prints why on stderr ("hugbench: DIR is in use by another
- * hugbench (pid N) ..."); the caller exits BENCH_EXIT_OUTPUT.  Does not block. */
-int ses_lock_dir(const char *dir);
+ * refused, also within one process: flock() locks per open file).  Writes
+ * why into err ("DIR is in use by another hugbench (pid N) ..."; may be
+ * NULL).  Does not block. */
+int ses_lock_dir(const char *dir, char *err, size_t errlen);
 #define SES_LOCK_FILE ".hugbench.lock"
 /* The longest run directory (ses_opts_t.out) a run takes, in bytes: its
  * record's paths (DIR/.telemetry.csv.XXXXXX and the rest) then fit the
@@ -237,11 +227,5 @@ int ses_lock_dir(const char *dir);
  * died already (before the request took effect: the child should _exit) or
  * the request failed.  Linux; no allocation. */
 int ses_die_with_parent(pid_t parent);
-
-/* Asks a running session to stop (signal handler safe): sig is the signal
- * that asked (SIGINT, SIGTERM).  The run is cut short, says "interrupted" in
- * its summary, and ses_run() returns BENCH_EXIT_SIGNAL + sig unless it
- * failed in its own right first. */
-void ses_request_stop(int sig);
 
 #endif

@@ -1,7 +1,8 @@
 /*
- * hug/bench_exit.h - the exit codes of hugbench.  A run's outcome
- * (ses_run(), hug/bench_session.h) is one of them, and every subcommand
- * returns one; the help texts (CLI_EXIT_CODES_HELP, bench/cli) describe them.
+ * bench_exit.h - the exit codes of hugbench (bench/cli private).  Every
+ * subcommand returns one; a run's outcome (ses_run()'s SES_E* status,
+ * hug/bench_session.h) becomes one in cli_exit_code() (run_options.h); the
+ * help texts (CLI_EXIT_CODES_HELP) describe them.
  */
 #ifndef HUG_BENCH_EXIT_H
 #define HUG_BENCH_EXIT_H
