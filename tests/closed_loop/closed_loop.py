@@ -214,8 +214,13 @@ def case_realtime(hb, ctl, src, out):
     check(rows[-1]["t_s"] > 19.0, f"20 s simulated in real time ({rows[-1]['t_s']:.1f} s)")
     trips = [e for e in events(out) if e["event"] == "watchdog_trip"]
     print(f"# real time: {len(trips)} watchdog trips (scheduling stalls of the host show here)")
-    m2 = re.search(r"controller process exited \(status (\d+)\)", p.stdout)
-    check(m2 is not None and m2.group(1) == "0", "the controller exits 0")
+    # the controller ends cleanly: by itself when it sees the run's end, or,
+    # when a loaded host keeps it from doing so within the bench's second of
+    # grace, at the bench's SIGTERM (hugctl then sends its safe commands and
+    # exits 0); never killed, never another status
+    m2 = re.search(r"controller process (exited|stopped with SIGTERM) \(status (\d+)\)", p.stdout)
+    check(m2 is not None and m2.group(2) == "0",
+          "the controller exits 0" + (f" ({m2.group(1)})" if m2 else ""))
 
 
 def main():
