@@ -2,7 +2,8 @@
 # plant and can_io (bench/README.md; check-layers.sh says what is checked).
 add_test(NAME bench_layers
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check-layers.sh ${PROJECT_SOURCE_DIR}
-    $<TARGET_FILE:hug_bench_core> $<TARGET_FILE:hug_plant> $<TARGET_FILE:hug_can_io>)
+    $<TARGET_FILE:hug_bench_core> $<TARGET_FILE:hug_plant> $<TARGET_FILE:hug_can_io>
+    $<TARGET_FILE:hug_bench_run>)
 # ... and the check itself fails where it should
 add_test(NAME bench_layers_catches
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/catches.sh ${PROJECT_SOURCE_DIR}

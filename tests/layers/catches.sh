@@ -43,5 +43,17 @@ sh "$chk" "$w/tree" "$w/libclean.a" "$plant" "$canio" >"$w/priv.out" 2>&1 &&
 grep -q 'bench/core/src/priv.c: includes "cli.h"' "$w/priv.out" ||
   { echo "catches: the private include was not named:"; cat "$w/priv.out"; st=1; }
 
-[ "$st" -eq 0 ] && echo "catches: check-layers.sh fails on an allocating core, a file-opening core and an upward include (public or private), and passes a clean tree"
+# a bench/run that parses the command line and prints to stderr
+rm -f "$w/tree/bench/core/src/priv.c"
+printf '#include <getopt.h>\n#include <stdio.h>\nint run_opts(int c, char **v) { int k = getopt_long(c, v, "", NULL, NULL); fprintf(stderr, "x"); return k; }\n' >"$w/runbad.c"
+"$cc" -c -o "$w/runbad.o" "$w/runbad.c" && ar rcs "$w/librunbad.a" "$w/runbad.o" || exit 1
+sh "$chk" "$w/tree" "$w/libclean.a" "$plant" "$canio" "$w/libclean.a" >"$w/runok.out" 2>&1 ||
+  { echo "catches: a clean bench/run failed:"; cat "$w/runok.out"; st=1; }
+sh "$chk" "$w/tree" "$w/libclean.a" "$plant" "$canio" "$w/librunbad.a" >"$w/run.out" 2>&1 &&
+  { echo "catches: a bench/run with getopt and stderr passed"; st=1; }
+for s in getopt_long stderr; do
+  grep -q "bench/run uses '$s'" "$w/run.out" || { echo "catches: $s in bench/run not named:"; cat "$w/run.out"; st=1; }
+done
+
+[ "$st" -eq 0 ] && echo "catches: check-layers.sh fails on an allocating core, a file-opening core, an upward include (public or private) and a bench/run with a command line or stderr, and passes a clean tree"
 exit "$st"

@@ -1,5 +1,5 @@
 #!/bin/sh
-# check-layers.sh SOURCE_DIR CORE_ARCHIVE PLANT_ARCHIVE CANIO_ARCHIVE
+# check-layers.sh SOURCE_DIR CORE_ARCHIVE PLANT_ARCHIVE CANIO_ARCHIVE [RUN_ARCHIVE]
 #
 # The bench's rooms (bench/README.md) depend one way only:
 #   cli -> run -> {config, io} -> core -> {plant, can_io}
@@ -9,10 +9,15 @@
 #  2. bench/core's library needs a symbol that is neither its own, nor
 #     plant's or can_io's, nor on the short list of C library functions the
 #     real-time step may call: no allocation, no file or socket I/O, no
-#     threads, no libyaml, libcyaml, DDS, Modbus or JSON.
+#     threads, no libyaml, libcyaml, DDS, Modbus or JSON;
+#  3. bench/run's library (RUN_ARCHIVE, when given) is not a library: it
+#     parses a command line (getopt), writes to the process's standard
+#     streams (stdin, stdout, stderr, printf, puts, perror) or ends the
+#     process (exit; _exit stays allowed, for a forked child that failed to
+#     exec).  Its caller, bench/cli, does those.
 # Each failure names the file (or the symbol) and the rule.
 set -u
-src=$1 core=$2 plant=$3 canio=$4
+src=$1 core=$2 plant=$3 canio=$4 runlib=${5:-}
 fail=0
 say() { echo "check-layers: $*" >&2; fail=1; }
 
@@ -87,5 +92,18 @@ for s in $undef; do
   esac
 done
 
-[ "$fail" -eq 0 ] && echo "check-layers: bench/ rooms include only downwards; bench/core needs only plant, can_io and $(echo "$undef" | grep -Ec "$libc_ok") C library functions"
+# ---- 3. bench/run is a library ---------------------------------------------
+if [ -n "$runlib" ]; then
+  [ -f "$runlib" ] || { say "$runlib: no such library"; exit 1; }
+  for s in $(nm -u "$runlib" | awk '{print $NF}' | grep -v ':$' | sort -u); do
+    case $s in
+      getopt | getopt_long | getopt_long_only | optarg | optind | opterr | optopt | \
+        stdin | stdout | stderr | printf | vprintf | puts | putchar | perror | __printf_chk | \
+        __vprintf_chk | exit | quick_exit | abort)
+        say "bench/run uses '$s': a command line, the process's standard streams or its exit are bench/cli's (bench/run takes options, streams and a stop token from its caller)" ;;
+    esac
+  done
+fi
+
+[ "$fail" -eq 0 ] && echo "check-layers: bench/ rooms include only downwards; bench/core needs only plant, can_io and $(echo "$undef" | grep -Ec "$libc_ok") C library functions${runlib:+; bench/run parses no command line and writes no standard stream}"
 exit "$fail"
