@@ -1,5 +1,6 @@
 # Campaigns of scenario runs (README.md): the campaign file's loader and
-# expansion, the local runner of `hugbench test` children, the merge into
+# expansion, the job pool (suite -j and campaign run -j), the local runner
+# of `hugbench test` children, the merge into
 # campaign.json and junit.xml.  Above run: it uses config (scenario sets)
 # and reports (the runs' records).
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
@@ -7,6 +8,7 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl) # truncnormal draws (inverse
 add_library(hug_bench_campaign STATIC
   src/campaign.c
   src/runner.c
+  src/pool.c
   src/results.c
   src/plan.c)
 target_include_directories(hug_bench_campaign PUBLIC include)

@@ -24,6 +24,14 @@ foreach(_case escape deep lock shard inputs slurm-args)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/guard-${_case} ${_case})
   set_tests_properties(campaign_guard_${_case} PROPERTIES LABELS "cli" TIMEOUT 120)
 endforeach()
+# campaign run -j 2 interrupted (SIGINT, SIGTERM) while a run hangs: what
+# ended is kept, resume gives the campaign.json of a run without a stop
+foreach(_sig INT TERM)
+  add_test(NAME campaign_interrupt_${_sig}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:hugbench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt-${_sig} ${_sig})
+  set_tests_properties(campaign_interrupt_${_sig} PROPERTIES LABELS "cli" TIMEOUT 180)
+endforeach()
 add_test(NAME campaign_baseline
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
@@ -33,6 +41,10 @@ add_test(NAME campaign_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# the job pool of suite -j and campaign run -j (hug/bench_pool.h): limits,
+# every exit collected, order, shell commands, progress, signals, stops
+hug_test(test_pool)
+target_link_libraries(test_pool PRIVATE hug_bench_campaign)
 # truncnormal draws against the truncated normal's analytic moments (GSL)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 hug_test(test_truncnormal)

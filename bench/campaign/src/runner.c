@@ -1,6 +1,7 @@
 /*
  * runner.c - a campaign's runs on this machine: each one a `hugbench test`
- * child process, `jobs` at a time (hug/bench_campaign.h).
+ * child process, `jobs` at a time, in the job pool (hug/bench_campaign.h,
+ * hug/bench_pool.h).
  */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -11,23 +12,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "hug/bench_camp_plan.h"
 #include "hug/bench_campaign.h"
-
-static volatile sig_atomic_t g_stop;
-static void on_stop(int sig) { g_stop = sig; }
-
-static double mono_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
+#include "hug/bench_pool.h"
 
 static int rm_one(const char *p, const struct stat *st, int flag, struct FTW *f) {
   (void)st, (void)flag, (void)f;
@@ -75,14 +66,49 @@ static int fresh_dir(const char *dir, const char *id, char *out, size_t n, char 
   return 0;
 }
 
-static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const char *runner) {
-  char seed[32], log[PATH_MAX];
+/* camp_run_local()'s jobs: the runs todo[0 .. n-1]. */
+typedef struct {
+  const camp_t *c;
+  const char *dir, *runner;
+  const unsigned *todo;
+  camp_progress_fn progress;
+  void *ctx;
+  char *err;
+  size_t errlen;
+  int rc;
+  char rdir[PATH_MAX], log[PATH_MAX]; /* of the run about to start */
+} local_t;
+
+/* In the parent, before run i forks: its fresh folder and its log's path. */
+static int prepare(void *ctx, bench_pool_t *p, unsigned i) {
+  local_t *l = ctx;
+  (void)p;
+  const camp_run_t *r = &l->c->runs[l->todo[i]];
+  if (fresh_dir(l->dir, r->id, l->rdir, sizeof l->rdir, l->err, l->errlen) != 0) {
+    l->rc = CAMP_EIO;
+    return -1;
+  }
+  if (camp_path(l->log, sizeof l->log, "%s/test.log", l->rdir) != 0) {
+    snprintf(l->err, l->errlen, "cannot start a run: %s", strerror(errno));
+    l->rc = CAMP_EIO;
+    return -1;
+  }
+  return 0;
+}
+
+/* In the child: `RUNNER test FILE --seed N --set ... --out DIR/runs/ID
+ * --quiet --no-dds [--baseline B]`, its output into test.log. */
+static int child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
+  const local_t *l = ctx;
+  const camp_t *c = l->c;
+  const camp_run_t *r = &c->runs[l->todo[i]];
+  char seed[32];
   const char *argv[2 * CAMP_MAX_PARAMS + 16];
   static char kv[CAMP_MAX_PARAMS][SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
   int a = 0;
+  (void)ch;
   snprintf(seed, sizeof seed, "%lld", r->seed);
-  if (camp_path(log, sizeof log, "%s/test.log", rdir) != 0) return -1;
-  argv[a++] = runner;
+  argv[a++] = l->runner;
   argv[a++] = "test";
   argv[a++] = c->scenarios[r->scenario].path;
   argv[a++] = "--seed";
@@ -93,7 +119,7 @@ static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const
     argv[a++] = kv[p];
   }
   argv[a++] = "--out";
-  argv[a++] = rdir;
+  argv[a++] = l->rdir;
   argv[a++] = "--quiet";
   argv[a++] = "--no-dds";
   if (c->baseline[0]) {
@@ -101,22 +127,12 @@ static pid_t start(const camp_t *c, const camp_run_t *r, const char *rdir, const
     argv[a++] = c->baseline;
   }
   argv[a] = NULL;
-  fflush(stdout);
-  fflush(stderr);
-  pid_t parent = getpid();
-  pid_t pid = fork();
-  if (pid != 0) return pid;
-  /* the child: ends with its runner (SIGTERM), its output into test.log */
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(128 + SIGTERM);
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
-  int fd = open(log, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  int fd = open(l->log, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   int nul = open("/dev/null", O_RDONLY | O_CLOEXEC);
-  if (fd < 0 || nul < 0 || dup2(nul, 0) < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) _exit(127);
-  execvp(runner, (char *const *)argv);
-  fprintf(stderr, "hugbench campaign: cannot run %s: %s\n", runner, strerror(errno));
-  _exit(127);
+  if (fd < 0 || nul < 0 || dup2(nul, 0) < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) return 127;
+  execvp(l->runner, (char *const *)argv);
+  fprintf(stderr, "hugbench campaign: cannot run %s: %s\n", l->runner, strerror(errno));
+  return 127;
 }
 
 static int write_status(const char *rdir, int st, double wall) {
@@ -126,86 +142,56 @@ static int write_status(const char *rdir, int st, double wall) {
   return camp_write_file(rdir, "status", text, (size_t)k);
 }
 
+/* In the parent, once run i ended: its status file, the progress line. */
+static int ended(void *ctx, bench_pool_t *p, unsigned i) {
+  local_t *l = ctx;
+  const bench_pool_job_t *j = &p->job[i];
+  const camp_run_t *r = &l->c->runs[l->todo[i]];
+  char rdir[PATH_MAX];
+  int stop = 0;
+  if (j->state == BENCH_POOL_FAILED) {
+    snprintf(l->err, l->errlen, "cannot start a run: %s", strerror(j->error));
+    l->rc = CAMP_EIO;
+    return -1;
+  }
+  /* the path was composed (and checked) when the run started */
+  if ((camp_path(rdir, sizeof rdir, "%s/runs/%s", l->dir, r->id) != 0 ||
+       write_status(rdir, j->status, j->wall) != 0) && l->rc == 0) {
+    snprintf(l->err, l->errlen, "%s/status: cannot write: %s", rdir, strerror(errno));
+    l->rc = CAMP_EIO;
+    stop = 1;
+  }
+  if (l->progress)
+    l->progress(l->ctx, r, p->ended, p->n, j->status, j->wall, bench_pool_eta(p, j->t_end));
+  return stop;
+}
+
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
                    const char *runner, camp_progress_fn progress, void *ctx, char *err,
                    size_t errlen) {
-  typedef struct {
-    pid_t pid;
-    unsigned run;
-    double t0;
-  } slot_t;
-  slot_t slot[64];
-  unsigned next = 0, done = 0;
-  int running = 0;
-  double t_start = mono_s();
-  if (jobs < 1) jobs = 1;
-  if (jobs > 64) jobs = 64;
-  for (int k = 0; k < jobs; k++) slot[k].pid = 0;
-  struct sigaction sa, old_int, old_term;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_stop;
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  g_stop = 0;
-  int rc = 0, forwarded = 0;
-  while (done < n && !(g_stop && running == 0)) {
-    while (!g_stop && running < jobs && next < n) {
-      const camp_run_t *r = &c->runs[todo[next]];
-      char rdir[PATH_MAX];
-      int k = 0;
-      while (slot[k].pid != 0) k++;
-      if (fresh_dir(dir, r->id, rdir, sizeof rdir, err, errlen) != 0) {
-        rc = CAMP_EIO;
-        g_stop = SIGTERM;
-        break;
-      }
-      pid_t pid = start(c, r, rdir, runner);
-      if (pid < 0) {
-        snprintf(err, errlen, "cannot start a run: %s", strerror(errno));
-        rc = CAMP_EIO;
-        g_stop = SIGTERM;
-        break;
-      }
-      slot[k] = (slot_t){pid, todo[next], mono_s()};
-      next++;
-      running++;
-    }
-    if (g_stop && !forwarded) {
-      forwarded = 1;
-      for (int k = 0; k < jobs; k++)
-        if (slot[k].pid > 0) kill(slot[k].pid, SIGTERM);
-    }
-    if (running == 0) break;
-    int st;
-    pid_t pid = waitpid(-1, &st, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (int k = 0; k < jobs; k++) {
-      if (slot[k].pid != pid) continue;
-      const camp_run_t *r = &c->runs[slot[k].run];
-      char rdir[PATH_MAX];
-      double now = mono_s(), wall = now - slot[k].t0;
-      slot[k].pid = 0;
-      running--;
-      done++;
-      /* the path was composed (and checked) when the run started */
-      if ((camp_path(rdir, sizeof rdir, "%s/runs/%s", dir, r->id) != 0 ||
-           write_status(rdir, st, wall) != 0) && rc == 0) {
-        snprintf(err, errlen, "%s/status: cannot write: %s", rdir, strerror(errno));
-        rc = CAMP_EIO;
-        g_stop = SIGTERM;
-      }
-      if (progress) progress(ctx, r, done, n, st, wall, (now - t_start) / done * (n - done));
-    }
+  local_t l = {.c = c, .dir = dir, .runner = runner, .todo = todo, .progress = progress,
+               .ctx = ctx, .err = err, .errlen = errlen};
+  bench_pool_job_t *job = calloc(n ? n : 1, sizeof *job);
+  if (!job) {
+    snprintf(err, errlen, "cannot start the runs: %s", strerror(errno));
+    return CAMP_ENOMEM;
   }
-  sigaction(SIGINT, &old_int, NULL);
-  sigaction(SIGTERM, &old_term, NULL);
-  if (rc != 0) return rc;
-  if (g_stop) {
-    snprintf(err, errlen, "interrupted by signal %d", (int)g_stop);
-    return -(128 + (int)g_stop);
+  if (jobs < 1) jobs = 1;
+  if (jobs > BENCH_POOL_MAX_JOBS) jobs = BENCH_POOL_MAX_JOBS;
+  bench_pool_cfg_t cfg = {.jobs = jobs, .forward = SIGTERM, .tick_ms = -1, .prepare = prepare,
+                          .child = child, .ended = ended, .ctx = &l};
+  bench_pool_t pool;
+  bench_pool_signals_t saved;
+  bench_pool_init(&pool, &cfg, job, n);
+  bench_pool_catch(&saved);
+  int rc = bench_pool_run(&pool);
+  bench_pool_release(&saved);
+  unsigned done = pool.ended;
+  free(job);
+  if (l.rc != 0) return l.rc;
+  if (rc == BENCH_POOL_ESIGNAL) {
+    snprintf(err, errlen, "interrupted by signal %d", pool.signal);
+    return -(128 + pool.signal);
   }
   return (int)done;
 }

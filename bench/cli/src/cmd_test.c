@@ -5,14 +5,12 @@
 #include <errno.h>
 #include <limits.h>
 #include <getopt.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -20,6 +18,7 @@
 #include "hug/bench_scenario.h"
 #include "hug/bench_set.h"
 #include "hug/bench_campaign.h"
+#include "hug/bench_pool.h"
 #include "hug/rpt.h"
 #include "hug/bench_session.h"
 
@@ -32,54 +31,55 @@ typedef struct {
   char path[1024];
   char dir[PATH_MAX];
   scn_scenario_t s;
-  pid_t pid;
-  int fd;          /* progress pipe */
-  int slot;        /* the job slot (0 .. jobs-1): its interface, its Modbus port */
-  double t, duration;
-  int state;       /* 0 waiting, 1 running, 2 done */
-  int status;      /* child's exit status */
-  double wall;     /* s */
-  uint64_t t0;
+  double duration;
+  int status;      /* its exit status, as an exit code; -1 not run */
   int verdict;     /* 0 pass 1 fail 2 error, from verdicts.json */
   int as_expected;
-  char line[64];
-  size_t nline;
   char *veh;       /* the vehicle document as --set edited it (NULL: the file) */
   size_t veh_len;
   char vehicle[PATH_MAX + 16]; /* DIR/vehicle.yaml when veh */
   char command[4096]; /* the command that reproduces this run */
 } job_t;
 
-/* --seed, --set, --repeat: applied to every scenario, in order. */
-static struct {
-  int have_seed;
-  long long seed;
-  int n;
-  char key[MAX_SETS][SCN_SET_KEY_MAX], value[MAX_SETS][SCN_SET_VALUE_MAX];
-  const char *arg[MAX_SETS]; /* as given: "KEY=VALUE" */
-  int repeat;
-} g_set = {.repeat = 1};
+/* The command line of test and suite, once parsed. */
+typedef struct {
+  const char *out, *junit, *html, *filter;
+  char iflist[512];
+  char *ifs[MAX_IF];
+  int nif, jobs, quiet, list, shard_k, shard_n;
+} test_args_t;
 
-static job_t g_jobs[MAX_SCN];
-static ses_opts_t g_dds; /* the DDS and Modbus options of the command line */
-static int g_rt_overruns_set, g_rt_latency_set; /* --max-overruns / --max-latency given: they
-                                                   override the scenarios' realtime limits */
-static const char *g_baseline; /* --baseline DIR: each run compared with DIR/<id>/ */
-static volatile sig_atomic_t g_interrupted; /* the signal that interrupted the runner, or 0 */
+/* One `test` or `suite`: its options, its scenarios, their jobs. */
+typedef struct {
+  /* --seed, --set, --repeat: applied to every scenario, in order. */
+  struct {
+    int have_seed;
+    long long seed;
+    int n;
+    char key[MAX_SETS][SCN_SET_KEY_MAX], value[MAX_SETS][SCN_SET_VALUE_MAX];
+    const char *arg[MAX_SETS]; /* as given: "KEY=VALUE" */
+    int repeat;
+  } set;
+  ses_opts_t dds; /* the DDS and Modbus options of the command line */
+  int rt_overruns_set, rt_latency_set; /* --max-overruns / --max-latency given: they
+                                          override the scenarios' realtime limits */
+  const char *baseline; /* --baseline DIR: each run compared with DIR/<id>/ */
+  test_args_t a;
+  ses_opts_t o; /* a scenario's run options (checked before anything starts; a job's) */
+  job_t jobs[MAX_SCN];
+  bench_pool_job_t pool[MAX_SCN]; /* the jobs' records in the pool */
+  char **ifs; /* while the jobs run: the interfaces, progress */
+  int nif, tty, quiet;
+  double next_show;
+} test_cmd_t;
 
-static void on_signal(int sig) {
-  if (!g_interrupted) g_interrupted = sig;
+/* A job's SIGINT and SIGTERM: its run stops, says interrupted. */
+static void child_signal(int sig) {
   ses_request_stop(sig);
 }
 
 static const char *sig_name(int sig) {
   return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
-}
-
-static uint64_t mono_ns(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
 static void test_help(const char *cmd) {
@@ -212,122 +212,75 @@ static int list_dir(const char *dir, char **out, int max) {
   qsort(out, (size_t)n, sizeof *out, by_name);
   return n;
 }
-
-/* Progress from a child: "t duration\n" lines. */
-static void child_progress(void *ctx, double t, double duration) {
-  int fd = *(int *)ctx;
-  char b[64];
-  int n = snprintf(b, sizeof b, "%.1f %.1f\n", t, duration);
-  if (write(fd, b, (size_t)n) < 0) { /* the parent is gone: nothing to tell */
-  }
-}
-
-static void read_progress(job_t *j) {
-  char b[256];
-  ssize_t n = read(j->fd, b, sizeof b);
-  for (ssize_t i = 0; i < n; i++) {
-    if (b[i] == '\n') {
-      j->line[j->nline] = '\0';
-      double t, d;
-      if (sscanf(j->line, "%lf %lf", &t, &d) == 2) j->t = t;
-      j->nline = 0;
-    } else if (j->nline < sizeof j->line - 1) {
-      j->line[j->nline++] = b[i];
-    }
-  }
-  if (n == 0) {
-    close(j->fd);
-    j->fd = -1;
-  }
-}
-
-static void show_progress(const job_t *jobs, int n, int tty, int done) {
+/* The `[done/n done] ID pct (t/duration s) ...` line of the running jobs. */
+static void show_progress(const test_cmd_t *t, const bench_pool_t *p) {
   char buf[1024];
-  int k = snprintf(buf, sizeof buf, "[%d/%d done]", done, n);
-  for (int i = 0; i < n && k < (int)sizeof buf - 80; i++)
-    if (jobs[i].state == 1)
-      k += snprintf(buf + k, sizeof buf - (size_t)k, " %s %3.0f%% (%.0f/%.0f s)", jobs[i].s.id,
-                    100.0 * jobs[i].t / jobs[i].duration, jobs[i].t, jobs[i].duration);
-  if (tty) printf("\r\033[K%s", buf);
+  int k = snprintf(buf, sizeof buf, "[%d/%d done]", (int)p->done, (int)p->n);
+  for (unsigned i = 0; i < p->n && k < (int)sizeof buf - 80; i++)
+    if (p->job[i].state == BENCH_POOL_RUNNING)
+      k += snprintf(buf + k, sizeof buf - (size_t)k, " %s %3.0f%% (%.0f/%.0f s)", t->jobs[i].s.id,
+                    100.0 * p->job[i].at / t->jobs[i].duration, p->job[i].at, t->jobs[i].duration);
+  if (t->tty) printf("\r\033[K%s", buf);
   else printf("%s\n", buf);
   fflush(stdout);
 }
 
-static int start_job(job_t *j, const char *ifname) {
-  int p[2];
-  if (pipe(p) != 0) return -1;
-  fflush(stdout);
-  fflush(stderr);
-  pid_t self = getpid();
-  pid_t pid = fork();
-  if (pid < 0) {
-    close(p[0]);
-    close(p[1]);
-    return -1;
+/* A job, in its child: the scenario run on its slot's interface and port. */
+static int run_child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
+  test_cmd_t *t = ctx;
+  job_t *j = &t->jobs[i];
+  const char *ifname = t->nif ? t->ifs[ch->slot] : NULL;
+  bench_pool_child_t me = *ch;
+  signal(SIGPIPE, SIG_IGN);
+  ses_opts_t *o = &t->o;
+  char err[768];
+  memset(o, 0, sizeof *o);
+  if (ses_opts_from_scenario(o, &j->s, j->path, j->dir, ifname, err, sizeof err) != 0) {
+    fprintf(stderr, "hugbench: %s\n", err);
+    return BENCH_EXIT_INPUT;
   }
-  if (pid == 0) {
-    close(p[0]);
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    /* the scenario ends with the runner: SIGTERM when it dies (kill -9) */
-    if (ses_die_with_parent(self) != 0) _exit(BENCH_EXIT_SIGNAL + SIGTERM);
-    signal(SIGPIPE, SIG_IGN);
-    static ses_opts_t o;
-    char err[768];
-    if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, ifname, err, sizeof err) != 0) {
-      fprintf(stderr, "hugbench: %s\n", err);
-      _exit(BENCH_EXIT_INPUT);
-    }
-    o.dds = g_dds.dds;
-    o.dds_opts = g_dds.dds_opts;
-    o.dds_rate = g_dds.dds_rate;
-    o.modbus = g_dds.modbus; /* and Modbus (one server per scenario: with -j N, N ports) */
-    o.mb_host = g_dds.mb_host;
-    /* each job slot its own port: PORT, PORT + 1, ... (port 0: any free one) */
-    o.mb_port = g_dds.mb_port > 0 ? g_dds.mb_port + (j->slot > 0 ? j->slot : 0) : 0;
-    o.mb_rtu = g_dds.mb_rtu;
-    o.mb_rtu_baud = g_dds.mb_rtu_baud;
-    o.mb_rtu_parity = g_dds.mb_rtu_parity;
-    o.mb_rtu_slave = g_dds.mb_rtu_slave;
-    o.mb_clients = g_dds.mb_clients;
-    o.mb_idle = g_dds.mb_idle;
-    o.max_pause = g_dds.max_pause;
-    o.psu_desc = g_dds.psu_desc;
-    o.trace_clock = g_dds.trace_clock;
-    o.lockstep_timeout = g_dds.lockstep_timeout;
-    if (g_rt_overruns_set) {
-      o.rt_limits.overruns = g_dds.rt_limits.overruns;
-      o.rt_limits.percent = g_dds.rt_limits.percent;
-    }
-    if (g_rt_latency_set) o.rt_limits.max_latency = g_dds.rt_limits.max_latency;
-    if (j->veh) { /* the vehicle as --set edited it: the file the run reads and keeps */
-      cli_out_t vo;
-      FILE *vf = mkdir_p(j->dir) == 0 ? cli_out_open("hugbench", &vo, j->vehicle, 0) : NULL;
-      if (vf == NULL || cli_out_close("hugbench", &vo, fwrite(j->veh, 1, j->veh_len, vf) == j->veh_len) != 0) {
-        if (vf == NULL) fprintf(stderr, "hugbench: %s: cannot create: %s\n", j->dir, strerror(errno));
-        _exit(BENCH_EXIT_OUTPUT);
-      }
-      o.vehicle = j->vehicle;
-    }
-    o.command = j->command;
-    o.sets = g_set.arg;
-    o.n_sets = g_set.n;
-    o.bitrate = g_dds.bitrate; /* --bitrate: the interfaces of --if */
-    o.restart_ms = g_dds.restart_ms;
-    int fd = p[1];
-    o.progress = child_progress;
-    o.progress_ctx = &fd;
-    ses_result_t r;
-    int rc = ses_run(&o, &r);
-    child_progress(&fd, r.simulated, o.duration);
-    _exit(rc);
+  o->dds = t->dds.dds;
+  o->dds_opts = t->dds.dds_opts;
+  o->dds_rate = t->dds.dds_rate;
+  o->modbus = t->dds.modbus; /* and Modbus (one server per scenario: with -j N, N ports) */
+  o->mb_host = t->dds.mb_host;
+  /* each job slot its own port: PORT, PORT + 1, ... (port 0: any free one) */
+  o->mb_port = t->dds.mb_port > 0 ? t->dds.mb_port + (ch->slot > 0 ? ch->slot : 0) : 0;
+  o->mb_rtu = t->dds.mb_rtu;
+  o->mb_rtu_baud = t->dds.mb_rtu_baud;
+  o->mb_rtu_parity = t->dds.mb_rtu_parity;
+  o->mb_rtu_slave = t->dds.mb_rtu_slave;
+  o->mb_clients = t->dds.mb_clients;
+  o->mb_idle = t->dds.mb_idle;
+  o->max_pause = t->dds.max_pause;
+  o->psu_desc = t->dds.psu_desc;
+  o->trace_clock = t->dds.trace_clock;
+  o->lockstep_timeout = t->dds.lockstep_timeout;
+  if (t->rt_overruns_set) {
+    o->rt_limits.overruns = t->dds.rt_limits.overruns;
+    o->rt_limits.percent = t->dds.rt_limits.percent;
   }
-  close(p[1]);
-  j->pid = pid;
-  j->fd = p[0];
-  j->state = 1;
-  j->t0 = mono_ns();
-  return 0;
+  if (t->rt_latency_set) o->rt_limits.max_latency = t->dds.rt_limits.max_latency;
+  if (j->veh) { /* the vehicle as --set edited it: the file the run reads and keeps */
+    cli_out_t vo;
+    FILE *vf = mkdir_p(j->dir) == 0 ? cli_out_open("hugbench", &vo, j->vehicle, 0) : NULL;
+    if (vf == NULL || cli_out_close("hugbench", &vo, fwrite(j->veh, 1, j->veh_len, vf) == j->veh_len) != 0) {
+      if (vf == NULL) fprintf(stderr, "hugbench: %s: cannot create: %s\n", j->dir, strerror(errno));
+      return BENCH_EXIT_OUTPUT;
+    }
+    o->vehicle = j->vehicle;
+  }
+  o->command = j->command;
+  o->sets = t->set.arg;
+  o->n_sets = t->set.n;
+  o->bitrate = t->dds.bitrate; /* --bitrate: the interfaces of --if */
+  o->restart_ms = t->dds.restart_ms;
+  o->progress = bench_pool_progress;
+  o->progress_ctx = &me;
+  ses_result_t r;
+  int rc = ses_run(o, &r);
+  bench_pool_progress(&me, r.simulated, o->duration);
+  return rc;
 }
 
 /* word as one shell word (the quoting a campaign's reproduce commands share). */
@@ -343,25 +296,25 @@ static const char *without_pos(const char *msg) {
 /* Two --set (or --seed and --set seed) of one field: only the last would
  * be applied, and the record would list both.  SCN_OK, or SCN_ESCHEMA with
  * both spellings printed. */
-static int check_same_fields(const scn_set_t *st, const char *path) {
-  scn_key_info_t *in = calloc((size_t)g_set.n + 1, sizeof *in);
+static int check_same_fields(const test_cmd_t *t, const scn_set_t *st, const char *path) {
+  scn_key_info_t *in = calloc((size_t)t->set.n + 1, sizeof *in);
   char err[1024], a[3 * SCN_SET_VALUE_MAX], b[3 * sizeof err];
   int rc = in != NULL ? SCN_OK : SCN_ENOMEM, n = 0;
-  if (rc == SCN_OK && (g_set.have_seed || g_set.repeat > 1))
+  if (rc == SCN_OK && (t->set.have_seed || t->set.repeat > 1))
     rc = scn_set_key(st, "seed", &in[n++], err, sizeof err);
-  for (int k = 0; rc == SCN_OK && k < g_set.n; k++, n++) {
-    rc = scn_set_key(st, g_set.key[k], &in[n], err, sizeof err);
+  for (int k = 0; rc == SCN_OK && k < t->set.n; k++, n++) {
+    rc = scn_set_key(st, t->set.key[k], &in[n], err, sizeof err);
     if (rc != SCN_OK) {
-      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, g_set.arg[k]), path,
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, t->set.arg[k]), path,
               ses_escape(b, sizeof b, err));
       break;
     }
     for (int q = 0; q < n; q++) {
       if (!scn_set_same_field(in[q].canon, in[n].canon)) continue;
-      int seed = q == 0 && (g_set.have_seed || g_set.repeat > 1);
+      int seed = q == 0 && (t->set.have_seed || t->set.repeat > 1);
       fprintf(stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
-              ses_escape(a, sizeof a, g_set.arg[k]), seed ? "--seed" : "--set ",
-              seed ? "" : ses_escape(b, sizeof b, g_set.arg[q - (g_set.have_seed || g_set.repeat > 1)]),
+              ses_escape(a, sizeof a, t->set.arg[k]), seed ? "--seed" : "--set ",
+              seed ? "" : ses_escape(b, sizeof b, t->set.arg[q - (t->set.have_seed || t->set.repeat > 1)]),
               in[n].canon);
       rc = SCN_ESCHEMA;
       break;
@@ -373,7 +326,7 @@ static int check_same_fields(const scn_set_t *st, const char *path) {
 
 /* Loads one scenario with --seed and --set applied (the r-th repeat: seed
  * + r).  0, or -1 with the error printed. */
-static int load_job(job_t *j, int r) {
+static int load_job(const test_cmd_t *t, job_t *j, int r) {
   char err[1024], v[32];
   scn_set_t *st = NULL;
   int rc = scn_set_open(j->path, &st, err, sizeof err);
@@ -382,20 +335,20 @@ static int load_job(job_t *j, int r) {
     return -1;
   }
   rc = scn_set_load(st, &j->s, err, sizeof err);
-  long long seed = g_set.have_seed ? g_set.seed : j->s.has_seed ? j->s.seed : 1;
-  if (rc == SCN_OK && (g_set.have_seed || g_set.repeat > 1)) {
+  long long seed = t->set.have_seed ? t->set.seed : j->s.has_seed ? j->s.seed : 1;
+  if (rc == SCN_OK && (t->set.have_seed || t->set.repeat > 1)) {
     snprintf(v, sizeof v, "%lld", seed + r);
     rc = scn_set_apply(st, "seed", v, err, sizeof err);
     if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) fprintf(stderr, "hugbench: --seed %lld: %s: %s\n", seed + r, j->path, err);
   }
-  if (rc == SCN_OK) rc = check_same_fields(st, j->path);
-  for (int k = 0; rc == SCN_OK && k < g_set.n; k++) {
-    rc = scn_set_apply(st, g_set.key[k], g_set.value[k], err, sizeof err);
+  if (rc == SCN_OK) rc = check_same_fields(t, st, j->path);
+  for (int k = 0; rc == SCN_OK && k < t->set.n; k++) {
+    rc = scn_set_apply(st, t->set.key[k], t->set.value[k], err, sizeof err);
     if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) {
       char a[3 * SCN_SET_VALUE_MAX], e[3 * sizeof err];
-      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, g_set.arg[k]),
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, t->set.arg[k]),
               j->path, ses_escape(e, sizeof e, without_pos(err)));
       rc = SCN_ESCHEMA;
     }
@@ -415,9 +368,9 @@ static int load_job(job_t *j, int r) {
               shell_word(j->command, sizeof j->command, j->path) |
               shell_word(j->command, sizeof j->command, "--seed") |
               shell_word(j->command, sizeof j->command, v);
-    for (int k = 0; k < g_set.n; k++)
+    for (int k = 0; k < t->set.n; k++)
       cut |= shell_word(j->command, sizeof j->command, "--set") |
-             shell_word(j->command, sizeof j->command, g_set.arg[k]);
+             shell_word(j->command, sizeof j->command, t->set.arg[k]);
     if (cut) { /* the record's reproduce line is never a cut command */
       fprintf(stderr, "hugbench: %s: the command that reproduces the run is longer than %zu bytes\n",
               j->path, sizeof j->command - 1);
@@ -430,26 +383,25 @@ static int load_job(job_t *j, int r) {
 
 /* Loads and checks every scenario (and --psu) before anything starts.
  * Returns 0, or 1 when one is bad (each printed). */
-static int load_all(char **paths, int n, const char *out, char **ifs, int nif, int jobs) {
+static int load_all(test_cmd_t *t, char **paths, int n, const char *out, char **ifs, int nif,
+                    int jobs) {
   char err[1024];
   int bad = 0;
   for (int i = 0; i < n; i++) {
-    job_t *j = &g_jobs[i];
+    job_t *j = &t->jobs[i];
     memset(j, 0, sizeof *j);
-    j->fd = -1;
-    j->slot = -1;
     snprintf(j->path, sizeof j->path, "%s", paths[i]);
-    if (load_job(j, i % g_set.repeat) != 0) {
+    if (load_job(t, j, i % t->set.repeat) != 0) {
       bad = 1;
       continue;
     }
-    for (int k = 0; k < i && g_set.repeat == 1; k++)
-      if (!strcmp(g_jobs[k].s.id, j->s.id)) {
+    for (int k = 0; k < i && t->set.repeat == 1; k++)
+      if (!strcmp(t->jobs[k].s.id, j->s.id)) {
         fprintf(stderr, "hugbench: %s: id '%s' is also the id of %s\n", paths[i], j->s.id,
-                g_jobs[k].path);
+                t->jobs[k].path);
         bad = 1;
       }
-    int w = g_set.repeat > 1
+    int w = t->set.repeat > 1
                 ? snprintf(j->dir, sizeof j->dir, "%s/%s-seed%lld", out, j->s.id, j->s.seed)
                 : snprintf(j->dir, sizeof j->dir, "%s/%s", out, j->s.id);
     if (w < 0 || (size_t)w >= sizeof j->dir ||
@@ -460,89 +412,31 @@ static int load_all(char **paths, int n, const char *out, char **ifs, int nif, i
       continue;
     }
     j->duration = j->s.duration;
-    static ses_opts_t o;
-    if (ses_opts_from_scenario(&o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
+    if (ses_opts_from_scenario(&t->o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
       fprintf(stderr, "hugbench: %s\n", err);
       bad = 1;
       continue;
     }
-    if (ses_validate(&o) != 0) bad = 1;
+    if (ses_validate(&t->o) != 0) bad = 1;
     if (j->s.psu.present && jobs > 1)
       for (int k = 0; k < i; k++)
-        if (g_jobs[k].s.psu.present) {
+        if (t->jobs[k].s.psu.present) {
           fprintf(stderr,
                   "hugbench: %s and %s both drive the bench power supply: with -j %d they would "
                   "share it; run them with -j 1\n",
-                  g_jobs[k].path, paths[i], jobs);
+                  t->jobs[k].path, paths[i], jobs);
           bad = 1;
           break;
         }
   }
-  if (g_dds.psu_desc) {
+  if (t->dds.psu_desc) {
     mbio_psu_desc_t d;
-    if (mbio_psu_load(g_dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
+    if (mbio_psu_load(t->dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
       fprintf(stderr, "hugbench: --psu: %s\n", err);
       bad = 1;
     }
   }
   return bad;
-}
-
-/* The scheduler's state: n jobs, at most `jobs` at a time. */
-typedef struct {
-  int n, jobs, nif, tty, quiet;
-  char **ifs;
-  int running, done, next;
-  int slot_busy[64];
-} sched_t;
-
-/* Starts jobs while slots are free; after an interrupt, counts the rest as
- * not run. */
-static void start_ready(sched_t *q) {
-  while (!g_interrupted && q->running < q->jobs && q->next < q->n) {
-    job_t *j = &g_jobs[q->next++];
-    const char *ifname = NULL;
-    for (int k = 0; k < q->jobs; k++)
-      if (!q->slot_busy[k]) {
-        j->slot = k;
-        break;
-      }
-    q->slot_busy[j->slot] = 1;
-    if (q->nif) ifname = q->ifs[j->slot];
-    if (start_job(j, ifname) != 0) {
-      fprintf(stderr, "hugbench: cannot start %s: %s\n", j->s.id, strerror(errno));
-      j->state = 2;
-      j->status = BENCH_EXIT_FAIL;
-      q->done++;
-      continue;
-    }
-    q->running++;
-  }
-  if (g_interrupted && q->next < q->n) /* not started: counted as not run */
-    for (; q->next < q->n; q->next++) {
-      g_jobs[q->next].state = 2;
-      g_jobs[q->next].status = -1;
-      q->done++;
-    }
-}
-
-/* Reads the progress pipes of the running jobs (waits up to 200 ms). */
-static void poll_progress(const sched_t *q) {
-  struct pollfd pf[MAX_SCN];
-  int idx[MAX_SCN], np = 0;
-  for (int i = 0; i < q->n; i++)
-    if (g_jobs[i].state == 1 && g_jobs[i].fd >= 0) {
-      pf[np].fd = g_jobs[i].fd;
-      pf[np].events = POLLIN;
-      idx[np++] = i;
-    }
-  if (np) poll(pf, (nfds_t)np, 200);
-  else {
-    struct timespec ts = {0, 50000000};
-    nanosleep(&ts, NULL);
-  }
-  for (int k = 0; k < np; k++)
-    if (pf[k].revents) read_progress(&g_jobs[idx[k]]);
 }
 
 /* The checks of a run that failed or could not be decided, a line each
@@ -571,98 +465,96 @@ static void failed_checks(const rpt_run_t *r, char *out, size_t cap) {
     k += (size_t)w;
   }
 }
-
-/* Reaps the jobs whose pipe closed; prints each one's verdict line. */
-static void reap_finished(sched_t *q) {
+/* A job ended (or could not start): its verdict line, and its failed checks. */
+static int job_ended(void *ctx, bench_pool_t *p, unsigned i) {
+  test_cmd_t *t = ctx;
+  job_t *j = &t->jobs[i];
+  const bench_pool_job_t *pj = &p->job[i];
   char err[1024];
-  for (int i = 0; i < q->n; i++) {
-    job_t *j = &g_jobs[i];
-    if (j->state != 1 || j->fd >= 0) continue;
-    int st;
-    if (waitpid(j->pid, &st, 0) != j->pid) continue;
-    j->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    j->wall = (double)(mono_ns() - j->t0) * 1e-9;
-    j->state = 2;
-    if (j->slot >= 0) q->slot_busy[j->slot] = 0;
-    q->running--;
-    q->done++;
-    char bmsg[1400] = "";
-    int brc = g_baseline && j->status == 0 ? cli_baseline_check(j->dir, g_baseline, j->s.id,
-                                                                bmsg, sizeof bmsg)
-                                           : 0;
-    if (brc == BENCH_EXIT_OUTPUT) j->status = brc;
-    rpt_run_t r;
-    j->verdict = 2;
-    char reason[600] = "", failed[2048] = "";
-    int no_checks = 0;
-    if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
-      j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
-      j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
-      char e[560];
-      if (r.end_reason && r.end_reason[0])
-        snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
-      no_checks = r.n_checks == 0;
-      failed_checks(&r, failed, sizeof failed);
-      rpt_free_run(&r);
-    }
-    if (j->status != 0 || brc != 0) j->as_expected = 0;
-    if (q->tty) printf("\r\033[K");
-    printf("%-8s %-28s verdict %-5s (expected %s)%s, %.0f s simulated in %.1f s%s%s%s\n",
-           j->as_expected ? "OK" : "NOT OK", j->s.id,
-           j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
-           j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", no_checks ? ", NO CHECKS" : "",
-           j->t, j->wall, j->status ? " (the run itself failed" : "", j->status ? reason : "",
-           j->status ? ")" : "");
-    if (!j->as_expected) fputs(failed, stdout);
-    if (bmsg[0]) printf("         baseline: %s\n", bmsg);
-    fflush(stdout);
+  if (pj->state == BENCH_POOL_FAILED) {
+    fprintf(stderr, "hugbench: cannot start %s: %s\n", j->s.id, strerror(pj->error));
+    j->status = BENCH_EXIT_FAIL;
+    return 0;
   }
+  j->status = WIFEXITED(pj->status) ? WEXITSTATUS(pj->status) : 128 + WTERMSIG(pj->status);
+  char bmsg[1400] = "";
+  int brc = t->baseline && j->status == 0 ? cli_baseline_check(j->dir, t->baseline, j->s.id,
+                                                               bmsg, sizeof bmsg)
+                                          : 0;
+  if (brc == BENCH_EXIT_OUTPUT) j->status = brc;
+  rpt_run_t r;
+  j->verdict = 2;
+  char reason[600] = "", failed[2048] = "";
+  int no_checks = 0;
+  if (rpt_load_run(j->dir, &r, err, sizeof err) == 0) {
+    j->as_expected = rpt_run_outcome(&r) == RPT_PASS;
+    j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
+    char e[560];
+    if (r.end_reason && r.end_reason[0])
+      snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
+    no_checks = r.n_checks == 0;
+    failed_checks(&r, failed, sizeof failed);
+    rpt_free_run(&r);
+  }
+  if (j->status != 0 || brc != 0) j->as_expected = 0;
+  if (t->tty) printf("\r\033[K");
+  printf("%-8s %-28s verdict %-5s (expected %s)%s, %.0f s simulated in %.1f s%s%s%s\n",
+         j->as_expected ? "OK" : "NOT OK", j->s.id,
+         j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
+         j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", no_checks ? ", NO CHECKS" : "",
+         pj->at, pj->wall, j->status ? " (the run itself failed" : "", j->status ? reason : "",
+         j->status ? ")" : "");
+  if (!j->as_expected) fputs(failed, stdout);
+  if (bmsg[0]) printf("         baseline: %s\n", bmsg);
+  fflush(stdout);
+  return 0;
+}
+
+/* After each wait: the progress line, every 250 ms on a terminal, else
+ * every 10 s. */
+static void job_tick(void *ctx, bench_pool_t *p, double now) {
+  test_cmd_t *t = ctx;
+  if (t->quiet || p->running == 0 || now < t->next_show) return;
+  t->next_show = now + (t->tty ? 0.25 : 10.0);
+  show_progress(t, p);
 }
 
 /* Runs every job to its end, `jobs` at a time, with progress.  Once the
  * runner is interrupted, the signal goes on to the running scenarios (a
- * SIGTERM to the runner alone, as a CI timeout sends, must end them too). */
-static void run_jobs(sched_t *q) {
-  uint64_t next_show = 0;
-  int forwarded = 0;
-  while (q->done < q->n) {
-    if (g_interrupted && !forwarded) {
-      forwarded = 1;
-      for (int i = 0; i < q->n; i++)
-        if (g_jobs[i].state == 1) kill(g_jobs[i].pid, g_interrupted);
-    }
-    start_ready(q);
-    if (q->done == q->n) break;
-    poll_progress(q);
-    reap_finished(q);
-    uint64_t now = mono_ns();
-    if (!q->quiet && q->running && now >= next_show) {
-      next_show = now + (q->tty ? 250000000u : 10000000000u);
-      show_progress(g_jobs, q->n, q->tty, q->done);
-    }
-  }
-  if (q->tty) printf("\r\033[K");
+ * SIGTERM to the runner alone, as a CI timeout sends, must end them too);
+ * the ones not started are not run (status -1). */
+static void run_jobs(test_cmd_t *t, int n, int jobs) {
+  bench_pool_cfg_t cfg = {.jobs = jobs, .tick_ms = 200, .child_signal = child_signal,
+                          .child = run_child, .ended = job_ended, .tick = job_tick, .ctx = t};
+  bench_pool_t pool;
+  t->next_show = 0;
+  if (bench_pool_init(&pool, &cfg, t->pool, (unsigned)n) == BENCH_POOL_OK) bench_pool_run(&pool);
+  for (int i = 0; i < n; i++)
+    if (t->pool[i].state == BENCH_POOL_NOT_RUN || t->pool[i].state == BENCH_POOL_WAITING)
+      t->jobs[i].status = -1;
+  if (t->tty) printf("\r\033[K");
 }
 
 /* The JUnit and HTML report of every run that left a record, and the exit
  * status of them all. */
-static int report_all(int n, const char *out, const char *junit, const char *html,
-                      uint64_t t_start) {
+static int report_all(const test_cmd_t *t, int n, const char *out, const char *junit,
+                      const char *html, double t_start) {
+  int sig = bench_pool_caught();
   char err[1024];
   rpt_run_t *runs = calloc(n > 0 ? (size_t)n : 1u, sizeof *runs);
   int nr = 0, ok = 0, rc = BENCH_EXIT_OK;
   for (int i = 0; runs && i < n; i++) {
-    job_t *j = &g_jobs[i];
+    const job_t *j = &t->jobs[i];
     ok += j->as_expected;
     char why[1200];
-    if (j->state == 2 && j->status >= 0 && rpt_load_run(j->dir, &runs[nr], err, sizeof err) == 0) {
+    if (j->status >= 0 && rpt_load_run(j->dir, &runs[nr], err, sizeof err) == 0) {
       nr++;
       continue;
     }
     /* never started, or left no record: in the reports as not run, with why */
     if (j->status < 0)
       snprintf(why, sizeof why, "the suite was interrupted by %s before it started",
-               sig_name(g_interrupted));
+               sig_name(sig));
     else snprintf(why, sizeof why, "its run (exit %d) left no record: %s", j->status, err);
     if (j->status < 0) printf("%-8s %-28s (%s)\n", "NOT RUN", j->s.id, why);
     if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
@@ -672,46 +564,46 @@ static int report_all(int n, const char *out, const char *junit, const char *htm
   for (int i = 0; i < nr; i++) rpt_free_run(&runs[i]);
   free(runs);
   printf("hugbench: %d of %d scenario(s) as expected in %.1f s%s\n", ok, n,
-         (double)(mono_ns() - t_start) * 1e-9, g_interrupted ? " (interrupted)" : "");
+         bench_pool_now() - t_start, sig ? " (interrupted)" : "");
   printf("  JUnit   %s\n  HTML    %s\n", jp, hp);
   if (rc) return rc;
-  if (g_interrupted) return BENCH_EXIT_SIGNAL + g_interrupted;
+  if (sig) return BENCH_EXIT_SIGNAL + sig;
   for (int i = 0; i < n; i++)
-    if (g_jobs[i].status == BENCH_EXIT_OUTPUT) return BENCH_EXIT_OUTPUT; /* a record incomplete */
+    if (t->jobs[i].status == BENCH_EXIT_OUTPUT) return BENCH_EXIT_OUTPUT; /* a record incomplete */
   for (int i = 0; i < n; i++)
-    if (g_jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
+    if (t->jobs[i].status == BENCH_EXIT_CAN) return BENCH_EXIT_CAN;
   for (int i = 0; i < n; i++)
-    if (g_jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
+    if (t->jobs[i].status == BENCH_EXIT_INSTRUMENT) return BENCH_EXIT_INSTRUMENT;
   for (int i = 0; i < n; i++)
-    if (g_jobs[i].status == BENCH_EXIT_CONTROLLER) return BENCH_EXIT_CONTROLLER;
+    if (t->jobs[i].status == BENCH_EXIT_CONTROLLER) return BENCH_EXIT_CONTROLLER;
   for (int i = 0; i < n; i++)
-    if (g_jobs[i].status == BENCH_EXIT_REALTIME) return BENCH_EXIT_REALTIME;
+    if (t->jobs[i].status == BENCH_EXIT_REALTIME) return BENCH_EXIT_REALTIME;
   return ok == n ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
 }
 
-static int run_scenarios(char **paths, int n, const char *out, char **ifs, int nif, int jobs,
-                         const char *junit, const char *html, int quiet) {
+static int run_scenarios(test_cmd_t *t, char **paths, int n, const char *out, char **ifs, int nif,
+                         int jobs, const char *junit, const char *html, int quiet) {
   if (n > MAX_SCN) {
     fprintf(stderr, "hugbench: at most %d scenarios\n", MAX_SCN);
     return BENCH_EXIT_USAGE;
   }
   /* everything is loaded and checked before anything starts */
-  if (load_all(paths, n, out, ifs, nif, jobs)) {
+  if (load_all(t, paths, n, out, ifs, nif, jobs)) {
     fprintf(stderr, "hugbench: nothing was started\n");
     return BENCH_EXIT_INPUT;
   }
-  for (int i = 0; g_baseline && i < n; i++) { /* every baseline there before anything starts */
+  for (int i = 0; t->baseline && i < n; i++) { /* every baseline there before anything starts */
     char bp[PATH_MAX];
     struct stat st;
-    int w = snprintf(bp, sizeof bp, "%s/%s/run.json", g_baseline, g_jobs[i].s.id);
+    int w = snprintf(bp, sizeof bp, "%s/%s/run.json", t->baseline, t->jobs[i].s.id);
     if (w < 0 || (size_t)w >= sizeof bp) {
       fprintf(stderr, "hugbench: --baseline %s: the path is too long\nhugbench: nothing was started\n",
-              g_baseline);
+              t->baseline);
       return BENCH_EXIT_INPUT;
     }
     if (stat(bp, &st) != 0) {
       fprintf(stderr, "hugbench: --baseline: %s: no baseline for %s (%s)\nhugbench: nothing was "
-                      "started\n", bp, g_jobs[i].s.id, strerror(errno));
+                      "started\n", bp, t->jobs[i].s.id, strerror(errno));
       return BENCH_EXIT_INPUT;
     }
   }
@@ -726,16 +618,17 @@ static int run_scenarios(char **paths, int n, const char *out, char **ifs, int n
   /* one writer at a time in OUT: a second suite is refused, not mixed in */
   int lock = ses_lock_dir(out);
   if (lock < 0) return BENCH_EXIT_OUTPUT;
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
-  sched_t q = {.n = n, .jobs = jobs, .nif = nif, .ifs = ifs, .quiet = quiet};
-  q.tty = isatty(1) && !quiet;
-  uint64_t t_start = mono_ns();
+  bench_pool_catch(NULL); /* SIGINT and SIGTERM, from here to the exit */
+  t->ifs = ifs;
+  t->nif = nif;
+  t->quiet = quiet;
+  t->tty = isatty(1) && !quiet;
+  double t_start = bench_pool_now();
   if (!quiet)
     printf("hugbench: %d scenario(s), %d at a time, on %s; run directories in %s/\n", n, jobs,
            nif ? "CAN interfaces" : "the in-process lockstep bus", out);
-  run_jobs(&q);
-  int rc = report_all(n, out, junit, html, t_start);
+  run_jobs(t, n, jobs);
+  int rc = report_all(t, n, out, junit, html, t_start);
   close(lock);
   return rc;
 }
@@ -791,7 +684,7 @@ static int filter_keeps(const scn_scenario_t *s, const char *expr) {
 }
 
 static int by_id(const void *a, const void *b) {
-  const job_t *x = &g_jobs[*(const int *)a], *y = &g_jobs[*(const int *)b];
+  const job_t *x = *(const job_t *const *)a, *y = *(const job_t *const *)b;
   int c = strcmp(x->s.id, y->s.id);
   return c ? c : strcmp(x->path, y->path);
 }
@@ -800,46 +693,48 @@ static int by_id(const void *a, const void *b) {
  * slices: entries [(K-1) n / N, K n / N)); --list prints what is left.
  * Reads every file (the loader's checks: a bad one stops everything).
  * Returns the new count of paths, or minus an exit status. */
-static int select_scenarios(char **paths, int n, const char *filter, int k, int nshard, int list) {
+static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filter, int k,
+                            int nshard, int list) {
   char err[1024];
+  const job_t *ord[MAX_SCN];
   int idx[MAX_SCN], m = 0, bad = 0;
   for (int i = 0; i < n; i++) {
-    job_t *j = &g_jobs[i];
+    job_t *j = &t->jobs[i];
     snprintf(j->path, sizeof j->path, "%s", paths[i]);
     if (scn_load(paths[i], &j->s, err, sizeof err) != SCN_OK) {
       fprintf(stderr, "hugbench: %s\n", err);
       bad = 1;
     } else if (!filter || filter_keeps(&j->s, filter)) {
-      idx[m++] = i;
+      ord[m++] = j;
     }
   }
   if (bad) {
     fprintf(stderr, "hugbench: nothing was started\n");
     return -BENCH_EXIT_INPUT;
   }
-  qsort(idx, (size_t)m, sizeof idx[0], by_id);
+  qsort(ord, (size_t)m, sizeof ord[0], by_id);
+  for (int i = 0; i < m; i++) idx[i] = (int)(ord[i] - t->jobs);
   int lo = 0, hi = m;
   if (nshard > 0) {
     lo = (int)((long)(k - 1) * m / nshard);
     hi = (int)((long)k * m / nshard);
   }
-  static char *sel[MAX_SCN];
+  char *sel[MAX_SCN];
   int out = 0;
   for (int i = lo; i < hi; i++) sel[out++] = paths[idx[i]];
   if (list) {
     for (int i = lo; i < hi; i++) {
-      const scn_scenario_t *s = &g_jobs[idx[i]].s;
+      const scn_scenario_t *s = &t->jobs[idx[i]].s;
       printf("%s\t", s->id);
-      for (unsigned t = 0; t < s->n_tags; t++) printf("%s%s", t ? "," : "", s->tags[t]);
+      for (unsigned q = 0; q < s->n_tags; q++) printf("%s%s", q ? "," : "", s->tags[q]);
       printf("%s\t", s->n_tags ? "" : "-");
-      for (unsigned t = 0; t < s->n_requirements; t++)
-        printf("%s%s", t ? "," : "", s->requirements[t]);
-      printf("%s\t%s\n", s->n_requirements ? "" : "-", g_jobs[idx[i]].path);
+      for (unsigned q = 0; q < s->n_requirements; q++)
+        printf("%s%s", q ? "," : "", s->requirements[q]);
+      printf("%s\t%s\n", s->n_requirements ? "" : "-", t->jobs[idx[i]].path);
     }
   }
   /* the paths (list_dir's) that the filter or the shard dropped */
-  static unsigned char kept[MAX_SCN];
-  memset(kept, 0, sizeof kept);
+  unsigned char kept[MAX_SCN] = {0};
   for (int i = lo; i < hi; i++) kept[idx[i]] = 1;
   for (int i = 0; i < n; i++)
     if (!kept[i]) free(paths[i]);
@@ -851,22 +746,14 @@ static int select_scenarios(char **paths, int n, const char *filter, int k, int 
   return out;
 }
 
-/* The command line of test and suite, once parsed. */
-typedef struct {
-  const char *out, *junit, *html, *filter;
-  char iflist[512];
-  char *ifs[MAX_IF];
-  int nif, jobs, quiet, list, shard_k, shard_n;
-} test_args_t;
-
 /* One option of test/suite: -1 to go on, else the exit status. */
-static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
+static int test_option(test_cmd_t *t, int c, const char *cmd, int suite, test_args_t *a) {
   switch (c) {
   case 'o': a->out = optarg; break;
   case 'i':
     snprintf(a->iflist, sizeof a->iflist, "%s", optarg);
-    for (char *t = strtok(a->iflist, ","); t && a->nif < MAX_IF; t = strtok(NULL, ","))
-      a->ifs[a->nif++] = t;
+    for (char *w = strtok(a->iflist, ","); w && a->nif < MAX_IF; w = strtok(NULL, ","))
+      a->ifs[a->nif++] = w;
     if (a->nif == 0) {
       fprintf(stderr, "hugbench %s: --if: no interface\n", cmd);
       return BENCH_EXIT_USAGE;
@@ -885,7 +772,7 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
   case 'J': a->junit = optarg; break;
   case 'H': a->html = optarg; break;
   case 'q': a->quiet = 1; break;
-  case 'P': g_dds.psu_desc = optarg; break;
+  case 'P': t->dds.psu_desc = optarg; break;
   case 'W': {
     char *end;
     double x = strtod(optarg, &end);
@@ -894,11 +781,11 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
                       "seconds\n", cmd, optarg);
       return BENCH_EXIT_USAGE;
     }
-    g_dds.lockstep_timeout = x;
+    t->dds.lockstep_timeout = x;
     break;
   }
   case 'h': test_help(cmd); return BENCH_EXIT_OK;
-  case 0x1306: g_baseline = optarg; break;
+  case 0x1306: t->baseline = optarg; break;
   case 0x1300: {
     char *end;
     errno = 0;
@@ -907,24 +794,24 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
       fprintf(stderr, "hugbench %s: --seed: '%s' is not an integer\n", cmd, optarg);
       return BENCH_EXIT_USAGE;
     }
-    g_set.have_seed = 1;
-    g_set.seed = v;
+    t->set.have_seed = 1;
+    t->set.seed = v;
     break;
   }
   case 0x1301: {
     char why[128];
-    if (g_set.n == MAX_SETS) {
+    if (t->set.n == MAX_SETS) {
       fprintf(stderr, "hugbench %s: at most %d --set\n", cmd, MAX_SETS);
       return BENCH_EXIT_USAGE;
     }
-    if (scn_set_split(optarg, g_set.key[g_set.n], sizeof g_set.key[0], g_set.value[g_set.n],
-                      sizeof g_set.value[0], why, sizeof why) != 0) {
+    if (scn_set_split(optarg, t->set.key[t->set.n], sizeof t->set.key[0], t->set.value[t->set.n],
+                      sizeof t->set.value[0], why, sizeof why) != 0) {
       char q[3 * SCN_SET_VALUE_MAX];
       fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd,
               ses_escape(q, sizeof q, optarg), why);
       return BENCH_EXIT_INPUT;
     }
-    g_set.arg[g_set.n++] = optarg;
+    t->set.arg[t->set.n++] = optarg;
     break;
   }
   case 0x1302: {
@@ -935,7 +822,7 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
               MAX_REPEAT);
       return BENCH_EXIT_USAGE;
     }
-    g_set.repeat = (int)v;
+    t->set.repeat = (int)v;
     break;
   }
   case 0x1303:
@@ -952,16 +839,16 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
     break;
   case 0x1100:
   case 0x1101:
-    if (ses_rt_limits_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
-    if (c == 0x1100) g_rt_overruns_set = 1;
-    else g_rt_latency_set = 1;
+    if (ses_rt_limits_option(&t->dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (c == 0x1100) t->rt_overruns_set = 1;
+    else t->rt_latency_set = 1;
     break;
   case 0x1200:
   case 0x1201:
-    if (ses_can_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (ses_can_option(&t->dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
     break;
   default:
-    if (ses_dds_option(&g_dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
+    if (ses_dds_option(&t->dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
     break;
   }
   return -1;
@@ -969,7 +856,8 @@ static int test_option(int c, const char *cmd, int suite, test_args_t *a) {
 
 /* The scenario files named (test) or found in the folders (suite), then
  * the suite's selection; their count, or minus an exit status. */
-static int collect_paths(int argc, char **argv, int suite, const test_args_t *a, char **paths) {
+static int collect_paths(test_cmd_t *t, int argc, char **argv, int suite, const test_args_t *a,
+                         char **paths) {
   int n = 0;
   for (int i = optind; i < argc; i++) {
     if (!suite) {
@@ -999,25 +887,25 @@ static int collect_paths(int argc, char **argv, int suite, const test_args_t *a,
     }
     n += k;
   }
-  if (suite) n = select_scenarios(paths, n, a->filter, a->shard_k, a->shard_n, a->list);
+  if (suite) n = select_scenarios(t, paths, n, a->filter, a->shard_k, a->shard_n, a->list);
   return n;
 }
 
 /* --repeat: each scenario repeat times in a row (seeds seed, seed + 1, ...);
  * the new count, or minus an exit status. */
-static int expand_repeats(char **paths, int n, const char *cmd) {
-  if (g_set.repeat <= 1) return n;
-  if ((long)n * g_set.repeat > MAX_SCN) {
+static int expand_repeats(const test_cmd_t *t, char **paths, int n, const char *cmd) {
+  if (t->set.repeat <= 1) return n;
+  if ((long)n * t->set.repeat > MAX_SCN) {
     fprintf(stderr, "hugbench %s: at most %d runs (%d scenario(s) x --repeat %d)\n", cmd, MAX_SCN,
-            n, g_set.repeat);
+            n, t->set.repeat);
     return -BENCH_EXIT_USAGE;
   }
   for (int i = n - 1; i >= 0; i--)
-    for (int r = g_set.repeat - 1; r >= 0; r--) paths[i * g_set.repeat + r] = paths[i];
-  return n * g_set.repeat;
+    for (int r = t->set.repeat - 1; r >= 0; r--) paths[i * t->set.repeat + r] = paths[i];
+  return n * t->set.repeat;
 }
 
-static int test_main(int argc, char **argv, int suite) {
+static int test_with(test_cmd_t *t, int argc, char **argv, int suite) {
   const char *cmd = suite ? "suite" : "test";
   static const struct option opts[] = {
       {"out", required_argument, 0, 'o'},  {"if", required_argument, 0, 'i'},
@@ -1031,31 +919,39 @@ static int test_main(int argc, char **argv, int suite) {
       {"baseline", required_argument, 0, 0x1306},
       SES_DDS_LONGOPTS,                    SES_RT_LIMITS_LONGOPTS, SES_CAN_LONGOPTS,
       {0, 0, 0, 0}};
-  ses_opts_default(&g_dds);
-  static test_args_t a;
-  memset(&a, 0, sizeof a);
-  a.out = "test-runs";
-  a.jobs = 1;
-  g_set.n = 0;
-  g_set.have_seed = 0;
-  g_set.repeat = 1;
-  g_baseline = NULL;
+  test_args_t *a = &t->a;
+  ses_opts_default(&t->dds);
+  a->out = "test-runs";
+  a->jobs = 1;
+  t->set.repeat = 1;
   optind = 1;
   int c;
   while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
-    int rc = test_option(c, cmd, suite, &a);
+    int rc = test_option(t, c, cmd, suite, a);
     if (rc >= 0) return rc;
   }
   if (optind >= argc) {
     fprintf(stderr, "hugbench %s: no %s (see --help)\n", cmd, suite ? "folder" : "scenario file");
     return BENCH_EXIT_USAGE;
   }
-  static char *paths[MAX_SCN];
-  int n = collect_paths(argc, argv, suite, &a, paths);
+  char *paths[MAX_SCN];
+  int n = collect_paths(t, argc, argv, suite, a, paths);
   if (n < 0) return -n;
-  if (a.list) return BENCH_EXIT_OK;
-  if ((n = expand_repeats(paths, n, cmd)) < 0) return -n;
-  return run_scenarios(paths, n, a.out, a.ifs, a.nif, a.jobs, a.junit, a.html, a.quiet);
+  if (a->list) return BENCH_EXIT_OK;
+  if ((n = expand_repeats(t, paths, n, cmd)) < 0) return -n;
+  return run_scenarios(t, paths, n, a->out, a->ifs, a->nif, a->jobs, a->junit, a->html, a->quiet);
+}
+
+static int test_main(int argc, char **argv, int suite) {
+  test_cmd_t *t = calloc(1, sizeof *t);
+  if (!t) {
+    fprintf(stderr, "hugbench: out of memory\n");
+    return BENCH_EXIT_OUTPUT;
+  }
+  int rc = test_with(t, argc, argv, suite);
+  for (int i = 0; i < MAX_SCN; i++) free(t->jobs[i].veh);
+  free(t);
+  return rc;
 }
 
 int cmd_test(int argc, char **argv) {

@@ -169,8 +169,9 @@ typedef void (*camp_progress_fn)(void *ctx, const camp_run_t *r, unsigned done, 
  * no more start.  Returns the number of runs that ended, a negative CAMP_E*
  * (the message in err: a path too long, a folder in the way), or -(128 + N)
  * when interrupted by signal N (after the running children ended).  Blocks
- * until they are done.  Installs its own SIGINT and SIGTERM handlers
- * meanwhile (restored after). */
+ * until they are done.  The runs are jobs of the job pool
+ * (hug/bench_pool.h), whose SIGINT and SIGTERM handlers it installs
+ * meanwhile (restored after); N is the first signal caught. */
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
                    const char *runner, camp_progress_fn progress, void *ctx, char *err,
                    size_t errlen);
