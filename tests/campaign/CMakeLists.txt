@@ -2,7 +2,8 @@
 # (100,000 runs x 16 parameters), the truncnormal draws' moments, a local
 # campaign with -j 1 and -j 2 and its reproduce commands, the drag
 # sensitivity, and the same on a single-node Slurm cluster (label slurm,
-# skipped without Slurm).
+# skipped without Slurm); the job pool's unit tests, and a campaign
+# interrupted then resumed.
 add_test(NAME campaign_loader
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loader_errors.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loader)

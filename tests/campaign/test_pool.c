@@ -2,7 +2,9 @@
  * every one of them used, every exit collected by index whatever order the
  * jobs end in, shell commands as jobs, progress reports, a signal that
  * stops the pool (forwarded, the rest not run), a callback that stops it. */
+#ifndef _GNU_SOURCE /* pipe2, ppoll; the build may define it for every file */
 #define _GNU_SOURCE
+#endif
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

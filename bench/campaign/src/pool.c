@@ -3,7 +3,9 @@
  * collected through pidfds, their progress through pipes, SIGINT and
  * SIGTERM forwarded (hug/bench_pool.h).
  */
+#ifndef _GNU_SOURCE /* pipe2, ppoll; the build may define it for every file */
 #define _GNU_SOURCE
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
