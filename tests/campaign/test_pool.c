@@ -76,6 +76,7 @@ static void tick_release(void *ctx, bench_pool_t *p, double now) {
   (void)now;
   while ((k = read(c->started[0], b, sizeof b)) > 0) c->n_started += (unsigned)k;
   unsigned alive = c->n_started - c->n_ended;
+  assert_true(alive <= (unsigned)p->cfg.jobs); /* never more than jobs at a time */
   if (alive > c->max_alive) c->max_alive = alive;
   unsigned left = p->n - c->n_ended;
   unsigned want = left < (unsigned)p->cfg.jobs ? left : (unsigned)p->cfg.jobs;
