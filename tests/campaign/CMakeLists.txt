@@ -2,7 +2,8 @@
 # (100,000 runs x 16 parameters), the truncnormal draws' moments, a local
 # campaign with -j 1 and -j 2 and its reproduce commands, the drag
 # sensitivity, and the same on a single-node Slurm cluster (label slurm,
-# skipped without Slurm).
+# skipped without Slurm); the job pool's unit tests, and a campaign
+# interrupted then resumed.
 add_test(NAME campaign_loader
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loader_errors.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loader)
@@ -24,6 +25,14 @@ foreach(_case escape deep lock shard inputs slurm-args)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/guard-${_case} ${_case})
   set_tests_properties(campaign_guard_${_case} PROPERTIES LABELS "cli" TIMEOUT 120)
 endforeach()
+# campaign run -j 2 interrupted (SIGINT, SIGTERM) while a run hangs: what
+# ended is kept, resume gives the campaign.json of a run without a stop
+foreach(_sig INT TERM)
+  add_test(NAME campaign_interrupt_${_sig}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:hugbench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt-${_sig} ${_sig})
+  set_tests_properties(campaign_interrupt_${_sig} PROPERTIES LABELS "cli" TIMEOUT 180)
+endforeach()
 add_test(NAME campaign_baseline
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/baseline.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/baseline)
@@ -33,6 +42,10 @@ add_test(NAME campaign_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:hugbench>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# the job pool of suite -j and campaign run -j (hug/bench_pool.h): limits,
+# every exit collected, order, shell commands, progress, signals, stops
+hug_test(test_pool)
+target_link_libraries(test_pool PRIVATE hug_bench_campaign)
 # truncnormal draws against the truncated normal's analytic moments (GSL)
 hug_test(test_truncnormal)
 target_link_libraries(test_truncnormal PRIVATE hug_bench_campaign PkgConfig::GSL)
