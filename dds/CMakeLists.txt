@@ -27,6 +27,12 @@ idlc_generate(TARGET hug_dds_types FILES ${HUG_IDL_DIR}/hugbench.idl ${HUG_IDL_D
 idlc_generate(TARGET hug_ros2_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_std.idl
   WARNINGS no-implicit-extensibility)
 
+# idlc's targets carry the generated C as interface sources: linked PUBLIC,
+# every program and test that links hug_dds would compile them again.  They
+# are compiled once, into hug_dds (linked PRIVATE), and only their headers
+# are passed on.
 add_library(hug_dds STATIC src/ddspub.c src/lopin.c src/ros2std.c)
-target_include_directories(hug_dds PUBLIC include)
-target_link_libraries(hug_dds PUBLIC hug_dds_types hug_ros2_types CycloneDDS::ddsc m PRIVATE hug_warnings)
+target_include_directories(hug_dds PUBLIC include
+  $<TARGET_PROPERTY:hug_dds_types,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:hug_ros2_types,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(hug_dds PUBLIC CycloneDDS::ddsc m PRIVATE hug_dds_types hug_ros2_types hug_warnings)

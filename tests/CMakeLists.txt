@@ -19,12 +19,13 @@ set(HUG_TEST_COSTS
   test_modbus=17 realtime_honest=15 scenario_determinism=15)
 # The label "long": the tests that, under the sanitizers, spend minutes
 # repeating at length what shorter tests already run there (48-run
-# campaigns, the real Slurm, the reports read by Chromium and junitparser).
+# campaigns, the real Slurm daemons, the reports read by Chromium and
+# junitparser).
 # CI's sanitizer stage leaves them out (.ci/sanitizers: -LE); they run in
 # every plain suite, and `ctest --test-dir build-asan -L long` runs them
 # sanitized.
 set(HUG_LONG_TESTS campaign_local campaign_slurm campaign_sensitivity report_chromium
-  report_junit)
+  report_junit slurm_cluster)
 # hug_costs() (called at the end of each tests/ folder, by hug_pin_dds() or
 # by itself) gives the folder's tests of HUG_TEST_COSTS their COST, and
 # those of HUG_LONG_TESTS the label "long".
@@ -129,7 +130,16 @@ foreach(case csv late ros2 nodds sigint peergone loopback screen plain tworuns u
   add_test(NAME dds_run_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/dds_run.py ${case}
             $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds-runs)
-  set_tests_properties(dds_run_${case} PROPERTIES LABELS "dds;tsan" TIMEOUT 300)
+  set_tests_properties(dds_run_${case} PROPERTIES LABELS "dds" TIMEOUT 300)
+endforeach()
+# Under ThreadSanitizer (label tsan): the runs whose threads meet in other
+# ways -- a late and a vanishing peer, two runs on one domain, the loopback
+# pin, a signal mid-run, a refused option.  The others differ from these in
+# what the monitor prints or how the topics are named (csv, screen, plain,
+# ros2), or have no feed thread at all (nodds): the same threads, already
+# seen by these.
+foreach(case late sigint peergone loopback tworuns usage)
+  set_property(TEST dds_run_${case} APPEND PROPERTY LABELS tsan)
 endforeach()
 # The standard ROS 2 messages of a run with --ros2-names --native-names, read
 # by a subscriber built from their IDL and Cyclone alone (tests/dds/ros2_std_sub.c)

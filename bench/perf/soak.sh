@@ -34,9 +34,17 @@ args=(run --clock "$clock" --duration "$dur" --priority 0 --telemetry-rate 1 --t
 # bench.  HUG_SOAK_SANITIZED=1 (the sanitizer build's soak) turns the
 # quarantine off for this run, so memory measures the bench; LeakSanitizer
 # still checks at the exit, and use after free is the other tests' to find.
+# "Flat" is the end within 2 MiB of the level after the warm-up.  ASan's own
+# allocator, even without its quarantine, keeps caches per size class and
+# thread that go on filling for a while after the warm-up (about 2 MiB in
+# two simulated hours, where the plain build stays within a page): under
+# the sanitizer the bound is 4 MiB, still far below a leak of the run's
+# rates (a sample or a frame lost per cycle: megabytes a minute).
+slack=2048
 if [ "${HUG_SOAK_SANITIZED:-}" = 1 ]; then
   export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0:thread_local_quarantine_size_kb=0"
-  echo "soak: sanitizer build: ASAN_OPTIONS=$ASAN_OPTIONS"
+  slack=4096
+  echo "soak: sanitizer build: ASAN_OPTIONS=$ASAN_OPTIONS; memory bound $slack KiB"
 fi
 "$hb" "${args[@]}" >"$out/stdout.txt" 2>"$out/stderr.txt" &
 pid=$!
@@ -69,7 +77,7 @@ echo "  descriptors      after warm-up $fds_w, end $fds_e"
 grep -E "^  (simulated|cycles|wake latency|CAN|Modbus|writer overrun|record)" "$out/run/summary.txt"
 check "[ $rc -eq 0 ]" "the run completed (exit $rc)"
 check "[ \"${sim%.*}\" -ge $((${dur%.*} - 1)) ]" "simulated $sim s of $dur s"
-check "[ $((rss_e - rss_w)) -le 2048 ]" "memory flat: end - warm-up = $((rss_e - rss_w)) KiB (<= 2048)"
+check "[ $((rss_e - rss_w)) -le $slack ]" "memory flat: end - warm-up = $((rss_e - rss_w)) KiB (<= $slack)"
 check "[ $fds_e -le $fds_w ]" "no descriptor leaked ($fds_w -> $fds_e)"
 check "grep -q '\"complete\": true' \"$out/run/run.json\"" "run.json complete"
 # counters that only grow: never backwards from one telemetry row to the next

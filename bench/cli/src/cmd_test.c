@@ -709,6 +709,7 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
   }
   if (bad) {
     fprintf(stderr, "hugbench: nothing was started\n");
+    for (int i = 0; i < n; i++) free(paths[i]); /* list_dir's, none kept */
     return -BENCH_EXIT_INPUT;
   }
   qsort(ord, (size_t)m, sizeof ord[0], by_id);
@@ -869,6 +870,11 @@ static int collect_paths(test_cmd_t *t, int argc, char **argv, int suite, const 
       continue;
     }
     int k = list_dir(argv[i], paths + n, MAX_SCN - n);
+    if (k <= 0) { /* nothing kept: what the folders before gave is freed */
+      int e = errno;
+      for (int j = 0; j < n; j++) free(paths[j]);
+      errno = e;
+    }
     if (k < 0 && errno == E2BIG) {
       fprintf(stderr, "hugbench suite: %s: more than %d scenarios in all\nhugbench: nothing was started\n",
               argv[i], MAX_SCN);
@@ -933,12 +939,18 @@ static int test_with(test_cmd_t *t, int argc, char **argv, int suite) {
     fprintf(stderr, "hugbench %s: no %s (see --help)\n", cmd, suite ? "folder" : "scenario file");
     return BENCH_EXIT_USAGE;
   }
-  char *paths[MAX_SCN];
+  char *paths[MAX_SCN], *owned[MAX_SCN];
   int n = collect_paths(t, argc, argv, suite, a, paths);
   if (n < 0) return -n;
-  if (a->list) return BENCH_EXIT_OK;
-  if ((n = expand_repeats(t, paths, n, cmd)) < 0) return -n;
-  return run_scenarios(t, paths, n, a->out, a->ifs, a->nif, a->jobs, a->junit, a->html, a->quiet);
+  /* a suite's paths are its own (the folders' names, allocated); a test's
+   * are the command line's */
+  int n_owned = suite ? n : 0, rc;
+  for (int i = 0; i < n_owned; i++) owned[i] = paths[i];
+  if (a->list) rc = BENCH_EXIT_OK;
+  else if ((n = expand_repeats(t, paths, n, cmd)) < 0) rc = -n;
+  else rc = run_scenarios(t, paths, n, a->out, a->ifs, a->nif, a->jobs, a->junit, a->html, a->quiet);
+  for (int i = 0; i < n_owned; i++) free(owned[i]);
+  return rc;
 }
 
 static int test_main(int argc, char **argv, int suite) {
