@@ -26,6 +26,14 @@ add_test(NAME vcan_native COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh $
 set_tests_properties(vcan_native PROPERTIES LABELS "vcan-runner" TIMEOUT 1800 SKIP_RETURN_CODE 77
   RUN_SERIAL TRUE
   ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=native;HUG_VCAN_TIMEOUT=1700")
+# A UML's every system call is a round of context switches between its
+# kernel and the process: shared with other tests, a batch waits on each one
+# and takes two to three times as long.  The two batches therefore run alone,
+# side by side: `a` asks for two processors and `b` for one, which is the
+# suite's three (README: ctest -j3), and both start first (their COST), so
+# nothing else runs beside them; the other tests follow, three at a time.
+set(hug_uml_procs_a 2)
+set(hug_uml_procs_b 1)
 foreach(part a b)
   if(part STREQUAL "a")
     set(select -R ${HUG_VCAN_UML_FIRST})
@@ -35,7 +43,7 @@ foreach(part a b)
   add_test(NAME vcan_uml_${part}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan.sh ${CMAKE_BINARY_DIR} ${select})
   set_tests_properties(vcan_uml_${part} PROPERTIES LABELS "vcan-runner" TIMEOUT 1800
-    SKIP_RETURN_CODE 77
+    SKIP_RETURN_CODE 77 PROCESSORS ${hug_uml_procs_${part}}
     ENVIRONMENT "HUG_CTEST=${CMAKE_CTEST_COMMAND};HUG_VCAN_MODE=uml;HUG_VCAN_TIMEOUT=1700")
 endforeach()
 
