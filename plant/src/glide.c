@@ -34,13 +34,17 @@ void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *si
   *yaw = f[5];
 }
 
-/* D/L - tan|zeta| on the side s (+1 dive, -1 climb) at |alpha| = a. */
-static double ratio_residual(const plant_model_t *m, double s, double a, double target) {
+double plant_glide_drag_over_lift(const plant_model_t *m, double s, double a) {
   double L, D, M;
   plant_glide_coefficients(m, s * a, &L, &D, &M);
   L *= s;
   if (!(L > 0.0)) return (double)INFINITY;
-  return D / L - target;
+  return D / L;
+}
+
+/* D/L - tan|zeta| on the side s (+1 dive, -1 climb) at |alpha| = a. */
+static double ratio_residual(const plant_model_t *m, double s, double a, double target) {
+  return plant_glide_drag_over_lift(m, s, a) - target;
 }
 
 static int solve_alpha(const plant_model_t *m, double zeta, double *alpha) {

@@ -310,19 +310,14 @@ static void print_modes(const plant_model_t *m, const plant_glide_t *g) {
            atan2(md.turn_per_rudder[0] * CLI_DEG, g->speed) / CLI_DEG);
 }
 
-/* D/L at |alpha| = a on the side s (+1 dive, -1 climb): tan of the path
- * angle a steady glide at that angle of attack flies; +inf where the lift
- * does not hold the side. */
+/* plant_glide_drag_over_lift as GSL's function of alpha. */
 typedef struct {
   const plant_model_t *m;
   double s;
 } ratio_ctx_t;
 static double drag_over_lift(double a, void *p) {
   const ratio_ctx_t *c = p;
-  double L, D, M;
-  plant_glide_coefficients(c->m, c->s * a, &L, &D, &M);
-  L *= c->s;
-  return L > 0.0 ? D / L : (double)INFINITY;
+  return plant_glide_drag_over_lift(c->m, c->s, a);
 }
 
 /* The shallowest steady glide on side s: the least D/L over the angle of

@@ -493,6 +493,10 @@ int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed,
  * analysis and the simulation agree. */
 void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
                               double *moment);
+/* D/L on the side s (+1 dive, -1 climb) at |alpha| = a: the tan of the
+ * path angle a steady glide at that angle of attack flies; +inf where the
+ * lift does not hold that side. */
+double plant_glide_drag_over_lift(const plant_model_t *m, double s, double a);
 /* Unit-speed side force (N per (m/s)^2, +y) and yaw moment (N m per
  * (m/s)^2, about the origin, Munk moment included) at sideslip beta
  * (velocity (cos beta, sin beta, 0) relative to the water), rates and
