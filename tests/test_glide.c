@@ -30,8 +30,10 @@ static void test_figure11_maximum(void **state) {
   double a = 1 * DEG, b = 89 * DEG, g = (sqrt(5.0) - 1) / 2;
   double c = b - g * (b - a), d = a + g * (b - a);
   while (b - a > 1e-10) {
-    if (f11(c) > f11(d)) b = d;
-    else a = c;
+    if (f11(c) > f11(d))
+      b = d;
+    else
+      a = c;
     c = b - g * (b - a);
     d = a + g * (b - a);
   }
@@ -76,16 +78,17 @@ static void test_table2(void **state) {
     double a_w = 2 * TEST_PI * ar_w / (2 + sqrt(ar_w * ar_w * (1 + pow(tan(P.wing_sweep), 2)) + 4));
     double a_t = 2 * TEST_PI * ar_t / (2 + sqrt(ar_t * ar_t * (1 + pow(tan(P.tail_sweep), 2)) + 4));
     double deda = 2 * a_w / (TEST_PI * ar_w);
-    double slope = a_w * P.wing_area + a_t * P.tail_area * (1 - deda) +
-                   P.hull.d * P.hull.d * P.c_body_lift;
+    double slope =
+        a_w * P.wing_area + a_t * P.tail_area * (1 - deda) + P.hull.d * P.hull.d * P.c_body_lift;
     double q = 0.5 * P.trim_density * g[i].speed * g[i].speed;
     double alpha_hand = g[i].lift / (q * slope);
     printf("# %.0f deg glide: alpha %.3f deg (by hand %.3f; Table 2 %.2f), Vx %.4f m/s (Table 2 "
-           "%.2f)\n", rows[i][0], g[i].alpha / DEG, alpha_hand / DEG, rows[i][1], g[i].horizontal,
-           rows[i][2]);
+           "%.2f)\n",
+           rows[i][0], g[i].alpha / DEG, alpha_hand / DEG, rows[i][1], g[i].horizontal, rows[i][2]);
     assert_rel(g[i].alpha, alpha_hand, 0.02, "angle of attack against lifting-surface theory");
   }
-  assert_rel(g[0].horizontal, 0.78, 1e-5, "35 deg: Table 2's horizontal speed"); /* cd_axial to 6 digits */
+  assert_rel(g[0].horizontal, 0.78, 1e-5,
+             "35 deg: Table 2's horizontal speed"); /* cd_axial to 6 digits */
   double eq7 = 0.78 * f11(30 * DEG) / f11(35 * DEG);
   assert_rel(g[1].horizontal, eq7, 0.01, "30 deg: eq. 7 with one drag coefficient");
 }
@@ -210,10 +213,13 @@ static void test_cycle_distance(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_figure11_maximum), cmocka_unit_test(test_table2),
+      cmocka_unit_test(test_figure11_maximum),
+      cmocka_unit_test(test_table2),
       cmocka_unit_test(test_calibration_reproduces_file),
-      cmocka_unit_test(test_polar_fit_recovers), cmocka_unit_test(test_trend_and_symmetry),
-      cmocka_unit_test(test_slocum_graver),    cmocka_unit_test(test_cycle_distance),
+      cmocka_unit_test(test_polar_fit_recovers),
+      cmocka_unit_test(test_trend_and_symmetry),
+      cmocka_unit_test(test_slocum_graver),
+      cmocka_unit_test(test_cycle_distance),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

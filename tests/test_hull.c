@@ -42,8 +42,10 @@ static void test_hull_continuity(void **state) {
   (void)state;
   /* the profile is continuous at the nose/body and body/tail joins */
   double ln = P.hull.a - P.hull.a_offset, lf = ln + P.hull.b, e = 1e-7;
-  assert_abs(plant_hull_radius(&P.hull, ln - e), plant_hull_radius(&P.hull, ln + e), 1e-5, "nose join");
-  assert_abs(plant_hull_radius(&P.hull, lf - e), plant_hull_radius(&P.hull, lf + e), 1e-6, "tail join");
+  assert_abs(plant_hull_radius(&P.hull, ln - e), plant_hull_radius(&P.hull, ln + e), 1e-5,
+             "nose join");
+  assert_abs(plant_hull_radius(&P.hull, lf - e), plant_hull_radius(&P.hull, lf + e), 1e-6,
+             "tail join");
   /* Myring's tail (eq. 2 corrected) closes at xi = l_f + c with slope -tan(theta) */
   plant_myring_t h = P.hull;
   h.c_offset = 0.0;
@@ -104,8 +106,8 @@ static void test_mass_moves(void **state) {
   assert_abs(b.r_G[0] - a.r_G[0], P.moving.mass * 0.05 / a.mass, 1e-12, "CG shift");
   /* eq. 26: parallel axes; I_yy grows by m_m ((x+dx)^2 - x^2) about the origin */
   double x0 = P.moving.r[0];
-  assert_abs(b.I_O[1][1] - a.I_O[1][1], P.moving.mass * ((x0 + 0.05) * (x0 + 0.05) - x0 * x0),
-             1e-9, "I_yy");
+  assert_abs(b.I_O[1][1] - a.I_O[1][1], P.moving.mass * ((x0 + 0.05) * (x0 + 0.05) - x0 * x0), 1e-9,
+             "I_yy");
   assert_abs(b.I_O[0][2], b.I_O[2][0], 0.0, "symmetric");
   /* eq. 27: the bladder changes volume and moves the centre of buoyancy */
   plant_mass_properties(&M, 450e-6, 0.0, &c);
@@ -148,7 +150,8 @@ static void test_hydrostatics_closed_form(void **state) {
         -(g[2] * W - b[2] * B) * sin(th) - (g[0] * W - b[0] * B) * cos(th) * cos(ph),
         (g[0] * W - b[0] * B) * cos(th) * sin(ph) + (g[1] * W - b[1] * B) * sin(th),
     };
-    for (int i = 0; i < 6; i++) assert_abs(o.forces.hydrostatic[i], ex[i], 1e-9, "restoring term");
+    for (int i = 0; i < 6; i++)
+      assert_abs(o.forces.hydrostatic[i], ex[i], 1e-9, "restoring term");
   }
 }
 
@@ -163,10 +166,14 @@ static void test_helmbold(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_hull_dimensions),   cmocka_unit_test(test_hull_continuity),
-      cmocka_unit_test(test_hull_volume_of_ellipsoid), cmocka_unit_test(test_hull_invalid),
-      cmocka_unit_test(test_mass_table1),       cmocka_unit_test(test_mass_moves),
-      cmocka_unit_test(test_hydrostatics_closed_form), cmocka_unit_test(test_helmbold),
+      cmocka_unit_test(test_hull_dimensions),
+      cmocka_unit_test(test_hull_continuity),
+      cmocka_unit_test(test_hull_volume_of_ellipsoid),
+      cmocka_unit_test(test_hull_invalid),
+      cmocka_unit_test(test_mass_table1),
+      cmocka_unit_test(test_mass_moves),
+      cmocka_unit_test(test_hydrostatics_closed_form),
+      cmocka_unit_test(test_helmbold),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

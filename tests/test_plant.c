@@ -30,7 +30,8 @@ static void model_in_current(plant_model_t *m) {
 
 static void run(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *c, double seconds) {
   long n = lround(seconds / 0.001);
-  for (long i = 0; i < n; i++) assert_int_equal(plant_step(m, s, c, 0.001), PLANT_OK);
+  for (long i = 0; i < n; i++)
+    assert_int_equal(plant_step(m, s, c, 0.001), PLANT_OK);
 }
 
 /* ballast volume at which weight equals buoyancy */
@@ -93,7 +94,8 @@ static void test_rest_stays_at_rest(void **state) {
   plant_state_init(&M, &s, 50.0, 0.0, 0.0, 0.0, b, 0.0);
   plant_cmd_t c = {b, 0.0, 0.0, 0.0};
   run(&M, &s, &c, 100.0);
-  double drift = sqrt(s.pos[0] * s.pos[0] + s.pos[1] * s.pos[1] + (s.pos[2] - 50.0) * (s.pos[2] - 50.0));
+  double drift =
+      sqrt(s.pos[0] * s.pos[0] + s.pos[1] * s.pos[1] + (s.pos[2] - 50.0) * (s.pos[2] - 50.0));
   if (!(drift < 1e-3)) fail_msg("drift %.3g m in 100 s", drift);
 }
 
@@ -102,8 +104,7 @@ static void test_energy_conserved(void **state) {
   plant_model_t m;
   plant_env_t env;
   plant_env_default(&env, P.trim_density);
-  assert_int_equal(plant_init(&m, &P, &env, PLANT_OPT_NO_DAMPING | PLANT_OPT_NO_SURFACE),
-                   PLANT_OK);
+  assert_int_equal(plant_init(&m, &P, &env, PLANT_OPT_NO_DAMPING | PLANT_OPT_NO_SURFACE), PLANT_OK);
   plant_state_t s;
   plant_state_init(&m, &s, 50.0, 0.2, -0.3, 1.0, -200e-6, 0.02);
   double nu0[6] = {1.0, 0.1, 0.2, 0.1, 0.05, 0.1};
@@ -272,13 +273,17 @@ static void test_step_paths_agree(void **state) {
     plant_cmd_t c = {k ? 450e-6 : -300e-6, 0.0, 8 * DEG, k ? 0.0 : 800.0};
     run(&m, &a, &c, 30.0);
     run(&g, &b, &c, 30.0);
-    for (int i = 0; i < 3; i++) assert_abs(a.pos[i], b.pos[i], 1e-9, "position");
-    for (int i = 0; i < 4; i++) assert_abs(a.quat[i], b.quat[i], 1e-12, "attitude");
-    for (int i = 0; i < 6; i++) assert_abs(a.nu[i], b.nu[i], 1e-12, "velocity");
+    for (int i = 0; i < 3; i++)
+      assert_abs(a.pos[i], b.pos[i], 1e-9, "position");
+    for (int i = 0; i < 4; i++)
+      assert_abs(a.quat[i], b.quat[i], 1e-12, "attitude");
+    for (int i = 0; i < 6; i++)
+      assert_abs(a.nu[i], b.nu[i], 1e-12, "velocity");
     plant_outputs_t oa, ob;
     plant_outputs(&m, &a, &oa);
     plant_outputs(&g, &a, &ob);
-    for (int i = 0; i < 6; i++) assert_abs(oa.nu_dot[i], ob.nu_dot[i], 1e-12, "acceleration");
+    for (int i = 0; i < 6; i++)
+      assert_abs(oa.nu_dot[i], ob.nu_dot[i], 1e-12, "acceleration");
   }
 }
 
@@ -304,14 +309,15 @@ static void test_step_cache_exact(void **state) {
   int fills[7] = {0};
   for (int phase = 0; phase < 7; phase++) {
     if (phase == 4) m.env.density += 3.0; /* water denser: the key sees it */
-    if (phase == 5) { /* the model re-derived in place */
+    if (phase == 5) {                     /* the model re-derived in place */
       plant_env_t e2 = m.env;
       e2.density -= 5.0;
       assert_int_equal(plant_init(&m, &P, &e2, 0), PLANT_OK);
       plant_step_cache_reset(&cache);
     }
     plant_cmd_t c = {a.ballast, a.shifter, a.rudder, a.rpm};
-    if (kind[phase] == MOVE) c = (plant_cmd_t){phase ? 200e-6 : -300e-6, phase ? -0.002 : 0.004, 5 * DEG, a.rpm};
+    if (kind[phase] == MOVE)
+      c = (plant_cmd_t){phase ? 200e-6 : -300e-6, phase ? -0.002 : 0.004, 5 * DEG, a.rpm};
     if (kind[phase] == THRUST) c.rpm = 900.0;
     for (int i = 0; i < 20000; i++) {
       plant_step_cache_t before = cache;
@@ -321,7 +327,10 @@ static void test_step_cache_exact(void **state) {
       fills[phase] += !before.valid || memcmp(before.key, cache.key, sizeof cache.key) != 0;
     }
     printf("step cache: phase %d (%s): %d of 20000 steps made their context afresh\n", phase,
-           kind[phase] == MOVE ? "moving" : kind[phase] == HOLD ? "holding" : "thrust", fills[phase]);
+           kind[phase] == MOVE   ? "moving"
+           : kind[phase] == HOLD ? "holding"
+                                 : "thrust",
+           fills[phase]);
     if (kind[phase] == HOLD && phase != 3) assert_true(fills[phase] <= 1);
     if (kind[phase] == MOVE) assert_true(fills[phase] > 1000);
   }
@@ -342,7 +351,8 @@ static void test_bad_input(void **state) {
   assert_memory_equal(&s, &before, sizeof s);
   /* commands beyond the actuators' range are clamped */
   plant_cmd_t big = {1.0, 1.0, 1.0, 1e6};
-  for (int i = 0; i < 1000; i++) plant_step(&M, &s, &big, 1.0e-2);
+  for (int i = 0; i < 1000; i++)
+    plant_step(&M, &s, &big, 1.0e-2);
   assert_true(s.ballast <= P.ballast_max && s.shifter <= P.shifter_max);
   assert_true(s.rudder <= P.rudder_max && s.rpm <= P.thruster_max + 1e-9);
   /* a non-physical parameter set is refused */
@@ -357,12 +367,18 @@ static void test_bad_input(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_settles_on_steady_glide), cmocka_unit_test(test_thruster_500rpm),
-      cmocka_unit_test(test_rest_stays_at_rest),      cmocka_unit_test(test_energy_conserved),
-      cmocka_unit_test(test_rudder_turns_starboard),  cmocka_unit_test(test_dive_climb_mirror),
-      cmocka_unit_test(test_buoyant_floats_heavy_sinks), cmocka_unit_test(test_seabed),
-      cmocka_unit_test(test_current_carries),         cmocka_unit_test(test_deterministic),
-      cmocka_unit_test(test_step_paths_agree),         cmocka_unit_test(test_step_cache_exact),
+      cmocka_unit_test(test_settles_on_steady_glide),
+      cmocka_unit_test(test_thruster_500rpm),
+      cmocka_unit_test(test_rest_stays_at_rest),
+      cmocka_unit_test(test_energy_conserved),
+      cmocka_unit_test(test_rudder_turns_starboard),
+      cmocka_unit_test(test_dive_climb_mirror),
+      cmocka_unit_test(test_buoyant_floats_heavy_sinks),
+      cmocka_unit_test(test_seabed),
+      cmocka_unit_test(test_current_carries),
+      cmocka_unit_test(test_deterministic),
+      cmocka_unit_test(test_step_paths_agree),
+      cmocka_unit_test(test_step_cache_exact),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -107,8 +107,12 @@ static int fb_recv(void *ctx, canio_frame_t *f) {
 }
 
 static bench_rt_config_t config(uint64_t seed) {
-  bench_rt_config_t c = {.step = 0.001, .control_period = 0.1, .hb_timeout = 1.0,
-                         .safe_action = BENCH_SAFE_NEUTRAL, .telemetry_period = 0.1, .seed = seed,
+  bench_rt_config_t c = {.step = 0.001,
+                         .control_period = 0.1,
+                         .hb_timeout = 1.0,
+                         .safe_action = BENCH_SAFE_NEUTRAL,
+                         .telemetry_period = 0.1,
+                         .seed = seed,
                          .drain_in_step = 1};
   return c;
 }
@@ -119,8 +123,10 @@ static void test_step_does_not_allocate(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(7);
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0,
-                                 -450e-6, 0.0), 0);
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP,
+                                 (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, -450e-6,
+                                 0.0),
+                   0);
   static bench_snapshot_t snap_store[64];
   static canio_frame_t frame_store[8192];
   static bench_event_t ev_store[64];
@@ -153,7 +159,8 @@ static void test_step_does_not_allocate(void **state) {
   counting = 0;
   /* the figure the benchmark report quotes (bench/perf/benchmarks.sh) */
   printf("allocations in the real-time loop: %ld in 2000 steps (the counter saw the one "
-         "malloc made before them to prove it counts)\n", (long)allocations);
+         "malloc made before them to prove it counts)\n",
+         (long)allocations);
   assert_int_equal(allocations, 0);
   assert_true(rt.counters.frames_tx > 0);
   assert_int_equal((int)bench_ring_count(&feed), 100); /* 2 s at 50 per second */
@@ -165,12 +172,16 @@ static void test_sensor_rates(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(1);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
-  for (int i = 0; i < 1000; i++) bench_rt_step(&rt); /* 1 s */
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0,
+                0.0);
+  for (int i = 0; i < 1000; i++)
+    bench_rt_step(&rt); /* 1 s */
   int count[CANIO_MSG_COUNT] = {0};
-  for (int i = 0; i < bus.n_sent; i++) count[canio_find(bus.sent[i].id)]++;
+  for (int i = 0; i < bus.n_sent; i++)
+    count[canio_find(bus.sent[i].id)]++;
   /* frames still waiting for their latency count as sampled */
-  for (int i = 0; i < rt.n_pending; i++) count[canio_find(rt.pending[i].f.id)]++;
+  for (int i = 0; i < rt.n_pending; i++)
+    count[canio_find(rt.pending[i].f.id)]++;
   assert_int_equal(count[CANIO_MSG_IMU_ATTITUDE], 100);
   assert_int_equal(count[CANIO_MSG_IMU_RATES], 100);
   assert_int_equal(count[CANIO_MSG_DEPTH], 10);
@@ -183,7 +194,8 @@ static void test_sensor_rates(void **state) {
   canio_rx_t rx;
   canio_rx_init(&rx, CANIO_NODE_BENCH);
   double v[CANIO_MAX_SIGNALS];
-  for (int i = 0; i < bus.n_sent; i++) assert_true(canio_rx_check(&rx, &bus.sent[i], v) >= 0);
+  for (int i = 0; i < bus.n_sent; i++)
+    assert_true(canio_rx_check(&rx, &bus.sent[i], v) >= 0);
   assert_int_equal(rx.stats.counter_jump, 0);
   /* the heartbeat closes the cycle: it is the last frame of each 100 ms */
   assert_int_equal(bus.sent[bus.n_sent - 1].id, CANIO_ID_BENCH_HEARTBEAT);
@@ -206,7 +218,8 @@ static void test_commands_and_watchdog(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(1);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0,
+                0.0);
   canio_tx_t tx;
   canio_tx_init(&tx);
   double v[CANIO_MAX_SIGNALS] = {0};
@@ -264,7 +277,8 @@ static int fb_recv_many(void *ctx, canio_frame_t *f, int max) {
   fake_bus_t *b = ctx;
   fb_recv_many_calls++;
   int n = 0;
-  while (n < max && b->next_in < b->n_in) f[n++] = b->inbox[b->next_in++];
+  while (n < max && b->next_in < b->n_in)
+    f[n++] = b->inbox[b->next_in++];
   return n;
 }
 
@@ -324,7 +338,8 @@ static void run_one(uint64_t seed, bench_snapshot_t *out, int n) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(seed);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, -450e-6, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, -450e-6,
+                0.0);
   bench_ring_t snaps;
   static bench_snapshot_t store[256];
   bench_ring_init(&snaps, store, 256, sizeof store[0]);
@@ -333,7 +348,8 @@ static void run_one(uint64_t seed, bench_snapshot_t *out, int n) {
     bus.n_sent = 0;
     bench_rt_step(&rt);
   }
-  for (int i = 0; i < n; i++) assert_int_equal(bench_ring_pop(&snaps, &out[i]), 1);
+  for (int i = 0; i < n; i++)
+    assert_int_equal(bench_ring_pop(&snaps, &out[i]), 1);
 }
 
 static void test_deterministic_by_seed(void **state) {
@@ -344,7 +360,8 @@ static void test_deterministic_by_seed(void **state) {
   run_one(43, c, 100);
   assert_memory_equal(a, b, sizeof a);
   int differ = 0;
-  for (int i = 0; i < 100; i++) differ += a[i].imu_roll != c[i].imu_roll;
+  for (int i = 0; i < 100; i++)
+    differ += a[i].imu_roll != c[i].imu_roll;
   assert_true(differ > 90);
   /* the truth does not depend on the noise (open loop) */
   assert_true(a[99].pos[2] == c[99].pos[2]);
@@ -354,7 +371,8 @@ static void test_latency_histogram(void **state) {
   (void)state;
   static bench_latency_t h;
   bench_latency_reset(&h);
-  for (int i = 1; i <= 100; i++) bench_latency_add(&h, (uint64_t)i * 1000);
+  for (int i = 1; i <= 100; i++)
+    bench_latency_add(&h, (uint64_t)i * 1000);
   assert_int_equal(bench_latency_quantile(&h, 0.5), 50000);
   assert_int_equal(bench_latency_quantile(&h, 0.99), 99000);
   assert_int_equal(h.max_ns, 100000);
@@ -362,7 +380,8 @@ static void test_latency_histogram(void **state) {
   assert_int_equal(h.overflow, 0);
   bench_latency_add(&h, 2000000000); /* 2 s: beyond */
   assert_int_equal(h.overflow, 1);
-  for (int i = 0; i < 1000; i++) bench_latency_add(&h, 25500000);
+  for (int i = 0; i < 1000; i++)
+    bench_latency_add(&h, 25500000);
   assert_int_equal(bench_latency_quantile(&h, 0.5), 25000000);
 }
 
@@ -396,7 +415,8 @@ static void test_realtime_judge(void **state) {
   static bench_latency_t h;
   bench_latency_reset(&h);
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* no wake-up */
-  for (int i = 0; i < 6000; i++) bench_latency_add(&h, 50000); /* 50 us */
+  for (int i = 0; i < 6000; i++)
+    bench_latency_add(&h, 50000); /* 50 us */
   h.overruns = 60;
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* at the limit */
   assert_string_equal(why, "");
@@ -435,14 +455,18 @@ static void test_faults(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(3);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0,
+                0.0);
   static bench_event_t ev_store[64];
   bench_ring_t events;
   bench_ring_init(&events, ev_store, 64, sizeof ev_store[0]);
   rt.events = &events;
-  const char *specs[] = {"offset:DEPTH.DEPTH:5@0.5-end", "dropout:IMU_RATES@0-end",
-                         "bad_crc:DVL_ALTITUDE@0-end", "duplicate:LEAK@0-end",
-                         "be_jammed@0-end", "stuck:IMU_ATTITUDE.HEADING@0.2-0.6"};
+  const char *specs[] = {"offset:DEPTH.DEPTH:5@0.5-end",
+                         "dropout:IMU_RATES@0-end",
+                         "bad_crc:DVL_ALTITUDE@0-end",
+                         "duplicate:LEAK@0-end",
+                         "be_jammed@0-end",
+                         "stuck:IMU_ATTITUDE.HEADING@0.2-0.6"};
   char err[256];
   for (int i = 0; i < 6; i++) {
     bench_fault_t f;
@@ -455,7 +479,8 @@ static void test_faults(void **state) {
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_BE_CMD_TARGET_VOLUME] = -300;
   inject(&bus, &tx, CANIO_MSG_BE_CMD, v);
-  for (int i = 0; i < 1000; i++) bench_rt_step(&rt);
+  for (int i = 0; i < 1000; i++)
+    bench_rt_step(&rt);
   assert_true(fabs(rt.state.ballast) < 1e-12);
   int count[CANIO_MSG_COUNT] = {0};
   canio_rx_t rx;
@@ -502,7 +527,8 @@ static void test_faults(void **state) {
   bench_fault_t s = {.kind = BENCH_FAULT_SILENCE, .start = 1.0, .end = 2.0};
   assert_true(bench_rt_add_fault(&rt, &s) >= 0);
   bus.n_sent = 0;
-  for (int i = 0; i < 500; i++) bench_rt_step(&rt);
+  for (int i = 0; i < 500; i++)
+    bench_rt_step(&rt);
   assert_int_equal(bus.n_sent, 0);
 }
 
@@ -517,11 +543,12 @@ static void test_bus_and_environment_faults(void **state) {
   static bench_rt_t rt;
   bench_rt_config_t c = config(5);
   c.lockstep = 1;
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL},
-                                 30.0, 0.0, 0.0), 0);
-  const char *specs[] = {"flood:DEPTH:1000@0.1-0.3", "bus_off@0.5-0.7", "density:1010@0.2-end",
-                         "seabed:45@0.2-0.8", "current:0.3,-0.1@0.2-end",
-                         "offset:IMU_RATES.R:2@0-end"};
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP,
+                                 (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0),
+                   0);
+  const char *specs[] = {"flood:DEPTH:1000@0.1-0.3", "bus_off@0.5-0.7",
+                         "density:1010@0.2-end",     "seabed:45@0.2-0.8",
+                         "current:0.3,-0.1@0.2-end", "offset:IMU_RATES.R:2@0-end"};
   char err[256];
   for (int i = 0; i < 6; i++) {
     bench_fault_t f;
@@ -549,8 +576,10 @@ static void test_bus_and_environment_faults(void **state) {
       int r = canio_rx_check(&rx, f, o);
       if (f->id == CANIO_ID_DEPTH && r < 0) flood++;
       if (t > 0.5 + 1e-6 && t < 0.7 - 1e-6) {
-        if (f->id == CANIO_ID_BENCH_HEARTBEAT) hb_while_off++;
-        else sent_while_off++;
+        if (f->id == CANIO_ID_BENCH_HEARTBEAT)
+          hb_while_off++;
+        else
+          sent_while_off++;
       }
     }
     if (i == 400) { /* t = 0.401 s: density, seabed, current changed */
@@ -625,7 +654,8 @@ static void last_heartbeat(const fake_bus_t *b, int *run_state, double *sim_time
 }
 
 static void run_cycle(bench_rt_t *rt) {
-  do assert_int_equal(bench_rt_step(rt), 0);
+  do
+    assert_int_equal(bench_rt_step(rt), 0);
   while (!bench_rt_cycle_boundary(rt));
 }
 
@@ -638,8 +668,9 @@ static void test_lockstep_answers(void **state) {
   c.lockstep = 1;
   c.drain_in_step = 0;
   c.batch_cycle = 1;
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL},
-                                 30.0, 0.0, 0.0), 0);
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &SP,
+                                 (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0),
+                   0);
   static bench_event_t ev_store[256];
   bench_ring_t events;
   bench_ring_init(&events, ev_store, 256, sizeof ev_store[0]);
@@ -786,12 +817,15 @@ static void test_heading_wraps(void **state) {
   plant_sensor_params_t sp = SP;
   sp.imu_att_noise = 0.01 / (180.0 / 3.14159265358979323846); /* 0.01 deg */
   bench_rt_config_t c = config(5);
-  assert_int_equal(bench_rt_init(&rt, &c, &M, &sp, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL},
-                                 30.0, 0.0, 0.0), 0);
-  for (int i = 0; i < 1000; i++) bench_rt_step(&rt);
+  assert_int_equal(bench_rt_init(&rt, &c, &M, &sp,
+                                 (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0),
+                   0);
+  for (int i = 0; i < 1000; i++)
+    bench_rt_step(&rt);
   canio_rx_t rx;
   canio_rx_init(&rx, CANIO_NODE_BENCH);
-  const canio_signal_t *h = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
+  const canio_signal_t *h =
+      &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
   int n = 0, zero = 0, below = 0;
   double v[CANIO_MAX_SIGNALS];
   for (int i = 0; i < bus.n_sent; i++) {
@@ -819,7 +853,8 @@ static void test_foreign_frames(void **state) {
   memset(&bus, 0, sizeof bus);
   static bench_rt_t rt;
   bench_rt_config_t c = config(2); /* real time */
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0,
+                0.0);
   canio_tx_t other; /* another bench's encoder */
   canio_tx_init(&other);
   double v[CANIO_MAX_SIGNALS] = {0};
@@ -849,9 +884,15 @@ static void test_fault_parse(void **state) {
   assert_true(f.value == 20 && f.start == 10 && f.end == 20);
   assert_int_equal(bench_fault_parse("thruster_failed@5-end", 100, &f, err, sizeof err), 0);
   assert_true(f.end > 100);
-  const char *bad[] = {"fly@1-2", "offset:DEPTH.DEPHT:1@1-2", "offset:BE_CMD.TARGET_VOLUME:1@1-2",
-                       "drop:IMU_ATTITUDE:200@1-2", "drop:IMU_ATTITUDE@1-2", "leak@5-2",
-                       "leak", "offset:DEPTH.DEPTH:x@1-2", "leak:3@1-2"};
+  const char *bad[] = {"fly@1-2",
+                       "offset:DEPTH.DEPHT:1@1-2",
+                       "offset:BE_CMD.TARGET_VOLUME:1@1-2",
+                       "drop:IMU_ATTITUDE:200@1-2",
+                       "drop:IMU_ATTITUDE@1-2",
+                       "leak@5-2",
+                       "leak",
+                       "offset:DEPTH.DEPTH:x@1-2",
+                       "leak:3@1-2"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     err[0] = '\0';
     if (bench_fault_parse(bad[i], 100, &f, err, sizeof err) == 0) fail_msg("accepted '%s'", bad[i]);
@@ -871,7 +912,8 @@ static void test_reject_events(void **state) {
   static bench_ring_t events;
   bench_ring_init(&events, ev_store, 256, sizeof(bench_event_t));
   bench_rt_config_t c = config(1);
-  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0, 0.0);
+  bench_rt_init(&rt, &c, &M, &SP, (bench_bus_t){fb_send, fb_recv, &bus, NULL, NULL}, 30.0, 0.0,
+                0.0);
   rt.events = &events;
   canio_tx_t tx;
   canio_tx_init(&tx);
@@ -923,13 +965,18 @@ static void test_reject_events(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_faults), cmocka_unit_test(test_fault_parse),
+      cmocka_unit_test(test_faults),
+      cmocka_unit_test(test_fault_parse),
       cmocka_unit_test(test_bus_and_environment_faults),
-      cmocka_unit_test(test_step_does_not_allocate), cmocka_unit_test(test_sensor_rates),
-      cmocka_unit_test(test_commands_and_watchdog),  cmocka_unit_test(test_deterministic_by_seed),
-      cmocka_unit_test(test_latency_histogram),     cmocka_unit_test(test_reject_events),
+      cmocka_unit_test(test_step_does_not_allocate),
+      cmocka_unit_test(test_sensor_rates),
+      cmocka_unit_test(test_commands_and_watchdog),
+      cmocka_unit_test(test_deterministic_by_seed),
+      cmocka_unit_test(test_latency_histogram),
+      cmocka_unit_test(test_reject_events),
       cmocka_unit_test(test_realtime_judge),
-      cmocka_unit_test(test_lockstep_answers),      cmocka_unit_test(test_foreign_frames),
+      cmocka_unit_test(test_lockstep_answers),
+      cmocka_unit_test(test_foreign_frames),
       cmocka_unit_test(test_poll_bus_batched),
       cmocka_unit_test(test_heading_wraps),
   };

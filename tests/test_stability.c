@@ -93,7 +93,8 @@ static double det4(double A[4][4]) {
     for (int r = 1; r < 4; r++)
       for (int c = 0; c < 4; c++)
         if (c != j) m[k++] = A[r][c];
-    d += (j % 2 ? -1.0 : 1.0) * A[0][j] * det3(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
+    d +=
+        (j % 2 ? -1.0 : 1.0) * A[0][j] * det3(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
   }
   return d;
 }
@@ -140,7 +141,8 @@ static void test_glide_is_stable(void **state) {
     double late = pitch_excursion(&M, &s, &g, 150.0, 150.5);
     double tau = 50.0 / log(mid / late), tau_lin = -1.0 / md.lon.re[0];
     printf("# 5 deg pitch disturbance: %.5f deg at 100 s, %.6f deg at 150 s: decay time "
-           "constant %.2f s (the slowest mode's %.2f s)\n", mid / DEG, late / DEG, tau, tau_lin);
+           "constant %.2f s (the slowest mode's %.2f s)\n",
+           mid / DEG, late / DEG, tau, tau_lin);
     assert_true(late < 0.01 * DEG);
     assert_rel(tau, tau_lin, 0.1, "the 6-DOF decay against the slowest mode");
   }
@@ -183,7 +185,8 @@ static void test_fins_stiffness_by_hand(void **state) {
   plant_glide_coefficients(&m, -h, &l0, &d0, &m0);
   plant_glide_coefficients(&m, h, &l1, &d1, &m1);
   double with = (M1 - M0) / (2 * h), without = (m1 - m0) / (2 * h);
-  double ar_w = P.wing_span * P.wing_span / P.wing_area, ar_t = P.tail_span * P.tail_span / P.tail_area;
+  double ar_w = P.wing_span * P.wing_span / P.wing_area,
+         ar_t = P.tail_span * P.tail_span / P.tail_area;
   double a_w = plant_helmbold(ar_w, P.wing_sweep), a_t = plant_helmbold(ar_t, P.tail_sweep);
   double deda = 2.0 * a_w / (3.14159265358979323846 * ar_w);
   /* fin lift per (m/s)^2 and radian, at x_t: moment x_t L (z down, lift up) */
@@ -193,7 +196,8 @@ static void test_fins_stiffness_by_hand(void **state) {
   double c = P.tail_area / P.tail_span;
   fins += P.trim_density * 3.14159265358979323846 * 0.25 * c * c * P.tail_span;
   printf("# pitch stiffness at alpha 0: %.3f N m/rad per (m/s)^2 with the fins, %.3f without; "
-         "the fins by hand %.3f\n", with, without, fins);
+         "the fins by hand %.3f\n",
+         with, without, fins);
   assert_rel(with - without, fins, 0.01, "the fins' share of the pitch stiffness");
   assert_true(with < 0.0 && without > 0.0);
 }
@@ -269,8 +273,10 @@ static void test_turn_radius(void **state) {
            "(%.2f body lengths); linear steady turn %.3f deg/s, %.2f m\n",
            deltas[i] / DEG, rate / DEG, r, r / M.hull.length, rate_lin / DEG, r_lin);
     assert_true(rate > 0.0 && rate_lin > 0.0); /* starboard rudder, starboard turn */
-    if (i == 0) assert_rel(rate, rate_lin, 0.05, "small-rudder turn rate against the analysis");
-    else assert_rel(r, r_lin, 0.35, "10 deg turn radius against the linear analysis");
+    if (i == 0)
+      assert_rel(rate, rate_lin, 0.05, "small-rudder turn rate against the analysis");
+    else
+      assert_rel(r, r_lin, 0.35, "10 deg turn radius against the linear analysis");
   }
 }
 

@@ -1045,9 +1045,15 @@ static void test_edits(void **state) {
        BENCH_VEHICLE_ESCHEMA,
        7,
        "trim_density.value"},
-      {"number-underscore", {{10, "value: 30", "value: 2_0"}}, BENCH_VEHICLE_ESCHEMA, 10,
+      {"number-underscore",
+       {{10, "value: 30", "value: 2_0"}},
+       BENCH_VEHICLE_ESCHEMA,
+       10,
        "hull.a.value"},
-      {"number-exponent-junk", {{10, "value: 30", "value: 1e1x"}}, BENCH_VEHICLE_ESCHEMA, 10,
+      {"number-exponent-junk",
+       {{10, "value: 30", "value: 1e1x"}},
+       BENCH_VEHICLE_ESCHEMA,
+       10,
        "hull.a.value"},
       {"vector-entry-junk",
        {{25, "[0, 0, 0.02]", "[0, 0, 0.02m]"}},
@@ -1426,7 +1432,8 @@ static void test_stall_range(void **state) {
     const char *sec = strstr(orig, lines[l].section), *st = sec ? strstr(sec, "  stall: ") : NULL;
     assert_non_null(st);
     lines[l].line = 1;
-    for (const char *c = orig; c < st; c++) lines[l].line += *c == '\n';
+    for (const char *c = orig; c < st; c++)
+      lines[l].line += *c == '\n';
   }
   for (size_t k = 0; k < 2 * sizeof cases / sizeof cases[0]; k++) {
     size_t i = k % (sizeof cases / sizeof cases[0]), l = k / (sizeof cases / sizeof cases[0]);
@@ -1471,7 +1478,8 @@ static void test_tail_needs_span(void **state) {
   assert_non_null(at);
   unsigned line = 1;
   at = strstr(at, "  span: ");
-  for (const char *c = orig; c < at; c++) line += *c == '\n';
+  for (const char *c = orig; c < at; c++)
+    line += *c == '\n';
   edit_t e = {line, "value: 0.46", "value: 0"};
   char *text = edited_copy(orig, &e, 1);
   write_file(fpath, text);
@@ -1504,7 +1512,8 @@ int main(void) {
       cmocka_unit_test(test_readme_lists_the_table),
       cmocka_unit_test(test_bad_files),
       cmocka_unit_test(test_messages_say_what),
-      cmocka_unit_test(test_missing_file), cmocka_unit_test(test_key_cap),
+      cmocka_unit_test(test_missing_file),
+      cmocka_unit_test(test_key_cap),
       cmocka_unit_test(test_edits),
       cmocka_unit_test(test_sensor_edits),
       cmocka_unit_test(test_sensor_messages),

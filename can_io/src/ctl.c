@@ -19,13 +19,20 @@
 
 const char *canio_ctl_state_name(int state) {
   switch (state) {
-  case CAN_STATE_ERROR_ACTIVE: return "error-active";
-  case CAN_STATE_ERROR_WARNING: return "error-warning";
-  case CAN_STATE_ERROR_PASSIVE: return "error-passive";
-  case CAN_STATE_BUS_OFF: return "bus-off";
-  case CAN_STATE_STOPPED: return "stopped";
-  case CAN_STATE_SLEEPING: return "sleeping";
-  default: return "unknown";
+  case CAN_STATE_ERROR_ACTIVE:
+    return "error-active";
+  case CAN_STATE_ERROR_WARNING:
+    return "error-warning";
+  case CAN_STATE_ERROR_PASSIVE:
+    return "error-passive";
+  case CAN_STATE_BUS_OFF:
+    return "bus-off";
+  case CAN_STATE_STOPPED:
+    return "stopped";
+  case CAN_STATE_SLEEPING:
+    return "sleeping";
+  default:
+    return "unknown";
   }
 }
 
@@ -33,8 +40,10 @@ int canio_bitrate_parse(const char *s, uint32_t *bps, char *err, size_t errlen) 
   char *end = NULL;
   double x = s && *s ? strtod(s, &end) : -1.0;
   double scale = 1.0;
-  if (end && (*end == 'k' || *end == 'K')) scale = 1e3, end++;
-  else if (end && *end == 'M') scale = 1e6, end++;
+  if (end && (*end == 'k' || *end == 'K'))
+    scale = 1e3, end++;
+  else if (end && *end == 'M')
+    scale = 1e6, end++;
   double v = x * scale;
   if (!end || end == s || *end != '\0' || !isfinite(v) || v != floor(v) || v < 1000.0 ||
       v > 1000000.0) {
@@ -87,8 +96,8 @@ static const struct rtattr *find_attr(const struct rtattr *a, size_t len, unsign
 int canio_ctl_parse_kind(const void *msg, size_t len, char *kind, size_t n) {
   const struct nlmsghdr *h = msg;
   if (n) kind[0] = '\0';
-  if (len < NLMSG_HDRLEN || h->nlmsg_len > len || h->nlmsg_len < NLMSG_LENGTH(sizeof(struct ifinfomsg)) ||
-      h->nlmsg_type != RTM_NEWLINK)
+  if (len < NLMSG_HDRLEN || h->nlmsg_len > len ||
+      h->nlmsg_len < NLMSG_LENGTH(sizeof(struct ifinfomsg)) || h->nlmsg_type != RTM_NEWLINK)
     return -1;
   const struct ifinfomsg *ifi = NLMSG_DATA(h);
   size_t alen = h->nlmsg_len - NLMSG_LENGTH(sizeof *ifi);
@@ -101,7 +110,8 @@ int canio_ctl_parse_kind(const void *msg, size_t len, char *kind, size_t n) {
   if (!k) return 0;
   size_t kl = RTA_PAYLOAD(k);
   const char *s = RTA_DATA(k);
-  while (kl > 0 && s[kl - 1] == '\0') kl--;
+  while (kl > 0 && s[kl - 1] == '\0')
+    kl--;
   if (kl + 1 > n) kl = n ? n - 1 : 0;
   if (n) {
     memcpy(kind, s, kl);
@@ -137,11 +147,13 @@ static int link_kind(const char *ifname, char *kind, size_t n, char *err, size_t
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   char buf[16384];
   ssize_t got = -1;
-  if (send(fd, &req, req.h.nlmsg_len, 0) == (ssize_t)req.h.nlmsg_len) got = recv(fd, buf, sizeof buf, 0);
+  if (send(fd, &req, req.h.nlmsg_len, 0) == (ssize_t)req.h.nlmsg_len)
+    got = recv(fd, buf, sizeof buf, 0);
   int e = errno;
   close(fd);
   if (got <= 0) {
-    snprintf(err, errlen, "%s: netlink RTM_GETLINK: %s", ifname, got < 0 ? strerror(e) : "no answer");
+    snprintf(err, errlen, "%s: netlink RTM_GETLINK: %s", ifname,
+             got < 0 ? strerror(e) : "no answer");
     return -1;
   }
   const struct nlmsghdr *h = (const void *)buf;
@@ -227,9 +239,9 @@ int canio_ctl_configure(const char *ifname, uint32_t bitrate, uint32_t restart_m
     }
   }
   int e = errno;
-  snprintf(err, errlen,
-           "%s: cannot %s the interface (bitrate %u bit/s, restart-ms %u): %s%s", ifname, step,
-           (unsigned)bitrate, (unsigned)restart_ms, e ? strerror(e) : "the kernel refused",
+  snprintf(err, errlen, "%s: cannot %s the interface (bitrate %u bit/s, restart-ms %u): %s%s",
+           ifname, step, (unsigned)bitrate, (unsigned)restart_ms,
+           e ? strerror(e) : "the kernel refused",
            e == EPERM ? " (needs root or CAP_NET_ADMIN; or set it by hand: ip link set IF type can "
                         "bitrate B restart-ms MS)"
                       : "");

@@ -11,7 +11,8 @@ static const char *num(char *buf, size_t n, double v) {
   char *dot = strchr(buf, '.');
   if (dot) {
     char *e = buf + strlen(buf) - 1;
-    while (e > dot && *e == '0') *e-- = '\0';
+    while (e > dot && *e == '0')
+      *e-- = '\0';
     if (e == dot) *e = '\0';
   }
   if (!strcmp(buf, "-0")) strcpy(buf, "0");
@@ -28,15 +29,16 @@ int canio_dbc_write(FILE *o) {
   W("VERSION \"hugbench HUG CAN protocol 1\"\n\n\n");
   W("NS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tCAT_DEF_\n\tCAT_\n\tFILTER\n"
     "\tBA_DEF_DEF_\n\tEV_DATA_\n\tENVVAR_DATA_\n\tSGTYPE_\n\tSGTYPE_VAL_\n\tBA_DEF_SGTYPE_\n"
-    "\tBA_SGTYPE_\n\tSIG_TYPE_REF_\n\tVAL_TABLE_\n\tSIG_GROUP_\n\tSIG_VALTYPE_\n\tSIGTYPE_VALTYPE_\n"
+    "\tBA_SGTYPE_\n\tSIG_TYPE_REF_\n\tVAL_TABLE_\n\tSIG_GROUP_\n\tSIG_VALTYPE_\n\tSIGTYPE_VALTYPE_"
+    "\n"
     "\tBO_TX_BU_\n\tBA_DEF_REL_\n\tBA_REL_\n\tBA_DEF_DEF_REL_\n\tBU_SG_REL_\n\tBU_EV_REL_\n"
     "\tBU_BO_REL_\n\tSG_MUL_VAL_\n\n");
   W("BS_:\n\n");
   W("BU_: BENCH CONTROLLER\n\n\n");
   for (int i = 0; i < CANIO_MSG_COUNT; i++) {
     const canio_message_t *m = &canio_messages[i];
-    const char *rx = canio_node_name(m->sender == CANIO_NODE_BENCH ? CANIO_NODE_CONTROLLER
-                                                                   : CANIO_NODE_BENCH);
+    const char *rx =
+        canio_node_name(m->sender == CANIO_NODE_BENCH ? CANIO_NODE_CONTROLLER : CANIO_NODE_BENCH);
     W("BO_ %u %s: %u %s\n", m->id, m->name, m->len, canio_node_name((canio_node_t)m->sender));
     for (int k = 0; k < m->n_signals; k++) {
       const canio_signal_t *s = &m->signals[k];
@@ -95,7 +97,8 @@ int canio_dbc_write(FILE *o) {
     const char *p = t->names, *name;
     long k;
     size_t len;
-    while (canio_value_entry(&p, &k, &name, &len)) W(" %ld \"%.*s\"", k, (int)len, name);
+    while (canio_value_entry(&p, &k, &name, &len))
+      W(" %ld \"%.*s\"", k, (int)len, name);
     W(" ;\n");
   }
 #undef W
@@ -118,6 +121,7 @@ double canio_bus_load_message(int msg) {
 
 double canio_bus_load_total(void) {
   double t = 0.0;
-  for (int i = 0; i < CANIO_MSG_COUNT; i++) t += canio_bus_load_message(i);
+  for (int i = 0; i < CANIO_MSG_COUNT; i++)
+    t += canio_bus_load_message(i);
   return t;
 }

@@ -12,19 +12,20 @@
 
 /* One signal array per message: each MSG closes the array before it and
  * opens its own (the first one closes a placeholder). */
-#define MSG(name, id, len, timing, sender, comment)                                         \
-  }                                                                                         \
-  ;                                                                                         \
+#define MSG(name, id, len, timing, sender, comment)                                                \
+  }                                                                                                \
+  ;                                                                                                \
   static const canio_signal_t sigs_##name[] = {
-#define SIG(msg, name, start, length, order, sgn, factor, offset, min, max, unit, comment) \
+#define SIG(msg, name, start, length, order, sgn, factor, offset, min, max, unit, comment)         \
   {#name, start, length, order, sgn, CANIO_ROLE_DATA, factor, offset, min, max, unit, comment},
-#define E2E(msg)                                                                            \
-  {"CRC", 0, 8, CANIO_INTEL, 0, CANIO_ROLE_CRC, 1, 0, 0, 255, "",                          \
-   "CRC-8 SAE J1850 over id (low, high byte) and data bytes 1..len-1"},                    \
-      {"COUNTER", 8, 4, CANIO_INTEL, 0, CANIO_ROLE_COUNTER, 1, 0, 0, 15, "",               \
-       "alive counter, +1 mod 16 per frame"},
-const canio_signal_t canio_table_placeholder_[1] = {
-    {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}
+#define E2E(msg)                                                                                   \
+  {"CRC",       0,  8,                                                                             \
+   CANIO_INTEL, 0,  CANIO_ROLE_CRC,                                                                \
+   1,           0,  0,                                                                             \
+   255,         "", "CRC-8 SAE J1850 over id (low, high byte) and data bytes 1..len-1"},           \
+      {"COUNTER", 8, 4, CANIO_INTEL, 0,  CANIO_ROLE_COUNTER,                                       \
+       1,         0, 0, 15,          "", "alive counter, +1 mod 16 per frame"},
+const canio_signal_t canio_table_placeholder_[1] = {{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}
 #include "hug/canio_messages.def"
 };
 #undef MSG
@@ -35,8 +36,8 @@ const canio_signal_t canio_table_placeholder_[1] = {
 /* The timing argument gives cycle_ms and repeats. */
 #define CYCLIC(period_ms) period_ms, 0
 #define ON_EVENT(repeats, interval_ms) interval_ms, repeats
-#define MSG(name, id, len, timing, sender, comment)                                         \
-  {#name, id, len, timing, CANIO_NODE_##sender, comment, (uint8_t)COUNT_OF(sigs_##name),   \
+#define MSG(name, id, len, timing, sender, comment)                                                \
+  {#name,      id, len, timing, CANIO_NODE_##sender, comment, (uint8_t)COUNT_OF(sigs_##name),      \
    sigs_##name},
 #define SIG(...)
 #define E2E(msg)
@@ -96,8 +97,10 @@ int canio_find(uint32_t id) {
   while (lo <= hi) {
     int mid = (lo + hi) / 2;
     if (canio_messages[mid].id == id) return mid;
-    if (canio_messages[mid].id < id) lo = mid + 1;
-    else hi = mid - 1;
+    if (canio_messages[mid].id < id)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
   }
   return -1;
 }

@@ -366,8 +366,8 @@ static int take_classic(canio_sock_t *s, const struct can_frame *cc, canio_frame
 /* One received message of n bytes: the checks and counters of
  * canio_sock_recv().  Returns 1 (a frame in *f) or 0 (consumed: an FD
  * frame without return_fd, a short read, an error frame with consume_err). */
-static int rx_take(canio_sock_t *s, struct msghdr *msg, ssize_t n,
-                   const struct canfd_frame *cf, canio_frame_t *f, uint64_t now_ns) {
+static int rx_take(canio_sock_t *s, struct msghdr *msg, ssize_t n, const struct canfd_frame *cf,
+                   canio_frame_t *f, uint64_t now_ns) {
   int have_ts = 0;
   uint64_t ts_ns = 0;
   for (struct cmsghdr *c = CMSG_FIRSTHDR(msg); c; c = CMSG_NXTHDR(msg, c)) {
@@ -618,8 +618,10 @@ int canio_sock_send_many(canio_sock_t *s, const canio_frame_t *f, int n) {
       continue;
     }
     uint64_t left = (uint64_t)(n - done);
-    if (rc == CANIO_SOCK_EAGAIN) s->stats.tx_dropped += left;
-    else s->stats.tx_errors += left;
+    if (rc == CANIO_SOCK_EAGAIN)
+      s->stats.tx_dropped += left;
+    else
+      s->stats.tx_errors += left;
     return done > 0 ? done : rc;
   }
   return done;

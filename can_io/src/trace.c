@@ -436,15 +436,21 @@ int canio_trace_read_file(const char *path, canio_trace_frame_cb cb, void *user,
   struct stat st;
   const char *bad = NULL;
   FILE *fp = NULL;
-  if (fd < 0) e = errno;
-  else if (fstat(fd, &st) != 0) e = errno;
-  else if (!S_ISREG(st.st_mode)) bad = S_ISFIFO(st.st_mode) ? "not a regular file (a FIFO)" : "not a regular file";
-  else if ((unsigned long long)st.st_size > CANIO_TRACE_FILE_MAX) bad = "larger than " CANIO_TRACE_FILE_MAX_TEXT;
-  else if (fcntl(fd, F_SETFL, 0) != 0 || (fp = fdopen(fd, "r")) == NULL) e = errno;
+  if (fd < 0)
+    e = errno;
+  else if (fstat(fd, &st) != 0)
+    e = errno;
+  else if (!S_ISREG(st.st_mode))
+    bad = S_ISFIFO(st.st_mode) ? "not a regular file (a FIFO)" : "not a regular file";
+  else if ((unsigned long long)st.st_size > CANIO_TRACE_FILE_MAX)
+    bad = "larger than " CANIO_TRACE_FILE_MAX_TEXT;
+  else if (fcntl(fd, F_SETFL, 0) != 0 || (fp = fdopen(fd, "r")) == NULL)
+    e = errno;
   if (!fp) {
     char eb[96];
     if (fd >= 0) close(fd);
-    if (err && errlen) snprintf(err, errlen, "%s: %s", path, bad ? bad : strerror_r(e, eb, sizeof eb));
+    if (err && errlen)
+      snprintf(err, errlen, "%s: %s", path, bad ? bad : strerror_r(e, eb, sizeof eb));
     return CANIO_TRACE_EIO;
   }
   int rc = canio_trace_read_stream(fp, path, cb, user, n_frames, err, errlen);

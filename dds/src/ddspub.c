@@ -14,19 +14,26 @@
 #include "lopin.h"
 
 /* The two namings share one layout: the same template, field for field. */
-_Static_assert(sizeof(hugbench_VehicleState) == sizeof(hugbench_msgs_msg_dds__VehicleState_), "layout");
+_Static_assert(sizeof(hugbench_VehicleState) == sizeof(hugbench_msgs_msg_dds__VehicleState_),
+               "layout");
 _Static_assert(sizeof(hugbench_Sensors) == sizeof(hugbench_msgs_msg_dds__Sensors_), "layout");
 _Static_assert(sizeof(hugbench_Actuators) == sizeof(hugbench_msgs_msg_dds__Actuators_), "layout");
-_Static_assert(sizeof(hugbench_BenchStatus) == sizeof(hugbench_msgs_msg_dds__BenchStatus_), "layout");
+_Static_assert(sizeof(hugbench_BenchStatus) == sizeof(hugbench_msgs_msg_dds__BenchStatus_),
+               "layout");
 _Static_assert(sizeof(hugbench_Verdict) == sizeof(hugbench_msgs_msg_dds__Verdict_), "layout");
 
 const char *ddspub_strerror(int code) {
   switch (code) {
-  case DDSPUB_OK: return "ok";
-  case DDSPUB_EINVAL: return "invalid argument";
-  case DDSPUB_EDDS: return "DDS error";
-  case DDSPUB_ENOMEM: return "out of memory";
-  default: return "unknown error";
+  case DDSPUB_OK:
+    return "ok";
+  case DDSPUB_EINVAL:
+    return "invalid argument";
+  case DDSPUB_EDDS:
+    return "DDS error";
+  case DDSPUB_ENOMEM:
+    return "out of memory";
+  default:
+    return "unknown error";
   }
 }
 
@@ -55,7 +62,7 @@ static unsigned naming_set(ddspub_naming_t n) {
 }
 
 static const char *const k_ros2_topics[DDSPUB_N_ROS2] = {"rt/hugbench/imu", "rt/hugbench/depth",
-                                                          "rt/hugbench/gps", "rt/hugbench/odom"};
+                                                         "rt/hugbench/gps", "rt/hugbench/odom"};
 static const dds_topic_descriptor_t *const k_ros2_desc[DDSPUB_N_ROS2] = {
     &sensor_msgs_msg_dds__Imu__desc, &sensor_msgs_msg_dds__FluidPressure__desc,
     &sensor_msgs_msg_dds__NavSatFix__desc, &nav_msgs_msg_dds__Odometry__desc};
@@ -74,7 +81,7 @@ const char *ddspub_topic_name(ddspub_naming_t naming, ddspub_topic_t t) {
 
 const char *ddspub_type_name(ddspub_naming_t naming, ddspub_topic_t t) {
   return (unsigned)naming < 2 && (unsigned)t < DDSPUB_N_TOPICS ? k_desc[naming][t]->m_typename
-                                                              : NULL;
+                                                               : NULL;
 }
 
 /* QoS of a topic (dds/README.md): streams best-effort keep-last 1; status
@@ -134,8 +141,10 @@ static int config_files_ok(const char *config, const char *what, char *err, size
     size_t l = strcspn(p, ",");
     char path[4096];
     const char *q = p;
-    while (l > 0 && (*q == ' ' || *q == '\t')) q++, l--;
-    while (l > 0 && (q[l - 1] == ' ' || q[l - 1] == '\t')) l--;
+    while (l > 0 && (*q == ' ' || *q == '\t'))
+      q++, l--;
+    while (l > 0 && (q[l - 1] == ' ' || q[l - 1] == '\t'))
+      l--;
     if (l >= 7 && strncmp(q, "file://", 7) == 0) q += 7, l -= 7;
     if (l > 0) {
       struct stat st;
@@ -145,15 +154,16 @@ static int config_files_ok(const char *config, const char *what, char *err, size
         memcpy(path, q, l);
         path[l] = '\0';
         fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-        bad = fd < 0                                 ? strerror(errno)
-              : fstat(fd, &st) != 0                  ? strerror(errno)
-              : !S_ISREG(st.st_mode)                 ? "not a regular file"
-              : st.st_size > (off_t)(1 << 20)        ? "larger than 1 MiB"
-                                                     : NULL;
+        bad = fd < 0                          ? strerror(errno)
+              : fstat(fd, &st) != 0           ? strerror(errno)
+              : !S_ISREG(st.st_mode)          ? "not a regular file"
+              : st.st_size > (off_t)(1 << 20) ? "larger than 1 MiB"
+                                              : NULL;
         if (fd >= 0) close(fd);
       }
       if (bad) {
-        if (err && n) snprintf(err, n, "DDS: %s: %.200s: %s", what, l >= sizeof path ? q : path, bad);
+        if (err && n)
+          snprintf(err, n, "DDS: %s: %.200s: %s", what, l >= sizeof path ? q : path, bad);
         return -1;
       }
     }
@@ -254,12 +264,14 @@ static int open_writers(ddspub_t *p, unsigned set, char *err, size_t errlen) {
   }
   if (!(set & 2u)) return DDSPUB_OK;
   for (int t = 0; t < DDSPUB_N_ROS2; t++) {
-    p->ros2_topic[t] = dds_create_topic(p->c.participant, k_ros2_desc[t], k_ros2_topics[t], NULL, NULL);
+    p->ros2_topic[t] =
+        dds_create_topic(p->c.participant, k_ros2_desc[t], k_ros2_topics[t], NULL, NULL);
     if (p->ros2_topic[t] < 0) return fail(err, errlen, k_ros2_topics[t], p->ros2_topic[t]);
     dds_qos_t *q = sensor_data_qos();
     p->ros2_writer[t] = dds_create_writer(p->c.participant, p->ros2_topic[t], q, NULL);
     dds_delete_qos(q);
-    if (p->ros2_writer[t] < 0) return fail(err, errlen, "cannot create a writer", p->ros2_writer[t]);
+    if (p->ros2_writer[t] < 0)
+      return fail(err, errlen, "cannot create a writer", p->ros2_writer[t]);
   }
   return DDSPUB_OK;
 }
@@ -436,16 +448,19 @@ int ddspub_sub_open(ddspub_sub_t **out, const ddspub_opts_t *o, char *err, size_
 }
 
 #define SAMPLE_MAX 512
-_Static_assert(sizeof(hugbench_VehicleState) <= SAMPLE_MAX && sizeof(hugbench_Sensors) <= SAMPLE_MAX &&
+_Static_assert(sizeof(hugbench_VehicleState) <= SAMPLE_MAX &&
+                   sizeof(hugbench_Sensors) <= SAMPLE_MAX &&
                    sizeof(hugbench_Actuators) <= SAMPLE_MAX &&
-                   sizeof(hugbench_BenchStatus) <= SAMPLE_MAX && sizeof(hugbench_Verdict) <= SAMPLE_MAX,
+                   sizeof(hugbench_BenchStatus) <= SAMPLE_MAX &&
+                   sizeof(hugbench_Verdict) <= SAMPLE_MAX,
                "a sample fits the swap buffer");
 
 /* Takes up to n samples of a topic into buf (of element size sz). */
 static int take(ddspub_sub_t *s, ddspub_topic_t t, void *buf, size_t sz, int n) {
   void *ptrs[STATE_BUF];
   dds_sample_info_t info[STATE_BUF];
-  for (int i = 0; i < n; i++) ptrs[i] = (char *)buf + (size_t)i * sz;
+  for (int i = 0; i < n; i++)
+    ptrs[i] = (char *)buf + (size_t)i * sz;
   int got = dds_take(s->reader[t], ptrs, info, (size_t)n, (uint32_t)n);
   if (got < 0) return got;
   /* keep only valid data, in order */
@@ -469,8 +484,8 @@ int ddspub_sub_poll(ddspub_sub_t *s, double timeout_s, ddspub_take_t *t) {
   t->have_state = t->have_sensors = t->have_actuators = t->have_status = 0;
   t->n_verdicts = t->n_states = t->n_statuses = 0;
   dds_attach_t trig[DDSPUB_N_TOPICS];
-  dds_return_t w = dds_waitset_wait(s->waitset, trig, DDSPUB_N_TOPICS,
-                                    (dds_duration_t)(timeout_s * 1e9));
+  dds_return_t w =
+      dds_waitset_wait(s->waitset, trig, DDSPUB_N_TOPICS, (dds_duration_t)(timeout_s * 1e9));
   if (w < 0) return DDSPUB_EDDS;
   int total = 0, n;
   if ((n = take(s, DDSPUB_T_STATE, s->states, sizeof s->states[0], STATE_BUF)) > 0) {
@@ -497,7 +512,8 @@ int ddspub_sub_poll(ddspub_sub_t *s, double timeout_s, ddspub_take_t *t) {
     t->have_status = 1;
     total += n;
   }
-  if ((n = take(s, DDSPUB_T_VERDICTS, s->verdicts, sizeof s->verdicts[0], DDSPUB_MAX_VERDICTS)) > 0) {
+  if ((n = take(s, DDSPUB_T_VERDICTS, s->verdicts, sizeof s->verdicts[0], DDSPUB_MAX_VERDICTS)) >
+      0) {
     memcpy(t->verdicts, s->verdicts, (size_t)n * sizeof s->verdicts[0]);
     t->n_verdicts = n;
     total += n;
@@ -508,12 +524,14 @@ int ddspub_sub_poll(ddspub_sub_t *s, double timeout_s, ddspub_take_t *t) {
 void ddspub_sub_close(ddspub_sub_t *s) {
   if (!s) return;
   conn_close(&s->c); /* the readers' samples are freed with them */
-  for (int i = 0; i < STATE_BUF; i++) dds_sample_free(&s->states[i], &hugbench_VehicleState_desc, DDS_FREE_CONTENTS);
+  for (int i = 0; i < STATE_BUF; i++)
+    dds_sample_free(&s->states[i], &hugbench_VehicleState_desc, DDS_FREE_CONTENTS);
   for (int i = 0; i < 16; i++) {
     dds_sample_free(&s->sensors[i], &hugbench_Sensors_desc, DDS_FREE_CONTENTS);
     dds_sample_free(&s->actuators[i], &hugbench_Actuators_desc, DDS_FREE_CONTENTS);
   }
-  for (int i = 0; i < DDSPUB_MAX_STATUS; i++) dds_sample_free(&s->status[i], &hugbench_BenchStatus_desc, DDS_FREE_CONTENTS);
+  for (int i = 0; i < DDSPUB_MAX_STATUS; i++)
+    dds_sample_free(&s->status[i], &hugbench_BenchStatus_desc, DDS_FREE_CONTENTS);
   for (int i = 0; i < DDSPUB_MAX_VERDICTS; i++)
     dds_sample_free(&s->verdicts[i], &hugbench_Verdict_desc, DDS_FREE_CONTENTS);
   free(s);

@@ -102,7 +102,8 @@ int ddspub_lo_pin(const ddspub_lo_t *m, char *err, size_t n) {
     if (rc == -2)
       snprintf(err, n, "cannot read /proc/self/fd: %s", strerror(errno));
     else
-      snprintf(err, n, "SO_BINDTODEVICE lo on socket %d: %s (needs Linux 5.7 or later, or CAP_NET_RAW)",
+      snprintf(err, n,
+               "SO_BINDTODEVICE lo on socket %d: %s (needs Linux 5.7 or later, or CAP_NET_RAW)",
                p.fd, strerror(p.errnum));
   }
   return -1;

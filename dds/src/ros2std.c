@@ -32,7 +32,8 @@ static void quat_zyx(double roll, double pitch, double yaw, geometry_msgs_msg_dd
 /* R_enu_flu = A R_ned_frd B with A the NED -> ENU axis swap = Rz(pi/2) Rx(pi)
  * and B = FLU -> FRD = Rx(pi); Rx(pi) commutes through Rz(yaw) Ry(pitch) as
  * Rz(-yaw) Ry(-pitch), so R_enu_flu = Rz(pi/2 - yaw) Ry(-pitch) Rx(roll). */
-void ddspub_ros2_quat(double roll, double pitch, double yaw, geometry_msgs_msg_dds__Quaternion_ *q) {
+void ddspub_ros2_quat(double roll, double pitch, double yaw,
+                      geometry_msgs_msg_dds__Quaternion_ *q) {
   quat_zyx(roll, -pitch, HALF_PI - yaw, q);
   if (q->w < 0) { /* one of the two: w >= 0 */
     q->w = -q->w;
@@ -45,8 +46,10 @@ void ddspub_ros2_quat(double roll, double pitch, double yaw, geometry_msgs_msg_d
 /* A 3x3 covariance with var on the diagonal; var < 0: "no estimate". */
 static void cov3(double *c, double var) {
   memset(c, 0, 9 * sizeof *c);
-  if (var < 0) c[0] = -1.0;
-  else c[0] = c[4] = c[8] = var;
+  if (var < 0)
+    c[0] = -1.0;
+  else
+    c[0] = c[4] = c[8] = var;
 }
 
 static void flu(const double *frd, geometry_msgs_msg_dds__Vector3_ *v) {
@@ -93,7 +96,8 @@ void ddspub_ros2_fix(const ddspub_fix_t *in, sensor_msgs_msg_dds__NavSatFix_ *ou
     if (in->variance > 0) {
       out->position_covariance[0] = out->position_covariance[4] = in->variance;
       out->position_covariance[8] = NAN; /* up: no altitude */
-      out->position_covariance_type = sensor_msgs_msg_NavSatFix_Constants_COVARIANCE_TYPE_DIAGONAL_KNOWN;
+      out->position_covariance_type =
+          sensor_msgs_msg_NavSatFix_Constants_COVARIANCE_TYPE_DIAGONAL_KNOWN;
     } else {
       out->position_covariance_type = sensor_msgs_msg_NavSatFix_Constants_COVARIANCE_TYPE_UNKNOWN;
     }

@@ -21,10 +21,11 @@ typedef struct {
   double rudder, rpm;
 } ctx_t;
 
-static void current_body(const plant_model_t *m, double R[3][3], double depth,
-                         double vcb[3], double dvcb_dz[3]) {
+static void current_body(const plant_model_t *m, double R[3][3], double depth, double vcb[3],
+                         double dvcb_dz[3]) {
   if (m->env.n_current == 0) {
-    for (int i = 0; i < 3; i++) vcb[i] = dvcb_dz[i] = 0.0;
+    for (int i = 0; i < 3; i++)
+      vcb[i] = dvcb_dz[i] = 0.0;
     return;
   }
   double cn, ce, cn2, ce2;
@@ -77,21 +78,26 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   plant_coriolis_rb(c->k->M_RB, e.nu, crb);
   plant_coriolis_added(m, e.nu_r, ca);
   double rhs[6];
-  for (int i = 0; i < 6; i++) rhs[i] = f.total[i] - crb[i] - ca[i];
+  for (int i = 0; i < 6; i++)
+    rhs[i] = f.total[i] - crb[i] - ca[i];
   if (m->env.n_current > 0) {
     /* nu_c_dot for a current fixed in NED: -w x v_cb + R^T dv_c/dz * z_dot */
     double ncd[6] = {0, 0, 0, 0, 0, 0}, wxv[3], mac[6];
     la_cross(&x->nu[3], vcb, wxv);
-    for (int i = 0; i < 3; i++) ncd[i] = -wxv[i] + dvcb[i] * e.vel_ned[2];
+    for (int i = 0; i < 3; i++)
+      ncd[i] = -wxv[i] + dvcb[i] * e.vel_ned[2];
     plant_mul_added(m, ncd, mac);
-    for (int i = 0; i < 6; i++) rhs[i] += mac[i];
+    for (int i = 0; i < 6; i++)
+      rhs[i] += mac[i];
   }
   for (int i = 0; i < 6; i++) {
     double s = 0.0;
-    for (int j = 0; j < 6; j++) s += c->k->Minv[i][j] * rhs[j];
+    for (int j = 0; j < 6; j++)
+      s += c->k->Minv[i][j] * rhs[j];
     dx->nu[i] = s;
   }
-  for (int i = 0; i < 3; i++) dx->pos[i] = e.vel_ned[i];
+  for (int i = 0; i < 3; i++)
+    dx->pos[i] = e.vel_ned[i];
   const double *q = x->quat, *w = &x->nu[3];
   dx->quat[0] = 0.5 * (-q[1] * w[0] - q[2] * w[1] - q[3] * w[2]);
   dx->quat[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
@@ -109,7 +115,8 @@ static int cache_fill(plant_step_cache_t *k, const plant_model_t *m, const plant
   plant_force_thruster(m, s->rpm, k->thrust);
   double M[6][6];
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) M[i][j] = k->M_RB[i][j] + m->M_A[i][j];
+    for (int j = 0; j < 6; j++)
+      M[i][j] = k->M_RB[i][j] + m->M_A[i][j];
   /* M_RB's top-left block is m I: with M_A in its pattern, M's is diagonal,
    * and the inverse through that block's Schur complement does */
   if (m->M_A_sparse) return la_inv6_spd_diag11((const double(*)[6])M, k->Minv);
@@ -159,17 +166,20 @@ static double slew(double x, double target, double rate, double dt, double lo, d
 }
 
 static void axpy(xs_t *out, const xs_t *x, double h, const xs_t *d) {
-  for (int i = 0; i < 3; i++) out->pos[i] = x->pos[i] + h * d->pos[i];
-  for (int i = 0; i < 4; i++) out->quat[i] = x->quat[i] + h * d->quat[i];
-  for (int i = 0; i < 6; i++) out->nu[i] = x->nu[i] + h * d->nu[i];
+  for (int i = 0; i < 3; i++)
+    out->pos[i] = x->pos[i] + h * d->pos[i];
+  for (int i = 0; i < 4; i++)
+    out->quat[i] = x->quat[i] + h * d->quat[i];
+  for (int i = 0; i < 6; i++)
+    out->nu[i] = x->nu[i] + h * d->nu[i];
 }
 
 int plant_step(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt) {
   return plant_step_cached(m, s, cmd, dt, NULL);
 }
 
-int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
-                      double dt, plant_step_cache_t *cache) {
+int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt,
+                      plant_step_cache_t *cache) {
   if (!(dt > 0.0) || !isfinite(dt)) return PLANT_EINVAL;
   const plant_params_t *p = &m->p;
   plant_state_t n = *s;
@@ -180,8 +190,10 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
     plant_water_t w;
     plant_water_at(m, s->pos[2], &w); /* the sea pressure, uniform water or a column */
     double k = 1.0 - w.p / p->ballast_stall_pressure;
-    if (k > 0.0) brate *= k;
-    else btarget = s->ballast; /* at and beyond the stall pressure the pump stalls */
+    if (k > 0.0)
+      brate *= k;
+    else
+      btarget = s->ballast; /* at and beyond the stall pressure the pump stalls */
   }
   n.ballast = slew(s->ballast, btarget, brate, dt, p->ballast_min, p->ballast_max);
   n.shifter = slew(s->shifter, cmd->shifter, p->shifter_rate, dt, p->shifter_min, p->shifter_max);
@@ -212,7 +224,8 @@ int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_
     qq += n.quat[i] * n.quat[i];
   }
   qq = 1.0 / sqrt(qq);
-  for (int i = 0; i < 4; i++) n.quat[i] *= qq;
+  for (int i = 0; i < 4; i++)
+    n.quat[i] *= qq;
   for (int i = 0; i < 6; i++)
     n.nu[i] = x.nu[i] + h6 * (k1.nu[i] + 2 * k2.nu[i] + 2 * k3.nu[i] + k4.nu[i]);
   for (int i = 0; i < 3; i++)
@@ -289,10 +302,12 @@ double plant_energy(const plant_model_t *m, const plant_state_t *s) {
   la_quat_to_R(s->quat, R);
   double vcb[3], dv[3], nur[6];
   current_body(m, R, s->pos[2], vcb, dv);
-  for (int i = 0; i < 6; i++) nur[i] = s->nu[i] - (i < 3 ? vcb[i] : 0.0);
+  for (int i = 0; i < 6; i++)
+    nur[i] = s->nu[i] - (i < 3 ? vcb[i] : 0.0);
   double ke = 0.0;
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) ke += 0.5 * (s->nu[i] * M[i][j] * s->nu[j] + nur[i] * m->M_A[i][j] * nur[j]);
+    for (int j = 0; j < 6; j++)
+      ke += 0.5 * (s->nu[i] * M[i][j] * s->nu[j] + nur[i] * m->M_A[i][j] * nur[j]);
   double zg = s->pos[2] + R[2][0] * mp.r_G[0] + R[2][1] * mp.r_G[1] + R[2][2] * mp.r_G[2];
   double zb = s->pos[2] + R[2][0] * mp.r_B[0] + R[2][1] * mp.r_B[1] + R[2][2] * mp.r_B[2];
   return ke - mp.weight * zg + mp.buoyancy * zb;

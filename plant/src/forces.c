@@ -36,7 +36,8 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     plant_water_at(m, e->depth, &w);
     wr = w.rho / m->env.density;
     dV = -m->p.hull_compressibility * w.p;
-    if (m->env.n_water > 0) dV += m->p.hull_thermal_expansion * (w.ct - m->p.hull_reference_temperature);
+    if (m->env.n_water > 0)
+      dV += m->p.hull_thermal_expansion * (w.ct - m->p.hull_reference_temperature);
     dV *= m->V_fix * w.rho * m->env.gravity; /* now the force, N */
     B *= wr;
   }
@@ -51,7 +52,7 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
       double r = m->strip_r[i], x = m->strip_x[i];
       double h = e->depth + e->R[2][0] * x; /* depth of the section centre */
-      if (h >= r) { /* under water: its volume, its centroid on the axis */
+      if (h >= r) {                         /* under water: its volume, its centroid on the axis */
         vs += m->strip_vol[i];
         vx += m->strip_volx[i];
         continue;
@@ -76,8 +77,8 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
     if (frac > 1.0) frac = 1.0;
     double rho_g = m->env.density * m->env.gravity * wr;
     double Bfix = rho_g * m->V_fix * frac;
-    double Bvar = (m->p.ballast_kind == PLANT_BALLAST_BLADDER) ? rho_g * e->mp->volume * frac - Bfix
-                                                              : 0.0;
+    double Bvar =
+        (m->p.ballast_kind == PLANT_BALLAST_BLADDER) ? rho_g * e->mp->volume * frac - Bfix : 0.0;
     B = Bfix + Bvar;
     for (int i = 0; i < 3; i++) {
       double rfix = vs > 0.0 ? ms[i] / vs : 0.0;
@@ -93,7 +94,8 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
   add_force_at(tau, mp->r_G, fG);
   add_force_at(tau, rB, fB);
   if (dV != 0.0) /* the fixed volume's centre is the body origin (eq. 27) */
-    for (int i = 0; i < 3; i++) tau[i] -= dV * frac * gb[i];
+    for (int i = 0; i < 3; i++)
+      tau[i] -= dV * frac * gb[i];
   if (frac < 1.0 && !(m->options & PLANT_OPT_NO_DAMPING)) {
     /* Wave radiation damping of heave and pitch while the hull pierces
      * the surface: a fraction of critical damping of the waterplane
@@ -203,7 +205,8 @@ void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], doub
   tau[3] += -dq[3] * pp * fabs(pp);
   tau[4] += -dq[4] * q * fabs(q) + m->M_ww * w * fabs(w);
   tau[5] += -dq[5] * r * fabs(r) + m->N_vv * v * fabs(v);
-  for (int i = 0; i < 6; i++) tau[i] -= p->d_lin[i] * nu_r[i];
+  for (int i = 0; i < 6; i++)
+    tau[i] -= p->d_lin[i] * nu_r[i];
   /* body lift (eq. 21-23): Y_uvl = Z_uwl = -1/2 rho d^2 c_yd, acting at x_c */
   double Yb = -m->body_lift * u * v, Zb = -m->body_lift * u * w;
   tau[1] += Yb;
@@ -244,7 +247,8 @@ static void contact_point(const plant_model_t *m, const plant_eval_t *e, const d
   if (fz > 0.0) fz = 0.0; /* the seabed pushes, never pulls */
   double fe[3] = {-c * v[0], -c * v[1], fz};
   double fb[3];
-  for (int i = 0; i < 3; i++) fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
+  for (int i = 0; i < 3; i++)
+    fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
   add_force_at(tau, r, fb);
 }
 
@@ -255,8 +259,8 @@ void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double t
    * lowest point of the section through the origin (whatever the roll):
    * each a third of the stiffness, so that a hull lying flat is held as
    * the one point of the full stiffness held it */
-  double reach = m->hull.x_cb > m->hull.length - m->hull.x_cb ? m->hull.x_cb
-                                                               : m->hull.length - m->hull.x_cb;
+  double reach =
+      m->hull.x_cb > m->hull.length - m->hull.x_cb ? m->hull.x_cb : m->hull.length - m->hull.x_cb;
   if (e->depth + reach + m->r_max <= m->env.seabed) return; /* far from it */
   double k = (m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : 2.0e4) / 3.0;
   double c = 2.0 * sqrt(k * e->mp->mass);

@@ -14,7 +14,8 @@ static void unit_flow(const plant_model_t *m, const double dir[3], double f[6]) 
   double tau[6], ca[6];
   plant_force_hydrodynamic(m, nu, 0.0, tau);
   plant_coriolis(m->M_A, nu, ca);
-  for (int i = 0; i < 6; i++) f[i] = tau[i] - ca[i];
+  for (int i = 0; i < 6; i++)
+    f[i] = tau[i] - ca[i];
 }
 
 void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
@@ -26,8 +27,7 @@ void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift
   *moment = f[4];
 }
 
-void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side,
-                                 double *yaw) {
+void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side, double *yaw) {
   double f[6], dir[3] = {cos(beta), sin(beta), 0.0};
   unit_flow(m, dir, f);
   *side = f[1];
@@ -58,8 +58,10 @@ static int solve_alpha(const plant_model_t *m, double zeta, double *alpha) {
       /* bisection on the first crossing: the low-alpha (efficient) branch */
       for (int k = 0; k < 200 && a1 - a0 > 1e-15; k++) {
         double am = 0.5 * (a0 + a1), rm = ratio_residual(m, s, am, target);
-        if (rm > 0.0) a0 = am;
-        else a1 = am;
+        if (rm > 0.0)
+          a0 = am;
+        else
+          a1 = am;
       }
       *alpha = s * 0.5 * (a0 + a1);
       return PLANT_OK;

@@ -13,7 +13,8 @@ static double hull_length(const plant_myring_t *h) {
  * d/c^3 - tan(theta)/c^2, so r(c) = 0 with slope -tan(theta). */
 static double tail_radius(const plant_myring_t *h, double s) {
   double c = h->c, d = h->d, tt = tan(h->theta);
-  return 0.5 * d - (1.5 * d / (c * c) - tt / c) * s * s + (d / (c * c * c) - tt / (c * c)) * s * s * s;
+  return 0.5 * d - (1.5 * d / (c * c) - tt / c) * s * s +
+         (d / (c * c * c) - tt / (c * c)) * s * s * s;
 }
 
 double plant_hull_radius(const plant_myring_t *h, double xi) {

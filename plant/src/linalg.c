@@ -32,13 +32,15 @@ void la_quat_to_R_any(const double q[4], double R[3][3]) {
 int la_chol6(double (*A)[6]) {
   for (int j = 0; j < 6; j++) {
     double s = A[j][j];
-    for (int k = 0; k < j; k++) s -= A[j][k] * A[j][k];
+    for (int k = 0; k < j; k++)
+      s -= A[j][k] * A[j][k];
     if (!(s > 0.0)) return -1;
     double d = sqrt(s);
     A[j][j] = d;
     for (int i = j + 1; i < 6; i++) {
       double t = A[i][j];
-      for (int k = 0; k < j; k++) t -= A[i][k] * A[j][k];
+      for (int k = 0; k < j; k++)
+        t -= A[i][k] * A[j][k];
       A[i][j] = t / d;
     }
   }
@@ -48,19 +50,22 @@ int la_chol6(double (*A)[6]) {
 void la_chol6_inverse(const double L[6][6], double Ainv[6][6]) {
   /* W = L^-1 (lower triangular), then A^-1 = W^T W */
   double W[6][6] = {{0}}, rd[6];
-  for (int j = 0; j < 6; j++) rd[j] = 1.0 / L[j][j];
+  for (int j = 0; j < 6; j++)
+    rd[j] = 1.0 / L[j][j];
   for (int j = 0; j < 6; j++) {
     W[j][j] = rd[j];
     for (int i = j + 1; i < 6; i++) {
       double s = 0.0;
-      for (int k = j; k < i; k++) s -= L[i][k] * W[k][j];
+      for (int k = j; k < i; k++)
+        s -= L[i][k] * W[k][j];
       W[i][j] = s * rd[i];
     }
   }
   for (int i = 0; i < 6; i++)
     for (int j = 0; j <= i; j++) {
       double s = 0.0;
-      for (int k = i; k < 6; k++) s += W[k][i] * W[k][j];
+      for (int k = i; k < 6; k++)
+        s += W[k][i] * W[k][j];
       Ainv[i][j] = Ainv[j][i] = s;
     }
 }
@@ -74,18 +79,18 @@ int la_inv6_spd_diag11(const double A[6][6], double Ainv[6][6]) {
     dinv[i] = 1.0 / A[i][i];
   }
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) E[i][j] = A[i][3 + j] * dinv[i];
+    for (int j = 0; j < 3; j++)
+      E[i][j] = A[i][3 + j] * dinv[i];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
-      S[i][j] = A[3 + i][3 + j] - (A[0][3 + i] * E[0][j] + A[1][3 + i] * E[1][j] +
-                                   A[2][3 + i] * E[2][j]);
+      S[i][j] =
+          A[3 + i][3 + j] - (A[0][3 + i] * E[0][j] + A[1][3 + i] * E[1][j] + A[2][3 + i] * E[2][j]);
   /* S^-1 by cofactors; S is positive-definite when its leading minors are */
   double c00 = S[1][1] * S[2][2] - S[1][2] * S[2][1];
   double c01 = S[1][2] * S[2][0] - S[1][0] * S[2][2];
   double c02 = S[1][0] * S[2][1] - S[1][1] * S[2][0];
   double det = S[0][0] * c00 + S[0][1] * c01 + S[0][2] * c02;
-  if (!(S[0][0] > 0.0) || !(S[0][0] * S[1][1] - S[0][1] * S[1][0] > 0.0) || !(det > 0.0))
-    return -1;
+  if (!(S[0][0] > 0.0) || !(S[0][0] * S[1][1] - S[0][1] * S[1][0] > 0.0) || !(det > 0.0)) return -1;
   double r = 1.0 / det, Si[3][3];
   Si[0][0] = c00 * r;
   Si[0][1] = Si[1][0] = c01 * r;
@@ -95,7 +100,8 @@ int la_inv6_spd_diag11(const double A[6][6], double Ainv[6][6]) {
   Si[2][2] = (S[0][0] * S[1][1] - S[0][1] * S[1][0]) * r;
   double ES[3][3]; /* E S^-1 */
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) ES[i][j] = E[i][0] * Si[0][j] + E[i][1] * Si[1][j] + E[i][2] * Si[2][j];
+    for (int j = 0; j < 3; j++)
+      ES[i][j] = E[i][0] * Si[0][j] + E[i][1] * Si[1][j] + E[i][2] * Si[2][j];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       Ainv[3 + i][3 + j] = Si[i][j];

@@ -12,7 +12,8 @@ static void add_elem(double mass, const double r[3], const double inertia[3], do
     mr[i] += mass * r[i];
     I[i][i] += inertia[i];
     /* parallel axes: I - m S(r) S(r) = I + m (|r|^2 E - r r^T)  (eq. 26) */
-    for (int j = 0; j < 3; j++) I[i][j] += mass * ((i == j ? rr : 0.0) - r[i] * r[j]);
+    for (int j = 0; j < 3; j++)
+      I[i][j] += mass * ((i == j ? rr : 0.0) - r[i] * r[j]);
   }
 }
 
@@ -44,7 +45,8 @@ void plant_mass_properties(const plant_model_t *m, double ballast, double shifte
   } else {
     /* eq. 27: r_B = (V_var r_var + V_fix r_fix) / V_t with r_fix = 0. */
     vol += ballast;
-    for (int i = 0; i < 3; i++) vr[i] = ballast * p->ballast_r[i];
+    for (int i = 0; i < 3; i++)
+      vr[i] = ballast * p->ballast_r[i];
   }
   out->mass = mass;
   out->volume = vol;
@@ -63,7 +65,8 @@ void plant_mrb(const plant_mass_props_t *mp, double M[6][6]) {
   memset(M, 0, sizeof(double) * 36);
   for (int i = 0; i < 3; i++) {
     M[i][i] = m;
-    for (int j = 0; j < 3; j++) M[3 + i][3 + j] = mp->I_O[i][j];
+    for (int j = 0; j < 3; j++)
+      M[3 + i][3 + j] = mp->I_O[i][j];
   }
   /* M12 = -m S(r_G), M21 = m S(r_G) */
   double S[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}};
@@ -121,7 +124,8 @@ void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
   if (!m->M_A_sparse) {
     for (int i = 0; i < 6; i++) {
       out[i] = 0.0;
-      for (int j = 0; j < 6; j++) out[i] += A[i][j] * x[j];
+      for (int j = 0; j < 6; j++)
+        out[i] += A[i][j] * x[j];
     }
     return;
   }

@@ -9,12 +9,18 @@
 
 const char *plant_strerror(int err) {
   switch (err) {
-  case PLANT_OK: return "ok";
-  case PLANT_EINVAL: return "parameter out of its physical range";
-  case PLANT_ENOCONV: return "solver did not converge";
-  case PLANT_ERANGE: return "condition cannot be reached";
-  case PLANT_ENUMERIC: return "state became non-finite";
-  default: return "unknown plant error";
+  case PLANT_OK:
+    return "ok";
+  case PLANT_EINVAL:
+    return "parameter out of its physical range";
+  case PLANT_ENOCONV:
+    return "solver did not converge";
+  case PLANT_ERANGE:
+    return "condition cannot be reached";
+  case PLANT_ENUMERIC:
+    return "state became non-finite";
+  default:
+    return "unknown plant error";
   }
 }
 
@@ -69,8 +75,8 @@ void plant_env_current(const plant_env_t *e, double depth, double *north, double
   (void)current_eval(e, depth, 1, north, east);
 }
 
-void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north,
-                        double *east, double *north2, double *east2) {
+void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north, double *east,
+                        double *north2, double *east2) {
   if (e->n_current == 0) {
     *north = *east = *north2 = *east2 = 0.0;
     return;
@@ -89,8 +95,7 @@ static int check_water(const plant_env_t *env) {
   if (env->n_water > PLANT_MAX_WATER_POINTS) return 0;
   for (size_t i = 0; i < env->n_water; i++) {
     const plant_water_point_t *w = &env->water[i];
-    if (!(w->depth >= 0.0 && w->depth < 12000.0) || !plant_sw_in_range(w->sa, w->ct, 0.0))
-      return 0;
+    if (!(w->depth >= 0.0 && w->depth < 12000.0) || !plant_sw_in_range(w->sa, w->ct, 0.0)) return 0;
     if (i > 0 && !(w->depth > env->water[i - 1].depth)) return 0;
   }
   return 1;
@@ -112,8 +117,8 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
     if (!finite_nonneg(p->fixed.inertia[i]) || !finite_nonneg(p->moving.inertia[i])) return 0;
   if (p->shifter_min > p->shifter_max || p->ballast_min > p->ballast_max) return 0;
   if (!finite_nonneg(p->shifter_rate) || !finite_nonneg(p->ballast_rate) ||
-      !finite_nonneg(p->ballast_stall_pressure) ||
-      !finite_nonneg(p->rudder_rate) || !finite_nonneg(p->rudder_max))
+      !finite_nonneg(p->ballast_stall_pressure) || !finite_nonneg(p->rudder_rate) ||
+      !finite_nonneg(p->rudder_max))
     return 0;
   if (!finite_nonneg(p->cd_axial) || !finite_nonneg(p->cd_crossflow) ||
       !finite_nonneg(p->c_body_lift))
@@ -124,7 +129,8 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
     return 0;
   if (p->tail_area > 0.0 && !(p->tail_span > 0.0)) return 0;
   if (!(p->tail_stall > 0.0 && p->tail_stall < 0.5 * PLANT_PI)) return 0;
-  if (!(fabs(p->tail_sweep) < 0.5 * PLANT_PI) || !(fabs(p->rudder_sweep) < 0.5 * PLANT_PI)) return 0;
+  if (!(fabs(p->tail_sweep) < 0.5 * PLANT_PI) || !(fabs(p->rudder_sweep) < 0.5 * PLANT_PI))
+    return 0;
   if (!(p->wing_stall > 0.0 && p->wing_stall < 0.5 * PLANT_PI)) return 0;
   if (!(p->rudder_stall > 0.0 && p->rudder_stall < 0.5 * PLANT_PI)) return 0;
   if (!(p->thruster_tau > 0.0) || !finite_nonneg(p->thruster_max) || !finite_nonneg(p->thruster_kt))
@@ -154,7 +160,7 @@ static void plate_pair(double A[6][6], double rho, double area, double span, dou
 static void added_mass_strip(plant_model_t *m) {
   const plant_params_t *p = &m->p;
   double rho = m->env.density;
-  double (*A)[6] = m->M_A;
+  double(*A)[6] = m->M_A;
   memset(A, 0, sizeof m->M_A);
   const int n = 2000;
   double l = m->hull.length, dx = l / n, i0 = 0, i1 = 0, i2 = 0;
@@ -277,7 +283,8 @@ static void water_profile(const plant_env_t *e, double z, double *ct, double *sa
     *sa = w[0].sa;
     return;
   }
-  while (i < n && z > w[i].depth) i++;
+  while (i < n && z > w[i].depth)
+    i++;
   if (i == n) {
     *ct = w[n - 1].ct;
     *sa = w[n - 1].sa;
@@ -410,7 +417,8 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
     kp = 0.5 * rho * 1.2 * c * hs * hs * hs * hs * 0.5;
   }
   double dq_default[6] = {0.0, yv, yv, kp, nr, nr};
-  for (int i = 0; i < 6; i++) m->d_quad[i] = p->d_quad[i] > 0.0 ? p->d_quad[i] : dq_default[i];
+  for (int i = 0; i < 6; i++)
+    m->d_quad[i] = p->d_quad[i] > 0.0 ? p->d_quad[i] : dq_default[i];
   m->X_uu = -0.5 * rho * p->cd_axial * m->hull.frontal_area;
   m->body_lift = 0.5 * rho * p->hull.d * p->hull.d * p->c_body_lift;
   if (p->wing_area > 0.0)

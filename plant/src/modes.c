@@ -23,15 +23,17 @@ static void glide_state(const plant_model_t *m, const plant_glide_t *g, plant_st
 }
 
 /* x = (u v w p q r phi theta) -> its rate, at rudder angle delta */
-static void rates(const plant_model_t *m, const plant_state_t *s0, const double x[8],
-                  double delta, double xd[8]) {
+static void rates(const plant_model_t *m, const plant_state_t *s0, const double x[8], double delta,
+                  double xd[8]) {
   plant_state_t s = *s0;
-  for (int i = 0; i < 6; i++) s.nu[i] = x[i];
+  for (int i = 0; i < 6; i++)
+    s.nu[i] = x[i];
   plant_quat_from_euler(x[6], x[7], 0.0, s.quat);
   s.rudder = delta;
   plant_outputs_t o;
   plant_outputs(m, &s, &o);
-  for (int i = 0; i < 6; i++) xd[i] = o.nu_dot[i];
+  for (int i = 0; i < 6; i++)
+    xd[i] = o.nu_dot[i];
   double sf = sin(x[6]), cf = cos(x[6]), tt = tan(x[7]);
   xd[6] = x[3] + (x[4] * sf + x[5] * cf) * tt;
   xd[7] = x[4] * cf - x[5] * sf;
@@ -60,8 +62,10 @@ static void jacobian(const plant_model_t *m, const plant_state_t *s0, const int 
     rates(m, s0, xm, dm, fm);
     for (int i = 0; i < 4; i++) {
       double d = (fp[idx[i]] - fm[idx[i]]) / (2.0 * h);
-      if (j < 4) A[i][j] = d;
-      else B[i] = d;
+      if (j < 4)
+        A[i][j] = d;
+      else
+        B[i] = d;
     }
   }
 }
@@ -76,24 +80,29 @@ static void eig4(double A[4][4], double complex lam[4]) {
     for (int i = 0; i < 4; i++)
       for (int j = 0; j < 4; j++) {
         double v = 0.0;
-        for (int l = 0; l < 4; l++) v += A[i][l] * M[l][j];
+        for (int l = 0; l < 4; l++)
+          v += A[i][l] * M[l][j];
         N[i][j] = v + (i == j ? c[5 - k] : 0.0);
       }
     double tr = 0.0;
     for (int i = 0; i < 4; i++)
-      for (int l = 0; l < 4; l++) tr += A[i][l] * N[l][i];
+      for (int l = 0; l < 4; l++)
+        tr += A[i][l] * N[l][i];
     c[4 - k] = -tr / k;
     memcpy(M, N, sizeof M);
   }
   double scale = 0.0; /* a bound on the roots' size */
-  for (int i = 0; i < 4; i++) scale = fmax(scale, fabs(c[i]));
+  for (int i = 0; i < 4; i++)
+    scale = fmax(scale, fabs(c[i]));
   scale = 1.0 + scale;
-  for (int i = 0; i < 4; i++) lam[i] = scale * cpow(0.4 + 0.9 * (double complex)I, (double complex)i);
+  for (int i = 0; i < 4; i++)
+    lam[i] = scale * cpow(0.4 + 0.9 * (double complex)I, (double complex)i);
   for (int it = 0; it < 500; it++) {
     double moved = 0.0;
     for (int i = 0; i < 4; i++) {
       double complex z = lam[i], p = c[4], den = 1.0;
-      for (int k = 3; k >= 0; k--) p = p * z + c[k];
+      for (int k = 3; k >= 0; k--)
+        p = p * z + c[k];
       for (int j = 0; j < 4; j++)
         if (j != i) den *= z - lam[j];
       double complex dz = p / den;
@@ -159,7 +168,8 @@ int plant_glide_modes(const plant_model_t *m, const plant_glide_t *g, plant_glid
    * Gauss-Jordan elimination with partial pivoting */
   double M[4][5];
   for (int i = 0; i < 4; i++) {
-    for (int j = 0; j < 4; j++) M[i][j] = A[i][j];
+    for (int j = 0; j < 4; j++)
+      M[i][j] = A[i][j];
     M[i][4] = -B[i];
   }
   for (int c = 0; c < 4; c++) {
@@ -175,10 +185,12 @@ int plant_glide_modes(const plant_model_t *m, const plant_glide_t *g, plant_glid
     for (int i = 0; i < 4; i++) {
       if (i == c) continue;
       double f = M[i][c] / M[c][c];
-      for (int j = c; j < 5; j++) M[i][j] -= f * M[c][j];
+      for (int j = c; j < 5; j++)
+        M[i][j] -= f * M[c][j];
     }
   }
-  for (int i = 0; i < 4; i++) out->turn_per_rudder[i] = M[i][4] / M[i][i];
+  for (int i = 0; i < 4; i++)
+    out->turn_per_rudder[i] = M[i][4] / M[i][i];
   /* heading rate: (q sin phi + r cos phi) / cos theta, linear: r / cos theta */
   out->yaw_rate_per_rudder = out->turn_per_rudder[2] / cos(g->pitch);
   return PLANT_OK;

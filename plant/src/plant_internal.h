@@ -52,17 +52,17 @@ void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]);
 
 /* ---- environment (model.c) ---- */
 /* plant_env_current at depth and at depth + dz (dz >= 0) in one pass. */
-void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north,
-                        double *east, double *north2, double *east2);
+void plant_env_current2(const plant_env_t *e, double depth, double dz, double *north, double *east,
+                        double *north2, double *east2);
 
 /* ---- forces (forces.c) ---- */
 typedef struct {
-  double R[3][3];      /* body to NED */
-  double depth;        /* of the origin */
+  double R[3][3]; /* body to NED */
+  double depth;   /* of the origin */
   const plant_mass_props_t *mp;
-  double rudder, rpm;  /* actuator positions */
-  double nu[6];        /* over ground */
-  double nu_r[6];      /* relative to the water */
+  double rudder, rpm; /* actuator positions */
+  double nu[6];       /* over ground */
+  double nu_r[6];     /* relative to the water */
   double vel_ned[3];
 } plant_eval_t;
 

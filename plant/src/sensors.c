@@ -15,7 +15,8 @@ static uint64_t splitmix64(uint64_t *x) {
 
 void plant_rng_seed(plant_rng_t *r, uint64_t seed, uint64_t stream) {
   uint64_t x = seed ^ (stream * UINT64_C(0xD1B54A32D192ED03));
-  for (int i = 0; i < 4; i++) r->s[i] = splitmix64(&x);
+  for (int i = 0; i < 4; i++)
+    r->s[i] = splitmix64(&x);
   r->has_spare = 0;
   r->spare = 0.0;
 }
@@ -45,7 +46,8 @@ double plant_rng_gauss(plant_rng_t *r) {
     return r->spare;
   }
   double u, v;
-  do u = plant_rng_uniform(r);
+  do
+    u = plant_rng_uniform(r);
   while (u <= 0.0);
   v = plant_rng_uniform(r);
   double rad = sqrt(-2.0 * log(u)), a = 2.0 * PLANT_PI * v;
@@ -128,7 +130,8 @@ void plant_sensors_init(plant_sensors_t *st, const plant_sensor_params_t *sp, ui
   plant_rng_seed(&st->rng_temp, seed, 6);
   plant_rng_seed(&st->rng_dvl, seed, 7);
   plant_rng_seed(&st->rng_gps, seed, 8);
-  for (int i = 0; i < 3; i++) st->gyro_bias[i] = sp->imu_gyro_bias0 * plant_rng_gauss(&st->rng_bias);
+  for (int i = 0; i < 3; i++)
+    st->gyro_bias[i] = sp->imu_gyro_bias0 * plant_rng_gauss(&st->rng_bias);
   st->energy = sp->battery_energy;
 }
 
@@ -137,9 +140,8 @@ static double wrap2pi(double a) {
   return a < 0.0 ? a + 2.0 * PLANT_PI : a;
 }
 
-void plant_sample_imu(plant_sensors_t *st, const plant_sensor_params_t *sp,
-                      const plant_model_t *m, const plant_outputs_t *o, double dt,
-                      plant_imu_sample_t *out) {
+void plant_sample_imu(plant_sensors_t *st, const plant_sensor_params_t *sp, const plant_model_t *m,
+                      const plant_outputs_t *o, double dt, plant_imu_sample_t *out) {
   (void)m;
   double sq = sqrt(dt > 0.0 ? dt : 0.0);
   out->roll = o->roll + sp->imu_att_noise * plant_rng_gauss(&st->rng_att);
@@ -159,7 +161,8 @@ void plant_sample_imu(plant_sensors_t *st, const plant_sensor_params_t *sp,
     st->gyro_bias[i] += sp->imu_gyro_bias_rw * sq * plant_rng_gauss(&st->rng_bias);
     out->rate[i] = w[i] + st->gyro_bias[i] + sp->imu_gyro_noise * plant_rng_gauss(&st->rng_gyro);
     double g_b = R[2][i] * m->env.gravity; /* gravity in body axes */
-    out->accel[i] = o->nu_dot[i] + wxv[i] - g_b + sp->imu_accel_noise * plant_rng_gauss(&st->rng_acc);
+    out->accel[i] =
+        o->nu_dot[i] + wxv[i] - g_b + sp->imu_accel_noise * plant_rng_gauss(&st->rng_acc);
   }
 }
 
@@ -178,18 +181,19 @@ void plant_sample_depth(plant_sensors_t *st, const plant_sensor_params_t *sp,
   /* the water's temperature: the column's (its Conservative Temperature,
    * within about 0.05 degC of the in-situ temperature in the upper 1000 m of
    * open-ocean water), else the sensor's own profile */
-  double tw = m->env.n_water > 0 ? w.ct
-                                 : sp->temp_deep + (sp->temp_surface - sp->temp_deep) *
-                                                       exp(-z / sp->thermocline);
+  double tw = m->env.n_water > 0
+                  ? w.ct
+                  : sp->temp_deep + (sp->temp_surface - sp->temp_deep) * exp(-z / sp->thermocline);
   out->temperature = tw + sp->temp_noise * plant_rng_gauss(&st->rng_temp);
 }
 
-void plant_sample_dvl(plant_sensors_t *st, const plant_sensor_params_t *sp,
-                      const plant_model_t *m, const plant_outputs_t *o, plant_dvl_sample_t *out) {
+void plant_sample_dvl(plant_sensors_t *st, const plant_sensor_params_t *sp, const plant_model_t *m,
+                      const plant_outputs_t *o, plant_dvl_sample_t *out) {
   double alt = m->env.seabed > 0.0 ? m->env.seabed - o->depth : -1.0;
   /* draw the noise every time so that the stream does not depend on lock */
   double n[4];
-  for (int i = 0; i < 4; i++) n[i] = plant_rng_gauss(&st->rng_dvl);
+  for (int i = 0; i < 4; i++)
+    n[i] = plant_rng_gauss(&st->rng_dvl);
   out->valid = alt >= sp->dvl_min_alt && alt <= sp->dvl_max_alt && o->submerged >= 1.0;
   double R[3][3], q[4];
   plant_quat_from_euler(o->roll, o->pitch, o->yaw, q);
@@ -201,9 +205,8 @@ void plant_sample_dvl(plant_sensors_t *st, const plant_sensor_params_t *sp,
   out->altitude = out->valid ? alt + sp->dvl_alt_noise * n[3] : 0.0;
 }
 
-void plant_sample_gps(plant_sensors_t *st, const plant_sensor_params_t *sp,
-                      const plant_model_t *m, const plant_state_t *s, const plant_outputs_t *o,
-                      plant_gps_sample_t *out) {
+void plant_sample_gps(plant_sensors_t *st, const plant_sensor_params_t *sp, const plant_model_t *m,
+                      const plant_state_t *s, const plant_outputs_t *o, plant_gps_sample_t *out) {
   (void)m;
   (void)o;
   double R[3][3];

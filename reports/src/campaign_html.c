@@ -127,8 +127,10 @@ static void run_row(FILE *f, json_t *run, const char *extra) {
   fputs("</td><td>", f);
   if (extra) put(f, extra);
   const char *why = json_string_value(json_object_get(run, "reason"));
-  if (why) put(f, why);
-  else put_failed_checks(f, run);
+  if (why)
+    put(f, why);
+  else
+    put_failed_checks(f, run);
   fputs("</td><td>", f);
   put_params(f, run);
   fputs("</td><td><code>", f);
@@ -148,7 +150,9 @@ static void header(FILE *f, json_t *camp, json_t *totals) {
   fprintf(f, "</title>\n<style>\n%s</style>\n</head>\n<body>\n<h1>Campaign ", rpt_html_css);
   put(f, str(camp, "id"));
   fprintf(f, " <span style=\"color:%s\">%s</span></h1>\n", ok ? COLOR_PASS : COLOR_FAIL,
-          ok ? "PASS" : runs ? "FAIL" : "NO RUNS");
+          ok     ? "PASS"
+          : runs ? "FAIL"
+                 : "NO RUNS");
   fprintf(f, "<p>%lld runs: %lld passed, %lld failed, %lld broke or missing. File <code>", runs,
           pass, fail, error);
   put(f, str(camp, "file"));
@@ -189,16 +193,18 @@ static void rates(FILE *f, json_t *obj, const char *what) {
       keys[j] = keys[j - 1];
       keys[j - 1] = t;
     }
-  fprintf(f, "<h3>Pass rate per %s</h3>\n<table><tr><th>%s</th><th>runs</th><th>pass</th>"
-             "<th>fail</th><th>error</th><th>pass rate</th></tr>\n",
+  fprintf(f,
+          "<h3>Pass rate per %s</h3>\n<table><tr><th>%s</th><th>runs</th><th>pass</th>"
+          "<th>fail</th><th>error</th><th>pass rate</th></tr>\n",
           what, what);
   for (size_t i = 0; i < n; i++) {
     json_t *o = json_object_get(obj, keys[i]);
     double rate = json_number_value(json_object_get(o, "pass_rate"));
     fputs("<tr><td>", f);
     put(f, keys[i]);
-    fprintf(f, "</td><td>%lld</td><td>%lld</td><td>%lld</td><td>%lld</td>"
-               "<td style=\"color:%s;font-weight:bold\">%.1f %%</td></tr>\n",
+    fprintf(f,
+            "</td><td>%lld</td><td>%lld</td><td>%lld</td><td>%lld</td>"
+            "<td style=\"color:%s;font-weight:bold\">%.1f %%</td></tr>\n",
             json_integer_value(json_object_get(o, "runs")),
             json_integer_value(json_object_get(o, "pass")),
             json_integer_value(json_object_get(o, "fail")),
@@ -210,10 +216,14 @@ static void rates(FILE *f, json_t *obj, const char *what) {
 
 static void svg_open(FILE *f, const char *title, const char *xlabel, const char *ylabel,
                      const rpt_frame_t *fr) {
-  fprintf(f, "<svg class=\"plot\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" role=\"img\">\n<title>",
-          RPT_SVG_W, RPT_SVG_H, RPT_SVG_W, RPT_SVG_H);
+  fprintf(
+      f,
+      "<svg class=\"plot\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" role=\"img\">\n<title>",
+      RPT_SVG_W, RPT_SVG_H, RPT_SVG_W, RPT_SVG_H);
   put(f, title);
-  fprintf(f, "</title>\n<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"#fff\" stroke=\"#999\"/>\n",
+  fprintf(f,
+          "</title>\n<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"#fff\" "
+          "stroke=\"#999\"/>\n",
           RPT_SVG_ML, RPT_SVG_MT, RPT_SVG_W - RPT_SVG_ML - RPT_SVG_MR,
           RPT_SVG_H - RPT_SVG_MT - RPT_SVG_MB);
   rpt_svg_grid(f, fr);
@@ -274,8 +284,9 @@ static void histogram(FILE *f, json_t *runs, int m) {
     double x0 = bins > 1 ? lo + b * w : fr.x0 + 0.25, x1 = bins > 1 ? x0 + w : fr.x1 - 0.25;
     double px0 = rpt_svg_px(&fr, x0), px1 = rpt_svg_px(&fr, x1), py = rpt_svg_py(&fr, count[b]);
     double py0 = rpt_svg_py(&fr, 0.0);
-    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#5b8fc9\" "
-               "stroke=\"#fff\"><title>%g .. %g: %d run(s)</title></rect>\n",
+    fprintf(f,
+            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#5b8fc9\" "
+            "stroke=\"#fff\"><title>%g .. %g: %d run(s)</title></rect>\n",
             px0, py, px1 - px0 > 1 ? px1 - px0 : 1, py0 - py, x0, x1, count[b]);
   }
   fputs("</svg>\n", f);
@@ -308,9 +319,10 @@ static void scatter(FILE *f, json_t *runs, int m, size_t p, const char *key) {
     put(f, str(r, "id"));
     fprintf(f, ": %g, %g</title></circle>\n", x, y);
   }
-  fprintf(f, "<text x=\"%d\" y=\"16\" font-size=\"10\" text-anchor=\"end\"><tspan fill=\"%s\">"
-             "&#9679; pass</tspan> <tspan fill=\"%s\">&#9679; fail</tspan> <tspan fill=\"%s\">"
-             "&#9679; error</tspan></text>\n</svg>\n",
+  fprintf(f,
+          "<text x=\"%d\" y=\"16\" font-size=\"10\" text-anchor=\"end\"><tspan fill=\"%s\">"
+          "&#9679; pass</tspan> <tspan fill=\"%s\">&#9679; fail</tspan> <tspan fill=\"%s\">"
+          "&#9679; error</tspan></text>\n</svg>\n",
           RPT_SVG_W - RPT_SVG_MR, COLOR_PASS, COLOR_FAIL, COLOR_ERROR);
 }
 
@@ -368,13 +380,15 @@ int rpt_write_campaign_html(FILE *f, const char *path, char *err, size_t errlen)
   rates(f, json_object_get(pr, "scenarios"), "scenario");
   rates(f, json_object_get(pr, "checks"), "check");
   fputs("<h2>Distributions</h2>\n", f);
-  for (int m = 0; m < N_METRICS; m++) histogram(f, runs, m);
+  for (int m = 0; m < N_METRICS; m++)
+    histogram(f, runs, m);
   fputs("<h2>Metrics against the dispersed parameters</h2>\n", f);
   size_t p, shown = 0;
   json_t *par;
   json_array_foreach(json_object_get(camp, "parameters"), p, par) {
     if (!strcmp(str(par, "kind"), "grid")) continue;
-    for (int m = 0; m < N_METRICS; m++) scatter(f, runs, m, p, str(par, "key"));
+    for (int m = 0; m < N_METRICS; m++)
+      scatter(f, runs, m, p, str(par, "key"));
     shown++;
   }
   if (!shown) fputs("<p class=\"muted\">No dispersed parameter.</p>\n", f);

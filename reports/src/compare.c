@@ -175,12 +175,10 @@ static double cell(const rpt_run_t *r, size_t row, int col) {
 
 void rpt_run_metrics(const rpt_run_t *r, rpt_metrics_t *m) {
   memset(m, 0, sizeof *m);
-  int c_depth = COL(depth_m), c_ball = COL(ballast_cc),
-      c_cmd = COL(cmd_ballast_cc), c_q = COL(q_deg_s),
-      c_speed = COL(speed_m_s), c_vert = COL(vertical_m_s),
-      c_path = COL(path_angle_deg), c_h = COL(horizontal_m_s),
-      c_alt = COL(altitude_m), c_wh = COL(battery_wh),
-      c_flt = COL(ctrl_faults);
+  int c_depth = COL(depth_m), c_ball = COL(ballast_cc), c_cmd = COL(cmd_ballast_cc),
+      c_q = COL(q_deg_s), c_speed = COL(speed_m_s), c_vert = COL(vertical_m_s),
+      c_path = COL(path_angle_deg), c_h = COL(horizontal_m_s), c_alt = COL(altitude_m),
+      c_wh = COL(battery_wh), c_flt = COL(ctrl_faults);
   double dive_path = 0, dive_h = 0, climb_path = 0, climb_h = 0, wh0 = NAN, wh1 = NAN;
   size_t dive_n = 0, climb_n = 0;
   unsigned long faults = 0;
@@ -716,9 +714,9 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
   rpt_out_t out;
   int rc = rpt_path_join(p, sizeof p, dir, "metrics.json") == 0 ? rpt_out_open(&out, p, err, errlen)
                                                                 : RPT_EINVAL;
-  if (rc == 0 &&
-      (json_dumpf(root, out.f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17)) != 0 ||
-       fputc('\n', out.f) == EOF)) {
+  if (rc == 0 && (json_dumpf(root, out.f,
+                             JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17)) != 0 ||
+                  fputc('\n', out.f) == EOF)) {
     rpt_out_abort(&out);
     rc = RPT_EIO;
   } else if (rc == 0) {
@@ -740,7 +738,8 @@ int rpt_store_baseline(const rpt_run_t *run, const rpt_metrics_t *m, const rpt_c
       return RPT_EFORMAT;
     }
   }
-  if (rpt_path_join(p, sizeof p, dir, "telemetry.csv") != 0 || rpt_out_open(&out, p, err, errlen) != 0) {
+  if (rpt_path_join(p, sizeof p, dir, "telemetry.csv") != 0 ||
+      rpt_out_open(&out, p, err, errlen) != 0) {
     say(err, errlen, "%s/telemetry.csv: cannot write", dir);
     return RPT_EIO;
   }

@@ -22,7 +22,10 @@ static void say(char *err, size_t n, const char *fmt, ...) {
 }
 
 static const char *kind_of(mode_t m) {
-  return S_ISFIFO(m) ? "a FIFO" : S_ISDIR(m) ? "a directory" : S_ISSOCK(m) ? "a socket" : "a device";
+  return S_ISFIFO(m)   ? "a FIFO"
+         : S_ISDIR(m)  ? "a directory"
+         : S_ISSOCK(m) ? "a socket"
+                       : "a device";
 }
 
 FILE *rpt_in_open(const char *path, long long max, char *err, size_t errlen) {

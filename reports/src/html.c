@@ -40,7 +40,8 @@ typedef struct {
   const char *note;
 } plot_def_t;
 
-#define NO_LINE {SIG_NONE, NULL, 0}
+#define NO_LINE                                                                                    \
+  { SIG_NONE, NULL, 0 }
 static const plot_def_t PLOTS[] = {
     {"Depth", {{SIG_depth_m, "depth", 0}, NO_LINE}, 1, NULL},
     {"Pitch", {{SIG_pitch_deg, "pitch", 0}, NO_LINE}, 0, NULL},
@@ -90,7 +91,8 @@ static const struct {
 static void add_series(rpt_plot_t *p, const rpt_run_t *r, const char *col, const char *label,
                        const char *color, int dashed) {
   rpt_series_t *s = &p->s[p->ns];
-  *s = (rpt_series_t){rpt_column(r, col), rpt_column(r, COL(t_s)), -1, 0.0, NULL, label, color, dashed};
+  *s = (rpt_series_t){
+      rpt_column(r, col), rpt_column(r, COL(t_s)), -1, 0.0, NULL, label, color, dashed};
   p->cols[p->ns++] = col;
 }
 
@@ -154,7 +156,8 @@ static const char *code_names(const rpt_run_t *r, const char *col, char *buf, si
     double v = r->data[i * r->n_cols + (size_t)ic];
     if (!isfinite(v)) continue;
     size_t j = 0;
-    while (j < ns && seen[j] != (long)v) j++;
+    while (j < ns && seen[j] != (long)v)
+      j++;
     if (j == ns) seen[ns++] = (long)v;
   }
   for (size_t j = 0; j < ns && k < n; j++) {
@@ -183,8 +186,10 @@ static void write_plots(FILE *f, const rpt_run_t *r) {
   for (size_t k = 0; k < r->n_checks; k++) {
     const rpt_check_t *ck = &r->checks[k];
     int seen = !ck->signal[0] || rpt_column(r, ck->signal) < 0;
-    for (size_t i = 0; i < N_PLOTS && !seen; i++) seen = rpt_plot_has_check(ck, &std[i]);
-    for (size_t j = 0; j < k && !seen; j++) seen = !strcmp(r->checks[j].signal, ck->signal);
+    for (size_t i = 0; i < N_PLOTS && !seen; i++)
+      seen = rpt_plot_has_check(ck, &std[i]);
+    for (size_t j = 0; j < k && !seen; j++)
+      seen = !strcmp(r->checks[j].signal, ck->signal);
     if (seen) continue;
     char note[512];
     rpt_plot_t p = time_plot(ck->signal, rpt_signal_unit(ck->signal), 0,
@@ -334,8 +339,8 @@ typedef enum { TL_EVENT, TL_FAULT, TL_CTRL_FAULTS } tl_kind_t;
 typedef struct {
   double t;
   tl_kind_t kind;
-  size_t i;    /* event or fault index; telemetry row */
-  long value;  /* TL_CTRL_FAULTS: the bits */
+  size_t i;   /* event or fault index; telemetry row */
+  long value; /* TL_CTRL_FAULTS: the bits */
 } tl_t;
 
 static int tl_cmp(const void *a, const void *b) {
@@ -571,13 +576,17 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
       fprintf(f, "<tr class=\"%s\">", check_verdict_class(r, k));
       td_class(f, "id", k->id, 256);
       fputs("<td class=\"num\">", f);
-      if (k->has_band) fprintf(f, "[%g, %g]", k->band[0], k->band[1]);
-      else rpt_xml_put(f, k->expected, TXT_MAX, 0);
+      if (k->has_band)
+        fprintf(f, "[%g, %g]", k->band[0], k->band[1]);
+      else
+        rpt_xml_put(f, k->expected, TXT_MAX, 0);
       fputs("</td>", f);
       td_class(f, "num", k->actual[0] ? k->actual : "(none)", TXT_MAX);
       fputs("<td class=\"num first-violation\">", f);
-      if (k->has_first) fprintf(f, "%.3f (value %g)", k->first_t_s, k->first_value);
-      else fputs("\xE2\x80\x94", f);
+      if (k->has_first)
+        fprintf(f, "%.3f (value %g)", k->first_t_s, k->first_value);
+      else
+        fputs("\xE2\x80\x94", f);
       fputs("</td>", f);
       td_num(f, k->has_t, 3, k->t_s);
       td(f, k->description[0] ? k->description : k->expected, TXT_MAX);
@@ -591,7 +600,8 @@ static void write_head(FILE *f, const rpt_run_t *r, size_t idx) {
   if (r->wall_s > 0) {
     fprintf(f, " in <span class=\"num\">%.2f s</span> of wall-clock time", r->wall_s);
     if (r->speed_factor > 0)
-      fprintf(f, " (<span class=\"num\">%.*fx</span> real time)", r->speed_factor < 10.0 ? 1 : 0, r->speed_factor);
+      fprintf(f, " (<span class=\"num\">%.*fx</span> real time)", r->speed_factor < 10.0 ? 1 : 0,
+              r->speed_factor);
   } else {
     fputs(" <span class=\"muted\">(wall-clock time not recorded)</span>", f);
   }
@@ -621,8 +631,10 @@ static size_t common_components(const char *a, const char *b, size_t *a_rest, co
   size_t same = 0;
   const char *p = a, *q = b;
   for (;;) {
-    while (*p == '/') p++;
-    while (*q == '/') q++;
+    while (*p == '/')
+      p++;
+    while (*q == '/')
+      q++;
     size_t lp = strcspn(p, "/"), lq = strcspn(q, "/");
     if (!lp || lp != lq || strncmp(p, q, lp)) break;
     p += lp, q += lq, same++;
@@ -651,23 +663,26 @@ static char *rel_dir(const char *html_path, const char *dir) {
   size_t ups;
   const char *tail;
   common_components(base, target, &ups, &tail);
-  while (*tail == '/') tail++;
+  while (*tail == '/')
+    tail++;
   char *out = malloc(ups * 3 + strlen(tail) + 2);
   if (!out) return NULL;
   out[0] = '\0';
-  for (size_t k = 0; k < ups; k++) strcat(out, "../");
+  for (size_t k = 0; k < ups; k++)
+    strcat(out, "../");
   strcat(out, tail);
   size_t m = strlen(out);
-  while (m > 0 && out[m - 1] == '/') out[--m] = '\0';
+  while (m > 0 && out[m - 1] == '/')
+    out[--m] = '\0';
   if (!out[0]) strcpy(out, ".");
   return out;
 }
 
 static void write_links(FILE *f, const rpt_run_t *r, const char *html_path) {
-  static const char *const files[] = {"telemetry.csv", "trace.log", "events.csv", "run.json",
-                                      "verdicts.json", "scenario.yaml"};
-  int have[] = {r->has_telemetry, r->has_trace, r->has_events, r->has_run_json, r->has_verdicts,
-                r->scenario_yaml != NULL};
+  static const char *const files[] = {"telemetry.csv", "trace.log",     "events.csv",
+                                      "run.json",      "verdicts.json", "scenario.yaml"};
+  int have[] = {r->has_telemetry, r->has_trace,    r->has_events,
+                r->has_run_json,  r->has_verdicts, r->scenario_yaml != NULL};
   if (!r->dir || !r->dir[0]) return;
   char *rel = rel_dir(html_path, r->dir);
   if (!rel) return;
@@ -789,8 +804,7 @@ static void matrix_row(FILE *f, const char *id, size_t row, size_t span, const r
 /* Rows of requirement id (written when f != NULL; counted either way): each
  * check naming it, or the whole scenario when it lists the requirement and
  * no check names it. */
-static size_t matrix_rows(const rpt_run_t *runs, size_t n, const char *id, FILE *f,
-                          size_t span) {
+static size_t matrix_rows(const rpt_run_t *runs, size_t n, const char *id, FILE *f, size_t span) {
   size_t rows = 0;
   for (size_t i = 0; i < n; i++) {
     const rpt_run_t *r = &runs[i];
@@ -821,7 +835,8 @@ static void write_matrix(FILE *f, const rpt_run_t *runs, size_t n) {
       size_t m = pass == 0 ? r->n_requirements : r->checks[pass - 1].n_requirements;
       for (size_t j = 0; j < m; j++) {
         size_t q = 0;
-        while (q < nid && strcmp(ids[q], v[j])) q++;
+        while (q < nid && strcmp(ids[q], v[j]))
+          q++;
         if (q < nid) continue;
         if (nid == cap) {
           size_t nc = cap ? cap * 2 : 16;
@@ -850,17 +865,20 @@ int rpt_write_html_at(FILE *f, const rpt_run_t *runs, size_t n, const char *html
   if (!f || (!runs && n)) return RPT_EINVAL;
   size_t cnt[3] = {0, 0, 0}, not_run = 0, empty = 0;
   for (size_t i = 0; i < n; i++) {
-    if (runs[i].not_run) not_run++;
-    else if (no_checks(&runs[i])) empty++;
-    else cnt[rpt_run_outcome(&runs[i])]++;
+    if (runs[i].not_run)
+      not_run++;
+    else if (no_checks(&runs[i]))
+      empty++;
+    else
+      cnt[rpt_run_outcome(&runs[i])]++;
   }
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n"
         "<title>hugbench report</title>\n<style>",
         f);
   fputs(rpt_html_css, f);
   fputs("</style>\n</head>\n<body>\n<h1>hugbench report</h1>\n", f);
-  fprintf(f, "<p>%zu run%s: %zu pass, %zu fail, %zu error", n, n == 1 ? "" : "s",
-          cnt[RPT_PASS], cnt[RPT_FAIL], cnt[RPT_ERROR]);
+  fprintf(f, "<p>%zu run%s: %zu pass, %zu fail, %zu error", n, n == 1 ? "" : "s", cnt[RPT_PASS],
+          cnt[RPT_FAIL], cnt[RPT_ERROR]);
   if (empty) fprintf(f, ", %zu with no checks", empty);
   if (not_run) fprintf(f, ", %zu not run", not_run);
   fputs(".</p>\n", f);

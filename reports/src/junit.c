@@ -191,10 +191,8 @@ static void put_case_properties(FILE *f, const rpt_run_t *r, const rpt_check_t *
     rpt_xml_put(f, req[i], MSG_MAX, 1);
     fputs("\"/>\n", f);
   }
-  if (xfail)
-    fputs("        <property name=\"expected_failure\" value=\"true\"/>\n", f);
-  if (no_checks)
-    fputs("        <property name=\"no_checks\" value=\"true\"/>\n", f);
+  if (xfail) fputs("        <property name=\"expected_failure\" value=\"true\"/>\n", f);
+  if (no_checks) fputs("        <property name=\"no_checks\" value=\"true\"/>\n", f);
   fputs("      </properties>\n", f);
 }
 
@@ -282,7 +280,8 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
       fputs(", actual ", f);
       rpt_xml_put(f, k->actual[0] ? k->actual : "(none)", MSG_MAX, 1);
       if (k->has_t) fprintf(f, " at t = %.3f s", k->t_s);
-      if (k->has_first) fprintf(f, "; first out of the band at t = %.3f s (%g)", k->first_t_s, k->first_value);
+      if (k->has_first)
+        fprintf(f, "; first out of the band at t = %.3f s (%g)", k->first_t_s, k->first_value);
       fprintf(f, "\" type=\"%s\">", rpt_verdict_name(k->verdict));
     } else {
       fputs("      <system-out>", f);

@@ -707,11 +707,11 @@ int rpt_not_run(const char *dir, const char *id, const char *title, const char *
   out->scenario_id = dup_str(&c, id);
   out->scenario_title = dup_str(&c, title);
   out->not_run = dup_str(&c, reason);
-  char **strs[] = {&out->hugbench_version, &out->git_revision, &out->seed,
-                   &out->clock,            &out->interface,    &out->vehicle_name,
-                   &out->vehicle_path,     &out->vehicle_hash, &out->kernel,
-                   &out->start_utc,        &out->record_error, &out->end_reason,
-                   &out->command,          &out->trace_clock,  &out->end_utc};
+  char **strs[] = {
+      &out->hugbench_version, &out->git_revision, &out->seed,         &out->clock,
+      &out->interface,        &out->vehicle_name, &out->vehicle_path, &out->vehicle_hash,
+      &out->kernel,           &out->start_utc,    &out->record_error, &out->end_reason,
+      &out->command,          &out->trace_clock,  &out->end_utc};
   for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
     fill_empty(&c, strs[i]);
   out->verdict = RPT_ERROR;
@@ -778,8 +778,8 @@ int rpt_column(const rpt_run_t *run, const char *name) {
 rpt_verdict_t rpt_run_outcome(const rpt_run_t *run) {
   if (run->aborted || run->verdict == RPT_ERROR || run->verdict == RPT_NOT_EVALUATED)
     return RPT_ERROR;
-  rpt_verdict_t v = run->expected_to_fail ? run->verdict == RPT_FAIL ? RPT_PASS : RPT_FAIL
-                                         : run->verdict;
+  rpt_verdict_t v =
+      run->expected_to_fail ? run->verdict == RPT_FAIL ? RPT_PASS : RPT_FAIL : run->verdict;
   return v == RPT_PASS && run->has_baseline && run->baseline_differs ? RPT_FAIL : v;
 }
 

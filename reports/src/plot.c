@@ -79,8 +79,8 @@ void rpt_svg_line(FILE *f, const rpt_run_t *r, int it, int ic, const char *color
 /* A colour per band, so that overlapping bands can be told apart; a failed
  * check's is red whatever its place. */
 static const char *band_color(const rpt_check_t *k, size_t nth) {
-  static const char *const pal[] = {"#1e8449", "#6c3483", "#1f618d", "#b9770e", "#117864",
-                                    "#7e5109"};
+  static const char *const pal[] = {"#1e8449", "#6c3483", "#1f618d",
+                                    "#b9770e", "#117864", "#7e5109"};
   if (k->verdict == RPT_FAIL) return "#c0392b";
   if (k->verdict != RPT_PASS) return "#b9770e";
   return pal[nth % (sizeof pal / sizeof pal[0])];
@@ -146,7 +146,8 @@ static void draw_checks(FILE *f, const rpt_run_t *r, const rpt_plot_t *p, const 
       b = clampd(px(fr, ck->window[1]), left, right);
     }
     if (ck->has_band) {
-      double y_a = clampd(py(fr, ck->band[0]), top, bot), y_b = clampd(py(fr, ck->band[1]), top, bot);
+      double y_a = clampd(py(fr, ck->band[0]), top, bot),
+             y_b = clampd(py(fr, ck->band[1]), top, bot);
       double ylo = fmin(y_a, y_b), yhi = fmax(y_a, y_b);
       fprintf(f,
               "<rect class=\"band\" data-check=\"%zu\" x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
@@ -165,7 +166,9 @@ static void draw_checks(FILE *f, const rpt_run_t *r, const rpt_plot_t *p, const 
               k, tx, ty, col);
       rpt_xml_put(f, ck->id, 64, 0);
       fprintf(f, " [%g, %g] %s</text>\n", ck->band[0], ck->band[1],
-              ck->verdict == RPT_PASS ? "pass" : ck->verdict == RPT_FAIL ? "FAIL" : "not evaluated");
+              ck->verdict == RPT_PASS   ? "pass"
+              : ck->verdict == RPT_FAIL ? "FAIL"
+                                        : "not evaluated");
     } else if (ck->has_window) {
       fprintf(f,
               "<rect class=\"window\" x=\"%.1f\" y=\"%g\" width=\"%.1f\" height=\"%g\" "
@@ -187,8 +190,7 @@ static void draw_checks(FILE *f, const rpt_run_t *r, const rpt_plot_t *p, const 
               "<text class=\"marker-label\" data-check=\"%zu\" x=\"%.1f\" y=\"%.1f\" "
               "font-size=\"9\" fill=\"%s\" text-anchor=\"%s\" stroke=\"#fff\" stroke-width=\"3\" "
               "paint-order=\"stroke\">",
-              k, flip ? x - 3 : x + 3, my, col,
-              flip ? "end" : "start");
+              k, flip ? x - 3 : x + 3, my, col, flip ? "end" : "start");
       rpt_xml_put(f, ck->id, 64, 0);
       fprintf(f, " @ %.1f s</text>\n", ck->t_s);
     }
@@ -213,7 +215,8 @@ static void draw_checks(FILE *f, const rpt_run_t *r, const rpt_plot_t *p, const 
 int rpt_plot_write(FILE *f, const rpt_run_t *r, const rpt_plot_t *p) {
   if (r->n_rows == 0 || r->n_cols == 0) return 0;
   int any = 0;
-  for (size_t i = 0; i < p->ns; i++) any |= p->s[i].ic >= 0;
+  for (size_t i = 0; i < p->ns; i++)
+    any |= p->s[i].ic >= 0;
   if (!any) return 0;
   rpt_frame_t fr = {INFINITY, -INFINITY, INFINITY, -INFINITY, p->invert};
   if (!data_range(r, p, &fr)) return 0;
@@ -284,8 +287,8 @@ int rpt_plot_write(FILE *f, const rpt_run_t *r, const rpt_plot_t *p) {
   double lx = right - 4;
   for (size_t i = p->ns; i-- > 0;) {
     const rpt_series_t *s = &p->s[i];
-    fprintf(f, "<text x=\"%.0f\" y=\"16\" font-size=\"11\" text-anchor=\"end\" fill=\"%s\">%s",
-            lx, s->color, s->dashed ? "- - " : "\xE2\x80\x94 ");
+    fprintf(f, "<text x=\"%.0f\" y=\"16\" font-size=\"11\" text-anchor=\"end\" fill=\"%s\">%s", lx,
+            s->color, s->dashed ? "- - " : "\xE2\x80\x94 ");
     rpt_xml_put(f, s->label, 64, 0);
     fprintf(f, "%s</text>\n", s->ic >= 0 ? "" : " (no data)");
     lx -= 8.0 + 6.5 * (double)(strlen(s->label) + (s->ic >= 0 ? 0 : 10) + 2);

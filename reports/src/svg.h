@@ -45,12 +45,13 @@ typedef struct {
 #define RPT_PLOT_MAX_SERIES 4
 typedef struct {
   const char *title, *unit, *xlabel;
-  const char *note;     /* a caption under the plot, or NULL */
-  int invert;           /* y grows downwards (depth) */
-  int time_axis;        /* x is time: fault windows and checks are drawn */
+  const char *note; /* a caption under the plot, or NULL */
+  int invert;       /* y grows downwards (depth) */
+  int time_axis;    /* x is time: fault windows and checks are drawn */
   size_t ns;
   rpt_series_t s[RPT_PLOT_MAX_SERIES];
-  const char *cols[RPT_PLOT_MAX_SERIES]; /* the series' columns by name (checks on them are drawn) */
+  const char
+      *cols[RPT_PLOT_MAX_SERIES]; /* the series' columns by name (checks on them are drawn) */
 } rpt_plot_t;
 
 /* Writes one plot in a <figure class="plot" data-signals="COLUMNS">: its

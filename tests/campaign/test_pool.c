@@ -20,9 +20,9 @@
 
 /* What the callbacks of one test see. */
 typedef struct {
-  int started[2];  /* children write their index here once running */
-  int release[2];  /* a byte here lets one waiting child end */
-  int go0[2];      /* order: job 0 ends once this has a byte */
+  int started[2]; /* children write their index here once running */
+  int release[2]; /* a byte here lets one waiting child end */
+  int go0[2];     /* order: job 0 ends once this has a byte */
   unsigned n_started, n_ended, max_alive;
   unsigned order[64], n_order;
   unsigned calls[64];
@@ -41,7 +41,8 @@ static void make_pipes(ctx_t *c) {
 
 static void close_pipes(ctx_t *c) {
   int *fds[] = {c->started, c->release, c->go0};
-  for (unsigned k = 0; k < 3; k++) close(fds[k][0]), close(fds[k][1]);
+  for (unsigned k = 0; k < 3; k++)
+    close(fds[k][0]), close(fds[k][1]);
 }
 
 static int ended(void *ctx, bench_pool_t *p, unsigned i) {
@@ -71,7 +72,8 @@ static void tick_release(void *ctx, bench_pool_t *p, double now) {
   unsigned char b[64];
   ssize_t k;
   (void)now;
-  while ((k = read(c->started[0], b, sizeof b)) > 0) c->n_started += (unsigned)k;
+  while ((k = read(c->started[0], b, sizeof b)) > 0)
+    c->n_started += (unsigned)k;
   unsigned alive = c->n_started - c->n_ended;
   assert_true(alive <= (unsigned)p->cfg.jobs); /* never more than jobs at a time */
   if (alive > c->max_alive) c->max_alive = alive;
@@ -87,8 +89,12 @@ static void test_limit(void **state) {
     make_pipes(&c);
     bench_pool_job_t job[12];
     bench_pool_t p;
-    bench_pool_cfg_t cfg = {.jobs = jobs, .tick_ms = -1, .child = child_waits, .ended = ended,
-                            .tick = tick_release, .ctx = &c};
+    bench_pool_cfg_t cfg = {.jobs = jobs,
+                            .tick_ms = -1,
+                            .child = child_waits,
+                            .ended = ended,
+                            .tick = tick_release,
+                            .ctx = &c};
     assert_int_equal(bench_pool_init(&p, &cfg, job, 12), BENCH_POOL_OK);
     assert_int_equal(bench_pool_run(&p), BENCH_POOL_OK);
     assert_int_equal(c.max_alive, jobs); /* never more, and that many at once */
@@ -118,8 +124,8 @@ static void test_every_exit(void **state) {
   make_pipes(&c);
   bench_pool_job_t job[40];
   bench_pool_t p;
-  bench_pool_cfg_t cfg = {.jobs = 5, .tick_ms = -1, .child = child_status, .ended = ended,
-                          .ctx = &c};
+  bench_pool_cfg_t cfg = {
+      .jobs = 5, .tick_ms = -1, .child = child_status, .ended = ended, .ctx = &c};
   assert_int_equal(bench_pool_init(&p, &cfg, job, 40), BENCH_POOL_OK);
   assert_int_equal(bench_pool_run(&p), BENCH_POOL_OK);
   assert_int_equal(c.n_ended, 40);
@@ -159,14 +165,15 @@ static void test_order(void **state) {
   make_pipes(&c);
   bench_pool_job_t job[3];
   bench_pool_t p;
-  bench_pool_cfg_t cfg = {.jobs = 2, .tick_ms = -1, .child = child_order, .ended = ended_order,
-                          .ctx = &c};
+  bench_pool_cfg_t cfg = {
+      .jobs = 2, .tick_ms = -1, .child = child_order, .ended = ended_order, .ctx = &c};
   assert_int_equal(bench_pool_init(&p, &cfg, job, 3), BENCH_POOL_OK);
   assert_int_equal(bench_pool_run(&p), BENCH_POOL_OK);
   assert_int_equal(c.n_order, 3);
   assert_int_equal(c.order[0], 1); /* job 1 ended first, job 2 took its slot */
   assert_int_equal(job[2].slot, job[1].slot);
-  for (unsigned i = 0; i < 3; i++) assert_int_equal(WEXITSTATUS(job[i].status), 10 + i);
+  for (unsigned i = 0; i < 3; i++)
+    assert_int_equal(WEXITSTATUS(job[i].status), 10 + i);
   close_pipes(&c);
 }
 
@@ -187,8 +194,8 @@ static void test_shell(void **state) {
   c.cmd = cmd;
   bench_pool_job_t job[5];
   bench_pool_t p;
-  bench_pool_cfg_t cfg = {.jobs = 2, .tick_ms = -1, .child = child_shell, .ended = ended,
-                          .ctx = &c};
+  bench_pool_cfg_t cfg = {
+      .jobs = 2, .tick_ms = -1, .child = child_shell, .ended = ended, .ctx = &c};
   assert_int_equal(bench_pool_init(&p, &cfg, job, 5), BENCH_POOL_OK);
   assert_int_equal(bench_pool_run(&p), BENCH_POOL_OK);
   assert_true(WIFEXITED(job[0].status) && WEXITSTATUS(job[0].status) == 0);
@@ -232,7 +239,8 @@ static int child_interrupts(void *ctx, const bench_pool_child_t *ch, unsigned i)
   const ctx_t *c = ctx;
   (void)ch;
   if (i == 0) kill(getppid(), c->sig);
-  for (;;) pause();
+  for (;;)
+    pause();
   return 0;
 }
 
@@ -245,8 +253,12 @@ static void test_signal(void **state) {
   c.sig = SIGINT;
   bench_pool_job_t job[6];
   bench_pool_t p;
-  bench_pool_cfg_t cfg = {.jobs = 2, .tick_ms = -1, .child_signal = child_handler,
-                          .child = child_interrupts, .ended = ended, .ctx = &c};
+  bench_pool_cfg_t cfg = {.jobs = 2,
+                          .tick_ms = -1,
+                          .child_signal = child_handler,
+                          .child = child_interrupts,
+                          .ended = ended,
+                          .ctx = &c};
   assert_int_equal(bench_pool_catch(&saved), 0);
   assert_int_equal(bench_pool_init(&p, &cfg, job, 6), BENCH_POOL_OK);
   assert_int_equal(bench_pool_run(&p), BENCH_POOL_ESIGNAL);
@@ -256,7 +268,8 @@ static void test_signal(void **state) {
     assert_int_equal(job[i].state, BENCH_POOL_ENDED);
     assert_true(WIFEXITED(job[i].status) && WEXITSTATUS(job[i].status) == 100 + SIGINT);
   }
-  for (unsigned i = 2; i < 6; i++) assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
+  for (unsigned i = 2; i < 6; i++)
+    assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
   assert_int_equal(c.n_ended, 2);
   assert_int_equal(p.done, 6);
   bench_pool_release(&saved);
@@ -264,8 +277,12 @@ static void test_signal(void **state) {
   /* SIGTERM caught, forwarded as SIGTERM to children with the default action */
   make_pipes(&c);
   c.sig = SIGTERM;
-  bench_pool_cfg_t cfg2 = {.jobs = 3, .forward = SIGTERM, .tick_ms = -1,
-                           .child = child_interrupts, .ended = ended, .ctx = &c};
+  bench_pool_cfg_t cfg2 = {.jobs = 3,
+                           .forward = SIGTERM,
+                           .tick_ms = -1,
+                           .child = child_interrupts,
+                           .ended = ended,
+                           .ctx = &c};
   assert_int_equal(bench_pool_catch(&saved), 0);
   assert_int_equal(bench_pool_caught(), 0);
   assert_int_equal(bench_pool_init(&p, &cfg2, job, 6), BENCH_POOL_OK);
@@ -273,7 +290,8 @@ static void test_signal(void **state) {
   assert_int_equal(p.signal, SIGTERM);
   for (unsigned i = 0; i < 3; i++)
     assert_true(WIFSIGNALED(job[i].status) && WTERMSIG(job[i].status) == SIGTERM);
-  for (unsigned i = 3; i < 6; i++) assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
+  for (unsigned i = 3; i < 6; i++)
+    assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
   bench_pool_release(&saved);
   assert_int_equal(bench_pool_caught(), 0); /* a later pool is not stopped by it */
   close_pipes(&c);
@@ -282,7 +300,8 @@ static void test_signal(void **state) {
 /* ---- a callback stops it ------------------------------------------------- */
 static int child_pauses(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   (void)ctx, (void)ch, (void)i;
-  for (;;) pause();
+  for (;;)
+    pause();
   return 0;
 }
 
@@ -299,14 +318,19 @@ static void test_stopped(void **state) {
   c.stop_at = 2;
   bench_pool_job_t job[5];
   bench_pool_t p;
-  bench_pool_cfg_t cfg = {.jobs = 3, .tick_ms = -1, .prepare = prepare_refuses,
-                          .child = child_pauses, .ended = ended, .ctx = &c};
+  bench_pool_cfg_t cfg = {.jobs = 3,
+                          .tick_ms = -1,
+                          .prepare = prepare_refuses,
+                          .child = child_pauses,
+                          .ended = ended,
+                          .ctx = &c};
   assert_int_equal(bench_pool_init(&p, &cfg, job, 5), BENCH_POOL_OK);
   assert_int_equal(bench_pool_run(&p), BENCH_POOL_ESTOPPED);
   assert_int_equal(p.signal, 0);
   for (unsigned i = 0; i < 2; i++) /* the running ones get SIGTERM */
     assert_true(WIFSIGNALED(job[i].status) && WTERMSIG(job[i].status) == SIGTERM);
-  for (unsigned i = 2; i < 5; i++) assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
+  for (unsigned i = 2; i < 5; i++)
+    assert_int_equal(job[i].state, BENCH_POOL_NOT_RUN);
   close_pipes(&c);
 }
 

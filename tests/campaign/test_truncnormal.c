@@ -43,16 +43,19 @@ static double *draws(unsigned samples, const char *mean, const char *sd, const c
   assert_int_equal(c.n_runs, samples);
   double *x = malloc(samples * sizeof *x);
   assert_non_null(x);
-  for (unsigned i = 0; i < samples; i++) x[i] = c.runs[i].si[0];
+  for (unsigned i = 0; i < samples; i++)
+    x[i] = c.runs[i].si[0];
   camp_free(&c);
   return x;
 }
 
 static void moments(const double *x, unsigned n, double *m, double *v) {
   double s = 0, s2 = 0;
-  for (unsigned i = 0; i < n; i++) s += x[i];
+  for (unsigned i = 0; i < n; i++)
+    s += x[i];
   *m = s / n;
-  for (unsigned i = 0; i < n; i++) s2 += (x[i] - *m) * (x[i] - *m);
+  for (unsigned i = 0; i < n; i++)
+    s2 += (x[i] - *m) * (x[i] - *m);
   *v = s2 / (n - 1);
 }
 
@@ -70,7 +73,8 @@ static void analytic(double mu, double sd, double lo, double hi, double *m, doub
 static void check_moments(unsigned n, double mu, double sd, double lo, double hi, const char *t_mu,
                           const char *t_sd, const char *t_lo, const char *t_hi) {
   double *x = draws(n, t_mu, t_sd, t_lo, t_hi), m, v, am, av;
-  for (unsigned i = 0; i < n; i++) assert_true(x[i] >= lo && x[i] <= hi);
+  for (unsigned i = 0; i < n; i++)
+    assert_true(x[i] >= lo && x[i] <= hi);
   moments(x, n, &m, &v);
   analytic(mu, sd, lo, hi, &am, &av);
   double se_m = sqrt(av / n), se_v = av * sqrt(2.0 / (n - 1));
@@ -113,7 +117,8 @@ static void test_far_narrow_window(void **st) {
     at_bound += x[i] == lo || x[i] == hi;
   }
   qsort(x, n, sizeof x[0], by_value);
-  for (unsigned i = 1; i < n; i++) distinct += x[i] != x[i - 1];
+  for (unsigned i = 1; i < n; i++)
+    distinct += x[i] != x[i - 1];
   moments(x, n, &m, &v);
   /* over 1e-7 sd the density is flat to 3e-7: uniform moments */
   print_message("%u draws in %.7f .. %.7f: %u distinct, %u at a bound, mean lo + %.3f w, sd %.3f w "

@@ -56,9 +56,10 @@ static void test_bitrate_against_dbc(void **state) {
   char err[512];
   assert_int_equal(canio_bitrate_check((uint32_t)dbc, err, sizeof err), 0);
   assert_int_equal(canio_bitrate_check(250000, err, sizeof err), -1);
-  assert_string_equal(err, "250000 bit/s disagrees with the protocol's 500000 bit/s (can_io/hug.dbc: "
-                           "BA_ \"Baudrate\" 500000): a board on that bus would not hear the "
-                           "bench; the bench refuses it");
+  assert_string_equal(err,
+                      "250000 bit/s disagrees with the protocol's 500000 bit/s (can_io/hug.dbc: "
+                      "BA_ \"Baudrate\" 500000): a board on that bus would not hear the "
+                      "bench; the bench refuses it");
   assert_int_equal(canio_bitrate_check(1000000, err, sizeof err), -1);
 }
 
@@ -141,8 +142,9 @@ static void test_parse_kind(void **state) {
   n = newlink(buf, sizeof buf, "can", RTM_NEWLINK);
   assert_int_equal(canio_ctl_parse_kind(buf, n - 8, kind, sizeof kind), -1);
   assert_int_equal(canio_ctl_parse_kind(buf, 8, kind, sizeof kind), -1);
-  struct rtattr *li = (struct rtattr *)(void *)(buf + NLMSG_ALIGN(NLMSG_LENGTH(sizeof(struct ifinfomsg))) +
-                                               RTA_ALIGN(RTA_LENGTH(4)));
+  struct rtattr *li =
+      (struct rtattr *)(void *)(buf + NLMSG_ALIGN(NLMSG_LENGTH(sizeof(struct ifinfomsg))) +
+                                RTA_ALIGN(RTA_LENGTH(4)));
   li->rta_len = 1000;
   assert_int_equal(canio_ctl_parse_kind(buf, n, kind, sizeof kind), -1);
 }

@@ -605,7 +605,8 @@ static void test_fd_frames(void **state) {
   cfd.can_id = 0x123;
   cfd.len = 64;
   cfd.flags = CANFD_BRS;
-  for (int i = 0; i < 64; i++) cfd.data[i] = (uint8_t)(0xA0 + i);
+  for (int i = 0; i < 64; i++)
+    cfd.data[i] = (uint8_t)(0xA0 + i);
   if (write(fd, &cfd, CANFD_MTU) != (ssize_t)CANFD_MTU) {
     /* the vcan runner's interfaces carry CAN FD (MTU 72): there it is a failure */
     const char *runner = getenv("HUG_VCAN_RUNNER");
@@ -836,7 +837,8 @@ static void wait_queued(canio_sock_t *s, int n) {
     if (g_frame_bytes == 0 && q > 0) g_frame_bytes = q;
     if (g_frame_bytes > 0 && q >= n * g_frame_bytes) return;
     clock_gettime(CLOCK_MONOTONIC, &now);
-    assert_true((double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) < 10.0);
+    assert_true((double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) <
+                10.0);
     sleep_ms(1);
   }
 }
@@ -850,7 +852,7 @@ static void test_recv_many(void **state) {
   open_ok(&a, IF, NULL, 0, NULL);
   open_ok(&b, IF, NULL, 0, NULL); /* the reference: canio_sock_recv() */
   canio_sock_opts_default(&o);
-  o.rcvbuf = 1 << 20;             /* room for a few hundred frames */
+  o.rcvbuf = 1 << 20; /* room for a few hundred frames */
   open_ok(&m, IF, NULL, 0, &o);
   canio_sock_opts_default(&o);
   o.recv_own = 1;
@@ -896,7 +898,8 @@ static void test_recv_many(void **state) {
   wait_queued(&m, n);
   uint64_t t1 = real_ns();
   assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), n);
-  for (int i = 0; i < n; i++) assert_int_equal(recv_wait(&b, &fb[i], 2000), 1);
+  for (int i = 0; i < n; i++)
+    assert_int_equal(recv_wait(&b, &fb[i], 2000), 1);
   for (int i = 0; i < n; i++) {
     assert_same_frame(&fm[i], &sent[i]);
     /* the same frame, kernel timestamp included (one skb, one stamp) */
@@ -937,25 +940,29 @@ static void test_recv_many(void **state) {
 
   /* 2. max bounds a call; what is left waits for the next, in order */
   for (int i = 0; i < 10; i++)
-    assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x200, .len = 1, .data = {(uint8_t)i}}),
-                     CANIO_SOCK_OK);
+    assert_int_equal(
+        canio_sock_send(&a, &(canio_frame_t){.id = 0x200, .len = 1, .data = {(uint8_t)i}}),
+        CANIO_SOCK_OK);
   wait_queued(&m, 10);
   int seen = 0;
   const int want[] = {4, 4, 2, 0};
   for (int k = 0; k < 4; k++) {
     int r = canio_sock_recv_many(&m, fm, 4, 0);
     assert_int_equal(r, want[k]);
-    for (int i = 0; i < r; i++) assert_int_equal(fm[i].data[0], seen++);
+    for (int i = 0; i < r; i++)
+      assert_int_equal(fm[i].data[0], seen++);
   }
 
   /* 3. more than one batch (CANIO_SOCK_BATCH) pending: one call takes them all */
   const int N = 150;
   for (int i = 0; i < N; i++)
-    assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x201, .len = 1, .data = {(uint8_t)i}}),
-                     CANIO_SOCK_OK);
+    assert_int_equal(
+        canio_sock_send(&a, &(canio_frame_t){.id = 0x201, .len = 1, .data = {(uint8_t)i}}),
+        CANIO_SOCK_OK);
   wait_queued(&m, N);
   assert_int_equal(canio_sock_recv_many(&m, fm, 256, 0), N);
-  for (int i = 0; i < N; i++) assert_int_equal(fm[i].data[0], (uint8_t)i);
+  for (int i = 0; i < N; i++)
+    assert_int_equal(fm[i].data[0], (uint8_t)i);
   canio_sock_stats(&m, &sm);
   assert_int_equal(sm.rx, (uint64_t)(1 + n + 10 + N));
   assert_int_equal(sm.rx_overflow_drops, 0);
@@ -971,7 +978,8 @@ static void test_recv_many(void **state) {
   /* 5. the interface goes down with frames queued: ENETDOWN first, once,
    *    then the frames from before it, as canio_sock_recv() does */
   if (have_root_tools()) {
-    for (int i = 0; i < 5; i++) assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
+    for (int i = 0; i < 5; i++)
+      assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
     wait_queued(&m, 5);
     assert_int_equal(sh("ip link set %s down", IF), 0);
     assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), CANIO_SOCK_ENETDOWN);

@@ -507,7 +507,8 @@ static void test_file_misc(void **state) {
   snprintf(fifo, sizeof fifo, "/tmp/hug-trace-fifo-%d", (int)getpid());
   unlink(fifo);
   assert_int_equal(mkfifo(fifo, 0600), 0);
-  assert_int_equal(canio_trace_read_file(fifo, collect, NULL, NULL, err, sizeof err), CANIO_TRACE_EIO);
+  assert_int_equal(canio_trace_read_file(fifo, collect, NULL, NULL, err, sizeof err),
+                   CANIO_TRACE_EIO);
   assert_non_null(strstr(err, ": not a regular file (a FIFO)"));
   unlink(fifo);
   assert_int_equal(canio_trace_read_file("/dev/zero", collect, NULL, NULL, err, sizeof err),

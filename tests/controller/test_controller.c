@@ -34,7 +34,7 @@ typedef struct {
   /* the latest commands, decoded */
   double ballast_cc, shifter_mm, rudder_deg, rpm;
   int mode, state, faults, hb_counter;
-  double echo; /* CTRL_HEARTBEAT.SIM_TIME_ECHO */
+  double echo;   /* CTRL_HEARTBEAT.SIM_TIME_ECHO */
   int frames_ok; /* frames of the latest step that passed the bench's checks */
   uint32_t ids[REFCTL_N_OUT];
 } bench_t;

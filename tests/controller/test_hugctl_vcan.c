@@ -294,7 +294,7 @@ static void test_lockstep_contract(void **state) {
       }
     }
   }
-  assert_true(b.stale <= waits - 1); /* only the surplus waiting heartbeats' answers */
+  assert_true(b.stale <= waits - 1);              /* only the surplus waiting heartbeats' answers */
   assert_true(fabs(b.ballast_cc + 450.0) < 0.05); /* descending */
   assert_int_equal(b.state, 1);
   assert_int_equal(b.mode, 1);
@@ -450,10 +450,8 @@ int main(void) {
   }
   signal(SIGPIPE, SIG_IGN);
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_lockstep_contract),
-      cmocka_unit_test(test_lockstep_leak_abort),
-      cmocka_unit_test(test_lockstep_duration),
-      cmocka_unit_test(test_sigterm_safe_commands),
+      cmocka_unit_test(test_lockstep_contract),   cmocka_unit_test(test_lockstep_leak_abort),
+      cmocka_unit_test(test_lockstep_duration),   cmocka_unit_test(test_sigterm_safe_commands),
       cmocka_unit_test(test_realtime_bench_lost),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

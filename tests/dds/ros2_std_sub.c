@@ -18,8 +18,8 @@
  * writer it matched, with the QoS that writer offers as discovery tells it:
  *   writer TOPIC TYPE RELIABILITY DURABILITY HISTORY DEPTH
  * (best_effort or reliable; volatile, transient_local, ...; keep_last or
- * keep_all, "-" when discovery does not carry it).  tests/dds/dds_run.py (case ros2std) checks them.
- * Exit status: 0, or 1 when DDS cannot start. */
+ * keep_all, "-" when discovery does not carry it).  tests/dds/dds_run.py (case ros2std) checks
+ * them. Exit status: 0, or 1 when DDS cannot start. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,8 +78,8 @@ static void print_writers(dds_entity_t rd) {
     static const char *const durs[] = {"volatile", "transient_local", "transient", "persistent"};
     printf("writer %s %s %s %s", e->topic_name, e->type_name,
            !dds_qget_reliability(e->qos, &rel, &blk) ? "-"
-           : rel == DDS_RELIABILITY_RELIABLE      ? "reliable"
-                                                  : "best_effort",
+           : rel == DDS_RELIABILITY_RELIABLE         ? "reliable"
+                                                     : "best_effort",
            dds_qget_durability(e->qos, &dur) && (unsigned)dur < 4 ? durs[dur] : "-");
     if (dds_qget_history(e->qos, &hk, &depth))
       printf(" %s %d\n", hk == DDS_HISTORY_KEEP_ALL ? "keep_all" : "keep_last", (int)depth);
@@ -130,7 +130,8 @@ static void print(int k, const void *p, double w) {
            m->position_covariance[4]);
     break;
   }
-  default: break;
+  default:
+    break;
   }
 }
 

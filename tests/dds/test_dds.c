@@ -52,11 +52,21 @@ static void roundtrip(ddspub_naming_t naming, int domain) {
   assert_int_equal(ddspub_open(&p, &o, err, sizeof err), DDSPUB_OK);
   assert_int_equal(ddspub_sub_open(&s, &o, err, sizeof err), DDSPUB_OK);
   char id[] = "run-42";
-  hugbench_VehicleState in = {.run_id = id, .north = 12.5, .east = -3.25, .depth = 187.125,
-                              .roll = 0.01, .pitch = -0.52, .yaw = 1.5707963, .u = 0.78,
-                              .speed = 0.95, .alpha = 0.0909, .path_angle = -0.6109,
-                              .horizontal_speed = 0.78, .vertical_speed = 0.546,
-                              .altitude = 812.875, .submerged = 1.0};
+  hugbench_VehicleState in = {.run_id = id,
+                              .north = 12.5,
+                              .east = -3.25,
+                              .depth = 187.125,
+                              .roll = 0.01,
+                              .pitch = -0.52,
+                              .yaw = 1.5707963,
+                              .u = 0.78,
+                              .speed = 0.95,
+                              .alpha = 0.0909,
+                              .path_angle = -0.6109,
+                              .horizontal_speed = 0.78,
+                              .vertical_speed = 0.546,
+                              .altitude = 812.875,
+                              .submerged = 1.0};
   hugbench_VehicleState out = {0};
   assert_true(state_through(p, s, &in, &out));
   assert_string_equal(out.run_id, "run-42");
@@ -68,8 +78,14 @@ static void roundtrip(ddspub_naming_t naming, int domain) {
   assert_true(ddspub_state_readers(p) >= 1);
   /* a verdict, reliable */
   char cid[] = "max-depth", unit[] = "m";
-  hugbench_Verdict v = {.run_id = id, .check_id = cid, .index = 3, .result = 1,
-                        .expected_lo = 0, .expected_hi = 205, .actual = 201.0, .t = 428.2,
+  hugbench_Verdict v = {.run_id = id,
+                        .check_id = cid,
+                        .index = 3,
+                        .result = 1,
+                        .expected_lo = 0,
+                        .expected_hi = 205,
+                        .actual = 201.0,
+                        .t = 428.2,
                         .unit = unit};
   assert_int_equal(ddspub_write_verdict(p, &v), DDSPUB_OK);
   int got = 0;
@@ -102,8 +118,10 @@ static void test_roundtrip_ros2(void **state) {
 static void test_names(void **state) {
   (void)state;
   assert_string_equal(ddspub_topic_name(DDSPUB_NAMES_NATIVE, DDSPUB_T_STATE), "hugbench/state");
-  assert_string_equal(ddspub_topic_name(DDSPUB_NAMES_ROS2, DDSPUB_T_VERDICTS), "rt/hugbench/verdicts");
-  assert_string_equal(ddspub_type_name(DDSPUB_NAMES_NATIVE, DDSPUB_T_STATE), "hugbench::VehicleState");
+  assert_string_equal(ddspub_topic_name(DDSPUB_NAMES_ROS2, DDSPUB_T_VERDICTS),
+                      "rt/hugbench/verdicts");
+  assert_string_equal(ddspub_type_name(DDSPUB_NAMES_NATIVE, DDSPUB_T_STATE),
+                      "hugbench::VehicleState");
   assert_string_equal(ddspub_type_name(DDSPUB_NAMES_ROS2, DDSPUB_T_STATUS),
                       "hugbench_msgs::msg::dds_::BenchStatus_");
   assert_null(ddspub_topic_name(DDSPUB_NAMES_ROS2, DDSPUB_N_TOPICS));
@@ -144,18 +162,34 @@ static void test_late_reader(void **state) {
        none[] = "", unit[] = "s";
   char ids[5][8] = {"c0", "c1", "c2", "c3", "c4"};
   for (int k = 0; k < 5; k++) {
-    hugbench_Verdict v = {.run_id = id, .check_id = ids[k], .index = (uint32_t)k,
-                          .result = (uint8_t)(k % 2), .actual = k, .t = 10.0 * k, .unit = unit};
+    hugbench_Verdict v = {.run_id = id,
+                          .check_id = ids[k],
+                          .index = (uint32_t)k,
+                          .result = (uint8_t)(k % 2),
+                          .actual = k,
+                          .t = 10.0 * k,
+                          .unit = unit};
     assert_int_equal(ddspub_write_verdict(p, &v), DDSPUB_OK);
   }
   for (int k = 1; k <= 3; k++) {
-    hugbench_BenchStatus b = {.run_id = id, .scenario_id = scn, .scenario_title = title,
-                              .clock = clk, .can_interface = ifn, .faults = none,
-                              .run_state = 1, .t = 100.0 * k, .checks = 5,
+    hugbench_BenchStatus b = {.run_id = id,
+                              .scenario_id = scn,
+                              .scenario_title = title,
+                              .clock = clk,
+                              .can_interface = ifn,
+                              .faults = none,
+                              .run_state = 1,
+                              .t = 100.0 * k,
+                              .checks = 5,
                               /* the CAN controller: error-passive after a bus-off */
-                              .can_controller = 2, .can_state = 2, .can_bitrate = 500000,
-                              .can_tx_error_counter = (uint16_t)(128 + k), .can_rx_error_counter = 5,
-                              .can_bus_off = 1, .can_error_passive = 2, .can_restarts = 1};
+                              .can_controller = 2,
+                              .can_state = 2,
+                              .can_bitrate = 500000,
+                              .can_tx_error_counter = (uint16_t)(128 + k),
+                              .can_rx_error_counter = 5,
+                              .can_bus_off = 1,
+                              .can_error_passive = 2,
+                              .can_restarts = 1};
     assert_int_equal(ddspub_write_status(p, &b), DDSPUB_OK);
   }
   /* the reader is created after every write has returned: it joins late,
@@ -226,7 +260,8 @@ static void test_ros2_std_names(void **state) {
   assert_string_equal(ddspub_ros2_topic_name(DDSPUB_R_GPS), "rt/hugbench/gps");
   assert_string_equal(ddspub_ros2_topic_name(DDSPUB_R_ODOM), "rt/hugbench/odom");
   assert_string_equal(ddspub_ros2_type_name(DDSPUB_R_IMU), "sensor_msgs::msg::dds_::Imu_");
-  assert_string_equal(ddspub_ros2_type_name(DDSPUB_R_DEPTH), "sensor_msgs::msg::dds_::FluidPressure_");
+  assert_string_equal(ddspub_ros2_type_name(DDSPUB_R_DEPTH),
+                      "sensor_msgs::msg::dds_::FluidPressure_");
   assert_string_equal(ddspub_ros2_type_name(DDSPUB_R_GPS), "sensor_msgs::msg::dds_::NavSatFix_");
   assert_string_equal(ddspub_ros2_type_name(DDSPUB_R_ODOM), "nav_msgs::msg::dds_::Odometry_");
   assert_null(ddspub_ros2_topic_name(DDSPUB_N_ROS2));
@@ -239,7 +274,8 @@ static void rotate(const geometry_msgs_msg_dds__Quaternion_ *q, const double v[3
   double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
                     {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
                     {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
-  for (int i = 0; i < 3; i++) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+  for (int i = 0; i < 3; i++)
+    out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
 }
 
 static void assert_vec(const double a[3], double x, double y, double z) {
@@ -280,18 +316,24 @@ static void test_ros2_attitude(void **state) {
 
 static void test_ros2_messages(void **state) {
   (void)state;
-  ddspub_imu_t in = {.t = 3.25, .rate = {0.1, 0.2, 0.3}, .accel = {0.5, 0.25, -9.81},
-                     .att_var = 4e-6, .rate_var = 1e-7, .accel_var = 1e-4};
+  ddspub_imu_t in = {.t = 3.25,
+                     .rate = {0.1, 0.2, 0.3},
+                     .accel = {0.5, 0.25, -9.81},
+                     .att_var = 4e-6,
+                     .rate_var = 1e-7,
+                     .accel_var = 1e-4};
   sensor_msgs_msg_dds__Imu_ m;
   ddspub_ros2_imu(&in, &m);
   assert_string_equal(m.header.frame_id, "base_link");
   assert_true(m.header.stamp.sec == 3 && m.header.stamp.nanosec == 250000000u);
-  assert_true(m.angular_velocity.x == 0.1 && m.angular_velocity.y == -0.2 && m.angular_velocity.z == -0.3);
+  assert_true(m.angular_velocity.x == 0.1 && m.angular_velocity.y == -0.2 &&
+              m.angular_velocity.z == -0.3);
   assert_true(m.linear_acceleration.x == 0.5 && m.linear_acceleration.y == -0.25 &&
               m.linear_acceleration.z == 9.81); /* +g up at rest (FLU) */
   assert_true(m.orientation_covariance[0] == 4e-6 && m.orientation_covariance[4] == 4e-6 &&
               m.orientation_covariance[8] == 4e-6 && m.orientation_covariance[1] == 0);
-  assert_true(m.angular_velocity_covariance[8] == 1e-7 && m.linear_acceleration_covariance[4] == 1e-4);
+  assert_true(m.angular_velocity_covariance[8] == 1e-7 &&
+              m.linear_acceleration_covariance[4] == 1e-4);
   in.att_var = -1; /* no estimate: element 0 is -1 */
   ddspub_ros2_imu(&in, &m);
   assert_true(m.orientation_covariance[0] == -1 && m.orientation_covariance[4] == 0);
@@ -326,7 +368,8 @@ static void test_ros2_messages(void **state) {
   ddspub_ros2_fix(&fx, &f);
   assert_int_equal(f.status.status, sensor_msgs_msg_NavSatStatus_Constants_STATUS_NO_FIX);
   assert_true(isnan(f.latitude) && isnan(f.longitude));
-  assert_int_equal(f.position_covariance_type, sensor_msgs_msg_NavSatFix_Constants_COVARIANCE_TYPE_UNKNOWN);
+  assert_int_equal(f.position_covariance_type,
+                   sensor_msgs_msg_NavSatFix_Constants_COVARIANCE_TYPE_UNKNOWN);
 }
 
 /* One publisher in both namings: a native and a ROS 2 subscriber hear it;
@@ -366,11 +409,11 @@ static void test_both_namings(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_names),           cmocka_unit_test(test_roundtrip_native),
-      cmocka_unit_test(test_roundtrip_ros2),  cmocka_unit_test(test_namings_do_not_mix),
-      cmocka_unit_test(test_late_reader),     cmocka_unit_test(test_bad_configuration),
-      cmocka_unit_test(test_ros2_std_names),  cmocka_unit_test(test_ros2_attitude),
-      cmocka_unit_test(test_ros2_messages),   cmocka_unit_test(test_both_namings),
+      cmocka_unit_test(test_names),          cmocka_unit_test(test_roundtrip_native),
+      cmocka_unit_test(test_roundtrip_ros2), cmocka_unit_test(test_namings_do_not_mix),
+      cmocka_unit_test(test_late_reader),    cmocka_unit_test(test_bad_configuration),
+      cmocka_unit_test(test_ros2_std_names), cmocka_unit_test(test_ros2_attitude),
+      cmocka_unit_test(test_ros2_messages),  cmocka_unit_test(test_both_namings),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -13,8 +13,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static int count_frame(void *user, const canio_frame_t *f, const char *ifname,
-                       unsigned long line) {
+static int count_frame(void *user, const canio_frame_t *f, const char *ifname, unsigned long line) {
   (void)f;
   (void)ifname;
   (void)line;

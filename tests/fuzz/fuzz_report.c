@@ -30,8 +30,9 @@ static void quiet(void *ctx, const char *msg, ...) {
 }
 
 static void must_parse(const char *what, const char *buf, size_t n) {
-  xmlDocPtr doc = xmlReadMemory(buf, (int)n, what, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR |
-                                                          XML_PARSE_NOWARNING | XML_PARSE_HUGE);
+  xmlDocPtr doc =
+      xmlReadMemory(buf, (int)n, what, NULL,
+                    XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_HUGE);
   if (!doc) {
     fprintf(stderr, "%s is not well-formed XML:\n%.*s\n", what, (int)(n > 4000 ? 4000 : n), buf);
     abort();
@@ -143,9 +144,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   struct {
     char **field;
     int k;
-  } more[] = {{&run.command, 30}, {&run.trace_clock, 31}, {&run.end_utc, 3},
-              {&run.end_reason, 6}, {&run.scenario_yaml, 7}};
-  for (size_t i = 0; i < sizeof more / sizeof more[0]; i++) *more[i].field = s[more[i].k];
+  } more[] = {{&run.command, 30},
+              {&run.trace_clock, 31},
+              {&run.end_utc, 3},
+              {&run.end_reason, 6},
+              {&run.scenario_yaml, 7}};
+  for (size_t i = 0; i < sizeof more / sizeof more[0]; i++)
+    *more[i].field = s[more[i].k];
   run.sets = sets;
   run.n_sets = 2;
   run.has_trace = 1;

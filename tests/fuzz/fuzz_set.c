@@ -18,15 +18,19 @@ static scn_set_t *g_base;
 static void check_title(const char *value, const scn_scenario_t *s) {
   const char *v = value;
   size_t n = strlen(v);
-  while (*v == ' ' || *v == '\t') v++, n--;
-  while (n > 0 && (v[n - 1] == ' ' || v[n - 1] == '\t')) n--;
+  while (*v == ' ' || *v == '\t')
+    v++, n--;
+  while (n > 0 && (v[n - 1] == ' ' || v[n - 1] == '\t'))
+    n--;
   if (strlen(s->title) != n || memcmp(s->title, v, n) != 0) abort();
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  char err[1024], key[SCN_SET_KEY_MAX], value[SCN_SET_VALUE_MAX], line[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX];
+  char err[1024], key[SCN_SET_KEY_MAX], value[SCN_SET_VALUE_MAX],
+      line[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX];
   static scn_scenario_t sc;
-  if (g_base == NULL && scn_set_open(HUG_SOURCE_DIR "/tests/set/short.yaml", &g_base, err, sizeof err) != SCN_OK)
+  if (g_base == NULL &&
+      scn_set_open(HUG_SOURCE_DIR "/tests/set/short.yaml", &g_base, err, sizeof err) != SCN_OK)
     abort();
   scn_set_t *s = NULL;
   if (scn_set_copy(g_base, &s, err, sizeof err) != SCN_OK) return 0;
@@ -35,7 +39,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   char title[SCN_SET_VALUE_MAX] = "";
   for (int k = 0; k < 8 && at < size; k++) {
     size_t e = at;
-    while (e < size && data[e] != '\n') e++;
+    while (e < size && data[e] != '\n')
+      e++;
     size_t n = e - at < sizeof line - 1 ? e - at : sizeof line - 1;
     memcpy(line, data + at, n);
     line[n] = '\0';

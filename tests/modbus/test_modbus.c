@@ -72,11 +72,28 @@ static void start_bench_rtu(double secs, const char *rtu) {
     snprintf(out, sizeof out, "%s/run", g_dir);
     /* what is tested is Modbus, not the host's timing: a loaded machine may
      * make the loop fall behind (the run would be "not real time", exit 8) */
-    const char *argv[40] = {HUGBENCH, "run", "--clock", g_clock, "--priority", "0", "--duration", dur,
-          "--max-overruns", "100%", "--max-latency", "3600", "--no-dds", "--reference", "--mission glide --depth 30", "--modbus-listen",
-          "127.0.0.1:0", "--out", out};
+    const char *argv[40] = {HUGBENCH,
+                            "run",
+                            "--clock",
+                            g_clock,
+                            "--priority",
+                            "0",
+                            "--duration",
+                            dur,
+                            "--max-overruns",
+                            "100%",
+                            "--max-latency",
+                            "3600",
+                            "--no-dds",
+                            "--reference",
+                            "--mission glide --depth 30",
+                            "--modbus-listen",
+                            "127.0.0.1:0",
+                            "--out",
+                            out};
     int n = 19;
-    for (int i = 0; g_extra[i]; i++) argv[n++] = g_extra[i];
+    for (int i = 0; g_extra[i]; i++)
+      argv[n++] = g_extra[i];
     if (rtu) {
       argv[n++] = "--modbus-rtu";
       argv[n++] = rtu;
@@ -107,8 +124,9 @@ static void start_bench_rtu(double secs, const char *rtu) {
       kill(g_pid, SIGKILL);
       waitpid(g_pid, NULL, 0);
       g_pid = 0;
-      fail_msg("hugbench run did not report its Modbus %s server within %.0f s (%s); it printed: %s",
-               k ? "RTU" : "TCP", WAIT_S, r == 0 && left > 0 ? "it ended" : "no line", got);
+      fail_msg(
+          "hugbench run did not report its Modbus %s server within %.0f s (%s); it printed: %s",
+          k ? "RTU" : "TCP", WAIT_S, r == 0 && left > 0 ? "it ended" : "no line", got);
     }
     len += (size_t)r;
     got[len] = '\0';
@@ -180,7 +198,8 @@ static double sim_time(modbus_t *c) {
 static double wait_sim_time(modbus_t *c, double t, const char *what) {
   double end = mono() + WAIT_S, now;
   while ((now = sim_time(c)) <= t) {
-    if (mono() > end) fail_msg("%s: simulated time %.3f s, not past %.3f s after %.0f s", what, now, t, WAIT_S);
+    if (mono() > end)
+      fail_msg("%s: simulated time %.3f s, not past %.3f s after %.0f s", what, now, t, WAIT_S);
     nap(0.01);
   }
   return now;
@@ -193,7 +212,8 @@ static void wait_input_bit(modbus_t *c, int addr, int value, const char *what) {
   for (;;) {
     assert_int_equal(modbus_read_input_bits(c, addr, 1, &b), 1);
     if (b == value) return;
-    if (mono() > end) fail_msg("%s: discrete input %d still %d after %.0f s", what, addr, b, WAIT_S);
+    if (mono() > end)
+      fail_msg("%s: discrete input %d still %d after %.0f s", what, addr, b, WAIT_S);
     nap(0.01);
   }
 }
@@ -272,7 +292,7 @@ static void test_registers(void **state) {
   assert_int_equal(modbus_write_register(c, 2, 10100), 1); /* density 1010.0 */
   assert_int_equal(modbus_write_register(c, 3, 300), 1);   /* rpm limit */
   assert_int_equal(modbus_write_bit(c, 10, 1), 1);         /* leak on */
-  wait_input_bit(c, 0, 1, "the leak coil"); /* the leak alarm is up */
+  wait_input_bit(c, 0, 1, "the leak coil");                /* the leak alarm is up */
   /* and the run goes on with it for half a second (telemetry rows with the leak) */
   wait_sim_time(c, sim_time(c) + 0.5, "the loop after the leak");
   assert_int_equal(modbus_read_registers(c, 2, 1, r), 1);
@@ -293,7 +313,7 @@ static void test_registers(void **state) {
   uint8_t rsp[MODBUS_TCP_MAX_ADU_LENGTH];
   int hl = modbus_get_header_length(c);
   assert_int_equal(modbus_receive_confirmation(c, rsp), hl + 2);
-  assert_int_equal(rsp[hl], 0x2B | 0x80); /* an exception ... */
+  assert_int_equal(rsp[hl], 0x2B | 0x80);                           /* an exception ... */
   assert_int_equal(rsp[hl + 1], MODBUS_EXCEPTION_ILLEGAL_FUNCTION); /* ... illegal function */
   /* still answering */
   assert_int_equal(modbus_read_input_registers(c, 0, 1, r), 1);
@@ -306,7 +326,8 @@ static void test_registers(void **state) {
   assert_non_null(strstr(ev, ",operator,1002,10100,"));
   assert_non_null(strstr(ev, ",operator,1003,300,"));
   /* the text column decodes them: register name, scaled value, unit */
-  assert_non_null(strstr(ev, ",operator (Modbus) wrote holding register WATER_DENSITY = 1010.0 kg/m^3\n"));
+  assert_non_null(
+      strstr(ev, ",operator (Modbus) wrote holding register WATER_DENSITY = 1010.0 kg/m^3\n"));
   assert_non_null(strstr(ev, ",operator (Modbus) wrote holding register RPM_LIMIT = 300 rpm\n"));
   const char *on = strstr(ev, ",fault_on,");
   assert_non_null(on);
@@ -317,11 +338,13 @@ static void test_registers(void **state) {
    * every row from it on leak 1 */
   const char *op = strstr(ev, ",operator,10,1,");
   assert_non_null(op);
-  while (op > ev && op[-1] != '\n') op--;
+  while (op > ev && op[-1] != '\n')
+    op--;
   double t_op = atof(op);
   const char *fo = strstr(op, ",fault_on,");
   assert_non_null(fo);
-  while (fo > ev && fo[-1] != '\n') fo--;
+  while (fo > ev && fo[-1] != '\n')
+    fo--;
   double t_on = atof(fo);
   assert_true(t_on >= t_op - 1e-9 && t_on <= t_op + 0.0011);
   const char *tel = slurp("telemetry.csv");
@@ -337,7 +360,8 @@ static void test_registers(void **state) {
   for (const char *row = strchr(tel, '\n'); row && row[1]; row = strchr(row + 1, '\n')) {
     double tr = atof(row + 1);
     const char *q = row + 1;
-    for (int j = 0; j < col; j++) q = strchr(q, ',') + 1;
+    for (int j = 0; j < col; j++)
+      q = strchr(q, ',') + 1;
     int leak = atoi(q);
     if (tr < t_on - 1e-9) {
       assert_int_equal(leak, 0);
@@ -442,20 +466,42 @@ static void *flood(void *arg) {
         x = x * 1664525u + 1013904223u;
         switch ((x >> 28) % 4) {
         case 0: /* random bytes */
-          for (int k = 0; k < 12; k++) buf[n++] = (uint8_t)((x >> (k % 24)) ^ (uint32_t)k * 37u);
+          for (int k = 0; k < 12; k++)
+            buf[n++] = (uint8_t)((x >> (k % 24)) ^ (uint32_t)k * 37u);
           break;
         case 1: /* an MBAP header whose length lies: 300 bytes announced */
-          buf[n++] = 0; buf[n++] = 1; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0x01;
-          buf[n++] = 0x2C; buf[n++] = 1; buf[n++] = 3;
+          buf[n++] = 0;
+          buf[n++] = 1;
+          buf[n++] = 0;
+          buf[n++] = 0;
+          buf[n++] = 0x01;
+          buf[n++] = 0x2C;
+          buf[n++] = 1;
+          buf[n++] = 3;
           break;
         case 2: /* a wrong protocol identifier */
-          buf[n++] = 0; buf[n++] = 2; buf[n++] = 0x12; buf[n++] = 0x34; buf[n++] = 0;
-          buf[n++] = 6; buf[n++] = 1; buf[n++] = 4; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0;
+          buf[n++] = 0;
+          buf[n++] = 2;
+          buf[n++] = 0x12;
+          buf[n++] = 0x34;
+          buf[n++] = 0;
+          buf[n++] = 6;
+          buf[n++] = 1;
+          buf[n++] = 4;
+          buf[n++] = 0;
+          buf[n++] = 0;
+          buf[n++] = 0;
           buf[n++] = 1;
           break;
         default: /* a read cut short */
-          buf[n++] = 0; buf[n++] = 3; buf[n++] = 0; buf[n++] = 0; buf[n++] = 0;
-          buf[n++] = 3; buf[n++] = 1; buf[n++] = 4;
+          buf[n++] = 0;
+          buf[n++] = 3;
+          buf[n++] = 0;
+          buf[n++] = 0;
+          buf[n++] = 0;
+          buf[n++] = 3;
+          buf[n++] = 1;
+          buf[n++] = 4;
           break;
         }
       }
@@ -503,8 +549,8 @@ static void test_malformed_flood(void **state) {
   }
   g_flooding = 0;
   pthread_join(th, NULL);
-  assert_true(g_flood_bytes > 100000); /* it did flood */
-  assert_true(t1 > t0 + 2.0);          /* and the loop ran on meanwhile */
+  assert_true(g_flood_bytes > 100000);            /* it did flood */
+  assert_true(t1 > t0 + 2.0);                     /* and the loop ran on meanwhile */
   assert_int_equal(modbus_write_bit(c, 1, 1), 1); /* STOP */
   modbus_close(c);
   modbus_free(c);
@@ -514,17 +560,18 @@ static void test_malformed_flood(void **state) {
   assert_non_null(k);
   printf("  %d good reads beside %lu bytes of rubbish;%.260s\n", good, g_flood_bytes, k + 8);
   unsigned long long clients = 0, req = 0, rep = 0, wr = 0, ef = 0, ea = 0, ev = 0;
-  assert_int_equal(sscanf(k, " Modbus %llu client(s) (%*u refused), %llu requests, %llu replies, "
-                             "%llu writes; exceptions: function %llu, address %llu, value %llu",
+  assert_int_equal(sscanf(k,
+                          " Modbus %llu client(s) (%*u refused), %llu requests, %llu replies, "
+                          "%llu writes; exceptions: function %llu, address %llu, value %llu",
                           &clients, &req, &rep, &wr, &ef, &ea, &ev),
                    7);
-  assert_true(clients > 2);      /* the flooder was dropped and came back */
+  assert_true(clients > 2); /* the flooder was dropped and came back */
   unsigned long long mal = 0;
   const char *km = strstr(k, "malformed ");
   assert_non_null(km);
   assert_int_equal(sscanf(km, "malformed %llu", &mal), 1);
   assert_true(mal > clients / 2); /* the rubbish was dropped and counted, not answered */
-  assert_int_equal(wr, 1);       /* and none of it wrote: the one write is STOP */
+  assert_int_equal(wr, 1);        /* and none of it wrote: the one write is STOP */
   assert_non_null(strstr(slurp("run.json"), "\"complete\": true"));
   cleanup();
 }
@@ -545,10 +592,12 @@ static void test_many_clients_and_a_stalled_one(void **state) {
   int g = socket(AF_INET, SOCK_STREAM, 0);
   assert_int_equal(connect(g, (struct sockaddr *)&a, sizeof a), 0);
   uint8_t junk[64];
-  for (int i = 0; i < 64; i++) junk[i] = (uint8_t)(i * 37 + 11);
+  for (int i = 0; i < 64; i++)
+    junk[i] = (uint8_t)(i * 37 + 11);
   assert_int_equal(write(g, junk, sizeof junk), (ssize_t)sizeof junk);
   modbus_t *c[16];
-  for (int i = 0; i < 16; i++) c[i] = client();
+  for (int i = 0; i < 16; i++)
+    c[i] = client();
   uint16_t r[4];
   double t_prev = -1;
   for (int round = 0; round < 20; round++)
@@ -607,7 +656,8 @@ static size_t read_to_close(int s, uint8_t *ans, size_t max, const char *what) {
     uint8_t buf[512];
     ssize_t r = recv(s, buf, sizeof buf, 0);
     if (r <= 0) return n;
-    for (ssize_t i = 0; i < r && n < max; i++) ans[n++] = buf[i];
+    for (ssize_t i = 0; i < r && n < max; i++)
+      ans[n++] = buf[i];
   }
 }
 
@@ -657,7 +707,8 @@ static void test_mbap_conformance(void **state) {
   for (int i = 0; i < n_bad; i++) {
     size_t n = exchange(bad[i].req, sizeof bad[i].req, ans, sizeof ans, bad[i].what);
     if (n != 0)
-      fail_msg("%s: answered (%zu bytes, function code 0x%02x)", bad[i].what, n, n > 7 ? ans[7] : 0);
+      fail_msg("%s: answered (%zu bytes, function code 0x%02x)", bad[i].what, n,
+               n > 7 ? ans[7] : 0);
   }
   /* a good frame, one with a bad protocol id (its length right: skipped),
    * a good one: two answers, the first's and the third's */
@@ -717,7 +768,8 @@ static void test_idle_clients(void **state) {
   modbus_free(c);
   long rss0 = rss_kb(g_pid);
   int idle[64];
-  for (int i = 0; i < 64; i++) idle[i] = raw_connect();
+  for (int i = 0; i < 64; i++)
+    idle[i] = raw_connect();
   c = client();
   uint16_t r[1];
   assert_int_equal(modbus_read_input_registers(c, 0, 1, r), 1); /* the 65th is served */
@@ -729,7 +781,8 @@ static void test_idle_clients(void **state) {
   modbus_close(c);
   modbus_free(c);
   assert_int_equal(wait_bench(), 0);
-  for (int i = 0; i < 64; i++) close(idle[i]);
+  for (int i = 0; i < 64; i++)
+    close(idle[i]);
   const char *sm = slurp("summary.txt");
   assert_true(summary_count(sm, "displaced ") >= 33); /* 32 slots: 65 came, 33 made room */
   cleanup();
@@ -767,8 +820,7 @@ static int wait_bench_ends(const char *what) {
       g_pid = 0;
       return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     }
-    if (mono() > end)
-      fail_msg("%s: the run had not ended %.0f s later", what, WAIT_S);
+    if (mono() > end) fail_msg("%s: the run had not ended %.0f s later", what, WAIT_S);
     nap(0.05); /* the pace of the look at the process */
   }
 }
@@ -851,7 +903,8 @@ typedef struct {
 static void *cable_copy(void *arg) {
   cable_t *c = arg;
   for (;;) {
-    struct pollfd p[3] = {{c->master[0], POLLIN, 0}, {c->master[1], POLLIN, 0}, {c->stop[0], POLLIN, 0}};
+    struct pollfd p[3] = {
+        {c->master[0], POLLIN, 0}, {c->master[1], POLLIN, 0}, {c->stop[0], POLLIN, 0}};
     uint8_t buf[512];
     if (poll(p, 3, -1) < 0) continue;
     if (p[2].revents) return NULL;

@@ -38,14 +38,17 @@ int main(int argc, char **argv) {
     double v[CANIO_MAX_SIGNALS], o[CANIO_MAX_SIGNALS];
     for (int k = 0; k < m->n_signals; k++) {
       const canio_signal_t *s = &m->signals[k];
-      double u = it < 2 * CANIO_MSG_COUNT ? (it < CANIO_MSG_COUNT ? 0.0 : 1.0) : (double)rand() / RAND_MAX;
+      double u =
+          it < 2 * CANIO_MSG_COUNT ? (it < CANIO_MSG_COUNT ? 0.0 : 1.0) : (double)rand() / RAND_MAX;
       v[k] = s->min + u * (s->max - s->min);
     }
     canio_frame_t f;
     if (canio_tx_encode(&tx, msg, v, &f) != 0 || canio_unpack(&f, o) != msg) return 1;
     printf("%03X %u ", f.id, f.len);
-    for (int b = 0; b < f.len; b++) printf("%02X", f.data[b]);
-    for (int k = 0; k < m->n_signals; k++) printf(" %s=%.12g", m->signals[k].name, o[k]);
+    for (int b = 0; b < f.len; b++)
+      printf("%02X", f.data[b]);
+    for (int k = 0; k < m->n_signals; k++)
+      printf(" %s=%.12g", m->signals[k].name, o[k]);
     printf("\n");
   }
   return 0;

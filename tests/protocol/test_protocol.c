@@ -17,7 +17,8 @@ static uint8_t crc_ref(const uint8_t *d, size_t n) {
   uint8_t c = 0xFF;
   for (size_t i = 0; i < n; i++) {
     c ^= d[i];
-    for (int b = 0; b < 8; b++) c = (uint8_t)((c & 0x80) ? (c << 1) ^ 0x1D : c << 1);
+    for (int b = 0; b < 8; b++)
+      c = (uint8_t)((c & 0x80) ? (c << 1) ^ 0x1D : c << 1);
   }
   return (uint8_t)(c ^ 0xFF);
 }
@@ -28,7 +29,8 @@ static void test_crc(void **state) {
   assert_int_equal(canio_crc8_j1850((const uint8_t *)"123456789", 9), 0x4B);
   uint8_t buf[10];
   for (int k = 0; k < 1000; k++) {
-    for (int i = 0; i < 10; i++) buf[i] = (uint8_t)(rand() & 0xFF);
+    for (int i = 0; i < 10; i++)
+      buf[i] = (uint8_t)(rand() & 0xFF);
     assert_int_equal(canio_crc8_j1850(buf, 10), crc_ref(buf, 10));
   }
   /* the E2E CRC covers id low, id high, data[1..] */
@@ -55,7 +57,8 @@ static void test_table_consistent(void **state) {
     uint8_t used[64] = {0};
     for (int k = 0; k < m->n_signals; k++) {
       const canio_signal_t *s = &m->signals[k];
-      for (int j = 0; j < k; j++) assert_string_not_equal(s->name, m->signals[j].name);
+      for (int j = 0; j < k; j++)
+        assert_string_not_equal(s->name, m->signals[j].name);
       /* walk the bits of the signal */
       int pos = s->start;
       for (int b = 0; b < s->length; b++) {
@@ -81,9 +84,11 @@ static void test_resolution(void **state) {
   (void)state;
   const canio_signal_t *d = &canio_messages[CANIO_MSG_DEPTH].signals[CANIO_SIG_DEPTH_DEPTH];
   assert_true(d->factor <= 0.01 && d->max >= 300.0);
-  const canio_signal_t *r = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_ROLL];
+  const canio_signal_t *r =
+      &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_ROLL];
   assert_true(r->factor <= 0.01);
-  const canio_signal_t *v = &canio_messages[CANIO_MSG_DVL_VELOCITY].signals[CANIO_SIG_DVL_VELOCITY_VX];
+  const canio_signal_t *v =
+      &canio_messages[CANIO_MSG_DVL_VELOCITY].signals[CANIO_SIG_DVL_VELOCITY_VX];
   assert_true(v->factor <= 0.001 && strcmp(v->unit, "m/s") == 0);
 }
 
@@ -219,7 +224,8 @@ static void test_mission_cmd_layout(void **state) {
   v[CANIO_SIG_MISSION_CMD_PATH_ANGLE] = 89.5;
   assert_int_equal(canio_pack(CANIO_MSG_MISSION_CMD, v, 3, &f), 0);
   assert_int_equal(canio_rx_check(&ctrl, &f, o), CANIO_MSG_MISSION_CMD);
-  for (int k = 2; k < m->n_signals; k++) assert_true(fabs(o[k] - v[k]) < 1e-9);
+  for (int k = 2; k < m->n_signals; k++)
+    assert_true(fabs(o[k] - v[k]) < 1e-9);
   v[CANIO_SIG_MISSION_CMD_HEADING] = 360.0;
   v[CANIO_SIG_MISSION_CMD_PATH_ANGLE] = 95.0;
   assert_int_equal(canio_pack(CANIO_MSG_MISSION_CMD, v, 4, &f), 2);
@@ -244,7 +250,8 @@ static void test_round_trip_all(void **state) {
     }
     canio_frame_t f;
     assert_int_equal(canio_pack(msg, v, (uint8_t)(it & 15), &f), 0);
-    for (int b = m->len; b < 8; b++) assert_int_equal(f.data[b], 0);
+    for (int b = m->len; b < 8; b++)
+      assert_int_equal(f.data[b], 0);
     assert_int_equal(canio_unpack(&f, o), msg);
     for (int k = 2; k < m->n_signals; k++) {
       const canio_signal_t *s = &m->signals[k];
@@ -259,7 +266,7 @@ static void test_round_trip_all(void **state) {
 static void test_pack_clamps(void **state) {
   (void)state;
   double v[CANIO_MAX_SIGNALS] = {0};
-  v[CANIO_SIG_DEPTH_DEPTH] = 900.0;   /* beyond 655 m */
+  v[CANIO_SIG_DEPTH_DEPTH] = 900.0; /* beyond 655 m */
   v[CANIO_SIG_DEPTH_TEMPERATURE] = NAN;
   canio_frame_t f;
   assert_int_equal(canio_pack(CANIO_MSG_DEPTH, v, 0, &f), 2);
@@ -318,7 +325,8 @@ static void test_rx_checks(void **state) {
   assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
   assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_ECOUNTER);
   /* a jump of 4: three frames lost, frame accepted */
-  for (int i = 0; i < 3; i++) good_frame(&tx, CANIO_MSG_RUDDER_CMD);
+  for (int i = 0; i < 3; i++)
+    good_frame(&tx, CANIO_MSG_RUDDER_CMD);
   f = good_frame(&tx, CANIO_MSG_RUDDER_CMD);
   assert_int_equal(canio_rx_check(&rx, &f, v), CANIO_MSG_RUDDER_CMD);
   /* out of range: raw angle 60 deg with a valid CRC */
@@ -348,7 +356,8 @@ static void test_rx_checks(void **state) {
  * without a stuck-counter reject.  A first frame takes any counter. */
 static void test_rx_reject_counter_state(void **state) {
   (void)state;
-  const canio_signal_t *ang = &canio_messages[CANIO_MSG_RUDDER_CMD].signals[CANIO_SIG_RUDDER_CMD_ANGLE];
+  const canio_signal_t *ang =
+      &canio_messages[CANIO_MSG_RUDDER_CMD].signals[CANIO_SIG_RUDDER_CMD_ANGLE];
   for (int kind = 0; kind < 3; kind++) {
     canio_rx_t rx;
     canio_tx_t tx;
@@ -380,8 +389,10 @@ static void test_rx_reject_counter_state(void **state) {
     assert_int_equal(rx.stats.counter_jump + rx.stats.counter_stuck, 0);
     /* a rejected frame, then the sender's next one: one frame lost */
     bad = good_frame(&tx, CANIO_MSG_RUDDER_CMD); /* 11 */
-    if (kind == 0) bad.data[0] ^= 0xFF;
-    else if (kind == 1) bad.len = 5;
+    if (kind == 0)
+      bad.data[0] ^= 0xFF;
+    else if (kind == 1)
+      bad.len = 5;
     else {
       canio_set_raw(bad.data, ang, (uint64_t)-6000 & 0xFFFF);
       bad.data[0] = canio_e2e_crc(bad.id, bad.data, bad.len);
@@ -418,7 +429,8 @@ static void test_wrap_deg(void **state) {
   canio_rx_t rx;
   canio_tx_init(&tx);
   canio_rx_init(&rx, CANIO_NODE_BENCH);
-  const canio_signal_t *h = &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
+  const canio_signal_t *h =
+      &canio_messages[CANIO_MSG_IMU_ATTITUDE].signals[CANIO_SIG_IMU_ATTITUDE_HEADING];
   for (double a = -0.01; a <= 360.01; a += 0.0007) {
     double v[CANIO_MAX_SIGNALS] = {0}, w[CANIO_MAX_SIGNALS];
     v[CANIO_SIG_IMU_ATTITUDE_HEADING] = canio_wrap_deg(a, h->factor);
@@ -446,7 +458,8 @@ static void test_dbc_in_step(void **state) {
   size_t m = fread(com, 1, (size_t)n + 1, c);
   fclose(c);
   if (m != (size_t)n || memcmp(gen, com, (size_t)n) != 0)
-    fail_msg("can_io/hug.dbc differs from the message table: run 'hugbench dbc --out can_io/hug.dbc'");
+    fail_msg(
+        "can_io/hug.dbc differs from the message table: run 'hugbench dbc --out can_io/hug.dbc'");
   free(gen);
   free(com);
 }
@@ -463,7 +476,8 @@ static void test_bus_load(void **state) {
   /* the event message at its repetition rate: 10 frames/s */
   assert_true(fabs(canio_bus_load_message(CANIO_MSG_MISSION_CMD) - 135.0 * 10 / 500000) < 1e-12);
   double sum = 0.0;
-  for (int i = 0; i < CANIO_MSG_COUNT; i++) sum += canio_bus_load_message(i);
+  for (int i = 0; i < CANIO_MSG_COUNT; i++)
+    sum += canio_bus_load_message(i);
   assert_true(fabs(total - sum) < 1e-12);
   assert_true(fabs(total * CANIO_BITRATE - 55625.0) < 1e-6); /* can_io/README.md */
 }
@@ -490,13 +504,24 @@ static size_t dbc_text(char *buf, size_t n) {
 static void test_value_names(void **state) {
   (void)state;
   char b[32];
-  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, 1, b, sizeof b), "glide");
-  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, 135, b, sizeof b), "done (fault)");
-  assert_string_equal(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 8, b, sizeof b), "bench heartbeat lost");
-  assert_null(canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 3, b, sizeof b));
-  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 9, b, sizeof b));
-  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME, 0, b, sizeof b));
-  assert_string_equal(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 0, b, 5), "wait");
+  assert_string_equal(
+      canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, 1, b, sizeof b),
+      "glide");
+  assert_string_equal(
+      canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, 135, b, sizeof b),
+      "done (fault)");
+  assert_string_equal(
+      canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 8, b, sizeof b),
+      "bench heartbeat lost");
+  assert_null(
+      canio_value_name(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_FAULTS, 3, b, sizeof b));
+  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 9, b,
+                               sizeof b));
+  assert_null(canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME, 0, b,
+                               sizeof b));
+  assert_string_equal(
+      canio_value_name(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, 0, b, 5),
+      "wait");
   /* every table's values fit its signal's range */
   for (int i = 0; i < canio_n_values; i++) {
     const canio_signal_t *sg = &canio_messages[canio_values[i].msg].signals[canio_values[i].sig];
@@ -538,13 +563,21 @@ static void test_event_message_timing(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_crc),          cmocka_unit_test(test_table_consistent),
-      cmocka_unit_test(test_resolution),   cmocka_unit_test(test_bit_exact_intel),
-      cmocka_unit_test(test_bit_exact_motorola), cmocka_unit_test(test_round_trip_all),
-      cmocka_unit_test(test_pack_clamps),  cmocka_unit_test(test_rx_checks),
-      cmocka_unit_test(test_rx_reject_counter_state), cmocka_unit_test(test_wrap_deg),
-      cmocka_unit_test(test_dbc_in_step),  cmocka_unit_test(test_bus_load),
-      cmocka_unit_test(test_ctrl_heartbeat_layout), cmocka_unit_test(test_mission_cmd_layout), cmocka_unit_test(test_event_message_timing),
+      cmocka_unit_test(test_crc),
+      cmocka_unit_test(test_table_consistent),
+      cmocka_unit_test(test_resolution),
+      cmocka_unit_test(test_bit_exact_intel),
+      cmocka_unit_test(test_bit_exact_motorola),
+      cmocka_unit_test(test_round_trip_all),
+      cmocka_unit_test(test_pack_clamps),
+      cmocka_unit_test(test_rx_checks),
+      cmocka_unit_test(test_rx_reject_counter_state),
+      cmocka_unit_test(test_wrap_deg),
+      cmocka_unit_test(test_dbc_in_step),
+      cmocka_unit_test(test_bus_load),
+      cmocka_unit_test(test_ctrl_heartbeat_layout),
+      cmocka_unit_test(test_mission_cmd_layout),
+      cmocka_unit_test(test_event_message_timing),
       cmocka_unit_test(test_value_names),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -38,9 +38,9 @@ static double mono_s(void) {
  * so that every frame sent after that is captured. */
 typedef struct {
   pid_t pid;
-  int fd;         /* candump's standard output and error */
-  int eof;        /* candump ended */
-  size_t len;     /* bytes in buf */
+  int fd;     /* candump's standard output and error */
+  int eof;    /* candump ended */
+  size_t len; /* bytes in buf */
   char buf[1 << 16];
 } dump_t;
 
@@ -75,7 +75,8 @@ static void dump_start(dump_t *d, const char *const argv[]) {
 /* Lines of candump's output from byte `from` on that contain needle. */
 static int dump_count(const dump_t *d, size_t from, const char *needle) {
   int n = 0;
-  for (const char *q = d->buf + from; (q = strstr(q, needle)) != NULL; q += strlen(needle)) n++;
+  for (const char *q = d->buf + from; (q = strstr(q, needle)) != NULL; q += strlen(needle))
+    n++;
   return n;
 }
 
@@ -184,7 +185,8 @@ static void test_round_trip_every_message(void **state) {
 }
 
 static void hex(const canio_frame_t *f, char *out) {
-  for (int i = 0; i < f->len; i++) sprintf(out + 2 * i, "%02X", f->data[i]);
+  for (int i = 0; i < f->len; i++)
+    sprintf(out + 2 * i, "%02X", f->data[i]);
   out[2 * f->len] = '\0';
 }
 
@@ -254,7 +256,8 @@ static void test_canmatrix_from_the_bus(void **state) {
   if (system("command -v candump >/dev/null 2>&1 && /usr/bin/python3 -c 'import canmatrix' "
              ">/dev/null 2>&1") != 0)
     skip();
-  for (int m = 0; m < CANIO_MSG_COUNT; m++) assert_true(canio_messages[m].id != PROBE_ID);
+  for (int m = 0; m < CANIO_MSG_COUNT; m++)
+    assert_true(canio_messages[m].id != PROBE_ID);
   char log[] = "/tmp/hug_bus_XXXXXX", exp[] = "/tmp/hug_exp_XXXXXX";
   int fd = mkstemp(log), fe = mkstemp(exp);
   assert_true(fd >= 0 && fe >= 0);

@@ -40,7 +40,8 @@ static char *slurp(const char *path) {
 
 static int count(const char *s, const char *what) {
   int n = 0;
-  for (const char *p = s; (p = strstr(p, what)) != NULL; p += strlen(what)) n++;
+  for (const char *p = s; (p = strstr(p, what)) != NULL; p += strlen(what))
+    n++;
   return n;
 }
 
@@ -49,24 +50,26 @@ static int count(const char *s, const char *what) {
 static void make_campaign(const char *path) {
   FILE *f = fopen(path, "w");
   assert_non_null(f);
-  fputs("{\"campaign\": {\"file\": \"demo.yaml\", \"id\": \"demo\", \"seed\": 7, \"samples\": 6,"
-        " \"runs\": 12, \"scenarios\": [{\"id\": \"dive\", \"path\": \"dive.yaml\"}],"
-        " \"parameters\": [{\"key\": \"environment.density\", \"kind\": \"grid\", \"values\": [998, 1025]},"
-        " {\"key\": \"vehicle.hull_hydrodynamics.cd_axial\", \"kind\": \"uniform\", \"lo\": \"*0.8\","
-        " \"hi\": \"*1.2\", \"factor\": true}]},\n \"runs\": [\n",
-        f);
+  fputs(
+      "{\"campaign\": {\"file\": \"demo.yaml\", \"id\": \"demo\", \"seed\": 7, \"samples\": 6,"
+      " \"runs\": 12, \"scenarios\": [{\"id\": \"dive\", \"path\": \"dive.yaml\"}],"
+      " \"parameters\": [{\"key\": \"environment.density\", \"kind\": \"grid\", \"values\": [998, "
+      "1025]},"
+      " {\"key\": \"vehicle.hull_hydrodynamics.cd_axial\", \"kind\": \"uniform\", \"lo\": \"*0.8\","
+      " \"hi\": \"*1.2\", \"factor\": true}]},\n \"runs\": [\n",
+      f);
   for (int i = 0; i < 12; i++) {
     double cd = 0.08 + 0.004 * i, speed = 0.9 - 2.0 * (cd - 0.08);
     const char *verdict = i == 3 ? "fail" : i == 7 ? "error" : "pass";
-    fprintf(f,
-            "%s{\"id\": \"dive-%04d\", \"index\": %d, \"scenario\": \"dive\", \"seed\": %d,"
-            " \"values\": [{\"key\": \"environment.density\", \"set\": \"%d\", \"si\": %d},"
-            " {\"key\": \"vehicle.hull_hydrodynamics.cd_axial\", \"set\": \"*%.3f\", \"si\": %.4f}],"
-            " \"command\": \"hugbench test dive.yaml --seed %d --set 'x=%d'\","
-            " \"dir\": \"runs/dive-%04d/dive\", \"verdict\": \"%s\", \"reason\": %s,",
-            i ? ",\n" : "", i, i, 100 + i, i < 6 ? 998 : 1025, i < 6 ? 998 : 1025, 0.8 + 0.03 * i,
-            cd, 100 + i, i, i, verdict,
-            i == 7 ? "\"hugbench test died by SIGSEGV (signal 11)\"" : "null");
+    fprintf(
+        f,
+        "%s{\"id\": \"dive-%04d\", \"index\": %d, \"scenario\": \"dive\", \"seed\": %d,"
+        " \"values\": [{\"key\": \"environment.density\", \"set\": \"%d\", \"si\": %d},"
+        " {\"key\": \"vehicle.hull_hydrodynamics.cd_axial\", \"set\": \"*%.3f\", \"si\": %.4f}],"
+        " \"command\": \"hugbench test dive.yaml --seed %d --set 'x=%d'\","
+        " \"dir\": \"runs/dive-%04d/dive\", \"verdict\": \"%s\", \"reason\": %s,",
+        i ? ",\n" : "", i, i, 100 + i, i < 6 ? 998 : 1025, i < 6 ? 998 : 1025, 0.8 + 0.03 * i, cd,
+        100 + i, i, i, verdict, i == 7 ? "\"hugbench test died by SIGSEGV (signal 11)\"" : "null");
     if (i == 7)
       fputs(" \"metrics\": null, \"checks\": []}", f);
     else
@@ -110,13 +113,16 @@ static void test_report(void **state) {
   const char *r3 = strstr(h, "<td>dive-0003</td>"), *r7 = strstr(h, "<td>dive-0007</td>");
   assert_true(r3 && r3 < rates && r7 && r7 < rates);
   assert_non_null(strstr(r3, "max-depth (fail)"));
-  assert_non_null(strstr(r3, "environment.density=998; vehicle.hull_hydrodynamics.cd_axial=*0.890"));
-  assert_non_null(strstr(r3, "<code>hugbench test dive.yaml --seed 103 --set &#39;x=3&#39;</code>"));
+  assert_non_null(
+      strstr(r3, "environment.density=998; vehicle.hull_hydrodynamics.cd_axial=*0.890"));
+  assert_non_null(
+      strstr(r3, "<code>hugbench test dive.yaml --seed 103 --set &#39;x=3&#39;</code>"));
   assert_non_null(strstr(r7, "hugbench test died by SIGSEGV (signal 11)"));
   const char *r4 = strstr(fail, "<td>dive-0004</td>");
   assert_true(r4 == NULL || r4 > rates); /* a run that passed is not among the failing */
   /* pass rates, the lowest first */
-  const char *c1 = strstr(h, "<td>dive/max-depth</td>"), *c2 = strstr(h, "<td>dive/mission-done</td>");
+  const char *c1 = strstr(h, "<td>dive/max-depth</td>"),
+             *c2 = strstr(h, "<td>dive/mission-done</td>");
   assert_true(c1 && c2 && c1 < c2);
   assert_non_null(strstr(h, "83.3 %"));
   /* a histogram per metric, counting the runs that have it */

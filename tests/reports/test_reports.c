@@ -233,7 +233,8 @@ static void test_not_run(void **state) {
   snprintf(path, sizeof path, "%s/not-run.xml", tmpdir);
   write_to(path, 1, r, 2);
   char *x = slurp(path, NULL);
-  assert_non_null(strstr(x, "<testsuites name=\"hugbench\" tests=\"4\" failures=\"0\" errors=\"0\""));
+  assert_non_null(
+      strstr(x, "<testsuites name=\"hugbench\" tests=\"4\" failures=\"0\" errors=\"0\""));
   assert_non_null(
       strstr(x, "<testsuite name=\"SCN-B\" tests=\"1\" failures=\"0\" errors=\"0\" skipped=\"1\""));
   assert_non_null(strstr(x, "<testcase name=\"run\" classname=\"SCN-B\" time=\"0.000\">\n"

@@ -151,10 +151,10 @@ static void test_join(void **state) {
 
 int main(void) {
   if (!mkdtemp(dir)) return 1;
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_out_replaces_link), cmocka_unit_test(test_out_abort_keeps_old),
-      cmocka_unit_test(test_out_refuses_non_files), cmocka_unit_test(test_in_open),
-      cmocka_unit_test(test_join)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_out_replaces_link),
+                                     cmocka_unit_test(test_out_abort_keeps_old),
+                                     cmocka_unit_test(test_out_refuses_non_files),
+                                     cmocka_unit_test(test_in_open), cmocka_unit_test(test_join)};
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   rmdir(dir);
   return rc;

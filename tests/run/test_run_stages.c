@@ -139,9 +139,9 @@ static void test_lock_dir(void **state) {
 /* Every outcome has a name of its own. */
 static void test_strerror(void **state) {
   (void)state;
-  const int codes[] = {SES_OK, SES_EFAIL, SES_EOPTS, SES_EINPUT, SES_EOUTPUT, SES_ERECORD,
-                       SES_ECAN, SES_EINSTRUMENT, SES_ECONTROLLER, SES_ENOTRT, SES_ENOTDONE,
-                       SES_ENOMEM, SES_EINTR};
+  const int codes[] = {SES_OK,       SES_EFAIL,  SES_EOPTS,       SES_EINPUT,      SES_EOUTPUT,
+                       SES_ERECORD,  SES_ECAN,   SES_EINSTRUMENT, SES_ECONTROLLER, SES_ENOTRT,
+                       SES_ENOTDONE, SES_ENOMEM, SES_EINTR};
   const size_t n = sizeof codes / sizeof codes[0];
   for (size_t i = 0; i < n; i++) {
     assert_string_not_equal(ses_strerror(codes[i]), "unknown status");

@@ -50,7 +50,8 @@ static char *must_read(const char *dir, const char *name, size_t *len) {
 
 static int rows(const char *csv) {
   int n = 0;
-  for (const char *p = csv; *p; p++) n += *p == '\n';
+  for (const char *p = csv; *p; p++)
+    n += *p == '\n';
   return n;
 }
 

@@ -106,7 +106,9 @@ static scn_check_t *add_between(const char *from, const char *to, double limit) 
   return c;
 }
 
-static void start(void) { scn_eval_init(&g_e, &g_s); }
+static void start(void) {
+  scn_eval_init(&g_e, &g_s);
+}
 
 /* One sample with depth_m = depth; returns how many timeline events fired. */
 static int sample(double t, double depth) {
@@ -117,7 +119,8 @@ static int sample(double t, double depth) {
 
 /* n samples of depth_m, xs[k] at t0 + k * dt. */
 static void series(double t0, double dt, const double *xs, size_t n) {
-  for (size_t k = 0; k < n; k++) sample(t0 + (double)k * dt, xs[k]);
+  for (size_t k = 0; k < n; k++)
+    sample(t0 + (double)k * dt, xs[k]);
 }
 
 static int same(double a, double b) {
@@ -131,8 +134,8 @@ static void verdict_is(unsigned i, int evaluated, int pass, int decided, double 
       !same(v->actual, actual) || !same(v->when, when))
     fail_msg("check %u: evaluated %d pass %d decided %d actual %.12g when %.12g; "
              "expected %d %d %d %.12g %.12g",
-             i, v->evaluated, v->pass, v->decided, v->actual, v->when, evaluated, pass,
-             decided, actual, when);
+             i, v->evaluated, v->pass, v->decided, v->actual, v->when, evaluated, pass, decided,
+             actual, when);
 }
 
 /* Ends the evaluation: failed checks not passed, and what was decided
@@ -143,8 +146,7 @@ static void finish_is(double t_end, int failed) {
   assert_int_equal(scn_eval_finish(&g_e, t_end), failed);
   for (unsigned i = 0; i < g_s.n_checks; i++)
     if (before[i].decided)
-      verdict_is(i, before[i].evaluated, before[i].pass, DECIDED, before[i].actual,
-                 before[i].when);
+      verdict_is(i, before[i].evaluated, before[i].pass, DECIDED, before[i].actual, before[i].when);
 }
 
 static void band_is(unsigned i, double lo, double hi) {
@@ -185,7 +187,7 @@ static void test_always_ignores_samples_outside_window(void **state) {
   (void)state;
   add_check(SCN_CHECK_ALWAYS, 0.0, 10.0, 20.0, 40.0);
   start();
-  sample(0.0, -5.0);  /* before the window, out of the band */
+  sample(0.0, -5.0); /* before the window, out of the band */
   sample(10.0, 15.0);
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   series(20.0, 10.0, (const double[]){1.0, 5.0, 9.5}, 3); /* t0 .. t1 */
@@ -203,7 +205,8 @@ static void nan_at_10_fails_all(void) {
   start();
   sample(0.0, 5.0);
   sample(10.0, NAN);
-  for (unsigned i = 0; i < g_s.n_checks; i++) verdict_is(i, EVALUATED, FAILS, DECIDED, NAN, 10.0);
+  for (unsigned i = 0; i < g_s.n_checks; i++)
+    verdict_is(i, EVALUATED, FAILS, DECIDED, NAN, 10.0);
   sample(20.0, 5.0);
   finish_is(100.0, (int)g_s.n_checks);
 }
@@ -267,7 +270,8 @@ static void test_eventually_sample_at_deadline_counts(void **state) {
   add_eventually(190.0, 210.0, 0.0, 1000.0, 30.0);
   start();
   double t = 0.0;
-  for (int k = 0; k < 300; k++, t += 0.1) sample(t, 100.0);
+  for (int k = 0; k < 300; k++, t += 0.1)
+    sample(t, 100.0);
   assert_false(g_e.v[0].decided);
   sample(t, 200.0);
   verdict_is(0, EVALUATED, PASSES, DECIDED, 200.0, t);
@@ -367,7 +371,7 @@ static void test_between_condition_to_event(void **state) {
   start();
   sample(0.0, 100.0);
   scn_eval_event(&g_e, 5.0, "watchdog_trip"); /* before `from`: does not count */
-  sample(10.0, 160.0); /* from */
+  sample(10.0, 160.0);                        /* from */
   sample(20.0, 170.0);
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   scn_eval_event(&g_e, 35.0, "watchdog_trip");
@@ -440,9 +444,11 @@ static void test_no_sample_in_window_not_evaluated(void **state) {
   /* samples before the window and after it, none in it (a gap in telemetry) */
   series(0.0, 10.0, (const double[]){5.0, 5.0, 5.0, 5.0, 5.0, 5.0}, 6);
   series(250.0, 10.0, (const double[]){5.0, 5.0, 5.0, 5.0, 5.0, 5.0}, 6);
-  for (unsigned i = 0; i < 5; i++) verdict_is(i, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
+  for (unsigned i = 0; i < 5; i++)
+    verdict_is(i, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   assert_int_equal(scn_eval_finish(&g_e, 300.0), 5);
-  for (unsigned i = 0; i < 5; i++) verdict_is(i, NOT_EVALUATED, FAILS, DECIDED, NAN, -1.0);
+  for (unsigned i = 0; i < 5; i++)
+    verdict_is(i, NOT_EVALUATED, FAILS, DECIDED, NAN, -1.0);
 }
 
 /* ---- the timeline's conditions ---- */
@@ -462,18 +468,19 @@ static void add_timeline(int has_at, double at, int signal, scn_op_t op, double 
 static int sample2(double t, double depth, double pitch, int *fired, int max) {
   g_v[DEPTH] = depth;
   g_v[PITCH] = pitch;
-  for (int k = 0; k < SCN_MAX_EVENTS; k++) fired[k] = -1;
+  for (int k = 0; k < SCN_MAX_EVENTS; k++)
+    fired[k] = -1;
   return scn_eval_sample(&g_e, t, g_v, fired, max);
 }
 
 static void test_timeline_when_fires_once(void **state) {
   int f[SCN_MAX_EVENTS];
   (void)state;
-  add_timeline(1, 10.0, DEPTH, SCN_OP_GT, 0.0);     /* 0: at 10 s (its `when` holds: ignored) */
-  add_timeline(0, 0.0, DEPTH, SCN_OP_GT, 100.0);    /* 1 */
-  add_timeline(0, 0.0, PITCH, SCN_OP_LE, -20.0);    /* 2 */
-  add_timeline(0, 0.0, DEPTH, SCN_OP_GE, 50.0);     /* 3 */
-  add_timeline(1, 0.0, PITCH, SCN_OP_LT, 0.0);      /* 4: at 0 s */
+  add_timeline(1, 10.0, DEPTH, SCN_OP_GT, 0.0);  /* 0: at 10 s (its `when` holds: ignored) */
+  add_timeline(0, 0.0, DEPTH, SCN_OP_GT, 100.0); /* 1 */
+  add_timeline(0, 0.0, PITCH, SCN_OP_LE, -20.0); /* 2 */
+  add_timeline(0, 0.0, DEPTH, SCN_OP_GE, 50.0);  /* 3 */
+  add_timeline(1, 0.0, PITCH, SCN_OP_LT, 0.0);   /* 4: at 0 s */
   start();
   assert_int_equal(sample2(0.0, 10.0, 0.0, f, SCN_MAX_EVENTS), 0);
   assert_int_equal(sample2(10.0, 49.9, -19.9, f, SCN_MAX_EVENTS), 0);
@@ -560,7 +567,8 @@ static void test_take_decided_once_each(void **state) {
  * repeats itself stops at SCN_MAX_CHECKS + 1). */
 static int take_all(void) {
   int n = 0;
-  while (n <= SCN_MAX_CHECKS && scn_eval_take_decided(&g_e) >= 0) n++;
+  while (n <= SCN_MAX_CHECKS && scn_eval_take_decided(&g_e) >= 0)
+    n++;
   return n;
 }
 

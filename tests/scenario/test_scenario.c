@@ -207,9 +207,10 @@ static void test_bad_unit(void **state) {
 static void test_realtime_limits(void **state) {
   char err[512];
   (void)state;
-  const char *f = variant("rt", "clock: lockstep",
-                          "clock: realtime\nrealtime: {max_overruns: 0.5%, max_latency: {value: 20, "
-                          "unit: ms}}\n");
+  const char *f =
+      variant("rt", "clock: lockstep",
+              "clock: realtime\nrealtime: {max_overruns: 0.5%, max_latency: {value: 20, "
+              "unit: ms}}\n");
   assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_int_equal(g_sc.clock, SCN_CLOCK_REALTIME);
   assert_true(g_sc.has_rt_overruns && g_sc.rt_overruns_percent);
@@ -226,7 +227,8 @@ static void test_realtime_limits(void **state) {
              "neither a count of overruns");
   f = variant("rt5", "clock: lockstep",
               "clock: realtime\nrealtime: {max_latency: {value: -1, unit: s}}\n");
-  expect_bad(f, SCN_ERANGE, line_of(f, "realtime:"), "realtime.max_latency.value", "not in (0, 1 h]");
+  expect_bad(f, SCN_ERANGE, line_of(f, "realtime:"), "realtime.max_latency.value",
+             "not in (0, 1 h]");
 }
 
 static void test_band(void **state) {
@@ -301,7 +303,8 @@ static void test_more(void **state) {
   expect_bad(f, SCN_ERANGE, line_of(f, "1.025"), "environment.density.value", NULL);
   f = variant("seabed", "seabed:", "  seabed: {value: 0.2, unit: m}\n");
   expect_bad(f, SCN_ERANGE, line_of(f, "0.2, unit: m}"), "environment.seabed.value", NULL);
-  f = variant("at", "fault: leak}", "  - {at: {value: 2, unit: h}, action: fault_on, fault: leak}\n");
+  f = variant("at", "fault: leak}",
+              "  - {at: {value: 2, unit: h}, action: fault_on, fault: leak}\n");
   expect_bad(f, SCN_ERANGE, line_of(f, "unit: h}"), "timeline[1].at.value", NULL);
   f = variant("nocontroller", "kind: reference", "  kind: none\n");
   /* mission/args present with kind none */
@@ -314,12 +317,13 @@ static void test_more(void **state) {
     snprintf(g, sizeof g, "%s/noctl2.yaml", g_dir);
     o = fopen(g, "w");
     assert_non_null(o);
-    fprintf(o, "format: 1\nid: open-loop\ntitle: t\nexpect: pass\n"
-               "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
-               "environment: {density: {value: 1025, unit: kg/m^3}}\n"
-               "initial: {depth: {value: 0, unit: m}, ballast: {value: 100, unit: cc}}\n"
-               "clock: lockstep\nduration: {value: 60, unit: s}\ncontroller: {kind: none}\n"
-               "checks:\n  - {id: c, kind: at_end, signal: cmd_rpm, band: [0, 1]}\n",
+    fprintf(o,
+            "format: 1\nid: open-loop\ntitle: t\nexpect: pass\n"
+            "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
+            "environment: {density: {value: 1025, unit: kg/m^3}}\n"
+            "initial: {depth: {value: 0, unit: m}, ballast: {value: 100, unit: cc}}\n"
+            "clock: lockstep\nduration: {value: 60, unit: s}\ncontroller: {kind: none}\n"
+            "checks:\n  - {id: c, kind: at_end, signal: cmd_rpm, band: [0, 1]}\n",
             HUG_SOURCE_DIR);
     fclose(o);
     expect_bad(g, SCN_ECHECK, 12, "checks[0].signal", "can never be evaluated");
@@ -467,8 +471,8 @@ static void test_mission_position(void **state) {
     char repl[200], want[100], name[16];
     const char *f;
     int line;
-    snprintf(repl, sizeof repl, "  - {at: {value: 1500, unit: s}, action: mission, command: \"%s\"}\n",
-             bad[i]);
+    snprintf(repl, sizeof repl,
+             "  - {at: {value: 1500, unit: s}, action: mission, command: \"%s\"}\n", bad[i]);
     snprintf(name, sizeof name, "mission%zu", i);
     f = variant(name, "fault: leak}", repl);
     line = line_of(f, "action: mission");
@@ -494,7 +498,8 @@ static void test_water_profile(void **state) {
   assert_non_null(strstr(s.water, "lake-summer.csv"));
   assert_int_equal(s.start_over_ground, 0);
   /* both, neither */
-  snprintf(repl, sizeof repl, "  density: {value: 1025, unit: kg/m^3}\n  water: %s/fixtures/ocean/lake-summer.csv\n",
+  snprintf(repl, sizeof repl,
+           "  density: {value: 1025, unit: kg/m^3}\n  water: %s/fixtures/ocean/lake-summer.csv\n",
            HUG_SOURCE_DIR);
   f = variant("water-both", "  density: {value: 1025", repl);
   expect_bad(f, SCN_ESCHEMA, line_of(f, "water:"), "environment.water", "not both");
@@ -537,8 +542,10 @@ static const char *water_variant(const char *name, const char *find, const char 
       fprintf(out, "vehicle: %s/fixtures/vehicles/hug200.yaml\n", HUG_SOURCE_DIR);
     else if (strstr(line, "  density: {value: 1025"))
       fprintf(out, "  water: %s/fixtures/ocean/lake-summer.csv\n", HUG_SOURCE_DIR);
-    else if (strstr(line, find)) fputs(repl, out);
-    else fputs(line, out);
+    else if (strstr(line, find))
+      fputs(repl, out);
+    else
+      fputs(line, out);
   }
   fclose(in);
   fclose(out);
@@ -548,8 +555,9 @@ static const char *water_variant(const char *name, const char *find, const char 
 /* A density set or a density_change fault over a water profile is refused. */
 static void test_water_no_density_change(void **state) {
   (void)state;
-  const char *f = water_variant("water-density", "params: {current_scale: 1.5}",
-                                "  - {when: \"depth_m > 150\", action: set, params: {density: 1010}}\n");
+  const char *f =
+      water_variant("water-density", "params: {current_scale: 1.5}",
+                    "  - {when: \"depth_m > 150\", action: set, params: {density: 1010}}\n");
   expect_bad(f, SCN_ECHECK, line_of(f, "density: 1010"), "timeline[0].params.density",
              "over a water profile");
   f = water_variant("water-fault", "action: fault_on, fault: leak",
@@ -599,14 +607,15 @@ static const char *psu_file(const char *name, const char *instr, const char *tim
   snprintf(path, sizeof path, "%s/%s.yaml", g_dir, name);
   FILE *o = fopen(path, "w");
   assert_non_null(o);
-  fprintf(o, "format: 1\nid: psu\ntitle: t\nexpect: pass\n"
-             "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
-             "environment: {density: {value: 998, unit: kg/m^3}}\n"
-             "initial: {depth: {value: 0.5, unit: m}, ballast: {value: 0, unit: cc}}\n"
-             "clock: lockstep\nduration: {value: 60, unit: s}\n"
-             "controller: {kind: reference, mission: glide}\n"
-             "%s%s"
-             "checks:\n%s",
+  fprintf(o,
+          "format: 1\nid: psu\ntitle: t\nexpect: pass\n"
+          "vehicle: %s/fixtures/vehicles/hug200.yaml\n"
+          "environment: {density: {value: 998, unit: kg/m^3}}\n"
+          "initial: {depth: {value: 0.5, unit: m}, ballast: {value: 0, unit: cc}}\n"
+          "clock: lockstep\nduration: {value: 60, unit: s}\n"
+          "controller: {kind: reference, mission: glide}\n"
+          "%s%s"
+          "checks:\n%s",
           HUG_SOURCE_DIR, instr, timeline,
           checks ? checks : "  - {id: c, kind: at_end, signal: psu_v, band: [0, 60]}\n");
   fclose(o);
@@ -616,22 +625,26 @@ static const char *psu_file(const char *name, const char *instr, const char *tim
 static void test_power_supply(void **state) {
   (void)state;
   char instr[1024], err[512];
-  const char *ok_tl = "timeline:\n"
-                      "  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12, duration: 2}}\n"
-                      "  - {at: {value: 20, unit: s}, action: power_off, params: {duration: 3}}\n"
-                      "  - {at: {value: 30, unit: s}, action: power_on}\n"
-                      "  - {at: {value: 40, unit: s}, action: set_voltage, params: {volts: 28}}\n"
-                      "  - {at: {value: 50, unit: s}, action: set_current_limit, params: {amps: 1}}\n";
-#define INSTR(extra)                                                                          \
-  (snprintf(instr, sizeof instr,                                                            \
-            "instruments:\n  power_supply:\n"                                                \
-            "    description: %s/fixtures/instruments/psu-sim.yaml\n%s",                   \
-            HUG_SOURCE_DIR, extra),                                                         \
+  const char *ok_tl =
+      "timeline:\n"
+      "  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12, duration: 2}}\n"
+      "  - {at: {value: 20, unit: s}, action: power_off, params: {duration: 3}}\n"
+      "  - {at: {value: 30, unit: s}, action: power_on}\n"
+      "  - {at: {value: 40, unit: s}, action: set_voltage, params: {volts: 28}}\n"
+      "  - {at: {value: 50, unit: s}, action: set_current_limit, params: {amps: 1}}\n";
+#define INSTR(extra)                                                                               \
+  (snprintf(instr, sizeof instr,                                                                   \
+            "instruments:\n  power_supply:\n"                                                      \
+            "    description: %s/fixtures/instruments/psu-sim.yaml\n%s",                           \
+            HUG_SOURCE_DIR, extra),                                                                \
    instr)
-  const char *base = "    voltage: {value: 24, unit: V}\n    current_limit: {value: 3000, unit: mA}\n";
+  const char *base =
+      "    voltage: {value: 24, unit: V}\n    current_limit: {value: 3000, unit: mA}\n";
   char b2[512];
-  snprintf(b2, sizeof b2, "%s    board_min_voltage: {value: 18, unit: V}\n"
-                          "    read_period: {value: 250, unit: ms}\n", base);
+  snprintf(b2, sizeof b2,
+           "%s    board_min_voltage: {value: 18, unit: V}\n"
+           "    read_period: {value: 250, unit: ms}\n",
+           base);
   const char *f = psu_file("psu-ok", INSTR(b2), ok_tl,
                            "  - {id: c, kind: at_end, signal: psu_v, band: [0, 60]}\n"
                            "  - {id: t, kind: time_between, from_event: board_power_off, "
@@ -653,19 +666,31 @@ static void test_power_supply(void **state) {
   assert_true(g_sc.psu.board_min == 0.0 && fabs(g_sc.psu.read_period - 0.1) < 1e-12);
 
   /* the rating of the description: 60 V, 5 A */
-  f = psu_file("psu-70v", INSTR("    voltage: {value: 70, unit: V}\n    current_limit: {value: 1, unit: A}\n"), "", NULL);
-  expect_bad(f, SCN_ERANGE, line_of(f, "value: 70"), "instruments.power_supply.voltage.value", "rating");
-  f = psu_file("psu-6a", INSTR("    voltage: {value: 24, unit: V}\n    current_limit: {value: 6, unit: A}\n"), "", NULL);
-  expect_bad(f, SCN_ERANGE, line_of(f, "value: 6,"), "instruments.power_supply.current_limit.value", NULL);
-  f = psu_file("psu-kv", INSTR("    voltage: {value: 24, unit: kV}\n    current_limit: {value: 1, unit: A}\n"), "", NULL);
+  f = psu_file("psu-70v",
+               INSTR("    voltage: {value: 70, unit: V}\n    current_limit: {value: 1, unit: A}\n"),
+               "", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 70"), "instruments.power_supply.voltage.value",
+             "rating");
+  f = psu_file("psu-6a",
+               INSTR("    voltage: {value: 24, unit: V}\n    current_limit: {value: 6, unit: A}\n"),
+               "", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 6,"), "instruments.power_supply.current_limit.value",
+             NULL);
+  f = psu_file(
+      "psu-kv",
+      INSTR("    voltage: {value: 24, unit: kV}\n    current_limit: {value: 1, unit: A}\n"), "",
+      NULL);
   expect_bad(f, SCN_EUNIT, line_of(f, "kV"), "instruments.power_supply.voltage.unit", "V, mV");
   snprintf(b2, sizeof b2, "%s    board_min_voltage: {value: 30, unit: V}\n", base);
   f = psu_file("psu-min", INSTR(b2), "", NULL);
-  expect_bad(f, SCN_ERANGE, line_of(f, "value: 30, unit: V"), "instruments.power_supply.board_min_voltage.value", NULL);
+  expect_bad(f, SCN_ERANGE, line_of(f, "value: 30, unit: V"),
+             "instruments.power_supply.board_min_voltage.value", NULL);
   /* a description that is not there, or does not load */
-  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: nowhere.yaml\n%s", base);
+  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: nowhere.yaml\n%s",
+           base);
   f = psu_file("psu-nofile", instr, "", NULL);
-  expect_bad(f, SCN_EIO, line_of(f, "nowhere"), "instruments.power_supply.description", "nowhere.yaml");
+  expect_bad(f, SCN_EIO, line_of(f, "nowhere"), "instruments.power_supply.description",
+             "nowhere.yaml");
   {
     char np[600];
     snprintf(np, sizeof np, "%s/notpsu.yaml", g_dir);
@@ -674,26 +699,45 @@ static void test_power_supply(void **state) {
     fputs("format: 1\nid: a-scenario\ntitle: not a supply\n", o);
     fclose(o);
   }
-  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: notpsu.yaml\n%s", base);
+  snprintf(instr, sizeof instr, "instruments:\n  power_supply:\n    description: notpsu.yaml\n%s",
+           base);
   f = psu_file("psu-notpsu", instr, "", NULL);
-  expect_bad(f, SCN_ESCHEMA, line_of(f, "description:"), "instruments.power_supply.description", "does not load");
+  expect_bad(f, SCN_ESCHEMA, line_of(f, "description:"), "instruments.power_supply.description",
+             "does not load");
   /* timeline: required and known parameters, ranges */
-  f = psu_file("psu-bo", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12}}\n", NULL);
+  f = psu_file("psu-bo", INSTR(base),
+               "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 12}}\n",
+               NULL);
   expect_bad(f, SCN_ESCHEMA, line_of(f, "brownout"), "timeline[0].action", "volts duration");
-  f = psu_file("psu-bo80", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 80, duration: 1}}\n", NULL);
+  f = psu_file("psu-bo80", INSTR(base),
+               "timeline:\n  - {at: {value: 10, unit: s}, action: brownout, params: {volts: 80, "
+               "duration: 1}}\n",
+               NULL);
   expect_bad(f, SCN_ERANGE, line_of(f, "brownout"), "timeline[0].params.volts", "[0, 60]");
-  f = psu_file("psu-voltz", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: set_voltage, params: {voltz: 12}}\n", NULL);
+  f = psu_file(
+      "psu-voltz", INSTR(base),
+      "timeline:\n  - {at: {value: 10, unit: s}, action: set_voltage, params: {voltz: 12}}\n",
+      NULL);
   expect_bad(f, SCN_ESIGNAL, line_of(f, "voltz"), "timeline[0].params.voltz", "known: volts");
-  f = psu_file("psu-on", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: power_on, params: {duration: 1}}\n", NULL);
-  expect_bad(f, SCN_ESIGNAL, line_of(f, "power_on"), "timeline[0].params.duration", "takes no parameters");
-  f = psu_file("psu-long", INSTR(base), "timeline:\n  - {at: {value: 10, unit: s}, action: power_off, params: {duration: 100}}\n", NULL);
+  f = psu_file(
+      "psu-on", INSTR(base),
+      "timeline:\n  - {at: {value: 10, unit: s}, action: power_on, params: {duration: 1}}\n", NULL);
+  expect_bad(f, SCN_ESIGNAL, line_of(f, "power_on"), "timeline[0].params.duration",
+             "takes no parameters");
+  f = psu_file(
+      "psu-long", INSTR(base),
+      "timeline:\n  - {at: {value: 10, unit: s}, action: power_off, params: {duration: 100}}\n",
+      NULL);
   expect_bad(f, SCN_ERANGE, line_of(f, "power_off"), "timeline[0].params.duration", NULL);
   /* no supply: its actions, signals and events can never happen */
-  f = psu_file("psu-none", "", "timeline:\n  - {at: {value: 10, unit: s}, action: power_off}\n", "  - {id: c, kind: at_end, signal: depth_m, band: [0, 60]}\n");
+  f = psu_file("psu-none", "", "timeline:\n  - {at: {value: 10, unit: s}, action: power_off}\n",
+               "  - {id: c, kind: at_end, signal: depth_m, band: [0, 60]}\n");
   expect_bad(f, SCN_ECHECK, line_of(f, "power_off"), "timeline[0].action", "power supply");
   f = psu_file("psu-nosig", "", "", NULL);
   expect_bad(f, SCN_ECHECK, line_of(f, "psu_v"), "checks[0].signal", "power supply");
-  f = psu_file("psu-noev", "", "", "  - {id: t, kind: time_between, from_event: board_power_off, to_event: board_power_on, limit: {value: 5, unit: s}}\n");
+  f = psu_file("psu-noev", "", "",
+               "  - {id: t, kind: time_between, from_event: board_power_off, to_event: "
+               "board_power_on, limit: {value: 5, unit: s}}\n");
   expect_bad(f, SCN_ECHECK, line_of(f, "board_power_off"), "checks[0].from_event", "power supply");
 #undef INSTR
 }
@@ -735,16 +779,30 @@ static void test_paths_stay_inside(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example), cmocka_unit_test(test_number_junk), cmocka_unit_test(test_caps), cmocka_unit_test(test_water_profile),
-      cmocka_unit_test(test_water_no_density_change), cmocka_unit_test(test_mission_position), cmocka_unit_test(test_bad_utf8_position), cmocka_unit_test(test_param_ranges),
-      cmocka_unit_test(test_good_variant),    cmocka_unit_test(test_malformed),
-      cmocka_unit_test(test_unknown_key),     cmocka_unit_test(test_unknown_signal),
-      cmocka_unit_test(test_bad_unit),        cmocka_unit_test(test_band), cmocka_unit_test(test_check_requirements),
+      cmocka_unit_test(test_example),
+      cmocka_unit_test(test_number_junk),
+      cmocka_unit_test(test_caps),
+      cmocka_unit_test(test_water_profile),
+      cmocka_unit_test(test_water_no_density_change),
+      cmocka_unit_test(test_mission_position),
+      cmocka_unit_test(test_bad_utf8_position),
+      cmocka_unit_test(test_param_ranges),
+      cmocka_unit_test(test_good_variant),
+      cmocka_unit_test(test_malformed),
+      cmocka_unit_test(test_unknown_key),
+      cmocka_unit_test(test_unknown_signal),
+      cmocka_unit_test(test_bad_unit),
+      cmocka_unit_test(test_band),
+      cmocka_unit_test(test_check_requirements),
       cmocka_unit_test(test_realtime_limits),
-      cmocka_unit_test(test_window),          cmocka_unit_test(test_eventually_within),
-      cmocka_unit_test(test_unknown_fault),   cmocka_unit_test(test_missing_vehicle),
-      cmocka_unit_test(test_more),            cmocka_unit_test(test_power_supply),
-      cmocka_unit_test(test_paths_stay_inside), cmocka_unit_test(test_id_not_a_path),
+      cmocka_unit_test(test_window),
+      cmocka_unit_test(test_eventually_within),
+      cmocka_unit_test(test_unknown_fault),
+      cmocka_unit_test(test_missing_vehicle),
+      cmocka_unit_test(test_more),
+      cmocka_unit_test(test_power_supply),
+      cmocka_unit_test(test_paths_stay_inside),
+      cmocka_unit_test(test_id_not_a_path),
       cmocka_unit_test(test_decimal_numbers),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -53,8 +53,8 @@ static void test_values_and_keys(void **st) {
   assert_int_equal(scn_set_apply(s, "checks[max-depth].band[1]", "210", g_err, sizeof g_err),
                    SCN_OK);
   assert_int_equal(scn_set_apply(s, "checks[1].band", "[10, 20]", g_err, sizeof g_err), SCN_OK);
-  assert_int_equal(scn_set_apply(s, "controller.args", "--depth 100 --angle 30", g_err,
-                                 sizeof g_err), SCN_OK);
+  assert_int_equal(
+      scn_set_apply(s, "controller.args", "--depth 100 --angle 30", g_err, sizeof g_err), SCN_OK);
   assert_int_equal(scn_set_apply(s, "environment.seabed", "500m", g_err, sizeof g_err), SCN_OK);
   assert_int_equal(scn_set_apply(s, "initial.shifter", "5 mm", g_err, sizeof g_err), SCN_OK);
   assert_int_equal(scn_set_apply(s, "seed", "99", g_err, sizeof g_err), SCN_OK);
@@ -82,10 +82,8 @@ static void test_unknown_key(void **st) {
                    SCN_ESCHEMA);
   assert_non_null(strstr(g_err, "did you mean 'max-depth'"));
   assert_int_equal(scn_set_apply(s, "timeline[3].at", "1 s", g_err, sizeof g_err), SCN_ERANGE);
-  assert_int_equal(scn_set_apply(s, "environment..density", "1", g_err, sizeof g_err),
-                   SCN_ESCHEMA);
-  assert_int_equal(scn_set_apply(s, "environment.density[", "1", g_err, sizeof g_err),
-                   SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "environment..density", "1", g_err, sizeof g_err), SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "environment.density[", "1", g_err, sizeof g_err), SCN_ESCHEMA);
   assert_int_equal(scn_set_apply(s, "vehicle", "x.yaml", g_err, sizeof g_err), SCN_ESCHEMA);
   /* nothing changed: the file's values load */
   assert_true(load(s)->density == 998.0);
@@ -122,8 +120,7 @@ static void test_malformed(void **st) {
   assert_non_null(strstr(g_err, "not a number"));
   assert_int_equal(scn_set_apply(s, "checks[0].band[1]", "2x", g_err, sizeof g_err), SCN_ESCHEMA);
   assert_int_equal(scn_set_apply(s, "seed", "1.5", g_err, sizeof g_err), SCN_ESCHEMA);
-  assert_int_equal(scn_set_apply(s, "environment.density", "*x", g_err, sizeof g_err),
-                   SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "environment.density", "*x", g_err, sizeof g_err), SCN_ESCHEMA);
   assert_int_equal(scn_set_apply(s, "initial.shifter", "5", g_err, sizeof g_err), SCN_ESCHEMA);
   assert_non_null(strstr(g_err, "with its unit"));
   assert_int_equal(scn_set_apply(s, "checks[0].band", "0, 3", g_err, sizeof g_err), SCN_ESCHEMA);
@@ -135,13 +132,13 @@ static void test_multipliers(void **st) {
   scn_set_t *s = open_short();
   plant_params_t p0, p1;
   assert_int_equal(bench_vehicle_load(HUG_SOURCE_DIR "/fixtures/vehicles/hug200.yaml", &p0, NULL,
-                                      g_err, sizeof g_err), 0);
-  assert_int_equal(scn_set_apply(s, "vehicle.hull_hydrodynamics.cd_axial", "*1.2", g_err,
-                                 sizeof g_err), SCN_OK);
-  assert_int_equal(scn_set_apply(s, "vehicle.masses.fixed.position[2]", "*2", g_err,
-                                 sizeof g_err), SCN_OK);
-  assert_int_equal(scn_set_apply(s, "environment.density", "*1.001", g_err, sizeof g_err),
+                                      g_err, sizeof g_err),
+                   0);
+  assert_int_equal(
+      scn_set_apply(s, "vehicle.hull_hydrodynamics.cd_axial", "*1.2", g_err, sizeof g_err), SCN_OK);
+  assert_int_equal(scn_set_apply(s, "vehicle.masses.fixed.position[2]", "*2", g_err, sizeof g_err),
                    SCN_OK);
+  assert_int_equal(scn_set_apply(s, "environment.density", "*1.001", g_err, sizeof g_err), SCN_OK);
   size_t len;
   const char *vt = scn_set_vehicle_text(s, &len);
   assert_non_null(vt);
@@ -221,8 +218,8 @@ static void test_same_field(void **st) {
   assert_int_equal(scn_set_key(s, "environment.density", &b, g_err, sizeof g_err), SCN_OK);
   assert_string_equal(a.canon, "environment.density");
   assert_true(scn_set_same_field(a.canon, b.canon));
-  assert_int_equal(scn_set_key(s, "vehicle.masses.fixed.position.value[2]", &a, g_err, sizeof g_err),
-                   SCN_OK);
+  assert_int_equal(
+      scn_set_key(s, "vehicle.masses.fixed.position.value[2]", &a, g_err, sizeof g_err), SCN_OK);
   assert_int_equal(scn_set_key(s, "vehicle.masses.fixed.position[2]", &b, g_err, sizeof g_err),
                    SCN_OK);
   assert_string_equal(a.canon, b.canon);
@@ -247,15 +244,17 @@ static void test_value_text(void **st) {
     assert_int_equal(scn_set_apply(s, "title", bad[i], g_err, sizeof g_err), SCN_ESCHEMA);
     assert_non_null(strstr(g_err, "not UTF-8"));
   }
-  assert_int_equal(scn_set_apply(s, "title", "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8c\x8a", g_err,
-                                 sizeof g_err),
-                   SCN_OK);
+  assert_int_equal(
+      scn_set_apply(s, "title", "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8c\x8a", g_err, sizeof g_err),
+      SCN_OK);
   assert_string_equal(load(s)->title, "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8c\x8a");
-  assert_int_equal(scn_set_apply(s, "environment.density", "  1000  ", g_err, sizeof g_err), SCN_OK);
+  assert_int_equal(scn_set_apply(s, "environment.density", "  1000  ", g_err, sizeof g_err),
+                   SCN_OK);
   assert_true(load(s)->density == 1000.0);
   assert_int_equal(scn_set_apply(s, "environment.density", "  ", g_err, sizeof g_err), SCN_ESCHEMA);
   /* numbers are decimal */
-  assert_int_equal(scn_set_apply(s, "environment.density", "0x3e8", g_err, sizeof g_err), SCN_ESCHEMA);
+  assert_int_equal(scn_set_apply(s, "environment.density", "0x3e8", g_err, sizeof g_err),
+                   SCN_ESCHEMA);
   assert_int_equal(scn_set_apply(s, "checks[0].band[1]", "inf", g_err, sizeof g_err), SCN_ESCHEMA);
   assert_int_equal(scn_set_apply(s, "seed", "0x10", g_err, sizeof g_err), SCN_ESCHEMA);
   /* digits past what the field holds are refused, never cut */
@@ -269,11 +268,11 @@ static void test_value_text(void **st) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_split),          cmocka_unit_test(test_values_and_keys),
-      cmocka_unit_test(test_unknown_key),    cmocka_unit_test(test_out_of_range),
-      cmocka_unit_test(test_malformed),      cmocka_unit_test(test_multipliers),
-      cmocka_unit_test(test_fault_times),    cmocka_unit_test(test_key_info),
-      cmocka_unit_test(test_same_field),     cmocka_unit_test(test_value_text),
+      cmocka_unit_test(test_split),       cmocka_unit_test(test_values_and_keys),
+      cmocka_unit_test(test_unknown_key), cmocka_unit_test(test_out_of_range),
+      cmocka_unit_test(test_malformed),   cmocka_unit_test(test_multipliers),
+      cmocka_unit_test(test_fault_times), cmocka_unit_test(test_key_info),
+      cmocka_unit_test(test_same_field),  cmocka_unit_test(test_value_text),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

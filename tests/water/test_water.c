@@ -112,7 +112,10 @@ static void test_load_errors(void **state) {
     assert_int_equal(bench_water_load(file_with("bom.csv", t), &env, err, sizeof err), 0);
     assert_int_equal(env.n_water, 2);
   }
-  refused("utf16.csv", "\xff\xfe" "d,e\n", ":1:1: UTF-16 text (a byte order mark)");
+  refused("utf16.csv",
+          "\xff\xfe"
+          "d,e\n",
+          ":1:1: UTF-16 text (a byte order mark)");
   refused("empty.csv", "# nothing\n", ": empty: no header");
   refused("header-only.csv", H, ": no rows after the header");
   /* one row too many */
@@ -278,13 +281,14 @@ static void test_seabed_at_the_nose(void **state) {
   plant_state_init(&m, &s, z0, 0.0, -30.0 * DEG, 0.0, 0.0, 0.0);
   plant_outputs_t o;
   plant_outputs(&m, &s, &o);
-  assert_true(o.forces.contact[2] < 0.0);  /* pushed up (body z is down, almost) */
-  assert_true(o.forces.contact[4] > 0.0);  /* the moment raises the nose */
+  assert_true(o.forces.contact[2] < 0.0); /* pushed up (body z is down, almost) */
+  assert_true(o.forces.contact[4] > 0.0); /* the moment raises the nose */
   /* a heavy vehicle sinks onto the seabed and comes to rest with its nose,
    * its tail and its bottom out of it by no more than a few centimetres */
   plant_state_init(&m, &s, 28.0, 0.0, 0.0, 0.0, P.ballast_min, 0.0);
   plant_cmd_t cmd = {.ballast = P.ballast_min};
-  for (int i = 0; i < 12000; i++) assert_int_equal(plant_step(&m, &s, &cmd, 0.01), PLANT_OK);
+  for (int i = 0; i < 12000; i++)
+    assert_int_equal(plant_step(&m, &s, &cmd, 0.01), PLANT_OK);
   plant_outputs(&m, &s, &o);
   double nose = o.depth - m.hull.x_cb * sin(o.pitch);
   double tail = o.depth + (m.hull.length - m.hull.x_cb) * sin(o.pitch);
@@ -305,7 +309,8 @@ static void test_pump_stalls(void **state) {
   plant_cmd_t cmd = {.ballast = P.ballast_max};
   /* beyond the stall pressure pumping out does nothing */
   plant_state_init(&m, &s, stall_depth + 20.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-  for (int i = 0; i < 100; i++) assert_int_equal(plant_step(&m, &s, &cmd, 0.1), PLANT_OK);
+  for (int i = 0; i < 100; i++)
+    assert_int_equal(plant_step(&m, &s, &cmd, 0.1), PLANT_OK);
   assert_abs(s.ballast, 0.0, 0.0, "no outflow beyond the stall");
   /* half way to it: half the surface rate */
   plant_state_init(&m, &s, 0.5 * stall_depth, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -353,10 +358,14 @@ static void test_let_go_in_a_current(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_load_shipped),        cmocka_unit_test(test_load_errors),
-      cmocka_unit_test(test_plant_refuses_bad_columns), cmocka_unit_test(test_column_in_the_plant),
-      cmocka_unit_test(test_hull_compression),    cmocka_unit_test(test_out_of_the_water),
-      cmocka_unit_test(test_seabed_at_the_nose),  cmocka_unit_test(test_pump_stalls),
+      cmocka_unit_test(test_load_shipped),
+      cmocka_unit_test(test_load_errors),
+      cmocka_unit_test(test_plant_refuses_bad_columns),
+      cmocka_unit_test(test_column_in_the_plant),
+      cmocka_unit_test(test_hull_compression),
+      cmocka_unit_test(test_out_of_the_water),
+      cmocka_unit_test(test_seabed_at_the_nose),
+      cmocka_unit_test(test_pump_stalls),
       cmocka_unit_test(test_let_go_in_a_current),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

@@ -60,12 +60,14 @@ int main(int argc, char **argv) {
   static plant_model_t m;
   if (argc == 2 && !strcmp(argv[1], "rho")) {
     double sa, ct, p;
-    while (scanf("%lf %lf %lf", &sa, &ct, &p) == 3) printf("%.10f\n", plant_sw_rho(sa, ct, p));
+    while (scanf("%lf %lf %lf", &sa, &ct, &p) == 3)
+      printf("%.10f\n", plant_sw_rho(sa, ct, p));
     return 0;
   }
   if (argc == 2 && !strcmp(argv[1], "sr")) {
     double sp;
-    while (scanf("%lf", &sp) == 1) printf("%.10f\n", plant_sw_sr_from_sp(sp));
+    while (scanf("%lf", &sp) == 1)
+      printf("%.10f\n", plant_sw_sr_from_sp(sp));
     return 0;
   }
   if (argc == 4 && !strcmp(argv[1], "column")) {
@@ -78,14 +80,16 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (argc == 8 && !strcmp(argv[1], "budget")) {
-    for (int i = 0; i < 3; i++) g_hull[i] = atof(argv[5 + i]);
+    for (int i = 0; i < 3; i++)
+      g_hull[i] = atof(argv[5 + i]);
     g_set_hull = 1;
     if (model(argv[2], argv[3], &m) != 0) return 1;
     double z = atof(argv[4]);
-    printf("volume %.9f\nrho0 %.10f\nnet_surface %.9f\nnet_depth %.9f\n", m.V_fix,
-           m.env.density, net_buoyancy(&m, 1.0), net_buoyancy(&m, z));
+    printf("volume %.9f\nrho0 %.10f\nnet_surface %.9f\nnet_depth %.9f\n", m.V_fix, m.env.density,
+           net_buoyancy(&m, 1.0), net_buoyancy(&m, z));
     return 0;
   }
-  fprintf(stderr, "usage: water_eval rho|sr | column VEHICLE PROFILE | budget VEHICLE PROFILE DEPTH KAPPA ALPHA TREF\n");
+  fprintf(stderr, "usage: water_eval rho|sr | column VEHICLE PROFILE | budget VEHICLE PROFILE "
+                  "DEPTH KAPPA ALPHA TREF\n");
   return 2;
 }

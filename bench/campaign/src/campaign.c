@@ -51,9 +51,8 @@ typedef struct {
 #define OPT (CYAML_FLAG_POINTER | CYAML_FLAG_OPTIONAL)
 #define STR(key, flags, st, m, max) CYAML_FIELD_STRING_PTR(key, flags, st, m, 0, max)
 
-static const cyaml_strval_t k_dists[] = {{"uniform", CAMP_UNIFORM},
-                                         {"normal", CAMP_NORMAL},
-                                         {"truncnormal", CAMP_TRUNCNORMAL}};
+static const cyaml_strval_t k_dists[] = {
+    {"uniform", CAMP_UNIFORM}, {"normal", CAMP_NORMAL}, {"truncnormal", CAMP_TRUNCNORMAL}};
 static const cyaml_schema_value_t k_value = {
     CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 0, SCN_SET_VALUE_MAX - 1)};
 static const cyaml_schema_value_t k_path = {
@@ -82,10 +81,10 @@ static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_SEQUENCE("scenarios", CYAML_FLAG_POINTER, raw_t, scenarios, &k_path, 0,
                          CAMP_MAX_SCENARIOS),
     CYAML_FIELD_SEQUENCE("tags", OPT, raw_t, tags, &k_tag, 0, 32),
-    CYAML_FIELD_SEQUENCE("parameters", OPT, raw_t, parameters, &k_param_entry, 0,
-                         CAMP_MAX_PARAMS),
+    CYAML_FIELD_SEQUENCE("parameters", OPT, raw_t, parameters, &k_param_entry, 0, CAMP_MAX_PARAMS),
     CYAML_FIELD_END};
-static const cyaml_schema_value_t k_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
+static const cyaml_schema_value_t k_schema = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
 
 static const byaml_cfg_t k_yaml = {
     .api = "camp_load",
@@ -119,7 +118,8 @@ static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
     return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path,
                       "'%s' is not a distribution (uniform, normal or truncnormal)",
                       w + strlen("Invalid ENUM value: "));
-  return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
+  return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path, "%s",
+                    w[0] != '\0' ? w : cyaml_strerror(e));
 }
 
 /* ======================================================================
@@ -136,14 +136,17 @@ static void fmt_num(char *buf, size_t n, double x) {
 /* "NUMBER [UNIT]" -> the number and the unit ("" when none).  0 or -1. */
 static int split_num(const char *s, double *x, char *unit, size_t un) {
   char *end;
-  while (*s == ' ') s++;
+  while (*s == ' ')
+    s++;
   errno = 0;
   *x = strtod(s, &end);
   if (end == s || errno == ERANGE || !isfinite(*x)) return -1;
-  while (*end == ' ') end++;
+  while (*end == ' ')
+    end++;
   byaml_copy(unit, un, end);
   size_t l = strlen(unit);
-  while (l > 0 && unit[l - 1] == ' ') unit[--l] = '\0';
+  while (l > 0 && unit[l - 1] == ' ')
+    unit[--l] = '\0';
   return 0;
 }
 
@@ -224,25 +227,39 @@ long long camp_run_seed(uint64_t seed, unsigned i) {
 
 const char *camp_kind_name(camp_kind_t k) {
   switch (k) {
-  case CAMP_GRID: return "grid";
-  case CAMP_UNIFORM: return "uniform";
-  case CAMP_NORMAL: return "normal";
-  case CAMP_TRUNCNORMAL: return "truncnormal";
-  default: return "?";
+  case CAMP_GRID:
+    return "grid";
+  case CAMP_UNIFORM:
+    return "uniform";
+  case CAMP_NORMAL:
+    return "normal";
+  case CAMP_TRUNCNORMAL:
+    return "truncnormal";
+  default:
+    return "?";
   }
 }
 
 const char *camp_strerror(int code) {
   switch (code) {
-  case CAMP_OK: return "success";
-  case CAMP_EINVAL: return "invalid argument";
-  case CAMP_EIO: return "cannot read the campaign or a scenario";
-  case CAMP_EPARSE: return "campaign file is not valid YAML";
-  case CAMP_ESCHEMA: return "campaign file does not follow the format";
-  case CAMP_ERANGE: return "a value outside its key's range in the campaign";
-  case CAMP_EEMPTY: return "the campaign has no run";
-  case CAMP_ENOMEM: return "out of memory loading the campaign";
-  default: return "unknown campaign error";
+  case CAMP_OK:
+    return "success";
+  case CAMP_EINVAL:
+    return "invalid argument";
+  case CAMP_EIO:
+    return "cannot read the campaign or a scenario";
+  case CAMP_EPARSE:
+    return "campaign file is not valid YAML";
+  case CAMP_ESCHEMA:
+    return "campaign file does not follow the format";
+  case CAMP_ERANGE:
+    return "a value outside its key's range in the campaign";
+  case CAMP_EEMPTY:
+    return "the campaign has no run";
+  case CAMP_ENOMEM:
+    return "out of memory loading the campaign";
+  default:
+    return "unknown campaign error";
   }
 }
 
@@ -263,17 +280,22 @@ typedef struct {
 /* What byte i of text is, for a message that must not print it. */
 static void byte_name(const char *text, size_t i, char *buf, size_t n) {
   unsigned char b = (unsigned char)text[i];
-  if (b == '\n') snprintf(buf, n, "a newline");
-  else if (b < 0x20 || b == 0x7f) snprintf(buf, n, "a control character (0x%02X)", b);
-  else if (b >= 0x80) snprintf(buf, n, "a byte 0x%02X", b);
-  else snprintf(buf, n, "'%c'", b);
+  if (b == '\n')
+    snprintf(buf, n, "a newline");
+  else if (b < 0x20 || b == 0x7f)
+    snprintf(buf, n, "a control character (0x%02X)", b);
+  else if (b >= 0x80)
+    snprintf(buf, n, "a byte 0x%02X", b);
+  else
+    snprintf(buf, n, "'%c'", b);
 }
 
 /* A key or grid value (text at field, what it is): not empty, no control
  * characters (they would reach a terminal, a shell, a batch script). */
 static int check_text(loader_t *ld, const char *field, const char *what, const char *text) {
   if (text[0] == '\0')
-    return fail_at(ld, CAMP_ESCHEMA, field, "an empty %s (--set takes KEY=VALUE, both given)", what);
+    return fail_at(ld, CAMP_ESCHEMA, field, "an empty %s (--set takes KEY=VALUE, both given)",
+                   what);
   size_t n = strlen(text);
   for (size_t i = 0; i < n;) {
     size_t u = byaml_utf8_len(text + i, n - i);
@@ -339,15 +361,19 @@ static int list_folder(loader_t *ld, const char *path, const char *field, char *
     if (dl <= 5 || strcmp(de->d_name + dl - 5, ".yaml") != 0) continue;
     if (*n == cap) {
       char **m = realloc(*names, (cap = cap ? 2 * cap : 64) * sizeof *m);
-      if (m == NULL) rc = fail_at(ld, CAMP_ENOMEM, field, "out of memory");
-      else *names = m;
+      if (m == NULL)
+        rc = fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+      else
+        *names = m;
     }
     if (rc == CAMP_OK && ((*names)[*n] = strdup(de->d_name)) == NULL)
       rc = fail_at(ld, CAMP_ENOMEM, field, "out of memory");
-    else if (rc == CAMP_OK) (*n)++;
+    else if (rc == CAMP_OK)
+      (*n)++;
     errno = 0;
   }
-  if (rc == CAMP_OK && errno != 0) rc = fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
+  if (rc == CAMP_OK && errno != 0)
+    rc = fail_at(ld, CAMP_EIO, field, "%s: %s", path, strerror(errno));
   closedir(d);
   if (rc == CAMP_OK && *n > CAMP_MAX_SCENARIOS)
     rc = fail_at(ld, CAMP_ESCHEMA, field, "%s holds %zu scenario files (*.yaml): at most %d", path,
@@ -373,9 +399,11 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
     int pl = e[0] == '/' || dir[0] == '\0' ? snprintf(path, sizeof path, "%s", e)
                                            : snprintf(path, sizeof path, "%s/%s", dir, e);
     if (pl < 0 || (size_t)pl >= SCENARIO_PATH_MAX)
-      return fail_at(ld, CAMP_ESCHEMA, field, "the path is longer than %d bytes", SCENARIO_PATH_MAX - 1);
+      return fail_at(ld, CAMP_ESCHEMA, field, "the path is longer than %d bytes",
+                     SCENARIO_PATH_MAX - 1);
     size_t l = strlen(path);
-    while (l > 1 && path[l - 1] == '/') path[--l] = '\0';
+    while (l > 1 && path[l - 1] == '/')
+      path[--l] = '\0';
     if (stat(path, &st) != 0)
       return fail_at(ld, CAMP_EIO, field, "%s: %s (a path relative to the campaign file)", path,
                      strerror(errno));
@@ -428,11 +456,13 @@ static int read_bound(loader_t *ld, unsigned p, const char *name, const char *te
   camp_param_t *cp = &ld->c->params[p];
   char field[96], unit[48];
   snprintf(field, sizeof field, "parameters[%u].%s", p, name);
-  if (text == NULL) return fail_at(ld, CAMP_ESCHEMA, field, "required by dist %s", camp_kind_name(cp->kind));
+  if (text == NULL)
+    return fail_at(ld, CAMP_ESCHEMA, field, "required by dist %s", camp_kind_name(cp->kind));
   int mult = text[0] == '*';
   if (mult != cp->mult)
     return fail_at(ld, CAMP_ESCHEMA, field,
-                   "'%s': give every number of a distribution as a factor (\"*0.8\") or none", text);
+                   "'%s': give every number of a distribution as a factor (\"*0.8\") or none",
+                   text);
   double v;
   if (mult) {
     if (split_num(text + 1, &v, unit, sizeof unit) != 0 || unit[0])
@@ -455,7 +485,10 @@ static int read_bound(loader_t *ld, unsigned p, const char *name, const char *te
     }
     *x = v;
   }
-  byaml_copy(cp->text[name[0] == 'm' ? 0 : name[0] == 's' ? 1 : name[0] == 'l' ? 2 : 3],
+  byaml_copy(cp->text[name[0] == 'm'   ? 0
+                      : name[0] == 's' ? 1
+                      : name[0] == 'l' ? 2
+                                       : 3],
              sizeof cp->text[0], text);
   return CAMP_OK;
 }
@@ -509,7 +542,8 @@ static int check_grids(loader_t *ld) {
     for (unsigned s = 0; s < c->n_scenarios && cp->kind == CAMP_GRID; s++)
       for (unsigned v = 0; v < cp->n_values; v++) {
         unsigned w = 0;
-        while (w < v && strcmp(cp->values[w], cp->values[v]) != 0) w++;
+        while (w < v && strcmp(cp->values[w], cp->values[v]) != 0)
+          w++;
         if (w < v) continue;
         snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
         int rc = check_alone(ld, s, p, cp->values[v], field);
@@ -542,8 +576,8 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
         return fail_at(ld, CAMP_ESCHEMA, field,
                        "'%s' and parameters[%u] '%s' set the same field ('%s' and '%s' in %s): "
                        "give it once",
-                       cp->key, q, c->params[q].key, in->canon, ld->info[s * CAMP_MAX_PARAMS + q].canon,
-                       c->scenarios[s].path);
+                       cp->key, q, c->params[q].key, in->canon,
+                       ld->info[s * CAMP_MAX_PARAMS + q].canon, c->scenarios[s].path);
   }
   if (rp->dist == NULL) {
     snprintf(field, sizeof field, "parameters[%u]", p);
@@ -572,7 +606,8 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
   cp->kind = (camp_kind_t)*rp->dist;
   snprintf(field, sizeof field, "parameters[%u]", p);
   if (rp->values != NULL)
-    return fail_at(ld, CAMP_ESCHEMA, field, "'values' (a grid) and 'dist' (a dispersion): give one");
+    return fail_at(ld, CAMP_ESCHEMA, field,
+                   "'values' (a grid) and 'dist' (a dispersion): give one");
   const scn_key_info_t *in0 = &ld->info[p];
   if (in0->kind != SCN_KEY_QUANTITY && in0->kind != SCN_KEY_NUMBER) {
     snprintf(field, sizeof field, "parameters[%u].dist", p);
@@ -589,9 +624,12 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
     rc = read_bound(ld, p, "mean", rp->mean, &cp->mean, 0);
     if (rc == CAMP_OK) rc = read_bound(ld, p, "sd", rp->sd, &cp->sd, 1);
     if (rc == CAMP_OK && cp->kind == CAMP_NORMAL && (rp->lo || rp->hi))
-      return fail_at(ld, CAMP_ESCHEMA, field, "normal takes mean and sd (bounds: dist truncnormal)");
-    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL) rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
-    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL) rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
+      return fail_at(ld, CAMP_ESCHEMA, field,
+                     "normal takes mean and sd (bounds: dist truncnormal)");
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
+      rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
+      rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
     snprintf(field, sizeof field, "parameters[%u].sd", p);
     if (rc == CAMP_OK && !(cp->sd > 0.0))
       return fail_at(ld, CAMP_ESCHEMA, field, "sd must be above zero");
@@ -600,24 +638,29 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
   snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_NORMAL ? "mean" : "hi");
   if (cp->kind != CAMP_NORMAL && !(cp->lo < cp->hi))
     return fail_at(ld, CAMP_ESCHEMA, field, "hi must be above lo");
-  if (cp->kind == CAMP_TRUNCNORMAL && !(cp->mean > cp->lo - 3 * cp->sd && cp->mean < cp->hi + 3 * cp->sd))
+  if (cp->kind == CAMP_TRUNCNORMAL &&
+      !(cp->mean > cp->lo - 3 * cp->sd && cp->mean < cp->hi + 3 * cp->sd))
     return fail_at(ld, CAMP_ESCHEMA, field, "the mean lies more than 3 sd outside lo .. hi");
   /* the values a draw can take, against every scenario's range */
   for (unsigned s = 0; s < c->n_scenarios; s++) {
     const scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
     double base = ld->base[s * CAMP_MAX_PARAMS + p], a, b;
-    if (cp->kind == CAMP_NORMAL) a = cp->mean - 4 * cp->sd, b = cp->mean + 4 * cp->sd;
-    else a = cp->lo, b = cp->hi;
+    if (cp->kind == CAMP_NORMAL)
+      a = cp->mean - 4 * cp->sd, b = cp->mean + 4 * cp->sd;
+    else
+      a = cp->lo, b = cp->hi;
     if (cp->mult) {
       if (!isfinite(base)) {
-        snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_UNIFORM ? "lo" : "mean");
+        snprintf(field, sizeof field, "parameters[%u].%s", p,
+                 cp->kind == CAMP_UNIFORM ? "lo" : "mean");
         return fail_at(ld, CAMP_ESCHEMA, field, "a factor of a value %s does not have",
                        c->scenarios[s].path);
       }
       a *= base, b *= base;
     }
     if (!inside(in, a, b)) {
-      const char *unit = in->kind == SCN_KEY_QUANTITY && strcmp(in->si_unit, "1") ? in->si_unit : "";
+      const char *unit =
+          in->kind == SCN_KEY_QUANTITY && strcmp(in->si_unit, "1") ? in->si_unit : "";
       if (cp->kind != CAMP_NORMAL) /* the bound that is outside */
         snprintf(field, sizeof field, "parameters[%u].%s", p,
                  inside(in, a, a) == (cp->mult && base < 0) ? "lo" : "hi");
@@ -625,7 +668,8 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
       fmt_num(t1, sizeof t1, a < b ? a : b);
       fmt_num(t2, sizeof t2, a < b ? b : a);
       range_text(in, range, sizeof range);
-      return fail_at(ld, CAMP_ERANGE, field, "%s %s .. %s%s%s%s lie outside the range of '%s' (%s)%s",
+      return fail_at(ld, CAMP_ERANGE, field,
+                     "%s %s .. %s%s%s%s lie outside the range of '%s' (%s)%s",
                      cp->kind == CAMP_NORMAL ? "mean +- 4 sd," : "the bounds,", t1, t2,
                      unit[0] ? " " : "", unit, cp->mult ? " (SI)" : "", cp->key, range,
                      cp->kind == CAMP_NORMAL ? "; bound it with dist truncnormal" : "");
@@ -656,9 +700,12 @@ static double draw_truncnormal(const camp_param_t *p, plant_rng_t *r) {
 
 static double draw(const camp_param_t *p, plant_rng_t *r) {
   switch (p->kind) {
-  case CAMP_UNIFORM: return p->lo + (p->hi - p->lo) * plant_rng_uniform(r);
-  case CAMP_NORMAL: return p->mean + p->sd * plant_rng_gauss(r);
-  default: return draw_truncnormal(p, r);
+  case CAMP_UNIFORM:
+    return p->lo + (p->hi - p->lo) * plant_rng_uniform(r);
+  case CAMP_NORMAL:
+    return p->mean + p->sd * plant_rng_gauss(r);
+  default:
+    return draw_truncnormal(p, r);
   }
 }
 
@@ -667,9 +714,12 @@ static void drawn_text(const camp_param_t *p, const scn_key_info_t *in, double x
                        size_t n) {
   char num[40];
   fmt_num(num, sizeof num, x);
-  if (p->mult) snprintf(out, n, "*%s", num);
-  else if (in->kind == SCN_KEY_QUANTITY) snprintf(out, n, "%s %s", num, in->si_unit);
-  else snprintf(out, n, "%s", num);
+  if (p->mult)
+    snprintf(out, n, "*%s", num);
+  else if (in->kind == SCN_KEY_QUANTITY)
+    snprintf(out, n, "%s %s", num, in->si_unit);
+  else
+    snprintf(out, n, "%s", num);
 }
 
 /* Run r loaded as `hugbench test` loads it (nothing is run): --seed, then
@@ -767,7 +817,8 @@ static int expand(loader_t *ld, const raw_t *raw) {
     return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
   c->n_runs = (unsigned)n;
   int width = 4;
-  for (unsigned long long m = n; m >= 10000; m /= 10) width++;
+  for (unsigned long long m = n; m >= 10000; m /= 10)
+    width++;
   unsigned i = 0;
   for (unsigned s = 0; s < c->n_scenarios; s++) {
     unsigned first = i;
@@ -865,22 +916,25 @@ static int check_id(loader_t *ld, const char *id) {
 
 /* text (field) as a decimal integer lo .. hi: digits only (no sign, no
  * 0x, no exponent), checked for overflow. */
-static int read_decimal(loader_t *ld, const char *field, const char *text, uint64_t lo,
-                        uint64_t hi, uint64_t *out) {
+static int read_decimal(loader_t *ld, const char *field, const char *text, uint64_t lo, uint64_t hi,
+                        uint64_t *out) {
   uint64_t v = 0;
   size_t i = 0;
   int over = 0;
   for (; text[i] >= '0' && text[i] <= '9'; i++) {
     unsigned d = (unsigned)(text[i] - '0');
-    if (v > (UINT64_MAX - d) / 10) over = 1;
-    else v = v * 10 + d;
+    if (v > (UINT64_MAX - d) / 10)
+      over = 1;
+    else
+      v = v * 10 + d;
   }
   if (i == 0 || text[i] != '\0')
-    return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a decimal integer (digits only: %llu .. %llu)",
-                   text, (unsigned long long)lo, (unsigned long long)hi);
+    return fail_at(ld, CAMP_ESCHEMA, field,
+                   "'%s' is not a decimal integer (digits only: %llu .. %llu)", text,
+                   (unsigned long long)lo, (unsigned long long)hi);
   if (over || v < lo || v > hi)
-    return fail_at(ld, v < lo && !over ? CAMP_EEMPTY : CAMP_ERANGE, field, "%s: out of %llu .. %llu",
-                   text, (unsigned long long)lo, (unsigned long long)hi);
+    return fail_at(ld, v < lo && !over ? CAMP_EEMPTY : CAMP_ERANGE, field,
+                   "%s: out of %llu .. %llu", text, (unsigned long long)lo, (unsigned long long)hi);
   *out = v;
   return CAMP_OK;
 }
@@ -896,7 +950,8 @@ static int convert(loader_t *ld, const raw_t *r) {
   if ((rc = read_decimal(ld, "seed", r->seed, 0, UINT64_MAX, &c->seed)) != CAMP_OK) return rc;
   if (r->samples && strcmp(r->samples, "0") == 0)
     return fail_at(ld, CAMP_EEMPTY, "samples", "0 samples: the campaign has zero runs");
-  if (r->samples && (rc = read_decimal(ld, "samples", r->samples, 1, CAMP_MAX_SAMPLES, &samples)) != CAMP_OK)
+  if (r->samples &&
+      (rc = read_decimal(ld, "samples", r->samples, 1, CAMP_MAX_SAMPLES, &samples)) != CAMP_OK)
     return rc;
   c->samples = (unsigned)samples;
   if (r->scenarios_count == 0)
@@ -933,7 +988,8 @@ int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
     rc = convert(&ld, data);
   }
   if (ld.sets)
-    for (unsigned s = 0; s < out->n_scenarios; s++) scn_set_close(ld.sets[s]);
+    for (unsigned s = 0; s < out->n_scenarios; s++)
+      scn_set_close(ld.sets[s]);
   free(ld.sets);
   free(ld.base);
   free(ld.info);
@@ -945,7 +1001,8 @@ int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
 
 void camp_free(camp_t *c) {
   if (c == NULL) return;
-  for (unsigned p = 0; p < CAMP_MAX_PARAMS; p++) free(c->params[p].values);
+  for (unsigned p = 0; p < CAMP_MAX_PARAMS; p++)
+    free(c->params[p].values);
   if (c->store) {
     free(c->store->value);
     free(c->store->si);

@@ -23,11 +23,13 @@
 
 const char *camp_version(void) {
   static char v[96];
-  if (!v[0]) snprintf(v, sizeof v, "hugbench %s (%s)", bench_version_number(), bench_version_revision());
+  if (!v[0])
+    snprintf(v, sizeof v, "hugbench %s (%s)", bench_version_number(), bench_version_revision());
   return v;
 }
 
-static void say(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void say(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static void say(char *err, size_t errlen, const char *fmt, ...) {
   va_list ap;
   if (err == NULL || errlen == 0) return;
@@ -81,7 +83,8 @@ static int hash_file(const char *path, uint64_t *h, char *why, size_t wlen) {
       close(fd);
       return -1;
     }
-    for (ssize_t i = 0; i < n; i++) *h = (*h ^ buf[i]) * 0x100000001b3ull;
+    for (ssize_t i = 0; i < n; i++)
+      *h = (*h ^ buf[i]) * 0x100000001b3ull;
   }
   close(fd);
   return 0;
@@ -131,20 +134,27 @@ static int add_folder(inputs_t *l, const char *kind, const char *dir) {
   struct stat st;
   while (rc == 0 && (e = readdir(d)) != NULL) {
     if (e->d_name[0] == '.') continue; /* ., .., the lock */
-    if (camp_path(p, sizeof p, "%s/%s", dir, e->d_name) != 0) rc = -1;
-    else if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (camp_path(p, sizeof p, "%s/%s", dir, e->d_name) != 0)
+      rc = -1;
+    else if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
+      continue;
     if (rc == 0 && n == cap) {
       char **v = realloc(names, (cap = cap ? 2 * cap : 16) * sizeof *v);
-      if (v == NULL) rc = -1;
-      else names = v;
+      if (v == NULL)
+        rc = -1;
+      else
+        names = v;
     }
-    if (rc == 0 && (names[n] = strdup(e->d_name)) != NULL) n++;
-    else rc = -1;
+    if (rc == 0 && (names[n] = strdup(e->d_name)) != NULL)
+      n++;
+    else
+      rc = -1;
   }
   closedir(d);
   if (n) qsort(names, n, sizeof *names, by_name);
   for (size_t i = 0; i < n; i++) {
-    if (rc == 0 && (camp_path(p, sizeof p, "%s/%s", dir, names[i]) != 0 || input_add(l, kind, p) != 0))
+    if (rc == 0 &&
+        (camp_path(p, sizeof p, "%s/%s", dir, names[i]) != 0 || input_add(l, kind, p) != 0))
       rc = -1;
     free(names[i]);
   }
@@ -183,15 +193,17 @@ static int inputs_of(const camp_t *c, inputs_t *l, char *err, size_t errlen) {
     if (s->psu.present) rc |= input_add(l, "psu", s->psu.description);
     for (unsigned k = 0; k < c->n_params; k++) {
       const camp_param_t *cp = &c->params[k];
-      const char *kind = !strcmp(cp->key, "environment.water") ? "water"
+      const char *kind = !strcmp(cp->key, "environment.water")                      ? "water"
                          : !strcmp(cp->key, "instruments.power_supply.description") ? "psu"
                                                                                     : NULL;
       for (unsigned v = 0; kind && cp->kind == CAMP_GRID && v < cp->n_values; v++)
         rc |= add_relative(l, kind, sc->path, cp->values[v]);
     }
     if (c->baseline[0]) {
-      if (camp_path(p, sizeof p, "%s/%s", c->baseline, sc->id) != 0) rc = -1;
-      else rc |= add_folder(l, "baseline", p);
+      if (camp_path(p, sizeof p, "%s/%s", c->baseline, sc->id) != 0)
+        rc = -1;
+      else
+        rc |= add_folder(l, "baseline", p);
     }
     if (rc != 0) {
       say(err, errlen, "%s: the inputs of the scenario cannot be listed: %s", sc->path,
@@ -223,9 +235,12 @@ static int hash_inputs(inputs_t *l, char *err, size_t errlen) {
  * ====================================================================== */
 static void put_value(FILE *f, const char *s) {
   for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-    if (*p == '\\') fputs("\\\\", f);
-    else if (*p < 0x20 || *p == 0x7f) fprintf(f, "\\x%02x", *p);
-    else fputc(*p, f);
+    if (*p == '\\')
+      fputs("\\\\", f);
+    else if (*p < 0x20 || *p == 0x7f)
+      fprintf(f, "\\x%02x", *p);
+    else
+      fputc(*p, f);
   }
 }
 
@@ -242,10 +257,12 @@ static int get_value(const char *s, char *out, size_t n) {
   for (; *s; s++) {
     int ch = (unsigned char)*s;
     if (ch == '\\') {
-      if (s[1] == '\\') ch = '\\', s++;
+      if (s[1] == '\\')
+        ch = '\\', s++;
       else if (s[1] == 'x' && hexval(s[2]) >= 0 && hexval(s[3]) >= 0)
         ch = hexval(s[2]) * 16 + hexval(s[3]), s += 3;
-      else return -1;
+      else
+        return -1;
     }
     if (ch == 0 || k + 1 >= n) return -1;
     out[k++] = (char)ch;
@@ -306,7 +323,8 @@ static char *slurp(const char *dir, const char *name, char *err, size_t errlen) 
   FILE *m = open_memstream(&text, &len);
   char buf[65536];
   size_t n;
-  while (m && (n = fread(buf, 1, sizeof buf, f)) > 0) fwrite(buf, 1, n, m);
+  while (m && (n = fread(buf, 1, sizeof buf, f)) > 0)
+    fwrite(buf, 1, n, m);
   int bad = ferror(f);
   fclose(f);
   if (m == NULL || fclose(m) != 0 || bad || memchr(text, '\0', len) != NULL) {
@@ -318,8 +336,7 @@ static char *slurp(const char *dir, const char *name, char *err, size_t errlen) 
 }
 
 typedef struct {
-  char file[PATH_MAX], hash[64], cwd[PATH_MAX], runner[PATH_MAX], baseline[PATH_MAX],
-      version[256];
+  char file[PATH_MAX], hash[64], cwd[PATH_MAX], runner[PATH_MAX], baseline[PATH_MAX], version[256];
   inputs_t in;
 } plan_t;
 
@@ -327,16 +344,22 @@ static int parse_plan(const char *dir, char *text, plan_t *pl, char *err, size_t
   unsigned line = 0;
   for (char *s = text, *nl; *s; s = nl + 1) {
     nl = strchr(s, '\n');
-    if (nl == NULL) nl = s + strlen(s) - 1; /* the last line without its newline */
-    else *nl = '\0';
+    if (nl == NULL)
+      nl = s + strlen(s) - 1; /* the last line without its newline */
+    else
+      *nl = '\0';
     line++;
     char *sp = strchr(s, ' ');
     int ok = sp != NULL;
     if (!ok) {
-    } else if (!strncmp(s, "file ", 5)) ok = get_value(sp + 1, pl->file, sizeof pl->file) == 0;
-    else if (!strncmp(s, "hash ", 5)) ok = get_value(sp + 1, pl->hash, sizeof pl->hash) == 0;
-    else if (!strncmp(s, "cwd ", 4)) ok = get_value(sp + 1, pl->cwd, sizeof pl->cwd) == 0;
-    else if (!strncmp(s, "runner ", 7)) ok = get_value(sp + 1, pl->runner, sizeof pl->runner) == 0;
+    } else if (!strncmp(s, "file ", 5))
+      ok = get_value(sp + 1, pl->file, sizeof pl->file) == 0;
+    else if (!strncmp(s, "hash ", 5))
+      ok = get_value(sp + 1, pl->hash, sizeof pl->hash) == 0;
+    else if (!strncmp(s, "cwd ", 4))
+      ok = get_value(sp + 1, pl->cwd, sizeof pl->cwd) == 0;
+    else if (!strncmp(s, "runner ", 7))
+      ok = get_value(sp + 1, pl->runner, sizeof pl->runner) == 0;
     else if (!strncmp(s, "baseline ", 9))
       ok = get_value(sp + 1, pl->baseline, sizeof pl->baseline) == 0;
     else if (!strncmp(s, "version ", 8))
@@ -349,7 +372,8 @@ static int parse_plan(const char *dir, char *text, plan_t *pl, char *err, size_t
       if (ok) *hash++ = '\0', *path++ = '\0';
       ok = ok && get_value(path, p, sizeof p) == 0 && input_add(&pl->in, kind, p) == 0;
       if (ok) snprintf(pl->in.v[pl->in.n - 1].hash, sizeof pl->in.v[0].hash, "%s", hash);
-    } else ok = 0;
+    } else
+      ok = 0;
     if (!ok) {
       say(err, errlen, "%s/campaign.plan:%u: not a line of a plan", dir, line);
       return CAMP_PLAN_EINPUT;
@@ -373,7 +397,8 @@ static int check_hashes(const char *dir, const plan_t *pl, char *err, size_t err
     char now[40];
     if (hash_file(e->path, &h, why, sizeof why) == 0)
       snprintf(now, sizeof now, "fnv1a64:%016llx", (unsigned long long)h);
-    else snprintf(now, sizeof now, "unreadable");
+    else
+      snprintf(now, sizeof now, "unreadable");
     if (!strcmp(now, e->hash)) continue;
     if (err == NULL || errlen == 0) return CAMP_PLAN_ECHANGED;
     if (changed++ == 0)
@@ -387,14 +412,13 @@ static int check_hashes(const char *dir, const plan_t *pl, char *err, size_t err
 
 /* The inputs c has now against those recorded (a scenario added to a
  * folder, a file the campaign no longer uses). */
-static int check_set(const char *dir, const camp_t *c, const plan_t *pl, char *err,
-                     size_t errlen) {
+static int check_set(const char *dir, const camp_t *c, const plan_t *pl, char *err, size_t errlen) {
   inputs_t now = {NULL, 0, 0};
   int rc = inputs_of(c, &now, err, errlen);
   for (unsigned i = 0; rc == CAMP_PLAN_OK && i < now.n; i++) {
     unsigned j = 0;
-    while (j < pl->in.n && (strcmp(now.v[i].kind, pl->in.v[j].kind) ||
-                            strcmp(now.v[i].path, pl->in.v[j].path)))
+    while (j < pl->in.n &&
+           (strcmp(now.v[i].kind, pl->in.v[j].kind) || strcmp(now.v[i].path, pl->in.v[j].path)))
       j++;
     if (j == pl->in.n) {
       say(err, errlen, "inputs changed since %s was planned: %s %s is new", dir, now.v[i].kind,
@@ -403,8 +427,8 @@ static int check_set(const char *dir, const camp_t *c, const plan_t *pl, char *e
     }
   }
   if (rc == CAMP_PLAN_OK && now.n != pl->in.n) {
-    say(err, errlen, "inputs changed since %s was planned: %u inputs then, %u now", dir,
-        pl->in.n, now.n);
+    say(err, errlen, "inputs changed since %s was planned: %u inputs then, %u now", dir, pl->in.n,
+        now.n);
     rc = CAMP_PLAN_ECHANGED;
   }
   free(now.v);
@@ -438,8 +462,7 @@ int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *
     say(err, errlen, "%s", why);
     rc = CAMP_PLAN_EINPUT;
   }
-  if (rc == CAMP_PLAN_OK &&
-      camp_path(c->baseline, sizeof c->baseline, "%s", pl->baseline) != 0) {
+  if (rc == CAMP_PLAN_OK && camp_path(c->baseline, sizeof c->baseline, "%s", pl->baseline) != 0) {
     say(err, errlen, "%s/campaign.plan: the baseline's path is too long", dir);
     rc = CAMP_PLAN_EINPUT;
   }
@@ -462,7 +485,8 @@ int camp_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err
   size_t len = 0;
   FILE *f = open_memstream(&text, &len);
   int rc = f ? 0 : -1;
-  for (unsigned i = 0; f && i < n; i++) fprintf(f, "%u\n", todo[i]);
+  for (unsigned i = 0; f && i < n; i++)
+    fprintf(f, "%u\n", todo[i]);
   if (f && fclose(f) != 0) rc = -1;
   if (rc == 0) rc = camp_write_file(dir, "todo", text ? text : "", len);
   if (rc != 0) say(err, errlen, "%s/todo: cannot write: %s", dir, strerror(errno));
@@ -529,7 +553,9 @@ void camp_shard_range(unsigned k, unsigned n, unsigned count, unsigned *lo, unsi
 /* ======================================================================
  * Slurm
  * ====================================================================== */
-static int all_of(const char *s, const char *set) { return s[0] && s[strspn(s, set)] == '\0'; }
+static int all_of(const char *s, const char *set) {
+  return s[0] && s[strspn(s, set)] == '\0';
+}
 
 #define DIGITS "0123456789"
 #define NAME_CHARS "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz" DIGITS "_.-"
@@ -559,13 +585,17 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen) {
   const char *p = o->partition;
   if (p && (!all_of(p, NAME_CHARS ",") || p[0] == ',' || p[strlen(p) - 1] == ',' ||
             strstr(p, ",,") || strlen(p) > 256)) {
-    say(err, errlen, "--partition: '%s' is not a Slurm partition name (letters, digits, _ . -; "
-        "a list with commas)", p);
+    say(err, errlen,
+        "--partition: '%s' is not a Slurm partition name (letters, digits, _ . -; "
+        "a list with commas)",
+        p);
     return CAMP_PLAN_EUSAGE;
   }
   if (o->time && !slurm_time(o->time)) {
-    say(err, errlen, "--time: '%s' is not a Slurm time (MINUTES, MINUTES:SECONDS, H:M:S, "
-        "DAYS-H, DAYS-H:M, DAYS-H:M:S, UNLIMITED)", o->time);
+    say(err, errlen,
+        "--time: '%s' is not a Slurm time (MINUTES, MINUTES:SECONDS, H:M:S, "
+        "DAYS-H, DAYS-H:M, DAYS-H:M:S, UNLIMITED)",
+        o->time);
     return CAMP_PLAN_EUSAGE;
   }
   unsigned cpus;

@@ -57,11 +57,16 @@ void bench_pool_release(const bench_pool_signals_t *saved) {
 
 const char *bench_pool_strerror(int code) {
   switch (code) {
-  case BENCH_POOL_OK: return "ok";
-  case BENCH_POOL_EINVAL: return "invalid argument";
-  case BENCH_POOL_ESIGNAL: return "interrupted by a signal";
-  case BENCH_POOL_ESTOPPED: return "stopped";
-  default: return "unknown error";
+  case BENCH_POOL_OK:
+    return "ok";
+  case BENCH_POOL_EINVAL:
+    return "invalid argument";
+  case BENCH_POOL_ESIGNAL:
+    return "interrupted by a signal";
+  case BENCH_POOL_ESTOPPED:
+    return "stopped";
+  default:
+    return "unknown error";
   }
 }
 
@@ -99,7 +104,8 @@ int bench_pool_init(bench_pool_t *p, const bench_pool_cfg_t *cfg, bench_pool_job
     job[i].state = BENCH_POOL_WAITING;
     job[i].slot = -1;
   }
-  for (int k = 0; k < BENCH_POOL_MAX_JOBS; k++) p->slot[k].pidfd = p->slot[k].fd = -1;
+  for (int k = 0; k < BENCH_POOL_MAX_JOBS; k++)
+    p->slot[k].pidfd = p->slot[k].fd = -1;
   return BENCH_POOL_OK;
 }
 
@@ -173,7 +179,8 @@ static void start_ready(bench_pool_t *p) {
   while (!p->stopped && p->running < (unsigned)p->cfg.jobs && p->next < p->n) {
     unsigned i = p->next++;
     int k = 0;
-    while (p->slot[k].pid != 0) k++;
+    while (p->slot[k].pid != 0)
+      k++;
     p->job[i].slot = k;
     if (p->cfg.prepare && p->cfg.prepare(p->cfg.ctx, p, i) != 0) {
       p->job[i].state = BENCH_POOL_NOT_RUN;
@@ -232,7 +239,8 @@ static int reap(bench_pool_t *p, int k, int ready) {
   bench_pool_slot_t *s = &p->slot[k];
   int st;
   pid_t r;
-  do r = waitpid(s->pid, &st, ready ? 0 : WNOHANG);
+  do
+    r = waitpid(s->pid, &st, ready ? 0 : WNOHANG);
   while (r < 0 && errno == EINTR);
   if (r != s->pid) return 0;
   unsigned i = s->job;
@@ -259,8 +267,10 @@ static void wait_events(bench_pool_t *p) {
     bench_pool_slot_t *s = &p->slot[k];
     if (s->pid == 0) continue;
     if (s->fd >= 0) pf[np] = (struct pollfd){s->fd, POLLIN, 0}, who[np++] = k;
-    if (s->pidfd >= 0) pf[np] = (struct pollfd){s->pidfd, POLLIN, 0}, who[np++] = -1 - k;
-    else unpolled = 1;
+    if (s->pidfd >= 0)
+      pf[np] = (struct pollfd){s->pidfd, POLLIN, 0}, who[np++] = -1 - k;
+    else
+      unpolled = 1;
   }
   int ms = p->cfg.tick_ms;
   if (unpolled && (ms < 0 || ms > 50)) ms = 50; /* no pidfd: looked at every 50 ms */
@@ -269,18 +279,22 @@ static void wait_events(bench_pool_t *p) {
   unsigned char ready[BENCH_POOL_MAX_JOBS] = {0};
   for (int q = 0; r > 0 && q < np; q++) {
     if (!pf[q].revents) continue;
-    if (who[q] >= 0) read_progress(p, who[q]);
-    else ready[-1 - who[q]] = 1;
+    if (who[q] >= 0)
+      read_progress(p, who[q]);
+    else
+      ready[-1 - who[q]] = 1;
   }
   /* the exits in the order of the jobs (slots are reused in any order) */
   int order[BENCH_POOL_MAX_JOBS], no = 0;
   for (int k = 0; k < p->cfg.jobs; k++) {
     if (p->slot[k].pid == 0 || !(ready[k] || p->slot[k].pidfd < 0)) continue;
     int q = no++;
-    for (; q > 0 && p->slot[order[q - 1]].job > p->slot[k].job; q--) order[q] = order[q - 1];
+    for (; q > 0 && p->slot[order[q - 1]].job > p->slot[k].job; q--)
+      order[q] = order[q - 1];
     order[q] = k;
   }
-  for (int q = 0; q < no; q++) reap(p, order[q], ready[order[q]]);
+  for (int q = 0; q < no; q++)
+    reap(p, order[q], ready[order[q]]);
 }
 
 int bench_pool_run(bench_pool_t *p) {

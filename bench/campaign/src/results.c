@@ -55,7 +55,8 @@ static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outco
                   rpt_load_run(rd, &o->rec, err, sizeof err) == 0 && o->rec.has_run_json;
   if (!have_status && !o->has_record) {
     o->verdict = 3;
-    snprintf(o->reason, sizeof o->reason, "missing: the run has not run (or its runner was stopped)");
+    snprintf(o->reason, sizeof o->reason,
+             "missing: the run has not run (or its runner was stopped)");
     return;
   }
   if (sig) {
@@ -79,7 +80,8 @@ static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outco
   rpt_verdict_t v = rpt_run_outcome(&o->rec); /* with a baseline: fail when the run differs */
   o->verdict = v == RPT_PASS ? 0 : v == RPT_FAIL ? 1 : 2;
   if (o->verdict == 2)
-    snprintf(o->reason, sizeof o->reason, "%s", o->rec.end_reason[0] ? o->rec.end_reason : "run error");
+    snprintf(o->reason, sizeof o->reason, "%s",
+             o->rec.end_reason[0] ? o->rec.end_reason : "run error");
 }
 
 camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run) {
@@ -92,7 +94,9 @@ camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run) 
 /* ======================================================================
  * Metrics from telemetry.csv and events.csv
  * ====================================================================== */
-static json_t *num_or_null(double x) { return isfinite(x) ? json_real(x) : json_null(); }
+static json_t *num_or_null(double x) {
+  return isfinite(x) ? json_real(x) : json_null();
+}
 
 static double col(const rpt_run_t *r, int c, size_t row) {
   return r->data[row * r->n_cols + (size_t)c];
@@ -108,7 +112,8 @@ static json_t *metrics(const rpt_run_t *r) {
   long faults = 0;
   int have_faults = 0;
   for (size_t i = 0; i < r->n_rows; i++) {
-    if (cd >= 0 && isfinite(col(r, cd, i)) && !(col(r, cd, i) <= dmax)) dmax = col(r, cd, i), imax = i;
+    if (cd >= 0 && isfinite(col(r, cd, i)) && !(col(r, cd, i) <= dmax))
+      dmax = col(r, cd, i), imax = i;
     if (ce >= 0 && isfinite(col(r, ce, i))) {
       if (!isfinite(e0)) e0 = col(r, ce, i);
       e1 = col(r, ce, i);
@@ -137,8 +142,10 @@ static json_t *metrics(const rpt_run_t *r) {
     }
   (void)ct;
   json_object_set_new(m, "max_depth_m", num_or_null(dmax));
-  json_object_set_new(m, "steady_path_angle_deg", num_or_null(ns && cz >= 0 ? sz / (double)ns : (double)NAN));
-  json_object_set_new(m, "steady_horizontal_m_s", num_or_null(ns && ch >= 0 ? sh / (double)ns : (double)NAN));
+  json_object_set_new(m, "steady_path_angle_deg",
+                      num_or_null(ns && cz >= 0 ? sz / (double)ns : (double)NAN));
+  json_object_set_new(m, "steady_horizontal_m_s",
+                      num_or_null(ns && ch >= 0 ? sh / (double)ns : (double)NAN));
   json_object_set_new(m, "steady_rows", json_integer((json_int_t)ns));
   json_object_set_new(m, "energy_used_wh", num_or_null(e0 - e1));
   json_object_set_new(m, "time_to_surface_s", num_or_null(t_surf));
@@ -159,19 +166,26 @@ static int by_id(const void *a, const void *b, void *ctx) {
 static void xml_text(FILE *f, const char *s) {
   for (; *s; s++) {
     unsigned char ch = (unsigned char)*s;
-    if (ch == '&') fputs("&amp;", f);
-    else if (ch == '<') fputs("&lt;", f);
-    else if (ch == '>') fputs("&gt;", f);
-    else if (ch == '"') fputs("&quot;", f);
-    else if (ch < 0x20 && ch != '\n' && ch != '\t') fputc(' ', f);
-    else fputc(ch, f);
+    if (ch == '&')
+      fputs("&amp;", f);
+    else if (ch == '<')
+      fputs("&lt;", f);
+    else if (ch == '>')
+      fputs("&gt;", f);
+    else if (ch == '"')
+      fputs("&quot;", f);
+    else if (ch < 0x20 && ch != '\n' && ch != '\t')
+      fputc(' ', f);
+    else
+      fputc(ch, f);
   }
 }
 
 static json_t *rate(json_t *o, const char *name) {
   json_t *e = json_object_get(o, name);
   if (e == NULL) {
-    e = json_pack("{s:i,s:i,s:i,s:i,s:i}", "runs", 0, "pass", 0, "fail", 0, "error", 0, "missing", 0);
+    e = json_pack("{s:i,s:i,s:i,s:i,s:i}", "runs", 0, "pass", 0, "fail", 0, "error", 0, "missing",
+                  0);
     json_object_set_new(o, name, e);
   }
   return e;
@@ -220,8 +234,8 @@ static json_t *plan_json(const camp_t *c) {
   json_object_set_new(camp, "runs", json_integer(c->n_runs));
   json_t *scns = json_array();
   for (unsigned s = 0; s < c->n_scenarios; s++)
-    json_array_append_new(scns, json_pack("{s:s,s:s}", "id", c->scenarios[s].id, "path",
-                                          c->scenarios[s].path));
+    json_array_append_new(
+        scns, json_pack("{s:s,s:s}", "id", c->scenarios[s].id, "path", c->scenarios[s].path));
   json_object_set_new(camp, "scenarios", scns);
   for (unsigned p = 0; p < c->n_params; p++)
     json_array_append_new(params, param_json(&c->params[p]));
@@ -236,8 +250,8 @@ static json_t *checks_json(const camp_scenario_t *sc, const rpt_run_t *rec, json
   json_t *checks = json_array();
   for (size_t i = 0; i < rec->n_checks; i++) {
     const rpt_check_t *ck = &rec->checks[i];
-    json_array_append_new(checks, json_pack("{s:s,s:s}", "id", ck->id, "verdict",
-                                            rpt_verdict_name(ck->verdict)));
+    json_array_append_new(
+        checks, json_pack("{s:s,s:s}", "id", ck->id, "verdict", rpt_verdict_name(ck->verdict)));
     char name[2 * CAMP_ID_MAX + 8];
     snprintf(name, sizeof name, "%s/%s", sc->id, ck->id);
     json_t *cr = rate(by_check, name);
@@ -354,8 +368,8 @@ static void write_junit(FILE *jx, const camp_t *c, const char *body, size_t body
   fprintf(jx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
   fprintf(jx, "  <testsuite name=\"campaign ");
   xml_text(jx, c->id);
-  fprintf(jx, "\" tests=\"%u\" failures=\"%u\" errors=\"%u\" skipped=\"0\" time=\"0\">\n", c->n_runs,
-          t->fail, t->err);
+  fprintf(jx, "\" tests=\"%u\" failures=\"%u\" errors=\"%u\" skipped=\"0\" time=\"0\">\n",
+          c->n_runs, t->fail, t->err);
   if (body) fwrite(body, 1, body_len, jx);
   fprintf(jx, "  </testsuite>\n</testsuites>\n");
 }
@@ -394,7 +408,8 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
     free(body), free(junit), free(ord);
     return CAMP_ENOMEM;
   }
-  for (unsigned i = 0; i < c->n_runs; i++) ord[i] = i;
+  for (unsigned i = 0; i < c->n_runs; i++)
+    ord[i] = i;
   qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
   json_t *top = json_object(), *runs = json_array();
   json_t *by_scn = json_object(), *by_check = json_object();
@@ -408,8 +423,9 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   json_object_set_new(top, "runs", runs);
   json_object_set_new(top, "pass_rates",
                       json_pack("{s:o,s:o}", "scenarios", by_scn, "checks", by_check));
-  json_object_set_new(top, "totals", json_pack("{s:i,s:i,s:i,s:i}", "runs", c->n_runs, "pass",
-                                               t.pass, "fail", t.fail, "error", t.err));
+  json_object_set_new(top, "totals",
+                      json_pack("{s:i,s:i,s:i,s:i}", "runs", c->n_runs, "pass", t.pass, "fail",
+                                t.fail, "error", t.err));
   write_junit(jx, c, body, body_len, &t);
   free(body);
   char *js = json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17));

@@ -49,8 +49,10 @@ static int fresh_dir(const char *dir, const char *id, char *out, size_t n, char 
   if (lstat(out, &st) == 0) {
     struct stat ms;
     if (!S_ISDIR(st.st_mode) || lstat(mark, &ms) != 0 || !S_ISREG(ms.st_mode)) {
-      snprintf(err, errlen, "%s: in the way, and not a run folder of a campaign (no %s in it): "
-               "left as it is; move it away to run the run again", out, CAMP_RUN_MARKER);
+      snprintf(err, errlen,
+               "%s: in the way, and not a run folder of a campaign (no %s in it): "
+               "left as it is; move it away to run the run again",
+               out, CAMP_RUN_MARKER);
       return -1;
     }
     if (nftw(out, rm_one, 16, FTW_DEPTH | FTW_PHYS | FTW_MOUNT) != 0) {
@@ -136,8 +138,9 @@ static int child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
 
 static int write_status(const char *rdir, int st, double wall) {
   char text[64];
-  int k = WIFSIGNALED(st) ? snprintf(text, sizeof text, "signal %d\nwall %.3f\n", WTERMSIG(st), wall)
-                          : snprintf(text, sizeof text, "exit %d\nwall %.3f\n", WEXITSTATUS(st), wall);
+  int k = WIFSIGNALED(st)
+              ? snprintf(text, sizeof text, "signal %d\nwall %.3f\n", WTERMSIG(st), wall)
+              : snprintf(text, sizeof text, "exit %d\nwall %.3f\n", WEXITSTATUS(st), wall);
   return camp_write_file(rdir, "status", text, (size_t)k);
 }
 
@@ -155,7 +158,8 @@ static int ended(void *ctx, bench_pool_t *p, unsigned i) {
   }
   /* the path was composed (and checked) when the run started */
   if ((camp_path(rdir, sizeof rdir, "%s/runs/%s", l->dir, r->id) != 0 ||
-       write_status(rdir, j->status, j->wall) != 0) && l->rc == 0) {
+       write_status(rdir, j->status, j->wall) != 0) &&
+      l->rc == 0) {
     snprintf(l->err, l->errlen, "%s/status: cannot write: %s", rdir, strerror(errno));
     l->rc = CAMP_EIO;
     stop = 1;
@@ -168,8 +172,14 @@ static int ended(void *ctx, bench_pool_t *p, unsigned i) {
 int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
                    const char *runner, camp_progress_fn progress, void *ctx, char *err,
                    size_t errlen) {
-  local_t l = {.c = c, .dir = dir, .runner = runner, .todo = todo, .progress = progress,
-               .ctx = ctx, .err = err, .errlen = errlen};
+  local_t l = {.c = c,
+               .dir = dir,
+               .runner = runner,
+               .todo = todo,
+               .progress = progress,
+               .ctx = ctx,
+               .err = err,
+               .errlen = errlen};
   bench_pool_job_t *job = calloc(n ? n : 1, sizeof *job);
   if (!job) {
     snprintf(err, errlen, "cannot start the runs: %s", strerror(errno));
@@ -177,8 +187,13 @@ int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsig
   }
   if (jobs < 1) jobs = 1;
   if (jobs > BENCH_POOL_MAX_JOBS) jobs = BENCH_POOL_MAX_JOBS;
-  bench_pool_cfg_t cfg = {.jobs = jobs, .forward = SIGTERM, .tick_ms = -1, .prepare = prepare,
-                          .child = child, .ended = ended, .ctx = &l};
+  bench_pool_cfg_t cfg = {.jobs = jobs,
+                          .forward = SIGTERM,
+                          .tick_ms = -1,
+                          .prepare = prepare,
+                          .child = child,
+                          .ended = ended,
+                          .ctx = &l};
   bench_pool_t pool;
   bench_pool_signals_t saved;
   bench_pool_init(&pool, &cfg, job, n);

@@ -24,8 +24,8 @@ enum {
   BENCH_EXIT_REALTIME = 8,   /* a real-time run was not real time: its loop fell behind (more
                                 overruns than --max-overruns, or a wake-up later than
                                 --max-latency); the run went to its end, its verdict is error */
-  BENCH_EXIT_SCHEDULER = 9, /* campaign --slurm: Slurm is not reachable (no sbatch, or sbatch
-                                cannot reach the controller): nothing was submitted */
+  BENCH_EXIT_SCHEDULER = 9,  /* campaign --slurm: Slurm is not reachable (no sbatch, or sbatch
+                                 cannot reach the controller): nothing was submitted */
   BENCH_EXIT_SIGNAL = 128    /* + N: the run was interrupted by signal N (130 SIGINT, 143
                                 SIGTERM) and cut short; run.json says "complete": false and the
                                 summary says "interrupted" */

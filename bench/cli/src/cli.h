@@ -15,9 +15,9 @@
 #include "hug/plant.h"
 #include "run_options.h"
 
-#define CLI_EXIT_CODES_HELP                                                            \
-  "Exit status: 0 success; 1 the computation failed; 2 bad command line;\n"            \
-  "             3 a vehicle file or script is missing or malformed;\n"                 \
+#define CLI_EXIT_CODES_HELP                                                                        \
+  "Exit status: 0 success; 1 the computation failed; 2 bad command line;\n"                        \
+  "             3 a vehicle file or script is missing or malformed;\n"                             \
   "             4 an output file cannot be written.\n"
 
 #define CLI_DEFAULT_VEHICLE SES_DEFAULT_VEHICLE
@@ -96,8 +96,8 @@ int cmd_compare(int argc, char **argv);
  * BENCH_EXIT_FAIL (differs), BENCH_EXIT_INPUT (no baseline, or a file of it
  * or of the run missing or malformed) or BENCH_EXIT_OUTPUT; msg says which
  * (the metrics out of tolerance, or the path missing). */
-int cli_baseline_check(const char *run_dir, const char *baseline_root, const char *id,
-                       char *msg, size_t msglen);
+int cli_baseline_check(const char *run_dir, const char *baseline_root, const char *id, char *msg,
+                       size_t msglen);
 int cmd_suite(int argc, char **argv);
 int cmd_campaign(int argc, char **argv);
 int cmd_monitor(int argc, char **argv);

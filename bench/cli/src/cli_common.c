@@ -95,7 +95,8 @@ int cli_out_close(const char *who, cli_out_t *out, int ok) {
     if (fflush(f) != 0 || ferror(f)) ok = 0;
     if (out->direct && fclose(out->direct) != 0) ok = 0;
     out->direct = NULL;
-    if (!ok) fprintf(stderr, "%s: %s: write error\n", who, out->is_stdout ? "standard output" : "output");
+    if (!ok)
+      fprintf(stderr, "%s: %s: write error\n", who, out->is_stdout ? "standard output" : "output");
     return ok ? 0 : BENCH_EXIT_OUTPUT;
   }
   if (out->o.f == NULL) return BENCH_EXIT_OUTPUT;

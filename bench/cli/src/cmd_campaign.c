@@ -93,11 +93,15 @@ static const char *esc(const char *s) {
 /* A CAMP_PLAN_E* code as the exit status. */
 static int plan_exit(int rc) {
   switch (rc) {
-  case CAMP_PLAN_OK: return BENCH_EXIT_OK;
+  case CAMP_PLAN_OK:
+    return BENCH_EXIT_OK;
   case CAMP_PLAN_EINPUT:
-  case CAMP_PLAN_ECHANGED: return BENCH_EXIT_INPUT;
-  case CAMP_PLAN_EUSAGE: return BENCH_EXIT_USAGE;
-  default: return BENCH_EXIT_OUTPUT;
+  case CAMP_PLAN_ECHANGED:
+    return BENCH_EXIT_INPUT;
+  case CAMP_PLAN_EUSAGE:
+    return BENCH_EXIT_USAGE;
+  default:
+    return BENCH_EXIT_OUTPUT;
   }
 }
 
@@ -112,7 +116,8 @@ static int set_baseline(camp_t *c, const char *dir) {
   for (unsigned s = 0; s < c->n_scenarios; s++) {
     if (camp_path(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id) != 0 ||
         access(p, R_OK) != 0) {
-      fprintf(stderr, WHO ": --baseline %s: no stored run of scenario %s (%s: %s); nothing was run\n",
+      fprintf(stderr,
+              WHO ": --baseline %s: no stored run of scenario %s (%s: %s); nothing was run\n",
               esc(dir), esc(c->scenarios[s].id), esc(p), strerror(errno));
       return -1;
     }
@@ -184,7 +189,7 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
       self[PATH_MAX], err[2 * PATH_MAX];
   if (!on_path("sbatch")) {
     fprintf(stderr, WHO ": Slurm is not reachable: sbatch is not installed (not on PATH); "
-                    "nothing was submitted\n");
+                        "nothing was submitted\n");
     return BENCH_EXIT_SCHEDULER;
   }
   unsigned k = o->shards > 0 ? (unsigned)o->shards : (n < 16 ? n : 16);
@@ -222,8 +227,10 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
     for (char *p = out; *p; p++)
       if (*p == '\n' && p[1]) *p = ' ';
     out[strcspn(out, "\n")] = '\0';
-    fprintf(stderr, WHO ": Slurm is not reachable: sbatch failed (exit %d): %s; nothing was "
-                    "submitted\n", rc, esc(out));
+    fprintf(stderr,
+            WHO ": Slurm is not reachable: sbatch failed (exit %d): %s; nothing was "
+                "submitted\n",
+            rc, esc(out));
     return BENCH_EXIT_SCHEDULER;
   }
   fprintf(stderr, WHO ": submitted job %ld: %u run(s) in %u array task(s) (%s)\n", job, n, k,
@@ -280,8 +287,10 @@ static void progress_line(void *ctx, const camp_run_t *r, unsigned done, unsigne
                           double wall, double eta) {
   char how[48];
   (void)ctx;
-  if (WIFSIGNALED(st)) snprintf(how, sizeof how, "killed by signal %d", WTERMSIG(st));
-  else snprintf(how, sizeof how, "exit %d", WEXITSTATUS(st));
+  if (WIFSIGNALED(st))
+    snprintf(how, sizeof how, "killed by signal %d", WTERMSIG(st));
+  else
+    snprintf(how, sizeof how, "exit %d", WEXITSTATUS(st));
   fprintf(stderr, "[%u/%u] %-28s %s in %.1f s; ETA %.0f s\n", done, n, esc(r->id), how, wall, eta);
 }
 
@@ -321,21 +330,28 @@ static int execute(const camp_t *c, const char *dir, const char *runner, const u
 }
 
 static int parse_opts(int argc, char **argv, copts_t *o) {
-  static const struct option opts[] = {
-      {"out", required_argument, 0, 'o'},       {"jobs", required_argument, 0, 'j'},
-      {"quiet", no_argument, 0, 'q'},           {"runner", required_argument, 0, 'r'},
-      {"slurm", no_argument, 0, 's'},           {"shards", required_argument, 0, 'k'},
-      {"partition", required_argument, 0, 'p'}, {"time", required_argument, 0, 't'},
-      {"cpus-per-task", required_argument, 0, 'c'}, {"no-wait", no_argument, 0, 'n'},
-      {"baseline", required_argument, 0, 'b'},
-      {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+  static const struct option opts[] = {{"out", required_argument, 0, 'o'},
+                                       {"jobs", required_argument, 0, 'j'},
+                                       {"quiet", no_argument, 0, 'q'},
+                                       {"runner", required_argument, 0, 'r'},
+                                       {"slurm", no_argument, 0, 's'},
+                                       {"shards", required_argument, 0, 'k'},
+                                       {"partition", required_argument, 0, 'p'},
+                                       {"time", required_argument, 0, 't'},
+                                       {"cpus-per-task", required_argument, 0, 'c'},
+                                       {"no-wait", no_argument, 0, 'n'},
+                                       {"baseline", required_argument, 0, 'b'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
   int ch;
   optind = 1;
   while ((ch = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
     char *end;
     long v;
     switch (ch) {
-    case 'o': o->out = optarg; break;
+    case 'o':
+      o->out = optarg;
+      break;
     case 'j':
     case 'k':
       v = strtol(optarg, &end, 10);
@@ -344,19 +360,40 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
                 esc(optarg), ch == 'j' ? 64 : 10000);
         return BENCH_EXIT_USAGE;
       }
-      if (ch == 'j') o->jobs = (int)v, o->jobs_set = 1;
-      else o->shards = (int)v;
+      if (ch == 'j')
+        o->jobs = (int)v, o->jobs_set = 1;
+      else
+        o->shards = (int)v;
       break;
-    case 'q': o->quiet = 1; break;
-    case 'r': o->runner = optarg; break;
-    case 's': o->slurm = 1; break;
-    case 'p': o->partition = optarg; break;
-    case 't': o->time = optarg; break;
-    case 'c': o->cpus = optarg; break;
-    case 'n': o->no_wait = 1; break;
-    case 'b': o->baseline = optarg; break;
-    case 'h': campaign_help(); return -1;
-    default: return BENCH_EXIT_USAGE;
+    case 'q':
+      o->quiet = 1;
+      break;
+    case 'r':
+      o->runner = optarg;
+      break;
+    case 's':
+      o->slurm = 1;
+      break;
+    case 'p':
+      o->partition = optarg;
+      break;
+    case 't':
+      o->time = optarg;
+      break;
+    case 'c':
+      o->cpus = optarg;
+      break;
+    case 'n':
+      o->no_wait = 1;
+      break;
+    case 'b':
+      o->baseline = optarg;
+      break;
+    case 'h':
+      campaign_help();
+      return -1;
+    default:
+      return BENCH_EXIT_USAGE;
     }
   }
   char err[1024];
@@ -384,14 +421,17 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
       if (!bad)
         printf("%s\t%lld\t%s\n", esc(c.runs[i].id), c.runs[i].seed,
                ses_escape(ecmd, sizeof ecmd, cmd));
-      else fprintf(stderr, WHO ": run %s: its command does not fit\n", esc(c.runs[i].id));
+      else
+        fprintf(stderr, WHO ": run %s: its command does not fit\n", esc(c.runs[i].id));
     }
     camp_free(&c);
     return bad ? BENCH_EXIT_INPUT : BENCH_EXIT_OK;
   }
   int rc = 0;
-  if (o->runner) rc = camp_path(runner, sizeof runner, "%s", o->runner);
-  else if (self_path(runner, sizeof runner) != 0) snprintf(runner, sizeof runner, "%s", "hugbench");
+  if (o->runner)
+    rc = camp_path(runner, sizeof runner, "%s", o->runner);
+  else if (self_path(runner, sizeof runner) != 0)
+    snprintf(runner, sizeof runner, "%s", "hugbench");
   if (rc != 0 || (o->baseline && set_baseline(&c, o->baseline) != 0)) {
     if (rc != 0) fprintf(stderr, WHO ": --runner: the path is too long\n");
     camp_free(&c);
@@ -415,7 +455,8 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
   rc = lock < 0 ? CAMP_PLAN_EIO : camp_plan_write(dir, &c, runner, err, sizeof err);
   if (lock >= 0 && rc != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
   unsigned *todo = rc == CAMP_PLAN_OK ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL;
-  for (unsigned i = 0; todo && i < c.n_runs; i++) todo[i] = i;
+  for (unsigned i = 0; todo && i < c.n_runs; i++)
+    todo[i] = i;
   rc = todo ? execute(&c, dir, runner, todo, c.n_runs, o) : rc ? plan_exit(rc) : BENCH_EXIT_OUTPUT;
   free(todo);
   if (lock >= 0) close(lock);
@@ -467,7 +508,8 @@ int cmd_campaign(int argc, char **argv) {
     return cmd_run_list(sub, pos[0], &o);
   }
   if (strcmp(sub, "resume") && strcmp(sub, "collect") && strcmp(sub, "shard")) {
-    fprintf(stderr, WHO ": unknown subcommand '%s' (run, resume, collect, shard, list)\n", esc(sub));
+    fprintf(stderr, WHO ": unknown subcommand '%s' (run, resume, collect, shard, list)\n",
+            esc(sub));
     return BENCH_EXIT_USAGE;
   }
   if (npos != (strcmp(sub, "shard") ? 1 : 2)) {

@@ -153,7 +153,8 @@ int cli_baseline_check(const char *run_dir, const char *baseline_root, const cha
   if (rpt_out_open(&f, out, err, sizeof err) != 0) {
     snprintf(msg, msglen, "%s", err);
     rc = BENCH_EXIT_OUTPUT;
-  } else if (rpt_write_compare_json(f.f, &c, &a, &b) != 0 || rpt_out_commit(&f, err, sizeof err) != 0) {
+  } else if (rpt_write_compare_json(f.f, &c, &a, &b) != 0 ||
+             rpt_out_commit(&f, err, sizeof err) != 0) {
     rpt_out_abort(&f);
     snprintf(msg, msglen, "%s: cannot write", out);
     rc = BENCH_EXIT_OUTPUT;

@@ -29,8 +29,8 @@ static void dbc_help(void) {
 }
 
 static int print_load(void) {
-  printf("%-16s %5s %3s %7s %5s %9s %7s\n", "message", "id", "len", "period", "bits",
-         "bit/s", "load");
+  printf("%-16s %5s %3s %7s %5s %9s %7s\n", "message", "id", "len", "period", "bits", "bit/s",
+         "load");
   printf("%-16s %5s %3s %7s %5s %9s %7s\n", "", "", "B", "ms", "worst", "", "%");
   for (int i = 0; i < CANIO_MSG_COUNT; i++) {
     const canio_message_t *m = &canio_messages[i];
@@ -90,11 +90,20 @@ int cmd_dbc(int argc, char **argv) {
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
-    case 'o': out = optarg; break;
-    case 'c': chk = optarg; break;
-    case 'l': load = 1; break;
-    case 'h': dbc_help(); return BENCH_EXIT_OK;
-    default: return BENCH_EXIT_USAGE;
+    case 'o':
+      out = optarg;
+      break;
+    case 'c':
+      chk = optarg;
+      break;
+    case 'l':
+      load = 1;
+      break;
+    case 'h':
+      dbc_help();
+      return BENCH_EXIT_OK;
+    default:
+      return BENCH_EXIT_USAGE;
     }
   }
   if (optind < argc) {
@@ -107,5 +116,5 @@ int cmd_dbc(int argc, char **argv) {
   FILE *f = cli_out_open("hugbench dbc", &o, out ? out : "-", 1);
   if (!f) return BENCH_EXIT_OUTPUT;
   return cli_out_close("hugbench dbc", &o, canio_dbc_write(f) == 0) == 0 ? BENCH_EXIT_OK
-                                                                          : BENCH_EXIT_OUTPUT;
+                                                                         : BENCH_EXIT_OUTPUT;
 }

@@ -14,39 +14,40 @@
 #define MAX_ANGLES 32
 
 static void glide_help(void) {
-  printf("usage: hugbench glide [OPTIONS]\n"
-         "\n"
-         "Steady glides of a vehicle: for each path angle the angle of attack, pitch,\n"
-         "speed along the path, horizontal and vertical speed, and the mass-shifter\n"
-         "position that trims it, diving and climbing; the cycle distance of a dive to\n"
-         "--depth and back.  Uses the same force model as 'hugbench sim'.\n"
-         "\n"
-         "  --vehicle FILE     vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
-         "  --density RHO      water density, kg/m^3 (default: the vehicle's trim density)\n"
-         "  --ballast CC       buoyancy-engine volume, cc, within the engine's range (default:\n"
-         "                     its full range); the dive takes it in, the climb out\n"
-         "  --angle DEG        path angle; repeat for several (default 35 and 30)\n"
-         "  --depth M          depth of the dive for the cycle distance (default 200)\n"
-         "  --sweep angle      table over path angles --from..--to by --step (Figures 9-11)\n"
-         "  --sweep ballast    best horizontal speed against ballast, --from..--to cc (Fig. 12-13):\n"
-         "                     cc pumped in (heavy: the best dive); a negative value, out (the\n"
-         "                     best climb); 0 is neutral\n"
-         "  --from X --to X --step X   sweep range (defaults 15..60 by 1 deg; 50..450 by 50 cc)\n"
-         "  --format text|csv  output format (default text)\n"
-         "  --profile FILE     write the hull profile (xi, x_body, radius; m) as CSV\n"
-         "  --calibrate ZETA:ALPHA:VX   a steady dive observed (deg, deg, m/s); give it twice\n"
-         "                     to fit cd_axial and the wing polar to them (prints YAML values)\n"
-         "  --calibrate ZETA:VX a steady dive's horizontal speed, once: fits cd_axial alone,\n"
-         "                     for a vehicle whose lift and moment come from its surfaces\n"
-         "  --stiffness K      with --calibrate: total static pitch stiffness, N m/rad per\n"
-         "                     (m/s)^2, sets wing.cm1 (default -5)\n"
-         "  --thrust RPM:SPEED with --calibrate: fit thruster kt to a level-flight speed\n"
-         "  --modes            for each glide, the modes of the 6-DOF model linearised about\n"
-         "                     it (longitudinal u w q theta, lateral v p r phi), the pitch\n"
-         "                     stiffness and static margin, and the steady turn of the\n"
-         "                     linear model at 1 deg of rudder\n"
-         "  --help             this text\n"
-         "\n" CLI_EXIT_CODES_HELP);
+  printf(
+      "usage: hugbench glide [OPTIONS]\n"
+      "\n"
+      "Steady glides of a vehicle: for each path angle the angle of attack, pitch,\n"
+      "speed along the path, horizontal and vertical speed, and the mass-shifter\n"
+      "position that trims it, diving and climbing; the cycle distance of a dive to\n"
+      "--depth and back.  Uses the same force model as 'hugbench sim'.\n"
+      "\n"
+      "  --vehicle FILE     vehicle file (default " CLI_DEFAULT_VEHICLE ")\n"
+      "  --density RHO      water density, kg/m^3 (default: the vehicle's trim density)\n"
+      "  --ballast CC       buoyancy-engine volume, cc, within the engine's range (default:\n"
+      "                     its full range); the dive takes it in, the climb out\n"
+      "  --angle DEG        path angle; repeat for several (default 35 and 30)\n"
+      "  --depth M          depth of the dive for the cycle distance (default 200)\n"
+      "  --sweep angle      table over path angles --from..--to by --step (Figures 9-11)\n"
+      "  --sweep ballast    best horizontal speed against ballast, --from..--to cc (Fig. 12-13):\n"
+      "                     cc pumped in (heavy: the best dive); a negative value, out (the\n"
+      "                     best climb); 0 is neutral\n"
+      "  --from X --to X --step X   sweep range (defaults 15..60 by 1 deg; 50..450 by 50 cc)\n"
+      "  --format text|csv  output format (default text)\n"
+      "  --profile FILE     write the hull profile (xi, x_body, radius; m) as CSV\n"
+      "  --calibrate ZETA:ALPHA:VX   a steady dive observed (deg, deg, m/s); give it twice\n"
+      "                     to fit cd_axial and the wing polar to them (prints YAML values)\n"
+      "  --calibrate ZETA:VX a steady dive's horizontal speed, once: fits cd_axial alone,\n"
+      "                     for a vehicle whose lift and moment come from its surfaces\n"
+      "  --stiffness K      with --calibrate: total static pitch stiffness, N m/rad per\n"
+      "                     (m/s)^2, sets wing.cm1 (default -5)\n"
+      "  --thrust RPM:SPEED with --calibrate: fit thruster kt to a level-flight speed\n"
+      "  --modes            for each glide, the modes of the 6-DOF model linearised about\n"
+      "                     it (longitudinal u w q theta, lateral v p r phi), the pitch\n"
+      "                     stiffness and static margin, and the steady turn of the\n"
+      "                     linear model at 1 deg of rudder\n"
+      "  --help             this text\n"
+      "\n" CLI_EXIT_CODES_HELP);
 }
 
 static int write_profile(const plant_model_t *m, const char *path) {
@@ -68,8 +69,8 @@ static void print_header(int csv) {
            "horizontal_m_s,vertical_m_s,horizontal_kn,shifter_mm,shifter_in_range,"
            "cos_sqrt_sin\n");
   else
-    printf("%8s %8s %8s %7s %8s %7s %7s %7s %6s %9s\n", "zeta", "ballast", "net", "alpha",
-           "pitch", "V", "Vx", "Vz", "Vx", "shifter");
+    printf("%8s %8s %8s %7s %8s %7s %7s %7s %6s %9s\n", "zeta", "ballast", "net", "alpha", "pitch",
+           "V", "Vx", "Vz", "Vx", "shifter");
   if (!csv)
     printf("%8s %8s %8s %7s %8s %7s %7s %7s %6s %9s\n", "deg", "cc", "kgf", "deg", "deg", "m/s",
            "m/s", "m/s", "kn", "mm");
@@ -167,18 +168,23 @@ static void glide_why(const plant_model_t *m, double zeta, double ballast, int r
   const char *what = zeta < 0.0 ? "dive" : "climb";
   fflush(stdout); /* the rows so far, before the reason */
   if (fabs(net) <= 1e-9 * mp.weight / m->env.gravity)
-    snprintf(buf, n, "with the engine at %+.0f cc the vehicle is neutral in %.1f kg/m^3 water: "
+    snprintf(buf, n,
+             "with the engine at %+.0f cc the vehicle is neutral in %.1f kg/m^3 water: "
              "it glides neither way (give a ballast other than 0, or none for the engine's full "
-             "range)", ballast * 1e6, m->env.density);
+             "range)",
+             ballast * 1e6, m->env.density);
   else if ((net > 0.0) != (zeta < 0.0)) {
     char amount[32];
-    if (fabs(net) < 0.01) snprintf(amount, sizeof amount, "%.2g g", fabs(net) * 1e3);
-    else snprintf(amount, sizeof amount, "%.3f kgf", fabs(net));
-    snprintf(buf, n, "with the engine at %+.0f cc the vehicle is %s %s in %.1f kg/m^3 water "
-             "(it is trimmed for %.1f kg/m^3): it cannot %s", ballast * 1e6, amount,
-             net > 0.0 ? "heavy" : "light", m->env.density, m->p.trim_density, what);
-  }
-  else
+    if (fabs(net) < 0.01)
+      snprintf(amount, sizeof amount, "%.2g g", fabs(net) * 1e3);
+    else
+      snprintf(amount, sizeof amount, "%.3f kgf", fabs(net));
+    snprintf(buf, n,
+             "with the engine at %+.0f cc the vehicle is %s %s in %.1f kg/m^3 water "
+             "(it is trimmed for %.1f kg/m^3): it cannot %s",
+             ballast * 1e6, amount, net > 0.0 ? "heavy" : "light", m->env.density,
+             m->p.trim_density, what);
+  } else
     snprintf(buf, n, "%s (no angle of attack of the polar gives a %s at %.2f deg)",
              plant_strerror(rc), what, fabs(zeta) / CLI_DEG);
 }
@@ -191,8 +197,10 @@ static int sweep_ballast(const plant_model_t *m, int csv, double from, double to
     fprintf(stderr, "hugbench glide: --step must be positive\n");
     return BENCH_EXIT_USAGE;
   }
-  if (csv) printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
-  else printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
+  if (csv)
+    printf("ballast_cc,ballast_kgf,best_path_angle_deg,alpha_deg,horizontal_m_s,horizontal_kn\n");
+  else
+    printf("%9s %9s %10s %8s %9s %7s\n", "ballast", "weight", "best zeta", "alpha", "Vx max", "Vx");
   if (!csv) printf("%9s %9s %10s %8s %9s %7s\n", "cc", "kgf", "deg", "deg", "m/s", "kn");
   int any = 0;
   for (double b = f0; b <= f1 + 1e-9; b += st) {
@@ -261,7 +269,8 @@ static void print_block(const char *name, const plant_modes_t *b) {
     } else if (fabs(re) < 1e-6) {
       printf("%s 0 (neutral)", i ? ";" : "");
     } else {
-      printf("%s %.3f (%s %.1f s)", i ? ";" : "", re, re < 0.0 ? "time constant" : "DIVERGES, doubling",
+      printf("%s %.3f (%s %.1f s)", i ? ";" : "", re,
+             re < 0.0 ? "time constant" : "DIVERGES, doubling",
              re < 0.0 ? -1.0 / re : log(2.0) / re);
     }
   }
@@ -361,16 +370,16 @@ static void print_shallowest(const plant_model_t *m) {
   for (int side = 0; side < 2; side++) {
     double s = side ? -1.0 : 1.0, z, a, ld;
     if (shallowest(m, s, &z, &a, &ld) == 0)
-      printf("%8s shallowest %s: %.4f deg at an angle of attack of %.2f deg (best L/D %.2f)\n",
-             "", side ? "climb" : "dive", fabs(z) / CLI_DEG, fabs(a) / CLI_DEG, ld);
+      printf("%8s shallowest %s: %.4f deg at an angle of attack of %.2f deg (best L/D %.2f)\n", "",
+             side ? "climb" : "dive", fabs(z) / CLI_DEG, fabs(a) / CLI_DEG, ld);
     else
       printf("%8s shallowest %s: none below the stall (D/L falls up to it)\n", "",
              side ? "climb" : "dive");
   }
 }
 
-static int glide_table(const plant_model_t *m, double *angles, int nang, double bal,
-                       double depth, int csv, int modes) {
+static int glide_table(const plant_model_t *m, double *angles, int nang, double bal, double depth,
+                       int csv, int modes) {
   if (nang == 0) {
     angles[0] = 35.0;
     angles[1] = 30.0;
@@ -384,12 +393,14 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
     int rd = plant_glide_at_ballast(m, zd, -bal, &d);
     int ru = plant_glide_at_ballast(m, zu, bal, &u);
     char why[400];
-    if (rd == PLANT_OK) print_row(&d, csv);
+    if (rd == PLANT_OK)
+      print_row(&d, csv);
     else {
       glide_why(m, zd, -bal, rd, why, sizeof why);
       fprintf(stderr, "hugbench glide: no steady dive at %.2f deg: %s\n", fabs(angles[i]), why);
     }
-    if (ru == PLANT_OK) print_row(&u, csv);
+    if (ru == PLANT_OK)
+      print_row(&u, csv);
     else {
       glide_why(m, zu, bal, ru, why, sizeof why);
       fprintf(stderr, "hugbench glide: no steady climb at %.2f deg: %s\n", fabs(angles[i]), why);
@@ -399,8 +410,8 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
       continue;
     }
     if (!csv)
-      printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "",
-             depth, plant_glide_cycle_distance(&d, &u, depth));
+      printf("%8s cycle distance, surface to %.0f m and back: %.1f m\n", "", depth,
+             plant_glide_cycle_distance(&d, &u, depth));
     if (modes && !csv) {
       print_modes(m, &d);
       print_modes(m, &u);
@@ -414,16 +425,23 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
 }
 
 int cmd_glide(int argc, char **argv) {
-  static const struct option opts[] = {
-      {"vehicle", required_argument, 0, 'v'}, {"density", required_argument, 0, 'r'},
-      {"ballast", required_argument, 0, 'b'}, {"angle", required_argument, 0, 'a'},
-      {"depth", required_argument, 0, 'd'},   {"sweep", required_argument, 0, 's'},
-      {"from", required_argument, 0, 'F'},    {"to", required_argument, 0, 'T'},
-      {"step", required_argument, 0, 'S'},    {"format", required_argument, 0, 'f'},
-      {"profile", required_argument, 0, 'p'}, {"calibrate", required_argument, 0, 'c'},
-      {"stiffness", required_argument, 0, 'k'}, {"thrust", required_argument, 0, 't'},
-      {"modes", no_argument, 0, 'm'},
-      {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
+  static const struct option opts[] = {{"vehicle", required_argument, 0, 'v'},
+                                       {"density", required_argument, 0, 'r'},
+                                       {"ballast", required_argument, 0, 'b'},
+                                       {"angle", required_argument, 0, 'a'},
+                                       {"depth", required_argument, 0, 'd'},
+                                       {"sweep", required_argument, 0, 's'},
+                                       {"from", required_argument, 0, 'F'},
+                                       {"to", required_argument, 0, 'T'},
+                                       {"step", required_argument, 0, 'S'},
+                                       {"format", required_argument, 0, 'f'},
+                                       {"profile", required_argument, 0, 'p'},
+                                       {"calibrate", required_argument, 0, 'c'},
+                                       {"stiffness", required_argument, 0, 'k'},
+                                       {"thrust", required_argument, 0, 't'},
+                                       {"modes", no_argument, 0, 'm'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
   const char *vehicle = CLI_DEFAULT_VEHICLE, *sweep = NULL, *profile = NULL;
   double density = 0.0, ballast_cc = NAN, depth = 200.0, from = NAN, to = NAN, step = NAN;
   double angles[MAX_ANGLES], obs[2][3], stiffness = -5.0, thrust[2];
@@ -432,12 +450,16 @@ int cmd_glide(int argc, char **argv) {
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     int bad = 0;
     switch (c) {
-    case 'v': vehicle = optarg; break;
+    case 'v':
+      vehicle = optarg;
+      break;
     case 'r':
       bad = cli_parse_double("--density", optarg, &density) ||
             cli_check_range("hugbench glide", "--density", density, 900.0, 1100.0, 0, "kg/m^3");
       break;
-    case 'b': bad = cli_parse_double("--ballast", optarg, &ballast_cc); break;
+    case 'b':
+      bad = cli_parse_double("--ballast", optarg, &ballast_cc);
+      break;
     case 'a':
       if (nang == MAX_ANGLES) {
         fprintf(stderr, "hugbench glide: at most %d --angle\n", MAX_ANGLES);
@@ -445,17 +467,32 @@ int cmd_glide(int argc, char **argv) {
       }
       bad = cli_parse_double("--angle", optarg, &angles[nang++]);
       break;
-    case 'd': bad = cli_parse_double("--depth", optarg, &depth); break;
-    case 's': sweep = optarg; break;
-    case 'F': bad = cli_parse_double("--from", optarg, &from); break;
-    case 'T': bad = cli_parse_double("--to", optarg, &to); break;
-    case 'S': bad = cli_parse_double("--step", optarg, &step); break;
-    case 'f':
-      if (!strcmp(optarg, "csv")) csv = 1;
-      else if (!strcmp(optarg, "text")) csv = 0;
-      else bad = (fprintf(stderr, "hugbench glide: --format: text or csv\n"), 1);
+    case 'd':
+      bad = cli_parse_double("--depth", optarg, &depth);
       break;
-    case 'p': profile = optarg; break;
+    case 's':
+      sweep = optarg;
+      break;
+    case 'F':
+      bad = cli_parse_double("--from", optarg, &from);
+      break;
+    case 'T':
+      bad = cli_parse_double("--to", optarg, &to);
+      break;
+    case 'S':
+      bad = cli_parse_double("--step", optarg, &step);
+      break;
+    case 'f':
+      if (!strcmp(optarg, "csv"))
+        csv = 1;
+      else if (!strcmp(optarg, "text"))
+        csv = 0;
+      else
+        bad = (fprintf(stderr, "hugbench glide: --format: text or csv\n"), 1);
+      break;
+    case 'p':
+      profile = optarg;
+      break;
     case 'c':
       if (nobs < 2 && !parse_triplet(optarg, &obs[nobs][0], &obs[nobs][2], NULL)) {
         obs[nobs][1] = NAN; /* ZETA:VX, the drag alone */
@@ -466,7 +503,9 @@ int cmd_glide(int argc, char **argv) {
       }
       nobs++;
       break;
-    case 'k': bad = cli_parse_double("--stiffness", optarg, &stiffness); break;
+    case 'k':
+      bad = cli_parse_double("--stiffness", optarg, &stiffness);
+      break;
     case 't':
       if (parse_triplet(optarg, &thrust[0], &thrust[1], NULL)) {
         fprintf(stderr, "hugbench glide: --thrust RPM:SPEED: '%s'\n", optarg);
@@ -474,9 +513,14 @@ int cmd_glide(int argc, char **argv) {
       }
       have_thrust = 1;
       break;
-    case 'm': modes = 1; break;
-    case 'h': glide_help(); return BENCH_EXIT_OK;
-    default: return BENCH_EXIT_USAGE;
+    case 'm':
+      modes = 1;
+      break;
+    case 'h':
+      glide_help();
+      return BENCH_EXIT_OK;
+    default:
+      return BENCH_EXIT_USAGE;
     }
     if (bad) return BENCH_EXIT_USAGE;
   }
@@ -497,11 +541,12 @@ int cmd_glide(int argc, char **argv) {
   if (rc) return rc;
   const plant_model_t *m = &v.model;
   if (profile && (rc = write_profile(m, profile))) return rc;
-  if (nobs) return run_calibrate(&v, (const double(*)[3])obs, nobs, stiffness,
-                                 have_thrust ? thrust : NULL);
+  if (nobs)
+    return run_calibrate(&v, (const double(*)[3])obs, nobs, stiffness, have_thrust ? thrust : NULL);
 
-  double bmax = fabs(v.params.ballast_min) < fabs(v.params.ballast_max) ? fabs(v.params.ballast_min)
-                                                                        : fabs(v.params.ballast_max);
+  double bmax = fabs(v.params.ballast_min) < fabs(v.params.ballast_max)
+                    ? fabs(v.params.ballast_min)
+                    : fabs(v.params.ballast_max);
   if (!isnan(ballast_cc) && !(fabs(ballast_cc) * 1e-6 <= bmax + 1e-12)) {
     fprintf(stderr, "hugbench glide: --ballast %g cc is beyond %s's buoyancy engine, +/-%.0f cc\n",
             ballast_cc, v.info.name, bmax * 1e6);

@@ -26,54 +26,53 @@ static void on_signal(int sig) {
 }
 
 static void monitor_help(void) {
-  printf(
-      "usage: hugbench monitor [OPTIONS]\n"
-      "       hugbench monitor --list [--timeout S] [DDS OPTIONS]\n"
-      "\n"
-      "Subscribes to the bench runs' DDS topics (dds/README.md) and shows one run's\n"
-      "state live: the first run heard, or --run ID.  A monitor started late gets the\n"
-      "run's latest status and every verdict so far.  It exits when the run ends, on\n"
-      "Ctrl-C, or after --timeout.  Once subscribed (and Ctrl-C handled) it says so on\n"
-      "standard error: \"hugbench monitor: listening (DDS domain N, native names)\".\n"
-      "\n"
-      "On a terminal: a screen redrawn 4 times a second, laid out for the terminal's\n"
-      "width (80 columns, and wider when there is room; TIOCGWINSZ, else COLUMNS):\n"
-      "bench (time, clock, cycles, start), vehicle, actuators, controller (mode, state,\n"
-      "fault bits by name), sensors, the bench's active faults (their names and kinds),\n"
-      "CAN counters, wake latency, checks and every verdict.\n"
-      "Not on a terminal (or --plain): lines, no screen.  A line naming the run; then\n"
-      "at most one line a second, and one at once when the run's state, the active\n"
-      "faults or the controller's state or fault bits change, of key=value fields:\n"
-      "  t (s)  run (running, ended, aborted)  depth (m)  pitch, heading (deg)\n"
-      "  speed (m/s)  ballast (cc)  state, ctl_faults (the controller's; names)\n"
-      "  faults (the bench's active faults)  pass, fail, pending (checks)\n"
-      "(a value with a space is quoted); a line \"check ID RESULT actual ...\" for each\n"
-      "verdict as it falls; at the end \"hugbench monitor: the run ended (completed)\".\n"
-      "\n"
-      "Several runs on one domain (hugbench suite -j N, two benches): the monitor says\n"
-      "so on standard error (and on the screen), names the run it follows, and ignores\n"
-      "the others; --list shows them all, --run ID picks one.\n"
-      "\n"
-      "  --list            list the runs heard on the domain within --timeout S\n"
-      "                    (default 2 s): run id, scenario, start time (UTC), state\n"
-      "                    (of the naming asked for: --ros2-names lists those runs)\n"
-      "  --run ID          follow this run id (default: the first run heard)\n"
-      "  --plain           the line form even on a terminal\n"
-      "  --csv             the vehicle state as CSV on standard output (the columns\n"
-      "                    and decimals of telemetry.csv)\n"
-      "  --timeout S       give up after S seconds without a sample of the run\n"
-      "                    (default: wait); with --list, how long to listen\n"
-      "  --dds-domain N    DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"
-      "  --dds-config URI  Cyclone DDS configuration (XML or file://PATH; default\n"
-      "                    CYCLONEDDS_URI; without either, loopback only, as the\n"
-      "                    bench): for another machine, name its interface and\n"
-      "                    address as a peer\n"
-      "  --ros2-names      the ROS 2 topic and type names (hugbench --ros2-names)\n"
-      "  --help            this text\n"
-      "\n"
-      "Exit status: 0 the run ended, Ctrl-C, or a timeout after its status was heard;\n"
-      "             --list: runs were heard; 1 a timeout with no status heard (--list:\n"
-      "             no run heard); 2 bad command line; 5 DDS cannot start.\n");
+  printf("usage: hugbench monitor [OPTIONS]\n"
+         "       hugbench monitor --list [--timeout S] [DDS OPTIONS]\n"
+         "\n"
+         "Subscribes to the bench runs' DDS topics (dds/README.md) and shows one run's\n"
+         "state live: the first run heard, or --run ID.  A monitor started late gets the\n"
+         "run's latest status and every verdict so far.  It exits when the run ends, on\n"
+         "Ctrl-C, or after --timeout.  Once subscribed (and Ctrl-C handled) it says so on\n"
+         "standard error: \"hugbench monitor: listening (DDS domain N, native names)\".\n"
+         "\n"
+         "On a terminal: a screen redrawn 4 times a second, laid out for the terminal's\n"
+         "width (80 columns, and wider when there is room; TIOCGWINSZ, else COLUMNS):\n"
+         "bench (time, clock, cycles, start), vehicle, actuators, controller (mode, state,\n"
+         "fault bits by name), sensors, the bench's active faults (their names and kinds),\n"
+         "CAN counters, wake latency, checks and every verdict.\n"
+         "Not on a terminal (or --plain): lines, no screen.  A line naming the run; then\n"
+         "at most one line a second, and one at once when the run's state, the active\n"
+         "faults or the controller's state or fault bits change, of key=value fields:\n"
+         "  t (s)  run (running, ended, aborted)  depth (m)  pitch, heading (deg)\n"
+         "  speed (m/s)  ballast (cc)  state, ctl_faults (the controller's; names)\n"
+         "  faults (the bench's active faults)  pass, fail, pending (checks)\n"
+         "(a value with a space is quoted); a line \"check ID RESULT actual ...\" for each\n"
+         "verdict as it falls; at the end \"hugbench monitor: the run ended (completed)\".\n"
+         "\n"
+         "Several runs on one domain (hugbench suite -j N, two benches): the monitor says\n"
+         "so on standard error (and on the screen), names the run it follows, and ignores\n"
+         "the others; --list shows them all, --run ID picks one.\n"
+         "\n"
+         "  --list            list the runs heard on the domain within --timeout S\n"
+         "                    (default 2 s): run id, scenario, start time (UTC), state\n"
+         "                    (of the naming asked for: --ros2-names lists those runs)\n"
+         "  --run ID          follow this run id (default: the first run heard)\n"
+         "  --plain           the line form even on a terminal\n"
+         "  --csv             the vehicle state as CSV on standard output (the columns\n"
+         "                    and decimals of telemetry.csv)\n"
+         "  --timeout S       give up after S seconds without a sample of the run\n"
+         "                    (default: wait); with --list, how long to listen\n"
+         "  --dds-domain N    DDS domain id (default: 0, or CYCLONEDDS_URI's)\n"
+         "  --dds-config URI  Cyclone DDS configuration (XML or file://PATH; default\n"
+         "                    CYCLONEDDS_URI; without either, loopback only, as the\n"
+         "                    bench): for another machine, name its interface and\n"
+         "                    address as a peer\n"
+         "  --ros2-names      the ROS 2 topic and type names (hugbench --ros2-names)\n"
+         "  --help            this text\n"
+         "\n"
+         "Exit status: 0 the run ended, Ctrl-C, or a timeout after its status was heard;\n"
+         "             --list: runs were heard; 1 a timeout with no status heard (--list:\n"
+         "             no run heard); 2 bad command line; 5 DDS cannot start.\n");
 }
 
 /* The CSV columns: telemetry.csv's (hug/rpt_signals.def: names and
@@ -113,7 +112,8 @@ static void csv_header(void) {
   memset(&zero, 0, sizeof zero);
   csv_cells(&zero, c);
   const scn_signal_t *sig = scn_signals(NULL);
-  for (size_t i = 0; i < N_CSV; i++) printf("%s%s", i ? "," : "", sig[c[i].col].name);
+  for (size_t i = 0; i < N_CSV; i++)
+    printf("%s%s", i ? "," : "", sig[c[i].col].name);
 }
 
 static void csv_row(const hugbench_VehicleState *s) {
@@ -160,7 +160,8 @@ static void draw_screen(const mv_view_t *w) {
   fputs(cols != last_cols || rows != last_rows ? "\033[H\033[2J" : "\033[H", stdout);
   last_cols = cols;
   last_rows = rows;
-  for (int i = 0; i < scr.n; i++) printf("%s\033[K\n", scr.line[i]);
+  for (int i = 0; i < scr.n; i++)
+    printf("%s\033[K\n", scr.line[i]);
   fputs("\033[J", stdout);
   fflush(stdout);
 }
@@ -168,7 +169,7 @@ static void draw_screen(const mv_view_t *w) {
 typedef struct {
   int csv, tty, plain, list, picked;
   const char *domain_text;
-  char run[96];       /* the run followed ("" until one is heard) */
+  char run[96]; /* the run followed ("" until one is heard) */
   mv_view_t w;
   mv_runs_t runs;
   int warned;         /* runs that the warnings have named */
@@ -185,7 +186,8 @@ typedef struct {
 static void warn(mon_t *m, const char *msg) {
   if (m->defer_warnings) {
     if (m->n_warnings < 4) snprintf(m->warnings[m->n_warnings++], sizeof m->warnings[0], "%s", msg);
-  } else fprintf(stderr, "hugbench monitor: warning: %s\n", msg);
+  } else
+    fprintf(stderr, "hugbench monitor: warning: %s\n", msg);
 }
 
 /* A warning for each run heard beyond the one followed. */
@@ -216,11 +218,14 @@ static void warn_runs(mon_t *m) {
  * first heard unless --run), takes its samples into the view.  Returns 1
  * when the run's status says it ended. */
 static int take_poll(mon_t *m, const ddspub_take_t *tk, double now) {
-  for (int i = 0; i < tk->n_statuses; i++) mv_runs_status(&m->runs, &tk->statuses[i]);
-  for (int i = 0; i < tk->n_states; i++) mv_runs_note(&m->runs, tk->states[i].run_id);
+  for (int i = 0; i < tk->n_statuses; i++)
+    mv_runs_status(&m->runs, &tk->statuses[i]);
+  for (int i = 0; i < tk->n_states; i++)
+    mv_runs_note(&m->runs, tk->states[i].run_id);
   if (tk->have_sensors) mv_runs_note(&m->runs, tk->sensors.run_id);
   if (tk->have_actuators) mv_runs_note(&m->runs, tk->actuators.run_id);
-  for (int i = 0; i < tk->n_verdicts; i++) mv_runs_note(&m->runs, tk->verdicts[i].run_id);
+  for (int i = 0; i < tk->n_verdicts; i++)
+    mv_runs_note(&m->runs, tk->verdicts[i].run_id);
   if (m->list) return 0;
   if (!m->run[0]) {
     const char *id = tk->n_statuses       ? tk->statuses[0].run_id
@@ -311,18 +316,22 @@ typedef struct {
   ddspub_opts_t o;
   const char *follow; /* --run */
   int plain;
-  double timeout;     /* s; < 0: none */
+  double timeout; /* s; < 0: none */
 } mon_args_t;
 
 /* Parses the command line into a (and m's --csv, --list); -1 to go on, else
  * the exit status. */
 static int monitor_args(int argc, char **argv, mon_args_t *a, mon_t *m) {
-  static const struct option opts[] = {
-      {"dds-domain", required_argument, 0, 'd'}, {"dds-config", required_argument, 0, 'c'},
-      {"ros2-names", no_argument, 0, 'r'},       {"run", required_argument, 0, 'R'},
-      {"csv", no_argument, 0, 'C'},              {"timeout", required_argument, 0, 't'},
-      {"list", no_argument, 0, 'l'},             {"plain", no_argument, 0, 'p'},
-      {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
+  static const struct option opts[] = {{"dds-domain", required_argument, 0, 'd'},
+                                       {"dds-config", required_argument, 0, 'c'},
+                                       {"ros2-names", no_argument, 0, 'r'},
+                                       {"run", required_argument, 0, 'R'},
+                                       {"csv", no_argument, 0, 'C'},
+                                       {"timeout", required_argument, 0, 't'},
+                                       {"list", no_argument, 0, 'l'},
+                                       {"plain", no_argument, 0, 'p'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
   ddspub_opts_default(&a->o);
   a->follow = NULL;
   a->plain = 0;
@@ -339,8 +348,12 @@ static int monitor_args(int argc, char **argv, mon_args_t *a, mon_t *m) {
       }
       a->o.domain = (int)x;
       break;
-    case 'c': a->o.config = optarg; break;
-    case 'r': a->o.naming = DDSPUB_NAMES_ROS2; break;
+    case 'c':
+      a->o.config = optarg;
+      break;
+    case 'r':
+      a->o.naming = DDSPUB_NAMES_ROS2;
+      break;
     case 'R':
       if (!optarg[0] || strlen(optarg) >= sizeof m->run) {
         fprintf(stderr, "hugbench monitor: --run: a run id (1 to %zu characters)\n",
@@ -349,17 +362,26 @@ static int monitor_args(int argc, char **argv, mon_args_t *a, mon_t *m) {
       }
       a->follow = optarg;
       break;
-    case 'C': m->csv = 1; break;
-    case 'l': m->list = 1; break;
-    case 'p': a->plain = 1; break;
+    case 'C':
+      m->csv = 1;
+      break;
+    case 'l':
+      m->list = 1;
+      break;
+    case 'p':
+      a->plain = 1;
+      break;
     case 't':
       if (cli_parse_double("--timeout", optarg, &a->timeout) || !(a->timeout > 0)) {
         fprintf(stderr, "hugbench monitor: --timeout: a positive number of seconds\n");
         return BENCH_EXIT_USAGE;
       }
       break;
-    case 'h': monitor_help(); return BENCH_EXIT_OK;
-    default: return BENCH_EXIT_USAGE;
+    case 'h':
+      monitor_help();
+      return BENCH_EXIT_OK;
+    default:
+      return BENCH_EXIT_USAGE;
     }
   }
   if (optind < argc) {
@@ -379,8 +401,7 @@ static int monitor_args(int argc, char **argv, mon_args_t *a, mon_t *m) {
 
 /* Takes samples and shows them until the run ends, Ctrl-C, the timeout or
  * (--list) the listening time; returns the exit status, *ended set. */
-static int monitor_loop(mon_t *m, ddspub_sub_t *sub, const mon_args_t *a, double t0,
-                        int *ended) {
+static int monitor_loop(mon_t *m, ddspub_sub_t *sub, const mon_args_t *a, double t0, int *ended) {
   static ddspub_take_t tk;
   double since_draw = 0.0;
   const double list_wait = a->timeout > 0 ? a->timeout : LIST_WAIT;
@@ -400,10 +421,12 @@ static int monitor_loop(mon_t *m, ddspub_sub_t *sub, const mon_args_t *a, double
       if (m->picked)
         fprintf(stderr, "hugbench monitor: nothing heard of run %s for %g s\n", a->follow,
                 a->timeout);
-      else fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", a->timeout);
+      else
+        fprintf(stderr, "hugbench monitor: nothing heard for %g s\n", a->timeout);
       return m->w.have_status ? BENCH_EXIT_OK : BENCH_EXIT_FAIL;
     }
-    if (m->csv) fflush(stdout);
+    if (m->csv)
+      fflush(stdout);
     else if (m->plain) {
       plain_update(m, now, *ended);
       fflush(stdout);
@@ -424,7 +447,8 @@ static int monitor_finish(mon_t *m, const mon_args_t *a, int ended, int rc) {
     puts(line);
   }
   if (m->list) {
-    if (m->runs.n) mv_runs_print(stdout, &m->runs);
+    if (m->runs.n)
+      mv_runs_print(stdout, &m->runs);
     else {
       fprintf(stderr, "hugbench monitor: no run heard on %s within %g s\n", m->domain_text,
               a->timeout > 0 ? a->timeout : LIST_WAIT);
@@ -460,8 +484,10 @@ int cmd_monitor(int argc, char **argv) {
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
   static char domain_text[48];
-  if (a.o.domain >= 0) snprintf(domain_text, sizeof domain_text, "DDS domain %d", a.o.domain);
-  else snprintf(domain_text, sizeof domain_text, "the default DDS domain");
+  if (a.o.domain >= 0)
+    snprintf(domain_text, sizeof domain_text, "DDS domain %d", a.o.domain);
+  else
+    snprintf(domain_text, sizeof domain_text, "the default DDS domain");
   m.domain_text = domain_text;
   const char *names = a.o.naming == DDSPUB_NAMES_ROS2 ? "ROS 2" : "native";
   /* ready: whoever started the monitor may start the run (or press Ctrl-C) */

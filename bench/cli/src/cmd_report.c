@@ -35,8 +35,10 @@ static void report_help(void) {
 int cli_write_reports(const char *who, const rpt_run_t *runs, size_t n, const char *dir,
                       const char *junit, const char *html, char *jp, char *hp, size_t pn) {
   int rc = BENCH_EXIT_OK;
-  if ((junit ? snprintf(jp, pn, "%s", junit) >= (int)pn : rpt_path_join(jp, pn, dir, "junit.xml") != 0) ||
-      (html ? snprintf(hp, pn, "%s", html) >= (int)pn : rpt_path_join(hp, pn, dir, "report.html") != 0)) {
+  if ((junit ? snprintf(jp, pn, "%s", junit) >= (int)pn
+             : rpt_path_join(jp, pn, dir, "junit.xml") != 0) ||
+      (html ? snprintf(hp, pn, "%s", html) >= (int)pn
+            : rpt_path_join(hp, pn, dir, "report.html") != 0)) {
     fprintf(stderr, "%s: the JUnit or HTML report's path is too long\n", who);
     return BENCH_EXIT_OUTPUT;
   }
@@ -62,11 +64,20 @@ int cmd_report(int argc, char **argv) {
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
-    case 'j': junit = optarg; break;
-    case 'H': html = optarg; break;
-    case 'o': out = optarg; break;
-    case 'h': report_help(); return BENCH_EXIT_OK;
-    default: return BENCH_EXIT_USAGE;
+    case 'j':
+      junit = optarg;
+      break;
+    case 'H':
+      html = optarg;
+      break;
+    case 'o':
+      out = optarg;
+      break;
+    case 'h':
+      report_help();
+      return BENCH_EXIT_OK;
+    default:
+      return BENCH_EXIT_USAGE;
     }
   }
   int n = argc - optind;
@@ -80,7 +91,8 @@ int cmd_report(int argc, char **argv) {
   for (int i = 0; i < n; i++)
     if (rpt_load_run(argv[optind + i], &runs[i], err, sizeof err) != 0) {
       fprintf(stderr, "hugbench report: %s\n", err);
-      for (int k = 0; k < i; k++) rpt_free_run(&runs[k]);
+      for (int k = 0; k < i; k++)
+        rpt_free_run(&runs[k]);
       free(runs);
       return BENCH_EXIT_INPUT;
     }
@@ -100,12 +112,15 @@ int cmd_report(int argc, char **argv) {
       rc = BENCH_EXIT_OUTPUT;
     }
   } else if (stat(probe, &st) != 0 || !S_ISREG(st.st_mode)) {
-    fprintf(stderr, "hugbench report: %s is not a run directory (no run.json): the report "
-                    "would go there; give --out DIR (or --junit and --html)\n", dir);
+    fprintf(stderr,
+            "hugbench report: %s is not a run directory (no run.json): the report "
+            "would go there; give --out DIR (or --junit and --html)\n",
+            dir);
     rc = BENCH_EXIT_USAGE;
   }
   if (rc != BENCH_EXIT_OK) {
-    for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
+    for (int i = 0; i < n; i++)
+      rpt_free_run(&runs[i]);
     free(runs);
     return rc;
   }
@@ -113,7 +128,8 @@ int cmd_report(int argc, char **argv) {
   rc = cli_write_reports("hugbench report", runs, (size_t)n, dir, junit, html, jpath, hpath,
                          sizeof jpath);
   if (rc == BENCH_EXIT_OK) printf("hugbench report: %d run(s) -> %s, %s\n", n, jpath, hpath);
-  for (int i = 0; i < n; i++) rpt_free_run(&runs[i]);
+  for (int i = 0; i < n; i++)
+    rpt_free_run(&runs[i]);
   free(runs);
   return rc;
 }

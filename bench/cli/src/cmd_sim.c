@@ -73,7 +73,8 @@ static int read_script(const char *path, script_row_t *rows, int max) {
       return -1;
     }
     char *p = line;
-    while (*p == ' ' || *p == '\t') p++;
+    while (*p == ' ' || *p == '\t')
+      p++;
     if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0') continue;
     if (!header) {
       header = 1;
@@ -106,8 +107,7 @@ static int read_script(const char *path, script_row_t *rows, int max) {
       return -1;
     }
     if (v[0] < 0.0 || (n > 0 && v[0] < rows[n - 1].t)) {
-      fprintf(stderr, "hugbench sim: %s:%d: times must be >= 0 and not decreasing\n", path,
-              lineno);
+      fprintf(stderr, "hugbench sim: %s:%d: times must be >= 0 and not decreasing\n", path, lineno);
       fclose(f);
       return -1;
     }
@@ -139,10 +139,10 @@ static void write_row(FILE *f, const plant_model_t *m, const plant_state_t *s) {
           "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,"
           "%.5f,%.5f,%.2f,%.3f,%.3f,%.1f,%.4f\n",
           s->t, s->pos[0], s->pos[1], o.depth, o.altitude, o.roll / CLI_DEG, o.pitch / CLI_DEG,
-          o.yaw / CLI_DEG >= 359.99995 ? o.yaw / CLI_DEG - 360.0 : o.yaw / CLI_DEG, n[0], n[1], n[2], n[3] / CLI_DEG, n[4] / CLI_DEG, n[5] / CLI_DEG,
-          o.speed, o.alpha / CLI_DEG, o.path_angle / CLI_DEG, o.horizontal_speed,
-          o.vertical_speed, s->ballast * 1e6, s->shifter * 1e3, s->rudder / CLI_DEG, s->rpm,
-          plant_energy(m, s));
+          o.yaw / CLI_DEG >= 359.99995 ? o.yaw / CLI_DEG - 360.0 : o.yaw / CLI_DEG, n[0], n[1],
+          n[2], n[3] / CLI_DEG, n[4] / CLI_DEG, n[5] / CLI_DEG, o.speed, o.alpha / CLI_DEG,
+          o.path_angle / CLI_DEG, o.horizontal_speed, o.vertical_speed, s->ballast * 1e6,
+          s->shifter * 1e3, s->rudder / CLI_DEG, s->rpm, plant_energy(m, s));
 }
 
 /* What --summary tells of the run: the path angles of the samples (once a
@@ -182,7 +182,8 @@ static int sim_steps(FILE *f, const plant_model_t *m, plant_state_t *sp, const s
   sum->dist = 0.0;
   sum->n_dive = sum->n_climb = 0;
   for (long i = 0; i <= nsteps; i++) {
-    while (k + 1 < nrows && rows[k + 1].t <= s.t + 1e-9) k++;
+    while (k + 1 < nrows && rows[k + 1].t <= s.t + 1e-9)
+      k++;
     if (i % every == 0) write_row(f, m, &s);
     if (i == nsteps) break;
     double n0 = s.pos[0], e = s.pos[1];
@@ -225,15 +226,33 @@ int cmd_sim(int argc, char **argv) {
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     int bad = 0;
     switch (c) {
-    case 'v': vehicle = optarg; break;
-    case 's': script = optarg; break;
-    case 'o': out = optarg; break;
-    case 'D': bad = cli_parse_double("--duration", optarg, &duration); break;
-    case 't': bad = cli_parse_double("--dt", optarg, &dt); break;
-    case 'r': bad = cli_parse_double("--rate", optarg, &rate); break;
-    case 'd': bad = cli_parse_double("--depth", optarg, &depth); break;
-    case 'R': bad = cli_parse_double("--density", optarg, &density); break;
-    case 'b': bad = cli_parse_double("--seabed", optarg, &seabed); break;
+    case 'v':
+      vehicle = optarg;
+      break;
+    case 's':
+      script = optarg;
+      break;
+    case 'o':
+      out = optarg;
+      break;
+    case 'D':
+      bad = cli_parse_double("--duration", optarg, &duration);
+      break;
+    case 't':
+      bad = cli_parse_double("--dt", optarg, &dt);
+      break;
+    case 'r':
+      bad = cli_parse_double("--rate", optarg, &rate);
+      break;
+    case 'd':
+      bad = cli_parse_double("--depth", optarg, &depth);
+      break;
+    case 'R':
+      bad = cli_parse_double("--density", optarg, &density);
+      break;
+    case 'b':
+      bad = cli_parse_double("--seabed", optarg, &seabed);
+      break;
     case 'c': {
       char extra;
       if (sscanf(optarg, "%lf,%lf%c", &cur[0], &cur[1], &extra) != 2) {
@@ -242,10 +261,17 @@ int cmd_sim(int argc, char **argv) {
       }
       break;
     }
-    case 'S': summary = 1; break;
-    case 'G': over_ground = 1; break;
-    case 'h': sim_help(); return BENCH_EXIT_OK;
-    default: return BENCH_EXIT_USAGE;
+    case 'S':
+      summary = 1;
+      break;
+    case 'G':
+      over_ground = 1;
+      break;
+    case 'h':
+      sim_help();
+      return BENCH_EXIT_OK;
+    default:
+      return BENCH_EXIT_USAGE;
     }
     if (bad) return BENCH_EXIT_USAGE;
   }
@@ -260,8 +286,9 @@ int cmd_sim(int argc, char **argv) {
   /* the body origin starts in the water: above the surface the model has no
    * air to fly in */
   if (cli_check_range("hugbench sim", "--depth", depth, 0.0, 11000.0, 0, "m") ||
-      (seabed != 0.0 && (cli_check_range("hugbench sim", "--seabed", seabed, 0.0, 11000.0, 1, "m") ||
-                         !(seabed > depth)))) {
+      (seabed != 0.0 &&
+       (cli_check_range("hugbench sim", "--seabed", seabed, 0.0, 11000.0, 1, "m") ||
+        !(seabed > depth)))) {
     if (seabed != 0.0 && !(seabed > depth))
       fprintf(stderr, "hugbench sim: --seabed %g m is not below --depth %g m\n", seabed, depth);
     return BENCH_EXIT_USAGE;
@@ -307,10 +334,14 @@ int cmd_sim(int argc, char **argv) {
     double dive = median(sum.dive, sum.n_dive), climb = median(sum.climb, sum.n_climb);
     char d[48] = "none", u[48] = "none";
     /* a minute of samples at least, or it is a transient, not a steady glide */
-    if (sum.n_dive >= 60) snprintf(d, sizeof d, "%.1f deg", dive / CLI_DEG);
-    else if (sum.n_dive) snprintf(d, sizeof d, "not reached (%d s of it)", sum.n_dive);
-    if (sum.n_climb >= 60) snprintf(u, sizeof u, "%.1f deg", climb / CLI_DEG);
-    else if (sum.n_climb) snprintf(u, sizeof u, "not reached (%d s of it)", sum.n_climb);
+    if (sum.n_dive >= 60)
+      snprintf(d, sizeof d, "%.1f deg", dive / CLI_DEG);
+    else if (sum.n_dive)
+      snprintf(d, sizeof d, "not reached (%d s of it)", sum.n_dive);
+    if (sum.n_climb >= 60)
+      snprintf(u, sizeof u, "%.1f deg", climb / CLI_DEG);
+    else if (sum.n_climb)
+      snprintf(u, sizeof u, "not reached (%d s of it)", sum.n_climb);
     fprintf(stderr,
             "hugbench sim: %.0f s simulated; max depth %.1f m; steady dive %s, steady climb %s "
             "(medians of the path angle over the ground below 10 m); horizontal distance "

@@ -31,13 +31,13 @@ typedef struct {
   char dir[PATH_MAX];
   scn_scenario_t s;
   double duration;
-  int status;      /* its exit status, as an exit code; -1 not run */
-  int verdict;     /* 0 pass 1 fail 2 error, from verdicts.json */
+  int status;  /* its exit status, as an exit code; -1 not run */
+  int verdict; /* 0 pass 1 fail 2 error, from verdicts.json */
   int as_expected;
-  char *veh;       /* the vehicle document as --set edited it (NULL: the file) */
+  char *veh; /* the vehicle document as --set edited it (NULL: the file) */
   size_t veh_len;
   char vehicle[PATH_MAX + 16]; /* DIR/vehicle.yaml when veh */
-  char command[4096]; /* the command that reproduces this run */
+  char command[4096];          /* the command that reproduces this run */
 } job_t;
 
 /* The command line of test and suite, once parsed. */
@@ -59,15 +59,15 @@ typedef struct {
     const char *arg[MAX_SETS]; /* as given: "KEY=VALUE" */
     int repeat;
   } set;
-  ses_opts_t dds; /* the DDS and Modbus options of the command line */
+  ses_opts_t dds;                      /* the DDS and Modbus options of the command line */
   int rt_overruns_set, rt_latency_set; /* --max-overruns / --max-latency given: they
                                           override the scenarios' realtime limits */
-  const char *baseline; /* --baseline DIR: each run compared with DIR/<id>/ */
+  const char *baseline;                /* --baseline DIR: each run compared with DIR/<id>/ */
   test_args_t a;
   ses_opts_t o; /* a scenario's run options (checked before anything starts; a job's) */
   job_t jobs[MAX_SCN];
   bench_pool_job_t pool[MAX_SCN]; /* the jobs' records in the pool */
-  char **ifs; /* while the jobs run: the interfaces, progress */
+  char **ifs;                     /* while the jobs run: the interfaces, progress */
   int nif, tty, quiet;
   double next_show;
 } test_cmd_t;
@@ -136,14 +136,12 @@ static void test_help(const char *cmd) {
          "                   defaults): beyond tolerance the scenario fails (exit 1), the\n"
          "                   console and JUnit (testcase 'baseline') name the metrics; the\n"
          "                   comparison is kept as RUN_DIR/compare.json.  A missing\n"
-         "                   baseline: exit 3, nothing started (see hugbench compare --help)\n"
-         CLI_LOCKSTEP_TIMEOUT_HELP
-         CLI_RT_LIMITS_HELP
+         "                   baseline: exit 3, nothing started (see hugbench compare "
+         "--help)\n" CLI_LOCKSTEP_TIMEOUT_HELP CLI_RT_LIMITS_HELP
          "                   (they override a scenario's realtime: limits)\n");
   printf(CLI_CAN_HELP);
   printf("DDS (every run publishes its live state; see hugbench monitor) and Modbus\n"
-         "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n"
-         CLI_DDS_HELP
+         "(bench/MODBUS.md; with -j N, job k serves on PORT + k):\n" CLI_DDS_HELP
          "  --help           this text\n"
          "\n"
          "Exit status: 0 every scenario's verdict is as expected (a scenario that expects to\n"
@@ -151,7 +149,8 @@ static void test_help(const char *cmd) {
          "             is missing or malformed (nothing was started); 4 the output cannot be\n"
          "             written: a run's record is incomplete (its verdict is error, the reports\n"
          "             are written and say where the record stops), or another hugbench writes\n"
-         "             into --out (OUT/.hugbench.lock is locked: nothing was started); 5 a CAN interface is missing; 6 the power supply cannot be\n"
+         "             into --out (OUT/.hugbench.lock is locked: nothing was started); 5 a CAN "
+         "interface is missing; 6 the power supply cannot be\n"
          "             reached or set up; 7 a controller failed a run (in lockstep it stopped\n"
          "             answering, its process ended by itself, or a second sender was on the\n"
          "             bus): that run's verdict is error, with the reason; 8 a real-time\n"
@@ -204,7 +203,8 @@ static int list_dir(const char *dir, char **out, int max) {
   }
   closedir(d);
   if (more) {
-    for (int i = 0; i < n; i++) free(out[i]);
+    for (int i = 0; i < n; i++)
+      free(out[i]);
     errno = E2BIG;
     return -1;
   }
@@ -219,8 +219,10 @@ static void show_progress(const test_cmd_t *t, const bench_pool_t *p) {
     if (p->job[i].state == BENCH_POOL_RUNNING)
       k += snprintf(buf + k, sizeof buf - (size_t)k, " %s %3.0f%% (%.0f/%.0f s)", t->jobs[i].s.id,
                     100.0 * p->job[i].at / t->jobs[i].duration, p->job[i].at, t->jobs[i].duration);
-  if (t->tty) printf("\r\033[K%s", buf);
-  else printf("%s\n", buf);
+  if (t->tty)
+    printf("\r\033[K%s", buf);
+  else
+    printf("%s\n", buf);
   fflush(stdout);
 }
 
@@ -263,7 +265,8 @@ static int run_child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   if (j->veh) { /* the vehicle as --set edited it: the file the run reads and keeps */
     cli_out_t vo;
     FILE *vf = mkdir_p(j->dir) == 0 ? cli_out_open("hugbench", &vo, j->vehicle, 0) : NULL;
-    if (vf == NULL || cli_out_close("hugbench", &vo, fwrite(j->veh, 1, j->veh_len, vf) == j->veh_len) != 0) {
+    if (vf == NULL ||
+        cli_out_close("hugbench", &vo, fwrite(j->veh, 1, j->veh_len, vf) == j->veh_len) != 0) {
       if (vf == NULL) fprintf(stderr, "hugbench: %s: cannot create: %s\n", j->dir, strerror(errno));
       return BENCH_EXIT_OUTPUT;
     }
@@ -288,7 +291,8 @@ static int run_child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
 /* A loader's message without its FILE:LINE:COL (that of the edited document). */
 static const char *without_pos(const char *msg) {
   const char *f = strstr(msg, "field '"), *g;
-  while (f && (g = strstr(f + 1, "field '")) != NULL) f = g; /* the innermost (the vehicle's) */
+  while (f && (g = strstr(f + 1, "field '")) != NULL)
+    f = g; /* the innermost (the vehicle's) */
   return f ? f : msg;
 }
 
@@ -311,10 +315,12 @@ static int check_same_fields(const test_cmd_t *t, const scn_set_t *st, const cha
     for (int q = 0; q < n; q++) {
       if (!scn_set_same_field(in[q].canon, in[n].canon)) continue;
       int seed = q == 0 && (t->set.have_seed || t->set.repeat > 1);
-      fprintf(stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
-              ses_escape(a, sizeof a, t->set.arg[k]), seed ? "--seed" : "--set ",
-              seed ? "" : ses_escape(b, sizeof b, t->set.arg[q - (t->set.have_seed || t->set.repeat > 1)]),
-              in[n].canon);
+      fprintf(
+          stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
+          ses_escape(a, sizeof a, t->set.arg[k]), seed ? "--seed" : "--set ",
+          seed ? ""
+               : ses_escape(b, sizeof b, t->set.arg[q - (t->set.have_seed || t->set.repeat > 1)]),
+          in[n].canon);
       rc = SCN_ESCHEMA;
       break;
     }
@@ -371,7 +377,8 @@ static int load_job(const test_cmd_t *t, job_t *j, int r) {
       cut |= shell_word(j->command, sizeof j->command, "--set") |
              shell_word(j->command, sizeof j->command, t->set.arg[k]);
     if (cut) { /* the record's reproduce line is never a cut command */
-      fprintf(stderr, "hugbench: %s: the command that reproduces the run is longer than %zu bytes\n",
+      fprintf(stderr,
+              "hugbench: %s: the command that reproduces the run is longer than %zu bytes\n",
               j->path, sizeof j->command - 1);
       rc = SCN_ESCHEMA;
     }
@@ -411,7 +418,8 @@ static int load_all(test_cmd_t *t, char **paths, int n, const char *out, char **
       continue;
     }
     j->duration = j->s.duration;
-    if (ses_opts_from_scenario(&t->o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err, sizeof err) != 0) {
+    if (ses_opts_from_scenario(&t->o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err,
+                               sizeof err) != 0) {
       fprintf(stderr, "hugbench: %s\n", err);
       bad = 1;
       continue;
@@ -477,9 +485,9 @@ static int job_ended(void *ctx, bench_pool_t *p, unsigned i) {
   }
   j->status = WIFEXITED(pj->status) ? WEXITSTATUS(pj->status) : 128 + WTERMSIG(pj->status);
   char bmsg[1400] = "";
-  int brc = t->baseline && j->status == 0 ? cli_baseline_check(j->dir, t->baseline, j->s.id,
-                                                               bmsg, sizeof bmsg)
-                                          : 0;
+  int brc = t->baseline && j->status == 0
+                ? cli_baseline_check(j->dir, t->baseline, j->s.id, bmsg, sizeof bmsg)
+                : 0;
   if (brc == BENCH_EXIT_OUTPUT) j->status = brc;
   rpt_run_t r;
   j->verdict = 2;
@@ -499,9 +507,11 @@ static int job_ended(void *ctx, bench_pool_t *p, unsigned i) {
   if (t->tty) printf("\r\033[K");
   printf("%-8s %-28s verdict %-5s (expected %s)%s, %.0f s simulated in %.1f s%s%s%s\n",
          j->as_expected ? "OK" : "NOT OK", j->s.id,
-         j->verdict == 0 ? "pass" : j->verdict == 1 ? "fail" : "error",
-         j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", no_checks ? ", NO CHECKS" : "",
-         pj->at, pj->wall, j->status ? " (the run itself failed" : "", j->status ? reason : "",
+         j->verdict == 0   ? "pass"
+         : j->verdict == 1 ? "fail"
+                           : "error",
+         j->s.expect == SCN_EXPECT_FAIL ? "fail" : "pass", no_checks ? ", NO CHECKS" : "", pj->at,
+         pj->wall, j->status ? " (the run itself failed" : "", j->status ? reason : "",
          j->status ? ")" : "");
   if (!j->as_expected) fputs(failed, stdout);
   if (bmsg[0]) printf("         baseline: %s\n", bmsg);
@@ -523,8 +533,13 @@ static void job_tick(void *ctx, bench_pool_t *p, double now) {
  * SIGTERM to the runner alone, as a CI timeout sends, must end them too);
  * the ones not started are not run (status -1). */
 static void run_jobs(test_cmd_t *t, int n, int jobs) {
-  bench_pool_cfg_t cfg = {.jobs = jobs, .tick_ms = 200, .child_signal = child_signal,
-                          .child = run_child, .ended = job_ended, .tick = job_tick, .ctx = t};
+  bench_pool_cfg_t cfg = {.jobs = jobs,
+                          .tick_ms = 200,
+                          .child_signal = child_signal,
+                          .child = run_child,
+                          .ended = job_ended,
+                          .tick = job_tick,
+                          .ctx = t};
   bench_pool_t pool;
   t->next_show = 0;
   if (bench_pool_init(&pool, &cfg, t->pool, (unsigned)n) == BENCH_POOL_OK) bench_pool_run(&pool);
@@ -552,15 +567,16 @@ static int report_all(const test_cmd_t *t, int n, const char *out, const char *j
     }
     /* never started, or left no record: in the reports as not run, with why */
     if (j->status < 0)
-      snprintf(why, sizeof why, "the suite was interrupted by %s before it started",
-               sig_name(sig));
-    else snprintf(why, sizeof why, "its run (exit %d) left no record: %s", j->status, err);
+      snprintf(why, sizeof why, "the suite was interrupted by %s before it started", sig_name(sig));
+    else
+      snprintf(why, sizeof why, "its run (exit %d) left no record: %s", j->status, err);
     if (j->status < 0) printf("%-8s %-28s (%s)\n", "NOT RUN", j->s.id, why);
     if (rpt_not_run(j->dir, j->s.id, j->s.title, why, &runs[nr]) == 0) nr++;
   }
   char jp[PATH_MAX], hp[PATH_MAX];
   rc = cli_write_reports("hugbench", runs, (size_t)nr, out, junit, html, jp, hp, sizeof jp);
-  for (int i = 0; i < nr; i++) rpt_free_run(&runs[i]);
+  for (int i = 0; i < nr; i++)
+    rpt_free_run(&runs[i]);
   free(runs);
   printf("hugbench: %d of %d scenario(s) as expected in %.1f s%s\n", ok, n,
          bench_pool_now() - t_start, sig ? " (interrupted)" : "");
@@ -596,13 +612,16 @@ static int run_scenarios(test_cmd_t *t, char **paths, int n, const char *out, ch
     struct stat st;
     int w = snprintf(bp, sizeof bp, "%s/%s/run.json", t->baseline, t->jobs[i].s.id);
     if (w < 0 || (size_t)w >= sizeof bp) {
-      fprintf(stderr, "hugbench: --baseline %s: the path is too long\nhugbench: nothing was started\n",
+      fprintf(stderr,
+              "hugbench: --baseline %s: the path is too long\nhugbench: nothing was started\n",
               t->baseline);
       return BENCH_EXIT_INPUT;
     }
     if (stat(bp, &st) != 0) {
-      fprintf(stderr, "hugbench: --baseline: %s: no baseline for %s (%s)\nhugbench: nothing was "
-                      "started\n", bp, t->jobs[i].s.id, strerror(errno));
+      fprintf(stderr,
+              "hugbench: --baseline: %s: no baseline for %s (%s)\nhugbench: nothing was "
+              "started\n",
+              bp, t->jobs[i].s.id, strerror(errno));
       return BENCH_EXIT_INPUT;
     }
   }
@@ -709,11 +728,13 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
   }
   if (bad) {
     fprintf(stderr, "hugbench: nothing was started\n");
-    for (int i = 0; i < n; i++) free(paths[i]); /* list_dir's, none kept */
+    for (int i = 0; i < n; i++)
+      free(paths[i]); /* list_dir's, none kept */
     return -BENCH_EXIT_INPUT;
   }
   qsort(ord, (size_t)m, sizeof ord[0], by_id);
-  for (int i = 0; i < m; i++) idx[i] = (int)(ord[i] - t->jobs);
+  for (int i = 0; i < m; i++)
+    idx[i] = (int)(ord[i] - t->jobs);
   int lo = 0, hi = m;
   if (nshard > 0) {
     lo = (int)((long)(k - 1) * m / nshard);
@@ -721,12 +742,14 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
   }
   char *sel[MAX_SCN];
   int out = 0;
-  for (int i = lo; i < hi; i++) sel[out++] = paths[idx[i]];
+  for (int i = lo; i < hi; i++)
+    sel[out++] = paths[idx[i]];
   if (list) {
     for (int i = lo; i < hi; i++) {
       const scn_scenario_t *s = &t->jobs[idx[i]].s;
       printf("%s\t", s->id);
-      for (unsigned q = 0; q < s->n_tags; q++) printf("%s%s", q ? "," : "", s->tags[q]);
+      for (unsigned q = 0; q < s->n_tags; q++)
+        printf("%s%s", q ? "," : "", s->tags[q]);
       printf("%s\t", s->n_tags ? "" : "-");
       for (unsigned q = 0; q < s->n_requirements; q++)
         printf("%s%s", q ? "," : "", s->requirements[q]);
@@ -735,12 +758,16 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
   }
   /* the paths (list_dir's) that the filter or the shard dropped */
   unsigned char kept[MAX_SCN] = {0};
-  for (int i = lo; i < hi; i++) kept[idx[i]] = 1;
+  for (int i = lo; i < hi; i++)
+    kept[idx[i]] = 1;
   for (int i = 0; i < n; i++)
     if (!kept[i]) free(paths[i]);
-  for (int i = 0; i < out; i++) paths[i] = sel[i];
+  for (int i = 0; i < out; i++)
+    paths[i] = sel[i];
   if (out == 0 && !list) {
-    fprintf(stderr, "hugbench suite: no scenario left by --filter/--shard\nhugbench: nothing was started\n");
+    fprintf(
+        stderr,
+        "hugbench suite: no scenario left by --filter/--shard\nhugbench: nothing was started\n");
     return -BENCH_EXIT_INPUT;
   }
   return out;
@@ -749,7 +776,9 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
 /* One option of test/suite: -1 to go on, else the exit status. */
 static int test_option(test_cmd_t *t, int c, const char *cmd, int suite, test_args_t *a) {
   switch (c) {
-  case 'o': a->out = optarg; break;
+  case 'o':
+    a->out = optarg;
+    break;
   case 'i':
     snprintf(a->iflist, sizeof a->iflist, "%s", optarg);
     for (char *w = strtok(a->iflist, ","); w && a->nif < MAX_IF; w = strtok(NULL, ","))
@@ -769,23 +798,37 @@ static int test_option(test_cmd_t *t, int c, const char *cmd, int suite, test_ar
     a->jobs = (int)v;
     break;
   }
-  case 'J': a->junit = optarg; break;
-  case 'H': a->html = optarg; break;
-  case 'q': a->quiet = 1; break;
-  case 'P': t->dds.psu_desc = optarg; break;
+  case 'J':
+    a->junit = optarg;
+    break;
+  case 'H':
+    a->html = optarg;
+    break;
+  case 'q':
+    a->quiet = 1;
+    break;
+  case 'P':
+    t->dds.psu_desc = optarg;
+    break;
   case 'W': {
     char *end;
     double x = strtod(optarg, &end);
     if (*end || end == optarg || !(x > 0.0 && x < 1e6)) {
-      fprintf(stderr, "hugbench %s: --lockstep-timeout: '%s' is not a positive number of "
-                      "seconds\n", cmd, optarg);
+      fprintf(stderr,
+              "hugbench %s: --lockstep-timeout: '%s' is not a positive number of "
+              "seconds\n",
+              cmd, optarg);
       return BENCH_EXIT_USAGE;
     }
     t->dds.lockstep_timeout = x;
     break;
   }
-  case 'h': test_help(cmd); return BENCH_EXIT_OK;
-  case 0x1306: t->baseline = optarg; break;
+  case 'h':
+    test_help(cmd);
+    return BENCH_EXIT_OK;
+  case 0x1306:
+    t->baseline = optarg;
+    break;
   case 0x1300: {
     char *end;
     errno = 0;
@@ -833,15 +876,20 @@ static int test_option(test_cmd_t *t, int c, const char *cmd, int suite, test_ar
                       "(see hugbench suite --help)\n");
       return BENCH_EXIT_USAGE;
     }
-    if (c == 0x1303) a->list = 1;
-    else if (c == 0x1304) a->filter = optarg;
-    else if (parse_shard(optarg, &a->shard_k, &a->shard_n) != 0) return BENCH_EXIT_USAGE;
+    if (c == 0x1303)
+      a->list = 1;
+    else if (c == 0x1304)
+      a->filter = optarg;
+    else if (parse_shard(optarg, &a->shard_k, &a->shard_n) != 0)
+      return BENCH_EXIT_USAGE;
     break;
   case 0x1100:
   case 0x1101:
     if (cli_rt_limits_option(&t->dds, c, optarg) != 1) return BENCH_EXIT_USAGE;
-    if (c == 0x1100) t->rt_overruns_set = 1;
-    else t->rt_latency_set = 1;
+    if (c == 0x1100)
+      t->rt_overruns_set = 1;
+    else
+      t->rt_latency_set = 1;
     break;
   case 0x1200:
   case 0x1201:
@@ -872,21 +920,25 @@ static int collect_paths(test_cmd_t *t, int argc, char **argv, int suite, const 
     int k = list_dir(argv[i], paths + n, MAX_SCN - n);
     if (k <= 0) { /* nothing kept: what the folders before gave is freed */
       int e = errno;
-      for (int j = 0; j < n; j++) free(paths[j]);
+      for (int j = 0; j < n; j++)
+        free(paths[j]);
       errno = e;
     }
     if (k < 0 && errno == E2BIG) {
-      fprintf(stderr, "hugbench suite: %s: more than %d scenarios in all\nhugbench: nothing was started\n",
+      fprintf(stderr,
+              "hugbench suite: %s: more than %d scenarios in all\nhugbench: nothing was started\n",
               argv[i], MAX_SCN);
       return -BENCH_EXIT_INPUT;
     }
     if (k < 0) {
-      fprintf(stderr, "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
+      fprintf(stderr,
+              "hugbench suite: %s: cannot read the folder: %s\nhugbench: nothing was started\n",
               argv[i], strerror(errno));
       return -BENCH_EXIT_INPUT;
     }
     if (k == 0) {
-      fprintf(stderr, "hugbench suite: %s: no *.yaml scenario in it\nhugbench: nothing was started\n",
+      fprintf(stderr,
+              "hugbench suite: %s: no *.yaml scenario in it\nhugbench: nothing was started\n",
               argv[i]);
       return -BENCH_EXIT_INPUT;
     }
@@ -906,24 +958,33 @@ static int expand_repeats(const test_cmd_t *t, char **paths, int n, const char *
     return -BENCH_EXIT_USAGE;
   }
   for (int i = n - 1; i >= 0; i--)
-    for (int r = t->set.repeat - 1; r >= 0; r--) paths[i * t->set.repeat + r] = paths[i];
+    for (int r = t->set.repeat - 1; r >= 0; r--)
+      paths[i * t->set.repeat + r] = paths[i];
   return n * t->set.repeat;
 }
 
 static int test_with(test_cmd_t *t, int argc, char **argv, int suite) {
   const char *cmd = suite ? "suite" : "test";
-  static const struct option opts[] = {
-      {"out", required_argument, 0, 'o'},  {"if", required_argument, 0, 'i'},
-      {"jobs", required_argument, 0, 'j'}, {"junit", required_argument, 0, 'J'},
-      {"html", required_argument, 0, 'H'}, {"quiet", no_argument, 0, 'q'},
-      {"help", no_argument, 0, 'h'},       {"psu", required_argument, 0, 'P'},
-      {"lockstep-timeout", required_argument, 0, 'W'},
-      {"seed", required_argument, 0, 0x1300}, {"set", required_argument, 0, 0x1301},
-      {"repeat", required_argument, 0, 0x1302}, {"list", no_argument, 0, 0x1303},
-      {"filter", required_argument, 0, 0x1304}, {"shard", required_argument, 0, 0x1305},
-      {"baseline", required_argument, 0, 0x1306},
-      CLI_DDS_LONGOPTS,                    CLI_RT_LIMITS_LONGOPTS, CLI_CAN_LONGOPTS,
-      {0, 0, 0, 0}};
+  static const struct option opts[] = {{"out", required_argument, 0, 'o'},
+                                       {"if", required_argument, 0, 'i'},
+                                       {"jobs", required_argument, 0, 'j'},
+                                       {"junit", required_argument, 0, 'J'},
+                                       {"html", required_argument, 0, 'H'},
+                                       {"quiet", no_argument, 0, 'q'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {"psu", required_argument, 0, 'P'},
+                                       {"lockstep-timeout", required_argument, 0, 'W'},
+                                       {"seed", required_argument, 0, 0x1300},
+                                       {"set", required_argument, 0, 0x1301},
+                                       {"repeat", required_argument, 0, 0x1302},
+                                       {"list", no_argument, 0, 0x1303},
+                                       {"filter", required_argument, 0, 0x1304},
+                                       {"shard", required_argument, 0, 0x1305},
+                                       {"baseline", required_argument, 0, 0x1306},
+                                       CLI_DDS_LONGOPTS,
+                                       CLI_RT_LIMITS_LONGOPTS,
+                                       CLI_CAN_LONGOPTS,
+                                       {0, 0, 0, 0}};
   test_args_t *a = &t->a;
   ses_opts_default(&t->dds);
   a->out = "test-runs";
@@ -945,11 +1006,16 @@ static int test_with(test_cmd_t *t, int argc, char **argv, int suite) {
   /* a suite's paths are its own (the folders' names, allocated); a test's
    * are the command line's */
   int n_owned = suite ? n : 0, rc;
-  for (int i = 0; i < n_owned; i++) owned[i] = paths[i];
-  if (a->list) rc = BENCH_EXIT_OK;
-  else if ((n = expand_repeats(t, paths, n, cmd)) < 0) rc = -n;
-  else rc = run_scenarios(t, paths, n, a->out, a->ifs, a->nif, a->jobs, a->junit, a->html, a->quiet);
-  for (int i = 0; i < n_owned; i++) free(owned[i]);
+  for (int i = 0; i < n_owned; i++)
+    owned[i] = paths[i];
+  if (a->list)
+    rc = BENCH_EXIT_OK;
+  else if ((n = expand_repeats(t, paths, n, cmd)) < 0)
+    rc = -n;
+  else
+    rc = run_scenarios(t, paths, n, a->out, a->ifs, a->nif, a->jobs, a->junit, a->html, a->quiet);
+  for (int i = 0; i < n_owned; i++)
+    free(owned[i]);
   return rc;
 }
 
@@ -960,7 +1026,8 @@ static int test_main(int argc, char **argv, int suite) {
     return BENCH_EXIT_OUTPUT;
   }
   int rc = test_with(t, argc, argv, suite);
-  for (int i = 0; i < MAX_SCN; i++) free(t->jobs[i].veh);
+  for (int i = 0; i < MAX_SCN; i++)
+    free(t->jobs[i].veh);
   free(t);
   return rc;
 }

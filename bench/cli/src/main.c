@@ -9,27 +9,28 @@
 #include "cli.h"
 
 static void usage(FILE *f) {
-  fprintf(f,
-          "usage: hugbench COMMAND [OPTIONS]\n"
-          "\n"
-          "Commands:\n"
-          "  glide   steady-glide analysis of a vehicle: table, sweeps, calibration\n"
-          "  sim     open-loop 6-DOF simulation with scripted actuator commands (CSV out)\n"
-          "  run     the HIL bench in closed loop with a controller over CAN\n"
-          "  report  run directories -> JUnit XML and one self-contained HTML report\n"
-          "  compare two run directories: metric deltas against tolerances, a verdict\n"
-          "  test    run scenario files: checks, verdicts, run directories and the report\n"
-          "  suite   run every scenario of a folder, -j N in parallel, with progress\n"
-          "  campaign  sweeps and Monte Carlo campaigns of runs, locally or on Slurm\n"
-          "  monitor the live state of a run, from DDS (terminal view or CSV)\n"
-          "  modbus-map  the Modbus register map that --modbus serves\n"
-          "  dbc     the CAN protocol as a DBC file; its bus load\n"
-          "\n"
-          "'hugbench COMMAND --help' describes each command.\n" CLI_EXIT_CODES_HELP
-          "run, test and suite also: 5 the CAN interface is missing or unusable; 6 the\n"
-          "             power supply cannot be reached; 7 the controller failed the run\n"
-          "             (in lockstep it stopped answering, its process ended by itself, or a\n"
-          "             second sender was on the bus); campaign --slurm: 9 Slurm is not reachable.\n");
+  fprintf(
+      f,
+      "usage: hugbench COMMAND [OPTIONS]\n"
+      "\n"
+      "Commands:\n"
+      "  glide   steady-glide analysis of a vehicle: table, sweeps, calibration\n"
+      "  sim     open-loop 6-DOF simulation with scripted actuator commands (CSV out)\n"
+      "  run     the HIL bench in closed loop with a controller over CAN\n"
+      "  report  run directories -> JUnit XML and one self-contained HTML report\n"
+      "  compare two run directories: metric deltas against tolerances, a verdict\n"
+      "  test    run scenario files: checks, verdicts, run directories and the report\n"
+      "  suite   run every scenario of a folder, -j N in parallel, with progress\n"
+      "  campaign  sweeps and Monte Carlo campaigns of runs, locally or on Slurm\n"
+      "  monitor the live state of a run, from DDS (terminal view or CSV)\n"
+      "  modbus-map  the Modbus register map that --modbus serves\n"
+      "  dbc     the CAN protocol as a DBC file; its bus load\n"
+      "\n"
+      "'hugbench COMMAND --help' describes each command.\n" CLI_EXIT_CODES_HELP
+      "run, test and suite also: 5 the CAN interface is missing or unusable; 6 the\n"
+      "             power supply cannot be reached; 7 the controller failed the run\n"
+      "             (in lockstep it stopped answering, its process ended by itself, or a\n"
+      "             second sender was on the bus); campaign --slurm: 9 Slurm is not reachable.\n");
 }
 
 int main(int argc, char **argv) {

@@ -24,7 +24,9 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
     }
     o->dds_opts.domain = (int)x;
     return 1;
-  case 0x1002: o->dds_opts.config = arg; return 1;
+  case 0x1002:
+    o->dds_opts.config = arg;
+    return 1;
   case 0x1003:
     x = strtod(arg, &end);
     if (*end || !(x > 0 && x <= 1000)) {
@@ -34,13 +36,19 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
     o->dds_rate = x;
     return 1;
   /* --ros2-names with --native-names, in either order: both namings */
-  case 0x1004: o->dds_opts.naming = o->dds_native ? DDSPUB_NAMES_BOTH : DDSPUB_NAMES_ROS2; return 1;
+  case 0x1004:
+    o->dds_opts.naming = o->dds_native ? DDSPUB_NAMES_BOTH : DDSPUB_NAMES_ROS2;
+    return 1;
   case 0x100D:
     o->dds_native = 1;
     if (o->dds_opts.naming == DDSPUB_NAMES_ROS2) o->dds_opts.naming = DDSPUB_NAMES_BOTH;
     return 1;
-  case 0x1005: o->dds = 0; return 1;
-  case 0x1006: o->modbus = 1; return 1;
+  case 0x1005:
+    o->dds = 0;
+    return 1;
+  case 0x1006:
+    o->modbus = 1;
+    return 1;
   case 0x1007: {
     const char *colon = strrchr(arg, ':');
     long port = colon ? strtol(colon + 1, &end, 10) : -1;
@@ -56,8 +64,10 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
     return 1;
   }
   case 0x1009:
-    if (!strcmp(arg, "wall")) o->trace_clock = SES_TRACE_WALL;
-    else if (!strcmp(arg, "sim")) o->trace_clock = SES_TRACE_SIM;
+    if (!strcmp(arg, "wall"))
+      o->trace_clock = SES_TRACE_WALL;
+    else if (!strcmp(arg, "sim"))
+      o->trace_clock = SES_TRACE_SIM;
     else {
       fprintf(stderr, "hugbench: --trace-clock: '%s' is not wall or sim\n", arg);
       return -1;
@@ -120,10 +130,13 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
               code == 0x100B ? "--modbus-idle" : "--max-pause", arg);
       return -1;
     }
-    if (code == 0x100B) o->mb_idle = x;
-    else o->max_pause = x;
+    if (code == 0x100B)
+      o->mb_idle = x;
+    else
+      o->max_pause = x;
     return 1;
-  default: return 0;
+  default:
+    return 0;
   }
 }
 
@@ -169,23 +182,32 @@ int cli_can_option(ses_opts_t *o, int code, const char *arg) {
   return 1;
 }
 
-
 int cli_exit_code(int status, int sig) {
   switch (status) {
-  case SES_OK: return BENCH_EXIT_OK;
-  case SES_EOPTS: return BENCH_EXIT_USAGE;
-  case SES_EINPUT: return BENCH_EXIT_INPUT;
+  case SES_OK:
+    return BENCH_EXIT_OK;
+  case SES_EOPTS:
+    return BENCH_EXIT_USAGE;
+  case SES_EINPUT:
+    return BENCH_EXIT_INPUT;
   case SES_EOUTPUT:
-  case SES_ERECORD: return BENCH_EXIT_OUTPUT;
-  case SES_ECAN: return BENCH_EXIT_CAN;
-  case SES_EINSTRUMENT: return BENCH_EXIT_INSTRUMENT;
-  case SES_ECONTROLLER: return BENCH_EXIT_CONTROLLER;
-  case SES_ENOTRT: return BENCH_EXIT_REALTIME;
-  case SES_EINTR: return BENCH_EXIT_SIGNAL + sig;
+  case SES_ERECORD:
+    return BENCH_EXIT_OUTPUT;
+  case SES_ECAN:
+    return BENCH_EXIT_CAN;
+  case SES_EINSTRUMENT:
+    return BENCH_EXIT_INSTRUMENT;
+  case SES_ECONTROLLER:
+    return BENCH_EXIT_CONTROLLER;
+  case SES_ENOTRT:
+    return BENCH_EXIT_REALTIME;
+  case SES_EINTR:
+    return BENCH_EXIT_SIGNAL + sig;
   case SES_EFAIL:
   case SES_ENOTDONE:
   case SES_ENOMEM:
-  default: return BENCH_EXIT_FAIL;
+  default:
+    return BENCH_EXIT_FAIL;
   }
 }
 

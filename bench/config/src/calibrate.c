@@ -44,12 +44,14 @@ static int solve4(double A[4][4], double b[4]) {
     b[piv] = t;
     for (int i = c + 1; i < 4; i++) {
       double f = A[i][c] / A[c][c];
-      for (int j = c; j < 4; j++) A[i][j] -= f * A[c][j];
+      for (int j = c; j < 4; j++)
+        A[i][j] -= f * A[c][j];
       b[i] -= f * b[c];
     }
   }
   for (int i = 3; i >= 0; i--) {
-    for (int j = i + 1; j < 4; j++) b[i] -= A[i][j] * b[j];
+    for (int j = i + 1; j < 4; j++)
+      b[i] -= A[i][j] * b[j];
     b[i] /= A[i][i];
   }
   return 0;
@@ -73,14 +75,17 @@ int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide
       xp[j] += h;
       rc = residuals(p, env, xp, obs, rp);
       if (rc != PLANT_OK) return rc;
-      for (int i = 0; i < 4; i++) J[i][j] = (rp[i] - r[i]) / h;
+      for (int i = 0; i < 4; i++)
+        J[i][j] = (rp[i] - r[i]) / h;
     }
-    for (int i = 0; i < 4; i++) step[i] = -r[i];
+    for (int i = 0; i < 4; i++)
+      step[i] = -r[i];
     if (solve4(J, step) != 0) return PLANT_ENOCONV;
     /* backtracking: halve the step until the residual falls */
     double lam = 1.0, rn[4], xn[4];
     for (;;) {
-      for (int i = 0; i < 4; i++) xn[i] = x[i] + lam * step[i];
+      for (int i = 0; i < 4; i++)
+        xn[i] = x[i] + lam * step[i];
       rc = residuals(p, env, xn, obs, rn);
       if (rc == PLANT_OK && norm4(rn) < norm4(r)) break;
       lam *= 0.5;
@@ -111,7 +116,8 @@ int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide
   out->wing_cl2 = q.wing_cl2;
   out->wing_cd2 = q.wing_cd2;
   out->wing_cm1 = q.wing_cm1;
-  for (int i = 0; i < 4; i++) out->residual[i] = r[i];
+  for (int i = 0; i < 4; i++)
+    out->residual[i] = r[i];
   out->iterations = it;
   return PLANT_OK;
 }

@@ -49,11 +49,16 @@ const char *mbio_psu_kind_name(mbio_psu_kind_t k) {
 
 const char *mbio_psu_op_name(int op) {
   switch (op) {
-  case MBIO_PSU_OP_OUTPUT: return "output";
-  case MBIO_PSU_OP_VOLTAGE: return "voltage";
-  case MBIO_PSU_OP_CURRENT_LIMIT: return "current_limit";
-  case MBIO_PSU_OP_READ: return "read";
-  default: return "?";
+  case MBIO_PSU_OP_OUTPUT:
+    return "output";
+  case MBIO_PSU_OP_VOLTAGE:
+    return "voltage";
+  case MBIO_PSU_OP_CURRENT_LIMIT:
+    return "current_limit";
+  case MBIO_PSU_OP_READ:
+    return "read";
+  default:
+    return "?";
   }
 }
 

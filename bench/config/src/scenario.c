@@ -72,7 +72,7 @@ static const struct {
     {NULL, "seabed", 0, 11000, 1, 0, " m"},
     {NULL, "hb_timeout", 0, 3600, 1, 0, " s"},
     {"", "duration", 0, SCN_MAX_DURATION, 0, 0, " s"}, /* every fault's */
-#define FAULT_PARAM(fault, key, lo, hi, lo_open, hi_open, unit, def) \
+#define FAULT_PARAM(fault, key, lo, hi, lo_open, hi_open, unit, def)                               \
   {#fault, #key, lo, hi, lo_open, hi_open, unit},
 #include "hug/bench_scenario_faults.def"
 };
@@ -242,25 +242,22 @@ static const cyaml_schema_field_t k_env[] = {
     CYAML_FIELD_SEQUENCE("current", OPT, raw_env_t, current, &k_cur_entry, 0, SCN_MAX_CURRENT),
     STR("water", OPT, raw_env_t, water, SCN_PATH_MAX - 1), CYAML_FIELD_END};
 
-static const cyaml_schema_field_t k_init[] = {Q("depth", REQ, raw_init_t, depth),
-                                              Q("ballast", REQ, raw_init_t, ballast),
-                                              Q("shifter", OPT, raw_init_t, shifter),
-                                              STR("start", OPT, raw_init_t, start, 31),
-                                              CYAML_FIELD_END};
+static const cyaml_schema_field_t k_init[] = {
+    Q("depth", REQ, raw_init_t, depth), Q("ballast", REQ, raw_init_t, ballast),
+    Q("shifter", OPT, raw_init_t, shifter), STR("start", OPT, raw_init_t, start, 31),
+    CYAML_FIELD_END};
 
 static const cyaml_strval_t k_kinds[] = {
     {"reference", SCN_CTRL_REFERENCE}, {"external", SCN_CTRL_EXTERNAL}, {"none", SCN_CTRL_NONE}};
-static const cyaml_strval_t k_missions[] = {
-    {"glide", SCN_MISSION_GLIDE}, {"thruster", SCN_MISSION_THRUSTER}, {"hybrid", SCN_MISSION_HYBRID}};
-static const cyaml_strval_t k_actions[] = {{"fault_on", SCN_ACT_FAULT_ON},
-                                           {"fault_off", SCN_ACT_FAULT_OFF},
-                                           {"mission", SCN_ACT_MISSION},
-                                           {"set", SCN_ACT_SET},
-                                           {"power_on", SCN_ACT_POWER_ON},
-                                           {"power_off", SCN_ACT_POWER_OFF},
-                                           {"set_voltage", SCN_ACT_SET_VOLTAGE},
-                                           {"set_current_limit", SCN_ACT_SET_CURRENT_LIMIT},
-                                           {"brownout", SCN_ACT_BROWNOUT}};
+static const cyaml_strval_t k_missions[] = {{"glide", SCN_MISSION_GLIDE},
+                                            {"thruster", SCN_MISSION_THRUSTER},
+                                            {"hybrid", SCN_MISSION_HYBRID}};
+static const cyaml_strval_t k_actions[] = {
+    {"fault_on", SCN_ACT_FAULT_ON},       {"fault_off", SCN_ACT_FAULT_OFF},
+    {"mission", SCN_ACT_MISSION},         {"set", SCN_ACT_SET},
+    {"power_on", SCN_ACT_POWER_ON},       {"power_off", SCN_ACT_POWER_OFF},
+    {"set_voltage", SCN_ACT_SET_VOLTAGE}, {"set_current_limit", SCN_ACT_SET_CURRENT_LIMIT},
+    {"brownout", SCN_ACT_BROWNOUT}};
 static const cyaml_strval_t k_check_kinds[] = {
     {"always", SCN_CHECK_ALWAYS}, {"eventually", SCN_CHECK_EVENTUALLY},
     {"at_end", SCN_CHECK_AT_END}, {"max", SCN_CHECK_MAX},
@@ -279,9 +276,11 @@ static const cyaml_schema_field_t k_ctrl[] = {
 
 static const cyaml_schema_field_t k_psu[] = {
     STR("description", REQ, raw_psu_t, description, SCN_PATH_MAX - 1),
-    Q("voltage", REQ, raw_psu_t, voltage), Q("current_limit", REQ, raw_psu_t, current_limit),
+    Q("voltage", REQ, raw_psu_t, voltage),
+    Q("current_limit", REQ, raw_psu_t, current_limit),
     Q("board_min_voltage", OPT, raw_psu_t, board_min_voltage),
-    Q("read_period", OPT, raw_psu_t, read_period), CYAML_FIELD_END};
+    Q("read_period", OPT, raw_psu_t, read_period),
+    CYAML_FIELD_END};
 static const cyaml_schema_field_t k_instr[] = {
     CYAML_FIELD_MAPPING_PTR("power_supply", OPT, raw_instr_t, power_supply, k_psu),
     CYAML_FIELD_END};
@@ -315,9 +314,9 @@ static const cyaml_schema_field_t k_check[] = {
 static const cyaml_schema_value_t k_check_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_check_t, k_check)};
 
-static const cyaml_schema_field_t k_rt[] = {
-    STR("max_overruns", OPT, raw_rt_t, max_overruns, 31),
-    Q("max_latency", OPT, raw_rt_t, max_latency), CYAML_FIELD_END};
+static const cyaml_schema_field_t k_rt[] = {STR("max_overruns", OPT, raw_rt_t, max_overruns, 31),
+                                            Q("max_latency", OPT, raw_rt_t, max_latency),
+                                            CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_top[] = {
     STR("format", REQ, raw_t, format, 16),
@@ -339,7 +338,8 @@ static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_SEQUENCE("checks", REQ, raw_t, checks, &k_check_entry, 1, SCN_MAX_CHECKS),
     CYAML_FIELD_END};
 
-static const cyaml_schema_value_t k_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
+static const cyaml_schema_value_t k_schema = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
 
 /* ======================================================================
  * Loader, positions, messages (hug/bench_yaml.h: passes 1 and 2)
@@ -371,7 +371,9 @@ static const byaml_mark_t *find_mark(const loader_t *ld, const char *path) {
   return byaml_find(&ld->y, path);
 }
 
-static int present(const loader_t *ld, const char *path) { return find_mark(ld, path) != NULL; }
+static int present(const loader_t *ld, const char *path) {
+  return find_mark(ld, path) != NULL;
+}
 
 /* ======================================================================
  * Pass 2: libcyaml's error log -> a message
@@ -435,8 +437,8 @@ static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_
                    "signal '%s' comes from the bench power supply and this scenario has none "
                    "(instruments.power_supply): it can never be evaluated",
                    name);
-  if (ck == SCN_CTRL_NONE && (k_signals[i].source == SCN_SRC_COMMAND ||
-                              k_signals[i].source == SCN_SRC_CONTROLLER))
+  if (ck == SCN_CTRL_NONE &&
+      (k_signals[i].source == SCN_SRC_COMMAND || k_signals[i].source == SCN_SRC_CONTROLLER))
     return fail_at(ld, SCN_ECHECK, field,
                    "signal '%s' comes from a controller and this scenario has none "
                    "(controller.kind: none): it can never be evaluated",
@@ -598,8 +600,7 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
     if (!is_ident(key) || strlen(key) >= SCN_ID_MAX)
       return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a parameter name", key);
     if (e->n_params == SCN_MAX_PARAMS)
-      return fail_at(ld, SCN_ERANGE, mk->path, "at most %d parameters per event",
-                     SCN_MAX_PARAMS);
+      return fail_at(ld, SCN_ERANGE, mk->path, "at most %d parameters per event", SCN_MAX_PARAMS);
     byaml_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
     e->params[e->n_params++].value = v;
   }
@@ -629,16 +630,14 @@ static int window_bound(loader_t *ld, const char *field, const char *text, doubl
 
 /* A check's `requirements`: identifiers, each one of the scenario's own
  * (the scenario's list is what it covers; a check names which of them). */
-static int check_requirements(loader_t *ld, const raw_check_t *rc, unsigned i,
-                              scn_scenario_t *s) {
+static int check_requirements(loader_t *ld, const raw_check_t *rc, unsigned i, scn_scenario_t *s) {
   char f[PATH_MAX_];
   scn_check_t *c = &s->checks[i];
   for (unsigned k = 0; k < rc->requirements_count; k++) {
     const char *id = rc->requirements[k];
     unsigned j = 0;
     snprintf(f, sizeof f, "checks[%u].requirements[%u]", i, k);
-    if (!is_ident(id))
-      return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", id);
+    if (!is_ident(id)) return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", id);
     while (j < s->n_requirements && strcmp(s->requirements[j], id) != 0)
       j++;
     if (j == s->n_requirements)
@@ -678,8 +677,7 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   snprintf(f, sizeof f, "checks[%u]", i);
   if (banded) {
     if (rc->signal == NULL)
-      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'signal'",
-                     k_check_kinds[rc->kind].str);
+      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'signal'", k_check_kinds[rc->kind].str);
     if (rc->band == NULL)
       return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'band: [lo, hi]'",
                      k_check_kinds[rc->kind].str);
@@ -698,17 +696,21 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                                                           : "no unit (a flag or a code)",
                      k_signals[c->signal].unit[0] != '\0' ? "'" : "");
     if (rc->from_event != NULL || rc->to_event != NULL || rc->limit != NULL)
-      return fail_at(ld, SCN_ECHECK, rc->from_event != NULL ? F("from_event")
-                                     : rc->to_event != NULL ? F("to_event")
-                                                            : F("limit"),
+      return fail_at(ld, SCN_ECHECK,
+                     rc->from_event != NULL ? F("from_event")
+                     : rc->to_event != NULL ? F("to_event")
+                                            : F("limit"),
                      "from_event, to_event and limit belong to time_between checks");
   } else {
     if (rc->from_event == NULL || rc->to_event == NULL || rc->limit == NULL)
-      return fail_at(ld, SCN_ECHECK, f, "a time_between check needs from_event, to_event and "
-                                        "limit");
+      return fail_at(ld, SCN_ECHECK, f,
+                     "a time_between check needs from_event, to_event and "
+                     "limit");
     if (rc->signal != NULL || rc->band != NULL || rc->unit != NULL)
       return fail_at(ld, SCN_ECHECK,
-                     rc->signal != NULL ? F("signal") : rc->band != NULL ? F("band") : F("unit"),
+                     rc->signal != NULL ? F("signal")
+                     : rc->band != NULL ? F("band")
+                                        : F("unit"),
                      "a time_between check has no signal, band or unit (it measures time)");
     TRY(parse_ref(ld, F("from_event"), rc->from_event, s->controller, &c->from));
     TRY(parse_ref(ld, F("to_event"), rc->to_event, s->controller, &c->to));
@@ -723,8 +725,7 @@ static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     TRY(window_bound(ld, g, rc->window[0], s->duration, &c->t0));
     snprintf(g, sizeof g, "checks[%u].window[1]", i);
     TRY(window_bound(ld, g, rc->window[1], s->duration, &c->t1));
-    if (c->t0 < 0.0)
-      return fail_at(ld, SCN_ERANGE, F("window"), "window starts before 0 s");
+    if (c->t0 < 0.0) return fail_at(ld, SCN_ERANGE, F("window"), "window starts before 0 s");
     if (!(c->t0 < c->t1))
       return fail_at(ld, SCN_ERANGE, F("window"), "window [%g, %g] s is empty", c->t0, c->t1);
     if (c->t0 >= s->duration || c->t1 > s->duration)
@@ -870,7 +871,8 @@ int scn_mission_parse(const char *text, double *v, char *err, size_t errlen) {
       return snprintf(err, errlen,
                       "'%s %s' is not one of --heading DEG [0, 360), --depth M (0, 655], "
                       "--angle DEG (0, 90), --surface, --resume",
-                      t, val), -1;
+                      t, val),
+             -1;
     }
   }
   if (command == 1 && fields == 0) return snprintf(err, errlen, "'%s' commands nothing", text), -1;
@@ -921,8 +923,8 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     e->has_at = 1;
     TRY(quantity(ld, F("at"), re->at, BENCH_DIM_TIME, &e->at));
     if (e->at < 0.0 || e->at > s->duration)
-      return fail_at(ld, SCN_ERANGE, F("at.value"), "at %g s is outside the run [0, %g] s",
-                     e->at, s->duration);
+      return fail_at(ld, SCN_ERANGE, F("at.value"), "at %g s is outside the run [0, %g] s", e->at,
+                     s->duration);
   } else {
     TRY(parse_cond(ld, F("when"), re->when, s->controller, &e->when));
   }
@@ -963,10 +965,11 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                    "(instruments.power_supply)",
                    k_action_names[e->action]);
   char fparams[256];
-  const char *known = e->action == SCN_ACT_SET         ? known_params(-1, fparams, sizeof fparams)
-                      : e->action == SCN_ACT_FAULT_ON  ? known_params(e->fault, fparams, sizeof fparams)
-                      : is_psu                         ? k_psu_params[e->action - SCN_ACT_POWER_ON]
-                                                       : "";
+  const char *known = e->action == SCN_ACT_SET ? known_params(-1, fparams, sizeof fparams)
+                      : e->action == SCN_ACT_FAULT_ON
+                          ? known_params(e->fault, fparams, sizeof fparams)
+                      : is_psu ? k_psu_params[e->action - SCN_ACT_POWER_ON]
+                               : "";
   for (unsigned p = 0; p < e->n_params; p++)
     if (!word_in(known, e->params[p].key)) {
       char pf[80];
@@ -976,10 +979,9 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
       if (known[0] == '\0')
         return fail_at(ld, SCN_ESIGNAL, pf, "'%s': a %s event takes no parameters",
                        e->params[p].key, k_action_names[e->action]);
-      return fail_at(ld, SCN_ESIGNAL, pf, "'%s' is not a parameter of %s (known: %s)",
-                     e->params[p].key,
-                     e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : k_action_names[e->action],
-                     known);
+      return fail_at(
+          ld, SCN_ESIGNAL, pf, "'%s' is not a parameter of %s (known: %s)", e->params[p].key,
+          e->action == SCN_ACT_FAULT_ON ? k_faults[e->fault] : k_action_names[e->action], known);
     }
   if (e->action == SCN_ACT_SET || e->action == SCN_ACT_FAULT_ON) TRY(check_ranges(ld, i, e));
   if (is_psu) TRY(check_psu_event(ld, i, e, s));
@@ -1002,8 +1004,7 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     return fail_at(ld, SCN_ESCHEMA, "format", "format '%s' is not known; this loader reads 1",
                    r->format);
   if (!is_ident(r->id))
-    return fail_at(ld, SCN_ESCHEMA, "id",
-                   "'%s' is not an identifier (" SCN_IDENT_RULE ")", r->id);
+    return fail_at(ld, SCN_ESCHEMA, "id", "'%s' is not an identifier (" SCN_IDENT_RULE ")", r->id);
   byaml_copy(s->id, sizeof s->id, r->id);
   byaml_copy(s->title, sizeof s->title, r->title);
   for (unsigned i = 0; i < r->requirements_count; i++) {
@@ -1016,8 +1017,7 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   for (unsigned i = 0; i < r->tags_count; i++) {
     snprintf(f, sizeof f, "tags[%u]", i);
     if (!is_ident(r->tags[i]))
-      return fail_at(ld, SCN_ESCHEMA, f,
-                     "'%s' is not a tag (" SCN_IDENT_RULE ")", r->tags[i]);
+      return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a tag (" SCN_IDENT_RULE ")", r->tags[i]);
     byaml_copy(s->tags[i], SCN_ID_MAX, r->tags[i]);
   }
   s->n_tags = r->tags_count;
@@ -1083,7 +1083,8 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   }
   s->start_over_ground = 0;
   if (r->initial.start) {
-    if (!strcmp(r->initial.start, "over_ground")) s->start_over_ground = 1;
+    if (!strcmp(r->initial.start, "over_ground"))
+      s->start_over_ground = 1;
     else if (strcmp(r->initial.start, "with_water") != 0)
       return fail_at(ld, SCN_ESCHEMA, "initial.start",
                      "'%s' is not a start: with_water (at rest in the water, drifting with the "
@@ -1144,8 +1145,9 @@ static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   vrc = bench_vehicle_load_text(s->vehicle, ld->vehicle_text, ld->vehicle_len, &vp, NULL, NULL,
                                 verr, sizeof verr);
   if (vrc == BENCH_VEHICLE_EIO)
-    return fail_at(ld, SCN_EIO, "vehicle", "vehicle file '%s' (resolved from the scenario's "
-                                           "folder): %s",
+    return fail_at(ld, SCN_EIO, "vehicle",
+                   "vehicle file '%s' (resolved from the scenario's "
+                   "folder): %s",
                    s->vehicle, verr);
   if (vrc != BENCH_VEHICLE_OK)
     return fail_at(ld, SCN_EVEHICLE, "vehicle", "vehicle file does not load: %s", verr);
@@ -1157,8 +1159,7 @@ static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   if (r->initial.shifter != NULL) {
     s->has_shifter = 1;
     TRY(quantity(ld, "initial.shifter", r->initial.shifter, BENCH_DIM_LENGTH, &s->initial_shifter));
-    if (s->initial_shifter < vp.shifter_min - 1e-12 ||
-        s->initial_shifter > vp.shifter_max + 1e-12)
+    if (s->initial_shifter < vp.shifter_min - 1e-12 || s->initial_shifter > vp.shifter_max + 1e-12)
       return fail_at(ld, SCN_ERANGE, "initial.shifter.value",
                      "shifter %g mm is outside the vehicle's travel [%g, %g] mm",
                      s->initial_shifter * 1e3, vp.shifter_min * 1e3, vp.shifter_max * 1e3);
@@ -1217,8 +1218,7 @@ static int water_events(loader_t *ld, const scn_scenario_t *s) {
                      "is the profile's at each depth");
     for (unsigned k = 0; e->action == SCN_ACT_SET && k < e->n_params; k++)
       if (!strcmp(e->params[k].key, "density"))
-        return fail_at(ld, SCN_ECHECK,
-                       (snprintf(f, sizeof f, "timeline[%u].params.density", i), f),
+        return fail_at(ld, SCN_ECHECK, (snprintf(f, sizeof f, "timeline[%u].params.density", i), f),
                        "a density over a water profile (environment.water): the density is "
                        "the profile's at each depth");
   }
@@ -1250,7 +1250,9 @@ int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
   return scn_load_text(path, NULL, 0, NULL, 0, out, err, errlen);
 }
 
-const cyaml_schema_value_t *scn_schema(void) { return &k_schema; }
+const cyaml_schema_value_t *scn_schema(void) {
+  return &k_schema;
+}
 
 int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
                     int *hi_open, const char **unit) {
@@ -1294,18 +1296,30 @@ int scn_load_text(const char *path, const char *text, size_t len, const char *ve
 
 const char *scn_strerror(int code) {
   switch (code) {
-  case SCN_OK: return "success";
-  case SCN_EINVAL: return "invalid argument";
-  case SCN_EIO: return "cannot read the scenario or its vehicle file";
-  case SCN_EPARSE: return "scenario file is not valid YAML";
-  case SCN_ESCHEMA: return "scenario file does not follow the format";
-  case SCN_ERANGE: return "value out of range in the scenario file";
-  case SCN_EUNIT: return "unit not accepted in the scenario file";
-  case SCN_ESIGNAL: return "unknown signal, event or fault in the scenario file";
-  case SCN_ECHECK: return "a check in the scenario can never be evaluated";
-  case SCN_ENOMEM: return "out of memory loading the scenario";
-  case SCN_EVEHICLE: return "the scenario's vehicle file does not load";
-  default: return "unknown scenario error";
+  case SCN_OK:
+    return "success";
+  case SCN_EINVAL:
+    return "invalid argument";
+  case SCN_EIO:
+    return "cannot read the scenario or its vehicle file";
+  case SCN_EPARSE:
+    return "scenario file is not valid YAML";
+  case SCN_ESCHEMA:
+    return "scenario file does not follow the format";
+  case SCN_ERANGE:
+    return "value out of range in the scenario file";
+  case SCN_EUNIT:
+    return "unit not accepted in the scenario file";
+  case SCN_ESIGNAL:
+    return "unknown signal, event or fault in the scenario file";
+  case SCN_ECHECK:
+    return "a check in the scenario can never be evaluated";
+  case SCN_ENOMEM:
+    return "out of memory loading the scenario";
+  case SCN_EVEHICLE:
+    return "the scenario's vehicle file does not load";
+  default:
+    return "unknown scenario error";
   }
 }
 

@@ -195,7 +195,9 @@ static int emit_doc(yaml_document_t *d, char **text, size_t *len) {
   return 0;
 }
 
-static yaml_node_t *node(yaml_document_t *d, int id) { return yaml_document_get_node(d, id); }
+static yaml_node_t *node(yaml_document_t *d, int id) {
+  return yaml_document_get_node(d, id);
+}
 
 static const char *scalar(yaml_document_t *d, int id) {
   yaml_node_t *n = node(d, id);
@@ -280,8 +282,8 @@ static const cyaml_schema_field_t *field_of(const cyaml_schema_value_t *v, const
   return NULL;
 }
 
-static int unknown_key(const cyaml_schema_value_t *v, const char *where, const char *key,
-                       char *err, size_t errlen) {
+static int unknown_key(const cyaml_schema_value_t *v, const char *where, const char *key, char *err,
+                       size_t errlen) {
   const char *names[64];
   size_t n = 0;
   char hint[96] = "";
@@ -293,8 +295,8 @@ static int unknown_key(const cyaml_schema_value_t *v, const char *where, const c
     byaml_list_keys(v, " or ", keys, sizeof keys);
     snprintf(hint, sizeof hint, " (%.80s)", keys);
   }
-  return failf(err, errlen, SCN_ESCHEMA, "unknown key '%s'%s%s%s%s", key,
-               where[0] ? " in '" : "", where, where[0] ? "'" : "", hint);
+  return failf(err, errlen, SCN_ESCHEMA, "unknown key '%s'%s%s%s%s", key, where[0] ? " in '" : "",
+               where, where[0] ? "'" : "", hint);
 }
 
 static int is_quantity(const cyaml_schema_value_t *v) {
@@ -355,14 +357,14 @@ static int pick_entry(yaml_document_t *d, int q, const char *list, const char *s
 typedef struct {
   yaml_document_t *d;
   int in_vehicle;
-  int parent;                       /* the mapping that holds (or would hold) it */
-  char last[64];                    /* its key in parent */
-  int id;                           /* its node, 0 when absent */
-  const cyaml_schema_value_t *sch;  /* its schema; NULL under an ignored mapping (params) */
-  int in_params;                    /* under timeline[i].params */
-  int vec;                          /* a quantity's vector entry, or -1 */
-  char canon[SCN_SET_KEY_MAX];      /* the path with list entries by index: "checks[2].band[1]" */
-  char event_fault[SCN_ID_MAX];     /* in_params: the event's fault ("" for set) */
+  int parent;                      /* the mapping that holds (or would hold) it */
+  char last[64];                   /* its key in parent */
+  int id;                          /* its node, 0 when absent */
+  const cyaml_schema_value_t *sch; /* its schema; NULL under an ignored mapping (params) */
+  int in_params;                   /* under timeline[i].params */
+  int vec;                         /* a quantity's vector entry, or -1 */
+  char canon[SCN_SET_KEY_MAX];     /* the path with list entries by index: "checks[2].band[1]" */
+  char event_fault[SCN_ID_MAX];    /* in_params: the event's fault ("" for set) */
 } target_t;
 
 static int step_list(target_t *t, int *cur, const cyaml_schema_value_t **sch, const char *sel,
@@ -371,7 +373,8 @@ static int step_list(target_t *t, int *cur, const cyaml_schema_value_t **sch, co
   if (e == 0) return sel[strspn(sel, "0123456789-")] == '\0' ? SCN_ERANGE : SCN_ESCHEMA;
   yaml_node_t *q = node(t->d, *cur);
   long idx = 0;
-  while (q->data.sequence.items.start[idx] != e) idx++;
+  while (q->data.sequence.items.start[idx] != e)
+    idx++;
   size_t l = strlen(t->canon);
   snprintf(t->canon + l, sizeof t->canon - l, "[%ld]", idx);
   *cur = e;
@@ -435,8 +438,8 @@ static int walk(yaml_document_t *d, const cyaml_schema_value_t *top, const char 
         long nmax = vf->value.type == CYAML_SEQUENCE_FIXED ? (long)vf->value.sequence.max : 0;
         if (*end || v < 0 || v >= nmax)
           return failf(err, errlen, nmax ? SCN_ERANGE : SCN_ESCHEMA,
-                       nmax ? "'%s' has entries 0 .. %ld" : "'%s' is a single value%.0ld",
-                       t->canon, nmax - 1);
+                       nmax ? "'%s' has entries 0 .. %ld" : "'%s' is a single value%.0ld", t->canon,
+                       nmax - 1);
         t->vec = (int)v;
         size_t l = strlen(t->canon);
         snprintf(t->canon + l, sizeof t->canon - l, "[%ld]", v);
@@ -461,12 +464,17 @@ static scn_key_kind_t kind_of(const target_t *t) {
   if (t->in_params || v == NULL) return SCN_KEY_NUMBER;
   if (is_quantity(v)) return SCN_KEY_QUANTITY;
   switch (v->type) {
-  case CYAML_INT: return SCN_KEY_INTEGER;
-  case CYAML_FLOAT: return SCN_KEY_NUMBER;
-  case CYAML_ENUM: return SCN_KEY_ENUM;
+  case CYAML_INT:
+    return SCN_KEY_INTEGER;
+  case CYAML_FLOAT:
+    return SCN_KEY_NUMBER;
+  case CYAML_ENUM:
+    return SCN_KEY_ENUM;
   case CYAML_SEQUENCE:
-  case CYAML_SEQUENCE_FIXED: return SCN_KEY_LIST;
-  default: return SCN_KEY_TEXT;
+  case CYAML_SEQUENCE_FIXED:
+    return SCN_KEY_LIST;
+  default:
+    return SCN_KEY_TEXT;
   }
 }
 
@@ -481,13 +489,15 @@ static void fmt_num(char *buf, size_t n, double x) {
 /* A number: the whole text, finite. */
 static int parse_num(const char *v, double *x, const char **rest) {
   char *end;
-  while (*v == ' ') v++;
+  while (*v == ' ')
+    v++;
   errno = 0;
   *x = strtod(v, &end);
   if (end == v || errno == ERANGE || !isfinite(*x) ||
       !byaml_decimal(v, (size_t)(end - v), BYAML_NUM_REAL))
     return -1;
-  while (*end == ' ') end++;
+  while (*end == ' ')
+    end++;
   if (rest != NULL) *rest = end;
   return rest == NULL && *end ? -1 : 0;
 }
@@ -524,7 +534,8 @@ static int number_text(const char *value, const char *old, int integer, char *ou
 }
 
 /* The new node of an absent field: a quantity needs its unit. */
-static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *err, size_t errlen) {
+static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *err,
+                     size_t errlen) {
   yaml_document_t *d = t->d;
   char num[64];
   int vid;
@@ -532,7 +543,8 @@ static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *
   if (kind == SCN_KEY_QUANTITY) {
     double x;
     const char *unit;
-    if (value[0] == '*') return failf(err, errlen, SCN_ESCHEMA, "no number in the file to multiply");
+    if (value[0] == '*')
+      return failf(err, errlen, SCN_ESCHEMA, "no number in the file to multiply");
     if (t->vec >= 0) return failf(err, errlen, SCN_ESCHEMA, "'%s' is not in the file", t->canon);
     if (parse_num(value, &x, &unit) != 0)
       return failf(err, errlen, SCN_ESCHEMA, "'%s' is not a number", value);
@@ -544,7 +556,8 @@ static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *
       return failf(err, errlen, SCN_ESCHEMA, "'%s': too many digits", value);
     num[strcspn(num, " ")] = '\0';
     vid = yaml_document_add_mapping(d, NULL, YAML_FLOW_MAPPING_STYLE);
-    int a = new_scalar(d, "value", YAML_PLAIN_SCALAR_STYLE), b = new_scalar(d, num, YAML_PLAIN_SCALAR_STYLE);
+    int a = new_scalar(d, "value", YAML_PLAIN_SCALAR_STYLE),
+        b = new_scalar(d, num, YAML_PLAIN_SCALAR_STYLE);
     yaml_document_append_mapping_pair(d, vid, a, b);
     a = new_scalar(d, "unit", YAML_PLAIN_SCALAR_STYLE);
     b = new_scalar(d, unit, YAML_DOUBLE_QUOTED_SCALAR_STYLE);
@@ -561,13 +574,13 @@ static int add_field(target_t *t, scn_key_kind_t kind, const char *value, char *
     if (rc != SCN_OK) return rc;
     vid = new_scalar(d, num, YAML_PLAIN_SCALAR_STYLE);
   } else {
-    vid = new_scalar(d, value, kind == SCN_KEY_ENUM ? YAML_PLAIN_SCALAR_STYLE
-                                                    : YAML_DOUBLE_QUOTED_SCALAR_STYLE);
+    vid = new_scalar(
+        d, value, kind == SCN_KEY_ENUM ? YAML_PLAIN_SCALAR_STYLE : YAML_DOUBLE_QUOTED_SCALAR_STYLE);
   }
   int kid = new_scalar(d, t->last, YAML_PLAIN_SCALAR_STYLE);
-  return yaml_document_append_mapping_pair(d, t->parent, kid, vid) ? SCN_OK
-                                                                   : failf(err, errlen, SCN_ENOMEM,
-                                                                           "out of memory");
+  return yaml_document_append_mapping_pair(d, t->parent, kid, vid)
+             ? SCN_OK
+             : failf(err, errlen, SCN_ENOMEM, "out of memory");
 }
 
 /* "[a, b, ...]" as the items of sequence node q (same count). */
@@ -580,9 +593,11 @@ static int set_list(target_t *t, const char *value, char *err, size_t errlen) {
   snprintf(buf, sizeof buf, "%.*s", (int)(l - 2), value + 1);
   int items[SCN_MAX_CHECKS], n = 0;
   for (char *tok = strtok(buf, ","); tok != NULL && n < SCN_MAX_CHECKS; tok = strtok(NULL, ",")) {
-    while (*tok == ' ') tok++;
+    while (*tok == ' ')
+      tok++;
     size_t e = strlen(tok);
-    while (e > 0 && tok[e - 1] == ' ') tok[--e] = '\0';
+    while (e > 0 && tok[e - 1] == ' ')
+      tok[--e] = '\0';
     items[n++] = new_scalar(t->d, tok, YAML_PLAIN_SCALAR_STYLE);
   }
   q = node(t->d, t->id); /* (adding nodes may move them) */
@@ -609,16 +624,15 @@ static int set_value(target_t *t, const char *value, char *err, size_t errlen) {
     if (vn != NULL && t->vec >= 0) {
       if (vn->type != YAML_SEQUENCE_NODE ||
           vn->data.sequence.items.top - vn->data.sequence.items.start <= t->vec)
-        return failf(err, errlen, SCN_ESCHEMA, "'%s': the file's value is not a vector",
-                     t->canon);
+        return failf(err, errlen, SCN_ESCHEMA, "'%s': the file's value is not a vector", t->canon);
       vid = vn->data.sequence.items.start[t->vec];
     } else if (vn != NULL && vn->type != YAML_SCALAR_NODE) {
       return failf(err, errlen, SCN_ESCHEMA, "'%s' is a vector: set one entry, %s[0]", t->canon,
                    t->canon);
     }
     if (value[0] != '*' && parse_num(value, &x, &unit) != 0)
-      return failf(err, errlen, SCN_ESCHEMA, "'%s' is not a number (NUMBER, NUMBER UNIT or *FACTOR)",
-                   value);
+      return failf(err, errlen, SCN_ESCHEMA,
+                   "'%s' is not a number (NUMBER, NUMBER UNIT or *FACTOR)", value);
     char nb[SCN_SET_VALUE_MAX];
     byaml_copy(nb, sizeof nb, value); /* (value is shorter: scn_set_apply() checked) */
     if (value[0] != '*') {
@@ -648,8 +662,8 @@ static int set_value(target_t *t, const char *value, char *err, size_t errlen) {
                : failf(err, errlen, SCN_ENOMEM, "out of memory");
   }
   return set_scalar(t->d, t->id, value,
-                    kind == SCN_KEY_ENUM ? YAML_PLAIN_SCALAR_STYLE : YAML_DOUBLE_QUOTED_SCALAR_STYLE)
-             == 0
+                    kind == SCN_KEY_ENUM ? YAML_PLAIN_SCALAR_STYLE
+                                         : YAML_DOUBLE_QUOTED_SCALAR_STYLE) == 0
              ? SCN_OK
              : failf(err, errlen, SCN_ENOMEM, "out of memory");
 }
@@ -699,8 +713,10 @@ int scn_set_apply(scn_set_t *s, const char *key, const char *value, char *err, s
                  (unsigned)(unsigned char)value[bad]);
   char trimmed[SCN_SET_VALUE_MAX];
   size_t vl = strlen(value);
-  while (*value == ' ' || *value == '\t') value++, vl--;
-  while (vl > 0 && (value[vl - 1] == ' ' || value[vl - 1] == '\t')) vl--;
+  while (*value == ' ' || *value == '\t')
+    value++, vl--;
+  while (vl > 0 && (value[vl - 1] == ' ' || value[vl - 1] == '\t'))
+    vl--;
   if (vl >= sizeof trimmed) return failf(err, errlen, SCN_ESCHEMA, "the value is too long");
   memcpy(trimmed, value, vl);
   trimmed[vl] = '\0';
@@ -718,7 +734,8 @@ int scn_set_apply(scn_set_t *s, const char *key, const char *value, char *err, s
   }
   char **dst = in_vehicle ? &s->veh : &s->scn;
   size_t *dlen = in_vehicle ? &s->veh_len : &s->scn_len;
-  if (emit_doc(&d, dst, dlen) != 0) return failf(err, errlen, SCN_ENOMEM, "cannot write the document");
+  if (emit_doc(&d, dst, dlen) != 0)
+    return failf(err, errlen, SCN_ENOMEM, "cannot write the document");
   if (in_vehicle) s->veh_edited = 1;
   return SCN_OK;
 }
@@ -831,11 +848,12 @@ int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char 
     const char *u = info->kind == SCN_KEY_QUANTITY ? scalar(&d, map_get(&d, t.id, "unit")) : NULL;
     byaml_copy(info->value, sizeof info->value, v != NULL ? v : "");
     byaml_copy(info->unit, sizeof info->unit, u != NULL ? u : "");
-    int w = snprintf(info->canon, sizeof info->canon, "%s%s", in_vehicle ? "vehicle." : "",
-                     t.canon);
+    int w =
+        snprintf(info->canon, sizeof info->canon, "%s%s", in_vehicle ? "vehicle." : "", t.canon);
     if (w < 0 || (size_t)w >= sizeof info->canon)
       rc = failf(err, errlen, SCN_ESCHEMA, "the key is too long");
-    else key_range(s, &t, info);
+    else
+      key_range(s, &t, info);
   }
   yaml_document_delete(&d);
   return rc;

@@ -237,10 +237,10 @@ static const cyaml_schema_field_t k_wing[] = {
     Q1("stall", OPT, raw_wing_t, stall), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_tail[] = {
-    Q1("area", REQ, raw_tail_t, area),         Q1("span", REQ, raw_tail_t, span),
-    Q1("sweep", OPT, raw_tail_t, sweep),       Q3("position", REQ, raw_tail_t, position),
-    Q1("cl1", OPT, raw_tail_t, cl1),           Q1("cd0", OPT, raw_tail_t, cd0),
-    Q1("stall", OPT, raw_tail_t, stall),       CYAML_FIELD_END};
+    Q1("area", REQ, raw_tail_t, area),   Q1("span", REQ, raw_tail_t, span),
+    Q1("sweep", OPT, raw_tail_t, sweep), Q3("position", REQ, raw_tail_t, position),
+    Q1("cl1", OPT, raw_tail_t, cl1),     Q1("cd0", OPT, raw_tail_t, cd0),
+    Q1("stall", OPT, raw_tail_t, stall), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_rudder[] = {
     Q1("area", REQ, raw_rudder_t, area),         Q1("span", REQ, raw_rudder_t, span),
@@ -550,10 +550,10 @@ static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
   int rc = byaml_cyaml_error(ld, e, NULL, &ce);
   if (rc != BENCH_VEHICLE_OK) return rc;
   if (ce.kind == BYAML_CY_MISSING && is_quantity(schema_at(ce.encl)))
-    return byaml_fail(
-        ld, code, ce.line, ce.col, ce.encl,
-        "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
-        strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from" : "");
+    return byaml_fail(ld, code, ce.line, ce.col, ce.encl,
+                      "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
+                      strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from"
+                                                    : "");
   if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(ld, code, &k_schema, &ce);
   return value_failure(ld, e, code, ce.what, ce.path);
 }
@@ -612,7 +612,9 @@ static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"
 
 /* One spec more (the table holds SPECS_MAX). */
 #define Q(P, RAW, DST, N, DIM, CK, LAB)                                                            \
-  if (n < SPECS_MAX) s[n++] = (qspec_t){P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB}
+  if (n < SPECS_MAX) s[n++] = (qspec_t) {                                                          \
+      P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB                                                     \
+    }
 
 /* The specs from s[n] on, in the order they are converted; each returns
  * the new count. */
@@ -1154,7 +1156,9 @@ int bench_vehicle_load_text(const char *path, const char *text, size_t len, plan
   return rc;
 }
 
-const cyaml_schema_value_t *bench_vehicle_schema(void) { return &k_schema; }
+const cyaml_schema_value_t *bench_vehicle_schema(void) {
+  return &k_schema;
+}
 
 /* The SI range a check admits: [lo, hi], an open bound flagged. */
 static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *hi_open) {
@@ -1162,23 +1166,80 @@ static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *h
   double l = -HUGE_VAL, h = HUGE_VAL;
   int lopen = 0, hopen = 0;
   switch (ck) {
-  case CK_ANY: break;
-  case CK_NONNEG: case CK_NOISE: l = 0.0; break;
-  case CK_POS: l = 0.0; lopen = 1; break;
-  case CK_DENSITY: l = 900.0; h = 1100.0; break;
-  case CK_HALF_ANGLE: l = 0.0; h = 90.0 * r; hopen = 1; break;
-  case CK_SWEEP: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
-  case CK_STALL: l = 0.0; h = 90.0 * r; lopen = hopen = 1; break;
-  case CK_DEFLECTION: l = 0.0; h = 90.0 * r; break;
-  case CK_LATITUDE: l = -90.0 * r; h = 90.0 * r; break;
-  case CK_ORIGIN_LAT: l = -90.0 * r; h = 90.0 * r; lopen = hopen = 1; break;
-  case CK_LONGITUDE: l = -180.0 * r; h = 180.0 * r; break;
-  case CK_PERIOD: l = 0.0; h = 60.0; lopen = 1; break;
-  case CK_LATENCY: l = 0.0; h = 60.0; break;
-  case CK_FRACTION: l = 0.0; h = 1.0; lopen = 1; break;
-  case CK_WATER_TEMP: l = -5.0; h = 40.0; break;
-  case CK_COMPRESS: l = 0.0; h = 2e-9; hopen = 1; break;
-  case CK_EXPANSION: l = -1e-3; h = 1e-3; lopen = hopen = 1; break;
+  case CK_ANY:
+    break;
+  case CK_NONNEG:
+  case CK_NOISE:
+    l = 0.0;
+    break;
+  case CK_POS:
+    l = 0.0;
+    lopen = 1;
+    break;
+  case CK_DENSITY:
+    l = 900.0;
+    h = 1100.0;
+    break;
+  case CK_HALF_ANGLE:
+    l = 0.0;
+    h = 90.0 * r;
+    hopen = 1;
+    break;
+  case CK_SWEEP:
+    l = -90.0 * r;
+    h = 90.0 * r;
+    lopen = hopen = 1;
+    break;
+  case CK_STALL:
+    l = 0.0;
+    h = 90.0 * r;
+    lopen = hopen = 1;
+    break;
+  case CK_DEFLECTION:
+    l = 0.0;
+    h = 90.0 * r;
+    break;
+  case CK_LATITUDE:
+    l = -90.0 * r;
+    h = 90.0 * r;
+    break;
+  case CK_ORIGIN_LAT:
+    l = -90.0 * r;
+    h = 90.0 * r;
+    lopen = hopen = 1;
+    break;
+  case CK_LONGITUDE:
+    l = -180.0 * r;
+    h = 180.0 * r;
+    break;
+  case CK_PERIOD:
+    l = 0.0;
+    h = 60.0;
+    lopen = 1;
+    break;
+  case CK_LATENCY:
+    l = 0.0;
+    h = 60.0;
+    break;
+  case CK_FRACTION:
+    l = 0.0;
+    h = 1.0;
+    lopen = 1;
+    break;
+  case CK_WATER_TEMP:
+    l = -5.0;
+    h = 40.0;
+    break;
+  case CK_COMPRESS:
+    l = 0.0;
+    h = 2e-9;
+    hopen = 1;
+    break;
+  case CK_EXPANSION:
+    l = -1e-3;
+    h = 1e-3;
+    lopen = hopen = 1;
+    break;
   }
   *lo = l;
   *hi = h;

@@ -48,15 +48,17 @@ typedef struct {
   int line;
 } wctx_t;
 
-__attribute__((format(printf, 3, 4))) static int fail(const wctx_t *c, int col,
-                                                      const char *fmt, ...) {
+__attribute__((format(printf, 3, 4))) static int fail(const wctx_t *c, int col, const char *fmt,
+                                                      ...) {
   char what[400];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(what, sizeof what, fmt, ap);
   va_end(ap);
-  if (col > 0) snprintf(c->err, c->errlen, "%s:%d:%d: %s", c->path, c->line, col, what);
-  else snprintf(c->err, c->errlen, "%s:%d: %s", c->path, c->line, what);
+  if (col > 0)
+    snprintf(c->err, c->errlen, "%s:%d:%d: %s", c->path, c->line, col, what);
+  else
+    snprintf(c->err, c->errlen, "%s:%d: %s", c->path, c->line, what);
   return -1;
 }
 
@@ -66,7 +68,8 @@ static int header(wctx_t *c, char *line, int kinds[3]) {
   char *save = NULL, *start = line;
   for (char *f = strtok_r(line, ",", &save); f; f = strtok_r(NULL, ",", &save)) {
     int col = (int)(f - start) + 1;
-    while (*f == ' ') f++;
+    while (*f == ' ')
+      f++;
     trim(f);
     if (n == 3) return fail(c, col, "a fourth column '%s': the header names three", f);
     int k = column_kind(f);
@@ -77,8 +80,7 @@ static int header(wctx_t *c, char *line, int kinds[3]) {
     kinds[n++] = k;
   }
   if (!have[COL_DEPTH]) return fail(c, 0, "no depth_m column in the header");
-  if (!have[COL_CT])
-    return fail(c, 0, "no conservative_temperature_degC column in the header");
+  if (!have[COL_CT]) return fail(c, 0, "no conservative_temperature_degC column in the header");
   if (!have[COL_SA])
     return fail(c, 0, "no salinity column (absolute_salinity_g_kg or practical_salinity)");
   return 0;
@@ -88,7 +90,8 @@ static int row(wctx_t *c, char *line, const int kinds[3], plant_water_point_t *p
   char *p = line;
   for (int i = 0; i < 3; i++) {
     int col = (int)(p - line) + 1;
-    while (*p == ' ' || *p == '\t') p++;
+    while (*p == ' ' || *p == '\t')
+      p++;
     char *end;
     errno = 0;
     double v = strtod(p, &end);
@@ -98,14 +101,19 @@ static int row(wctx_t *c, char *line, const int kinds[3], plant_water_point_t *p
       snprintf(tok, sizeof tok, "%.*s", (int)strcspn(p, ",\r\n"), p);
       return fail(c, col, "'%s' is not a number", tok);
     }
-    while (*end == ' ' || *end == '\t') end++;
+    while (*end == ' ' || *end == '\t')
+      end++;
     if (i < 2 ? *end != ',' : (*end != '\0' && *end != '\r' && *end != '\n'))
-      return fail(c, (int)(end - line) + 1,
-                  "%s", i < 2 ? "expected ',' after the value" : "text after the third value");
-    if (kinds[i] == COL_DEPTH) pt->depth = v;
-    else if (kinds[i] == COL_CT) pt->ct = v;
-    else if (kinds[i] == COL_SA) pt->sa = v;
-    else pt->sa = plant_sw_sr_from_sp(v);
+      return fail(c, (int)(end - line) + 1, "%s",
+                  i < 2 ? "expected ',' after the value" : "text after the third value");
+    if (kinds[i] == COL_DEPTH)
+      pt->depth = v;
+    else if (kinds[i] == COL_CT)
+      pt->ct = v;
+    else if (kinds[i] == COL_SA)
+      pt->sa = v;
+    else
+      pt->sa = plant_sw_sr_from_sp(v);
     p = end + 1;
   }
   return 0;
@@ -124,7 +132,9 @@ static int check_point(wctx_t *c, const plant_water_point_t *pt, const plant_wat
   }
   if (!(pt->ct >= -2.5 && pt->ct <= 40.0)) {
     snprintf(a, sizeof a, "%g", pt->ct);
-    return fail(c, 1, "conservative temperature %s degC: outside TEOS-10's range for the density, [-2.5, 40]", a);
+    return fail(
+        c, 1,
+        "conservative temperature %s degC: outside TEOS-10's range for the density, [-2.5, 40]", a);
   }
   if (!(pt->sa >= 0.0 && pt->sa <= 42.0)) {
     snprintf(a, sizeof a, "%g", pt->sa);
@@ -168,7 +178,8 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
       rc = fail(&c, 1, "UTF-16 text (a byte order mark): save the file as UTF-8 or ASCII");
       break;
     }
-    while (*s == ' ' || *s == '\t') s++;
+    while (*s == ' ' || *s == '\t')
+      s++;
     if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0') continue;
     if (!have_header) {
       rc = header(&c, line, kinds);
@@ -194,7 +205,8 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
     return -1;
   }
   if (!have_header || n == 0) {
-    snprintf(err, errlen, "%s: %s", path, have_header ? "no rows after the header" : "empty: no header");
+    snprintf(err, errlen, "%s: %s", path,
+             have_header ? "no rows after the header" : "empty: no header");
     return -1;
   }
   memcpy(env->water, pts, n * sizeof pts[0]);

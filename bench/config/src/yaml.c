@@ -76,10 +76,14 @@ size_t byaml_utf8_len(const char *s, size_t n) {
   if (n == 0 || p[0] == 0) return 0;
   c = p[0];
   if (c < 0x80) return 1;
-  if (c >= 0xc2 && c <= 0xdf) len = 2, min = 0x80, cp = c & 0x1f;
-  else if (c >= 0xe0 && c <= 0xef) len = 3, min = 0x800, cp = c & 0x0f;
-  else if (c >= 0xf0 && c <= 0xf4) len = 4, min = 0x10000, cp = c & 0x07;
-  else return 0;
+  if (c >= 0xc2 && c <= 0xdf)
+    len = 2, min = 0x80, cp = c & 0x1f;
+  else if (c >= 0xe0 && c <= 0xef)
+    len = 3, min = 0x800, cp = c & 0x0f;
+  else if (c >= 0xf0 && c <= 0xf4)
+    len = 4, min = 0x10000, cp = c & 0x07;
+  else
+    return 0;
   if (n < len) return 0;
   for (unsigned k = 1; k < len; k++) {
     if ((p[k] & 0xc0) != 0x80) return 0;
@@ -545,18 +549,21 @@ int byaml_decimal(const char *s, size_t n, byaml_num_t kind) {
     if (kind == BYAML_NUM_COUNT) return 0;
     i++;
   }
-  while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
+  while (i < n && s[i] >= '0' && s[i] <= '9')
+    i++, digits++;
   if (kind != BYAML_NUM_REAL) return digits > 0 && i == n;
   if (i < n && s[i] == '.') {
     i++;
-    while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
+    while (i < n && s[i] >= '0' && s[i] <= '9')
+      i++, digits++;
   }
   if (digits == 0) return 0;
   if (i < n && (s[i] == 'e' || s[i] == 'E')) {
     size_t e = 0;
     i++;
     if (i < n && (s[i] == '-' || s[i] == '+')) i++;
-    while (i < n && s[i] >= '0' && s[i] <= '9') i++, e++;
+    while (i < n && s[i] >= '0' && s[i] <= '9')
+      i++, e++;
     if (e == 0) return 0;
   }
   return i == n;
@@ -588,7 +595,8 @@ static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, uns
     return 0;
   }
   const char *mag = text + (text[0] == '-' || text[0] == '+');
-  if (kind == BYAML_NUM_REAL && (strncasecmp(mag, "inf", 3) == 0 || strncasecmp(mag, "nan", 3) == 0))
+  if (kind == BYAML_NUM_REAL &&
+      (strncasecmp(mag, "inf", 3) == 0 || strncasecmp(mag, "nan", 3) == 0))
     return 0; /* a number, not a finite one: the loaders' range checks say so */
   if (end == text || byaml_decimal(text, strlen(text), kind)) return 0;
   return byaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
@@ -614,8 +622,7 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
   } else {
     if (++ps->items > items_max(ps->c))
       return byaml_fail(d, ps->c->code.schema, line, col, top->path,
-                        "more than %zu list entries: not a %s file", items_max(ps->c),
-                        ps->c->kind);
+                        "more than %zu list entries: not a %s file", items_max(ps->c), ps->c->kind);
     snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
     idx = add_mark(d, path, line, col, 1);
   }

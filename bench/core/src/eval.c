@@ -31,10 +31,14 @@ int scn_cond_holds(const scn_cond_t *c, const double *values) {
   double x = values[c->signal];
   if (isnan(x)) return 0;
   switch (c->op) {
-  case SCN_OP_GT: return x > c->value;
-  case SCN_OP_GE: return x >= c->value;
-  case SCN_OP_LT: return x < c->value;
-  case SCN_OP_LE: return x <= c->value;
+  case SCN_OP_GT:
+    return x > c->value;
+  case SCN_OP_GE:
+    return x >= c->value;
+  case SCN_OP_LT:
+    return x < c->value;
+  case SCN_OP_LE:
+    return x <= c->value;
   }
   return 0;
 }
@@ -71,7 +75,8 @@ static void sample_check(scn_eval_t *e, unsigned i, double t, const double *valu
     if (e->from_t[i] < 0.0 && c->from.is_cond && scn_cond_holds(&c->from.cond, values))
       e->from_t[i] = t; /* the first moment it holds */
     if (e->from_t[i] >= 0.0) {
-      if (c->to.is_cond && scn_cond_holds(&c->to.cond, values)) answer(e, i, t);
+      if (c->to.is_cond && scn_cond_holds(&c->to.cond, values))
+        answer(e, i, t);
       else if (t > e->from_t[i] + c->limit + EPS)
         decide(v, 0, t - e->from_t[i], t); /* not answered within the limit */
     }
@@ -80,7 +85,8 @@ static void sample_check(scn_eval_t *e, unsigned i, double t, const double *valu
   if (!in_window(c, t)) {
     /* past the window: what is known is final */
     if (t > c->t1 + EPS && e->seen[i]) {
-      if (c->kind == SCN_CHECK_ALWAYS) decide(v, 1, v->actual, v->when);
+      if (c->kind == SCN_CHECK_ALWAYS)
+        decide(v, 1, v->actual, v->when);
       else if (c->kind == SCN_CHECK_AT_END || c->kind == SCN_CHECK_MAX || c->kind == SCN_CHECK_MIN)
         decide(v, in_band(c, v->actual), v->actual, v->when);
     }
@@ -148,7 +154,8 @@ static void sample_check(scn_eval_t *e, unsigned i, double t, const double *valu
     }
     v->pass = in_band(c, v->actual);
     break;
-  case SCN_CHECK_TIME_BETWEEN: break;
+  case SCN_CHECK_TIME_BETWEEN:
+    break;
   }
 }
 
@@ -163,7 +170,8 @@ int scn_eval_sample(scn_eval_t *e, double t, const double *values, int *fired, i
     e->fired[i] = 1;
     if (fired && n < max) fired[n++] = (int)i;
   }
-  for (unsigned i = 0; i < s->n_checks; i++) sample_check(e, i, t, values);
+  for (unsigned i = 0; i < s->n_checks; i++)
+    sample_check(e, i, t, values);
   return n;
 }
 
@@ -174,8 +182,10 @@ void scn_eval_event(scn_eval_t *e, double t, const char *name) {
     const scn_check_t *c = &s->checks[i];
     if (c->kind != SCN_CHECK_TIME_BETWEEN || e->v[i].decided || !in_window(c, t)) continue;
     if (e->from_t[i] < 0.0) {
-      if (!c->from.is_cond && strcmp(c->from.event, name) == 0) e->from_t[i] = t;
-      else continue; /* `to` counts only after `from` */
+      if (!c->from.is_cond && strcmp(c->from.event, name) == 0)
+        e->from_t[i] = t;
+      else
+        continue; /* `to` counts only after `from` */
     }
     if (!c->to.is_cond && strcmp(c->to.event, name) == 0 && t >= e->from_t[i] - EPS)
       answer(e, i, t);

@@ -129,9 +129,11 @@ int bench_fault_parse(const char *spec, double duration, bench_fault_t *out, cha
         (k == BENCH_FAULT_CURRENT && !(fabs(f.value) <= 5.0 && fabs(f.value2) <= 5.0)) ||
         (k == BENCH_FAULT_DENSITY && !(f.value >= 900.0 && f.value <= 1100.0)) ||
         (k == BENCH_FAULT_SEABED && !(f.value > 0.0 && f.value <= 11000.0))) {
-      snprintf(err, errlen, "fault '%s': value out of range (drop 0..100 %%, delay (0, 5] s, "
-                            "counter_jump 1..14, flood (0, 10000] frames/s, current |v| <= 5 m/s, "
-                            "density 900..1100 kg/m^3, seabed (0, 11000] m)", spec);
+      snprintf(err, errlen,
+               "fault '%s': value out of range (drop 0..100 %%, delay (0, 5] s, "
+               "counter_jump 1..14, flood (0, 10000] frames/s, current |v| <= 5 m/s, "
+               "density 900..1100 kg/m^3, seabed (0, 11000] m)",
+               spec);
       return -1;
     }
   }

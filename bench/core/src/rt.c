@@ -19,9 +19,12 @@ void bench_latency_reset(bench_latency_t *h) {
 
 void bench_latency_add(bench_latency_t *h, uint64_t ns) {
   uint64_t us = ns / 1000;
-  if (us < BENCH_LAT_BINS) h->bins[us]++;
-  else if ((us - BENCH_LAT_BINS) / 1000 < BENCH_LAT_COARSE) h->coarse[(us - BENCH_LAT_BINS) / 1000]++;
-  else h->overflow++;
+  if (us < BENCH_LAT_BINS)
+    h->bins[us]++;
+  else if ((us - BENCH_LAT_BINS) / 1000 < BENCH_LAT_COARSE)
+    h->coarse[(us - BENCH_LAT_BINS) / 1000]++;
+  else
+    h->overflow++;
   h->count++;
   h->sum_ns += ns;
   if (ns > h->max_ns) h->max_ns = ns;
@@ -44,7 +47,8 @@ uint64_t bench_latency_quantile(const bench_latency_t *h, double q) {
 }
 
 /* ---- real time or not -------------------------------------------------------- */
-int bench_rt_limits_parse_overruns(const char *s, bench_rt_limits_t *lim, char *err, size_t errlen) {
+int bench_rt_limits_parse_overruns(const char *s, bench_rt_limits_t *lim, char *err,
+                                   size_t errlen) {
   char *end = NULL;
   double x = s && *s ? strtod(s, &end) : (double)NAN;
   int pct = end && *end == '%' && end[1] == '\0';
@@ -147,7 +151,8 @@ const char *bench_event_text(int k) {
 void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t b) {
   bench_event_t e = {rt->state.t, (int32_t)kind, a, b};
   if (rt->events && bench_ring_push(rt->events, &e) != 0) rt->counters.events_dropped++;
-  if (rt->eval && kind != BENCH_EV_CHECK) scn_eval_event(rt->eval, rt->state.t, bench_event_name(kind));
+  if (rt->eval && kind != BENCH_EV_CHECK)
+    scn_eval_event(rt->eval, rt->state.t, bench_event_name(kind));
 }
 
 /* The simulated time of the current step, ns, rounded to the microsecond
@@ -206,12 +211,23 @@ static void apply_signal_faults(bench_rt_t *rt, int msg, double *v) {
       if (!f->applied) f->held = *x;
       *x = f->held;
       break;
-    case BENCH_FAULT_OFFSET: *x += f->value; break;
-    case BENCH_FAULT_DRIFT: *x += f->value * (rt->state.t - f->start); break;
-    case BENCH_FAULT_SCALE: *x *= f->value; break;
-    case BENCH_FAULT_NOISE: *x += f->value * plant_rng_gauss(&rt->fault_rng); break;
-    case BENCH_FAULT_NAN: *x = NAN; break;
-    default: break;
+    case BENCH_FAULT_OFFSET:
+      *x += f->value;
+      break;
+    case BENCH_FAULT_DRIFT:
+      *x += f->value * (rt->state.t - f->start);
+      break;
+    case BENCH_FAULT_SCALE:
+      *x *= f->value;
+      break;
+    case BENCH_FAULT_NOISE:
+      *x += f->value * plant_rng_gauss(&rt->fault_rng);
+      break;
+    case BENCH_FAULT_NAN:
+      *x = NAN;
+      break;
+    default:
+      break;
     }
     f->applied = 1;
   }
@@ -252,15 +268,20 @@ static void snap_sent(bench_rt_t *rt, int msg, const double *v) {
     n->dvl_vel[1] = v[CANIO_SIG_DVL_VELOCITY_VY];
     n->dvl_vel[2] = v[CANIO_SIG_DVL_VELOCITY_VZ];
     break;
-  case CANIO_MSG_DVL_ALTITUDE: n->dvl_alt = v[CANIO_SIG_DVL_ALTITUDE_ALTITUDE]; break;
+  case CANIO_MSG_DVL_ALTITUDE:
+    n->dvl_alt = v[CANIO_SIG_DVL_ALTITUDE_ALTITUDE];
+    break;
   case CANIO_MSG_GPS_LAT:
     n->gps_fix = (int32_t)v[CANIO_SIG_GPS_LAT_FIX];
     n->gps_lat = v[CANIO_SIG_GPS_LAT_LATITUDE];
     n->gps_t = rt->state.t;
     n->gps_n++;
     break;
-  case CANIO_MSG_GPS_LON: n->gps_lon = v[CANIO_SIG_GPS_LON_LONGITUDE]; break;
-  default: break;
+  case CANIO_MSG_GPS_LON:
+    n->gps_lon = v[CANIO_SIG_GPS_LON_LONGITUDE];
+    break;
+  default:
+    break;
   }
 }
 
@@ -296,20 +317,29 @@ static void queue_msg(bench_rt_t *rt, int msg, const double *values, double late
     switch (f->kind) {
     case BENCH_FAULT_OUT_OF_RANGE:
       canio_set_raw(fr.data, &m->signals[f->sig],
-                    m->signals[f->sig].is_signed ? (UINT64_C(1) << (m->signals[f->sig].length - 1)) - 1
-                                                 : (UINT64_C(1) << m->signals[f->sig].length) - 1);
+                    m->signals[f->sig].is_signed
+                        ? (UINT64_C(1) << (m->signals[f->sig].length - 1)) - 1
+                        : (UINT64_C(1) << m->signals[f->sig].length) - 1);
       fr.data[0] = canio_e2e_crc(fr.id, fr.data, fr.len);
       break;
-    case BENCH_FAULT_DROPOUT: copies = 0; break;
+    case BENCH_FAULT_DROPOUT:
+      copies = 0;
+      break;
     case BENCH_FAULT_DROP:
       if (plant_rng_uniform(&rt->fault_rng) * 100.0 < f->value) copies = 0;
       break;
-    case BENCH_FAULT_DELAY: due += f->value; break;
-    case BENCH_FAULT_DUPLICATE: copies = 2; break;
+    case BENCH_FAULT_DELAY:
+      due += f->value;
+      break;
+    case BENCH_FAULT_DUPLICATE:
+      copies = 2;
+      break;
     case BENCH_FAULT_WRONG_LENGTH:
       if (fr.len > 0) fr.len--;
       break;
-    case BENCH_FAULT_BAD_CRC: fr.data[0] ^= 0x5A; break;
+    case BENCH_FAULT_BAD_CRC:
+      fr.data[0] ^= 0x5A;
+      break;
     case BENCH_FAULT_COUNTER_FREEZE:
       if (!f->applied) f->held = fr.data[1] & 0x0F;
       fr.data[1] = (uint8_t)((fr.data[1] & 0xF0) | ((uint8_t)f->held & 0x0F));
@@ -317,15 +347,18 @@ static void queue_msg(bench_rt_t *rt, int msg, const double *values, double late
       f->applied = 1;
       break;
     case BENCH_FAULT_COUNTER_JUMP:
-      if (!f->applied) rt->tx.counter[msg] = (uint8_t)((rt->tx.counter[msg] + (int)f->value) & 0x0F);
+      if (!f->applied)
+        rt->tx.counter[msg] = (uint8_t)((rt->tx.counter[msg] + (int)f->value) & 0x0F);
       f->applied = 1;
       break;
-    default: break;
+    default:
+      break;
     }
   }
   if (copies != 1 || fr.len != canio_messages[msg].len) rt->frames_faulted++;
   if (copies > 0) snap_sent(rt, msg, v);
-  for (int c = 0; c < copies; c++) queue_frame(rt, &fr, due);
+  for (int c = 0; c < copies; c++)
+    queue_frame(rt, &fr, due);
 }
 
 static void send_now(bench_rt_t *rt, canio_frame_t *f);
@@ -405,7 +438,8 @@ static void update_faults(bench_rt_t *rt) {
     f->held = 0.0;
     bench_rt_event(rt, on ? BENCH_EV_FAULT_ON : BENCH_EV_FAULT_OFF, i, f->kind);
     if (bench_fault_is_env(f->kind)) env = 1;
-    if (f->kind == BENCH_FAULT_BUS_OFF) send_error_frame(rt, on ? CAN_ERR_BUSOFF : CAN_ERR_RESTARTED);
+    if (f->kind == BENCH_FAULT_BUS_OFF)
+      send_error_frame(rt, on ? CAN_ERR_BUSOFF : CAN_ERR_RESTARTED);
     if (f->kind == BENCH_FAULT_LINK_DOWN) rt->link_want = !on;
   }
   if (env) apply_env(rt);
@@ -447,7 +481,8 @@ static void flush_outbox(bench_rt_t *rt) {
     int r = rt->bus.send_many(rt->bus.ctx, rt->outbox, n);
     sent = r > 0 ? r : 0;
   } else if (rt->bus.send) {
-    for (int i = 0; i < n; i++) sent += rt->bus.send(rt->bus.ctx, &rt->outbox[i]) >= 0;
+    for (int i = 0; i < n; i++)
+      sent += rt->bus.send(rt->bus.ctx, &rt->outbox[i]) >= 0;
   } else {
     sent = n;
   }
@@ -470,8 +505,10 @@ static void send_due(bench_rt_t *rt) {
   }
   int k = 0;
   for (int i = 0; i < rt->n_pending; i++) {
-    if (rt->pending[i].due <= rt->state.t + 1e-9) send_now(rt, &rt->pending[i].f);
-    else rt->pending[k++] = rt->pending[i];
+    if (rt->pending[i].due <= rt->state.t + 1e-9)
+      send_now(rt, &rt->pending[i].f);
+    else
+      rt->pending[k++] = rt->pending[i];
   }
   rt->n_pending = k;
 }
@@ -508,8 +545,10 @@ static uint32_t sim_code(double t) {
 static void apply_heartbeat(bench_rt_t *rt, const double *v) {
   bench_commands_t *c = &rt->cmd;
   int mode = (int)v[CANIO_SIG_CTRL_HEARTBEAT_MODE], st = (int)v[CANIO_SIG_CTRL_HEARTBEAT_STATE];
-  if (!c->have_hb) bench_rt_event(rt, BENCH_EV_CTRL_FIRST, mode, st);
-  else if (mode != c->mode || st != c->state) bench_rt_event(rt, BENCH_EV_CTRL_MODE, mode, st);
+  if (!c->have_hb)
+    bench_rt_event(rt, BENCH_EV_CTRL_FIRST, mode, st);
+  else if (mode != c->mode || st != c->state)
+    bench_rt_event(rt, BENCH_EV_CTRL_MODE, mode, st);
   c->mode = mode;
   c->state = st;
   c->faults = (int)v[CANIO_SIG_CTRL_HEARTBEAT_FAULTS];
@@ -582,11 +621,20 @@ static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
       p->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
       p->rate_limit_cc_s = v[CANIO_SIG_BE_CMD_RATE_LIMIT];
       break;
-    case CANIO_MSG_MS_CMD: p->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
-    case CANIO_MSG_RUDDER_CMD: p->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
-    case CANIO_MSG_THRUSTER_CMD: p->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
-    case CANIO_MSG_CTRL_HEARTBEAT: take_answer(rt, v); return;
-    default: return;
+    case CANIO_MSG_MS_CMD:
+      p->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION];
+      break;
+    case CANIO_MSG_RUDDER_CMD:
+      p->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE];
+      break;
+    case CANIO_MSG_THRUSTER_CMD:
+      p->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM];
+      break;
+    case CANIO_MSG_CTRL_HEARTBEAT:
+      take_answer(rt, v);
+      return;
+    default:
+      return;
     }
     p->seen |= 1u << msg;
     return;
@@ -597,11 +645,20 @@ static void take_frame(bench_rt_t *rt, canio_frame_t *f) {
     c->ballast_cc = v[CANIO_SIG_BE_CMD_TARGET_VOLUME];
     c->rate_limit_cc_s = v[CANIO_SIG_BE_CMD_RATE_LIMIT];
     break;
-  case CANIO_MSG_MS_CMD: c->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION]; break;
-  case CANIO_MSG_RUDDER_CMD: c->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE]; break;
-  case CANIO_MSG_THRUSTER_CMD: c->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM]; break;
-  case CANIO_MSG_CTRL_HEARTBEAT: apply_heartbeat(rt, v); break;
-  default: return;
+  case CANIO_MSG_MS_CMD:
+    c->shifter_mm = v[CANIO_SIG_MS_CMD_TARGET_POSITION];
+    break;
+  case CANIO_MSG_RUDDER_CMD:
+    c->rudder_deg = v[CANIO_SIG_RUDDER_CMD_ANGLE];
+    break;
+  case CANIO_MSG_THRUSTER_CMD:
+    c->rpm = v[CANIO_SIG_THRUSTER_CMD_RPM];
+    break;
+  case CANIO_MSG_CTRL_HEARTBEAT:
+    apply_heartbeat(rt, v);
+    break;
+  default:
+    return;
   }
   c->seen |= 1u << msg;
 }
@@ -614,7 +671,8 @@ int bench_rt_poll_bus(bench_rt_t *rt) {
       int want = limit - n < BENCH_RX_BATCH ? limit - n : BENCH_RX_BATCH;
       int r = rt->bus.recv_many(rt->bus.ctx, rt->inbox, want);
       if (r <= 0) break;
-      for (int i = 0; i < r; i++) take_frame(rt, &rt->inbox[i]);
+      for (int i = 0; i < r; i++)
+        take_frame(rt, &rt->inbox[i]);
       n += r;
       if (r < want) break; /* the queue is empty */
     }
@@ -650,8 +708,8 @@ int bench_rt_rx_notes(const bench_rt_t *rt, bench_rx_note_t *out) {
 
 /* ---- init -------------------------------------------------------------------- */
 int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
-                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth,
-                  double ballast, double shifter) {
+                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth, double ballast,
+                  double shifter) {
   if (!(cfg->step > 0.0) || !(cfg->control_period >= cfg->step) || !(cfg->hb_timeout > 0.0) ||
       !(cfg->telemetry_period > 0.0))
     return PLANT_EINVAL;
@@ -778,7 +836,8 @@ static void send_status(bench_rt_t *rt, const plant_state_t *prev, double dt) {
   r[CANIO_SIG_RUDDER_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_RUDDER_STUCK);
   queue_msg(rt, CANIO_MSG_RUDDER_STATUS, r, 0.0);
   double t[CANIO_MAX_SIGNALS] = {0};
-  double n = fabs(s->rpm), pw = n > 1.0 ? rt->sp->thruster_idle + rt->sp->thruster_k * n * n * n : 0;
+  double n = fabs(s->rpm),
+         pw = n > 1.0 ? rt->sp->thruster_idle + rt->sp->thruster_k * n * n * n : 0;
   t[CANIO_SIG_THRUSTER_STATUS_RPM] = s->rpm;
   t[CANIO_SIG_THRUSTER_STATUS_FAULT] = fault_active(rt, BENCH_FAULT_THRUSTER_FAILED);
   t[CANIO_SIG_THRUSTER_STATUS_CURRENT] = rt->snap.battery_v > 1.0 ? pw / rt->snap.battery_v : 0.0;
@@ -1041,7 +1100,8 @@ static inline void write_snapshot(bench_rt_t *rt, int tel, int feed) {
       rt->n_fired += scn_eval_sample(rt->eval, rt->snap.t, v, rt->fired + rt->n_fired,
                                      SCN_MAX_EVENTS - rt->n_fired);
       int c;
-      while ((c = scn_eval_take_decided(rt->eval)) >= 0) bench_rt_announce_check(rt, c);
+      while ((c = scn_eval_take_decided(rt->eval)) >= 0)
+        bench_rt_announce_check(rt, c);
     }
   }
   if (feed) {

@@ -25,6 +25,7 @@ void bench_snapshot_values(const bench_snapshot_t *s, double *v) {
 
 double bench_heading_deg(double yaw) {
   double d = yaw * DEG, half_digit = 0.5;
-  for (int k = bench_signal_precision(BENCH_SIG_yaw_deg); k > 0; k--) half_digit *= 0.1;
+  for (int k = bench_signal_precision(BENCH_SIG_yaw_deg); k > 0; k--)
+    half_digit *= 0.1;
   return d >= 360.0 - half_digit ? 0.0 : d; /* not 360.000, nor -0.000 */
 }

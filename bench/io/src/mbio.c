@@ -110,21 +110,21 @@ void mbio_map_write(FILE *f, int md) {
       fprintf(f, "| holding register | %d | %s | %s | %g | %s | %g .. %g | %s |\n", r->addr,
               r->name, tn[r->type], r->scale, r->unit, r->lo, r->hi, r->doc);
     else
-      fprintf(f, "holding,%d,%s,%s,%g,%s,%g,%g,\"%s\"\n", r->addr, r->name, tn[r->type],
-              r->scale, r->unit, r->lo, r->hi, r->doc);
+      fprintf(f, "holding,%d,%s,%s,%g,%s,%g,%g,\"%s\"\n", r->addr, r->name, tn[r->type], r->scale,
+              r->unit, r->lo, r->hi, r->doc);
   }
 }
 
 /* ---- the server ------------------------------------------------------------ */
 #define MAX_CLIENTS MBIO_MAX_CLIENTS
-#define MBAP_LEN 7                /* transaction, protocol, length, unit */
-#define TCP_BUF (MBAP_LEN + 253)  /* one whole ADU: the longest PDU is 253 bytes */
+#define MBAP_LEN 7               /* transaction, protocol, length, unit */
+#define TCP_BUF (MBAP_LEN + 253) /* one whole ADU: the longest PDU is 253 bytes */
 
 struct client {
-  int fd;                /* -1: a free slot */
-  int n;                 /* bytes in buf */
-  int served;            /* a whole frame has come (an active client, not a bare connection) */
-  uint64_t last_ns;      /* connected, or its last whole frame */
+  int fd;           /* -1: a free slot */
+  int n;            /* bytes in buf */
+  int served;       /* a whole frame has come (an active client, not a bare connection) */
+  uint64_t last_ns; /* connected, or its last whole frame */
   uint8_t buf[TCP_BUF];
 };
 
@@ -133,23 +133,27 @@ struct mbio {
   uint64_t idle_ns;                      /* 0: no idle timeout */
   pthread_t tcp_thread;
   atomic_int stop;
-  pthread_mutex_t mx;         /* view, mapping, stats, the ring's producer side */
+  pthread_mutex_t mx; /* view, mapping, stats, the ring's producer side */
   mbio_view_t view;
   modbus_mapping_t *map;
   bench_ring_t *cmds;
   mbio_stats_t st;
-  modbus_t *rtu;              /* the RTU context (NULL: none) */
+  modbus_t *rtu; /* the RTU context (NULL: none) */
   pthread_t rtu_thread;
   int rtu_fd, rtu_slave, rtu_silence_ms;
-  modbus_t *tcp_ctx;          /* answers on each client's socket in turn (the TCP thread's) */
+  modbus_t *tcp_ctx; /* answers on each client's socket in turn (the TCP thread's) */
   struct client clients[MAX_CLIENTS];
 };
 
 static void put_reg(uint16_t *regs, const reg_t *r, double value) {
   double x = round(value / r->scale);
   switch (r->type) {
-  case T_U16: regs[r->addr] = (uint16_t)(x < 0 ? 0 : x > 65535 ? 65535 : x); break;
-  case T_S16: regs[r->addr] = (uint16_t)(int16_t)(x < -32768 ? -32768 : x > 32767 ? 32767 : x); break;
+  case T_U16:
+    regs[r->addr] = (uint16_t)(x < 0 ? 0 : x > 65535 ? 65535 : x);
+    break;
+  case T_S16:
+    regs[r->addr] = (uint16_t)(int16_t)(x < -32768 ? -32768 : x > 32767 ? 32767 : x);
+    break;
   case T_U32: {
     uint32_t u = (uint32_t)(x < 0 ? 0 : x > 4294967295.0 ? 4294967295.0 : x);
     regs[r->addr] = (uint16_t)(u >> 16);
@@ -172,7 +176,8 @@ static double get_reg(const reg_t *r, uint16_t raw) {
 
 static int decimals(double scale) {
   int d = 0;
-  for (double s = scale; s < 0.999 && d < 6; s *= 10.0) d++;
+  for (double s = scale; s < 0.999 && d < 6; s *= 10.0)
+    d++;
   return d;
 }
 
@@ -206,25 +211,41 @@ static void refresh(struct mbio *m) {
   const bench_snapshot_t *s = &v->snap;
   uint16_t *ir = m->map->tab_input_registers;
   double heading = fmod(s->yaw * DEG + 360.0, 360.0);
-  double val[N_IREGS] = {
-      [IR_MAP_VERSION] = 2, [IR_SIM_TIME] = s->t, [IR_DEPTH] = s->pos[2],
-      [IR_PITCH] = s->pitch * DEG, [IR_ROLL] = s->roll * DEG, [IR_HEADING] = heading,
-      [IR_SPEED] = s->speed, [IR_PATH_ANGLE] = s->path_angle * DEG,
-      [IR_BALLAST] = s->ballast * 1e6, [IR_SHIFTER] = s->shifter * 1e3,
-      [IR_RUDDER] = s->rudder * DEG, [IR_THRUSTER_RPM] = s->rpm,
-      [IR_BATTERY_VOLTAGE] = s->battery_v, [IR_BATTERY_CURRENT] = s->battery_a,
-      [IR_BATTERY_ENERGY] = s->battery_wh, [IR_LATENCY_P50] = (double)v->lat_p50_ns * 1e-3,
-      [IR_LATENCY_P99] = (double)v->lat_p99_ns * 1e-3, [IR_LATENCY_MAX] = (double)v->lat_max_ns * 1e-3,
-      [IR_OVERRUNS] = (double)v->overruns, [IR_CAN_TX] = (double)v->can_tx,
-      [IR_CAN_RX] = (double)v->can_rx, [IR_CAN_RX_REJECTED] = (double)v->can_rejected,
-      [IR_CAN_TX_ERRORS] = (double)v->can_tx_errors, [IR_ALTITUDE] = s->altitude,
-      [IR_FAULTS_ACTIVE] = (double)v->faults, [IR_CHECKS_FAILED] = v->checks_failed};
-  for (int i = 0; i < N_IREGS; i++) put_reg(ir, &k_iregs[i], val[i]);
+  double val[N_IREGS] = {[IR_MAP_VERSION] = 2,
+                         [IR_SIM_TIME] = s->t,
+                         [IR_DEPTH] = s->pos[2],
+                         [IR_PITCH] = s->pitch * DEG,
+                         [IR_ROLL] = s->roll * DEG,
+                         [IR_HEADING] = heading,
+                         [IR_SPEED] = s->speed,
+                         [IR_PATH_ANGLE] = s->path_angle * DEG,
+                         [IR_BALLAST] = s->ballast * 1e6,
+                         [IR_SHIFTER] = s->shifter * 1e3,
+                         [IR_RUDDER] = s->rudder * DEG,
+                         [IR_THRUSTER_RPM] = s->rpm,
+                         [IR_BATTERY_VOLTAGE] = s->battery_v,
+                         [IR_BATTERY_CURRENT] = s->battery_a,
+                         [IR_BATTERY_ENERGY] = s->battery_wh,
+                         [IR_LATENCY_P50] = (double)v->lat_p50_ns * 1e-3,
+                         [IR_LATENCY_P99] = (double)v->lat_p99_ns * 1e-3,
+                         [IR_LATENCY_MAX] = (double)v->lat_max_ns * 1e-3,
+                         [IR_OVERRUNS] = (double)v->overruns,
+                         [IR_CAN_TX] = (double)v->can_tx,
+                         [IR_CAN_RX] = (double)v->can_rx,
+                         [IR_CAN_RX_REJECTED] = (double)v->can_rejected,
+                         [IR_CAN_TX_ERRORS] = (double)v->can_tx_errors,
+                         [IR_ALTITUDE] = s->altitude,
+                         [IR_FAULTS_ACTIVE] = (double)v->faults,
+                         [IR_CHECKS_FAILED] = v->checks_failed};
+  for (int i = 0; i < N_IREGS; i++)
+    put_reg(ir, &k_iregs[i], val[i]);
   uint8_t *di = m->map->tab_input_bits;
   int dv[] = {s->leak != 0, s->watchdog != 0, v->check_failed, v->run_active, v->paused};
   _Static_assert(sizeof dv / sizeof dv[0] == N_DISCS, "a value per discrete input");
-  for (int i = 0; i < N_DISCS; i++) di[k_discs[i].addr] = (uint8_t)dv[i];
-  for (int i = 0; i < N_COILS; i++) m->map->tab_bits[k_coils[i].addr] = (uint8_t)v->coil[i];
+  for (int i = 0; i < N_DISCS; i++)
+    di[k_discs[i].addr] = (uint8_t)dv[i];
+  for (int i = 0; i < N_COILS; i++)
+    m->map->tab_bits[k_coils[i].addr] = (uint8_t)v->coil[i];
   m->map->tab_bits[k_coils[MBIO_COIL_RUN].addr] = (uint8_t)v->run_active;
 }
 
@@ -263,13 +284,13 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
   case MODBUS_FC_READ_INPUT_REGISTERS:
     if (addr < 0 || count < 1) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
     for (int a = addr; a < addr + count; a++) {
-      int ok = fc == MODBUS_FC_READ_COILS             ? coil_at(a) >= 0
-               : fc == MODBUS_FC_READ_DISCRETE_INPUTS ? disc_at(a) >= 0
+      int ok = fc == MODBUS_FC_READ_COILS               ? coil_at(a) >= 0
+               : fc == MODBUS_FC_READ_DISCRETE_INPUTS   ? disc_at(a) >= 0
                : fc == MODBUS_FC_READ_HOLDING_REGISTERS ? hreg_at(a) >= 0
                                                         : ireg_covers(a);
       /* reading across a gap is allowed only inside the table's extent */
-      int ext = fc == MODBUS_FC_READ_COILS             ? extent_bits(k_coils, N_COILS)
-                : fc == MODBUS_FC_READ_DISCRETE_INPUTS ? extent_bits(k_discs, N_DISCS)
+      int ext = fc == MODBUS_FC_READ_COILS               ? extent_bits(k_coils, N_COILS)
+                : fc == MODBUS_FC_READ_DISCRETE_INPUTS   ? extent_bits(k_discs, N_DISCS)
                 : fc == MODBUS_FC_READ_HOLDING_REGISTERS ? extent_regs(k_hregs, N_HREGS)
                                                          : extent_regs(k_iregs, N_IREGS);
       if (a >= ext || (!ok && count == 1)) return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
@@ -286,7 +307,8 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
   case MODBUS_FC_WRITE_MULTIPLE_COILS: {
     if (len < hl + 6 || count < 1 || count > 64) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
     int nbytes = q[hl + 5];
-    if (nbytes != (count + 7) / 8 || len < hl + 6 + nbytes) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+    if (nbytes != (count + 7) / 8 || len < hl + 6 + nbytes)
+      return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
     for (int k = 0; k < count; k++) {
       int c = coil_at(addr + k);
       if (c < 0 || c == MBIO_COIL_RUN) return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
@@ -315,7 +337,8 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
     }
     return 0;
   }
-  default: return MODBUS_EXCEPTION_ILLEGAL_FUNCTION;
+  default:
+    return MODBUS_EXCEPTION_ILLEGAL_FUNCTION;
   }
 }
 
@@ -330,9 +353,12 @@ static int serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int le
   pthread_mutex_lock(&m->mx);
   m->st.requests++;
   if (ex > 0) {
-    if (ex == MODBUS_EXCEPTION_ILLEGAL_FUNCTION) m->st.ex_function++;
-    else if (ex == MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS) m->st.ex_address++;
-    else m->st.ex_value++;
+    if (ex == MODBUS_EXCEPTION_ILLEGAL_FUNCTION)
+      m->st.ex_function++;
+    else if (ex == MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS)
+      m->st.ex_address++;
+    else
+      m->st.ex_value++;
     pthread_mutex_unlock(&m->mx);
     if (answer && modbus_reply_exception(ctx, q, (unsigned)ex) < 0) return -1;
     return 0;
@@ -347,8 +373,10 @@ static int serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int le
   for (int k = 0; k < n; k++) {
     if (bench_ring_push(m->cmds, &cmds[k]) != 0) continue;
     m->st.writes++;
-    if (cmds[k].is_hreg) m->view.hreg[cmds[k].index] = cmds[k].value;
-    else m->view.coil[cmds[k].index] = (int)cmds[k].value;
+    if (cmds[k].is_hreg)
+      m->view.hreg[cmds[k].index] = cmds[k].value;
+    else
+      m->view.coil[cmds[k].index] = (int)cmds[k].value;
   }
   /* (libmodbus sends nothing for an RTU broadcast) */
   int r = modbus_reply(ctx, q, len, m->map);
@@ -372,7 +400,8 @@ int mbio_tcp_frame(const uint8_t *b, int n, int *frame_len) {
   if (proto != 0) return MBIO_FRAME_BAD_PROTOCOL;
   const uint8_t *pdu = b + MBAP_LEN;
   int pl = len - 1, fc = pdu[0];
-  if (fc == 0 || fc >= 0x80) return MBIO_FRAME_BAD_PDU; /* 0 is no function; 0x80.. are exceptions */
+  if (fc == 0 || fc >= 0x80)
+    return MBIO_FRAME_BAD_PDU; /* 0 is no function; 0x80.. are exceptions */
   if (fc >= MODBUS_FC_READ_COILS && fc <= MODBUS_FC_WRITE_SINGLE_REGISTER && pl != 5)
     return MBIO_FRAME_BAD_PDU;
   if ((fc == MODBUS_FC_WRITE_MULTIPLE_COILS || fc == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
@@ -414,7 +443,8 @@ static int client_frames(struct mbio *m, struct client *c, uint64_t now) {
     }
     c->served = 1;
     c->last_ns = now;
-    if (k < 0) count(m, &m->st.malformed);
+    if (k < 0)
+      count(m, &m->st.malformed);
     else {
       modbus_set_socket(m->tcp_ctx, c->fd);
       if (serve_request(m, m->tcp_ctx, c->buf + off, flen, MBAP_LEN, 1) != 0) rc = -1;
@@ -521,7 +551,8 @@ static uint16_t rtu_crc(const uint8_t *p, size_t n) {
   uint16_t crc = 0xFFFF;
   for (size_t i = 0; i < n; i++) {
     crc ^= p[i];
-    for (int b = 0; b < 8; b++) crc = (uint16_t)((crc >> 1) ^ ((crc & 1u) ? 0xA001u : 0u));
+    for (int b = 0; b < 8; b++)
+      crc = (uint16_t)((crc >> 1) ^ ((crc & 1u) ? 0xA001u : 0u));
   }
   return crc;
 }
@@ -591,7 +622,8 @@ static void *rtu_main(void *arg) {
     }
     /* a broadcast: writes only, never answered */
     int write = q[1] == MODBUS_FC_WRITE_SINGLE_COIL || q[1] == MODBUS_FC_WRITE_SINGLE_REGISTER ||
-                q[1] == MODBUS_FC_WRITE_MULTIPLE_COILS || q[1] == MODBUS_FC_WRITE_MULTIPLE_REGISTERS;
+                q[1] == MODBUS_FC_WRITE_MULTIPLE_COILS ||
+                q[1] == MODBUS_FC_WRITE_MULTIPLE_REGISTERS;
     if (q[0] == 0 && !write) continue;
     serve_request(m, m->rtu, q, len, hl, q[0] != 0);
   }
@@ -636,7 +668,8 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double
   m->cmds = cmds;
   m->max_clients = max_clients > 0 && max_clients <= MAX_CLIENTS ? max_clients : MAX_CLIENTS;
   m->idle_ns = idle_s > 0 ? (uint64_t)llround(idle_s * 1e9) : 0;
-  for (int i = 0; i < MAX_CLIENTS; i++) m->clients[i].fd = -1;
+  for (int i = 0; i < MAX_CLIENTS; i++)
+    m->clients[i].fd = -1;
   m->view = *initial;
   m->map = modbus_mapping_new(extent_bits(k_coils, N_COILS), extent_bits(k_discs, N_DISCS),
                               extent_regs(k_hregs, N_HREGS), extent_regs(k_iregs, N_IREGS));
@@ -645,7 +678,8 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double
     free(m);
     return -1;
   }
-  for (int i = 0; i < N_HREGS; i++) put_reg(m->map->tab_registers, &k_hregs[i], m->view.hreg[i]);
+  for (int i = 0; i < N_HREGS; i++)
+    put_reg(m->map->tab_registers, &k_hregs[i], m->view.hreg[i]);
   m->listen_fd = -1;
   pthread_mutex_init(&m->mx, NULL);
   atomic_init(&m->stop, 0);

@@ -186,14 +186,15 @@ static int set_func(mbio_psu_t *psu, mbio_psu_func_t f, double value, double rat
     return MBIO_PSU_EINVAL;
   }
   if (value < 0 || (rating > 0 && value > rating)) {
-    set_error(psu, "%s: %s: %g %s is outside 0 .. %g %s%s", psu->desc.name, mbio_psu_func_name(f), value,
-              mbio_psu_func_unit(f), rating > 0 ? rating : (double)INFINITY, mbio_psu_func_unit(f),
-              rating > 0 ? " (the rating)" : "");
+    set_error(psu, "%s: %s: %g %s is outside 0 .. %g %s%s", psu->desc.name, mbio_psu_func_name(f),
+              value, mbio_psu_func_unit(f), rating > 0 ? rating : (double)INFINITY,
+              mbio_psu_func_unit(f), rating > 0 ? " (the rating)" : "");
     return MBIO_PSU_ERANGE;
   }
   if (mbio_psu_encode(r, value, 0, w) != MBIO_PSU_OK) {
     set_error(psu, "%s: %s: %g %s does not fit the register (raw = (value - %g) / %g)",
-              psu->desc.name, mbio_psu_func_name(f), value, mbio_psu_func_unit(f), r->offset, r->scale);
+              psu->desc.name, mbio_psu_func_name(f), value, mbio_psu_func_unit(f), r->offset,
+              r->scale);
     return MBIO_PSU_ERANGE;
   }
   what(psu, f, f, req, sizeof req);

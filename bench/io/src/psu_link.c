@@ -10,9 +10,15 @@ static void exec_one(psu_link_t *l, const psu_req_t *q, psu_res_t *r) {
   r->op = q->op;
   r->value = q->value;
   switch (q->op) {
-  case PSU_OP_OUTPUT: r->rc = mbio_psu_set_output(&l->psu, q->value > 0.5); break;
-  case PSU_OP_VOLTAGE: r->rc = mbio_psu_set_voltage(&l->psu, q->value); break;
-  case PSU_OP_CURRENT_LIMIT: r->rc = mbio_psu_set_current_limit(&l->psu, q->value); break;
+  case PSU_OP_OUTPUT:
+    r->rc = mbio_psu_set_output(&l->psu, q->value > 0.5);
+    break;
+  case PSU_OP_VOLTAGE:
+    r->rc = mbio_psu_set_voltage(&l->psu, q->value);
+    break;
+  case PSU_OP_CURRENT_LIMIT:
+    r->rc = mbio_psu_set_current_limit(&l->psu, q->value);
+    break;
   case PSU_OP_READ: {
     int on = 0;
     r->rc = mbio_psu_read(&l->psu, &r->v, &r->a);
@@ -20,7 +26,9 @@ static void exec_one(psu_link_t *l, const psu_req_t *q, psu_res_t *r) {
     r->out = on;
     break;
   }
-  default: r->rc = MBIO_PSU_EINVAL; break;
+  default:
+    r->rc = MBIO_PSU_EINVAL;
+    break;
   }
 }
 

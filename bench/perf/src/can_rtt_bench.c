@@ -144,7 +144,6 @@ static int block(int which, int n, double *t) {
   return done;
 }
 
-
 /* ---- the floor of a lockstep cycle ------------------------------------ */
 #define CYCLE_MS 100
 #define MAX_CYCLE_FRAMES 256
@@ -255,7 +254,8 @@ int main(int argc, char **argv) {
   IF = argv[1];
   int n = argc > 2 ? atoi(argv[2]) : 500, blocks = argc > 3 ? atoi(argv[3]) : 6;
   if (n < 10 || blocks < 1) return 2;
-  double *te = malloc(sizeof(double) * (size_t)(n * blocks)), *tb = malloc(sizeof(double) * (size_t)(n * blocks));
+  double *te = malloc(sizeof(double) * (size_t)(n * blocks)),
+         *tb = malloc(sizeof(double) * (size_t)(n * blocks));
   double *t = malloc(sizeof(double) * (size_t)n);
   int ne = 0, nb = 0;
   for (int b = 0; b < blocks; b++) {
@@ -293,11 +293,11 @@ int main(int argc, char **argv) {
   }
   qsort(t, (size_t)nc, sizeof(double), measure_cmp_double);
   double mc = t[nc / 2];
-  printf("  lockstep cycle floor: %d bench + %d controller frames a %d ms cycle (the table's rates),\n"
-         "    one sendmmsg/recvmmsg a side, raw sockets: median %8.1f us  p99 %8.1f us  (n = %d)\n"
-         "    = at most %.0fx real time for any lockstep run over %s (the bus alone)\n",
-         n_bench_frames, n_ctl_frames, CYCLE_MS, mc, t[nc * 99 / 100], nc,
-         CYCLE_MS * 1000.0 / mc, IF);
+  printf(
+      "  lockstep cycle floor: %d bench + %d controller frames a %d ms cycle (the table's rates),\n"
+      "    one sendmmsg/recvmmsg a side, raw sockets: median %8.1f us  p99 %8.1f us  (n = %d)\n"
+      "    = at most %.0fx real time for any lockstep run over %s (the bus alone)\n",
+      n_bench_frames, n_ctl_frames, CYCLE_MS, mc, t[nc * 99 / 100], nc, CYCLE_MS * 1000.0 / mc, IF);
   free(te);
   free(tb);
   free(t);

@@ -175,7 +175,8 @@ int main(int argc, char **argv) {
     fprintf(stderr, "dds_bench: ddsperf gave no figures (is cyclonedds-tools installed?)\n");
     return 1;
   }
-  printf("ddsperf ping/pong, %d-byte payload, same rate and QoS:            RTT median %.1f us, p99 %.1f us\n",
+  printf("ddsperf ping/pong, %d-byte payload, same rate and QoS:            RTT median %.1f us, "
+         "p99 %.1f us\n",
          size, d50, d99);
   printf("ratio ours / ddsperf: median %.2f, p99 %.2f (one way: about half the RTT)\n", m50 / d50,
          m99 / d99);

@@ -122,7 +122,8 @@ static int storm(int port, double secs, int conns) {
       }
       opened++;
     }
-    for (int k = 0; k < n; k++) close(fd[k]);
+    for (int k = 0; k < n; k++)
+      close(fd[k]);
     rounds++;
   }
   free(fd);
@@ -136,7 +137,8 @@ int main(int argc, char **argv) {
   if (argc >= 4 && strcmp(argv[1], "--storm") == 0) {
     int sport = atoi(argv[2]), conns = argc > 4 ? atoi(argv[4]) : 1000;
     double ssecs = atof(argv[3]);
-    if (sport <= 0 || sport > 65535 || !(ssecs > 0 && ssecs <= 3600) || conns < 1 || conns > 10000) {
+    if (sport <= 0 || sport > 65535 || !(ssecs > 0 && ssecs <= 3600) || conns < 1 ||
+        conns > 10000) {
       fprintf(stderr, "usage: modbus_bench --storm PORT SECONDS [CONNECTIONS]\n");
       return 2;
     }

@@ -77,7 +77,8 @@ int main(int argc, char **argv) {
   plant_state_t s;
   plant_state_init(&m, &s, 20.0, 0.0, g.pitch, 0.0, p.ballast_min, g.shifter);
   plant_cmd_t c = {p.ballast_min, g.shifter, 0.05, 0.0};
-  for (int i = 0; i < 100000; i++) plant_step(&m, &s, &c, dt);
+  for (int i = 0; i < 100000; i++)
+    plant_step(&m, &s, &c, dt);
   plant_state_t s2 = s;
   double sub = median_step_ns(&m, &s, &c, dt, NULL);
   /* the same glide, the actuators holding, as the bench steps it: what the
@@ -91,7 +92,8 @@ int main(int argc, char **argv) {
   plant_state_t f;
   plant_state_init(&m, &f, 0.05, 0.0, 0.0, 0.0, p.ballast_max, 0.0);
   plant_cmd_t cf = {p.ballast_max, 0.0, 0.0, 0.0};
-  for (int i = 0; i < 20000; i++) plant_step(&m, &f, &cf, dt);
+  for (int i = 0; i < 20000; i++)
+    plant_step(&m, &f, &cf, dt);
   double surf = median_step_ns(&m, &f, &cf, dt, NULL);
 
   /* the same dive in the stratified lake, the hull compressible */
@@ -107,7 +109,8 @@ int main(int argc, char **argv) {
   if (plant_init(&mw, &pw, &env, 0) != PLANT_OK) return 3;
   plant_state_t sw;
   plant_state_init(&mw, &sw, 20.0, 0.0, g.pitch, 0.0, p.ballast_min, g.shifter);
-  for (int i = 0; i < 100000; i++) plant_step(&mw, &sw, &c, dt);
+  for (int i = 0; i < 100000; i++)
+    plant_step(&mw, &sw, &c, dt);
   double water = median_step_ns(&mw, &sw, &c, dt, NULL);
   double sub_again = median_step_ns(&m, &s, &c, dt, NULL); /* after, for the ratio */
 
@@ -115,9 +118,10 @@ int main(int argc, char **argv) {
          BATCHES, STEPS);
   printf("  submerged RK4 step      %8.1f ns  (%.0fx faster than real time)\n", sub,
          dt * 1e9 / sub);
-  printf("  the same, cached context %8.1f ns  (%.0fx; ratio cached / plain %.3f: the actuators\n"
-         "                           holding, as in a glide; plant_step_cached, as the bench steps)\n",
-         sub_cached, dt * 1e9 / sub_cached, sub_cached / sub);
+  printf(
+      "  the same, cached context %8.1f ns  (%.0fx; ratio cached / plain %.3f: the actuators\n"
+      "                           holding, as in a glide; plant_step_cached, as the bench steps)\n",
+      sub_cached, dt * 1e9 / sub_cached, sub_cached / sub);
   printf("  surface RK4 step        %8.1f ns  (%.0fx faster than real time)\n", surf,
          dt * 1e9 / surf);
   printf("  one force evaluation    %8.1f ns  (baseline: a step costs %.2f evaluations)\n", base,
@@ -125,6 +129,7 @@ int main(int argc, char **argv) {
   printf("  submerged, water column %8.1f ns  (ratio to one density %.3f: TEOS-10 lake profile,\n"
          "                           compressible hull; target <= 1.15)\n",
          water, water / (0.5 * (sub + sub_again)));
-  printf("  target: <= 2000 ns per step: %s\n", (sub <= 2000.0 && surf <= 2000.0) ? "met" : "NOT met");
+  printf("  target: <= 2000 ns per step: %s\n",
+         (sub <= 2000.0 && surf <= 2000.0) ? "met" : "NOT met");
   return 0;
 }

@@ -51,8 +51,10 @@ int ses_link_set(int fd, const char *ifname, int up) {
   memset(&ifr, 0, sizeof ifr);
   snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", ifname);
   if (ioctl(fd, SIOCGIFFLAGS, &ifr) != 0) return -errno;
-  if (up) ifr.ifr_flags = (short)(ifr.ifr_flags | IFF_UP);
-  else ifr.ifr_flags = (short)(ifr.ifr_flags & ~IFF_UP);
+  if (up)
+    ifr.ifr_flags = (short)(ifr.ifr_flags | IFF_UP);
+  else
+    ifr.ifr_flags = (short)(ifr.ifr_flags & ~IFF_UP);
   if (ioctl(fd, SIOCSIFFLAGS, &ifr) != 0) return -errno;
   return 0;
 }

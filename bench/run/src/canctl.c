@@ -22,18 +22,19 @@ int ses_canctl_open(ses_t *S) {
   switch (S->can_start.kind) {
   case CANIO_CTL_CONTROLLER:
     if (o->bitrate) {
-      if (canio_ctl_configure(o->ifname, o->bitrate, o->restart_ms, &S->can_set, err,
-                              sizeof err) != 0)
+      if (canio_ctl_configure(o->ifname, o->bitrate, o->restart_ms, &S->can_set, err, sizeof err) !=
+          0)
         return ses_fail(S, SES_ECAN, "--bitrate: %s", err);
       if (S->can_set) {
-        ses_log(S, "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
-                   "restart-ms %u)\n",
+        ses_log(S,
+                "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
+                "restart-ms %u)\n",
                 o->ifname, (unsigned)o->bitrate, (unsigned)o->restart_ms,
                 (unsigned)S->can_start.bitrate, (unsigned)S->can_start.restart_ms);
         canio_ctl_read(o->ifname, &S->can_start, err, sizeof err);
       }
-    } else if (S->can_start.have_bitrate && canio_bitrate_check(S->can_start.bitrate, err,
-                                                                 sizeof err) != 0) {
+    } else if (S->can_start.have_bitrate &&
+               canio_bitrate_check(S->can_start.bitrate, err, sizeof err) != 0) {
       ses_log(S, "hugbench: warning: %s runs at %s (--bitrate 500k sets it)\n", o->ifname, err);
     }
     break;
@@ -46,7 +47,8 @@ int ses_canctl_open(ses_t *S) {
                       o->ifname, S->can_start.link_kind);
     break;
   case CANIO_CTL_VIRTUAL:
-  case CANIO_CTL_NONE: break;
+  case CANIO_CTL_NONE:
+    break;
   }
   return SES_OK;
 }
@@ -68,31 +70,38 @@ void ses_canctl_summary(FILE *f, const ses_t *S) {
     fprintf(f, "  CAN controller     %s: not read\n", o->ifname);
     return;
   case CANIO_CTL_VIRTUAL:
-    fprintf(f, "  CAN controller     %s is virtual (%s): bitrate, state and error counters do not "
-               "apply%s\n",
+    fprintf(f,
+            "  CAN controller     %s is virtual (%s): bitrate, state and error counters do not "
+            "apply%s\n",
             o->ifname, a->link_kind, o->bitrate ? " (--bitrate checked against hug.dbc only)" : "");
     return;
   case CANIO_CTL_UNKNOWN:
-    fprintf(f, "  CAN controller     %s (link kind '%s') is not a can-dev controller: bitrate, "
-               "state and error counters unknown\n",
+    fprintf(f,
+            "  CAN controller     %s (link kind '%s') is not a can-dev controller: bitrate, "
+            "state and error counters unknown\n",
             o->ifname, a->link_kind);
     return;
-  case CANIO_CTL_CONTROLLER: break;
+  case CANIO_CTL_CONTROLLER:
+    break;
   }
   const canio_ctl_info_t *e = b->kind == CANIO_CTL_CONTROLLER ? b : a;
   fprintf(f, "  CAN controller     %s: ", o->ifname);
   if (a->have_bitrate)
     fprintf(f, "%u bit/s, restart-ms %u (%s)", (unsigned)a->bitrate, (unsigned)a->restart_ms,
-            S->can_set ? "set by --bitrate" : o->bitrate ? "checked" : "as found");
-  else fprintf(f, "bitrate unknown");
+            S->can_set   ? "set by --bitrate"
+            : o->bitrate ? "checked"
+                         : "as found");
+  else
+    fprintf(f, "bitrate unknown");
   fprintf(f, "; state %s at the start, %s at the end",
           a->have_state ? canio_ctl_state_name(a->state) : "unknown",
           e->have_state ? canio_ctl_state_name(e->state) : "unknown");
   if (e->have_berr)
     fprintf(f, "; error counters tx %u rx %u", (unsigned)e->tx_errors, (unsigned)e->rx_errors);
   if (e->have_stats)
-    fprintf(f, "; during the run: bus errors %lld, error-warning %lld, error-passive %lld, bus-off "
-               "%lld, restarts %lld, arbitration lost %lld",
+    fprintf(f,
+            "; during the run: bus errors %lld, error-warning %lld, error-passive %lld, bus-off "
+            "%lld, restarts %lld, arbitration lost %lld",
             (long long)e->bus_errors - (a->have_stats ? (long long)a->bus_errors : 0),
             (long long)e->error_warning - (a->have_stats ? (long long)a->error_warning : 0),
             (long long)e->error_passive - (a->have_stats ? (long long)a->error_passive : 0),

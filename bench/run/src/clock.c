@@ -94,7 +94,8 @@ void ses_hold(ses_t *S) {
       ses_push_status(S, 2);
     }
     mbio_cmd_t c;
-    while (S->mb && bench_ring_pop(&S->mb_cmds, &c)) ses_mb_apply(S, &c);
+    while (S->mb && bench_ring_pop(&S->mb_cmds, &c))
+      ses_mb_apply(S, &c);
     if (o->bus == SES_BUS_SOCKETCAN) {
       struct pollfd p = {.fd = canio_sock_fd(&S->sock), .events = POLLIN};
       if (poll(&p, 1, 5) > 0) bench_rt_poll_bus(rt);
@@ -106,7 +107,8 @@ void ses_hold(ses_t *S) {
   }
   uint64_t dt = mono_ns() - t0;
   S->paused_ns += dt;
-  bench_rt_event(rt, BENCH_EV_RESUME, (int32_t)(dt / 1000000u > INT32_MAX ? INT32_MAX : dt / 1000000u), 0);
+  bench_rt_event(rt, BENCH_EV_RESUME,
+                 (int32_t)(dt / 1000000u > INT32_MAX ? INT32_MAX : dt / 1000000u), 0);
   ses_push_status(S, 1);
 }
 
@@ -157,7 +159,8 @@ void ses_clock_devices(ses_t *S) {
       S->pid = 0;
       S->pid_stopped = 0;
     } else if (!S->ctl_down && S->pid == 0) {
-      bench_rt_flush(rt); /* the cycle's frames went out before it: a new controller starts after them */
+      bench_rt_flush(
+          rt); /* the cycle's frames went out before it: a new controller starts after them */
       ses_controller_restart(S); /* lockstep: listening before the next heartbeat */
       S->ctl_boots++;
       S->hello_pending = 1; /* lockstep: the handshake before its first cycle, no sleep */

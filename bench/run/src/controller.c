@@ -35,8 +35,8 @@ static int ctl_wait_ready(int fd, char *got, size_t cap) {
   got[0] = '\0';
   for (;;) {
     clock_gettime(CLOCK_MONOTONIC, &now);
-    long left = CTL_READY_S * 1000L - ((now.tv_sec - t0.tv_sec) * 1000L +
-                                       (now.tv_nsec - t0.tv_nsec) / 1000000L);
+    long left = CTL_READY_S * 1000L -
+                ((now.tv_sec - t0.tv_sec) * 1000L + (now.tv_nsec - t0.tv_nsec) / 1000000L);
     if (left <= 0) return READY_LATE;
     struct pollfd p = {.fd = fd, .events = POLLIN};
     int rc = poll(&p, 1, (int)left);
@@ -171,7 +171,8 @@ int ses_controller_reap(pid_t pid, int *status) {
 
 /* The program's name: the first word of the command, without its folder. */
 static void program_name(const char *cmd, char *out, size_t n) {
-  while (*cmd == ' ') cmd++;
+  while (*cmd == ' ')
+    cmd++;
   size_t len = strcspn(cmd, " ");
   const char *base = cmd;
   for (size_t i = 0; i < len; i++)
@@ -195,7 +196,8 @@ int ses_controller_check(ses_t *S) {
   char name[64], how[96];
   program_name(S->o->controller_cmd, name, sizeof name);
   if (WIFSIGNALED(st))
-    snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
+    snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(st),
+             strsignal(WTERMSIG(st)));
   else
     snprintf(how, sizeof how, "exited with status %d", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
   ses_end(S, SES_ECONTROLLER, "controller_exited",
@@ -223,8 +225,10 @@ void ses_inproc_cycle(ses_t *S, int silenced) {
     }
     double t_sim = refctl_bench_sim_time(&S->ctl);
     if (!is_bench_heartbeat(&f)) {
-      if (S->ctl_nbuf < (int)(sizeof S->ctl_buf / sizeof S->ctl_buf[0])) S->ctl_buf[S->ctl_nbuf++] = f;
-      else refctl_on_frame(&S->ctl, &f, t_sim);
+      if (S->ctl_nbuf < (int)(sizeof S->ctl_buf / sizeof S->ctl_buf[0]))
+        S->ctl_buf[S->ctl_nbuf++] = f;
+      else
+        refctl_on_frame(&S->ctl, &f, t_sim);
       continue;
     }
     if (refctl_on_frame(&S->ctl, &f, t_sim) != CANIO_MSG_BENCH_HEARTBEAT) {
@@ -240,7 +244,8 @@ void ses_inproc_cycle(ses_t *S, int silenced) {
       continue;
     }
     t_sim = refctl_bench_sim_time(&S->ctl);
-    for (int i = 0; i < S->ctl_nbuf; i++) refctl_on_frame(&S->ctl, &S->ctl_buf[i], t_sim);
+    for (int i = 0; i < S->ctl_nbuf; i++)
+      refctl_on_frame(&S->ctl, &S->ctl_buf[i], t_sim);
     S->ctl_nbuf = 0;
     if (run == 3 || run == 4) {
       S->ctl_ended = 1;
@@ -273,7 +278,6 @@ void ses_ctl_power(ses_t *S) {
   }
 }
 
-
 /* A controller started afresh.  In the thread that started the first one
  * it is forked at once (lockstep: the loop runs there).  The real-time
  * thread asks that thread instead (ses_loop_realtime serves S->spawn_fd):
@@ -286,8 +290,10 @@ void ses_controller_restart(ses_t *S) {
     return;
   }
   char c = 's';
-  if (write(S->spawn_fd, &c, 1) == 1) S->spawn_pending = 1;
-  else S->pid = -1; /* cannot ask: no controller, as when a fork fails */
+  if (write(S->spawn_fd, &c, 1) == 1)
+    S->spawn_pending = 1;
+  else
+    S->pid = -1; /* cannot ask: no controller, as when a fork fails */
 }
 
 /* Serves the real-time thread's requests (ses_controller_restart) until

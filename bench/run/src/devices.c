@@ -74,8 +74,10 @@ void ses_psu_after_step(ses_t *S) {
   }
   if (now >= S->psu_next_read - 1e-9) {
     S->psu_next_read += s->psu.read_period;
-    if (S->psu_pending == 0) psu_push(S, PSU_OP_READ, 0.0);
-    else S->psu_skipped++;
+    if (S->psu_pending == 0)
+      psu_push(S, PSU_OP_READ, 0.0);
+    else
+      S->psu_skipped++;
   }
 }
 
@@ -117,8 +119,10 @@ void ses_close_psu(ses_t *S) {
   while (bench_ring_pop(&S->psu.res, &r)) {
     if (r.rc != MBIO_PSU_OK) S->psu_errors++;
   }
-  if (prc == MBIO_PSU_OK) bench_rt_event(rt, BENCH_EV_PSU, PSU_OP_OUTPUT, 0);
-  else bench_rt_event(rt, BENCH_EV_PSU_ERROR, PSU_OP_OUTPUT, prc);
+  if (prc == MBIO_PSU_OK)
+    bench_rt_event(rt, BENCH_EV_PSU, PSU_OP_OUTPUT, 0);
+  else
+    bench_rt_event(rt, BENCH_EV_PSU_ERROR, PSU_OP_OUTPUT, prc);
   S->psu_errors += prc != MBIO_PSU_OK;
 }
 
@@ -206,7 +210,9 @@ void ses_mb_apply(ses_t *S, const mbio_cmd_t *c) {
     env.density = c->value;
     bench_rt_set_env(rt, &env);
     break;
-  case MBIO_HREG_RPM_LIMIT: rt->rpm_limit = c->value; break;
+  case MBIO_HREG_RPM_LIMIT:
+    rt->rpm_limit = c->value;
+    break;
   case MBIO_HREG_FAULT_DEPTH_OFFSET:
     for (int k = 0; k < S->mb_nfault[MBIO_COIL_FAULT_DEPTH_OFFSET]; k++)
       rt->faults[S->mb_fault[MBIO_COIL_FAULT_DEPTH_OFFSET][k]].value = c->value;
@@ -215,7 +221,8 @@ void ses_mb_apply(ses_t *S, const mbio_cmd_t *c) {
     for (int k = 0; k < S->mb_nfault[MBIO_COIL_FAULT_IMU_FRAME_LOSS]; k++)
       rt->faults[S->mb_fault[MBIO_COIL_FAULT_IMU_FRAME_LOSS][k]].value = c->value;
     break;
-  default: break;
+  default:
+    break;
   }
 }
 
@@ -250,14 +257,13 @@ void ses_open_modbus(ses_t *S) {
   if (S->mb_cmds_buf) bench_ring_init(&S->mb_cmds, S->mb_cmds_buf, SES_MB_CMDS, sizeof(mbio_cmd_t));
   if (!S->mb_cmds_buf || mb_setup_faults(S) != 0 ||
       mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, o->mb_clients, o->mb_idle,
-                 &S->mb_cmds, &init, err,
-                 sizeof err) != 0) {
+                 &S->mb_cmds, &init, err, sizeof err) != 0) {
     ses_log(S, "hugbench: warning: %s: the run goes on without Modbus\n",
             S->mb_cmds_buf ? err : "out of memory");
     S->mb = NULL;
   } else if (o->console && o->modbus) {
-    fprintf(o->console, "hugbench: Modbus TCP server on %s:%d (map: bench/MODBUS.md)\n",
-            o->mb_host, mbio_port(S->mb));
+    fprintf(o->console, "hugbench: Modbus TCP server on %s:%d (map: bench/MODBUS.md)\n", o->mb_host,
+            mbio_port(S->mb));
     fflush(o->console);
   }
   if (S->mb && o->mb_rtu[0]) {

@@ -24,8 +24,8 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
   st->can_tx = rt->counters.frames_tx;
   st->can_rx = rt->counters.frames_rx;
   const canio_rx_stats_t *r = &rt->rx.stats;
-  st->can_rejected = (uint64_t)r->unknown_id + r->wrong_len + r->rtr + r->fd + r->ext +
-                     r->bad_crc + r->counter_stuck + r->counter_jump + r->out_of_range;
+  st->can_rejected = (uint64_t)r->unknown_id + r->wrong_len + r->rtr + r->fd + r->ext + r->bad_crc +
+                     r->counter_stuck + r->counter_jump + r->out_of_range;
   st->can_tx_errors = rt->counters.tx_errors;
   st->dropped = rt->feed_dropped;
   if (lat && lat->count) {
@@ -38,16 +38,21 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
     st->checks = rt->eval->s->n_checks;
     for (unsigned i = 0; i < st->checks; i++) {
       const scn_verdict_t *v = &rt->eval->v[i];
-      if (!v->decided) st->pending++;
-      else if (v->evaluated && v->pass) st->passed++;
-      else st->failed++;
+      if (!v->decided)
+        st->pending++;
+      else if (v->evaluated && v->pass)
+        st->passed++;
+      else
+        st->failed++;
     }
   }
 }
 
 static void count(live_t *l, int rc) {
-  if (rc != 0) l->errors++;
-  else l->published++;
+  if (rc != 0)
+    l->errors++;
+  else
+    l->published++;
 }
 
 /* The standard ROS 2 messages of a snapshot (hug/ddspub.h: the conventions
@@ -55,15 +60,22 @@ static void count(live_t *l, int rc) {
  * sample once, when the snapshot holds a new one, stamped with the time it
  * was sampled. */
 static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
-  ddspub_odom_t od = {.t = s->t, .pos = {s->pos[0], s->pos[1], s->pos[2]}, .roll = s->roll,
-                      .pitch = s->pitch, .yaw = s->yaw};
+  ddspub_odom_t od = {.t = s->t,
+                      .pos = {s->pos[0], s->pos[1], s->pos[2]},
+                      .roll = s->roll,
+                      .pitch = s->pitch,
+                      .yaw = s->yaw};
   memcpy(od.nu, s->nu, sizeof od.nu);
   count(l, ddspub_write_odom(l->pub, &od));
   if (s->imu_n != l->ros2_imu_n) {
     l->ros2_imu_n = s->imu_n;
-    ddspub_imu_t m = {.t = s->imu_t, .roll = s->imu_roll * DEG, .pitch = s->imu_pitch * DEG,
-                      .yaw = s->imu_heading * DEG, .att_var = l->var_att,
-                      .rate_var = l->var_rate, .accel_var = l->var_accel};
+    ddspub_imu_t m = {.t = s->imu_t,
+                      .roll = s->imu_roll * DEG,
+                      .pitch = s->imu_pitch * DEG,
+                      .yaw = s->imu_heading * DEG,
+                      .att_var = l->var_att,
+                      .rate_var = l->var_rate,
+                      .accel_var = l->var_accel};
     for (int i = 0; i < 3; i++) {
       m.rate[i] = s->imu_rate[i] * DEG;
       m.accel[i] = s->imu_accel[i];
@@ -72,14 +84,17 @@ static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
   }
   if (s->depth_n != l->ros2_depth_n) {
     l->ros2_depth_n = s->depth_n;
-    ddspub_pressure_t m = {.t = s->depth_t, .pressure = s->pressure_kpa * 1e3,
-                           .variance = l->var_pressure};
+    ddspub_pressure_t m = {
+        .t = s->depth_t, .pressure = s->pressure_kpa * 1e3, .variance = l->var_pressure};
     count(l, ddspub_write_pressure(l->pub, &m));
   }
   if (s->gps_n != l->ros2_gps_n) {
     l->ros2_gps_n = s->gps_n;
-    ddspub_fix_t m = {.t = s->gps_t, .fix = s->gps_fix != 0, .lat = s->gps_lat,
-                      .lon = s->gps_lon, .variance = l->var_position};
+    ddspub_fix_t m = {.t = s->gps_t,
+                      .fix = s->gps_fix != 0,
+                      .lat = s->gps_lat,
+                      .lon = s->gps_lon,
+                      .variance = l->var_position};
     count(l, ddspub_write_fix(l->pub, &m));
   }
 }
@@ -87,31 +102,70 @@ static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
 static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
   if (!l->pub) return;
   char *id = l->run_id;
-  hugbench_VehicleState vs = {
-      .run_id = id, .t = s->t, .north = s->pos[0], .east = s->pos[1], .depth = s->pos[2],
-      .roll = s->roll, .pitch = s->pitch, .yaw = s->yaw, .u = s->nu[0], .v = s->nu[1],
-      .w = s->nu[2], .p = s->nu[3], .q = s->nu[4], .r = s->nu[5], .speed = s->speed,
-      .alpha = s->alpha, .path_angle = s->path_angle, .horizontal_speed = s->horizontal,
-      .vertical_speed = s->vertical, .altitude = s->altitude, .submerged = s->submerged};
+  hugbench_VehicleState vs = {.run_id = id,
+                              .t = s->t,
+                              .north = s->pos[0],
+                              .east = s->pos[1],
+                              .depth = s->pos[2],
+                              .roll = s->roll,
+                              .pitch = s->pitch,
+                              .yaw = s->yaw,
+                              .u = s->nu[0],
+                              .v = s->nu[1],
+                              .w = s->nu[2],
+                              .p = s->nu[3],
+                              .q = s->nu[4],
+                              .r = s->nu[5],
+                              .speed = s->speed,
+                              .alpha = s->alpha,
+                              .path_angle = s->path_angle,
+                              .horizontal_speed = s->horizontal,
+                              .vertical_speed = s->vertical,
+                              .altitude = s->altitude,
+                              .submerged = s->submerged};
   /* sensors as sent: CAN units -> SI */
-  hugbench_Sensors se = {
-      .run_id = id, .t = s->t, .imu_roll = s->imu_roll * DEG, .imu_pitch = s->imu_pitch * DEG,
-      .imu_heading = s->imu_heading * DEG, .imu_p = s->imu_rate[0] * DEG,
-      .imu_q = s->imu_rate[1] * DEG, .imu_r = s->imu_rate[2] * DEG, .imu_ax = s->imu_accel[0],
-      .imu_ay = s->imu_accel[1], .imu_az = s->imu_accel[2], .depth = s->depth_sensor,
-      .pressure = s->pressure_kpa * 1e3, .water_temperature = s->temperature,
-      .dvl_valid = s->dvl_valid != 0, .dvl_vx = s->dvl_vel[0], .dvl_vy = s->dvl_vel[1],
-      .dvl_vz = s->dvl_vel[2], .dvl_altitude = s->dvl_alt, .gps_fix = s->gps_fix != 0,
-      .gps_latitude = s->gps_lat, .gps_longitude = s->gps_lon};
+  hugbench_Sensors se = {.run_id = id,
+                         .t = s->t,
+                         .imu_roll = s->imu_roll * DEG,
+                         .imu_pitch = s->imu_pitch * DEG,
+                         .imu_heading = s->imu_heading * DEG,
+                         .imu_p = s->imu_rate[0] * DEG,
+                         .imu_q = s->imu_rate[1] * DEG,
+                         .imu_r = s->imu_rate[2] * DEG,
+                         .imu_ax = s->imu_accel[0],
+                         .imu_ay = s->imu_accel[1],
+                         .imu_az = s->imu_accel[2],
+                         .depth = s->depth_sensor,
+                         .pressure = s->pressure_kpa * 1e3,
+                         .water_temperature = s->temperature,
+                         .dvl_valid = s->dvl_valid != 0,
+                         .dvl_vx = s->dvl_vel[0],
+                         .dvl_vy = s->dvl_vel[1],
+                         .dvl_vz = s->dvl_vel[2],
+                         .dvl_altitude = s->dvl_alt,
+                         .gps_fix = s->gps_fix != 0,
+                         .gps_latitude = s->gps_lat,
+                         .gps_longitude = s->gps_lon};
   const bench_commands_t *c = &s->cmd;
-  hugbench_Actuators ac = {
-      .run_id = id, .t = s->t, .ballast_cmd = c->ballast_cc * 1e-6, .ballast = s->ballast,
-      .ballast_rate_limit = c->rate_limit_cc_s * 1e-6, .shifter_cmd = c->shifter_mm * 1e-3,
-      .shifter = s->shifter, .rudder_cmd = c->rudder_deg * DEG, .rudder = s->rudder,
-      .rpm_cmd = c->rpm, .rpm = s->rpm, .ctrl_mode = (uint8_t)c->mode,
-      .ctrl_state = (uint8_t)c->state, .ctrl_faults = (uint8_t)c->faults,
-      .battery_voltage = s->battery_v, .battery_current = s->battery_a,
-      .battery_energy = s->battery_wh * 3600.0, .leak = s->leak != 0, .watchdog = s->watchdog != 0};
+  hugbench_Actuators ac = {.run_id = id,
+                           .t = s->t,
+                           .ballast_cmd = c->ballast_cc * 1e-6,
+                           .ballast = s->ballast,
+                           .ballast_rate_limit = c->rate_limit_cc_s * 1e-6,
+                           .shifter_cmd = c->shifter_mm * 1e-3,
+                           .shifter = s->shifter,
+                           .rudder_cmd = c->rudder_deg * DEG,
+                           .rudder = s->rudder,
+                           .rpm_cmd = c->rpm,
+                           .rpm = s->rpm,
+                           .ctrl_mode = (uint8_t)c->mode,
+                           .ctrl_state = (uint8_t)c->state,
+                           .ctrl_faults = (uint8_t)c->faults,
+                           .battery_voltage = s->battery_v,
+                           .battery_current = s->battery_a,
+                           .battery_energy = s->battery_wh * 3600.0,
+                           .leak = s->leak != 0,
+                           .watchdog = s->watchdog != 0};
   int e = (ddspub_write_state(l->pub, &vs) != 0) + (ddspub_write_sensors(l->pub, &se) != 0) +
           (ddspub_write_actuators(l->pub, &ac) != 0);
   l->errors += (uint64_t)e;
@@ -128,16 +182,24 @@ static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {
   if (c) {
     size_t ns;
     const scn_signal_t *sig = scn_signals(&ns);
-    snprintf(unit, sizeof unit, "%s", c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit);
+    snprintf(unit, sizeof unit, "%s",
+             c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit);
   }
   char cid[SCN_ID_MAX];
   snprintf(cid, sizeof cid, "%s", c ? c->id : "");
-  hugbench_Verdict v = {.run_id = l->run_id, .check_id = c ? cid : none, .index = (uint32_t)m->index,
-                        .result = (uint8_t)m->result, .expected_lo = m->v.expected_lo,
-                        .expected_hi = m->v.expected_hi, .actual = m->v.actual,
-                        .t = m->v.evaluated ? m->v.when : -1.0, .unit = unit};
-  if (ddspub_write_verdict(l->pub, &v) != 0) l->errors++;
-  else l->published++;
+  hugbench_Verdict v = {.run_id = l->run_id,
+                        .check_id = c ? cid : none,
+                        .index = (uint32_t)m->index,
+                        .result = (uint8_t)m->result,
+                        .expected_lo = m->v.expected_lo,
+                        .expected_hi = m->v.expected_hi,
+                        .actual = m->v.actual,
+                        .t = m->v.evaluated ? m->v.when : -1.0,
+                        .unit = unit};
+  if (ddspub_write_verdict(l->pub, &v) != 0)
+    l->errors++;
+  else
+    l->published++;
 }
 
 static void publish_status(live_t *l, const live_status_t *st) {
@@ -151,17 +213,33 @@ static void publish_status(live_t *l, const live_status_t *st) {
     if (strstr(names, nm)) continue; /* one name per scenario fault */
     k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", k ? "," : "", nm);
   }
-  hugbench_BenchStatus b = {
-      .run_id = l->run_id, .scenario_id = l->scenario_id, .scenario_title = l->scenario_title,
-      .clock = l->clock, .can_interface = l->ifname, .run_state = (uint8_t)st->run_state,
-      .t = st->t, .duration = l->duration, .step = l->step, .cycles = st->cycles,
-      .cycles_late = st->cycles_late, .latency_p50 = (double)st->lat_p50_ns * 1e-9,
-      .latency_p99 = (double)st->lat_p99_ns * 1e-9, .latency_max = (double)st->lat_max_ns * 1e-9,
-      .overruns = st->overruns, .can_tx = st->can_tx, .can_rx = st->can_rx,
-      .can_rx_rejected = st->can_rejected, .can_tx_errors = st->can_tx_errors,
-      .faults_active = st->faults, .faults = names, .checks = st->checks,
-      .checks_passed = st->passed, .checks_failed = st->failed, .checks_pending = st->pending,
-      .dds_dropped = st->dropped, .start_time = l->start_time};
+  hugbench_BenchStatus b = {.run_id = l->run_id,
+                            .scenario_id = l->scenario_id,
+                            .scenario_title = l->scenario_title,
+                            .clock = l->clock,
+                            .can_interface = l->ifname,
+                            .run_state = (uint8_t)st->run_state,
+                            .t = st->t,
+                            .duration = l->duration,
+                            .step = l->step,
+                            .cycles = st->cycles,
+                            .cycles_late = st->cycles_late,
+                            .latency_p50 = (double)st->lat_p50_ns * 1e-9,
+                            .latency_p99 = (double)st->lat_p99_ns * 1e-9,
+                            .latency_max = (double)st->lat_max_ns * 1e-9,
+                            .overruns = st->overruns,
+                            .can_tx = st->can_tx,
+                            .can_rx = st->can_rx,
+                            .can_rx_rejected = st->can_rejected,
+                            .can_tx_errors = st->can_tx_errors,
+                            .faults_active = st->faults,
+                            .faults = names,
+                            .checks = st->checks,
+                            .checks_passed = st->passed,
+                            .checks_failed = st->failed,
+                            .checks_pending = st->pending,
+                            .dds_dropped = st->dropped,
+                            .start_time = l->start_time};
   const canio_ctl_info_t *c = &l->ctl;
   b.can_controller = (uint8_t)c->kind;
   b.can_state = c->kind == CANIO_CTL_CONTROLLER && c->have_state && c->state >= 0 && c->state < 255
@@ -176,8 +254,10 @@ static void publish_status(live_t *l, const live_status_t *st) {
     b.can_bus_off = c->bus_off;
     b.can_restarts = c->restarts;
   }
-  if (ddspub_write_status(l->pub, &b) != 0) l->errors++;
-  else l->published++;
+  if (ddspub_write_status(l->pub, &b) != 0)
+    l->errors++;
+  else
+    l->published++;
 }
 
 /* The Modbus view from the latest snapshot and status. */

@@ -22,7 +22,7 @@
 #define HELLO_PERIOD_NS 100000000u /* the handshake's heartbeat, every 100 ms of wall time */
 /* wake-ups without the answer before the wall clock is read */
 #define SLOW_WAKES 8
-#define WAIT_SLICE_MS 50           /* the child and the link are looked at this often */
+#define WAIT_SLICE_MS 50 /* the child and the link are looked at this often */
 
 /* "ID NAME AGE, ..." of the latest frames received (up to 5), for the
  * message of a controller that stopped answering. */
@@ -38,7 +38,9 @@ static void last_frames(const bench_rt_t *rt, char *out, size_t n) {
   for (int i = k - 1; i >= 0 && len < n; i--) { /* the latest first */
     const bench_rx_note_t *f = &notes[i];
     int m = f->flags & (CANIO_FLAG_EXT | CANIO_FLAG_ERR) ? -1 : canio_find(f->id);
-    const char *name = f->flags & CANIO_FLAG_ERR ? "error frame" : m >= 0 ? canio_messages[m].name : "unknown";
+    const char *name = f->flags & CANIO_FLAG_ERR ? "error frame"
+                       : m >= 0                  ? canio_messages[m].name
+                                                 : "unknown";
     char age[64];
     if (f->t_ns > 0 && now >= f->t_ns)
       snprintf(age, sizeof age, "%.1f s ago", (double)(now - f->t_ns) * 1e-9);
@@ -63,8 +65,10 @@ static void stopped_answering(ses_t *S, int hello, double waited) {
           "controller stopped answering at cycle %llu (SIM_TIME %.3f s%s): %s; last frames "
           "received: %s",
           (unsigned long long)rt->counters.cycles, rt->state.t,
-          hello ? rt->counters.cycles ? ", the handshake after a silence or a restart" : ", the start handshake" : "", what,
-          frames);
+          hello ? rt->counters.cycles ? ", the handshake after a silence or a restart"
+                                      : ", the start handshake"
+                : "",
+          what, frames);
 }
 
 /* Waits for the answer of the latest BENCH_HEARTBEAT (hello: the start
@@ -95,7 +99,7 @@ static int await_answer(ses_t *S, int hello) {
       deadline = t0 + timeout;
     }
     uint64_t now = t0 ? mono_ns() : 0;
-    if (hello && now >= next_hello) { /* (again) a waiting heartbeat */
+    if (hello && now >= next_hello) {   /* (again) a waiting heartbeat */
       bench_rt_hello(rt, hellos++ > 0); /* the copies: the same frame */
       next_hello = now + HELLO_PERIOD_NS;
       continue;
@@ -148,7 +152,8 @@ void ses_loop_lockstep(ses_t *S) {
     if (S->ended) return;
     if (!bench_rt_cycle_boundary(rt)) continue;
     ses_clock_devices(S); /* the controller checked, silenced, restarted; the link */
-    bench_rt_flush(rt);   /* the cycle's frames (ses_clock_devices sent them, unless it ended the run) */
+    bench_rt_flush(
+        rt); /* the cycle's frames (ses_clock_devices sent them, unless it ended the run) */
     if (S->ended) return;
     ses_clock_progress(S); /* every cycle: it looks at the wall clock and redraws twice a second */
     if (ses_excused(S)) {

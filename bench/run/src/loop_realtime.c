@@ -51,7 +51,8 @@ static void *realtime_loop(void *arg) {
       next.tv_nsec -= 1000000000L;
       next.tv_sec++;
     }
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR && !ses_stopping(S)) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR &&
+           !ses_stopping(S)) {
     }
     uint64_t target = (uint64_t)next.tv_sec * 1000000000u + (uint64_t)next.tv_nsec;
     uint64_t now = mono_ns();
@@ -88,8 +89,7 @@ void ses_loop_realtime(ses_t *S) {
   /* a controller the real-time thread restarts is forked here, by the
    * thread that started the first one (ses_controller_restart) */
   int sp[2] = {-1, -1};
-  int serve = S->o->ctrl == SES_CTRL_PROCESS && S->ctl_started &&
-              pipe2(sp, O_CLOEXEC) == 0;
+  int serve = S->o->ctrl == SES_CTRL_PROCESS && S->ctl_started && pipe2(sp, O_CLOEXEC) == 0;
   if (serve) S->spawn_fd = sp[1];
   pthread_t th;
   if (pthread_create(&th, NULL, realtime_loop, S) != 0) {
@@ -118,8 +118,7 @@ void ses_loop_realtime(ses_t *S) {
 void ses_judge_realtime(ses_t *S) {
   char why[512];
   if (S->ended || S->rc || ses_stopping(S) || S->op_stop) return;
-  if (!bench_rt_judge(&S->lat, &S->o->rt_limits, S->rt.cfg.control_period, why, sizeof why))
-    return;
+  if (!bench_rt_judge(&S->lat, &S->o->rt_limits, S->rt.cfg.control_period, why, sizeof why)) return;
   ses_end(S, SES_ENOTRT, "not_real_time", "not real time: %s", why);
   S->not_rt = 1;
 }

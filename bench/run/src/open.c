@@ -55,8 +55,8 @@ static int open_writer(ses_t *S, char *err, size_t errlen) {
   S->w.faults = rt->faults;
   S->w.scn = o->scn;
   const char *trace_if = o->bus == SES_BUS_MEMORY ? "mem0" : o->ifname;
-  if (bench_writer_start(&S->w, o->out, trace_if, &S->snaps, &S->frames, &S->events, err,
-                         errlen) != 0) {
+  if (bench_writer_start(&S->w, o->out, trace_if, &S->snaps, &S->frames, &S->events, err, errlen) !=
+      0) {
     ses_fail(S, SES_EOUTPUT, "%s", err);
     if (o->bus == SES_BUS_SOCKETCAN) canio_sock_close(&S->sock);
     if (S->psu_on) { /* its thread must not outlive the run */
@@ -116,7 +116,8 @@ static void feed_identity(ses_t *S) {
     l->var_att = sp->imu_att_noise * sp->imu_att_noise;
     l->var_rate = sp->imu_gyro_noise * sp->imu_gyro_noise;
     l->var_accel = sp->imu_accel_noise * sp->imu_accel_noise;
-    l->var_pressure = sp->depth_noise * sp->depth_noise + sp->depth_quantum * sp->depth_quantum / 12.0;
+    l->var_pressure =
+        sp->depth_noise * sp->depth_noise + sp->depth_quantum * sp->depth_quantum / 12.0;
     l->var_position = sp->gps_noise * sp->gps_noise;
   }
 }

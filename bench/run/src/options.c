@@ -81,16 +81,18 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
   o->scenario_title = s->title;
   static const char *const missions[] = {"glide", "thruster", "hybrid"};
   switch (s->controller) {
-  case SCN_CTRL_NONE: o->ctrl = SES_CTRL_NONE; break;
+  case SCN_CTRL_NONE:
+    o->ctrl = SES_CTRL_NONE;
+    break;
   case SCN_CTRL_EXTERNAL:
     o->ctrl = SES_CTRL_EXTERNAL;
     o->bus = SES_BUS_SOCKETCAN;
     o->ifname = ifname ? ifname : s->interface;
     break;
   case SCN_CTRL_REFERENCE: {
-    refctl_mode_t m = s->mission == SCN_MISSION_THRUSTER  ? REFCTL_MODE_THRUSTER
+    refctl_mode_t m = s->mission == SCN_MISSION_THRUSTER ? REFCTL_MODE_THRUSTER
                       : s->mission == SCN_MISSION_HYBRID ? REFCTL_MODE_HYBRID
-                                                          : REFCTL_MODE_GLIDE;
+                                                         : REFCTL_MODE_GLIDE;
     refctl_config_t cfg;
     if (refctl_args_parse(s->args, m, !o->lockstep, &cfg, err, errlen) != 0) {
       char tmp[256];
@@ -105,8 +107,10 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
       int n = snprintf(o->controller_cmd, sizeof o->controller_cmd, "%s --mission %s %s",
                        HUG_HUGCTL_PATH, missions[s->mission], s->args);
       if (n < 0 || (size_t)n >= sizeof o->controller_cmd) { /* never a cut command */
-        snprintf(err, errlen, "%s: field 'controller.args': the controller's command is longer "
-                 "than %d bytes", path, SES_CMD_MAX - 1);
+        snprintf(err, errlen,
+                 "%s: field 'controller.args': the controller's command is longer "
+                 "than %d bytes",
+                 path, SES_CMD_MAX - 1);
         return -1;
       }
       o->ctl_ready = 1; /* hugctl says when it listens (--ready-fd) */

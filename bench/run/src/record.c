@@ -10,7 +10,6 @@
 #include "hug/bench_record.h"
 #include "hug/bench_version.h"
 
-
 /* j (taken) as DIR/NAME, through NAME.tmp (O_CLOEXEC, never through a
  * link) renamed over it.  0, or -1 (nothing half-written left behind). */
 static int dump_atomic(json_t *j, const char *dir, const char *name) {
@@ -40,11 +39,10 @@ static void scenario_json(json_t *j, const record_info_t *ri) {
     json_array_append_new(req, json_string(ri->scn->requirements[i]));
   char sh[32];
   snprintf(sh, sizeof sh, "fnv1a64:%016llx", ri->scn_hash);
-  json_object_set_new(j, "scenario", json_pack("{s:s, s:s, s:s, s:s}", "path",
-                                               ri->scn_path ? ri->scn_path : "", "copy",
-                                               "scenario.yaml", "hash", sh, "expect",
-                                               ri->scn->expect == SCN_EXPECT_FAIL ? "fail"
-                                                                                  : "pass"));
+  json_object_set_new(j, "scenario",
+                      json_pack("{s:s, s:s, s:s, s:s}", "path", ri->scn_path ? ri->scn_path : "",
+                                "copy", "scenario.yaml", "hash", sh, "expect",
+                                ri->scn->expect == SCN_EXPECT_FAIL ? "fail" : "pass"));
 }
 
 /* run.json's "faults": each fault that fired, with its span (cut at the run's end). */
@@ -53,11 +51,11 @@ static json_t *faults_json(const record_info_t *ri, const bench_rt_t *rt) {
   for (int i = 0; i < rt->n_faults; i++) {
     const bench_fault_t *f = &rt->faults[i];
     if (f->start > ri->duration) continue; /* a timeline fault that never fired */
-    json_array_append_new(faults, json_pack("{s:s, s:s, s:f, s:f}", "name",
-                                            f->label[0] ? f->label : bench_fault_name(f->kind),
-                                            "kind", bench_fault_name(f->kind), "start_s",
-                                            f->start, "end_s",
-                                            f->end < ri->duration ? f->end : ri->duration));
+    json_array_append_new(faults,
+                          json_pack("{s:s, s:s, s:f, s:f}", "name",
+                                    f->label[0] ? f->label : bench_fault_name(f->kind), "kind",
+                                    bench_fault_name(f->kind), "start_s", f->start, "end_s",
+                                    f->end < ri->duration ? f->end : ri->duration));
   }
   return faults;
 }
@@ -116,22 +114,19 @@ static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *
     json_object_set_new(j, "loop_wall_s", json_real(ri->loop_wall_s));
     json_object_set_new(j, "speed_factor", json_real(rt->state.t / ri->loop_wall_s));
   }
-  json_object_set_new(j, "watchdog",
-                      json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips,
-                                "first_trip_s",
-                                rt->wd_trips ? json_real(rt->wd_first_trip) : json_null(),
-                                "last_trip_s",
-                                rt->wd_trips ? json_real(rt->wd_trip_time) : json_null(),
-                                "tripped_s", bench_rt_watchdog_tripped_s(rt), "tripped_at_end",
-                                rt->watchdog_tripped));
+  json_object_set_new(
+      j, "watchdog",
+      json_pack("{s:i, s:o, s:o, s:f, s:b}", "trips", (int)rt->wd_trips, "first_trip_s",
+                rt->wd_trips ? json_real(rt->wd_first_trip) : json_null(), "last_trip_s",
+                rt->wd_trips ? json_real(rt->wd_trip_time) : json_null(), "tripped_s",
+                bench_rt_watchdog_tripped_s(rt), "tripped_at_end", rt->watchdog_tripped));
   json_object_set_new(j, "faults", faults_json(ri, rt));
   json_object_set_new(j, "can", can_json(ri, rt));
   json_object_set_new(j, "cycles",
-                      json_pack("{s:I, s:I, s:I, s:I}", "total",
-                                (json_int_t)rt->counters.cycles, "incomplete_answers",
-                                (json_int_t)rt->counters.cycles_late, "stale_answers",
-                                (json_int_t)rt->counters.stale_answers, "foreign_frames",
-                                (json_int_t)rt->counters.foreign_frames));
+                      json_pack("{s:I, s:I, s:I, s:I}", "total", (json_int_t)rt->counters.cycles,
+                                "incomplete_answers", (json_int_t)rt->counters.cycles_late,
+                                "stale_answers", (json_int_t)rt->counters.stale_answers,
+                                "foreign_frames", (json_int_t)rt->counters.foreign_frames));
 }
 
 /* run.json's "can_controller": the interface's kind and, for a real
@@ -139,9 +134,9 @@ static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *
 static json_t *can_controller_json(const record_info_t *ri) {
   const canio_ctl_info_t *a = ri->can_start, *e = ri->can_end;
   static const char *const kinds[] = {"not_read", "virtual", "controller", "unknown"};
-  json_t *c = json_pack("{s:s, s:s, s:s}", "interface", ri->ifname, "kind",
-                        kinds[a->kind <= CANIO_CTL_UNKNOWN ? a->kind : 0], "link_kind",
-                        a->link_kind);
+  json_t *c =
+      json_pack("{s:s, s:s, s:s}", "interface", ri->ifname, "kind",
+                kinds[a->kind <= CANIO_CTL_UNKNOWN ? a->kind : 0], "link_kind", a->link_kind);
   if (c && a->kind == CANIO_CTL_VIRTUAL)
     json_object_set_new(c, "note",
                         json_string("virtual: bitrate, state and error counters do not apply"));
@@ -161,13 +156,12 @@ static json_t *can_controller_json(const record_info_t *ri) {
       json_object_set_new(c, "rx_error_counter", json_integer(e->rx_errors));
     }
     if (e->have_stats)
-      json_object_set_new(c, "device_stats",
-                          json_pack("{s:I, s:I, s:I, s:I, s:I, s:I}", "bus_errors",
-                                    (json_int_t)e->bus_errors, "error_warning",
-                                    (json_int_t)e->error_warning, "error_passive",
-                                    (json_int_t)e->error_passive, "bus_off",
-                                    (json_int_t)e->bus_off, "restarts", (json_int_t)e->restarts,
-                                    "arbitration_lost", (json_int_t)e->arbitration_lost));
+      json_object_set_new(
+          c, "device_stats",
+          json_pack("{s:I, s:I, s:I, s:I, s:I, s:I}", "bus_errors", (json_int_t)e->bus_errors,
+                    "error_warning", (json_int_t)e->error_warning, "error_passive",
+                    (json_int_t)e->error_passive, "bus_off", (json_int_t)e->bus_off, "restarts",
+                    (json_int_t)e->restarts, "arbitration_lost", (json_int_t)e->arbitration_lost));
   }
   return c;
 }
@@ -189,9 +183,9 @@ static json_t *latency_json(const record_info_t *ri, const bench_latency_t *lat)
                   (json_int_t)bench_rt_limits_overruns_allowed(ri->rt_limits, lat->count),
                   "max_latency_us",
                   bench_rt_limits_latency(ri->rt_limits, ri->control_period) * 1e6));
-    json_object_set_new(loop, "real_time",
-                        json_boolean(!bench_rt_judge(lat, ri->rt_limits, ri->control_period,
-                                                     why, sizeof why)));
+    json_object_set_new(
+        loop, "real_time",
+        json_boolean(!bench_rt_judge(lat, ri->rt_limits, ri->control_period, why, sizeof why)));
   }
   return loop;
 }
@@ -209,14 +203,14 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   strftime(end, sizeof end, "%Y-%m-%dT%H:%M:%SZ", &tm);
   char hash[32];
   snprintf(hash, sizeof hash, "fnv1a64:%016llx", ri->vehicle->hash);
-  json_t *j = json_pack("{s:s, s:s, s:s, s:s, s:[], s:I, s:s, s:s, s:{s:s, s:s, s:s}, s:s, s:s, "
-                        "s:b, s:f, s:f}",
-                        "hugbench_version", bench_version_number(), "git_revision", bench_version_revision(),
-                        "scenario_id", ri->scenario_id, "scenario_title", ri->scenario_title,
-                        "requirements", "seed", (json_int_t)ri->seed, "clock", ri->clock,
-                        "interface", ri->ifname, "vehicle", "name", ri->vehicle->name, "path",
-                        ri->vehicle->path, "hash", hash, "kernel", kernel, "start_utc", start,
-                        "complete", complete, "step_s", ri->step, "duration_s", ri->duration);
+  json_t *j = json_pack(
+      "{s:s, s:s, s:s, s:s, s:[], s:I, s:s, s:s, s:{s:s, s:s, s:s}, s:s, s:s, "
+      "s:b, s:f, s:f}",
+      "hugbench_version", bench_version_number(), "git_revision", bench_version_revision(),
+      "scenario_id", ri->scenario_id, "scenario_title", ri->scenario_title, "requirements", "seed",
+      (json_int_t)ri->seed, "clock", ri->clock, "interface", ri->ifname, "vehicle", "name",
+      ri->vehicle->name, "path", ri->vehicle->path, "hash", hash, "kernel", kernel, "start_utc",
+      start, "complete", complete, "step_s", ri->step, "duration_s", ri->duration);
   if (!j) return -1;
   if (ri->scn) scenario_json(j, ri);
   json_object_set_new(j, "vehicle_copy", json_string("vehicle.yaml"));
@@ -228,7 +222,8 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   }
   if (water) json_object_set_new(j, "water", water);
   json_t *sets = json_array();
-  for (int i = 0; i < ri->n_sets; i++) json_array_append_new(sets, json_string(ri->sets[i]));
+  for (int i = 0; i < ri->n_sets; i++)
+    json_array_append_new(sets, json_string(ri->sets[i]));
   json_object_set_new(j, "sets", sets);
   if (ri->command) json_object_set_new(j, "command", json_string(ri->command));
   if (ri->trace_clock) json_object_set_new(j, "trace_clock", json_string(ri->trace_clock));
@@ -244,14 +239,15 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
 }
 
 int record_verdicts_none(const record_info_t *ri, int ok) {
-  json_t *j = json_pack("{s:s, s:b, s:s, s:[]}", "scenario", ri->scenario_id, "expected_to_fail",
-                        0, "verdict", ok ? "pass" : "error", "checks");
+  json_t *j = json_pack("{s:s, s:b, s:s, s:[]}", "scenario", ri->scenario_id, "expected_to_fail", 0,
+                        "verdict", ok ? "pass" : "error", "checks");
   if (!j) return -1;
   if (ri->end_message) json_object_set_new(j, "reason", json_string(ri->end_message));
   return dump_atomic(j, ri->dir, "verdicts.json");
 }
 
-static const char *const k_kinds[] = {"always", "eventually", "at_end", "max", "min", "time_between"};
+static const char *const k_kinds[] = {"always", "eventually", "at_end",
+                                      "max",    "min",        "time_between"};
 
 int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_verdict_t *v,
                     int verdict) {
@@ -270,26 +266,32 @@ int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_
                c->from.is_cond ? "condition" : c->from.event,
                c->to.is_cond ? "condition" : c->to.event, c->limit);
     else
-      snprintf(expected, sizeof expected, "%s in [%g, %g] %s", k_kinds[c->kind], c->lo, c->hi, unit);
+      snprintf(expected, sizeof expected, "%s in [%g, %g] %s", k_kinds[c->kind], c->lo, c->hi,
+               unit);
     if (!x->evaluated)
-      snprintf(actual, sizeof actual, "%s", tb ? "from_event never happened" : "no sample in the window");
+      snprintf(actual, sizeof actual, "%s",
+               tb ? "from_event never happened" : "no sample in the window");
     else
       snprintf(actual, sizeof actual, "%.4g %s", x->actual, unit);
-    json_t *o = json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:[f, f]}", "id", c->id,
-                          "description", c->description, "kind", k_kinds[c->kind], "signal",
-                          tb ? "" : sig[c->signal].name, "expected", expected, "actual", actual,
-                          "verdict", !x->evaluated ? "not_evaluated" : x->pass ? "pass" : "fail",
-                          "band", x->expected_lo, x->expected_hi);
+    json_t *o =
+        json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:[f, f]}", "id", c->id, "description",
+                  c->description, "kind", k_kinds[c->kind], "signal", tb ? "" : sig[c->signal].name,
+                  "expected", expected, "actual", actual, "verdict",
+                  !x->evaluated ? "not_evaluated"
+                  : x->pass     ? "pass"
+                                : "fail",
+                  "band", x->expected_lo, x->expected_hi);
     if (!o) continue;
     json_object_set_new(o, "t_s", x->when >= 0 && x->evaluated ? json_real(x->when) : json_null());
     json_object_set_new(o, "window", tb ? json_null() : json_pack("[f, f]", c->t0, c->t1));
-    json_object_set_new(o, "value", x->evaluated && isfinite(x->actual) ? json_real(x->actual) : json_null());
-    json_object_set_new(o, "first_violation",
-                        x->has_first_out
-                            ? json_pack("{s:f, s:o}", "t_s", x->first_out_t, "value",
-                                        isfinite(x->first_out_value) ? json_real(x->first_out_value)
-                                                                     : json_null())
-                            : json_null());
+    json_object_set_new(o, "value",
+                        x->evaluated && isfinite(x->actual) ? json_real(x->actual) : json_null());
+    json_object_set_new(
+        o, "first_violation",
+        x->has_first_out
+            ? json_pack("{s:f, s:o}", "t_s", x->first_out_t, "value",
+                        isfinite(x->first_out_value) ? json_real(x->first_out_value) : json_null())
+            : json_null());
     json_t *req = json_array();
     for (unsigned k = 0; k < c->n_requirements; k++)
       json_array_append_new(req, json_string(c->requirements[k]));

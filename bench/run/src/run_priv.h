@@ -70,14 +70,14 @@ static inline int ses_memq_pop(memq_t *q, canio_frame_t *f) {
 /* A timeline event as the run carries it out (timeline.c). */
 typedef struct {
   int n;
-  int idx[TL_MAX_FAULTS]; /* rt fault indices (fault_on) */
-  int on_event;           /* fault_off: the timeline event whose faults it ends, -1 */
-  double duration;        /* fault_on: > 0 ends it after this long */
+  int idx[TL_MAX_FAULTS];            /* rt fault indices (fault_on) */
+  int on_event;                      /* fault_off: the timeline event whose faults it ends, -1 */
+  double duration;                   /* fault_on: > 0 ends it after this long */
   double mission[CANIO_MAX_SIGNALS]; /* mission: MISSION_CMD values */
   int done;
   /* power supply: what a power cycle or a brown-out puts back, and when */
-  double restore_at; /* s; 0: nothing to put back */
-  int restore_op;    /* psu_op_t */
+  double restore_at;    /* s; 0: nothing to put back */
+  int restore_op;       /* psu_op_t */
   double restore_value; /* NAN: the voltage setpoint in force then */
 } tl_item_t;
 
@@ -110,8 +110,8 @@ typedef struct {
   bench_writer_t w;
   record_info_t ri;
   char rec_err[256];
-  int lock_fd;    /* the run directory's lock (ses_lock_dir), -1: none */
-  int rec_failed; /* a record file could not be written (in full): SES_ERECORD */
+  int lock_fd;           /* the run directory's lock (ses_lock_dir), -1: none */
+  int rec_failed;        /* a record file could not be written (in full): SES_ERECORD */
   char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
   /* in-process controller */
   refctl_t ctl;
@@ -123,18 +123,18 @@ typedef struct {
   pid_t pid;
   pthread_t ctl_thread; /* the thread that started the controller (ses_start_controller) */
   int pid_stopped, ctl_silenced;
-  int ctl_hung;      /* controller_hang: stopped, and the bench is not told */
+  int ctl_hung; /* controller_hang: stopped, and the bench is not told */
   /* the real-time clock: a restart is forked by the thread that started
    * the controller (ses_loop_realtime), so that it dies with the bench too */
-  int spawn_fd;           /* write end: one byte asks for a start; -1: fork here */
-  int spawn_pending;      /* asked, not yet picked up */
-  _Atomic pid_t spawned;  /* 0: none yet; the new controller's pid (or -1) */
-  int hello_pending; /* lockstep: the controller is new (the run's start, a restart, a
-                        board powered again): the next wait is the start handshake */
-  int cstatus, cstop; /* how it ended (ses_stop) */
+  int spawn_fd;          /* write end: one byte asks for a start; -1: fork here */
+  int spawn_pending;     /* asked, not yet picked up */
+  _Atomic pid_t spawned; /* 0: none yet; the new controller's pid (or -1) */
+  int hello_pending;     /* lockstep: the controller is new (the run's start, a restart, a
+                            board powered again): the next wait is the start handshake */
+  int cstatus, cstop;    /* how it ended (ses_stop) */
   int link_is_up, link_errors;
   bench_latency_t lat;
-  int rc;     /* SES_OK, or the SES_E* code the run ends with */
+  int rc; /* SES_OK, or the SES_E* code the run ends with */
   char warn[512];
   uint64_t next_progress;
   /* the live feed */
@@ -149,8 +149,8 @@ typedef struct {
   int mb_fault[MBIO_N_COILS][TL_MAX_FAULTS]; /* rt fault indices of each fault coil */
   int mb_nfault[MBIO_N_COILS];
   mbio_stats_t mb_stats;
-  int op_stop; /* the operator stopped the run (STOP coil) */
-  int paused;  /* the operator paused the run (PAUSE coil) */
+  int op_stop;        /* the operator stopped the run (STOP coil) */
+  int paused;         /* the operator paused the run (PAUSE coil) */
   uint64_t paused_ns; /* wall time spent paused */
   unsigned pauses;
   double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
@@ -162,17 +162,17 @@ typedef struct {
   int psu_pending;      /* readings queued and not answered yet */
   uint64_t psu_skipped, psu_dropped, psu_errors; /* readings skipped (one pending), requests
                                                     the ring had no room for, failures */
-  int board_off;        /* the board under test is unpowered */
-  int ctl_down;         /* the simulated controller is down (unpowered or crashed) */
+  int board_off;                                 /* the board under test is unpowered */
+  int ctl_down;                   /* the simulated controller is down (unpowered or crashed) */
   unsigned board_offs, ctl_boots; /* power losses; controller (re)starts after one */
-  int ctl_started;      /* the controller process was started once */
+  int ctl_started;                /* the controller process was started once */
   /* the end of the run */
-  int ended;               /* the run ends early: S->rc and end_msg say why */
-  const char *end_reason;  /* "controller_stopped_answering", "controller_exited",
-                              "second_sender", "not_real_time"; NULL: none */
+  int ended;              /* the run ends early: S->rc and end_msg say why */
+  const char *end_reason; /* "controller_stopped_answering", "controller_exited",
+                             "second_sender", "not_real_time"; NULL: none */
   char end_msg[1024];
-  int not_rt;  /* ended is set, the reason "not_real_time": the run went to its end all the
-                  same (its controller and feed are told it ended, not that it was cut short) */
+  int not_rt; /* ended is set, the reason "not_real_time": the run went to its end all the
+                 same (its controller and feed are told it ended, not that it was cut short) */
   canio_sock_stats_t ss;
   /* the CAN controller behind the interface (canctl.c): at the start (after
    * --bitrate set it) and at the end */

@@ -74,7 +74,8 @@ int ses_lock_dir(const char *dir, char *err, size_t errlen) {
                "%s is in use by another hugbench (pid %s; %s is locked): refusing to write "
                "into it; give another --out",
                dir, who[0] ? who : "?", path);
-    else lock_err(err, errlen, "%s: cannot lock: %s", path, strerror(e));
+    else
+      lock_err(err, errlen, "%s: cannot lock: %s", path, strerror(e));
     return e == EWOULDBLOCK ? -2 : -1;
   }
   char pid[32];
@@ -123,8 +124,10 @@ static int copy_file(const char *from, const char *dir, const char *name) {
     for (ssize_t w = 0; w < n && rc == 0;) {
       ssize_t k = write(out, buf + w, (size_t)(n - w));
       if (k < 0 && errno == EINTR) continue;
-      if (k <= 0) rc = -1;
-      else w += k;
+      if (k <= 0)
+        rc = -1;
+      else
+        w += k;
     }
     if (rc != 0) break;
   }
@@ -163,15 +166,25 @@ void ses_record_start(ses_t *S) {
     ses_log(S, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
   if (o->water_path && copy_file(o->water_path, o->out, "water.csv") != 0)
     ses_log(S, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
-  S->ri = (record_info_t){.water_path = o->water_path, .surface_density = S->v.model.env.density,
-                          .dir = o->out, .clock = o->lockstep ? "lockstep" : "realtime",
+  S->ri = (record_info_t){.water_path = o->water_path,
+                          .surface_density = S->v.model.env.density,
+                          .dir = o->out,
+                          .clock = o->lockstep ? "lockstep" : "realtime",
                           .trace_clock = ses_trace_sim(o) ? "sim" : "wall",
                           .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
-                          .scenario_id = o->scenario_id, .scenario_title = o->scenario_title,
-                          .seed = o->seed, .vehicle = &S->v.info, .step = o->step,
-                          .duration = o->duration, .scn = o->scn, .scn_path = o->scn_path,
-                          .command = o->command, .sets = o->sets, .n_sets = o->n_sets,
-                          .scn_hash = scn_hash, .start_utc = (long long)time(NULL),
+                          .scenario_id = o->scenario_id,
+                          .scenario_title = o->scenario_title,
+                          .seed = o->seed,
+                          .vehicle = &S->v.info,
+                          .step = o->step,
+                          .duration = o->duration,
+                          .scn = o->scn,
+                          .scn_path = o->scn_path,
+                          .command = o->command,
+                          .sets = o->sets,
+                          .n_sets = o->n_sets,
+                          .scn_hash = scn_hash,
+                          .start_utc = (long long)time(NULL),
                           .rt_limits = o->lockstep ? NULL : &o->rt_limits,
                           .control_period = S->rt.cfg.control_period};
   if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
@@ -202,15 +215,18 @@ void ses_record_end(ses_t *S) {
     int sig = ses_stop_signal(S);
     S->end_reason = "interrupted";
     snprintf(S->end_msg, sizeof S->end_msg, "interrupted by %s at %.1f s of %.1f s",
-             sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", S->rt.state.t,
-             o->duration);
+             sig == SIGINT    ? "SIGINT"
+             : sig == SIGTERM ? "SIGTERM"
+                              : "a signal",
+             S->rt.state.t, o->duration);
   }
   if (S->end_reason) { /* the run ended early: the record is whole and says why */
     S->ri.end_reason = S->end_reason;
     S->ri.end_message = S->end_msg;
   }
   int not_eval = 0;
-  for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++) not_eval += !S->eval.v[i].evaluated;
+  for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++)
+    not_eval += !S->eval.v[i].evaluated;
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
   if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping(S) && w->sum.write_errors == 0) != 0 ||
       (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)

@@ -14,20 +14,34 @@
 
 const char *ses_strerror(int status) {
   switch (status) {
-  case SES_OK: return "ok";
-  case SES_EFAIL: return "the run failed";
-  case SES_EOPTS: return "invalid options";
-  case SES_EINPUT: return "an input file is missing or malformed";
-  case SES_EOUTPUT: return "the run directory cannot be written";
-  case SES_ERECORD: return "the record could not be written in full";
-  case SES_ECAN: return "the CAN interface cannot be opened or used";
-  case SES_EINSTRUMENT: return "the power supply cannot be reached or set up";
-  case SES_ECONTROLLER: return "the controller failed the run";
-  case SES_ENOTRT: return "not real time";
-  case SES_ENOTDONE: return "the controller did not report its mission done";
-  case SES_ENOMEM: return "out of memory";
-  case SES_EINTR: return "interrupted";
-  default: return "unknown status";
+  case SES_OK:
+    return "ok";
+  case SES_EFAIL:
+    return "the run failed";
+  case SES_EOPTS:
+    return "invalid options";
+  case SES_EINPUT:
+    return "an input file is missing or malformed";
+  case SES_EOUTPUT:
+    return "the run directory cannot be written";
+  case SES_ERECORD:
+    return "the record could not be written in full";
+  case SES_ECAN:
+    return "the CAN interface cannot be opened or used";
+  case SES_EINSTRUMENT:
+    return "the power supply cannot be reached or set up";
+  case SES_ECONTROLLER:
+    return "the controller failed the run";
+  case SES_ENOTRT:
+    return "not real time";
+  case SES_ENOTDONE:
+    return "the controller did not report its mission done";
+  case SES_ENOMEM:
+    return "out of memory";
+  case SES_EINTR:
+    return "interrupted";
+  default:
+    return "unknown status";
   }
 }
 
@@ -66,7 +80,8 @@ static void ses_free(ses_t *S) {
 static int ses_result(ses_t *S) {
   if (S->rc) return S->rc;
   if (ses_stopping(S)) return SES_EINTR;
-  if (S->rec_failed) return ses_fail(S, SES_ERECORD, "%s: the record could not be written in full", S->o->out);
+  if (S->rec_failed)
+    return ses_fail(S, SES_ERECORD, "%s: the record could not be written in full", S->o->out);
   if (S->o->until_done && !ses_mission_done(&S->rt))
     return ses_fail(S, SES_ENOTDONE, "the controller did not report its mission done");
   return SES_OK;
@@ -95,7 +110,8 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only, ch
   S->mem.link_up = 1;
 
   int rc = ses_setup(S); /* vehicle and model, controller configuration, loop core, timeline */
-  if (!validate_only && rc == SES_OK) rc = ses_open(S); /* rings, run directory, bus, supply, writer */
+  if (!validate_only && rc == SES_OK)
+    rc = ses_open(S); /* rings, run directory, bus, supply, writer */
   if (validate_only || rc != SES_OK) {
     give_err(S->err, err, errlen);
     if (res) res->status = rc;
@@ -109,8 +125,10 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only, ch
 
   bench_latency_reset(&S->lat);
   uint64_t loop_t0 = mono_ns();
-  if (o->lockstep) ses_loop_lockstep(S);
-  else ses_loop_realtime(S);
+  if (o->lockstep)
+    ses_loop_lockstep(S);
+  else
+    ses_loop_realtime(S);
   S->ri.loop_wall_s = (double)(mono_ns() - loop_t0) * 1e-9;
 
   ses_stop(S);

@@ -15,18 +15,21 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
   /* the shifter's travel must lie within what MS_STATUS.POSITION and
    * MS_CMD.TARGET_POSITION can carry (hug.dbc): a board that has only the
    * DBC takes its range for the travel */
-  const canio_signal_t *pos = &canio_messages[CANIO_MSG_MS_STATUS].signals[CANIO_SIG_MS_STATUS_POSITION];
-  if (v->params.shifter_min * 1e3 < pos->min - 1e-9 || v->params.shifter_max * 1e3 > pos->max + 1e-9) {
+  const canio_signal_t *pos =
+      &canio_messages[CANIO_MSG_MS_STATUS].signals[CANIO_SIG_MS_STATUS_POSITION];
+  if (v->params.shifter_min * 1e3 < pos->min - 1e-9 ||
+      v->params.shifter_max * 1e3 > pos->max + 1e-9) {
     return ses_fail(S, SES_EINPUT,
                     "%s: the mass shifter's travel [%g, %g] mm is beyond the CAN protocol's "
                     "[%g, %g] mm (MS_STATUS.POSITION, MS_CMD.TARGET_POSITION in can_io/hug.dbc)",
-                    o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3,
-                    pos->min, pos->max);
+                    o->vehicle, v->params.shifter_min * 1e3, v->params.shifter_max * 1e3, pos->min,
+                    pos->max);
   }
-  if (!(o->ballast >= v->params.ballast_min - 1e-12 && o->ballast <= v->params.ballast_max + 1e-12)) {
-    return ses_fail(S, SES_EOPTS, "--ballast %g cc is outside %s's buoyancy engine range [%g, %g] cc",
-                    o->ballast * 1e6, o->vehicle, v->params.ballast_min * 1e6,
-                    v->params.ballast_max * 1e6);
+  if (!(o->ballast >= v->params.ballast_min - 1e-12 &&
+        o->ballast <= v->params.ballast_max + 1e-12)) {
+    return ses_fail(
+        S, SES_EOPTS, "--ballast %g cc is outside %s's buoyancy engine range [%g, %g] cc",
+        o->ballast * 1e6, o->vehicle, v->params.ballast_min * 1e6, v->params.ballast_max * 1e6);
   }
   plant_env_default(&v->env, o->density > 0.0 ? o->density : v->params.trim_density);
   v->env.seabed = o->seabed;
@@ -43,15 +46,20 @@ static int setup_vehicle(ses_t *S, char *err, size_t errlen) {
 static int setup_core(ses_t *S, char *err, size_t errlen) {
   const ses_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
-  bench_rt_config_t cfg = {.step = o->step, .control_period = 0.1,
+  bench_rt_config_t cfg = {.step = o->step,
+                           .control_period = 0.1,
                            .hb_timeout = o->ctrl == SES_CTRL_NONE ? 1e9 : o->hb_timeout,
-                           .safe_action = o->safe, .telemetry_period = 1.0 / o->tel_rate,
-                           .seed = o->seed, .lockstep = o->lockstep,
-                           .drain_in_step = !o->lockstep, .batch_cycle = o->lockstep, .hold_cycle = o->lockstep,
+                           .safe_action = o->safe,
+                           .telemetry_period = 1.0 / o->tel_rate,
+                           .seed = o->seed,
+                           .lockstep = o->lockstep,
+                           .drain_in_step = !o->lockstep,
+                           .batch_cycle = o->lockstep,
+                           .hold_cycle = o->lockstep,
                            .trace_sim_time = ses_trace_sim(o),
                            .start_over_ground = o->start_over_ground};
-  if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast,
-                    o->shifter) != 0)
+  if (bench_rt_init(rt, &cfg, &S->v.model, &S->sp, ses_bus(S), o->depth, o->ballast, o->shifter) !=
+      0)
     return ses_fail(S, SES_EOPTS, "bad loop configuration");
   for (int i = 0; i < o->n_faults; i++)
     if (bench_rt_add_fault(rt, &o->faults[i]) < 0)
@@ -65,7 +73,8 @@ int ses_setup(ses_t *S) {
   const ses_opts_t *o = S->o;
   char err[768];
   if (o->out != NULL && strlen(o->out) > SES_OUT_MAX)
-    return ses_fail(S, SES_EOPTS, "the run directory's path is too long (%zu bytes; at most %d): %.80s...",
+    return ses_fail(S, SES_EOPTS,
+                    "the run directory's path is too long (%zu bytes; at most %d): %.80s...",
                     strlen(o->out), SES_OUT_MAX, o->out);
   int rc = setup_vehicle(S, err, sizeof err);
   if (rc != SES_OK) return rc;

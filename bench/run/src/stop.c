@@ -25,7 +25,8 @@ void ses_stop(ses_t *S) {
   if (o->scn) {
     S->failed = scn_eval_finish(&S->eval, rt->state.t);
     int c;
-    while ((c = scn_eval_take_decided(&S->eval)) >= 0) bench_rt_announce_check(rt, c);
+    while ((c = scn_eval_take_decided(&S->eval)) >= 0)
+      bench_rt_announce_check(rt, c);
   }
   if (S->live.started) { /* the loop has ended: this thread is the rings' producer now */
     live_status_t st;

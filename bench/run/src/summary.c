@@ -23,9 +23,9 @@ static void summary_motion(FILE *f, const ses_t *S) {
   const bench_summary_t *m = &S->w.sum;
   char e1[4 * SCN_TEXT_MAX + 8], e2[2048], code[32];
   const char *vehicle_name = ses_escape(e1, sizeof e1, S->v.info.name);
-  fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n",
-          o->scn ? "test" : "run", vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step,
-          o->seed, o->bus == SES_BUS_MEMORY ? "bus" : "interface",
+  fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n", o->scn ? "test" : "run",
+          vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step, o->seed,
+          o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn)
     fprintf(f, "  scenario           %s: %s\n", o->scn->id,
@@ -37,8 +37,11 @@ static void summary_motion(FILE *f, const ses_t *S) {
   if (ses_stopping(S)) {
     int sig = ses_stop_signal(S);
     fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short%s\n", "INTERRUPTED",
-            sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", rt->state.t,
-            o->duration, outcome_code(S, S->rc ? S->rc : SES_EINTR, S->rc ? 0 : sig, code, sizeof code));
+            sig == SIGINT    ? "SIGINT"
+            : sig == SIGTERM ? "SIGTERM"
+                             : "a signal",
+            rt->state.t, o->duration,
+            outcome_code(S, S->rc ? S->rc : SES_EINTR, S->rc ? 0 : sig, code, sizeof code));
   }
   fprintf(f, "  simulated          %.1f s, %llu control cycles", rt->state.t,
           (unsigned long long)rt->counters.cycles);
@@ -63,8 +66,8 @@ static void summary_motion(FILE *f, const ses_t *S) {
   fprintf(f, "  cycles             %d surfacing(s); last cycle distance %.1f m\n", m->cycles,
           m->cycle_distance);
   fprintf(f, "  energy used        %.2f Wh\n", m->energy_first_wh - m->energy_last_wh);
-  fprintf(f, "  controller         mode %d state %d faults 0x%02x%s\n", rt->cmd.mode,
-          rt->cmd.state, rt->cmd.faults, rt->watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
+  fprintf(f, "  controller         mode %d state %d faults 0x%02x%s\n", rt->cmd.mode, rt->cmd.state,
+          rt->cmd.faults, rt->watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
 }
 
 /* The links: Modbus, the operator's pauses, the watchdog, CAN, what was
@@ -75,9 +78,10 @@ static void summary_links(FILE *f, const ses_t *S) {
   const canio_sock_stats_t *ss = &S->ss;
   if (S->mb) {
     const mbio_stats_t *ms = &S->mb_stats;
-    fprintf(f, "  Modbus             %llu client(s) (%llu refused), %llu requests, %llu replies, "
-               "%llu writes; exceptions: function %llu, address %llu, value %llu; malformed %llu, "
-               "idle timeouts %llu, displaced %llu\n",
+    fprintf(f,
+            "  Modbus             %llu client(s) (%llu refused), %llu requests, %llu replies, "
+            "%llu writes; exceptions: function %llu, address %llu, value %llu; malformed %llu, "
+            "idle timeouts %llu, displaced %llu\n",
             (unsigned long long)ms->clients, (unsigned long long)ms->clients_refused,
             (unsigned long long)ms->requests, (unsigned long long)ms->replies,
             (unsigned long long)ms->writes, (unsigned long long)ms->ex_function,
@@ -107,15 +111,17 @@ static void summary_links(FILE *f, const ses_t *S) {
   ses_canctl_summary(f, S);
   if (rt->counters.foreign_frames) {
     int k = canio_find(rt->foreign_id);
-    fprintf(f, "  second sender      %llu frame(s) with the bench's own identifiers received (the "
-               "first: %s 0x%03X at %.3f s): another bench or a replay on the bus\n",
+    fprintf(f,
+            "  second sender      %llu frame(s) with the bench's own identifiers received (the "
+            "first: %s 0x%03X at %.3f s): another bench or a replay on the bus\n",
             (unsigned long long)rt->counters.foreign_frames, k >= 0 ? canio_messages[k].name : "?",
             (unsigned)rt->foreign_id, rt->foreign_t);
   }
   if (rt->counters.flood_frames || rt->counters.error_frames_sent || rt->counters.env_changes ||
       S->link_errors)
-    fprintf(f, "  injected           flood frames %llu, error frames %llu, environment changes %llu "
-               "(%llu refused), link changes failed %d\n",
+    fprintf(f,
+            "  injected           flood frames %llu, error frames %llu, environment changes %llu "
+            "(%llu refused), link changes failed %d\n",
             (unsigned long long)rt->counters.flood_frames,
             (unsigned long long)rt->counters.error_frames_sent,
             (unsigned long long)rt->counters.env_changes,
@@ -129,23 +135,25 @@ static void summary_power(FILE *f, const ses_t *S) {
   char e[1024];
   if (S->psu.psu.desc.name[0]) {
     const mbio_psu_counters_t *pc = &S->psu.psu.count;
-    fprintf(f, "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
-               "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
-               "board power lost %u time(s), controller booted again %u time(s)\n",
+    fprintf(f,
+            "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
+            "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
+            "board power lost %u time(s), controller booted again %u time(s)\n",
             ses_escape(e, sizeof e, S->psu.psu.desc.name), (unsigned long long)S->psu.served,
-            pc->failures, pc->timeouts,
-            pc->exceptions, pc->link_errors, pc->reconnects,
+            pc->failures, pc->timeouts, pc->exceptions, pc->link_errors, pc->reconnects,
             (unsigned long long)S->psu_skipped, (unsigned long long)S->psu_dropped, S->board_offs,
             S->ctl_boots);
-    if (S->psu_errors) fprintf(f, "  power supply       last error: %s\n",
-                            ses_escape(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
+    if (S->psu_errors)
+      fprintf(f, "  power supply       last error: %s\n",
+              ses_escape(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
   }
   if (S->ctl_boots && !S->psu.psu.desc.name[0])
     fprintf(f, "  controller         started afresh %u time(s) after a crash\n", S->ctl_boots);
   if (o->ctrl == SES_CTRL_INPROC) {
     const canio_rx_stats_t *cs = refctl_rx_stats(&S->ctl);
-    fprintf(f, "  reference ctl      in-process: state %s, faults 0x%02x, rx ok %u, bad crc %u, "
-               "counter jumps %u, error frames %u; frames dropped while silenced %llu\n",
+    fprintf(f,
+            "  reference ctl      in-process: state %s, faults 0x%02x, rx ok %u, bad crc %u, "
+            "counter jumps %u, error frames %u; frames dropped while silenced %llu\n",
             refctl_state_name(refctl_state(&S->ctl)), refctl_faults(&S->ctl), cs->ok, cs->bad_crc,
             cs->counter_jump, cs->error_frames, (unsigned long long)S->ctl_dropped);
   }
@@ -159,10 +167,12 @@ static void summary_power(FILE *f, const ses_t *S) {
             (double)bench_latency_quantile(lat, 0.99) / 1e3, (double)lat->max_ns / 1e3,
             (double)lat->sum_ns / (double)lat->count / 1e3, (unsigned long long)lat->count,
             (unsigned long long)lat->overruns);
-    fprintf(f, "  real time          %s: at most %llu overruns (%s) and no wake-up later than %.3f ms\n",
-            S->not_rt ? "NO, the loop fell behind" : "yes",
-            (unsigned long long)bench_rt_limits_overruns_allowed(&o->rt_limits, lat->count), spec,
-            bench_rt_limits_latency(&o->rt_limits, S->rt.cfg.control_period) * 1e3);
+    fprintf(
+        f,
+        "  real time          %s: at most %llu overruns (%s) and no wake-up later than %.3f ms\n",
+        S->not_rt ? "NO, the loop fell behind" : "yes",
+        (unsigned long long)bench_rt_limits_overruns_allowed(&o->rt_limits, lat->count), spec,
+        bench_rt_limits_latency(&o->rt_limits, S->rt.cfg.control_period) * 1e3);
   }
 }
 
@@ -172,8 +182,9 @@ static void summary_record(FILE *f, const ses_t *S) {
   const bench_rt_t *rt = &S->rt;
   const bench_writer_t *w = &S->w;
   const bench_summary_t *m = &w->sum;
-  fprintf(f, "  record             %s/telemetry.csv (%ld rows), %s/trace.log (%ld frames), "
-             "%s/events.csv%s\n",
+  fprintf(f,
+          "  record             %s/telemetry.csv (%ld rows), %s/trace.log (%ld frames), "
+          "%s/events.csv%s\n",
           o->out, m->snapshots, o->out, m->frames, o->out,
           m->write_errors ? " -- INCOMPLETE: write errors" : "");
   if (m->write_errors)
@@ -190,7 +201,9 @@ static void summary_record(FILE *f, const ses_t *S) {
       const scn_check_t *c = &o->scn->checks[i];
       const scn_verdict_t *v = &S->eval.v[i];
       fprintf(f, "  check %-24s %-13s %s %s [%g, %g], actual %.4g at %.1f s", c->id,
-              !v->evaluated ? "NOT EVALUATED" : v->pass ? "pass" : "FAIL",
+              !v->evaluated ? "NOT EVALUATED"
+              : v->pass     ? "pass"
+                            : "FAIL",
               c->kind == SCN_CHECK_TIME_BETWEEN ? "time" : sig[c->signal].name,
               c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit, v->expected_lo,
               v->expected_hi, v->actual, v->when);
@@ -235,9 +248,9 @@ void ses_summary(ses_t *S) {
   if (o->console) print_summary(o->console, S);
   if (S->pid > 0 && o->console)
     fprintf(o->console, "  controller process %s (%s %d)\n",
-           S->cstop == 0 ? "exited" : (S->cstop == 1 ? "stopped with SIGTERM" : "killed"),
-           WIFSIGNALED(S->cstatus) ? "signal" : "status",
-           WIFSIGNALED(S->cstatus) ? WTERMSIG(S->cstatus)
-           : WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus)
-                                   : -1);
+            S->cstop == 0 ? "exited" : (S->cstop == 1 ? "stopped with SIGTERM" : "killed"),
+            WIFSIGNALED(S->cstatus) ? "signal" : "status",
+            WIFSIGNALED(S->cstatus) ? WTERMSIG(S->cstatus)
+            : WIFEXITED(S->cstatus) ? WEXITSTATUS(S->cstatus)
+                                    : -1);
 }

@@ -75,11 +75,13 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
     if (ev->action == SCN_ACT_FAULT_ON) {
       const char *fname = fnames[ev->fault];
       int n_sets = 0; /* the bench faults it sets */
-      for (size_t k = 0; k < N_SETS; k++) n_sets += !strcmp(k_sets[k].fault, fname);
+      for (size_t k = 0; k < N_SETS; k++)
+        n_sets += !strcmp(k_sets[k].fault, fname);
       if (n_sets == 0 || n_sets > TL_MAX_FAULTS)
         return TL_ERR("%s: timeline[%u].fault: '%s' has no bench mapping", path, i, fname);
       it->duration = fault_param(ev, fname, "duration");
-      if (it->duration < 0) return TL_ERR("%s: timeline[%u].params.duration: must be >= 0 s", path, i);
+      if (it->duration < 0)
+        return TL_ERR("%s: timeline[%u].params.duration: must be >= 0 s", path, i);
       for (size_t k = 0; k < N_SETS; k++) {
         if (strcmp(k_sets[k].fault, fname)) continue;
         bench_fault_t f;
@@ -127,7 +129,8 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
           if (!(f.value > 0 && f.value <= 11000))
             return TL_ERR("%s: timeline[%u].params.depth: required, (0, 11000] m", path, i);
           break;
-        default: break;
+        default:
+          break;
         }
         if (f.msg < -1 || (k_sets[k].sig && f.sig < 0))
           return TL_ERR("%s: timeline[%u]: internal fault mapping error", path, i);
@@ -177,8 +180,10 @@ static void tl_set(ses_t *S, const scn_event_t *ev) {
         env.current[0].north = env.current[0].east = 0.0;
       }
       for (size_t i = 0; i < env.n_current; i++) {
-        if (k[8] == 'n') env.current[i].north = x;
-        else env.current[i].east = x;
+        if (k[8] == 'n')
+          env.current[i].north = x;
+        else
+          env.current[i].east = x;
       }
     } else if (!strcmp(k, "density")) {
       env.density = x;
@@ -196,7 +201,9 @@ static void tl_fire_psu(ses_t *S, unsigned i) {
   tl_item_t *it = &S->tl[i];
   double now = S->rt.state.t, d = param(ev, "duration", 0.0);
   switch (ev->action) {
-  case SCN_ACT_POWER_ON: ses_psu_act(S, PSU_OP_OUTPUT, 1.0); break;
+  case SCN_ACT_POWER_ON:
+    ses_psu_act(S, PSU_OP_OUTPUT, 1.0);
+    break;
   case SCN_ACT_POWER_OFF:
     ses_psu_act(S, PSU_OP_OUTPUT, 0.0);
     if (d > 0.0) { /* a power cycle */
@@ -209,14 +216,17 @@ static void tl_fire_psu(ses_t *S, unsigned i) {
     S->psu_vset = param(ev, "volts", S->psu_vset);
     ses_psu_act(S, PSU_OP_VOLTAGE, S->psu_vset);
     break;
-  case SCN_ACT_SET_CURRENT_LIMIT: ses_psu_act(S, PSU_OP_CURRENT_LIMIT, param(ev, "amps", 0.0)); break;
+  case SCN_ACT_SET_CURRENT_LIMIT:
+    ses_psu_act(S, PSU_OP_CURRENT_LIMIT, param(ev, "amps", 0.0));
+    break;
   case SCN_ACT_BROWNOUT:
     ses_psu_act(S, PSU_OP_VOLTAGE, param(ev, "volts", 0.0));
     it->restore_at = now + d;
     it->restore_op = PSU_OP_VOLTAGE;
     it->restore_value = NAN;
     break;
-  default: break;
+  default:
+    break;
   }
 }
 
@@ -243,10 +253,13 @@ static void tl_fire(ses_t *S, unsigned i) {
   }
   case SCN_ACT_MISSION:
     /* three times, 100 ms apart: one lost frame does not lose the command */
-    for (int r = 0; r < 3; r++) bench_rt_send_msg(rt, CANIO_MSG_MISSION_CMD, it->mission, 0.1 * r);
+    for (int r = 0; r < 3; r++)
+      bench_rt_send_msg(rt, CANIO_MSG_MISSION_CMD, it->mission, 0.1 * r);
     bench_rt_event(rt, BENCH_EV_MISSION, (int32_t)it->mission[CANIO_SIG_MISSION_CMD_COMMAND], 0);
     break;
-  case SCN_ACT_SET: tl_set(S, ev); break;
+  case SCN_ACT_SET:
+    tl_set(S, ev);
+    break;
   default:
     if (S->psu_on) tl_fire_psu(S, i);
     break;
@@ -267,7 +280,8 @@ void ses_tl_after_step(ses_t *S) {
   bench_rt_t *rt = &S->rt;
   if (S->mb) {
     mbio_cmd_t c;
-    while (bench_ring_pop(&S->mb_cmds, &c)) ses_mb_apply(S, &c);
+    while (bench_ring_pop(&S->mb_cmds, &c))
+      ses_mb_apply(S, &c);
   }
   if (S->live.started && rt->state.t >= S->next_status - 1e-9) {
     S->next_status += 0.5;
@@ -278,6 +292,7 @@ void ses_tl_after_step(ses_t *S) {
   for (unsigned i = 0; i < s->n_events; i++)
     if (s->events[i].has_at && !S->tl[i].done && rt->state.t >= s->events[i].at - 1e-9)
       tl_fire(S, i);
-  for (int k = 0; k < rt->n_fired; k++) tl_fire(S, (unsigned)rt->fired[k]);
+  for (int k = 0; k < rt->n_fired; k++)
+    tl_fire(S, (unsigned)rt->fired[k]);
   rt->n_fired = 0;
 }

@@ -131,26 +131,30 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
       const scn_event_t *ev = &w->scn->events[e->a];
       size_t nf;
       const char *const *fn = scn_faults(&nf);
-      name = (ev->action == SCN_ACT_FAULT_ON || ev->action == SCN_ACT_FAULT_OFF) && ev->fault >= 0 &&
-                     (size_t)ev->fault < nf
+      name = (ev->action == SCN_ACT_FAULT_ON || ev->action == SCN_ACT_FAULT_OFF) &&
+                     ev->fault >= 0 && (size_t)ev->fault < nf
                  ? fn[ev->fault]
                  : scn_action_name(ev->action);
     }
     break;
   case BENCH_EV_PSU:
-  case BENCH_EV_PSU_ERROR: name = mbio_psu_op_name(e->a); break;
+  case BENCH_EV_PSU_ERROR:
+    name = mbio_psu_op_name(e->a);
+    break;
   case BENCH_EV_CYCLE_LATE: { /* "missing MS_CMD RUDDER_CMD" */
     size_t len = (size_t)snprintf(w->label, sizeof w->label, "missing");
     for (int m = 0; m < CANIO_MSG_COUNT && m < 31 && len < sizeof w->label; m++)
       if ((uint32_t)e->b & (1u << m))
-        len += (size_t)snprintf(w->label + len, sizeof w->label - len, " %s", canio_messages[m].name);
+        len +=
+            (size_t)snprintf(w->label + len, sizeof w->label - len, " %s", canio_messages[m].name);
     name = w->label;
     break;
   }
   case BENCH_EV_RX_REJECT: /* "BE_CMD: CRC mismatch", "0x7FF: unknown identifier" */
     name = canio_reject_name((uint32_t)e->a, e->b, w->label, sizeof w->label);
     break;
-  default: break;
+  default:
+    break;
   }
   return name ? name : "";
 }
@@ -167,8 +171,9 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
   if (!buf || n == 0) return;
   switch (e->kind) {
   case BENCH_EV_RUN_END:
-    snprintf(buf, n, "run ended (bench run state: %s)",
-             vname(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, e->a, x, sizeof x));
+    snprintf(
+        buf, n, "run ended (bench run state: %s)",
+        vname(CANIO_MSG_BENCH_HEARTBEAT, CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE, e->a, x, sizeof x));
     break;
   case BENCH_EV_WATCHDOG_TRIP:
     snprintf(buf, n, "controller heartbeat lost: watchdog tripped (safe action: %s)",
@@ -181,13 +186,23 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
              vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_MODE, e->a, x, sizeof x),
              vname(CANIO_MSG_CTRL_HEARTBEAT, CANIO_SIG_CTRL_HEARTBEAT_STATE, e->b, y, sizeof y));
     break;
-  case BENCH_EV_CYCLE_LATE: snprintf(buf, n, "a cycle's answer came %s", label); break;
-  case BENCH_EV_BUS_ERROR: snprintf(buf, n, "bus send error (code %d)", e->a); break;
-  case BENCH_EV_FAULT_ON: snprintf(buf, n, "fault %s on", label); break;
-  case BENCH_EV_FAULT_OFF: snprintf(buf, n, "fault %s off", label); break;
+  case BENCH_EV_CYCLE_LATE:
+    snprintf(buf, n, "a cycle's answer came %s", label);
+    break;
+  case BENCH_EV_BUS_ERROR:
+    snprintf(buf, n, "bus send error (code %d)", e->a);
+    break;
+  case BENCH_EV_FAULT_ON:
+    snprintf(buf, n, "fault %s on", label);
+    break;
+  case BENCH_EV_FAULT_OFF:
+    snprintf(buf, n, "fault %s off", label);
+    break;
   case BENCH_EV_CHECK:
     snprintf(buf, n, "check %s: %s", label,
-             e->b == 1 ? "pass" : e->b == 0 ? "FAIL" : "not evaluated");
+             e->b == 1   ? "pass"
+             : e->b == 0 ? "FAIL"
+                         : "not evaluated");
     break;
   case BENCH_EV_TIMELINE: { /* "timeline event 0: set current_scale=1.5" */
     size_t k = (size_t)snprintf(buf, n, "timeline event %d: %s%s%s", e->a, scn_action_name(e->b),
@@ -212,25 +227,35 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     snprintf(buf, n, "operator (Modbus) wrote %s", d);
     break;
   }
-  case BENCH_EV_RESUME: snprintf(buf, n, "run resumed after %d ms (wall clock)", e->a); break;
+  case BENCH_EV_RESUME:
+    snprintf(buf, n, "run resumed after %d ms (wall clock)", e->a);
+    break;
   case BENCH_EV_PSU:
     if (e->a == MBIO_PSU_OP_OUTPUT)
       snprintf(buf, n, "power supply output %s", e->b ? "on" : "off");
     else
-      snprintf(buf, n, "power supply %s set to %.3f %s", e->a == MBIO_PSU_OP_VOLTAGE ? "voltage" : "current limit",
-               e->b / 1000.0, e->a == MBIO_PSU_OP_VOLTAGE ? "V" : "A");
+      snprintf(buf, n, "power supply %s set to %.3f %s",
+               e->a == MBIO_PSU_OP_VOLTAGE ? "voltage" : "current limit", e->b / 1000.0,
+               e->a == MBIO_PSU_OP_VOLTAGE ? "V" : "A");
     break;
   case BENCH_EV_PSU_ERROR:
     snprintf(buf, n, "power supply %s failed: %s", label, mbio_psu_strerror(e->b));
     break;
-  case BENCH_EV_BOARD_OFF: snprintf(buf, n, "board under test unpowered (%.3f V)", e->a / 1000.0); break;
-  case BENCH_EV_BOARD_ON: snprintf(buf, n, "board under test powered again (%.3f V): it boots", e->a / 1000.0); break;
-  case BENCH_EV_RX_REJECT: snprintf(buf, n, "frame rejected: %s", label); break;
+  case BENCH_EV_BOARD_OFF:
+    snprintf(buf, n, "board under test unpowered (%.3f V)", e->a / 1000.0);
+    break;
+  case BENCH_EV_BOARD_ON:
+    snprintf(buf, n, "board under test powered again (%.3f V): it boots", e->a / 1000.0);
+    break;
+  case BENCH_EV_RX_REJECT:
+    snprintf(buf, n, "frame rejected: %s", label);
+    break;
   case BENCH_EV_PAUSE_LIMIT:
     snprintf(buf, n, "paused %d ms, beyond --max-pause: the run ends as an error", e->a);
     break;
   default: /* the table's text (hug/bench_events.def), else the name */
-    snprintf(buf, n, "%s", bench_event_text(e->kind) ? bench_event_text(e->kind) : bench_event_name(e->kind));
+    snprintf(buf, n, "%s",
+             bench_event_text(e->kind) ? bench_event_text(e->kind) : bench_event_name(e->kind));
     break;
   }
   /* the record's CSV splits at commas and ends rows at newlines */
@@ -309,7 +334,8 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
       snprintf(err, errlen, "%s/%s: cannot write: %s", dir, names[i],
                e == ELOOP ? "it is a symbolic link (a record is never written through one)"
                           : strerror(e));
-      for (int j = 0; j < i; j++) fclose(*fs[j]);
+      for (int j = 0; j < i; j++)
+        fclose(*fs[j]);
       return -1;
     }
   }
@@ -318,7 +344,8 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
   atomic_init(&w->stop, 0);
   if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
     snprintf(err, errlen, "cannot start the writer thread");
-    for (int j = 0; j < 3; j++) fclose(*fs[j]);
+    for (int j = 0; j < 3; j++)
+      fclose(*fs[j]);
     return -1;
   }
   w->started = 1;

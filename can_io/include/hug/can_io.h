@@ -76,9 +76,9 @@ typedef struct {
   uint8_t length;     /* bits, 1..32 */
   uint8_t byte_order; /* canio_byte_order_t */
   uint8_t is_signed;
-  uint8_t role;       /* canio_role_t */
+  uint8_t role; /* canio_role_t */
   double factor, offset;
-  double min, max;    /* physical range */
+  double min, max; /* physical range */
   const char *unit;
   const char *comment;
 } canio_signal_t;
@@ -127,15 +127,15 @@ const char *canio_node_name(canio_node_t n);
 /* ---- errors ---------------------------------------------------------------- */
 enum {
   CANIO_OK = 0,
-  CANIO_EINVAL = -1,    /* bad argument */
-  CANIO_EUNKNOWN = -2,  /* identifier not in the table */
-  CANIO_ELEN = -3,      /* wrong data length for the identifier */
-  CANIO_ERTR = -4,      /* remote frame */
-  CANIO_EFD = -5,       /* CAN FD frame */
-  CANIO_EEXT = -6,      /* extended (29-bit) identifier */
-  CANIO_ECRC = -7,      /* CRC mismatch */
-  CANIO_ECOUNTER = -8,  /* alive counter repeated (stuck) */
-  CANIO_ERANGE = -9,    /* a signal decodes outside its range */
+  CANIO_EINVAL = -1,     /* bad argument */
+  CANIO_EUNKNOWN = -2,   /* identifier not in the table */
+  CANIO_ELEN = -3,       /* wrong data length for the identifier */
+  CANIO_ERTR = -4,       /* remote frame */
+  CANIO_EFD = -5,        /* CAN FD frame */
+  CANIO_EEXT = -6,       /* extended (29-bit) identifier */
+  CANIO_ECRC = -7,       /* CRC mismatch */
+  CANIO_ECOUNTER = -8,   /* alive counter repeated (stuck) */
+  CANIO_ERANGE = -9,     /* a signal decodes outside its range */
   CANIO_EERRFRAME = -10, /* an error frame */
 };
 const char *canio_strerror(int err);

@@ -37,12 +37,12 @@ typedef enum {
 /* What was read of one interface (caller-owned; zeroed fields not read). */
 typedef struct {
   canio_ctl_kind_t kind;
-  char link_kind[16];     /* IFLA_INFO_KIND as the kernel says it; "" when none */
+  char link_kind[16]; /* IFLA_INFO_KIND as the kernel says it; "" when none */
   int have_bitrate;
-  uint32_t bitrate;       /* bit/s */
-  uint32_t restart_ms;    /* automatic restart after bus-off, ms (0: none) */
+  uint32_t bitrate;    /* bit/s */
+  uint32_t restart_ms; /* automatic restart after bus-off, ms (0: none) */
   int have_state;
-  int state;              /* CAN_STATE_* of linux/can/netlink.h */
+  int state; /* CAN_STATE_* of linux/can/netlink.h */
   int have_berr;
   uint16_t tx_errors, rx_errors; /* the controller's TEC and REC */
   int have_stats;

@@ -26,11 +26,11 @@ enum {
 };
 
 typedef struct {
-  uint32_t id;       /* 11-bit (or 29-bit with CANIO_FLAG_EXT) identifier */
-  uint8_t len;       /* data length, 0..8 (0..64 for FD) */
-  uint8_t flags;     /* CANIO_FLAG_* */
-  uint8_t data[8];   /* payload; bytes beyond len are zero */
-  uint64_t t_ns;     /* timestamp, ns: kernel receive time (SO_TIMESTAMP) or send time */
+  uint32_t id;     /* 11-bit (or 29-bit with CANIO_FLAG_EXT) identifier */
+  uint8_t len;     /* data length, 0..8 (0..64 for FD) */
+  uint8_t flags;   /* CANIO_FLAG_* */
+  uint8_t data[8]; /* payload; bytes beyond len are zero */
+  uint64_t t_ns;   /* timestamp, ns: kernel receive time (SO_TIMESTAMP) or send time */
 } canio_frame_t;
 
 #ifdef __cplusplus

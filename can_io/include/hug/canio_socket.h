@@ -136,7 +136,7 @@ typedef struct {
   uint8_t reopen;        /* socket must be re-created (interface gone or re-created) */
   uint8_t is_open;
   int last_errno;
-  int rx_pending;        /* an error canio_sock_recv_many() met after frames: reported next */
+  int rx_pending; /* an error canio_sock_recv_many() met after frames: reported next */
   canio_sock_stats_t stats;
   char errmsg[CANIO_SOCK_ERRLEN];
 } canio_sock_t;

@@ -49,9 +49,9 @@ const char *ddspub_strerror(int code);
 typedef enum { DDSPUB_NAMES_NATIVE = 0, DDSPUB_NAMES_ROS2, DDSPUB_NAMES_BOTH } ddspub_naming_t;
 
 typedef struct {
-  int domain;             /* DDS domain id 0..230; -1: the default (0, or CYCLONEDDS_URI's) */
-  const char *config;     /* Cyclone configuration (XML, or file://PATH); NULL: CYCLONEDDS_URI,
-                             and without it DDSPUB_LOOPBACK_CONFIG (loopback only) */
+  int domain;         /* DDS domain id 0..230; -1: the default (0, or CYCLONEDDS_URI's) */
+  const char *config; /* Cyclone configuration (XML, or file://PATH); NULL: CYCLONEDDS_URI,
+                         and without it DDSPUB_LOOPBACK_CONFIG (loopback only) */
   ddspub_naming_t naming;
 } ddspub_opts_t;
 
@@ -66,11 +66,11 @@ void ddspub_opts_default(ddspub_opts_t *o);
  * (SO_BINDTODEVICE; Linux 5.7 or later, or CAP_NET_RAW), so that nothing
  * from beyond the machine reaches them; where that is refused they fail
  * with DDSPUB_EDDS, the reason in err. */
-#define DDSPUB_LOOPBACK_CONFIG                                                               \
-  "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"      \
-  "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"               \
-  "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100"                  \
-  "</MaxAutoParticipantIndex><Peers><Peer Address=\"127.0.0.1\"/></Peers></Discovery>"     \
+#define DDSPUB_LOOPBACK_CONFIG                                                                     \
+  "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"            \
+  "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"                       \
+  "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100"                          \
+  "</MaxAutoParticipantIndex><Peers><Peer Address=\"127.0.0.1\"/></Peers></Discovery>"             \
   "</Domain></CycloneDDS>"
 
 /* The topic names of a naming (NATIVE or ROS2): "hugbench/state" or
@@ -115,14 +115,14 @@ void ddspub_close(ddspub_t *p);
  *              specific force (ax, -ay, -az): +g up at rest
  * Header stamps are simulated time.  dds/README.md has the frames and the
  * covariances. */
-#define DDSPUB_ROS2_WORLD_FRAME "odom" /* Odometry's header.frame_id */
+#define DDSPUB_ROS2_WORLD_FRAME "odom"     /* Odometry's header.frame_id */
 #define DDSPUB_ROS2_BODY_FRAME "base_link" /* the sensors', and Odometry's child_frame_id */
 
 typedef enum {
-  DDSPUB_R_IMU = 0,  /* rt/hugbench/imu   sensor_msgs::msg::dds_::Imu_ */
-  DDSPUB_R_DEPTH,    /* rt/hugbench/depth sensor_msgs::msg::dds_::FluidPressure_ */
-  DDSPUB_R_GPS,      /* rt/hugbench/gps   sensor_msgs::msg::dds_::NavSatFix_ */
-  DDSPUB_R_ODOM,     /* rt/hugbench/odom  nav_msgs::msg::dds_::Odometry_ */
+  DDSPUB_R_IMU = 0, /* rt/hugbench/imu   sensor_msgs::msg::dds_::Imu_ */
+  DDSPUB_R_DEPTH,   /* rt/hugbench/depth sensor_msgs::msg::dds_::FluidPressure_ */
+  DDSPUB_R_GPS,     /* rt/hugbench/gps   sensor_msgs::msg::dds_::NavSatFix_ */
+  DDSPUB_R_ODOM,    /* rt/hugbench/odom  nav_msgs::msg::dds_::Odometry_ */
   DDSPUB_N_ROS2
 } ddspub_ros2_topic_t;
 const char *ddspub_ros2_topic_name(ddspub_ros2_topic_t t);

@@ -58,11 +58,11 @@ const char *plant_strerror(int err);
  * ending with a cone of half-angle theta.  Overall length
  * l = a + b + c - a_offset - c_offset. */
 typedef struct {
-  double a, b, c;             /* nose, mid-body, tail lengths, m */
-  double n;                   /* nose shape exponent (2 = ellipse) */
-  double theta;               /* tail half-angle at the end, rad */
-  double d;                   /* maximum diameter, m */
-  double a_offset, c_offset;  /* truncated nose / tail lengths, m */
+  double a, b, c;            /* nose, mid-body, tail lengths, m */
+  double n;                  /* nose shape exponent (2 = ellipse) */
+  double theta;              /* tail half-angle at the end, rad */
+  double d;                  /* maximum diameter, m */
+  double a_offset, c_offset; /* truncated nose / tail lengths, m */
 } plant_myring_t;
 
 /* Derived geometric properties of a Myring hull. */
@@ -110,8 +110,8 @@ typedef struct {
   double hull_reference_temperature; /* degC, where displaced_volume is given */
 
   /* masses */
-  plant_mass_elem_t fixed;  /* hull, structure, fixed equipment */
-  plant_mass_elem_t moving; /* battery on the shifter, at x_m = 0 */
+  plant_mass_elem_t fixed;         /* hull, structure, fixed equipment */
+  plant_mass_elem_t moving;        /* battery on the shifter, at x_m = 0 */
   double shifter_min, shifter_max; /* travel along body x, m */
   double shifter_rate;             /* m/s */
 
@@ -135,8 +135,8 @@ typedef struct {
   double c_body_lift;  /* Hoerner body-lift coefficient c_yd (eq. 21-22) */
   double x_body_lift;  /* x of the body-lift centre, m (eq. 23, x_c) */
   /* explicit quadratic damping overrides; 0 = computed from the hull */
-  double d_quad[6];    /* |X_uu| unused; Y_vv Z_ww K_pp M_qq N_rr, SI */
-  double d_lin[6];     /* linear damping magnitudes, N s/m, N m s/rad */
+  double d_quad[6]; /* |X_uu| unused; Y_vv Z_ww K_pp M_qq N_rr, SI */
+  double d_lin[6];  /* linear damping magnitudes, N s/m, N m s/rad */
 
   /* Lifting surfaces: the wing pair, the horizontal tail fins (a pair) and
    * the rudder (one vertical all-moving fin).  Each is evaluated per half
@@ -215,12 +215,12 @@ typedef struct {
 } plant_water_point_t;
 
 typedef struct {
-  double density;     /* kg/m^3: the water's, uniform; with a profile, plant_init
-                         sets it to the profile's density at the surface (the
-                         hydrodynamic terms use it) */
-  double gravity;     /* m/s^2 */
-  double seabed;      /* seabed depth, m; <= 0 means none */
-  size_t n_current;   /* 0 = still water; else a profile, linear in depth */
+  double density;   /* kg/m^3: the water's, uniform; with a profile, plant_init
+                       sets it to the profile's density at the surface (the
+                       hydrodynamic terms use it) */
+  double gravity;   /* m/s^2 */
+  double seabed;    /* seabed depth, m; <= 0 means none */
+  size_t n_current; /* 0 = still water; else a profile, linear in depth */
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   /* 0: water of one density; else a stratified, compressible column: CT and
    * SA linear in depth between the points (depths increasing), constant
@@ -279,22 +279,22 @@ typedef struct {
   plant_env_t env;
   unsigned options;
   plant_hull_props_t hull;
-  double V_fix;      /* fixed displaced volume, m^3 */
-  double M_A[6][6];  /* added-mass matrix, positive-definite */
+  double V_fix;     /* fixed displaced volume, m^3 */
+  double M_A[6][6]; /* added-mass matrix, positive-definite */
   /* quadratic damping magnitudes: Y_vv Z_ww K_pp M_qq N_rr (indices 1..5),
    * plus the coupled cross-flow terms */
   double d_quad[6];
   double Y_rr, Z_qq, M_ww, N_vv; /* from the hull cross-flow strip integral */
-  double X_uu;       /* axial drag, N s^2/m^2 (negative) */
-  double body_lift;  /* 1/2 rho d^2 c_yd, N s^2/m^2 */
-  double wing_cl1;   /* resolved lift slope */
+  double X_uu;                   /* axial drag, N s^2/m^2 (negative) */
+  double body_lift;              /* 1/2 rho d^2 c_yd, N s^2/m^2 */
+  double wing_cl1;               /* resolved lift slope */
   double tail_cl1;
   double rudder_cl1;
   /* hull strips, for partial submergence at the free surface */
-  double strip_x[PLANT_HULL_STRIPS];  /* body x of the strip centre, m */
-  double strip_r[PLANT_HULL_STRIPS];  /* radius, m */
-  double strip_dx;                    /* m */
-  double r_max;                       /* m */
+  double strip_x[PLANT_HULL_STRIPS];     /* body x of the strip centre, m */
+  double strip_r[PLANT_HULL_STRIPS];     /* radius, m */
+  double strip_dx;                       /* m */
+  double r_max;                          /* m */
   double strip_inv_r[PLANT_HULL_STRIPS]; /* 1/radius (0 for a zero radius) */
   /* a circle of radius 1 whose centre is t below the surface, t in [-1, 1]
    * (PLANT_SEGMENT_TABLE + 1 samples) */
@@ -305,34 +305,33 @@ typedef struct {
    * Read-only: a caller that changes a parameter, the density or gravity
    * calls plant_init again (the current profile and the seabed of env may
    * be changed in place). */
-  int M_A_sparse;    /* 1: M_A has no entries off the diagonal but (1,5), (5,1),
-                        (2,4), (4,2), as both methods give: the step skips the rest */
-  double fix_mass, fix_mr[3];        /* the fixed mass element: m, m r (eq. 25) */
-  double fix_I[3][3];                /* its inertia about the origin (eq. 26) */
+  int M_A_sparse;                       /* 1: M_A has no entries off the diagonal but (1,5), (5,1),
+                                           (2,4), (4,2), as both methods give: the step skips the rest */
+  double fix_mass, fix_mr[3];           /* the fixed mass element: m, m r (eq. 25) */
+  double fix_I[3][3];                   /* its inertia about the origin (eq. 26) */
   double strip_vol[PLANT_HULL_STRIPS];  /* pi r^2 dx: a submerged strip's volume, m^3 */
   double strip_volx[PLANT_HULL_STRIPS]; /* ... times its x, m^4 */
   double strip_r2dx[PLANT_HULL_STRIPS]; /* r^2 dx */
   double strip_r3dx[PLANT_HULL_STRIPS]; /* r^3 dx */
   double strip_rdx[PLANT_HULL_STRIPS];  /* r dx */
   double strip_x2[PLANT_HULL_STRIPS];   /* x^2, m^2 */
-  double half_length;                /* m */
+  double half_length;                   /* m */
   plant_polar_t wing_polar, tail_polar, rudder_polar; /* the lift slopes resolved */
-  double wing_chord, wing_yc;        /* mean chord; spanwise centre of a half wing, m */
-  double wing_q;                     /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
-  double tail_yc, tail_q;            /* the same for a tail fin */
-  double downwash;                   /* tan eps at the tail per wing C_L: 2 / (pi AR_wing) */
-  double rudder_q;                   /* 1/2 rho area */
+  double wing_chord, wing_yc; /* mean chord; spanwise centre of a half wing, m */
+  double wing_q;              /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
+  double tail_yc, tail_q;     /* the same for a tail fin */
+  double downwash;            /* tan eps at the tail per wing C_L: 2 / (pi AR_wing) */
+  double rudder_q;            /* 1/2 rho area */
   /* the water column (env.n_water > 0), every metre from the surface: density,
    * sea pressure, CT, SA; below the table the last metre's gradient goes on */
-  int local_water;                   /* 1: buoyancy needs the water at depth */
+  int local_water; /* 1: buoyancy needs the water at depth */
   double water_rho[PLANT_WATER_TABLE], water_p[PLANT_WATER_TABLE];
   double water_ct[PLANT_WATER_TABLE], water_sa[PLANT_WATER_TABLE];
 } plant_model_t;
 
 /* Derives the model from parameters and environment.  Returns PLANT_OK or
  * PLANT_EINVAL (m is then unspecified).  No allocation. */
-int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env,
-               unsigned options);
+int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env, unsigned options);
 
 /* The water at a depth (m): from the column's table with a profile, else
  * env.density and p = rho g depth.  No allocation. */
@@ -350,13 +349,13 @@ int plant_hull_properties(const plant_myring_t *h, plant_hull_props_t *out);
 
 /* ---- mass properties (eq. 25-27) ---------------------------------------- */
 typedef struct {
-  double mass;         /* total rigid mass incl. water ballast, kg */
-  double r_G[3];       /* centre of gravity, m */
-  double I_O[3][3];    /* inertia tensor about the body origin, kg m^2 */
-  double volume;       /* displaced volume, m^3 */
-  double r_B[3];       /* centre of buoyancy, m */
-  double weight;       /* N */
-  double buoyancy;     /* N (fully submerged) */
+  double mass;      /* total rigid mass incl. water ballast, kg */
+  double r_G[3];    /* centre of gravity, m */
+  double I_O[3][3]; /* inertia tensor about the body origin, kg m^2 */
+  double volume;    /* displaced volume, m^3 */
+  double r_B[3];    /* centre of buoyancy, m */
+  double weight;    /* N */
+  double buoyancy;  /* N (fully submerged) */
 } plant_mass_props_t;
 
 void plant_mass_properties(const plant_model_t *m, double ballast, double shifter,
@@ -364,14 +363,14 @@ void plant_mass_properties(const plant_model_t *m, double ballast, double shifte
 
 /* ---- state, commands, stepping ----------------------------------------- */
 typedef struct {
-  double t;          /* s */
-  double pos[3];     /* NED position of the body origin, m */
-  double quat[4];    /* body-to-NED attitude, unit quaternion (w, x, y, z) */
-  double nu[6];      /* u v w p q r, body frame, over ground */
-  double ballast;    /* m^3 */
-  double shifter;    /* m */
-  double rudder;     /* rad */
-  double rpm;        /* rpm */
+  double t;       /* s */
+  double pos[3];  /* NED position of the body origin, m */
+  double quat[4]; /* body-to-NED attitude, unit quaternion (w, x, y, z) */
+  double nu[6];   /* u v w p q r, body frame, over ground */
+  double ballast; /* m^3 */
+  double shifter; /* m */
+  double rudder;  /* rad */
+  double rpm;     /* rpm */
 } plant_state_t;
 
 typedef struct {
@@ -421,8 +420,8 @@ void plant_step_cache_reset(plant_step_cache_t *c);
 /* plant_step() with the cache: the same result, bit for bit (what is kept
  * is what the step would make again from the same inputs).  cache may be
  * NULL (then it is plant_step()). */
-int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd,
-                      double dt, plant_step_cache_t *cache);
+int plant_step_cached(const plant_model_t *m, plant_state_t *s, const plant_cmd_t *cmd, double dt,
+                      plant_step_cache_t *cache);
 
 /* Generalised forces, body frame, about the origin. */
 typedef struct {
@@ -430,23 +429,23 @@ typedef struct {
   double hydrodynamic[6]; /* drag, lift, damping, wing, rudder */
   double thruster[6];
   double contact[6];
-  double total[6];        /* sum of the above (excludes inertial terms) */
+  double total[6]; /* sum of the above (excludes inertial terms) */
 } plant_forces_t;
 
 /* Outputs derived from a state (for sensors, telemetry, analysis). */
 typedef struct {
-  double roll, pitch, yaw;  /* rad, yaw in [0, 2 pi) */
-  double depth;             /* m, of the body origin */
-  double altitude;          /* m above the seabed; < 0 when no seabed */
-  double vel_ned[3];        /* over ground, m/s */
-  double nu_r[6];           /* relative to the water */
-  double speed;             /* |v_r|, m/s */
-  double alpha, beta;       /* angle of attack, sideslip, rad */
-  double path_angle;        /* flight path angle (over ground), rad, < 0 diving */
-  double horizontal_speed;  /* over ground, m/s */
-  double vertical_speed;    /* down positive, m/s */
-  double submerged;         /* submerged fraction of the hull volume, 0..1 */
-  double nu_dot[6];         /* body acceleration over ground */
+  double roll, pitch, yaw; /* rad, yaw in [0, 2 pi) */
+  double depth;            /* m, of the body origin */
+  double altitude;         /* m above the seabed; < 0 when no seabed */
+  double vel_ned[3];       /* over ground, m/s */
+  double nu_r[6];          /* relative to the water */
+  double speed;            /* |v_r|, m/s */
+  double alpha, beta;      /* angle of attack, sideslip, rad */
+  double path_angle;       /* flight path angle (over ground), rad, < 0 diving */
+  double horizontal_speed; /* over ground, m/s */
+  double vertical_speed;   /* down positive, m/s */
+  double submerged;        /* submerged fraction of the hull volume, 0..1 */
+  double nu_dot[6];        /* body acceleration over ground */
   plant_mass_props_t mp;
   plant_forces_t forces;
 } plant_outputs_t;
@@ -481,12 +480,10 @@ typedef struct {
  * as plant_step.  Returns PLANT_OK, PLANT_EINVAL (zeta of the wrong sign for
  * the ballast, or |zeta| not in (0, 90 deg)), PLANT_ERANGE (no angle of
  * attack gives that path angle) or PLANT_ENOCONV. */
-int plant_glide_at_ballast(const plant_model_t *m, double zeta, double ballast,
-                           plant_glide_t *out);
+int plant_glide_at_ballast(const plant_model_t *m, double zeta, double ballast, plant_glide_t *out);
 /* Equilibrium glide at path angle zeta and speed V: solves alpha and the net
  * buoyancy (and the ballast) needed. */
-int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed,
-                         plant_glide_t *out);
+int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed, plant_glide_t *out);
 /* Unit-speed lift, drag (N per (m/s)^2) and pitch moment (N m per (m/s)^2,
  * about the origin, Munk moment included) at angle of attack alpha in the
  * vertical plane, rates zero: the model's own force functions, so that the
@@ -502,8 +499,7 @@ double plant_glide_drag_over_lift(const plant_model_t *m, double s, double a);
  * (velocity (cos beta, sin beta, 0) relative to the water), rates and
  * rudder zero: the directional counterpart of plant_glide_coefficients.
  * dyaw/dbeta > 0 is directionally stable (the bow turns into the flow). */
-void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side,
-                                 double *yaw);
+void plant_sideslip_coefficients(const plant_model_t *m, double beta, double *side, double *yaw);
 /* Horizontal distance of one dive from the surface to depth and back, m. */
 double plant_glide_cycle_distance(const plant_glide_t *dive, const plant_glide_t *climb,
                                   double depth);
@@ -516,11 +512,11 @@ typedef struct {
 } plant_modes_t;
 
 typedef struct {
-  plant_modes_t lon;      /* longitudinal: u, w, q, theta */
-  plant_modes_t lat;      /* lateral-directional: v, p, r, phi (heading is neutral) */
-  double lon_a[4][4];     /* the longitudinal system matrix, d(rates)/d(states) */
-  double lat_a[4][4];     /* the lateral one */
-  double lat_b[4];        /* the lateral rates per radian of rudder */
+  plant_modes_t lon;  /* longitudinal: u, w, q, theta */
+  plant_modes_t lat;  /* lateral-directional: v, p, r, phi (heading is neutral) */
+  double lon_a[4][4]; /* the longitudinal system matrix, d(rates)/d(states) */
+  double lat_a[4][4]; /* the lateral one */
+  double lat_b[4];    /* the lateral rates per radian of rudder */
   /* the steady turn of the linear model per radian of rudder: v (m/s),
    * p, r (rad/s), phi (rad); and the heading rate r / cos(theta) */
   double turn_per_rudder[4];

@@ -46,12 +46,12 @@ typedef struct {
   rpt_verdict_t verdict;
   int has_t;
   double t_s;
-  int has_first;      /* verdicts.json first_violation: the first sample out of the band */
+  int has_first; /* verdicts.json first_violation: the first sample out of the band */
   double first_t_s, first_value;
   int has_band;
   double band[2]; /* lo, hi */
   int has_window;
-  double window[2]; /* t0, t1 */
+  double window[2];    /* t0, t1 */
   char **requirements; /* verdicts.json "requirements": the ids this check verifies */
   size_t n_requirements;
 } rpt_check_t;
@@ -95,7 +95,7 @@ typedef struct {
   double loop_p50_us, loop_p99_us, loop_max_us;
   long long loop_overruns;
   char *command, *trace_clock, *end_utc; /* run.json ("" when absent) */
-  char **sets;         /* run.json "sets": the --set options the run was given */
+  char **sets;                           /* run.json "sets": the --set options the run was given */
   size_t n_sets;
   double speed_factor; /* run.json: simulated over wall time (0: not known) */
   char *scenario_yaml; /* the run directory's scenario.yaml (at most RPT_MAX_YAML bytes);
@@ -135,10 +135,10 @@ typedef struct {
    * (rpt_run_outcome); JUnit adds a testcase "baseline". */
   int has_baseline;
   int baseline_differs;
-  char *baseline_dir;      /* the baseline's directory ("" if none) */
-  char *baseline_verdict;  /* "equal", "within", "differs" ("" if none) */
-  char *baseline_out;      /* what is out of tolerance, "NAME: A -> B UNIT (delta D, tolerance
-                              T)" joined by "; " ("" if nothing) */
+  char *baseline_dir;     /* the baseline's directory ("" if none) */
+  char *baseline_verdict; /* "equal", "within", "differs" ("" if none) */
+  char *baseline_out;     /* what is out of tolerance, "NAME: A -> B UNIT (delta D, tolerance
+                             T)" joined by "; " ("" if nothing) */
 } rpt_run_t;
 
 /* How the reports introduce r->end_reason: "run error" (not real time: the

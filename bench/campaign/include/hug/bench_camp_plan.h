@@ -64,8 +64,7 @@ int camp_write_file(const char *dir, const char *name, const void *data, size_t 
  * uses, water profiles a grid sets, every file of the baseline's stored
  * runs) and camp_version().  CAMP_PLAN_OK, _EIO or _EINPUT (an input that
  * cannot be read). */
-int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *err,
-                    size_t errlen);
+int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *err, size_t errlen);
 
 /* Reads dir/campaign.plan (dir absolute), goes to its working directory,
  * checks that this is the hugbench that planned it and that no input
@@ -73,8 +72,7 @@ int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *
  * into *c (with its baseline).  runner (rlen bytes) gets the plan's
  * runner ("" when it has none).  CAMP_PLAN_OK, _EINPUT or _ECHANGED (*c
  * then empty, safe to camp_free()). */
-int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *err,
-                   size_t errlen);
+int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *err, size_t errlen);
 
 /* dir/todo: the n run indices todo[], one a line. */
 int camp_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err, size_t errlen);
@@ -115,13 +113,12 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen);
 /* 1 when path can go into an #SBATCH line (no control character, no
  * backslash), else 0; CAMP_SBATCH_PATH_MSG says why not. */
 int camp_sbatch_path_ok(const char *path);
-#define CAMP_SBATCH_PATH_MSG                                                               \
-  "a path with a control character (a newline, a tab) or a backslash cannot go into an "  \
+#define CAMP_SBATCH_PATH_MSG                                                                       \
+  "a path with a control character (a newline, a tab) or a backslash cannot go into an "           \
   "#SBATCH line; nothing was submitted: run the campaign from and into folders without them"
 
 int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const char *self,
-                      unsigned n, unsigned k, const camp_slurm_opts_t *o, char *err,
-                      size_t errlen);
+                      unsigned n, unsigned k, const camp_slurm_opts_t *o, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -55,12 +55,12 @@ enum {
 const char *camp_strerror(int code);
 
 #define CAMP_MAX_PARAMS 32
-#define CAMP_MAX_VALUES 64    /* values of one grid */
+#define CAMP_MAX_VALUES 64     /* values of one grid */
 #define CAMP_MAX_SCENARIOS 256 /* scenario files, also of one folder */
 #define CAMP_MAX_RUNS 100000
 #define CAMP_MAX_SAMPLES CAMP_MAX_RUNS
 #define CAMP_PATH_MAX 1024
-#define CAMP_ID_MAX 64 /* an id, incl. NUL: [A-Za-z0-9_.-], not starting with '.' or '-' */
+#define CAMP_ID_MAX 64     /* an id, incl. NUL: [A-Za-z0-9_.-], not starting with '.' or '-' */
 #define CAMP_CMD_MAX 65536 /* a reproduce command always fits (every byte quoted) */
 
 typedef enum { CAMP_GRID = 0, CAMP_UNIFORM, CAMP_NORMAL, CAMP_TRUNCNORMAL } camp_kind_t;
@@ -70,19 +70,19 @@ const char *camp_kind_name(camp_kind_t k);
 typedef struct {
   char key[SCN_SET_KEY_MAX];
   camp_kind_t kind;
-  int mult;              /* dispersions: the numbers are factors of the file's value ("*0.8") */
-  unsigned n_values;     /* grid */
+  int mult;          /* dispersions: the numbers are factors of the file's value ("*0.8") */
+  unsigned n_values; /* grid */
   char (*values)[SCN_SET_VALUE_MAX]; /* grid: the values as written (the --set text) */
   /* dispersions, SI (or factors when mult): uniform lo, hi; normal mean, sd;
    * truncnormal mean, sd, lo, hi */
   double mean, sd, lo, hi;
-  char text[4][48];      /* the bounds as written (mean, sd, lo, hi), for the record */
+  char text[4][48]; /* the bounds as written (mean, sd, lo, hi), for the record */
 } camp_param_t;
 
 typedef struct {
-  char id[CAMP_ID_MAX + 16];  /* "<scenario id>-<index, zero padded>" */
-  unsigned index;             /* in expansion order, from 0 */
-  unsigned scenario;          /* into camp_t.scenarios */
+  char id[CAMP_ID_MAX + 16]; /* "<scenario id>-<index, zero padded>" */
+  unsigned index;            /* in expansion order, from 0 */
+  unsigned scenario;         /* into camp_t.scenarios */
   long long seed;
   unsigned n_sets;
   /* per parameter (camp_t.params order): the value as set ("KEY=VALUE" is
@@ -106,7 +106,7 @@ typedef struct {
   camp_scenario_t *scenarios;
   camp_param_t params[CAMP_MAX_PARAMS];
   camp_run_t *runs;
-  struct camp_store *store; /* the runs' values (private; camp_free()) */
+  struct camp_store *store;     /* the runs' values (private; camp_free()) */
   char baseline[CAMP_PATH_MAX]; /* "" or the stored runs every run is compared with
                                    (hugbench test --baseline; set by the caller,
                                    kept in DIR/campaign.plan) */

@@ -57,9 +57,9 @@ const char *bench_pool_strerror(int code);
 typedef enum {
   BENCH_POOL_WAITING = 0, /* not started yet */
   BENCH_POOL_RUNNING,
-  BENCH_POOL_ENDED,       /* its exit collected: status */
-  BENCH_POOL_FAILED,      /* it could not be started (pipe, fork): error */
-  BENCH_POOL_NOT_RUN      /* the pool stopped before it started */
+  BENCH_POOL_ENDED,  /* its exit collected: status */
+  BENCH_POOL_FAILED, /* it could not be started (pipe, fork): error */
+  BENCH_POOL_NOT_RUN /* the pool stopped before it started */
 } bench_pool_state_t;
 
 /* One job's record; bench_pool_init() clears it. */

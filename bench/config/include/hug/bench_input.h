@@ -30,8 +30,7 @@ extern "C" {
  * *st (when not NULL) is its fstat. */
 int bench_input_open(const char *path, long long max, struct stat *st, char *err, size_t errlen);
 /* The same as a stdio stream ("rb"). */
-FILE *bench_input_fopen(const char *path, long long max, struct stat *st, char *err,
-                        size_t errlen);
+FILE *bench_input_fopen(const char *path, long long max, struct stat *st, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

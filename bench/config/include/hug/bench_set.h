@@ -58,14 +58,14 @@ typedef enum {
 
 typedef struct {
   scn_key_kind_t kind;
-  int in_vehicle;      /* 1: a field of the vehicle file */
-  int present;         /* 1: the document has it (else it would be added) */
+  int in_vehicle;                /* 1: a field of the vehicle file */
+  int present;                   /* 1: the document has it (else it would be added) */
   char value[SCN_SET_VALUE_MAX]; /* its text in the document ("" when absent or not a scalar) */
-  char unit[16];       /* QUANTITY: the unit in the document ("" when absent) */
-  const char *si_unit; /* QUANTITY: the unit of lo, hi and scn_set_apply_num() ("m", "m/s") */
-  int has_range;       /* 1: lo .. hi below are the loader's range for one value */
-  double lo, hi;       /* SI for a quantity; the field's own unit for a number */
-  int lo_open, hi_open;/* 1: that bound itself is outside */
+  char unit[16];                 /* QUANTITY: the unit in the document ("" when absent) */
+  const char *si_unit;  /* QUANTITY: the unit of lo, hi and scn_set_apply_num() ("m", "m/s") */
+  int has_range;        /* 1: lo .. hi below are the loader's range for one value */
+  double lo, hi;        /* SI for a quantity; the field's own unit for a number */
+  int lo_open, hi_open; /* 1: that bound itself is outside */
   char canon[SCN_SET_KEY_MAX]; /* the field's one spelling: list entries by index, a
                                   quantity's ".value" left out, "vehicle." kept
                                   ("checks[0].band[1]", "environment.density") */

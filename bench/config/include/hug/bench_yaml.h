@@ -39,12 +39,12 @@ extern "C" {
 #define BYAML_PRINTF(f, a)
 #endif
 
-#define BYAML_PATH_MAX 320  /* room of a recorded path: 8 levels of 39-byte keys */
-#define BYAML_TEXT_MAX 64   /* a scalar's text kept by pass 1 (truncated) */
-#define BYAML_DEPTH_MAX 32  /* the deepest nesting any file kind accepts */
-#define BYAML_FRAMES_MAX 16 /* libcyaml backtrace frames kept */
-#define BYAML_LOG_PATH 128  /* a path made of libcyaml's backtrace */
-#define BYAML_NAME_MAX 64   /* byaml_suggest() compares names shorter than this */
+#define BYAML_PATH_MAX 320    /* room of a recorded path: 8 levels of 39-byte keys */
+#define BYAML_TEXT_MAX 64     /* a scalar's text kept by pass 1 (truncated) */
+#define BYAML_DEPTH_MAX 32    /* the deepest nesting any file kind accepts */
+#define BYAML_FRAMES_MAX 16   /* libcyaml backtrace frames kept */
+#define BYAML_LOG_PATH 128    /* a path made of libcyaml's backtrace */
+#define BYAML_NAME_MAX 64     /* byaml_suggest() compares names shorter than this */
 #define BYAML_KEYS_MAX 20000  /* default byaml_cfg_t.keys_max */
 #define BYAML_ITEMS_MAX 20000 /* default byaml_cfg_t.items_max */
 

@@ -30,9 +30,9 @@ typedef struct {
   const scn_scenario_t *s;
   scn_verdict_t v[SCN_MAX_CHECKS];
   /* per check */
-  uint8_t seen[SCN_MAX_CHECKS];   /* a sample fell in the window */
-  double best[SCN_MAX_CHECKS];    /* eventually: smallest distance to the band so far */
-  double from_t[SCN_MAX_CHECKS];  /* time_between: when from happened, -1 */
+  uint8_t seen[SCN_MAX_CHECKS];  /* a sample fell in the window */
+  double best[SCN_MAX_CHECKS];   /* eventually: smallest distance to the band so far */
+  double from_t[SCN_MAX_CHECKS]; /* time_between: when from happened, -1 */
   /* timeline: which `when` triggers have fired */
   uint8_t fired[SCN_MAX_EVENTS];
   double t_last;

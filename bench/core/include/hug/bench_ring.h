@@ -17,12 +17,12 @@
 
 typedef struct {
   unsigned char *buf;
-  size_t size;          /* bytes per record */
-  size_t mask;          /* capacity - 1 */
-  _Atomic size_t head;  /* next slot to write (producer) */
-  _Atomic size_t tail;  /* next slot to read (consumer) */
+  size_t size;         /* bytes per record */
+  size_t mask;         /* capacity - 1 */
+  _Atomic size_t head; /* next slot to write (producer) */
+  _Atomic size_t tail; /* next slot to read (consumer) */
   _Atomic uint64_t dropped;
-  uint64_t high_water;  /* producer's view of the fullest it has been */
+  uint64_t high_water; /* producer's view of the fullest it has been */
 } bench_ring_t;
 
 /* storage: capacity * size bytes, capacity a power of two >= 2.

@@ -50,8 +50,18 @@ extern "C" {
 /* The bus, as the loop sees it.  send: 0, or < 0 (not sent: counted).
  * recv: 1 frame, 0 none, < 0 error.  None of them may block. */
 /* what bench_rt_step schedules by whole steps (bench_rt_t.due) */
-enum { BENCH_DUE_IMU, BENCH_DUE_DEPTH, BENCH_DUE_DVL, BENCH_DUE_GPS, BENCH_DUE_CTL,
-       BENCH_DUE_BATTERY, BENCH_DUE_LEAK, BENCH_DUE_TELEMETRY, BENCH_DUE_FEED, BENCH_DUE_COUNT };
+enum {
+  BENCH_DUE_IMU,
+  BENCH_DUE_DEPTH,
+  BENCH_DUE_DVL,
+  BENCH_DUE_GPS,
+  BENCH_DUE_CTL,
+  BENCH_DUE_BATTERY,
+  BENCH_DUE_LEAK,
+  BENCH_DUE_TELEMETRY,
+  BENCH_DUE_FEED,
+  BENCH_DUE_COUNT
+};
 
 typedef struct {
   int (*send)(void *ctx, const canio_frame_t *f);
@@ -84,19 +94,19 @@ const char *bench_event_name(int kind);
 const char *bench_event_text(int kind);
 
 typedef struct {
-  double t;      /* simulated time, s */
-  int32_t kind;  /* bench_event_kind_t */
-  int32_t a, b;  /* details */
+  double t;     /* simulated time, s */
+  int32_t kind; /* bench_event_kind_t */
+  int32_t a, b; /* details */
 } bench_event_t;
 
 /* What the controller commanded, in CAN units (as received). */
 typedef struct {
   double ballast_cc, rate_limit_cc_s, shifter_mm, rudder_deg, rpm;
   int mode, state, faults;
-  double t_hb;       /* simulated time of the last controller heartbeat */
+  double t_hb; /* simulated time of the last controller heartbeat */
   int have_hb;
-  uint32_t seen;     /* bit per command message received in this cycle (lockstep:
-                        applied with the cycle's answer) */
+  uint32_t seen; /* bit per command message received in this cycle (lockstep:
+                    applied with the cycle's answer) */
 } bench_commands_t;
 
 /* Lockstep: the commands received since the last CTRL_HEARTBEAT, not yet
@@ -120,14 +130,14 @@ typedef struct {
 typedef struct {
   double t;
   double pos[3], roll, pitch, yaw;
-  double nu[6];              /* over ground */
+  double nu[6]; /* over ground */
   double speed, alpha, path_angle, horizontal, vertical, altitude, submerged;
-  double ballast, shifter, rudder, rpm; /* actuator positions, SI */
+  double ballast, shifter, rudder, rpm;    /* actuator positions, SI */
   double imu_roll, imu_pitch, imu_heading; /* sensors as sent (CAN units) */
   double imu_rate[3], imu_accel[3];
   double depth_sensor, pressure_kpa, temperature;
   int32_t dvl_valid, gps_fix, leak, watchdog;
-  uint32_t faults;           /* bit k: a fault of kind k (bench_fault_kind_t) is active */
+  uint32_t faults; /* bit k: a fault of kind k (bench_fault_kind_t) is active */
   double dvl_vel[3], dvl_alt, gps_lat, gps_lon;
   double battery_v, battery_a, battery_wh;
   bench_commands_t cmd;
@@ -161,15 +171,15 @@ double bench_heading_deg(double yaw);
 
 /* A check's verdict as it fell, for the live feed (DDS). */
 typedef struct {
-  double t;           /* simulated time of the announcement */
-  int32_t index;      /* the check */
-  int32_t result;     /* 0 fail, 1 pass, 2 not evaluated */
+  double t;       /* simulated time of the announcement */
+  int32_t index;  /* the check */
+  int32_t result; /* 0 fail, 1 pass, 2 not evaluated */
   scn_verdict_t v;
 } bench_verdict_msg_t;
 
 /* Wake-latency histogram, as cyclictest keeps it. */
-#define BENCH_LAT_BINS 10000  /* 1 us bins up to 10 ms */
-#define BENCH_LAT_COARSE 990   /* then 1 ms bins up to 1 s; beyond: overflow */
+#define BENCH_LAT_BINS 10000 /* 1 us bins up to 10 ms */
+#define BENCH_LAT_COARSE 990 /* then 1 ms bins up to 1 s; beyond: overflow */
 typedef struct {
   uint64_t bins[BENCH_LAT_BINS];
   uint64_t coarse[BENCH_LAT_COARSE];
@@ -216,37 +226,37 @@ int bench_rt_judge(const bench_latency_t *h, const bench_rt_limits_t *lim, doubl
                    char *why, size_t n);
 
 typedef struct {
-  double step;             /* s */
-  double control_period;   /* s: the controller's cycle (lockstep pacing, heartbeat) */
-  double hb_timeout;       /* s of simulated time */
+  double step;           /* s */
+  double control_period; /* s: the controller's cycle (lockstep pacing, heartbeat) */
+  double hb_timeout;     /* s of simulated time */
   bench_safe_action_t safe_action;
   double telemetry_period; /* s between snapshots */
   uint64_t seed;
-  int batch_cycle;         /* 1: frames go out together at the end of the control
-                              cycle (lockstep: fewer system calls, the same
-                              frames in the same order); 0: at the end of
-                              each step */
-  int hold_cycle;          /* 1 (with batch_cycle): the frames that end a control
-                              cycle wait for bench_rt_flush(), so that the clock
-                              can stop or kill the controller before that
-                              cycle's heartbeat reaches it */
-  int lockstep;            /* 1: the lockstep clock: BENCH_HEARTBEAT carries the clock and
-                              still goes out while the bench node is silenced or bus-off
-                              (else the controller could not step at all) */
-  int drain_in_step;       /* 1: drain the bus every step (real time); 0: the
-                              clock drains it (lockstep: the controller only
-                              answers the cycle's heartbeat, so frames arrive
-                              while the clock waits, and a receive call per
-                              step would only cost time) */
-  int trace_sim_time;      /* 1: frames handed to the trace are stamped with the
-                              simulated time (the time of the step that sent or
-                              took them), so trace.log replays at the simulated
-                              pace; 0: with the wall clock (send time, or the
-                              kernel's receive time) */
-  int start_over_ground;   /* 0: the vehicle starts at rest in the water, drifting
-                              with the current at its depth (plant_state_with_water);
-                              1: at rest over the ground (in a current, the water
-                              then hits it at once) */
+  int batch_cycle;       /* 1: frames go out together at the end of the control
+                            cycle (lockstep: fewer system calls, the same
+                            frames in the same order); 0: at the end of
+                            each step */
+  int hold_cycle;        /* 1 (with batch_cycle): the frames that end a control
+                            cycle wait for bench_rt_flush(), so that the clock
+                            can stop or kill the controller before that
+                            cycle's heartbeat reaches it */
+  int lockstep;          /* 1: the lockstep clock: BENCH_HEARTBEAT carries the clock and
+                            still goes out while the bench node is silenced or bus-off
+                            (else the controller could not step at all) */
+  int drain_in_step;     /* 1: drain the bus every step (real time); 0: the
+                            clock drains it (lockstep: the controller only
+                            answers the cycle's heartbeat, so frames arrive
+                            while the clock waits, and a receive call per
+                            step would only cost time) */
+  int trace_sim_time;    /* 1: frames handed to the trace are stamped with the
+                            simulated time (the time of the step that sent or
+                            took them), so trace.log replays at the simulated
+                            pace; 0: with the wall clock (send time, or the
+                            kernel's receive time) */
+  int start_over_ground; /* 0: the vehicle starts at rest in the water, drifting
+                            with the current at its depth (plant_state_with_water);
+                            1: at rest over the ground (in a current, the water
+                            then hits it at once) */
 } bench_rt_config_t;
 
 #define BENCH_TX_QUEUE 64
@@ -256,14 +266,14 @@ typedef struct {
 
 typedef struct {
   canio_frame_t f;
-  double due;   /* simulated time at which it goes on the bus */
+  double due; /* simulated time at which it goes on the bus */
 } bench_pending_t;
 
 typedef struct {
   uint64_t steps, frames_tx, frames_rx, tx_errors, cycles;
-  uint64_t cycles_late;    /* lockstep: answers without the full command set (BENCH_EV_CYCLE_LATE) */
-  uint64_t stale_answers;  /* lockstep: CTRL_HEARTBEATs whose echo was not the latest
-                              BENCH_HEARTBEAT's SIM_TIME, or that answered it twice */
+  uint64_t cycles_late;   /* lockstep: answers without the full command set (BENCH_EV_CYCLE_LATE) */
+  uint64_t stale_answers; /* lockstep: CTRL_HEARTBEATs whose echo was not the latest
+                             BENCH_HEARTBEAT's SIM_TIME, or that answered it twice */
   uint64_t foreign_frames; /* frames with an identifier of the bench node: a second sender */
   uint64_t tx_queue_full;
   uint64_t snapshots_dropped, frames_dropped, events_dropped;
@@ -286,51 +296,51 @@ typedef struct {
   canio_tx_t tx;
   bench_bus_t bus;
   int watchdog_tripped;
-  int leak;                /* leak alarm state (set by a fault) */
-  double leak_at;          /* simulated time at which a leak starts; < 0 never */
+  int leak;       /* leak alarm state (set by a fault) */
+  double leak_at; /* simulated time at which a leak starts; < 0 never */
   double reject_event_next[CANIO_MSG_COUNT + 1]; /* rate limit of BENCH_EV_RX_REJECT, per
                                                     message (the last: unknown ids) */
-  int surfaced;            /* the GPS has a fix (the antenna is out of the water) */
-  int dived;               /* deeper than BENCH_DIVE_DEPTH since the last "surfaced" */
+  int surfaced; /* the GPS has a fix (the antenna is out of the water) */
+  int dived;    /* deeper than BENCH_DIVE_DEPTH since the last "surfaced" */
   /* sensor schedule: which steps are due (bench_rt_step), each a period
    * in whole steps and its next step, recomputed when the period changes */
   struct bench_due {
     double period, step;
     uint64_t n, next;
   } due[BENCH_DUE_COUNT];
-  uint64_t ctl_steps;      /* steps a control cycle (cfg.control_period / cfg.step) */
+  uint64_t ctl_steps;            /* steps a control cycle (cfg.control_period / cfg.step) */
   plant_step_cache_t step_cache; /* what plant_step_cached keeps between steps */
   double next_imu, next_depth, next_dvl, next_gps, next_battery, next_hb, next_status;
   double next_leak, next_snapshot, last_imu, last_battery;
-  bench_snapshot_t snap;   /* latest values as sent */
+  bench_snapshot_t snap; /* latest values as sent */
   bench_pending_t pending[BENCH_TX_QUEUE];
   int n_pending;
   canio_frame_t outbox[BENCH_OUTBOX]; /* frames due, not yet handed to the bus */
   int n_outbox;
   canio_frame_t inbox[BENCH_RX_BATCH]; /* frames taken from the bus's recv_many */
-  int run_state;           /* BENCH_HEARTBEAT.RUN_STATE */
-  int started;             /* run_start recorded (the first step, or the handshake) */
+  int run_state;                       /* BENCH_HEARTBEAT.RUN_STATE */
+  int started;                         /* run_start recorded (the first step, or the handshake) */
   /* lockstep: the answer of the latest BENCH_HEARTBEAT */
-  uint32_t echo_want;      /* its SIM_TIME, ms (the raw SIM_TIME_ECHO that answers it) */
-  int answer_open;         /* its answer may still be taken */
-  canio_frame_t hello;     /* the handshake's waiting heartbeat, resent as it is */
-  int answered;            /* ... and was */
-  int want_full;           /* a running cycle's heartbeat: its answer should carry the
-                              four commands (a waiting or paused one needs none) */
+  uint32_t echo_want;  /* its SIM_TIME, ms (the raw SIM_TIME_ECHO that answers it) */
+  int answer_open;     /* its answer may still be taken */
+  canio_frame_t hello; /* the handshake's waiting heartbeat, resent as it is */
+  int answered;        /* ... and was */
+  int want_full;       /* a running cycle's heartbeat: its answer should carry the
+                          four commands (a waiting or paused one needs none) */
   bench_pending_cmd_t pend;
   /* the latest frames received (ring), and the first foreign one */
   bench_rx_note_t rx_notes[BENCH_RX_NOTES];
-  unsigned n_rx_notes;     /* frames noted in all */
+  unsigned n_rx_notes; /* frames noted in all */
   uint32_t foreign_id;
   double foreign_t;
   /* outputs to the writer (may be NULL) */
   bench_ring_t *snapshots, *frames, *events;
   bench_rt_counters_t counters;
-  double wd_trip_time;     /* simulated time the watchdog last tripped, or -1 */
-  double wd_first_trip;    /* simulated time it first tripped, or -1 */
-  unsigned wd_trips;       /* times it tripped */
-  double wd_tripped_s;     /* simulated time spent tripped, trips that cleared
-                              (bench_rt_watchdog_tripped_s() adds a trip still on) */
+  double wd_trip_time;  /* simulated time the watchdog last tripped, or -1 */
+  double wd_first_trip; /* simulated time it first tripped, or -1 */
+  unsigned wd_trips;    /* times it tripped */
+  double wd_tripped_s;  /* simulated time spent tripped, trips that cleared
+                           (bench_rt_watchdog_tripped_s() adds a trip still on) */
   /* faults */
   bench_fault_t faults[BENCH_MAX_FAULTS];
   int n_faults;
@@ -348,7 +358,7 @@ typedef struct {
   /* the live feed (optional, non-real-time readers): snapshots every
    * feed_period of simulated time and every verdict as it falls */
   bench_ring_t *feed, *feed_verdicts;
-  double feed_period;        /* s: a snapshot every round(feed_period / step) steps */
+  double feed_period; /* s: a snapshot every round(feed_period / step) steps */
   uint64_t feed_dropped;
   int fired[SCN_MAX_EVENTS]; /* timeline events whose condition held, for the clock */
   int n_fired;
@@ -361,8 +371,8 @@ typedef struct {
  * environment may change during the run); `sp` must outlive rt.  Returns 0
  * or PLANT_EINVAL. */
 int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
-                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth,
-                  double ballast, double shifter);
+                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth, double ballast,
+                  double shifter);
 
 /* One step of the loop (see above).  Returns 0, or PLANT_ENUMERIC when the
  * plant failed (the state is then unchanged and the run should stop). */

@@ -24,9 +24,9 @@ extern "C" {
 #define SCN_MAX_CHECK_REQS 8 /* requirement ids of one check */
 #define SCN_MAX_TAGS 16
 #define SCN_MAX_PARAMS 8
-#define SCN_ID_MAX 64     /* identifiers, incl. NUL */
-#define SCN_TEXT_MAX 160  /* titles, descriptions, commands */
-#define SCN_PATH_MAX 512  /* the resolved vehicle path */
+#define SCN_ID_MAX 64    /* identifiers, incl. NUL */
+#define SCN_TEXT_MAX 160 /* titles, descriptions, commands */
+#define SCN_PATH_MAX 512 /* the resolved vehicle path */
 #define SCN_MAX_DURATION (7.0 * 86400.0)
 
 typedef enum { SCN_EXPECT_PASS = 0, SCN_EXPECT_FAIL } scn_expect_t;
@@ -59,12 +59,12 @@ typedef enum { SCN_OP_GT = 0, SCN_OP_GE, SCN_OP_LT, SCN_OP_LE } scn_op_t;
 
 /* Where a signal comes from (what can produce it). */
 typedef enum {
-  SCN_SRC_TRUTH = 0, /* the plant */
-  SCN_SRC_SENSOR,    /* sensors as sent */
-  SCN_SRC_COMMAND,   /* commands as received: needs a controller */
-  SCN_SRC_CONTROLLER,/* the controller's reported state: needs a controller */
-  SCN_SRC_BENCH,     /* bench flags (leak, watchdog) */
-  SCN_SRC_INSTRUMENT /* the bench power supply: needs instruments.power_supply */
+  SCN_SRC_TRUTH = 0,  /* the plant */
+  SCN_SRC_SENSOR,     /* sensors as sent */
+  SCN_SRC_COMMAND,    /* commands as received: needs a controller */
+  SCN_SRC_CONTROLLER, /* the controller's reported state: needs a controller */
+  SCN_SRC_BENCH,      /* bench flags (leak, watchdog) */
+  SCN_SRC_INSTRUMENT  /* the bench power supply: needs instruments.power_supply */
 } scn_source_t;
 
 /* One telemetry column (a row of hug/rpt_signals.def: the header of telemetry.csv). */
@@ -99,8 +99,8 @@ typedef struct {
   double at;  /* s */
   scn_cond_t when;
   scn_action_t action;
-  int fault;                     /* index into scn_faults(), or -1 */
-  char command[SCN_TEXT_MAX];    /* mission: extra hugctl-style arguments */
+  int fault;                  /* index into scn_faults(), or -1 */
+  char command[SCN_TEXT_MAX]; /* mission: extra hugctl-style arguments */
   unsigned n_params;
   scn_param_t params[SCN_MAX_PARAMS];
 } scn_event_t;
@@ -109,12 +109,12 @@ typedef struct {
   char id[SCN_ID_MAX];
   char description[SCN_TEXT_MAX];
   scn_check_kind_t kind;
-  int signal;        /* index into scn_signals(); -1 for time_between */
-  double lo, hi;     /* band, in the column's unit (not time_between) */
-  double within;     /* eventually: deadline from the window start, s */
-  double t0, t1;     /* window, s (default: 0 .. duration) */
-  scn_ref_t from, to;/* time_between */
-  double limit;      /* time_between: the longest accepted time, s */
+  int signal;              /* index into scn_signals(); -1 for time_between */
+  double lo, hi;           /* band, in the column's unit (not time_between) */
+  double within;           /* eventually: deadline from the window start, s */
+  double t0, t1;           /* window, s (default: 0 .. duration) */
+  scn_ref_t from, to;      /* time_between */
+  double limit;            /* time_between: the longest accepted time, s */
   unsigned n_requirements; /* `requirements`: the ids this check covers, each one of the
                               scenario's requirements */
   char requirements[SCN_MAX_CHECK_REQS][SCN_ID_MAX];
@@ -125,7 +125,7 @@ typedef struct {
   int evaluated; /* 0: the check never had the data it needs (no sample in
                     its window, from_event never happened) */
   int pass;
-  int decided;   /* the verdict is final (it cannot change any more) */
+  int decided;                     /* the verdict is final (it cannot change any more) */
   double expected_lo, expected_hi; /* the band, or [0, limit] */
   double actual;                   /* value (or time) that decided */
   double when;                     /* s since the start; < 0 if never */
@@ -144,10 +144,10 @@ typedef struct {
 typedef struct {
   int present;
   char description[SCN_PATH_MAX]; /* its description file, resolved against the scenario's folder */
-  double voltage;       /* V: the setpoint at the start (the output is switched on) */
-  double current_limit; /* A */
-  double board_min;     /* V: below it the board under test is unpowered (0: only off is) */
-  double read_period;   /* s of simulated time between readings of voltage and current */
+  double voltage;                 /* V: the setpoint at the start (the output is switched on) */
+  double current_limit;           /* A */
+  double board_min;   /* V: below it the board under test is unpowered (0: only off is) */
+  double read_period; /* s of simulated time between readings of voltage and current */
 } scn_psu_t;
 
 typedef struct {
@@ -155,13 +155,13 @@ typedef struct {
   char title[SCN_TEXT_MAX];
   unsigned n_requirements;
   char requirements[SCN_MAX_REQS][SCN_ID_MAX];
-  unsigned n_tags;                    /* `tags`: labels a suite selects by (--filter tag:NAME) */
+  unsigned n_tags; /* `tags`: labels a suite selects by (--filter tag:NAME) */
   char tags[SCN_MAX_TAGS][SCN_ID_MAX];
   scn_expect_t expect;
   char vehicle[SCN_PATH_MAX]; /* resolved against the scenario's folder */
   double density;             /* kg/m^3 */
   int has_seabed;
-  double seabed;              /* m */
+  double seabed; /* m */
   unsigned n_current;
   scn_current_t current[SCN_MAX_CURRENT]; /* increasing depth */
   /* environment.water: a water profile (fixtures/ocean/README.md), resolved
@@ -170,7 +170,7 @@ typedef struct {
   char water[SCN_PATH_MAX];
   unsigned n_water;
   plant_water_point_t water_points[PLANT_MAX_WATER_POINTS];
-  int start_over_ground; /* initial.start: over_ground (1) or with_water (0, default) */
+  int start_over_ground;  /* initial.start: over_ground (1) or with_water (0, default) */
   double initial_depth;   /* m */
   double initial_ballast; /* m^3 */
   int has_shifter;
@@ -181,14 +181,14 @@ typedef struct {
   long long seed;
   /* clock realtime: the optional `realtime` block (how far the loop may fall
    * behind; hug/bench_rt.h, bench_rt_judge) */
-  int has_rt_overruns;     /* realtime.max_overruns given */
-  double rt_overruns;      /* a count, or (rt_overruns_percent) a percentage */
+  int has_rt_overruns; /* realtime.max_overruns given */
+  double rt_overruns;  /* a count, or (rt_overruns_percent) a percentage */
   int rt_overruns_percent;
-  double rt_max_latency;   /* s; 0: not given (the control period) */
+  double rt_max_latency; /* s; 0: not given (the control period) */
   scn_ctrl_kind_t controller;
-  scn_mission_t mission;              /* reference */
-  char args[SCN_TEXT_MAX];            /* reference: extra hugctl arguments */
-  char interface[SCN_ID_MAX];         /* external: CAN interface */
+  scn_mission_t mission;      /* reference */
+  char args[SCN_TEXT_MAX];    /* reference: extra hugctl arguments */
+  char interface[SCN_ID_MAX]; /* external: CAN interface */
   scn_psu_t psu;
   unsigned n_events;
   scn_event_t events[SCN_MAX_EVENTS]; /* in file order */

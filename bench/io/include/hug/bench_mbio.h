@@ -36,9 +36,9 @@ typedef enum {
 
 /* A write, for the real-time loop. */
 typedef struct {
-  int32_t is_hreg;  /* 0 coil, 1 holding register */
-  int32_t index;    /* mbio_coil_t or mbio_hreg_t */
-  double value;     /* coil 0/1; register: in its unit (mbio_map.def) */
+  int32_t is_hreg; /* 0 coil, 1 holding register */
+  int32_t index;   /* mbio_coil_t or mbio_hreg_t */
+  double value;    /* coil 0/1; register: in its unit (mbio_map.def) */
   uint16_t raw;
 } mbio_cmd_t;
 
@@ -49,8 +49,8 @@ typedef struct {
   uint64_t overruns, can_tx, can_rx, can_rejected, can_tx_errors;
   uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns;
   uint32_t faults;
-  int coil[MBIO_N_COILS];     /* the state of the switches */
-  double hreg[MBIO_N_HREGS];  /* holding values, in their units */
+  int coil[MBIO_N_COILS];    /* the state of the switches */
+  double hreg[MBIO_N_HREGS]; /* holding values, in their units */
 } mbio_view_t;
 
 typedef struct {
@@ -91,9 +91,9 @@ int mbio_address(int is_hreg, int index);
  * on TCP, the slave byte on RTU -- then the PDU) against the map: 0, or the
  * Modbus exception code to answer, or -1 for a frame to drop unanswered:
  * too short to hold a function code, or function code 0 or 0x80..0xFF
- * (the codes of exception responses, never of a request).  For writes it fills cmds[64] (*n_cmds).  Reads nothing
- * beyond q[len - 1].  No allocation, no state: the server's request path,
- * exposed for the tests and the fuzz target (tests/fuzz). */
+ * (the codes of exception responses, never of a request).  For writes it fills cmds[64] (*n_cmds).
+ * Reads nothing beyond q[len - 1].  No allocation, no state: the server's request path, exposed for
+ * the tests and the fuzz target (tests/fuzz). */
 int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds);
 
 /* TCP: the first frame of the n bytes at b, by its MBAP header.  Returns 0

@@ -26,8 +26,8 @@ typedef struct {
 } live_status_t;
 
 typedef struct {
-  ddspub_t *pub;  /* NULL: no DDS (the thread may still feed Modbus) */
-  mbio_t *mb;     /* NULL: no Modbus server */
+  ddspub_t *pub; /* NULL: no DDS (the thread may still feed Modbus) */
+  mbio_t *mb;    /* NULL: no Modbus server */
   pthread_t thread;
   atomic_int stop;
   int started;
@@ -43,7 +43,7 @@ typedef struct {
   uint64_t published, errors;
   bench_snapshot_t last_snap; /* the latest, for Modbus */
   live_status_t last_status;
-  mbio_view_t mb_view;        /* the live thread's: the view it gives the Modbus server */
+  mbio_view_t mb_view; /* the live thread's: the view it gives the Modbus server */
   /* the CAN controller (hug/canio_ctl.h): ctl.kind CANIO_CTL_NONE on the
    * in-process bus; a controller is read again by the thread about once a
    * second of wall time (netlink: never in the real-time loop) */

@@ -18,19 +18,19 @@ typedef struct {
   double step, duration;
   const scn_scenario_t *scn; /* optional: requirements, expect, the file and its hash */
   const char *scn_path;
-  const char *command;         /* NULL, or the command that reproduces the run */
-  const char *const *sets;     /* the --set KEY=VALUE applied */
+  const char *command;     /* NULL, or the command that reproduces the run */
+  const char *const *sets; /* the --set KEY=VALUE applied */
   int n_sets;
   unsigned long long scn_hash;
-  const char *water_path;    /* NULL, or the water profile (copied as water.csv) */
-  double surface_density;    /* kg/m^3: the water's at the surface */
-  const char *record_error; /* NULL, or what made the record incomplete (one line) */
-  long long start_utc;      /* s since the epoch when the run started (0: now) */
-  const char *end_reason;   /* NULL, or why the run ended early as an error of its own
-                               ("controller_stopped_answering", "controller_exited",
-                               "second_sender", "not_real_time"): run.json end_reason */
-  const char *end_message;  /* ... and the message (run.json end_message, verdicts.json
-                               reason) */
+  const char *water_path;             /* NULL, or the water profile (copied as water.csv) */
+  double surface_density;             /* kg/m^3: the water's at the surface */
+  const char *record_error;           /* NULL, or what made the record incomplete (one line) */
+  long long start_utc;                /* s since the epoch when the run started (0: now) */
+  const char *end_reason;             /* NULL, or why the run ended early as an error of its own
+                                         ("controller_stopped_answering", "controller_exited",
+                                         "second_sender", "not_real_time"): run.json end_reason */
+  const char *end_message;            /* ... and the message (run.json end_message, verdicts.json
+                                         reason) */
   const bench_rt_limits_t *rt_limits; /* real time: the loop's limits (run.json loop.limits,
                                          loop.real_time); NULL in lockstep */
   double control_period;              /* s: the default latency limit */
@@ -40,9 +40,9 @@ typedef struct {
   int can_set;                        /* --bitrate set it */
   const canio_sock_stats_t *can_sock; /* the socket's counters at the end (run.json can:
                                          tx_dropped, rx_overflow, netdown); NULL: none, 0 */
-  double loop_wall_s; /* wall time of the simulation loop (start handshake included,
-                         set-up and reports not): run.json loop_wall_s and
-                         speed_factor; 0: not known */
+  double loop_wall_s;                 /* wall time of the simulation loop (start handshake included,
+                                         set-up and reports not): run.json loop_wall_s and
+                                         speed_factor; 0: not known */
 } record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and

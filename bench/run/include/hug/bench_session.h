@@ -22,13 +22,12 @@
 #include <stdio.h>
 #include <sys/types.h> /* pid_t */
 
-
 /* The vehicle a run uses unless told otherwise (the shipped HUG). */
 #define SES_DEFAULT_VEHICLE HUG_FIXTURES_DIR "/vehicles/hug200.yaml"
 
 typedef enum {
   SES_BUS_SOCKETCAN = 0, /* a CAN interface (vcan or a real adapter) */
-  SES_BUS_MEMORY         /* lockstep only: an in-process bus to an in-process reference controller */
+  SES_BUS_MEMORY /* lockstep only: an in-process bus to an in-process reference controller */
 } ses_bus_t;
 
 typedef enum { SES_TRACE_AUTO = 0, SES_TRACE_WALL, SES_TRACE_SIM } ses_trace_clock_t;
@@ -73,71 +72,71 @@ typedef int (*ses_code_fn)(int status, int sig);
  * of a ses_opts_t is a second, independent set); every pointer is the
  * caller's and must stay valid until ses_run() or ses_validate() returns. */
 typedef struct {
-  const char *out;       /* run directory (created) */
-  const char *ifname;    /* SES_BUS_SOCKETCAN */
-  const char *vehicle;   /* vehicle file */
+  const char *out;     /* run directory (created) */
+  const char *ifname;  /* SES_BUS_SOCKETCAN */
+  const char *vehicle; /* vehicle file */
   ses_bus_t bus;
   int lockstep;
   double step, duration, depth, ballast, shifter; /* s, s, m, m^3, m */
-  double density;        /* <= 0: the vehicle's trim density */
-  double seabed;         /* <= 0: none */
-  unsigned n_water;      /* a water profile (plant_env_t.water); 0: water of `density` */
+  double density;                                 /* <= 0: the vehicle's trim density */
+  double seabed;                                  /* <= 0: none */
+  unsigned n_water; /* a water profile (plant_env_t.water); 0: water of `density` */
   plant_water_point_t water[PLANT_MAX_WATER_POINTS];
   const char *water_path; /* where the profile came from (run.json), or NULL */
-  int start_over_ground; /* 1: at rest over the ground; 0: at rest in the water */
+  int start_over_ground;  /* 1: at rest over the ground; 0: at rest in the water */
   unsigned n_current;
   plant_current_point_t current[PLANT_MAX_CURRENT_POINTS];
   double hb_timeout, tel_rate;
-  double lockstep_timeout; /* s of wall time: lockstep waits this long for a cycle's answer
-                              (and the start handshake), then ends the run (SES_ECONTROLLER) */
+  double lockstep_timeout;     /* s of wall time: lockstep waits this long for a cycle's answer
+                                  (and the start handshake), then ends the run (SES_ECONTROLLER) */
   bench_rt_limits_t rt_limits; /* real time: how far the loop may fall behind; beyond, the
                                   verdict is error "not real time" (SES_ENOTRT) */
-  uint32_t bitrate;        /* --bitrate: bit/s the interface must run at (set when it does
-                              not; must be the protocol's, hug.dbc's); 0: only read */
-  uint32_t restart_ms;     /* --restart-ms: the controller's restart after bus-off (default
-                              100 with --bitrate) */
-  int no_trace;          /* 1: no CAN trace (trace.log stays empty) */
-  int trace_clock;       /* trace.log's timestamps: SES_TRACE_AUTO (simulated time in
-                            lockstep, the wall clock in real time), _WALL or _SIM */
+  uint32_t bitrate;            /* --bitrate: bit/s the interface must run at (set when it does
+                                  not; must be the protocol's, hug.dbc's); 0: only read */
+  uint32_t restart_ms;         /* --restart-ms: the controller's restart after bus-off (default
+                                  100 with --bitrate) */
+  int no_trace;                /* 1: no CAN trace (trace.log stays empty) */
+  int trace_clock;             /* trace.log's timestamps: SES_TRACE_AUTO (simulated time in
+                                  lockstep, the wall clock in real time), _WALL or _SIM */
   unsigned long long seed;
   bench_safe_action_t safe;
   int priority, cpu, until_done;
   ses_ctrl_t ctrl;
   char controller_cmd[SES_CMD_MAX]; /* SES_CTRL_PROCESS: the program and its arguments
                                        (started with the run) */
-  int ctl_ready;              /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (either
-                                 clock: its ready line is waited for before the loop) */
-  refctl_config_t ctl_cfg;    /* SES_CTRL_INPROC */
+  int ctl_ready;                    /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (either
+                                       clock: its ready line is waited for before the loop) */
+  refctl_config_t ctl_cfg;          /* SES_CTRL_INPROC */
   bench_fault_t faults[BENCH_MAX_FAULTS]; /* fixed faults (hugbench run --fault) */
   int n_faults;
   double leak_at, ctl_stop_at; /* < 0: none */
   const scn_scenario_t *scn;   /* NULL: no timeline, no checks */
   const char *scn_path;        /* the scenario file, copied into the run directory */
   const char *scenario_id, *scenario_title;
-  const char *command;         /* the command line that reproduces the run (shell-quoted;
-                                  summary and run.json "command"), or NULL */
-  const char *const *sets;     /* the --set KEY=VALUE applied to the scenario (run.json "sets") */
+  const char *command;     /* the command line that reproduces the run (shell-quoted;
+                              summary and run.json "command"), or NULL */
+  const char *const *sets; /* the --set KEY=VALUE applied to the scenario (run.json "sets") */
   int n_sets;
-  const char *psu_desc;        /* the supply's description file instead of the scenario's
-                                  (a station's own supply: --psu FILE); NULL: the scenario's */
+  const char *psu_desc; /* the supply's description file instead of the scenario's
+                           (a station's own supply: --psu FILE); NULL: the scenario's */
   /* the Modbus server (bench/MODBUS.md) */
-  int modbus;               /* 1: serve */
-  char mb_host[64];         /* default 127.0.0.1 */
-  int mb_port;              /* default 1502 */
-  char mb_rtu[256];         /* --modbus-rtu: the serial device ("": no RTU) */
-  int mb_rtu_baud;          /* default 19200 */
-  char mb_rtu_parity;       /* 'N', 'E' (default) or 'O' */
-  int mb_rtu_slave;         /* default 1 */
-  int mb_clients;           /* TCP clients at once (--modbus-clients; default 32) */
-  double mb_idle;           /* s without a whole frame before a TCP client is dropped
-                               (--modbus-idle; default 60; 0: never) */
-  double max_pause;         /* s of wall time a Modbus PAUSE may hold the run before it ends
-                               as an error (--max-pause; default 600; 0: no limit) */
+  int modbus;         /* 1: serve */
+  char mb_host[64];   /* default 127.0.0.1 */
+  int mb_port;        /* default 1502 */
+  char mb_rtu[256];   /* --modbus-rtu: the serial device ("": no RTU) */
+  int mb_rtu_baud;    /* default 19200 */
+  char mb_rtu_parity; /* 'N', 'E' (default) or 'O' */
+  int mb_rtu_slave;   /* default 1 */
+  int mb_clients;     /* TCP clients at once (--modbus-clients; default 32) */
+  double mb_idle;     /* s without a whole frame before a TCP client is dropped
+                         (--modbus-idle; default 60; 0: never) */
+  double max_pause;   /* s of wall time a Modbus PAUSE may hold the run before it ends
+                         as an error (--max-pause; default 600; 0: no limit) */
   /* live state on DDS */
-  int dds;                  /* 1: publish (default) */
-  ddspub_opts_t dds_opts;   /* .naming: --ros2-names, with --native-names too: both */
-  int dds_native;           /* 1: --native-names was given */
-  double dds_rate;          /* state samples per simulated second (default 50) */
+  int dds;                /* 1: publish (default) */
+  ddspub_opts_t dds_opts; /* .naming: --ros2-names, with --native-names too: both */
+  int dds_native;         /* 1: --native-names was given */
+  double dds_rate;        /* state samples per simulated second (default 50) */
   /* progress (may be NULL): called from the clock about twice a second of wall time */
   void (*progress)(void *ctx, double t, double duration);
   void *progress_ctx;
@@ -199,10 +198,10 @@ int ses_validate(const ses_opts_t *o, char *err, size_t errlen);
 
 /* s as it may go into a text summary or onto a terminal: a control character
  * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH, a byte that
- * is not part of well-formed UTF-8 \xHH, and a backslash \\, so that no file (a scenario title, a controller command)
- * can move the cursor, clear the screen or start a line of its own.  Writes
- * at most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape;
- * returns buf.  No allocation. */
+ * is not part of well-formed UTF-8 \xHH, and a backslash \\, so that no file (a scenario title, a
+ * controller command) can move the cursor, clear the screen or start a line of its own.  Writes at
+ * most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape; returns buf.  No allocation.
+ */
 const char *ses_escape(char *buf, size_t n, const char *s);
 
 /* The lock of an output folder (a run directory, or the --out of a suite):

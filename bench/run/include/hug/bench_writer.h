@@ -48,9 +48,9 @@ typedef struct {
   double error_t;
   char error_text[96];
   /* optional, for the events' name column; set before the run, read-only while it runs */
-  const bench_fault_t *faults;  /* fault_on/fault_off: the fault's label */
-  const scn_scenario_t *scn;    /* check: the check's id; timeline: the event's fault/action */
-  char label[96];               /* the writer thread's scratch for a composed name */
+  const bench_fault_t *faults; /* fault_on/fault_off: the fault's label */
+  const scn_scenario_t *scn;   /* check: the check's id; timeline: the event's fault/action */
+  char label[96];              /* the writer thread's scratch for a composed name */
 } bench_writer_t;
 
 /* The events.csv name column of an event ("" when it has none); a
