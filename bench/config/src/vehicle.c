@@ -10,8 +10,11 @@
  *  2. libcyaml loads the file against the schema below (unknown keys, missing
  *     fields, wrong types); its error log (message + backtrace) is captured
  *     and turned into a path, then into a position through pass 1;
- *  3. units are converted to SI and ranges checked, field by field, from the
- *     table in convert(); errors are positioned through pass 1.
+ *  3. units are converted to SI and ranges checked, field by field, in the
+ *     order of the table; errors are positioned through pass 1.
+ * The table is vehicle_fields.def: one row per quantity gives its member of
+ * the raw struct, its schema entry and its spec (path, dimension, range,
+ * where it goes in plant_params_t or plant_sensor_params_t).
  */
 #include "hug/bench_vehicle.h"
 
@@ -33,6 +36,9 @@
 /* ======================================================================
  * Raw form, as libcyaml loads it.  Every quantity is a raw_q_t whatever its
  * shape (number, [x, y, z] or six numbers); absent optional ones are NULL.
+ * The sections' structs come from vehicle_fields.def; the mappings that
+ * only nest sections (masses, sensors) and the top level, which also holds
+ * the text fields and the sections by value or pointer, are written out.
  * ====================================================================== */
 typedef struct {
   double v[6];
@@ -40,71 +46,18 @@ typedef struct {
   char *source;
 } raw_q_t;
 
-typedef struct {
-  raw_q_t *a, *b, *c, *n, *theta, *d, *a_offset, *c_offset;
-  raw_q_t *displaced_volume, *compressibility, *thermal_expansion, *reference_temperature;
-} raw_hull_t;
+#define VEHICLE_SECTION(sec, path, raw) typedef struct {
+#define VEHICLE_Q(sec, key, shape, req, dst, dim, check, labels) raw_q_t *key;
+#define VEHICLE_ENUM(sec, key, values, dst) int key;
+#define VEHICLE_END(sec)                                                                           \
+  }                                                                                                \
+  raw_##sec##_t;
+#include "vehicle_fields.def"
 
 typedef struct {
-  raw_q_t *mass, *position, *inertia;
-  raw_q_t *travel_min, *travel_max, *rate; /* moving mass only */
-} raw_mass_t;
-
-typedef struct {
-  raw_mass_t fixed, moving;
+  raw_fixed_t fixed;
+  raw_moving_t moving;
 } raw_masses_t;
-
-typedef struct {
-  int kind;
-  raw_q_t *min, *max, *rate, *position, *water_mass0, *stall_pressure;
-} raw_ballast_t;
-
-typedef struct {
-  int method;
-  raw_q_t *values;
-} raw_added_t;
-
-typedef struct {
-  raw_q_t *cd_axial, *cd_crossflow, *body_lift, *body_lift_x;
-  raw_q_t *quadratic_damping, *linear_damping;
-} raw_hydro_t;
-
-typedef struct {
-  raw_q_t *area, *span, *sweep, *position;
-  raw_q_t *cl1, *cl2, *cd0, *cd2, *cm0, *cm1, *stall;
-} raw_wing_t;
-
-typedef struct {
-  raw_q_t *area, *span, *sweep, *position, *cl1, *cd0, *stall;
-} raw_tail_t;
-
-typedef struct {
-  raw_q_t *area, *span, *sweep, *position, *cl1, *cd0, *max, *rate, *stall;
-} raw_rudder_t;
-
-typedef struct {
-  raw_q_t *kt, *kq, *tau, *max, *position;
-} raw_thruster_t;
-
-typedef struct {
-  raw_q_t *period, *attitude_noise, *gyro_noise, *gyro_bias_walk, *gyro_bias, *accel_noise;
-  raw_q_t *latency;
-} raw_imu_t;
-
-typedef struct {
-  raw_q_t *period, *noise, *quantum, *latitude;
-  int conversion; /* 1 unesco, 0 density */
-  raw_q_t *temperature_surface, *temperature_deep, *thermocline, *temperature_noise;
-  raw_q_t *latency;
-} raw_depth_t;
-
-typedef struct {
-  raw_q_t *period, *noise, *min_altitude, *max_altitude, *altitude_noise, *latency;
-} raw_dvl_t;
-
-typedef struct {
-  raw_q_t *period, *noise, *antenna, *origin_latitude, *origin_longitude, *latency;
-} raw_gps_t;
 
 /* Sections are pointers: NULL = absent (the defaults stay). */
 typedef struct {
@@ -115,14 +68,9 @@ typedef struct {
 } raw_sensors_t;
 
 typedef struct {
-  raw_q_t *energy, *voltage_full, *voltage_empty, *resistance, *hotel_power;
-  raw_q_t *pump_efficiency, *pump_idle_power, *shifter_power, *rudder_power;
-  raw_q_t *thruster_power_coefficient, *thruster_idle_power;
-} raw_battery_t;
-
-typedef struct {
   char *format, *name, *title;
-  raw_q_t *trim_density, *contact_stiffness;
+#define VEHICLE_TOP(key, shape, req, dst, dim, check, labels) raw_q_t *key;
+#include "vehicle_fields.def"
   raw_hull_t hull;
   raw_masses_t masses;
   raw_ballast_t buoyancy_engine;
@@ -161,146 +109,35 @@ static const cyaml_schema_field_t k_q6[] = {
 #define Q3(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q3)
 #define Q6(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q6)
 
-static const cyaml_schema_field_t k_hull[] = {
-    Q1("a", REQ, raw_hull_t, a),
-    Q1("b", REQ, raw_hull_t, b),
-    Q1("c", REQ, raw_hull_t, c),
-    Q1("n", REQ, raw_hull_t, n),
-    Q1("theta", REQ, raw_hull_t, theta),
-    Q1("d", REQ, raw_hull_t, d),
-    Q1("a_offset", REQ, raw_hull_t, a_offset),
-    Q1("c_offset", REQ, raw_hull_t, c_offset),
-    Q1("displaced_volume", OPT, raw_hull_t, displaced_volume),
-    Q1("compressibility", OPT, raw_hull_t, compressibility),
-    Q1("thermal_expansion", OPT, raw_hull_t, thermal_expansion),
-    Q1("reference_temperature", OPT, raw_hull_t, reference_temperature),
-    CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_fixed[] = {
-    Q1("mass", REQ, raw_mass_t, mass), Q3("position", REQ, raw_mass_t, position),
-    Q3("inertia", REQ, raw_mass_t, inertia), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_moving[] = {Q1("mass", REQ, raw_mass_t, mass),
-                                                Q3("position", REQ, raw_mass_t, position),
-                                                Q3("inertia", REQ, raw_mass_t, inertia),
-                                                Q1("travel_min", REQ, raw_mass_t, travel_min),
-                                                Q1("travel_max", REQ, raw_mass_t, travel_max),
-                                                Q1("rate", REQ, raw_mass_t, rate),
-                                                CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_masses[] = {
-    CYAML_FIELD_MAPPING("fixed", CYAML_FLAG_DEFAULT, raw_masses_t, fixed, k_fixed),
-    CYAML_FIELD_MAPPING("moving", CYAML_FLAG_DEFAULT, raw_masses_t, moving, k_moving),
-    CYAML_FIELD_END};
-
 static const cyaml_strval_t k_kinds[] = {
     {"bladder", PLANT_BALLAST_BLADDER},
     {"water", PLANT_BALLAST_WATER},
 };
-
-static const cyaml_schema_field_t k_ballast[] = {
-    CYAML_FIELD_ENUM("kind", CYAML_FLAG_STRICT, raw_ballast_t, kind, k_kinds,
-                     CYAML_ARRAY_LEN(k_kinds)),
-    Q1("min", REQ, raw_ballast_t, min),
-    Q1("max", REQ, raw_ballast_t, max),
-    Q1("rate", REQ, raw_ballast_t, rate),
-    Q3("position", REQ, raw_ballast_t, position),
-    Q1("water_mass0", OPT, raw_ballast_t, water_mass0),
-    Q1("stall_pressure", OPT, raw_ballast_t, stall_pressure),
-    CYAML_FIELD_END};
 
 static const cyaml_strval_t k_methods[] = {
     {"strip", PLANT_ADDED_MASS_STRIP},
     {"explicit", PLANT_ADDED_MASS_EXPLICIT},
 };
 
-static const cyaml_schema_field_t k_added[] = {
-    CYAML_FIELD_ENUM("method", CYAML_FLAG_STRICT, raw_added_t, method, k_methods,
-                     CYAML_ARRAY_LEN(k_methods)),
-    Q6("values", OPT, raw_added_t, values), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_hydro[] = {
-    Q1("cd_axial", REQ, raw_hydro_t, cd_axial),
-    Q1("cd_crossflow", REQ, raw_hydro_t, cd_crossflow),
-    Q1("body_lift", REQ, raw_hydro_t, body_lift),
-    Q1("body_lift_x", REQ, raw_hydro_t, body_lift_x),
-    Q6("quadratic_damping", OPT, raw_hydro_t, quadratic_damping),
-    Q6("linear_damping", OPT, raw_hydro_t, linear_damping),
-    CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_wing[] = {
-    Q1("area", REQ, raw_wing_t, area),   Q1("span", REQ, raw_wing_t, span),
-    Q1("sweep", REQ, raw_wing_t, sweep), Q3("position", REQ, raw_wing_t, position),
-    Q1("cl1", OPT, raw_wing_t, cl1),     Q1("cl2", OPT, raw_wing_t, cl2),
-    Q1("cd0", REQ, raw_wing_t, cd0),     Q1("cd2", OPT, raw_wing_t, cd2),
-    Q1("cm0", OPT, raw_wing_t, cm0),     Q1("cm1", OPT, raw_wing_t, cm1),
-    Q1("stall", OPT, raw_wing_t, stall), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_tail[] = {
-    Q1("area", REQ, raw_tail_t, area),   Q1("span", REQ, raw_tail_t, span),
-    Q1("sweep", OPT, raw_tail_t, sweep), Q3("position", REQ, raw_tail_t, position),
-    Q1("cl1", OPT, raw_tail_t, cl1),     Q1("cd0", OPT, raw_tail_t, cd0),
-    Q1("stall", OPT, raw_tail_t, stall), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_rudder[] = {
-    Q1("area", REQ, raw_rudder_t, area),         Q1("span", REQ, raw_rudder_t, span),
-    Q1("sweep", OPT, raw_rudder_t, sweep),       Q1("cd0", OPT, raw_rudder_t, cd0),
-    Q3("position", REQ, raw_rudder_t, position), Q1("cl1", OPT, raw_rudder_t, cl1),
-    Q1("max", REQ, raw_rudder_t, max),           Q1("rate", REQ, raw_rudder_t, rate),
-    Q1("stall", OPT, raw_rudder_t, stall),       CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_thruster[] = {Q1("kt", REQ, raw_thruster_t, kt),
-                                                  Q1("kq", REQ, raw_thruster_t, kq),
-                                                  Q1("tau", REQ, raw_thruster_t, tau),
-                                                  Q1("max", REQ, raw_thruster_t, max),
-                                                  Q3("position", REQ, raw_thruster_t, position),
-                                                  CYAML_FIELD_END};
-
-/* Sensor and battery sections: optional as a whole; a section that is
- * given must give every field (so that a file states a whole sensor). */
-static const cyaml_schema_field_t k_imu[] = {Q1("period", REQ, raw_imu_t, period),
-                                             Q1("attitude_noise", REQ, raw_imu_t, attitude_noise),
-                                             Q1("gyro_noise", REQ, raw_imu_t, gyro_noise),
-                                             Q1("gyro_bias_walk", REQ, raw_imu_t, gyro_bias_walk),
-                                             Q1("gyro_bias", REQ, raw_imu_t, gyro_bias),
-                                             Q1("accel_noise", REQ, raw_imu_t, accel_noise),
-                                             Q1("latency", REQ, raw_imu_t, latency),
-                                             CYAML_FIELD_END};
-
 static const cyaml_strval_t k_conversions[] = {
     {"unesco", 1},
     {"density", 0},
 };
 
-static const cyaml_schema_field_t k_depth[] = {
-    Q1("period", REQ, raw_depth_t, period),
-    Q1("noise", REQ, raw_depth_t, noise),
-    Q1("quantum", REQ, raw_depth_t, quantum),
-    Q1("latitude", REQ, raw_depth_t, latitude),
-    CYAML_FIELD_ENUM("conversion", CYAML_FLAG_STRICT, raw_depth_t, conversion, k_conversions,
-                     CYAML_ARRAY_LEN(k_conversions)),
-    Q1("temperature_surface", REQ, raw_depth_t, temperature_surface),
-    Q1("temperature_deep", REQ, raw_depth_t, temperature_deep),
-    Q1("thermocline", REQ, raw_depth_t, thermocline),
-    Q1("temperature_noise", REQ, raw_depth_t, temperature_noise),
-    Q1("latency", REQ, raw_depth_t, latency),
-    CYAML_FIELD_END};
+#define VEHICLE_SECTION(sec, path, raw) static const cyaml_schema_field_t k_##sec[] = {
+#define VEHICLE_Q(sec, key, shape, req, dst, dim, check, labels)                                   \
+  shape(#key, req, raw_##sec##_t, key),
+#define VEHICLE_ENUM(sec, key, values, dst)                                                        \
+  CYAML_FIELD_ENUM(#key, CYAML_FLAG_STRICT, raw_##sec##_t, key, values, CYAML_ARRAY_LEN(values)),
+#define VEHICLE_END(sec)                                                                           \
+  CYAML_FIELD_END                                                                                  \
+  }                                                                                                \
+  ;
+#include "vehicle_fields.def"
 
-static const cyaml_schema_field_t k_dvl[] = {Q1("period", REQ, raw_dvl_t, period),
-                                             Q1("noise", REQ, raw_dvl_t, noise),
-                                             Q1("min_altitude", REQ, raw_dvl_t, min_altitude),
-                                             Q1("max_altitude", REQ, raw_dvl_t, max_altitude),
-                                             Q1("altitude_noise", REQ, raw_dvl_t, altitude_noise),
-                                             Q1("latency", REQ, raw_dvl_t, latency),
-                                             CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_gps[] = {
-    Q1("period", REQ, raw_gps_t, period),
-    Q1("noise", REQ, raw_gps_t, noise),
-    Q3("antenna", REQ, raw_gps_t, antenna),
-    Q1("origin_latitude", REQ, raw_gps_t, origin_latitude),
-    Q1("origin_longitude", REQ, raw_gps_t, origin_longitude),
-    Q1("latency", REQ, raw_gps_t, latency),
+static const cyaml_schema_field_t k_masses[] = {
+    CYAML_FIELD_MAPPING("fixed", CYAML_FLAG_DEFAULT, raw_masses_t, fixed, k_fixed),
+    CYAML_FIELD_MAPPING("moving", CYAML_FLAG_DEFAULT, raw_masses_t, moving, k_moving),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t k_sensors[] = {
@@ -309,26 +146,12 @@ static const cyaml_schema_field_t k_sensors[] = {
     CYAML_FIELD_MAPPING_PTR("dvl", OPT, raw_sensors_t, dvl, k_dvl),
     CYAML_FIELD_MAPPING_PTR("gps", OPT, raw_sensors_t, gps, k_gps), CYAML_FIELD_END};
 
-static const cyaml_schema_field_t k_battery[] = {
-    Q1("energy", REQ, raw_battery_t, energy),
-    Q1("voltage_full", REQ, raw_battery_t, voltage_full),
-    Q1("voltage_empty", REQ, raw_battery_t, voltage_empty),
-    Q1("resistance", REQ, raw_battery_t, resistance),
-    Q1("hotel_power", REQ, raw_battery_t, hotel_power),
-    Q1("pump_efficiency", REQ, raw_battery_t, pump_efficiency),
-    Q1("pump_idle_power", REQ, raw_battery_t, pump_idle_power),
-    Q1("shifter_power", REQ, raw_battery_t, shifter_power),
-    Q1("rudder_power", REQ, raw_battery_t, rudder_power),
-    Q1("thruster_power_coefficient", REQ, raw_battery_t, thruster_power_coefficient),
-    Q1("thruster_idle_power", REQ, raw_battery_t, thruster_idle_power),
-    CYAML_FIELD_END};
-
 static const cyaml_schema_field_t k_top[] = {
     CYAML_FIELD_STRING_PTR("format", CYAML_FLAG_POINTER, raw_vehicle_t, format, 1, 16),
     CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_vehicle_t, name, 1, 63),
     CYAML_FIELD_STRING_PTR("title", CYAML_FLAG_POINTER, raw_vehicle_t, title, 1, 159),
-    Q1("trim_density", REQ, raw_vehicle_t, trim_density),
-    Q1("contact_stiffness", OPT, raw_vehicle_t, contact_stiffness),
+#define VEHICLE_TOP(key, shape, req, dst, dim, check, labels) shape(#key, req, raw_vehicle_t, key),
+#include "vehicle_fields.def"
     CYAML_FIELD_MAPPING("hull", CYAML_FLAG_DEFAULT, raw_vehicle_t, hull, k_hull),
     CYAML_FIELD_MAPPING("masses", CYAML_FLAG_DEFAULT, raw_vehicle_t, masses, k_masses),
     CYAML_FIELD_MAPPING("buoyancy_engine", CYAML_FLAG_DEFAULT, raw_vehicle_t, buoyancy_engine,
@@ -589,7 +412,8 @@ static int is_angle_check(check_t ck) {
 }
 
 typedef struct {
-  const char *path;
+  const char *at;   /* the section's path ("" at the top level) */
+  const char *key;  /* the quantity's key in it */
   const raw_q_t *q; /* NULL: optional and absent */
   double *dst;
   unsigned n;
@@ -605,194 +429,71 @@ static const char *const k_added_lab[] = {"X_udot", "Y_vdot", "Z_wdot",
 static const char *const k_quad_lab[] = {"X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
 static const char *const k_lin_lab[] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
 
-#define SPECS_MAX 128
+/* The number of quantities, the table's rows. */
+enum {
+  SPECS_N = 0
+#define VEHICLE_TOP(key, shape, req, dst, dim, check, labels) +1
+#define VEHICLE_Q(sec, key, shape, req, dst, dim, check, labels) +1
+#include "vehicle_fields.def"
+};
 
 /* The quantity m of an optional section sec (NULL when sec is absent). */
 #define IN(sec, m) ((sec) != NULL ? (sec)->m : NULL)
 
-/* One spec more (the table holds SPECS_MAX). */
-#define Q(P, RAW, DST, N, DIM, CK, LAB)                                                            \
-  if (n < SPECS_MAX) s[n++] = (qspec_t) {                                                          \
-      P, RAW, DST, N, BENCH_DIM_##DIM, CK, LAB                                                     \
-    }
+/* A shape's number of values, and its destination as a double *. */
+#define SHAPE_N_Q1 1
+#define SHAPE_N_Q3 3
+#define SHAPE_N_Q6 6
+#define SHAPE_DST_Q1(d) &(d)
+#define SHAPE_DST_Q3(d) (d)
+#define SHAPE_DST_Q6(d) (d)
 
-/* The specs from s[n] on, in the order they are converted; each returns
- * the new count. */
-static size_t specs_body(qspec_t *s, size_t n, const raw_vehicle_t *r, plant_params_t *p) {
-  Q("trim_density", r->trim_density, &p->trim_density, 1, DENSITY, CK_DENSITY, NULL);
-  Q("contact_stiffness", r->contact_stiffness, &p->contact_stiffness, 1, STIFFNESS, CK_NONNEG,
-    NULL);
-  Q("hull.a", r->hull.a, &p->hull.a, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.b", r->hull.b, &p->hull.b, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.c", r->hull.c, &p->hull.c, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.n", r->hull.n, &p->hull.n, 1, DIMENSIONLESS, CK_POS, NULL);
-  Q("hull.theta", r->hull.theta, &p->hull.theta, 1, ANGLE, CK_HALF_ANGLE, NULL);
-  Q("hull.d", r->hull.d, &p->hull.d, 1, LENGTH, CK_POS, NULL);
-  Q("hull.a_offset", r->hull.a_offset, &p->hull.a_offset, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.c_offset", r->hull.c_offset, &p->hull.c_offset, 1, LENGTH, CK_NONNEG, NULL);
-  Q("hull.displaced_volume", r->hull.displaced_volume, &p->displaced_volume, 1, VOLUME, CK_NONNEG,
-    NULL);
-  Q("hull.compressibility", r->hull.compressibility, &p->hull_compressibility, 1, COMPRESSIBILITY,
-    CK_COMPRESS, NULL);
-  Q("hull.thermal_expansion", r->hull.thermal_expansion, &p->hull_thermal_expansion, 1,
-    THERMAL_EXPANSION, CK_EXPANSION, NULL);
-  Q("hull.reference_temperature", r->hull.reference_temperature, &p->hull_reference_temperature, 1,
-    TEMPERATURE, CK_WATER_TEMP, NULL);
-  Q("masses.fixed.mass", r->masses.fixed.mass, &p->fixed.mass, 1, MASS, CK_POS, NULL);
-  Q("masses.fixed.position", r->masses.fixed.position, p->fixed.r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("masses.fixed.inertia", r->masses.fixed.inertia, p->fixed.inertia, 3, INERTIA, CK_NONNEG,
-    k_ixyz);
-  Q("masses.moving.mass", r->masses.moving.mass, &p->moving.mass, 1, MASS, CK_NONNEG, NULL);
-  Q("masses.moving.position", r->masses.moving.position, p->moving.r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("masses.moving.inertia", r->masses.moving.inertia, p->moving.inertia, 3, INERTIA, CK_NONNEG,
-    k_ixyz);
-  Q("masses.moving.travel_min", r->masses.moving.travel_min, &p->shifter_min, 1, LENGTH, CK_ANY,
-    NULL);
-  Q("masses.moving.travel_max", r->masses.moving.travel_max, &p->shifter_max, 1, LENGTH, CK_ANY,
-    NULL);
-  Q("masses.moving.rate", r->masses.moving.rate, &p->shifter_rate, 1, SPEED, CK_NONNEG, NULL);
-  Q("buoyancy_engine.min", r->buoyancy_engine.min, &p->ballast_min, 1, VOLUME, CK_ANY, NULL);
-  Q("buoyancy_engine.max", r->buoyancy_engine.max, &p->ballast_max, 1, VOLUME, CK_ANY, NULL);
-  Q("buoyancy_engine.rate", r->buoyancy_engine.rate, &p->ballast_rate, 1, VOLUME_RATE, CK_NONNEG,
-    NULL);
-  Q("buoyancy_engine.position", r->buoyancy_engine.position, p->ballast_r, 3, LENGTH, CK_ANY,
-    k_xyz);
-  Q("buoyancy_engine.water_mass0", r->buoyancy_engine.water_mass0, &p->ballast_water_mass0, 1, MASS,
-    CK_NONNEG, NULL);
-  Q("buoyancy_engine.stall_pressure", r->buoyancy_engine.stall_pressure, &p->ballast_stall_pressure,
-    1, PRESSURE, CK_NONNEG, NULL);
-  Q("added_mass.values", r->added_mass.values, p->added_mass, 6, SI_VECTOR, CK_NONNEG, k_added_lab);
-  Q("hull_hydrodynamics.cd_axial", r->hull_hydrodynamics.cd_axial, &p->cd_axial, 1, DIMENSIONLESS,
-    CK_NONNEG, NULL);
-  Q("hull_hydrodynamics.cd_crossflow", r->hull_hydrodynamics.cd_crossflow, &p->cd_crossflow, 1,
-    DIMENSIONLESS, CK_NONNEG, NULL);
-  Q("hull_hydrodynamics.body_lift", r->hull_hydrodynamics.body_lift, &p->c_body_lift, 1,
-    DIMENSIONLESS, CK_NONNEG, NULL);
-  Q("hull_hydrodynamics.body_lift_x", r->hull_hydrodynamics.body_lift_x, &p->x_body_lift, 1, LENGTH,
-    CK_ANY, NULL);
-  Q("hull_hydrodynamics.quadratic_damping", r->hull_hydrodynamics.quadratic_damping, p->d_quad, 6,
-    SI_VECTOR, CK_NONNEG, k_quad_lab);
-  Q("hull_hydrodynamics.linear_damping", r->hull_hydrodynamics.linear_damping, p->d_lin, 6,
-    SI_VECTOR, CK_NONNEG, k_lin_lab);
-  return n;
-}
-
-static size_t specs_surfaces(qspec_t *s, size_t n, const raw_vehicle_t *r, plant_params_t *p) {
-  /* wing area and span before the polar: dimensional units need them */
-  Q("wing.area", r->wing.area, &p->wing_area, 1, AREA, CK_NONNEG, NULL);
-  Q("wing.span", r->wing.span, &p->wing_span, 1, LENGTH, CK_NONNEG, NULL);
-  Q("wing.sweep", r->wing.sweep, &p->wing_sweep, 1, ANGLE, CK_SWEEP, NULL);
-  Q("wing.position", r->wing.position, p->wing_r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("wing.cl1", r->wing.cl1, &p->wing_cl1, 1, FORCE_COEF_PER_ANGLE, CK_NONNEG, NULL);
-  Q("wing.cl2", r->wing.cl2, &p->wing_cl2, 1, FORCE_COEF_PER_ANGLE2, CK_ANY, NULL);
-  Q("wing.cd0", r->wing.cd0, &p->wing_cd0, 1, FORCE_COEF, CK_NONNEG, NULL);
-  Q("wing.cd2", r->wing.cd2, &p->wing_cd2, 1, FORCE_COEF_PER_ANGLE2, CK_NONNEG, NULL);
-  Q("wing.cm0", r->wing.cm0, &p->wing_cm0, 1, MOMENT_COEF, CK_ANY, NULL);
-  Q("wing.cm1", r->wing.cm1, &p->wing_cm1, 1, MOMENT_COEF_PER_ANGLE, CK_ANY, NULL);
-  Q("wing.stall", r->wing.stall, &p->wing_stall, 1, ANGLE, CK_STALL, NULL);
-  Q("tail.area", r->tail.area, &p->tail_area, 1, AREA, CK_NONNEG, NULL);
-  Q("tail.span", r->tail.span, &p->tail_span, 1, LENGTH, CK_NONNEG, NULL);
-  Q("tail.sweep", r->tail.sweep, &p->tail_sweep, 1, ANGLE, CK_SWEEP, NULL);
-  Q("tail.position", r->tail.position, p->tail_r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("tail.cl1", r->tail.cl1, &p->tail_cl1, 1, PER_ANGLE, CK_NONNEG, NULL);
-  Q("tail.cd0", r->tail.cd0, &p->tail_cd0, 1, DIMENSIONLESS, CK_NONNEG, NULL);
-  Q("tail.stall", r->tail.stall, &p->tail_stall, 1, ANGLE, CK_STALL, NULL);
-  Q("rudder.area", r->rudder.area, &p->rudder_area, 1, AREA, CK_NONNEG, NULL);
-  Q("rudder.span", r->rudder.span, &p->rudder_span, 1, LENGTH, CK_NONNEG, NULL);
-  Q("rudder.sweep", r->rudder.sweep, &p->rudder_sweep, 1, ANGLE, CK_SWEEP, NULL);
-  Q("rudder.cd0", r->rudder.cd0, &p->rudder_cd0, 1, DIMENSIONLESS, CK_NONNEG, NULL);
-  Q("rudder.position", r->rudder.position, p->rudder_r, 3, LENGTH, CK_ANY, k_xyz);
-  Q("rudder.cl1", r->rudder.cl1, &p->rudder_cl1, 1, PER_ANGLE, CK_NONNEG, NULL);
-  Q("rudder.max", r->rudder.max, &p->rudder_max, 1, ANGLE, CK_DEFLECTION, NULL);
-  Q("rudder.rate", r->rudder.rate, &p->rudder_rate, 1, ANGULAR_RATE, CK_NONNEG, NULL);
-  Q("rudder.stall", r->rudder.stall, &p->rudder_stall, 1, ANGLE, CK_STALL, NULL);
-  Q("thruster.kt", r->thruster.kt, &p->thruster_kt, 1, THRUST_COEF, CK_NONNEG, NULL);
-  Q("thruster.kq", r->thruster.kq, &p->thruster_kq, 1, TORQUE_COEF, CK_ANY, NULL);
-  Q("thruster.tau", r->thruster.tau, &p->thruster_tau, 1, TIME, CK_NONNEG, NULL);
-  Q("thruster.max", r->thruster.max, &p->thruster_max, 1, ROTATION_SPEED, CK_NONNEG, NULL);
-  Q("thruster.position", r->thruster.position, p->thruster_r, 3, LENGTH, CK_ANY, k_xyz);
-  return n;
-}
-
-static size_t specs_sensors(qspec_t *s, size_t n, const raw_sensors_t *sen,
-                            plant_sensor_params_t *sp) {
-  const raw_imu_t *imu = IN(sen, imu);
-  const raw_depth_t *dep = IN(sen, depth);
-  const raw_dvl_t *dvl = IN(sen, dvl);
-  const raw_gps_t *gps = IN(sen, gps);
-  /* sensors and battery: after trim_density, which heads of water need */
-  Q("sensors.imu.period", IN(imu, period), &sp->imu_period, 1, PERIOD, CK_PERIOD, NULL);
-  Q("sensors.imu.attitude_noise", IN(imu, attitude_noise), &sp->imu_att_noise, 1, ANGLE, CK_NOISE,
-    NULL);
-  Q("sensors.imu.gyro_noise", IN(imu, gyro_noise), &sp->imu_gyro_noise, 1, ANGULAR_RATE, CK_NOISE,
-    NULL);
-  Q("sensors.imu.gyro_bias_walk", IN(imu, gyro_bias_walk), &sp->imu_gyro_bias_rw, 1,
-    ANGULAR_RATE_WALK, CK_NOISE, NULL);
-  Q("sensors.imu.gyro_bias", IN(imu, gyro_bias), &sp->imu_gyro_bias0, 1, ANGULAR_RATE, CK_NOISE,
-    NULL);
-  Q("sensors.imu.accel_noise", IN(imu, accel_noise), &sp->imu_accel_noise, 1, ACCELERATION,
-    CK_NOISE, NULL);
-  Q("sensors.imu.latency", IN(imu, latency), &sp->imu_latency, 1, TIME, CK_LATENCY, NULL);
-  Q("sensors.depth.period", IN(dep, period), &sp->depth_period, 1, PERIOD, CK_PERIOD, NULL);
-  Q("sensors.depth.noise", IN(dep, noise), &sp->depth_noise, 1, PRESSURE, CK_NOISE, NULL);
-  Q("sensors.depth.quantum", IN(dep, quantum), &sp->depth_quantum, 1, PRESSURE, CK_NONNEG, NULL);
-  Q("sensors.depth.latitude", IN(dep, latitude), &sp->depth_latitude, 1, ANGLE, CK_LATITUDE, NULL);
-  Q("sensors.depth.temperature_surface", IN(dep, temperature_surface), &sp->temp_surface, 1,
-    TEMPERATURE, CK_WATER_TEMP, NULL);
-  Q("sensors.depth.temperature_deep", IN(dep, temperature_deep), &sp->temp_deep, 1, TEMPERATURE,
-    CK_WATER_TEMP, NULL);
-  Q("sensors.depth.thermocline", IN(dep, thermocline), &sp->thermocline, 1, LENGTH, CK_POS, NULL);
-  Q("sensors.depth.temperature_noise", IN(dep, temperature_noise), &sp->temp_noise, 1, TEMPERATURE,
-    CK_NOISE, NULL);
-  Q("sensors.depth.latency", IN(dep, latency), &sp->depth_latency, 1, TIME, CK_LATENCY, NULL);
-  Q("sensors.dvl.period", IN(dvl, period), &sp->dvl_period, 1, PERIOD, CK_PERIOD, NULL);
-  Q("sensors.dvl.noise", IN(dvl, noise), &sp->dvl_noise, 1, SPEED, CK_NOISE, NULL);
-  Q("sensors.dvl.min_altitude", IN(dvl, min_altitude), &sp->dvl_min_alt, 1, LENGTH, CK_NONNEG,
-    NULL);
-  Q("sensors.dvl.max_altitude", IN(dvl, max_altitude), &sp->dvl_max_alt, 1, LENGTH, CK_POS, NULL);
-  Q("sensors.dvl.altitude_noise", IN(dvl, altitude_noise), &sp->dvl_alt_noise, 1, LENGTH, CK_NOISE,
-    NULL);
-  Q("sensors.dvl.latency", IN(dvl, latency), &sp->dvl_latency, 1, TIME, CK_LATENCY, NULL);
-  Q("sensors.gps.period", IN(gps, period), &sp->gps_period, 1, PERIOD, CK_PERIOD, NULL);
-  Q("sensors.gps.noise", IN(gps, noise), &sp->gps_noise, 1, LENGTH, CK_NOISE, NULL);
-  Q("sensors.gps.antenna", IN(gps, antenna), sp->gps_antenna, 3, LENGTH, CK_ANY, k_xyz);
-  Q("sensors.gps.origin_latitude", IN(gps, origin_latitude), &sp->origin_lat, 1, ANGLE,
-    CK_ORIGIN_LAT, NULL);
-  Q("sensors.gps.origin_longitude", IN(gps, origin_longitude), &sp->origin_lon, 1, ANGLE,
-    CK_LONGITUDE, NULL);
-  Q("sensors.gps.latency", IN(gps, latency), &sp->gps_latency, 1, TIME, CK_LATENCY, NULL);
-  return n;
-}
-
-static size_t specs_battery(qspec_t *s, size_t n, const raw_battery_t *bat,
-                            plant_sensor_params_t *sp) {
-  Q("battery.energy", IN(bat, energy), &sp->battery_energy, 1, ENERGY, CK_POS, NULL);
-  Q("battery.voltage_full", IN(bat, voltage_full), &sp->battery_v_full, 1, VOLTAGE, CK_POS, NULL);
-  Q("battery.voltage_empty", IN(bat, voltage_empty), &sp->battery_v_empty, 1, VOLTAGE, CK_POS,
-    NULL);
-  Q("battery.resistance", IN(bat, resistance), &sp->battery_resistance, 1, RESISTANCE, CK_NONNEG,
-    NULL);
-  Q("battery.hotel_power", IN(bat, hotel_power), &sp->hotel_power, 1, POWER, CK_NONNEG, NULL);
-  Q("battery.pump_efficiency", IN(bat, pump_efficiency), &sp->pump_efficiency, 1, DIMENSIONLESS,
-    CK_FRACTION, NULL);
-  Q("battery.pump_idle_power", IN(bat, pump_idle_power), &sp->pump_idle_power, 1, POWER, CK_NONNEG,
-    NULL);
-  Q("battery.shifter_power", IN(bat, shifter_power), &sp->shifter_power, 1, POWER, CK_NONNEG, NULL);
-  Q("battery.rudder_power", IN(bat, rudder_power), &sp->rudder_power, 1, POWER, CK_NONNEG, NULL);
-  Q("battery.thruster_power_coefficient", IN(bat, thruster_power_coefficient), &sp->thruster_k, 1,
-    THRUSTER_POWER_COEF, CK_NONNEG, NULL);
-  Q("battery.thruster_idle_power", IN(bat, thruster_idle_power), &sp->thruster_idle, 1, POWER,
-    CK_NONNEG, NULL);
-  return n;
-}
-#undef Q
-
+/* The specs, one per row of the table and in its order (the order they
+ * are converted in), from r into p and sp; returns their number.  Every
+ * path fits in KEYPATH_MAX (checked here, at compile time). */
 static size_t build_specs(qspec_t *s, const raw_vehicle_t *r, plant_params_t *p,
                           plant_sensor_params_t *sp) {
-  size_t n = specs_body(s, 0, r, p);
-  n = specs_surfaces(s, n, r, p);
-  n = specs_sensors(s, n, r->sensors, sp);
-  return specs_battery(s, n, r->battery, sp);
+  size_t n = 0;
+#define SPEC(AT, KEY, RAW, SHAPE, DST, DIM, CHECK, LABELS)                                         \
+  _Static_assert(sizeof(AT) + sizeof(#KEY) <= KEYPATH_MAX, "key path too long");                   \
+  s[n++] = (qspec_t){.at = AT,                                                                     \
+                     .key = #KEY,                                                                  \
+                     .q = RAW,                                                                     \
+                     .dst = SHAPE_DST_##SHAPE(DST),                                                \
+                     .n = SHAPE_N_##SHAPE,                                                         \
+                     .dim = BENCH_DIM_##DIM,                                                       \
+                     .ck = CK_##CHECK,                                                             \
+                     .labels = LABELS};
+#define VEHICLE_TOP(key, shape, req, dst, dim, check, labels)                                      \
+  SPEC("", key, r->key, shape, dst, dim, check, labels)
+#define VEHICLE_SECTION(sec, path, raw)                                                            \
+  {                                                                                                \
+    static const char at_[] = path;                                                                \
+    const raw_##sec##_t *sec_ = raw;
+#define VEHICLE_Q(sec, key, shape, req, dst, dim, check, labels)                                   \
+  SPEC(at_, key, IN(sec_, key), shape, dst, dim, check, labels)
+#define VEHICLE_END(sec) }
+#include "vehicle_fields.def"
+#undef SPEC
+  return n;
+}
+
+/* The choices (enums) of the sections the file gives, into p and sp. */
+static void set_choices(const raw_vehicle_t *r, plant_params_t *p, plant_sensor_params_t *sp) {
+#define VEHICLE_SECTION(sec, path, raw)                                                            \
+  {                                                                                                \
+    const raw_##sec##_t *sec_ = raw;
+#define VEHICLE_ENUM(sec, key, values, dst)                                                        \
+  if (sec_ != NULL) dst = sec_->key;
+#define VEHICLE_END(sec)                                                                           \
+  (void)sec_;                                                                                      \
+  }
+#include "vehicle_fields.def"
+}
+
+/* A spec's path in the file: "hull.a", "trim_density". */
+static void spec_path(const qspec_t *s, char *buf, size_t n) {
+  snprintf(buf, n, "%s%s%s", s->at, s->at[0] != '\0' ? "." : "", s->key);
 }
 
 static const char *article(const char *noun) {
@@ -865,57 +566,57 @@ static const char *check_value(check_t ck, double si) {
 }
 
 static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *p, double *si) {
-  char key[KEYPATH_MAX + 16], buf[512], shown[128];
+  char path[KEYPATH_MAX], key[KEYPATH_MAX + 16], buf[512], shown[128];
   unsigned line, col;
   const raw_q_t *q = s->q;
   bench_unit_polar_ref_t ref;
 
+  spec_path(s, path, sizeof path);
   ref.density = p->trim_density;
   ref.area = p->wing_area;
   ref.chord = p->wing_span > 0.0 ? p->wing_area / p->wing_span : 0.0;
 
-  snprintf(key, sizeof key, "%s.source", s->path);
+  snprintf(key, sizeof key, "%s.source", path);
   if (is_blank(q->source)) {
     byaml_value_pos(ld, key, &line, &col);
-    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, s->path,
+    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, path,
                       "'source' is blank; say where the number comes from");
   }
-  snprintf(key, sizeof key, "%s.unit", s->path);
+  snprintf(key, sizeof key, "%s.unit", path);
   if (bench_unit_find(s->dim, q->unit) == NULL) {
     byaml_value_pos(ld, key, &line, &col);
-    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "%s",
+    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "%s",
                       bench_unit_not_accepted(s->dim, q->unit, buf, sizeof buf));
   }
   for (unsigned i = 0; i < s->n; i++) {
     const char *bad;
     int rc;
     if (s->n > 1)
-      snprintf(key, sizeof key, "%s.value[%u]", s->path, i);
+      snprintf(key, sizeof key, "%s.value[%u]", path, i);
     else
-      snprintf(key, sizeof key, "%s.value", s->path);
+      snprintf(key, sizeof key, "%s.value", path);
     if (!isfinite(q->v[i])) {
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
-                        "value is not a finite number");
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "value is not a finite number");
     }
     if (q->v[i] == 0.0 && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_RECIPROCAL) {
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
                         "value 0 %s has no period; a rate must be greater than 0", q->unit);
     }
     rc = bench_unit_to_si(s->dim, q->unit, q->v[i], &ref, &si[i]);
     if (rc == BENCH_UNIT_EREF && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_HEAD) {
-      snprintf(key, sizeof key, "%s.unit", s->path);
+      snprintf(key, sizeof key, "%s.unit", path);
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path,
                         "unit '%s' is a head of water (p = rho g h); converting it needs "
                         "trim_density > 0",
                         q->unit);
     }
     if (rc == BENCH_UNIT_EREF) {
-      snprintf(key, sizeof key, "%s.unit", s->path);
+      snprintf(key, sizeof key, "%s.unit", path);
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path,
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path,
                         "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
                         "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
                         q->unit,
@@ -926,12 +627,12 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
     }
     if (rc != BENCH_UNIT_OK) {
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, s->path, "unit '%s': %s", q->unit,
+      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "unit '%s': %s", q->unit,
                         bench_unit_strerror(rc));
     }
     if (!isfinite(si[i])) {
       byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
                         "value overflows when converted to SI");
     }
     bad = check_value(s->ck, si[i]);
@@ -945,18 +646,18 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
       if (s->n > 1)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "entry %u (%s) = %s %s%s",
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "entry %u (%s) = %s %s%s",
                           i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
                           s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
       if (s->ck == CK_NONNEG)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
                           "value %s is negative; %s %s cannot be negative", shown,
                           article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
       if (s->ck == CK_NOISE)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path,
+        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
                           "value %s is negative; a noise level (1 sigma) cannot be negative",
                           shown);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, s->path, "value %s %s", shown, bad);
+      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "value %s %s", shown, bad);
     }
   }
   return BENCH_VEHICLE_OK;
@@ -1065,7 +766,7 @@ static int sensor_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_se
 
 static int convert(byaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
                    plant_sensor_params_t *sp) {
-  qspec_t specs[SPECS_MAX];
+  qspec_t specs[SPECS_N];
   size_t n;
   unsigned line, col;
   int rc;
@@ -1084,9 +785,7 @@ static int convert(byaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
         ld, BENCH_VEHICLE_ESCHEMA, line, col, "name",
         "'%s' is not an identifier (letters, digits, '-', '_', '.'); put prose in title", r->name);
   }
-  p->ballast_kind = (plant_ballast_kind_t)r->buoyancy_engine.kind;
-  p->added_mass_method = (plant_added_mass_method_t)r->added_mass.method;
-  if (IN(r->sensors, depth) != NULL) sp->depth_unesco = r->sensors->depth->conversion;
+  set_choices(r, p, sp);
 
   n = build_specs(specs, r, p, sp);
   for (size_t i = 0; i < n; i++) {
@@ -1248,23 +947,17 @@ static void check_range(check_t ck, double *lo, double *hi, int *lo_open, int *h
 }
 
 int bench_vehicle_field(const char *field, bench_vehicle_field_t *out) {
-  /* zero sections: only the table's paths, dimensions and checks are read */
-  raw_imu_t imu = {0};
-  raw_depth_t dep = {0};
-  raw_dvl_t dvl = {0};
-  raw_gps_t gps = {0};
-  raw_battery_t bat = {0};
-  raw_sensors_t sv = {&imu, &dep, &dvl, &gps};
+  /* a file of no sections: only the table's paths, dimensions and checks are read */
   raw_vehicle_t rv;
   plant_params_t p;
   plant_sensor_params_t sp;
-  qspec_t specs[SPECS_MAX];
+  qspec_t specs[SPECS_N];
+  char path[KEYPATH_MAX];
   memset(&rv, 0, sizeof rv);
-  rv.sensors = &sv;
-  rv.battery = &bat;
   size_t n = build_specs(specs, &rv, &p, &sp);
   for (size_t i = 0; i < n; i++) {
-    if (strcmp(specs[i].path, field) != 0) continue;
+    spec_path(&specs[i], path, sizeof path);
+    if (strcmp(path, field) != 0) continue;
     if (out != NULL) {
       out->dim = specs[i].dim;
       out->n = specs[i].n;
