@@ -433,6 +433,8 @@ static int walk(yaml_document_t *d, const cyaml_schema_value_t *top, const char 
     for (int i = 0; i < s.n_sel; i++) {
       if (sch != NULL && is_quantity(sch) && i == 0) { /* a vector quantity's entry */
         const cyaml_schema_field_t *vf = field_of(sch, "value");
+        if (vf == NULL) /* is_quantity() found it: a schema without it is not one */
+          return failf(err, errlen, SCN_ESCHEMA, "'%s' has no value", t->canon);
         char *end;
         long v = strtol(s.sel[i], &end, 10);
         long nmax = vf->value.type == CYAML_SEQUENCE_FIXED ? (long)vf->value.sequence.max : 0;
