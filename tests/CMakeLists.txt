@@ -88,8 +88,9 @@ hug_test(test_rt)
 set_property(TEST test_rt APPEND PROPERTY LABELS tsan) # the loop's thread beside the writer and the feed
 # the allocation counter replaces malloc: the compiler must not assume it knows malloc
 target_compile_options(test_rt PRIVATE -fno-builtin)
+# one executable of two files: what the vehicle loader reads, what it refuses
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_vehicle_file.c)
-  hug_test(test_vehicle_file)
+  hug_test(test_vehicle_file test_vehicle_file_bad.c)
 endif()
 add_subdirectory(cli)
 add_subdirectory(layers)

@@ -1,5 +1,5 @@
 # A small, complete, valid vehicle for the loader tests: every section, and
-# many of the accepted units.  test_vehicle_file.c edits single lines of a
+# many of the accepted units.  test_vehicle_file_bad.c edits single lines of a
 # copy of it and asserts line numbers: keep the table there in step.
 format: 1
 name: complete

@@ -1,5 +1,5 @@
 # A valid vehicle with every sensor and battery section, in units other
-# than the HUG file's.  test_vehicle_file.c edits single lines of a copy of
+# than the HUG file's.  test_vehicle_file_bad.c edits single lines of a copy of
 # it (test_sensor_edits) and asserts line numbers: keep the table in step.
 format: 1
 name: sensors
