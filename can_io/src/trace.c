@@ -171,34 +171,10 @@ static int fd_len_ok(unsigned n) {
   return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
 }
 
-int canio_trace_parse_line(const char *line, canio_frame_t *f, char *ifname, size_t ifn, char *err,
-                           size_t errlen) {
-  if (err && errlen) err[0] = '\0';
-  if (!line || !f) return CANIO_TRACE_EINVAL;
-  const char *end = line + strlen(line);
-  if (end > line && end[-1] == '\n') end--;
-  if (end > line && end[-1] == '\r') end--;
-  char sc[8];
-
-  const char *p = line;
-  while (p < end && is_sp(*p))
-    p++;
-  if (p == end) return 0; /* blank */
-  if ((size_t)(end - line) > CANIO_TRACE_LINE_MAX)
-    return perr(err, errlen, line, line + CANIO_TRACE_LINE_MAX,
-                "line too long (%zu characters, at most %d)", (size_t)(end - line),
-                CANIO_TRACE_LINE_MAX);
-  if (line[0] == '#') return 0;
-  if ((size_t)(end - line) >= 10 && memcmp(line, "DROPCOUNT:", 10) == 0) return 0;
-  for (const char *q = line; q < end; q++)
-    if (*q == '\r' || *q == '\n' || *q == '\0')
-      return perr(err, errlen, line, q, "stray line-end character");
-  p = line;
-  if (*p != '(')
-    return perr(err, errlen, line, p, "expected '(' and a timestamp at the start of the line");
-  p++;
-
-  /* (SECONDS.MICROSECONDS) */
+/* (SECONDS.MICROSECONDS) from *pp, which it moves past the ')'. */
+static int parse_time(const char *line, const char **pp, const char *end, uint64_t *sec_out,
+                      uint64_t *usec_out, char *err, size_t errlen) {
+  const char *p = *pp;
   uint64_t sec = 0;
   const char *d0 = p;
   while (p < end && *p >= '0' && *p <= '9') {
@@ -221,7 +197,148 @@ int canio_trace_parse_line(const char *line, canio_frame_t *f, char *ifname, siz
     return perr(err, errlen, line, u0, "bad timestamp: expected 6 digits of microseconds");
   if (p == end || *p != ')')
     return perr(err, errlen, line, p, "bad timestamp: expected ')' after the microseconds");
+  *pp = p + 1;
+  *sec_out = sec;
+  *usec_out = usec;
+  return 0;
+}
+
+/* The identifier t0..hash (3 or 8 hex digits) into fr's id and flags. */
+static int parse_id(const char *line, const char *t0, const char *hash, canio_frame_t *fr,
+                    char *err, size_t errlen) {
+  char sc[8];
+  size_t idlen = (size_t)(hash - t0);
+  if (idlen != 3 && idlen != 8)
+    return perr(err, errlen, line, t0, "identifier must have 3 or 8 hex digits, not %zu", idlen);
+  uint32_t idv = 0;
+  for (const char *q = t0; q < hash; q++) {
+    int v = hexval(*q);
+    if (v < 0)
+      return perr(err, errlen, line, q, "bad hex digit %s in the identifier", show(*q, sc));
+    idv = (idv << 4) | (uint32_t)v;
+  }
+  if (idlen == 3) {
+    if (idv > CAN_SFF_MASK_)
+      return perr(err, errlen, line, t0, "standard identifier %03X is above 7FF", (unsigned)idv);
+    fr->id = idv;
+  } else if (idv & CAN_ERR_FLAG_) {
+    if (idv & ~(CAN_ERR_FLAG_ | CAN_ERR_MASK_))
+      return perr(err, errlen, line, t0, "error frame identifier %08X has EFF/RTR bits set",
+                  (unsigned)idv);
+    fr->id = idv & CAN_ERR_MASK_;
+    fr->flags = CANIO_FLAG_ERR;
+  } else {
+    if (idv > CAN_EFF_MASK_)
+      return perr(err, errlen, line, t0, "extended identifier %08X is above 1FFFFFFF",
+                  (unsigned)idv);
+    fr->id = idv;
+    fr->flags = CANIO_FLAG_EXT;
+  }
+  return 0;
+}
+
+/* A remote frame's rest q..t1 after its 'R': R, R<len>, R8_<dlc>. */
+static int parse_remote(const char *line, const char *q, const char *t1, canio_frame_t *fr,
+                        char *err, size_t errlen) {
+  char sc[8];
+  if (fr->flags & CANIO_FLAG_ERR)
+    return perr(err, errlen, line, q, "an error frame cannot be a remote frame");
+  fr->flags |= CANIO_FLAG_RTR;
+  q++;
+  if (q < t1) {
+    if (*q < '0' || *q > '8')
+      return perr(err, errlen, line, q, "remote frame length must be a digit 0..8, not %s",
+                  show(*q, sc));
+    fr->len = (uint8_t)(*q - '0');
+    q++;
+  }
+  if (q < t1 && *q == '_' && fr->len == 8 && q + 2 == t1 && hexval(q[1]) >= 9) q = t1;
+  if (q < t1)
+    return perr(err, errlen, line, q, "unexpected %s after the remote frame", show(*q, sc));
+  return 0;
+}
+
+/* A data frame's rest q..t1 after its '#': the CAN FD flags after a second
+ * '#', then the data bytes. */
+static int parse_data(const char *line, const char *q, const char *t1, canio_frame_t *fr, char *err,
+                      size_t errlen) {
+  char sc[8];
+  unsigned maxlen = 8;
+  if (q < t1 && *q == '#') { /* CAN FD */
+    if (fr->flags & CANIO_FLAG_ERR)
+      return perr(err, errlen, line, q, "an error frame cannot be a CAN FD frame");
+    fr->flags |= CANIO_FLAG_FD;
+    q++;
+    if (q == t1) return perr(err, errlen, line, q, "missing CAN FD flags digit after '##'");
+    int fl = hexval(*q);
+    if (fl < 0)
+      return perr(err, errlen, line, q, "bad hex digit %s in the CAN FD flags", show(*q, sc));
+    if (fl > 7) return perr(err, errlen, line, q, "unknown CAN FD flags %X", (unsigned)fl);
+    if (fl & 1) fr->flags |= CANIO_TRACE_FLAG_BRS;
+    if (fl & 2) fr->flags |= CANIO_TRACE_FLAG_ESI;
+    q++;
+    maxlen = 64;
+  }
+  unsigned n = 0;
+  const char *data0 = q;
+  while (q < t1) {
+    if (*q == '.' && n > 0 && q + 1 < t1) { /* optional separator between bytes */
+      q++;
+      continue;
+    }
+    if (*q == '_' && !(fr->flags & CANIO_FLAG_FD) && n == 8 && q + 2 == t1 && hexval(q[1]) >= 9) {
+      q = t1; /* raw DLC 9..F of an 8-byte classic frame: accepted, dropped */
+      break;
+    }
+    int hi = hexval(*q);
+    if (hi < 0) return perr(err, errlen, line, q, "bad hex digit %s in the data", show(*q, sc));
+    if (q + 1 == t1 || q[1] == '.' || q[1] == '_')
+      return perr(err, errlen, line, data0, "odd number of hex digits in the data");
+    int lo = hexval(q[1]);
+    if (lo < 0)
+      return perr(err, errlen, line, q + 1, "bad hex digit %s in the data", show(q[1], sc));
+    if (n >= maxlen)
+      return perr(err, errlen, line, q, "data longer than %u bytes%s", maxlen,
+                  maxlen == 8 ? " (classic CAN)" : "");
+    if (n < 8) fr->data[n] = (uint8_t)((hi << 4) | lo);
+    n++;
+    q += 2;
+  }
+  if ((fr->flags & CANIO_FLAG_FD) && !fd_len_ok(n))
+    return perr(err, errlen, line, data0,
+                "%u bytes is not a CAN FD length (0..8,12,16,20,24,32,48,64)", n);
+  fr->len = (uint8_t)n;
+  return 0;
+}
+
+int canio_trace_parse_line(const char *line, canio_frame_t *f, char *ifname, size_t ifn, char *err,
+                           size_t errlen) {
+  if (err && errlen) err[0] = '\0';
+  if (!line || !f) return CANIO_TRACE_EINVAL;
+  const char *end = line + strlen(line);
+  if (end > line && end[-1] == '\n') end--;
+  if (end > line && end[-1] == '\r') end--;
+  const char *p = line;
+  while (p < end && is_sp(*p))
+    p++;
+  if (p == end) return 0; /* blank */
+  if ((size_t)(end - line) > CANIO_TRACE_LINE_MAX)
+    return perr(err, errlen, line, line + CANIO_TRACE_LINE_MAX,
+                "line too long (%zu characters, at most %d)", (size_t)(end - line),
+                CANIO_TRACE_LINE_MAX);
+  if (line[0] == '#') return 0;
+  if ((size_t)(end - line) >= 10 && memcmp(line, "DROPCOUNT:", 10) == 0) return 0;
+  for (const char *q = line; q < end; q++)
+    if (*q == '\r' || *q == '\n' || *q == '\0')
+      return perr(err, errlen, line, q, "stray line-end character");
+  p = line;
+  if (*p != '(')
+    return perr(err, errlen, line, p, "expected '(' and a timestamp at the start of the line");
   p++;
+
+  uint64_t sec = 0, usec = 0;
+  int rc = parse_time(line, &p, end, &sec, &usec, err, errlen);
+  if (rc < 0) return rc;
 
   /* interface */
   if (p == end) return perr(err, errlen, line, p, "missing interface name");
@@ -265,99 +382,17 @@ int canio_trace_parse_line(const char *line, canio_frame_t *f, char *ifname, siz
   while (hash < t1 && *hash != '#')
     hash++;
   if (hash == t1) return perr(err, errlen, line, t0, "missing '#' in the frame");
-  size_t idlen = (size_t)(hash - t0);
-  if (idlen != 3 && idlen != 8)
-    return perr(err, errlen, line, t0, "identifier must have 3 or 8 hex digits, not %zu", idlen);
-  uint32_t idv = 0;
-  for (const char *q = t0; q < hash; q++) {
-    int v = hexval(*q);
-    if (v < 0)
-      return perr(err, errlen, line, q, "bad hex digit %s in the identifier", show(*q, sc));
-    idv = (idv << 4) | (uint32_t)v;
-  }
   canio_frame_t fr;
   memset(&fr, 0, sizeof fr);
-  if (idlen == 3) {
-    if (idv > CAN_SFF_MASK_)
-      return perr(err, errlen, line, t0, "standard identifier %03X is above 7FF", (unsigned)idv);
-    fr.id = idv;
-  } else if (idv & CAN_ERR_FLAG_) {
-    if (idv & ~(CAN_ERR_FLAG_ | CAN_ERR_MASK_))
-      return perr(err, errlen, line, t0, "error frame identifier %08X has EFF/RTR bits set",
-                  (unsigned)idv);
-    fr.id = idv & CAN_ERR_MASK_;
-    fr.flags = CANIO_FLAG_ERR;
-  } else {
-    if (idv > CAN_EFF_MASK_)
-      return perr(err, errlen, line, t0, "extended identifier %08X is above 1FFFFFFF",
-                  (unsigned)idv);
-    fr.id = idv;
-    fr.flags = CANIO_FLAG_EXT;
-  }
+  rc = parse_id(line, t0, hash, &fr, err, errlen);
+  if (rc < 0) return rc;
 
   const char *q = hash + 1;
-  if (q < t1 && (*q == 'R' || *q == 'r')) { /* remote frame: R, R<len>, R8_<dlc> */
-    if (fr.flags & CANIO_FLAG_ERR)
-      return perr(err, errlen, line, q, "an error frame cannot be a remote frame");
-    fr.flags |= CANIO_FLAG_RTR;
-    q++;
-    if (q < t1) {
-      if (*q < '0' || *q > '8')
-        return perr(err, errlen, line, q, "remote frame length must be a digit 0..8, not %s",
-                    show(*q, sc));
-      fr.len = (uint8_t)(*q - '0');
-      q++;
-    }
-    if (q < t1 && *q == '_' && fr.len == 8 && q + 2 == t1 && hexval(q[1]) >= 9) q = t1;
-    if (q < t1)
-      return perr(err, errlen, line, q, "unexpected %s after the remote frame", show(*q, sc));
-  } else {
-    unsigned maxlen = 8;
-    if (q < t1 && *q == '#') { /* CAN FD */
-      if (fr.flags & CANIO_FLAG_ERR)
-        return perr(err, errlen, line, q, "an error frame cannot be a CAN FD frame");
-      fr.flags |= CANIO_FLAG_FD;
-      q++;
-      if (q == t1) return perr(err, errlen, line, q, "missing CAN FD flags digit after '##'");
-      int fl = hexval(*q);
-      if (fl < 0)
-        return perr(err, errlen, line, q, "bad hex digit %s in the CAN FD flags", show(*q, sc));
-      if (fl > 7) return perr(err, errlen, line, q, "unknown CAN FD flags %X", (unsigned)fl);
-      if (fl & 1) fr.flags |= CANIO_TRACE_FLAG_BRS;
-      if (fl & 2) fr.flags |= CANIO_TRACE_FLAG_ESI;
-      q++;
-      maxlen = 64;
-    }
-    unsigned n = 0;
-    const char *data0 = q;
-    while (q < t1) {
-      if (*q == '.' && n > 0 && q + 1 < t1) { /* optional separator between bytes */
-        q++;
-        continue;
-      }
-      if (*q == '_' && !(fr.flags & CANIO_FLAG_FD) && n == 8 && q + 2 == t1 && hexval(q[1]) >= 9) {
-        q = t1; /* raw DLC 9..F of an 8-byte classic frame: accepted, dropped */
-        break;
-      }
-      int hi = hexval(*q);
-      if (hi < 0) return perr(err, errlen, line, q, "bad hex digit %s in the data", show(*q, sc));
-      if (q + 1 == t1 || q[1] == '.' || q[1] == '_')
-        return perr(err, errlen, line, data0, "odd number of hex digits in the data");
-      int lo = hexval(q[1]);
-      if (lo < 0)
-        return perr(err, errlen, line, q + 1, "bad hex digit %s in the data", show(q[1], sc));
-      if (n >= maxlen)
-        return perr(err, errlen, line, q, "data longer than %u bytes%s", maxlen,
-                    maxlen == 8 ? " (classic CAN)" : "");
-      if (n < 8) fr.data[n] = (uint8_t)((hi << 4) | lo);
-      n++;
-      q += 2;
-    }
-    if ((fr.flags & CANIO_FLAG_FD) && !fd_len_ok(n))
-      return perr(err, errlen, line, data0,
-                  "%u bytes is not a CAN FD length (0..8,12,16,20,24,32,48,64)", n);
-    fr.len = (uint8_t)n;
-  }
+  if (q < t1 && (*q == 'R' || *q == 'r'))
+    rc = parse_remote(line, q, t1, &fr, err, errlen);
+  else
+    rc = parse_data(line, q, t1, &fr, err, errlen);
+  if (rc < 0) return rc;
 
   if (ifname) {
     if (ifn < namelen + 1) {
