@@ -659,6 +659,73 @@ static void run_cycle(bench_rt_t *rt) {
   while (!bench_rt_cycle_boundary(rt));
 }
 
+/* test_lockstep_answers' start handshake. */
+static void lockstep_handshake(bench_rt_t *rt, fake_bus_t *bus, canio_tx_t *tx) {
+  int rs;
+  double st;
+
+  /* the start handshake: RUN_STATE 0 at SIM_TIME 0, answered by the
+   * heartbeat alone (no command needed, none missing) */
+  bench_rt_hello(rt, 0);
+  last_heartbeat(bus, &rs, &st);
+  assert_int_equal(rs, 0);
+  assert_true(st == 0.0);
+  assert_false(bench_rt_cycle_complete(rt));
+  /* its copies (the wall clock's 100 ms) are the same frame, alive counter
+   * and CRC too: how many went out changes no later frame */
+  int h0 = bus->n_sent - 1;
+  bench_rt_hello(rt, 1);
+  bench_rt_hello(rt, 1);
+  assert_int_equal(bus->n_sent, h0 + 3);
+  for (int i = 1; i <= 2; i++) {
+    assert_int_equal(bus->sent[h0 + i].id, bus->sent[h0].id);
+    assert_int_equal(bus->sent[h0 + i].len, bus->sent[h0].len);
+    assert_memory_equal(bus->sent[h0 + i].data, bus->sent[h0].data, bus->sent[h0].len);
+  }
+  assert_false(bench_rt_cycle_complete(rt));
+  double h[CANIO_MAX_SIGNALS] = {0};
+  inject(bus, tx, CANIO_MSG_CTRL_HEARTBEAT, h);
+  bench_rt_poll_bus(rt);
+  assert_true(bench_rt_cycle_complete(rt));
+  assert_true(rt->cmd.have_hb);
+  assert_int_equal((int)rt->counters.cycles_late, 0);
+}
+
+/* test_lockstep_answers' record: the frames received and the events. */
+static void lockstep_record(bench_rt_t *rt, const fake_bus_t *bus, bench_ring_t *events) {
+  /* every frame passed the receive checks in order: no counter jumps */
+  assert_int_equal((int)rt->rx.stats.ok, bus->n_in);
+  assert_int_equal((int)rt->rx.stats.counter_jump, 0);
+  assert_int_equal((int)rt->counters.foreign_frames, 0);
+  /* the latest frames received, oldest first */
+  bench_rx_note_t notes[BENCH_RX_NOTES];
+  assert_int_equal(bench_rt_rx_notes(rt, notes), BENCH_RX_NOTES);
+  assert_int_equal(notes[BENCH_RX_NOTES - 1].id, CANIO_ID_CTRL_HEARTBEAT); /* the handshake's */
+  assert_int_equal(notes[BENCH_RX_NOTES - 2].id, CANIO_ID_CTRL_HEARTBEAT);
+  assert_int_equal(notes[BENCH_RX_NOTES - 3].id, CANIO_ID_THRUSTER_CMD);
+  assert_true(fabs(notes[BENCH_RX_NOTES - 1].t_sim - 0.3) < 1e-9);
+
+  /* events: the first heartbeat (the handshake's) and one incomplete cycle */
+  bench_event_t e;
+  int first = 0, late = 0, start = -1, k = 0;
+  while (bench_ring_pop(events, &e)) {
+    if (e.kind == BENCH_EV_RUN_START && start < 0) start = k;
+    if (e.kind == BENCH_EV_CTRL_FIRST) {
+      first++;
+      assert_true(start == 0); /* the run starts with its handshake */
+    }
+    if (e.kind == BENCH_EV_CYCLE_LATE) {
+      late++;
+      assert_int_equal(e.a, (1 << CANIO_MSG_BE_CMD) | (1 << CANIO_MSG_THRUSTER_CMD) |
+                                (1 << CANIO_MSG_CTRL_HEARTBEAT));
+      assert_int_equal(e.b, (1 << CANIO_MSG_MS_CMD) | (1 << CANIO_MSG_RUDDER_CMD)); /* missing */
+    }
+    k++;
+  }
+  assert_int_equal(first, 1);
+  assert_int_equal(late, 1);
+}
+
 static void test_lockstep_answers(void **state) {
   (void)state;
   static fake_bus_t bus;
@@ -680,31 +747,8 @@ static void test_lockstep_answers(void **state) {
   int rs;
   double st;
 
-  /* the start handshake: RUN_STATE 0 at SIM_TIME 0, answered by the
-   * heartbeat alone (no command needed, none missing) */
-  bench_rt_hello(&rt, 0);
-  last_heartbeat(&bus, &rs, &st);
-  assert_int_equal(rs, 0);
-  assert_true(st == 0.0);
-  assert_false(bench_rt_cycle_complete(&rt));
-  /* its copies (the wall clock's 100 ms) are the same frame, alive counter
-   * and CRC too: how many went out changes no later frame */
-  int h0 = bus.n_sent - 1;
-  bench_rt_hello(&rt, 1);
-  bench_rt_hello(&rt, 1);
-  assert_int_equal(bus.n_sent, h0 + 3);
-  for (int i = 1; i <= 2; i++) {
-    assert_int_equal(bus.sent[h0 + i].id, bus.sent[h0].id);
-    assert_int_equal(bus.sent[h0 + i].len, bus.sent[h0].len);
-    assert_memory_equal(bus.sent[h0 + i].data, bus.sent[h0].data, bus.sent[h0].len);
-  }
-  assert_false(bench_rt_cycle_complete(&rt));
+  lockstep_handshake(&rt, &bus, &tx);
   double h[CANIO_MAX_SIGNALS] = {0};
-  inject(&bus, &tx, CANIO_MSG_CTRL_HEARTBEAT, h);
-  bench_rt_poll_bus(&rt);
-  assert_true(bench_rt_cycle_complete(&rt));
-  assert_true(rt.cmd.have_hb);
-  assert_int_equal((int)rt.counters.cycles_late, 0);
 
   /* cycle 1 (0.1 s): the answer to SIM_TIME 0 again is stale; nothing applied */
   run_cycle(&rt);
@@ -773,37 +817,7 @@ static void test_lockstep_answers(void **state) {
   assert_int_equal((int)rt.rx.stats.counter_stuck, 0);
   assert_int_equal((int)rt.counters.cycles_late, 1);
 
-  /* every frame passed the receive checks in order: no counter jumps */
-  assert_int_equal((int)rt.rx.stats.ok, bus.n_in);
-  assert_int_equal((int)rt.rx.stats.counter_jump, 0);
-  assert_int_equal((int)rt.counters.foreign_frames, 0);
-  /* the latest frames received, oldest first */
-  bench_rx_note_t notes[BENCH_RX_NOTES];
-  assert_int_equal(bench_rt_rx_notes(&rt, notes), BENCH_RX_NOTES);
-  assert_int_equal(notes[BENCH_RX_NOTES - 1].id, CANIO_ID_CTRL_HEARTBEAT); /* the handshake's */
-  assert_int_equal(notes[BENCH_RX_NOTES - 2].id, CANIO_ID_CTRL_HEARTBEAT);
-  assert_int_equal(notes[BENCH_RX_NOTES - 3].id, CANIO_ID_THRUSTER_CMD);
-  assert_true(fabs(notes[BENCH_RX_NOTES - 1].t_sim - 0.3) < 1e-9);
-
-  /* events: the first heartbeat (the handshake's) and one incomplete cycle */
-  bench_event_t e;
-  int first = 0, late = 0, start = -1, k = 0;
-  while (bench_ring_pop(&events, &e)) {
-    if (e.kind == BENCH_EV_RUN_START && start < 0) start = k;
-    if (e.kind == BENCH_EV_CTRL_FIRST) {
-      first++;
-      assert_true(start == 0); /* the run starts with its handshake */
-    }
-    if (e.kind == BENCH_EV_CYCLE_LATE) {
-      late++;
-      assert_int_equal(e.a, (1 << CANIO_MSG_BE_CMD) | (1 << CANIO_MSG_THRUSTER_CMD) |
-                                (1 << CANIO_MSG_CTRL_HEARTBEAT));
-      assert_int_equal(e.b, (1 << CANIO_MSG_MS_CMD) | (1 << CANIO_MSG_RUDDER_CMD)); /* missing */
-    }
-    k++;
-  }
-  assert_int_equal(first, 1);
-  assert_int_equal(late, 1);
+  lockstep_record(&rt, &bus, &events);
 }
 
 /* The IMU heading of a vehicle heading north, its noise straddling 0:

@@ -40,6 +40,56 @@ static void must_parse(const char *what, const char *buf, size_t n) {
   xmlFreeDoc(doc);
 }
 
+/* The two checks, their text fields from s, their numbers odd (x). */
+static void fill_checks(rpt_check_t checks[2], char **creqs, char *const s[NS], double x,
+                        const uint8_t *data, size_t size) {
+  memset(checks, 0, 2 * sizeof checks[0]);
+  for (int i = 0; i < 2; i++) {
+    checks[i].id = s[i];
+    checks[i].description = s[2 + i];
+    checks[i].kind = s[4];
+    checks[i].signal = s[5];
+    checks[i].expected = s[6];
+    checks[i].actual = s[7];
+    checks[i].verdict = (rpt_verdict_t)((size ? data[size - 1] : 0) % 4);
+    checks[i].has_t = 1;
+    checks[i].t_s = i ? x : 10.0;
+    checks[i].has_band = 1;
+    checks[i].band[0] = x;
+    checks[i].band[1] = 5.0;
+    checks[i].has_window = i;
+    checks[i].window[0] = 0.0;
+    checks[i].window[1] = x;
+    checks[i].requirements = creqs;
+    checks[i].n_requirements = (size_t)(2 - i);
+    checks[i].has_first = 1;
+    checks[i].first_t_s = i ? 1.0 : x;
+    checks[i].first_value = x;
+  }
+}
+
+/* Both writers' outputs of run must be well-formed XML. */
+static void check_outputs(const rpt_run_t *run, size_t size) {
+  char *buf = NULL;
+  size_t n = 0;
+  FILE *f = open_memstream(&buf, &n);
+  if (f) {
+    (void)rpt_write_junit(f, run, 1);
+    fclose(f);
+    must_parse("junit.xml", buf, n);
+    free(buf);
+  }
+  buf = NULL;
+  n = 0;
+  f = open_memstream(&buf, &n);
+  if (f) {
+    (void)rpt_write_html_at(f, run, 1, size % 2 ? "report.html" : NULL);
+    fclose(f);
+    must_parse("report.html", buf, n);
+    free(buf);
+  }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static int init;
   if (!init) {
@@ -71,29 +121,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
 
   char *creqs[2] = {s[24], s[25]};
   rpt_check_t checks[2];
-  memset(checks, 0, sizeof checks);
-  for (int i = 0; i < 2; i++) {
-    checks[i].id = s[i];
-    checks[i].description = s[2 + i];
-    checks[i].kind = s[4];
-    checks[i].signal = s[5];
-    checks[i].expected = s[6];
-    checks[i].actual = s[7];
-    checks[i].verdict = (rpt_verdict_t)((size ? data[size - 1] : 0) % 4);
-    checks[i].has_t = 1;
-    checks[i].t_s = i ? x : 10.0;
-    checks[i].has_band = 1;
-    checks[i].band[0] = x;
-    checks[i].band[1] = 5.0;
-    checks[i].has_window = i;
-    checks[i].window[0] = 0.0;
-    checks[i].window[1] = x;
-    checks[i].requirements = creqs;
-    checks[i].n_requirements = (size_t)(2 - i);
-    checks[i].has_first = 1;
-    checks[i].first_t_s = i ? 1.0 : x;
-    checks[i].first_value = x;
-  }
+  fill_checks(checks, creqs, s, x, data, size);
   checks[1].signal = s[15]; /* a column no standard plot shows: a plot of its own */
   rpt_fault_t faults[1] = {{s[8], 2.0, NAN}};
   rpt_event_t events[3] = {{1.0, s[9], 1, 2, s[10], s[26]},
@@ -161,24 +189,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   run.notes = notes;
   run.n_notes = 1;
 
-  char *buf = NULL;
-  size_t n = 0;
-  FILE *f = open_memstream(&buf, &n);
-  if (f) {
-    (void)rpt_write_junit(f, &run, 1);
-    fclose(f);
-    must_parse("junit.xml", buf, n);
-    free(buf);
-  }
-  buf = NULL;
-  n = 0;
-  f = open_memstream(&buf, &n);
-  if (f) {
-    (void)rpt_write_html_at(f, &run, 1, size % 2 ? "report.html" : NULL);
-    fclose(f);
-    must_parse("report.html", buf, n);
-    free(buf);
-  }
+  check_outputs(&run, size);
   free(text);
   return 0;
 }
