@@ -1,5 +1,5 @@
 # The bench as a Modbus TCP server (bench/MODBUS.md), on loopback.
-add_executable(test_modbus test_modbus.c)
+add_executable(test_modbus test_modbus.c test_modbus_rtu.c)
 target_link_libraries(test_modbus PRIVATE PkgConfig::MODBUS PkgConfig::CMOCKA hug_bench_io hug_warnings)
 target_compile_definitions(test_modbus PRIVATE HUGBENCH="$<TARGET_FILE:hugbench>")
 add_dependencies(test_modbus hugbench)

@@ -28,8 +28,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "../test_exec.h"
-
-#define MAP_VERSION 2 /* bench/MODBUS.md */
+#include "modbus_test.h"
 
 static pid_t g_pid;
 static int g_port;
@@ -57,7 +56,7 @@ static double mono(void) {
  * line "Modbus TCP server on 127.0.0.1:PORT", printed once the server
  * listens); with `rtu` (--modbus-rtu's argument) it serves RTU too, and its
  * line "Modbus RTU server on" is waited for as well. */
-static void start_bench_rtu(double secs, const char *rtu) {
+void start_bench_rtu(double secs, const char *rtu) {
   snprintf(g_dir, sizeof g_dir, "/tmp/hug-mb-XXXXXX");
   assert_non_null(mkdtemp(g_dir));
   int p[2];
@@ -155,7 +154,7 @@ static void start_bench_opt(double secs, const char *opt, const char *value) {
   g_extra[0] = g_extra[1] = NULL;
 }
 
-static int wait_bench(void) {
+int wait_bench(void) {
   int st;
   assert_int_equal(waitpid(g_pid, &st, 0), g_pid);
   g_pid = 0;
@@ -178,7 +177,7 @@ static int end_bench(void **state) {
   return 0;
 }
 
-static modbus_t *client(void) {
+modbus_t *client(void) {
   modbus_t *c = modbus_new_tcp("127.0.0.1", g_port);
   assert_non_null(c);
   modbus_set_response_timeout(c, 2, 0);
@@ -195,7 +194,7 @@ static double sim_time(modbus_t *c) {
 
 /* Polls (every 10 ms) until the simulated time passes t: the loop runs.
  * Returns the time read then. */
-static double wait_sim_time(modbus_t *c, double t, const char *what) {
+double wait_sim_time(modbus_t *c, double t, const char *what) {
   double end = mono() + WAIT_S, now;
   while ((now = sim_time(c)) <= t) {
     if (mono() > end)
@@ -206,7 +205,7 @@ static double wait_sim_time(modbus_t *c, double t, const char *what) {
 }
 
 /* Polls (every 10 ms) until discrete input `addr` reads `value`. */
-static void wait_input_bit(modbus_t *c, int addr, int value, const char *what) {
+void wait_input_bit(modbus_t *c, int addr, int value, const char *what) {
   double end = mono() + WAIT_S;
   uint8_t b = (uint8_t)!value;
   for (;;) {
@@ -218,7 +217,7 @@ static void wait_input_bit(modbus_t *c, int addr, int value, const char *what) {
   }
 }
 
-static char *slurp(const char *name) {
+char *slurp(const char *name) {
   char path[400];
   snprintf(path, sizeof path, "%s/run/%s", g_dir, name);
   FILE *f = fopen(path, "r");
@@ -230,7 +229,7 @@ static char *slurp(const char *name) {
   return buf;
 }
 
-static void cleanup(void) {
+void cleanup(void) {
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
   assert_int_equal(system(cmd), 0);
@@ -249,6 +248,36 @@ static void test_describe_write(void **state) {
   assert_string_equal(buf, "coil FAULT_LEAK on");
   assert_int_equal(mbio_describe_write(1999, 7, buf, sizeof buf), -1);
   assert_non_null(strstr(buf, "not in the map"));
+}
+
+/* test_registers' telemetry: every row before t_on has leak 0, every row
+ * from it on leak 1. */
+static void check_leak_rows(double t_on) {
+  const char *tel = slurp("telemetry.csv");
+  int col = -1, ci = 0;
+  for (const char *q = tel; *q && *q != '\n'; ci++) {
+    size_t n = strcspn(q, ",\n");
+    if (n == 4 && strncmp(q, "leak", 4) == 0) col = ci;
+    q += n;
+    if (*q == ',') q++;
+  }
+  assert_true(col > 0);
+  int before = 0, after = 0;
+  for (const char *row = strchr(tel, '\n'); row && row[1]; row = strchr(row + 1, '\n')) {
+    double tr = atof(row + 1);
+    const char *q = row + 1;
+    for (int j = 0; j < col; j++)
+      q = strchr(q, ',') + 1;
+    int leak = atoi(q);
+    if (tr < t_on - 1e-9) {
+      assert_int_equal(leak, 0);
+      before++;
+    } else {
+      assert_int_equal(leak, 1);
+      after++;
+    }
+  }
+  assert_true(before > 5 && after > 2);
 }
 
 /* Every kind of register, read and written; the writes take effect in the
@@ -347,31 +376,7 @@ static void test_registers(void **state) {
     fo--;
   double t_on = atof(fo);
   assert_true(t_on >= t_op - 1e-9 && t_on <= t_op + 0.0011);
-  const char *tel = slurp("telemetry.csv");
-  int col = -1, ci = 0;
-  for (const char *q = tel; *q && *q != '\n'; ci++) {
-    size_t n = strcspn(q, ",\n");
-    if (n == 4 && strncmp(q, "leak", 4) == 0) col = ci;
-    q += n;
-    if (*q == ',') q++;
-  }
-  assert_true(col > 0);
-  int before = 0, after = 0;
-  for (const char *row = strchr(tel, '\n'); row && row[1]; row = strchr(row + 1, '\n')) {
-    double tr = atof(row + 1);
-    const char *q = row + 1;
-    for (int j = 0; j < col; j++)
-      q = strchr(q, ',') + 1;
-    int leak = atoi(q);
-    if (tr < t_on - 1e-9) {
-      assert_int_equal(leak, 0);
-      before++;
-    } else {
-      assert_int_equal(leak, 1);
-      after++;
-    }
-  }
-  assert_true(before > 5 && after > 2);
+  check_leak_rows(t_on);
   const char *runj = slurp("run.json");
   assert_non_null(strstr(runj, "\"complete\": true"));
   double t_end = -1;
@@ -847,12 +852,12 @@ static void test_pause_limit(void **state) {
   cleanup();
 }
 
-static int have_mbpoll(void) {
+int have_mbpoll(void) {
   return system("command -v mbpoll >/dev/null 2>&1") == 0;
 }
 
 /* Runs `mbpoll ARGS` into out (its standard output and error); its status. */
-static int mbpoll(const char *args, char *out, size_t size) {
+int mbpoll(const char *args, char *out, size_t size) {
   char cmd[256];
   snprintf(cmd, sizeof cmd, "mbpoll %s 2>&1", args);
   FILE *f = popen(cmd, "r");
@@ -887,133 +892,6 @@ static void test_mbpoll(void **state) {
   assert_non_null(strstr(out, "Illegal data value"));
   kill(g_pid, SIGTERM);
   wait_bench();
-  cleanup();
-}
-
-/* ---- Modbus RTU over pseudo-terminals ---------------------------------------------------- */
-/* Two ptys joined by a copying thread (a null-modem cable: libmodbus opens a
- * device by its path, the bench one slave, the client the other).  The test
- * keeps both slaves open too, in raw mode, so the line stays up. */
-typedef struct {
-  int master[2], slave[2], stop[2];
-  char path[2][64];
-  pthread_t th;
-} cable_t;
-
-static void *cable_copy(void *arg) {
-  cable_t *c = arg;
-  for (;;) {
-    struct pollfd p[3] = {
-        {c->master[0], POLLIN, 0}, {c->master[1], POLLIN, 0}, {c->stop[0], POLLIN, 0}};
-    uint8_t buf[512];
-    if (poll(p, 3, -1) < 0) continue;
-    if (p[2].revents) return NULL;
-    for (int i = 0; i < 2; i++) {
-      ssize_t k = p[i].revents & POLLIN ? read(c->master[i], buf, sizeof buf) : 0;
-      if (k > 0 && write(c->master[1 - i], buf, (size_t)k) != k) return NULL;
-    }
-  }
-}
-
-static void cable_open(cable_t *c) {
-  for (int i = 0; i < 2; i++) {
-    struct termios t;
-    c->master[i] = posix_openpt(O_RDWR | O_NOCTTY);
-    assert_true(c->master[i] >= 0);
-    assert_true(grantpt(c->master[i]) == 0 && unlockpt(c->master[i]) == 0);
-    assert_non_null(ptsname(c->master[i]));
-    snprintf(c->path[i], sizeof c->path[i], "%s", ptsname(c->master[i]));
-    c->slave[i] = open(c->path[i], O_RDWR | O_NOCTTY);
-    assert_true(c->slave[i] >= 0);
-    assert_int_equal(tcgetattr(c->slave[i], &t), 0);
-    cfmakeraw(&t);
-    assert_int_equal(tcsetattr(c->slave[i], TCSANOW, &t), 0);
-  }
-  assert_int_equal(pipe(c->stop), 0);
-  assert_int_equal(pthread_create(&c->th, NULL, cable_copy, c), 0);
-}
-
-static void cable_close(cable_t *c) {
-  assert_int_equal(write(c->stop[1], "x", 1), 1);
-  pthread_join(c->th, NULL);
-  for (int i = 0; i < 2; i++) {
-    close(c->stop[i]);
-    close(c->slave[i]);
-    close(c->master[i]);
-  }
-}
-
-/* The map over RTU (19200 8E1, slave 1) beside TCP: reads, a write seen on
- * both, an exception; a request for slave 2 gets no answer and slave 1 is
- * served right after it; a broadcast write is applied and not answered. */
-static void test_rtu(void **state) {
-  (void)state;
-  cable_t cab;
-  char spec[96];
-  cable_open(&cab);
-  snprintf(spec, sizeof spec, "%s:19200:E:1", cab.path[0]);
-  start_bench_rtu(30, spec);
-  modbus_t *c = modbus_new_rtu(cab.path[1], 19200, 'E', 8, 1);
-  assert_non_null(c);
-  assert_int_equal(modbus_set_slave(c, 1), 0);
-  assert_int_equal(modbus_connect(c), 0);
-  modbus_set_response_timeout(c, 1, 0);
-  uint16_t r[40];
-  uint8_t b[20];
-  wait_sim_time(c, 0.5, "the loop over RTU");
-  /* input registers: map version, simulated time */
-  assert_int_equal(modbus_read_input_registers(c, 0, 36, r), 36);
-  assert_int_equal(r[0], MAP_VERSION);
-  double t = ((uint32_t)r[1] << 16 | r[2]) * 0.001;
-  assert_true(t > 0.5 && t < 10);
-  /* the leak coil: the alarm goes up, over RTU and over TCP */
-  assert_int_equal(modbus_write_bit(c, 10, 1), 1);
-  wait_input_bit(c, 0, 1, "the leak coil over RTU");
-  modbus_t *tcp = client();
-  assert_int_equal(modbus_read_input_bits(tcp, 0, 1, b), 1);
-  assert_int_equal(b[0], 1);
-  /* an address the map does not have: exception 2 */
-  errno = 0;
-  assert_int_equal(modbus_read_input_registers(c, 60, 1, r), -1);
-  assert_int_equal(errno, EMBXILADD);
-  /* slave 2: no answer; slave 1 right after it: served */
-  modbus_set_response_timeout(c, 0, 300000);
-  assert_int_equal(modbus_set_slave(c, 2), 0);
-  errno = 0;
-  assert_int_equal(modbus_read_input_registers(c, 0, 1, r), -1);
-  assert_int_equal(errno, ETIMEDOUT);
-  assert_int_equal(modbus_set_slave(c, 1), 0);
-  assert_int_equal(modbus_read_input_registers(c, 0, 1, r), 1);
-  assert_int_equal(r[0], MAP_VERSION);
-  /* a broadcast: coil 15 (IMU frame loss) on, applied, not answered */
-  uint8_t bc[] = {0x00, MODBUS_FC_WRITE_SINGLE_COIL, 0x00, 15, 0xFF, 0x00};
-  assert_true(modbus_send_raw_request(c, bc, sizeof bc) > 0);
-  uint8_t rsp[MODBUS_RTU_MAX_ADU_LENGTH];
-  errno = 0;
-  assert_int_equal(modbus_receive_confirmation(c, rsp), -1);
-  assert_int_equal(errno, ETIMEDOUT);
-  assert_int_equal(modbus_read_bits(tcp, 15, 1, b), 1);
-  assert_int_equal(b[0], 1);
-  /* Debian's mbpoll on the pty: the map version */
-  modbus_close(c); /* one client on the device at a time */
-  modbus_free(c);
-  if (have_mbpoll()) {
-    char args[128], out[4096] = "";
-    snprintf(args, sizeof args, "-m rtu -b 19200 -P even -a 1 -t 3 -r 1 -c 1 -1 %s", cab.path[1]);
-    assert_int_equal(mbpoll(args, out, sizeof out), 0);
-    char want[32];
-    snprintf(want, sizeof want, "[1]: \t%d\n", MAP_VERSION);
-    assert_non_null(strstr(out, want));
-  }
-  /* STOP over TCP; the RTU writes are in the record */
-  assert_int_equal(modbus_write_bit(tcp, 1, 1), 1);
-  modbus_close(tcp);
-  modbus_free(tcp);
-  assert_int_equal(wait_bench(), 0);
-  cable_close(&cab);
-  const char *ev = slurp("events.csv");
-  assert_non_null(strstr(ev, "operator:leak"));
-  assert_non_null(strstr(ev, ",operator,15,1,"));
   cleanup();
 }
 
