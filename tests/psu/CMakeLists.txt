@@ -2,7 +2,7 @@
 # files, the client against the simulated supply hugpsu
 # (fixtures/instruments) on a free port of 127.0.0.1 and over Modbus RTU on
 # pseudo-terminals, and Debian's mbpoll reading the same registers.
-hug_test(test_psu)
+hug_test(test_psu test_psu_rtu.c)
 target_link_libraries(test_psu PRIVATE Threads::Threads m)
 target_compile_definitions(test_psu PRIVATE HUG_PSU_PATH="$<TARGET_FILE:hugpsu>"
   HUG_MBPOLL="/usr/bin/mbpoll")

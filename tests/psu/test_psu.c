@@ -34,12 +34,12 @@
 
 #include "hug/bench_psu.h"
 #include "../test_exec.h"
+#include "psu_test.h"
 
-#define PSU_FILE HUG_SOURCE_DIR "/fixtures/instruments/psu-sim.yaml"
 #define V_TOL 0.006  /* V: half a count of 0.01 V, and float */
 #define A_TOL 0.0006 /* A: half a count of 0.001 A */
 
-static char g_dir[200]; /* scratch directory of this run */
+char g_dir[200]; /* scratch directory of this run */
 
 static pid_t g_live[8]; /* simulators started and not stopped yet (killed at the end) */
 
@@ -51,13 +51,13 @@ static void live(pid_t pid, int add) {
     }
 }
 
-static double mono(void) {
+double mono(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-static void sleep_s(double s) {
+void sleep_s(double s) {
   struct timespec ts = {(time_t)s, (long)((s - floor(s)) * 1e9)};
   nanosleep(&ts, NULL);
 }
@@ -75,13 +75,6 @@ static void scratch(char *buf, size_t n, const char *name) {
 }
 
 /* ---- the simulated supply ------------------------------------------------------------ */
-typedef struct {
-  pid_t pid;
-  unsigned port;  /* TCP */
-  char line[512]; /* its ready line */
-  char log[300];  /* its --log file */
-} sim_t;
-
 /* Reads one line from fd within timeout_s; 0 or -1. */
 static int read_line(int fd, char *buf, size_t n, double timeout_s) {
   size_t k = 0;
@@ -102,7 +95,7 @@ static int read_line(int fd, char *buf, size_t n, double timeout_s) {
 /* Starts hugpsu with `desc` and the extra arguments (NULL-terminated), on
  * a free port of 127.0.0.1 unless the extras say otherwise, and waits for
  * its ready line. */
-static void sim_start(sim_t *s, const char *desc, const char *const *extra) {
+void sim_start(sim_t *s, const char *desc, const char *const *extra) {
   const char *argv[24];
   int n = 0, pfd[2];
   static unsigned runs;
@@ -149,7 +142,7 @@ static void sim_start(sim_t *s, const char *desc, const char *const *extra) {
 }
 
 /* SIGTERM, and hugpsu must exit 0 within 3 s. */
-static void sim_stop(sim_t *s) {
+void sim_stop(sim_t *s) {
   int st = 0;
   double end = mono() + 3.0;
   pid_t r = 0;
@@ -166,7 +159,7 @@ static void sim_stop(sim_t *s) {
   assert_int_equal(WEXITSTATUS(st), 0);
 }
 
-static void load(const char *path, mbio_psu_desc_t *d) {
+void load(const char *path, mbio_psu_desc_t *d) {
   char err[512];
   int rc = mbio_psu_load(path, d, err, sizeof err);
   if (rc != MBIO_PSU_OK) fail_msg("%s", err);
@@ -183,18 +176,18 @@ static void open_sim(mbio_psu_t *psu, const sim_t *s, const char *desc_path) {
   if (rc != MBIO_PSU_OK) fail_msg("open: %s (%s)", err, mbio_psu_strerror(rc));
 }
 
-static void ok(mbio_psu_t *psu, int rc) {
+void ok(mbio_psu_t *psu, int rc) {
   if (rc != MBIO_PSU_OK) fail_msg("%s: %s", mbio_psu_strerror(rc), mbio_psu_last_error(psu));
 }
 
 /* The setpoints, then the output on. */
-static void switch_on(mbio_psu_t *psu, double volts, double amps) {
+void switch_on(mbio_psu_t *psu, double volts, double amps) {
   ok(psu, mbio_psu_set_voltage(psu, volts));
   ok(psu, mbio_psu_set_current_limit(psu, amps));
   ok(psu, mbio_psu_set_output(psu, 1));
 }
 
-static void expect_read(mbio_psu_t *psu, double volts, double amps) {
+void expect_read(mbio_psu_t *psu, double volts, double amps) {
   double v = -1, a = -1;
   ok(psu, mbio_psu_read(psu, &v, &a));
   if (fabs(v - volts) > V_TOL || fabs(a - amps) > A_TOL)
@@ -302,123 +295,129 @@ static void variant(const char *name, const char *from, const char *to, char *pa
   free(src);
 }
 
+/* The fixture broken one way each: the file's name, the text replaced and
+ * its replacement, the error expected and substrings of its message. */
+static const struct {
+  const char *name, *from, *to;
+  int rc;
+  const char *want[3]; /* substrings of the message */
+} bad_descriptions[] = {
+    {"unknown-key.yaml",
+     "slave_id: 1\n",
+     "slave_id: 1\nslave: 2\n",
+     MBIO_PSU_ESCHEMA,
+     {":8:1: field 'slave': ", "unknown key 'slave'", "slave_id"}},
+    {"duplicate-key.yaml",
+     "slave_id: 1\n",
+     "slave_id: 1\nslave_id: 2\n",
+     MBIO_PSU_ESCHEMA,
+     {":8:1: field 'slave_id': ", "given twice", NULL}},
+    {"unknown-reg-key.yaml",
+     "{kind: coil, address: 0}",
+     "{kind: coil, adress: 0}",
+     MBIO_PSU_ESCHEMA,
+     {":11:34: field 'functions.output.adress'", "unknown key 'adress'", "address"}},
+    {"bad-type.yaml",
+     "type: u16, scale: 0.01, unit: V}\n  current",
+     "type: u15, scale: 0.01, unit: V}\n  current",
+     MBIO_PSU_ESCHEMA,
+     {":12:55: field 'functions.voltage_setpoint.type'", "'u15' is not accepted",
+      "u16, s16, u32, s32 or f32"}},
+    {"overlap.yaml",
+     "current_limit:    {kind: holding, address: 1",
+     "current_limit:    {kind: holding, address: 0",
+     MBIO_PSU_ESCHEMA,
+     {":13:46: field 'functions.current_limit.address'", "holding 0 overlaps 'voltage_setpoint'",
+      NULL}},
+    {"overlap-32bit.yaml",
+     "measured_power:   {kind: input, address: 2",
+     "measured_power:   {kind: input, address: 1",
+     MBIO_PSU_ESCHEMA,
+     {"field 'functions.measured_power.address'", "input 1..2 overlaps 'measured_current'", NULL}},
+    {"missing-field.yaml",
+     "{kind: coil, address: 0}",
+     "{kind: coil}",
+     MBIO_PSU_ESCHEMA,
+     {":11:3: field 'functions.output.address'",
+      "required field is missing from 'functions.output'", NULL}},
+    {"missing-function.yaml",
+     "  measured_current: {kind: input, address: 1, type: u16, scale: 0.001, unit: A}\n",
+     "",
+     MBIO_PSU_ESCHEMA,
+     {"field 'functions.measured_current'", "required field is missing from 'functions'", NULL}},
+    {"no-word-order.yaml",
+     ", word_order: high_first",
+     "",
+     MBIO_PSU_ESCHEMA,
+     {"field 'functions.measured_power'", "'word_order' is missing", NULL}},
+    {"bad-number.yaml",
+     "scale: 0.001, unit: A}\n  measured_voltage",
+     "scale: lots, unit: A}\n  measured_voltage",
+     MBIO_PSU_ESCHEMA,
+     {"field 'functions.current_limit.scale'", "must be a number, got 'lots'", NULL}},
+    {"bad-port.yaml",
+     "port: 5020",
+     "port: http",
+     MBIO_PSU_ESCHEMA,
+     {":6:32: field 'transport.tcp.port'", "whole number", "'http'"}},
+    {"bad-unit.yaml",
+     "unit: W}",
+     "unit: mW}",
+     MBIO_PSU_ESCHEMA,
+     {"field 'functions.measured_power.unit'", "'mW' is not accepted", "in W"}},
+    {"setpoint-input.yaml",
+     "voltage_setpoint: {kind: holding",
+     "voltage_setpoint: {kind: input",
+     MBIO_PSU_ESCHEMA,
+     {"functions.voltage_setpoint.kind", "holding register", NULL}},
+    {"both-transports.yaml",
+     "  tcp: {host: 127.0.0.1, port: 5020}\n",
+     "  tcp: {host: 127.0.0.1, port: 5020}\n  rtu: {device: /dev/ttyS0, baud: 19200, parity: "
+     "even, data_bits: 8, stop_bits: 1}\n",
+     MBIO_PSU_ESCHEMA,
+     {"field 'transport'", "exactly one of 'tcp' or 'rtu'", NULL}},
+    {"bad-parity.yaml",
+     "  tcp: {host: 127.0.0.1, port: 5020}\n",
+     "  rtu: {device: /dev/ttyS0, baud: 19200, parity: evn, data_bits: 8, stop_bits: 1}\n",
+     MBIO_PSU_ESCHEMA,
+     {"field 'transport.rtu.parity'", "'evn' is not accepted", "none, even or odd"}},
+    {"bad-baud.yaml",
+     "  tcp: {host: 127.0.0.1, port: 5020}\n",
+     "  rtu: {device: /dev/ttyS0, baud: 19000, parity: even, data_bits: 8, stop_bits: 1}\n",
+     MBIO_PSU_ESCHEMA,
+     {"field 'transport.rtu.baud'", "19000", NULL}},
+    {"syntax.yaml",
+     "name: psu-sim\n",
+     "name: 'psu-sim\n",
+     MBIO_PSU_EPARSE,
+     {"YAML syntax error", NULL, NULL}},
+    {"format-2.yaml",
+     "format: 1",
+     "format: 2",
+     MBIO_PSU_ESCHEMA,
+     {":3:9: field 'format'", "format 2", NULL}},
+};
+
 static void test_bad_descriptions(void **state) {
-  static const struct {
-    const char *name, *from, *to;
-    int rc;
-    const char *want[3]; /* substrings of the message */
-  } k[] = {
-      {"unknown-key.yaml",
-       "slave_id: 1\n",
-       "slave_id: 1\nslave: 2\n",
-       MBIO_PSU_ESCHEMA,
-       {":8:1: field 'slave': ", "unknown key 'slave'", "slave_id"}},
-      {"duplicate-key.yaml",
-       "slave_id: 1\n",
-       "slave_id: 1\nslave_id: 2\n",
-       MBIO_PSU_ESCHEMA,
-       {":8:1: field 'slave_id': ", "given twice", NULL}},
-      {"unknown-reg-key.yaml",
-       "{kind: coil, address: 0}",
-       "{kind: coil, adress: 0}",
-       MBIO_PSU_ESCHEMA,
-       {":11:34: field 'functions.output.adress'", "unknown key 'adress'", "address"}},
-      {"bad-type.yaml",
-       "type: u16, scale: 0.01, unit: V}\n  current",
-       "type: u15, scale: 0.01, unit: V}\n  current",
-       MBIO_PSU_ESCHEMA,
-       {":12:55: field 'functions.voltage_setpoint.type'", "'u15' is not accepted",
-        "u16, s16, u32, s32 or f32"}},
-      {"overlap.yaml",
-       "current_limit:    {kind: holding, address: 1",
-       "current_limit:    {kind: holding, address: 0",
-       MBIO_PSU_ESCHEMA,
-       {":13:46: field 'functions.current_limit.address'", "holding 0 overlaps 'voltage_setpoint'",
-        NULL}},
-      {"overlap-32bit.yaml",
-       "measured_power:   {kind: input, address: 2",
-       "measured_power:   {kind: input, address: 1",
-       MBIO_PSU_ESCHEMA,
-       {"field 'functions.measured_power.address'", "input 1..2 overlaps 'measured_current'",
-        NULL}},
-      {"missing-field.yaml",
-       "{kind: coil, address: 0}",
-       "{kind: coil}",
-       MBIO_PSU_ESCHEMA,
-       {":11:3: field 'functions.output.address'",
-        "required field is missing from 'functions.output'", NULL}},
-      {"missing-function.yaml",
-       "  measured_current: {kind: input, address: 1, type: u16, scale: 0.001, unit: A}\n",
-       "",
-       MBIO_PSU_ESCHEMA,
-       {"field 'functions.measured_current'", "required field is missing from 'functions'", NULL}},
-      {"no-word-order.yaml",
-       ", word_order: high_first",
-       "",
-       MBIO_PSU_ESCHEMA,
-       {"field 'functions.measured_power'", "'word_order' is missing", NULL}},
-      {"bad-number.yaml",
-       "scale: 0.001, unit: A}\n  measured_voltage",
-       "scale: lots, unit: A}\n  measured_voltage",
-       MBIO_PSU_ESCHEMA,
-       {"field 'functions.current_limit.scale'", "must be a number, got 'lots'", NULL}},
-      {"bad-port.yaml",
-       "port: 5020",
-       "port: http",
-       MBIO_PSU_ESCHEMA,
-       {":6:32: field 'transport.tcp.port'", "whole number", "'http'"}},
-      {"bad-unit.yaml",
-       "unit: W}",
-       "unit: mW}",
-       MBIO_PSU_ESCHEMA,
-       {"field 'functions.measured_power.unit'", "'mW' is not accepted", "in W"}},
-      {"setpoint-input.yaml",
-       "voltage_setpoint: {kind: holding",
-       "voltage_setpoint: {kind: input",
-       MBIO_PSU_ESCHEMA,
-       {"functions.voltage_setpoint.kind", "holding register", NULL}},
-      {"both-transports.yaml",
-       "  tcp: {host: 127.0.0.1, port: 5020}\n",
-       "  tcp: {host: 127.0.0.1, port: 5020}\n  rtu: {device: /dev/ttyS0, baud: 19200, parity: "
-       "even, data_bits: 8, stop_bits: 1}\n",
-       MBIO_PSU_ESCHEMA,
-       {"field 'transport'", "exactly one of 'tcp' or 'rtu'", NULL}},
-      {"bad-parity.yaml",
-       "  tcp: {host: 127.0.0.1, port: 5020}\n",
-       "  rtu: {device: /dev/ttyS0, baud: 19200, parity: evn, data_bits: 8, stop_bits: 1}\n",
-       MBIO_PSU_ESCHEMA,
-       {"field 'transport.rtu.parity'", "'evn' is not accepted", "none, even or odd"}},
-      {"bad-baud.yaml",
-       "  tcp: {host: 127.0.0.1, port: 5020}\n",
-       "  rtu: {device: /dev/ttyS0, baud: 19000, parity: even, data_bits: 8, stop_bits: 1}\n",
-       MBIO_PSU_ESCHEMA,
-       {"field 'transport.rtu.baud'", "19000", NULL}},
-      {"syntax.yaml",
-       "name: psu-sim\n",
-       "name: 'psu-sim\n",
-       MBIO_PSU_EPARSE,
-       {"YAML syntax error", NULL, NULL}},
-      {"format-2.yaml",
-       "format: 1",
-       "format: 2",
-       MBIO_PSU_ESCHEMA,
-       {":3:9: field 'format'", "format 2", NULL}},
-  };
+  const size_t n = sizeof bad_descriptions / sizeof bad_descriptions[0];
   (void)state;
-  for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
+  for (size_t i = 0; i < n; i++) {
     char path[400], err[512];
     mbio_psu_desc_t d, before;
     int rc;
-    variant(k[i].name, k[i].from, k[i].to, path, sizeof path);
+    variant(bad_descriptions[i].name, bad_descriptions[i].from, bad_descriptions[i].to, path,
+            sizeof path);
     memset(&d, 0x5A, sizeof d);
     before = d;
     rc = mbio_psu_load(path, &d, err, sizeof err);
-    if (rc != k[i].rc) fail_msg("%s: rc %d (%s), expected %d", k[i].name, rc, err, k[i].rc);
+    if (rc != bad_descriptions[i].rc)
+      fail_msg("%s: rc %d (%s), expected %d", bad_descriptions[i].name, rc, err,
+               bad_descriptions[i].rc);
     if (strncmp(err, path, strlen(path)) != 0)
-      fail_msg("%s: '%s' does not name the file", k[i].name, err);
+      fail_msg("%s: '%s' does not name the file", bad_descriptions[i].name, err);
     for (int j = 0; j < 3; j++)
-      if (k[i].want[j] != NULL && strstr(err, k[i].want[j]) == NULL)
-        fail_msg("%s: '%s' lacks '%s'", k[i].name, err, k[i].want[j]);
+      if (bad_descriptions[i].want[j] != NULL && strstr(err, bad_descriptions[i].want[j]) == NULL)
+        fail_msg("%s: '%s' lacks '%s'", bad_descriptions[i].name, err, bad_descriptions[i].want[j]);
     assert_memory_equal(&d, &before, sizeof d); /* unchanged on error */
     print_message("  %s\n", err);
   }
@@ -553,7 +552,7 @@ static void test_brownout(void **state) {
 
 /* ---- mbpoll --------------------------------------------------------------------------- */
 /* Runs mbpoll with args; the values of its "[ref]: value" lines. */
-static int mbpoll(const char *args, double *v, int max) {
+int mbpoll(const char *args, double *v, int max) {
   char cmd[512], line[256];
   FILE *p;
   int n = 0;
@@ -925,159 +924,6 @@ static void test_no_supply(void **state) {
   print_message("  %s (%.3f s)\n", err, dt);
   /* and the calls on a closed supply */
   assert_int_equal(mbio_psu_set_output(&psu, 1), MBIO_PSU_EINVAL);
-}
-
-/* ---- Modbus RTU over pseudo-terminals ---------------------------------------------------- */
-/* One pty: the master (kept by the test) and the slave's path.  The test
- * also keeps the slave open, in raw mode, so that the line stays up (no
- * EIO on the master) whoever else opens and closes it. */
-typedef struct {
-  int master, slave;
-  char path[64];
-} pty_t;
-
-static void pty_open(pty_t *p) {
-  struct termios t;
-  const char *name;
-  p->master = posix_openpt(O_RDWR | O_NOCTTY);
-  assert_true(p->master >= 0);
-  assert_int_equal(grantpt(p->master), 0);
-  assert_int_equal(unlockpt(p->master), 0);
-  name = ptsname(p->master);
-  assert_non_null(name);
-  snprintf(p->path, sizeof p->path, "%s", name);
-  p->slave = open(p->path, O_RDWR | O_NOCTTY);
-  assert_true(p->slave >= 0);
-  assert_int_equal(tcgetattr(p->slave, &t), 0);
-  t.c_iflag &= ~(tcflag_t)(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL | IXON);
-  t.c_oflag &= ~(tcflag_t)OPOST;
-  t.c_lflag &= ~(tcflag_t)(ECHO | ECHONL | ICANON | ISIG | IEXTEN);
-  assert_int_equal(tcsetattr(p->slave, TCSANOW, &t), 0);
-}
-
-static void pty_close(pty_t *p) {
-  close(p->slave);
-  close(p->master);
-}
-
-/* The fixture's supply, on a serial line: 8 data bits, 1 stop bit. */
-static void rtu_desc(mbio_psu_desc_t *d, const char *device, unsigned baud, char parity) {
-  load(PSU_FILE, d);
-  d->transport = MBIO_PSU_RTU;
-  snprintf(d->device, sizeof d->device, "%s", device);
-  d->baud = baud;
-  d->parity = parity;
-  d->data_bits = 8;
-  d->stop_bits = 1;
-}
-
-/* The null-modem cable: copies bytes between two masters (what socat's
- * "pty,raw pty,raw" does) until stop[0] is readable. */
-typedef struct {
-  int a, b, stop;
-} relay_t;
-
-static void *relay(void *arg) {
-  relay_t *r = arg;
-  for (;;) {
-    struct pollfd p[3] = {{r->a, POLLIN, 0}, {r->b, POLLIN, 0}, {r->stop, POLLIN, 0}};
-    uint8_t buf[512];
-    if (poll(p, 3, -1) < 0) continue;
-    if (p[2].revents) break;
-    for (int i = 0; i < 2; i++) {
-      ssize_t k;
-      if (!(p[i].revents & POLLIN)) continue;
-      k = read(p[i].fd, buf, sizeof buf);
-      if (k > 0 && write(i == 0 ? r->b : r->a, buf, (size_t)k) != k) break;
-    }
-  }
-  return NULL;
-}
-
-static void test_rtu_over_pty(void **state) {
-  pty_t sup, cli;
-  relay_t r;
-  pthread_t th;
-  int stop[2];
-  sim_t s;
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
-  char err[MBIO_PSU_ERROR_MAX];
-  const char *extra[] = {"--rtu", NULL, "--load-ohms", "6", NULL};
-  (void)state;
-  pty_open(&sup);
-  pty_open(&cli);
-  assert_int_equal(pipe(stop), 0);
-  r.a = sup.master;
-  r.b = cli.master;
-  r.stop = stop[0];
-  assert_int_equal(pthread_create(&th, NULL, relay, &r), 0);
-  extra[1] = sup.path;
-  sim_start(&s, PSU_FILE, extra);
-  assert_non_null(strstr(s.line, "Modbus RTU 19200 8E1, slave 1"));
-  rtu_desc(&d, cli.path, 19200, 'E');
-  if (mbio_psu_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) fail_msg("RTU open: %s", err);
-  switch_on(&psu, 24.0, 2.0);
-  expect_read(&psu, 12.0, 2.0); /* 6 ohm: constant current */
-  /* noise on the line (a truncated frame, a bad CRC): ignored, the next
-   * request is served.  Each is followed by 50 ms of silence: on a serial
-   * line silence ends a frame (hugpsu: 3.5 characters, at least 5 ms), so
-   * these pauses are what makes them two frames, not a wait for anything
-   * (longer ones on a loaded machine change nothing) */
-  assert_int_equal(write(sup.master, "\x01\x03\x00", 3), 3);
-  sleep_s(0.05);
-  assert_int_equal(write(sup.master, "\x01\x03\x00\x00\x00\x02\x00\x00", 8), 8);
-  sleep_s(0.05);
-  ok(&psu, mbio_psu_set_output(&psu, 0));
-  expect_read(&psu, 0.0, 0.0);
-  /* another slave address on the line: nobody answers */
-  {
-    mbio_psu_t none;
-    double t0 = mono();
-    mbio_psu_close(&psu); /* one open per serial device */
-    d.slave_id = 2;
-    d.response_timeout = 0.2;
-    assert_int_equal(mbio_psu_open(&none, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
-    assert_true(mono() - t0 < 1.0);
-    assert_non_null(strstr(err, "no response within 0.2 s"));
-    print_message("  %s\n", err);
-  }
-  if (access(HUG_MBPOLL, X_OK) == 0) {
-    char args[256];
-    double v[4];
-    snprintf(args, sizeof args, "-m rtu -b 19200 -P even -a 1 -0 -t 4 -r 0 -c 2 -1 %s", cli.path);
-    assert_int_equal(mbpoll(args, v, 4), 2);
-    assert_true(v[0] == 2400 && v[1] == 2000);
-  }
-  sim_stop(&s);
-  assert_int_equal(write(stop[1], "x", 1), 1);
-  pthread_join(th, NULL);
-  close(stop[0]);
-  close(stop[1]);
-  pty_close(&sup);
-  pty_close(&cli);
-}
-
-static void test_rtu_no_supply(void **state) {
-  pty_t p;
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
-  char err[MBIO_PSU_ERROR_MAX];
-  double t0, dt;
-  (void)state;
-  pty_open(&p); /* a line with nothing on the other end */
-  rtu_desc(&d, p.path, 9600, 'N');
-  t0 = mono();
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
-  dt = mono() - t0;
-  assert_non_null(strstr(err, p.path));
-  assert_true(dt < d.response_timeout + 0.5);
-  print_message("  %s (%.3f s)\n", err, dt);
-  /* a device that does not exist */
-  snprintf(d.device, sizeof d.device, "%s/no-such-tty", g_dir);
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ECONNECT);
-  assert_non_null(strstr(err, "no-such-tty"));
-  pty_close(&p);
 }
 
 static int setup(void **state) {
