@@ -1,7 +1,7 @@
 # The reference controller (fixtures/controller).
 
 # Its logic, with synthetic frames: no CAN interface.
-hug_test(test_controller)
+hug_test(test_controller test_controller_frames.c test_controller_mission.c)
 target_link_libraries(test_controller PRIVATE hug_refctl)
 
 # The program's command line: exit 0 (--help), 2 (bad command line),

@@ -15,31 +15,10 @@
 
 #include "hug/can_io.h"
 #include "refctl.h"
-
-#define DEGR (3.14159265358979323846 / 180.0)
+#include "controller_test.h"
 
 /* ---- a fake bench ------------------------------------------------------------------ */
-typedef struct {
-  refctl_t r;
-  canio_tx_t tx; /* the bench's sensor frames */
-  canio_rx_t rx; /* the bench's receiver of the controller's commands */
-  double t;      /* s */
-  /* the plant as the fake bench reports it */
-  double depth, pitch, heading, roll, q, yaw_rate; /* m, deg, deg/s */
-  double volume, rate;                             /* cc, cc/s */
-  int depth_valid, send_depth, corrupt_depth, leak;
-  double altitude; /* m; < 0: no bottom lock */
-  int gps_fix;
-  int run_state;
-  /* the latest commands, decoded */
-  double ballast_cc, shifter_mm, rudder_deg, rpm;
-  int mode, state, faults, hb_counter;
-  double echo;   /* CTRL_HEARTBEAT.SIM_TIME_ECHO */
-  int frames_ok; /* frames of the latest step that passed the bench's checks */
-  uint32_t ids[REFCTL_N_OUT];
-} bench_t;
-
-static void bench_init(bench_t *b, const refctl_config_t *cfg) {
+void bench_init(bench_t *b, const refctl_config_t *cfg) {
   memset(b, 0, sizeof *b);
   assert_int_equal(refctl_init(&b->r, cfg), REFCTL_OK);
   canio_tx_init(&b->tx);
@@ -52,7 +31,7 @@ static void bench_init(bench_t *b, const refctl_config_t *cfg) {
   b->run_state = 1;
 }
 
-static void make(bench_t *b, int msg, const double *v, canio_frame_t *f) {
+void make(bench_t *b, int msg, const double *v, canio_frame_t *f) {
   assert_int_equal(canio_tx_encode(&b->tx, msg, v, f), CANIO_OK);
 }
 
@@ -94,7 +73,7 @@ static void send_be(bench_t *b) {
   feed(b, CANIO_MSG_BE_STATUS, v);
 }
 
-static void send_hb(bench_t *b) {
+void send_hb(bench_t *b) {
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_BENCH_HEARTBEAT_RUN_STATE] = b->run_state;
   v[CANIO_SIG_BENCH_HEARTBEAT_SIM_TIME] = b->t;
@@ -118,8 +97,8 @@ static void send_others(bench_t *b) {
 
 /* A MISSION_CMD as the bench sends it (values in the table's units);
  * returns what refctl_on_frame returns. */
-static int send_mission(bench_t *b, int command, unsigned fields, double heading, double depth,
-                        double angle) {
+int send_mission(bench_t *b, int command, unsigned fields, double heading, double depth,
+                 double angle) {
   double v[CANIO_MAX_SIGNALS] = {0};
   v[CANIO_SIG_MISSION_CMD_COMMAND] = command;
   v[CANIO_SIG_MISSION_CMD_FIELDS] = fields;
@@ -131,7 +110,7 @@ static int send_mission(bench_t *b, int command, unsigned fields, double heading
 
 /* Decodes the step's output on the bench side. */
 /* The bench side takes the n frames a step (or a hello) produced. */
-static void take_frames(bench_t *b, const canio_frame_t *out, int n) {
+void take_frames(bench_t *b, const canio_frame_t *out, int n) {
   b->frames_ok = 0;
   for (int i = 0; i < n; i++) {
     double v[CANIO_MAX_SIGNALS];
@@ -165,13 +144,13 @@ static void take_frames(bench_t *b, const canio_frame_t *out, int n) {
   }
 }
 
-static void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
+void take_commands(bench_t *b, const canio_frame_t out[REFCTL_N_OUT]) {
   take_frames(b, out, REFCTL_N_OUT);
 }
 
 /* One lockstep control cycle of 100 ms: the sensor frames, the heartbeat at
  * the end of the cycle, then the step at that time. */
-static void cycle(bench_t *b) {
+void cycle(bench_t *b) {
   b->t += 0.1;
   if (b->send_depth) send_depth(b);
   send_attitude(b);
@@ -183,18 +162,18 @@ static void cycle(bench_t *b) {
   take_commands(b, out);
 }
 
-static void cycles(bench_t *b, int n) {
+void cycles(bench_t *b, int n) {
   for (int i = 0; i < n; i++)
     cycle(b);
 }
 
-static refctl_config_t glide_cfg(void) {
+refctl_config_t glide_cfg(void) {
   refctl_config_t c;
   refctl_config_default(&c, REFCTL_MODE_GLIDE);
   return c;
 }
 
-static void assert_surfacing(const bench_t *b) {
+void assert_surfacing(const bench_t *b) {
   assert_true(fabs(b->ballast_cc - 450.0) < 0.05);
   assert_true(fabs(b->rpm) < 0.5);
   assert_true(b->shifter_mm < -99.0); /* full aft: nose up */
@@ -342,7 +321,7 @@ static void test_shifter_pi(void **state) {
 
 /* Drives the descent with a depth ramp at `speed` m/s from `from`, until the
  * turn or `until`.  Returns the depth at which the turn came (or -1). */
-static double ramp_until_turn(bench_t *b, double from, double speed, double until) {
+double ramp_until_turn(bench_t *b, double from, double speed, double until) {
   b->depth = from;
   while (b->depth < until) {
     b->depth += speed * 0.1;
@@ -582,7 +561,7 @@ static void test_thruster_depth_hold(void **state) {
   assert_true(b.shifter_mm < 0.0);
 }
 
-static void start_diving(bench_t *b, refctl_mode_t mission, double depth) {
+void start_diving(bench_t *b, refctl_mode_t mission, double depth) {
   refctl_config_t c;
   refctl_config_default(&c, mission);
   bench_init(b, &c);
@@ -593,7 +572,7 @@ static void start_diving(bench_t *b, refctl_mode_t mission, double depth) {
                    mission == REFCTL_MODE_THRUSTER ? REFCTL_ST_LEVEL : REFCTL_ST_DESCEND);
 }
 
-static void assert_aborted(const bench_t *b, unsigned fault) {
+void assert_aborted(const bench_t *b, unsigned fault) {
   assert_int_equal(refctl_state(&b->r), REFCTL_ST_SAFE);
   assert_int_equal(refctl_result(&b->r), REFCTL_ABORTED);
   assert_int_equal(b->mode, REFCTL_MODE_ABORT);
@@ -814,438 +793,6 @@ static void test_bad_frames_counted_and_ignored(void **state) {
   cycles(&b, 3);
   assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
   assert_int_equal(refctl_on_frame(&b.r, NULL, b.t), REFCTL_EINVAL);
-}
-
-/* Five frames per step, in order, heartbeat last; all pass the bench's
- * checks; every counter advances by one per step. */
-static void test_output_frames(void **state) {
-  (void)state;
-  static bench_t b;
-  refctl_config_t c = glide_cfg();
-  bench_init(&b, &c);
-  static const uint32_t ids[REFCTL_N_OUT] = {CANIO_ID_BE_CMD, CANIO_ID_MS_CMD, CANIO_ID_RUDDER_CMD,
-                                             CANIO_ID_THRUSTER_CMD, CANIO_ID_CTRL_HEARTBEAT};
-  int prev = -1;
-  for (int k = 0; k < 40; k++) {
-    cycle(&b);
-    assert_int_equal(b.frames_ok, REFCTL_N_OUT);
-    for (int i = 0; i < REFCTL_N_OUT; i++)
-      assert_int_equal(b.ids[i], ids[i]);
-    if (prev >= 0) assert_int_equal(b.hb_counter, (prev + 1) & 0x0F);
-    prev = b.hb_counter;
-    assert_true(fabs(b.echo - b.t) < 1e-6); /* the step answers the cycle's heartbeat */
-  }
-  const canio_rx_stats_t *st = &b.rx.stats;
-  assert_int_equal(st->ok, 40 * REFCTL_N_OUT);
-  assert_int_equal(st->bad_crc + st->counter_stuck + st->counter_jump + st->out_of_range, 0);
-  assert_int_equal(refctl_counters(&b.r)->steps, 40);
-  /* the signal path: safe frames, same order, counters continue */
-  canio_frame_t out[REFCTL_N_OUT];
-  assert_int_equal(refctl_safe_frames(&b.r, out), REFCTL_N_OUT);
-  take_commands(&b, out);
-  assert_int_equal(b.frames_ok, REFCTL_N_OUT);
-  assert_int_equal(b.hb_counter, (prev + 1) & 0x0F);
-  assert_int_equal(b.state, REFCTL_ST_SAFE); /* no fault bit */
-  assert_int_equal(b.mode, REFCTL_MODE_SURFACE);
-  assert_surfacing(&b);
-}
-
-/* The lockstep start handshake: a waiting heartbeat (RUN_STATE 0) is
- * answered with CTRL_HEARTBEAT alone, echoing its SIM_TIME, and no step
- * runs; the first running heartbeat then steps.  Before any heartbeat the
- * echo is 0 (real time). */
-static void test_hello_handshake(void **state) {
-  (void)state;
-  static bench_t b;
-  refctl_config_t c = glide_cfg();
-  bench_init(&b, &c);
-  canio_frame_t out[REFCTL_N_OUT];
-  assert_int_equal(refctl_hello(NULL, out), REFCTL_EINVAL);
-  assert_int_equal(refctl_hello(&b.r, out), 1); /* before any heartbeat: echo 0 */
-  take_frames(&b, out, 1);
-  assert_int_equal(b.frames_ok, 1);
-  assert_int_equal(b.ids[0], CANIO_ID_CTRL_HEARTBEAT);
-  assert_true(b.echo == 0.0);
-  assert_int_equal(b.state, REFCTL_ST_INIT);
-  b.run_state = 0;
-  for (int k = 0; k < 3; k++) { /* three waiting heartbeats at SIM_TIME 0 */
-    send_hb(&b);
-    assert_int_equal(refctl_hello(&b.r, out), 1);
-    take_frames(&b, out, 1);
-    assert_int_equal(b.frames_ok, 1);
-    assert_true(b.echo == 0.0);
-  }
-  assert_int_equal(refctl_counters(&b.r)->steps, 0);
-  assert_int_equal(refctl_counters(&b.r)->hellos, 4);
-  assert_int_equal(b.rx.stats.counter_jump + b.rx.stats.counter_stuck, 0);
-  b.run_state = 1;
-  cycle(&b);
-  assert_int_equal(refctl_counters(&b.r)->steps, 1);
-  assert_true(fabs(b.echo - 0.1) < 1e-9);
-  assert_int_equal(b.frames_ok, REFCTL_N_OUT);
-  /* a step before any heartbeat (real time) answers SIM_TIME 0 */
-  static bench_t rt;
-  bench_init(&rt, &c);
-  assert_int_equal(refctl_step(&rt.r, 0.1, out), REFCTL_N_OUT);
-  take_commands(&rt, out);
-  assert_true(rt.echo == 0.0);
-}
-
-/* The number of waiting heartbeats a controller happens to see never
- * changes what it computes: two controllers, the same cycles, one of them
- * also handed waiting heartbeats (at the start, and again mid-dive as after
- * a restart of the bench's wait), command the same, step for step. */
-static void test_waiting_heartbeats_change_nothing(void **state) {
-  (void)state;
-  static bench_t a, w;
-  refctl_config_t c = glide_cfg();
-  bench_init(&a, &c);
-  bench_init(&w, &c);
-  canio_frame_t out[REFCTL_N_OUT];
-  for (int k = 0; k < 600; k++) {
-    int waits = k == 0 ? 5 : k == 300 ? 2 : 0;
-    for (int i = 0; i < waits; i++) { /* the waiting heartbeats, at the current SIM_TIME */
-      w.run_state = 0;
-      send_hb(&w);
-      assert_int_equal(refctl_hello(&w.r, out), 1);
-      w.run_state = 1;
-    }
-    /* the same plant for both (a depth ramp, a pitch wobble) */
-    a.depth = w.depth = 0.3 + 0.25 * k;
-    a.pitch = w.pitch = -25.0 + 3.0 * sin(0.05 * k);
-    a.q = w.q = 0.15 * cos(0.05 * k);
-    a.volume = w.volume = k < 40 ? 450.0 - 22.5 * k : -450.0;
-    cycle(&a);
-    cycle(&w);
-    const refctl_view_t *va = refctl_view(&a.r), *vw = refctl_view(&w.r);
-    assert_true(va->cmd_ballast == vw->cmd_ballast && va->cmd_shifter == vw->cmd_shifter);
-    assert_true(va->cmd_rudder == vw->cmd_rudder && va->cmd_rpm == vw->cmd_rpm);
-    assert_true(va->ms_integral == vw->ms_integral && va->vz == vw->vz);
-    assert_int_equal(va->state, vw->state);
-    assert_true(a.ballast_cc == w.ballast_cc && a.shifter_mm == w.shifter_mm && a.echo == w.echo);
-    assert_int_equal(a.state, w.state);
-  }
-  assert_int_equal(refctl_state(&a.r), REFCTL_ST_TURN); /* it got somewhere */
-  assert_int_equal(refctl_counters(&a.r)->steps, refctl_counters(&w.r)->steps);
-  assert_int_equal(refctl_counters(&w.r)->hellos, 7);
-}
-
-/* --duration: the glide gives up (surfacing, safe without faults); the
- * thruster mission completes. */
-static void test_duration(void **state) {
-  (void)state;
-  static bench_t b;
-  refctl_config_t c = glide_cfg();
-  c.duration = 5.0;
-  bench_init(&b, &c);
-  cycles(&b, 45);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
-  cycles(&b, 10);
-  assert_int_equal(refctl_result(&b.r), REFCTL_GAVE_UP);
-  assert_int_equal(b.state, REFCTL_ST_SAFE);
-  assert_int_equal(b.mode, REFCTL_MODE_SURFACE);
-  assert_int_equal(b.faults, 0);
-  assert_surfacing(&b);
-  refctl_config_default(&c, REFCTL_MODE_THRUSTER);
-  c.duration = 5.0;
-  bench_init(&b, &c);
-  cycles(&b, 60);
-  assert_int_equal(refctl_result(&b.r), REFCTL_COMPLETE);
-  assert_int_equal(b.state, REFCTL_ST_DONE);
-  assert_true(fabs(b.rpm) < 0.5);
-}
-
-/* A depth that never comes after the bench started: abort after 1 s. */
-static void test_no_depth_at_start(void **state) {
-  (void)state;
-  static bench_t b;
-  refctl_config_t c = glide_cfg();
-  bench_init(&b, &c);
-  b.send_depth = 0;
-  cycles(&b, 10);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_INIT);
-  cycles(&b, 2);
-  assert_aborted(&b, REFCTL_FAULT_DEPTH_LOST);
-}
-
-/* ---- mission commands (MISSION_CMD) ----------------------------------------------------- */
-/* SET with HEADING: the heading setpoint changes at once (the next step's
- * rudder); the repetitions change nothing more. */
-static void test_mission_heading(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 30.0);
-  assert_true(fabs(b.rudder_deg) < 0.01); /* on 90 deg */
-  for (int i = 0; i < 3; i++)
-    assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_HEADING, 100.0, 0, 0),
-                     CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->heading_sp / DEGR - 100.0) < 1e-9);
-  assert_true(fabs(b.rudder_deg - 10.0) < 0.05); /* 10 deg below the setpoint */
-  assert_int_equal(refctl_counters(&b.r)->mission_cmds, 3);
-  assert_int_equal(refctl_counters(&b.r)->mission_cmds_rejected, 0);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
-  assert_int_equal(b.faults, 0);
-}
-
-/* Fields not flagged in FIELDS are ignored, whatever they carry; COMMAND 0
- * (none) and a SET with no field change nothing either. */
-static void test_mission_fields_not_flagged(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 30.0);
-  const refctl_config_t *c = &b.r.cfg;
-  double pitch_sp = refctl_view(&b.r)->pitch_sp;
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_HEADING, 120.0, 50.0, 20.0),
-                   CANIO_MSG_MISSION_CMD);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_NONE, 0x07, 200.0, 60.0, 25.0),
-                   CANIO_MSG_MISSION_CMD);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, 0, 200.0, 60.0, 25.0), CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  assert_true(fabs(c->heading / DEGR - 120.0) < 1e-9);
-  assert_true(fabs(c->target_depth - 200.0) < 1e-9);
-  assert_true(fabs(c->max_depth - 210.0) < 1e-9);
-  assert_true(fabs(c->path_angle / DEGR - 35.0) < 1e-9);
-  assert_true(fabs(refctl_view(&b.r)->pitch_sp - pitch_sp) < 1e-12);
-  /* the other way round: the depth flagged, not the heading */
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0.0, 150.0, 0.0),
-                   CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  assert_true(fabs(c->heading / DEGR - 120.0) < 1e-9);
-  assert_true(fabs(c->target_depth - 150.0) < 1e-9);
-  assert_true(fabs(c->path_angle / DEGR - 35.0) < 1e-9);
-  assert_int_equal(refctl_counters(&b.r)->mission_cmds, 4);
-}
-
-/* Refused as a whole and counted: values the mission cannot take, a
- * reserved FIELDS bit (3: RPM, not in the message), an unknown COMMAND.
- * Frames that fail the receive checks (bad CRC, a value outside its signal's
- * range) are rejected before, counted by kind and by message. */
-static void test_mission_rejected(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 30.0);
-  const refctl_config_t *c = &b.r.cfg;
-  const refctl_counters_t *cn = refctl_counters(&b.r);
-  const unsigned all = REFCTL_FIELD_HEADING | REFCTL_FIELD_TARGET_DEPTH | REFCTL_FIELD_PATH_ANGLE;
-  /* one bad field refuses the good ones with it */
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 700.0, 30.0), REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 0.0, 30.0), REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, all, 180.0, 100.0, 0.5), REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_HEADING | 0x08u, 180.0, 0, 0),
-                   REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, 7, 0, 0, 0, 0), REFCTL_ECOMMAND);
-  assert_int_equal(cn->mission_cmds_rejected, 5);
-  assert_int_equal(cn->mission_cmds, 0);
-  cycle(&b);
-  assert_int_equal(b.faults, 0); /* a refused command is no bad frame */
-  /* bad CRC */
-  double v[CANIO_MAX_SIGNALS] = {0};
-  v[CANIO_SIG_MISSION_CMD_COMMAND] = REFCTL_CMD_SET;
-  v[CANIO_SIG_MISSION_CMD_FIELDS] = REFCTL_FIELD_HEADING;
-  v[CANIO_SIG_MISSION_CMD_HEADING] = 180.0;
-  canio_frame_t f;
-  make(&b, CANIO_MSG_MISSION_CMD, v, &f);
-  f.data[0] ^= 0x21;
-  uint32_t crc0 = refctl_rx_stats(&b.r)->bad_crc, range0 = refctl_rx_stats(&b.r)->out_of_range;
-  assert_int_equal(refctl_on_frame(&b.r, &f, b.t), REFCTL_EREJECT);
-  /* heading raw 36000 = 360.00 deg: outside the signal's range, CRC right */
-  make(&b, CANIO_MSG_MISSION_CMD, v, &f);
-  canio_set_raw(f.data,
-                &canio_messages[CANIO_MSG_MISSION_CMD].signals[CANIO_SIG_MISSION_CMD_HEADING],
-                36000u);
-  f.data[0] = canio_e2e_crc(f.id, f.data, f.len);
-  assert_int_equal(refctl_on_frame(&b.r, &f, b.t), REFCTL_EREJECT);
-  assert_int_equal(refctl_rx_stats(&b.r)->bad_crc - crc0, 1);
-  assert_int_equal(refctl_rx_stats(&b.r)->out_of_range - range0, 1);
-  assert_int_equal(cn->rejected[CANIO_MSG_MISSION_CMD], 2);
-  assert_int_equal(cn->mission_cmds_rejected, 5);
-  cycle(&b);
-  assert_true((unsigned)b.faults & REFCTL_FAULT_BAD_FRAMES); /* live, as any bad frame */
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
-  assert_true(fabs(c->heading / DEGR - 90.0) < 1e-9);
-  assert_true(fabs(c->target_depth - 200.0) < 1e-9);
-  assert_true(fabs(c->path_angle / DEGR - 35.0) < 1e-9);
-  /* an explicit max depth: no command moves it, a target at or beyond it is refused */
-  refctl_config_t e = glide_cfg();
-  e.max_depth = 150.0;
-  e.max_depth_auto = 0;
-  bench_init(&b, &e);
-  cycles(&b, 2);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 150.0, 0),
-                   REFCTL_ECOMMAND);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 145.0, 0),
-                   CANIO_MSG_MISSION_CMD);
-  assert_true(fabs(b.r.cfg.target_depth - 145.0) < 1e-9);
-  assert_true(fabs(b.r.cfg.max_depth - 150.0) < 1e-9);
-}
-
-/* SURFACE: state surfacing, MODE surface, no fault; buoyant, thruster off;
- * the dive pitch held while still heavy, then the climb; at the surface
- * done (mission complete).  RESUME: a new descent. */
-static void test_mission_surface_resume(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_HYBRID, 50.0);
-  assert_true(fabs(b.rpm - 2000.0) < 0.5);
-  for (int i = 0; i < 3; i++)
-    assert_int_equal(send_mission(&b, REFCTL_CMD_SURFACE, 0, 0, 0, 0), CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_SURFACING);
-  assert_int_equal(b.state, REFCTL_ST_SURFACING); /* no fault bit */
-  assert_int_equal(b.mode, REFCTL_MODE_SURFACE);
-  assert_int_equal(b.faults, 0);
-  assert_int_equal(refctl_faults(&b.r), 0);
-  assert_int_equal(refctl_result(&b.r), REFCTL_RUNNING);
-  assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
-  assert_true(fabs(b.rpm) < 0.5);
-  const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->pitch_sp / DEGR + (35.0 - 0.70)) < 1e-9); /* heavy: the dive pitch */
-  /* through neutral: climb */
-  b.volume = 5.0;
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_SURFACING);
-  assert_true(fabs(v->pitch_sp / DEGR - (35.0 - 0.70)) < 1e-9);
-  while (b.depth > 0.5 && refctl_state(&b.r) == REFCTL_ST_SURFACING) {
-    b.depth -= 0.5;
-    cycle(&b);
-    assert_int_equal(b.faults, 0);
-  }
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DONE);
-  assert_int_equal(b.state, REFCTL_ST_DONE);
-  assert_int_equal(b.mode, REFCTL_MODE_SURFACE);
-  assert_int_equal(refctl_result(&b.r), REFCTL_COMPLETE);
-  /* the interrupted cycle is not counted */
-  assert_int_equal(refctl_cycles_done(&b.r), 0);
-  /* a late repetition: nothing */
-  send_mission(&b, REFCTL_CMD_SURFACE, 0, 0, 0, 0);
-  cycles(&b, 10);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DONE);
-  assert_true(fabs(b.ballast_cc - 450.0) < 0.05 && fabs(b.rpm) < 0.5);
-  for (int i = 0; i < 3; i++)
-    assert_int_equal(send_mission(&b, REFCTL_CMD_RESUME, 0, 0, 0, 0), CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
-  assert_int_equal(b.mode, REFCTL_MODE_HYBRID);
-  assert_int_equal(refctl_result(&b.r), REFCTL_RUNNING);
-  assert_true(fabs(b.ballast_cc + 450.0) < 0.05);
-  assert_true(fabs(b.rpm - 2000.0) < 0.5);
-  /* RESUME without a SURFACE before it: nothing to resume */
-  send_mission(&b, REFCTL_CMD_RESUME, 0, 0, 0, 0);
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_DESCEND);
-  assert_int_equal(refctl_counters(&b.r)->mission_cmds, 8);
-}
-
-/* A safety abort stays an abort: SURFACE and RESUME do not leave it. */
-static void test_mission_after_abort(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 50.0);
-  b.leak = 1;
-  cycle(&b);
-  assert_aborted(&b, REFCTL_FAULT_LEAK);
-  send_mission(&b, REFCTL_CMD_SURFACE, 0, 0, 0, 0);
-  cycle(&b);
-  send_mission(&b, REFCTL_CMD_RESUME, 0, 0, 0, 0);
-  cycle(&b);
-  assert_aborted(&b, REFCTL_FAULT_LEAK);
-}
-
-/* A glide that receives a new target depth turns at it: the turn comes at
- * the new target less the predicted overshoot and the aim; the defaulted max
- * depth follows (target + 10 m). */
-static void test_mission_glide_new_target(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 0.5);
-  assert_true(ramp_until_turn(&b, 0.5, 0.5, 20.0) < 0.0);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 100.0, 0),
-                   CANIO_MSG_MISSION_CMD);
-  double turn = ramp_until_turn(&b, b.depth, 0.5, 210.0);
-  double predicted = 0.5 * 90.0 * b.r.cfg.overshoot_factor;
-  assert_true(fabs((100.0 - turn) - (predicted + b.r.cfg.turn_aim)) < 1.5);
-  assert_true(fabs(refctl_view(&b.r)->depth_sp - 100.0) < 1e-9);
-  assert_true(fabs(b.r.cfg.max_depth - 110.0) < 1e-9);
-  /* deeper again, in the turn: the limit follows at once; the turn keeps
-   * the target it started with (no hold of the engine for the new one) */
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_TURN);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 300.0, 0),
-                   CANIO_MSG_MISSION_CMD);
-  assert_true(fabs(b.r.cfg.max_depth - 310.0) < 1e-9);
-  b.depth += 0.05;
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_TURN);
-  assert_int_equal(refctl_view(&b.r)->turn_hold, 0);
-  assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
-  assert_int_equal(b.faults, 0);
-}
-
-/* A shallower target while deep: the turn comes at once, and the tighter
- * defaulted max depth waits until the deepest point to come is above it (a
- * command must not trip the limit it moves); the path angle changes the
- * pitch setpoint at once. */
-static void test_mission_shallower_target_while_deep(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_GLIDE, 40.0);
-  assert_true(ramp_until_turn(&b, 40.0, 0.5, 120.0) < 0.0);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_PATH_ANGLE, 0, 0, 25.0),
-                   CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->pitch_sp / DEGR + (25.0 - 0.70)) < 1e-9);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 50.0, 0),
-                   CANIO_MSG_MISSION_CMD);
-  b.depth += 0.05;
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_TURN);
-  assert_true(fabs(v->turn_depth - b.depth) < 1e-9);
-  assert_true(fabs(b.r.cfg.max_depth - 210.0) < 1e-9); /* not yet: 60 m would trip now */
-  /* still sinking after the turn started, deeper than 60 m: no abort */
-  for (int i = 0; i < 100; i++) {
-    b.depth += 0.03;
-    cycle(&b);
-  }
-  assert_int_equal(b.faults, 0);
-  assert_true(fabs(b.r.cfg.max_depth - 210.0) < 1e-9);
-  /* through neutral, rising: once shallower than 60 m, 60 m is the limit */
-  b.volume = 10.0;
-  while (b.depth > 59.0) {
-    b.depth -= 0.1;
-    cycle(&b);
-  }
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_ASCEND);
-  assert_true(fabs(b.r.cfg.max_depth - 60.0) < 1e-9);
-  assert_true(fabs(v->pitch_sp / DEGR - (25.0 - 0.70)) < 1e-9); /* the new angle, climbing */
-  assert_int_equal(b.faults, 0);
-}
-
-/* Thruster mission: a new target depth is the level depth of the current
- * leg: the depth hold follows at the next step. */
-static void test_mission_thruster_level_depth(void **state) {
-  (void)state;
-  static bench_t b;
-  start_diving(&b, REFCTL_MODE_THRUSTER, 20.0);
-  cycles(&b, 20);
-  const refctl_view_t *v = refctl_view(&b.r);
-  assert_true(fabs(v->pitch_sp) < 1.0 * DEGR);
-  assert_int_equal(send_mission(&b, REFCTL_CMD_SET, REFCTL_FIELD_TARGET_DEPTH, 0, 40.0, 0),
-                   CANIO_MSG_MISSION_CMD);
-  cycle(&b);
-  assert_true(fabs(v->pitch_sp / DEGR + 15.0) < 1e-6); /* 20 m shallow: nose down, limited */
-  assert_true(fabs(b.r.cfg.max_depth - 50.0) < 1e-9);
-  b.depth = 45.0; /* beyond the old limit (30 m), within the new */
-  cycle(&b);
-  assert_int_equal(refctl_state(&b.r), REFCTL_ST_LEVEL);
-  /* SURFACE: thruster off */
-  send_mission(&b, REFCTL_CMD_SURFACE, 0, 0, 0, 0);
-  cycle(&b);
-  assert_int_equal(b.state, REFCTL_ST_SURFACING);
-  assert_true(fabs(b.rpm) < 0.5);
-  assert_true(fabs(b.ballast_cc - 450.0) < 0.05);
 }
 
 int main(void) {
