@@ -5,7 +5,7 @@ hug_test(test_reject_name)
 # the CAN controller's decisions (--bitrate, hug.dbc's bitrate, link kinds)
 hug_test(test_canctl)
 target_link_libraries(test_canctl PRIVATE hug_can_ctl)
-hug_vcan_test(test_socketcan)
+hug_vcan_test(test_socketcan test_socketcan_link.c test_socketcan_recv.c)
 # --bitrate and the controller's state on vcan: "do not apply"; a bitrate
 # other than hug.dbc's refused
 add_test(NAME canctl_vcan

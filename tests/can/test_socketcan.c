@@ -39,16 +39,17 @@
 #include "hug/can_io.h"
 #include "hug/canio_socket.h"
 #include "hug/canio_trace.h"
+#include "socketcan_test.h"
 
-static const char *IF;       /* from HUG_VCAN_IF */
-static pid_t child_pid = -1; /* a sender process the teardown stops */
+const char *IF;       /* from HUG_VCAN_IF */
+pid_t child_pid = -1; /* a sender process the teardown stops */
 
 /* ---------------------------------------------------------------- helpers */
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 1, 2)))
 #endif
-static int
+int
 sh(const char *fmt, ...) {
   char cmd[512];
   va_list ap;
@@ -59,25 +60,25 @@ sh(const char *fmt, ...) {
   return (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
 }
 
-static uint64_t real_ns(void) {
+uint64_t real_ns(void) {
   struct timespec ts;
   clock_gettime(CLOCK_REALTIME, &ts);
   return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
-static uint64_t mono_ms(void) {
+uint64_t mono_ms(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (uint64_t)ts.tv_sec * 1000u + (uint64_t)ts.tv_nsec / 1000000u;
 }
 
-static void sleep_ms(int ms) {
+void sleep_ms(int ms) {
   struct timespec ts = {ms / 1000, (long)(ms % 1000) * 1000000L};
   while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
   }
 }
 
-static canio_frame_t frame(uint32_t id, unsigned flags, uint8_t len, uint8_t fill) {
+canio_frame_t frame(uint32_t id, unsigned flags, uint8_t len, uint8_t fill) {
   canio_frame_t f;
   memset(&f, 0, sizeof f);
   f.id = id;
@@ -90,7 +91,7 @@ static canio_frame_t frame(uint32_t id, unsigned flags, uint8_t len, uint8_t fil
 }
 
 /* Waits up to ms for a frame; returns canio_sock_recv()'s last result. */
-static int recv_wait(canio_sock_t *s, canio_frame_t *f, int ms) {
+int recv_wait(canio_sock_t *s, canio_frame_t *f, int ms) {
   uint64_t end = mono_ms() + (uint64_t)ms;
   for (;;) {
     int rc = canio_sock_recv(s, f, 0);
@@ -103,7 +104,7 @@ static int recv_wait(canio_sock_t *s, canio_frame_t *f, int ms) {
 }
 
 /* Receives everything pending (waiting `quiet_ms` for stragglers). */
-static int drain(canio_sock_t *s, int quiet_ms) {
+int drain(canio_sock_t *s, int quiet_ms) {
   canio_frame_t f;
   int n = 0;
   while (recv_wait(s, &f, quiet_ms) == 1)
@@ -111,21 +112,21 @@ static int drain(canio_sock_t *s, int quiet_ms) {
   return n;
 }
 
-static void open_ok(canio_sock_t *s, const char *ifname, const uint32_t *ids, size_t n,
-                    const canio_sock_opts_t *o) {
+void open_ok(canio_sock_t *s, const char *ifname, const uint32_t *ids, size_t n,
+             const canio_sock_opts_t *o) {
   int rc = canio_sock_open(s, ifname, ids, n, o);
   if (rc != CANIO_SOCK_OK)
     fail_msg("open %s: %s: %s", ifname, canio_sock_strerror(rc), canio_sock_errmsg(s));
 }
 
-static void assert_same_frame(const canio_frame_t *got, const canio_frame_t *want) {
+void assert_same_frame(const canio_frame_t *got, const canio_frame_t *want) {
   assert_int_equal(got->id, want->id);
   assert_int_equal(got->len, want->len);
   assert_int_equal(got->flags & ~CANIO_FLAG_TX, want->flags & ~CANIO_FLAG_TX);
   assert_memory_equal(got->data, want->data, 8);
 }
 
-static int have_root_tools(void) {
+int have_root_tools(void) {
   return geteuid() == 0 && sh("command -v ip >/dev/null 2>&1") == 0;
 }
 
@@ -311,15 +312,8 @@ static void test_filters(void **state) {
   canio_sock_close(&b);
 }
 
-/* Sends as fast as possible with nobody reading; then with a plug qdisc that
- * holds every frame, so the queue really fills. */
-static void test_flood(void **state) {
-  (void)state;
-  canio_sock_t a, b;
-  open_ok(&a, IF, NULL, 0, NULL);
-  open_ok(&b, IF, NULL, 0, NULL); /* never read until the end */
-  canio_frame_t f = frame(0x0F0, 0, 8, 0);
-
+/* test_flood's first part, on plain vcan, a sending and b never read. */
+static void flood_bare(canio_sock_t *a, canio_sock_t *b, canio_frame_t *f) {
   /* 1. plain vcan: its transmit path has no queue (noqueue qdisc, frames are
    *    looped back synchronously), so this measures send cost and shows that
    *    nothing blocks; receivers that do not read drop (counted on b). */
@@ -327,9 +321,9 @@ static void test_flood(void **state) {
   uint64_t t0 = mono_ms(), worst = 0;
   int first_full = -1, ok = 0;
   for (int i = 0; i < N; i++) {
-    f.data[0] = (uint8_t)i;
+    f->data[0] = (uint8_t)i;
     uint64_t c0 = mono_ms();
-    int rc = canio_sock_send(&a, &f);
+    int rc = canio_sock_send(a, f);
     uint64_t c1 = mono_ms();
     if (c1 - c0 > worst) worst = c1 - c0;
     if (rc == CANIO_SOCK_OK)
@@ -341,7 +335,7 @@ static void test_flood(void **state) {
   }
   uint64_t dt = mono_ms() - t0;
   canio_sock_stats_t sa;
-  canio_sock_stats(&a, &sa);
+  canio_sock_stats(a, &sa);
   printf("flood on bare vcan: %d frames in %llu ms (%.1f us/frame, worst call %llu ms); "
          "%d sent, %llu dropped, first full at %d\n",
          N, (unsigned long long)dt, (double)dt * 1000.0 / N, (unsigned long long)worst, ok,
@@ -350,40 +344,43 @@ static void test_flood(void **state) {
   assert_int_equal(sa.tx_errors, 0);
   assert_true(dt < 60000);
   assert_true(worst < 1000); /* never blocks */
-  int got = drain(&b, 50);
+  int got = drain(b, 50);
   canio_sock_stats_t sb;
   canio_frame_t g;
-  (void)canio_sock_send(&a, &f); /* one more: it carries b's final drop count */
-  if (recv_wait(&b, &g, 1000) == 1) got++;
-  canio_sock_stats(&b, &sb);
+  (void)canio_sock_send(a, f); /* one more: it carries b's final drop count */
+  if (recv_wait(b, &g, 1000) == 1) got++;
+  canio_sock_stats(b, &sb);
   printf("  the silent receiver queued %d and dropped %llu (SO_RXQ_OVFL)\n", got,
          (unsigned long long)sb.rx_overflow_drops);
   assert_int_equal((uint64_t)got + sb.rx_overflow_drops, sa.tx + 1);
+}
 
+/* test_flood's second part, behind a plug qdisc (root and tc). */
+static void flood_plug(const canio_frame_t *f) {
   /* 2. a plug qdisc holds frames: the queue fills for real */
   if (!have_root_tools() || sh("command -v tc >/dev/null 2>&1") != 0) {
     printf("  no root/tc: queue-full part skipped\n");
-    goto out;
+    return;
   }
   /* limit in bytes of queued frames (16 bytes each): 100 frames */
   if (sh("tc qdisc add dev %s root plug limit 1600 2>/dev/null", IF) != 0 &&
       (sh("insmod /usr/lib/uml/modules/$(uname -r)/kernel/net/sched/sch_plug.ko 2>/dev/null"),
        sh("tc qdisc add dev %s root plug limit 1600", IF) != 0)) {
     printf("  no plug qdisc (sch_plug): queue-full part skipped\n");
-    goto out;
+    return;
   }
   canio_sock_t c;
   open_ok(&c, IF, NULL, 0, NULL);
   canio_sock_stats_t s0, s1;
   canio_sock_stats(&c, &s0);
-  first_full = -1;
-  worst = 0;
+  int first_full = -1;
+  uint64_t worst = 0;
   int attempts = 0;
-  t0 = mono_ms();
+  uint64_t t0 = mono_ms();
   for (int i = 0; i < 1000; i++) {
     attempts++;
     uint64_t c0 = mono_ms();
-    int rc = canio_sock_send(&c, &f);
+    int rc = canio_sock_send(&c, f);
     uint64_t c1 = mono_ms();
     if (c1 - c0 > worst) worst = c1 - c0;
     if (rc == CANIO_SOCK_EAGAIN && first_full < 0) first_full = i;
@@ -404,7 +401,7 @@ static void test_flood(void **state) {
 
   /* send_wait: bounded wait, then counted as dropped */
   uint64_t w0 = mono_ms();
-  assert_int_equal(canio_sock_send_wait(&c, &f, 300), CANIO_SOCK_ETIMEDOUT);
+  assert_int_equal(canio_sock_send_wait(&c, f, 300), CANIO_SOCK_ETIMEDOUT);
   uint64_t waited = mono_ms() - w0;
   printf("  send_wait(300 ms) on the full queue returned after %llu ms\n",
          (unsigned long long)waited);
@@ -421,7 +418,7 @@ static void test_flood(void **state) {
   open_ok(&d, IF, NULL, 0, &o);
   int d_full = -1;
   for (int i = 0; i < 1000 && d_full < 0; i++)
-    if (canio_sock_send(&d, &f) == CANIO_SOCK_EAGAIN) d_full = i;
+    if (canio_sock_send(&d, f) == CANIO_SOCK_EAGAIN) d_full = i;
   printf("  sndbuf at the kernel minimum: full after %d frames (%s)\n", d_full,
          strerror(canio_sock_errno(&d)));
   assert_true(d_full > 0);
@@ -429,13 +426,25 @@ static void test_flood(void **state) {
 
   /* release: the queue drains and sending works again, send_wait included */
   assert_int_equal(sh("tc qdisc change dev %s root plug release_indefinite", IF), 0);
-  assert_int_equal(canio_sock_send_wait(&c, &f, 2000), CANIO_SOCK_OK);
-  assert_int_equal(canio_sock_send_wait(&d, &f, 2000), CANIO_SOCK_OK);
-  assert_int_equal(canio_sock_send(&c, &f), CANIO_SOCK_OK);
+  assert_int_equal(canio_sock_send_wait(&c, f, 2000), CANIO_SOCK_OK);
+  assert_int_equal(canio_sock_send_wait(&d, f, 2000), CANIO_SOCK_OK);
+  assert_int_equal(canio_sock_send(&c, f), CANIO_SOCK_OK);
   canio_sock_close(&d);
   canio_sock_close(&c);
   (void)sh("tc qdisc del dev %s root", IF);
-out:
+}
+
+/* Sends as fast as possible with nobody reading; then with a plug qdisc that
+ * holds every frame, so the queue really fills. */
+static void test_flood(void **state) {
+  (void)state;
+  canio_sock_t a, b;
+  open_ok(&a, IF, NULL, 0, NULL);
+  open_ok(&b, IF, NULL, 0, NULL); /* never read until the end */
+  canio_frame_t f = frame(0x0F0, 0, 8, 0);
+
+  flood_bare(&a, &b, &f);
+  flood_plug(&f);
   canio_sock_close(&a);
   canio_sock_close(&b);
 }
@@ -655,416 +664,6 @@ static void test_fd_frames(void **state) {
   close(fd);
   canio_sock_close(&plain);
   canio_sock_close(&counting);
-}
-
-/* The interface goes down and up while another process keeps sending. */
-static void test_link_down_up(void **state) {
-  (void)state;
-  if (!have_root_tools()) {
-    printf("not root or no ip(8): down/up test skipped\n");
-    return;
-  }
-  int stop[2], rep[2], saw[2];
-  assert_int_equal(pipe(stop), 0);
-  assert_int_equal(pipe(rep), 0);
-  assert_int_equal(pipe(saw), 0); /* the sender: one byte once it has seen the link down */
-  fflush(stdout);
-  pid_t pid = fork();
-  child_pid = pid;
-  assert_true(pid >= 0);
-  if (pid == 0) { /* sender: 1 frame per ms, poll_health every 10 ms */
-    close(stop[1]);
-    close(rep[0]);
-    close(saw[0]);
-    fcntl(stop[0], F_SETFL, O_NONBLOCK);
-    canio_sock_t s;
-    if (canio_sock_open(&s, IF, NULL, 0, NULL) != CANIO_SOCK_OK) _exit(2);
-    uint32_t seq = 0;
-    int states_seen = 0;
-    for (;;) {
-      char ch;
-      if (read(stop[0], &ch, 1) == 0) break; /* parent closed the pipe */
-      canio_frame_t f = frame(0x0D0, 0, 4, 0);
-      memcpy(f.data, &seq, 4);
-      if (canio_sock_send(&s, &f) == CANIO_SOCK_OK) seq++;
-      if (seq % 10 == 0 || canio_sock_state(&s) == CANIO_SOCK_ST_DOWN)
-        if (canio_sock_poll_health(&s) == CANIO_SOCK_ST_DOWN && !(states_seen & 1)) {
-          states_seen |= 1;
-          if (write(saw[1], "d", 1) != 1) _exit(3);
-        }
-      sleep_ms(1); /* the sender's pace (a frame a millisecond), not a wait for anything */
-    }
-    canio_sock_stats_t st;
-    canio_sock_stats(&s, &st);
-    if (write(rep[1], &st, sizeof st) != (ssize_t)sizeof st) _exit(3);
-    if (write(rep[1], &states_seen, sizeof states_seen) != (ssize_t)sizeof states_seen) _exit(3);
-    canio_sock_close(&s);
-    _exit(0);
-  }
-  close(stop[0]);
-  close(rep[1]);
-  close(saw[1]);
-
-  canio_sock_t b;
-  open_ok(&b, IF, NULL, 0, NULL);
-  canio_frame_t got;
-  uint32_t last_seq = 0;
-  int before = 0;
-  /* the sender's traffic flows (some of it, at least, before the down) */
-  uint64_t end = mono_ms() + 10000;
-  while (before <= 10 && mono_ms() < end)
-    if (recv_wait(&b, &got, 50) == 1 && got.id == 0x0D0) {
-      before++;
-      memcpy(&last_seq, got.data, 4);
-    }
-  if (before <= 10) fail_msg("only %d frames from the sender within 10 s", before);
-
-  uint64_t t_down = mono_ms();
-  assert_int_equal(sh("ip link set %s down", IF), 0);
-  uint64_t t_down_done = real_ns();
-  /* the receiver notices: ENETDOWN from recv, or poll_health */
-  int rc, saw_enetdown = 0;
-  canio_sock_state_t st = CANIO_SOCK_ST_UP;
-  end = mono_ms() + 10000;
-  while (mono_ms() < end) {
-    while ((rc = canio_sock_recv(&b, &got, 0)) == 1) {
-    }
-    if (rc == CANIO_SOCK_ENETDOWN) saw_enetdown = 1;
-    st = (canio_sock_state_t)canio_sock_poll_health(&b);
-    if (st == CANIO_SOCK_ST_DOWN) break;
-    sleep_ms(5);
-  }
-  assert_int_equal(st, CANIO_SOCK_ST_DOWN);
-  uint64_t detect = mono_ms() - t_down;
-  canio_frame_t f = frame(0x0D1, 0, 1, 0);
-  assert_int_equal(canio_sock_send(&b, &f), CANIO_SOCK_ENETDOWN);
-  /* the sender has tried to send while down and seen the link down (it
-   * says so on its pipe): anything it sent got no further than the stack */
-  {
-    struct pollfd p = {saw[0], POLLIN, 0};
-    char ch;
-    if (poll(&p, 1, 10000) != 1 || read(saw[0], &ch, 1) != 1)
-      fail_msg("the sender did not see %s down within 10 s", IF);
-  }
-  /* frames queued before the down are still there (ENETDOWN is reported
-   * ahead of them); nothing that arrives now entered the stack after it */
-  int queued_at_down = 0;
-  while ((rc = recv_wait(&b, &got, 100)) == 1) {
-    queued_at_down++;
-    if (got.t_ns > t_down_done)
-      fail_msg("frame 0x%X received while down, stamped %.3f ms after the down", (unsigned)got.id,
-               (double)(got.t_ns - t_down_done) * 1e-6);
-  }
-  assert_int_equal(rc, 0);
-  assert_int_equal(canio_sock_state(&b), CANIO_SOCK_ST_DOWN); /* old frames prove nothing */
-  assert_int_equal(canio_sock_poll_health(&b), CANIO_SOCK_ST_DOWN);
-
-  uint64_t t_up = mono_ms();
-  assert_int_equal(sh("ip link set %s up", IF), 0);
-  end = mono_ms() + 10000;
-  while (mono_ms() < end && canio_sock_poll_health(&b) != CANIO_SOCK_ST_UP)
-    sleep_ms(5);
-  assert_int_equal(canio_sock_state(&b), CANIO_SOCK_ST_UP);
-  /* the sender recovered by itself: its frames arrive again, later numbers */
-  int after = 0;
-  uint32_t seq_after = 0;
-  end = mono_ms() + 10000;
-  while (mono_ms() < end && after < 20)
-    if (recv_wait(&b, &got, 100) == 1 && got.id == 0x0D0) {
-      after++;
-      memcpy(&seq_after, got.data, 4);
-    }
-  uint64_t back = mono_ms() - t_up;
-  assert_true(after >= 20);
-  assert_true(seq_after > last_seq);
-  /* ENETDOWN left from the down must not count as a second event later */
-  assert_int_equal(recv_wait(&b, &got, 50) >= 0, 1);
-  assert_int_equal(canio_sock_state(&b), CANIO_SOCK_ST_UP);
-
-  close(stop[1]);
-  canio_sock_stats_t ss;
-  int seen = 0;
-  assert_int_equal(read(rep[0], &ss, sizeof ss), (ssize_t)sizeof ss);
-  assert_int_equal(read(rep[0], &seen, sizeof seen), (ssize_t)sizeof seen);
-  int wst = 0;
-  assert_int_equal(waitpid(pid, &wst, 0), pid);
-  child_pid = -1;
-  assert_true(WIFEXITED(wst) && WEXITSTATUS(wst) == 0);
-  close(rep[0]);
-  close(saw[0]);
-  canio_sock_stats_t sb;
-  canio_sock_stats(&b, &sb);
-  printf("down/up: receiver saw DOWN after %llu ms (ENETDOWN from recv: %s), traffic back %llu ms "
-         "after up; %d frames before, %d queued at the down, %d after (seq %u -> %u)\n",
-         (unsigned long long)detect, saw_enetdown ? "yes" : "no", (unsigned long long)back, before,
-         queued_at_down, after, (unsigned)last_seq, (unsigned)seq_after);
-  printf("  sender: tx %llu, tx_errors %llu (sends while down), netdown %llu, recoveries %llu; "
-         "receiver: netdown %llu, recoveries %llu\n",
-         (unsigned long long)ss.tx, (unsigned long long)ss.tx_errors,
-         (unsigned long long)ss.netdown, (unsigned long long)ss.recoveries,
-         (unsigned long long)sb.netdown, (unsigned long long)sb.recoveries);
-  assert_int_equal(ss.netdown, 1);
-  assert_int_equal(ss.recoveries, 1);
-  assert_true(ss.tx_errors > 0);
-  assert_int_equal(ss.reopens, 0);
-  assert_true(seen & 1);
-  assert_int_equal(sb.netdown, 1);
-  assert_int_equal(sb.recoveries, 1);
-  canio_sock_close(&b);
-}
-
-/* Bytes in s's kernel receive queue (SO_MEMINFO), or -1. */
-static long queued_bytes(canio_sock_t *s) {
-  uint32_t mi[SK_MEMINFO_VARS];
-  socklen_t len = sizeof mi;
-  if (getsockopt(canio_sock_fd(s), SOL_SOCKET, SO_MEMINFO, mi, &len) != 0) return -1;
-  return (long)mi[SK_MEMINFO_RMEM_ALLOC];
-}
-
-/* The size one queued frame takes (every classic frame the same: each
- * receiver queues a clone of one skb); set by the first wait_queued(). */
-static long g_frame_bytes;
-
-/* Waits until s's kernel queue holds n frames (at most 10 s): the frames of
- * a burst are all there when recv_many() is called, however loaded the
- * machine.  The first call, with n = 1 on an empty queue, measures a frame. */
-static void wait_queued(canio_sock_t *s, int n) {
-  struct timespec t0, now;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
-  for (;;) { /* polled: a condition with a deadline */
-    long q = queued_bytes(s);
-    assert_true(q >= 0);
-    if (g_frame_bytes == 0 && q > 0) g_frame_bytes = q;
-    if (g_frame_bytes > 0 && q >= n * g_frame_bytes) return;
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    assert_true((double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) <
-                10.0);
-    sleep_ms(1);
-  }
-}
-
-/* canio_sock_recv_many(): the frames, flags, timestamps and counters of
- * canio_sock_recv(), several a call, bounded by max, in order. */
-static void test_recv_many(void **state) {
-  (void)state;
-  canio_sock_t a, b, m, own, ce;
-  canio_sock_opts_t o;
-  open_ok(&a, IF, NULL, 0, NULL);
-  open_ok(&b, IF, NULL, 0, NULL); /* the reference: canio_sock_recv() */
-  canio_sock_opts_default(&o);
-  o.rcvbuf = 1 << 20; /* room for a few hundred frames */
-  open_ok(&m, IF, NULL, 0, &o);
-  canio_sock_opts_default(&o);
-  o.recv_own = 1;
-  open_ok(&own, IF, NULL, 0, &o);
-  canio_sock_opts_default(&o);
-  o.consume_err = 1;
-  open_ok(&ce, IF, NULL, 0, &o);
-
-  static canio_frame_t fm[256], fb[256];
-  assert_int_equal(canio_sock_recv_many(NULL, fm, 1, 0), CANIO_SOCK_EINVAL);
-  assert_int_equal(canio_sock_recv_many(&m, NULL, 1, 0), CANIO_SOCK_EINVAL);
-  assert_int_equal(canio_sock_recv_many(&m, fm, -1, 0), CANIO_SOCK_EINVAL);
-  assert_int_equal(canio_sock_recv_many(&m, NULL, 0, 0), 0);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 0); /* nothing pending */
-
-  /* the size of one queued frame (wait_queued), then an empty queue again */
-  assert_int_equal(canio_sock_send(&a, &(canio_frame_t){.id = 0x100, .len = 8}), CANIO_SOCK_OK);
-  wait_queued(&m, 1);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 1);
-  assert_int_equal(queued_bytes(&m), 0);
-  (void)drain(&b, 10);
-  (void)drain(&own, 10);
-  (void)drain(&ce, 10);
-
-  /* 1. a mix, one of them from `own`: the same frames as canio_sock_recv() */
-  canio_frame_t err = frame(CAN_ERR_CRTL, CANIO_FLAG_ERR, 8, 0);
-  memset(err.data, 0, 8);
-  err.data[1] = CAN_ERR_CRTL_TX_WARNING;
-  err.data[6] = 96;
-  const canio_frame_t sent[] = {
-      frame(0x123, 0, 8, 0x10),
-      frame(0x000, 0, 0, 0),
-      frame(0x1ABCDEF0, CANIO_FLAG_EXT, 3, 0x80),
-      frame(0x7FF, CANIO_FLAG_RTR, 4, 0),
-      err,
-      frame(0x1FFFFFFF, CANIO_FLAG_EXT | CANIO_FLAG_RTR, 0, 0),
-      frame(0x321, 0, 2, 0x55), /* sent by own */
-  };
-  const int n = (int)(sizeof sent / sizeof sent[0]);
-  uint64_t t0 = real_ns();
-  for (int i = 0; i < n; i++)
-    assert_int_equal(canio_sock_send(i == n - 1 ? &own : &a, &sent[i]), CANIO_SOCK_OK);
-  wait_queued(&m, n);
-  uint64_t t1 = real_ns();
-  assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), n);
-  for (int i = 0; i < n; i++)
-    assert_int_equal(recv_wait(&b, &fb[i], 2000), 1);
-  for (int i = 0; i < n; i++) {
-    assert_same_frame(&fm[i], &sent[i]);
-    /* the same frame, kernel timestamp included (one skb, one stamp) */
-    assert_memory_equal(&fm[i], &fb[i], sizeof fm[i]);
-    assert_true(fm[i].t_ns >= t0 && fm[i].t_ns <= t1);
-  }
-  assert_int_equal(fm[4].flags, CANIO_FLAG_ERR);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 0);
-  canio_sock_stats_t sm, sb;
-  canio_sock_stats(&m, &sm);
-  canio_sock_stats(&b, &sb);
-  assert_int_equal(sm.rx, (uint64_t)n + 1); /* and the measuring frame */
-  assert_int_equal(sm.rx, sb.rx);
-  assert_int_equal(sm.err_frames, 1);
-  assert_int_equal(sm.err_warning, 1);
-  assert_int_equal(sm.tec, 96);
-  assert_int_equal(sm.rx_no_timestamp, 0);
-  assert_int_equal(sm.rx_own, 0);
-  assert_int_equal(canio_sock_state(&m), CANIO_SOCK_ST_ERR_WARNING);
-  assert_int_equal(canio_sock_state(&m), canio_sock_state(&b));
-  /* own frames come back flagged, to their sender */
-  assert_int_equal(canio_sock_recv_many(&own, fm, 64, 0), n);
-  for (int i = 0; i < n; i++)
-    assert_int_equal((fm[i].flags & CANIO_FLAG_TX) != 0, i == n - 1);
-  canio_sock_stats_t so;
-  canio_sock_stats(&own, &so);
-  assert_int_equal(so.rx_own, 1);
-  /* consume_err: the error frame is decoded and skipped */
-  assert_int_equal(canio_sock_recv_many(&ce, fm, 64, 0), n - 1);
-  assert_same_frame(&fm[4], &sent[5]);
-  canio_sock_stats_t sc;
-  canio_sock_stats(&ce, &sc);
-  assert_int_equal(sc.err_frames, 1);
-  assert_int_equal(sc.rx, (uint64_t)n); /* n - 1, and the measuring frame */
-  (void)drain(&b, 10);
-  (void)drain(&own, 10);
-  (void)drain(&ce, 10);
-
-  /* 2. max bounds a call; what is left waits for the next, in order */
-  for (int i = 0; i < 10; i++)
-    assert_int_equal(
-        canio_sock_send(&a, &(canio_frame_t){.id = 0x200, .len = 1, .data = {(uint8_t)i}}),
-        CANIO_SOCK_OK);
-  wait_queued(&m, 10);
-  int seen = 0;
-  const int want[] = {4, 4, 2, 0};
-  for (int k = 0; k < 4; k++) {
-    int r = canio_sock_recv_many(&m, fm, 4, 0);
-    assert_int_equal(r, want[k]);
-    for (int i = 0; i < r; i++)
-      assert_int_equal(fm[i].data[0], seen++);
-  }
-
-  /* 3. more than one batch (CANIO_SOCK_BATCH) pending: one call takes them all */
-  const int N = 150;
-  for (int i = 0; i < N; i++)
-    assert_int_equal(
-        canio_sock_send(&a, &(canio_frame_t){.id = 0x201, .len = 1, .data = {(uint8_t)i}}),
-        CANIO_SOCK_OK);
-  wait_queued(&m, N);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 256, 0), N);
-  for (int i = 0; i < N; i++)
-    assert_int_equal(fm[i].data[0], (uint8_t)i);
-  canio_sock_stats(&m, &sm);
-  assert_int_equal(sm.rx, (uint64_t)(1 + n + 10 + N));
-  assert_int_equal(sm.rx_overflow_drops, 0);
-
-  /* 4. an error met after frames were taken is reported by the next call
-   *    (white box: the state that call leaves) */
-  m.rx_pending = CANIO_SOCK_EIO;
-  assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
-  wait_queued(&m, 1);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), CANIO_SOCK_EIO);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), 1);
-
-  /* 5. the interface goes down with frames queued: ENETDOWN first, once,
-   *    then the frames from before it, as canio_sock_recv() does */
-  if (have_root_tools()) {
-    for (int i = 0; i < 5; i++)
-      assert_int_equal(canio_sock_send(&a, &sent[0]), CANIO_SOCK_OK);
-    wait_queued(&m, 5);
-    assert_int_equal(sh("ip link set %s down", IF), 0);
-    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), CANIO_SOCK_ENETDOWN);
-    assert_int_equal(canio_sock_state(&m), CANIO_SOCK_ST_DOWN);
-    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 5);
-    assert_int_equal(canio_sock_recv_many(&m, fm, 64, 0), 0);
-    assert_int_equal(sh("ip link set %s up", IF), 0);
-    assert_int_equal(canio_sock_poll_health(&m), CANIO_SOCK_ST_UP);
-    canio_sock_stats(&m, &sm);
-    assert_int_equal(sm.netdown, 1);
-    assert_int_equal(sm.recoveries, 1);
-  } else {
-    printf("not root or no ip(8): the down part of recv_many skipped\n");
-  }
-  canio_sock_close(&m);
-  assert_int_equal(canio_sock_recv_many(&m, fm, 8, 0), CANIO_SOCK_ECLOSED);
-  printf("recv_many: the frames of recv, %d in one call across batches of %d\n", N,
-         CANIO_SOCK_BATCH);
-  canio_sock_close(&a);
-  canio_sock_close(&b);
-  canio_sock_close(&own);
-  canio_sock_close(&ce);
-}
-
-/* The interface is deleted and created again: the socket is re-opened. */
-static void test_interface_recreated(void **state) {
-  (void)state;
-  if (!have_root_tools()) {
-    printf("not root or no ip(8): re-create test skipped\n");
-    return;
-  }
-  char name[16];
-  snprintf(name, sizeof name, "hugt%d", (int)(getpid() % 100000));
-  if (sh("ip link add %s type vcan 2>/dev/null && ip link set %s up", name, name) != 0) {
-    printf("cannot create a vcan interface: re-create test skipped\n");
-    return;
-  }
-  canio_sock_t a, b;
-  open_ok(&a, name, NULL, 0, NULL);
-  open_ok(&b, name, NULL, 0, NULL);
-  int fd_a = canio_sock_fd(&a);
-  canio_frame_t f = frame(0x111, 0, 2, 3), got;
-  assert_int_equal(canio_sock_send(&a, &f), CANIO_SOCK_OK);
-  assert_int_equal(recv_wait(&b, &got, 2000), 1);
-
-  assert_int_equal(sh("ip link del %s", name), 0);
-  assert_int_equal(canio_sock_send(&a, &f), CANIO_SOCK_ENETDOWN);
-  assert_int_equal(canio_sock_state(&a), CANIO_SOCK_ST_DOWN);
-  assert_int_equal(canio_sock_recv(&b, &got, 0), CANIO_SOCK_ENETDOWN); /* ENODEV */
-  assert_int_equal(canio_sock_recv(&b, &got, 0), CANIO_SOCK_ECLOSED);  /* re-open pending */
-  assert_int_equal(canio_sock_poll_health(&a), CANIO_SOCK_ST_DOWN);
-  assert_int_equal(canio_sock_send(&a, &f), CANIO_SOCK_ENETDOWN);
-
-  /* back, but down: still DOWN */
-  assert_int_equal(sh("ip link add %s type vcan", name), 0);
-  assert_int_equal(canio_sock_poll_health(&a), CANIO_SOCK_ST_DOWN);
-  assert_int_equal(sh("ip link set %s up", name), 0);
-  assert_int_equal(canio_sock_poll_health(&a), CANIO_SOCK_ST_UP);
-  assert_int_equal(canio_sock_poll_health(&b), CANIO_SOCK_ST_UP);
-  assert_int_equal(canio_sock_fd(&a), fd_a); /* same fd number for poll sets */
-  assert_int_equal(canio_sock_send(&a, &f), CANIO_SOCK_OK);
-  assert_int_equal(recv_wait(&b, &got, 2000), 1);
-  assert_same_frame(&got, &f);
-  canio_sock_stats_t sa;
-  canio_sock_stats(&a, &sa);
-  assert_int_equal(sa.netdown, 1);
-  assert_int_equal(sa.recoveries, 1);
-  assert_int_equal(sa.reopens, 1);
-  assert_int_equal(sa.tx, 2);
-  assert_int_equal(sa.tx_errors, 2);
-  printf("re-created %s: DOWN detected, re-opened on fd %d, traffic flows\n", name, fd_a);
-  canio_sock_close(&a);
-  canio_sock_close(&b);
-  (void)sh("ip link del %s", name);
-
-  /* opening an interface that is down works, in state DOWN */
-  if (sh("ip link add %s type vcan", name) == 0) {
-    open_ok(&a, name, NULL, 0, NULL);
-    assert_int_equal(canio_sock_state(&a), CANIO_SOCK_ST_DOWN);
-    assert_int_equal(sh("ip link set %s up", name), 0);
-    assert_int_equal(canio_sock_poll_health(&a), CANIO_SOCK_ST_UP);
-    assert_int_equal(canio_sock_send(&a, &f), CANIO_SOCK_OK);
-    canio_sock_close(&a);
-    (void)sh("ip link del %s", name);
-  }
 }
 
 typedef struct {
