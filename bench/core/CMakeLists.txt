@@ -2,6 +2,8 @@
 # It links plant and can_io only: no allocation, no files, no threads.
 add_library(hug_bench_core STATIC
   src/rt.c
+  src/rt_init.c
+  src/rt_latency.c
   src/faults.c
   src/eval.c
   src/signals.c

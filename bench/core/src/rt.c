@@ -8,102 +8,9 @@
 #include <time.h>
 
 #include "hug/bench_rt.h"
+#include "rt_internal.h"
 
 #define DEG (180.0 / 3.14159265358979323846) /* rad -> deg, at the CAN edge */
-
-/* ---- latency histogram ---------------------------------------------------- */
-void bench_latency_reset(bench_latency_t *h) {
-  memset(h, 0, sizeof *h);
-  h->min_ns = UINT64_MAX;
-}
-
-void bench_latency_add(bench_latency_t *h, uint64_t ns) {
-  uint64_t us = ns / 1000;
-  if (us < BENCH_LAT_BINS)
-    h->bins[us]++;
-  else if ((us - BENCH_LAT_BINS) / 1000 < BENCH_LAT_COARSE)
-    h->coarse[(us - BENCH_LAT_BINS) / 1000]++;
-  else
-    h->overflow++;
-  h->count++;
-  h->sum_ns += ns;
-  if (ns > h->max_ns) h->max_ns = ns;
-  if (ns < h->min_ns) h->min_ns = ns;
-}
-
-uint64_t bench_latency_quantile(const bench_latency_t *h, double q) {
-  if (h->count == 0) return 0;
-  uint64_t want = (uint64_t)ceil(q * (double)h->count), acc = 0;
-  if (want == 0) want = 1;
-  for (int i = 0; i < BENCH_LAT_BINS; i++) {
-    acc += h->bins[i];
-    if (acc >= want) return (uint64_t)i * 1000;
-  }
-  for (int i = 0; i < BENCH_LAT_COARSE; i++) {
-    acc += h->coarse[i];
-    if (acc >= want) return ((uint64_t)BENCH_LAT_BINS + (uint64_t)i * 1000) * 1000;
-  }
-  return h->max_ns;
-}
-
-/* ---- real time or not -------------------------------------------------------- */
-int bench_rt_limits_parse_overruns(const char *s, bench_rt_limits_t *lim, char *err,
-                                   size_t errlen) {
-  char *end = NULL;
-  double x = s && *s ? strtod(s, &end) : (double)NAN;
-  int pct = end && *end == '%' && end[1] == '\0';
-  int ok = end && end != s && (pct || *end == '\0') && isfinite(x) && x >= 0.0 &&
-           (pct ? x <= 100.0 : x == floor(x) && x <= 1e15);
-  if (!ok) {
-    snprintf(err, errlen,
-             "'%s' is neither a count of overruns (a whole number, e.g. 10) nor a percentage "
-             "of the wake-ups in [0, 100] (e.g. 0.5%%)",
-             s ? s : "");
-    return -1;
-  }
-  lim->overruns = x;
-  lim->percent = pct;
-  return 0;
-}
-
-void bench_rt_limits_overruns_str(const bench_rt_limits_t *lim, char *buf, size_t n) {
-  snprintf(buf, n, lim->percent ? "%g%%" : "%.0f", lim->overruns);
-}
-
-uint64_t bench_rt_limits_overruns_allowed(const bench_rt_limits_t *lim, uint64_t wakeups) {
-  double x = lim->percent ? floor(lim->overruns * 1e-2 * (double)wakeups) : lim->overruns;
-  return x <= 0.0 ? 0u : (uint64_t)x;
-}
-
-double bench_rt_limits_latency(const bench_rt_limits_t *lim, double control_period) {
-  return lim->max_latency > 0.0 ? lim->max_latency : control_period;
-}
-
-int bench_rt_judge(const bench_latency_t *h, const bench_rt_limits_t *lim, double control_period,
-                   char *why, size_t n) {
-  if (n) why[0] = '\0';
-  if (h->count == 0) return 0;
-  uint64_t allowed = bench_rt_limits_overruns_allowed(lim, h->count);
-  double lat_limit = bench_rt_limits_latency(lim, control_period);
-  int over = h->overruns > allowed;
-  int late = (double)h->max_ns * 1e-9 > lat_limit;
-  if (!over && !late) return 0;
-  char spec[32];
-  bench_rt_limits_overruns_str(lim, spec, sizeof spec);
-  size_t len = (size_t)snprintf(why, n, "the loop fell behind:");
-  if (over && len < n)
-    len += (size_t)snprintf(why + len, n - len,
-                            " %llu overruns in %llu wake-ups (%.2f %%), more than the limit %s "
-                            "(--max-overruns)",
-                            (unsigned long long)h->overruns, (unsigned long long)h->count,
-                            100.0 * (double)h->overruns / (double)h->count, spec);
-  if (late && len < n)
-    snprintf(why + len, n - len,
-             "%s a wake-up %.3f ms late, later than the limit %.3f ms (--max-latency%s)",
-             over ? ";" : "", (double)h->max_ns * 1e-6, lat_limit * 1e3,
-             lim->max_latency > 0.0 ? "" : "; the default is the control period");
-  return 1;
-}
 
 /* ---- helpers ---------------------------------------------------------------- */
 static uint64_t wall_ns(void) {
@@ -112,20 +19,15 @@ static uint64_t wall_ns(void) {
   return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
-static long steps_of(double period, double step) {
-  long n = lround(period / step);
-  return n < 1 ? 1 : n;
-}
-
-/* k % steps_of(period, step) == 0, for step counts k that only grow by one,
- * without a division or a rounding each step: the period in steps and the
- * next due step are kept, and made afresh when the period or the step
- * changes (or k went past the next one). */
+/* k % bench_rt_steps_of(period, step) == 0, for step counts k that only
+ * grow by one, without a division or a rounding each step: the period in
+ * steps and the next due step are kept, and made afresh when the period or
+ * the step changes (or k went past the next one). */
 static int due(struct bench_due *d, double period, double step, uint64_t k) {
   if (period != d->period || step != d->step || k > d->next) {
     d->period = period;
     d->step = step;
-    d->n = (uint64_t)steps_of(period, step);
+    d->n = (uint64_t)bench_rt_steps_of(period, step);
     d->next = (k + d->n - 1) / d->n * d->n; /* the first multiple of n from k on */
   }
   if (k != d->next) return 0;
@@ -704,51 +606,6 @@ int bench_rt_rx_notes(const bench_rt_t *rt, bench_rx_note_t *out) {
   for (unsigned i = 0; i < n; i++)
     out[i] = rt->rx_notes[(rt->n_rx_notes - n + i) % BENCH_RX_NOTES];
   return (int)n;
-}
-
-/* ---- init -------------------------------------------------------------------- */
-int bench_rt_init(bench_rt_t *rt, const bench_rt_config_t *cfg, const plant_model_t *model,
-                  const plant_sensor_params_t *sp, bench_bus_t bus, double depth, double ballast,
-                  double shifter) {
-  if (!(cfg->step > 0.0) || !(cfg->control_period >= cfg->step) || !(cfg->hb_timeout > 0.0) ||
-      !(cfg->telemetry_period > 0.0))
-    return PLANT_EINVAL;
-  memset(rt, 0, sizeof *rt);
-  rt->cfg = *cfg;
-  rt->ctl_steps = (uint64_t)steps_of(cfg->control_period, cfg->step);
-  rt->sp = sp;
-  rt->bus = bus;
-  rt->live = *model;
-  rt->model = &rt->live;
-  rt->base_env = model->env;
-  model = rt->model;
-  rt->link_want = 1;
-  rt->rpm_limit = 1e9;
-  rt->psu_v = rt->psu_a = NAN;
-  rt->board_power = 1;
-  canio_tx_init(&rt->flood_tx);
-  plant_state_init(model, &rt->state, depth, 0.0, 0.0, 0.0, ballast, shifter);
-  if (!cfg->start_over_ground) plant_state_with_water(model, &rt->state);
-  plant_sensors_init(&rt->sensors, sp, cfg->seed);
-  plant_rng_seed(&rt->fault_rng, cfg->seed, 100);
-  canio_rx_init(&rt->rx, CANIO_NODE_CONTROLLER);
-  canio_tx_init(&rt->tx);
-  rt->cmd.ballast_cc = rt->state.ballast * 1e6;
-  rt->cmd.shifter_mm = rt->state.shifter * 1e3;
-  rt->plant_cmd.ballast = rt->state.ballast;
-  rt->plant_cmd.shifter = rt->state.shifter;
-  rt->run_state = 1;
-  rt->wd_trip_time = -1.0;
-  rt->wd_first_trip = -1.0;
-  /* "surfaced" is the first GPS fix after a dive (deeper than
-   * BENCH_DIVE_DEPTH): a vehicle that starts afloat, or bobs at the
-   * surface, has not surfaced */
-  rt->dived = rt->state.pos[2] > BENCH_DIVE_DEPTH;
-  rt->leak_at = -1.0;
-  rt->max_depth = depth;
-  rt->energy_start = sp->battery_energy;
-  plant_outputs(model, &rt->state, &rt->out);
-  return 0;
 }
 
 /* ---- sensors out --------------------------------------------------------------- */
