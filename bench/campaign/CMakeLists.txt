@@ -5,6 +5,7 @@
 # and reports (the runs' records).
 add_library(hug_bench_campaign STATIC
   src/campaign.c
+  src/words.c
   src/runner.c
   src/pool.c
   src/results.c

@@ -59,8 +59,13 @@ case_ bad-bound "8:9: field 'parameters[0].lo': 'abc' is not a number" \
   "parameters:" "  - key: initial.depth" "    dist: uniform" "    lo: abc" "    hi: 2"
 case_ lo-above-hi "9:9: field 'parameters[0].hi': hi must be above lo" \
   "parameters:" "  - key: initial.depth" "    dist: uniform" "    lo: 2" "    hi: 1"
-case_ unknown-field "10:5: field 'parameters[0].median': unknown key 'median'" \
+# libcyaml's unknown key and missing field, worded as every loader words them
+case_ unknown-field "10:5: field 'parameters[0].median': unknown key 'median' in 'parameters[0]'; allowed keys: key, values, dist, mean, sd, lo, hi" \
   "parameters:" "  - key: initial.depth" "    dist: uniform" "    lo: 1" "    hi: 2" "    median: 3"
+case_ unknown-top-field "5:1: field 'priority': unknown key 'priority' in the top level; allowed keys: format, id, seed, samples, scenarios, tags, parameters" \
+  "priority: 1"
+case_ missing-field "6:5: field 'parameters[0].key': required field is missing from 'parameters[0]'" \
+  "parameters:" "  - values: [1]"
 case_ grid-and-dist "6:5: field 'parameters[0]': 'values' (a grid) and 'dist' (a dispersion): give one" \
   "parameters:" "  - {key: initial.depth, values: [1], dist: uniform, lo: 1, hi: 2}"
 case_ refused-value "6:46: field 'parameters[0].values[1]': --set environment.density=1200: $scn:9:20: field 'environment.density.value': density 1200 kg/m^3 is not water (900 .. 1100)" \

@@ -97,22 +97,17 @@ static const byaml_cfg_t k_yaml = {
     .too_large = "larger than 256 KiB; not a campaign file",
 };
 
-/* libcyaml's error log -> a message at its place. */
+/* libcyaml's error log -> a message at its place: an unknown key and a
+ * missing field as every loader words them (byaml_schema_fail). */
 static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
-  char w[256], list[256];
+  char w[256];
   byaml_cyerr_t ce;
   unsigned line, col;
   int rc;
   byaml_copy(w, sizeof w, byaml_log_what(d));
   rc = byaml_cyaml_error(d, e, w, &ce);
   if (rc != CAMP_OK) return rc;
-  if (ce.kind == BYAML_CY_UNKNOWN_KEY) {
-    byaml_list_keys(byaml_schema_at(&k_schema, ce.path), " or ", list, sizeof list);
-    return byaml_fail(d, CAMP_ESCHEMA, ce.line, ce.col, ce.full, "unknown key '%s' (it takes %s)",
-                      ce.key, list);
-  }
-  if (ce.kind == BYAML_CY_MISSING)
-    return byaml_fail(d, CAMP_ESCHEMA, ce.line, ce.col, ce.full, "required field is missing");
+  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, CAMP_ESCHEMA, &k_schema, &ce);
   byaml_value_pos(d, ce.path, &line, &col);
   if (byaml_after(w, "Invalid ENUM value: ") != NULL)
     return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path,
@@ -187,80 +182,6 @@ static double base_si(const scn_key_info_t *info) {
   scn_key_info_t i2 = *info;
   if (!info->present || value_si(&i2, NAN, info->value, &x) != 0) return NAN;
   return x;
-}
-
-/* ======================================================================
- * Shell words, seeds
- * ====================================================================== */
-int camp_shell_word(char *buf, size_t n, const char *word) {
-  size_t k = strlen(buf), need = (k > 0) + 2;
-  int safe = word[0] != '\0';
-  for (const char *c = word; *c; c++) {
-    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%^", *c))
-      safe = 0;
-    need += *c == '\'' ? 4 : 1;
-  }
-  if (safe) need -= 2;
-  if (k + need >= n) return -1; /* never half a word */
-  if (k > 0) buf[k++] = ' ';
-  if (!safe) buf[k++] = '\'';
-  for (const char *c = word; *c; c++) {
-    if (*c == '\'' && !safe) {
-      memcpy(buf + k, "'\\''", 4);
-      k += 4;
-    } else {
-      buf[k++] = *c;
-    }
-  }
-  if (!safe) buf[k++] = '\'';
-  buf[k] = '\0';
-  return 0;
-}
-
-long long camp_run_seed(uint64_t seed, unsigned i) {
-  uint64_t z = seed + ((uint64_t)i + 1u) * 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return (long long)(z >> 33);
-}
-
-const char *camp_kind_name(camp_kind_t k) {
-  switch (k) {
-  case CAMP_GRID:
-    return "grid";
-  case CAMP_UNIFORM:
-    return "uniform";
-  case CAMP_NORMAL:
-    return "normal";
-  case CAMP_TRUNCNORMAL:
-    return "truncnormal";
-  default:
-    return "?";
-  }
-}
-
-const char *camp_strerror(int code) {
-  switch (code) {
-  case CAMP_OK:
-    return "success";
-  case CAMP_EINVAL:
-    return "invalid argument";
-  case CAMP_EIO:
-    return "cannot read the campaign or a scenario";
-  case CAMP_EPARSE:
-    return "campaign file is not valid YAML";
-  case CAMP_ESCHEMA:
-    return "campaign file does not follow the format";
-  case CAMP_ERANGE:
-    return "a value outside its key's range in the campaign";
-  case CAMP_EEMPTY:
-    return "the campaign has no run";
-  case CAMP_ENOMEM:
-    return "out of memory loading the campaign";
-  default:
-    return "unknown campaign error";
-  }
 }
 
 /* ======================================================================
@@ -553,7 +474,9 @@ static int check_grids(loader_t *ld) {
   return CAMP_OK;
 }
 
-static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
+/* Parameter p's key: a text, given once, not the seed, and known to every
+ * scenario (its info and its value in each file kept). */
+static int check_key(loader_t *ld, const raw_param_t *rp, unsigned p) {
   camp_t *c = ld->c;
   camp_param_t *cp = &c->params[p];
   char field[96], err[1024];
@@ -579,62 +502,44 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
                        cp->key, q, c->params[q].key, in->canon,
                        ld->info[s * CAMP_MAX_PARAMS + q].canon, c->scenarios[s].path);
   }
-  if (rp->dist == NULL) {
-    snprintf(field, sizeof field, "parameters[%u]", p);
-    char vf[96];
-    snprintf(vf, sizeof vf, "parameters[%u].values", p);
-    if (rp->values == NULL && byaml_find(&ld->y, vf) != NULL)
-      return fail_at(ld, CAMP_EEMPTY, vf, "an empty grid: the campaign has zero runs");
-    if (rp->values == NULL)
-      return fail_at(ld, CAMP_ESCHEMA, field, "give 'values' (a grid) or 'dist' (a dispersion)");
-    if (rp->mean || rp->sd || rp->lo || rp->hi)
-      return fail_at(ld, CAMP_ESCHEMA, field, "mean, sd, lo and hi belong to a 'dist'");
-    snprintf(field, sizeof field, "parameters[%u].values", p);
-    if (rp->values_count == 0)
-      return fail_at(ld, CAMP_EEMPTY, field, "an empty grid: the campaign has zero runs");
-    cp->kind = CAMP_GRID;
-    cp->n_values = rp->values_count;
-    cp->values = calloc(rp->values_count, sizeof *cp->values);
-    if (cp->values == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
-    for (unsigned v = 0; v < rp->values_count; v++) {
-      byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
-      snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
-      if ((rc = check_text(ld, field, "value", cp->values[v])) != CAMP_OK) return rc;
-    }
-    return CAMP_OK;
-  }
-  cp->kind = (camp_kind_t)*rp->dist;
+  return CAMP_OK;
+}
+
+/* Parameter p as a grid (values, no dist). */
+static int check_grid(loader_t *ld, const raw_param_t *rp, unsigned p) {
+  camp_param_t *cp = &ld->c->params[p];
+  char field[96];
+  int rc;
   snprintf(field, sizeof field, "parameters[%u]", p);
-  if (rp->values != NULL)
-    return fail_at(ld, CAMP_ESCHEMA, field,
-                   "'values' (a grid) and 'dist' (a dispersion): give one");
-  const scn_key_info_t *in0 = &ld->info[p];
-  if (in0->kind != SCN_KEY_QUANTITY && in0->kind != SCN_KEY_NUMBER) {
-    snprintf(field, sizeof field, "parameters[%u].dist", p);
-    return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a number: it can only be a grid", cp->key);
+  char vf[96];
+  snprintf(vf, sizeof vf, "parameters[%u].values", p);
+  if (rp->values == NULL && byaml_find(&ld->y, vf) != NULL)
+    return fail_at(ld, CAMP_EEMPTY, vf, "an empty grid: the campaign has zero runs");
+  if (rp->values == NULL)
+    return fail_at(ld, CAMP_ESCHEMA, field, "give 'values' (a grid) or 'dist' (a dispersion)");
+  if (rp->mean || rp->sd || rp->lo || rp->hi)
+    return fail_at(ld, CAMP_ESCHEMA, field, "mean, sd, lo and hi belong to a 'dist'");
+  snprintf(field, sizeof field, "parameters[%u].values", p);
+  if (rp->values_count == 0)
+    return fail_at(ld, CAMP_EEMPTY, field, "an empty grid: the campaign has zero runs");
+  cp->kind = CAMP_GRID;
+  cp->n_values = rp->values_count;
+  cp->values = calloc(rp->values_count, sizeof *cp->values);
+  if (cp->values == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
+  for (unsigned v = 0; v < rp->values_count; v++) {
+    byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
+    snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
+    if ((rc = check_text(ld, field, "value", cp->values[v])) != CAMP_OK) return rc;
   }
-  const char *first = cp->kind == CAMP_UNIFORM ? rp->lo : rp->mean;
-  cp->mult = first != NULL && first[0] == '*';
-  if (cp->kind == CAMP_UNIFORM) {
-    snprintf(field, sizeof field, "parameters[%u]", p);
-    if (rp->mean || rp->sd) return fail_at(ld, CAMP_ESCHEMA, field, "uniform takes lo and hi only");
-    rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
-    if (rc == CAMP_OK) rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
-  } else {
-    rc = read_bound(ld, p, "mean", rp->mean, &cp->mean, 0);
-    if (rc == CAMP_OK) rc = read_bound(ld, p, "sd", rp->sd, &cp->sd, 1);
-    if (rc == CAMP_OK && cp->kind == CAMP_NORMAL && (rp->lo || rp->hi))
-      return fail_at(ld, CAMP_ESCHEMA, field,
-                     "normal takes mean and sd (bounds: dist truncnormal)");
-    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
-      rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
-    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
-      rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
-    snprintf(field, sizeof field, "parameters[%u].sd", p);
-    if (rc == CAMP_OK && !(cp->sd > 0.0))
-      return fail_at(ld, CAMP_ESCHEMA, field, "sd must be above zero");
-  }
-  if (rc != CAMP_OK) return rc;
+  return CAMP_OK;
+}
+
+/* The values a draw of parameter p can take, against every scenario's
+ * range. */
+static int check_draws(loader_t *ld, unsigned p) {
+  camp_t *c = ld->c;
+  const camp_param_t *cp = &c->params[p];
+  char field[96];
   snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_NORMAL ? "mean" : "hi");
   if (cp->kind != CAMP_NORMAL && !(cp->lo < cp->hi))
     return fail_at(ld, CAMP_ESCHEMA, field, "hi must be above lo");
@@ -676,6 +581,48 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
     }
   }
   return CAMP_OK;
+}
+
+static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
+  camp_t *c = ld->c;
+  camp_param_t *cp = &c->params[p];
+  char field[96];
+  int rc = check_key(ld, rp, p);
+  if (rc != CAMP_OK) return rc;
+  if (rp->dist == NULL) return check_grid(ld, rp, p);
+  cp->kind = (camp_kind_t)*rp->dist;
+  snprintf(field, sizeof field, "parameters[%u]", p);
+  if (rp->values != NULL)
+    return fail_at(ld, CAMP_ESCHEMA, field,
+                   "'values' (a grid) and 'dist' (a dispersion): give one");
+  const scn_key_info_t *in0 = &ld->info[p];
+  if (in0->kind != SCN_KEY_QUANTITY && in0->kind != SCN_KEY_NUMBER) {
+    snprintf(field, sizeof field, "parameters[%u].dist", p);
+    return fail_at(ld, CAMP_ESCHEMA, field, "'%s' is not a number: it can only be a grid", cp->key);
+  }
+  const char *first = cp->kind == CAMP_UNIFORM ? rp->lo : rp->mean;
+  cp->mult = first != NULL && first[0] == '*';
+  if (cp->kind == CAMP_UNIFORM) {
+    snprintf(field, sizeof field, "parameters[%u]", p);
+    if (rp->mean || rp->sd) return fail_at(ld, CAMP_ESCHEMA, field, "uniform takes lo and hi only");
+    rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
+    if (rc == CAMP_OK) rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
+  } else {
+    rc = read_bound(ld, p, "mean", rp->mean, &cp->mean, 0);
+    if (rc == CAMP_OK) rc = read_bound(ld, p, "sd", rp->sd, &cp->sd, 1);
+    if (rc == CAMP_OK && cp->kind == CAMP_NORMAL && (rp->lo || rp->hi))
+      return fail_at(ld, CAMP_ESCHEMA, field,
+                     "normal takes mean and sd (bounds: dist truncnormal)");
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
+      rc = read_bound(ld, p, "lo", rp->lo, &cp->lo, 0);
+    if (rc == CAMP_OK && cp->kind == CAMP_TRUNCNORMAL)
+      rc = read_bound(ld, p, "hi", rp->hi, &cp->hi, 0);
+    snprintf(field, sizeof field, "parameters[%u].sd", p);
+    if (rc == CAMP_OK && !(cp->sd > 0.0))
+      return fail_at(ld, CAMP_ESCHEMA, field, "sd must be above zero");
+  }
+  if (rc != CAMP_OK) return rc;
+  return check_draws(ld, p);
 }
 
 /* ======================================================================
