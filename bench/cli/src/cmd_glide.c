@@ -424,6 +424,94 @@ static int glide_table(const plant_model_t *m, double *angles, int nang, double 
   return failed ? BENCH_EXIT_FAIL : BENCH_EXIT_OK;
 }
 
+/* The command line of glide. */
+typedef struct {
+  const char *vehicle, *sweep, *profile;
+  double density, ballast_cc, depth, from, to, step;
+  double angles[MAX_ANGLES], obs[2][3], stiffness, thrust[2];
+  int nang, nobs, csv, have_thrust, modes;
+} glide_args_t;
+
+/* One option of glide: -1 to go on, else the exit status. */
+static int glide_option(glide_args_t *g, int c) {
+  int bad = 0;
+  switch (c) {
+  case 'v':
+    g->vehicle = optarg;
+    break;
+  case 'r':
+    bad = cli_parse_double("--density", optarg, &g->density) ||
+          cli_check_range("hugbench glide", "--density", g->density, 900.0, 1100.0, 0, "kg/m^3");
+    break;
+  case 'b':
+    bad = cli_parse_double("--ballast", optarg, &g->ballast_cc);
+    break;
+  case 'a':
+    if (g->nang == MAX_ANGLES) {
+      fprintf(stderr, "hugbench glide: at most %d --angle\n", MAX_ANGLES);
+      return BENCH_EXIT_USAGE;
+    }
+    bad = cli_parse_double("--angle", optarg, &g->angles[g->nang++]);
+    break;
+  case 'd':
+    bad = cli_parse_double("--depth", optarg, &g->depth);
+    break;
+  case 's':
+    g->sweep = optarg;
+    break;
+  case 'F':
+    bad = cli_parse_double("--from", optarg, &g->from);
+    break;
+  case 'T':
+    bad = cli_parse_double("--to", optarg, &g->to);
+    break;
+  case 'S':
+    bad = cli_parse_double("--step", optarg, &g->step);
+    break;
+  case 'f':
+    if (!strcmp(optarg, "csv"))
+      g->csv = 1;
+    else if (!strcmp(optarg, "text"))
+      g->csv = 0;
+    else
+      bad = (fprintf(stderr, "hugbench glide: --format: text or csv\n"), 1);
+    break;
+  case 'p':
+    g->profile = optarg;
+    break;
+  case 'c':
+    if (g->nobs < 2 && !parse_triplet(optarg, &g->obs[g->nobs][0], &g->obs[g->nobs][2], NULL)) {
+      g->obs[g->nobs][1] = NAN; /* ZETA:VX, the drag alone */
+    } else if (g->nobs == 2 || parse_triplet(optarg, &g->obs[g->nobs][0], &g->obs[g->nobs][1],
+                                             &g->obs[g->nobs][2])) {
+      fprintf(stderr, "hugbench glide: --calibrate ZETA:ALPHA:VX twice, or ZETA:VX once: '%s'\n",
+              optarg);
+      return BENCH_EXIT_USAGE;
+    }
+    g->nobs++;
+    break;
+  case 'k':
+    bad = cli_parse_double("--stiffness", optarg, &g->stiffness);
+    break;
+  case 't':
+    if (parse_triplet(optarg, &g->thrust[0], &g->thrust[1], NULL)) {
+      fprintf(stderr, "hugbench glide: --thrust RPM:SPEED: '%s'\n", optarg);
+      return BENCH_EXIT_USAGE;
+    }
+    g->have_thrust = 1;
+    break;
+  case 'm':
+    g->modes = 1;
+    break;
+  case 'h':
+    glide_help();
+    return BENCH_EXIT_OK;
+  default:
+    return BENCH_EXIT_USAGE;
+  }
+  return bad ? BENCH_EXIT_USAGE : -1;
+}
+
 int cmd_glide(int argc, char **argv) {
   static const struct option opts[] = {{"vehicle", required_argument, 0, 'v'},
                                        {"density", required_argument, 0, 'r'},
@@ -442,122 +530,56 @@ int cmd_glide(int argc, char **argv) {
                                        {"modes", no_argument, 0, 'm'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
-  const char *vehicle = CLI_DEFAULT_VEHICLE, *sweep = NULL, *profile = NULL;
-  double density = 0.0, ballast_cc = NAN, depth = 200.0, from = NAN, to = NAN, step = NAN;
-  double angles[MAX_ANGLES], obs[2][3], stiffness = -5.0, thrust[2];
-  int nang = 0, nobs = 0, csv = 0, have_thrust = 0, modes = 0, c;
+  glide_args_t a = {.vehicle = CLI_DEFAULT_VEHICLE,
+                    .ballast_cc = NAN,
+                    .depth = 200.0,
+                    .from = NAN,
+                    .to = NAN,
+                    .step = NAN,
+                    .stiffness = -5.0};
+  glide_args_t *g = &a;
+  int c;
   optind = 1;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-    int bad = 0;
-    switch (c) {
-    case 'v':
-      vehicle = optarg;
-      break;
-    case 'r':
-      bad = cli_parse_double("--density", optarg, &density) ||
-            cli_check_range("hugbench glide", "--density", density, 900.0, 1100.0, 0, "kg/m^3");
-      break;
-    case 'b':
-      bad = cli_parse_double("--ballast", optarg, &ballast_cc);
-      break;
-    case 'a':
-      if (nang == MAX_ANGLES) {
-        fprintf(stderr, "hugbench glide: at most %d --angle\n", MAX_ANGLES);
-        return BENCH_EXIT_USAGE;
-      }
-      bad = cli_parse_double("--angle", optarg, &angles[nang++]);
-      break;
-    case 'd':
-      bad = cli_parse_double("--depth", optarg, &depth);
-      break;
-    case 's':
-      sweep = optarg;
-      break;
-    case 'F':
-      bad = cli_parse_double("--from", optarg, &from);
-      break;
-    case 'T':
-      bad = cli_parse_double("--to", optarg, &to);
-      break;
-    case 'S':
-      bad = cli_parse_double("--step", optarg, &step);
-      break;
-    case 'f':
-      if (!strcmp(optarg, "csv"))
-        csv = 1;
-      else if (!strcmp(optarg, "text"))
-        csv = 0;
-      else
-        bad = (fprintf(stderr, "hugbench glide: --format: text or csv\n"), 1);
-      break;
-    case 'p':
-      profile = optarg;
-      break;
-    case 'c':
-      if (nobs < 2 && !parse_triplet(optarg, &obs[nobs][0], &obs[nobs][2], NULL)) {
-        obs[nobs][1] = NAN; /* ZETA:VX, the drag alone */
-      } else if (nobs == 2 || parse_triplet(optarg, &obs[nobs][0], &obs[nobs][1], &obs[nobs][2])) {
-        fprintf(stderr, "hugbench glide: --calibrate ZETA:ALPHA:VX twice, or ZETA:VX once: '%s'\n",
-                optarg);
-        return BENCH_EXIT_USAGE;
-      }
-      nobs++;
-      break;
-    case 'k':
-      bad = cli_parse_double("--stiffness", optarg, &stiffness);
-      break;
-    case 't':
-      if (parse_triplet(optarg, &thrust[0], &thrust[1], NULL)) {
-        fprintf(stderr, "hugbench glide: --thrust RPM:SPEED: '%s'\n", optarg);
-        return BENCH_EXIT_USAGE;
-      }
-      have_thrust = 1;
-      break;
-    case 'm':
-      modes = 1;
-      break;
-    case 'h':
-      glide_help();
-      return BENCH_EXIT_OK;
-    default:
-      return BENCH_EXIT_USAGE;
-    }
-    if (bad) return BENCH_EXIT_USAGE;
+    int rc = glide_option(g, c);
+    if (rc >= 0) return rc;
   }
   if (optind < argc) {
     fprintf(stderr, "hugbench glide: unexpected argument '%s'\n", argv[optind]);
     return BENCH_EXIT_USAGE;
   }
-  if (sweep && strcmp(sweep, "angle") && strcmp(sweep, "ballast")) {
+  if (g->sweep && strcmp(g->sweep, "angle") && strcmp(g->sweep, "ballast")) {
     fprintf(stderr, "hugbench glide: --sweep: angle or ballast\n");
     return BENCH_EXIT_USAGE;
   }
-  if (!(depth > 0.0)) {
+  if (!(g->depth > 0.0)) {
     fprintf(stderr, "hugbench glide: --depth must be positive\n");
     return BENCH_EXIT_USAGE;
   }
   static cli_vehicle_t v;
-  int rc = cli_load_vehicle(vehicle, density, 0.0, &v);
+  int rc = cli_load_vehicle(g->vehicle, g->density, 0.0, &v);
   if (rc) return rc;
   const plant_model_t *m = &v.model;
-  if (profile && (rc = write_profile(m, profile))) return rc;
-  if (nobs)
-    return run_calibrate(&v, (const double(*)[3])obs, nobs, stiffness, have_thrust ? thrust : NULL);
+  if (g->profile && (rc = write_profile(m, g->profile))) return rc;
+  if (g->nobs)
+    return run_calibrate(&v, (const double(*)[3])g->obs, g->nobs, g->stiffness,
+                         g->have_thrust ? g->thrust : NULL);
 
   double bmax = fabs(v.params.ballast_min) < fabs(v.params.ballast_max)
                     ? fabs(v.params.ballast_min)
                     : fabs(v.params.ballast_max);
-  if (!isnan(ballast_cc) && !(fabs(ballast_cc) * 1e-6 <= bmax + 1e-12)) {
+  if (!isnan(g->ballast_cc) && !(fabs(g->ballast_cc) * 1e-6 <= bmax + 1e-12)) {
     fprintf(stderr, "hugbench glide: --ballast %g cc is beyond %s's buoyancy engine, +/-%.0f cc\n",
-            ballast_cc, v.info.name, bmax * 1e6);
+            g->ballast_cc, v.info.name, bmax * 1e6);
     return BENCH_EXIT_USAGE;
   }
-  double bal = isnan(ballast_cc) ? bmax : fabs(ballast_cc) * 1e-6;
-  if (!csv)
+  double bal = isnan(g->ballast_cc) ? bmax : fabs(g->ballast_cc) * 1e-6;
+  if (!g->csv)
     printf("hugbench glide: %s (%s), water %.1f kg/m^3, ballast +/-%.0f cc\n", v.info.name,
            v.info.title, v.env.density, bal * 1e6);
 
-  if (sweep && !strcmp(sweep, "ballast")) return sweep_ballast(m, csv, from, to, step);
-  if (sweep) return sweep_angle(m, bal, csv, from, to, step);
-  return glide_table(m, angles, nang, bal, depth, csv, modes);
+  if (g->sweep && !strcmp(g->sweep, "ballast"))
+    return sweep_ballast(m, g->csv, g->from, g->to, g->step);
+  if (g->sweep) return sweep_angle(m, bal, g->csv, g->from, g->to, g->step);
+  return glide_table(m, g->angles, g->nang, bal, g->depth, g->csv, g->modes);
 }

@@ -179,9 +179,64 @@ static void run_defaults(run_opts_t *o) {
 
 /* One option c (its argument in optarg) into o, or into so (the DDS, real-time
  * limits and CAN options): 0 to go on, -1 after --help, else the exit status. */
+/* The options of the controller and of its supervision (c, its argument in
+ * optarg): 1 when c is one of them (*bad set when its value is refused,
+ * printed), else 0. */
+static int controller_option(int c, run_opts_t *o, int *bad) {
+  switch (c) {
+  case 'H':
+    *bad = cli_parse_double("--hb-timeout", optarg, &o->hb_timeout);
+    break;
+  case 'a':
+    if (!strcmp(optarg, "hold"))
+      o->safe = BENCH_SAFE_HOLD;
+    else if (!strcmp(optarg, "neutral"))
+      o->safe = BENCH_SAFE_NEUTRAL;
+    else
+      *bad = (fprintf(stderr, "hugbench run: --safe: hold or neutral\n"), 1);
+    break;
+  case 'g':
+    *bad = cli_parse_double("--grace", optarg, &o->grace);
+    break; /* ignored */
+  case 'W':
+    *bad = cli_parse_double("--lockstep-timeout", optarg, &o->lockstep_timeout);
+    break;
+  case 'x':
+    o->controller = optarg;
+    break;
+  case 'R':
+    o->controller_ready = 1;
+    break;
+  case 'X':
+    o->reference = optarg;
+    break;
+  case 'u':
+    o->until_done = 1;
+    break;
+  case 'L':
+    *bad = cli_parse_double("--leak-at", optarg, &o->leak_at);
+    break;
+  case 'F':
+    if (o->n_faults == BENCH_MAX_FAULTS) {
+      fprintf(stderr, "hugbench run: at most %d --fault\n", BENCH_MAX_FAULTS);
+      *bad = 1;
+      break;
+    }
+    o->fault_specs[o->n_faults++] = optarg;
+    break;
+  case 'K':
+    *bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at);
+    break;
+  default:
+    return 0;
+  }
+  return 1;
+}
+
 static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
   int bad = 0;
   double x;
+  if (controller_option(c, o, &bad)) return bad ? BENCH_EXIT_USAGE : 0;
   switch (c) {
   case 'i':
     o->ifname = optarg;
@@ -235,23 +290,6 @@ static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
     bad = cli_parse_double("--seabed", optarg, &o->seabed) ||
           cli_check_range("hugbench run", "--seabed", o->seabed, 0.0, 11000.0, 1, "m");
     break;
-  case 'H':
-    bad = cli_parse_double("--hb-timeout", optarg, &o->hb_timeout);
-    break;
-  case 'a':
-    if (!strcmp(optarg, "hold"))
-      o->safe = BENCH_SAFE_HOLD;
-    else if (!strcmp(optarg, "neutral"))
-      o->safe = BENCH_SAFE_NEUTRAL;
-    else
-      bad = (fprintf(stderr, "hugbench run: --safe: hold or neutral\n"), 1);
-    break;
-  case 'g':
-    bad = cli_parse_double("--grace", optarg, &o->grace);
-    break; /* ignored */
-  case 'W':
-    bad = cli_parse_double("--lockstep-timeout", optarg, &o->lockstep_timeout);
-    break;
   case 't':
     bad = cli_parse_double("--telemetry-rate", optarg, &o->tel_rate);
     break;
@@ -270,31 +308,6 @@ static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
   case 'C':
     bad = cli_parse_double("--cpu", optarg, &x);
     o->cpu = (int)x;
-    break;
-  case 'x':
-    o->controller = optarg;
-    break;
-  case 'R':
-    o->controller_ready = 1;
-    break;
-  case 'X':
-    o->reference = optarg;
-    break;
-  case 'u':
-    o->until_done = 1;
-    break;
-  case 'L':
-    bad = cli_parse_double("--leak-at", optarg, &o->leak_at);
-    break;
-  case 'F':
-    if (o->n_faults == BENCH_MAX_FAULTS) {
-      fprintf(stderr, "hugbench run: at most %d --fault\n", BENCH_MAX_FAULTS);
-      return BENCH_EXIT_USAGE;
-    }
-    o->fault_specs[o->n_faults++] = optarg;
-    break;
-  case 'K':
-    bad = cli_parse_double("--controller-stop-at", optarg, &o->ctl_stop_at);
     break;
   case 'q':
     o->quiet = 1;

@@ -209,6 +209,51 @@ static int sim_steps(FILE *f, const plant_model_t *m, plant_state_t *sp, const s
   return BENCH_EXIT_OK;
 }
 
+/* --summary: what the run did, on stderr. */
+static void print_summary(sim_summary_t *sum, double duration, const plant_state_t *s,
+                          const char *out) {
+  double dive = median(sum->dive, sum->n_dive), climb = median(sum->climb, sum->n_climb);
+  char d[48] = "none", u[48] = "none";
+  /* a minute of samples at least, or it is a transient, not a steady glide */
+  if (sum->n_dive >= 60)
+    snprintf(d, sizeof d, "%.1f deg", dive / CLI_DEG);
+  else if (sum->n_dive)
+    snprintf(d, sizeof d, "not reached (%d s of it)", sum->n_dive);
+  if (sum->n_climb >= 60)
+    snprintf(u, sizeof u, "%.1f deg", climb / CLI_DEG);
+  else if (sum->n_climb)
+    snprintf(u, sizeof u, "not reached (%d s of it)", sum->n_climb);
+  fprintf(stderr,
+          "hugbench sim: %.0f s simulated; max depth %.1f m; steady dive %s, steady climb %s "
+          "(medians of the path angle over the ground below 10 m); horizontal distance "
+          "%.1f m; final depth %.2f m; telemetry %s\n",
+          duration, sum->max_depth, d, u, sum->dist, s->pos[2], out);
+}
+
+/* The values of the command line, in range.  0, or -1 (printed). */
+static int check_args(const char *script, double depth, double seabed, double dt, double rate,
+                      double duration) {
+  if (!script) {
+    fprintf(stderr, "hugbench sim: --script is required (see --help)\n");
+    return -1;
+  }
+  /* the body origin starts in the water: above the surface the model has no
+   * air to fly in */
+  if (cli_check_range("hugbench sim", "--depth", depth, 0.0, 11000.0, 0, "m") ||
+      (seabed != 0.0 &&
+       (cli_check_range("hugbench sim", "--seabed", seabed, 0.0, 11000.0, 1, "m") ||
+        !(seabed > depth)))) {
+    if (seabed != 0.0 && !(seabed > depth))
+      fprintf(stderr, "hugbench sim: --seabed %g m is not below --depth %g m\n", seabed, depth);
+    return -1;
+  }
+  if (!(dt > 0.0 && dt <= 0.1) || !(rate > 0.0) || (!isnan(duration) && !(duration > 0.0))) {
+    fprintf(stderr, "hugbench sim: --dt must be in (0, 0.1], --rate and --duration positive\n");
+    return -1;
+  }
+  return 0;
+}
+
 int cmd_sim(int argc, char **argv) {
   static const struct option opts[] = {
       {"vehicle", required_argument, 0, 'v'}, {"script", required_argument, 0, 's'},
@@ -279,24 +324,7 @@ int cmd_sim(int argc, char **argv) {
     fprintf(stderr, "hugbench sim: unexpected argument '%s'\n", argv[optind]);
     return BENCH_EXIT_USAGE;
   }
-  if (!script) {
-    fprintf(stderr, "hugbench sim: --script is required (see --help)\n");
-    return BENCH_EXIT_USAGE;
-  }
-  /* the body origin starts in the water: above the surface the model has no
-   * air to fly in */
-  if (cli_check_range("hugbench sim", "--depth", depth, 0.0, 11000.0, 0, "m") ||
-      (seabed != 0.0 &&
-       (cli_check_range("hugbench sim", "--seabed", seabed, 0.0, 11000.0, 1, "m") ||
-        !(seabed > depth)))) {
-    if (seabed != 0.0 && !(seabed > depth))
-      fprintf(stderr, "hugbench sim: --seabed %g m is not below --depth %g m\n", seabed, depth);
-    return BENCH_EXIT_USAGE;
-  }
-  if (!(dt > 0.0 && dt <= 0.1) || !(rate > 0.0) || (!isnan(duration) && !(duration > 0.0))) {
-    fprintf(stderr, "hugbench sim: --dt must be in (0, 0.1], --rate and --duration positive\n");
-    return BENCH_EXIT_USAGE;
-  }
+  if (check_args(script, depth, seabed, dt, rate, duration) != 0) return BENCH_EXIT_USAGE;
   static script_row_t rows[MAX_SCRIPT];
   int nrows = read_script(script, rows, MAX_SCRIPT);
   if (nrows < 0) return BENCH_EXIT_INPUT;
@@ -330,23 +358,6 @@ int cmd_sim(int argc, char **argv) {
     return rc;
   }
   if (cli_out_close("hugbench sim", &o, 1) != 0) return BENCH_EXIT_OUTPUT;
-  if (summary) {
-    double dive = median(sum.dive, sum.n_dive), climb = median(sum.climb, sum.n_climb);
-    char d[48] = "none", u[48] = "none";
-    /* a minute of samples at least, or it is a transient, not a steady glide */
-    if (sum.n_dive >= 60)
-      snprintf(d, sizeof d, "%.1f deg", dive / CLI_DEG);
-    else if (sum.n_dive)
-      snprintf(d, sizeof d, "not reached (%d s of it)", sum.n_dive);
-    if (sum.n_climb >= 60)
-      snprintf(u, sizeof u, "%.1f deg", climb / CLI_DEG);
-    else if (sum.n_climb)
-      snprintf(u, sizeof u, "not reached (%d s of it)", sum.n_climb);
-    fprintf(stderr,
-            "hugbench sim: %.0f s simulated; max depth %.1f m; steady dive %s, steady climb %s "
-            "(medians of the path angle over the ground below 10 m); horizontal distance "
-            "%.1f m; final depth %.2f m; telemetry %s\n",
-            duration, sum.max_depth, d, u, sum.dist, s.pos[2], out);
-  }
+  if (summary) print_summary(&sum, duration, &s, out);
   return BENCH_EXIT_OK;
 }

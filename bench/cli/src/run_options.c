@@ -12,6 +12,67 @@
 #include "hug/canio_ctl.h"
 #include "run_options.h"
 
+/* --modbus-listen ADDRESS:PORT.  1, or -1 (printed). */
+static int modbus_listen_option(ses_opts_t *o, const char *arg) {
+  char *end = NULL;
+  const char *colon = strrchr(arg, ':');
+  long port = colon ? strtol(colon + 1, &end, 10) : -1;
+  if (!colon || *end || port < 0 || port > 65535 || colon == arg ||
+      (size_t)(colon - arg) >= sizeof o->mb_host) {
+    fprintf(stderr, "hugbench: --modbus-listen: '%s' is not ADDRESS:PORT\n", arg);
+    return -1;
+  }
+  memcpy(o->mb_host, arg, (size_t)(colon - arg));
+  o->mb_host[colon - arg] = '\0';
+  o->modbus = 1;
+  o->mb_port = (int)port;
+  return 1;
+}
+
+/* --modbus-rtu DEVICE[:BAUD[:PARITY[:SLAVE]]].  1, or -1 (printed). */
+static int modbus_rtu_option(ses_opts_t *o, const char *arg) {
+  char *end = NULL;
+  char dev[sizeof o->mb_rtu];
+  char *f[4] = {NULL, NULL, NULL, NULL};
+  long baud = 19200, slave = 1;
+  char parity = 'E';
+  int n = 0, ok = strlen(arg) < sizeof dev;
+  if (ok) {
+    snprintf(dev, sizeof dev, "%s", arg);
+    char *p = dev;
+    for (; n < 4 && p; n++) {
+      f[n] = p;
+      p = strchr(p, ':');
+      if (p) *p++ = '\0';
+    }
+    ok = f[0][0] != '\0' && !p; /* p: a fifth field */
+  }
+  if (ok && f[1]) {
+    baud = strtol(f[1], &end, 10);
+    ok = *f[1] && !*end && baud >= 300 && baud <= 4000000;
+  }
+  if (ok && f[2]) {
+    parity = f[2][0];
+    ok = (parity == 'N' || parity == 'E' || parity == 'O') && f[2][1] == '\0';
+  }
+  if (ok && f[3]) {
+    slave = strtol(f[3], &end, 10);
+    ok = *f[3] && !*end && slave >= 1 && slave <= 247;
+  }
+  if (!ok) {
+    fprintf(stderr,
+            "hugbench: --modbus-rtu: '%s' is not DEVICE[:BAUD[:PARITY[:SLAVE]]] (parity N, E "
+            "or O; slave 1..247)\n",
+            arg);
+    return -1;
+  }
+  memcpy(o->mb_rtu, dev, sizeof o->mb_rtu); /* the device: the first field */
+  o->mb_rtu_baud = (int)baud;
+  o->mb_rtu_parity = parity;
+  o->mb_rtu_slave = (int)slave;
+  return 1;
+}
+
 int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
   char *end = NULL;
   double x = 0.0;
@@ -49,20 +110,8 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
   case 0x1006:
     o->modbus = 1;
     return 1;
-  case 0x1007: {
-    const char *colon = strrchr(arg, ':');
-    long port = colon ? strtol(colon + 1, &end, 10) : -1;
-    if (!colon || *end || port < 0 || port > 65535 || colon == arg ||
-        (size_t)(colon - arg) >= sizeof o->mb_host) {
-      fprintf(stderr, "hugbench: --modbus-listen: '%s' is not ADDRESS:PORT\n", arg);
-      return -1;
-    }
-    memcpy(o->mb_host, arg, (size_t)(colon - arg));
-    o->mb_host[colon - arg] = '\0';
-    o->modbus = 1;
-    o->mb_port = (int)port;
-    return 1;
-  }
+  case 0x1007:
+    return modbus_listen_option(o, arg);
   case 0x1009:
     if (!strcmp(arg, "wall"))
       o->trace_clock = SES_TRACE_WALL;
@@ -73,47 +122,8 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
       return -1;
     }
     return 1;
-  case 0x1008: { /* DEVICE[:BAUD[:PARITY[:SLAVE]]] */
-    char dev[sizeof o->mb_rtu];
-    char *f[4] = {NULL, NULL, NULL, NULL};
-    long baud = 19200, slave = 1;
-    char parity = 'E';
-    int n = 0, ok = strlen(arg) < sizeof dev;
-    if (ok) {
-      snprintf(dev, sizeof dev, "%s", arg);
-      char *p = dev;
-      for (; n < 4 && p; n++) {
-        f[n] = p;
-        p = strchr(p, ':');
-        if (p) *p++ = '\0';
-      }
-      ok = f[0][0] != '\0' && !p; /* p: a fifth field */
-    }
-    if (ok && f[1]) {
-      baud = strtol(f[1], &end, 10);
-      ok = *f[1] && !*end && baud >= 300 && baud <= 4000000;
-    }
-    if (ok && f[2]) {
-      parity = f[2][0];
-      ok = (parity == 'N' || parity == 'E' || parity == 'O') && f[2][1] == '\0';
-    }
-    if (ok && f[3]) {
-      slave = strtol(f[3], &end, 10);
-      ok = *f[3] && !*end && slave >= 1 && slave <= 247;
-    }
-    if (!ok) {
-      fprintf(stderr,
-              "hugbench: --modbus-rtu: '%s' is not DEVICE[:BAUD[:PARITY[:SLAVE]]] (parity N, E "
-              "or O; slave 1..247)\n",
-              arg);
-      return -1;
-    }
-    memcpy(o->mb_rtu, dev, sizeof o->mb_rtu); /* the device: the first field */
-    o->mb_rtu_baud = (int)baud;
-    o->mb_rtu_parity = parity;
-    o->mb_rtu_slave = (int)slave;
-    return 1;
-  }
+  case 0x1008: /* DEVICE[:BAUD[:PARITY[:SLAVE]]] */
+    return modbus_rtu_option(o, arg);
   case 0x100A:
     x = strtod(arg, &end);
     if (end == arg || *end || !(x >= 1 && x <= 256) || x != floor(x)) {
