@@ -11,6 +11,7 @@ add_executable(hugbench
   src/cmd_dbc.c
   src/cmd_run.c
   src/cmd_test.c
+  src/test_jobs.c
   src/cmd_campaign.c
   src/cmd_monitor.c
   src/monitor_view.c
