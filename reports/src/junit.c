@@ -196,6 +196,63 @@ static void put_case_properties(FILE *f, const rpt_run_t *r, const rpt_check_t *
   fputs("      </properties>\n", f);
 }
 
+/* The testcase of check k of run r (suite name). */
+static void write_check(FILE *f, const rpt_run_t *r, const rpt_check_t *k, const char *name) {
+  fputs("    <testcase name=\"", f);
+  rpt_xml_put(f, k->id, MSG_MAX, 1);
+  fputs("\" classname=\"", f);
+  rpt_xml_put(f, name, MSG_MAX, 1);
+  fputs("\" time=\"0.000\">\n", f);
+  put_case_properties(f, r, k, 0);
+  const char *tag = NULL;
+  if (k->verdict == RPT_FAIL && !r->expected_to_fail)
+    tag = "failure";
+  else if (k->verdict == RPT_ERROR || k->verdict == RPT_NOT_EVALUATED)
+    tag = "error";
+  if (tag) {
+    fprintf(f, "      <%s message=\"", tag);
+    if (k->verdict == RPT_NOT_EVALUATED) fputs("not evaluated: ", f);
+    fputs("expected ", f);
+    rpt_xml_put(f, k->expected, MSG_MAX, 1);
+    fputs(", actual ", f);
+    rpt_xml_put(f, k->actual[0] ? k->actual : "(none)", MSG_MAX, 1);
+    if (k->has_t) fprintf(f, " at t = %.3f s", k->t_s);
+    if (k->has_first)
+      fprintf(f, "; first out of the band at t = %.3f s (%g)", k->first_t_s, k->first_value);
+    fprintf(f, "\" type=\"%s\">", rpt_verdict_name(k->verdict));
+  } else {
+    fputs("      <system-out>", f);
+  }
+  /* the details, as text (no blank first line when there is no description) */
+  if (k->description[0]) {
+    rpt_xml_put(f, k->description, RPT_MAX_TEXT, 0);
+    fputc('\n', f);
+  }
+  fputs("kind: ", f);
+  rpt_xml_put(f, k->kind, MSG_MAX, 0);
+  fputs("; signal: ", f);
+  rpt_xml_put(f, k->signal, MSG_MAX, 0);
+  fputs("\nexpected: ", f);
+  rpt_xml_put(f, k->expected, RPT_MAX_TEXT, 0);
+  fputs("\nactual: ", f);
+  rpt_xml_put(f, k->actual, RPT_MAX_TEXT, 0);
+  fprintf(f, "\nverdict: %s", rpt_verdict_name(k->verdict));
+  if (k->verdict == RPT_FAIL && r->expected_to_fail)
+    fputs(" (the scenario is expected to fail: counted as a pass)", f);
+  if (k->has_t) fprintf(f, "\nt_s: %.3f", k->t_s);
+  if (k->has_band) fprintf(f, "\nband: [%g, %g]", k->band[0], k->band[1]);
+  if (k->has_window) fprintf(f, "\nwindow: [%g, %g] s", k->window[0], k->window[1]);
+  if (k->n_requirements) {
+    fputs("\nthis check verifies:", f);
+    for (size_t q = 0; q < k->n_requirements; q++) {
+      fputc(' ', f);
+      rpt_xml_put(f, k->requirements[q], MSG_MAX, 0);
+    }
+  }
+  put_requirements(f, r, 1);
+  fprintf(f, "</%s>\n    </testcase>\n", tag ? tag : "system-out");
+}
+
 static void write_suite(FILE *f, const rpt_run_t *r) {
   counts_t c = count_run(r);
   const char *name = rpt_run_name(r);
@@ -259,62 +316,8 @@ static void write_suite(FILE *f, const rpt_run_t *r) {
     }
   }
   if (r->has_baseline) write_baseline(f, r, name);
-  for (size_t i = 0; i < r->n_checks; i++) {
-    const rpt_check_t *k = &r->checks[i];
-    fputs("    <testcase name=\"", f);
-    rpt_xml_put(f, k->id, MSG_MAX, 1);
-    fputs("\" classname=\"", f);
-    rpt_xml_put(f, name, MSG_MAX, 1);
-    fputs("\" time=\"0.000\">\n", f);
-    put_case_properties(f, r, k, 0);
-    const char *tag = NULL;
-    if (k->verdict == RPT_FAIL && !r->expected_to_fail)
-      tag = "failure";
-    else if (k->verdict == RPT_ERROR || k->verdict == RPT_NOT_EVALUATED)
-      tag = "error";
-    if (tag) {
-      fprintf(f, "      <%s message=\"", tag);
-      if (k->verdict == RPT_NOT_EVALUATED) fputs("not evaluated: ", f);
-      fputs("expected ", f);
-      rpt_xml_put(f, k->expected, MSG_MAX, 1);
-      fputs(", actual ", f);
-      rpt_xml_put(f, k->actual[0] ? k->actual : "(none)", MSG_MAX, 1);
-      if (k->has_t) fprintf(f, " at t = %.3f s", k->t_s);
-      if (k->has_first)
-        fprintf(f, "; first out of the band at t = %.3f s (%g)", k->first_t_s, k->first_value);
-      fprintf(f, "\" type=\"%s\">", rpt_verdict_name(k->verdict));
-    } else {
-      fputs("      <system-out>", f);
-    }
-    /* the details, as text (no blank first line when there is no description) */
-    if (k->description[0]) {
-      rpt_xml_put(f, k->description, RPT_MAX_TEXT, 0);
-      fputc('\n', f);
-    }
-    fputs("kind: ", f);
-    rpt_xml_put(f, k->kind, MSG_MAX, 0);
-    fputs("; signal: ", f);
-    rpt_xml_put(f, k->signal, MSG_MAX, 0);
-    fputs("\nexpected: ", f);
-    rpt_xml_put(f, k->expected, RPT_MAX_TEXT, 0);
-    fputs("\nactual: ", f);
-    rpt_xml_put(f, k->actual, RPT_MAX_TEXT, 0);
-    fprintf(f, "\nverdict: %s", rpt_verdict_name(k->verdict));
-    if (k->verdict == RPT_FAIL && r->expected_to_fail)
-      fputs(" (the scenario is expected to fail: counted as a pass)", f);
-    if (k->has_t) fprintf(f, "\nt_s: %.3f", k->t_s);
-    if (k->has_band) fprintf(f, "\nband: [%g, %g]", k->band[0], k->band[1]);
-    if (k->has_window) fprintf(f, "\nwindow: [%g, %g] s", k->window[0], k->window[1]);
-    if (k->n_requirements) {
-      fputs("\nthis check verifies:", f);
-      for (size_t q = 0; q < k->n_requirements; q++) {
-        fputc(' ', f);
-        rpt_xml_put(f, k->requirements[q], MSG_MAX, 0);
-      }
-    }
-    put_requirements(f, r, 1);
-    fprintf(f, "</%s>\n    </testcase>\n", tag ? tag : "system-out");
-  }
+  for (size_t i = 0; i < r->n_checks; i++)
+    write_check(f, r, &r->checks[i], name);
   char *sum = rpt_summary_text(r);
   fputs("    <system-out>", f);
   if (sum)
