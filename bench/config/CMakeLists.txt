@@ -4,6 +4,8 @@
 add_library(hug_bench_config STATIC
   src/vehicle.c
   src/scenario.c
+  src/scenario_schema.c
+  src/scenario_checks.c
   src/set.c
   src/psu_desc.c
   src/units.c

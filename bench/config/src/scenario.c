@@ -33,8 +33,8 @@
 #include "hug/bench_water.h"
 #include "hug/bench_yaml.h"
 #include "schemas.h"
+#include "scenario_internal.h"
 
-#define PATH_MAX_ 128       /* longest key path accepted */
 #define MAX_FILE (1u << 20) /* the largest scenario file, bytes */
 
 /* ======================================================================
@@ -116,231 +116,6 @@ static int word_in(const char *list, const char *word) {
   return 0;
 }
 
-/* The bench events a scenario may name, and what each needs: the rows of
- * hug/bench_events.def but those of the bench's own record (BENCH). */
-typedef enum { NEEDS_ANY, NEEDS_CONTROLLER, NEEDS_SUPPLY } needs_t;
-#define EV_ANY(name) {#name, NEEDS_ANY},
-#define EV_CONTROLLER(name) {#name, NEEDS_CONTROLLER},
-#define EV_SUPPLY(name) {#name, NEEDS_SUPPLY},
-#define EV_BENCH(name)
-static const struct {
-  const char *name;
-  needs_t needs;
-} k_events[] = {
-#define EVENT(id, name, needs, text) EV_##needs(name)
-#include "hug/bench_events.def"
-};
-#undef EV_ANY
-#undef EV_CONTROLLER
-#undef EV_SUPPLY
-#undef EV_BENCH
-#define N_EVENTS (sizeof k_events / sizeof k_events[0])
-
-/* ======================================================================
- * Raw form (libcyaml)
- * ====================================================================== */
-typedef struct {
-  double value;
-  char *unit;
-} raw_q_t;
-
-typedef struct {
-  raw_q_t depth, north, east;
-} raw_cur_t;
-
-typedef struct {
-  raw_q_t *density, *seabed;
-  raw_cur_t *current;
-  unsigned current_count;
-  char *water;
-} raw_env_t;
-
-typedef struct {
-  raw_q_t *depth, *ballast, *shifter;
-  char *start;
-} raw_init_t;
-
-typedef struct {
-  int kind, mission;
-  char *args, *interface;
-} raw_ctrl_t;
-
-typedef struct {
-  char *description;
-  raw_q_t *voltage, *current_limit, *board_min_voltage, *read_period;
-} raw_psu_t;
-
-typedef struct {
-  raw_psu_t *power_supply;
-} raw_instr_t;
-
-typedef struct {
-  raw_q_t *at;
-  char *when, *fault, *command;
-  int action;
-} raw_ev_t;
-
-typedef struct {
-  char *id, *description, *signal, *from_event, *to_event, *unit;
-  int kind;
-  double *band;
-  unsigned band_count;
-  char **window;
-  unsigned window_count;
-  raw_q_t *within, *limit;
-  char **requirements;
-  unsigned requirements_count;
-} raw_check_t;
-
-typedef struct {
-  char *max_overruns;
-  raw_q_t *max_latency;
-} raw_rt_t;
-
-typedef struct {
-  char *format, *id, *title, *vehicle;
-  char **requirements;
-  unsigned requirements_count;
-  char **tags;
-  unsigned tags_count;
-  int expect, clock;
-  long long seed;
-  raw_env_t environment;
-  raw_init_t initial;
-  raw_q_t *duration;
-  raw_rt_t *realtime;
-  raw_ctrl_t controller;
-  raw_instr_t *instruments;
-  raw_ev_t *timeline;
-  unsigned timeline_count;
-  raw_check_t *checks;
-  unsigned checks_count;
-} raw_t;
-
-#define REQ CYAML_FLAG_POINTER
-#define OPT (CYAML_FLAG_POINTER | CYAML_FLAG_OPTIONAL)
-
-static const cyaml_schema_field_t k_q[] = {
-    CYAML_FIELD_FLOAT("value", CYAML_FLAG_DEFAULT, raw_q_t, value),
-    CYAML_FIELD_STRING_PTR("unit", CYAML_FLAG_POINTER, raw_q_t, unit, 1, 15), CYAML_FIELD_END};
-#define Q(key, flags, st, m) CYAML_FIELD_MAPPING_PTR(key, flags, st, m, k_q)
-#define STR(key, flags, st, m, max) CYAML_FIELD_STRING_PTR(key, flags, st, m, 0, max)
-
-static const cyaml_schema_value_t k_number = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
-static const cyaml_schema_value_t k_string = {
-    CYAML_VALUE_STRING(CYAML_FLAG_POINTER, char, 0, SCN_ID_MAX - 1)};
-
-static const cyaml_schema_field_t k_cur[] = {
-    CYAML_FIELD_MAPPING("depth", CYAML_FLAG_DEFAULT, raw_cur_t, depth, k_q),
-    CYAML_FIELD_MAPPING("north", CYAML_FLAG_DEFAULT, raw_cur_t, north, k_q),
-    CYAML_FIELD_MAPPING("east", CYAML_FLAG_DEFAULT, raw_cur_t, east, k_q), CYAML_FIELD_END};
-static const cyaml_schema_value_t k_cur_entry = {
-    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_cur_t, k_cur)};
-
-static const cyaml_schema_field_t k_env[] = {
-    Q("density", OPT, raw_env_t, density), Q("seabed", OPT, raw_env_t, seabed),
-    CYAML_FIELD_SEQUENCE("current", OPT, raw_env_t, current, &k_cur_entry, 0, SCN_MAX_CURRENT),
-    STR("water", OPT, raw_env_t, water, SCN_PATH_MAX - 1), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_init[] = {
-    Q("depth", REQ, raw_init_t, depth), Q("ballast", REQ, raw_init_t, ballast),
-    Q("shifter", OPT, raw_init_t, shifter), STR("start", OPT, raw_init_t, start, 31),
-    CYAML_FIELD_END};
-
-static const cyaml_strval_t k_kinds[] = {
-    {"reference", SCN_CTRL_REFERENCE}, {"external", SCN_CTRL_EXTERNAL}, {"none", SCN_CTRL_NONE}};
-static const cyaml_strval_t k_missions[] = {{"glide", SCN_MISSION_GLIDE},
-                                            {"thruster", SCN_MISSION_THRUSTER},
-                                            {"hybrid", SCN_MISSION_HYBRID}};
-static const cyaml_strval_t k_actions[] = {
-    {"fault_on", SCN_ACT_FAULT_ON},       {"fault_off", SCN_ACT_FAULT_OFF},
-    {"mission", SCN_ACT_MISSION},         {"set", SCN_ACT_SET},
-    {"power_on", SCN_ACT_POWER_ON},       {"power_off", SCN_ACT_POWER_OFF},
-    {"set_voltage", SCN_ACT_SET_VOLTAGE}, {"set_current_limit", SCN_ACT_SET_CURRENT_LIMIT},
-    {"brownout", SCN_ACT_BROWNOUT}};
-static const cyaml_strval_t k_check_kinds[] = {
-    {"always", SCN_CHECK_ALWAYS}, {"eventually", SCN_CHECK_EVENTUALLY},
-    {"at_end", SCN_CHECK_AT_END}, {"max", SCN_CHECK_MAX},
-    {"min", SCN_CHECK_MIN},       {"time_between", SCN_CHECK_TIME_BETWEEN}};
-static const cyaml_strval_t k_expects[] = {{"pass", SCN_EXPECT_PASS}, {"fail", SCN_EXPECT_FAIL}};
-static const cyaml_strval_t k_clocks[] = {{"lockstep", SCN_CLOCK_LOCKSTEP},
-                                          {"realtime", SCN_CLOCK_REALTIME}};
-#define ENUM(key, flags, st, m, tab)                                                               \
-  CYAML_FIELD_ENUM(key, (flags) | CYAML_FLAG_STRICT, st, m, tab, CYAML_ARRAY_LEN(tab))
-
-static const cyaml_schema_field_t k_ctrl[] = {
-    ENUM("kind", CYAML_FLAG_DEFAULT, raw_ctrl_t, kind, k_kinds),
-    ENUM("mission", CYAML_FLAG_OPTIONAL, raw_ctrl_t, mission, k_missions),
-    STR("args", OPT, raw_ctrl_t, args, SCN_TEXT_MAX - 1),
-    STR("interface", OPT, raw_ctrl_t, interface, SCN_ID_MAX - 1), CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_psu[] = {
-    STR("description", REQ, raw_psu_t, description, SCN_PATH_MAX - 1),
-    Q("voltage", REQ, raw_psu_t, voltage),
-    Q("current_limit", REQ, raw_psu_t, current_limit),
-    Q("board_min_voltage", OPT, raw_psu_t, board_min_voltage),
-    Q("read_period", OPT, raw_psu_t, read_period),
-    CYAML_FIELD_END};
-static const cyaml_schema_field_t k_instr[] = {
-    CYAML_FIELD_MAPPING_PTR("power_supply", OPT, raw_instr_t, power_supply, k_psu),
-    CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_ev[] = {
-    Q("at", OPT, raw_ev_t, at),
-    STR("when", OPT, raw_ev_t, when, SCN_TEXT_MAX - 1),
-    ENUM("action", CYAML_FLAG_DEFAULT, raw_ev_t, action, k_actions),
-    STR("fault", OPT, raw_ev_t, fault, SCN_ID_MAX - 1),
-    STR("command", OPT, raw_ev_t, command, SCN_TEXT_MAX - 1),
-    CYAML_FIELD_IGNORE("params", CYAML_FLAG_OPTIONAL), /* read from pass 1 */
-    CYAML_FIELD_END};
-static const cyaml_schema_value_t k_ev_entry = {
-    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_ev_t, k_ev)};
-
-static const cyaml_schema_field_t k_check[] = {
-    STR("id", REQ, raw_check_t, id, SCN_ID_MAX - 1),
-    STR("description", OPT, raw_check_t, description, SCN_TEXT_MAX - 1),
-    ENUM("kind", CYAML_FLAG_DEFAULT, raw_check_t, kind, k_check_kinds),
-    STR("signal", OPT, raw_check_t, signal, SCN_ID_MAX - 1),
-    CYAML_FIELD_SEQUENCE("band", OPT, raw_check_t, band, &k_number, 2, 2),
-    Q("within", OPT, raw_check_t, within),
-    CYAML_FIELD_SEQUENCE("window", OPT, raw_check_t, window, &k_string, 2, 2),
-    STR("from_event", OPT, raw_check_t, from_event, SCN_TEXT_MAX - 1),
-    STR("to_event", OPT, raw_check_t, to_event, SCN_TEXT_MAX - 1),
-    Q("limit", OPT, raw_check_t, limit),
-    STR("unit", OPT, raw_check_t, unit, 15),
-    CYAML_FIELD_SEQUENCE("requirements", OPT, raw_check_t, requirements, &k_string, 0,
-                         SCN_MAX_CHECK_REQS),
-    CYAML_FIELD_END};
-static const cyaml_schema_value_t k_check_entry = {
-    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_check_t, k_check)};
-
-static const cyaml_schema_field_t k_rt[] = {STR("max_overruns", OPT, raw_rt_t, max_overruns, 31),
-                                            Q("max_latency", OPT, raw_rt_t, max_latency),
-                                            CYAML_FIELD_END};
-
-static const cyaml_schema_field_t k_top[] = {
-    STR("format", REQ, raw_t, format, 16),
-    STR("id", REQ, raw_t, id, SCN_ID_MAX - 1),
-    STR("title", REQ, raw_t, title, SCN_TEXT_MAX - 1),
-    CYAML_FIELD_SEQUENCE("requirements", OPT, raw_t, requirements, &k_string, 0, SCN_MAX_REQS),
-    CYAML_FIELD_SEQUENCE("tags", OPT, raw_t, tags, &k_string, 0, SCN_MAX_TAGS),
-    ENUM("expect", CYAML_FLAG_DEFAULT, raw_t, expect, k_expects),
-    STR("vehicle", REQ, raw_t, vehicle, SCN_PATH_MAX - 1),
-    CYAML_FIELD_MAPPING("environment", CYAML_FLAG_DEFAULT, raw_t, environment, k_env),
-    CYAML_FIELD_MAPPING("initial", CYAML_FLAG_DEFAULT, raw_t, initial, k_init),
-    ENUM("clock", CYAML_FLAG_DEFAULT, raw_t, clock, k_clocks),
-    Q("duration", REQ, raw_t, duration),
-    CYAML_FIELD_INT("seed", CYAML_FLAG_OPTIONAL, raw_t, seed),
-    CYAML_FIELD_MAPPING_PTR("realtime", OPT, raw_t, realtime, k_rt),
-    CYAML_FIELD_MAPPING("controller", CYAML_FLAG_DEFAULT, raw_t, controller, k_ctrl),
-    CYAML_FIELD_MAPPING_PTR("instruments", OPT, raw_t, instruments, k_instr),
-    CYAML_FIELD_SEQUENCE("timeline", OPT, raw_t, timeline, &k_ev_entry, 0, SCN_MAX_EVENTS),
-    CYAML_FIELD_SEQUENCE("checks", REQ, raw_t, checks, &k_check_entry, 1, SCN_MAX_CHECKS),
-    CYAML_FIELD_END};
-
-static const cyaml_schema_value_t k_schema = {
-    CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
-
 /* ======================================================================
  * Loader, positions, messages (hug/bench_yaml.h: passes 1 and 2)
  * ====================================================================== */
@@ -355,17 +130,6 @@ static const byaml_cfg_t k_yaml = {
     .too_large = "larger than 1 MiB; not a scenario file",
 };
 _Static_assert(SCN_ID_MAX == BYAML_NAME_MAX, "suggestions compare identifiers");
-
-typedef struct {
-  byaml_doc_t y;             /* the file, its marks and message */
-  const scn_psu_t *psu;      /* the scenario's power supply, once read */
-  double psu_vmax, psu_imax; /* its rating (0: none given) */
-  const char *vehicle_text;  /* scn_load_text(): the vehicle document (NULL: read the file) */
-  size_t vehicle_len;
-} loader_t;
-
-/* A message at the value of field (a path). */
-#define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
 
 static const byaml_mark_t *find_mark(const loader_t *ld, const char *path) {
   return byaml_find(&ld->y, path);
@@ -386,7 +150,7 @@ static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
   byaml_copy(w, sizeof w, byaml_log_what(d));
   rc = byaml_cyaml_error(d, e, w, &ce);
   if (rc != SCN_OK) return rc;
-  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, SCN_ESCHEMA, &k_schema, &ce);
+  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, SCN_ESCHEMA, scn_schema(), &ce);
   if (byaml_after(w, "Excessive entries") != NULL) {
     byaml_key_pos(d, ce.path, &line, &col);
     return byaml_fail(d, SCN_ERANGE, line, col, ce.path, "too many entries (%s)", w);
@@ -423,87 +187,9 @@ static int fault_find(const char *name) {
   return -1;
 }
 
-/* A signal by name that the scenario's controller kind can produce. */
-static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_ctrl_kind_t ck,
-                         int *out) {
-  char hint[96];
-  int i = scn_signal_find(name);
-  if (i < 0) {
-    byaml_suggest(hint, sizeof hint, name, &k_signals[0].name, N_SIGNALS, sizeof k_signals[0]);
-    return fail_at(ld, SCN_ESIGNAL, field, "unknown signal '%s'%s", name, hint);
-  }
-  if (k_signals[i].source == SCN_SRC_INSTRUMENT && !(ld->psu && ld->psu->present))
-    return fail_at(ld, SCN_ECHECK, field,
-                   "signal '%s' comes from the bench power supply and this scenario has none "
-                   "(instruments.power_supply): it can never be evaluated",
-                   name);
-  if (ck == SCN_CTRL_NONE &&
-      (k_signals[i].source == SCN_SRC_COMMAND || k_signals[i].source == SCN_SRC_CONTROLLER))
-    return fail_at(ld, SCN_ECHECK, field,
-                   "signal '%s' comes from a controller and this scenario has none "
-                   "(controller.kind: none): it can never be evaluated",
-                   name);
-  *out = i;
-  return SCN_OK;
-}
-
-/* "SIGNAL OP VALUE". */
-static int parse_cond(loader_t *ld, const char *field, const char *text, scn_ctrl_kind_t ck,
-                      scn_cond_t *c) {
-  char name[SCN_ID_MAX], op[4], rest[8];
-  double v;
-  int rc;
-  if (sscanf(text, " %63[A-Za-z0-9_] %3[<>=] %lf %7s", name, op, &v, rest) != 3 || !isfinite(v))
-    return fail_at(ld, SCN_ESCHEMA, field,
-                   "'%s' is not a condition; write SIGNAL OP NUMBER, e.g. 'depth_m > 150' "
-                   "(OP one of > >= < <=)",
-                   text);
-  if (strcmp(op, ">") == 0)
-    c->op = SCN_OP_GT;
-  else if (strcmp(op, ">=") == 0)
-    c->op = SCN_OP_GE;
-  else if (strcmp(op, "<") == 0)
-    c->op = SCN_OP_LT;
-  else if (strcmp(op, "<=") == 0)
-    c->op = SCN_OP_LE;
-  else
-    return fail_at(ld, SCN_ESCHEMA, field, "operator '%s' is not one of > >= < <=", op);
-  rc = lookup_signal(ld, field, name, ck, &c->signal);
-  c->value = v;
-  return rc;
-}
-
-/* A bench event name or a condition. */
-static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl_kind_t ck,
-                     scn_ref_t *r) {
-  char hint[96];
-  memset(r, 0, sizeof *r);
-  if (strpbrk(text, "<>=") != NULL) {
-    r->is_cond = 1;
-    return parse_cond(ld, field, text, ck, &r->cond);
-  }
-  for (size_t i = 0; i < N_EVENTS; i++)
-    if (strcmp(k_events[i].name, text) == 0) {
-      if (k_events[i].needs == NEEDS_CONTROLLER && ck == SCN_CTRL_NONE)
-        return fail_at(ld, SCN_ECHECK, field,
-                       "event '%s' needs a controller and this scenario has none: it can never "
-                       "happen",
-                       text);
-      if (k_events[i].needs == NEEDS_SUPPLY && !(ld->psu && ld->psu->present))
-        return fail_at(ld, SCN_ECHECK, field,
-                       "event '%s' needs a power supply (instruments.power_supply) and this "
-                       "scenario has none: it can never happen",
-                       text);
-      byaml_copy(r->event, sizeof r->event, text);
-      return SCN_OK;
-    }
-  byaml_suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
-  return fail_at(ld, SCN_ESIGNAL, field, "unknown event '%s'%s", text, hint);
-}
-
 /* A quantity of dimension dim at path -> SI (the units of hug/bench_units.h). */
-static int quantity(loader_t *ld, const char *path, const raw_q_t *q, bench_unit_dim_t dim,
-                    double *si) {
+int bench_scenario_quantity(loader_t *ld, const char *path, const raw_q_t *q, bench_unit_dim_t dim,
+                            double *si) {
   char f[PATH_MAX_ + 8], why[640];
   if (bench_unit_find(dim, q->unit) != NULL) {
     snprintf(f, sizeof f, "%s.value", path);
@@ -607,150 +293,6 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
   return SCN_OK;
 }
 
-/* A window bound: seconds, or "end". */
-static int window_bound(loader_t *ld, const char *field, const char *text, double duration,
-                        double *t) {
-  char *end;
-  if (strcmp(text, "end") == 0) {
-    *t = duration;
-    return SCN_OK;
-  }
-  *t = strtod(text, &end);
-  if (end == text || *end != '\0' || !isfinite(*t) ||
-      !byaml_decimal(text, strlen(text), BYAML_NUM_REAL))
-    return fail_at(ld, SCN_ESCHEMA, field, "'%s' is not a time in seconds or 'end'", text);
-  return SCN_OK;
-}
-
-#define TRY(x)                                                                                     \
-  do {                                                                                             \
-    int rc_ = (x);                                                                                 \
-    if (rc_ != SCN_OK) return rc_;                                                                 \
-  } while (0)
-
-/* A check's `requirements`: identifiers, each one of the scenario's own
- * (the scenario's list is what it covers; a check names which of them). */
-static int check_requirements(loader_t *ld, const raw_check_t *rc, unsigned i, scn_scenario_t *s) {
-  char f[PATH_MAX_];
-  scn_check_t *c = &s->checks[i];
-  for (unsigned k = 0; k < rc->requirements_count; k++) {
-    const char *id = rc->requirements[k];
-    unsigned j = 0;
-    snprintf(f, sizeof f, "checks[%u].requirements[%u]", i, k);
-    if (!is_ident(id)) return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", id);
-    while (j < s->n_requirements && strcmp(s->requirements[j], id) != 0)
-      j++;
-    if (j == s->n_requirements)
-      return fail_at(ld, SCN_ECHECK, f,
-                     "requirement '%s' is not one of the scenario's requirements (add it to the "
-                     "top-level 'requirements' list)",
-                     id);
-    for (j = 0; j < k; j++)
-      if (strcmp(c->requirements[j], id) == 0)
-        return fail_at(ld, SCN_ESCHEMA, f, "requirement '%s' is listed twice", id);
-    byaml_copy(c->requirements[k], SCN_ID_MAX, id);
-  }
-  c->n_requirements = rc->requirements_count;
-  return SCN_OK;
-}
-
-static int convert_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_t *s) {
-  const raw_check_t *rc = &r->checks[i];
-  scn_check_t *c = &s->checks[i];
-  char f[PATH_MAX_];
-  int banded;
-#define F(name) (snprintf(f, sizeof f, "checks[%u].%s", i, name), f)
-  if (!is_ident(rc->id))
-    return fail_at(ld, SCN_ESCHEMA, F("id"), "'%s' is not an identifier (" SCN_IDENT_RULE ")",
-                   rc->id);
-  for (unsigned j = 0; j < i; j++)
-    if (strcmp(s->checks[j].id, rc->id) == 0)
-      return fail_at(ld, SCN_ESCHEMA, F("id"), "check id '%s' is already used by checks[%u]",
-                     rc->id, j);
-  byaml_copy(c->id, sizeof c->id, rc->id);
-  if (rc->description != NULL) byaml_copy(c->description, sizeof c->description, rc->description);
-  c->kind = (scn_check_kind_t)rc->kind;
-  c->signal = -1;
-  c->t0 = 0.0;
-  c->t1 = s->duration;
-  banded = c->kind != SCN_CHECK_TIME_BETWEEN;
-  snprintf(f, sizeof f, "checks[%u]", i);
-  if (banded) {
-    if (rc->signal == NULL)
-      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'signal'", k_check_kinds[rc->kind].str);
-    if (rc->band == NULL)
-      return fail_at(ld, SCN_ECHECK, f, "'%s' checks need a 'band: [lo, hi]'",
-                     k_check_kinds[rc->kind].str);
-    TRY(lookup_signal(ld, F("signal"), rc->signal, s->controller, &c->signal));
-    c->lo = rc->band[0];
-    c->hi = rc->band[1];
-    if (!isfinite(c->lo) || !isfinite(c->hi))
-      return fail_at(ld, SCN_ERANGE, F("band"), "band entries must be finite numbers");
-    if (c->lo > c->hi)
-      return fail_at(ld, SCN_ERANGE, F("band"), "band [%g, %g]: lo is above hi", c->lo, c->hi);
-    if (rc->unit != NULL && strcmp(rc->unit, k_signals[c->signal].unit) != 0)
-      return fail_at(ld, SCN_EUNIT, F("unit"),
-                     "unit '%s' does not match signal '%s', whose values are in %s%s%s", rc->unit,
-                     rc->signal, k_signals[c->signal].unit[0] != '\0' ? "'" : "",
-                     k_signals[c->signal].unit[0] != '\0' ? k_signals[c->signal].unit
-                                                          : "no unit (a flag or a code)",
-                     k_signals[c->signal].unit[0] != '\0' ? "'" : "");
-    if (rc->from_event != NULL || rc->to_event != NULL || rc->limit != NULL)
-      return fail_at(ld, SCN_ECHECK,
-                     rc->from_event != NULL ? F("from_event")
-                     : rc->to_event != NULL ? F("to_event")
-                                            : F("limit"),
-                     "from_event, to_event and limit belong to time_between checks");
-  } else {
-    if (rc->from_event == NULL || rc->to_event == NULL || rc->limit == NULL)
-      return fail_at(ld, SCN_ECHECK, f,
-                     "a time_between check needs from_event, to_event and "
-                     "limit");
-    if (rc->signal != NULL || rc->band != NULL || rc->unit != NULL)
-      return fail_at(ld, SCN_ECHECK,
-                     rc->signal != NULL ? F("signal")
-                     : rc->band != NULL ? F("band")
-                                        : F("unit"),
-                     "a time_between check has no signal, band or unit (it measures time)");
-    TRY(parse_ref(ld, F("from_event"), rc->from_event, s->controller, &c->from));
-    TRY(parse_ref(ld, F("to_event"), rc->to_event, s->controller, &c->to));
-    TRY(quantity(ld, F("limit"), rc->limit, BENCH_DIM_TIME, &c->limit));
-    if (!(c->limit > 0.0) || c->limit > s->duration)
-      return fail_at(ld, SCN_ECHECK, F("limit.value"),
-                     "limit %g s must be > 0 and <= the duration %g s", c->limit, s->duration);
-  }
-  if (rc->window != NULL) {
-    char g[PATH_MAX_ + 8];
-    snprintf(g, sizeof g, "checks[%u].window[0]", i);
-    TRY(window_bound(ld, g, rc->window[0], s->duration, &c->t0));
-    snprintf(g, sizeof g, "checks[%u].window[1]", i);
-    TRY(window_bound(ld, g, rc->window[1], s->duration, &c->t1));
-    if (c->t0 < 0.0) return fail_at(ld, SCN_ERANGE, F("window"), "window starts before 0 s");
-    if (!(c->t0 < c->t1))
-      return fail_at(ld, SCN_ERANGE, F("window"), "window [%g, %g] s is empty", c->t0, c->t1);
-    if (c->t0 >= s->duration || c->t1 > s->duration)
-      return fail_at(ld, SCN_ECHECK, F("window"),
-                     "window [%g, %g] s ends after the run (duration %g s): the check can never "
-                     "be evaluated",
-                     c->t0, c->t1, s->duration);
-  }
-  if (c->kind == SCN_CHECK_EVENTUALLY) {
-    if (rc->within == NULL)
-      return fail_at(ld, SCN_ECHECK, (snprintf(f, sizeof f, "checks[%u]", i), f),
-                     "an eventually check needs 'within' (a deadline from the window start)");
-    TRY(quantity(ld, F("within"), rc->within, BENCH_DIM_TIME, &c->within));
-    if (!(c->within > 0.0) || c->t0 + c->within > s->duration)
-      return fail_at(ld, SCN_ECHECK, F("within.value"),
-                     "within %g s must be > 0 and end by the duration %g s", c->within,
-                     s->duration);
-  } else if (rc->within != NULL) {
-    return fail_at(ld, SCN_ECHECK, F("within"), "'within' belongs to eventually checks");
-  }
-  TRY(check_requirements(ld, rc, i, s));
-#undef F
-  return SCN_OK;
-}
-
 /* A parameter's value, or NAN when not given. */
 static double param_of(const scn_event_t *e, const char *key) {
   for (unsigned p = 0; p < e->n_params; p++)
@@ -802,21 +344,22 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
                    why);
   ld->psu_vmax = d.voltage_max;
   ld->psu_imax = d.current_max;
-  TRY(quantity(ld, "instruments.power_supply.voltage", r->voltage, BENCH_DIM_VOLTAGE, &p->voltage));
+  TRY(bench_scenario_quantity(ld, "instruments.power_supply.voltage", r->voltage, BENCH_DIM_VOLTAGE,
+                              &p->voltage));
   if (!(p->voltage > 0.0) || (d.voltage_max > 0 && p->voltage > d.voltage_max))
     return fail_at(ld, SCN_ERANGE, "instruments.power_supply.voltage.value",
                    "%g V is not in (0, %g] V (the supply's rating)", p->voltage,
                    d.voltage_max > 0 ? d.voltage_max : (double)INFINITY);
-  TRY(quantity(ld, "instruments.power_supply.current_limit", r->current_limit, BENCH_DIM_CURRENT,
-               &p->current_limit));
+  TRY(bench_scenario_quantity(ld, "instruments.power_supply.current_limit", r->current_limit,
+                              BENCH_DIM_CURRENT, &p->current_limit));
   if (!(p->current_limit > 0.0) || (d.current_max > 0 && p->current_limit > d.current_max))
     return fail_at(ld, SCN_ERANGE, "instruments.power_supply.current_limit.value",
                    "%g A is not in (0, %g] A (the supply's rating)", p->current_limit,
                    d.current_max > 0 ? d.current_max : (double)INFINITY);
   p->board_min = 0.0;
   if (r->board_min_voltage) {
-    TRY(quantity(ld, "instruments.power_supply.board_min_voltage", r->board_min_voltage,
-                 BENCH_DIM_VOLTAGE, &p->board_min));
+    TRY(bench_scenario_quantity(ld, "instruments.power_supply.board_min_voltage",
+                                r->board_min_voltage, BENCH_DIM_VOLTAGE, &p->board_min));
     if (!(p->board_min > 0.0 && p->board_min < p->voltage))
       return fail_at(ld, SCN_ERANGE, "instruments.power_supply.board_min_voltage.value",
                      "%g V is not in (0, %g) V (below the supply voltage)", p->board_min,
@@ -824,8 +367,8 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   }
   p->read_period = 0.1;
   if (r->read_period) {
-    TRY(quantity(ld, "instruments.power_supply.read_period", r->read_period, BENCH_DIM_TIME,
-                 &p->read_period));
+    TRY(bench_scenario_quantity(ld, "instruments.power_supply.read_period", r->read_period,
+                                BENCH_DIM_TIME, &p->read_period));
     if (!(p->read_period >= 0.01 && p->read_period <= 10.0))
       return fail_at(ld, SCN_ERANGE, "instruments.power_supply.read_period.value",
                      "%g s is not in [0.01, 10] s", p->read_period);
@@ -921,12 +464,12 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
                    "an event has exactly one of 'at' (a time) or 'when' (a condition)");
   if (re->at != NULL) {
     e->has_at = 1;
-    TRY(quantity(ld, F("at"), re->at, BENCH_DIM_TIME, &e->at));
+    TRY(bench_scenario_quantity(ld, F("at"), re->at, BENCH_DIM_TIME, &e->at));
     if (e->at < 0.0 || e->at > s->duration)
       return fail_at(ld, SCN_ERANGE, F("at.value"), "at %g s is outside the run [0, %g] s", e->at,
                      s->duration);
   } else {
-    TRY(parse_cond(ld, F("when"), re->when, s->controller, &e->when));
+    TRY(bench_scenario_cond(ld, F("when"), re->when, s->controller, &e->when));
   }
   if (e->action == SCN_ACT_FAULT_ON || e->action == SCN_ACT_FAULT_OFF) {
     if (re->fault == NULL)
@@ -1040,8 +583,8 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
       s->rt_overruns_percent = lim.percent;
     }
     if (r->realtime->max_latency) {
-      TRY(quantity(ld, "realtime.max_latency", r->realtime->max_latency, BENCH_DIM_TIME,
-                   &s->rt_max_latency));
+      TRY(bench_scenario_quantity(ld, "realtime.max_latency", r->realtime->max_latency,
+                                  BENCH_DIM_TIME, &s->rt_max_latency));
       if (!(s->rt_max_latency > 0.0 && s->rt_max_latency <= 3600.0))
         return fail_at(ld, SCN_ERANGE, "realtime.max_latency.value",
                        "max_latency %g s is not in (0, 1 h]", s->rt_max_latency);
@@ -1063,7 +606,8 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    "the water is missing: give its density (density: {value: 1025, unit: "
                    "kg/m^3}) or its profile (water: FILE, fixtures/ocean/README.md)");
   if (e->density) {
-    TRY(quantity(ld, "environment.density", e->density, BENCH_DIM_DENSITY, &s->density));
+    TRY(bench_scenario_quantity(ld, "environment.density", e->density, BENCH_DIM_DENSITY,
+                                &s->density));
     if (s->density < 900.0 || s->density > 1100.0)
       return fail_at(ld, SCN_ERANGE, "environment.density.value",
                      "density %g kg/m^3 is not water (900 .. 1100)", s->density);
@@ -1097,19 +641,21 @@ static int convert_water(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 /* The duration, the water (density, seabed, currents), the initial depth. */
 static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   char f[PATH_MAX_];
-  TRY(quantity(ld, "duration", r->duration, BENCH_DIM_TIME, &s->duration));
+  TRY(bench_scenario_quantity(ld, "duration", r->duration, BENCH_DIM_TIME, &s->duration));
   if (!(s->duration > 0.0) || s->duration > SCN_MAX_DURATION)
     return fail_at(ld, SCN_ERANGE, "duration.value", "duration %g s is not in (0, 7 days]",
                    s->duration);
 
   TRY(convert_water(ld, r, s));
-  TRY(quantity(ld, "initial.depth", r->initial.depth, BENCH_DIM_LENGTH, &s->initial_depth));
+  TRY(bench_scenario_quantity(ld, "initial.depth", r->initial.depth, BENCH_DIM_LENGTH,
+                              &s->initial_depth));
   if (s->initial_depth < 0.0 || s->initial_depth > 11000.0)
     return fail_at(ld, SCN_ERANGE, "initial.depth.value", "depth %g m is not in [0, 11000]",
                    s->initial_depth);
   if (r->environment.seabed != NULL) {
     s->has_seabed = 1;
-    TRY(quantity(ld, "environment.seabed", r->environment.seabed, BENCH_DIM_LENGTH, &s->seabed));
+    TRY(bench_scenario_quantity(ld, "environment.seabed", r->environment.seabed, BENCH_DIM_LENGTH,
+                                &s->seabed));
     if (!(s->seabed > s->initial_depth))
       return fail_at(ld, SCN_ERANGE, "environment.seabed.value",
                      "seabed %g m is not below the initial depth %g m", s->seabed,
@@ -1119,14 +665,14 @@ static int convert_environment(loader_t *ld, const raw_t *r, scn_scenario_t *s) 
     const raw_cur_t *c = &r->environment.current[i];
     scn_current_t *o = &s->current[i];
     snprintf(f, sizeof f, "environment.current[%u].depth", i);
-    TRY(quantity(ld, f, &c->depth, BENCH_DIM_LENGTH, &o->depth));
+    TRY(bench_scenario_quantity(ld, f, &c->depth, BENCH_DIM_LENGTH, &o->depth));
     if (o->depth < 0.0 || (i > 0 && !(o->depth > s->current[i - 1].depth)))
       return fail_at(ld, SCN_ERANGE, strcat(f, ".value"),
                      "current depths must be >= 0 and increasing (%g m)", o->depth);
     snprintf(f, sizeof f, "environment.current[%u].north", i);
-    TRY(quantity(ld, f, &c->north, BENCH_DIM_SPEED, &o->north));
+    TRY(bench_scenario_quantity(ld, f, &c->north, BENCH_DIM_SPEED, &o->north));
     snprintf(f, sizeof f, "environment.current[%u].east", i);
-    TRY(quantity(ld, f, &c->east, BENCH_DIM_SPEED, &o->east));
+    TRY(bench_scenario_quantity(ld, f, &c->east, BENCH_DIM_SPEED, &o->east));
     if (hypot(o->north, o->east) > 5.0)
       return fail_at(ld, SCN_ERANGE, (snprintf(f, sizeof f, "environment.current[%u]", i), f),
                      "current %g m/s is faster than 5 m/s", hypot(o->north, o->east));
@@ -1151,14 +697,16 @@ static int convert_vehicle(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    s->vehicle, verr);
   if (vrc != BENCH_VEHICLE_OK)
     return fail_at(ld, SCN_EVEHICLE, "vehicle", "vehicle file does not load: %s", verr);
-  TRY(quantity(ld, "initial.ballast", r->initial.ballast, BENCH_DIM_VOLUME, &s->initial_ballast));
+  TRY(bench_scenario_quantity(ld, "initial.ballast", r->initial.ballast, BENCH_DIM_VOLUME,
+                              &s->initial_ballast));
   if (s->initial_ballast < vp.ballast_min - 1e-12 || s->initial_ballast > vp.ballast_max + 1e-12)
     return fail_at(ld, SCN_ERANGE, "initial.ballast.value",
                    "ballast %g cc is outside the vehicle's range [%g, %g] cc",
                    s->initial_ballast * 1e6, vp.ballast_min * 1e6, vp.ballast_max * 1e6);
   if (r->initial.shifter != NULL) {
     s->has_shifter = 1;
-    TRY(quantity(ld, "initial.shifter", r->initial.shifter, BENCH_DIM_LENGTH, &s->initial_shifter));
+    TRY(bench_scenario_quantity(ld, "initial.shifter", r->initial.shifter, BENCH_DIM_LENGTH,
+                                &s->initial_shifter));
     if (s->initial_shifter < vp.shifter_min - 1e-12 || s->initial_shifter > vp.shifter_max + 1e-12)
       return fail_at(ld, SCN_ERANGE, "initial.shifter.value",
                      "shifter %g mm is outside the vehicle's travel [%g, %g] mm",
@@ -1238,7 +786,7 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
   s->n_events = r->timeline_count;
   TRY(water_events(ld, s));
   for (unsigned i = 0; i < r->checks_count; i++)
-    TRY(convert_check(ld, r, i, s));
+    TRY(bench_scenario_check(ld, r, i, s));
   s->n_checks = r->checks_count;
   return SCN_OK;
 }
@@ -1248,10 +796,6 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
  * ====================================================================== */
 int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
   return scn_load_text(path, NULL, 0, NULL, 0, out, err, errlen);
-}
-
-const cyaml_schema_value_t *scn_schema(void) {
-  return &k_schema;
 }
 
 int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
@@ -1282,7 +826,7 @@ int scn_load_text(const char *path, const char *text, size_t len, const char *ve
   ld.vehicle_len = vehicle_len;
   rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
   if (rc == SCN_OK && text != NULL) byaml_use_text(&ld.y, text, len);
-  if (rc == SCN_OK) rc = byaml_load(&ld.y, &k_schema, &data, cyaml_failure);
+  if (rc == SCN_OK) rc = byaml_load(&ld.y, scn_schema(), &data, cyaml_failure);
   if (rc == SCN_OK) {
     tmp = calloc(1, sizeof *tmp);
     if (tmp == NULL) rc = byaml_fail(&ld.y, SCN_ENOMEM, 0, 0, NULL, "out of memory");
@@ -1290,7 +834,7 @@ int scn_load_text(const char *path, const char *text, size_t len, const char *ve
   if (rc == SCN_OK) rc = convert(&ld, data, tmp);
   if (rc == SCN_OK) *out = *tmp;
   free(tmp);
-  byaml_done(&ld.y, &k_schema, data);
+  byaml_done(&ld.y, scn_schema(), data);
   return rc;
 }
 
