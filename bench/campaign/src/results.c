@@ -158,8 +158,13 @@ static json_t *metrics(const rpt_run_t *r) {
  * ====================================================================== */
 static const char *const k_verdicts[] = {"pass", "fail", "error", "missing"};
 
+/* The campaign whose runs by_id compares (qsort_r's context is not const). */
+typedef struct {
+  const camp_t *c;
+} by_id_ctx_t;
+
 static int by_id(const void *a, const void *b, void *ctx) {
-  const camp_t *c = ctx;
+  const camp_t *c = ((const by_id_ctx_t *)ctx)->c;
   return strcmp(c->runs[*(const unsigned *)a].id, c->runs[*(const unsigned *)b].id);
 }
 
@@ -410,7 +415,8 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   }
   for (unsigned i = 0; i < c->n_runs; i++)
     ord[i] = i;
-  qsort_r(ord, c->n_runs, sizeof *ord, by_id, (void *)c);
+  by_id_ctx_t order = {c};
+  qsort_r(ord, c->n_runs, sizeof *ord, by_id, &order);
   json_t *top = json_object(), *runs = json_array();
   json_t *by_scn = json_object(), *by_check = json_object();
   json_object_set_new(top, "campaign", plan_json(c));

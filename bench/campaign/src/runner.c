@@ -131,7 +131,14 @@ static int child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   int fd = open(l->log, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   int nul = open("/dev/null", O_RDONLY | O_CLOEXEC);
   if (fd < 0 || nul < 0 || dup2(nul, 0) < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) return 127;
-  execvp(l->runner, (char *const *)argv);
+  /* execvp takes char *const argv[] (C had no const then) and never writes
+   * the strings: the vector of constant strings is passed through a union,
+   * not a cast that drops the qualifier */
+  union {
+    const char *const *c;
+    char *const *m;
+  } av = {.c = argv};
+  execvp(l->runner, av.m);
   fprintf(stderr, "hugbench campaign: cannot run %s: %s\n", l->runner, strerror(errno));
   return 127;
 }
