@@ -1,9 +1,15 @@
 # The bench, one folder per role (bench/README.md).  Layers, top to bottom:
-#   cli -> campaign -> run -> {config, io} -> core -> {plant, can_io}
+#   cli -> campaign -> run -> {config, io} -> {core, refctl} -> {plant, can_io}
 # with reports/ and dds/ beside.  A folder includes and links only the
 # folders below it; tests/bench_layers checks that core links nothing but
 # plant and can_io.
+# Where the shipped fixtures are (the default HUG vehicle file, scenarios,
+# water profiles), so that the programs' defaults work from any directory.
+# A path only: the bench links no target of fixtures/ (tests/layers checks).
+add_library(hug_bench_paths INTERFACE)
+target_compile_definitions(hug_bench_paths INTERFACE HUG_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
 add_subdirectory(core)
+add_subdirectory(refctl)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(run)

@@ -103,7 +103,7 @@ static void test_calibration_reproduces_file(void **state) {
   plant_env_default(&env, p.trim_density);
   bench_glide_obs_t obs = {-35 * DEG, -450e-6, NAN, 0.78};
   double res = 1.0;
-  assert_int_equal(bench_fit_drag(&p, &env, &obs, &res), PLANT_OK);
+  assert_int_equal(bench_calibrate_drag(&p, &env, &obs, &res), PLANT_OK);
   assert_rel(p.cd_axial, P.cd_axial, 1e-5, "cd_axial");
   assert_true(fabs(res) < 1e-10);
 }
@@ -138,7 +138,7 @@ static void test_polar_fit_recovers(void **state) {
   p.wing_cd2 = 2.0;
   p.wing_cm1 = 0.0;
   bench_polar_fit_t fit;
-  assert_int_equal(bench_fit_polar(&p, &env, obs, -5.0, &fit), PLANT_OK);
+  assert_int_equal(bench_calibrate_polar(&p, &env, obs, -5.0, &fit), PLANT_OK);
   assert_rel(fit.cd_axial, truth.cd_axial, 1e-4, "cd_axial");
   assert_rel(fit.wing_cl1, truth.wing_cl1, 1e-4, "cl1");
   assert_rel(fit.wing_cl2, truth.wing_cl2, 1e-4, "cl2");

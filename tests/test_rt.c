@@ -369,20 +369,20 @@ static void test_deterministic_by_seed(void **state) {
 
 static void test_latency_histogram(void **state) {
   (void)state;
-  static bench_latency_t h;
-  bench_latency_reset(&h);
+  static bench_rt_latency_t h;
+  bench_rt_latency_reset(&h);
   for (int i = 1; i <= 100; i++)
-    bench_latency_add(&h, (uint64_t)i * 1000);
-  assert_int_equal(bench_latency_quantile(&h, 0.5), 50000);
-  assert_int_equal(bench_latency_quantile(&h, 0.99), 99000);
+    bench_rt_latency_add(&h, (uint64_t)i * 1000);
+  assert_int_equal(bench_rt_latency_quantile(&h, 0.5), 50000);
+  assert_int_equal(bench_rt_latency_quantile(&h, 0.99), 99000);
   assert_int_equal(h.max_ns, 100000);
-  bench_latency_add(&h, 20000000); /* 20 ms: a coarse bin */
+  bench_rt_latency_add(&h, 20000000); /* 20 ms: a coarse bin */
   assert_int_equal(h.overflow, 0);
-  bench_latency_add(&h, 2000000000); /* 2 s: beyond */
+  bench_rt_latency_add(&h, 2000000000); /* 2 s: beyond */
   assert_int_equal(h.overflow, 1);
   for (int i = 0; i < 1000; i++)
-    bench_latency_add(&h, 25500000);
-  assert_int_equal(bench_latency_quantile(&h, 0.5), 25000000);
+    bench_rt_latency_add(&h, 25500000);
+  assert_int_equal(bench_rt_latency_quantile(&h, 0.5), 25000000);
 }
 
 /* Real time or not: the overrun limit as a count or a percentage, the
@@ -412,11 +412,11 @@ static void test_realtime_judge(void **state) {
   assert_int_equal(bench_rt_limits_overruns_allowed(&lim, 99), 0);
   assert_true(bench_rt_limits_latency(&lim, 0.1) == 0.1);
 
-  static bench_latency_t h;
-  bench_latency_reset(&h);
+  static bench_rt_latency_t h;
+  bench_rt_latency_reset(&h);
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* no wake-up */
   for (int i = 0; i < 6000; i++)
-    bench_latency_add(&h, 50000); /* 50 us */
+    bench_rt_latency_add(&h, 50000); /* 50 us */
   h.overruns = 60;
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0); /* at the limit */
   assert_string_equal(why, "");
@@ -425,9 +425,9 @@ static void test_realtime_judge(void **state) {
   assert_string_equal(why, "the loop fell behind: 61 overruns in 6000 wake-ups (1.02 %), more than "
                            "the limit 1% (--max-overruns)");
   h.overruns = 0;
-  bench_latency_add(&h, 100000000); /* exactly the control period: still on time */
+  bench_rt_latency_add(&h, 100000000); /* exactly the control period: still on time */
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 0);
-  bench_latency_add(&h, 1000000000); /* 1 s late */
+  bench_rt_latency_add(&h, 1000000000); /* 1 s late */
   assert_int_equal(bench_rt_judge(&h, &lim, 0.1, why, sizeof why), 1);
   assert_string_equal(why, "the loop fell behind: a wake-up 1000.000 ms late, later than the limit "
                            "100.000 ms (--max-latency; the default is the control period)");
@@ -960,7 +960,7 @@ static void test_reject_events(void **state) {
   while (bench_ring_pop(&events, &e)) {
     if (e.kind != BENCH_EV_RX_REJECT) continue;
     n++;
-    assert_string_equal(bench_event_name(e.kind), "frame_rejected");
+    assert_string_equal(bench_rt_event_name(e.kind), "frame_rejected");
     if (e.a == (int32_t)CANIO_ID_THRUSTER_CMD) {
       assert_int_equal(e.b, CANIO_ECRC);
       t_crc[crc++] = e.t;

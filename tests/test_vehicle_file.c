@@ -17,7 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_vehicle.h"
 #include "test_vehicle_file.h"
 

@@ -18,4 +18,4 @@ add_executable(hugbench
   src/cmd_modbus.c)
 set_target_properties(hugbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 target_link_libraries(hugbench PRIVATE hug_bench_campaign hug_bench_run hug_bench_io hug_bench_config hug_bench_core
-  hug_can_io hug_reports hug_fixtures hug_refctl hug_dds PkgConfig::GSL Threads::Threads hug_warnings)
+  hug_can_io hug_reports hug_bench_paths hug_refctl hug_dds PkgConfig::GSL Threads::Threads hug_warnings)

@@ -3,7 +3,7 @@
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 add_executable(plant_bench src/plant_bench.c)
-target_link_libraries(plant_bench PRIVATE hug_bench_config hug_fixtures hug_warnings)
+target_link_libraries(plant_bench PRIVATE hug_bench_config hug_bench_paths hug_warnings)
 
 add_executable(can_bench src/can_bench.c)
 target_link_libraries(can_bench PRIVATE hug_can_io hug_warnings)

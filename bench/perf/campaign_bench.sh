@@ -51,7 +51,7 @@ parameters:
 EOF
 now() { date +%s.%N; }
 el() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", b - a }'; }
-camp_t=() plain_t=()
+bench_campaign_t=() plain_t=()
 for round in 1 2 3; do
   t0=$(now)
   "$hb" campaign run "$w/speed.yaml" --out "$w/c$round" -j 2 --quiet >/dev/null 2>"$w/c$round.err" ||
@@ -60,18 +60,18 @@ for round in 1 2 3; do
   "$hb" test --repeat "$runs" -j 2 --quiet --no-dds --out "$w/p$round" "$scn" \
     >/dev/null 2>"$w/p$round.err" || { echo "campaign_bench: test --repeat: exit $?"; exit 1; }
   t2=$(now)
-  camp_t+=("$(el "$t0" "$t1")")
+  bench_campaign_t+=("$(el "$t0" "$t1")")
   plain_t+=("$(el "$t1" "$t2")")
   rm -rf "$w/c$round" "$w/p$round"
 done
 med() { printf '%s\n' "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
-mc=$(med "${camp_t[@]}") mp=$(med "${plain_t[@]}")
+mc=$(med "${bench_campaign_t[@]}") mp=$(med "${plain_t[@]}")
 echo "campaign_bench: $runs runs of a 300 s scenario, -j 2, three rounds alternating (medians):"
 awk -v c="$mc" -v p="$mp" -v n="$runs" 'BEGIN {
   printf "  campaign run         %7.2f s  %6.1f runs per minute\n", c, 60 * n / c
   printf "  test --repeat        %7.2f s  %6.1f runs per minute\n", p, 60 * n / p
   printf "  ratio campaign / plain %.3f (target <= 1.05)\n", c / p }'
-echo "  rounds: campaign ${camp_t[*]} s; plain ${plain_t[*]} s"
+echo "  rounds: campaign ${bench_campaign_t[*]} s; plain ${plain_t[*]} s"
 
 cat >"$w/mem.yaml" <<EOF
 format: 1

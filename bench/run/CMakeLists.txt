@@ -24,4 +24,4 @@ add_library(hug_bench_run STATIC
 target_include_directories(hug_bench_run PUBLIC include)
 target_compile_definitions(hug_bench_run PRIVATE HUG_HUGCTL_PATH="$<TARGET_FILE:hugctl>")
 target_link_libraries(hug_bench_run PUBLIC hug_bench_io hug_bench_config hug_bench_core hug_can_ctl hug_can_io
-  hug_refctl hug_dds hug_fixtures PRIVATE PkgConfig::JANSSON Threads::Threads hug_warnings)
+  hug_refctl hug_dds hug_bench_paths PRIVATE PkgConfig::JANSSON Threads::Threads hug_warnings)

@@ -1,4 +1,4 @@
-/* truncnormal draws of a campaign (camp_load): a true truncated normal.
+/* truncnormal draws of a campaign (bench_campaign_load): a true truncated normal.
  * The mean and variance of many draws against the analytic moments of the
  * normal restricted to lo .. hi (GSL's pdf and cdf), for a window around the
  * mean and one in the upper tail; and the window of issue 23 item 13, far in
@@ -36,8 +36,8 @@ static double *draws(unsigned samples, const char *mean, const char *sd, const c
           "  - {key: environment.density, dist: truncnormal, mean: %s, sd: %s, lo: %s, hi: %s}\n",
           samples, SHORT, mean, sd, lo, hi);
   fclose(f);
-  static camp_t c;
-  int rc = camp_load(path, &c, err, sizeof err);
+  static bench_campaign_t c;
+  int rc = bench_campaign_load(path, &c, err, sizeof err);
   unlink(path);
   if (rc != CAMP_OK) fail_msg("%s", err);
   assert_int_equal(c.n_runs, samples);
@@ -45,7 +45,7 @@ static double *draws(unsigned samples, const char *mean, const char *sd, const c
   assert_non_null(x);
   for (unsigned i = 0; i < samples; i++)
     x[i] = c.runs[i].si[0];
-  camp_free(&c);
+  bench_campaign_free(&c);
   return x;
 }
 

@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 #include "hug/can_io.h"
-#include "refctl.h"
+#include "hug/refctl.h"
 
 #define DEGR (3.14159265358979323846 / 180.0)
 

@@ -1,5 +1,5 @@
 /*
- * The reference controller's logic (fixtures/controller/refctl.h), driven
+ * The reference controller's logic (bench/refctl/include/hug/refctl.h), driven
  * with synthetic frames encoded as the bench encodes them (canio_tx_encode),
  * its commands decoded by a bench-side receiver (canio_rx_check accepting the
  * CONTROLLER).  No CAN interface.
@@ -14,7 +14,7 @@
 #include <string.h>
 
 #include "hug/can_io.h"
-#include "refctl.h"
+#include "hug/refctl.h"
 #include "controller_test.h"
 
 /* ---- a fake bench ------------------------------------------------------------------ */

@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "hug/can_io.h"
-#include "refctl.h"
+#include "hug/refctl.h"
 #include "controller_test.h"
 
 /* Five frames per step, in order, heartbeat last; all pass the bench's

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "hug/can_io.h"
-#include "refctl.h"
+#include "hug/refctl.h"
 #include "controller_test.h"
 
 /* ---- mission commands (MISSION_CMD) ----------------------------------------------------- */

@@ -14,8 +14,8 @@
 
 static ddspub_naming_t parse(int argc, char **argv) {
   static const struct option longopts[] = {CLI_DDS_LONGOPTS, {0, 0, 0, 0}};
-  ses_opts_t o;
-  ses_opts_default(&o);
+  bench_session_opts_t o;
+  bench_session_opts_default(&o);
   optind = 0; /* getopt again from the start (glibc) */
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1)

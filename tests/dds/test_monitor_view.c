@@ -14,7 +14,7 @@
 
 #include <cmocka.h>
 
-#include "hug/bench_faults.h"
+#include "hug/bench_fault.h"
 #include "monitor_view.h"
 
 static mv_view_t g_w;

@@ -1,4 +1,4 @@
-/* Fuzz target: the campaign loader (camp_load: the campaign schema, its
+/* Fuzz target: the campaign loader (bench_campaign_load: the campaign schema, its
  * id, seed and samples, the scenarios it names, every parameter against
  * every scenario, the count and expansion of the runs, the loads of the
  * grid values and of each scenario's first and last run).  Oracles: no
@@ -14,7 +14,8 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static int by_id(const void *a, const void *b) {
-  return strcmp((*(const camp_run_t *const *)a)->id, (*(const camp_run_t *const *)b)->id);
+  return strcmp((*(const bench_campaign_run_t *const *)a)->id,
+                (*(const bench_campaign_run_t *const *)b)->id);
 }
 
 static int clean(const char *s) {
@@ -25,10 +26,10 @@ static int clean(const char *s) {
 
 static void check(const char *path) {
   char err[2048];
-  static camp_t c;
+  static bench_campaign_t c;
   static char cmd[CAMP_CMD_MAX];
   err[0] = '\0';
-  int rc = camp_load(path, &c, err, sizeof err);
+  int rc = bench_campaign_load(path, &c, err, sizeof err);
   if (rc != CAMP_OK) {
     if (err[0] == '\0' || c.n_runs != 0 || c.runs != NULL || c.scenarios != NULL) abort();
     return;
@@ -43,22 +44,22 @@ static void check(const char *path) {
   if (c.n_runs == 0 || c.n_runs > CAMP_MAX_RUNS || c.samples == 0 ||
       c.n_runs != (unsigned long long)c.n_scenarios * points * c.samples)
     abort();
-  const camp_run_t **ord = malloc(c.n_runs * sizeof *ord);
+  const bench_campaign_run_t **ord = malloc(c.n_runs * sizeof *ord);
   if (ord == NULL) abort();
   for (unsigned i = 0; i < c.n_runs; i++) {
-    const camp_run_t *r = &c.runs[i];
+    const bench_campaign_run_t *r = &c.runs[i];
     ord[i] = r;
     if (r->index != i || r->scenario >= c.n_scenarios || r->seed < 0 || r->n_sets != c.n_params)
       abort();
     for (unsigned p = 0; p < c.n_params; p++)
       if (r->value[p] == NULL || r->value[p][0] == '\0' || !clean(r->value[p])) abort();
-    if (camp_run_command(&c, i, cmd, sizeof cmd) != CAMP_OK || !clean(cmd)) abort();
+    if (bench_campaign_run_command(&c, i, cmd, sizeof cmd) != CAMP_OK || !clean(cmd)) abort();
   }
   qsort(ord, c.n_runs, sizeof *ord, by_id);
   for (unsigned i = 1; i < c.n_runs; i++)
     if (strcmp(ord[i - 1]->id, ord[i]->id) == 0) abort();
   free(ord);
-  camp_free(&c);
+  bench_campaign_free(&c);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {

@@ -1,10 +1,10 @@
 /* Fuzz target: the bench's Modbus request handling (bench/io/src/mbio.c):
- * mbio_check_request on TCP-framed (7-byte MBAP header) and RTU-framed
+ * bench_mbio_check_request on TCP-framed (7-byte MBAP header) and RTU-framed
  * (slave byte) requests, and the RTU framer's length rule.  Oracles: no
  * read outside the request (ASan), an answer that is 0, -1 or a Modbus
  * exception code 1..3, writes only for the write function codes, each to
  * an index of the map with a value in its range (0/1 for a coil); and the
- * TCP framer (mbio_tcp_frame): a frame it takes or drops lies within the
+ * TCP framer (bench_mbio_tcp_frame): a frame it takes or drops lies within the
  * input, 8..260 bytes, as its MBAP length says, and one it serves has
  * protocol id 0 and a request's function code. */
 #include <stdint.h>
@@ -18,9 +18,9 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static void one(const uint8_t *q, int len, int hl) {
-  mbio_cmd_t cmds[64];
+  bench_mbio_cmd_t cmds[64];
   int n = -1;
-  int rc = mbio_check_request(q, len, hl, cmds, &n);
+  int rc = bench_mbio_check_request(q, len, hl, cmds, &n);
   if (rc != 0 && rc != -1 && rc != MODBUS_EXCEPTION_ILLEGAL_FUNCTION &&
       rc != MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS && rc != MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE)
     abort();
@@ -46,7 +46,7 @@ static void one(const uint8_t *q, int len, int hl) {
 
 static void frame(const uint8_t *b, int n) {
   int flen = -1;
-  int rc = mbio_tcp_frame(b, n, &flen);
+  int rc = bench_mbio_tcp_frame(b, n, &flen);
   if (rc == 0 || rc == MBIO_FRAME_BAD_LENGTH) {
     if (flen != 0) abort();
     return;
@@ -65,7 +65,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   one(q, (int)size, 7);
   one(q, (int)size, 1);
   frame(q, (int)size);
-  int want = mbio_rtu_request_length(q, (int)size);
+  int want = bench_mbio_rtu_request_length(q, (int)size);
   if (want < 0 || want > 9 + 255) abort();
   free(q);
   return 0;

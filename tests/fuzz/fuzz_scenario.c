@@ -1,4 +1,4 @@
-/* Fuzz target: the scenario loader (scn_load: libyaml pass, libcyaml
+/* Fuzz target: the scenario loader (bench_scenario_load: libyaml pass, libcyaml
  * schema, quantities, names, conditions, checks, the vehicle and power
  * supply files it names).  Oracles: no crash or sanitizer report; an
  * error has a message and leaves the output untouched. */
@@ -13,7 +13,7 @@ static void check(const char *path) {
   static scn_scenario_t s;
   memset(&s, 0x5A, sizeof s);
   err[0] = '\0';
-  int rc = scn_load(path, &s, err, sizeof err);
+  int rc = bench_scenario_load(path, &s, err, sizeof err);
   if (rc != SCN_OK) {
     if (err[0] == '\0') abort();
     for (size_t i = 0; i < sizeof s; i++)

@@ -1,6 +1,6 @@
-/* Fuzz target: --set (scn_set_split, scn_set_apply: the key walked down
+/* Fuzz target: --set (bench_set_split, bench_set_apply: the key walked down
  * the YAML document beside the schema, the value written into it, the
- * document emitted again; scn_set_load over the result).  The input is up
+ * document emitted again; bench_set_load over the result).  The input is up
  * to 8 lines of KEY=VALUE, applied in order to tests/set/short.yaml.
  * Oracles: no crash, hang or sanitizer report; a refused set has a message
  * and leaves the documents as they were; a set that was taken leaves a
@@ -13,7 +13,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static scn_set_t *g_base;
+static bench_set_t *g_base;
 
 static void check_title(const char *value, const scn_scenario_t *s) {
   const char *v = value;
@@ -30,10 +30,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       line[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX];
   static scn_scenario_t sc;
   if (g_base == NULL &&
-      scn_set_open(HUG_SOURCE_DIR "/tests/set/short.yaml", &g_base, err, sizeof err) != SCN_OK)
+      bench_set_open(HUG_SOURCE_DIR "/tests/set/short.yaml", &g_base, err, sizeof err) != SCN_OK)
     abort();
-  scn_set_t *s = NULL;
-  if (scn_set_copy(g_base, &s, err, sizeof err) != SCN_OK) return 0;
+  bench_set_t *s = NULL;
+  if (bench_set_copy(g_base, &s, err, sizeof err) != SCN_OK) return 0;
   size_t at = 0;
   int title_set = 0;
   char title[SCN_SET_VALUE_MAX] = "";
@@ -45,9 +45,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     memcpy(line, data + at, n);
     line[n] = '\0';
     at = e + 1;
-    if (scn_set_split(line, key, sizeof key, value, sizeof value, err, sizeof err) != 0) continue;
+    if (bench_set_split(line, key, sizeof key, value, sizeof value, err, sizeof err) != 0) continue;
     err[0] = '\0';
-    int rc = scn_set_apply(s, key, value, err, sizeof err);
+    int rc = bench_set_apply(s, key, value, err, sizeof err);
     if (rc != SCN_OK) {
       if (err[0] == '\0') abort();
       continue;
@@ -58,10 +58,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
   }
   err[0] = '\0';
-  int rc = scn_set_load(s, &sc, err, sizeof err);
+  int rc = bench_set_load(s, &sc, err, sizeof err);
   if (rc == SCN_EPARSE) abort(); /* a set broke the document */
   if (rc != SCN_OK && err[0] == '\0') abort();
   if (rc == SCN_OK && title_set) check_title(title, &sc);
-  scn_set_close(s);
+  bench_set_close(s);
   return 0;
 }

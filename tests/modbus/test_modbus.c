@@ -14,7 +14,7 @@
 #include <math.h>
 #include <modbus/modbus.h>
 
-#include "hug/bench_mbio.h" /* mbio_describe_write: the text of an operator event */
+#include "hug/bench_mbio.h" /* bench_mbio_describe_write: the text of an operator event */
 #include <netinet/in.h>
 #include <poll.h>
 #include <pthread.h>
@@ -240,13 +240,13 @@ void cleanup(void) {
 static void test_describe_write(void **state) {
   char buf[96];
   (void)state;
-  assert_int_equal(mbio_describe_write(1004, 500, buf, sizeof buf), 0);
+  assert_int_equal(bench_mbio_describe_write(1004, 500, buf, sizeof buf), 0);
   assert_string_equal(buf, "holding register FAULT_DEPTH_OFFSET = 5.00 m");
-  assert_int_equal(mbio_describe_write(1004, (uint16_t)-250, buf, sizeof buf), 0);
+  assert_int_equal(bench_mbio_describe_write(1004, (uint16_t)-250, buf, sizeof buf), 0);
   assert_string_equal(buf, "holding register FAULT_DEPTH_OFFSET = -2.50 m");
-  assert_int_equal(mbio_describe_write(10, 1, buf, sizeof buf), 0);
+  assert_int_equal(bench_mbio_describe_write(10, 1, buf, sizeof buf), 0);
   assert_string_equal(buf, "coil FAULT_LEAK on");
-  assert_int_equal(mbio_describe_write(1999, 7, buf, sizeof buf), -1);
+  assert_int_equal(bench_mbio_describe_write(1999, 7, buf, sizeof buf), -1);
   assert_non_null(strstr(buf, "not in the map"));
 }
 

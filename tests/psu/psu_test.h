@@ -30,13 +30,13 @@ void sim_start(sim_t *s, const char *desc, const char *const *extra);
 /* SIGTERM, and hugpsu must exit 0 within 3 s. */
 void sim_stop(sim_t *s);
 /* Loads a description file; fails the test on error. */
-void load(const char *path, mbio_psu_desc_t *d);
+void load(const char *path, bench_psu_desc_t *d);
 /* Fails the test unless rc is MBIO_PSU_OK. */
-void ok(mbio_psu_t *psu, int rc);
+void ok(bench_psu_t *psu, int rc);
 /* The setpoints, then the output on. */
-void switch_on(mbio_psu_t *psu, double volts, double amps);
+void switch_on(bench_psu_t *psu, double volts, double amps);
 /* Reads the supply: volts and amps within a count. */
-void expect_read(mbio_psu_t *psu, double volts, double amps);
+void expect_read(bench_psu_t *psu, double volts, double amps);
 /* Runs mbpoll with args; the values of its "[ref]: value" lines. */
 int mbpoll(const char *args, double *v, int max);
 

@@ -159,44 +159,44 @@ void sim_stop(sim_t *s) {
   assert_int_equal(WEXITSTATUS(st), 0);
 }
 
-void load(const char *path, mbio_psu_desc_t *d) {
+void load(const char *path, bench_psu_desc_t *d) {
   char err[512];
-  int rc = mbio_psu_load(path, d, err, sizeof err);
+  int rc = bench_psu_desc_load(path, d, err, sizeof err);
   if (rc != MBIO_PSU_OK) fail_msg("%s", err);
 }
 
 /* Opens the fixture's supply at the simulator's port. */
-static void open_sim(mbio_psu_t *psu, const sim_t *s, const char *desc_path) {
-  mbio_psu_desc_t d;
+static void open_sim(bench_psu_t *psu, const sim_t *s, const char *desc_path) {
+  bench_psu_desc_t d;
   char err[MBIO_PSU_ERROR_MAX];
   int rc;
   load(desc_path, &d);
   d.port = s->port;
-  rc = mbio_psu_open(psu, &d, err, sizeof err);
-  if (rc != MBIO_PSU_OK) fail_msg("open: %s (%s)", err, mbio_psu_strerror(rc));
+  rc = bench_psu_desc_open(psu, &d, err, sizeof err);
+  if (rc != MBIO_PSU_OK) fail_msg("open: %s (%s)", err, bench_psu_desc_strerror(rc));
 }
 
-void ok(mbio_psu_t *psu, int rc) {
-  if (rc != MBIO_PSU_OK) fail_msg("%s: %s", mbio_psu_strerror(rc), mbio_psu_last_error(psu));
+void ok(bench_psu_t *psu, int rc) {
+  if (rc != MBIO_PSU_OK) fail_msg("%s: %s", bench_psu_desc_strerror(rc), bench_psu_last_error(psu));
 }
 
 /* The setpoints, then the output on. */
-void switch_on(mbio_psu_t *psu, double volts, double amps) {
-  ok(psu, mbio_psu_set_voltage(psu, volts));
-  ok(psu, mbio_psu_set_current_limit(psu, amps));
-  ok(psu, mbio_psu_set_output(psu, 1));
+void switch_on(bench_psu_t *psu, double volts, double amps) {
+  ok(psu, bench_psu_set_voltage(psu, volts));
+  ok(psu, bench_psu_set_current_limit(psu, amps));
+  ok(psu, bench_psu_set_output(psu, 1));
 }
 
-void expect_read(mbio_psu_t *psu, double volts, double amps) {
+void expect_read(bench_psu_t *psu, double volts, double amps) {
   double v = -1, a = -1;
-  ok(psu, mbio_psu_read(psu, &v, &a));
+  ok(psu, bench_psu_read(psu, &v, &a));
   if (fabs(v - volts) > V_TOL || fabs(a - amps) > A_TOL)
     fail_msg("read %.4f V %.4f A, expected %.4f V %.4f A", v, a, volts, amps);
 }
 
 /* ---- the description file ------------------------------------------------------------ */
 static void test_fixture_loads(void **state) {
-  mbio_psu_desc_t d;
+  bench_psu_desc_t d;
   (void)state;
   load(PSU_FILE, &d);
   assert_string_equal(d.name, "psu-sim");
@@ -216,58 +216,58 @@ static void test_fixture_loads(void **state) {
   assert_true(d.reg[MBIO_PSU_POWER].present);
   assert_int_equal(d.reg[MBIO_PSU_POWER].type, MBIO_PSU_F32);
   assert_int_equal(d.reg[MBIO_PSU_POWER].low_word_first, 0);
-  assert_int_equal(mbio_psu_reg_words(&d.reg[MBIO_PSU_POWER]), 2);
+  assert_int_equal(bench_psu_desc_reg_words(&d.reg[MBIO_PSU_POWER]), 2);
 }
 
 static void test_encode_decode(void **state) {
-  mbio_psu_reg_t r = {1, MBIO_PSU_HOLDING, 0, MBIO_PSU_U16, 0, 0.01, 0.0};
+  bench_psu_desc_reg_t r = {1, MBIO_PSU_HOLDING, 0, MBIO_PSU_U16, 0, 0.01, 0.0};
   uint16_t w[2] = {0, 0};
   double v;
   (void)state;
-  assert_int_equal(mbio_psu_encode(&r, 24.0, 0, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, 24.0, 0, w), MBIO_PSU_OK);
   assert_int_equal(w[0], 2400);
-  assert_int_equal(mbio_psu_encode(&r, 655.36, 0, w), MBIO_PSU_ERANGE);
+  assert_int_equal(bench_psu_desc_encode(&r, 655.36, 0, w), MBIO_PSU_ERANGE);
   assert_int_equal(w[0], 2400); /* unchanged */
-  assert_int_equal(mbio_psu_encode(&r, 700, 1, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, 700, 1, w), MBIO_PSU_OK);
   assert_int_equal(w[0], 65535);
-  assert_int_equal(mbio_psu_encode(&r, NAN, 1, w), MBIO_PSU_EINVAL);
+  assert_int_equal(bench_psu_desc_encode(&r, NAN, 1, w), MBIO_PSU_EINVAL);
   /* s16 with an offset: value = raw * 0.001 - 1 */
   r.type = MBIO_PSU_S16;
   r.scale = 0.001;
   r.offset = -1.0;
-  assert_int_equal(mbio_psu_encode(&r, -2.0, 0, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, -2.0, 0, w), MBIO_PSU_OK);
   assert_int_equal(w[0], (uint16_t)-1000);
-  assert_int_equal(mbio_psu_decode(&r, w, &v), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_decode(&r, w, &v), MBIO_PSU_OK);
   assert_true(fabs(v + 2.0) < 1e-12);
   /* 32 bits, both word orders */
   r.type = MBIO_PSU_U32;
   r.scale = 0.001;
   r.offset = 0;
   r.low_word_first = 0;
-  assert_int_equal(mbio_psu_encode(&r, 70000.0, 0, w), MBIO_PSU_OK); /* raw 70 000 000 */
+  assert_int_equal(bench_psu_desc_encode(&r, 70000.0, 0, w), MBIO_PSU_OK); /* raw 70 000 000 */
   assert_int_equal(w[0], 70000000u >> 16);
   assert_int_equal(w[1], 70000000u & 0xFFFFu);
   r.low_word_first = 1;
-  assert_int_equal(mbio_psu_encode(&r, 70000.0, 0, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, 70000.0, 0, w), MBIO_PSU_OK);
   assert_int_equal(w[1], 70000000u >> 16);
   assert_int_equal(w[0], 70000000u & 0xFFFFu);
-  assert_int_equal(mbio_psu_decode(&r, w, &v), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_decode(&r, w, &v), MBIO_PSU_OK);
   assert_true(fabs(v - 70000.0) < 1e-9);
   r.type = MBIO_PSU_S32;
-  assert_int_equal(mbio_psu_encode(&r, -5.5, 0, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, -5.5, 0, w), MBIO_PSU_OK);
   assert_int_equal(w[0], 0xEA84); /* -5500 = 0xFFFFEA84, low word first */
   assert_int_equal(w[1], 0xFFFF);
-  assert_int_equal(mbio_psu_decode(&r, w, &v), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_decode(&r, w, &v), MBIO_PSU_OK);
   assert_true(fabs(v + 5.5) < 1e-12);
   /* f32: 48.0 = 0x42400000 */
   r.type = MBIO_PSU_F32;
   r.scale = 1;
   r.low_word_first = 0;
-  assert_int_equal(mbio_psu_encode(&r, 48.0, 0, w), MBIO_PSU_OK);
+  assert_int_equal(bench_psu_desc_encode(&r, 48.0, 0, w), MBIO_PSU_OK);
   assert_int_equal(w[0], 0x4240);
   assert_int_equal(w[1], 0x0000);
   w[0] = 0x7FC0; /* NaN */
-  assert_int_equal(mbio_psu_decode(&r, w, &v), MBIO_PSU_EPROTO);
+  assert_int_equal(bench_psu_desc_decode(&r, w, &v), MBIO_PSU_EPROTO);
 }
 
 static char *slurp(const char *path) {
@@ -403,13 +403,13 @@ static void test_bad_descriptions(void **state) {
   (void)state;
   for (size_t i = 0; i < n; i++) {
     char path[400], err[512];
-    mbio_psu_desc_t d, before;
+    bench_psu_desc_t d, before;
     int rc;
     variant(bad_descriptions[i].name, bad_descriptions[i].from, bad_descriptions[i].to, path,
             sizeof path);
     memset(&d, 0x5A, sizeof d);
     before = d;
-    rc = mbio_psu_load(path, &d, err, sizeof err);
+    rc = bench_psu_desc_load(path, &d, err, sizeof err);
     if (rc != bad_descriptions[i].rc)
       fail_msg("%s: rc %d (%s), expected %d", bad_descriptions[i].name, rc, err,
                bad_descriptions[i].rc);
@@ -423,8 +423,9 @@ static void test_bad_descriptions(void **state) {
   }
   {
     char err[256];
-    mbio_psu_desc_t d;
-    assert_int_equal(mbio_psu_load("/nonexistent/psu.yaml", &d, err, sizeof err), MBIO_PSU_EIO);
+    bench_psu_desc_t d;
+    assert_int_equal(bench_psu_desc_load("/nonexistent/psu.yaml", &d, err, sizeof err),
+                     MBIO_PSU_EIO);
     assert_non_null(strstr(err, "/nonexistent/psu.yaml: cannot open"));
   }
 }
@@ -433,42 +434,42 @@ static void test_bad_descriptions(void **state) {
 static void test_constant_voltage(void **state) {
   static const char *const extra[] = {"--load-ohms", "12", NULL};
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   double p = 0;
   int on = -1;
   (void)state;
   sim_start(&s, PSU_FILE, extra);
   open_sim(&psu, &s, PSU_FILE);
-  ok(&psu, mbio_psu_set_voltage(&psu, 24.0));
-  ok(&psu, mbio_psu_set_current_limit(&psu, 2.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 24.0));
+  ok(&psu, bench_psu_set_current_limit(&psu, 2.0));
   expect_read(&psu, 0, 0); /* output still off */
-  ok(&psu, mbio_psu_set_output(&psu, 1));
-  ok(&psu, mbio_psu_get_output(&psu, &on));
+  ok(&psu, bench_psu_set_output(&psu, 1));
+  ok(&psu, bench_psu_get_output(&psu, &on));
   assert_int_equal(on, 1);
   expect_read(&psu, 24.0, 2.0); /* 24 V / 12 ohm = 2.0 A: just at the limit */
-  ok(&psu, mbio_psu_read_power(&psu, &p));
+  ok(&psu, bench_psu_read_power(&psu, &p));
   assert_true(fabs(p - 48.0) < 0.01);
-  ok(&psu, mbio_psu_set_voltage(&psu, 12.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 12.0));
   expect_read(&psu, 12.0, 1.0);
   /* beyond the rating: refused before anything is sent */
   {
     unsigned long req = psu.count.requests;
-    assert_int_equal(mbio_psu_set_voltage(&psu, 61.0), MBIO_PSU_ERANGE);
-    assert_non_null(strstr(mbio_psu_last_error(&psu), "rating"));
-    assert_int_equal(mbio_psu_set_current_limit(&psu, -0.1), MBIO_PSU_ERANGE);
-    assert_int_equal(mbio_psu_set_voltage(&psu, NAN), MBIO_PSU_EINVAL);
+    assert_int_equal(bench_psu_set_voltage(&psu, 61.0), MBIO_PSU_ERANGE);
+    assert_non_null(strstr(bench_psu_last_error(&psu), "rating"));
+    assert_int_equal(bench_psu_set_current_limit(&psu, -0.1), MBIO_PSU_ERANGE);
+    assert_int_equal(bench_psu_set_voltage(&psu, NAN), MBIO_PSU_EINVAL);
     assert_int_equal(psu.count.requests, req);
   }
   assert_int_equal(psu.count.failures, 0);
-  mbio_psu_close(&psu);
-  mbio_psu_close(&psu); /* twice is fine */
+  bench_psu_close(&psu);
+  bench_psu_close(&psu); /* twice is fine */
   sim_stop(&s);
 }
 
 static void test_constant_current(void **state) {
   static const char *const extra[] = {"--load-ohms", "6", NULL};
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   double p = 0;
   (void)state;
   sim_start(&s, PSU_FILE, extra);
@@ -476,28 +477,28 @@ static void test_constant_current(void **state) {
   switch_on(&psu, 24.0, 2.0);
   /* 24 V / 6 ohm would be 4 A: limited to 2 A, the voltage folds back to 12 V */
   expect_read(&psu, 12.0, 2.0);
-  ok(&psu, mbio_psu_read_power(&psu, &p));
+  ok(&psu, bench_psu_read_power(&psu, &p));
   assert_true(fabs(p - 24.0) < 0.01);
-  ok(&psu, mbio_psu_set_current_limit(&psu, 5.0)); /* back to constant voltage */
+  ok(&psu, bench_psu_set_current_limit(&psu, 5.0)); /* back to constant voltage */
   expect_read(&psu, 24.0, 4.0);
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&s);
 }
 
 static void test_output_off(void **state) {
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   int on = -1;
   (void)state;
   sim_start(&s, PSU_FILE, NULL);
   open_sim(&psu, &s, PSU_FILE);
   switch_on(&psu, 24.0, 2.0);
   expect_read(&psu, 24.0, 2.0);
-  ok(&psu, mbio_psu_set_output(&psu, 0));
+  ok(&psu, bench_psu_set_output(&psu, 0));
   expect_read(&psu, 0.0, 0.0);
-  ok(&psu, mbio_psu_get_output(&psu, &on));
+  ok(&psu, bench_psu_get_output(&psu, &on));
   assert_int_equal(on, 0);
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&s);
 }
 
@@ -517,20 +518,20 @@ static int log_times(const char *log, const char *what, double *t, int max) {
 
 static void test_brownout(void **state) {
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   double t0, t[4];
   int reads = 0;
   (void)state;
   sim_start(&s, PSU_FILE, NULL); /* 12 ohm */
   open_sim(&psu, &s, PSU_FILE);
-  ok(&psu, mbio_psu_set_current_limit(&psu, 3.0));
-  ok(&psu, mbio_psu_set_voltage(&psu, 24.0));
-  ok(&psu, mbio_psu_set_output(&psu, 1));
+  ok(&psu, bench_psu_set_current_limit(&psu, 3.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 24.0));
+  ok(&psu, bench_psu_set_output(&psu, 1));
   expect_read(&psu, 24.0, 2.0);
   /* the brown-out: 18 V for 0.5 s, then back to 24 V; read every 50 ms
    * meanwhile.  The 0.5 s is the brown-out's length (what is tested), and
    * the reads are paced by the clock, not by how long each one takes */
-  ok(&psu, mbio_psu_set_voltage(&psu, 18.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 18.0));
   t0 = mono();
   for (int k = 0; k < 9 && mono() - t0 < 0.45; k++) {
     expect_read(&psu, 18.0, 1.5);
@@ -538,10 +539,10 @@ static void test_brownout(void **state) {
     sleep_until(t0 + 0.05 * (k + 1));
   }
   sleep_until(t0 + 0.5);
-  ok(&psu, mbio_psu_set_voltage(&psu, 24.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 24.0));
   expect_read(&psu, 24.0, 2.0);
   assert_true(reads >= 5);
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&s);
   /* the log has both writes, 0.5 s apart */
   assert_int_equal(log_times(s.log, "holding 0 = 1800 (voltage_setpoint)", t, 4), 1);
@@ -572,7 +573,7 @@ int mbpoll(const char *args, double *v, int max) {
 
 static void test_mbpoll_reads_the_scaling(void **state) {
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   char args[256];
   double v[4];
   (void)state;
@@ -599,7 +600,7 @@ static void test_mbpoll_reads_the_scaling(void **state) {
   snprintf(args, sizeof args, "-m tcp -a 1 -0 -t 4 -r 0 -1 -p %u 127.0.0.1 1500", s.port);
   (void)mbpoll(args, v, 4);
   expect_read(&psu, 15.0, 1.25);
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&s);
 }
 
@@ -633,7 +634,7 @@ static void write_text(const char *name, const char *text, char *path, size_t n)
 
 static void test_32bit_layout(void **state) {
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   char path[400], args[256];
   double v[4], w;
   (void)state;
@@ -643,7 +644,7 @@ static void test_32bit_layout(void **state) {
   assert_int_equal(psu.desc.slave_id, 17);
   switch_on(&psu, 24.0, 1.5);
   expect_read(&psu, 18.0, 1.5); /* 12 ohm: constant current, 1.5 A * 12 ohm */
-  assert_int_equal(mbio_psu_read_power(&psu, &w), MBIO_PSU_ENOTSUP);
+  assert_int_equal(bench_psu_read_power(&psu, &w), MBIO_PSU_ENOTSUP);
   if (access(HUG_MBPOLL, X_OK) == 0) {
     /* s32, low word first (mbpoll's default order): 18 V = 18000 counts */
     snprintf(args, sizeof args, "-m tcp -a 17 -0 -t 4:int -r 200 -c 1 -1 -p %u 127.0.0.1", s.port);
@@ -656,17 +657,17 @@ static void test_32bit_layout(void **state) {
   }
   /* a write to a measurement is refused by the supply */
   {
-    mbio_psu_desc_t d = psu.desc;
-    mbio_psu_t bad;
+    bench_psu_desc_t d = psu.desc;
+    bench_psu_t bad;
     char err[MBIO_PSU_ERROR_MAX];
     d.reg[MBIO_PSU_VOLTAGE_SET] = d.reg[MBIO_PSU_VOLTAGE]; /* a wrong description */
-    ok(&bad, mbio_psu_open(&bad, &d, err, sizeof err));
-    assert_int_equal(mbio_psu_set_voltage(&bad, 1.0), MBIO_PSU_EEXCEPTION);
-    assert_non_null(strstr(mbio_psu_last_error(&bad), "Illegal data address"));
+    ok(&bad, bench_psu_desc_open(&bad, &d, err, sizeof err));
+    assert_int_equal(bench_psu_set_voltage(&bad, 1.0), MBIO_PSU_EEXCEPTION);
+    assert_non_null(strstr(bench_psu_last_error(&bad), "Illegal data address"));
     assert_int_equal(bad.count.exceptions, 1);
-    mbio_psu_close(&bad);
+    bench_psu_close(&bad);
   }
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&s);
 }
 
@@ -735,7 +736,7 @@ static void test_malformed_requests(void **state) {
   static const uint8_t mask_write[] = {0x16, 0, 0, 0xFF, 0xFF, 0, 0};
   static const uint8_t good_read[] = {0x04, 0, 0, 0, 2};
   sim_t s;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   uint8_t rsp[300];
   int fd;
   (void)state;
@@ -773,20 +774,20 @@ static void test_malformed_requests(void **state) {
   /* the supply still serves, and refuses what it must through the client too */
   open_sim(&psu, &s, PSU_FILE);
   psu.desc.voltage_max = 0; /* the client forgets the rating: the supply does not */
-  assert_int_equal(mbio_psu_set_voltage(&psu, 90.0), MBIO_PSU_EEXCEPTION);
-  assert_non_null(strstr(mbio_psu_last_error(&psu), "Illegal data value"));
+  assert_int_equal(bench_psu_set_voltage(&psu, 90.0), MBIO_PSU_EEXCEPTION);
+  assert_non_null(strstr(bench_psu_last_error(&psu), "Illegal data value"));
   assert_int_equal(psu.count.exceptions, 1);
   assert_int_equal(psu.count.failures, 1);
-  ok(&psu, mbio_psu_set_voltage(&psu, 5.0));
-  mbio_psu_close(&psu);
+  ok(&psu, bench_psu_set_voltage(&psu, 5.0));
+  bench_psu_close(&psu);
   /* a unit identifier with no supply behind it */
   {
-    mbio_psu_desc_t d;
+    bench_psu_desc_t d;
     char err[MBIO_PSU_ERROR_MAX];
     load(PSU_FILE, &d);
     d.port = s.port;
     d.slave_id = 9;
-    assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_EEXCEPTION);
+    assert_int_equal(bench_psu_desc_open(&psu, &d, err, sizeof err), MBIO_PSU_EEXCEPTION);
     assert_non_null(strstr(err, "slave 9"));
     print_message("  %s\n", err);
   }
@@ -804,29 +805,29 @@ typedef struct {
 
 static void *reader(void *arg) {
   worker_t *w = arg;
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
+  bench_psu_desc_t d;
+  bench_psu_t psu;
   char err[MBIO_PSU_ERROR_MAX];
-  if (mbio_psu_load(PSU_FILE, &d, err, sizeof err) != MBIO_PSU_OK) {
+  if (bench_psu_desc_load(PSU_FILE, &d, err, sizeof err) != MBIO_PSU_OK) {
     w->failures = -1;
     return NULL;
   }
   d.port = w->port;
-  if (mbio_psu_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) {
+  if (bench_psu_desc_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) {
     w->failures = -1;
     return NULL;
   }
   for (int i = 0; i < 100; i++) {
     double v = 0, a = 0;
-    if (mbio_psu_read(&psu, &v, &a) != MBIO_PSU_OK || fabs(v - 24.0) > V_TOL) w->failures++;
+    if (bench_psu_read(&psu, &v, &a) != MBIO_PSU_OK || fabs(v - 24.0) > V_TOL) w->failures++;
   }
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   return NULL;
 }
 
 static void test_several_clients(void **state) {
   sim_t s;
-  mbio_psu_t ctl, other;
+  bench_psu_t ctl, other;
   pthread_t th[4];
   worker_t w[4];
   int idle;
@@ -846,32 +847,32 @@ static void test_several_clients(void **state) {
     pthread_join(th[i], NULL);
     assert_int_equal(w[i].failures, 0);
   }
-  mbio_psu_close(&other);
-  mbio_psu_close(&ctl);
+  bench_psu_close(&other);
+  bench_psu_close(&ctl);
   close(idle);
   sim_stop(&s);
 }
 
 static void test_reconnect(void **state) {
   sim_t a, b;
-  mbio_psu_t psu;
+  bench_psu_t psu;
   char port[16];
   const char *extra[] = {"--port", port, NULL};
   int rc;
   (void)state;
   sim_start(&a, PSU_FILE, NULL);
   open_sim(&psu, &a, PSU_FILE);
-  ok(&psu, mbio_psu_set_voltage(&psu, 10.0));
+  ok(&psu, bench_psu_set_voltage(&psu, 10.0));
   sim_stop(&a); /* the supply restarts on the same port */
   snprintf(port, sizeof port, "%u", a.port);
   sim_start(&b, PSU_FILE, extra);
-  rc = mbio_psu_set_voltage(&psu, 10.0);
+  rc = bench_psu_set_voltage(&psu, 10.0);
   assert_int_equal(rc, MBIO_PSU_ELINK);
-  assert_non_null(strstr(mbio_psu_last_error(&psu), "connection lost"));
-  ok(&psu, mbio_psu_set_voltage(&psu, 10.0)); /* the next call reconnects */
+  assert_non_null(strstr(bench_psu_last_error(&psu), "connection lost"));
+  ok(&psu, bench_psu_set_voltage(&psu, 10.0)); /* the next call reconnects */
   assert_int_equal(psu.count.reconnects, 1);
   assert_int_equal(psu.count.link_errors, 1);
-  mbio_psu_close(&psu);
+  bench_psu_close(&psu);
   sim_stop(&b);
 }
 
@@ -891,8 +892,8 @@ static unsigned free_port(int *listener, int do_listen) {
 }
 
 static void test_no_supply(void **state) {
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
+  bench_psu_desc_t d;
+  bench_psu_t psu;
   char err[MBIO_PSU_ERROR_MAX], want[64];
   int fd;
   double t0, dt;
@@ -902,7 +903,7 @@ static void test_no_supply(void **state) {
   d.port = free_port(&fd, 0);
   close(fd);
   t0 = mono();
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ECONNECT);
+  assert_int_equal(bench_psu_desc_open(&psu, &d, err, sizeof err), MBIO_PSU_ECONNECT);
   dt = mono() - t0;
   snprintf(want, sizeof want, "127.0.0.1:%u", d.port);
   assert_non_null(strstr(err, want));
@@ -913,7 +914,7 @@ static void test_no_supply(void **state) {
   d.port = free_port(&fd, 1);
   d.response_timeout = 0.3;
   t0 = mono();
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
+  assert_int_equal(bench_psu_desc_open(&psu, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
   dt = mono() - t0;
   close(fd);
   assert_non_null(strstr(err, "no response within 0.3 s"));
@@ -923,7 +924,7 @@ static void test_no_supply(void **state) {
   if (!(dt >= 0.25 && dt < 0.3 + 0.5)) fail_msg("timed out after %.3f s, not 0.3 s", dt);
   print_message("  %s (%.3f s)\n", err, dt);
   /* and the calls on a closed supply */
-  assert_int_equal(mbio_psu_set_output(&psu, 1), MBIO_PSU_EINVAL);
+  assert_int_equal(bench_psu_set_output(&psu, 1), MBIO_PSU_EINVAL);
 }
 
 static int setup(void **state) {

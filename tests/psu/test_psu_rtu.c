@@ -53,7 +53,7 @@ static void pty_close(pty_t *p) {
 }
 
 /* The fixture's supply, on a serial line: 8 data bits, 1 stop bit. */
-static void rtu_desc(mbio_psu_desc_t *d, const char *device, unsigned baud, char parity) {
+static void rtu_desc(bench_psu_desc_t *d, const char *device, unsigned baud, char parity) {
   load(PSU_FILE, d);
   d->transport = MBIO_PSU_RTU;
   snprintf(d->device, sizeof d->device, "%s", device);
@@ -92,8 +92,8 @@ void test_rtu_over_pty(void **state) {
   pthread_t th;
   int stop[2];
   sim_t s;
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
+  bench_psu_desc_t d;
+  bench_psu_t psu;
   char err[MBIO_PSU_ERROR_MAX];
   const char *extra[] = {"--rtu", NULL, "--load-ohms", "6", NULL};
   (void)state;
@@ -108,7 +108,7 @@ void test_rtu_over_pty(void **state) {
   sim_start(&s, PSU_FILE, extra);
   assert_non_null(strstr(s.line, "Modbus RTU 19200 8E1, slave 1"));
   rtu_desc(&d, cli.path, 19200, 'E');
-  if (mbio_psu_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) fail_msg("RTU open: %s", err);
+  if (bench_psu_desc_open(&psu, &d, err, sizeof err) != MBIO_PSU_OK) fail_msg("RTU open: %s", err);
   switch_on(&psu, 24.0, 2.0);
   expect_read(&psu, 12.0, 2.0); /* 6 ohm: constant current */
   /* noise on the line (a truncated frame, a bad CRC): ignored, the next
@@ -120,16 +120,16 @@ void test_rtu_over_pty(void **state) {
   sleep_s(0.05);
   assert_int_equal(write(sup.master, "\x01\x03\x00\x00\x00\x02\x00\x00", 8), 8);
   sleep_s(0.05);
-  ok(&psu, mbio_psu_set_output(&psu, 0));
+  ok(&psu, bench_psu_set_output(&psu, 0));
   expect_read(&psu, 0.0, 0.0);
   /* another slave address on the line: nobody answers */
   {
-    mbio_psu_t none;
+    bench_psu_t none;
     double t0 = mono();
-    mbio_psu_close(&psu); /* one open per serial device */
+    bench_psu_close(&psu); /* one open per serial device */
     d.slave_id = 2;
     d.response_timeout = 0.2;
-    assert_int_equal(mbio_psu_open(&none, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
+    assert_int_equal(bench_psu_desc_open(&none, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
     assert_true(mono() - t0 < 1.0);
     assert_non_null(strstr(err, "no response within 0.2 s"));
     print_message("  %s\n", err);
@@ -152,22 +152,22 @@ void test_rtu_over_pty(void **state) {
 
 void test_rtu_no_supply(void **state) {
   pty_t p;
-  mbio_psu_desc_t d;
-  mbio_psu_t psu;
+  bench_psu_desc_t d;
+  bench_psu_t psu;
   char err[MBIO_PSU_ERROR_MAX];
   double t0, dt;
   (void)state;
   pty_open(&p); /* a line with nothing on the other end */
   rtu_desc(&d, p.path, 9600, 'N');
   t0 = mono();
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
+  assert_int_equal(bench_psu_desc_open(&psu, &d, err, sizeof err), MBIO_PSU_ETIMEDOUT);
   dt = mono() - t0;
   assert_non_null(strstr(err, p.path));
   assert_true(dt < d.response_timeout + 0.5);
   print_message("  %s (%.3f s)\n", err, dt);
   /* a device that does not exist */
   snprintf(d.device, sizeof d.device, "%s/no-such-tty", g_dir);
-  assert_int_equal(mbio_psu_open(&psu, &d, err, sizeof err), MBIO_PSU_ECONNECT);
+  assert_int_equal(bench_psu_desc_open(&psu, &d, err, sizeof err), MBIO_PSU_ECONNECT);
   assert_non_null(strstr(err, "no-such-tty"));
   pty_close(&p);
 }

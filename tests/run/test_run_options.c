@@ -17,9 +17,9 @@
 
 static void test_two_option_sets(void **state) {
   (void)state;
-  static ses_opts_t a, b;
-  ses_opts_default(&a);
-  ses_opts_default(&b);
+  static bench_session_opts_t a, b;
+  bench_session_opts_default(&a);
+  bench_session_opts_default(&b);
   assert_int_equal(cli_dds_option(&a, 0x1007, "10.0.0.1:502"), 1);
   assert_int_equal(cli_dds_option(&b, 0x1007, "127.0.0.2:1503"), 1);
   assert_int_equal(cli_dds_option(&a, 0x1008, "/dev/ttyS1:9600:N:3"), 1);

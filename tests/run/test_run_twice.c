@@ -20,16 +20,16 @@
 
 #include "../test_support.h"
 #include "hug/bench_session.h"
-#include "refctl_args.h"
+#include "hug/refctl_args.h"
 #include "test_support_run.h"
 
 #define RUN_SECONDS 20.0
 
 /* The options of a short glide: lockstep, the in-process bus and
  * controller, no DDS; into dir. */
-static void glide_opts(ses_opts_t *o, const char *dir) {
+static void glide_opts(bench_session_opts_t *o, const char *dir) {
   char why[256];
-  ses_opts_default(o);
+  bench_session_opts_default(o);
   o->out = dir;
   o->vehicle = HUG_FILE;
   o->lockstep = 1;
@@ -61,16 +61,16 @@ static void test_two_runs(void **state) {
   assert_int_equal(run_tmpdir(root, sizeof root), 0);
   snprintf(a, sizeof a, "%s/a", root);
   snprintf(b, sizeof b, "%s/b", root);
-  static ses_opts_t oa, ob;
-  ses_result_t ra, rb;
+  static bench_session_opts_t oa, ob;
+  bench_session_result_t ra, rb;
   glide_opts(&oa, a);
   glide_opts(&ob, b);
-  assert_int_equal(ses_run(&oa, &ra, err, sizeof err), SES_OK);
+  assert_int_equal(bench_session_run(&oa, &ra, err, sizeof err), SES_OK);
   assert_string_equal(err, "");
   assert_int_equal(ra.status, SES_OK);
   size_t la, lb;
   char *ta = must_read(a, "telemetry.csv", &la), *ja = must_read(a, "run.json", NULL);
-  assert_int_equal(ses_run(&ob, &rb, err, sizeof err), SES_OK);
+  assert_int_equal(bench_session_run(&ob, &rb, err, sizeof err), SES_OK);
   assert_string_equal(err, "");
   assert_int_equal(rb.status, SES_OK);
   assert_int_equal(rb.stop_signal, 0);
@@ -109,13 +109,13 @@ static void test_stop_token(void **state) {
   snprintf(a, sizeof a, "%s/stopped", root);
   snprintf(b, sizeof b, "%s/after", root);
   snprintf(c, sizeof c, "%s/uncoded", root);
-  static ses_opts_t o;
+  static bench_session_opts_t o;
   static _Atomic int stop_a = SIGTERM, stop_b = 0;
-  ses_result_t r;
+  bench_session_result_t r;
   glide_opts(&o, a);
   o.stop = &stop_a;
   o.code = test_code;
-  assert_int_equal(ses_run(&o, &r, err, sizeof err), SES_EINTR);
+  assert_int_equal(bench_session_run(&o, &r, err, sizeof err), SES_EINTR);
   assert_int_equal(r.status, SES_EINTR);
   assert_int_equal(r.stop_signal, SIGTERM);
   assert_true(r.simulated < RUN_SECONDS);
@@ -129,7 +129,7 @@ static void test_stop_token(void **state) {
 
   glide_opts(&o, b);
   o.stop = &stop_b;
-  assert_int_equal(ses_run(&o, &r, err, sizeof err), SES_OK);
+  assert_int_equal(bench_session_run(&o, &r, err, sizeof err), SES_OK);
   assert_int_equal(r.stop_signal, 0);
   j = must_read(b, "run.json", NULL);
   assert_non_null(strstr(j, "\"complete\": true"));
@@ -138,7 +138,7 @@ static void test_stop_token(void **state) {
   /* no code from the caller: the summary quotes none */
   glide_opts(&o, c);
   o.stop = &stop_a;
-  assert_int_equal(ses_run(&o, &r, err, sizeof err), SES_EINTR);
+  assert_int_equal(bench_session_run(&o, &r, err, sizeof err), SES_EINTR);
   s = must_read(c, "summary.txt", NULL);
   assert_non_null(strstr(s, ": the run was cut short\n"));
   assert_null(strstr(s, "(exit"));

@@ -47,7 +47,7 @@ void *__wrap_realloc(void *p, size_t n) {
 
 /* ---- a scenario built by hand, its evaluation, one telemetry row ---- */
 static scn_scenario_t g_s;
-static scn_eval_t g_e;
+static bench_eval_t g_e;
 static double g_v[BENCH_N_SIGNALS];
 static int DEPTH, PITCH;
 
@@ -60,8 +60,8 @@ static int reset(void **state) {
   memset(&g_s, 0, sizeof g_s);
   memset(&g_e, 0, sizeof g_e);
   memset(g_v, 0, sizeof g_v);
-  DEPTH = scn_signal_find("depth_m");
-  PITCH = scn_signal_find("pitch_deg");
+  DEPTH = bench_scenario_signal_find("depth_m");
+  PITCH = bench_scenario_signal_find("pitch_deg");
   return DEPTH < 0 || PITCH < 0 || DEPTH >= BENCH_N_SIGNALS || PITCH >= BENCH_N_SIGNALS ? -1 : 0;
 }
 
@@ -107,14 +107,14 @@ static scn_check_t *add_between(const char *from, const char *to, double limit) 
 }
 
 static void start(void) {
-  scn_eval_init(&g_e, &g_s);
+  bench_eval_init(&g_e, &g_s);
 }
 
 /* One sample with depth_m = depth; returns how many timeline events fired. */
 static int sample(double t, double depth) {
   int fired[SCN_MAX_EVENTS];
   g_v[DEPTH] = depth;
-  return scn_eval_sample(&g_e, t, g_v, fired, SCN_MAX_EVENTS);
+  return bench_eval_sample(&g_e, t, g_v, fired, SCN_MAX_EVENTS);
 }
 
 /* n samples of depth_m, xs[k] at t0 + k * dt. */
@@ -143,7 +143,7 @@ static void verdict_is(unsigned i, int evaluated, int pass, int decided, double 
 static void finish_is(double t_end, int failed) {
   scn_verdict_t before[SCN_MAX_CHECKS];
   memcpy(before, g_e.v, sizeof before);
-  assert_int_equal(scn_eval_finish(&g_e, t_end), failed);
+  assert_int_equal(bench_eval_finish(&g_e, t_end), failed);
   for (unsigned i = 0; i < g_s.n_checks; i++)
     if (before[i].decided)
       verdict_is(i, before[i].evaluated, before[i].pass, DECIDED, before[i].actual, before[i].when);
@@ -165,7 +165,7 @@ static void test_always_pass_closest_to_a_bound(void **state) {
   /* margins to the band: 5, 2, 0.5, 3, 1, 4 */
   series(0.0, 10.0, (const double[]){5.0, 2.0, 9.5, 7.0, 1.0, 6.0}, 6);
   verdict_is(0, EVALUATED, PASSES, OPEN, 9.5, 20.0);
-  assert_int_equal(scn_eval_finish(&g_e, 100.0), 0);
+  assert_int_equal(bench_eval_finish(&g_e, 100.0), 0);
   verdict_is(0, EVALUATED, PASSES, DECIDED, 9.5, 20.0);
   band_is(0, 0.0, 10.0);
 }
@@ -253,7 +253,7 @@ static void test_eventually_never_entered_fails_at_finish(void **state) {
   start();
   series(0.0, 10.0, (const double[]){100.0, 150.0, NAN, 120.0}, 4);
   verdict_is(0, EVALUATED, FAILS, OPEN, 150.0, 10.0);
-  assert_int_equal(scn_eval_finish(&g_e, 30.0), 1);
+  assert_int_equal(bench_eval_finish(&g_e, 30.0), 1);
   verdict_is(0, EVALUATED, FAILS, DECIDED, 150.0, 10.0);
 }
 
@@ -263,7 +263,7 @@ static void test_eventually_sample_at_deadline_counts(void **state) {
   start();
   series(0.0, 10.0, (const double[]){100.0, 150.0, 170.0, 200.0}, 4);
   verdict_is(0, EVALUATED, PASSES, DECIDED, 200.0, 30.0);
-  assert_int_equal(scn_eval_finish(&g_e, 1000.0), 0);
+  assert_int_equal(bench_eval_finish(&g_e, 1000.0), 0);
 
   /* the deadline reached by summing 0.1 s steps (not exactly 30.0) */
   memset(&g_s, 0, sizeof g_s);
@@ -325,7 +325,7 @@ static void test_min(void **state) {
   /* 1 before the window */
   series(0.0, 10.0, (const double[]){1.0, 50.0, 12.0, 30.0, 80.0}, 5);
   pass_and_fail_are(OPEN, 12.0, 20.0);
-  assert_int_equal(scn_eval_finish(&g_e, 40.0), 1);
+  assert_int_equal(bench_eval_finish(&g_e, 40.0), 1);
   pass_and_fail_are(DECIDED, 12.0, 20.0);
   band_is(1, 15.0, 100.0);
 }
@@ -337,14 +337,14 @@ static void test_between_event_to_event(void **state) {
   add_between("leak", "surfaced", 100.0);
   start();
   band_is(0, 0.0, 100.0);
-  scn_eval_event(&g_e, 5.0, "surfaced"); /* before `from`: does not count */
-  scn_eval_event(&g_e, 8.0, "watchdog_trip");
-  scn_eval_event(&g_e, 10.0, "leak");
+  bench_eval_event(&g_e, 5.0, "surfaced"); /* before `from`: does not count */
+  bench_eval_event(&g_e, 8.0, "watchdog_trip");
+  bench_eval_event(&g_e, 10.0, "leak");
   series(20.0, 20.0, (const double[]){50.0, 40.0, 30.0}, 3);
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
-  scn_eval_event(&g_e, 70.0, "surfaced");
+  bench_eval_event(&g_e, 70.0, "surfaced");
   verdict_is(0, EVALUATED, PASSES, DECIDED, 60.0, 70.0);
-  scn_eval_event(&g_e, 200.0, "surfaced");
+  bench_eval_event(&g_e, 200.0, "surfaced");
   verdict_is(0, EVALUATED, PASSES, DECIDED, 60.0, 70.0);
   finish_is(300.0, 0);
   band_is(0, 0.0, 100.0);
@@ -356,7 +356,7 @@ static void test_between_event_to_condition(void **state) {
   ref_cond(&c->to, DEPTH, SCN_OP_LT, 1.0);
   start();
   sample(0.0, 0.5); /* the condition holds before `from`: does not count */
-  scn_eval_event(&g_e, 5.0, "leak");
+  bench_eval_event(&g_e, 5.0, "leak");
   series(10.0, 10.0, (const double[]){50.0, 20.0}, 2);
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   sample(30.0, 0.8);
@@ -370,11 +370,11 @@ static void test_between_condition_to_event(void **state) {
   ref_cond(&c->from, DEPTH, SCN_OP_GT, 150.0);
   start();
   sample(0.0, 100.0);
-  scn_eval_event(&g_e, 5.0, "watchdog_trip"); /* before `from`: does not count */
-  sample(10.0, 160.0);                        /* from */
+  bench_eval_event(&g_e, 5.0, "watchdog_trip"); /* before `from`: does not count */
+  sample(10.0, 160.0);                          /* from */
   sample(20.0, 170.0);
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
-  scn_eval_event(&g_e, 35.0, "watchdog_trip");
+  bench_eval_event(&g_e, 35.0, "watchdog_trip");
   verdict_is(0, EVALUATED, PASSES, DECIDED, 25.0, 35.0);
   finish_is(100.0, 0);
 }
@@ -383,11 +383,11 @@ static void test_between_to_before_from_does_not_count(void **state) {
   (void)state;
   add_between("leak", "surfaced", 100.0);
   start();
-  scn_eval_event(&g_e, 5.0, "surfaced");
-  scn_eval_event(&g_e, 10.0, "leak");
+  bench_eval_event(&g_e, 5.0, "surfaced");
+  bench_eval_event(&g_e, 10.0, "leak");
   assert_false(g_e.v[0].decided);
   /* not answered by the end (the limit not reached): fails with the time waited */
-  assert_int_equal(scn_eval_finish(&g_e, 50.0), 1);
+  assert_int_equal(bench_eval_finish(&g_e, 50.0), 1);
   verdict_is(0, EVALUATED, FAILS, DECIDED, 40.0, 50.0);
 }
 
@@ -396,12 +396,12 @@ static void test_between_unanswered_fails_when_limit_passes(void **state) {
   add_between("leak", "surfaced", 30.0);
   start();
   sample(0.0, 10.0);
-  scn_eval_event(&g_e, 10.0, "leak");
+  bench_eval_event(&g_e, 10.0, "leak");
   series(20.0, 10.0, (const double[]){10.0, 10.0, 10.0}, 3); /* 40 = from + limit */
   verdict_is(0, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   sample(50.0, 10.0);
   verdict_is(0, EVALUATED, FAILS, DECIDED, 40.0, 50.0);
-  scn_eval_event(&g_e, 55.0, "surfaced"); /* too late: no change */
+  bench_eval_event(&g_e, 55.0, "surfaced"); /* too late: no change */
   verdict_is(0, EVALUATED, FAILS, DECIDED, 40.0, 50.0);
   finish_is(100.0, 1);
 }
@@ -410,11 +410,11 @@ static void test_between_answered_at_limit_passes(void **state) {
   (void)state;
   add_between("leak", "surfaced", 30.0);
   start();
-  scn_eval_event(&g_e, 10.0, "leak");
+  bench_eval_event(&g_e, 10.0, "leak");
   sample(40.0, 10.0);
-  scn_eval_event(&g_e, 40.0, "surfaced");
+  bench_eval_event(&g_e, 40.0, "surfaced");
   verdict_is(0, EVALUATED, PASSES, DECIDED, 30.0, 40.0);
-  assert_int_equal(scn_eval_finish(&g_e, 100.0), 0);
+  assert_int_equal(bench_eval_finish(&g_e, 100.0), 0);
 }
 
 static void test_between_from_never_not_evaluated(void **state) {
@@ -423,10 +423,10 @@ static void test_between_from_never_not_evaluated(void **state) {
   add_between("leak", "surfaced", 30.0);
   start();
   series(0.0, 10.0, (const double[]){5.0, 5.0, 5.0}, 3);
-  scn_eval_event(&g_e, 25.0, "surfaced");
+  bench_eval_event(&g_e, 25.0, "surfaced");
   verdict_is(1, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
   /* the not evaluated check counts as not passed */
-  assert_int_equal(scn_eval_finish(&g_e, 100.0), 1);
+  assert_int_equal(bench_eval_finish(&g_e, 100.0), 1);
   verdict_is(0, EVALUATED, PASSES, DECIDED, 5.0, 0.0);
   verdict_is(1, NOT_EVALUATED, FAILS, DECIDED, NAN, -1.0);
 }
@@ -446,7 +446,7 @@ static void test_no_sample_in_window_not_evaluated(void **state) {
   series(250.0, 10.0, (const double[]){5.0, 5.0, 5.0, 5.0, 5.0, 5.0}, 6);
   for (unsigned i = 0; i < 5; i++)
     verdict_is(i, NOT_EVALUATED, FAILS, OPEN, NAN, -1.0);
-  assert_int_equal(scn_eval_finish(&g_e, 300.0), 5);
+  assert_int_equal(bench_eval_finish(&g_e, 300.0), 5);
   for (unsigned i = 0; i < 5; i++)
     verdict_is(i, NOT_EVALUATED, FAILS, DECIDED, NAN, -1.0);
 }
@@ -470,7 +470,7 @@ static int sample2(double t, double depth, double pitch, int *fired, int max) {
   g_v[PITCH] = pitch;
   for (int k = 0; k < SCN_MAX_EVENTS; k++)
     fired[k] = -1;
-  return scn_eval_sample(&g_e, t, g_v, fired, max);
+  return bench_eval_sample(&g_e, t, g_v, fired, max);
 }
 
 static void test_timeline_when_fires_once(void **state) {
@@ -496,7 +496,7 @@ static void test_timeline_when_fires_once(void **state) {
   assert_int_equal(sample2(50.0, 10.0, 0.0, f, SCN_MAX_EVENTS), 0);
   assert_int_equal(sample2(60.0, 120.0, -25.0, f, SCN_MAX_EVENTS), 0);
   assert_int_equal(f[0], -1);
-  assert_int_equal(scn_eval_finish(&g_e, 60.0), 0);
+  assert_int_equal(bench_eval_finish(&g_e, 60.0), 0);
 }
 
 static void test_timeline_nan_never_fires(void **state) {
@@ -523,15 +523,15 @@ static void test_cond_holds_operators(void **state) {
   for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
     scn_cond_t c = {.signal = PITCH, .op = k[i].op, .value = -5.0};
     g_v[PITCH] = -5.5;
-    assert_int_equal(scn_cond_holds(&c, g_v), k[i].below);
+    assert_int_equal(bench_eval_cond_holds(&c, g_v), k[i].below);
     g_v[PITCH] = -5.0;
-    assert_int_equal(scn_cond_holds(&c, g_v), k[i].equal);
+    assert_int_equal(bench_eval_cond_holds(&c, g_v), k[i].equal);
     g_v[PITCH] = -4.5;
-    assert_int_equal(scn_cond_holds(&c, g_v), k[i].above);
+    assert_int_equal(bench_eval_cond_holds(&c, g_v), k[i].above);
     g_v[PITCH] = NAN;
-    assert_int_equal(scn_cond_holds(&c, g_v), 0);
+    assert_int_equal(bench_eval_cond_holds(&c, g_v), 0);
     g_v[PITCH] = -INFINITY;
-    assert_int_equal(scn_cond_holds(&c, g_v), k[i].below);
+    assert_int_equal(bench_eval_cond_holds(&c, g_v), k[i].below);
   }
 }
 
@@ -543,31 +543,31 @@ static void test_take_decided_once_each(void **state) {
   add_eventually(20.0, 30.0, 0.0, 100.0, 50.0);
   add_check(SCN_CHECK_MAX, 0.0, 100.0, 0.0, 100.0);
   start();
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
   sample(0.0, 5.0);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
   sample(10.0, 15.0); /* 0 fails */
-  assert_int_equal(scn_eval_take_decided(&g_e), 0);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), 0);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
   sample(20.0, 25.0); /* 1 passes */
-  assert_int_equal(scn_eval_take_decided(&g_e), 1);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), 1);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
   sample(30.0, 5.0);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
-  assert_int_equal(scn_eval_finish(&g_e, 100.0), 1); /* 2 at the end */
-  assert_int_equal(scn_eval_take_decided(&g_e), 2);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
-  assert_int_equal(scn_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_finish(&g_e, 100.0), 1); /* 2 at the end */
+  assert_int_equal(bench_eval_take_decided(&g_e), 2);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
+  assert_int_equal(bench_eval_take_decided(&g_e), -1);
   verdict_is(2, EVALUATED, PASSES, DECIDED, 25.0, 20.0);
 }
 
 /* ---- no allocation ---- */
 
-/* How many checks scn_eval_take_decided gives now (bounded: one that
+/* How many checks bench_eval_take_decided gives now (bounded: one that
  * repeats itself stops at SCN_MAX_CHECKS + 1). */
 static int take_all(void) {
   int n = 0;
-  while (n <= SCN_MAX_CHECKS && scn_eval_take_decided(&g_e) >= 0)
+  while (n <= SCN_MAX_CHECKS && bench_eval_take_decided(&g_e) >= 0)
     n++;
   return n;
 }
@@ -603,11 +603,11 @@ static void test_no_allocation(void **state) {
   for (int k = 0; k <= 500; k++) {
     double t = (double)k;
     n_fired += sample2(t, t * (500.0 - t) / 250.0, 0.0, f, SCN_MAX_EVENTS);
-    if (k == 50) scn_eval_event(&g_e, t, "leak");
-    if (k == 450) scn_eval_event(&g_e, t, "surfaced");
+    if (k == 50) bench_eval_event(&g_e, t, "leak");
+    if (k == 450) bench_eval_event(&g_e, t, "surfaced");
     n_taken += take_all();
   }
-  failed = scn_eval_finish(&g_e, 500.0);
+  failed = bench_eval_finish(&g_e, 500.0);
   n_taken += take_all();
   counting = 0;
   assert_int_equal(allocations, 0);

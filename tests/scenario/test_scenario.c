@@ -40,7 +40,7 @@ static void test_example(void **state) {
   const scn_scenario_t *s = &g_sc;
   (void)state;
   memset(&g_sc, 0, sizeof g_sc);
-  rc = scn_load(EXAMPLE, &g_sc, err, sizeof err);
+  rc = bench_scenario_load(EXAMPLE, &g_sc, err, sizeof err);
   if (rc != SCN_OK) fprintf(stderr, "%s\n", err);
   assert_int_equal(rc, SCN_OK);
   assert_string_equal(s->id, "nominal-glide-35");
@@ -64,7 +64,7 @@ static void test_example(void **state) {
   assert_string_equal(s->args, "--depth 200 --angle 35 --cycles 1");
   assert_int_equal(s->n_events, 2);
   assert_false(s->events[0].has_at);
-  assert_int_equal(s->events[0].when.signal, scn_signal_find("depth_m"));
+  assert_int_equal(s->events[0].when.signal, bench_scenario_signal_find("depth_m"));
   assert_int_equal(s->events[0].when.op, SCN_OP_GT);
   assert_true(s->events[0].when.value == 150.0);
   assert_int_equal(s->events[0].action, SCN_ACT_SET);
@@ -73,19 +73,19 @@ static void test_example(void **state) {
   assert_true(s->events[0].params[0].value == 1.5);
   assert_true(s->events[1].has_at && s->events[1].at == 1500.0);
   assert_int_equal(s->events[1].action, SCN_ACT_FAULT_ON);
-  assert_string_equal(scn_faults(NULL)[s->events[1].fault], "leak");
+  assert_string_equal(bench_scenario_faults(NULL)[s->events[1].fault], "leak");
   assert_int_equal(s->n_checks, 5);
   assert_int_equal(s->checks[0].kind, SCN_CHECK_MAX);
   assert_true(s->checks[0].lo == 0.0 && s->checks[0].hi == 205.0);
   assert_true(s->checks[0].t0 == 0.0 && s->checks[0].t1 == 2400.0);
   assert_true(s->checks[1].t0 == 200.0 && s->checks[1].t1 == 500.0);
-  assert_int_equal(s->checks[1].signal, scn_signal_find("path_angle_deg"));
+  assert_int_equal(s->checks[1].signal, bench_scenario_signal_find("path_angle_deg"));
   assert_true(fabs(s->checks[2].within - 900.0) < 1e-9);
   assert_int_equal(s->checks[3].kind, SCN_CHECK_TIME_BETWEEN);
   assert_false(s->checks[3].from.is_cond);
   assert_string_equal(s->checks[3].from.event, "leak");
   assert_true(s->checks[3].to.is_cond);
-  assert_int_equal(s->checks[3].to.cond.signal, scn_signal_find("cmd_ballast_cc"));
+  assert_int_equal(s->checks[3].to.cond.signal, bench_scenario_signal_find("cmd_ballast_cc"));
   assert_true(s->checks[3].to.cond.value == 449.0);
   assert_true(s->checks[3].limit == 5.0);
   assert_true(s->checks[4].t1 == 2400.0);
@@ -144,7 +144,7 @@ static void expect_bad(const char *file, int code, int line, const char *field, 
   scn_scenario_t s;
   char err[512], want[600];
   memset(&s, 0xA5, sizeof s);
-  int rc = scn_load(file, &s, err, sizeof err);
+  int rc = bench_scenario_load(file, &s, err, sizeof err);
   printf("  %s\n", err);
   assert_int_equal(rc, code);
   snprintf(want, sizeof want, "%s:%d:", file, line);
@@ -161,7 +161,7 @@ static void expect_bad(const char *file, int code, int line, const char *field, 
 static void test_good_variant(void **state) {
   char err[512];
   (void)state;
-  assert_int_equal(scn_load(variant("ok", NULL, NULL), &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(variant("ok", NULL, NULL), &g_sc, err, sizeof err), SCN_OK);
 }
 
 static void test_malformed(void **state) {
@@ -170,7 +170,7 @@ static void test_malformed(void **state) {
   scn_scenario_t s;
   char err[512];
   memset(&s, 0xA5, sizeof s);
-  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_EPARSE);
+  assert_int_equal(bench_scenario_load(f, &s, err, sizeof err), SCN_EPARSE);
   printf("  %s\n", err);
   assert_non_null(strstr(err, f));
   assert_non_null(strstr(err, "YAML syntax error"));
@@ -211,13 +211,13 @@ static void test_realtime_limits(void **state) {
       variant("rt", "clock: lockstep",
               "clock: realtime\nrealtime: {max_overruns: 0.5%, max_latency: {value: 20, "
               "unit: ms}}\n");
-  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_int_equal(g_sc.clock, SCN_CLOCK_REALTIME);
   assert_true(g_sc.has_rt_overruns && g_sc.rt_overruns_percent);
   assert_true(g_sc.rt_overruns == 0.5);
   assert_true(fabs(g_sc.rt_max_latency - 0.020) < 1e-12);
   f = variant("rt2", "clock: lockstep", "clock: realtime\nrealtime: {max_overruns: 12}\n");
-  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_true(g_sc.has_rt_overruns && !g_sc.rt_overruns_percent && g_sc.rt_overruns == 12.0);
   assert_true(g_sc.rt_max_latency == 0.0);
   f = variant("rt3", "clock: lockstep", "clock: lockstep\nrealtime: {max_overruns: 12}\n");
@@ -244,7 +244,7 @@ static void test_check_requirements(void **state) {
   (void)state;
   const char *f = variant("creq", "band: [0, 205]",
                           "    band: [0, 205]\n    requirements: [HUG-REQ-010, HUG-REQ-042]\n");
-  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_int_equal(g_sc.checks[0].n_requirements, 2);
   assert_string_equal(g_sc.checks[0].requirements[1], "HUG-REQ-042");
   assert_int_equal(g_sc.checks[1].n_requirements, 0);
@@ -425,10 +425,10 @@ static void test_id_not_a_path(void **state) {
     const char *f = variant(name, "id: ", line);
     expect_bad(f, SCN_ESCHEMA, line_of(f, "id: \""), "id", "is not an identifier");
   }
-  assert_true(scn_is_ident("nominal-glide-35"));
-  assert_true(scn_is_ident("_x.1"));
-  assert_false(scn_is_ident(".."));
-  assert_false(scn_is_ident("-x"));
+  assert_true(bench_scenario_is_ident("nominal-glide-35"));
+  assert_true(bench_scenario_is_ident("_x.1"));
+  assert_false(bench_scenario_is_ident(".."));
+  assert_false(bench_scenario_is_ident("-x"));
 }
 
 /* Numbers in a file are decimal: libcyaml took "0x10" as 16. */
@@ -438,15 +438,15 @@ static void test_decimal_numbers(void **state) {
   expect_bad(f, SCN_ESCHEMA, line_of(f, "seed: 0x10"), "seed", "not an integer: '0x10'");
   f = variant("hexdensity", "density:", "  density: {value: 0x3e8, unit: kg/m^3}\n");
   expect_bad(f, SCN_ESCHEMA, line_of(f, "0x3e8"), NULL, "not a number: '0x3e8'");
-  assert_true(byaml_decimal("-1.5e3", 6, BYAML_NUM_REAL));
-  assert_true(byaml_decimal(".5", 2, BYAML_NUM_REAL));
-  assert_true(byaml_decimal("7.", 2, BYAML_NUM_REAL));
-  assert_false(byaml_decimal("1e", 2, BYAML_NUM_REAL));
-  assert_false(byaml_decimal("nan", 3, BYAML_NUM_REAL));
-  assert_false(byaml_decimal("-1", 2, BYAML_NUM_COUNT));
-  assert_true(byaml_decimal("-1", 2, BYAML_NUM_INTEGER));
-  assert_false(byaml_decimal("1.0", 3, BYAML_NUM_INTEGER));
-  assert_false(byaml_decimal("", 0, BYAML_NUM_COUNT));
+  assert_true(bench_yaml_decimal("-1.5e3", 6, BYAML_NUM_REAL));
+  assert_true(bench_yaml_decimal(".5", 2, BYAML_NUM_REAL));
+  assert_true(bench_yaml_decimal("7.", 2, BYAML_NUM_REAL));
+  assert_false(bench_yaml_decimal("1e", 2, BYAML_NUM_REAL));
+  assert_false(bench_yaml_decimal("nan", 3, BYAML_NUM_REAL));
+  assert_false(bench_yaml_decimal("-1", 2, BYAML_NUM_COUNT));
+  assert_true(bench_yaml_decimal("-1", 2, BYAML_NUM_INTEGER));
+  assert_false(bench_yaml_decimal("1.0", 3, BYAML_NUM_INTEGER));
+  assert_false(bench_yaml_decimal("", 0, BYAML_NUM_COUNT));
 }
 
 /* Bytes that are not UTF-8 are reported where they are (they were at 1:1). */
@@ -492,7 +492,7 @@ static void test_water_profile(void **state) {
   snprintf(repl, sizeof repl, "  water: %s/fixtures/ocean/lake-summer.csv\n", HUG_SOURCE_DIR);
   const char *f = variant("water", "  density: {value: 1025", repl);
   static scn_scenario_t s;
-  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &s, err, sizeof err), SCN_OK);
   assert_int_equal(s.n_water, 10);
   assert_true(s.density > 998.0 && s.density < 998.4); /* the lake's at the surface */
   assert_non_null(strstr(s.water, "lake-summer.csv"));
@@ -521,7 +521,7 @@ static void test_water_profile(void **state) {
   /* initial.start */
   f = variant("start", "  depth: {value: 0.5, unit: m}",
               "  depth: {value: 0.5, unit: m}\n  start: over_ground\n");
-  assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &s, err, sizeof err), SCN_OK);
   assert_int_equal(s.start_over_ground, 1);
   f = variant("start-bad", "  depth: {value: 0.5, unit: m}",
               "  depth: {value: 0.5, unit: m}\n  start: floating\n");
@@ -594,7 +594,7 @@ static void test_caps(void **state) {
   for (int i = 0; i < 70000; i++)
     fprintf(o, "# a comment line\n");
   fclose(o);
-  assert_int_equal(scn_load(path, &s, err, sizeof err), SCN_EIO);
+  assert_int_equal(bench_scenario_load(path, &s, err, sizeof err), SCN_EIO);
   printf("  %s\n", err);
   assert_non_null(strstr(err, "larger than 1 MiB"));
 }
@@ -649,7 +649,7 @@ static void test_power_supply(void **state) {
                            "  - {id: c, kind: at_end, signal: psu_v, band: [0, 60]}\n"
                            "  - {id: t, kind: time_between, from_event: board_power_off, "
                            "to_event: board_power_on, limit: {value: 5, unit: s}}\n");
-  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_true(g_sc.psu.present);
   assert_true(strstr(g_sc.psu.description, "fixtures/instruments/psu-sim.yaml") != NULL);
   assert_true(fabs(g_sc.psu.voltage - 24.0) < 1e-12);
@@ -659,10 +659,10 @@ static void test_power_supply(void **state) {
   assert_int_equal(g_sc.n_events, 5);
   assert_int_equal(g_sc.events[0].action, SCN_ACT_BROWNOUT);
   assert_int_equal(g_sc.events[4].action, SCN_ACT_SET_CURRENT_LIMIT);
-  assert_string_equal(scn_action_name(SCN_ACT_BROWNOUT), "brownout");
+  assert_string_equal(bench_scenario_action_name(SCN_ACT_BROWNOUT), "brownout");
   /* defaults: no board minimum, a reading every 0.1 s */
   f = psu_file("psu-def", INSTR(base), "", NULL);
-  assert_int_equal(scn_load(f, &g_sc, err, sizeof err), SCN_OK);
+  assert_int_equal(bench_scenario_load(f, &g_sc, err, sizeof err), SCN_OK);
   assert_true(g_sc.psu.board_min == 0.0 && fabs(g_sc.psu.read_period - 0.1) < 1e-12);
 
   /* the rating of the description: 60 V, 5 A */
@@ -773,7 +773,7 @@ static void test_paths_stay_inside(void **state) {
     expect_bad(f, SCN_ESCHEMA, line_of(f, "vehicle:"), "vehicle", "outside the scenario's project");
   }
   /* inside: the shipped vehicle by an absolute path (the bench's fixtures) */
-  assert_int_equal(scn_load(variant("inside", NULL, NULL), &g_sc, f, sizeof f), SCN_OK);
+  assert_int_equal(bench_scenario_load(variant("inside", NULL, NULL), &g_sc, f, sizeof f), SCN_OK);
   unlink(link);
 }
 

@@ -16,12 +16,12 @@
 
 #include <gsl/gsl_cdf.h>
 
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_yaml.h"
 #include "hug/plant_sensors.h"
 
 #define MAX_FILE (256u * 1024u)
-/* a scenario's path: what the runs and scn_set_open() keep whole */
+/* a scenario's path: what the runs and bench_set_open() keep whole */
 #define SCENARIO_PATH_MAX (SCN_PATH_MAX < CAMP_PATH_MAX ? SCN_PATH_MAX : CAMP_PATH_MAX)
 
 /* ======================================================================
@@ -86,8 +86,8 @@ static const cyaml_schema_field_t k_top[] = {
 static const cyaml_schema_value_t k_schema = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
 
-static const byaml_cfg_t k_yaml = {
-    .api = "camp_load",
+static const bench_yaml_cfg_t k_yaml = {
+    .api = "bench_campaign_load",
     .kind = "campaign",
     .flags = BYAML_INDEX_PATHS | BYAML_READ_BARE_ERRNO | BYAML_READ_REGULAR,
     .file_max = MAX_FILE,
@@ -98,23 +98,23 @@ static const byaml_cfg_t k_yaml = {
 };
 
 /* libcyaml's error log -> a message at its place: an unknown key and a
- * missing field as every loader words them (byaml_schema_fail). */
-static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
+ * missing field as every loader words them (bench_yaml_schema_fail). */
+static int cyaml_failure(bench_yaml_doc_t *d, cyaml_err_t e) {
   char w[256];
-  byaml_cyerr_t ce;
+  bench_yaml_cyerr_t ce;
   unsigned line, col;
   int rc;
-  byaml_copy(w, sizeof w, byaml_log_what(d));
-  rc = byaml_cyaml_error(d, e, w, &ce);
+  bench_yaml_copy(w, sizeof w, bench_yaml_log_what(d));
+  rc = bench_yaml_cyaml_error(d, e, w, &ce);
   if (rc != CAMP_OK) return rc;
-  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, CAMP_ESCHEMA, &k_schema, &ce);
-  byaml_value_pos(d, ce.path, &line, &col);
-  if (byaml_after(w, "Invalid ENUM value: ") != NULL)
-    return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path,
-                      "'%s' is not a distribution (uniform, normal or truncnormal)",
-                      w + strlen("Invalid ENUM value: "));
-  return byaml_fail(d, CAMP_ESCHEMA, line, col, ce.path, "%s",
-                    w[0] != '\0' ? w : cyaml_strerror(e));
+  if (ce.kind != BYAML_CY_OTHER) return bench_yaml_schema_fail(d, CAMP_ESCHEMA, &k_schema, &ce);
+  bench_yaml_value_pos(d, ce.path, &line, &col);
+  if (bench_yaml_after(w, "Invalid ENUM value: ") != NULL)
+    return bench_yaml_fail(d, CAMP_ESCHEMA, line, col, ce.path,
+                           "'%s' is not a distribution (uniform, normal or truncnormal)",
+                           w + strlen("Invalid ENUM value: "));
+  return bench_yaml_fail(d, CAMP_ESCHEMA, line, col, ce.path, "%s",
+                         w[0] != '\0' ? w : cyaml_strerror(e));
 }
 
 /* ======================================================================
@@ -138,7 +138,7 @@ static int split_num(const char *s, double *x, char *unit, size_t un) {
   if (end == s || errno == ERANGE || !isfinite(*x)) return -1;
   while (*end == ' ')
     end++;
-  byaml_copy(unit, un, end);
+  bench_yaml_copy(unit, un, end);
   size_t l = strlen(unit);
   while (l > 0 && unit[l - 1] == ' ')
     unit[--l] = '\0';
@@ -171,7 +171,8 @@ static int value_si(const scn_key_info_t *info, double base, const char *text, d
     return 0;
   }
   if (split_num(text, &x, unit, sizeof unit) != 0) return -1;
-  if (info->kind == SCN_KEY_QUANTITY && unit[0] == '\0') byaml_copy(unit, sizeof unit, info->unit);
+  if (info->kind == SCN_KEY_QUANTITY && unit[0] == '\0')
+    bench_yaml_copy(unit, sizeof unit, info->unit);
   if (info->kind != SCN_KEY_QUANTITY && unit[0]) return -1;
   return to_si(info->kind == SCN_KEY_QUANTITY ? info->si_unit : NULL, unit, x, out);
 }
@@ -188,15 +189,16 @@ static double base_si(const scn_key_info_t *info) {
  * Scenarios
  * ====================================================================== */
 typedef struct {
-  byaml_doc_t y;
-  camp_t *c;
-  scn_set_t **sets;     /* one per scenario, as in the files */
+  bench_yaml_doc_t y;
+  bench_campaign_t *c;
+  bench_set_t **sets;   /* one per scenario, as in the files */
   double *base;         /* [scenario][param]: the key's value in the file, SI */
   scn_key_info_t *info; /* [scenario][param] */
   scn_scenario_t *scn;  /* what a check loads into */
 } loader_t;
 
-#define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
+#define fail_at(ld, code, field, ...)                                                              \
+  bench_yaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
 
 /* What byte i of text is, for a message that must not print it. */
 static void byte_name(const char *text, size_t i, char *buf, size_t n) {
@@ -219,7 +221,7 @@ static int check_text(loader_t *ld, const char *field, const char *what, const c
                    what);
   size_t n = strlen(text);
   for (size_t i = 0; i < n;) {
-    size_t u = byaml_utf8_len(text + i, n - i);
+    size_t u = bench_yaml_utf8_len(text + i, n - i);
     const unsigned char c = (unsigned char)text[i];
     if (u == 0)
       return fail_at(ld, CAMP_ESCHEMA, field, "the %s is not UTF-8 (byte %zu, 0x%02X)", what, i + 1,
@@ -240,7 +242,7 @@ static int by_str(const void *a, const void *b) {
 }
 
 static int add_scenario(loader_t *ld, const char *path, const raw_t *r, const char *field) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   char err[1024];
   scn_scenario_t *s;
   for (unsigned i = 0; i < c->n_scenarios; i++)
@@ -248,7 +250,7 @@ static int add_scenario(loader_t *ld, const char *path, const raw_t *r, const ch
   if (c->n_scenarios == CAMP_MAX_SCENARIOS)
     return fail_at(ld, CAMP_ESCHEMA, field, "more than %d scenarios", CAMP_MAX_SCENARIOS);
   if ((s = malloc(sizeof *s)) == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
-  if (scn_load(path, s, err, sizeof err) != SCN_OK) {
+  if (bench_scenario_load(path, s, err, sizeof err) != SCN_OK) {
     free(s);
     return fail_at(ld, CAMP_EIO, field, "%s", err);
   }
@@ -257,9 +259,9 @@ static int add_scenario(loader_t *ld, const char *path, const raw_t *r, const ch
     for (unsigned k = 0; k < s->n_tags; k++)
       if (strcmp(r->tags[t], s->tags[k]) == 0) keep = 1;
   if (keep) {
-    camp_scenario_t *e = &c->scenarios[c->n_scenarios++];
-    byaml_copy(e->path, sizeof e->path, path);
-    byaml_copy(e->id, sizeof e->id, s->id);
+    bench_campaign_scenario_t *e = &c->scenarios[c->n_scenarios++];
+    bench_yaml_copy(e->path, sizeof e->path, path);
+    bench_yaml_copy(e->id, sizeof e->id, s->id);
   }
   free(s);
   return CAMP_OK;
@@ -305,7 +307,7 @@ static int list_folder(loader_t *ld, const char *path, const char *field, char *
 
 /* Every scenario entry: a file, or a folder (its *.yaml, sorted). */
 static int find_scenarios(loader_t *ld, const raw_t *r) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   char dir[CAMP_PATH_MAX], field[64], path[2 * CAMP_PATH_MAX + 2];
   const char *slash = strrchr(c->file, '/');
   snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - c->file) : 0, c->file);
@@ -354,13 +356,13 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
   /* sorted by id (then path); ids unique */
   for (unsigned i = 1; i < c->n_scenarios; i++)
     for (unsigned j = i; j > 0; j--) {
-      camp_scenario_t *a = &c->scenarios[j - 1], *b = &c->scenarios[j];
+      bench_campaign_scenario_t *a = &c->scenarios[j - 1], *b = &c->scenarios[j];
       int k = strcmp(a->id, b->id);
       if (k == 0)
         return fail_at(ld, CAMP_ESCHEMA, "scenarios", "%s and %s have the same id '%s'", a->path,
                        b->path, a->id);
       if (k < 0) break;
-      camp_scenario_t t = *a;
+      bench_campaign_scenario_t t = *a;
       *a = *b;
       *b = t;
     }
@@ -374,11 +376,12 @@ static int find_scenarios(loader_t *ld, const raw_t *r) {
  * scenarios: a number; x its value in SI (or the factor). */
 static int read_bound(loader_t *ld, unsigned p, const char *name, const char *text, double *x,
                       int is_spread) {
-  camp_param_t *cp = &ld->c->params[p];
+  bench_campaign_param_t *cp = &ld->c->params[p];
   char field[96], unit[48];
   snprintf(field, sizeof field, "parameters[%u].%s", p, name);
   if (text == NULL)
-    return fail_at(ld, CAMP_ESCHEMA, field, "required by dist %s", camp_kind_name(cp->kind));
+    return fail_at(ld, CAMP_ESCHEMA, field, "required by dist %s",
+                   bench_campaign_kind_name(cp->kind));
   int mult = text[0] == '*';
   if (mult != cp->mult)
     return fail_at(ld, CAMP_ESCHEMA, field,
@@ -406,11 +409,11 @@ static int read_bound(loader_t *ld, unsigned p, const char *name, const char *te
     }
     *x = v;
   }
-  byaml_copy(cp->text[name[0] == 'm'   ? 0
-                      : name[0] == 's' ? 1
-                      : name[0] == 'l' ? 2
-                                       : 3],
-             sizeof cp->text[0], text);
+  bench_yaml_copy(cp->text[name[0] == 'm'   ? 0
+                           : name[0] == 's' ? 1
+                           : name[0] == 'l' ? 2
+                                            : 3],
+                  sizeof cp->text[0], text);
   return CAMP_OK;
 }
 
@@ -440,14 +443,14 @@ static void range_text(const scn_key_info_t *in, char *buf, size_t n) {
 /* Scenario s loaded with parameter p set to text alone (at field): the
  * loaders' checks of one grid value. */
 static int check_alone(loader_t *ld, unsigned s, unsigned p, const char *text, const char *field) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   char err[1024];
   const char *path = c->scenarios[s].path, *key = c->params[p].key;
-  scn_set_t *st = NULL;
-  int rc = scn_set_open(path, &st, err, sizeof err), applied = 0;
-  if (rc == SCN_OK) rc = scn_set_apply(st, key, text, err, sizeof err);
-  if (rc == SCN_OK) applied = 1, rc = scn_set_load(st, ld->scn, err, sizeof err);
-  scn_set_close(st);
+  bench_set_t *st = NULL;
+  int rc = bench_set_open(path, &st, err, sizeof err), applied = 0;
+  if (rc == SCN_OK) rc = bench_set_apply(st, key, text, err, sizeof err);
+  if (rc == SCN_OK) applied = 1, rc = bench_set_load(st, ld->scn, err, sizeof err);
+  bench_set_close(st);
   if (rc == SCN_OK) return CAMP_OK;
   if (rc == SCN_ENOMEM) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
   return fail_at(ld, CAMP_ERANGE, field, "%s%s--set %s=%s: %s", applied ? "" : path,
@@ -456,10 +459,10 @@ static int check_alone(loader_t *ld, unsigned s, unsigned p, const char *text, c
 
 /* Each distinct value of each grid alone, in every scenario. */
 static int check_grids(loader_t *ld) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   char field[96];
   for (unsigned p = 0; p < c->n_params; p++) {
-    const camp_param_t *cp = &c->params[p];
+    const bench_campaign_param_t *cp = &c->params[p];
     for (unsigned s = 0; s < c->n_scenarios && cp->kind == CAMP_GRID; s++)
       for (unsigned v = 0; v < cp->n_values; v++) {
         unsigned w = 0;
@@ -477,11 +480,11 @@ static int check_grids(loader_t *ld) {
 /* Parameter p's key: a text, given once, not the seed, and known to every
  * scenario (its info and its value in each file kept). */
 static int check_key(loader_t *ld, const raw_param_t *rp, unsigned p) {
-  camp_t *c = ld->c;
-  camp_param_t *cp = &c->params[p];
+  bench_campaign_t *c = ld->c;
+  bench_campaign_param_t *cp = &c->params[p];
   char field[96], err[1024];
   snprintf(field, sizeof field, "parameters[%u].key", p);
-  byaml_copy(cp->key, sizeof cp->key, rp->key);
+  bench_yaml_copy(cp->key, sizeof cp->key, rp->key);
   int rc = check_text(ld, field, "key", cp->key);
   if (rc != CAMP_OK) return rc;
   for (unsigned q = 0; q < p; q++)
@@ -491,11 +494,11 @@ static int check_key(loader_t *ld, const raw_param_t *rp, unsigned p) {
     return fail_at(ld, CAMP_ESCHEMA, field, "the runs' seeds come from the campaign's seed");
   for (unsigned s = 0; s < c->n_scenarios; s++) {
     scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
-    if (scn_set_key(ld->sets[s], cp->key, in, err, sizeof err) != SCN_OK)
+    if (bench_set_key(ld->sets[s], cp->key, in, err, sizeof err) != SCN_OK)
       return fail_at(ld, CAMP_ESCHEMA, field, "%s: %s", c->scenarios[s].path, err);
     ld->base[s * CAMP_MAX_PARAMS + p] = base_si(in);
     for (unsigned q = 0; q < p; q++) /* two spellings of one field */
-      if (scn_set_same_field(ld->info[s * CAMP_MAX_PARAMS + q].canon, in->canon))
+      if (bench_set_same_field(ld->info[s * CAMP_MAX_PARAMS + q].canon, in->canon))
         return fail_at(ld, CAMP_ESCHEMA, field,
                        "'%s' and parameters[%u] '%s' set the same field ('%s' and '%s' in %s): "
                        "give it once",
@@ -507,13 +510,13 @@ static int check_key(loader_t *ld, const raw_param_t *rp, unsigned p) {
 
 /* Parameter p as a grid (values, no dist). */
 static int check_grid(loader_t *ld, const raw_param_t *rp, unsigned p) {
-  camp_param_t *cp = &ld->c->params[p];
+  bench_campaign_param_t *cp = &ld->c->params[p];
   char field[96];
   int rc;
   snprintf(field, sizeof field, "parameters[%u]", p);
   char vf[96];
   snprintf(vf, sizeof vf, "parameters[%u].values", p);
-  if (rp->values == NULL && byaml_find(&ld->y, vf) != NULL)
+  if (rp->values == NULL && bench_yaml_find(&ld->y, vf) != NULL)
     return fail_at(ld, CAMP_EEMPTY, vf, "an empty grid: the campaign has zero runs");
   if (rp->values == NULL)
     return fail_at(ld, CAMP_ESCHEMA, field, "give 'values' (a grid) or 'dist' (a dispersion)");
@@ -527,7 +530,7 @@ static int check_grid(loader_t *ld, const raw_param_t *rp, unsigned p) {
   cp->values = calloc(rp->values_count, sizeof *cp->values);
   if (cp->values == NULL) return fail_at(ld, CAMP_ENOMEM, field, "out of memory");
   for (unsigned v = 0; v < rp->values_count; v++) {
-    byaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
+    bench_yaml_copy(cp->values[v], sizeof cp->values[0], rp->values[v]);
     snprintf(field, sizeof field, "parameters[%u].values[%u]", p, v);
     if ((rc = check_text(ld, field, "value", cp->values[v])) != CAMP_OK) return rc;
   }
@@ -537,8 +540,8 @@ static int check_grid(loader_t *ld, const raw_param_t *rp, unsigned p) {
 /* The values a draw of parameter p can take, against every scenario's
  * range. */
 static int check_draws(loader_t *ld, unsigned p) {
-  camp_t *c = ld->c;
-  const camp_param_t *cp = &c->params[p];
+  bench_campaign_t *c = ld->c;
+  const bench_campaign_param_t *cp = &c->params[p];
   char field[96];
   snprintf(field, sizeof field, "parameters[%u].%s", p, cp->kind == CAMP_NORMAL ? "mean" : "hi");
   if (cp->kind != CAMP_NORMAL && !(cp->lo < cp->hi))
@@ -584,13 +587,13 @@ static int check_draws(loader_t *ld, unsigned p) {
 }
 
 static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
-  camp_t *c = ld->c;
-  camp_param_t *cp = &c->params[p];
+  bench_campaign_t *c = ld->c;
+  bench_campaign_param_t *cp = &c->params[p];
   char field[96];
   int rc = check_key(ld, rp, p);
   if (rc != CAMP_OK) return rc;
   if (rp->dist == NULL) return check_grid(ld, rp, p);
-  cp->kind = (camp_kind_t)*rp->dist;
+  cp->kind = (bench_campaign_kind_t)*rp->dist;
   snprintf(field, sizeof field, "parameters[%u]", p);
   if (rp->values != NULL)
     return fail_at(ld, CAMP_ESCHEMA, field,
@@ -632,7 +635,7 @@ static int check_param(loader_t *ld, const raw_param_t *rp, unsigned p) {
  * Phi(b) (a, b the bounds in sd from the mean), z = Phi^-1(u); in the
  * upper tail through Q = 1 - Phi, whose small values keep their digits
  * (the loader keeps the mean within 3 sd of lo .. hi: neither underflows). */
-static double draw_truncnormal(const camp_param_t *p, plant_rng_t *r) {
+static double draw_truncnormal(const bench_campaign_param_t *p, plant_rng_t *r) {
   double a = (p->lo - p->mean) / p->sd, b = (p->hi - p->mean) / p->sd, u = plant_rng_uniform(r), z;
   if (a > 0.0) {
     double qa = gsl_cdf_ugaussian_Q(a), qb = gsl_cdf_ugaussian_Q(b);
@@ -645,7 +648,7 @@ static double draw_truncnormal(const camp_param_t *p, plant_rng_t *r) {
   return x < p->lo ? p->lo : x > p->hi ? p->hi : x;
 }
 
-static double draw(const camp_param_t *p, plant_rng_t *r) {
+static double draw(const bench_campaign_param_t *p, plant_rng_t *r) {
   switch (p->kind) {
   case CAMP_UNIFORM:
     return p->lo + (p->hi - p->lo) * plant_rng_uniform(r);
@@ -657,8 +660,8 @@ static double draw(const camp_param_t *p, plant_rng_t *r) {
 }
 
 /* The --set text of drawn value x of p for scenario info in. */
-static void drawn_text(const camp_param_t *p, const scn_key_info_t *in, double x, char *out,
-                       size_t n) {
+static void drawn_text(const bench_campaign_param_t *p, const scn_key_info_t *in, double x,
+                       char *out, size_t n) {
   char num[40];
   fmt_num(num, sizeof num, x);
   if (p->mult)
@@ -671,21 +674,21 @@ static void drawn_text(const camp_param_t *p, const scn_key_info_t *in, double x
 
 /* Run r loaded as `hugbench test` loads it (nothing is run): --seed, then
  * each --set in order, the loaders' checks after each. */
-static int check_run(loader_t *ld, const camp_run_t *r) {
-  camp_t *c = ld->c;
+static int check_run(loader_t *ld, const bench_campaign_run_t *r) {
+  bench_campaign_t *c = ld->c;
   char err[1024], v[32];
-  scn_set_t *st = NULL;
-  int rc = scn_set_open(c->scenarios[r->scenario].path, &st, err, sizeof err);
+  bench_set_t *st = NULL;
+  int rc = bench_set_open(c->scenarios[r->scenario].path, &st, err, sizeof err);
   unsigned bad = 0;
   snprintf(v, sizeof v, "%lld", r->seed);
-  if (rc == SCN_OK) rc = scn_set_apply(st, "seed", v, err, sizeof err);
-  if (rc == SCN_OK) rc = scn_set_load(st, ld->scn, err, sizeof err);
+  if (rc == SCN_OK) rc = bench_set_apply(st, "seed", v, err, sizeof err);
+  if (rc == SCN_OK) rc = bench_set_load(st, ld->scn, err, sizeof err);
   for (unsigned p = 0; rc == SCN_OK && p < c->n_params; p++) {
     bad = p;
-    rc = scn_set_apply(st, c->params[p].key, r->value[p], err, sizeof err);
-    if (rc == SCN_OK) rc = scn_set_load(st, ld->scn, err, sizeof err);
+    rc = bench_set_apply(st, c->params[p].key, r->value[p], err, sizeof err);
+    if (rc == SCN_OK) rc = bench_set_load(st, ld->scn, err, sizeof err);
   }
-  scn_set_close(st);
+  bench_set_close(st);
   if (rc == SCN_OK) return CAMP_OK;
   if (rc == SCN_ENOMEM) return fail_at(ld, CAMP_ENOMEM, "parameters", "out of memory");
   char field[64];
@@ -701,17 +704,17 @@ typedef struct camp_chunk {
   struct camp_chunk *next;
   size_t used, size;
   char text[];
-} camp_chunk_t;
+} bench_campaign_chunk_t;
 
 struct camp_store {
   const char **value;
   double *si;
-  camp_chunk_t *texts;
+  bench_campaign_chunk_t *texts;
 };
 
 static const char *store_text(struct camp_store *st, const char *t) {
   size_t l = strlen(t) + 1;
-  camp_chunk_t *k = st->texts;
+  bench_campaign_chunk_t *k = st->texts;
   if (k == NULL || k->size - k->used < l) {
     size_t size = l > 65536 ? l : 65536;
     if ((k = malloc(sizeof *k + size)) == NULL) return NULL;
@@ -730,7 +733,7 @@ static const char *store_text(struct camp_store *st, const char *t) {
  * CAMP_MAX_RUNS (counted no further). */
 static int count_runs(loader_t *ld, const raw_t *raw, unsigned long long *points,
                       unsigned long long *n) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   *points = 1;
   for (unsigned p = 0; p < c->n_params; p++) {
     if (c->params[p].kind != CAMP_GRID) continue;
@@ -750,7 +753,7 @@ static int count_runs(loader_t *ld, const raw_t *raw, unsigned long long *points
 }
 
 static int expand(loader_t *ld, const raw_t *raw) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   unsigned long long points = 1, n = 0;
   int rc = count_runs(ld, raw, &points, &n);
   if (rc == CAMP_OK) rc = check_grids(ld);
@@ -771,10 +774,10 @@ static int expand(loader_t *ld, const raw_t *raw) {
     unsigned first = i;
     for (unsigned long long g = 0; g < points; g++)
       for (unsigned k = 0; k < c->samples; k++, i++) {
-        camp_run_t *r = &c->runs[i];
+        bench_campaign_run_t *r = &c->runs[i];
         r->index = i;
         r->scenario = s;
-        r->seed = camp_run_seed(c->seed, i);
+        r->seed = bench_campaign_run_seed(c->seed, i);
         snprintf(r->id, sizeof r->id, "%s-%0*u", c->scenarios[s].id, width, i);
         r->n_sets = c->n_params;
         r->value = c->store->value + (size_t)i * np;
@@ -782,7 +785,7 @@ static int expand(loader_t *ld, const raw_t *raw) {
         unsigned long long rest = g;
         /* grid points row-major: the last grid varies fastest */
         for (unsigned p = c->n_params; p-- > 0;) {
-          const camp_param_t *cp = &c->params[p];
+          const bench_campaign_param_t *cp = &c->params[p];
           const scn_key_info_t *in = &ld->info[s * CAMP_MAX_PARAMS + p];
           double base = ld->base[s * CAMP_MAX_PARAMS + p], x;
           if (cp->kind == CAMP_GRID) {
@@ -820,23 +823,23 @@ static int expand(loader_t *ld, const raw_t *raw) {
   return CAMP_OK;
 }
 
-int camp_run_command(const camp_t *c, unsigned i, char *buf, size_t n) {
+int bench_campaign_run_command(const bench_campaign_t *c, unsigned i, char *buf, size_t n) {
   if (c == NULL || buf == NULL || n == 0 || i >= c->n_runs) return CAMP_EINVAL;
-  const camp_run_t *r = &c->runs[i];
+  const bench_campaign_run_t *r = &c->runs[i];
   char v[32];
   int bad = 0;
   snprintf(v, sizeof v, "%lld", r->seed);
   buf[0] = '\0';
-  bad |= camp_shell_word(buf, n, "hugbench");
-  bad |= camp_shell_word(buf, n, "test");
-  bad |= camp_shell_word(buf, n, c->scenarios[r->scenario].path);
-  bad |= camp_shell_word(buf, n, "--seed");
-  bad |= camp_shell_word(buf, n, v);
+  bad |= bench_campaign_shell_word(buf, n, "hugbench");
+  bad |= bench_campaign_shell_word(buf, n, "test");
+  bad |= bench_campaign_shell_word(buf, n, c->scenarios[r->scenario].path);
+  bad |= bench_campaign_shell_word(buf, n, "--seed");
+  bad |= bench_campaign_shell_word(buf, n, v);
   for (unsigned p = 0; p < c->n_params && !bad; p++) {
     char kv[SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
     snprintf(kv, sizeof kv, "%s=%s", c->params[p].key, r->value[p]);
-    bad |= camp_shell_word(buf, n, "--set");
-    bad |= camp_shell_word(buf, n, kv);
+    bad |= bench_campaign_shell_word(buf, n, "--set");
+    bad |= bench_campaign_shell_word(buf, n, kv);
   }
   if (!bad) return CAMP_OK;
   buf[0] = '\0';
@@ -850,7 +853,7 @@ int camp_run_command(const camp_t *c, unsigned i, char *buf, size_t n) {
  * records, and reaches shells and terminals. */
 static int check_id(loader_t *ld, const char *id) {
   const char *rule = "an id is letters, digits, '_', '.' and '-', not starting with '.' or '-'";
-  if (scn_is_ident(id)) return CAMP_OK; /* the scenarios' rule (hug/bench_scenario.h) */
+  if (bench_scenario_is_ident(id)) return CAMP_OK; /* the scenarios' rule (hug/bench_scenario.h) */
   if (id[0] == '\0') return fail_at(ld, CAMP_ESCHEMA, "id", "an empty id: %s", rule);
   for (size_t i = 0; id[i]; i++)
     if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-", id[i])) {
@@ -887,13 +890,13 @@ static int read_decimal(loader_t *ld, const char *field, const char *text, uint6
 }
 
 static int convert(loader_t *ld, const raw_t *r) {
-  camp_t *c = ld->c;
+  bench_campaign_t *c = ld->c;
   uint64_t samples = 1;
   int rc;
   if (strcmp(r->format, "1") != 0)
     return fail_at(ld, CAMP_ESCHEMA, "format", "'%s': this hugbench reads format 1", r->format);
   if ((rc = check_id(ld, r->id)) != CAMP_OK) return rc;
-  byaml_copy(c->id, sizeof c->id, r->id);
+  bench_yaml_copy(c->id, sizeof c->id, r->id);
   if ((rc = read_decimal(ld, "seed", r->seed, 0, UINT64_MAX, &c->seed)) != CAMP_OK) return rc;
   if (r->samples && strcmp(r->samples, "0") == 0)
     return fail_at(ld, CAMP_EEMPTY, "samples", "0 samples: the campaign has zero runs");
@@ -913,7 +916,7 @@ static int convert(loader_t *ld, const raw_t *r) {
   if (!ld->sets || !ld->base || !ld->info || !ld->scn)
     return fail_at(ld, CAMP_ENOMEM, "scenarios", "out of memory");
   for (unsigned s = 0; s < c->n_scenarios; s++)
-    if (scn_set_open(c->scenarios[s].path, &ld->sets[s], err, sizeof err) != SCN_OK)
+    if (bench_set_open(c->scenarios[s].path, &ld->sets[s], err, sizeof err) != SCN_OK)
       return fail_at(ld, CAMP_EIO, "scenarios", "%s", err);
   c->n_params = r->parameters_count;
   for (unsigned p = 0; p < c->n_params; p++)
@@ -921,39 +924,39 @@ static int convert(loader_t *ld, const raw_t *r) {
   return expand(ld, r);
 }
 
-int camp_load(const char *path, camp_t *out, char *err, size_t errlen) {
+int bench_campaign_load(const char *path, bench_campaign_t *out, char *err, size_t errlen) {
   loader_t ld;
   void *data = NULL;
   int rc;
   memset(&ld, 0, sizeof ld);
   if (out != NULL) memset(out, 0, sizeof *out);
-  rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
-  if (rc == CAMP_OK) rc = byaml_load(&ld.y, &k_schema, &data, cyaml_failure);
+  rc = bench_yaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  if (rc == CAMP_OK) rc = bench_yaml_load(&ld.y, &k_schema, &data, cyaml_failure);
   if (rc == CAMP_OK) {
     ld.c = out;
-    byaml_copy(out->file, sizeof out->file, path);
+    bench_yaml_copy(out->file, sizeof out->file, path);
     rc = convert(&ld, data);
   }
   if (ld.sets)
     for (unsigned s = 0; s < out->n_scenarios; s++)
-      scn_set_close(ld.sets[s]);
+      bench_set_close(ld.sets[s]);
   free(ld.sets);
   free(ld.base);
   free(ld.info);
   free(ld.scn);
-  byaml_done(&ld.y, &k_schema, data);
-  if (rc != CAMP_OK && out != NULL) camp_free(out);
+  bench_yaml_done(&ld.y, &k_schema, data);
+  if (rc != CAMP_OK && out != NULL) bench_campaign_free(out);
   return rc;
 }
 
-void camp_free(camp_t *c) {
+void bench_campaign_free(bench_campaign_t *c) {
   if (c == NULL) return;
   for (unsigned p = 0; p < CAMP_MAX_PARAMS; p++)
     free(c->params[p].values);
   if (c->store) {
     free(c->store->value);
     free(c->store->si);
-    for (camp_chunk_t *k = c->store->texts, *next; k != NULL; k = next) {
+    for (bench_campaign_chunk_t *k = c->store->texts, *next; k != NULL; k = next) {
       next = k->next;
       free(k);
     }
@@ -962,7 +965,7 @@ void camp_free(camp_t *c) {
   free(c->runs);
   free(c->scenarios);
   char file[CAMP_PATH_MAX];
-  byaml_copy(file, sizeof file, c->file);
+  bench_yaml_copy(file, sizeof file, c->file);
   memset(c, 0, sizeof *c);
-  byaml_copy(c->file, sizeof c->file, file);
+  bench_yaml_copy(c->file, sizeof c->file, file);
 }

@@ -21,7 +21,7 @@
 #include "hug/bench_input.h"
 #include "hug/bench_scenario.h"
 
-const char *camp_version(void) {
+const char *bench_campaign_version(void) {
   static char v[96];
   if (!v[0])
     snprintf(v, sizeof v, "hugbench %s (%s)", bench_version_number(), bench_version_revision());
@@ -38,7 +38,7 @@ static void say(char *err, size_t errlen, const char *fmt, ...) {
   va_end(ap);
 }
 
-int camp_path(char *buf, size_t n, const char *fmt, ...) {
+int bench_campaign_path(char *buf, size_t n, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   int k = vsnprintf(buf, n, fmt, ap);
@@ -51,10 +51,10 @@ int camp_path(char *buf, size_t n, const char *fmt, ...) {
   return 0;
 }
 
-int camp_write_file(const char *dir, const char *name, const void *data, size_t len) {
+int bench_campaign_write_file(const char *dir, const char *name, const void *data, size_t len) {
   char path[PATH_MAX];
   rpt_out_t o;
-  if (camp_path(path, sizeof path, "%s/%s", dir, name) != 0) return -1;
+  if (bench_campaign_path(path, sizeof path, "%s/%s", dir, name) != 0) return -1;
   if (rpt_out_open(&o, path, NULL, 0) != 0) return -1;
   if (fwrite(data, 1, len, o.f) != len) {
     int e = errno;
@@ -112,8 +112,8 @@ static int input_add(inputs_t *l, const char *kind, const char *path) {
   }
   input_t *e = &l->v[l->n];
   memset(e, 0, sizeof *e);
-  if (camp_path(e->kind, sizeof e->kind, "%s", kind) != 0 ||
-      camp_path(e->path, sizeof e->path, "%s", path) != 0)
+  if (bench_campaign_path(e->kind, sizeof e->kind, "%s", kind) != 0 ||
+      bench_campaign_path(e->path, sizeof e->path, "%s", path) != 0)
     return -1;
   l->n++;
   return 0;
@@ -134,7 +134,7 @@ static int add_folder(inputs_t *l, const char *kind, const char *dir) {
   struct stat st;
   while (rc == 0 && (e = readdir(d)) != NULL) {
     if (e->d_name[0] == '.') continue; /* ., .., the lock */
-    if (camp_path(p, sizeof p, "%s/%s", dir, e->d_name) != 0)
+    if (bench_campaign_path(p, sizeof p, "%s/%s", dir, e->d_name) != 0)
       rc = -1;
     else if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
       continue;
@@ -153,8 +153,8 @@ static int add_folder(inputs_t *l, const char *kind, const char *dir) {
   closedir(d);
   if (n) qsort(names, n, sizeof *names, by_name);
   for (size_t i = 0; i < n; i++) {
-    if (rc == 0 &&
-        (camp_path(p, sizeof p, "%s/%s", dir, names[i]) != 0 || input_add(l, kind, p) != 0))
+    if (rc == 0 && (bench_campaign_path(p, sizeof p, "%s/%s", dir, names[i]) != 0 ||
+                    input_add(l, kind, p) != 0))
       rc = -1;
     free(names[i]);
   }
@@ -168,12 +168,13 @@ static int add_relative(inputs_t *l, const char *kind, const char *scenario, con
   char p[PATH_MAX];
   const char *slash = strrchr(scenario, '/');
   if (value[0] == '/' || slash == NULL) return input_add(l, kind, value);
-  if (camp_path(p, sizeof p, "%.*s/%s", (int)(slash - scenario), scenario, value) != 0) return -1;
+  if (bench_campaign_path(p, sizeof p, "%.*s/%s", (int)(slash - scenario), scenario, value) != 0)
+    return -1;
   return input_add(l, kind, p);
 }
 
 /* The inputs of campaign c (unhashed), in a fixed order. */
-static int inputs_of(const camp_t *c, inputs_t *l, char *err, size_t errlen) {
+static int inputs_of(const bench_campaign_t *c, inputs_t *l, char *err, size_t errlen) {
   char why[1024], p[PATH_MAX];
   scn_scenario_t *s = malloc(sizeof *s);
   if (s == NULL || input_add(l, "campaign", c->file) != 0) {
@@ -182,8 +183,8 @@ static int inputs_of(const camp_t *c, inputs_t *l, char *err, size_t errlen) {
     return CAMP_PLAN_EIO;
   }
   for (unsigned i = 0; i < c->n_scenarios; i++) {
-    const camp_scenario_t *sc = &c->scenarios[i];
-    if (scn_load(sc->path, s, why, sizeof why) != SCN_OK) {
+    const bench_campaign_scenario_t *sc = &c->scenarios[i];
+    if (bench_scenario_load(sc->path, s, why, sizeof why) != SCN_OK) {
       say(err, errlen, "%s", why);
       free(s);
       return CAMP_PLAN_EINPUT;
@@ -192,7 +193,7 @@ static int inputs_of(const camp_t *c, inputs_t *l, char *err, size_t errlen) {
     if (s->water[0]) rc |= input_add(l, "water", s->water);
     if (s->psu.present) rc |= input_add(l, "psu", s->psu.description);
     for (unsigned k = 0; k < c->n_params; k++) {
-      const camp_param_t *cp = &c->params[k];
+      const bench_campaign_param_t *cp = &c->params[k];
       const char *kind = !strcmp(cp->key, "environment.water")                      ? "water"
                          : !strcmp(cp->key, "instruments.power_supply.description") ? "psu"
                                                                                     : NULL;
@@ -200,7 +201,7 @@ static int inputs_of(const camp_t *c, inputs_t *l, char *err, size_t errlen) {
         rc |= add_relative(l, kind, sc->path, cp->values[v]);
     }
     if (c->baseline[0]) {
-      if (camp_path(p, sizeof p, "%s/%s", c->baseline, sc->id) != 0)
+      if (bench_campaign_path(p, sizeof p, "%s/%s", c->baseline, sc->id) != 0)
         rc = -1;
       else
         rc |= add_folder(l, "baseline", p);
@@ -271,8 +272,8 @@ static int get_value(const char *s, char *out, size_t n) {
   return 0;
 }
 
-int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *err,
-                    size_t errlen) {
+int bench_campaign_plan_write(const char *dir, const bench_campaign_t *c, const char *runner,
+                              char *err, size_t errlen) {
   char cwd[PATH_MAX], *text = NULL;
   size_t len = 0;
   inputs_t l = {NULL, 0, 0};
@@ -289,7 +290,7 @@ int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *
     fprintf(f, "\nhash %s\ncwd ", l.v[0].hash), put_value(f, cwd);
     fputs("\nrunner ", f), put_value(f, runner);
     if (c->baseline[0]) fputs("\nbaseline ", f), put_value(f, c->baseline);
-    fputs("\nversion ", f), put_value(f, camp_version());
+    fputs("\nversion ", f), put_value(f, bench_campaign_version());
     for (unsigned i = 0; i < l.n; i++) {
       fprintf(f, "\ninput %s %s ", l.v[i].kind, l.v[i].hash);
       put_value(f, l.v[i].path);
@@ -297,7 +298,7 @@ int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *
     fputc('\n', f);
     if (fclose(f) != 0) rc = CAMP_PLAN_EIO;
   }
-  if (rc == CAMP_PLAN_OK && camp_write_file(dir, "campaign.plan", text, len) != 0) {
+  if (rc == CAMP_PLAN_OK && bench_campaign_write_file(dir, "campaign.plan", text, len) != 0) {
     say(err, errlen, "%s/campaign.plan: cannot write: %s", dir, strerror(errno));
     rc = CAMP_PLAN_EIO;
   }
@@ -309,7 +310,7 @@ int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *
 /* Reads a whole file of dir (at most CAMP_PLAN_FILE_MAX bytes) as a string. */
 static char *slurp(const char *dir, const char *name, char *err, size_t errlen) {
   char p[PATH_MAX], why[256];
-  if (camp_path(p, sizeof p, "%s/%s", dir, name) != 0) {
+  if (bench_campaign_path(p, sizeof p, "%s/%s", dir, name) != 0) {
     say(err, errlen, "%s/%s: the path is too long", dir, name);
     return NULL;
   }
@@ -412,7 +413,8 @@ static int check_hashes(const char *dir, const plan_t *pl, char *err, size_t err
 
 /* The inputs c has now against those recorded (a scenario added to a
  * folder, a file the campaign no longer uses). */
-static int check_set(const char *dir, const camp_t *c, const plan_t *pl, char *err, size_t errlen) {
+static int check_set(const char *dir, const bench_campaign_t *c, const plan_t *pl, char *err,
+                     size_t errlen) {
   inputs_t now = {NULL, 0, 0};
   int rc = inputs_of(c, &now, err, errlen);
   for (unsigned i = 0; rc == CAMP_PLAN_OK && i < now.n; i++) {
@@ -435,8 +437,8 @@ static int check_set(const char *dir, const camp_t *c, const plan_t *pl, char *e
   return rc;
 }
 
-int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *err,
-                   size_t errlen) {
+int bench_campaign_plan_open(const char *dir, bench_campaign_t *c, char *runner, size_t rlen,
+                             char *err, size_t errlen) {
   static const char tail[] = " (not a campaign's folder: see campaign run)";
   char why[2048];
   memset(c, 0, sizeof *c);
@@ -452,26 +454,27 @@ int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *
     say(err, errlen, "%s/campaign.plan: working directory %s: %s", dir, pl->cwd, strerror(errno));
     rc = CAMP_PLAN_EINPUT;
   }
-  if (rc == CAMP_PLAN_OK && strcmp(pl->version, camp_version()) != 0) {
+  if (rc == CAMP_PLAN_OK && strcmp(pl->version, bench_campaign_version()) != 0) {
     say(err, errlen, "%s was planned by %s, this is %s: run the campaign again (another --out)",
-        dir, pl->version[0] ? pl->version : "an older hugbench", camp_version());
+        dir, pl->version[0] ? pl->version : "an older hugbench", bench_campaign_version());
     rc = CAMP_PLAN_ECHANGED;
   }
   if (rc == CAMP_PLAN_OK) rc = check_hashes(dir, pl, err, errlen);
-  if (rc == CAMP_PLAN_OK && camp_load(pl->file, c, why, sizeof why) != CAMP_OK) {
+  if (rc == CAMP_PLAN_OK && bench_campaign_load(pl->file, c, why, sizeof why) != CAMP_OK) {
     say(err, errlen, "%s", why);
     rc = CAMP_PLAN_EINPUT;
   }
-  if (rc == CAMP_PLAN_OK && camp_path(c->baseline, sizeof c->baseline, "%s", pl->baseline) != 0) {
+  if (rc == CAMP_PLAN_OK &&
+      bench_campaign_path(c->baseline, sizeof c->baseline, "%s", pl->baseline) != 0) {
     say(err, errlen, "%s/campaign.plan: the baseline's path is too long", dir);
     rc = CAMP_PLAN_EINPUT;
   }
   if (rc == CAMP_PLAN_OK) rc = check_set(dir, c, pl, err, errlen);
-  if (rc == CAMP_PLAN_OK && camp_path(runner, rlen, "%s", pl->runner) != 0) {
+  if (rc == CAMP_PLAN_OK && bench_campaign_path(runner, rlen, "%s", pl->runner) != 0) {
     say(err, errlen, "%s/campaign.plan: the runner's path is too long", dir);
     rc = CAMP_PLAN_EINPUT;
   }
-  if (rc != CAMP_PLAN_OK) camp_free(c);
+  if (rc != CAMP_PLAN_OK) bench_campaign_free(c);
   if (pl) free(pl->in.v);
   free(pl);
   return rc;
@@ -480,7 +483,8 @@ int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *
 /* ======================================================================
  * todo, shards
  * ====================================================================== */
-int camp_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err, size_t errlen) {
+int bench_campaign_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err,
+                              size_t errlen) {
   char *text = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&text, &len);
@@ -488,14 +492,14 @@ int camp_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err
   for (unsigned i = 0; f && i < n; i++)
     fprintf(f, "%u\n", todo[i]);
   if (f && fclose(f) != 0) rc = -1;
-  if (rc == 0) rc = camp_write_file(dir, "todo", text ? text : "", len);
+  if (rc == 0) rc = bench_campaign_write_file(dir, "todo", text ? text : "", len);
   if (rc != 0) say(err, errlen, "%s/todo: cannot write: %s", dir, strerror(errno));
   free(text);
   return rc ? CAMP_PLAN_EIO : CAMP_PLAN_OK;
 }
 
-int camp_todo_read(const char *dir, const camp_t *c, unsigned **todo, unsigned *n, char *err,
-                   size_t errlen) {
+int bench_campaign_todo_read(const char *dir, const bench_campaign_t *c, unsigned **todo,
+                             unsigned *n, char *err, size_t errlen) {
   char *text = slurp(dir, "todo", err, errlen);
   unsigned *t = malloc((c->n_runs ? c->n_runs : 1) * sizeof *t), line = 0;
   *todo = NULL, *n = 0;
@@ -535,7 +539,7 @@ static int count_of(const char *s, const char *end, unsigned long max, unsigned 
   return 0;
 }
 
-int camp_shard_parse(const char *s, unsigned *k, unsigned *n) {
+int bench_campaign_shard_parse(const char *s, unsigned *k, unsigned *n) {
   const char *slash = strchr(s, '/');
   unsigned a, b;
   if (slash == NULL || count_of(s, slash, CAMP_MAX_RUNS, &a) != 0 ||
@@ -545,7 +549,8 @@ int camp_shard_parse(const char *s, unsigned *k, unsigned *n) {
   return 0;
 }
 
-void camp_shard_range(unsigned k, unsigned n, unsigned count, unsigned *lo, unsigned *hi) {
+void bench_campaign_shard_range(unsigned k, unsigned n, unsigned count, unsigned *lo,
+                                unsigned *hi) {
   *lo = (unsigned)((unsigned long long)(k - 1) * count / n);
   *hi = (unsigned)((unsigned long long)k * count / n);
 }
@@ -581,7 +586,7 @@ static int slurm_time(const char *s) {
   }
 }
 
-int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen) {
+int bench_campaign_slurm_check(const bench_campaign_slurm_opts_t *o, char *err, size_t errlen) {
   const char *p = o->partition;
   if (p && (!all_of(p, NAME_CHARS ",") || p[0] == ',' || p[strlen(p) - 1] == ',' ||
             strstr(p, ",,") || strlen(p) > 256)) {
@@ -611,14 +616,14 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen) {
  * (an output file name pattern).  -1 for a control character or a
  * backslash in s (a file name pattern drops backslashes): no #SBATCH line
  * carries those. */
-int camp_sbatch_path_ok(const char *path) {
+int bench_campaign_sbatch_path_ok(const char *path) {
   for (const unsigned char *p = (const unsigned char *)path; *p; p++)
     if (*p < 0x20 || *p == 0x7f || *p == '\\') return 0;
   return 1;
 }
 
 static int sbatch_value(FILE *f, const char *s, int pct, const char *suffix) {
-  if (!camp_sbatch_path_ok(s)) return -1;
+  if (!bench_campaign_sbatch_path_ok(s)) return -1;
   fputc('"', f);
   for (const char *p = s; *p; p++) {
     if (*p == '"') fputc('\\', f);
@@ -629,10 +634,10 @@ static int sbatch_value(FILE *f, const char *s, int pct, const char *suffix) {
   return 0;
 }
 
-int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const char *self,
-                      unsigned n, unsigned k, const camp_slurm_opts_t *o, char *err,
-                      size_t errlen) {
-  int rc = camp_slurm_check(o, err, errlen);
+int bench_campaign_sbatch_write(const char *dir, const char *cwd, const bench_campaign_t *c,
+                                const char *self, unsigned n, unsigned k,
+                                const bench_campaign_slurm_opts_t *o, char *err, size_t errlen) {
+  int rc = bench_campaign_slurm_check(o, err, errlen);
   if (rc != CAMP_PLAN_OK) return rc;
   /* a shell word is at most 4 bytes an input byte and 3 more: never cut */
   const size_t cn = 8 * PATH_MAX + 64;
@@ -648,10 +653,10 @@ int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const c
     return CAMP_PLAN_EIO;
   }
   cmd[0] = '\0';
-  camp_shell_word(cmd, cn, self);
-  camp_shell_word(cmd, cn, "campaign");
-  camp_shell_word(cmd, cn, "shard");
-  camp_shell_word(cmd, cn, dir);
+  bench_campaign_shell_word(cmd, cn, self);
+  bench_campaign_shell_word(cmd, cn, "campaign");
+  bench_campaign_shell_word(cmd, cn, "shard");
+  bench_campaign_shell_word(cmd, cn, dir);
   fprintf(f, "#!/bin/sh\n# hugbench campaign %s: %u run(s) in %u array task(s)\n", name, n, k);
   fprintf(f, "#SBATCH --job-name=\"hug-%s\"\n#SBATCH --array=0-%u\n#SBATCH --output=", name, k - 1);
   const char *badp = sbatch_value(f, dir, 1, "/slurm/%A_%a.out") != 0 ? dir : NULL;
@@ -668,7 +673,7 @@ int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const c
         badp);
     rc = CAMP_PLAN_EPATH;
   }
-  if (rc == CAMP_PLAN_OK && camp_write_file(dir, "campaign.sbatch", text, len) != 0) {
+  if (rc == CAMP_PLAN_OK && bench_campaign_write_file(dir, "campaign.sbatch", text, len) != 0) {
     say(err, errlen, "%s/campaign.sbatch: cannot write: %s", dir, strerror(errno));
     rc = CAMP_PLAN_EIO;
   }

@@ -22,7 +22,7 @@
  * is not a status: a FIFO, a large file). */
 static int read_status(const char *dir, const char *id, int *sig, int *code) {
   char p[PATH_MAX], w[16];
-  if (camp_path(p, sizeof p, "%s/runs/%s/status", dir, id) != 0) return -1;
+  if (bench_campaign_path(p, sizeof p, "%s/runs/%s/status", dir, id) != 0) return -1;
   FILE *f = bench_input_fopen(p, 4096, NULL, NULL, 0);
   int v = 0, ok;
   if (f == NULL) return -1;
@@ -34,8 +34,9 @@ static int read_status(const char *dir, const char *id, int *sig, int *code) {
   return 0;
 }
 
-static int run_dir(const camp_t *c, const char *dir, const camp_run_t *r, char *out, size_t n) {
-  return camp_path(out, n, "%s/runs/%s/%s", dir, r->id, c->scenarios[r->scenario].id);
+static int run_dir(const bench_campaign_t *c, const char *dir, const bench_campaign_run_t *r,
+                   char *out, size_t n) {
+  return bench_campaign_path(out, n, "%s/runs/%s/%s", dir, r->id, c->scenarios[r->scenario].id);
 }
 
 /* The outcome of one run: verdict (0 pass, 1 fail, 2 error, 3 missing) and why. */
@@ -46,7 +47,8 @@ typedef struct {
   rpt_run_t rec;
 } outcome_t;
 
-static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outcome_t *o) {
+static void outcome(const bench_campaign_t *c, const char *dir, const bench_campaign_run_t *r,
+                    outcome_t *o) {
   char rd[PATH_MAX], err[512];
   int sig = 0, code = 0;
   memset(o, 0, sizeof *o);
@@ -84,7 +86,8 @@ static void outcome(const camp_t *c, const char *dir, const camp_run_t *r, outco
              o->rec.end_reason[0] ? o->rec.end_reason : "run error");
 }
 
-camp_run_state_t camp_run_state(const camp_t *c, const char *dir, unsigned run) {
+bench_campaign_run_state_t bench_campaign_run_state(const bench_campaign_t *c, const char *dir,
+                                                    unsigned run) {
   outcome_t o;
   outcome(c, dir, &c->runs[run], &o);
   rpt_free_run(&o.rec);
@@ -160,11 +163,11 @@ static const char *const k_verdicts[] = {"pass", "fail", "error", "missing"};
 
 /* The campaign whose runs by_id compares (qsort_r's context is not const). */
 typedef struct {
-  const camp_t *c;
+  const bench_campaign_t *c;
 } by_id_ctx_t;
 
 static int by_id(const void *a, const void *b, void *ctx) {
-  const camp_t *c = ((const by_id_ctx_t *)ctx)->c;
+  const bench_campaign_t *c = ((const by_id_ctx_t *)ctx)->c;
   return strcmp(c->runs[*(const unsigned *)a].id, c->runs[*(const unsigned *)b].id);
 }
 
@@ -213,8 +216,8 @@ static void add_rates(json_t *o) {
 
 /* One parameter of the plan for campaign.json: key, kind, and its values
  * (a grid) or its distribution's settings (a dispersion). */
-static json_t *param_json(const camp_param_t *cp) {
-  json_t *e = json_pack("{s:s,s:s}", "key", cp->key, "kind", camp_kind_name(cp->kind));
+static json_t *param_json(const bench_campaign_param_t *cp) {
+  json_t *e = json_pack("{s:s,s:s}", "key", cp->key, "kind", bench_campaign_kind_name(cp->kind));
   if (cp->kind == CAMP_GRID) {
     json_t *v = json_array();
     for (unsigned k = 0; k < cp->n_values; k++)
@@ -230,7 +233,7 @@ static json_t *param_json(const camp_param_t *cp) {
 }
 
 /* campaign.json's "campaign": the plan (file, id, seed, scenarios, parameters, baseline). */
-static json_t *plan_json(const camp_t *c) {
+static json_t *plan_json(const bench_campaign_t *c) {
   json_t *camp = json_object(), *params = json_array();
   json_object_set_new(camp, "file", json_string(c->file));
   json_object_set_new(camp, "id", json_string(c->id));
@@ -251,7 +254,8 @@ static json_t *plan_json(const camp_t *c) {
 
 /* The checks of a run's record (and its baseline comparison, as a check
  * 'baseline') as a list; each counted under SCENARIO/CHECK in by_check. */
-static json_t *checks_json(const camp_scenario_t *sc, const rpt_run_t *rec, json_t *by_check) {
+static json_t *checks_json(const bench_campaign_scenario_t *sc, const rpt_run_t *rec,
+                           json_t *by_check) {
   json_t *checks = json_array();
   for (size_t i = 0; i < rec->n_checks; i++) {
     const rpt_check_t *ck = &rec->checks[i];
@@ -274,9 +278,9 @@ static json_t *checks_json(const camp_scenario_t *sc, const rpt_run_t *rec, json
 
 /* campaign.json's entry for run r with outcome o: what it was, its verdict,
  * metrics and checks (the checks counted in by_check). */
-static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o,
-                        json_t *by_check) {
-  const camp_scenario_t *sc = &c->scenarios[r->scenario];
+static json_t *run_json(const bench_campaign_t *c, const bench_campaign_run_t *r,
+                        const outcome_t *o, json_t *by_check) {
+  const bench_campaign_scenario_t *sc = &c->scenarios[r->scenario];
   json_t *e = json_object();
   json_object_set_new(e, "id", json_string(r->id));
   json_object_set_new(e, "index", json_integer(r->index));
@@ -289,7 +293,7 @@ static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o
                                           r->value[p], "si", num_or_null(r->si[p])));
   json_object_set_new(e, "values", vals);
   char cmd[CAMP_CMD_MAX];
-  camp_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
+  bench_campaign_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
   json_object_set_new(e, "command", json_string(cmd));
   char rd[CAMP_PATH_MAX + 160];
   snprintf(rd, sizeof rd, "runs/%s/%s", r->id, sc->id);
@@ -310,8 +314,8 @@ static json_t *run_json(const camp_t *c, const camp_run_t *r, const outcome_t *o
 
 /* junit.xml's testcase for run r with outcome o, into f: its failed checks,
  * or its error, and its command. */
-static void junit_case(FILE *f, const camp_t *c, const camp_scenario_t *sc, const camp_run_t *r,
-                       const outcome_t *o) {
+static void junit_case(FILE *f, const bench_campaign_t *c, const bench_campaign_scenario_t *sc,
+                       const bench_campaign_run_t *r, const outcome_t *o) {
   fprintf(f, "    <testcase classname=\"campaign.");
   xml_text(f, sc->id);
   fprintf(f, "\" name=\"");
@@ -337,7 +341,7 @@ static void junit_case(FILE *f, const camp_t *c, const camp_scenario_t *sc, cons
   }
   fprintf(f, "      <system-out>");
   char cmd[CAMP_CMD_MAX];
-  camp_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
+  bench_campaign_run_command(c, r->index, cmd, sizeof cmd); /* (always fits) */
   xml_text(f, cmd);
   fprintf(f, "</system-out>\n    </testcase>\n");
 }
@@ -349,11 +353,11 @@ typedef struct {
 
 /* Reads every run (in id order) into campaign.json's runs, the pass rates
  * by scenario and by check, the tally, and junit.xml's testcases into bf. */
-static void collect_runs(const camp_t *c, const char *dir, const unsigned *ord, json_t *runs,
-                         json_t *by_scn, json_t *by_check, FILE *bf, tally_t *t) {
+static void collect_runs(const bench_campaign_t *c, const char *dir, const unsigned *ord,
+                         json_t *runs, json_t *by_scn, json_t *by_check, FILE *bf, tally_t *t) {
   for (unsigned k = 0; k < c->n_runs; k++) {
-    const camp_run_t *r = &c->runs[ord[k]];
-    const camp_scenario_t *sc = &c->scenarios[r->scenario];
+    const bench_campaign_run_t *r = &c->runs[ord[k]];
+    const bench_campaign_scenario_t *sc = &c->scenarios[r->scenario];
     outcome_t o;
     outcome(c, dir, r, &o);
     json_array_append_new(runs, run_json(c, r, &o, by_check));
@@ -368,7 +372,7 @@ static void collect_runs(const camp_t *c, const char *dir, const unsigned *ord, 
 }
 
 /* junit.xml into jx: one testsuite, the campaign, around the testcases in body. */
-static void write_junit(FILE *jx, const camp_t *c, const char *body, size_t body_len,
+static void write_junit(FILE *jx, const bench_campaign_t *c, const char *body, size_t body_len,
                         const tally_t *t) {
   fprintf(jx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
   fprintf(jx, "  <testsuite name=\"campaign ");
@@ -386,7 +390,7 @@ static int write_report(const char *dir, const char *cp, char *err, size_t errle
   FILE *h = open_memstream(&text, &len);
   int rc = h ? rpt_write_campaign_html(h, cp, why, sizeof why) : RPT_EIO;
   if (h && fclose(h) != 0 && rc == 0) rc = RPT_EIO;
-  if (rc == 0 && camp_write_file(dir, "report.html", text, len) != 0) rc = RPT_EIO;
+  if (rc == 0 && bench_campaign_write_file(dir, "report.html", text, len) != 0) rc = RPT_EIO;
   free(text);
   if (rc != 0) {
     snprintf(err, errlen, "%s/report.html: cannot write%s%s", dir, rc == RPT_EIO ? "" : ": ",
@@ -396,10 +400,10 @@ static int write_report(const char *dir, const char *cp, char *err, size_t errle
   return 0;
 }
 
-int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n_pass, char *err,
-                 size_t errlen) {
+int bench_campaign_collect(const bench_campaign_t *c, const char *dir, unsigned *n_done,
+                           unsigned *n_pass, char *err, size_t errlen) {
   char cp[PATH_MAX];
-  if (camp_path(cp, sizeof cp, "%s/campaign.json", dir) != 0) {
+  if (bench_campaign_path(cp, sizeof cp, "%s/campaign.json", dir) != 0) {
     snprintf(err, errlen, "%s/campaign.json: the path is too long", dir);
     return CAMP_EIO;
   }
@@ -438,8 +442,9 @@ int camp_collect(const camp_t *c, const char *dir, unsigned *n_done, unsigned *n
   json_decref(top);
   int bad = fclose(jx) != 0 || js == NULL;
   const char *what = bad ? "campaign.json" : NULL;
-  if (!bad && camp_write_file(dir, "junit.xml", junit, junit_len) != 0) bad = 1, what = "junit.xml";
-  if (!bad && camp_write_file(dir, "campaign.json", js, strlen(js)) != 0)
+  if (!bad && bench_campaign_write_file(dir, "junit.xml", junit, junit_len) != 0)
+    bad = 1, what = "junit.xml";
+  if (!bad && bench_campaign_write_file(dir, "campaign.json", js, strlen(js)) != 0)
     bad = 1, what = "campaign.json";
   if (bad) snprintf(err, errlen, "%s/%s: cannot write: %s", dir, what, strerror(errno));
   free(junit);

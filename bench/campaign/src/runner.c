@@ -32,9 +32,9 @@ static int fresh_dir(const char *dir, const char *id, char *out, size_t n, char 
                      size_t errlen) {
   char runs[PATH_MAX], mark[PATH_MAX];
   struct stat st;
-  if (camp_path(runs, sizeof runs, "%s/runs", dir) != 0 ||
-      camp_path(out, n, "%s/runs/%s", dir, id) != 0 ||
-      camp_path(mark, sizeof mark, "%s/%s", out, CAMP_RUN_MARKER) != 0) {
+  if (bench_campaign_path(runs, sizeof runs, "%s/runs", dir) != 0 ||
+      bench_campaign_path(out, n, "%s/runs/%s", dir, id) != 0 ||
+      bench_campaign_path(mark, sizeof mark, "%s/%s", out, CAMP_RUN_MARKER) != 0) {
     snprintf(err, errlen, "%s/runs/%s: the path is too long", dir, id);
     return -1;
   }
@@ -60,16 +60,17 @@ static int fresh_dir(const char *dir, const char *id, char *out, size_t n, char 
       return -1;
     }
   }
-  if (mkdir(out, 0777) != 0 || camp_write_file(out, CAMP_RUN_MARKER, id, strlen(id)) != 0) {
+  if (mkdir(out, 0777) != 0 ||
+      bench_campaign_write_file(out, CAMP_RUN_MARKER, id, strlen(id)) != 0) {
     snprintf(err, errlen, "%s: cannot create: %s", out, strerror(errno));
     return -1;
   }
   return 0;
 }
 
-/* camp_run_local()'s jobs: the runs todo[0 .. n-1]. */
+/* bench_campaign_run_local()'s jobs: the runs todo[0 .. n-1]. */
 typedef struct {
-  const camp_t *c;
+  const bench_campaign_t *c;
   const char *dir, *runner;
   const unsigned *todo;
   camp_progress_fn progress;
@@ -84,12 +85,12 @@ typedef struct {
 static int prepare(void *ctx, bench_pool_t *p, unsigned i) {
   local_t *l = ctx;
   (void)p;
-  const camp_run_t *r = &l->c->runs[l->todo[i]];
+  const bench_campaign_run_t *r = &l->c->runs[l->todo[i]];
   if (fresh_dir(l->dir, r->id, l->rdir, sizeof l->rdir, l->err, l->errlen) != 0) {
     l->rc = CAMP_EIO;
     return -1;
   }
-  if (camp_path(l->log, sizeof l->log, "%s/test.log", l->rdir) != 0) {
+  if (bench_campaign_path(l->log, sizeof l->log, "%s/test.log", l->rdir) != 0) {
     snprintf(l->err, l->errlen, "cannot start a run: %s", strerror(errno));
     l->rc = CAMP_EIO;
     return -1;
@@ -101,8 +102,8 @@ static int prepare(void *ctx, bench_pool_t *p, unsigned i) {
  * --quiet --no-dds [--baseline B]`, its output into test.log. */
 static int child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   const local_t *l = ctx;
-  const camp_t *c = l->c;
-  const camp_run_t *r = &c->runs[l->todo[i]];
+  const bench_campaign_t *c = l->c;
+  const bench_campaign_run_t *r = &c->runs[l->todo[i]];
   char seed[32];
   const char *argv[2 * CAMP_MAX_PARAMS + 16];
   static char kv[CAMP_MAX_PARAMS][SCN_SET_KEY_MAX + SCN_SET_VALUE_MAX + 2];
@@ -148,14 +149,14 @@ static int write_status(const char *rdir, int st, double wall) {
   int k = WIFSIGNALED(st)
               ? snprintf(text, sizeof text, "signal %d\nwall %.3f\n", WTERMSIG(st), wall)
               : snprintf(text, sizeof text, "exit %d\nwall %.3f\n", WEXITSTATUS(st), wall);
-  return camp_write_file(rdir, "status", text, (size_t)k);
+  return bench_campaign_write_file(rdir, "status", text, (size_t)k);
 }
 
 /* In the parent, once run i ended: its status file, the progress line. */
 static int ended(void *ctx, bench_pool_t *p, unsigned i) {
   local_t *l = ctx;
   const bench_pool_job_t *j = &p->job[i];
-  const camp_run_t *r = &l->c->runs[l->todo[i]];
+  const bench_campaign_run_t *r = &l->c->runs[l->todo[i]];
   char rdir[PATH_MAX];
   int stop = 0;
   if (j->state == BENCH_POOL_FAILED) {
@@ -164,7 +165,7 @@ static int ended(void *ctx, bench_pool_t *p, unsigned i) {
     return -1;
   }
   /* the path was composed (and checked) when the run started */
-  if ((camp_path(rdir, sizeof rdir, "%s/runs/%s", l->dir, r->id) != 0 ||
+  if ((bench_campaign_path(rdir, sizeof rdir, "%s/runs/%s", l->dir, r->id) != 0 ||
        write_status(rdir, j->status, j->wall) != 0) &&
       l->rc == 0) {
     snprintf(l->err, l->errlen, "%s/status: cannot write: %s", rdir, strerror(errno));
@@ -176,9 +177,9 @@ static int ended(void *ctx, bench_pool_t *p, unsigned i) {
   return stop;
 }
 
-int camp_run_local(const camp_t *c, const char *dir, const unsigned *todo, unsigned n, int jobs,
-                   const char *runner, camp_progress_fn progress, void *ctx, char *err,
-                   size_t errlen) {
+int bench_campaign_run_local(const bench_campaign_t *c, const char *dir, const unsigned *todo,
+                             unsigned n, int jobs, const char *runner, camp_progress_fn progress,
+                             void *ctx, char *err, size_t errlen) {
   local_t l = {.c = c,
                .dir = dir,
                .runner = runner,

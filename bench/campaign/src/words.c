@@ -10,7 +10,7 @@
 /* ======================================================================
  * Shell words, seeds
  * ====================================================================== */
-int camp_shell_word(char *buf, size_t n, const char *word) {
+int bench_campaign_shell_word(char *buf, size_t n, const char *word) {
   size_t k = strlen(buf), need = (k > 0) + 2;
   int safe = word[0] != '\0';
   for (const char *c = word; *c; c++) {
@@ -35,7 +35,7 @@ int camp_shell_word(char *buf, size_t n, const char *word) {
   return 0;
 }
 
-long long camp_run_seed(uint64_t seed, unsigned i) {
+long long bench_campaign_run_seed(uint64_t seed, unsigned i) {
   uint64_t z = seed + ((uint64_t)i + 1u) * 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -43,7 +43,7 @@ long long camp_run_seed(uint64_t seed, unsigned i) {
   return (long long)(z >> 33);
 }
 
-const char *camp_kind_name(camp_kind_t k) {
+const char *bench_campaign_kind_name(bench_campaign_kind_t k) {
   switch (k) {
   case CAMP_GRID:
     return "grid";
@@ -58,7 +58,7 @@ const char *camp_kind_name(camp_kind_t k) {
   }
 }
 
-const char *camp_strerror(int code) {
+const char *bench_campaign_strerror(int code) {
   switch (code) {
   case CAMP_OK:
     return "success";

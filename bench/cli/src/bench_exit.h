@@ -1,6 +1,6 @@
 /*
  * bench_exit.h - the exit codes of hugbench (bench/cli private).  Every
- * subcommand returns one; a run's outcome (ses_run()'s SES_E* status,
+ * subcommand returns one; a run's outcome (bench_session_run()'s SES_E* status,
  * hug/bench_session.h) becomes one in cli_exit_code() (run_options.h); the
  * help texts (CLI_EXIT_CODES_HELP) describe them.
  */
@@ -15,7 +15,7 @@ enum {
   BENCH_EXIT_INPUT = 3,      /* a vehicle file or script is missing or malformed */
   BENCH_EXIT_OUTPUT = 4,     /* an output file cannot be written, a run's record could not be
                                 written in full, or the output folder is locked by another
-                                hugbench (ses_lock_dir: one writer at a time) */
+                                hugbench (bench_session_lock_dir: one writer at a time) */
   BENCH_EXIT_CAN = 5,        /* the CAN interface cannot be opened or used */
   BENCH_EXIT_INSTRUMENT = 6, /* the bench power supply cannot be reached or set up */
   BENCH_EXIT_CONTROLLER = 7, /* the controller failed the run: in lockstep it stopped answering

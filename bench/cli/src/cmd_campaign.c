@@ -80,14 +80,14 @@ typedef struct {
   int jobs, jobs_set, quiet, slurm, shards, no_wait;
 } copts_t;
 
-/* ses_escape() of s into one of a few rotating buffers: what a campaign
+/* bench_session_escape() of s into one of a few rotating buffers: what a campaign
  * prints of its files' text (ids, values, paths) reaches the terminal
  * escaped, as `test` prints it. */
 static const char *esc(const char *s) {
   static char buf[4][4 * PATH_MAX + 16];
   static unsigned k;
   k = (k + 1) % 4;
-  return ses_escape(buf[k], sizeof buf[k], s);
+  return bench_session_escape(buf[k], sizeof buf[k], s);
 }
 
 /* A CAMP_PLAN_E* code as the exit status. */
@@ -107,14 +107,14 @@ static int plan_exit(int rc) {
 
 /* --baseline DIR: every scenario of the campaign has its stored run in it
  * (DIR/<scenario id>/run.json), checked before anything runs; kept absolute. */
-static int set_baseline(camp_t *c, const char *dir) {
+static int set_baseline(bench_campaign_t *c, const char *dir) {
   char abs[PATH_MAX], p[PATH_MAX];
   if (realpath(dir, abs) == NULL) {
     fprintf(stderr, WHO ": --baseline %s: %s\n", esc(dir), strerror(errno));
     return -1;
   }
   for (unsigned s = 0; s < c->n_scenarios; s++) {
-    if (camp_path(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id) != 0 ||
+    if (bench_campaign_path(p, sizeof p, "%s/%s/run.json", abs, c->scenarios[s].id) != 0 ||
         access(p, R_OK) != 0) {
       fprintf(stderr,
               WHO ": --baseline %s: no stored run of scenario %s (%s: %s); nothing was run\n",
@@ -122,7 +122,7 @@ static int set_baseline(camp_t *c, const char *dir) {
       return -1;
     }
   }
-  if (camp_path(c->baseline, sizeof c->baseline, "%s", abs) != 0) {
+  if (bench_campaign_path(c->baseline, sizeof c->baseline, "%s", abs) != 0) {
     fprintf(stderr, WHO ": --baseline %s: the path is too long\n", esc(dir));
     return -1;
   }
@@ -145,7 +145,8 @@ static int on_path(const char *prog) {
   if (!path) return 0;
   for (const char *p = path; *p;) {
     size_t l = strcspn(p, ":");
-    if (l && camp_path(buf, sizeof buf, "%.*s/%s", (int)l, p, prog) == 0 && access(buf, X_OK) == 0)
+    if (l && bench_campaign_path(buf, sizeof buf, "%.*s/%s", (int)l, p, prog) == 0 &&
+        access(buf, X_OK) == 0)
       return 1;
     p += l + (p[l] == ':');
   }
@@ -156,7 +157,7 @@ static int on_path(const char *prog) {
  * The exit status, or -1. */
 static int capture(const char *cmd, char *out, size_t n) {
   char full[CAMP_CMD_MAX];
-  if (camp_path(full, sizeof full, "%s 2>&1", cmd) != 0) return -1;
+  if (bench_campaign_path(full, sizeof full, "%s 2>&1", cmd) != 0) return -1;
   FILE *p = popen(full, "re");
   size_t k = 0;
   if (!p) return -1;
@@ -172,19 +173,20 @@ static int capture(const char *cmd, char *out, size_t n) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static int count_ended(const camp_t *c, const char *dir, const unsigned *todo, unsigned n) {
+static int count_ended(const bench_campaign_t *c, const char *dir, const unsigned *todo,
+                       unsigned n) {
   int k = 0;
   char p[PATH_MAX];
   for (unsigned i = 0; i < n; i++)
-    k += camp_path(p, sizeof p, "%s/runs/%s/status", dir, c->runs[todo[i]].id) == 0 &&
+    k += bench_campaign_path(p, sizeof p, "%s/runs/%s/status", dir, c->runs[todo[i]].id) == 0 &&
          access(p, F_OK) == 0;
   return k;
 }
 
 /* Submits the runs of DIR/todo as an array and (unless --no-wait) waits for
  * it.  An exit status: 0 once it is done. */
-static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, unsigned n,
-                        const copts_t *o) {
+static int slurm_submit(const bench_campaign_t *c, const char *dir, const unsigned *todo,
+                        unsigned n, const copts_t *o) {
   char script[PATH_MAX], cmd[CAMP_CMD_MAX], out[4096], cwd[PATH_MAX], logs[PATH_MAX],
       self[PATH_MAX], err[2 * PATH_MAX];
   if (!on_path("sbatch")) {
@@ -195,14 +197,14 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
   unsigned k = o->shards > 0 ? (unsigned)o->shards : (n < 16 ? n : 16);
   if (k > n) k = n;
   if (getcwd(cwd, sizeof cwd) == NULL || self_path(self, sizeof self) != 0 ||
-      camp_path(script, sizeof script, "%s/campaign.sbatch", dir) != 0 ||
-      camp_path(logs, sizeof logs, "%s/slurm", dir) != 0) {
+      bench_campaign_path(script, sizeof script, "%s/campaign.sbatch", dir) != 0 ||
+      bench_campaign_path(logs, sizeof logs, "%s/slurm", dir) != 0) {
     fprintf(stderr, WHO ": %s: the working directory, this program or DIR's path: %s\n", esc(dir),
             strerror(errno));
     return BENCH_EXIT_OUTPUT;
   }
-  camp_slurm_opts_t so = {o->partition, o->time, o->cpus};
-  int rc = camp_sbatch_write(dir, cwd, c, self, n, k, &so, err, sizeof err);
+  bench_campaign_slurm_opts_t so = {o->partition, o->time, o->cpus};
+  int rc = bench_campaign_sbatch_write(dir, cwd, c, self, n, k, &so, err, sizeof err);
   if (rc != CAMP_PLAN_OK) {
     fprintf(stderr, WHO ": %s\n", esc(err));
     return plan_exit(rc);
@@ -212,9 +214,9 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
     return BENCH_EXIT_OUTPUT;
   }
   cmd[0] = '\0';
-  camp_shell_word(cmd, sizeof cmd, "sbatch");
-  camp_shell_word(cmd, sizeof cmd, "--parsable");
-  camp_shell_word(cmd, sizeof cmd, script);
+  bench_campaign_shell_word(cmd, sizeof cmd, "sbatch");
+  bench_campaign_shell_word(cmd, sizeof cmd, "--parsable");
+  bench_campaign_shell_word(cmd, sizeof cmd, script);
   if (strlen(cmd) + 2 >= sizeof cmd) {
     fprintf(stderr, WHO ": %s: the path is too long for a command line\n", esc(script));
     return BENCH_EXIT_OUTPUT;
@@ -268,10 +270,10 @@ static int slurm_submit(const camp_t *c, const char *dir, const unsigned *todo, 
 /* ======================================================================
  * Subcommands
  * ====================================================================== */
-static int collect(const camp_t *c, const char *dir, int quiet) {
+static int collect(const bench_campaign_t *c, const char *dir, int quiet) {
   char err[2 * PATH_MAX];
   unsigned done, pass;
-  if (camp_collect(c, dir, &done, &pass, err, sizeof err) != CAMP_OK) {
+  if (bench_campaign_collect(c, dir, &done, &pass, err, sizeof err) != CAMP_OK) {
     fprintf(stderr, WHO ": %s\n", esc(err));
     return BENCH_EXIT_OUTPUT;
   }
@@ -283,8 +285,8 @@ static int collect(const camp_t *c, const char *dir, int quiet) {
 }
 
 /* A line on stderr per finished run: "[12/40] ID exit 0 in 0.1 s; ETA 3 s". */
-static void progress_line(void *ctx, const camp_run_t *r, unsigned done, unsigned n, int st,
-                          double wall, double eta) {
+static void progress_line(void *ctx, const bench_campaign_run_t *r, unsigned done, unsigned n,
+                          int st, double wall, double eta) {
   char how[48];
   (void)ctx;
   if (WIFSIGNALED(st))
@@ -294,21 +296,21 @@ static void progress_line(void *ctx, const camp_run_t *r, unsigned done, unsigne
   fprintf(stderr, "[%u/%u] %-28s %s in %.1f s; ETA %.0f s\n", done, n, esc(r->id), how, wall, eta);
 }
 
-/* camp_run_local() of todo[0 .. n-1]: an exit status. */
-static int run_local(const camp_t *c, const char *dir, const char *runner, const unsigned *todo,
-                     unsigned n, const copts_t *o, const char *who) {
+/* bench_campaign_run_local() of todo[0 .. n-1]: an exit status. */
+static int run_local(const bench_campaign_t *c, const char *dir, const char *runner,
+                     const unsigned *todo, unsigned n, const copts_t *o, const char *who) {
   char err[2 * PATH_MAX];
-  int rc = camp_run_local(c, dir, todo, n, o->jobs, runner, o->quiet ? NULL : progress_line, NULL,
-                          err, sizeof err);
+  int rc = bench_campaign_run_local(c, dir, todo, n, o->jobs, runner,
+                                    o->quiet ? NULL : progress_line, NULL, err, sizeof err);
   if (rc >= 0) return BENCH_EXIT_OK;
   fprintf(stderr, "%s: %s\n", who, esc(err));
   return rc <= -128 ? -rc : BENCH_EXIT_OUTPUT;
 }
 
-static int execute(const camp_t *c, const char *dir, const char *runner, const unsigned *todo,
-                   unsigned n, const copts_t *o) {
+static int execute(const bench_campaign_t *c, const char *dir, const char *runner,
+                   const unsigned *todo, unsigned n, const copts_t *o) {
   char err[2 * PATH_MAX];
-  int rc = camp_todo_write(dir, todo, n, err, sizeof err);
+  int rc = bench_campaign_todo_write(dir, todo, n, err, sizeof err);
   if (rc != CAMP_PLAN_OK) {
     fprintf(stderr, WHO ": %s\n", esc(err));
     return plan_exit(rc);
@@ -397,8 +399,8 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
     }
   }
   char err[1024];
-  camp_slurm_opts_t so = {o->partition, o->time, o->cpus};
-  if (camp_slurm_check(&so, err, sizeof err) != CAMP_PLAN_OK) {
+  bench_campaign_slurm_opts_t so = {o->partition, o->time, o->cpus};
+  if (bench_campaign_slurm_check(&so, err, sizeof err) != CAMP_PLAN_OK) {
     fprintf(stderr, WHO ": %s\n", esc(err));
     return BENCH_EXIT_USAGE;
   }
@@ -408,8 +410,8 @@ static int parse_opts(int argc, char **argv, copts_t *o) {
 /* campaign list FILE, campaign run FILE --out DIR. */
 static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
   char err[2 * PATH_MAX], runner[PATH_MAX], dir[PATH_MAX];
-  camp_t c;
-  if (camp_load(file, &c, err, sizeof err) != CAMP_OK) {
+  bench_campaign_t c;
+  if (bench_campaign_load(file, &c, err, sizeof err) != CAMP_OK) {
     fprintf(stderr, "hugbench: %s\nhugbench: nothing was run\n", esc(err));
     return BENCH_EXIT_INPUT;
   }
@@ -417,42 +419,42 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
     static char cmd[CAMP_CMD_MAX], ecmd[4 * CAMP_CMD_MAX];
     int bad = 0;
     for (unsigned i = 0; i < c.n_runs && !bad; i++) {
-      bad = camp_run_command(&c, i, cmd, sizeof cmd) != CAMP_OK;
+      bad = bench_campaign_run_command(&c, i, cmd, sizeof cmd) != CAMP_OK;
       if (!bad)
         printf("%s\t%lld\t%s\n", esc(c.runs[i].id), c.runs[i].seed,
-               ses_escape(ecmd, sizeof ecmd, cmd));
+               bench_session_escape(ecmd, sizeof ecmd, cmd));
       else
         fprintf(stderr, WHO ": run %s: its command does not fit\n", esc(c.runs[i].id));
     }
-    camp_free(&c);
+    bench_campaign_free(&c);
     return bad ? BENCH_EXIT_INPUT : BENCH_EXIT_OK;
   }
   int rc = 0;
   if (o->runner)
-    rc = camp_path(runner, sizeof runner, "%s", o->runner);
+    rc = bench_campaign_path(runner, sizeof runner, "%s", o->runner);
   else if (self_path(runner, sizeof runner) != 0)
     snprintf(runner, sizeof runner, "%s", "hugbench");
   if (rc != 0 || (o->baseline && set_baseline(&c, o->baseline) != 0)) {
     if (rc != 0) fprintf(stderr, WHO ": --runner: the path is too long\n");
-    camp_free(&c);
+    bench_campaign_free(&c);
     return rc != 0 ? BENCH_EXIT_USAGE : BENCH_EXIT_INPUT;
   }
   char cwd[PATH_MAX] = "";
-  if (o->slurm && (getcwd(cwd, sizeof cwd) == NULL || !camp_sbatch_path_ok(cwd) ||
-                   !camp_sbatch_path_ok(o->out))) { /* before DIR is made */
+  if (o->slurm && (getcwd(cwd, sizeof cwd) == NULL || !bench_campaign_sbatch_path_ok(cwd) ||
+                   !bench_campaign_sbatch_path_ok(o->out))) { /* before DIR is made */
     fprintf(stderr, WHO ": %s %s: " CAMP_SBATCH_PATH_MSG "\n",
-            camp_sbatch_path_ok(o->out) ? "the working directory" : "DIR",
-            esc(camp_sbatch_path_ok(o->out) ? cwd : o->out));
-    camp_free(&c);
+            bench_campaign_sbatch_path_ok(o->out) ? "the working directory" : "DIR",
+            esc(bench_campaign_sbatch_path_ok(o->out) ? cwd : o->out));
+    bench_campaign_free(&c);
     return BENCH_EXIT_OUTPUT;
   }
   if ((mkdir(o->out, 0777) != 0 && errno != EEXIST) || realpath(o->out, dir) == NULL) {
     fprintf(stderr, WHO ": %s: cannot write: %s\n", esc(o->out), strerror(errno));
-    camp_free(&c);
+    bench_campaign_free(&c);
     return BENCH_EXIT_OUTPUT;
   }
   int lock = cli_lock_dir(dir); /* one campaign at a time in DIR: before anything is written */
-  rc = lock < 0 ? CAMP_PLAN_EIO : camp_plan_write(dir, &c, runner, err, sizeof err);
+  rc = lock < 0 ? CAMP_PLAN_EIO : bench_campaign_plan_write(dir, &c, runner, err, sizeof err);
   if (lock >= 0 && rc != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
   unsigned *todo = rc == CAMP_PLAN_OK ? malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo) : NULL;
   for (unsigned i = 0; todo && i < c.n_runs; i++)
@@ -460,21 +462,21 @@ static int cmd_run_list(const char *sub, const char *file, copts_t *o) {
   rc = todo ? execute(&c, dir, runner, todo, c.n_runs, o) : rc ? plan_exit(rc) : BENCH_EXIT_OUTPUT;
   free(todo);
   if (lock >= 0) close(lock);
-  camp_free(&c);
+  bench_campaign_free(&c);
   return rc;
 }
 
 /* campaign shard DIR K/N: the K-th slice of DIR/todo, on this machine. */
-static int cmd_shard(const camp_t *c, const char *dir, const char *runner, unsigned k, unsigned n,
-                     copts_t *o) {
+static int cmd_shard(const bench_campaign_t *c, const char *dir, const char *runner, unsigned k,
+                     unsigned n, copts_t *o) {
   char err[2 * PATH_MAX];
   unsigned cnt, lo, hi, *todo;
-  int rc = camp_todo_read(dir, c, &todo, &cnt, err, sizeof err);
+  int rc = bench_campaign_todo_read(dir, c, &todo, &cnt, err, sizeof err);
   if (rc != CAMP_PLAN_OK) {
     fprintf(stderr, WHO " shard: %s\n", esc(err));
     return plan_exit(rc);
   }
-  camp_shard_range(k, n, cnt, &lo, &hi);
+  bench_campaign_shard_range(k, n, cnt, &lo, &hi);
   const char *cpt = getenv("SLURM_CPUS_PER_TASK");
   if (!o->jobs_set && cpt && atoi(cpt) > 0) o->jobs = atoi(cpt) > 64 ? 64 : atoi(cpt);
   rc = run_local(c, dir, runner, todo + lo, hi - lo, o, WHO " shard");
@@ -498,7 +500,7 @@ int cmd_campaign(int argc, char **argv) {
   int npos = argc - 1 - optind;
   char **pos = argv + 1 + optind;
   char err[4 * PATH_MAX], runner[PATH_MAX], dir[PATH_MAX];
-  camp_t c;
+  bench_campaign_t c;
   if (!strcmp(sub, "run") || !strcmp(sub, "list")) {
     if (npos != 1 || (!strcmp(sub, "run") && !o.out)) {
       fprintf(stderr, WHO " %s: give one campaign FILE%s (see --help)\n", sub,
@@ -517,7 +519,7 @@ int cmd_campaign(int argc, char **argv) {
     return BENCH_EXIT_USAGE;
   }
   unsigned shard_k = 0, shard_n = 0;
-  if (!strcmp(sub, "shard") && camp_shard_parse(pos[1], &shard_k, &shard_n) != 0) {
+  if (!strcmp(sub, "shard") && bench_campaign_shard_parse(pos[1], &shard_k, &shard_n) != 0) {
     fprintf(stderr, WHO " shard: '%s' is not K/N with 1 <= K <= N <= %d (decimal digits)\n",
             esc(pos[1]), CAMP_MAX_RUNS);
     return BENCH_EXIT_USAGE;
@@ -529,20 +531,20 @@ int cmd_campaign(int argc, char **argv) {
   /* resume writes into DIR: its lock first, before the plan is read or rewritten */
   int lock = strcmp(sub, "resume") ? -1 : cli_lock_dir(dir);
   if (!strcmp(sub, "resume") && lock < 0) return BENCH_EXIT_OUTPUT;
-  rc = camp_plan_open(dir, &c, runner, sizeof runner, err, sizeof err);
+  rc = bench_campaign_plan_open(dir, &c, runner, sizeof runner, err, sizeof err);
   if (rc != CAMP_PLAN_OK) {
     fprintf(stderr, WHO ": %s\n", esc(err));
     if (lock >= 0) close(lock);
     return plan_exit(rc);
   }
   if (o.baseline && set_baseline(&c, o.baseline) != 0) rc = BENCH_EXIT_INPUT;
-  if (!rc && o.runner && camp_path(runner, sizeof runner, "%s", o.runner) != 0) {
+  if (!rc && o.runner && bench_campaign_path(runner, sizeof runner, "%s", o.runner) != 0) {
     fprintf(stderr, WHO ": --runner: the path is too long\n");
     rc = BENCH_EXIT_USAGE;
   }
   if (!rc && (o.runner || o.baseline) && !strcmp(sub, "resume")) {
     /* resume --runner/--baseline: for the runs to come, shards too */
-    int pr = camp_plan_write(dir, &c, runner, err, sizeof err);
+    int pr = bench_campaign_plan_write(dir, &c, runner, err, sizeof err);
     if (pr != CAMP_PLAN_OK) fprintf(stderr, WHO ": %s\n", esc(err));
     rc = plan_exit(pr);
   }
@@ -556,12 +558,12 @@ int cmd_campaign(int argc, char **argv) {
   } else { /* resume */
     unsigned *todo = malloc((c.n_runs ? c.n_runs : 1) * sizeof *todo), n = 0;
     for (unsigned i = 0; todo && i < c.n_runs; i++)
-      if (camp_run_state(&c, dir, i) != CAMP_RUN_DONE) todo[n++] = i;
+      if (bench_campaign_run_state(&c, dir, i) != CAMP_RUN_DONE) todo[n++] = i;
     if (!o.quiet) fprintf(stderr, WHO " resume: %u of %u run(s) to run again\n", n, c.n_runs);
     rc = todo ? execute(&c, dir, runner, todo, n, &o) : BENCH_EXIT_OUTPUT;
     free(todo);
   }
   if (lock >= 0) close(lock);
-  camp_free(&c);
+  bench_campaign_free(&c);
   return rc;
 }

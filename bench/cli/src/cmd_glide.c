@@ -100,7 +100,7 @@ static int parse_triplet(const char *s, double *a, double *b, double *c) {
  * drag is fitted), printed as YAML. */
 static int calibrate_thrust(cli_vehicle_t *v, const double *thrust) {
   if (!thrust) return BENCH_EXIT_OK;
-  int rc = bench_fit_thruster(&v->params, &v->env, thrust[0], thrust[1]);
+  int rc = bench_calibrate_thruster(&v->params, &v->env, thrust[0], thrust[1]);
   if (rc != PLANT_OK) {
     fprintf(stderr, "hugbench glide: thruster fit failed: %s\n", plant_strerror(rc));
     return BENCH_EXIT_FAIL;
@@ -114,7 +114,7 @@ static int calibrate_thrust(cli_vehicle_t *v, const double *thrust) {
 static int run_calibrate_drag(cli_vehicle_t *v, const double obs[3], const double *thrust) {
   bench_glide_obs_t o = {-fabs(obs[0]) * CLI_DEG, v->params.ballast_min, NAN, obs[2]};
   double res = 0.0;
-  int rc = bench_fit_drag(&v->params, &v->env, &o, &res);
+  int rc = bench_calibrate_drag(&v->params, &v->env, &o, &res);
   if (rc != PLANT_OK) {
     fprintf(stderr, "hugbench glide: calibration failed: %s\n", plant_strerror(rc));
     return BENCH_EXIT_FAIL;
@@ -142,7 +142,7 @@ static int run_calibrate(cli_vehicle_t *v, const double obs[][3], int nobs, doub
     o[i].ballast = bal;
   }
   bench_polar_fit_t fit;
-  int rc = bench_fit_polar(&v->params, &v->env, o, stiffness, &fit);
+  int rc = bench_calibrate_polar(&v->params, &v->env, o, stiffness, &fit);
   if (rc != PLANT_OK) {
     fprintf(stderr, "hugbench glide: calibration failed: %s\n", plant_strerror(rc));
     return BENCH_EXIT_FAIL;

@@ -25,6 +25,6 @@ int cmd_modbus_map(int argc, char **argv) {
       return BENCH_EXIT_USAGE;
     }
   }
-  mbio_map_write(stdout, md);
+  bench_mbio_map_write(stdout, md);
   return BENCH_EXIT_OK;
 }

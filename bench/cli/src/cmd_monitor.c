@@ -91,7 +91,7 @@ static void csv_cells(const hugbench_VehicleState *s, csv_cell_t c[N_CSV]) {
       {BENCH_SIG_depth_m, s->depth},
       {BENCH_SIG_roll_deg, s->roll * DEG},
       {BENCH_SIG_pitch_deg, s->pitch * DEG},
-      {BENCH_SIG_yaw_deg, bench_heading_deg(s->yaw)},
+      {BENCH_SIG_yaw_deg, bench_rt_heading_deg(s->yaw)},
       {BENCH_SIG_u_m_s, s->u},
       {BENCH_SIG_v_m_s, s->v},
       {BENCH_SIG_w_m_s, s->w},
@@ -111,7 +111,7 @@ static void csv_header(void) {
   hugbench_VehicleState zero;
   memset(&zero, 0, sizeof zero);
   csv_cells(&zero, c);
-  const scn_signal_t *sig = scn_signals(NULL);
+  const scn_signal_t *sig = bench_scenario_signals(NULL);
   for (size_t i = 0; i < N_CSV; i++)
     printf("%s%s", i ? "," : "", sig[c[i].col].name);
 }
@@ -120,7 +120,7 @@ static void csv_row(const hugbench_VehicleState *s) {
   csv_cell_t c[N_CSV];
   csv_cells(s, c);
   for (size_t i = 0; i < N_CSV; i++)
-    printf("%s%.*f", i ? "," : "", bench_signal_precision(c[i].col), c[i].v);
+    printf("%s%.*f", i ? "," : "", bench_rt_signal_precision(c[i].col), c[i].v);
   putchar('\n');
 }
 

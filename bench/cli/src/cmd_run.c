@@ -18,7 +18,7 @@
 
 #include "cli.h"
 #include "hug/bench_water.h"
-#include "refctl_args.h"
+#include "hug/refctl_args.h"
 #include "hug/bench_session.h"
 
 typedef enum { CLOCK_MODE_REALTIME, CLOCK_MODE_LOCKSTEP } clock_mode_t;
@@ -233,7 +233,7 @@ static int controller_option(int c, run_opts_t *o, int *bad) {
   return 1;
 }
 
-static int run_option(int c, run_opts_t *o, ses_opts_t *so) {
+static int run_option(int c, run_opts_t *o, bench_session_opts_t *so) {
   int bad = 0;
   double x;
   if (controller_option(c, o, &bad)) return bad ? BENCH_EXIT_USAGE : 0;
@@ -368,7 +368,7 @@ static int check_options(int argc, char **argv, const run_opts_t *o) {
 }
 
 /* hugbench run's command line into o and so: 0, -1 after --help, else the exit status. */
-static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
+static int parse(int argc, char **argv, run_opts_t *o, bench_session_opts_t *so) {
   run_defaults(o);
   int c;
   optind = 1;
@@ -381,8 +381,8 @@ static int parse(int argc, char **argv, run_opts_t *o, ses_opts_t *so) {
 
 int cmd_run(int argc, char **argv) {
   run_opts_t o;
-  static ses_opts_t so;
-  ses_opts_default(&so);
+  static bench_session_opts_t so;
+  bench_session_opts_default(&so);
   int rc = parse(argc, argv, &o, &so);
   if (rc) return rc < 0 ? BENCH_EXIT_OK : rc;
   char err[768];

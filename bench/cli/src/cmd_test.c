@@ -191,7 +191,7 @@ static int select_scenarios(test_cmd_t *t, char **paths, int n, const char *filt
   for (int i = 0; i < n; i++) {
     job_t *j = &t->jobs[i];
     snprintf(j->path, sizeof j->path, "%s", paths[i]);
-    if (scn_load(paths[i], &j->s, err, sizeof err) != SCN_OK) {
+    if (bench_scenario_load(paths[i], &j->s, err, sizeof err) != SCN_OK) {
       fprintf(stderr, "hugbench: %s\n", err);
       bad = 1;
     } else if (!filter || filter_keeps(&j->s, filter)) {
@@ -267,11 +267,11 @@ static int set_option(test_cmd_t *t, int c, const char *cmd) {
       fprintf(stderr, "hugbench %s: at most %d --set\n", cmd, MAX_SETS);
       return BENCH_EXIT_USAGE;
     }
-    if (scn_set_split(optarg, t->set.key[t->set.n], sizeof t->set.key[0], t->set.value[t->set.n],
-                      sizeof t->set.value[0], why, sizeof why) != 0) {
+    if (bench_set_split(optarg, t->set.key[t->set.n], sizeof t->set.key[0], t->set.value[t->set.n],
+                        sizeof t->set.value[0], why, sizeof why) != 0) {
       char q[3 * SCN_SET_VALUE_MAX];
       fprintf(stderr, "hugbench %s: --set %s: %s (--set KEY=VALUE)\n", cmd,
-              ses_escape(q, sizeof q, optarg), why);
+              bench_session_escape(q, sizeof q, optarg), why);
       return BENCH_EXIT_INPUT;
     }
     t->set.arg[t->set.n++] = optarg;
@@ -470,7 +470,7 @@ static int test_with(test_cmd_t *t, int argc, char **argv, int suite) {
                                        CLI_CAN_LONGOPTS,
                                        {0, 0, 0, 0}};
   test_args_t *a = &t->a;
-  ses_opts_default(&t->dds);
+  bench_session_opts_default(&t->dds);
   a->out = "test-runs";
   a->jobs = 1;
   t->set.repeat = 1;

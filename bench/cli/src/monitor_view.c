@@ -5,7 +5,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "hug/bench_faults.h"
+#include "hug/bench_fault.h"
 #include "hug/can_io.h"
 #include "hug/canio_ctl.h"
 #include "monitor_view.h"

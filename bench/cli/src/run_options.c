@@ -1,5 +1,5 @@
 /* The command line of a run (run_options.h): the options run, test and
- * suite share, parsed into a ses_opts_t (its own strings: two option sets
+ * suite share, parsed into a bench_session_opts_t (its own strings: two option sets
  * in one process are independent); the stop token; a run's outcome as the
  * program's exit code and its messages on stderr. */
 #include <math.h>
@@ -13,7 +13,7 @@
 #include "run_options.h"
 
 /* --modbus-listen ADDRESS:PORT.  1, or -1 (printed). */
-static int modbus_listen_option(ses_opts_t *o, const char *arg) {
+static int modbus_listen_option(bench_session_opts_t *o, const char *arg) {
   char *end = NULL;
   const char *colon = strrchr(arg, ':');
   long port = colon ? strtol(colon + 1, &end, 10) : -1;
@@ -30,7 +30,7 @@ static int modbus_listen_option(ses_opts_t *o, const char *arg) {
 }
 
 /* --modbus-rtu DEVICE[:BAUD[:PARITY[:SLAVE]]].  1, or -1 (printed). */
-static int modbus_rtu_option(ses_opts_t *o, const char *arg) {
+static int modbus_rtu_option(bench_session_opts_t *o, const char *arg) {
   char *end = NULL;
   char dev[sizeof o->mb_rtu];
   char *f[4] = {NULL, NULL, NULL, NULL};
@@ -73,7 +73,7 @@ static int modbus_rtu_option(ses_opts_t *o, const char *arg) {
   return 1;
 }
 
-int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
+int cli_dds_option(bench_session_opts_t *o, int code, const char *arg) {
   char *end = NULL;
   double x = 0.0;
   switch (code) {
@@ -150,7 +150,7 @@ int cli_dds_option(ses_opts_t *o, int code, const char *arg) {
   }
 }
 
-int cli_rt_limits_option(ses_opts_t *o, int code, const char *arg) {
+int cli_rt_limits_option(bench_session_opts_t *o, int code, const char *arg) {
   char err[256], *end = NULL;
   if (code == 0x1100) {
     if (bench_rt_limits_parse_overruns(arg, &o->rt_limits, err, sizeof err) != 0) {
@@ -169,7 +169,7 @@ int cli_rt_limits_option(ses_opts_t *o, int code, const char *arg) {
   return 1;
 }
 
-int cli_can_option(ses_opts_t *o, int code, const char *arg) {
+int cli_can_option(bench_session_opts_t *o, int code, const char *arg) {
   char err[320], *end = NULL;
   if (code == 0x1200) {
     uint32_t bps = 0;
@@ -245,33 +245,33 @@ static void print_error(int status, const char *err) {
     fprintf(stderr, "hugbench: %s\n", err);
 }
 
-static void program_streams(ses_opts_t *o) {
+static void program_streams(bench_session_opts_t *o) {
   o->log = stderr;
   o->stop = cli_stop_token();
   o->code = cli_exit_code;
 }
 
-int cli_run(ses_opts_t *o, ses_result_t *res) {
+int cli_run(bench_session_opts_t *o, bench_session_result_t *res) {
   char err[SES_ERR_MAX];
-  ses_result_t r;
+  bench_session_result_t r;
   program_streams(o);
-  int status = ses_run(o, &r, err, sizeof err);
+  int status = bench_session_run(o, &r, err, sizeof err);
   print_error(status, err);
   if (res) *res = r;
   return cli_exit_code(status, r.stop_signal);
 }
 
-int cli_validate(ses_opts_t *o) {
+int cli_validate(bench_session_opts_t *o) {
   char err[SES_ERR_MAX];
   program_streams(o);
-  int status = ses_validate(o, err, sizeof err);
+  int status = bench_session_validate(o, err, sizeof err);
   print_error(status, err);
   return cli_exit_code(status, 0);
 }
 
 int cli_lock_dir(const char *dir) {
   char err[SES_ERR_MAX];
-  int fd = ses_lock_dir(dir, err, sizeof err);
+  int fd = bench_session_lock_dir(dir, err, sizeof err);
   if (fd < 0) fprintf(stderr, "hugbench: %s\n", err);
   return fd;
 }

@@ -1,6 +1,6 @@
 /* The command line of a run (bench/cli private): the options that `run`,
  * `test` and `suite` share (getopt codes 0x1001-0x1201, their help texts and
- * parsers, into a ses_opts_t), and what the program makes of a run: the
+ * parsers, into a bench_session_opts_t), and what the program makes of a run: the
  * stop token its signal handlers set, the exit code of a run's outcome, and
  * the run's messages on stderr.  run_options.c. */
 #ifndef HUG_CLI_RUN_OPTIONS_H
@@ -30,7 +30,7 @@
 /* Parses --max-overruns (getopt code 0x1100) or --max-latency (0x1101) into
  * o->rt_limits.  Returns 1 when it took it, 0 when the code is neither, -1
  * on a bad value (printed on stderr, naming the option). */
-int cli_rt_limits_option(ses_opts_t *o, int code, const char *arg);
+int cli_rt_limits_option(bench_session_opts_t *o, int code, const char *arg);
 #define CLI_RT_LIMITS_LONGOPTS                                                                     \
   {"max-overruns", required_argument, 0, 0x1100}, {                                                \
     "max-latency", required_argument, 0, 0x1101                                                    \
@@ -48,7 +48,7 @@ int cli_rt_limits_option(ses_opts_t *o, int code, const char *arg);
 /* Parses --bitrate (getopt code 0x1200) or --restart-ms (0x1201) into o.
  * Returns 1 when it took it, 0 when the code is neither, -1 on a bad value
  * (printed on stderr, naming the option: a disagreeing bitrate is refused here). */
-int cli_can_option(ses_opts_t *o, int code, const char *arg);
+int cli_can_option(bench_session_opts_t *o, int code, const char *arg);
 #define CLI_CAN_LONGOPTS                                                                           \
   {"bitrate", required_argument, 0, 0x1200}, {                                                     \
     "restart-ms", required_argument, 0, 0x1201                                                     \
@@ -96,31 +96,31 @@ int cli_can_option(ses_opts_t *o, int code, const char *arg);
  * CLI_DDS_LONGOPTS) into o (the strings copied: o->dds_opts.config points at
  * arg, which must outlive o).  Returns 1 when it took it, 0 when the code is
  * not a DDS option, -1 on a bad value (printed on stderr). */
-int cli_dds_option(ses_opts_t *o, int code, const char *arg);
+int cli_dds_option(bench_session_opts_t *o, int code, const char *arg);
 
 /* The exit code of a run's outcome: status SES_OK or a SES_E* code
  * (hug/bench_session.h), sig the stop token's signal for SES_EINTR
- * (BENCH_EXIT_SIGNAL + sig).  A ses_code_fn (ses_opts_t.code). */
+ * (BENCH_EXIT_SIGNAL + sig).  A ses_code_fn (bench_session_opts_t.code). */
 int cli_exit_code(int status, int sig);
 
 /* The program's stop request, one atomic for the process: cli_request_stop()
  * (async-signal-safe: the signal handlers of run, test and suite call it)
  * sets it to sig unless a signal set it already; cli_stop_token() is what a
- * run reads (ses_opts_t.stop). */
+ * run reads (bench_session_opts_t.stop). */
 void cli_request_stop(int sig);
 const _Atomic int *cli_stop_token(void);
 
-/* Runs o as the program does (ses_run()): its messages on stderr (o->log),
+/* Runs o as the program does (bench_session_run()): its messages on stderr (o->log),
  * the program's stop token (o->stop) and exit codes in its summary (o->code)
  * are set in o; the summary goes to o->console as the caller set it.  An
  * error that ended the run is printed on stderr ("hugbench: ...").  Returns
  * the exit code and fills *res (may be NULL). */
-int cli_run(ses_opts_t *o, ses_result_t *res);
+int cli_run(bench_session_opts_t *o, bench_session_result_t *res);
 
-/* ses_validate() as cli_run() runs: the error printed; returns the exit code. */
-int cli_validate(ses_opts_t *o);
+/* bench_session_validate() as cli_run() runs: the error printed; returns the exit code. */
+int cli_validate(bench_session_opts_t *o);
 
-/* ses_lock_dir() with the error printed on stderr ("hugbench: DIR is in use
+/* bench_session_lock_dir() with the error printed on stderr ("hugbench: DIR is in use
  * by another hugbench ..."): the descriptor, or < 0 (the caller exits
  * BENCH_EXIT_OUTPUT). */
 int cli_lock_dir(const char *dir);

@@ -53,12 +53,12 @@ typedef struct {
     const char *arg[MAX_SETS]; /* as given: "KEY=VALUE" */
     int repeat;
   } set;
-  ses_opts_t dds;                      /* the DDS and Modbus options of the command line */
+  bench_session_opts_t dds;            /* the DDS and Modbus options of the command line */
   int rt_overruns_set, rt_latency_set; /* --max-overruns / --max-latency given: they
                                           override the scenarios' realtime limits */
   const char *baseline;                /* --baseline DIR: each run compared with DIR/<id>/ */
   test_args_t a;
-  ses_opts_t o; /* a scenario's run options (checked before anything starts; a job's) */
+  bench_session_opts_t o; /* a scenario's run options (checked before anything starts; a job's) */
   job_t jobs[MAX_SCN];
   bench_pool_job_t pool[MAX_SCN]; /* the jobs' records in the pool */
   char **ifs;                     /* while the jobs run: the interfaces, progress */

@@ -60,10 +60,10 @@ static int run_child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   const char *ifname = t->nif ? t->ifs[ch->slot] : NULL;
   bench_pool_child_t me = *ch;
   signal(SIGPIPE, SIG_IGN);
-  ses_opts_t *o = &t->o;
+  bench_session_opts_t *o = &t->o;
   char err[768];
   memset(o, 0, sizeof *o);
-  if (ses_opts_from_scenario(o, &j->s, j->path, j->dir, ifname, err, sizeof err) != 0) {
+  if (bench_session_opts_from_scenario(o, &j->s, j->path, j->dir, ifname, err, sizeof err) != 0) {
     fprintf(stderr, "hugbench: %s\n", err);
     return BENCH_EXIT_INPUT;
   }
@@ -106,14 +106,14 @@ static int run_child(void *ctx, const bench_pool_child_t *ch, unsigned i) {
   o->restart_ms = t->dds.restart_ms;
   o->progress = bench_pool_progress;
   o->progress_ctx = &me;
-  ses_result_t r;
+  bench_session_result_t r;
   int rc = cli_run(o, &r);
   bench_pool_progress(&me, r.simulated, o->duration);
   return rc;
 }
 
 /* word as one shell word (the quoting a campaign's reproduce commands share). */
-#define shell_word camp_shell_word
+#define shell_word bench_campaign_shell_word
 
 /* A loader's message without its FILE:LINE:COL (that of the edited document). */
 static const char *without_pos(const char *msg) {
@@ -126,28 +126,29 @@ static const char *without_pos(const char *msg) {
 /* Two --set (or --seed and --set seed) of one field: only the last would
  * be applied, and the record would list both.  SCN_OK, or SCN_ESCHEMA with
  * both spellings printed. */
-static int check_same_fields(const test_cmd_t *t, const scn_set_t *st, const char *path) {
+static int check_same_fields(const test_cmd_t *t, const bench_set_t *st, const char *path) {
   scn_key_info_t *in = calloc((size_t)t->set.n + 1, sizeof *in);
   char err[1024], a[3 * SCN_SET_VALUE_MAX], b[3 * sizeof err];
   int rc = in != NULL ? SCN_OK : SCN_ENOMEM, n = 0;
   if (rc == SCN_OK && (t->set.have_seed || t->set.repeat > 1))
-    rc = scn_set_key(st, "seed", &in[n++], err, sizeof err);
+    rc = bench_set_key(st, "seed", &in[n++], err, sizeof err);
   for (int k = 0; rc == SCN_OK && k < t->set.n; k++, n++) {
-    rc = scn_set_key(st, t->set.key[k], &in[n], err, sizeof err);
+    rc = bench_set_key(st, t->set.key[k], &in[n], err, sizeof err);
     if (rc != SCN_OK) {
-      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, t->set.arg[k]), path,
-              ses_escape(b, sizeof b, err));
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n",
+              bench_session_escape(a, sizeof a, t->set.arg[k]), path,
+              bench_session_escape(b, sizeof b, err));
       break;
     }
     for (int q = 0; q < n; q++) {
-      if (!scn_set_same_field(in[q].canon, in[n].canon)) continue;
+      if (!bench_set_same_field(in[q].canon, in[n].canon)) continue;
       int seed = q == 0 && (t->set.have_seed || t->set.repeat > 1);
-      fprintf(
-          stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
-          ses_escape(a, sizeof a, t->set.arg[k]), seed ? "--seed" : "--set ",
-          seed ? ""
-               : ses_escape(b, sizeof b, t->set.arg[q - (t->set.have_seed || t->set.repeat > 1)]),
-          in[n].canon);
+      fprintf(stderr, "hugbench: --set %s and %s%s set the same field ('%s'): give one\n",
+              bench_session_escape(a, sizeof a, t->set.arg[k]), seed ? "--seed" : "--set ",
+              seed ? ""
+                   : bench_session_escape(b, sizeof b,
+                                          t->set.arg[q - (t->set.have_seed || t->set.repeat > 1)]),
+              in[n].canon);
       rc = SCN_ESCHEMA;
       break;
     }
@@ -160,34 +161,35 @@ static int check_same_fields(const test_cmd_t *t, const scn_set_t *st, const cha
  * + r).  0, or -1 with the error printed. */
 static int load_job(const test_cmd_t *t, job_t *j, int r) {
   char err[1024], v[32];
-  scn_set_t *st = NULL;
-  int rc = scn_set_open(j->path, &st, err, sizeof err);
+  bench_set_t *st = NULL;
+  int rc = bench_set_open(j->path, &st, err, sizeof err);
   if (rc != SCN_OK) {
     fprintf(stderr, "hugbench: %s\n", err);
     return -1;
   }
-  rc = scn_set_load(st, &j->s, err, sizeof err);
+  rc = bench_set_load(st, &j->s, err, sizeof err);
   long long seed = t->set.have_seed ? t->set.seed : j->s.has_seed ? j->s.seed : 1;
   if (rc == SCN_OK && (t->set.have_seed || t->set.repeat > 1)) {
     snprintf(v, sizeof v, "%lld", seed + r);
-    rc = scn_set_apply(st, "seed", v, err, sizeof err);
-    if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
+    rc = bench_set_apply(st, "seed", v, err, sizeof err);
+    if (rc == SCN_OK) rc = bench_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) fprintf(stderr, "hugbench: --seed %lld: %s: %s\n", seed + r, j->path, err);
   }
   if (rc == SCN_OK) rc = check_same_fields(t, st, j->path);
   for (int k = 0; rc == SCN_OK && k < t->set.n; k++) {
-    rc = scn_set_apply(st, t->set.key[k], t->set.value[k], err, sizeof err);
-    if (rc == SCN_OK) rc = scn_set_load(st, &j->s, err, sizeof err);
+    rc = bench_set_apply(st, t->set.key[k], t->set.value[k], err, sizeof err);
+    if (rc == SCN_OK) rc = bench_set_load(st, &j->s, err, sizeof err);
     if (rc != SCN_OK) {
       char a[3 * SCN_SET_VALUE_MAX], e[3 * sizeof err];
-      fprintf(stderr, "hugbench: --set %s: %s: %s\n", ses_escape(a, sizeof a, t->set.arg[k]),
-              j->path, ses_escape(e, sizeof e, without_pos(err)));
+      fprintf(stderr, "hugbench: --set %s: %s: %s\n",
+              bench_session_escape(a, sizeof a, t->set.arg[k]), j->path,
+              bench_session_escape(e, sizeof e, without_pos(err)));
       rc = SCN_ESCHEMA;
     }
   }
   if (rc == SCN_OK) {
     size_t len;
-    const char *vt = scn_set_vehicle_text(st, &len);
+    const char *vt = bench_set_vehicle_text(st, &len);
     if (vt && (j->veh = malloc(len)) != NULL) {
       memcpy(j->veh, vt, len);
       j->veh_len = len;
@@ -210,7 +212,7 @@ static int load_job(const test_cmd_t *t, job_t *j, int r) {
       rc = SCN_ESCHEMA;
     }
   }
-  scn_set_close(st);
+  bench_set_close(st);
   return rc == SCN_OK ? 0 : -1;
 }
 
@@ -245,8 +247,8 @@ static int load_all(test_cmd_t *t, char **paths, int n, const char *out, char **
       continue;
     }
     j->duration = j->s.duration;
-    if (ses_opts_from_scenario(&t->o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err,
-                               sizeof err) != 0) {
+    if (bench_session_opts_from_scenario(&t->o, &j->s, j->path, j->dir, nif ? ifs[0] : NULL, err,
+                                         sizeof err) != 0) {
       fprintf(stderr, "hugbench: %s\n", err);
       bad = 1;
       continue;
@@ -264,8 +266,8 @@ static int load_all(test_cmd_t *t, char **paths, int n, const char *out, char **
         }
   }
   if (t->dds.psu_desc) {
-    mbio_psu_desc_t d;
-    if (mbio_psu_load(t->dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
+    bench_psu_desc_t d;
+    if (bench_psu_desc_load(t->dds.psu_desc, &d, err, sizeof err) != MBIO_PSU_OK) {
       fprintf(stderr, "hugbench: --psu: %s\n", err);
       bad = 1;
     }
@@ -288,10 +290,12 @@ static void failed_checks(const rpt_run_t *r, char *out, size_t cap) {
                c->first_value);
     else if (c->has_t)
       snprintf(when, sizeof when, " at t = %.3f s", c->t_s);
-    int w = snprintf(out + k, cap - k, "         %s %s: expected %s, actual %s%s\n",
-                     c->verdict == RPT_FAIL ? "failed" : "not decided",
-                     ses_escape(id, sizeof id, c->id), ses_escape(ex, sizeof ex, c->expected),
-                     c->actual[0] ? ses_escape(ac, sizeof ac, c->actual) : "(none)", when);
+    int w =
+        snprintf(out + k, cap - k, "         %s %s: expected %s, actual %s%s\n",
+                 c->verdict == RPT_FAIL ? "failed" : "not decided",
+                 bench_session_escape(id, sizeof id, c->id),
+                 bench_session_escape(ex, sizeof ex, c->expected),
+                 c->actual[0] ? bench_session_escape(ac, sizeof ac, c->actual) : "(none)", when);
     if (w < 0 || (size_t)w >= cap - k) {
       snprintf(out + k, cap - k, "         ...\n");
       break;
@@ -325,7 +329,7 @@ static int job_ended(void *ctx, bench_pool_t *p, unsigned i) {
     j->verdict = r.verdict == RPT_PASS ? 0 : r.verdict == RPT_FAIL ? 1 : 2;
     char e[560];
     if (r.end_reason && r.end_reason[0])
-      snprintf(reason, sizeof reason, ": %s", ses_escape(e, sizeof e, r.end_reason));
+      snprintf(reason, sizeof reason, ": %s", bench_session_escape(e, sizeof e, r.end_reason));
     no_checks = r.n_checks == 0;
     failed_checks(&r, failed, sizeof failed);
     rpt_free_run(&r);

@@ -61,8 +61,8 @@ static double norm4(const double r[4]) {
   return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
 }
 
-int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t obs[2],
-                    double pitch_stiffness, bench_polar_fit_t *out) {
+int bench_calibrate_polar(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t obs[2],
+                          double pitch_stiffness, bench_polar_fit_t *out) {
   double x[4] = {p->cd_axial, p->wing_cl1, p->wing_cl2, p->wing_cd2}, r[4];
   int rc = residuals(p, env, x, obs, r);
   if (rc != PLANT_OK) return rc;
@@ -137,8 +137,8 @@ static int drag_residual(const plant_params_t *p0, const plant_env_t *env,
   return PLANT_OK;
 }
 
-int bench_fit_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
-                   double *residual) {
+int bench_calibrate_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
+                         double *residual) {
   if (!(obs->horizontal > 0.0)) return PLANT_EINVAL;
   double x0 = p->cd_axial > 0.0 ? p->cd_axial : 0.05, x1 = 1.05 * x0, r0, r1;
   int rc = drag_residual(p, env, obs, x0, &r0);
@@ -159,7 +159,7 @@ int bench_fit_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_
   return PLANT_OK;
 }
 
-int bench_fit_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed) {
+int bench_calibrate_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed) {
   plant_model_t m;
   int rc = plant_init(&m, p, env, 0);
   if (rc != PLANT_OK) return rc;

@@ -30,24 +30,24 @@ static const char *const k_func_names[MBIO_PSU_NFUNC] = {"output",           "vo
                                                          "current_limit",    "measured_voltage",
                                                          "measured_current", "measured_power"};
 static const char *const k_func_units[MBIO_PSU_NFUNC] = {"", "V", "A", "V", "A", "W"};
-/* The register kinds in mbio_psu_kind_t order: their names and the schema's enum. */
+/* The register kinds in bench_psu_desc_kind_t order: their names and the schema's enum. */
 static const cyaml_strval_t k_kinds[] = {[MBIO_PSU_HOLDING] = {"holding", MBIO_PSU_HOLDING},
                                          [MBIO_PSU_INPUT] = {"input", MBIO_PSU_INPUT},
                                          [MBIO_PSU_COIL] = {"coil", MBIO_PSU_COIL}};
 
-const char *mbio_psu_func_name(mbio_psu_func_t f) {
+const char *bench_psu_desc_func_name(bench_psu_desc_func_t f) {
   return (unsigned)f < MBIO_PSU_NFUNC ? k_func_names[f] : "?";
 }
 
-const char *mbio_psu_func_unit(mbio_psu_func_t f) {
+const char *bench_psu_desc_func_unit(bench_psu_desc_func_t f) {
   return (unsigned)f < MBIO_PSU_NFUNC ? k_func_units[f] : "?";
 }
 
-const char *mbio_psu_kind_name(mbio_psu_kind_t k) {
+const char *bench_psu_desc_kind_name(bench_psu_desc_kind_t k) {
   return (unsigned)k <= MBIO_PSU_COIL ? k_kinds[k].str : "?";
 }
 
-const char *mbio_psu_op_name(int op) {
+const char *bench_psu_desc_op_name(int op) {
   switch (op) {
   case MBIO_PSU_OP_OUTPUT:
     return "output";
@@ -62,7 +62,7 @@ const char *mbio_psu_op_name(int op) {
   }
 }
 
-const char *mbio_psu_strerror(int code) {
+const char *bench_psu_desc_strerror(int code) {
   switch (code) {
   case MBIO_PSU_OK:
     return "success";
@@ -98,7 +98,7 @@ const char *mbio_psu_strerror(int code) {
 /* ======================================================================
  * Register encoding
  * ====================================================================== */
-unsigned mbio_psu_reg_words(const mbio_psu_reg_t *r) {
+unsigned bench_psu_desc_reg_words(const bench_psu_desc_reg_t *r) {
   return r != NULL && r->kind != MBIO_PSU_COIL &&
                  (r->type == MBIO_PSU_U32 || r->type == MBIO_PSU_S32 || r->type == MBIO_PSU_F32)
              ? 2u
@@ -106,7 +106,7 @@ unsigned mbio_psu_reg_words(const mbio_psu_reg_t *r) {
 }
 
 /* The raw range of an integer type. */
-static void int_range(mbio_psu_type_t t, double *lo, double *hi) {
+static void int_range(bench_psu_desc_type_t t, double *lo, double *hi) {
   switch (t) {
   case MBIO_PSU_S16:
     *lo = -32768.0;
@@ -127,11 +127,11 @@ static void int_range(mbio_psu_type_t t, double *lo, double *hi) {
   }
 }
 
-int mbio_psu_decode(const mbio_psu_reg_t *r, const uint16_t *w, double *value) {
+int bench_psu_desc_decode(const bench_psu_desc_reg_t *r, const uint16_t *w, double *value) {
   uint32_t u;
   double raw;
   if (r == NULL || w == NULL || value == NULL || r->kind == MBIO_PSU_COIL) return MBIO_PSU_EINVAL;
-  u = mbio_psu_reg_words(r) == 2u
+  u = bench_psu_desc_reg_words(r) == 2u
           ? (r->low_word_first ? ((uint32_t)w[1] << 16) | w[0] : ((uint32_t)w[0] << 16) | w[1])
           : w[0];
   switch (r->type) {
@@ -156,7 +156,7 @@ int mbio_psu_decode(const mbio_psu_reg_t *r, const uint16_t *w, double *value) {
   return MBIO_PSU_OK;
 }
 
-int mbio_psu_encode(const mbio_psu_reg_t *r, double value, int saturate, uint16_t *w) {
+int bench_psu_desc_encode(const bench_psu_desc_reg_t *r, double value, int saturate, uint16_t *w) {
   double raw, lo, hi;
   uint32_t u;
   if (r == NULL || w == NULL || r->kind == MBIO_PSU_COIL || !isfinite(value) || r->scale == 0.0)
@@ -181,7 +181,7 @@ int mbio_psu_encode(const mbio_psu_reg_t *r, double value, int saturate, uint16_
     if (raw < 0) raw += r->type == MBIO_PSU_S16 ? 65536.0 : 4294967296.0;
     u = (uint32_t)raw;
   }
-  if (mbio_psu_reg_words(r) == 2u) {
+  if (bench_psu_desc_reg_words(r) == 2u) {
     uint16_t hw = (uint16_t)(u >> 16), lw = (uint16_t)(u & 0xFFFFu);
     w[0] = r->low_word_first ? lw : hw;
     w[1] = r->low_word_first ? hw : lw;
@@ -305,8 +305,8 @@ _Static_assert(MBIO_PSU_MAX_FILE == 64u * 1024u, "the message says 64 KiB");
 /* Positions come from pass 1 in its BYAML_POSITIONS_ONLY form: by the
  * dotted path alone (the format has no lists), at most 8 levels of keys of
  * up to 39 bytes; a key given twice is found at its second place. */
-static const byaml_cfg_t k_yaml = {
-    .api = "mbio_psu_load",
+static const bench_yaml_cfg_t k_yaml = {
+    .api = "bench_psu_desc_load",
     .flags = BYAML_POSITIONS_ONLY | BYAML_READ_REGULAR,
     .file_max = MBIO_PSU_MAX_FILE,
     .path_max = BYAML_PATH_MAX,
@@ -319,59 +319,61 @@ static const byaml_cfg_t k_yaml = {
 };
 
 /* A value's error: a bad number or enum, a wrong kind of node, ... */
-static int value_failure(const byaml_doc_t *ld, cyaml_err_t e, const byaml_cyerr_t *ce) {
+static int value_failure(const bench_yaml_doc_t *ld, cyaml_err_t e, const bench_yaml_cyerr_t *ce) {
   const char *w = ce->what, *path = ce->path;
-  const cyaml_schema_value_t *f = path[0] != '\0' ? byaml_schema_at(&k_schema, path) : NULL;
+  const cyaml_schema_value_t *f = path[0] != '\0' ? bench_yaml_schema_at(&k_schema, path) : NULL;
   char list[256];
-  if (byaml_after(w, "Invalid ENUM value: ") != NULL && f != NULL) {
-    byaml_list_enum(f, " or ", list, sizeof list);
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "'%s' is not accepted; use %s",
-                         w + strlen("Invalid ENUM value: "), list);
+  if (bench_yaml_after(w, "Invalid ENUM value: ") != NULL && f != NULL) {
+    bench_yaml_list_enum(f, " or ", list, sizeof list);
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE,
+                              "'%s' is not accepted; use %s", w + strlen("Invalid ENUM value: "),
+                              list);
   }
-  if (byaml_after(w, "Invalid ") != NULL && strstr(w, " value: ") != NULL && f != NULL) {
+  if (bench_yaml_after(w, "Invalid ") != NULL && strstr(w, " value: ") != NULL && f != NULL) {
     /* "Invalid FLOAT value: x", "Invalid uint64_t value: 'x' (Invalid value)" */
     const char *v = strstr(w, " value: ") + 8;
     if (*v == '\'' || *v == '"') v++;
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s, got '%.*s'",
-                         f->type == CYAML_UINT ? "a whole number >= 0" : "a number",
-                         (int)strcspn(v, "'\""), v);
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s, got '%.*s'",
+                              f->type == CYAML_UINT ? "a whole number >= 0" : "a number",
+                              (int)strcspn(v, "'\""), v);
   }
-  if (byaml_after(w, "Expecting ") != NULL && path[0] == '\0')
-    return byaml_fail(ld, MBIO_PSU_ESCHEMA, 1, 1, NULL, "%s",
-                      "a supply description is a mapping (format: 1, name: ..., ...)");
-  if (byaml_after(w, "Expecting ") != NULL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s",
-                         f != NULL && f->type == CYAML_MAPPING ? "a mapping (key: value)"
-                                                               : "a single value");
-  if (byaml_after(w, "STRING length") != NULL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s",
-                         byaml_after(w, "STRING length < ") != NULL ? "must not be empty"
-                                                                    : "is too long");
-  if (byaml_after(w, "Mapping field already seen: ") != NULL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_KEY, "key given twice");
-  return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s (%s)",
-                       w[0] != '\0' ? w : "rejected", cyaml_strerror(e));
+  if (bench_yaml_after(w, "Expecting ") != NULL && path[0] == '\0')
+    return bench_yaml_fail(ld, MBIO_PSU_ESCHEMA, 1, 1, NULL, "%s",
+                           "a supply description is a mapping (format: 1, name: ..., ...)");
+  if (bench_yaml_after(w, "Expecting ") != NULL)
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "must be %s",
+                              f != NULL && f->type == CYAML_MAPPING ? "a mapping (key: value)"
+                                                                    : "a single value");
+  if (bench_yaml_after(w, "STRING length") != NULL)
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s",
+                              bench_yaml_after(w, "STRING length < ") != NULL ? "must not be empty"
+                                                                              : "is too long");
+  if (bench_yaml_after(w, "Mapping field already seen: ") != NULL)
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_KEY, "key given twice");
+  return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path, BYAML_VALUE, "%s (%s)",
+                            w[0] != '\0' ? w : "rejected", cyaml_strerror(e));
 }
 
-static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
+static int cyaml_failure(bench_yaml_doc_t *ld, cyaml_err_t e) {
   char what[256];
-  byaml_cyerr_t ce;
-  const byaml_syntax_t *syn;
+  bench_yaml_cyerr_t ce;
+  const bench_yaml_syntax_t *syn;
   const char *w;
   int rc;
   /* libcyaml's message as this loader keeps it: 255 bytes of one line */
-  byaml_copy(what, sizeof what, ld->log.line);
+  bench_yaml_copy(what, sizeof what, ld->log.line);
   what[strcspn(what, "\r\n")] = '\0';
-  w = byaml_after(what, "Load: ");
-  rc = byaml_cyaml_error(ld, e, w != NULL ? w : what, &ce);
+  w = bench_yaml_after(what, "Load: ");
+  rc = bench_yaml_cyaml_error(ld, e, w != NULL ? w : what, &ce);
   if (rc != MBIO_PSU_OK) return rc;
   if (e == CYAML_ERR_LIBYAML_PARSER) { /* libcyaml does not say where: pass 1 met it */
-    syn = byaml_syntax(ld);
-    if (syn == NULL) return byaml_fail(ld, MBIO_PSU_EPARSE, 0, 0, NULL, "YAML syntax error");
-    return byaml_fail(ld, MBIO_PSU_EPARSE, syn->line, syn->col, NULL, "YAML syntax error: %s",
-                      syn->problem != NULL ? syn->problem : "not valid YAML");
+    syn = bench_yaml_syntax(ld);
+    if (syn == NULL) return bench_yaml_fail(ld, MBIO_PSU_EPARSE, 0, 0, NULL, "YAML syntax error");
+    return bench_yaml_fail(ld, MBIO_PSU_EPARSE, syn->line, syn->col, NULL, "YAML syntax error: %s",
+                           syn->problem != NULL ? syn->problem : "not valid YAML");
   }
-  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(ld, MBIO_PSU_ESCHEMA, &k_schema, &ce);
+  if (ce.kind != BYAML_CY_OTHER)
+    return bench_yaml_schema_fail(ld, MBIO_PSU_ESCHEMA, &k_schema, &ce);
   return value_failure(ld, e, &ce);
 }
 
@@ -386,52 +388,52 @@ static int is_baud(unsigned b) {
   return 0;
 }
 
-static int convert_transport(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
+static int convert_transport(const bench_yaml_doc_t *ld, const raw_top_t *t, bench_psu_desc_t *d) {
   const raw_transport_t *tr = t->transport;
   if ((tr->tcp == NULL) == (tr->rtu == NULL))
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport", BYAML_KEY,
-                         "give exactly one of 'tcp' or 'rtu'%s",
-                         tr->tcp != NULL ? ", not both" : "");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport", BYAML_KEY,
+                              "give exactly one of 'tcp' or 'rtu'%s",
+                              tr->tcp != NULL ? ", not both" : "");
   if (tr->tcp != NULL) {
     d->transport = MBIO_PSU_TCP;
     snprintf(d->host, sizeof d->host, "%s", tr->tcp->host);
     if (tr->tcp->port < 1 || tr->tcp->port > 65535)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.tcp.port", BYAML_VALUE,
-                           "%u is not a TCP port (1 to 65535)", tr->tcp->port);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.tcp.port", BYAML_VALUE,
+                                "%u is not a TCP port (1 to 65535)", tr->tcp->port);
     d->port = tr->tcp->port;
     if (t->slave_id > 255)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
-                           "%u is not a Modbus TCP unit identifier (0 to 255)", t->slave_id);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
+                                "%u is not a Modbus TCP unit identifier (0 to 255)", t->slave_id);
   } else {
     const raw_rtu_t *r = tr->rtu;
     d->transport = MBIO_PSU_RTU;
     snprintf(d->device, sizeof d->device, "%s", r->device);
     if (!is_baud(r->baud))
-      return byaml_fail_at(
+      return bench_yaml_fail_at(
           ld, MBIO_PSU_ESCHEMA, "transport.rtu.baud", BYAML_VALUE,
           "%u is not a serial rate this bench drives (1200, 2400, 4800, 9600, 19200, "
           "38400, 57600, 115200, 230400, 460800, 921600)",
           r->baud);
     if (r->data_bits != 7 && r->data_bits != 8)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.data_bits", BYAML_VALUE,
-                           "must be 7 or 8, got %u", r->data_bits);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.data_bits", BYAML_VALUE,
+                                "must be 7 or 8, got %u", r->data_bits);
     if (r->stop_bits != 1 && r->stop_bits != 2)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.stop_bits", BYAML_VALUE,
-                           "must be 1 or 2, got %u", r->stop_bits);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "transport.rtu.stop_bits", BYAML_VALUE,
+                                "must be 1 or 2, got %u", r->stop_bits);
     d->baud = r->baud;
     d->parity = (char)r->parity;
     d->data_bits = r->data_bits;
     d->stop_bits = r->stop_bits;
     if (t->slave_id < 1 || t->slave_id > 247)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
-                           "%u is not a Modbus RTU slave address (1 to 247)", t->slave_id);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "slave_id", BYAML_VALUE,
+                                "%u is not a Modbus RTU slave address (1 to 247)", t->slave_id);
   }
   d->slave_id = (int)t->slave_id;
   return MBIO_PSU_OK;
 }
 
-static int convert_reg(const byaml_doc_t *ld, mbio_psu_func_t fn, const raw_reg_t *r,
-                       mbio_psu_reg_t *out) {
+static int convert_reg(const bench_yaml_doc_t *ld, bench_psu_desc_func_t fn, const raw_reg_t *r,
+                       bench_psu_desc_reg_t *out) {
   char p[PATH_LEN];
   const char *name = k_func_names[fn];
   int is_output = fn == MBIO_PSU_OUTPUT,
@@ -439,22 +441,22 @@ static int convert_reg(const byaml_doc_t *ld, mbio_psu_func_t fn, const raw_reg_
 #define AT(sub) (snprintf(p, sizeof p, "functions.%s%s", name, sub), p)
   memset(out, 0, sizeof *out);
   out->present = 1;
-  out->kind = (mbio_psu_kind_t)r->kind;
+  out->kind = (bench_psu_desc_kind_t)r->kind;
   out->scale = r->scale != NULL ? *r->scale : 1.0;
   out->offset = r->offset != NULL ? *r->offset : 0.0;
   if (is_output && out->kind == MBIO_PSU_INPUT)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
-                         "the output is switched: a coil, or a holding register");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                              "the output is switched: a coil, or a holding register");
   if (is_set && out->kind != MBIO_PSU_HOLDING)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
-                         "a setpoint is a holding register, not %s",
-                         out->kind == MBIO_PSU_COIL ? "a coil" : "an input register");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                              "a setpoint is a holding register, not %s",
+                              out->kind == MBIO_PSU_COIL ? "a coil" : "an input register");
   if (!is_output && !is_set && out->kind == MBIO_PSU_COIL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
-                         "a measurement is an input or holding register, not a coil");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".kind"), BYAML_VALUE,
+                              "a measurement is an input or holding register, not a coil");
   if (r->address > 65535)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".address"), BYAML_VALUE,
-                         "%u is beyond the last Modbus address (65535)", r->address);
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".address"), BYAML_VALUE,
+                              "%u is beyond the last Modbus address (65535)", r->address);
   out->address = (uint16_t)r->address;
   if (out->kind == MBIO_PSU_COIL) {
     const char *extra = r->type != NULL         ? "type"
@@ -464,45 +466,47 @@ static int convert_reg(const byaml_doc_t *ld, mbio_psu_func_t fn, const raw_reg_
                         : r->unit != NULL       ? "unit"
                                                 : NULL;
     if (extra != NULL)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
-                           "a coil is one bit: '%s' does not apply", extra);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                                "a coil is one bit: '%s' does not apply", extra);
     return MBIO_PSU_OK;
   }
   if (r->type == NULL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
-                         "'type' is missing (required for a register: u16, s16, u32, s32 or f32)");
-  out->type = (mbio_psu_type_t)*r->type;
+    return bench_yaml_fail_at(
+        ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+        "'type' is missing (required for a register: u16, s16, u32, s32 or f32)");
+  out->type = (bench_psu_desc_type_t)*r->type;
   if (is_output) {
     if (out->type != MBIO_PSU_U16)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".type"), BYAML_VALUE,
-                           "an output register is u16 (0 off, 1 on)");
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".type"), BYAML_VALUE,
+                                "an output register is u16 (0 off, 1 on)");
     if (r->scale != NULL || r->offset != NULL || r->unit != NULL || r->word_order != NULL)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
-                           "an output register is 0 or 1: no scale, offset, unit or word_order");
+      return bench_yaml_fail_at(
+          ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+          "an output register is 0 or 1: no scale, offset, unit or word_order");
     return MBIO_PSU_OK;
   }
-  if (mbio_psu_reg_words(out) == 2u) {
+  if (bench_psu_desc_reg_words(out) == 2u) {
     if (r->word_order == NULL)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
-                           "'word_order' is missing (required for 32-bit types: high_first or "
-                           "low_first)");
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                                "'word_order' is missing (required for 32-bit types: high_first or "
+                                "low_first)");
     out->low_word_first = *r->word_order;
   } else if (r->word_order != NULL) {
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".word_order"), BYAML_KEY,
-                         "a 16-bit register has no word order");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".word_order"), BYAML_KEY,
+                              "a 16-bit register has no word order");
   }
   if (!isfinite(out->scale) || out->scale == 0.0)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".scale"), BYAML_VALUE,
-                         "must be a finite number other than 0");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".scale"), BYAML_VALUE,
+                              "must be a finite number other than 0");
   if (!isfinite(out->offset))
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".offset"), BYAML_VALUE,
-                         "must be a finite number");
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(".offset"), BYAML_VALUE,
+                              "must be a finite number");
   if (r->unit == NULL)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
-                         "'unit' is missing (the unit of raw * scale + offset: %s)",
-                         k_func_units[fn]);
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, AT(""), BYAML_KEY,
+                              "'unit' is missing (the unit of raw * scale + offset: %s)",
+                              k_func_units[fn]);
   if (strcmp(r->unit, k_func_units[fn]) != 0)
-    return byaml_fail_at(
+    return bench_yaml_fail_at(
         ld, MBIO_PSU_ESCHEMA, AT(".unit"), BYAML_VALUE,
         "'%s' is not accepted: raw * scale + offset is in %s (scale the raw counts "
         "to %s)",
@@ -512,44 +516,45 @@ static int convert_reg(const byaml_doc_t *ld, mbio_psu_func_t fn, const raw_reg_
 }
 
 /* "holding 3" or "holding 3..4". */
-static void span(const mbio_psu_reg_t *r, char *buf, size_t n) {
-  if (mbio_psu_reg_words(r) == 2u)
-    snprintf(buf, n, "%s %u..%u", mbio_psu_kind_name(r->kind), r->address, r->address + 1u);
+static void span(const bench_psu_desc_reg_t *r, char *buf, size_t n) {
+  if (bench_psu_desc_reg_words(r) == 2u)
+    snprintf(buf, n, "%s %u..%u", bench_psu_desc_kind_name(r->kind), r->address, r->address + 1u);
   else
-    snprintf(buf, n, "%s %u", mbio_psu_kind_name(r->kind), r->address);
+    snprintf(buf, n, "%s %u", bench_psu_desc_kind_name(r->kind), r->address);
 }
 
 /* Two functions in one table whose registers share an address. */
-static int check_overlaps(const byaml_doc_t *ld, const mbio_psu_desc_t *d) {
+static int check_overlaps(const bench_yaml_doc_t *ld, const bench_psu_desc_t *d) {
   for (int i = 0; i < MBIO_PSU_NFUNC; i++) {
-    const mbio_psu_reg_t *a = &d->reg[i];
-    unsigned a0 = a->address, a1 = a0 + mbio_psu_reg_words(a) - 1u;
+    const bench_psu_desc_reg_t *a = &d->reg[i];
+    unsigned a0 = a->address, a1 = a0 + bench_psu_desc_reg_words(a) - 1u;
     char p[PATH_LEN], sa[32], sb[32];
     if (!a->present) continue;
     snprintf(p, sizeof p, "functions.%s.address", k_func_names[i]);
     if (a1 > 65535u)
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
-                           "a 32-bit register at %u runs past the last Modbus address (65535)", a0);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
+                                "a 32-bit register at %u runs past the last Modbus address (65535)",
+                                a0);
     for (int j = 0; j < i; j++) {
-      const mbio_psu_reg_t *b = &d->reg[j];
-      unsigned b0 = b->address, b1 = b0 + mbio_psu_reg_words(b) - 1u;
+      const bench_psu_desc_reg_t *b = &d->reg[j];
+      unsigned b0 = b->address, b1 = b0 + bench_psu_desc_reg_words(b) - 1u;
       if (!b->present || b->kind != a->kind || a0 > b1 || b0 > a1) continue;
       span(a, sa, sizeof sa);
       span(b, sb, sizeof sb);
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
-                           "%s overlaps '%s' (%s): each function needs registers of its own", sa,
-                           k_func_names[j], sb);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, p, BYAML_VALUE,
+                                "%s overlaps '%s' (%s): each function needs registers of its own",
+                                sa, k_func_names[j], sb);
     }
   }
   return MBIO_PSU_OK;
 }
 
-static int convert(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d) {
+static int convert(const bench_yaml_doc_t *ld, const raw_top_t *t, bench_psu_desc_t *d) {
   int rc;
   memset(d, 0, sizeof *d);
   if (t->format != 1)
-    return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "format", BYAML_VALUE,
-                         "format %u is not known; this is format 1", t->format);
+    return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "format", BYAML_VALUE,
+                              "format %u is not known; this is format 1", t->format);
   snprintf(d->name, sizeof d->name, "%s", t->name);
   rc = convert_transport(ld, t, d);
   if (rc != MBIO_PSU_OK) return rc;
@@ -557,8 +562,9 @@ static int convert(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d
   if (t->response_timeout != NULL) {
     d->response_timeout = *t->response_timeout;
     if (!(d->response_timeout >= 0.001 && d->response_timeout <= 60.0))
-      return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, "response_timeout", BYAML_VALUE,
-                           "%g s is not a response timeout (0.001 to 60 s)", d->response_timeout);
+      return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, "response_timeout", BYAML_VALUE,
+                                "%g s is not a response timeout (0.001 to 60 s)",
+                                d->response_timeout);
   }
   if (t->rating != NULL) {
     const double *v[2] = {t->rating->voltage, t->rating->current};
@@ -567,28 +573,28 @@ static int convert(const byaml_doc_t *ld, const raw_top_t *t, mbio_psu_desc_t *d
     for (int i = 0; i < 2; i++) {
       if (v[i] == NULL) continue;
       if (!(isfinite(*v[i]) && *v[i] > 0))
-        return byaml_fail_at(ld, MBIO_PSU_ESCHEMA, path[i], BYAML_VALUE,
-                             "a rating is a number > 0, got %g", *v[i]);
+        return bench_yaml_fail_at(ld, MBIO_PSU_ESCHEMA, path[i], BYAML_VALUE,
+                                  "a rating is a number > 0, got %g", *v[i]);
       *out[i] = *v[i];
     }
   }
   for (int i = 0; i < MBIO_PSU_NFUNC; i++) {
     if (t->functions->f[i] == NULL) continue;
-    rc = convert_reg(ld, (mbio_psu_func_t)i, t->functions->f[i], &d->reg[i]);
+    rc = convert_reg(ld, (bench_psu_desc_func_t)i, t->functions->f[i], &d->reg[i]);
     if (rc != MBIO_PSU_OK) return rc;
   }
   return check_overlaps(ld, d);
 }
 
-int mbio_psu_load(const char *path, mbio_psu_desc_t *desc, char *err, size_t errlen) {
-  byaml_doc_t ld;
+int bench_psu_desc_load(const char *path, bench_psu_desc_t *desc, char *err, size_t errlen) {
+  bench_yaml_doc_t ld;
   void *raw = NULL;
-  mbio_psu_desc_t d;
-  int rc = byaml_init(&ld, &k_yaml, path, desc == NULL ? "desc" : NULL, err, errlen);
+  bench_psu_desc_t d;
+  int rc = bench_yaml_init(&ld, &k_yaml, path, desc == NULL ? "desc" : NULL, err, errlen);
 
-  if (rc == MBIO_PSU_OK) rc = byaml_load(&ld, &k_schema, &raw, cyaml_failure);
+  if (rc == MBIO_PSU_OK) rc = bench_yaml_load(&ld, &k_schema, &raw, cyaml_failure);
   if (rc == MBIO_PSU_OK) rc = convert(&ld, raw, &d);
   if (rc == MBIO_PSU_OK) *desc = d;
-  byaml_done(&ld, &k_schema, raw);
+  bench_yaml_done(&ld, &k_schema, raw);
   return rc;
 }

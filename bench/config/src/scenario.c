@@ -13,7 +13,7 @@
  *     tested for being evaluable; errors are positioned through pass 1.
  */
 #include "hug/bench_scenario.h"
-#include "refctl_args.h"
+#include "hug/refctl_args.h"
 
 #include <cyaml/cyaml.h>
 #include <limits.h>
@@ -29,7 +29,7 @@
 #include "hug/can_io.h"
 #include "hug/bench_rt.h"
 #include "hug/bench_vehicle.h"
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_water.h"
 #include "hug/bench_yaml.h"
 #include "schemas.h"
@@ -99,7 +99,7 @@ _Static_assert(sizeof k_action_names / sizeof k_action_names[0] == SCN_N_ACTIONS
                "a name per action");
 static const char *const k_psu_params[] = {"", "duration", "volts", "amps", "volts duration"};
 
-const char *scn_action_name(int a) {
+const char *bench_scenario_action_name(int a) {
   return a >= 0 && a < SCN_N_ACTIONS ? k_action_names[a] : "?";
 }
 
@@ -119,8 +119,8 @@ static int word_in(const char *list, const char *word) {
 /* ======================================================================
  * Loader, positions, messages (hug/bench_yaml.h: passes 1 and 2)
  * ====================================================================== */
-static const byaml_cfg_t k_yaml = {
-    .api = "scn_load",
+static const bench_yaml_cfg_t k_yaml = {
+    .api = "bench_scenario_load",
     .kind = "scenario",
     .flags = BYAML_INDEX_PATHS | BYAML_READ_BARE_ERRNO,
     .file_max = MAX_FILE,
@@ -131,8 +131,8 @@ static const byaml_cfg_t k_yaml = {
 };
 _Static_assert(SCN_ID_MAX == BYAML_NAME_MAX, "suggestions compare identifiers");
 
-static const byaml_mark_t *find_mark(const loader_t *ld, const char *path) {
-  return byaml_find(&ld->y, path);
+static const bench_yaml_mark_t *find_mark(const loader_t *ld, const char *path) {
+  return bench_yaml_find(&ld->y, path);
 }
 
 static int present(const loader_t *ld, const char *path) {
@@ -142,30 +142,33 @@ static int present(const loader_t *ld, const char *path) {
 /* ======================================================================
  * Pass 2: libcyaml's error log -> a message
  * ====================================================================== */
-static int cyaml_failure(byaml_doc_t *d, cyaml_err_t e) {
+static int cyaml_failure(bench_yaml_doc_t *d, cyaml_err_t e) {
   char w[256]; /* libcyaml's message, as this loader keeps it */
-  byaml_cyerr_t ce;
+  bench_yaml_cyerr_t ce;
   unsigned line, col;
   int rc;
-  byaml_copy(w, sizeof w, byaml_log_what(d));
-  rc = byaml_cyaml_error(d, e, w, &ce);
+  bench_yaml_copy(w, sizeof w, bench_yaml_log_what(d));
+  rc = bench_yaml_cyaml_error(d, e, w, &ce);
   if (rc != SCN_OK) return rc;
-  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(d, SCN_ESCHEMA, scn_schema(), &ce);
-  if (byaml_after(w, "Excessive entries") != NULL) {
-    byaml_key_pos(d, ce.path, &line, &col);
-    return byaml_fail(d, SCN_ERANGE, line, col, ce.path, "too many entries (%s)", w);
+  if (ce.kind != BYAML_CY_OTHER)
+    return bench_yaml_schema_fail(d, SCN_ESCHEMA, bench_scenario_schema(), &ce);
+  if (bench_yaml_after(w, "Excessive entries") != NULL) {
+    bench_yaml_key_pos(d, ce.path, &line, &col);
+    return bench_yaml_fail(d, SCN_ERANGE, line, col, ce.path, "too many entries (%s)", w);
   }
-  byaml_value_pos(d, ce.path, &line, &col);
-  if (byaml_after(w, "Invalid ENUM value: ") != NULL)
-    return byaml_fail(d, SCN_ESCHEMA, line, col, ce.path, "'%s' is not one of the accepted values",
-                      w + strlen("Invalid ENUM value: "));
-  return byaml_fail(d, SCN_ESCHEMA, line, col, ce.path, "%s", w[0] != '\0' ? w : cyaml_strerror(e));
+  bench_yaml_value_pos(d, ce.path, &line, &col);
+  if (bench_yaml_after(w, "Invalid ENUM value: ") != NULL)
+    return bench_yaml_fail(d, SCN_ESCHEMA, line, col, ce.path,
+                           "'%s' is not one of the accepted values",
+                           w + strlen("Invalid ENUM value: "));
+  return bench_yaml_fail(d, SCN_ESCHEMA, line, col, ce.path, "%s",
+                         w[0] != '\0' ? w : cyaml_strerror(e));
 }
 
 /* ======================================================================
  * Pass 3: conversion and semantic checks
  * ====================================================================== */
-int scn_is_ident(const char *s) {
+int bench_scenario_is_ident(const char *s) {
   if (s == NULL || *s == '\0' || *s == '.' || *s == '-') return 0;
   for (; *s != '\0'; s++)
     if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
@@ -173,9 +176,9 @@ int scn_is_ident(const char *s) {
       return 0;
   return 1;
 }
-#define is_ident scn_is_ident
+#define is_ident bench_scenario_is_ident
 
-int scn_signal_find(const char *name) {
+int bench_scenario_signal_find(const char *name) {
   for (size_t i = 0; i < N_SIGNALS; i++)
     if (strcmp(k_signals[i].name, name) == 0) return (int)i;
   return -1;
@@ -187,7 +190,7 @@ static int fault_find(const char *name) {
   return -1;
 }
 
-/* A quantity of dimension dim at path -> SI (the units of hug/bench_units.h). */
+/* A quantity of dimension dim at path -> SI (the units of hug/bench_unit.h). */
 int bench_scenario_quantity(loader_t *ld, const char *path, const raw_q_t *q, bench_unit_dim_t dim,
                             double *si) {
   char f[PATH_MAX_ + 8], why[640];
@@ -230,11 +233,11 @@ static void project_of(const char *scenario, char *out, size_t n) {
   out[0] = '\0';
   if (!realpath(scenario, dir)) return;
   if ((slash = strrchr(dir, '/')) != NULL) *slash = '\0';
-  byaml_copy(out, n, dir); /* no .git above: the scenario's own folder */
+  bench_yaml_copy(out, n, dir); /* no .git above: the scenario's own folder */
   for (;;) {
     snprintf(git, sizeof git, "%s/.git", dir);
     if (stat(git, &st) == 0) {
-      byaml_copy(out, n, dir);
+      bench_yaml_copy(out, n, dir);
       return;
     }
     if ((slash = strrchr(dir, '/')) == NULL || slash == dir) return;
@@ -265,12 +268,12 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
   snprintf(prefix, sizeof prefix, "timeline[%u].params", i);
   k = strlen(prefix);
   if (present(ld, prefix) && find_mark(ld, prefix)->vl > 0) {
-    const byaml_mark_t *pm = find_mark(ld, prefix);
+    const bench_yaml_mark_t *pm = find_mark(ld, prefix);
     if (pm->is_scalar)
       return fail_at(ld, SCN_ESCHEMA, prefix, "params must be a mapping (key: number)");
   }
   for (size_t m = 0; m < ld->y.n; m++) {
-    const byaml_mark_t *mk = &ld->y.marks[m];
+    const bench_yaml_mark_t *mk = &ld->y.marks[m];
     const char *key;
     char *end;
     double v;
@@ -281,13 +284,13 @@ static int read_params(loader_t *ld, unsigned i, scn_event_t *e) {
       return fail_at(ld, SCN_ESCHEMA, mk->path, "a parameter's value must be a number");
     v = strtod(mk->text, &end);
     if (end == mk->text || *end != '\0' || !isfinite(v) ||
-        !byaml_decimal(mk->text, strlen(mk->text), BYAML_NUM_REAL))
+        !bench_yaml_decimal(mk->text, strlen(mk->text), BYAML_NUM_REAL))
       return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a finite number", mk->text);
     if (!is_ident(key) || strlen(key) >= SCN_ID_MAX)
       return fail_at(ld, SCN_ESCHEMA, mk->path, "'%s' is not a parameter name", key);
     if (e->n_params == SCN_MAX_PARAMS)
       return fail_at(ld, SCN_ERANGE, mk->path, "at most %d parameters per event", SCN_MAX_PARAMS);
-    byaml_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
+    bench_yaml_copy(e->params[e->n_params].key, SCN_ID_MAX, key);
     e->params[e->n_params++].value = v;
   }
   return SCN_OK;
@@ -331,11 +334,11 @@ static int check_psu_event(loader_t *ld, unsigned i, const scn_event_t *e,
 /* instruments.power_supply: its description loads, the settings fit it. */
 static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
   scn_psu_t *p = &s->psu;
-  mbio_psu_desc_t d;
+  bench_psu_desc_t d;
   char why[MBIO_PSU_ERROR_MAX + 64];
   resolve(ld->y.file, r->description, p->description, sizeof p->description);
   TRY(path_allowed(ld, "instruments.power_supply.description", p->description));
-  int rc = mbio_psu_load(p->description, &d, why, sizeof why);
+  int rc = bench_psu_desc_load(p->description, &d, why, sizeof why);
   if (rc != MBIO_PSU_OK)
     return fail_at(ld, rc == MBIO_PSU_EIO ? SCN_EIO : SCN_ESCHEMA,
                    "instruments.power_supply.description",
@@ -378,7 +381,7 @@ static int convert_psu(loader_t *ld, const raw_psu_t *r, scn_scenario_t *s) {
 }
 
 /* Mission command text -> MISSION_CMD values (hug/bench_scenario.h). */
-int scn_mission_parse(const char *text, double *v, char *err, size_t errlen) {
+int bench_scenario_mission_parse(const char *text, double *v, char *err, size_t errlen) {
   char buf[SCN_TEXT_MAX], *save = NULL;
   unsigned fields = 0;
   int command = 1;
@@ -397,7 +400,7 @@ int scn_mission_parse(const char *text, double *v, char *err, size_t errlen) {
     }
     val = strtok_r(NULL, " \t", &save);
     if (val) x = strtod(val, &end);
-    if (!val || *end || !isfinite(x) || !byaml_decimal(val, strlen(val), BYAML_NUM_REAL))
+    if (!val || *end || !isfinite(x) || !bench_yaml_decimal(val, strlen(val), BYAML_NUM_REAL))
       return snprintf(err, errlen, "'%s' needs a number", t), -1;
     if (!strcmp(t, "--heading") && x >= 0 && x < 360) {
       /* 359.996 travels as 0.00, not clamped to 359.99 */
@@ -476,7 +479,7 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
       return fail_at(ld, SCN_ESCHEMA, F("action"), "a fault action needs 'fault'");
     e->fault = fault_find(re->fault);
     if (e->fault < 0) {
-      byaml_suggest(hint, sizeof hint, re->fault, k_faults, N_FAULTS, sizeof k_faults[0]);
+      bench_yaml_suggest(hint, sizeof hint, re->fault, k_faults, N_FAULTS, sizeof k_faults[0]);
       return fail_at(ld, SCN_ESIGNAL, F("fault"), "unknown fault '%s'%s", re->fault, hint);
     }
   } else if (re->fault != NULL) {
@@ -488,11 +491,11 @@ static int convert_event(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     if (s->controller != SCN_CTRL_REFERENCE)
       return fail_at(ld, SCN_ECHECK, F("action"),
                      "mission commands go to the reference controller only");
-    byaml_copy(e->command, sizeof e->command, re->command);
+    bench_yaml_copy(e->command, sizeof e->command, re->command);
     {
       double v[CANIO_MAX_SIGNALS];
       char why[200];
-      if (scn_mission_parse(e->command, v, why, sizeof why) != 0)
+      if (bench_scenario_mission_parse(e->command, v, why, sizeof why) != 0)
         return fail_at(ld, SCN_ESCHEMA, F("command"), "%s", why);
     }
   } else if (re->command != NULL) {
@@ -548,20 +551,20 @@ static int convert_head(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    r->format);
   if (!is_ident(r->id))
     return fail_at(ld, SCN_ESCHEMA, "id", "'%s' is not an identifier (" SCN_IDENT_RULE ")", r->id);
-  byaml_copy(s->id, sizeof s->id, r->id);
-  byaml_copy(s->title, sizeof s->title, r->title);
+  bench_yaml_copy(s->id, sizeof s->id, r->id);
+  bench_yaml_copy(s->title, sizeof s->title, r->title);
   for (unsigned i = 0; i < r->requirements_count; i++) {
     snprintf(f, sizeof f, "requirements[%u]", i);
     if (!is_ident(r->requirements[i]))
       return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a requirement id", r->requirements[i]);
-    byaml_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
+    bench_yaml_copy(s->requirements[i], SCN_ID_MAX, r->requirements[i]);
   }
   s->n_requirements = r->requirements_count;
   for (unsigned i = 0; i < r->tags_count; i++) {
     snprintf(f, sizeof f, "tags[%u]", i);
     if (!is_ident(r->tags[i]))
       return fail_at(ld, SCN_ESCHEMA, f, "'%s' is not a tag (" SCN_IDENT_RULE ")", r->tags[i]);
-    byaml_copy(s->tags[i], SCN_ID_MAX, r->tags[i]);
+    bench_yaml_copy(s->tags[i], SCN_ID_MAX, r->tags[i]);
   }
   s->n_tags = r->tags_count;
   s->expect = (scn_expect_t)r->expect;
@@ -731,7 +734,7 @@ static int convert_controller(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
                    "an external controller needs 'interface' (e.g. can0)");
   if (s->controller == SCN_CTRL_NONE && r->controller.interface != NULL)
     return fail_at(ld, SCN_ESCHEMA, "controller.interface", "no controller, no interface");
-  if (r->controller.args != NULL) byaml_copy(s->args, sizeof s->args, r->controller.args);
+  if (r->controller.args != NULL) bench_yaml_copy(s->args, sizeof s->args, r->controller.args);
   if (s->controller == SCN_CTRL_REFERENCE) {
     refctl_config_t cfg;
     char why[256];
@@ -745,7 +748,7 @@ static int convert_controller(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
     if (!is_ident(r->controller.interface))
       return fail_at(ld, SCN_ESCHEMA, "controller.interface", "'%s' is not an interface name",
                      r->controller.interface);
-    byaml_copy(s->interface, sizeof s->interface, r->controller.interface);
+    bench_yaml_copy(s->interface, sizeof s->interface, r->controller.interface);
   }
   return SCN_OK;
 }
@@ -755,7 +758,7 @@ static int convert_controller(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 static int water_events(loader_t *ld, const scn_scenario_t *s) {
   if (s->n_water == 0) return SCN_OK;
   size_t nf;
-  const char *const *faults = scn_faults(&nf);
+  const char *const *faults = bench_scenario_faults(&nf);
   char f[96];
   for (unsigned i = 0; i < s->n_events; i++) {
     const scn_event_t *e = &s->events[i];
@@ -794,12 +797,12 @@ static int convert(loader_t *ld, const raw_t *r, scn_scenario_t *s) {
 /* ======================================================================
  * Public
  * ====================================================================== */
-int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
-  return scn_load_text(path, NULL, 0, NULL, 0, out, err, errlen);
+int bench_scenario_load(const char *path, scn_scenario_t *out, char *err, size_t errlen) {
+  return bench_scenario_load_text(path, NULL, 0, NULL, 0, out, err, errlen);
 }
 
-int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
-                    int *hi_open, const char **unit) {
+int bench_scenario_param_range(const char *fault, const char *key, double *lo, double *hi,
+                               int *lo_open, int *hi_open, const char **unit) {
   for (size_t i = 0; i < N_RANGES; i++) {
     const char *f = k_param_ranges[i].fault;
     int match = fault == NULL ? f == NULL : f != NULL && (!f[0] || !strcmp(f, fault));
@@ -814,8 +817,9 @@ int scn_param_range(const char *fault, const char *key, double *lo, double *hi, 
   return 0;
 }
 
-int scn_load_text(const char *path, const char *text, size_t len, const char *vehicle_text,
-                  size_t vehicle_len, scn_scenario_t *out, char *err, size_t errlen) {
+int bench_scenario_load_text(const char *path, const char *text, size_t len,
+                             const char *vehicle_text, size_t vehicle_len, scn_scenario_t *out,
+                             char *err, size_t errlen) {
   loader_t ld;
   void *data = NULL;
   scn_scenario_t *tmp = NULL;
@@ -824,21 +828,21 @@ int scn_load_text(const char *path, const char *text, size_t len, const char *ve
   memset(&ld, 0, sizeof ld);
   ld.vehicle_text = vehicle_text;
   ld.vehicle_len = vehicle_len;
-  rc = byaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
-  if (rc == SCN_OK && text != NULL) byaml_use_text(&ld.y, text, len);
-  if (rc == SCN_OK) rc = byaml_load(&ld.y, scn_schema(), &data, cyaml_failure);
+  rc = bench_yaml_init(&ld.y, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  if (rc == SCN_OK && text != NULL) bench_yaml_use_text(&ld.y, text, len);
+  if (rc == SCN_OK) rc = bench_yaml_load(&ld.y, bench_scenario_schema(), &data, cyaml_failure);
   if (rc == SCN_OK) {
     tmp = calloc(1, sizeof *tmp);
-    if (tmp == NULL) rc = byaml_fail(&ld.y, SCN_ENOMEM, 0, 0, NULL, "out of memory");
+    if (tmp == NULL) rc = bench_yaml_fail(&ld.y, SCN_ENOMEM, 0, 0, NULL, "out of memory");
   }
   if (rc == SCN_OK) rc = convert(&ld, data, tmp);
   if (rc == SCN_OK) *out = *tmp;
   free(tmp);
-  byaml_done(&ld.y, scn_schema(), data);
+  bench_yaml_done(&ld.y, bench_scenario_schema(), data);
   return rc;
 }
 
-const char *scn_strerror(int code) {
+const char *bench_scenario_strerror(int code) {
   switch (code) {
   case SCN_OK:
     return "success";
@@ -867,12 +871,12 @@ const char *scn_strerror(int code) {
   }
 }
 
-const scn_signal_t *scn_signals(size_t *count) {
+const scn_signal_t *bench_scenario_signals(size_t *count) {
   if (count != NULL) *count = N_SIGNALS;
   return k_signals;
 }
 
-const char *const *scn_faults(size_t *count) {
+const char *const *bench_scenario_faults(size_t *count) {
   if (count != NULL) *count = N_FAULTS;
   return k_faults;
 }

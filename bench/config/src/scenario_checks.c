@@ -11,7 +11,7 @@
 
 #include "scenario_internal.h"
 
-#define is_ident scn_is_ident
+#define is_ident bench_scenario_is_ident
 
 /* The bench events a scenario may name, and what each needs: the rows of
  * hug/bench_events.def but those of the bench's own record (BENCH). */
@@ -38,10 +38,10 @@ static int lookup_signal(loader_t *ld, const char *field, const char *name, scn_
                          int *out) {
   char hint[96];
   size_t n_sig;
-  const scn_signal_t *sig = scn_signals(&n_sig);
-  int i = scn_signal_find(name);
+  const scn_signal_t *sig = bench_scenario_signals(&n_sig);
+  int i = bench_scenario_signal_find(name);
   if (i < 0) {
-    byaml_suggest(hint, sizeof hint, name, &sig[0].name, n_sig, sizeof sig[0]);
+    bench_yaml_suggest(hint, sizeof hint, name, &sig[0].name, n_sig, sizeof sig[0]);
     return fail_at(ld, SCN_ESIGNAL, field, "unknown signal '%s'%s", name, hint);
   }
   if (sig[i].source == SCN_SRC_INSTRUMENT && !(ld->psu && ld->psu->present))
@@ -106,10 +106,10 @@ static int parse_ref(loader_t *ld, const char *field, const char *text, scn_ctrl
                        "event '%s' needs a power supply (instruments.power_supply) and this "
                        "scenario has none: it can never happen",
                        text);
-      byaml_copy(r->event, sizeof r->event, text);
+      bench_yaml_copy(r->event, sizeof r->event, text);
       return SCN_OK;
     }
-  byaml_suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
+  bench_yaml_suggest(hint, sizeof hint, text, &k_events[0].name, N_EVENTS, sizeof k_events[0]);
   return fail_at(ld, SCN_ESIGNAL, field, "unknown event '%s'%s", text, hint);
 }
 
@@ -123,7 +123,7 @@ static int window_bound(loader_t *ld, const char *field, const char *text, doubl
   }
   *t = strtod(text, &end);
   if (end == text || *end != '\0' || !isfinite(*t) ||
-      !byaml_decimal(text, strlen(text), BYAML_NUM_REAL))
+      !bench_yaml_decimal(text, strlen(text), BYAML_NUM_REAL))
     return fail_at(ld, SCN_ESCHEMA, field, "'%s' is not a time in seconds or 'end'", text);
   return SCN_OK;
 }
@@ -148,7 +148,7 @@ static int check_requirements(loader_t *ld, const raw_check_t *rc, unsigned i, s
     for (j = 0; j < k; j++)
       if (strcmp(c->requirements[j], id) == 0)
         return fail_at(ld, SCN_ESCHEMA, f, "requirement '%s' is listed twice", id);
-    byaml_copy(c->requirements[k], SCN_ID_MAX, id);
+    bench_yaml_copy(c->requirements[k], SCN_ID_MAX, id);
   }
   c->n_requirements = rc->requirements_count;
   return SCN_OK;
@@ -159,7 +159,7 @@ int bench_scenario_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
   scn_check_t *c = &s->checks[i];
   char f[PATH_MAX_];
   int banded;
-  const scn_signal_t *sig = scn_signals(NULL);
+  const scn_signal_t *sig = bench_scenario_signals(NULL);
 #define F(name) (snprintf(f, sizeof f, "checks[%u].%s", i, name), f)
   if (!is_ident(rc->id))
     return fail_at(ld, SCN_ESCHEMA, F("id"), "'%s' is not an identifier (" SCN_IDENT_RULE ")",
@@ -168,8 +168,9 @@ int bench_scenario_check(loader_t *ld, const raw_t *r, unsigned i, scn_scenario_
     if (strcmp(s->checks[j].id, rc->id) == 0)
       return fail_at(ld, SCN_ESCHEMA, F("id"), "check id '%s' is already used by checks[%u]",
                      rc->id, j);
-  byaml_copy(c->id, sizeof c->id, rc->id);
-  if (rc->description != NULL) byaml_copy(c->description, sizeof c->description, rc->description);
+  bench_yaml_copy(c->id, sizeof c->id, rc->id);
+  if (rc->description != NULL)
+    bench_yaml_copy(c->description, sizeof c->description, rc->description);
   c->kind = (scn_check_kind_t)rc->kind;
   c->signal = -1;
   c->t0 = 0.0;

@@ -8,12 +8,12 @@
 #include <cyaml/cyaml.h>
 
 #include "hug/bench_scenario.h"
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_yaml.h"
 
 #define PATH_MAX_ 128 /* longest key path accepted */
 
-/* The raw form of a scenario file, as libcyaml loads it (scn_schema()). */
+/* The raw form of a scenario file, as libcyaml loads it (bench_scenario_schema()). */
 typedef struct {
   double value;
   char *unit;
@@ -93,15 +93,17 @@ typedef struct {
 } raw_t;
 
 typedef struct {
-  byaml_doc_t y;             /* the file, its marks and message */
+  bench_yaml_doc_t y;        /* the file, its marks and message */
   const scn_psu_t *psu;      /* the scenario's power supply, once read */
   double psu_vmax, psu_imax; /* its rating (0: none given) */
-  const char *vehicle_text;  /* scn_load_text(): the vehicle document (NULL: read the file) */
+  const char
+      *vehicle_text; /* bench_scenario_load_text(): the vehicle document (NULL: read the file) */
   size_t vehicle_len;
 } loader_t;
 
 /* A message at the value of field (a path). */
-#define fail_at(ld, code, field, ...) byaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
+#define fail_at(ld, code, field, ...)                                                              \
+  bench_yaml_fail_at(&(ld)->y, code, field, BYAML_VALUE, __VA_ARGS__)
 
 #define TRY(x)                                                                                     \
   do {                                                                                             \
@@ -111,7 +113,7 @@ typedef struct {
 
 /* The name of check kind k, as the file spells it. */
 const char *bench_scenario_check_kind(int k);
-/* A quantity of dimension dim at path -> SI (the units of hug/bench_units.h). */
+/* A quantity of dimension dim at path -> SI (the units of hug/bench_unit.h). */
 int bench_scenario_quantity(loader_t *ld, const char *path, const raw_q_t *q, bench_unit_dim_t dim,
                             double *si);
 /* "SIGNAL OP VALUE" at field: its signal one the scenario's controller kind

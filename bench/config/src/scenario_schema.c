@@ -130,7 +130,7 @@ static const cyaml_schema_field_t k_top[] = {
 static const cyaml_schema_value_t k_schema = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_t, k_top)};
 
-const cyaml_schema_value_t *scn_schema(void) {
+const cyaml_schema_value_t *bench_scenario_schema(void) {
   return &k_schema;
 }
 

@@ -9,12 +9,12 @@
 #include <cyaml/cyaml.h>
 
 const cyaml_schema_value_t *bench_vehicle_schema(void);
-const cyaml_schema_value_t *scn_schema(void);
+const cyaml_schema_value_t *bench_scenario_schema(void);
 
 /* The range of a timeline parameter: of `set` (fault NULL) or of a fault's
  * (by name).  1 when known (lo/hi, open bounds, the unit shown after a
  * number: " m/s"), 0 when the parameter has no range in the table. */
-int scn_param_range(const char *fault, const char *key, double *lo, double *hi, int *lo_open,
-                    int *hi_open, const char **unit);
+int bench_scenario_param_range(const char *fault, const char *key, double *lo, double *hi,
+                               int *lo_open, int *hi_open, const char **unit);
 
 #endif

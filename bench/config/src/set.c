@@ -21,7 +21,7 @@
 #include <yaml.h>
 
 #include "hug/bench_input.h"
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_vehicle.h"
 #include "hug/bench_yaml.h"
 #include "schemas.h"
@@ -71,28 +71,28 @@ static int read_all(const char *path, char **out, size_t *len, char *err, size_t
   return SCN_OK;
 }
 
-int scn_set_open(const char *path, scn_set_t **out, char *err, size_t errlen) {
-  if (path == NULL || out == NULL) return failf(err, errlen, SCN_EINVAL, "scn_set_open: NULL");
+int bench_set_open(const char *path, bench_set_t **out, char *err, size_t errlen) {
+  if (path == NULL || out == NULL) return failf(err, errlen, SCN_EINVAL, "bench_set_open: NULL");
   *out = NULL;
   scn_scenario_t *tmp = malloc(sizeof *tmp);
-  scn_set_t *s = calloc(1, sizeof *s);
+  bench_set_t *s = calloc(1, sizeof *s);
   int rc = tmp != NULL && s != NULL ? SCN_OK : failf(err, errlen, SCN_ENOMEM, "out of memory");
   if (rc == SCN_OK && strlen(path) >= sizeof s->path)
     rc = failf(err, errlen, SCN_EIO, "%.80s...: the path is longer than %zu bytes", path,
                sizeof s->path - 1);
-  if (rc == SCN_OK) rc = scn_load(path, tmp, err, errlen);
+  if (rc == SCN_OK) rc = bench_scenario_load(path, tmp, err, errlen);
   if (rc == SCN_OK && strlen(tmp->vehicle) >= sizeof s->vpath)
     rc = failf(err, errlen, SCN_EIO, "%s: the vehicle's path is longer than %zu bytes", path,
                sizeof s->vpath - 1);
   if (rc == SCN_OK) {
-    byaml_copy(s->path, sizeof s->path, path);
-    byaml_copy(s->vpath, sizeof s->vpath, tmp->vehicle);
+    bench_yaml_copy(s->path, sizeof s->path, path);
+    bench_yaml_copy(s->vpath, sizeof s->vpath, tmp->vehicle);
     rc = read_all(path, &s->scn, &s->scn_len, err, errlen);
   }
   if (rc == SCN_OK) rc = read_all(s->vpath, &s->veh, &s->veh_len, err, errlen);
   free(tmp);
   if (rc != SCN_OK) {
-    scn_set_close(s);
+    bench_set_close(s);
     return rc;
   }
   *out = s;
@@ -108,9 +108,9 @@ static char *dup_text(const char *t, size_t n) {
   return c;
 }
 
-int scn_set_copy(const scn_set_t *s, scn_set_t **out, char *err, size_t errlen) {
-  if (s == NULL || out == NULL) return failf(err, errlen, SCN_EINVAL, "scn_set_copy: NULL");
-  scn_set_t *c = malloc(sizeof *c);
+int bench_set_copy(const bench_set_t *s, bench_set_t **out, char *err, size_t errlen) {
+  if (s == NULL || out == NULL) return failf(err, errlen, SCN_EINVAL, "bench_set_copy: NULL");
+  bench_set_t *c = malloc(sizeof *c);
   *out = NULL;
   if (c != NULL) {
     *c = *s;
@@ -118,14 +118,14 @@ int scn_set_copy(const scn_set_t *s, scn_set_t **out, char *err, size_t errlen) 
     c->veh = dup_text(s->veh, s->veh_len);
   }
   if (c == NULL || c->scn == NULL || c->veh == NULL) {
-    scn_set_close(c);
+    bench_set_close(c);
     return failf(err, errlen, SCN_ENOMEM, "out of memory");
   }
   *out = c;
   return SCN_OK;
 }
 
-void scn_set_close(scn_set_t *s) {
+void bench_set_close(bench_set_t *s) {
   if (s == NULL) return;
   free(s->scn);
   free(s->veh);
@@ -289,10 +289,10 @@ static int unknown_key(const cyaml_schema_value_t *v, const char *where, const c
   char hint[96] = "";
   for (const cyaml_schema_field_t *f = v->mapping.fields; f->key != NULL && n < 64; f++)
     names[n++] = f->key;
-  byaml_suggest(hint, sizeof hint, key, names, n, sizeof names[0]);
+  bench_yaml_suggest(hint, sizeof hint, key, names, n, sizeof names[0]);
   if (hint[0] == '\0') {
     char keys[512];
-    byaml_list_keys(v, " or ", keys, sizeof keys);
+    bench_yaml_list_keys(v, " or ", keys, sizeof keys);
     snprintf(hint, sizeof hint, " (%.80s)", keys);
   }
   return failf(err, errlen, SCN_ESCHEMA, "unknown key '%s'%s%s%s%s", key, where[0] ? " in '" : "",
@@ -347,7 +347,7 @@ static int pick_entry(yaml_document_t *d, int q, const char *list, const char *s
   }
   if (!found) {
     char hint[96];
-    byaml_suggest(hint, sizeof hint, sel, seen, ns, sizeof seen[0]);
+    bench_yaml_suggest(hint, sizeof hint, sel, seen, ns, sizeof seen[0]);
     failf(err, errlen, SCN_ESCHEMA, "'%s' has no entry '%s'%s", list, sel, hint);
   }
   return found;
@@ -411,16 +411,16 @@ static int walk(yaml_document_t *d, const cyaml_schema_value_t *top, const char 
     int quantity_value = sch != NULL && is_quantity(sch) && strcmp(s.name, "value") == 0;
     if (quantity_value) {
     } else if (t->canon[0]) {
-      byaml_join(t->canon, sizeof t->canon, t->canon, s.name);
+      bench_yaml_join(t->canon, sizeof t->canon, t->canon, s.name);
     } else {
-      byaml_copy(t->canon, sizeof t->canon, s.name);
+      bench_yaml_copy(t->canon, sizeof t->canon, s.name);
     }
     t->parent = cur;
-    byaml_copy(t->last, sizeof t->last, s.name);
+    bench_yaml_copy(t->last, sizeof t->last, s.name);
     int next = map_get(d, cur, s.name);
     if (t->in_params && fs == NULL && strcmp(s.name, "params") == 0) {
       const char *f = scalar(d, map_get(d, cur, "fault"));
-      byaml_copy(t->event_fault, sizeof t->event_fault, f != NULL ? f : "");
+      bench_yaml_copy(t->event_fault, sizeof t->event_fault, f != NULL ? f : "");
       if (!*k) return failf(err, errlen, SCN_ESCHEMA, "name a parameter: params.NAME");
       if (next == 0) { /* no params yet: a mapping to add it to */
         next = yaml_document_add_mapping(d, NULL, YAML_FLOW_MAPPING_STYLE);
@@ -496,7 +496,7 @@ static int parse_num(const char *v, double *x, const char **rest) {
   errno = 0;
   *x = strtod(v, &end);
   if (end == v || errno == ERANGE || !isfinite(*x) ||
-      !byaml_decimal(v, (size_t)(end - v), BYAML_NUM_REAL))
+      !bench_yaml_decimal(v, (size_t)(end - v), BYAML_NUM_REAL))
     return -1;
   while (*end == ' ')
     end++;
@@ -531,7 +531,7 @@ static int number_text(const char *value, const char *old, int integer, char *ou
   if (parse_num(value, &x, NULL) != 0)
     return failf(err, errlen, SCN_ESCHEMA, "'%s' is not a number", value);
   if (strlen(value) >= n) return failf(err, errlen, SCN_ESCHEMA, "'%s': too many digits", value);
-  byaml_copy(out, n, value);
+  bench_yaml_copy(out, n, value);
   return SCN_OK;
 }
 
@@ -636,7 +636,7 @@ static int set_value(target_t *t, const char *value, char *err, size_t errlen) {
       return failf(err, errlen, SCN_ESCHEMA,
                    "'%s' is not a number (NUMBER, NUMBER UNIT or *FACTOR)", value);
     char nb[SCN_SET_VALUE_MAX];
-    byaml_copy(nb, sizeof nb, value); /* (value is shorter: scn_set_apply() checked) */
+    bench_yaml_copy(nb, sizeof nb, value); /* (value is shorter: bench_set_apply() checked) */
     if (value[0] != '*') {
       nb[unit - value] = '\0';
       nb[strcspn(nb, " ")] = '\0';
@@ -671,19 +671,19 @@ static int set_value(target_t *t, const char *value, char *err, size_t errlen) {
 }
 
 /* The document and schema a key belongs to, and the key inside it. */
-static const char *doc_of(const scn_set_t *s, const char *key, int *in_vehicle, const char **text,
+static const char *doc_of(const bench_set_t *s, const char *key, int *in_vehicle, const char **text,
                           size_t *len, const cyaml_schema_value_t **top) {
-  const char *k = byaml_after(key, "vehicle.");
+  const char *k = bench_yaml_after(key, "vehicle.");
   *in_vehicle = k != NULL;
   *text = k != NULL ? s->veh : s->scn;
   *len = k != NULL ? s->veh_len : s->scn_len;
-  *top = k != NULL ? bench_vehicle_schema() : scn_schema();
+  *top = k != NULL ? bench_vehicle_schema() : bench_scenario_schema();
   return k != NULL ? k : key;
 }
 
 /* Parses key's document into *d and walks key down it into *t.  On a
  * parse error *d is not set up; else the caller deletes it. */
-static int find_target(const scn_set_t *s, const char *key, yaml_document_t *d, target_t *t,
+static int find_target(const bench_set_t *s, const char *key, yaml_document_t *d, target_t *t,
                        char *err, size_t errlen) {
   int in_vehicle;
   const char *text;
@@ -699,18 +699,18 @@ static int find_target(const scn_set_t *s, const char *key, yaml_document_t *d, 
   return rc == SCN_EPARSE ? SCN_ESCHEMA : rc;
 }
 
-int scn_set_apply(scn_set_t *s, const char *key, const char *value, char *err, size_t errlen) {
+int bench_set_apply(bench_set_t *s, const char *key, const char *value, char *err, size_t errlen) {
   if (s == NULL || key == NULL || value == NULL)
-    return failf(err, errlen, SCN_EINVAL, "scn_set_apply: NULL");
+    return failf(err, errlen, SCN_EINVAL, "bench_set_apply: NULL");
   if (err != NULL && errlen > 0) err[0] = '\0';
   if (strcmp(key, "vehicle") == 0)
     return failf(err, errlen, SCN_ESCHEMA,
                  "the vehicle file is not set on the command line (its fields are: vehicle.FIELD)");
-  long bad = byaml_utf8_bad(key, strlen(key));
+  long bad = bench_yaml_utf8_bad(key, strlen(key));
   if (bad >= 0)
     return failf(err, errlen, SCN_ESCHEMA, "the key is not UTF-8 (byte %ld, 0x%02x)", bad + 1,
                  (unsigned)(unsigned char)key[bad]);
-  if ((bad = byaml_utf8_bad(value, strlen(value))) >= 0)
+  if ((bad = bench_yaml_utf8_bad(value, strlen(value))) >= 0)
     return failf(err, errlen, SCN_ESCHEMA, "the value is not UTF-8 (byte %ld, 0x%02x)", bad + 1,
                  (unsigned)(unsigned char)value[bad]);
   char trimmed[SCN_SET_VALUE_MAX];
@@ -784,12 +784,12 @@ static void pattern_of(const char *path, char *out, size_t n) {
   out[o] = '\0';
 }
 
-static void key_range(const scn_set_t *s, const target_t *t, scn_key_info_t *info) {
+static void key_range(const bench_set_t *s, const target_t *t, scn_key_info_t *info) {
   char pat[SCN_SET_KEY_MAX];
   if (t->in_vehicle) {
     bench_vehicle_field_t f;
     char field[SCN_SET_KEY_MAX];
-    byaml_copy(field, sizeof field, t->canon);
+    bench_yaml_copy(field, sizeof field, t->canon);
     field[strcspn(field, "[")] = '\0';
     if (bench_vehicle_field(field, &f) == BENCH_VEHICLE_OK) {
       info->si_unit = bench_unit_si((bench_unit_dim_t)f.dim);
@@ -801,8 +801,9 @@ static void key_range(const scn_set_t *s, const target_t *t, scn_key_info_t *inf
   if (t->in_params) {
     const char *unit;
     const char *name = strrchr(t->canon, '.') + 1;
-    info->has_range = scn_param_range(t->event_fault[0] ? t->event_fault : NULL, name, &info->lo,
-                                      &info->hi, &info->lo_open, &info->hi_open, &unit);
+    info->has_range =
+        bench_scenario_param_range(t->event_fault[0] ? t->event_fault : NULL, name, &info->lo,
+                                   &info->hi, &info->lo_open, &info->hi_open, &unit);
     return;
   }
   pattern_of(t->canon, pat, sizeof pat);
@@ -814,7 +815,7 @@ static void key_range(const scn_set_t *s, const target_t *t, scn_key_info_t *inf
     info->has_range = k_ranges[i].hi > k_ranges[i].lo || k_ranges[i].rel != 0;
     if (k_ranges[i].rel == 1) {
       scn_scenario_t *sc = malloc(sizeof *sc);
-      info->has_range = sc != NULL && scn_set_load(s, sc, NULL, 0) == SCN_OK;
+      info->has_range = sc != NULL && bench_set_load(s, sc, NULL, 0) == SCN_OK;
       if (info->has_range) info->hi = sc->duration;
       free(sc);
     } else if (k_ranges[i].rel > 1) {
@@ -828,10 +829,10 @@ static void key_range(const scn_set_t *s, const target_t *t, scn_key_info_t *inf
   }
 }
 
-int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char *err,
-                size_t errlen) {
+int bench_set_key(const bench_set_t *s, const char *key, scn_key_info_t *info, char *err,
+                  size_t errlen) {
   if (s == NULL || key == NULL || info == NULL)
-    return failf(err, errlen, SCN_EINVAL, "scn_set_key: NULL");
+    return failf(err, errlen, SCN_EINVAL, "bench_set_key: NULL");
   yaml_document_t d;
   target_t t;
   int rc = find_target(s, key, &d, &t, err, errlen);
@@ -848,8 +849,8 @@ int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char 
       vid = vn->data.sequence.items.start[t.vec];
     const char *v = vid ? scalar(&d, vid) : NULL;
     const char *u = info->kind == SCN_KEY_QUANTITY ? scalar(&d, map_get(&d, t.id, "unit")) : NULL;
-    byaml_copy(info->value, sizeof info->value, v != NULL ? v : "");
-    byaml_copy(info->unit, sizeof info->unit, u != NULL ? u : "");
+    bench_yaml_copy(info->value, sizeof info->value, v != NULL ? v : "");
+    bench_yaml_copy(info->unit, sizeof info->unit, u != NULL ? u : "");
     int w =
         snprintf(info->canon, sizeof info->canon, "%s%s", in_vehicle ? "vehicle." : "", t.canon);
     if (w < 0 || (size_t)w >= sizeof info->canon)
@@ -861,10 +862,10 @@ int scn_set_key(const scn_set_t *s, const char *key, scn_key_info_t *info, char 
   return rc;
 }
 
-int scn_set_apply_num(scn_set_t *s, const char *key, double value, char *err, size_t errlen) {
+int bench_set_apply_num(bench_set_t *s, const char *key, double value, char *err, size_t errlen) {
   scn_key_info_t info;
   char v[96];
-  int rc = scn_set_key(s, key, &info, err, errlen);
+  int rc = bench_set_key(s, key, &info, err, errlen);
   if (rc != SCN_OK) return rc;
   if (!isfinite(value)) return failf(err, errlen, SCN_ERANGE, "not a finite number");
   fmt_num(v, sizeof v, value);
@@ -876,10 +877,10 @@ int scn_set_apply_num(scn_set_t *s, const char *key, double value, char *err, si
   } else if (info.kind != SCN_KEY_NUMBER && info.kind != SCN_KEY_INTEGER) {
     return failf(err, errlen, SCN_ESCHEMA, "not a number field");
   }
-  return scn_set_apply(s, key, v, err, errlen);
+  return bench_set_apply(s, key, v, err, errlen);
 }
 
-int scn_set_same_field(const char *a, const char *b) {
+int bench_set_same_field(const char *a, const char *b) {
   size_t la = strlen(a), lb = strlen(b);
   if (la > lb) {
     const char *t = a;
@@ -889,20 +890,20 @@ int scn_set_same_field(const char *a, const char *b) {
   return strncmp(a, b, la) == 0 && (b[la] == '\0' || b[la] == '.' || b[la] == '[');
 }
 
-int scn_set_load(const scn_set_t *s, scn_scenario_t *out, char *err, size_t errlen) {
-  if (s == NULL) return failf(err, errlen, SCN_EINVAL, "scn_set_load: NULL");
-  return scn_load_text(s->path, s->scn, s->scn_len, s->veh_edited ? s->veh : NULL,
-                       s->veh_edited ? s->veh_len : 0, out, err, errlen);
+int bench_set_load(const bench_set_t *s, scn_scenario_t *out, char *err, size_t errlen) {
+  if (s == NULL) return failf(err, errlen, SCN_EINVAL, "bench_set_load: NULL");
+  return bench_scenario_load_text(s->path, s->scn, s->scn_len, s->veh_edited ? s->veh : NULL,
+                                  s->veh_edited ? s->veh_len : 0, out, err, errlen);
 }
 
-const char *scn_set_vehicle_text(const scn_set_t *s, size_t *len) {
+const char *bench_set_vehicle_text(const bench_set_t *s, size_t *len) {
   if (s == NULL || !s->veh_edited) return NULL;
   if (len != NULL) *len = s->veh_len;
   return s->veh;
 }
 
-int scn_set_split(const char *arg, char *key, size_t keylen, char *value, size_t valuelen,
-                  char *err, size_t errlen) {
+int bench_set_split(const char *arg, char *key, size_t keylen, char *value, size_t valuelen,
+                    char *err, size_t errlen) {
   const char *eq = arg != NULL ? strchr(arg, '=') : NULL;
   if (eq == NULL) return failf(err, errlen, -1, "not KEY=VALUE");
   size_t kl = (size_t)(eq - arg);
@@ -911,7 +912,7 @@ int scn_set_split(const char *arg, char *key, size_t keylen, char *value, size_t
   if (strlen(eq + 1) >= valuelen) return failf(err, errlen, -1, "value too long");
   memcpy(key, arg, kl);
   key[kl] = '\0';
-  byaml_copy(value, valuelen, eq + 1);
+  bench_yaml_copy(value, valuelen, eq + 1);
   if (!value[0]) return failf(err, errlen, -1, "no value after '='");
   return 0;
 }

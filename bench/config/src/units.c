@@ -1,8 +1,8 @@
 /*
  * units.c - the one table of units accepted at the edge, and the
- * conversions to SI.  See hug/bench_units.h.
+ * conversions to SI.  See hug/bench_unit.h.
  */
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 
 #include <stdio.h>
 #include <string.h>

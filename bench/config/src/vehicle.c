@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hug/bench_units.h"
+#include "hug/bench_unit.h"
 #include "hug/bench_yaml.h"
 #include "hug/plant_sensors.h"
 #include "schemas.h"
@@ -175,7 +175,7 @@ static const cyaml_schema_value_t k_schema = {
  * ====================================================================== */
 _Static_assert(BENCH_VEHICLE_MAX_FILE == 1048576u, "the message says 1048576 bytes");
 
-static const byaml_cfg_t k_yaml = {
+static const bench_yaml_cfg_t k_yaml = {
     .api = "bench_vehicle_load",
     .kind = "vehicle",
     .flags = BYAML_EXPLAIN | BYAML_ROOT_SCALAR_OK | BYAML_ROOT_POS,
@@ -195,7 +195,7 @@ static const byaml_cfg_t k_yaml = {
 
 /* Schema of the value at a key path ("" = root), or NULL. */
 static const cyaml_schema_value_t *schema_at(const char *path) {
-  return byaml_schema_at(&k_schema, path);
+  return bench_yaml_schema_at(&k_schema, path);
 }
 
 static int is_quantity(const cyaml_schema_value_t *v) {
@@ -208,13 +208,13 @@ static int is_quantity(const cyaml_schema_value_t *v) {
 static void split_field(const char *path, char *field, size_t n, char *sub, size_t m) {
   char parent[KEYPATH_MAX];
   const char *dot = strrchr(path, '.');
-  byaml_copy(field, n, path);
+  bench_yaml_copy(field, n, path);
   sub[0] = '\0';
   if (dot == NULL) return;
   snprintf(parent, sizeof parent, "%.*s", (int)(dot - path), path);
   if (is_quantity(schema_at(parent))) {
-    byaml_copy(field, n, parent);
-    byaml_copy(sub, m, dot + 1);
+    bench_yaml_copy(field, n, parent);
+    bench_yaml_copy(sub, m, dot + 1);
   }
 }
 
@@ -249,7 +249,7 @@ static void describe_expected(const cyaml_schema_value_t *v, char *buf, size_t n
       break;
     case CYAML_ENUM: {
       size_t used = (size_t)snprintf(buf, n, "one of: ");
-      if (used < n) byaml_list_enum(v, NULL, buf + used, n - used);
+      if (used < n) bench_yaml_list_enum(v, NULL, buf + used, n - used);
       break;
     }
     default:
@@ -271,11 +271,11 @@ static const char *describe_event(const char *ev) {
  * Pass 2: libcyaml's error log -> a message
  * ====================================================================== */
 static int starts_with(const char *s, const char *prefix) {
-  return byaml_after(s, prefix) != NULL;
+  return bench_yaml_after(s, prefix) != NULL;
 }
 
 /* Counts the entries recorded as "path[i]" (the items of a list). */
-static unsigned count_entries(const byaml_doc_t *ld, const char *path) {
+static unsigned count_entries(const bench_yaml_doc_t *ld, const char *path) {
   size_t k = strlen(path);
   unsigned n = 0;
   for (size_t i = 0; i < ld->n; i++) {
@@ -290,10 +290,10 @@ static unsigned count_entries(const byaml_doc_t *ld, const char *path) {
 
 /* The path of the value libcyaml refused: that of the innermost frame
  * when it is a list entry (found by its position), else path. */
-static void refused_value(const byaml_doc_t *ld, const char *w, const char *path, char *full,
+static void refused_value(const bench_yaml_doc_t *ld, const char *w, const char *path, char *full,
                           size_t n) {
-  const byaml_log_t *lg = &ld->log;
-  byaml_copy(full, n, path);
+  const bench_yaml_log_t *lg = &ld->log;
+  bench_yaml_copy(full, n, path);
   if (lg->n == 0 || lg->fr[0].kind != 's' || starts_with(w, "Insufficient entries") ||
       starts_with(w, "Excessive entries"))
     return;
@@ -301,20 +301,20 @@ static void refused_value(const byaml_doc_t *ld, const char *w, const char *path
     if (ld->marks[i].vl == lg->fr[0].line && ld->marks[i].vc == lg->fr[0].col &&
         strncmp(ld->marks[i].path, path, strlen(path)) == 0 &&
         ld->marks[i].path[strlen(path)] == '[') {
-      byaml_copy(full, n, ld->marks[i].path);
+      bench_yaml_copy(full, n, ld->marks[i].path);
       return;
     }
 }
 
 /* A value libcyaml refused: a bad number, enum or string, a wrong kind of
  * node, a list of the wrong length, ... */
-static int value_failure(byaml_doc_t *ld, cyaml_err_t e, int code, const char *w,
+static int value_failure(bench_yaml_doc_t *ld, cyaml_err_t e, int code, const char *w,
                          const char *path) {
   char full[KEYPATH_MAX + 80], field[KEYPATH_MAX], sub[KEYPATH_MAX], buf[512];
   char what[KEYPATH_MAX + 16];
   unsigned line = 1, col = 1;
   refused_value(ld, w, path, full, sizeof full);
-  byaml_value_pos(ld, full, &line, &col);
+  bench_yaml_value_pos(ld, full, &line, &col);
   split_field(full, field, sizeof field, sub, sizeof sub);
   if (sub[0] != '\0')
     snprintf(what, sizeof what, "'%s'", sub);
@@ -328,56 +328,56 @@ static int value_failure(byaml_doc_t *ld, cyaml_err_t e, int code, const char *w
     }
   }
   if (starts_with(w, "Invalid FLOAT value: "))
-    return byaml_fail(ld, code, line, col, field, "%s must be a number, got '%s'", what,
-                      w + strlen("Invalid FLOAT value: "));
+    return bench_yaml_fail(ld, code, line, col, field, "%s must be a number, got '%s'", what,
+                           w + strlen("Invalid FLOAT value: "));
   if (starts_with(w, "FLOAT ")) /* overflow / underflow of a double */
-    return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field,
-                      "%s %s is beyond the range of a "
-                      "double",
-                      what, strchr(w, ':') != NULL ? strchr(w, ':') + 2 : "");
+    return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field,
+                           "%s %s is beyond the range of a "
+                           "double",
+                           what, strchr(w, ':') != NULL ? strchr(w, ':') + 2 : "");
   if (starts_with(w, "Invalid INT value: ") || starts_with(w, "Invalid UINT value: "))
-    return byaml_fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
-                      strchr(w, ':') + 2);
+    return bench_yaml_fail(ld, code, line, col, field, "%s must be an integer, got %s", what,
+                           strchr(w, ':') + 2);
   if (starts_with(w, "Invalid ENUM value: ")) {
     describe_expected(schema_at(full), buf, sizeof buf);
-    return byaml_fail(ld, code, line, col, field, "'%s' is not accepted; use %s",
-                      w + strlen("Invalid ENUM value: "), buf);
+    return bench_yaml_fail(ld, code, line, col, field, "'%s' is not accepted; use %s",
+                           w + strlen("Invalid ENUM value: "), buf);
   }
   if (starts_with(w, "Expecting ")) {
     char exp[32] = "", got[32] = "";
     (void)sscanf(w, "Expecting %31s got event: %31s", exp, got);
     describe_expected(schema_at(full), buf, sizeof buf);
-    return byaml_fail(ld, code, line, col, field, "%s must be %s, got %s", what, buf,
-                      describe_event(got));
+    return bench_yaml_fail(ld, code, line, col, field, "%s must be %s, got %s", what, buf,
+                           describe_event(got));
   }
   if (starts_with(w, "Insufficient entries") || starts_with(w, "Excessive entries")) {
     const cyaml_schema_value_t *v = schema_at(path);
     unsigned want = v != NULL ? (unsigned)v->sequence.min : 0;
-    return byaml_fail(ld, code, line, col, field, "%s needs %u numbers, got %u", what, want,
-                      count_entries(ld, path));
+    return bench_yaml_fail(ld, code, line, col, field, "%s needs %u numbers, got %u", what, want,
+                           count_entries(ld, path));
   }
   if (starts_with(w, "STRING length < "))
-    return byaml_fail(ld, code, line, col, field, "%s must not be empty", what);
+    return bench_yaml_fail(ld, code, line, col, field, "%s must not be empty", what);
   if (starts_with(w, "STRING length > "))
-    return byaml_fail(ld, code, line, col, field, "%s is longer than %s characters", what,
-                      w + strlen("STRING length > "));
+    return bench_yaml_fail(ld, code, line, col, field, "%s is longer than %s characters", what,
+                           w + strlen("STRING length > "));
   if (starts_with(w, "Mapping field already seen: "))
-    return byaml_fail(ld, code, line, col, field, "key given twice");
-  return byaml_fail(ld, code, line, col, field, "%s (%s)", w[0] != '\0' ? w : "rejected",
-                    cyaml_strerror(e));
+    return bench_yaml_fail(ld, code, line, col, field, "key given twice");
+  return bench_yaml_fail(ld, code, line, col, field, "%s (%s)", w[0] != '\0' ? w : "rejected",
+                         cyaml_strerror(e));
 }
 
-static int cyaml_failure(byaml_doc_t *ld, cyaml_err_t e) {
-  byaml_cyerr_t ce;
+static int cyaml_failure(bench_yaml_doc_t *ld, cyaml_err_t e) {
+  bench_yaml_cyerr_t ce;
   int code = e == CYAML_ERR_LIBYAML_PARSER ? BENCH_VEHICLE_EPARSE : BENCH_VEHICLE_ESCHEMA;
-  int rc = byaml_cyaml_error(ld, e, NULL, &ce);
+  int rc = bench_yaml_cyaml_error(ld, e, NULL, &ce);
   if (rc != BENCH_VEHICLE_OK) return rc;
   if (ce.kind == BYAML_CY_MISSING && is_quantity(schema_at(ce.encl)))
-    return byaml_fail(ld, code, ce.line, ce.col, ce.encl,
-                      "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
-                      strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from"
-                                                    : "");
-  if (ce.kind != BYAML_CY_OTHER) return byaml_schema_fail(ld, code, &k_schema, &ce);
+    return bench_yaml_fail(
+        ld, code, ce.line, ce.col, ce.encl,
+        "'%s' is missing: every quantity is {value, unit, source}%s", ce.key,
+        strcmp(ce.key, "source") == 0 ? "; 'source' says where the number comes from" : "");
+  if (ce.kind != BYAML_CY_OTHER) return bench_yaml_schema_fail(ld, code, &k_schema, &ce);
   return value_failure(ld, e, code, ce.what, ce.path);
 }
 
@@ -565,7 +565,8 @@ static const char *check_value(check_t ck, double si) {
   return NULL;
 }
 
-static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *p, double *si) {
+static int convert_one(bench_yaml_doc_t *ld, const qspec_t *s, const plant_params_t *p,
+                       double *si) {
   char path[KEYPATH_MAX], key[KEYPATH_MAX + 16], buf[512], shown[128];
   unsigned line, col;
   const raw_q_t *q = s->q;
@@ -578,15 +579,15 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
 
   snprintf(key, sizeof key, "%s.source", path);
   if (is_blank(q->source)) {
-    byaml_value_pos(ld, key, &line, &col);
-    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, path,
-                      "'source' is blank; say where the number comes from");
+    bench_yaml_value_pos(ld, key, &line, &col);
+    return bench_yaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, path,
+                           "'source' is blank; say where the number comes from");
   }
   snprintf(key, sizeof key, "%s.unit", path);
   if (bench_unit_find(s->dim, q->unit) == NULL) {
-    byaml_value_pos(ld, key, &line, &col);
-    return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "%s",
-                      bench_unit_not_accepted(s->dim, q->unit, buf, sizeof buf));
+    bench_yaml_value_pos(ld, key, &line, &col);
+    return bench_yaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "%s",
+                           bench_unit_not_accepted(s->dim, q->unit, buf, sizeof buf));
   }
   for (unsigned i = 0; i < s->n; i++) {
     const char *bad;
@@ -596,48 +597,49 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
     else
       snprintf(key, sizeof key, "%s.value", path);
     if (!isfinite(q->v[i])) {
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "value is not a finite number");
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
+                             "value is not a finite number");
     }
     if (q->v[i] == 0.0 && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_RECIPROCAL) {
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
-                        "value 0 %s has no period; a rate must be greater than 0", q->unit);
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
+                             "value 0 %s has no period; a rate must be greater than 0", q->unit);
     }
     rc = bench_unit_to_si(s->dim, q->unit, q->v[i], &ref, &si[i]);
     if (rc == BENCH_UNIT_EREF && bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_HEAD) {
       snprintf(key, sizeof key, "%s.unit", path);
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path,
-                        "unit '%s' is a head of water (p = rho g h); converting it needs "
-                        "trim_density > 0",
-                        q->unit);
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path,
+                             "unit '%s' is a head of water (p = rho g h); converting it needs "
+                             "trim_density > 0",
+                             q->unit);
     }
     if (rc == BENCH_UNIT_EREF) {
       snprintf(key, sizeof key, "%s.unit", path);
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path,
-                        "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
-                        "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
-                        q->unit,
-                        bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
-                        bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
-                            ? " and wing.span > 0 (mean chord c = area / span)"
-                            : "");
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(
+          ld, BENCH_VEHICLE_EUNIT, line, col, path,
+          "unit '%s' is a dimensional coefficient (K in F = K V^2 or M = K V^2); "
+          "converting it, C = K / (0.5 rho S%s), needs wing.area > 0%s",
+          q->unit, bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT ? " c" : "",
+          bench_unit_find(s->dim, q->unit)->ref == BENCH_UNIT_REF_MOMENT
+              ? " and wing.span > 0 (mean chord c = area / span)"
+              : "");
     }
     if (rc != BENCH_UNIT_OK) {
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "unit '%s': %s", q->unit,
-                        bench_unit_strerror(rc));
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_EUNIT, line, col, path, "unit '%s': %s", q->unit,
+                             bench_unit_strerror(rc));
     }
     if (!isfinite(si[i])) {
-      byaml_value_pos(ld, key, &line, &col);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
-                        "value overflows when converted to SI");
+      bench_yaml_value_pos(ld, key, &line, &col);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
+                             "value overflows when converted to SI");
     }
     bad = check_value(s->ck, si[i]);
     if (bad != NULL) {
-      byaml_value_pos(ld, key, &line, &col);
+      bench_yaml_value_pos(ld, key, &line, &col);
       if (is_angle_check(s->ck) &&
           bench_unit_find(BENCH_DIM_ANGLE, q->unit) != bench_unit_find(BENCH_DIM_ANGLE, "deg"))
         snprintf(shown, sizeof shown, "%g %s (%g deg)", q->v[i], q->unit, si[i] * DEG_PER_RAD);
@@ -646,42 +648,43 @@ static int convert_one(byaml_doc_t *ld, const qspec_t *s, const plant_params_t *
       else
         show(shown, sizeof shown, q->v[i], q->unit, si[i], s->dim);
       if (s->n > 1)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "entry %u (%s) = %s %s%s",
-                          i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
-                          s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
+        return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "entry %u (%s) = %s %s%s",
+                               i + 1, s->labels != NULL ? s->labels[i] : "?", shown, bad,
+                               s->ck == CK_NONNEG ? "; these entries cannot be negative" : "");
       if (s->ck == CK_NONNEG)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
-                          "value %s is negative; %s %s cannot be negative", shown,
-                          article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
+        return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
+                               "value %s is negative; %s %s cannot be negative", shown,
+                               article(bench_unit_dim_name(s->dim)), bench_unit_dim_name(s->dim));
       if (s->ck == CK_NOISE)
-        return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
-                          "value %s is negative; a noise level (1 sigma) cannot be negative",
-                          shown);
-      return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "value %s %s", shown, bad);
+        return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path,
+                               "value %s is negative; a noise level (1 sigma) cannot be negative",
+                               shown);
+      return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, path, "value %s %s", shown, bad);
     }
   }
   return BENCH_VEHICLE_OK;
 }
 
 /* Positions of a field's value for the cross checks. */
-static int range_at(byaml_doc_t *ld, const char *field, const char *fmt, ...) BYAML_PRINTF(3, 4);
+static int range_at(bench_yaml_doc_t *ld, const char *field, const char *fmt, ...)
+    BYAML_PRINTF(3, 4);
 
-static int range_at(byaml_doc_t *ld, const char *field, const char *fmt, ...) {
+static int range_at(bench_yaml_doc_t *ld, const char *field, const char *fmt, ...) {
   char key[KEYPATH_MAX + 16], msg[512];
   unsigned line, col;
   va_list ap;
   snprintf(key, sizeof key, "%s.value", field);
-  byaml_value_pos(ld, key, &line, &col);
+  bench_yaml_value_pos(ld, key, &line, &col);
   va_start(ap, fmt);
   (void)vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return byaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field, "%s", msg);
+  return bench_yaml_fail(ld, BENCH_VEHICLE_ERANGE, line, col, field, "%s", msg);
 }
 
-static int schema_at_key(byaml_doc_t *ld, const char *field, const char *msg) {
+static int schema_at_key(bench_yaml_doc_t *ld, const char *field, const char *msg) {
   unsigned line, col;
-  byaml_key_pos(ld, field, &line, &col);
-  return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, field, "%s", msg);
+  bench_yaml_key_pos(ld, field, &line, &col);
+  return bench_yaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, field, "%s", msg);
 }
 
 static int triangle_ok(const double I[3]) {
@@ -689,7 +692,7 @@ static int triangle_ok(const double I[3]) {
   return I[0] <= I[1] + I[2] + tol && I[1] <= I[0] + I[2] + tol && I[2] <= I[0] + I[1] + tol;
 }
 
-static int cross_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_params_t *p) {
+static int cross_checks(bench_yaml_doc_t *ld, const raw_vehicle_t *r, const plant_params_t *p) {
   const plant_myring_t *h = &p->hull;
   if (h->a_offset > h->a)
     return range_at(ld, "hull.a_offset", "a_offset %g m is longer than the nose a = %g m",
@@ -751,7 +754,8 @@ static int cross_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_par
 }
 
 /* Cross checks of the sensor and battery sections that the file gives. */
-static int sensor_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_sensor_params_t *sp) {
+static int sensor_checks(bench_yaml_doc_t *ld, const raw_vehicle_t *r,
+                         const plant_sensor_params_t *sp) {
   if (IN(r->sensors, dvl) != NULL && !(sp->dvl_min_alt < sp->dvl_max_alt))
     return range_at(ld, "sensors.dvl.min_altitude",
                     "min_altitude %g m is not below max_altitude %g m: the DVL would never "
@@ -764,7 +768,7 @@ static int sensor_checks(byaml_doc_t *ld, const raw_vehicle_t *r, const plant_se
   return BENCH_VEHICLE_OK;
 }
 
-static int convert(byaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
+static int convert(bench_yaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
                    plant_sensor_params_t *sp) {
   qspec_t specs[SPECS_N];
   size_t n;
@@ -772,16 +776,16 @@ static int convert(byaml_doc_t *ld, const raw_vehicle_t *r, plant_params_t *p,
   int rc;
 
   if (strcmp(r->format, "1") != 0) {
-    byaml_value_pos(ld, "format", &line, &col);
-    return byaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "format",
-                      "format '%s' is not known; this loader reads format 1", r->format);
+    bench_yaml_value_pos(ld, "format", &line, &col);
+    return bench_yaml_fail(ld, BENCH_VEHICLE_ESCHEMA, line, col, "format",
+                           "format '%s' is not known; this loader reads format 1", r->format);
   }
   for (const char *c = r->name; *c != '\0'; c++) {
     if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
         *c == '-' || *c == '_' || *c == '.')
       continue;
-    byaml_value_pos(ld, "name", &line, &col);
-    return byaml_fail(
+    bench_yaml_value_pos(ld, "name", &line, &col);
+    return bench_yaml_fail(
         ld, BENCH_VEHICLE_ESCHEMA, line, col, "name",
         "'%s' is not an identifier (letters, digits, '-', '_', '.'); put prose in title", r->name);
   }
@@ -827,14 +831,14 @@ int bench_vehicle_load_ex(const char *path, plant_params_t *out, plant_sensor_pa
 int bench_vehicle_load_text(const char *path, const char *text, size_t len, plant_params_t *out,
                             plant_sensor_params_t *sp, bench_vehicle_info_t *info, char *err,
                             size_t errlen) {
-  byaml_doc_t ld;
+  bench_yaml_doc_t ld;
   void *data = NULL;
   plant_params_t tmp;
   plant_sensor_params_t stmp;
-  int rc = byaml_init(&ld, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
+  int rc = bench_yaml_init(&ld, &k_yaml, path, out == NULL ? "out" : NULL, err, errlen);
 
-  if (rc == BENCH_VEHICLE_OK && text != NULL) byaml_use_text(&ld, text, len);
-  if (rc == BENCH_VEHICLE_OK) rc = byaml_load(&ld, &k_schema, &data, cyaml_failure);
+  if (rc == BENCH_VEHICLE_OK && text != NULL) bench_yaml_use_text(&ld, text, len);
+  if (rc == BENCH_VEHICLE_OK) rc = bench_yaml_load(&ld, &k_schema, &data, cyaml_failure);
   if (rc == BENCH_VEHICLE_OK) {
     plant_params_default(&tmp);
     plant_sensor_params_default(&stmp);
@@ -845,13 +849,13 @@ int bench_vehicle_load_text(const char *path, const char *text, size_t len, plan
     *out = tmp;
     if (sp != NULL) *sp = stmp;
     if (info != NULL) {
-      byaml_copy(info->name, sizeof info->name, r->name);
-      byaml_copy(info->title, sizeof info->title, r->title);
-      byaml_copy(info->path, sizeof info->path, path);
+      bench_yaml_copy(info->name, sizeof info->name, r->name);
+      bench_yaml_copy(info->title, sizeof info->title, r->title);
+      bench_yaml_copy(info->path, sizeof info->path, path);
       info->hash = bench_vehicle_fnv1a64(ld.buf, ld.len);
     }
   }
-  byaml_done(&ld, &k_schema, data);
+  bench_yaml_done(&ld, &k_schema, data);
   return rc;
 }
 

@@ -96,7 +96,7 @@ static int row(wctx_t *c, char *line, const int kinds[3], plant_water_point_t *p
     errno = 0;
     double v = strtod(p, &end);
     if (end == p || errno == ERANGE || !isfinite(v) ||
-        !byaml_decimal(p, (size_t)(end - p), BYAML_NUM_REAL)) {
+        !bench_yaml_decimal(p, (size_t)(end - p), BYAML_NUM_REAL)) {
       char tok[40];
       snprintf(tok, sizeof tok, "%.*s", (int)strcspn(p, ",\r\n"), p);
       return fail(c, col, "'%s' is not a number", tok);

@@ -23,27 +23,27 @@
 #define OOM ((size_t)-1)     /* add_mark(): out of memory */
 
 /* The limits of a file kind, defaults applied. */
-static size_t path_max(const byaml_cfg_t *c) {
+static size_t path_max(const bench_yaml_cfg_t *c) {
   if (c->path_max == 0) return 128;
   return c->path_max < BYAML_PATH_MAX ? c->path_max : BYAML_PATH_MAX;
 }
-static size_t keys_max(const byaml_cfg_t *c) {
+static size_t keys_max(const bench_yaml_cfg_t *c) {
   return c->keys_max > 0 ? c->keys_max : BYAML_KEYS_MAX;
 }
-static size_t items_max(const byaml_cfg_t *c) {
+static size_t items_max(const bench_yaml_cfg_t *c) {
   return c->items_max > 0 ? c->items_max : BYAML_ITEMS_MAX;
 }
-static size_t depth_max(const byaml_cfg_t *c) {
+static size_t depth_max(const bench_yaml_cfg_t *c) {
   return c->depth_max > 0 && c->depth_max < BYAML_DEPTH_MAX ? c->depth_max : BYAML_DEPTH_MAX;
 }
-static const char *read_oom(const byaml_cfg_t *c) {
+static const char *read_oom(const bench_yaml_cfg_t *c) {
   return c->read_oom != NULL ? c->read_oom : "out of memory";
 }
 
 /* ======================================================================
  * Text
  * ====================================================================== */
-void byaml_copy(char *dst, size_t n, const char *src) {
+void bench_yaml_copy(char *dst, size_t n, const char *src) {
   size_t k = strlen(src);
   if (n == 0) return;
   if (k >= n) k = n - 1;
@@ -51,7 +51,7 @@ void byaml_copy(char *dst, size_t n, const char *src) {
   dst[k] = '\0';
 }
 
-void byaml_join(char *out, size_t n, const char *parent, const char *key) {
+void bench_yaml_join(char *out, size_t n, const char *parent, const char *key) {
   char tmp[2 * BYAML_LOG_PATH + 2];
   size_t k, lp = strlen(parent), lk = strlen(key);
   if (lp > BYAML_LOG_PATH) lp = BYAML_LOG_PATH;
@@ -61,15 +61,15 @@ void byaml_join(char *out, size_t n, const char *parent, const char *key) {
   if (lp > 0) tmp[k++] = '.';
   memcpy(tmp + k, key, lk);
   tmp[k + lk] = '\0';
-  byaml_copy(out, n, tmp);
+  bench_yaml_copy(out, n, tmp);
 }
 
-const char *byaml_after(const char *s, const char *prefix) {
+const char *bench_yaml_after(const char *s, const char *prefix) {
   size_t k = strlen(prefix);
   return strncmp(s, prefix, k) == 0 ? s + k : NULL;
 }
 
-size_t byaml_utf8_len(const char *s, size_t n) {
+size_t bench_yaml_utf8_len(const char *s, size_t n) {
   const unsigned char *p = (const unsigned char *)s;
   unsigned c, len, min;
   uint32_t cp;
@@ -93,9 +93,9 @@ size_t byaml_utf8_len(const char *s, size_t n) {
   return len;
 }
 
-long byaml_utf8_bad(const char *s, size_t n) {
+long bench_yaml_utf8_bad(const char *s, size_t n) {
   for (size_t i = 0; i < n;) {
-    size_t k = byaml_utf8_len(s + i, n - i);
+    size_t k = bench_yaml_utf8_len(s + i, n - i);
     if (k == 0) return (long)i;
     i += k;
   }
@@ -122,8 +122,8 @@ static size_t edit_distance(const char *a, const char *b) {
   return row[lb];
 }
 
-void byaml_suggest(char *buf, size_t n, const char *got, const char *const *names, size_t count,
-                   size_t stride) {
+void bench_yaml_suggest(char *buf, size_t n, const char *got, const char *const *names,
+                        size_t count, size_t stride) {
   size_t best = 3;
   const char *pick = NULL;
   buf[0] = '\0';
@@ -141,8 +141,8 @@ void byaml_suggest(char *buf, size_t n, const char *got, const char *const *name
 /* ======================================================================
  * Messages
  * ====================================================================== */
-int byaml_fail(const byaml_doc_t *d, int code, unsigned line, unsigned col, const char *field,
-               const char *fmt, ...) {
+int bench_yaml_fail(const bench_yaml_doc_t *d, int code, unsigned line, unsigned col,
+                    const char *field, const char *fmt, ...) {
   va_list ap;
   int k;
   size_t n;
@@ -166,8 +166,8 @@ int byaml_fail(const byaml_doc_t *d, int code, unsigned line, unsigned col, cons
   return code;
 }
 
-int byaml_fail_at(const byaml_doc_t *d, int code, const char *path, int where, const char *fmt,
-                  ...) {
+int bench_yaml_fail_at(const bench_yaml_doc_t *d, int code, const char *path, int where,
+                       const char *fmt, ...) {
   char msg[512];
   size_t m = d->cfg->msg_max > 0 && d->cfg->msg_max < sizeof msg ? d->cfg->msg_max : sizeof msg;
   unsigned line, col;
@@ -176,17 +176,17 @@ int byaml_fail_at(const byaml_doc_t *d, int code, const char *path, int where, c
   (void)vsnprintf(msg, m, fmt, ap);
   va_end(ap);
   if (where == BYAML_KEY)
-    byaml_key_pos(d, path, &line, &col);
+    bench_yaml_key_pos(d, path, &line, &col);
   else
-    byaml_value_pos(d, path, &line, &col);
-  return byaml_fail(d, code, line, col, path, "%s", msg);
+    bench_yaml_value_pos(d, path, &line, &col);
+  return bench_yaml_fail(d, code, line, col, path, "%s", msg);
 }
 
 /* ======================================================================
  * Document
  * ====================================================================== */
 /* libcyaml's log: the first message, then the backtrace's frames. */
-static void parse_frame(const char *line, byaml_frame_t *f) {
+static void parse_frame(const char *line, bench_yaml_frame_t *f) {
   memset(f, 0, sizeof *f);
   if (sscanf(line, "  in mapping field '%63[^']' (line: %u, column: %u)", f->name, &f->line,
              &f->col) >= 1 ||
@@ -203,7 +203,7 @@ static void parse_frame(const char *line, byaml_frame_t *f) {
 }
 
 static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) {
-  byaml_log_t *lg = ctx;
+  bench_yaml_log_t *lg = ctx;
   char line[sizeof lg->line];
   size_t k;
   if (level < CYAML_LOG_ERROR) return;
@@ -223,13 +223,13 @@ static void cy_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args) 
   } else if (strncmp(line, "  in ", 5) == 0) {
     if (lg->state == 2 && lg->n < BYAML_FRAMES_MAX) parse_frame(line, &lg->fr[lg->n++]);
   } else if (lg->state == 0) {
-    byaml_copy(lg->line, sizeof lg->line, line);
+    bench_yaml_copy(lg->line, sizeof lg->line, line);
     lg->state = 1;
   }
 }
 
-int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const char *missing,
-               char *err, size_t errlen) {
+int bench_yaml_init(bench_yaml_doc_t *d, const bench_yaml_cfg_t *cfg, const char *path,
+                    const char *missing, char *err, size_t errlen) {
   memset(d, 0, sizeof *d);
   d->cfg = cfg;
   d->file = path != NULL ? path : "(null)";
@@ -242,23 +242,24 @@ int byaml_init(byaml_doc_t *d, const byaml_cfg_t *cfg, const char *path, const c
   d->cy.flags = CYAML_CFG_NO_ALIAS;
   if (err != NULL && errlen > 0) err[0] = '\0';
   if (path == NULL || missing != NULL)
-    return byaml_fail(d, cfg->code.inval, 0, 0, NULL, "%s: NULL %s", cfg->api,
-                      path == NULL ? "path" : missing);
+    return bench_yaml_fail(d, cfg->code.inval, 0, 0, NULL, "%s: NULL %s", cfg->api,
+                           path == NULL ? "path" : missing);
   return 0;
 }
 
-void byaml_use_text(byaml_doc_t *d, const char *text, size_t len) {
+void bench_yaml_use_text(bench_yaml_doc_t *d, const char *text, size_t len) {
   d->text = text;
   d->text_len = len;
 }
 
-/* byaml_use_text()'s bytes as if read from the file. */
-static int read_text(byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
+/* bench_yaml_use_text()'s bytes as if read from the file. */
+static int read_text(bench_yaml_doc_t *d) {
+  const bench_yaml_cfg_t *c = d->cfg;
   unsigned char *buf;
-  if (d->text_len > c->file_max) return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+  if (d->text_len > c->file_max)
+    return bench_yaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
   if ((buf = malloc(d->text_len + 1u)) == NULL)
-    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+    return bench_yaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
   memcpy(buf, d->text, d->text_len);
   buf[d->text_len] = '\0';
   d->buf = buf;
@@ -266,7 +267,7 @@ static int read_text(byaml_doc_t *d) {
   return 0;
 }
 
-void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
+void bench_yaml_done(bench_yaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) {
   if (data != NULL) (void)cyaml_free(&d->cy, schema, data, 0);
   free(d->marks);
   free(d->index);
@@ -282,26 +283,26 @@ void byaml_done(byaml_doc_t *d, const cyaml_schema_value_t *schema, void *data) 
  * Reading the file
  * ====================================================================== */
 /* A read error: "cannot read: why", or why alone (BYAML_READ_BARE_ERRNO). */
-static int read_error(const byaml_doc_t *d, int e) {
+static int read_error(const bench_yaml_doc_t *d, int e) {
   if (d->cfg->flags & BYAML_READ_BARE_ERRNO)
-    return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "%s", strerror(e));
-  return byaml_fail(d, d->cfg->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
+    return bench_yaml_fail(d, d->cfg->code.io, 0, 0, NULL, "%s", strerror(e));
+  return bench_yaml_fail(d, d->cfg->code.io, 0, 0, NULL, "cannot read: %s", strerror(e));
 }
 
 /* The file, opened without blocking (bench_input_open(): a FIFO or device
  * is refused at once), must be regular and at most file_max bytes; it is
  * read to its end, and a file that grew past file_max meanwhile is refused
  * too.  BYAML_READ_REGULAR: in one read(). */
-static int read_file(byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
+static int read_file(bench_yaml_doc_t *d) {
+  const bench_yaml_cfg_t *c = d->cfg;
   char why[128];
   struct stat st;
   unsigned char *buf = NULL;
   size_t n = 0, cap;
   int rc = 0, fd = bench_input_open(d->file, (long long)c->file_max, &st, why, sizeof why);
   if (fd < 0) {
-    if (errno == EFBIG) return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
-    return byaml_fail(d, c->code.io, 0, 0, NULL, "%s", why);
+    if (errno == EFBIG) return bench_yaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+    return bench_yaml_fail(d, c->code.io, 0, 0, NULL, "%s", why);
   }
   cap = (size_t)st.st_size + 1u; /* one more byte: the end is seen, or growth */
   for (;;) {
@@ -309,19 +310,19 @@ static int read_file(byaml_doc_t *d) {
     if (n == cap) {
       unsigned char *nb;
       if (cap > c->file_max || (c->flags & BYAML_READ_REGULAR)) {
-        rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+        rc = bench_yaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
         break;
       }
       cap = 2 * cap;
       nb = realloc(buf, cap + 1);
       if (nb == NULL) {
-        rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+        rc = bench_yaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
         break;
       }
       buf = nb;
     }
     if (buf == NULL && (buf = malloc(cap + 1)) == NULL) {
-      rc = byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
+      rc = bench_yaml_fail(d, c->code.nomem, 0, 0, NULL, "%s", read_oom(c));
       break;
     }
     got = read(fd, buf + n, cap - n);
@@ -334,7 +335,8 @@ static int read_file(byaml_doc_t *d) {
     n += (size_t)got;
   }
   close(fd);
-  if (rc == 0 && n > c->file_max) rc = byaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
+  if (rc == 0 && n > c->file_max)
+    rc = bench_yaml_fail(d, c->code.io, 0, 0, NULL, "%s", c->too_large);
   if (rc != 0) {
     free(buf);
     return rc;
@@ -358,8 +360,8 @@ typedef struct {
 } frame_t;
 
 typedef struct {
-  byaml_doc_t *d;
-  const byaml_cfg_t *c;
+  bench_yaml_doc_t *d;
+  const bench_yaml_cfg_t *c;
   int quiet;     /* BYAML_POSITIONS_ONLY */
   int recording; /* quiet: 0 once nesting or memory ended the recording */
   int docs;
@@ -387,7 +389,7 @@ static size_t path_hash(const char *p) {
   return h;
 }
 
-static void index_put(byaml_doc_t *d, size_t i) {
+static void index_put(bench_yaml_doc_t *d, size_t i) {
   size_t mask = d->slots - 1, k = path_hash(d->marks[i].path) & mask;
   while (d->index[k] != 0)
     k = (k + 1) & mask;
@@ -395,7 +397,7 @@ static void index_put(byaml_doc_t *d, size_t i) {
 }
 
 /* Room in the index for one more mark; 0, or -1 out of memory. */
-static int index_room(byaml_doc_t *d) {
+static int index_room(bench_yaml_doc_t *d) {
   size_t slots;
   size_t *ni;
   if (2 * (d->n + 1) <= d->slots) return 0;
@@ -411,20 +413,21 @@ static int index_room(byaml_doc_t *d) {
 }
 
 /* Appends a mark; returns its index, or OOM. */
-static size_t add_mark(byaml_doc_t *d, const char *path, unsigned line, unsigned col, int has_val) {
-  byaml_mark_t *m;
+static size_t add_mark(bench_yaml_doc_t *d, const char *path, unsigned line, unsigned col,
+                       int has_val) {
+  bench_yaml_mark_t *m;
   size_t room = path_max(d->cfg);
   if (index_room(d) != 0) return OOM;
   if (d->n == d->cap) {
     size_t cap = d->cap > 0 ? 2 * d->cap : 256;
-    byaml_mark_t *nm = realloc(d->marks, cap * sizeof *nm);
+    bench_yaml_mark_t *nm = realloc(d->marks, cap * sizeof *nm);
     if (nm == NULL) return OOM;
     d->marks = nm;
     d->cap = cap;
   }
   m = &d->marks[d->n];
   memset(m, 0, sizeof *m);
-  byaml_copy(m->path, room, path);
+  bench_yaml_copy(m->path, room, path);
   m->kl = line;
   m->kc = col;
   m->vl = has_val ? line : 0;
@@ -465,8 +468,8 @@ static int push(pass_t *ps, const yaml_event_t *ev, const char *path, size_t idx
       ps->recording = 0;
       return 0;
     }
-    return byaml_fail(ps->d, ps->c->code.schema, line, col,
-                      idx < ps->d->n ? ps->d->marks[idx].path : path, "nested too deeply");
+    return bench_yaml_fail(ps->d, ps->c->code.schema, line, col,
+                           idx < ps->d->n ? ps->d->marks[idx].path : path, "nested too deeply");
   }
   f = &ps->st[ps->depth];
   f->is_map = ev->type == YAML_MAPPING_START_EVENT;
@@ -474,14 +477,14 @@ static int push(pass_t *ps, const yaml_event_t *ev, const char *path, size_t idx
   f->record = !ps->quiet || top == NULL || (top->record && top->is_map);
   f->entry = NO_MARK;
   f->index = 0;
-  byaml_copy(f->path, sizeof f->path, path);
+  bench_yaml_copy(f->path, sizeof f->path, path);
   key_path(ps, f, "", f->kpath, sizeof f->kpath);
   ps->depth++;
   return 0;
 }
 
 /* The index of the mark at path, or NO_MARK. */
-static size_t find_index(const byaml_doc_t *d, const char *path) {
+static size_t find_index(const bench_yaml_doc_t *d, const char *path) {
   size_t mask, k;
   if (d->slots == 0) return NO_MARK;
   mask = d->slots - 1;
@@ -491,8 +494,8 @@ static size_t find_index(const byaml_doc_t *d, const char *path) {
 }
 
 /* quiet: a key given again is placed at its later position. */
-static size_t again(byaml_doc_t *d, size_t i, unsigned line, unsigned col) {
-  byaml_mark_t *m = &d->marks[i];
+static size_t again(bench_yaml_doc_t *d, size_t i, unsigned line, unsigned col) {
+  bench_yaml_mark_t *m = &d->marks[i];
   m->kl = line;
   m->kc = col;
   m->vl = m->vc = 0;
@@ -503,47 +506,48 @@ static size_t again(byaml_doc_t *d, size_t i, unsigned line, unsigned col) {
 
 /* A scalar key (the others are refused, or opened as in libyaml's order). */
 static int on_key(pass_t *ps, const yaml_event_t *ev, frame_t *top, unsigned line, unsigned col) {
-  const byaml_cfg_t *c = ps->c;
+  const bench_yaml_cfg_t *c = ps->c;
   int explain = (c->flags & BYAML_EXPLAIN) != 0;
   char path[BYAML_PATH_MAX + 16];
   const char *key;
   size_t idx = NO_MARK, dup;
   if (ev->type != YAML_SCALAR_EVENT) {
     if (ps->quiet) return push(ps, ev, top->kpath, NO_MARK, line, col);
-    return byaml_fail(ps->d, c->code.schema, line, col, top->path, "%s",
-                      explain ? "a key must be a plain name, not a list or mapping"
-                              : "a key must be a plain name");
+    return bench_yaml_fail(ps->d, c->code.schema, line, col, top->path, "%s",
+                           explain ? "a key must be a plain name, not a list or mapping"
+                                   : "a key must be a plain name");
   }
   key = (const char *)ev->data.scalar.value;
   if (!ps->quiet && ++ps->keys > keys_max(c))
-    return byaml_fail(ps->d, c->code.schema, line, col, NULL, "more than %zu keys: not a %s file",
-                      keys_max(c), c->kind);
+    return bench_yaml_fail(ps->d, c->code.schema, line, col, NULL,
+                           "more than %zu keys: not a %s file", keys_max(c), c->kind);
   key_path(ps, top, key, path, sizeof path);
   if (!ps->quiet && strlen(path) >= path_max(c)) {
     if (explain)
-      return byaml_fail(ps->d, c->code.schema, line, col, top->path, "key '%s' is too long", key);
-    return byaml_fail(ps->d, c->code.schema, line, col, top->path, "key too long");
+      return bench_yaml_fail(ps->d, c->code.schema, line, col, top->path, "key '%s' is too long",
+                             key);
+    return bench_yaml_fail(ps->d, c->code.schema, line, col, top->path, "key too long");
   }
   if (top->record && !(ps->quiet && path[0] == '\0')) {
     dup = find_index(ps->d, path);
     if (dup != NO_MARK && !ps->quiet)
-      return byaml_fail(ps->d, c->code.schema, line, col, path,
-                        "key given twice (first at line %u)", ps->d->marks[dup].kl);
+      return bench_yaml_fail(ps->d, c->code.schema, line, col, path,
+                             "key given twice (first at line %u)", ps->d->marks[dup].kl);
     idx = dup != NO_MARK ? again(ps->d, dup, line, col) : add_mark(ps->d, path, line, col, 0);
   }
   if (idx == OOM) {
-    if (!ps->quiet) return byaml_fail(ps->d, c->code.nomem, 0, 0, NULL, "out of memory");
+    if (!ps->quiet) return bench_yaml_fail(ps->d, c->code.nomem, 0, 0, NULL, "out of memory");
     ps->recording = 0;
     return 0;
   }
   top->entry = idx;
   top->want_key = 0;
-  byaml_copy(top->kpath, sizeof top->kpath, path);
-  byaml_copy(ps->last, sizeof ps->last, path);
+  bench_yaml_copy(top->kpath, sizeof top->kpath, path);
+  bench_yaml_copy(ps->last, sizeof ps->last, path);
   return 0;
 }
 
-int byaml_decimal(const char *s, size_t n, byaml_num_t kind) {
+int bench_yaml_decimal(const char *s, size_t n, bench_yaml_num_t kind) {
   size_t i = 0, digits = 0;
   if (i < n && (s[i] == '-' || s[i] == '+')) {
     if (kind == BYAML_NUM_COUNT) return 0;
@@ -573,12 +577,13 @@ int byaml_decimal(const char *s, size_t n, byaml_num_t kind) {
  * its last byte, in decimal: libcyaml takes "20abc" as 20, "1.5" as the
  * integer 1, "0x10" as 16 and "-1" as 2^64 - 1 for a count.  Text that is
  * no number at all is left to libcyaml (the loader's wording). */
-static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, unsigned line,
+static int check_number(pass_t *ps, const bench_yaml_mark_t *m, const char *text, unsigned line,
                         unsigned col) {
-  const cyaml_schema_value_t *v = ps->d->schema ? byaml_schema_at(ps->d->schema, m->path) : NULL;
+  const cyaml_schema_value_t *v =
+      ps->d->schema ? bench_yaml_schema_at(ps->d->schema, m->path) : NULL;
   char *end = NULL;
   const char *what;
-  byaml_num_t kind;
+  bench_yaml_num_t kind;
   if (v == NULL) return 0;
   if (v->type == CYAML_FLOAT) {
     (void)strtod(text, &end);
@@ -598,14 +603,14 @@ static int check_number(pass_t *ps, const byaml_mark_t *m, const char *text, uns
   if (kind == BYAML_NUM_REAL &&
       (strncasecmp(mag, "inf", 3) == 0 || strncasecmp(mag, "nan", 3) == 0))
     return 0; /* a number, not a finite one: the loaders' range checks say so */
-  if (end == text || byaml_decimal(text, strlen(text), kind)) return 0;
-  return byaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
-                    BYAML_TEXT_MAX, text);
+  if (end == text || bench_yaml_decimal(text, strlen(text), kind)) return 0;
+  return bench_yaml_fail(ps->d, ps->c->code.schema, line, col, m->path, "%s: '%.*s'", what,
+                         BYAML_TEXT_MAX, text);
 }
 
 /* A value: the top node, a mapping's value, a list entry. */
 static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
-  byaml_doc_t *d = ps->d;
+  bench_yaml_doc_t *d = ps->d;
   frame_t *top = ps->depth > 0 ? &ps->st[ps->depth - 1] : NULL;
   char path[BYAML_PATH_MAX + 16];
   size_t idx;
@@ -621,13 +626,14 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
     idx = NO_MARK;
   } else {
     if (++ps->items > items_max(ps->c))
-      return byaml_fail(d, ps->c->code.schema, line, col, top->path,
-                        "more than %zu list entries: not a %s file", items_max(ps->c), ps->c->kind);
+      return bench_yaml_fail(d, ps->c->code.schema, line, col, top->path,
+                             "more than %zu list entries: not a %s file", items_max(ps->c),
+                             ps->c->kind);
     snprintf(path, sizeof path, "%s[%u]", top->path, top->index);
     idx = add_mark(d, path, line, col, 1);
   }
   if (idx == OOM) {
-    if (!ps->quiet) return byaml_fail(d, ps->c->code.nomem, 0, 0, NULL, "out of memory");
+    if (!ps->quiet) return bench_yaml_fail(d, ps->c->code.nomem, 0, 0, NULL, "out of memory");
     ps->recording = 0;
     return 0;
   }
@@ -635,7 +641,7 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
     if (ev->type == YAML_SCALAR_EVENT && idx < d->n) {
       int rc;
       d->marks[idx].is_scalar = 1;
-      byaml_copy(d->marks[idx].text, BYAML_TEXT_MAX, (const char *)ev->data.scalar.value);
+      bench_yaml_copy(d->marks[idx].text, BYAML_TEXT_MAX, (const char *)ev->data.scalar.value);
       if (!ps->quiet &&
           (rc = check_number(ps, &d->marks[idx], (const char *)ev->data.scalar.value, line, col)))
         return rc;
@@ -651,13 +657,13 @@ static int on_value(pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned 
 }
 
 static int alias_error(const pass_t *ps, const yaml_event_t *ev, unsigned line, unsigned col) {
-  const byaml_cfg_t *c = ps->c;
+  const bench_yaml_cfg_t *c = ps->c;
   if (c->flags & BYAML_EXPLAIN)
-    return byaml_fail(ps->d, c->code.schema, line, col, ps->last,
-                      "aliases (*%s) are not supported in %s files; write the value out",
-                      (const char *)ev->data.alias.anchor, c->kind);
-  return byaml_fail(ps->d, c->code.schema, line, col, NULL,
-                    "aliases are not supported in %s files; write the value out", c->kind);
+    return bench_yaml_fail(ps->d, c->code.schema, line, col, ps->last,
+                           "aliases (*%s) are not supported in %s files; write the value out",
+                           (const char *)ev->data.alias.anchor, c->kind);
+  return bench_yaml_fail(ps->d, c->code.schema, line, col, NULL,
+                         "aliases are not supported in %s files; write the value out", c->kind);
 }
 
 static int on_event(pass_t *ps, const yaml_event_t *ev) {
@@ -667,8 +673,9 @@ static int on_event(pass_t *ps, const yaml_event_t *ev) {
   switch (ev->type) {
   case YAML_DOCUMENT_START_EVENT:
     if (!ps->quiet && ++ps->docs > 1)
-      return byaml_fail(ps->d, ps->c->code.schema, line, col, NULL,
-                        "a %s file holds one YAML document; a second one starts here", ps->c->kind);
+      return bench_yaml_fail(ps->d, ps->c->code.schema, line, col, NULL,
+                             "a %s file holds one YAML document; a second one starts here",
+                             ps->c->kind);
     return 0;
   case YAML_ALIAS_EVENT:
     if (!ps->quiet) return alias_error(ps, ev, line, col);
@@ -688,7 +695,7 @@ static int on_event(pass_t *ps, const yaml_event_t *ev) {
 }
 
 /* Line and column of a byte offset (for libyaml reader errors). */
-static void offset_pos(const byaml_doc_t *d, size_t off, unsigned *line, unsigned *col) {
+static void offset_pos(const bench_yaml_doc_t *d, size_t off, unsigned *line, unsigned *col) {
   unsigned l = 1, c = 1;
   for (size_t i = 0; i < off && i < d->len; i++) {
     if (d->buf[i] == '\n') {
@@ -703,12 +710,12 @@ static void offset_pos(const byaml_doc_t *d, size_t off, unsigned *line, unsigne
 }
 
 static int syntax_error(pass_t *ps, const yaml_parser_t *pr) {
-  byaml_doc_t *d = ps->d;
-  const byaml_cfg_t *c = ps->c;
+  bench_yaml_doc_t *d = ps->d;
+  const bench_yaml_cfg_t *c = ps->c;
   int explain = (c->flags & BYAML_EXPLAIN) != 0;
   unsigned line = mark_line(pr->problem_mark), col = mark_col(pr->problem_mark);
   char near[BYAML_PATH_MAX + 32] = "";
-  if (ps->quiet) { /* for byaml_syntax() */
+  if (ps->quiet) { /* for bench_yaml_syntax() */
     d->syntax.found = 1;
     d->syntax.problem = pr->problem;
     d->syntax.line = line;
@@ -717,37 +724,37 @@ static int syntax_error(pass_t *ps, const yaml_parser_t *pr) {
   }
   if (explain && ps->last[0] != '\0') snprintf(near, sizeof near, " (after field '%s')", ps->last);
   if (pr->error == YAML_MEMORY_ERROR)
-    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "out of memory while parsing");
+    return bench_yaml_fail(d, c->code.nomem, 0, 0, NULL, "out of memory while parsing");
   if (pr->error == YAML_READER_ERROR) { /* libyaml gives the byte, not its mark */
     offset_pos(d, pr->problem_offset, &line, &col);
     if (explain)
-      return byaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
-                        pr->problem != NULL ? pr->problem : "unreadable bytes");
+      return bench_yaml_fail(d, c->code.parse, line, col, NULL, "not a text file%s: %s", near,
+                             pr->problem != NULL ? pr->problem : "unreadable bytes");
   }
   if (explain && pr->problem_mark.index < d->len && d->buf[pr->problem_mark.index] == '\t')
-    return byaml_fail(d, c->code.parse, line, col, NULL,
-                      "YAML syntax error%s: a tab; YAML indents with spaces only", near);
+    return bench_yaml_fail(d, c->code.parse, line, col, NULL,
+                           "YAML syntax error%s: a tab; YAML indents with spaces only", near);
   if (pr->context != NULL)
-    return byaml_fail(d, c->code.parse, line, col, NULL,
-                      "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
-                      pr->problem != NULL ? pr->problem : "?", pr->context,
-                      mark_line(pr->context_mark), mark_col(pr->context_mark));
-  return byaml_fail(d, c->code.parse, line, col, NULL, "YAML syntax error%s: %s", near,
-                    pr->problem != NULL ? pr->problem : "?");
+    return bench_yaml_fail(d, c->code.parse, line, col, NULL,
+                           "YAML syntax error%s: %s (%s that starts at line %u, column %u)", near,
+                           pr->problem != NULL ? pr->problem : "?", pr->context,
+                           mark_line(pr->context_mark), mark_col(pr->context_mark));
+  return bench_yaml_fail(d, c->code.parse, line, col, NULL, "YAML syntax error%s: %s", near,
+                         pr->problem != NULL ? pr->problem : "?");
 }
 
 /* After pass 1: the document is a mapping (cfg->not_mapping). */
-static int check_top(const byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
+static int check_top(const bench_yaml_doc_t *d) {
+  const bench_yaml_cfg_t *c = d->cfg;
   if (c->not_mapping == NULL || (c->flags & BYAML_POSITIONS_ONLY)) return 0;
   if (d->n == 0 || d->marks[0].path[0] != '\0' ||
       (!(c->flags & BYAML_ROOT_SCALAR_OK) && d->marks[0].is_scalar))
-    return byaml_fail(d, c->code.schema, 1, 1, NULL, "%s", c->not_mapping);
+    return bench_yaml_fail(d, c->code.schema, 1, 1, NULL, "%s", c->not_mapping);
   return 0;
 }
 
-int byaml_prepass(byaml_doc_t *d) {
-  const byaml_cfg_t *c = d->cfg;
+int bench_yaml_prepass(bench_yaml_doc_t *d) {
+  const bench_yaml_cfg_t *c = d->cfg;
   int quiet = (c->flags & BYAML_POSITIONS_ONLY) != 0;
   yaml_parser_t pr;
   yaml_event_t ev;
@@ -756,8 +763,9 @@ int byaml_prepass(byaml_doc_t *d) {
   if (ps == NULL || !yaml_parser_initialize(&pr)) {
     free(ps);
     if (quiet) return 0; /* no positions: messages say 1:1 */
-    return byaml_fail(d, c->code.nomem, 0, 0, NULL, "%s",
-                      c->flags & BYAML_EXPLAIN ? "out of memory (YAML parser)" : "out of memory");
+    return bench_yaml_fail(d, c->code.nomem, 0, 0, NULL, "%s",
+                           c->flags & BYAML_EXPLAIN ? "out of memory (YAML parser)"
+                                                    : "out of memory");
   }
   ps->d = d;
   ps->c = c;
@@ -778,41 +786,43 @@ int byaml_prepass(byaml_doc_t *d) {
   return rc != 0 ? rc : check_top(d);
 }
 
-const byaml_syntax_t *byaml_syntax(const byaml_doc_t *d) {
+const bench_yaml_syntax_t *bench_yaml_syntax(const bench_yaml_doc_t *d) {
   return d->syntax.found ? &d->syntax : NULL;
 }
 
-int byaml_load(byaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
-               byaml_failure_fn failure) {
+int bench_yaml_load(bench_yaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
+                    byaml_failure_fn failure) {
   cyaml_data_t *out = NULL;
   cyaml_err_t e;
   int rc;
   *data = NULL;
   d->schema = schema;
   rc = d->text != NULL ? read_text(d) : read_file(d);
-  if (rc == 0) rc = byaml_prepass(d);
+  if (rc == 0) rc = bench_yaml_prepass(d);
   if (rc != 0) return rc;
   e = cyaml_load_data(d->buf, d->len, &d->cy, schema, &out, NULL);
   *data = out;
   if (e != CYAML_OK) return failure(d, e);
-  if (out == NULL) return byaml_fail(d, d->cfg->code.schema, 1, 1, NULL, "%s", d->cfg->no_data);
+  if (out == NULL)
+    return bench_yaml_fail(d, d->cfg->code.schema, 1, 1, NULL, "%s", d->cfg->no_data);
   return 0;
 }
 
 /* ======================================================================
  * Positions
  * ====================================================================== */
-const byaml_mark_t *byaml_find(const byaml_doc_t *d, const char *path) {
+const bench_yaml_mark_t *bench_yaml_find(const bench_yaml_doc_t *d, const char *path) {
   size_t i = find_index(d, path);
   return i != NO_MARK ? &d->marks[i] : NULL;
 }
 
-void byaml_key_pos(const byaml_doc_t *d, const char *path, unsigned *line, unsigned *col) {
+void bench_yaml_key_pos(const bench_yaml_doc_t *d, const char *path, unsigned *line,
+                        unsigned *col) {
   char p[BYAML_PATH_MAX];
   unsigned flags = d->cfg->flags;
-  byaml_copy(p, path_max(d->cfg), path);
+  bench_yaml_copy(p, path_max(d->cfg), path);
   for (;;) {
-    const byaml_mark_t *m = byaml_find(d, p);
+    const bench_yaml_mark_t *m = bench_yaml_find(d, p);
     char *cut = strrchr(p, '.');
     char *br = flags & BYAML_POSITIONS_ONLY ? NULL : strrchr(p, '[');
     if (m != NULL) {
@@ -832,31 +842,32 @@ void byaml_key_pos(const byaml_doc_t *d, const char *path, unsigned *line, unsig
   *col = 1;
 }
 
-void byaml_value_pos(const byaml_doc_t *d, const char *path, unsigned *line, unsigned *col) {
-  const byaml_mark_t *m = byaml_find(d, path);
+void bench_yaml_value_pos(const bench_yaml_doc_t *d, const char *path, unsigned *line,
+                          unsigned *col) {
+  const bench_yaml_mark_t *m = bench_yaml_find(d, path);
   if (m != NULL && m->vl > 0) {
     *line = m->vl;
     *col = m->vc;
     return;
   }
-  byaml_key_pos(d, path, line, col);
+  bench_yaml_key_pos(d, path, line, col);
 }
 
 /* ======================================================================
  * libcyaml's failures
  * ====================================================================== */
-const char *byaml_log_what(const byaml_doc_t *d) {
-  const char *w = byaml_after(d->log.line, "Load: ");
+const char *bench_yaml_log_what(const bench_yaml_doc_t *d) {
+  const char *w = bench_yaml_after(d->log.line, "Load: ");
   return w != NULL ? w : d->log.line;
 }
 
-void byaml_log_path(const byaml_doc_t *d, size_t skip, char *out, size_t n) {
-  const byaml_log_t *lg = &d->log;
+void bench_yaml_log_path(const bench_yaml_doc_t *d, size_t skip, char *out, size_t n) {
+  const bench_yaml_log_t *lg = &d->log;
   int lists = (d->cfg->flags & BYAML_INDEX_PATHS) != 0;
   size_t used = 0;
   out[0] = '\0';
   for (size_t i = lg->n; i-- > skip;) {
-    const byaml_frame_t *f = &lg->fr[i];
+    const bench_yaml_frame_t *f = &lg->fr[i];
     int k = 0;
     if (f->kind == 'f')
       k = snprintf(out + used, n - used, "%s%s", used > 0 ? "." : "", f->name);
@@ -870,28 +881,30 @@ void byaml_log_path(const byaml_doc_t *d, size_t skip, char *out, size_t n) {
   }
 }
 
-int byaml_cyaml_error(const byaml_doc_t *d, cyaml_err_t e, const char *what, byaml_cyerr_t *out) {
+int bench_yaml_cyaml_error(const bench_yaml_doc_t *d, cyaml_err_t e, const char *what,
+                           bench_yaml_cyerr_t *out) {
   memset(out, 0, sizeof *out);
-  if (e == CYAML_ERR_OOM) return byaml_fail(d, d->cfg->code.nomem, 0, 0, NULL, "out of memory");
-  out->what = what != NULL ? what : byaml_log_what(d);
+  if (e == CYAML_ERR_OOM)
+    return bench_yaml_fail(d, d->cfg->code.nomem, 0, 0, NULL, "out of memory");
+  out->what = what != NULL ? what : bench_yaml_log_what(d);
   out->line = out->col = 1;
-  byaml_log_path(d, 0, out->path, sizeof out->path);
-  if ((out->key = byaml_after(out->what, "Unexpected key: ")) != NULL) {
+  bench_yaml_log_path(d, 0, out->path, sizeof out->path);
+  if ((out->key = bench_yaml_after(out->what, "Unexpected key: ")) != NULL) {
     out->kind = BYAML_CY_UNKNOWN_KEY;
     snprintf(out->full, sizeof out->full, "%s%s%s", out->path, out->path[0] != '\0' ? "." : "",
              out->key);
-    byaml_key_pos(d, out->full, &out->line, &out->col);
-  } else if ((out->key = byaml_after(out->what, "Missing required mapping field: ")) != NULL) {
+    bench_yaml_key_pos(d, out->full, &out->line, &out->col);
+  } else if ((out->key = bench_yaml_after(out->what, "Missing required mapping field: ")) != NULL) {
     /* the innermost frame is the mapping that lacks the field, named by
      * the last field seen in it (or unnamed when it has none) */
     out->kind = BYAML_CY_MISSING;
-    byaml_log_path(d, 1, out->encl, sizeof out->encl);
+    bench_yaml_log_path(d, 1, out->encl, sizeof out->encl);
     snprintf(out->full, sizeof out->full, "%s%s%s", out->encl, out->encl[0] != '\0' ? "." : "",
              out->key);
     if (out->encl[0] != '\0')
-      byaml_key_pos(d, out->encl, &out->line, &out->col);
+      bench_yaml_key_pos(d, out->encl, &out->line, &out->col);
     else if (d->cfg->flags & BYAML_ROOT_POS)
-      byaml_value_pos(d, "", &out->line, &out->col);
+      bench_yaml_value_pos(d, "", &out->line, &out->col);
   }
   return 0;
 }
@@ -899,7 +912,8 @@ int byaml_cyaml_error(const byaml_doc_t *d, cyaml_err_t e, const char *what, bya
 /* ======================================================================
  * Schemas
  * ====================================================================== */
-const cyaml_schema_value_t *byaml_schema_at(const cyaml_schema_value_t *top, const char *path) {
+const cyaml_schema_value_t *bench_yaml_schema_at(const cyaml_schema_value_t *top,
+                                                 const char *path) {
   const cyaml_schema_value_t *v = top;
   const char *p = path;
   while (*p != '\0') {
@@ -948,24 +962,24 @@ static const char *enum_name(const cyaml_schema_value_t *v, size_t i) {
   return v->enumeration.strings[i].str;
 }
 
-int byaml_schema_fail(const byaml_doc_t *d, int code, const cyaml_schema_value_t *top,
-                      const byaml_cyerr_t *ce) {
+int bench_yaml_schema_fail(const bench_yaml_doc_t *d, int code, const cyaml_schema_value_t *top,
+                           const bench_yaml_cyerr_t *ce) {
   char list[512];
   if (ce->kind == BYAML_CY_UNKNOWN_KEY) {
-    byaml_list_keys(byaml_schema_at(top, ce->path), NULL, list, sizeof list);
-    return byaml_fail(d, code, ce->line, ce->col, ce->full,
-                      "unknown key '%s' in %s%s%s; allowed keys: %s", ce->key,
-                      ce->path[0] != '\0' ? "'" : "the top level", ce->path,
-                      ce->path[0] != '\0' ? "'" : "", list);
+    bench_yaml_list_keys(bench_yaml_schema_at(top, ce->path), NULL, list, sizeof list);
+    return bench_yaml_fail(d, code, ce->line, ce->col, ce->full,
+                           "unknown key '%s' in %s%s%s; allowed keys: %s", ce->key,
+                           ce->path[0] != '\0' ? "'" : "the top level", ce->path,
+                           ce->path[0] != '\0' ? "'" : "", list);
   }
   if (ce->kind == BYAML_CY_MISSING)
-    return byaml_fail(d, code, ce->line, ce->col, ce->full, "required field is missing from %s%s%s",
-                      ce->encl[0] != '\0' ? "'" : "the top level", ce->encl,
-                      ce->encl[0] != '\0' ? "'" : "");
+    return bench_yaml_fail(
+        d, code, ce->line, ce->col, ce->full, "required field is missing from %s%s%s",
+        ce->encl[0] != '\0' ? "'" : "the top level", ce->encl, ce->encl[0] != '\0' ? "'" : "");
   return 0;
 }
 
-void byaml_list_keys(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
+void bench_yaml_list_keys(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
   size_t count = 0;
   buf[0] = '\0';
   if (v == NULL || v->type != CYAML_MAPPING) return;
@@ -974,6 +988,6 @@ void byaml_list_keys(const cyaml_schema_value_t *v, const char *last, char *buf,
   list_names(key_name, v, count, last, buf, n);
 }
 
-void byaml_list_enum(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
+void bench_yaml_list_enum(const cyaml_schema_value_t *v, const char *last, char *buf, size_t n) {
   list_names(enum_name, v, v->enumeration.count, last, buf, n);
 }

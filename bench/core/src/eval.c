@@ -6,7 +6,7 @@
 
 #define EPS 1e-9
 
-void scn_eval_init(scn_eval_t *e, const scn_scenario_t *s) {
+void bench_eval_init(bench_eval_t *e, const scn_scenario_t *s) {
   memset(e, 0, sizeof *e);
   e->s = s;
   e->t_last = -1.0;
@@ -27,7 +27,7 @@ void scn_eval_init(scn_eval_t *e, const scn_scenario_t *s) {
   }
 }
 
-int scn_cond_holds(const scn_cond_t *c, const double *values) {
+int bench_eval_cond_holds(const scn_cond_t *c, const double *values) {
   double x = values[c->signal];
   if (isnan(x)) return 0;
   switch (c->op) {
@@ -60,22 +60,22 @@ static int in_window(const scn_check_t *c, double t) {
 }
 
 /* time_between: `to` answered at time t. */
-static void answer(scn_eval_t *e, unsigned i, double t) {
+static void answer(bench_eval_t *e, unsigned i, double t) {
   const scn_check_t *c = &e->s->checks[i];
   double dt = t - e->from_t[i];
   decide(&e->v[i], dt <= c->limit + EPS, dt, t);
 }
 
-static void sample_check(scn_eval_t *e, unsigned i, double t, const double *values) {
+static void sample_check(bench_eval_t *e, unsigned i, double t, const double *values) {
   const scn_check_t *c = &e->s->checks[i];
   scn_verdict_t *v = &e->v[i];
   if (v->decided) return;
   if (c->kind == SCN_CHECK_TIME_BETWEEN) {
     if (!in_window(c, t)) return;
-    if (e->from_t[i] < 0.0 && c->from.is_cond && scn_cond_holds(&c->from.cond, values))
+    if (e->from_t[i] < 0.0 && c->from.is_cond && bench_eval_cond_holds(&c->from.cond, values))
       e->from_t[i] = t; /* the first moment it holds */
     if (e->from_t[i] >= 0.0) {
-      if (c->to.is_cond && scn_cond_holds(&c->to.cond, values))
+      if (c->to.is_cond && bench_eval_cond_holds(&c->to.cond, values))
         answer(e, i, t);
       else if (t > e->from_t[i] + c->limit + EPS)
         decide(v, 0, t - e->from_t[i], t); /* not answered within the limit */
@@ -159,14 +159,14 @@ static void sample_check(scn_eval_t *e, unsigned i, double t, const double *valu
   }
 }
 
-int scn_eval_sample(scn_eval_t *e, double t, const double *values, int *fired, int max) {
+int bench_eval_sample(bench_eval_t *e, double t, const double *values, int *fired, int max) {
   const scn_scenario_t *s = e->s;
   int n = 0;
   e->samples++;
   e->t_last = t;
   for (unsigned i = 0; i < s->n_events; i++) {
     const scn_event_t *ev = &s->events[i];
-    if (ev->has_at || e->fired[i] || !scn_cond_holds(&ev->when, values)) continue;
+    if (ev->has_at || e->fired[i] || !bench_eval_cond_holds(&ev->when, values)) continue;
     e->fired[i] = 1;
     if (fired && n < max) fired[n++] = (int)i;
   }
@@ -175,7 +175,7 @@ int scn_eval_sample(scn_eval_t *e, double t, const double *values, int *fired, i
   return n;
 }
 
-void scn_eval_event(scn_eval_t *e, double t, const char *name) {
+void bench_eval_event(bench_eval_t *e, double t, const char *name) {
   const scn_scenario_t *s = e->s;
   e->events++;
   for (unsigned i = 0; i < s->n_checks; i++) {
@@ -192,7 +192,7 @@ void scn_eval_event(scn_eval_t *e, double t, const char *name) {
   }
 }
 
-int scn_eval_finish(scn_eval_t *e, double t_end) {
+int bench_eval_finish(bench_eval_t *e, double t_end) {
   const scn_scenario_t *s = e->s;
   int failed = 0;
   for (unsigned i = 0; i < s->n_checks; i++) {
@@ -223,7 +223,7 @@ int scn_eval_finish(scn_eval_t *e, double t_end) {
   return failed;
 }
 
-int scn_eval_take_decided(scn_eval_t *e) {
+int bench_eval_take_decided(bench_eval_t *e) {
   for (unsigned i = 0; i < e->s->n_checks; i++)
     if (e->v[i].decided && !e->announced[i]) {
       e->announced[i] = 1;

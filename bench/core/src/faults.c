@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hug/bench_faults.h"
+#include "hug/bench_fault.h"
 #include "hug/can_io.h"
 
 static const char *const NAMES[BENCH_FAULT_KIND_COUNT] = {

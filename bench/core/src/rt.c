@@ -42,11 +42,11 @@ static const struct {
 #include "hug/bench_events.def"
 };
 
-const char *bench_event_name(int k) {
+const char *bench_rt_event_name(int k) {
   return k > BENCH_EV_NONE && k < BENCH_EV_COUNT ? k_events[k].name : "unknown";
 }
 
-const char *bench_event_text(int k) {
+const char *bench_rt_event_text(int k) {
   return k > BENCH_EV_NONE && k < BENCH_EV_COUNT ? k_events[k].text : NULL;
 }
 
@@ -54,7 +54,7 @@ void bench_rt_event(bench_rt_t *rt, bench_event_kind_t kind, int32_t a, int32_t 
   bench_event_t e = {rt->state.t, (int32_t)kind, a, b};
   if (rt->events && bench_ring_push(rt->events, &e) != 0) rt->counters.events_dropped++;
   if (rt->eval && kind != BENCH_EV_CHECK)
-    scn_eval_event(rt->eval, rt->state.t, bench_event_name(kind));
+    bench_eval_event(rt->eval, rt->state.t, bench_rt_event_name(kind));
 }
 
 /* The simulated time of the current step, ns, rounded to the microsecond
@@ -953,11 +953,11 @@ static inline void write_snapshot(bench_rt_t *rt, int tel, int feed) {
       rt->counters.snapshots_dropped++;
     if (rt->eval) {
       double v[BENCH_N_SIGNALS];
-      bench_snapshot_values(&rt->snap, v);
-      rt->n_fired += scn_eval_sample(rt->eval, rt->snap.t, v, rt->fired + rt->n_fired,
-                                     SCN_MAX_EVENTS - rt->n_fired);
+      bench_eval_snapshot_values(&rt->snap, v);
+      rt->n_fired += bench_eval_sample(rt->eval, rt->snap.t, v, rt->fired + rt->n_fired,
+                                       SCN_MAX_EVENTS - rt->n_fired);
       int c;
-      while ((c = scn_eval_take_decided(rt->eval)) >= 0)
+      while ((c = bench_eval_take_decided(rt->eval)) >= 0)
         bench_rt_announce_check(rt, c);
     }
   }

@@ -9,12 +9,12 @@
 #include "hug/bench_rt.h"
 
 /* ---- latency histogram ---------------------------------------------------- */
-void bench_latency_reset(bench_latency_t *h) {
+void bench_rt_latency_reset(bench_rt_latency_t *h) {
   memset(h, 0, sizeof *h);
   h->min_ns = UINT64_MAX;
 }
 
-void bench_latency_add(bench_latency_t *h, uint64_t ns) {
+void bench_rt_latency_add(bench_rt_latency_t *h, uint64_t ns) {
   uint64_t us = ns / 1000;
   if (us < BENCH_LAT_BINS)
     h->bins[us]++;
@@ -28,7 +28,7 @@ void bench_latency_add(bench_latency_t *h, uint64_t ns) {
   if (ns < h->min_ns) h->min_ns = ns;
 }
 
-uint64_t bench_latency_quantile(const bench_latency_t *h, double q) {
+uint64_t bench_rt_latency_quantile(const bench_rt_latency_t *h, double q) {
   if (h->count == 0) return 0;
   uint64_t want = (uint64_t)ceil(q * (double)h->count), acc = 0;
   if (want == 0) want = 1;
@@ -76,7 +76,7 @@ double bench_rt_limits_latency(const bench_rt_limits_t *lim, double control_peri
   return lim->max_latency > 0.0 ? lim->max_latency : control_period;
 }
 
-int bench_rt_judge(const bench_latency_t *h, const bench_rt_limits_t *lim, double control_period,
+int bench_rt_judge(const bench_rt_latency_t *h, const bench_rt_limits_t *lim, double control_period,
                    char *why, size_t n) {
   if (n) why[0] = '\0';
   if (h->count == 0) return 0;

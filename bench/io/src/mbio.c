@@ -79,7 +79,7 @@ static int extent_regs(const reg_t *r, int n) {
   return e;
 }
 
-void mbio_map_write(FILE *f, int md) {
+void bench_mbio_map_write(FILE *f, int md) {
   static const char *const tn[] = {"u16", "s16", "u32", "s32"};
   if (md)
     fputs("| table | address | name | type | scale | unit | range | meaning |\n"
@@ -134,10 +134,10 @@ struct mbio {
   pthread_t tcp_thread;
   atomic_int stop;
   pthread_mutex_t mx; /* view, mapping, stats, the ring's producer side */
-  mbio_view_t view;
+  bench_mbio_view_t view;
   modbus_mapping_t *map;
   bench_ring_t *cmds;
-  mbio_stats_t st;
+  bench_mbio_stats_t st;
   modbus_t *rtu; /* the RTU context (NULL: none) */
   pthread_t rtu_thread;
   int rtu_fd, rtu_slave, rtu_silence_ms;
@@ -181,7 +181,7 @@ static int decimals(double scale) {
   return d;
 }
 
-int mbio_describe_write(int addr, uint16_t raw, char *buf, size_t n) {
+int bench_mbio_describe_write(int addr, uint16_t raw, char *buf, size_t n) {
   if (!buf || n == 0) return -1;
   if (addr >= 1000) {
     for (int i = 0; i < N_HREGS; i++) {
@@ -207,7 +207,7 @@ int mbio_describe_write(int addr, uint16_t raw, char *buf, size_t n) {
 
 /* The mapping from the view (under mx). */
 static void refresh(struct mbio *m) {
-  const mbio_view_t *v = &m->view;
+  const bench_mbio_view_t *v = &m->view;
   const bench_snapshot_t *s = &v->snap;
   uint16_t *ir = m->map->tab_input_registers;
   double heading = fmod(s->yaw * DEG + 360.0, 360.0);
@@ -270,7 +270,8 @@ static int disc_at(int addr) {
   return -1;
 }
 
-int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int *n_cmds) {
+int bench_mbio_check_request(const uint8_t *q, int len, int hl, bench_mbio_cmd_t *cmds,
+                             int *n_cmds) {
   *n_cmds = 0;
   if (len < hl + 1) return -1;
   int fc = q[hl];
@@ -301,7 +302,7 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
     int c = coil_at(addr);
     if (c < 0 || c == MBIO_COIL_RUN) return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
     if (count != 0xFF00 && count != 0x0000) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
-    cmds[(*n_cmds)++] = (mbio_cmd_t){0, c, count == 0xFF00, (uint16_t)(count == 0xFF00)};
+    cmds[(*n_cmds)++] = (bench_mbio_cmd_t){0, c, count == 0xFF00, (uint16_t)(count == 0xFF00)};
     return 0;
   }
   case MODBUS_FC_WRITE_MULTIPLE_COILS: {
@@ -313,7 +314,7 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
       int c = coil_at(addr + k);
       if (c < 0 || c == MBIO_COIL_RUN) return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
       int bit = (q[hl + 6 + k / 8] >> (k % 8)) & 1;
-      cmds[(*n_cmds)++] = (mbio_cmd_t){0, c, bit, (uint16_t)bit};
+      cmds[(*n_cmds)++] = (bench_mbio_cmd_t){0, c, bit, (uint16_t)bit};
     }
     return 0;
   }
@@ -333,7 +334,7 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
       double v = get_reg(&k_hregs[h], raw);
       if (!(v >= k_hregs[h].lo - 1e-9 && v <= k_hregs[h].hi + 1e-9))
         return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
-      cmds[(*n_cmds)++] = (mbio_cmd_t){1, h, v, raw};
+      cmds[(*n_cmds)++] = (bench_mbio_cmd_t){1, h, v, raw};
     }
     return 0;
   }
@@ -347,9 +348,9 @@ int mbio_check_request(const uint8_t *q, int len, int hl, mbio_cmd_t *cmds, int 
  * broadcast).  Returns -1 when the answer could not be sent, else 0. */
 static int serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int len, int hl,
                          int answer) {
-  mbio_cmd_t cmds[64];
+  bench_mbio_cmd_t cmds[64];
   int n = 0;
-  int ex = mbio_check_request(q, len, hl, cmds, &n);
+  int ex = bench_mbio_check_request(q, len, hl, cmds, &n);
   pthread_mutex_lock(&m->mx);
   m->st.requests++;
   if (ex > 0) {
@@ -390,7 +391,7 @@ static int serve_request(struct mbio *m, modbus_t *ctx, const uint8_t *q, int le
  * which mlockall would pin) per client.  Frames are delimited by the MBAP
  * header's length field (Modbus messaging on TCP/IP implementation guide
  * 1.0b, 3.1.3), not by the function code. */
-int mbio_tcp_frame(const uint8_t *b, int n, int *frame_len) {
+int bench_mbio_tcp_frame(const uint8_t *b, int n, int *frame_len) {
   *frame_len = 0;
   if (n < MBAP_LEN) return 0;
   int proto = b[2] << 8 | b[3], len = b[4] << 8 | b[5];
@@ -434,7 +435,7 @@ static void drop_client(struct client *c) {
 static int client_frames(struct mbio *m, struct client *c, uint64_t now) {
   int off = 0, rc = 0;
   while (rc == 0) {
-    int flen, k = mbio_tcp_frame(c->buf + off, c->n - off, &flen);
+    int flen, k = bench_mbio_tcp_frame(c->buf + off, c->n - off, &flen);
     if (k == 0) break;
     if (k == MBIO_FRAME_BAD_LENGTH) {
       count(m, &m->st.malformed);
@@ -557,7 +558,7 @@ static uint16_t rtu_crc(const uint8_t *p, size_t n) {
   return crc;
 }
 
-int mbio_rtu_request_length(const uint8_t *q, int len) {
+int bench_mbio_rtu_request_length(const uint8_t *q, int len) {
   if (len < 2) return 0;
   int fc = q[1];
   if (fc >= MODBUS_FC_READ_COILS && fc <= MODBUS_FC_WRITE_SINGLE_REGISTER) return 8;
@@ -613,7 +614,7 @@ static void *rtu_main(void *arg) {
       continue;
     }
     if (q[0] != m->rtu_slave && q[0] != 0) continue;
-    int want = mbio_rtu_request_length(q, len);
+    int want = bench_mbio_rtu_request_length(q, len);
     if (want != 0 && want != len) {
       pthread_mutex_lock(&m->mx);
       m->st.malformed++;
@@ -630,8 +631,8 @@ static void *rtu_main(void *arg) {
   return NULL;
 }
 
-int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int slave, char *err,
-                   size_t errlen) {
+int bench_mbio_start_rtu(bench_mbio_t *m, const char *device, int baud, char parity, int slave,
+                         char *err, size_t errlen) {
   if (m->rtu) {
     snprintf(err, errlen, "Modbus RTU: already serving");
     return -1;
@@ -658,8 +659,9 @@ int mbio_start_rtu(mbio_t *m, const char *device, int baud, char parity, int sla
   return 0;
 }
 
-int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double idle_s,
-               bench_ring_t *cmds, const mbio_view_t *initial, char *err, size_t errlen) {
+int bench_mbio_start(bench_mbio_t **out, const char *host, int port, int max_clients, double idle_s,
+                     bench_ring_t *cmds, const bench_mbio_view_t *initial, char *err,
+                     size_t errlen) {
   struct mbio *m = calloc(1, sizeof *m);
   if (!m) {
     snprintf(err, errlen, "Modbus: out of memory");
@@ -683,7 +685,7 @@ int mbio_start(mbio_t **out, const char *host, int port, int max_clients, double
   m->listen_fd = -1;
   pthread_mutex_init(&m->mx, NULL);
   atomic_init(&m->stop, 0);
-  if (!host) { /* RTU only (mbio_start_rtu) */
+  if (!host) { /* RTU only (bench_mbio_start_rtu) */
     *out = m;
     return 0;
   }
@@ -715,12 +717,12 @@ fail:
   return -1;
 }
 
-int mbio_address(int is_hreg, int index) {
+int bench_mbio_address(int is_hreg, int index) {
   if (index < 0 || index >= (is_hreg ? N_HREGS : N_COILS)) return -1;
   return is_hreg ? k_hregs[index].addr : k_coils[index].addr;
 }
 
-void mbio_update(mbio_t *m, const mbio_view_t *v) {
+void bench_mbio_update(bench_mbio_t *m, const bench_mbio_view_t *v) {
   pthread_mutex_lock(&m->mx);
   /* the switches and holding values are the server's own (writes) */
   int coil[MBIO_N_COILS];
@@ -733,17 +735,17 @@ void mbio_update(mbio_t *m, const mbio_view_t *v) {
   pthread_mutex_unlock(&m->mx);
 }
 
-void mbio_stats(mbio_t *m, mbio_stats_t *out) {
+void bench_mbio_stats(bench_mbio_t *m, bench_mbio_stats_t *out) {
   pthread_mutex_lock(&m->mx);
   *out = m->st;
   pthread_mutex_unlock(&m->mx);
 }
 
-int mbio_port(const mbio_t *m) {
+int bench_mbio_port(const bench_mbio_t *m) {
   return m->port;
 }
 
-void mbio_stop(mbio_t *m) {
+void bench_mbio_stop(bench_mbio_t *m) {
   if (!m) return;
   atomic_store(&m->stop, 1);
   if (m->tcp) {

@@ -22,8 +22,8 @@
 /* ======================================================================
  * Client
  * ====================================================================== */
-static void set_error(mbio_psu_t *psu, const char *fmt, ...) PRINTF_LIKE(2, 3);
-static void set_error(mbio_psu_t *psu, const char *fmt, ...) {
+static void set_error(bench_psu_t *psu, const char *fmt, ...) PRINTF_LIKE(2, 3);
+static void set_error(bench_psu_t *psu, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   (void)vsnprintf(psu->error, sizeof psu->error, fmt, ap);
@@ -31,7 +31,7 @@ static void set_error(mbio_psu_t *psu, const char *fmt, ...) {
 }
 
 /* "127.0.0.1:1502, slave 1" or "/dev/ttyUSB0 19200 8E1, slave 1". */
-static void where(const mbio_psu_desc_t *d, char *buf, size_t n) {
+static void where(const bench_psu_desc_t *d, char *buf, size_t n) {
   if (d->transport == MBIO_PSU_TCP)
     snprintf(buf, n, "%s:%u, slave %d", d->host, d->port, d->slave_id);
   else
@@ -40,25 +40,29 @@ static void where(const mbio_psu_desc_t *d, char *buf, size_t n) {
 }
 
 /* "measured_voltage (input 0)", "measured_voltage, measured_current (input 0..1)". */
-static void what(const mbio_psu_t *psu, mbio_psu_func_t f, mbio_psu_func_t g, char *buf, size_t n) {
-  const mbio_psu_reg_t *a = &psu->desc.reg[f], *b = &psu->desc.reg[g];
-  unsigned lo = a->address, hi = a->address + mbio_psu_reg_words(a) - 1u;
+static void what(const bench_psu_t *psu, bench_psu_desc_func_t f, bench_psu_desc_func_t g,
+                 char *buf, size_t n) {
+  const bench_psu_desc_reg_t *a = &psu->desc.reg[f], *b = &psu->desc.reg[g];
+  unsigned lo = a->address, hi = a->address + bench_psu_desc_reg_words(a) - 1u;
   if (g != f) {
     if (b->address < lo) lo = b->address;
-    if (b->address + mbio_psu_reg_words(b) - 1u > hi) hi = b->address + mbio_psu_reg_words(b) - 1u;
-    snprintf(buf, n, "%s, %s (%s %u..%u)", mbio_psu_func_name(f), mbio_psu_func_name(g),
-             mbio_psu_kind_name(a->kind), lo, hi);
+    if (b->address + bench_psu_desc_reg_words(b) - 1u > hi)
+      hi = b->address + bench_psu_desc_reg_words(b) - 1u;
+    snprintf(buf, n, "%s, %s (%s %u..%u)", bench_psu_desc_func_name(f), bench_psu_desc_func_name(g),
+             bench_psu_desc_kind_name(a->kind), lo, hi);
   } else if (hi > lo) {
-    snprintf(buf, n, "%s (%s %u..%u)", mbio_psu_func_name(f), mbio_psu_kind_name(a->kind), lo, hi);
+    snprintf(buf, n, "%s (%s %u..%u)", bench_psu_desc_func_name(f),
+             bench_psu_desc_kind_name(a->kind), lo, hi);
   } else {
-    snprintf(buf, n, "%s (%s %u)", mbio_psu_func_name(f), mbio_psu_kind_name(a->kind), lo);
+    snprintf(buf, n, "%s (%s %u)", bench_psu_desc_func_name(f), bench_psu_desc_kind_name(a->kind),
+             lo);
   }
 }
 
 /* Classifies a failed libmodbus call (errno e), counts it, and recovers
  * the link: a timeout or a garbled response flushes what may still come;
  * anything else closes the connection for the next call to reopen. */
-static int request_failed(mbio_psu_t *psu, int e, const char *req) {
+static int request_failed(bench_psu_t *psu, int e, const char *req) {
   char at[MBIO_PSU_HOST_MAX + MBIO_PSU_DEVICE_MAX];
   where(&psu->desc, at, sizeof at);
   psu->count.failures++;
@@ -89,7 +93,7 @@ static int request_failed(mbio_psu_t *psu, int e, const char *req) {
 }
 
 /* Connects when the previous connection broke. */
-static int ensure_connected(mbio_psu_t *psu) {
+static int ensure_connected(bench_psu_t *psu) {
   char at[MBIO_PSU_HOST_MAX + MBIO_PSU_DEVICE_MAX];
   if (psu == NULL) return MBIO_PSU_EINVAL;
   if (psu->ctx == NULL) {
@@ -110,7 +114,7 @@ static int ensure_connected(mbio_psu_t *psu) {
 }
 
 /* Reads n registers (or coils) of one table at addr. */
-static int read_table(mbio_psu_t *psu, mbio_psu_kind_t kind, int addr, int n, uint16_t *w,
+static int read_table(bench_psu_t *psu, bench_psu_desc_kind_t kind, int addr, int n, uint16_t *w,
                       const char *req) {
   int rc = ensure_connected(psu), got;
   if (rc != MBIO_PSU_OK) return rc;
@@ -133,10 +137,10 @@ static int read_table(mbio_psu_t *psu, mbio_psu_kind_t kind, int addr, int n, ui
   return MBIO_PSU_OK;
 }
 
-static int write_table(mbio_psu_t *psu, const mbio_psu_reg_t *r, const uint16_t *w,
+static int write_table(bench_psu_t *psu, const bench_psu_desc_reg_t *r, const uint16_t *w,
                        const char *req) {
   int rc = ensure_connected(psu), got;
-  unsigned n = mbio_psu_reg_words(r);
+  unsigned n = bench_psu_desc_reg_words(r);
   if (rc != MBIO_PSU_OK) return rc;
   psu->count.requests++;
   if (r->kind == MBIO_PSU_COIL)
@@ -149,25 +153,25 @@ static int write_table(mbio_psu_t *psu, const mbio_psu_reg_t *r, const uint16_t 
   return MBIO_PSU_OK;
 }
 
-static int read_func(mbio_psu_t *psu, mbio_psu_func_t f, double *value) {
-  const mbio_psu_reg_t *r;
+static int read_func(bench_psu_t *psu, bench_psu_desc_func_t f, double *value) {
+  const bench_psu_desc_reg_t *r;
   uint16_t w[2];
   char req[PATH_LEN];
   int rc;
   if (psu == NULL || value == NULL) return MBIO_PSU_EINVAL;
   r = &psu->desc.reg[f];
   if (!r->present) {
-    set_error(psu, "%s: the description has no %s", psu->desc.name, mbio_psu_func_name(f));
+    set_error(psu, "%s: the description has no %s", psu->desc.name, bench_psu_desc_func_name(f));
     return MBIO_PSU_ENOTSUP;
   }
   what(psu, f, f, req, sizeof req);
-  rc = read_table(psu, r->kind, r->address, (int)mbio_psu_reg_words(r), w, req);
+  rc = read_table(psu, r->kind, r->address, (int)bench_psu_desc_reg_words(r), w, req);
   if (rc != MBIO_PSU_OK) return rc;
   if (r->kind == MBIO_PSU_COIL || f == MBIO_PSU_OUTPUT) {
     *value = w[0] != 0 ? 1.0 : 0.0;
     return MBIO_PSU_OK;
   }
-  rc = mbio_psu_decode(r, w, value);
+  rc = bench_psu_desc_decode(r, w, value);
   if (rc != MBIO_PSU_OK) {
     psu->count.failures++;
     set_error(psu, "%s: %s: not a number (0x%04x 0x%04x)", psu->desc.name, req, w[0], w[1]);
@@ -175,41 +179,42 @@ static int read_func(mbio_psu_t *psu, mbio_psu_func_t f, double *value) {
   return rc;
 }
 
-static int set_func(mbio_psu_t *psu, mbio_psu_func_t f, double value, double rating) {
-  const mbio_psu_reg_t *r;
+static int set_func(bench_psu_t *psu, bench_psu_desc_func_t f, double value, double rating) {
+  const bench_psu_desc_reg_t *r;
   uint16_t w[2];
   char req[PATH_LEN];
   if (psu == NULL) return MBIO_PSU_EINVAL;
   r = &psu->desc.reg[f];
   if (!isfinite(value)) {
-    set_error(psu, "%s: %s: not a number", psu->desc.name, mbio_psu_func_name(f));
+    set_error(psu, "%s: %s: not a number", psu->desc.name, bench_psu_desc_func_name(f));
     return MBIO_PSU_EINVAL;
   }
   if (value < 0 || (rating > 0 && value > rating)) {
-    set_error(psu, "%s: %s: %g %s is outside 0 .. %g %s%s", psu->desc.name, mbio_psu_func_name(f),
-              value, mbio_psu_func_unit(f), rating > 0 ? rating : (double)INFINITY,
-              mbio_psu_func_unit(f), rating > 0 ? " (the rating)" : "");
+    set_error(psu, "%s: %s: %g %s is outside 0 .. %g %s%s", psu->desc.name,
+              bench_psu_desc_func_name(f), value, bench_psu_desc_func_unit(f),
+              rating > 0 ? rating : (double)INFINITY, bench_psu_desc_func_unit(f),
+              rating > 0 ? " (the rating)" : "");
     return MBIO_PSU_ERANGE;
   }
-  if (mbio_psu_encode(r, value, 0, w) != MBIO_PSU_OK) {
+  if (bench_psu_desc_encode(r, value, 0, w) != MBIO_PSU_OK) {
     set_error(psu, "%s: %s: %g %s does not fit the register (raw = (value - %g) / %g)",
-              psu->desc.name, mbio_psu_func_name(f), value, mbio_psu_func_unit(f), r->offset,
-              r->scale);
+              psu->desc.name, bench_psu_desc_func_name(f), value, bench_psu_desc_func_unit(f),
+              r->offset, r->scale);
     return MBIO_PSU_ERANGE;
   }
   what(psu, f, f, req, sizeof req);
   return write_table(psu, r, w, req);
 }
 
-int mbio_psu_set_voltage(mbio_psu_t *psu, double volts) {
+int bench_psu_set_voltage(bench_psu_t *psu, double volts) {
   return set_func(psu, MBIO_PSU_VOLTAGE_SET, volts, psu != NULL ? psu->desc.voltage_max : 0);
 }
 
-int mbio_psu_set_current_limit(mbio_psu_t *psu, double amps) {
+int bench_psu_set_current_limit(bench_psu_t *psu, double amps) {
   return set_func(psu, MBIO_PSU_CURRENT_LIMIT, amps, psu != NULL ? psu->desc.current_max : 0);
 }
 
-int mbio_psu_set_output(mbio_psu_t *psu, int on) {
+int bench_psu_set_output(bench_psu_t *psu, int on) {
   uint16_t w[1] = {on != 0 ? 1u : 0u};
   char req[PATH_LEN];
   if (psu == NULL) return MBIO_PSU_EINVAL;
@@ -217,7 +222,7 @@ int mbio_psu_set_output(mbio_psu_t *psu, int on) {
   return write_table(psu, &psu->desc.reg[MBIO_PSU_OUTPUT], w, req);
 }
 
-int mbio_psu_get_output(mbio_psu_t *psu, int *on) {
+int bench_psu_get_output(bench_psu_t *psu, int *on) {
   double v;
   int rc;
   if (on == NULL) return MBIO_PSU_EINVAL;
@@ -226,12 +231,12 @@ int mbio_psu_get_output(mbio_psu_t *psu, int *on) {
   return rc;
 }
 
-int mbio_psu_read_power(mbio_psu_t *psu, double *watts) {
+int bench_psu_read_power(bench_psu_t *psu, double *watts) {
   return read_func(psu, MBIO_PSU_POWER, watts);
 }
 
-int mbio_psu_read(mbio_psu_t *psu, double *volts, double *amps) {
-  const mbio_psu_reg_t *v, *a;
+int bench_psu_read(bench_psu_t *psu, double *volts, double *amps) {
+  const bench_psu_desc_reg_t *v, *a;
   unsigned lo, hi;
   uint16_t w[4];
   char req[PATH_LEN];
@@ -241,19 +246,19 @@ int mbio_psu_read(mbio_psu_t *psu, double *volts, double *amps) {
   v = &psu->desc.reg[MBIO_PSU_VOLTAGE];
   a = &psu->desc.reg[MBIO_PSU_CURRENT];
   lo = v->address < a->address ? v->address : a->address;
-  hi = v->address + mbio_psu_reg_words(v);
-  if (a->address + mbio_psu_reg_words(a) > hi) hi = a->address + mbio_psu_reg_words(a);
+  hi = v->address + bench_psu_desc_reg_words(v);
+  if (a->address + bench_psu_desc_reg_words(a) > hi) hi = a->address + bench_psu_desc_reg_words(a);
   /* one request when the two are adjacent in one table (a supply may
    * refuse a read across registers it does not define) */
-  if (v->kind != a->kind || hi - lo != mbio_psu_reg_words(v) + mbio_psu_reg_words(a)) {
+  if (v->kind != a->kind || hi - lo != bench_psu_desc_reg_words(v) + bench_psu_desc_reg_words(a)) {
     rc = read_func(psu, MBIO_PSU_VOLTAGE, &vv);
     if (rc == MBIO_PSU_OK) rc = read_func(psu, MBIO_PSU_CURRENT, &aa);
   } else {
     /* both in one request: voltage and current of the same instant */
     what(psu, MBIO_PSU_VOLTAGE, MBIO_PSU_CURRENT, req, sizeof req);
     rc = read_table(psu, v->kind, (int)lo, (int)(hi - lo), w, req);
-    if (rc == MBIO_PSU_OK) rc = mbio_psu_decode(v, w + (v->address - lo), &vv);
-    if (rc == MBIO_PSU_OK) rc = mbio_psu_decode(a, w + (a->address - lo), &aa);
+    if (rc == MBIO_PSU_OK) rc = bench_psu_desc_decode(v, w + (v->address - lo), &vv);
+    if (rc == MBIO_PSU_OK) rc = bench_psu_desc_decode(a, w + (a->address - lo), &aa);
     if (rc == MBIO_PSU_EPROTO) {
       psu->count.failures++;
       set_error(psu, "%s: %s: a measurement is not a number", psu->desc.name, req);
@@ -266,7 +271,7 @@ int mbio_psu_read(mbio_psu_t *psu, double *volts, double *amps) {
 }
 
 /* What open needs of a description that may have been edited. */
-static const char *desc_problem(const mbio_psu_desc_t *d) {
+static const char *desc_problem(const bench_psu_desc_t *d) {
   if (!(d->response_timeout > 0 && d->response_timeout <= 60.0))
     return "response_timeout is not in (0, 60] s";
   if (d->transport == MBIO_PSU_TCP && (d->host[0] == '\0' || d->port < 1 || d->port > 65535))
@@ -278,7 +283,7 @@ static const char *desc_problem(const mbio_psu_desc_t *d) {
   return NULL;
 }
 
-int mbio_psu_open(mbio_psu_t *psu, const mbio_psu_desc_t *desc, char *err, size_t errlen) {
+int bench_psu_desc_open(bench_psu_t *psu, const bench_psu_desc_t *desc, char *err, size_t errlen) {
   char at[MBIO_PSU_HOST_MAX + MBIO_PSU_DEVICE_MAX];
   const char *problem;
   double sec;
@@ -286,7 +291,7 @@ int mbio_psu_open(mbio_psu_t *psu, const mbio_psu_desc_t *desc, char *err, size_
 
   if (err != NULL && errlen > 0) err[0] = '\0';
   if (psu == NULL || desc == NULL) {
-    if (err != NULL && errlen > 0) snprintf(err, errlen, "mbio_psu_open: NULL argument");
+    if (err != NULL && errlen > 0) snprintf(err, errlen, "bench_psu_desc_open: NULL argument");
     return MBIO_PSU_EINVAL;
   }
   memset(psu, 0, sizeof *psu);
@@ -332,7 +337,7 @@ int mbio_psu_open(mbio_psu_t *psu, const mbio_psu_desc_t *desc, char *err, size_
     goto out;
   }
   psu->connected = 1;
-  rc = mbio_psu_get_output(psu, &on); /* the probe: does the supply answer? */
+  rc = bench_psu_get_output(psu, &on); /* the probe: does the supply answer? */
   if (rc != MBIO_PSU_OK) {
     char detail[MBIO_PSU_ERROR_MAX];
     snprintf(detail, sizeof detail, "%s", psu->error);
@@ -341,12 +346,12 @@ int mbio_psu_open(mbio_psu_t *psu, const mbio_psu_desc_t *desc, char *err, size_
 out:
   if (rc != MBIO_PSU_OK) {
     if (err != NULL && errlen > 0) snprintf(err, errlen, "%s", psu->error);
-    mbio_psu_close(psu);
+    bench_psu_close(psu);
   }
   return rc;
 }
 
-void mbio_psu_close(mbio_psu_t *psu) {
+void bench_psu_close(bench_psu_t *psu) {
   if (psu == NULL || psu->ctx == NULL) return;
   if (psu->connected) modbus_close(psu->ctx);
   modbus_free(psu->ctx);
@@ -354,6 +359,6 @@ void mbio_psu_close(mbio_psu_t *psu) {
   psu->connected = 0;
 }
 
-const char *mbio_psu_last_error(const mbio_psu_t *psu) {
+const char *bench_psu_last_error(const bench_psu_t *psu) {
   return psu != NULL ? psu->error : "";
 }

@@ -46,7 +46,7 @@ static int sock_recv_many(void *ctx, canio_frame_t *f, int max) {
 
 /* Takes a network interface up or down (needs CAP_NET_ADMIN).  Returns 0
  * or -errno. */
-int ses_link_set(int fd, const char *ifname, int up) {
+int bench_session_link_set(int fd, const char *ifname, int up) {
   struct ifreq ifr;
   memset(&ifr, 0, sizeof ifr);
   snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", ifname);
@@ -60,7 +60,7 @@ int ses_link_set(int fd, const char *ifname, int up) {
 }
 
 /* The loop core's bus for the run's o->bus. */
-bench_bus_t ses_bus(ses_t *S) {
+bench_bus_t bench_session_bus(bench_session_t *S) {
   return S->o->bus == SES_BUS_MEMORY
              ? (bench_bus_t){mem_send, mem_recv, &S->mem, NULL, NULL}
              : (bench_bus_t){sock_send, sock_recv, &S->sock, sock_send_many, sock_recv_many};

@@ -8,8 +8,8 @@
 
 #include "run_priv.h"
 
-int ses_canctl_open(ses_t *S) {
-  const ses_opts_t *o = S->o;
+int bench_session_canctl_open(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   char err[512];
   memset(&S->can_start, 0, sizeof S->can_start);
   memset(&S->can_end, 0, sizeof S->can_end);
@@ -17,34 +17,36 @@ int ses_canctl_open(ses_t *S) {
   if (canio_ctl_read(o->ifname, &S->can_start, err, sizeof err) != 0) {
     memset(&S->can_start, 0, sizeof S->can_start);
     if (!o->bitrate) return SES_OK; /* opening the socket names what is wrong */
-    return ses_fail(S, SES_ECAN, "--bitrate: %s", err);
+    return bench_session_fail(S, SES_ECAN, "--bitrate: %s", err);
   }
   switch (S->can_start.kind) {
   case CANIO_CTL_CONTROLLER:
     if (o->bitrate) {
       if (canio_ctl_configure(o->ifname, o->bitrate, o->restart_ms, &S->can_set, err, sizeof err) !=
           0)
-        return ses_fail(S, SES_ECAN, "--bitrate: %s", err);
+        return bench_session_fail(S, SES_ECAN, "--bitrate: %s", err);
       if (S->can_set) {
-        ses_log(S,
-                "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
-                "restart-ms %u)\n",
-                o->ifname, (unsigned)o->bitrate, (unsigned)o->restart_ms,
-                (unsigned)S->can_start.bitrate, (unsigned)S->can_start.restart_ms);
+        bench_session_log(S,
+                          "hugbench: %s: bitrate %u bit/s, restart-ms %u set (it was %u bit/s, "
+                          "restart-ms %u)\n",
+                          o->ifname, (unsigned)o->bitrate, (unsigned)o->restart_ms,
+                          (unsigned)S->can_start.bitrate, (unsigned)S->can_start.restart_ms);
         canio_ctl_read(o->ifname, &S->can_start, err, sizeof err);
       }
     } else if (S->can_start.have_bitrate &&
                canio_bitrate_check(S->can_start.bitrate, err, sizeof err) != 0) {
-      ses_log(S, "hugbench: warning: %s runs at %s (--bitrate 500k sets it)\n", o->ifname, err);
+      bench_session_log(S, "hugbench: warning: %s runs at %s (--bitrate 500k sets it)\n", o->ifname,
+                        err);
     }
     break;
   case CANIO_CTL_UNKNOWN:
     if (o->bitrate)
-      return ses_fail(S, SES_ECAN,
-                      "--bitrate: %s (link kind '%s') is not a CAN controller of the kernel's "
-                      "can-dev: the bench can neither set nor read its bitrate; set it by hand "
-                      "and run without --bitrate",
-                      o->ifname, S->can_start.link_kind);
+      return bench_session_fail(
+          S, SES_ECAN,
+          "--bitrate: %s (link kind '%s') is not a CAN controller of the kernel's "
+          "can-dev: the bench can neither set nor read its bitrate; set it by hand "
+          "and run without --bitrate",
+          o->ifname, S->can_start.link_kind);
     break;
   case CANIO_CTL_VIRTUAL:
   case CANIO_CTL_NONE:
@@ -53,7 +55,7 @@ int ses_canctl_open(ses_t *S) {
   return SES_OK;
 }
 
-void ses_canctl_end(ses_t *S) {
+void bench_session_canctl_end(bench_session_t *S) {
   char err[512];
   if (S->can_start.kind != CANIO_CTL_CONTROLLER) return;
   if (canio_ctl_read(S->o->ifname, &S->can_end, err, sizeof err) != 0)
@@ -61,8 +63,8 @@ void ses_canctl_end(ses_t *S) {
 }
 
 /* The summary's line(s). */
-void ses_canctl_summary(FILE *f, const ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_canctl_summary(FILE *f, const bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   const canio_ctl_info_t *a = &S->can_start, *b = &S->can_end;
   if (o->bus != SES_BUS_SOCKETCAN) return;
   switch (a->kind) {

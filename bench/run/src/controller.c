@@ -80,18 +80,18 @@ static int child_descriptors(int ready) {
   return 0;
 }
 
-int ses_die_with_parent(pid_t parent) {
+int bench_session_die_with_parent(pid_t parent) {
   if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) return -1;
   /* the parent may have died between fork() and prctl(): then no signal comes */
   return getppid() == parent ? 0 : -1;
 }
 
-/* The thread that starts the run's controller (ses_start_controller,
+/* The thread that starts the run's controller (bench_session_start_controller,
  * S->ctl_thread): a controller it forks dies with the bench
  * (PR_SET_PDEATHSIG).  Only this thread forks one: the signal comes when
  * the forking thread ends, and the real-time thread ends before the
- * controller is stopped (ses_stop), so its restarts are forked here too
- * (ses_controller_restart). */
+ * controller is stopped (bench_session_stop), so its restarts are forked here too
+ * (bench_session_controller_restart). */
 
 /* Starts o->controller_cmd on the run's interface and clock:
  * /bin/sh -c 'exec CMD "$@"' with --if IF --clock MODE [--ready-fd 3] as
@@ -100,8 +100,8 @@ int ses_die_with_parent(pid_t parent) {
  * waited for until it says it listens (its ready line), in either clock:
  * the run's loop starts only then (a restart: lockstep waits with it, real
  * time goes on).  Without it, in lockstep, it gets 0.3 s. */
-pid_t ses_controller_spawn(ses_t *S) {
-  const ses_opts_t *o = S->o;
+pid_t bench_session_controller_spawn(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   static const char script[] = "c=$1; shift; eval \"exec $c \\\"\\$@\\\"\"";
   int p[2] = {-1, -1};
   int ready = o->ctl_ready && pipe2(p, O_CLOEXEC) == 0;
@@ -112,7 +112,7 @@ pid_t ses_controller_spawn(ses_t *S) {
   int die_with_us = pthread_equal(pthread_self(), S->ctl_thread);
   pid_t pid = fork();
   if (pid == 0) {
-    if (die_with_us && ses_die_with_parent(self) != 0) _exit(127);
+    if (die_with_us && bench_session_die_with_parent(self) != 0) _exit(127);
     if (child_descriptors(ready ? p[1] : -1) != 0) _exit(127);
     if (ready)
       execl("/bin/sh", "sh", "-c", script, "sh", o->controller_cmd, "--if", o->ifname, "--clock",
@@ -127,19 +127,23 @@ pid_t ses_controller_spawn(ses_t *S) {
     close(p[1]);
     int r = pid > 0 ? ctl_wait_ready(p[0], got, sizeof got) : READY_LINE;
     if (r == READY_LATE)
-      ses_log(S,
-              "hugbench: warning: --controller-ready: the controller wrote no ready line "
-              "(a line ending in a newline) to descriptor %d within %d s%s%s%s; the run goes "
-              "on: the start handshake waits for its first answer\n",
-              CTL_READY_FD, CTL_READY_S, got[0] ? " (it wrote '" : "",
-              got[0] ? ses_escape(e, sizeof e, got) : "", got[0] ? "' without a newline)" : "");
+      bench_session_log(
+          S,
+          "hugbench: warning: --controller-ready: the controller wrote no ready line "
+          "(a line ending in a newline) to descriptor %d within %d s%s%s%s; the run goes "
+          "on: the start handshake waits for its first answer\n",
+          CTL_READY_FD, CTL_READY_S, got[0] ? " (it wrote '" : "",
+          got[0] ? bench_session_escape(e, sizeof e, got) : "",
+          got[0] ? "' without a newline)" : "");
     else if (r == READY_CLOSED)
-      ses_log(S,
-              "hugbench: warning: --controller-ready: the controller closed descriptor %d "
-              "without a ready line%s%s%s (it ended, or does not take --ready-fd); the run "
-              "goes on\n",
-              CTL_READY_FD, got[0] ? " (it wrote '" : "",
-              got[0] ? ses_escape(e, sizeof e, got) : "", got[0] ? "' without a newline)" : "");
+      bench_session_log(
+          S,
+          "hugbench: warning: --controller-ready: the controller closed descriptor %d "
+          "without a ready line%s%s%s (it ended, or does not take --ready-fd); the run "
+          "goes on\n",
+          CTL_READY_FD, got[0] ? " (it wrote '" : "",
+          got[0] ? bench_session_escape(e, sizeof e, got) : "",
+          got[0] ? "' without a newline)" : "");
     close(p[0]);
   } else if (pid > 0 && o->lockstep) {
     /* let the controller open its socket before the first heartbeat */
@@ -151,7 +155,7 @@ pid_t ses_controller_spawn(ses_t *S) {
 
 /* Waits for the process to end (1 s), then SIGTERM (2 s), then SIGKILL.
  * Returns 0 exited, 1 stopped with SIGTERM, 2 killed, -1 no process. */
-int ses_controller_reap(pid_t pid, int *status) {
+int bench_session_controller_reap(pid_t pid, int *status) {
   if (pid <= 0) return -1;
   for (int i = 0; i < 50; i++) {
     if (waitpid(pid, status, WNOHANG) == pid) return 0;
@@ -185,7 +189,7 @@ static void program_name(const char *cmd, char *out, size_t n) {
  * has it ended?  An end the run did not cause (not controller_crash, not
  * the run's own stop) ends the run at once, naming the exit status or the
  * signal.  Returns 1 when the run ends. */
-int ses_controller_check(ses_t *S) {
+int bench_session_controller_check(bench_session_t *S) {
   if (S->pid <= 0 || S->ended) return 0;
   int st = 0;
   if (waitpid(S->pid, &st, WNOHANG) != S->pid) return 0;
@@ -200,9 +204,10 @@ int ses_controller_check(ses_t *S) {
              strsignal(WTERMSIG(st)));
   else
     snprintf(how, sizeof how, "exited with status %d", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
-  ses_end(S, SES_ECONTROLLER, "controller_exited",
-          "the controller process %s %s at cycle %llu (SIM_TIME %.3f s); the run did not stop it",
-          name, how, (unsigned long long)S->rt.counters.cycles, S->rt.state.t);
+  bench_session_end(
+      S, SES_ECONTROLLER, "controller_exited",
+      "the controller process %s %s at cycle %llu (SIM_TIME %.3f s); the run did not stop it", name,
+      how, (unsigned long long)S->rt.counters.cycles, S->rt.state.t);
   return 1;
 }
 
@@ -216,7 +221,7 @@ static int is_bench_heartbeat(const canio_frame_t *f) {
  * frames before a BENCH_HEARTBEAT belong to its cycle; a heartbeat that
  * passes its checks runs one control step at its SIM_TIME, except a
  * waiting one (RUN_STATE 0), which is answered with CTRL_HEARTBEAT alone. */
-void ses_inproc_cycle(ses_t *S, int silenced) {
+void bench_session_inproc_cycle(bench_session_t *S, int silenced) {
   canio_frame_t f;
   while (ses_memq_pop(&S->mem.to_ctl, &f)) {
     if (silenced || S->ctl_ended) { /* a stopped board takes nothing */
@@ -261,10 +266,10 @@ void ses_inproc_cycle(ses_t *S, int silenced) {
 /* A simulated controller is down while its board is unpowered or it has
  * crashed (controller_crash): in process it is not stepped, and boots
  * afresh (refctl_init: no allocation) when it is up again; hugctl on an
- * interface is killed, and started again (ses_clock_devices).  Real-time safe
+ * interface is killed, and started again (bench_session_clock_devices).  Real-time safe
  * for the in-process controller. */
-void ses_ctl_power(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_ctl_power(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   int down = S->board_off || bench_rt_fault_active(&S->rt, BENCH_FAULT_CTRL_CRASH);
   if (down == S->ctl_down) return;
   S->ctl_down = down;
@@ -280,13 +285,13 @@ void ses_ctl_power(ses_t *S) {
 
 /* A controller started afresh.  In the thread that started the first one
  * it is forked at once (lockstep: the loop runs there).  The real-time
- * thread asks that thread instead (ses_loop_realtime serves S->spawn_fd):
+ * thread asks that thread instead (bench_session_loop_realtime serves S->spawn_fd):
  * a controller dies with the thread that forked it (PR_SET_PDEATHSIG), the
  * real-time thread ends before the controller is stopped, and a fork does
  * not belong on the real-time path.  The pid arrives in S->spawned. */
-void ses_controller_restart(ses_t *S) {
+void bench_session_controller_restart(bench_session_t *S) {
   if (S->spawn_fd < 0 || pthread_equal(pthread_self(), S->ctl_thread)) {
-    S->pid = ses_controller_spawn(S);
+    S->pid = bench_session_controller_spawn(S);
     return;
   }
   char c = 's';
@@ -296,25 +301,25 @@ void ses_controller_restart(ses_t *S) {
     S->pid = -1; /* cannot ask: no controller, as when a fork fails */
 }
 
-/* Serves the real-time thread's requests (ses_controller_restart) until
+/* Serves the real-time thread's requests (bench_session_controller_restart) until
  * it writes 'q'; from the thread that started the controller. */
-void ses_controller_serve(ses_t *S, int fd) {
+void bench_session_controller_serve(bench_session_t *S, int fd) {
   for (;;) {
     char c;
     ssize_t n = read(fd, &c, 1);
     if (n < 0 && errno == EINTR) continue;
     if (n != 1 || c == 'q') return;
-    pid_t pid = ses_controller_spawn(S);
+    pid_t pid = bench_session_controller_spawn(S);
     atomic_store(&S->spawned, pid != 0 ? pid : -1);
   }
 }
 
 /* The controller process, once the bus is open (SES_CTRL_PROCESS).  No
- * sleep: in lockstep the start handshake waits for it (ses_loop_lockstep). */
-void ses_start_controller(ses_t *S) {
-  const ses_opts_t *o = S->o;
+ * sleep: in lockstep the start handshake waits for it (bench_session_loop_lockstep). */
+void bench_session_start_controller(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   S->ctl_thread = pthread_self();
-  S->pid = o->ctrl == SES_CTRL_PROCESS ? ses_controller_spawn(S) : 0;
+  S->pid = o->ctrl == SES_CTRL_PROCESS ? bench_session_controller_spawn(S) : 0;
   S->ctl_started = S->pid > 0;
   S->hello_pending = o->ctrl != SES_CTRL_NONE;
 }

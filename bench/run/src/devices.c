@@ -10,7 +10,7 @@
 #include "run_priv.h"
 
 /* ---- the bench power supply ---- */
-static void psu_push(ses_t *S, int op, double value) {
+static void psu_push(bench_session_t *S, int op, double value) {
   psu_req_t q = {op, value};
   if (bench_ring_push(&S->psu.req, &q) != 0) {
     S->psu_dropped++;
@@ -21,7 +21,7 @@ static void psu_push(ses_t *S, int op, double value) {
 
 /* An action, then a reading at once so that its effect shows at the next
  * sample rather than a read period later. */
-void ses_psu_act(ses_t *S, int op, double value) {
+void bench_session_psu_act(bench_session_t *S, int op, double value) {
   psu_push(S, op, value);
   psu_push(S, PSU_OP_READ, 0.0);
 }
@@ -30,9 +30,9 @@ void ses_psu_act(ses_t *S, int op, double value) {
  * board_min_voltage) the voltage measured is not below it.  A simulated
  * board (the reference controller) loses its state when unpowered and
  * boots afresh when the power returns; a real board does so by itself. */
-void ses_psu_board(ses_t *S) {
+void bench_session_psu_board(bench_session_t *S) {
   bench_rt_t *rt = &S->rt;
-  const ses_opts_t *o = S->o;
+  const bench_session_opts_t *o = S->o;
   double vmin = o->scn->psu.board_min;
   int powered = rt->psu_output && (vmin > 0.0 ? rt->psu_v >= vmin : 1);
   if (powered != S->board_off) return; /* no change */
@@ -41,11 +41,11 @@ void ses_psu_board(ses_t *S) {
   int32_t mv = isfinite(rt->psu_v) ? (int32_t)lround(rt->psu_v * 1000.0) : 0;
   bench_rt_event(rt, powered ? BENCH_EV_BOARD_ON : BENCH_EV_BOARD_OFF, mv, 0);
   if (!powered) S->board_offs++;
-  ses_ctl_power(S); /* the simulated board goes down (or boots) at once */
+  bench_session_ctl_power(S); /* the simulated board goes down (or boots) at once */
 }
 
 /* Results of the supply, and the readings and put-backs that fall due. */
-void ses_psu_after_step(ses_t *S) {
+void bench_session_psu_after_step(bench_session_t *S) {
   bench_rt_t *rt = &S->rt;
   const scn_scenario_t *s = S->o->scn;
   psu_res_t r;
@@ -63,13 +63,14 @@ void ses_psu_after_step(ses_t *S) {
                      (int32_t)lround(r.op == PSU_OP_OUTPUT ? r.value : r.value * 1000.0));
     }
   }
-  ses_psu_board(S);
+  bench_session_psu_board(S);
   double now = rt->state.t;
   for (unsigned i = 0; i < s->n_events; i++) {
     tl_item_t *it = &S->tl[i];
     if (it->restore_at > 0.0 && now >= it->restore_at - 1e-9) {
       it->restore_at = 0.0;
-      ses_psu_act(S, it->restore_op, isnan(it->restore_value) ? S->psu_vset : it->restore_value);
+      bench_session_psu_act(S, it->restore_op,
+                            isnan(it->restore_value) ? S->psu_vset : it->restore_value);
     }
   }
   if (now >= S->psu_next_read - 1e-9) {
@@ -84,14 +85,14 @@ void ses_psu_after_step(ses_t *S) {
 /* Opens the supply and brings it to the scenario's start, the board's power
  * as read; the link's thread (realtime clock).  Returns 0, or -1 with the
  * error in S->err (the supply closed). */
-int ses_open_psu(ses_t *S, char *err, size_t errlen) {
-  const ses_opts_t *o = S->o;
+int bench_session_open_psu(bench_session_t *S, char *err, size_t errlen) {
+  const bench_session_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   const scn_psu_t *pc = &o->scn->psu;
   psu_res_t first;
-  if (psu_link_open(&S->psu, o->psu_desc ? o->psu_desc : pc->description, pc, &first, err,
-                    errlen) != 0) {
-    ses_fail(S, SES_EINSTRUMENT, "%s", err);
+  if (bench_psu_link_open(&S->psu, o->psu_desc ? o->psu_desc : pc->description, pc, &first, err,
+                          errlen) != 0) {
+    bench_session_fail(S, SES_EINSTRUMENT, "%s", err);
     return -1;
   }
   S->psu_on = 1;
@@ -100,10 +101,10 @@ int ses_open_psu(ses_t *S, char *err, size_t errlen) {
   rt->psu_v = first.v;
   rt->psu_a = first.a;
   rt->psu_output = first.out;
-  ses_psu_board(S);
-  if (!o->lockstep && psu_link_start(&S->psu) != 0) {
-    ses_fail(S, SES_EINSTRUMENT, "power supply: cannot start its thread");
-    psu_link_close(&S->psu);
+  bench_session_psu_board(S);
+  if (!o->lockstep && bench_psu_link_start(&S->psu) != 0) {
+    bench_session_fail(S, SES_EINSTRUMENT, "power supply: cannot start its thread");
+    bench_psu_link_close(&S->psu);
     S->psu_on = 0;
     return -1;
   }
@@ -112,9 +113,9 @@ int ses_open_psu(ses_t *S, char *err, size_t errlen) {
 
 /* After the loop (and after the controller has stopped): the board is left
  * unpowered; the last results are counted. */
-void ses_close_psu(ses_t *S) {
+void bench_session_close_psu(bench_session_t *S) {
   bench_rt_t *rt = &S->rt;
-  int prc = psu_link_close(&S->psu);
+  int prc = bench_psu_link_close(&S->psu);
   psu_res_t r;
   while (bench_ring_pop(&S->psu.res, &r)) {
     if (r.rc != MBIO_PSU_OK) S->psu_errors++;
@@ -128,13 +129,13 @@ void ses_close_psu(ses_t *S) {
 
 /* ---- the Modbus server ---- */
 /* The faults the operator's coils switch: made before the run, inactive. */
-static int mb_add(ses_t *S, int coil, int kind, const char *msg, const char *sig, double value,
-                  const char *label) {
+static int mb_add(bench_session_t *S, int coil, int kind, const char *msg, const char *sig,
+                  double value, const char *label) {
   bench_fault_t f;
   memset(&f, 0, sizeof f);
   f.kind = kind;
-  f.msg = msg ? ses_msg_find(msg) : -1;
-  f.sig = sig ? ses_sig_find(f.msg, sig) : -1;
+  f.msg = msg ? bench_session_msg_find(msg) : -1;
+  f.sig = sig ? bench_session_sig_find(f.msg, sig) : -1;
   f.value = value;
   f.start = 1e30;
   f.end = 2e30;
@@ -145,7 +146,7 @@ static int mb_add(ses_t *S, int coil, int kind, const char *msg, const char *sig
   return 0;
 }
 
-static int mb_setup_faults(ses_t *S) {
+static int mb_setup_faults(bench_session_t *S) {
   int rc = 0;
   rc |= mb_add(S, MBIO_COIL_FAULT_LEAK, BENCH_FAULT_LEAK, NULL, NULL, 0, "operator:leak");
   rc |= mb_add(S, MBIO_COIL_FAULT_DEPTH_SENSOR_LOSS, BENCH_FAULT_DROPOUT, "DEPTH", NULL, 0,
@@ -168,10 +169,10 @@ static int mb_setup_faults(ses_t *S) {
 }
 
 /* An operator's write, at the step after it arrived (real-time safe). */
-void ses_mb_apply(ses_t *S, const mbio_cmd_t *c) {
+void bench_session_mb_apply(bench_session_t *S, const bench_mbio_cmd_t *c) {
   bench_rt_t *rt = &S->rt;
   double now = rt->state.t;
-  int addr = mbio_address(c->is_hreg, c->index);
+  int addr = bench_mbio_address(c->is_hreg, c->index);
   bench_rt_event(rt, BENCH_EV_OPERATOR, c->is_hreg ? 1000 + addr : addr, c->raw);
   if (!c->is_hreg) {
     if (c->index == MBIO_COIL_STOP) {
@@ -179,7 +180,7 @@ void ses_mb_apply(ses_t *S, const mbio_cmd_t *c) {
       return;
     }
     if (c->index == MBIO_COIL_PAUSE) {
-      S->paused = c->value > 0.5; /* the clock holds (ses_hold) */
+      S->paused = c->value > 0.5; /* the clock holds (bench_session_hold) */
       return;
     }
     for (int k = 0; k < S->mb_nfault[c->index]; k++) {
@@ -227,7 +228,7 @@ void ses_mb_apply(ses_t *S, const mbio_cmd_t *c) {
 }
 
 /* The holding registers' start values: the run's water. */
-static void mb_initial_view(const ses_t *S, mbio_view_t *init) {
+static void mb_initial_view(const bench_session_t *S, bench_mbio_view_t *init) {
   const bench_rt_t *rt = &S->rt;
   memset(init, 0, sizeof *init);
   double cn = 0.0, ce = 0.0;
@@ -245,31 +246,32 @@ static void mb_initial_view(const ses_t *S, mbio_view_t *init) {
 }
 
 /* The Modbus server (outside the real-time thread; writes come in through
- * a ring, see ses_mb_apply), on TCP and/or RTU.  A server that cannot start
+ * a ring, see bench_session_mb_apply), on TCP and/or RTU.  A server that cannot start
  * is a warning: the run goes on without it. */
-void ses_open_modbus(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_open_modbus(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   char err[768] = "";
   if (!o->modbus && !o->mb_rtu[0]) return;
-  S->mb_cmds_buf = calloc(SES_MB_CMDS, sizeof(mbio_cmd_t));
-  mbio_view_t init;
+  S->mb_cmds_buf = calloc(SES_MB_CMDS, sizeof(bench_mbio_cmd_t));
+  bench_mbio_view_t init;
   mb_initial_view(S, &init);
-  if (S->mb_cmds_buf) bench_ring_init(&S->mb_cmds, S->mb_cmds_buf, SES_MB_CMDS, sizeof(mbio_cmd_t));
+  if (S->mb_cmds_buf)
+    bench_ring_init(&S->mb_cmds, S->mb_cmds_buf, SES_MB_CMDS, sizeof(bench_mbio_cmd_t));
   if (!S->mb_cmds_buf || mb_setup_faults(S) != 0 ||
-      mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, o->mb_clients, o->mb_idle,
-                 &S->mb_cmds, &init, err, sizeof err) != 0) {
-    ses_log(S, "hugbench: warning: %s: the run goes on without Modbus\n",
-            S->mb_cmds_buf ? err : "out of memory");
+      bench_mbio_start(&S->mb, o->modbus ? o->mb_host : NULL, o->mb_port, o->mb_clients, o->mb_idle,
+                       &S->mb_cmds, &init, err, sizeof err) != 0) {
+    bench_session_log(S, "hugbench: warning: %s: the run goes on without Modbus\n",
+                      S->mb_cmds_buf ? err : "out of memory");
     S->mb = NULL;
   } else if (o->console && o->modbus) {
     fprintf(o->console, "hugbench: Modbus TCP server on %s:%d (map: bench/MODBUS.md)\n", o->mb_host,
-            mbio_port(S->mb));
+            bench_mbio_port(S->mb));
     fflush(o->console);
   }
   if (S->mb && o->mb_rtu[0]) {
-    if (mbio_start_rtu(S->mb, o->mb_rtu, o->mb_rtu_baud, o->mb_rtu_parity, o->mb_rtu_slave, err,
-                       sizeof err) != 0) {
-      ses_log(S, "hugbench: warning: %s: the run goes on without Modbus RTU\n", err);
+    if (bench_mbio_start_rtu(S->mb, o->mb_rtu, o->mb_rtu_baud, o->mb_rtu_parity, o->mb_rtu_slave,
+                             err, sizeof err) != 0) {
+      bench_session_log(S, "hugbench: warning: %s: the run goes on without Modbus RTU\n", err);
     } else if (o->console) {
       fprintf(o->console,
               "hugbench: Modbus RTU server on %s (%d 8%c1, slave %d; map: bench/MODBUS.md)\n",

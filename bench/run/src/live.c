@@ -9,8 +9,8 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_latency_t *lat,
-                      int run_state) {
+void bench_live_status_fill(bench_live_status_t *st, const bench_rt_t *rt,
+                            const bench_rt_latency_t *lat, int run_state) {
   memset(st, 0, sizeof *st);
   st->t = rt->state.t;
   st->run_state = run_state;
@@ -30,8 +30,8 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
   st->dropped = rt->feed_dropped;
   if (lat && lat->count) {
     st->overruns = lat->overruns;
-    st->lat_p50_ns = bench_latency_quantile(lat, 0.5);
-    st->lat_p99_ns = bench_latency_quantile(lat, 0.99);
+    st->lat_p50_ns = bench_rt_latency_quantile(lat, 0.5);
+    st->lat_p99_ns = bench_rt_latency_quantile(lat, 0.99);
     st->lat_max_ns = lat->max_ns;
   }
   if (rt->eval) {
@@ -48,7 +48,7 @@ void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_laten
   }
 }
 
-static void count(live_t *l, int rc) {
+static void count(bench_live_t *l, int rc) {
   if (rc != 0)
     l->errors++;
   else
@@ -59,7 +59,7 @@ static void count(live_t *l, int rc) {
  * converted there): the truth as Odometry, every snapshot; each sensor's
  * sample once, when the snapshot holds a new one, stamped with the time it
  * was sampled. */
-static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
+static void publish_ros2(bench_live_t *l, const bench_snapshot_t *s) {
   ddspub_odom_t od = {.t = s->t,
                       .pos = {s->pos[0], s->pos[1], s->pos[2]},
                       .roll = s->roll,
@@ -99,7 +99,7 @@ static void publish_ros2(live_t *l, const bench_snapshot_t *s) {
   }
 }
 
-static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
+static void publish_snapshot(bench_live_t *l, const bench_snapshot_t *s) {
   if (!l->pub) return;
   char *id = l->run_id;
   hugbench_VehicleState vs = {.run_id = id,
@@ -173,7 +173,7 @@ static void publish_snapshot(live_t *l, const bench_snapshot_t *s) {
   if (ddspub_ros2_std(l->pub)) publish_ros2(l, s);
 }
 
-static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {
+static void publish_verdict(bench_live_t *l, const bench_verdict_msg_t *m) {
   if (!l->pub) return;
   char none[] = "", unit[16] = "";
   const scn_check_t *c = l->scn && m->index >= 0 && (unsigned)m->index < l->scn->n_checks
@@ -181,7 +181,7 @@ static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {
                              : NULL;
   if (c) {
     size_t ns;
-    const scn_signal_t *sig = scn_signals(&ns);
+    const scn_signal_t *sig = bench_scenario_signals(&ns);
     snprintf(unit, sizeof unit, "%s",
              c->kind == SCN_CHECK_TIME_BETWEEN ? "s" : sig[c->signal].unit);
   }
@@ -202,7 +202,7 @@ static void publish_verdict(live_t *l, const bench_verdict_msg_t *m) {
     l->published++;
 }
 
-static void publish_status(live_t *l, const live_status_t *st) {
+static void publish_status(bench_live_t *l, const bench_live_status_t *st) {
   if (!l->pub) return;
   char names[256] = "";
   size_t k = 0;
@@ -261,8 +261,8 @@ static void publish_status(live_t *l, const live_status_t *st) {
 }
 
 /* The Modbus view from the latest snapshot and status. */
-static void feed_modbus(live_t *l, const bench_snapshot_t *s, const live_status_t *st) {
-  mbio_view_t *v = &l->mb_view;
+static void feed_modbus(bench_live_t *l, const bench_snapshot_t *s, const bench_live_status_t *st) {
+  bench_mbio_view_t *v = &l->mb_view;
   v->snap = *s;
   v->run_active = st->run_state == 1 || st->run_state == 2;
   v->paused = st->run_state == 2;
@@ -277,15 +277,15 @@ static void feed_modbus(live_t *l, const bench_snapshot_t *s, const live_status_
   v->lat_p99_ns = st->lat_p99_ns;
   v->lat_max_ns = st->lat_max_ns;
   v->faults = s->faults;
-  mbio_update(l->mb, v);
+  bench_mbio_update(l->mb, v);
 }
 
 /* Publishes what the rings hold; returns how many records. */
-static int drain(live_t *l) {
+static int drain(bench_live_t *l) {
   int n = 0, fresh = 0;
   bench_snapshot_t s;
   bench_verdict_msg_t v;
-  live_status_t st;
+  bench_live_status_t st;
   /* a bounded batch of snapshots, so that verdicts and status are never
    * starved by a fast (lockstep) producer */
   for (int k = 0; k < 64 && l->snaps && bench_ring_pop(l->snaps, &s); k++) {
@@ -309,7 +309,7 @@ static int drain(live_t *l) {
 }
 
 /* A CAN controller read again, about once a second (this thread only). */
-static void read_controller(live_t *l, int now) {
+static void read_controller(bench_live_t *l, int now) {
   if (l->ctl.kind != CANIO_CTL_CONTROLLER) return;
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -323,7 +323,7 @@ static void read_controller(live_t *l, int now) {
 }
 
 static void *live_main(void *arg) {
-  live_t *l = arg;
+  bench_live_t *l = arg;
   for (;;) {
     int stop = atomic_load(&l->stop);
     read_controller(l, 0);
@@ -337,7 +337,7 @@ static void *live_main(void *arg) {
   return NULL;
 }
 
-int live_start(live_t *l, const ddspub_opts_t *o, char *err, size_t errlen) {
+int bench_live_start(bench_live_t *l, const ddspub_opts_t *o, char *err, size_t errlen) {
   l->started = 0;
   l->pub = NULL;
   int rc = 0;
@@ -357,7 +357,7 @@ int live_start(live_t *l, const ddspub_opts_t *o, char *err, size_t errlen) {
   return rc;
 }
 
-void live_stop(live_t *l, const live_status_t *last) {
+void bench_live_stop(bench_live_t *l, const bench_live_status_t *last) {
   if (!l->started) return;
   atomic_store(&l->stop, 1);
   pthread_join(l->thread, NULL);

@@ -51,7 +51,7 @@ static void last_frames(const bench_rt_t *rt, char *out, size_t n) {
   }
 }
 
-static void stopped_answering(ses_t *S, int hello, double waited) {
+static void stopped_answering(bench_session_t *S, int hello, double waited) {
   const bench_rt_t *rt = &S->rt;
   char frames[512], what[160];
   last_frames(rt, frames, sizeof frames);
@@ -61,22 +61,23 @@ static void stopped_answering(ses_t *S, int hello, double waited) {
     snprintf(what, sizeof what, "waited %.1f s, BENCH_HEARTBEAT RUN_STATE 0 every 100 ms", waited);
   else
     snprintf(what, sizeof what, "waited %.1f s", waited);
-  ses_end(S, SES_ECONTROLLER, "controller_stopped_answering",
-          "controller stopped answering at cycle %llu (SIM_TIME %.3f s%s): %s; last frames "
-          "received: %s",
-          (unsigned long long)rt->counters.cycles, rt->state.t,
-          hello ? rt->counters.cycles ? ", the handshake after a silence or a restart"
-                                      : ", the start handshake"
-                : "",
-          what, frames);
+  bench_session_end(
+      S, SES_ECONTROLLER, "controller_stopped_answering",
+      "controller stopped answering at cycle %llu (SIM_TIME %.3f s%s): %s; last frames "
+      "received: %s",
+      (unsigned long long)rt->counters.cycles, rt->state.t,
+      hello ? rt->counters.cycles ? ", the handshake after a silence or a restart"
+                                  : ", the start handshake"
+            : "",
+      what, frames);
 }
 
 /* Waits for the answer of the latest BENCH_HEARTBEAT (hello: the start
  * handshake, repeating the waiting heartbeat).  Returns 0 when it came, -1
  * when the run ends (the controller did not answer, its process ended, a
  * second sender, or the run was stopped). */
-static int await_answer(ses_t *S, int hello) {
-  const ses_opts_t *o = S->o;
+static int await_answer(bench_session_t *S, int hello) {
+  const bench_session_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   /* The wall clock is read in the handshake, and otherwise only once the
    * answer is slow to come (a wait slice ran out, or many wake-ups went by
@@ -86,9 +87,10 @@ static int await_answer(ses_t *S, int hello) {
   uint64_t t0 = hello ? mono_ns() : 0, next_hello = t0, deadline = t0 + timeout;
   int hellos = 0, wakes = 0;
   for (;;) {
-    if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC) ses_inproc_cycle(S, S->ctl_hung);
+    if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC)
+      bench_session_inproc_cycle(S, S->ctl_hung);
     bench_rt_poll_bus(rt);
-    if (ses_bus_check(S)) return -1;
+    if (bench_session_bus_check(S)) return -1;
     if (bench_rt_cycle_complete(rt)) {
       if (hello) S->hello_pending = 0;
       return 0;
@@ -127,36 +129,37 @@ static int await_answer(ses_t *S, int hello) {
         deadline = t0 + timeout;
       }
       canio_sock_poll_health(&S->sock);
-      if (ses_controller_check(S)) return -1;
+      if (bench_session_controller_check(S)) return -1;
     } else {
       wakes++;
     }
   }
 }
 
-void ses_loop_lockstep(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_loop_lockstep(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   long nsteps = lround(o->duration / o->step);
   double done_at = -1.0;
   /* the start handshake, before simulated time starts */
-  if (S->hello_pending && !ses_excused(S) && await_answer(S, 1) != 0) return;
+  if (S->hello_pending && !bench_session_excused(S) && await_answer(S, 1) != 0) return;
   for (long i = 0; i < nsteps && !ses_stopping(S) && !S->op_stop && !S->ended; i++) {
     if (bench_rt_step(rt) != 0) {
       S->rc = SES_EFAIL;
       return;
     }
-    ses_tl_after_step(S);
-    if (S->psu_on) psu_link_service(&S->psu); /* the supply, before the next step */
-    if (S->paused) ses_hold(S);
+    bench_session_tl_after_step(S);
+    if (S->psu_on) bench_psu_link_service(&S->psu); /* the supply, before the next step */
+    if (S->paused) bench_session_hold(S);
     if (S->ended) return;
     if (!bench_rt_cycle_boundary(rt)) continue;
-    ses_clock_devices(S); /* the controller checked, silenced, restarted; the link */
-    bench_rt_flush(
-        rt); /* the cycle's frames (ses_clock_devices sent them, unless it ended the run) */
+    bench_session_clock_devices(S); /* the controller checked, silenced, restarted; the link */
+    bench_rt_flush(rt); /* the cycle's frames (bench_session_clock_devices sent them, unless it
+                           ended the run) */
     if (S->ended) return;
-    ses_clock_progress(S); /* every cycle: it looks at the wall clock and redraws twice a second */
-    if (ses_excused(S)) {
+    bench_session_clock_progress(
+        S); /* every cycle: it looks at the wall clock and redraws twice a second */
+    if (bench_session_excused(S)) {
       /* no answer to wait for: the run keeps the controller silent; an
        * answer that comes after all is stale.  Afterwards the controller is
        * met with the handshake: it may have missed the heartbeat of the
@@ -165,13 +168,13 @@ void ses_loop_lockstep(ses_t *S) {
       bench_rt_cycle_close(rt);
       S->hello_pending = 1;
       if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC)
-        ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
+        bench_session_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
       bench_rt_poll_bus(rt);
-      if (ses_bus_check(S)) return;
+      if (bench_session_bus_check(S)) return;
     } else if (await_answer(S, S->hello_pending) != 0) {
       return;
     }
-    if (o->until_done && done_at < 0 && ses_mission_done(rt)) done_at = rt->state.t;
+    if (o->until_done && done_at < 0 && bench_session_mission_done(rt)) done_at = rt->state.t;
     if (done_at >= 0 && rt->state.t > done_at + 5.0) break;
   }
 }

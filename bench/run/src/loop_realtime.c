@@ -15,15 +15,15 @@
 #include "run_priv.h"
 
 /* The loop has ended: the thread serving its restarts stops serving. */
-static void realtime_done(ses_t *S) {
+static void realtime_done(bench_session_t *S) {
   char q = 'q';
   if (S->spawn_fd >= 0 && write(S->spawn_fd, &q, 1) != 1)
-    ses_log(S, "hugbench: warning: cannot end the controller's spawner\n");
+    bench_session_log(S, "hugbench: warning: cannot end the controller's spawner\n");
 }
 
 static void *realtime_loop(void *arg) {
-  ses_t *S = arg;
-  const ses_opts_t *o = S->o;
+  bench_session_t *S = arg;
+  const bench_session_opts_t *o = S->o;
   bench_rt_t *rt = &S->rt;
   S->warn[0] = '\0';
   if (o->priority > 0) {
@@ -56,47 +56,47 @@ static void *realtime_loop(void *arg) {
     }
     uint64_t target = (uint64_t)next.tv_sec * 1000000000u + (uint64_t)next.tv_nsec;
     uint64_t now = mono_ns();
-    bench_latency_add(&S->lat, now > target ? now - target : 0);
+    bench_rt_latency_add(&S->lat, now > target ? now - target : 0);
     if (bench_rt_step(rt) != 0) {
       S->rc = SES_EFAIL;
       break;
     }
-    ses_tl_after_step(S);
+    bench_session_tl_after_step(S);
     if (S->paused) {
-      ses_hold(S);
+      bench_session_hold(S);
       clock_gettime(CLOCK_MONOTONIC, &next); /* the period schedule starts again */
     }
     /* the in-process controller answers at once, in this thread: a board
      * whose commands arrive within one step */
     if (o->bus == SES_BUS_MEMORY && o->ctrl == SES_CTRL_INPROC && bench_rt_cycle_boundary(rt))
-      ses_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
+      bench_session_inproc_cycle(S, S->ctl_silenced || S->ctl_down || S->ctl_hung);
     if (i % 100 == 0) {
-      ses_clock_devices(S);
-      ses_clock_progress(S);
+      bench_session_clock_devices(S);
+      bench_session_clock_progress(S);
     }
     if (mono_ns() > target + period) S->lat.overruns++;
-    if (o->until_done && done_at < 0 && ses_mission_done(rt)) done_at = rt->state.t;
+    if (o->until_done && done_at < 0 && bench_session_mission_done(rt)) done_at = rt->state.t;
     if (done_at >= 0 && rt->state.t > done_at + 5.0) break;
   }
   realtime_done(S);
   return NULL;
 }
 
-void ses_loop_realtime(ses_t *S) {
+void bench_session_loop_realtime(bench_session_t *S) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    ses_log(S, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
-            strerror(errno));
+    bench_session_log(S, "hugbench: warning: mlockall failed (%s): pages may fault in the loop\n",
+                      strerror(errno));
   /* a controller the real-time thread restarts is forked here, by the
-   * thread that started the first one (ses_controller_restart) */
+   * thread that started the first one (bench_session_controller_restart) */
   int sp[2] = {-1, -1};
   int serve = S->o->ctrl == SES_CTRL_PROCESS && S->ctl_started && pipe2(sp, O_CLOEXEC) == 0;
   if (serve) S->spawn_fd = sp[1];
   pthread_t th;
   if (pthread_create(&th, NULL, realtime_loop, S) != 0) {
-    ses_log(S, "hugbench: cannot start the real-time thread\n");
+    bench_session_log(S, "hugbench: cannot start the real-time thread\n");
     S->rc = SES_EFAIL;
   } else {
-    if (serve) ses_controller_serve(S, sp[0]);
+    if (serve) bench_session_controller_serve(S, sp[0]);
     pthread_join(th, NULL);
   }
   if (serve) {
@@ -108,17 +108,17 @@ void ses_loop_realtime(ses_t *S) {
     if (S->spawn_pending && late != 0) S->pid = late;
     S->spawn_pending = 0;
   }
-  if (S->warn[0]) ses_log(S, "hugbench: warning: %s\n", S->warn);
-  ses_judge_realtime(S);
+  if (S->warn[0]) bench_session_log(S, "hugbench: warning: %s\n", S->warn);
+  bench_session_judge_realtime(S);
 }
 
 /* After the loop: a run whose loop fell behind is not real time -- its
  * verdict is error, SES_ENOTRT -- unless it already ended as an error of its
  * own (that reason stands) or was stopped. */
-void ses_judge_realtime(ses_t *S) {
+void bench_session_judge_realtime(bench_session_t *S) {
   char why[512];
   if (S->ended || S->rc || ses_stopping(S) || S->op_stop) return;
   if (!bench_rt_judge(&S->lat, &S->o->rt_limits, S->rt.cfg.control_period, why, sizeof why)) return;
-  ses_end(S, SES_ENOTRT, "not_real_time", "not real time: %s", why);
+  bench_session_end(S, SES_ENOTRT, "not_real_time", "not real time: %s", why);
   S->not_rt = 1;
 }

@@ -5,9 +5,9 @@
 #include <string.h>
 
 #include "hug/bench_session.h"
-#include "refctl_args.h"
+#include "hug/refctl_args.h"
 
-void ses_opts_default(ses_opts_t *o) {
+void bench_session_opts_default(bench_session_opts_t *o) {
   memset(o, 0, sizeof *o);
   o->out = "run";
   o->ifname = "vcan0";
@@ -43,13 +43,14 @@ void ses_opts_default(ses_opts_t *o) {
   o->max_pause = 600.0;
 }
 
-int ses_trace_sim(const ses_opts_t *o) {
+int bench_session_trace_sim(const bench_session_opts_t *o) {
   return o->trace_clock == SES_TRACE_SIM || (o->trace_clock == SES_TRACE_AUTO && o->lockstep);
 }
 
-int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *path,
-                           const char *out, const char *ifname, char *err, size_t errlen) {
-  ses_opts_default(o);
+int bench_session_opts_from_scenario(bench_session_opts_t *o, const scn_scenario_t *s,
+                                     const char *path, const char *out, const char *ifname,
+                                     char *err, size_t errlen) {
+  bench_session_opts_default(o);
   o->out = out;
   o->vehicle = s->vehicle;
   o->lockstep = s->clock == SCN_CLOCK_LOCKSTEP;

@@ -33,7 +33,7 @@ static int dump_atomic(json_t *j, const char *dir, const char *name) {
 
 /* run.json's scenario part: its requirements into j's list, its file (path,
  * copy, hash) and what it expects. */
-static void scenario_json(json_t *j, const record_info_t *ri) {
+static void scenario_json(json_t *j, const bench_record_info_t *ri) {
   json_t *req = json_object_get(j, "requirements");
   for (unsigned i = 0; i < ri->scn->n_requirements; i++)
     json_array_append_new(req, json_string(ri->scn->requirements[i]));
@@ -46,7 +46,7 @@ static void scenario_json(json_t *j, const record_info_t *ri) {
 }
 
 /* run.json's "faults": each fault that fired, with its span (cut at the run's end). */
-static json_t *faults_json(const record_info_t *ri, const bench_rt_t *rt) {
+static json_t *faults_json(const bench_record_info_t *ri, const bench_rt_t *rt) {
   json_t *faults = json_array();
   for (int i = 0; i < rt->n_faults; i++) {
     const bench_fault_t *f = &rt->faults[i];
@@ -64,7 +64,7 @@ static json_t *faults_json(const record_info_t *ri, const bench_rt_t *rt) {
  * by why (every kind canio_rx_check counts: rx = ok + rejected, rejected =
  * the sum of the kinds), the send errors and the socket's counters, and the
  * frames a fault put on the bus: every counter of the summary's CAN lines. */
-static json_t *can_json(const record_info_t *ri, const bench_rt_t *rt) {
+static json_t *can_json(const bench_record_info_t *ri, const bench_rt_t *rt) {
   const canio_rx_stats_t *s = &rt->rx.stats;
   const canio_sock_stats_t *ss = ri->can_sock;
   const struct {
@@ -106,7 +106,7 @@ static json_t *can_json(const record_info_t *ri, const bench_rt_t *rt) {
 
 /* What the loop left, into j: the end time, the simulated and wall time, the
  * watchdog, the faults, the CAN counts and the control cycles. */
-static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *rt,
+static void loop_end_json(json_t *j, const bench_record_info_t *ri, const bench_rt_t *rt,
                           const char *end) {
   json_object_set_new(j, "end_utc", json_string(end));
   json_object_set_new(j, "simulated_s", json_real(rt->state.t));
@@ -131,7 +131,7 @@ static void loop_end_json(json_t *j, const record_info_t *ri, const bench_rt_t *
 
 /* run.json's "can_controller": the interface's kind and, for a real
  * controller, its bitrate, states and error counters (at the start and end). */
-static json_t *can_controller_json(const record_info_t *ri) {
+static json_t *can_controller_json(const bench_record_info_t *ri) {
   const canio_ctl_info_t *a = ri->can_start, *e = ri->can_end;
   static const char *const kinds[] = {"not_read", "virtual", "controller", "unknown"};
   json_t *c =
@@ -168,10 +168,10 @@ static json_t *can_controller_json(const record_info_t *ri) {
 
 /* run.json's "loop": the real-time loop's wake latency and overruns, and with
  * limits, the limits and whether the run was real time. */
-static json_t *latency_json(const record_info_t *ri, const bench_latency_t *lat) {
+static json_t *latency_json(const bench_record_info_t *ri, const bench_rt_latency_t *lat) {
   json_t *loop = json_pack("{s:f, s:f, s:f, s:I, s:I}", "p50_us",
-                           (double)bench_latency_quantile(lat, 0.5) / 1e3, "p99_us",
-                           (double)bench_latency_quantile(lat, 0.99) / 1e3, "max_us",
+                           (double)bench_rt_latency_quantile(lat, 0.5) / 1e3, "p99_us",
+                           (double)bench_rt_latency_quantile(lat, 0.99) / 1e3, "max_us",
                            (double)lat->max_ns / 1e3, "overruns", (json_int_t)lat->overruns,
                            "wakeups", (json_int_t)lat->count);
   if (loop && ri->rt_limits) {
@@ -190,8 +190,8 @@ static json_t *latency_json(const record_info_t *ri, const bench_latency_t *lat)
   return loop;
 }
 
-int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_latency_t *lat,
-                    int complete) {
+int bench_record_run_json(const bench_record_info_t *ri, const bench_rt_t *rt,
+                          const bench_rt_latency_t *lat, int complete) {
   struct utsname u;
   const char *kernel = uname(&u) == 0 ? u.release : "unknown";
   char start[32], end[32];
@@ -238,7 +238,7 @@ int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_l
   return dump_atomic(j, ri->dir, "run.json");
 }
 
-int record_verdicts_none(const record_info_t *ri, int ok) {
+int bench_record_verdicts_none(const bench_record_info_t *ri, int ok) {
   json_t *j = json_pack("{s:s, s:b, s:s, s:[]}", "scenario", ri->scenario_id, "expected_to_fail", 0,
                         "verdict", ok ? "pass" : "error", "checks");
   if (!j) return -1;
@@ -249,12 +249,12 @@ int record_verdicts_none(const record_info_t *ri, int ok) {
 static const char *const k_kinds[] = {"always", "eventually", "at_end",
                                       "max",    "min",        "time_between"};
 
-int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_verdict_t *v,
-                    int verdict) {
+int bench_record_verdicts(const bench_record_info_t *ri, const scn_scenario_t *s,
+                          const scn_verdict_t *v, int verdict) {
   static const char *const names[] = {"pass", "fail", "error"};
   json_t *checks = json_array();
   size_t ns;
-  const scn_signal_t *sig = scn_signals(&ns);
+  const scn_signal_t *sig = bench_scenario_signals(&ns);
   for (unsigned i = 0; i < s->n_checks; i++) {
     const scn_check_t *c = &s->checks[i];
     const scn_verdict_t *x = &v[i];

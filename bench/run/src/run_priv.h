@@ -1,17 +1,17 @@
-/* The run object and its stages (bench/run private).  A run (ses_t) is
+/* The run object and its stages (bench/run private).  A run (bench_session_t) is
  * allocated once by session() and passed to every stage; everything the
  * loops touch lives in it or in storage it allocated at set-up, so the
  * loops never allocate.  The stages, in order (session.c):
- *   ses_setup            vehicle and model, loop core, faults, timeline (setup.c)
- *   ses_open             rings, run directory, bus, supply, writer (open.c)
- *   ses_open_modbus      the Modbus server (devices.c)
- *   ses_open_feed        the live feed on DDS (open.c)
- *   ses_record_start     copies, run.json as incomplete (rundir.c)
- *   ses_start_controller (controller.c)
- *   ses_loop_lockstep / ses_loop_realtime (loop_lockstep.c, loop_realtime.c)
- *   ses_stop             controller, supply, checks, feed, Modbus, writer, bus (stop.c)
- *   ses_record_end       run.json, verdicts.json (rundir.c)
- *   ses_summary          summary.txt and the console (summary.c) */
+ *   bench_session_setup            vehicle and model, loop core, faults, timeline (setup.c)
+ *   bench_session_open             rings, run directory, bus, supply, writer (open.c)
+ *   bench_session_open_modbus      the Modbus server (devices.c)
+ *   bench_session_open_feed        the live feed on DDS (open.c)
+ *   bench_session_record_start     copies, run.json as incomplete (rundir.c)
+ *   bench_session_start_controller (controller.c)
+ *   bench_session_loop_lockstep / bench_session_loop_realtime (loop_lockstep.c, loop_realtime.c)
+ *   bench_session_stop             controller, supply, checks, feed, Modbus, writer, bus (stop.c)
+ *   bench_session_record_end       run.json, verdicts.json (rundir.c)
+ *   bench_session_summary          summary.txt and the console (summary.c) */
 #ifndef HUG_RUN_PRIV_H
 #define HUG_RUN_PRIV_H
 
@@ -37,7 +37,7 @@ typedef struct {
   plant_env_t env;
   plant_model_t model;
   bench_vehicle_info_t info;
-} ses_vehicle_t;
+} bench_session_vehicle_t;
 
 /* The in-process bus (lockstep): two frame queues, bench <-> controller,
  * and the link state (bus.c). */
@@ -81,8 +81,8 @@ typedef struct {
   double restore_value; /* NAN: the voltage setpoint in force then */
 } tl_item_t;
 
-/* Ring sizes (elements), allocated in ses_open / ses_open_feed /
- * ses_open_modbus, before the loop. */
+/* Ring sizes (elements), allocated in bench_session_open / bench_session_open_feed /
+ * bench_session_open_modbus, before the loop. */
 #define SES_RING_SNAPS 4096
 #define SES_RING_FRAMES (1u << 16)
 #define SES_RING_EVENTS 4096
@@ -92,15 +92,15 @@ typedef struct {
 #define SES_MB_CMDS 256
 
 typedef struct {
-  const ses_opts_t *o;
+  const bench_session_opts_t *o;
   const _Atomic int *stop; /* the run's stop token: o->stop, or stop_none */
   _Atomic int stop_none;   /* 0 for ever: the token of a run given none */
-  char err[SES_ERR_MAX];   /* the error that ends the run (ses_fail), for the caller */
+  char err[SES_ERR_MAX];   /* the error that ends the run (bench_session_fail), for the caller */
   /* the vehicle and the sensors (the loop core points at them) */
-  ses_vehicle_t v;
+  bench_session_vehicle_t v;
   plant_sensor_params_t sp;
   bench_rt_t rt;
-  scn_eval_t eval;
+  bench_eval_t eval;
   tl_item_t tl[SCN_MAX_EVENTS];
   canio_sock_t sock;
   membus_t mem;
@@ -108,9 +108,9 @@ typedef struct {
   bench_ring_t snaps, frames, events;
   void *snaps_buf, *frames_buf, *events_buf;
   bench_writer_t w;
-  record_info_t ri;
+  bench_record_info_t ri;
   char rec_err[256];
-  int lock_fd;           /* the run directory's lock (ses_lock_dir), -1: none */
+  int lock_fd;           /* the run directory's lock (bench_session_lock_dir), -1: none */
   int rec_failed;        /* a record file could not be written (in full): SES_ERECORD */
   char scn_buf[1 << 20]; /* the scenario file as copied, for its hash */
   /* in-process controller */
@@ -121,41 +121,42 @@ typedef struct {
   int ctl_ended;
   /* controller process */
   pid_t pid;
-  pthread_t ctl_thread; /* the thread that started the controller (ses_start_controller) */
+  pthread_t
+      ctl_thread; /* the thread that started the controller (bench_session_start_controller) */
   int pid_stopped, ctl_silenced;
   int ctl_hung; /* controller_hang: stopped, and the bench is not told */
   /* the real-time clock: a restart is forked by the thread that started
-   * the controller (ses_loop_realtime), so that it dies with the bench too */
+   * the controller (bench_session_loop_realtime), so that it dies with the bench too */
   int spawn_fd;          /* write end: one byte asks for a start; -1: fork here */
   int spawn_pending;     /* asked, not yet picked up */
   _Atomic pid_t spawned; /* 0: none yet; the new controller's pid (or -1) */
   int hello_pending;     /* lockstep: the controller is new (the run's start, a restart, a
                             board powered again): the next wait is the start handshake */
-  int cstatus, cstop;    /* how it ended (ses_stop) */
+  int cstatus, cstop;    /* how it ended (bench_session_stop) */
   int link_is_up, link_errors;
-  bench_latency_t lat;
+  bench_rt_latency_t lat;
   int rc; /* SES_OK, or the SES_E* code the run ends with */
   char warn[512];
   uint64_t next_progress;
   /* the live feed */
-  live_t live;
+  bench_live_t live;
   bench_ring_t feed, feed_verdicts, feed_status;
   void *feed_buf, *feed_verdicts_buf, *feed_status_buf;
   double next_status;
   /* the Modbus server */
-  mbio_t *mb;
+  bench_mbio_t *mb;
   bench_ring_t mb_cmds;
   void *mb_cmds_buf;
   int mb_fault[MBIO_N_COILS][TL_MAX_FAULTS]; /* rt fault indices of each fault coil */
   int mb_nfault[MBIO_N_COILS];
-  mbio_stats_t mb_stats;
+  bench_mbio_stats_t mb_stats;
   int op_stop;        /* the operator stopped the run (STOP coil) */
   int paused;         /* the operator paused the run (PAUSE coil) */
   uint64_t paused_ns; /* wall time spent paused */
   unsigned pauses;
   double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
   /* the bench power supply (instruments.power_supply) */
-  psu_link_t psu;
+  bench_psu_link_t psu;
   int psu_on;           /* the link is up */
   double psu_next_read; /* s */
   double psu_vset;      /* V: the setpoint the scenario set last (not a brown-out's) */
@@ -180,7 +181,7 @@ typedef struct {
   int can_set; /* --bitrate had to set the bitrate or restart-ms */
   int failed;  /* checks that did not pass */
   int verdict; /* 0 pass, 1 fail, 2 error */
-} ses_t;
+} bench_session_t;
 
 static inline uint64_t mono_ns(void) {
   struct timespec ts;
@@ -190,73 +191,76 @@ static inline uint64_t mono_ns(void) {
 
 /* ---- session.c ---- */
 /* The run's stop token was set (its value: the signal that asked, or 0). */
-static inline int ses_stop_signal(const ses_t *S) {
+static inline int ses_stop_signal(const bench_session_t *S) {
   return atomic_load_explicit(S->stop, memory_order_relaxed);
 }
-static inline int ses_stopping(const ses_t *S) {
+static inline int ses_stopping(const bench_session_t *S) {
   return ses_stop_signal(S) != 0;
 }
 /* A line to the caller's log (o->log; nothing when NULL), formatted. */
-void ses_log(const ses_t *S, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void bench_session_log(const bench_session_t *S, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 /* The error that ends the run, formatted into S->err (the first one
  * stands); returns code. */
-int ses_fail(ses_t *S, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int bench_session_fail(bench_session_t *S, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 
 /* ---- the stages ---- */
-int ses_setup(ses_t *S);
-int ses_open(ses_t *S);
-void ses_open_modbus(ses_t *S);
-void ses_open_feed(ses_t *S);
-void ses_record_start(ses_t *S);
-void ses_start_controller(ses_t *S);
-void ses_loop_lockstep(ses_t *S);
-void ses_loop_realtime(ses_t *S);
-void ses_judge_realtime(ses_t *S); /* loop_realtime.c: after the loop */
-void ses_stop(ses_t *S);
-void ses_record_end(ses_t *S);
-void ses_summary(ses_t *S);
+int bench_session_setup(bench_session_t *S);
+int bench_session_open(bench_session_t *S);
+void bench_session_open_modbus(bench_session_t *S);
+void bench_session_open_feed(bench_session_t *S);
+void bench_session_record_start(bench_session_t *S);
+void bench_session_start_controller(bench_session_t *S);
+void bench_session_loop_lockstep(bench_session_t *S);
+void bench_session_loop_realtime(bench_session_t *S);
+void bench_session_judge_realtime(bench_session_t *S); /* loop_realtime.c: after the loop */
+void bench_session_stop(bench_session_t *S);
+void bench_session_record_end(bench_session_t *S);
+void bench_session_summary(bench_session_t *S);
 
 /* ---- canctl.c: the CAN controller, outside the loop ---- */
-int ses_canctl_open(ses_t *S); /* before the socket: SES_OK or SES_ECAN (ses_fail) */
-void ses_canctl_end(ses_t *S);
-void ses_canctl_summary(FILE *f, const ses_t *S);
+int bench_session_canctl_open(
+    bench_session_t *S); /* before the socket: SES_OK or SES_ECAN (bench_session_fail) */
+void bench_session_canctl_end(bench_session_t *S);
+void bench_session_canctl_summary(FILE *f, const bench_session_t *S);
 
 /* ---- bus.c ---- */
-bench_bus_t ses_bus(ses_t *S);
-int ses_link_set(int fd, const char *ifname, int up);
+bench_bus_t bench_session_bus(bench_session_t *S);
+int bench_session_link_set(int fd, const char *ifname, int up);
 
 /* ---- controller.c ---- */
-pid_t ses_controller_spawn(ses_t *S);
-void ses_controller_restart(ses_t *S);
-void ses_controller_serve(ses_t *S, int fd);
-int ses_controller_reap(pid_t pid, int *status);
-int ses_controller_check(ses_t *S);
-void ses_inproc_cycle(ses_t *S, int silenced);
-void ses_ctl_power(ses_t *S);
+pid_t bench_session_controller_spawn(bench_session_t *S);
+void bench_session_controller_restart(bench_session_t *S);
+void bench_session_controller_serve(bench_session_t *S, int fd);
+int bench_session_controller_reap(pid_t pid, int *status);
+int bench_session_controller_check(bench_session_t *S);
+void bench_session_inproc_cycle(bench_session_t *S, int silenced);
+void bench_session_ctl_power(bench_session_t *S);
 
 /* ---- timeline.c ---- */
-int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen);
-void ses_tl_after_step(ses_t *S);
-void ses_push_status(ses_t *S, int run_state);
-int ses_msg_find(const char *name);
-int ses_sig_find(int msg, const char *name);
+int bench_session_tl_setup(bench_session_t *S, const char *path, char *err, size_t errlen);
+void bench_session_tl_after_step(bench_session_t *S);
+void bench_session_push_status(bench_session_t *S, int run_state);
+int bench_session_msg_find(const char *name);
+int bench_session_sig_find(int msg, const char *name);
 
 /* ---- devices.c: the supply and the Modbus server ---- */
-void ses_psu_board(ses_t *S);
-void ses_psu_after_step(ses_t *S);
-void ses_psu_act(ses_t *S, int op, double value);
-void ses_mb_apply(ses_t *S, const mbio_cmd_t *c);
-int ses_open_psu(ses_t *S, char *err, size_t errlen);
-void ses_close_psu(ses_t *S);
+void bench_session_psu_board(bench_session_t *S);
+void bench_session_psu_after_step(bench_session_t *S);
+void bench_session_psu_act(bench_session_t *S, int op, double value);
+void bench_session_mb_apply(bench_session_t *S, const bench_mbio_cmd_t *c);
+int bench_session_open_psu(bench_session_t *S, char *err, size_t errlen);
+void bench_session_close_psu(bench_session_t *S);
 
 /* ---- clock.c: what both clocks share ---- */
-void ses_end(ses_t *S, int rc, const char *reason, const char *fmt, ...)
+void bench_session_end(bench_session_t *S, int rc, const char *reason, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-int ses_bus_check(ses_t *S);
-int ses_excused(const ses_t *S);
-void ses_hold(ses_t *S);
-void ses_clock_devices(ses_t *S);
-void ses_clock_progress(ses_t *S);
-int ses_mission_done(const bench_rt_t *rt);
+int bench_session_bus_check(bench_session_t *S);
+int bench_session_excused(const bench_session_t *S);
+void bench_session_hold(bench_session_t *S);
+void bench_session_clock_devices(bench_session_t *S);
+void bench_session_clock_progress(bench_session_t *S);
+int bench_session_mission_done(const bench_rt_t *rt);
 
 #endif

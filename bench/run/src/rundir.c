@@ -17,10 +17,10 @@
 #include "hug/bench_yaml.h"
 #include "run_priv.h"
 
-const char *ses_escape(char *buf, size_t n, const char *s) {
+const char *bench_session_escape(char *buf, size_t n, const char *s) {
   size_t k = 0, left = s ? strlen(s) : 0;
   for (const unsigned char *p = (const unsigned char *)s; p && *p && k + 8 < n;) {
-    size_t u = byaml_utf8_len((const char *)p, left);
+    size_t u = bench_yaml_utf8_len((const char *)p, left);
     if (*p < 0x20 || *p == 0x7f || u == 0) {
       k += (size_t)snprintf(buf + k, n - k, "\\x%02x", *p);
       u = 1;
@@ -39,7 +39,7 @@ const char *ses_escape(char *buf, size_t n, const char *s) {
   return buf;
 }
 
-/* The message of ses_lock_dir() (err may be NULL). */
+/* The message of bench_session_lock_dir() (err may be NULL). */
 static void lock_err(char *err, size_t errlen, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 static void lock_err(char *err, size_t errlen, const char *fmt, ...) {
@@ -50,7 +50,7 @@ static void lock_err(char *err, size_t errlen, const char *fmt, ...) {
   va_end(ap);
 }
 
-int ses_lock_dir(const char *dir, char *err, size_t errlen) {
+int bench_session_lock_dir(const char *dir, char *err, size_t errlen) {
   char path[4200];
   int w = snprintf(path, sizeof path, "%s/" SES_LOCK_FILE, dir);
   if (w < 0 || (size_t)w >= sizeof path) {
@@ -141,11 +141,11 @@ static int copy_file(const char *from, const char *dir, const char *name) {
 
 /* The scenario file as copied into the run directory, and its hash (0: it
  * cannot be read back). */
-static unsigned long long copy_scenario(ses_t *S) {
-  const ses_opts_t *o = S->o;
+static unsigned long long copy_scenario(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   unsigned long long scn_hash = 0;
   if (copy_file(o->scn_path, o->out, "scenario.yaml") != 0)
-    ses_log(S, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
+    bench_session_log(S, "hugbench: warning: %s/scenario.yaml cannot be written\n", o->out);
   char p[4200];
   int w = snprintf(p, sizeof p, "%s/scenario.yaml", o->out);
   FILE *sf = w > 0 && (size_t)w < sizeof p ? bench_input_fopen(p, 0, NULL, NULL, 0) : NULL;
@@ -159,42 +159,42 @@ static unsigned long long copy_scenario(ses_t *S) {
 
 /* Before the controller starts: the copies, and run.json as incomplete (a
  * run that dies leaves it so). */
-void ses_record_start(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_record_start(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   unsigned long long scn_hash = o->scn_path ? copy_scenario(S) : 0;
   if (copy_file(o->vehicle, o->out, "vehicle.yaml") != 0)
-    ses_log(S, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
+    bench_session_log(S, "hugbench: warning: %s/vehicle.yaml cannot be written\n", o->out);
   if (o->water_path && copy_file(o->water_path, o->out, "water.csv") != 0)
-    ses_log(S, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
-  S->ri = (record_info_t){.water_path = o->water_path,
-                          .surface_density = S->v.model.env.density,
-                          .dir = o->out,
-                          .clock = o->lockstep ? "lockstep" : "realtime",
-                          .trace_clock = ses_trace_sim(o) ? "sim" : "wall",
-                          .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
-                          .scenario_id = o->scenario_id,
-                          .scenario_title = o->scenario_title,
-                          .seed = o->seed,
-                          .vehicle = &S->v.info,
-                          .step = o->step,
-                          .duration = o->duration,
-                          .scn = o->scn,
-                          .scn_path = o->scn_path,
-                          .command = o->command,
-                          .sets = o->sets,
-                          .n_sets = o->n_sets,
-                          .scn_hash = scn_hash,
-                          .start_utc = (long long)time(NULL),
-                          .rt_limits = o->lockstep ? NULL : &o->rt_limits,
-                          .control_period = S->rt.cfg.control_period};
-  if (record_run_json(&S->ri, NULL, NULL, 0) != 0)
-    ses_log(S, "hugbench: warning: %s/run.json cannot be written\n", o->out);
+    bench_session_log(S, "hugbench: warning: %s/water.csv cannot be written\n", o->out);
+  S->ri = (bench_record_info_t){.water_path = o->water_path,
+                                .surface_density = S->v.model.env.density,
+                                .dir = o->out,
+                                .clock = o->lockstep ? "lockstep" : "realtime",
+                                .trace_clock = bench_session_trace_sim(o) ? "sim" : "wall",
+                                .ifname = o->bus == SES_BUS_MEMORY ? "in-process" : o->ifname,
+                                .scenario_id = o->scenario_id,
+                                .scenario_title = o->scenario_title,
+                                .seed = o->seed,
+                                .vehicle = &S->v.info,
+                                .step = o->step,
+                                .duration = o->duration,
+                                .scn = o->scn,
+                                .scn_path = o->scn_path,
+                                .command = o->command,
+                                .sets = o->sets,
+                                .n_sets = o->n_sets,
+                                .scn_hash = scn_hash,
+                                .start_utc = (long long)time(NULL),
+                                .rt_limits = o->lockstep ? NULL : &o->rt_limits,
+                                .control_period = S->rt.cfg.control_period};
+  if (bench_record_run_json(&S->ri, NULL, NULL, 0) != 0)
+    bench_session_log(S, "hugbench: warning: %s/run.json cannot be written\n", o->out);
 }
 
 /* After the run (the writer stopped): the verdict, run.json complete (or
  * not: stopped, or write errors) and verdicts.json. */
-void ses_record_end(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_record_end(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   const bench_writer_t *w = &S->w;
   int run_ok = S->rc == 0 && w->sum.write_errors == 0 && !ses_stopping(S);
   if (w->sum.write_errors) { /* the run went on; the record stops where the writes failed */
@@ -202,7 +202,7 @@ void ses_record_end(ses_t *S) {
              "%s: writing failed at %.3f s of simulated time (%s); %ld write(s) failed in all",
              w->error_file, w->error_t, w->error_text, w->sum.write_errors);
     S->ri.record_error = S->rec_err;
-    ses_log(S, "hugbench: %s/%s\n", o->out, S->rec_err);
+    bench_session_log(S, "hugbench: %s/%s\n", o->out, S->rec_err);
     S->rec_failed = 1;
   }
   if (o->bus == SES_BUS_SOCKETCAN) {
@@ -228,10 +228,11 @@ void ses_record_end(ses_t *S) {
   for (unsigned i = 0; o->scn && i < o->scn->n_checks; i++)
     not_eval += !S->eval.v[i].evaluated;
   S->verdict = !run_ok || not_eval ? 2 : S->failed ? 1 : 0;
-  if (record_run_json(&S->ri, &S->rt, &S->lat, !ses_stopping(S) && w->sum.write_errors == 0) != 0 ||
-      (o->scn ? record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
-              : record_verdicts_none(&S->ri, run_ok)) != 0) {
-    ses_log(S, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
+  if (bench_record_run_json(&S->ri, &S->rt, &S->lat,
+                            !ses_stopping(S) && w->sum.write_errors == 0) != 0 ||
+      (o->scn ? bench_record_verdicts(&S->ri, o->scn, S->eval.v, S->verdict)
+              : bench_record_verdicts_none(&S->ri, run_ok)) != 0) {
+    bench_session_log(S, "hugbench: %s/run.json or verdicts.json cannot be written\n", o->out);
     S->rec_failed = 1;
   }
 }

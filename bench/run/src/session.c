@@ -1,5 +1,5 @@
 /* One bench run (hug/bench_session.h) as a sequence of stages on one run
- * object (ses_t, run_priv.h): set up, open, start the controller, run the
+ * object (bench_session_t, run_priv.h): set up, open, start the controller, run the
  * clock, stop, record, summarise.  The object is allocated here once and
  * freed here on every path; the stages live in the files run_priv.h
  * names.  Nothing here is process-wide: the stop token, the streams and
@@ -12,7 +12,7 @@
 
 #include "run_priv.h"
 
-const char *ses_strerror(int status) {
+const char *bench_session_strerror(int status) {
   switch (status) {
   case SES_OK:
     return "ok";
@@ -45,7 +45,7 @@ const char *ses_strerror(int status) {
   }
 }
 
-void ses_log(const ses_t *S, const char *fmt, ...) {
+void bench_session_log(const bench_session_t *S, const char *fmt, ...) {
   FILE *f = S->o->log;
   if (!f) return;
   va_list ap;
@@ -54,7 +54,7 @@ void ses_log(const ses_t *S, const char *fmt, ...) {
   va_end(ap);
 }
 
-int ses_fail(ses_t *S, int code, const char *fmt, ...) {
+int bench_session_fail(bench_session_t *S, int code, const char *fmt, ...) {
   if (S->err[0]) return code;
   va_list ap;
   va_start(ap, fmt);
@@ -64,7 +64,7 @@ int ses_fail(ses_t *S, int code, const char *fmt, ...) {
 }
 
 /* The run object and the storage it allocated (free(NULL) is nothing). */
-static void ses_free(ses_t *S) {
+static void ses_free(bench_session_t *S) {
   if (S->lock_fd >= 0) close(S->lock_fd);
   free(S->snaps_buf);
   free(S->frames_buf);
@@ -77,13 +77,14 @@ static void ses_free(ses_t *S) {
 }
 
 /* What the run returns: *res, and the status. */
-static int ses_result(ses_t *S) {
+static int ses_result(bench_session_t *S) {
   if (S->rc) return S->rc;
   if (ses_stopping(S)) return SES_EINTR;
   if (S->rec_failed)
-    return ses_fail(S, SES_ERECORD, "%s: the record could not be written in full", S->o->out);
-  if (S->o->until_done && !ses_mission_done(&S->rt))
-    return ses_fail(S, SES_ENOTDONE, "the controller did not report its mission done");
+    return bench_session_fail(S, SES_ERECORD, "%s: the record could not be written in full",
+                              S->o->out);
+  if (S->o->until_done && !bench_session_mission_done(&S->rt))
+    return bench_session_fail(S, SES_ENOTDONE, "the controller did not report its mission done");
   return SES_OK;
 }
 
@@ -92,11 +93,11 @@ static void give_err(const char *msg, char *err, size_t errlen) {
   if (err && errlen) snprintf(err, errlen, "%s", msg);
 }
 
-static int session(const ses_opts_t *o, ses_result_t *res, int validate_only, char *err,
-                   size_t errlen) {
+static int session(const bench_session_opts_t *o, bench_session_result_t *res, int validate_only,
+                   char *err, size_t errlen) {
   if (res) memset(res, 0, sizeof *res);
   give_err("", err, errlen);
-  ses_t *S = calloc(1, sizeof *S); /* large: the core, the bus queues, the controller */
+  bench_session_t *S = calloc(1, sizeof *S); /* large: the core, the bus queues, the controller */
   if (!S) {
     give_err("out of memory", err, errlen);
     if (res) res->status = SES_ENOMEM;
@@ -109,31 +110,32 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only, ch
   S->link_is_up = 1;
   S->mem.link_up = 1;
 
-  int rc = ses_setup(S); /* vehicle and model, controller configuration, loop core, timeline */
+  int rc =
+      bench_session_setup(S); /* vehicle and model, controller configuration, loop core, timeline */
   if (!validate_only && rc == SES_OK)
-    rc = ses_open(S); /* rings, run directory, bus, supply, writer */
+    rc = bench_session_open(S); /* rings, run directory, bus, supply, writer */
   if (validate_only || rc != SES_OK) {
     give_err(S->err, err, errlen);
     if (res) res->status = rc;
     ses_free(S);
     return rc;
   }
-  ses_open_modbus(S);
-  ses_open_feed(S);
-  ses_record_start(S);     /* copies; run.json as incomplete */
-  ses_start_controller(S); /* once the bus is open */
+  bench_session_open_modbus(S);
+  bench_session_open_feed(S);
+  bench_session_record_start(S);     /* copies; run.json as incomplete */
+  bench_session_start_controller(S); /* once the bus is open */
 
-  bench_latency_reset(&S->lat);
+  bench_rt_latency_reset(&S->lat);
   uint64_t loop_t0 = mono_ns();
   if (o->lockstep)
-    ses_loop_lockstep(S);
+    bench_session_loop_lockstep(S);
   else
-    ses_loop_realtime(S);
+    bench_session_loop_realtime(S);
   S->ri.loop_wall_s = (double)(mono_ns() - loop_t0) * 1e-9;
 
-  ses_stop(S);
-  ses_record_end(S); /* run.json, verdicts.json */
-  ses_summary(S);
+  bench_session_stop(S);
+  bench_session_record_end(S); /* run.json, verdicts.json */
+  bench_session_summary(S);
   rc = ses_result(S);
   if (res) {
     res->status = rc;
@@ -147,10 +149,11 @@ static int session(const ses_opts_t *o, ses_result_t *res, int validate_only, ch
   return rc;
 }
 
-int ses_run(const ses_opts_t *o, ses_result_t *res, char *err, size_t errlen) {
+int bench_session_run(const bench_session_opts_t *o, bench_session_result_t *res, char *err,
+                      size_t errlen) {
   return session(o, res, 0, err, errlen);
 }
 
-int ses_validate(const ses_opts_t *o, char *err, size_t errlen) {
+int bench_session_validate(const bench_session_opts_t *o, char *err, size_t errlen) {
   return session(o, NULL, 1, err, errlen);
 }

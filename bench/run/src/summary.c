@@ -9,7 +9,8 @@
 
 /* " (exit N)": the caller's number for the outcome status (signal sig), or
  * nothing when the caller gives none (o->code). */
-static const char *outcome_code(const ses_t *S, int status, int sig, char *buf, size_t n) {
+static const char *outcome_code(const bench_session_t *S, int status, int sig, char *buf,
+                                size_t n) {
   if (!S->o->code) return "";
   snprintf(buf, n, " (exit %d)", S->o->code(status, sig));
   return buf;
@@ -17,23 +18,25 @@ static const char *outcome_code(const ses_t *S, int status, int sig, char *buf, 
 
 /* The run and the vehicle's motion: what was run, how far and deep it went,
  * the energy, the controller's last state. */
-static void summary_motion(FILE *f, const ses_t *S) {
-  const ses_opts_t *o = S->o;
+static void summary_motion(FILE *f, const bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   const bench_rt_t *rt = &S->rt;
   const bench_summary_t *m = &S->w.sum;
   char e1[4 * SCN_TEXT_MAX + 8], e2[2048], code[32];
-  const char *vehicle_name = ses_escape(e1, sizeof e1, S->v.info.name);
+  const char *vehicle_name = bench_session_escape(e1, sizeof e1, S->v.info.name);
   fprintf(f, "hugbench %s: %s, %s clock, step %.4g s, seed %llu, %s %s\n", o->scn ? "test" : "run",
           vehicle_name, o->lockstep ? "lockstep" : "realtime", o->step, o->seed,
           o->bus == SES_BUS_MEMORY ? "bus" : "interface",
           o->bus == SES_BUS_MEMORY ? "in-process (lockstep)" : o->ifname);
   if (o->scn)
     fprintf(f, "  scenario           %s: %s\n", o->scn->id,
-            ses_escape(e2, sizeof e2, o->scn->title));
-  if (o->command) fprintf(f, "  reproduce          %s\n", ses_escape(e2, sizeof e2, o->command));
+            bench_session_escape(e2, sizeof e2, o->scn->title));
+  if (o->command)
+    fprintf(f, "  reproduce          %s\n", bench_session_escape(e2, sizeof e2, o->command));
   if (S->ended)
     fprintf(f, "  %-18s error%s: %s\n", S->not_rt ? "RUN NOT REAL TIME" : "RUN ENDED",
-            outcome_code(S, S->rc, 0, code, sizeof code), ses_escape(e2, sizeof e2, S->end_msg));
+            outcome_code(S, S->rc, 0, code, sizeof code),
+            bench_session_escape(e2, sizeof e2, S->end_msg));
   if (ses_stopping(S)) {
     int sig = ses_stop_signal(S);
     fprintf(f, "  %-18s by %s at %.1f s of %.1f s: the run was cut short%s\n", "INTERRUPTED",
@@ -72,12 +75,12 @@ static void summary_motion(FILE *f, const ses_t *S) {
 
 /* The links: Modbus, the operator's pauses, the watchdog, CAN, what was
  * injected. */
-static void summary_links(FILE *f, const ses_t *S) {
+static void summary_links(FILE *f, const bench_session_t *S) {
   const bench_rt_t *rt = &S->rt;
   const canio_rx_stats_t *rs = &rt->rx.stats;
   const canio_sock_stats_t *ss = &S->ss;
   if (S->mb) {
-    const mbio_stats_t *ms = &S->mb_stats;
+    const bench_mbio_stats_t *ms = &S->mb_stats;
     fprintf(f,
             "  Modbus             %llu client(s) (%llu refused), %llu requests, %llu replies, "
             "%llu writes; exceptions: function %llu, address %llu, value %llu; malformed %llu, "
@@ -108,7 +111,7 @@ static void summary_links(FILE *f, const ses_t *S) {
           rs->ext, rs->error_frames, rs->bad_crc, rs->counter_stuck, rs->out_of_range,
           (unsigned long long)rt->counters.tx_errors, (unsigned long long)ss->tx_dropped,
           (unsigned long long)ss->rx_overflow_drops, (unsigned long long)ss->netdown);
-  ses_canctl_summary(f, S);
+  bench_session_canctl_summary(f, S);
   if (rt->counters.foreign_frames) {
     int k = canio_find(rt->foreign_id);
     fprintf(f,
@@ -129,23 +132,23 @@ static void summary_links(FILE *f, const ses_t *S) {
 }
 
 /* The power supply, the controller, the wake latency (real time). */
-static void summary_power(FILE *f, const ses_t *S) {
-  const ses_opts_t *o = S->o;
-  const bench_latency_t *lat = &S->lat;
+static void summary_power(FILE *f, const bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
+  const bench_rt_latency_t *lat = &S->lat;
   char e[1024];
   if (S->psu.psu.desc.name[0]) {
-    const mbio_psu_counters_t *pc = &S->psu.psu.count;
+    const bench_psu_counters_t *pc = &S->psu.psu.count;
     fprintf(f,
             "  power supply       %s: %llu requests (%lu failed: %lu timeouts, %lu exceptions, "
             "%lu link errors; %lu reconnects); readings skipped %llu, requests dropped %llu; "
             "board power lost %u time(s), controller booted again %u time(s)\n",
-            ses_escape(e, sizeof e, S->psu.psu.desc.name), (unsigned long long)S->psu.served,
-            pc->failures, pc->timeouts, pc->exceptions, pc->link_errors, pc->reconnects,
-            (unsigned long long)S->psu_skipped, (unsigned long long)S->psu_dropped, S->board_offs,
-            S->ctl_boots);
+            bench_session_escape(e, sizeof e, S->psu.psu.desc.name),
+            (unsigned long long)S->psu.served, pc->failures, pc->timeouts, pc->exceptions,
+            pc->link_errors, pc->reconnects, (unsigned long long)S->psu_skipped,
+            (unsigned long long)S->psu_dropped, S->board_offs, S->ctl_boots);
     if (S->psu_errors)
       fprintf(f, "  power supply       last error: %s\n",
-              ses_escape(e, sizeof e, mbio_psu_last_error(&S->psu.psu)));
+              bench_session_escape(e, sizeof e, bench_psu_last_error(&S->psu.psu)));
   }
   if (S->ctl_boots && !S->psu.psu.desc.name[0])
     fprintf(f, "  controller         started afresh %u time(s) after a crash\n", S->ctl_boots);
@@ -163,8 +166,8 @@ static void summary_power(FILE *f, const ses_t *S) {
     fprintf(f,
             "  wake latency       min %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us, avg %.1f "
             "us over %llu wake-ups; overruns %llu\n",
-            (double)lat->min_ns / 1e3, (double)bench_latency_quantile(lat, 0.5) / 1e3,
-            (double)bench_latency_quantile(lat, 0.99) / 1e3, (double)lat->max_ns / 1e3,
+            (double)lat->min_ns / 1e3, (double)bench_rt_latency_quantile(lat, 0.5) / 1e3,
+            (double)bench_rt_latency_quantile(lat, 0.99) / 1e3, (double)lat->max_ns / 1e3,
             (double)lat->sum_ns / (double)lat->count / 1e3, (unsigned long long)lat->count,
             (unsigned long long)lat->overruns);
     fprintf(
@@ -177,8 +180,8 @@ static void summary_power(FILE *f, const ses_t *S) {
 }
 
 /* The record and the checks. */
-static void summary_record(FILE *f, const ses_t *S) {
-  const ses_opts_t *o = S->o;
+static void summary_record(FILE *f, const bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   const bench_rt_t *rt = &S->rt;
   const bench_writer_t *w = &S->w;
   const bench_summary_t *m = &w->sum;
@@ -196,7 +199,7 @@ static void summary_record(FILE *f, const ses_t *S) {
             (unsigned long long)rt->counters.frames_dropped);
   if (o->scn) {
     size_t ns;
-    const scn_signal_t *sig = scn_signals(&ns);
+    const scn_signal_t *sig = bench_scenario_signals(&ns);
     for (unsigned i = 0; i < o->scn->n_checks; i++) {
       const scn_check_t *c = &o->scn->checks[i];
       const scn_verdict_t *v = &S->eval.v[i];
@@ -214,7 +217,7 @@ static void summary_record(FILE *f, const ses_t *S) {
   }
 }
 
-static void print_summary(FILE *f, const ses_t *S) {
+static void print_summary(FILE *f, const bench_session_t *S) {
   summary_motion(f, S);
   summary_links(f, S);
   summary_power(f, S);
@@ -223,13 +226,13 @@ static void print_summary(FILE *f, const ses_t *S) {
 
 /* summary.txt in the run directory; the console (o->console, if any), with
  * how the controller process ended. */
-void ses_summary(ses_t *S) {
-  const ses_opts_t *o = S->o;
+void bench_session_summary(bench_session_t *S) {
+  const bench_session_opts_t *o = S->o;
   char path[1024], tmp[1100];
   int np = snprintf(path, sizeof path, "%s/summary.txt", o->out);
   int nt = snprintf(tmp, sizeof tmp, "%s/summary.txt.tmp", o->out);
   if (np < 0 || (size_t)np >= sizeof path || nt < 0 || (size_t)nt >= sizeof tmp) {
-    ses_log(S, "hugbench: %s: the path of summary.txt is too long\n", o->out);
+    bench_session_log(S, "hugbench: %s: the path of summary.txt is too long\n", o->out);
     S->rec_failed = 1;
   } else { /* through a temporary file renamed over it, never through a link */
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
@@ -241,7 +244,7 @@ void ses_summary(ses_t *S) {
     if (!bad && rename(tmp, path) != 0) bad = 1;
     if (bad) {
       if (fd >= 0) (void)unlink(tmp);
-      ses_log(S, "hugbench: %s cannot be written\n", path);
+      bench_session_log(S, "hugbench: %s cannot be written\n", path);
       S->rec_failed = 1;
     }
   }

@@ -29,13 +29,13 @@ static const struct {
 #include "hug/bench_scenario_faults.def"
 };
 
-int ses_msg_find(const char *name) {
+int bench_session_msg_find(const char *name) {
   for (int i = 0; i < CANIO_MSG_COUNT; i++)
     if (!strcmp(canio_messages[i].name, name)) return i;
   return -1;
 }
 
-int ses_sig_find(int msg, const char *name) {
+int bench_session_sig_find(int msg, const char *name) {
   const canio_message_t *m = &canio_messages[msg];
   for (int i = 0; i < m->n_signals; i++)
     if (!strcmp(m->signals[i].name, name)) return i;
@@ -64,10 +64,10 @@ static double fault_param(const scn_event_t *ev, const char *fault, const char *
 
 /* Prepares the timeline: the bench faults of every fault_on (inactive until
  * it fires), mission frames, parameter ranges.  Nothing real-time here. */
-int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
+int bench_session_tl_setup(bench_session_t *S, const char *path, char *err, size_t errlen) {
   const scn_scenario_t *s = S->o->scn;
   size_t nf;
-  const char *const *fnames = scn_faults(&nf);
+  const char *const *fnames = bench_scenario_faults(&nf);
   for (unsigned i = 0; i < s->n_events; i++) {
     const scn_event_t *ev = &s->events[i];
     tl_item_t *it = &S->tl[i];
@@ -87,8 +87,8 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
         bench_fault_t f;
         memset(&f, 0, sizeof f);
         f.kind = k_sets[k].kind;
-        f.msg = k_sets[k].msg ? ses_msg_find(k_sets[k].msg) : -1;
-        f.sig = k_sets[k].sig ? ses_sig_find(f.msg, k_sets[k].sig) : -1;
+        f.msg = k_sets[k].msg ? bench_session_msg_find(k_sets[k].msg) : -1;
+        f.sig = k_sets[k].sig ? bench_session_sig_find(f.msg, k_sets[k].sig) : -1;
         f.start = 1e30; /* set when the event fires */
         f.end = 2e30;
         snprintf(f.label, sizeof f.label, "%s", fname);
@@ -97,7 +97,7 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
           double axis = fault_param(ev, fname, "axis");
           if (axis != 0 && axis != 1 && axis != 2)
             return TL_ERR("%s: timeline[%u].params.axis: 0 (p), 1 (q) or 2 (r)", path, i);
-          f.sig = ses_sig_find(f.msg, axis == 0 ? "P" : axis == 1 ? "Q" : "R");
+          f.sig = bench_session_sig_find(f.msg, axis == 0 ? "P" : axis == 1 ? "Q" : "R");
           f.value = fault_param(ev, fname, "bias_deg_s");
           if (!(fabs(f.value) <= 100))
             return TL_ERR("%s: timeline[%u].params.bias_deg_s: within +/-100 deg/s", path, i);
@@ -154,7 +154,7 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
       if (S->o->ctrl == SES_CTRL_NONE)
         return TL_ERR("%s: timeline[%u]: a mission command needs a controller", path, i);
       char why[200];
-      if (scn_mission_parse(ev->command, it->mission, why, sizeof why) != 0)
+      if (bench_scenario_mission_parse(ev->command, it->mission, why, sizeof why) != 0)
         return TL_ERR("%s: timeline[%u].command: %s", path, i, why);
     }
   }
@@ -162,7 +162,7 @@ int ses_tl_setup(ses_t *S, const char *path, char *err, size_t errlen) {
 }
 
 /* Applies a `set` (real-time safe). */
-static void tl_set(ses_t *S, const scn_event_t *ev) {
+static void tl_set(bench_session_t *S, const scn_event_t *ev) {
   bench_rt_t *rt = &S->rt;
   plant_env_t env = rt->base_env;
   for (unsigned p = 0; p < ev->n_params; p++) {
@@ -196,16 +196,16 @@ static void tl_set(ses_t *S, const scn_event_t *ev) {
   bench_rt_set_env(rt, &env);
 }
 
-static void tl_fire_psu(ses_t *S, unsigned i) {
+static void tl_fire_psu(bench_session_t *S, unsigned i) {
   const scn_event_t *ev = &S->o->scn->events[i];
   tl_item_t *it = &S->tl[i];
   double now = S->rt.state.t, d = param(ev, "duration", 0.0);
   switch (ev->action) {
   case SCN_ACT_POWER_ON:
-    ses_psu_act(S, PSU_OP_OUTPUT, 1.0);
+    bench_session_psu_act(S, PSU_OP_OUTPUT, 1.0);
     break;
   case SCN_ACT_POWER_OFF:
-    ses_psu_act(S, PSU_OP_OUTPUT, 0.0);
+    bench_session_psu_act(S, PSU_OP_OUTPUT, 0.0);
     if (d > 0.0) { /* a power cycle */
       it->restore_at = now + d;
       it->restore_op = PSU_OP_OUTPUT;
@@ -214,13 +214,13 @@ static void tl_fire_psu(ses_t *S, unsigned i) {
     break;
   case SCN_ACT_SET_VOLTAGE:
     S->psu_vset = param(ev, "volts", S->psu_vset);
-    ses_psu_act(S, PSU_OP_VOLTAGE, S->psu_vset);
+    bench_session_psu_act(S, PSU_OP_VOLTAGE, S->psu_vset);
     break;
   case SCN_ACT_SET_CURRENT_LIMIT:
-    ses_psu_act(S, PSU_OP_CURRENT_LIMIT, param(ev, "amps", 0.0));
+    bench_session_psu_act(S, PSU_OP_CURRENT_LIMIT, param(ev, "amps", 0.0));
     break;
   case SCN_ACT_BROWNOUT:
-    ses_psu_act(S, PSU_OP_VOLTAGE, param(ev, "volts", 0.0));
+    bench_session_psu_act(S, PSU_OP_VOLTAGE, param(ev, "volts", 0.0));
     it->restore_at = now + d;
     it->restore_op = PSU_OP_VOLTAGE;
     it->restore_value = NAN;
@@ -230,7 +230,7 @@ static void tl_fire_psu(ses_t *S, unsigned i) {
   }
 }
 
-static void tl_fire(ses_t *S, unsigned i) {
+static void tl_fire(bench_session_t *S, unsigned i) {
   const scn_event_t *ev = &S->o->scn->events[i];
   tl_item_t *it = &S->tl[i];
   bench_rt_t *rt = &S->rt;
@@ -266,29 +266,29 @@ static void tl_fire(ses_t *S, unsigned i) {
   }
 }
 
-void ses_push_status(ses_t *S, int run_state) {
+void bench_session_push_status(bench_session_t *S, int run_state) {
   if (!S->live.started) return;
-  live_status_t st;
-  live_status_fill(&st, &S->rt, S->o->lockstep ? NULL : &S->lat, run_state);
+  bench_live_status_t st;
+  bench_live_status_fill(&st, &S->rt, S->o->lockstep ? NULL : &S->lat, run_state);
   if (bench_ring_push(&S->feed_status, &st) != 0) S->rt.feed_dropped++;
 }
 
 /* After every step (real-time safe): the live status every 0.5 s of
  * simulated time; the timeline's time and condition triggers. */
-void ses_tl_after_step(ses_t *S) {
+void bench_session_tl_after_step(bench_session_t *S) {
   const scn_scenario_t *s = S->o->scn;
   bench_rt_t *rt = &S->rt;
   if (S->mb) {
-    mbio_cmd_t c;
+    bench_mbio_cmd_t c;
     while (bench_ring_pop(&S->mb_cmds, &c))
-      ses_mb_apply(S, &c);
+      bench_session_mb_apply(S, &c);
   }
   if (S->live.started && rt->state.t >= S->next_status - 1e-9) {
     S->next_status += 0.5;
-    ses_push_status(S, 1);
+    bench_session_push_status(S, 1);
   }
   if (!s) return;
-  if (S->psu_on) ses_psu_after_step(S);
+  if (S->psu_on) bench_session_psu_after_step(S);
   for (unsigned i = 0; i < s->n_events; i++)
     if (s->events[i].has_at && !S->tl[i].done && rt->state.t >= s->events[i].at - 1e-9)
       tl_fire(S, i);

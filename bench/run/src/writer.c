@@ -33,12 +33,12 @@ static const char TELEMETRY_NAMES[] =
 
 static void write_snapshot(bench_writer_t *w, const bench_snapshot_t *s) {
   double v[BENCH_N_SIGNALS];
-  bench_snapshot_values(s, v);
+  bench_eval_snapshot_values(s, v);
   char line[2048];
   size_t n = 0;
   for (int i = 0; i < BENCH_N_SIGNALS && n < sizeof line; i++)
     n += (size_t)snprintf(line + n, sizeof line - n, "%s%.*f", i ? "," : "",
-                          bench_signal_precision(i), v[i]);
+                          bench_rt_signal_precision(i), v[i]);
   w->last_t = s->t;
   errno = 0;
   int rc = n < sizeof line - 1 ? fprintf(w->telemetry, "%s\n", line) : -1;
@@ -104,8 +104,8 @@ static int drain(bench_writer_t *w) {
     snprintf(name, sizeof name, "%s", label);
     bench_writer_event_text(w, &e, text, sizeof text);
     note_error(w,
-               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s,%s\n", e.t, bench_event_name(e.kind), e.a,
-                       e.b, name, text),
+               fprintf(w->events_csv, "%.3f,%s,%d,%d,%s,%s\n", e.t, bench_rt_event_name(e.kind),
+                       e.a, e.b, name, text),
                "events.csv");
     w->sum.events++;
     n++;
@@ -130,16 +130,16 @@ const char *bench_writer_event_label(bench_writer_t *w, const bench_event_t *e) 
     if (w->scn && e->a >= 0 && (unsigned)e->a < w->scn->n_events) {
       const scn_event_t *ev = &w->scn->events[e->a];
       size_t nf;
-      const char *const *fn = scn_faults(&nf);
+      const char *const *fn = bench_scenario_faults(&nf);
       name = (ev->action == SCN_ACT_FAULT_ON || ev->action == SCN_ACT_FAULT_OFF) &&
                      ev->fault >= 0 && (size_t)ev->fault < nf
                  ? fn[ev->fault]
-                 : scn_action_name(ev->action);
+                 : bench_scenario_action_name(ev->action);
     }
     break;
   case BENCH_EV_PSU:
   case BENCH_EV_PSU_ERROR:
-    name = mbio_psu_op_name(e->a);
+    name = bench_psu_desc_op_name(e->a);
     break;
   case BENCH_EV_CYCLE_LATE: { /* "missing MS_CMD RUDDER_CMD" */
     size_t len = (size_t)snprintf(w->label, sizeof w->label, "missing");
@@ -205,9 +205,10 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
                          : "not evaluated");
     break;
   case BENCH_EV_TIMELINE: { /* "timeline event 0: set current_scale=1.5" */
-    size_t k = (size_t)snprintf(buf, n, "timeline event %d: %s%s%s", e->a, scn_action_name(e->b),
-                                strcmp(label, scn_action_name(e->b)) ? " " : "",
-                                strcmp(label, scn_action_name(e->b)) ? label : "");
+    size_t k = (size_t)snprintf(buf, n, "timeline event %d: %s%s%s", e->a,
+                                bench_scenario_action_name(e->b),
+                                strcmp(label, bench_scenario_action_name(e->b)) ? " " : "",
+                                strcmp(label, bench_scenario_action_name(e->b)) ? label : "");
     const scn_event_t *ev =
         w->scn && e->a >= 0 && (unsigned)e->a < w->scn->n_events ? &w->scn->events[e->a] : NULL;
     for (unsigned p = 0; ev && p < ev->n_params && k < n; p++)
@@ -223,7 +224,7 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     break;
   case BENCH_EV_OPERATOR: {
     char d[96];
-    mbio_describe_write(e->a, (uint16_t)e->b, d, sizeof d);
+    bench_mbio_describe_write(e->a, (uint16_t)e->b, d, sizeof d);
     snprintf(buf, n, "operator (Modbus) wrote %s", d);
     break;
   }
@@ -239,7 +240,7 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
                e->a == MBIO_PSU_OP_VOLTAGE ? "V" : "A");
     break;
   case BENCH_EV_PSU_ERROR:
-    snprintf(buf, n, "power supply %s failed: %s", label, mbio_psu_strerror(e->b));
+    snprintf(buf, n, "power supply %s failed: %s", label, bench_psu_desc_strerror(e->b));
     break;
   case BENCH_EV_BOARD_OFF:
     snprintf(buf, n, "board under test unpowered (%.3f V)", e->a / 1000.0);
@@ -255,7 +256,8 @@ void bench_writer_event_text(bench_writer_t *w, const bench_event_t *e, char *bu
     break;
   default: /* the table's text (hug/bench_events.def), else the name */
     snprintf(buf, n, "%s",
-             bench_event_text(e->kind) ? bench_event_text(e->kind) : bench_event_name(e->kind));
+             bench_rt_event_text(e->kind) ? bench_rt_event_text(e->kind)
+                                          : bench_rt_event_name(e->kind));
     break;
   }
   /* the record's CSV splits at commas and ends rows at newlines */

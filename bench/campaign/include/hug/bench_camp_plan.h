@@ -46,59 +46,63 @@ enum {
 #define CAMP_RUN_MARKER ".hugbench-run"
 
 /* "hugbench VERSION (GIT REVISION)": the program the plan records. Static. */
-const char *camp_version(void);
+const char *bench_campaign_version(void);
 
 /* snprintf into buf that fails instead of cutting: 0, or -1 with errno
  * ENAMETOOLONG (buf then holds "", never a cut path). */
-int camp_path(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int bench_campaign_path(char *buf, size_t n, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 
 /* Writes the len bytes at data as dir/name: a temporary file beside it
  * (O_EXCL, mode 0644), then a rename over the name.  0, or -1 with errno
  * (the temporary file removed). */
-int camp_write_file(const char *dir, const char *name, const void *data, size_t len);
+int bench_campaign_write_file(const char *dir, const char *name, const void *data, size_t len);
 
 /* Writes dir/campaign.plan for campaign c (c->file as given, relative to
  * the working directory, which is recorded; c->baseline), its runs run by
  * runner: with the hash of every input (the campaign file, each scenario
  * file, the vehicle, water profile and supply description each scenario
  * uses, water profiles a grid sets, every file of the baseline's stored
- * runs) and camp_version().  CAMP_PLAN_OK, _EIO or _EINPUT (an input that
+ * runs) and bench_campaign_version().  CAMP_PLAN_OK, _EIO or _EINPUT (an input that
  * cannot be read). */
-int camp_plan_write(const char *dir, const camp_t *c, const char *runner, char *err, size_t errlen);
+int bench_campaign_plan_write(const char *dir, const bench_campaign_t *c, const char *runner,
+                              char *err, size_t errlen);
 
 /* Reads dir/campaign.plan (dir absolute), goes to its working directory,
  * checks that this is the hugbench that planned it and that no input
  * changed (every one that did is named in err), and loads the campaign
  * into *c (with its baseline).  runner (rlen bytes) gets the plan's
  * runner ("" when it has none).  CAMP_PLAN_OK, _EINPUT or _ECHANGED (*c
- * then empty, safe to camp_free()). */
-int camp_plan_open(const char *dir, camp_t *c, char *runner, size_t rlen, char *err, size_t errlen);
+ * then empty, safe to bench_campaign_free()). */
+int bench_campaign_plan_open(const char *dir, bench_campaign_t *c, char *runner, size_t rlen,
+                             char *err, size_t errlen);
 
 /* dir/todo: the n run indices todo[], one a line. */
-int camp_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err, size_t errlen);
+int bench_campaign_todo_write(const char *dir, const unsigned *todo, unsigned n, char *err,
+                              size_t errlen);
 /* Reads dir/todo into *todo (malloc'd, c->n_runs entries at most; the
  * caller frees it), *n the count.  CAMP_PLAN_OK, or _EINPUT (missing, not
  * a list of run indices of c). */
-int camp_todo_read(const char *dir, const camp_t *c, unsigned **todo, unsigned *n, char *err,
-                   size_t errlen);
+int bench_campaign_todo_read(const char *dir, const bench_campaign_t *c, unsigned **todo,
+                             unsigned *n, char *err, size_t errlen);
 
 /* "K/N" (decimal digits only) with 1 <= K <= N <= CAMP_MAX_RUNS into *k,
  * *n: 0, or -1. */
-int camp_shard_parse(const char *s, unsigned *k, unsigned *n);
+int bench_campaign_shard_parse(const char *s, unsigned *k, unsigned *n);
 /* The runs [*lo, *hi) of shard k of n over count runs: the k-th of n
  * contiguous slices (from 1). */
-void camp_shard_range(unsigned k, unsigned n, unsigned count, unsigned *lo, unsigned *hi);
+void bench_campaign_shard_range(unsigned k, unsigned n, unsigned count, unsigned *lo, unsigned *hi);
 
 /* The values a campaign passes to sbatch (NULL: not given). */
 typedef struct {
   const char *partition; /* a partition name, or a comma-separated list: [A-Za-z0-9_.-] */
   const char *time;      /* MINUTES, M:S, H:M:S, D-H, D-H:M, D-H:M:S, UNLIMITED, INFINITE */
   const char *cpus;      /* --cpus-per-task: 1 .. 4096 */
-} camp_slurm_opts_t;
+} bench_campaign_slurm_opts_t;
 
 /* Checks the values of o: CAMP_PLAN_OK, or CAMP_PLAN_EUSAGE with
  * "--partition 'P': ..." in err. */
-int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen);
+int bench_campaign_slurm_check(const bench_campaign_slurm_opts_t *o, char *err, size_t errlen);
 
 /* Writes dir/campaign.sbatch: a job array of k tasks, each running
  * `SELF campaign shard DIR K/k --quiet` for the n runs of dir/todo, from
@@ -112,13 +116,14 @@ int camp_slurm_check(const camp_slurm_opts_t *o, char *err, size_t errlen);
  * _EIO. */
 /* 1 when path can go into an #SBATCH line (no control character, no
  * backslash), else 0; CAMP_SBATCH_PATH_MSG says why not. */
-int camp_sbatch_path_ok(const char *path);
+int bench_campaign_sbatch_path_ok(const char *path);
 #define CAMP_SBATCH_PATH_MSG                                                                       \
   "a path with a control character (a newline, a tab) or a backslash cannot go into an "           \
   "#SBATCH line; nothing was submitted: run the campaign from and into folders without them"
 
-int camp_sbatch_write(const char *dir, const char *cwd, const camp_t *c, const char *self,
-                      unsigned n, unsigned k, const camp_slurm_opts_t *o, char *err, size_t errlen);
+int bench_campaign_sbatch_write(const char *dir, const char *cwd, const bench_campaign_t *c,
+                                const char *self, unsigned n, unsigned k,
+                                const bench_campaign_slurm_opts_t *o, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -152,7 +152,7 @@ double bench_pool_now(void);
 /* In a child: reports progress `at` of `of` (a time, a count) to the pool,
  * as a line "AT OF" with one decimal each (the parent's record keeps that
  * resolution).  child is a const bench_pool_child_t *; the signature is a
- * progress callback's (ses_opts_t.progress).  Async-signal-unsafe
+ * progress callback's (bench_session_opts_t.progress).  Async-signal-unsafe
  * (snprintf); a write to a pool that is gone is ignored. */
 void bench_pool_progress(void *child, double at, double of);
 

@@ -32,8 +32,8 @@ typedef struct {
  * dM/dalpha at alpha = 0 (Munk moment included) is pitch_stiffness
  * (N m/rad per (m/s)^2, < 0 stable).  On success writes the fit into *p and
  * *out and returns 0; returns a PLANT_* error otherwise (*p unchanged). */
-int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t obs[2],
-                    double pitch_stiffness, bench_polar_fit_t *out);
+int bench_calibrate_polar(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t obs[2],
+                          double pitch_stiffness, bench_polar_fit_t *out);
 
 /* Fits cd_axial alone so that the steady glide of obs has the observed
  * horizontal speed (obs->alpha unused): for a vehicle whose lift and
@@ -42,11 +42,11 @@ int bench_fit_polar(plant_params_t *p, const plant_env_t *env, const bench_glide
  * the value in *p.  On success writes cd_axial into *p, the relative
  * residual into *residual (may be NULL) and returns 0; returns a PLANT_*
  * error otherwise (*p unchanged). */
-int bench_fit_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
-                   double *residual);
+int bench_calibrate_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
+                         double *residual);
 
 /* Sets thruster_kt so that level flight at rpm reaches speed (thrust equal
  * to the model's drag at zero angle of attack).  Returns 0 or PLANT_*. */
-int bench_fit_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed);
+int bench_calibrate_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed);
 
 #endif

@@ -5,10 +5,10 @@
  * (hug/bench_psu.h, bench/io) and the simulated supply (fixtures/instruments).
  *
  * Contract
- *  - mbio_psu_load() allocates while it parses and frees all before it
+ *  - bench_psu_desc_load() allocates while it parses and frees all before it
  *    returns; it keeps no state and is thread-safe.  Nothing else here
  *    allocates, blocks or keeps state.
- *  - Errors are negative MBIO_PSU_E* codes (mbio_psu_strerror()), shared
+ *  - Errors are negative MBIO_PSU_E* codes (bench_psu_desc_strerror()), shared
  *    with the client.
  */
 #ifndef HUG_BENCH_PSU_DESC_H
@@ -44,10 +44,10 @@ enum {
 #define MBIO_PSU_TIMEOUT_DEFAULT 0.5    /* s */
 #define MBIO_PSU_MAX_FILE (64u * 1024u) /* the largest description file, bytes */
 
-typedef enum { MBIO_PSU_TCP = 0, MBIO_PSU_RTU } mbio_psu_transport_t;
+typedef enum { MBIO_PSU_TCP = 0, MBIO_PSU_RTU } bench_psu_desc_transport_t;
 
 /* Register tables (Modbus data models). */
-typedef enum { MBIO_PSU_HOLDING = 0, MBIO_PSU_INPUT, MBIO_PSU_COIL } mbio_psu_kind_t;
+typedef enum { MBIO_PSU_HOLDING = 0, MBIO_PSU_INPUT, MBIO_PSU_COIL } bench_psu_desc_kind_t;
 
 /* Register data types.  32-bit types take two consecutive registers. */
 typedef enum {
@@ -56,7 +56,7 @@ typedef enum {
   MBIO_PSU_U32,
   MBIO_PSU_S32,
   MBIO_PSU_F32 /* IEEE 754 single */
-} mbio_psu_type_t;
+} bench_psu_desc_type_t;
 
 /* The functions of a supply, in the order of the file's `functions:`. */
 typedef enum {
@@ -67,25 +67,25 @@ typedef enum {
   MBIO_PSU_CURRENT,       /* measured output current, A (input or holding) */
   MBIO_PSU_POWER,         /* measured output power, W (optional) */
   MBIO_PSU_NFUNC
-} mbio_psu_func_t;
+} bench_psu_desc_func_t;
 
 /* Where one function lives.  value (SI: V, A, W) = raw * scale + offset;
  * raw is the register's integer (or float) value. */
 typedef struct {
   int present; /* 0: the description has no register for it (only POWER) */
-  mbio_psu_kind_t kind;
-  uint16_t address;     /* 0-based protocol (PDU) address */
-  mbio_psu_type_t type; /* MBIO_PSU_U16 for a coil (unused) */
-  int low_word_first;   /* 32-bit types: 1 = the low word at `address` (CDAB) */
+  bench_psu_desc_kind_t kind;
+  uint16_t address;           /* 0-based protocol (PDU) address */
+  bench_psu_desc_type_t type; /* MBIO_PSU_U16 for a coil (unused) */
+  int low_word_first;         /* 32-bit types: 1 = the low word at `address` (CDAB) */
   double scale, offset;
-} mbio_psu_reg_t;
+} bench_psu_desc_reg_t;
 
 /* A supply's Modbus interface, as read from its description file.  Plain
  * data: a caller may change it (a test its port, a bench its device) before
- * mbio_psu_open(). */
+ * bench_psu_desc_open(). */
 typedef struct {
   char name[MBIO_PSU_NAME_MAX];
-  mbio_psu_transport_t transport;
+  bench_psu_desc_transport_t transport;
   char host[MBIO_PSU_HOST_MAX];     /* TCP: host name or address */
   unsigned port;                    /* TCP: 1..65535 */
   char device[MBIO_PSU_DEVICE_MAX]; /* RTU: serial device */
@@ -95,8 +95,8 @@ typedef struct {
   int slave_id;                     /* unit identifier: 1..247 (RTU), 0..255 (TCP) */
   double response_timeout;          /* s, > 0 */
   double voltage_max, current_max;  /* the rating, V and A; 0 when not given */
-  mbio_psu_reg_t reg[MBIO_PSU_NFUNC];
-} mbio_psu_desc_t;
+  bench_psu_desc_reg_t reg[MBIO_PSU_NFUNC];
+} bench_psu_desc_t;
 
 /* Reads the description file at `path` into *desc.  Returns MBIO_PSU_OK,
  * or MBIO_PSU_EINVAL, EIO, EPARSE, ESCHEMA, ENOMEM; on error *desc is
@@ -104,10 +104,10 @@ typedef struct {
  *     FILE:LINE:COL: field 'functions.current_limit.address': <what is wrong>
  * (FILE alone when the file cannot be read).  Allocates while parsing,
  * frees all before it returns; keeps no state; thread-safe. */
-int mbio_psu_load(const char *path, mbio_psu_desc_t *desc, char *err, size_t errlen);
+int bench_psu_desc_load(const char *path, bench_psu_desc_t *desc, char *err, size_t errlen);
 
 /* A static string for an MBIO_PSU_* code; never NULL. */
-const char *mbio_psu_strerror(int code);
+const char *bench_psu_desc_strerror(int code);
 
 /* The operations a bench run carries out on its supply (hug/bench_psu_link.h,
  * bench/io; the `a` of psu and psu_error events in events.csv). */
@@ -116,34 +116,34 @@ typedef enum {
   MBIO_PSU_OP_VOLTAGE,       /* value V */
   MBIO_PSU_OP_CURRENT_LIMIT, /* value A */
   MBIO_PSU_OP_READ           /* voltage, current and the output state */
-} mbio_psu_op_t;
+} bench_psu_desc_op_t;
 
 /* "output", "voltage", "current_limit", "read"; "?" otherwise.  Static. */
-const char *mbio_psu_op_name(int op);
+const char *bench_psu_desc_op_name(int op);
 
 /* ---- Helpers shared with the simulated supply (fixtures/instruments) ---- */
 
 /* The file's name of a function ("voltage_setpoint") and its SI unit ("V";
  * "" for the output); "?" when out of range.  Static strings. */
-const char *mbio_psu_func_name(mbio_psu_func_t f);
-const char *mbio_psu_func_unit(mbio_psu_func_t f);
+const char *bench_psu_desc_func_name(bench_psu_desc_func_t f);
+const char *bench_psu_desc_func_unit(bench_psu_desc_func_t f);
 
 /* "holding", "input" or "coil"; "?" when out of range. */
-const char *mbio_psu_kind_name(mbio_psu_kind_t k);
+const char *bench_psu_desc_kind_name(bench_psu_desc_kind_t k);
 
 /* Registers (or coils) a function takes: 1 or 2. */
-unsigned mbio_psu_reg_words(const mbio_psu_reg_t *r);
+unsigned bench_psu_desc_reg_words(const bench_psu_desc_reg_t *r);
 
-/* raw words -> value (SI).  w holds mbio_psu_reg_words(r) words as read
+/* raw words -> value (SI).  w holds bench_psu_desc_reg_words(r) words as read
  * from the supply.  Returns MBIO_PSU_OK, MBIO_PSU_EPROTO for a float that
  * is not finite, MBIO_PSU_EINVAL for NULL or a coil. */
-int mbio_psu_decode(const mbio_psu_reg_t *r, const uint16_t *w, double *value);
+int bench_psu_desc_decode(const bench_psu_desc_reg_t *r, const uint16_t *w, double *value);
 
 /* value (SI) -> raw words, rounded to the nearest count.  When the scaled
  * value does not fit the type: MBIO_PSU_ERANGE (w unchanged) or, with
  * saturate != 0, the nearest value that fits.  A value that is not a
  * number, NULL or a coil: MBIO_PSU_EINVAL. */
-int mbio_psu_encode(const mbio_psu_reg_t *r, double value, int saturate, uint16_t *w);
+int bench_psu_desc_encode(const bench_psu_desc_reg_t *r, double value, int saturate, uint16_t *w);
 
 #ifdef __cplusplus
 }

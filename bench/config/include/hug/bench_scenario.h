@@ -1,7 +1,7 @@
 /*
  * hug/bench_scenario.h - scenario files (fixtures/scenarios/README.md).
  *
- * scn_load() reads one scenario file (YAML, schema-checked with libcyaml),
+ * bench_scenario_load() reads one scenario file (YAML, schema-checked with libcyaml),
  * converts its quantities to SI and checks that every part of it can be
  * run and every check can be evaluated.  It does not run anything: the
  * runner that executes a scenario_t comes later.
@@ -37,45 +37,46 @@ enum {
 
 /* The name of an action in the file ("fault_on", ..., "brownout"); "?"
  * when out of range.  Static strings. */
-const char *scn_action_name(int action);
+const char *bench_scenario_action_name(int action);
 
 /* Loads path into *out.  Returns SCN_OK or an SCN_E* code with a one-line
  * message in err (may be NULL).  Allocates while loading, frees before it
  * returns; blocks on file reads (the scenario and its vehicle file, which
  * it loads to check the initial state against).  *out unchanged on error. */
-int scn_load(const char *path, scn_scenario_t *out, char *err, size_t errlen);
+int bench_scenario_load(const char *path, scn_scenario_t *out, char *err, size_t errlen);
 
-/* As scn_load(), from the len bytes at text instead of the file: path
+/* As bench_scenario_load(), from the len bytes at text instead of the file: path
  * still names the file in messages and is what the relative paths in it
  * (the vehicle, ...) are resolved against.  vehicle_text (may be NULL: the
  * vehicle file the scenario names is read) is the vehicle document the
  * initial state is checked against, as if it were that file.  The same
- * errors, checks and allocation as scn_load(); text NULL reads path. */
-int scn_load_text(const char *path, const char *text, size_t len, const char *vehicle_text,
-                  size_t vehicle_len, scn_scenario_t *out, char *err, size_t errlen);
+ * errors, checks and allocation as bench_scenario_load(); text NULL reads path. */
+int bench_scenario_load_text(const char *path, const char *text, size_t len,
+                             const char *vehicle_text, size_t vehicle_len, scn_scenario_t *out,
+                             char *err, size_t errlen);
 
 /* A mission action's command ("--heading DEG --depth M --angle DEG",
  * "--surface", "--resume") into the MISSION_CMD signal values v[], which has
  * CANIO_MAX_SIGNALS entries.  0, or -1 with the reason (without the field's
  * name) in err.  No allocation, no global state. */
-int scn_mission_parse(const char *text, double *v, char *err, size_t errlen);
+int bench_scenario_mission_parse(const char *text, double *v, char *err, size_t errlen);
 
 /* 1 when s is an identifier: letters, digits, '-', '_' and '.', not
  * empty and not starting with '.' or '-' (so never ".", "..", a hidden
  * file or an option: an id names a folder of the run's record and appears
  * on command lines).  The rule of every id, tag and name in a scenario,
  * and of a campaign's id.  No allocation. */
-int scn_is_ident(const char *s);
+int bench_scenario_is_ident(const char *s);
 #define SCN_IDENT_RULE "letters, digits, '-', '_', '.'; not starting with '.' or '-'"
 
 /* Static text for an SCN_E* code. */
-const char *scn_strerror(int code);
+const char *bench_scenario_strerror(int code);
 
 /* The telemetry signals and the fault names; static tables. */
-const scn_signal_t *scn_signals(size_t *count);
-const char *const *scn_faults(size_t *count);
+const scn_signal_t *bench_scenario_signals(size_t *count);
+const char *const *bench_scenario_faults(size_t *count);
 /* Index of a signal by name, or -1. */
-int scn_signal_find(const char *name);
+int bench_scenario_signal_find(const char *name);
 
 #ifdef __cplusplus
 }

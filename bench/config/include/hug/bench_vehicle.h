@@ -4,7 +4,7 @@
  *
  * The format is described field by field in fixtures/vehicles/README.md.
  * In short: every physical parameter is {value, unit, source}; values are
- * converted to SI through hug/bench_units.h (the one place that knows
+ * converted to SI through hug/bench_unit.h (the one place that knows
  * degrees, cc, mm, ...), then range-checked.
  *
  * Loading is for start-up, not for the real-time path: it reads a file,
@@ -102,7 +102,7 @@ int bench_vehicle_load_text(const char *path, const char *text, size_t len, plan
                             size_t errlen);
 
 /* A physical field of the file (a quantity), as the loader converts and
- * checks it: its dimension (hug/bench_units.h), its number of values
+ * checks it: its dimension (hug/bench_unit.h), its number of values
  * (1, 3 or 6) and the SI range every value must lie in (lo/hi may be
  * -HUGE_VAL/HUGE_VAL; an open bound is outside).  Cross checks between
  * fields (travel_min <= travel_max, ...) are not part of it. */

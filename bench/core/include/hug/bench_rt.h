@@ -37,7 +37,7 @@
 #include <stdint.h>
 
 #include "hug/bench_eval.h"
-#include "hug/bench_faults.h"
+#include "hug/bench_fault.h"
 #include "hug/bench_ring.h"
 #include "hug/can_io.h"
 #include "hug/plant.h"
@@ -90,8 +90,8 @@ typedef enum {
 /* The events.csv name of an event kind ("run_start", ..., "env"), "unknown"
  * for another number; its fixed text, or NULL when the writer composes it
  * (and for another number).  Static strings. */
-const char *bench_event_name(int kind);
-const char *bench_event_text(int kind);
+const char *bench_rt_event_name(int kind);
+const char *bench_rt_event_text(int kind);
 
 typedef struct {
   double t;     /* simulated time, s */
@@ -154,20 +154,20 @@ typedef struct {
 /* The telemetry signals (the columns of telemetry.csv, in the order of
  * their table, hug/rpt_signals.def): BENCH_SIG_<name> is a column's index
  * (BENCH_SIG_depth_m), BENCH_N_SIGNALS their number.
- * bench_snapshot_values() writes BENCH_N_SIGNALS values, each in its
- * column's unit, into v; bench_signal_precision() gives the decimal places
+ * bench_eval_snapshot_values() writes BENCH_N_SIGNALS values, each in its
+ * column's unit, into v; bench_rt_signal_precision() gives the decimal places
  * the writer prints (3 for an index out of range).  No allocation. */
 enum {
 #define SIGNAL(name, unit, precision, source, expression) BENCH_SIG_##name,
 #include "hug/rpt_signals.def"
   BENCH_N_SIGNALS
 };
-void bench_snapshot_values(const bench_snapshot_t *s, double *v);
-int bench_signal_precision(int i);
+void bench_eval_snapshot_values(const bench_snapshot_t *s, double *v);
+int bench_rt_signal_precision(int i);
 /* A heading (rad, in [0, 2 pi)) in degrees as telemetry writes it: in
  * [0, 360) at the yaw_deg column's precision (one that would print as
  * 360 is 0). */
-double bench_heading_deg(double yaw);
+double bench_rt_heading_deg(double yaw);
 
 /* A check's verdict as it fell, for the live feed (DDS). */
 typedef struct {
@@ -185,12 +185,12 @@ typedef struct {
   uint64_t coarse[BENCH_LAT_COARSE];
   uint64_t overflow, count, overruns;
   uint64_t sum_ns, max_ns, min_ns;
-} bench_latency_t;
+} bench_rt_latency_t;
 
-void bench_latency_reset(bench_latency_t *h);
-void bench_latency_add(bench_latency_t *h, uint64_t ns);
+void bench_rt_latency_reset(bench_rt_latency_t *h);
+void bench_rt_latency_add(bench_rt_latency_t *h, uint64_t ns);
 /* Latency (ns, bin resolution) below which a fraction q of the wake-ups lie. */
-uint64_t bench_latency_quantile(const bench_latency_t *h, double q);
+uint64_t bench_rt_latency_quantile(const bench_rt_latency_t *h, double q);
 
 /* How far a real-time run's loop may fall behind and still be real time
  * (hugbench run --max-overruns / --max-latency, a scenario's `realtime`).
@@ -222,7 +222,7 @@ double bench_rt_limits_latency(const bench_rt_limits_t *lim, double control_peri
  * overruns than the limit allows, or a wake-up later than the latency limit
  * -- with why in why ("the loop fell behind: ..."), 0 when it kept time (why
  * ""), also when there was no wake-up.  Pure: no allocation, no clock. */
-int bench_rt_judge(const bench_latency_t *h, const bench_rt_limits_t *lim, double control_period,
+int bench_rt_judge(const bench_rt_latency_t *h, const bench_rt_limits_t *lim, double control_period,
                    char *why, size_t n);
 
 typedef struct {
@@ -354,7 +354,7 @@ typedef struct {
   double psu_v, psu_a;
   int psu_output, board_power;
   /* scenario evaluation (optional): checks and timeline conditions */
-  scn_eval_t *eval;
+  bench_eval_t *eval;
   /* the live feed (optional, non-real-time readers): snapshots every
    * feed_period of simulated time and every verdict as it falls */
   bench_ring_t *feed, *feed_verdicts;

@@ -76,7 +76,7 @@ typedef struct {
 
 /* "SIGNAL OP VALUE", values in the column's unit. */
 typedef struct {
-  int signal; /* index into scn_signals() */
+  int signal; /* index into bench_scenario_signals() */
   scn_op_t op;
   double value;
 } scn_cond_t;
@@ -99,7 +99,7 @@ typedef struct {
   double at;  /* s */
   scn_cond_t when;
   scn_action_t action;
-  int fault;                  /* index into scn_faults(), or -1 */
+  int fault;                  /* index into bench_scenario_faults(), or -1 */
   char command[SCN_TEXT_MAX]; /* mission: extra hugctl-style arguments */
   unsigned n_params;
   scn_param_t params[SCN_MAX_PARAMS];
@@ -109,7 +109,7 @@ typedef struct {
   char id[SCN_ID_MAX];
   char description[SCN_TEXT_MAX];
   scn_check_kind_t kind;
-  int signal;              /* index into scn_signals(); -1 for time_between */
+  int signal;              /* index into bench_scenario_signals(); -1 for time_between */
   double lo, hi;           /* band, in the column's unit (not time_between) */
   double within;           /* eventually: deadline from the window start, s */
   double t0, t1;           /* window, s (default: 0 .. duration) */

@@ -7,24 +7,24 @@
  * Contract
  *  - Non-real-time code.  Every call that talks to the supply blocks: one
  *    Modbus request waits up to the response timeout (the description's
- *    `response_timeout`, default 0.5 s), and mbio_psu_open() also waits for
+ *    `response_timeout`, default 0.5 s), and bench_psu_desc_open() also waits for
  *    the connection.  Never call these from the real-time loop; call them
  *    from a thread of the non-real-time side, or from a program's main line.
- *  - One mbio_psu_t is used by one thread at a time (nothing inside locks).
- *    Several mbio_psu_t may talk to the same supply (one TCP connection
+ *  - One bench_psu_t is used by one thread at a time (nothing inside locks).
+ *    Several bench_psu_t may talk to the same supply (one TCP connection
  *    each); RTU allows one open per serial device.
- *  - Errors are negative MBIO_PSU_E* codes (mbio_psu_strerror()); the
+ *  - Errors are negative MBIO_PSU_E* codes (bench_psu_desc_strerror()); the
  *    detail of the last failure (which function, register, what the supply
- *    or libmodbus said) is one line in mbio_psu_last_error().  A failed
+ *    or libmodbus said) is one line in bench_psu_last_error().  A failed
  *    request changes no output argument.  Failures are also counted
- *    (mbio_psu_t.count), and the counts are never reset by an error.
+ *    (bench_psu_t.count), and the counts are never reset by an error.
  *  - A connection that breaks (the supply restarted, a cable or a USB
  *    serial adapter pulled) makes the call that saw it fail with
  *    MBIO_PSU_ELINK; the next call connects (or opens the device) again,
  *    counted in count.reconnects.  A timeout or a garbled response only
  *    flushes what may still arrive; the connection stays.
- *  - Allocation: mbio_psu_open() allocates the libmodbus context, which
- *    mbio_psu_close() frees.  Nothing else here allocates.
+ *  - Allocation: bench_psu_desc_open() allocates the libmodbus context, which
+ *    bench_psu_close() frees.  Nothing else here allocates.
  */
 #ifndef HUG_BENCH_PSU_H
 #define HUG_BENCH_PSU_H
@@ -46,17 +46,17 @@ typedef struct {
   unsigned long exceptions;  /* ... answered with a Modbus exception */
   unsigned long link_errors; /* ... on a broken TCP connection */
   unsigned long reconnects;  /* TCP connections opened again after a broken one */
-} mbio_psu_counters_t;
+} bench_psu_counters_t;
 
 /* An open supply.  Caller-owned; the fields are readable (count above all)
  * but are changed only by these functions. */
 typedef struct {
   modbus_t *ctx; /* NULL when closed */
   int connected;
-  mbio_psu_desc_t desc; /* a copy of the description it was opened with */
-  mbio_psu_counters_t count;
+  bench_psu_desc_t desc; /* a copy of the description it was opened with */
+  bench_psu_counters_t count;
   char error[MBIO_PSU_ERROR_MAX]; /* the last failure, one line ("" before any) */
-} mbio_psu_t;
+} bench_psu_t;
 
 /* Connects to the supply `desc` describes (TCP: modbus_new_tcp_pi;
  * RTU: modbus_new_rtu, the device opened and configured), sets the slave id
@@ -65,40 +65,40 @@ typedef struct {
  * timeouts.  Returns MBIO_PSU_OK; MBIO_PSU_EINVAL (NULL, or an impossible
  * desc), ENOMEM, ECONNECT, or the probe's error (ETIMEDOUT: nothing answers
  * as that slave; EEXCEPTION, EPROTO, ELINK); on error *psu is closed (no
- * mbio_psu_close() needed) and `err` holds one line naming the supply and
+ * bench_psu_close() needed) and `err` holds one line naming the supply and
  * where it was looked for. */
-int mbio_psu_open(mbio_psu_t *psu, const mbio_psu_desc_t *desc, char *err, size_t errlen);
+int bench_psu_desc_open(bench_psu_t *psu, const bench_psu_desc_t *desc, char *err, size_t errlen);
 
 /* Output on (on != 0) or off.  One request.  Returns MBIO_PSU_OK or an
  * error code (EINVAL, ECONNECT, ETIMEDOUT, EEXCEPTION, EPROTO, ELINK). */
-int mbio_psu_set_output(mbio_psu_t *psu, int on);
+int bench_psu_set_output(bench_psu_t *psu, int on);
 
 /* Voltage setpoint, V, and current limit, A.  The value is checked against
  * the rating (when the description gives one: MBIO_PSU_ERANGE, nothing
  * sent), must be >= 0, and must fit the register once scaled (ERANGE).
- * One request; the errors of mbio_psu_set_output() besides. */
-int mbio_psu_set_voltage(mbio_psu_t *psu, double volts);
-int mbio_psu_set_current_limit(mbio_psu_t *psu, double amps);
+ * One request; the errors of bench_psu_set_output() besides. */
+int bench_psu_set_voltage(bench_psu_t *psu, double volts);
+int bench_psu_set_current_limit(bench_psu_t *psu, double amps);
 
 /* Measured output voltage (V) and current (A), scaled.  One request when
  * their registers are adjacent in one table (the same instant), two
  * otherwise.  Either pointer may be NULL.  Returns MBIO_PSU_OK or an error
  * code; on error neither output is written. */
-int mbio_psu_read(mbio_psu_t *psu, double *volts, double *amps);
+int bench_psu_read(bench_psu_t *psu, double *volts, double *amps);
 
 /* Measured output power, W: MBIO_PSU_ENOTSUP when the description has no
  * measured_power. */
-int mbio_psu_read_power(mbio_psu_t *psu, double *watts);
+int bench_psu_read_power(bench_psu_t *psu, double *watts);
 
 /* The output state as the supply reports it (*on = 0 or 1). */
-int mbio_psu_get_output(mbio_psu_t *psu, int *on);
+int bench_psu_get_output(bench_psu_t *psu, int *on);
 
 /* Closes the connection and frees the context.  Safe on a closed or
  * zeroed psu and twice; the counters and the last error stay readable. */
-void mbio_psu_close(mbio_psu_t *psu);
+void bench_psu_close(bench_psu_t *psu);
 
 /* The detail of the last failure ("" if none); lives as long as *psu. */
-const char *mbio_psu_last_error(const mbio_psu_t *psu);
+const char *bench_psu_last_error(const bench_psu_t *psu);
 
 #ifdef __cplusplus
 }

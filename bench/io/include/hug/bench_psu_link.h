@@ -5,9 +5,9 @@
  * The real-time loop never talks to the supply.  It queues requests
  * (psu_req_t) on a lock-free ring and takes the results (psu_res_t) from
  * another; whoever serves the link does the blocking Modbus calls:
- *  - realtime clock: a thread of its own (psu_link_start());
+ *  - realtime clock: a thread of its own (bench_psu_link_start());
  *  - lockstep clock: the clock itself, between two steps
- *    (psu_link_service()), so that a request queued at one step is
+ *    (bench_psu_link_service()), so that a request queued at one step is
  *    carried out before the next and the run stays deterministic: the
  *    simulated time waits for the supply, as it waits for the controller.
  * Everything is allocated by the caller (the struct holds its rings). */
@@ -22,7 +22,7 @@
 #include "hug/bench_ring.h"
 #include "hug/scn_model.h"
 
-/* The operations (mbio_psu_op_t of hug/bench_psu.h, as events.csv numbers
+/* The operations (bench_psu_desc_op_t of hug/bench_psu.h, as events.csv numbers
  * them). */
 #define PSU_OP_OUTPUT MBIO_PSU_OP_OUTPUT
 #define PSU_OP_VOLTAGE MBIO_PSU_OP_VOLTAGE
@@ -44,7 +44,7 @@ typedef struct {
 #define PSU_LINK_RING 64
 
 typedef struct {
-  mbio_psu_t psu;
+  bench_psu_t psu;
   bench_ring_t req, res;
   psu_req_t req_buf[PSU_LINK_RING];
   psu_res_t res_buf[PSU_LINK_RING];
@@ -52,26 +52,26 @@ typedef struct {
   int threaded;
   atomic_int stop;
   uint64_t served, lost_results; /* requests carried out; results the ring had no room for */
-} psu_link_t;
+} bench_psu_link_t;
 
 /* Loads the description (desc_path), connects, and brings the supply to
  * the scenario's start: current limit, voltage, output on; then reads it
  * once into *first.  Blocking; before the loop.  Returns 0, or -1 with one
  * line in err naming the supply, what failed and where (the supply is then
  * closed). */
-int psu_link_open(psu_link_t *l, const char *desc_path, const scn_psu_t *cfg, psu_res_t *first,
-                  char *err, size_t errlen);
+int bench_psu_link_open(bench_psu_link_t *l, const char *desc_path, const scn_psu_t *cfg,
+                        psu_res_t *first, char *err, size_t errlen);
 
 /* Starts the thread that serves the link (realtime clock).  Returns 0 or -1. */
-int psu_link_start(psu_link_t *l);
+int bench_psu_link_start(bench_psu_link_t *l);
 
 /* Carries out every queued request now (lockstep clock; the caller's
  * thread blocks on the supply).  Returns how many. */
-int psu_link_service(psu_link_t *l);
+int bench_psu_link_service(bench_psu_link_t *l);
 
 /* Stops the thread (if any) after what is queued, switches the output off
  * (the board is left unpowered, as a bench leaves it), closes.  Returns
  * the result of switching off (MBIO_PSU_OK or an error code). */
-int psu_link_close(psu_link_t *l);
+int bench_psu_link_close(bench_psu_link_t *l);
 
 #endif

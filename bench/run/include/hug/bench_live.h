@@ -23,11 +23,11 @@ typedef struct {
   uint64_t cycles, cycles_late, can_tx, can_rx, can_rejected, can_tx_errors, overruns, dropped;
   uint64_t lat_p50_ns, lat_p99_ns, lat_max_ns; /* real time only */
   uint32_t checks, passed, failed, pending;
-} live_status_t;
+} bench_live_status_t;
 
 typedef struct {
-  ddspub_t *pub; /* NULL: no DDS (the thread may still feed Modbus) */
-  mbio_t *mb;    /* NULL: no Modbus server */
+  ddspub_t *pub;    /* NULL: no DDS (the thread may still feed Modbus) */
+  bench_mbio_t *mb; /* NULL: no Modbus server */
   pthread_t thread;
   atomic_int stop;
   int started;
@@ -42,8 +42,8 @@ typedef struct {
   int n_faults;
   uint64_t published, errors;
   bench_snapshot_t last_snap; /* the latest, for Modbus */
-  live_status_t last_status;
-  mbio_view_t mb_view; /* the live thread's: the view it gives the Modbus server */
+  bench_live_status_t last_status;
+  bench_mbio_view_t mb_view; /* the live thread's: the view it gives the Modbus server */
   /* the CAN controller (hug/canio_ctl.h): ctl.kind CANIO_CTL_NONE on the
    * in-process bus; a controller is read again by the thread about once a
    * second of wall time (netlink: never in the real-time loop) */
@@ -55,19 +55,19 @@ typedef struct {
    * axis (rad^2, (rad/s)^2, (m/s^2)^2, Pa^2, m^2) */
   uint32_t ros2_imu_n, ros2_depth_n, ros2_gps_n;
   double var_att, var_rate, var_accel, var_pressure, var_position;
-} live_t;
+} bench_live_t;
 
 /* Opens DDS (o not NULL) and starts the thread (which also feeds l->mb when
  * set).  Returns 0, or -1 with the reason in err: DDS did not start (the
  * thread then runs for Modbus only if l->mb is set; l->pub is NULL). */
-int live_start(live_t *l, const ddspub_opts_t *o, char *err, size_t errlen);
+int bench_live_start(bench_live_t *l, const ddspub_opts_t *o, char *err, size_t errlen);
 /* Stops the thread, publishes what is left and then `last` (the final
  * status; may be NULL), waits (at most 1 s) for the readers to acknowledge
  * the status and verdicts, closes DDS. */
-void live_stop(live_t *l, const live_status_t *last);
+void bench_live_stop(bench_live_t *l, const bench_live_status_t *last);
 
 /* Fills a status record from the loop (real-time safe). */
-void live_status_fill(live_status_t *st, const bench_rt_t *rt, const bench_latency_t *lat,
-                      int run_state);
+void bench_live_status_fill(bench_live_status_t *st, const bench_rt_t *rt,
+                            const bench_rt_latency_t *lat, int run_state);
 
 #endif

@@ -43,17 +43,17 @@ typedef struct {
   double loop_wall_s;                 /* wall time of the simulation loop (start handshake included,
                                          set-up and reports not): run.json loop_wall_s and
                                          speed_factor; 0: not known */
-} record_info_t;
+} bench_record_info_t;
 
 /* Writes DIR/run.json (atomically: a temporary file renamed).  With rt and
  * lat NULL: the start of the run ("complete": false).  Returns 0 or -1. */
-int record_run_json(const record_info_t *ri, const bench_rt_t *rt, const bench_latency_t *lat,
-                    int complete);
+int bench_record_run_json(const bench_record_info_t *ri, const bench_rt_t *rt,
+                          const bench_rt_latency_t *lat, int complete);
 /* Writes DIR/verdicts.json of a scenario: its verdict (0 pass, 1 fail,
  * 2 error) and every check's (reports/README.md).  Returns 0 or -1. */
-int record_verdicts(const record_info_t *ri, const scn_scenario_t *s, const scn_verdict_t *v,
-                    int verdict);
+int bench_record_verdicts(const bench_record_info_t *ri, const scn_scenario_t *s,
+                          const scn_verdict_t *v, int verdict);
 /* Writes DIR/verdicts.json for a run without checks. */
-int record_verdicts_none(const record_info_t *ri, int ok);
+int bench_record_verdicts_none(const bench_record_info_t *ri, int ok);
 
 #endif

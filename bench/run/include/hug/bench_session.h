@@ -5,9 +5,9 @@
  * checks, and writes the run directory.
  *
  * A library: no command line, no exit codes, no process-wide state.  The
- * caller gives the options (ses_opts_t: its strings are arrays of its own or
+ * caller gives the options (bench_session_opts_t: its strings are arrays of its own or
  * the caller's, see below), the streams the run may write to (log, console;
- * NULL: none), a stop token, and an error buffer; ses_run() returns a
+ * NULL: none), a stop token, and an error buffer; bench_session_run() returns a
  * status (SES_OK or a negative SES_E* code) that the caller maps to its own
  * outcome (bench/cli: the exit code).  One process may make any number of
  * runs one after the other, each with its own options. */
@@ -17,7 +17,7 @@
 #include "hug/bench_eval.h"
 #include "hug/bench_rt.h"
 #include "hug/ddspub.h"
-#include "refctl.h"
+#include "hug/refctl.h"
 #include <stdatomic.h>
 #include <stdio.h>
 #include <sys/types.h> /* pid_t */
@@ -28,14 +28,19 @@
 typedef enum {
   SES_BUS_SOCKETCAN = 0, /* a CAN interface (vcan or a real adapter) */
   SES_BUS_MEMORY /* lockstep only: an in-process bus to an in-process reference controller */
-} ses_bus_t;
+} bench_session_bus_t;
 
-typedef enum { SES_TRACE_AUTO = 0, SES_TRACE_WALL, SES_TRACE_SIM } ses_trace_clock_t;
+typedef enum { SES_TRACE_AUTO = 0, SES_TRACE_WALL, SES_TRACE_SIM } bench_session_trace_clock_t;
 
-typedef enum { SES_CTRL_NONE = 0, SES_CTRL_PROCESS, SES_CTRL_INPROC, SES_CTRL_EXTERNAL } ses_ctrl_t;
+typedef enum {
+  SES_CTRL_NONE = 0,
+  SES_CTRL_PROCESS,
+  SES_CTRL_INPROC,
+  SES_CTRL_EXTERNAL
+} bench_session_ctrl_t;
 
-/* The outcome of a run (ses_run(), ses_validate()): SES_OK, or one of these
- * negative codes (ses_strerror() names each).  What went wrong is in the
+/* The outcome of a run (bench_session_run(), bench_session_validate()): SES_OK, or one of these
+ * negative codes (bench_session_strerror() names each).  What went wrong is in the
  * caller's error buffer, or was given to the log as it happened. */
 enum {
   SES_OK = 0,
@@ -54,28 +59,28 @@ enum {
   SES_ENOTDONE = -10,   /* until_done: the controller did not report its mission done */
   SES_ENOMEM = -11,     /* out of memory */
   SES_EINTR = -12       /* the stop token asked the run to stop: it was cut short
-                           (ses_result_t.stop_signal says by what) */
+                           (bench_session_result_t.stop_signal says by what) */
 };
 
 /* The name of a status (a static string). */
-const char *ses_strerror(int status);
+const char *bench_session_strerror(int status);
 
 /* The caller's number for an outcome (bench/cli: the program's exit code),
  * which the summary quotes ("error (exit 7)", "cut short (exit 130)"): status
  * is a SES_E* code, sig the signal of SES_EINTR (else 0). */
 typedef int (*ses_code_fn)(int status, int sig);
 
-/* The longest controller command a run keeps (ses_opts_t.controller_cmd). */
+/* The longest controller command a run keeps (bench_session_opts_t.controller_cmd). */
 #define SES_CMD_MAX 4096
 
 /* The options of one run.  Strings: the arrays are the options' own (a copy
- * of a ses_opts_t is a second, independent set); every pointer is the
- * caller's and must stay valid until ses_run() or ses_validate() returns. */
+ * of a bench_session_opts_t is a second, independent set); every pointer is the
+ * caller's and must stay valid until bench_session_run() or bench_session_validate() returns. */
 typedef struct {
   const char *out;     /* run directory (created) */
   const char *ifname;  /* SES_BUS_SOCKETCAN */
   const char *vehicle; /* vehicle file */
-  ses_bus_t bus;
+  bench_session_bus_t bus;
   int lockstep;
   double step, duration, depth, ballast, shifter; /* s, s, m, m^3, m */
   double density;                                 /* <= 0: the vehicle's trim density */
@@ -101,7 +106,7 @@ typedef struct {
   unsigned long long seed;
   bench_safe_action_t safe;
   int priority, cpu, until_done;
-  ses_ctrl_t ctrl;
+  bench_session_ctrl_t ctrl;
   char controller_cmd[SES_CMD_MAX]; /* SES_CTRL_PROCESS: the program and its arguments
                                        (started with the run) */
   int ctl_ready;                    /* SES_CTRL_PROCESS: it takes hugctl's --ready-fd N (either
@@ -152,22 +157,22 @@ typedef struct {
                               Read from the run's threads; set it from anywhere (a signal
                               handler: a lock-free atomic) */
   ses_code_fn code;        /* the numbers the summary quotes (NULL: it quotes none) */
-} ses_opts_t;
+} bench_session_opts_t;
 
 typedef struct {
-  int status;       /* what ses_run() returned */
+  int status;       /* what bench_session_run() returned */
   int stop_signal;  /* SES_EINTR: the stop token's value; else 0 */
   int failed;       /* checks that did not pass (or were not evaluated) */
   int verdict;      /* 0 pass, 1 fail, 2 error: the scenario's verdict */
   double simulated; /* s */
-} ses_result_t;
+} bench_session_result_t;
 
 /* 1 when trace.log carries simulated time (o->trace_clock, or its default:
  * simulated time in lockstep). */
-int ses_trace_sim(const ses_opts_t *o);
+int bench_session_trace_sim(const bench_session_opts_t *o);
 
 /* Defaults of `hugbench run`: no log, no console, no stop token, no code. */
-void ses_opts_default(ses_opts_t *o);
+void bench_session_opts_default(bench_session_opts_t *o);
 
 /* Builds the options of a scenario run: from the scenario, into the run
  * directory out, on the interface ifname (NULL: the in-process bus, which
@@ -175,11 +180,12 @@ void ses_opts_default(ses_opts_t *o);
  * Returns 0, or -1 with a message in err naming the scenario file and the
  * field (nothing started).  o points into s (its vehicle, id, title,
  * timeline) and at path, out and ifname: they must outlive the run. */
-int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *path,
-                           const char *out, const char *ifname, char *err, size_t errlen);
+int bench_session_opts_from_scenario(bench_session_opts_t *o, const scn_scenario_t *s,
+                                     const char *path, const char *out, const char *ifname,
+                                     char *err, size_t errlen);
 
-/* An error buffer of this many bytes holds every message of ses_run(),
- * ses_validate() and ses_lock_dir() whole. */
+/* An error buffer of this many bytes holds every message of bench_session_run(),
+ * bench_session_validate() and bench_session_lock_dir() whole. */
 #define SES_ERR_MAX 8800
 
 /* Runs the session: the run directory o->out, its summary.txt, and the
@@ -189,12 +195,13 @@ int ses_opts_from_scenario(ses_opts_t *o, const scn_scenario_t *s, const char *p
  * none, or when it went to o->log as it happened: an early end's message);
  * err may be NULL.  Allocates the run object (freed before it returns);
  * blocks for the run's length. */
-int ses_run(const ses_opts_t *o, ses_result_t *res, char *err, size_t errlen);
+int bench_session_run(const bench_session_opts_t *o, bench_session_result_t *res, char *err,
+                      size_t errlen);
 
-/* Checks everything ses_run() checks before it starts (the vehicle, the
+/* Checks everything bench_session_run() checks before it starts (the vehicle, the
  * controller's configuration, the timeline) and starts nothing.  Returns
- * SES_OK or the code ses_run() would return, with the error in err. */
-int ses_validate(const ses_opts_t *o, char *err, size_t errlen);
+ * SES_OK or the code bench_session_run() would return, with the error in err. */
+int bench_session_validate(const bench_session_opts_t *o, char *err, size_t errlen);
 
 /* s as it may go into a text summary or onto a terminal: a control character
  * (C0, DEL, and C1 written as UTF-8) becomes \xHH or \u00HH, a byte that
@@ -202,7 +209,7 @@ int ses_validate(const ses_opts_t *o, char *err, size_t errlen);
  * controller command) can move the cursor, clear the screen or start a line of its own.  Writes at
  * most n - 1 bytes and a NUL into buf (n >= 9), cut at a whole escape; returns buf.  No allocation.
  */
-const char *ses_escape(char *buf, size_t n, const char *s);
+const char *bench_session_escape(char *buf, size_t n, const char *s);
 
 /* The lock of an output folder (a run directory, or the --out of a suite):
  * DIR/.hugbench.lock, held with flock() for as long as the returned
@@ -212,9 +219,9 @@ const char *ses_escape(char *buf, size_t n, const char *s);
  * refused, also within one process: flock() locks per open file).  Writes
  * why into err ("DIR is in use by another hugbench (pid N) ..."; may be
  * NULL).  Does not block. */
-int ses_lock_dir(const char *dir, char *err, size_t errlen);
+int bench_session_lock_dir(const char *dir, char *err, size_t errlen);
 #define SES_LOCK_FILE ".hugbench.lock"
-/* The longest run directory (ses_opts_t.out) a run takes, in bytes: its
+/* The longest run directory (bench_session_opts_t.out) a run takes, in bytes: its
  * record's paths (DIR/.telemetry.csv.XXXXXX and the rest) then fit the
  * run's path buffers.  A longer one is refused before anything starts. */
 #define SES_OUT_MAX 960
@@ -225,6 +232,6 @@ int ses_lock_dir(const char *dir, char *err, size_t errlen);
  * bench leaves no scenario run or controller behind.  Returns 0, or -1 when the parent has
  * died already (before the request took effect: the child should _exit) or
  * the request failed.  Linux; no allocation. */
-int ses_die_with_parent(pid_t parent);
+int bench_session_die_with_parent(pid_t parent);
 
 #endif

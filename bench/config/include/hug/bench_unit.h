@@ -1,5 +1,5 @@
 /*
- * hug/bench_units.h - unit conversion at the edge of the bench.
+ * hug/bench_unit.h - unit conversion at the edge of the bench.
  *
  * Inside hugbench every quantity is SI (m, s, rad, kg, N, m^3, Pa, J, V, W;
  * rpm for the thruster and degC for temperature, as in plant.h and

@@ -1,5 +1,5 @@
 /*
- * hug/bench_faults.h - faults the real-time loop injects: on a sensor
+ * hug/bench_fault.h - faults the real-time loop injects: on a sensor
  * signal, on a message's frames, on an actuator, on a device.  Each has a
  * start and an end in simulated time; the loop records fault_on/fault_off
  * events.  Applied inside bench_rt_step: no allocation, no I/O.
