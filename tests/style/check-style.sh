@@ -41,14 +41,18 @@ fi
 [ -s "$list" ] || { echo "check-style: no C files under $src" >&2; exit 2; }
 
 fail=0
-# 1. format: clang-format finds .clang-format from each file's folder upward.
-while IFS= read -r f; do
-  out=$(clang-format --dry-run -Werror --style=file "$f" 2>&1) || {
-    printf '%s\n' "$out" | grep -m 3 'error:' | sed 's/^/check-style: format: /' >&2
+# 1. format: clang-format finds .clang-format from each file's folder upward;
+# one run over every file, then each file it complains of, by name.
+fmt=$(tr '\n' '\0' <"$list" | xargs -0 clang-format --dry-run -Werror --style=file 2>&1)
+if [ -n "$fmt" ]; then
+  printf '%s\n' "$fmt" | sed -n 's/^\(.*\):[0-9]*:[0-9]*: error: .*/\1/p' | sort -u | while IFS= read -r f; do
+    printf '%s\n' "$fmt" | grep -F "$f:" | grep -m 3 'error:' | sed 's/^/check-style: format: /' >&2
     echo "check-style: $f: not as clang-format leaves it (run: clang-format -i $f)" >&2
-    fail=1
-  }
-done <"$list"
+  done
+  printf '%s\n' "$fmt" | grep -q 'error: code should be clang-formatted' ||
+    printf '%s\n' "$fmt" | head -3 | sed 's/^/check-style: clang-format: /' >&2
+  fail=1
+fi
 # 2. file length
 while IFS= read -r f; do
   n=$(wc -l <"$f")
