@@ -28,6 +28,7 @@ add_library(hug_warnings INTERFACE)
 target_compile_options(hug_warnings INTERFACE
   -Wall -Wextra -pedantic -Wconversion -Wshadow -Wdouble-promotion
   -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef
+  -Wcast-qual -Wwrite-strings -Wvla -Wnull-dereference
   $<$<BOOL:${HUG_WERROR}>:-Werror>)
 # ThreadSanitizer (exclusive with HUG_SANITIZE): CI runs the tests labelled
 # "tsan" with it -- those that run the real-time thread beside the writer,

@@ -145,8 +145,46 @@ static void test_stop_token(void **state) {
   free(s);
 }
 
+/* A lockstep record does not depend on how fast the writer thread runs: a
+ * long glide (800 s: 8000 telemetry rows, twice the snapshot ring, and
+ * about 100000 frames, more than the frame ring holds) flown once as usual
+ * and once with the writer held back for all of it (a machine that leaves
+ * it unscheduled) gives the same telemetry, trace and events, and nothing
+ * dropped: the loop waits for the writer at a ring half full. */
+static void test_writer_held(void **state) {
+  (void)state;
+  char root[512], a[600], b[600], err[2048];
+  assert_int_equal(run_tmpdir(root, sizeof root), 0);
+  snprintf(a, sizeof a, "%s/free", root);
+  snprintf(b, sizeof b, "%s/held", root);
+  static bench_session_opts_t oa, ob;
+  bench_session_result_t ra, rb;
+  glide_opts(&oa, a);
+  glide_opts(&ob, b);
+  oa.duration = ob.duration = 800.0;
+  ob.writer_hold_cycles = 8000; /* every cycle of the run */
+  assert_int_equal(bench_session_run(&oa, &ra, err, sizeof err), SES_OK);
+  assert_int_equal(bench_session_run(&ob, &rb, err, sizeof err), SES_OK);
+  assert_int_equal(rb.status, SES_OK);
+  const char *files[] = {"telemetry.csv", "trace.log", "events.csv"};
+  for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+    size_t la = 0, lb = 0;
+    char *fa = must_read(a, files[i], &la), *fb = must_read(b, files[i], &lb);
+    if (la != lb || memcmp(fa, fb, la) != 0)
+      fail_msg("%s: %zu bytes with the writer free, %zu with it held", files[i], la, lb);
+    if (i == 0) assert_int_equal(rows(fa), 8001);
+    free(fa);
+    free(fb);
+  }
+  char *sb = must_read(b, "summary.txt", NULL);
+  if (strstr(sb, "writer overrun") != NULL) fail_msg("held writer: records dropped:\n%s", sb);
+  assert_non_null(strstr(sb, "writer waits"));
+  free(sb);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_two_runs),
-                                     cmocka_unit_test(test_stop_token)};
+                                     cmocka_unit_test(test_stop_token),
+                                     cmocka_unit_test(test_writer_held)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -51,6 +51,29 @@ static void last_frames(const bench_rt_t *rt, char *out, size_t n) {
   }
 }
 
+/* In lockstep the record must not depend on how fast the writer thread
+ * runs: a loaded machine may leave it unscheduled while the loop runs at
+ * hundreds of times real time, and a full ring drops records (counted, but
+ * lost).  So at each cycle boundary a ring more than half full is waited on
+ * until the writer has drained it to a quarter: one cycle pushes far fewer
+ * records than half a ring (the frame ring holds 65536; a cycle of the CRC
+ * flood, the busiest shipped scenario, about 160).  Real time never waits
+ * (its loop must not block on the writer). */
+static void wait_for_writer(bench_session_t *S) {
+  bench_ring_t *rings[3] = {&S->snaps, S->rt.frames, &S->events};
+  for (int i = 0; i < 3; i++) {
+    const bench_ring_t *r = rings[i];
+    if (r == NULL || bench_ring_count(r) <= bench_ring_capacity(r) / 2) continue;
+    S->writer_waits++;
+    atomic_store(&S->w.loop_waiting, 1);
+    while (bench_ring_count(r) > bench_ring_capacity(r) / 4 && !ses_stopping(S)) {
+      struct timespec ts = {0, 1000000L};
+      nanosleep(&ts, NULL);
+    }
+    atomic_store(&S->w.loop_waiting, 0);
+  }
+}
+
 static void stopped_answering(bench_session_t *S, int hello, double waited) {
   const bench_rt_t *rt = &S->rt;
   char frames[512], what[160];
@@ -154,11 +177,14 @@ void bench_session_loop_lockstep(bench_session_t *S) {
     if (S->ended) return;
     if (!bench_rt_cycle_boundary(rt)) continue;
     bench_session_clock_devices(S); /* the controller checked, silenced, restarted; the link */
-    bench_rt_flush(rt); /* the cycle's frames (bench_session_clock_devices sent them, unless it
-                           ended the run) */
+    /* the cycle's frames (bench_session_clock_devices sent them, unless it
+     * ended the run) */
+    bench_rt_flush(rt);
     if (S->ended) return;
-    bench_session_clock_progress(
-        S); /* every cycle: it looks at the wall clock and redraws twice a second */
+    atomic_fetch_add(&S->w.cycles, 1);
+    wait_for_writer(S);
+    /* every cycle: it looks at the wall clock and redraws twice a second */
+    bench_session_clock_progress(S);
     if (bench_session_excused(S)) {
       /* no answer to wait for: the run keeps the controller silent; an
        * answer that comes after all is stale.  Afterwards the controller is

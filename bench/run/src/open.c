@@ -54,6 +54,7 @@ static int open_writer(bench_session_t *S, char *err, size_t errlen) {
   memset(&S->w, 0, sizeof S->w);
   S->w.faults = rt->faults;
   S->w.scn = o->scn;
+  S->w.hold_cycles = o->writer_hold_cycles;
   const char *trace_if = o->bus == SES_BUS_MEMORY ? "mem0" : o->ifname;
   if (bench_writer_start(&S->w, o->out, trace_if, &S->snaps, &S->frames, &S->events, err, errlen) !=
       0) {

@@ -150,9 +150,10 @@ typedef struct {
   int mb_fault[MBIO_N_COILS][TL_MAX_FAULTS]; /* rt fault indices of each fault coil */
   int mb_nfault[MBIO_N_COILS];
   bench_mbio_stats_t mb_stats;
-  int op_stop;        /* the operator stopped the run (STOP coil) */
-  int paused;         /* the operator paused the run (PAUSE coil) */
-  uint64_t paused_ns; /* wall time spent paused */
+  int op_stop;           /* the operator stopped the run (STOP coil) */
+  int paused;            /* the operator paused the run (PAUSE coil) */
+  uint64_t paused_ns;    /* wall time spent paused */
+  uint64_t writer_waits; /* lockstep: cycles that waited for the writer to drain a ring */
   unsigned pauses;
   double mb_current[2]; /* current speed (m/s) and direction (deg) as written */
   /* the bench power supply (instruments.power_supply) */

@@ -197,6 +197,9 @@ static void summary_record(FILE *f, const bench_session_t *S) {
     fprintf(f, "  writer overrun     %llu snapshots, %llu frames not recorded\n",
             (unsigned long long)rt->counters.snapshots_dropped,
             (unsigned long long)rt->counters.frames_dropped);
+  if (S->writer_waits)
+    fprintf(f, "  writer waits       %llu cycle(s) waited for the writer to drain (lockstep)\n",
+            (unsigned long long)S->writer_waits);
   if (o->scn) {
     size_t ns;
     const scn_signal_t *sig = bench_scenario_signals(&ns);

@@ -283,6 +283,11 @@ static void flush_all(bench_writer_t *w) {
 static void *writer_main(void *arg) {
   bench_writer_t *w = arg;
   long idle_ms = 0; /* ms slept since the last flush */
+  while (w->hold_cycles > 0 && atomic_load(&w->cycles) < w->hold_cycles &&
+         !atomic_load(&w->loop_waiting) && !atomic_load(&w->stop)) {
+    struct timespec ts = {0, 1000000L};
+    nanosleep(&ts, NULL);
+  }
   for (;;) {
     int stop = atomic_load(&w->stop);
     int n = drain(w);
@@ -311,9 +316,11 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
                        char *err, size_t errlen) {
   const bench_fault_t *faults = w->faults; /* set by the caller before the start */
   const scn_scenario_t *scn = w->scn;
+  long hold = w->hold_cycles;
   memset(w, 0, sizeof *w);
   w->faults = faults;
   w->scn = scn;
+  w->hold_cycles = hold;
   w->snapshots = snapshots;
   w->frames = frames;
   w->events = events;
@@ -344,6 +351,8 @@ int bench_writer_start(bench_writer_t *w, const char *dir, const char *ifname,
   fprintf(w->telemetry, "%.*s\n", (int)sizeof TELEMETRY_NAMES - 2, TELEMETRY_NAMES);
   fputs("t_s,event,a,b,name,text\n", w->events_csv);
   atomic_init(&w->stop, 0);
+  atomic_init(&w->cycles, 0);
+  atomic_init(&w->loop_waiting, 0);
   if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
     snprintf(err, errlen, "cannot start the writer thread");
     for (int j = 0; j < 3; j++)

@@ -101,6 +101,8 @@ typedef struct {
   uint32_t restart_ms;         /* --restart-ms: the controller's restart after bus-off (default
                                   100 with --bitrate) */
   int no_trace;                /* 1: no CAN trace (trace.log stays empty) */
+  long writer_hold_cycles;     /* tests: the writer drains nothing for this many lockstep cycles
+                                  (or until a lockstep loop waits for it); 0: never held */
   int trace_clock;             /* trace.log's timestamps: SES_TRACE_AUTO (simulated time in
                                   lockstep, the wall clock in real time), _WALL or _SIM */
   unsigned long long seed;

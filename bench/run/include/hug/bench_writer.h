@@ -39,6 +39,13 @@ typedef struct {
   pthread_t thread;
   atomic_int stop;
   int started;
+  /* held back (tests: a machine that leaves the writer unscheduled): while
+   * hold_cycles > 0 the writer drains nothing until the loop has counted
+   * that many control cycles in `cycles` or says in `loop_waiting` that it
+   * waits for the writer (set before the run; the loop writes the atomics) */
+  long hold_cycles;
+  atomic_long cycles;
+  atomic_int loop_waiting;
   bench_summary_t sum;
   double last_t; /* simulated time of the latest record written */
   /* the first write that failed (the disk full, a file size limit, an I/O
