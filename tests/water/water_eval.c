@@ -2,6 +2,8 @@
  *
  *   water_eval rho                     stdin "SA CT p_dbar" lines -> rho
  *   water_eval sr                      stdin "SP" lines -> SR
+ *   water_eval t                       stdin "SA CT p_dbar" lines -> in-situ t
+ *   water_eval ct                      stdin "SA t p_dbar" lines -> CT
  *   water_eval column VEHICLE PROFILE  depth p rho CT SA, every 10 m to 1000 m
  *   water_eval budget VEHICLE PROFILE DEPTH KAPPA ALPHA TREF
  *                                      net buoyancy (kg) at 1 m and at DEPTH,
@@ -64,6 +66,13 @@ int main(int argc, char **argv) {
       printf("%.10f\n", plant_sw_rho(sa, ct, p));
     return 0;
   }
+  if (argc == 2 && (!strcmp(argv[1], "t") || !strcmp(argv[1], "ct"))) {
+    int to_t = !strcmp(argv[1], "t");
+    double sa, temp, p;
+    while (scanf("%lf %lf %lf", &sa, &temp, &p) == 3)
+      printf("%.12f\n", to_t ? plant_sw_t_from_ct(sa, temp, p) : plant_sw_ct_from_t(sa, temp, p));
+    return 0;
+  }
   if (argc == 2 && !strcmp(argv[1], "sr")) {
     double sp;
     while (scanf("%lf", &sp) == 1)
@@ -89,7 +98,7 @@ int main(int argc, char **argv) {
            net_buoyancy(&m, 1.0), net_buoyancy(&m, z));
     return 0;
   }
-  fprintf(stderr, "usage: water_eval rho|sr | column VEHICLE PROFILE | budget VEHICLE PROFILE "
+  fprintf(stderr, "usage: water_eval rho|sr|t|ct | column VEHICLE PROFILE | budget VEHICLE PROFILE "
                   "DEPTH KAPPA ALPHA TREF\n");
   return 2;
 }

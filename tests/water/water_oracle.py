@@ -6,6 +6,9 @@ usage: water_oracle.py WATER_EVAL SOURCE_DIR
 1. density: plant_sw_rho against gsw.rho over 0-1000 dbar, -2-30 degC,
    30-40 g/kg: within 0.005 kg/m^3;
 2. Reference-Composition Salinity against gsw.SR_from_SP;
+   in-situ temperature plant_sw_t_from_ct against gsw.t_from_CT, and
+   plant_sw_ct_from_t against gsw.CT_from_t, over 0-42 g/kg, -2-40 degC,
+   0-5000 dbar and the lake's points: within 1e-9 K;
 3. each shipped profile's column: density against gsw.rho at the column's own
    CT, SA and pressure, and the pressure against an independent integral of
    gsw.rho g over depth (0.1 m steps);
@@ -58,6 +61,29 @@ SP = np.arange(0.0, 42.01, 0.5)
 mine = np.array([float(x) for x in run("sr", stdin="".join(f"{s}\n" for s in SP)).split()])
 d = np.abs(mine - gsw.SR_from_SP(SP))
 check("SR_from_SP", d.max() < 1e-9, f"max |plant - gsw.SR_from_SP| = {d.max():.3e} g/kg")
+
+# in-situ <-> Conservative Temperature over the oceanographic range, and
+# the lake's fresh water (0.2 g/kg, 5-23 degC, to 300 dbar)
+SA, CT, P = np.meshgrid(np.arange(0.0, 42.01, 3.0), np.arange(-2.0, 40.01, 2.0),
+                        np.arange(0.0, 5000.01, 250.0), indexing="ij")
+LSA, LCT, LP = np.meshgrid([0.2, 0.21], np.arange(5.0, 23.01, 0.5), np.arange(0.0, 300.01, 10.0),
+                           indexing="ij")
+SA, CT, P = (np.concatenate([a.ravel(), b.ravel()]) for a, b in ((SA, LSA), (CT, LCT), (P, LP)))
+
+
+def temperatures(cmd, sa, temp, p):
+    text = "".join(f"{a!r} {c!r} {q!r}\n" for a, c, q in zip(sa, temp, p))
+    return np.array([float(x) for x in run(cmd, stdin=text).split()])
+
+
+for cmd, temp, fn, name in (("t", CT, gsw.t_from_CT, "t_from_CT"),
+                            ("ct", gsw.t_from_CT(SA, CT, P), gsw.CT_from_t, "CT_from_t")):
+    mine = temperatures(cmd, SA, temp, P)
+    d = np.abs(mine - fn(SA, temp, P))
+    k = int(np.argmax(d))
+    check(name, d.max() < 1e-9,
+          f"{len(d)} points, max |plant - gsw.{name}| = {d.max():.3e} K "
+          f"(at SA {SA[k]}, T {temp[k]:.4f}, p {P[k]} dbar); tolerance 1e-9 K")
 
 VEH = f"{SRC}/fixtures/vehicles/hug200.yaml"
 
