@@ -77,7 +77,14 @@ static void test_load_errors(void **state) {
   const char *H = "depth_m,conservative_temperature_degC,absolute_salinity_g_kg\n";
   char t[1024];
   refused("insitu.csv", "depth_m,temperature_degC,practical_salinity\n0,10,35\n",
-          ":1:9: column 'temperature_degC': the profile takes Conservative Temperature");
+          ":1:9: column 'temperature_degC': the temperature is conservative_temperature_degC");
+  refused("potential.csv", "depth_m,potential_temperature_degC,practical_salinity\n0,10,35\n",
+          ":1:9: column 'potential_temperature_degC': the temperature is "
+          "conservative_temperature_degC (TEOS-10 CT) or in_situ_temperature_degC");
+  refused("salt.csv", "depth_m,in_situ_temperature_degC,salinity_psu\n0,10,35\n",
+          ":1:34: column 'salinity_psu': the salinity is absolute_salinity_g_kg");
+  refused("two-temps.csv", "depth_m,in_situ_temperature_degC,conservative_temperature_degC\n",
+          ":1:34: column 'conservative_temperature_degC' given twice (or two of one quantity)");
   refused("pressure.csv", "pressure_dbar,conservative_temperature_degC,practical_salinity\n",
           ":1:1: column 'pressure_dbar': the profile is by depth");
   refused("nosal.csv", "depth_m,conservative_temperature_degC\n0,10\n", ":1: no salinity column");
@@ -131,6 +138,81 @@ static void test_load_errors(void **state) {
   assert_non_null(strstr(err, "not a regular file"));
   assert_int_equal(bench_water_load("/nonexistent/w.csv", &env, err, sizeof err), -1);
   assert_non_null(strstr(err, "/nonexistent/w.csv: cannot open"));
+}
+
+/* A CTD cast (in-situ temperature, practical salinity, a position), a
+ * column of in-situ temperature and Absolute Salinity, the old columns. */
+static void test_load_kinds(void **state) {
+  (void)state;
+  plant_env_t env;
+  plant_env_default(&env, 1025.0);
+  char err[512];
+  const char *cast = file_with("cast.csv", "# a cast off Marseille\n"
+                                           "#   position: 43.0 5.0\n"
+                                           "depth_m,in_situ_temperature_degC,practical_salinity\n"
+                                           "0,20.0,38.0\n100,14.0,38.3\n500,13.2,38.5\n");
+  assert_int_equal(bench_water_load(cast, &env, err, sizeof err), 0);
+  assert_int_equal(env.n_water, 3);
+  /* gsw.CT_from_t(gsw.SR_from_SP(SP), t, p), p the UNESCO 1983 pressure of
+   * the depth at 43 N (100.8244 and 504.6136 dbar; gsw.p_from_z gives the
+   * same within 3e-4 dbar) */
+  const double sr[3] = {38.17918628571429, 38.48060091428571, 38.681544};
+  const double ct[3] = {19.898039982221984, 13.89501116890733, 13.035783318144352};
+  for (int i = 0; i < 3; i++) {
+    assert_abs(env.water[i].sa, sr[i], 1e-12, "SR from SP");
+    assert_abs(env.water[i].ct, ct[i], 1e-9, "CT from the cast's in-situ temperature");
+  }
+  /* in-situ temperature with Absolute Salinity, no position: at the
+   * pressure of the column's own weight; the plant gives the file's
+   * temperature back at its depths */
+  const char *lake =
+      file_with("lake.csv", "depth_m,absolute_salinity_g_kg,in_situ_temperature_degC\n"
+                            "0,0.2,22.0\n20,0.2,13.5\n300,0.21,5.5\n");
+  assert_int_equal(bench_water_load(lake, &env, err, sizeof err), 0);
+  /* gsw.CT_from_t(0.2, 22, 0) */
+  assert_abs(env.water[0].ct, 23.133807837679726, 1e-9, "CT at the surface");
+  static plant_model_t m;
+  assert_int_equal(plant_init(&m, &P, &env, PLANT_OPT_NO_SURFACE), PLANT_OK);
+  const double z[3] = {0.0, 20.0, 300.0}, t[3] = {22.0, 13.5, 5.5};
+  for (int i = 0; i < 3; i++) {
+    plant_water_t w;
+    plant_water_at(&m, z[i], &w);
+    assert_abs(plant_sw_t_from_ct(w.sa, w.ct, w.p * 1e-4), t[i], 1e-6, "in-situ at its depth");
+  }
+  /* the old columns: Conservative Temperature and Absolute Salinity, as given */
+  const char *old =
+      file_with("old.csv", "depth_m,conservative_temperature_degC,absolute_salinity_g_kg\n"
+                           "0,22.0,0.2\n300,5.5,0.21\n");
+  assert_int_equal(bench_water_load(old, &env, err, sizeof err), 0);
+  assert_abs(env.water[0].ct, 22.0, 0.0, "CT as given");
+  assert_abs(env.water[1].sa, 0.21, 0.0, "SA as given");
+  /* a cast without its position; a position that is not one */
+  const char *H = "depth_m,in_situ_temperature_degC,practical_salinity\n0,20,38\n";
+  char text[512];
+  refused("noposition.csv", H,
+          ":1: in-situ temperature with practical salinity (a CTD cast) needs its position: a line "
+          "'# position: LAT LON'");
+  static const struct {
+    const char *name, *position, *want;
+  } bad[] = {
+      {"north.csv", "# position: north 5\n", ":1:13: position: latitude 'north' is not a number"},
+      {"half.csv", "# position: 43\n", ":1:15: position: longitude '' is not a number"},
+      {"unit.csv", "# position: 43 5 m\n", ":1:18: text after the position"},
+      {"pole.csv", "# position: 95 5\n", ":1:1: position 95 5: latitude in [-90, 90]"},
+      {"again.csv", "# position: 43 5\n# position: 43 5\n", ":2:1: a second position line"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(text, sizeof text, "%s%s", bad[i].position, H);
+    refused(bad[i].name, text, bad[i].want);
+  }
+  refused("late.csv",
+          "depth_m,conservative_temperature_degC,practical_salinity\n0,20,38\n# position: 43 5\n",
+          ":3:1: the position line belongs before the header");
+  /* in-situ temperatures are checked as given and as converted */
+  refused("hot-insitu.csv", "depth_m,in_situ_temperature_degC,absolute_salinity_g_kg\n0,41,35\n",
+          ":2:1: in-situ temperature 41 degC: outside TEOS-10's range");
+  refused("hot-ct.csv", "depth_m,in_situ_temperature_degC,absolute_salinity_g_kg\n0,39.5,0\n",
+          ":2:1: conservative temperature 41.");
 }
 
 static void column_env(plant_env_t *env, const char *file) {
@@ -358,15 +440,11 @@ static void test_let_go_in_a_current(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_load_shipped),
-      cmocka_unit_test(test_load_errors),
-      cmocka_unit_test(test_plant_refuses_bad_columns),
-      cmocka_unit_test(test_column_in_the_plant),
-      cmocka_unit_test(test_hull_compression),
-      cmocka_unit_test(test_out_of_the_water),
-      cmocka_unit_test(test_seabed_at_the_nose),
-      cmocka_unit_test(test_pump_stalls),
-      cmocka_unit_test(test_let_go_in_a_current),
+      cmocka_unit_test(test_load_shipped),        cmocka_unit_test(test_load_errors),
+      cmocka_unit_test(test_load_kinds),          cmocka_unit_test(test_plant_refuses_bad_columns),
+      cmocka_unit_test(test_column_in_the_plant), cmocka_unit_test(test_hull_compression),
+      cmocka_unit_test(test_out_of_the_water),    cmocka_unit_test(test_seabed_at_the_nose),
+      cmocka_unit_test(test_pump_stalls),         cmocka_unit_test(test_let_go_in_a_current),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

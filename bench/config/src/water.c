@@ -9,30 +9,45 @@
 #include "hug/bench_input.h"
 #include "hug/bench_yaml.h"
 #include "hug/bench_water.h"
+#include "hug/plant_sensors.h"
 #include "hug/plant_water.h"
 
 #define WATER_MAX_BYTES (1 << 20)
+#define WATER_RAD_PER_DEG (3.14159265358979323846 / 180.0)
 
-enum { COL_DEPTH, COL_CT, COL_SA, COL_SP, COL_OTHER };
+enum { COL_DEPTH, COL_CT, COL_T, COL_SA, COL_SP, COL_OTHER };
 
-static int column_kind(const char *name) {
-  if (!strcmp(name, "depth_m")) return COL_DEPTH;
-  if (!strcmp(name, "conservative_temperature_degC")) return COL_CT;
-  if (!strcmp(name, "absolute_salinity_g_kg")) return COL_SA;
-  if (!strcmp(name, "practical_salinity")) return COL_SP;
-  return COL_OTHER;
+/* The columns, by kind: one depth, one temperature, one salinity. */
+static const struct {
+  const char *name;
+  int kind, slot; /* slot: 0 depth, 1 temperature, 2 salinity */
+} COLUMNS[] = {
+    {"depth_m", COL_DEPTH, 0},
+    {"conservative_temperature_degC", COL_CT, 1},
+    {"in_situ_temperature_degC", COL_T, 1},
+    {"absolute_salinity_g_kg", COL_SA, 2},
+    {"practical_salinity", COL_SP, 2},
+};
+#define N_COLUMNS (sizeof COLUMNS / sizeof COLUMNS[0])
+
+static int column_index(const char *name) {
+  for (int i = 0; i < (int)N_COLUMNS; i++)
+    if (!strcmp(name, COLUMNS[i].name)) return i;
+  return -1;
 }
 
 /* Why a column the format does not take is refused. */
 static const char *column_hint(const char *name) {
   if (strstr(name, "temperature"))
-    return "the profile takes Conservative Temperature (conservative_temperature_degC): "
-           "convert in-situ or potential temperature with TEOS-10's CT_from_t or CT_from_pt "
-           "(python3-gsw: gsw.CT_from_t(SA, t, p))";
+    return "the temperature is conservative_temperature_degC (TEOS-10 CT) or "
+           "in_situ_temperature_degC (what a CTD measures); convert potential temperature with "
+           "TEOS-10's CT_from_pt (python3-gsw: gsw.CT_from_pt(SA, pt))";
+  if (strstr(name, "salinity"))
+    return "the salinity is absolute_salinity_g_kg (TEOS-10 SA) or practical_salinity (PSS-78)";
   if (!strcmp(name, "pressure_dbar"))
     return "the profile is by depth (depth_m): convert pressure with TEOS-10's z_from_p";
-  return "the columns are depth_m, conservative_temperature_degC and absolute_salinity_g_kg "
-         "or practical_salinity";
+  return "the columns are depth_m, conservative_temperature_degC or in_situ_temperature_degC, "
+         "and absolute_salinity_g_kg or practical_salinity";
 }
 
 static void trim(char *s) {
@@ -46,6 +61,11 @@ typedef struct {
   char *err;
   size_t errlen;
   int line;
+  int kinds[3];            /* the kind of field i of a row */
+  int t_kind, s_kind;      /* COL_CT or COL_T; COL_SA or COL_SP */
+  int have_position;       /* a '# position:' line */
+  double lat, lon;         /* degrees north, east */
+  double p_prev, rho_prev; /* the row before: sea pressure, Pa; density */
 } wctx_t;
 
 __attribute__((format(printf, 3, 4))) static int fail(const wctx_t *c, int col, const char *fmt,
@@ -62,9 +82,56 @@ __attribute__((format(printf, 3, 4))) static int fail(const wctx_t *c, int col, 
   return -1;
 }
 
-/* The header: which column is which.  kinds[i] for field i. */
-static int header(wctx_t *c, char *line, int kinds[3]) {
-  int n = 0, have[4] = {0};
+/* A decimal number at *p (leading blanks skipped); *p moves past it.
+ * Returns 0, or -1 with the error written: `what` and the text up to one of
+ * `stop`. */
+static int number(wctx_t *c, const char *line, const char **p, const char *what, const char *stop,
+                  double *v) {
+  while (**p == ' ' || **p == '\t')
+    (*p)++;
+  char *end;
+  errno = 0;
+  *v = strtod(*p, &end);
+  if (end == *p || errno == ERANGE || !isfinite(*v) ||
+      !byaml_decimal(*p, (size_t)(end - *p), BYAML_NUM_REAL)) {
+    char tok[40];
+    size_t k = strcspn(*p, stop);
+    if (k == 0 && **p != '\0' && **p != '\r' && **p != '\n') k = 1; /* the comma itself */
+    snprintf(tok, sizeof tok, "%.*s", (int)k, *p);
+    return fail(c, (int)(*p - line) + 1, "%s'%s' is not a number", what, tok);
+  }
+  *p = end;
+  return 0;
+}
+
+/* "# position: LAT LON": where the cast was taken, degrees north and east.
+ * Returns 1 if the comment is not one, 0 when read, -1 on error. */
+static int position(wctx_t *c, const char *line, int have_header) {
+  const char *p = line;
+  while (*p == ' ' || *p == '\t' || *p == '#')
+    p++;
+  if (strncmp(p, "position:", 9) != 0) return 1;
+  if (have_header) return fail(c, 1, "the position line belongs before the header");
+  if (c->have_position) return fail(c, 1, "a second position line");
+  p += 9;
+  if (number(c, line, &p, "position: latitude ", " \t\r\n", &c->lat) != 0 ||
+      number(c, line, &p, "position: longitude ", " \t\r\n", &c->lon) != 0)
+    return -1;
+  while (*p == ' ' || *p == '\t')
+    p++;
+  if (*p != '\0' && *p != '\r' && *p != '\n')
+    return fail(c, (int)(p - line) + 1,
+                "text after the position (it is 'LAT LON', degrees north and east)");
+  if (!(c->lat >= -90.0 && c->lat <= 90.0) || !(c->lon >= -180.0 && c->lon <= 360.0))
+    return fail(c, 1, "position %g %g: latitude in [-90, 90], longitude in [-180, 360] degrees",
+                c->lat, c->lon);
+  c->have_position = 1;
+  return 0;
+}
+
+/* The header: which column is which. */
+static int header(wctx_t *c, char *line) {
+  int n = 0, have[3] = {0};
   char *save = NULL, *start = line;
   for (char *f = strtok_r(line, ",", &save); f; f = strtok_r(NULL, ",", &save)) {
     int col = (int)(f - start) + 1;
@@ -72,51 +139,76 @@ static int header(wctx_t *c, char *line, int kinds[3]) {
       f++;
     trim(f);
     if (n == 3) return fail(c, col, "a fourth column '%s': the header names three", f);
-    int k = column_kind(f);
-    if (k == COL_OTHER) return fail(c, col, "column '%s': %s", f, column_hint(f));
-    int slot = k == COL_SP ? COL_SA : k;
-    if (have[slot]) return fail(c, col, "column '%s' given twice (or both salinities)", f);
+    int i = column_index(f);
+    if (i < 0) return fail(c, col, "column '%s': %s", f, column_hint(f));
+    int slot = COLUMNS[i].slot;
+    if (have[slot]) return fail(c, col, "column '%s' given twice (or two of one quantity)", f);
     have[slot] = 1;
-    kinds[n++] = k;
+    c->kinds[n++] = COLUMNS[i].kind;
+    if (slot == 1) c->t_kind = COLUMNS[i].kind;
+    if (slot == 2) c->s_kind = COLUMNS[i].kind;
   }
-  if (!have[COL_DEPTH]) return fail(c, 0, "no depth_m column in the header");
-  if (!have[COL_CT]) return fail(c, 0, "no conservative_temperature_degC column in the header");
-  if (!have[COL_SA])
+  if (!have[0]) return fail(c, 0, "no depth_m column in the header");
+  if (!have[1])
+    return fail(c, 0,
+                "no temperature column (conservative_temperature_degC or "
+                "in_situ_temperature_degC)");
+  if (!have[2])
     return fail(c, 0, "no salinity column (absolute_salinity_g_kg or practical_salinity)");
+  if (c->t_kind == COL_T && c->s_kind == COL_SP && !c->have_position)
+    return fail(c, 0,
+                "in-situ temperature with practical salinity (a CTD cast) needs its "
+                "position: a line '# position: LAT LON' (degrees north and east) before "
+                "the header");
   return 0;
 }
 
-static int row(wctx_t *c, char *line, const int kinds[3], plant_water_point_t *pt) {
-  char *p = line;
+static int row(wctx_t *c, const char *line, plant_water_point_t *pt) {
+  const char *p = line;
   for (int i = 0; i < 3; i++) {
-    int col = (int)(p - line) + 1;
+    double v;
+    if (number(c, line, &p, "", ",\r\n", &v) != 0) return -1;
     while (*p == ' ' || *p == '\t')
       p++;
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (end == p || errno == ERANGE || !isfinite(v) ||
-        !byaml_decimal(p, (size_t)(end - p), BYAML_NUM_REAL)) {
-      char tok[40];
-      snprintf(tok, sizeof tok, "%.*s", (int)strcspn(p, ",\r\n"), p);
-      return fail(c, col, "'%s' is not a number", tok);
-    }
-    while (*end == ' ' || *end == '\t')
-      end++;
-    if (i < 2 ? *end != ',' : (*end != '\0' && *end != '\r' && *end != '\n'))
-      return fail(c, (int)(end - line) + 1, "%s",
+    if (i < 2 ? *p != ',' : (*p != '\0' && *p != '\r' && *p != '\n'))
+      return fail(c, (int)(p - line) + 1, "%s",
                   i < 2 ? "expected ',' after the value" : "text after the third value");
-    if (kinds[i] == COL_DEPTH)
+    if (c->kinds[i] == COL_DEPTH)
       pt->depth = v;
-    else if (kinds[i] == COL_CT)
-      pt->ct = v;
-    else if (kinds[i] == COL_SA)
+    else if (c->kinds[i] == COL_CT || c->kinds[i] == COL_T)
+      pt->ct = v; /* in-situ until converted */
+    else if (c->kinds[i] == COL_SA)
       pt->sa = v;
     else
       pt->sa = plant_sw_sr_from_sp(v);
-    p = end + 1;
+    p++;
   }
   return 0;
+}
+
+/* An in-situ temperature (pt->ct) converted to Conservative Temperature at
+ * the row's sea pressure: with a position, the pressure the cast's depth
+ * was computed from (UNESCO 1983 at its latitude, as CTD software does);
+ * else the column's own weight, rho g over depth from the row before with
+ * standard gravity (as the plant's table integrates it). */
+static void to_conservative(wctx_t *c, plant_water_point_t *pt, const plant_water_point_t *prev) {
+  double t = pt->ct, p, rho;
+  if (c->have_position) {
+    p = plant_unesco_pressure(pt->depth, c->lat * WATER_RAD_PER_DEG);
+    pt->ct = plant_sw_ct_from_t(pt->sa, t, p * 1e-4);
+    rho = plant_sw_rho(pt->sa, pt->ct, p * 1e-4);
+  } else {
+    /* above the first row, the first row's water (as in the plant) */
+    double dz = pt->depth - (prev ? prev->depth : 0.0);
+    rho = plant_sw_rho(pt->sa, t, 0.0);
+    for (int k = 0; k < 4; k++) { /* the density at the row's own pressure */
+      p = c->p_prev + 0.5 * PLANT_G * ((prev ? c->rho_prev : rho) + rho) * dz;
+      pt->ct = plant_sw_ct_from_t(pt->sa, t, p * 1e-4);
+      rho = plant_sw_rho(pt->sa, pt->ct, p * 1e-4);
+    }
+  }
+  c->p_prev = p;
+  c->rho_prev = rho;
 }
 
 static int check_point(wctx_t *c, const plant_water_point_t *pt, const plant_water_point_t *prev) {
@@ -130,15 +222,15 @@ static int check_point(wctx_t *c, const plant_water_point_t *pt, const plant_wat
     snprintf(b, sizeof b, "%g", prev->depth);
     return fail(c, 1, "depth %s m does not increase (the row before: %s m)", a, b);
   }
-  if (!(pt->ct >= -2.5 && pt->ct <= 40.0)) {
-    snprintf(a, sizeof a, "%g", pt->ct);
-    return fail(
-        c, 1,
-        "conservative temperature %s degC: outside TEOS-10's range for the density, [-2.5, 40]", a);
-  }
   if (!(pt->sa >= 0.0 && pt->sa <= 42.0)) {
     snprintf(a, sizeof a, "%g", pt->sa);
     return fail(c, 1, "salinity %s g/kg: outside TEOS-10's range for the density, [0, 42]", a);
+  }
+  const char *kind = c->t_kind == COL_T ? "in-situ" : "conservative";
+  if (!(pt->ct >= -2.5 && pt->ct <= 40.0)) {
+    snprintf(a, sizeof a, "%g", pt->ct);
+    return fail(c, 1, "%s temperature %s degC: outside TEOS-10's range for the density, [-2.5, 40]",
+                kind, a);
   }
   return 0;
 }
@@ -162,7 +254,7 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
   }
   plant_water_point_t pts[PLANT_MAX_WATER_POINTS];
   wctx_t c = {.path = path, .err = err, .errlen = errlen};
-  int kinds[3] = {0}, have_header = 0, rc = 0;
+  int have_header = 0, rc = 0;
   size_t n = 0;
   char line[512];
   while (rc == 0 && fgets(line, sizeof line, f)) {
@@ -180,9 +272,13 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
     }
     while (*s == ' ' || *s == '\t')
       s++;
-    if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0') continue;
+    if (*s == '#') {
+      if (position(&c, line, have_header) < 0) rc = -1;
+      continue;
+    }
+    if (*s == '\n' || *s == '\r' || *s == '\0') continue;
     if (!have_header) {
-      rc = header(&c, line, kinds);
+      rc = header(&c, line);
       have_header = 1;
       continue;
     }
@@ -193,8 +289,15 @@ int bench_water_load(const char *path, plant_env_t *env, char *err, size_t errle
       break;
     }
     plant_water_point_t pt;
-    rc = row(&c, line, kinds, &pt);
-    if (rc == 0) rc = check_point(&c, &pt, n ? &pts[n - 1] : NULL);
+    const plant_water_point_t *prev = n ? &pts[n - 1] : NULL;
+    rc = row(&c, line, &pt);
+    if (rc == 0) rc = check_point(&c, &pt, prev);
+    if (rc == 0 && c.t_kind == COL_T) {
+      to_conservative(&c, &pt, prev);
+      c.t_kind = COL_CT; /* the converted value is checked as CT */
+      rc = check_point(&c, &pt, prev);
+      c.t_kind = COL_T;
+    }
     if (rc == 0) pts[n++] = pt;
   }
   int rerr = ferror(f);
