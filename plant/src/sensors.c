@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hug/plant_sensors.h"
+#include "hug/plant_water.h"
 #include "plant_internal.h"
 
 /* ---- random streams ------------------------------------------------------ */
@@ -178,11 +179,12 @@ void plant_sample_depth(plant_sensors_t *st, const plant_sensor_params_t *sp,
   out->pressure = p + PLANT_ATMOSPHERE;
   out->depth = sp->depth_unesco ? plant_unesco_depth(p, sp->depth_latitude)
                                 : p / (m->p.trim_density * PLANT_G);
-  /* the water's temperature: the column's (its Conservative Temperature,
-   * within about 0.05 degC of the in-situ temperature in the upper 1000 m of
-   * open-ocean water), else the sensor's own profile */
+  /* the water's in-situ temperature, what a thermometer reads: the
+   * column's, from its Conservative Temperature and Absolute Salinity at the
+   * sea pressure (TEOS-10; CT is up to 1.1 K warmer in fresh water at
+   * 22 degC, 0.05 K off in the upper ocean), else the sensor's own profile */
   double tw = m->env.n_water > 0
-                  ? w.ct
+                  ? plant_sw_t_from_ct(w.sa, w.ct, w.p * 1e-4)
                   : sp->temp_deep + (sp->temp_surface - sp->temp_deep) * exp(-z / sp->thermocline);
   out->temperature = tw + sp->temp_noise * plant_rng_gauss(&st->rng_temp);
 }

@@ -364,13 +364,15 @@ add_test(NAME cli_sim_yaw_range COMMAND sh -c [=[
 set_tests_properties(cli_sim_yaw_range PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 hug_cli(sim_summary_steady 0 "steady dive -3[45]\\.[0-9] deg, steady climb 3[45]\\.[0-9] deg" ${HB} sim
   --vehicle ${HUG} --script ${SRC}/fixtures/scripts/dive35.csv --duration 1100 --summary --out /dev/null)
-# hugbench run over a water profile: the run keeps it and says so; a bad
+# hugbench run over a water profile: the run keeps it and says so (the
+# lake's surface density 997.93 kg/m^3, gsw.rho of its in-situ 22 degC: it
+# was 998.17 while the file's temperatures were read as Conservative); a bad
 # profile is refused before anything starts, with its position
 add_test(NAME cli_run_water COMMAND sh -c [=[
   rm -rf w && "$1" run --reference "--mission glide --depth 30" --clock lockstep --duration 60 \
     --water "$2/fixtures/ocean/lake-summer.csv" --no-dds --quiet --out w || exit 1
   cmp -s w/water.csv "$2/fixtures/ocean/lake-summer.csv" || { echo "no water.csv in the run"; exit 1; }
-  /usr/bin/python3 -c "import json,sys; w=json.load(open('w/run.json'))['water']; sys.exit(0 if w['kind']=='profile' and 998.0<w['surface_density']<998.4 else 1)" || { echo "run.json's water"; exit 1; }
+  /usr/bin/python3 -c "import json,sys; w=json.load(open('w/run.json'))['water']; sys.exit(0 if w['kind']=='profile' and 997.8<w['surface_density']<998.1 else 1)" || { echo "run.json's water"; exit 1; }
   printf 'depth_m,conservative_temperature_degC,absolute_salinity_g_kg\n0,10,35\n5,x,35\n' > bad.csv
   "$1" run --reference "--mission glide" --clock lockstep --duration 2 --water bad.csv --no-dds --out w2 2> err.txt
   [ $? -eq 3 ] || { echo "a bad profile: not exit 3"; exit 1; }

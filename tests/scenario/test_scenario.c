@@ -494,7 +494,9 @@ static void test_water_profile(void **state) {
   static scn_scenario_t s;
   assert_int_equal(scn_load(f, &s, err, sizeof err), SCN_OK);
   assert_int_equal(s.n_water, 10);
-  assert_true(s.density > 998.0 && s.density < 998.4); /* the lake's at the surface */
+  /* the lake's at the surface: 997.93 kg/m^3 for its in-situ 22 degC (it
+   * was 998.17 while the file's temperatures were read as Conservative) */
+  assert_true(s.density > 997.8 && s.density < 998.1);
   assert_non_null(strstr(s.water, "lake-summer.csv"));
   assert_int_equal(s.start_over_ground, 0);
   /* both, neither */

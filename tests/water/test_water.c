@@ -285,7 +285,22 @@ static void test_column_in_the_plant(void **state) {
   plant_depth_sample_t d;
   plant_sample_depth(&st, &sp, &c, &o, &d);
   assert_abs(d.pressure - PLANT_ATMOSPHERE, w200.p, 1e-6, "sensor pressure");
-  assert_abs(d.temperature, w200.ct, 1e-9, "sensor temperature");
+  /* in-situ: gsw.t_from_CT(35.78, 11.5, 201.4535838975), 0.049 K above CT */
+  assert_abs(d.temperature, 11.549145669131338, 1e-9, "sensor temperature");
+  assert_abs(d.temperature, plant_sw_t_from_ct(w200.sa, w200.ct, w200.p * 1e-4), 1e-12,
+             "sensor temperature: t from CT");
+  /* in the lake, whose file gives in-situ temperatures, the sensor reads
+   * them at the file's depths (CT is 1.13 K warmer at the surface) */
+  static plant_model_t lake;
+  column_env(&env, OCEAN "lake-summer.csv");
+  assert_int_equal(plant_init(&lake, &P, &env, PLANT_OPT_NO_SURFACE), PLANT_OK);
+  const double z[4] = {0.0, 20.0, 50.0, 200.0}, t[4] = {22.0, 13.5, 6.6, 5.6};
+  for (int i = 0; i < 4; i++) {
+    plant_state_init(&lake, &s, z[i], 0.0, 0.0, 0.0, 0.0, 0.0);
+    plant_outputs(&lake, &s, &o);
+    plant_sample_depth(&st, &sp, &lake, &o, &d);
+    assert_abs(d.temperature, t[i], 1e-6, "the lake's in-situ temperature");
+  }
   /* beyond the table the last metre's gradient goes on */
   plant_water_t w999, w1000, w1100;
   plant_water_at(&c, 999.0, &w999);

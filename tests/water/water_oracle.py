@@ -88,7 +88,7 @@ for cmd, temp, fn, name in (("t", CT, gsw.t_from_CT, "t_from_CT"),
 VEH = f"{SRC}/fixtures/vehicles/hug200.yaml"
 
 
-def profile(path):
+def read_csv(path):
     rows, cols = [], None
     for ln in open(path):
         if ln.startswith("#") or not ln.strip():
@@ -97,13 +97,28 @@ def profile(path):
             cols = [c.strip() for c in ln.split(",")]
             continue
         rows.append([float(x) for x in ln.split(",")])
-    a = np.array(rows)
+    return cols, np.array(rows)
+
+
+def profile(path):
+    cols, a = read_csv(path)
     z = a[:, cols.index("depth_m")]
-    ct = a[:, cols.index("conservative_temperature_degC")]
     if "absolute_salinity_g_kg" in cols:
         sa = a[:, cols.index("absolute_salinity_g_kg")]
     else:
         sa = gsw.SR_from_SP(a[:, cols.index("practical_salinity")])
+    if "conservative_temperature_degC" in cols:
+        return z, a[:, cols.index("conservative_temperature_degC")], sa
+    # in-situ (no position): CT at the pressure of the column's weight
+    t = a[:, cols.index("in_situ_temperature_degC")]
+    ct, p = t.copy(), np.zeros_like(t)
+    for i in range(len(z)):
+        for _ in range(4):
+            rho = gsw.rho(sa[: i + 1], ct[: i + 1], p[: i + 1] * 1e-4)
+            dz = np.diff(np.concatenate([[0.0], z[: i + 1]]))
+            prev = np.concatenate([[rho[0]], rho[:-1]])
+            p[i] = np.sum(0.5 * G * (prev + rho) * dz)
+            ct[i] = gsw.CT_from_t(sa[i], t[i], p[i] * 1e-4)
     return z, ct, sa
 
 
@@ -131,6 +146,15 @@ for name in ("thermocline-summer.csv", "isothermal-winter.csv", "lake-summer.csv
     d = np.abs(rho - gsw.rho(sa, ct, p * 1e-4))
     check(f"{name} density", d.max() < 0.005,
           f"max |plant - gsw.rho(SA, CT, p)| = {d.max():.3e} kg/m^3 over 0-1000 m")
+    cols, a = read_csv(path)
+    if "in_situ_temperature_degC" in cols:
+        z0, t0 = a[:, cols.index("depth_m")], a[:, cols.index("in_situ_temperature_degC")]
+        on = [k for k, zz in enumerate(z) if zz in z0]
+        t_plant = gsw.t_from_CT(sa[on], ct[on], p[on] * 1e-4)
+        d = np.abs(t_plant - t0[np.isin(z0, z[on])])
+        check(f"{name} in-situ", d.max() < 1e-6,
+              f"max |gsw.t_from_CT(plant's SA, CT, p) - the file's t| = {d.max():.3e} K at "
+              f"{len(on)} rows; surface CT {ct[0]:.6f} degC, density {rho[0]:.4f} kg/m^3")
     zs, ph, _, _, _ = column_by_hand(path)
     ph_at = np.interp(z, zs, ph)
     dp = np.abs(p - ph_at)

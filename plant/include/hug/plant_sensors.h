@@ -60,7 +60,9 @@ typedef struct {
   int depth_unesco;                            /* 1: depth by UNESCO 1983; 0: p / (rho g) */
   double temp_surface, temp_deep, thermocline; /* degC, degC, m (e-folding) */
   double temp_noise;                           /* degC */
-  double depth_latency;                        /* s */
+  /* (temp_*, thermocline: the in-situ temperature read without a water
+   * column; with one, the column's, plant_sample_depth) */
+  double depth_latency; /* s */
   /* DVL */
   double dvl_period;               /* s */
   double dvl_noise;                /* m/s, per axis */
@@ -101,7 +103,9 @@ typedef struct {
 typedef struct {
   double pressure;    /* Pa, absolute */
   double depth;       /* m, as the sensor computes it */
-  double temperature; /* degC */
+  double temperature; /* degC, in-situ (ITS-90): with a water column,
+                         plant_sw_t_from_ct of its CT and SA at the sea
+                         pressure, plus the noise */
 } plant_depth_sample_t;
 
 typedef struct {
