@@ -180,8 +180,8 @@ static void sw_gibbs(double sa, double t, double p_dbar, sw_gibbs_t *out) {
 /* Newton's method on a temperature, with the exact derivative: each step's
  * error is about c e^2 of the one before, |c| = |g_ttt / (2 g_tt)| below
  * 0.01 1/K, so after a step below 1e-6 K the error is below 1e-14 K; it
- * stops there, after 3 steps from the guesses below (a temperature 0 to
- * 2 K away), at most 12. */
+ * stops there, after 1 to 3 steps from the guesses below (a temperature
+ * 0 to 2 K away), at most 12. */
 #define SW_NEWTON_STEPS 12
 #define SW_NEWTON_TOL 1e-6
 

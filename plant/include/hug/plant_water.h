@@ -38,8 +38,8 @@ double plant_sw_sr_from_sp(double sp);
  * (IAPWS-08 for the saline part, IAPWS-09 for pure water).  Within 1e-9 K
  * of gsw.t_from_CT over 0-42 g/kg, -2-40 degC, 0-5000 dbar (the test
  * water_oracle).  Pure arithmetic: no allocation, safe in the real-time
- * path (about 1,500 multiplications); outside plant_sw_in_range an
- * extrapolation. */
+ * path (four to seven evaluations of the 105-term Gibbs function, about
+ * 2 us); outside plant_sw_in_range an extrapolation. */
 double plant_sw_t_from_ct(double sa, double ct, double p_dbar);
 
 /* Conservative Temperature (degC) from in-situ temperature t (degC) at sea
