@@ -1,4 +1,4 @@
-/* scn_set_*: keys, values, errors, multipliers, fault times, ranges. */
+/* bench_set_*: keys, values, errors, multipliers, fault times, ranges. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -6,6 +6,9 @@ usage: water_oracle.py WATER_EVAL SOURCE_DIR
 1. density: plant_sw_rho against gsw.rho over 0-1000 dbar, -2-30 degC,
    30-40 g/kg: within 0.005 kg/m^3;
 2. Reference-Composition Salinity against gsw.SR_from_SP;
+   in-situ temperature plant_sw_t_from_ct against gsw.t_from_CT, and
+   plant_sw_ct_from_t against gsw.CT_from_t, over 0-42 g/kg, -2-40 degC,
+   0-5000 dbar and the lake's points: within 1e-9 K;
 3. each shipped profile's column: density against gsw.rho at the column's own
    CT, SA and pressure, and the pressure against an independent integral of
    gsw.rho g over depth (0.1 m steps);
@@ -59,10 +62,33 @@ mine = np.array([float(x) for x in run("sr", stdin="".join(f"{s}\n" for s in SP)
 d = np.abs(mine - gsw.SR_from_SP(SP))
 check("SR_from_SP", d.max() < 1e-9, f"max |plant - gsw.SR_from_SP| = {d.max():.3e} g/kg")
 
+# in-situ <-> Conservative Temperature over the oceanographic range, and
+# the lake's fresh water (0.2 g/kg, 5-23 degC, to 300 dbar)
+SA, CT, P = np.meshgrid(np.arange(0.0, 42.01, 3.0), np.arange(-2.0, 40.01, 2.0),
+                        np.arange(0.0, 5000.01, 250.0), indexing="ij")
+LSA, LCT, LP = np.meshgrid([0.2, 0.21], np.arange(5.0, 23.01, 0.5), np.arange(0.0, 300.01, 10.0),
+                           indexing="ij")
+SA, CT, P = (np.concatenate([a.ravel(), b.ravel()]) for a, b in ((SA, LSA), (CT, LCT), (P, LP)))
+
+
+def temperatures(cmd, sa, temp, p):
+    text = "".join(f"{a!r} {c!r} {q!r}\n" for a, c, q in zip(sa, temp, p))
+    return np.array([float(x) for x in run(cmd, stdin=text).split()])
+
+
+for cmd, temp, fn, name in (("t", CT, gsw.t_from_CT, "t_from_CT"),
+                            ("ct", gsw.t_from_CT(SA, CT, P), gsw.CT_from_t, "CT_from_t")):
+    mine = temperatures(cmd, SA, temp, P)
+    d = np.abs(mine - fn(SA, temp, P))
+    k = int(np.argmax(d))
+    check(name, d.max() < 1e-9,
+          f"{len(d)} points, max |plant - gsw.{name}| = {d.max():.3e} K "
+          f"(at SA {SA[k]}, T {temp[k]:.4f}, p {P[k]} dbar); tolerance 1e-9 K")
+
 VEH = f"{SRC}/fixtures/vehicles/hug200.yaml"
 
 
-def profile(path):
+def read_csv(path):
     rows, cols = [], None
     for ln in open(path):
         if ln.startswith("#") or not ln.strip():
@@ -71,13 +97,28 @@ def profile(path):
             cols = [c.strip() for c in ln.split(",")]
             continue
         rows.append([float(x) for x in ln.split(",")])
-    a = np.array(rows)
+    return cols, np.array(rows)
+
+
+def profile(path):
+    cols, a = read_csv(path)
     z = a[:, cols.index("depth_m")]
-    ct = a[:, cols.index("conservative_temperature_degC")]
     if "absolute_salinity_g_kg" in cols:
         sa = a[:, cols.index("absolute_salinity_g_kg")]
     else:
         sa = gsw.SR_from_SP(a[:, cols.index("practical_salinity")])
+    if "conservative_temperature_degC" in cols:
+        return z, a[:, cols.index("conservative_temperature_degC")], sa
+    # in-situ (no position): CT at the pressure of the column's weight
+    t = a[:, cols.index("in_situ_temperature_degC")]
+    ct, p = t.copy(), np.zeros_like(t)
+    for i in range(len(z)):
+        for _ in range(4):
+            rho = gsw.rho(sa[: i + 1], ct[: i + 1], p[: i + 1] * 1e-4)
+            dz = np.diff(np.concatenate([[0.0], z[: i + 1]]))
+            prev = np.concatenate([[rho[0]], rho[:-1]])
+            p[i] = np.sum(0.5 * G * (prev + rho) * dz)
+            ct[i] = gsw.CT_from_t(sa[i], t[i], p[i] * 1e-4)
     return z, ct, sa
 
 
@@ -105,6 +146,15 @@ for name in ("thermocline-summer.csv", "isothermal-winter.csv", "lake-summer.csv
     d = np.abs(rho - gsw.rho(sa, ct, p * 1e-4))
     check(f"{name} density", d.max() < 0.005,
           f"max |plant - gsw.rho(SA, CT, p)| = {d.max():.3e} kg/m^3 over 0-1000 m")
+    cols, a = read_csv(path)
+    if "in_situ_temperature_degC" in cols:
+        z0, t0 = a[:, cols.index("depth_m")], a[:, cols.index("in_situ_temperature_degC")]
+        on = [k for k, zz in enumerate(z) if zz in z0]
+        t_plant = gsw.t_from_CT(sa[on], ct[on], p[on] * 1e-4)
+        d = np.abs(t_plant - t0[np.isin(z0, z[on])])
+        check(f"{name} in-situ", d.max() < 1e-6,
+              f"max |gsw.t_from_CT(plant's SA, CT, p) - the file's t| = {d.max():.3e} K at "
+              f"{len(on)} rows; surface CT {ct[0]:.6f} degC, density {rho[0]:.4f} kg/m^3")
     zs, ph, _, _, _ = column_by_hand(path)
     ph_at = np.interp(z, zs, ph)
     dp = np.abs(p - ph_at)

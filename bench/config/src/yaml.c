@@ -791,7 +791,7 @@ const bench_yaml_syntax_t *bench_yaml_syntax(const bench_yaml_doc_t *d) {
 }
 
 int bench_yaml_load(bench_yaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
-                    byaml_failure_fn failure) {
+                    bench_yaml_failure_fn failure) {
   cyaml_data_t *out = NULL;
   cyaml_err_t e;
   int rc;

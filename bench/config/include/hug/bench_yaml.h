@@ -176,14 +176,14 @@ void bench_yaml_done(bench_yaml_doc_t *d, const cyaml_schema_value_t *schema, vo
  * mapping (code.schema), code.nomem.  See BYAML_POSITIONS_ONLY. */
 int bench_yaml_prepass(bench_yaml_doc_t *d);
 /* The translation of a libcyaml failure into the loader's message. */
-typedef int (*byaml_failure_fn)(bench_yaml_doc_t *d, cyaml_err_t e);
+typedef int (*bench_yaml_failure_fn)(bench_yaml_doc_t *d, cyaml_err_t e);
 /* Reads the whole file into d->buf (code.io: it cannot be opened or read,
  * is not a regular file (a FIFO, a device, ...: never waited for) or is over
  * file_max; code.nomem), runs pass 1, then libcyaml against
  * schema into *data (NULL until then); a libcyaml failure returns
  * failure(d, e), an empty document cfg->no_data. */
 int bench_yaml_load(bench_yaml_doc_t *d, const cyaml_schema_value_t *schema, void **data,
-                    byaml_failure_fn failure);
+                    bench_yaml_failure_fn failure);
 
 /* Messages.  err = "FILE:LINE:COL: field 'F': MSG" on one line: without
  * ":LINE:COL" when line is 0, without the field when it is NULL or "";
