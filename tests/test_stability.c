@@ -171,8 +171,9 @@ static void test_no_tail_fins_diverges(void **state) {
 
 /* The pitch stiffness is the surfaces' and the hull's sum: removing the
  * fins moves it by their lift slope times their arm, as lifting-surface
- * theory says (Helmbold slope, the wing's downwash), less their share of
- * the Munk moment. */
+ * theory says (Helmbold slope, the wing's downwash), and by nothing more:
+ * their lift at the aerodynamic centre is their whole moment (their added
+ * mass adds no Munk moment: test_plate_moment_thin_airfoil). */
 static void test_fins_stiffness_by_hand(void **state) {
   (void)state;
   static plant_model_t m;
@@ -191,10 +192,6 @@ static void test_fins_stiffness_by_hand(void **state) {
   double deda = 2.0 * a_w / (3.14159265358979323846 * ar_w);
   /* fin lift per (m/s)^2 and radian, at x_t: moment x_t L (z down, lift up) */
   double fins = 0.5 * P.trim_density * P.tail_area * a_t * (1.0 - deda) * P.tail_r[0];
-  /* and the fins' added mass in heave (a flat plate, rho pi c^2 / 4 per
-   * metre of span) adds to the Munk moment (Z_wdot - X_udot) u w */
-  double c = P.tail_area / P.tail_span;
-  fins += P.trim_density * 3.14159265358979323846 * 0.25 * c * c * P.tail_span;
   printf("# pitch stiffness at alpha 0: %.3f N m/rad per (m/s)^2 with the fins, %.3f without; "
          "the fins by hand %.3f\n",
          with, without, fins);
@@ -205,7 +202,8 @@ static void test_fins_stiffness_by_hand(void **state) {
 /* The yaw stiffness is the rudder's against the hull's Munk moment:
  * removing the rudder moves it by the fin's side force times its arm
  * (Helmbold slope of its effective aspect ratio 2 span^2 / area, and its
- * profile drag's side component), less its share of the Munk moment. */
+ * profile drag's side component), and by nothing more (no Munk moment of
+ * its own). */
 static void test_rudder_yaw_stiffness_by_hand(void **state) {
   (void)state;
   static plant_model_t m;
@@ -219,14 +217,129 @@ static void test_rudder_yaw_stiffness_by_hand(void **state) {
   plant_sideslip_coefficients(&m, h, &a1, &b1);
   double with = (n1 - n0) / (2 * h), without = (b1 - b0) / (2 * h);
   double ar = 2.0 * P.rudder_span * P.rudder_span / P.rudder_area;
-  double a_r = plant_helmbold(ar, P.rudder_sweep), c = P.rudder_area / P.rudder_span;
+  double a_r = plant_helmbold(ar, P.rudder_sweep);
   double fin = -0.5 * P.trim_density * P.rudder_area * (a_r + P.rudder_cd0) * P.rudder_r[0];
-  fin -= P.trim_density * 3.14159265358979323846 * 0.25 * c * c * P.rudder_span;
   printf("# yaw stiffness at beta 0: %.3f N m/rad per (m/s)^2 with the rudder, %.3f without; "
          "the rudder by hand %.3f (margin over the hull's Munk moment %.0f %%)\n",
          with, without, fin, 100.0 * with / -without);
   assert_rel(with - without, fin, 0.01, "the rudder's share of the yaw stiffness");
   assert_true(with > 0.0 && without < 0.0); /* stable with the rudder only */
+}
+
+/* The flow's force on the body moving at unit speed along dir (rates
+ * zero, level, deep) as the 6-DOF model has it: M nu_dot less the forces
+ * that are not the flow's (with the rates zero C_RB(nu) nu is 0), i.e.
+ * the hydrodynamic forces less the Munk and Coriolis terms C_A(nu) nu. */
+static void flow_6dof(const plant_model_t *m, const double dir[3], double f[6]) {
+  plant_state_t s;
+  plant_state_init(m, &s, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+  for (int i = 0; i < 3; i++)
+    s.nu[i] = dir[i];
+  plant_outputs_t o;
+  plant_outputs(m, &s, &o);
+  const double mass = o.mp.mass, *r = o.mp.r_G;
+  double S[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}}, Mt[6][6];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      Mt[i][j] = (i == j ? mass : 0.0) + m->M_A[i][j];
+      Mt[i][3 + j] = -mass * S[i][j] + m->M_A[i][3 + j];
+      Mt[3 + i][j] = mass * S[i][j] + m->M_A[3 + i][j];
+      Mt[3 + i][3 + j] = o.mp.I_O[i][j] + m->M_A[3 + i][3 + j];
+    }
+  for (int i = 0; i < 6; i++) {
+    double mnd = 0.0;
+    for (int j = 0; j < 6; j++)
+      mnd += Mt[i][j] * o.nu_dot[j];
+    f[i] = mnd - (o.forces.total[i] - o.forces.hydrodynamic[i]);
+  }
+}
+
+/* One lifting surface's share of the flow's force: the model with it less
+ * the hull alone, at unit speed along (cos a, sin a, 0) in the plane
+ * (yaw: 1, sideslip a; else the vertical plane, angle of attack a),
+ * through the 6-DOF model (six) or the glide analysis (plant_glide_* ). */
+static void surface_share(const plant_model_t *with, const plant_model_t *hull, int yaw, int six,
+                          double a, double f[6]) {
+  double dir[3] = {cos(a), yaw ? sin(a) : 0.0, yaw ? 0.0 : sin(a)}, f1[6], f0[6];
+  if (six) {
+    flow_6dof(with, dir, f1);
+    flow_6dof(hull, dir, f0);
+  } else {
+    const plant_model_t *ms[2] = {with, hull};
+    double *fs[2] = {f1, f0};
+    for (int k = 0; k < 2; k++) {
+      double L, D, Mo;
+      memset(fs[k], 0, 6 * sizeof(double));
+      if (yaw) {
+        plant_sideslip_coefficients(ms[k], a, &fs[k][1], &fs[k][5]);
+        continue;
+      }
+      plant_glide_coefficients(ms[k], a, &L, &D, &Mo);
+      fs[k][0] = L * sin(a) - D * cos(a);
+      fs[k][2] = -L * cos(a) - D * sin(a);
+      fs[k][4] = Mo;
+    }
+  }
+  for (int i = 0; i < 6; i++)
+    f[i] = f1[i] - f0[i];
+}
+
+/* A lone flat plate against thin-airfoil theory: in potential flow its
+ * moment about the mid-chord is that of its normal force at the quarter
+ * chord, the lift slope the model's own (1/2 rho S a per (m/s)^2, plus the
+ * profile drag's normal part); Blasius' theorem gives the same moment
+ * with and without circulation, so the plate's added mass must add no
+ * Munk moment (m33 - m11) u w of its own to it.  Each of the HUG's
+ * surfaces alone on the hull, at small angles of attack and sideslip, in
+ * the 6-DOF model and in the glide analysis. */
+static void test_plate_moment_thin_airfoil(void **state) {
+  (void)state;
+  static plant_model_t hull, with;
+  plant_params_t p0 = P;
+  p0.wing_area = p0.tail_area = p0.rudder_area = 0.0;
+  model_of(&hull, &p0);
+  const char *names[3] = {"wing", "tail fins", "rudder"};
+  for (int k = 0; k < 3; k++) {
+    plant_params_t p = p0;
+    double area, span, x, a, cd0;
+    if (k == 0) {
+      p.wing_area = area = P.wing_area;
+      span = P.wing_span;
+      x = P.wing_r[0];
+    } else if (k == 1) {
+      p.tail_area = area = P.tail_area;
+      span = P.tail_span;
+      x = P.tail_r[0];
+    } else {
+      p.rudder_area = area = P.rudder_area;
+      span = P.rudder_span;
+      x = P.rudder_r[0];
+    }
+    model_of(&with, &p);
+    a = k == 0 ? with.wing_cl1 : (k == 1 ? with.tail_cl1 : with.rudder_cl1);
+    cd0 = k == 0 ? P.wing_cd0 : (k == 1 ? P.tail_cd0 : P.rudder_cd0);
+    double c = area / span, x_mid = x - 0.25 * c, h = 1e-4;
+    /* the normal force (z down in pitch, y in yaw) per radian and (m/s)^2 */
+    double fn = -0.5 * P.trim_density * area * (a + cd0);
+    for (int six = 0; six <= 1; six++) {
+      double fp[6], fm[6];
+      surface_share(&with, &hull, k == 2, six, h, fp);
+      surface_share(&with, &hull, k == 2, six, -h, fm);
+      int n = k < 2 ? 2 : 1, mo = k < 2 ? 4 : 5;
+      double dF = (fp[n] - fm[n]) / (2 * h), dM = (fp[mo] - fm[mo]) / (2 * h);
+      /* about the mid-chord: pitch M_mid = M_O + x_mid Z, yaw N_mid = N_O - x_mid Y */
+      double dM_mid = k < 2 ? dM + x_mid * dF : dM - x_mid * dF;
+      double want = (k < 2 ? -1.0 : 1.0) * 0.25 * c * dF;
+      double munk = P.trim_density * 3.14159265358979323846 * 0.25 * c * c * span;
+      printf("# %s alone (%s): normal force %.3f N/rad per (m/s)^2 (thin airfoil %.3f), moment "
+             "about the mid-chord %.4f N m/rad (normal force at c/4: %.4f; its plate's Munk "
+             "moment would add %.4f)\n",
+             names[k], six ? "6-DOF" : "glide analysis", dF, fn, dM_mid, want,
+             (k < 2 ? 1.0 : -1.0) * munk);
+      assert_rel(dF, fn, 1e-3, "the plate's normal force slope");
+      assert_abs(dM_mid, want, 1e-3 * fabs(want), "the plate's moment about its mid-chord");
+    }
+  }
 }
 
 /* The 6-DOF model's steady turn in the 35 deg dive at rudder delta: its
@@ -287,6 +400,7 @@ int main(void) {
       cmocka_unit_test(test_fins_stiffness_by_hand),
       cmocka_unit_test(test_rudder_yaw_stiffness_by_hand),
       cmocka_unit_test(test_turn_radius),
+      cmocka_unit_test(test_plate_moment_thin_airfoil),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

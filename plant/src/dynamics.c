@@ -1,7 +1,13 @@
 /* Equations of motion (paper eq. 24 in Fossen's matrix form):
  *   M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r = tau(eta, nu_r)
  * with M_RB, r_G, r_B from the current actuator positions (eq. 25-27),
- * quaternion kinematics in NED, fixed-step RK4. */
+ * quaternion kinematics in NED, fixed-step RK4.  M_A is the whole added
+ * mass, hull and lifting surfaces; C_A is the hull's (M_A_hull): a
+ * surface's moment in the flow is its lift's at its aerodynamic centre
+ * (plant_force_hydrodynamic), which already is the potential-flow moment
+ * its added mass would give again.  C_A of any symmetric matrix is skew,
+ * so with the damping off d/dt (1/2 nu^T M nu) = nu^T tau still: the
+ * energy (plant_energy, with M_A) is conserved. */
 #include <math.h>
 #include <string.h>
 

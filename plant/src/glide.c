@@ -8,12 +8,14 @@
 #include "plant_internal.h"
 
 /* The hydrodynamic force and moment, Munk and Coriolis terms included, on
- * the body moving at unit speed along dir (rates and rudder zero). */
+ * the body moving at unit speed along dir (rates and rudder zero): C_A of
+ * the hull's added mass, as the 6-DOF model's (plant_coriolis_added; the
+ * surfaces' moment is their lift's). */
 static void unit_flow(const plant_model_t *m, const double dir[3], double f[6]) {
   double nu[6] = {dir[0], dir[1], dir[2], 0.0, 0.0, 0.0};
   double tau[6], ca[6];
   plant_force_hydrodynamic(m, nu, 0.0, tau);
-  plant_coriolis(m->M_A, nu, ca);
+  plant_coriolis(m->M_A_hull, nu, ca);
   for (int i = 0; i < 6; i++)
     f[i] = tau[i] - ca[i];
 }

@@ -119,9 +119,10 @@ void plant_coriolis_rb(const double M[6][6], const double nu[6], double out[6]) 
   }
 }
 
-void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
-  const double(*A)[6] = m->M_A;
-  if (!m->M_A_sparse) {
+/* A x for M_A or M_A_hull: over the pattern of M_A_sparse when it holds,
+ * else dense. */
+static inline void mul_pattern(const double A[6][6], int sparse, const double x[6], double out[6]) {
+  if (!sparse) {
     for (int i = 0; i < 6; i++) {
       out[i] = 0.0;
       for (int j = 0; j < 6; j++)
@@ -137,9 +138,16 @@ void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
   out[5] = A[5][1] * x[1] + A[5][5] * x[5];
 }
 
+void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
+  mul_pattern((const double(*)[6])m->M_A, m->M_A_sparse, x, out);
+}
+
+/* C_A(nu) nu of the hull's added mass M_A_hull (plant_model_t): the
+ * lifting surfaces' flat plates are in the inertia M_A only, their moment
+ * in the flow is their lift's (plant_force_hydrodynamic). */
 void plant_coriolis_added(const plant_model_t *m, const double nu[6], double out[6]) {
   double ab[6];
-  plant_mul_added(m, nu, ab);
+  mul_pattern((const double(*)[6])m->M_A_hull, m->M_A_sparse, nu, ab);
   double t1[3], t2[3], t3[3];
   la_cross(&nu[3], ab, t1);
   la_cross(&nu[0], ab, t2);

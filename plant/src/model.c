@@ -141,7 +141,9 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
 
 /* A horizontal pair of flat plates (the wing, the tail fins) of total area
  * and span at x: its added mass in heave (rho pi c^2 / 4 per metre of span)
- * and pitch, and in roll about the axis. */
+ * and pitch, and in roll about the axis.  Inertia only (M_A, not
+ * M_A_hull): the plate's lift at its aerodynamic centre already is its
+ * whole moment in the flow. */
 static void plate_pair(double A[6][6], double rho, double area, double span, double x) {
   double c = area / span, s = span;
   double mw = rho * PLANT_PI * 0.25 * c * c * s;
@@ -156,7 +158,13 @@ static void plate_pair(double A[6][6], double rho, double area, double span, dou
  * yaw (per unit length rho pi r^2, Newman 1977; as Prestero 2001 for
  * REMUS), Lamb's k1 of the prolate spheroid of the same length and
  * diameter for surge (Blevins), flat plates for the wing (heave, roll) and
- * the rudder (sway, yaw). */
+ * the rudder (sway, yaw).  M_A_hull is the hull's part alone, before the
+ * plates are added: the Munk and Coriolis terms C_A are built from it.  In
+ * potential flow the moment of a plate about its mid-chord is the same
+ * with and without circulation (Blasius' theorem), rho pi c^2/4
+ * U^2 alpha per metre of span: the lift at the quarter chord,
+ * pi rho U^2 c alpha per metre at c/4 ahead of mid-chord, is that moment
+ * already, so a plate's (m33 - m11) u w must not be added to it again. */
 static void added_mass_strip(plant_model_t *m) {
   const plant_params_t *p = &m->p;
   double rho = m->env.density;
@@ -182,6 +190,7 @@ static void added_mass_strip(plant_model_t *m) {
   A[4][4] = A[5][5] = i2;
   A[1][5] = A[5][1] = i1;
   A[2][4] = A[4][2] = -i1;
+  memcpy(m->M_A_hull, A, sizeof m->M_A_hull);
   if (p->wing_area > 0.0) plate_pair(A, rho, p->wing_area, p->wing_span, p->wing_r[0]);
   if (p->tail_area > 0.0) plate_pair(A, rho, p->tail_area, p->tail_span, p->tail_r[0]);
   if (p->rudder_area > 0.0) {
@@ -229,7 +238,7 @@ static void step_constants(plant_model_t *m) {
     for (int j = 0; j < 6; j++) {
       int kept = i == j || (i == 1 && j == 5) || (i == 5 && j == 1) || (i == 2 && j == 4) ||
                  (i == 4 && j == 2);
-      if (!kept && m->M_A[i][j] != 0.0) m->M_A_sparse = 0;
+      if (!kept && (m->M_A[i][j] != 0.0 || m->M_A_hull[i][j] != 0.0)) m->M_A_sparse = 0;
     }
   plant_mass_fixed(m);
   for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
@@ -365,6 +374,9 @@ int plant_init(plant_model_t *m, const plant_params_t *p, const plant_env_t *env
       if (!finite_nonneg(p->added_mass[i])) return PLANT_EINVAL;
       m->M_A[i][i] = p->added_mass[i];
     }
+    /* measured (or a lumped model's) added mass: the file's polar goes
+     * with its Munk and Coriolis terms, nothing of it is split off */
+    memcpy(m->M_A_hull, m->M_A, sizeof m->M_A_hull);
   } else {
     added_mass_strip(m);
   }

@@ -44,8 +44,9 @@ void plant_mrb(const plant_mass_props_t *mp, double M[6][6]);
 /* Fossen's Coriolis-centripetal product C(M, nu) nu for a symmetric 6x6
  * M (Kirchhoff form; nu^T C nu = 0). */
 void plant_coriolis(const double M[6][6], const double nu[6], double out[6]);
-/* The same for M_RB as plant_mrb builds it, and for the model's M_A, with
- * the same results (the zero entries left out); plant_mul_added: M_A x. */
+/* The same for M_RB as plant_mrb builds it, and for the model's M_A_hull
+ * (C_A: the hull's added mass, plant_model_t), with the same results (the
+ * zero entries left out); plant_mul_added: M_A x (the inertia). */
 void plant_coriolis_rb(const double M[6][6], const double nu[6], double out[6]);
 void plant_coriolis_added(const plant_model_t *m, const double nu[6], double out[6]);
 void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]);

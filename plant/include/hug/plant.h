@@ -280,7 +280,13 @@ typedef struct {
   unsigned options;
   plant_hull_props_t hull;
   double V_fix;     /* fixed displaced volume, m^3 */
-  double M_A[6][6]; /* added-mass matrix, positive-definite */
+  double M_A[6][6]; /* added-mass matrix, positive-definite: the inertia (M nu_dot) */
+  /* the hull's part of M_A (strip theory), without the lifting surfaces'
+   * flat plates: the Munk and Coriolis terms C_A(nu_r) nu_r are built
+   * from it, since a surface's lift at its aerodynamic centre already is
+   * its whole potential-flow moment (Blasius); M_A itself with the
+   * explicit method.  Symmetric, so C_A stays skew (nu^T C_A nu = 0) */
+  double M_A_hull[6][6];
   /* quadratic damping magnitudes: Y_vv Z_ww K_pp M_qq N_rr (indices 1..5),
    * plus the coupled cross-flow terms */
   double d_quad[6];
@@ -305,8 +311,9 @@ typedef struct {
    * Read-only: a caller that changes a parameter, the density or gravity
    * calls plant_init again (the current profile and the seabed of env may
    * be changed in place). */
-  int M_A_sparse;                       /* 1: M_A has no entries off the diagonal but (1,5), (5,1),
-                                           (2,4), (4,2), as both methods give: the step skips the rest */
+  int M_A_sparse;                       /* 1: M_A and M_A_hull have no entries off the diagonal but
+                                           (1,5), (5,1), (2,4), (4,2), as both methods give: the
+                                           step skips the rest */
   double fix_mass, fix_mr[3];           /* the fixed mass element: m, m r (eq. 25) */
   double fix_I[3][3];                   /* its inertia about the origin (eq. 26) */
   double strip_vol[PLANT_HULL_STRIPS];  /* pi r^2 dx: a submerged strip's volume, m^3 */
