@@ -226,15 +226,15 @@ static void test_rudder_yaw_stiffness_by_hand(void **state) {
   assert_true(with > 0.0 && without < 0.0); /* stable with the rudder only */
 }
 
-/* The flow's force on the body moving at unit speed along dir (rates
- * zero, level, deep) as the 6-DOF model has it: M nu_dot less the forces
- * that are not the flow's (with the rates zero C_RB(nu) nu is 0), i.e.
- * the hydrodynamic forces less the Munk and Coriolis terms C_A(nu) nu. */
-static void flow_6dof(const plant_model_t *m, const double dir[3], double f[6]) {
+/* The flow's force on the body moving at nu (level, deep, no current) as
+ * the 6-DOF model has it: M nu_dot less the forces that are not the
+ * flow's, i.e. the hydrodynamic forces less C_RB(nu) nu (0 when the rates
+ * are) and the Munk and Coriolis terms C_A(nu) nu. */
+static void flow_6dof(const plant_model_t *m, const double nu[6], double f[6]) {
   plant_state_t s;
   plant_state_init(m, &s, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-  for (int i = 0; i < 3; i++)
-    s.nu[i] = dir[i];
+  for (int i = 0; i < 6; i++)
+    s.nu[i] = nu[i];
   plant_outputs_t o;
   plant_outputs(m, &s, &o);
   const double mass = o.mp.mass, *r = o.mp.r_G;
@@ -254,13 +254,20 @@ static void flow_6dof(const plant_model_t *m, const double dir[3], double f[6]) 
   }
 }
 
+/* m: the HUG's hull without its lifting surfaces, its parameters in p. */
+static void hull_alone(plant_model_t *m, plant_params_t *p) {
+  *p = P;
+  p->wing_area = p->tail_area = p->rudder_area = 0.0;
+  model_of(m, p);
+}
+
 /* One lifting surface's share of the flow's force: the model with it less
  * the hull alone, at unit speed along (cos a, sin a, 0) in the plane
  * (yaw: 1, sideslip a; else the vertical plane, angle of attack a),
  * through the 6-DOF model (six) or the glide analysis (plant_glide_* ). */
 static void surface_share(const plant_model_t *with, const plant_model_t *hull, int yaw, int six,
                           double a, double f[6]) {
-  double dir[3] = {cos(a), yaw ? sin(a) : 0.0, yaw ? 0.0 : sin(a)}, f1[6], f0[6];
+  double dir[6] = {cos(a), yaw ? sin(a) : 0.0, yaw ? 0.0 : sin(a), 0.0, 0.0, 0.0}, f1[6], f0[6];
   if (six) {
     flow_6dof(with, dir, f1);
     flow_6dof(hull, dir, f0);
@@ -295,9 +302,8 @@ static void surface_share(const plant_model_t *with, const plant_model_t *hull, 
 static void test_plate_moment_thin_airfoil(void **state) {
   (void)state;
   static plant_model_t hull, with;
-  plant_params_t p0 = P;
-  p0.wing_area = p0.tail_area = p0.rudder_area = 0.0;
-  model_of(&hull, &p0);
+  plant_params_t p0;
+  hull_alone(&hull, &p0);
   const char *names[3] = {"wing", "tail fins", "rudder"};
   for (int k = 0; k < 3; k++) {
     plant_params_t p = p0;
@@ -340,6 +346,66 @@ static void test_plate_moment_thin_airfoil(void **state) {
       assert_abs(dM_mid, want, 1e-3 * fabs(want), "the plate's moment about its mid-chord");
     }
   }
+}
+
+/* Roll damping of the wing and of the tail fins by strip theory: a roll
+ * rate p meets each strip at y with w = p y, so at unit forward speed the
+ * rolling moment is -1/2 rho (a + cd0) c p integral y^2 dy over the span,
+ * -1/2 rho (a + cd0) S b^2 / 12 per rad/s (a the model's lift slope; C_RB
+ * and the hull's terms are the same with and without the pair). */
+static void test_roll_damping_strip_theory(void **state) {
+  (void)state;
+  static plant_model_t hull, with;
+  plant_params_t p0;
+  hull_alone(&hull, &p0);
+  for (int k = 0; k < 2; k++) {
+    plant_params_t p = p0;
+    double area = k ? P.tail_area : P.wing_area, b = k ? P.tail_span : P.wing_span;
+    if (k)
+      p.tail_area = area;
+    else
+      p.wing_area = area;
+    model_of(&with, &p);
+    double a = k ? with.tail_cl1 : with.wing_cl1, cd0 = k ? P.tail_cd0 : P.wing_cd0, h = 1e-4;
+    double np[6] = {1.0, 0.0, 0.0, h, 0.0, 0.0}, nm[6] = {1.0, 0.0, 0.0, -h, 0.0, 0.0};
+    double f1[6], f0[6], g1[6], g0[6];
+    flow_6dof(&with, np, f1);
+    flow_6dof(&hull, np, f0);
+    flow_6dof(&with, nm, g1);
+    flow_6dof(&hull, nm, g0);
+    double Kp = ((f1[3] - f0[3]) - (g1[3] - g0[3])) / (2 * h);
+    double want = -0.5 * P.trim_density * (a + cd0) * area * b * b / 12.0;
+    printf("# %s roll damping: %.4f N m s/rad at 1 m/s (strip theory %.4f)\n",
+           k ? "tail fins" : "wing", Kp, want);
+    assert_rel(Kp, want, 1e-3, "roll damping of the pair");
+  }
+}
+
+/* The rudder's added mass: a flat plate, rho pi c^2 / 4 per metre of its
+ * span, whose strip at height z (its span centred on the position's z)
+ * moves sideways at v + x r - z p: the integral of that velocity's square
+ * gives the sway mass, the roll inertia m (z^2 + s^2 / 12) about the body
+ * axis and the sway-roll, roll-yaw and sway-yaw couplings. */
+static void test_rudder_added_mass(void **state) {
+  (void)state;
+  static plant_model_t none;
+  plant_params_t p = P;
+  p.rudder_area = 0.0;
+  model_of(&none, &p);
+  double c = P.rudder_area / P.rudder_span, s = P.rudder_span, x = P.rudder_r[0], z = P.rudder_r[2];
+  double mr = P.trim_density * 3.14159265358979323846 * 0.25 * c * c * s;
+  double J[6] = {0.0, 1.0, 0.0, -z, 0.0, x}, own[6][6] = {{0}};
+  own[3][3] = mr * s * s / 12.0; /* about the plate's own mid-span */
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double want = mr * J[i] * J[j] + own[i][j], got = M.M_A[i][j] - none.M_A[i][j];
+      if (i == 3 && j == 3)
+        printf("# rudder's added roll inertia %.4f kg m^2 (by hand %.4f); sway-roll %.4f kg m "
+               "(%.4f), roll-yaw %.4f kg m^2 (%.4f)\n",
+               got, want, M.M_A[1][3] - none.M_A[1][3], mr * J[1] * J[3],
+               M.M_A[3][5] - none.M_A[3][5], mr * J[3] * J[5]);
+      assert_abs(got, want, 1e-9 * (1.0 + fabs(want)), "the rudder's added mass");
+    }
 }
 
 /* The 6-DOF model's steady turn in the 35 deg dive at rudder delta: its
@@ -401,6 +467,8 @@ int main(void) {
       cmocka_unit_test(test_rudder_yaw_stiffness_by_hand),
       cmocka_unit_test(test_turn_radius),
       cmocka_unit_test(test_plate_moment_thin_airfoil),
+      cmocka_unit_test(test_roll_damping_strip_theory),
+      cmocka_unit_test(test_rudder_added_mass),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -119,9 +119,11 @@ void plant_coriolis_rb(const double M[6][6], const double nu[6], double out[6]) 
   }
 }
 
-/* A x for M_A or M_A_hull: over the pattern of M_A_sparse when it holds,
- * else dense. */
-static inline void mul_pattern(const double A[6][6], int sparse, const double x[6], double out[6]) {
+/* A x for M_A or M_A_hull: over the pattern of M_A_sparse when it holds
+ * (rudder: with the rudder's sway-roll and roll-yaw entries, which the
+ * hull's matrix does not have), else dense. */
+static inline void mul_pattern(const double A[6][6], int sparse, int rudder, const double x[6],
+                               double out[6]) {
   if (!sparse) {
     for (int i = 0; i < 6; i++) {
       out[i] = 0.0;
@@ -131,15 +133,21 @@ static inline void mul_pattern(const double A[6][6], int sparse, const double x[
     return;
   }
   out[0] = A[0][0] * x[0];
-  out[1] = A[1][1] * x[1] + A[1][5] * x[5];
   out[2] = A[2][2] * x[2] + A[2][4] * x[4];
-  out[3] = A[3][3] * x[3];
   out[4] = A[4][2] * x[2] + A[4][4] * x[4];
+  if (rudder) {
+    out[1] = A[1][1] * x[1] + A[1][3] * x[3] + A[1][5] * x[5];
+    out[3] = A[3][1] * x[1] + A[3][3] * x[3] + A[3][5] * x[5];
+    out[5] = A[5][1] * x[1] + A[5][3] * x[3] + A[5][5] * x[5];
+    return;
+  }
+  out[1] = A[1][1] * x[1] + A[1][5] * x[5];
+  out[3] = A[3][3] * x[3];
   out[5] = A[5][1] * x[1] + A[5][5] * x[5];
 }
 
 void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
-  mul_pattern((const double(*)[6])m->M_A, m->M_A_sparse, x, out);
+  mul_pattern((const double(*)[6])m->M_A, m->M_A_sparse, 1, x, out);
 }
 
 /* C_A(nu) nu of the hull's added mass M_A_hull (plant_model_t): the
@@ -147,7 +155,7 @@ void plant_mul_added(const plant_model_t *m, const double x[6], double out[6]) {
  * in the flow is their lift's (plant_force_hydrodynamic). */
 void plant_coriolis_added(const plant_model_t *m, const double nu[6], double out[6]) {
   double ab[6];
-  mul_pattern((const double(*)[6])m->M_A_hull, m->M_A_sparse, nu, ab);
+  mul_pattern((const double(*)[6])m->M_A_hull, m->M_A_sparse, 0, nu, ab);
   double t1[3], t2[3], t3[3];
   la_cross(&nu[3], ab, t1);
   la_cross(&nu[0], ab, t2);

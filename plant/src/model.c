@@ -194,13 +194,21 @@ static void added_mass_strip(plant_model_t *m) {
   if (p->wing_area > 0.0) plate_pair(A, rho, p->wing_area, p->wing_span, p->wing_r[0]);
   if (p->tail_area > 0.0) plate_pair(A, rho, p->tail_area, p->tail_span, p->tail_r[0]);
   if (p->rudder_area > 0.0) {
+    /* a vertical plate, its span centred at the position's height z: the
+     * strip at height z' moves sideways at v + x r - z' p, so the plate's
+     * added mass is mr J^T J with J = (0, 1, 0, -z, 0, x), and in roll
+     * mr s^2 / 12 about its own mid-span besides */
     double c = p->rudder_area / p->rudder_span, s = p->rudder_span;
-    double mr = rho * PLANT_PI * 0.25 * c * c * s, x = p->rudder_r[0];
+    double mr = rho * PLANT_PI * 0.25 * c * c * s, x = p->rudder_r[0], z = p->rudder_r[2];
     A[1][1] += mr;
     A[1][5] += x * mr;
     A[5][1] += x * mr;
     A[5][5] += x * x * mr;
-    A[3][3] += rho * PLANT_PI * 0.25 * c * c * s * s * s / 3.0;
+    A[1][3] -= z * mr;
+    A[3][1] -= z * mr;
+    A[3][5] -= x * z * mr;
+    A[5][3] -= x * z * mr;
+    A[3][3] += mr * (z * z + s * s / 12.0);
   }
 }
 
@@ -228,6 +236,16 @@ static double induced_cd2(double a, double ar) {
   return a * a / (PLANT_PI * PLANT_SPAN_EFFICIENCY * ar);
 }
 
+/* Where each half of a pair of span b meets the flow (pair_forces): at
+ * the root mean square of |y| over the span, b / (2 sqrt 3), not at the
+ * half's centroid b/4.  A half's forces from a rate there, times their
+ * arm there, go with y^2: strip theory's integral c y^2 dy = S b^2 / 12
+ * for the roll damping (and the yaw-roll products), where b/4 gives
+ * 3/4 of it; forces of a uniform flow do not depend on the station. */
+static double pair_station(double b) {
+  return b / (2.0 * sqrt(3.0));
+}
+
 /* What the step needs that depends on the parameters and the density only
  * (plant_model_t, "constants of the step"). */
 static void step_constants(plant_model_t *m) {
@@ -238,7 +256,11 @@ static void step_constants(plant_model_t *m) {
     for (int j = 0; j < 6; j++) {
       int kept = i == j || (i == 1 && j == 5) || (i == 5 && j == 1) || (i == 2 && j == 4) ||
                  (i == 4 && j == 2);
-      if (!kept && (m->M_A[i][j] != 0.0 || m->M_A_hull[i][j] != 0.0)) m->M_A_sparse = 0;
+      /* the rudder's sway-roll and roll-yaw couplings, in M_A only */
+      int rudder =
+          (i == 1 && j == 3) || (i == 3 && j == 1) || (i == 3 && j == 5) || (i == 5 && j == 3);
+      if (!kept && !rudder && m->M_A[i][j] != 0.0) m->M_A_sparse = 0;
+      if (!kept && m->M_A_hull[i][j] != 0.0) m->M_A_sparse = 0;
     }
   plant_mass_fixed(m);
   for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
@@ -256,7 +278,7 @@ static void step_constants(plant_model_t *m) {
   if (p->wing_area > 0.0) {
     double ar = p->wing_span * p->wing_span / p->wing_area;
     m->wing_chord = p->wing_area / p->wing_span;
-    m->wing_yc = 0.25 * p->wing_span;
+    m->wing_yc = pair_station(p->wing_span);
     m->wing_q = 0.5 * rho * 0.5 * p->wing_area;
     /* a wing from its planform alone (no polar given): lifting-line drag */
     if (p->wing_cl1 == 0.0 && p->wing_cl2 == 0.0 && p->wing_cd2 == 0.0)
@@ -267,7 +289,7 @@ static void step_constants(plant_model_t *m) {
              p->wing_cm1, p->wing_stall);
   double tail_cd2 = 0.0;
   if (p->tail_area > 0.0) {
-    m->tail_yc = 0.25 * p->tail_span;
+    m->tail_yc = pair_station(p->tail_span);
     m->tail_q = 0.5 * rho * 0.5 * p->tail_area;
     tail_cd2 = induced_cd2(m->tail_cl1, p->tail_span * p->tail_span / p->tail_area);
   }

@@ -311,9 +311,10 @@ typedef struct {
    * Read-only: a caller that changes a parameter, the density or gravity
    * calls plant_init again (the current profile and the seabed of env may
    * be changed in place). */
-  int M_A_sparse;                       /* 1: M_A and M_A_hull have no entries off the diagonal but
-                                           (1,5), (5,1), (2,4), (4,2), as both methods give: the
-                                           step skips the rest */
+  int M_A_sparse;                       /* 1: M_A_hull has no entries off the diagonal but (1,5),
+                                           (5,1), (2,4), (4,2), and M_A none but those and the
+                                           rudder's (1,3), (3,1), (3,5), (5,3), as both methods
+                                           give: the step skips the rest */
   double fix_mass, fix_mr[3];           /* the fixed mass element: m, m r (eq. 25) */
   double fix_I[3][3];                   /* its inertia about the origin (eq. 26) */
   double strip_vol[PLANT_HULL_STRIPS];  /* pi r^2 dx: a submerged strip's volume, m^3 */
@@ -324,7 +325,7 @@ typedef struct {
   double strip_x2[PLANT_HULL_STRIPS];   /* x^2, m^2 */
   double half_length;                   /* m */
   plant_polar_t wing_polar, tail_polar, rudder_polar; /* the lift slopes resolved */
-  double wing_chord, wing_yc; /* mean chord; spanwise centre of a half wing, m */
+  double wing_chord, wing_yc; /* mean chord; where a half wing meets the flow, b/(2 sqrt 3), m */
   double wing_q;              /* 1/2 rho (area / 2): a half wing's q S per (m/s)^2 */
   double tail_yc, tail_q;     /* the same for a tail fin */
   double downwash;            /* tan eps at the tail per wing C_L: 2 / (pi AR_wing) */
@@ -492,7 +493,7 @@ int plant_glide_at_ballast(const plant_model_t *m, double zeta, double ballast, 
  * buoyancy (and the ballast) needed. */
 int plant_glide_at_speed(const plant_model_t *m, double zeta, double speed, plant_glide_t *out);
 /* Unit-speed lift, drag (N per (m/s)^2) and pitch moment (N m per (m/s)^2,
- * about the origin, Munk moment included) at angle of attack alpha in the
+ * about the origin, the hull's Munk moment included) at angle of attack alpha in the
  * vertical plane, rates zero: the model's own force functions, so that the
  * analysis and the simulation agree. */
 void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift, double *drag,
@@ -502,7 +503,7 @@ void plant_glide_coefficients(const plant_model_t *m, double alpha, double *lift
  * lift does not hold that side. */
 double plant_glide_drag_over_lift(const plant_model_t *m, double s, double a);
 /* Unit-speed side force (N per (m/s)^2, +y) and yaw moment (N m per
- * (m/s)^2, about the origin, Munk moment included) at sideslip beta
+ * (m/s)^2, about the origin, the hull's Munk moment included) at sideslip beta
  * (velocity (cos beta, sin beta, 0) relative to the water), rates and
  * rudder zero: the directional counterpart of plant_glide_coefficients.
  * dyaw/dbeta > 0 is directionally stable (the bow turns into the flow). */
