@@ -419,3 +419,16 @@ awk -v g="$got" -v w="$want" 'BEGIN { d = g - w; if (d < 0) d = -d; exit !(d <= 
 echo "static margin $got mm (README: $want mm)"]=]
   sh ${CMAKE_CURRENT_BINARY_DIR} ${X} ${HB} ${SRC})
 set_tests_properties(cli_glide_modes PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${SRC})
+# The Slocum file's lateral divergence is said where the file is chosen (its
+# header and fixtures/vehicles/README.md), with the figure the modes give.
+add_test(NAME cli_glide_slocum_lateral COMMAND sh -c "
+  out=$(\"$1\" glide --modes --angle 35 --vehicle \"$2/fixtures/vehicles/slocum-graver.yaml\") || exit 1
+  d=$(printf '%s\\n' \"$out\" | sed -n 's/.*lateral modes.*DIVERGES, doubling \\([0-9.]*\\) s.*/\\1/p' | head -1)
+  [ -n \"$d\" ] || { echo 'glide --modes shows no lateral divergence for slocum-graver'; exit 1; }
+  grep -q \"LATERALLY UNSTABLE\" \"$2/fixtures/vehicles/slocum-graver.yaml\" &&
+    grep -q \"doubling time $d s\" \"$2/fixtures/vehicles/slocum-graver.yaml\" ||
+    { echo \"slocum-graver.yaml does not say its lateral motion doubles in $d s\"; exit 1; }
+  grep -q \"slocum-graver.yaml.*laterally unstable.*doubling in $d s\" \"$2/fixtures/vehicles/README.md\" ||
+    { echo \"fixtures/vehicles/README.md does not say it (doubling in $d s)\"; exit 1; }
+  echo \"slocum-graver: lateral doubling $d s, said in its header and the vehicles README\"" _ ${HB} ${SRC})
+set_tests_properties(cli_glide_slocum_lateral PROPERTIES LABELS "cli")
