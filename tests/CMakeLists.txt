@@ -82,6 +82,7 @@ endfunction()
 
 hug_test(test_hull)
 hug_test(test_plant)
+hug_test(test_seabed)
 hug_test(test_glide)
 hug_test(test_stability)
 hug_test(test_rt)

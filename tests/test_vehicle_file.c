@@ -168,9 +168,10 @@ static void test_complete_units(void **state) {
                    BENCH_VEHICLE_OK);
   close_to(p.trim_density, 1025.0, 1e-12);      /* g/cm^3 */
   close_to(p.contact_stiffness, 5000.0, 1e-12); /* kN/m */
-  close_to(p.hull.a, 0.3, 1e-12);               /* cm */
-  close_to(p.hull.d, 0.22, 1e-12);              /* mm */
-  close_to(p.hull.theta, 25.0 * DEG, 1e-12);    /* deg */
+  close_to(p.contact_friction, 0.4, 1e-12);
+  close_to(p.hull.a, 0.3, 1e-12);            /* cm */
+  close_to(p.hull.d, 0.22, 1e-12);           /* mm */
+  close_to(p.hull.theta, 25.0 * DEG, 1e-12); /* deg */
   close_to(p.hull.c_offset, 0.05, 1e-12);
   assert_true(p.displaced_volume == 0.0);    /* absent: from the envelope */
   close_to(p.fixed.r[2], 0.01, 1e-12);       /* mm vector */

@@ -231,21 +231,23 @@ void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]) {
   tau[3] -= m->p.thruster_kq * n2; /* reaction torque of the propeller */
 }
 
-/* One contact point r (body axes) against the seabed: a spring and a
- * critical damper along the vertical that push and never pull, and a
- * damper along the seabed; added to tau about the origin. */
+/* One contact point r (body axes) of weight w (its share of the keel line)
+ * against a flat seabed: a spring k w and a damper c w along the vertical
+ * whose sum N pushes and never pulls, and Coulomb friction along the bed
+ * bounded by mu N; added to tau about the origin. */
 static void contact_point(const plant_model_t *m, const plant_eval_t *e, const double r[3],
-                          double k, double c, double tau[6]) {
-  double z = e->depth + e->R[2][0] * r[0] + e->R[2][1] * r[1] + e->R[2][2] * r[2];
-  double pen = z - m->env.seabed;
-  if (pen <= 0.0) return;
+                          double pen, double k, double c, double tau[6]) {
   double wr[3], v[3];
   la_cross(&e->nu[3], r, wr); /* the point's velocity: v + w x r, in NED */
   for (int i = 0; i < 3; i++)
     v[i] = e->vel_ned[i] + e->R[i][0] * wr[0] + e->R[i][1] * wr[1] + e->R[i][2] * wr[2];
-  double fz = -k * pen - c * v[2];
-  if (fz > 0.0) fz = 0.0; /* the seabed pushes, never pulls */
-  double fe[3] = {-c * v[0], -c * v[1], fz};
+  double n = k * pen + c * v[2];
+  if (!(n > 0.0)) return; /* the seabed pushes, never pulls */
+  /* regularised Coulomb: mu N against the sliding direction above
+   * PLANT_CONTACT_V_EPS, linear in the speed below it */
+  double vt = sqrt(v[0] * v[0] + v[1] * v[1]);
+  double ft = m->p.contact_friction * n / (vt > PLANT_CONTACT_V_EPS ? vt : PLANT_CONTACT_V_EPS);
+  double fe[3] = {-ft * v[0], -ft * v[1], -n};
   double fb[3];
   for (int i = 0; i < 3; i++)
     fb[i] = e->R[0][i] * fe[0] + e->R[1][i] * fe[1] + e->R[2][i] * fe[2];
@@ -255,22 +257,33 @@ static void contact_point(const plant_model_t *m, const plant_eval_t *e, const d
 void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]) {
   memset(tau, 0, sizeof(double) * 6);
   if (!(m->env.seabed > 0.0)) return;
-  /* the hull touches the seabed at its nose and tail tips and at the
-   * lowest point of the section through the origin (whatever the roll):
-   * each a third of the stiffness, so that a hull lying flat is held as
-   * the one point of the full stiffness held it */
+  /* the hull touches the seabed along its keel line: the lowest point of
+   * each strip's circular section (whatever the roll), each with the
+   * strip's share dx / length of the stiffness and of the critical
+   * damping of the whole mass on it, so that a hull lying on its cylinder
+   * is held as one point of the full stiffness would hold it */
   double reach =
       m->hull.x_cb > m->hull.length - m->hull.x_cb ? m->hull.x_cb : m->hull.length - m->hull.x_cb;
   if (e->depth + reach + m->r_max <= m->env.seabed) return; /* far from it */
-  double k = (m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : 2.0e4) / 3.0;
+  double k = m->p.contact_stiffness > 0.0 ? m->p.contact_stiffness : PLANT_CONTACT_STIFFNESS;
   double c = 2.0 * sqrt(k * e->mp->mass);
-  double pn[3] = {m->hull.x_cb, 0.0, 0.0}, pt[3] = {m->hull.x_cb - m->hull.length, 0.0, 0.0};
-  /* the widest section's lowest point: r_max along the vertical, in body axes */
-  contact_point(m, e, pn, k, c, tau);
-  contact_point(m, e, pt, k, c, tau);
-  double n = sqrt(e->R[2][1] * e->R[2][1] + e->R[2][2] * e->R[2][2]);
-  if (n > 1e-9) { /* not standing on its nose or tail */
-    double pb[3] = {0.0, m->r_max * e->R[2][1] / n, m->r_max * e->R[2][2] / n};
-    contact_point(m, e, pb, k, c, tau);
+  double share = m->strip_dx / m->hull.length;
+  k *= share;
+  c *= share;
+  /* the section's lowest point is r along the vertical's projection on it */
+  double gy = e->R[2][1], gz = e->R[2][2], n = sqrt(gy * gy + gz * gz);
+  if (n > 1e-9) {
+    gy /= n;
+    gz /= n;
+  } else { /* standing on its nose or tail: any point of the rim */
+    gy = 0.0;
+    gz = 1.0;
+  }
+  for (int i = 0; i < PLANT_HULL_STRIPS; i++) {
+    double x = m->strip_x[i], ri = m->strip_r[i];
+    double pen = e->depth + e->R[2][0] * x + ri * n - m->env.seabed;
+    if (pen <= 0.0) continue; /* above the bed */
+    double r[3] = {x, ri * gy, ri * gz};
+    contact_point(m, e, r, pen, k, c, tau);
   }
 }

@@ -32,6 +32,7 @@ void plant_params_default(plant_params_t *p) {
   p->rudder_stall = 25.0 * PLANT_PI / 180.0;
   p->cd_crossflow = 0.6;
   p->thruster_tau = 0.5;
+  p->contact_friction = 0.5;
 }
 
 void plant_env_default(plant_env_t *e, double density) {
@@ -136,6 +137,7 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
   if (!(p->thruster_tau > 0.0) || !finite_nonneg(p->thruster_max) || !finite_nonneg(p->thruster_kt))
     return 0;
   if (!finite_nonneg(p->displaced_volume)) return 0;
+  if (!finite_nonneg(p->contact_stiffness) || !finite_nonneg(p->contact_friction)) return 0;
   return 1;
 }
 

@@ -8,6 +8,11 @@
 /* fraction of critical damping of heave and pitch at the free surface */
 #define PLANT_SURFACE_DAMPING 0.3
 
+/* seabed contact: the keel line's stiffness when the vehicle file gives
+ * none, N/m, and the sliding speed below which friction is viscous, m/s */
+#define PLANT_CONTACT_STIFFNESS 2.0e4
+#define PLANT_CONTACT_V_EPS 0.01
+
 /* ---- small dense linear algebra (linalg.c) ---- */
 static inline void la_cross(const double a[3], const double b[3], double out[3]) {
   double x = a[1] * b[2] - a[2] * b[1];

@@ -192,12 +192,16 @@ typedef struct {
   double thruster_max; /* rpm */
   double thruster_r[3];
 
-  /* seabed contact */
-  double contact_stiffness; /* N/m; 0 = default */
+  /* seabed contact (plant_force_contact): springs and dampers along the
+   * keel line, Coulomb friction bounded by contact_friction times each
+   * point's normal force */
+  double contact_stiffness; /* N/m, of the whole keel line; 0 = default */
+  double contact_friction;  /* mu, >= 0; default 0.5 (plant_params_default) */
 } plant_params_t;
 
 /* Fills p with neutral defaults (zeros, trim_density 1025, wing and tail
- * stall 20 deg, rudder stall 25 deg, cd_crossflow 0.6, thruster_tau 0.5 s).  A vehicle file
+ * stall 20 deg, rudder stall 25 deg, cd_crossflow 0.6, thruster_tau 0.5 s,
+ * contact_friction 0.5).  A vehicle file
  * overrides it. */
 void plant_params_default(plant_params_t *p);
 

@@ -62,3 +62,4 @@ thruster:
   tau: {value: 200, unit: ms, source: test}
   max: {value: 1500, unit: rpm, source: test}
   position: {value: [-0.9, 0, 0], unit: m, source: test}
+contact_friction: {value: 0.4, unit: "1", source: test}
