@@ -231,10 +231,10 @@ void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]) {
   tau[3] -= m->p.thruster_kq * n2; /* reaction torque of the propeller */
 }
 
-/* One contact point r (body axes) of weight w (its share of the keel line)
- * against a flat seabed: a spring k w and a damper c w along the vertical
- * whose sum N pushes and never pulls, and Coulomb friction along the bed
- * bounded by mu N; added to tau about the origin. */
+/* One contact point r (body axes), pen below a flat seabed, with its share
+ * k and c of the keel line's spring and damper: their normal force N
+ * pushes and never pulls, and Coulomb friction along the bed is bounded
+ * by mu N; added to tau about the origin. */
 static void contact_point(const plant_model_t *m, const plant_eval_t *e, const double r[3],
                           double pen, double k, double c, double tau[6]) {
   double wr[3], v[3];

@@ -9,7 +9,10 @@
 #define PLANT_SURFACE_DAMPING 0.3
 
 /* seabed contact: the keel line's stiffness when the vehicle file gives
- * none, N/m, and the sliding speed below which friction is viscous, m/s */
+ * none, N/m, and the sliding speed below which friction is viscous, m/s
+ * (small beside a glide's 0.5-1 m/s, so a slide is Coulomb's to its last
+ * centimetres per second; the viscous slope mu N / v_eps it gives stays
+ * well inside RK4's stability at the default 1 ms step) */
 #define PLANT_CONTACT_STIFFNESS 2.0e4
 #define PLANT_CONTACT_V_EPS 0.01
 
