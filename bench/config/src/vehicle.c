@@ -567,7 +567,8 @@ static const char *check_value(check_t ck, double si) {
 
 static int convert_one(bench_yaml_doc_t *ld, const qspec_t *s, const plant_params_t *p,
                        double *si) {
-  char path[KEYPATH_MAX], key[KEYPATH_MAX + 16], buf[512], shown[128];
+  /* key: the path (< KEYPATH_MAX) and ".value[N]" for any unsigned N: never truncated */
+  char path[KEYPATH_MAX], key[KEYPATH_MAX + 32], buf[512], shown[128];
   unsigned line, col;
   const raw_q_t *q = s->q;
   bench_unit_polar_ref_t ref;
