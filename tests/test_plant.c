@@ -41,6 +41,14 @@ static double neutral_ballast(const plant_model_t *m) {
   return (a.weight - a.buoyancy) / (m->env.density * m->env.gravity);
 }
 
+/* The HUG neutrally buoyant and level at 50 m, from rest, for seconds at rpm. */
+static void fly_level(double rpm, double seconds, plant_state_t *s) {
+  double b = neutral_ballast(&M);
+  plant_state_init(&M, s, 50.0, 0.0, 0.0, 0.0, b, 0.0);
+  plant_cmd_t c = {b, 0.0, 0.0, rpm};
+  run(&M, s, &c, seconds);
+}
+
 static void test_settles_on_steady_glide(void **state) {
   (void)state;
   for (int k = 0; k < 2; k++) {
@@ -87,13 +95,86 @@ static void test_thruster_500rpm(void **state) {
   assert_true(t90 > 10.0);
 }
 
+/* The open-water curve against its source: the Wageningen B3-50 at
+ * P/D = 1.0 (Oosterveld & van Oossanen 1975's polynomials, evaluated by
+ * hand at J = 0, 0.5 and 0.6), which the file's quadratics fit within
+ * 0.004 in K_T and 0.0002 in K_Q; T = rho n^2 D^4 K_T and the roll torque
+ * -rho n^2 D^5 K_Q, J = u (1 - w) / (n D). */
+static void test_thruster_open_water(void **state) {
+  (void)state;
+  const double J[3] = {0.0, 0.5, 0.6};
+  const double kt_b3[3] = {0.4057, 0.2451, 0.2057}, kq_b3[3] = {0.05964, 0.03863, 0.03340};
+  double n = 500.0 / 60.0, D = P.thruster_diameter, rho = M.env.density;
+  assert_true(D > 0.05 && D < 0.11); /* a propeller that fits the 0.22 m hull's stern */
+  for (int i = 0; i < 3; i++) {
+    plant_state_t s;
+    plant_state_init(&M, &s, 50.0, 0.0, 0.0, 0.0, neutral_ballast(&M), 0.0);
+    s.rpm = 500.0;
+    s.nu[0] = J[i] * n * D / (1.0 - P.thruster_wake);
+    plant_outputs_t o;
+    plant_outputs(&M, &s, &o);
+    double T = rho * n * n * pow(D, 4) * kt_b3[i], Q = rho * n * n * pow(D, 5) * kq_b3[i];
+    assert_abs(o.forces.thruster[0], T, 0.004 * rho * n * n * pow(D, 4), "thrust against B3-50");
+    assert_abs(-o.forces.thruster[3], Q, 0.0002 * rho * n * n * pow(D, 5), "torque against B3-50");
+  }
+  /* thrust falls with the advance ratio: half of the bollard pull at
+   * Figure 19's 0.46 m/s, none at the 35 deg glide's 0.95 m/s, where
+   * J = 0.95 x 0.9 / (n D) = 1.28 is past the curve's zero thrust (1.08) */
+  plant_state_t s;
+  plant_state_init(&M, &s, 50.0, 0.0, 0.0, 0.0, neutral_ballast(&M), 0.0);
+  s.rpm = 500.0;
+  plant_outputs_t o0, o1, o2;
+  plant_outputs(&M, &s, &o0);
+  s.nu[0] = 0.46;
+  plant_outputs(&M, &s, &o1);
+  s.nu[0] = 0.95;
+  plant_outputs(&M, &s, &o2);
+  assert_abs(o1.forces.thruster[0] / o0.forces.thruster[0], 0.50, 0.05, "T(0.46 m/s) / T(0)");
+  assert_abs(o2.forces.thruster[0], 0.0, 1e-3, "thrust at 0.95 m/s");
+}
+
+/* The propeller's reaction torque rolls the vehicle to port (a
+ * right-handed propeller) until the hydrostatic roll stiffness
+ * W z_G - B z_B (2.9 N m/rad) holds it: sin(phi) = -Q / (W z_G - B z_B). */
+static void test_thruster_torque_rolls(void **state) {
+  (void)state;
+  plant_state_t s;
+  fly_level(2000.0, 200.0, &s);
+  plant_outputs_t o;
+  plant_outputs(&M, &s, &o);
+  double k = o.mp.weight * o.mp.r_G[2] - o.mp.buoyancy * o.mp.r_B[2];
+  assert_abs(k, 2.9, 0.1, "roll stiffness, N m/rad");
+  double Q = -o.forces.thruster[3];
+  assert_true(Q > 0.05); /* rho n^2 D^5 K_Q(0.62) = 0.123 N m at 1.84 m/s */
+  double phi = asin(-Q / k);
+  printf("# thruster 2000 rpm: %.3f m/s, torque %.4f N m, roll %.3f deg (Q / k: %.3f deg)\n",
+         o.speed, Q, o.roll / DEG, phi / DEG);
+  assert_rel(o.roll, phi, 0.05, "steady roll against Q / roll stiffness");
+}
+
+/* Hybrid mode at 500 rpm in the 35 deg dive: the glide's 0.95 m/s through
+ * the water is past the propeller's zero thrust at 500 rpm (its pitch
+ * speed P n is 0.67 m/s), so the thruster adds nothing and the vehicle
+ * flies the glide (T = kt n|n| gave 0.867 m/s horizontal). */
+static void test_hybrid_500rpm(void **state) {
+  (void)state;
+  plant_glide_t g;
+  assert_int_equal(plant_glide_at_ballast(&M, -35.0 * DEG, -450e-6, &g), PLANT_OK);
+  plant_state_t s;
+  plant_state_init(&M, &s, 5.0, 0.0, 0.0, 0.0, -450e-6, g.shifter);
+  plant_cmd_t c = {-450e-6, g.shifter, 0.0, 500.0};
+  run(&M, &s, &c, 250.0);
+  plant_outputs_t o;
+  plant_outputs(&M, &s, &o);
+  printf("# hybrid 35 deg, 500 rpm: %.4f m/s horizontal (glide %.4f)\n", o.horizontal_speed,
+         g.horizontal);
+  assert_rel(o.horizontal_speed, g.horizontal, 0.01, "horizontal speed");
+}
+
 static void test_rest_stays_at_rest(void **state) {
   (void)state;
-  double b = neutral_ballast(&M);
   plant_state_t s;
-  plant_state_init(&M, &s, 50.0, 0.0, 0.0, 0.0, b, 0.0);
-  plant_cmd_t c = {b, 0.0, 0.0, 0.0};
-  run(&M, &s, &c, 100.0);
+  fly_level(0.0, 100.0, &s);
   double drift =
       sqrt(s.pos[0] * s.pos[0] + s.pos[1] * s.pos[1] + (s.pos[2] - 50.0) * (s.pos[2] - 50.0));
   if (!(drift < 1e-3)) fail_msg("drift %.3g m in 100 s", drift);
@@ -369,6 +450,9 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_settles_on_steady_glide),
       cmocka_unit_test(test_thruster_500rpm),
+      cmocka_unit_test(test_thruster_open_water),
+      cmocka_unit_test(test_thruster_torque_rolls),
+      cmocka_unit_test(test_hybrid_500rpm),
       cmocka_unit_test(test_rest_stays_at_rest),
       cmocka_unit_test(test_energy_conserved),
       cmocka_unit_test(test_rudder_turns_starboard),

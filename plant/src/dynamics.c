@@ -20,7 +20,9 @@ typedef struct {
 /* What stays the same over the four evaluations of one step: the mass
  * properties and matrix at the step's actuator positions, the inverse of
  * the whole mass matrix (M_RB + M_A)^-1, the thrust (plant_force_thruster
- * at rpm): in a plant_step_cache_t, the caller's or the step's own. */
+ * at rpm, T = kt n|n|; an open-water curve's depends on the advance speed
+ * and is made at each evaluation): in a plant_step_cache_t, the caller's
+ * or the step's own. */
 typedef struct {
   const plant_model_t *m;
   const plant_step_cache_t *k;
@@ -66,7 +68,10 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
   plant_forces_t f;
   double frac = plant_force_hydrostatic(m, &e, f.hydrostatic);
   plant_force_hydrodynamic(m, e.nu_r, c->rudder, f.hydrodynamic);
-  memcpy(f.thruster, c->k->thrust, sizeof f.thruster);
+  if (m->p.thruster_diameter > 0.0)
+    plant_force_thruster(m, c->rpm, e.nu_r[0], f.thruster); /* depends on the advance speed */
+  else
+    memcpy(f.thruster, c->k->thrust, sizeof f.thruster);
   if (frac < 1.0) {
     /* at the surface the water's forces act on the part of the hull that is
      * in it: drag, lift, damping and thrust scale with the submerged
@@ -118,7 +123,7 @@ static void deriv(const ctx_t *c, const xs_t *x, xs_t *dx, plant_forces_t *force
 static int cache_fill(plant_step_cache_t *k, const plant_model_t *m, const plant_state_t *s) {
   plant_mass_properties(m, s->ballast, s->shifter, &k->mp);
   plant_mrb(&k->mp, k->M_RB);
-  plant_force_thruster(m, s->rpm, k->thrust);
+  plant_force_thruster(m, s->rpm, 0.0, k->thrust);
   double M[6][6];
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 6; j++)

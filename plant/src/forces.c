@@ -223,12 +223,44 @@ void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], doub
   rudder_forces(m, nu_r, rudder, tau);
 }
 
-void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]) {
+/* The open-water curve's zero-thrust advance ratio: the least positive
+ * root of c0 + c1 J + c2 J^2; +inf when it has none. */
+static double curve_zero_thrust(const double c[3]) {
+  if (!(c[0] > 0.0)) return 0.0;
+  if (c[2] == 0.0) return c[1] < 0.0 ? -c[0] / c[1] : HUGE_VAL;
+  double disc = c[1] * c[1] - 4.0 * c[2] * c[0];
+  if (disc < 0.0) return HUGE_VAL;
+  /* c0 > 0: the product of the roots is c0 / c2; the positive one nearest 0 */
+  double sq = sqrt(disc);
+  double r1 = (-c[1] - sq) / (2.0 * c[2]), r2 = (-c[1] + sq) / (2.0 * c[2]);
+  double lo = fmin(r1, r2), hi = fmax(r1, r2);
+  return lo > 0.0 ? lo : (hi > 0.0 ? hi : HUGE_VAL);
+}
+
+void plant_force_thruster(const plant_model_t *m, double rpm, double u_r, double tau[6]) {
   memset(tau, 0, sizeof(double) * 6);
-  double n2 = rpm * fabs(rpm);
-  double f[3] = {m->p.thruster_kt * n2, 0.0, 0.0};
-  add_force_at(tau, m->p.thruster_r, f);
-  tau[3] -= m->p.thruster_kq * n2; /* reaction torque of the propeller */
+  const plant_params_t *p = &m->p;
+  double thrust, torque;
+  if (p->thruster_diameter > 0.0) {
+    double n = rpm / 60.0, D = p->thruster_diameter, an = fabs(n);
+    if (an == 0.0) return; /* (a NaN goes on, to be caught) */
+    /* advance ratio of the propeller in the hull's wake, held on the
+     * curve's measured side: J >= 0, and no braking thrust past J0 */
+    double J = fmax(0.0, u_r * (1.0 - p->thruster_wake)) / (an * D);
+    J = fmin(J, curve_zero_thrust(p->thruster_kt_curve));
+    const double *a = p->thruster_kt_curve, *b = p->thruster_kq_curve;
+    double kt = a[0] + J * (a[1] + J * a[2]), kq = b[0] + J * (b[1] + J * b[2]);
+    double rn2D4 = m->env.density * n * an * D * D * D * D;
+    thrust = rn2D4 * kt;
+    torque = rn2D4 * D * kq;
+  } else {
+    double n2 = rpm * fabs(rpm);
+    thrust = p->thruster_kt * n2;
+    torque = p->thruster_kq * n2;
+  }
+  double f[3] = {thrust, 0.0, 0.0};
+  add_force_at(tau, p->thruster_r, f);
+  tau[3] -= torque; /* the propeller's reaction torque, on roll */
 }
 
 /* One contact point r (body axes), pen below a flat seabed, with its share

@@ -136,6 +136,11 @@ static int check_params(const plant_params_t *p, const plant_env_t *env) {
   if (!(p->rudder_stall > 0.0 && p->rudder_stall < 0.5 * PLANT_PI)) return 0;
   if (!(p->thruster_tau > 0.0) || !finite_nonneg(p->thruster_max) || !finite_nonneg(p->thruster_kt))
     return 0;
+  if (!finite_nonneg(p->thruster_diameter) || !(p->thruster_wake >= 0.0 && p->thruster_wake < 1.0))
+    return 0;
+  for (int i = 0; i < 3; i++)
+    if (!isfinite(p->thruster_kt_curve[i]) || !isfinite(p->thruster_kq_curve[i])) return 0;
+  if (p->thruster_diameter > 0.0 && !(p->thruster_kt_curve[0] > 0.0)) return 0;
   if (!finite_nonneg(p->displaced_volume)) return 0;
   if (!finite_nonneg(p->contact_stiffness) || !finite_nonneg(p->contact_friction)) return 0;
   return 1;

@@ -81,7 +81,10 @@ double plant_force_hydrostatic(const plant_model_t *m, const plant_eval_t *e, do
 /* Drag, lift, damping, wing and rudder forces from nu_r. */
 void plant_force_hydrodynamic(const plant_model_t *m, const double nu_r[6], double rudder,
                               double tau[6]);
-void plant_force_thruster(const plant_model_t *m, double rpm, double tau[6]);
+/* Thrust and the propeller's reaction torque (plant_params_t's thruster
+ * model) at rpm, u_r the axial speed through the water (used by the
+ * open-water curve only). */
+void plant_force_thruster(const plant_model_t *m, double rpm, double u_r, double tau[6]);
 void plant_force_contact(const plant_model_t *m, const plant_eval_t *e, double tau[6]);
 
 #endif

@@ -381,8 +381,9 @@ add_test(NAME cli_run_water COMMAND sh -c [=[
   exit 0]=] sh ${HB} ${SRC})
 set_tests_properties(cli_run_water PROPERTIES LABELS "cli" TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 hug_cli(run_water_and_density 2 "--density or --water, not both" ${HB} run --water x.csv --density 1000)
-# the thruster fit after the drag fit: Figure 19's 0.46 m/s at 500 rpm
-hug_cli(glide_calibrate_thrust 0 "thruster.kt: 2.34784.e-06" ${HB} glide --vehicle ${HUG}
+# the thruster fit after the drag fit: Figure 19's 0.46 m/s at 500 rpm (the
+# HUG's open-water curve: its diameter)
+hug_cli(glide_calibrate_thrust 0 "thruster.diameter: 0.08065. " ${HB} glide --vehicle ${HUG}
         --calibrate 35:0.78 --thrust 500:0.46)
 # the linear analysis of a glide: stable longitudinal modes, a static margin,
 # a steady turn; without the tail fins the glide diverges

@@ -41,7 +41,8 @@ static void glide_help(void) {
       "                     for a vehicle whose lift and moment come from its surfaces\n"
       "  --stiffness K      with --calibrate: total static pitch stiffness, N m/rad per\n"
       "                     (m/s)^2, sets wing.cm1 (default -5)\n"
-      "  --thrust RPM:SPEED with --calibrate: fit thruster kt to a level-flight speed\n"
+      "  --thrust RPM:SPEED with --calibrate: fit thruster kt (or diameter) to a level-flight "
+      "speed\n"
       "  --modes            for each glide, the modes of the 6-DOF model linearised about\n"
       "                     it (longitudinal u w q theta, lateral v p r phi), the pitch\n"
       "                     stiffness and static margin, and the steady turn of the\n"
@@ -105,7 +106,10 @@ static int calibrate_thrust(cli_vehicle_t *v, const double *thrust) {
     fprintf(stderr, "hugbench glide: thruster fit failed: %s\n", plant_strerror(rc));
     return BENCH_EXIT_FAIL;
   }
-  printf("thruster.kt: %.6e   # N/rpm^2\n", v->params.thruster_kt);
+  if (v->params.thruster_diameter > 0.0)
+    printf("thruster.diameter: %.6f   # m\n", v->params.thruster_diameter);
+  else
+    printf("thruster.kt: %.6e   # N/rpm^2\n", v->params.thruster_kt);
   return BENCH_EXIT_OK;
 }
 

@@ -166,6 +166,27 @@ int bench_calibrate_thruster(plant_params_t *p, const plant_env_t *env, double r
   if (!(rpm > 0.0) || !(speed > 0.0)) return PLANT_EINVAL;
   double L, D, M;
   plant_glide_coefficients(&m, 0.0, &L, &D, &M);
-  p->thruster_kt = D * speed * speed / (rpm * rpm);
+  if (!(p->thruster_diameter > 0.0)) {
+    p->thruster_kt = D * speed * speed / (rpm * rpm);
+    return PLANT_OK;
+  }
+  /* the open-water curve: rho n^2 d^4 K_T(J) = D speed^2 with J = va / (n d),
+   * va = (1 - w) speed, i.e. K_T(J) / J^4 = D speed^2 n^2 / (rho va^4),
+   * whose left side falls from +inf to 0 over (0, J0): bisection for J,
+   * then the diameter d */
+  const double *a = p->thruster_kt_curve;
+  double n = rpm / 60.0, va = (1.0 - p->thruster_wake) * speed;
+  double target = D * speed * speed * n * n / (m.env.density * va * va * va * va);
+  double lo = 0.0, hi = 4.0; /* no open-water curve reaches J = 4 */
+  for (int it = 0; it < 200; it++) {
+    double J = 0.5 * (lo + hi), kt = a[0] + J * (a[1] + J * a[2]);
+    if (kt > target * J * J * J * J)
+      lo = J;
+    else
+      hi = J;
+  }
+  double J = 0.5 * (lo + hi);
+  if (!(J > 1e-6 && J < 4.0 - 1e-6)) return PLANT_ENOCONV;
+  p->thruster_diameter = va / (n * J);
   return PLANT_OK;
 }

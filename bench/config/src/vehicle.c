@@ -423,6 +423,7 @@ typedef struct {
 } qspec_t;
 
 static const char *const k_xyz[] = {"x", "y", "z"};
+static const char *const k_poly[] = {"J^0", "J^1", "J^2"};
 static const char *const k_ixyz[] = {"Ixx", "Iyy", "Izz"};
 static const char *const k_added_lab[] = {"X_udot", "Y_vdot", "Z_wdot",
                                           "K_pdot", "M_qdot", "N_rdot"};

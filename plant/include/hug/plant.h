@@ -185,12 +185,22 @@ typedef struct {
   double rudder_rate;              /* rad/s */
   double rudder_stall;             /* rad */
 
-  /* thruster: T = kt n|n|, Q = kq n|n|, first-order rpm lag */
-  double thruster_kt;  /* N / rpm^2 */
-  double thruster_kq;  /* N m / rpm^2 (reaction torque on the hull, roll) */
-  double thruster_tau; /* s */
-  double thruster_max; /* rpm */
-  double thruster_r[3];
+  /* thruster, first-order rpm lag.  With thruster_diameter > 0 an
+   * open-water curve: J = u_r (1 - w) / (|n| D) (n in rev/s, u_r the axial
+   * speed through the water), K_T = kt_curve[0] + kt_curve[1] J +
+   * kt_curve[2] J^2 and K_Q likewise, J held in [0, J0] (J0 the curve's
+   * zero thrust: no braking thrust beyond it), T = rho n|n| D^4 K_T, and
+   * -rho n|n| D^5 K_Q on roll (a right-handed propeller, turning about +x
+   * for n > 0).  With thruster_diameter 0: T = kt n|n|, -kq n|n| on roll. */
+  double thruster_kt;          /* N / rpm^2 (thruster_diameter 0) */
+  double thruster_kq;          /* N m / rpm^2 (reaction torque on the hull, roll) */
+  double thruster_tau;         /* s */
+  double thruster_max;         /* rpm */
+  double thruster_r[3];        /* m */
+  double thruster_diameter;    /* m; 0 = no open-water curve */
+  double thruster_wake;        /* wake fraction w, in [0, 1) */
+  double thruster_kt_curve[3]; /* K_T(J) = c0 + c1 J + c2 J^2 */
+  double thruster_kq_curve[3]; /* K_Q(J) = c0 + c1 J + c2 J^2 */
 
   /* seabed contact (plant_force_contact): springs and dampers along the
    * keel line, Coulomb friction bounded by contact_friction times each

@@ -45,8 +45,11 @@ int bench_calibrate_polar(plant_params_t *p, const plant_env_t *env, const bench
 int bench_calibrate_drag(plant_params_t *p, const plant_env_t *env, const bench_glide_obs_t *obs,
                          double *residual);
 
-/* Sets thruster_kt so that level flight at rpm reaches speed (thrust equal
- * to the model's drag at zero angle of attack).  Returns 0 or PLANT_*. */
+/* Fits the thruster so that level flight at rpm reaches speed (thrust equal
+ * to the model's drag at zero angle of attack): thruster_kt, or with an
+ * open-water curve (thruster_diameter > 0) the diameter, the curve's
+ * K_T(J), the wake fraction and the speed then giving J.  Returns 0 or
+ * PLANT_*. */
 int bench_calibrate_thruster(plant_params_t *p, const plant_env_t *env, double rpm, double speed);
 
 #endif
