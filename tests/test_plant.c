@@ -89,7 +89,8 @@ static void test_thruster_500rpm(void **state) {
   assert_abs(o.depth, 50.0, 1.0, "level flight");
   /* The paper reports 0.46 m/s "after 10 s".  With the drag that Table 2
    * implies (cd_axial ~ 0.09) and 53 kg of mass and surge added mass, the
-   * quadratic-drag time constant m V / T is ~70 s: 90 % takes ~100 s. */
+   * quadratic-drag time constant m V / T is tens of seconds: 90 % takes
+   * 35 s (the thrust, twice the final at rest, falls with the speed). */
   printf("# thruster 500 rpm: terminal %.4f m/s, 90 %% reached after %.1f s (paper: 10 s)\n",
          o.speed, t90);
   assert_true(t90 > 10.0);
