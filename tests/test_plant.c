@@ -84,7 +84,7 @@ static void test_thruster_500rpm(void **state) {
   }
   plant_outputs_t o;
   plant_outputs(&M, &s, &o);
-  assert_rel(o.speed, 0.46, 0.05, "terminal speed at 500 rpm");
+  assert_rel(o.speed, 0.46, 0.005, "terminal speed at 500 rpm"); /* the fit */
   /* the rudder's drag, 0.2 m above the axis, trims the nose up a little */
   assert_abs(o.depth, 50.0, 1.0, "level flight");
   /* The paper reports 0.46 m/s "after 10 s".  With the drag that Table 2

@@ -199,6 +199,7 @@ static void test_complete_units(void **state) {
   close_to(p.thruster_tau, 0.2, 1e-12); /* ms */
   close_to(p.thruster_max, 1500.0, 1e-12);
   close_to(p.thruster_r[0], -0.9, 1e-12);
+  assert_true(p.thruster_diameter == 0.0); /* no curve: T = kt n|n| */
 }
 
 static void test_hug200_if_present(void **state) {
@@ -220,6 +221,10 @@ static void test_hug200_if_present(void **state) {
   assert_true(p.tail_area == 0.06 && p.tail_span == 0.46 && p.tail_cl1 == 0.0);
   assert_true(p.tail_r[0] == -0.85 && p.tail_cd0 == 0.01 && fabs(p.tail_stall - 15 * DEG) < 1e-15);
   assert_true(p.rudder_cd0 == 0.01 && p.rudder_sweep == 0.0);
+  /* the thruster's open-water curve (B3-50, P/D 1.0), its diameter fitted */
+  assert_true(p.thruster_diameter == 0.080653 && p.thruster_wake == 0.1);
+  assert_true(p.thruster_kt_curve[0] == 0.4096 && p.thruster_kt_curve[2] == -0.08664);
+  assert_true(p.thruster_kq_curve[0] == 0.059816 && p.thruster_kq_curve[1] == -0.034656);
 }
 
 /* Field by field (padding bytes are not values): fails naming the first
