@@ -256,9 +256,21 @@ hug_scn_ok(test_negative_expected "^OK +negative-depth-limit +verdict fail +\\(e
 
 
 # two scenarios at a time with Modbus: each job its own port (PORT, PORT + 1),
-# none left without its server
+# none left without its server.  PORT is a free pair below the kernel's
+# ephemeral range (ip_local_port_range), where no client socket of another
+# test can take it meanwhile.
 add_test(NAME cli_suite_modbus_ports COMMAND sh -c
-  [=[rm -rf "$1" && o=$("$2" test -j 2 --modbus-listen 127.0.0.1:$((30000 + $$ % 20000)) --out "$1" "$3/leak.yaml" "$3/thruster-only.yaml" 2>&1); rc=$?; printf '%s\n' "$o"; [ $rc -eq 0 ] && ! printf '%s\n' "$o" | grep -q "without Modbus"]=]
+  [=[rm -rf "$1" && p=$(/usr/bin/python3 -c 'import os,socket
+lo=int(open("/proc/sys/net/ipv4/ip_local_port_range").read().split()[0])
+for b in range(20000 + os.getpid() % 8000, lo - 1, 2):
+    s=[socket.socket() for _ in (0, 1)]
+    try:
+        for k in (0, 1): s[k].bind(("127.0.0.1", b + k))
+    except OSError: continue
+    finally:
+        for x in s: x.close()
+    print(b); break') && [ -n "$p" ] || { echo "no free port pair below the ephemeral range"; exit 1; }
+  o=$("$2" test -j 2 --modbus-listen 127.0.0.1:$p --out "$1" "$3/leak.yaml" "$3/thruster-only.yaml" 2>&1); rc=$?; printf '%s\n' "$o"; [ $rc -eq 0 ] && ! printf '%s\n' "$o" | grep -q "without Modbus"]=]
   sh ${CMAKE_CURRENT_BINARY_DIR}/suite-modbus ${HB} ${SRC}/fixtures/scenarios)
 set_tests_properties(cli_suite_modbus_ports PROPERTIES LABELS "cli" TIMEOUT 300 WORKING_DIRECTORY ${SRC})
 
