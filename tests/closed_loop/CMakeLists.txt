@@ -29,7 +29,9 @@ set_tests_properties(bench_loop PROPERTIES LABELS "vcan-bench" SKIP_RETURN_CODE 
 set(HUG_SCN_SH ${CMAKE_CURRENT_SOURCE_DIR}/scenarios.sh)
 add_test(NAME scenario_suite
   COMMAND bash ${HUG_SCN_SH} suite $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/scenario-reports)
-set_tests_properties(scenario_suite PROPERTIES LABELS "scenario" TIMEOUT 900 RUN_SERIAL TRUE)
+# it flies two scenarios at a time (suite -j 2), all in lockstep: two of the
+# suite's processors, not the whole machine, so it need not wait for the rest
+set_tests_properties(scenario_suite PROPERTIES LABELS "scenario" TIMEOUT 900 PROCESSORS 2)
 add_test(NAME scenario_determinism
   COMMAND bash ${HUG_SCN_SH} determinism $<TARGET_FILE:hugbench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/determinism)
 set_tests_properties(scenario_determinism PROPERTIES LABELS "scenario" TIMEOUT 300)
